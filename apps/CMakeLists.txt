@@ -1,0 +1,11 @@
+add_library(dockbench_cli
+  cli.cpp
+  pose_command.cpp
+)
+target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dockbench_cli
+  PUBLIC dockbench::pose
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
+
+add_executable(dockbench main.cpp)
+target_link_libraries(dockbench PRIVATE dockbench_cli dockbench_warnings)

@@ -1,0 +1,22 @@
+add_library(dockbench_pose
+  src/camera.cpp
+  src/camera_io.cpp
+  src/covariance.cpp
+  src/estimate.cpp
+  src/euler.cpp
+  src/file_util.cpp
+  src/layout.cpp
+  src/observations_io.cpp
+  src/opencv_pnp.cpp
+  src/refine.cpp
+  src/rigid3.cpp
+  src/rpnp.cpp
+  src/status.cpp
+  src/synthetic.cpp
+)
+add_library(dockbench::pose ALIAS dockbench_pose)
+target_include_directories(dockbench_pose PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(dockbench_pose
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
+  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json dockbench_warnings)

@@ -1,0 +1,32 @@
+// Camera intrinsics files.
+//
+// Reads both formats users have:
+//  - ROS camera_info YAML (camera_name, image_width, image_height,
+//    camera_matrix{rows,cols,data}, distortion_model, distortion_coefficients,
+//    rectification_matrix, projection_matrix), distortion_model one of
+//    plumb_bob, rational_polynomial, equidistant (also: radtan, fisheye, none);
+//  - OpenCV FileStorage YAML as written by calibrateCamera samples
+//    (%YAML:1.0 header, camera_matrix / distortion_coefficients as
+//    !!opencv-matrix, image_width / image_height).
+// Errors are "<file>: <field>: <reason>".
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "dockbench/pose/camera.h"
+
+namespace dockbench {
+
+std::optional<CameraModel> ReadCameraFile(const std::string& path, std::string* error);
+// Same, from YAML text; `source_name` is used in error messages.
+std::optional<CameraModel> ParseCameraYaml(const std::string& text,
+                                           const std::string& source_name,
+                                           std::string* error);
+
+std::string CameraToRosYaml(const CameraModel& camera);
+std::string CameraToOpenCvYaml(const CameraModel& camera);
+bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,
+                        std::string* error);
+
+}  // namespace dockbench

@@ -1,0 +1,71 @@
+// The pose pipeline for one frame of landmark pixels:
+//   undistort -> RPnP candidates (+ the mirrored planar minimum of each)
+//   -> refine each (refine.h) -> distinct candidates sorted by cost
+//   -> covariance of the best (covariance.h) and the ambiguity ratio.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/covariance.h"
+#include "dockbench/pose/refine.h"
+#include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/rpnp.h"
+#include "dockbench/pose/status.h"
+
+namespace dockbench {
+
+struct PoseEstimatorOptions {
+  RpnpOptions rpnp;
+  bool refine = true;
+  RefineOptions refine_options;
+  // For a planar layout, also start from each candidate's mirror image about
+  // the line of sight (the other minimum of the planar ambiguity), which RPnP
+  // alone often misses at range.
+  bool add_planar_flip_candidates = true;
+  // Sigma of the pixel noise for the covariance; 0 estimates it from the
+  // residuals of the best candidate.
+  double pixel_sigma_px = 0.0;
+
+  bool Validate(std::string* error) const;
+};
+
+struct PoseCandidateResult {
+  Rigid3d cam_from_station;
+  double cost = 0.0;     // as RefineResult::cost
+  double rms_px = 0.0;
+  std::vector<Eigen::Vector2d> residuals_px;
+  int iterations = 0;
+  std::string termination;
+  std::string origin;  // "rpnp" or "rpnp-flip"
+};
+
+struct PoseEstimate {
+  PoseStatus status = PoseStatus::kNoSolution;
+  std::string message;
+  std::vector<PoseCandidateResult> candidates;  // distinct, lowest cost first
+  PoseCovariance covariance;                    // of candidates[0]
+  // cost(second) / cost(best): near 1 means the planar ambiguity is not
+  // resolved by the data. +inf when there is one candidate or the best cost is 0.
+  double second_to_best_cost_ratio = 0.0;
+  int rpnp_axis_i1 = -1, rpnp_axis_i2 = -1;
+
+  bool ok() const { return status == PoseStatus::kOk; }
+  const PoseCandidateResult& best() const { return candidates.front(); }
+};
+
+PoseEstimate EstimatePose(const CameraModel& camera,
+                          const std::vector<Eigen::Vector3d>& points_in_station_mm,
+                          const std::vector<Eigen::Vector2d>& pixels,
+                          const PoseEstimatorOptions& options = {});
+
+// The other minimum of the planar ambiguity next to `pose`: the station
+// plane's normal reflected about the line of sight to the plane's centroid,
+// the centroid kept in place.
+Rigid3d MirrorAboutLineOfSight(const Rigid3d& cam_from_station,
+                               const Eigen::Vector3d& plane_centroid_in_station_mm,
+                               const Eigen::Vector3d& plane_normal_in_station);
+
+}  // namespace dockbench

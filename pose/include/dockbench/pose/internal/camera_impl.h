@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cmath>
+
+namespace dockbench {
+
+template <typename T>
+void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd, T* yd) {
+  const auto& k = camera.distortion;
+  switch (camera.distortion_model) {
+    case DistortionModel::kNone:
+      *xd = x;
+      *yd = y;
+      return;
+    case DistortionModel::kRadTan: {
+      const T r2 = x * x + y * y;
+      const T r4 = r2 * r2;
+      const T r6 = r4 * r2;
+      const T radial = (T(1.0) + k[0] * r2 + k[1] * r4 + k[4] * r6) /
+                       (T(1.0) + k[5] * r2 + k[6] * r4 + k[7] * r6);
+      *xd = x * radial + T(2.0 * k[2]) * x * y + k[3] * (r2 + T(2.0) * x * x);
+      *yd = y * radial + k[2] * (r2 + T(2.0) * y * y) + T(2.0 * k[3]) * x * y;
+      return;
+    }
+    case DistortionModel::kFisheye: {
+      using std::atan;
+      using std::sqrt;
+      const T r2 = x * x + y * y;
+      T scale;
+      if (r2 < T(1e-20)) {
+        // theta_d / r -> 1 as r -> 0; the series below is its exact limit.
+        scale = T(1.0) + (k[0] - 1.0 / 3.0) * r2;
+      } else {
+        const T r = sqrt(r2);
+        const T theta = atan(r);
+        const T t2 = theta * theta;
+        const T theta_d =
+            theta * (T(1.0) + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
+        scale = theta_d / r;
+      }
+      *xd = x * scale;
+      *yd = y * scale;
+      return;
+    }
+  }
+  *xd = x;
+  *yd = y;
+}
+
+template <typename T>
+bool ProjectPoint(const CameraModel& camera, const T* point_in_cam, T* pixel) {
+  if (!(point_in_cam[2] > T(0.0))) return false;
+  const T x = point_in_cam[0] / point_in_cam[2];
+  const T y = point_in_cam[1] / point_in_cam[2];
+  T xd, yd;
+  DistortNormalized(camera, x, y, &xd, &yd);
+  pixel[0] = camera.fx_px * xd + camera.skew_px * yd + camera.cx_px;
+  pixel[1] = camera.fy_px * yd + camera.cy_px;
+  return true;
+}
+
+}  // namespace dockbench

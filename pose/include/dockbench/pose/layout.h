@@ -1,0 +1,65 @@
+// Landmark layouts: the lights of a docking station in the station frame.
+//
+// Station frame: origin at the centre of the landmark circle, x and y in the
+// ring plane, z along the cone axis (pointing into the dock, away from an
+// approaching camera). Millimetres.
+//
+// File format (YAML):
+//   name: paper-station
+//   landmarks:
+//     - id: 0
+//       position_mm: [600, 0, 0]
+//       colour: blue        # optional attribute
+//       group: rim          # optional attribute
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dockbench {
+
+struct Landmark {
+  int id = 0;
+  Eigen::Vector3d position_in_station_mm = Eigen::Vector3d::Zero();
+  std::string colour;  // empty when not given
+  std::string group;   // empty when not given
+};
+
+struct Layout {
+  std::string name;
+  std::vector<Landmark> landmarks;
+
+  // Index of the landmark with this id, or -1.
+  int IndexOf(int id) const;
+  std::vector<Eigen::Vector3d> Positions() const;
+  // Ids unique, positions finite, at least 4 landmarks, no two closer than
+  // min_separation_mm, not all on one line.
+  bool Validate(std::string* error, double min_separation_mm = 1e-6) const;
+};
+
+// n lights uniformly on a circle of radius_mm in the station z = 0 plane,
+// light k at angle start_angle_deg + k * 360/n (measured from station +x
+// towards +y), ids 0..n-1.
+Layout MakeRingLayout(int n, double radius_mm, double start_angle_deg = 0.0);
+// The paper's station: 8 lights on a 600 mm radius.
+Layout MakePaperStationLayout();
+
+std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error);
+std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string& source_name,
+                                      std::string* error);
+std::string LayoutToYaml(const Layout& layout);
+
+// Plane fitted through the landmarks: planar when every landmark is within
+// tolerance_mm of it. Normal is unit length; centroid in the station frame.
+struct LayoutPlane {
+  bool planar = false;
+  Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double max_distance_mm = 0.0;
+};
+LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm,
+                           double tolerance_mm = 1e-6);
+
+}  // namespace dockbench

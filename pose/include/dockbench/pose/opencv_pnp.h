@@ -1,0 +1,40 @@
+// OpenCV's solvePnP family on the same input, for side-by-side comparison.
+// This file is the one place where dockbench poses meet OpenCV rvec/tvec.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/status.h"
+
+namespace dockbench {
+
+enum class OpenCvPnpMethod { kIterative, kEpnp, kSqpnp, kIppe };
+
+// "iterative", "epnp", "sqpnp", "ippe".
+const char* OpenCvPnpMethodName(OpenCvPnpMethod method);
+std::optional<OpenCvPnpMethod> ParseOpenCvPnpMethod(const std::string& name);
+
+struct OpenCvPnpResult {
+  PoseStatus status = PoseStatus::kNoSolution;
+  std::string message;
+  std::vector<Rigid3d> solutions;   // lowest RMS first
+  std::vector<double> rms_px;       // RMS reprojection error per solution
+  bool ok() const { return status == PoseStatus::kOk; }
+};
+
+// cv::solvePnPGeneric with the given method, then (optionally)
+// cv::solvePnPRefineLM on each solution. A fisheye camera's pixels are first
+// mapped through dockbench's model to an equivalent pinhole image.
+// OpenCV exceptions (e.g. IPPE on non-planar points) become a status; a
+// non-finite solution is dropped, never returned.
+OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
+                               const std::vector<Eigen::Vector3d>& points_in_station_mm,
+                               const std::vector<Eigen::Vector2d>& pixels,
+                               OpenCvPnpMethod method, bool refine_lm);
+
+}  // namespace dockbench

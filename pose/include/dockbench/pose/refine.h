@@ -1,0 +1,75 @@
+// Pose refinement: reprojection least squares in pixels through the full
+// camera model (distortion included), solved with Ceres.
+//
+// Parameters: a rotation increment delta (angle-axis, radians, applied on the
+// left in the camera frame, R = Exp(delta) R0 with R0 the start rotation, so
+// the rotation stays on SO(3)) and t_cam_station (scaled internally by the
+// start range so both blocks are of order one). Levenberg-Marquardt.
+//
+// Without a robust loss the solve uses ceres::TinySolver (dense, no
+// allocation per iteration: a per-call ceres::Problem set-up would cost more
+// than the solve at n = 8); with a Huber or Cauchy loss it uses a
+// ceres::Problem with one residual block per point and the loss on each.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+// "none", "huber", "cauchy"; ParseRobustLoss returns nullopt for anything else.
+const char* RobustLossName(RobustLoss loss);
+std::optional<RobustLoss> ParseRobustLoss(const std::string& name);
+
+// A prior on the station's pitch and roll relative to the camera (yaw, pitch,
+// roll of docs/frames.md), as a vehicle's IMU and the station's known attitude
+// give them. It chooses between the two planar minima at range.
+struct AttitudePrior {
+  double pitch_deg = 0.0;
+  double roll_deg = 0.0;
+  double sigma_deg = 1.0;
+};
+
+struct RefineOptions {
+  RobustLoss loss = RobustLoss::kNone;
+  double loss_scale_px = 2.0;
+  int max_iterations = 50;
+  std::optional<AttitudePrior> attitude_prior;
+  // Pixel noise sigma that weighs the prior against the reprojection terms:
+  // prior residual = pixel_sigma_px * (angle - prior) / sigma_deg, so the
+  // whole cost stays in px^2.
+  double prior_pixel_sigma_px = 1.0;
+
+  bool Validate(std::string* error) const;
+};
+
+struct RefineResult {
+  bool usable = false;  // finite, every point in front of the camera
+  std::string termination;
+  int iterations = 0;
+  Rigid3d cam_from_station;
+  // 1/2 sum of squared residuals (reprojection in px, plus the prior), with the
+  // robust loss applied when one is set.
+  double cost = 0.0;
+  double rms_px = 0.0;  // RMS of the reprojection residual norms, no loss applied
+  std::vector<Eigen::Vector2d> residuals_px;  // projection - observed
+};
+
+RefineResult RefinePose(const CameraModel& camera,
+                        const std::vector<Eigen::Vector3d>& points_in_station_mm,
+                        const std::vector<Eigen::Vector2d>& pixels,
+                        const Rigid3d& initial_cam_from_station, const RefineOptions& options);
+
+// Residuals and cost of a pose without optimising (loss and prior as above).
+RefineResult EvaluatePose(const CameraModel& camera,
+                          const std::vector<Eigen::Vector3d>& points_in_station_mm,
+                          const std::vector<Eigen::Vector2d>& pixels,
+                          const Rigid3d& cam_from_station, const RefineOptions& options);
+
+}  // namespace dockbench

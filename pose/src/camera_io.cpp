@@ -1,0 +1,173 @@
+#include "dockbench/pose/camera_io.h"
+
+#include <iomanip>
+#include <sstream>
+
+#include "dockbench/pose/file_util.h"
+#include "yaml_util.h"
+
+namespace dockbench {
+namespace {
+
+using yaml_util::FieldError;
+
+// A matrix node is either {rows, cols, data} (ROS and OpenCV) or a flat list.
+std::vector<double> ReadMatrix(const YAML::Node& node, const std::string& field,
+                               int* rows, int* cols) {
+  if (node.IsSequence()) {
+    std::vector<double> data = yaml_util::AsFiniteList(node, field);
+    *rows = 1;
+    *cols = static_cast<int>(data.size());
+    return data;
+  }
+  if (!node.IsMap()) throw FieldError{field, "expected {rows, cols, data} or a list"};
+  *rows = yaml_util::AsInt(yaml_util::Required(node, "rows", field), field + ".rows");
+  *cols = yaml_util::AsInt(yaml_util::Required(node, "cols", field), field + ".cols");
+  std::vector<double> data =
+      yaml_util::AsFiniteList(yaml_util::Required(node, "data", field), field + ".data");
+  if (*rows < 0 || *cols < 0 || static_cast<long>(*rows) * *cols != static_cast<long>(data.size()))
+    throw FieldError{field, "rows x cols = " + std::to_string(*rows) + " x " +
+                                std::to_string(*cols) + " does not match " +
+                                std::to_string(data.size()) + " data entries"};
+  return data;
+}
+
+std::string StripOpenCvHeader(const std::string& text) {
+  // OpenCV writes "%YAML:1.0", which is not a valid YAML 1.2 directive.
+  if (text.rfind("%YAML:", 0) == 0) {
+    const auto eol = text.find('\n');
+    return eol == std::string::npos ? std::string() : text.substr(eol + 1);
+  }
+  return text;
+}
+
+CameraModel ParseCameraNode(const YAML::Node& root) {
+  if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping of camera fields"};
+  CameraModel camera;
+  if (root["camera_name"].IsDefined() && !root["camera_name"].IsNull())
+    camera.name = yaml_util::AsString(root["camera_name"], "camera_name");
+  camera.width_px = yaml_util::AsInt(yaml_util::Required(root, "image_width", ""), "image_width");
+  camera.height_px =
+      yaml_util::AsInt(yaml_util::Required(root, "image_height", ""), "image_height");
+  int rows = 0, cols = 0;
+  const std::vector<double> k =
+      ReadMatrix(yaml_util::Required(root, "camera_matrix", ""), "camera_matrix", &rows, &cols);
+  if (k.size() != 9) throw FieldError{"camera_matrix", "expected 3 x 3 = 9 entries"};
+  if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0)
+    throw FieldError{"camera_matrix", "expected [fx s cx; 0 fy cy; 0 0 1]"};
+  camera.fx_px = k[0];
+  camera.skew_px = k[1];
+  camera.cx_px = k[2];
+  camera.fy_px = k[4];
+  camera.cy_px = k[5];
+
+  std::string model_name;
+  if (root["distortion_model"].IsDefined() && !root["distortion_model"].IsNull())
+    model_name = yaml_util::AsString(root["distortion_model"], "distortion_model");
+  std::vector<double> d;
+  if (root["distortion_coefficients"].IsDefined() && !root["distortion_coefficients"].IsNull())
+    d = ReadMatrix(root["distortion_coefficients"], "distortion_coefficients", &rows, &cols);
+  if (model_name.empty()) model_name = d.empty() ? "none" : "radtan";
+  if (model_name == "plumb_bob" || model_name == "rational_polynomial" || model_name == "radtan") {
+    camera.distortion_model = DistortionModel::kRadTan;
+    if (d.size() > 8)
+      throw FieldError{"distortion_coefficients", "radtan takes at most 8 coefficients"};
+  } else if (model_name == "equidistant" || model_name == "fisheye") {
+    camera.distortion_model = DistortionModel::kFisheye;
+    if (d.size() != 4)
+      throw FieldError{"distortion_coefficients", "fisheye takes exactly 4 coefficients"};
+  } else if (model_name == "none") {
+    camera.distortion_model = DistortionModel::kNone;
+    for (double v : d)
+      if (v != 0.0) throw FieldError{"distortion_coefficients", "non-zero with model 'none'"};
+    d.clear();
+  } else {
+    throw FieldError{"distortion_model", "unknown model '" + model_name +
+                                             "' (plumb_bob, rational_polynomial, equidistant, "
+                                             "radtan, fisheye, none)"};
+  }
+  camera.num_distortion = static_cast<int>(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) camera.distortion[i] = d[i];
+  std::string why;
+  if (!camera.Validate(&why)) throw FieldError{"camera", why};
+  return camera;
+}
+
+std::string Row(const std::vector<double>& v) {
+  std::ostringstream ss;
+  ss << std::setprecision(17) << "[";
+  for (std::size_t i = 0; i < v.size(); ++i) ss << (i ? ", " : "") << v[i];
+  ss << "]";
+  return ss.str();
+}
+
+std::vector<double> Distortion(const CameraModel& c) {
+  return std::vector<double>(c.distortion.begin(), c.distortion.begin() + c.num_distortion);
+}
+
+std::vector<double> KMatrix(const CameraModel& c) {
+  return {c.fx_px, c.skew_px, c.cx_px, 0, c.fy_px, c.cy_px, 0, 0, 1};
+}
+
+}  // namespace
+
+std::optional<CameraModel> ParseCameraYaml(const std::string& text,
+                                           const std::string& source_name,
+                                           std::string* error) {
+  try {
+    return ParseCameraNode(yaml_util::LoadYaml(StripOpenCvHeader(text)));
+  } catch (const FieldError& e) {
+    if (error) *error = yaml_util::Format(source_name, e);
+  } catch (const YAML::Exception& e) {
+    if (error) *error = source_name + ": " + e.what();
+  }
+  return std::nullopt;
+}
+
+std::optional<CameraModel> ReadCameraFile(const std::string& path, std::string* error) {
+  const auto text = ReadTextFile(path, error);
+  if (!text) return std::nullopt;
+  return ParseCameraYaml(*text, path, error);
+}
+
+std::string CameraToRosYaml(const CameraModel& c) {
+  const char* model = "plumb_bob";
+  if (c.distortion_model == DistortionModel::kFisheye) model = "equidistant";
+  if (c.distortion_model == DistortionModel::kRadTan && c.num_distortion > 5)
+    model = "rational_polynomial";
+  std::vector<double> d = Distortion(c);
+  if (c.distortion_model != DistortionModel::kFisheye) d.resize(c.num_distortion > 5 ? 8 : 5, 0.0);
+  std::ostringstream ss;
+  ss << "camera_name: " << (c.name.empty() ? "camera" : c.name) << "\n"
+     << "image_width: " << c.width_px << "\n"
+     << "image_height: " << c.height_px << "\n"
+     << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: " << Row(KMatrix(c)) << "\n"
+     << "distortion_model: " << model << "\n"
+     << "distortion_coefficients:\n  rows: 1\n  cols: " << d.size() << "\n  data: " << Row(d)
+     << "\n"
+     << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
+     << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: "
+     << Row({c.fx_px, c.skew_px, c.cx_px, 0, 0, c.fy_px, c.cy_px, 0, 0, 0, 1, 0}) << "\n";
+  return ss.str();
+}
+
+std::string CameraToOpenCvYaml(const CameraModel& c) {
+  const std::vector<double> d = Distortion(c);
+  std::ostringstream ss;
+  ss << "%YAML:1.0\n---\n"
+     << "image_width: " << c.width_px << "\n"
+     << "image_height: " << c.height_px << "\n"
+     << "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: "
+     << Row(KMatrix(c)) << "\n"
+     << "distortion_model: " << DistortionModelName(c.distortion_model) << "\n"
+     << "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: " << d.size()
+     << "\n  dt: d\n  data: " << Row(d) << "\n";
+  return ss.str();
+}
+
+bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,
+                        std::string* error) {
+  return WriteFileAtomically(path, CameraToRosYaml(camera), error);
+}
+
+}  // namespace dockbench

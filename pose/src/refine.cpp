@@ -1,0 +1,246 @@
+#include "dockbench/pose/refine.h"
+
+#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
+
+#include <cmath>
+
+#include "residuals.h"
+
+namespace dockbench {
+namespace {
+
+using internal::AttitudePriorResidual;
+using internal::PointResidual;
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+struct Problem {
+  std::vector<PointResidual> points;
+  std::optional<AttitudePriorResidual> prior;
+};
+
+Problem MakeProblem(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+                    const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& start,
+                    const RefineOptions& options, double scale_mm) {
+  Problem problem;
+  problem.points.reserve(P.size());
+  for (std::size_t i = 0; i < P.size(); ++i)
+    problem.points.push_back({&camera, start.rotation * P[i], pixels[i], scale_mm});
+  if (options.attitude_prior) {
+    const auto& a = *options.attitude_prior;
+    problem.prior = AttitudePriorResidual{start.rotation, a.pitch_deg * kRadPerDeg,
+                                          a.roll_deg * kRadPerDeg,
+                                          options.prior_pixel_sigma_px / (a.sigma_deg * kRadPerDeg)};
+  }
+  return problem;
+}
+
+// All residuals stacked, for ceres::TinySolver.
+struct StackedResiduals {
+  const Problem* problem;
+  int NumResiduals() const {
+    return 2 * static_cast<int>(problem->points.size()) + (problem->prior ? 2 : 0);
+  }
+  template <typename T>
+  bool operator()(const T* params, T* residuals) const {
+    int k = 0;
+    for (const auto& p : problem->points) {
+      p(params, residuals + k);
+      k += 2;
+    }
+    if (problem->prior) (*problem->prior)(params, residuals + k);
+    return true;
+  }
+};
+
+Rigid3d Apply(const Rigid3d& start, const Eigen::Matrix<double, 6, 1>& x, double scale_mm) {
+  Rigid3d out;
+  out.rotation = NearestRotation(RotationFromAngleAxis(x.head<3>()) * start.rotation);
+  out.translation = x.tail<3>() * scale_mm;
+  return out;
+}
+
+double LossRho(RobustLoss loss, double scale, double s) {
+  // rho(s) for a squared residual norm s, as ceres defines Huber and Cauchy.
+  switch (loss) {
+    case RobustLoss::kNone:
+      return s;
+    case RobustLoss::kHuber: {
+      const double b = scale * scale;
+      return s > b ? 2.0 * std::sqrt(b * s) - b : s;
+    }
+    case RobustLoss::kCauchy: {
+      const double b = scale * scale;
+      return b * std::log1p(s / b);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* RobustLossName(RobustLoss loss) {
+  switch (loss) {
+    case RobustLoss::kNone:
+      return "none";
+    case RobustLoss::kHuber:
+      return "huber";
+    case RobustLoss::kCauchy:
+      return "cauchy";
+  }
+  return "unknown";
+}
+
+std::optional<RobustLoss> ParseRobustLoss(const std::string& name) {
+  if (name == "none") return RobustLoss::kNone;
+  if (name == "huber") return RobustLoss::kHuber;
+  if (name == "cauchy") return RobustLoss::kCauchy;
+  return std::nullopt;
+}
+
+bool RefineOptions::Validate(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(loss_scale_px > 0.0) || !std::isfinite(loss_scale_px))
+    return fail("loss_scale_px: must be positive and finite");
+  if (max_iterations < 1) return fail("max_iterations: must be at least 1");
+  if (!(prior_pixel_sigma_px > 0.0) || !std::isfinite(prior_pixel_sigma_px))
+    return fail("prior_pixel_sigma_px: must be positive and finite");
+  if (attitude_prior) {
+    const auto& a = *attitude_prior;
+    if (!std::isfinite(a.pitch_deg) || !std::isfinite(a.roll_deg))
+      return fail("attitude_prior: pitch and roll must be finite");
+    if (!(a.sigma_deg > 0.0) || !std::isfinite(a.sigma_deg))
+      return fail("attitude_prior.sigma_deg: must be positive and finite");
+  }
+  return true;
+}
+
+RefineResult EvaluatePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+                          const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& pose,
+                          const RefineOptions& options) {
+  RefineResult r;
+  r.cam_from_station = pose;
+  r.usable = pose.AllFinite() && P.size() == pixels.size() && !P.empty();
+  double sum_sq = 0.0;
+  r.cost = 0.0;
+  for (std::size_t i = 0; i < P.size() && r.usable; ++i) {
+    const auto pixel = Project(camera, pose * P[i]);
+    if (!pixel) {
+      r.usable = false;
+      break;
+    }
+    const Eigen::Vector2d res = *pixel - pixels[i];
+    r.residuals_px.push_back(res);
+    sum_sq += res.squaredNorm();
+    r.cost += 0.5 * LossRho(options.loss, options.loss_scale_px, res.squaredNorm());
+  }
+  if (!r.usable) {
+    r.residuals_px.clear();
+    r.termination = "pose puts a point behind the camera";
+    return r;
+  }
+  r.rms_px = std::sqrt(sum_sq / static_cast<double>(P.size()));
+  if (options.attitude_prior) {
+    const Problem problem = MakeProblem(camera, P, pixels, pose, options, 1.0);
+    const double zero[6] = {0, 0, 0, 0, 0, 0};
+    double res[2];
+    (*problem.prior)(zero, res);
+    r.cost += 0.5 * (res[0] * res[0] + res[1] * res[1]);
+  }
+  r.usable = std::isfinite(r.cost);
+  return r;
+}
+
+RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+                        const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& initial,
+                        const RefineOptions& options) {
+  RefineResult failed;
+  std::string why;
+  if (!options.Validate(&why) || P.size() != pixels.size() || P.empty() ||
+      !initial.AllFinite()) {
+    failed.termination = why.empty() ? "invalid input" : why;
+    return failed;
+  }
+  Rigid3d pose = initial;
+  int iterations = 0;
+  std::string termination;
+  // Re-centre the increment chart when a solve moved far, so delta stays small.
+  for (int pass = 0; pass < 3; ++pass) {
+    const double scale_mm = std::max(pose.translation.norm(), 1e-9);
+    const Problem problem = MakeProblem(camera, P, pixels, pose, options, scale_mm);
+    Eigen::Matrix<double, 6, 1> x;
+    x << 0, 0, 0, pose.translation / scale_mm;
+    if (options.loss == RobustLoss::kNone) {
+      StackedResiduals stacked{&problem};
+      using AutoDiff = ceres::TinySolverAutoDiffFunction<StackedResiduals, Eigen::Dynamic, 6>;
+      AutoDiff f(stacked);
+      ceres::TinySolver<AutoDiff> solver;
+      solver.options.max_num_iterations = options.max_iterations;
+      solver.options.gradient_tolerance = 1e-12;
+      solver.options.parameter_tolerance = 1e-12;
+      solver.options.function_tolerance = 1e-14;
+      const auto& summary = solver.Solve(f, &x);
+      iterations += summary.iterations;
+      switch (summary.status) {
+        case decltype(solver)::GRADIENT_TOO_SMALL:
+          termination = "converged: gradient tolerance";
+          break;
+        case decltype(solver)::RELATIVE_STEP_SIZE_TOO_SMALL:
+          termination = "converged: parameter tolerance";
+          break;
+        case decltype(solver)::COST_TOO_SMALL:
+          termination = "converged: cost below threshold";
+          break;
+        case decltype(solver)::COST_CHANGE_TOO_SMALL:
+          termination = "converged: function tolerance";
+          break;
+        default:
+          termination = "no convergence: maximum iterations";
+      }
+    } else {
+      ceres::Problem::Options problem_options;
+      problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+      ceres::Problem cp(problem_options);
+      for (const auto& p : problem.points) {
+        ceres::LossFunction* loss =
+            options.loss == RobustLoss::kHuber
+                ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(options.loss_scale_px))
+                : new ceres::CauchyLoss(options.loss_scale_px);
+        cp.AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 2, 6>(
+                                new PointResidual(p)),
+                            loss, x.data());
+      }
+      if (problem.prior)
+        cp.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudePriorResidual, 2, 6>(
+                                new AttitudePriorResidual(*problem.prior)),
+                            nullptr, x.data());
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::DENSE_QR;
+      so.max_num_iterations = options.max_iterations;
+      so.function_tolerance = 1e-14;
+      so.gradient_tolerance = 1e-14;
+      so.parameter_tolerance = 1e-12;
+      so.logging_type = ceres::SILENT;
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &cp, &summary);
+      iterations += static_cast<int>(summary.iterations.size());
+      termination = std::string(summary.IsSolutionUsable() ? "converged: " : "failed: ") +
+                    summary.message;
+    }
+    const Rigid3d next = Apply(pose, x, scale_mm);
+    const double moved = x.head<3>().norm();
+    pose = next;
+    if (moved < 0.05 || !pose.AllFinite()) break;
+  }
+  RefineResult r = EvaluatePose(camera, P, pixels, pose, options);
+  r.iterations = iterations;
+  if (r.usable) r.termination = termination;
+  return r;
+}
+
+}  // namespace dockbench

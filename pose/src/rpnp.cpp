@@ -1,0 +1,323 @@
+#include "dockbench/pose/rpnp.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unsupported/Eigen/Polynomials>
+
+namespace dockbench {
+namespace rpnp_internal {
+
+std::array<double, 5> QuarticCoefficients(double c1, double c2, double c3, double s1,
+                                          double s2, double D1, double D2, double D3) {
+  const double A1 = (D2 / D1) * (D2 / D1);
+  const double A2 = A1 * s1 * s1 - s2 * s2;
+  const double A3 = c2 * c3 - c1;
+  const double A4 = c1 * c3 - c2;
+  const double A6 = (D3 * D3 - D1 * D1 - D2 * D2) / (2.0 * D1 * D1);
+  const double A7 = 1.0 - c1 * c1 - c2 * c2 + c1 * c2 * c3 + A6 * s1 * s1;
+  return {A6 * A6 - A1 * c3 * c3, 2.0 * (A3 * A6 - A1 * A4 * c3),
+          A3 * A3 + 2.0 * A6 * A7 - A1 * A4 * A4 - A2 * c3 * c3,
+          2.0 * (A3 * A7 - A2 * A4 * c3), A7 * A7 - A2 * A4 * A4};
+}
+
+}  // namespace rpnp_internal
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// Orthonormal basis [a, ., .] with a fixed helper, as the original does, so the
+// intermediate frames are reproducible.
+Mat3 BasisFromAxis(const Vec3& a) {
+  Vec3 y, z;
+  if (std::abs(a.y()) < std::abs(a.z())) {
+    z = a.cross(Vec3::UnitY()).normalized();
+    y = z.cross(a).normalized();
+  } else {
+    y = Vec3::UnitZ().cross(a).normalized();
+    z = a.cross(y).normalized();
+  }
+  Mat3 basis;
+  basis << a, y, z;
+  return basis;
+}
+
+// Polynomial in increasing powers: p[0] + p[1] x + ...
+double PolyEval(const double* p, int degree, double x) {
+  double v = p[degree];
+  for (int i = degree - 1; i >= 0; --i) v = v * x + p[i];
+  return v;
+}
+
+RpnpResult Fail(PoseStatus status, std::string message) {
+  RpnpResult r;
+  r.status = status;
+  r.message = std::move(message);
+  return r;
+}
+
+// Absolute orientation without scale (Kabsch / Umeyama): Y ~ R P + t.
+Rigid3d AlignPoints(const std::vector<Vec3>& P, const std::vector<Vec3>& Y) {
+  const std::size_t n = P.size();
+  Vec3 mp = Vec3::Zero(), my = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    mp += P[i];
+    my += Y[i];
+  }
+  mp /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  Mat3 cov = Mat3::Zero();
+  for (std::size_t i = 0; i < n; ++i) cov += (Y[i] - my) * (P[i] - mp).transpose();
+  const Eigen::JacobiSVD<Mat3> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 d = Mat3::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1.0;
+  Rigid3d out;
+  out.rotation = svd.matrixU() * d * svd.matrixV().transpose();
+  out.translation = my - out.rotation * mp;
+  return out;
+}
+
+// Returns true when some two points coincide (sort by x, compare neighbours
+// within tol along x: O(n log n)).
+bool FindCoincident(const std::vector<Vec3>& P, double tol, int* a, int* b) {
+  std::vector<int> order(P.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return P[i].x() < P[j].x(); });
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (std::size_t j = i + 1; j < order.size(); ++j) {
+      if (P[order[j]].x() - P[order[i]].x() > tol) break;
+      if ((P[order[j]] - P[order[i]]).norm() <= tol) {
+        *a = std::min(order[i], order[j]);
+        *b = std::max(order[i], order[j]);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool RpnpOptions::Validate(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (forced_axis_pair &&
+      (forced_axis_pair->first < 0 || forced_axis_pair->second < 0 ||
+       forced_axis_pair->first == forced_axis_pair->second))
+    return fail("forced_axis_pair: two different non-negative indices required");
+  if (exhaustive_pair_search_max_n < 0) return fail("exhaustive_pair_search_max_n: must be >= 0");
+  if (!(min_bearing_spread_rad >= 0.0)) return fail("min_bearing_spread_rad: must be >= 0");
+  if (!(degeneracy_tolerance >= 0.0 && degeneracy_tolerance < 1.0))
+    return fail("degeneracy_tolerance: must be in [0, 1)");
+  return true;
+}
+
+RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
+                     const std::vector<Eigen::Vector2d>& m, const RpnpOptions& options) {
+  std::string why;
+  if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
+  if (P.size() != m.size())
+    return Fail(PoseStatus::kInvalidInput, "points and image points differ in count (" +
+                                               std::to_string(P.size()) + " vs " +
+                                               std::to_string(m.size()) + ")");
+  const int n = static_cast<int>(P.size());
+  if (n < 4)
+    return Fail(PoseStatus::kTooFewPoints,
+                "RPnP needs at least 4 correspondences, got " + std::to_string(n));
+  for (int i = 0; i < n; ++i)
+    if (!P[i].allFinite() || !m[i].allFinite())
+      return Fail(PoseStatus::kNonFiniteInput,
+                  "correspondence " + std::to_string(i) + " has a non-finite value");
+
+  // Degeneracy of the station points: coincident or collinear.
+  Vec3 centroid = Vec3::Zero();
+  for (const auto& p : P) centroid += p;
+  centroid /= n;
+  Mat3 scatter = Mat3::Zero();
+  for (const auto& p : P) scatter += (p - centroid) * (p - centroid).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> scatter_eig(scatter, Eigen::EigenvaluesOnly);
+  const Vec3 ev = scatter_eig.eigenvalues().cwiseMax(0.0);  // ascending
+  const double extent = std::sqrt(ev(2) / n);
+  if (!(extent > 0.0)) return Fail(PoseStatus::kDegenerate, "all station points coincide");
+  int ca = -1, cb = -1;
+  if (FindCoincident(P, options.degeneracy_tolerance * extent, &ca, &cb))
+    return Fail(PoseStatus::kDegenerate, "station points " + std::to_string(ca) + " and " +
+                                             std::to_string(cb) + " coincide");
+  if (!(std::sqrt(ev(1)) > options.degeneracy_tolerance * std::sqrt(ev(2))))
+    return Fail(PoseStatus::kDegenerate, "station points are collinear");
+
+  // Bearings.
+  std::vector<Vec3> b(n);
+  for (int i = 0; i < n; ++i) b[i] = Vec3(m[i].x(), m[i].y(), 1.0).normalized();
+
+  // Step 1: the rotation-axis pair, the two bearings farthest apart.
+  int i1 = 0, i2 = 1;
+  if (options.forced_axis_pair) {
+    i1 = options.forced_axis_pair->first;
+    i2 = options.forced_axis_pair->second;
+    if (i1 >= n || i2 >= n)
+      return Fail(PoseStatus::kInvalidOptions, "forced_axis_pair: index out of range for " +
+                                                   std::to_string(n) + " points");
+  } else if (n <= options.exhaustive_pair_search_max_n) {
+    double best = 2.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double c = b[i].dot(b[j]);
+        if (c < best) {
+          best = c;
+          i1 = i;
+          i2 = j;
+        }
+      }
+  } else {
+    Vec3 mean = Vec3::Zero();
+    for (const auto& v : b) mean += v;
+    double worst = 2.0;
+    for (int i = 0; i < n; ++i)
+      if (b[i].dot(mean) < worst) worst = b[i].dot(mean), i1 = i;
+    worst = 2.0;
+    for (int i = 0; i < n; ++i)
+      if (i != i1 && b[i].dot(b[i1]) < worst) worst = b[i].dot(b[i1]), i2 = i;
+  }
+  // Which end of the axis is i1 changes the cost function under noise; order
+  // the pair by station coordinates so the result does not depend on input order.
+  if (!options.forced_axis_pair &&
+      std::lexicographical_compare(P[i2].data(), P[i2].data() + 3, P[i1].data(),
+                                   P[i1].data() + 3))
+    std::swap(i1, i2);
+  const double c1 = std::clamp(b[i1].dot(b[i2]), -1.0, 1.0);
+  const double spread = std::acos(c1);
+  RpnpResult result;
+  result.axis_i1 = i1;
+  result.axis_i2 = i2;
+  if (!(spread > options.min_bearing_spread_rad))
+    return Fail(PoseStatus::kDegenerate,
+                "all points project to (almost) the same image point: widest bearing angle " +
+                    std::to_string(spread) + " rad");
+  const double s1 = std::sqrt(1.0 - c1 * c1);
+
+  // Step 2: intermediate object frame with P_i1 P_i2 on its x-axis.
+  const Vec3 p0 = 0.5 * (P[i1] + P[i2]);
+  const Mat3 Ro = BasisFromAxis((P[i2] - p0).normalized());
+  std::vector<Vec3> Q(n);
+  for (int i = 0; i < n; ++i) Q[i] = Ro.transpose() * (P[i] - p0);
+  const double D1 = (P[i1] - P[i2]).norm();
+
+  // Steps 3-4: quartics and the derivative of their summed squares.
+  double dH[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // increasing powers, degree 7
+  for (int j = 0; j < n; ++j) {
+    if (j == i1 || j == i2) continue;
+    const double c2 = std::clamp(b[i1].dot(b[j]), -1.0, 1.0);
+    const double c3 = std::clamp(b[i2].dot(b[j]), -1.0, 1.0);
+    const double s2 = std::sqrt(1.0 - c2 * c2);
+    const double D2 = (P[i1] - P[j]).norm();
+    const double D3 = (P[i2] - P[j]).norm();
+    const auto q = rpnp_internal::QuarticCoefficients(c1, c2, c3, s1, s2, D1, D2, D3);
+    // h in increasing powers and its derivative.
+    const double h[5] = {q[4], q[3], q[2], q[1], q[0]};
+    const double hd[4] = {h[1], 2 * h[2], 3 * h[3], 4 * h[4]};
+    for (int a = 0; a < 5; ++a)
+      for (int c = 0; c < 4; ++c) dH[a + c] += h[a] * hd[c];
+  }
+  double scale = 0.0;
+  for (double v : dH) scale = std::max(scale, std::abs(v));
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial vanishes");
+  int degree = 7;
+  while (degree > 0 && std::abs(dH[degree]) <= 1e-14 * scale) --degree;
+  if (degree < 1) return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial is constant");
+  Eigen::VectorXd coeffs(degree + 1);
+  for (int i = 0; i <= degree; ++i) coeffs[i] = dH[i] / scale;
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> poly_solver(coeffs);
+  const auto& roots = poly_solver.roots();
+  double max_real = 0.0;
+  for (int i = 0; i < roots.size(); ++i) max_real = std::max(max_real, std::abs(roots[i].real()));
+  std::vector<double> minima;
+  double d2H[7] = {0, 0, 0, 0, 0, 0, 0};  // derivative of dH
+  for (int i = 1; i <= degree; ++i) d2H[i - 1] = i * coeffs[i];
+  for (int i = 0; i < roots.size(); ++i) {
+    if (std::abs(roots[i].imag()) > 1e-3 * std::max(max_real, 1e-12)) continue;
+    double x = roots[i].real();
+    // Newton polish on H'(x) = 0: the companion eigenvalues lose digits that
+    // the exact-data round trip needs.
+    for (int it = 0; it < 3; ++it) {
+      const double f = PolyEval(coeffs.data(), degree, x);
+      const double fp = PolyEval(d2H, degree - 1, x);
+      if (!(std::abs(fp) > 0.0)) break;
+      const double step = f / fp;
+      if (!std::isfinite(step) || std::abs(step) > 1e-3 * (1.0 + std::abs(x))) break;
+      x -= step;
+    }
+    if (PolyEval(d2H, degree - 1, x) > 0.0) minima.push_back(x);
+  }
+  if (minima.empty()) return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
+
+  // Step 5: a pose from each minimum.
+  std::vector<Vec3> Y(n);
+  for (double x : minima) {
+    const Vec3 r1 = ((c1 + x) * b[i2] - b[i1]).normalized();
+    if (!r1.allFinite()) continue;
+    const Mat3 Rx = BasisFromAxis(r1);
+    const Vec3 k1 = Rx.col(0), k2 = Rx.col(1), k3 = Rx.col(2);
+    Mat6 AtA = Mat6::Zero();
+    // Object coordinates in units of D1 keep the normal matrix well scaled
+    // (its null vector is what we need, and mm-sized entries next to 1 cost digits).
+    const double inv_d1 = 1.0 / D1;
+    for (int j = 0; j < n; ++j) {
+      const double qx = Q[j].x() * inv_d1, qy = Q[j].y() * inv_d1, qz = Q[j].z() * inv_d1;
+      const Vec3 gc = qy * k2 + qz * k3;   // multiplies cos(alpha)
+      const Vec3 gs = -qz * k2 + qy * k3;  // multiplies sin(alpha)
+      const Vec3 g1 = qx * k1;             // constant part
+      const double u = m[j].x(), v = m[j].y();
+      Vec6 row_u, row_v;
+      row_u << u * gc.z() - gc.x(), u * gs.z() - gs.x(), -1.0, 0.0, u, u * g1.z() - g1.x();
+      row_v << v * gc.z() - gc.y(), v * gs.z() - gs.y(), 0.0, -1.0, v, v * g1.z() - g1.y();
+      AtA.noalias() += row_u * row_u.transpose();
+      AtA.noalias() += row_v * row_v.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat6> eig(AtA);
+    Vec6 w = eig.eigenvectors().col(0);
+    if (!(std::abs(w(5)) > 1e-300)) continue;
+    w /= w(5);
+    const double c = w(0), s = w(1);
+    const Vec3 t = D1 * Vec3(w(2), w(3), w(4));
+    for (int j = 0; j < n; ++j) {
+      const Vec3 Xc = Q[j].x() * k1 + (c * Q[j].y() - s * Q[j].z()) * k2 +
+                      (s * Q[j].y() + c * Q[j].z()) * k3 + t;
+      Y[j] = Xc.norm() * b[j];
+    }
+    RpnpCandidate cand;
+    cand.root_x = x;
+    cand.cam_from_station = AlignPoints(P, Y);
+    if (!cand.cam_from_station.AllFinite()) continue;
+    bool in_front = true;
+    double err = 0.0;
+    for (int j = 0; j < n && in_front; ++j) {
+      const Vec3 Xc = cand.cam_from_station * P[j];
+      if (!(Xc.z() > 0.0)) in_front = false;
+      err += (Xc.head<2>() / Xc.z() - m[j]).norm();
+    }
+    if (!in_front) continue;
+    cand.mean_reprojection_error = err / n;
+    result.candidates.push_back(cand);
+  }
+  if (result.candidates.empty())
+    return Fail(PoseStatus::kNoSolution,
+                "no RPnP candidate puts every point in front of the camera");
+  std::sort(result.candidates.begin(), result.candidates.end(),
+            [](const RpnpCandidate& a, const RpnpCandidate& b2) {
+              return a.mean_reprojection_error < b2.mean_reprojection_error;
+            });
+  result.status = PoseStatus::kOk;
+  return result;
+}
+
+}  // namespace dockbench

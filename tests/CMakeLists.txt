@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# Tests find fixtures/ through this definition, never through ../shared.
+set(DOCKBENCH_FIXTURES_DIR "${PROJECT_SOURCE_DIR}/fixtures")
+
+function(dockbench_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
+  target_compile_definitions(${name} PRIVATE
+    DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}")
+  if(T_LABEL)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS quick DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+add_subdirectory(pose)
+#add_subdirectory(apps)

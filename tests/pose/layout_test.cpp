@@ -1,0 +1,86 @@
+#include "dockbench/pose/layout.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace dockbench {
+namespace {
+
+TEST(Layout, PaperStationIsEightLightsOn600mm) {
+  const Layout l = MakePaperStationLayout();
+  ASSERT_EQ(l.landmarks.size(), 8u);
+  for (const auto& m : l.landmarks) {
+    EXPECT_NEAR(m.position_in_station_mm.norm(), 600.0, 1e-9);
+    EXPECT_EQ(m.position_in_station_mm.z(), 0.0);
+  }
+  EXPECT_NEAR((l.landmarks[0].position_in_station_mm - l.landmarks[1].position_in_station_mm).norm(),
+              2 * 600 * std::sin(M_PI / 8), 1e-9);
+  std::string why;
+  EXPECT_TRUE(l.Validate(&why)) << why;
+  EXPECT_TRUE(FitLayoutPlane(l.Positions()).planar);
+}
+
+TEST(Layout, RingStartAngle) {
+  const Layout l = MakeRingLayout(4, 100.0, 45.0);
+  EXPECT_NEAR(l.landmarks[0].position_in_station_mm.x(), 100 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(l.landmarks[0].position_in_station_mm.y(), 100 / std::sqrt(2.0), 1e-9);
+}
+
+TEST(Layout, YamlRoundTrip) {
+  Layout l = MakePaperStationLayout();
+  l.landmarks[3].group = "marker";
+  l.landmarks.push_back({42, {0, 0, -150}, "white", "centre"});
+  std::string error;
+  const auto back = ParseLayoutYaml(LayoutToYaml(l), "mem", &error);
+  ASSERT_TRUE(back) << error;
+  ASSERT_EQ(back->landmarks.size(), 9u);
+  EXPECT_EQ(back->landmarks[8].id, 42);
+  EXPECT_EQ(back->landmarks[8].colour, "white");
+  EXPECT_EQ(back->landmarks[3].group, "marker");
+  EXPECT_TRUE(back->landmarks[8].position_in_station_mm.isApprox(Eigen::Vector3d(0, 0, -150)));
+  EXPECT_FALSE(FitLayoutPlane(back->Positions()).planar);
+}
+
+TEST(Layout, BadFilesNameTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"landmarks: [", "malformed YAML"},
+      {"name: x", "landmarks: missing"},
+      {"landmarks: 3", "landmarks: expected a list"},
+      {"landmarks:\n  - {position_mm: [0, 0, 0]}", "landmarks[0].id: missing"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0]}", "landmarks[0].position_mm: expected [x, y, z]"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, .nan, 0]}", "must be finite"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+       "  - {id: 2, position_mm: [2, 0, 0]}",
+       "at least 4 landmarks"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 0, position_mm: [1, 0, 0]}\n"
+       "  - {id: 2, position_mm: [2, 0, 0]}\n  - {id: 3, position_mm: [3, 3, 0]}",
+       "duplicate id 0"},
+      {"landmarks:\n  - {id: 0, position_mm: [1, 0, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+       "  - {id: 2, position_mm: [2, 0, 0]}\n  - {id: 3, position_mm: [3, 3, 0]}",
+       "coincide"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0]}\n  - {id: 1, position_mm: [1, 1, 1]}\n"
+       "  - {id: 2, position_mm: [2, 2, 2]}\n  - {id: 3, position_mm: [3, 3, 3]}",
+       "one line"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::string error;
+    EXPECT_FALSE(ParseLayoutYaml(text, "layout.yaml", &error)) << text;
+    EXPECT_NE(error.find("layout.yaml"), std::string::npos) << error;
+    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+  }
+}
+
+TEST(Layout, BundledFixtureLoads) {
+  std::string error;
+  const auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/paper_ring8.yaml", &error);
+  ASSERT_TRUE(l) << error;
+  EXPECT_EQ(l->landmarks.size(), 8u);
+  const Layout expected = MakePaperStationLayout();
+  for (std::size_t i = 0; i < 8; ++i)
+    EXPECT_TRUE(l->landmarks[i].position_in_station_mm.isApprox(
+        expected.landmarks[i].position_in_station_mm, 1e-9));
+}
+
+}  // namespace
+}  // namespace dockbench

@@ -1,0 +1,157 @@
+#include "dockbench/pose/refine.h"
+
+#include <gtest/gtest.h>
+
+#include "dockbench/pose/covariance.h"
+#include "test_util.h"
+
+namespace dockbench {
+namespace {
+
+using testing::PoseNear;
+using testing::TestRng;
+
+CameraModel DistortedCamera() {
+  CameraModel c = MakePinholeCamera(900.0, 1280, 960);
+  c.distortion_model = DistortionModel::kRadTan;
+  c.distortion = {-0.28, 0.09, 0.0008, -0.0004, -0.012, 0, 0, 0};
+  c.num_distortion = 5;
+  return c;
+}
+
+Rigid3d Perturb(const Rigid3d& pose, double rot_rad, double rel_t, std::mt19937_64* rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Rigid3d out = pose;
+  out.rotation = RotationFromAngleAxis(rot_rad * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized()) *
+                 pose.rotation;
+  out.translation += rel_t * pose.translation.norm() * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+  return out;
+}
+
+TEST(Refine, ConvergesToTruthThroughDistortion) {
+  auto rng = TestRng();
+  const CameraModel camera = DistortedCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  for (int k = 0; k < 100; ++k) {
+    DockingPoseSampler s;
+    s.range_mm = 2000 + 100 * k;
+    s.field_fraction = 0.8;  // out where distortion matters
+    const Rigid3d truth = SampleDockingPose(camera, s, &rng);
+    const auto pixels = ProjectPoints(camera, P, truth);
+    ASSERT_TRUE(pixels);
+    const RefineResult r = RefinePose(camera, P, *pixels, Perturb(truth, 0.05, 0.05, &rng), {});
+    ASSERT_TRUE(r.usable) << r.termination;
+    EXPECT_TRUE(PoseNear(truth, r.cam_from_station, 1e-8, 1e-8)) << "trial " << k;
+    EXPECT_LT(r.rms_px, 1e-6);
+    EXPECT_EQ(r.residuals_px.size(), P.size());
+  }
+}
+
+TEST(Refine, RobustLossDownweightsAnOutlier) {
+  auto rng = TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakeRingLayout(12, 600).Positions();
+  const Rigid3d truth = MakeCamFromStation({15, -10, 40}, {200, -100, 4000});
+  auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 0.5, &rng);
+  pixels[3] += Eigen::Vector2d(40, -30);  // one light far off
+  RefineOptions plain, cauchy;
+  cauchy.loss = RobustLoss::kCauchy;
+  cauchy.loss_scale_px = 1.0;
+  const RefineResult a = RefinePose(camera, P, pixels, truth, plain);
+  const RefineResult b = RefinePose(camera, P, pixels, truth, cauchy);
+  ASSERT_TRUE(a.usable && b.usable) << a.termination << " / " << b.termination;
+  const double err_plain = (a.cam_from_station.translation - truth.translation).norm();
+  const double err_robust = (b.cam_from_station.translation - truth.translation).norm();
+  EXPECT_LT(err_robust, 0.3 * err_plain) << err_robust << " vs " << err_plain;
+  EXPECT_GT(b.residuals_px[3].norm(), 30.0);  // the outlier stays visible in the residuals
+}
+
+TEST(Refine, HuberEqualsPlainForSmallResiduals) {
+  auto rng = TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d truth = MakeCamFromStation({5, 5, 5}, {0, 0, 3000});
+  const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 0.2, &rng);
+  RefineOptions huber;
+  huber.loss = RobustLoss::kHuber;
+  huber.loss_scale_px = 50.0;
+  const RefineResult a = RefinePose(camera, P, pixels, truth, {});
+  const RefineResult b = RefinePose(camera, P, pixels, truth, huber);
+  EXPECT_TRUE(PoseNear(a.cam_from_station, b.cam_from_station, 1e-7, 1e-7));
+}
+
+TEST(Refine, AttitudePriorPullsTowardPrior) {
+  auto rng = TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d truth = MakeCamFromStation({20, 10, 0}, {0, 0, 12000});
+  const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 1.0, &rng);
+  RefineOptions with_prior;
+  with_prior.attitude_prior = AttitudePrior{10.0, 0.0, 0.01};  // very tight
+  const RefineResult r = RefinePose(camera, P, pixels, truth, with_prior);
+  ASSERT_TRUE(r.usable);
+  const YawPitchRollDeg ypr = YawPitchRollFromRotation(r.cam_from_station.rotation);
+  EXPECT_NEAR(ypr.pitch_deg, 10.0, 0.05);
+  EXPECT_NEAR(ypr.roll_deg, 0.0, 0.05);
+}
+
+TEST(Refine, RejectsBadOptionsAndInput) {
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d truth = MakeCamFromStation({0, 0, 0}, {0, 0, 3000});
+  const auto pixels = *ProjectPoints(camera, P, truth);
+  RefineOptions bad;
+  bad.loss_scale_px = -1;
+  EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable);
+  bad = {};
+  bad.attitude_prior = AttitudePrior{0, 0, 0};
+  EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable);
+  Rigid3d nan_start = truth;
+  nan_start.translation.x() = std::nan("");
+  EXPECT_FALSE(RefinePose(camera, P, pixels, nan_start, {}).usable);
+  EXPECT_FALSE(RefinePose(camera, P, {pixels.begin(), pixels.end() - 1}, truth, {}).usable);
+}
+
+// Jacobian against central finite differences of the projection.
+TEST(Covariance, JacobianMatchesFiniteDifferences) {
+  const CameraModel camera = DistortedCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d pose = MakeCamFromStation({12, -7, 33}, {300, 200, 3500});
+  Eigen::MatrixXd J;
+  ASSERT_TRUE(ReprojectionJacobian(camera, P, pose, &J));
+  for (int p = 0; p < 6; ++p) {
+    const double h = p < 3 ? 1e-6 : 1e-3;
+    Rigid3d plus = pose, minus = pose;
+    if (p < 3) {
+      plus.rotation = RotationFromAngleAxis(h * Eigen::Vector3d::Unit(p)) * pose.rotation;
+      minus.rotation = RotationFromAngleAxis(-h * Eigen::Vector3d::Unit(p)) * pose.rotation;
+    } else {
+      plus.translation[p - 3] += h;
+      minus.translation[p - 3] -= h;
+    }
+    const auto a = *ProjectPoints(camera, P, plus), b = *ProjectPoints(camera, P, minus);
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      const Eigen::Vector2d fd = (a[k] - b[k]) / (2 * h);
+      EXPECT_NEAR(J(2 * k, p), fd.x(), 1e-5 * (1 + std::abs(fd.x())));
+      EXPECT_NEAR(J(2 * k + 1, p), fd.y(), 1e-5 * (1 + std::abs(fd.y())));
+    }
+  }
+}
+
+TEST(Covariance, RankDeficiencyIsReported) {
+  // Three points: 6 residuals, 6 unknowns, but the residual sigma cannot be
+  // estimated; and 2 points cannot determine a pose at all.
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d pose = MakeCamFromStation({0, 0, 0}, {0, 0, 3000});
+  const std::vector<Eigen::Vector3d> two(P.begin(), P.begin() + 2);
+  const PoseCovariance c = CramerRaoBound(camera, two, pose, 1.0);
+  EXPECT_FALSE(c.valid);
+  EXPECT_FALSE(c.message.empty());
+  const PoseCovariance ok = CramerRaoBound(camera, P, pose, 1.0);
+  EXPECT_TRUE(ok.valid) << ok.message;
+  EXPECT_GT(ok.position_rms_mm, 0.0);
+}
+
+}  // namespace
+}  // namespace dockbench

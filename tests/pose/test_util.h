@@ -1,0 +1,52 @@
+// Shared helpers for the pose tests: synthetic scenes and pose comparison.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/synthetic.h"
+
+namespace dockbench::testing {
+
+// A seed per test, derived from its name: reproducible, independent of the clock.
+inline std::mt19937_64 TestRng() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  return std::mt19937_64(SeedFromName(name.c_str()));
+}
+
+inline CameraModel TestCamera() { return MakePinholeCamera(1000.0, 1280, 960); }
+
+// Relative errors of a pose against ground truth; NaN never passes.
+inline ::testing::AssertionResult PoseNear(const Rigid3d& truth, const Rigid3d& estimate,
+                                           double rot_tol_rad, double rel_t_tol) {
+  const double rot = RotationDistanceRad(truth.rotation, estimate.rotation);
+  const double rel_t =
+      (truth.translation - estimate.translation).norm() / truth.translation.norm();
+  if (rot <= rot_tol_rad && rel_t <= rel_t_tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "rotation error " << rot << " rad (tol " << rot_tol_rad
+                                       << "), relative translation error " << rel_t << " (tol "
+                                       << rel_t_tol << ")";
+}
+
+inline std::vector<Eigen::Vector2d> Normalize(const std::vector<Eigen::Vector2d>& pixels,
+                                              const CameraModel& camera) {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : pixels) out.push_back(Unproject(camera, p).normalized);
+  return out;
+}
+
+inline std::vector<Eigen::Vector3d> RandomPoints(std::mt19937_64* rng, int n, bool planar,
+                                                 double half_extent_mm = 1000.0) {
+  std::uniform_real_distribution<double> u(-half_extent_mm, half_extent_mm);
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < n; ++i) out.emplace_back(u(*rng), u(*rng), planar ? 0.0 : u(*rng));
+  return out;
+}
+
+}  // namespace dockbench::testing
