@@ -10,6 +10,7 @@ add_library(dockbench_pose
   src/opencv_pnp.cpp
   src/refine.cpp
   src/rigid3.cpp
+  src/real_roots.cpp
   src/rpnp.cpp
   src/status.cpp
   src/synthetic.cpp

@@ -77,8 +77,9 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   };
   std::vector<Start> starts;
   for (const auto& c : rpnp.candidates) starts.push_back({c.cam_from_station, "rpnp"});
+  LayoutPlane plane;
   if (options.add_planar_flip_candidates) {
-    const LayoutPlane plane = FitLayoutPlane(P, 1e-6 * std::max(1.0, P.front().norm()));
+    plane = FitLayoutPlane(P, 1e-6 * std::max(1.0, P.front().norm()));
     if (plane.planar) {
       const std::size_t num = starts.size();
       for (std::size_t i = 0; i < num; ++i) {
@@ -95,11 +96,11 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   PoseEstimate estimate;
   estimate.rpnp_axis_i1 = rpnp.axis_i1;
   estimate.rpnp_axis_i2 = rpnp.axis_i2;
-  for (const auto& s : starts) {
+  auto refine_start = [&](const Start& s) {
     const RefineResult r = options.refine
                                ? RefinePose(camera, P, pixels, s.pose, options.refine_options)
                                : EvaluatePose(camera, P, pixels, s.pose, options.refine_options);
-    if (!r.usable) continue;
+    if (!r.usable) return;
     PoseCandidateResult c;
     c.cam_from_station = r.cam_from_station;
     c.cost = r.cost;
@@ -109,6 +110,21 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     c.termination = options.refine ? r.termination : "not refined";
     c.origin = s.origin;
     estimate.candidates.push_back(std::move(c));
+  };
+  for (const auto& s : starts) refine_start(s);
+  if (plane.planar && options.refine && !estimate.candidates.empty()) {
+    // The mirror of the best refined pose starts much closer to the other
+    // minimum than the mirror of a raw RPnP pose; refine it unless a
+    // candidate is already there.
+    const auto best = std::min_element(
+        estimate.candidates.begin(), estimate.candidates.end(),
+        [](const PoseCandidateResult& a, const PoseCandidateResult& b) { return a.cost < b.cost; });
+    const Rigid3d mirrored =
+        MirrorAboutLineOfSight(best->cam_from_station, plane.centroid_mm, plane.normal);
+    bool present = false;
+    for (const auto& c : estimate.candidates)
+      present = present || SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02);
+    if (!present) refine_start({mirrored, "refined-flip"});
   }
   std::sort(estimate.candidates.begin(), estimate.candidates.end(),
             [](const PoseCandidateResult& a, const PoseCandidateResult& b) {

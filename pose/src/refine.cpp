@@ -180,9 +180,12 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       AutoDiff f(stacked);
       ceres::TinySolver<AutoDiff> solver;
       solver.options.max_num_iterations = options.max_iterations;
+      // TinySolver's function tolerance is absolute (px^2); 1e-12 px^2 and a
+      // relative step of 1e-10 are far below any pixel noise yet stop the
+      // iterations that only chase rounding.
       solver.options.gradient_tolerance = 1e-12;
-      solver.options.parameter_tolerance = 1e-12;
-      solver.options.function_tolerance = 1e-14;
+      solver.options.parameter_tolerance = 1e-10;
+      solver.options.function_tolerance = 1e-12;
       const auto& summary = solver.Solve(f, &x);
       iterations += summary.iterations;
       switch (summary.status) {
@@ -235,7 +238,7 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     const Rigid3d next = Apply(pose, x, scale_mm);
     const double moved = x.head<3>().norm();
     pose = next;
-    if (moved < 0.05 || !pose.AllFinite()) break;
+    if (moved < 0.3 || !pose.AllFinite()) break;
   }
   RefineResult r = EvaluatePose(camera, P, pixels, pose, options);
   r.iterations = iterations;

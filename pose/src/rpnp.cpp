@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <unsupported/Eigen/Polynomials>
+
+#include "real_roots.h"
 
 namespace dockbench {
 namespace rpnp_internal {
@@ -234,35 +235,23 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
   int degree = 7;
   while (degree > 0 && std::abs(dH[degree]) <= 1e-14 * scale) --degree;
   if (degree < 1) return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial is constant");
-  Eigen::VectorXd coeffs(degree + 1);
+  double coeffs[8];
   for (int i = 0; i <= degree; ++i) coeffs[i] = dH[i] / scale;
-  Eigen::PolynomialSolver<double, Eigen::Dynamic> poly_solver(coeffs);
-  const auto& roots = poly_solver.roots();
-  double max_real = 0.0;
-  for (int i = 0; i < roots.size(); ++i) max_real = std::max(max_real, std::abs(roots[i].real()));
-  std::vector<double> minima;
-  double d2H[7] = {0, 0, 0, 0, 0, 0, 0};  // derivative of dH
+  double roots[8];
+  const int num_roots = internal::RealPolynomialRoots(coeffs, degree, roots);
+  // Minima of H are the roots of H' where H' goes from negative to positive.
+  double d2H[7] = {0, 0, 0, 0, 0, 0, 0};
   for (int i = 1; i <= degree; ++i) d2H[i - 1] = i * coeffs[i];
-  for (int i = 0; i < roots.size(); ++i) {
-    if (std::abs(roots[i].imag()) > 1e-3 * std::max(max_real, 1e-12)) continue;
-    double x = roots[i].real();
-    // Newton polish on H'(x) = 0: the companion eigenvalues lose digits that
-    // the exact-data round trip needs.
-    for (int it = 0; it < 3; ++it) {
-      const double f = PolyEval(coeffs.data(), degree, x);
-      const double fp = PolyEval(d2H, degree - 1, x);
-      if (!(std::abs(fp) > 0.0)) break;
-      const double step = f / fp;
-      if (!std::isfinite(step) || std::abs(step) > 1e-3 * (1.0 + std::abs(x))) break;
-      x -= step;
-    }
-    if (PolyEval(d2H, degree - 1, x) > 0.0) minima.push_back(x);
-  }
-  if (minima.empty()) return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
+  double minima[8];
+  int num_minima = 0;
+  for (int i = 0; i < num_roots; ++i)
+    if (PolyEval(d2H, degree - 1, roots[i]) > 0.0) minima[num_minima++] = roots[i];
+  if (num_minima == 0) return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
 
   // Step 5: a pose from each minimum.
   std::vector<Vec3> Y(n);
-  for (double x : minima) {
+  for (int mi = 0; mi < num_minima; ++mi) {
+    const double x = minima[mi];
     const Vec3 r1 = ((c1 + x) * b[i2] - b[i1]).normalized();
     if (!r1.allFinite()) continue;
     const Mat3 Rx = BasisFromAxis(r1);

@@ -3,3 +3,7 @@ dockbench_test(pose_unit_tests
           observations_io_test.cpp rpnp_test.cpp refine_test.cpp estimate_test.cpp
           opencv_pnp_test.cpp
   LIBS dockbench::pose)
+dockbench_test(pose_accuracy_tests
+  SOURCES accuracy_test.cpp
+  LIBS dockbench::pose
+  LABEL slow)

@@ -39,7 +39,9 @@ struct PoseCandidateResult {
   std::vector<Eigen::Vector2d> residuals_px;
   int iterations = 0;
   std::string termination;
-  std::string origin;  // "rpnp" or "rpnp-flip"
+  // "rpnp", "rpnp-flip" (mirror of an RPnP pose) or "refined-flip" (mirror of
+  // the best refined pose).
+  std::string origin;
 };
 
 struct PoseEstimate {

@@ -1,0 +1,212 @@
+// Monte-Carlo accuracy of the pose pipeline against the Cramer-Rao bound,
+// covariance honesty, and the planar ambiguity at range. Seeded; CTest label
+// "slow" (CI runs it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dockbench/pose/covariance.h"
+#include "dockbench/pose/estimate.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/opencv_pnp.h"
+#include "test_util.h"
+
+namespace dockbench {
+namespace {
+
+constexpr double kGrossRad = 10.0 * M_PI / 180.0;
+constexpr int kTrials = 500;
+
+struct MonteCarlo {
+  double refined_rot_rms_rad = 0, refined_pos_rms_mm = 0;
+  double rpnp_rot_rms_rad = 0, rpnp_pos_rms_mm = 0;
+  double bound_rot_rms_rad = 0, bound_pos_rms_mm = 0;
+};
+
+// Random ring poses at one range: RMS errors of RPnP + refine and of RPnP
+// alone, against the RMS Cramer-Rao bound over the same poses.
+MonteCarlo RunRing(double range_mm, double sigma_px, std::mt19937_64* rng) {
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  DockingPoseSampler sampler;
+  sampler.range_mm = range_mm;
+  MonteCarlo mc;
+  PoseEstimatorOptions refined, rpnp_only;
+  refined.pixel_sigma_px = rpnp_only.pixel_sigma_px = sigma_px;
+  rpnp_only.refine = false;
+  rpnp_only.add_planar_flip_candidates = false;
+  for (int k = 0; k < kTrials; ++k) {
+    const Rigid3d truth = SampleDockingPose(camera, sampler, rng);
+    const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), sigma_px, rng);
+    const PoseEstimate a = EstimatePose(camera, P, pixels, refined);
+    const PoseEstimate b = EstimatePose(camera, P, pixels, rpnp_only);
+    EXPECT_TRUE(a.ok() && b.ok());
+    if (!a.ok() || !b.ok()) continue;
+    const PoseCovariance bound = CramerRaoBound(camera, P, truth, sigma_px);
+    EXPECT_TRUE(bound.valid);
+    auto sq = [](double v) { return v * v; };
+    mc.refined_rot_rms_rad += sq(RotationDistanceRad(a.best().cam_from_station.rotation, truth.rotation));
+    mc.refined_pos_rms_mm += (a.best().cam_from_station.translation - truth.translation).squaredNorm();
+    mc.rpnp_rot_rms_rad += sq(RotationDistanceRad(b.best().cam_from_station.rotation, truth.rotation));
+    mc.rpnp_pos_rms_mm += (b.best().cam_from_station.translation - truth.translation).squaredNorm();
+    mc.bound_rot_rms_rad += sq(bound.rotation_rms_rad);
+    mc.bound_pos_rms_mm += sq(bound.position_rms_mm);
+  }
+  for (double* v : {&mc.refined_rot_rms_rad, &mc.refined_pos_rms_mm, &mc.rpnp_rot_rms_rad,
+                    &mc.rpnp_pos_rms_mm, &mc.bound_rot_rms_rad, &mc.bound_pos_rms_mm})
+    *v = std::sqrt(*v / kTrials);
+  return mc;
+}
+
+void ExpectNearBound(const MonteCarlo& mc, const char* label) {
+  const double rot = mc.refined_rot_rms_rad / mc.bound_rot_rms_rad;
+  const double pos = mc.refined_pos_rms_mm / mc.bound_pos_rms_mm;
+  ::testing::Test::RecordProperty(std::string(label) + "_refined_rotation_over_bound", std::to_string(rot));
+  ::testing::Test::RecordProperty(std::string(label) + "_refined_position_over_bound", std::to_string(pos));
+  // Within 10 % of the bound; an estimate far below it would mean the bound is wrong.
+  EXPECT_GT(rot, 0.9) << label;
+  EXPECT_LT(rot, 1.1) << label;
+  EXPECT_GT(pos, 0.9) << label;
+  EXPECT_LT(pos, 1.1) << label;
+  // RPnP alone within 3x.
+  EXPECT_LT(mc.rpnp_rot_rms_rad / mc.bound_rot_rms_rad, 3.0) << label;
+  EXPECT_LT(mc.rpnp_pos_rms_mm / mc.bound_pos_rms_mm, 3.0) << label;
+}
+
+TEST(PoseAccuracy, RefinedReachesCramerRaoBoundAt3mSigma1) {
+  auto rng = testing::TestRng();
+  ExpectNearBound(RunRing(3000, 1.0, &rng), "3m_sigma1");
+}
+TEST(PoseAccuracy, RefinedReachesCramerRaoBoundAt5mSigma1) {
+  auto rng = testing::TestRng();
+  ExpectNearBound(RunRing(5000, 1.0, &rng), "5m_sigma1");
+}
+TEST(PoseAccuracy, RefinedReachesCramerRaoBoundAt3mSigma3) {
+  auto rng = testing::TestRng();
+  ExpectNearBound(RunRing(3000, 3.0, &rng), "3m_sigma3");
+}
+
+// mrcal-style: the predicted 1-sigma of every reported quantity matches the
+// Monte-Carlo spread of repeated noisy observations of one pose.
+TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
+  auto rng = testing::TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const std::vector<Rigid3d> poses = {
+      MakeCamFromStation({10, -15, 30}, {150, -100, 3000}),
+      MakeCamFromStation({-25, 5, -60}, {-300, 200, 3000}),
+      MakeCamFromStation({20, 20, 100}, {400, 300, 5000}),
+      MakeCamFromStation({-30, -10, 170}, {-200, -350, 5000})};
+  for (double sigma : {1.0, 3.0}) {
+    for (std::size_t p = 0; p < poses.size(); ++p) {
+      if (sigma > 1.0 && poses[p].translation.norm() > 4000) continue;  // 3 px only at 3 m
+      const Rigid3d& truth = poses[p];
+      PoseEstimatorOptions options;
+      options.pixel_sigma_px = sigma;
+      Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero(), sum_sq = sum,
+                                  predicted = sum;
+      const YawPitchRollDeg ypr_true = YawPitchRollFromRotation(truth.rotation);
+      for (int k = 0; k < kTrials; ++k) {
+        const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), sigma, &rng);
+        const PoseEstimate e = EstimatePose(camera, P, pixels, options);
+        ASSERT_TRUE(e.ok() && e.covariance.valid);
+        const YawPitchRollDeg ypr = YawPitchRollFromRotation(e.best().cam_from_station.rotation);
+        Eigen::Matrix<double, 6, 1> v;
+        v << ypr.yaw_deg - ypr_true.yaw_deg, ypr.pitch_deg - ypr_true.pitch_deg,
+            ypr.roll_deg - ypr_true.roll_deg, e.best().cam_from_station.translation - truth.translation;
+        sum += v;
+        sum_sq += v.cwiseProduct(v);
+        Eigen::Matrix<double, 6, 1> s;
+        s << e.covariance.yaw_sigma_deg, e.covariance.pitch_sigma_deg, e.covariance.roll_sigma_deg,
+            e.covariance.position_sigma_mm;
+        predicted += s;
+      }
+      const Eigen::Matrix<double, 6, 1> mean = sum / kTrials;
+      const Eigen::Matrix<double, 6, 1> spread =
+          (sum_sq / kTrials - mean.cwiseProduct(mean)).cwiseSqrt();
+      predicted /= kTrials;
+      const char* names[6] = {"yaw", "pitch", "roll", "x", "y", "z"};
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(predicted(i) / spread(i), 1.0, 0.2)
+            << "pose " << p << " sigma " << sigma << " " << names[i] << ": predicted "
+            << predicted(i) << " observed " << spread(i);
+    }
+  }
+}
+
+struct FarRange {
+  int best_gross = 0, covered_by_two_best = 0;
+  int ippe_pair_covers = 0, ippe_lm_gross = 0;
+  int prior_best_gross = 0;
+};
+
+FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  DockingPoseSampler sampler;
+  sampler.range_mm = range_mm;
+  std::normal_distribution<double> prior_noise(0.0, 1.0);
+  FarRange out;
+  for (int k = 0; k < kTrials; ++k) {
+    const Rigid3d truth = SampleDockingPose(camera, sampler, rng);
+    const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 1.0, rng);
+    PoseEstimatorOptions options;
+    options.pixel_sigma_px = 1.0;
+    const PoseEstimate e = EstimatePose(camera, P, pixels, options);
+    EXPECT_TRUE(e.ok());
+    if (!e.ok()) continue;
+    auto near = [&](const Rigid3d& pose) {
+      return RotationDistanceRad(pose.rotation, truth.rotation) < kGrossRad;
+    };
+    out.best_gross += !near(e.best().cam_from_station);
+    bool covered = false;
+    for (std::size_t i = 0; i < std::min<std::size_t>(2, e.candidates.size()); ++i)
+      covered = covered || near(e.candidates[i].cam_from_station);
+    out.covered_by_two_best += covered;
+    const OpenCvPnpResult ippe = SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true);
+    EXPECT_TRUE(ippe.ok());
+    if (ippe.ok()) {
+      out.ippe_lm_gross += !near(ippe.solutions[0]);
+      bool ippe_covered = false;
+      for (const auto& s : ippe.solutions) ippe_covered = ippe_covered || near(s);
+      out.ippe_pair_covers += ippe_covered;
+    }
+    // A 1-degree attitude prior (pitch, roll) drawn around the truth.
+    const YawPitchRollDeg ypr = YawPitchRollFromRotation(truth.rotation);
+    PoseEstimatorOptions with_prior = options;
+    with_prior.refine_options.attitude_prior =
+        AttitudePrior{ypr.pitch_deg + prior_noise(*rng), ypr.roll_deg + prior_noise(*rng), 1.0};
+    const PoseEstimate ep = EstimatePose(camera, P, pixels, with_prior);
+    EXPECT_TRUE(ep.ok());
+    if (ep.ok()) out.prior_best_gross += !near(ep.best().cam_from_station);
+  }
+  return out;
+}
+
+void ExpectFarRange(const FarRange& r, const char* label) {
+  ::testing::Test::RecordProperty(std::string(label) + "_best_gross", r.best_gross);
+  ::testing::Test::RecordProperty(std::string(label) + "_two_best_cover", r.covered_by_two_best);
+  ::testing::Test::RecordProperty(std::string(label) + "_ippe_cover", r.ippe_pair_covers);
+  ::testing::Test::RecordProperty(std::string(label) + "_ippe_lm_gross", r.ippe_lm_gross);
+  ::testing::Test::RecordProperty(std::string(label) + "_prior_best_gross", r.prior_best_gross);
+  // At least as good as IPPE (+ RefineLM) on the same pixels. One trial in
+  // 500 of slack keeps the test from hinging on a single rounding-level tie.
+  EXPECT_GE(r.covered_by_two_best, r.ippe_pair_covers - 1) << label;
+  EXPECT_LE(r.best_gross, r.ippe_lm_gross + 1) << label;
+  // The prior must not make things worse, and helps where pitch/roll decide.
+  EXPECT_LT(r.prior_best_gross, r.best_gross) << label;
+  // The candidate set nearly always contains the truth.
+  EXPECT_GT(r.covered_by_two_best, 0.95 * kTrials) << label;
+}
+
+TEST(PoseAccuracy, PlanarAmbiguityAt10m) {
+  auto rng = testing::TestRng();
+  ExpectFarRange(RunFarRange(10000, &rng), "10m");
+}
+TEST(PoseAccuracy, PlanarAmbiguityAt15m) {
+  auto rng = testing::TestRng();
+  ExpectFarRange(RunFarRange(15000, &rng), "15m");
+}
+
+}  // namespace
+}  // namespace dockbench
