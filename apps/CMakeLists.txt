@@ -1,6 +1,7 @@
 add_library(dockbench_cli
   cli.cpp
   pose_command.cpp
+  simulate_command.cpp
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli

@@ -23,6 +23,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.set_version_flag("--version", "dockbench 0.1.0");
   CommandContext context{&out, &err};
   AddPoseCommand(app, &context);
+  AddSimulateCommand(app, &context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

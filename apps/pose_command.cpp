@@ -27,13 +27,11 @@ struct PoseArgs {
   std::vector<double> attitude_prior;  // pitch, roll, sigma (deg)
 };
 
-double Round(double v, double q = 1e-9) { return std::isfinite(v) ? std::round(v / q) * q : v; }
-
-json Vec(const Eigen::Vector3d& v) { return {Round(v.x()), Round(v.y()), Round(v.z())}; }
+json Vec(const Eigen::Vector3d& v) { return {(v.x()), (v.y()), (v.z())}; }
 
 json Mat(const Eigen::Matrix3d& m) {
   json rows = json::array();
-  for (int r = 0; r < 3; ++r) rows.push_back({Round(m(r, 0)), Round(m(r, 1)), Round(m(r, 2))});
+  for (int r = 0; r < 3; ++r) rows.push_back({(m(r, 0)), (m(r, 1)), (m(r, 2))});
   return rows;
 }
 
@@ -41,12 +39,12 @@ json PoseJson(const Rigid3d& cam_from_station) {
   const YawPitchRollDeg ypr = YawPitchRollFromRotation(cam_from_station.rotation);
   const Rigid3d station_from_cam = cam_from_station.Inverse();
   return {{"t_cam_station_mm", Vec(cam_from_station.translation)},
-          {"yaw_pitch_roll_deg", {Round(ypr.yaw_deg), Round(ypr.pitch_deg), Round(ypr.roll_deg)}},
+          {"yaw_pitch_roll_deg", {(ypr.yaw_deg), (ypr.pitch_deg), (ypr.roll_deg)}},
           {"R_cam_station", Mat(cam_from_station.rotation)},
           {"camera_position_in_station_mm", Vec(station_from_cam.translation)}};
 }
 
-json NumberOrNull(double v) { return std::isfinite(v) ? json(Round(v)) : json(nullptr); }
+json NumberOrNull(double v) { return std::isfinite(v) ? json((v)) : json(nullptr); }
 
 struct FrameResult {
   std::string frame;
@@ -78,7 +76,7 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
   if (!f.residuals.empty()) {
     json res = json::object();
     for (std::size_t i = 0; i < f.ids.size(); ++i)
-      res[std::to_string(f.ids[i])] = {Round(f.residuals[0][i].x()), Round(f.residuals[0][i].y())};
+      res[std::to_string(f.ids[i])] = {(f.residuals[0][i].x()), (f.residuals[0][i].y())};
     j["residuals_px"] = res;
   }
   if (f.covariance) {
@@ -90,13 +88,13 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
         for (int k = 0; k < 6; ++k) row.push_back(c.covariance(r, k));
         cov.push_back(row);
       }
-      j["sigma"] = {{"pixel_sigma_px", Round(c.pixel_sigma_px)},
-                    {"yaw_deg", Round(c.yaw_sigma_deg)},
-                    {"pitch_deg", Round(c.pitch_sigma_deg)},
-                    {"roll_deg", Round(c.roll_sigma_deg)},
-                    {"x_mm", Round(c.position_sigma_mm.x())},
-                    {"y_mm", Round(c.position_sigma_mm.y())},
-                    {"z_mm", Round(c.position_sigma_mm.z())}};
+      j["sigma"] = {{"pixel_sigma_px", (c.pixel_sigma_px)},
+                    {"yaw_deg", (c.yaw_sigma_deg)},
+                    {"pitch_deg", (c.pitch_sigma_deg)},
+                    {"roll_deg", (c.roll_sigma_deg)},
+                    {"x_mm", (c.position_sigma_mm.x())},
+                    {"y_mm", (c.position_sigma_mm.y())},
+                    {"z_mm", (c.position_sigma_mm.z())}};
       j["covariance"] = {{"order", "rotation tangent (rad, left increment about camera axes), "
                                    "t_cam_station (mm)"},
                          {"matrix", cov}};

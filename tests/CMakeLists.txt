@@ -17,4 +17,4 @@ function(dockbench_test name)
 endfunction()
 
 add_subdirectory(pose)
-#add_subdirectory(apps)
+add_subdirectory(apps)

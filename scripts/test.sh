@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds dockbench and runs every test (quick and slow labels).
+# Tests that use the shared real data find it through DOCKBENCH_SHARED_DATA
+# (default: ../shared/data next to the repository) and skip when it is absent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+if [ -z "${DOCKBENCH_SHARED_DATA:-}" ] && [ -d ../shared/data ]; then
+  DOCKBENCH_SHARED_DATA="$(cd ../shared/data && pwd)"
+fi
+export DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-}"
+ctest --test-dir build --output-on-failure -j2

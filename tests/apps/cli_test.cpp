@@ -1,0 +1,178 @@
+// The `dockbench` command line end to end, through RunDockbench.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli.h"
+#include "dockbench/pose/euler.h"
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
+const std::string kCamera = kFixtures + "/cameras/synthetic_1280x960.yaml";
+const std::string kLayout = kFixtures + "/layouts/paper_ring8.yaml";
+const std::string kPixels = kFixtures + "/pose/approach_pixels.csv";
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun Dockbench(std::vector<std::string> args) {
+  args.insert(args.begin(), "dockbench");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = RunDockbench(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("dockbench_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  fs::path dir;
+};
+
+// The fixture's true poses (fixtures/README.md): yaw, pitch, roll, x, y, z.
+const double kTruth[4][6] = {{0, 4.5, -0.8, 99.2, -73.6, 3686.5},
+                             {18.9, -0.4, -2.3, -1212.8, -167.8, 3453.7},
+                             {-12, 10, 40, 300, -200, 8000},
+                             {5, -20, 170, -500, 400, 12000}};
+
+TEST_F(CliTest, PoseOnFixtureRecoversTruthWithinPredictedSigma) {
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+                           "--pixel-sigma", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int frame = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ASSERT_EQ(j["status"], "ok") << line;
+    const auto t = j["pose"]["t_cam_station_mm"];
+    const auto ypr = j["pose"]["yaw_pitch_roll_deg"];
+    const auto sigma = j["sigma"];
+    // 5 sigma: a fixed seed, so this either always passes or never does.
+    EXPECT_NEAR(t[2].get<double>(), kTruth[frame][5], 5 * sigma["z_mm"].get<double>());
+    EXPECT_NEAR(t[0].get<double>(), kTruth[frame][3], 5 * sigma["x_mm"].get<double>());
+    EXPECT_NEAR(ypr[0].get<double>(), kTruth[frame][0], 5 * sigma["yaw_deg"].get<double>());
+    EXPECT_NEAR(ypr[2].get<double>(), kTruth[frame][2], 5 * sigma["roll_deg"].get<double>());
+    EXPECT_LT(j["rms_px"].get<double>(), 1.5);
+    ++frame;
+  }
+  EXPECT_EQ(frame, 4);
+}
+
+TEST_F(CliTest, CsvOutputToFileAndOpenCvSolver) {
+  const std::string out = (dir / "poses.csv").string();
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+                           "--solver", "opencv-ippe", "--opencv-refine-lm", "-o", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("frame,status,solver", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    EXPECT_NE(row.find(",ok,opencv-ippe+refine-lm,8,"), std::string::npos) << row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+}
+
+TEST_F(CliTest, JsonLinesInputAndAllCandidates) {
+  const std::string pixels = Write(
+      "frame.jsonl",
+      "{\"frame\": \"a\", \"pixels\": {\"0\": [829.26, 457.40], \"1\": [782.10, 572.76], "
+      "\"2\": [667.86, 621.29], \"3\": [552.19, 574.96], \"4\": [503.74, 459.89], "
+      "\"5\": [550.23, 344.49], \"6\": [665.73, 296.98], \"7\": [780.68, 343.19]}}\n");
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels,
+                           "--all-candidates", "--loss", "huber"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_GE(j["candidates"].size(), 1u);
+}
+
+TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
+  const std::string pixels = Write("few.csv", "frame,id,u,v\nf,0,1,2\nf,1,3,4\nf,2,5,7\n");
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "too_few_points");
+}
+
+TEST_F(CliTest, HelpOnEverySubcommand) {
+  for (const char* sub : {"pose", "simulate"}) {
+    const CliRun r = Dockbench({sub, "--help"});
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+    EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  }
+}
+
+struct BadCase {
+  std::vector<std::string> args;
+  std::string expected;
+};
+
+TEST_F(CliTest, BadInputIsOneLineNamingTheCause) {
+  const std::string bad_yaml = Write("bad.yaml", "camera_matrix: [1, 2\n");
+  const std::string unknown_id = Write("unknown.csv", "frame,id,u,v\nf,9,1,2\n");
+  const std::string out = (dir / "never.json").string();
+  const std::vector<BadCase> cases = {
+      {{}, "A subcommand is required"},
+      {{"pose"}, "--camera is required"},
+      {{"pose", "--camera", "/no/such.yaml", "--layout", kLayout, "--pixels", kPixels}, "/no/such.yaml"},
+      {{"pose", "--camera", bad_yaml, "--layout", kLayout, "--pixels", kPixels}, "malformed YAML"},
+      {{"pose", "--camera", kCamera, "--layout", bad_yaml, "--pixels", kPixels}, "bad.yaml"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", unknown_id, "-o", out},
+       "landmark id 9 is not in layout"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--loss", "l1"},
+       "--loss"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--solver", "p3p"},
+       "--solver"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--attitude-prior",
+        "0,0,-1"},
+       "sigma_deg"},
+      {{"simulate", "--camera", kCamera, "--layout", kLayout, "--pose=1,2,3"}, "expected YAW"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = Dockbench(c.args);
+    EXPECT_NE(r.code, 0) << c.expected;
+    EXPECT_EQ(r.err.rfind("dockbench: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << "'" << r.err << "' lacks '" << c.expected << "'";
+  }
+  EXPECT_FALSE(fs::exists(out)) << "a failed run left an output file";
+}
+
+TEST_F(CliTest, SimulateIsDeterministicForASeed) {
+  auto run = [&](const char* seed) {
+    return Dockbench({"simulate", "--camera", kCamera, "--layout", kLayout,
+                      "--pose=10,5,30,0,0,5000", "--sigma", "1", "--seed", seed})
+        .out;
+  };
+  EXPECT_EQ(run("3"), run("3"));
+  EXPECT_NE(run("3"), run("4"));
+  EXPECT_NE(run("3").find("seed 3"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dockbench
