@@ -78,18 +78,18 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   std::vector<Start> starts;
   for (const auto& c : rpnp.candidates) starts.push_back({c.cam_from_station, "rpnp"});
   LayoutPlane plane;
-  if (options.add_planar_flip_candidates) {
+  if (options.add_planar_flip_candidates)
     plane = FitLayoutPlane(P, 1e-6 * std::max(1.0, P.front().norm()));
-    if (plane.planar) {
-      const std::size_t num = starts.size();
-      for (std::size_t i = 0; i < num; ++i) {
-        const Rigid3d flipped =
-            MirrorAboutLineOfSight(starts[i].pose, plane.centroid_mm, plane.normal);
-        bool duplicate = false;
-        for (const auto& s : starts)
-          duplicate = duplicate || SamePose(s.pose, flipped, 2.0 * M_PI / 180.0, 0.02);
-        if (!duplicate) starts.push_back({flipped, "rpnp-flip"});
-      }
+  if (plane.planar && !options.refine) {
+    // Unrefined, the mirror of each RPnP pose is the best guess of the
+    // other minimum there is.
+    const std::size_t num = starts.size();
+    for (std::size_t i = 0; i < num; ++i) {
+      const Rigid3d flipped = MirrorAboutLineOfSight(starts[i].pose, plane.centroid_mm, plane.normal);
+      bool duplicate = false;
+      for (const auto& s : starts)
+        duplicate = duplicate || SamePose(s.pose, flipped, 2.0 * M_PI / 180.0, 0.02);
+      if (!duplicate) starts.push_back({flipped, "rpnp-flip"});
     }
   }
 
@@ -147,6 +147,10 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     estimate.second_to_best_cost_ratio = estimate.candidates[1].cost / estimate.candidates[0].cost;
   else
     estimate.second_to_best_cost_ratio = std::numeric_limits<double>::infinity();
+  if (!options.compute_covariance) {
+    estimate.covariance.message = "not computed (compute_covariance = false)";
+    return estimate;
+  }
   estimate.covariance = ComputePoseCovariance(camera, P, pixels,
                                               estimate.best().cam_from_station,
                                               options.pixel_sigma_px, options.refine_options);

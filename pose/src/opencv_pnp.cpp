@@ -31,7 +31,8 @@ std::optional<OpenCvPnpMethod> ParseOpenCvPnpMethod(const std::string& name) {
 
 OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
                                const std::vector<Eigen::Vector2d>& pixels,
-                               OpenCvPnpMethod method, bool refine_lm) {
+                               OpenCvPnpMethod method, bool refine_lm,
+                               bool refine_all_solutions) {
   OpenCvPnpResult result;
   if (P.size() != pixels.size() || P.size() < 4) {
     result.status = P.size() != pixels.size() ? PoseStatus::kInvalidInput
@@ -81,11 +82,18 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera, const std::vector<Eige
   }
   std::vector<cv::Mat> rvecs, tvecs;
   try {
+    std::vector<double> errors;
     cv::solvePnPGeneric(object, image, K, dist, rvecs, tvecs, false,
-                        static_cast<cv::SolvePnPMethod>(flag));
-    if (refine_lm)
+                        static_cast<cv::SolvePnPMethod>(flag), cv::noArray(), cv::noArray(),
+                        errors);
+    // As cv::solvePnP + cv::solvePnPRefineLM: refine the best solution only.
+    if (refine_lm && !rvecs.empty()) {
+      const std::size_t best = static_cast<std::size_t>(
+          std::min_element(errors.begin(), errors.end()) - errors.begin());
       for (std::size_t i = 0; i < rvecs.size(); ++i)
-        cv::solvePnPRefineLM(object, image, K, dist, rvecs[i], tvecs[i]);
+        if (i == best || refine_all_solutions)
+          cv::solvePnPRefineLM(object, image, K, dist, rvecs[i], tvecs[i]);
+    }
   } catch (const cv::Exception& e) {
     result.status = PoseStatus::kNoSolution;
     result.message = std::string("OpenCV: ") + e.what();

@@ -44,9 +44,11 @@ struct StackedResiduals {
   }
   template <typename T>
   bool operator()(const T* params, T* residuals) const {
+    T Rd[9];
+    ceres::AngleAxisToRotationMatrix(params, ceres::RowMajorAdapter3x3(Rd));
     int k = 0;
     for (const auto& p : problem->points) {
-      p(params, residuals + k);
+      p.WithRotation(Rd, params, residuals + k);
       k += 2;
     }
     if (problem->prior) (*problem->prior)(params, residuals + k);

@@ -29,6 +29,22 @@ struct PointResidual {
     T x[3];
     ceres::AngleAxisRotatePoint(params, p, x);
     for (int i = 0; i < 3; ++i) x[i] += params[3 + i] * translation_scale_mm;
+    return FromCameraPoint(x, residual);
+  }
+
+  // Same residual with the increment already turned into a row-major rotation
+  // matrix Rd: the stacked solver builds Rd once for all points.
+  template <typename T>
+  bool WithRotation(const T* Rd, const T* params, T* residual) const {
+    T x[3];
+    for (int r = 0; r < 3; ++r)
+      x[r] = Rd[3 * r] * rotated_point.x() + Rd[3 * r + 1] * rotated_point.y() +
+             Rd[3 * r + 2] * rotated_point.z() + params[3 + r] * translation_scale_mm;
+    return FromCameraPoint(x, residual);
+  }
+
+  template <typename T>
+  bool FromCameraPoint(const T* x, T* residual) const {
     T pixel[2];
     if (!ProjectPoint(*camera, x, pixel)) {
       residual[0] = T(kBehindCameraResidualPx);

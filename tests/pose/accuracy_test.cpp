@@ -136,7 +136,7 @@ TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
 
 struct FarRange {
   int best_gross = 0, covered_by_two_best = 0;
-  int ippe_pair_covers = 0, ippe_lm_gross = 0;
+  int ippe_pair_covers = 0, ippe_raw_pair_covers = 0, ippe_lm_gross = 0;
   int prior_best_gross = 0;
 };
 
@@ -163,13 +163,24 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
     for (std::size_t i = 0; i < std::min<std::size_t>(2, e.candidates.size()); ++i)
       covered = covered || near(e.candidates[i].cam_from_station);
     out.covered_by_two_best += covered;
+    // IPPE + RefineLM as users run it (the best solution refined), and IPPE's
+    // pair with both solutions refined: the like-for-like set to compare
+    // with our refined candidates. Unrefined, IPPE's second solution is
+    // sometimes near the truth where the cost has no minimum there at all
+    // (docs/benchmarks.md); that is counted apart.
     const OpenCvPnpResult ippe = SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true);
-    EXPECT_TRUE(ippe.ok());
-    if (ippe.ok()) {
+    const OpenCvPnpResult ippe_pair =
+        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
+    const OpenCvPnpResult ippe_raw =
+        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, false);
+    EXPECT_TRUE(ippe.ok() && ippe_pair.ok() && ippe_raw.ok());
+    if (ippe.ok() && ippe_pair.ok() && ippe_raw.ok()) {
       out.ippe_lm_gross += !near(ippe.solutions[0]);
-      bool ippe_covered = false;
-      for (const auto& s : ippe.solutions) ippe_covered = ippe_covered || near(s);
-      out.ippe_pair_covers += ippe_covered;
+      bool covered_refined = false, covered_raw = false;
+      for (const auto& s : ippe_pair.solutions) covered_refined = covered_refined || near(s);
+      for (const auto& s : ippe_raw.solutions) covered_raw = covered_raw || near(s);
+      out.ippe_pair_covers += covered_refined;
+      out.ippe_raw_pair_covers += covered_raw;
     }
     // A 1-degree attitude prior (pitch, roll) drawn around the truth.
     const YawPitchRollDeg ypr = YawPitchRollFromRotation(truth.rotation);
@@ -187,6 +198,7 @@ void ExpectFarRange(const FarRange& r, const char* label) {
   ::testing::Test::RecordProperty(std::string(label) + "_best_gross", r.best_gross);
   ::testing::Test::RecordProperty(std::string(label) + "_two_best_cover", r.covered_by_two_best);
   ::testing::Test::RecordProperty(std::string(label) + "_ippe_cover", r.ippe_pair_covers);
+  ::testing::Test::RecordProperty(std::string(label) + "_ippe_raw_cover", r.ippe_raw_pair_covers);
   ::testing::Test::RecordProperty(std::string(label) + "_ippe_lm_gross", r.ippe_lm_gross);
   ::testing::Test::RecordProperty(std::string(label) + "_prior_best_gross", r.prior_best_gross);
   // At least as good as IPPE (+ RefineLM) on the same pixels. One trial in

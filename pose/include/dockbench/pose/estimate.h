@@ -21,13 +21,17 @@ struct PoseEstimatorOptions {
   RpnpOptions rpnp;
   bool refine = true;
   RefineOptions refine_options;
-  // For a planar layout, also start from each candidate's mirror image about
-  // the line of sight (the other minimum of the planar ambiguity), which RPnP
-  // alone often misses at range.
+  // For a planar layout, also refine the mirror image of the best refined
+  // candidate about the line of sight (the other minimum of the planar
+  // ambiguity), which RPnP alone often misses at range. Without refinement
+  // the mirror of each RPnP candidate is added instead.
   bool add_planar_flip_candidates = true;
   // Sigma of the pixel noise for the covariance; 0 estimates it from the
   // residuals of the best candidate.
   double pixel_sigma_px = 0.0;
+  // The covariance of the best candidate costs about as much as one
+  // refinement; callers that only need the pose can skip it.
+  bool compute_covariance = true;
 
   bool Validate(std::string* error) const;
 };

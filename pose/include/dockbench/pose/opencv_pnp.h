@@ -27,14 +27,18 @@ struct OpenCvPnpResult {
   bool ok() const { return status == PoseStatus::kOk; }
 };
 
-// cv::solvePnPGeneric with the given method, then (optionally)
-// cv::solvePnPRefineLM on each solution. A fisheye camera's pixels are first
+// cv::solvePnPGeneric with the given method (all solutions, e.g. both of
+// IPPE's), then optionally cv::solvePnPRefineLM on the best one, as
+// cv::solvePnP followed by cv::solvePnPRefineLM does; with
+// refine_all_solutions, every solution (like-for-like with dockbench's refined
+// candidate set). A fisheye camera's pixels are first
 // mapped through dockbench's model to an equivalent pinhole image.
 // OpenCV exceptions (e.g. IPPE on non-planar points) become a status; a
 // non-finite solution is dropped, never returned.
 OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
                                const std::vector<Eigen::Vector3d>& points_in_station_mm,
                                const std::vector<Eigen::Vector2d>& pixels,
-                               OpenCvPnpMethod method, bool refine_lm);
+                               OpenCvPnpMethod method, bool refine_lm,
+                               bool refine_all_solutions = false);
 
 }  // namespace dockbench
