@@ -22,6 +22,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 
 add_library(dockbench_warnings INTERFACE)
 target_compile_options(dockbench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
@@ -30,6 +33,7 @@ if(DOCKBENCH_WERROR)
 endif()
 
 add_subdirectory(pose)
+add_subdirectory(groundtest)
 add_subdirectory(apps)
 
 if(DOCKBENCH_BUILD_TESTS)

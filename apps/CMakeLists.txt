@@ -2,10 +2,11 @@ add_library(dockbench_cli
   cli.cpp
   pose_command.cpp
   simulate_command.cpp
+  groundtest_command.cpp
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli
-  PUBLIC dockbench::pose
+  PUBLIC dockbench::pose dockbench::groundtest
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
 
 add_executable(dockbench main.cpp)

@@ -24,6 +24,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   CommandContext context{&out, &err};
   AddPoseCommand(app, &context);
   AddSimulateCommand(app, &context);
+  AddGroundtestCommand(app, &context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,7 @@ struct SimulateArgs {
   double sigma_px = 0.0;
   std::uint64_t seed = 1;
   bool keep_outside = false;
+  std::string format = "csv";
 };
 
 void RunSimulate(const SimulateArgs& a, CommandContext* context) {
@@ -63,7 +64,28 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
          << ", sigma " << a.sigma_px << " px, seed " << a.seed << "\n";
   for (std::size_t i = 0; i < a.poses.size(); ++i)
     header << "# pose" << i + 1 << ": yaw,pitch,roll,x,y,z = " << a.poses[i] << "\n";
-  WriteOutput(a.output_path, header.str() + ObservationsToCsv(frames), context);
+  if (a.format == "csv") {
+    WriteOutput(a.output_path, header.str() + ObservationsToCsv(frames), context);
+    return;
+  }
+  // The `cases:` block of a ground-study file (docs/groundtest.md), with the
+  // stated poses as ground truth.
+  std::ostringstream yaml;
+  yaml.precision(10);
+  yaml << header.str() << "cases:\n";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    yaml << "  - id: " << frames[i].frame_id << "\n    pixels:\n";
+    for (std::size_t k = 0; k < frames[i].landmark_ids.size(); ++k)
+      yaml << "      " << frames[i].landmark_ids[k] << ": [" << frames[i].pixels_px[k].x() << ", "
+           << frames[i].pixels_px[k].y() << "]\n";
+    std::vector<std::string> v;
+    std::stringstream ss(a.poses[i]);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(cell);
+    yaml << "    ground_truth:\n      yaw_pitch_roll_deg: [" << v[0] << ", " << v[1] << ", " << v[2]
+         << "]\n      position_mm: [" << v[3] << ", " << v[4] << ", " << v[5] << "]\n";
+  }
+  WriteOutput(a.output_path, yaml.str(), context);
 }
 
 }  // namespace
@@ -81,7 +103,10 @@ void AddSimulateCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--sigma", args->sigma_px, "Gaussian pixel noise sigma (px)");
   cmd->add_option("--seed", args->seed, "Random seed (reported in the output)");
   cmd->add_flag("--keep-outside", args->keep_outside, "Keep pixels outside the image");
-  cmd->add_option("-o,--output", args->output_path, "Output CSV ('-' for stdout)");
+  cmd->add_option("--format", args->format,
+                  "csv (pixels for `dockbench pose`) or study-cases (a ground-study cases block)")
+      ->check(CLI::IsMember({"csv", "study-cases"}));
+  cmd->add_option("-o,--output", args->output_path, "Output file ('-' for stdout)");
   cmd->callback([args, context]() { RunSimulate(*args, context); });
 }
 

@@ -19,5 +19,5 @@ add_library(dockbench::pose ALIAS dockbench_pose)
 target_include_directories(dockbench_pose PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(dockbench_pose
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json dockbench_warnings)
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)

@@ -18,3 +18,4 @@ endfunction()
 
 add_subdirectory(pose)
 add_subdirectory(apps)
+add_subdirectory(groundtest)

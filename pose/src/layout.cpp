@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "dockbench/pose/file_util.h"
-#include "yaml_util.h"
+#include "dockbench/pose/internal/yaml_util.h"
 
 namespace dockbench {
 

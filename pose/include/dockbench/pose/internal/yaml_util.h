@@ -1,4 +1,5 @@
-// Private helpers for reading YAML fields with errors that name the field.
+// Helpers for reading YAML fields with errors that name the field. Shared by
+// the loaders of every dockbench library; not part of the stable API.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

@@ -1,0 +1,84 @@
+// `dockbench groundtest`: the paper's noise study on a study file.
+#include <chrono>
+#include <filesystem>
+#include <ostream>
+
+#include "commands.h"
+#include "dockbench/groundtest/report.h"
+#include "dockbench/groundtest/runner.h"
+#include "dockbench/groundtest/study.h"
+
+namespace dockbench {
+namespace {
+
+struct GroundtestArgs {
+  std::string study_path, output_dir;
+  int threads = 0;
+  int trials = 0;
+  std::optional<std::uint64_t> seed;
+  bool no_plots = false, quiet = false;
+};
+
+void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
+  std::string error;
+  auto study = ReadStudyFile(a.study_path, &error);
+  if (!study) throw InputError(error);
+  if (a.trials < 0) throw InputError("--trials: must be positive");
+  if (a.trials > 0) study->settings.trials = a.trials;
+  if (a.seed) study->settings.seed = *a.seed;
+  if (a.threads < 0) throw InputError("--threads: must be >= 0");
+  std::string out_dir = a.output_dir;
+  if (out_dir.empty())
+    out_dir = "groundtest-" + std::filesystem::path(a.study_path).stem().string();
+
+  *context->err << "groundtest: " << study->cases.size() << " cases x "
+                << study->settings.noise_levels_px.size() << " noise levels x "
+                << study->settings.trials << " trials, solver " << study->settings.solver
+                << ", seed " << study->settings.seed << "\n";
+  GroundRunOptions options;
+  options.threads = a.threads;
+  if (!a.quiet)
+    options.progress = [context](int done, int total) {
+      *context->err << "\rgroundtest: " << done << "/" << total << " (case, level) tasks"
+                    << (done == total ? "\n" : "") << std::flush;
+    };
+  const auto t0 = std::chrono::steady_clock::now();
+  const GroundStudyResult result = RunGroundStudy(*study, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<std::string> notes;
+  ReportOptions report;
+  report.plots = !a.no_plots;
+  if (!WriteGroundStudyReport(*study, result, out_dir, report, &notes, &error)) {
+    *context->err << "dockbench: " << error << "\n";
+    context->exit_code = 1;
+    return;
+  }
+  for (const auto& n : notes) *context->err << "groundtest: note: " << n << "\n";
+  *context->out << "groundtest: report in " << out_dir << "/ (report.md, summary.json, summary.csv, "
+                << "trials.csv, table.tex" << (report.plots && notes.empty() ? ", plots/" : "")
+                << "); solved in " << seconds << " s\n";
+  for (const auto& L : result.levels)
+    *context->out << "  sigma " << L.sigma_px << " px: paper metric " << L.paper.orientation_deg
+                  << " deg, " << L.paper.position_mm << " mm; per trial median rotation error "
+                  << L.rotation_error_deg.median << " deg, position " << L.position_error_mm.median
+                  << " mm; failures " << L.failures << ", ambiguous " << L.ambiguous << "\n";
+}
+
+}  // namespace
+
+void AddGroundtestCommand(CLI::App& app, CommandContext* context) {
+  auto args = std::make_shared<GroundtestArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "groundtest", "The ground-experiment noise study: pixel noise x trials against ground truth");
+  cmd->add_option("study", args->study_path, "Study file (YAML, docs/groundtest.md)")->required();
+  cmd->add_option("-o,--output", args->output_dir,
+                  "Report folder (default: groundtest-<study name>)");
+  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
+  cmd->add_option("--trials", args->trials, "Override the study's trials per level");
+  cmd->add_option("--seed", args->seed, "Override the study's seed");
+  cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
+  cmd->add_flag("--quiet", args->quiet, "No progress display");
+  cmd->callback([args, context]() { RunGroundtest(*args, context); });
+}
+
+}  // namespace dockbench

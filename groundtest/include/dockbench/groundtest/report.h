@@ -1,0 +1,30 @@
+// Writes a ground study's report folder:
+//   report.md    paper-style table, the paper's metric, per-trial statistics,
+//                predicted vs observed spread, boresight
+//   summary.json every summary number;  summary.csv one row per (level, case)
+//   trials.csv   every trial;           table.tex the paper-style table
+//   plots/       error against sigma per case and error histograms, PNG and
+//                SVG, when gnuplot is on the PATH
+// The folder is assembled next to out_dir and renamed into place at the end,
+// so a failed run leaves no partial report. Output is byte-identical for the
+// same study and seed, whatever the thread count.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dockbench/groundtest/runner.h"
+#include "dockbench/groundtest/study.h"
+
+namespace dockbench {
+
+struct ReportOptions {
+  bool plots = true;
+  std::string gnuplot = "gnuplot";
+};
+
+bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
+                            const std::string& out_dir, const ReportOptions& options,
+                            std::vector<std::string>* notes, std::string* error);
+
+}  // namespace dockbench

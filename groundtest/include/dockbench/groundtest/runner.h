@@ -1,0 +1,71 @@
+// Runs a ground study: for every noise level, case and trial, Gaussian noise
+// on the labeled pixels, a pose, and its errors against the ground truth.
+// Parallel over (level, case); every trial draws from its own generator
+// seeded by (seed, level, case, trial), so results are identical for any
+// thread count.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dockbench/groundtest/metrics.h"
+#include "dockbench/groundtest/study.h"
+
+namespace dockbench {
+
+struct TrialOutcome {
+  bool ok = false;
+  std::string status;            // pose status name
+  Vector6d estimate = Vector6d::Zero();  // yaw, pitch, roll (deg), x, y, z (mm)
+  Vector6d error = Vector6d::Zero();     // estimate - truth, angles wrapped
+  double rotation_error_deg = 0.0;       // geodesic
+  double position_error_mm = 0.0;        // norm
+  bool ambiguous = false;
+  bool has_predicted_sigma = false;
+  Vector6d predicted_sigma = Vector6d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_cam_station estimate
+};
+
+struct CaseLevelResult {
+  std::string case_id;
+  double sigma_px = 0.0;
+  Vector6d truth = Vector6d::Zero();
+  int trials = 0, failures = 0, ambiguous = 0;
+  Vector6d mean_estimate = Vector6d::Zero();   // over successful trials
+  Vector6d paper_abs_error = Vector6d::Zero(); // |mean - truth|
+  std::vector<Distribution> abs_axis_error;    // 6 axes
+  Distribution rotation_error_deg, position_error_mm, relative_position_error_percent;
+  Vector6d observed_std = Vector6d::Zero();
+  bool has_predicted_sigma = false;
+  Vector6d predicted_sigma_mean = Vector6d::Zero();
+  Eigen::Matrix3d mean_rotation = Eigen::Matrix3d::Identity();  // chordal mean of trials
+};
+
+struct LevelResult {
+  double sigma_px = 0.0;
+  std::vector<CaseLevelResult> cases;
+  PaperMetric paper;
+  Distribution rotation_error_deg, position_error_mm;  // pooled over cases
+  int failures = 0, ambiguous = 0, trials = 0;
+  Boresight boresight;
+  PaperMetric paper_without_boresight;  // orientation after removing the boresight
+};
+
+struct GroundStudyResult {
+  std::vector<LevelResult> levels;
+  std::vector<std::vector<std::vector<TrialOutcome>>> trials;  // [level][case][trial]
+};
+
+struct GroundRunOptions {
+  int threads = 0;  // 0: all cores
+  // Called as (level, case) tasks finish, from worker threads, serialised.
+  std::function<void(int done, int total)> progress;
+};
+
+GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& options = {});
+
+// The per-trial seed: SplitMix64 of the study seed mixed with the indices.
+std::uint64_t TrialSeed(std::uint64_t seed, int level, int case_index, int trial);
+
+}  // namespace dockbench

@@ -1,0 +1,71 @@
+// A ground-experiment study file: the paper's noise study on one's own
+// station (docs/groundtest.md has the full format).
+//
+//   camera: cameras/cam.yaml          # relative to this file
+//   layout: layouts/station.yaml
+//   noise_levels_px: [0, 3, 5]
+//   trials: 1000
+//   seed: 2018
+//   solver: rpnp+refine               # rpnp, rpnp+refine, opencv-ippe, ...
+//   cases:
+//     - id: a
+//       image: images/a.png           # optional, for the record
+//       pixels: {0: [u, v], 1: [u, v], ...}
+//       ground_truth:                  # either direct values ...
+//         yaw_pitch_roll_deg: [0.0, 4.5, -0.8]
+//         position_mm: [99.2, -73.6, 3686.5]
+//       # ... or instrument readings (instruments.h):
+//       # ground_truth:
+//       #   compass: {convention: ned-zyx, mounting: optical,
+//       #             camera: {heading_deg: .., pitch_deg: .., roll_deg: ..},
+//       #             station: {heading_deg: .., pitch_deg: .., roll_deg: ..}}
+//       #   geodetic: {camera: {latitude_deg: .., longitude_deg: .., height_m: ..},
+//       #              station: {...}}
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench {
+
+struct GroundCase {
+  std::string id;
+  std::string image;                 // optional
+  std::vector<int> landmark_ids;     // in layout order
+  std::vector<Eigen::Vector2d> pixels_px;
+  Rigid3d truth_cam_from_station;
+  std::string orientation_source;    // "yaw_pitch_roll" or "compass"
+  std::string position_source;       // "position_mm" or "geodetic"
+};
+
+struct StudySettings {
+  std::vector<double> noise_levels_px = {0.0, 3.0, 5.0};
+  int trials = 1000;
+  std::uint64_t seed = 1;
+  // "rpnp", "rpnp+refine", or "opencv-<iterative|epnp|sqpnp|ippe>", with
+  // opencv_refine_lm for solvePnPRefineLM after an OpenCV solver.
+  std::string solver = "rpnp+refine";
+  bool opencv_refine_lm = false;
+  // A trial is ambiguous when the second-best candidate's cost is within this
+  // factor of the best's.
+  double ambiguity_cost_ratio = 2.0;
+};
+
+struct Study {
+  std::string path;
+  std::string camera_path, layout_path;  // as resolved
+  CameraModel camera;
+  Layout layout;
+  StudySettings settings;
+  std::vector<GroundCase> cases;
+};
+
+std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
+
+}  // namespace dockbench

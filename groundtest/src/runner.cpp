@@ -1,0 +1,224 @@
+#include "dockbench/groundtest/runner.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <mutex>
+#include <random>
+
+#include "dockbench/pose/estimate.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/pose/synthetic.h"
+
+namespace dockbench {
+namespace {
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+Vector6d PoseVector(const Rigid3d& pose) {
+  const YawPitchRollDeg ypr = YawPitchRollFromRotation(pose.rotation);
+  Vector6d v;
+  v << ypr.yaw_deg, ypr.pitch_deg, ypr.roll_deg, pose.translation;
+  return v;
+}
+
+TrialOutcome RunTrial(const Study& study, const GroundCase& c, const std::vector<Eigen::Vector3d>& P,
+                      double sigma_px, std::mt19937_64* rng) {
+  const StudySettings& s = study.settings;
+  const auto pixels = AddPixelNoise(c.pixels_px, sigma_px, rng);
+  TrialOutcome t;
+  std::optional<Rigid3d> pose;
+  if (s.solver.rfind("opencv-", 0) == 0) {
+    const OpenCvPnpResult r = SolveOpenCvPnp(study.camera, P, pixels,
+                                             *ParseOpenCvPnpMethod(s.solver.substr(7)),
+                                             s.opencv_refine_lm);
+    t.status = PoseStatusName(r.status);
+    if (r.ok()) {
+      pose = r.solutions[0];
+      if (r.rms_px.size() > 1 && r.rms_px[0] > 0.0)
+        t.ambiguous = (r.rms_px[1] * r.rms_px[1]) / (r.rms_px[0] * r.rms_px[0]) < s.ambiguity_cost_ratio;
+    }
+  } else {
+    PoseEstimatorOptions options;
+    options.refine = s.solver == "rpnp+refine";
+    // At sigma 0 the covariance is scaled by the residuals' own estimate.
+    options.pixel_sigma_px = sigma_px;
+    const PoseEstimate e = EstimatePose(study.camera, P, pixels, options);
+    t.status = PoseStatusName(e.status);
+    if (e.ok()) {
+      pose = e.best().cam_from_station;
+      t.ambiguous = e.candidates.size() > 1 && e.second_to_best_cost_ratio < s.ambiguity_cost_ratio;
+      if (e.covariance.valid && sigma_px > 0.0) {
+        t.has_predicted_sigma = true;
+        t.predicted_sigma << e.covariance.yaw_sigma_deg, e.covariance.pitch_sigma_deg,
+            e.covariance.roll_sigma_deg, e.covariance.position_sigma_mm;
+      }
+    }
+  }
+  if (!pose || !pose->AllFinite()) return t;
+  t.ok = true;
+  t.rotation = pose->rotation;
+  t.estimate = PoseVector(*pose);
+  const Vector6d truth = PoseVector(c.truth_cam_from_station);
+  for (int a = 0; a < 3; ++a) t.error[a] = AngleDifferenceDeg(t.estimate[a], truth[a]);
+  for (int a = 3; a < 6; ++a) t.error[a] = t.estimate[a] - truth[a];
+  t.rotation_error_deg =
+      RotationDistanceRad(pose->rotation, c.truth_cam_from_station.rotation) * 180.0 / M_PI;
+  t.position_error_mm = (pose->translation - c.truth_cam_from_station.translation).norm();
+  return t;
+}
+
+CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
+                          const std::vector<TrialOutcome>& trials) {
+  CaseLevelResult r;
+  r.case_id = c.id;
+  r.sigma_px = sigma_px;
+  r.truth = PoseVector(c.truth_cam_from_station);
+  r.trials = static_cast<int>(trials.size());
+  std::vector<std::vector<double>> abs_axis(6);
+  std::vector<double> rot, pos, rel;
+  Vector6d sum_sq = Vector6d::Zero(), pred = Vector6d::Zero();
+  Vector6d err_sum = Vector6d::Zero();
+  Eigen::Matrix3d rot_sum = Eigen::Matrix3d::Zero();
+  int ok = 0, with_pred = 0;
+  for (const auto& t : trials) {
+    if (!t.ok) {
+      ++r.failures;
+      continue;
+    }
+    ++ok;
+    r.ambiguous += t.ambiguous;
+    // Angles are averaged through their errors so a wrap at +-180 cannot bias the mean.
+    err_sum += t.error;
+    sum_sq += t.error.cwiseProduct(t.error);
+    for (int a = 0; a < 6; ++a) abs_axis[a].push_back(std::abs(t.error[a]));
+    rot.push_back(t.rotation_error_deg);
+    pos.push_back(t.position_error_mm);
+    rel.push_back(100.0 * t.position_error_mm / c.truth_cam_from_station.translation.norm());
+    rot_sum += t.rotation;
+    if (t.has_predicted_sigma) {
+      pred += t.predicted_sigma;
+      ++with_pred;
+    }
+  }
+  for (int a = 0; a < 6; ++a) r.abs_axis_error.push_back(dockbench::Summarize(abs_axis[a]));
+  r.rotation_error_deg = dockbench::Summarize(rot);
+  r.position_error_mm = dockbench::Summarize(pos);
+  r.relative_position_error_percent = dockbench::Summarize(rel);
+  if (ok > 0) {
+    const Vector6d mean_err = err_sum / ok;
+    r.mean_estimate = r.truth + mean_err;
+    for (int a = 0; a < 3; ++a) r.mean_estimate[a] = AngleDifferenceDeg(r.mean_estimate[a], 0.0);
+    r.paper_abs_error = mean_err.cwiseAbs();
+    r.observed_std =
+        (sum_sq / ok - mean_err.cwiseProduct(mean_err)).cwiseMax(0.0).cwiseSqrt() *
+        (ok > 1 ? std::sqrt(ok / (ok - 1.0)) : 1.0);
+    r.mean_rotation = NearestRotation(rot_sum);
+  } else {
+    r.mean_estimate.setConstant(std::nan(""));
+    r.paper_abs_error.setConstant(std::nan(""));
+    r.observed_std.setConstant(std::nan(""));
+  }
+  if (with_pred > 0) {
+    r.has_predicted_sigma = true;
+    r.predicted_sigma_mean = pred / with_pred;
+  }
+  return r;
+}
+
+}  // namespace
+
+std::uint64_t TrialSeed(std::uint64_t seed, int level, int case_index, int trial) {
+  std::uint64_t h = SplitMix64(seed);
+  h = SplitMix64(h ^ static_cast<std::uint64_t>(level));
+  h = SplitMix64(h ^ static_cast<std::uint64_t>(case_index));
+  return SplitMix64(h ^ static_cast<std::uint64_t>(trial));
+}
+
+GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& options) {
+  const auto& s = study.settings;
+  const int num_levels = static_cast<int>(s.noise_levels_px.size());
+  const int num_cases = static_cast<int>(study.cases.size());
+  GroundStudyResult result;
+  result.trials.assign(num_levels, std::vector<std::vector<TrialOutcome>>(num_cases));
+  std::vector<std::vector<Eigen::Vector3d>> points(num_cases);
+  for (int c = 0; c < num_cases; ++c)
+    for (int id : study.cases[c].landmark_ids)
+      points[c].push_back(study.layout.landmarks[study.layout.IndexOf(id)].position_in_station_mm);
+
+  std::mutex progress_mutex;
+  int done = 0;
+  const int total = num_levels * num_cases;
+  auto work = [&](const tbb::blocked_range<int>& range) {
+    for (int task = range.begin(); task != range.end(); ++task) {
+      const int level = task / num_cases, c = task % num_cases;
+      auto& out = result.trials[level][c];
+      out.resize(s.trials);
+      for (int k = 0; k < s.trials; ++k) {
+        std::mt19937_64 rng(TrialSeed(s.seed, level, c, k));
+        out[k] = RunTrial(study, study.cases[c], points[c], s.noise_levels_px[level], &rng);
+      }
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(++done, total);
+      }
+    }
+  };
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<int>(0, total, 1), work); });
+
+  // Aggregation runs in a fixed order, so the numbers do not depend on threads.
+  for (int level = 0; level < num_levels; ++level) {
+    LevelResult L;
+    L.sigma_px = s.noise_levels_px[level];
+    std::vector<double> rot, pos;
+    std::vector<Vector6d> truths, means;
+    std::vector<Eigen::Matrix3d> R_truth, R_mean;
+    for (int c = 0; c < num_cases; ++c) {
+      const auto& trials = result.trials[level][c];
+      CaseLevelResult r = Summarize(study.cases[c], L.sigma_px, trials);
+      for (const auto& t : trials)
+        if (t.ok) {
+          rot.push_back(t.rotation_error_deg);
+          pos.push_back(t.position_error_mm);
+        }
+      L.failures += r.failures;
+      L.ambiguous += r.ambiguous;
+      L.trials += r.trials;
+      if (r.failures < r.trials) {
+        truths.push_back(r.truth);
+        means.push_back(r.mean_estimate);
+        R_truth.push_back(study.cases[c].truth_cam_from_station.rotation);
+        R_mean.push_back(r.mean_rotation);
+      }
+      L.cases.push_back(std::move(r));
+    }
+    L.paper = ComputePaperMetric(truths, means);
+    L.rotation_error_deg = dockbench::Summarize(rot);
+    L.position_error_mm = dockbench::Summarize(pos);
+    L.boresight = EstimateBoresight(R_truth, R_mean);
+    if (L.boresight.valid) {
+      std::vector<Vector6d> corrected = means;
+      for (std::size_t i = 0; i < corrected.size(); ++i) {
+        const YawPitchRollDeg ypr =
+            YawPitchRollFromRotation(L.boresight.rotation.transpose() * R_mean[i]);
+        corrected[i][0] = ypr.yaw_deg;
+        corrected[i][1] = ypr.pitch_deg;
+        corrected[i][2] = ypr.roll_deg;
+      }
+      L.paper_without_boresight = ComputePaperMetric(truths, corrected);
+    }
+    result.levels.push_back(std::move(L));
+  }
+  return result;
+}
+
+}  // namespace dockbench

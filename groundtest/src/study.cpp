@@ -1,0 +1,219 @@
+#include "dockbench/groundtest/study.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "dockbench/groundtest/instruments.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/file_util.h"
+#include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/pose/internal/yaml_util.h"
+
+namespace dockbench {
+namespace {
+
+using yaml_util::AsFinite;
+using yaml_util::AsFiniteList;
+using yaml_util::AsInt;
+using yaml_util::AsString;
+using yaml_util::FieldError;
+using yaml_util::Required;
+
+bool Has(const YAML::Node& n, const char* key) { return n[key].IsDefined() && !n[key].IsNull(); }
+
+Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
+  const auto v = AsFiniteList(n, field);
+  if (v.size() != 3) throw FieldError{field, "expected three numbers"};
+  return {v[0], v[1], v[2]};
+}
+
+CompassReading ReadCompass(const YAML::Node& n, const std::string& field) {
+  CompassReading r;
+  r.heading_deg = AsFinite(Required(n, "heading_deg", field), field + ".heading_deg");
+  r.pitch_deg = AsFinite(Required(n, "pitch_deg", field), field + ".pitch_deg");
+  r.roll_deg = AsFinite(Required(n, "roll_deg", field), field + ".roll_deg");
+  return r;
+}
+
+GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
+  GeodeticPosition g;
+  g.latitude_deg = AsFinite(Required(n, "latitude_deg", field), field + ".latitude_deg");
+  g.longitude_deg = AsFinite(Required(n, "longitude_deg", field), field + ".longitude_deg");
+  g.height_m = AsFinite(Required(n, "height_m", field), field + ".height_m");
+  if (std::abs(g.latitude_deg) > 90.0) throw FieldError{field + ".latitude_deg", "must be in [-90, 90]"};
+  return g;
+}
+
+void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase* c) {
+  std::optional<CompassReading> camera_compass;
+  if (Has(gt, "yaw_pitch_roll_deg")) {
+    const Eigen::Vector3d ypr = Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
+    c->truth_cam_from_station.rotation = RotationFromYawPitchRoll({ypr[0], ypr[1], ypr[2]});
+    c->orientation_source = "yaw_pitch_roll";
+  } else if (Has(gt, "compass")) {
+    const YAML::Node compass = gt["compass"];
+    const std::string f = field + ".compass";
+    const std::string convention =
+        Has(compass, "convention") ? AsString(compass["convention"], f + ".convention") : "ned-zyx";
+    if (!IsSupportedCompassConvention(convention))
+      throw FieldError{f + ".convention", "unknown convention '" + convention + "' (supported: ned-zyx)"};
+    const std::string mounting =
+        Has(compass, "mounting") ? AsString(compass["mounting"], f + ".mounting") : "optical";
+    if (!IsSupportedMounting(mounting))
+      throw FieldError{f + ".mounting", "unknown mounting '" + mounting + "' (supported: optical)"};
+    camera_compass = ReadCompass(Required(compass, "camera", f), f + ".camera");
+    const CompassReading station = ReadCompass(Required(compass, "station", f), f + ".station");
+    c->truth_cam_from_station.rotation = CamFromStationRotation(*camera_compass, station);
+    c->orientation_source = "compass";
+  } else {
+    throw FieldError{field, "needs yaw_pitch_roll_deg or compass"};
+  }
+  if (Has(gt, "position_mm")) {
+    c->truth_cam_from_station.translation = Vec3(gt["position_mm"], field + ".position_mm");
+    c->position_source = "position_mm";
+  } else if (Has(gt, "geodetic")) {
+    const std::string f = field + ".geodetic";
+    if (!camera_compass)
+      throw FieldError{f, "geodetic positions need the camera compass (ground_truth.compass)"};
+    const GeodeticPosition cam = ReadGeodetic(Required(gt["geodetic"], "camera", f), f + ".camera");
+    const GeodeticPosition st = ReadGeodetic(Required(gt["geodetic"], "station", f), f + ".station");
+    c->truth_cam_from_station.translation = StationInCameraMm(cam, st, *camera_compass);
+    c->position_source = "geodetic";
+  } else {
+    throw FieldError{field, "needs position_mm or geodetic"};
+  }
+  if (!(c->truth_cam_from_station.translation.z() > 0.0))
+    throw FieldError{field, "the station is not in front of the camera (z <= 0)"};
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || base_dir.empty()) return path;
+  return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+}  // namespace
+
+std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {
+  const auto text = ReadTextFile(path, error);
+  if (!text) return std::nullopt;
+  Study study;
+  study.path = path;
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  try {
+    const YAML::Node root = yaml_util::LoadYaml(*text);
+    if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
+    study.camera_path = Resolve(base_dir, AsString(Required(root, "camera", ""), "camera"));
+    study.layout_path = Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
+    std::string sub_error;
+    const auto camera = ReadCameraFile(study.camera_path, &sub_error);
+    if (!camera) throw FieldError{"camera", sub_error};
+    const auto layout = ReadLayoutFile(study.layout_path, &sub_error);
+    if (!layout) throw FieldError{"layout", sub_error};
+    study.camera = *camera;
+    study.layout = *layout;
+
+    StudySettings& s = study.settings;
+    if (Has(root, "noise_levels_px")) {
+      s.noise_levels_px = AsFiniteList(root["noise_levels_px"], "noise_levels_px");
+      if (s.noise_levels_px.empty()) throw FieldError{"noise_levels_px", "empty"};
+      for (double v : s.noise_levels_px)
+        if (v < 0.0) throw FieldError{"noise_levels_px", "sigma must be >= 0"};
+    }
+    if (Has(root, "trials")) {
+      s.trials = AsInt(root["trials"], "trials");
+      if (s.trials < 1 || s.trials > 10000000) throw FieldError{"trials", "must be in [1, 1e7]"};
+    }
+    if (Has(root, "seed")) {
+      try {
+        s.seed = root["seed"].as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        throw FieldError{"seed", "expected a non-negative integer"};
+      }
+    }
+    if (Has(root, "solver")) s.solver = AsString(root["solver"], "solver");
+    if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
+        !(s.solver.rfind("opencv-", 0) == 0 && ParseOpenCvPnpMethod(s.solver.substr(7))))
+      throw FieldError{"solver", "unknown solver '" + s.solver +
+                                     "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
+                                     "opencv-sqpnp, opencv-ippe)"};
+    if (Has(root, "opencv_refine_lm")) {
+      try {
+        s.opencv_refine_lm = root["opencv_refine_lm"].as<bool>();
+      } catch (const YAML::Exception&) {
+        throw FieldError{"opencv_refine_lm", "expected true or false"};
+      }
+    }
+    if (Has(root, "ambiguity_cost_ratio")) {
+      s.ambiguity_cost_ratio = AsFinite(root["ambiguity_cost_ratio"], "ambiguity_cost_ratio");
+      if (!(s.ambiguity_cost_ratio >= 1.0))
+        throw FieldError{"ambiguity_cost_ratio", "must be >= 1"};
+    }
+
+    const YAML::Node cases = Required(root, "cases", "");
+    if (!cases.IsSequence()) throw FieldError{"cases", "expected a list"};
+    if (cases.size() == 0) throw FieldError{"cases", "the study has no cases"};
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const YAML::Node item = cases[i];
+      std::string field = "cases[" + std::to_string(i) + "]";
+      if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
+      GroundCase c;
+      c.id = AsString(Required(item, "id", field), field + ".id");
+      field = "case '" + c.id + "'";
+      if (!ids.insert(c.id).second) throw FieldError{field, "duplicate case id"};
+      if (Has(item, "image")) c.image = AsString(item["image"], field + ".image");
+      const YAML::Node pixels = Required(item, "pixels", field);
+      if (!pixels.IsMap()) throw FieldError{field + ".pixels", "expected {id: [u, v], ...}"};
+      std::map<int, Eigen::Vector2d> by_id;
+      for (const auto& kv : pixels) {
+        const std::string key = kv.first.Scalar();
+        int id;
+        try {
+          id = kv.first.as<int>();
+        } catch (const YAML::Exception&) {
+          throw FieldError{field + ".pixels", "key '" + key + "' is not a landmark id"};
+        }
+        const std::string f = field + ".pixels." + key;
+        if (study.layout.IndexOf(id) < 0)
+          throw FieldError{f, "landmark id " + key + " is not in the layout " + study.layout_path};
+        const auto uv = AsFiniteList(kv.second, f);
+        if (uv.size() != 2) throw FieldError{f, "expected [u, v]"};
+        const Eigen::Vector2d px(uv[0], uv[1]);
+        if (!study.camera.InImage(px))
+          throw FieldError{f, "pixel (" + std::to_string(uv[0]) + ", " + std::to_string(uv[1]) +
+                                  ") is outside the " + std::to_string(study.camera.width_px) +
+                                  " x " + std::to_string(study.camera.height_px) + " image"};
+        by_id[id] = px;
+      }
+      std::string missing;
+      for (const auto& l : study.layout.landmarks) {
+        const auto it = by_id.find(l.id);
+        if (it == by_id.end()) {
+          missing += (missing.empty() ? "" : ", ") + std::to_string(l.id);
+          continue;
+        }
+        c.landmark_ids.push_back(l.id);
+        c.pixels_px.push_back(it->second);
+      }
+      if (!missing.empty())
+        throw FieldError{field + ".pixels", "missing landmarks " + missing +
+                                                " (every light of the layout must be labeled)"};
+      ReadGroundTruth(Required(item, "ground_truth", field), field + ".ground_truth", &c);
+      study.cases.push_back(std::move(c));
+    }
+  } catch (const FieldError& e) {
+    if (error) *error = yaml_util::Format(path, e);
+    return std::nullopt;
+  } catch (const YAML::Exception& e) {
+    if (error) *error = path + ": " + e.what();
+    return std::nullopt;
+  }
+  return study;
+}
+
+}  // namespace dockbench
