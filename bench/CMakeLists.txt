@@ -1,2 +1,6 @@
 add_executable(pose_bench pose_bench.cpp)
 target_link_libraries(pose_bench PRIVATE dockbench::pose benchmark::benchmark dockbench_warnings)
+
+add_executable(groundtest_bench groundtest_bench.cpp)
+target_link_libraries(groundtest_bench PRIVATE dockbench::groundtest benchmark::benchmark dockbench_warnings)
+target_compile_definitions(groundtest_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")

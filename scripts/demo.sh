@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # The main job on the bundled fixtures: installs what is needed, builds, and
-# estimates the station pose for the fixture frames. Output: out/.
+# re-runs the paper's ground study (8 cases x sigma 0, 3, 5 px x 1000 trials)
+# on fixtures/groundtest/paper_cases.yaml; then estimates the poses of the
+# fixture frames. Output: out/groundtest-paper_cases/ and out/poses.csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 mkdir -p out
+./build/apps/dockbench groundtest fixtures/groundtest/paper_cases.yaml \
+  -o out/groundtest-paper_cases
+echo "demo: report in out/groundtest-paper_cases/report.md"
 ./build/apps/dockbench pose \
   --camera fixtures/cameras/synthetic_1280x960.yaml \
   --layout fixtures/layouts/paper_ring8.yaml \
   --pixels fixtures/pose/approach_pixels.csv \
   --pixel-sigma 0.5 --format csv -o out/poses.csv
 echo "demo: wrote out/poses.csv"
-cat out/poses.csv

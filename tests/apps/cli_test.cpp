@@ -119,7 +119,7 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -161,6 +161,31 @@ TEST_F(CliTest, BadInputIsOneLineNamingTheCause) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << "'" << r.err << "' lacks '" << c.expected << "'";
   }
   EXPECT_FALSE(fs::exists(out)) << "a failed run left an output file";
+}
+
+TEST_F(CliTest, GroundtestWritesItsReportFolder) {
+  const std::string out = (dir / "report").string();
+  const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out,
+                              "--trials", "20", "--quiet", "--no-plots", "--seed", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("paper metric"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("seed 5"), std::string::npos) << r.err;
+  for (const char* f : {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
+  EXPECT_EQ(summary["levels"].size(), 3u);
+  EXPECT_EQ(summary["seed"], 5);
+  EXPECT_EQ(summary["trials_per_level"], 20);
+}
+
+TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
+  const std::string study = Write("study.yaml", "camera: nowhere.yaml\nlayout: x.yaml\ncases: []\n");
+  const std::string out = (dir / "report").string();
+  const CliRun r = Dockbench({"groundtest", study, "-o", out});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("study.yaml: camera:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nowhere.yaml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(CliTest, SimulateIsDeterministicForASeed) {

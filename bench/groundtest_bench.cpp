@@ -1,0 +1,47 @@
+// Wall time of the bundled ground study (8 cases x 3 levels x 1000 trials)
+// with dockbench's solver and, in the same run, OpenCV's, on 1 and 2 threads.
+//
+//   ./build/bench/groundtest_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include "dockbench/groundtest/runner.h"
+#include "dockbench/groundtest/study.h"
+
+namespace {
+
+void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
+  std::string error;
+  auto study = dockbench::ReadStudyFile(std::string(DOCKBENCH_FIXTURES_DIR) +
+                                            "/groundtest/paper_cases.yaml",
+                                        &error);
+  if (!study) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  study->settings.solver = solver;
+  study->settings.opencv_refine_lm = refine_lm;
+  dockbench::GroundRunOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  double sink = 0.0;
+  for (auto _ : state) {
+    const auto result = dockbench::RunGroundStudy(*study, options);
+    sink += result.levels[0].paper.orientation_deg;
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["trials"] = 8 * 3 * study->settings.trials;
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(Study, dockbench_rpnp_refine, std::string("rpnp+refine"), false)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(Study, dockbench_rpnp, std::string("rpnp"), false)
+    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(Study, opencv_ippe_refine_lm, std::string("opencv-ippe"), true)
+    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(Study, opencv_sqpnp, std::string("opencv-sqpnp"), false)
+    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(Study, opencv_iterative, std::string("opencv-iterative"), false)
+    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
