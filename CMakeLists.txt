@@ -34,6 +34,7 @@ endif()
 
 add_subdirectory(pose)
 add_subdirectory(groundtest)
+add_subdirectory(layout)
 add_subdirectory(apps)
 
 if(DOCKBENCH_BUILD_TESTS)

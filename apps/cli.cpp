@@ -25,6 +25,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   AddPoseCommand(app, &context);
   AddSimulateCommand(app, &context);
   AddGroundtestCommand(app, &context);
+  AddLayoutCommand(app, &context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

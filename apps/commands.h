@@ -23,6 +23,7 @@ struct InputError : std::runtime_error {
 void AddPoseCommand(CLI::App& app, CommandContext* context);
 void AddSimulateCommand(CLI::App& app, CommandContext* context);
 void AddGroundtestCommand(CLI::App& app, CommandContext* context);
+void AddLayoutCommand(CLI::App& app, CommandContext* context);
 
 // Writes `contents` to `path` atomically, or to *context->out for "-" / "".
 void WriteOutput(const std::string& path, const std::string& contents, CommandContext* context);

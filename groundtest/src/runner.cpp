@@ -16,13 +16,6 @@
 namespace dockbench {
 namespace {
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 Vector6d PoseVector(const Rigid3d& pose) {
   const YawPitchRollDeg ypr = YawPitchRollFromRotation(pose.rotation);
   Vector6d v;
@@ -137,10 +130,8 @@ CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
 }  // namespace
 
 std::uint64_t TrialSeed(std::uint64_t seed, int level, int case_index, int trial) {
-  std::uint64_t h = SplitMix64(seed);
-  h = SplitMix64(h ^ static_cast<std::uint64_t>(level));
-  h = SplitMix64(h ^ static_cast<std::uint64_t>(case_index));
-  return SplitMix64(h ^ static_cast<std::uint64_t>(trial));
+  return DeriveSeed(seed, static_cast<std::uint64_t>(level), static_cast<std::uint64_t>(case_index),
+                    static_cast<std::uint64_t>(trial));
 }
 
 GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& options) {

@@ -104,6 +104,12 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
         l.colour = yaml_util::AsString(item["colour"], field + ".colour");
       if (item["group"].IsDefined() && !item["group"].IsNull())
         l.group = yaml_util::AsString(item["group"], field + ".group");
+      if (item["emission_half_angle_deg"].IsDefined() && !item["emission_half_angle_deg"].IsNull()) {
+        l.emission_half_angle_deg = yaml_util::AsFinite(item["emission_half_angle_deg"],
+                                                        field + ".emission_half_angle_deg");
+        if (!(l.emission_half_angle_deg > 0.0 && l.emission_half_angle_deg <= 180.0))
+          throw FieldError{field + ".emission_half_angle_deg", "must be in (0, 180]"};
+      }
       layout.landmarks.push_back(l);
     }
     std::string why;
@@ -136,6 +142,8 @@ std::string LayoutToYaml(const Layout& layout) {
        << p.z() << "]\n";
     if (!l.colour.empty()) ss << "    colour: " << l.colour << "\n";
     if (!l.group.empty()) ss << "    group: " << l.group << "\n";
+    if (l.emission_half_angle_deg > 0.0)
+      ss << "    emission_half_angle_deg: " << l.emission_half_angle_deg << "\n";
   }
   return ss.str();
 }

@@ -52,6 +52,22 @@ std::vector<Eigen::Vector2d> AddPixelNoise(const std::vector<Eigen::Vector2d>& p
   return out;
 }
 
+namespace {
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  std::uint64_t h = SplitMix64(seed);
+  h = SplitMix64(h ^ a);
+  h = SplitMix64(h ^ b);
+  return SplitMix64(h ^ c);
+}
+
 std::uint64_t SeedFromName(const char* name) {
   std::uint64_t h = 1469598103934665603ull;
   for (const char* c = name; *c; ++c) {

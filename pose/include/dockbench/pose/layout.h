@@ -11,6 +11,7 @@
 //       position_mm: [600, 0, 0]
 //       colour: blue        # optional attribute
 //       group: rim          # optional attribute
+//       emission_half_angle_deg: 60   # optional
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +26,9 @@ struct Landmark {
   Eigen::Vector3d position_in_station_mm = Eigen::Vector3d::Zero();
   std::string colour;  // empty when not given
   std::string group;   // empty when not given
+  // LED emission half-angle about the station's -z axis (towards an
+  // approaching vehicle), degrees; 0 when not given (a checker's default applies).
+  double emission_half_angle_deg = 0.0;
 };
 
 struct Layout {

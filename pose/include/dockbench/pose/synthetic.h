@@ -42,4 +42,10 @@ std::vector<Eigen::Vector2d> AddPixelNoise(const std::vector<Eigen::Vector2d>& p
 // A seed derived from a name (FNV-1a), so tests get their own stream without the clock.
 std::uint64_t SeedFromName(const char* name);
 
+// A seed for one unit of work (a trial of a cell, of a case at a level, ...):
+// SplitMix64 chained over the base seed and the indices. Work seeded this way
+// gives the same numbers whatever the thread count or the order it runs in.
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b = 0,
+                         std::uint64_t c = 0);
+
 }  // namespace dockbench

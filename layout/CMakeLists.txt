@@ -1,0 +1,13 @@
+add_library(dockbench_layout
+  src/check.cpp
+  src/detectability.cpp
+  src/envelope.cpp
+  src/report.cpp
+  src/symmetry.cpp
+)
+add_library(dockbench::layout ALIAS dockbench_layout)
+target_include_directories(dockbench_layout PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(dockbench_layout
+  PUBLIC dockbench::pose
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json dockbench_warnings)

@@ -1,0 +1,35 @@
+// Symmetries of a landmark layout: the proper rotations about the layout's
+// centroid that map the lights onto each other (keeping the side they shine
+// from), i.e. the relabelings geometry alone cannot tell apart. A symmetry
+// survives when the lights' attributes (colour, group) match under it too.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/layout.h"
+
+namespace dockbench {
+
+struct LayoutSymmetry {
+  std::vector<int> permutation;      // light i maps onto light permutation[i] (indices)
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double angle_deg = 0.0;
+  double max_residual_mm = 0.0;      // worst distance of a mapped light to its image
+  bool attributes_match = false;
+};
+
+struct SymmetryReport {
+  double tolerance_mm = 0.0;
+  std::vector<LayoutSymmetry> symmetries;  // non-identity ones, geometric
+  int surviving = 0;                       // of those, attributes matching too
+  // More than one labeling explains an image equally well.
+  bool correspondence_ambiguous = false;
+  std::string explanation;
+};
+
+// tolerance_mm: how far a mapped light may be from its image and still count.
+SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm);
+
+}  // namespace dockbench

@@ -1,0 +1,148 @@
+#include "dockbench/layout/envelope.h"
+
+#include <cmath>
+
+#include "dockbench/pose/file_util.h"
+#include "dockbench/pose/internal/yaml_util.h"
+
+namespace dockbench {
+namespace {
+
+using yaml_util::AsFinite;
+using yaml_util::AsFiniteList;
+using yaml_util::AsInt;
+using yaml_util::AsString;
+using yaml_util::FieldError;
+using yaml_util::Required;
+
+bool Has(const YAML::Node& n, const char* key) { return n[key].IsDefined() && !n[key].IsNull(); }
+
+// Either a list of values or {min, max, count} (count >= 1, evenly spaced).
+std::vector<double> Grid(const YAML::Node& n, const std::string& field) {
+  std::vector<double> out;
+  if (n.IsSequence()) {
+    out = AsFiniteList(n, field);
+  } else if (n.IsMap()) {
+    const double lo = AsFinite(Required(n, "min", field), field + ".min");
+    const double hi = AsFinite(Required(n, "max", field), field + ".max");
+    const int count = AsInt(Required(n, "count", field), field + ".count");
+    if (count < 1 || count > 1000) throw FieldError{field + ".count", "must be in [1, 1000]"};
+    if (hi < lo) throw FieldError{field, "max is below min"};
+    for (int i = 0; i < count; ++i) out.push_back(count == 1 ? lo : lo + (hi - lo) * i / (count - 1));
+  } else {
+    throw FieldError{field, "expected a list or {min, max, count}"};
+  }
+  if (out.empty()) throw FieldError{field, "the envelope is empty"};
+  return out;
+}
+
+double Positive(const YAML::Node& n, const std::string& field) {
+  const double v = AsFinite(n, field);
+  if (!(v > 0.0)) throw FieldError{field, "must be positive"};
+  return v;
+}
+
+}  // namespace
+
+std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::string& source,
+                                          std::string* error) {
+  try {
+    const YAML::Node root = yaml_util::LoadYaml(text);
+    if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
+    Envelope e;
+    e.distances_m = Grid(Required(root, "distances_m", ""), "distances_m");
+    for (double d : e.distances_m)
+      if (!(d > 0.0)) throw FieldError{"distances_m", "distances must be positive"};
+    e.bearings_deg = Has(root, "bearings_deg") ? Grid(root["bearings_deg"], "bearings_deg")
+                                               : std::vector<double>{0.0};
+    e.elevations_deg = Has(root, "elevations_deg") ? Grid(root["elevations_deg"], "elevations_deg")
+                                                   : std::vector<double>{0.0};
+    for (double b : e.bearings_deg)
+      if (std::abs(b) >= 90.0) throw FieldError{"bearings_deg", "must be within (-90, 90): the station is approached from its front"};
+    for (double el : e.elevations_deg)
+      if (std::abs(el) >= 90.0) throw FieldError{"elevations_deg", "must be within (-90, 90)"};
+    if (Has(root, "pointing_jitter_deg")) {
+      e.pointing_jitter_deg = AsFinite(root["pointing_jitter_deg"], "pointing_jitter_deg");
+      if (e.pointing_jitter_deg < 0.0) throw FieldError{"pointing_jitter_deg", "must be >= 0"};
+    }
+    if (Has(root, "pixel_sigma_px")) e.pixel_sigma_px = Positive(root["pixel_sigma_px"], "pixel_sigma_px");
+    if (Has(root, "trials_per_cell")) {
+      e.trials_per_cell = AsInt(root["trials_per_cell"], "trials_per_cell");
+      if (e.trials_per_cell < 1 || e.trials_per_cell > 1000000)
+        throw FieldError{"trials_per_cell", "must be in [1, 1e6]"};
+    }
+    if (Has(root, "seed")) {
+      try {
+        e.seed = root["seed"].as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        throw FieldError{"seed", "expected a non-negative integer"};
+      }
+    }
+    if (Has(root, "attitude_prior_sigma_deg"))
+      e.attitude_prior_sigma_deg = Positive(root["attitude_prior_sigma_deg"], "attitude_prior_sigma_deg");
+    if (Has(root, "water")) {
+      const YAML::Node w = root["water"];
+      if (!w.IsSequence() || w.size() == 0) throw FieldError{"water", "expected a non-empty list"};
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        const std::string f = "water[" + std::to_string(i) + "]";
+        WaterType t;
+        t.name = AsString(Required(w[i], "name", f), f + ".name");
+        t.attenuation_per_m = AsFinite(Required(w[i], "attenuation_per_m", f), f + ".attenuation_per_m");
+        if (t.attenuation_per_m < 0.0 || t.attenuation_per_m > 10.0)
+          throw FieldError{f + ".attenuation_per_m", "not physical (expected 0 to 10 per metre)"};
+        e.water.push_back(t);
+      }
+    } else {
+      e.water.push_back({"clear", 0.05});
+    }
+    if (Has(root, "light")) {
+      const YAML::Node l = root["light"];
+      if (Has(l, "relative_intensity")) e.light_relative_intensity = Positive(l["relative_intensity"], "light.relative_intensity");
+      if (Has(l, "diameter_mm")) e.light_diameter_mm = Positive(l["diameter_mm"], "light.diameter_mm");
+      if (Has(l, "emission_half_angle_deg")) {
+        e.emission_half_angle_deg = Positive(l["emission_half_angle_deg"], "light.emission_half_angle_deg");
+        if (e.emission_half_angle_deg > 180.0) throw FieldError{"light.emission_half_angle_deg", "must be <= 180"};
+      }
+    }
+    if (Has(root, "detection")) {
+      const YAML::Node d = root["detection"];
+      if (Has(d, "threshold")) e.detection_threshold = Positive(d["threshold"], "detection.threshold");
+      if (Has(d, "min_blob_px")) e.min_blob_px = Positive(d["min_blob_px"], "detection.min_blob_px");
+    }
+    if (Has(root, "requirements")) {
+      const YAML::Node r = root["requirements"];
+      if (!r.IsSequence()) throw FieldError{"requirements", "expected a list"};
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const std::string f = "requirements[" + std::to_string(i) + "]";
+        Requirement q;
+        q.range_m = Positive(Required(r[i], "range_m", f), f + ".range_m");
+        if (Has(r[i], "min_range_m")) {
+          q.min_range_m = AsFinite(r[i]["min_range_m"], f + ".min_range_m");
+          if (q.min_range_m < 0.0 || q.min_range_m > q.range_m)
+            throw FieldError{f + ".min_range_m", "must be in [0, range_m]"};
+        }
+        q.max_position_error_mm = Positive(Required(r[i], "max_position_error_mm", f), f + ".max_position_error_mm");
+        q.max_rotation_error_deg = Positive(Required(r[i], "max_rotation_error_deg", f), f + ".max_rotation_error_deg");
+        if (Has(r[i], "confidence")) {
+          q.confidence = AsFinite(r[i]["confidence"], f + ".confidence");
+          if (!(q.confidence > 0.0 && q.confidence < 1.0)) throw FieldError{f + ".confidence", "must be in (0, 1)"};
+        }
+        e.requirements.push_back(q);
+      }
+    }
+    return e;
+  } catch (const FieldError& e) {
+    if (error) *error = yaml_util::Format(source, e);
+  } catch (const YAML::Exception& e) {
+    if (error) *error = source + ": " + e.what();
+  }
+  return std::nullopt;
+}
+
+std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* error) {
+  const auto text = ReadTextFile(path, error);
+  if (!text) return std::nullopt;
+  return ParseEnvelopeYaml(*text, path, error);
+}
+
+}  // namespace dockbench

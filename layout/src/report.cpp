@@ -1,0 +1,329 @@
+#include "dockbench/layout/report.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string F(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// Per distance: means over bearings and elevations.
+struct DistanceRow {
+  double distance_m = 0;
+  // Means over the cells of the distance that solved at least one trial
+  // (NaN when none did, e.g. lights outside the image at close range).
+  double crlb_rot = 0, mc_rot = 0, crlb_pos = 0, mc_pos = 0, gross = 0, gross_prior = 0;
+  double min_separation = 1e300, blob = 0;
+  int cells = 0, solved_cells = 0, prior_cells = 0, usable = 0, linear = 0;
+};
+
+std::vector<DistanceRow> ByDistance(const LayoutCheckResult& r) {
+  std::map<double, DistanceRow> rows;
+  for (const auto& c : r.cells) {
+    DistanceRow& d = rows[c.distance_m];
+    d.distance_m = c.distance_m;
+    ++d.cells;
+    d.min_separation = std::min(d.min_separation, c.detectability.min_separation_px);
+    d.blob = std::max(d.blob, c.detectability.blob_diameter_px);
+    d.usable += c.detectability.all_usable();
+    d.linear += c.linearisation_holds;
+    if (c.solved == 0) continue;
+    ++d.solved_cells;
+    d.crlb_rot += c.crlb_rotation_deg;
+    d.mc_rot += c.rotation_rms_deg;
+    d.crlb_pos += c.crlb_position_mm;
+    d.mc_pos += c.position_rms_mm;
+    d.gross += c.gross_rate;
+    if (c.gross_rate_with_prior >= 0.0 && std::isfinite(c.gross_rate_with_prior)) {
+      d.gross_prior += c.gross_rate_with_prior;
+      ++d.prior_cells;
+    }
+  }
+  std::vector<DistanceRow> out;
+  for (auto& [k, d] : rows) {
+    for (double* v : {&d.crlb_rot, &d.mc_rot, &d.crlb_pos, &d.mc_pos, &d.gross})
+      *v = d.solved_cells ? *v / d.solved_cells : std::nan("");
+    d.gross_prior = d.prior_cells ? d.gross_prior / d.prior_cells : std::nan("");
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelope& e,
+                     const std::string& camera_path, const std::string& envelope_path, bool plots) {
+  std::ostringstream md;
+  md << "# Layout " << (layouts.size() > 1 ? "comparison" : "check") << "\n\n"
+     << "Camera `" << camera_path << "`, envelope `" << envelope_path << "`: " << e.distances_m.size()
+     << " distances x " << e.bearings_deg.size() << " bearings x " << e.elevations_deg.size()
+     << " elevations, " << e.trials_per_cell << " Monte-Carlo trials per cell, pixel sigma "
+     << F(e.pixel_sigma_px) << " px, pointing jitter " << F(e.pointing_jitter_deg) << " deg, seed "
+     << e.seed << ". Solver: RPnP + refinement (dockbench pose). Gross: rotation error > 10 deg.\n\n";
+  md << "## Summary\n\n| layout | lights | planar | verdict | symmetric relabelings | usable range (m) |"
+        " rot RMS at max range (deg) | bound (deg) | gross at max range | with prior |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& in : layouts) {
+    const auto& r = in.result;
+    const auto rows = ByDistance(r);
+    const DistanceRow& far = rows.back();
+    std::string ranges;
+    for (std::size_t w = 0; w < e.water.size(); ++w)
+      ranges += (w ? ", " : "") + e.water[w].name + " " + F(r.max_usable_range_m[w], 1);
+    md << "| " << r.layout_name << " (`" << in.layout_path << "`) | " << r.num_lights << " | "
+       << (r.planar ? "yes" : "no") << " | "
+       << (e.requirements.empty() ? "no requirements" : (r.pass ? "PASS" : "FAIL")) << " | "
+       << r.symmetry.surviving << (r.symmetry.correspondence_ambiguous ? " (ambiguous)" : "") << " | "
+       << ranges << " | " << F(far.mc_rot) << " | " << F(far.crlb_rot) << " | "
+       << F(100 * far.gross, 1) << "% | "
+       << (e.attitude_prior_sigma_deg ? F(100 * far.gross_prior, 1) + "%" : "-") << " |\n";
+  }
+  for (const auto& in : layouts) {
+    const auto& r = in.result;
+    md << "\n## " << r.layout_name << "\n\n**Symmetry** (tolerance " << F(r.symmetry.tolerance_mm, 1)
+       << " mm): " << r.symmetry.explanation << ".\n";
+    for (const auto& s : r.symmetry.symmetries) {
+      md << "- rotation by " << F(s.angle_deg, 1) << " deg: light";
+      for (std::size_t i = 0; i < s.permutation.size(); ++i)
+        md << (i ? ", " : " ") << i << "->" << s.permutation[i];
+      md << (s.attributes_match ? " (attributes match: ambiguous)" : " (broken by attributes)") << "\n";
+    }
+    md << "\n**Maximum usable range** (on-axis light at the detection threshold):";
+    for (std::size_t w = 0; w < e.water.size(); ++w)
+      md << " " << e.water[w].name << " (c = " << F(e.water[w].attenuation_per_m, 3)
+         << "/m) " << F(r.max_usable_range_m[w], 1) << " m;";
+    md << "\n\n| distance (m) | rot RMS (deg) | rot bound (deg) | pos RMS (mm) | pos bound (mm) | gross |"
+          " gross with prior | cells usable | linearisation holds | min separation (px) | blob (px) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& d : ByDistance(r))
+      md << "| " << F(d.distance_m, 1) << " | " << F(d.mc_rot, 3) << " | " << F(d.crlb_rot, 3) << " | "
+         << F(d.mc_pos, 1) << " | " << F(d.crlb_pos, 1) << " | " << F(100 * d.gross, 1) << "% | "
+         << (e.attitude_prior_sigma_deg ? F(100 * d.gross_prior, 1) + "%" : "-") << " | " << d.usable
+         << "/" << d.cells << " | " << d.linear << "/" << d.cells << " | " << F(d.min_separation, 1)
+         << " | " << F(d.blob, 1) << " |\n";
+    md << "\nMeans over the bearings and elevations of each distance. Where the linearisation does "
+          "not hold (gross trials, or the Monte-Carlo RMS more than 20 % from the bound) the bound "
+          "is optimistic and the Monte-Carlo figures are the ones to use.\n";
+    if (!e.requirements.empty()) {
+      md << "\n**Requirements**:\n";
+      for (std::size_t q = 0; q < e.requirements.size(); ++q) {
+        const auto& rq = e.requirements[q];
+        md << "- " << q + 1 << ": from " << F(rq.min_range_m, 1) << " to " << F(rq.range_m, 1) << " m, position <= "
+           << F(rq.max_position_error_mm, 1) << " mm and rotation <= " << F(rq.max_rotation_error_deg, 2)
+           << " deg with " << F(100 * rq.confidence, 0) << "% confidence\n";
+      }
+      if (r.failures.empty()) md << "\nAll cells meet them.\n";
+      else {
+        md << "\nFailing cells (" << r.failures.size() << "):\n";
+        for (std::size_t i = 0; i < r.failures.size() && i < 50; ++i) md << "- " << r.failures[i] << "\n";
+        if (r.failures.size() > 50) md << "- ... and " << r.failures.size() - 50 << " more (report.json)\n";
+      }
+    }
+  }
+  if (plots)
+    md << "\n## Plots\n\n![rotation error against distance](plots/rotation_vs_distance.png)\n\n"
+          "![minimum separation against distance](plots/separation_vs_distance.png)\n\n"
+          "Heat maps of the rotation RMS over bearing and distance: plots/heatmap_<layout>.png.\n";
+  return md.str();
+}
+
+nlohmann::json Json(const std::vector<LayoutReportInput>& layouts, const Envelope& e) {
+  nlohmann::json j;
+  j["seed"] = e.seed;
+  j["trials_per_cell"] = e.trials_per_cell;
+  j["pixel_sigma_px"] = e.pixel_sigma_px;
+  j["layouts"] = nlohmann::json::array();
+  for (const auto& in : layouts) {
+    const auto& r = in.result;
+    nlohmann::json lj;
+    lj["name"] = r.layout_name;
+    lj["path"] = in.layout_path;
+    lj["lights"] = r.num_lights;
+    lj["planar"] = r.planar;
+    lj["pass"] = r.pass;
+    lj["failures"] = r.failures;
+    lj["symmetry"] = {{"tolerance_mm", r.symmetry.tolerance_mm},
+                      {"geometric", r.symmetry.symmetries.size()},
+                      {"surviving", r.symmetry.surviving},
+                      {"correspondence_ambiguous", r.symmetry.correspondence_ambiguous},
+                      {"explanation", r.symmetry.explanation}};
+    nlohmann::json ranges = nlohmann::json::object();
+    for (std::size_t w = 0; w < e.water.size(); ++w) ranges[e.water[w].name] = Num(r.max_usable_range_m[w]);
+    lj["max_usable_range_m"] = ranges;
+    lj["cells"] = nlohmann::json::array();
+    for (const auto& c : r.cells) {
+      const auto& d = c.detectability;
+      lj["cells"].push_back({{"distance_m", c.distance_m}, {"bearing_deg", c.bearing_deg},
+                             {"elevation_deg", c.elevation_deg},
+                             {"crlb_rotation_deg", Num(c.crlb_rotation_deg)},
+                             {"crlb_position_mm", Num(c.crlb_position_mm)},
+                             {"trials", c.trials}, {"solved", c.solved},
+                             {"rotation_rms_deg", Num(c.rotation_rms_deg)},
+                             {"rotation_p95_deg", Num(c.rotation_p95_deg)},
+                             {"position_rms_mm", Num(c.position_rms_mm)},
+                             {"position_p95_mm", Num(c.position_p95_mm)},
+                             {"gross_rate", Num(c.gross_rate)},
+                             {"gross_rate_with_prior", c.gross_rate_with_prior < 0 ? nlohmann::json(nullptr) : Num(c.gross_rate_with_prior)},
+                             {"linearisation_holds", c.linearisation_holds},
+                             {"in_image", d.in_image}, {"facing", d.facing}, {"detected", d.detected},
+                             {"min_separation_px", Num(d.min_separation_px)},
+                             {"blob_diameter_px", Num(d.blob_diameter_px)},
+                             {"min_irradiance", Num(d.min_irradiance)}, {"separable", d.separable}});
+    }
+    j["layouts"].push_back(lj);
+  }
+  return j;
+}
+
+std::string Csv(const std::vector<LayoutReportInput>& layouts) {
+  std::ostringstream csv;
+  csv << "layout,distance_m,bearing_deg,elevation_deg,crlb_rotation_deg,crlb_position_mm,trials,solved,"
+         "rotation_rms_deg,rotation_p95_deg,position_rms_mm,position_p95_mm,gross_rate,gross_rate_with_prior,"
+         "linearisation_holds,in_image,facing,detected,min_separation_px,blob_diameter_px,min_irradiance\n";
+  for (const auto& in : layouts)
+    for (const auto& c : in.result.cells) {
+      const auto& d = c.detectability;
+      csv << in.result.layout_name << "," << F(c.distance_m, 3) << "," << F(c.bearing_deg, 3) << ","
+          << F(c.elevation_deg, 3) << "," << F(c.crlb_rotation_deg, 6) << "," << F(c.crlb_position_mm, 6)
+          << "," << c.trials << "," << c.solved << "," << F(c.rotation_rms_deg, 6) << ","
+          << F(c.rotation_p95_deg, 6) << "," << F(c.position_rms_mm, 6) << "," << F(c.position_p95_mm, 6)
+          << "," << F(c.gross_rate, 6) << "," << (c.gross_rate_with_prior < 0 ? "" : F(c.gross_rate_with_prior, 6))
+          << "," << (c.linearisation_holds ? 1 : 0) << "," << d.in_image << "," << d.facing << ","
+          << d.detected << "," << F(d.min_separation_px, 3) << "," << F(d.blob_diameter_px, 3) << ","
+          << F(d.min_irradiance, 9) << "\n";
+    }
+  return csv.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return out.empty() ? "layout" : out;
+}
+
+bool WritePlots(const std::vector<LayoutReportInput>& layouts, const Envelope& e, const fs::path& dir,
+                std::string* error) {
+  fs::create_directories(dir);
+  std::ostringstream dist;
+  for (const auto& in : layouts) {
+    dist << "# " << in.result.layout_name << ": distance_m mc_rot_rms_deg crlb_rot_deg min_separation_px blob_px\n";
+    for (const auto& d : ByDistance(in.result))
+      dist << F(d.distance_m, 3) << " " << F(d.mc_rot, 6) << " " << F(d.crlb_rot, 6) << " "
+           << F(d.min_separation, 3) << " " << F(d.blob, 3) << "\n";
+    dist << "\n\n";
+  }
+  std::ofstream(dir / "by_distance.dat") << dist.str();
+  std::ostringstream gp;
+  for (const char* term : {"pngcairo size 900,600", "svg size 900,600"}) {
+    const std::string ext = std::string(term).rfind("png", 0) == 0 ? "png" : "svg";
+    gp << "set terminal " << term << "\nset grid\nset key outside right\nset logscale y\n"
+       << "set output 'rotation_vs_distance." << ext << "'\nset xlabel 'distance (m)'\n"
+       << "set ylabel 'rotation error (deg)'\nplot ";
+    for (std::size_t i = 0; i < layouts.size(); ++i)
+      gp << (i ? ", " : "") << "'by_distance.dat' index " << i << " using 1:2 with linespoints title '"
+         << SafeName(layouts[i].result.layout_name) << " Monte Carlo', 'by_distance.dat' index " << i
+         << " using 1:3 with lines dashtype 2 title '" << SafeName(layouts[i].result.layout_name) << " bound'";
+    gp << "\nset output 'separation_vs_distance." << ext << "'\nset ylabel 'pixels'\nplot ";
+    for (std::size_t i = 0; i < layouts.size(); ++i)
+      gp << (i ? ", " : "") << "'by_distance.dat' index " << i << " using 1:4 with linespoints title '"
+         << SafeName(layouts[i].result.layout_name) << " min separation'";
+    gp << ", 'by_distance.dat' index 0 using 1:5 with lines dashtype 2 title 'blob diameter'\nunset logscale y\n";
+    for (const auto& in : layouts) {
+      const std::string name = SafeName(in.result.layout_name);
+      std::ostringstream heat;
+      // Mean over elevations per (bearing, distance).
+      std::map<std::pair<double, double>, std::pair<double, int>> cells;
+      for (const auto& c : in.result.cells) {
+        auto& v = cells[{c.bearing_deg, c.distance_m}];
+        v.first += std::isfinite(c.rotation_rms_deg) ? c.rotation_rms_deg : 0.0;
+        v.second += 1;
+      }
+      double last_bearing = std::nan("");
+      for (const auto& [key, v] : cells) {
+        if (std::isfinite(last_bearing) && key.first != last_bearing) heat << "\n";
+        last_bearing = key.first;
+        heat << F(key.first, 3) << " " << F(key.second, 3) << " " << F(v.first / v.second, 6) << "\n";
+      }
+      std::ofstream(dir / ("heatmap_" + name + ".dat")) << heat.str();
+      gp << "set output 'heatmap_" << name << "." << ext << "'\nset view map\nset xlabel 'bearing (deg)'\n"
+         << "set ylabel 'distance (m)'\nset cblabel 'rotation RMS (deg)'\nset title '" << name << "'\n"
+         << "splot 'heatmap_" << name << ".dat' using 1:2:3 with pm3d notitle\nunset title\n";
+    }
+  }
+  std::ofstream(dir / "plots.gp") << gp.str();
+  (void)e;
+  const std::string cmd = "cd " + Quote(dir.string()) + " && gnuplot plots.gp > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    if (error) *error = "gnuplot failed on " + (dir / "plots.gp").string();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts, const Envelope& envelope,
+                       const std::string& camera_path, const std::string& envelope_path,
+                       const std::string& out_dir, bool plots, std::vector<std::string>* notes,
+                       std::string* error) {
+  const fs::path final_dir = fs::path(out_dir).lexically_normal();
+  const fs::path tmp = final_dir.string() + ".partial." + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  if (ec) {
+    if (error) *error = tmp.string() + ": cannot create: " + ec.message();
+    return false;
+  }
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    return false;
+  };
+  bool have_plots = false;
+  if (plots) {
+    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+      if (notes) notes->push_back("gnuplot not found: no plots written");
+    } else {
+      std::string why;
+      if (!WritePlots(layouts, envelope, tmp / "plots", &why)) return fail(why);
+      have_plots = true;
+    }
+  }
+  {
+    std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
+    md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
+    js << Json(layouts, envelope).dump(2) << "\n";
+    csv << Csv(layouts);
+    if (!md || !js || !csv) return fail(tmp.string() + ": write failed");
+  }
+  fs::remove_all(final_dir, ec);
+  if (ec) return fail(final_dir.string() + ": cannot replace: " + ec.message());
+  fs::rename(tmp, final_dir, ec);
+  if (ec) return fail(final_dir.string() + ": cannot rename into place: " + ec.message());
+  return true;
+}
+
+}  // namespace dockbench

@@ -1,0 +1,126 @@
+#include "dockbench/layout/symmetry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench {
+namespace {
+
+// Orthonormal frame from two non-parallel vectors.
+Eigen::Matrix3d FrameOf(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d u = a.normalized();
+  const Eigen::Vector3d v = (b - b.dot(u) * u).normalized();
+  Eigen::Matrix3d f;
+  f << u, v, u.cross(v);
+  return f;
+}
+
+std::string Mm(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", v);
+  return buf;
+}
+
+}  // namespace
+
+SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
+  SymmetryReport report;
+  report.tolerance_mm = tolerance_mm;
+  const int n = static_cast<int>(layout.landmarks.size());
+  if (n < 2) return report;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
+  centroid /= n;
+  std::vector<Eigen::Vector3d> q;
+  for (const auto& l : layout.landmarks) q.push_back(l.position_in_station_mm - centroid);
+  // Two reference lights spanning a plane through the centroid: the one
+  // farthest out, and the one least parallel to it.
+  int a = 0;
+  for (int i = 1; i < n; ++i)
+    if (q[i].norm() > q[a].norm()) a = i;
+  int b = -1;
+  double best = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double c = q[a].cross(q[i]).norm();
+    if (c > best) best = c, b = i;
+  }
+  if (b < 0 || !(q[a].norm() > tolerance_mm)) return report;  // collinear or a point: Validate rejects
+  const Eigen::Matrix3d F = FrameOf(q[a], q[b]);
+  std::set<std::vector<int>> seen;
+  for (int ia = 0; ia < n; ++ia) {
+    if (std::abs(q[ia].norm() - q[a].norm()) > tolerance_mm) continue;
+    for (int ib = 0; ib < n; ++ib) {
+      if (ib == ia || std::abs(q[ib].norm() - q[b].norm()) > tolerance_mm) continue;
+      if (std::abs((q[ia] - q[ib]).norm() - (q[a] - q[b]).norm()) > tolerance_mm) continue;
+      if (q[ia].cross(q[ib]).norm() < 1e-9 * q[a].norm() * q[b].norm()) continue;
+      const Eigen::Matrix3d R = FrameOf(q[ia], q[ib]) * F.transpose();
+      // Keep the side the lights shine from (station -z stays towards -z).
+      if (R(2, 2) <= 0.0) continue;
+      // Match with twice the tolerance, fit the rotation to all matches
+      // (the reference pair alone may sit off by up to the tolerance), then
+      // match again with the tolerance itself.
+      auto match_all = [&](const Eigen::Matrix3d& rot, double tol, std::vector<int>* perm, double* worst) {
+        perm->assign(n, -1);
+        *worst = 0.0;
+        std::vector<bool> used(n, false);
+        for (int i = 0; i < n; ++i) {
+          const Eigen::Vector3d image = rot * q[i];
+          int match = -1;
+          double dmin = tol;
+          for (int j = 0; j < n; ++j) {
+            const double d = (q[j] - image).norm();
+            if (!used[j] && d <= dmin) dmin = d, match = j;
+          }
+          if (match < 0) return false;
+          used[match] = true;
+          (*perm)[i] = match;
+          *worst = std::max(*worst, dmin);
+        }
+        return true;
+      };
+      LayoutSymmetry s;
+      std::vector<int> coarse;
+      double worst = 0.0;
+      bool ok = match_all(R, 2.0 * tolerance_mm, &coarse, &worst);
+      if (ok) {
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < n; ++i) cov += q[coarse[i]] * q[i].transpose();
+        s.rotation = NearestRotation(cov);
+        ok = s.rotation(2, 2) > 0.0 && match_all(s.rotation, tolerance_mm, &s.permutation, &s.max_residual_mm);
+      }
+      if (!ok) continue;
+      bool identity = true;
+      for (int i = 0; i < n; ++i) identity = identity && s.permutation[i] == i;
+      if (identity || !seen.insert(s.permutation).second) continue;
+      s.angle_deg = AngleAxisFromRotation(NearestRotation(R)).norm() * 180.0 / M_PI;
+      s.attributes_match = true;
+      for (int i = 0; i < n; ++i) {
+        const auto& from = layout.landmarks[i];
+        const auto& to = layout.landmarks[s.permutation[i]];
+        s.attributes_match = s.attributes_match && from.colour == to.colour && from.group == to.group;
+      }
+      report.symmetries.push_back(s);
+    }
+  }
+  std::sort(report.symmetries.begin(), report.symmetries.end(),
+            [](const LayoutSymmetry& x, const LayoutSymmetry& y) { return x.angle_deg < y.angle_deg; });
+  for (const auto& s : report.symmetries) report.surviving += s.attributes_match;
+  report.correspondence_ambiguous = report.surviving > 0;
+  if (report.symmetries.empty())
+    report.explanation = "no rotation maps the layout onto itself within " + Mm(tolerance_mm) +
+                         " mm: the geometry fixes the labeling";
+  else if (report.surviving == 0)
+    report.explanation = std::to_string(report.symmetries.size()) +
+                         " geometric symmetries, all broken by the lights' attributes (colour/group)";
+  else
+    report.explanation = std::to_string(report.surviving) +
+                         " relabelings explain an image as well as the true one: distinguish a "
+                         "light (colour or size), or add or offset one";
+  return report;
+}
+
+}  // namespace dockbench
