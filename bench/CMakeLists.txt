@@ -4,3 +4,6 @@ target_link_libraries(pose_bench PRIVATE dockbench::pose benchmark::benchmark do
 add_executable(groundtest_bench groundtest_bench.cpp)
 target_link_libraries(groundtest_bench PRIVATE dockbench::groundtest benchmark::benchmark dockbench_warnings)
 target_compile_definitions(groundtest_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
+
+add_executable(layout_bench layout_bench.cpp)
+target_link_libraries(layout_bench PRIVATE dockbench::layout benchmark::benchmark dockbench_warnings)

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/layout.h"
 
 namespace dockbench {
 namespace {
@@ -119,7 +120,7 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -186,6 +187,55 @@ TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
   EXPECT_NE(r.err.find("study.yaml: camera:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("nowhere.yaml"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, LayoutCheckAndCompare) {
+  const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
+  const std::string envelope = Write("env.yaml",
+                                     "distances_m: [3, 12]\nbearings_deg: [0, 20]\ntrials_per_cell: 20\n"
+                                     "requirements: [{range_m: 12, max_position_error_mm: 1000, "
+                                     "max_rotation_error_deg: 90}]\n");
+  const std::string out = (dir / "check").string();
+  CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", envelope,
+                        "-o", out, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("PASS"), std::string::npos) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(fs::path(out) / "report.json"));
+  EXPECT_EQ(report["layouts"][0]["cells"].size(), 4u);
+  EXPECT_TRUE(report["layouts"][0]["symmetry"]["correspondence_ambiguous"].get<bool>());
+  const std::string cmp = (dir / "compare").string();
+  r = Dockbench({"layout", "compare", "--layouts", kLayout, kFixtures + "/layouts/ring8_plus_offplane.yaml",
+                 "--camera", camera, "--envelope", envelope, "-o", cmp, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream md(fs::path(cmp) / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("ring8-plus-offplane"), std::string::npos);
+  EXPECT_NE(text.find("paper-station"), std::string::npos);
+  // Bad input: too few lights, an empty envelope.
+  const std::string three = Write("three.yaml",
+                                  "landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+                                  "  - {id: 2, position_mm: [2, 2, 0]}\n");
+  r = Dockbench({"layout", "check", "--layout", three, "--camera", camera, "--envelope", envelope});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("at least 4 landmarks"), std::string::npos) << r.err;
+  const std::string empty = Write("empty.yaml", "distances_m: []\n");
+  r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", empty});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("envelope is empty"), std::string::npos) << r.err;
+  r = Dockbench({"layout", "compare", "--layouts", kLayout, "--camera", camera, "--envelope", envelope});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("at least two layouts"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, LayoutRingWritesALoadableLayout) {
+  const std::string out = (dir / "ring.yaml").string();
+  const CliRun r = Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string error;
+  const auto l = ReadLayoutFile(out, &error);
+  ASSERT_TRUE(l) << error;
+  EXPECT_EQ(l->landmarks.size(), 6u);
+  EXPECT_NEAR(l->landmarks[2].position_in_station_mm.norm(), 400.0, 1e-6);
 }
 
 TEST_F(CliTest, SimulateIsDeterministicForASeed) {
