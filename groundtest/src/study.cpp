@@ -28,10 +28,13 @@ bool Has(const YAML::Node& n, const char* key) { return n[key].IsDefined() && !n
 Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
   const auto v = AsFiniteList(n, field);
   if (v.size() != 3) throw FieldError{field, "expected three numbers"};
+  for (double x : v)
+    if (std::abs(x) > 1e7) throw FieldError{field, "magnitude above 1e7"};
   return {v[0], v[1], v[2]};
 }
 
 CompassReading ReadCompass(const YAML::Node& n, const std::string& field) {
+  yaml_util::RejectUnknownKeys(n, {"heading_deg", "pitch_deg", "roll_deg"}, field);
   CompassReading r;
   r.heading_deg = AsFinite(Required(n, "heading_deg", field), field + ".heading_deg");
   r.pitch_deg = AsFinite(Required(n, "pitch_deg", field), field + ".pitch_deg");
@@ -40,6 +43,7 @@ CompassReading ReadCompass(const YAML::Node& n, const std::string& field) {
 }
 
 GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
+  yaml_util::RejectUnknownKeys(n, {"latitude_deg", "longitude_deg", "height_m"}, field);
   GeodeticPosition g;
   g.latitude_deg = AsFinite(Required(n, "latitude_deg", field), field + ".latitude_deg");
   g.longitude_deg = AsFinite(Required(n, "longitude_deg", field), field + ".longitude_deg");
@@ -49,6 +53,7 @@ GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
 }
 
 void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase* c) {
+  yaml_util::RejectUnknownKeys(gt, {"yaw_pitch_roll_deg", "position_mm", "compass", "geodetic"}, field);
   std::optional<CompassReading> camera_compass;
   if (Has(gt, "yaw_pitch_roll_deg")) {
     const Eigen::Vector3d ypr = Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
@@ -57,6 +62,7 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   } else if (Has(gt, "compass")) {
     const YAML::Node compass = gt["compass"];
     const std::string f = field + ".compass";
+    yaml_util::RejectUnknownKeys(compass, {"convention", "mounting", "camera", "station"}, f);
     const std::string convention =
         Has(compass, "convention") ? AsString(compass["convention"], f + ".convention") : "ned-zyx";
     if (!IsSupportedCompassConvention(convention))
@@ -77,6 +83,7 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
     c->position_source = "position_mm";
   } else if (Has(gt, "geodetic")) {
     const std::string f = field + ".geodetic";
+    yaml_util::RejectUnknownKeys(gt["geodetic"], {"camera", "station"}, f);
     if (!camera_compass)
       throw FieldError{f, "geodetic positions need the camera compass (ground_truth.compass)"};
     const GeodeticPosition cam = ReadGeodetic(Required(gt["geodetic"], "camera", f), f + ".camera");
@@ -107,6 +114,9 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) 
   try {
     const YAML::Node root = yaml_util::LoadYaml(*text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
+    yaml_util::RejectUnknownKeys(root, {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
+                                        "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},
+                                 "");
     study.camera_path = Resolve(base_dir, AsString(Required(root, "camera", ""), "camera"));
     study.layout_path = Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
     std::string sub_error;
@@ -164,6 +174,7 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) 
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
       GroundCase c;
       c.id = AsString(Required(item, "id", field), field + ".id");
+      yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"}, "case '" + c.id + "'");
       field = "case '" + c.id + "'";
       if (!ids.insert(c.id).second) throw FieldError{field, "duplicate case id"};
       if (Has(item, "image")) c.image = AsString(item["image"], field + ".image");

@@ -49,10 +49,16 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
   try {
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
+    yaml_util::RejectUnknownKeys(root, {"distances_m", "bearings_deg", "elevations_deg", "pointing_jitter_deg",
+                                        "pixel_sigma_px", "trials_per_cell", "seed", "attitude_prior_sigma_deg",
+                                        "water", "light", "detection", "requirements"},
+                                 "");
     Envelope e;
     e.distances_m = Grid(Required(root, "distances_m", ""), "distances_m");
-    for (double d : e.distances_m)
+    for (double d : e.distances_m) {
       if (!(d > 0.0)) throw FieldError{"distances_m", "distances must be positive"};
+      if (d > 10000.0) throw FieldError{"distances_m", "distances above 10 km"};
+    }
     e.bearings_deg = Has(root, "bearings_deg") ? Grid(root["bearings_deg"], "bearings_deg")
                                                : std::vector<double>{0.0};
     e.elevations_deg = Has(root, "elevations_deg") ? Grid(root["elevations_deg"], "elevations_deg")
@@ -85,6 +91,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
       if (!w.IsSequence() || w.size() == 0) throw FieldError{"water", "expected a non-empty list"};
       for (std::size_t i = 0; i < w.size(); ++i) {
         const std::string f = "water[" + std::to_string(i) + "]";
+        yaml_util::RejectUnknownKeys(w[i], {"name", "attenuation_per_m"}, f);
         WaterType t;
         t.name = AsString(Required(w[i], "name", f), f + ".name");
         t.attenuation_per_m = AsFinite(Required(w[i], "attenuation_per_m", f), f + ".attenuation_per_m");
@@ -97,6 +104,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
     }
     if (Has(root, "light")) {
       const YAML::Node l = root["light"];
+      yaml_util::RejectUnknownKeys(l, {"relative_intensity", "diameter_mm", "emission_half_angle_deg"}, "light");
       if (Has(l, "relative_intensity")) e.light_relative_intensity = Positive(l["relative_intensity"], "light.relative_intensity");
       if (Has(l, "diameter_mm")) e.light_diameter_mm = Positive(l["diameter_mm"], "light.diameter_mm");
       if (Has(l, "emission_half_angle_deg")) {
@@ -106,6 +114,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
     }
     if (Has(root, "detection")) {
       const YAML::Node d = root["detection"];
+      yaml_util::RejectUnknownKeys(d, {"threshold", "min_blob_px"}, "detection");
       if (Has(d, "threshold")) e.detection_threshold = Positive(d["threshold"], "detection.threshold");
       if (Has(d, "min_blob_px")) e.min_blob_px = Positive(d["min_blob_px"], "detection.min_blob_px");
     }
@@ -114,6 +123,9 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
       if (!r.IsSequence()) throw FieldError{"requirements", "expected a list"};
       for (std::size_t i = 0; i < r.size(); ++i) {
         const std::string f = "requirements[" + std::to_string(i) + "]";
+        yaml_util::RejectUnknownKeys(r[i], {"min_range_m", "range_m", "max_position_error_mm",
+                                            "max_rotation_error_deg", "confidence"},
+                                     f);
         Requirement q;
         q.range_m = Positive(Required(r[i], "range_m", f), f + ".range_m");
         if (Has(r[i], "min_range_m")) {

@@ -30,6 +30,13 @@ bool CameraModel::Validate(std::string* error) const {
     if (!std::isfinite(v)) return fail("camera_matrix has a non-finite entry");
   }
   if (!(fx_px > 0.0) || !(fy_px > 0.0)) return fail("focal lengths fx, fy must be positive");
+  // Beyond these no real camera exists and squares start to lose all digits.
+  if (width_px > 100000 || height_px > 100000) return fail("image_width/image_height above 100000 px");
+  if (fx_px > 1e7 || fy_px > 1e7) return fail("focal lengths above 1e7 px");
+  if (std::abs(cx_px) > 1e6 || std::abs(cy_px) > 1e6 || std::abs(skew_px) > 1e7)
+    return fail("principal point or skew beyond 1e6 px");
+  for (double v : distortion)
+    if (std::abs(v) > 1e4) return fail("distortion_coefficients: magnitude above 1e4");
   for (double v : distortion) {
     if (!std::isfinite(v)) return fail("distortion_coefficients has a non-finite entry");
   }

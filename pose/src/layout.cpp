@@ -10,6 +10,9 @@
 #include "dockbench/pose/internal/yaml_util.h"
 
 namespace dockbench {
+namespace {
+constexpr double kMaxCoordinateMm = 1e7;
+}  // namespace
 
 int Layout::IndexOf(int id) const {
   for (std::size_t i = 0; i < landmarks.size(); ++i)
@@ -85,6 +88,7 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
   try {
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping with 'landmarks'"};
+    yaml_util::RejectUnknownKeys(root, {"name", "landmarks"}, "");
     Layout layout;
     if (root["name"].IsDefined() && !root["name"].IsNull())
       layout.name = yaml_util::AsString(root["name"], "name");
@@ -94,11 +98,16 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
       const std::string field = "landmarks[" + std::to_string(i) + "]";
       const YAML::Node item = list[i];
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
+      yaml_util::RejectUnknownKeys(item, {"id", "position_mm", "colour", "group", "emission_half_angle_deg"},
+                                   field);
       Landmark l;
       l.id = yaml_util::AsInt(yaml_util::Required(item, "id", field), field + ".id");
       const auto p = yaml_util::AsFiniteList(yaml_util::Required(item, "position_mm", field),
                                              field + ".position_mm");
       if (p.size() != 3) throw FieldError{field + ".position_mm", "expected [x, y, z]"};
+      for (double v : p)
+        if (std::abs(v) > kMaxCoordinateMm)
+          throw FieldError{field + ".position_mm", "coordinates beyond 10 km are not a docking station"};
       l.position_in_station_mm = Eigen::Vector3d(p[0], p[1], p[2]);
       if (item["colour"].IsDefined() && !item["colour"].IsNull())
         l.colour = yaml_util::AsString(item["colour"], field + ".colour");

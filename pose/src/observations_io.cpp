@@ -12,6 +12,8 @@
 namespace dockbench {
 namespace {
 
+constexpr double kMaxPixel = 1e7;
+
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -117,6 +119,7 @@ std::optional<std::vector<FrameObservation>> ParseObservationsCsv(const std::str
     if (!ParseDouble(cells[col_u], &u)) return fail("column 'u': not a number: '" + cells[col_u] + "'");
     if (!ParseDouble(cells[col_v], &v)) return fail("column 'v': not a number: '" + cells[col_v] + "'");
     if (!std::isfinite(u) || !std::isfinite(v)) return fail("columns 'u', 'v': must be finite");
+    if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) return fail("columns 'u', 'v': beyond 1e7 px");
     std::string why;
     if (!frames.Add(cells[col_frame], id, {u, v}, &why)) return fail(why);
   }
@@ -166,6 +169,8 @@ std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
         return fail("field 'pixels." + key + "': expected [u, v]");
       const double u = value[0].get<double>(), v = value[1].get<double>();
       if (!std::isfinite(u) || !std::isfinite(v)) return fail("field 'pixels." + key + "': not finite");
+      if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel)
+        return fail("field 'pixels." + key + "': beyond 1e7 px");
       std::string why;
       if (!frames.Add(frame, id, {u, v}, &why)) return fail(why);
     }

@@ -97,6 +97,14 @@ TEST_F(StudyTest, BadStudiesNameFileCaseAndField) {
     EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
   }
   std::string error;
+  EXPECT_FALSE(ReadStudyFile(Write("  - id: a\n" + Pixels() + Truth(), "trails: 10\n"), &error));
+  EXPECT_NE(error.find("trails: unknown field"), std::string::npos) << error;
+  EXPECT_FALSE(ReadStudyFile(Write("  - id: a\n    pixles: {}\n" + Pixels() + Truth()), &error));
+  EXPECT_NE(error.find("case 'a'.pixles: unknown field"), std::string::npos) << error;
+  EXPECT_FALSE(ReadStudyFile(Write("  - id: a\n" + Pixels() +
+                                   "    ground_truth: {yaw_pitch_roll_deg: [0, 0, 0], position_mm: [0, 0, 1e12]}\n"),
+                             &error));
+  EXPECT_NE(error.find("magnitude above"), std::string::npos) << error;
   EXPECT_FALSE(ReadStudyFile(Write("  - id: a\n" + Pixels() + Truth(), "solver: magic\n"), &error));
   EXPECT_NE(error.find("solver: unknown solver 'magic'"), std::string::npos) << error;
   EXPECT_FALSE(ReadStudyFile(Write("  - id: a\n" + Pixels() + Truth(), "trials: 0\n"), &error));

@@ -163,6 +163,10 @@ TEST(Envelope, BadFilesNameTheField) {
       {"distances_m: [5]\nrequirements: [{range_m: 5, max_position_error_mm: 1, max_rotation_error_deg: 1, confidence: 2}]",
        "confidence: must be in (0, 1)"},
       {"distances_m: [5", "malformed YAML"},
+      {"distance_m: [5]", "distance_m: unknown field"},
+      {"distances_m: [5]\nlight: {diameter: 3}", "light.diameter: unknown field"},
+      {"distances_m: [1e6]", "distances above 10 km"},
+      {"distances_m: {min: 1, max: 5, count: 100000}", "count: must be in [1, 1000]"},
   };
   for (const auto& [text, expected] : cases) {
     std::string error;

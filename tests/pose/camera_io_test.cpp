@@ -120,6 +120,9 @@ TEST(CameraIo, BadFilesNameTheField) {
       {replace("plumb_bob", "pinhole-magic"), "distortion_model: unknown model"},
       {replace("699.5, 0, 360.2", "-699.5, 0, 360.2"), "focal"},
       {replace("cols: 5", "cols: 4"), "distortion_coefficients: rows x cols"},
+      {replace("699.5, 0, 360.2", "6.995e9, 0, 360.2"), "focal lengths above"},
+      {replace("image_width: 720", "image_width: 7200000"), "above 100000"},
+      {replace("-0.1, 0.02", "-1e9, 0.02"), "magnitude above"},
   };
   for (const auto& c : cases) {
     std::string error;

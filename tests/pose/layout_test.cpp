@@ -62,6 +62,13 @@ TEST(Layout, BadFilesNameTheField) {
       {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0]}\n  - {id: 1, position_mm: [1, 1, 1]}\n"
        "  - {id: 2, position_mm: [2, 2, 2]}\n  - {id: 3, position_mm: [3, 3, 3]}",
        "one line"},
+      {"nmae: x\nlandmarks: []", "nmae: unknown field (known: name, landmarks)"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0], color: red}", "landmarks[0].color: unknown field"},
+      {"landmarks:\n  - {id: 0, position_mm: [1e9, 0, 0]}", "beyond 10 km"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0], emission_half_angle_deg: 0}",
+       "emission_half_angle_deg: must be in (0, 180]"},
+      {"landmarks:\n  - {id: x, position_mm: [0, 0, 0]}", "landmarks[0].id: expected an integer"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, zz]}", "position_mm[2]: expected a number"},
   };
   for (const auto& [text, expected] : cases) {
     std::string error;

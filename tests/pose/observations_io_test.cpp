@@ -48,6 +48,9 @@ TEST(Observations, BadCsvNamesLineAndColumn) {
       {"frame,id,u,v\na,0,1,zz\n", ":2: column 'v'"},
       {"frame,id,u,v\na,0,nan,1\n", "finite"},
       {"frame,id,u,v\na,0,1,1\na,0,2,2\n", ":3: landmark id 0 given twice"},
+      {"frame,id,u,v\na,0,1e9,1\n", ":2: columns 'u', 'v': beyond 1e7 px"},
+      {"frame,id,u,v\na,99999999999,1,1\n", ":2: column 'id'"},
+      {"frame,id,u,v\n,0,1,1\n", ":2: column 'frame': empty"},
   };
   for (const auto& [text, expected] : cases) {
     std::string error;

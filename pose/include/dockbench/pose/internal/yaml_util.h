@@ -72,6 +72,30 @@ inline YAML::Node LoadYaml(const std::string& text) {
   }
 }
 
+// Our own formats (layout, study, envelope) reject keys they do not know, so
+// a misspelt option ("trails: 1000") is an error, not a silently ignored line.
+inline void RejectUnknownKeys(const YAML::Node& map, std::initializer_list<const char*> known,
+                              const std::string& field) {
+  if (!map.IsMap()) return;
+  for (const auto& kv : map) {
+    const std::string key = kv.first.Scalar();
+    bool ok = false;
+    for (const char* k : known) ok = ok || key == k;
+    if (ok) continue;
+    std::string list;
+    for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    throw FieldError{field.empty() ? key : field + "." + key, "unknown field (known: " + list + ")"};
+  }
+}
+
+// A finite number no larger in magnitude than limit: guards the solvers
+// against values whose squares overflow.
+inline double AsBounded(const YAML::Node& node, const std::string& field, double limit) {
+  const double v = AsFinite(node, field);
+  if (std::abs(v) > limit) throw FieldError{field, "magnitude above " + std::to_string(limit)};
+  return v;
+}
+
 inline std::string Format(const std::string& source, const FieldError& e) {
   return source + ": " + e.field + ": " + e.what;
 }
