@@ -14,6 +14,21 @@ endif()
 option(DOCKBENCH_WERROR "Treat compiler warnings as errors" OFF)
 option(DOCKBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOCKBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DOCKBENCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DOCKBENCH_FUZZ "Also build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+
+if(DOCKBENCH_SANITIZE OR DOCKBENCH_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DOCKBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DOCKBENCH_FUZZ needs clang (CXX=clang++)")
+  endif()
+  # Coverage instrumentation for the libraries; the targets add the fuzzer
+  # main. The tests built alongside run as usual (the counters are inert).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
@@ -27,7 +42,8 @@ list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 
 add_library(dockbench_warnings INTERFACE)
-target_compile_options(dockbench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+target_compile_options(dockbench_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 if(DOCKBENCH_WERROR)
   target_compile_options(dockbench_warnings INTERFACE -Werror)
 endif()
@@ -41,6 +57,10 @@ if(DOCKBENCH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(DOCKBENCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(DOCKBENCH_BUILD_BENCH)

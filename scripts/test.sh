@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Builds dockbench and runs every test (quick and slow labels).
+# Builds dockbench and runs every test: the quick and slow suites, the quick
+# suite again under AddressSanitizer + UndefinedBehaviorSanitizer, and each
+# libFuzzer target for FUZZ_SECONDS (default 15) from its seed corpus.
 # Tests that use the shared real data find it through DOCKBENCH_SHARED_DATA
 # (default: ../shared/data next to the repository) and skip when it is absent.
 set -euo pipefail
@@ -11,3 +13,6 @@ if [ -z "${DOCKBENCH_SHARED_DATA:-}" ] && [ -d ../shared/data ]; then
 fi
 export DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-}"
 ctest --test-dir build --output-on-failure -j2
+# Fuzzers first, so the run closes on the sanitized suite's ctest summary.
+bash scripts/fuzz.sh
+bash scripts/sanitize.sh

@@ -108,11 +108,15 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {
   const auto text = ReadTextFile(path, error);
   if (!text) return std::nullopt;
+  return ParseStudyYaml(*text, path, std::filesystem::path(path).parent_path().string(), error);
+}
+
+std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& path,
+                                    const std::string& base_dir, std::string* error) {
   Study study;
   study.path = path;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
   try {
-    const YAML::Node root = yaml_util::LoadYaml(*text);
+    const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
     yaml_util::RejectUnknownKeys(root, {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
                                         "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},

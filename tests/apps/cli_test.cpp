@@ -227,6 +227,39 @@ TEST_F(CliTest, LayoutCheckAndCompare) {
   EXPECT_NE(r.err.find("at least two layouts"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, LayoutReportIsByteIdenticalForAnyThreadCount) {
+  const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
+  const std::string envelope =
+      Write("env.yaml", "distances_m: [4, 9, 14]\nbearings_deg: [-10, 10]\ntrials_per_cell: 30\n"
+                        "pointing_jitter_deg: 1\nattitude_prior_sigma_deg: 1\nseed: 11\n");
+  std::string text[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = (dir / ("t" + std::to_string(i))).string();
+    const CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope",
+                                envelope, "-o", out, "--quiet", "--no-plots", "--threads", i ? "2" : "1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("seed 11"), std::string::npos) << r.err;
+    std::ifstream in(fs::path(out) / "report.json");
+    text[i].assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  EXPECT_FALSE(text[0].empty());
+  EXPECT_EQ(text[0], text[1]);
+}
+
+TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
+  std::string text[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = (dir / ("g" + std::to_string(i))).string();
+    const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out, "--trials",
+                                "25", "--quiet", "--no-plots", "--threads", i ? "2" : "1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(fs::path(out) / "report.md");
+    text[i].assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  EXPECT_FALSE(text[0].empty());
+  EXPECT_EQ(text[0], text[1]);
+}
+
 TEST_F(CliTest, LayoutRingWritesALoadableLayout) {
   const std::string out = (dir / "ring.yaml").string();
   const CliRun r = Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});

@@ -67,5 +67,8 @@ struct Study {
 };
 
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
+// Same from text; camera and layout paths resolve against base_dir.
+std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& source,
+                                    const std::string& base_dir, std::string* error);
 
 }  // namespace dockbench

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# One clang build with AddressSanitizer + UndefinedBehaviorSanitizer in
+# build-san/: the quick test suite runs there, and scripts/fuzz.sh reuses the
+# same build for the libFuzzer targets.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/configure-san.sh
+cmake --build build-san -j2 >> build-san.log 2>&1 || { tail -n 60 build-san.log; exit 1; }
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-san --output-on-failure -j2 -L quick

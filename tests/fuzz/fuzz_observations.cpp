@@ -1,0 +1,24 @@
+// Landmark-pixel files, CSV and JSON lines.
+#include <cmath>
+#include <string>
+
+#include "dockbench/pose/observations_io.h"
+#include "fuzz_check.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::string error;
+  for (int format = 0; format < 2; ++format) {
+    const auto frames = format == 0 ? dockbench::ParseObservationsCsv(text, "fuzz", &error)
+                                    : dockbench::ParseObservationsJsonLines(text, "fuzz", &error);
+    if (!frames) {
+      FUZZ_CHECK(error.rfind("fuzz", 0) == 0);
+      continue;
+    }
+    for (const auto& f : *frames) {
+      FUZZ_CHECK(f.landmark_ids.size() == f.pixels_px.size());
+      for (const auto& p : f.pixels_px) FUZZ_CHECK(p.allFinite());
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+// Ground-study files; camera and layout paths resolve against fixtures/.
+#include <string>
+
+#include "dockbench/groundtest/study.h"
+#include "fuzz_check.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
+  std::string error;
+  const auto s = dockbench::ParseStudyYaml(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml",
+                                           DOCKBENCH_FIXTURES_DIR, &error);
+  if (!s) {
+    FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
+    return 0;
+  }
+  FUZZ_CHECK(!s->cases.empty());
+  for (const auto& c : s->cases) {
+    FUZZ_CHECK(c.landmark_ids.size() == s->layout.landmarks.size());
+    FUZZ_CHECK(c.truth_cam_from_station.AllFinite());
+    for (const auto& p : c.pixels_px) FUZZ_CHECK(s->camera.InImage(p));
+  }
+  return 0;
+}
