@@ -1,7 +1,5 @@
 #include "dockbench/pose/camera_io.h"
 
-#include <iomanip>
-#include <sstream>
 
 #include "dockbench/pose/file_util.h"
 #include "dockbench/pose/internal/yaml_util.h"
@@ -93,12 +91,18 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   return camera;
 }
 
-std::string Row(const std::vector<double>& v) {
-  std::ostringstream ss;
-  ss << std::setprecision(17) << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) ss << (i ? ", " : "") << v[i];
-  ss << "]";
-  return ss.str();
+// {rows, cols, data} with the data as a flow list, optionally tagged
+// !!opencv-matrix as OpenCV's FileStorage writes it.
+void EmitMatrix(YAML::Emitter& out, const char* key, int rows, int cols, const std::vector<double>& data,
+                bool opencv) {
+  out << YAML::Key << key << YAML::Value;
+  if (opencv) out << YAML::SecondaryTag("opencv-matrix");
+  out << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << rows << YAML::Key << "cols" << YAML::Value
+      << cols;
+  if (opencv) out << YAML::Key << "dt" << YAML::Value << "d";
+  out << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double v : data) out << v;
+  out << YAML::EndSeq << YAML::EndMap;
 }
 
 std::vector<double> Distortion(const CameraModel& c) {
@@ -137,32 +141,35 @@ std::string CameraToRosYaml(const CameraModel& c) {
     model = "rational_polynomial";
   std::vector<double> d = Distortion(c);
   if (c.distortion_model != DistortionModel::kFisheye) d.resize(c.num_distortion > 5 ? 8 : 5, 0.0);
-  std::ostringstream ss;
-  ss << "camera_name: " << (c.name.empty() ? "camera" : c.name) << "\n"
-     << "image_width: " << c.width_px << "\n"
-     << "image_height: " << c.height_px << "\n"
-     << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: " << Row(KMatrix(c)) << "\n"
-     << "distortion_model: " << model << "\n"
-     << "distortion_coefficients:\n  rows: 1\n  cols: " << d.size() << "\n  data: " << Row(d)
-     << "\n"
-     << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
-     << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: "
-     << Row({c.fx_px, c.skew_px, c.cx_px, 0, 0, c.fy_px, c.cy_px, 0, 0, 0, 1, 0}) << "\n";
-  return ss.str();
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "camera_name" << YAML::Value << (c.name.empty() ? std::string("camera") : c.name);
+  out << YAML::Key << "image_width" << YAML::Value << c.width_px;
+  out << YAML::Key << "image_height" << YAML::Value << c.height_px;
+  EmitMatrix(out, "camera_matrix", 3, 3, KMatrix(c), false);
+  out << YAML::Key << "distortion_model" << YAML::Value << model;
+  EmitMatrix(out, "distortion_coefficients", 1, static_cast<int>(d.size()), d, false);
+  EmitMatrix(out, "rectification_matrix", 3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}, false);
+  EmitMatrix(out, "projection_matrix", 3, 4,
+             {c.fx_px, c.skew_px, c.cx_px, 0, 0, c.fy_px, c.cy_px, 0, 0, 0, 1, 0}, false);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 std::string CameraToOpenCvYaml(const CameraModel& c) {
   const std::vector<double> d = Distortion(c);
-  std::ostringstream ss;
-  ss << "%YAML:1.0\n---\n"
-     << "image_width: " << c.width_px << "\n"
-     << "image_height: " << c.height_px << "\n"
-     << "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: "
-     << Row(KMatrix(c)) << "\n"
-     << "distortion_model: " << DistortionModelName(c.distortion_model) << "\n"
-     << "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: " << d.size()
-     << "\n  dt: d\n  data: " << Row(d) << "\n";
-  return ss.str();
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "image_width" << YAML::Value << c.width_px;
+  out << YAML::Key << "image_height" << YAML::Value << c.height_px;
+  EmitMatrix(out, "camera_matrix", 3, 3, KMatrix(c), true);
+  out << YAML::Key << "distortion_model" << YAML::Value << DistortionModelName(c.distortion_model);
+  EmitMatrix(out, "distortion_coefficients", 1, static_cast<int>(d.size()), d, true);
+  out << YAML::EndMap;
+  // OpenCV's own header line, which yaml-cpp would not write.
+  return "%YAML:1.0\n---\n" + std::string(out.c_str()) + "\n";
 }
 
 bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,

@@ -2,7 +2,6 @@
 
 #include <Eigen/SVD>
 #include <cmath>
-#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -142,19 +141,27 @@ std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error
 }
 
 std::string LayoutToYaml(const Layout& layout) {
-  std::ostringstream ss;
-  ss << std::setprecision(12);
-  ss << "name: " << (layout.name.empty() ? "layout" : layout.name) << "\nlandmarks:\n";
+  // yaml-cpp's emitter quotes what needs quoting (a colour like "a: b" or one
+  // with a newline broke a hand-written writer; found by fuzz_layout) and 17
+  // digits make the positions round-trip exactly.
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap << YAML::Key << "name" << YAML::Value
+      << (layout.name.empty() ? std::string("layout") : layout.name);
+  out << YAML::Key << "landmarks" << YAML::Value << YAML::BeginSeq;
   for (const auto& l : layout.landmarks) {
     const auto& p = l.position_in_station_mm;
-    ss << "  - id: " << l.id << "\n    position_mm: [" << p.x() << ", " << p.y() << ", "
-       << p.z() << "]\n";
-    if (!l.colour.empty()) ss << "    colour: " << l.colour << "\n";
-    if (!l.group.empty()) ss << "    group: " << l.group << "\n";
+    out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << l.id;
+    out << YAML::Key << "position_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq << p.x() << p.y()
+        << p.z() << YAML::EndSeq;
+    if (!l.colour.empty()) out << YAML::Key << "colour" << YAML::Value << l.colour;
+    if (!l.group.empty()) out << YAML::Key << "group" << YAML::Value << l.group;
     if (l.emission_half_angle_deg > 0.0)
-      ss << "    emission_half_angle_deg: " << l.emission_half_angle_deg << "\n";
+      out << YAML::Key << "emission_half_angle_deg" << YAML::Value << l.emission_half_angle_deg;
+    out << YAML::EndMap;
   }
-  return ss.str();
+  out << YAML::EndSeq << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm, double tolerance_mm) {

@@ -89,6 +89,10 @@ TEST(CameraIo, RoundTripsThroughBothWriters) {
     EXPECT_EQ(back->distortion, c->distortion);
     EXPECT_EQ(back->distortion_model, c->distortion_model);
   }
+  c->name = "nose: left # 1";  // needs quoting
+  const auto named = ParseCameraYaml(CameraToRosYaml(*c), "named", &error);
+  ASSERT_TRUE(named) << error << CameraToRosYaml(*c);
+  EXPECT_EQ(named->name, c->name);
   c->distortion_model = DistortionModel::kFisheye;
   c->num_distortion = 4;
   c->distortion = {0.1, 0.01, 0.001, 0.0001, 0, 0, 0, 0};

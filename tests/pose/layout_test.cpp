@@ -42,6 +42,24 @@ TEST(Layout, YamlRoundTrip) {
   EXPECT_FALSE(FitLayoutPlane(back->Positions()).planar);
 }
 
+// Found by fuzz_layout: attributes that need quoting, and positions that
+// must survive the round trip digit for digit.
+TEST(Layout, YamlRoundTripQuotesAndKeepsEveryDigit) {
+  Layout l = MakePaperStationLayout();
+  l.name = "a: b # c";
+  l.landmarks[0].colour = "blue\n- id: 4";
+  l.landmarks[1].group = "[rim]";
+  l.landmarks[2].position_in_station_mm.x() = 1.0 / 3.0;
+  std::string error;
+  const auto back = ParseLayoutYaml(LayoutToYaml(l), "mem", &error);
+  ASSERT_TRUE(back) << error << "\n" << LayoutToYaml(l);
+  EXPECT_EQ(back->name, l.name);
+  EXPECT_EQ(back->landmarks[0].colour, l.landmarks[0].colour);
+  EXPECT_EQ(back->landmarks[1].group, "[rim]");
+  for (std::size_t i = 0; i < l.landmarks.size(); ++i)
+    EXPECT_EQ(back->landmarks[i].position_in_station_mm, l.landmarks[i].position_in_station_mm);
+}
+
 TEST(Layout, BadFilesNameTheField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"landmarks: [", "malformed YAML"},
