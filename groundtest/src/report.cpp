@@ -1,6 +1,5 @@
 #include "dockbench/groundtest/report.h"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -261,17 +260,6 @@ bool WriteText(const fs::path& path, const std::string& text, std::string* error
   return true;
 }
 
-bool HaveProgram(const std::string& program) {
-  const std::string cmd = "command -v '" + program + "' > /dev/null 2>&1";
-  return std::system(cmd.c_str()) == 0;
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::path& dir,
                 const ReportOptions& options, std::string* error) {
   fs::create_directories(dir / "plots");
@@ -318,13 +306,7 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
     gp << "\n";
   }
   if (!WriteText(dir / "plots/plots.gp", gp.str(), error)) return false;
-  const std::string cmd = "cd " + Quote((dir / "plots").string()) + " && " +
-                          Quote(options.gnuplot) + " plots.gp > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    if (error) *error = "gnuplot failed on " + (dir / "plots/plots.gp").string();
-    return false;
-  }
-  return true;
+  return RunGnuplot(options.gnuplot, (dir / "plots").string(), "plots.gp", error);
 }
 
 }  // namespace
@@ -332,43 +314,27 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error) {
-  const fs::path final_dir = fs::path(out_dir).lexically_normal();
-  const fs::path tmp = final_dir.string() + ".partial." + std::to_string(::getpid());
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  if (ec) {
-    if (error) *error = tmp.string() + ": cannot create: " + ec.message();
-    return false;
-  }
-  auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    std::error_code ignored;
-    fs::remove_all(tmp, ignored);
-    return false;
-  };
-  bool have_plots = false;
-  std::string why;
-  if (options.plots) {
-    if (!HaveProgram(options.gnuplot)) {
-      if (notes) notes->push_back("gnuplot not found: no plots written");
-    } else if (!WritePlots(study, result, tmp, options, &why)) {
-      return fail(why);
-    } else {
-      have_plots = true;
-    }
-  }
-  if (!WriteText(tmp / "report.md", Markdown(study, result, have_plots), &why) ||
-      !WriteText(tmp / "table.tex", Latex(study, result), &why) ||
-      !WriteText(tmp / "summary.csv", SummaryCsv(result), &why) ||
-      !WriteText(tmp / "trials.csv", TrialsCsv(study, result), &why) ||
-      !WriteText(tmp / "summary.json", SummaryJson(study, result).dump(2) + "\n", &why))
-    return fail(why);
-  fs::remove_all(final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot replace: " + ec.message());
-  fs::rename(tmp, final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot rename into place: " + ec.message());
-  return true;
+  return WriteDirectoryAtomically(
+      out_dir,
+      [&](const std::string& staging, std::string* why) {
+        const fs::path tmp(staging);
+        bool have_plots = false;
+        if (options.plots) {
+          if (!ProgramOnPath(options.gnuplot)) {
+            if (notes) notes->push_back("gnuplot not found: no plots written");
+          } else if (!WritePlots(study, result, tmp, options, why)) {
+            return false;
+          } else {
+            have_plots = true;
+          }
+        }
+        return WriteText(tmp / "report.md", Markdown(study, result, have_plots), why) &&
+               WriteText(tmp / "table.tex", Latex(study, result), why) &&
+               WriteText(tmp / "summary.csv", SummaryCsv(result), why) &&
+               WriteText(tmp / "trials.csv", TrialsCsv(study, result), why) &&
+               WriteText(tmp / "summary.json", SummaryJson(study, result).dump(2) + "\n", why);
+      },
+      error);
 }
 
 }  // namespace dockbench

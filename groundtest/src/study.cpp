@@ -21,9 +21,9 @@ using yaml_util::AsFiniteList;
 using yaml_util::AsInt;
 using yaml_util::AsString;
 using yaml_util::FieldError;
+using yaml_util::HasValue;
 using yaml_util::Required;
 
-bool Has(const YAML::Node& n, const char* key) { return n[key].IsDefined() && !n[key].IsNull(); }
 
 Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
   const auto v = AsFiniteList(n, field);
@@ -55,20 +55,20 @@ GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
 void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase* c) {
   yaml_util::RejectUnknownKeys(gt, {"yaw_pitch_roll_deg", "position_mm", "compass", "geodetic"}, field);
   std::optional<CompassReading> camera_compass;
-  if (Has(gt, "yaw_pitch_roll_deg")) {
+  if (HasValue(gt, "yaw_pitch_roll_deg")) {
     const Eigen::Vector3d ypr = Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
     c->truth_cam_from_station.rotation = RotationFromYawPitchRoll({ypr[0], ypr[1], ypr[2]});
     c->orientation_source = "yaw_pitch_roll";
-  } else if (Has(gt, "compass")) {
+  } else if (HasValue(gt, "compass")) {
     const YAML::Node compass = gt["compass"];
     const std::string f = field + ".compass";
     yaml_util::RejectUnknownKeys(compass, {"convention", "mounting", "camera", "station"}, f);
     const std::string convention =
-        Has(compass, "convention") ? AsString(compass["convention"], f + ".convention") : "ned-zyx";
+        HasValue(compass, "convention") ? AsString(compass["convention"], f + ".convention") : "ned-zyx";
     if (!IsSupportedCompassConvention(convention))
       throw FieldError{f + ".convention", "unknown convention '" + convention + "' (supported: ned-zyx)"};
     const std::string mounting =
-        Has(compass, "mounting") ? AsString(compass["mounting"], f + ".mounting") : "optical";
+        HasValue(compass, "mounting") ? AsString(compass["mounting"], f + ".mounting") : "optical";
     if (!IsSupportedMounting(mounting))
       throw FieldError{f + ".mounting", "unknown mounting '" + mounting + "' (supported: optical)"};
     camera_compass = ReadCompass(Required(compass, "camera", f), f + ".camera");
@@ -78,10 +78,10 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   } else {
     throw FieldError{field, "needs yaw_pitch_roll_deg or compass"};
   }
-  if (Has(gt, "position_mm")) {
+  if (HasValue(gt, "position_mm")) {
     c->truth_cam_from_station.translation = Vec3(gt["position_mm"], field + ".position_mm");
     c->position_source = "position_mm";
-  } else if (Has(gt, "geodetic")) {
+  } else if (HasValue(gt, "geodetic")) {
     const std::string f = field + ".geodetic";
     yaml_util::RejectUnknownKeys(gt["geodetic"], {"camera", "station"}, f);
     if (!camera_compass)
@@ -132,37 +132,37 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
     study.layout = *layout;
 
     StudySettings& s = study.settings;
-    if (Has(root, "noise_levels_px")) {
+    if (HasValue(root, "noise_levels_px")) {
       s.noise_levels_px = AsFiniteList(root["noise_levels_px"], "noise_levels_px");
       if (s.noise_levels_px.empty()) throw FieldError{"noise_levels_px", "empty"};
       for (double v : s.noise_levels_px)
         if (v < 0.0) throw FieldError{"noise_levels_px", "sigma must be >= 0"};
     }
-    if (Has(root, "trials")) {
+    if (HasValue(root, "trials")) {
       s.trials = AsInt(root["trials"], "trials");
       if (s.trials < 1 || s.trials > 10000000) throw FieldError{"trials", "must be in [1, 1e7]"};
     }
-    if (Has(root, "seed")) {
+    if (HasValue(root, "seed")) {
       try {
         s.seed = root["seed"].as<std::uint64_t>();
       } catch (const YAML::Exception&) {
         throw FieldError{"seed", "expected a non-negative integer"};
       }
     }
-    if (Has(root, "solver")) s.solver = AsString(root["solver"], "solver");
+    if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
     if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
         !(s.solver.rfind("opencv-", 0) == 0 && ParseOpenCvPnpMethod(s.solver.substr(7))))
       throw FieldError{"solver", "unknown solver '" + s.solver +
                                      "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
                                      "opencv-sqpnp, opencv-ippe)"};
-    if (Has(root, "opencv_refine_lm")) {
+    if (HasValue(root, "opencv_refine_lm")) {
       try {
         s.opencv_refine_lm = root["opencv_refine_lm"].as<bool>();
       } catch (const YAML::Exception&) {
         throw FieldError{"opencv_refine_lm", "expected true or false"};
       }
     }
-    if (Has(root, "ambiguity_cost_ratio")) {
+    if (HasValue(root, "ambiguity_cost_ratio")) {
       s.ambiguity_cost_ratio = AsFinite(root["ambiguity_cost_ratio"], "ambiguity_cost_ratio");
       if (!(s.ambiguity_cost_ratio >= 1.0))
         throw FieldError{"ambiguity_cost_ratio", "must be >= 1"};
@@ -181,7 +181,7 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"}, "case '" + c.id + "'");
       field = "case '" + c.id + "'";
       if (!ids.insert(c.id).second) throw FieldError{field, "duplicate case id"};
-      if (Has(item, "image")) c.image = AsString(item["image"], field + ".image");
+      if (HasValue(item, "image")) c.image = AsString(item["image"], field + ".image");
       const YAML::Node pixels = Required(item, "pixels", field);
       if (!pixels.IsMap()) throw FieldError{field + ".pixels", "expected {id: [u, v], ...}"};
       std::map<int, Eigen::Vector2d> by_id;

@@ -13,9 +13,9 @@ using yaml_util::AsFiniteList;
 using yaml_util::AsInt;
 using yaml_util::AsString;
 using yaml_util::FieldError;
+using yaml_util::HasValue;
 using yaml_util::Required;
 
-bool Has(const YAML::Node& n, const char* key) { return n[key].IsDefined() && !n[key].IsNull(); }
 
 // Either a list of values or {min, max, count} (count >= 1, evenly spaced).
 std::vector<double> Grid(const YAML::Node& n, const std::string& field) {
@@ -59,34 +59,34 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
       if (!(d > 0.0)) throw FieldError{"distances_m", "distances must be positive"};
       if (d > 10000.0) throw FieldError{"distances_m", "distances above 10 km"};
     }
-    e.bearings_deg = Has(root, "bearings_deg") ? Grid(root["bearings_deg"], "bearings_deg")
+    e.bearings_deg = HasValue(root, "bearings_deg") ? Grid(root["bearings_deg"], "bearings_deg")
                                                : std::vector<double>{0.0};
-    e.elevations_deg = Has(root, "elevations_deg") ? Grid(root["elevations_deg"], "elevations_deg")
+    e.elevations_deg = HasValue(root, "elevations_deg") ? Grid(root["elevations_deg"], "elevations_deg")
                                                    : std::vector<double>{0.0};
     for (double b : e.bearings_deg)
       if (std::abs(b) >= 90.0) throw FieldError{"bearings_deg", "must be within (-90, 90): the station is approached from its front"};
     for (double el : e.elevations_deg)
       if (std::abs(el) >= 90.0) throw FieldError{"elevations_deg", "must be within (-90, 90)"};
-    if (Has(root, "pointing_jitter_deg")) {
+    if (HasValue(root, "pointing_jitter_deg")) {
       e.pointing_jitter_deg = AsFinite(root["pointing_jitter_deg"], "pointing_jitter_deg");
       if (e.pointing_jitter_deg < 0.0) throw FieldError{"pointing_jitter_deg", "must be >= 0"};
     }
-    if (Has(root, "pixel_sigma_px")) e.pixel_sigma_px = Positive(root["pixel_sigma_px"], "pixel_sigma_px");
-    if (Has(root, "trials_per_cell")) {
+    if (HasValue(root, "pixel_sigma_px")) e.pixel_sigma_px = Positive(root["pixel_sigma_px"], "pixel_sigma_px");
+    if (HasValue(root, "trials_per_cell")) {
       e.trials_per_cell = AsInt(root["trials_per_cell"], "trials_per_cell");
       if (e.trials_per_cell < 1 || e.trials_per_cell > 1000000)
         throw FieldError{"trials_per_cell", "must be in [1, 1e6]"};
     }
-    if (Has(root, "seed")) {
+    if (HasValue(root, "seed")) {
       try {
         e.seed = root["seed"].as<std::uint64_t>();
       } catch (const YAML::Exception&) {
         throw FieldError{"seed", "expected a non-negative integer"};
       }
     }
-    if (Has(root, "attitude_prior_sigma_deg"))
+    if (HasValue(root, "attitude_prior_sigma_deg"))
       e.attitude_prior_sigma_deg = Positive(root["attitude_prior_sigma_deg"], "attitude_prior_sigma_deg");
-    if (Has(root, "water")) {
+    if (HasValue(root, "water")) {
       const YAML::Node w = root["water"];
       if (!w.IsSequence() || w.size() == 0) throw FieldError{"water", "expected a non-empty list"};
       for (std::size_t i = 0; i < w.size(); ++i) {
@@ -102,23 +102,23 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
     } else {
       e.water.push_back({"clear", 0.05});
     }
-    if (Has(root, "light")) {
+    if (HasValue(root, "light")) {
       const YAML::Node l = root["light"];
       yaml_util::RejectUnknownKeys(l, {"relative_intensity", "diameter_mm", "emission_half_angle_deg"}, "light");
-      if (Has(l, "relative_intensity")) e.light_relative_intensity = Positive(l["relative_intensity"], "light.relative_intensity");
-      if (Has(l, "diameter_mm")) e.light_diameter_mm = Positive(l["diameter_mm"], "light.diameter_mm");
-      if (Has(l, "emission_half_angle_deg")) {
+      if (HasValue(l, "relative_intensity")) e.light_relative_intensity = Positive(l["relative_intensity"], "light.relative_intensity");
+      if (HasValue(l, "diameter_mm")) e.light_diameter_mm = Positive(l["diameter_mm"], "light.diameter_mm");
+      if (HasValue(l, "emission_half_angle_deg")) {
         e.emission_half_angle_deg = Positive(l["emission_half_angle_deg"], "light.emission_half_angle_deg");
         if (e.emission_half_angle_deg > 180.0) throw FieldError{"light.emission_half_angle_deg", "must be <= 180"};
       }
     }
-    if (Has(root, "detection")) {
+    if (HasValue(root, "detection")) {
       const YAML::Node d = root["detection"];
       yaml_util::RejectUnknownKeys(d, {"threshold", "min_blob_px"}, "detection");
-      if (Has(d, "threshold")) e.detection_threshold = Positive(d["threshold"], "detection.threshold");
-      if (Has(d, "min_blob_px")) e.min_blob_px = Positive(d["min_blob_px"], "detection.min_blob_px");
+      if (HasValue(d, "threshold")) e.detection_threshold = Positive(d["threshold"], "detection.threshold");
+      if (HasValue(d, "min_blob_px")) e.min_blob_px = Positive(d["min_blob_px"], "detection.min_blob_px");
     }
-    if (Has(root, "requirements")) {
+    if (HasValue(root, "requirements")) {
       const YAML::Node r = root["requirements"];
       if (!r.IsSequence()) throw FieldError{"requirements", "expected a list"};
       for (std::size_t i = 0; i < r.size(); ++i) {
@@ -128,14 +128,14 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
                                      f);
         Requirement q;
         q.range_m = Positive(Required(r[i], "range_m", f), f + ".range_m");
-        if (Has(r[i], "min_range_m")) {
+        if (HasValue(r[i], "min_range_m")) {
           q.min_range_m = AsFinite(r[i]["min_range_m"], f + ".min_range_m");
           if (q.min_range_m < 0.0 || q.min_range_m > q.range_m)
             throw FieldError{f + ".min_range_m", "must be in [0, range_m]"};
         }
         q.max_position_error_mm = Positive(Required(r[i], "max_position_error_mm", f), f + ".max_position_error_mm");
         q.max_rotation_error_deg = Positive(Required(r[i], "max_rotation_error_deg", f), f + ".max_rotation_error_deg");
-        if (Has(r[i], "confidence")) {
+        if (HasValue(r[i], "confidence")) {
           q.confidence = AsFinite(r[i]["confidence"], f + ".confidence");
           if (!(q.confidence > 0.0 && q.confidence < 1.0)) throw FieldError{f + ".confidence", "must be in (0, 1)"};
         }

@@ -1,6 +1,7 @@
 #include "dockbench/layout/report.h"
 
-#include <unistd.h>
+#include "dockbench/pose/file_util.h"
+
 
 #include <cmath>
 #include <cstdio>
@@ -210,20 +211,13 @@ std::string Csv(const std::vector<LayoutReportInput>& layouts) {
   return csv.str();
 }
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string SafeName(const std::string& s) {
   std::string out;
   for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   return out.empty() ? "layout" : out;
 }
 
-bool WritePlots(const std::vector<LayoutReportInput>& layouts, const Envelope& e, const fs::path& dir,
-                std::string* error) {
+bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& dir, std::string* error) {
   fs::create_directories(dir);
   std::ostringstream dist;
   for (const auto& in : layouts) {
@@ -272,13 +266,7 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const Envelope& e
     }
   }
   std::ofstream(dir / "plots.gp") << gp.str();
-  (void)e;
-  const std::string cmd = "cd " + Quote(dir.string()) + " && gnuplot plots.gp > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    if (error) *error = "gnuplot failed on " + (dir / "plots.gp").string();
-    return false;
-  }
-  return true;
+  return RunGnuplot("gnuplot", dir.string(), "plots.gp", error);
 }
 
 }  // namespace
@@ -287,43 +275,34 @@ bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts, const Enve
                        const std::string& camera_path, const std::string& envelope_path,
                        const std::string& out_dir, bool plots, std::vector<std::string>* notes,
                        std::string* error) {
-  const fs::path final_dir = fs::path(out_dir).lexically_normal();
-  const fs::path tmp = final_dir.string() + ".partial." + std::to_string(::getpid());
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  if (ec) {
-    if (error) *error = tmp.string() + ": cannot create: " + ec.message();
-    return false;
-  }
-  auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    std::error_code ignored;
-    fs::remove_all(tmp, ignored);
-    return false;
-  };
-  bool have_plots = false;
-  if (plots) {
-    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-      if (notes) notes->push_back("gnuplot not found: no plots written");
-    } else {
-      std::string why;
-      if (!WritePlots(layouts, envelope, tmp / "plots", &why)) return fail(why);
-      have_plots = true;
-    }
-  }
-  {
-    std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
-    md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
-    js << Json(layouts, envelope).dump(2) << "\n";
-    csv << Csv(layouts);
-    if (!md || !js || !csv) return fail(tmp.string() + ": write failed");
-  }
-  fs::remove_all(final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot replace: " + ec.message());
-  fs::rename(tmp, final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot rename into place: " + ec.message());
-  return true;
+  return WriteDirectoryAtomically(
+      out_dir,
+      [&](const std::string& staging, std::string* why) {
+        const fs::path tmp(staging);
+        bool have_plots = false;
+        if (plots) {
+          if (!ProgramOnPath("gnuplot")) {
+            if (notes) notes->push_back("gnuplot not found: no plots written");
+          } else if (!WritePlots(layouts, tmp / "plots", why)) {
+            return false;
+          } else {
+            have_plots = true;
+          }
+        }
+        std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
+        md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
+        js << Json(layouts, envelope).dump(2) << "\n";
+        csv << Csv(layouts);
+        md.close();
+        js.close();
+        csv.close();
+        if (!md || !js || !csv) {
+          *why = staging + ": write failed";
+          return false;
+        }
+        return true;
+      },
+      error);
 }
 
 }  // namespace dockbench

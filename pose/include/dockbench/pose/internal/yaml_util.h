@@ -18,6 +18,11 @@ struct FieldError {
   std::string what;
 };
 
+// The key is present with a non-null value.
+inline bool HasValue(const YAML::Node& parent, const char* key) {
+  return parent.IsMap() && parent[key].IsDefined() && !parent[key].IsNull();
+}
+
 inline YAML::Node Required(const YAML::Node& parent, const std::string& key,
                            const std::string& path) {
   if (!parent.IsMap()) throw FieldError{path, "expected a mapping"};
