@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan) in build-san/ and runs
-# each for FUZZ_SECONDS (default 15) from its committed seed corpus
-# (tests/fuzz/corpus/<target>/). A crash stops the script; the input that
-# caused it is kept in build-san/crashes/<target>/ and becomes a regression
-# seed in the corpus once fixed.
+# each from its committed seed corpus (tests/fuzz/corpus/<target>/).
+#
+# CI runs are reproducible: a fixed libFuzzer seed (FUZZ_SEED, default 1)
+# and a fixed number of inputs per target (about 10 s each here). For
+# exploratory runs set FUZZ_SECONDS to fuzz each target for that long with a
+# random seed instead. A crash stops the script; the input that caused it is
+# kept in build-san/crashes/<target>/ and, once fixed, joins the corpus as a
+# regression seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${FUZZ_SECONDS:-15}"
+declare -A runs=([fuzz_layout]=40000 [fuzz_camera]=60000 [fuzz_observations]=200000
+                 [fuzz_envelope]=60000 [fuzz_study]=20000 [fuzz_solvers]=8000)
 targets=(fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_solvers)
 bash scripts/configure-san.sh
 cmake --build build-san -j2 --target "${targets[@]}" >> build-san.log 2>&1 || { tail -n 60 build-san.log; exit 1; }
@@ -15,13 +20,19 @@ for t in "${targets[@]}"; do
   crashes="build-san/crashes/$t"
   rm -rf "$work" "$crashes"
   mkdir -p "$work" "$crashes"
-  if ! ./build-san/tests/fuzz/"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if [ -n "${FUZZ_SECONDS:-}" ]; then
+    budget=(-max_total_time="$FUZZ_SECONDS")
+  else
+    budget=(-runs="${runs[$t]}" -seed="${FUZZ_SEED:-1}")
+  fi
+  if ! ./build-san/tests/fuzz/"$t" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="$crashes/" -print_final_stats=1 "$work" "tests/fuzz/corpus/$t" \
       > "build-san/$t.log" 2>&1; then
     tail -n 40 "build-san/$t.log"
     echo "fuzz: $t FAILED; reproducer in $crashes/"
     exit 1
   fi
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-san/$t.log" | grep -o '[0-9]*$' || echo "?")
-  echo "fuzz: $t ok ($runs inputs in ${seconds} s)"
+  done_runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-san/$t.log" | grep -o '[0-9]*$' || echo "?")
+  secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "build-san/$t.log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "?")
+  echo "fuzz: $t ok ($done_runs inputs, ${secs} s, seed ${FUZZ_SEED:-1}${FUZZ_SECONDS:+ random})"
 done

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds dockbench and runs every test: the quick and slow suites, the quick
 # suite again under AddressSanitizer + UndefinedBehaviorSanitizer, and each
-# libFuzzer target for FUZZ_SECONDS (default 15) from its seed corpus.
+# libFuzzer target for a fixed number of seeded inputs from its seed corpus.
 # Tests that use the shared real data find it through DOCKBENCH_SHARED_DATA
 # (default: ../shared/data next to the repository) and skip when it is absent.
 set -euo pipefail
