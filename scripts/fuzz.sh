@@ -34,5 +34,6 @@ for t in "${targets[@]}"; do
   fi
   done_runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-san/$t.log" | grep -o '[0-9]*$' || echo "?")
   secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "build-san/$t.log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "?")
-  echo "fuzz: $t ok ($done_runs inputs, ${secs} s, seed ${FUZZ_SEED:-1}${FUZZ_SECONDS:+ random})"
+  if [ -n "${FUZZ_SECONDS:-}" ]; then seed_note="random seed"; else seed_note="seed ${FUZZ_SEED:-1}"; fi
+  echo "fuzz: $t ok ($done_runs inputs, ${secs} s, $seed_note)"
 done

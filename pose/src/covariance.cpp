@@ -15,9 +15,8 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 using Jet6 = ceres::Jet<double, 6>;
 
 Eigen::Matrix<double, 2, 6> PriorJacobian(const Rigid3d& pose, const RefineOptions& options) {
-  const auto& a = *options.attitude_prior;
-  internal::AttitudePriorResidual prior{pose.rotation, 0.0, 0.0,
-                                        options.prior_pixel_sigma_px / (a.sigma_deg / kDegPerRad)};
+  // Only the Jacobian is used, so the prior's own values do not matter.
+  const internal::AttitudePriorResidual prior = internal::MakeAttitudePrior(pose.rotation, options);
   Jet6 params[6];
   for (int i = 0; i < 6; ++i) params[i] = Jet6(0.0, i);
   Jet6 res[2];

@@ -13,7 +13,6 @@ namespace {
 
 using internal::AttitudePriorResidual;
 using internal::PointResidual;
-constexpr double kRadPerDeg = M_PI / 180.0;
 
 struct Problem {
   std::vector<PointResidual> points;
@@ -27,12 +26,7 @@ Problem MakeProblem(const CameraModel& camera, const std::vector<Eigen::Vector3d
   problem.points.reserve(P.size());
   for (std::size_t i = 0; i < P.size(); ++i)
     problem.points.push_back({&camera, start.rotation * P[i], pixels[i], scale_mm});
-  if (options.attitude_prior) {
-    const auto& a = *options.attitude_prior;
-    problem.prior = AttitudePriorResidual{start.rotation, a.pitch_deg * kRadPerDeg,
-                                          a.roll_deg * kRadPerDeg,
-                                          options.prior_pixel_sigma_px / (a.sigma_deg * kRadPerDeg)};
-  }
+  if (options.attitude_prior) problem.prior = internal::MakeAttitudePrior(start.rotation, options);
   return problem;
 }
 
@@ -147,10 +141,9 @@ RefineResult EvaluatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   }
   r.rms_px = std::sqrt(sum_sq / static_cast<double>(P.size()));
   if (options.attitude_prior) {
-    const Problem problem = MakeProblem(camera, P, pixels, pose, options, 1.0);
     const double zero[6] = {0, 0, 0, 0, 0, 0};
     double res[2];
-    (*problem.prior)(zero, res);
+    internal::MakeAttitudePrior(pose.rotation, options)(zero, res);
     r.cost += 0.5 * (res[0] * res[0] + res[1] * res[1]);
   }
   r.usable = std::isfinite(r.cost);

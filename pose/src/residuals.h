@@ -8,6 +8,7 @@
 
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/refine.h"
 
 namespace dockbench::internal {
 
@@ -82,5 +83,14 @@ struct AttitudePriorResidual {
     return true;
   }
 };
+
+// The prior of options.attitude_prior (which must be set) about the chart
+// centred at R0, weighted as RefineOptions documents.
+inline AttitudePriorResidual MakeAttitudePrior(const Eigen::Matrix3d& R0, const RefineOptions& options) {
+  const auto& a = *options.attitude_prior;
+  constexpr double kRadPerDeg = M_PI / 180.0;
+  return AttitudePriorResidual{R0, a.pitch_deg * kRadPerDeg, a.roll_deg * kRadPerDeg,
+                               options.prior_pixel_sigma_px / (a.sigma_deg * kRadPerDeg)};
+}
 
 }  // namespace dockbench::internal
