@@ -49,6 +49,7 @@ if(DOCKBENCH_WERROR)
 endif()
 
 add_subdirectory(pose)
+add_subdirectory(calib)
 add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(apps)

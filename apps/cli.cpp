@@ -26,6 +26,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   AddSimulateCommand(app, &context);
   AddGroundtestCommand(app, &context);
   AddLayoutCommand(app, &context);
+  AddCalibCommand(app, &context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

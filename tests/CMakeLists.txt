@@ -17,6 +17,7 @@ function(dockbench_test name)
 endfunction()
 
 add_subdirectory(pose)
+add_subdirectory(calib)
 add_subdirectory(apps)
 add_subdirectory(groundtest)
 add_subdirectory(layout)

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
 
 namespace dockbench {
@@ -120,7 +121,7 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest", "layout"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -258,6 +259,62 @@ TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
   }
   EXPECT_FALSE(text[0].empty());
   EXPECT_EQ(text[0], text[1]);
+}
+
+TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
+  const std::string left = kFixtures + "/calib/opencv-left";
+  const std::string out = (dir / "left.yaml").string(), report = (dir / "left.json").string();
+  const CliRun r = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
+                              "--report", report, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string error;
+  const auto camera = ReadCameraFile(out, &error);
+  ASSERT_TRUE(camera) << error;
+  const auto published = ReadCameraFile(left + "/left_intrinsics.yml", &error);
+  ASSERT_TRUE(published) << error;
+  EXPECT_NEAR(camera->fx_px / published->fx_px, 1.0, 5e-4);
+  EXPECT_NEAR(camera->cx_px, published->cx_px, 0.5);
+  const auto j = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_NEAR(j["rms_px"].get<double>(), 0.39259, 1e-3);
+  EXPECT_EQ(j["views"].size(), 13u);
+}
+
+TEST_F(CliTest, CalibAirBadInputNamesTheCause) {
+  const std::string left = kFixtures + "/calib/opencv-left";
+  const std::string target = left + "/target.yaml";
+  const std::string out = (dir / "never.yaml").string();
+  fs::create_directories(dir / "two");
+  fs::copy_file(left + "/left01.jpg", dir / "two" / "a.jpg");
+  fs::copy_file(left + "/left02.jpg", dir / "two" / "b.jpg");
+  fs::create_directories(dir / "broken");
+  fs::copy_file(left + "/left01.jpg", dir / "broken" / "a.jpg");
+  std::ofstream(dir / "broken" / "b.png") << "not an image";
+  // Images of another size: a 320 x 240 PGM written by hand.
+  fs::create_directories(dir / "sizes");
+  for (const char* f : {"left01.jpg", "left03.jpg"}) fs::copy_file(left + "/" + f, dir / "sizes" / f);
+  {
+    std::ofstream pgm(dir / "sizes" / "small.pgm", std::ios::binary);
+    pgm << "P5\n320 240\n255\n" << std::string(320 * 240, '\x80');
+  }
+  const std::string other_target = Write("t.yaml", "type: chessboard\ninner_corners: [12, 10]\nsquare_mm: 10\n");
+  const std::vector<BadCase> cases = {
+      {{"calib-air", "--target", target, "--images", (dir / "none").string(), "-o", out}, "no images"},
+      {{"calib-air", "--target", target, "--images", (dir / "two").string(), "-o", out, "--quiet"},
+       "found in only 2 of 2 images"},
+      {{"calib-air", "--target", target, "--images", (dir / "broken").string(), "-o", out, "--quiet"}, "b.png"},
+      {{"calib-air", "--target", Write("bad.yaml", "type: chessboard\n"), "--images", left, "-o", out},
+       "inner_corners: missing"},
+      {{"calib-air", "--target", other_target, "--images", (dir / "two").string(), "-o", out, "--quiet"},
+       "found in none of 2 images"},
+      {{"calib-air", "--target", target, "--images", (dir / "sizes").string(), "-o", out, "--quiet"},
+       "small.pgm: image is 320 x 240, the others 640 x 480"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = Dockbench(c.args);
+    EXPECT_EQ(r.code, 2) << c.expected << " / " << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << "'" << r.err << "' lacks '" << c.expected << "'";
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(CliTest, LayoutRingWritesALoadableLayout) {

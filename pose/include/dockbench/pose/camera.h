@@ -46,6 +46,11 @@ struct CameraModel {
 // A pinhole camera without distortion (used for synthetic tests and defaults).
 CameraModel MakePinholeCamera(double focal_px, int width_px, int height_px);
 
+// OpenCV's radial-tangential model with coefficients k[0..7] = (k1, k2, p1,
+// p2, k3, k4, k5, k6) of any scalar type (the calibration optimises them).
+template <typename T, typename K>
+void DistortRadTan(const K* k, const T& x, const T& y, T* xd, T* yd);
+
 // Applies the distortion model to a normalized point. Works on ceres::Jet.
 template <typename T>
 void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd, T* yd);

@@ -4,6 +4,17 @@
 
 namespace dockbench {
 
+template <typename T, typename K>
+void DistortRadTan(const K* k, const T& x, const T& y, T* xd, T* yd) {
+  const T r2 = x * x + y * y;
+  const T r4 = r2 * r2;
+  const T r6 = r4 * r2;
+  const T radial = (T(1.0) + k[0] * r2 + k[1] * r4 + k[4] * r6) /
+                   (T(1.0) + k[5] * r2 + k[6] * r4 + k[7] * r6);
+  *xd = x * radial + T(2.0) * k[2] * x * y + k[3] * (r2 + T(2.0) * x * x);
+  *yd = y * radial + k[2] * (r2 + T(2.0) * y * y) + T(2.0) * k[3] * x * y;
+}
+
 template <typename T>
 void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd, T* yd) {
   const auto& k = camera.distortion;
@@ -12,16 +23,9 @@ void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd,
       *xd = x;
       *yd = y;
       return;
-    case DistortionModel::kRadTan: {
-      const T r2 = x * x + y * y;
-      const T r4 = r2 * r2;
-      const T r6 = r4 * r2;
-      const T radial = (T(1.0) + k[0] * r2 + k[1] * r4 + k[4] * r6) /
-                       (T(1.0) + k[5] * r2 + k[6] * r4 + k[7] * r6);
-      *xd = x * radial + T(2.0 * k[2]) * x * y + k[3] * (r2 + T(2.0) * x * x);
-      *yd = y * radial + k[2] * (r2 + T(2.0) * y * y) + T(2.0 * k[3]) * x * y;
+    case DistortionModel::kRadTan:
+      DistortRadTan(k.data(), x, y, xd, yd);
       return;
-    }
     case DistortionModel::kFisheye: {
       using std::atan;
       using std::sqrt;

@@ -1,0 +1,11 @@
+add_library(dockbench_calib
+  src/calibrate.cpp
+  src/detect.cpp
+  src/target.cpp
+)
+add_library(dockbench::calib ALIAS dockbench_calib)
+target_include_directories(dockbench_calib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(dockbench_calib
+  PUBLIC dockbench::pose
+  PRIVATE Ceres::ceres dockbench_warnings)

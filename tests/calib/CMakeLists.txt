@@ -1,0 +1,3 @@
+dockbench_test(calib_tests
+  SOURCES calib_test.cpp
+  LIBS dockbench::calib ${OpenCV_LIBS})

@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <random>
+
+#include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/calib/target.h"
+#include "dockbench/pose/synthetic.h"
+
+namespace dockbench {
+namespace {
+
+const std::string kLeft = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-left";
+
+CalibrationTarget Board() {
+  CalibrationTarget t;
+  t.cols = 9;
+  t.rows = 6;
+  t.square_mm = 25.0;
+  return t;
+}
+
+std::vector<CalibrationView> DetectLeft(const DetectionOptions& options, int* width, int* height) {
+  std::vector<CalibrationView> views;
+  const CalibrationTarget board = Board();
+  for (const auto& path : ListImages(kLeft)) {
+    const ViewDetection d = DetectTarget(path, board, options);
+    EXPECT_TRUE(d.readable) << path;
+    if (!d.found) continue;
+    *width = d.width_px;
+    *height = d.height_px;
+    views.push_back({path, board.ObjectPoints(), d.corners_px});
+  }
+  return views;
+}
+
+// On the same detected corners and flags, dockbench equals OpenCV's
+// calibrateCamera (the bar: 1e-3 px RMS, 0.05 % in focal length).
+TEST(CalibAir, MatchesOpenCvOnTheSameCorners) {
+  int w = 0, h = 0;
+  const auto views = DetectLeft({}, &w, &h);
+  ASSERT_EQ(views.size(), 13u);
+  ASSERT_EQ(w, 640);
+  std::vector<std::vector<cv::Point3f>> obj;
+  std::vector<std::vector<cv::Point2f>> img;
+  for (const auto& v : views) {
+    obj.emplace_back();
+    img.emplace_back();
+    for (std::size_t i = 0; i < v.object_points_mm.size(); ++i) {
+      obj.back().emplace_back(v.object_points_mm[i].x(), v.object_points_mm[i].y(), 0.f);
+      img.back().emplace_back(v.image_points_px[i].x(), v.image_points_px[i].y());
+    }
+  }
+  cv::Mat K, dist;
+  std::vector<cv::Mat> rv, tv;
+  const double cv_rms = cv::calibrateCamera(obj, img, cv::Size(w, h), K, dist, rv, tv, 0);
+  const CalibrationResult r = CalibrateCamera(views, w, h);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.rms_px, cv_rms, 1e-3);
+  EXPECT_LE(r.rms_px, cv_rms + 1e-9);  // it starts there and only goes down
+  EXPECT_NEAR(r.camera.fx_px / K.at<double>(0, 0), 1.0, 5e-4);
+  EXPECT_NEAR(r.camera.fy_px / K.at<double>(1, 1), 1.0, 5e-4);
+  EXPECT_NEAR(r.camera.cx_px, K.at<double>(0, 2), 0.5);
+  EXPECT_EQ(r.per_view_rms_px.size(), 13u);
+  ASSERT_EQ(r.parameter_sigma.size(), 9u);
+  EXPECT_GT(r.parameter_sigma[0], 0.0);
+  EXPECT_LT(r.parameter_sigma[0], 5.0);
+  // left02 is the worst view with classic corners (../shared/data/README.md).
+  const auto worst = std::max_element(r.per_view_rms_px.begin(), r.per_view_rms_px.end()) - r.per_view_rms_px.begin();
+  EXPECT_NE(views[worst].name.find("left02"), std::string::npos);
+}
+
+// The published left_intrinsics.yml: CALIB_FIX_ASPECT_RATIO and cornerSubPix eps = 0.1.
+TEST(CalibAir, ReproducesThePublishedLeftIntrinsics) {
+  DetectionOptions detection;
+  detection.subpix_epsilon = 0.1;
+  int w = 0, h = 0;
+  const auto views = DetectLeft(detection, &w, &h);
+  ASSERT_EQ(views.size(), 13u);
+  CalibrationOptions options;
+  options.fix_aspect_ratio = true;
+  const CalibrationResult r = CalibrateCamera(views, w, h, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.rms_px, 0.39259, 1e-3);
+  EXPECT_NEAR(r.camera.fx_px / 535.9157, 1.0, 5e-4);
+  EXPECT_DOUBLE_EQ(r.camera.fx_px, r.camera.fy_px);
+  EXPECT_NEAR(r.camera.cx_px, 342.2832, 0.5);
+  EXPECT_NEAR(r.camera.cy_px, 235.5708, 0.5);
+  EXPECT_NEAR(r.camera.distortion[0], -0.26637, 5e-3);
+}
+
+// Synthetic views of a known, strongly distorted camera: recovered within
+// a few sigma of the reported parameter uncertainty.
+TEST(CalibAir, RecoversASyntheticCamera) {
+  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
+  truth.fy_px = 805.0;
+  truth.cx_px = 650.0;
+  truth.cy_px = 470.0;
+  truth.distortion_model = DistortionModel::kRadTan;
+  truth.num_distortion = 5;
+  truth.distortion = {-0.3, 0.12, 0.001, -0.0008, -0.02, 0, 0, 0};
+  const CalibrationTarget board = Board();
+  const auto P = board.ObjectPoints();
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> ang(-35, 35), off(-150, 150);
+  std::vector<CalibrationView> views;
+  while (views.size() < 15) {
+    Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 600 + 2 * std::abs(off(rng))});
+    const auto px = ProjectPoints(truth, P, pose);
+    if (!px) continue;
+    bool inside = true;
+    for (const auto& p : *px) inside = inside && truth.InImage(p);
+    if (!inside) continue;
+    views.push_back({"v" + std::to_string(views.size()), P, AddPixelNoise(*px, 0.1, &rng)});
+  }
+  const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.parameter_sigma.size(), 9u);
+  const double est[9] = {r.camera.fx_px, r.camera.fy_px, r.camera.cx_px, r.camera.cy_px, r.camera.distortion[0],
+                         r.camera.distortion[1], r.camera.distortion[2], r.camera.distortion[3], r.camera.distortion[4]};
+  const double tru[9] = {truth.fx_px, truth.fy_px, truth.cx_px, truth.cy_px, -0.3, 0.12, 0.001, -0.0008, -0.02};
+  for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(est[i] - tru[i]), 5.0 * r.parameter_sigma[i] + 1e-9) << i;
+  // Per-point RMS of 0.1 px noise on each coordinate: 0.1 sqrt(2).
+  EXPECT_NEAR(r.rms_px, 0.1 * std::sqrt(2.0), 0.01);
+}
+
+TEST(CalibAir, BadInputGetsAStatus) {
+  int w = 0, h = 0;
+  auto views = DetectLeft({}, &w, &h);
+  views.resize(2);
+  EXPECT_EQ(CalibrateCamera(views, w, h).status, PoseStatus::kTooFewPoints);
+  views = DetectLeft({}, &w, &h);
+  views[3].image_points_px[5].x() = std::nan("");
+  EXPECT_EQ(CalibrateCamera(views, w, h).status, PoseStatus::kNonFiniteInput);
+  const ViewDetection missing = DetectTarget("/no/such.png", Board());
+  EXPECT_FALSE(missing.readable);
+  EXPECT_FALSE(missing.message.empty());
+}
+
+TEST(CalibTarget, FileErrorsNameTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"type: chessboard\ninner_corners: [9, 6]", "square_mm: missing"},
+      {"type: circles\ninner_corners: [9, 6]\nsquare_mm: 25", "unknown target type 'circles'"},
+      {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25", "inner_corners: expected [columns, rows]"},
+      {"type: chessboard\ninner_corners: [7, 7]\nsquare_mm: 25", "ambiguous under rotation"},
+      {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1", "square_mm: must be positive"},
+      {"type: chessboard\ninner_corners: [9, 6]\nsquare: 25", "square: unknown field"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::string error;
+    EXPECT_FALSE(ParseTargetYaml(text, "t.yaml", &error)) << text;
+    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+  }
+  std::string error;
+  const auto t = ParseTargetYaml("type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n", "t", &error);
+  ASSERT_TRUE(t) << error;
+  EXPECT_EQ(t->ObjectPoints().size(), 54u);
+  EXPECT_EQ(t->ObjectPoints()[10], Eigen::Vector3d(25, 25, 0));
+}
+
+}  // namespace
+}  // namespace dockbench

@@ -1,0 +1,18 @@
+// Calibration target files.
+#include <string>
+
+#include "dockbench/calib/target.h"
+#include "fuzz_check.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
+  std::string error;
+  const auto t = dockbench::ParseTargetYaml(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml",
+                                            &error);
+  if (!t) {
+    FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
+    return 0;
+  }
+  FUZZ_CHECK(t->cols >= 2 && t->rows >= 2 && t->cols != t->rows && t->square_mm > 0.0);
+  FUZZ_CHECK(static_cast<int>(t->ObjectPoints().size()) == t->NumPoints());
+  return 0;
+}
