@@ -2,6 +2,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include <unistd.h>
+
 #include "commands.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
@@ -39,7 +41,7 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   std::vector<CalibrationView> views;
   int width = 0, height = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
-    if (!a.quiet)
+    if (!a.quiet && ::isatty(STDERR_FILENO))
       *context->err << "\rcalib-air: detecting " << i + 1 << "/" << images.size() << std::flush;
     ViewDetection d = DetectTarget(images[i], *target, detection);
     if (!d.readable) throw InputError(images[i] + ": " + d.message);
@@ -54,7 +56,7 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
     if (d.found) views.push_back({images[i], target->ObjectPoints(), d.corners_px});
     detections.push_back(std::move(d));
   }
-  if (!a.quiet) *context->err << "\n";
+  if (!a.quiet && ::isatty(STDERR_FILENO)) *context->err << "\n";
   if (views.empty())
     throw InputError(a.images + ": the target (" + std::to_string(target->cols) + " x " +
                      std::to_string(target->rows) + " inner corners) was found in none of " +

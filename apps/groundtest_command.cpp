@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <ostream>
 
+#include <unistd.h>
+
 #include "commands.h"
 #include "dockbench/groundtest/report.h"
 #include "dockbench/groundtest/runner.h"
@@ -37,7 +39,8 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
                 << ", seed " << study->settings.seed << "\n";
   GroundRunOptions options;
   options.threads = a.threads;
-  if (!a.quiet)
+  // A progress line only where a person watches: \r-updated lines are noise in a log.
+  if (!a.quiet && ::isatty(STDERR_FILENO))
     options.progress = [context](int done, int total) {
       *context->err << "\rgroundtest: " << done << "/" << total << " (case, level) tasks"
                     << (done == total ? "\n" : "") << std::flush;

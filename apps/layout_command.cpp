@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <ostream>
 
+#include <unistd.h>
+
 #include "commands.h"
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
@@ -56,7 +58,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
     LayoutCheckOptions options;
     options.threads = a.threads;
     const std::string label = layouts[i].name;
-    if (!a.quiet)
+    if (!a.quiet && ::isatty(STDERR_FILENO))
       options.progress = [context, label](int done, int total) {
         *context->err << "\rlayout " << label << ": " << done << "/" << total << " cells"
                       << (done == total ? "\n" : "") << std::flush;
