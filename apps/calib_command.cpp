@@ -1,4 +1,6 @@
 // `dockbench calib-air`: intrinsic calibration from images of a target.
+#include <array>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -6,6 +8,7 @@
 
 #include "commands.h"
 #include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/compare.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/pose/camera_io.h"
@@ -17,7 +20,7 @@ namespace {
 struct CalibArgs {
   std::string target_path, images, output_path, report_path, format = "ros";
   bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false, sector_based = false, quiet = false;
-  int subpix_window = 11, subpix_iterations = 30;
+  int subpix_window = 11, subpix_iterations = 30, folds = 0;
   double subpix_epsilon = 1e-4;
 };
 
@@ -74,6 +77,11 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
     context->exit_code = 1;
     return;
   }
+  std::optional<CrossValidation> cv;
+  if (a.folds != 0) {
+    cv = CrossValidateCalibration(views, width, height, options, a.folds);
+    if (!cv->ok) throw InputError("--folds: " + cv->message);
+  }
   CameraModel camera = r.camera;
   camera.name = "calib-air";
   const std::string yaml = a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
@@ -104,6 +112,10 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
       per_view.push_back(v);
     }
     j["views"] = per_view;
+    if (cv)
+      j["cross_validation"] = {{"folds", cv->folds}, {"train_rms_px", cv->train_rms_px_all},
+                               {"test_rms_px", cv->test_rms_px_all}, {"train_rms_px_per_fold", cv->train_rms_px},
+                               {"test_rms_px_per_fold", cv->test_rms_px}};
     if (!WriteFileAtomically(a.report_path, j.dump(2) + "\n", &error)) throw InputError(error);
   }
   WriteOutput(a.output_path, yaml, context);
@@ -112,6 +124,9 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
                   << " px (OpenCV calibrateCamera " << r.opencv_rms_px << " px); fx " << camera.fx_px << ", fy "
                   << camera.fy_px << ", cx " << camera.cx_px << ", cy " << camera.cy_px << "; wrote "
                   << a.output_path << "\n";
+  if (cv && a.output_path != "-" && !a.output_path.empty())
+    *context->out << "calib-air: " << cv->folds << "-fold cross-validation: train RMS " << cv->train_rms_px_all
+                  << " px, held-out RMS " << cv->test_rms_px_all << " px\n";
 }
 
 }  // namespace
@@ -134,8 +149,30 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--subpix-window", args->subpix_window, "cornerSubPix half window (11: a 23 x 23 window)");
   cmd->add_option("--subpix-iterations", args->subpix_iterations, "cornerSubPix iterations");
   cmd->add_option("--subpix-eps", args->subpix_epsilon, "cornerSubPix termination epsilon");
+  cmd->add_option("--folds", args->folds, "k-fold cross-validation over views (k >= 2; 0: off)");
   cmd->add_flag("--quiet", args->quiet, "No progress display");
   cmd->callback([args, context]() { RunCalibAir(*args, context); });
+
+  auto compare = std::make_shared<std::array<std::string, 2>>();
+  auto step = std::make_shared<double>(20.0);
+  CLI::App* cmp = app.add_subcommand(
+      "calib-compare", "Difference in projection (px) between two calibrations over the image");
+  cmp->add_option("first", (*compare)[0], "Camera file A")->required();
+  cmp->add_option("second", (*compare)[1], "Camera file B")->required();
+  cmp->add_option("--step", *step, "Grid spacing (px)")->check(CLI::PositiveNumber);
+  cmp->callback([compare, step, context]() {
+    std::string error;
+    const auto a = ReadCameraFile((*compare)[0], &error);
+    if (!a) throw InputError(error);
+    const auto b = ReadCameraFile((*compare)[1], &error);
+    if (!b) throw InputError(error);
+    const ProjectionDifference d = CompareProjections(*a, *b, *step);
+    if (d.compared == 0) throw InputError((*compare)[0] + " vs " + (*compare)[1] + ": " + d.message);
+    nlohmann::json j = {{"first", (*compare)[0]},     {"second", (*compare)[1]},   {"grid_points", d.grid_points},
+                        {"compared", d.compared},     {"mean_px", d.mean_px},      {"rms_px", d.rms_px},
+                        {"max_px", d.max_px},         {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
+    *context->out << j.dump() << "\n";
+  });
 }
 
 }  // namespace dockbench

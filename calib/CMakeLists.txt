@@ -1,5 +1,6 @@
 add_library(dockbench_calib
   src/calibrate.cpp
+  src/compare.cpp
   src/detect.cpp
   src/target.cpp
 )

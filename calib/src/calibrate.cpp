@@ -6,6 +6,8 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
+#include "dockbench/pose/estimate.h"
+
 namespace dockbench {
 namespace {
 
@@ -197,6 +199,52 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   }
   r.status = PoseStatus::kOk;
   return r;
+}
+
+CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width, int height,
+                                         const CalibrationOptions& options, int folds) {
+  CrossValidation cv;
+  cv.folds = folds;
+  if (folds < 2 || static_cast<std::size_t>(folds) > views.size()) {
+    cv.message = "folds must be in [2, number of views]";
+    return cv;
+  }
+  double train_sq = 0.0, test_sq = 0.0;
+  long train_n = 0, test_n = 0;
+  for (int f = 0; f < folds; ++f) {
+    std::vector<CalibrationView> train, test;
+    for (std::size_t i = 0; i < views.size(); ++i) (static_cast<int>(i % folds) == f ? test : train).push_back(views[i]);
+    const CalibrationResult r = CalibrateCamera(train, width, height, options);
+    if (!r.ok()) {
+      cv.message = "fold " + std::to_string(f + 1) + ": " + r.message;
+      return cv;
+    }
+    long n = 0;
+    for (const auto& v : train) n += static_cast<long>(v.object_points_mm.size());
+    cv.train_rms_px.push_back(r.rms_px);
+    train_sq += r.rms_px * r.rms_px * n;
+    train_n += n;
+    double sq = 0.0;
+    long m = 0;
+    PoseEstimatorOptions pose_options;
+    pose_options.compute_covariance = false;
+    for (const auto& v : test) {
+      const PoseEstimate e = EstimatePose(r.camera, v.object_points_mm, v.image_points_px, pose_options);
+      if (!e.ok()) {
+        cv.message = "fold " + std::to_string(f + 1) + ", view '" + v.name + "': " + e.message;
+        return cv;
+      }
+      sq += e.best().rms_px * e.best().rms_px * v.object_points_mm.size();
+      m += static_cast<long>(v.object_points_mm.size());
+    }
+    cv.test_rms_px.push_back(std::sqrt(sq / m));
+    test_sq += sq;
+    test_n += m;
+  }
+  cv.train_rms_px_all = std::sqrt(train_sq / train_n);
+  cv.test_rms_px_all = std::sqrt(test_sq / test_n);
+  cv.ok = true;
+  return cv;
 }
 
 }  // namespace dockbench

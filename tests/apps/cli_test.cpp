@@ -121,7 +121,7 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-compare"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -265,7 +265,8 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   const std::string left = kFixtures + "/calib/opencv-left";
   const std::string out = (dir / "left.yaml").string(), report = (dir / "left.json").string();
   const CliRun r = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                              "--report", report, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet"});
+                              "--report", report, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet",
+                              "--folds", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
   const auto camera = ReadCameraFile(out, &error);
@@ -277,6 +278,14 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   const auto j = nlohmann::json::parse(std::ifstream(report));
   EXPECT_NEAR(j["rms_px"].get<double>(), 0.39259, 1e-3);
   EXPECT_EQ(j["views"].size(), 13u);
+  EXPECT_GT(j["cross_validation"]["test_rms_px"].get<double>(), j["cross_validation"]["train_rms_px"].get<double>());
+  // Ours against the published file: the same camera to a hundredth of a pixel.
+  const CliRun cmp = Dockbench({"calib-compare", out, left + "/left_intrinsics.yml"});
+  ASSERT_EQ(cmp.code, 0) << cmp.err;
+  EXPECT_LT(nlohmann::json::parse(cmp.out)["max_px"].get<double>(), 0.05);
+  const CliRun bad = Dockbench({"calib-compare", out, kCamera});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("image sizes differ"), std::string::npos) << bad.err;
 }
 
 TEST_F(CliTest, CalibAirBadInputNamesTheCause) {

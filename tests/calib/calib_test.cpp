@@ -4,6 +4,8 @@
 #include <random>
 
 #include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/compare.h"
+#include "dockbench/pose/camera_io.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/pose/synthetic.h"
@@ -123,6 +125,41 @@ TEST(CalibAir, RecoversASyntheticCamera) {
   for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(est[i] - tru[i]), 5.0 * r.parameter_sigma[i] + 1e-9) << i;
   // Per-point RMS of 0.1 px noise on each coordinate: 0.1 sqrt(2).
   EXPECT_NEAR(r.rms_px, 0.1 * std::sqrt(2.0), 0.01);
+}
+
+TEST(CalibAir, CrossValidationHoldsViewsOut) {
+  int w = 0, h = 0;
+  const auto views = DetectLeft({}, &w, &h);
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  const CrossValidation cv = CrossValidateCalibration(views, w, h, options, 4);
+  ASSERT_TRUE(cv.ok) << cv.message;
+  ASSERT_EQ(cv.test_rms_px.size(), 4u);
+  // Held-out views fit worse than the ones the intrinsics were fitted to, but
+  // not wildly: 13 views support a 4 + 4-parameter model.
+  EXPECT_GT(cv.test_rms_px_all, cv.train_rms_px_all);
+  EXPECT_LT(cv.test_rms_px_all, 3.0 * cv.train_rms_px_all);
+  EXPECT_FALSE(CrossValidateCalibration(views, w, h, options, 1).ok);
+  EXPECT_FALSE(CrossValidateCalibration(views, w, h, options, 14).ok);
+}
+
+TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
+  std::string error;
+  const auto published = ReadCameraFile(kLeft + "/left_intrinsics.yml", &error);
+  ASSERT_TRUE(published) << error;
+  const ProjectionDifference same = CompareProjections(*published, *published);
+  EXPECT_EQ(same.compared, same.grid_points);
+  EXPECT_LT(same.max_px, 1e-6);
+  CameraModel longer = *published;
+  longer.fx_px *= 1.01;
+  longer.fy_px *= 1.01;
+  const ProjectionDifference d = CompareProjections(*published, longer);
+  // 1 % of focal length moves the corner farthest from the centre by about 1 % of its radius.
+  EXPECT_GT(d.max_px, 3.0);
+  EXPECT_LT(d.max_px, 6.0);
+  CameraModel other = *published;
+  other.width_px = 320;
+  EXPECT_EQ(CompareProjections(*published, other).compared, 0);
 }
 
 TEST(CalibAir, BadInputGetsAStatus) {

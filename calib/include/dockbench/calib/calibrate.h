@@ -49,4 +49,19 @@ struct CalibrationResult {
 CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width_px,
                                   int height_px, const CalibrationOptions& options = {});
 
+// k-fold cross-validation over views: view i is held out in fold i % folds;
+// each fold is calibrated on the others, then every held-out view's pose is
+// estimated with those intrinsics fixed (dockbench's pose pipeline) and its
+// RMS taken. A held-out RMS well above the training RMS means the model has
+// more parameters than the views support.
+struct CrossValidation {
+  bool ok = false;
+  std::string message;
+  int folds = 0;
+  std::vector<double> train_rms_px, test_rms_px;  // per fold
+  double train_rms_px_all = 0.0, test_rms_px_all = 0.0;  // over all corners of all folds
+};
+CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width_px,
+                                         int height_px, const CalibrationOptions& options, int folds);
+
 }  // namespace dockbench
