@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
+#include <cstdlib>
 #include <random>
 
 #include "dockbench/calib/calibrate.h"
@@ -160,6 +161,65 @@ TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
   CameraModel other = *published;
   other.width_px = 320;
   EXPECT_EQ(CompareProjections(*published, other).compared, 0);
+}
+
+// Real data that may not be there: ../shared/data through DOCKBENCH_SHARED_DATA,
+// which scripts/test.sh sets when the folder exists; skipped otherwise.
+std::string SharedData(const char* set) {
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!root || !*root) return "";
+  const std::string path = std::string(root) + "/" + set;
+  return ListImages(path).empty() ? "" : path;
+}
+
+std::vector<CalibrationView> DetectAll(const std::string& folder, const CalibrationTarget& board, int* found,
+                                       int* total, int* w, int* h) {
+  std::vector<CalibrationView> views;
+  *found = *total = 0;
+  for (const auto& path : ListImages(folder)) {
+    ++*total;
+    const ViewDetection d = DetectTarget(path, board);
+    if (!d.found) continue;
+    ++*found;
+    *w = d.width_px;
+    *h = d.height_px;
+    views.push_back({path, board.ObjectPoints(), d.corners_px});
+  }
+  return views;
+}
+
+// laser3d-air: the reference of ../shared/data/README.md (OpenCV, FIX_K3, the
+// 6 x 5 sub-grid of the 33.8 mm board, 13 of 14 views): fx 691.08, fy 690.93,
+// cx 317.39, cy 232.60, RMS 0.316. The same camera through a flat port into
+// water (laser3d-water): a focal ratio of 1.32 to 1.35.
+TEST(CalibAirRealData, Laser3dAirAndWater) {
+  const std::string air = SharedData("laser3d-air"), water = SharedData("laser3d-water");
+  if (air.empty() || water.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/laser3d-* not available";
+  CalibrationTarget board;
+  board.cols = 6;
+  board.rows = 5;
+  board.square_mm = 33.8;
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  int found = 0, total = 0, w = 0, h = 0;
+  const auto air_views = DetectAll(air, board, &found, &total, &w, &h);
+  EXPECT_EQ(total, 14);
+  EXPECT_EQ(found, 13);
+  const CalibrationResult a = CalibrateCamera(air_views, w, h, options);
+  ASSERT_TRUE(a.ok()) << a.message;
+  EXPECT_NEAR(a.camera.fx_px / 691.08, 1.0, 1e-3);
+  EXPECT_NEAR(a.camera.fy_px / 690.93, 1.0, 1e-3);
+  EXPECT_NEAR(a.camera.cx_px, 317.39, 1.0);
+  EXPECT_NEAR(a.camera.cy_px, 232.60, 1.0);
+  EXPECT_NEAR(a.rms_px, 0.316, 0.01);
+  const auto water_views = DetectAll(water, board, &found, &total, &w, &h);
+  const CalibrationResult b = CalibrateCamera(water_views, w, h, options);
+  ASSERT_TRUE(b.ok()) << b.message;
+  const double ratio = b.camera.fx_px / a.camera.fx_px;
+  EXPECT_GT(ratio, 1.32);
+  EXPECT_LT(ratio, 1.35);
+  EXPECT_LT(a.camera.distortion[0], 0.0);  // k1 changes sign from air to water
+  EXPECT_GT(b.camera.distortion[0], 0.0);
 }
 
 TEST(CalibAir, BadInputGetsAStatus) {
