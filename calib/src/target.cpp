@@ -15,7 +15,7 @@ std::vector<Eigen::Vector3d> CalibrationTarget::ObjectPoints() const {
 std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text, const std::string& source,
                                                  std::string* error) {
   using yaml_util::FieldError;
-  try {
+  return yaml_util::ParseReporting(source, error, [&]() {
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
     yaml_util::RejectUnknownKeys(root, {"type", "inner_corners", "square_mm"}, "");
@@ -35,12 +35,7 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text, const 
     t.square_mm = yaml_util::AsBounded(yaml_util::Required(root, "square_mm", ""), "square_mm", 1e5);
     if (!(t.square_mm > 0.0)) throw FieldError{"square_mm", "must be positive"};
     return t;
-  } catch (const FieldError& e) {
-    if (error) *error = yaml_util::Format(source, e);
-  } catch (const YAML::Exception& e) {
-    if (error) *error = source + ": " + e.what();
-  }
-  return std::nullopt;
+  });
 }
 
 std::optional<CalibrationTarget> ReadTargetFile(const std::string& path, std::string* error) {

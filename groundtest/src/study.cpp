@@ -113,9 +113,9 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) 
 
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& path,
                                     const std::string& base_dir, std::string* error) {
-  Study study;
-  study.path = path;
-  try {
+  return yaml_util::ParseReporting(path, error, [&]() {
+    Study study;
+    study.path = path;
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
     yaml_util::RejectUnknownKeys(root, {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
@@ -221,14 +221,8 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       ReadGroundTruth(Required(item, "ground_truth", field), field + ".ground_truth", &c);
       study.cases.push_back(std::move(c));
     }
-  } catch (const FieldError& e) {
-    if (error) *error = yaml_util::Format(path, e);
-    return std::nullopt;
-  } catch (const YAML::Exception& e) {
-    if (error) *error = path + ": " + e.what();
-    return std::nullopt;
-  }
-  return study;
+    return study;
+  });
 }
 
 }  // namespace dockbench

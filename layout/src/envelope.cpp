@@ -46,7 +46,7 @@ double Positive(const YAML::Node& n, const std::string& field) {
 
 std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::string& source,
                                           std::string* error) {
-  try {
+  return yaml_util::ParseReporting(source, error, [&]() {
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
     yaml_util::RejectUnknownKeys(root, {"distances_m", "bearings_deg", "elevations_deg", "pointing_jitter_deg",
@@ -143,12 +143,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
       }
     }
     return e;
-  } catch (const FieldError& e) {
-    if (error) *error = yaml_util::Format(source, e);
-  } catch (const YAML::Exception& e) {
-    if (error) *error = source + ": " + e.what();
-  }
-  return std::nullopt;
+  });
 }
 
 std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* error) {

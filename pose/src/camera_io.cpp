@@ -118,14 +118,9 @@ std::vector<double> KMatrix(const CameraModel& c) {
 std::optional<CameraModel> ParseCameraYaml(const std::string& text,
                                            const std::string& source_name,
                                            std::string* error) {
-  try {
+  return yaml_util::ParseReporting(source_name, error, [&]() {
     return ParseCameraNode(yaml_util::LoadYaml(StripOpenCvHeader(text)));
-  } catch (const FieldError& e) {
-    if (error) *error = yaml_util::Format(source_name, e);
-  } catch (const YAML::Exception& e) {
-    if (error) *error = source_name + ": " + e.what();
-  }
-  return std::nullopt;
+  });
 }
 
 std::optional<CameraModel> ReadCameraFile(const std::string& path, std::string* error) {

@@ -84,7 +84,7 @@ Layout MakePaperStationLayout() {
 std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string& source_name,
                                       std::string* error) {
   using yaml_util::FieldError;
-  try {
+  return yaml_util::ParseReporting(source_name, error, [&]() {
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping with 'landmarks'"};
     yaml_util::RejectUnknownKeys(root, {"name", "landmarks"}, "");
@@ -121,17 +121,10 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
       layout.landmarks.push_back(l);
     }
     std::string why;
-    if (!layout.Validate(&why)) {
-      if (error) *error = source_name + ": " + why;
-      return std::nullopt;
-    }
+    // Validate's message names its own field ("landmarks: ...").
+    if (!layout.Validate(&why)) throw FieldError{"", why};
     return layout;
-  } catch (const FieldError& e) {
-    if (error) *error = yaml_util::Format(source_name, e);
-  } catch (const YAML::Exception& e) {
-    if (error) *error = source_name + ": " + e.what();
-  }
-  return std::nullopt;
+  });
 }
 
 std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error) {

@@ -102,7 +102,22 @@ inline double AsBounded(const YAML::Node& node, const std::string& field, double
 }
 
 inline std::string Format(const std::string& source, const FieldError& e) {
-  return source + ": " + e.field + ": " + e.what;
+  return source + ": " + (e.field.empty() ? std::string() : e.field + ": ") + e.what;
+}
+
+// The boundary every loader shares: runs parse(), and turns a FieldError or a
+// yaml-cpp exception into "<source>: <field>: <what>" in *error.
+template <typename Parse>
+auto ParseReporting(const std::string& source, std::string* error, Parse parse)
+    -> std::optional<decltype(parse())> {
+  try {
+    return parse();
+  } catch (const FieldError& e) {
+    if (error) *error = Format(source, e);
+  } catch (const YAML::Exception& e) {
+    if (error) *error = source + ": " + e.what();
+  }
+  return std::nullopt;
 }
 
 }  // namespace dockbench::yaml_util
