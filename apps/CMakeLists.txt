@@ -5,10 +5,12 @@ add_library(dockbench_cli
   groundtest_command.cpp
   layout_command.cpp
   calib_command.cpp
+  render_command.cpp
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli
-  PUBLIC dockbench::pose dockbench::calib dockbench::groundtest dockbench::layout
+  PUBLIC dockbench::pose dockbench::calib dockbench::groundtest dockbench::layout dockbench::lights
+    dockbench::render
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
 
 add_executable(dockbench main.cpp)

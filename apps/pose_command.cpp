@@ -4,7 +4,18 @@
 #include <sstream>
 
 #include "commands.h"
+#include <unistd.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "dockbench/calib/detect.h"
+#include "dockbench/groundtest/survey.h"
+#include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/file_util.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
@@ -18,6 +29,15 @@ using nlohmann::json;
 
 struct PoseArgs {
   std::string camera_path, layout_path, pixels_path, output_path = "-", format;
+  // Image mode.
+  std::string image_path, images_path, video_path, annotate_dir, survey_path;
+  bool track = false, quiet = false;
+  int frame_stride = 1;
+  std::vector<int> roi;  // x, y, w, h
+  std::string channel = "auto", merge = "distance";
+  int threshold_window_px = 0;
+  double threshold_percent = 15.0;
+  double centroid_sigma_px = 0.0;
   std::string solver = "dockbench";
   bool no_refine = false, no_flip = false, all_candidates = false, opencv_refine_lm = false;
   std::string loss = "none";
@@ -133,11 +153,13 @@ std::string CsvQuote(const std::string& s) {
   return q + "\"";
 }
 
-std::string CsvRow(const FrameResult& f) {
+// One CSV row without its newline; `status` overrides the solver status
+// name (image mode reports the pipeline's).
+std::string CsvRow(const FrameResult& f, const std::string& status = "") {
   std::ostringstream ss;
   ss.precision(10);
-  ss << CsvQuote(f.frame) << "," << PoseStatusName(f.status) << "," << f.solver << ","
-     << f.ids.size() << ",";
+  ss << CsvQuote(f.frame) << "," << (status.empty() ? PoseStatusName(f.status) : status.c_str()) << ","
+     << f.solver << "," << f.ids.size() << ",";
   if (f.status == PoseStatus::kOk) {
     const auto& t = f.poses[0].translation;
     const auto ypr = YawPitchRollFromRotation(f.poses[0].rotation);
@@ -156,8 +178,249 @@ std::string CsvRow(const FrameResult& f) {
   } else {
     ss << ",,,,,,,,,,,,,,";
   }
-  ss << CsvQuote(f.message) << "\n";
+  ss << CsvQuote(f.message);
   return ss.str();
+}
+
+// Frames of --image, --images or --video, one at a time.
+class FrameSource {
+ public:
+  explicit FrameSource(const PoseArgs& a) : stride_(a.frame_stride) {
+    if (!a.video_path.empty()) {
+      if (!std::filesystem::exists(a.video_path)) throw InputError(a.video_path + ": no such file");
+      video_.open(a.video_path);
+      if (!video_.isOpened()) throw InputError(a.video_path + ": cannot open as a video");
+      name_ = std::filesystem::path(a.video_path).filename().string();
+      const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
+      total_ = n > 0 ? static_cast<int>((n + stride_ - 1) / stride_) : -1;
+    } else if (!a.image_path.empty()) {
+      files_.push_back(a.image_path);
+      total_ = 1;
+    } else {
+      files_ = ListImages(a.images_path);
+      if (files_.empty()) throw InputError(a.images_path + ": no images (png, jpg, bmp, tif, pgm/ppm)");
+      total_ = static_cast<int>(files_.size());
+    }
+  }
+  int total() const { return total_; }
+  // False at the end. An unreadable file gives an empty image and *error.
+  bool Next(std::string* id, cv::Mat* image, std::string* error) {
+    error->clear();
+    if (video_.isOpened()) {
+      for (int skip = 0; skip < (index_ == 0 ? 0 : stride_ - 1); ++skip)
+        if (!video_.grab()) return false;
+      if (!video_.read(*image) || image->empty()) return false;
+      *id = name_ + ":" + std::to_string(index_ * stride_);
+      ++index_;
+      return true;
+    }
+    if (index_ >= static_cast<int>(files_.size())) return false;
+    const std::string& path = files_[index_++];
+    *id = std::filesystem::path(path).filename().string();
+    *image = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (image->empty()) *error = path + ": cannot read as an image";
+    return true;
+  }
+
+ private:
+  std::vector<std::string> files_;
+  cv::VideoCapture video_;
+  std::string name_;
+  int stride_ = 1, index_ = 0, total_ = -1;
+};
+
+// The frame drawn for a human: blobs (yellow), unmatched ones (red cross
+// and reason), matched ones with their light id, the layout reprojected at
+// the pose (green) and the station axes (x red, y green, z blue, 300 mm).
+cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera, const Layout& layout,
+                      const dockbench::FrameResult& f) {
+  cv::Mat view;
+  if (image.depth() == CV_16U)
+    image.convertTo(view, CV_8U, 1.0 / 257.0);
+  else
+    view = image.clone();
+  if (view.channels() == 1) cv::cvtColor(view, view, cv::COLOR_GRAY2BGR);
+  if (view.channels() == 4) cv::cvtColor(view, view, cv::COLOR_BGRA2BGR);
+  auto pt = [](const Eigen::Vector2d& p) { return cv::Point(cvRound(p.x()), cvRound(p.y())); };
+  const auto& blobs = f.detection.blobs;
+  for (const auto& b : blobs)
+    cv::circle(view, pt(b.centroid_px), std::max(4, cvRound(std::sqrt(b.area_px / M_PI)) + 3),
+               cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+  for (const auto& u : f.match.unmatched) {
+    if (u.blob < 0 || u.blob >= static_cast<int>(blobs.size())) continue;
+    cv::drawMarker(view, pt(blobs[u.blob].centroid_px), cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 12, 2);
+  }
+  if (f.has_pose()) {
+    const Rigid3d& pose = f.match.best.cam_from_station;
+    for (std::size_t l = 0; l < layout.landmarks.size(); ++l) {
+      const auto p = Project(camera, pose * layout.landmarks[l].position_in_station_mm);
+      if (p) cv::drawMarker(view, pt(*p), cv::Scalar(0, 255, 0), cv::MARKER_CROSS, 14, 1, cv::LINE_AA);
+      const int b = f.match.best.blob_of_light[l];
+      if (b >= 0)
+        cv::putText(view, std::to_string(layout.landmarks[l].id), pt(blobs[b].centroid_px) + cv::Point(8, -8),
+                    cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    }
+    const auto origin = Project(camera, pose.translation);
+    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+    const cv::Scalar colours[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 255, 0), cv::Scalar(255, 0, 0)};
+    for (int i = 0; i < 3 && origin; ++i) {
+      const auto tip = Project(camera, pose * (300.0 * axes[i]));
+      if (tip) cv::arrowedLine(view, pt(*origin), pt(*tip), colours[i], 2, cv::LINE_AA);
+    }
+  }
+  cv::putText(view, f.status, cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+              f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+  return view;
+}
+
+void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
+                     const PoseEstimatorOptions& pose_options, const std::string& format,
+                     CommandContext* context) {
+  FramePipelineOptions o;
+  o.detector.channel.mode = a.channel;
+  o.detector.threshold.window_px = a.threshold_window_px;
+  o.detector.threshold.percent = a.threshold_percent;
+  if (a.merge == "none") o.detector.merge = MergeMethod::kNone;
+  else if (a.merge == "kmeans") o.detector.merge = MergeMethod::kKMeans;
+  else if (a.merge != "distance") throw InputError("--merge: unknown method '" + a.merge + "' (distance, kmeans, none)");
+  if (!a.roi.empty()) {
+    if (a.roi.size() != 4) throw InputError("--roi: expected X,Y,WIDTH,HEIGHT");
+    o.detector.roi = cv::Rect(a.roi[0], a.roi[1], a.roi[2], a.roi[3]);
+    if (a.roi[2] <= 0 || a.roi[3] <= 0 || (o.detector.roi & cv::Rect(0, 0, camera.width_px, camera.height_px)) != o.detector.roi)
+      throw InputError("--roi: " + std::to_string(a.roi[2]) + "x" + std::to_string(a.roi[3]) + "+" +
+                       std::to_string(a.roi[0]) + "+" + std::to_string(a.roi[1]) + " is not inside the " +
+                       std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px) + " image");
+  }
+  o.match.centroid_sigma_px = a.centroid_sigma_px;
+  o.match.attitude_prior = pose_options.refine_options.attitude_prior;
+  o.track = a.track;
+  if (a.frame_stride < 1) throw InputError("--frame-stride: must be >= 1");
+  std::string error;
+  auto pipeline = FramePipeline::Create(camera, layout, o, &error);
+  if (!pipeline) throw InputError(error);
+  std::optional<StationSurvey> survey;
+  if (!a.survey_path.empty()) {
+    survey = ReadStationSurveyFile(a.survey_path, &error);
+    if (!survey) throw InputError(error);
+  }
+  if (!a.annotate_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.annotate_dir, ec);
+    if (ec) throw InputError(a.annotate_dir + ": cannot create directory: " + ec.message());
+  }
+  FrameSource source(a);
+  std::string output;
+  if (format == "csv")
+    output = CsvHeader().substr(0, CsvHeader().size() - 1) +
+             ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,depth_m,"
+             "north_m,east_m,down_m\n";
+  const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
+  std::string id;
+  cv::Mat image;
+  int count = 0;
+  while (source.Next(&id, &image, &error)) {
+    ++count;
+    if (progress)
+      *context->err << "\rframe " << count << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
+                    << std::flush;
+    if (!error.empty() && !a.image_path.empty()) throw InputError(error);
+    dockbench::FrameResult lf;
+    if (error.empty()) {
+      lf = pipeline->Process(image);
+    } else {
+      lf.status = "invalid_image";
+      lf.message = error;
+    }
+    FrameResult f;
+    f.frame = id;
+    f.solver = "dockbench-lights";
+    f.message = lf.message;
+    f.status = lf.has_pose() ? PoseStatus::kOk : PoseStatus::kNoSolution;
+    std::vector<int> matched_ids;
+    if (lf.has_pose()) {
+      for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
+        if (lf.match.best.blob_of_light[l] >= 0) matched_ids.push_back(layout.landmarks[l].id);
+      f.ids = matched_ids;
+      for (const auto& c : lf.match.estimate.candidates) {
+        f.poses.push_back(c.cam_from_station);
+        f.rms_px.push_back(c.rms_px);
+        f.cost.push_back(c.cost);
+        f.residuals.push_back(c.residuals_px);
+      }
+      f.covariance = lf.match.estimate.covariance;
+      f.ratio = lf.match.estimate.second_to_best_cost_ratio;
+    }
+    std::optional<NavigationFix> fix;
+    if (survey && lf.has_pose()) fix = CameraNavigationFix(*survey, f.poses[0].Inverse().translation);
+    if (format == "csv") {
+      std::ostringstream ss;
+      ss.precision(12);
+      ss << CsvRow(f, lf.status) << "," << lf.detection.blobs.size() << ",";
+      for (std::size_t i = 0; i < matched_ids.size(); ++i) ss << (i ? ";" : "") << matched_ids[i];
+      ss << "," << lf.match.unmatched.size() << "," << lf.tracking;
+      if (fix)
+        ss << "," << fix->latitude_deg << "," << fix->longitude_deg << "," << fix->depth_m << ","
+           << fix->ned_from_station_m.x() << "," << fix->ned_from_station_m.y() << "," << fix->ned_from_station_m.z();
+      else
+        ss << ",,,,,,";
+      output += ss.str() + "\n";
+    } else {
+      json j = FrameJson(f, a.all_candidates);
+      j["status"] = lf.status;
+      j["detection"] = {{"status", DetectionStatusName(lf.detection.status)},
+                        {"blobs", lf.detection.blobs.size()},
+                        {"components", lf.detection.components},
+                        {"rejected", lf.detection.rejected.size()}};
+      json unmatched = json::array();
+      for (const auto& u : lf.match.unmatched) {
+        json entry = {{"blob", u.blob}, {"reason", u.reason}};
+        if (u.blob >= 0 && u.blob < static_cast<int>(lf.detection.blobs.size())) {
+          const auto& b = lf.detection.blobs[u.blob].centroid_px;
+          entry["pixel"] = {b.x(), b.y()};
+        }
+        unmatched.push_back(entry);
+      }
+      j["unmatched_blobs"] = unmatched;
+      if (lf.has_pose()) {
+        j["matched_ids"] = matched_ids;
+        j["assignment"] = {{"method", lf.match.method},
+                           {"hypotheses", lf.match.hypotheses},
+                           {"chi2", lf.match.best.chi2},
+                           {"dof", lf.match.best.dof},
+                           {"cue_cost", lf.match.best.cue_cost},
+                           {"centroid_sigma_px", lf.match.pixel_sigma_px}};
+        if (!lf.match.alternatives.empty()) {
+          json alts = json::array();
+          for (const auto& alt : lf.match.alternatives) {
+            json p = PoseJson(alt.cam_from_station);
+            p["score_minus_best"] = alt.score - lf.match.best.score;
+            alts.push_back(p);
+          }
+          j["assignment"]["alternatives"] = alts;
+        }
+      }
+      if (a.track) j["tracking"] = lf.tracking;
+      if (fix)
+        j["navigation"] = {{"latitude_deg", fix->latitude_deg},
+                           {"longitude_deg", fix->longitude_deg},
+                           {"depth_m", fix->depth_m},
+                           {"ned_from_station_m",
+                            {fix->ned_from_station_m.x(), fix->ned_from_station_m.y(), fix->ned_from_station_m.z()}}};
+      output += j.dump() + "\n";
+    }
+    if (!a.annotate_dir.empty() && !image.empty()) {
+      std::vector<unsigned char> png;
+      cv::imencode(".png", AnnotateFrame(image, camera, layout, lf), png);
+      std::string name = a.video_path.empty() ? std::filesystem::path(id).stem().string() : id;
+      for (char& c : name)
+        if (c == '/' || c == ':') c = '_';
+      const std::string path = (std::filesystem::path(a.annotate_dir) / (name + ".png")).string();
+      if (!WriteFileAtomically(path, std::string(png.begin(), png.end()), &error)) throw InputError(error);
+    }
+  }
+  if (progress) *context->err << "\n";
+  if (count == 0) throw InputError((a.video_path.empty() ? a.images_path : a.video_path) + ": no frames");
+  WriteOutput(a.output_path, output, context);
 }
 
 void RunPose(const PoseArgs& a, CommandContext* context) {
@@ -166,8 +429,10 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
-  const auto frames = ReadObservationsFile(a.pixels_path, &error);
-  if (!frames) throw InputError(error);
+  const int sources = !a.pixels_path.empty() + !a.image_path.empty() + !a.images_path.empty() +
+                      !a.video_path.empty();
+  if (sources != 1)
+    throw InputError("give exactly one of --pixels, --image, --images, --video");
 
   std::string format = a.format;
   if (format.empty()) {
@@ -200,6 +465,14 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   }
   if (!a.axis_pair_ids.empty() && a.axis_pair_ids.size() != 2)
     throw InputError("--axis-pair: expected two landmark ids ID1,ID2");
+  if (a.pixels_path.empty()) {
+    if (opencv_method || !a.axis_pair_ids.empty() || a.no_refine)
+      throw InputError("--solver, --axis-pair and --no-refine apply to --pixels only");
+    RunPoseOnImages(a, *camera, *layout, options, format, context);
+    return;
+  }
+  const auto frames = ReadObservationsFile(a.pixels_path, &error);
+  if (!frames) throw InputError(error);
 
   std::string output = format == "csv" ? CsvHeader() : "";
   for (const auto& frame : *frames) {
@@ -254,7 +527,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
       }
     }
     if (format == "csv")
-      output += CsvRow(f);
+      output += CsvRow(f) + "\n";
     else
       output += FrameJson(f, a.all_candidates).dump() + "\n";
   }
@@ -271,8 +544,29 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
       ->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
   cmd->add_option("--pixels", args->pixels_path,
-                  "Landmark pixels: CSV (frame,id,u,v) or JSON lines")
-      ->required();
+                  "Landmark pixels: CSV (frame,id,u,v) or JSON lines");
+  cmd->add_option("--image", args->image_path, "One image: detect the lights, match, pose");
+  cmd->add_option("--images", args->images_path, "A folder or glob of images, in name order");
+  cmd->add_option("--video", args->video_path, "A video file (OpenCV VideoCapture)");
+  cmd->add_option("--frame-stride", args->frame_stride, "With --video: use every Nth frame");
+  cmd->add_option("--annotate", args->annotate_dir,
+                  "Write each frame with blobs, assignment, reprojection and axes drawn to DIR");
+  cmd->add_option("--survey", args->survey_path,
+                  "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
+                  "navigation fix");
+  cmd->add_flag("--track", args->track,
+                "Seed each frame's correspondence with the previous frame's pose");
+  cmd->add_option("--roi", args->roi, "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)")
+      ->delimiter(',')
+      ->expected(4);
+  cmd->add_option("--channel", args->channel, "auto, gray, blue, green, red, max, weights");
+  cmd->add_option("--threshold-window", args->threshold_window_px,
+                  "Bradley-Roth window (px); 0: image size / 8");
+  cmd->add_option("--threshold-percent", args->threshold_percent, "Bradley-Roth percentage");
+  cmd->add_option("--merge", args->merge, "Blob merging: distance, kmeans (the paper's), none");
+  cmd->add_option("--centroid-sigma", args->centroid_sigma_px,
+                  "Centroid sigma for the covariance (px); 0: each blob's own estimate");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress display");
   cmd->add_option("-o,--output", args->output_path, "Output file ('-' for stdout)");
   cmd->add_option("--format", args->format, "json (one object per line) or csv")
       ->check(CLI::IsMember({"json", "csv"}));

@@ -4,6 +4,7 @@ add_library(dockbench_groundtest
   src/report.cpp
   src/runner.cpp
   src/study.cpp
+  src/survey.cpp
 )
 add_library(dockbench::groundtest ALIAS dockbench_groundtest)
 target_include_directories(dockbench_groundtest PUBLIC

@@ -97,7 +97,8 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
       const std::string field = "landmarks[" + std::to_string(i) + "]";
       const YAML::Node item = list[i];
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
-      yaml_util::RejectUnknownKeys(item, {"id", "position_mm", "colour", "group", "emission_half_angle_deg"},
+      yaml_util::RejectUnknownKeys(item, {"id", "position_mm", "colour", "group", "emission_half_angle_deg",
+                                          "diameter_mm"},
                                    field);
       Landmark l;
       l.id = yaml_util::AsInt(yaml_util::Required(item, "id", field), field + ".id");
@@ -117,6 +118,11 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
                                                         field + ".emission_half_angle_deg");
         if (!(l.emission_half_angle_deg > 0.0 && l.emission_half_angle_deg <= 180.0))
           throw FieldError{field + ".emission_half_angle_deg", "must be in (0, 180]"};
+      }
+      if (yaml_util::HasValue(item, "diameter_mm")) {
+        l.diameter_mm = yaml_util::AsFinite(item["diameter_mm"], field + ".diameter_mm");
+        if (!(l.diameter_mm > 0.0 && l.diameter_mm <= 5000.0))
+          throw FieldError{field + ".diameter_mm", "must be in (0, 5000] mm"};
       }
       layout.landmarks.push_back(l);
     }
@@ -151,10 +157,19 @@ std::string LayoutToYaml(const Layout& layout) {
     if (!l.group.empty()) out << YAML::Key << "group" << YAML::Value << l.group;
     if (l.emission_half_angle_deg > 0.0)
       out << YAML::Key << "emission_half_angle_deg" << YAML::Value << l.emission_half_angle_deg;
+    if (l.diameter_mm > 0.0) out << YAML::Key << "diameter_mm" << YAML::Value << l.diameter_mm;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+Eigen::Vector3d NominalLightColourBgr(const std::string& name) {
+  if (name == "blue") return {1.0, 0.55, 0.1};
+  if (name == "green") return {0.35, 1.0, 0.3};
+  if (name == "red") return {0.1, 0.25, 1.0};
+  if (name == "cyan") return {1.0, 1.0, 0.2};
+  return {1.0, 1.0, 1.0};
 }
 
 LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm, double tolerance_mm) {

@@ -12,6 +12,7 @@
 //       colour: blue        # optional attribute
 //       group: rim          # optional attribute
 //       emission_half_angle_deg: 60   # optional
+//       diameter_mm: 40      # optional: size of the light's emitting area
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +30,9 @@ struct Landmark {
   // LED emission half-angle about the station's -z axis (towards an
   // approaching vehicle), degrees; 0 when not given (a checker's default applies).
   double emission_half_angle_deg = 0.0;
+  // Diameter of the emitting area (LED dome or diffuser), mm; 0 when not
+  // given. A light larger than the others distinguishes it in an image.
+  double diameter_mm = 0.0;
 };
 
 struct Layout {
@@ -54,6 +58,10 @@ std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error
 std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string& source_name,
                                       std::string* error);
 std::string LayoutToYaml(const Layout& layout);
+
+// Nominal emission colour (B, G, R), largest channel 1, of a light colour
+// name: blue, green, red, cyan, white; white for any other name.
+Eigen::Vector3d NominalLightColourBgr(const std::string& colour);
 
 // Plane fitted through the landmarks: planar when every landmark is within
 // tolerance_mm of it. Normal is unit length; centroid in the station frame.

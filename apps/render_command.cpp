@@ -1,0 +1,189 @@
+// `dockbench render`: synthetic frames of the station (render/), with the
+// true light pixels as a `--pixels` CSV; `dockbench robustness`: the image
+// pipeline's robustness table on rendered frames.
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/file_util.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/synthetic.h"
+#include "dockbench/render/render.h"
+#include "dockbench/render/robustness.h"
+
+namespace dockbench {
+namespace {
+
+struct RenderArgs {
+  std::string camera_path, layout_path, out_dir, water = "clear";
+  std::vector<double> pose;      // yaw, pitch, roll (deg), x, y, z (mm)
+  std::vector<double> approach;  // from_m, to_m, frames
+  double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0, illumination = 0.0;
+  int lamps = 0, bit_depth = 8;
+  bool gray = false;
+  std::uint64_t seed = 1;
+};
+
+RenderOptions MakeRenderOptions(const RenderArgs& a) {
+  RenderOptions o;
+  const auto water = WaterTypeByName(a.water);
+  if (!water) throw InputError("--water: unknown water type '" + a.water + "' (" + WaterTypeNames() + ")");
+  o.water = *water;
+  if (a.surface_mm != 0.0) {
+    o.surface = WaterSurface{};
+    o.surface->height_above_station_mm = a.surface_mm;
+    o.surface->ripple_px = a.ripple_px;
+  }
+  o.random_lamps = a.lamps;
+  o.bit_depth = a.bit_depth;
+  o.colour = !a.gray;
+  o.seed = a.seed;
+  o.deformation.blur_sigma_px = a.blur;
+  o.deformation.hsv_scale = a.hsv;
+  o.deformation.gamma = a.gamma;
+  o.deformation.illumination_strength = a.illumination;
+  std::string error;
+  if (!o.Validate(&error)) throw InputError(error);
+  return o;
+}
+
+void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
+  cmd->add_option("--water", a->water, std::string("Water type: ") + WaterTypeNames());
+  cmd->add_option("--surface", a->surface_mm,
+                  "Water surface this far above the station origin (mm): adds its reflection");
+  cmd->add_option("--ripple", a->ripple_px, "Ripple of the reflection (px sigma)");
+  cmd->add_option("--lamps", a->lamps, "This many extra lamps at random places");
+  cmd->add_option("--bit-depth", a->bit_depth, "8 or 16");
+  cmd->add_flag("--gray", a->gray, "One gray channel instead of BGR");
+  cmd->add_option("--blur", a->blur, "Gaussian blur sigma (px)");
+  cmd->add_option("--hsv", a->hsv, "HSV saturation/value scale (0.5-1)");
+  cmd->add_option("--gamma", a->gamma, "Gamma (0.2-3.5)");
+  cmd->add_option("--illumination", a->illumination, "Non-uniform illumination strength [0, 1)");
+  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples");
+}
+
+void RunRender(const RenderArgs& a, CommandContext* context) {
+  std::string error;
+  const auto camera = ReadCameraFile(a.camera_path, &error);
+  if (!camera) throw InputError(error);
+  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  if (!layout) throw InputError(error);
+  RenderOptions o = MakeRenderOptions(a);
+  std::vector<Rigid3d> poses;
+  if (!a.pose.empty() == !a.approach.empty()) throw InputError("give exactly one of --pose, --approach");
+  if (!a.pose.empty()) {
+    if (a.pose.size() != 6) throw InputError("--pose: expected YAW,PITCH,ROLL (deg),X,Y,Z (mm)");
+    for (double v : a.pose)
+      if (!std::isfinite(v)) throw InputError("--pose: values must be finite");
+    poses.push_back(MakeCamFromStation({a.pose[0], a.pose[1], a.pose[2]}, {a.pose[3], a.pose[4], a.pose[5]}));
+  } else {
+    if (a.approach.size() != 3 || !(a.approach[0] > 0 && a.approach[1] > 0 && a.approach[2] >= 1 &&
+                                    a.approach[2] <= 100000 && std::isfinite(a.approach[0]) &&
+                                    std::isfinite(a.approach[1])))
+      throw InputError("--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
+    poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0, static_cast<int>(a.approach[2]));
+  }
+  // Everything is written to a staging folder that replaces the output in
+  // one rename: an interrupted run leaves no half-written sequence.
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream truth;
+  truth.precision(10);
+  truth << "frame,id,u,v\n";
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    RenderOptions frame_options = o;
+    frame_options.seed = DeriveSeed(o.seed, i);
+    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, &error);
+    if (f.image.empty()) throw InputError(error);
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame%05zu.png", i);
+    std::vector<unsigned char> png;
+    cv::imencode(".png", f.image, png);
+    files.push_back({name, std::string(png.begin(), png.end())});
+    for (const auto& l : f.lights)
+      if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
+  }
+  files.push_back({"truth_pixels.csv", truth.str()});
+  std::ostringstream poses_csv;
+  poses_csv.precision(12);
+  poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame%05zu.png", i);
+    poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
+              << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg << "\n";
+  }
+  files.push_back({"truth_poses.csv", poses_csv.str()});
+  const bool written = WriteDirectoryAtomically(
+      a.out_dir,
+      [&](const std::string& staging, std::string* why) {
+        for (const auto& [name, contents] : files)
+          if (!WriteFileAtomically((std::filesystem::path(staging) / name).string(), contents, why))
+            return false;
+        return true;
+      },
+      &error);
+  if (!written) throw InputError(error);
+  *context->out << "wrote " << poses.size() << " frame(s) to " << a.out_dir << "\n";
+}
+
+struct RobustnessArgs {
+  RenderArgs render;
+  std::string output_path = "-";
+  int trials = 40;
+  std::vector<double> ranges_m = {3.0, 8.0, 15.0};
+};
+
+void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
+  std::string error;
+  const auto camera = ReadCameraFile(a.render.camera_path, &error);
+  if (!camera) throw InputError(error);
+  const auto layout = ReadLayoutFile(a.render.layout_path, &error);
+  if (!layout) throw InputError(error);
+  RobustnessOptions o;
+  o.render = MakeRenderOptions(a.render);
+  o.trials = a.trials;
+  o.seed = a.render.seed;
+  if (a.trials < 1 || a.trials > 100000) throw InputError("--trials: must be in [1, 100000]");
+  o.ranges_mm.clear();
+  for (double r : a.ranges_m) {
+    if (!(r > 0.0 && r < 1000.0)) throw InputError("--ranges: each range must be in (0, 1000) m");
+    o.ranges_mm.push_back(r * 1000.0);
+  }
+  const auto rows = RunRobustnessStudy(*camera, *layout, o, &error);
+  if (rows.empty()) throw InputError(error);
+  WriteOutput(a.output_path,
+              RobustnessMarkdown(rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
+                                 layout->name.empty() ? a.render.layout_path : layout->name),
+              context);
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app, CommandContext* context) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render synthetic frames of the station's lights");
+  cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
+  cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
+  cmd->add_option("-o,--out", args->out_dir, "Output folder (replaced)")->required();
+  cmd->add_option("--pose", args->pose, "One frame at YAW,PITCH,ROLL (deg),X,Y,Z (mm)")->delimiter(',')->expected(6);
+  cmd->add_option("--approach", args->approach, "An approach FROM_M,TO_M,FRAMES")->delimiter(',')->expected(3);
+  AddRenderFlags(cmd, args.get());
+  cmd->callback([args, context]() { RunRender(*args, context); });
+
+  auto rargs = std::make_shared<RobustnessArgs>();
+  CLI::App* rob = app.add_subcommand(
+      "robustness", "Robustness of light detection + pose to the paper's image deformations");
+  rob->add_option("--camera", rargs->render.camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
+  rob->add_option("--layout", rargs->render.layout_path, "Landmark layout YAML")->required();
+  rob->add_option("-o,--output", rargs->output_path, "Markdown table ('-' for stdout)");
+  rob->add_option("--trials", rargs->trials, "Frames per deformation level");
+  rob->add_option("--ranges", rargs->ranges_m, "Ranges in metres, used in turn")->delimiter(',');
+  AddRenderFlags(rob, &rargs->render);
+  rob->callback([rargs, context]() { RunRobustness(*rargs, context); });
+}
+
+}  // namespace dockbench

@@ -1,0 +1,15 @@
+# From camera frames to poses: light extraction, correspondence of blobs to
+# the layout's lights, and the per-frame pipeline. What runs on a vehicle.
+add_library(dockbench_lights
+  src/conic.cpp
+  src/detect.cpp
+  src/frame.cpp
+  src/match.cpp
+  src/threshold.cpp
+)
+add_library(dockbench::lights ALIAS dockbench_lights)
+target_include_directories(dockbench_lights PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(dockbench_lights
+  PUBLIC dockbench::pose ${OpenCV_LIBS}
+  PRIVATE dockbench_warnings)

@@ -1,0 +1,97 @@
+// Light extraction from one image: channel selection, Bradley-Roth adaptive
+// threshold (threshold.h), connected components (OpenCV), per-blob
+// photometry, rejection by area and shape, and merging of the fragments of
+// one light.
+//
+// Centroids are intensity-weighted over the blob and its faint rim, after
+// subtracting the local background (the median of a ring of pixels around
+// the blob), in OpenCV's pixel convention (centre of the top-left pixel is
+// (0, 0)). Each blob carries the standard deviation of its centroid
+// predicted from the image noise:
+//   var(u) = sigma_noise^2 * sum_i (u_i - u)^2 / (sum_i w_i)^2,
+// floored at centroid_sigma_floor_px for what the noise model leaves out
+// (blob asymmetry, saturation, perspective); the pose covariance uses it.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/lights/threshold.h"
+
+namespace dockbench {
+
+struct Blob {
+  Eigen::Vector2d centroid_px = Eigen::Vector2d::Zero();
+  double centroid_sigma_px = 0.0;
+  int area_px = 0;             // thresholded pixels
+  double flux = 0.0;           // background-subtracted sum, channel units
+  double peak = 0.0;           // brightest pixel, channel units
+  bool saturated = false;      // a pixel at the full scale of the image
+  double elongation = 1.0;     // sqrt of the ratio of the second moments' eigenvalues
+  double fill = 1.0;           // area / bounding-box area
+  cv::Rect bbox;
+  // Mean background-subtracted colour over the blob, (B, G, R); for a gray
+  // image all three are the gray level.
+  Eigen::Vector3d colour_bgr = Eigen::Vector3d::Zero();
+  int fragments = 1;           // >1 when merged from several components
+};
+
+struct RejectedBlob {
+  Blob blob;
+  std::string reason;  // "too small", "too large", "elongated", "irregular"
+};
+
+enum class MergeMethod {
+  kNone,
+  // Merge components closer than merge_factor * (r1 + r2) (r = sqrt(area / pi)).
+  kDistance,
+  // The paper's rule: when there are more blobs than expected_lights, k-means
+  // on the centroids (flux-weighted) into expected_lights clusters.
+  kKMeans,
+};
+
+struct DetectorOptions {
+  ChannelSelection channel;
+  ThresholdOptions threshold;
+  int min_area_px = 2;
+  // 0: 5 % of the region's area.
+  int max_area_px = 0;
+  double max_elongation = 4.0;
+  double min_fill = 0.25;
+  MergeMethod merge = MergeMethod::kDistance;
+  double merge_factor = 1.5;
+  int expected_lights = 0;     // for kKMeans
+  double centroid_sigma_floor_px = 0.02;
+  // Region of interest (e.g. a detector's bounding box); empty: whole image.
+  cv::Rect roi;
+
+  bool Validate(std::string* error) const;
+};
+
+enum class DetectionStatus {
+  kOk,
+  kInvalidOptions, // DetectorOptions::Validate failed
+  kInvalidImage,   // empty, wrong depth or channel count
+  kInvalidRoi,     // region of interest not inside the image
+  kNoLights,       // nothing above the threshold (all-black or flat frame)
+  kSaturated,      // most of the region at full scale: no usable blob
+};
+const char* DetectionStatusName(DetectionStatus status);
+
+struct LightDetection {
+  DetectionStatus status = DetectionStatus::kOk;
+  std::string message;
+  std::vector<Blob> blobs;              // brightest (flux) first
+  std::vector<RejectedBlob> rejected;
+  BackgroundStats background;
+  int components = 0;                   // before rejection and merging
+  bool colour = false;                  // the input had three channels
+};
+
+// image: CV_8U or CV_16U, 1 or 3 (BGR) channels.
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options);
+
+}  // namespace dockbench

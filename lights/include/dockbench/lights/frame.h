@@ -1,0 +1,54 @@
+// The per-frame pipeline: detect lights (detect.h), match them to the layout
+// (match.h), and, when tracking, seed the next frame with this one's pose.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+
+#include "dockbench/lights/detect.h"
+#include "dockbench/lights/match.h"
+
+namespace dockbench {
+
+struct FramePipelineOptions {
+  DetectorOptions detector;
+  MatchOptions match;
+  // Use the previous frame's pose to seed the correspondence and to choose
+  // between symmetric assignments.
+  bool track = false;
+};
+
+struct FrameResult {
+  // A detection status name (detect.h) when detection failed, else a match
+  // status name (match.h): "ok", "ambiguous", "partial_observation", ...
+  std::string status;
+  std::string message;
+  LightDetection detection;
+  MatchResult match;
+  // "off", "tracked" (matched from the prediction), "reacquired" (full
+  // search while tracking), "lost" (tracking on, no pose), "started".
+  std::string tracking = "off";
+  double detect_ms = 0.0, match_ms = 0.0;
+  bool has_pose() const { return match.has_pose() && detection.status == DetectionStatus::kOk; }
+};
+
+class FramePipeline {
+ public:
+  static std::optional<FramePipeline> Create(const CameraModel& camera, const Layout& layout,
+                                             const FramePipelineOptions& options, std::string* error);
+  // The image must have the camera's size.
+  FrameResult Process(const cv::Mat& image);
+  void ResetTrack() { previous_.reset(); }
+
+ private:
+  FramePipeline(CameraModel camera, FramePipelineOptions options, LightMatcher matcher)
+      : camera_(std::move(camera)), options_(std::move(options)), matcher_(std::move(matcher)) {}
+  CameraModel camera_;
+  FramePipelineOptions options_;
+  LightMatcher matcher_;
+  std::optional<Rigid3d> previous_;
+  bool ever_tracked_ = false;
+};
+
+}  // namespace dockbench

@@ -1,0 +1,51 @@
+// Bradley-Roth adaptive thresholding (Bradley and Roth 2007) for bright
+// lights on a dark, unevenly lit background: a pixel is foreground when it
+// is brighter than (1 + percent/100) times the mean of the window around it
+// (the local mean from an integral image, O(1) per pixel whatever the
+// window), and above an absolute floor that keeps flat noisy background out.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace dockbench {
+
+// Which single channel the detector works on.
+struct ChannelSelection {
+  // "gray", "blue", "green", "red", "max" (largest channel) or "weights".
+  std::string mode = "auto";  // auto: gray for gray images, weights for colour
+  // (B, G, R) weights for mode "weights"/"auto" on a colour image: suited to
+  // blue and green LEDs under water, where red carries mostly background.
+  Eigen::Vector3d weights_bgr = Eigen::Vector3d(0.5, 0.4, 0.1);
+
+  bool Validate(std::string* error) const;
+};
+
+// The channel as a single-channel image of the input's depth (8 or 16 bit).
+cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& selection);
+
+struct ThresholdOptions {
+  int window_px = 0;         // side of the square window; 0: max(width, height) / 8 (Bradley's s)
+  double percent = 15.0;     // Bradley's t
+  // Absolute floor: background median + floor_sigmas * background noise
+  // sigma (robust, from a subsample of the image).
+  double floor_sigmas = 6.0;
+
+  bool Validate(std::string* error) const;
+};
+
+struct BackgroundStats {
+  double median = 0.0;  // in the image's units
+  double sigma = 0.0;   // 1.4826 * MAD, at least half a count
+};
+
+// Median and robust sigma of a subsample (a grid of every 4th pixel, every
+// 8th above a megapixel).
+BackgroundStats EstimateBackground(const cv::Mat& channel);
+
+// CV_8U mask (255 = foreground) of a CV_8U or CV_16U single-channel image.
+cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
+                             const BackgroundStats& background);
+
+}  // namespace dockbench

@@ -1,0 +1,318 @@
+#include "dockbench/lights/detect.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <functional>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+namespace dockbench {
+namespace {
+
+double PixelValue(const cv::Mat& m, int r, int c) {
+  return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
+}
+
+double Median(std::vector<double>* v) {
+  if (v->empty()) return 0.0;
+  auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
+  std::nth_element(v->begin(), mid, v->end());
+  return *mid;
+}
+
+// Background level of `plane` just outside `box`: the median of the
+// perimeter of the box grown by `margin`, skipping other blobs' pixels.
+double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box, int margin,
+                       double fallback) {
+  const cv::Rect grown(box.x - margin, box.y - margin, box.width + 2 * margin,
+                       box.height + 2 * margin);
+  std::vector<double> values;
+  auto take = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= plane.rows || c >= plane.cols) return;
+    if (labels.at<int>(r, c) != 0) return;
+    values.push_back(PixelValue(plane, r, c));
+  };
+  for (int c = grown.x; c < grown.x + grown.width; ++c) {
+    take(grown.y, c);
+    take(grown.y + grown.height - 1, c);
+  }
+  for (int r = grown.y + 1; r < grown.y + grown.height - 1; ++r) {
+    take(r, grown.x);
+    take(r, grown.x + grown.width - 1);
+  }
+  return values.size() >= 4 ? Median(&values) : fallback;
+}
+
+Blob MergeBlobs(const std::vector<Blob>& parts) {
+  Blob m = parts.front();
+  double flux = 0.0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+  double var = 0.0;
+  m.area_px = 0;
+  m.peak = 0.0;
+  m.saturated = false;
+  for (const auto& p : parts) {
+    const double f = std::max(p.flux, 1e-9);
+    flux += f;
+    centroid += f * p.centroid_px;
+    colour += p.colour_bgr * p.area_px;
+    var += f * f * p.centroid_sigma_px * p.centroid_sigma_px;
+    m.area_px += p.area_px;
+    m.peak = std::max(m.peak, p.peak);
+    m.saturated = m.saturated || p.saturated;
+    m.bbox |= p.bbox;
+    m.elongation = std::max(m.elongation, p.elongation);
+  }
+  m.flux = flux;
+  m.centroid_px = centroid / flux;
+  m.colour_bgr = colour / std::max(1, m.area_px);
+  m.centroid_sigma_px = std::sqrt(var) / flux;
+  m.fragments = static_cast<int>(parts.size());
+  return m;
+}
+
+std::vector<Blob> MergeByDistance(const std::vector<Blob>& blobs, double factor) {
+  std::vector<int> parent(blobs.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
+  for (std::size_t i = 0; i < blobs.size(); ++i)
+    for (std::size_t j = i + 1; j < blobs.size(); ++j) {
+      const double ri = std::sqrt(blobs[i].area_px / M_PI), rj = std::sqrt(blobs[j].area_px / M_PI);
+      if ((blobs[i].centroid_px - blobs[j].centroid_px).norm() < factor * (ri + rj))
+        parent[find(static_cast<int>(i))] = find(static_cast<int>(j));
+    }
+  std::vector<std::vector<Blob>> groups(blobs.size());
+  for (std::size_t i = 0; i < blobs.size(); ++i) groups[find(static_cast<int>(i))].push_back(blobs[i]);
+  std::vector<Blob> out;
+  for (auto& g : groups)
+    if (!g.empty()) out.push_back(g.size() == 1 ? g.front() : MergeBlobs(g));
+  return out;
+}
+
+std::vector<Blob> MergeByKMeans(const std::vector<Blob>& blobs, int k) {
+  if (k <= 0 || static_cast<int>(blobs.size()) <= k) return blobs;
+  cv::Mat points(static_cast<int>(blobs.size()), 2, CV_32F);
+  for (int i = 0; i < points.rows; ++i) {
+    points.at<float>(i, 0) = static_cast<float>(blobs[i].centroid_px.x());
+    points.at<float>(i, 1) = static_cast<float>(blobs[i].centroid_px.y());
+  }
+  // k-means++ seeding draws from cv::theRNG(): fix its state so the same
+  // frame always gives the same clusters.
+  cv::theRNG().state = 0x6b6d65616e73ULL;
+  cv::Mat labels;
+  cv::kmeans(points, k, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-3),
+             5, cv::KMEANS_PP_CENTERS);
+  std::vector<std::vector<Blob>> groups(k);
+  for (int i = 0; i < points.rows; ++i) groups[labels.at<int>(i)].push_back(blobs[i]);
+  std::vector<Blob> out;
+  for (auto& g : groups)
+    if (!g.empty()) out.push_back(g.size() == 1 ? g.front() : MergeBlobs(g));
+  return out;
+}
+
+}  // namespace
+
+const char* DetectionStatusName(DetectionStatus s) {
+  switch (s) {
+    case DetectionStatus::kOk: return "ok";
+    case DetectionStatus::kInvalidOptions: return "invalid_options";
+    case DetectionStatus::kInvalidImage: return "invalid_image";
+    case DetectionStatus::kInvalidRoi: return "invalid_roi";
+    case DetectionStatus::kNoLights: return "no_lights";
+    case DetectionStatus::kSaturated: return "saturated";
+  }
+  return "unknown";
+}
+
+bool DetectorOptions::Validate(std::string* error) const {
+  if (!channel.Validate(error) || !threshold.Validate(error)) return false;
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (min_area_px < 1 || max_area_px < 0 || (max_area_px > 0 && max_area_px < min_area_px))
+    return fail("blob area limits: need 1 <= min_area_px <= max_area_px (0: automatic)");
+  if (!(max_elongation >= 1.0) || !(min_fill >= 0.0 && min_fill <= 1.0))
+    return fail("blob shape limits: max_elongation >= 1, min_fill in [0, 1]");
+  if (!(merge_factor >= 0.0 && merge_factor < 100.0)) return fail("merge_factor: must be in [0, 100)");
+  if (merge == MergeMethod::kKMeans && expected_lights < 1)
+    return fail("k-means merging needs expected_lights >= 1");
+  if (!(centroid_sigma_floor_px >= 0.0 && centroid_sigma_floor_px < 100.0))
+    return fail("centroid_sigma_floor_px: must be in [0, 100)");
+  if (roi.width < 0 || roi.height < 0) return fail("roi: negative size");
+  return true;
+}
+
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
+  LightDetection d;
+  auto fail = [&](DetectionStatus status, const std::string& what) {
+    d.status = status;
+    d.message = what;
+    return d;
+  };
+  std::string why;
+  if (!o.Validate(&why)) return fail(DetectionStatus::kInvalidOptions, why);
+  if (image.empty()) return fail(DetectionStatus::kInvalidImage, "empty image");
+  if (image.depth() != CV_8U && image.depth() != CV_16U)
+    return fail(DetectionStatus::kInvalidImage,
+                "unsupported pixel depth (8-bit or 16-bit unsigned expected)");
+  cv::Mat bgr = image;
+  if (image.channels() == 4) {
+    cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+  } else if (image.channels() != 1 && image.channels() != 3) {
+    return fail(DetectionStatus::kInvalidImage,
+                "unsupported channel count " + std::to_string(image.channels()) + " (1, 3 or 4)");
+  }
+  d.colour = bgr.channels() == 3;
+  const cv::Rect full(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect roi = o.roi.area() > 0 ? o.roi : full;
+  if ((roi & full) != roi)
+    return fail(DetectionStatus::kInvalidRoi,
+                "region of interest " + std::to_string(roi.width) + "x" + std::to_string(roi.height) +
+                    "+" + std::to_string(roi.x) + "+" + std::to_string(roi.y) + " is not inside the " +
+                    std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " image");
+  const cv::Mat region = bgr(roi);
+  const cv::Mat channel = SelectChannel(region, o.channel);
+  const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
+  d.background = EstimateBackground(channel);
+  if (d.background.median >= 0.9 * full_scale)
+    return fail(DetectionStatus::kSaturated, "the region is saturated (background median " +
+                                                 std::to_string(d.background.median) + " of " +
+                                                 std::to_string(full_scale) + ")");
+
+  const cv::Mat mask = BradleyRothThreshold(channel, o.threshold, d.background);
+  // Connected components on the bands of rows that hold foreground, not on
+  // the whole frame: labelling a 1280 x 960 mask costs several ms on one
+  // core, the few crops around the lights a fraction of that. Bands closer
+  // than twice the margin are joined so no component is split or seen twice.
+  const int margin = 6;
+  std::vector<std::pair<int, int>> bands;
+  for (int r = 0; r < mask.rows; ++r) {
+    if (cv::countNonZero(mask.row(r)) == 0) continue;
+    if (!bands.empty() && r - bands.back().second <= 2 * margin)
+      bands.back().second = r;
+    else
+      bands.push_back({r, r});
+  }
+  if (bands.empty()) return fail(DetectionStatus::kNoLights, "no pixel above the threshold");
+
+  std::vector<cv::Mat> all_planes;
+  if (d.colour) cv::split(region, all_planes);
+  const int max_area = o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
+  const double sigma_n = d.background.sigma;
+  std::vector<Blob> accepted;
+  for (const auto& [band_r0, band_r1] : bands) {
+    const cv::Rect extent = cv::boundingRect(mask.rowRange(band_r0, band_r1 + 1));
+    const int band_c0 = extent.x, band_c1 = extent.x + extent.width - 1;
+    const cv::Rect crop = cv::Rect(band_c0 - margin, band_r0 - margin, band_c1 - band_c0 + 1 + 2 * margin,
+                                   band_r1 - band_r0 + 1 + 2 * margin) &
+                          cv::Rect(0, 0, mask.cols, mask.rows);
+    const cv::Mat crop_channel = channel(crop);
+    std::vector<cv::Mat> planes;
+    for (const auto& p : all_planes) planes.push_back(p(crop));
+    const cv::Point offset = roi.tl() + crop.tl();
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
+    d.components += n - 1;
+    for (int k = 1; k < n; ++k) {
+      Blob b;
+      b.area_px = stats.at<int>(k, cv::CC_STAT_AREA);
+      b.bbox = cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                        stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+      b.fill = static_cast<double>(b.area_px) / std::max(1, b.bbox.area());
+      if (b.area_px < o.min_area_px || b.area_px > max_area) {
+        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x, centroids.at<double>(k, 1) + offset.y);
+        b.bbox += offset;
+        d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
+        continue;
+      }
+      const double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
+      // The blob plus its rim: pixels just outside the threshold still carry
+      // the light's flux and, left out, bias the centroid towards the brighter side.
+      const int m = 2;
+      const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m, b.bbox.height + 2 * m) &
+                            cv::Rect(0, 0, crop.width, crop.height);
+      double w_sum = 0.0, wu = 0.0, wv = 0.0;
+      for (int r = area.y; r < area.y + area.height; ++r)
+        for (int c = area.x; c < area.x + area.width; ++c) {
+          const int label = labels.at<int>(r, c);
+          const double value = PixelValue(crop_channel, r, c);
+          const double w = value - bg;
+          if (label == k) {
+            b.peak = std::max(b.peak, value);
+            if (value >= full_scale) b.saturated = true;
+          } else if (!(label == 0 && w > 3.0 * sigma_n)) {
+            continue;
+          }
+          if (w <= 0.0) continue;
+          w_sum += w;
+          wu += w * c;
+          wv += w * r;
+        }
+      if (!(w_sum > 0.0)) {
+        d.rejected.push_back({b, "no flux above the local background"});
+        continue;
+      }
+      const double u = wu / w_sum, v = wv / w_sum;
+      double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
+      Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+      for (int r = area.y; r < area.y + area.height; ++r)
+        for (int c = area.x; c < area.x + area.width; ++c) {
+          const int label = labels.at<int>(r, c);
+          const double w = PixelValue(crop_channel, r, c) - bg;
+          if (label != k && !(label == 0 && w > 3.0 * sigma_n)) continue;
+          if (w > 0.0) {
+            suu += w * (c - u) * (c - u);
+            svv += w * (r - v) * (r - v);
+            suv += w * (c - u) * (r - v);
+          }
+          spread_u += (c - u) * (c - u);
+          spread_v += (r - v) * (r - v);
+          if (label == k && d.colour)
+            for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
+        }
+      if (d.colour) {
+        for (int ch = 0; ch < 3; ++ch)
+          colour[ch] = std::max(0.0, colour[ch] / b.area_px -
+                                         LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
+      } else {
+        colour.setConstant(b.peak - bg);
+      }
+      b.colour_bgr = colour;
+      b.flux = w_sum;
+      b.centroid_px = Eigen::Vector2d(u + offset.x, v + offset.y);
+      const double var_u = sigma_n * sigma_n * spread_u / (w_sum * w_sum);
+      const double var_v = sigma_n * sigma_n * spread_v / (w_sum * w_sum);
+      b.centroid_sigma_px = std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+      // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
+      // one-pixel-wide blobs finite.
+      Eigen::Matrix2d moments;
+      moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum, svv / w_sum + 1.0 / 12.0;
+      const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
+      b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
+      b.bbox += offset;
+      // Shape statistics of a handful of pixels say nothing.
+      if (b.area_px >= 6 && b.elongation > o.max_elongation) {
+        d.rejected.push_back({b, "elongated"});
+      } else if (b.area_px >= 9 && b.fill < o.min_fill) {
+        d.rejected.push_back({b, "irregular"});
+      } else {
+        accepted.push_back(b);
+      }
+    }
+  }
+  if (o.merge == MergeMethod::kDistance && o.merge_factor > 0.0)
+    accepted = MergeByDistance(accepted, o.merge_factor);
+  else if (o.merge == MergeMethod::kKMeans)
+    accepted = MergeByKMeans(accepted, o.expected_lights);
+  std::sort(accepted.begin(), accepted.end(), [](const Blob& a, const Blob& b) {
+    if (a.flux != b.flux) return a.flux > b.flux;
+    return a.centroid_px.x() < b.centroid_px.x();
+  });
+  d.blobs = std::move(accepted);
+  return d;
+}
+
+}  // namespace dockbench

@@ -1,0 +1,72 @@
+#include "dockbench/lights/frame.h"
+
+#include <chrono>
+
+namespace dockbench {
+namespace {
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera, const Layout& layout,
+                                                   const FramePipelineOptions& options,
+                                                   std::string* error) {
+  std::string why;
+  if (!options.detector.Validate(&why)) {
+    if (error) *error = "detector options: " + why;
+    return std::nullopt;
+  }
+  auto matcher = LightMatcher::Create(camera, layout, options.match, error);
+  if (!matcher) return std::nullopt;
+  FramePipelineOptions o = options;
+  if (o.detector.merge == MergeMethod::kKMeans && o.detector.expected_lights == 0)
+    o.detector.expected_lights = static_cast<int>(layout.landmarks.size());
+  return FramePipeline(camera, o, std::move(*matcher));
+}
+
+FrameResult FramePipeline::Process(const cv::Mat& image) {
+  FrameResult f;
+  if (!image.empty() && (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
+    f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+    f.message = "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                ", the camera " + std::to_string(camera_.width_px) + "x" + std::to_string(camera_.height_px);
+    f.detection.status = DetectionStatus::kInvalidImage;
+    f.detection.message = f.message;
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    f.detection = DetectLights(image, options_.detector);
+    f.detect_ms = MsSince(t0);
+  }
+  if (f.detection.status != DetectionStatus::kOk) {
+    if (f.status.empty()) {
+      f.status = DetectionStatusName(f.detection.status);
+      f.message = f.detection.message;
+    }
+    f.match.status = MatchStatus::kPartialObservation;
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    f.match = matcher_.Match(f.detection.blobs, f.detection.colour,
+                             options_.track ? previous_ : std::nullopt);
+    f.match_ms = MsSince(t0);
+    f.status = MatchStatusName(f.match.status);
+    f.message = f.match.message;
+  }
+  if (options_.track) {
+    if (f.has_pose()) {
+      f.tracking = !previous_ ? (ever_tracked_ ? "reacquired" : "started")
+                   : f.match.method.rfind("track", 0) == 0 || f.match.method.find("+track") != std::string::npos
+                       ? "tracked"
+                       : "reacquired";
+      // An ambiguous frame does not seed the next: its roll is a guess.
+      if (f.match.status == MatchStatus::kOk) previous_ = f.match.best.cam_from_station;
+      ever_tracked_ = true;
+    } else {
+      f.tracking = previous_ || ever_tracked_ ? "lost" : "off";
+      previous_.reset();
+    }
+  }
+  return f;
+}
+
+}  // namespace dockbench

@@ -1,0 +1,688 @@
+#include "dockbench/lights/match.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <set>
+
+#include "conic.h"
+#include "dockbench/pose/covariance.h"
+#include "dockbench/pose/euler.h"
+
+namespace dockbench {
+namespace {
+
+struct BlobView {
+  int index = 0;                   // into the caller's blob list
+  Eigen::Vector2d pixel;           // as detected (distorted)
+  Eigen::Vector2d ideal;           // undistorted, in pixels of an ideal pinhole
+  double sigma = 0.1;               // for the covariance
+  double gate_sigma = 0.25;         // for the gate and the scores
+  Eigen::Vector2d colour_feature;  // log(G/B), log(R/B)
+  double size_feature = 0.0;       // log sqrt(area)
+};
+
+Eigen::Vector2d ColourFeature(const Eigen::Vector3d& bgr) {
+  // Channels below 5 % of the strongest carry noise, not colour: clip there
+  // so a dark channel does not dominate the log ratios.
+  const double floor = std::max(0.05 * bgr.maxCoeff(), 1e-9);
+  const double b = std::max(bgr[0], floor), g = std::max(bgr[1], floor), r = std::max(bgr[2], floor);
+  return {std::log(g / b), std::log(r / b)};
+}
+
+std::uint64_t Bit(int i) { return std::uint64_t{1} << i; }
+
+long long Binomial(int n, int k) {
+  if (k < 0 || k > n) return 0;
+  long long r = 1;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+// Calls f(indices) for every k-combination of 0..n-1 in lexicographic order;
+// stops when f returns false.
+template <typename F>
+void ForEachCombination(int n, int k, F&& f) {
+  if (k > n || k <= 0) return;
+  std::vector<int> c(k);
+  std::iota(c.begin(), c.end(), 0);
+  while (true) {
+    if (!f(c)) return;
+    int i = k - 1;
+    while (i >= 0 && c[i] == n - k + i) --i;
+    if (i < 0) return;
+    ++c[i];
+    for (int j = i + 1; j < k; ++j) c[j] = c[j - 1] + 1;
+  }
+}
+
+// Orders blob views by angle about their mean (image u right, v down).
+std::vector<int> OrderByAngle(const std::vector<BlobView>& views, std::vector<int> members) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int m : members) mean += views[m].ideal;
+  mean /= static_cast<double>(members.size());
+  std::sort(members.begin(), members.end(), [&](int a, int b) {
+    const Eigen::Vector2d da = views[a].ideal - mean, db = views[b].ideal - mean;
+    return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
+  });
+  return members;
+}
+
+bool ConvexPosition(const std::vector<BlobView>& views, const std::vector<int>& members) {
+  std::vector<cv::Point2f> pts;
+  for (int m : members) pts.emplace_back(static_cast<float>(views[m].ideal.x()),
+                                         static_cast<float>(views[m].ideal.y()));
+  std::vector<int> hull;
+  cv::convexHull(pts, hull);
+  return hull.size() == members.size();
+}
+
+}  // namespace
+
+const char* MatchStatusName(MatchStatus s) {
+  switch (s) {
+    case MatchStatus::kOk: return "ok";
+    case MatchStatus::kAmbiguous: return "ambiguous";
+    case MatchStatus::kPartialObservation: return "partial_observation";
+    case MatchStatus::kNoConsistentAssignment: return "no_consistent_assignment";
+    case MatchStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+double ChiSquareQuantile(int dof, double z) {
+  const double k = dof;
+  const double a = 2.0 / (9.0 * k);
+  const double q = 1.0 - a + z * std::sqrt(a);
+  return k * q * q * q;
+}
+
+bool MatchOptions::Validate(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!finite_pos(gate_sigmas)) return fail("gate_sigmas: must be > 0");
+  if (!(centroid_sigma_px >= 0.0 && std::isfinite(centroid_sigma_px)))
+    return fail("centroid_sigma_px: must be >= 0 (0: per blob)");
+  if (!finite_pos(sigma_floor_px) || !finite_pos(gate_sigma_floor_px))
+    return fail("sigma_floor_px / gate_sigma_floor_px: must be > 0");
+  if (!(ambiguity_chi2 >= 0.0 && std::isfinite(ambiguity_chi2))) return fail("ambiguity_chi2: must be >= 0");
+  if (min_lights < 4) return fail("min_lights: a pose needs at least 4 lights");
+  if (!finite_pos(colour_sigma) || !finite_pos(size_sigma)) return fail("cue sigmas: must be > 0");
+  if (!finite_pos(conic_tolerance_px) || !finite_pos(reprojection_gate_px))
+    return fail("conic_tolerance_px / reprojection_gate_px: must be > 0");
+  if (max_blobs < 4 || max_blobs > 64) return fail("max_blobs: must be in [4, 64]");
+  if (max_hypotheses < 1) return fail("max_hypotheses: must be >= 1");
+  if (attitude_prior && !(attitude_prior->sigma_deg > 0.0 && std::isfinite(attitude_prior->sigma_deg) &&
+                          std::isfinite(attitude_prior->pitch_deg) && std::isfinite(attitude_prior->roll_deg)))
+    return fail("attitude_prior: finite angles and a sigma > 0");
+  return true;
+}
+
+std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera, const Layout& layout,
+                                                 const MatchOptions& options, std::string* error) {
+  std::string why;
+  if (!camera.Validate(&why)) {
+    if (error) *error = "camera: " + why;
+    return std::nullopt;
+  }
+  if (!layout.Validate(&why)) {
+    if (error) *error = "layout: " + why;
+    return std::nullopt;
+  }
+  if (!options.Validate(&why)) {
+    if (error) *error = "match options: " + why;
+    return std::nullopt;
+  }
+  if (layout.landmarks.size() > 64) {
+    if (error) *error = "layout: more than 64 lights";
+    return std::nullopt;
+  }
+  LightMatcher m;
+  m.camera_ = camera;
+  m.layout_ = layout;
+  m.options_ = options;
+  // The ring: lights sharing a station z (to 1 mm), the largest such group,
+  // its convex-hull members in angular order about +z.
+  std::map<long long, std::vector<int>> by_z;
+  for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
+    by_z[std::llround(layout.landmarks[i].position_in_station_mm.z())].push_back(static_cast<int>(i));
+  std::vector<int> group;
+  double group_spread = -1.0;
+  for (const auto& [z, members] : by_z) {
+    (void)z;
+    double spread = 0.0;
+    for (int i : members) spread += layout.landmarks[i].position_in_station_mm.head<2>().norm();
+    if (members.size() > group.size() || (members.size() == group.size() && spread > group_spread)) {
+      group = members;
+      group_spread = spread;
+    }
+  }
+  if (group.size() >= 4) {
+    std::vector<cv::Point2f> pts;
+    for (int i : group)
+      pts.emplace_back(static_cast<float>(layout.landmarks[i].position_in_station_mm.x()),
+                       static_cast<float>(layout.landmarks[i].position_in_station_mm.y()));
+    std::vector<int> hull;
+    cv::convexHull(pts, hull);
+    if (hull.size() >= 4) {
+      for (int h : hull) m.ring_.push_back(group[h]);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int i : m.ring_) c += layout.landmarks[i].position_in_station_mm;
+      m.ring_centroid_ = c / static_cast<double>(m.ring_.size());
+      std::sort(m.ring_.begin(), m.ring_.end(), [&](int a, int b) {
+        const Eigen::Vector3d da = layout.landmarks[a].position_in_station_mm - m.ring_centroid_;
+        const Eigen::Vector3d db = layout.landmarks[b].position_in_station_mm - m.ring_centroid_;
+        return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
+      });
+    }
+  }
+  // Colour classes: only when the layout names at least two colours.
+  std::map<std::string, int> classes;
+  for (const auto& l : layout.landmarks) classes.emplace(l.colour, static_cast<int>(classes.size()));
+  m.colour_class_.assign(layout.landmarks.size(), -1);
+  m.colour_cue_ = classes.size() >= 2;
+  if (m.colour_cue_)
+    for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
+      m.colour_class_[i] = classes[layout.landmarks[i].colour];
+  std::set<double> diameters;
+  bool all_sized = true;
+  for (const auto& l : layout.landmarks) {
+    all_sized = all_sized && l.diameter_mm > 0.0;
+    diameters.insert(l.diameter_mm);
+  }
+  m.size_cue_ = all_sized && diameters.size() >= 2;
+  return m;
+}
+
+MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_image,
+                                const std::optional<Rigid3d>& predicted) const {
+  MatchResult result;
+  const MatchOptions& o = options_;
+  const int M = static_cast<int>(layout_.landmarks.size());
+  std::vector<BlobView> views;
+  std::vector<UnmatchedBlob> unusable;
+  for (std::size_t i = 0; i < blobs.size(); ++i) {
+    if (static_cast<int>(views.size()) >= o.max_blobs) {
+      unusable.push_back({static_cast<int>(i), "beyond the brightest max_blobs"});
+      continue;
+    }
+    const Blob& b = blobs[i];
+    if (!b.centroid_px.allFinite()) {
+      unusable.push_back({static_cast<int>(i), "non-finite centroid"});
+      continue;
+    }
+    const UndistortResult u = Unproject(camera_, b.centroid_px);
+    if (!u.ok) {
+      unusable.push_back({static_cast<int>(i), "outside the camera model's valid region"});
+      continue;
+    }
+    BlobView v;
+    v.index = static_cast<int>(i);
+    v.pixel = b.centroid_px;
+    v.ideal = Eigen::Vector2d(camera_.fx_px * u.normalized.x() + camera_.cx_px,
+                              camera_.fy_px * u.normalized.y() + camera_.cy_px);
+    v.sigma = std::max(o.sigma_floor_px, o.centroid_sigma_px > 0.0 ? o.centroid_sigma_px : b.centroid_sigma_px);
+    v.gate_sigma = std::max(v.sigma, o.gate_sigma_floor_px);
+    v.colour_feature = ColourFeature(b.colour_bgr);
+    v.size_feature = 0.5 * std::log(std::max(1, b.area_px));
+    views.push_back(v);
+  }
+  const int N = static_cast<int>(views.size());
+  if (N < o.min_lights) {
+    result.status = MatchStatus::kPartialObservation;
+    result.message = std::to_string(N) + " usable blob(s), a pose needs " + std::to_string(o.min_lights);
+    result.unmatched = unusable;
+    for (const auto& v : views) result.unmatched.push_back({v.index, "too few blobs for a pose"});
+    return result;
+  }
+
+  const bool colour_cue = o.use_colour && colour_image && colour_cue_;
+  const bool size_cue = o.use_size && size_cue_;
+  PoseEstimatorOptions eo;
+  eo.compute_covariance = false;
+  eo.refine_options.attitude_prior = o.attitude_prior;
+  // The prior weighs like one centroid: its residual is in that sigma.
+  std::vector<double> sigmas;
+  for (const auto& v : views) sigmas.push_back(v.gate_sigma);
+  std::nth_element(sigmas.begin(), sigmas.begin() + N / 2, sigmas.end());
+  const double prior_sigma_px = sigmas[N / 2];
+  eo.refine_options.prior_pixel_sigma_px = prior_sigma_px;
+  std::vector<bool> reflection(N, false);
+
+  auto lit_side = [&](const Rigid3d& cam_from_station) {
+    if (!o.require_lit_side) return true;
+    const Eigen::Vector3d camera_in_station = cam_from_station.Inverse().translation;
+    return (camera_in_station - ring_centroid_).dot(ring_normal_) < 0.0;
+  };
+
+  // Scores a complete set of (landmark, view) pairs from a starting pose.
+  auto score = [&](std::vector<std::pair<int, int>> pairs, const Rigid3d& start,
+                   LightAssignment* out) -> bool {
+    std::vector<Eigen::Vector3d> P;
+    std::vector<Eigen::Vector2d> px;
+    for (const auto& [l, v] : pairs) {
+      P.push_back(layout_.landmarks[l].position_in_station_mm);
+      px.push_back(views[v].pixel);
+    }
+    const RefineResult r = RefinePose(camera_, P, px, start, eo.refine_options);
+    if (!r.usable) return false;
+    LightAssignment a;
+    a.blob_of_light.assign(M, -1);
+    a.cam_from_station = r.cam_from_station;
+    a.matched = static_cast<int>(pairs.size());
+    double sum_sq = 0.0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      a.blob_of_light[pairs[i].first] = views[pairs[i].second].index;
+      const double s = views[pairs[i].second].gate_sigma;
+      a.chi2 += r.residuals_px[i].squaredNorm() / (s * s);
+      sum_sq += r.residuals_px[i].squaredNorm();
+    }
+    a.dof = 2 * a.matched - 6;
+    a.rms_px = r.rms_px;
+    a.prior_cost = o.attitude_prior
+                       ? std::max(0.0, 2.0 * r.cost - sum_sq) / (prior_sigma_px * prior_sigma_px)
+                       : 0.0;
+    if (colour_cue || size_cue) {
+      // Within-class scatter of the blobs' features about their class mean:
+      // it asks only that lights of one colour (size) look alike and unlike
+      // the others, never what colour water leaves of a light, which depends
+      // on the water and the range.
+      std::map<int, std::pair<Eigen::Vector2d, int>> colour_sum;
+      std::map<double, std::pair<double, int>> size_sum;
+      for (const auto& [l, v] : pairs) {
+        auto& c = colour_sum.try_emplace(colour_class_[l], Eigen::Vector2d::Zero(), 0).first->second;
+        c.first += views[v].colour_feature;
+        ++c.second;
+        auto& z = size_sum.try_emplace(layout_.landmarks[l].diameter_mm, 0.0, 0).first->second;
+        z.first += views[v].size_feature;
+        ++z.second;
+      }
+      for (const auto& [l, v] : pairs) {
+        if (colour_cue) {
+          const auto& c = colour_sum[colour_class_[l]];
+          a.cue_cost += (views[v].colour_feature - c.first / c.second).squaredNorm() /
+                        (o.colour_sigma * o.colour_sigma);
+        }
+        if (size_cue) {
+          const auto& z = size_sum[layout_.landmarks[l].diameter_mm];
+          const double e = views[v].size_feature - z.first / z.second;
+          a.cue_cost += e * e / (o.size_sigma * o.size_sigma);
+        }
+      }
+    }
+    a.score = a.chi2 + a.cue_cost + a.prior_cost;
+    *out = a;
+    return a.dof > 0 && a.chi2 <= ChiSquareQuantile(a.dof, o.gate_sigmas);
+  };
+
+  // Nearest free view within the gate for each landmark not yet paired.
+  auto add_by_reprojection = [&](const Rigid3d& pose, std::vector<std::pair<int, int>>* pairs, double gate) {
+    std::vector<bool> light_used(M, false), view_used(N, false);
+    for (const auto& [l, v] : *pairs) {
+      light_used[l] = true;
+      view_used[v] = true;
+    }
+    struct Candidate {
+      double d;
+      int l, v;
+    };
+    std::vector<Candidate> cands;
+    for (int l = 0; l < M; ++l) {
+      if (light_used[l]) continue;
+      const auto p = Project(camera_, pose * layout_.landmarks[l].position_in_station_mm);
+      if (!p) continue;
+      for (int v = 0; v < N; ++v) {
+        if (view_used[v]) continue;
+        const double d = (views[v].pixel - *p).norm();
+        if (d <= gate) cands.push_back({d, l, v});
+      }
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.d < b.d; });
+    for (const auto& c : cands) {
+      if (light_used[c.l] || view_used[c.v]) continue;
+      light_used[c.l] = view_used[c.v] = true;
+      pairs->push_back({c.l, c.v});
+    }
+  };
+
+  std::vector<LightAssignment> passing;
+  std::set<std::vector<int>> seen;
+  bool truncated = false;
+  auto evaluate = [&](const std::vector<int>& lights, const std::vector<int>& view_ids) {
+    if (result.hypotheses >= o.max_hypotheses) {
+      truncated = true;
+      return false;
+    }
+    ++result.hypotheses;
+    std::vector<Eigen::Vector3d> P;
+    std::vector<Eigen::Vector2d> px;
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      P.push_back(layout_.landmarks[lights[i]].position_in_station_mm);
+      px.push_back(views[view_ids[i]].pixel);
+    }
+    const PoseEstimate e = EstimatePose(camera_, P, px, eo);
+    if (!e.ok()) return true;
+    const PoseCandidateResult* chosen = nullptr;
+    for (const auto& c : e.candidates)
+      if (lit_side(c.cam_from_station)) {
+        chosen = &c;
+        break;
+      }
+    if (!chosen) {
+      // Consistent only from behind: what a reflection of the station does.
+      double chi2 = 0.0;
+      for (std::size_t i = 0; i < view_ids.size(); ++i)
+        chi2 += e.best().residuals_px[i].squaredNorm() /
+                (views[view_ids[i]].gate_sigma * views[view_ids[i]].gate_sigma);
+      const int dof = 2 * static_cast<int>(view_ids.size()) - 6;
+      if (dof > 0 && chi2 <= ChiSquareQuantile(dof, o.gate_sigmas))
+        for (int v : view_ids) reflection[v] = true;
+      return true;
+    }
+    std::vector<std::pair<int, int>> pairs;
+    for (std::size_t i = 0; i < lights.size(); ++i) pairs.push_back({lights[i], view_ids[i]});
+    const std::size_t before = pairs.size();
+    add_by_reprojection(chosen->cam_from_station, &pairs, o.reprojection_gate_px);
+    LightAssignment a;
+    bool pass = score(pairs, chosen->cam_from_station, &a);
+    if (!pass && pairs.size() > before) {
+      // A blob added by reprojection can be a lamp on top of a light: keep
+      // the hypothesis without the additions rather than lose it.
+      pairs.resize(before);
+      pass = score(pairs, chosen->cam_from_station, &a);
+    }
+    if (pass && lit_side(a.cam_from_station) && seen.insert(a.blob_of_light).second) passing.push_back(a);
+    return true;
+  };
+
+  // Tracking: the predicted pose's reprojection decides the pairs.
+  if (predicted) {
+    std::vector<std::pair<int, int>> pairs;
+    add_by_reprojection(*predicted, &pairs, 3.0 * o.reprojection_gate_px);
+    LightAssignment a;
+    if (static_cast<int>(pairs.size()) >= o.min_lights && score(pairs, *predicted, &a) &&
+        lit_side(a.cam_from_station)) {
+      // Lights the prediction missed but the refined pose finds.
+      std::vector<std::pair<int, int>> more;
+      for (int l = 0; l < M; ++l)
+        if (a.blob_of_light[l] >= 0)
+          for (int v = 0; v < N; ++v)
+            if (views[v].index == a.blob_of_light[l]) more.push_back({l, v});
+      add_by_reprojection(a.cam_from_station, &more, o.reprojection_gate_px);
+      LightAssignment b;
+      if (more.size() > pairs.size() && score(more, a.cam_from_station, &b)) a = b;
+      passing.push_back(a);
+      seen.insert(a.blob_of_light);
+      result.method = "track";
+    }
+  }
+
+  if (passing.empty()) {
+    const int K = static_cast<int>(ring_.size());
+    std::vector<std::vector<int>> subsets;  // view indices, unordered
+    if (K >= 5 && N >= 5) {
+      result.method = "ring";
+      std::map<std::uint64_t, int> masks;
+      auto try_five = [&](const std::vector<int>& c) {
+        const Eigen::Vector2d* pts[5];
+        for (int i = 0; i < 5; ++i) pts[i] = &views[c[i]].ideal;
+        const auto conic = internal::ConicThrough(pts);
+        if (!conic || !conic->IsEllipse()) return;
+        std::uint64_t mask = 0;
+        int count = 0;
+        for (int v = 0; v < N; ++v)
+          if (conic->SampsonDistance(views[v].ideal) <= o.conic_tolerance_px) {
+            mask |= Bit(v);
+            ++count;
+          }
+        if (count >= 5) masks[mask] = count;
+      };
+      if (Binomial(N, 5) <= 20000) {
+        ForEachCombination(N, 5, [&](const std::vector<int>& c) {
+          try_five(c);
+          return true;
+        });
+      } else {
+        std::mt19937_64 rng(0x636f6e6963ULL);  // fixed: the same frame gives the same result
+        std::vector<int> idx(N);
+        std::iota(idx.begin(), idx.end(), 0);
+        for (int s = 0; s < 20000; ++s) {
+          for (int i = 0; i < 5; ++i) std::swap(idx[i], idx[i + rng() % (N - i)]);
+          std::vector<int> c(idx.begin(), idx.begin() + 5);
+          try_five(c);
+        }
+      }
+      std::vector<std::pair<int, std::uint64_t>> ranked;
+      for (const auto& [mask, count] : masks) ranked.push_back({count, mask});
+      std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first > b.first : a.second < b.second;
+      });
+      std::vector<std::uint64_t> taken;
+      for (const auto& [count, mask] : ranked) {
+        if (taken.size() >= 16) break;
+        bool covered = false;
+        for (auto t : taken) covered = covered || ((mask & t) == mask);
+        if (covered) continue;
+        taken.push_back(mask);
+        std::vector<int> members;
+        for (int v = 0; v < N; ++v)
+          if (mask & Bit(v)) members.push_back(v);
+        if (count <= K) {
+          subsets.push_back(members);
+        } else if (Binomial(count, K) <= 256) {
+          ForEachCombination(count, K, [&](const std::vector<int>& c) {
+            std::vector<int> s;
+            for (int i : c) s.push_back(members[i]);
+            subsets.push_back(s);
+            return true;
+          });
+        }
+      }
+    }
+    if (subsets.empty() && K >= 4 && (K == 4 || N <= 6)) {
+      result.method = "ring";
+      const int n = std::min(N, 12);
+      ForEachCombination(n, 4, [&](const std::vector<int>& c) {
+        if (ConvexPosition(views, c)) subsets.push_back(c);
+        return true;
+      });
+    }
+    // Every assignment of a set of blobs, in their cyclic order, to the ring
+    // that keeps the order: which ring positions are seen, and the rotation.
+    auto try_ring_set = [&](const std::vector<int>& set) {
+      const int L = static_cast<int>(set.size());
+      const std::vector<int> ordered = OrderByAngle(views, set);
+      ForEachCombination(K, L, [&](const std::vector<int>& positions) {
+        for (int r = 0; r < L; ++r) {
+          std::vector<int> lights(L);
+          for (int i = 0; i < L; ++i) lights[i] = ring_[positions[(i + r) % L]];
+          if (!evaluate(lights, ordered)) return false;
+        }
+        return true;
+      });
+    };
+    std::stable_sort(subsets.begin(), subsets.end(),
+                     [](const auto& a, const auto& b) { return a.size() > b.size(); });
+    for (const auto& subset : subsets) {
+      const int L = static_cast<int>(subset.size());
+      if (L < o.min_lights || L > K) continue;
+      // A smaller set cannot give an assignment with more lights than one
+      // found already (lights off its conic would be on a larger one).
+      int best_matched = 0;
+      for (const auto& a : passing) best_matched = std::max(best_matched, a.matched);
+      if (L + (M - K) < best_matched) continue;
+      try_ring_set(subset);
+      if (truncated) break;
+    }
+    if (passing.empty() && !truncated) {
+      // A lamp on top of a light moves its centroid but can stay on the
+      // ring's conic: retry each set without one of its blobs.
+      std::set<std::vector<int>> retried;
+      for (const auto& subset : subsets) {
+        if (static_cast<int>(subset.size()) <= o.min_lights || static_cast<int>(subset.size()) > K) continue;
+        for (std::size_t drop = 0; drop < subset.size() && !truncated; ++drop) {
+          std::vector<int> smaller = subset;
+          smaller.erase(smaller.begin() + static_cast<std::ptrdiff_t>(drop));
+          std::sort(smaller.begin(), smaller.end());
+          if (!retried.insert(smaller).second) continue;
+          try_ring_set(smaller);
+        }
+      }
+    }
+    if (K < 4) {
+      result.method = "exhaustive";
+      if (N == M && M <= 7) {
+        std::vector<int> perm(N);
+        std::iota(perm.begin(), perm.end(), 0);
+        std::vector<int> lights(M);
+        std::iota(lights.begin(), lights.end(), 0);
+        do {
+          if (!evaluate(lights, perm)) break;
+        } while (std::next_permutation(perm.begin(), perm.end()));
+      } else {
+        result.status = MatchStatus::kNoConsistentAssignment;
+        result.message = "the layout has no ring of 4 or more coplanar lights in convex position, and "
+                         "an exhaustive search needs as many blobs as lights (at most 7)";
+        return result;
+      }
+    }
+  }
+
+  if (passing.empty()) {
+    result.status = MatchStatus::kNoConsistentAssignment;
+    result.message = "no assignment of " + std::to_string(N) + " blob(s) to the layout passes the gate (" +
+                     std::to_string(result.hypotheses) + " hypotheses" + (truncated ? ", search truncated" : "") + ")";
+    result.unmatched = unusable;
+    for (int v = 0; v < N; ++v)
+      result.unmatched.push_back({views[v].index, reflection[v] ? "reflection: fits the layout only from behind"
+                                                                 : "not explained by the layout"});
+    return result;
+  }
+  std::sort(passing.begin(), passing.end(), [](const LightAssignment& a, const LightAssignment& b) {
+    if (a.matched != b.matched) return a.matched > b.matched;
+    return a.score < b.score;
+  });
+  auto blob_set = [](const LightAssignment& a) {
+    std::set<int> s;
+    for (int b : a.blob_of_light)
+      if (b >= 0) s.insert(b);
+    return s;
+  };
+  auto disjoint = [&](const LightAssignment& a, const LightAssignment& b) {
+    const auto sa = blob_set(a);
+    for (int x : blob_set(b))
+      if (sa.count(x)) return false;
+    return true;
+  };
+  std::vector<bool> is_reflection_blob(blobs.size(), false);
+  result.best = passing.front();
+  if (o.prefer_lower_of_two_images) {
+    Eigen::Vector3d down_cam = Eigen::Vector3d::UnitY();
+    if (o.attitude_prior) {
+      // The station's own down (its +y, the optical mounting) in the camera
+      // frame at the prior's pitch and roll: yaw does not move it out of the
+      // vertical plane that matters here.
+      YawPitchRollDeg ypr{0.0, o.attitude_prior->pitch_deg, o.attitude_prior->roll_deg};
+      down_cam = RotationFromYawPitchRoll(ypr) * Eigen::Vector3d::UnitY();
+    }
+    for (const auto& a : passing) {
+      if (a.matched != result.best.matched || !disjoint(a, result.best)) continue;
+      const auto lower = [&](const LightAssignment& x) {
+        return x.cam_from_station.translation.dot(down_cam) / x.cam_from_station.translation.norm();
+      };
+      LightAssignment upper = a;
+      if (lower(a) > lower(result.best)) {
+        upper = result.best;
+        result.best = a;
+      }
+      for (int b : blob_set(upper)) is_reflection_blob[b] = true;
+    }
+  }
+  for (const auto& a : passing)
+    if (a.blob_of_light != result.best.blob_of_light && a.matched == result.best.matched &&
+        !disjoint(a, result.best) && a.score <= result.best.score + o.ambiguity_chi2)
+      result.alternatives.push_back(a);
+  result.status = result.alternatives.empty() ? MatchStatus::kOk : MatchStatus::kAmbiguous;
+  if (predicted && result.status == MatchStatus::kAmbiguous) {
+    // Continuity decides between symmetric assignments when exactly one is
+    // near the prediction.
+    std::vector<LightAssignment> all = {result.best};
+    all.insert(all.end(), result.alternatives.begin(), result.alternatives.end());
+    int near = -1, count_near = 0;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (RotationDistanceRad(all[i].cam_from_station.rotation, predicted->rotation) < 10.0 * M_PI / 180.0) {
+        near = static_cast<int>(i);
+        ++count_near;
+      }
+    if (count_near == 1) {
+      result.best = all[near];
+      result.alternatives.clear();
+      result.status = MatchStatus::kOk;
+      result.method += "+track";
+    }
+  }
+  if (truncated) result.message = "search truncated at max_hypotheses";
+
+  // The final pose and its covariance, with the matched centroids' sigma.
+  std::vector<Eigen::Vector3d> P;
+  std::vector<Eigen::Vector2d> px;
+  double sum_s2 = 0.0;
+  std::vector<bool> used(blobs.size(), false);
+  for (int l = 0; l < M; ++l) {
+    const int b = result.best.blob_of_light[l];
+    if (b < 0) continue;
+    used[b] = true;
+    P.push_back(layout_.landmarks[l].position_in_station_mm);
+    px.push_back(blobs[b].centroid_px);
+    for (const auto& v : views)
+      if (v.index == b) sum_s2 += v.sigma * v.sigma;
+  }
+  result.pixel_sigma_px = std::sqrt(sum_s2 / static_cast<double>(P.size()));
+  PoseEstimate& e = result.estimate;
+  const RefineResult r = EvaluatePose(camera_, P, px, result.best.cam_from_station, eo.refine_options);
+  e.status = PoseStatus::kOk;
+  PoseCandidateResult c;
+  c.cam_from_station = result.best.cam_from_station;
+  c.cost = r.cost;
+  c.rms_px = r.rms_px;
+  c.residuals_px = r.residuals_px;
+  c.origin = result.method;
+  e.candidates.push_back(c);
+  // The planar ambiguity's other minimum, for the ratio the pose tools report.
+  const LayoutPlane plane = FitLayoutPlane(P, 1.0);
+  if (plane.planar) {
+    const Rigid3d flip = MirrorAboutLineOfSight(c.cam_from_station, plane.centroid_mm, plane.normal);
+    const RefineResult f = RefinePose(camera_, P, px, flip, eo.refine_options);
+    if (f.usable && RotationDistanceRad(f.cam_from_station.rotation, c.cam_from_station.rotation) > 1e-3) {
+      PoseCandidateResult second;
+      second.cam_from_station = f.cam_from_station;
+      second.cost = f.cost;
+      second.rms_px = f.rms_px;
+      second.residuals_px = f.residuals_px;
+      second.origin = "refined-flip";
+      e.candidates.push_back(second);
+    }
+  }
+  e.second_to_best_cost_ratio = e.candidates.size() > 1 && c.cost > 0.0
+                                    ? e.candidates[1].cost / c.cost
+                                    : std::numeric_limits<double>::infinity();
+  e.covariance = ComputePoseCovariance(camera_, P, px, c.cam_from_station, result.pixel_sigma_px,
+                                       eo.refine_options);
+  result.unmatched = unusable;
+  for (int v = 0; v < N; ++v)
+    if (!used[views[v].index])
+      result.unmatched.push_back(
+          {views[v].index, reflection[v]                       ? "reflection: fits the layout only from behind"
+                           : is_reflection_blob[views[v].index] ? "reflection: a second image of the station above it"
+                                                                : "not explained by the layout"});
+  return result;
+}
+
+}  // namespace dockbench

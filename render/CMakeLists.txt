@@ -1,0 +1,15 @@
+# Synthetic images of a docking station's lights, for tests, studies and
+# demos, and the robustness study of the pipeline. Not needed on a vehicle:
+# the pipeline (lights/) does not link it.
+add_library(dockbench_render
+  src/deform.cpp
+  src/render.cpp
+  src/robustness.cpp
+  src/water.cpp
+)
+add_library(dockbench::render ALIAS dockbench_render)
+target_include_directories(dockbench_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(dockbench_render
+  PUBLIC dockbench::pose dockbench::lights ${OpenCV_LIBS}
+  PRIVATE fmt::fmt dockbench_warnings)

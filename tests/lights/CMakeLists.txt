@@ -1,0 +1,7 @@
+dockbench_test(lights_tests
+  SOURCES lights_test.cpp
+  LIBS dockbench::lights dockbench::render dockbench::groundtest)
+dockbench_test(lights_sequence_tests
+  SOURCES sequence_test.cpp
+  LIBS dockbench::lights dockbench::render
+  LABEL slow)

@@ -1,0 +1,305 @@
+// Light detection, correspondence and the renderer, on rendered frames with
+// known truth. Tolerances are stated where they are set.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "dockbench/groundtest/survey.h"
+#include "dockbench/lights/frame.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/synthetic.h"
+#include "dockbench/render/render.h"
+#include "dockbench/render/robustness.h"
+
+namespace dockbench {
+namespace {
+
+CameraModel FixtureCamera() {
+  std::string error;
+  auto c = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/synthetic_1280x960.yaml", &error);
+  EXPECT_TRUE(c) << error;
+  return *c;
+}
+
+Layout FixtureLayout(const std::string& name) {
+  std::string error;
+  auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
+  EXPECT_TRUE(l) << error;
+  return *l;
+}
+
+Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
+  return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});
+}
+
+TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
+  cv::Mat img(200, 300, CV_8U);
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c) img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(20 + c / 10);
+  cv::circle(img, cv::Point(150, 100), 5, cv::Scalar(200), -1);
+  const BackgroundStats bg = EstimateBackground(img);
+  const cv::Mat mask = BradleyRothThreshold(img, ThresholdOptions{}, bg);
+  EXPECT_EQ(mask.at<std::uint8_t>(100, 150), 255);
+  EXPECT_EQ(cv::countNonZero(mask), cv::countNonZero(img > 100));  // exactly the spot
+}
+
+TEST(Render, SameSeedSameImageOtherSeedOtherNoise) {
+  const CameraModel cam = FixtureCamera();
+  const Layout layout = MakePaperStationLayout();
+  RenderOptions o;
+  o.seed = 5;
+  const RenderedFrame a = RenderStation(cam, layout, FrontPose(5000), o);
+  const RenderedFrame b = RenderStation(cam, layout, FrontPose(5000), o);
+  ASSERT_FALSE(a.image.empty());
+  EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
+  o.seed = 6;
+  const RenderedFrame c = RenderStation(cam, layout, FrontPose(5000), o);
+  EXPECT_GT(cv::norm(a.image, c.image, cv::NORM_INF), 0.0);
+  for (const auto& l : a.lights) EXPECT_TRUE(l.visible());
+}
+
+TEST(Render, RejectsInvalidOptionsWithAMessage) {
+  RenderOptions o;
+  o.bit_depth = 12;
+  std::string error;
+  EXPECT_TRUE(RenderStation(FixtureCamera(), MakePaperStationLayout(), FrontPose(5000), o, &error).image.empty());
+  EXPECT_NE(error.find("bit_depth"), std::string::npos);
+}
+
+// Centroids against the true projections: sub-pixel, and the detector's own
+// sigma (what the covariance uses) within a factor 3 of the measured error
+// once floored.
+TEST(Detect, CentroidsAreSubPixelAndTheirSigmaIsRealistic) {
+  const CameraModel cam = FixtureCamera();
+  const Layout layout = MakePaperStationLayout();
+  for (double range : {3000.0, 8000.0, 15000.0}) {
+    double sum_sq = 0.0, sum_sigma_sq = 0.0;
+    int n = 0;
+    for (int t = 0; t < 10; ++t) {
+      RenderOptions o;
+      o.seed = static_cast<std::uint64_t>(t + 1);
+      const RenderedFrame f = RenderStation(cam, layout, FrontPose(range, 10.0 * t), o);
+      const LightDetection d = DetectLights(f.image, DetectorOptions{});
+      ASSERT_EQ(d.status, DetectionStatus::kOk);
+      ASSERT_EQ(d.blobs.size(), 8u) << "range " << range;
+      for (const auto& l : f.lights) {
+        double best = 1e9, sigma = 0.0;
+        for (const auto& b : d.blobs)
+          if ((b.centroid_px - l.pixel).norm() < best) {
+            best = (b.centroid_px - l.pixel).norm();
+            sigma = b.centroid_sigma_px;
+          }
+        sum_sq += best * best;
+        sum_sigma_sq += 2.0 * sigma * sigma;  // per-axis sigma -> radial RMS
+        ++n;
+      }
+    }
+    const double rms = std::sqrt(sum_sq / n), predicted = std::sqrt(sum_sigma_sq / n);
+    EXPECT_LT(rms, 0.1) << "range " << range;
+    EXPECT_LT(predicted / rms, 3.0) << "range " << range << " measured " << rms;
+    EXPECT_GT(predicted / rms, 1.0 / 3.0) << "range " << range << " measured " << rms;
+  }
+}
+
+TEST(Detect, SixteenBitGivesTheSameCentroids) {
+  const CameraModel cam = FixtureCamera();
+  RenderOptions o;
+  const RenderedFrame f8 = RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  o.bit_depth = 16;
+  const RenderedFrame f16 = RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  const LightDetection d8 = DetectLights(f8.image, DetectorOptions{});
+  const LightDetection d16 = DetectLights(f16.image, DetectorOptions{});
+  ASSERT_EQ(d8.blobs.size(), 8u);
+  ASSERT_EQ(d16.blobs.size(), 8u);
+  for (const auto& b : d16.blobs) {
+    double best = 1e9;
+    for (const auto& c : d8.blobs) best = std::min(best, (b.centroid_px - c.centroid_px).norm());
+    EXPECT_LT(best, 0.05);
+  }
+}
+
+TEST(Detect, BadImagesGiveAStatusNotACrash) {
+  DetectorOptions o;
+  EXPECT_EQ(DetectLights(cv::Mat(), o).status, DetectionStatus::kInvalidImage);
+  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_32F, cv::Scalar(0)), o).status, DetectionStatus::kInvalidImage);
+  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_8UC2, cv::Scalar(0)), o).status, DetectionStatus::kInvalidImage);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status, DetectionStatus::kNoLights);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(255)), o).status, DetectionStatus::kSaturated);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_16U, cv::Scalar(65535)), o).status, DetectionStatus::kSaturated);
+  o.roi = cv::Rect(50, 50, 100, 10);
+  const LightDetection d = DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o);
+  EXPECT_EQ(d.status, DetectionStatus::kInvalidRoi);
+  EXPECT_NE(d.message.find("not inside"), std::string::npos);
+  o.roi = cv::Rect();
+  o.min_area_px = 0;
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status, DetectionStatus::kInvalidOptions);
+}
+
+TEST(Detect, RoiLimitsTheSearchAndKeepsImageCoordinates) {
+  const CameraModel cam = FixtureCamera();
+  const RenderedFrame f = RenderStation(cam, MakePaperStationLayout(), FrontPose(5000), RenderOptions{});
+  DetectorOptions o;
+  o.roi = cv::Rect(0, 0, 640 + 140, 960);  // the right-most light (0) is outside
+  const LightDetection d = DetectLights(f.image, o);
+  ASSERT_EQ(d.status, DetectionStatus::kOk);
+  EXPECT_EQ(d.blobs.size(), 7u);
+  for (const auto& b : d.blobs) {
+    double best = 1e9;
+    for (const auto& l : f.lights) best = std::min(best, (b.centroid_px - l.pixel).norm());
+    EXPECT_LT(best, 0.2);
+  }
+}
+
+TEST(Detect, AFragmentedLightIsMergedBack) {
+  const CameraModel cam = FixtureCamera();
+  const RenderedFrame f = RenderStation(cam, MakePaperStationLayout(), FrontPose(2000), RenderOptions{});
+  cv::Mat cut = f.image.clone();
+  const cv::Point c(cvRound(f.lights[0].pixel.x()), cvRound(f.lights[0].pixel.y()));
+  cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0), 2);  // a strut in front
+  DetectorOptions o;
+  o.merge = MergeMethod::kNone;
+  EXPECT_EQ(DetectLights(cut, o).blobs.size(), 9u);
+  o.merge = MergeMethod::kDistance;
+  EXPECT_EQ(DetectLights(cut, o).blobs.size(), 8u);
+  o.merge = MergeMethod::kKMeans;
+  o.expected_lights = 8;
+  EXPECT_EQ(DetectLights(cut, o).blobs.size(), 8u);
+}
+
+FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f, FramePipelineOptions o = {}) {
+  std::string error;
+  auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
+  EXPECT_TRUE(p) << error;
+  return p->Process(f.image);
+}
+
+TEST(Match, DistinguishedLightFixesTheAssignment) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  for (double range : {2000.0, 6000.0, 12000.0}) {
+    const Rigid3d truth = FrontPose(range, 30.0);
+    const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const FrameResult r = RunPipeline(layout, f);
+    ASSERT_EQ(r.status, "ok") << r.message << " at " << range;
+    const FrameScore s = ScoreFrame(f, truth, r);
+    EXPECT_TRUE(s.correct) << range << " position error " << s.position_error_mm;
+    EXPECT_LT(s.rotation_error_deg, 0.5);
+    EXPECT_EQ(r.match.best.matched, 8);
+  }
+}
+
+TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
+  const Layout layout = MakePaperStationLayout();
+  const Rigid3d truth = FrontPose(5000, 10.0);
+  const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+  const FrameResult r = RunPipeline(layout, f);
+  ASSERT_EQ(r.status, "ambiguous");
+  EXPECT_EQ(r.match.alternatives.size(), 7u);  // the other 7 rotations of the ring
+  // The position does not depend on which light is which.
+  EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(), 5.0);
+  FramePipelineOptions o;
+  const auto ypr = YawPitchRollFromRotation(truth.rotation);
+  o.match.attitude_prior = AttitudePrior{ypr.pitch_deg, ypr.roll_deg, 3.0};
+  const FrameResult with_prior = RunPipeline(layout, f, o);
+  ASSERT_EQ(with_prior.status, "ok");
+  EXPECT_TRUE(ScoreFrame(f, truth, with_prior).correct);
+}
+
+TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const Rigid3d truth = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, 900.0, 9000.0});
+  RenderOptions o;
+  o.surface = WaterSurface{};
+  o.surface->height_above_station_mm = 1500.0;
+  o.random_lamps = 4;
+  const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, o);
+  for (const auto& m : f.reflections) ASSERT_TRUE(m.visible());
+  const FrameResult r = RunPipeline(layout, f);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  EXPECT_TRUE(ScoreFrame(f, truth, r).correct);
+  int reflections = 0;
+  for (const auto& u : r.match.unmatched) reflections += u.reason.rfind("reflection", 0) == 0;
+  EXPECT_EQ(reflections, 8);
+  EXPECT_GE(r.match.unmatched.size(), 8u + 3u);  // lamps may overlap a light or leave the frame
+}
+
+TEST(Match, OffRingLightsAreMatchedByReprojection) {
+  // ring8_plus_offplane: one light off the ring breaks the symmetry;
+  // two_depths (two squares of identical lights) keeps a 4-fold one.
+  for (const char* name : {"ring8_plus_offplane", "two_depths"}) {
+    const Layout layout = FixtureLayout(name);
+    const Rigid3d truth = FrontPose(5000, 20.0);
+    const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const FrameResult r = RunPipeline(layout, f);
+    ASSERT_TRUE(r.has_pose()) << name << ": " << r.status << " " << r.message;
+    EXPECT_EQ(r.match.best.matched, static_cast<int>(layout.landmarks.size())) << name;
+    if (std::string(name) == "two_depths") {
+      EXPECT_EQ(r.status, "ambiguous");
+      EXPECT_EQ(r.match.alternatives.size(), 3u);
+      EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(), 5.0);
+    } else {
+      EXPECT_EQ(r.status, "ok");
+      EXPECT_TRUE(ScoreFrame(f, truth, r).correct) << name;
+    }
+  }
+}
+
+TEST(Match, TooFewLightsIsAPartialObservation) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const RenderedFrame f = RenderStation(FixtureCamera(), layout, FrontPose(4000), RenderOptions{});
+  FramePipelineOptions o;
+  o.detector.roi = cv::Rect(0, 0, 560, 960);  // the left-most lights only
+  const FrameResult r = RunPipeline(layout, f, o);
+  EXPECT_EQ(r.status, "partial_observation");
+  EXPECT_FALSE(r.has_pose());
+  EXPECT_GE(r.detection.blobs.size(), 1u);
+  EXPECT_LT(r.detection.blobs.size(), 4u);
+  EXPECT_EQ(r.match.unmatched.size(), r.detection.blobs.size());  // each one reported
+}
+
+TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
+  const Layout layout = MakePaperStationLayout();
+  RenderedFrame f;
+  f.image = cv::Mat(960, 1280, CV_8UC3, cv::Scalar::all(0));
+  EXPECT_EQ(RunPipeline(layout, f).status, "no_lights");
+  f.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
+  const FrameResult r = RunPipeline(layout, f);
+  EXPECT_EQ(r.status, "invalid_image");
+  EXPECT_NE(r.message.find("640x480"), std::string::npos);
+}
+
+TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
+  StationSurvey s;
+  s.latitude_deg = 36.0;
+  s.longitude_deg = 120.0;
+  s.depth_m = 20.0;
+  s.attitude.heading_deg = 90.0;  // station z (into the dock) points east
+  // 10 m in front of the dock (station -z) and 2 m above it (station -y).
+  const NavigationFix fix = CameraNavigationFix(s, Eigen::Vector3d(0.0, -2000.0, -10000.0));
+  EXPECT_NEAR(fix.ned_from_station_m.x(), 0.0, 1e-9);
+  EXPECT_NEAR(fix.ned_from_station_m.y(), -10.0, 1e-9);
+  EXPECT_NEAR(fix.ned_from_station_m.z(), -2.0, 1e-9);
+  EXPECT_NEAR(fix.depth_m, 18.0, 1e-3);
+  EXPECT_NEAR(fix.latitude_deg, 36.0, 1e-6);
+  EXPECT_LT(fix.longitude_deg, 120.0);
+  EXPECT_NEAR((120.0 - fix.longitude_deg) * 111320.0 * std::cos(36.0 * M_PI / 180.0), 10.0, 0.05);
+  std::string error;
+  EXPECT_FALSE(ParseStationSurveyYaml("latitude_deg: 95\nlongitude_deg: 0\ndepth_m: 1\nheading_deg: 0\n", "s.yaml", &error));
+  EXPECT_NE(error.find("s.yaml: latitude_deg"), std::string::npos) << error;
+  EXPECT_FALSE(ParseStationSurveyYaml("latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
+  EXPECT_NE(error.find("depth_m: missing"), std::string::npos) << error;
+}
+
+TEST(Robustness, StudyRunsAndUndeformedFramesAreCorrect) {
+  RobustnessOptions o;
+  o.trials = 3;
+  std::string error;
+  const auto rows = RunRobustnessStudy(FixtureCamera(), FixtureLayout("ring8_distinguished"), o, &error);
+  ASSERT_FALSE(rows.empty()) << error;
+  EXPECT_EQ(rows.front().deformation, "none");
+  EXPECT_EQ(rows.front().correct, 3);
+  const std::string md = RobustnessMarkdown(rows, o, "cam", "layout");
+  EXPECT_NE(md.find("| blur | 10 |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dockbench

@@ -1,0 +1,96 @@
+// Rendered approaches from 15 m to 1 m, with and without the reflection in
+// the surface and noisy lamps: every frame where all lights are visible and
+// separable gets the right assignment; the pose error is consistent with the
+// reported covariance; frames that see too few lights say so.
+#include <gtest/gtest.h>
+
+#include "dockbench/lights/frame.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/render/render.h"
+#include "dockbench/render/robustness.h"
+
+namespace dockbench {
+namespace {
+
+struct Totals {
+  int all_visible = 0, correct_when_all_visible = 0, partial = 0, with_pose = 0;
+  double nees_sum = 0.0;
+  int nees_n = 0;
+};
+
+Totals RunApproach(const RenderOptions& base, bool track) {
+  std::string error;
+  const auto camera =
+      ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/synthetic_1280x960.yaml", &error);
+  const auto layout =
+      ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
+  EXPECT_TRUE(camera && layout) << error;
+  FramePipelineOptions o;
+  o.track = track;
+  auto pipeline = FramePipeline::Create(*camera, *layout, o, &error);
+  EXPECT_TRUE(pipeline) << error;
+  Totals t;
+  const auto poses = ApproachPoses(15000.0, 1000.0, 60);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    RenderOptions ro = base;
+    ro.seed = 100 + i;
+    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], ro, &error);
+    const FrameResult r = pipeline->Process(f.image);
+    // "Visible" also asks for a light bright enough to stand out: 10 % of
+    // full scale after the water (coastal water at 15 m leaves less).
+    bool all_visible = true;
+    for (const auto& l : f.lights) all_visible = all_visible && l.visible() && l.peak >= 0.1;
+    const FrameScore s = ScoreFrame(f, poses[i], r);
+    if (all_visible && LightsSeparable(f.lights, 3.0)) {
+      ++t.all_visible;
+      t.correct_when_all_visible += s.correct;
+      EXPECT_TRUE(s.correct) << "frame " << i << " (" << poses[i].translation.norm() << " mm): " << r.status
+                             << " " << r.message << " position error " << s.position_error_mm;
+    }
+    if (r.status == "partial_observation") ++t.partial;
+    if (r.has_pose()) {
+      ++t.with_pose;
+      if (s.correct && r.match.estimate.covariance.valid) {
+        const Eigen::Vector3d d = r.match.best.cam_from_station.translation - poses[i].translation;
+        const Eigen::Matrix3d C = r.match.estimate.covariance.covariance.bottomRightCorner<3, 3>();
+        t.nees_sum += d.dot(C.ldlt().solve(d));
+        ++t.nees_n;
+      }
+    }
+  }
+  return t;
+}
+
+void ExpectConsistent(const Totals& t) {
+  EXPECT_GE(t.all_visible, 35);
+  EXPECT_EQ(t.correct_when_all_visible, t.all_visible);
+  ASSERT_GT(t.nees_n, 30);
+  // Mean position NEES of a consistent 3-D estimate is 3; within a factor 3
+  // either way (the centroid sigma is a model, not the truth).
+  const double nees = t.nees_sum / t.nees_n;
+  EXPECT_GT(nees, 1.0) << "covariance too pessimistic";
+  EXPECT_LT(nees, 9.0) << "covariance too optimistic";
+}
+
+TEST(Approach, ClearWater) { ExpectConsistent(RunApproach(RenderOptions{}, false)); }
+
+TEST(Approach, ReflectionAndLamps) {
+  RenderOptions o;
+  o.surface = WaterSurface{};
+  o.surface->height_above_station_mm = 1500.0;
+  o.random_lamps = 3;
+  ExpectConsistent(RunApproach(o, false));
+}
+
+TEST(Approach, TrackingWithReflectionAndLamps) {
+  RenderOptions o;
+  o.surface = WaterSurface{};
+  o.surface->height_above_station_mm = 1500.0;
+  o.surface->ripple_px = 0.5;
+  o.random_lamps = 3;
+  o.water = *WaterTypeByName("coastal");
+  ExpectConsistent(RunApproach(o, true));
+}
+
+}  // namespace
+}  // namespace dockbench
