@@ -6,6 +6,8 @@
 #include "commands.h"
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -188,6 +190,9 @@ class FrameSource {
   explicit FrameSource(const PoseArgs& a) : stride_(a.frame_stride) {
     if (!a.video_path.empty()) {
       if (!std::filesystem::exists(a.video_path)) throw InputError(a.video_path + ": no such file");
+      // FFmpeg logs its own complaints to stderr; dockbench's one-line
+      // error says what went wrong.
+      ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
       video_.open(a.video_path);
       if (!video_.isOpened()) throw InputError(a.video_path + ": cannot open as a video");
       name_ = std::filesystem::path(a.video_path).filename().string();
@@ -419,7 +424,9 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     }
   }
   if (progress) *context->err << "\n";
-  if (count == 0) throw InputError((a.video_path.empty() ? a.images_path : a.video_path) + ": no frames");
+  if (count == 0)
+    throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
+                     ": no frame could be read (not a video OpenCV can decode?)");
   WriteOutput(a.output_path, output, context);
 }
 

@@ -7,3 +7,7 @@ target_compile_definitions(groundtest_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PR
 
 add_executable(layout_bench layout_bench.cpp)
 target_link_libraries(layout_bench PRIVATE dockbench::layout benchmark::benchmark dockbench_warnings)
+
+add_executable(lights_bench lights_bench.cpp)
+target_link_libraries(lights_bench PRIVATE dockbench::lights dockbench::render benchmark::benchmark dockbench_warnings)
+target_compile_definitions(lights_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")

@@ -8,6 +8,12 @@ mkdir -p docs/bench
 ./build/bench/pose_bench --markdown=docs/bench/pose.md --benchmark_min_time=0.5 > docs/bench/pose.txt
 ./build/bench/groundtest_bench --benchmark_min_time=2 > docs/bench/groundtest.txt
 ./build/bench/layout_bench > docs/bench/layout.txt
+./build/bench/lights_bench --benchmark_min_time=0.5 > docs/bench/lights.txt
+./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
+  --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 -o docs/robustness.md
+./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
+  --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 --water coastal \
+  --surface 1500 --ripple 0.5 --lamps 3 -o docs/robustness-coastal-clutter.md
 tmp=$(mktemp -d)
 ./build/apps/dockbench layout compare --quiet --no-plots \
   --layouts fixtures/layouts/paper_ring8.yaml fixtures/layouts/ring8_distinguished.yaml \
@@ -21,4 +27,4 @@ tmp=$(mktemp -d)
   cat "$tmp/cmp/report.md"
 } > docs/layout-comparison.md
 rm -rf "$tmp"
-echo "docs: regenerated docs/bench/ and docs/layout-comparison.md"
+echo "docs: regenerated docs/bench/, docs/layout-comparison.md and docs/robustness*.md"

@@ -121,7 +121,8 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-compare"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-compare",
+                          "render", "robustness"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -346,6 +347,90 @@ TEST_F(CliTest, SimulateIsDeterministicForASeed) {
   EXPECT_EQ(run("3"), run("3"));
   EXPECT_NE(run("3"), run("4"));
   EXPECT_NE(run("3").find("seed 3"), std::string::npos);
+}
+
+
+// Rendered frames through `dockbench pose --images`: the CSV has a row per
+// frame with the pose the renderer used, and the navigation fix.
+TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
+  const std::string layout = kFixtures + "/layouts/ring8_distinguished.yaml";
+  const std::string frames = (dir / "frames").string();
+  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames, "--approach", "12,3,4",
+                        "--surface", "1500", "--lamps", "2", "--seed", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(frames + "/frame00003.png"));
+  const std::string survey = Write("survey.yaml", "latitude_deg: 36\nlongitude_deg: 120\ndepth_m: 20\nheading_deg: 90\n");
+  const std::string csv = (dir / "poses.csv").string();
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames, "-o", csv, "--track",
+                 "--survey", survey, "--annotate", (dir / "annotated").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_NE(header.find("latitude_deg"), std::string::npos);
+  std::ifstream truth(frames + "/truth_poses.csv");
+  std::string truth_line;
+  std::getline(truth, truth_line);
+  int rows = 0;
+  while (std::getline(in, line) && std::getline(truth, truth_line)) {
+    ++rows;
+    std::vector<std::string> cells, tcells;
+    std::stringstream ss(line), ts(truth_line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    while (std::getline(ts, cell, ',')) tcells.push_back(cell);
+    EXPECT_EQ(cells[0], tcells[0]);
+    EXPECT_EQ(cells[1], "ok") << line;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(cells[4 + k]), std::stod(tcells[1 + k]), 30.0) << line;
+    EXPECT_NEAR(std::stod(cells[cells.size() - 4]), 20.0, 3.0);  // depth_m: within a few metres of the station
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_TRUE(fs::exists(dir / "annotated" / "frame00000.png"));
+}
+
+TEST_F(CliTest, PoseOnImagesBadInput) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames, "--pose",
+                       "0,0,0,0,0,5000"}).code, 0);
+  const std::string bad = Write("broken.png", "not a png");
+  struct Case {
+    std::vector<std::string> extra;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {{"--image", bad}, "broken.png: cannot read as an image"},
+      {{"--image", frames + "/frame00000.png", "--pixels", kPixels}, "exactly one of"},
+      {{"--images", (dir / "empty").string()}, "no images"},
+      {{"--video", (dir / "none.avi").string()}, "none.avi: no such file"},
+      {{"--video", bad}, "broken.png: no frame could be read"},
+      {{"--image", frames + "/frame00000.png", "--roi", "1200,0,200,100"}, "--roi: 200x100+1200+0 is not inside"},
+      {{"--image", frames + "/frame00000.png", "--merge", "median"}, "--merge: unknown method"},
+      {{"--image", frames + "/frame00000.png", "--survey", Write("s.yaml", "latitude_deg: 1\n")}, "s.yaml: longitude_deg: missing"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // In a folder, an unreadable frame is a row with its status, not the end of the run.
+  fs::copy_file(bad, frames + "/frame00001.png");
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"status\":\"ambiguous\""), std::string::npos) << r.out;  // a symmetric ring
+  EXPECT_NE(r.out.find("\"status\":\"invalid_image\""), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, RobustnessTableIsDeterministic) {
+  const std::vector<std::string> args = {"robustness", "--camera", kCamera, "--layout",
+                                         kFixtures + "/layouts/ring8_distinguished.yaml", "--trials", "1",
+                                         "--ranges", "4"};
+  const CliRun a = Dockbench(args), b = Dockbench(args);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out.find("| none | 0 | 100 % |"), std::string::npos) << a.out;
 }
 
 }  // namespace
