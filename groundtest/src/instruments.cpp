@@ -30,10 +30,14 @@ Eigen::Matrix3d NedFromCompassBody(const CompassReading& r) {
       .toRotationMatrix();
 }
 
+Eigen::Matrix3d NedFromOpticalMounting(const CompassReading& reading) {
+  return NedFromCompassBody(reading) * BodyFromOptical();
+}
+
 Eigen::Matrix3d CamFromStationRotation(const CompassReading& camera_compass,
                                        const CompassReading& station_compass) {
-  const Eigen::Matrix3d ned_from_cam = NedFromCompassBody(camera_compass) * BodyFromOptical();
-  const Eigen::Matrix3d ned_from_station = NedFromCompassBody(station_compass) * BodyFromOptical();
+  const Eigen::Matrix3d ned_from_cam = NedFromOpticalMounting(camera_compass);
+  const Eigen::Matrix3d ned_from_station = NedFromOpticalMounting(station_compass);
   return ned_from_cam.transpose() * ned_from_station;
 }
 
@@ -44,7 +48,7 @@ Eigen::Vector3d StationInCameraMm(const GeodeticPosition& camera, const Geodetic
   double east, north, up;
   local.Forward(camera.latitude_deg, camera.longitude_deg, camera.height_m, east, north, up);
   const Eigen::Vector3d camera_in_ned_m(north, east, -up);
-  const Eigen::Matrix3d ned_from_cam = NedFromCompassBody(camera_compass) * BodyFromOptical();
+  const Eigen::Matrix3d ned_from_cam = NedFromOpticalMounting(camera_compass);
   return ned_from_cam.transpose() * (-camera_in_ned_m) * 1000.0;
 }
 

@@ -8,10 +8,7 @@
 namespace dockbench {
 
 NavigationFix CameraNavigationFix(const StationSurvey& s, const Eigen::Vector3d& camera_in_station_mm) {
-  // NedFromCompassBody(..) * body-from-optical, as for the ground study.
-  Eigen::Matrix3d body_from_optical;
-  body_from_optical << 0, 0, 1, 1, 0, 0, 0, 1, 0;
-  const Eigen::Matrix3d ned_from_station = NedFromCompassBody(s.attitude) * body_from_optical;
+  const Eigen::Matrix3d ned_from_station = NedFromOpticalMounting(s.attitude);
   NavigationFix fix;
   fix.ned_from_station_m = ned_from_station * camera_in_station_mm * 1e-3;
   const GeographicLib::LocalCartesian local(s.latitude_deg, s.longitude_deg, -s.depth_m);

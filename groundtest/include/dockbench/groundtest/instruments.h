@@ -43,6 +43,11 @@ bool IsSupportedMounting(const std::string& name);
 // R_ned_body of a compass reading (ned-zyx).
 Eigen::Matrix3d NedFromCompassBody(const CompassReading& reading);
 
+// R_ned_optical of a compass with the optical mounting: the rotation into
+// NED of the camera frame (camera compass) or the station frame (station
+// compass).
+Eigen::Matrix3d NedFromOpticalMounting(const CompassReading& reading);
+
 // R_cam_station from the two compasses (both ned-zyx, optical mounting).
 Eigen::Matrix3d CamFromStationRotation(const CompassReading& camera_compass,
                                        const CompassReading& station_compass);
