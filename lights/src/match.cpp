@@ -262,8 +262,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     return (camera_in_station - ring_centroid_).dot(ring_normal_) < 0.0;
   };
 
-  // Scores a complete set of (landmark, view) pairs from a starting pose.
-  auto score = [&](std::vector<std::pair<int, int>> pairs, const Rigid3d& start,
+  // Scores a complete set of (landmark, view) pairs from a starting pose,
+  // refined on them unless it is already their refined pose.
+  auto score = [&](const std::vector<std::pair<int, int>>& pairs, const Rigid3d& start, bool refine,
                    LightAssignment* out) -> bool {
     std::vector<Eigen::Vector3d> P;
     std::vector<Eigen::Vector2d> px;
@@ -271,7 +272,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       P.push_back(layout_.landmarks[l].position_in_station_mm);
       px.push_back(views[v].pixel);
     }
-    const RefineResult r = RefinePose(camera_, P, px, start, eo.refine_options);
+    const RefineResult r = refine ? RefinePose(camera_, P, px, start, eo.refine_options)
+                                  : EvaluatePose(camera_, P, px, start, eo.refine_options);
     if (!r.usable) return false;
     LightAssignment a;
     a.blob_of_light.assign(M, -1);
@@ -391,12 +393,13 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     const std::size_t before = pairs.size();
     add_by_reprojection(chosen->cam_from_station, &pairs, o.reprojection_gate_px);
     LightAssignment a;
-    bool pass = score(pairs, chosen->cam_from_station, &a);
+    // EstimatePose refined the hypothesis's own pairs already.
+    bool pass = score(pairs, chosen->cam_from_station, pairs.size() > before, &a);
     if (!pass && pairs.size() > before) {
       // A blob added by reprojection can be a lamp on top of a light: keep
       // the hypothesis without the additions rather than lose it.
       pairs.resize(before);
-      pass = score(pairs, chosen->cam_from_station, &a);
+      pass = score(pairs, chosen->cam_from_station, false, &a);
     }
     if (pass && lit_side(a.cam_from_station) && seen.insert(a.blob_of_light).second) passing.push_back(a);
     return true;
@@ -407,7 +410,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     std::vector<std::pair<int, int>> pairs;
     add_by_reprojection(*predicted, &pairs, 3.0 * o.reprojection_gate_px);
     LightAssignment a;
-    if (static_cast<int>(pairs.size()) >= o.min_lights && score(pairs, *predicted, &a) &&
+    if (static_cast<int>(pairs.size()) >= o.min_lights && score(pairs, *predicted, true, &a) &&
         lit_side(a.cam_from_station)) {
       // Lights the prediction missed but the refined pose finds.
       std::vector<std::pair<int, int>> more;
@@ -417,7 +420,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
             if (views[v].index == a.blob_of_light[l]) more.push_back({l, v});
       add_by_reprojection(a.cam_from_station, &more, o.reprojection_gate_px);
       LightAssignment b;
-      if (more.size() > pairs.size() && score(more, a.cam_from_station, &b)) a = b;
+      if (more.size() > pairs.size() && score(more, a.cam_from_station, true, &b)) a = b;
       passing.push_back(a);
       seen.insert(a.blob_of_light);
       result.method = "track";
