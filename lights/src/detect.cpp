@@ -174,7 +174,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
                     "+" + std::to_string(roi.x) + "+" + std::to_string(roi.y) + " is not inside the " +
                     std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " image");
   const cv::Mat region = bgr(roi);
-  const cv::Mat channel = SelectChannel(region, o.channel);
+  std::vector<cv::Mat> all_planes;
+  if (d.colour) cv::split(region, all_planes);
+  const cv::Mat channel = SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
   const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
@@ -198,8 +200,6 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
   }
   if (bands.empty()) return fail(DetectionStatus::kNoLights, "no pixel above the threshold");
 
-  std::vector<cv::Mat> all_planes;
-  if (d.colour) cv::split(region, all_planes);
   const int max_area = o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
   const double sigma_n = d.background.sigma;
   std::vector<Blob> accepted;

@@ -20,24 +20,29 @@ bool ChannelSelection::Validate(std::string* error) const {
   return true;
 }
 
-cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s) {
+cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
+                      const std::vector<cv::Mat>* bgr_planes) {
   if (image.channels() == 1) return image;
   const std::string mode = s.mode == "auto" ? "weights" : s.mode;
   cv::Mat out;
   if (mode == "gray") {
     cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
-  } else if (mode == "blue" || mode == "green" || mode == "red") {
-    cv::extractChannel(image, out, mode == "blue" ? 0 : mode == "green" ? 1 : 2);
+    return out;
+  }
+  std::vector<cv::Mat> own;
+  if (!bgr_planes) {
+    cv::split(image, own);
+    bgr_planes = &own;
+  }
+  const std::vector<cv::Mat>& planes = *bgr_planes;
+  if (mode == "blue" || mode == "green" || mode == "red") {
+    out = planes[mode == "blue" ? 0 : mode == "green" ? 1 : 2];
   } else if (mode == "max") {
-    std::vector<cv::Mat> planes;
-    cv::split(image, planes);
     out = cv::max(cv::max(planes[0], planes[1]), planes[2]);
   } else {
     // Two addWeighted passes on the planes: 4x faster than cv::transform,
     // which works in float per pixel.
     const Eigen::Vector3d w = s.weights_bgr / s.weights_bgr.sum();
-    std::vector<cv::Mat> planes;
-    cv::split(image, planes);
     cv::addWeighted(planes[0], w[0], planes[1], w[1], 0.0, out);
     cv::addWeighted(out, 1.0, planes[2], w[2], 0.0, out);
   }

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace dockbench {
 
@@ -23,7 +24,10 @@ struct ChannelSelection {
 };
 
 // The channel as a single-channel image of the input's depth (8 or 16 bit).
-cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& selection);
+// bgr_planes: the colour image already split by cv::split, when the caller
+// has it (the detector needs the planes too; splitting twice is waste).
+cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& selection,
+                      const std::vector<cv::Mat>* bgr_planes = nullptr);
 
 struct ThresholdOptions {
   int window_px = 0;         // side of the square window; 0: max(width, height) / 8 (Bradley's s)
