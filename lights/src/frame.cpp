@@ -54,15 +54,14 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
   }
   if (options_.track) {
     if (f.has_pose()) {
-      f.tracking = !previous_ ? (ever_tracked_ ? "reacquired" : "started")
-                   : f.match.method.rfind("track", 0) == 0 || f.match.method.find("+track") != std::string::npos
-                       ? "tracked"
-                       : "reacquired";
+      // The matcher's method is "track" or "ring+track" when the prediction decided.
+      const bool used_prediction = f.match.method.find("track") != std::string::npos;
+      f.tracking = used_prediction ? "tracked" : ever_tracked_ ? "reacquired" : "started";
       // An ambiguous frame does not seed the next: its roll is a guess.
       if (f.match.status == MatchStatus::kOk) previous_ = f.match.best.cam_from_station;
       ever_tracked_ = true;
     } else {
-      f.tracking = previous_ || ever_tracked_ ? "lost" : "off";
+      f.tracking = ever_tracked_ ? "lost" : "off";
       previous_.reset();
     }
   }
