@@ -86,44 +86,40 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
       throw InputError("--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
     poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0, static_cast<int>(a.approach[2]));
   }
-  // Everything is written to a staging folder that replaces the output in
-  // one rename: an interrupted run leaves no half-written sequence.
-  std::vector<std::pair<std::string, std::string>> files;
-  std::ostringstream truth;
-  truth.precision(10);
-  truth << "frame,id,u,v\n";
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    RenderOptions frame_options = o;
-    frame_options.seed = DeriveSeed(o.seed, i);
-    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, &error);
-    if (f.image.empty()) throw InputError(error);
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame%05zu.png", i);
-    std::vector<unsigned char> png;
-    cv::imencode(".png", f.image, png);
-    files.push_back({name, std::string(png.begin(), png.end())});
-    for (const auto& l : f.lights)
-      if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
-  }
-  files.push_back({"truth_pixels.csv", truth.str()});
-  std::ostringstream poses_csv;
-  poses_csv.precision(12);
-  poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame%05zu.png", i);
-    poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
-              << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg << "\n";
-  }
-  files.push_back({"truth_poses.csv", poses_csv.str()});
+  // Everything goes to a staging folder that replaces the output in one
+  // rename: an interrupted run leaves no half-written sequence.
+  // Each frame is rendered and written straight into the staging folder, so
+  // a long sequence is never held in memory.
   const bool written = WriteDirectoryAtomically(
       a.out_dir,
       [&](const std::string& staging, std::string* why) {
-        for (const auto& [name, contents] : files)
-          if (!WriteFileAtomically((std::filesystem::path(staging) / name).string(), contents, why))
+        std::ostringstream truth, poses_csv;
+        truth.precision(10);
+        poses_csv.precision(12);
+        truth << "frame,id,u,v\n";
+        poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+        for (std::size_t i = 0; i < poses.size(); ++i) {
+          RenderOptions frame_options = o;
+          frame_options.seed = DeriveSeed(o.seed, i);
+          const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, why);
+          if (f.image.empty()) return false;
+          char name[32];
+          std::snprintf(name, sizeof(name), "frame%05zu.png", i);
+          const std::string path = (std::filesystem::path(staging) / name).string();
+          if (!cv::imwrite(path, f.image)) {
+            *why = path + ": cannot write";
             return false;
-        return true;
+          }
+          for (const auto& l : f.lights)
+            if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
+          const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
+          poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
+                    << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << ","
+                    << ypr.roll_deg << "\n";
+        }
+        const std::filesystem::path dir(staging);
+        return WriteFileAtomically((dir / "truth_pixels.csv").string(), truth.str(), why) &&
+               WriteFileAtomically((dir / "truth_poses.csv").string(), poses_csv.str(), why);
       },
       &error);
   if (!written) throw InputError(error);
