@@ -164,14 +164,6 @@ std::string LayoutToYaml(const Layout& layout) {
   return std::string(out.c_str()) + "\n";
 }
 
-Eigen::Vector3d NominalLightColourBgr(const std::string& name) {
-  if (name == "blue") return {1.0, 0.55, 0.1};
-  if (name == "green") return {0.35, 1.0, 0.3};
-  if (name == "red") return {0.1, 0.25, 1.0};
-  if (name == "cyan") return {1.0, 1.0, 0.2};
-  return {1.0, 1.0, 1.0};
-}
-
 LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm, double tolerance_mm) {
   LayoutPlane plane;
   if (points_mm.empty()) return plane;

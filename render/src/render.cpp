@@ -58,6 +58,14 @@ void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
 
 }  // namespace
 
+Eigen::Vector3d NominalLightColourBgr(const std::string& name) {
+  if (name == "blue") return {1.0, 0.55, 0.1};
+  if (name == "green") return {0.35, 1.0, 0.3};
+  if (name == "red") return {0.1, 0.25, 1.0};
+  if (name == "cyan") return {1.0, 1.0, 0.2};
+  return {1.0, 1.0, 1.0};
+}
+
 bool RenderOptions::Validate(std::string* error) const {
   auto fail = [&](const std::string& what) {
     if (error) *error = what;

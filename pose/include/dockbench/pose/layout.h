@@ -59,10 +59,6 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
                                       std::string* error);
 std::string LayoutToYaml(const Layout& layout);
 
-// Nominal emission colour (B, G, R), largest channel 1, of a light colour
-// name: blue, green, red, cyan, white; white for any other name.
-Eigen::Vector3d NominalLightColourBgr(const std::string& colour);
-
 // Plane fitted through the landmarks: planar when every landmark is within
 // tolerance_mm of it. Normal is unit length; centroid in the station frame.
 struct LayoutPlane {

@@ -62,7 +62,7 @@ struct RenderOptions {
   // For lights whose layout entry leaves them unset.
   double default_diameter_mm = 50.0;
   double default_emission_half_angle_deg = 70.0;
-  std::string default_colour = "blue";  // see NominalLightColourBgr (layout.h)
+  std::string default_colour = "blue";  // see NominalLightColourBgr
   double power = 1.5;          // surface brightness at the source, fraction of full scale
   double halo_fraction = 0.15;
   double halo_sigma_factor = 1.0;  // halo sigma = factor * max(radius, 1 px) + scatter
@@ -105,6 +105,10 @@ struct RenderedFrame {
 RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
                             const Rigid3d& cam_from_station, const RenderOptions& options,
                             std::string* error = nullptr);
+
+// Emission colour (B, G, R), largest channel 1, of a light colour name:
+// blue, green, red, cyan, white; white for any other name.
+Eigen::Vector3d NominalLightColourBgr(const std::string& colour);
 
 // Any two visible lights closer than their radii plus min_gap_px: a
 // detector cannot be expected to separate them.
