@@ -234,17 +234,19 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
       const int m = 2;
       const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m, b.bbox.height + 2 * m) &
                             cv::Rect(0, 0, crop.width, crop.height);
+      // Both passes below weigh the same pixels: the component's own, and
+      // unlabelled rim pixels clearly above the background.
+      auto weighed = [&](int label, double w) { return label == k || (label == 0 && w > 3.0 * sigma_n); };
       double w_sum = 0.0, wu = 0.0, wv = 0.0;
       for (int r = area.y; r < area.y + area.height; ++r)
         for (int c = area.x; c < area.x + area.width; ++c) {
           const int label = labels.at<int>(r, c);
           const double value = PixelValue(crop_channel, r, c);
           const double w = value - bg;
+          if (!weighed(label, w)) continue;
           if (label == k) {
             b.peak = std::max(b.peak, value);
             if (value >= full_scale) b.saturated = true;
-          } else if (!(label == 0 && w > 3.0 * sigma_n)) {
-            continue;
           }
           if (w <= 0.0) continue;
           w_sum += w;
@@ -262,7 +264,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
         for (int c = area.x; c < area.x + area.width; ++c) {
           const int label = labels.at<int>(r, c);
           const double w = PixelValue(crop_channel, r, c) - bg;
-          if (label != k && !(label == 0 && w > 3.0 * sigma_n)) continue;
+          if (!weighed(label, w)) continue;
           if (w > 0.0) {
             suu += w * (c - u) * (c - u);
             svv += w * (r - v) * (r - v);
