@@ -51,6 +51,10 @@ CameraModel MakePinholeCamera(double focal_px, int width_px, int height_px);
 template <typename T, typename K>
 void DistortRadTan(const K* k, const T& x, const T& y, T* xd, T* yd);
 
+// OpenCV's equidistant fisheye model with coefficients k[0..3] = (k1..k4).
+template <typename T, typename K>
+void DistortFisheye(const K* k, const T& x, const T& y, T* xd, T* yd);
+
 // Applies the distortion model to a normalized point. Works on ceres::Jet.
 template <typename T>
 void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd, T* yd);

@@ -15,6 +15,26 @@ void DistortRadTan(const K* k, const T& x, const T& y, T* xd, T* yd) {
   *yd = y * radial + k[2] * (r2 + T(2.0) * y * y) + T(2.0) * k[3] * x * y;
 }
 
+template <typename T, typename K>
+void DistortFisheye(const K* k, const T& x, const T& y, T* xd, T* yd) {
+  using std::atan;
+  using std::sqrt;
+  const T r2 = x * x + y * y;
+  T scale;
+  if (r2 < T(1e-20)) {
+    // theta_d / r -> 1 as r -> 0; the series below is its exact limit.
+    scale = T(1.0) + (k[0] - 1.0 / 3.0) * r2;
+  } else {
+    const T r = sqrt(r2);
+    const T theta = atan(r);
+    const T t2 = theta * theta;
+    const T theta_d = theta * (T(1.0) + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
+    scale = theta_d / r;
+  }
+  *xd = x * scale;
+  *yd = y * scale;
+}
+
 template <typename T>
 void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd, T* yd) {
   const auto& k = camera.distortion;
@@ -26,26 +46,9 @@ void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd,
     case DistortionModel::kRadTan:
       DistortRadTan(k.data(), x, y, xd, yd);
       return;
-    case DistortionModel::kFisheye: {
-      using std::atan;
-      using std::sqrt;
-      const T r2 = x * x + y * y;
-      T scale;
-      if (r2 < T(1e-20)) {
-        // theta_d / r -> 1 as r -> 0; the series below is its exact limit.
-        scale = T(1.0) + (k[0] - 1.0 / 3.0) * r2;
-      } else {
-        const T r = sqrt(r2);
-        const T theta = atan(r);
-        const T t2 = theta * theta;
-        const T theta_d =
-            theta * (T(1.0) + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
-        scale = theta_d / r;
-      }
-      *xd = x * scale;
-      *yd = y * scale;
+    case DistortionModel::kFisheye:
+      DistortFisheye(k.data(), x, y, xd, yd);
       return;
-    }
   }
   *xd = x;
   *yd = y;
