@@ -1,33 +1,54 @@
-// In-air intrinsic calibration: OpenCV's calibrateCamera gives the start,
-// then a Ceres bundle adjustment refines the intrinsics, the distortion and
-// every view's pose jointly, minimising the pixel reprojection error of all
-// corners (the same cost as OpenCV's, solved to tighter tolerances).
-// Camera model: pinhole with OpenCV's radial-tangential distortion
-// (k1, k2, p1, p2, k3); coefficients can be fixed.
+// Intrinsic calibration: OpenCV's closed-form start (initCameraMatrix2D,
+// then solvePnP per view), then a Ceres bundle adjustment of the
+// intrinsics, the distortion and every view's pose, minimising the pixel
+// reprojection error of all corners (OpenCV's cost, solved to tighter
+// tolerances). Camera models: pinhole with OpenCV's radial-tangential
+// distortion (k1, k2, p1, p2, k3; any of them can be held) and OpenCV's
+// equidistant fisheye (k1..k4).
+//
+// Outlier rule (when outlier_sigma > 0): the corner-error scale is
+// sigma = median(|r|) / 1.1774 (|r| of a 2-D Gaussian corner error is Rayleigh
+// distributed, its median is 1.1774 sigma); a corner with |r| > outlier_sigma *
+// sigma is dropped, then a view whose RMS exceeds view_outlier_ratio times the
+// median view RMS, and the problem is solved again, until nothing changes.
+// Every dropped corner and view is listed in the result.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "dockbench/calib/view.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
 namespace dockbench {
 
-struct CalibrationView {
-  std::string name;
-  std::vector<Eigen::Vector3d> object_points_mm;  // target frame, z = 0
-  std::vector<Eigen::Vector2d> image_points_px;
+struct CalibrationOptions {
+  DistortionModel model = DistortionModel::kRadTan;  // kRadTan or kFisheye
+  bool fix_k3 = false;              // radtan: k3 = 0
+  bool zero_tangent = false;        // radtan: p1 = p2 = 0
+  bool fix_aspect_ratio = false;    // fy = fx (CALIB_FIX_ASPECT_RATIO with ratio 1)
+  bool fix_principal_point = false; // cx, cy at the image centre
+  double huber_px = 0.0;            // > 0: Huber loss with this scale on every corner
+  double outlier_sigma = 0.0;       // > 0: the outlier rule above, e.g. 5
+  double view_outlier_ratio = 3.0;
+  int max_iterations = 200;
+  // Also run cv::calibrateCamera on the same corners and flags, for the
+  // report (radtan only). Costs one OpenCV calibration.
+  bool compare_with_opencv = true;
+  bool Validate(std::string* error) const;
 };
 
-struct CalibrationOptions {
-  bool fix_k3 = false;
-  bool zero_tangent = false;      // p1 = p2 = 0
-  bool fix_aspect_ratio = false;  // fy / fx kept at 1 (as CALIB_FIX_ASPECT_RATIO with ratio 1)
-  int max_iterations = 200;
-  bool Validate(std::string* error) const;
+struct RejectedCorner {
+  int view = 0;          // index into the input views
+  int point = 0;         // index into the view's points
+  double residual_px = 0.0;
+};
+struct RejectedView {
+  int view = 0;
+  double rms_px = 0.0;
 };
 
 struct CalibrationResult {
@@ -35,12 +56,25 @@ struct CalibrationResult {
   std::string message;
   CameraModel camera;
   double rms_px = 0.0;          // sqrt(sum |r|^2 / number of corners), as OpenCV reports it
-  double opencv_rms_px = 0.0;   // calibrateCamera's, the starting point
+  double opencv_rms_px = -1.0;  // calibrateCamera's on the same corners; < 0 when not run
+  CameraModel opencv_camera;    // calibrateCamera's result when run
+  // Views kept (indices into the input) and, per kept view, its RMS, pose and
+  // the residual (projected - observed) of every kept corner, with the
+  // indices of those corners in the input view.
+  std::vector<int> used_views;
   std::vector<double> per_view_rms_px;
-  std::vector<Rigid3d> cam_from_target;  // per view, mm
-  // 1-sigma of fx, fy, cx, cy, k1, k2, p1, p2, k3 (0 for fixed ones), from
-  // the covariance scaled by the residual variance; empty when unavailable.
+  std::vector<Rigid3d> cam_from_target;  // per kept view, mm
+  std::vector<std::vector<int>> used_points;
+  std::vector<std::vector<Eigen::Vector2d>> residuals_px;
+  std::vector<RejectedCorner> rejected_corners;
+  std::vector<RejectedView> rejected_views;
+  double corner_sigma_px = 0.0;  // robust scale of the corner error (the rule above)
+  // Names and 1-sigma of the parameters (fx, fy, cx, cy, then the
+  // distortion; 0 for held ones), and their covariance, from the Jacobian at
+  // the solution scaled by the residual variance; empty when unavailable.
+  std::vector<std::string> parameter_names;
   std::vector<double> parameter_sigma;
+  Eigen::MatrixXd parameter_covariance;
   int iterations = 0;
   std::string termination;
   bool ok() const { return status == PoseStatus::kOk; }
