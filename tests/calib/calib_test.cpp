@@ -238,7 +238,12 @@ TEST(CalibAir, BadInputGetsAStatus) {
 TEST(CalibTarget, FileErrorsNameTheField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"type: chessboard\ninner_corners: [9, 6]", "square_mm: missing"},
-      {"type: circles\ninner_corners: [9, 6]\nsquare_mm: 25", "unknown target type 'circles'"},
+      {"type: circle\ninner_corners: [9, 6]\nsquare_mm: 25", "unknown target type 'circle'"},
+      {"type: circles\ninner_corners: [9, 6]\nsquare_mm: 25", "inner_corners: unknown field"},
+      {"type: circles\ncircles: [4, 11]", "spacing_mm: missing"},
+      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 45\ndictionary: DICT_4X4_50", "marker_mm: must be positive and smaller"},
+      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\ndictionary: DICT_4X4", "unknown ArUco dictionary"},
+      {"type: charuco\nsquares: [20, 20]\nsquare_mm: 4\nmarker_mm: 3\ndictionary: DICT_4X4_50", "holds 50 markers"},
       {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25", "inner_corners: expected [columns, rows]"},
       {"type: chessboard\ninner_corners: [7, 7]\nsquare_mm: 25", "ambiguous under rotation"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1", "square_mm: must be positive"},
