@@ -5,6 +5,7 @@ add_library(dockbench_cli
   groundtest_command.cpp
   layout_command.cpp
   calib_command.cpp
+  frame_source.cpp
   render_command.cpp
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "frame_source.h"
 #include <unistd.h>
 
 #include <cstdlib>
@@ -184,55 +185,6 @@ std::string CsvRow(const FrameResult& f, const std::string& status = "") {
   return ss.str();
 }
 
-// Frames of --image, --images or --video, one at a time.
-class FrameSource {
- public:
-  explicit FrameSource(const PoseArgs& a) : stride_(a.frame_stride) {
-    if (!a.video_path.empty()) {
-      if (!std::filesystem::exists(a.video_path)) throw InputError(a.video_path + ": no such file");
-      // FFmpeg logs its own complaints to stderr; dockbench's one-line
-      // error says what went wrong.
-      ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-      video_.open(a.video_path);
-      if (!video_.isOpened()) throw InputError(a.video_path + ": cannot open as a video");
-      name_ = std::filesystem::path(a.video_path).filename().string();
-      const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
-      total_ = n > 0 ? static_cast<int>((n + stride_ - 1) / stride_) : -1;
-    } else if (!a.image_path.empty()) {
-      files_.push_back(a.image_path);
-      total_ = 1;
-    } else {
-      files_ = ListImages(a.images_path);
-      if (files_.empty()) throw InputError(a.images_path + ": no images (png, jpg, bmp, tif, pgm/ppm)");
-      total_ = static_cast<int>(files_.size());
-    }
-  }
-  int total() const { return total_; }
-  // False at the end. An unreadable file gives an empty image and *error.
-  bool Next(std::string* id, cv::Mat* image, std::string* error) {
-    error->clear();
-    if (video_.isOpened()) {
-      for (int skip = 0; skip < (index_ == 0 ? 0 : stride_ - 1); ++skip)
-        if (!video_.grab()) return false;
-      if (!video_.read(*image) || image->empty()) return false;
-      *id = name_ + ":" + std::to_string(index_ * stride_);
-      ++index_;
-      return true;
-    }
-    if (index_ >= static_cast<int>(files_.size())) return false;
-    const std::string& path = files_[index_++];
-    *id = std::filesystem::path(path).filename().string();
-    *image = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (image->empty()) *error = path + ": cannot read as an image";
-    return true;
-  }
-
- private:
-  std::vector<std::string> files_;
-  cv::VideoCapture video_;
-  std::string name_;
-  int stride_ = 1, index_ = 0, total_ = -1;
-};
 
 // The frame drawn for a human: blobs (yellow), unmatched ones (red cross
 // and reason), matched ones with their light id, the layout reprojected at
@@ -313,7 +265,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     std::filesystem::create_directories(a.annotate_dir, ec);
     if (ec) throw InputError(a.annotate_dir + ": cannot create directory: " + ec.message());
   }
-  FrameSource source(a);
+  FrameSource source(a.image_path, a.images_path, a.video_path, a.frame_stride);
   std::string output;
   if (format == "csv")
     output = CsvHeader().substr(0, CsvHeader().size() - 1) +

@@ -2,6 +2,10 @@ add_library(dockbench_calib
   src/calibrate.cpp
   src/compare.cpp
   src/detect.cpp
+  src/detection_cache.cpp
+  src/render_target.cpp
+  src/report.cpp
+  src/uncertainty.cpp
   src/target.cpp
 )
 add_library(dockbench::calib ALIAS dockbench_calib)
@@ -9,4 +13,4 @@ target_include_directories(dockbench_calib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(dockbench_calib
   PUBLIC dockbench::pose
-  PRIVATE Ceres::ceres dockbench_warnings)
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)

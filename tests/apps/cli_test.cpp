@@ -265,8 +265,9 @@ TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
 TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   const std::string left = kFixtures + "/calib/opencv-left";
   const std::string out = (dir / "left.yaml").string(), report = (dir / "left.json").string();
+  const std::string report_dir = (dir / "left-report").string();
   const CliRun r = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                              "--report", report, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet",
+                              "--json", report, "--report", report_dir, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet",
                               "--folds", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;

@@ -1,0 +1,30 @@
+// Frames of --image, --images or --video, one at a time (apps/ only).
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
+
+namespace dockbench {
+
+class FrameSource {
+ public:
+  // Exactly one of the three is non-empty. Throws InputError when nothing
+  // can be read (no such video, no images in the folder).
+  FrameSource(const std::string& image_path, const std::string& images_path, const std::string& video_path,
+              int frame_stride);
+  // Frames to come (-1 when the video does not say).
+  int total() const { return total_; }
+  bool is_video() const { return video_.isOpened(); }
+  // False at the end. An unreadable file gives an empty image and *error.
+  bool Next(std::string* id, cv::Mat* image, std::string* error);
+
+ private:
+  std::vector<std::string> files_;
+  cv::VideoCapture video_;
+  std::string name_;
+  int stride_ = 1, index_ = 0, total_ = -1;
+};
+
+}  // namespace dockbench

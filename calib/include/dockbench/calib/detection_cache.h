@@ -1,0 +1,38 @@
+// Per-image detection results kept in a JSON file, so that a re-run with
+// other solver options does not detect again. An entry is used only when
+// the detection settings (target and detector options) are the ones it was
+// made with and its image file still has the same size and modification
+// time; anything else is detected afresh and the cache rewritten.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "dockbench/calib/detect.h"
+#include "dockbench/calib/target.h"
+
+namespace dockbench {
+
+// Everything a detection depends on besides the image.
+std::string DetectionSettingsKey(const CalibrationTarget& target, const DetectionOptions& options);
+// "size:mtime" of a file, or "" when it cannot be read.
+std::string FileStamp(const std::string& path);
+
+class DetectionCache {
+ public:
+  // A missing file is an empty cache; a file that is not a cache of these
+  // settings (other target or options, corrupt JSON) too, with *note saying why.
+  static DetectionCache Load(const std::string& path, const std::string& settings_key, std::string* note);
+  std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp) const;
+  void Store(const std::string& name, const std::string& stamp, const ViewDetection& detection);
+  // Writes atomically.
+  bool Save(const std::string& path, std::string* error) const;
+  int size() const { return static_cast<int>(entries_.size()); }
+
+ private:
+  std::string key_;
+  std::map<std::string, std::pair<std::string, ViewDetection>> entries_;  // name -> (stamp, detection)
+};
+
+}  // namespace dockbench

@@ -1,0 +1,91 @@
+#include "dockbench/calib/detection_cache.h"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dockbench/pose/file_util.h"
+
+namespace dockbench {
+
+std::string DetectionSettingsKey(const CalibrationTarget& t, const DetectionOptions& o) {
+  std::ostringstream s;
+  s.precision(17);
+  s << TargetTypeName(t.type) << " " << t.cols << "x" << t.rows << " square " << t.square_mm << " marker "
+    << t.marker_mm << " " << t.dictionary << "; sb " << o.use_sector_based << " window " << o.subpix_half_window
+    << " iterations " << o.subpix_max_iterations << " eps " << o.subpix_epsilon << " charuco_min "
+    << o.charuco_min_corners << "; v1";
+  return s.str();
+}
+
+std::string FileStamp(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return "";
+  const auto time = std::filesystem::last_write_time(path, ec);
+  if (ec) return "";
+  return std::to_string(size) + ":" + std::to_string(time.time_since_epoch().count());
+}
+
+DetectionCache DetectionCache::Load(const std::string& path, const std::string& key, std::string* note) {
+  DetectionCache cache;
+  cache.key_ = key;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return cache;
+  std::string error;
+  const auto text = ReadTextFile(path, &error);
+  if (!text) {
+    if (note) *note = error + "; detecting again";
+    return cache;
+  }
+  try {
+    const nlohmann::json j = nlohmann::json::parse(*text);
+    if (j.at("settings").get<std::string>() != key) {
+      if (note) *note = path + ": made with another target or detector settings; detecting again";
+      return cache;
+    }
+    for (const auto& e : j.at("images")) {
+      ViewDetection d;
+      d.image_path = e.at("name").get<std::string>();
+      d.readable = e.at("readable").get<bool>();
+      d.found = e.at("found").get<bool>();
+      d.width_px = e.at("width").get<int>();
+      d.height_px = e.at("height").get<int>();
+      d.message = e.at("message").get<std::string>();
+      d.point_ids = e.at("ids").get<std::vector<int>>();
+      for (const auto& c : e.at("corners")) d.corners_px.emplace_back(c.at(0).get<double>(), c.at(1).get<double>());
+      if (d.point_ids.size() != d.corners_px.size()) throw std::runtime_error("ids and corners differ in number");
+      cache.entries_[d.image_path] = {e.at("stamp").get<std::string>(), d};
+    }
+  } catch (const std::exception& e) {
+    cache.entries_.clear();
+    if (note) *note = path + ": not a detection cache (" + e.what() + "); detecting again";
+  }
+  return cache;
+}
+
+std::optional<ViewDetection> DetectionCache::Find(const std::string& name, const std::string& stamp) const {
+  const auto it = entries_.find(name);
+  if (it == entries_.end() || stamp.empty() || it->second.first != stamp) return std::nullopt;
+  return it->second.second;
+}
+
+void DetectionCache::Store(const std::string& name, const std::string& stamp, const ViewDetection& d) {
+  if (!stamp.empty()) entries_[name] = {stamp, d};
+}
+
+bool DetectionCache::Save(const std::string& path, std::string* error) const {
+  nlohmann::json images = nlohmann::json::array();
+  for (const auto& [name, entry] : entries_) {
+    const ViewDetection& d = entry.second;
+    nlohmann::json corners = nlohmann::json::array();
+    for (const auto& c : d.corners_px) corners.push_back({c.x(), c.y()});
+    images.push_back({{"name", name},         {"stamp", entry.first},   {"readable", d.readable},
+                      {"found", d.found},     {"width", d.width_px},    {"height", d.height_px},
+                      {"message", d.message}, {"ids", d.point_ids},     {"corners", corners}});
+  }
+  const nlohmann::json j = {{"settings", key_}, {"images", images}};
+  return WriteFileAtomically(path, j.dump() + "\n", error);
+}
+
+}  // namespace dockbench
