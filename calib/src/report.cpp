@@ -1,6 +1,7 @@
 #include "dockbench/calib/report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -99,6 +100,9 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
         e["corners_used"] = r.used_points[k].size();
         const Rigid3d& p = r.cam_from_target[k];
         e["t_cam_target_mm"] = {p.translation.x(), p.translation.y(), p.translation.z()};
+        // Angle between the target's normal and the optical axis: views
+        // tilted by tens of degrees are what fix the focal length.
+        e["tilt_deg"] = std::acos(std::min(1.0, std::abs(p.rotation(2, 2)))) * 180.0 / M_PI;
         nlohmann::json res = nlohmann::json::array();
         for (std::size_t i = 0; i < r.residuals_px[k].size(); ++i)
           res.push_back({r.used_points[k][i], r.residuals_px[k][i].x(), r.residuals_px[k][i].y()});

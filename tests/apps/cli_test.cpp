@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
 #include "cli.h"
+#include "dockbench/calib/detect.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
@@ -290,6 +293,46 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   EXPECT_NE(bad.err.find("image sizes differ"), std::string::npos) << bad.err;
 }
 
+// The report folder holds the Markdown, the JSON and the four plots; a
+// second run with other solver options reads the detection cache, and other
+// detector settings invalidate it.
+TEST_F(CliTest, CalibAirReportCacheAndVideo) {
+  const std::string left = kFixtures + "/calib/opencv-left";
+  const std::string out = (dir / "cam.yaml").string(), cache = (dir / "cache.json").string();
+  const std::string report = (dir / "report").string();
+  const CliRun first = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
+                                  "--cache", cache, "--report", report, "--quiet"});
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_EQ(first.out.find("from the cache"), std::string::npos);
+  for (const char* f : {"report.md", "report.json", "residuals.png", "per_view_rms.png", "coverage.png",
+                        "uncertainty.png"})
+    EXPECT_TRUE(fs::exists(fs::path(report) / f)) << f;
+  const auto j = nlohmann::json::parse(std::ifstream(fs::path(report) / "report.json"));
+  EXPECT_EQ(j["views"].size(), 13u);
+  EXPECT_GT(j["projection_uncertainty"]["max_px"].get<double>(), j["projection_uncertainty"]["centre_px"].get<double>());
+  const CliRun second = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
+                                   "--cache", cache, "--fix-k3", "--outlier-sigma", "5", "--quiet"});
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_NE(second.out.find("13 detections from the cache"), std::string::npos) << second.out;
+  const CliRun third = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
+                                  "--cache", cache, "--subpix-eps", "0.1"});
+  ASSERT_EQ(third.code, 0) << third.err;
+  EXPECT_EQ(third.out.find("from the cache"), std::string::npos);
+  EXPECT_NE(third.err.find("another target or detector settings"), std::string::npos) << third.err;
+
+  // The same images as a video (MJPEG), every second frame.
+  const std::string video = (dir / "left.avi").string();
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0, cv::Size(640, 480), false);
+    ASSERT_TRUE(writer.isOpened());
+    for (const auto& path : ListImages(left)) writer.write(cv::imread(path, cv::IMREAD_GRAYSCALE));
+  }
+  const CliRun from_video = Dockbench({"calib-air", "--target", left + "/target.yaml", "--video", video,
+                                       "--frame-stride", "2", "-o", out, "--quiet"});
+  ASSERT_EQ(from_video.code, 0) << from_video.err;
+  EXPECT_NE(from_video.out.find("of 7 views"), std::string::npos) << from_video.out;
+}
+
 TEST_F(CliTest, CalibAirBadInputNamesTheCause) {
   const std::string left = kFixtures + "/calib/opencv-left";
   const std::string target = left + "/target.yaml";
@@ -319,6 +362,15 @@ TEST_F(CliTest, CalibAirBadInputNamesTheCause) {
        "found in none of 2 images"},
       {{"calib-air", "--target", target, "--images", (dir / "sizes").string(), "-o", out, "--quiet"},
        "small.pgm: image is 320 x 240, the others 640 x 480"},
+      {{"calib-air", "--target", target, "--images", left, "--video", left + "/left01.jpg", "-o", out},
+       "exactly one of --images and --video"},
+      {{"calib-air", "--target", target, "--video", (dir / "none.avi").string(), "-o", out}, "none.avi: no such file"},
+      {{"calib-air", "--target", target, "--images", left, "-o", out, "--model", "fisheye", "--fix-k3"},
+       "the fisheye model has neither"},
+      {{"calib-air", "--target", target, "--images", left, "-o", out, "--outlier-sigma", "1"}, "outlier_sigma"},
+      {{"calib-air", "--target", Write("c.yaml", "type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\n"),
+        "--images", left, "-o", out},
+       "dictionary: missing"},
   };
   for (const auto& c : cases) {
     const CliRun r = Dockbench(c.args);

@@ -3,12 +3,14 @@
 #include <opencv2/calib3d.hpp>
 #include <cstdlib>
 #include <random>
+#include <tuple>
 
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/compare.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
+#include "dockbench/calib/uncertainty.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
@@ -61,7 +63,7 @@ TEST(CalibAir, MatchesOpenCvOnTheSameCorners) {
   const CalibrationResult r = CalibrateCamera(views, w, h);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_NEAR(r.rms_px, cv_rms, 1e-3);
-  EXPECT_LE(r.rms_px, cv_rms + 1e-9);  // it starts there and only goes down
+  EXPECT_LE(r.rms_px, cv_rms + 1e-9);  // tighter tolerances: never above OpenCV's minimum
   EXPECT_NEAR(r.camera.fx_px / K.at<double>(0, 0), 1.0, 5e-4);
   EXPECT_NEAR(r.camera.fy_px / K.at<double>(1, 1), 1.0, 5e-4);
   EXPECT_NEAR(r.camera.cx_px, K.at<double>(0, 2), 0.5);
@@ -144,6 +146,81 @@ TEST(CalibAir, CrossValidationHoldsViewsOut) {
   EXPECT_FALSE(CrossValidateCalibration(views, w, h, options, 14).ok);
 }
 
+// The outlier rule drops the corrupted corners and the view made bad, lists
+// them, and gives back what the rule gives on the uncorrupted corners.
+TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
+  int w = 0, h = 0;
+  const auto clean = DetectLeft({}, &w, &h);
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  CalibrationOptions with_rule = options;
+  with_rule.outlier_sigma = 5.0;
+  const CalibrationResult reference = CalibrateCamera(clean, w, h, with_rule);
+  ASSERT_TRUE(reference.ok());
+  auto views = clean;
+  for (int i : {5, 6, 7}) views[3].image_points_px[i] += Eigen::Vector2d(4.0, -3.0);  // 5 px off
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  for (auto& p : views[8].image_points_px) p += Eigen::Vector2d(noise(rng), noise(rng));  // a shaken view
+  const CalibrationResult plain = CalibrateCamera(views, w, h, options);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_TRUE(plain.rejected_corners.empty());
+  options.outlier_sigma = 5.0;
+  const CalibrationResult r = CalibrateCamera(views, w, h, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.rejected_views.size(), 1u);
+  EXPECT_EQ(r.rejected_views[0].view, 8);
+  int corrupted_dropped = 0;
+  for (const auto& c : r.rejected_corners) corrupted_dropped += c.view == 3 && c.point >= 5 && c.point <= 7;
+  EXPECT_EQ(corrupted_dropped, 3);
+  EXPECT_EQ(r.used_views.size(), 12u);
+  EXPECT_TRUE(reference.rejected_views.empty());
+  // Back near the rule's result on clean corners; the plain solve is pulled away.
+  EXPECT_LT(std::abs(r.camera.fx_px - reference.camera.fx_px), std::abs(plain.camera.fx_px - reference.camera.fx_px));
+  EXPECT_NEAR(r.camera.fx_px / reference.camera.fx_px, 1.0, 1e-3);
+  EXPECT_LT(r.rms_px, 0.6 * plain.rms_px);
+  CalibrationOptions bad = options;
+  bad.outlier_sigma = 1.0;
+  EXPECT_EQ(CalibrateCamera(views, w, h, bad).status, PoseStatus::kInvalidOptions);
+}
+
+// The projection-uncertainty map: small where the corners were, large where
+// no corner constrained the distortion, and proportional to the corner noise.
+TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
+  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
+  truth.distortion_model = DistortionModel::kRadTan;
+  truth.num_distortion = 5;
+  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const CalibrationTarget board = Board();
+  const auto P = board.ObjectPoints();
+  auto make = [&](double noise_px) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> ang(-30, 30), off(-120, 120);
+    std::vector<CalibrationView> views;
+    while (views.size() < 12) {
+      // Boards kept to the middle two thirds of the image.
+      const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 700});
+      const auto px = ProjectPoints(truth, P, pose);
+      if (!px) continue;
+      bool inside = true;
+      for (const auto& p : *px) inside = inside && std::abs(p.x() - 640) < 420 && std::abs(p.y() - 480) < 320;
+      if (inside) views.push_back({"v", P, AddPixelNoise(*px, noise_px, &rng)});
+    }
+    CalibrationOptions options;
+    options.fix_k3 = true;
+    const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+    EXPECT_TRUE(r.ok()) << r.message;
+    return ProjectionUncertaintyMap(r.camera, r.parameter_covariance, 40.0);
+  };
+  const UncertaintyMap a = make(0.1), b = make(0.2);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(b.ok) << b.message;
+  EXPECT_GT(a.At(0, 0), 10.0 * a.centre_px);  // the frame's corner: no data there
+  EXPECT_NEAR(b.centre_px / a.centre_px, 2.0, 0.2);
+  EXPECT_NEAR(b.max_px / a.max_px, 2.0, 0.2);
+  EXPECT_FALSE(ProjectionUncertaintyMap(truth, Eigen::MatrixXd::Identity(3, 3)).ok);
+}
+
 TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
   std::string error;
   const auto published = ReadCameraFile(kLeft + "/left_intrinsics.yml", &error);
@@ -220,6 +297,60 @@ TEST(CalibAirRealData, Laser3dAirAndWater) {
   EXPECT_LT(ratio, 1.35);
   EXPECT_LT(a.camera.distortion[0], 0.0);  // k1 changes sign from air to water
   EXPECT_GT(b.camera.distortion[0], 0.0);
+}
+
+// ChArUco on real, partial views (the six of fixtures/calib/charuco-cam2).
+TEST(CalibAir, CharucoFixtureCalibratesFromPartialViews) {
+  const std::string dir = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/charuco-cam2";
+  std::string error;
+  const auto target = ReadTargetFile(dir + "/target.yaml", &error);
+  ASSERT_TRUE(target) << error;
+  std::vector<CalibrationView> views;
+  int partial = 0;
+  for (const auto& path : ListImages(dir)) {
+    const ViewDetection d = DetectTarget(path, *target);
+    ASSERT_TRUE(d.found) << path << ": " << d.message;
+    partial += static_cast<int>(d.point_ids.size()) < target->NumPoints();
+    views.push_back(ViewFromDetection(d, *target));
+  }
+  ASSERT_EQ(views.size(), 6u);
+  EXPECT_EQ(partial, 6);
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  const CalibrationResult r = CalibrateCamera(views, 1280, 1024, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  // All 21 usable views give fx 2839.7 (../shared/data/README.md: about
+  // 2840); six views pin it down less, and the reported sigma says by how much.
+  ASSERT_FALSE(r.parameter_sigma.empty());
+  EXPECT_LT(std::abs(r.camera.fx_px - 2839.7), 3.0 * r.parameter_sigma[0]) << r.camera.fx_px << " +- " << r.parameter_sigma[0];
+  EXPECT_LT(r.parameter_sigma[0], 0.03 * 2840.0);
+  EXPECT_LT(r.rms_px, 1.5);
+  EXPECT_NEAR(r.rms_px, r.opencv_rms_px, 1e-3);
+}
+
+// charuco-cam1 / cam2 in full (../shared/data/README.md, FIX_K3): fx about
+// 2834 / 2840, RMS 1.31 / 0.79.
+TEST(CalibAirRealData, CharucoCam1AndCam2) {
+  for (const auto& [set, fx, rms] : {std::tuple<const char*, double, double>{"charuco-cam1", 2834.0, 1.31},
+                                     {"charuco-cam2", 2840.0, 0.79}}) {
+    const std::string dir = SharedData(set);
+    if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/" << set << " not available";
+    std::string error;
+    const auto target =
+        ReadTargetFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/charuco-cam2/target.yaml", &error);
+    ASSERT_TRUE(target) << error;
+    std::vector<CalibrationView> views;
+    for (const auto& path : ListImages(dir)) {
+      const ViewDetection d = DetectTarget(path, *target);
+      if (d.found) views.push_back(ViewFromDetection(d, *target));
+    }
+    CalibrationOptions options;
+    options.fix_k3 = true;
+    const CalibrationResult r = CalibrateCamera(views, 1280, 1024, options);
+    ASSERT_TRUE(r.ok()) << set << ": " << r.message;
+    EXPECT_NEAR(r.camera.fx_px / fx, 1.0, 1e-3) << set;
+    EXPECT_NEAR(r.rms_px, rms, 0.01) << set;
+  }
 }
 
 TEST(CalibAir, BadInputGetsAStatus) {
