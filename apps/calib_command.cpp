@@ -29,7 +29,7 @@ struct CalibArgs {
   bool sector_based = false, quiet = false, no_plots = false;
   int subpix_window = 11, subpix_iterations = 30, folds = 0, frame_stride = 1, charuco_min_corners = 8;
   double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0, view_outlier_ratio = 3.0;
-  double uncertainty_step_px = 20.0;
+  double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
 };
 
 // The detections of every image or frame, the views with the target, and
@@ -162,7 +162,8 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
     report.cross_validation = CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
     if (!report.cross_validation->ok) throw InputError("--folds: " + report.cross_validation->message);
   }
-  report.uncertainty = ProjectionUncertaintyMap(r.camera, r.parameter_covariance, a.uncertainty_step_px);
+  report.uncertainty = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
+                                                1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
   CameraModel camera = r.camera;
   camera.name = "calib-air";
   const std::string yaml = a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
@@ -229,6 +230,9 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--folds", args->folds, "k-fold cross-validation over views (k >= 2; 0: off)");
   cmd->add_option("--uncertainty-step", args->uncertainty_step_px, "Grid of the projection-uncertainty map (px)")
       ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--uncertainty-distance", args->uncertainty_distance_m,
+                  "Range (m) of the points the uncertainty map projects; 0: at infinity")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_flag("--no-plots", args->no_plots, "Report without PNG plots");
   cmd->add_flag("--quiet", args->quiet, "No progress display");
   cmd->callback([args, context]() { RunCalibAir(*args, context); });

@@ -11,3 +11,7 @@ target_link_libraries(layout_bench PRIVATE dockbench::layout benchmark::benchmar
 add_executable(lights_bench lights_bench.cpp)
 target_link_libraries(lights_bench PRIVATE dockbench::lights dockbench::render benchmark::benchmark dockbench_warnings)
 target_compile_definitions(lights_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
+
+add_executable(calib_bench calib_bench.cpp)
+target_link_libraries(calib_bench PRIVATE dockbench::calib ${OpenCV_LIBS} benchmark::benchmark dockbench_warnings)
+target_compile_definitions(calib_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")

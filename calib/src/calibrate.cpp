@@ -451,28 +451,38 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = -1;
     ceres::Covariance covariance(co);
-    const double* ib = s.intrinsics.data();
-    const double* db = s.distortion.data();
-    std::vector<std::pair<const double*, const double*>> blocks = {{ib, ib}, {ib, db}, {db, db}};
-    if (covariance.Compute(blocks, problem.get())) {
-      std::vector<double> cii(16), cid(4 * nd), cdd(nd * nd);
-      covariance.GetCovarianceBlock(ib, ib, cii.data());
-      covariance.GetCovarianceBlock(ib, db, cid.data());
-      covariance.GetCovarianceBlock(db, db, cdd.data());
-      const double s2 = total_sq / (num_residuals - free_params);
-      Eigen::MatrixXd P(np, np);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) P(i, j) = cii[4 * i + j];
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < nd; ++j) P(i, 4 + j) = P(4 + j, i) = cid[nd * i + j];
-      for (int i = 0; i < nd; ++i)
-        for (int j = 0; j < nd; ++j) P(4 + i, 4 + j) = cdd[nd * i + j];
+    // Every block of the state (intrinsics, distortion, each kept view's
+    // pose), for the projection-uncertainty map; the intrinsic corner of it
+    // gives the parameter sigmas.
+    std::vector<const double*> block = {s.intrinsics.data(), s.distortion.data()};
+    std::vector<int> size = {4, nd}, offset = {0, 4};
+    for (int v : r.used_views) {
+      offset.push_back(offset.back() + size.back());
+      block.push_back(s.poses[v].data());
+      size.push_back(6);
+    }
+    const int n = offset.back() + size.back();
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (std::size_t a = 0; a < block.size(); ++a)
+      for (std::size_t b = a; b < block.size(); ++b) pairs.emplace_back(block[a], block[b]);
+    if (covariance.Compute(pairs, problem.get())) {
+      Eigen::MatrixXd C(n, n);
+      std::vector<double> buffer;
+      for (std::size_t a = 0; a < block.size(); ++a)
+        for (std::size_t b = a; b < block.size(); ++b) {
+          buffer.resize(size[a] * size[b]);
+          covariance.GetCovarianceBlock(block[a], block[b], buffer.data());
+          for (int i = 0; i < size[a]; ++i)
+            for (int k = 0; k < size[b]; ++k)
+              C(offset[a] + i, offset[b] + k) = C(offset[b] + k, offset[a] + i) = buffer[size[b] * i + k];
+        }
       if (options.fix_aspect_ratio) {  // fy is fx
-        P.row(1) = P.row(0);
-        P.col(1) = P.col(0);
-        P(1, 1) = P(0, 0);
+        C.row(1) = C.row(0);
+        C.col(1) = C.col(0);
       }
-      r.parameter_covariance = P * s2;
+      const double s2 = total_sq / (num_residuals - free_params);
+      r.state_covariance = C * s2;
+      r.parameter_covariance = r.state_covariance.topLeftCorner(np, np);
       for (int i = 0; i < np; ++i) r.parameter_sigma.push_back(std::sqrt(std::max(0.0, r.parameter_covariance(i, i))));
     }
   }

@@ -132,7 +132,7 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
     for (double s : u.sigma_px) grid.push_back(Number(s));
     j["projection_uncertainty"] = {{"step_px", u.step_px}, {"cols", u.cols},          {"rows", u.rows},
                                    {"min_px", u.min_px},   {"median_px", u.median_px}, {"max_px", u.max_px},
-                                   {"centre_px", Number(u.centre_px)}, {"sigma_px", grid}};
+                                   {"centre_px", Number(u.centre_px)}, {"distance_mm", u.distance_mm}, {"sigma_px", grid}};
   }
   return j.dump(1) + "\n";
 }
@@ -173,7 +173,9 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in) {
   }
   if (in.uncertainty.ok) {
     const UncertaintyMap& u = in.uncertainty;
-    md << "## Projection uncertainty\n\n1-sigma of the projection of a fixed ray, worst direction: "
+    md << "## Projection uncertainty\n\n1-sigma of where the calibration projects a point fixed in the targets' world ("
+       << (u.distance_mm > 0.0 ? "at " + Fixed(u.distance_mm / 1000.0, 2) + " m" : std::string("at infinity"))
+       << "; views re-aligned as mrcal does), worst direction: "
        << Fixed(u.centre_px, 3) << " px at the principal point, median " << Fixed(u.median_px, 3) << " px, max "
        << Fixed(u.max_px, 3) << " px over the image (grid " << Fixed(u.step_px, 0)
        << " px). Where it is large the corners did not constrain the model.\n\n";

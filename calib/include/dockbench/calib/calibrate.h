@@ -75,6 +75,10 @@ struct CalibrationResult {
   std::vector<std::string> parameter_names;
   std::vector<double> parameter_sigma;
   Eigen::MatrixXd parameter_covariance;
+  // The joint covariance of the whole state: those parameters, then each kept
+  // view's pose (angle-axis, translation in mm), in used_views order. The
+  // projection-uncertainty map needs the poses' share.
+  Eigen::MatrixXd state_covariance;
   int iterations = 0;
   std::string termination;
   bool ok() const { return status == PoseStatus::kOk; }

@@ -1,0 +1,149 @@
+// Calibration on one core (OpenCV's own threads off): target detection per
+// image, and the solve side by side with cv::calibrateCamera on the same
+// corners and flags. Sets: opencv-left (13 views, 9 x 6 chessboard,
+// 640 x 480) and the six ChArUco views of fixtures/calib/charuco-cam2
+// (1280 x 1024, partial views). dockbench's solve is timed without its
+// optional OpenCV comparison (compare_with_opencv = false).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/calib/target.h"
+
+namespace dockbench {
+namespace {
+
+struct Set {
+  CalibrationTarget target;
+  std::vector<cv::Mat> images;
+  std::vector<CalibrationView> views;
+  int width = 0, height = 0;
+  std::vector<std::vector<cv::Point3f>> object;
+  std::vector<std::vector<cv::Point2f>> image_points;
+};
+
+const Set& GetSet(const std::string& name) {
+  static std::map<std::string, Set> sets;
+  auto it = sets.find(name);
+  if (it != sets.end()) return it->second;
+  cv::setNumThreads(1);
+  const std::string dir = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/" + name;
+  std::string error;
+  Set s;
+  s.target = *ReadTargetFile(dir + "/target.yaml", &error);
+  for (const auto& path : ListImages(dir)) {
+    s.images.push_back(cv::imread(path, cv::IMREAD_GRAYSCALE));
+    const ViewDetection d = DetectTargetInImage(s.images.back(), path, s.target);
+    if (!d.found) continue;
+    s.width = d.width_px;
+    s.height = d.height_px;
+    s.views.push_back(ViewFromDetection(d, s.target));
+    s.object.emplace_back();
+    s.image_points.emplace_back();
+    for (std::size_t i = 0; i < s.views.back().object_points_mm.size(); ++i) {
+      const auto& o = s.views.back().object_points_mm[i];
+      const auto& p = s.views.back().image_points_px[i];
+      s.object.back().emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()), 0.0f);
+      s.image_points.back().emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    }
+  }
+  return sets[name] = std::move(s);
+}
+
+const char* kSets[] = {"opencv-left", "charuco-cam2"};
+
+void BM_Detect(benchmark::State& state) {
+  const Set& s = GetSet(kSets[state.range(0)]);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ViewDetection d = DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target);
+    benchmark::DoNotOptimize(d.corners_px.data());
+  }
+  state.SetLabel(std::string(kSets[state.range(0)]) + ", per image");
+}
+BENCHMARK(BM_Detect)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_DetectSectorBased(benchmark::State& state) {
+  const Set& s = GetSet("opencv-left");
+  DetectionOptions o;
+  o.use_sector_based = true;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ViewDetection d = DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target, o);
+    benchmark::DoNotOptimize(d.corners_px.data());
+  }
+  state.SetLabel("opencv-left, findChessboardCornersSB, per image");
+}
+BENCHMARK(BM_DetectSectorBased)->Unit(benchmark::kMillisecond);
+
+// range(0): set; range(1): 0 = 5 free coefficients, 1 = fix k3.
+void BM_SolveDockbench(benchmark::State& state) {
+  const Set& s = GetSet(kSets[state.range(0)]);
+  CalibrationOptions o;
+  o.compare_with_opencv = false;
+  o.fix_k3 = state.range(1) == 1;
+  for (auto _ : state) {
+    const CalibrationResult r = CalibrateCamera(s.views, s.width, s.height, o);
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
+    benchmark::DoNotOptimize(r.rms_px);
+  }
+  state.SetLabel(std::string(kSets[state.range(0)]) + (o.fix_k3 ? ", fix k3" : ", 5 coefficients"));
+}
+BENCHMARK(BM_SolveDockbench)->Args({0, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+
+void BM_SolveOpenCv(benchmark::State& state) {
+  const Set& s = GetSet(kSets[state.range(0)]);
+  const int flags = state.range(1) == 1 ? cv::CALIB_FIX_K3 : 0;
+  for (auto _ : state) {
+    cv::Mat K, dist;
+    std::vector<cv::Mat> rvecs, tvecs;
+    const double rms =
+        cv::calibrateCamera(s.object, s.image_points, cv::Size(s.width, s.height), K, dist, rvecs, tvecs, flags);
+    benchmark::DoNotOptimize(rms);
+  }
+  state.SetLabel(std::string(kSets[state.range(0)]) + (flags ? ", fix k3" : ", 5 coefficients"));
+}
+BENCHMARK(BM_SolveOpenCv)->Args({0, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+
+// The fisheye model against cv::fisheye::calibrate on the same corners.
+void BM_SolveFisheye(benchmark::State& state) {
+  const Set& s = GetSet("opencv-left");
+  CalibrationOptions o;
+  o.compare_with_opencv = false;
+  o.model = DistortionModel::kFisheye;
+  for (auto _ : state) {
+    const CalibrationResult r = CalibrateCamera(s.views, s.width, s.height, o);
+    benchmark::DoNotOptimize(r.rms_px);
+  }
+  state.SetLabel("opencv-left, dockbench fisheye");
+}
+BENCHMARK(BM_SolveFisheye)->Unit(benchmark::kMillisecond);
+
+void BM_SolveOpenCvFisheye(benchmark::State& state) {
+  const Set& s = GetSet("opencv-left");
+  std::vector<std::vector<cv::Point3d>> o3;
+  std::vector<std::vector<cv::Point2d>> i2;
+  for (std::size_t v = 0; v < s.object.size(); ++v) {
+    o3.emplace_back(s.object[v].begin(), s.object[v].end());
+    i2.emplace_back(s.image_points[v].begin(), s.image_points[v].end());
+  }
+  for (auto _ : state) {
+    cv::Mat K, dist;
+    std::vector<cv::Mat> rvecs, tvecs;
+    const double rms = cv::fisheye::calibrate(o3, i2, cv::Size(s.width, s.height), K, dist, rvecs, tvecs,
+                                              cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW);
+    benchmark::DoNotOptimize(rms);
+  }
+  state.SetLabel("opencv-left, cv::fisheye::calibrate");
+}
+BENCHMARK(BM_SolveOpenCvFisheye)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace dockbench
+
+BENCHMARK_MAIN();
