@@ -74,7 +74,7 @@ Detections Detect(const CalibArgs& a, const CalibrationTarget& target, const Det
     cv::Mat frame;
     while (frames.Next(&id, &frame, &error)) {
       if (progress) *context->err << "\rcalib-air: " << id << std::flush;
-      std::optional<ViewDetection> d = cache.Find(id, stamp);
+      std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
       if (d) {
         ++out.cached;
       } else {
@@ -91,7 +91,7 @@ Detections Detect(const CalibArgs& a, const CalibrationTarget& target, const Det
     for (std::size_t i = 0; i < images.size(); ++i) {
       if (progress) *context->err << "\rcalib-air: detecting " << i + 1 << "/" << images.size() << std::flush;
       const std::string stamp = FileStamp(images[i]);
-      std::optional<ViewDetection> d = cache.Find(images[i], stamp);
+      std::optional<ViewDetection> d = cache.Find(images[i], stamp, target.NumPoints());
       if (d) {
         ++out.cached;
       } else {

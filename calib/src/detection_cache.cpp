@@ -38,8 +38,15 @@ DetectionCache DetectionCache::Load(const std::string& path, const std::string& 
     if (note) *note = error + "; detecting again";
     return cache;
   }
+  return Parse(*text, path, key, note);
+}
+
+DetectionCache DetectionCache::Parse(const std::string& text, const std::string& path, const std::string& key,
+                                     std::string* note) {
+  DetectionCache cache;
+  cache.key_ = key;
   try {
-    const nlohmann::json j = nlohmann::json::parse(*text);
+    const nlohmann::json j = nlohmann::json::parse(text);
     if (j.at("settings").get<std::string>() != key) {
       if (note) *note = path + ": made with another target or detector settings; detecting again";
       return cache;
@@ -55,6 +62,11 @@ DetectionCache DetectionCache::Load(const std::string& path, const std::string& 
       d.point_ids = e.at("ids").get<std::vector<int>>();
       for (const auto& c : e.at("corners")) d.corners_px.emplace_back(c.at(0).get<double>(), c.at(1).get<double>());
       if (d.point_ids.size() != d.corners_px.size()) throw std::runtime_error("ids and corners differ in number");
+      for (std::size_t i = 0; i < d.point_ids.size(); ++i)
+        if (d.point_ids[i] < 0 || !d.corners_px[i].allFinite())
+          throw std::runtime_error("a negative point id or a non-finite corner");
+      if (d.found != !d.point_ids.empty() || d.width_px <= 0 || d.height_px <= 0)
+        throw std::runtime_error("an entry contradicts itself");
       cache.entries_[d.image_path] = {e.at("stamp").get<std::string>(), d};
     }
   } catch (const std::exception& e) {
@@ -64,9 +76,12 @@ DetectionCache DetectionCache::Load(const std::string& path, const std::string& 
   return cache;
 }
 
-std::optional<ViewDetection> DetectionCache::Find(const std::string& name, const std::string& stamp) const {
+std::optional<ViewDetection> DetectionCache::Find(const std::string& name, const std::string& stamp,
+                                                  int num_points) const {
   const auto it = entries_.find(name);
   if (it == entries_.end() || stamp.empty() || it->second.first != stamp) return std::nullopt;
+  for (int id : it->second.second.point_ids)
+    if (id >= num_points) return std::nullopt;  // not of this target: detect again
   return it->second.second;
 }
 

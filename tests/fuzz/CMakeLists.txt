@@ -1,6 +1,7 @@
 # libFuzzer targets (clang only): configure with -DDOCKBENCH_FUZZ=ON and
 # CXX=clang++; scripts/fuzz.sh builds and runs each for a bounded time.
-foreach(target fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers)
+foreach(target fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
+       fuzz_detection_cache fuzz_survey)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE dockbench::pose dockbench::calib dockbench::groundtest dockbench::layout)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)

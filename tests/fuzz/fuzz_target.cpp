@@ -12,7 +12,11 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
     return 0;
   }
-  FUZZ_CHECK(t->cols >= 2 && t->rows >= 2 && t->cols != t->rows && t->square_mm > 0.0);
+  FUZZ_CHECK(t->cols >= 2 && t->rows >= 2 && t->square_mm > 0.0);
+  FUZZ_CHECK(t->cols != t->rows || t->type == dockbench::TargetType::kCharuco ||
+             t->type == dockbench::TargetType::kAsymmetricCircles);
+  if (t->type == dockbench::TargetType::kCharuco)
+    FUZZ_CHECK(t->marker_mm > 0.0 && t->marker_mm < t->square_mm && dockbench::ArucoDictionaryId(t->dictionary) >= 0);
   FUZZ_CHECK(static_cast<int>(t->ObjectPoints().size()) == t->NumPoints());
   return 0;
 }

@@ -24,7 +24,11 @@ class DetectionCache {
   // A missing file is an empty cache; a file that is not a cache of these
   // settings (other target or options, corrupt JSON) too, with *note saying why.
   static DetectionCache Load(const std::string& path, const std::string& settings_key, std::string* note);
-  std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp) const;
+  // The same from the file's text; `source` names it in the note.
+  static DetectionCache Parse(const std::string& text, const std::string& source, const std::string& settings_key,
+                              std::string* note);
+  // An entry whose ids exceed the target's num_points is not used.
+  std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp, int num_points) const;
   void Store(const std::string& name, const std::string& stamp, const ViewDetection& detection);
   // Writes atomically.
   bool Save(const std::string& path, std::string* error) const;

@@ -1,0 +1,3 @@
+type: asymmetric_circles
+circles: [4, 11]
+spacing_mm: 20
