@@ -5,6 +5,7 @@ add_library(dockbench_pose
   src/estimate.cpp
   src/euler.cpp
   src/file_util.cpp
+  src/flat_port.cpp
   src/layout.cpp
   src/observations_io.cpp
   src/opencv_pnp.cpp

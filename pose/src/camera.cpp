@@ -30,6 +30,10 @@ bool CameraModel::Validate(std::string* error) const {
     if (!std::isfinite(v)) return fail("camera_matrix has a non-finite entry");
   }
   if (!(fx_px > 0.0) || !(fy_px > 0.0)) return fail("focal lengths fx, fy must be positive");
+  if (flat_port) {
+    std::string why;
+    if (!flat_port->Validate(&why)) return fail(why);
+  }
   // Beyond these no real camera exists and squares start to lose all digits.
   if (width_px > 100000 || height_px > 100000) return fail("image_width/image_height above 100000 px");
   if (fx_px > 1e7 || fy_px > 1e7) return fail("focal lengths above 1e7 px");
@@ -78,6 +82,20 @@ std::optional<Eigen::Vector2d> Project(const CameraModel& camera,
   Eigen::Vector2d pixel;
   if (!ProjectPoint(camera, point_in_cam.data(), pixel.data())) return std::nullopt;
   return pixel;
+}
+
+PortRay BackProjectWaterRay(const CameraModel& camera, const Eigen::Vector2d& pixel) {
+  PortRay ray;
+  const UndistortResult u = Unproject(camera, pixel);
+  if (!u.ok) {
+    ray.status = PortStatus::kNoConvergence;
+    return ray;
+  }
+  const Eigen::Vector3d air(u.normalized.x(), u.normalized.y(), 1.0);
+  if (camera.flat_port) return RefractThroughPort(*camera.flat_port, air);
+  ray.direction = air.normalized();
+  ray.status = PortStatus::kOk;
+  return ray;
 }
 
 UndistortResult Unproject(const CameraModel& camera, const Eigen::Vector2d& pixel,

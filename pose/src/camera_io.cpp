@@ -39,6 +39,43 @@ std::string StripOpenCvHeader(const std::string& text) {
   return text;
 }
 
+// dockbench's extension of both formats: the flat port in front of the
+// camera (pose/flat_port.h). Only distance_mm is required.
+FlatPort ParseFlatPort(const YAML::Node& node) {
+  if (!node.IsMap()) throw FieldError{"flat_port", "expected a mapping"};
+  yaml_util::RejectUnknownKeys(node,
+                               {"distance_mm", "tilt_x_deg", "tilt_y_deg", "glass_thickness_mm", "glass_index",
+                                "water_index", "inside_index"},
+                               "flat_port");
+  FlatPort port;
+  port.distance_mm = yaml_util::AsFinite(yaml_util::Required(node, "distance_mm", "flat_port"), "flat_port.distance_mm");
+  auto optional = [&](const char* key, double* value) {
+    if (node[key].IsDefined() && !node[key].IsNull())
+      *value = yaml_util::AsFinite(node[key], std::string("flat_port.") + key);
+  };
+  optional("tilt_x_deg", &port.tilt_x_deg);
+  optional("tilt_y_deg", &port.tilt_y_deg);
+  optional("glass_thickness_mm", &port.glass_thickness_mm);
+  optional("glass_index", &port.glass_index);
+  optional("water_index", &port.water_index);
+  optional("inside_index", &port.inside_index);
+  std::string why;
+  if (!port.Validate(&why)) throw FieldError{"flat_port", why};
+  return port;
+}
+
+void EmitFlatPort(YAML::Emitter& out, const FlatPort& p) {
+  out << YAML::Key << "flat_port" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "distance_mm" << YAML::Value << p.distance_mm;
+  out << YAML::Key << "tilt_x_deg" << YAML::Value << p.tilt_x_deg;
+  out << YAML::Key << "tilt_y_deg" << YAML::Value << p.tilt_y_deg;
+  out << YAML::Key << "glass_thickness_mm" << YAML::Value << p.glass_thickness_mm;
+  out << YAML::Key << "glass_index" << YAML::Value << p.glass_index;
+  out << YAML::Key << "water_index" << YAML::Value << p.water_index;
+  out << YAML::Key << "inside_index" << YAML::Value << p.inside_index;
+  out << YAML::EndMap;
+}
+
 CameraModel ParseCameraNode(const YAML::Node& root) {
   if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping of camera fields"};
   CameraModel camera;
@@ -86,6 +123,7 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   }
   camera.num_distortion = static_cast<int>(d.size());
   for (std::size_t i = 0; i < d.size(); ++i) camera.distortion[i] = d[i];
+  if (root["flat_port"].IsDefined() && !root["flat_port"].IsNull()) camera.flat_port = ParseFlatPort(root["flat_port"]);
   std::string why;
   if (!camera.Validate(&why)) throw FieldError{"camera", why};
   return camera;
@@ -148,6 +186,7 @@ std::string CameraToRosYaml(const CameraModel& c) {
   EmitMatrix(out, "rectification_matrix", 3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}, false);
   EmitMatrix(out, "projection_matrix", 3, 4,
              {c.fx_px, c.skew_px, c.cx_px, 0, 0, c.fy_px, c.cy_px, 0, 0, 0, 1, 0}, false);
+  if (c.flat_port) EmitFlatPort(out, *c.flat_port);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -162,6 +201,7 @@ std::string CameraToOpenCvYaml(const CameraModel& c) {
   EmitMatrix(out, "camera_matrix", 3, 3, KMatrix(c), true);
   out << YAML::Key << "distortion_model" << YAML::Value << DistortionModelName(c.distortion_model);
   EmitMatrix(out, "distortion_coefficients", 1, static_cast<int>(d.size()), d, true);
+  if (c.flat_port) EmitFlatPort(out, *c.flat_port);
   out << YAML::EndMap;
   // OpenCV's own header line, which yaml-cpp would not write.
   return "%YAML:1.0\n---\n" + std::string(out.c_str()) + "\n";

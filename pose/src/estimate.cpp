@@ -67,6 +67,17 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     if (!u.ok)
       return Fail(PoseStatus::kUndistortFailed, "pixel " + std::to_string(i) + ": " + u.message);
     normalized[i] = u.normalized;
+    if (camera.flat_port) {
+      // Behind a flat port the camera is axial, not central: RPnP starts
+      // from the directions of the rays in the water (their origins are
+      // within a port distance of the centre), and the refinement projects
+      // through the port exactly.
+      const PortRay ray = BackProjectWaterRay(camera, pixels[i]);
+      if (!ray.ok())
+        return Fail(PoseStatus::kUndistortFailed,
+                    "pixel " + std::to_string(i) + ": through the port: " + PortStatusName(ray.status));
+      normalized[i] = ray.direction.head<2>() / ray.direction.z();
+    }
   }
   const RpnpResult rpnp = SolveRpnp(P, normalized, options.rpnp);
   if (!rpnp.ok()) return Fail(rpnp.status, rpnp.message);

@@ -17,6 +17,8 @@
 #include <optional>
 #include <string>
 
+#include "dockbench/pose/flat_port.h"
+
 namespace dockbench {
 
 enum class DistortionModel { kNone, kRadTan, kFisheye };
@@ -37,6 +39,10 @@ struct CameraModel {
   // Number of meaningful entries of `distortion` (0..8 for radtan, 4 for fisheye).
   int num_distortion = 0;
   std::array<double, 8> distortion{};
+  // A flat port in front of the camera (pose/flat_port.h): Project and
+  // ProjectPoint then map water points through it; Unproject still inverts
+  // the in-air model alone (BackProjectWaterRay gives the ray in the water).
+  std::optional<FlatPort> flat_port;
 
   // Checks finiteness, positive focal lengths and image size, coefficient count.
   bool Validate(std::string* error) const;
@@ -74,6 +80,9 @@ struct UndistortResult {
   double residual_px = 0.0;  // |project(result) - pixel|
   std::string message;       // why it failed, when !ok
 };
+
+// The ray of a pixel in the water (flat_port set) or in air (origin 0).
+PortRay BackProjectWaterRay(const CameraModel& camera, const Eigen::Vector2d& pixel);
 
 // Inverse of the pixel mapping by Newton's method on the distortion. Reports
 // failure (never a silently wrong point) when Newton does not converge to

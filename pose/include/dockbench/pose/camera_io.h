@@ -8,6 +8,9 @@
 //  - OpenCV FileStorage YAML as written by calibrateCamera samples
 //    (%YAML:1.0 header, camera_matrix / distortion_coefficients as
 //    !!opencv-matrix, image_width / image_height).
+// Both may carry dockbench's `flat_port:` block (distance_mm, tilt_x_deg,
+// tilt_y_deg, glass_thickness_mm, glass_index, water_index, inside_index;
+// pose/flat_port.h): the camera then projects through the port.
 // Errors are "<file>: <field>: <reason>".
 #pragma once
 

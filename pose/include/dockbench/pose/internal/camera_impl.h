@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "dockbench/pose/internal/flat_port_impl.h"
+
 namespace dockbench {
 
 template <typename T, typename K>
@@ -56,9 +58,15 @@ void DistortNormalized(const CameraModel& camera, const T& x, const T& y, T* xd,
 
 template <typename T>
 bool ProjectPoint(const CameraModel& camera, const T* point_in_cam, T* pixel) {
-  if (!(point_in_cam[2] > T(0.0))) return false;
-  const T x = point_in_cam[0] / point_in_cam[2];
-  const T y = point_in_cam[1] / point_in_cam[2];
+  T through_port[3];
+  const T* p = point_in_cam;
+  if (camera.flat_port) {
+    if (!internal::AirDirectionThroughPort(*camera.flat_port, point_in_cam, through_port)) return false;
+    p = through_port;
+  }
+  if (!(p[2] > T(0.0))) return false;
+  const T x = p[0] / p[2];
+  const T y = p[1] / p[2];
   T xd, yd;
   DistortNormalized(camera, x, y, &xd, &yd);
   pixel[0] = camera.fx_px * xd + camera.skew_px * yd + camera.cx_px;
