@@ -3,6 +3,8 @@ add_library(dockbench_calib
   src/compare.cpp
   src/detect.cpp
   src/detection_cache.cpp
+  src/port_prediction.cpp
+  src/refractive.cpp
   src/render_target.cpp
   src/report.cpp
   src/uncertainty.cpp
