@@ -6,6 +6,7 @@ add_library(dockbench_cli
   layout_command.cpp
   calib_command.cpp
   frame_source.cpp
+  calib_detect.cpp
   render_command.cpp
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

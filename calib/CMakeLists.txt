@@ -8,6 +8,7 @@ add_library(dockbench_calib
   src/render_target.cpp
   src/report.cpp
   src/uncertainty.cpp
+  src/water_report.cpp
   src/target.cpp
 )
 add_library(dockbench::calib ALIAS dockbench_calib)

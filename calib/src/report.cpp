@@ -273,20 +273,21 @@ bool WritePlots(const std::string& dir, const CalibrationReportInput& in, std::s
 
 }  // namespace
 
+bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput& in, bool plots, std::string* error) {
+  std::ofstream(fs::path(dir) / "report.md") << CalibrationReportMarkdown(in);
+  std::ofstream(fs::path(dir) / "report.json") << CalibrationReportJson(in);
+  if (plots && ProgramOnPath("gnuplot")) {
+    if (!WritePlots(dir, in, error)) return false;
+    for (const char* f : {"corners.dat", "per_view.dat", "uncertainty.dat", "rejected.dat", "plots.gp"})
+      fs::remove(fs::path(dir) / f);
+  }
+  return true;
+}
+
 bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportInput& in, bool plots,
                             std::string* error) {
   return WriteDirectoryAtomically(
-      out_dir,
-      [&](const std::string& staging, std::string* why) {
-        std::ofstream(fs::path(staging) / "report.md") << CalibrationReportMarkdown(in);
-        std::ofstream(fs::path(staging) / "report.json") << CalibrationReportJson(in);
-        if (plots && ProgramOnPath("gnuplot")) {
-          if (!WritePlots(staging, in, why)) return false;
-          for (const char* f : {"corners.dat", "per_view.dat", "uncertainty.dat", "rejected.dat", "plots.gp"})
-            fs::remove(fs::path(staging) / f);
-        }
-        return true;
-      },
+      out_dir, [&](const std::string& staging, std::string* why) { return FillCalibrationReport(staging, in, plots, why); },
       error);
 }
 

@@ -41,17 +41,22 @@ std::string StripOpenCvHeader(const std::string& text) {
 
 // dockbench's extension of both formats: the flat port in front of the
 // camera (pose/flat_port.h). Only distance_mm is required.
-FlatPort ParseFlatPort(const YAML::Node& node) {
-  if (!node.IsMap()) throw FieldError{"flat_port", "expected a mapping"};
-  yaml_util::RejectUnknownKeys(node,
-                               {"distance_mm", "tilt_x_deg", "tilt_y_deg", "glass_thickness_mm", "glass_index",
-                                "water_index", "inside_index"},
-                               "flat_port");
+// `prefix` names the block in errors ("flat_port." in a camera file, "" in
+// a port file). A port file may give `water:` (salinity_ppt, temperature_c,
+// wavelength_nm) instead of water_index.
+FlatPort ParseFlatPort(const YAML::Node& node, const std::string& prefix, bool allow_water) {
+  const std::string block = prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1);
+  if (!node.IsMap()) throw FieldError{block.empty() ? "(root)" : block, "expected a mapping"};
+  std::initializer_list<const char*> keys = {"distance_mm", "tilt_x_deg", "tilt_y_deg", "glass_thickness_mm",
+                                             "glass_index", "water_index", "inside_index"};
+  std::initializer_list<const char*> keys_water = {"distance_mm", "tilt_x_deg", "tilt_y_deg", "glass_thickness_mm",
+                                                   "glass_index", "water_index", "inside_index", "water"};
+  yaml_util::RejectUnknownKeys(node, allow_water ? keys_water : keys, block);
   FlatPort port;
-  port.distance_mm = yaml_util::AsFinite(yaml_util::Required(node, "distance_mm", "flat_port"), "flat_port.distance_mm");
+  port.distance_mm = yaml_util::AsFinite(yaml_util::Required(node, "distance_mm", block), prefix + "distance_mm");
   auto optional = [&](const char* key, double* value) {
     if (node[key].IsDefined() && !node[key].IsNull())
-      *value = yaml_util::AsFinite(node[key], std::string("flat_port.") + key);
+      *value = yaml_util::AsFinite(node[key], prefix + key);
   };
   optional("tilt_x_deg", &port.tilt_x_deg);
   optional("tilt_y_deg", &port.tilt_y_deg);
@@ -59,8 +64,21 @@ FlatPort ParseFlatPort(const YAML::Node& node) {
   optional("glass_index", &port.glass_index);
   optional("water_index", &port.water_index);
   optional("inside_index", &port.inside_index);
+  if (allow_water && node["water"].IsDefined() && !node["water"].IsNull()) {
+    if (node["water_index"].IsDefined()) throw FieldError{"water", "give water or water_index, not both"};
+    const YAML::Node w = node["water"];
+    if (!w.IsMap()) throw FieldError{"water", "expected {salinity_ppt, temperature_c, wavelength_nm}"};
+    yaml_util::RejectUnknownKeys(w, {"salinity_ppt", "temperature_c", "wavelength_nm"}, "water");
+    double salinity = 0.0, temperature = 15.0, wavelength = 550.0;
+    if (w["salinity_ppt"].IsDefined()) salinity = yaml_util::AsFinite(w["salinity_ppt"], "water.salinity_ppt");
+    if (w["temperature_c"].IsDefined()) temperature = yaml_util::AsFinite(w["temperature_c"], "water.temperature_c");
+    if (w["wavelength_nm"].IsDefined()) wavelength = yaml_util::AsFinite(w["wavelength_nm"], "water.wavelength_nm");
+    std::string why;
+    if (!WaterRefractiveIndex(salinity, temperature, wavelength, &port.water_index, &why))
+      throw FieldError{"water", why};
+  }
   std::string why;
-  if (!port.Validate(&why)) throw FieldError{"flat_port", why};
+  if (!port.Validate(&why)) throw FieldError{block.empty() ? "port" : block, why};
   return port;
 }
 
@@ -123,7 +141,7 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   }
   camera.num_distortion = static_cast<int>(d.size());
   for (std::size_t i = 0; i < d.size(); ++i) camera.distortion[i] = d[i];
-  if (root["flat_port"].IsDefined() && !root["flat_port"].IsNull()) camera.flat_port = ParseFlatPort(root["flat_port"]);
+  if (root["flat_port"].IsDefined() && !root["flat_port"].IsNull()) camera.flat_port = ParseFlatPort(root["flat_port"], "flat_port.", false);
   std::string why;
   if (!camera.Validate(&why)) throw FieldError{"camera", why};
   return camera;
@@ -159,6 +177,17 @@ std::optional<CameraModel> ParseCameraYaml(const std::string& text,
   return yaml_util::ParseReporting(source_name, error, [&]() {
     return ParseCameraNode(yaml_util::LoadYaml(StripOpenCvHeader(text)));
   });
+}
+
+std::optional<FlatPort> ParsePortYaml(const std::string& text, const std::string& source_name, std::string* error) {
+  return yaml_util::ParseReporting(source_name, error,
+                                   [&]() { return ParseFlatPort(yaml_util::LoadYaml(text), "", true); });
+}
+
+std::optional<FlatPort> ReadPortFile(const std::string& path, std::string* error) {
+  const auto text = ReadTextFile(path, error);
+  if (!text) return std::nullopt;
+  return ParsePortYaml(*text, path, error);
 }
 
 std::optional<CameraModel> ReadCameraFile(const std::string& path, std::string* error) {

@@ -37,5 +37,8 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in);
 // PATH) the PNGs into out_dir, atomically: all or nothing.
 bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportInput& in, bool plots,
                             std::string* error);
+// The same files into an existing folder, not atomically (for reports that
+// nest this one in their own staging folder).
+bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput& in, bool plots, std::string* error);
 
 }  // namespace dockbench

@@ -27,6 +27,12 @@ std::optional<CameraModel> ParseCameraYaml(const std::string& text,
                                            const std::string& source_name,
                                            std::string* error);
 
+// A port description on its own (calib-water --port): the keys of the
+// flat_port block at the top level; `water: {salinity_ppt, temperature_c,
+// wavelength_nm}` may stand for water_index (WaterRefractiveIndex).
+std::optional<FlatPort> ReadPortFile(const std::string& path, std::string* error);
+std::optional<FlatPort> ParsePortYaml(const std::string& text, const std::string& source_name, std::string* error);
+
 std::string CameraToRosYaml(const CameraModel& camera);
 std::string CameraToOpenCvYaml(const CameraModel& camera);
 bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,

@@ -1,0 +1,164 @@
+#include "calib_detect.h"
+
+#include <unistd.h>
+
+#include <optional>
+#include <ostream>
+
+#include <CLI/CLI.hpp>
+
+#include "dockbench/calib/detection_cache.h"
+#include "frame_source.h"
+
+namespace dockbench {
+namespace {
+
+void AddDetection(ViewDetection d, const CalibrationTarget& target, Detections* out) {
+  if (out->width == 0) {
+    out->width = d.width_px;
+    out->height = d.height_px;
+  } else if (d.width_px != out->width || d.height_px != out->height) {
+    throw InputError(d.image_path + ": image is " + std::to_string(d.width_px) + " x " + std::to_string(d.height_px) +
+                     ", the others " + std::to_string(out->width) + " x " + std::to_string(out->height));
+  }
+  if (d.found) {
+    out->views.push_back(ViewFromDetection(d, target));
+    out->detection_of_view.push_back(static_cast<int>(out->all.size()));
+  }
+  out->all.push_back(std::move(d));
+}
+
+}  // namespace
+
+Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target, const DetectionOptions& options,
+                       CommandContext* context) {
+  const std::string source = a.video.empty() ? a.images : a.video;
+  std::string note;
+  DetectionCache cache;
+  if (!a.cache_path.empty()) {
+    cache = DetectionCache::Load(a.cache_path, DetectionSettingsKey(target, options), &note);
+    if (!note.empty() && !a.quiet) *context->err << a.command << ": " << note << "\n";
+  }
+  const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
+  Detections out;
+  if (!a.video.empty()) {
+    FrameSource frames("", "", a.video, a.frame_stride);
+    const std::string stamp = FileStamp(a.video);
+    std::string id, error;
+    cv::Mat frame;
+    while (frames.Next(&id, &frame, &error)) {
+      if (progress) *context->err << "\r" << a.command << ": " << id << std::flush;
+      std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
+      if (d) {
+        ++out.cached;
+      } else {
+        d = DetectTargetInImage(frame, id, target, options);
+        cache.Store(id, stamp, *d);
+      }
+      if (!d->readable) throw InputError(id + ": " + d->message);
+      AddDetection(std::move(*d), target, &out);
+    }
+    if (out.all.empty()) throw InputError(a.video + ": no frame could be decoded");
+  } else {
+    const std::vector<std::string> images = ListImages(a.images);
+    if (images.empty()) throw InputError(a.images + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      if (progress) *context->err << "\r" << a.command << ": detecting " << i + 1 << "/" << images.size() << std::flush;
+      const std::string stamp = FileStamp(images[i]);
+      std::optional<ViewDetection> d = cache.Find(images[i], stamp, target.NumPoints());
+      if (d) {
+        ++out.cached;
+      } else {
+        d = DetectTarget(images[i], target, options);
+        if (d->readable) cache.Store(images[i], stamp, *d);
+      }
+      if (!d->readable) throw InputError(images[i] + ": " + d->message);
+      AddDetection(std::move(*d), target, &out);
+    }
+  }
+  if (progress) *context->err << "\n";
+  std::string error;
+  if (!a.cache_path.empty() && !cache.Save(a.cache_path, &error)) throw InputError(error);
+  if (out.views.empty())
+    throw InputError(source + ": the target (" + std::string(TargetTypeName(target.type)) + " " +
+                     std::to_string(target.cols) + " x " + std::to_string(target.rows) + ") was found in none of " +
+                     std::to_string(out.all.size()) + " images");
+  if (out.views.size() < 3)
+    throw InputError(source + ": the target was found in only " + std::to_string(out.views.size()) + " of " +
+                     std::to_string(out.all.size()) + " images; calibration needs at least 3");
+  return out;
+}
+
+
+void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
+  auto* target = cmd->add_option(
+      "--target", a->target_path,
+      "Target YAML (type: chessboard | circles | asymmetric_circles | charuco, see docs/calibration.md)");
+  if (target_required) target->required();
+  cmd->add_option("--images", a->images, "Folder or glob of images");
+  cmd->add_option("--video", a->video, "A video file; with --frame-stride");
+  cmd->add_option("--frame-stride", a->frame_stride, "With --video: use every Nth frame");
+  cmd->add_option("--report", a->report_dir, "Report folder (Markdown, JSON, PNG plots)");
+  cmd->add_option("--json", a->json_path, "The report's JSON alone, to a file");
+  cmd->add_option("--cache", a->cache_path,
+                  "Detection cache (JSON): a re-run with other solver options does not detect again");
+  cmd->add_flag("--fix-k3", a->fix_k3, "Keep k3 at 0");
+  cmd->add_flag("--zero-tangent", a->zero_tangent, "Keep p1 = p2 = 0");
+  cmd->add_flag("--fix-aspect-ratio", a->fix_aspect_ratio, "fy = fx");
+  cmd->add_flag("--fix-principal-point", a->fix_principal_point, "cx, cy at the image centre");
+  cmd->add_option("--huber", a->huber_px, "Huber loss with this scale (px) on every corner; 0: plain least squares");
+  cmd->add_option("--outlier-sigma", a->outlier_sigma,
+                  "Drop corners beyond this many sigma of the robust corner error, then views above "
+                  "--view-outlier-ratio x the median view RMS, and solve again (0: off; e.g. 5)");
+  cmd->add_option("--view-outlier-ratio", a->view_outlier_ratio, "See --outlier-sigma (default 3)");
+  cmd->add_flag("--sb", a->sector_based, "findChessboardCornersSB instead of the classic detector");
+  cmd->add_option("--subpix-window", a->subpix_window, "cornerSubPix half window (11: a 23 x 23 window)");
+  cmd->add_option("--subpix-iterations", a->subpix_iterations, "cornerSubPix iterations");
+  cmd->add_option("--subpix-eps", a->subpix_epsilon, "cornerSubPix termination epsilon");
+  cmd->add_option("--charuco-min-corners", a->charuco_min_corners, "ChArUco: fewer corners and the view is unused");
+  cmd->add_option("--folds", a->folds, "k-fold cross-validation over views (k >= 2; 0: off)");
+  cmd->add_option("--uncertainty-step", a->uncertainty_step_px, "Grid of the projection-uncertainty map (px)")
+      ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--uncertainty-distance", a->uncertainty_distance_m,
+                  "Range (m) of the points the uncertainty map projects; 0: at infinity")
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_flag("--no-plots", a->no_plots, "Report without PNG plots");
+  cmd->add_flag("--quiet", a->quiet, "No progress display");
+}
+
+DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
+  DetectionOptions detection;
+  detection.use_sector_based = a.sector_based;
+  detection.subpix_half_window = a.subpix_window;
+  detection.subpix_max_iterations = a.subpix_iterations;
+  detection.subpix_epsilon = a.subpix_epsilon;
+  detection.charuco_min_corners = a.charuco_min_corners;
+  std::string error;
+  if (!detection.Validate(&error)) throw InputError("detection options: " + error);
+  return detection;
+}
+
+CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
+  CalibrationOptions options;
+  options.model = a.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kRadTan;
+  options.fix_k3 = a.fix_k3;
+  options.zero_tangent = a.zero_tangent;
+  options.fix_aspect_ratio = a.fix_aspect_ratio;
+  options.fix_principal_point = a.fix_principal_point;
+  options.huber_px = a.huber_px;
+  options.outlier_sigma = a.outlier_sigma;
+  options.view_outlier_ratio = a.view_outlier_ratio;
+  std::string error;
+  if (!options.Validate(&error)) throw InputError("solver options: " + error);
+  if (options.model == DistortionModel::kFisheye && (a.fix_k3 || a.zero_tangent))
+    throw InputError("--fix-k3 / --zero-tangent: the fisheye model has neither");
+  return options;
+}
+
+DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& command) {
+  if (a.images.empty() == a.video.empty()) throw InputError("give exactly one of --images and --video");
+  if (a.frame_stride < 1) throw InputError("--frame-stride: must be at least 1");
+  return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
+}
+
+}  // namespace dockbench

@@ -1,0 +1,57 @@
+// Detection of a calibration target over the images or video frames of a
+// command (calib-air, calib-water): progress, the detection cache, image
+// sizes that must agree, and the errors when too few views have the target.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/calib/target.h"
+
+namespace dockbench {
+
+struct DetectionSource {
+  std::string images, video;  // one of them
+  int frame_stride = 1;
+  std::string cache_path;
+  bool quiet = false;
+  std::string command;  // names the progress line and notes
+};
+
+// The detections of every image or frame, the views with the target, and
+// the image size they share.
+struct Detections {
+  std::vector<ViewDetection> all;
+  std::vector<CalibrationView> views;
+  std::vector<int> detection_of_view;
+  int width = 0, height = 0;
+  int cached = 0;
+};
+
+// The options calib-air and calib-water share: input, detection, the
+// pinhole solver, the report.
+struct CalibFlags {
+  std::string target_path, images, video, cache_path, report_dir, json_path;
+  std::string model = "radtan";
+  bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false, fix_principal_point = false;
+  bool sector_based = false, quiet = false, no_plots = false;
+  int subpix_window = 11, subpix_iterations = 30, folds = 0, frame_stride = 1, charuco_min_corners = 8;
+  double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0, view_outlier_ratio = 3.0;
+  double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
+};
+// `target_required`: calib-water's --predict needs no images.
+void AddCalibFlags(CLI::App* cmd, CalibFlags* flags, bool target_required);
+// Checked options; InputError naming the flag otherwise.
+DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
+CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
+DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& command);
+
+// Throws InputError on unreadable input, differing sizes, or fewer than 3
+// views with the target.
+Detections DetectViews(const DetectionSource& source, const CalibrationTarget& target,
+                       const DetectionOptions& options, CommandContext* context);
+
+}  // namespace dockbench

@@ -1,0 +1,171 @@
+#include "dockbench/calib/water_report.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "dockbench/pose/file_util.h"
+#include "dockbench/pose/internal/report_format.h"
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+using report_format::Fixed;
+using report_format::Number;
+
+nlohmann::json CameraJson(const CameraModel& c) {
+  nlohmann::json j = {{"fx", c.fx_px}, {"fy", c.fy_px}, {"cx", c.cx_px}, {"cy", c.cy_px},
+                      {"model", DistortionModelName(c.distortion_model)},
+                      {"distortion", std::vector<double>(c.distortion.begin(), c.distortion.begin() + c.num_distortion)}};
+  if (c.flat_port) {
+    const FlatPort& p = *c.flat_port;
+    j["flat_port"] = {{"distance_mm", p.distance_mm},   {"tilt_x_deg", p.tilt_x_deg},
+                      {"tilt_y_deg", p.tilt_y_deg},     {"glass_thickness_mm", p.glass_thickness_mm},
+                      {"glass_index", p.glass_index},   {"water_index", p.water_index},
+                      {"inside_index", p.inside_index}};
+  }
+  return j;
+}
+
+nlohmann::json CvJson(const CrossValidation& cv) {
+  return {{"folds", cv.folds}, {"train_rms_px", cv.train_rms_px_all}, {"test_rms_px", cv.test_rms_px_all}};
+}
+
+std::string PortText(const FlatPort& p) {
+  std::ostringstream s;
+  s << "distance " << Fixed(p.distance_mm, 2) << " mm, tilt (" << Fixed(p.tilt_x_deg, 2) << ", " << Fixed(p.tilt_y_deg, 2)
+    << ") deg, glass " << Fixed(p.glass_thickness_mm, 1) << " mm n " << Fixed(p.glass_index, 3) << ", water n "
+    << Fixed(p.water_index, 4);
+  return s.str();
+}
+
+}  // namespace
+
+std::string WaterReportJson(const WaterReportInput& in) {
+  nlohmann::json j;
+  j["air"] = in.air_path;
+  if (in.in_air) j["in_air_camera"] = CameraJson(*in.in_air);
+  if (!in.port_path.empty()) j["port_file"] = in.port_path;
+  nlohmann::json models = nlohmann::json::object();
+  if (in.pinhole) {
+    const CalibrationResult& r = in.pinhole->result;
+    nlohmann::json m = {{"camera", CameraJson(r.camera)}, {"rms_px", r.rms_px}, {"per_view_rms_px", r.per_view_rms_px}};
+    nlohmann::json sigma = nlohmann::json::object();
+    for (std::size_t i = 0; i < r.parameter_sigma.size(); ++i) sigma[r.parameter_names[i]] = Number(r.parameter_sigma[i]);
+    m["parameter_sigma"] = sigma;
+    if (in.pinhole->cross_validation) m["cross_validation"] = CvJson(*in.pinhole->cross_validation);
+    models["pinhole"] = m;
+  }
+  if (in.refractive) {
+    const RefractiveResult& r = *in.refractive;
+    nlohmann::json m = {{"camera", CameraJson(r.camera)}, {"rms_px", r.rms_px}, {"per_view_rms_px", r.per_view_rms_px},
+                        {"views", in.view_names}, {"iterations", r.iterations}, {"termination", r.termination}};
+    nlohmann::json sigma = nlohmann::json::object();
+    for (std::size_t i = 0; i < r.parameter_sigma.size(); ++i) sigma[r.parameter_names[i]] = Number(r.parameter_sigma[i]);
+    m["parameter_sigma"] = sigma;
+    if (in.refractive_cv) m["cross_validation"] = CvJson(*in.refractive_cv);
+    models["refractive"] = m;
+  }
+  if (in.predicted) models["predicted"] = {{"camera", CameraJson(in.predicted->pinhole)}, {"fit_rms_px", in.predicted->rms_px}};
+  j["models"] = models;
+  nlohmann::json checks = nlohmann::json::array();
+  for (const auto& c : in.checks) {
+    nlohmann::json e = {{"name", c.name}, {"camera", CameraJson(c.camera)}};
+    if (c.vs_water.compared > 0)
+      e["vs_water_pinhole"] = {{"rms_px", c.vs_water.rms_px}, {"max_px", c.vs_water.max_px},
+                               {"aligning_rotation_deg", c.rotation_deg}};
+    checks.push_back(e);
+  }
+  j["prediction_checks"] = checks;
+  if (in.best_pinhole) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& e : in.ranges)
+      rows.push_back({{"range_m", e.range_mm / 1000.0}, {"rms_px", Number(e.rms_px)}, {"max_px", Number(e.max_px)},
+                      {"position_error_mm", Number(e.position_error_mm)},
+                      {"position_error_percent", Number(e.position_error_percent)},
+                      {"rotation_error_deg", Number(e.rotation_error_deg)}});
+    j["pinhole_error_by_range"] = {{"of", in.range_study_of}, {"layout", in.layout_path},
+                                   {"best_pinhole", CameraJson(in.best_pinhole->pinhole)},
+                                   {"fit_rms_px", in.best_pinhole->rms_px}, {"rows", rows}};
+  }
+  return j.dump(1) + "\n";
+}
+
+std::string WaterReportMarkdown(const WaterReportInput& in) {
+  std::ostringstream md;
+  md << "# calib-water report\n\n";
+  if (in.in_air)
+    md << "In-air calibration: " << in.air_path << " (fx " << Fixed(in.in_air->fx_px, 2) << ", k1 "
+       << Fixed(in.in_air->distortion[0], 4) << ").\n";
+  if (in.port_description) md << "Port description (" << in.port_path << "): " << PortText(*in.port_description) << ".\n";
+  md << "\n## Models side by side\n\n| model | parameters | RMS (px) | held-out RMS (px) |\n|---|---|---|---|\n";
+  if (in.pinhole) {
+    const CalibrationResult& r = in.pinhole->result;
+    md << "| 1. pinhole in water | fx " << Fixed(r.camera.fx_px, 2) << " +- "
+       << (r.parameter_sigma.empty() ? "n/a" : Fixed(r.parameter_sigma[0], 2)) << ", cx " << Fixed(r.camera.cx_px, 1)
+       << ", cy " << Fixed(r.camera.cy_px, 1) << ", k1 " << Fixed(r.camera.distortion[0], 4) << " (8 + 6 per view) | "
+       << Fixed(r.rms_px, 4) << " | "
+       << (in.pinhole->cross_validation ? Fixed(in.pinhole->cross_validation->test_rms_px_all, 4) : "n/a") << " |\n";
+  }
+  if (in.refractive) {
+    const RefractiveResult& r = *in.refractive;
+    const FlatPort& p = *r.camera.flat_port;
+    auto sigma = [&](int i) { return i < static_cast<int>(r.parameter_sigma.size()) ? Fixed(r.parameter_sigma[i], 3) : "n/a"; };
+    md << "| 2. flat port, in-air intrinsics | distance " << Fixed(p.distance_mm, 2) << " +- " << sigma(0)
+       << " mm, tilt (" << Fixed(p.tilt_x_deg, 2) << " +- " << sigma(1) << ", " << Fixed(p.tilt_y_deg, 2) << " +- "
+       << sigma(2) << ") deg, water n " << Fixed(p.water_index, 4) << " +- " << sigma(3) << " | " << Fixed(r.rms_px, 4)
+       << " | " << (in.refractive_cv ? Fixed(in.refractive_cv->test_rms_px_all, 4) : "n/a") << " |\n";
+  }
+  if (in.predicted)
+    md << "| 3. predicted pinhole (no water images) | fx " << Fixed(in.predicted->pinhole.fx_px, 2) << ", k1 "
+       << Fixed(in.predicted->pinhole.distortion[0], 4) << ", k2 " << Fixed(in.predicted->pinhole.distortion[1], 4)
+       << " | (fit to the port model: " << Fixed(in.predicted->rms_px, 3) << ") | |\n";
+  md << "\nHeld-out RMS: k-fold over views; each held-out view is posed with the fold's model fixed. A model "
+        "earns its parameters when its held-out RMS is lower.\n";
+  if (!in.checks.empty()) {
+    md << "\n## Predictions against the in-water pinhole\n\nProjection difference over the image after the "
+          "rotation that best aligns the two camera frames (mrcal's comparison):\n\n| prediction | fx | k1 | RMS (px) "
+          "| max (px) |\n|---|---|---|---|---|\n";
+    for (const auto& c : in.checks)
+      md << "| " << c.name << " | " << Fixed(c.camera.fx_px, 2) << " | " << Fixed(c.camera.distortion[0], 4) << " | "
+         << (c.vs_water.compared > 0 ? Fixed(c.vs_water.rms_px, 3) : "n/a") << " | "
+         << (c.vs_water.compared > 0 ? Fixed(c.vs_water.max_px, 3) : "n/a") << " |\n";
+  }
+  if (in.best_pinhole) {
+    md << "\n## How wrong a pinhole is, by range\n\nThe best pinhole of the " << in.range_study_of
+       << " (fitted over the ranges below; fit RMS " << Fixed(in.best_pinhole->rms_px, 3)
+       << " px) against the port model. Pose: the station";
+    if (!in.layout_path.empty()) md << " (" << in.layout_path << ")";
+    md << " head-on and off-axis, posed from the port's pixels with the pinhole; worst of the two.\n\n"
+       << "| range (m) | RMS (px) | max (px) | position error (mm) | (% of range) | rotation error (deg) |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (const auto& e : in.ranges)
+      md << "| " << Fixed(e.range_mm / 1000.0, 1) << " | " << Fixed(e.rms_px, 3) << " | " << Fixed(e.max_px, 3) << " | "
+         << Fixed(e.position_error_mm, 1) << " | " << Fixed(e.position_error_percent, 2) << " | "
+         << Fixed(e.rotation_error_deg, 3) << " |\n";
+  }
+  if (in.pinhole) md << "\nModel 1's full diagnostics (residuals, coverage, uncertainty): pinhole/report.md.\n";
+  return md.str();
+}
+
+bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots, std::string* error) {
+  return WriteDirectoryAtomically(
+      out_dir,
+      [&](const std::string& staging, std::string* why) {
+        std::ofstream(fs::path(staging) / "report.md") << WaterReportMarkdown(in);
+        std::ofstream(fs::path(staging) / "report.json") << WaterReportJson(in);
+        if (in.pinhole) {
+          const fs::path sub = fs::path(staging) / "pinhole";
+          fs::create_directories(sub);
+          CalibrationReportInput pinhole = *in.pinhole;
+          pinhole.title = "calib-water, model 1 (pinhole in water)";
+          if (!FillCalibrationReport(sub.string(), pinhole, plots, why)) return false;
+        }
+        return true;
+      },
+      error);
+}
+
+}  // namespace dockbench
