@@ -5,6 +5,7 @@ add_library(dockbench_cli
   groundtest_command.cpp
   layout_command.cpp
   calib_command.cpp
+  calib_water_command.cpp
   frame_source.cpp
   calib_detect.cpp
   render_command.cpp

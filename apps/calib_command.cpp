@@ -31,7 +31,6 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   const DetectionSource input = DetectionSourceOf(a, "calib-air");
   const DetectionOptions detection = DetectionOptionsOf(a);
   const CalibrationOptions options = CalibrationOptionsOf(a);
-  const std::string source = a.video.empty() ? a.images : a.video;
   const Detections d = DetectViews(input, *target, detection, context);
 
   const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
@@ -40,21 +39,7 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
     context->exit_code = 1;
     return;
   }
-  CalibrationReportInput report;
-  report.target_path = a.target_path;
-  report.images_source = source;
-  report.target = *target;
-  report.detection = detection;
-  report.options = options;
-  report.detections = d.all;
-  report.detection_of_view = d.detection_of_view;
-  report.result = r;
-  if (a.folds != 0) {
-    report.cross_validation = CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
-    if (!report.cross_validation->ok) throw InputError("--folds: " + report.cross_validation->message);
-  }
-  report.uncertainty = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
-                                                1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
+  const CalibrationReportInput report = PinholeReportInput(a, *target, detection, options, d, r);
   CameraModel camera = r.camera;
   camera.name = "calib-air";
   const std::string yaml = a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);

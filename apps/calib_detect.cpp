@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "dockbench/calib/detection_cache.h"
+#include "dockbench/calib/uncertainty.h"
 #include "frame_source.h"
 
 namespace dockbench {
@@ -159,6 +160,27 @@ DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& comman
   if (a.images.empty() == a.video.empty()) throw InputError("give exactly one of --images and --video");
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be at least 1");
   return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
+}
+
+CalibrationReportInput PinholeReportInput(const CalibFlags& a, const CalibrationTarget& target,
+                                          const DetectionOptions& detection, const CalibrationOptions& options,
+                                          const Detections& d, const CalibrationResult& r) {
+  CalibrationReportInput in;
+  in.target_path = a.target_path;
+  in.images_source = a.video.empty() ? a.images : a.video;
+  in.target = target;
+  in.detection = detection;
+  in.options = options;
+  in.detections = d.all;
+  in.detection_of_view = d.detection_of_view;
+  in.result = r;
+  if (a.folds != 0) {
+    in.cross_validation = CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
+    if (!in.cross_validation->ok) throw InputError("--folds: " + in.cross_validation->message);
+  }
+  in.uncertainty = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
+                                            1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
+  return in;
 }
 
 }  // namespace dockbench

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
 
 namespace dockbench {
@@ -53,5 +54,11 @@ DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& co
 // views with the target.
 Detections DetectViews(const DetectionSource& source, const CalibrationTarget& target,
                        const DetectionOptions& options, CommandContext* context);
+
+// The in-air tool's report of a pinhole calibration of these detections:
+// cross-validation (--folds) and the uncertainty map included.
+CalibrationReportInput PinholeReportInput(const CalibFlags& flags, const CalibrationTarget& target,
+                                          const DetectionOptions& detection, const CalibrationOptions& options,
+                                          const Detections& detections, const CalibrationResult& result);
 
 }  // namespace dockbench

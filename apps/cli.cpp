@@ -27,6 +27,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   AddGroundtestCommand(app, &context);
   AddLayoutCommand(app, &context);
   AddCalibCommand(app, &context);
+  AddCalibWaterCommand(app, &context);
   AddRenderCommand(app, &context);
   try {
     app.parse(argc, argv);

@@ -25,6 +25,7 @@ void AddSimulateCommand(CLI::App& app, CommandContext* context);
 void AddGroundtestCommand(CLI::App& app, CommandContext* context);
 void AddLayoutCommand(CLI::App& app, CommandContext* context);
 void AddCalibCommand(CLI::App& app, CommandContext* context);
+void AddCalibWaterCommand(CLI::App& app, CommandContext* context);
 void AddRenderCommand(CLI::App& app, CommandContext* context);
 
 // Writes `contents` to `path` atomically, or to *context->out for "-" / "".

@@ -164,6 +164,7 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
     // Head-on on the axis, and off-axis at a third of the half field of
     // view with the station turned by 20 deg.
     const double off = range * std::tan(half_fov_x / 3.0);
+    int posed = 0;
     for (const auto& [angles, t] :
          std::vector<std::pair<YawPitchRollDeg, Eigen::Vector3d>>{{{0.0, 0.0, 0.0}, {0.0, 0.0, range}},
                                                                   {{20.0, -5.0, 3.0}, {off, 0.3 * off, range}}}) {
@@ -181,6 +182,7 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
         e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
         break;
       }
+      ++posed;
       const Rigid3d& got = est.best().cam_from_station;
       const double dp = (got.translation - truth.translation).norm();
       const double dr = Eigen::AngleAxisd(got.rotation * truth.rotation.transpose()).angle() * 180.0 / M_PI;
@@ -188,6 +190,7 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
       e.position_error_percent = std::max(e.position_error_percent, 100.0 * dp / range);
       e.rotation_error_deg = std::max(e.rotation_error_deg, dr);
     }
+    if (posed == 0) e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
     out.push_back(e);
   }
   return out;

@@ -48,6 +48,11 @@ std::string WaterReportJson(const WaterReportInput& in) {
   j["air"] = in.air_path;
   if (in.in_air) j["in_air_camera"] = CameraJson(*in.in_air);
   if (!in.port_path.empty()) j["port_file"] = in.port_path;
+  if (in.port_description) {
+    CameraModel described;
+    described.flat_port = *in.port_description;
+    j["port_description"] = CameraJson(described)["flat_port"];
+  }
   nlohmann::json models = nlohmann::json::object();
   if (in.pinhole) {
     const CalibrationResult& r = in.pinhole->result;
@@ -112,10 +117,13 @@ std::string WaterReportMarkdown(const WaterReportInput& in) {
   if (in.refractive) {
     const RefractiveResult& r = *in.refractive;
     const FlatPort& p = *r.camera.flat_port;
-    auto sigma = [&](int i) { return i < static_cast<int>(r.parameter_sigma.size()) ? Fixed(r.parameter_sigma[i], 3) : "n/a"; };
-    md << "| 2. flat port, in-air intrinsics | distance " << Fixed(p.distance_mm, 2) << " +- " << sigma(0)
-       << " mm, tilt (" << Fixed(p.tilt_x_deg, 2) << " +- " << sigma(1) << ", " << Fixed(p.tilt_y_deg, 2) << " +- "
-       << sigma(2) << ") deg, water n " << Fixed(p.water_index, 4) << " +- " << sigma(3) << " | " << Fixed(r.rms_px, 4)
+    auto sigma = [&](int i) {
+      if (i >= static_cast<int>(r.parameter_sigma.size())) return std::string("n/a");
+      return r.parameter_sigma[i] > 0.0 ? " +- " + Fixed(r.parameter_sigma[i], 3) : std::string(" (held)");
+    };
+    md << "| 2. flat port, in-air intrinsics | distance " << Fixed(p.distance_mm, 2) << sigma(0) << " mm, tilt ("
+       << Fixed(p.tilt_x_deg, 2) << sigma(1) << ", " << Fixed(p.tilt_y_deg, 2) << sigma(2) << ") deg, water n "
+       << Fixed(p.water_index, 4) << sigma(3) << " | " << Fixed(r.rms_px, 4)
        << " | " << (in.refractive_cv ? Fixed(in.refractive_cv->test_rms_px_all, 4) : "n/a") << " |\n";
   }
   if (in.predicted)
@@ -138,7 +146,8 @@ std::string WaterReportMarkdown(const WaterReportInput& in) {
        << " (fitted over the ranges below; fit RMS " << Fixed(in.best_pinhole->rms_px, 3)
        << " px) against the port model. Pose: the station";
     if (!in.layout_path.empty()) md << " (" << in.layout_path << ")";
-    md << " head-on and off-axis, posed from the port's pixels with the pinhole; worst of the two.\n\n"
+    md << " head-on and off-axis, posed from the port's pixels with the pinhole; worst of the two (n/a: the "
+          "station does not fit in the image at that range, or no layout was given).\n\n"
        << "| range (m) | RMS (px) | max (px) | position error (mm) | (% of range) | rotation error (deg) |\n"
        << "|---|---|---|---|---|---|\n";
     for (const auto& e : in.ranges)

@@ -11,6 +11,8 @@
 
 #include "cli.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/calib/render_target.h"
+#include "dockbench/pose/synthetic.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
@@ -331,6 +333,126 @@ TEST_F(CliTest, CalibAirReportCacheAndVideo) {
                                        "--frame-stride", "2", "-o", out, "--quiet"});
   ASSERT_EQ(from_video.code, 0) << from_video.err;
   EXPECT_NE(from_video.out.find("of 7 views"), std::string::npos) << from_video.out;
+}
+
+// calib-water on views rendered through a known flat port: the three
+// models side by side, a camera file with the port that `dockbench pose`
+// uses, and the prediction mode without images.
+TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
+  CameraModel air = MakePinholeCamera(520.0, 640, 480);
+  air.cx_px = 322.0;
+  air.cy_px = 238.0;
+  air.distortion_model = DistortionModel::kRadTan;
+  air.num_distortion = 5;
+  air.distortion = {-0.18, 0.05, 0.0004, -0.0002, 0.0, 0, 0, 0};
+  FlatPort port;
+  port.distance_mm = 40.0;
+  port.tilt_x_deg = 2.0;
+  port.glass_thickness_mm = 8.0;
+  port.water_index = 1.337;
+  CameraModel truth = air;
+  truth.flat_port = port;
+  CalibrationTarget board;
+  board.cols = 9;
+  board.rows = 6;
+  board.square_mm = 25.0;
+  const TargetRenderer renderer(
+      [&](const Eigen::Vector2d& px, Eigen::Vector3d* o, Eigen::Vector3d* d) {
+        const PortRay ray = BackProjectWaterRay(truth, px);
+        *o = ray.origin_mm;
+        *d = ray.direction;
+        return ray.ok();
+      },
+      640, 480, board);
+  fs::create_directories(dir / "water");
+  const double poses[8][5] = {{10, -15, 5, -100, 700}, {-20, 10, -5, -150, 800}, {25, 20, 0, -80, 650},
+                              {-15, -25, 8, -120, 900}, {5, 28, -3, -60, 750},   {-28, 0, 4, -110, 850},
+                              {18, -8, -6, -90, 700},   {-8, 18, 2, -140, 950}};
+  for (int i = 0; i < 8; ++i) {
+    const Rigid3d pose = MakeCamFromStation({poses[i][0], poses[i][1], poses[i][2]}, {poses[i][3], -60.0, poses[i][4]});
+    cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(), renderer.Render(pose, i));
+  }
+  const std::string air_path = Write("air.yaml", CameraToRosYaml(air));
+  const std::string port_path = Write("port.yaml", "distance_mm: 15\nglass_thickness_mm: 8\nwater:\n  salinity_ppt: 35\n  temperature_c: 15\n");
+  const std::string target = Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
+  const std::string out = (dir / "water.yaml").string(), report = (dir / "water-report").string();
+  const CliRun r = Dockbench({"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+                              air_path, "--port", port_path, "--fix-k3", "--folds", "2", "--layout", kLayout, "-o",
+                              out, "--pinhole-output", (dir / "pinhole.yaml").string(), "--report", report,
+                              "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string error;
+  const auto estimated = ReadCameraFile(out, &error);
+  ASSERT_TRUE(estimated) << error;
+  ASSERT_TRUE(estimated->flat_port);
+  EXPECT_NEAR(estimated->flat_port->distance_mm, 40.0, 15.0);
+  EXPECT_NEAR(estimated->flat_port->tilt_x_deg, 2.0, 1.0);
+  EXPECT_TRUE(fs::exists(dir / "pinhole.yaml"));
+  for (const char* f : {"report.md", "report.json", "pinhole/report.md", "pinhole/residuals.png"})
+    EXPECT_TRUE(fs::exists(fs::path(report) / f)) << f;
+  const auto j = nlohmann::json::parse(std::ifstream(fs::path(report) / "report.json"));
+  EXPECT_TRUE(j["models"].contains("pinhole"));
+  EXPECT_TRUE(j["models"].contains("refractive"));
+  EXPECT_TRUE(j["models"].contains("predicted"));
+  EXPECT_EQ(j["pinhole_error_by_range"]["rows"].size(), 7u);
+  EXPECT_GT(j["models"]["refractive"]["cross_validation"]["test_rms_px"].get<double>(), 0.0);
+  // Sea water at 15 C from the port file's water block.
+  EXPECT_NEAR(j["port_description"]["water_index"].get<double>(), 1.340, 0.002);
+
+  // `dockbench pose` with the refractive camera file: pixels of the station
+  // projected through the true port are posed through the estimated one.
+  std::string layout_error;
+  const auto layout = ReadLayoutFile(kLayout, &layout_error);
+  ASSERT_TRUE(layout) << layout_error;
+  const Rigid3d station = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, -100.0, 6000.0});
+  std::ostringstream csv;
+  csv << "frame,id,u,v\n";
+  for (const auto& lm : layout->landmarks) {
+    const auto px = Project(truth, station * lm.position_in_station_mm);
+    ASSERT_TRUE(px);
+    csv << "0," << lm.id << "," << px->x() << "," << px->y() << "\n";
+  }
+  const std::string pixels = Write("port_pixels.csv", csv.str());
+  const CliRun pose = Dockbench({"pose", "--camera", out, "--layout", kLayout, "--pixels", pixels});
+  ASSERT_EQ(pose.code, 0) << pose.err;
+  const auto p = nlohmann::json::parse(pose.out);
+  ASSERT_EQ(p["status"], "ok") << pose.out;
+  EXPECT_NEAR(p["pose"]["t_cam_station_mm"][2].get<double>(), 6000.0, 60.0);
+
+  // Prediction alone, no images.
+  const CliRun predict = Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
+                                    (dir / "predicted.yaml").string()});
+  ASSERT_EQ(predict.code, 0) << predict.err;
+  const auto predicted = ReadCameraFile((dir / "predicted.yaml").string(), &error);
+  ASSERT_TRUE(predicted) << error;
+  EXPECT_FALSE(predicted->flat_port);
+  EXPECT_NEAR(predicted->fx_px / (520.0 * 1.340), 1.0, 0.02);
+
+  const std::string never = (dir / "never.yaml").string();
+  const std::vector<BadCase> cases = {
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--model", "refractive", "-o", never},
+       "the refractive model needs the in-air calibration (--air)"},
+      {{"calib-water", "--predict", "--air", air_path, "-o", never}, "needs --air (the in-air calibration) and --port"},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", out, "-o", never},
+       "has a flat_port; --air takes the in-air calibration"},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", kCamera, "-o", never},
+       "the in-air calibration is 1280 x 960, the water images 640 x 480"},
+      {{"calib-water", "--predict", "--air", air_path, "--port", Write("p1.yaml", "distance_mm: 20\nwater_index: 1.6\n"),
+        "-o", never},
+       "water_index: must be in [1.29, 1.40]"},
+      {{"calib-water", "--predict", "--air", air_path, "--port", Write("p2.yaml", "distance_mm: 20\ntilt_x_deg: 75\n"),
+        "-o", never},
+       "must be below 60 deg"},
+      {{"calib-water", "--predict", "--air", air_path,
+        "--port", Write("p3.yaml", "distance_mm: 20\nwater: {temperature_c: 45}\n"), "-o", never},
+       "temperature 0-30 C"},
+  };
+  for (const auto& c : cases) {
+    const CliRun bad = Dockbench(c.args);
+    EXPECT_EQ(bad.code, 2) << c.expected << " / " << bad.err;
+    EXPECT_NE(bad.err.find(c.expected), std::string::npos) << "'" << bad.err << "' lacks '" << c.expected << "'";
+  }
+  EXPECT_FALSE(fs::exists(never));
 }
 
 TEST_F(CliTest, CalibAirBadInputNamesTheCause) {

@@ -90,18 +90,74 @@ TEST(CalibWater, RecoversTheFlatPortFromRenderedViews) {
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.parameter_sigma.size(), 4u);
   const FlatPort& p = *r.camera.flat_port;
-  printf("d %g +- %g tilt %g %g +- %g %g rms %g\n", p.distance_mm, r.parameter_sigma[0], p.tilt_x_deg, p.tilt_y_deg, r.parameter_sigma[1], r.parameter_sigma[2], r.rms_px);
   EXPECT_LT(std::abs(p.distance_mm - 40.0), 4.0 * r.parameter_sigma[0] + 0.5);
   EXPECT_LT(std::abs(p.tilt_x_deg - 2.0), 4.0 * r.parameter_sigma[1] + 0.05);
   EXPECT_LT(std::abs(p.tilt_y_deg + 3.0), 4.0 * r.parameter_sigma[2] + 0.05);
   EXPECT_LT(r.rms_px, 0.15);
-  // A pinhole re-calibration of the same views fits worse: it cannot be
-  // right at every depth of the boards.
-  CalibrationOptions pinhole_options;
-  pinhole_options.fix_k3 = true;
-  const CalibrationResult pinhole = CalibrateCamera(views, 640, 480, pinhole_options);
-  ASSERT_TRUE(pinhole.ok()) << pinhole.message;
-  printf("pinhole rms %g fx %g\n", pinhole.rms_px, pinhole.camera.fx_px);
+  // Held-out views posed through the recovered port fit as well as the
+  // training views: the model does not overfit.
+  const CrossValidation cv = CrossValidateFlatPort(InAir(), views, options, 3);
+  ASSERT_TRUE(cv.ok) << cv.message;
+  EXPECT_LT(cv.test_rms_px_all, 1.5 * cv.train_rms_px_all);
+}
+
+// Back-projection of the flat port as the renderer uses it, and the
+// statuses of the refractive solver's bad input.
+TEST(CalibWater, RefractiveBadInputGetsAStatus) {
+  CameraModel truth = InAir();
+  truth.flat_port = TruePort();
+  const auto views = WaterViews(truth, 4, 0.0);
+  ASSERT_GE(views.size(), 3u);
+  RefractiveOptions options;
+  options.initial_port = TruePort();
+  EXPECT_EQ(CalibrateFlatPort(truth, views, options).status, PoseStatus::kInvalidInput);  // has a port already
+  EXPECT_EQ(CalibrateFlatPort(InAir(), {views[0], views[1]}, options).status, PoseStatus::kTooFewPoints);
+  options.initial_port.tilt_x_deg = 70.0;
+  const RefractiveResult r = CalibrateFlatPort(InAir(), views, options);
+  EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
+  EXPECT_NE(r.message.find("tilt"), std::string::npos);
+  options.initial_port = TruePort();
+  options.initial_port.water_index = 1.6;
+  EXPECT_EQ(CalibrateFlatPort(InAir(), views, options).status, PoseStatus::kInvalidOptions);
+}
+
+// A port at (almost) zero distance keeps the camera central: its best pinhole
+// is as right at every range as at any. At 40 mm it is not: the error is largest close up.
+TEST(CalibWater, PinholeApproximationByRange) {
+  std::vector<double> ranges = {1000, 2000, 5000, 15000};
+  CameraModel thin = InAir();
+  thin.flat_port = TruePort();
+  thin.flat_port->distance_mm = 1e-3;
+  thin.flat_port->glass_thickness_mm = 0.0;
+  const EquivalentPinhole central = FitEquivalentPinhole(thin);
+  ASSERT_TRUE(central.ok) << central.message;
+  EXPECT_NEAR(central.pinhole.fx_px / (InAir().fx_px * 1.337), 1.0, 0.01);
+  EXPECT_GT(central.pinhole.distortion[0], InAir().distortion[0]);  // water adds pincushion
+  const auto flat = PinholeErrorByRange(thin, central.pinhole, ranges, {});
+  for (const auto& e : flat) {
+    // The radtan polynomial's limit over a wide view (k3 held), not range.
+    EXPECT_LT(e.rms_px, 0.6) << e.range_mm;
+    EXPECT_NEAR(e.rms_px, flat.front().rms_px, 0.01) << e.range_mm;  // no range dependence
+    EXPECT_TRUE(std::isnan(e.position_error_mm));                     // no layout given
+  }
+  CameraModel port = InAir();
+  port.flat_port = TruePort();
+  const EquivalentPinhole best = FitEquivalentPinhole(port);
+  ASSERT_TRUE(best.ok) << best.message;
+  std::vector<Eigen::Vector3d> ring;
+  for (int i = 0; i < 8; ++i)
+    ring.emplace_back(250.0 * std::cos(i * M_PI / 4), 250.0 * std::sin(i * M_PI / 4), 0.0);
+  const auto by_range = PinholeErrorByRange(port, best.pinhole, ranges, ring);
+  EXPECT_GT(by_range.front().rms_px, 2.0 * std::min(by_range[1].rms_px, by_range[2].rms_px));
+  for (const auto& e : by_range) {
+    EXPECT_TRUE(std::isfinite(e.position_error_mm)) << e.range_mm;
+    EXPECT_LT(e.position_error_percent, 5.0) << e.range_mm;
+  }
+  // The same pixels posed through the port model itself are exact: the
+  // error above is the pinhole's alone.
+  const auto exact = PinholeErrorByRange(port, port, ranges, ring);
+  for (const auto& e : exact) EXPECT_LT(e.position_error_mm, 1e-3) << e.range_mm;
+  EXPECT_FALSE(FitEquivalentPinhole(InAir()).ok);  // no port to predict from
 }
 
 }  // namespace
@@ -140,27 +196,38 @@ TEST(CalibWaterRealData, Laser3dAllThreeModels) {
   const auto water_views = Detect(water, board);
   const CalibrationResult w = CalibrateCamera(water_views, 648, 486, fix_k3);
   ASSERT_TRUE(w.ok());
-  printf("air fx %g k1 %g rms %g; water pinhole fx %g k1 %g k2 %g rms %g\n", a.camera.fx_px, a.camera.distortion[0], a.rms_px, w.camera.fx_px, w.camera.distortion[0], w.camera.distortion[1], w.rms_px);
-  for (double d0 : {5.0, 50.0, 200.0}) {
+  EXPECT_NEAR(w.rms_px, 0.268, 0.01);
+  EXPECT_NEAR(w.camera.fx_px / a.camera.fx_px, 1.338, 0.01);
+  // Model 2: the same start from 5 mm or 200 mm reaches the same port; the
+  // water index, when estimated, is water's.
+  for (double start_mm : {5.0, 200.0}) {
     RefractiveOptions options;
-    options.initial_port.distance_mm = d0;
-    options.initial_port.glass_thickness_mm = 0.0;
+    options.initial_port.distance_mm = start_mm;
     const RefractiveResult r = CalibrateFlatPort(a.camera, water_views, options);
     ASSERT_TRUE(r.ok()) << r.message;
-    printf("start d %g: d %g +- %g tilt %g %g rms %g\n", d0, r.camera.flat_port->distance_mm, r.parameter_sigma[0], r.camera.flat_port->tilt_x_deg, r.camera.flat_port->tilt_y_deg, r.rms_px);
+    EXPECT_NEAR(r.camera.flat_port->distance_mm, 39.0, 1.0) << start_mm;
+    EXPECT_LT(r.rms_px, 0.35);
     options.estimate_water_index = true;
-    const RefractiveResult r2 = CalibrateFlatPort(a.camera, water_views, options);
-    printf("  with index: d %g +- %g n %g +- %g rms %g\n", r2.camera.flat_port->distance_mm, r2.parameter_sigma[0], r2.camera.flat_port->water_index, r2.parameter_sigma[3], r2.rms_px);
+    const RefractiveResult n = CalibrateFlatPort(a.camera, water_views, options);
+    ASSERT_TRUE(n.ok()) << n.message;
+    EXPECT_NEAR(n.camera.flat_port->water_index, 1.333, 0.01);
   }
-  for (double d : {0.01, 10.0, 50.0}) {
-    CameraModel pc = a.camera;
-    FlatPort p; p.distance_mm = d; p.water_index = 1.333;
-    pc.flat_port = p;
-    const EquivalentPinhole e = FitEquivalentPinhole(pc);
-    ASSERT_TRUE(e.ok) << e.message;
-    double rp = 0, rs = 0; const auto dp = CompareProjectionsAligned(e.pinhole, w.camera, 20, &rp), ds = CompareProjectionsAligned(ScaledFocalPinhole(a.camera, 1.333), w.camera, 20, &rs); printf("rot %g %g\n", rp, rs);
-    printf("predict d %g: fx %g k1 %g k2 %g rms %g; vs water pinhole rms %g max %g; scaled rms %g max %g\n", d, e.pinhole.fx_px, e.pinhole.distortion[0], e.pinhole.distortion[1], e.rms_px, dp.rms_px, dp.max_px, ds.rms_px, ds.max_px);
-  }
+  // Model 3 from the in-air intrinsics and a thin port alone is closer to the
+  // in-water pinhole than focal x 1.333 (after the rotation that aligns the
+  // two frames): it predicts k1's change of sign, the hand rule cannot.
+  CameraModel thin = a.camera;
+  FlatPort port;
+  port.distance_mm = 1.0;
+  port.water_index = 1.333;
+  thin.flat_port = port;
+  const EquivalentPinhole predicted = FitEquivalentPinhole(thin);
+  ASSERT_TRUE(predicted.ok) << predicted.message;
+  EXPECT_GT(predicted.pinhole.distortion[0], 0.0);
+  const ProjectionDifference p = CompareProjectionsAligned(predicted.pinhole, w.camera);
+  const ProjectionDifference h = CompareProjectionsAligned(ScaledFocalPinhole(a.camera, 1.333), w.camera);
+  ASSERT_GT(p.compared, 0);
+  EXPECT_LT(p.rms_px, 0.5 * h.rms_px) << p.rms_px << " vs " << h.rms_px;
+  EXPECT_NEAR(predicted.pinhole.fx_px / w.camera.fx_px, 1.0, 0.01);
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ struct RangeError {
   double range_mm = 0.0;
   double rms_px = 0.0, max_px = 0.0;  // pinhole vs port pixels of points at this range, over the image grid
   // Pose of a station (its landmarks) at this range, from the port pixels
-  // with the pinhole model: worst over the poses tried. NaN without a layout.
+  // with the pinhole model: worst over the poses tried. NaN without a
+  // layout, or when the station does not fit in the image at this range.
   double position_error_mm = 0.0, position_error_percent = 0.0, rotation_error_deg = 0.0;
 };
 

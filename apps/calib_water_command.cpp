@@ -1,0 +1,238 @@
+// `dockbench calib-water`: underwater intrinsic calibration with three
+// models side by side (pinhole in water, flat-port refractive on the in-air
+// intrinsics, prediction from the in-air calibration and a port description).
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "calib_detect.h"
+#include "commands.h"
+#include "dockbench/calib/port_prediction.h"
+#include "dockbench/calib/refractive.h"
+#include "dockbench/calib/uncertainty.h"
+#include "dockbench/calib/water_report.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/file_util.h"
+#include "dockbench/pose/layout.h"
+
+namespace dockbench {
+namespace {
+
+struct WaterArgs : CalibFlags {
+  std::string air_path, port_path, layout_path, output_path, pinhole_output, format = "ros", water_model;
+  bool predict = false, estimate_index = false, hold_distance = false, hold_tilt = false;
+  std::vector<double> ranges_m = {1, 2, 3, 5, 8, 12, 15};
+};
+
+std::string CameraYaml(const CameraModel& c, const std::string& format) {
+  return format == "opencv" ? CameraToOpenCvYaml(c) : CameraToRosYaml(c);
+}
+
+void RunCalibWater(const WaterArgs& a, CommandContext* context) {
+  std::string error;
+  WaterReportInput report;
+  report.air_path = a.air_path;
+  report.port_path = a.port_path;
+  report.layout_path = a.layout_path;
+  if (!a.air_path.empty()) {
+    const auto air = ReadCameraFile(a.air_path, &error);
+    if (!air) throw InputError(error);
+    if (air->flat_port) throw InputError(a.air_path + ": has a flat_port; --air takes the in-air calibration");
+    if (air->distortion_model == DistortionModel::kNone)
+      throw InputError(a.air_path + ": no distortion model; --air takes a calibration (calib-air's output)");
+    report.in_air = *air;
+  }
+  if (!a.port_path.empty()) {
+    const auto port = ReadPortFile(a.port_path, &error);
+    if (!port) throw InputError(error);
+    report.port_description = *port;
+  }
+  std::vector<Eigen::Vector3d> landmarks;
+  if (!a.layout_path.empty()) {
+    const auto layout = ReadLayoutFile(a.layout_path, &error);
+    if (!layout) throw InputError(error);
+    landmarks = layout->Positions();
+  }
+  std::vector<double> ranges_mm;
+  for (double r : a.ranges_m) {
+    if (!(r > 0.0) || !std::isfinite(r) || r > 1000.0) throw InputError("--ranges: each in (0, 1000] m");
+    ranges_mm.push_back(1000.0 * r);
+  }
+  EquivalentPinholeOptions fit;
+  fit.min_range_mm = *std::min_element(ranges_mm.begin(), ranges_mm.end());
+  fit.max_range_mm = *std::max_element(ranges_mm.begin(), ranges_mm.end());
+  auto range_study = [&](const CameraModel& port_camera, const std::string& of) {
+    const EquivalentPinhole best = FitEquivalentPinhole(port_camera, fit);
+    if (!best.ok) throw InputError("pinhole approximation of the " + of + ": " + best.message);
+    report.range_study_of = of;
+    report.best_pinhole = best;
+    report.ranges = PinholeErrorByRange(port_camera, best.pinhole, ranges_mm, landmarks);
+  };
+
+  if (a.predict) {
+    if (!report.in_air || !report.port_description)
+      throw InputError("--predict: needs --air (the in-air calibration) and --port (the port description)");
+    if (!a.images.empty() || !a.video.empty()) throw InputError("--predict: uses no images; drop --images / --video");
+    CameraModel port_camera = *report.in_air;
+    port_camera.flat_port = *report.port_description;
+    const EquivalentPinhole predicted = FitEquivalentPinhole(port_camera, fit);
+    if (!predicted.ok) throw InputError("--predict: " + predicted.message);
+    report.predicted = predicted;
+    report.checks.push_back({"predicted (port description)", predicted.pinhole, {}, 0.0});
+    report.checks.push_back({"focal x water index", ScaledFocalPinhole(*report.in_air, report.port_description->water_index), {}, 0.0});
+    range_study(port_camera, "described port camera");
+    CameraModel out = predicted.pinhole;
+    out.name = "calib-water-predicted";
+    if (!a.report_dir.empty() && !WriteWaterReport(a.report_dir, report, !a.no_plots, &error)) throw InputError(error);
+    if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, WaterReportJson(report), &error))
+      throw InputError(error);
+    WriteOutput(a.output_path, CameraYaml(out, a.format), context);
+    if (a.output_path != "-" && !a.output_path.empty())
+      *context->out << "calib-water: predicted pinhole fx " << out.fx_px << ", fy " << out.fy_px << ", k1 "
+                    << out.distortion[0] << " (fit RMS " << predicted.rms_px << " px over " << a.ranges_m.front()
+                    << "-" << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
+    return;
+  }
+
+  const std::string model = a.water_model.empty() ? (report.in_air ? "both" : "pinhole") : a.water_model;
+  const bool run_pinhole = model != "refractive", run_refractive = model != "pinhole";
+  if (run_refractive && !report.in_air)
+    throw InputError("--model " + model + ": the refractive model needs the in-air calibration (--air)");
+  if (a.target_path.empty()) throw InputError("--target: required with images (or use --predict)");
+  const auto target = ReadTargetFile(a.target_path, &error);
+  if (!target) throw InputError(error);
+  const DetectionSource input = DetectionSourceOf(a, "calib-water");
+  const DetectionOptions detection = DetectionOptionsOf(a);
+  const CalibrationOptions options = CalibrationOptionsOf(a);
+  RefractiveOptions refractive_options;
+  if (report.port_description) {
+    refractive_options.initial_port = *report.port_description;
+  } else {
+    refractive_options.initial_port.distance_mm = 20.0;  // a start; the port file gives a better one
+  }
+  refractive_options.estimate_distance = !a.hold_distance;
+  refractive_options.estimate_tilt = !a.hold_tilt;
+  refractive_options.estimate_water_index = a.estimate_index;
+  refractive_options.huber_px = a.huber_px;
+  if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
+  const Detections d = DetectViews(input, *target, detection, context);
+  if (report.in_air && (report.in_air->width_px != d.width || report.in_air->height_px != d.height))
+    throw InputError(a.air_path + ": the in-air calibration is " + std::to_string(report.in_air->width_px) + " x " +
+                     std::to_string(report.in_air->height_px) + ", the water images " + std::to_string(d.width) +
+                     " x " + std::to_string(d.height));
+
+  std::optional<CalibrationResult> pinhole;
+  if (run_pinhole) {
+    const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
+    if (!r.ok()) {
+      *context->err << "dockbench: calib-water: pinhole model failed: " << r.message << "\n";
+      context->exit_code = 1;
+      return;
+    }
+    pinhole = r;
+    report.pinhole = PinholeReportInput(a, *target, detection, options, d, r);
+  }
+  if (run_refractive) {
+    const RefractiveResult r = CalibrateFlatPort(*report.in_air, d.views, refractive_options);
+    if (!r.ok()) {
+      *context->err << "dockbench: calib-water: refractive model failed: " << r.message << "\n";
+      context->exit_code = 1;
+      return;
+    }
+    report.refractive = r;
+    for (const auto& v : d.views) report.view_names.push_back(v.name);
+    if (a.folds != 0) {
+      report.refractive_cv = CrossValidateFlatPort(*report.in_air, d.views, refractive_options, a.folds);
+      if (!report.refractive_cv->ok) throw InputError("--folds: " + report.refractive_cv->message);
+    }
+  }
+  if (report.in_air) {
+    auto check = [&](const std::string& name, const CameraModel& c) {
+      PredictionCheck k{name, c, {}, 0.0};
+      if (pinhole) k.vs_water = CompareProjectionsAligned(c, pinhole->camera, 20.0, &k.rotation_deg);
+      report.checks.push_back(k);
+    };
+    if (report.port_description) {
+      CameraModel described = *report.in_air;
+      described.flat_port = *report.port_description;
+      const EquivalentPinhole predicted = FitEquivalentPinhole(described, fit);
+      if (predicted.ok) {
+        report.predicted = predicted;
+        check("predicted from the port description (no water images)", predicted.pinhole);
+      }
+    }
+    if (report.refractive) {
+      const EquivalentPinhole from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
+      if (from_estimate.ok) check("pinhole of the estimated port", from_estimate.pinhole);
+    }
+    const double n = report.refractive ? report.refractive->camera.flat_port->water_index
+                                       : report.port_description ? report.port_description->water_index : 1.333;
+    check("focal x " + std::to_string(n).substr(0, 5) + " (hand rule)", ScaledFocalPinhole(*report.in_air, n));
+  }
+  if (report.refractive) range_study(report.refractive->camera, "estimated port camera");
+  else if (report.predicted && report.in_air && report.port_description) {
+    CameraModel described = *report.in_air;
+    described.flat_port = *report.port_description;
+    range_study(described, "described port camera");
+  }
+
+  CameraModel out = report.refractive ? report.refractive->camera : pinhole->camera;
+  out.name = report.refractive ? "calib-water-refractive" : "calib-water-pinhole";
+  if (!a.report_dir.empty() && !WriteWaterReport(a.report_dir, report, !a.no_plots, &error)) throw InputError(error);
+  if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, WaterReportJson(report), &error)) throw InputError(error);
+  if (!a.pinhole_output.empty()) {
+    if (!pinhole) throw InputError("--pinhole-output: the pinhole model did not run (--model refractive)");
+    CameraModel p = pinhole->camera;
+    p.name = "calib-water-pinhole";
+    if (!WriteFileAtomically(a.pinhole_output, CameraYaml(p, a.format), &error)) throw InputError(error);
+  }
+  WriteOutput(a.output_path, CameraYaml(out, a.format), context);
+  if (a.output_path == "-" || a.output_path.empty()) return;
+  std::ostringstream line;
+  line << "calib-water: " << d.views.size() << " of " << d.all.size() << " views";
+  if (pinhole) line << "; pinhole RMS " << pinhole->rms_px << " px (fx " << pinhole->camera.fx_px << ")";
+  if (report.refractive) {
+    const FlatPort& p = *report.refractive->camera.flat_port;
+    line << "; flat port RMS " << report.refractive->rms_px << " px (distance " << p.distance_mm << " mm, tilt "
+         << p.tilt_x_deg << ", " << p.tilt_y_deg << " deg)";
+  }
+  *context->out << line.str() << "; wrote " << a.output_path << "\n";
+}
+
+}  // namespace
+
+void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
+  auto args = std::make_shared<WaterArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calib-water",
+      "Underwater calibration: pinhole in water, flat-port refractive model on the in-air intrinsics, and the "
+      "prediction from in-air intrinsics and a port description, side by side");
+  AddCalibFlags(cmd, args.get(), false);
+  cmd->add_option("--air", args->air_path, "In-air calibration (calib-air's output): the refractive model keeps it");
+  cmd->add_option("--port", args->port_path,
+                  "Port description YAML (distance_mm, tilt_x_deg, tilt_y_deg, glass_thickness_mm, glass_index, "
+                  "water_index or water: {salinity_ppt, temperature_c, wavelength_nm}): the refractive start and "
+                  "the prediction");
+  cmd->add_option("--model", args->water_model, "pinhole, refractive or both (default: both with --air)")
+      ->check(CLI::IsMember({"pinhole", "refractive", "both"}));
+  cmd->add_flag("--predict", args->predict,
+                "No images: predict the in-water pinhole from --air and --port, and its error by range");
+  cmd->add_flag("--estimate-index", args->estimate_index, "Refractive: estimate the water index too");
+  cmd->add_flag("--hold-distance", args->hold_distance, "Refractive: keep the port distance of --port");
+  cmd->add_flag("--hold-tilt", args->hold_tilt, "Refractive: keep the port tilt of --port");
+  cmd->add_option("--layout", args->layout_path,
+                  "Station layout: the range table adds the pose error a pinhole model gives");
+  cmd->add_option("--ranges", args->ranges_m, "Ranges (m) of the pinhole-error table (default 1,2,3,5,8,12,15)")
+      ->delimiter(',');
+  cmd->add_option("-o,--output", args->output_path,
+                  "Camera file: the refractive model (in-air intrinsics + flat_port) when it ran, else the pinhole")
+      ->required();
+  cmd->add_option("--pinhole-output", args->pinhole_output, "Also write the pinhole model's camera file");
+  cmd->add_option("--format", args->format, "ros (camera_info) or opencv (FileStorage)")
+      ->check(CLI::IsMember({"ros", "opencv"}));
+  cmd->callback([args, context]() { RunCalibWater(*args, context); });
+}
+
+}  // namespace dockbench
