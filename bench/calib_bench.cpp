@@ -3,9 +3,14 @@
 // corners and flags. Sets: opencv-left (13 views, 9 x 6 chessboard,
 // 640 x 480) and the six ChArUco views of fixtures/calib/charuco-cam2
 // (1280 x 1024, partial views). dockbench's solve is timed without its
-// optional OpenCV comparison (compare_with_opencv = false).
+// optional OpenCV comparison (compare_with_opencv = false). Underwater:
+// projection of one point through a flat port beside OpenCV's projectPoints
+// of one point (pinhole, no refraction: OpenCV has no refractive model), and
+// the refractive solve on laser3d-water (../shared/data through
+// DOCKBENCH_SHARED_DATA; skipped without it).
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <map>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -13,7 +18,9 @@
 
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/calib/refractive.h"
 #include "dockbench/calib/target.h"
+#include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
 namespace {
@@ -142,6 +149,92 @@ void BM_SolveOpenCvFisheye(benchmark::State& state) {
   state.SetLabel("opencv-left, cv::fisheye::calibrate");
 }
 BENCHMARK(BM_SolveOpenCvFisheye)->Unit(benchmark::kMillisecond);
+
+CameraModel PortCamera(double glass_mm) {
+  CameraModel c = MakePinholeCamera(700.0, 1280, 960);
+  c.distortion_model = DistortionModel::kRadTan;
+  c.num_distortion = 5;
+  c.distortion = {-0.12, 0.04, 0.0005, -0.0003, 0.0, 0, 0, 0};
+  FlatPort port;
+  port.distance_mm = 25.0;
+  port.tilt_x_deg = 2.0;
+  port.glass_thickness_mm = glass_mm;
+  c.flat_port = port;
+  return c;
+}
+
+std::vector<Eigen::Vector3d> WaterPoints() {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 256; ++i)
+    points.emplace_back(-2000.0 + 16.0 * i, 1500.0 - 11.0 * i, 1000.0 + 50.0 * i);
+  return points;
+}
+
+// range(0): glass thickness (mm).
+void BM_ProjectThroughPort(benchmark::State& state) {
+  const CameraModel camera = PortCamera(static_cast<double>(state.range(0)));
+  const auto points = WaterPoints();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto px = Project(camera, points[i++ % points.size()]);
+    benchmark::DoNotOptimize(px);
+  }
+  state.SetLabel(state.range(0) > 0 ? "flat port with glass, per point" : "flat port, per point");
+}
+BENCHMARK(BM_ProjectThroughPort)->Arg(0)->Arg(10);
+
+void BM_OpenCvProjectPoint(benchmark::State& state) {
+  const auto points = WaterPoints();
+  const cv::Matx33d K(700, 0, 640, 0, 700, 480, 0, 0, 1);
+  const std::vector<double> dist = {-0.12, 0.04, 0.0005, -0.0003, 0.0};
+  const cv::Vec3d rvec(0, 0, 0), tvec(0, 0, 0);
+  std::vector<cv::Point3d> one(1);
+  std::vector<cv::Point2d> out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& p = points[i++ % points.size()];
+    one[0] = cv::Point3d(p.x(), p.y(), p.z());
+    cv::projectPoints(one, rvec, tvec, K, dist, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetLabel("cv::projectPoints, pinhole, per point");
+}
+BENCHMARK(BM_OpenCvProjectPoint);
+
+void BM_RefractiveSolveLaser3d(benchmark::State& state) {
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!root || ListImages(std::string(root) + "/laser3d-water").empty()) {
+    state.SkipWithError("DOCKBENCH_SHARED_DATA/laser3d-* not available");
+    return;
+  }
+  cv::setNumThreads(1);
+  CalibrationTarget board;
+  board.cols = 6;
+  board.rows = 5;
+  board.square_mm = 33.8;
+  auto detect = [&](const std::string& set) {
+    std::vector<CalibrationView> views;
+    for (const auto& path : ListImages(std::string(root) + "/" + set)) {
+      const ViewDetection d = DetectTarget(path, board);
+      if (d.found) views.push_back(ViewFromDetection(d, board));
+    }
+    return views;
+  };
+  CalibrationOptions air_options;
+  air_options.fix_k3 = true;
+  air_options.compare_with_opencv = false;
+  const CalibrationResult air = CalibrateCamera(detect("laser3d-air"), 648, 486, air_options);
+  const auto water = detect("laser3d-water");
+  RefractiveOptions options;
+  options.initial_port.distance_mm = 20.0;
+  for (auto _ : state) {
+    const RefractiveResult r = CalibrateFlatPort(air.camera, water, options);
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
+    benchmark::DoNotOptimize(r.rms_px);
+  }
+  state.SetLabel("laser3d-water, 10 views x 30 corners: port + poses");
+}
+BENCHMARK(BM_RefractiveSolveLaser3d)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dockbench

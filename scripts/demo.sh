@@ -2,7 +2,9 @@
 # The main job on the bundled fixtures: installs what is needed, builds, and
 # re-runs the paper's ground study (8 cases x sigma 0, 3, 5 px x 1000 trials)
 # on fixtures/groundtest/paper_cases.yaml; then estimates the poses of the
-# fixture frames. Output: out/groundtest-paper_cases/ and out/poses.csv.
+# fixture frames, calibrates the opencv-left camera and predicts it behind
+# an example flat port. Output: out/groundtest-paper_cases/, out/poses.csv,
+# out/calib-air-left/, out/calib-water-predicted/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -17,3 +19,10 @@ echo "demo: report in out/groundtest-paper_cases/report.md"
   --pixels fixtures/pose/approach_pixels.csv \
   --pixel-sigma 0.5 --format csv -o out/poses.csv
 echo "demo: wrote out/poses.csv"
+./build/apps/dockbench calib-air --target fixtures/calib/opencv-left/target.yaml \
+  --images fixtures/calib/opencv-left --fix-aspect-ratio --subpix-eps 0.1 --quiet \
+  -o out/left.yaml --report out/calib-air-left
+./build/apps/dockbench calib-water --predict --air out/left.yaml \
+  --port fixtures/ports/acrylic_20mm_sea.yaml --layout fixtures/layouts/paper_ring8.yaml \
+  -o out/left-in-water.yaml --report out/calib-water-predicted
+echo "demo: calibration reports in out/calib-air-left/ and out/calib-water-predicted/"

@@ -9,7 +9,7 @@ mkdir -p docs/bench
 ./build/bench/groundtest_bench --benchmark_min_time=2 > docs/bench/groundtest.txt
 ./build/bench/layout_bench > docs/bench/layout.txt
 ./build/bench/lights_bench --benchmark_min_time=0.5 > docs/bench/lights.txt
-./build/bench/calib_bench --benchmark_min_time=0.5 > docs/bench/calib.txt
+DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/calib_bench --benchmark_min_time=0.5 > docs/bench/calib.txt
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
   --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 -o docs/robustness.md
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \

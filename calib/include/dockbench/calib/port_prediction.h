@@ -19,7 +19,7 @@ struct EquivalentPinholeOptions {
   double min_range_mm = 1000.0, max_range_mm = 15000.0;  // points fitted at ranges in between
   int ranges = 8;                                        // geometric steps
   double grid_step_px = 40.0;
-  bool fix_k3 = true;
+  bool fix_k3 = false;  // k3 starts from the in-air camera's
   bool Validate(std::string* error) const;
 };
 
