@@ -33,6 +33,13 @@ struct AlignedResidual {
 ProjectionDifference Compare(const CameraModel& a, const CameraModel& b, double step_px,
                              const Eigen::Matrix3d& b_from_a) {
   ProjectionDifference d;
+  if (a.flat_port || b.flat_port) {
+    // A camera behind a flat port is not central: its pixels map to
+    // different points at different ranges, so there is no one mapping to
+    // compare (compare its best pinhole, calib-water --predict).
+    d.message = "a flat-port camera is not central; compare its pinhole approximation (calib-water --predict)";
+    return d;
+  }
   if (a.width_px != b.width_px || a.height_px != b.height_px) {
     d.message = "image sizes differ (" + std::to_string(a.width_px) + " x " + std::to_string(a.height_px) +
                 " vs " + std::to_string(b.width_px) + " x " + std::to_string(b.height_px) + ")";

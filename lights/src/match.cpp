@@ -218,16 +218,18 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       unusable.push_back({static_cast<int>(i), "non-finite centroid"});
       continue;
     }
-    const UndistortResult u = Unproject(camera_, b.centroid_px);
-    if (!u.ok) {
+    // The direction of the blob's ray (in the water behind a flat port): a
+    // ring's image is a conic in these ideal pixels.
+    const PortRay ray = BackProjectWaterRay(camera_, b.centroid_px);
+    if (!ray.ok() || !(ray.direction.z() > 0.0)) {
       unusable.push_back({static_cast<int>(i), "outside the camera model's valid region"});
       continue;
     }
     BlobView v;
     v.index = static_cast<int>(i);
     v.pixel = b.centroid_px;
-    v.ideal = Eigen::Vector2d(camera_.fx_px * u.normalized.x() + camera_.cx_px,
-                              camera_.fy_px * u.normalized.y() + camera_.cy_px);
+    v.ideal = Eigen::Vector2d(camera_.fx_px * ray.direction.x() / ray.direction.z() + camera_.cx_px,
+                              camera_.fy_px * ray.direction.y() / ray.direction.z() + camera_.cy_px);
     v.sigma = std::max(o.sigma_floor_px, o.centroid_sigma_px > 0.0 ? o.centroid_sigma_px : b.centroid_sigma_px);
     v.gate_sigma = std::max(v.sigma, o.gate_sigma_floor_px);
     v.colour_feature = ColourFeature(b.colour_bgr);

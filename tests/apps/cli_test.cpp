@@ -363,7 +363,11 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
         *d = ray.direction;
         return ray.ok();
       },
-      640, 480, board);
+      640, 480, board, [] {
+        TargetRenderOptions o;
+        o.supersample = 1;  // enough for corners here, and fast under the sanitizers
+        return o;
+      }());
   fs::create_directories(dir / "water");
   const double poses[8][5] = {{10, -15, 5, -100, 700}, {-20, 10, -5, -150, 800}, {25, 20, 0, -80, 650},
                               {-15, -25, 8, -120, 900}, {5, 28, -3, -60, 750},   {-28, 0, 4, -110, 850},

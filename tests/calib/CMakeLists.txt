@@ -1,3 +1,9 @@
 dockbench_test(calib_tests
-  SOURCES calib_test.cpp targets_test.cpp water_test.cpp
+  SOURCES calib_test.cpp
   LIBS dockbench::calib ${OpenCV_LIBS})
+# Ray-traced renders of every view: seconds in Release, minutes under the
+# sanitizers, so these run with the slow label (the Release suite only).
+dockbench_test(calib_render_tests
+  SOURCES targets_test.cpp water_test.cpp
+  LIBS dockbench::calib ${OpenCV_LIBS}
+  LABEL slow)
