@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -132,6 +133,21 @@ std::string WaterReportMarkdown(const WaterReportInput& in) {
        << " | (fit to the port model: " << Fixed(in.predicted->rms_px, 3) << ") | |\n";
   md << "\nHeld-out RMS: k-fold over views; each held-out view is posed with the fold's model fixed. A model "
         "earns its parameters when its held-out RMS is lower.\n";
+  if (in.pinhole && in.refractive) {
+    // Per view, by name: the pinhole may have dropped views (outlier rule).
+    std::map<std::string, double> pinhole_rms;
+    const CalibrationResult& p = in.pinhole->result;
+    for (std::size_t k = 0; k < p.used_views.size(); ++k)
+      pinhole_rms[in.pinhole->detections[in.pinhole->detection_of_view[p.used_views[k]]].image_path] =
+          p.per_view_rms_px[k];
+    md << "\n| view | pinhole RMS (px) | flat port RMS (px) |\n|---|---|---|\n";
+    for (std::size_t i = 0; i < in.view_names.size() && i < in.refractive->per_view_rms_px.size(); ++i) {
+      const auto it = pinhole_rms.find(in.view_names[i]);
+      md << "| " << fs::path(in.view_names[i]).filename().string() << " | "
+         << (it == pinhole_rms.end() ? std::string("dropped") : Fixed(it->second, 4)) << " | "
+         << Fixed(in.refractive->per_view_rms_px[i], 4) << " |\n";
+    }
+  }
   if (!in.checks.empty()) {
     md << "\n## Predictions against the in-water pinhole\n\nProjection difference over the image after the "
           "rotation that best aligns the two camera frames (mrcal's comparison):\n\n| prediction | fx | k1 | RMS (px) "

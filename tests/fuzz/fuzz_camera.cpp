@@ -1,4 +1,5 @@
-// Camera files, then the camera model on what they describe.
+// Camera files (with or without a flat_port block) and port description
+// files, then the camera model on what they describe.
 #include <cmath>
 #include <string>
 
@@ -7,8 +8,14 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   std::string error;
-  const auto camera = dockbench::ParseCameraYaml(std::string(reinterpret_cast<const char*>(data), size),
-                                                 "fuzz.yaml", &error);
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const auto port = dockbench::ParsePortYaml(text, "port.yaml", &error);
+  if (port) {
+    FUZZ_CHECK(port->Validate(&error));
+  } else {
+    FUZZ_CHECK(error.rfind("port.yaml", 0) == 0);
+  }
+  const auto camera = dockbench::ParseCameraYaml(text, "fuzz.yaml", &error);
   if (!camera) {
     FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
     return 0;
@@ -18,12 +25,18 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   for (double u : {0.0, 0.5, 1.0})
     for (double v : {0.0, 0.5, 1.0}) {
       const Eigen::Vector2d pixel(u * camera->width_px, v * camera->height_px);
-      const dockbench::UndistortResult r = dockbench::Unproject(*camera, pixel);
-      if (!r.ok) continue;
-      FUZZ_CHECK(r.normalized.allFinite());
-      const auto back = dockbench::Project(*camera, Eigen::Vector3d(r.normalized.x(), r.normalized.y(), 1.0));
+      // Through the port (if any): the pixel's ray in the water, a point
+      // on it 1 m out, and that point's pixel.
+      const dockbench::PortRay ray = dockbench::BackProjectWaterRay(*camera, pixel);
+      if (!ray.ok()) continue;
+      FUZZ_CHECK(ray.origin_mm.allFinite() && ray.direction.allFinite());
+      const auto back = dockbench::Project(*camera, ray.origin_mm + 1000.0 * ray.direction);
+      if (camera->flat_port && !back) continue;  // a ray that leaves the camera's front half-space
       FUZZ_CHECK(back.has_value());
-      FUZZ_CHECK((*back - pixel).norm() <= 1e-6 * (1.0 + pixel.norm()) + 1e-6);
+      // The refraction point is solved to the last bit of its fraction; in
+      // extreme geometry that is a little coarser than a plain projection.
+      const double tolerance = camera->flat_port ? 1e-4 : 1e-6;
+      FUZZ_CHECK((*back - pixel).norm() <= tolerance * (1.0 + pixel.norm()) + tolerance);
     }
   const auto again = dockbench::ParseCameraYaml(dockbench::CameraToRosYaml(*camera), "again", &why);
   FUZZ_CHECK(again.has_value());
