@@ -126,7 +126,7 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-compare",
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-water", "calib-compare",
                           "render", "robustness"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
