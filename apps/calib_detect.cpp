@@ -180,6 +180,7 @@ CalibrationReportInput PinholeReportInput(const CalibFlags& a, const Calibration
   }
   in.uncertainty = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
                                             1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
+  if (!in.uncertainty.ok && !r.covariance_note.empty()) in.uncertainty.message = r.covariance_note;
   return in;
 }
 

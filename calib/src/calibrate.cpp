@@ -447,16 +447,27 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   const int free_params = np - static_cast<int>(FixedIntrinsics(options).size() + FixedDistortion(options).size()) +
                           6 * static_cast<int>(r.used_views.size());
   if (num_residuals > free_params) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    ceres::Covariance covariance(co);
     // Every block of the state (intrinsics, distortion, each kept view's
     // pose), for the projection-uncertainty map; the intrinsic corner of it
-    // gives the parameter sigmas.
+    // gives the parameter sigmas. A dense SVD of the whole state grows with
+    // the cube of the views; beyond kMaxViewsForStateCovariance (a long video
+    // at stride 1) only the intrinsic blocks are taken, by sparse QR.
+    constexpr std::size_t kMaxViewsForStateCovariance = 150;
+    const bool whole_state = r.used_views.size() <= kMaxViewsForStateCovariance;
+    ceres::Covariance::Options co;
+    if (whole_state) {
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+    } else {
+      co.algorithm_type = ceres::SPARSE_QR;
+      r.covariance_note = "the projection-uncertainty map needs the covariance of every view's pose, not computed for "
+                          "more than " + std::to_string(kMaxViewsForStateCovariance) + " views (" +
+                          std::to_string(r.used_views.size()) + " here; a larger --frame-stride gives fewer)";
+    }
+    ceres::Covariance covariance(co);
     std::vector<const double*> block = {s.intrinsics.data(), s.distortion.data()};
     std::vector<int> size = {4, nd}, offset = {0, 4};
-    for (int v : r.used_views) {
+    for (int v : whole_state ? r.used_views : std::vector<int>{}) {
       offset.push_back(offset.back() + size.back());
       block.push_back(s.poses[v].data());
       size.push_back(6);
@@ -481,9 +492,11 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
         C.col(1) = C.col(0);
       }
       const double s2 = total_sq / (num_residuals - free_params);
-      r.state_covariance = C * s2;
-      r.parameter_covariance = r.state_covariance.topLeftCorner(np, np);
+      if (whole_state) r.state_covariance = C * s2;
+      r.parameter_covariance = C.topLeftCorner(np, np) * s2;
       for (int i = 0; i < np; ++i) r.parameter_sigma.push_back(std::sqrt(std::max(0.0, r.parameter_covariance(i, i))));
+    } else if (r.covariance_note.empty()) {
+      r.covariance_note = "the covariance could not be computed (rank deficient Jacobian)";
     }
   }
   if (options.compare_with_opencv) CompareWithOpenCv(views, active, width, height, options, &r);

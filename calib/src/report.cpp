@@ -180,6 +180,8 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in) {
        << Fixed(u.max_px, 3) << " px over the image (grid " << Fixed(u.step_px, 0)
        << " px). Where it is large the corners did not constrain the model.\n\n";
   }
+  if (!in.uncertainty.ok && !in.uncertainty.message.empty())
+    md << "## Projection uncertainty\n\nNot available: " << in.uncertainty.message << ".\n\n";
   md << "## Views\n\n| image | corners | used | RMS (px) | status |\n|---|---|---|---|---|\n";
   std::vector<int> view_of_detection(in.detections.size(), -1);
   for (std::size_t v = 0; v < in.detection_of_view.size(); ++v) view_of_detection[in.detection_of_view[v]] = static_cast<int>(v);

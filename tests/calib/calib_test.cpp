@@ -303,6 +303,38 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   }
 }
 
+// A long video at stride 1: beyond 150 views the parameter sigmas still come
+// (sparse QR of the intrinsic blocks), the whole-state covariance and with
+// it the uncertainty map do not, and the result says why.
+TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
+  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
+  truth.distortion_model = DistortionModel::kRadTan;
+  truth.num_distortion = 5;
+  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const auto P = Board().ObjectPoints();
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);
+  std::vector<CalibrationView> views;
+  while (views.size() < 160) {
+    const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 800});
+    const auto px = ProjectPoints(truth, P, pose);
+    if (!px) continue;
+    bool inside = true;
+    for (const auto& p : *px) inside = inside && truth.InImage(p);
+    if (inside) views.push_back({"v", P, AddPixelNoise(*px, 0.2, &rng)});
+  }
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  options.compare_with_opencv = false;
+  const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.parameter_sigma.size(), 9u);
+  EXPECT_GT(r.parameter_sigma[0], 0.0);
+  EXPECT_LT(std::abs(r.camera.fx_px - 800.0), 5.0 * r.parameter_sigma[0]);
+  EXPECT_EQ(r.state_covariance.size(), 0);
+  EXPECT_NE(r.covariance_note.find("more than 150 views"), std::string::npos) << r.covariance_note;
+}
+
 TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
   std::string error;
   const auto published = ReadCameraFile(kLeft + "/left_intrinsics.yml", &error);

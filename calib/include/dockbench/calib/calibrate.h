@@ -79,6 +79,7 @@ struct CalibrationResult {
   // view's pose (angle-axis, translation in mm), in used_views order. The
   // projection-uncertainty map needs the poses' share.
   Eigen::MatrixXd state_covariance;
+  std::string covariance_note;  // why either covariance is missing
   int iterations = 0;
   std::string termination;
   bool ok() const { return status == PoseStatus::kOk; }
