@@ -218,6 +218,10 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       unusable.push_back({static_cast<int>(i), "non-finite centroid"});
       continue;
     }
+    if (!camera_.InImage(b.centroid_px)) {  // no detector gives one; a caller's list might
+      unusable.push_back({static_cast<int>(i), "outside the image"});
+      continue;
+    }
     // The direction of the blob's ray (in the water behind a flat port): a
     // ring's image is a conic in these ideal pixels.
     const PortRay ray = BackProjectWaterRay(camera_, b.centroid_px);

@@ -256,6 +256,29 @@ TEST(Match, TooFewLightsIsAPartialObservation) {
   EXPECT_EQ(r.match.unmatched.size(), r.detection.blobs.size());  // each one reported
 }
 
+// A blob list from a caller (not the detector) with centroids outside the
+// image: those are named and left out, the others matched (found by
+// fuzz_matcher, where such blobs made the search slow).
+TEST(Match, BlobsOutsideTheImageAreNamed) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const RenderedFrame f = RenderStation(FixtureCamera(), layout, FrontPose(5000), RenderOptions{});
+  FramePipelineOptions o;
+  const FrameResult clean = RunPipeline(layout, f, o);
+  ASSERT_TRUE(clean.has_pose()) << clean.message;
+  std::vector<Blob> blobs = clean.detection.blobs;
+  Blob outside = blobs.front();
+  outside.centroid_px = Eigen::Vector2d(700.0, 3200.0);
+  blobs.push_back(outside);
+  std::string error;
+  const auto matcher = LightMatcher::Create(FixtureCamera(), layout, {}, &error);
+  ASSERT_TRUE(matcher) << error;
+  const MatchResult r = matcher->Match(blobs, true);
+  ASSERT_TRUE(r.has_pose()) << r.message;
+  bool named = false;
+  for (const auto& u : r.unmatched) named = named || (u.blob == static_cast<int>(blobs.size()) - 1 && u.reason == "outside the image");
+  EXPECT_TRUE(named);
+}
+
 TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
   const Layout layout = MakePaperStationLayout();
   RenderedFrame f;
