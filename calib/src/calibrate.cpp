@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "dockbench/pose/estimate.h"
+#include "cross_validation.h"
 #include "intrinsics.h"
 
 namespace dockbench {
@@ -504,35 +505,33 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   return r;
 }
 
-CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width, int height,
-                                         const CalibrationOptions& options_in, int folds) {
+namespace calib_internal {
+
+CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, int folds,
+                                   const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit) {
   CrossValidation cv;
   cv.folds = folds;
   if (folds < 2 || static_cast<std::size_t>(folds) > views.size()) {
     cv.message = "folds must be in [2, number of views]";
     return cv;
   }
-  CalibrationOptions options = options_in;
-  options.compare_with_opencv = false;
   double train_sq = 0.0, test_sq = 0.0;
   long train_n = 0, test_n = 0;
+  PoseEstimatorOptions pose_options;
+  pose_options.compute_covariance = false;
   for (int f = 0; f < folds; ++f) {
     std::vector<CalibrationView> train, test;
     for (std::size_t i = 0; i < views.size(); ++i) (static_cast<int>(i % folds) == f ? test : train).push_back(views[i]);
-    const CalibrationResult r = CalibrateCamera(train, width, height, options);
-    if (!r.ok()) {
+    const FoldFit r = fit(train);
+    if (!r.ok) {
       cv.message = "fold " + std::to_string(f + 1) + ": " + r.message;
       return cv;
     }
-    long n = 0;
-    for (const auto& pts : r.used_points) n += static_cast<long>(pts.size());
     cv.train_rms_px.push_back(r.rms_px);
-    train_sq += r.rms_px * r.rms_px * n;
-    train_n += n;
+    train_sq += r.rms_px * r.rms_px * r.points;
+    train_n += r.points;
     double sq = 0.0;
     long m = 0;
-    PoseEstimatorOptions pose_options;
-    pose_options.compute_covariance = false;
     for (const auto& v : test) {
       const PoseEstimate e = EstimatePose(r.camera, v.object_points_mm, v.image_points_px, pose_options);
       if (!e.ok()) {
@@ -550,6 +549,20 @@ CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& vie
   cv.test_rms_px_all = std::sqrt(test_sq / test_n);
   cv.ok = true;
   return cv;
+}
+
+}  // namespace calib_internal
+
+CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width, int height,
+                                         const CalibrationOptions& options_in, int folds) {
+  CalibrationOptions options = options_in;
+  options.compare_with_opencv = false;
+  return calib_internal::CrossValidateViews(views, folds, [&](const std::vector<CalibrationView>& train) {
+    const CalibrationResult r = CalibrateCamera(train, width, height, options);
+    calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+    for (const auto& pts : r.used_points) fit.points += static_cast<long>(pts.size());
+    return fit;
+  });
 }
 
 }  // namespace dockbench

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "dockbench/calib/calibrate.h"
+#include "cross_validation.h"
 #include "dockbench/pose/estimate.h"
 
 namespace dockbench {
@@ -185,48 +186,12 @@ RefractiveResult CalibrateFlatPort(const CameraModel& in_air, const std::vector<
 
 CrossValidation CrossValidateFlatPort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
                                       const RefractiveOptions& options, int folds) {
-  CrossValidation cv;
-  cv.folds = folds;
-  if (folds < 2 || static_cast<std::size_t>(folds) > views.size()) {
-    cv.message = "folds must be in [2, number of views]";
-    return cv;
-  }
-  double train_sq = 0.0, test_sq = 0.0;
-  long train_n = 0, test_n = 0;
-  PoseEstimatorOptions pose_options;
-  pose_options.compute_covariance = false;
-  for (int f = 0; f < folds; ++f) {
-    std::vector<CalibrationView> train, test;
-    for (std::size_t i = 0; i < views.size(); ++i) (static_cast<int>(i % folds) == f ? test : train).push_back(views[i]);
+  return calib_internal::CrossValidateViews(views, folds, [&](const std::vector<CalibrationView>& train) {
     const RefractiveResult r = CalibrateFlatPort(in_air, train, options);
-    if (!r.ok()) {
-      cv.message = "fold " + std::to_string(f + 1) + ": " + r.message;
-      return cv;
-    }
-    long n = 0;
-    for (const auto& v : train) n += static_cast<long>(v.object_points_mm.size());
-    cv.train_rms_px.push_back(r.rms_px);
-    train_sq += r.rms_px * r.rms_px * n;
-    train_n += n;
-    double sq = 0.0;
-    long m = 0;
-    for (const auto& v : test) {
-      const PoseEstimate e = EstimatePose(r.camera, v.object_points_mm, v.image_points_px, pose_options);
-      if (!e.ok()) {
-        cv.message = "fold " + std::to_string(f + 1) + ", view '" + v.name + "': " + e.message;
-        return cv;
-      }
-      sq += e.best().rms_px * e.best().rms_px * v.object_points_mm.size();
-      m += static_cast<long>(v.object_points_mm.size());
-    }
-    cv.test_rms_px.push_back(std::sqrt(sq / m));
-    test_sq += sq;
-    test_n += m;
-  }
-  cv.train_rms_px_all = std::sqrt(train_sq / train_n);
-  cv.test_rms_px_all = std::sqrt(test_sq / test_n);
-  cv.ok = true;
-  return cv;
+    calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+    for (const auto& v : train) fit.points += static_cast<long>(v.object_points_mm.size());
+    return fit;
+  });
 }
 
 }  // namespace dockbench
