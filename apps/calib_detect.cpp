@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <functional>
 #include <optional>
 #include <ostream>
 
@@ -42,6 +43,19 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
   }
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   Detections out;
+  // One image or frame: from the cache when it has it, else detected (and
+  // cached when readable; an unreadable one stops the command).
+  auto take = [&](const std::string& id, const std::string& stamp, const std::function<ViewDetection()>& detect) {
+    std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
+    if (d) {
+      ++out.cached;
+    } else {
+      d = detect();
+      if (d->readable) cache.Store(id, stamp, *d);
+    }
+    if (!d->readable) throw InputError(id + ": " + d->message);
+    AddDetection(std::move(*d), target, &out);
+  };
   if (!a.video.empty()) {
     FrameSource frames("", "", a.video, a.frame_stride);
     const std::string stamp = FileStamp(a.video);
@@ -49,15 +63,7 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
     cv::Mat frame;
     while (frames.Next(&id, &frame, &error)) {
       if (progress) *context->err << "\r" << a.command << ": " << id << std::flush;
-      std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
-      if (d) {
-        ++out.cached;
-      } else {
-        d = DetectTargetInImage(frame, id, target, options);
-        cache.Store(id, stamp, *d);
-      }
-      if (!d->readable) throw InputError(id + ": " + d->message);
-      AddDetection(std::move(*d), target, &out);
+      take(id, stamp, [&] { return DetectTargetInImage(frame, id, target, options); });
     }
     if (out.all.empty()) throw InputError(a.video + ": no frame could be decoded");
   } else {
@@ -65,16 +71,7 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
     if (images.empty()) throw InputError(a.images + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
     for (std::size_t i = 0; i < images.size(); ++i) {
       if (progress) *context->err << "\r" << a.command << ": detecting " << i + 1 << "/" << images.size() << std::flush;
-      const std::string stamp = FileStamp(images[i]);
-      std::optional<ViewDetection> d = cache.Find(images[i], stamp, target.NumPoints());
-      if (d) {
-        ++out.cached;
-      } else {
-        d = DetectTarget(images[i], target, options);
-        if (d->readable) cache.Store(images[i], stamp, *d);
-      }
-      if (!d->readable) throw InputError(images[i] + ": " + d->message);
-      AddDetection(std::move(*d), target, &out);
+      take(images[i], FileStamp(images[i]), [&] { return DetectTarget(images[i], target, options); });
     }
   }
   if (progress) *context->err << "\n";
