@@ -63,8 +63,9 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   EquivalentPinholeOptions fit;
   fit.min_range_mm = *std::min_element(ranges_mm.begin(), ranges_mm.end());
   fit.max_range_mm = *std::max_element(ranges_mm.begin(), ranges_mm.end());
-  auto range_study = [&](const CameraModel& port_camera, const std::string& of) {
-    const EquivalentPinhole best = FitEquivalentPinhole(port_camera, fit);
+  // The range table of a port camera against its best pinhole (fitted once,
+  // by the caller, who also shows it among the predictions).
+  auto range_study = [&](const CameraModel& port_camera, const std::string& of, const EquivalentPinhole& best) {
     if (!best.ok) throw InputError("pinhole approximation of the " + of + ": " + best.message);
     report.range_study_of = of;
     report.best_pinhole = best;
@@ -82,7 +83,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     report.predicted = predicted;
     report.checks.push_back({"predicted (port description)", predicted.pinhole, {}, 0.0});
     report.checks.push_back({"focal x water index", ScaledFocalPinhole(*report.in_air, report.port_description->water_index), {}, 0.0});
-    range_study(port_camera, "described port camera");
+    range_study(port_camera, "described port camera", predicted);
     CameraModel out = predicted.pinhole;
     out.name = "calib-water-predicted";
     if (!a.report_dir.empty() && !WriteWaterReport(a.report_dir, report, !a.no_plots, &error)) throw InputError(error);
@@ -148,35 +149,33 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
       if (!report.refractive_cv->ok) throw InputError("--folds: " + report.refractive_cv->message);
     }
   }
+  std::optional<CameraModel> described;
+  if (report.in_air && report.port_description) {
+    described = *report.in_air;
+    described->flat_port = *report.port_description;
+  }
+  std::optional<EquivalentPinhole> from_estimate;
+  if (report.refractive) from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
   if (report.in_air) {
     auto check = [&](const std::string& name, const CameraModel& c) {
       PredictionCheck k{name, c, {}, 0.0};
       if (pinhole) k.vs_water = CompareProjectionsAligned(c, pinhole->camera, 20.0, &k.rotation_deg);
       report.checks.push_back(k);
     };
-    if (report.port_description) {
-      CameraModel described = *report.in_air;
-      described.flat_port = *report.port_description;
-      const EquivalentPinhole predicted = FitEquivalentPinhole(described, fit);
+    if (described) {
+      const EquivalentPinhole predicted = FitEquivalentPinhole(*described, fit);
       if (predicted.ok) {
         report.predicted = predicted;
         check("predicted from the port description (no water images)", predicted.pinhole);
       }
     }
-    if (report.refractive) {
-      const EquivalentPinhole from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
-      if (from_estimate.ok) check("pinhole of the estimated port", from_estimate.pinhole);
-    }
+    if (from_estimate && from_estimate->ok) check("pinhole of the estimated port", from_estimate->pinhole);
     const double n = report.refractive ? report.refractive->camera.flat_port->water_index
                                        : report.port_description ? report.port_description->water_index : 1.333;
     check("focal x " + std::to_string(n).substr(0, 5) + " (hand rule)", ScaledFocalPinhole(*report.in_air, n));
   }
-  if (report.refractive) range_study(report.refractive->camera, "estimated port camera");
-  else if (report.predicted && report.in_air && report.port_description) {
-    CameraModel described = *report.in_air;
-    described.flat_port = *report.port_description;
-    range_study(described, "described port camera");
-  }
+  if (report.refractive) range_study(report.refractive->camera, "estimated port camera", *from_estimate);
+  else if (report.predicted && described) range_study(*described, "described port camera", *report.predicted);
 
   CameraModel out = report.refractive ? report.refractive->camera : pinhole->camera;
   out.name = report.refractive ? "calib-water-refractive" : "calib-water-pinhole";
