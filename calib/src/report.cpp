@@ -37,6 +37,14 @@ nlohmann::json CameraJson(const CameraModel& c) {
           {"distortion", std::vector<double>(c.distortion.begin(), c.distortion.begin() + c.num_distortion)}};
 }
 
+// The calibration view of each detection, -1 for images without the target
+// (the inverse of detection_of_view).
+std::vector<int> ViewOfDetection(const CalibrationReportInput& in) {
+  std::vector<int> view(in.detections.size(), -1);
+  for (std::size_t v = 0; v < in.detection_of_view.size(); ++v) view[in.detection_of_view[v]] = static_cast<int>(v);
+  return view;
+}
+
 double ParameterValue(const CameraModel& c, int i) {
   const double intrinsics[4] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px};
   return i < 4 ? intrinsics[i] : c.distortion[i - 4];
@@ -82,8 +90,7 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
   }
   j["parameter_covariance"] = {{"names", r.parameter_names}, {"matrix", cov}};
   nlohmann::json views = nlohmann::json::array();
-  std::vector<int> view_of_detection(in.detections.size(), -1);
-  for (std::size_t v = 0; v < in.detection_of_view.size(); ++v) view_of_detection[in.detection_of_view[v]] = static_cast<int>(v);
+  const std::vector<int> view_of_detection = ViewOfDetection(in);
   for (std::size_t d = 0; d < in.detections.size(); ++d) {
     const ViewDetection& det = in.detections[d];
     nlohmann::json e = {{"image", det.image_path}, {"found", det.found}, {"corners", det.corners_px.size()}};
@@ -183,8 +190,7 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in) {
   if (!in.uncertainty.ok && !in.uncertainty.message.empty())
     md << "## Projection uncertainty\n\nNot available: " << in.uncertainty.message << ".\n\n";
   md << "## Views\n\n| image | corners | used | RMS (px) | status |\n|---|---|---|---|---|\n";
-  std::vector<int> view_of_detection(in.detections.size(), -1);
-  for (std::size_t v = 0; v < in.detection_of_view.size(); ++v) view_of_detection[in.detection_of_view[v]] = static_cast<int>(v);
+  const std::vector<int> view_of_detection = ViewOfDetection(in);
   for (std::size_t d = 0; d < in.detections.size(); ++d) {
     const ViewDetection& det = in.detections[d];
     md << "| " << Base(det.image_path) << " | " << det.corners_px.size() << " | ";
