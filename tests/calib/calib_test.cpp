@@ -13,6 +13,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/uncertainty.h"
 #include "dockbench/pose/synthetic.h"
+#include "test_data.h"
 
 namespace dockbench {
 namespace {
@@ -356,12 +357,7 @@ TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
 
 // Real data that may not be there: ../shared/data through DOCKBENCH_SHARED_DATA,
 // which scripts/test.sh sets when the folder exists; skipped otherwise.
-std::string SharedData(const char* set) {
-  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
-  if (!root || !*root) return "";
-  const std::string path = std::string(root) + "/" + set;
-  return ListImages(path).empty() ? "" : path;
-}
+using test_data::SharedData;
 
 std::vector<CalibrationView> DetectAll(const std::string& folder, const CalibrationTarget& board, int* found,
                                        int* total, int* w, int* h) {
@@ -453,11 +449,7 @@ TEST(CalibAirRealData, CharucoCam1AndCam2) {
     const auto target =
         ReadTargetFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/charuco-cam2/target.yaml", &error);
     ASSERT_TRUE(target) << error;
-    std::vector<CalibrationView> views;
-    for (const auto& path : ListImages(dir)) {
-      const ViewDetection d = DetectTarget(path, *target);
-      if (d.found) views.push_back(ViewFromDetection(d, *target));
-    }
+    const std::vector<CalibrationView> views = test_data::ViewsWithTarget(dir, *target);
     CalibrationOptions options;
     options.fix_k3 = true;
     const CalibrationResult r = CalibrateCamera(views, 1280, 1024, options);

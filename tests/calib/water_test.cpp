@@ -14,6 +14,7 @@
 #include "dockbench/calib/refractive.h"
 #include "dockbench/calib/render_target.h"
 #include "dockbench/pose/synthetic.h"
+#include "test_data.h"
 
 namespace dockbench {
 namespace {
@@ -166,21 +167,7 @@ TEST(CalibWater, PinholeApproximationByRange) {
 namespace dockbench {
 namespace {
 
-std::string SharedData(const char* set) {
-  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
-  if (!root || !*root) return "";
-  const std::string path = std::string(root) + "/" + set;
-  return ListImages(path).empty() ? "" : path;
-}
-
-std::vector<CalibrationView> Detect(const std::string& dir, const CalibrationTarget& t) {
-  std::vector<CalibrationView> views;
-  for (const auto& path : ListImages(dir)) {
-    const ViewDetection d = DetectTarget(path, t);
-    if (d.found) views.push_back(ViewFromDetection(d, t));
-  }
-  return views;
-}
+using test_data::SharedData;
 
 TEST(CalibWaterRealData, Laser3dAllThreeModels) {
   const std::string air = SharedData("laser3d-air"), water = SharedData("laser3d-water");
@@ -191,9 +178,9 @@ TEST(CalibWaterRealData, Laser3dAllThreeModels) {
   board.square_mm = 33.8;
   CalibrationOptions fix_k3;
   fix_k3.fix_k3 = true;
-  const CalibrationResult a = CalibrateCamera(Detect(air, board), 648, 486, fix_k3);
+  const CalibrationResult a = CalibrateCamera(test_data::ViewsWithTarget(air, board), 648, 486, fix_k3);
   ASSERT_TRUE(a.ok());
-  const auto water_views = Detect(water, board);
+  const auto water_views = test_data::ViewsWithTarget(water, board);
   const CalibrationResult w = CalibrateCamera(water_views, 648, 486, fix_k3);
   ASSERT_TRUE(w.ok());
   EXPECT_NEAR(w.rms_px, 0.268, 0.01);

@@ -1,0 +1,32 @@
+// Real calibration images for the calib tests: ../shared/data through
+// DOCKBENCH_SHARED_DATA (scripts/test.sh sets it when the folder exists;
+// tests skip without it), and the views of a folder that show the target.
+#pragma once
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "dockbench/calib/detect.h"
+
+namespace dockbench::test_data {
+
+// The folder of a set, or "" when it is not there.
+inline std::string SharedData(const char* set) {
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!root || !*root) return "";
+  const std::string path = std::string(root) + "/" + set;
+  return ListImages(path).empty() ? "" : path;
+}
+
+// The views of the images of `dir` in which the target is found.
+inline std::vector<CalibrationView> ViewsWithTarget(const std::string& dir, const CalibrationTarget& target) {
+  std::vector<CalibrationView> views;
+  for (const auto& path : ListImages(dir)) {
+    const ViewDetection d = DetectTarget(path, target);
+    if (d.found) views.push_back(ViewFromDetection(d, target));
+  }
+  return views;
+}
+
+}  // namespace dockbench::test_data
