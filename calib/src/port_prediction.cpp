@@ -27,6 +27,17 @@ struct PinholeResidual {
   }
 };
 
+// The rays in the water of a grid of pixels, those the port lets through.
+std::vector<std::pair<Eigen::Vector2d, PortRay>> GridRays(const CameraModel& port_camera, double step_px) {
+  std::vector<std::pair<Eigen::Vector2d, PortRay>> out;
+  for (double v = 0.0; v <= port_camera.height_px; v += step_px)
+    for (double u = 0.0; u <= port_camera.width_px; u += step_px) {
+      const PortRay ray = BackProjectWaterRay(port_camera, {u, v});
+      if (ray.ok()) out.push_back({Eigen::Vector2d(u, v), ray});
+    }
+  return out;
+}
+
 std::vector<double> Ranges(const EquivalentPinholeOptions& o) {
   std::vector<double> out;
   for (int i = 0; i < o.ranges; ++i)
@@ -72,12 +83,9 @@ EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera, const Equ
     return out;
   }
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> samples;
-  for (double v = 0.0; v <= port_camera.height_px; v += options.grid_step_px)
-    for (double u = 0.0; u <= port_camera.width_px; u += options.grid_step_px) {
-      const PortRay ray = BackProjectWaterRay(port_camera, {u, v});
-      if (!ray.ok()) continue;
-      for (double r : Ranges(options)) samples.push_back({ray.origin_mm + r * ray.direction, Eigen::Vector2d(u, v)});
-    }
+  const std::vector<double> ranges = Ranges(options);
+  for (const auto& [pixel, ray] : GridRays(port_camera, options.grid_step_px))
+    for (double r : ranges) samples.push_back({ray.origin_mm + r * ray.direction, pixel});
   if (samples.size() < 20) {
     out.message = "too few pixels have a ray through the port";
     return out;
@@ -139,22 +147,20 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
   pose_options.compute_covariance = false;
   const double half_fov_x = std::atan(0.5 * port_camera.width_px / port_camera.fx_px) /
                             (port_camera.flat_port ? port_camera.flat_port->water_index : 1.0);
+  const auto rays = GridRays(port_camera, step_px);  // the same at every range
   for (double range : ranges_mm) {
     RangeError e;
     e.range_mm = range;
     double sq = 0.0;
     int n = 0;
-    for (double v = 0.0; v <= port_camera.height_px; v += step_px)
-      for (double u = 0.0; u <= port_camera.width_px; u += step_px) {
-        const PortRay ray = BackProjectWaterRay(port_camera, {u, v});
-        if (!ray.ok()) continue;
-        const auto px = Project(pinhole, ray.origin_mm + range * ray.direction);
-        if (!px) continue;
-        const double d = (*px - Eigen::Vector2d(u, v)).norm();
-        sq += d * d;
-        ++n;
-        e.max_px = std::max(e.max_px, d);
-      }
+    for (const auto& [pixel, ray] : rays) {
+      const auto px = Project(pinhole, ray.origin_mm + range * ray.direction);
+      if (!px) continue;
+      const double d = (*px - pixel).norm();
+      sq += d * d;
+      ++n;
+      e.max_px = std::max(e.max_px, d);
+    }
     e.rms_px = n > 0 ? std::sqrt(sq / n) : std::nan("");
     if (landmarks_mm.size() < 4) {
       e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
