@@ -51,18 +51,24 @@ void MakeTexture(const CalibrationTarget& t, TargetRenderer::Impl* impl) {
   const int h = static_cast<int>(std::lround(size.y() * impl->texels_per_mm));
   const double tpm = impl->texels_per_mm;
   auto texel = [&](double mm, double origin) { return static_cast<int>(std::lround((mm - origin) * tpm)); };
-  if (t.type == TargetType::kCharuco) {
-    // Drawn here rather than with CharucoBoard::draw, which places squares at
-    // truncated texel positions: squares exactly, markers from the board's
-    // own marker corners.
-    impl->texture = cv::Mat(h, w, CV_8U, cv::Scalar(255));
-    for (int y = 0; y < t.rows; ++y)
-      for (int x = 0; x < t.cols; ++x)
-        if (x % 2 == y % 2)  // OpenCV's layout: the first square is black
+  impl->texture = cv::Mat(h, w, CV_8U, cv::Scalar(255));
+  // Squares (x, y) of side square_mm from x0, y0 up to x1, y1 (exclusive),
+  // black where x + y is even: the chessboard's outer ring of squares starts
+  // at -1, ChArUco's first square (OpenCV's layout) at 0.
+  auto black_squares = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        if ((x + y) % 2 == 0)
           cv::rectangle(impl->texture,
                         cv::Rect(cv::Point(texel(x * t.square_mm, lo.x()), texel(y * t.square_mm, lo.y())),
                                  cv::Point(texel((x + 1) * t.square_mm, lo.x()), texel((y + 1) * t.square_mm, lo.y()))),
                         cv::Scalar(0), cv::FILLED);
+  };
+  if (t.type == TargetType::kCharuco) {
+    // Drawn here rather than with CharucoBoard::draw, which places squares at
+    // truncated texel positions: squares exactly, markers from the board's
+    // own marker corners.
+    black_squares(0, 0, t.cols, t.rows);
     const auto dictionary = cv::aruco::getPredefinedDictionary(ArucoDictionaryId(t.dictionary));
     const auto board = cv::aruco::CharucoBoard::create(t.cols, t.rows, static_cast<float>(t.square_mm),
                                                        static_cast<float>(t.marker_mm), dictionary);
@@ -75,18 +81,8 @@ void MakeTexture(const CalibrationTarget& t, TargetRenderer::Impl* impl) {
       if ((where & cv::Rect(0, 0, w, h)) == where) marker.copyTo(impl->texture(where));
     }
   } else if (t.type == TargetType::kChessboard) {
-    impl->texture = cv::Mat(h, w, CV_8U, cv::Scalar(255));
-    for (int j = -1; j < t.rows; ++j)
-      for (int i = -1; i < t.cols; ++i)
-        if ((i + j) % 2 == 0) {
-          const cv::Point a(static_cast<int>(std::lround((i * t.square_mm - lo.x()) * tpm)),
-                            static_cast<int>(std::lround((j * t.square_mm - lo.y()) * tpm)));
-          const cv::Point b(static_cast<int>(std::lround(((i + 1) * t.square_mm - lo.x()) * tpm)),
-                            static_cast<int>(std::lround(((j + 1) * t.square_mm - lo.y()) * tpm)));
-          cv::rectangle(impl->texture, cv::Rect(a, b), cv::Scalar(0), cv::FILLED);
-        }
+    black_squares(-1, -1, t.cols, t.rows);
   } else {
-    impl->texture = cv::Mat(h, w, CV_8U, cv::Scalar(255));
     const int shift = 4;  // sub-texel circle centres
     for (const auto& p : t.ObjectPoints()) {
       const cv::Point c(static_cast<int>(std::lround((p.x() - lo.x()) * tpm * (1 << shift))),
