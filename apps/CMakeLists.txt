@@ -1,5 +1,6 @@
 add_library(dockbench_cli
   cli.cpp
+  outputs.cpp
   pose_command.cpp
   simulate_command.cpp
   groundtest_command.cpp

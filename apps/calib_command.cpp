@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "calib_detect.h"
+#include "outputs.h"
 #include "dockbench/calib/detection_cache.h"
 #include "dockbench/calib/report.h"
 #include "dockbench/calib/uncertainty.h"
@@ -25,6 +26,9 @@ struct CalibArgs : CalibFlags {
 };
 
 void RunCalibAir(const CalibArgs& a, CommandContext* context) {
+  CommandOutputs outputs("calib-air", context);
+  DeclareCalibOutputs(a, &outputs);
+  outputs.File(a.output_path, "-o").Check();
   std::string error;
   const auto target = ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
@@ -43,11 +47,13 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   CameraModel camera = r.camera;
   camera.name = "calib-air";
   const std::string yaml = a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
-  if (!a.report_dir.empty() && !WriteCalibrationReport(a.report_dir, report, !a.no_plots, &error))
+  if (!a.report_dir.empty() &&
+      !FillCalibrationReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
     throw InputError(error);
-  if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, CalibrationReportJson(report), &error))
-    throw InputError(error);
-  WriteOutput(a.output_path, yaml, context);
+  if (!a.json_path.empty()) outputs.Stage(a.json_path, CalibrationReportJson(report));
+  if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
+  outputs.Stage(a.output_path, yaml);
+  outputs.Commit();
   if (a.output_path == "-" || a.output_path.empty()) return;
   std::ostringstream line;
   line << "calib-air: " << r.used_views.size() << " of " << d.all.size() << " views";

@@ -38,7 +38,10 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
   std::string note;
   DetectionCache cache;
   if (!a.cache_path.empty()) {
-    cache = DetectionCache::Load(a.cache_path, DetectionSettingsKey(target, options), &note);
+    std::string error;
+    auto loaded = DetectionCache::Load(a.cache_path, DetectionSettingsKey(target, options), &note, &error);
+    if (!loaded) throw InputError("--cache " + error);
+    cache = std::move(*loaded);
     if (!note.empty() && !a.quiet) *context->err << a.command << ": " << note << "\n";
   }
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
@@ -75,8 +78,7 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
     }
   }
   if (progress) *context->err << "\n";
-  std::string error;
-  if (!a.cache_path.empty() && !cache.Save(a.cache_path, &error)) throw InputError(error);
+  if (!a.cache_path.empty()) out.cache_json = cache.ToJson();
   if (out.views.empty())
     throw InputError(source + ": the target (" + std::string(TargetTypeName(target.type)) + " " +
                      std::to_string(target.cols) + " x " + std::to_string(target.rows) + ") was found in none of " +
@@ -87,6 +89,11 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
   return out;
 }
 
+
+void DeclareCalibOutputs(const CalibFlags& a, CommandOutputs* outputs) {
+  outputs->Input(a.target_path).Images(a.images).Input(a.video);
+  outputs->Folder(a.report_dir, "--report").File(a.json_path, "--json").File(a.cache_path, "--cache");
+}
 
 void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
   auto* target = cmd->add_option(

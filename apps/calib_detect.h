@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "outputs.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/report.h"
@@ -30,6 +31,7 @@ struct Detections {
   std::vector<int> detection_of_view;
   int width = 0, height = 0;
   int cached = 0;
+  std::string cache_json;  // the updated cache, for the command to write with its other outputs
 };
 
 // The options calib-air and calib-water share: input, detection, the
@@ -43,6 +45,8 @@ struct CalibFlags {
   double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0, view_outlier_ratio = 3.0;
   double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
 };
+// The inputs and outputs these flags name (the cache is read and written).
+void DeclareCalibOutputs(const CalibFlags& flags, CommandOutputs* outputs);
 // `target_required`: calib-water's --predict needs no images.
 void AddCalibFlags(CLI::App* cmd, CalibFlags* flags, bool target_required);
 // Checked options; InputError naming the flag otherwise.
@@ -51,7 +55,8 @@ CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
 DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& command);
 
 // Throws InputError on unreadable input, differing sizes, or fewer than 3
-// views with the target.
+// views with the target. Writes nothing: the updated cache comes back in
+// Detections::cache_json.
 Detections DetectViews(const DetectionSource& source, const CalibrationTarget& target,
                        const DetectionOptions& options, CommandContext* context);
 

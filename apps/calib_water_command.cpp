@@ -31,6 +31,10 @@ std::string CameraYaml(const CameraModel& c, const std::string& format) {
 }
 
 void RunCalibWater(const WaterArgs& a, CommandContext* context) {
+  CommandOutputs outputs("calib-water", context);
+  DeclareCalibOutputs(a, &outputs);
+  outputs.Input(a.air_path).Input(a.port_path).Input(a.layout_path);
+  outputs.File(a.output_path, "-o").File(a.pinhole_output, "--pinhole-output").Check();
   std::string error;
   WaterReportInput report;
   report.air_path = a.air_path;
@@ -86,10 +90,13 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     range_study(port_camera, "described port camera", predicted);
     CameraModel out = predicted.pinhole;
     out.name = "calib-water-predicted";
-    if (!a.report_dir.empty() && !WriteWaterReport(a.report_dir, report, !a.no_plots, &error)) throw InputError(error);
-    if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, WaterReportJson(report), &error))
+    if (!a.pinhole_output.empty()) throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
+    if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
+    if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
       throw InputError(error);
-    WriteOutput(a.output_path, CameraYaml(out, a.format), context);
+    if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
+    outputs.Stage(a.output_path, CameraYaml(out, a.format));
+    outputs.Commit();
     if (a.output_path != "-" && !a.output_path.empty())
       *context->out << "calib-water: predicted pinhole fx " << out.fx_px << ", fy " << out.fy_px << ", k1 "
                     << out.distortion[0] << " (fit RMS " << predicted.rms_px << " px over " << a.ranges_m.front()
@@ -99,6 +106,8 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
 
   const std::string model = a.water_model.empty() ? (report.in_air ? "both" : "pinhole") : a.water_model;
   const bool run_pinhole = model != "refractive", run_refractive = model != "pinhole";
+  if (!a.pinhole_output.empty() && !run_pinhole)
+    throw InputError("--pinhole-output: the pinhole model does not run with --model refractive");
   if (run_refractive && !report.in_air)
     throw InputError("--model " + model + ": the refractive model needs the in-air calibration (--air)");
   if (a.target_path.empty()) throw InputError("--target: required with images (or use --predict)");
@@ -179,15 +188,17 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
 
   CameraModel out = report.refractive ? report.refractive->camera : pinhole->camera;
   out.name = report.refractive ? "calib-water-refractive" : "calib-water-pinhole";
-  if (!a.report_dir.empty() && !WriteWaterReport(a.report_dir, report, !a.no_plots, &error)) throw InputError(error);
-  if (!a.json_path.empty() && !WriteFileAtomically(a.json_path, WaterReportJson(report), &error)) throw InputError(error);
   if (!a.pinhole_output.empty()) {
-    if (!pinhole) throw InputError("--pinhole-output: the pinhole model did not run (--model refractive)");
     CameraModel p = pinhole->camera;
     p.name = "calib-water-pinhole";
-    if (!WriteFileAtomically(a.pinhole_output, CameraYaml(p, a.format), &error)) throw InputError(error);
+    outputs.Stage(a.pinhole_output, CameraYaml(p, a.format));
   }
-  WriteOutput(a.output_path, CameraYaml(out, a.format), context);
+  if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
+    throw InputError(error);
+  if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
+  if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
+  outputs.Stage(a.output_path, CameraYaml(out, a.format));
+  outputs.Commit();
   if (a.output_path == "-" || a.output_path.empty()) return;
   std::ostringstream line;
   line << "calib-water: " << d.views.size() << " of " << d.all.size() << " views";

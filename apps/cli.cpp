@@ -4,18 +4,8 @@
 #include <ostream>
 
 #include "commands.h"
-#include "dockbench/pose/file_util.h"
 
 namespace dockbench {
-
-void WriteOutput(const std::string& path, const std::string& contents, CommandContext* context) {
-  if (path.empty() || path == "-") {
-    *context->out << contents;
-    return;
-  }
-  std::string error;
-  if (!WriteFileAtomically(path, contents, &error)) throw InputError(error);
-}
 
 int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"dockbench: vision-based underwater docking workbench", "dockbench"};

@@ -28,7 +28,4 @@ void AddCalibCommand(CLI::App& app, CommandContext* context);
 void AddCalibWaterCommand(CLI::App& app, CommandContext* context);
 void AddRenderCommand(CLI::App& app, CommandContext* context);
 
-// Writes `contents` to `path` atomically, or to *context->out for "-" / "".
-void WriteOutput(const std::string& path, const std::string& contents, CommandContext* context);
-
 }  // namespace dockbench

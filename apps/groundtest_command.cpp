@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "outputs.h"
 #include "dockbench/groundtest/report.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
@@ -22,16 +23,19 @@ struct GroundtestArgs {
 };
 
 void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
+  std::string out_dir = a.output_dir;
+  if (out_dir.empty())
+    out_dir = "groundtest-" + std::filesystem::path(a.study_path).stem().string();
+  CommandOutputs outputs("groundtest", context);
+  outputs.Input(a.study_path).Folder(out_dir, "-o").Check();
   std::string error;
   auto study = ReadStudyFile(a.study_path, &error);
   if (!study) throw InputError(error);
+  outputs.Input(study->camera_path).Input(study->layout_path).Check();  // the files the study names
   if (a.trials < 0) throw InputError("--trials: must be positive");
   if (a.trials > 0) study->settings.trials = a.trials;
   if (a.seed) study->settings.seed = *a.seed;
   if (a.threads < 0) throw InputError("--threads: must be >= 0");
-  std::string out_dir = a.output_dir;
-  if (out_dir.empty())
-    out_dir = "groundtest-" + std::filesystem::path(a.study_path).stem().string();
 
   *context->err << "groundtest: " << study->cases.size() << " cases x "
                 << study->settings.noise_levels_px.size() << " noise levels x "
@@ -51,11 +55,12 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   std::vector<std::string> notes;
   ReportOptions report;
   report.plots = !a.no_plots;
-  if (!WriteGroundStudyReport(*study, result, out_dir, report, &notes, &error)) {
+  if (!FillGroundStudyReport(*study, result, outputs.StagingFolder(out_dir), report, &notes, &error)) {
     *context->err << "dockbench: " << error << "\n";
     context->exit_code = 1;
     return;
   }
+  outputs.Commit();
   for (const auto& n : notes) *context->err << "groundtest: note: " << n << "\n";
   *context->out << "groundtest: report in " << out_dir << "/ (report.md, summary.json, summary.csv, "
                 << "trials.csv, table.tex" << (report.plots && notes.empty() ? ", plots/" : "")

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "outputs.h"
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
@@ -31,6 +32,15 @@ struct RingArgs {
 };
 
 void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
+  if (a.layout_paths.empty()) throw InputError("give at least one layout");
+  const std::string out_dir =
+      !a.output_dir.empty() ? a.output_dir
+                            : (compare ? std::string("layout-compare")
+                                       : "layout-check-" + std::filesystem::path(a.layout_paths[0]).stem().string());
+  CommandOutputs outputs(compare ? "layout compare" : "layout check", context);
+  outputs.Input(a.camera_path).Input(a.envelope_path);
+  for (const auto& p : a.layout_paths) outputs.Input(p);
+  outputs.Folder(out_dir, "-o").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -46,10 +56,6 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
     if (l->name.empty()) l->name = std::filesystem::path(p).stem().string();
     layouts.push_back(*l);
   }
-  const std::string out_dir =
-      !a.output_dir.empty() ? a.output_dir
-                            : (compare ? std::string("layout-compare")
-                                       : "layout-check-" + std::filesystem::path(a.layout_paths[0]).stem().string());
   *context->err << "layout: " << layouts.size() << " layout(s) x " << envelope->NumCells() << " cells x "
                 << envelope->trials_per_cell << " trials, seed " << envelope->seed << "\n";
   std::vector<LayoutReportInput> inputs;
@@ -67,12 +73,13 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;
-  if (!WriteLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path, out_dir, !a.no_plots, &notes,
-                         &error)) {
+  if (!FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path, outputs.StagingFolder(out_dir),
+                        !a.no_plots, &notes, &error)) {
     *context->err << "dockbench: " << error << "\n";
     context->exit_code = 1;
     return;
   }
+  outputs.Commit();
   for (const auto& n : notes) *context->err << "layout: note: " << n << "\n";
   *context->out << "layout: report in " << out_dir << "/ (report.md, report.json, cells.csv"
                 << (!a.no_plots && notes.empty() ? ", plots/" : "") << "); " << seconds << " s\n";
@@ -115,9 +122,12 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--name", ring->name, "Layout name");
   cmd->add_option("-o,--output", ring->output, "Output YAML ('-' for stdout)");
   cmd->callback([ring, context]() {
+    CommandOutputs outputs("layout ring", context);
+    outputs.File(ring->output, "-o").Check();
     Layout l = MakeRingLayout(ring->n, ring->radius_mm, ring->start_deg);
     if (!ring->name.empty()) l.name = ring->name;
-    WriteOutput(ring->output, LayoutToYaml(l), context);
+    outputs.Stage(ring->output, LayoutToYaml(l));
+    outputs.Commit();
   });
 }
 

@@ -5,11 +5,13 @@
 
 #include "commands.h"
 #include "frame_source.h"
+#include "outputs.h"
 #include <unistd.h>
 
 #include <cstdlib>
 
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -232,7 +234,7 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera, const Lay
 
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
                      const PoseEstimatorOptions& pose_options, const std::string& format,
-                     CommandContext* context) {
+                     CommandOutputs* outputs, CommandContext* context) {
   FramePipelineOptions o;
   o.detector.channel.mode = a.channel;
   o.detector.threshold.window_px = a.threshold_window_px;
@@ -260,11 +262,6 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     survey = ReadStationSurveyFile(a.survey_path, &error);
     if (!survey) throw InputError(error);
   }
-  if (!a.annotate_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.annotate_dir, ec);
-    if (ec) throw InputError(a.annotate_dir + ": cannot create directory: " + ec.message());
-  }
   FrameSource source(a.image_path, a.images_path, a.video_path, a.frame_stride);
   std::string output;
   if (format == "csv")
@@ -272,7 +269,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
              ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,depth_m,"
              "north_m,east_m,down_m\n";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
-  std::string id;
+  std::string id, annotate_staging;  // made at the first annotated frame
   cv::Mat image;
   int count = 0;
   while (source.Next(&id, &image, &error)) {
@@ -371,18 +368,28 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       std::string name = a.video_path.empty() ? std::filesystem::path(id).stem().string() : id;
       for (char& c : name)
         if (c == '/' || c == ':') c = '_';
-      const std::string path = (std::filesystem::path(a.annotate_dir) / (name + ".png")).string();
-      if (!WriteFileAtomically(path, std::string(png.begin(), png.end()), &error)) throw InputError(error);
+      if (annotate_staging.empty()) annotate_staging = outputs->StagingFolder(a.annotate_dir);
+      const std::string path = (std::filesystem::path(annotate_staging) / (name + ".png")).string();
+      std::ofstream file(path, std::ios::binary);
+      file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+      if (!file.flush()) throw InputError(a.annotate_dir + ": cannot write " + name + ".png (disk full?)");
     }
   }
   if (progress) *context->err << "\n";
   if (count == 0)
     throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                      ": no frame could be read (not a video OpenCV can decode?)");
-  WriteOutput(a.output_path, output, context);
+  outputs->Stage(a.output_path, output);
+  outputs->Commit();
 }
 
 void RunPose(const PoseArgs& a, CommandContext* context) {
+  CommandOutputs outputs("pose", context);
+  for (const auto* input : {&a.camera_path, &a.layout_path, &a.pixels_path, &a.image_path, &a.video_path,
+                            &a.survey_path})
+    outputs.Input(*input);
+  outputs.Images(a.images_path);
+  outputs.File(a.output_path, "-o").Folder(a.annotate_dir, "--annotate").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -427,9 +434,11 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   if (a.pixels_path.empty()) {
     if (opencv_method || !a.axis_pair_ids.empty() || a.no_refine)
       throw InputError("--solver, --axis-pair and --no-refine apply to --pixels only");
-    RunPoseOnImages(a, *camera, *layout, options, format, context);
+    RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
     return;
   }
+  if (!a.annotate_dir.empty() || !a.survey_path.empty() || a.track || !a.roi.empty())
+    throw InputError("--annotate, --survey, --track and --roi apply to camera frames (--image, --images, --video)");
   const auto frames = ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
 
@@ -490,7 +499,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
     else
       output += FrameJson(f, a.all_candidates).dump() + "\n";
   }
-  WriteOutput(a.output_path, output, context);
+  outputs.Stage(a.output_path, output);
+  outputs.Commit();
 }
 
 }  // namespace

@@ -2,10 +2,12 @@
 // true light pixels as a `--pixels` CSV; `dockbench robustness`: the image
 // pipeline's robustness table on rendered frames.
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "commands.h"
+#include "outputs.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
@@ -66,6 +68,8 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
 }
 
 void RunRender(const RenderArgs& a, CommandContext* context) {
+  CommandOutputs outputs("render", context);
+  outputs.Input(a.camera_path).Input(a.layout_path).Folder(a.out_dir, "-o").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -86,43 +90,35 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
       throw InputError("--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
     poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0, static_cast<int>(a.approach[2]));
   }
-  // Everything goes to a staging folder that replaces the output in one
-  // rename: an interrupted run leaves no half-written sequence.
   // Each frame is rendered and written straight into the staging folder, so
-  // a long sequence is never held in memory.
-  const bool written = WriteDirectoryAtomically(
-      a.out_dir,
-      [&](const std::string& staging, std::string* why) {
-        std::ostringstream truth, poses_csv;
-        truth.precision(10);
-        poses_csv.precision(12);
-        truth << "frame,id,u,v\n";
-        poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
-        for (std::size_t i = 0; i < poses.size(); ++i) {
-          RenderOptions frame_options = o;
-          frame_options.seed = DeriveSeed(o.seed, i);
-          const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, why);
-          if (f.image.empty()) return false;
-          char name[32];
-          std::snprintf(name, sizeof(name), "frame%05zu.png", i);
-          const std::string path = (std::filesystem::path(staging) / name).string();
-          if (!cv::imwrite(path, f.image)) {
-            *why = path + ": cannot write";
-            return false;
-          }
-          for (const auto& l : f.lights)
-            if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
-          const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
-          poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
-                    << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << ","
-                    << ypr.roll_deg << "\n";
-        }
-        const std::filesystem::path dir(staging);
-        return WriteFileAtomically((dir / "truth_pixels.csv").string(), truth.str(), why) &&
-               WriteFileAtomically((dir / "truth_poses.csv").string(), poses_csv.str(), why);
-      },
-      &error);
-  if (!written) throw InputError(error);
+  // a long sequence is never held in memory; the folder replaces the output
+  // at the end, so an interrupted run leaves no half-written sequence.
+  const std::filesystem::path dir(outputs.StagingFolder(a.out_dir));
+  std::ostringstream truth, poses_csv;
+  truth.precision(10);
+  poses_csv.precision(12);
+  truth << "frame,id,u,v\n";
+  poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    RenderOptions frame_options = o;
+    frame_options.seed = DeriveSeed(o.seed, i);
+    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, &error);
+    if (f.image.empty()) throw InputError(error);
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame%05zu.png", i);
+    if (!cv::imwrite((dir / name).string(), f.image)) throw InputError(a.out_dir + ": cannot write " + name);
+    for (const auto& l : f.lights)
+      if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
+    const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
+    poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
+              << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg
+              << "\n";
+  }
+  for (const auto& [name, text] : {std::pair{"truth_pixels.csv", truth.str()}, {"truth_poses.csv", poses_csv.str()}}) {
+    std::ofstream file(dir / name);
+    if (!(file << text).flush()) throw InputError(a.out_dir + ": cannot write " + name);
+  }
+  outputs.Commit();
   *context->out << "wrote " << poses.size() << " frame(s) to " << a.out_dir << "\n";
 }
 
@@ -134,6 +130,8 @@ struct RobustnessArgs {
 };
 
 void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
+  CommandOutputs outputs("robustness", context);
+  outputs.Input(a.render.camera_path).Input(a.render.layout_path).File(a.output_path, "-o").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.render.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -151,10 +149,10 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
   }
   const auto rows = RunRobustnessStudy(*camera, *layout, o, &error);
   if (rows.empty()) throw InputError(error);
-  WriteOutput(a.output_path,
-              RobustnessMarkdown(rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
-                                 layout->name.empty() ? a.render.layout_path : layout->name),
-              context);
+  outputs.Stage(a.output_path,
+                RobustnessMarkdown(rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
+                                   layout->name.empty() ? a.render.layout_path : layout->name));
+  outputs.Commit();
 }
 
 }  // namespace
@@ -164,7 +162,7 @@ void AddRenderCommand(CLI::App& app, CommandContext* context) {
   CLI::App* cmd = app.add_subcommand("render", "Render synthetic frames of the station's lights");
   cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
-  cmd->add_option("-o,--out", args->out_dir, "Output folder (replaced)")->required();
+  cmd->add_option("-o,--out", args->out_dir, "Output folder (new, empty, or one dockbench wrote)")->required();
   cmd->add_option("--pose", args->pose, "One frame at YAW,PITCH,ROLL (deg),X,Y,Z (mm)")->delimiter(',')->expected(6);
   cmd->add_option("--approach", args->approach, "An approach FROM_M,TO_M,FRAMES")->delimiter(',')->expected(3);
   AddRenderFlags(cmd, args.get());

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "outputs.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/observations_io.h"
@@ -23,6 +24,8 @@ struct SimulateArgs {
 };
 
 void RunSimulate(const SimulateArgs& a, CommandContext* context) {
+  CommandOutputs outputs("simulate", context);
+  outputs.Input(a.camera_path).Input(a.layout_path).File(a.output_path, "-o").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -65,7 +68,8 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
   for (std::size_t i = 0; i < a.poses.size(); ++i)
     header << "# pose" << i + 1 << ": yaw,pitch,roll,x,y,z = " << a.poses[i] << "\n";
   if (a.format == "csv") {
-    WriteOutput(a.output_path, header.str() + ObservationsToCsv(frames), context);
+    outputs.Stage(a.output_path, header.str() + ObservationsToCsv(frames));
+    outputs.Commit();
     return;
   }
   // The `cases:` block of a ground-study file (docs/groundtest.md), with the
@@ -85,7 +89,8 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
     yaml << "    ground_truth:\n      yaw_pitch_roll_deg: [" << v[0] << ", " << v[1] << ", " << v[2]
          << "]\n      position_mm: [" << v[3] << ", " << v[4] << ", " << v[5] << "]\n";
   }
-  WriteOutput(a.output_path, yaml.str(), context);
+  outputs.Stage(a.output_path, yaml.str());
+  outputs.Commit();
 }
 
 }  // namespace

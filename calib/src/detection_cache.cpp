@@ -27,16 +27,20 @@ std::string FileStamp(const std::string& path) {
   return std::to_string(size) + ":" + std::to_string(time.time_since_epoch().count());
 }
 
-DetectionCache DetectionCache::Load(const std::string& path, const std::string& key, std::string* note) {
+std::optional<DetectionCache> DetectionCache::Load(const std::string& path, const std::string& key,
+                                                  std::string* note, std::string* error) {
   DetectionCache cache;
   cache.key_ = key;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return cache;
-  std::string error;
-  const auto text = ReadTextFile(path, &error);
-  if (!text) {
-    if (note) *note = error + "; detecting again";
-    return cache;
+  const auto text = ReadTextFile(path, error);
+  if (!text) return std::nullopt;
+  // Saving replaces the file: only a file that is a detection cache may be replaced.
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("settings") || !j["settings"].is_string() ||
+      !j.contains("images") || !j["images"].is_array()) {
+    if (error) *error = path + ": exists and is not a detection cache: not overwritten (name a new --cache file)";
+    return std::nullopt;
   }
   return Parse(*text, path, key, note);
 }
@@ -89,7 +93,7 @@ void DetectionCache::Store(const std::string& name, const std::string& stamp, co
   if (!stamp.empty()) entries_[name] = {stamp, d};
 }
 
-bool DetectionCache::Save(const std::string& path, std::string* error) const {
+std::string DetectionCache::ToJson() const {
   nlohmann::json images = nlohmann::json::array();
   for (const auto& [name, entry] : entries_) {
     const ViewDetection& d = entry.second;
@@ -100,7 +104,11 @@ bool DetectionCache::Save(const std::string& path, std::string* error) const {
                       {"message", d.message}, {"ids", d.point_ids},     {"corners", corners}});
   }
   const nlohmann::json j = {{"settings", key_}, {"images", images}};
-  return WriteFileAtomically(path, j.dump() + "\n", error);
+  return j.dump() + "\n";
+}
+
+bool DetectionCache::Save(const std::string& path, std::string* error) const {
+  return WriteFileAtomically(path, ToJson(), error);
 }
 
 }  // namespace dockbench

@@ -175,21 +175,22 @@ std::string WaterReportMarkdown(const WaterReportInput& in) {
   return md.str();
 }
 
+bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool plots, std::string* error) {
+  std::ofstream(fs::path(dir) / "report.md") << WaterReportMarkdown(in);
+  std::ofstream(fs::path(dir) / "report.json") << WaterReportJson(in);
+  if (in.pinhole) {
+    const fs::path sub = fs::path(dir) / "pinhole";
+    fs::create_directories(sub);
+    CalibrationReportInput pinhole = *in.pinhole;
+    pinhole.title = "calib-water, model 1 (pinhole in water)";
+    if (!FillCalibrationReport(sub.string(), pinhole, plots, error)) return false;
+  }
+  return true;
+}
+
 bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots, std::string* error) {
   return WriteDirectoryAtomically(
-      out_dir,
-      [&](const std::string& staging, std::string* why) {
-        std::ofstream(fs::path(staging) / "report.md") << WaterReportMarkdown(in);
-        std::ofstream(fs::path(staging) / "report.json") << WaterReportJson(in);
-        if (in.pinhole) {
-          const fs::path sub = fs::path(staging) / "pinhole";
-          fs::create_directories(sub);
-          CalibrationReportInput pinhole = *in.pinhole;
-          pinhole.title = "calib-water, model 1 (pinhole in water)";
-          if (!FillCalibrationReport(sub.string(), pinhole, plots, why)) return false;
-        }
-        return true;
-      },
+      out_dir, [&](const std::string& staging, std::string* why) { return FillWaterReport(staging, in, plots, why); },
       error);
 }
 

@@ -311,28 +311,33 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
 
 }  // namespace
 
+bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
+                           const ReportOptions& options, std::vector<std::string>* notes, std::string* error) {
+  const fs::path tmp(dir);
+  bool have_plots = false;
+  if (options.plots) {
+    if (!ProgramOnPath(options.gnuplot)) {
+      if (notes) notes->push_back("gnuplot not found: no plots written");
+    } else if (!WritePlots(study, result, tmp, options, error)) {
+      return false;
+    } else {
+      have_plots = true;
+    }
+  }
+  return WriteText(tmp / "report.md", Markdown(study, result, have_plots), error) &&
+         WriteText(tmp / "table.tex", Latex(study, result), error) &&
+         WriteText(tmp / "summary.csv", SummaryCsv(result), error) &&
+         WriteText(tmp / "trials.csv", TrialsCsv(study, result), error) &&
+         WriteText(tmp / "summary.json", SummaryJson(study, result).dump(2) + "\n", error);
+}
+
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error) {
   return WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
-        const fs::path tmp(staging);
-        bool have_plots = false;
-        if (options.plots) {
-          if (!ProgramOnPath(options.gnuplot)) {
-            if (notes) notes->push_back("gnuplot not found: no plots written");
-          } else if (!WritePlots(study, result, tmp, options, why)) {
-            return false;
-          } else {
-            have_plots = true;
-          }
-        }
-        return WriteText(tmp / "report.md", Markdown(study, result, have_plots), why) &&
-               WriteText(tmp / "table.tex", Latex(study, result), why) &&
-               WriteText(tmp / "summary.csv", SummaryCsv(result), why) &&
-               WriteText(tmp / "trials.csv", TrialsCsv(study, result), why) &&
-               WriteText(tmp / "summary.json", SummaryJson(study, result).dump(2) + "\n", why);
+        return FillGroundStudyReport(study, result, staging, options, notes, why);
       },
       error);
 }

@@ -271,6 +271,34 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& d
 
 }  // namespace
 
+bool FillLayoutReport(const std::vector<LayoutReportInput>& layouts, const Envelope& envelope,
+                      const std::string& camera_path, const std::string& envelope_path, const std::string& dir,
+                      bool plots, std::vector<std::string>* notes, std::string* error) {
+  const fs::path tmp(dir);
+  bool have_plots = false;
+  if (plots) {
+    if (!ProgramOnPath("gnuplot")) {
+      if (notes) notes->push_back("gnuplot not found: no plots written");
+    } else if (!WritePlots(layouts, tmp / "plots", error)) {
+      return false;
+    } else {
+      have_plots = true;
+    }
+  }
+  std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
+  md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
+  js << Json(layouts, envelope).dump(2) << "\n";
+  csv << Csv(layouts);
+  md.close();
+  js.close();
+  csv.close();
+  if (!md || !js || !csv) {
+    *error = dir + ": write failed";
+    return false;
+  }
+  return true;
+}
+
 bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts, const Envelope& envelope,
                        const std::string& camera_path, const std::string& envelope_path,
                        const std::string& out_dir, bool plots, std::vector<std::string>* notes,
@@ -278,29 +306,7 @@ bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts, const Enve
   return WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
-        const fs::path tmp(staging);
-        bool have_plots = false;
-        if (plots) {
-          if (!ProgramOnPath("gnuplot")) {
-            if (notes) notes->push_back("gnuplot not found: no plots written");
-          } else if (!WritePlots(layouts, tmp / "plots", why)) {
-            return false;
-          } else {
-            have_plots = true;
-          }
-        }
-        std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
-        md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
-        js << Json(layouts, envelope).dump(2) << "\n";
-        csv << Csv(layouts);
-        md.close();
-        js.close();
-        csv.close();
-        if (!md || !js || !csv) {
-          *why = staging + ": write failed";
-          return false;
-        }
-        return true;
+        return FillLayoutReport(layouts, envelope, camera_path, envelope_path, staging, plots, notes, why);
       },
       error);
 }

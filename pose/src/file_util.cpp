@@ -1,8 +1,11 @@
 #include "dockbench/pose/file_util.h"
 
+#include "dockbench/pose/output_set.h"
+
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +16,7 @@
 namespace dockbench {
 
 std::optional<std::string> ReadTextFile(const std::string& path, std::string* error) {
+  // Checked before it is opened: opening a pipe would wait for a writer.
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) {
     if (error) *error = path + ": " + std::strerror(errno);
@@ -22,44 +26,48 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
     if (error) *error = path + ": is a directory";
     return std::nullopt;
   }
+  if (!S_ISREG(st.st_mode)) {
+    if (error) *error = path + ": not a regular file (a device, pipe or socket)";
+    return std::nullopt;
+  }
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxInputFileBytes) {
+    if (error)
+      *error = path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
+               std::to_string(kMaxInputFileBytes >> 20) + " MiB an input file may have";
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (error) *error = path + ": cannot open for reading";
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read at most the cap even if the file grows meanwhile.
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) {
     if (error) *error = path + ": read error";
     return std::nullopt;
   }
-  return ss.str();
+  return text;
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& contents,
                          std::string* error) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      if (error) *error = path + ": cannot open for writing: " + std::strerror(errno);
-      return false;
-    }
-    out << contents;
-    out.flush();
-    if (!out) {
-      if (error) *error = path + ": write failed";
-      out.close();
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    if (error) *error = path + ": rename failed: " + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  OutputSet outputs;
+  outputs.AddFile(path, "");
+  return outputs.Check(error) && outputs.StageFile(path, contents, error) && outputs.Commit("", error);
+}
+
+bool WriteDirectoryAtomically(
+    const std::string& out_dir,
+    const std::function<bool(const std::string& staging_dir, std::string* error)>& fill,
+    std::string* error) {
+  OutputSet outputs;
+  outputs.AddFolder(out_dir, "");
+  if (!outputs.Check(error)) return false;
+  const auto staging = outputs.StagingFolder(out_dir, error);
+  return staging && fill(*staging, error) && outputs.Commit("", error);
 }
 
 namespace {
@@ -69,35 +77,6 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 }  // namespace
-
-bool WriteDirectoryAtomically(
-    const std::string& out_dir,
-    const std::function<bool(const std::string& staging_dir, std::string* error)>& fill,
-    std::string* error) {
-  namespace fs = std::filesystem;
-  const fs::path final_dir = fs::path(out_dir).lexically_normal();
-  const fs::path staging = final_dir.string() + ".partial." + std::to_string(::getpid());
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-  fs::create_directories(staging, ec);
-  if (ec) {
-    if (error) *error = staging.string() + ": cannot create: " + ec.message();
-    return false;
-  }
-  auto fail = [&](const std::string& why) {
-    if (error) *error = why;
-    std::error_code ignored;
-    fs::remove_all(staging, ignored);
-    return false;
-  };
-  std::string why;
-  if (!fill(staging.string(), &why)) return fail(why);
-  fs::remove_all(final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot replace: " + ec.message());
-  fs::rename(staging, final_dir, ec);
-  if (ec) return fail(final_dir.string() + ": cannot rename into place: " + ec.message());
-  return true;
-}
 
 bool ProgramOnPath(const std::string& program) {
   const std::string cmd = "command -v " + ShellQuote(program) + " > /dev/null 2>&1";

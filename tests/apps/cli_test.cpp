@@ -9,7 +9,7 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
-#include "cli.h"
+#include "cli_run.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/render_target.h"
 #include "dockbench/pose/synthetic.h"
@@ -25,20 +25,6 @@ const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
 const std::string kCamera = kFixtures + "/cameras/synthetic_1280x960.yaml";
 const std::string kLayout = kFixtures + "/layouts/paper_ring8.yaml";
 const std::string kPixels = kFixtures + "/pose/approach_pixels.csv";
-
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun Dockbench(std::vector<std::string> args) {
-  args.insert(args.begin(), "dockbench");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = RunDockbench(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
 
 class CliTest : public ::testing::Test {
  protected:

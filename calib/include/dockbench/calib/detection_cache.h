@@ -21,16 +21,21 @@ std::string FileStamp(const std::string& path);
 
 class DetectionCache {
  public:
-  // A missing file is an empty cache; a file that is not a cache of these
-  // settings (other target or options, corrupt JSON) too, with *note saying why.
-  static DetectionCache Load(const std::string& path, const std::string& settings_key, std::string* note);
+  // A missing file is an empty cache; a cache of other settings (other
+  // target or options) or with corrupt entries too, with *note saying why. A
+  // file that is not a detection cache at all (another file named by
+  // mistake), or that cannot be read, is refused (nullopt, *error): saving
+  // would overwrite it.
+  static std::optional<DetectionCache> Load(const std::string& path, const std::string& settings_key,
+                                            std::string* note, std::string* error);
   // The same from the file's text; `source` names it in the note.
   static DetectionCache Parse(const std::string& text, const std::string& source, const std::string& settings_key,
                               std::string* note);
   // An entry whose ids exceed the target's num_points is not used.
   std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp, int num_points) const;
   void Store(const std::string& name, const std::string& stamp, const ViewDetection& detection);
-  // Writes atomically.
+  // The file's text, and writing it atomically.
+  std::string ToJson() const;
   bool Save(const std::string& path, std::string* error) const;
   int size() const { return static_cast<int>(entries_.size()); }
 

@@ -51,5 +51,7 @@ std::string WaterReportMarkdown(const WaterReportInput& in);
 // report.md, report.json, and pinhole/ (the in-air tool's report of model 1)
 // into out_dir, atomically.
 bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots, std::string* error);
+// The same files into an existing folder (a command's OutputSet staging folder).
+bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool plots, std::string* error);
 
 }  // namespace dockbench

@@ -23,6 +23,11 @@ struct ReportOptions {
   std::string gnuplot = "gnuplot";
 };
 
+// The report's files, written into the existing folder `dir` (a command's
+// OutputSet staging folder).
+bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
+                           const ReportOptions& options, std::vector<std::string>* notes, std::string* error);
+// The same as one output folder under OutputSet's rules.
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error);

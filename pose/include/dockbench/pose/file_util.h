@@ -1,24 +1,32 @@
 // Small file helpers shared by every loader and writer.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
 namespace dockbench {
 
-// Whole file as a string; nullopt with *error = "<path>: <reason>" on failure.
+// The largest input file any loader reads (a study of 50,000 cases is ~12 MB).
+constexpr std::uint64_t kMaxInputFileBytes = 64ull << 20;
+
+// Whole file as a string; nullopt with *error = "<path>: <reason>" on failure:
+// missing, a folder, not a regular file (/dev/zero, a pipe), or larger than
+// kMaxInputFileBytes.
 std::optional<std::string> ReadTextFile(const std::string& path, std::string* error);
 
-// Writes to "<path>.tmp.<pid>" then renames over path, so readers never see a
-// half-written file and a failed run leaves the old file (or none) behind.
+// One output written under the rules of OutputSet (output_set.h): staged
+// beside path, then renamed over it, so readers never see a half-written
+// file and a failed run leaves the old file (or none) behind. Commands with
+// inputs or several outputs use an OutputSet themselves.
 bool WriteFileAtomically(const std::string& path, const std::string& contents,
                          std::string* error);
 
-// The same for a folder: `fill` writes into a staging folder beside out_dir
-// ("<out_dir>.partial.<pid>"), which replaces out_dir only when fill
-// succeeds; on failure the staging folder is removed and out_dir is left
-// as it was.
+// The same for a folder: `fill` writes into a staging folder beside out_dir,
+// which replaces out_dir only when fill succeeds and out_dir is absent,
+// empty or a folder dockbench wrote (OutputSet's rules); on failure the
+// staging folder is removed and out_dir is left as it was.
 bool WriteDirectoryAtomically(const std::string& out_dir,
                               const std::function<bool(const std::string& staging_dir,
                                                        std::string* error)>& fill,

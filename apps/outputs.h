@@ -1,0 +1,41 @@
+// A command's inputs and outputs under OutputSet's rules (pose/output_set.h),
+// with "-" (or no path) meaning the standard output. Declared and checked
+// before the command reads anything; committed all together at its end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dockbench/pose/output_set.h"
+
+namespace dockbench {
+
+class CommandOutputs {
+ public:
+  CommandOutputs(std::string command, CommandContext* context) : command_(std::move(command)), context_(context) {}
+
+  CommandOutputs& Input(const std::string& path);
+  // A folder or glob of images: the folder and every image it lists.
+  CommandOutputs& Images(const std::string& folder_or_glob);
+  CommandOutputs& File(const std::string& path, const std::string& what);
+  CommandOutputs& Folder(const std::string& path, const std::string& what);
+  // InputError naming the option and path when a rule is broken.
+  void Check() const;
+
+  // A declared file output's contents; "-" or "": kept for the standard output.
+  void Stage(const std::string& path, const std::string& contents);
+  // A declared folder output's staging folder (InputError if it cannot be made).
+  std::string StagingFolder(const std::string& path);
+  // Moves everything into place (InputError on failure, nothing changed),
+  // then prints what goes to the standard output.
+  void Commit();
+
+ private:
+  std::string command_;
+  CommandContext* context_;
+  OutputSet set_;
+  std::string stdout_;
+};
+
+}  // namespace dockbench

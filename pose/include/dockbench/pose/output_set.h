@@ -1,0 +1,78 @@
+// The outputs of one command, written all or nothing, and never over what
+// dockbench did not write (docs/bad-input.md, "Output safety").
+//
+// A command declares what it reads and what it will write before it reads
+// anything, and Check() refuses, with one line naming the path:
+// - an output that is an input (same path, or the same file by another
+//   name: a link), or a folder output that holds an input;
+// - a folder output that is the current folder or holds it, or that exists,
+//   is not empty and is not a folder dockbench wrote (the manifest
+//   `.dockbench-output` it leaves in each of its folders lists every file;
+//   a folder holding anything else is not replaced);
+// - a file output that is a folder, or whose folder does not exist;
+// - two outputs at the same place, or one inside another's folder.
+// Outputs are then staged beside their destination under short hidden
+// names (so a valid long name stays valid) and Commit() moves them all into
+// place; whatever goes wrong before or during Commit(), and whatever
+// exception unwinds past the set, leaves the destinations as they were and
+// removes what was staged.
+//
+// A file output names the file to replace: an existing regular file there is
+// replaced (atomically); a link is followed and its target replaced; a
+// device or pipe there (/dev/null, a FIFO) is written into, not replaced.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dockbench {
+
+class OutputSet {
+ public:
+  OutputSet() = default;
+  ~OutputSet();  // discards what was staged and not committed
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+
+  // `what` names the option in errors ("-o", "--report"). "" and "-" (the
+  // standard output) are not paths and are ignored.
+  void AddInput(const std::string& path);
+  void AddFile(const std::string& path, const std::string& what);
+  void AddFolder(const std::string& path, const std::string& what);
+
+  // Every rule above, for every declared path; false with *error naming the
+  // option and the path.
+  bool Check(std::string* error) const;
+
+  // The contents of a declared file output.
+  bool StageFile(const std::string& path, const std::string& contents, std::string* error);
+  // The staging folder of a declared folder output, created on first use:
+  // fill it, and Commit() moves it into place.
+  std::optional<std::string> StagingFolder(const std::string& path, std::string* error);
+
+  // Checks again (the run may have been long), then moves every staged
+  // output into place; on failure restores what was there. Outputs never
+  // staged are left alone.
+  bool Commit(const std::string& command, std::string* error);
+
+  // The manifest's file name.
+  static const char* ManifestName();
+
+ private:
+  struct Entry {
+    std::string path, what;
+    bool folder = false;
+    std::string staged;    // staged file or folder ("" until staged); a special file's contents
+    bool special = false;  // a device or pipe: written into at commit
+    bool committed = false;
+  };
+  Entry* Find(const std::string& path, bool folder, std::string* error);
+  void Discard();
+
+  std::vector<std::string> inputs_;
+  std::vector<Entry> outputs_;
+  std::vector<std::string> created_parents_;  // made for a folder output; removed again on failure
+};
+
+}  // namespace dockbench

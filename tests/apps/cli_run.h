@@ -1,0 +1,26 @@
+// Runs the `dockbench` command line in-process for the CLI tests.
+#pragma once
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+
+namespace dockbench {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+inline CliRun Dockbench(std::vector<std::string> args) {
+  args.insert(args.begin(), "dockbench");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = RunDockbench(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+}  // namespace dockbench

@@ -1,0 +1,255 @@
+// OutputSet: what a command may write, and that a failure changes nothing.
+#include "dockbench/pose/output_set.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "../file_tree.h"
+#include "dockbench/pose/file_util.h"
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+class OutputSetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("dockbench_outputs_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    old_cwd = fs::current_path();
+  }
+  void TearDown() override {
+    fs::current_path(old_cwd);
+    fs::remove_all(dir);
+  }
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir, old_cwd;
+};
+
+TEST_F(OutputSetTest, WritesFilesAndFoldersAndMarksTheFolders) {
+  OutputSet s;
+  s.AddFile((dir / "a.yaml").string(), "-o");
+  s.AddFolder((dir / "report").string(), "--report");
+  std::string error;
+  ASSERT_TRUE(s.Check(&error)) << error;
+  ASSERT_TRUE(s.StageFile((dir / "a.yaml").string(), "camera\n", &error)) << error;
+  const auto staging = s.StagingFolder((dir / "report").string(), &error);
+  ASSERT_TRUE(staging) << error;
+  std::ofstream(fs::path(*staging) / "report.md") << "# report\n";
+  fs::create_directories(fs::path(*staging) / "plots");
+  std::ofstream(fs::path(*staging) / "plots" / "a.png") << "png";
+  // Nothing at the destinations before the commit.
+  EXPECT_FALSE(fs::exists(dir / "a.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "report"));
+  ASSERT_TRUE(s.Commit("test", &error)) << error;
+  EXPECT_EQ(Slurp(dir / "a.yaml"), "camera\n");
+  EXPECT_EQ(Slurp(dir / "report" / "report.md"), "# report\n");
+  const std::string manifest = Slurp(dir / "report" / OutputSet::ManifestName());
+  EXPECT_NE(manifest.find("report.md\n"), std::string::npos);
+  EXPECT_NE(manifest.find("plots/a.png\n"), std::string::npos);
+  // Nothing staged is left beside them.
+  EXPECT_EQ(Tree(dir).size(), 6u);  // a.yaml, report/, its manifest, report.md, plots/, plots/a.png
+}
+
+TEST_F(OutputSetTest, ReplacesOnlyAFolderItWroteItself) {
+  const std::string report = (dir / "report").string();
+  auto write_report = [&](const std::string& text, std::string* error) {
+    return WriteDirectoryAtomically(
+        report,
+        [&](const std::string& staging, std::string*) {
+          std::ofstream(fs::path(staging) / "report.md") << text;
+          return true;
+        },
+        error);
+  };
+  std::string error;
+  ASSERT_TRUE(write_report("one", &error)) << error;
+  ASSERT_TRUE(write_report("two", &error)) << error;  // its own: replaced
+  EXPECT_EQ(Slurp(dir / "report" / "report.md"), "two");
+  // A file the user put there: never replaced.
+  Write("report/notes.txt", "mine");
+  EXPECT_FALSE(write_report("three", &error));
+  EXPECT_NE(error.find("notes.txt"), std::string::npos) << error;
+  EXPECT_EQ(Slurp(dir / "report" / "notes.txt"), "mine");
+  EXPECT_EQ(Slurp(dir / "report" / "report.md"), "two");
+  // A non-empty folder without the manifest: never replaced.
+  Write("theirs/data.csv", "1,2");
+  EXPECT_FALSE(WriteDirectoryAtomically(
+      (dir / "theirs").string(), [](const std::string&, std::string*) { return true; }, &error));
+  EXPECT_NE(error.find("not written by dockbench"), std::string::npos) << error;
+  EXPECT_EQ(Slurp(dir / "theirs" / "data.csv"), "1,2");
+  // An empty folder is used.
+  fs::create_directories(dir / "empty");
+  EXPECT_TRUE(WriteDirectoryAtomically(
+      (dir / "empty").string(),
+      [](const std::string& staging, std::string*) {
+        std::ofstream(fs::path(staging) / "x") << "x";
+        return true;
+      },
+      &error))
+      << error;
+  EXPECT_EQ(Slurp(dir / "empty" / "x"), "x");
+}
+
+TEST_F(OutputSetTest, RefusesTheCurrentFolderItsParentsAndFoldersHoldingInputs) {
+  Write("inputs/camera.yaml", "camera");
+  fs::create_directories(dir / "work");
+  fs::current_path(dir / "work");
+  std::string error;
+  for (const std::string& out : {std::string("."), (dir / "work").string(), dir.string(), std::string("..")}) {
+    OutputSet s;
+    s.AddFolder(out, "-o");
+    EXPECT_FALSE(s.Check(&error)) << out;
+    EXPECT_NE(error.find("current folder"), std::string::npos) << error;
+  }
+  for (const fs::path& out : {dir / "inputs", dir / "inputs" / "."}) {
+    OutputSet s;
+    s.AddInput((dir / "inputs" / "camera.yaml").string());
+    s.AddFolder(out.string(), "--report");
+    EXPECT_FALSE(s.Check(&error)) << out;
+    EXPECT_NE(error.find("holds the input"), std::string::npos) << error;
+  }
+  // The same file by another name: a link, a path with "..".
+  fs::create_symlink(dir / "inputs" / "camera.yaml", dir / "link.yaml");
+  for (const fs::path& out : {dir / "inputs" / "camera.yaml", dir / "link.yaml", dir / "work" / ".." / "inputs" / "camera.yaml"}) {
+    OutputSet s;
+    s.AddInput((dir / "inputs" / "camera.yaml").string());
+    s.AddFile(out.string(), "-o");
+    EXPECT_FALSE(s.Check(&error)) << out;
+    EXPECT_NE(error.find("is also an input"), std::string::npos) << error;
+  }
+  fs::create_hard_link(dir / "inputs" / "camera.yaml", dir / "hard.yaml");
+  OutputSet hard;
+  hard.AddInput((dir / "inputs" / "camera.yaml").string());
+  hard.AddFile((dir / "hard.yaml").string(), "-o");
+  EXPECT_FALSE(hard.Check(&error));
+  EXPECT_EQ(Slurp(dir / "inputs" / "camera.yaml"), "camera");
+}
+
+TEST_F(OutputSetTest, RefusesClashingOutputsAndMissingFolders) {
+  std::string error;
+  OutputSet same;
+  same.AddFile((dir / "a.json").string(), "-o");
+  same.AddFile((dir / "a.json").string(), "--json");
+  EXPECT_FALSE(same.Check(&error));
+  EXPECT_NE(error.find("also the output of -o"), std::string::npos) << error;
+  OutputSet inside;
+  inside.AddFolder((dir / "report").string(), "--report");
+  inside.AddFile((dir / "report" / "camera.yaml").string(), "-o");
+  EXPECT_FALSE(inside.Check(&error));
+  EXPECT_NE(error.find("inside the folder of --report"), std::string::npos) << error;
+  OutputSet missing;
+  missing.AddFile((dir / "no" / "such" / "a.yaml").string(), "-o");
+  EXPECT_FALSE(missing.Check(&error));
+  EXPECT_NE(error.find("does not exist"), std::string::npos) << error;
+  OutputSet folder_as_file;
+  folder_as_file.AddFile(dir.string(), "-o");
+  EXPECT_FALSE(folder_as_file.Check(&error));
+  Write("file", "x");
+  OutputSet file_as_folder;
+  file_as_folder.AddFolder((dir / "file").string(), "-o");
+  EXPECT_FALSE(file_as_folder.Check(&error));
+  EXPECT_NE(error.find("not a folder"), std::string::npos) << error;
+  EXPECT_EQ(Slurp(dir / "file"), "x");
+}
+
+TEST_F(OutputSetTest, AFailedCommitOrAnExceptionChangesNothing) {
+  Write("old.yaml", "old");
+  const auto before = Tree(dir);
+  std::string error;
+  {
+    OutputSet s;
+    s.AddFile((dir / "old.yaml").string(), "-o");
+    s.AddFile((dir / "later.json").string(), "--json");
+    s.AddFolder((dir / "report").string(), "--report");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    ASSERT_TRUE(s.StageFile((dir / "old.yaml").string(), "new", &error));
+    ASSERT_TRUE(s.StageFile((dir / "later.json").string(), "{}", &error));
+    ASSERT_TRUE(s.StagingFolder((dir / "report").string(), &error));
+    // Between the check and the commit, someone puts a file of theirs into
+    // the way of the third output: the commit refuses and restores all.
+    Write("report/theirs.txt", "theirs");
+    EXPECT_FALSE(s.Commit("test", &error));
+  }
+  auto after = Tree(dir);
+  after.erase("report");
+  after.erase("report/theirs.txt");
+  EXPECT_EQ(after, before);
+  fs::remove_all(dir / "report");
+  try {
+    OutputSet s;
+    s.AddFolder((dir / "frames").string(), "-o");
+    ASSERT_TRUE(s.Check(&error));
+    const auto staging = s.StagingFolder((dir / "frames").string(), &error);
+    std::ofstream(fs::path(*staging) / "frame0.png") << "png";
+    throw std::runtime_error("render failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(Tree(dir), before);  // no .partial folder left
+}
+
+TEST_F(OutputSetTest, ALongValidNameStaysValidAndLinksAndDevicesAreWrittenThrough) {
+  const std::string name(250, 'a');
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically((dir / name).string(), "x", &error)) << error;
+  EXPECT_EQ(Slurp(dir / name), "x");
+  // A link is followed: its target is replaced, the link kept.
+  Write("target.yaml", "old");
+  fs::create_symlink(dir / "target.yaml", dir / "link.yaml");
+  ASSERT_TRUE(WriteFileAtomically((dir / "link.yaml").string(), "new", &error)) << error;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.yaml"));
+  EXPECT_EQ(Slurp(dir / "target.yaml"), "new");
+  // A device is written into, not replaced by a file.
+  ASSERT_TRUE(WriteFileAtomically("/dev/null", "x", &error)) << error;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+TEST_F(OutputSetTest, MissingParentsOfAFolderAreMadeAndRemovedOnFailure) {
+  std::string error;
+  {
+    OutputSet s;
+    s.AddFolder((dir / "a" / "b" / "report").string(), "-o");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    ASSERT_TRUE(s.StagingFolder((dir / "a" / "b" / "report").string(), &error)) << error;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_TRUE(WriteDirectoryAtomically(
+      (dir / "a" / "b" / "report").string(), [](const std::string&, std::string*) { return true; }, &error));
+  EXPECT_TRUE(fs::is_directory(dir / "a" / "b" / "report"));
+}
+
+TEST(ReadTextFile, RefusesDevicesPipesAndFilesAboveTheCap) {
+  std::string error;
+  EXPECT_FALSE(ReadTextFile("/dev/zero", &error));
+  EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
+  const fs::path fifo = fs::temp_directory_path() / ("dockbench_fifo_" + std::to_string(::getpid()));
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_FALSE(ReadTextFile(fifo.string(), &error));  // and does not wait for a writer
+  fs::remove(fifo);
+  const fs::path big = fs::temp_directory_path() / ("dockbench_big_" + std::to_string(::getpid()));
+  {
+    std::ofstream out(big);
+    out.seekp(static_cast<std::streamoff>(kMaxInputFileBytes));
+    out << "x";
+  }
+  EXPECT_FALSE(ReadTextFile(big.string(), &error));
+  EXPECT_NE(error.find("MiB"), std::string::npos) << error;
+  fs::remove(big);
+}
+
+}  // namespace
+}  // namespace dockbench
