@@ -39,9 +39,7 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
 
   const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
   if (!r.ok()) {
-    *context->err << "dockbench: calibration failed: " << r.message << "\n";
-    context->exit_code = 1;
-    return;
+    throw RunError("calibration failed: " + r.message);
   }
   const CalibrationReportInput report = PinholeReportInput(a, *target, detection, options, d, r);
   CameraModel camera = r.camera;

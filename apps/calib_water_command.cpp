@@ -137,9 +137,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   if (run_pinhole) {
     const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
     if (!r.ok()) {
-      *context->err << "dockbench: calib-water: pinhole model failed: " << r.message << "\n";
-      context->exit_code = 1;
-      return;
+      throw RunError("calib-water: pinhole model failed: " + r.message);
     }
     pinhole = r;
     report.pinhole = PinholeReportInput(a, *target, detection, options, d, r);
@@ -147,9 +145,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   if (run_refractive) {
     const RefractiveResult r = CalibrateFlatPort(*report.in_air, d.views, refractive_options);
     if (!r.ok()) {
-      *context->err << "dockbench: calib-water: refractive model failed: " << r.message << "\n";
-      context->exit_code = 1;
-      return;
+      throw RunError("calib-water: refractive model failed: " + r.message);
     }
     report.refractive = r;
     for (const auto& v : d.views) report.view_names.push_back(v.name);

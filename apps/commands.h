@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dockbench/pose/seed.h"
+
 namespace dockbench {
 
 struct CommandContext {
@@ -19,6 +21,21 @@ struct CommandContext {
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// Thrown for a failure while running (a solver that did not converge, a
+// report that cannot be written); one line, exit 1.
+struct RunError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// CLI11 check for --seed, run on the text before it becomes a number.
+inline CLI::Validator SeedText() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::uint64_t seed;
+        return ParseSeed(text, &seed) ? std::string() : "expected an integer in [0, 2^64 - 1], got '" + text + "'";
+      },
+      "SEED");
+}
 
 void AddPoseCommand(CLI::App& app, CommandContext* context);
 void AddSimulateCommand(CLI::App& app, CommandContext* context);

@@ -56,9 +56,7 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   ReportOptions report;
   report.plots = !a.no_plots;
   if (!FillGroundStudyReport(*study, result, outputs.StagingFolder(out_dir), report, &notes, &error)) {
-    *context->err << "dockbench: " << error << "\n";
-    context->exit_code = 1;
-    return;
+    throw RunError(error);
   }
   outputs.Commit();
   for (const auto& n : notes) *context->err << "groundtest: note: " << n << "\n";
@@ -83,7 +81,7 @@ void AddGroundtestCommand(CLI::App& app, CommandContext* context) {
                   "Report folder (default: groundtest-<study name>)");
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
   cmd->add_option("--trials", args->trials, "Override the study's trials per level");
-  cmd->add_option("--seed", args->seed, "Override the study's seed");
+  cmd->add_option("--seed", args->seed, "Override the study's seed")->check(SeedText());
   cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
   cmd->add_flag("--quiet", args->quiet, "No progress display");
   cmd->callback([args, context]() { RunGroundtest(*args, context); });

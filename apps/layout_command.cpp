@@ -47,7 +47,9 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   auto envelope = ReadEnvelopeFile(a.envelope_path, &error);
   if (!envelope) throw InputError(error);
   if (a.trials < 0) throw InputError("--trials: must be positive");
+  if (a.threads < 0 || a.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
   if (a.trials > 0) envelope->trials_per_cell = a.trials;
+  if (!envelope->CheckSize(&error)) throw InputError("--trials " + std::to_string(a.trials) + ": " + error);
   if (compare && a.layout_paths.size() < 2) throw InputError("layout compare: give at least two layouts");
   std::vector<Layout> layouts;
   for (const auto& p : a.layout_paths) {
@@ -75,9 +77,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   std::vector<std::string> notes;
   if (!FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path, outputs.StagingFolder(out_dir),
                         !a.no_plots, &notes, &error)) {
-    *context->err << "dockbench: " << error << "\n";
-    context->exit_code = 1;
-    return;
+    throw RunError(error);
   }
   outputs.Commit();
   for (const auto& n : notes) *context->err << "layout: note: " << n << "\n";
@@ -122,6 +122,8 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--name", ring->name, "Layout name");
   cmd->add_option("-o,--output", ring->output, "Output YAML ('-' for stdout)");
   cmd->callback([ring, context]() {
+    if (!(ring->radius_mm >= 1.0 && ring->radius_mm <= 1e6)) throw InputError("--radius: must be in [1, 1e6] mm");
+    if (!(std::abs(ring->start_deg) <= 1e6)) throw InputError("--start: must be within 1e6 deg");
     CommandOutputs outputs("layout ring", context);
     outputs.File(ring->output, "-o").Check();
     Layout l = MakeRingLayout(ring->n, ring->radius_mm, ring->start_deg);

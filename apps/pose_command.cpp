@@ -163,23 +163,26 @@ std::string CsvQuote(const std::string& s) {
 std::string CsvRow(const FrameResult& f, const std::string& status = "") {
   std::ostringstream ss;
   ss.precision(10);
+  // A number, or an empty field when it is not finite: no "nan" in an output.
+  auto num = [&](double v) -> std::ostringstream& {
+    if (std::isfinite(v)) ss << v;
+    return ss;
+  };
   ss << CsvQuote(f.frame) << "," << (status.empty() ? PoseStatusName(f.status) : status.c_str()) << ","
      << f.solver << "," << f.ids.size() << ",";
   if (f.status == PoseStatus::kOk) {
     const auto& t = f.poses[0].translation;
     const auto ypr = YawPitchRollFromRotation(f.poses[0].rotation);
-    ss << t.x() << "," << t.y() << "," << t.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg
-       << "," << ypr.roll_deg << "," << f.rms_px[0] << ",";
+    for (double v : {t.x(), t.y(), t.z(), ypr.yaw_deg, ypr.pitch_deg, ypr.roll_deg, f.rms_px[0]}) num(v) << ",";
     if (f.covariance && f.covariance->valid) {
       const auto& c = *f.covariance;
-      ss << c.position_sigma_mm.x() << "," << c.position_sigma_mm.y() << ","
-         << c.position_sigma_mm.z() << "," << c.yaw_sigma_deg << "," << c.pitch_sigma_deg << ","
-         << c.roll_sigma_deg << ",";
+      for (double v : {c.position_sigma_mm.x(), c.position_sigma_mm.y(), c.position_sigma_mm.z(), c.yaw_sigma_deg,
+                       c.pitch_sigma_deg, c.roll_sigma_deg})
+        num(v) << ",";
     } else {
       ss << ",,,,,,";
     }
-    if (std::isfinite(f.ratio)) ss << f.ratio;
-    ss << ",";
+    num(f.ratio) << ",";
   } else {
     ss << ",,,,,,,,,,,,,,";
   }

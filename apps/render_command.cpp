@@ -34,6 +34,7 @@ RenderOptions MakeRenderOptions(const RenderArgs& a) {
   const auto water = WaterTypeByName(a.water);
   if (!water) throw InputError("--water: unknown water type '" + a.water + "' (" + WaterTypeNames() + ")");
   o.water = *water;
+  if (a.ripple_px != 0.0 && a.surface_mm == 0.0) throw InputError("--ripple: needs --surface (the reflection it ripples)");
   if (a.surface_mm != 0.0) {
     o.surface = WaterSurface{};
     o.surface->height_above_station_mm = a.surface_mm;
@@ -64,7 +65,7 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
   cmd->add_option("--hsv", a->hsv, "HSV saturation/value scale (0.5-1)");
   cmd->add_option("--gamma", a->gamma, "Gamma (0.2-3.5)");
   cmd->add_option("--illumination", a->illumination, "Non-uniform illumination strength [0, 1)");
-  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples");
+  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples")->check(SeedText());
 }
 
 void RunRender(const RenderArgs& a, CommandContext* context) {

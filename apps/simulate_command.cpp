@@ -31,8 +31,7 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
-  if (!(a.sigma_px >= 0.0) || !std::isfinite(a.sigma_px))
-    throw InputError("--sigma: must be >= 0 and finite");
+  if (!(a.sigma_px >= 0.0 && a.sigma_px <= 1000.0)) throw InputError("--sigma: must be in [0, 1000] px");
   std::mt19937_64 rng(a.seed);
   std::vector<FrameObservation> frames;
   for (std::size_t i = 0; i < a.poses.size(); ++i) {
@@ -49,6 +48,9 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
     if (v.size() != 6)
       throw InputError("--pose " + std::to_string(i + 1) +
                        ": expected YAW,PITCH,ROLL (deg),X,Y,Z (mm)");
+    const double range_mm = Eigen::Vector3d(v[3], v[4], v[5]).norm();
+    if (range_mm < 1.0 || range_mm > 1e8 || std::abs(v[0]) > 1e6 || std::abs(v[1]) > 1e6 || std::abs(v[2]) > 1e6)
+      throw InputError("--pose " + std::to_string(i + 1) + ": the station must be 1 mm to 100 km away, angles within 1e6 deg");
     const Rigid3d pose = MakeCamFromStation({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
     FrameObservation f;
     f.frame_id = "pose" + std::to_string(i + 1);
@@ -106,7 +108,7 @@ void AddSimulateCommand(CLI::App& app, CommandContext* context) {
                   "Station pose YAW,PITCH,ROLL,X,Y,Z (deg, mm; docs/frames.md); repeatable")
       ->required();
   cmd->add_option("--sigma", args->sigma_px, "Gaussian pixel noise sigma (px)");
-  cmd->add_option("--seed", args->seed, "Random seed (reported in the output)");
+  cmd->add_option("--seed", args->seed, "Random seed (reported in the output)")->check(SeedText());
   cmd->add_flag("--keep-outside", args->keep_outside, "Keep pixels outside the image");
   cmd->add_option("--format", args->format,
                   "csv (pixels for `dockbench pose`) or study-cases (a ground-study cases block)")

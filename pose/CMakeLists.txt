@@ -5,6 +5,7 @@ add_library(dockbench_pose
   src/estimate.cpp
   src/euler.cpp
   src/file_util.cpp
+  src/image_io.cpp
   src/output_set.cpp
   src/flat_port.cpp
   src/layout.cpp

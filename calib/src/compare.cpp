@@ -45,8 +45,15 @@ ProjectionDifference Compare(const CameraModel& a, const CameraModel& b, double 
                 " vs " + std::to_string(b.width_px) + " x " + std::to_string(b.height_px) + ")";
     return d;
   }
-  if (!(step_px > 0.0)) {
+  if (!(step_px > 0.0) || !std::isfinite(step_px)) {
     d.message = "grid step must be positive";
+    return d;
+  }
+  const double points = (std::floor(a.height_px / step_px) + 1.0) * (std::floor(a.width_px / step_px) + 1.0);
+  if (points > kMaxCompareGridPoints) {
+    d.message = "a grid step of " + std::to_string(step_px) + " px gives " + std::to_string(points) +
+                " points, more than " + std::to_string(static_cast<long long>(kMaxCompareGridPoints)) +
+                " (take a larger --step)";
     return d;
   }
   double sum = 0.0, sum_sq = 0.0;

@@ -1,5 +1,7 @@
 #include "dockbench/calib/detect.h"
 
+#include "dockbench/pose/image_io.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -132,19 +134,12 @@ ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
 
 ViewDetection DetectTarget(const std::string& image_path, const CalibrationTarget& target,
                            const DetectionOptions& options) {
-  cv::Mat image;
-  try {
-    image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    ViewDetection v;
-    v.image_path = image_path;
-    v.message = std::string("cannot read image: ") + e.what();
-    return v;
-  }
+  std::string error;
+  const cv::Mat image = ReadImageFile(image_path, cv::IMREAD_GRAYSCALE, &error);
   if (image.empty()) {
     ViewDetection v;
     v.image_path = image_path;
-    v.message = "cannot read image (missing, unreadable or not an image)";
+    v.message = error.substr(std::min(error.size(), image_path.size() + 2));  // the reason; the caller names the file
     return v;
   }
   return DetectTargetInImage(image, image_path, target, options);

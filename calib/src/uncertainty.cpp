@@ -47,6 +47,10 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::ve
     map.message = "the grid step must be at least 1 px and the distance >= 0";
     return map;
   }
+  if ((std::floor(camera.width_px / step_px) + 1.0) * (std::floor(camera.height_px / step_px) + 1.0) > 1e7) {
+    map.message = "the grid has more than 1e7 points: take a larger step";
+    return map;
+  }
   Eigen::VectorXd intrinsics(np);
   intrinsics.head<4>() << camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px;
   for (int k = 0; k < nd; ++k) intrinsics(4 + k) = camera.distortion[k];

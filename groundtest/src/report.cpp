@@ -1,5 +1,7 @@
 #include "dockbench/groundtest/report.h"
 
+#include "dockbench/pose/internal/report_format.h"
+
 
 #include <cmath>
 #include <cstdio>
@@ -17,12 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 const char* kAxes[6] = {"yaw", "pitch", "roll", "x", "y", "z"};
 
-std::string F(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
+std::string F(double v, int digits = 3) { return report_format::Fixed(v, digits); }
+std::string C(double v, int digits) { return report_format::CsvFixed(v, digits); }
 
 std::string Sigma(double s) { return F(s, 2); }
 
@@ -170,12 +168,12 @@ std::string SummaryCsv(const GroundStudyResult& result) {
     for (const auto& r : L.cases) {
       csv << Sigma(L.sigma_px) << "," << r.case_id << "," << r.trials << "," << r.failures << ","
           << r.ambiguous;
-      for (int a = 0; a < 6; ++a) csv << "," << F(r.mean_estimate[a], 6);
-      for (int a = 0; a < 6; ++a) csv << "," << F(r.paper_abs_error[a], 6);
-      for (int a = 0; a < 6; ++a) csv << "," << F(r.observed_std[a], 6);
-      for (int a = 0; a < 6; ++a) csv << "," << (r.has_predicted_sigma ? F(r.predicted_sigma_mean[a], 6) : "");
-      csv << "," << F(r.rotation_error_deg.median, 6) << "," << F(r.rotation_error_deg.p95, 6) << ","
-          << F(r.position_error_mm.median, 6) << "," << F(r.position_error_mm.p95, 6) << "\n";
+      for (int a = 0; a < 6; ++a) csv << "," << C(r.mean_estimate[a], 6);
+      for (int a = 0; a < 6; ++a) csv << "," << C(r.paper_abs_error[a], 6);
+      for (int a = 0; a < 6; ++a) csv << "," << C(r.observed_std[a], 6);
+      for (int a = 0; a < 6; ++a) csv << "," << (r.has_predicted_sigma ? C(r.predicted_sigma_mean[a], 6) : "");
+      csv << "," << C(r.rotation_error_deg.median, 6) << "," << C(r.rotation_error_deg.p95, 6) << ","
+          << C(r.position_error_mm.median, 6) << "," << C(r.position_error_mm.p95, 6) << "\n";
     }
   return csv.str();
 }
@@ -191,10 +189,10 @@ std::string TrialsCsv(const Study& study, const GroundStudyResult& result) {
         const TrialOutcome& t = result.trials[l][c][k];
         csv << Sigma(study.settings.noise_levels_px[l]) << "," << study.cases[c].id << "," << k
             << "," << t.status;
-        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? F(t.estimate[a], 6) : "");
-        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? F(t.error[a], 6) : "");
-        csv << "," << (t.ok ? F(t.rotation_error_deg, 6) : "") << ","
-            << (t.ok ? F(t.position_error_mm, 6) : "") << "," << (t.ambiguous ? 1 : 0) << "\n";
+        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.estimate[a], 6) : "");
+        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.error[a], 6) : "");
+        csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << ","
+            << (t.ok ? C(t.position_error_mm, 6) : "") << "," << (t.ambiguous ? 1 : 0) << "\n";
       }
   return csv.str();
 }

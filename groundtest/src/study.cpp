@@ -95,6 +95,11 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   }
   if (!(c->truth_cam_from_station.translation.z() > 0.0))
     throw FieldError{field, "the station is not in front of the camera (z <= 0)"};
+  // The relative position error divides by the range: a range of 1e-300 mm
+  // gave infinite errors.
+  const double range_mm = c->truth_cam_from_station.translation.norm();
+  if (range_mm < 1.0 || range_mm > 1e8)
+    throw FieldError{field, "the station is " + std::to_string(range_mm) + " mm away (expected 1 mm to 100 km)"};
 }
 
 std::string Resolve(const std::string& base_dir, const std::string& path) {
@@ -136,19 +141,13 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       s.noise_levels_px = AsFiniteList(root["noise_levels_px"], "noise_levels_px");
       if (s.noise_levels_px.empty()) throw FieldError{"noise_levels_px", "empty"};
       for (double v : s.noise_levels_px)
-        if (v < 0.0) throw FieldError{"noise_levels_px", "sigma must be >= 0"};
+        if (v < 0.0 || v > 1000.0) throw FieldError{"noise_levels_px", "sigma must be in [0, 1000] px"};
     }
     if (HasValue(root, "trials")) {
       s.trials = AsInt(root["trials"], "trials");
       if (s.trials < 1 || s.trials > 10000000) throw FieldError{"trials", "must be in [1, 1e7]"};
     }
-    if (HasValue(root, "seed")) {
-      try {
-        s.seed = root["seed"].as<std::uint64_t>();
-      } catch (const YAML::Exception&) {
-        throw FieldError{"seed", "expected a non-negative integer"};
-      }
-    }
+    if (HasValue(root, "seed")) s.seed = yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
     if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
         !(s.solver.rfind("opencv-", 0) == 0 && ParseOpenCvPnpMethod(s.solver.substr(7))))

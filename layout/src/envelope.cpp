@@ -69,21 +69,19 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
       if (std::abs(el) >= 90.0) throw FieldError{"elevations_deg", "must be within (-90, 90)"};
     if (HasValue(root, "pointing_jitter_deg")) {
       e.pointing_jitter_deg = AsFinite(root["pointing_jitter_deg"], "pointing_jitter_deg");
-      if (e.pointing_jitter_deg < 0.0) throw FieldError{"pointing_jitter_deg", "must be >= 0"};
+      if (e.pointing_jitter_deg < 0.0 || e.pointing_jitter_deg > 90.0)
+        throw FieldError{"pointing_jitter_deg", "must be in [0, 90]"};
     }
-    if (HasValue(root, "pixel_sigma_px")) e.pixel_sigma_px = Positive(root["pixel_sigma_px"], "pixel_sigma_px");
+    if (HasValue(root, "pixel_sigma_px")) {
+      e.pixel_sigma_px = Positive(root["pixel_sigma_px"], "pixel_sigma_px");
+      if (e.pixel_sigma_px > 1000.0) throw FieldError{"pixel_sigma_px", "above 1000 px: no light would be found"};
+    }
     if (HasValue(root, "trials_per_cell")) {
       e.trials_per_cell = AsInt(root["trials_per_cell"], "trials_per_cell");
       if (e.trials_per_cell < 1 || e.trials_per_cell > 1000000)
         throw FieldError{"trials_per_cell", "must be in [1, 1e6]"};
     }
-    if (HasValue(root, "seed")) {
-      try {
-        e.seed = root["seed"].as<std::uint64_t>();
-      } catch (const YAML::Exception&) {
-        throw FieldError{"seed", "expected a non-negative integer"};
-      }
-    }
+    if (HasValue(root, "seed")) e.seed = yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "attitude_prior_sigma_deg"))
       e.attitude_prior_sigma_deg = Positive(root["attitude_prior_sigma_deg"], "attitude_prior_sigma_deg");
     if (HasValue(root, "water")) {
@@ -142,8 +140,31 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::st
         e.requirements.push_back(q);
       }
     }
+    std::string why;
+    if (!e.CheckSize(&why)) throw FieldError{"", why};
     return e;
   });
+}
+
+bool Envelope::CheckSize(std::string* error) const {
+  const std::uint64_t cells = std::uint64_t(distances_m.size()) * bearings_deg.size() * elevations_deg.size();
+  if (cells > std::uint64_t(kMaxEnvelopeCells)) {
+    if (error)
+      *error = "distances_m x bearings_deg x elevations_deg: " + std::to_string(cells) + " cells, more than " +
+               std::to_string(kMaxEnvelopeCells);
+    return false;
+  }
+  if (trials_per_cell < 1 || trials_per_cell > 1000000) {
+    if (error) *error = "trials_per_cell: must be in [1, 1e6]";
+    return false;
+  }
+  if (cells * std::uint64_t(trials_per_cell) > std::uint64_t(kMaxEnvelopeTrials)) {
+    if (error)
+      *error = "trials_per_cell: " + std::to_string(cells) + " cells x " + std::to_string(trials_per_cell) +
+               " trials is more than " + std::to_string(kMaxEnvelopeTrials) + " solver trials";
+    return false;
+  }
+  return true;
 }
 
 std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* error) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <set>
 
 #include "dockbench/pose/rigid3.h"
@@ -18,6 +21,40 @@ Eigen::Matrix3d FrameOf(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   f << u, v, u.cross(v);
   return f;
 }
+
+// Points hashed into cubic cells: Near() gives the indices of the points in
+// the 27 cells around a position (every point within one cell size).
+class CellGrid {
+ public:
+  CellGrid(const std::vector<Eigen::Vector3d>& points, double cell) : cell_(std::max(cell, 1e-6)) {
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) cells_[Key(points[i])].push_back(i);
+  }
+  void Near(const Eigen::Vector3d& p, std::vector<int>* out) const {
+    out->clear();
+    const auto k = Key(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it != cells_.end()) out->insert(out->end(), it->second.begin(), it->second.end());
+        }
+  }
+
+ private:
+  std::array<std::int64_t, 3> Key(const Eigen::Vector3d& p) const {
+    std::array<std::int64_t, 3> k;
+    for (int a = 0; a < 3; ++a) k[a] = static_cast<std::int64_t>(std::floor(std::clamp(p[a] / cell_, -1e15, 1e15)));
+    return k;
+  }
+  double cell_;
+  struct KeyHash {
+    std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
+      const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v); };  // wraps, no overflow
+      return static_cast<std::size_t>(u(k[0]) * 73856093u ^ u(k[1]) * 19349663u ^ u(k[2]) * 83492791u);
+    }
+  };
+  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, KeyHash> cells_;
+};
 
 std::string Mm(double v) {
   char buf[32];
@@ -50,7 +87,11 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   }
   if (b < 0 || !(q[a].norm() > tolerance_mm)) return report;  // collinear or a point: Validate rejects
   const Eigen::Matrix3d F = FrameOf(q[a], q[b]);
-  std::set<std::vector<int>> seen;
+  // Matching a rotated light to its nearest light through a grid of cells
+  // twice the tolerance wide: linear in the lights per candidate rotation, so
+  // a ring of 1000 lights is checked in seconds, not minutes.
+  const CellGrid grid(q, 2.0 * tolerance_mm);
+  std::set<std::vector<int>> seen, seen_coarse;
   for (int ia = 0; ia < n; ++ia) {
     if (std::abs(q[ia].norm() - q[a].norm()) > tolerance_mm) continue;
     for (int ib = 0; ib < n; ++ib) {
@@ -67,13 +108,16 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
         perm->assign(n, -1);
         *worst = 0.0;
         std::vector<bool> used(n, false);
+        std::vector<int> near;
         for (int i = 0; i < n; ++i) {
           const Eigen::Vector3d image = rot * q[i];
+          grid.Near(image, &near);  // every light within 2 x tolerance
+          // The nearest unused light within tol; of equal ones the highest index.
           int match = -1;
           double dmin = tol;
-          for (int j = 0; j < n; ++j) {
+          for (int j : near) {
             const double d = (q[j] - image).norm();
-            if (!used[j] && d <= dmin) dmin = d, match = j;
+            if (!used[j] && (d < dmin || (d == dmin && j > match))) dmin = d, match = j;
           }
           if (match < 0) return false;
           used[match] = true;
@@ -86,6 +130,9 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
       std::vector<int> coarse;
       double worst = 0.0;
       bool ok = match_all(R, 2.0 * tolerance_mm, &coarse, &worst);
+      // The refined rotation depends on the coarse matching alone: one seen
+      // before gives a relabeling already listed (or refused).
+      if (ok && !seen_coarse.insert(coarse).second) continue;
       if (ok) {
         Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
         for (int i = 0; i < n; ++i) cov += q[coarse[i]] * q[i].transpose();

@@ -1,5 +1,7 @@
 #include "dockbench/pose/camera.h"
 
+#include "dockbench/pose/image_io.h"
+
 #include <ceres/jet.h>
 
 #include <Eigen/LU>
@@ -35,8 +37,14 @@ bool CameraModel::Validate(std::string* error) const {
     if (!flat_port->Validate(&why)) return fail(why);
   }
   // Beyond these no real camera exists and squares start to lose all digits.
-  if (width_px > 100000 || height_px > 100000) return fail("image_width/image_height above 100000 px");
+  if (width_px > kMaxImageSidePx || height_px > kMaxImageSidePx)
+    return fail("image_width/image_height above " + std::to_string(kMaxImageSidePx) + " px");
+  if (static_cast<std::int64_t>(width_px) * height_px > kMaxImagePixels)
+    return fail("image_width x image_height above " + std::to_string(kMaxImagePixels / 1000000) +
+                " megapixels (the largest image dockbench reads)");
   if (fx_px > 1e7 || fy_px > 1e7) return fail("focal lengths above 1e7 px");
+  // Below a pixel every projection is a rounding error (4.9e-324 made NaN poses).
+  if (fx_px < 1.0 || fy_px < 1.0) return fail("focal lengths below 1 px");
   if (std::abs(cx_px) > 1e6 || std::abs(cy_px) > 1e6 || std::abs(skew_px) > 1e7)
     return fail("principal point or skew beyond 1e6 px");
   for (double v : distortion)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dockbench/pose/file_util.h"
+#include "dockbench/pose/internal/json_util.h"
 
 namespace dockbench {
 namespace {
@@ -34,14 +35,14 @@ bool ParseDouble(const std::string& s, double* v) {
   if (s.empty()) return false;
   char* end = nullptr;
   *v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0';
+  return end == s.c_str() + s.size();  // all of it: a NUL inside is not the end
 }
 
 bool ParseInt(const std::string& s, int* v) {
   if (s.empty()) return false;
   char* end = nullptr;
   const long x = std::strtol(s.c_str(), &end, 10);
-  if (!end || *end != '\0' || x < INT32_MIN || x > INT32_MAX) return false;
+  if (end != s.c_str() + s.size() || x < INT32_MIN || x > INT32_MAX) return false;
   *v = static_cast<int>(x);
   return true;
 }
@@ -148,7 +149,9 @@ std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
   while (std::getline(in, line)) {
     ++line_no;
     if (Trim(line).empty()) continue;
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    std::string duplicate;
+    const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
+    if (!duplicate.empty()) return fail("key '" + duplicate + "' given twice in one object");
     if (j.is_discarded()) return fail("malformed JSON");
     if (!j.is_object()) return fail("expected a JSON object per line");
     if (!j.contains("frame")) return fail("field 'frame': missing");

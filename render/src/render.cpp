@@ -82,6 +82,9 @@ bool RenderOptions::Validate(std::string* error) const {
   if (!positive(power)) return fail("power: must be > 0");
   if (!non_negative(halo_fraction) || !positive(halo_sigma_factor) || !non_negative(psf_sigma_px))
     return fail("halo/psf: must be finite and >= 0");
+  // Sizes in pixels become kernel and loop bounds: beyond these no frame is meant.
+  if (halo_fraction > 100.0 || halo_sigma_factor > 100.0 || psf_sigma_px > 50.0)
+    return fail("halo/psf: halo fraction and sigma factor at most 100, psf sigma at most 50 px");
   if (!non_negative(background) || !non_negative(background_gradient) ||
       !non_negative(read_noise) || !non_negative(shot_noise))
     return fail("background/noise: must be finite and >= 0");
@@ -91,11 +94,14 @@ bool RenderOptions::Validate(std::string* error) const {
     if (!std::isfinite(surface->height_above_station_mm) || !non_negative(surface->reflectance) ||
         !non_negative(surface->ripple_px))
       return fail("surface: height, reflectance and ripple must be finite (>= 0)");
+    if (std::abs(surface->height_above_station_mm) > 1e6 || surface->reflectance > 1.0 || surface->ripple_px > 100.0)
+      return fail("surface: height within 1 km, reflectance at most 1, ripple at most 100 px");
   }
   if (random_lamps < 0 || random_lamps > 1000) return fail("random_lamps: must be in [0, 1000]");
   for (const auto& l : lamps)
-    if (!l.pixel.allFinite() || !positive(l.radius_px) || !non_negative(l.brightness))
-      return fail("lamps: pixel, radius and brightness must be finite and positive");
+    if (!l.pixel.allFinite() || !positive(l.radius_px) || !non_negative(l.brightness) || l.radius_px > 1000.0 ||
+        l.pixel.cwiseAbs().maxCoeff() > 1e6)
+      return fail("lamps: pixel, radius and brightness must be finite and positive (radius at most 1000 px)");
   if (supersample < 1 || supersample > 16) return fail("supersample: must be in [1, 16]");
   std::string why;
   if (!deformation.Validate(&why)) return fail("deformation." + why);

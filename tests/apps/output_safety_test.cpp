@@ -32,7 +32,8 @@ struct OutputOption {
 class OutputSafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::temp_directory_path() / "dockbench_output_safety";
+    dir = fs::temp_directory_path() /
+          ("dockbench_output_safety_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     user = dir / "user";
     fs::create_directories(user / "views");

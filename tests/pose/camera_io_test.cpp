@@ -125,7 +125,13 @@ TEST(CameraIo, BadFilesNameTheField) {
       {replace("699.5, 0, 360.2", "-699.5, 0, 360.2"), "focal"},
       {replace("cols: 5", "cols: 4"), "distortion_coefficients: rows x cols"},
       {replace("699.5, 0, 360.2", "6.995e9, 0, 360.2"), "focal lengths above"},
-      {replace("image_width: 720", "image_width: 7200000"), "above 100000"},
+      {replace("image_width: 720", "image_width: 7200000"), "above 65535 px"},
+      {[&] {
+         std::string s = replace("image_width: 720", "image_width: 60000");
+         return s.replace(s.find("image_height: 576"), 17, "image_height: 60000");
+       }(),
+       "above 100 megapixels"},
+      {replace("image_width: 720", "image_width: 720\nimage_width: 640"), "image_width: given twice"},
       {replace("-0.1, 0.02", "-1e9, 0.02"), "magnitude above"},
   };
   for (const auto& c : cases) {

@@ -12,6 +12,9 @@
 
 namespace dockbench {
 
+// The finest comparison grid: 1e7 points (a 4000 x 2500 image at 1 px).
+constexpr double kMaxCompareGridPoints = 1e7;
+
 struct ProjectionDifference {
   int grid_points = 0, compared = 0;  // compared: both models valid there
   double mean_px = 0.0, rms_px = 0.0, max_px = 0.0;

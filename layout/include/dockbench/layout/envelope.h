@@ -4,6 +4,8 @@
 // requirements the layout must meet.
 #pragma once
 
+#include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -41,10 +43,21 @@ struct Envelope {
   double detection_threshold = 1e-3;       // irradiance in the same relative units
   std::vector<Requirement> requirements;
 
-  int NumCells() const {
-    return static_cast<int>(distances_m.size() * bearings_deg.size() * elevations_deg.size());
+  int NumCells() const {  // at most kMaxEnvelopeCells once CheckSize passed
+    return static_cast<int>(
+        std::min<std::uint64_t>(std::uint64_t(distances_m.size()) * bearings_deg.size() * elevations_deg.size(),
+                                std::uint64_t(INT32_MAX)));
   }
+  // The bounds below on cells and on cells x trials, for the file and for a
+  // --trials given on the command line alike; false and *error naming the field.
+  bool CheckSize(std::string* error) const;
 };
+
+// The largest envelope checked: 100,000 cells (each axis may have up to
+// 1000 values, the product is bounded too) and 1e8 solver trials in all
+// (about an hour on two cores).
+constexpr std::int64_t kMaxEnvelopeCells = 100000;
+constexpr std::int64_t kMaxEnvelopeTrials = 100000000;
 
 std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* error);
 std::optional<Envelope> ParseEnvelopeYaml(const std::string& text, const std::string& source,

@@ -1,5 +1,6 @@
 // Number formatting shared by the reports: fixed precision with "n/a" for
-// non-finite values in Markdown, null for them in JSON (JSON has no NaN).
+// non-finite values in Markdown, an empty field in CSV, null in JSON (JSON
+// has no NaN): no successful run writes "nan" or "inf" anywhere.
 #pragma once
 
 #include <cmath>
@@ -15,6 +16,9 @@ inline std::string Fixed(double v, int digits) {
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;
 }
+
+// The same for a CSV field: empty when not finite (no "nan" in any output).
+inline std::string CsvFixed(double v, int digits) { return std::isfinite(v) ? Fixed(v, digits) : std::string(); }
 
 inline nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 

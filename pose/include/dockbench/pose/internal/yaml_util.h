@@ -4,9 +4,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "dockbench/pose/seed.h"
+
 #include <cmath>
 #include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace dockbench::yaml_util {
@@ -53,6 +56,13 @@ inline int AsInt(const YAML::Node& node, const std::string& field) {
   }
 }
 
+inline std::uint64_t AsSeed(const YAML::Node& node, const std::string& field) {
+  std::uint64_t seed = 0;
+  if (!node.IsScalar() || !ParseSeed(node.Scalar(), &seed))
+    throw FieldError{field, "expected an integer in [0, 2^64 - 1], got '" + (node.IsScalar() ? node.Scalar() : "") + "'"};
+  return seed;
+}
+
 inline std::string AsString(const YAML::Node& node, const std::string& field) {
   if (!node.IsScalar()) throw FieldError{field, "expected a string"};
   return node.Scalar();
@@ -66,15 +76,41 @@ inline std::vector<double> AsFiniteList(const YAML::Node& node, const std::strin
   return out;
 }
 
-// Loads YAML text; a syntax error becomes a FieldError naming line and column.
+// yaml-cpp keeps every pair of a mapping but answers node["key"] with the
+// first, so a key given twice would be silently half-ignored: refused
+// instead, naming it. Walked with an explicit stack (no recursion on input depth).
+inline void RejectDuplicateKeys(const YAML::Node& root) {
+  std::vector<std::pair<YAML::Node, std::string>> stack = {{root, ""}};
+  while (!stack.empty()) {
+    auto [node, path] = stack.back();
+    stack.pop_back();
+    if (node.IsMap()) {
+      std::unordered_set<std::string> seen;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(complex key)";
+        const std::string field = path.empty() ? key : path + "." + key;
+        if (!seen.insert(key).second) throw FieldError{field, "given twice (the second would be ignored)"};
+        stack.push_back({kv.second, field});
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) stack.push_back({node[i], path + "[" + std::to_string(i) + "]"});
+    }
+  }
+}
+
+// Loads YAML text; a syntax error becomes a FieldError naming line and
+// column, a key given twice one naming the key.
 inline YAML::Node LoadYaml(const std::string& text) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw FieldError{"(syntax)", "malformed YAML at line " + std::to_string(e.mark.line + 1) +
                                      ", column " + std::to_string(e.mark.column + 1) + ": " +
                                      e.msg};
   }
+  RejectDuplicateKeys(root);
+  return root;
 }
 
 // Our own formats (layout, study, envelope) reject keys they do not know, so

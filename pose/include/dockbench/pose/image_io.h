@@ -1,0 +1,52 @@
+// Reading images within stated bounds. The dimensions in a file's header are
+// checked before anything is decoded (a 69-byte PNG may claim 65535 x 65535),
+// the decoders' own messages (libpng's on a truncated file) are kept off
+// stderr so that an error stays one line, and every failure is a message
+// naming the file, never an exception.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+namespace dockbench {
+
+// The largest image, and so the largest camera, dockbench accepts: each side
+// at most 65535 px (PNG's and JPEG's own limit) and 100 megapixels in all
+// (12000 x 8000; a 16-bit BGR frame of that size is 600 MB).
+constexpr int kMaxImageSidePx = 65535;
+constexpr std::int64_t kMaxImagePixels = 100'000'000;
+// An image file larger than this is not read.
+constexpr std::uint64_t kMaxImageFileBytes = 1ull << 30;
+
+struct ImageSize {
+  int width_px = 0, height_px = 0;
+};
+
+// Width and height from the header of a PNG, JPEG, BMP or PNM (PGM, PPM)
+// file; nullopt when the format is another or the header is unreadable.
+std::optional<ImageSize> ReadImageHeader(const std::string& path);
+
+// Why an image of this size is refused, or "" when it is within the limits.
+std::string ImageSizeProblem(int width_px, int height_px);
+
+// cv::imread(path, flags) after the checks above; an empty Mat and *error =
+// "<path>: <reason>" on failure.
+cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* error);
+
+// While alive, file descriptor 2 points at /dev/null: for third-party
+// decoders that print (libpng, GStreamer). Serialised process-wide.
+class QuietStderr {
+ public:
+  QuietStderr();
+  ~QuietStderr();
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace dockbench
