@@ -32,10 +32,11 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   auto study = ReadStudyFile(a.study_path, &error);
   if (!study) throw InputError(error);
   outputs.Input(study->camera_path).Input(study->layout_path).Check();  // the files the study names
-  if (a.trials < 0) throw InputError("--trials: must be positive");
+  if (a.trials < 0 || a.trials > 10000000) throw InputError("--trials: must be in [1, 1e7]");
   if (a.trials > 0) study->settings.trials = a.trials;
+  if (!CheckStudySize(*study, &error)) throw InputError(a.trials > 0 ? "--trials " + std::to_string(a.trials) + ": " + error : error);
   if (a.seed) study->settings.seed = *a.seed;
-  if (a.threads < 0) throw InputError("--threads: must be >= 0");
+  if (a.threads < 0 || a.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
 
   *context->err << "groundtest: " << study->cases.size() << " cases x "
                 << study->settings.noise_levels_px.size() << " noise levels x "
@@ -50,14 +51,13 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
                     << (done == total ? "\n" : "") << std::flush;
     };
   const auto t0 = std::chrono::steady_clock::now();
-  const GroundStudyResult result = RunGroundStudy(*study, options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;
   ReportOptions report;
   report.plots = !a.no_plots;
-  if (!FillGroundStudyReport(*study, result, outputs.StagingFolder(out_dir), report, &notes, &error)) {
-    throw RunError(error);
-  }
+  const auto run = RunGroundStudyReport(*study, options, outputs.StagingFolder(out_dir), report, &notes, &error);
+  if (!run) throw RunError(error);
+  const GroundStudyResult& result = *run;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.Commit();
   for (const auto& n : notes) *context->err << "groundtest: note: " << n << "\n";
   *context->out << "groundtest: report in " << out_dir << "/ (report.md, summary.json, summary.csv, "

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -37,9 +39,8 @@ nlohmann::json Vec6Json(const Vector6d& v) {
   return j;
 }
 
-std::string Markdown(const Study& study, const GroundStudyResult& result, bool have_plots) {
+void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& result, bool have_plots) {
   const auto& s = study.settings;
-  std::ostringstream md;
   md << "# Ground study: " << study.path << "\n\n"
      << "dockbench 0.1.0; solver `" << s.solver << (s.opencv_refine_lm ? " + RefineLM" : "")
      << "`; " << s.trials << " trials per noise level; seed " << s.seed
@@ -132,11 +133,9 @@ std::string Markdown(const Study& study, const GroundStudyResult& result, bool h
     md << "\n## Plots\n\n![rotation error against sigma](plots/error_vs_sigma.png)\n\n"
           "![histograms of the rotation error](plots/rotation_histogram.png)\n\n"
           "SVG versions sit next to the PNGs in plots/.\n";
-  return md.str();
 }
 
-std::string Latex(const Study& study, const GroundStudyResult& result) {
-  std::ostringstream tex;
+void Latex(std::ostream& tex, const Study& study, const GroundStudyResult& result) {
   tex << "% dockbench ground study: " << study.path << ", seed " << study.settings.seed << "\n"
       << "\\begin{tabular}{ll" << std::string(result.levels.size(), 'r') << "}\n\\hline\n"
       << "case & truth";
@@ -153,11 +152,9 @@ std::string Latex(const Study& study, const GroundStudyResult& result) {
     tex << "\\hline\n";
   }
   tex << "\\end{tabular}\n";
-  return tex.str();
 }
 
-std::string SummaryCsv(const GroundStudyResult& result) {
-  std::ostringstream csv;
+void SummaryCsv(std::ostream& csv, const GroundStudyResult& result) {
   csv << "sigma_px,case,trials,failures,ambiguous";
   for (const char* a : kAxes) csv << ",mean_" << a;
   for (const char* a : kAxes) csv << ",abs_mean_error_" << a;
@@ -175,29 +172,75 @@ std::string SummaryCsv(const GroundStudyResult& result) {
       csv << "," << C(r.rotation_error_deg.median, 6) << "," << C(r.rotation_error_deg.p95, 6) << ","
           << C(r.position_error_mm.median, 6) << "," << C(r.position_error_mm.p95, 6) << "\n";
     }
-  return csv.str();
 }
 
-std::string TrialsCsv(const Study& study, const GroundStudyResult& result) {
-  std::ostringstream csv;
+void TrialsCsvHeader(std::ostream& csv) {
   csv << "sigma_px,case,trial,status,yaw_deg,pitch_deg,roll_deg,x_mm,y_mm,z_mm,"
          "err_yaw_deg,err_pitch_deg,err_roll_deg,err_x_mm,err_y_mm,err_z_mm,"
          "rot_err_deg,pos_err_mm,ambiguous\n";
-  for (std::size_t l = 0; l < result.trials.size(); ++l)
-    for (std::size_t c = 0; c < result.trials[l].size(); ++c)
-      for (std::size_t k = 0; k < result.trials[l][c].size(); ++k) {
-        const TrialOutcome& t = result.trials[l][c][k];
-        csv << Sigma(study.settings.noise_levels_px[l]) << "," << study.cases[c].id << "," << k
-            << "," << t.status;
-        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.estimate[a], 6) : "");
-        for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.error[a], 6) : "");
-        csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << ","
-            << (t.ok ? C(t.position_error_mm, 6) : "") << "," << (t.ambiguous ? 1 : 0) << "\n";
-      }
-  return csv.str();
 }
 
-nlohmann::json SummaryJson(const Study& study, const GroundStudyResult& result) {
+void TrialsCsvRows(std::ostream& csv, const Study& study, int level, int c, const std::vector<TrialOutcome>& trials) {
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const TrialOutcome& t = trials[k];
+    csv << Sigma(study.settings.noise_levels_px[level]) << "," << study.cases[c].id << "," << k << "," << t.status;
+    for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.estimate[a], 6) : "");
+    for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.error[a], 6) : "");
+    csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << "," << (t.ok ? C(t.position_error_mm, 6) : "") << ","
+        << (t.ambiguous ? 1 : 0) << "\n";
+  }
+}
+
+nlohmann::json CaseJson(const CaseLevelResult& r) {
+  nlohmann::json cj;
+  cj["id"] = r.case_id;
+  cj["truth"] = Vec6Json(r.truth);
+  cj["mean_estimate"] = Vec6Json(r.mean_estimate);
+  cj["abs_mean_error"] = Vec6Json(r.paper_abs_error);
+  cj["observed_std"] = Vec6Json(r.observed_std);
+  if (r.has_predicted_sigma) cj["predicted_sigma"] = Vec6Json(r.predicted_sigma_mean);
+  cj["trials"] = r.trials;
+  cj["failures"] = r.failures;
+  cj["ambiguous"] = r.ambiguous;
+  cj["rotation_error_deg"] = DistJson(r.rotation_error_deg);
+  cj["position_error_mm"] = DistJson(r.position_error_mm);
+  cj["relative_position_error_percent"] = DistJson(r.relative_position_error_percent);
+  nlohmann::json axes;
+  for (int a = 0; a < 6; ++a) axes[kAxes[a]] = DistJson(r.abs_axis_error[a]);
+  cj["abs_axis_error"] = axes;
+  return cj;
+}
+
+// `value` as dump(2) prints it, nested `depth` levels deep.
+void Indented(std::ostream& out, const nlohmann::json& value, int depth) {
+  const std::string text = value.dump(2);
+  const std::string pad(2 * depth, ' ');
+  for (char ch : text) {
+    out << ch;
+    if (ch == '\n') out << pad;
+  }
+}
+
+// An object as dump(2) prints it (keys sorted), except that the member
+// `streamed` is written by `write_member`: the per-case objects go to the
+// file one by one instead of into one document of the whole study.
+void StreamObject(std::ostream& out, const nlohmann::json& object, int depth, const std::string& streamed,
+                  const std::function<void(int depth)>& write_member) {
+  const std::string pad(2 * (depth + 1), ' ');
+  out << "{\n";
+  bool first = true;
+  for (const auto& [key, value] : object.items()) {
+    out << (first ? "" : ",\n") << pad << nlohmann::json(key).dump() << ": ";
+    first = false;
+    if (key == streamed)
+      write_member(depth + 1);
+    else
+      Indented(out, value, depth + 1);
+  }
+  out << "\n" << std::string(2 * depth, ' ') << "}";
+}
+
+void SummaryJson(std::ostream& out, const Study& study, const GroundStudyResult& result) {
   nlohmann::json j;
   j["study"] = study.path;
   j["camera"] = study.camera_path;
@@ -206,45 +249,47 @@ nlohmann::json SummaryJson(const Study& study, const GroundStudyResult& result) 
   j["opencv_refine_lm"] = study.settings.opencv_refine_lm;
   j["trials_per_level"] = study.settings.trials;
   j["seed"] = study.settings.seed;
-  j["levels"] = nlohmann::json::array();
-  for (const auto& L : result.levels) {
-    nlohmann::json lj;
-    lj["sigma_px"] = L.sigma_px;
-    lj["paper_metric"] = {{"orientation_deg", Num(L.paper.orientation_deg)},
-                          {"position_mm", Num(L.paper.position_mm)},
-                          {"orientation_without_boresight_deg",
-                           Num(L.paper_without_boresight.orientation_deg)}};
-    lj["rotation_error_deg"] = DistJson(L.rotation_error_deg);
-    lj["position_error_mm"] = DistJson(L.position_error_mm);
-    lj["failures"] = L.failures;
-    lj["ambiguous"] = L.ambiguous;
-    lj["boresight"] = {{"valid", L.boresight.valid},
-                       {"angle_axis_deg", {Num(L.boresight.angle_axis_deg[0]), Num(L.boresight.angle_axis_deg[1]), Num(L.boresight.angle_axis_deg[2])}},
-                       {"standard_error_deg", {Num(L.boresight.standard_error_deg[0]), Num(L.boresight.standard_error_deg[1]), Num(L.boresight.standard_error_deg[2])}},
-                       {"angle_deg", Num(L.boresight.angle_deg)}};
-    lj["cases"] = nlohmann::json::array();
-    for (const auto& r : L.cases) {
-      nlohmann::json cj;
-      cj["id"] = r.case_id;
-      cj["truth"] = Vec6Json(r.truth);
-      cj["mean_estimate"] = Vec6Json(r.mean_estimate);
-      cj["abs_mean_error"] = Vec6Json(r.paper_abs_error);
-      cj["observed_std"] = Vec6Json(r.observed_std);
-      if (r.has_predicted_sigma) cj["predicted_sigma"] = Vec6Json(r.predicted_sigma_mean);
-      cj["trials"] = r.trials;
-      cj["failures"] = r.failures;
-      cj["ambiguous"] = r.ambiguous;
-      cj["rotation_error_deg"] = DistJson(r.rotation_error_deg);
-      cj["position_error_mm"] = DistJson(r.position_error_mm);
-      cj["relative_position_error_percent"] = DistJson(r.relative_position_error_percent);
-      nlohmann::json axes;
-      for (int a = 0; a < 6; ++a) axes[kAxes[a]] = DistJson(r.abs_axis_error[a]);
-      cj["abs_axis_error"] = axes;
-      lj["cases"].push_back(cj);
+  j["levels"] = nullptr;  // streamed
+  StreamObject(out, j, 0, "levels", [&](int depth) {
+    if (result.levels.empty()) {
+      out << "[]";
+      return;
     }
-    j["levels"].push_back(lj);
-  }
-  return j;
+    const std::string pad(2 * (depth + 1), ' ');
+    out << "[\n";
+    for (std::size_t l = 0; l < result.levels.size(); ++l) {
+      const LevelResult& L = result.levels[l];
+      nlohmann::json lj;
+      lj["sigma_px"] = L.sigma_px;
+      lj["paper_metric"] = {{"orientation_deg", Num(L.paper.orientation_deg)},
+                            {"position_mm", Num(L.paper.position_mm)},
+                            {"orientation_without_boresight_deg", Num(L.paper_without_boresight.orientation_deg)}};
+      lj["rotation_error_deg"] = DistJson(L.rotation_error_deg);
+      lj["position_error_mm"] = DistJson(L.position_error_mm);
+      lj["failures"] = L.failures;
+      lj["ambiguous"] = L.ambiguous;
+      lj["boresight"] = {{"valid", L.boresight.valid},
+                         {"angle_axis_deg", {Num(L.boresight.angle_axis_deg[0]), Num(L.boresight.angle_axis_deg[1]), Num(L.boresight.angle_axis_deg[2])}},
+                         {"standard_error_deg", {Num(L.boresight.standard_error_deg[0]), Num(L.boresight.standard_error_deg[1]), Num(L.boresight.standard_error_deg[2])}},
+                         {"angle_deg", Num(L.boresight.angle_deg)}};
+      lj["cases"] = nullptr;  // streamed
+      out << (l ? ",\n" : "") << pad;
+      StreamObject(out, lj, depth + 1, "cases", [&](int case_depth) {
+        if (L.cases.empty()) {
+          out << "[]";
+          return;
+        }
+        out << "[\n";
+        for (std::size_t c = 0; c < L.cases.size(); ++c) {
+          out << (c ? ",\n" : "") << std::string(2 * (case_depth + 1), ' ');
+          Indented(out, CaseJson(L.cases[c]), case_depth + 1);
+        }
+        out << "\n" << std::string(2 * case_depth, ' ') << "]";
+      });
+    }
+    out << "\n" << std::string(2 * depth, ' ') << "]";
+  });
+  out << "\n";
 }
 
 bool WriteText(const fs::path& path, const std::string& text, std::string* error) {
@@ -253,6 +298,19 @@ bool WriteText(const fs::path& path, const std::string& text, std::string* error
   out.close();
   if (!out) {
     if (error) *error = path.string() + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+// A report file written straight to disk by `write`, so no file of a large
+// study is held in memory as a whole.
+bool WriteStream(const fs::path& path, const std::function<void(std::ostream&)>& write, std::string* error) {
+  std::ofstream out(path, std::ios::binary);
+  write(out);
+  out.close();
+  if (!out) {
+    if (error) *error = path.string() + ": write failed (disk full?)";
     return false;
   }
   return true;
@@ -277,11 +335,9 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
   if (!(top > 0.0)) top = 1.0;
   const int bins = 40;
   std::ostringstream hist;
-  for (std::size_t l = 0; l < result.trials.size(); ++l) {
+  for (std::size_t l = 0; l < result.levels.size(); ++l) {
     std::vector<int> counts(bins, 0);
-    for (const auto& trials : result.trials[l])
-      for (const auto& t : trials)
-        if (t.ok) counts[std::min(bins - 1, static_cast<int>(t.rotation_error_deg / top * bins))]++;
+    for (double e : result.levels[l].pooled_rotation_error_deg) counts[std::min(bins - 1, static_cast<int>(e / top * bins))]++;
     hist << "# sigma " << Sigma(result.levels[l].sigma_px) << " px: bin_centre_deg count\n";
     for (int b = 0; b < bins; ++b) hist << F((b + 0.5) * top / bins, 6) << " " << counts[b] << "\n";
     hist << "\n\n";
@@ -293,7 +349,8 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
     gp << "set terminal " << term << "\nset output 'error_vs_sigma." << ext << "'\n"
        << "set xlabel 'pixel noise sigma (px)'\nset ylabel 'median rotation error (deg)'\n"
        << "set key outside right\nset grid\nplot ";
-    for (std::size_t c = 0; c < study.cases.size(); ++c)
+    // At most 20 cases drawn (a line each); the .dat file has them all.
+    for (std::size_t c = 0; c < std::min<std::size_t>(study.cases.size(), 20); ++c)
       gp << (c ? ", " : "") << "'error_vs_sigma.dat' index " << c
          << " using 1:2 with linespoints title 'case " << study.cases[c].id << "'";
     gp << "\nset output 'rotation_histogram." << ext << "'\n"
@@ -312,6 +369,19 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
 bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
                            const ReportOptions& options, std::vector<std::string>* notes, std::string* error) {
   const fs::path tmp(dir);
+  if (!fs::exists(tmp / "trials.csv")) {
+    if (result.trials.empty() && !study.cases.empty()) {
+      if (error) *error = "trials.csv: the study was run without keeping its trials (RunGroundStudyReport streams them)";
+      return false;
+    }
+    const bool ok = WriteStream(tmp / "trials.csv", [&](std::ostream& out) {
+      TrialsCsvHeader(out);
+      for (std::size_t l = 0; l < result.trials.size(); ++l)
+        for (std::size_t c = 0; c < result.trials[l].size(); ++c)
+          TrialsCsvRows(out, study, static_cast<int>(l), static_cast<int>(c), result.trials[l][c]);
+    }, error);
+    if (!ok) return false;
+  }
   bool have_plots = false;
   if (options.plots) {
     if (!ProgramOnPath(options.gnuplot)) {
@@ -322,11 +392,31 @@ bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, 
       have_plots = true;
     }
   }
-  return WriteText(tmp / "report.md", Markdown(study, result, have_plots), error) &&
-         WriteText(tmp / "table.tex", Latex(study, result), error) &&
-         WriteText(tmp / "summary.csv", SummaryCsv(result), error) &&
-         WriteText(tmp / "trials.csv", TrialsCsv(study, result), error) &&
-         WriteText(tmp / "summary.json", SummaryJson(study, result).dump(2) + "\n", error);
+  return WriteStream(tmp / "report.md", [&](std::ostream& o) { Markdown(o, study, result, have_plots); }, error) &&
+         WriteStream(tmp / "table.tex", [&](std::ostream& o) { Latex(o, study, result); }, error) &&
+         WriteStream(tmp / "summary.csv", [&](std::ostream& o) { SummaryCsv(o, result); }, error) &&
+         WriteStream(tmp / "summary.json", [&](std::ostream& o) { SummaryJson(o, study, result); }, error);
+}
+
+std::optional<GroundStudyResult> RunGroundStudyReport(const Study& study, GroundRunOptions run, const std::string& dir,
+                                                      const ReportOptions& options, std::vector<std::string>* notes,
+                                                      std::string* error) {
+  const fs::path path = fs::path(dir) / "trials.csv";
+  std::ofstream trials(path, std::ios::binary);
+  TrialsCsvHeader(trials);
+  run.keep_trials = false;
+  run.trials = [&](int level, int c, const std::vector<TrialOutcome>& t) {
+    TrialsCsvRows(trials, study, level, c, t);
+    return static_cast<bool>(trials);
+  };
+  GroundStudyResult result = RunGroundStudy(study, run);
+  trials.close();
+  if (result.stopped || !trials) {
+    if (error) *error = path.string() + ": write failed (disk full?)";
+    return std::nullopt;
+  }
+  if (!FillGroundStudyReport(study, result, dir, options, notes, error)) return std::nullopt;
+  return result;
 }
 
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <random>
@@ -139,48 +140,64 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
   const int num_levels = static_cast<int>(s.noise_levels_px.size());
   const int num_cases = static_cast<int>(study.cases.size());
   GroundStudyResult result;
-  result.trials.assign(num_levels, std::vector<std::vector<TrialOutcome>>(num_cases));
+  if (options.keep_trials) result.trials.assign(num_levels, std::vector<std::vector<TrialOutcome>>(num_cases));
   std::vector<std::vector<Eigen::Vector3d>> points(num_cases);
   for (int c = 0; c < num_cases; ++c)
     for (int id : study.cases[c].landmark_ids)
       points[c].push_back(study.layout.landmarks[study.layout.IndexOf(id)].position_in_station_mm);
 
-  std::mutex progress_mutex;
-  int done = 0;
+  // Tasks (level, case) run in windows: a window is solved in parallel, then
+  // summarised and handed to the sink in task order, and its trials are
+  // dropped. Memory holds one window's trials, not the study's, and every
+  // number is independent of the thread count.
   const int total = num_levels * num_cases;
-  auto work = [&](const tbb::blocked_range<int>& range) {
-    for (int task = range.begin(); task != range.end(); ++task) {
-      const int level = task / num_cases, c = task % num_cases;
-      auto& out = result.trials[level][c];
-      out.resize(s.trials);
-      for (int k = 0; k < s.trials; ++k) {
-        std::mt19937_64 rng(TrialSeed(s.seed, level, c, k));
-        out[k] = RunTrial(study, study.cases[c], points[c], s.noise_levels_px[level], &rng);
-      }
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(++done, total);
-      }
-    }
-  };
+  const int window = std::max(1, std::min(total, static_cast<int>(std::max(1L, options.window_trials) / std::max(1, s.trials))));
+  std::vector<std::vector<TrialOutcome>> trials(window);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<int>(0, total, 1), work); });
+  std::vector<std::vector<double>> rot(num_levels), pos(num_levels);
+  result.levels.resize(num_levels);
+  for (int begin = 0; begin < total && !result.stopped; begin += window) {
+    const int end = std::min(total, begin + window);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(begin, end, 1), [&](const tbb::blocked_range<int>& range) {
+        for (int task = range.begin(); task != range.end(); ++task) {
+          const int level = task / num_cases, c = task % num_cases;
+          auto& out = trials[task - begin];
+          out.resize(s.trials);
+          for (int k = 0; k < s.trials; ++k) {
+            std::mt19937_64 rng(TrialSeed(s.seed, level, c, k));
+            out[k] = RunTrial(study, study.cases[c], points[c], s.noise_levels_px[level], &rng);
+          }
+        }
+      });
+    });
+    for (int task = begin; task < end; ++task) {
+      const int level = task / num_cases, c = task % num_cases;
+      auto& out = trials[task - begin];
+      LevelResult& L = result.levels[level];
+      L.cases.push_back(Summarize(study.cases[c], s.noise_levels_px[level], out));
+      for (const auto& t : out)
+        if (t.ok) {
+          rot[level].push_back(t.rotation_error_deg);
+          pos[level].push_back(t.position_error_mm);
+        }
+      if (options.trials && !options.trials(level, c, out)) result.stopped = true;
+      if (options.keep_trials) result.trials[level][c] = std::move(out);
+      out = {};
+      if (options.progress) options.progress(task + 1, total);
+      if (result.stopped) break;
+    }
+  }
+  if (result.stopped) return result;
 
   // Aggregation runs in a fixed order, so the numbers do not depend on threads.
   for (int level = 0; level < num_levels; ++level) {
-    LevelResult L;
+    LevelResult& L = result.levels[level];
     L.sigma_px = s.noise_levels_px[level];
-    std::vector<double> rot, pos;
     std::vector<Vector6d> truths, means;
     std::vector<Eigen::Matrix3d> R_truth, R_mean;
     for (int c = 0; c < num_cases; ++c) {
-      const auto& trials = result.trials[level][c];
-      CaseLevelResult r = Summarize(study.cases[c], L.sigma_px, trials);
-      for (const auto& t : trials)
-        if (t.ok) {
-          rot.push_back(t.rotation_error_deg);
-          pos.push_back(t.position_error_mm);
-        }
+      const CaseLevelResult& r = L.cases[c];
       L.failures += r.failures;
       L.ambiguous += r.ambiguous;
       L.trials += r.trials;
@@ -190,11 +207,11 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
         R_truth.push_back(study.cases[c].truth_cam_from_station.rotation);
         R_mean.push_back(r.mean_rotation);
       }
-      L.cases.push_back(std::move(r));
     }
     L.paper = ComputePaperMetric(truths, means);
-    L.rotation_error_deg = dockbench::Summarize(rot);
-    L.position_error_mm = dockbench::Summarize(pos);
+    L.rotation_error_deg = dockbench::Summarize(rot[level]);
+    L.position_error_mm = dockbench::Summarize(std::move(pos[level]));
+    L.pooled_rotation_error_deg = std::move(rot[level]);
     L.boresight = EstimateBoresight(R_truth, R_mean);
     if (L.boresight.valid) {
       std::vector<Vector6d> corrected = means;
@@ -207,7 +224,6 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
       }
       L.paper_without_boresight = ComputePaperMetric(truths, corrected);
     }
-    result.levels.push_back(std::move(L));
   }
   return result;
 }

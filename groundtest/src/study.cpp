@@ -110,6 +110,18 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 
 }  // namespace
 
+bool CheckStudySize(const Study& study, std::string* error) {
+  const long long total = static_cast<long long>(study.cases.size()) *
+                          static_cast<long long>(study.settings.noise_levels_px.size()) * study.settings.trials;
+  if (total <= kMaxGroundTrials) return true;
+  if (error)
+    *error = study.path + ": trials: " + std::to_string(study.cases.size()) + " cases x " +
+             std::to_string(study.settings.noise_levels_px.size()) + " noise levels x " +
+             std::to_string(study.settings.trials) + " trials is " + std::to_string(total) + ", more than " +
+             std::to_string(kMaxGroundTrials) + " (docs/groundtest.md)";
+  return false;
+}
+
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {
   const auto text = ReadTextFile(path, error);
   if (!text) return std::nullopt;
@@ -220,6 +232,10 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       ReadGroundTruth(Required(item, "ground_truth", field), field + ".ground_truth", &c);
       study.cases.push_back(std::move(c));
     }
+    if (study.cases.size() * study.settings.noise_levels_px.size() * static_cast<std::size_t>(study.settings.trials) >
+        static_cast<std::size_t>(kMaxGroundTrials))
+      throw FieldError{"trials", "cases x noise levels x trials is more than " + std::to_string(kMaxGroundTrials) +
+                                     " (docs/groundtest.md)"};
     return study;
   });
 }

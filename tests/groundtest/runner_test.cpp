@@ -93,14 +93,23 @@ TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
   fs::remove_all(base);
   std::vector<std::string> notes;
   std::string error;
-  for (int threads : {1, 2}) {
+  ReportOptions report;
+  report.plots = false;
+  {
+    // One thread, every trial kept in memory, the report written after.
     GroundRunOptions options;
-    options.threads = threads;
+    options.threads = 1;
+    options.keep_trials = true;
     const GroundStudyResult r = RunGroundStudy(s, options);
-    ReportOptions report;
-    report.plots = false;
-    ASSERT_TRUE(WriteGroundStudyReport(s, r, (base / std::to_string(threads)).string(), report, &notes, &error))
-        << error;
+    ASSERT_TRUE(WriteGroundStudyReport(s, r, (base / "1").string(), report, &notes, &error)) << error;
+  }
+  {
+    // Two threads, trials streamed to disk in windows of three (level, case) tasks.
+    GroundRunOptions options;
+    options.threads = 2;
+    options.window_trials = 3 * 50;
+    fs::create_directories(base / "2");
+    ASSERT_TRUE(RunGroundStudyReport(s, options, (base / "2").string(), report, &notes, &error)) << error;
   }
   for (const char* f : {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"}) {
     const std::string a = Slurp(base / "1" / f), b = Slurp(base / "2" / f);
@@ -110,16 +119,17 @@ TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
   // A different seed changes the trials.
   Study other = s;
   other.settings.seed += 1;
-  ReportOptions report;
-  report.plots = false;
-  ASSERT_TRUE(WriteGroundStudyReport(other, RunGroundStudy(other), (base / "other").string(), report, &notes, &error));
+  fs::create_directories(base / "other");
+  ASSERT_TRUE(RunGroundStudyReport(other, {}, (base / "other").string(), report, &notes, &error));
   EXPECT_NE(Slurp(base / "1" / "trials.csv"), Slurp(base / "other" / "trials.csv"));
   fs::remove_all(base);
 }
 
 TEST(GroundStudy, FailedReportLeavesNothingBehind) {
   const Study s = LoadFixture(2);
-  const GroundStudyResult r = RunGroundStudy(s);
+  GroundRunOptions keep;
+  keep.keep_trials = true;
+  const GroundStudyResult r = RunGroundStudy(s, keep);
   std::vector<std::string> notes;
   std::string error;
   ReportOptions report;
@@ -131,7 +141,7 @@ TEST(GroundStudy, FailedReportLeavesNothingBehind) {
   EXPECT_NE(error.find("gnuplot failed"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(out));
   for (const auto& entry : fs::directory_iterator(fs::temp_directory_path()))
-    EXPECT_EQ(entry.path().filename().string().rfind("dockbench_gt_fail.partial", 0), std::string::npos);
+    EXPECT_EQ(entry.path().filename().string().rfind(".dockbench-", 0), std::string::npos) << entry.path();
 }
 
 TEST(GroundStudy, TrialSeedsAreDistinct) {

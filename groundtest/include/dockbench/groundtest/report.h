@@ -10,6 +10,7 @@
 // same study and seed, whatever the thread count.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,11 +24,19 @@ struct ReportOptions {
   std::string gnuplot = "gnuplot";
 };
 
-// The report's files, written into the existing folder `dir` (a command's
-// OutputSet staging folder).
+// Runs the study and writes its report into the existing folder `dir` (a
+// command's OutputSet staging folder), streaming every trial to trials.csv
+// as it is solved: memory does not hold the trials (docs/groundtest.md
+// states what it holds). nullopt and *error when a file cannot be written.
+std::optional<GroundStudyResult> RunGroundStudyReport(const Study& study, GroundRunOptions run, const std::string& dir,
+                                                      const ReportOptions& options, std::vector<std::string>* notes,
+                                                      std::string* error);
+// The report's files, written into the existing folder `dir`, for a result
+// run with GroundRunOptions::keep_trials (or into a folder whose trials.csv
+// was streamed already).
 bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
                            const ReportOptions& options, std::vector<std::string>* notes, std::string* error);
-// The same as one output folder under OutputSet's rules.
+// FillGroundStudyReport as one output folder under OutputSet's rules.
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error);

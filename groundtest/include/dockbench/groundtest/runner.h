@@ -50,18 +50,34 @@ struct LevelResult {
   int failures = 0, ambiguous = 0, trials = 0;
   Boresight boresight;
   PaperMetric paper_without_boresight;  // orientation after removing the boresight
+  std::vector<double> pooled_rotation_error_deg;  // every successful trial's, in (case, trial) order
 };
 
 struct GroundStudyResult {
   std::vector<LevelResult> levels;
-  std::vector<std::vector<std::vector<TrialOutcome>>> trials;  // [level][case][trial]
+  // [level][case][trial], only with GroundRunOptions::keep_trials.
+  std::vector<std::vector<std::vector<TrialOutcome>>> trials;
+  bool stopped = false;  // the trials sink asked to stop (e.g. a full disk): levels are incomplete
 };
+
+// Trials solved before they are summarised and handed on: the memory a
+// study needs besides 16 bytes per trial (the pooled errors, for exact
+// medians) and one summary per (case, level).
+constexpr long kGroundTrialsPerWindow = 200000;
 
 struct GroundRunOptions {
   int threads = 0;  // 0: all cores
-  // Called as (level, case) tasks finish, from worker threads, serialised.
+  // Called in task order, (level, case) by (level, case), on the calling thread.
   std::function<void(int done, int total)> progress;
+  // Each (level, case)'s trials, in order, as they are solved: a report
+  // streams them to disk. Returning false stops the study.
+  std::function<bool(int level, int case_index, const std::vector<TrialOutcome>& trials)> trials;
+  // Also keep every trial in GroundStudyResult::trials (memory grows with the study).
+  bool keep_trials = false;
+  // Trials solved per window (kGroundTrialsPerWindow); results do not depend on it.
+  long window_trials = kGroundTrialsPerWindow;
 };
+
 
 GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& options = {});
 

@@ -66,6 +66,13 @@ struct Study {
   std::vector<GroundCase> cases;
 };
 
+// The largest study run: cases x noise levels x trials, so that a run ends
+// within hours and its trials.csv stays within a few GB (docs/groundtest.md).
+constexpr long long kMaxGroundTrials = 20000000;
+// False and *error naming the fields when a study (its file, or a --trials
+// override) is larger than that.
+bool CheckStudySize(const Study& study, std::string* error);
+
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
 // Same from text; camera and layout paths resolve against base_dir.
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& source,
