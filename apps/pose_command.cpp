@@ -48,6 +48,7 @@ struct PoseArgs {
   std::string loss = "none";
   double loss_scale_px = 2.0;
   double pixel_sigma_px = 0.0;
+  double consistency_gate = 3.09;
   std::vector<int> axis_pair_ids;
   std::vector<double> attitude_prior;  // pitch, roll, sigma (deg)
 };
@@ -413,6 +414,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   options.refine = !a.no_refine;
   options.add_planar_flip_candidates = !a.no_flip;
   options.pixel_sigma_px = a.pixel_sigma_px;
+  options.consistency_gate_sigmas = a.consistency_gate;
   const auto loss = ParseRobustLoss(a.loss);
   if (!loss) throw InputError("--loss: unknown loss '" + a.loss + "' (none, huber, cauchy)");
   options.refine_options.loss = *loss;
@@ -435,8 +437,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   if (!a.axis_pair_ids.empty() && a.axis_pair_ids.size() != 2)
     throw InputError("--axis-pair: expected two landmark ids ID1,ID2");
   if (a.pixels_path.empty()) {
-    if (opencv_method || !a.axis_pair_ids.empty() || a.no_refine)
-      throw InputError("--solver, --axis-pair and --no-refine apply to --pixels only");
+    if (opencv_method || !a.axis_pair_ids.empty() || a.no_refine || a.consistency_gate != 3.09)
+      throw InputError("--solver, --axis-pair, --no-refine and --consistency-gate apply to --pixels only");
     RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
     return;
   }
@@ -558,6 +560,10 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
       ->expected(2);
   cmd->add_option("--pixel-sigma", args->pixel_sigma_px,
                   "Pixel noise sigma for the covariance (px); 0 estimates it from residuals");
+  cmd->add_option("--consistency-gate", args->consistency_gate,
+                  "A fit whose chi-square (residuals over --pixel-sigma, or 2 px when none is given) exceeds "
+                  "the chi-square quantile at this many normal sigmas is 'inconsistent_fit', not 'ok' "
+                  "(3.09: 0.1 % of consistent fits; 0: off)");
   cmd->add_option("--attitude-prior", args->attitude_prior,
                   "Prior on the station's pitch and roll: PITCH_DEG,ROLL_DEG,SIGMA_DEG")
       ->delimiter(',')

@@ -518,6 +518,7 @@ CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, in
   double train_sq = 0.0, test_sq = 0.0;
   long train_n = 0, test_n = 0;
   PoseEstimatorOptions pose_options;
+  pose_options.consistency_gate_sigmas = 0.0;  // a start for the bundle adjustment, not a result
   pose_options.compute_covariance = false;
   for (int f = 0; f < folds; ++f) {
     std::vector<CalibrationView> train, test;

@@ -144,6 +144,7 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
                                             const std::vector<Eigen::Vector3d>& landmarks_mm, double step_px) {
   std::vector<RangeError> out;
   PoseEstimatorOptions pose_options;
+  pose_options.consistency_gate_sigmas = 0.0;  // the pinhole's error is what is measured
   pose_options.compute_covariance = false;
   const double half_fov_x = std::atan(0.5 * port_camera.width_px / port_camera.fx_px) /
                             (port_camera.flat_port ? port_camera.flat_port->water_index : 1.0);

@@ -87,6 +87,7 @@ RefractiveResult CalibrateFlatPort(const CameraModel& in_air, const std::vector<
                                 options.initial_port.tilt_y_deg, options.initial_port.water_index};
   std::vector<std::array<double, 6>> poses(views.size());
   PoseEstimatorOptions pose_options;
+  pose_options.consistency_gate_sigmas = 0.0;  // a start for the refractive solve
   pose_options.compute_covariance = false;
   for (std::size_t v = 0; v < views.size(); ++v) {
     if (views[v].object_points_mm.size() < 4 || views[v].object_points_mm.size() != views[v].image_points_px.size())

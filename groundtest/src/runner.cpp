@@ -42,6 +42,8 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c, const std::vector
     }
   } else {
     PoseEstimatorOptions options;
+    // The study measures errors of every trial; it counts failures, not fits it deems inconsistent.
+    options.consistency_gate_sigmas = 0.0;
     options.refine = s.solver == "rpnp+refine";
     // At sigma 0 the covariance is scaled by the residuals' own estimate.
     options.pixel_sigma_px = sigma_px;

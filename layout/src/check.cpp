@@ -45,13 +45,16 @@ CellResult RunCell(const Layout& layout, const CameraModel& camera, const Envelo
   const std::vector<Eigen::Vector3d> P = layout.Positions();
   const PoseCovariance bound = CramerRaoBound(camera, P, c.cam_from_station, e.pixel_sigma_px);
   c.crlb_valid = bound.valid;
-  c.crlb_rotation_deg = bound.rotation_rms_rad / kRadPerDeg;
-  c.crlb_position_mm = bound.position_rms_mm;
+  c.crlb_unobservable = bound.unobservable;
+  // A bound that does not exist is not a number in the report (n/a), not 1e9 deg.
+  c.crlb_rotation_deg = bound.valid ? bound.rotation_rms_rad / kRadPerDeg : std::nan("");
+  c.crlb_position_mm = bound.valid ? bound.position_rms_mm : std::nan("");
   c.detectability = EvaluateDetectability(camera, layout, c.cam_from_station, e, e.water.front());
 
   std::vector<double> rot, pos, rot_good, pos_good;
   int gross = 0, gross_prior = 0, with_prior = 0;
   PoseEstimatorOptions options;
+  options.consistency_gate_sigmas = 0.0;  // the noise is the envelope's own: every fit is consistent
   options.compute_covariance = false;
   std::normal_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < e.trials_per_cell; ++k) {

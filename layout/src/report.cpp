@@ -98,6 +98,12 @@ std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelo
     const auto& r = in.result;
     md << "\n## " << r.layout_name << "\n\n**Symmetry** (tolerance " << F(r.symmetry.tolerance_mm, 1)
        << " mm): " << r.symmetry.explanation << ".\n";
+    int unobservable = 0;
+    for (const auto& c : r.cells) unobservable += c.crlb_unobservable;
+    if (unobservable > 0)
+      md << "\n**Unobservable**: in " << unobservable << " of " << r.cells.size()
+         << " cells the pose is not determined by these lights (a 1-sigma bound above 57 deg or beyond the "
+            "range: near-degenerate geometry, such as lights nearly on a line); the bound is n/a there.\n";
     for (const auto& s : r.symmetry.symmetries) {
       md << "- rotation by " << F(s.angle_deg, 1) << " deg: light";
       for (std::size_t i = 0; i < s.permutation.size(); ++i)
@@ -171,6 +177,7 @@ nlohmann::json Json(const std::vector<LayoutReportInput>& layouts, const Envelop
       const auto& d = c.detectability;
       lj["cells"].push_back({{"distance_m", c.distance_m}, {"bearing_deg", c.bearing_deg},
                              {"elevation_deg", c.elevation_deg},
+                             {"crlb_unobservable", c.crlb_unobservable},
                              {"crlb_rotation_deg", Num(c.crlb_rotation_deg)},
                              {"crlb_position_mm", Num(c.crlb_position_mm)},
                              {"trials", c.trials}, {"solved", c.solved},

@@ -1,3 +1,4 @@
+#include "dockbench/pose/chi_square.h"
 #include "dockbench/lights/match.h"
 
 #include <algorithm>
@@ -92,13 +93,6 @@ const char* MatchStatusName(MatchStatus s) {
     case MatchStatus::kInvalidInput: return "invalid_input";
   }
   return "unknown";
-}
-
-double ChiSquareQuantile(int dof, double z) {
-  const double k = dof;
-  const double a = 2.0 / (9.0 * k);
-  const double q = 1.0 - a + z * std::sqrt(a);
-  return k * q * q * q;
 }
 
 bool MatchOptions::Validate(std::string* error) const {
@@ -252,6 +246,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   const bool colour_cue = o.use_colour && colour_image && colour_cue_;
   const bool size_cue = o.use_size && size_cue_;
   PoseEstimatorOptions eo;
+  eo.consistency_gate_sigmas = 0.0;  // the assignment gate (chi2 with the centroid sigmas) decides
   eo.compute_covariance = false;
   eo.refine_options.attitude_prior = o.attitude_prior;
   // The prior weighs like one centroid: its residual is in that sigma.

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 
 #include "residuals.h"
 
@@ -132,6 +133,17 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   out.position_sigma_mm = out.covariance.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
   out.rotation_rms_rad = std::sqrt(out.covariance.topLeftCorner<3, 3>().trace());
   out.position_rms_mm = std::sqrt(out.covariance.bottomRightCorner<3, 3>().trace());
+  if (!(out.rotation_rms_rad <= kMaxObservableRotationRad) ||
+      !(out.position_rms_mm <= std::max(pose.translation.norm(), 1.0))) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf),
+                  "unobservable: 1-sigma rotation %.3g deg, position %.3g mm at a range of %.3g mm "
+                  "(near-degenerate geometry, e.g. lights nearly on a line)",
+                  out.rotation_rms_rad * kDegPerRad, out.position_rms_mm, pose.translation.norm());
+    out.message = buf;
+    out.valid = false;
+    out.unobservable = true;
+  }
   return out;
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+
+#include "dockbench/pose/chi_square.h"
 
 #include "dockbench/pose/layout.h"
 
@@ -27,8 +30,13 @@ PoseEstimate Fail(PoseStatus status, std::string message) {
 bool PoseEstimatorOptions::Validate(std::string* error) const {
   if (!rpnp.Validate(error)) return false;
   if (!refine_options.Validate(error)) return false;
-  if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px)) {
-    if (error) *error = "pixel_sigma_px: must be >= 0 and finite";
+  if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px) || pixel_sigma_px > 1000.0) {
+    if (error) *error = "pixel_sigma_px: must be in [0, 1000]";
+    return false;
+  }
+  if (!(consistency_gate_sigmas >= 0.0 && consistency_gate_sigmas <= 100.0) ||
+      !(consistency_sigma_px > 0.0 && consistency_sigma_px <= 1000.0)) {
+    if (error) *error = "consistency_gate_sigmas: in [0, 100]; consistency_sigma_px: in (0, 1000]";
     return false;
   }
   return true;
@@ -132,9 +140,12 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
         [](const PoseCandidateResult& a, const PoseCandidateResult& b) { return a.cost < b.cost; });
     const Rigid3d mirrored =
         MirrorAboutLineOfSight(best->cam_from_station, plane.centroid_mm, plane.normal);
+    // Only a converged candidate stands for the other minimum: one that
+    // stopped on its way must not keep the mirror from being refined.
     bool present = false;
     for (const auto& c : estimate.candidates)
-      present = present || SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02);
+      present = present || (c.termination.rfind("converged", 0) == 0 &&
+                            SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02));
     if (!present) refine_start({mirrored, "refined-flip"});
   }
   std::sort(estimate.candidates.begin(), estimate.candidates.end(),
@@ -154,6 +165,21 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     return Fail(PoseStatus::kNoSolution, "no candidate pose survived refinement");
 
   estimate.status = PoseStatus::kOk;
+  const int dof = 2 * static_cast<int>(P.size()) - 6 + (options.refine_options.attitude_prior ? 2 : 0);
+  if (options.consistency_gate_sigmas > 0.0 && dof > 0) {
+    const double sigma = options.pixel_sigma_px > 0.0 ? options.pixel_sigma_px : options.consistency_sigma_px;
+    const double chi2 = 2.0 * estimate.best().cost / (sigma * sigma);
+    const double gate = ChiSquareQuantile(dof, options.consistency_gate_sigmas);
+    if (!(chi2 <= gate)) {
+      estimate.status = PoseStatus::kInconsistentFit;
+      char buf[256];
+      std::snprintf(buf, sizeof(buf),
+                    "the best pose leaves %.3g px RMS: chi-square %.4g above %.4g (%d dof, %.2f sigma gate) for a "
+                    "pixel sigma of %.3g px: wrong correspondences, layout or intrinsics",
+                    estimate.best().rms_px, chi2, gate, dof, options.consistency_gate_sigmas, sigma);
+      estimate.message = buf;
+    }
+  }
   if (estimate.candidates.size() > 1 && estimate.candidates[0].cost > 0.0)
     estimate.second_to_best_cost_ratio = estimate.candidates[1].cost / estimate.candidates[0].cost;
   else

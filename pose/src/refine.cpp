@@ -5,6 +5,7 @@
 #include <ceres/tiny_solver_autodiff_function.h>
 
 #include <cmath>
+#include <limits>
 
 #include "residuals.h"
 
@@ -163,8 +164,12 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
   Rigid3d pose = initial;
   int iterations = 0;
   std::string termination;
-  // Re-centre the increment chart when a solve moved far, so delta stays small.
-  for (int pass = 0; pass < 3; ++pass) {
+  // Re-centre the increment chart when a solve moved far, so delta stays
+  // small; and go on while a pass ends at its iteration cap and still lowers
+  // the cost, so that the cap does not decide the answer (a long flat valley
+  // of the planar ambiguity at range needs more than one pass).
+  double last_cost = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < kMaxRefinePasses; ++pass) {
     const double scale_mm = std::max(pose.translation.norm(), 1e-9);
     const Problem problem = MakeProblem(camera, P, pixels, pose, options, scale_mm);
     Eigen::Matrix<double, 6, 1> x;
@@ -233,7 +238,14 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     const Rigid3d next = Apply(pose, x, scale_mm);
     const double moved = x.head<3>().norm();
     pose = next;
-    if (moved < 0.3 || !pose.AllFinite()) break;
+    if (!pose.AllFinite()) break;
+    const bool at_cap = termination.rfind("no convergence", 0) == 0;
+    const double cost = at_cap ? EvaluatePose(camera, P, pixels, pose, options).cost : 0.0;
+    if (at_cap && cost < last_cost * (1.0 - 1e-9)) {
+      last_cost = cost;
+      continue;
+    }
+    if (moved < 0.3) break;
   }
   RefineResult r = EvaluatePose(camera, P, pixels, pose, options);
   r.iterations = iterations;

@@ -20,6 +20,8 @@ const char* PoseStatusName(PoseStatus status) {
       return "undistort_failed";
     case PoseStatus::kInvalidInput:
       return "invalid_input";
+    case PoseStatus::kInconsistentFit:
+      return "inconsistent_fit";
   }
   return "unknown";
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dockbench/pose/opencv_pnp.h"
 #include "test_util.h"
 
 namespace dockbench {
@@ -85,6 +86,104 @@ TEST(EstimatePose, BadInputGetsStatus) {
   EXPECT_EQ(EstimatePose(broken, P, pixels).status, PoseStatus::kInvalidInput);
   // A failed estimate carries no candidate to misuse.
   EXPECT_TRUE(EstimatePose(camera, P, nan_pixels).candidates.empty());
+}
+
+}  // namespace
+}  // namespace dockbench
+
+namespace dockbench {
+namespace {
+
+// The iteration cap must not decide the answer: on noisy ring frames out to
+// 15 m (where the planar ambiguity's valley is long and flat) the best
+// candidate is never worse than what a peer (IPPE + Levenberg-Marquardt
+// over both of its solutions) reaches on the same pixels.
+// Also with a cap of 10 iterations a pass: passes go on while one ends at
+// its cap and still lowers the cost, and an unconverged candidate does not
+// stand in for the mirror minimum.
+class PeerComparison : public ::testing::TestWithParam<int> {};
+
+TEST_P(PeerComparison, NeverWorseThanAPeerAtLongRange) {
+  auto rng = testing::TestRng();
+  PoseEstimatorOptions options;
+  options.refine_options.max_iterations = GetParam();
+  options.consistency_gate_sigmas = 0.0;  // the noise below goes past the default 2 px
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  int worse = 0, compared = 0;
+  std::string first_worse;
+  for (int k = 0; k < 1000; ++k) {
+    DockingPoseSampler s;
+    s.range_mm = 8000 + 10 * k;
+    const Rigid3d truth = SampleDockingPose(camera, s, &rng);
+    const auto exact = ProjectPoints(camera, P, truth);
+    if (!exact) continue;
+    const auto pixels = AddPixelNoise(*exact, 0.5 + (k % 4), &rng);
+    const PoseEstimate e = EstimatePose(camera, P, pixels, options);
+    const OpenCvPnpResult peer = SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
+    if (!e.ok() || !peer.ok()) continue;
+    ++compared;
+    const double peer_cost = 0.5 * peer.rms_px[0] * peer.rms_px[0] * P.size();
+    if (e.best().cost > peer_cost * (1.0 + 1e-6) + 1e-9) {
+      ++worse;
+      if (first_worse.empty())
+        first_worse = "k " + std::to_string(k) + ": cost " + std::to_string(e.best().cost) + " (" +
+                      e.best().termination + ") vs the peer's " + std::to_string(peer_cost);
+    }
+  }
+  EXPECT_GT(compared, 900);
+  EXPECT_EQ(worse, 0) << first_worse;
+}
+
+INSTANTIATE_TEST_SUITE_P(IterationCaps, PeerComparison, ::testing::Values(50, 10));
+
+}  // namespace
+}  // namespace dockbench
+
+namespace dockbench {
+namespace {
+
+// Garbage is not "ok": random pixels fit at hundreds of px RMS are an
+// inconsistent fit; fits with noise at the stated sigma pass the gate at
+// its stated rate (0.1 %), and the gate can be turned off.
+TEST(EstimatePose, ChiSquareGateSeparatesGarbageFromNoise) {
+  auto rng = testing::TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int garbage_ok = 0, garbage_inconsistent = 0, noisy_rejected = 0, noisy = 0;
+  for (int k = 0; k < 200; ++k) {
+    std::vector<Eigen::Vector2d> random;
+    for (std::size_t i = 0; i < P.size(); ++i) random.emplace_back(1280 * u(rng), 960 * u(rng));
+    const PoseEstimate e = EstimatePose(camera, P, random);
+    garbage_ok += e.ok();
+    if (e.status == PoseStatus::kInconsistentFit) {
+      ++garbage_inconsistent;
+      EXPECT_NE(e.message.find("chi-square"), std::string::npos) << e.message;
+      EXPECT_FALSE(e.candidates.empty());  // the pose is still there to look at
+    }
+  }
+  EXPECT_EQ(garbage_ok, 0);
+  EXPECT_GT(garbage_inconsistent, 150);
+  for (int k = 0; k < 2000; ++k) {
+    DockingPoseSampler s;
+    s.range_mm = 3000 + 5 * k;
+    const auto exact = ProjectPoints(camera, P, SampleDockingPose(camera, s, &rng));
+    if (!exact) continue;
+    PoseEstimatorOptions options;
+    options.pixel_sigma_px = 1.5;
+    const PoseEstimate e = EstimatePose(camera, P, AddPixelNoise(*exact, 1.5, &rng), options);
+    ++noisy;
+    noisy_rejected += e.status == PoseStatus::kInconsistentFit;
+  }
+  EXPECT_GT(noisy, 1900);
+  EXPECT_LE(noisy_rejected, noisy / 100) << "a 0.1 % gate rejected " << noisy_rejected << " of " << noisy;
+  PoseEstimatorOptions off;
+  off.consistency_gate_sigmas = 0.0;
+  std::vector<Eigen::Vector2d> random;
+  for (std::size_t i = 0; i < P.size(); ++i) random.emplace_back(1280 * u(rng), 960 * u(rng));
+  const PoseEstimate e = EstimatePose(camera, P, random, off);
+  EXPECT_NE(e.status, PoseStatus::kInconsistentFit);
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ struct CellResult {
   double crlb_rotation_deg = 0;   // RMS bound (sqrt trace), at the nominal pose
   double crlb_position_mm = 0;
   bool crlb_valid = false;
+  bool crlb_unobservable = false;  // full rank but barely: the pose is not determined (PoseCovariance)
   Detectability detectability;    // at the nominal pose, first water type
   int trials = 0, solved = 0;     // solved: all lights in the image and a pose returned
   double rotation_rms_deg = 0, rotation_p95_deg = 0, position_rms_mm = 0, position_p95_mm = 0;

@@ -30,6 +30,10 @@ bool ReprojectionJacobian(const CameraModel& camera,
 struct PoseCovariance {
   bool valid = false;
   std::string message;  // why not valid (rank deficient, too few points, ...)
+  // The information matrix is full rank, but barely: a 1-sigma rotation
+  // above kMaxObservableRotationRad or a 1-sigma position beyond the range
+  // (lights 1 mm off a line gave bounds of 1e7 degrees). Not valid then.
+  bool unobservable = false;
   Matrix6d covariance = Matrix6d::Zero();  // order above
   double pixel_sigma_px = 0.0;             // the sigma it was scaled with
   // 1-sigma of the derived quantities.
@@ -40,6 +44,8 @@ struct PoseCovariance {
   double rotation_rms_rad = 0.0;
   double position_rms_mm = 0.0;
 };
+
+constexpr double kMaxObservableRotationRad = 1.0;  // 57 deg
 
 // Covariance at `cam_from_station`. pixel_sigma_px > 0 scales it directly;
 // pixel_sigma_px == 0 estimates sigma from the residuals

@@ -32,6 +32,15 @@ struct PoseEstimatorOptions {
   // The covariance of the best candidate costs about as much as one
   // refinement; callers that only need the pose can skip it.
   bool compute_covariance = true;
+  // Status kInconsistentFit instead of kOk when the best candidate's
+  // chi-square, 2 cost / sigma^2 (sigma: pixel_sigma_px, or
+  // consistency_sigma_px when that is 0), exceeds the chi-square quantile
+  // of 2N - 6 degrees of freedom (+2 with an attitude prior) at this many
+  // normal sigmas: 3.09 rejects 0.1 % of consistent fits. Eight random
+  // pixels fitted at 307 px RMS were "ok" without it. 0 turns the gate off
+  // (callers that only want a starting pose, or that gate themselves).
+  double consistency_gate_sigmas = 3.09;
+  double consistency_sigma_px = 2.0;
 
   bool Validate(std::string* error) const;
 };

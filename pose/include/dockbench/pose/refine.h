@@ -36,6 +36,10 @@ struct AttitudePrior {
   double sigma_deg = 1.0;
 };
 
+// Passes of max_iterations each: a pass that ends at its cap and still
+// lowers the cost is followed by another, up to this many.
+constexpr int kMaxRefinePasses = 8;
+
 struct RefineOptions {
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale_px = 2.0;

@@ -15,6 +15,7 @@ enum class PoseStatus {
   kInvalidOptions,    // the options failed Validate()
   kUndistortFailed,   // a pixel could not be mapped to a ray by the camera model
   kInvalidInput,      // inconsistent input (e.g. different numbers of points and pixels)
+  kInconsistentFit,   // the best pose's residuals are too large for the pixel sigma (chi-square gate)
 };
 
 // Stable lower-case name, used in JSON/CSV output ("ok", "too_few_points", ...).
