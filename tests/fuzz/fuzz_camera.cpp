@@ -1,9 +1,11 @@
 // Camera files (with or without a flat_port block) and port description
 // files, then the camera model on what they describe.
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/image_io.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
@@ -22,6 +24,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   }
   std::string why;
   FUZZ_CHECK(camera->Validate(&why));
+  // Within the size and focal bounds every image of it can be processed in.
+  FUZZ_CHECK(static_cast<std::int64_t>(camera->width_px) * camera->height_px <= dockbench::kMaxImagePixels);
+  FUZZ_CHECK(camera->fx_px >= 1.0 && camera->fy_px >= 1.0);
   for (double u : {0.0, 0.5, 1.0})
     for (double v : {0.0, 0.5, 1.0}) {
       const Eigen::Vector2d pixel(u * camera->width_px, v * camera->height_px);

@@ -1,4 +1,5 @@
 // Approach-envelope files.
+#include <cstdint>
 #include <string>
 
 #include "dockbench/layout/envelope.h"
@@ -13,6 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     return 0;
   }
   FUZZ_CHECK(e->NumCells() > 0);
+  FUZZ_CHECK(e->NumCells() <= dockbench::kMaxEnvelopeCells);
+  FUZZ_CHECK(static_cast<std::int64_t>(e->NumCells()) * e->trials_per_cell <= dockbench::kMaxEnvelopeTrials);
+  FUZZ_CHECK(e->pixel_sigma_px <= 1000.0);
   FUZZ_CHECK(!e->water.empty());
   for (double d : e->distances_m) FUZZ_CHECK(d > 0.0);
   FUZZ_CHECK(e->pixel_sigma_px > 0.0);

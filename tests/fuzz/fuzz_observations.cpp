@@ -1,5 +1,6 @@
 // Landmark-pixel files, CSV and JSON lines.
 #include <cmath>
+#include <set>
 #include <string>
 
 #include "dockbench/pose/observations_io.h"
@@ -17,6 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     }
     for (const auto& f : *frames) {
       FUZZ_CHECK(f.landmark_ids.size() == f.pixels_px.size());
+      // No landmark twice in a frame: a key given twice in JSON, a row twice in CSV, are refused.
+      std::set<int> ids(f.landmark_ids.begin(), f.landmark_ids.end());
+      FUZZ_CHECK(ids.size() == f.landmark_ids.size());
       for (const auto& p : f.pixels_px) FUZZ_CHECK(p.allFinite());
     }
   }
