@@ -15,10 +15,6 @@ namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
-const std::string kCamera = kFixtures + "/cameras/synthetic_1280x960.yaml";
-const std::string kLayout = kFixtures + "/layouts/paper_ring8.yaml";
-const std::string kPixels = kFixtures + "/pose/approach_pixels.csv";
 const std::string kStudy = kFixtures + "/groundtest/paper_cases.yaml";
 const std::string kEnvelope = kFixtures + "/layouts/envelope_approach.yaml";
 

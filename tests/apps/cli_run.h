@@ -9,6 +9,12 @@
 
 namespace dockbench {
 
+// The bundled fixtures the CLI tests run on.
+inline const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
+inline const std::string kCamera = kFixtures + "/cameras/synthetic_1280x960.yaml";
+inline const std::string kLayout = kFixtures + "/layouts/paper_ring8.yaml";
+inline const std::string kPixels = kFixtures + "/pose/approach_pixels.csv";
+
 struct CliRun {
   int code;
   std::string out, err;

@@ -21,10 +21,6 @@ namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
-const std::string kCamera = kFixtures + "/cameras/synthetic_1280x960.yaml";
-const std::string kLayout = kFixtures + "/layouts/paper_ring8.yaml";
-const std::string kPixels = kFixtures + "/pose/approach_pixels.csv";
 
 class CliTest : public ::testing::Test {
  protected:

@@ -18,7 +18,6 @@ namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
 
 // One output option of one subcommand. "{OUT}" in args is the output path;
 // `inputs` are the files (in the user folder) the command reads.
