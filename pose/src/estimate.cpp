@@ -166,7 +166,8 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
 
   estimate.status = PoseStatus::kOk;
   const int dof = 2 * static_cast<int>(P.size()) - 6 + (options.refine_options.attitude_prior ? 2 : 0);
-  if (options.consistency_gate_sigmas > 0.0 && dof > 0) {
+  // The test holds for a least-squares fit; an unrefined RPnP pose is not one.
+  if (options.refine && options.consistency_gate_sigmas > 0.0 && dof > 0) {
     const double sigma = options.pixel_sigma_px > 0.0 ? options.pixel_sigma_px : options.consistency_sigma_px;
     const double chi2 = 2.0 * estimate.best().cost / (sigma * sigma);
     const double gate = ChiSquareQuantile(dof, options.consistency_gate_sigmas);

@@ -33,6 +33,8 @@ MonteCarlo RunRing(double range_mm, double sigma_px, std::mt19937_64* rng) {
   MonteCarlo mc;
   PoseEstimatorOptions refined, rpnp_only;
   refined.pixel_sigma_px = rpnp_only.pixel_sigma_px = sigma_px;
+  // Accuracy of every fit, not the consistency gate (which rejects 0.1 % of these by design).
+  refined.consistency_gate_sigmas = 0.0;
   rpnp_only.refine = false;
   rpnp_only.add_planar_flip_candidates = false;
   for (int k = 0; k < kTrials; ++k) {
@@ -103,6 +105,7 @@ TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
       const Rigid3d& truth = poses[p];
       PoseEstimatorOptions options;
       options.pixel_sigma_px = sigma;
+      options.consistency_gate_sigmas = 0.0;  // every trial's spread; the gate would drop 0.1 %
       Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero(), sum_sq = sum,
                                   predicted = sum;
       const YawPitchRollDeg ypr_true = YawPitchRollFromRotation(truth.rotation);

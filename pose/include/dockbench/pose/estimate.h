@@ -37,7 +37,8 @@ struct PoseEstimatorOptions {
   // consistency_sigma_px when that is 0), exceeds the chi-square quantile
   // of 2N - 6 degrees of freedom (+2 with an attitude prior) at this many
   // normal sigmas: 3.09 rejects 0.1 % of consistent fits. Eight random
-  // pixels fitted at 307 px RMS were "ok" without it. 0 turns the gate off
+  // pixels fitted at 307 px RMS were "ok" without it. Only refined poses are
+  // tested (the test assumes a least-squares fit). 0 turns the gate off
   // (callers that only want a starting pose, or that gate themselves).
   double consistency_gate_sigmas = 3.09;
   double consistency_sigma_px = 2.0;
