@@ -19,8 +19,13 @@ bool DetectChessboard(const cv::Mat& gray, const CalibrationTarget& target, cons
                       std::vector<cv::Point2f>* corners) {
   const cv::Size pattern(target.cols, target.rows);
   if (options.use_sector_based) return cv::findChessboardCornersSB(gray, pattern, *corners, cv::CALIB_CB_NORMALIZE_IMAGE);
-  if (!cv::findChessboardCorners(gray, pattern, *corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK))
+  // The fast check first (it rejects images without a board at once), then
+  // the full search where it said no: on the interlaced, strongly distorted
+  // underwater views of donn-pool the fast check rejects 8 of the 14 views
+  // the full search finds (docs/calibration.md).
+  const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
+  if (!cv::findChessboardCorners(gray, pattern, *corners, flags | cv::CALIB_CB_FAST_CHECK) &&
+      !cv::findChessboardCorners(gray, pattern, *corners, flags))
     return false;
   cv::cornerSubPix(gray, *corners, cv::Size(options.subpix_half_window, options.subpix_half_window), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, options.subpix_max_iterations,

@@ -14,7 +14,7 @@ std::string DetectionSettingsKey(const CalibrationTarget& t, const DetectionOpti
   s << TargetTypeName(t.type) << " " << t.cols << "x" << t.rows << " square " << t.square_mm << " marker "
     << t.marker_mm << " " << t.dictionary << "; sb " << o.use_sector_based << " window " << o.subpix_half_window
     << " iterations " << o.subpix_max_iterations << " eps " << o.subpix_epsilon << " charuco_min "
-    << o.charuco_min_corners << "; v1";
+    << o.charuco_min_corners << "; v2";  // v2: the classic detector's full check after the fast one
   return s.str();
 }
 

@@ -58,7 +58,8 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
   j["title"] = in.title;
   j["target"] = {{"file", in.target_path},      {"type", TargetTypeName(in.target.type)},
                  {"counts", {in.target.cols, in.target.rows}}, {"square_mm", in.target.square_mm},
-                 {"marker_mm", in.target.marker_mm},             {"dictionary", in.target.dictionary}};
+                 {"marker_mm", in.target.marker_mm},             {"dictionary", in.target.dictionary},
+                 {"poses_up_to_quarter_turn", in.target.RotationAmbiguous()}};
   j["images"] = {{"source", in.images_source}, {"count", in.detections.size()}, {"views_used", r.used_views.size()}};
   j["detection"] = {{"sector_based", in.detection.use_sector_based},
                     {"subpix_half_window", in.detection.subpix_half_window},
@@ -151,6 +152,11 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in) {
   md << "Target: " << TargetTypeName(in.target.type) << " " << in.target.cols << " x " << in.target.rows << " ("
      << Base(in.target_path) << "). Images: " << in.images_source << ", " << in.detections.size() << " read, "
      << in.detection_of_view.size() << " with the target, " << r.used_views.size() << " used.\n\n";
+  if (in.target.RotationAmbiguous())
+    md << "The board is square (" << in.target.cols << " x " << in.target.rows
+       << "): it reads the same turned by 90 deg, so each view's corner order is consistent within the view "
+          "(all the intrinsics need) but the views' poses below are defined only up to a quarter turn of the "
+          "board about its normal.\n\n";
   md << "Model: " << DistortionModelName(in.options.model);
   if (in.options.fix_k3) md << ", k3 = 0";
   if (in.options.zero_tangent) md << ", p1 = p2 = 0";

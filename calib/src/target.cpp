@@ -128,10 +128,12 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text, const 
     const int min_count = t.type == TargetType::kCharuco ? 3 : 2;
     if (t.cols < min_count || t.rows < min_count || t.cols > 200 || t.rows > 200)
       throw FieldError{count_field, "each count must be in [" + std::to_string(min_count) + ", 200]"};
-    // A square grid of corners or circles reads the same turned by 90 deg, so
-    // the corner order (and every view's pose) would flip between views.
-    if (t.cols == t.rows && (t.type == TargetType::kChessboard || t.type == TargetType::kCircles))
-      throw FieldError{count_field, "a square grid is ambiguous under rotation; use a board with different counts"};
+    // A square grid of corners or circles reads the same turned by 90 deg:
+    // the detector's corner order may differ by a quarter turn between
+    // views. Each view's order is consistent within the view, which is all
+    // intrinsics need (Bouguet's toolbox and OpenCV accept such boards); the
+    // views' poses are then defined only up to the board's symmetry, and the
+    // report says so (CalibrationTarget::RotationAmbiguous).
     t.square_mm = yaml_util::AsBounded(yaml_util::Required(root, size_field, ""), size_field, 1e5);
     if (!(t.square_mm > 0.0)) throw FieldError{size_field, "must be positive"};
     if (t.type == TargetType::kCharuco) {

@@ -459,6 +459,36 @@ TEST(CalibAirRealData, CharucoCam1AndCam2) {
   }
 }
 
+// The footage camera's underwater views (../shared/data/donn-pool): a 9 x 9
+// board, which is square. It calibrates like any other board; the
+// published result is Bouguet's toolbox on 25 views (fc 632.4 / 693.6 +-
+// 2.4 / 2.6, cc 367.9 / 227.3 +- 2.6 / 3.2; README), of which 15 are shared.
+TEST(CalibAirRealData, DonnPoolSquareBoard) {
+  const std::string dir = SharedData("donn-pool/calibration");
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool/calibration not available";
+  std::string error;
+  const auto target = ParseTargetYaml("type: chessboard\ninner_corners: [9, 9]\nsquare_mm: 30\n", "t", &error);
+  ASSERT_TRUE(target) << error;
+  EXPECT_TRUE(target->RotationAmbiguous());
+  // The classic detector's fast check alone finds 6 of the 15; with the full
+  // check after it, 14 (Image15 shows the board too obliquely).
+  const std::vector<CalibrationView> views = test_data::ViewsWithTarget(dir, *target);
+  ASSERT_GE(views.size(), 14u);
+  CalibrationOptions options;
+  options.fix_k3 = true;  // the toolbox's k3 is 0 too
+  const CalibrationResult r = CalibrateCamera(views, 720, 576, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  // Non-square pixels (PAL) come out as such: fy / fx as the toolbox's 1.097.
+  EXPECT_NEAR(r.camera.fy_px / r.camera.fx_px, 693.61925 / 632.38571, 0.01);
+  // Within 3 sigma of the toolbox's result on its 25 views (sigmas of both
+  // combined: about 3.3 px in f and cx): 626.3, 687.3, 375.2, 227.1 here.
+  EXPECT_NEAR(r.camera.fx_px, 632.4, 10.0);
+  EXPECT_NEAR(r.camera.fy_px, 693.6, 10.0);
+  EXPECT_NEAR(r.camera.cx_px, 367.9, 10.0);
+  EXPECT_NEAR(r.camera.cy_px, 227.3, 10.0);
+  EXPECT_LT(r.rms_px, 0.4);  // the toolbox: 0.25 / 0.32 px per axis
+}
+
 TEST(CalibAir, BadInputGetsAStatus) {
   int w = 0, h = 0;
   auto views = DetectLeft({}, &w, &h);
@@ -482,7 +512,6 @@ TEST(CalibTarget, FileErrorsNameTheField) {
       {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\ndictionary: DICT_4X4", "unknown ArUco dictionary"},
       {"type: charuco\nsquares: [20, 20]\nsquare_mm: 4\nmarker_mm: 3\ndictionary: DICT_4X4_50", "holds 50 markers"},
       {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25", "inner_corners: expected [columns, rows]"},
-      {"type: chessboard\ninner_corners: [7, 7]\nsquare_mm: 25", "ambiguous under rotation"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1", "square_mm: must be positive"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare: 25", "square: unknown field"},
   };

@@ -134,6 +134,30 @@ TEST(CalibTargets, ChessboardThroughStrongDistortion) {
     EXPECT_LT(std::abs((&c.camera.fx_px)[i] - (&truth.fx_px)[i]), 6.0 * c.parameter_sigma[i] + 0.05) << i;
 }
 
+// A square board (7 x 7) in views rolled by 0, 90, 180 and 270 deg: the
+// detector's corner order may turn with the board from view to view, and
+// the intrinsics come out as from an oblong board (non-square pixels too).
+TEST(CalibTargets, SquareBoardInQuarterTurnedViews) {
+  CameraModel truth = DistortedCamera();
+  truth.fy_px = 1.09 * truth.fx_px;  // PAL-like pixels
+  const CalibrationTarget board = Target(TargetType::kChessboard, 7, 7, 25.0);
+  ASSERT_TRUE(board.RotationAmbiguous());
+  std::vector<Rigid3d> poses;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-10.0, 10.0), shift(-50.0, 50.0);
+  for (int i = 0; i < 12; ++i)
+    poses.push_back(LookAt(board, 450.0, tilt(rng), tilt(rng), 90.0 * (i % 4) + roll(rng), shift(rng), shift(rng)));
+  TargetRenderOptions render;
+  render.noise_sigma = 2.0;
+  const Rendered r = RenderAndDetect(truth, board, poses, render);
+  EXPECT_GE(r.found, 11);
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
+  ExpectCamera(truth, c, 3e-3, 1.5);
+  EXPECT_LT(c.rms_px, 0.15);
+}
+
 TEST(CalibTargets, SymmetricAndAsymmetricCircleGrids) {
   const CameraModel truth = DistortedCamera();
   for (TargetType type : {TargetType::kCircles, TargetType::kAsymmetricCircles}) {

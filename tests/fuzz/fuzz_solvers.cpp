@@ -3,6 +3,7 @@
 // with ok, never a crash or a hang.
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "dockbench/pose/estimate.h"
@@ -61,7 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   dockbench::PoseEstimatorOptions options;
   options.pixel_sigma_px = (data[0] & 0x40) ? 1.0 : 0.0;
   const dockbench::PoseEstimate e = dockbench::EstimatePose(camera, P, px, options);
-  if (e.ok()) {
+  if (e.ok() || e.status == dockbench::PoseStatus::kInconsistentFit) {
+    // An inconsistent fit keeps its candidates for the user to look at.
+    if (!e.ok()) FUZZ_CHECK(e.message.find("chi-square") != std::string::npos);
     FUZZ_CHECK(!e.candidates.empty());
     for (const auto& c : e.candidates) {
       FUZZ_CHECK(c.cam_from_station.AllFinite());

@@ -35,6 +35,11 @@ struct CalibrationTarget {
   std::string dictionary;   // ChArUco: an OpenCV predefined dictionary name, e.g. DICT_4X4_1000
 
   bool PartialViews() const { return type == TargetType::kCharuco; }
+  // A square grid of corners or circles: turned by 90 deg it reads the same,
+  // so the views' poses hold only up to that turn (intrinsics are unaffected).
+  bool RotationAmbiguous() const {
+    return cols == rows && (type == TargetType::kChessboard || type == TargetType::kCircles);
+  }
   // Number of point ids: all corners or circle centres.
   int NumPoints() const;
   // Object point of every id, in id order.
