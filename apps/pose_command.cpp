@@ -91,7 +91,9 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
   json j = {{"frame", f.frame}, {"status", PoseStatusName(f.status)}, {"solver", f.solver},
             {"num_points", f.ids.size()}};
   if (!f.message.empty()) j["message"] = f.message;
-  if (f.status != PoseStatus::kOk) return j;
+  // An inconsistent fit shows its pose and residuals too: what a user checks
+  // the correspondences, layout or intrinsics against.
+  if (f.status != PoseStatus::kOk && (f.status != PoseStatus::kInconsistentFit || f.poses.empty())) return j;
   j["pose"] = PoseJson(f.poses[0]);
   j["rms_px"] = NumberOrNull(f.rms_px[0]);
   if (!f.cost.empty()) j["cost"] = NumberOrNull(f.cost[0]);
