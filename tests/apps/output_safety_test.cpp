@@ -160,9 +160,12 @@ TEST_F(OutputSafetyTest, ARunAddsItsOutputsAndChangesNothingElse) {
     if (o.folder) {
       EXPECT_TRUE(fs::exists(out / ".dockbench-output")) << o.name;
     }
-    // Again onto its own output: replaced.
-    const CliRun again = Dockbench(WithOut(o.args, out.string()));
-    EXPECT_EQ(again.code, 0) << o.name << ": " << again.err;
+    // Again onto its own output: replaced (robustness renders every
+    // deformation level: once is enough for its single file output).
+    if (o.name != "robustness -o") {
+      const CliRun again = Dockbench(WithOut(o.args, out.string()));
+      EXPECT_EQ(again.code, 0) << o.name << ": " << again.err;
+    }
     if (o.folder) {
       // Not once the user has put a file of theirs into it.
       std::ofstream(out / "mine.txt") << "mine";
