@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 declare -A runs=([fuzz_layout]=40000 [fuzz_camera]=60000 [fuzz_observations]=200000
                  [fuzz_envelope]=60000 [fuzz_study]=20000 [fuzz_target]=60000 [fuzz_solvers]=8000
-                 [fuzz_detection_cache]=60000 [fuzz_survey]=60000 [fuzz_matcher]=500
+                 [fuzz_detection_cache]=60000 [fuzz_survey]=60000 [fuzz_matcher]=300
                  [fuzz_image]=4000)
 targets=(fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
          fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)

@@ -7,3 +7,8 @@ dockbench_test(calib_render_tests
   SOURCES targets_test.cpp water_test.cpp
   LIBS dockbench::calib ${OpenCV_LIBS}
   LABEL slow)
+# Monte Carlo over calibrations: the slow label too.
+dockbench_test(calib_sampling_tests
+  SOURCES uncertainty_test.cpp
+  LIBS dockbench::calib ${OpenCV_LIBS}
+  LABEL slow)

@@ -11,6 +11,15 @@
 
 namespace dockbench::test_data {
 
+// The board of OpenCV's left01..14 samples: 9 x 6 inner corners, 25 mm.
+inline CalibrationTarget OpenCvLeftBoard() {
+  CalibrationTarget t;
+  t.cols = 9;
+  t.rows = 6;
+  t.square_mm = 25.0;
+  return t;
+}
+
 // The folder of a set, or "" when it is not there.
 inline std::string SharedData(const char* set) {
   const char* root = std::getenv("DOCKBENCH_SHARED_DATA");

@@ -1,0 +1,94 @@
+// The projection-uncertainty map against Monte Carlo calibrations: 40
+// solves, a minute under the sanitizers, so it runs with the slow label
+// (the Release suite), apart from the quick calibration tests.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "dockbench/calib/calibrate.h"
+#include "dockbench/calib/uncertainty.h"
+#include "dockbench/pose/synthetic.h"
+#include "test_data.h"
+
+namespace dockbench {
+namespace {
+
+CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
+
+// The map's sigma against Monte Carlo: 40 calibrations from fresh corner
+// noise; at four pixels from the centre to near the frame's corner the scatter of where each calibration projects the point (seen
+// through the true camera at that pixel, at infinity, re-aligned by the mean
+// view rotation) matches the predicted worst-direction sigma within 35 % (a factor of 2 at
+// the last, where no corner was).
+TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
+  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
+  truth.distortion_model = DistortionModel::kRadTan;
+  truth.num_distortion = 5;
+  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const CalibrationTarget board = Board();
+  const auto P = board.ObjectPoints();
+  std::mt19937_64 pose_rng(5);
+  std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);
+  std::vector<Rigid3d> poses;
+  std::vector<std::vector<Eigen::Vector2d>> clean;
+  while (poses.size() < 12) {
+    const Rigid3d pose = MakeCamFromStation({ang(pose_rng), ang(pose_rng), ang(pose_rng)},
+                                            {off(pose_rng) - 100, off(pose_rng) - 60, 700});
+    const auto px = ProjectPoints(truth, P, pose);
+    if (!px) continue;
+    bool inside = true;
+    for (const auto& p : *px) inside = inside && truth.InImage(p);
+    if (!inside) continue;
+    poses.push_back(pose);
+    clean.push_back(*px);
+  }
+  const std::vector<Eigen::Vector2d> pixels = {{640, 480}, {850, 640}, {1050, 780}, {1200, 900}};
+  CalibrationOptions options;
+  options.fix_k3 = true;
+  options.compare_with_opencv = false;
+  std::vector<std::vector<Eigen::Vector2d>> errors(pixels.size());
+  std::vector<double> predicted(pixels.size(), 0.0);
+  std::mt19937_64 noise_rng(9);
+  constexpr int kTrials = 40;
+  for (int t = 0; t < kTrials; ++t) {
+    std::vector<CalibrationView> views;
+    for (std::size_t v = 0; v < poses.size(); ++v) views.push_back({"v", P, AddPixelNoise(clean[v], 0.2, &noise_rng)});
+    const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+    ASSERT_TRUE(r.ok()) << r.message;
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      const UndistortResult ray = Unproject(truth, pixels[k]);
+      ASSERT_TRUE(ray.ok);
+      const Eigen::Vector3d q(ray.normalized.x(), ray.normalized.y(), 1.0);
+      Eigen::Vector3d seen = Eigen::Vector3d::Zero();
+      for (std::size_t v = 0; v < poses.size(); ++v)
+        seen += r.cam_from_target[v].rotation * (poses[v].rotation.transpose() * q);
+      const auto p = Project(r.camera, seen);
+      ASSERT_TRUE(p);
+      errors[k].push_back(*p - pixels[k]);
+      if (t == 0) {
+        // The map's grid of 10 px has a node at each of the pixels.
+        const UncertaintyMap m = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance, 0.0, 10.0);
+        ASSERT_TRUE(m.ok) << m.message;
+        predicted[k] = m.At(static_cast<int>(pixels[k].x() / 10), static_cast<int>(pixels[k].y() / 10));
+      }
+    }
+  }
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& e : errors[k]) mean += e / kTrials;
+    Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+    for (const auto& e : errors[k]) C += (e - mean) * (e - mean).transpose() / (kTrials - 1);
+    const double measured = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff());
+    // Near the frame's corner, where the sigma is tens of pixels, the
+    // linearisation only gives the order of magnitude.
+    EXPECT_NEAR(measured / predicted[k], 1.0, k < 3 ? 0.35 : 1.0)
+        << "pixel " << pixels[k].transpose() << ": measured " << measured << " px, predicted " << predicted[k] << " px";
+  }
+}
+
+// A long video at stride 1: beyond 150 views the parameter sigmas still come
+// (sparse QR of the intrinsic blocks), the whole-state covariance and with
+// it the uncertainty map do not, and the result says why.
+}  // namespace
+}  // namespace dockbench
