@@ -190,10 +190,7 @@ TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
 // The projection-uncertainty map: small where the corners were, large where
 // no corner constrained the distortion, and proportional to the corner noise.
 TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
-  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
-  truth.distortion_model = DistortionModel::kRadTan;
-  truth.num_distortion = 5;
-  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const CameraModel truth = test_data::UncertaintyCamera();
   const CalibrationTarget board = Board();
   const auto P = board.ObjectPoints();
   auto make = [&](double noise_px) {
@@ -228,10 +225,7 @@ TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
 }
 
 TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
-  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
-  truth.distortion_model = DistortionModel::kRadTan;
-  truth.num_distortion = 5;
-  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const CameraModel truth = test_data::UncertaintyCamera();
   const auto P = Board().ObjectPoints();
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);

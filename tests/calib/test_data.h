@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dockbench/calib/detect.h"
+#include "dockbench/pose/camera.h"
 
 namespace dockbench::test_data {
 
@@ -18,6 +19,16 @@ inline CalibrationTarget OpenCvLeftBoard() {
   t.rows = 6;
   t.square_mm = 25.0;
   return t;
+}
+
+// The camera of the projection-uncertainty tests: 1280 x 960, f 800 px,
+// k1 -0.2, k2 0.05.
+inline CameraModel UncertaintyCamera() {
+  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
+  truth.distortion_model = DistortionModel::kRadTan;
+  truth.num_distortion = 5;
+  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  return truth;
 }
 
 // The folder of a set, or "" when it is not there.

@@ -22,10 +22,7 @@ CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
 // view rotation) matches the predicted worst-direction sigma within 35 % (a factor of 2 at
 // the last, where no corner was).
 TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
-  CameraModel truth = MakePinholeCamera(800.0, 1280, 960);
-  truth.distortion_model = DistortionModel::kRadTan;
-  truth.num_distortion = 5;
-  truth.distortion = {-0.2, 0.05, 0.0, 0.0, 0.0, 0, 0, 0};
+  const CameraModel truth = test_data::UncertaintyCamera();
   const CalibrationTarget board = Board();
   const auto P = board.ObjectPoints();
   std::mt19937_64 pose_rng(5);
