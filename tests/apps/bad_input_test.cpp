@@ -21,7 +21,9 @@ const std::string kEnvelope = kFixtures + "/layouts/envelope_approach.yaml";
 class BadInputTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::temp_directory_path() / "dockbench_bad_input_round2";
+    // One folder per test: ctest runs the tests of this file in parallel.
+    dir = fs::temp_directory_path() /
+          ("dockbench_bad_input_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
