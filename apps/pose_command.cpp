@@ -40,7 +40,7 @@ struct PoseArgs {
   bool track = false, quiet = false;
   int frame_stride = 1;
   std::vector<int> roi;  // x, y, w, h
-  std::string channel = "auto", merge = "distance";
+  std::string channel = "auto", merge = "distance", colour_key = "off";
   int threshold_window_px = 0;
   double threshold_percent = 15.0;
   double centroid_sigma_px = 0.0;
@@ -68,7 +68,7 @@ constexpr const char* kPixelModeOnly[] = {"--solver",    "--opencv-refine-lm", "
 constexpr const char* kImageModeOnly[] = {"--annotate", "--survey",           "--track",
                                           "--roi",      "--frame-stride",     "--channel",
                                           "--merge",    "--threshold-window", "--threshold-percent",
-                                          "--centroid-sigma", "--layout-sigma"};
+                                          "--centroid-sigma", "--layout-sigma", "--colour-key"};
 
 void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
   const bool pixels = !a.pixels_path.empty();
@@ -278,6 +278,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   o.detector.channel.mode = a.channel;
   o.detector.threshold.window_px = a.threshold_window_px;
   o.detector.threshold.percent = a.threshold_percent;
+  if (std::string why; !ChooseColourKey(a.colour_key, layout, &o.detector.colour_key, &why))
+    throw InputError("--colour-key: " + why);
   if (a.merge == "none") o.detector.merge = MergeMethod::kNone;
   else if (a.merge == "kmeans") o.detector.merge = MergeMethod::kKMeans;
   else if (a.merge != "distance") throw InputError("--merge: unknown method '" + a.merge + "' (distance, kmeans, none)");
@@ -567,6 +569,11 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
       ->delimiter(',')
       ->expected(4);
   cmd->add_option("--channel", args->channel, "auto, gray, blue, green, red, max, weights");
+  cmd->add_option("--colour-key", args->colour_key,
+                  "Find lights by colour instead of the adaptive threshold: saturated light channel well above the "
+                  "weakest other (for LEDs beside white structure); off, layout (the layout's light colour), blue, "
+                  "green, red")
+      ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
   cmd->add_option("--threshold-window", args->threshold_window_px,
                   "Bradley-Roth window (px); 0: image size / 8");
   cmd->add_option("--threshold-percent", args->threshold_percent, "Bradley-Roth percentage");

@@ -64,6 +64,7 @@ Blob MergeBlobs(const std::vector<Blob>& parts) {
     m.saturated = m.saturated || p.saturated;
     m.bbox |= p.bbox;
     m.elongation = std::max(m.elongation, p.elongation);
+    m.border_cut = m.border_cut || p.border_cut;
   }
   m.flux = flux;
   m.centroid_px = centroid / flux;
@@ -112,7 +113,45 @@ std::vector<Blob> MergeByKMeans(const std::vector<Blob>& blobs, int k) {
   return out;
 }
 
+int ColourIndex(const std::string& colour) {
+  return colour == "blue" ? 0 : colour == "green" ? 1 : colour == "red" ? 2 : -1;
+}
+
+// The weaker of the two channels other than the light's, per pixel.
+cv::Mat WeakestOtherChannel(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key) {
+  const int light = ColourIndex(key.colour);
+  return cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3]);
+}
+
+// Foreground of a colour key (ColourKeyOptions), holes filled where the
+// light's channel is bright.
+cv::Mat ColourKeyMask(const std::vector<cv::Mat>& planes, const cv::Mat& weakest, const ColourKeyOptions& key,
+                      double full_scale) {
+  const int light = ColourIndex(key.colour);
+  cv::Mat excess;
+  cv::subtract(planes[light], weakest, excess);  // saturates at 0
+  cv::Mat bright = planes[light] >= key.min_level * full_scale;
+  cv::Mat mask = bright & (excess >= key.min_excess * full_scale);
+  std::vector<std::vector<cv::Point>> outlines;
+  cv::findContours(mask, outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::Mat filled(mask.size(), CV_8U, cv::Scalar(0));
+  cv::drawContours(filled, outlines, -1, cv::Scalar(255), cv::FILLED);
+  return mask | (filled & bright);
+}
+
 }  // namespace
+
+bool ColourKeyOptions::Validate(std::string* error) const {
+  if (!colour.empty() && ColourIndex(colour) < 0) {
+    if (error) *error = "colour key: unknown colour '" + colour + "' (blue, green, red, or empty for off)";
+    return false;
+  }
+  if (!(min_level > 0.0 && min_level <= 1.0) || !(min_excess > 0.0 && min_excess <= 1.0)) {
+    if (error) *error = "colour key: min_level and min_excess must be in (0, 1] (fractions of full scale)";
+    return false;
+  }
+  return true;
+}
 
 const char* DetectionStatusName(DetectionStatus s) {
   switch (s) {
@@ -127,7 +166,7 @@ const char* DetectionStatusName(DetectionStatus s) {
 }
 
 bool DetectorOptions::Validate(std::string* error) const {
-  if (!channel.Validate(error) || !threshold.Validate(error)) return false;
+  if (!channel.Validate(error) || !threshold.Validate(error) || !colour_key.Validate(error)) return false;
   auto fail = [&](const char* what) {
     if (error) *error = what;
     return false;
@@ -176,7 +215,13 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
   const cv::Mat region = bgr(roi);
   std::vector<cv::Mat> all_planes;
   if (d.colour) cv::split(region, all_planes);
-  const cv::Mat channel = SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
+  d.colour_keyed = d.colour && o.colour_key.enabled();
+  // A keyed light is weighed in the weakest other channel: it rises only in
+  // the core, where the light saturates every channel, while the light's own
+  // channel is saturated over the whole halo, whose extent depends on what is
+  // behind it (a halo over a bright structure reaches further).
+  const cv::Mat channel = d.colour_keyed ? WeakestOtherChannel(all_planes, o.colour_key)
+                                         : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
   const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
@@ -184,7 +229,8 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
                                                  std::to_string(d.background.median) + " of " +
                                                  std::to_string(full_scale) + ")");
 
-  const cv::Mat mask = BradleyRothThreshold(channel, o.threshold, d.background);
+  const cv::Mat mask = d.colour_keyed ? ColourKeyMask(all_planes, channel, o.colour_key, full_scale)
+                                      : BradleyRothThreshold(channel, o.threshold, d.background);
   // Connected components on the bands of rows that hold foreground, not on
   // the whole frame: labelling a 1280 x 960 mask costs several ms on one
   // core, the few crops around the lights a fraction of that. Bands closer
@@ -228,7 +274,17 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
         d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
         continue;
       }
-      const double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
+      double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
+      if (d.colour_keyed) {
+        // The core: pixels within 20 % of the blob's peak in the weakest
+        // channel. A halo's far side may lie on a bright rim or vane that
+        // lifts this channel too, but not to the core's level.
+        double peak = 0.0;
+        for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
+          for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
+            if (labels.at<int>(r, c) == k) peak = std::max(peak, PixelValue(crop_channel, r, c));
+        bg = std::max(bg, 0.8 * peak);
+      }
       // The blob plus its rim: pixels just outside the threshold still carry
       // the light's flux and, left out, bias the centroid towards the brighter side.
       const int m = 2;
@@ -236,7 +292,11 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
                             cv::Rect(0, 0, crop.width, crop.height);
       // Both passes below weigh the same pixels: the component's own, and
       // unlabelled rim pixels clearly above the background.
-      auto weighed = [&](int label, double w) { return label == k || (label == 0 && w > 3.0 * sigma_n); };
+      // A keyed blob is the whole light, core and halo: a rim pixel outside it
+      // is other structure (the bright rim a halo touches), not the light.
+      auto weighed = [&](int label, double w) {
+        return label == k || (!d.colour_keyed && label == 0 && w > 3.0 * sigma_n);
+      };
       double w_sum = 0.0, wu = 0.0, wv = 0.0;
       for (int r = area.y; r < area.y + area.height; ++r)
         for (int c = area.x; c < area.x + area.width; ++c) {
@@ -294,6 +354,12 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
       moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum, svv / w_sum + 1.0 / 12.0;
       const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
       b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
+      // Touching the region's edge: the light may continue outside it.
+      b.border_cut = b.bbox.x + crop.x == 0 || b.bbox.y + crop.y == 0 ||
+                     b.bbox.x + crop.x + b.bbox.width == roi.width ||
+                     b.bbox.y + crop.y + b.bbox.height == roi.height;
+      if (b.border_cut)
+        b.centroid_sigma_px = std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
       b.bbox += offset;
       // Shape statistics of a handful of pixels say nothing.
       if (b.area_px >= 6 && b.elongation > o.max_elongation) {

@@ -9,6 +9,25 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
+std::string LayoutLightColour(const Layout& layout) {
+  if (layout.landmarks.empty()) return "";
+  const std::string& colour = layout.landmarks.front().colour;
+  for (const auto& l : layout.landmarks)
+    if (l.colour != colour) return "";
+  return colour == "blue" || colour == "green" || colour == "red" ? colour : "";
+}
+
+bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyOptions* key, std::string* error) {
+  key->colour = choice == "off" ? "" : choice == "layout" ? LayoutLightColour(layout) : choice;
+  if (choice == "layout" && key->colour.empty()) {
+    if (error)
+      *error = "colour key 'layout': the layout does not give one light colour (blue, green or red) for every "
+               "light; name the colour instead";
+    return false;
+  }
+  return key->Validate(error);
+}
+
 std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera, const Layout& layout,
                                                    const FramePipelineOptions& options,
                                                    std::string* error) {

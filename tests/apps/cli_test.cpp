@@ -698,7 +698,7 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
   const std::vector<std::vector<std::string>> image_only = {
       {"--annotate", (dir / "a").string()}, {"--track"}, {"--roi", "0,0,100,100"}, {"--frame-stride", "2"},
       {"--channel", "gray"}, {"--merge", "none"}, {"--threshold-window", "31"}, {"--threshold-percent", "10"},
-      {"--centroid-sigma", "0.3"}, {"--layout-sigma", "20"}};
+      {"--centroid-sigma", "0.3"}, {"--layout-sigma", "20"}, {"--colour-key", "blue"}};
   for (const auto& option : image_only) {
     std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels};
     args.insert(args.end(), option.begin(), option.end());

@@ -167,6 +167,70 @@ TEST(Detect, AFragmentedLightIsMergedBack) {
   EXPECT_EQ(DetectLights(cut, o).blobs.size(), 8u);
 }
 
+// A blue LED as the pool footage shows one (docs/lights.md): a saturated
+// white core inside a saturated blue halo whose green and red fall off faster.
+void DrawBlueLed(cv::Mat* image, const Eigen::Vector2d& centre_px, double halo_px) {
+  for (int r = 0; r < image->rows; ++r)
+    for (int c = 0; c < image->cols; ++c) {
+      const double d2 = (Eigen::Vector2d(c, r) - centre_px).squaredNorm();
+      const double t = std::exp(-d2 / (2.0 * halo_px * halo_px));
+      auto& p = image->at<cv::Vec3b>(r, c);
+      const double add[3] = {400.0 * t, 300.0 * std::pow(t, 1.5), 250.0 * std::pow(t, 3.0)};
+      for (int ch = 0; ch < 3; ++ch) p[ch] = cv::saturate_cast<std::uint8_t>(std::max<double>(p[ch], p[ch] + add[ch]));
+    }
+}
+
+TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {
+  cv::Mat image(300, 420, CV_8UC3, cv::Scalar(80, 100, 105));  // green pool water (B, G, R)
+  cv::Mat noise(image.size(), CV_8UC3);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+  image += noise;
+  // The funnel: a saturated white disc inside a dimmer cyan annulus.
+  cv::circle(image, cv::Point(230, 170), 90, cv::Scalar(200, 170, 110), cv::FILLED, cv::LINE_AA);
+  cv::circle(image, cv::Point(230, 170), 35, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  const std::vector<Eigen::Vector2d> leds = {{60.3, 70.6}, {150.7, 40.2}, {330.4, 60.8}, {325.2, 170.1}};
+  for (const auto& c : leds) DrawBlueLed(&image, c, 6.0);
+  const Eigen::Vector2d at_border(2.0, 250.0);
+  DrawBlueLed(&image, at_border, 6.0);
+
+  auto nearest = [](const LightDetection& d, const Eigen::Vector2d& p) {
+    const Blob* best = nullptr;
+    for (const auto& b : d.blobs)
+      if (!best || (b.centroid_px - p).norm() < (best->centroid_px - p).norm()) best = &b;
+    return best;
+  };
+  // The adaptive threshold takes the white disc for a light: that is what the key is for.
+  const LightDetection plain = DetectLights(image, DetectorOptions{});
+  ASSERT_EQ(plain.status, DetectionStatus::kOk);
+  ASSERT_NE(nearest(plain, {230, 170}), nullptr);
+  EXPECT_LT((nearest(plain, {230, 170})->centroid_px - Eigen::Vector2d(230, 170)).norm(), 20.0);
+
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  EXPECT_TRUE(d.colour_keyed);
+  ASSERT_EQ(d.blobs.size(), leds.size() + 1);
+  // Symmetric LEDs on flat water: the centre to 0.05 px (0.02 measured); the
+  // one on the edge of the funnel's cyan annulus to 0.4 px (0.24 measured;
+  // weighed in the light's own channel, it was 4.3 px off).
+  for (std::size_t i = 0; i < leds.size(); ++i) {
+    const Blob* b = nearest(d, leds[i]);
+    const double tolerance = i == 3 ? 0.4 : 0.05;
+    EXPECT_LT((b->centroid_px - leds[i]).norm(), tolerance) << "LED " << i;
+    EXPECT_FALSE(b->border_cut);
+  }
+  const Blob* cut = nearest(d, at_border);
+  EXPECT_TRUE(cut->border_cut);
+  EXPECT_GE(cut->centroid_sigma_px, 0.25 * std::sqrt(cut->area_px / M_PI));
+  // A gray image has no colour to key on: the adaptive threshold stands.
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_FALSE(DetectLights(gray, keyed).colour_keyed);
+  keyed.colour_key.colour = "purple";
+  EXPECT_EQ(DetectLights(image, keyed).status, DetectionStatus::kInvalidOptions);
+}
+
 FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f, FramePipelineOptions o = {}) {
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);

@@ -37,6 +37,10 @@ struct Blob {
   // image all three are the gray level.
   Eigen::Vector3d colour_bgr = Eigen::Vector3d::Zero();
   int fragments = 1;           // >1 when merged from several components
+  // The blob touches the edge of the image (or region of interest): part of
+  // the light may lie outside, so its centroid is biased inwards; its sigma
+  // is raised to a quarter of its radius.
+  bool border_cut = false;
 };
 
 struct RejectedBlob {
@@ -53,8 +57,29 @@ enum class MergeMethod {
   kKMeans,
 };
 
+// Colour keying, for coloured lights beside bright neutral clutter (a white
+// funnel, sunlit sand, a rim glint): a pixel belongs to a light when the
+// light's channel is near full scale AND exceeds the weakest other channel
+// by a margin. On the pool footage (docs/lights.md) the LEDs' saturated
+// blue halos pass (B 240-255, B - R 60-150) and the white funnel (B - R
+// near 0) and its dimmer cyan interior (B 190-205) do not. The LEDs' cores
+// saturate to white; holes of a keyed blob that are bright in the light's
+// channel are filled, so a light is one disc, not a ring. The centroid is
+// weighed in the weakest other channel (red for blue), which rises only in
+// the core. Replaces the adaptive threshold when set; a gray image keeps the
+// threshold (LightDetection::colour_keyed says which ran).
+struct ColourKeyOptions {
+  std::string colour;       // "" (off), "blue", "green" or "red"
+  double min_level = 0.90;  // the light's channel, fraction of full scale
+  double min_excess = 0.20; // light channel minus the weakest other, fraction of full scale
+
+  bool enabled() const { return !colour.empty(); }
+  bool Validate(std::string* error) const;
+};
+
 struct DetectorOptions {
   ChannelSelection channel;
+  ColourKeyOptions colour_key;
   ThresholdOptions threshold;
   int min_area_px = 2;
   // 0: 5 % of the region's area.
@@ -89,6 +114,7 @@ struct LightDetection {
   BackgroundStats background;
   int components = 0;                   // before rejection and merging
   bool colour = false;                  // the input had three channels
+  bool colour_keyed = false;            // the colour key made the mask (colour input only)
 };
 
 // image: CV_8U or CV_16U, 1 or 3 (BGR) channels.

@@ -33,6 +33,13 @@ struct FrameResult {
   bool has_pose() const { return match.has_pose() && detection.status == DetectionStatus::kOk; }
 };
 
+// The colour every light of the layout has, when it is one a colour key
+// knows (blue, green, red); empty otherwise.
+std::string LayoutLightColour(const Layout& layout);
+// A user's colour-key choice: "off", "layout" (LayoutLightColour, an error
+// when the layout has none) or a colour name, into the detector's options.
+bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyOptions* key, std::string* error);
+
 class FramePipeline {
  public:
   static std::optional<FramePipeline> Create(const CameraModel& camera, const Layout& layout,
