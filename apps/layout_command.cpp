@@ -11,6 +11,9 @@
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/lights/frame.h"
+#include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
 
@@ -90,6 +93,55 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
                   << "; " << in.result.symmetry.explanation << "\n";
 }
 
+struct FitArgs {
+  std::string camera_path, layout_path, images, output, report = "-";
+  std::vector<double> attitude_prior;  // pitch, roll, sigma (deg)
+  std::vector<double> scale_distance;  // id, id, mm
+  double layout_sigma_mm = 0.0;
+  std::string colour_key = "off";
+  bool planar = false;
+  int min_lights = 5;
+};
+
+void RunFit(const FitArgs& a, CommandContext* context) {
+  CommandOutputs outputs("layout fit", context);
+  outputs.Input(a.camera_path).Input(a.layout_path).Images(a.images);
+  outputs.File(a.output, "-o").File(a.report, "--report").Check();
+  std::string error;
+  const auto camera = ReadCameraFile(a.camera_path, &error);
+  if (!camera) throw InputError(error);
+  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  if (!layout) throw InputError(error);
+  const std::vector<std::string> images = ListImages(a.images);
+  if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
+  FramePipelineOptions pipeline;
+  if (!a.attitude_prior.empty())
+    pipeline.match.attitude_prior = AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
+  pipeline.match.layout_sigma_mm = a.layout_sigma_mm;
+  if (std::string why; !ChooseColourKey(a.colour_key, *layout, &pipeline.detector.colour_key, &why))
+    throw InputError("--colour-key: " + why);
+  LayoutFitOptions options;
+  options.planar = a.planar;
+  options.min_lights_per_frame = a.min_lights;
+  if (!a.scale_distance.empty()) {
+    options.scale_ids[0] = static_cast<int>(a.scale_distance[0]);
+    options.scale_ids[1] = static_cast<int>(a.scale_distance[1]);
+    options.scale_distance_mm = a.scale_distance[2];
+    if (options.scale_ids[0] != a.scale_distance[0] || options.scale_ids[1] != a.scale_distance[1] ||
+        !(a.scale_distance[2] > 0.0))
+      throw InputError("--scale-distance: expected ID,ID,MM with integer ids and a positive distance");
+  }
+  if (!options.Validate(&error)) throw InputError("options: " + error);
+  const LayoutFitFromImagesResult r = FitLayoutFromImages(*camera, *layout, images, pipeline, options);
+  if (r.fit.status == LayoutFitStatus::kInvalidInput) throw InputError(r.fit.message);
+  if (!r.fit.ok()) throw RunError(std::string(LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
+  outputs.Stage(a.output, FittedLayoutYaml(r.fit, a.layout_path));
+  outputs.Stage(a.report, LayoutFitReportMarkdown(r, a.layout_path));
+  outputs.Commit();
+  *context->err << "layout fit: " << r.fit.frames_used.size() << " of " << r.frames << " frames used, RMS "
+                << r.fit.rms_start_px << " px on the start, " << r.fit.rms_fitted_px << " px fitted\n";
+}
+
 }  // namespace
 
 void AddLayoutCommand(CLI::App& app, CommandContext* context) {
@@ -114,6 +166,32 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
     cmd->add_flag("--quiet", args->quiet, "No progress display");
     cmd->callback([args, context, compare]() { RunCheck(*args, context, compare); });
   }
+  auto fit = std::make_shared<FitArgs>();
+  CLI::App* fit_cmd = layout->add_subcommand(
+      "fit", "Fit the station as built from footage: a bundle adjustment of every light's position over many frames");
+  fit_cmd->add_option("--camera", fit->camera_path, "Camera intrinsics of the footage")->required();
+  fit_cmd->add_option("--layout", fit->layout_path, "Starting layout (e.g. the drawing)")->required();
+  fit_cmd->add_option("--images", fit->images, "A folder or glob of frames")->required();
+  fit_cmd->add_option("-o,--output", fit->output, "Fitted layout YAML")->required();
+  fit_cmd->add_option("--report", fit->report, "Markdown report ('-': standard output)");
+  fit_cmd->add_option("--attitude-prior", fit->attitude_prior,
+                      "Prior on the station's pitch and roll for the light identities: PITCH_DEG,ROLL_DEG,SIGMA_DEG")
+      ->delimiter(',')
+      ->expected(3);
+  fit_cmd->add_option("--layout-sigma", fit->layout_sigma_mm, "How well the starting layout is known (mm), for the gate")
+      ->check(CLI::Range(0.0, 1e4));
+  fit_cmd->add_option("--colour-key", fit->colour_key, "off, layout, blue, green, red (as for pose)")
+      ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
+  fit_cmd->add_option("--scale-distance", fit->scale_distance,
+                      "Fix the scale by a measured distance between two lights: ID,ID,MM (default: the starting "
+                      "layout's RMS radius)")
+      ->delimiter(',')
+      ->expected(3);
+  fit_cmd->add_flag("--planar", fit->planar, "Keep every light in the station's z = 0 plane");
+  fit_cmd->add_option("--min-lights", fit->min_lights, "Use frames with at least this many identified lights")
+      ->check(CLI::Range(4, 1000));
+  fit_cmd->callback([fit, context]() { RunFit(*fit, context); });
+
   auto ring = std::make_shared<RingArgs>();
   CLI::App* cmd = layout->add_subcommand("ring", "Write a ring layout: n lights on a circle");
   cmd->add_option("--n", ring->n, "Number of lights")->check(CLI::Range(4, 1000));

@@ -4,6 +4,7 @@ add_library(dockbench_lights
   src/conic.cpp
   src/detect.cpp
   src/frame.cpp
+  src/layout_fit.cpp
   src/match.cpp
   src/threshold.cpp
 )

@@ -1,0 +1,109 @@
+// Fitting a station's layout from footage: a bundle adjustment over many
+// frames, each frame's pose and every light's position free.
+//
+// A drawing is not the station that was built. Given frames whose lights
+// have been identified (the matcher, with a cue for a symmetric ring), the
+// fit minimises the robust (Huber) reprojection error over all frames. Images
+// fix the layout only up to a similarity: the gauge is pinned by three
+// conditions on the fitted positions p_i against the starting ones q_i,
+//   centroid:    sum_i (p_i - q_i) = 0,
+//   orientation: sum_i (p_i - c) x (q_i - c_q) = 0 (the Procrustes rotation
+//                from q to p is the identity),
+//   scale:       the RMS distance from the centroid equals the starting
+//                layout's (scale_by_rms_radius), or one stated distance
+//                between two lights (scale_distance_mm),
+// each a residual of heavy weight, so the covariance of the positions is the
+// one of shape in that gauge. The result says how far each light moved and
+// with what uncertainty, so a user can tell a wrong drawing from noise.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench {
+
+struct LayoutFitFrame {
+  std::string name;                  // for reports (e.g. the image file)
+  Rigid3d cam_from_station;          // starting pose (the matcher's)
+  std::vector<int> landmark_ids;     // identified lights
+  std::vector<Eigen::Vector2d> pixels_px;
+  std::vector<double> sigmas_px;     // centroid sigma per light; <= 0: 1 px
+};
+
+struct LayoutFitOptions {
+  // Huber scale in units of each light's sigma (pixels / sigma).
+  double huber_sigmas = 3.0;
+  // Scale: the starting layout's RMS radius about its centroid (default), or
+  // when scale_distance_mm > 0 the distance between the two lights
+  // scale_ids (a tape measurement on the built station).
+  double scale_distance_mm = 0.0;
+  int scale_ids[2] = {0, 0};
+  // Keep the lights in one plane (z = 0 of the station frame): a ring of
+  // lights on a rim. Off: z free per light.
+  bool planar = false;
+  int min_lights_per_frame = 4;
+  int max_iterations = 200;
+  bool Validate(std::string* error) const;
+};
+
+enum class LayoutFitStatus {
+  kOk,
+  kInvalidInput,      // options, layout, frames (unknown ids, non-finite values)
+  kTooFewFrames,      // fewer than 2 usable frames, or a light seen in fewer than 2
+  kNoConvergence,     // the solver failed or stopped without converging
+  kSingular,          // the covariance is rank-deficient (e.g. frames all from one view)
+};
+const char* LayoutFitStatusName(LayoutFitStatus status);
+
+struct LightFit {
+  int id = 0;
+  Eigen::Vector3d start_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fitted_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_mm = Eigen::Vector3d::Zero();  // 1-sigma per axis, in the gauge above
+  int observations = 0;
+  double rms_px = 0.0;  // this light's reprojection RMS after the fit
+};
+
+struct LayoutFitResult {
+  LayoutFitStatus status = LayoutFitStatus::kInvalidInput;
+  std::string message;
+  bool ok() const { return status == LayoutFitStatus::kOk; }
+  Layout layout;                 // the fitted layout (ids and attributes of the start)
+  std::vector<LightFit> lights;  // in the layout's order
+  std::vector<Rigid3d> cam_from_station;  // per usable frame, after the fit
+  std::vector<std::string> frames_used;
+  int observations = 0;
+  double rms_start_px = 0.0;  // each frame posed on the starting layout (poses refined alone)
+  double rms_fitted_px = 0.0;
+  int iterations = 0;
+};
+
+LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
+                          const std::vector<LayoutFitFrame>& frames, const LayoutFitOptions& options);
+
+// The whole workflow on footage: every image through the lights pipeline
+// (frame.h; give it the cue a symmetric ring needs), the frames with status
+// ok and at least min_lights_per_frame lights into FitLayout.
+struct LayoutFitFromImagesResult {
+  LayoutFitResult fit;
+  int frames = 0;                               // images read
+  std::vector<std::pair<std::string, int>> statuses;  // frame status name -> count
+};
+struct FramePipelineOptions;
+LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const Layout& start,
+                                              const std::vector<std::string>& image_paths,
+                                              const FramePipelineOptions& pipeline,
+                                              const LayoutFitOptions& options);
+
+// Markdown report: the fit's figures and, per light, start, fitted, shift,
+// 1-sigma and residual.
+std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& result, const std::string& layout_path);
+// The fitted layout as a layout file, with a comment header saying where it came from.
+std::string FittedLayoutYaml(const LayoutFitResult& fit, const std::string& layout_path);
+
+}  // namespace dockbench

@@ -1,0 +1,391 @@
+#include "dockbench/lights/layout_fit.h"
+
+#include <ceres/ceres.h>
+#include <opencv2/imgcodecs.hpp>
+#include <iomanip>
+#include <sstream>
+
+#include "dockbench/lights/frame.h"
+#include "dockbench/pose/image_io.h"
+
+#include <ceres/rotation.h>
+
+#include <cmath>
+#include <array>
+#include <map>
+
+namespace dockbench {
+namespace {
+
+// Weight of the gauge conditions (residuals in mm): a thousandth of a
+// millimetre off costs as much as one sigma of reprojection, so the
+// conditions hold to far below any light's uncertainty.
+constexpr double kGaugeWeightPerMm = 1e3;
+
+struct ReprojectionCost {
+  const CameraModel* camera;
+  Eigen::Vector2d observed_px;
+  double inv_sigma;
+
+  template <typename T>
+  bool operator()(const T* pose, const T* light, T* residual) const {
+    T x[3];
+    ceres::AngleAxisRotatePoint(pose, light, x);
+    for (int i = 0; i < 3; ++i) x[i] += pose[3 + i];
+    T pixel[2];
+    if (!ProjectPoint(*camera, x, pixel)) {
+      // Behind the camera: large and flat, so the trust region rejects the step.
+      residual[0] = residual[1] = T(1e6);
+      return true;
+    }
+    residual[0] = (pixel[0] - observed_px.x()) * inv_sigma;
+    residual[1] = (pixel[1] - observed_px.y()) * inv_sigma;
+    return true;
+  }
+};
+
+// The gauge conditions of layout_fit.h over all lights (one parameter block each).
+struct GaugeCost {
+  std::vector<Eigen::Vector3d> start_mm;
+  Eigen::Vector3d start_centroid_mm;
+  double start_rms_radius_mm;
+  int scale_a = -1, scale_b = -1;  // indices; -1: scale by RMS radius
+  double scale_distance_mm = 0.0;
+
+  template <typename T>
+  bool operator()(T const* const* lights, T* residual) const {
+    const int n = static_cast<int>(start_mm.size());
+    T c[3] = {T(0), T(0), T(0)};
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) c[k] += lights[i][k] / T(n);
+    for (int k = 0; k < 3; ++k) residual[k] = (c[k] - T(start_centroid_mm[k])) * T(kGaugeWeightPerMm);
+    T cross[3] = {T(0), T(0), T(0)};
+    T radius2(0);
+    for (int i = 0; i < n; ++i) {
+      const T p[3] = {lights[i][0] - c[0], lights[i][1] - c[1], lights[i][2] - c[2]};
+      const Eigen::Vector3d q = start_mm[i] - start_centroid_mm;
+      cross[0] += p[1] * q.z() - p[2] * q.y();
+      cross[1] += p[2] * q.x() - p[0] * q.z();
+      cross[2] += p[0] * q.y() - p[1] * q.x();
+      radius2 += p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    }
+    // Divided by n * radius: a rotation of the fitted layout by a small angle
+    // a gives a residual of about a * radius, i.e. millimetres at the rim.
+    const T norm(n * start_rms_radius_mm);
+    for (int k = 0; k < 3; ++k) residual[3 + k] = cross[k] / norm * T(kGaugeWeightPerMm);
+    if (scale_a >= 0) {
+      T d2(0);
+      for (int k = 0; k < 3; ++k) d2 += (lights[scale_a][k] - lights[scale_b][k]) * (lights[scale_a][k] - lights[scale_b][k]);
+      residual[6] = (sqrt(d2) - T(scale_distance_mm)) * T(kGaugeWeightPerMm);
+    } else {
+      residual[6] = (sqrt(radius2 / T(n)) - T(start_rms_radius_mm)) * T(kGaugeWeightPerMm);
+    }
+    return true;
+  }
+};
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << (v == 0.0 ? 0.0 : v);  // no "-0.0"
+  return s.str();
+}
+
+struct Observation {
+  int frame, light;
+  Eigen::Vector2d pixel;
+  double sigma;
+};
+
+}  // namespace
+
+const char* LayoutFitStatusName(LayoutFitStatus s) {
+  switch (s) {
+    case LayoutFitStatus::kOk: return "ok";
+    case LayoutFitStatus::kInvalidInput: return "invalid_input";
+    case LayoutFitStatus::kTooFewFrames: return "too_few_frames";
+    case LayoutFitStatus::kNoConvergence: return "no_convergence";
+    case LayoutFitStatus::kSingular: return "singular";
+  }
+  return "unknown";
+}
+
+bool LayoutFitOptions::Validate(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(huber_sigmas > 0.0 && huber_sigmas < 1e6)) return fail("huber_sigmas: must be in (0, 1e6)");
+  if (!(scale_distance_mm >= 0.0 && scale_distance_mm < 1e9)) return fail("scale_distance_mm: must be >= 0");
+  if (scale_distance_mm > 0.0 && scale_ids[0] == scale_ids[1])
+    return fail("scale distance: the two light ids must differ");
+  if (min_lights_per_frame < 3 || min_lights_per_frame > 1000) return fail("min_lights_per_frame: must be in [3, 1000]");
+  if (max_iterations < 1 || max_iterations > 100000) return fail("max_iterations: must be in [1, 100000]");
+  return true;
+}
+
+LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
+                          const std::vector<LayoutFitFrame>& frames, const LayoutFitOptions& o) {
+  LayoutFitResult r;
+  auto fail = [&](LayoutFitStatus status, const std::string& why) {
+    r.status = status;
+    r.message = why;
+    return r;
+  };
+  std::string why;
+  if (!o.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, why);
+  if (!start.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, "layout: " + why);
+  const int n = static_cast<int>(start.landmarks.size());
+  int scale_a = -1, scale_b = -1;
+  if (o.scale_distance_mm > 0.0) {
+    scale_a = start.IndexOf(o.scale_ids[0]);
+    scale_b = start.IndexOf(o.scale_ids[1]);
+    if (scale_a < 0 || scale_b < 0) return fail(LayoutFitStatus::kInvalidInput, "scale distance: a light id is not in the layout");
+  }
+
+  // Usable frames and their observations.
+  std::vector<Observation> obs;
+  std::vector<std::array<double, 6>> poses;
+  for (const auto& f : frames) {
+    if (f.landmark_ids.size() != f.pixels_px.size() ||
+        (!f.sigmas_px.empty() && f.sigmas_px.size() != f.pixels_px.size()))
+      return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": ids, pixels and sigmas differ in number");
+    if (!f.cam_from_station.AllFinite())
+      return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": the starting pose is not finite");
+    if (static_cast<int>(f.landmark_ids.size()) < o.min_lights_per_frame) continue;
+    const int frame = static_cast<int>(poses.size());
+    std::map<int, int> seen;
+    for (std::size_t k = 0; k < f.landmark_ids.size(); ++k) {
+      const int light = start.IndexOf(f.landmark_ids[k]);
+      if (light < 0)
+        return fail(LayoutFitStatus::kInvalidInput,
+                    "frame " + f.name + ": light id " + std::to_string(f.landmark_ids[k]) + " is not in the layout");
+      if (seen[light]++)
+        return fail(LayoutFitStatus::kInvalidInput,
+                    "frame " + f.name + ": light id " + std::to_string(f.landmark_ids[k]) + " given twice");
+      const double sigma = f.sigmas_px.empty() || !(f.sigmas_px[k] > 0.0) ? 1.0 : f.sigmas_px[k];
+      if (!f.pixels_px[k].allFinite() || !std::isfinite(sigma))
+        return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": a pixel or sigma is not finite");
+      obs.push_back({frame, light, f.pixels_px[k], sigma});
+    }
+    std::array<double, 6> p;
+    const Eigen::Vector3d aa = AngleAxisFromRotation(f.cam_from_station.rotation);
+    for (int k = 0; k < 3; ++k) {
+      p[k] = aa[k];
+      p[3 + k] = f.cam_from_station.translation[k];
+    }
+    poses.push_back(p);
+    r.frames_used.push_back(f.name);
+  }
+  if (poses.size() < 2)
+    return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames with at least " +
+                                                    std::to_string(o.min_lights_per_frame) + " identified lights");
+  r.lights.resize(n);
+  for (const auto& ob : obs) ++r.lights[ob.light].observations;
+
+  std::vector<Eigen::Vector3d> start_mm = start.Positions();
+  std::vector<std::array<double, 3>> lights(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) lights[i][k] = start_mm[i][k];
+
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  for (const auto& ob : obs) {
+    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(
+        new ReprojectionCost{&camera, ob.pixel, 1.0 / ob.sigma});
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
+                             lights[ob.light].data());
+  }
+  for (int i = 0; i < n; ++i)
+    if (!problem.HasParameterBlock(lights[i].data())) problem.AddParameterBlock(lights[i].data(), 3);
+
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_SCHUR;
+  solver.max_num_iterations = o.max_iterations;
+  // Tolerances as the pose refinement's: a relative cost change of 1e-12 is
+  // far below what the pixels resolve.
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+
+  auto rms_of = [&]() {
+    double sum = 0.0;
+    for (const auto& ob : obs) {
+      double residual[2];
+      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+      sum += residual[0] * residual[0] + residual[1] * residual[1];
+    }
+    return std::sqrt(sum / obs.size());
+  };
+
+  // First the poses alone on the starting layout: the honest "before".
+  for (int i = 0; i < n; ++i) problem.SetParameterBlockConstant(lights[i].data());
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return fail(LayoutFitStatus::kNoConvergence, "posing the frames on the starting layout: " + summary.message);
+  r.rms_start_px = rms_of();
+
+  // Then the lights free: those seen in at least two frames.
+  std::vector<double*> light_blocks;
+  for (int i = 0; i < n; ++i) {
+    light_blocks.push_back(lights[i].data());
+    std::map<int, int> frames_of;
+    for (const auto& ob : obs)
+      if (ob.light == i) ++frames_of[ob.frame];
+    if (frames_of.size() >= 2) {
+      problem.SetParameterBlockVariable(lights[i].data());
+      if (o.planar) problem.SetManifold(lights[i].data(), new ceres::SubsetManifold(3, {2}));
+    }
+  }
+  auto* g = new GaugeCost{start_mm, Eigen::Vector3d::Zero(), 0.0, scale_a, scale_b, o.scale_distance_mm};
+  for (const auto& q : start_mm) g->start_centroid_mm += q / n;
+  double r2 = 0.0;
+  for (const auto& q : start_mm) r2 += (q - g->start_centroid_mm).squaredNorm();
+  g->start_rms_radius_mm = std::sqrt(r2 / n);
+  auto* gauge = new ceres::DynamicAutoDiffCostFunction<GaugeCost, 4>(g);
+  for (int i = 0; i < n; ++i) gauge->AddParameterBlock(3);
+  gauge->SetNumResiduals(7);
+  problem.AddResidualBlock(gauge, nullptr, light_blocks);
+
+  ceres::Solve(solver, &problem, &summary);
+  r.iterations = static_cast<int>(summary.iterations.size());
+  if (!summary.IsSolutionUsable() || summary.termination_type == ceres::NO_CONVERGENCE)
+    return fail(LayoutFitStatus::kNoConvergence, "the bundle adjustment: " + summary.message);
+  r.rms_fitted_px = rms_of();
+  r.observations = static_cast<int>(obs.size());
+
+  // Covariance of the lights, scaled by the fit's reduced chi-square: the
+  // centroid sigmas leave out what the real footage has (interlacing, halos
+  // on the rim), and the residuals say how much.
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (int i = 0; i < n; ++i)
+    if (!problem.IsParameterBlockConstant(lights[i].data())) blocks.push_back({lights[i].data(), lights[i].data()});
+  ceres::Covariance::Options cov_options;
+  // The gauge residual makes the system full rank: a sparse QR suffices.
+  cov_options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(cov_options);
+  const int dof = 2 * r.observations - 6 * static_cast<int>(poses.size()) - (o.planar ? 2 : 3) * static_cast<int>(blocks.size()) + 7;
+  const double variance = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+  const bool have_covariance = covariance.Compute(blocks, &problem);
+  if (!have_covariance) return fail(LayoutFitStatus::kSingular, "the lights' covariance is singular: frames too alike or too few");
+
+  r.layout = start;
+  for (int i = 0; i < n; ++i) {
+    LightFit& l = r.lights[i];
+    l.id = start.landmarks[i].id;
+    l.start_mm = start_mm[i];
+    l.fitted_mm = Eigen::Vector3d(lights[i][0], lights[i][1], lights[i][2]);
+    r.layout.landmarks[i].position_in_station_mm = l.fitted_mm;
+    if (!problem.IsParameterBlockConstant(lights[i].data())) {
+      double c[9];
+      covariance.GetCovarianceBlock(lights[i].data(), lights[i].data(), c);
+      for (int k = 0; k < 3; ++k) l.sigma_mm[k] = std::sqrt(std::max(0.0, c[4 * k] * variance));
+    }
+    double sum = 0.0;
+    int count = 0;
+    for (const auto& ob : obs) {
+      if (ob.light != i) continue;
+      double residual[2];
+      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[i].data(), residual);
+      sum += residual[0] * residual[0] + residual[1] * residual[1];
+      ++count;
+    }
+    l.rms_px = count ? std::sqrt(sum / count) : 0.0;
+  }
+  for (const auto& p : poses) {
+    Rigid3d t;
+    t.rotation = RotationFromAngleAxis(Eigen::Vector3d(p[0], p[1], p[2]));
+    t.translation = Eigen::Vector3d(p[3], p[4], p[5]);
+    r.cam_from_station.push_back(t);
+  }
+  if (!r.layout.Validate(&why)) return fail(LayoutFitStatus::kSingular, "the fitted layout is degenerate: " + why);
+  r.status = LayoutFitStatus::kOk;
+  return r;
+}
+
+LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const Layout& start,
+                                              const std::vector<std::string>& image_paths,
+                                              const FramePipelineOptions& pipeline_options,
+                                              const LayoutFitOptions& options) {
+  LayoutFitFromImagesResult out;
+  std::string error;
+  auto pipeline = FramePipeline::Create(camera, start, pipeline_options, &error);
+  if (!pipeline) {
+    out.fit.status = LayoutFitStatus::kInvalidInput;
+    out.fit.message = error;
+    return out;
+  }
+  std::map<std::string, int> counts;
+  std::vector<LayoutFitFrame> frames;
+  for (const auto& path : image_paths) {
+    const cv::Mat image = ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
+    ++out.frames;
+    if (image.empty()) {
+      out.fit.status = LayoutFitStatus::kInvalidInput;
+      out.fit.message = error;
+      return out;
+    }
+    const FrameResult f = pipeline->Process(image);
+    ++counts[f.status];
+    if (f.match.status != MatchStatus::kOk || !f.has_pose()) continue;
+    LayoutFitFrame frame;
+    frame.name = path;
+    frame.cam_from_station = f.match.best.cam_from_station;
+    for (std::size_t landmark = 0; landmark < f.match.best.blob_of_light.size(); ++landmark) {
+      const int blob = f.match.best.blob_of_light[landmark];
+      if (blob < 0) continue;
+      frame.landmark_ids.push_back(start.landmarks[landmark].id);
+      frame.pixels_px.push_back(f.detection.blobs[blob].centroid_px);
+      frame.sigmas_px.push_back(f.detection.blobs[blob].centroid_sigma_px);
+    }
+    frames.push_back(std::move(frame));
+  }
+  out.statuses.assign(counts.begin(), counts.end());
+  out.fit = FitLayout(camera, start, frames, options);
+  return out;
+}
+
+std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& r, const std::string& layout_path) {
+  std::ostringstream md;
+  const LayoutFitResult& f = r.fit;
+  md << "# Layout fitted from footage\n\n";
+  md << "Starting layout: `" << layout_path << "`. Images: " << r.frames << "; frame statuses:";
+  for (const auto& [status, n] : r.statuses) md << " " << status << " " << n << ";";
+  md << " status of the fit: " << LayoutFitStatusName(f.status);
+  if (!f.message.empty()) md << " (" << f.message << ")";
+  md << ".\n\n";
+  if (!f.ok()) return md.str();
+  md << "Frames used: " << f.frames_used.size() << " (status ok), " << f.observations
+     << " light observations. Reprojection RMS with each frame posed on the starting layout: "
+     << Fixed(f.rms_start_px, 3) << " px; after the fit: " << Fixed(f.rms_fitted_px, 3) << " px ("
+     << f.iterations << " iterations).\n\n";
+  md << "Gauge: centroid and orientation of the starting layout; scale "
+     << "as stated when the fit was run (see the layout file's header). Sigmas are 1-sigma in that gauge, "
+     << "scaled by the fit's residual variance.\n\n";
+  md << "| id | start x, y, z (mm) | fitted x, y, z (mm) | shift (mm) | sigma x, y, z (mm) | observations | RMS (px) |\n";
+  md << "|---|---|---|---|---|---|---|\n";
+  auto triple = [](const Eigen::Vector3d& v, int digits) {
+    return Fixed(v.x(), digits) + ", " + Fixed(v.y(), digits) + ", " + Fixed(v.z(), digits);
+  };
+  for (const auto& l : f.lights)
+    md << "| " << l.id << " | " << triple(l.start_mm, 1) << " | " << triple(l.fitted_mm, 1) << " | "
+       << Fixed((l.fitted_mm - l.start_mm).norm(), 1) << " | "
+       << (l.observations >= 2 ? triple(l.sigma_mm, 1) : std::string("not fitted (seen in < 2 frames)")) << " | "
+       << l.observations << " | " << Fixed(l.rms_px, 3) << " |\n";
+  return md.str();
+}
+
+std::string FittedLayoutYaml(const LayoutFitResult& f, const std::string& layout_path) {
+  std::ostringstream y;
+  y << "# Fitted by `dockbench layout fit` from " << f.frames_used.size() << " frames (" << f.observations
+    << " observations), starting from " << layout_path << ".\n";
+  y << "# Reprojection RMS " << Fixed(f.rms_start_px, 3) << " px on the start, "
+    << Fixed(f.rms_fitted_px, 3) << " px fitted. 1-sigma per light (mm):\n";
+  for (const auto& l : f.lights)
+    y << "#   " << l.id << ": " << Fixed(l.sigma_mm.x(), 1) << ", "
+      << Fixed(l.sigma_mm.y(), 1) << ", " << Fixed(l.sigma_mm.z(), 1) << "\n";
+  y << LayoutToYaml(f.layout);
+  return y.str();
+}
+
+}  // namespace dockbench

@@ -1,0 +1,160 @@
+// The layout fit (bundle adjustment over frames) on synthetic ground truth:
+// a station built off its drawing, seen in many frames with pixel noise.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "dockbench/lights/layout_fit.h"
+#include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/synthetic.h"
+
+namespace dockbench {
+namespace {
+
+CameraModel PoolCamera() {
+  std::string error;
+  auto c = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/donn_pool_720x576.yaml", &error);
+  EXPECT_TRUE(c) << error;
+  return *c;
+}
+
+Layout Drawing() {
+  std::string error;
+  auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/donn_pool_station_drawing.yaml", &error);
+  EXPECT_TRUE(l) << error;
+  return *l;
+}
+
+// The built station: each light off the drawing by up to 40 mm (z too), then
+// brought into the fit's gauge (centroid, Procrustes orientation and RMS
+// radius of the drawing), where the fit must find it.
+std::vector<Eigen::Vector3d> BuiltStationInTheGauge(const Layout& drawing, std::mt19937* rng) {
+  std::uniform_real_distribution<double> off(-40.0, 40.0);
+  const std::vector<Eigen::Vector3d> q = drawing.Positions();
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& x : q) p.push_back(x + Eigen::Vector3d(off(*rng), off(*rng), off(*rng)));
+  Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cq = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < q.size(); ++i) cp += p[i] / q.size(), cq += q[i] / q.size();
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  double rp = 0.0, rq = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    m += (q[i] - cq) * (p[i] - cp).transpose();
+    rp += (p[i] - cp).squaredNorm();
+    rq += (q[i] - cq).squaredNorm();
+  }
+  const Eigen::Matrix3d R_q_p = NearestRotation(m);  // rotates p's shape onto q's
+  for (auto& x : p) x = cq + std::sqrt(rq / rp) * (R_q_p * (x - cp));
+  return p;
+}
+
+struct Footage {
+  std::vector<LayoutFitFrame> frames;
+  std::vector<Rigid3d> truth;
+};
+
+Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vector<Eigen::Vector3d>& built,
+              double noise_px, std::mt19937* rng) {
+  Footage f;
+  std::normal_distribution<double> noise(0.0, noise_px);
+  std::uniform_real_distribution<double> angle(-25.0, 25.0), lateral(-600.0, 600.0), range(3500.0, 7000.0);
+  for (int k = 0; k < 24; ++k) {
+    const Rigid3d pose = MakeCamFromStation({angle(*rng), angle(*rng), angle(*rng) / 3.0},
+                                            {lateral(*rng), lateral(*rng), range(*rng)});
+    LayoutFitFrame frame;
+    frame.name = "frame " + std::to_string(k);
+    // The matcher's pose would come from the drawing: start a little off.
+    frame.cam_from_station = MakeCamFromStation({1.0, -1.0, 0.5}, {20.0, -15.0, 40.0}) * pose;
+    for (std::size_t i = 0; i < built.size(); ++i) {
+      if ((k + i) % 5 == 0) continue;  // not every light in every frame
+      const auto px = Project(camera, pose * built[i]);
+      if (!px) continue;
+      frame.landmark_ids.push_back(drawing.landmarks[i].id);
+      frame.pixels_px.push_back(*px + Eigen::Vector2d(noise(*rng), noise(*rng)));
+      frame.sigmas_px.push_back(noise_px);
+    }
+    f.frames.push_back(frame);
+    f.truth.push_back(pose);
+  }
+  return f;
+}
+
+TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
+  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.ABuiltStationOffItsDrawingIsRecovered"));
+  const CameraModel camera = PoolCamera();
+  const Layout drawing = Drawing();
+  const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
+  const double noise_px = 0.3;
+  const Footage footage = SeeIt(camera, drawing, built, noise_px, &rng);
+  const LayoutFitResult r = FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.frames_used.size(), footage.frames.size());
+  // Posed on the drawing, residuals are several px; fitted, they are the noise.
+  EXPECT_GT(r.rms_start_px, 3.0 * noise_px);
+  EXPECT_NEAR(r.rms_fitted_px, noise_px, 0.3 * noise_px);
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    const LightFit& l = r.lights[i];
+    for (int k = 0; k < 3; ++k) {
+      // Within 4 sigma per axis, and the sigma neither zero nor uselessly wide.
+      EXPECT_LT(std::abs(l.fitted_mm[k] - built[i][k]), 4.0 * l.sigma_mm[k]) << "light " << l.id << " axis " << k;
+      EXPECT_GT(l.sigma_mm[k], 0.05);
+      EXPECT_LT(l.sigma_mm[k], 15.0);
+    }
+    EXPECT_NEAR((l.fitted_mm - l.start_mm).norm(), (built[i] - drawing.Positions()[i]).norm(), 10.0);
+  }
+  // The poses come back too: a single frame of 6-7 lights at 0.3 px holds
+  // its rotation to a few tenths of a degree (0.56 measured).
+  for (std::size_t k = 0; k < footage.truth.size(); ++k) {
+    EXPECT_LT((r.cam_from_station[k].translation - footage.truth[k].translation).norm(), 30.0);
+    EXPECT_LT(RotationDistanceRad(r.cam_from_station[k].rotation, footage.truth[k].rotation), 1.0 * M_PI / 180.0);
+  }
+}
+
+TEST(LayoutFit, AMeasuredDistanceSetsTheScaleAndPlanarKeepsZ) {
+  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.AMeasuredDistanceSetsTheScale"));
+  const CameraModel camera = PoolCamera();
+  const Layout drawing = Drawing();
+  const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
+  const Footage footage = SeeIt(camera, drawing, built, 0.3, &rng);
+  LayoutFitOptions o;
+  o.scale_ids[0] = 1;
+  o.scale_ids[1] = 5;
+  o.scale_distance_mm = 2000.0;
+  o.planar = true;
+  const LayoutFitResult r = FitLayout(camera, drawing, footage.frames, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto p = r.layout.Positions();
+  EXPECT_NEAR((p[drawing.IndexOf(1)] - p[drawing.IndexOf(5)]).norm(), 2000.0, 0.05);
+  for (const auto& x : p) EXPECT_EQ(x.z(), 0.0);
+  // A planar model of a station that is not planar fits worse than the free one.
+  EXPECT_GT(r.rms_fitted_px, 0.45);
+}
+
+TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
+  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.BadInputGivesAStatus"));
+  const CameraModel camera = PoolCamera();
+  const Layout drawing = Drawing();
+  Footage footage = SeeIt(camera, drawing, drawing.Positions(), 0.3, &rng);
+  LayoutFitResult r = FitLayout(camera, drawing, {footage.frames[0]}, LayoutFitOptions{});
+  EXPECT_EQ(r.status, LayoutFitStatus::kTooFewFrames);
+  EXPECT_NE(r.message.find("fewer than 2 frames"), std::string::npos);
+  Footage bad = footage;
+  bad.frames[3].landmark_ids[0] = 99;
+  r = FitLayout(camera, drawing, bad.frames, LayoutFitOptions{});
+  EXPECT_EQ(r.status, LayoutFitStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("frame 3: light id 99"), std::string::npos) << r.message;
+  bad = footage;
+  bad.frames[2].pixels_px[1].x() = std::nan("");
+  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status, LayoutFitStatus::kInvalidInput);
+  bad = footage;
+  bad.frames[2].landmark_ids[1] = bad.frames[2].landmark_ids[0];
+  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status, LayoutFitStatus::kInvalidInput);
+  LayoutFitOptions o;
+  o.scale_distance_mm = 100.0;  // ids equal
+  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status, LayoutFitStatus::kInvalidInput);
+  o.scale_ids[0] = 1;
+  o.scale_ids[1] = 42;
+  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status, LayoutFitStatus::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace dockbench

@@ -1,0 +1,105 @@
+// The lights pipeline and the layout fit on the real pool footage of
+// ../shared/data/donn-pool (docs/lights.md). Skips without
+// DOCKBENCH_SHARED_DATA. No pose ground truth exists for this footage: these
+// tests hold what can be checked (no pose from the unlit clip, identities
+// that fit, a layout fit that explains the frames better than the drawing).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "dockbench/lights/frame.h"
+#include "dockbench/lights/layout_fit.h"
+#include "dockbench/pose/camera_io.h"
+
+namespace dockbench {
+namespace {
+
+std::string Frames() {
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!root || !*root) return "";
+  const std::string dir = std::string(root) + "/donn-pool/frames";
+  return std::filesystem::exists(dir + "/frame_6116.jpg") ? dir : "";
+}
+
+std::string Frame(const std::string& dir, int n) { return dir + "/frame_" + std::to_string(n) + ".jpg"; }
+
+struct Pool {
+  CameraModel camera;
+  Layout layout;
+  FramePipelineOptions options;
+};
+
+Pool PoolSetUp() {
+  Pool p;
+  std::string error;
+  auto camera = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/donn_pool_720x576.yaml", &error);
+  auto layout = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/donn_pool_station_drawing.yaml", &error);
+  EXPECT_TRUE(camera && layout) << error;
+  p.camera = *camera;
+  p.layout = *layout;
+  EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error)) << error;
+  p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};  // the station hangs roughly upright
+  return p;
+}
+
+TEST(PoolFootage, TheColourKeyFindsTheLedsAndNotTheFunnel) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const Pool pool = PoolSetUp();
+  const cv::Mat image = cv::imread(Frame(dir, 6116), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  // The six visible LED cores of frame 6116, read by eye on 6x crops
+  // (within about 2 px): the white core's centre inside each blue halo.
+  const std::vector<Eigen::Vector2d> cores = {{487, 352}, {605, 337}, {671, 402}, {428, 430}, {671, 521}, {436, 547}};
+  const LightDetection d = DetectLights(image, pool.options.detector);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  EXPECT_TRUE(d.colour_keyed);
+  for (const auto& c : cores) {
+    double best = 1e9;
+    for (const auto& b : d.blobs) best = std::min(best, (b.centroid_px - c).norm());
+    EXPECT_LT(best, 4.0) << c.transpose();
+  }
+  // Nothing on the saturated white funnel below the hub (e.g. 448, 515 and 620, 535,
+  // where the adaptive threshold puts its two largest blobs).
+  for (const auto& b : d.blobs) {
+    EXPECT_GT((b.centroid_px - Eigen::Vector2d(448, 515)).norm(), 15.0);
+    EXPECT_GT((b.centroid_px - Eigen::Vector2d(620, 535)).norm(), 15.0);
+  }
+}
+
+TEST(PoolFootage, NoPoseFromTheUnlitClipAndPosesFromALitOne) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  Pool pool = PoolSetUp();
+  std::string error;
+  auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  for (int n = 6001; n <= 6010; ++n) EXPECT_FALSE(pipeline->Process(cv::imread(Frame(dir, n))).has_pose()) << n;
+  int ok = 0;
+  for (int n = 6110; n <= 6119; ++n) {
+    const FrameResult f = pipeline->Process(cv::imread(Frame(dir, n)));
+    ok += f.match.status == MatchStatus::kOk;
+    if (f.match.status == MatchStatus::kOk) {
+      EXPECT_LT(f.match.best.rms_px, 8.0) << n;
+    }
+  }
+  // Measured: 9 of these 10 frames (clip 6101-6130: 22 of 30; docs/lights.md).
+  EXPECT_GE(ok, 7);
+}
+
+TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const Pool pool = PoolSetUp();
+  std::vector<std::string> images;
+  for (int n = 6101; n <= 6130; n += 2) images.push_back(Frame(dir, n));
+  const LayoutFitFromImagesResult r = FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
+  ASSERT_TRUE(r.fit.ok()) << r.fit.message;
+  EXPECT_GE(r.fit.frames_used.size(), 8u);
+  EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);
+}
+
+}  // namespace
+}  // namespace dockbench
