@@ -99,14 +99,18 @@ struct FitArgs {
   std::vector<double> scale_distance;  // id, id, mm
   double layout_sigma_mm = 0.0;
   std::string colour_key = "off";
-  bool planar = false;
-  int min_lights = 5;
+  bool planar = false, free_intrinsics = false, track = false;
+  int min_lights = 5, max_iterations = 200;
+  double huber_sigmas = 3.0, sigma_floor_px = 0.5;
+  std::string camera_output;
 };
 
 void RunFit(const FitArgs& a, CommandContext* context) {
   CommandOutputs outputs("layout fit", context);
   outputs.Input(a.camera_path).Input(a.layout_path).Images(a.images);
-  outputs.File(a.output, "-o").File(a.report, "--report").Check();
+  outputs.File(a.output, "-o").File(a.report, "--report");
+  if (!a.camera_output.empty()) outputs.File(a.camera_output, "--camera-output");
+  outputs.Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -118,10 +122,17 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (!a.attitude_prior.empty())
     pipeline.match.attitude_prior = AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
   pipeline.match.layout_sigma_mm = a.layout_sigma_mm;
+  pipeline.track = a.track;
   if (std::string why; !ChooseColourKey(a.colour_key, *layout, &pipeline.detector.colour_key, &why))
     throw InputError("--colour-key: " + why);
   LayoutFitOptions options;
   options.planar = a.planar;
+  options.free_intrinsics = a.free_intrinsics;
+  options.max_iterations = a.max_iterations;
+  options.huber_sigmas = a.huber_sigmas;
+  options.sigma_floor_px = a.sigma_floor_px;
+  if (!a.camera_output.empty() && !a.free_intrinsics)
+    throw InputError("--camera-output: only with --free-intrinsics (the camera is not changed otherwise)");
   options.min_lights_per_frame = a.min_lights;
   if (!a.scale_distance.empty()) {
     options.scale_ids[0] = static_cast<int>(a.scale_distance[0]);
@@ -137,6 +148,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (!r.fit.ok()) throw RunError(std::string(LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
   outputs.Stage(a.output, FittedLayoutYaml(r.fit, a.layout_path));
   outputs.Stage(a.report, LayoutFitReportMarkdown(r, a.layout_path));
+  if (!a.camera_output.empty()) outputs.Stage(a.camera_output, CameraToRosYaml(r.fit.camera));
   outputs.Commit();
   *context->err << "layout fit: " << r.fit.frames_used.size() << " of " << r.frames << " frames used, RMS "
                 << r.fit.rms_start_px << " px on the start, " << r.fit.rms_fitted_px << " px fitted\n";
@@ -187,7 +199,19 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
                       "layout's RMS radius)")
       ->delimiter(',')
       ->expected(3);
+  fit_cmd->add_flag("--track", fit->track,
+                    "Seed each frame's identities with the previous frame's pose (frames in name order, one clip "
+                    "after another)");
   fit_cmd->add_flag("--planar", fit->planar, "Keep every light in the station's z = 0 plane");
+  fit_cmd->add_flag("--free-intrinsics", fit->free_intrinsics,
+                    "Free fx, fy, cx, cy, k1, k2 too (self-calibration on the footage; a diagnostic)");
+  fit_cmd->add_option("--huber", fit->huber_sigmas, "Huber loss scale, in sigmas of each light's centroid")
+      ->check(CLI::Range(0.01, 1e6));
+  fit_cmd->add_option("--sigma-floor", fit->sigma_floor_px, "Floor on each light's centroid sigma (px)")
+      ->check(CLI::Range(0.0, 100.0));
+  fit_cmd->add_option("--max-iterations", fit->max_iterations, "Solver iterations (each solve)")
+      ->check(CLI::Range(1, 100000));
+  fit_cmd->add_option("--camera-output", fit->camera_output, "With --free-intrinsics: write the fitted camera");
   fit_cmd->add_option("--min-lights", fit->min_lights, "Use frames with at least this many identified lights")
       ->check(CLI::Range(4, 1000));
   fit_cmd->callback([fit, context]() { RunFit(*fit, context); });

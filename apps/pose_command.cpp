@@ -366,19 +366,29 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       j["detection"] = {{"status", DetectionStatusName(lf.detection.status)},
                         {"blobs", lf.detection.blobs.size()},
                         {"components", lf.detection.components},
-                        {"rejected", lf.detection.rejected.size()}};
+                        {"rejected", lf.detection.rejected.size()},
+                        {"colour_keyed", lf.detection.colour_keyed}};
+      j["time_ms"] = {{"detect", lf.detect_ms}, {"match", lf.match_ms}};
+      // What was measured, so a user can check an identity against the image.
+      auto blob_json = [&](int index, json entry) {
+        if (index < 0 || index >= static_cast<int>(lf.detection.blobs.size())) return entry;
+        const Blob& b = lf.detection.blobs[index];
+        entry["pixel"] = {b.centroid_px.x(), b.centroid_px.y()};
+        entry["sigma_px"] = b.centroid_sigma_px;
+        entry["area_px"] = b.area_px;
+        if (b.border_cut) entry["border_cut"] = true;
+        return entry;
+      };
       json unmatched = json::array();
-      for (const auto& u : lf.match.unmatched) {
-        json entry = {{"blob", u.blob}, {"reason", u.reason}};
-        if (u.blob >= 0 && u.blob < static_cast<int>(lf.detection.blobs.size())) {
-          const auto& b = lf.detection.blobs[u.blob].centroid_px;
-          entry["pixel"] = {b.x(), b.y()};
-        }
-        unmatched.push_back(entry);
-      }
+      for (const auto& u : lf.match.unmatched) unmatched.push_back(blob_json(u.blob, {{"blob", u.blob}, {"reason", u.reason}}));
       j["unmatched_blobs"] = unmatched;
       if (lf.has_pose()) {
         j["matched_ids"] = matched_ids;
+        json lights = json::array();
+        for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
+          if (const int blob = lf.match.best.blob_of_light[l]; blob >= 0)
+            lights.push_back(blob_json(blob, {{"id", layout.landmarks[l].id}, {"blob", blob}}));
+        j["lights"] = lights;
         j["assignment"] = {{"method", lf.match.method},
                            {"hypotheses", lf.match.hypotheses},
                            {"chi2", lf.match.best.chi2},

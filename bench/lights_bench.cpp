@@ -5,9 +5,12 @@
 // reflection and three lamps in the "cluttered" variant.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <map>
+#include <optional>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "dockbench/lights/frame.h"
@@ -123,6 +126,65 @@ void BM_WholeFrameTracked(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(s.image));
 }
 
+// The real pool footage (../shared/data/donn-pool via DOCKBENCH_SHARED_DATA;
+// skipped without it): the ten frames 6110-6119 in turn, colour-keyed, with
+// the drawing's layout and the pose prior docs/lights.md uses.
+struct PoolFootage {
+  CameraModel camera;
+  Layout layout;
+  std::vector<cv::Mat> frames;
+  FramePipelineOptions options;
+};
+
+const PoolFootage* GetPoolFootage() {
+  static std::optional<PoolFootage> pool;
+  static bool tried = false;
+  if (tried) return pool ? &*pool : nullptr;
+  tried = true;
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!root || !*root) return nullptr;
+  PoolFootage p;
+  std::string error;
+  p.camera = *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml", &error);
+  p.layout = *ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/donn_pool_station_drawing.yaml", &error);
+  for (int n = 6110; n <= 6119; ++n) {
+    cv::Mat m = cv::imread(std::string(root) + "/donn-pool/frames/frame_" + std::to_string(n) + ".jpg");
+    if (m.empty()) return nullptr;
+    p.frames.push_back(m);
+  }
+  ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error);
+  p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+  p.options.match.layout_sigma_mm = 40.0;
+  pool = std::move(p);
+  return &*pool;
+}
+
+void BM_PoolDetect(benchmark::State& state) {
+  SingleCore();
+  const PoolFootage* p = GetPoolFootage();
+  if (!p) {
+    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
+    return;
+  }
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
+}
+
+void BM_PoolWholeFrame(benchmark::State& state) {
+  SingleCore();
+  const PoolFootage* p = GetPoolFootage();
+  if (!p) {
+    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
+    return;
+  }
+  FramePipelineOptions o = p->options;
+  o.track = state.range(0) != 0;
+  std::string error;
+  auto pipeline = FramePipeline::Create(p->camera, p->layout, o, &error);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
+}
+
 void Scenes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"range_m", "cluttered"});
   for (int r : {3, 8, 15}) b->Args({r, 0});
@@ -139,6 +201,8 @@ BENCHMARK(BM_Detect)->Apply(Scenes);
 BENCHMARK(BM_Match)->Apply(Scenes);
 BENCHMARK(BM_WholeFrame)->Apply(Scenes);
 BENCHMARK(BM_WholeFrameTracked)->Apply(Scenes);
+BENCHMARK(BM_PoolDetect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoolWholeFrame)->ArgName("tracked")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dockbench

@@ -117,26 +117,23 @@ int ColourIndex(const std::string& colour) {
   return colour == "blue" ? 0 : colour == "green" ? 1 : colour == "red" ? 2 : -1;
 }
 
-// The weaker of the two channels other than the light's, per pixel.
-cv::Mat WeakestOtherChannel(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key) {
+// Foreground of a colour key (ColourKeyOptions) into ws->mask, holes filled
+// where the light's channel is bright; ws->weakest is the weaker of the two
+// channels other than the light's.
+void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key, double full_scale,
+                   DetectorWorkspace* ws) {
   const int light = ColourIndex(key.colour);
-  return cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3]);
-}
-
-// Foreground of a colour key (ColourKeyOptions), holes filled where the
-// light's channel is bright.
-cv::Mat ColourKeyMask(const std::vector<cv::Mat>& planes, const cv::Mat& weakest, const ColourKeyOptions& key,
-                      double full_scale) {
-  const int light = ColourIndex(key.colour);
-  cv::Mat excess;
-  cv::subtract(planes[light], weakest, excess);  // saturates at 0
-  cv::Mat bright = planes[light] >= key.min_level * full_scale;
-  cv::Mat mask = bright & (excess >= key.min_excess * full_scale);
-  std::vector<std::vector<cv::Point>> outlines;
-  cv::findContours(mask, outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::Mat filled(mask.size(), CV_8U, cv::Scalar(0));
-  cv::drawContours(filled, outlines, -1, cv::Scalar(255), cv::FILLED);
-  return mask | (filled & bright);
+  cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], ws->weakest);
+  cv::subtract(planes[light], ws->weakest, ws->excess);  // saturates at 0
+  cv::compare(planes[light], key.min_level * full_scale, ws->bright, cv::CMP_GE);
+  cv::compare(ws->excess, key.min_excess * full_scale, ws->mask, cv::CMP_GE);
+  cv::bitwise_and(ws->mask, ws->bright, ws->mask);
+  cv::findContours(ws->mask, ws->outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  ws->filled.create(ws->mask.size(), CV_8U);
+  ws->filled.setTo(cv::Scalar(0));
+  cv::drawContours(ws->filled, ws->outlines, -1, cv::Scalar(255), cv::FILLED);
+  cv::bitwise_and(ws->filled, ws->bright, ws->filled);
+  cv::bitwise_or(ws->mask, ws->filled, ws->mask);
 }
 
 }  // namespace
@@ -185,6 +182,11 @@ bool DetectorOptions::Validate(std::string* error) const {
 }
 
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
+  DetectorWorkspace workspace;
+  return DetectLights(image, o, &workspace);
+}
+
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, DetectorWorkspace* ws) {
   LightDetection d;
   auto fail = [&](DetectionStatus status, const std::string& what) {
     d.status = status;
@@ -213,14 +215,19 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
                     "+" + std::to_string(roi.x) + "+" + std::to_string(roi.y) + " is not inside the " +
                     std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " image");
   const cv::Mat region = bgr(roi);
-  std::vector<cv::Mat> all_planes;
-  if (d.colour) cv::split(region, all_planes);
+  std::vector<cv::Mat>& all_planes = ws->planes;
+  if (d.colour) {
+    cv::split(region, all_planes);
+  } else {
+    all_planes.clear();
+  }
   d.colour_keyed = d.colour && o.colour_key.enabled();
   // A keyed light is weighed in the weakest other channel: it rises only in
   // the core, where the light saturates every channel, while the light's own
   // channel is saturated over the whole halo, whose extent depends on what is
   // behind it (a halo over a bright structure reaches further).
-  const cv::Mat channel = d.colour_keyed ? WeakestOtherChannel(all_planes, o.colour_key)
+  if (d.colour_keyed) ColourKeyMask(all_planes, o.colour_key, region.depth() == CV_8U ? 255.0 : 65535.0, ws);
+  const cv::Mat channel = d.colour_keyed ? ws->weakest
                                          : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
   const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
   d.background = EstimateBackground(channel);
@@ -229,8 +236,8 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
                                                  std::to_string(d.background.median) + " of " +
                                                  std::to_string(full_scale) + ")");
 
-  const cv::Mat mask = d.colour_keyed ? ColourKeyMask(all_planes, channel, o.colour_key, full_scale)
-                                      : BradleyRothThreshold(channel, o.threshold, d.background);
+  if (!d.colour_keyed) BradleyRothThreshold(channel, o.threshold, d.background, &ws->mask, &ws->integral, &ws->above);
+  const cv::Mat& mask = ws->mask;
   // Connected components on the bands of rows that hold foreground, not on
   // the whole frame: labelling a 1280 x 960 mask costs several ms on one
   // core, the few crops around the lights a fraction of that. Bands closer
@@ -330,8 +337,11 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
             svv += w * (r - v) * (r - v);
             suv += w * (c - u) * (r - v);
           }
-          spread_u += (c - u) * (c - u);
-          spread_v += (r - v) * (r - v);
+          // A keyed blob's centroid uses its core alone: only those pixels' noise counts.
+          if (w > 0.0 || !d.colour_keyed) {
+            spread_u += (c - u) * (c - u);
+            spread_v += (r - v) * (r - v);
+          }
           if (label == k && d.colour)
             for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
         }

@@ -54,7 +54,7 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     f.detection.message = f.message;
   } else {
     const auto t0 = std::chrono::steady_clock::now();
-    f.detection = DetectLights(image, options_.detector);
+    f.detection = DetectLights(image, options_.detector, &workspace_);
     f.detect_ms = MsSince(t0);
   }
   if (f.detection.status != DetectionStatus::kOk) {

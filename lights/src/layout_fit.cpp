@@ -10,17 +10,23 @@
 
 #include <ceres/rotation.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <array>
 #include <map>
 
 namespace dockbench {
 namespace {
 
-// Weight of the gauge conditions (residuals in mm): a thousandth of a
-// millimetre off costs as much as one sigma of reprojection, so the
-// conditions hold to far below any light's uncertainty.
-constexpr double kGaugeWeightPerMm = 1e3;
+// Weight of the gauge conditions (residuals in mm). The reprojection cost is
+// invariant along the gauge, so any weight holds the conditions exactly at
+// the minimum; the weight sets only how stiff the problem is (1e3 made the
+// pool footage's solve crawl for hundreds of iterations) and how much of a
+// sigma the gauge directions add to the lights' (1/weight mm: 0.1 mm here).
+constexpr double kGaugeWeightPerMm = 10.0;
+// Frames dropped as unexplained, then re-solved, at most this many times.
+constexpr int kMaxRejectionRounds = 5;
 
 struct ReprojectionCost {
   const CameraModel* camera;
@@ -40,6 +46,29 @@ struct ReprojectionCost {
     }
     residual[0] = (pixel[0] - observed_px.x()) * inv_sigma;
     residual[1] = (pixel[1] - observed_px.y()) * inv_sigma;
+    return true;
+  }
+};
+
+// The same with the camera's intrinsics a parameter block too: fx, fy, cx,
+// cy, then the 8 radial-tangential coefficients (pinhole, no port, no skew).
+struct ReprojectionWithIntrinsicsCost {
+  Eigen::Vector2d observed_px;
+  double inv_sigma;
+
+  template <typename T>
+  bool operator()(const T* pose, const T* light, const T* intrinsics, T* residual) const {
+    T x[3];
+    ceres::AngleAxisRotatePoint(pose, light, x);
+    for (int i = 0; i < 3; ++i) x[i] += pose[3 + i];
+    if (!(x[2] > T(0))) {
+      residual[0] = residual[1] = T(1e6);
+      return true;
+    }
+    T xd, yd;
+    DistortRadTan(intrinsics + 4, x[0] / x[2], x[1] / x[2], &xd, &yd);
+    residual[0] = (intrinsics[0] * xd + intrinsics[2] - observed_px.x()) * inv_sigma;
+    residual[1] = (intrinsics[1] * yd + intrinsics[3] - observed_px.y()) * inv_sigma;
     return true;
   }
 };
@@ -115,11 +144,15 @@ bool LayoutFitOptions::Validate(std::string* error) const {
     return false;
   };
   if (!(huber_sigmas > 0.0 && huber_sigmas < 1e6)) return fail("huber_sigmas: must be in (0, 1e6)");
+  if (!(sigma_floor_px >= 0.0 && sigma_floor_px < 1e3)) return fail("sigma_floor_px: must be in [0, 1000)");
   if (!(scale_distance_mm >= 0.0 && scale_distance_mm < 1e9)) return fail("scale_distance_mm: must be >= 0");
   if (scale_distance_mm > 0.0 && scale_ids[0] == scale_ids[1])
     return fail("scale distance: the two light ids must differ");
   if (min_lights_per_frame < 3 || min_lights_per_frame > 1000) return fail("min_lights_per_frame: must be in [3, 1000]");
   if (max_iterations < 1 || max_iterations > 100000) return fail("max_iterations: must be in [1, 100000]");
+  if (!(max_frame_rms_factor >= 0.0 && max_frame_rms_factor < 1e6) ||
+      !(min_frame_rms_limit_px >= 0.0 && min_frame_rms_limit_px < 1e6))
+    return fail("frame rejection: max_frame_rms_factor and min_frame_rms_limit_px must be >= 0");
   return true;
 }
 
@@ -134,6 +167,12 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   std::string why;
   if (!o.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, why);
   if (!start.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, "layout: " + why);
+  if (o.free_intrinsics && (camera.HasPort() || camera.skew_px != 0.0 ||
+                            camera.distortion_model == DistortionModel::kFisheye))
+    return fail(LayoutFitStatus::kInvalidInput,
+                "free intrinsics: only a pinhole with radial-tangential (or no) distortion, no port and no skew");
+  r.camera = camera;
+  r.intrinsics_free = o.free_intrinsics;
   const int n = static_cast<int>(start.landmarks.size());
   int scale_a = -1, scale_b = -1;
   if (o.scale_distance_mm > 0.0) {
@@ -162,7 +201,8 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       if (seen[light]++)
         return fail(LayoutFitStatus::kInvalidInput,
                     "frame " + f.name + ": light id " + std::to_string(f.landmark_ids[k]) + " given twice");
-      const double sigma = f.sigmas_px.empty() || !(f.sigmas_px[k] > 0.0) ? 1.0 : f.sigmas_px[k];
+      const double sigma =
+          std::max(o.sigma_floor_px, f.sigmas_px.empty() || !(f.sigmas_px[k] > 0.0) ? 1.0 : f.sigmas_px[k]);
       if (!f.pixels_px[k].allFinite() || !std::isfinite(sigma))
         return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": a pixel or sigma is not finite");
       obs.push_back({frame, light, f.pixels_px[k], sigma});
@@ -187,14 +227,28 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) lights[i][k] = start_mm[i][k];
 
+  std::array<double, 12> intrinsics{camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px};
+  for (int k = 0; k < 8; ++k) intrinsics[4 + k] = camera.distortion[k];
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
-  for (const auto& ob : obs) {
-    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(
-        new ReprojectionCost{&camera, ob.pixel, 1.0 / ob.sigma});
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
-                             lights[ob.light].data());
+  std::vector<ceres::ResidualBlockId> block_of(obs.size());
+  for (std::size_t k = 0; k < obs.size(); ++k) {
+    const Observation& ob = obs[k];
+    if (o.free_intrinsics) {
+      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionWithIntrinsicsCost, 2, 6, 3, 12>(
+          new ReprojectionWithIntrinsicsCost{ob.pixel, 1.0 / ob.sigma});
+      block_of[k] = problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
+                                             lights[ob.light].data(), intrinsics.data());
+    } else {
+      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(
+          new ReprojectionCost{&camera, ob.pixel, 1.0 / ob.sigma});
+      block_of[k] = problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
+                                             lights[ob.light].data());
+    }
   }
+  std::vector<bool> frame_active(poses.size(), true);
+  // Held through the first solve; then fx, fy, cx, cy, k1, k2 free.
+  if (o.free_intrinsics) problem.SetParameterBlockConstant(intrinsics.data());
   for (int i = 0; i < n; ++i)
     if (!problem.HasParameterBlock(lights[i].data())) problem.AddParameterBlock(lights[i].data(), 3);
 
@@ -208,14 +262,24 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   solver.parameter_tolerance = 1e-12;
   solver.num_threads = 1;
 
+  auto residual_of = [&](const Observation& ob, double* residual) {
+    if (o.free_intrinsics)
+      ReprojectionWithIntrinsicsCost{ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(),
+                                                    intrinsics.data(), residual);
+    else
+      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+  };
   auto rms_of = [&]() {
     double sum = 0.0;
+    int count = 0;
     for (const auto& ob : obs) {
+      if (!frame_active[ob.frame]) continue;
       double residual[2];
-      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+      residual_of(ob, residual);
       sum += residual[0] * residual[0] + residual[1] * residual[1];
+      ++count;
     }
-    return std::sqrt(sum / obs.size());
+    return std::sqrt(sum / std::max(1, count));
   };
 
   // First the poses alone on the starting layout: the honest "before".
@@ -223,7 +287,13 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) return fail(LayoutFitStatus::kNoConvergence, "posing the frames on the starting layout: " + summary.message);
-  r.rms_start_px = rms_of();
+  // Kept per observation: the "before" is reported over the frames the fit keeps.
+  std::vector<double> start_squared(obs.size());
+  for (std::size_t k = 0; k < obs.size(); ++k) {
+    double residual[2];
+    residual_of(obs[k], residual);
+    start_squared[k] = residual[0] * residual[0] + residual[1] * residual[1];
+  }
 
   // Then the lights free: those seen in at least two frames.
   std::vector<double*> light_blocks;
@@ -237,6 +307,10 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       if (o.planar) problem.SetManifold(lights[i].data(), new ceres::SubsetManifold(3, {2}));
     }
   }
+  if (o.free_intrinsics) {
+    problem.SetParameterBlockVariable(intrinsics.data());
+    problem.SetManifold(intrinsics.data(), new ceres::SubsetManifold(12, {6, 7, 8, 9, 10, 11}));
+  }
   auto* g = new GaugeCost{start_mm, Eigen::Vector3d::Zero(), 0.0, scale_a, scale_b, o.scale_distance_mm};
   for (const auto& q : start_mm) g->start_centroid_mm += q / n;
   double r2 = 0.0;
@@ -247,12 +321,54 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   gauge->SetNumResiduals(7);
   problem.AddResidualBlock(gauge, nullptr, light_blocks);
 
-  ceres::Solve(solver, &problem, &summary);
-  r.iterations = static_cast<int>(summary.iterations.size());
-  if (!summary.IsSolutionUsable() || summary.termination_type == ceres::NO_CONVERGENCE)
-    return fail(LayoutFitStatus::kNoConvergence, "the bundle adjustment: " + summary.message);
+  // Solve, then drop the frames the fit does not explain (a wrong identity
+  // that passed a widened gate, a combed frame) and solve again.
+  for (int round = 0;; ++round) {
+    ceres::Solve(solver, &problem, &summary);
+    r.iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable() || summary.termination_type == ceres::NO_CONVERGENCE)
+      return fail(LayoutFitStatus::kNoConvergence, "the bundle adjustment: " + summary.message);
+    if (round == kMaxRejectionRounds || !(o.max_frame_rms_factor > 0.0)) break;
+    std::vector<double> sum(poses.size(), 0.0);
+    std::vector<int> count(poses.size(), 0);
+    for (const auto& ob : obs) {
+      if (!frame_active[ob.frame]) continue;
+      double residual[2];
+      residual_of(ob, residual);
+      sum[ob.frame] += residual[0] * residual[0] + residual[1] * residual[1];
+      ++count[ob.frame];
+    }
+    std::vector<double> rms;
+    for (std::size_t f = 0; f < poses.size(); ++f)
+      if (frame_active[f]) rms.push_back(std::sqrt(sum[f] / count[f]));
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    const double limit = std::max(o.max_frame_rms_factor * rms[rms.size() / 2], o.min_frame_rms_limit_px);
+    bool dropped = false;
+    for (std::size_t f = 0; f < poses.size(); ++f) {
+      if (!frame_active[f] || std::sqrt(sum[f] / count[f]) <= limit) continue;
+      frame_active[f] = false;
+      dropped = true;
+      r.frames_rejected.push_back({r.frames_used[f], std::sqrt(sum[f] / count[f])});
+      for (std::size_t k = 0; k < obs.size(); ++k)
+        if (obs[k].frame == static_cast<int>(f)) problem.RemoveResidualBlock(block_of[k]);
+      problem.RemoveParameterBlock(poses[f].data());
+    }
+    if (!dropped) break;
+    if (std::count(frame_active.begin(), frame_active.end(), true) < 2)
+      return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames left after dropping those the fit does not explain");
+  }
   r.rms_fitted_px = rms_of();
-  r.observations = static_cast<int>(obs.size());
+  {
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < obs.size(); ++k)
+      if (frame_active[obs[k].frame]) sum += start_squared[k], ++count;
+    r.rms_start_px = std::sqrt(sum / std::max(1, count));
+  }
+  r.observations = 0;
+  for (auto& l : r.lights) l.observations = 0;
+  for (const auto& ob : obs)
+    if (frame_active[ob.frame]) ++r.observations, ++r.lights[ob.light].observations;
 
   // Covariance of the lights, scaled by the fit's reduced chi-square: the
   // centroid sigmas leave out what the real footage has (interlacing, halos
@@ -264,11 +380,29 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   // The gauge residual makes the system full rank: a sparse QR suffices.
   cov_options.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance covariance(cov_options);
-  const int dof = 2 * r.observations - 6 * static_cast<int>(poses.size()) - (o.planar ? 2 : 3) * static_cast<int>(blocks.size()) + 7;
+  if (o.free_intrinsics) blocks.push_back({intrinsics.data(), intrinsics.data()});
+  const int dof = 2 * r.observations - 6 * static_cast<int>(poses.size()) -
+                  (o.planar ? 2 : 3) * static_cast<int>(blocks.size() - (o.free_intrinsics ? 1 : 0)) + 7 -
+                  (o.free_intrinsics ? 6 : 0);
   const double variance = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
   const bool have_covariance = covariance.Compute(blocks, &problem);
   if (!have_covariance) return fail(LayoutFitStatus::kSingular, "the lights' covariance is singular: frames too alike or too few");
 
+  if (o.free_intrinsics) {
+    r.camera.fx_px = intrinsics[0];
+    r.camera.fy_px = intrinsics[1];
+    r.camera.cx_px = intrinsics[2];
+    r.camera.cy_px = intrinsics[3];
+    for (int k = 0; k < 8; ++k) r.camera.distortion[k] = intrinsics[4 + k];
+    if (r.camera.distortion_model == DistortionModel::kNone) {
+      r.camera.distortion_model = DistortionModel::kRadTan;
+      r.camera.num_distortion = 5;
+    }
+    r.camera.num_distortion = std::max(r.camera.num_distortion, 2);
+    std::vector<double> c(144);
+    covariance.GetCovarianceBlock(intrinsics.data(), intrinsics.data(), c.data());
+    for (int k = 0; k < 6; ++k) r.intrinsic_sigmas[k] = std::sqrt(std::max(0.0, c[13 * k] * variance));
+  }
   r.layout = start;
   for (int i = 0; i < n; ++i) {
     LightFit& l = r.lights[i];
@@ -284,20 +418,25 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     double sum = 0.0;
     int count = 0;
     for (const auto& ob : obs) {
-      if (ob.light != i) continue;
+      if (ob.light != i || !frame_active[ob.frame]) continue;
       double residual[2];
-      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[i].data(), residual);
+      residual_of(ob, residual);
       sum += residual[0] * residual[0] + residual[1] * residual[1];
       ++count;
     }
     l.rms_px = count ? std::sqrt(sum / count) : 0.0;
   }
-  for (const auto& p : poses) {
+  std::vector<std::string> used;
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    if (!frame_active[f]) continue;
+    used.push_back(r.frames_used[f]);
+    const auto& p = poses[f];
     Rigid3d t;
     t.rotation = RotationFromAngleAxis(Eigen::Vector3d(p[0], p[1], p[2]));
     t.translation = Eigen::Vector3d(p[3], p[4], p[5]);
     r.cam_from_station.push_back(t);
   }
+  r.frames_used = used;
   if (!r.layout.Validate(&why)) return fail(LayoutFitStatus::kSingular, "the fitted layout is degenerate: " + why);
   r.status = LayoutFitStatus::kOk;
   return r;
@@ -359,6 +498,20 @@ std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& r, const st
      << " light observations. Reprojection RMS with each frame posed on the starting layout: "
      << Fixed(f.rms_start_px, 3) << " px; after the fit: " << Fixed(f.rms_fitted_px, 3) << " px ("
      << f.iterations << " iterations).\n\n";
+  if (!f.frames_rejected.empty()) {
+    md << "Frames dropped as unexplained (RMS above " << "3x the median frame's and 2 px, then re-solved):";
+    for (const auto& [name, rms] : f.frames_rejected) md << " " << std::filesystem::path(name).filename().string() << " (" << Fixed(rms, 1) << " px);";
+    md << "\n\n";
+  }
+  if (f.intrinsics_free) {
+    const auto& c = f.camera;
+    const auto& e = f.intrinsic_sigmas;
+    md << "Intrinsics freed (fx, fy, cx, cy, k1, k2; 1-sigma): fx " << Fixed(c.fx_px, 2) << " +- " << Fixed(e[0], 2)
+       << ", fy " << Fixed(c.fy_px, 2) << " +- " << Fixed(e[1], 2) << ", cx " << Fixed(c.cx_px, 2) << " +- "
+       << Fixed(e[2], 2) << ", cy " << Fixed(c.cy_px, 2) << " +- " << Fixed(e[3], 2) << ", k1 "
+       << Fixed(c.distortion[0], 4) << " +- " << Fixed(e[4], 4) << ", k2 " << Fixed(c.distortion[1], 4) << " +- "
+       << Fixed(e[5], 4) << ".\n\n";
+  }
   md << "Gauge: centroid and orientation of the starting layout; scale "
      << "as stated when the fit was run (see the layout file's header). Sigmas are 1-sigma in that gauge, "
      << "scaled by the fit's residual variance.\n\n";

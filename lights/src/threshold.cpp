@@ -88,11 +88,11 @@ namespace {
 
 template <typename Pixel, typename Sum>
 void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half, double factor,
-                   double floor, cv::Mat* mask) {
+                   double floor, cv::Mat* mask, cv::Mat* above_buffer) {
   const int rows = channel.rows, cols = channel.cols;
   // Rows without a pixel above the floor (most of them) are skipped whole.
   // (countNonZero per row: cv::reduce is 20x slower on 8-bit rows.)
-  cv::Mat above;
+  cv::Mat& above = *above_buffer;
   cv::compare(channel, floor, above, cv::CMP_GT);
   for (int r = 0; r < rows; ++r) {
     if (cv::countNonZero(above.row(r)) == 0) continue;
@@ -116,23 +116,29 @@ void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half, do
 
 cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
                              const BackgroundStats& background) {
-  cv::Mat mask(channel.size(), CV_8U, cv::Scalar(0));
+  cv::Mat mask, integral, above;
+  BradleyRothThreshold(channel, o, background, &mask, &integral, &above);
+  return mask;
+}
+
+void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o, const BackgroundStats& background,
+                          cv::Mat* mask, cv::Mat* integral, cv::Mat* above) {
+  mask->create(channel.size(), CV_8U);
+  mask->setTo(cv::Scalar(0));
   const int window = o.window_px > 0 ? o.window_px : std::max(channel.cols, channel.rows) / 8;
   const int half = std::max(1, window / 2);
   const double factor = 1.0 + o.percent / 100.0;
   const double floor = background.median + o.floor_sigmas * background.sigma;
-  cv::Mat integral;
   if (channel.depth() == CV_8U && channel.total() < (1u << 23)) {
-    cv::integral(channel, integral, CV_32S);  // 255 * 2^23 px fits in int32
-    ThresholdRows<std::uint8_t, std::int32_t>(channel, integral, half, factor, floor, &mask);
+    cv::integral(channel, *integral, CV_32S);  // 255 * 2^23 px fits in int32
+    ThresholdRows<std::uint8_t, std::int32_t>(channel, *integral, half, factor, floor, mask, above);
   } else if (channel.depth() == CV_8U) {
-    cv::integral(channel, integral, CV_64F);
-    ThresholdRows<std::uint8_t, double>(channel, integral, half, factor, floor, &mask);
+    cv::integral(channel, *integral, CV_64F);
+    ThresholdRows<std::uint8_t, double>(channel, *integral, half, factor, floor, mask, above);
   } else {
-    cv::integral(channel, integral, CV_64F);
-    ThresholdRows<std::uint16_t, double>(channel, integral, half, factor, floor, &mask);
+    cv::integral(channel, *integral, CV_64F);
+    ThresholdRows<std::uint16_t, double>(channel, *integral, half, factor, floor, mask, above);
   }
-  return mask;
 }
 
 }  // namespace dockbench

@@ -117,7 +117,17 @@ struct LightDetection {
   bool colour_keyed = false;            // the colour key made the mask (colour input only)
 };
 
+// Buffers DetectLights reuses from one call to the next (frames of one size):
+// without them each frame takes several MB of fresh pages, whose faults cost
+// more than the thresholding itself (docs/benchmarks.md). One per thread.
+struct DetectorWorkspace {
+  std::vector<cv::Mat> planes;
+  cv::Mat channel, weakest, excess, bright, mask, filled, integral, above;
+  std::vector<std::vector<cv::Point>> outlines;
+};
+
 // image: CV_8U or CV_16U, 1 or 3 (BGR) channels.
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options);
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options, DetectorWorkspace* workspace);
 
 }  // namespace dockbench

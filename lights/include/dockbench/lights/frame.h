@@ -56,6 +56,7 @@ class FramePipeline {
   LightMatcher matcher_;
   std::optional<Rigid3d> previous_;
   bool ever_tracked_ = false;
+  DetectorWorkspace workspace_;
 };
 
 }  // namespace dockbench

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ struct LayoutFitFrame {
 struct LayoutFitOptions {
   // Huber scale in units of each light's sigma (pixels / sigma).
   double huber_sigmas = 3.0;
+  // Floor on each light's sigma (px). A bloomed LED's centroid is not better
+  // than about half a pixel whatever its noise-limited sigma says (halo
+  // asymmetry, interlacing, JPEG); without a floor the Huber loss treats
+  // every residual as an outlier and the solve crawls.
+  double sigma_floor_px = 0.5;
   // Scale: the starting layout's RMS radius about its centroid (default), or
   // when scale_distance_mm > 0 the distance between the two lights
   // scale_ids (a tape measurement on the built station).
@@ -48,6 +54,17 @@ struct LayoutFitOptions {
   bool planar = false;
   int min_lights_per_frame = 4;
   int max_iterations = 200;
+  // Free the camera's fx, fy, cx, cy, k1 and k2 as well (self-calibration
+  // on the footage): a diagnostic for residuals that the layout cannot
+  // absorb, e.g. a distortion calibrated on views that do not reach the
+  // image corners. Radial-tangential or no distortion, no port, no skew.
+  bool free_intrinsics = false;
+  // After each solve, frames whose RMS exceeds this many times the median
+  // frame's (and min_frame_rms_limit_px) are dropped and the fit re-solved:
+  // an identity that passed a widened gate wrongly, or a frame combed by
+  // motion, would otherwise bend every light. 0: keep every frame.
+  double max_frame_rms_factor = 3.0;
+  double min_frame_rms_limit_px = 2.0;
   bool Validate(std::string* error) const;
 };
 
@@ -77,10 +94,16 @@ struct LayoutFitResult {
   std::vector<LightFit> lights;  // in the layout's order
   std::vector<Rigid3d> cam_from_station;  // per usable frame, after the fit
   std::vector<std::string> frames_used;
+  std::vector<std::pair<std::string, double>> frames_rejected;  // name, RMS (px) when dropped
   int observations = 0;
   double rms_start_px = 0.0;  // each frame posed on the starting layout (poses refined alone)
   double rms_fitted_px = 0.0;
   int iterations = 0;
+  // The camera after the fit (the given one unless free_intrinsics), and the
+  // 1-sigma of fx, fy, cx, cy, k1, k2 (zero when held).
+  CameraModel camera;
+  bool intrinsics_free = false;
+  std::array<double, 6> intrinsic_sigmas{};
 };
 
 LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,

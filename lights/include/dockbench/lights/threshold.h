@@ -51,5 +51,10 @@ BackgroundStats EstimateBackground(const cv::Mat& channel);
 // CV_8U mask (255 = foreground) of a CV_8U or CV_16U single-channel image.
 cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
                              const BackgroundStats& background);
+// The same into *mask, with the integral image and the above-floor mask in
+// the given buffers: a caller that keeps them across frames of one size
+// (FramePipeline) touches no fresh memory per frame.
+void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
+                          const BackgroundStats& background, cv::Mat* mask, cv::Mat* integral, cv::Mat* above);
 
 }  // namespace dockbench
