@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "frame_source.h"
 #include "outputs.h"
+#include "dockbench/lights/sequence_report.h"
 #include <unistd.h>
 
 #include <cstdlib>
@@ -36,7 +37,8 @@ using nlohmann::json;
 struct PoseArgs {
   std::string camera_path, layout_path, pixels_path, output_path = "-", format;
   // Image mode.
-  std::string image_path, images_path, video_path, annotate_dir, survey_path;
+  std::string image_path, images_path, video_path, annotate_dir, survey_path, report_dir;
+  bool no_plots = false;
   bool track = false, quiet = false;
   int frame_stride = 1;
   std::vector<int> roi;  // x, y, w, h
@@ -68,7 +70,8 @@ constexpr const char* kPixelModeOnly[] = {"--solver",    "--opencv-refine-lm", "
 constexpr const char* kImageModeOnly[] = {"--annotate", "--survey",           "--track",
                                           "--roi",      "--frame-stride",     "--channel",
                                           "--merge",    "--threshold-window", "--threshold-percent",
-                                          "--centroid-sigma", "--layout-sigma", "--colour-key"};
+                                          "--centroid-sigma", "--layout-sigma", "--colour-key",
+                                          "--report", "--no-plots"};
 
 void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
   const bool pixels = !a.pixels_path.empty();
@@ -312,6 +315,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
              "north_m,east_m,down_m\n";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string id, annotate_staging;  // made at the first annotated frame
+  std::vector<SequenceFrame> sequence;
   cv::Mat image;
   int count = 0;
   while (source.Next(&id, &image, &error)) {
@@ -327,6 +331,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       lf.status = "invalid_image";
       lf.message = error;
     }
+    if (!a.report_dir.empty()) sequence.push_back(SequenceFrameFrom(id, lf));
     FrameResult f;
     f.frame = id;
     f.solver = "dockbench-lights";
@@ -432,6 +437,11 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                      ": no frame could be read (not a video OpenCV can decode?)");
   outputs->Stage(a.output_path, output);
+  if (!a.report_dir.empty()) {
+    const std::string title = "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
+    if (!FillSequenceReport(outputs->StagingFolder(a.report_dir), title, sequence, !a.no_plots, &error))
+      throw RunError("--report: " + error);
+  }
   outputs->Commit();
 }
 
@@ -441,7 +451,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
                             &a.survey_path})
     outputs.Input(*input);
   outputs.Images(a.images_path);
-  outputs.File(a.output_path, "-o").Folder(a.annotate_dir, "--annotate").Check();
+  outputs.File(a.output_path, "-o").Folder(a.annotate_dir, "--annotate").Folder(a.report_dir, "--report").Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -570,6 +580,10 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--frame-stride", args->frame_stride, "With --video: use every Nth frame");
   cmd->add_option("--annotate", args->annotate_dir,
                   "Write each frame with blobs, assignment, reprojection and axes drawn to DIR");
+  cmd->add_option("--report", args->report_dir,
+                  "Write a sequence report to DIR: statuses, lights used, residuals, time, the pose track "
+                  "(track.csv, track.png) and its frame-to-frame jumps");
+  cmd->add_flag("--no-plots", args->no_plots, "With --report: do not run gnuplot");
   cmd->add_option("--survey", args->survey_path,
                   "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
                   "navigation fix");

@@ -6,6 +6,7 @@ add_library(dockbench_lights
   src/frame.cpp
   src/layout_fit.cpp
   src/match.cpp
+  src/sequence_report.cpp
   src/threshold.cpp
 )
 add_library(dockbench::lights ALIAS dockbench_lights)

@@ -143,6 +143,10 @@ bool ColourKeyOptions::Validate(std::string* error) const {
     if (error) *error = "colour key: unknown colour '" + colour + "' (blue, green, red, or empty for off)";
     return false;
   }
+  if (!(min_area_fraction >= 0.0 && min_area_fraction <= 1.0)) {
+    if (error) *error = "colour key: min_area_fraction must be in [0, 1]";
+    return false;
+  }
   if (!(min_level > 0.0 && min_level <= 1.0) || !(min_excess > 0.0 && min_excess <= 1.0)) {
     if (error) *error = "colour key: min_level and min_excess must be in (0, 1] (fractions of full scale)";
     return false;
@@ -381,10 +385,26 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
       }
     }
   }
-  if (o.merge == MergeMethod::kDistance && o.merge_factor > 0.0)
+  if (d.colour_keyed) {
+    // A keyed light is one filled disc, so there are no fragments to merge;
+    // merging by distance joined two bloomed LEDs 36 degrees apart on the
+    // pool footage. What is left beside the lights are slivers of rim and
+    // vane lit blue by a halo: far smaller than any light of the frame.
+    int largest = 0;
+    for (const auto& b : accepted) largest = std::max(largest, b.area_px);
+    std::vector<Blob> kept;
+    for (auto& b : accepted) {
+      if (b.area_px < o.colour_key.min_area_fraction * largest)
+        d.rejected.push_back({b, "too small beside the largest light"});
+      else
+        kept.push_back(b);
+    }
+    accepted = std::move(kept);
+  } else if (o.merge == MergeMethod::kDistance && o.merge_factor > 0.0) {
     accepted = MergeByDistance(accepted, o.merge_factor);
-  else if (o.merge == MergeMethod::kKMeans)
+  } else if (o.merge == MergeMethod::kKMeans) {
     accepted = MergeByKMeans(accepted, o.expected_lights);
+  }
   std::sort(accepted.begin(), accepted.end(), [](const Blob& a, const Blob& b) {
     if (a.flux != b.flux) return a.flux > b.flux;
     return a.centroid_px.x() < b.centroid_px.x();

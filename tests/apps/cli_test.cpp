@@ -698,7 +698,8 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
   const std::vector<std::vector<std::string>> image_only = {
       {"--annotate", (dir / "a").string()}, {"--track"}, {"--roi", "0,0,100,100"}, {"--frame-stride", "2"},
       {"--channel", "gray"}, {"--merge", "none"}, {"--threshold-window", "31"}, {"--threshold-percent", "10"},
-      {"--centroid-sigma", "0.3"}, {"--layout-sigma", "20"}, {"--colour-key", "blue"}};
+      {"--centroid-sigma", "0.3"}, {"--layout-sigma", "20"}, {"--colour-key", "blue"},
+      {"--report", (dir / "r").string()}, {"--no-plots"}};
   for (const auto& option : image_only) {
     std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels};
     args.insert(args.end(), option.begin(), option.end());
@@ -707,6 +708,13 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
     EXPECT_NE(r.err.find(option[0] + ": apply to camera frames"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_FALSE(fs::exists(dir / "r"));
+  // In image mode a report of the sequence.
+  const CliRun report = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames, "--report",
+                                   (dir / "r").string(), "--no-plots", "-o", (dir / "poses.jsonl").string()});
+  EXPECT_EQ(report.code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(dir / "r" / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "r" / "track.csv"));
   // In pixel mode each of the four changes what is written.
   auto pose = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,

@@ -40,7 +40,12 @@ Pool PoolSetUp() {
   p.camera = *camera;
   p.layout = *layout;
   EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error)) << error;
-  p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};  // the station hangs roughly upright
+  // The options docs/lights.md recommends for this footage: the station
+  // hangs roughly upright, the drawing is a few centimetres off, identities
+  // carry from frame to frame.
+  p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+  p.options.match.layout_sigma_mm = 40.0;
+  p.options.track = true;
   return p;
 }
 
@@ -85,8 +90,8 @@ TEST(PoolFootage, NoPoseFromTheUnlitClipAndPosesFromALitOne) {
       EXPECT_LT(f.match.best.rms_px, 8.0) << n;
     }
   }
-  // Measured: 9 of these 10 frames (clip 6101-6130: 22 of 30; docs/lights.md).
-  EXPECT_GE(ok, 7);
+  // Measured: all 10 (clip 6101-6130: 30 of 30, docs/pool-footage/index.md).
+  EXPECT_GE(ok, 9);
 }
 
 TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
@@ -97,7 +102,7 @@ TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
   for (int n = 6101; n <= 6130; n += 2) images.push_back(Frame(dir, n));
   const LayoutFitFromImagesResult r = FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
   ASSERT_TRUE(r.fit.ok()) << r.fit.message;
-  EXPECT_GE(r.fit.frames_used.size(), 8u);
+  EXPECT_GE(r.fit.frames_used.size(), 10u);
   EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);
 }
 

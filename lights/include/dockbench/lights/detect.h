@@ -72,6 +72,11 @@ struct ColourKeyOptions {
   std::string colour;       // "" (off), "blue", "green" or "red"
   double min_level = 0.90;  // the light's channel, fraction of full scale
   double min_excess = 0.20; // light channel minus the weakest other, fraction of full scale
+  // Keyed blobs smaller than this fraction of the frame's largest are
+  // rejected: lights of one station at one range differ in area by a few
+  // times, the blue-lit slivers of rim beside them by a hundred. Keyed blobs
+  // are not merged (each light is one filled disc).
+  double min_area_fraction = 0.05;
 
   bool enabled() const { return !colour.empty(); }
   bool Validate(std::string* error) const;

@@ -1,0 +1,50 @@
+// A report over a sequence of frames (a clip): how many frames got a pose
+// and with what status, how many lights each used, the residuals, the time,
+// and the pose track with its frame-to-frame jumps. Footage without pose
+// ground truth is judged by these: smoothness, residuals and identity.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/lights/frame.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench {
+
+struct SequenceFrame {
+  std::string name;
+  std::string status;    // FrameResult::status
+  std::string tracking;  // FrameResult::tracking
+  int lights = 0;        // matched lights
+  double rms_px = 0.0;   // reprojection RMS, when there is a pose
+  std::optional<Rigid3d> cam_from_station;
+  double time_ms = 0.0;  // detection + match
+};
+
+SequenceFrame SequenceFrameFrom(const std::string& name, const FrameResult& result);
+
+struct SequenceSummary {
+  int frames = 0;
+  std::map<std::string, int> statuses;
+  std::map<int, int> lights_used;  // lights -> frames, over frames with a pose
+  int with_pose = 0;
+  double rms_median_px = 0.0, rms_p90_px = 0.0;
+  // Between consecutive frames that both have a pose: the camera's position
+  // in the station frame (mm) and the rotation (deg).
+  int jumps = 0;
+  double jump_median_mm = 0.0, jump_max_mm = 0.0;
+  double turn_median_deg = 0.0, turn_max_deg = 0.0;
+  double time_median_ms = 0.0, time_max_ms = 0.0;
+};
+
+SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames);
+
+// Writes report.md, track.csv and, when gnuplot is on the PATH and plots is
+// set, track.png (position and yaw/pitch/roll against frame number) into dir.
+bool FillSequenceReport(const std::string& dir, const std::string& title, const std::vector<SequenceFrame>& frames,
+                        bool plots, std::string* error);
+
+}  // namespace dockbench
