@@ -15,6 +15,7 @@
 #include <map>
 #include <sstream>
 
+#include "bench_format.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
@@ -179,13 +180,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
 };
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(digits);
-  ss << v;
-  return ss.str();
-}
+using bench::Fixed;
 
 }  // namespace
 }  // namespace dockbench

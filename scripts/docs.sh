@@ -8,7 +8,8 @@ mkdir -p docs/bench
 ./build/bench/pose_bench --markdown=docs/bench/pose.md --benchmark_min_time=0.5 > docs/bench/pose.txt
 ./build/bench/groundtest_bench --benchmark_min_time=2 > docs/bench/groundtest.txt
 ./build/bench/layout_bench > docs/bench/layout.txt
-./build/bench/lights_bench --benchmark_min_time=0.5 > docs/bench/lights.txt
+DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/lights_bench --benchmark_min_time=0.5 \
+  --markdown=docs/bench/lights.md > docs/bench/lights.txt
 DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/calib_bench --benchmark_min_time=0.5 > docs/bench/calib.txt
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
   --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 -o docs/robustness.md
@@ -29,4 +30,5 @@ tmp=$(mktemp -d)
 } > docs/layout-comparison.md
 rm -rf "$tmp"
 bash scripts/dome-port.sh
-echo "docs: regenerated docs/bench/, docs/dome-port/, docs/layout-comparison.md and docs/robustness*.md"
+bash scripts/pool-footage.sh
+echo "docs: regenerated docs/bench/, docs/dome-port/, docs/pool-footage/, docs/layout-comparison.md and docs/robustness*.md"
