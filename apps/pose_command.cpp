@@ -42,7 +42,7 @@ struct PoseArgs {
   bool track = false, quiet = false;
   int frame_stride = 1;
   std::vector<int> roi;  // x, y, w, h
-  std::string channel = "auto", merge = "distance", colour_key = "off";
+  std::string channel = "auto", merge = "distance", colour_key = "off", field = "frame";
   int threshold_window_px = 0;
   double threshold_percent = 15.0;
   double centroid_sigma_px = 0.0;
@@ -71,7 +71,7 @@ constexpr const char* kImageModeOnly[] = {"--annotate", "--survey",           "-
                                           "--roi",      "--frame-stride",     "--channel",
                                           "--merge",    "--threshold-window", "--threshold-percent",
                                           "--centroid-sigma", "--layout-sigma", "--colour-key",
-                                          "--report", "--no-plots"};
+                                          "--report", "--no-plots", "--field"};
 
 void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
   const bool pixels = !a.pixels_path.empty();
@@ -300,7 +300,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   o.track = a.track;
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be >= 1");
   std::string error;
-  auto pipeline = FramePipeline::Create(camera, layout, o, &error);
+  // Interlaced video: one field, with the camera of that field.
+  const int field_parity = a.field == "even" ? 0 : a.field == "odd" ? 1 : -1;
+  const CameraModel pipeline_camera = field_parity >= 0 ? FieldCamera(camera, field_parity) : camera;
+  auto pipeline = FramePipeline::Create(pipeline_camera, layout, o, &error);
   if (!pipeline) throw InputError(error);
   std::optional<StationSurvey> survey;
   if (!a.survey_path.empty()) {
@@ -326,6 +329,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     if (!error.empty() && !a.image_path.empty()) throw InputError(error);
     dockbench::FrameResult lf;
     if (error.empty()) {
+      if (field_parity >= 0 && !image.empty() && image.rows == camera.height_px)
+        image = ExtractField(image, field_parity);
       lf = pipeline->Process(image);
     } else {
       lf.status = "invalid_image";
@@ -421,7 +426,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     }
     if (!a.annotate_dir.empty() && !image.empty()) {
       std::vector<unsigned char> png;
-      cv::imencode(".png", AnnotateFrame(image, camera, layout, lf), png);
+      cv::imencode(".png", AnnotateFrame(image, pipeline_camera, layout, lf), png);
       std::string name = a.video_path.empty() ? std::filesystem::path(id).stem().string() : id;
       for (char& c : name)
         if (c == '/' || c == ':') c = '_';
@@ -598,6 +603,10 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
                   "weakest other (for LEDs beside white structure); off, layout (the layout's light colour), blue, "
                   "green, red")
       ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
+  cmd->add_option("--field", args->field,
+                  "Interlaced video: detect and pose on one field (even or odd rows) with that field's camera "
+                  "(fy and cy halved); pixels in the output are field pixels")
+      ->check(CLI::IsMember({"frame", "even", "odd"}));
   cmd->add_option("--threshold-window", args->threshold_window_px,
                   "Bradley-Roth window (px); 0: image size / 8");
   cmd->add_option("--threshold-percent", args->threshold_percent, "Bradley-Roth percentage");

@@ -2,6 +2,8 @@ include(GoogleTest)
 
 # Tests find fixtures/ through this definition, never through ../shared.
 set(DOCKBENCH_FIXTURES_DIR "${PROJECT_SOURCE_DIR}/fixtures")
+# Numbers measured on data outside the repository (tests/data/README.md).
+set(DOCKBENCH_TESTS_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The slow suites run in the Release build only (scripts/test.sh); the
 # sanitized build (scripts/configure-san.sh) turns this off and so does not
@@ -16,7 +18,8 @@ function(dockbench_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
   target_compile_definitions(${name} PRIVATE
-    DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}")
+    DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
+    DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")
   if(T_LABEL)
     gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
   else()
@@ -30,3 +33,10 @@ add_subdirectory(apps)
 add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(lights)
+
+# The labelling aid for the real-footage labels (tests/data/README.md); built
+# with the slow suites, which use the labels.
+if(DOCKBENCH_SLOW_TESTS)
+  add_executable(label_sheet tools/label_sheet.cpp)
+  target_link_libraries(label_sheet PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json dockbench_warnings)
+endif()

@@ -28,6 +28,22 @@ bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyO
   return key->Validate(error);
 }
 
+cv::Mat ExtractField(const cv::Mat& frame, int parity) {
+  const int rows = (frame.rows - parity + 1) / 2;
+  cv::Mat field(rows, frame.cols, frame.type());
+  for (int r = 0; r < rows; ++r) frame.row(2 * r + parity).copyTo(field.row(r));
+  return field;
+}
+
+CameraModel FieldCamera(const CameraModel& camera, int parity) {
+  CameraModel c = camera;
+  c.fy_px = camera.fy_px / 2.0;
+  c.cy_px = (camera.cy_px - parity) / 2.0;
+  c.skew_px = camera.skew_px / 2.0;
+  c.height_px = (camera.height_px - parity + 1) / 2;
+  return c;
+}
+
 std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera, const Layout& layout,
                                                    const FramePipelineOptions& options,
                                                    std::string* error) {

@@ -231,6 +231,28 @@ TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {
   EXPECT_EQ(DetectLights(image, keyed).status, DetectionStatus::kInvalidOptions);
 }
 
+TEST(Field, AFieldsCameraProjectsToItsRows) {
+  const CameraModel cam = FixtureCamera();
+  for (int parity : {0, 1}) {
+    const CameraModel field = FieldCamera(cam, parity);
+    EXPECT_EQ(field.height_px, cam.height_px / 2);
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(300, -200, 4000), Eigen::Vector3d(-900, 700, 6000)}) {
+      const auto full = Project(cam, p);
+      const auto half = Project(field, p);
+      ASSERT_TRUE(full && half);
+      EXPECT_NEAR(half->x(), full->x(), 1e-9);
+      EXPECT_NEAR(half->y(), (full->y() - parity) / 2.0, 1e-9);
+    }
+  }
+  cv::Mat frame(5, 3, CV_8U);
+  for (int r = 0; r < 5; ++r) frame.row(r).setTo(r);
+  const cv::Mat even = ExtractField(frame, 0), odd = ExtractField(frame, 1);
+  ASSERT_EQ(even.rows, 3);
+  ASSERT_EQ(odd.rows, 2);
+  EXPECT_EQ(even.at<std::uint8_t>(2, 1), 4);
+  EXPECT_EQ(odd.at<std::uint8_t>(1, 0), 3);
+}
+
 FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f, FramePipelineOptions o = {}) {
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
@@ -417,6 +439,28 @@ TEST(Robustness, StudyRunsAndUndeformedFramesAreCorrect) {
   EXPECT_EQ(rows.front().correct, 3);
   const std::string md = RobustnessMarkdown(rows, o, "cam", "layout");
   EXPECT_NE(md.find("| blur | 10 |"), std::string::npos);
+  EXPECT_NE(md.find("base rendering as given (no deformation)"), std::string::npos);
+}
+
+TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
+  const CameraModel cam = FixtureCamera();
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const Rigid3d pose = FrontPose(6000);
+  const RenderedFrame f = RenderStation(cam, layout, pose, RenderOptions{});
+  const FrameResult r = RunPipeline(layout, f);
+  ASSERT_TRUE(r.has_pose());
+  EXPECT_TRUE(ScoreFrame(f, pose, r).correct);
+  FrameResult ambiguous = r;
+  ambiguous.match.status = MatchStatus::kAmbiguous;
+  EXPECT_FALSE(ScoreFrame(f, pose, ambiguous).correct);
+  // The same assignment and position, the rotation 3 deg off: over the 2 deg bound.
+  FrameResult turned = r;
+  turned.match.best.cam_from_station.rotation =
+      RotationFromAngleAxis(Eigen::Vector3d(0, 0, 3.0 * M_PI / 180.0)) * r.match.best.cam_from_station.rotation;
+  const FrameScore s = ScoreFrame(f, pose, turned);
+  EXPECT_TRUE(s.assignment_correct);
+  EXPECT_NEAR(s.rotation_error_deg, 3.0, 0.5);
+  EXPECT_FALSE(s.correct);
 }
 
 }  // namespace

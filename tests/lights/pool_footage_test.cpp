@@ -7,6 +7,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "dockbench/lights/frame.h"
@@ -104,6 +108,94 @@ TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
   ASSERT_TRUE(r.fit.ok()) << r.fit.message;
   EXPECT_GE(r.fit.frames_used.size(), 10u);
   EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);
+}
+
+struct Label {
+  int id = 0;
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  std::string source;
+};
+
+std::map<std::string, std::vector<Label>> ReadLabels() {
+  std::ifstream in(std::string(DOCKBENCH_TESTS_DATA_DIR) + "/pool_labels.csv");
+  std::map<std::string, std::vector<Label>> labels;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string frame, id, u, v, source;
+    std::getline(ss, frame, ',');
+    std::getline(ss, id, ',');
+    std::getline(ss, u, ',');
+    std::getline(ss, v, ',');
+    std::getline(ss, source, ',');
+    auto& list = labels[frame];
+    if (std::stoi(id) >= 0) list.push_back({std::stoi(id), {std::stod(u), std::stod(v)}, source});
+  }
+  return labels;
+}
+
+// Every labeled light of a frame with at least 5 of them found within 2 px
+// (3 px for a centre read by eye) and named as labeled; every frame with
+// fewer than 4 lights in view without a pose. The frames that fail today
+// are listed with the reason, and must keep failing until that is fixed (a
+// fix then removes them here): docs/lights.md, "Labels".
+TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const auto labels = ReadLabels();
+  ASSERT_EQ(labels.size(), 30u);
+  const std::map<std::string, std::string> known_failures = {
+      {"frame_6225.jpg", "light 6, half hidden at the bottom edge, is left unmatched"},
+      {"frame_6315.jpg", "light 4, cut by the right edge, is left unmatched"},
+      {"frame_6325.jpg", "light 4, cut by the right edge, is left unmatched"},
+      {"frame_6405.jpg", "light 3 is left unmatched (residual over the gate)"},
+      {"frame_6415.jpg", "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named one off"},
+      {"frame_6425.jpg", "light 4 (combed, on the funnel's rim) is left unmatched"},
+  };
+  const Pool pool = PoolSetUp();
+  std::string error;
+  int checked = 0, passed = 0;
+  for (int clip = 6000; clip <= 6900; clip += 100) {
+    auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+    ASSERT_TRUE(pipeline) << error;
+    for (int n = clip + 1; n <= clip + 25; ++n) {  // tracking runs from the clip's first frame
+      const FrameResult f = pipeline->Process(cv::imread(Frame(dir, n)));
+      const std::string name = "frame_" + std::to_string(n) + ".jpg";
+      const auto it = labels.find(name);
+      if (it == labels.end()) continue;
+      const std::vector<Label>& lights = it->second;
+      if (lights.size() < 4) {
+        EXPECT_FALSE(f.has_pose()) << name << ": " << lights.size() << " lights in view, yet " << f.status;
+        continue;
+      }
+      if (lights.size() < 5) continue;
+      ++checked;
+      std::string why;
+      for (const Label& l : lights) {
+        const double tolerance = l.source == "read" ? 3.0 : 2.0;
+        int nearest = -1;
+        for (std::size_t b = 0; b < f.detection.blobs.size(); ++b)
+          if ((f.detection.blobs[b].centroid_px - l.pixel_px).norm() <= tolerance &&
+              (nearest < 0 || (f.detection.blobs[b].centroid_px - l.pixel_px).norm() <
+                                  (f.detection.blobs[nearest].centroid_px - l.pixel_px).norm()))
+            nearest = static_cast<int>(b);
+        const int index = pool.layout.IndexOf(l.id);
+        if (nearest < 0)
+          why += " light " + std::to_string(l.id) + " not found;";
+        else if (!f.has_pose() || f.match.best.blob_of_light[index] != nearest)
+          why += " light " + std::to_string(l.id) + " not named;";
+      }
+      const bool ok = why.empty();
+      passed += ok;
+      if (known_failures.count(name))
+        EXPECT_FALSE(ok) << name << " now passes: remove it from the known failures (" << known_failures.at(name) << ")";
+      else
+        EXPECT_TRUE(ok) << name << ":" << why;
+    }
+  }
+  EXPECT_EQ(checked, 12);
+  std::printf("pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n", passed, checked);
 }
 
 }  // namespace

@@ -40,6 +40,13 @@ std::string LayoutLightColour(const Layout& layout);
 // when the layout has none) or a colour name, into the detector's options.
 bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyOptions* key, std::string* error);
 
+// One field of an interlaced frame: rows parity, parity + 2, ... (parity 0:
+// the even rows). Its camera maps a point to field pixels: v_field =
+// (v - parity) / 2, so fy, cy and the skew halve and the distortion, which
+// acts on normalized coordinates, is unchanged.
+cv::Mat ExtractField(const cv::Mat& frame, int parity);
+CameraModel FieldCamera(const CameraModel& camera, int parity);
+
 class FramePipeline {
  public:
   static std::optional<FramePipeline> Create(const CameraModel& camera, const Layout& layout,

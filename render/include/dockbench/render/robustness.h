@@ -21,9 +21,11 @@ namespace dockbench {
 // yaw/pitch/roll, as a vehicle homing on the station sees it.
 std::vector<Rigid3d> ApproachPoses(double from_mm, double to_mm, int n);
 
-// A frame is correct when it has a pose, every matched light is assigned
-// the blob nearest to its true projection (within 3 px), and the position
-// error is below max_position_error_fraction of the range.
+// A frame is correct when it has a pose whose status is not "ambiguous" (a
+// symmetric relabeling the matcher could not decide is a guess), every
+// matched light is assigned the blob nearest to its true projection (within
+// 3 px), the position error is below max_position_error_fraction of the
+// range and the rotation error below max_rotation_error_deg.
 struct FrameScore {
   bool has_pose = false;
   bool assignment_correct = false;
@@ -32,13 +34,17 @@ struct FrameScore {
   double rotation_error_deg = 0.0;
 };
 FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& true_cam_from_station,
-                      const FrameResult& result, double max_position_error_fraction = 0.05);
+                      const FrameResult& result, double max_position_error_fraction = 0.05,
+                      double max_rotation_error_deg = 2.0);
 
 struct RobustnessOptions {
   int trials = 40;                 // frames per level
   std::vector<double> ranges_mm = {3000.0, 8000.0, 15000.0};  // trials cycle through these
   std::uint64_t seed = 1;
-  RenderOptions render;            // base; each level changes its deformation
+  // The base: the "none" row renders it as given; every other row sets its
+  // own deformation (blur, hsv, gamma or illumination) to the row's level in
+  // place of the base's value of that one and keeps the base's others.
+  RenderOptions render;
   FramePipelineOptions pipeline;
 };
 
