@@ -730,6 +730,46 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
     EXPECT_NE(pose(extra), plain) << extra[0];
 }
 
+TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
+  // A ring with one distinguished light, so that every frame's identities are decided.
+  const std::string distinguished = kFixtures + "/layouts/ring8_distinguished.yaml";
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", distinguished, "-o", frames, "--approach", "9,4,8"}).code, 0);
+  const std::string fitted = (dir / "fitted.yaml").string(), report = (dir / "fit.md").string();
+  const CliRun r = Dockbench({"layout", "fit", "--camera", kCamera, "--layout", distinguished, "--images", frames, "-o",
+                              fitted, "--report", report, "--track"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Rendered from the layout itself: the fit has nothing to move.
+  std::string error;
+  const auto start = ReadLayoutFile(distinguished, &error);
+  const auto layout = ReadLayoutFile(fitted, &error);
+  ASSERT_TRUE(start && layout) << error;
+  for (std::size_t i = 0; i < start->landmarks.size(); ++i)
+    EXPECT_LT((layout->landmarks[i].position_in_station_mm - start->landmarks[i].position_in_station_mm).norm(), 5.0);
+  std::ifstream md(report);
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| id | start x, y, z (mm) |"), std::string::npos) << text;
+  struct Case {
+    std::vector<std::string> extra;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"--images", (dir / "none").string()}, "no image"},
+           {{"--images", frames, "--scale-distance", "1,1,100"}, "the two light ids must differ"},
+           {{"--images", frames, "--scale-distance", "1,99,100"}, "not in the layout"},
+           {{"--images", frames, "--camera-output", (dir / "c.yaml").string()}, "only with --free-intrinsics"},
+           {{"--images", frames, "--colour-key", "layout"}, "does not give one light colour"}}) {
+    // ring4.yaml names no colour; the other cases fail before the layout matters.
+    std::vector<std::string> args = {"layout", "fit", "--camera", kCamera, "--layout",
+                                     kFixtures + "/layouts/ring4.yaml", "-o", (dir / "bad.yaml").string()};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const CliRun bad = Dockbench(args);
+    EXPECT_EQ(bad.code, 2) << c.message << ": " << bad.err;
+    EXPECT_NE(bad.err.find(c.message), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.yaml"));
+  }
+}
+
 TEST_F(CliTest, PoseOnImagesBadInput) {
   const std::string frames = (dir / "frames").string();
   ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames, "--pose",
