@@ -327,7 +327,11 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     ceres::Solve(solver, &problem, &summary);
     r.iterations += static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable() || summary.termination_type == ceres::NO_CONVERGENCE)
-      return fail(LayoutFitStatus::kNoConvergence, "the bundle adjustment: " + summary.message);
+      return fail(LayoutFitStatus::kNoConvergence,
+                  "the bundle adjustment: " + summary.message +
+                      (o.planar ? std::string()
+                                : " (frames from nearly one viewpoint leave each light's depth undetermined: "
+                                  "keep the lights in their plane, or add frames from other viewpoints)"));
     if (round == kMaxRejectionRounds || !(o.max_frame_rms_factor > 0.0)) break;
     std::vector<double> sum(poses.size(), 0.0);
     std::vector<int> count(poses.size(), 0);

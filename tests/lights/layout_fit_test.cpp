@@ -32,7 +32,12 @@ std::vector<Eigen::Vector3d> BuiltStationInTheGauge(const Layout& drawing, std::
   std::uniform_real_distribution<double> off(-40.0, 40.0);
   const std::vector<Eigen::Vector3d> q = drawing.Positions();
   std::vector<Eigen::Vector3d> p;
-  for (const auto& x : q) p.push_back(x + Eigen::Vector3d(off(*rng), off(*rng), off(*rng)));
+  // One draw per statement: the order of a call's arguments is the compiler's.
+  for (const auto& x : q) {
+    Eigen::Vector3d d;
+    for (int k = 0; k < 3; ++k) d[k] = off(*rng);
+    p.push_back(x + d);
+  }
   Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cq = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < q.size(); ++i) cp += p[i] / q.size(), cq += q[i] / q.size();
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
@@ -58,8 +63,12 @@ Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vecto
   std::normal_distribution<double> noise(0.0, noise_px);
   std::uniform_real_distribution<double> angle(-25.0, 25.0), lateral(-600.0, 600.0), range(3500.0, 7000.0);
   for (int k = 0; k < 24; ++k) {
-    const Rigid3d pose = MakeCamFromStation({angle(*rng), angle(*rng), angle(*rng) / 3.0},
-                                            {lateral(*rng), lateral(*rng), range(*rng)});
+    double a[3], t[3];
+    for (double& v : a) v = angle(*rng);
+    t[0] = lateral(*rng);
+    t[1] = lateral(*rng);
+    t[2] = range(*rng);
+    const Rigid3d pose = MakeCamFromStation({a[0], a[1], a[2] / 3.0}, {t[0], t[1], t[2]});
     LayoutFitFrame frame;
     frame.name = "frame " + std::to_string(k);
     // The matcher's pose would come from the drawing: start a little off.
@@ -69,7 +78,8 @@ Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vecto
       const auto px = Project(camera, pose * built[i]);
       if (!px) continue;
       frame.landmark_ids.push_back(drawing.landmarks[i].id);
-      frame.pixels_px.push_back(*px + Eigen::Vector2d(noise(*rng), noise(*rng)));
+      const double du = noise(*rng), dv = noise(*rng);
+      frame.pixels_px.push_back(*px + Eigen::Vector2d(du, dv));
       frame.sigmas_px.push_back(noise_px);
     }
     f.frames.push_back(frame);
@@ -101,11 +111,12 @@ TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
     }
     EXPECT_NEAR((l.fitted_mm - l.start_mm).norm(), (built[i] - drawing.Positions()[i]).norm(), 10.0);
   }
-  // The poses come back too: a single frame of 6-7 lights at 0.3 px holds
-  // its rotation to a few tenths of a degree (0.56 measured).
+  // The poses come back too: a single frame of 6-7 lights at 0.3 px and
+  // 3.5-7 m holds its rotation to about a degree (0.5-1.2 measured over
+  // seeds; a pose's own uncertainty, not the fit's).
   for (std::size_t k = 0; k < footage.truth.size(); ++k) {
     EXPECT_LT((r.cam_from_station[k].translation - footage.truth[k].translation).norm(), 30.0);
-    EXPECT_LT(RotationDistanceRad(r.cam_from_station[k].rotation, footage.truth[k].rotation), 1.0 * M_PI / 180.0);
+    EXPECT_LT(RotationDistanceRad(r.cam_from_station[k].rotation, footage.truth[k].rotation), 2.0 * M_PI / 180.0);
   }
 }
 
