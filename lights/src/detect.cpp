@@ -136,6 +136,22 @@ void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& k
   cv::bitwise_or(ws->mask, ws->filled, ws->mask);
 }
 
+// The part of `region` inside its dead edge bands (see DetectLights).
+cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
+  auto dead = [&](const cv::Mat& line) {
+    double max_value = 0.0;
+    cv::minMaxLoc(line.reshape(1), nullptr, &max_value);
+    return max_value < dead_level;
+  };
+  int left = 0, right = region.cols, top = 0, bottom = region.rows;
+  // At most a quarter of the region from each side: a dark frame is not a border.
+  while (left < region.cols / 4 && dead(region.col(left))) ++left;
+  while (right > region.cols - region.cols / 4 && dead(region.col(right - 1))) --right;
+  while (top < region.rows / 4 && dead(region.row(top))) ++top;
+  while (bottom > region.rows - region.rows / 4 && dead(region.row(bottom - 1))) --bottom;
+  return cv::Rect(left, top, right - left, bottom - top);
+}
+
 }  // namespace
 
 bool ColourKeyOptions::Validate(std::string* error) const {
@@ -234,6 +250,11 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
   const cv::Mat channel = d.colour_keyed ? ws->weakest
                                          : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
   const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
+  // Dead bands along the edges (analogue video's black border: the pool
+  // footage has 11 black columns on the left): a light reaching one is cut
+  // as at the image's edge. A band is columns (rows) from the edge whose
+  // brightest pixel stays under 2 % of full scale in every channel.
+  const cv::Rect live = LiveRegion(region, 0.02 * full_scale);
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
     return fail(DetectionStatus::kSaturated, "the region is saturated (background median " +
@@ -369,9 +390,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
       const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
       b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
       // Touching the region's edge: the light may continue outside it.
-      b.border_cut = b.bbox.x + crop.x == 0 || b.bbox.y + crop.y == 0 ||
-                     b.bbox.x + crop.x + b.bbox.width == roi.width ||
-                     b.bbox.y + crop.y + b.bbox.height == roi.height;
+      b.border_cut = b.bbox.x + crop.x <= live.x || b.bbox.y + crop.y <= live.y ||
+                     b.bbox.x + crop.x + b.bbox.width >= live.x + live.width ||
+                     b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
       if (b.border_cut)
         b.centroid_sigma_px = std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
       b.bbox += offset;

@@ -253,6 +253,20 @@ TEST(Field, AFieldsCameraProjectsToItsRows) {
   EXPECT_EQ(odd.at<std::uint8_t>(1, 0), 3);
 }
 
+// Analogue video's black band along an edge (11 columns on the pool
+// footage) cuts a light as the image's edge does.
+TEST(Detect, ALightReachingADeadBorderBandIsBorderCut) {
+  cv::Mat image(200, 300, CV_8UC3, cv::Scalar(80, 100, 105));
+  DrawBlueLed(&image, {18.0, 100.0}, 6.0);
+  DrawBlueLed(&image, {150.0, 100.0}, 6.0);
+  image.colRange(0, 11).setTo(cv::Scalar::all(0));
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  ASSERT_EQ(d.blobs.size(), 2u);
+  for (const auto& b : d.blobs) EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
+}
+
 FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f, FramePipelineOptions o = {}) {
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
@@ -372,8 +386,12 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   ASSERT_TRUE(stated.has_pose()) << stated.status << ": " << stated.message;
   EXPECT_EQ(stated.match.best.matched, 8);
   const FrameScore score = ScoreFrame(f, truth, stated);
-  EXPECT_TRUE(score.correct);  // the right lights; the pose carries the layout's error
+  // The right lights; the pose carries the layout's error, in position and
+  // in rotation (7.3 deg measured: 2 cm per light tilts a 3 m view of a
+  // planar ring), more than the robustness score's 2 deg allows.
+  EXPECT_TRUE(score.assignment_correct);
   EXPECT_LT(score.position_error_mm, 0.03 * 3000.0);
+  EXPECT_LT(score.rotation_error_deg, 10.0);
 }
 
 TEST(Match, BlobsOutsideTheImageAreNamed) {
