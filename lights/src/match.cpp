@@ -357,12 +357,20 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     std::vector<Candidate> cands;
     for (int l = 0; l < M; ++l) {
       if (light_used[l]) continue;
-      const auto p = Project(camera_, pose * layout_.landmarks[l].position_in_station_mm);
+      const Eigen::Vector3d in_camera = pose * layout_.landmarks[l].position_in_station_mm;
+      const auto p = Project(camera_, in_camera);
       if (!p) continue;
+      // A stated layout error moves the light's prediction too: widen the
+      // gate by as many of its pixel sigmas as the assignment gate allows.
+      double light_gate = gate;
+      if (o.layout_sigma_mm > 0.0) {
+        const double layout_px = o.gate_sigmas * focal_px * o.layout_sigma_mm / std::max(in_camera.z(), 1.0);
+        light_gate = std::sqrt(gate * gate + layout_px * layout_px);
+      }
       for (int v = 0; v < N; ++v) {
         if (view_used[v]) continue;
         const double d = (views[v].pixel - *p).norm();
-        if (d <= gate) cands.push_back({d, l, v});
+        if (d <= light_gate) cands.push_back({d, l, v});
       }
     }
     std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.d < b.d; });

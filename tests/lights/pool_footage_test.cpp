@@ -147,12 +147,9 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   ASSERT_EQ(labels.size(), 30u);
   const std::map<std::string, std::string> known_failures = {
       {"frame_6225.jpg", "light 6, half hidden at the bottom edge, is left unmatched"},
-      {"frame_6315.jpg", "light 4, cut by the right edge, is left unmatched"},
-      {"frame_6325.jpg", "light 4, cut by the right edge, is left unmatched"},
-      {"frame_6405.jpg", "light 3 is left unmatched (residual over the gate)"},
       {"frame_6415.jpg", "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named one off"},
-      {"frame_6425.jpg", "light 4 (combed, on the funnel's rim) is left unmatched"},
   };
+
   const Pool pool = PoolSetUp();
   std::string error;
   int checked = 0, passed = 0;
@@ -195,6 +192,7 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
     }
   }
   EXPECT_EQ(checked, 12);
+  EXPECT_EQ(passed, 10);
   std::printf("pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n", passed, checked);
 }
 
