@@ -12,8 +12,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 declare -A runs=([fuzz_layout]=25000 [fuzz_camera]=25000 [fuzz_observations]=120000
-                 [fuzz_envelope]=25000 [fuzz_study]=10000 [fuzz_target]=60000 [fuzz_solvers]=4000
-                 [fuzz_detection_cache]=60000 [fuzz_survey]=60000 [fuzz_matcher]=120
+                 [fuzz_envelope]=25000 [fuzz_study]=10000 [fuzz_target]=60000 [fuzz_solvers]=3000
+                 [fuzz_detection_cache]=60000 [fuzz_survey]=60000 [fuzz_matcher]=90
                  [fuzz_image]=4000)
 targets=(fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
          fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)

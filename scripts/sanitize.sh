@@ -12,8 +12,11 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # 2 cores: three statistics and determinism checks of the ground study and
 # the robustness study and the centroid-statistics test (10-20 s each here;
 # their code runs under the sanitizers in the smaller tests and CLI tests of
-# the same studies and of detection), and the flat-port calib-water CLI test
+# the same studies and of detection), the flat-port calib-water CLI test
 # (its solver runs here in Refractive.FlatPortDistanceFromProjectedCorners,
-# the command in the dome's CLI test).
+# the command in the dome's CLI test), the stated-layout-error match on a
+# rendered 1280 x 960 frame (its gate code runs here in the matcher's other
+# tests) and the layout-fit CLI test on eight rendered frames (the fit runs
+# here in LayoutFit.*).
 ctest --test-dir build-san --output-on-failure -j2 -L quick \
-  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort)$'
+  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput)$'
