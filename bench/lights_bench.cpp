@@ -17,7 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "bench_format.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
@@ -221,7 +221,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
 };
 
-using bench::Fixed;
+using report_format::Fixed;
 
 }  // namespace
 }  // namespace dockbench

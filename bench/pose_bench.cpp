@@ -15,7 +15,7 @@
 #include <map>
 #include <sstream>
 
-#include "bench_format.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
@@ -180,7 +180,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
 };
 
-using bench::Fixed;
+using report_format::Fixed;
 
 }  // namespace
 }  // namespace dockbench

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/report_format.h"
+#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/report_format.h"
+#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {

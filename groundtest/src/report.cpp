@@ -1,6 +1,6 @@
 #include "dockbench/groundtest/report.h"
 
-#include "dockbench/pose/internal/report_format.h"
+#include "dockbench/pose/report_format.h"
 
 
 #include <cmath>

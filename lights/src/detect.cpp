@@ -246,10 +246,10 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
   // the core, where the light saturates every channel, while the light's own
   // channel is saturated over the whole halo, whose extent depends on what is
   // behind it (a halo over a bright structure reaches further).
-  if (d.colour_keyed) ColourKeyMask(all_planes, o.colour_key, region.depth() == CV_8U ? 255.0 : 65535.0, ws);
+  const double full_scale = region.depth() == CV_8U ? 255.0 : 65535.0;  // the channel's depth too
+  if (d.colour_keyed) ColourKeyMask(all_planes, o.colour_key, full_scale, ws);
   const cv::Mat channel = d.colour_keyed ? ws->weakest
                                          : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
-  const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
   // Dead bands along the edges (analogue video's black border: the pool
   // footage has 11 black columns on the left): a light reaching one is cut
   // as at the image's edge. A band is columns (rows) from the edge whose
@@ -306,17 +306,15 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
         d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
         continue;
       }
+      for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
+        for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
+          if (labels.at<int>(r, c) == k) b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
+      b.saturated = b.peak >= full_scale;
       double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
-      if (d.colour_keyed) {
-        // The core: pixels within 20 % of the blob's peak in the weakest
-        // channel. A halo's far side may lie on a bright rim or vane that
-        // lifts this channel too, but not to the core's level.
-        double peak = 0.0;
-        for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
-          for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-            if (labels.at<int>(r, c) == k) peak = std::max(peak, PixelValue(crop_channel, r, c));
-        bg = std::max(bg, 0.8 * peak);
-      }
+      // A keyed blob's core: pixels within 20 % of its peak in the weakest
+      // channel. A halo's far side may lie on a bright rim or vane that lifts
+      // this channel too, but not to the core's level.
+      if (d.colour_keyed) bg = std::max(bg, 0.8 * b.peak);
       // The blob plus its rim: pixels just outside the threshold still carry
       // the light's flux and, left out, bias the centroid towards the brighter side.
       const int m = 2;
@@ -336,10 +334,6 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
           const double value = PixelValue(crop_channel, r, c);
           const double w = value - bg;
           if (!weighed(label, w)) continue;
-          if (label == k) {
-            b.peak = std::max(b.peak, value);
-            if (value >= full_scale) b.saturated = true;
-          }
           if (w <= 0.0) continue;
           w_sum += w;
           wu += w * c;

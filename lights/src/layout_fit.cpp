@@ -2,17 +2,18 @@
 
 #include <ceres/ceres.h>
 #include <opencv2/imgcodecs.hpp>
-#include <iomanip>
 #include <sstream>
 
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/image_io.h"
+#include "dockbench/pose/report_format.h"
 
 #include <ceres/rotation.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <array>
 #include <map>
 
@@ -113,11 +114,8 @@ struct GaugeCost {
   }
 };
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << (v == 0.0 ? 0.0 : v);  // no "-0.0"
-  return s.str();
-}
+// The reports' number format, with -0 written as 0.
+std::string Fixed(double v, int digits) { return report_format::Fixed(v == 0.0 ? 0.0 : v, digits); }
 
 struct Observation {
   int frame, light;
@@ -220,7 +218,6 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames with at least " +
                                                     std::to_string(o.min_lights_per_frame) + " identified lights");
   r.lights.resize(n);
-  for (const auto& ob : obs) ++r.lights[ob.light].observations;
 
   std::vector<Eigen::Vector3d> start_mm = start.Positions();
   std::vector<std::array<double, 3>> lights(n);
@@ -255,32 +252,38 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = o.max_iterations;
-  // Tolerances as the pose refinement's: a relative cost change of 1e-12 is
-  // far below what the pixels resolve.
+  // A relative cost change of 1e-12 is far below what the pixels resolve
+  // (the pose refinement and the calibration stop at 1e-14 and 1e-15: their
+  // problems are smaller, and this one has hundreds of poses).
   solver.function_tolerance = 1e-12;
   solver.gradient_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-12;
   solver.num_threads = 1;
 
-  auto residual_of = [&](const Observation& ob, double* residual) {
-    if (o.free_intrinsics)
-      ReprojectionWithIntrinsicsCost{ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(),
-                                                    intrinsics.data(), residual);
-    else
-      ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+  // Each observation's squared reprojection error (px^2) at the current
+  // parameters; the RMS over those of the kept frames that `take` selects.
+  auto squared_residuals = [&]() {
+    std::vector<double> squared(obs.size());
+    for (std::size_t k = 0; k < obs.size(); ++k) {
+      const Observation& ob = obs[k];
+      double residual[2];
+      if (o.free_intrinsics)
+        ReprojectionWithIntrinsicsCost{ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(),
+                                                      intrinsics.data(), residual);
+      else
+        ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+      squared[k] = residual[0] * residual[0] + residual[1] * residual[1];
+    }
+    return squared;
   };
-  auto rms_of = [&]() {
+  auto rms_over = [&](const std::vector<double>& squared, const std::function<bool(const Observation&)>& take) {
     double sum = 0.0;
     int count = 0;
-    for (const auto& ob : obs) {
-      if (!frame_active[ob.frame]) continue;
-      double residual[2];
-      residual_of(ob, residual);
-      sum += residual[0] * residual[0] + residual[1] * residual[1];
-      ++count;
-    }
+    for (std::size_t k = 0; k < obs.size(); ++k)
+      if (frame_active[obs[k].frame] && take(obs[k])) sum += squared[k], ++count;
     return std::sqrt(sum / std::max(1, count));
   };
+  auto every = [](const Observation&) { return true; };
 
   // First the poses alone on the starting layout: the honest "before".
   for (int i = 0; i < n; ++i) problem.SetParameterBlockConstant(lights[i].data());
@@ -288,12 +291,7 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) return fail(LayoutFitStatus::kNoConvergence, "posing the frames on the starting layout: " + summary.message);
   // Kept per observation: the "before" is reported over the frames the fit keeps.
-  std::vector<double> start_squared(obs.size());
-  for (std::size_t k = 0; k < obs.size(); ++k) {
-    double residual[2];
-    residual_of(obs[k], residual);
-    start_squared[k] = residual[0] * residual[0] + residual[1] * residual[1];
-  }
+  const std::vector<double> start_squared = squared_residuals();
 
   // Then the lights free: those seen in at least two frames.
   std::vector<double*> light_blocks;
@@ -333,14 +331,13 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
                                 : " (frames from nearly one viewpoint leave each light's depth undetermined: "
                                   "keep the lights in their plane, or add frames from other viewpoints)"));
     if (round == kMaxRejectionRounds || !(o.max_frame_rms_factor > 0.0)) break;
+    const std::vector<double> squared = squared_residuals();
     std::vector<double> sum(poses.size(), 0.0);
     std::vector<int> count(poses.size(), 0);
-    for (const auto& ob : obs) {
-      if (!frame_active[ob.frame]) continue;
-      double residual[2];
-      residual_of(ob, residual);
-      sum[ob.frame] += residual[0] * residual[0] + residual[1] * residual[1];
-      ++count[ob.frame];
+    for (std::size_t k = 0; k < obs.size(); ++k) {
+      if (!frame_active[obs[k].frame]) continue;
+      sum[obs[k].frame] += squared[k];
+      ++count[obs[k].frame];
     }
     std::vector<double> rms;
     for (std::size_t f = 0; f < poses.size(); ++f)
@@ -361,14 +358,9 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     if (std::count(frame_active.begin(), frame_active.end(), true) < 2)
       return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames left after dropping those the fit does not explain");
   }
-  r.rms_fitted_px = rms_of();
-  {
-    double sum = 0.0;
-    int count = 0;
-    for (std::size_t k = 0; k < obs.size(); ++k)
-      if (frame_active[obs[k].frame]) sum += start_squared[k], ++count;
-    r.rms_start_px = std::sqrt(sum / std::max(1, count));
-  }
+  const std::vector<double> fitted_squared = squared_residuals();
+  r.rms_fitted_px = rms_over(fitted_squared, every);
+  r.rms_start_px = rms_over(start_squared, every);
   r.observations = 0;
   for (auto& l : r.lights) l.observations = 0;
   for (const auto& ob : obs)
@@ -419,16 +411,7 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       covariance.GetCovarianceBlock(lights[i].data(), lights[i].data(), c);
       for (int k = 0; k < 3; ++k) l.sigma_mm[k] = std::sqrt(std::max(0.0, c[4 * k] * variance));
     }
-    double sum = 0.0;
-    int count = 0;
-    for (const auto& ob : obs) {
-      if (ob.light != i || !frame_active[ob.frame]) continue;
-      double residual[2];
-      residual_of(ob, residual);
-      sum += residual[0] * residual[0] + residual[1] * residual[1];
-      ++count;
-    }
-    l.rms_px = count ? std::sqrt(sum / count) : 0.0;
+    l.rms_px = rms_over(fitted_squared, [i](const Observation& ob) { return ob.light == i; });
   }
   std::vector<std::string> used;
   for (std::size_t f = 0; f < poses.size(); ++f) {

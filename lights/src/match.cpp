@@ -261,10 +261,12 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   // A pair's gate variance: the centroid's, and the layout's error seen at
   // the light's depth under `pose`.
   const double focal_px = std::sqrt(camera_.fx_px * camera_.fy_px);
+  // The layout's error in pixels at a light's depth (mm), one sigma.
+  auto layout_error_px = [&](double depth_mm) { return focal_px * o.layout_sigma_mm / std::max(depth_mm, 1.0); };
   auto gate_variance = [&](int view, const Eigen::Vector3d& p_station, const Rigid3d& pose) {
     const double s = views[view].gate_sigma;
     if (!(o.layout_sigma_mm > 0.0)) return s * s;
-    const double l = focal_px * o.layout_sigma_mm / std::max((pose * p_station).z(), 1.0);
+    const double l = layout_error_px((pose * p_station).z());
     return s * s + l * l;
   };
   // The failing assignment with the most lights and then the least chi2:
@@ -364,7 +366,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       // gate by as many of its pixel sigmas as the assignment gate allows.
       double light_gate = gate;
       if (o.layout_sigma_mm > 0.0) {
-        const double layout_px = o.gate_sigmas * focal_px * o.layout_sigma_mm / std::max(in_camera.z(), 1.0);
+        const double layout_px = o.gate_sigmas * layout_error_px(in_camera.z());
         light_gate = std::sqrt(gate * gate + layout_px * layout_px);
       }
       for (int v = 0; v < N; ++v) {

@@ -4,22 +4,18 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <sstream>
 
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
+#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
+using report_format::Fixed;
 
 // The q-quantile (nearest rank) of v, 0 when empty.
 double Quantile(std::vector<double> v, double q) {

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "fixtures.h"
 #include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
@@ -11,19 +12,8 @@
 namespace dockbench {
 namespace {
 
-CameraModel PoolCamera() {
-  std::string error;
-  auto c = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/donn_pool_720x576.yaml", &error);
-  EXPECT_TRUE(c) << error;
-  return *c;
-}
-
-Layout Drawing() {
-  std::string error;
-  auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/donn_pool_station_drawing.yaml", &error);
-  EXPECT_TRUE(l) << error;
-  return *l;
-}
+CameraModel PoolCamera() { return test_fixtures::FixtureCamera("donn_pool_720x576"); }
+Layout Drawing() { return test_fixtures::FixtureLayout("donn_pool_station_drawing"); }
 
 // The built station: each light off the drawing by up to 40 mm (z too), then
 // brought into the fit's gauge (centroid, Procrustes orientation and RMS

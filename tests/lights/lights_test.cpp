@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "fixtures.h"
 #include "dockbench/groundtest/survey.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
@@ -15,19 +16,8 @@
 namespace dockbench {
 namespace {
 
-CameraModel FixtureCamera() {
-  std::string error;
-  auto c = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/synthetic_1280x960.yaml", &error);
-  EXPECT_TRUE(c) << error;
-  return *c;
-}
-
-Layout FixtureLayout(const std::string& name) {
-  std::string error;
-  auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
-  EXPECT_TRUE(l) << error;
-  return *l;
-}
+using test_fixtures::FixtureCamera;
+using test_fixtures::FixtureLayout;
 
 Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
   return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});

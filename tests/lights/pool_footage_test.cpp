@@ -13,6 +13,7 @@
 #include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "fixtures.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
@@ -38,11 +39,8 @@ struct Pool {
 Pool PoolSetUp() {
   Pool p;
   std::string error;
-  auto camera = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/donn_pool_720x576.yaml", &error);
-  auto layout = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/donn_pool_station_drawing.yaml", &error);
-  EXPECT_TRUE(camera && layout) << error;
-  p.camera = *camera;
-  p.layout = *layout;
+  p.camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  p.layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
   EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error)) << error;
   // The options docs/lights.md recommends for this footage: the station
   // hangs roughly upright, the drawing is a few centimetres off, identities

@@ -4,6 +4,7 @@
 // reported covariance; frames that see too few lights say so.
 #include <gtest/gtest.h>
 
+#include "fixtures.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/render/render.h"
@@ -20,21 +21,18 @@ struct Totals {
 
 Totals RunApproach(const RenderOptions& base, bool track) {
   std::string error;
-  const auto camera =
-      ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/synthetic_1280x960.yaml", &error);
-  const auto layout =
-      ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
-  EXPECT_TRUE(camera && layout) << error;
+  const CameraModel camera = test_fixtures::FixtureCamera();
+  const Layout layout = test_fixtures::FixtureLayout("ring8_distinguished");
   FramePipelineOptions o;
   o.track = track;
-  auto pipeline = FramePipeline::Create(*camera, *layout, o, &error);
+  auto pipeline = FramePipeline::Create(camera, layout, o, &error);
   EXPECT_TRUE(pipeline) << error;
   Totals t;
   const auto poses = ApproachPoses(15000.0, 1000.0, 60);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     RenderOptions ro = base;
     ro.seed = 100 + i;
-    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], ro, &error);
+    const RenderedFrame f = RenderStation(camera, layout, poses[i], ro, &error);
     const FrameResult r = pipeline->Process(f.image);
     // "Visible" also asks for a light bright enough to stand out: 10 % of
     // full scale after the water (coastal water at 15 m leaves less).
