@@ -1,13 +1,13 @@
 # Fitted by `dockbench layout fit` from 103 frames (574 observations), starting from fixtures/layouts/donn_pool_station_drawing.yaml.
 # Reprojection RMS 15.604 px on the start, 5.756 px fitted. 1-sigma per light (mm):
-#   1: 4.3, 2.5, 0.0
-#   2: 4.7, 3.2, 0.0
-#   3: 2.8, 5.0, 0.0
-#   4: 4.5, 4.0, 0.0
-#   5: 3.7, 3.1, 0.0
-#   6: 2.9, 3.0, 0.0
-#   7: 4.0, 3.8, 0.0
-#   8: 3.5, 2.8, 0.0
+#   1: 4.2, 2.5, 0.0
+#   2: 4.6, 3.1, 0.0
+#   3: 2.8, 4.9, 0.0
+#   4: 4.5, 3.9, 0.0
+#   5: 3.6, 3.1, 0.0
+#   6: 2.8, 2.9, 0.0
+#   7: 3.9, 3.7, 0.0
+#   8: 3.4, 2.7, 0.0
 name: donn-pool-station-drawing
 landmarks:
   - id: 1

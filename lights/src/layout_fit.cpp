@@ -377,7 +377,10 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   cov_options.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance covariance(cov_options);
   if (o.free_intrinsics) blocks.push_back({intrinsics.data(), intrinsics.data()});
-  const int dof = 2 * r.observations - 6 * static_cast<int>(poses.size()) -
+  // Degrees of freedom over the frames kept: a dropped frame's pose is no
+  // longer a parameter, nor are its observations data.
+  const int kept_frames = static_cast<int>(std::count(frame_active.begin(), frame_active.end(), true));
+  const int dof = 2 * r.observations - 6 * kept_frames -
                   (o.planar ? 2 : 3) * static_cast<int>(blocks.size() - (o.free_intrinsics ? 1 : 0)) + 7 -
                   (o.free_intrinsics ? 6 : 0);
   const double variance = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;

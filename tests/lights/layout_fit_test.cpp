@@ -2,6 +2,7 @@
 // a station built off its drawing, seen in many frames with pixel noise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "fixtures.h"
@@ -128,6 +129,34 @@ TEST(LayoutFit, AMeasuredDistanceSetsTheScaleAndPlanarKeepsZ) {
   for (const auto& x : p) EXPECT_EQ(x.z(), 0.0);
   // A planar model of a station that is not planar fits worse than the free one.
   EXPECT_GT(r.rms_fitted_px, 0.45);
+}
+
+// A frame the fit cannot explain (wrong identities: each light given its
+// neighbour's pixel) is dropped, and then counts for nothing: the fit and its sigmas are
+// those of the footage without it.
+TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
+  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.ADroppedFrameLeavesTheFit"));
+  const CameraModel camera = PoolCamera();
+  const Layout drawing = Drawing();
+  const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
+  const Footage footage = SeeIt(camera, drawing, built, 0.3, &rng);
+  LayoutFitFrame wrong = footage.frames[5];
+  wrong.name = "wrong";
+  std::rotate(wrong.pixels_px.begin(), wrong.pixels_px.begin() + 1, wrong.pixels_px.end());
+  std::vector<LayoutFitFrame> with_wrong = footage.frames;
+  with_wrong.push_back(wrong);
+  const LayoutFitResult clean = FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
+  const LayoutFitResult r = FitLayout(camera, drawing, with_wrong, LayoutFitOptions{});
+  ASSERT_TRUE(clean.ok() && r.ok()) << clean.message << r.message;
+  ASSERT_TRUE(clean.frames_rejected.empty());
+  ASSERT_EQ(r.frames_rejected.size(), 1u);
+  EXPECT_EQ(r.frames_rejected[0].first, "wrong");
+  EXPECT_EQ(r.observations, clean.observations);
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    EXPECT_LT((r.lights[i].fitted_mm - clean.lights[i].fitted_mm).norm(), 1e-3);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(r.lights[i].sigma_mm[k], clean.lights[i].sigma_mm[k], 1e-4 * clean.lights[i].sigma_mm[k]);
+  }
 }
 
 TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
