@@ -30,6 +30,15 @@ if(DOCKBENCH_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# LLVM's linker where installed: it links the test and fuzz executables in a
+# fraction of the default linker's time (the sanitized build's links ~90 s ->
+# under 10 s here). Results do not depend on the linker.
+find_program(DOCKBENCH_LLD ld.lld)
+option(DOCKBENCH_USE_LLD "Link with ld.lld when it is installed" ON)
+if(DOCKBENCH_USE_LLD AND DOCKBENCH_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio aruco)
@@ -47,6 +56,28 @@ target_compile_options(dockbench_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(DOCKBENCH_WERROR)
   target_compile_options(dockbench_warnings INTERFACE -Werror)
 endif()
+
+# Precompiled headers: the third-party headers every target parses (Eigen,
+# OpenCV, yaml-cpp, nlohmann_json, and Ceres, GoogleTest or CLI11 where used)
+# are parsed once per target instead of once per source file. Measured on a
+# clean build here (2 cores): clang's sanitized build 7m05 -> 6m09; gcc's
+# Release build gets slower (its 180 MB precompiled headers cost more to load
+# than the parsing they save), so the default is on for clang only. Each
+# target builds its own, so definitions and flags stay the target's.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(dockbench_pch_default ON)
+else()
+  set(dockbench_pch_default OFF)
+endif()
+option(DOCKBENCH_PCH "Precompile third-party headers per target" ${dockbench_pch_default})
+set(DOCKBENCH_PCH_HEADERS <algorithm> <cmath> <filesystem> <fstream> <map> <optional> <sstream>
+  <string> <vector> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+  <yaml-cpp/yaml.h> <nlohmann/json.hpp>)
+function(dockbench_precompile target)
+  if(DOCKBENCH_PCH)
+    target_precompile_headers(${target} PRIVATE ${DOCKBENCH_PCH_HEADERS} ${ARGN})
+  endif()
+endfunction()
 
 add_subdirectory(pose)
 add_subdirectory(calib)

@@ -16,6 +16,7 @@ target_link_libraries(dockbench_cli
   PUBLIC dockbench::pose dockbench::calib dockbench::groundtest dockbench::layout dockbench::lights
     dockbench::render
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
+dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 
 add_executable(dockbench main.cpp)
 target_link_libraries(dockbench PRIVATE dockbench_cli dockbench_warnings)

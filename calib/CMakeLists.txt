@@ -17,3 +17,4 @@ target_include_directories(dockbench_calib PUBLIC
 target_link_libraries(dockbench_calib
   PUBLIC dockbench::pose
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)
+dockbench_precompile(dockbench_calib <ceres/ceres.h>)

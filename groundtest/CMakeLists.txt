@@ -12,4 +12,5 @@ target_include_directories(dockbench_groundtest PUBLIC
 target_link_libraries(dockbench_groundtest
   PUBLIC dockbench::pose
   PRIVATE ${GeographicLib_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json dockbench_warnings)
+dockbench_precompile(dockbench_groundtest)
 target_include_directories(dockbench_groundtest PRIVATE ${GeographicLib_INCLUDE_DIRS})

@@ -11,3 +11,4 @@ target_include_directories(dockbench_layout PUBLIC
 target_link_libraries(dockbench_layout
   PUBLIC dockbench::pose
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json dockbench_warnings)
+dockbench_precompile(dockbench_layout)

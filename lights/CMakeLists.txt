@@ -15,3 +15,4 @@ target_include_directories(dockbench_lights PUBLIC
 target_link_libraries(dockbench_lights
   PUBLIC dockbench::pose ${OpenCV_LIBS}
   PRIVATE dockbench_warnings)
+dockbench_precompile(dockbench_lights)

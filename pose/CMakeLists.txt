@@ -25,3 +25,4 @@ target_include_directories(dockbench_pose PUBLIC
 target_link_libraries(dockbench_pose
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)
+dockbench_precompile(dockbench_pose <ceres/ceres.h>)

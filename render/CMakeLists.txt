@@ -13,3 +13,4 @@ target_include_directories(dockbench_render PUBLIC
 target_link_libraries(dockbench_render
   PUBLIC dockbench::pose dockbench::lights ${OpenCV_LIBS}
   PRIVATE fmt::fmt dockbench_warnings)
+dockbench_precompile(dockbench_render)

@@ -20,6 +20,11 @@ function(dockbench_test name)
   target_compile_definitions(${name} PRIVATE
     DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
     DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")
+  # A precompiled header pays for itself from about three sources on.
+  list(LENGTH T_SOURCES n_sources)
+  if(n_sources GREATER_EQUAL 3)
+    dockbench_precompile(${name} <gtest/gtest.h>)
+  endif()
   if(T_LABEL)
     gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
   else()
