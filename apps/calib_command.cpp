@@ -1,22 +1,22 @@
 // `dockbench calib-air`: intrinsic calibration from images of a target.
 #include <array>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
-#include "commands.h"
 #include "calib_detect.h"
-#include "outputs.h"
-#include "dockbench/calib/detection_cache.h"
-#include "dockbench/calib/report.h"
-#include "dockbench/calib/uncertainty.h"
+#include "commands.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/compare.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/calib/detection_cache.h"
+#include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
+#include "dockbench/calib/uncertainty.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/file_util.h"
+#include "outputs.h"
 
 namespace dockbench {
 namespace {
@@ -41,12 +41,14 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   if (!r.ok()) {
     throw RunError("calibration failed: " + r.message);
   }
-  const CalibrationReportInput report = PinholeReportInput(a, *target, detection, options, d, r);
+  const CalibrationReportInput report =
+      PinholeReportInput(a, *target, detection, options, d, r);
   CameraModel camera = r.camera;
   camera.name = "calib-air";
-  const std::string yaml = a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
-  if (!a.report_dir.empty() &&
-      !FillCalibrationReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
+  const std::string yaml =
+      a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
+  if (!a.report_dir.empty() && !FillCalibrationReport(outputs.StagingFolder(a.report_dir),
+                                                      report, !a.no_plots, &error))
     throw InputError(error);
   if (!a.json_path.empty()) outputs.Stage(a.json_path, CalibrationReportJson(report));
   if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
@@ -58,12 +60,15 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   if (d.cached > 0) line << " (" << d.cached << " detections from the cache)";
   line << ", RMS " << r.rms_px << " px";
   if (r.opencv_rms_px >= 0.0) line << " (OpenCV " << r.opencv_rms_px << " px)";
-  line << "; fx " << camera.fx_px << ", fy " << camera.fy_px << ", cx " << camera.cx_px << ", cy " << camera.cy_px;
+  line << "; fx " << camera.fx_px << ", fy " << camera.fy_px << ", cx " << camera.cx_px
+       << ", cy " << camera.cy_px;
   if (!r.rejected_corners.empty() || !r.rejected_views.empty())
-    line << "; dropped " << r.rejected_corners.size() << " corners, " << r.rejected_views.size() << " views";
+    line << "; dropped " << r.rejected_corners.size() << " corners, "
+         << r.rejected_views.size() << " views";
   *context->out << line.str() << "; wrote " << a.output_path << "\n";
   if (report.cross_validation)
-    *context->out << "calib-air: " << report.cross_validation->folds << "-fold cross-validation: train RMS "
+    *context->out << "calib-air: " << report.cross_validation->folds
+                  << "-fold cross-validation: train RMS "
                   << report.cross_validation->train_rms_px_all << " px, held-out RMS "
                   << report.cross_validation->test_rms_px_all << " px\n";
 }
@@ -72,22 +77,27 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
 
 void AddCalibCommand(CLI::App& app, CommandContext* context) {
   auto args = std::make_shared<CalibArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "calib-air",
-      "In-air intrinsic calibration from images of a chessboard, circle grid or ChArUco board (OpenCV start, "
-      "Ceres refinement, report)");
+  CLI::App* cmd =
+      app.add_subcommand("calib-air",
+                         "In-air intrinsic calibration from images of a chessboard, "
+                         "circle grid or ChArUco board (OpenCV start, "
+                         "Ceres refinement, report)");
   AddCalibFlags(cmd, args.get(), true);
-  cmd->add_option("-o,--output", args->output_path, "Camera file to write ('-' for stdout)")->required();
+  cmd->add_option("-o,--output", args->output_path,
+                  "Camera file to write ('-' for stdout)")
+      ->required();
   cmd->add_option("--format", args->format, "ros (camera_info) or opencv (FileStorage)")
       ->check(CLI::IsMember({"ros", "opencv"}));
-  cmd->add_option("--model", args->model, "radtan (pinhole, k1 k2 p1 p2 k3) or fisheye (equidistant, k1..k4)")
+  cmd->add_option("--model", args->model,
+                  "radtan (pinhole, k1 k2 p1 p2 k3) or fisheye (equidistant, k1..k4)")
       ->check(CLI::IsMember({"radtan", "fisheye"}));
   cmd->callback([args, context]() { RunCalibAir(*args, context); });
 
   auto compare = std::make_shared<std::array<std::string, 2>>();
   auto step = std::make_shared<double>(20.0);
   CLI::App* cmp = app.add_subcommand(
-      "calib-compare", "Difference in projection (px) between two calibrations over the image");
+      "calib-compare",
+      "Difference in projection (px) between two calibrations over the image");
   cmp->add_option("first", (*compare)[0], "Camera file A")->required();
   cmp->add_option("second", (*compare)[1], "Camera file B")->required();
   cmp->add_option("--step", *step, "Grid spacing (px)")->check(CLI::PositiveNumber);
@@ -98,10 +108,13 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
     const auto b = ReadCameraFile((*compare)[1], &error);
     if (!b) throw InputError(error);
     const ProjectionDifference d = CompareProjections(*a, *b, *step);
-    if (d.compared == 0) throw InputError((*compare)[0] + " vs " + (*compare)[1] + ": " + d.message);
-    nlohmann::json j = {{"first", (*compare)[0]},     {"second", (*compare)[1]},   {"grid_points", d.grid_points},
-                        {"compared", d.compared},     {"mean_px", d.mean_px},      {"rms_px", d.rms_px},
-                        {"max_px", d.max_px},         {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
+    if (d.compared == 0)
+      throw InputError((*compare)[0] + " vs " + (*compare)[1] + ": " + d.message);
+    nlohmann::json j = {
+        {"first", (*compare)[0]},       {"second", (*compare)[1]},
+        {"grid_points", d.grid_points}, {"compared", d.compared},
+        {"mean_px", d.mean_px},         {"rms_px", d.rms_px},
+        {"max_px", d.max_px},           {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
     *context->out << j.dump() << "\n";
   });
 }

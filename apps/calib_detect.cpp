@@ -2,11 +2,10 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <optional>
 #include <ostream>
-
-#include <CLI/CLI.hpp>
 
 #include "dockbench/calib/detection_cache.h"
 #include "dockbench/calib/uncertainty.h"
@@ -20,8 +19,9 @@ void AddDetection(ViewDetection d, const CalibrationTarget& target, Detections* 
     out->width = d.width_px;
     out->height = d.height_px;
   } else if (d.width_px != out->width || d.height_px != out->height) {
-    throw InputError(d.image_path + ": image is " + std::to_string(d.width_px) + " x " + std::to_string(d.height_px) +
-                     ", the others " + std::to_string(out->width) + " x " + std::to_string(out->height));
+    throw InputError(d.image_path + ": image is " + std::to_string(d.width_px) + " x " +
+                     std::to_string(d.height_px) + ", the others " +
+                     std::to_string(out->width) + " x " + std::to_string(out->height));
   }
   if (d.found) {
     out->views.push_back(ViewFromDetection(d, target));
@@ -32,14 +32,15 @@ void AddDetection(ViewDetection d, const CalibrationTarget& target, Detections* 
 
 }  // namespace
 
-Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target, const DetectionOptions& options,
-                       CommandContext* context) {
+Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target,
+                       const DetectionOptions& options, CommandContext* context) {
   const std::string source = a.video.empty() ? a.images : a.video;
   std::string note;
   DetectionCache cache;
   if (!a.cache_path.empty()) {
     std::string error;
-    auto loaded = DetectionCache::Load(a.cache_path, DetectionSettingsKey(target, options), &note, &error);
+    auto loaded = DetectionCache::Load(
+        a.cache_path, DetectionSettingsKey(target, options), &note, &error);
     if (!loaded) throw InputError("--cache " + error);
     cache = std::move(*loaded);
     if (!note.empty() && !a.quiet) *context->err << a.command << ": " << note << "\n";
@@ -48,7 +49,8 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
   Detections out;
   // One image or frame: from the cache when it has it, else detected (and
   // cached when readable; an unreadable one stops the command).
-  auto take = [&](const std::string& id, const std::string& stamp, const std::function<ViewDetection()>& detect) {
+  auto take = [&](const std::string& id, const std::string& stamp,
+                  const std::function<ViewDetection()>& detect) {
     std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
     if (d) {
       ++out.cached;
@@ -71,58 +73,78 @@ Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target
     if (out.all.empty()) throw InputError(a.video + ": no frame could be decoded");
   } else {
     const std::vector<std::string> images = ListImages(a.images);
-    if (images.empty()) throw InputError(a.images + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
+    if (images.empty())
+      throw InputError(a.images + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
     for (std::size_t i = 0; i < images.size(); ++i) {
-      if (progress) *context->err << "\r" << a.command << ": detecting " << i + 1 << "/" << images.size() << std::flush;
-      take(images[i], FileStamp(images[i]), [&] { return DetectTarget(images[i], target, options); });
+      if (progress)
+        *context->err << "\r" << a.command << ": detecting " << i + 1 << "/"
+                      << images.size() << std::flush;
+      take(images[i], FileStamp(images[i]),
+           [&] { return DetectTarget(images[i], target, options); });
     }
   }
   if (progress) *context->err << "\n";
   if (!a.cache_path.empty()) out.cache_json = cache.ToJson();
   if (out.views.empty())
-    throw InputError(source + ": the target (" + std::string(TargetTypeName(target.type)) + " " +
-                     std::to_string(target.cols) + " x " + std::to_string(target.rows) + ") was found in none of " +
-                     std::to_string(out.all.size()) + " images");
+    throw InputError(
+        source + ": the target (" + std::string(TargetTypeName(target.type)) + " " +
+        std::to_string(target.cols) + " x " + std::to_string(target.rows) +
+        ") was found in none of " + std::to_string(out.all.size()) + " images");
   if (out.views.size() < 3)
-    throw InputError(source + ": the target was found in only " + std::to_string(out.views.size()) + " of " +
-                     std::to_string(out.all.size()) + " images; calibration needs at least 3");
+    throw InputError(source + ": the target was found in only " +
+                     std::to_string(out.views.size()) + " of " +
+                     std::to_string(out.all.size()) +
+                     " images; calibration needs at least 3");
   return out;
 }
 
-
 void DeclareCalibOutputs(const CalibFlags& a, CommandOutputs* outputs) {
   outputs->Input(a.target_path).Images(a.images).Input(a.video);
-  outputs->Folder(a.report_dir, "--report").File(a.json_path, "--json").File(a.cache_path, "--cache");
+  outputs->Folder(a.report_dir, "--report")
+      .File(a.json_path, "--json")
+      .File(a.cache_path, "--cache");
 }
 
 void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
-  auto* target = cmd->add_option(
-      "--target", a->target_path,
-      "Target YAML (type: chessboard | circles | asymmetric_circles | charuco, see docs/calibration.md)");
+  auto* target =
+      cmd->add_option("--target", a->target_path,
+                      "Target YAML (type: chessboard | circles | asymmetric_circles | "
+                      "charuco, see docs/calibration.md)");
   if (target_required) target->required();
   cmd->add_option("--images", a->images, "Folder or glob of images");
   cmd->add_option("--video", a->video, "A video file; with --frame-stride");
   cmd->add_option("--frame-stride", a->frame_stride, "With --video: use every Nth frame");
   cmd->add_option("--report", a->report_dir, "Report folder (Markdown, JSON, PNG plots)");
   cmd->add_option("--json", a->json_path, "The report's JSON alone, to a file");
-  cmd->add_option("--cache", a->cache_path,
-                  "Detection cache (JSON): a re-run with other solver options does not detect again");
+  cmd->add_option(
+      "--cache", a->cache_path,
+      "Detection cache (JSON): a re-run with other solver options does not detect again");
   cmd->add_flag("--fix-k3", a->fix_k3, "Keep k3 at 0");
   cmd->add_flag("--zero-tangent", a->zero_tangent, "Keep p1 = p2 = 0");
   cmd->add_flag("--fix-aspect-ratio", a->fix_aspect_ratio, "fy = fx");
-  cmd->add_flag("--fix-principal-point", a->fix_principal_point, "cx, cy at the image centre");
-  cmd->add_option("--huber", a->huber_px, "Huber loss with this scale (px) on every corner; 0: plain least squares");
-  cmd->add_option("--outlier-sigma", a->outlier_sigma,
-                  "Drop corners beyond this many sigma of the robust corner error, then views above "
-                  "--view-outlier-ratio x the median view RMS, and solve again (0: off; e.g. 5)");
-  cmd->add_option("--view-outlier-ratio", a->view_outlier_ratio, "See --outlier-sigma (default 3)");
-  cmd->add_flag("--sb", a->sector_based, "findChessboardCornersSB instead of the classic detector");
-  cmd->add_option("--subpix-window", a->subpix_window, "cornerSubPix half window (11: a 23 x 23 window)");
+  cmd->add_flag("--fix-principal-point", a->fix_principal_point,
+                "cx, cy at the image centre");
+  cmd->add_option(
+      "--huber", a->huber_px,
+      "Huber loss with this scale (px) on every corner; 0: plain least squares");
+  cmd->add_option(
+      "--outlier-sigma", a->outlier_sigma,
+      "Drop corners beyond this many sigma of the robust corner error, then views above "
+      "--view-outlier-ratio x the median view RMS, and solve again (0: off; e.g. 5)");
+  cmd->add_option("--view-outlier-ratio", a->view_outlier_ratio,
+                  "See --outlier-sigma (default 3)");
+  cmd->add_flag("--sb", a->sector_based,
+                "findChessboardCornersSB instead of the classic detector");
+  cmd->add_option("--subpix-window", a->subpix_window,
+                  "cornerSubPix half window (11: a 23 x 23 window)");
   cmd->add_option("--subpix-iterations", a->subpix_iterations, "cornerSubPix iterations");
   cmd->add_option("--subpix-eps", a->subpix_epsilon, "cornerSubPix termination epsilon");
-  cmd->add_option("--charuco-min-corners", a->charuco_min_corners, "ChArUco: fewer corners and the view is unused");
-  cmd->add_option("--folds", a->folds, "k-fold cross-validation over views (k >= 2; 0: off)");
-  cmd->add_option("--uncertainty-step", a->uncertainty_step_px, "Grid of the projection-uncertainty map (px)")
+  cmd->add_option("--charuco-min-corners", a->charuco_min_corners,
+                  "ChArUco: fewer corners and the view is unused");
+  cmd->add_option("--folds", a->folds,
+                  "k-fold cross-validation over views (k >= 2; 0: off)");
+  cmd->add_option("--uncertainty-step", a->uncertainty_step_px,
+                  "Grid of the projection-uncertainty map (px)")
       ->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--uncertainty-distance", a->uncertainty_distance_m,
                   "Range (m) of the points the uncertainty map projects; 0: at infinity")
@@ -145,7 +167,8 @@ DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
 
 CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
   CalibrationOptions options;
-  options.model = a.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kRadTan;
+  options.model =
+      a.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kRadTan;
   options.fix_k3 = a.fix_k3;
   options.zero_tangent = a.zero_tangent;
   options.fix_aspect_ratio = a.fix_aspect_ratio;
@@ -161,14 +184,18 @@ CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
 }
 
 DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& command) {
-  if (a.images.empty() == a.video.empty()) throw InputError("give exactly one of --images and --video");
+  if (a.images.empty() == a.video.empty())
+    throw InputError("give exactly one of --images and --video");
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be at least 1");
   return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
 }
 
-CalibrationReportInput PinholeReportInput(const CalibFlags& a, const CalibrationTarget& target,
-                                          const DetectionOptions& detection, const CalibrationOptions& options,
-                                          const Detections& d, const CalibrationResult& r) {
+CalibrationReportInput PinholeReportInput(const CalibFlags& a,
+                                          const CalibrationTarget& target,
+                                          const DetectionOptions& detection,
+                                          const CalibrationOptions& options,
+                                          const Detections& d,
+                                          const CalibrationResult& r) {
   CalibrationReportInput in;
   in.target_path = a.target_path;
   in.images_source = a.video.empty() ? a.images : a.video;
@@ -179,12 +206,16 @@ CalibrationReportInput PinholeReportInput(const CalibFlags& a, const Calibration
   in.detection_of_view = d.detection_of_view;
   in.result = r;
   if (a.folds != 0) {
-    in.cross_validation = CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
-    if (!in.cross_validation->ok) throw InputError("--folds: " + in.cross_validation->message);
+    in.cross_validation =
+        CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
+    if (!in.cross_validation->ok)
+      throw InputError("--folds: " + in.cross_validation->message);
   }
-  in.uncertainty = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
-                                            1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
-  if (!in.uncertainty.ok && !r.covariance_note.empty()) in.uncertainty.message = r.covariance_note;
+  in.uncertainty =
+      ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
+                               1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
+  if (!in.uncertainty.ok && !r.covariance_note.empty())
+    in.uncertainty.message = r.covariance_note;
   return in;
 }
 

@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "commands.h"
-#include "outputs.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
+#include "outputs.h"
 
 namespace dockbench {
 
@@ -31,7 +31,8 @@ struct Detections {
   std::vector<int> detection_of_view;
   int width = 0, height = 0;
   int cached = 0;
-  std::string cache_json;  // the updated cache, for the command to write with its other outputs
+  std::string
+      cache_json;  // the updated cache, for the command to write with its other outputs
 };
 
 // The options calib-air and calib-water share: input, detection, the
@@ -39,10 +40,13 @@ struct Detections {
 struct CalibFlags {
   std::string target_path, images, video, cache_path, report_dir, json_path;
   std::string model = "radtan";
-  bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false, fix_principal_point = false;
+  bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false,
+       fix_principal_point = false;
   bool sector_based = false, quiet = false, no_plots = false;
-  int subpix_window = 11, subpix_iterations = 30, folds = 0, frame_stride = 1, charuco_min_corners = 8;
-  double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0, view_outlier_ratio = 3.0;
+  int subpix_window = 11, subpix_iterations = 30, folds = 0, frame_stride = 1,
+      charuco_min_corners = 8;
+  double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0,
+         view_outlier_ratio = 3.0;
   double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
 };
 // The inputs and outputs these flags name (the cache is read and written).
@@ -62,8 +66,11 @@ Detections DetectViews(const DetectionSource& source, const CalibrationTarget& t
 
 // The in-air tool's report of a pinhole calibration of these detections:
 // cross-validation (--folds) and the uncertainty map included.
-CalibrationReportInput PinholeReportInput(const CalibFlags& flags, const CalibrationTarget& target,
-                                          const DetectionOptions& detection, const CalibrationOptions& options,
-                                          const Detections& detections, const CalibrationResult& result);
+CalibrationReportInput PinholeReportInput(const CalibFlags& flags,
+                                          const CalibrationTarget& target,
+                                          const DetectionOptions& detection,
+                                          const CalibrationOptions& options,
+                                          const Detections& detections,
+                                          const CalibrationResult& result);
 
 }  // namespace dockbench

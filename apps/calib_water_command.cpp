@@ -22,8 +22,10 @@ namespace dockbench {
 namespace {
 
 struct WaterArgs : CalibFlags {
-  std::string air_path, port_path, layout_path, output_path, pinhole_output, format = "ros", water_model;
-  bool predict = false, estimate_index = false, hold_distance = false, hold_tilt = false, hold_offset = false;
+  std::string air_path, port_path, layout_path, output_path, pinhole_output,
+      format = "ros", water_model;
+  bool predict = false, estimate_index = false, hold_distance = false, hold_tilt = false,
+       hold_offset = false;
   double radius_tolerance_mm = 0.0;
   std::vector<double> ranges_m = {1, 2, 3, 5, 8, 12, 15};
 };
@@ -46,10 +48,13 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     const auto air = ReadCameraFile(a.air_path, &error);
     if (!air) throw InputError(error);
     if (air->HasPort())
-      throw InputError(a.air_path + ": has a " + (air->flat_port ? "flat_port" : "dome_port") +
+      throw InputError(a.air_path + ": has a " +
+                       (air->flat_port ? "flat_port" : "dome_port") +
                        "; --air takes the in-air calibration");
     if (air->distortion_model == DistortionModel::kNone)
-      throw InputError(a.air_path + ": no distortion model; --air takes a calibration (calib-air's output)");
+      throw InputError(
+          a.air_path +
+          ": no distortion model; --air takes a calibration (calib-air's output)");
     report.in_air = *air;
   }
   if (!a.port_path.empty()) {
@@ -59,9 +64,12 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   }
   const bool dome = report.port_description && report.port_description->dome;
   if (dome && (a.hold_distance || a.hold_tilt))
-    throw InputError("--hold-distance / --hold-tilt: flat-port options; " + a.port_path + " describes a dome");
+    throw InputError("--hold-distance / --hold-tilt: flat-port options; " + a.port_path +
+                     " describes a dome");
   if (!dome && (a.hold_offset || a.radius_tolerance_mm != 0.0))
-    throw InputError("--hold-offset / --radius-tolerance: dome-port options; give a dome description with --port");
+    throw InputError(
+        "--hold-offset / --radius-tolerance: dome-port options; give a dome description "
+        "with --port");
   // The pinhole a user would take without any port model: the in-air one
   // behind a dome (a centred dome changes nothing), focal x n behind a flat
   // port (the hand rule).
@@ -69,10 +77,12 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     if (dome) {
       CameraModel c = *report.in_air;
       c.name = "in-air intrinsics unchanged";
-      return std::make_pair(std::string("in-air intrinsics unchanged (a centred dome's pinhole)"), c);
+      return std::make_pair(
+          std::string("in-air intrinsics unchanged (a centred dome's pinhole)"), c);
     }
-    return std::make_pair("focal x " + std::to_string(water_index).substr(0, 5) + " (hand rule)",
-                          ScaledFocalPinhole(*report.in_air, water_index));
+    return std::make_pair(
+        "focal x " + std::to_string(water_index).substr(0, 5) + " (hand rule)",
+        ScaledFocalPinhole(*report.in_air, water_index));
   };
   std::vector<Eigen::Vector3d> landmarks;
   if (!a.layout_path.empty()) {
@@ -82,7 +92,8 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   }
   std::vector<double> ranges_mm;
   for (double r : a.ranges_m) {
-    if (!(r > 0.0) || !std::isfinite(r) || r > 1000.0) throw InputError("--ranges: each in (0, 1000] m");
+    if (!(r > 0.0) || !std::isfinite(r) || r > 1000.0)
+      throw InputError("--ranges: each in (0, 1000] m");
     ranges_mm.push_back(1000.0 * r);
   }
   EquivalentPinholeOptions fit;
@@ -90,8 +101,10 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   fit.max_range_mm = *std::max_element(ranges_mm.begin(), ranges_mm.end());
   // The range table of a port camera against its best pinhole (fitted once,
   // by the caller, who also shows it among the predictions).
-  auto range_study = [&](const CameraModel& port_camera, const std::string& of, const EquivalentPinhole& best) {
-    if (!best.ok) throw InputError("pinhole approximation of the " + of + ": " + best.message);
+  auto range_study = [&](const CameraModel& port_camera, const std::string& of,
+                         const EquivalentPinhole& best) {
+    if (!best.ok)
+      throw InputError("pinhole approximation of the " + of + ": " + best.message);
     report.range_study_of = of;
     report.best_pinhole = best;
     report.ranges = PinholeErrorByRange(port_camera, best.pinhole, ranges_mm, landmarks);
@@ -99,40 +112,52 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
 
   if (a.predict) {
     if (!report.in_air || !report.port_description)
-      throw InputError("--predict: needs --air (the in-air calibration) and --port (the port description)");
-    if (!a.images.empty() || !a.video.empty()) throw InputError("--predict: uses no images; drop --images / --video");
+      throw InputError(
+          "--predict: needs --air (the in-air calibration) and --port (the port "
+          "description)");
+    if (!a.images.empty() || !a.video.empty())
+      throw InputError("--predict: uses no images; drop --images / --video");
     CameraModel port_camera = *report.in_air;
     report.port_description->ApplyTo(&port_camera);
     const EquivalentPinhole predicted = FitEquivalentPinhole(port_camera, fit);
     if (!predicted.ok) throw InputError("--predict: " + predicted.message);
     report.predicted = predicted;
-    report.checks.push_back({"predicted (port description)", predicted.pinhole, {}, 0.0, {}});
+    report.checks.push_back(
+        {"predicted (port description)", predicted.pinhole, {}, 0.0, {}});
     const auto naive = naive_pinhole(report.port_description->WaterIndex());
-    report.checks.push_back({dome ? naive.first : "focal x water index", naive.second, {}, 0.0, {}});
+    report.checks.push_back(
+        {dome ? naive.first : "focal x water index", naive.second, {}, 0.0, {}});
     range_study(port_camera, "described port camera", predicted);
     CameraModel out = predicted.pinhole;
     out.name = "calib-water-predicted";
-    if (!a.pinhole_output.empty()) throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
+    if (!a.pinhole_output.empty())
+      throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
     if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
-    if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
+    if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir),
+                                                  report, !a.no_plots, &error))
       throw InputError(error);
     if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
     outputs.Stage(a.output_path, CameraYaml(out, a.format));
     outputs.Commit();
     if (a.output_path != "-" && !a.output_path.empty())
-      *context->out << "calib-water: predicted pinhole fx " << out.fx_px << ", fy " << out.fy_px << ", k1 "
-                    << out.distortion[0] << " (fit RMS " << predicted.rms_px << " px over " << a.ranges_m.front()
-                    << "-" << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
+      *context->out << "calib-water: predicted pinhole fx " << out.fx_px << ", fy "
+                    << out.fy_px << ", k1 " << out.distortion[0] << " (fit RMS "
+                    << predicted.rms_px << " px over " << a.ranges_m.front() << "-"
+                    << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
     return;
   }
 
-  const std::string model = a.water_model.empty() ? (report.in_air ? "both" : "pinhole") : a.water_model;
+  const std::string model =
+      a.water_model.empty() ? (report.in_air ? "both" : "pinhole") : a.water_model;
   const bool run_pinhole = model != "refractive", run_refractive = model != "pinhole";
   if (!a.pinhole_output.empty() && !run_pinhole)
-    throw InputError("--pinhole-output: the pinhole model does not run with --model refractive");
+    throw InputError(
+        "--pinhole-output: the pinhole model does not run with --model refractive");
   if (run_refractive && !report.in_air)
-    throw InputError("--model " + model + ": the refractive model needs the in-air calibration (--air)");
-  if (a.target_path.empty()) throw InputError("--target: required with images (or use --predict)");
+    throw InputError("--model " + model +
+                     ": the refractive model needs the in-air calibration (--air)");
+  if (a.target_path.empty())
+    throw InputError("--target: required with images (or use --predict)");
   const auto target = ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
   const DetectionSource input = DetectionSourceOf(a, "calib-water");
@@ -146,12 +171,14 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     dome_options.radius_tolerance_mm = a.radius_tolerance_mm;
     dome_options.estimate_water_index = a.estimate_index;
     dome_options.huber_px = a.huber_px;
-    if (!dome_options.Validate(&error)) throw InputError("--port / --radius-tolerance: " + error);
+    if (!dome_options.Validate(&error))
+      throw InputError("--port / --radius-tolerance: " + error);
   } else {
     if (report.port_description) {
       refractive_options.initial_port = *report.port_description->flat;
     } else {
-      refractive_options.initial_port.distance_mm = 20.0;  // a start; the port file gives a better one
+      refractive_options.initial_port.distance_mm =
+          20.0;  // a start; the port file gives a better one
     }
     refractive_options.estimate_distance = !a.hold_distance;
     refractive_options.estimate_tilt = !a.hold_tilt;
@@ -160,10 +187,12 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
   }
   const Detections d = DetectViews(input, *target, detection, context);
-  if (report.in_air && (report.in_air->width_px != d.width || report.in_air->height_px != d.height))
-    throw InputError(a.air_path + ": the in-air calibration is " + std::to_string(report.in_air->width_px) + " x " +
-                     std::to_string(report.in_air->height_px) + ", the water images " + std::to_string(d.width) +
-                     " x " + std::to_string(d.height));
+  if (report.in_air &&
+      (report.in_air->width_px != d.width || report.in_air->height_px != d.height))
+    throw InputError(a.air_path + ": the in-air calibration is " +
+                     std::to_string(report.in_air->width_px) + " x " +
+                     std::to_string(report.in_air->height_px) + ", the water images " +
+                     std::to_string(d.width) + " x " + std::to_string(d.height));
 
   std::optional<CalibrationResult> pinhole;
   if (run_pinhole) {
@@ -175,17 +204,21 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     report.pinhole = PinholeReportInput(a, *target, detection, options, d, r);
   }
   if (run_refractive) {
-    const RefractiveResult r = dome ? CalibrateDomePort(*report.in_air, d.views, dome_options)
-                                    : CalibrateFlatPort(*report.in_air, d.views, refractive_options);
+    const RefractiveResult r =
+        dome ? CalibrateDomePort(*report.in_air, d.views, dome_options)
+             : CalibrateFlatPort(*report.in_air, d.views, refractive_options);
     if (!r.ok()) {
       throw RunError("calib-water: refractive model failed: " + r.message);
     }
     report.refractive = r;
     for (const auto& v : d.views) report.view_names.push_back(v.name);
     if (a.folds != 0) {
-      report.refractive_cv = dome ? CrossValidateDomePort(*report.in_air, d.views, dome_options, a.folds)
-                                  : CrossValidateFlatPort(*report.in_air, d.views, refractive_options, a.folds);
-      if (!report.refractive_cv->ok) throw InputError("--folds: " + report.refractive_cv->message);
+      report.refractive_cv =
+          dome ? CrossValidateDomePort(*report.in_air, d.views, dome_options, a.folds)
+               : CrossValidateFlatPort(*report.in_air, d.views, refractive_options,
+                                       a.folds);
+      if (!report.refractive_cv->ok)
+        throw InputError("--folds: " + report.refractive_cv->message);
     }
   }
   std::optional<CameraModel> described;
@@ -194,11 +227,13 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     report.port_description->ApplyTo(&*described);
   }
   std::optional<EquivalentPinhole> from_estimate;
-  if (report.refractive) from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
+  if (report.refractive)
+    from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
   if (report.in_air) {
     auto check = [&](const std::string& name, const CameraModel& c) {
       PredictionCheck k{name, c, {}, 0.0, {}};
-      if (pinhole) k.vs_water = CompareProjectionsAligned(c, pinhole->camera, 20.0, &k.rotation_deg);
+      if (pinhole)
+        k.vs_water = CompareProjectionsAligned(c, pinhole->camera, 20.0, &k.rotation_deg);
       const PosedViews posed = PoseViewsWithCamera(c, d.views);
       if (posed.ok) k.views_rms_px = posed.rms_px;
       report.checks.push_back(k);
@@ -210,14 +245,18 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
         check("predicted from the port description (no water images)", predicted.pinhole);
       }
     }
-    if (from_estimate && from_estimate->ok) check("pinhole of the estimated port", from_estimate->pinhole);
-    const double n = report.refractive ? report.refractive->camera.WaterIndex()
-                                       : report.port_description ? report.port_description->WaterIndex() : 1.333;
+    if (from_estimate && from_estimate->ok)
+      check("pinhole of the estimated port", from_estimate->pinhole);
+    const double n = report.refractive         ? report.refractive->camera.WaterIndex()
+                     : report.port_description ? report.port_description->WaterIndex()
+                                               : 1.333;
     const auto naive = naive_pinhole(n);
     check(naive.first, naive.second);
   }
-  if (report.refractive) range_study(report.refractive->camera, "estimated port camera", *from_estimate);
-  else if (report.predicted && described) range_study(*described, "described port camera", *report.predicted);
+  if (report.refractive)
+    range_study(report.refractive->camera, "estimated port camera", *from_estimate);
+  else if (report.predicted && described)
+    range_study(*described, "described port camera", *report.predicted);
 
   CameraModel out = report.refractive ? report.refractive->camera : pinhole->camera;
   out.name = report.refractive ? "calib-water-refractive" : "calib-water-pinhole";
@@ -226,7 +265,8 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     p.name = "calib-water-pinhole";
     outputs.Stage(a.pinhole_output, CameraYaml(p, a.format));
   }
-  if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
+  if (!a.report_dir.empty() &&
+      !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
     throw InputError(error);
   if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
   if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
@@ -235,15 +275,18 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   if (a.output_path == "-" || a.output_path.empty()) return;
   std::ostringstream line;
   line << "calib-water: " << d.views.size() << " of " << d.all.size() << " views";
-  if (pinhole) line << "; pinhole RMS " << pinhole->rms_px << " px (fx " << pinhole->camera.fx_px << ")";
+  if (pinhole)
+    line << "; pinhole RMS " << pinhole->rms_px << " px (fx " << pinhole->camera.fx_px
+         << ")";
   if (report.refractive && report.refractive->camera.flat_port) {
     const FlatPort& p = *report.refractive->camera.flat_port;
-    line << "; flat port RMS " << report.refractive->rms_px << " px (distance " << p.distance_mm << " mm, tilt "
-         << p.tilt_x_deg << ", " << p.tilt_y_deg << " deg)";
+    line << "; flat port RMS " << report.refractive->rms_px << " px (distance "
+         << p.distance_mm << " mm, tilt " << p.tilt_x_deg << ", " << p.tilt_y_deg
+         << " deg)";
   } else if (report.refractive) {
     const Eigen::Vector3d& o = report.refractive->camera.dome_port->camera_offset_mm;
-    line << "; dome port RMS " << report.refractive->rms_px << " px (camera offset " << o.x() << ", " << o.y() << ", "
-         << o.z() << " mm)";
+    line << "; dome port RMS " << report.refractive->rms_px << " px (camera offset "
+         << o.x() << ", " << o.y() << ", " << o.z() << " mm)";
   }
   *context->out << line.str() << "; wrote " << a.output_path << "\n";
 }
@@ -254,35 +297,52 @@ void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
   auto args = std::make_shared<WaterArgs>();
   CLI::App* cmd = app.add_subcommand(
       "calib-water",
-      "Underwater calibration: pinhole in water, flat- or dome-port refractive model on the in-air intrinsics, "
+      "Underwater calibration: pinhole in water, flat- or dome-port refractive model on "
+      "the in-air intrinsics, "
       "and the prediction from in-air intrinsics and a port description, side by side");
   AddCalibFlags(cmd, args.get(), false);
-  cmd->add_option("--air", args->air_path, "In-air calibration (calib-air's output): the refractive model keeps it");
+  cmd->add_option(
+      "--air", args->air_path,
+      "In-air calibration (calib-air's output): the refractive model keeps it");
   cmd->add_option("--port", args->port_path,
-                  "Port description YAML: flat (distance_mm, tilt_x_deg, tilt_y_deg, glass_thickness_mm, "
-                  "glass_index) or type: dome (inner_radius_mm, outer_radius_mm or thickness_mm, glass_index, "
-                  "camera_offset_mm), with water_index or water: {salinity_ppt, temperature_c, wavelength_nm}: "
+                  "Port description YAML: flat (distance_mm, tilt_x_deg, tilt_y_deg, "
+                  "glass_thickness_mm, "
+                  "glass_index) or type: dome (inner_radius_mm, outer_radius_mm or "
+                  "thickness_mm, glass_index, "
+                  "camera_offset_mm), with water_index or water: {salinity_ppt, "
+                  "temperature_c, wavelength_nm}: "
                   "the refractive start and the prediction");
-  cmd->add_option("--model", args->water_model, "pinhole, refractive or both (default: both with --air)")
+  cmd->add_option("--model", args->water_model,
+                  "pinhole, refractive or both (default: both with --air)")
       ->check(CLI::IsMember({"pinhole", "refractive", "both"}));
   cmd->add_flag("--predict", args->predict,
-                "No images: predict the in-water pinhole from --air and --port, and its error by range");
-  cmd->add_flag("--estimate-index", args->estimate_index, "Refractive: estimate the water index too");
-  cmd->add_flag("--hold-distance", args->hold_distance, "Refractive: keep the port distance of --port");
-  cmd->add_flag("--hold-tilt", args->hold_tilt, "Refractive: keep the port tilt of --port");
-  cmd->add_flag("--hold-offset", args->hold_offset, "Dome: keep the camera offset of --port (default: estimate it)");
-  cmd->add_option("--radius-tolerance", args->radius_tolerance_mm,
-                  "Dome: estimate both radii within +- this many mm of --port's (default 0: held)")
+                "No images: predict the in-water pinhole from --air and --port, and its "
+                "error by range");
+  cmd->add_flag("--estimate-index", args->estimate_index,
+                "Refractive: estimate the water index too");
+  cmd->add_flag("--hold-distance", args->hold_distance,
+                "Refractive: keep the port distance of --port");
+  cmd->add_flag("--hold-tilt", args->hold_tilt,
+                "Refractive: keep the port tilt of --port");
+  cmd->add_flag("--hold-offset", args->hold_offset,
+                "Dome: keep the camera offset of --port (default: estimate it)");
+  cmd->add_option(
+         "--radius-tolerance", args->radius_tolerance_mm,
+         "Dome: estimate both radii within +- this many mm of --port's (default 0: held)")
       ->check(CLI::Range(0.0, 1000.0));
-  cmd->add_option("--layout", args->layout_path,
-                  "Station layout: the range table adds the pose error a pinhole model gives");
-  cmd->add_option("--ranges", args->ranges_m, "Ranges (m) of the pinhole-error table (default 1,2,3,5,8,12,15)")
+  cmd->add_option(
+      "--layout", args->layout_path,
+      "Station layout: the range table adds the pose error a pinhole model gives");
+  cmd->add_option("--ranges", args->ranges_m,
+                  "Ranges (m) of the pinhole-error table (default 1,2,3,5,8,12,15)")
       ->delimiter(',');
   cmd->add_option("-o,--output", args->output_path,
-                  "Camera file: the refractive model (in-air intrinsics + flat_port or dome_port) when it ran, else "
+                  "Camera file: the refractive model (in-air intrinsics + flat_port or "
+                  "dome_port) when it ran, else "
                   "the pinhole")
       ->required();
-  cmd->add_option("--pinhole-output", args->pinhole_output, "Also write the pinhole model's camera file");
+  cmd->add_option("--pinhole-output", args->pinhole_output,
+                  "Also write the pinhole model's camera file");
   cmd->add_option("--format", args->format, "ros (camera_info) or opencv (FileStorage)")
       ->check(CLI::IsMember({"ros", "opencv"}));
   cmd->callback([args, context]() { RunCalibWater(*args, context); });

@@ -17,9 +17,12 @@ namespace {
 std::string OneLine(const std::string& message) {
   std::string line;
   for (unsigned char c : message) {
-    if (c == '\n') line += "\\n";
-    else if (c == '\r') line += "\\r";
-    else if (c == '\t') line += "\\t";
+    if (c == '\n')
+      line += "\\n";
+    else if (c == '\r')
+      line += "\\r";
+    else if (c == '\t')
+      line += "\\t";
     else if (c < 0x20 || c == 0x7F) {
       char hex[8];
       std::snprintf(hex, sizeof(hex), "\\x%02x", c);
@@ -48,8 +51,9 @@ std::string NonFiniteArgument(int argc, const char* const* argv) {
         char* end = nullptr;
         const double v = std::strtod(piece.c_str(), &end);
         if (end == piece.c_str() + piece.size() && !std::isfinite(v))
-          return (i > 1 && argv[i - 1][0] == '-' && arg == argv[i]) ? std::string(argv[i - 1]) + " " + argv[i]
-                                                                  : std::string(argv[i]);
+          return (i > 1 && argv[i - 1][0] == '-' && arg == argv[i])
+                     ? std::string(argv[i - 1]) + " " + argv[i]
+                     : std::string(argv[i]);
       }
       start = comma + 1;
     }
@@ -59,7 +63,8 @@ std::string NonFiniteArgument(int argc, const char* const* argv) {
 
 }  // namespace
 
-int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+int RunDockbench(int argc, const char* const* argv, std::ostream& out,
+                 std::ostream& err) {
   CLI::App app{"dockbench: vision-based underwater docking workbench", "dockbench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "dockbench 0.1.0");
@@ -73,7 +78,8 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out, std::ostr
   AddRenderCommand(app, &context);
   const std::string non_finite = NonFiniteArgument(argc, argv);
   if (!non_finite.empty()) {
-    err << "dockbench: " << OneLine(non_finite) << ": not a finite number (numbers must be finite)\n";
+    err << "dockbench: " << OneLine(non_finite)
+        << ": not a finite number (numbers must be finite)\n";
     return 2;
   }
   try {

@@ -15,7 +15,8 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
     : stride_(frame_stride) {
   if (!video_path.empty()) {
     std::error_code ec;
-    if (!std::filesystem::exists(video_path, ec)) throw InputError(video_path + ": no such file");
+    if (!std::filesystem::exists(video_path, ec))
+      throw InputError(video_path + ": no such file");
     if (!std::filesystem::is_regular_file(video_path, ec))
       throw InputError(video_path + ": not a regular file (a folder, device or pipe)");
     // FFmpeg logs its own complaints to stderr, and other back-ends
@@ -27,9 +28,11 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
       video_.open(video_path, cv::CAP_FFMPEG);
     }
     if (!video_.isOpened()) throw InputError(video_path + ": cannot open as a video");
-    const double w = video_.get(cv::CAP_PROP_FRAME_WIDTH), h = video_.get(cv::CAP_PROP_FRAME_HEIGHT);
+    const double w = video_.get(cv::CAP_PROP_FRAME_WIDTH),
+                 h = video_.get(cv::CAP_PROP_FRAME_HEIGHT);
     if (w > 0 && h > 0) {  // 0: not known before a frame is read
-      const std::string why = ImageSizeProblem(static_cast<int>(std::min(w, 1e9)), static_cast<int>(std::min(h, 1e9)));
+      const std::string why = ImageSizeProblem(static_cast<int>(std::min(w, 1e9)),
+                                               static_cast<int>(std::min(h, 1e9)));
       if (!why.empty()) throw InputError(video_path + ": frames of " + why);
     }
     name_ = std::filesystem::path(video_path).filename().string();
@@ -40,7 +43,8 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
     total_ = 1;
   } else {
     files_ = ListImages(images_path);
-    if (files_.empty()) throw InputError(images_path + ": no images (png, jpg, bmp, tif, pgm/ppm)");
+    if (files_.empty())
+      throw InputError(images_path + ": no images (png, jpg, bmp, tif, pgm/ppm)");
     total_ = static_cast<int>(files_.size());
   }
 }

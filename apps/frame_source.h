@@ -12,8 +12,8 @@ class FrameSource {
  public:
   // Exactly one of the three is non-empty. Throws InputError when nothing
   // can be read (no such video, no images in the folder).
-  FrameSource(const std::string& image_path, const std::string& images_path, const std::string& video_path,
-              int frame_stride);
+  FrameSource(const std::string& image_path, const std::string& images_path,
+              const std::string& video_path, int frame_stride);
   // Frames to come (-1 when the video does not say).
   int total() const { return total_; }
   bool is_video() const { return video_.isOpened(); }

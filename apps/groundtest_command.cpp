@@ -1,15 +1,15 @@
 // `dockbench groundtest`: the paper's noise study on a study file.
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <ostream>
 
-#include <unistd.h>
-
 #include "commands.h"
-#include "outputs.h"
 #include "dockbench/groundtest/report.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
+#include "outputs.h"
 
 namespace dockbench {
 namespace {
@@ -31,12 +31,18 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   std::string error;
   auto study = ReadStudyFile(a.study_path, &error);
   if (!study) throw InputError(error);
-  outputs.Input(study->camera_path).Input(study->layout_path).Check();  // the files the study names
-  if (a.trials < 0 || a.trials > 10000000) throw InputError("--trials: must be in [1, 1e7]");
+  outputs.Input(study->camera_path)
+      .Input(study->layout_path)
+      .Check();  // the files the study names
+  if (a.trials < 0 || a.trials > 10000000)
+    throw InputError("--trials: must be in [1, 1e7]");
   if (a.trials > 0) study->settings.trials = a.trials;
-  if (!CheckStudySize(*study, &error)) throw InputError(a.trials > 0 ? "--trials " + std::to_string(a.trials) + ": " + error : error);
+  if (!CheckStudySize(*study, &error))
+    throw InputError(a.trials > 0 ? "--trials " + std::to_string(a.trials) + ": " + error
+                                  : error);
   if (a.seed) study->settings.seed = *a.seed;
-  if (a.threads < 0 || a.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+  if (a.threads < 0 || a.threads > 1024)
+    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
 
   *context->err << "groundtest: " << study->cases.size() << " cases x "
                 << study->settings.noise_levels_px.size() << " noise levels x "
@@ -54,20 +60,26 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   std::vector<std::string> notes;
   ReportOptions report;
   report.plots = !a.no_plots;
-  const auto run = RunGroundStudyReport(*study, options, outputs.StagingFolder(out_dir), report, &notes, &error);
+  const auto run = RunGroundStudyReport(*study, options, outputs.StagingFolder(out_dir),
+                                        report, &notes, &error);
   if (!run) throw RunError(error);
   const GroundStudyResult& result = *run;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.Commit();
   for (const auto& n : notes) *context->err << "groundtest: note: " << n << "\n";
-  *context->out << "groundtest: report in " << out_dir << "/ (report.md, summary.json, summary.csv, "
-                << "trials.csv, table.tex" << (report.plots && notes.empty() ? ", plots/" : "")
-                << "); solved in " << seconds << " s\n";
+  *context->out << "groundtest: report in " << out_dir
+                << "/ (report.md, summary.json, summary.csv, "
+                << "trials.csv, table.tex"
+                << (report.plots && notes.empty() ? ", plots/" : "") << "); solved in "
+                << seconds << " s\n";
   for (const auto& L : result.levels)
-    *context->out << "  sigma " << L.sigma_px << " px: paper metric " << L.paper.orientation_deg
-                  << " deg, " << L.paper.position_mm << " mm; per trial median rotation error "
-                  << L.rotation_error_deg.median << " deg, position " << L.position_error_mm.median
-                  << " mm; failures " << L.failures << ", ambiguous " << L.ambiguous << "\n";
+    *context->out << "  sigma " << L.sigma_px << " px: paper metric "
+                  << L.paper.orientation_deg << " deg, " << L.paper.position_mm
+                  << " mm; per trial median rotation error "
+                  << L.rotation_error_deg.median << " deg, position "
+                  << L.position_error_mm.median << " mm; failures " << L.failures
+                  << ", ambiguous " << L.ambiguous << "\n";
 }
 
 }  // namespace
@@ -75,8 +87,10 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
 void AddGroundtestCommand(CLI::App& app, CommandContext* context) {
   auto args = std::make_shared<GroundtestArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "groundtest", "The ground-experiment noise study: pixel noise x trials against ground truth");
-  cmd->add_option("study", args->study_path, "Study file (YAML, docs/groundtest.md)")->required();
+      "groundtest",
+      "The ground-experiment noise study: pixel noise x trials against ground truth");
+  cmd->add_option("study", args->study_path, "Study file (YAML, docs/groundtest.md)")
+      ->required();
   cmd->add_option("-o,--output", args->output_dir,
                   "Report folder (default: groundtest-<study name>)");
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");

@@ -1,21 +1,21 @@
 // `dockbench layout check|compare|ring`: numbers for a landmark layout before
 // the station is built.
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <ostream>
 
-#include <unistd.h>
-
 #include "commands.h"
-#include "outputs.h"
+#include "dockbench/calib/detect.h"
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
-#include "dockbench/calib/detect.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/layout.h"
+#include "outputs.h"
 
 namespace dockbench {
 namespace {
@@ -37,9 +37,11 @@ struct RingArgs {
 void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   if (a.layout_paths.empty()) throw InputError("give at least one layout");
   const std::string out_dir =
-      !a.output_dir.empty() ? a.output_dir
-                            : (compare ? std::string("layout-compare")
-                                       : "layout-check-" + std::filesystem::path(a.layout_paths[0]).stem().string());
+      !a.output_dir.empty()
+          ? a.output_dir
+          : (compare ? std::string("layout-compare")
+                     : "layout-check-" +
+                           std::filesystem::path(a.layout_paths[0]).stem().string());
   CommandOutputs outputs(compare ? "layout compare" : "layout check", context);
   outputs.Input(a.camera_path).Input(a.envelope_path);
   for (const auto& p : a.layout_paths) outputs.Input(p);
@@ -50,10 +52,13 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   auto envelope = ReadEnvelopeFile(a.envelope_path, &error);
   if (!envelope) throw InputError(error);
   if (a.trials < 0) throw InputError("--trials: must be positive");
-  if (a.threads < 0 || a.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+  if (a.threads < 0 || a.threads > 1024)
+    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
   if (a.trials > 0) envelope->trials_per_cell = a.trials;
-  if (!envelope->CheckSize(&error)) throw InputError("--trials " + std::to_string(a.trials) + ": " + error);
-  if (compare && a.layout_paths.size() < 2) throw InputError("layout compare: give at least two layouts");
+  if (!envelope->CheckSize(&error))
+    throw InputError("--trials " + std::to_string(a.trials) + ": " + error);
+  if (compare && a.layout_paths.size() < 2)
+    throw InputError("layout compare: give at least two layouts");
   std::vector<Layout> layouts;
   for (const auto& p : a.layout_paths) {
     auto l = ReadLayoutFile(p, &error);
@@ -61,8 +66,9 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
     if (l->name.empty()) l->name = std::filesystem::path(p).stem().string();
     layouts.push_back(*l);
   }
-  *context->err << "layout: " << layouts.size() << " layout(s) x " << envelope->NumCells() << " cells x "
-                << envelope->trials_per_cell << " trials, seed " << envelope->seed << "\n";
+  *context->err << "layout: " << layouts.size() << " layout(s) x " << envelope->NumCells()
+                << " cells x " << envelope->trials_per_cell << " trials, seed "
+                << envelope->seed << "\n";
   std::vector<LayoutReportInput> inputs;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < layouts.size(); ++i) {
@@ -74,22 +80,31 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
         *context->err << "\rlayout " << label << ": " << done << "/" << total << " cells"
                       << (done == total ? "\n" : "") << std::flush;
       };
-    inputs.push_back({a.layout_paths[i], RunLayoutCheck(layouts[i], *camera, *envelope, options)});
+    inputs.push_back(
+        {a.layout_paths[i], RunLayoutCheck(layouts[i], *camera, *envelope, options)});
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;
-  if (!FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path, outputs.StagingFolder(out_dir),
-                        !a.no_plots, &notes, &error)) {
+  if (!FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path,
+                        outputs.StagingFolder(out_dir), !a.no_plots, &notes, &error)) {
     throw RunError(error);
   }
   outputs.Commit();
   for (const auto& n : notes) *context->err << "layout: note: " << n << "\n";
-  *context->out << "layout: report in " << out_dir << "/ (report.md, report.json, cells.csv"
-                << (!a.no_plots && notes.empty() ? ", plots/" : "") << "); " << seconds << " s\n";
+  *context->out << "layout: report in " << out_dir
+                << "/ (report.md, report.json, cells.csv"
+                << (!a.no_plots && notes.empty() ? ", plots/" : "") << "); " << seconds
+                << " s\n";
   for (const auto& in : inputs)
     *context->out << "  " << in.result.layout_name << ": "
-                  << (envelope->requirements.empty() ? "no requirements" : in.result.pass ? "PASS" : "FAIL")
-                  << (in.result.failures.empty() ? "" : " (" + std::to_string(in.result.failures.size()) + " failing cells)")
+                  << (envelope->requirements.empty() ? "no requirements"
+                      : in.result.pass               ? "PASS"
+                                                     : "FAIL")
+                  << (in.result.failures.empty()
+                          ? ""
+                          : " (" + std::to_string(in.result.failures.size()) +
+                                " failing cells)")
                   << "; " << in.result.symmetry.explanation << "\n";
 }
 
@@ -120,10 +135,12 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
   FramePipelineOptions pipeline;
   if (!a.attitude_prior.empty())
-    pipeline.match.attitude_prior = AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
+    pipeline.match.attitude_prior =
+        AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
   pipeline.match.layout_sigma_mm = a.layout_sigma_mm;
   pipeline.track = a.track;
-  if (std::string why; !ChooseColourKey(a.colour_key, *layout, &pipeline.detector.colour_key, &why))
+  if (std::string why;
+      !ChooseColourKey(a.colour_key, *layout, &pipeline.detector.colour_key, &why))
     throw InputError("--colour-key: " + why);
   LayoutFitOptions options;
   options.planar = a.planar;
@@ -132,45 +149,60 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   options.huber_sigmas = a.huber_sigmas;
   options.sigma_floor_px = a.sigma_floor_px;
   if (!a.camera_output.empty() && !a.free_intrinsics)
-    throw InputError("--camera-output: only with --free-intrinsics (the camera is not changed otherwise)");
+    throw InputError(
+        "--camera-output: only with --free-intrinsics (the camera is not changed "
+        "otherwise)");
   options.min_lights_per_frame = a.min_lights;
   if (!a.scale_distance.empty()) {
     options.scale_ids[0] = static_cast<int>(a.scale_distance[0]);
     options.scale_ids[1] = static_cast<int>(a.scale_distance[1]);
     options.scale_distance_mm = a.scale_distance[2];
-    if (options.scale_ids[0] != a.scale_distance[0] || options.scale_ids[1] != a.scale_distance[1] ||
-        !(a.scale_distance[2] > 0.0))
-      throw InputError("--scale-distance: expected ID,ID,MM with integer ids and a positive distance");
+    if (options.scale_ids[0] != a.scale_distance[0] ||
+        options.scale_ids[1] != a.scale_distance[1] || !(a.scale_distance[2] > 0.0))
+      throw InputError(
+          "--scale-distance: expected ID,ID,MM with integer ids and a positive distance");
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
-  const LayoutFitFromImagesResult r = FitLayoutFromImages(*camera, *layout, images, pipeline, options);
+  const LayoutFitFromImagesResult r =
+      FitLayoutFromImages(*camera, *layout, images, pipeline, options);
   if (r.fit.status == LayoutFitStatus::kInvalidInput) throw InputError(r.fit.message);
-  if (!r.fit.ok()) throw RunError(std::string(LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
+  if (!r.fit.ok())
+    throw RunError(std::string(LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
   outputs.Stage(a.output, FittedLayoutYaml(r.fit, a.layout_path));
   outputs.Stage(a.report, LayoutFitReportMarkdown(r, a.layout_path));
-  if (!a.camera_output.empty()) outputs.Stage(a.camera_output, CameraToRosYaml(r.fit.camera));
+  if (!a.camera_output.empty())
+    outputs.Stage(a.camera_output, CameraToRosYaml(r.fit.camera));
   outputs.Commit();
-  *context->err << "layout fit: " << r.fit.frames_used.size() << " of " << r.frames << " frames used, RMS "
-                << r.fit.rms_start_px << " px on the start, " << r.fit.rms_fitted_px << " px fitted\n";
+  *context->err << "layout fit: " << r.fit.frames_used.size() << " of " << r.frames
+                << " frames used, RMS " << r.fit.rms_start_px << " px on the start, "
+                << r.fit.rms_fitted_px << " px fitted\n";
 }
 
 }  // namespace
 
 void AddLayoutCommand(CLI::App& app, CommandContext* context) {
-  CLI::App* layout = app.add_subcommand("layout", "Validate landmark layouts before a station is built");
+  CLI::App* layout =
+      app.add_subcommand("layout", "Validate landmark layouts before a station is built");
   layout->require_subcommand(1);
   for (bool compare : {false, true}) {
     auto args = std::make_shared<LayoutArgs>();
     CLI::App* cmd = layout->add_subcommand(
         compare ? "compare" : "check",
         compare ? "Several layouts side by side over one approach envelope"
-                : "Accuracy, ambiguity, symmetry and detectability of a layout over an approach envelope");
+                : "Accuracy, ambiguity, symmetry and detectability of a layout over an "
+                  "approach envelope");
     if (compare)
       cmd->add_option("--layouts", args->layout_paths, "Layout YAML files")->required();
     else
-      cmd->add_option("--layout", args->layout_paths, "Layout YAML file")->required()->expected(1);
-    cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
-    cmd->add_option("--envelope", args->envelope_path, "Approach envelope YAML (docs/layout.md)")->required();
+      cmd->add_option("--layout", args->layout_paths, "Layout YAML file")
+          ->required()
+          ->expected(1);
+    cmd->add_option("--camera", args->camera_path,
+                    "Camera intrinsics (ROS or OpenCV YAML)")
+        ->required();
+    cmd->add_option("--envelope", args->envelope_path,
+                    "Approach envelope YAML (docs/layout.md)")
+        ->required();
     cmd->add_option("-o,--output", args->output_dir, "Report folder");
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
     cmd->add_option("--trials", args->trials, "Override the envelope's trials per cell");
@@ -179,53 +211,81 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
     cmd->callback([args, context, compare]() { RunCheck(*args, context, compare); });
   }
   auto fit = std::make_shared<FitArgs>();
-  CLI::App* fit_cmd = layout->add_subcommand(
-      "fit", "Fit the station as built from footage: a bundle adjustment of every light's position over many frames");
-  fit_cmd->add_option("--camera", fit->camera_path, "Camera intrinsics of the footage")->required();
-  fit_cmd->add_option("--layout", fit->layout_path, "Starting layout (e.g. the drawing)")->required();
+  CLI::App* fit_cmd =
+      layout->add_subcommand("fit",
+                             "Fit the station as built from footage: a bundle adjustment "
+                             "of every light's position over many frames");
+  fit_cmd->add_option("--camera", fit->camera_path, "Camera intrinsics of the footage")
+      ->required();
+  fit_cmd->add_option("--layout", fit->layout_path, "Starting layout (e.g. the drawing)")
+      ->required();
   fit_cmd->add_option("--images", fit->images, "A folder or glob of frames")->required();
   fit_cmd->add_option("-o,--output", fit->output, "Fitted layout YAML")->required();
   fit_cmd->add_option("--report", fit->report, "Markdown report ('-': standard output)");
-  fit_cmd->add_option("--attitude-prior", fit->attitude_prior,
-                      "Prior on the station's pitch and roll for the light identities: PITCH_DEG,ROLL_DEG,SIGMA_DEG")
+  fit_cmd
+      ->add_option("--attitude-prior", fit->attitude_prior,
+                   "Prior on the station's pitch and roll for the light identities: "
+                   "PITCH_DEG,ROLL_DEG,SIGMA_DEG")
       ->delimiter(',')
       ->expected(3);
-  fit_cmd->add_option("--layout-sigma", fit->layout_sigma_mm, "How well the starting layout is known (mm), for the gate")
+  fit_cmd
+      ->add_option("--layout-sigma", fit->layout_sigma_mm,
+                   "How well the starting layout is known (mm), for the gate")
       ->check(CLI::Range(0.0, 1e4));
-  fit_cmd->add_option("--colour-key", fit->colour_key, "off, layout, blue, green, red (as for pose)")
+  fit_cmd
+      ->add_option("--colour-key", fit->colour_key,
+                   "off, layout, blue, green, red (as for pose)")
       ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
-  fit_cmd->add_option("--scale-distance", fit->scale_distance,
-                      "Fix the scale by a measured distance between two lights: ID,ID,MM (default: the starting "
-                      "layout's RMS radius)")
+  fit_cmd
+      ->add_option("--scale-distance", fit->scale_distance,
+                   "Fix the scale by a measured distance between two lights: ID,ID,MM "
+                   "(default: the starting "
+                   "layout's RMS radius)")
       ->delimiter(',')
       ->expected(3);
   fit_cmd->add_flag("--track", fit->track,
-                    "Seed each frame's identities with the previous frame's pose (frames in name order, one clip "
+                    "Seed each frame's identities with the previous frame's pose (frames "
+                    "in name order, one clip "
                     "after another)");
-  fit_cmd->add_flag("--planar", fit->planar, "Keep every light in the station's z = 0 plane");
-  fit_cmd->add_flag("--free-intrinsics", fit->free_intrinsics,
-                    "Free fx, fy, cx, cy, k1, k2 too (self-calibration on the footage; a diagnostic)");
-  fit_cmd->add_option("--huber", fit->huber_sigmas, "Huber loss scale, in sigmas of each light's centroid")
+  fit_cmd->add_flag("--planar", fit->planar,
+                    "Keep every light in the station's z = 0 plane");
+  fit_cmd->add_flag(
+      "--free-intrinsics", fit->free_intrinsics,
+      "Free fx, fy, cx, cy, k1, k2 too (self-calibration on the footage; a diagnostic)");
+  fit_cmd
+      ->add_option("--huber", fit->huber_sigmas,
+                   "Huber loss scale, in sigmas of each light's centroid")
       ->check(CLI::Range(0.01, 1e6));
-  fit_cmd->add_option("--sigma-floor", fit->sigma_floor_px, "Floor on each light's centroid sigma (px)")
+  fit_cmd
+      ->add_option("--sigma-floor", fit->sigma_floor_px,
+                   "Floor on each light's centroid sigma (px)")
       ->check(CLI::Range(0.0, 100.0));
-  fit_cmd->add_option("--max-iterations", fit->max_iterations, "Solver iterations (each solve)")
+  fit_cmd
+      ->add_option("--max-iterations", fit->max_iterations,
+                   "Solver iterations (each solve)")
       ->check(CLI::Range(1, 100000));
-  fit_cmd->add_option("--camera-output", fit->camera_output, "With --free-intrinsics: write the fitted camera");
-  fit_cmd->add_option("--min-lights", fit->min_lights, "Use frames with at least this many identified lights")
+  fit_cmd->add_option("--camera-output", fit->camera_output,
+                      "With --free-intrinsics: write the fitted camera");
+  fit_cmd
+      ->add_option("--min-lights", fit->min_lights,
+                   "Use frames with at least this many identified lights")
       ->check(CLI::Range(4, 1000));
   fit_cmd->callback([fit, context]() { RunFit(*fit, context); });
 
   auto ring = std::make_shared<RingArgs>();
-  CLI::App* cmd = layout->add_subcommand("ring", "Write a ring layout: n lights on a circle");
+  CLI::App* cmd =
+      layout->add_subcommand("ring", "Write a ring layout: n lights on a circle");
   cmd->add_option("--n", ring->n, "Number of lights")->check(CLI::Range(4, 1000));
   cmd->add_option("--radius", ring->radius_mm, "Radius (mm)")->check(CLI::PositiveNumber);
-  cmd->add_option("--start", ring->start_deg, "Angle of light 0 from station +x towards +y (deg)");
+  cmd->add_option("--start", ring->start_deg,
+                  "Angle of light 0 from station +x towards +y (deg)");
   cmd->add_option("--name", ring->name, "Layout name");
   cmd->add_option("-o,--output", ring->output, "Output YAML ('-' for stdout)");
   cmd->callback([ring, context]() {
-    if (!(ring->radius_mm >= 1.0 && ring->radius_mm <= 1e6)) throw InputError("--radius: must be in [1, 1e6] mm");
-    if (!(std::abs(ring->start_deg) <= 1e6)) throw InputError("--start: must be within 1e6 deg");
+    if (!(ring->radius_mm >= 1.0 && ring->radius_mm <= 1e6))
+      throw InputError("--radius: must be in [1, 1e6] mm");
+    if (!(std::abs(ring->start_deg) <= 1e6))
+      throw InputError("--start: must be within 1e6 deg");
     CommandOutputs outputs("layout ring", context);
     outputs.File(ring->output, "-o").Check();
     Layout l = MakeRingLayout(ring->n, ring->radius_mm, ring->start_deg);

@@ -2,4 +2,6 @@
 
 #include "cli.h"
 
-int main(int argc, char** argv) { return dockbench::RunDockbench(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  return dockbench::RunDockbench(argc, argv, std::cout, std::cerr);
+}

@@ -13,7 +13,8 @@ namespace dockbench {
 
 class CommandOutputs {
  public:
-  CommandOutputs(std::string command, CommandContext* context) : command_(std::move(command)), context_(context) {}
+  CommandOutputs(std::string command, CommandContext* context)
+      : command_(std::move(command)), context_(context) {}
 
   CommandOutputs& Input(const std::string& path);
   // A folder or glob of images: the folder and every image it lists.

@@ -1,33 +1,31 @@
 // `dockbench pose`: poses from landmark pixels, frame by frame.
-#include <cmath>
-#include <functional>
-#include <nlohmann/json.hpp>
-#include <sstream>
-
-#include "commands.h"
-#include "frame_source.h"
-#include "outputs.h"
-#include "dockbench/lights/sequence_report.h"
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
-
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <sstream>
 
+#include "commands.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/groundtest/survey.h"
 #include "dockbench/lights/frame.h"
+#include "dockbench/lights/sequence_report.h"
 #include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/file_util.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/file_util.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/observations_io.h"
 #include "dockbench/pose/opencv_pnp.h"
+#include "frame_source.h"
+#include "outputs.h"
 
 namespace dockbench {
 namespace {
@@ -48,7 +46,8 @@ struct PoseArgs {
   double centroid_sigma_px = 0.0;
   double layout_sigma_mm = 0.0;
   std::string solver = "dockbench";
-  bool no_refine = false, no_flip = false, all_candidates = false, opencv_refine_lm = false;
+  bool no_refine = false, no_flip = false, all_candidates = false,
+       opencv_refine_lm = false;
   std::string loss = "none";
   double loss_scale_px = 2.0;
   double pixel_sigma_px = 0.0;
@@ -64,14 +63,24 @@ struct PoseArgs {
 // solves with its own assignment gate, centroid sigmas and planar check, so
 // the pixel-mode solver options do not reach it; --centroid-sigma is its
 // --pixel-sigma.
-constexpr const char* kPixelModeOnly[] = {"--solver",    "--opencv-refine-lm", "--axis-pair", "--no-refine",
-                                          "--no-flip",   "--loss",             "--loss-scale", "--pixel-sigma",
-                                          "--consistency-gate"};
-constexpr const char* kImageModeOnly[] = {"--annotate", "--survey",           "--track",
-                                          "--roi",      "--frame-stride",     "--channel",
-                                          "--merge",    "--threshold-window", "--threshold-percent",
-                                          "--centroid-sigma", "--layout-sigma", "--colour-key",
-                                          "--report", "--no-plots", "--field"};
+constexpr const char* kPixelModeOnly[] = {
+    "--solver", "--opencv-refine-lm", "--axis-pair",   "--no-refine",       "--no-flip",
+    "--loss",   "--loss-scale",       "--pixel-sigma", "--consistency-gate"};
+constexpr const char* kImageModeOnly[] = {"--annotate",
+                                          "--survey",
+                                          "--track",
+                                          "--roi",
+                                          "--frame-stride",
+                                          "--channel",
+                                          "--merge",
+                                          "--threshold-window",
+                                          "--threshold-percent",
+                                          "--centroid-sigma",
+                                          "--layout-sigma",
+                                          "--colour-key",
+                                          "--report",
+                                          "--no-plots",
+                                          "--field"};
 
 void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
   const bool pixels = !a.pixels_path.empty();
@@ -80,13 +89,19 @@ void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
     for (const char* name : names)
       if (a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
   };
-  if (pixels) collect(kImageModeOnly);
-  else collect(kPixelModeOnly);
+  if (pixels)
+    collect(kImageModeOnly);
+  else
+    collect(kPixelModeOnly);
   if (refused.empty()) return;
   if (pixels)
-    throw InputError(refused + ": apply to camera frames (--image, --images, --video), not to --pixels");
-  throw InputError(refused + ": apply to --pixels only; with camera frames the lights pipeline solves (its "
-                             "pixel sigma is --centroid-sigma)");
+    throw InputError(
+        refused +
+        ": apply to camera frames (--image, --images, --video), not to --pixels");
+  throw InputError(
+      refused +
+      ": apply to --pixels only; with camera frames the lights pipeline solves (its "
+      "pixel sigma is --centroid-sigma)");
 }
 
 json Vec(const Eigen::Vector3d& v) { return {(v.x()), (v.y()), (v.z())}; }
@@ -124,12 +139,16 @@ struct FrameResult {
 };
 
 json FrameJson(const FrameResult& f, bool all_candidates) {
-  json j = {{"frame", f.frame}, {"status", PoseStatusName(f.status)}, {"solver", f.solver},
+  json j = {{"frame", f.frame},
+            {"status", PoseStatusName(f.status)},
+            {"solver", f.solver},
             {"num_points", f.ids.size()}};
   if (!f.message.empty()) j["message"] = f.message;
   // An inconsistent fit shows its pose and residuals too: what a user checks
   // the correspondences, layout or intrinsics against.
-  if (f.status != PoseStatus::kOk && (f.status != PoseStatus::kInconsistentFit || f.poses.empty())) return j;
+  if (f.status != PoseStatus::kOk &&
+      (f.status != PoseStatus::kInconsistentFit || f.poses.empty()))
+    return j;
   j["pose"] = PoseJson(f.poses[0]);
   j["rms_px"] = NumberOrNull(f.rms_px[0]);
   if (!f.cost.empty()) j["cost"] = NumberOrNull(f.cost[0]);
@@ -152,15 +171,14 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
         for (int k = 0; k < 6; ++k) row.push_back(c.covariance(r, k));
         cov.push_back(row);
       }
-      j["sigma"] = {{"pixel_sigma_px", (c.pixel_sigma_px)},
-                    {"yaw_deg", (c.yaw_sigma_deg)},
-                    {"pitch_deg", (c.pitch_sigma_deg)},
-                    {"roll_deg", (c.roll_sigma_deg)},
-                    {"x_mm", (c.position_sigma_mm.x())},
-                    {"y_mm", (c.position_sigma_mm.y())},
-                    {"z_mm", (c.position_sigma_mm.z())}};
-      j["covariance"] = {{"order", "rotation tangent (rad, left increment about camera axes), "
-                                   "t_cam_station (mm)"},
+      j["sigma"] = {
+          {"pixel_sigma_px", (c.pixel_sigma_px)}, {"yaw_deg", (c.yaw_sigma_deg)},
+          {"pitch_deg", (c.pitch_sigma_deg)},     {"roll_deg", (c.roll_sigma_deg)},
+          {"x_mm", (c.position_sigma_mm.x())},    {"y_mm", (c.position_sigma_mm.y())},
+          {"z_mm", (c.position_sigma_mm.z())}};
+      j["covariance"] = {{"order",
+                          "rotation tangent (rad, left increment about camera axes), "
+                          "t_cam_station (mm)"},
                          {"matrix", cov}};
     } else {
       j["sigma"] = {{"unavailable", c.message}};
@@ -169,7 +187,8 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
   if (f.poses.size() > 1) {
     json second = PoseJson(f.poses[1]);
     second["rms_px"] = NumberOrNull(f.rms_px[1]);
-    j["ambiguity"] = {{"second_to_best_cost_ratio", NumberOrNull(f.ratio)}, {"second", second}};
+    j["ambiguity"] = {{"second_to_best_cost_ratio", NumberOrNull(f.ratio)},
+                      {"second", second}};
   }
   if (all_candidates) {
     json cands = json::array();
@@ -185,7 +204,8 @@ json FrameJson(const FrameResult& f, bool all_candidates) {
 }
 
 std::string CsvHeader() {
-  return "frame,status,solver,num_points,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,rms_px,"
+  return "frame,status,solver,num_points,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,rms_"
+         "px,"
          "sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_yaw_deg,sigma_pitch_deg,sigma_roll_deg,"
          "second_to_best_cost_ratio,message\n";
 }
@@ -207,16 +227,20 @@ std::string CsvRow(const FrameResult& f, const std::string& status = "") {
     if (std::isfinite(v)) ss << v;
     return ss;
   };
-  ss << CsvQuote(f.frame) << "," << (status.empty() ? PoseStatusName(f.status) : status.c_str()) << ","
-     << f.solver << "," << f.ids.size() << ",";
+  ss << CsvQuote(f.frame) << ","
+     << (status.empty() ? PoseStatusName(f.status) : status.c_str()) << "," << f.solver
+     << "," << f.ids.size() << ",";
   if (f.status == PoseStatus::kOk) {
     const auto& t = f.poses[0].translation;
     const auto ypr = YawPitchRollFromRotation(f.poses[0].rotation);
-    for (double v : {t.x(), t.y(), t.z(), ypr.yaw_deg, ypr.pitch_deg, ypr.roll_deg, f.rms_px[0]}) num(v) << ",";
+    for (double v :
+         {t.x(), t.y(), t.z(), ypr.yaw_deg, ypr.pitch_deg, ypr.roll_deg, f.rms_px[0]})
+      num(v) << ",";
     if (f.covariance && f.covariance->valid) {
       const auto& c = *f.covariance;
-      for (double v : {c.position_sigma_mm.x(), c.position_sigma_mm.y(), c.position_sigma_mm.z(), c.yaw_sigma_deg,
-                       c.pitch_sigma_deg, c.roll_sigma_deg})
+      for (double v :
+           {c.position_sigma_mm.x(), c.position_sigma_mm.y(), c.position_sigma_mm.z(),
+            c.yaw_sigma_deg, c.pitch_sigma_deg, c.roll_sigma_deg})
         num(v) << ",";
     } else {
       ss << ",,,,,,";
@@ -229,12 +253,11 @@ std::string CsvRow(const FrameResult& f, const std::string& status = "") {
   return ss.str();
 }
 
-
 // The frame drawn for a human: blobs (yellow), unmatched ones (red cross
 // and reason), matched ones with their light id, the layout reprojected at
 // the pose (green) and the station axes (x red, y green, z blue, 300 mm).
-cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera, const Layout& layout,
-                      const dockbench::FrameResult& f) {
+cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
+                      const Layout& layout, const dockbench::FrameResult& f) {
   cv::Mat view;
   if (image.depth() == CV_16U)
     image.convertTo(view, CV_8U, 1.0 / 257.0);
@@ -242,35 +265,45 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera, const Lay
     view = image.clone();
   if (view.channels() == 1) cv::cvtColor(view, view, cv::COLOR_GRAY2BGR);
   if (view.channels() == 4) cv::cvtColor(view, view, cv::COLOR_BGRA2BGR);
-  auto pt = [](const Eigen::Vector2d& p) { return cv::Point(cvRound(p.x()), cvRound(p.y())); };
+  auto pt = [](const Eigen::Vector2d& p) {
+    return cv::Point(cvRound(p.x()), cvRound(p.y()));
+  };
   const auto& blobs = f.detection.blobs;
   for (const auto& b : blobs)
-    cv::circle(view, pt(b.centroid_px), std::max(4, cvRound(std::sqrt(b.area_px / M_PI)) + 3),
+    cv::circle(view, pt(b.centroid_px),
+               std::max(4, cvRound(std::sqrt(b.area_px / M_PI)) + 3),
                cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
   for (const auto& u : f.match.unmatched) {
     if (u.blob < 0 || u.blob >= static_cast<int>(blobs.size())) continue;
-    cv::drawMarker(view, pt(blobs[u.blob].centroid_px), cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 12, 2);
+    cv::drawMarker(view, pt(blobs[u.blob].centroid_px), cv::Scalar(0, 0, 255),
+                   cv::MARKER_TILTED_CROSS, 12, 2);
   }
   if (f.has_pose()) {
     const Rigid3d& pose = f.match.best.cam_from_station;
     for (std::size_t l = 0; l < layout.landmarks.size(); ++l) {
       const auto p = Project(camera, pose * layout.landmarks[l].position_in_station_mm);
-      if (p) cv::drawMarker(view, pt(*p), cv::Scalar(0, 255, 0), cv::MARKER_CROSS, 14, 1, cv::LINE_AA);
+      if (p)
+        cv::drawMarker(view, pt(*p), cv::Scalar(0, 255, 0), cv::MARKER_CROSS, 14, 1,
+                       cv::LINE_AA);
       const int b = f.match.best.blob_of_light[l];
       if (b >= 0)
-        cv::putText(view, std::to_string(layout.landmarks[l].id), pt(blobs[b].centroid_px) + cv::Point(8, -8),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+        cv::putText(view, std::to_string(layout.landmarks[l].id),
+                    pt(blobs[b].centroid_px) + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX,
+                    0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     }
     const auto origin = Project(camera, pose.translation);
-    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
-    const cv::Scalar colours[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 255, 0), cv::Scalar(255, 0, 0)};
+    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                     Eigen::Vector3d::UnitZ()};
+    const cv::Scalar colours[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 255, 0),
+                                   cv::Scalar(255, 0, 0)};
     for (int i = 0; i < 3 && origin; ++i) {
       const auto tip = Project(camera, pose * (300.0 * axes[i]));
       if (tip) cv::arrowedLine(view, pt(*origin), pt(*tip), colours[i], 2, cv::LINE_AA);
     }
   }
   cv::putText(view, f.status, cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
-              f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+              f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2,
+              cv::LINE_AA);
   return view;
 }
 
@@ -281,18 +314,27 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   o.detector.channel.mode = a.channel;
   o.detector.threshold.window_px = a.threshold_window_px;
   o.detector.threshold.percent = a.threshold_percent;
-  if (std::string why; !ChooseColourKey(a.colour_key, layout, &o.detector.colour_key, &why))
+  if (std::string why;
+      !ChooseColourKey(a.colour_key, layout, &o.detector.colour_key, &why))
     throw InputError("--colour-key: " + why);
-  if (a.merge == "none") o.detector.merge = MergeMethod::kNone;
-  else if (a.merge == "kmeans") o.detector.merge = MergeMethod::kKMeans;
-  else if (a.merge != "distance") throw InputError("--merge: unknown method '" + a.merge + "' (distance, kmeans, none)");
+  if (a.merge == "none")
+    o.detector.merge = MergeMethod::kNone;
+  else if (a.merge == "kmeans")
+    o.detector.merge = MergeMethod::kKMeans;
+  else if (a.merge != "distance")
+    throw InputError("--merge: unknown method '" + a.merge +
+                     "' (distance, kmeans, none)");
   if (!a.roi.empty()) {
     if (a.roi.size() != 4) throw InputError("--roi: expected X,Y,WIDTH,HEIGHT");
     o.detector.roi = cv::Rect(a.roi[0], a.roi[1], a.roi[2], a.roi[3]);
-    if (a.roi[2] <= 0 || a.roi[3] <= 0 || (o.detector.roi & cv::Rect(0, 0, camera.width_px, camera.height_px)) != o.detector.roi)
-      throw InputError("--roi: " + std::to_string(a.roi[2]) + "x" + std::to_string(a.roi[3]) + "+" +
-                       std::to_string(a.roi[0]) + "+" + std::to_string(a.roi[1]) + " is not inside the " +
-                       std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px) + " image");
+    if (a.roi[2] <= 0 || a.roi[3] <= 0 ||
+        (o.detector.roi & cv::Rect(0, 0, camera.width_px, camera.height_px)) !=
+            o.detector.roi)
+      throw InputError("--roi: " + std::to_string(a.roi[2]) + "x" +
+                       std::to_string(a.roi[3]) + "+" + std::to_string(a.roi[0]) + "+" +
+                       std::to_string(a.roi[1]) + " is not inside the " +
+                       std::to_string(camera.width_px) + "x" +
+                       std::to_string(camera.height_px) + " image");
   }
   o.match.centroid_sigma_px = a.centroid_sigma_px;
   o.match.layout_sigma_mm = a.layout_sigma_mm;
@@ -302,7 +344,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   std::string error;
   // Interlaced video: one field, with the camera of that field.
   const int field_parity = a.field == "even" ? 0 : a.field == "odd" ? 1 : -1;
-  const CameraModel pipeline_camera = field_parity >= 0 ? FieldCamera(camera, field_parity) : camera;
+  const CameraModel pipeline_camera =
+      field_parity >= 0 ? FieldCamera(camera, field_parity) : camera;
   auto pipeline = FramePipeline::Create(pipeline_camera, layout, o, &error);
   if (!pipeline) throw InputError(error);
   std::optional<StationSurvey> survey;
@@ -314,7 +357,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   std::string output;
   if (format == "csv")
     output = CsvHeader().substr(0, CsvHeader().size() - 1) +
-             ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,depth_m,"
+             ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,"
+             "depth_m,"
              "north_m,east_m,down_m\n";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string id, annotate_staging;  // made at the first annotated frame
@@ -324,7 +368,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   while (source.Next(&id, &image, &error)) {
     ++count;
     if (progress)
-      *context->err << "\rframe " << count << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
+      *context->err << "\rframe " << count
+                    << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
                     << std::flush;
     if (!error.empty() && !a.image_path.empty()) throw InputError(error);
     dockbench::FrameResult lf;
@@ -345,7 +390,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     std::vector<int> matched_ids;
     if (lf.has_pose()) {
       for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
-        if (lf.match.best.blob_of_light[l] >= 0) matched_ids.push_back(layout.landmarks[l].id);
+        if (lf.match.best.blob_of_light[l] >= 0)
+          matched_ids.push_back(layout.landmarks[l].id);
       f.ids = matched_ids;
       for (const auto& c : lf.match.estimate.candidates) {
         f.poses.push_back(c.cam_from_station);
@@ -357,16 +403,19 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       f.ratio = lf.match.estimate.second_to_best_cost_ratio;
     }
     std::optional<NavigationFix> fix;
-    if (survey && lf.has_pose()) fix = CameraNavigationFix(*survey, f.poses[0].Inverse().translation);
+    if (survey && lf.has_pose())
+      fix = CameraNavigationFix(*survey, f.poses[0].Inverse().translation);
     if (format == "csv") {
       std::ostringstream ss;
       ss.precision(12);
       ss << CsvRow(f, lf.status) << "," << lf.detection.blobs.size() << ",";
-      for (std::size_t i = 0; i < matched_ids.size(); ++i) ss << (i ? ";" : "") << matched_ids[i];
+      for (std::size_t i = 0; i < matched_ids.size(); ++i)
+        ss << (i ? ";" : "") << matched_ids[i];
       ss << "," << lf.match.unmatched.size() << "," << lf.tracking;
       if (fix)
-        ss << "," << fix->latitude_deg << "," << fix->longitude_deg << "," << fix->depth_m << ","
-           << fix->ned_from_station_m.x() << "," << fix->ned_from_station_m.y() << "," << fix->ned_from_station_m.z();
+        ss << "," << fix->latitude_deg << "," << fix->longitude_deg << "," << fix->depth_m
+           << "," << fix->ned_from_station_m.x() << "," << fix->ned_from_station_m.y()
+           << "," << fix->ned_from_station_m.z();
       else
         ss << ",,,,,,";
       output += ss.str() + "\n";
@@ -381,7 +430,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       j["time_ms"] = {{"detect", lf.detect_ms}, {"match", lf.match_ms}};
       // What was measured, so a user can check an identity against the image.
       auto blob_json = [&](int index, json entry) {
-        if (index < 0 || index >= static_cast<int>(lf.detection.blobs.size())) return entry;
+        if (index < 0 || index >= static_cast<int>(lf.detection.blobs.size()))
+          return entry;
         const Blob& b = lf.detection.blobs[index];
         entry["pixel"] = {b.centroid_px.x(), b.centroid_px.y()};
         entry["sigma_px"] = b.centroid_sigma_px;
@@ -390,14 +440,16 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
         return entry;
       };
       json unmatched = json::array();
-      for (const auto& u : lf.match.unmatched) unmatched.push_back(blob_json(u.blob, {{"blob", u.blob}, {"reason", u.reason}}));
+      for (const auto& u : lf.match.unmatched)
+        unmatched.push_back(blob_json(u.blob, {{"blob", u.blob}, {"reason", u.reason}}));
       j["unmatched_blobs"] = unmatched;
       if (lf.has_pose()) {
         j["matched_ids"] = matched_ids;
         json lights = json::array();
         for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
           if (const int blob = lf.match.best.blob_of_light[l]; blob >= 0)
-            lights.push_back(blob_json(blob, {{"id", layout.landmarks[l].id}, {"blob", blob}}));
+            lights.push_back(
+                blob_json(blob, {{"id", layout.landmarks[l].id}, {"blob", blob}}));
         j["lights"] = lights;
         j["assignment"] = {{"method", lf.match.method},
                            {"hypotheses", lf.match.hypotheses},
@@ -421,20 +473,26 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                            {"longitude_deg", fix->longitude_deg},
                            {"depth_m", fix->depth_m},
                            {"ned_from_station_m",
-                            {fix->ned_from_station_m.x(), fix->ned_from_station_m.y(), fix->ned_from_station_m.z()}}};
+                            {fix->ned_from_station_m.x(), fix->ned_from_station_m.y(),
+                             fix->ned_from_station_m.z()}}};
       output += j.dump() + "\n";
     }
     if (!a.annotate_dir.empty() && !image.empty()) {
       std::vector<unsigned char> png;
       cv::imencode(".png", AnnotateFrame(image, pipeline_camera, layout, lf), png);
-      std::string name = a.video_path.empty() ? std::filesystem::path(id).stem().string() : id;
+      std::string name =
+          a.video_path.empty() ? std::filesystem::path(id).stem().string() : id;
       for (char& c : name)
         if (c == '/' || c == ':') c = '_';
-      if (annotate_staging.empty()) annotate_staging = outputs->StagingFolder(a.annotate_dir);
-      const std::string path = (std::filesystem::path(annotate_staging) / (name + ".png")).string();
+      if (annotate_staging.empty())
+        annotate_staging = outputs->StagingFolder(a.annotate_dir);
+      const std::string path =
+          (std::filesystem::path(annotate_staging) / (name + ".png")).string();
       std::ofstream file(path, std::ios::binary);
-      file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-      if (!file.flush()) throw InputError(a.annotate_dir + ": cannot write " + name + ".png (disk full?)");
+      file.write(reinterpret_cast<const char*>(png.data()),
+                 static_cast<std::streamsize>(png.size()));
+      if (!file.flush())
+        throw InputError(a.annotate_dir + ": cannot write " + name + ".png (disk full?)");
     }
   }
   if (progress) *context->err << "\n";
@@ -443,8 +501,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                      ": no frame could be read (not a video OpenCV can decode?)");
   outputs->Stage(a.output_path, output);
   if (!a.report_dir.empty()) {
-    const std::string title = "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
-    if (!FillSequenceReport(outputs->StagingFolder(a.report_dir), title, sequence, !a.no_plots, &error))
+    const std::string title =
+        "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
+    if (!FillSequenceReport(outputs->StagingFolder(a.report_dir), title, sequence,
+                            !a.no_plots, &error))
       throw RunError("--report: " + error);
   }
   outputs->Commit();
@@ -452,18 +512,21 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
 
 void RunPose(const PoseArgs& a, CommandContext* context) {
   CommandOutputs outputs("pose", context);
-  for (const auto* input : {&a.camera_path, &a.layout_path, &a.pixels_path, &a.image_path, &a.video_path,
-                            &a.survey_path})
+  for (const auto* input : {&a.camera_path, &a.layout_path, &a.pixels_path, &a.image_path,
+                            &a.video_path, &a.survey_path})
     outputs.Input(*input);
   outputs.Images(a.images_path);
-  outputs.File(a.output_path, "-o").Folder(a.annotate_dir, "--annotate").Folder(a.report_dir, "--report").Check();
+  outputs.File(a.output_path, "-o")
+      .Folder(a.annotate_dir, "--annotate")
+      .Folder(a.report_dir, "--report")
+      .Check();
   std::string error;
   const auto camera = ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
   const auto layout = ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
-  const int sources = !a.pixels_path.empty() + !a.image_path.empty() + !a.images_path.empty() +
-                      !a.video_path.empty();
+  const int sources = !a.pixels_path.empty() + !a.image_path.empty() +
+                      !a.images_path.empty() + !a.video_path.empty();
   if (sources != 1)
     throw InputError("give exactly one of --pixels, --image, --images, --video");
   RefuseOptionsOfTheOtherMode(a);
@@ -471,7 +534,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   std::string format = a.format;
   if (format.empty()) {
     const auto dot = a.output_path.find_last_of('.');
-    format = (dot != std::string::npos && a.output_path.substr(dot) == ".csv") ? "csv" : "json";
+    format = (dot != std::string::npos && a.output_path.substr(dot) == ".csv") ? "csv"
+                                                                               : "json";
   }
 
   PoseEstimatorOptions options;
@@ -480,7 +544,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   options.pixel_sigma_px = a.pixel_sigma_px;
   options.consistency_gate_sigmas = a.consistency_gate;
   const auto loss = ParseRobustLoss(a.loss);
-  if (!loss) throw InputError("--loss: unknown loss '" + a.loss + "' (none, huber, cauchy)");
+  if (!loss)
+    throw InputError("--loss: unknown loss '" + a.loss + "' (none, huber, cauchy)");
   options.refine_options.loss = *loss;
   options.refine_options.loss_scale_px = a.loss_scale_px;
   if (!a.attitude_prior.empty()) {
@@ -488,15 +553,18 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
       throw InputError("--attitude-prior: expected PITCH_DEG,ROLL_DEG,SIGMA_DEG");
     options.refine_options.attitude_prior =
         AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
-    if (a.pixel_sigma_px > 0.0) options.refine_options.prior_pixel_sigma_px = a.pixel_sigma_px;
+    if (a.pixel_sigma_px > 0.0)
+      options.refine_options.prior_pixel_sigma_px = a.pixel_sigma_px;
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
   std::optional<OpenCvPnpMethod> opencv_method;
   if (a.solver != "dockbench") {
-    if (a.solver.rfind("opencv-", 0) == 0) opencv_method = ParseOpenCvPnpMethod(a.solver.substr(7));
+    if (a.solver.rfind("opencv-", 0) == 0)
+      opencv_method = ParseOpenCvPnpMethod(a.solver.substr(7));
     if (!opencv_method)
-      throw InputError("--solver: unknown solver '" + a.solver +
-                       "' (dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe)");
+      throw InputError(
+          "--solver: unknown solver '" + a.solver +
+          "' (dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe)");
   }
   if (!a.axis_pair_ids.empty() && a.axis_pair_ids.size() != 2)
     throw InputError("--axis-pair: expected two landmark ids ID1,ID2");
@@ -516,15 +584,16 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
     for (int id : frame.landmark_ids) {
       const int index = layout->IndexOf(id);
       if (index < 0)
-        throw InputError(a.pixels_path + ": frame '" + frame.frame_id + "': landmark id " +
-                         std::to_string(id) + " is not in layout " + a.layout_path);
+        throw InputError(a.pixels_path + ": frame '" + frame.frame_id +
+                         "': landmark id " + std::to_string(id) + " is not in layout " +
+                         a.layout_path);
       points.push_back(layout->landmarks[index].position_in_station_mm);
     }
     if (opencv_method) {
       f.solver = std::string("opencv-") + OpenCvPnpMethodName(*opencv_method) +
                  (a.opencv_refine_lm ? "+refine-lm" : "");
-      const OpenCvPnpResult r =
-          SolveOpenCvPnp(*camera, points, frame.pixels_px, *opencv_method, a.opencv_refine_lm);
+      const OpenCvPnpResult r = SolveOpenCvPnp(*camera, points, frame.pixels_px,
+                                               *opencv_method, a.opencv_refine_lm);
       f.status = r.status;
       f.message = r.message;
       f.poses = r.solutions;
@@ -543,7 +612,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
                            frame.frame_id + "'");
         frame_options.rpnp.forced_axis_pair = std::make_pair(i1, i2);
       }
-      const PoseEstimate e = EstimatePose(*camera, points, frame.pixels_px, frame_options);
+      const PoseEstimate e =
+          EstimatePose(*camera, points, frame.pixels_px, frame_options);
       f.status = e.status;
       f.message = e.message;
       for (const auto& c : e.candidates) {
@@ -579,42 +649,56 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
   cmd->add_option("--pixels", args->pixels_path,
                   "Landmark pixels: CSV (frame,id,u,v) or JSON lines");
-  cmd->add_option("--image", args->image_path, "One image: detect the lights, match, pose");
-  cmd->add_option("--images", args->images_path, "A folder or glob of images, in name order");
+  cmd->add_option("--image", args->image_path,
+                  "One image: detect the lights, match, pose");
+  cmd->add_option("--images", args->images_path,
+                  "A folder or glob of images, in name order");
   cmd->add_option("--video", args->video_path, "A video file (OpenCV VideoCapture)");
-  cmd->add_option("--frame-stride", args->frame_stride, "With --video: use every Nth frame");
-  cmd->add_option("--annotate", args->annotate_dir,
-                  "Write each frame with blobs, assignment, reprojection and axes drawn to DIR");
+  cmd->add_option("--frame-stride", args->frame_stride,
+                  "With --video: use every Nth frame");
+  cmd->add_option(
+      "--annotate", args->annotate_dir,
+      "Write each frame with blobs, assignment, reprojection and axes drawn to DIR");
   cmd->add_option("--report", args->report_dir,
-                  "Write a sequence report to DIR: statuses, lights used, residuals, time, the pose track "
+                  "Write a sequence report to DIR: statuses, lights used, residuals, "
+                  "time, the pose track "
                   "(track.csv, track.png) and its frame-to-frame jumps");
   cmd->add_flag("--no-plots", args->no_plots, "With --report: do not run gnuplot");
-  cmd->add_option("--survey", args->survey_path,
-                  "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
-                  "navigation fix");
+  cmd->add_option(
+      "--survey", args->survey_path,
+      "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
+      "navigation fix");
   cmd->add_flag("--track", args->track,
                 "Seed each frame's correspondence with the previous frame's pose");
-  cmd->add_option("--roi", args->roi, "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)")
+  cmd->add_option("--roi", args->roi,
+                  "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)")
       ->delimiter(',')
       ->expected(4);
-  cmd->add_option("--channel", args->channel, "auto, gray, blue, green, red, max, weights");
+  cmd->add_option("--channel", args->channel,
+                  "auto, gray, blue, green, red, max, weights");
   cmd->add_option("--colour-key", args->colour_key,
-                  "Find lights by colour instead of the adaptive threshold: saturated light channel well above the "
-                  "weakest other (for LEDs beside white structure); off, layout (the layout's light colour), blue, "
+                  "Find lights by colour instead of the adaptive threshold: saturated "
+                  "light channel well above the "
+                  "weakest other (for LEDs beside white structure); off, layout (the "
+                  "layout's light colour), blue, "
                   "green, red")
       ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
   cmd->add_option("--field", args->field,
-                  "Interlaced video: detect and pose on one field (even or odd rows) with that field's camera "
+                  "Interlaced video: detect and pose on one field (even or odd rows) "
+                  "with that field's camera "
                   "(fy and cy halved); pixels in the output are field pixels")
       ->check(CLI::IsMember({"frame", "even", "odd"}));
   cmd->add_option("--threshold-window", args->threshold_window_px,
                   "Bradley-Roth window (px); 0: image size / 8");
-  cmd->add_option("--threshold-percent", args->threshold_percent, "Bradley-Roth percentage");
-  cmd->add_option("--merge", args->merge, "Blob merging: distance, kmeans (the paper's), none");
+  cmd->add_option("--threshold-percent", args->threshold_percent,
+                  "Bradley-Roth percentage");
+  cmd->add_option("--merge", args->merge,
+                  "Blob merging: distance, kmeans (the paper's), none");
   cmd->add_option("--centroid-sigma", args->centroid_sigma_px,
                   "Centroid sigma for the covariance (px); 0: each blob's own estimate");
   cmd->add_option("--layout-sigma", args->layout_sigma_mm,
-                  "How well the layout is known (mm, 1-sigma per light): widens the correspondence gate by its "
+                  "How well the layout is known (mm, 1-sigma per light): widens the "
+                  "correspondence gate by its "
                   "pixel equivalent at each light's depth; 0: exact")
       ->check(CLI::Range(0.0, 1e4));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress display");
@@ -635,11 +719,14 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
                   "Force RPnP's rotation-axis pair: two landmark ids")
       ->delimiter(',')
       ->expected(2);
-  cmd->add_option("--pixel-sigma", args->pixel_sigma_px,
-                  "Pixel noise sigma for the covariance (px); 0 estimates it from residuals");
+  cmd->add_option(
+      "--pixel-sigma", args->pixel_sigma_px,
+      "Pixel noise sigma for the covariance (px); 0 estimates it from residuals");
   cmd->add_option("--consistency-gate", args->consistency_gate,
-                  "A fit whose chi-square (residuals over --pixel-sigma, or 2 px when none is given) exceeds "
-                  "the chi-square quantile at this many normal sigmas is 'inconsistent_fit', not 'ok' "
+                  "A fit whose chi-square (residuals over --pixel-sigma, or 2 px when "
+                  "none is given) exceeds "
+                  "the chi-square quantile at this many normal sigmas is "
+                  "'inconsistent_fit', not 'ok' "
                   "(3.09: 0.1 % of consistent fits; 0: off)");
   cmd->add_option("--attitude-prior", args->attitude_prior,
                   "Prior on the station's pitch and roll: PITCH_DEG,ROLL_DEG,SIGMA_DEG")

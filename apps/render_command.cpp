@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "commands.h"
-#include "outputs.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
@@ -15,6 +14,7 @@
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"
+#include "outputs.h"
 
 namespace dockbench {
 namespace {
@@ -23,7 +23,8 @@ struct RenderArgs {
   std::string camera_path, layout_path, out_dir, water = "clear";
   std::vector<double> pose;      // yaw, pitch, roll (deg), x, y, z (mm)
   std::vector<double> approach;  // from_m, to_m, frames
-  double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0, illumination = 0.0;
+  double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
+         illumination = 0.0;
   int lamps = 0, bit_depth = 8;
   bool gray = false;
   std::uint64_t seed = 1;
@@ -32,9 +33,12 @@ struct RenderArgs {
 RenderOptions MakeRenderOptions(const RenderArgs& a) {
   RenderOptions o;
   const auto water = WaterTypeByName(a.water);
-  if (!water) throw InputError("--water: unknown water type '" + a.water + "' (" + WaterTypeNames() + ")");
+  if (!water)
+    throw InputError("--water: unknown water type '" + a.water + "' (" +
+                     WaterTypeNames() + ")");
   o.water = *water;
-  if (a.ripple_px != 0.0 && a.surface_mm == 0.0) throw InputError("--ripple: needs --surface (the reflection it ripples)");
+  if (a.ripple_px != 0.0 && a.surface_mm == 0.0)
+    throw InputError("--ripple: needs --surface (the reflection it ripples)");
   if (a.surface_mm != 0.0) {
     o.surface = WaterSurface{};
     o.surface->height_above_station_mm = a.surface_mm;
@@ -55,8 +59,9 @@ RenderOptions MakeRenderOptions(const RenderArgs& a) {
 
 void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
   cmd->add_option("--water", a->water, std::string("Water type: ") + WaterTypeNames());
-  cmd->add_option("--surface", a->surface_mm,
-                  "Water surface this far above the station origin (mm): adds its reflection");
+  cmd->add_option(
+      "--surface", a->surface_mm,
+      "Water surface this far above the station origin (mm): adds its reflection");
   cmd->add_option("--ripple", a->ripple_px, "Ripple of the reflection (px sigma)");
   cmd->add_option("--lamps", a->lamps, "This many extra lamps at random places");
   cmd->add_option("--bit-depth", a->bit_depth, "8 or 16");
@@ -64,8 +69,10 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
   cmd->add_option("--blur", a->blur, "Gaussian blur sigma (px)");
   cmd->add_option("--hsv", a->hsv, "HSV saturation/value scale (0.5-1)");
   cmd->add_option("--gamma", a->gamma, "Gamma (0.2-3.5)");
-  cmd->add_option("--illumination", a->illumination, "Non-uniform illumination strength [0, 1)");
-  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples")->check(SeedText());
+  cmd->add_option("--illumination", a->illumination,
+                  "Non-uniform illumination strength [0, 1)");
+  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples")
+      ->check(SeedText());
 }
 
 void RunRender(const RenderArgs& a, CommandContext* context) {
@@ -78,18 +85,24 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   if (!layout) throw InputError(error);
   RenderOptions o = MakeRenderOptions(a);
   std::vector<Rigid3d> poses;
-  if (!a.pose.empty() == !a.approach.empty()) throw InputError("give exactly one of --pose, --approach");
+  if (!a.pose.empty() == !a.approach.empty())
+    throw InputError("give exactly one of --pose, --approach");
   if (!a.pose.empty()) {
-    if (a.pose.size() != 6) throw InputError("--pose: expected YAW,PITCH,ROLL (deg),X,Y,Z (mm)");
+    if (a.pose.size() != 6)
+      throw InputError("--pose: expected YAW,PITCH,ROLL (deg),X,Y,Z (mm)");
     for (double v : a.pose)
       if (!std::isfinite(v)) throw InputError("--pose: values must be finite");
-    poses.push_back(MakeCamFromStation({a.pose[0], a.pose[1], a.pose[2]}, {a.pose[3], a.pose[4], a.pose[5]}));
+    poses.push_back(MakeCamFromStation({a.pose[0], a.pose[1], a.pose[2]},
+                                       {a.pose[3], a.pose[4], a.pose[5]}));
   } else {
-    if (a.approach.size() != 3 || !(a.approach[0] > 0 && a.approach[1] > 0 && a.approach[2] >= 1 &&
-                                    a.approach[2] <= 100000 && std::isfinite(a.approach[0]) &&
-                                    std::isfinite(a.approach[1])))
-      throw InputError("--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
-    poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0, static_cast<int>(a.approach[2]));
+    if (a.approach.size() != 3 ||
+        !(a.approach[0] > 0 && a.approach[1] > 0 && a.approach[2] >= 1 &&
+          a.approach[2] <= 100000 && std::isfinite(a.approach[0]) &&
+          std::isfinite(a.approach[1])))
+      throw InputError(
+          "--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
+    poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0,
+                          static_cast<int>(a.approach[2]));
   }
   // Each frame is rendered and written straight into the staging folder, so
   // a long sequence is never held in memory; the folder replaces the output
@@ -103,19 +116,23 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     RenderOptions frame_options = o;
     frame_options.seed = DeriveSeed(o.seed, i);
-    const RenderedFrame f = RenderStation(*camera, *layout, poses[i], frame_options, &error);
+    const RenderedFrame f =
+        RenderStation(*camera, *layout, poses[i], frame_options, &error);
     if (f.image.empty()) throw InputError(error);
     char name[32];
     std::snprintf(name, sizeof(name), "frame%05zu.png", i);
-    if (!cv::imwrite((dir / name).string(), f.image)) throw InputError(a.out_dir + ": cannot write " + name);
+    if (!cv::imwrite((dir / name).string(), f.image))
+      throw InputError(a.out_dir + ": cannot write " + name);
     for (const auto& l : f.lights)
-      if (l.visible()) truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
+      if (l.visible())
+        truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
     const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
-    poses_csv << name << "," << poses[i].translation.x() << "," << poses[i].translation.y() << ","
-              << poses[i].translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg
-              << "\n";
+    poses_csv << name << "," << poses[i].translation.x() << ","
+              << poses[i].translation.y() << "," << poses[i].translation.z() << ","
+              << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg << "\n";
   }
-  for (const auto& [name, text] : {std::pair{"truth_pixels.csv", truth.str()}, {"truth_poses.csv", poses_csv.str()}}) {
+  for (const auto& [name, text] : {std::pair{"truth_pixels.csv", truth.str()},
+                                   {"truth_poses.csv", poses_csv.str()}}) {
     std::ofstream file(dir / name);
     if (!(file << text).flush()) throw InputError(a.out_dir + ": cannot write " + name);
   }
@@ -132,7 +149,10 @@ struct RobustnessArgs {
 
 void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
   CommandOutputs outputs("robustness", context);
-  outputs.Input(a.render.camera_path).Input(a.render.layout_path).File(a.output_path, "-o").Check();
+  outputs.Input(a.render.camera_path)
+      .Input(a.render.layout_path)
+      .File(a.output_path, "-o")
+      .Check();
   std::string error;
   const auto camera = ReadCameraFile(a.render.camera_path, &error);
   if (!camera) throw InputError(error);
@@ -142,17 +162,20 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
   o.render = MakeRenderOptions(a.render);
   o.trials = a.trials;
   o.seed = a.render.seed;
-  if (a.trials < 1 || a.trials > 100000) throw InputError("--trials: must be in [1, 100000]");
+  if (a.trials < 1 || a.trials > 100000)
+    throw InputError("--trials: must be in [1, 100000]");
   o.ranges_mm.clear();
   for (double r : a.ranges_m) {
-    if (!(r > 0.0 && r < 1000.0)) throw InputError("--ranges: each range must be in (0, 1000) m");
+    if (!(r > 0.0 && r < 1000.0))
+      throw InputError("--ranges: each range must be in (0, 1000) m");
     o.ranges_mm.push_back(r * 1000.0);
   }
   const auto rows = RunRobustnessStudy(*camera, *layout, o, &error);
   if (rows.empty()) throw InputError(error);
   outputs.Stage(a.output_path,
-                RobustnessMarkdown(rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
-                                   layout->name.empty() ? a.render.layout_path : layout->name));
+                RobustnessMarkdown(
+                    rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
+                    layout->name.empty() ? a.render.layout_path : layout->name));
   outputs.Commit();
 }
 
@@ -160,23 +183,36 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
 
 void AddRenderCommand(CLI::App& app, CommandContext* context) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render synthetic frames of the station's lights");
-  cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
+  CLI::App* cmd =
+      app.add_subcommand("render", "Render synthetic frames of the station's lights");
+  cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")
+      ->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
-  cmd->add_option("-o,--out", args->out_dir, "Output folder (new, empty, or one dockbench wrote)")->required();
-  cmd->add_option("--pose", args->pose, "One frame at YAW,PITCH,ROLL (deg),X,Y,Z (mm)")->delimiter(',')->expected(6);
-  cmd->add_option("--approach", args->approach, "An approach FROM_M,TO_M,FRAMES")->delimiter(',')->expected(3);
+  cmd->add_option("-o,--out", args->out_dir,
+                  "Output folder (new, empty, or one dockbench wrote)")
+      ->required();
+  cmd->add_option("--pose", args->pose, "One frame at YAW,PITCH,ROLL (deg),X,Y,Z (mm)")
+      ->delimiter(',')
+      ->expected(6);
+  cmd->add_option("--approach", args->approach, "An approach FROM_M,TO_M,FRAMES")
+      ->delimiter(',')
+      ->expected(3);
   AddRenderFlags(cmd, args.get());
   cmd->callback([args, context]() { RunRender(*args, context); });
 
   auto rargs = std::make_shared<RobustnessArgs>();
   CLI::App* rob = app.add_subcommand(
-      "robustness", "Robustness of light detection + pose to the paper's image deformations");
-  rob->add_option("--camera", rargs->render.camera_path, "Camera intrinsics (ROS or OpenCV YAML)")->required();
-  rob->add_option("--layout", rargs->render.layout_path, "Landmark layout YAML")->required();
+      "robustness",
+      "Robustness of light detection + pose to the paper's image deformations");
+  rob->add_option("--camera", rargs->render.camera_path,
+                  "Camera intrinsics (ROS or OpenCV YAML)")
+      ->required();
+  rob->add_option("--layout", rargs->render.layout_path, "Landmark layout YAML")
+      ->required();
   rob->add_option("-o,--output", rargs->output_path, "Markdown table ('-' for stdout)");
   rob->add_option("--trials", rargs->trials, "Frames per deformation level");
-  rob->add_option("--ranges", rargs->ranges_m, "Ranges in metres, used in turn")->delimiter(',');
+  rob->add_option("--ranges", rargs->ranges_m, "Ranges in metres, used in turn")
+      ->delimiter(',');
   AddRenderFlags(rob, &rargs->render);
   rob->callback([rargs, context]() { RunRobustness(*rargs, context); });
 }

@@ -55,8 +55,10 @@ const Set& GetSet(const std::string& name) {
     for (std::size_t i = 0; i < s.views.back().object_points_mm.size(); ++i) {
       const auto& o = s.views.back().object_points_mm[i];
       const auto& p = s.views.back().image_points_px[i];
-      s.object.back().emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()), 0.0f);
-      s.image_points.back().emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+      s.object.back().emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                   0.0f);
+      s.image_points.back().emplace_back(static_cast<float>(p.x()),
+                                         static_cast<float>(p.y()));
     }
   }
   return sets[name] = std::move(s);
@@ -68,7 +70,8 @@ void BM_Detect(benchmark::State& state) {
   const Set& s = GetSet(kSets[state.range(0)]);
   std::size_t i = 0;
   for (auto _ : state) {
-    const ViewDetection d = DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target);
+    const ViewDetection d =
+        DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target);
     benchmark::DoNotOptimize(d.corners_px.data());
   }
   state.SetLabel(std::string(kSets[state.range(0)]) + ", per image");
@@ -81,7 +84,8 @@ void BM_DetectSectorBased(benchmark::State& state) {
   o.use_sector_based = true;
   std::size_t i = 0;
   for (auto _ : state) {
-    const ViewDetection d = DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target, o);
+    const ViewDetection d =
+        DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target, o);
     benchmark::DoNotOptimize(d.corners_px.data());
   }
   state.SetLabel("opencv-left, findChessboardCornersSB, per image");
@@ -99,9 +103,14 @@ void BM_SolveDockbench(benchmark::State& state) {
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(r.rms_px);
   }
-  state.SetLabel(std::string(kSets[state.range(0)]) + (o.fix_k3 ? ", fix k3" : ", 5 coefficients"));
+  state.SetLabel(std::string(kSets[state.range(0)]) +
+                 (o.fix_k3 ? ", fix k3" : ", 5 coefficients"));
 }
-BENCHMARK(BM_SolveDockbench)->Args({0, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveDockbench)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_SolveOpenCv(benchmark::State& state) {
   const Set& s = GetSet(kSets[state.range(0)]);
@@ -110,12 +119,18 @@ void BM_SolveOpenCv(benchmark::State& state) {
     cv::Mat K, dist;
     std::vector<cv::Mat> rvecs, tvecs;
     const double rms =
-        cv::calibrateCamera(s.object, s.image_points, cv::Size(s.width, s.height), K, dist, rvecs, tvecs, flags);
+        cv::calibrateCamera(s.object, s.image_points, cv::Size(s.width, s.height), K,
+                            dist, rvecs, tvecs, flags);
     benchmark::DoNotOptimize(rms);
   }
-  state.SetLabel(std::string(kSets[state.range(0)]) + (flags ? ", fix k3" : ", 5 coefficients"));
+  state.SetLabel(std::string(kSets[state.range(0)]) +
+                 (flags ? ", fix k3" : ", 5 coefficients"));
 }
-BENCHMARK(BM_SolveOpenCv)->Args({0, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveOpenCv)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The fisheye model against cv::fisheye::calibrate on the same corners.
 void BM_SolveFisheye(benchmark::State& state) {
@@ -142,8 +157,9 @@ void BM_SolveOpenCvFisheye(benchmark::State& state) {
   for (auto _ : state) {
     cv::Mat K, dist;
     std::vector<cv::Mat> rvecs, tvecs;
-    const double rms = cv::fisheye::calibrate(o3, i2, cv::Size(s.width, s.height), K, dist, rvecs, tvecs,
-                                              cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW);
+    const double rms = cv::fisheye::calibrate(
+        o3, i2, cv::Size(s.width, s.height), K, dist, rvecs, tvecs,
+        cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW);
     benchmark::DoNotOptimize(rms);
   }
   state.SetLabel("opencv-left, cv::fisheye::calibrate");
@@ -179,7 +195,8 @@ void BM_ProjectThroughPort(benchmark::State& state) {
     const auto px = Project(camera, points[i++ % points.size()]);
     benchmark::DoNotOptimize(px);
   }
-  state.SetLabel(state.range(0) > 0 ? "flat port with glass, per point" : "flat port, per point");
+  state.SetLabel(state.range(0) > 0 ? "flat port with glass, per point"
+                                    : "flat port, per point");
 }
 BENCHMARK(BM_ProjectThroughPort)->Arg(0)->Arg(10);
 
@@ -230,7 +247,8 @@ BENCHMARK(BM_OpenCvProjectPoint);
 
 // The views of a shared set (../shared/data through DOCKBENCH_SHARED_DATA)
 // that show the board; empty when the set is not there.
-std::vector<CalibrationView> SharedSetViews(const std::string& set, const CalibrationTarget& board) {
+std::vector<CalibrationView> SharedSetViews(const std::string& set,
+                                            const CalibrationTarget& board) {
   const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
   std::vector<CalibrationView> views;
   if (!root || !*root) return views;
@@ -260,7 +278,8 @@ void BM_RefractiveSolveLaser3d(benchmark::State& state) {
   CalibrationOptions air_options;
   air_options.fix_k3 = true;
   air_options.compare_with_opencv = false;
-  const CalibrationResult air = CalibrateCamera(SharedSetViews("laser3d-air", board), 648, 486, air_options);
+  const CalibrationResult air =
+      CalibrateCamera(SharedSetViews("laser3d-air", board), 648, 486, air_options);
   RefractiveOptions options;
   options.initial_port.distance_mm = 20.0;
   for (auto _ : state) {
@@ -285,7 +304,8 @@ void BM_DomeSolveDomePortSet(benchmark::State& state) {
   CalibrationOptions air_options;
   air_options.fix_k3 = true;
   air_options.compare_with_opencv = false;
-  const CalibrationResult air = CalibrateCamera(SharedSetViews("dome-port/air", board), 1440, 1080, air_options);
+  const CalibrationResult air =
+      CalibrateCamera(SharedSetViews("dome-port/air", board), 1440, 1080, air_options);
   DomeRefractiveOptions options;
   options.initial_dome.inner_radius_mm = 43.552;
   options.initial_dome.outer_radius_mm = 47.302;
@@ -314,15 +334,16 @@ void BM_OpenCvPinholeDomePortWater(benchmark::State& state) {
     object.emplace_back();
     image.emplace_back();
     for (std::size_t i = 0; i < v.object_points_mm.size(); ++i) {
-      object.back().emplace_back(v.object_points_mm[i].x(), v.object_points_mm[i].y(), v.object_points_mm[i].z());
+      object.back().emplace_back(v.object_points_mm[i].x(), v.object_points_mm[i].y(),
+                                 v.object_points_mm[i].z());
       image.back().emplace_back(v.image_points_px[i].x(), v.image_points_px[i].y());
     }
   }
   for (auto _ : state) {
     cv::Mat K, dist;
     std::vector<cv::Mat> rvecs, tvecs;
-    const double rms = cv::calibrateCamera(object, image, cv::Size(1440, 1080), K, dist, rvecs, tvecs,
-                                           cv::CALIB_FIX_K3);
+    const double rms = cv::calibrateCamera(object, image, cv::Size(1440, 1080), K, dist,
+                                           rvecs, tvecs, cv::CALIB_FIX_K3);
     benchmark::DoNotOptimize(rms);
   }
   state.SetLabel("dome-port/water, same corners: calibrateCamera, pinhole in water");

@@ -11,9 +11,8 @@ namespace {
 
 void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
   std::string error;
-  auto study = dockbench::ReadStudyFile(std::string(DOCKBENCH_FIXTURES_DIR) +
-                                            "/groundtest/paper_cases.yaml",
-                                        &error);
+  auto study = dockbench::ReadStudyFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/groundtest/paper_cases.yaml", &error);
   if (!study) {
     state.SkipWithError(error.c_str());
     return;
@@ -34,14 +33,26 @@ void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
 }  // namespace
 
 BENCHMARK_CAPTURE(Study, dockbench_rpnp_refine, std::string("rpnp+refine"), false)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(Study, dockbench_rpnp, std::string("rpnp"), false)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(Study, opencv_ippe_refine_lm, std::string("opencv-ippe"), true)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(Study, opencv_sqpnp, std::string("opencv-sqpnp"), false)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(Study, opencv_iterative, std::string("opencv-iterative"), false)
-    ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

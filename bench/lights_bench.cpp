@@ -9,17 +9,16 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <sstream>
-#include <tuple>
-#include <optional>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <sstream>
+#include <tuple>
 
-#include "dockbench/pose/report_format.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 
@@ -38,15 +37,18 @@ const Scene& GetScene(int range_m, bool cluttered) {
   if (it != scenes.end()) return it->second;
   std::string error;
   Scene s;
-  s.camera = *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
-  s.layout = *ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
+  s.camera =
+      *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
+  s.layout =
+      *ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
   RenderOptions o;
   if (cluttered) {
     o.surface = WaterSurface{};
     o.surface->height_above_station_mm = 1500.0;
     o.random_lamps = 3;
   }
-  const Rigid3d pose = MakeCamFromStation({8.0, -5.0, 3.0}, {150.0, 600.0, 1000.0 * range_m});
+  const Rigid3d pose =
+      MakeCamFromStation({8.0, -5.0, 3.0}, {150.0, 600.0, 1000.0 * range_m});
   s.image = RenderStation(s.camera, s.layout, pose, o).image;
   return scenes.emplace(std::make_pair(range_m, cluttered), s).first->second;
 }
@@ -56,7 +58,8 @@ void SingleCore() { cv::setNumThreads(1); }
 void BM_Channel(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
-  for (auto _ : state) benchmark::DoNotOptimize(SelectChannel(s.image, ChannelSelection{}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(SelectChannel(s.image, ChannelSelection{}));
 }
 
 void BM_BradleyRoth(benchmark::State& state) {
@@ -64,7 +67,8 @@ void BM_BradleyRoth(benchmark::State& state) {
   const Scene& s = GetScene(8, false);
   const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
   const BackgroundStats bg = EstimateBackground(channel);
-  for (auto _ : state) benchmark::DoNotOptimize(BradleyRothThreshold(channel, ThresholdOptions{}, bg));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(BradleyRothThreshold(channel, ThresholdOptions{}, bg));
 }
 
 void BM_BradleyRothWithBackground(benchmark::State& state) {
@@ -72,7 +76,8 @@ void BM_BradleyRothWithBackground(benchmark::State& state) {
   const Scene& s = GetScene(8, false);
   const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
   for (auto _ : state)
-    benchmark::DoNotOptimize(BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel)));
+    benchmark::DoNotOptimize(
+        BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel)));
 }
 
 void BM_OpenCvAdaptiveThreshold(benchmark::State& state) {
@@ -82,7 +87,8 @@ void BM_OpenCvAdaptiveThreshold(benchmark::State& state) {
   const int window = (std::max(channel.cols, channel.rows) / 8) | 1;
   cv::Mat out;
   for (auto _ : state) {
-    cv::adaptiveThreshold(channel, out, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, window, -10);
+    cv::adaptiveThreshold(channel, out, 255, cv::ADAPTIVE_THRESH_MEAN_C,
+                          cv::THRESH_BINARY, window, -10);
     benchmark::DoNotOptimize(out.data);
   }
 }
@@ -91,10 +97,12 @@ void BM_OpenCvComponentsWholeFrame(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
   const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
-  const cv::Mat mask = BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel));
+  const cv::Mat mask =
+      BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel));
   cv::Mat labels, stats, centroids;
   for (auto _ : state)
-    benchmark::DoNotOptimize(cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S));
+    benchmark::DoNotOptimize(
+        cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S));
 }
 
 void BM_Detect(benchmark::State& state) {
@@ -116,7 +124,8 @@ void BM_WholeFrame(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
   std::string error;
-  auto pipeline = FramePipeline::Create(s.camera, s.layout, FramePipelineOptions{}, &error);
+  auto pipeline =
+      FramePipeline::Create(s.camera, s.layout, FramePipelineOptions{}, &error);
   for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(s.image));
 }
 
@@ -150,10 +159,13 @@ const PoolFootage* GetPoolFootage() {
   if (!root || !*root) return nullptr;
   PoolFootage p;
   std::string error;
-  p.camera = *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml", &error);
-  p.layout = *ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/donn_pool_station_drawing.yaml", &error);
+  p.camera =
+      *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml", &error);
+  p.layout = *ReadLayoutFile(
+      DOCKBENCH_FIXTURES_DIR "/layouts/donn_pool_station_drawing.yaml", &error);
   for (int n = 6110; n <= 6119; ++n) {
-    cv::Mat m = cv::imread(std::string(root) + "/donn-pool/frames/frame_" + std::to_string(n) + ".jpg");
+    cv::Mat m = cv::imread(std::string(root) + "/donn-pool/frames/frame_" +
+                           std::to_string(n) + ".jpg");
     if (m.empty()) return nullptr;
     p.frames.push_back(m);
   }
@@ -172,7 +184,9 @@ void BM_PoolDetect(benchmark::State& state) {
     return;
   }
   std::size_t k = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
 }
 
 void BM_PoolWholeFrame(benchmark::State& state) {
@@ -187,7 +201,8 @@ void BM_PoolWholeFrame(benchmark::State& state) {
   std::string error;
   auto pipeline = FramePipeline::Create(p->camera, p->layout, o, &error);
   std::size_t k = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
 }
 
 void Scenes(benchmark::internal::Benchmark* b) {
@@ -207,7 +222,11 @@ BENCHMARK(BM_Match)->Apply(Scenes);
 BENCHMARK(BM_WholeFrame)->Apply(Scenes);
 BENCHMARK(BM_WholeFrameTracked)->Apply(Scenes);
 BENCHMARK(BM_PoolDetect)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoolWholeFrame)->ArgName("tracked")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoolWholeFrame)
+    ->ArgName("tracked")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 // Captures each run's wall and CPU time per iteration for the Markdown table.
 class CapturingReporter : public benchmark::ConsoleReporter {
@@ -216,7 +235,8 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
       if (r.run_type == Run::RT_Iteration && !r.error_occurred)
-        rows.emplace_back(r.benchmark_name(), r.GetAdjustedRealTime(), r.GetAdjustedCPUTime());
+        rows.emplace_back(r.benchmark_name(), r.GetAdjustedRealTime(),
+                          r.GetAdjustedCPUTime());
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -248,20 +268,24 @@ int main(int argc, char** argv) {
   for (const auto& [name, wall, cpu] : reporter.rows) t[name] = {wall, cpu};
   std::ostringstream md;
   md << "<!-- Generated by: ./build/bench/lights_bench --markdown=" << markdown
-     << " (one core; times per iteration in ms; wall = the Time column of lights.txt) -->\n\n";
+     << " (one core; times per iteration in ms; wall = the Time column of lights.txt) "
+        "-->\n\n";
   md << "| benchmark | wall (ms) | CPU (ms) |\n|---|---:|---:|\n";
   for (const auto& [name, wall, cpu] : reporter.rows)
     md << "| " << name << " | " << Fixed(wall, 3) << " | " << Fixed(cpu, 3) << " |\n";
   auto ratio = [&](const char* ours, const char* peer, const char* what) {
     if (!t.count(ours) || !t.count(peer)) return;
-    md << "\n" << what << ": " << Fixed(t[peer].first / t[ours].first, 2) << "x (wall " << Fixed(t[ours].first, 3)
-       << " vs " << Fixed(t[peer].first, 3) << " ms).";
+    md << "\n"
+       << what << ": " << Fixed(t[peer].first / t[ours].first, 2) << "x (wall "
+       << Fixed(t[ours].first, 3) << " vs " << Fixed(t[peer].first, 3) << " ms).";
   };
   md << "\n";
   ratio("BM_BradleyRoth", "BM_OpenCvAdaptiveThreshold",
-        "Bradley-Roth threshold vs OpenCV adaptiveThreshold (MEAN_C, same window), OpenCV's time over ours");
+        "Bradley-Roth threshold vs OpenCV adaptiveThreshold (MEAN_C, same window), "
+        "OpenCV's time over ours");
   ratio("BM_Detect/range_m:8/cluttered:0", "BM_OpenCvComponentsWholeFrame",
-        "\nWhole detection at 8 m vs OpenCV's connected components alone on the whole frame, theirs over ours");
+        "\nWhole detection at 8 m vs OpenCV's connected components alone on the whole "
+        "frame, theirs over ours");
   md << "\n";
   std::ofstream(markdown) << md.str();
   return 0;

@@ -15,12 +15,12 @@
 #include <map>
 #include <sstream>
 
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/rpnp.h"
 #include "dockbench/pose/synthetic.h"
 
@@ -43,8 +43,8 @@ struct Scene {
   double crlb_rot_rms_deg = 0, crlb_pos_rms_mm = 0;
 };
 
-Scene MakeScene(const std::string& name, std::vector<Eigen::Vector3d> points, double range_mm,
-                double sigma_px, int num_trials, std::uint64_t seed) {
+Scene MakeScene(const std::string& name, std::vector<Eigen::Vector3d> points,
+                double range_mm, double sigma_px, int num_trials, std::uint64_t seed) {
   Scene s;
   s.name = name;
   s.camera = MakePinholeCamera(1000.0, 1280, 960);
@@ -75,14 +75,15 @@ using Method = std::function<std::optional<Rigid3d>(const Scene&, const Trial&)>
 
 std::vector<std::pair<std::string, Method>> Methods(bool planar) {
   std::vector<std::pair<std::string, Method>> m;
-  m.emplace_back("dockbench RPnP", [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
-    std::vector<Eigen::Vector2d> normalized(t.pixels.size());
-    for (std::size_t i = 0; i < t.pixels.size(); ++i)
-      normalized[i] = Unproject(s.camera, t.pixels[i]).normalized;
-    const RpnpResult r = SolveRpnp(s.points, normalized);
-    if (!r.ok()) return std::nullopt;
-    return r.candidates[0].cam_from_station;
-  });
+  m.emplace_back("dockbench RPnP",
+                 [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
+                   std::vector<Eigen::Vector2d> normalized(t.pixels.size());
+                   for (std::size_t i = 0; i < t.pixels.size(); ++i)
+                     normalized[i] = Unproject(s.camera, t.pixels[i]).normalized;
+                   const RpnpResult r = SolveRpnp(s.points, normalized);
+                   if (!r.ok()) return std::nullopt;
+                   return r.candidates[0].cam_from_station;
+                 });
   m.emplace_back("dockbench RPnP + refine",
                  [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
                    PoseEstimatorOptions o;
@@ -109,16 +110,19 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
                      if (!e.ok()) return std::nullopt;
                      return e.best().cam_from_station;
                    });
-  for (auto method : {OpenCvPnpMethod::kIterative, OpenCvPnpMethod::kEpnp, OpenCvPnpMethod::kSqpnp,
-                      OpenCvPnpMethod::kIppe}) {
+  for (auto method : {OpenCvPnpMethod::kIterative, OpenCvPnpMethod::kEpnp,
+                      OpenCvPnpMethod::kSqpnp, OpenCvPnpMethod::kIppe}) {
     if (method == OpenCvPnpMethod::kIppe && !planar) continue;
     for (bool lm : {false, true}) {
-      std::string name = std::string("OpenCV ") + OpenCvPnpMethodName(method) + (lm ? " + RefineLM" : "");
-      m.emplace_back(name, [method, lm](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
-        const OpenCvPnpResult r = SolveOpenCvPnp(s.camera, s.points, t.pixels, method, lm);
-        if (!r.ok()) return std::nullopt;
-        return r.solutions[0];
-      });
+      std::string name = std::string("OpenCV ") + OpenCvPnpMethodName(method) +
+                         (lm ? " + RefineLM" : "");
+      m.emplace_back(
+          name, [method, lm](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
+            const OpenCvPnpResult r =
+                SolveOpenCvPnp(s.camera, s.points, t.pixels, method, lm);
+            if (!r.ok()) return std::nullopt;
+            return r.solutions[0];
+          });
     }
   }
   return m;
@@ -175,7 +179,8 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   std::map<std::string, double> time_us;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
-      if (r.run_type == Run::RT_Iteration) time_us[r.benchmark_name()] = r.GetAdjustedRealTime();
+      if (r.run_type == Run::RT_Iteration)
+        time_us[r.benchmark_name()] = r.GetAdjustedRealTime();
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -213,8 +218,9 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1000;
   for (double range : {3.0, 5.0, 10.0, 15.0})
     for (double sigma : {1.0, 3.0})
-      scenes.push_back(MakeScene("ring n=8, " + Fixed(range, 0) + " m, sigma " + Fixed(sigma, 0) + " px",
-                                 ring, range * 1000, sigma, trials, seed++));
+      scenes.push_back(MakeScene(
+          "ring n=8, " + Fixed(range, 0) + " m, sigma " + Fixed(sigma, 0) + " px", ring,
+          range * 1000, sigma, trials, seed++));
   for (int n : {20, 100})
     scenes.push_back(MakeScene("non-planar n=" + std::to_string(n) + ", 6 m, sigma 1 px",
                                random_points(n), 6000, 1.0, trials, seed++));
@@ -223,12 +229,18 @@ int main(int argc, char** argv) {
   for (const auto& scene : scenes) {
     const bool planar = FitLayoutPlane(scene.points).planar;
     for (const auto& [name, method] : Methods(planar)) {
-      Row row{scene.name, name, Evaluate(scene, method), scene.crlb_rot_rms_deg, scene.crlb_pos_rms_mm, 0};
+      Row row{scene.name,
+              name,
+              Evaluate(scene, method),
+              scene.crlb_rot_rms_deg,
+              scene.crlb_pos_rms_mm,
+              0};
       const std::string bench_name = scene.name + " | " + name;
       const Scene* sp = &scene;
       const Method m = method;
       const Accuracy acc = row.accuracy;
-      benchmark::RegisterBenchmark(bench_name.c_str(), [sp, m, acc](benchmark::State& state) {
+      benchmark::RegisterBenchmark(bench_name.c_str(), [sp, m,
+                                                        acc](benchmark::State& state) {
         std::size_t k = 0;
         for (auto _ : state) {
           auto pose = m(*sp, sp->trials[k]);
@@ -249,9 +261,11 @@ int main(int argc, char** argv) {
 
   if (markdown.empty()) return 0;
   std::ostringstream md;
-  md << "<!-- Generated by: ./build/bench/pose_bench --markdown=" << markdown << " --trials=" << trials
-     << " (seeded; " << trials << " trials per scene; f = 1000 px, 1280 x 960; "
-     << "yaw/pitch uniform +-40 deg, roll +-180 deg, station centre within half the field) -->\n\n";
+  md << "<!-- Generated by: ./build/bench/pose_bench --markdown=" << markdown
+     << " --trials=" << trials << " (seeded; " << trials
+     << " trials per scene; f = 1000 px, 1280 x 960; "
+     << "yaw/pitch uniform +-40 deg, roll +-180 deg, station centre within half the "
+        "field) -->\n\n";
   std::string current;
   double reference_us = 0;
   for (auto& row : rows) {
@@ -265,17 +279,20 @@ int main(int argc, char** argv) {
       md << "\n### " << current << "\n\nCramer-Rao bound (RMS over the trials): rotation "
          << Fixed(row.crlb_rot_deg, 3) << " deg, position " << Fixed(row.crlb_pos_mm, 2)
          << " mm.\n\n"
-         << "| method | median time (us) | time / dockbench RPnP+refine | median rot (deg) | RMS rot "
-            "(deg) | RMS rot / bound | median pos (mm) | RMS pos (mm) | RMS pos / bound | gross "
+         << "| method | median time (us) | time / dockbench RPnP+refine | median rot "
+            "(deg) | RMS rot "
+            "(deg) | RMS rot / bound | median pos (mm) | RMS pos (mm) | RMS pos / bound "
+            "| gross "
             "(%) | failed (%) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     }
     const auto& a = row.accuracy;
     md << "| " << row.method << " | " << Fixed(row.time_us, 2) << " | "
-       << Fixed(row.time_us / reference_us, 2) << " | " << Fixed(a.median_rot_deg, 3) << " | "
-       << Fixed(a.rms_rot_deg, 3) << " | " << Fixed(a.rms_rot_deg / row.crlb_rot_deg, 2) << " | "
-       << Fixed(a.median_pos_mm, 2) << " | " << Fixed(a.rms_pos_mm, 2) << " | "
-       << Fixed(a.rms_pos_mm / row.crlb_pos_mm, 2) << " | " << Fixed(a.gross_percent, 1) << " | "
-       << Fixed(a.failed_percent, 1) << " |\n";
+       << Fixed(row.time_us / reference_us, 2) << " | " << Fixed(a.median_rot_deg, 3)
+       << " | " << Fixed(a.rms_rot_deg, 3) << " | "
+       << Fixed(a.rms_rot_deg / row.crlb_rot_deg, 2) << " | " << Fixed(a.median_pos_mm, 2)
+       << " | " << Fixed(a.rms_pos_mm, 2) << " | "
+       << Fixed(a.rms_pos_mm / row.crlb_pos_mm, 2) << " | " << Fixed(a.gross_percent, 1)
+       << " | " << Fixed(a.failed_percent, 1) << " |\n";
   }
   std::ofstream(markdown) << md.str();
   return 0;

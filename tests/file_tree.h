@@ -20,7 +20,8 @@ inline std::string Slurp(const std::filesystem::path& p) {
 inline std::map<std::string, std::string> Tree(const std::filesystem::path& dir) {
   std::map<std::string, std::string> t;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
-    t[e.path().lexically_relative(dir).string()] = e.is_regular_file() ? Slurp(e.path()) : "<dir>";
+    t[e.path().lexically_relative(dir).string()] =
+        e.is_regular_file() ? Slurp(e.path()) : "<dir>";
   return t;
 }
 

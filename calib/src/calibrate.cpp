@@ -8,8 +8,8 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 
-#include "dockbench/pose/estimate.h"
 #include "cross_validation.h"
+#include "dockbench/pose/estimate.h"
 #include "intrinsics.h"
 
 namespace dockbench {
@@ -27,13 +27,15 @@ struct CornerResidual {
   bool same_focal;
 
   template <typename T>
-  bool operator()(const T* intrinsics, const T* distortion, const T* pose, T* residual) const {
+  bool operator()(const T* intrinsics, const T* distortion, const T* pose,
+                  T* residual) const {
     const T p[3] = {T(object.x()), T(object.y()), T(object.z())};
     T x[3];
     ceres::AngleAxisRotatePoint(pose, p, x);
     for (int i = 0; i < 3; ++i) x[i] += pose[3 + i];
     T u, v;
-    ProjectNormalized(model, same_focal, intrinsics, distortion, x[0] / x[2], x[1] / x[2], &u, &v);
+    ProjectNormalized(model, same_focal, intrinsics, distortion, x[0] / x[2], x[1] / x[2],
+                      &u, &v);
     residual[0] = u - observed.x();
     residual[1] = v - observed.y();
     return true;
@@ -55,7 +57,8 @@ double Median(std::vector<double> v) {
 
 // Pixel -> normalized point of the model with zero distortion: the start
 // for the per-view pose, before distortion is known.
-cv::Point2d NormalizeUndistorted(DistortionModel model, const State& s, const Eigen::Vector2d& px) {
+cv::Point2d NormalizeUndistorted(DistortionModel model, const State& s,
+                                 const Eigen::Vector2d& px) {
   double x = (px.x() - s.intrinsics[2]) / s.intrinsics[0];
   double y = (px.y() - s.intrinsics[3]) / s.intrinsics[1];
   if (model == DistortionModel::kFisheye) {
@@ -78,23 +81,28 @@ std::string Initialise(const std::vector<CalibrationView>& views, int width, int
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       const auto& o = views[v].object_points_mm[i];
       const auto& p = views[v].image_points_px[i];
-      object[v].emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
+      object[v].emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                             static_cast<float>(o.z()));
       image[v].emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
     }
   cv::Mat K;
   try {
     // Zhang's closed form from the views' homographies, as calibrateCamera starts.
-    K = cv::initCameraMatrix2D(object, image, cv::Size(width, height), options.fix_aspect_ratio ? 1.0 : 0.0);
+    K = cv::initCameraMatrix2D(object, image, cv::Size(width, height),
+                               options.fix_aspect_ratio ? 1.0 : 0.0);
   } catch (const cv::Exception& e) {
     return std::string("OpenCV initCameraMatrix2D: ") + e.what();
   }
-  s->intrinsics = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2)};
+  s->intrinsics = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2),
+                   K.at<double>(1, 2)};
   if (options.fix_principal_point) {
     s->intrinsics[2] = (width - 1) * 0.5;  // OpenCV's centre
     s->intrinsics[3] = (height - 1) * 0.5;
   }
-  if (!(s->intrinsics[0] > 0.0) || !(s->intrinsics[1] > 0.0) || !std::isfinite(s->intrinsics[0] + s->intrinsics[1]))
-    return "the views do not determine a focal length (all targets parallel to the image?)";
+  if (!(s->intrinsics[0] > 0.0) || !(s->intrinsics[1] > 0.0) ||
+      !std::isfinite(s->intrinsics[0] + s->intrinsics[1]))
+    return "the views do not determine a focal length (all targets parallel to the "
+           "image?)";
   s->distortion.fill(0.0);
   s->poses.assign(views.size(), {});
   const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
@@ -102,18 +110,21 @@ std::string Initialise(const std::vector<CalibrationView>& views, int width, int
     std::vector<cv::Point2d> normalized;
     std::vector<cv::Point3d> points;
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
-      normalized.push_back(NormalizeUndistorted(options.model, *s, views[v].image_points_px[i]));
+      normalized.push_back(
+          NormalizeUndistorted(options.model, *s, views[v].image_points_px[i]));
       const auto& o = views[v].object_points_mm[i];
       points.emplace_back(o.x(), o.y(), o.z());
     }
     cv::Mat rvec, tvec;
     bool ok = false;
     try {
-      ok = cv::solvePnP(points, normalized, identity, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_IPPE);
+      ok = cv::solvePnP(points, normalized, identity, cv::noArray(), rvec, tvec, false,
+                        cv::SOLVEPNP_IPPE);
     } catch (const cv::Exception&) {
       ok = false;
     }
-    if (!ok || tvec.at<double>(2) <= 0.0) return "view '" + views[v].name + "': no start pose (degenerate corners?)";
+    if (!ok || tvec.at<double>(2) <= 0.0)
+      return "view '" + views[v].name + "': no start pose (degenerate corners?)";
     for (int i = 0; i < 3; ++i) {
       s->poses[v][i] = rvec.at<double>(i);
       s->poses[v][3 + i] = tvec.at<double>(i);
@@ -148,30 +159,38 @@ std::vector<int> FixedIntrinsics(const CalibrationOptions& o) {
   return fixed;
 }
 
-void BuildProblem(const std::vector<CalibrationView>& views, const CalibrationOptions& options, const Active& active,
-                  State* s, ceres::Problem* problem, int* num_residuals) {
+void BuildProblem(const std::vector<CalibrationView>& views,
+                  const CalibrationOptions& options, const Active& active, State* s,
+                  ceres::Problem* problem, int* num_residuals) {
   *num_residuals = 0;
   const int nd = NumDistortion(options.model);
   for (std::size_t v = 0; v < views.size(); ++v) {
     if (!active.view[v]) continue;
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       if (!active.point[v][i]) continue;
-      auto* functor = new CornerResidual{views[v].object_points_mm[i], views[v].image_points_px[i], options.model,
-                                         options.fix_aspect_ratio};
+      auto* functor =
+          new CornerResidual{views[v].object_points_mm[i], views[v].image_points_px[i],
+                             options.model, options.fix_aspect_ratio};
       ceres::CostFunction* cost =
-          nd == 5 ? static_cast<ceres::CostFunction*>(new ceres::AutoDiffCostFunction<CornerResidual, 2, 4, 5, 6>(functor))
-                  : new ceres::AutoDiffCostFunction<CornerResidual, 2, 4, 4, 6>(functor);
-      problem->AddResidualBlock(cost, options.huber_px > 0.0 ? new ceres::HuberLoss(options.huber_px) : nullptr,
-                                s->intrinsics.data(), s->distortion.data(), s->poses[v].data());
+          nd == 5
+              ? static_cast<ceres::CostFunction*>(
+                    new ceres::AutoDiffCostFunction<CornerResidual, 2, 4, 5, 6>(functor))
+              : new ceres::AutoDiffCostFunction<CornerResidual, 2, 4, 4, 6>(functor);
+      problem->AddResidualBlock(
+          cost, options.huber_px > 0.0 ? new ceres::HuberLoss(options.huber_px) : nullptr,
+          s->intrinsics.data(), s->distortion.data(), s->poses[v].data());
       *num_residuals += 2;
     }
   }
   const auto fi = FixedIntrinsics(options), fd = FixedDistortion(options);
-  if (!fi.empty()) problem->SetManifold(s->intrinsics.data(), new ceres::SubsetManifold(4, fi));
-  if (!fd.empty()) problem->SetManifold(s->distortion.data(), new ceres::SubsetManifold(nd, fd));
+  if (!fi.empty())
+    problem->SetManifold(s->intrinsics.data(), new ceres::SubsetManifold(4, fi));
+  if (!fd.empty())
+    problem->SetManifold(s->distortion.data(), new ceres::SubsetManifold(nd, fd));
 }
 
-CameraModel ToCamera(const State& s, const CalibrationOptions& options, int width, int height) {
+CameraModel ToCamera(const State& s, const CalibrationOptions& options, int width,
+                     int height) {
   CameraModel c;
   c.name = "calibrated";
   c.width_px = width;
@@ -195,8 +214,8 @@ Rigid3d PoseOf(const std::array<double, 6>& p) {
 
 // Residual norms of the active corners of view v (NaN for inactive ones or
 // corners behind the camera).
-std::vector<double> ResidualNorms(const CalibrationView& view, const CameraModel& camera, const Rigid3d& pose,
-                                  const std::vector<char>& active) {
+std::vector<double> ResidualNorms(const CalibrationView& view, const CameraModel& camera,
+                                  const Rigid3d& pose, const std::vector<char>& active) {
   std::vector<double> out(view.object_points_mm.size(), std::nan(""));
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (!active[i]) continue;
@@ -206,8 +225,9 @@ std::vector<double> ResidualNorms(const CalibrationView& view, const CameraModel
   return out;
 }
 
-void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& active, int width, int height,
-                       const CalibrationOptions& options, CalibrationResult* r) {
+void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& active,
+                       int width, int height, const CalibrationOptions& options,
+                       CalibrationResult* r) {
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image;
   for (std::size_t v = 0; v < views.size(); ++v) {
@@ -218,7 +238,8 @@ void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& 
       if (!active.point[v][i]) continue;
       const auto& o = views[v].object_points_mm[i];
       const auto& p = views[v].image_points_px[i];
-      object.back().emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
+      object.back().emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                 static_cast<float>(o.z()));
       image.back().emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
     }
   }
@@ -233,8 +254,9 @@ void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& 
         for (const auto& p : image[v]) i2[v].emplace_back(p.x, p.y);
       }
       dist = cv::Mat::zeros(1, 4, CV_64F);
-      const double rms = cv::fisheye::calibrate(o3, i2, cv::Size(width, height), K, dist, rvecs, tvecs,
-                                                cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW);
+      const double rms = cv::fisheye::calibrate(
+          o3, i2, cv::Size(width, height), K, dist, rvecs, tvecs,
+          cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW);
       // cv::fisheye::calibrate returns the RMS per coordinate; ours is per point.
       r->opencv_rms_px = rms * std::sqrt(2.0);
     } else {
@@ -244,10 +266,12 @@ void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& 
       if (options.fix_aspect_ratio) flags |= cv::CALIB_FIX_ASPECT_RATIO;
       if (options.fix_principal_point) flags |= cv::CALIB_FIX_PRINCIPAL_POINT;
       dist = cv::Mat::zeros(1, 5, CV_64F);
-      r->opencv_rms_px = cv::calibrateCamera(object, image, cv::Size(width, height), K, dist, rvecs, tvecs, flags);
+      r->opencv_rms_px = cv::calibrateCamera(object, image, cv::Size(width, height), K,
+                                             dist, rvecs, tvecs, flags);
     }
   } catch (const cv::Exception&) {
-    r->opencv_rms_px = -1.0;  // OpenCV failed where we did not; the report says "not available"
+    r->opencv_rms_px =
+        -1.0;  // OpenCV failed where we did not; the report says "not available"
     return;
   }
   CameraModel& c = r->opencv_camera;
@@ -275,9 +299,12 @@ bool CalibrationOptions::Validate(std::string* error) const {
   std::string why;
   if (model != DistortionModel::kRadTan && model != DistortionModel::kFisheye)
     why = "model: radtan or fisheye";
-  else if (max_iterations < 1) why = "max_iterations: must be at least 1";
-  else if (!(huber_px >= 0.0) || !std::isfinite(huber_px)) why = "huber_px: must be >= 0";
-  else if (!(outlier_sigma >= 0.0) || !std::isfinite(outlier_sigma) || (outlier_sigma > 0.0 && outlier_sigma < 2.0))
+  else if (max_iterations < 1)
+    why = "max_iterations: must be at least 1";
+  else if (!(huber_px >= 0.0) || !std::isfinite(huber_px))
+    why = "huber_px: must be >= 0";
+  else if (!(outlier_sigma >= 0.0) || !std::isfinite(outlier_sigma) ||
+           (outlier_sigma > 0.0 && outlier_sigma < 2.0))
     why = "outlier_sigma: 0 (off) or at least 2";
   else if (!(view_outlier_ratio > 1.0) || !std::isfinite(view_outlier_ratio))
     why = "view_outlier_ratio: must be above 1";
@@ -285,8 +312,8 @@ bool CalibrationOptions::Validate(std::string* error) const {
   return why.empty();
 }
 
-CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width, int height,
-                                  const CalibrationOptions& options) {
+CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width,
+                                  int height, const CalibrationOptions& options) {
   CalibrationResult r;
   std::string why;
   if (!options.Validate(&why)) {
@@ -295,7 +322,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   }
   if (views.size() < 3) {
     Fail(&r, PoseStatus::kTooFewPoints,
-         "calibration needs at least 3 views with the target, got " + std::to_string(views.size()));
+         "calibration needs at least 3 views with the target, got " +
+             std::to_string(views.size()));
     return r;
   }
   if (width <= 0 || height <= 0) {
@@ -303,13 +331,16 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     return r;
   }
   for (const auto& view : views) {
-    if (view.object_points_mm.size() != view.image_points_px.size() || view.object_points_mm.size() < 4) {
-      Fail(&r, PoseStatus::kInvalidInput, "view '" + view.name + "': needs at least 4 corners with object points");
+    if (view.object_points_mm.size() != view.image_points_px.size() ||
+        view.object_points_mm.size() < 4) {
+      Fail(&r, PoseStatus::kInvalidInput,
+           "view '" + view.name + "': needs at least 4 corners with object points");
       return r;
     }
     for (std::size_t i = 0; i < view.object_points_mm.size(); ++i)
       if (!view.object_points_mm[i].allFinite() || !view.image_points_px[i].allFinite()) {
-        Fail(&r, PoseStatus::kNonFiniteInput, "view '" + view.name + "': non-finite corner");
+        Fail(&r, PoseStatus::kNonFiniteInput,
+             "view '" + view.name + "': non-finite corner");
         return r;
       }
   }
@@ -321,7 +352,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   }
   Active active;
   active.view.assign(views.size(), 1);
-  for (const auto& view : views) active.point.emplace_back(view.object_points_mm.size(), 1);
+  for (const auto& view : views)
+    active.point.emplace_back(view.object_points_mm.size(), 1);
 
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
@@ -359,7 +391,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
       for (std::size_t i = 0; i < norms[v].size(); ++i) {
         if (!active.point[v][i]) continue;
         if (!std::isfinite(norms[v][i])) {
-          Fail(&r, PoseStatus::kNoSolution, "view '" + views[v].name + "': a corner ends up behind the camera");
+          Fail(&r, PoseStatus::kNoSolution,
+               "view '" + views[v].name + "': a corner ends up behind the camera");
           return r;
         }
         all.push_back(norms[v][i]);
@@ -374,7 +407,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
       for (std::size_t i = 0; i < norms[v].size(); ++i)
         if (active.point[v][i] && norms[v][i] > limit) {
           active.point[v][i] = 0;
-          r.rejected_corners.push_back({static_cast<int>(v), static_cast<int>(i), norms[v][i]});
+          r.rejected_corners.push_back(
+              {static_cast<int>(v), static_cast<int>(i), norms[v][i]});
           dropped = true;
         }
     }
@@ -405,7 +439,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
         dropped = true;
       }
     if (std::count(active.view.begin(), active.view.end(), 1) < 3) {
-      Fail(&r, PoseStatus::kTooFewPoints, "fewer than 3 views are left after the outlier rule");
+      Fail(&r, PoseStatus::kTooFewPoints,
+           "fewer than 3 views are left after the outlier rule");
       return r;
     }
     if (!dropped) break;
@@ -424,7 +459,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     double sq = 0.0;
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       if (!active.point[v][i]) continue;
-      const Eigen::Vector2d e = *Project(r.camera, pose * views[v].object_points_mm[i]) - views[v].image_points_px[i];
+      const Eigen::Vector2d e = *Project(r.camera, pose * views[v].object_points_mm[i]) -
+                                views[v].image_points_px[i];
       r.used_points.back().push_back(static_cast<int>(i));
       r.residuals_px.back().push_back(e);
       sq += e.squaredNorm();
@@ -445,7 +481,9 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     r.parameter_names.insert(r.parameter_names.end(), {"k1", "k2", "k3", "k4"});
   else
     r.parameter_names.insert(r.parameter_names.end(), {"k1", "k2", "p1", "p2", "k3"});
-  const int free_params = np - static_cast<int>(FixedIntrinsics(options).size() + FixedDistortion(options).size()) +
+  const int free_params = np -
+                          static_cast<int>(FixedIntrinsics(options).size() +
+                                           FixedDistortion(options).size()) +
                           6 * static_cast<int>(r.used_views.size());
   if (num_residuals > free_params) {
     // Every block of the state (intrinsics, distortion, each kept view's
@@ -461,9 +499,13 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
       co.null_space_rank = -1;
     } else {
       co.algorithm_type = ceres::SPARSE_QR;
-      r.covariance_note = "the projection-uncertainty map needs the covariance of every view's pose, not computed for "
-                          "more than " + std::to_string(kMaxViewsForStateCovariance) + " views (" +
-                          std::to_string(r.used_views.size()) + " here; a larger --frame-stride gives fewer)";
+      r.covariance_note =
+          "the projection-uncertainty map needs the covariance of every view's pose, not "
+          "computed for "
+          "more than " +
+          std::to_string(kMaxViewsForStateCovariance) + " views (" +
+          std::to_string(r.used_views.size()) +
+          " here; a larger --frame-stride gives fewer)";
     }
     ceres::Covariance covariance(co);
     std::vector<const double*> block = {s.intrinsics.data(), s.distortion.data()};
@@ -476,7 +518,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     const int n = offset.back() + size.back();
     std::vector<std::pair<const double*, const double*>> pairs;
     for (std::size_t a = 0; a < block.size(); ++a)
-      for (std::size_t b = a; b < block.size(); ++b) pairs.emplace_back(block[a], block[b]);
+      for (std::size_t b = a; b < block.size(); ++b)
+        pairs.emplace_back(block[a], block[b]);
     if (covariance.Compute(pairs, problem.get())) {
       Eigen::MatrixXd C(n, n);
       std::vector<double> buffer;
@@ -486,7 +529,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
           covariance.GetCovarianceBlock(block[a], block[b], buffer.data());
           for (int i = 0; i < size[a]; ++i)
             for (int k = 0; k < size[b]; ++k)
-              C(offset[a] + i, offset[b] + k) = C(offset[b] + k, offset[a] + i) = buffer[size[b] * i + k];
+              C(offset[a] + i, offset[b] + k) = C(offset[b] + k, offset[a] + i) =
+                  buffer[size[b] * i + k];
         }
       if (options.fix_aspect_ratio) {  // fy is fx
         C.row(1) = C.row(0);
@@ -495,20 +539,25 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
       const double s2 = total_sq / (num_residuals - free_params);
       if (whole_state) r.state_covariance = C * s2;
       r.parameter_covariance = C.topLeftCorner(np, np) * s2;
-      for (int i = 0; i < np; ++i) r.parameter_sigma.push_back(std::sqrt(std::max(0.0, r.parameter_covariance(i, i))));
+      for (int i = 0; i < np; ++i)
+        r.parameter_sigma.push_back(
+            std::sqrt(std::max(0.0, r.parameter_covariance(i, i))));
     } else if (r.covariance_note.empty()) {
-      r.covariance_note = "the covariance could not be computed (rank deficient Jacobian)";
+      r.covariance_note =
+          "the covariance could not be computed (rank deficient Jacobian)";
     }
   }
-  if (options.compare_with_opencv) CompareWithOpenCv(views, active, width, height, options, &r);
+  if (options.compare_with_opencv)
+    CompareWithOpenCv(views, active, width, height, options, &r);
   r.status = PoseStatus::kOk;
   return r;
 }
 
 namespace calib_internal {
 
-CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, int folds,
-                                   const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit) {
+CrossValidation CrossValidateViews(
+    const std::vector<CalibrationView>& views, int folds,
+    const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit) {
   CrossValidation cv;
   cv.folds = folds;
   if (folds < 2 || static_cast<std::size_t>(folds) > views.size()) {
@@ -519,7 +568,8 @@ CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, in
   long train_n = 0, test_n = 0;
   for (int f = 0; f < folds; ++f) {
     std::vector<CalibrationView> train, test;
-    for (std::size_t i = 0; i < views.size(); ++i) (static_cast<int>(i % folds) == f ? test : train).push_back(views[i]);
+    for (std::size_t i = 0; i < views.size(); ++i)
+      (static_cast<int>(i % folds) == f ? test : train).push_back(views[i]);
     const FoldFit r = fit(train);
     if (!r.ok) {
       cv.message = "fold " + std::to_string(f + 1) + ": " + r.message;
@@ -545,13 +595,15 @@ CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, in
 
 }  // namespace calib_internal
 
-PosedViews PoseViewsWithCamera(const CameraModel& camera, const std::vector<CalibrationView>& views) {
+PosedViews PoseViewsWithCamera(const CameraModel& camera,
+                               const std::vector<CalibrationView>& views) {
   PosedViews out;
   PoseEstimatorOptions pose_options;
   pose_options.consistency_gate_sigmas = 0.0;  // the camera's error is what is measured
   pose_options.compute_covariance = false;
   for (const auto& v : views) {
-    const PoseEstimate e = EstimatePose(camera, v.object_points_mm, v.image_points_px, pose_options);
+    const PoseEstimate e =
+        EstimatePose(camera, v.object_points_mm, v.image_points_px, pose_options);
     if (!e.ok()) {
       out.message = "view '" + v.name + "': " + e.message;
       return out;
@@ -569,16 +621,19 @@ PosedViews PoseViewsWithCamera(const CameraModel& camera, const std::vector<Cali
   return out;
 }
 
-CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width, int height,
-                                         const CalibrationOptions& options_in, int folds) {
+CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views,
+                                         int width, int height,
+                                         const CalibrationOptions& options_in,
+                                         int folds) {
   CalibrationOptions options = options_in;
   options.compare_with_opencv = false;
-  return calib_internal::CrossValidateViews(views, folds, [&](const std::vector<CalibrationView>& train) {
-    const CalibrationResult r = CalibrateCamera(train, width, height, options);
-    calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
-    for (const auto& pts : r.used_points) fit.points += static_cast<long>(pts.size());
-    return fit;
-  });
+  return calib_internal::CrossValidateViews(
+      views, folds, [&](const std::vector<CalibrationView>& train) {
+        const CalibrationResult r = CalibrateCamera(train, width, height, options);
+        calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+        for (const auto& pts : r.used_points) fit.points += static_cast<long>(pts.size());
+        return fit;
+      });
 }
 
 }  // namespace dockbench

@@ -37,22 +37,27 @@ ProjectionDifference Compare(const CameraModel& a, const CameraModel& b, double 
     // A camera behind a port is not central: its pixels map to
     // different points at different ranges, so there is no one mapping to
     // compare (compare its best pinhole, calib-water --predict).
-    d.message = "a camera behind a port is not central; compare its pinhole approximation (calib-water --predict)";
+    d.message =
+        "a camera behind a port is not central; compare its pinhole approximation "
+        "(calib-water --predict)";
     return d;
   }
   if (a.width_px != b.width_px || a.height_px != b.height_px) {
-    d.message = "image sizes differ (" + std::to_string(a.width_px) + " x " + std::to_string(a.height_px) +
-                " vs " + std::to_string(b.width_px) + " x " + std::to_string(b.height_px) + ")";
+    d.message = "image sizes differ (" + std::to_string(a.width_px) + " x " +
+                std::to_string(a.height_px) + " vs " + std::to_string(b.width_px) +
+                " x " + std::to_string(b.height_px) + ")";
     return d;
   }
   if (!(step_px > 0.0) || !std::isfinite(step_px)) {
     d.message = "grid step must be positive";
     return d;
   }
-  const double points = (std::floor(a.height_px / step_px) + 1.0) * (std::floor(a.width_px / step_px) + 1.0);
+  const double points = (std::floor(a.height_px / step_px) + 1.0) *
+                        (std::floor(a.width_px / step_px) + 1.0);
   if (points > kMaxCompareGridPoints) {
-    d.message = "a grid step of " + std::to_string(step_px) + " px gives " + std::to_string(points) +
-                " points, more than " + std::to_string(static_cast<long long>(kMaxCompareGridPoints)) +
+    d.message = "a grid step of " + std::to_string(step_px) + " px gives " +
+                std::to_string(points) + " points, more than " +
+                std::to_string(static_cast<long long>(kMaxCompareGridPoints)) +
                 " (take a larger --step)";
     return d;
   }
@@ -62,7 +67,8 @@ ProjectionDifference Compare(const CameraModel& a, const CameraModel& b, double 
       ++d.grid_points;
       const UndistortResult ray = Unproject(a, {u, v});
       if (!ray.ok) continue;
-      const auto px = Project(b, b_from_a * Eigen::Vector3d(ray.normalized.x(), ray.normalized.y(), 1.0));
+      const auto px = Project(
+          b, b_from_a * Eigen::Vector3d(ray.normalized.x(), ray.normalized.y(), 1.0));
       if (!px || !px->allFinite()) continue;
       const double e = (*px - Eigen::Vector2d(u, v)).norm();
       ++d.compared;
@@ -85,12 +91,13 @@ ProjectionDifference Compare(const CameraModel& a, const CameraModel& b, double 
 
 }  // namespace
 
-ProjectionDifference CompareProjections(const CameraModel& a, const CameraModel& b, double step_px) {
+ProjectionDifference CompareProjections(const CameraModel& a, const CameraModel& b,
+                                        double step_px) {
   return Compare(a, b, step_px, Eigen::Matrix3d::Identity());
 }
 
-ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const CameraModel& b, double step_px,
-                                               double* rotation_deg) {
+ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const CameraModel& b,
+                                               double step_px, double* rotation_deg) {
   const ProjectionDifference plain = Compare(a, b, step_px, Eigen::Matrix3d::Identity());
   if (plain.compared == 0) return plain;
   double aa[3] = {0.0, 0.0, 0.0};
@@ -99,9 +106,10 @@ ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const Camer
     for (double u = 0.0; u <= a.width_px; u += step_px) {
       const UndistortResult ray = Unproject(a, {u, v});
       if (!ray.ok) continue;
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AlignedResidual, 2, 3>(new AlignedResidual{
-                                   &b, Eigen::Vector3d(ray.normalized.x(), ray.normalized.y(), 1.0), {u, v}}),
-                               nullptr, aa);
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<AlignedResidual, 2, 3>(new AlignedResidual{
+              &b, Eigen::Vector3d(ray.normalized.x(), ray.normalized.y(), 1.0), {u, v}}),
+          nullptr, aa);
     }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;

@@ -20,7 +20,8 @@ struct FoldFit {
   long points = 0;  // corners the fit used
 };
 
-CrossValidation CrossValidateViews(const std::vector<CalibrationView>& views, int folds,
-                                   const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit);
+CrossValidation CrossValidateViews(
+    const std::vector<CalibrationView>& views, int folds,
+    const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit);
 
 }  // namespace dockbench::calib_internal

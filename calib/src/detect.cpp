@@ -1,7 +1,5 @@
 #include "dockbench/calib/detect.h"
 
-#include "dockbench/pose/image_io.h"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,67 +10,84 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "dockbench/pose/image_io.h"
+
 namespace dockbench {
 namespace {
 
-bool DetectChessboard(const cv::Mat& gray, const CalibrationTarget& target, const DetectionOptions& options,
+bool DetectChessboard(const cv::Mat& gray, const CalibrationTarget& target,
+                      const DetectionOptions& options,
                       std::vector<cv::Point2f>* corners) {
   const cv::Size pattern(target.cols, target.rows);
-  if (options.use_sector_based) return cv::findChessboardCornersSB(gray, pattern, *corners, cv::CALIB_CB_NORMALIZE_IMAGE);
+  if (options.use_sector_based)
+    return cv::findChessboardCornersSB(gray, pattern, *corners,
+                                       cv::CALIB_CB_NORMALIZE_IMAGE);
   // The fast check first (it rejects images without a board at once), then
   // the full search where it said no: on the interlaced, strongly distorted
   // underwater views of donn-pool the fast check rejects 8 of the 14 views
   // the full search finds (docs/calibration.md).
   const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
-  if (!cv::findChessboardCorners(gray, pattern, *corners, flags | cv::CALIB_CB_FAST_CHECK) &&
+  if (!cv::findChessboardCorners(gray, pattern, *corners,
+                                 flags | cv::CALIB_CB_FAST_CHECK) &&
       !cv::findChessboardCorners(gray, pattern, *corners, flags))
     return false;
-  cv::cornerSubPix(gray, *corners, cv::Size(options.subpix_half_window, options.subpix_half_window), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, options.subpix_max_iterations,
-                                    options.subpix_epsilon));
+  cv::cornerSubPix(
+      gray, *corners, cv::Size(options.subpix_half_window, options.subpix_half_window),
+      cv::Size(-1, -1),
+      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT,
+                       options.subpix_max_iterations, options.subpix_epsilon));
   return true;
 }
 
-bool DetectCircles(const cv::Mat& gray, const CalibrationTarget& target, std::vector<cv::Point2f>* centres) {
+bool DetectCircles(const cv::Mat& gray, const CalibrationTarget& target,
+                   std::vector<cv::Point2f>* centres) {
   // OpenCV's default blob detector stops at 5000 px^2, which a close circle
   // on a megapixel frame exceeds.
   cv::SimpleBlobDetector::Params params;
   params.minArea = 9;
   params.maxArea = static_cast<float>(gray.total()) / 16.0f;
   const auto blobs = cv::SimpleBlobDetector::create(params);
-  const int flags = target.type == TargetType::kCircles ? cv::CALIB_CB_SYMMETRIC_GRID
-                                                        : cv::CALIB_CB_ASYMMETRIC_GRID | cv::CALIB_CB_CLUSTERING;
-  return cv::findCirclesGrid(gray, cv::Size(target.cols, target.rows), *centres, flags, blobs);
+  const int flags = target.type == TargetType::kCircles
+                        ? cv::CALIB_CB_SYMMETRIC_GRID
+                        : cv::CALIB_CB_ASYMMETRIC_GRID | cv::CALIB_CB_CLUSTERING;
+  return cv::findCirclesGrid(gray, cv::Size(target.cols, target.rows), *centres, flags,
+                             blobs);
 }
 
 // ChArUco corners of a (possibly partial) view; ids are OpenCV's corner ids,
 // which are our point ids.
-std::string DetectCharuco(const cv::Mat& gray, const CalibrationTarget& target, const DetectionOptions& options,
+std::string DetectCharuco(const cv::Mat& gray, const CalibrationTarget& target,
+                          const DetectionOptions& options,
                           std::vector<cv::Point2f>* corners, std::vector<int>* ids) {
-  const auto dictionary = cv::aruco::getPredefinedDictionary(ArucoDictionaryId(target.dictionary));
+  const auto dictionary =
+      cv::aruco::getPredefinedDictionary(ArucoDictionaryId(target.dictionary));
   // OpenCV's board is in the units of its square; mm keeps ours.
-  const auto board = cv::aruco::CharucoBoard::create(target.cols, target.rows, static_cast<float>(target.square_mm),
-                                                     static_cast<float>(target.marker_mm), dictionary);
+  const auto board = cv::aruco::CharucoBoard::create(
+      target.cols, target.rows, static_cast<float>(target.square_mm),
+      static_cast<float>(target.marker_mm), dictionary);
   std::vector<std::vector<cv::Point2f>> marker_corners, rejected;
   std::vector<int> marker_ids;
-  cv::aruco::detectMarkers(gray, dictionary, marker_corners, marker_ids, cv::aruco::DetectorParameters::create(),
-                           rejected);
+  cv::aruco::detectMarkers(gray, dictionary, marker_corners, marker_ids,
+                           cv::aruco::DetectorParameters::create(), rejected);
   if (marker_ids.empty()) return "no ArUco marker of " + target.dictionary + " found";
-  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, board, *corners, *ids);
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, board, *corners,
+                                       *ids);
   // No second cornerSubPix here: on rendered boards OpenCV 4.6's corners sit
   // about half a pixel off along both axes (cx and cy absorb it), and a
   // re-refinement that removes that offset there raised the RMS on the real
   // charuco-cam sets from 1.31 / 0.79 to 2.0 / 1.3 px (docs/calibration.md).
   if (static_cast<int>(ids->size()) < options.charuco_min_corners)
-    return std::to_string(marker_ids.size()) + " markers but only " + std::to_string(ids->size()) +
-           " ChArUco corners (need " + std::to_string(options.charuco_min_corners) + ")";
+    return std::to_string(marker_ids.size()) + " markers but only " +
+           std::to_string(ids->size()) + " ChArUco corners (need " +
+           std::to_string(options.charuco_min_corners) + ")";
   // Corners on one board row or column fix no homography.
   std::set<int> board_rows, board_cols;
   for (int id : *ids) {
     board_rows.insert(id / (target.cols - 1));
     board_cols.insert(id % (target.cols - 1));
   }
-  if (board_rows.size() < 2 || board_cols.size() < 2) return "the ChArUco corners found lie on one line of the board";
+  if (board_rows.size() < 2 || board_cols.size() < 2)
+    return "the ChArUco corners found lie on one line of the board";
   return "";
 }
 
@@ -80,19 +95,25 @@ std::string DetectCharuco(const cv::Mat& gray, const CalibrationTarget& target, 
 
 bool DetectionOptions::Validate(std::string* error) const {
   std::string why;
-  if (subpix_half_window < 1 || subpix_half_window > 100) why = "subpix_half_window: must be in [1, 100]";
-  else if (subpix_max_iterations < 1) why = "subpix_max_iterations: must be at least 1";
-  else if (!(subpix_epsilon > 0.0)) why = "subpix_epsilon: must be positive";
-  else if (charuco_min_corners < 4) why = "charuco_min_corners: must be at least 4";
+  if (subpix_half_window < 1 || subpix_half_window > 100)
+    why = "subpix_half_window: must be in [1, 100]";
+  else if (subpix_max_iterations < 1)
+    why = "subpix_max_iterations: must be at least 1";
+  else if (!(subpix_epsilon > 0.0))
+    why = "subpix_epsilon: must be positive";
+  else if (charuco_min_corners < 4)
+    why = "charuco_min_corners: must be at least 4";
   if (!why.empty() && error) *error = why;
   return why.empty();
 }
 
-ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name, const CalibrationTarget& target,
+ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
+                                  const CalibrationTarget& target,
                                   const DetectionOptions& options) {
   ViewDetection v;
   v.image_path = name;
-  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+  if (image.empty() || image.depth() != CV_8U ||
+      (image.channels() != 1 && image.channels() != 3)) {
     v.message = "not an 8-bit gray or colour image";
     return v;
   }
@@ -144,13 +165,15 @@ ViewDetection DetectTarget(const std::string& image_path, const CalibrationTarge
   if (image.empty()) {
     ViewDetection v;
     v.image_path = image_path;
-    v.message = error.substr(std::min(error.size(), image_path.size() + 2));  // the reason; the caller names the file
+    v.message = error.substr(std::min(
+        error.size(), image_path.size() + 2));  // the reason; the caller names the file
     return v;
   }
   return DetectTargetInImage(image, image_path, target, options);
 }
 
-CalibrationView ViewFromDetection(const ViewDetection& detection, const CalibrationTarget& target) {
+CalibrationView ViewFromDetection(const ViewDetection& detection,
+                                  const CalibrationTarget& target) {
   CalibrationView view;
   view.name = detection.image_path;
   const std::vector<Eigen::Vector3d> object = target.ObjectPoints();
@@ -170,8 +193,8 @@ std::vector<std::string> ListImages(const std::string& folder_or_glob) {
       if (!e.is_regular_file()) continue;
       std::string ext = e.path().extension().string();
       std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" ||
-          ext == ".tiff" || ext == ".pgm" || ext == ".ppm")
+      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" ||
+          ext == ".tif" || ext == ".tiff" || ext == ".pgm" || ext == ".ppm")
         out.push_back(e.path().string());
     }
   } else {

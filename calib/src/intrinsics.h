@@ -8,17 +8,20 @@
 
 namespace dockbench::calib_internal {
 
-inline int NumDistortion(DistortionModel model) { return model == DistortionModel::kFisheye ? 4 : 5; }
+inline int NumDistortion(DistortionModel model) {
+  return model == DistortionModel::kFisheye ? 4 : 5;
+}
 
 // Pixel of a normalized point (x, y) = (X/Z, Y/Z).
 template <typename T>
-void ProjectNormalized(DistortionModel model, bool same_focal, const T* intrinsics, const T* distortion, const T& x,
-                       const T& y, T* u, T* v) {
+void ProjectNormalized(DistortionModel model, bool same_focal, const T* intrinsics,
+                       const T* distortion, const T& x, const T& y, T* u, T* v) {
   T xd, yd;
   if (model == DistortionModel::kFisheye) {
     DistortFisheye(distortion, x, y, &xd, &yd);
   } else {
-    const T k[8] = {distortion[0], distortion[1], distortion[2], distortion[3], distortion[4], T(0), T(0), T(0)};
+    const T k[8] = {distortion[0], distortion[1], distortion[2], distortion[3],
+                    distortion[4], T(0),          T(0),          T(0)};
     DistortRadTan(k, x, y, &xd, &yd);
   }
   *u = intrinsics[0] * xd + intrinsics[2];

@@ -19,8 +19,9 @@ struct PinholeResidual {
   template <typename T>
   bool operator()(const T* intrinsics, const T* distortion, T* residual) const {
     T u, v;
-    calib_internal::ProjectNormalized(DistortionModel::kRadTan, false, intrinsics, distortion,
-                                      T(point.x() / point.z()), T(point.y() / point.z()), &u, &v);
+    calib_internal::ProjectNormalized(DistortionModel::kRadTan, false, intrinsics,
+                                      distortion, T(point.x() / point.z()),
+                                      T(point.y() / point.z()), &u, &v);
     residual[0] = u - pixel.x();
     residual[1] = v - pixel.y();
     return true;
@@ -28,7 +29,8 @@ struct PinholeResidual {
 };
 
 // The rays in the water of a grid of pixels, those the port lets through.
-std::vector<std::pair<Eigen::Vector2d, PortRay>> GridRays(const CameraModel& port_camera, double step_px) {
+std::vector<std::pair<Eigen::Vector2d, PortRay>> GridRays(const CameraModel& port_camera,
+                                                          double step_px) {
   std::vector<std::pair<Eigen::Vector2d, PortRay>> out;
   for (double v = 0.0; v <= port_camera.height_px; v += step_px)
     for (double u = 0.0; u <= port_camera.width_px; u += step_px) {
@@ -41,8 +43,10 @@ std::vector<std::pair<Eigen::Vector2d, PortRay>> GridRays(const CameraModel& por
 std::vector<double> Ranges(const EquivalentPinholeOptions& o) {
   std::vector<double> out;
   for (int i = 0; i < o.ranges; ++i)
-    out.push_back(o.ranges == 1 ? o.min_range_mm
-                                : o.min_range_mm * std::pow(o.max_range_mm / o.min_range_mm, i / (o.ranges - 1.0)));
+    out.push_back(o.ranges == 1
+                      ? o.min_range_mm
+                      : o.min_range_mm * std::pow(o.max_range_mm / o.min_range_mm,
+                                                  i / (o.ranges - 1.0)));
   return out;
 }
 
@@ -56,10 +60,13 @@ double AngleScale(const CameraModel& port_camera) {
 
 bool EquivalentPinholeOptions::Validate(std::string* error) const {
   std::string why;
-  if (!(min_range_mm > 0.0) || !(max_range_mm >= min_range_mm) || !std::isfinite(max_range_mm))
+  if (!(min_range_mm > 0.0) || !(max_range_mm >= min_range_mm) ||
+      !std::isfinite(max_range_mm))
     why = "ranges: 0 < min_range_mm <= max_range_mm";
-  else if (ranges < 1 || ranges > 100) why = "ranges: 1 to 100";
-  else if (!(grid_step_px >= 1.0)) why = "grid_step_px: at least 1";
+  else if (ranges < 1 || ranges > 100)
+    why = "ranges: 1 to 100";
+  else if (!(grid_step_px >= 1.0))
+    why = "grid_step_px: at least 1";
   if (!why.empty() && error) *error = why;
   return why.empty();
 }
@@ -74,7 +81,8 @@ CameraModel ScaledFocalPinhole(const CameraModel& in_air, double water_index) {
   return c;
 }
 
-EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera, const EquivalentPinholeOptions& options) {
+EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera,
+                                       const EquivalentPinholeOptions& options) {
   EquivalentPinhole out;
   std::string why;
   if (!options.Validate(&why)) {
@@ -98,14 +106,15 @@ EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera, const Equ
     return out;
   }
   const double n = AngleScale(port_camera);
-  std::array<double, 4> intrinsics = {port_camera.fx_px * n, port_camera.fy_px * n, port_camera.cx_px,
-                                      port_camera.cy_px};
+  std::array<double, 4> intrinsics = {port_camera.fx_px * n, port_camera.fy_px * n,
+                                      port_camera.cx_px, port_camera.cy_px};
   std::array<double, 5> distortion{};
   if (port_camera.distortion_model == DistortionModel::kRadTan)
     for (int i = 0; i < 5; ++i) distortion[i] = port_camera.distortion[i];
   ceres::Problem problem;
   for (const auto& [X, px] : samples)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PinholeResidual, 2, 4, 5>(new PinholeResidual{X, px}),
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PinholeResidual, 2, 4, 5>(
+                                 new PinholeResidual{X, px}),
                              nullptr, intrinsics.data(), distortion.data());
   if (options.fix_k3) {
     distortion[4] = 0.0;
@@ -146,14 +155,16 @@ EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera, const Equ
   return out;
 }
 
-std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, const CameraModel& pinhole,
-                                            const std::vector<double>& ranges_mm,
-                                            const std::vector<Eigen::Vector3d>& landmarks_mm, double step_px) {
+std::vector<RangeError> PinholeErrorByRange(
+    const CameraModel& port_camera, const CameraModel& pinhole,
+    const std::vector<double>& ranges_mm,
+    const std::vector<Eigen::Vector3d>& landmarks_mm, double step_px) {
   std::vector<RangeError> out;
   PoseEstimatorOptions pose_options;
   pose_options.consistency_gate_sigmas = 0.0;  // the pinhole's error is what is measured
   pose_options.compute_covariance = false;
-  const double half_fov_x = std::atan(0.5 * port_camera.width_px / port_camera.fx_px) / AngleScale(port_camera);
+  const double half_fov_x =
+      std::atan(0.5 * port_camera.width_px / port_camera.fx_px) / AngleScale(port_camera);
   const auto rays = GridRays(port_camera, step_px);  // the same at every range
   for (double range : ranges_mm) {
     RangeError e;
@@ -170,7 +181,8 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
     }
     e.rms_px = n > 0 ? std::sqrt(sq / n) : std::nan("");
     if (landmarks_mm.size() < 4) {
-      e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
+      e.position_error_mm = e.position_error_percent = e.rotation_error_deg =
+          std::nan("");
       out.push_back(e);
       continue;
     }
@@ -179,8 +191,9 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
     const double off = range * std::tan(half_fov_x / 3.0);
     int posed = 0;
     for (const auto& [angles, t] :
-         std::vector<std::pair<YawPitchRollDeg, Eigen::Vector3d>>{{{0.0, 0.0, 0.0}, {0.0, 0.0, range}},
-                                                                  {{20.0, -5.0, 3.0}, {off, 0.3 * off, range}}}) {
+         std::vector<std::pair<YawPitchRollDeg, Eigen::Vector3d>>{
+             {{0.0, 0.0, 0.0}, {0.0, 0.0, range}},
+             {{20.0, -5.0, 3.0}, {off, 0.3 * off, range}}}) {
       const Rigid3d truth = MakeCamFromStation(angles, t);
       std::vector<Eigen::Vector2d> pixels;
       bool visible = true;
@@ -192,18 +205,23 @@ std::vector<RangeError> PinholeErrorByRange(const CameraModel& port_camera, cons
       if (!visible) continue;
       const PoseEstimate est = EstimatePose(pinhole, landmarks_mm, pixels, pose_options);
       if (!est.ok()) {
-        e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
+        e.position_error_mm = e.position_error_percent = e.rotation_error_deg =
+            std::nan("");
         break;
       }
       ++posed;
       const Rigid3d& got = est.best().cam_from_station;
       const double dp = (got.translation - truth.translation).norm();
-      const double dr = Eigen::AngleAxisd(got.rotation * truth.rotation.transpose()).angle() * 180.0 / M_PI;
+      const double dr =
+          Eigen::AngleAxisd(got.rotation * truth.rotation.transpose()).angle() * 180.0 /
+          M_PI;
       e.position_error_mm = std::max(e.position_error_mm, dp);
       e.position_error_percent = std::max(e.position_error_percent, 100.0 * dp / range);
       e.rotation_error_deg = std::max(e.rotation_error_deg, dr);
     }
-    if (posed == 0) e.position_error_mm = e.position_error_percent = e.rotation_error_deg = std::nan("");
+    if (posed == 0)
+      e.position_error_mm = e.position_error_percent = e.rotation_error_deg =
+          std::nan("");
     out.push_back(e);
   }
   return out;

@@ -9,8 +9,8 @@
 #include <array>
 #include <cmath>
 
-#include "dockbench/calib/calibrate.h"
 #include "cross_validation.h"
+#include "dockbench/calib/calibrate.h"
 #include "dockbench/pose/estimate.h"
 
 namespace dockbench {
@@ -29,7 +29,8 @@ struct PortParameters {
   // weighted as if its residual were a corner's of scale prior_scale_px.
   std::array<double, N> prior_sigma{};
   double prior_scale_px = 0.0;
-  void (*apply)(const PortParameters& self, const double* values, CameraModel* camera) = nullptr;
+  void (*apply)(const PortParameters& self, const double* values,
+                CameraModel* camera) = nullptr;
   FlatPort flat_base;  // the fixed rest of the port
   DomePort dome_base;
 };
@@ -43,11 +44,17 @@ struct PortParameters {
 template <int N>
 class PortCornerCost final : public ceres::SizedCostFunction<2, N, 6> {
  public:
-  PortCornerCost(const CameraModel* in_air, const PortParameters<N>* model, const std::array<bool, N>* held,
-                 const Eigen::Vector3d& object, const Eigen::Vector2d& observed)
-      : in_air_(in_air), model_(model), held_(held), object_(object), observed_(observed) {}
+  PortCornerCost(const CameraModel* in_air, const PortParameters<N>* model,
+                 const std::array<bool, N>* held, const Eigen::Vector3d& object,
+                 const Eigen::Vector2d& observed)
+      : in_air_(in_air),
+        model_(model),
+        held_(held),
+        object_(object),
+        observed_(observed) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double* port = parameters[0];
     const double* pose = parameters[1];
     CameraModel camera = *in_air_;
@@ -65,7 +72,8 @@ class PortCornerCost final : public ceres::SizedCostFunction<2, N, 6> {
       residuals[0] = residuals[1] = 1e6;
       if (jacobians)
         for (int b = 0; b < 2; ++b)
-          if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 2 * (b == 0 ? N : 6), 0.0);
+          if (jacobians[b])
+            std::fill(jacobians[b], jacobians[b] + 2 * (b == 0 ? N : 6), 0.0);
       return true;
     }
     residuals[0] = pixel[0].a - observed_.x();
@@ -136,15 +144,19 @@ void ApplyDome(const PortParameters<6>& m, const double* v, CameraModel* camera)
 }
 
 template <int N>
-RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+RefractiveResult SolvePort(const CameraModel& in_air,
+                           const std::vector<CalibrationView>& views,
                            PortParameters<N> model, double huber_px, int max_iterations) {
   std::string why;
-  if (!in_air.Validate(&why)) return Fail(PoseStatus::kInvalidInput, "in-air camera: " + why);
+  if (!in_air.Validate(&why))
+    return Fail(PoseStatus::kInvalidInput, "in-air camera: " + why);
   if (in_air.HasPort())
-    return Fail(PoseStatus::kInvalidInput, "in-air camera: already has a port; give the in-air calibration");
+    return Fail(PoseStatus::kInvalidInput,
+                "in-air camera: already has a port; give the in-air calibration");
   if (views.size() < 3)
-    return Fail(PoseStatus::kTooFewPoints, "the refractive model needs at least 3 in-water views, got " +
-                                               std::to_string(views.size()));
+    return Fail(PoseStatus::kTooFewPoints,
+                "the refractive model needs at least 3 in-water views, got " +
+                    std::to_string(views.size()));
   CameraModel start = in_air;
   model.apply(model, model.values.data(), &start);
   std::vector<std::array<double, 6>> poses(views.size());
@@ -152,11 +164,16 @@ RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<Calibrat
   pose_options.consistency_gate_sigmas = 0.0;  // a start for the refractive solve
   pose_options.compute_covariance = false;
   for (std::size_t v = 0; v < views.size(); ++v) {
-    if (views[v].object_points_mm.size() < 4 || views[v].object_points_mm.size() != views[v].image_points_px.size())
-      return Fail(PoseStatus::kInvalidInput, "view '" + views[v].name + "': needs at least 4 corners");
+    if (views[v].object_points_mm.size() < 4 ||
+        views[v].object_points_mm.size() != views[v].image_points_px.size())
+      return Fail(PoseStatus::kInvalidInput,
+                  "view '" + views[v].name + "': needs at least 4 corners");
     // Each view's start: posed through the initial port by the pose tools.
-    const PoseEstimate e = EstimatePose(start, views[v].object_points_mm, views[v].image_points_px, pose_options);
-    if (!e.ok()) return Fail(e.status, "view '" + views[v].name + "': no start pose through the port: " + e.message);
+    const PoseEstimate e = EstimatePose(start, views[v].object_points_mm,
+                                        views[v].image_points_px, pose_options);
+    if (!e.ok())
+      return Fail(e.status, "view '" + views[v].name +
+                                "': no start pose through the port: " + e.message);
     const Eigen::Vector3d aa = AngleAxisFromRotation(e.best().cam_from_station.rotation);
     for (int i = 0; i < 3; ++i) {
       poses[v][i] = aa[i];
@@ -171,8 +188,10 @@ RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<Calibrat
   for (std::size_t v = 0; v < views.size(); ++v)
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       problem.AddResidualBlock(
-          new PortCornerCost<N>(&in_air, &model, &held, views[v].object_points_mm[i], views[v].image_points_px[i]),
-          huber_px > 0.0 ? new ceres::HuberLoss(huber_px) : nullptr, port.data(), poses[v].data());
+          new PortCornerCost<N>(&in_air, &model, &held, views[v].object_points_mm[i],
+                                views[v].image_points_px[i]),
+          huber_px > 0.0 ? new ceres::HuberLoss(huber_px) : nullptr, port.data(),
+          poses[v].data());
       residuals += 2;
     }
   bool prior = false;
@@ -183,8 +202,10 @@ RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<Calibrat
       prior = true;
     }
   if (prior) {
-    const Eigen::Matrix<double, N, 1> b = Eigen::Map<const Eigen::Matrix<double, N, 1>>(model.values.data());
-    problem.AddResidualBlock(new ceres::NormalPrior(ceres::Matrix(A), ceres::Vector(b)), nullptr, port.data());
+    const Eigen::Matrix<double, N, 1> b =
+        Eigen::Map<const Eigen::Matrix<double, N, 1>>(model.values.data());
+    problem.AddResidualBlock(new ceres::NormalPrior(ceres::Matrix(A), ceres::Vector(b)),
+                             nullptr, port.data());
   }
   const int num_held = static_cast<int>(model.held.size());
   if (num_held == N)
@@ -208,21 +229,26 @@ RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<Calibrat
   RefractiveResult r;
   r.iterations = static_cast<int>(summary.iterations.size());
   r.termination = summary.message;
-  if (!summary.IsSolutionUsable()) return Fail(PoseStatus::kNoSolution, "Ceres: " + summary.message);
+  if (!summary.IsSolutionUsable())
+    return Fail(PoseStatus::kNoSolution, "Ceres: " + summary.message);
   r.camera = in_air;
   model.apply(model, port.data(), &r.camera);
-  if (!r.camera.Validate(&why)) return Fail(PoseStatus::kNoSolution, "port estimate left the physical range: " + why);
+  if (!r.camera.Validate(&why))
+    return Fail(PoseStatus::kNoSolution, "port estimate left the physical range: " + why);
   double total_sq = 0.0;
   int total = 0;
   for (std::size_t v = 0; v < views.size(); ++v) {
     Rigid3d pose;
-    pose.rotation = RotationFromAngleAxis(Eigen::Vector3d(poses[v][0], poses[v][1], poses[v][2]));
+    pose.rotation =
+        RotationFromAngleAxis(Eigen::Vector3d(poses[v][0], poses[v][1], poses[v][2]));
     pose.translation = Eigen::Vector3d(poses[v][3], poses[v][4], poses[v][5]);
     r.cam_from_target.push_back(pose);
     double sq = 0.0;
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       const auto px = Project(r.camera, pose * views[v].object_points_mm[i]);
-      if (!px) return Fail(PoseStatus::kNoSolution, "view '" + views[v].name + "': a corner is not in the water");
+      if (!px)
+        return Fail(PoseStatus::kNoSolution,
+                    "view '" + views[v].name + "': a corner is not in the water");
       sq += (*px - views[v].image_points_px[i]).squaredNorm();
     }
     r.per_view_rms_px.push_back(std::sqrt(sq / views[v].object_points_mm.size()));
@@ -232,18 +258,21 @@ RefractiveResult SolvePort(const CameraModel& in_air, const std::vector<Calibrat
   r.rms_px = std::sqrt(total_sq / total);
   r.parameter_names.assign(model.names.begin(), model.names.end());
   const int free_params = N - num_held + 6 * static_cast<int>(views.size());
-  if (num_held == N) r.parameter_sigma.assign(N, 0.0);  // all held: no uncertainty of their own
+  if (num_held == N)
+    r.parameter_sigma.assign(N, 0.0);  // all held: no uncertainty of their own
   if (num_held < N && residuals > free_params) {
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = -1;
     ceres::Covariance covariance(co);
-    const std::vector<std::pair<const double*, const double*>> block = {{port.data(), port.data()}};
+    const std::vector<std::pair<const double*, const double*>> block = {
+        {port.data(), port.data()}};
     if (covariance.Compute(block, &problem)) {
       double c[N * N];
       covariance.GetCovarianceBlock(port.data(), port.data(), c);
       const double s2 = total_sq / (residuals - free_params);
-      for (int i = 0; i < N; ++i) r.parameter_sigma.push_back(std::sqrt(std::max(0.0, c[(N + 1) * i] * s2)));
+      for (int i = 0; i < N; ++i)
+        r.parameter_sigma.push_back(std::sqrt(std::max(0.0, c[(N + 1) * i] * s2)));
     }
   }
   r.status = PoseStatus::kOk;
@@ -275,13 +304,15 @@ bool DomeRefractiveOptions::Validate(std::string* error) const {
     why = "radius_tolerance_mm: must be >= 0";
   } else if (radius_tolerance_mm >= 0.5 * initial_dome.ThicknessMm()) {
     why = "radius_tolerance_mm: must be below half the shell's thickness (" +
-          std::to_string(0.5 * initial_dome.ThicknessMm()) + " mm), so the radii cannot cross";
+          std::to_string(0.5 * initial_dome.ThicknessMm()) +
+          " mm), so the radii cannot cross";
   }
   if (!why.empty() && error) *error = why;
   return why.empty();
 }
 
-RefractiveResult CalibrateFlatPort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+RefractiveResult CalibrateFlatPort(const CameraModel& in_air,
+                                   const std::vector<CalibrationView>& views,
                                    const RefractiveOptions& options) {
   std::string why;
   if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
@@ -301,7 +332,8 @@ RefractiveResult CalibrateFlatPort(const CameraModel& in_air, const std::vector<
   return SolvePort(in_air, views, m, options.huber_px, options.max_iterations);
 }
 
-RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+RefractiveResult CalibrateDomePort(const CameraModel& in_air,
+                                   const std::vector<CalibrationView>& views,
                                    const DomeRefractiveOptions& options) {
   std::string why;
   if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
@@ -309,7 +341,8 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<
   const DomePort& d = options.initial_dome;
   m.values = {d.camera_offset_mm.x(), d.camera_offset_mm.y(), d.camera_offset_mm.z(),
               d.inner_radius_mm,      d.outer_radius_mm,      d.water_index};
-  m.names = {"offset_x_mm", "offset_y_mm", "offset_z_mm", "inner_radius_mm", "outer_radius_mm", "water_index"};
+  m.names = {"offset_x_mm",     "offset_y_mm",     "offset_z_mm",
+             "inner_radius_mm", "outer_radius_mm", "water_index"};
   // The offset stays inside the dome (Validate asks for 0.9 of the inner
   // radius; a box of 0.5 keeps its corners within that). The radii are not
   // bounded by the tolerance but drawn to the description by a prior of that
@@ -332,15 +365,19 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<
     m.held.push_back(4);
   }
   if (!options.estimate_water_index) m.held.push_back(5);
-  if (options.radius_tolerance_mm > 0.0 && !(3.0 * options.radius_tolerance_mm < 0.5 * d.inner_radius_mm))
-    return Fail(PoseStatus::kInvalidOptions, "radius_tolerance_mm: must be below a sixth of the inner radius");
+  if (options.radius_tolerance_mm > 0.0 &&
+      !(3.0 * options.radius_tolerance_mm < 0.5 * d.inner_radius_mm))
+    return Fail(PoseStatus::kInvalidOptions,
+                "radius_tolerance_mm: must be below a sixth of the inner radius");
   for (int k = 0; k < 3; ++k)
     if (!(std::abs(m.values[k]) < box))
-      return Fail(PoseStatus::kInvalidOptions, "camera_offset_mm: the start must lie within +-" +
-                                                   std::to_string(box) + " mm of the dome centre on each axis");
+      return Fail(PoseStatus::kInvalidOptions,
+                  "camera_offset_mm: the start must lie within +-" + std::to_string(box) +
+                      " mm of the dome centre on each axis");
   m.apply = ApplyDome;
   m.dome_base = d;
-  if (!(tol > 0.0)) return SolvePort(in_air, views, m, options.huber_px, options.max_iterations);
+  if (!(tol > 0.0))
+    return SolvePort(in_air, views, m, options.huber_px, options.max_iterations);
   // Radii free: the offset from the radii held first, and that solve's
   // corner RMS weighs the prior (a radius one tolerance off costs what a
   // corner one RMS off does).
@@ -348,7 +385,8 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<
   held.held.push_back(3);
   held.held.push_back(4);
   std::sort(held.held.begin(), held.held.end());
-  const RefractiveResult first = SolvePort(in_air, views, held, options.huber_px, options.max_iterations);
+  const RefractiveResult first =
+      SolvePort(in_air, views, held, options.huber_px, options.max_iterations);
   if (!first.ok()) return first;
   const Eigen::Vector3d& o = first.camera.dome_port->camera_offset_mm;
   m.values[0] = o.x();
@@ -362,24 +400,30 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<
 namespace {
 
 template <typename Calibrate, typename Options>
-CrossValidation CrossValidatePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
-                                  const Options& options, int folds, Calibrate calibrate) {
-  return calib_internal::CrossValidateViews(views, folds, [&](const std::vector<CalibrationView>& train) {
-    const RefractiveResult r = calibrate(in_air, train, options);
-    calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
-    for (const auto& v : train) fit.points += static_cast<long>(v.object_points_mm.size());
-    return fit;
-  });
+CrossValidation CrossValidatePort(const CameraModel& in_air,
+                                  const std::vector<CalibrationView>& views,
+                                  const Options& options, int folds,
+                                  Calibrate calibrate) {
+  return calib_internal::CrossValidateViews(
+      views, folds, [&](const std::vector<CalibrationView>& train) {
+        const RefractiveResult r = calibrate(in_air, train, options);
+        calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+        for (const auto& v : train)
+          fit.points += static_cast<long>(v.object_points_mm.size());
+        return fit;
+      });
 }
 
 }  // namespace
 
-CrossValidation CrossValidateFlatPort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+CrossValidation CrossValidateFlatPort(const CameraModel& in_air,
+                                      const std::vector<CalibrationView>& views,
                                       const RefractiveOptions& options, int folds) {
   return CrossValidatePort(in_air, views, options, folds, CalibrateFlatPort);
 }
 
-CrossValidation CrossValidateDomePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+CrossValidation CrossValidateDomePort(const CameraModel& in_air,
+                                      const std::vector<CalibrationView>& views,
                                       const DomeRefractiveOptions& options, int folds) {
   return CrossValidatePort(in_air, views, options, folds, CalibrateDomePort);
 }

@@ -9,17 +9,19 @@
 namespace dockbench {
 namespace {
 
-Eigen::Vector2d ProjectState(DistortionModel model, const Eigen::VectorXd& intrinsics, const Eigen::Vector3d& q) {
+Eigen::Vector2d ProjectState(DistortionModel model, const Eigen::VectorXd& intrinsics,
+                             const Eigen::Vector3d& q) {
   double u, v;
-  calib_internal::ProjectNormalized(model, false, intrinsics.data(), intrinsics.data() + 4, q.x() / q.z(), q.y() / q.z(),
+  calib_internal::ProjectNormalized(model, false, intrinsics.data(),
+                                    intrinsics.data() + 4, q.x() / q.z(), q.y() / q.z(),
                                     &u, &v);
   return {u, v};
 }
 
 // Where view i's pose, moved to angle-axis aa and translation t, puts the
 // point that its unperturbed pose sees at q_cam (a direction when at infinity).
-Eigen::Vector3d Reseen(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& p, const Eigen::Vector3d& q_cam,
-                       bool at_infinity) {
+Eigen::Vector3d Reseen(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& p,
+                       const Eigen::Vector3d& q_cam, bool at_infinity) {
   const Eigen::Matrix3d R = RotationFromAngleAxis(p.head<3>());
   if (at_infinity) return R * (pose.rotation.transpose() * q_cam);
   return R * (pose.rotation.transpose() * (q_cam - pose.translation)) + p.tail<3>();
@@ -27,10 +29,13 @@ Eigen::Vector3d Reseen(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& p
 
 }  // namespace
 
-UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::vector<Rigid3d>& cam_from_target,
-                                        const Eigen::MatrixXd& covariance, double distance_mm, double step_px) {
+UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera,
+                                        const std::vector<Rigid3d>& cam_from_target,
+                                        const Eigen::MatrixXd& covariance,
+                                        double distance_mm, double step_px) {
   UncertaintyMap map;
-  if (camera.distortion_model != DistortionModel::kRadTan && camera.distortion_model != DistortionModel::kFisheye) {
+  if (camera.distortion_model != DistortionModel::kRadTan &&
+      camera.distortion_model != DistortionModel::kFisheye) {
     map.message = "the camera has no radtan or fisheye model to take the covariance of";
     return map;
   }
@@ -39,15 +44,20 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::ve
   const int np = 4 + nd;
   const int views = static_cast<int>(cam_from_target.size());
   const int n = np + 6 * views;
-  if (cam_from_target.empty() || covariance.rows() != n || covariance.cols() != n || !covariance.allFinite()) {
-    map.message = "the covariance is missing or does not match the camera model and views";
+  if (cam_from_target.empty() || covariance.rows() != n || covariance.cols() != n ||
+      !covariance.allFinite()) {
+    map.message =
+        "the covariance is missing or does not match the camera model and views";
     return map;
   }
-  if (!(step_px >= 1.0) || !std::isfinite(step_px) || !(distance_mm >= 0.0) || !std::isfinite(distance_mm)) {
+  if (!(step_px >= 1.0) || !std::isfinite(step_px) || !(distance_mm >= 0.0) ||
+      !std::isfinite(distance_mm)) {
     map.message = "the grid step must be at least 1 px and the distance >= 0";
     return map;
   }
-  if ((std::floor(camera.width_px / step_px) + 1.0) * (std::floor(camera.height_px / step_px) + 1.0) > 1e7) {
+  if ((std::floor(camera.width_px / step_px) + 1.0) *
+          (std::floor(camera.height_px / step_px) + 1.0) >
+      1e7) {
     map.message = "the grid has more than 1e7 points: take a larger step";
     return map;
   }
@@ -62,7 +72,8 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::ve
   // Central differences, each step a thousandth of the parameter's sigma:
   // the map is a linearisation at the solution.
   Eigen::VectorXd h(n);
-  for (int k = 0; k < n; ++k) h(k) = std::max(1e-3 * std::sqrt(std::max(covariance(k, k), 0.0)), 1e-12);
+  for (int k = 0; k < n; ++k)
+    h(k) = std::max(1e-3 * std::sqrt(std::max(covariance(k, k), 0.0)), 1e-12);
   const bool at_infinity = distance_mm <= 0.0;
   map.step_px = step_px;
   map.distance_mm = distance_mm;
@@ -91,7 +102,9 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::ve
     for (int a = 0; a < 3; ++a) {
       Eigen::Vector3d e = Eigen::Vector3d::Zero();
       e(a) = dq;
-      D.col(a) = (ProjectState(model, intrinsics, q + e) - ProjectState(model, intrinsics, q - e)) / (2.0 * dq);
+      D.col(a) = (ProjectState(model, intrinsics, q + e) -
+                  ProjectState(model, intrinsics, q - e)) /
+                 (2.0 * dq);
     }
     for (int i = 0; i < views; ++i) {
       Eigen::Matrix<double, 6, 1> p = pose_params[i];
@@ -106,7 +119,8 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::ve
       }
     }
     const Eigen::Matrix2d S = J * covariance * J.transpose();
-    return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()));
+    return std::sqrt(std::max(
+        0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()));
   };
   std::vector<double> finite;
   for (int j = 0; j < map.rows; ++j)

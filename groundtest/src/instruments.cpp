@@ -41,12 +41,14 @@ Eigen::Matrix3d CamFromStationRotation(const CompassReading& camera_compass,
   return ned_from_cam.transpose() * ned_from_station;
 }
 
-Eigen::Vector3d StationInCameraMm(const GeodeticPosition& camera, const GeodeticPosition& station,
+Eigen::Vector3d StationInCameraMm(const GeodeticPosition& camera,
+                                  const GeodeticPosition& station,
                                   const CompassReading& camera_compass) {
   const GeographicLib::LocalCartesian local(station.latitude_deg, station.longitude_deg,
                                             station.height_m);
   double east, north, up;
-  local.Forward(camera.latitude_deg, camera.longitude_deg, camera.height_m, east, north, up);
+  local.Forward(camera.latitude_deg, camera.longitude_deg, camera.height_m, east, north,
+                up);
   const Eigen::Vector3d camera_in_ned_m(north, east, -up);
   const Eigen::Matrix3d ned_from_cam = NedFromOpticalMounting(camera_compass);
   return ned_from_cam.transpose() * (-camera_in_ned_m) * 1000.0;

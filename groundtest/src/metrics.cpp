@@ -20,7 +20,8 @@ PaperMetric ComputePaperMetric(const std::vector<Vector6d>& truths,
   const std::size_t n = std::min(truths.size(), means.size());
   if (n == 0) return m;
   for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) m.orientation_deg += std::abs(AngleDifferenceDeg(means[i][a], truths[i][a]));
+    for (int a = 0; a < 3; ++a)
+      m.orientation_deg += std::abs(AngleDifferenceDeg(means[i][a], truths[i][a]));
     for (int a = 3; a < 6; ++a) m.position_mm += std::abs(means[i][a] - truths[i][a]);
   }
   m.orientation_deg /= 3.0 * n;
@@ -65,13 +66,15 @@ Boresight EstimateBoresight(const std::vector<Eigen::Matrix3d>& R_truth,
   Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d r =
-        AngleAxisFromRotation(b.rotation.transpose() * R_estimate[i] * R_truth[i].transpose()) *
+        AngleAxisFromRotation(b.rotation.transpose() * R_estimate[i] *
+                              R_truth[i].transpose()) *
         180.0 / M_PI;
     mean += r;
     sq += r.cwiseProduct(r);
   }
   mean /= n;
-  const Eigen::Vector3d var = (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0) * n / (n - 1.0);
+  const Eigen::Vector3d var =
+      (sq / n - mean.cwiseProduct(mean)).cwiseMax(0.0) * n / (n - 1.0);
   b.standard_error_deg = (var / n).cwiseSqrt();
   b.valid = b.rotation.allFinite();
   return b;

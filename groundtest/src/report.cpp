@@ -1,19 +1,17 @@
 #include "dockbench/groundtest/report.h"
 
-#include "dockbench/pose/report_format.h"
-
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
+#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {
@@ -26,11 +24,16 @@ std::string C(double v, int digits) { return report_format::CsvFixed(v, digits);
 
 std::string Sigma(double s) { return F(s, 2); }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json DistJson(const Distribution& d) {
-  return {{"count", d.count}, {"mean", Num(d.mean)}, {"median", Num(d.median)},
-          {"p95", Num(d.p95)}, {"max", Num(d.max)}};
+  return {{"count", d.count},
+          {"mean", Num(d.mean)},
+          {"median", Num(d.median)},
+          {"p95", Num(d.p95)},
+          {"max", Num(d.max)}};
 }
 
 nlohmann::json Vec6Json(const Vector6d& v) {
@@ -39,68 +42,89 @@ nlohmann::json Vec6Json(const Vector6d& v) {
   return j;
 }
 
-void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& result, bool have_plots) {
+void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& result,
+              bool have_plots) {
   const auto& s = study.settings;
   md << "# Ground study: " << study.path << "\n\n"
-     << "dockbench 0.1.0; solver `" << s.solver << (s.opencv_refine_lm ? " + RefineLM" : "")
-     << "`; " << s.trials << " trials per noise level; seed " << s.seed
+     << "dockbench 0.1.0; solver `" << s.solver
+     << (s.opencv_refine_lm ? " + RefineLM" : "") << "`; " << s.trials
+     << " trials per noise level; seed " << s.seed
      << " (trial k of case c at level l draws from SplitMix64(seed, l, c, k)).\n"
      << "Camera `" << study.camera_path << "` (" << study.camera.width_px << " x "
      << study.camera.height_px << ", fx " << F(study.camera.fx_px, 2) << " px, "
-     << "distortion " << DistortionModelName(study.camera.distortion_model) << "); layout `" << study.layout_path
-     << "` (" << study.layout.landmarks.size() << " lights).\n"
-     << "Angles in degrees (yaw, pitch, roll as in docs/frames.md), positions of the station "
+     << "distortion " << DistortionModelName(study.camera.distortion_model)
+     << "); layout `" << study.layout_path << "` (" << study.layout.landmarks.size()
+     << " lights).\n"
+     << "Angles in degrees (yaw, pitch, roll as in docs/frames.md), positions of the "
+        "station "
         "origin in the camera frame in mm.\n\n";
 
   md << "## Mean estimates, as the paper tabulates them\n\n"
-     << "| case | sigma (px) | yaw | pitch | roll | x | y | z |\n|---|---|---|---|---|---|---|---|\n";
+     << "| case | sigma (px) | yaw | pitch | roll | x | y | z "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t c = 0; c < study.cases.size(); ++c) {
     const Vector6d& t = result.levels[0].cases[c].truth;
-    md << "| " << study.cases[c].id << " | truth | " << F(t[0], 1) << " | " << F(t[1], 1) << " | "
-       << F(t[2], 1) << " | " << F(t[3], 1) << " | " << F(t[4], 1) << " | " << F(t[5], 1) << " |\n";
+    md << "| " << study.cases[c].id << " | truth | " << F(t[0], 1) << " | " << F(t[1], 1)
+       << " | " << F(t[2], 1) << " | " << F(t[3], 1) << " | " << F(t[4], 1) << " | "
+       << F(t[5], 1) << " |\n";
     for (const auto& L : result.levels) {
       const Vector6d& m = L.cases[c].mean_estimate;
-      md << "| " << study.cases[c].id << " | " << Sigma(L.sigma_px) << " | " << F(m[0]) << " | "
-         << F(m[1]) << " | " << F(m[2]) << " | " << F(m[3]) << " | " << F(m[4]) << " | " << F(m[5])
-         << " |\n";
+      md << "| " << study.cases[c].id << " | " << Sigma(L.sigma_px) << " | " << F(m[0])
+         << " | " << F(m[1]) << " | " << F(m[2]) << " | " << F(m[3]) << " | " << F(m[4])
+         << " | " << F(m[5]) << " |\n";
     }
   }
-  md << "\n## The paper's metric\n\nMean estimate over the trials first, then |mean - truth| per "
-        "axis, averaged over cases and axes. It hides the trial-to-trial spread; the next "
+  md << "\n## The paper's metric\n\nMean estimate over the trials first, then |mean - "
+        "truth| per "
+        "axis, averaged over cases and axes. It hides the trial-to-trial spread; the "
+        "next "
         "sections do not.\n\n"
-     << "| sigma (px) | orientation (deg) | position (mm) | orientation with the boresight removed "
+     << "| sigma (px) | orientation (deg) | position (mm) | orientation with the "
+        "boresight removed "
         "(deg) |\n|---|---|---|---|\n";
   for (const auto& L : result.levels)
     md << "| " << Sigma(L.sigma_px) << " | " << F(L.paper.orientation_deg) << " | "
-       << F(L.paper.position_mm) << " | " << F(L.paper_without_boresight.orientation_deg) << " |\n";
+       << F(L.paper.position_mm) << " | " << F(L.paper_without_boresight.orientation_deg)
+       << " |\n";
 
-  md << "\n## Per-trial statistics\n\nGeodesic rotation error (deg), position error norm (mm) and "
-        "its share of the range (%), over the trials of each case, and the 95th percentile of the "
-        "absolute error per axis; failures are trials without a pose, ambiguous ones have a second candidate within a cost factor of "
+  md << "\n## Per-trial statistics\n\nGeodesic rotation error (deg), position error norm "
+        "(mm) and "
+        "its share of the range (%), over the trials of each case, and the 95th "
+        "percentile of the "
+        "absolute error per axis; failures are trials without a pose, ambiguous ones "
+        "have a second candidate within a cost factor of "
      << F(s.ambiguity_cost_ratio, 2) << ".\n";
   for (const auto& L : result.levels) {
     md << "\n### sigma = " << Sigma(L.sigma_px) << " px\n\n"
-       << "| case | failures | ambiguous | rot median | rot p95 | pos median | pos p95 | pos "
+       << "| case | failures | ambiguous | rot median | rot p95 | pos median | pos p95 | "
+          "pos "
           "median % | yaw p95 | pitch p95 | roll p95 | x p95 | y p95 | z p95 |\n"
        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : L.cases) {
       md << "| " << r.case_id << " | " << r.failures << " | " << r.ambiguous << " | "
-         << F(r.rotation_error_deg.median) << " | " << F(r.rotation_error_deg.p95) << " | "
-         << F(r.position_error_mm.median, 2) << " | " << F(r.position_error_mm.p95, 2) << " | "
+         << F(r.rotation_error_deg.median) << " | " << F(r.rotation_error_deg.p95)
+         << " | " << F(r.position_error_mm.median, 2) << " | "
+         << F(r.position_error_mm.p95, 2) << " | "
          << F(r.relative_position_error_percent.median) << " |";
-      for (int a = 0; a < 6; ++a) md << " " << F(r.abs_axis_error[a].p95, a < 3 ? 3 : 2) << " |";
+      for (int a = 0; a < 6; ++a)
+        md << " " << F(r.abs_axis_error[a].p95, a < 3 ? 3 : 2) << " |";
       md << "\n";
     }
-    md << "| all | " << L.failures << " | " << L.ambiguous << " | " << F(L.rotation_error_deg.median)
-       << " | " << F(L.rotation_error_deg.p95) << " | " << F(L.position_error_mm.median, 2) << " | "
-       << F(L.position_error_mm.p95, 2) << " | | | | | | | |\n";
+    md << "| all | " << L.failures << " | " << L.ambiguous << " | "
+       << F(L.rotation_error_deg.median) << " | " << F(L.rotation_error_deg.p95) << " | "
+       << F(L.position_error_mm.median, 2) << " | " << F(L.position_error_mm.p95, 2)
+       << " | | | | | | | |\n";
   }
 
-  md << "\n## Predicted against observed spread\n\nPredicted: the mean over trials of the 1-sigma "
-        "that `dockbench pose` reports (covariance scaled by the level's sigma). Observed: the "
-        "standard deviation of the estimates over the trials. A ratio near 1 means the reported "
+  md << "\n## Predicted against observed spread\n\nPredicted: the mean over trials of "
+        "the 1-sigma "
+        "that `dockbench pose` reports (covariance scaled by the level's sigma). "
+        "Observed: the "
+        "standard deviation of the estimates over the trials. A ratio near 1 means the "
+        "reported "
         "uncertainty can be trusted.\n\n"
-     << "| case | sigma (px) | yaw | pitch | roll | x | y | z |\n|---|---|---|---|---|---|---|---|\n";
+     << "| case | sigma (px) | yaw | pitch | roll | x | y | z "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& L : result.levels) {
     if (L.sigma_px <= 0.0) continue;
     for (const auto& r : L.cases) {
@@ -117,7 +141,8 @@ void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& res
   }
 
   md << "\n## Boresight (compass-to-camera misalignment)\n\nThe constant rotation B with "
-        "R_estimate ~ B R_truth over all cases (chordal mean), as angle-axis about the camera "
+        "R_estimate ~ B R_truth over all cases (chordal mean), as angle-axis about the "
+        "camera "
         "axes, with its standard error from the spread of the cases. A B well above its "
         "standard error points at a mounting error of the compass, not at the solver.\n\n"
      << "| sigma (px) | about x (deg) | about y (deg) | about z (deg) | angle (deg) |\n"
@@ -136,7 +161,8 @@ void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& res
 }
 
 void Latex(std::ostream& tex, const Study& study, const GroundStudyResult& result) {
-  tex << "% dockbench ground study: " << study.path << ", seed " << study.settings.seed << "\n"
+  tex << "% dockbench ground study: " << study.path << ", seed " << study.settings.seed
+      << "\n"
       << "\\begin{tabular}{ll" << std::string(result.levels.size(), 'r') << "}\n\\hline\n"
       << "case & truth";
   for (const auto& L : result.levels) tex << " & $\\sigma = " << Sigma(L.sigma_px) << "$";
@@ -144,8 +170,8 @@ void Latex(std::ostream& tex, const Study& study, const GroundStudyResult& resul
   for (std::size_t c = 0; c < study.cases.size(); ++c) {
     const Vector6d& t = result.levels[0].cases[c].truth;
     for (int a = 0; a < 6; ++a) {
-      tex << (a == 0 ? "(" + study.cases[c].id + ")" : std::string()) << " & " << kAxes[a] << ": "
-          << F(t[a], 1);
+      tex << (a == 0 ? "(" + study.cases[c].id + ")" : std::string()) << " & " << kAxes[a]
+          << ": " << F(t[a], 1);
       for (const auto& L : result.levels) tex << " & " << F(L.cases[c].mean_estimate[a]);
       tex << " \\\\\n";
     }
@@ -163,14 +189,16 @@ void SummaryCsv(std::ostream& csv, const GroundStudyResult& result) {
   csv << ",rot_err_median_deg,rot_err_p95_deg,pos_err_median_mm,pos_err_p95_mm\n";
   for (const auto& L : result.levels)
     for (const auto& r : L.cases) {
-      csv << Sigma(L.sigma_px) << "," << r.case_id << "," << r.trials << "," << r.failures << ","
-          << r.ambiguous;
+      csv << Sigma(L.sigma_px) << "," << r.case_id << "," << r.trials << "," << r.failures
+          << "," << r.ambiguous;
       for (int a = 0; a < 6; ++a) csv << "," << C(r.mean_estimate[a], 6);
       for (int a = 0; a < 6; ++a) csv << "," << C(r.paper_abs_error[a], 6);
       for (int a = 0; a < 6; ++a) csv << "," << C(r.observed_std[a], 6);
-      for (int a = 0; a < 6; ++a) csv << "," << (r.has_predicted_sigma ? C(r.predicted_sigma_mean[a], 6) : "");
-      csv << "," << C(r.rotation_error_deg.median, 6) << "," << C(r.rotation_error_deg.p95, 6) << ","
-          << C(r.position_error_mm.median, 6) << "," << C(r.position_error_mm.p95, 6) << "\n";
+      for (int a = 0; a < 6; ++a)
+        csv << "," << (r.has_predicted_sigma ? C(r.predicted_sigma_mean[a], 6) : "");
+      csv << "," << C(r.rotation_error_deg.median, 6) << ","
+          << C(r.rotation_error_deg.p95, 6) << "," << C(r.position_error_mm.median, 6)
+          << "," << C(r.position_error_mm.p95, 6) << "\n";
     }
 }
 
@@ -180,14 +208,17 @@ void TrialsCsvHeader(std::ostream& csv) {
          "rot_err_deg,pos_err_mm,ambiguous\n";
 }
 
-void TrialsCsvRows(std::ostream& csv, const Study& study, int level, int c, const std::vector<TrialOutcome>& trials) {
+void TrialsCsvRows(std::ostream& csv, const Study& study, int level, int c,
+                   const std::vector<TrialOutcome>& trials) {
   for (std::size_t k = 0; k < trials.size(); ++k) {
     const TrialOutcome& t = trials[k];
-    csv << Sigma(study.settings.noise_levels_px[level]) << "," << study.cases[c].id << "," << k << "," << t.status;
+    csv << Sigma(study.settings.noise_levels_px[level]) << "," << study.cases[c].id << ","
+        << k << "," << t.status;
     for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.estimate[a], 6) : "");
     for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.error[a], 6) : "");
-    csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << "," << (t.ok ? C(t.position_error_mm, 6) : "") << ","
-        << (t.ambiguous ? 1 : 0) << "\n";
+    csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << ","
+        << (t.ok ? C(t.position_error_mm, 6) : "") << "," << (t.ambiguous ? 1 : 0)
+        << "\n";
   }
 }
 
@@ -224,7 +255,8 @@ void Indented(std::ostream& out, const nlohmann::json& value, int depth) {
 // An object as dump(2) prints it (keys sorted), except that the member
 // `streamed` is written by `write_member`: the per-case objects go to the
 // file one by one instead of into one document of the whole study.
-void StreamObject(std::ostream& out, const nlohmann::json& object, int depth, const std::string& streamed,
+void StreamObject(std::ostream& out, const nlohmann::json& object, int depth,
+                  const std::string& streamed,
                   const std::function<void(int depth)>& write_member) {
   const std::string pad(2 * (depth + 1), ' ');
   out << "{\n";
@@ -263,15 +295,22 @@ void SummaryJson(std::ostream& out, const Study& study, const GroundStudyResult&
       lj["sigma_px"] = L.sigma_px;
       lj["paper_metric"] = {{"orientation_deg", Num(L.paper.orientation_deg)},
                             {"position_mm", Num(L.paper.position_mm)},
-                            {"orientation_without_boresight_deg", Num(L.paper_without_boresight.orientation_deg)}};
+                            {"orientation_without_boresight_deg",
+                             Num(L.paper_without_boresight.orientation_deg)}};
       lj["rotation_error_deg"] = DistJson(L.rotation_error_deg);
       lj["position_error_mm"] = DistJson(L.position_error_mm);
       lj["failures"] = L.failures;
       lj["ambiguous"] = L.ambiguous;
-      lj["boresight"] = {{"valid", L.boresight.valid},
-                         {"angle_axis_deg", {Num(L.boresight.angle_axis_deg[0]), Num(L.boresight.angle_axis_deg[1]), Num(L.boresight.angle_axis_deg[2])}},
-                         {"standard_error_deg", {Num(L.boresight.standard_error_deg[0]), Num(L.boresight.standard_error_deg[1]), Num(L.boresight.standard_error_deg[2])}},
-                         {"angle_deg", Num(L.boresight.angle_deg)}};
+      lj["boresight"] = {
+          {"valid", L.boresight.valid},
+          {"angle_axis_deg",
+           {Num(L.boresight.angle_axis_deg[0]), Num(L.boresight.angle_axis_deg[1]),
+            Num(L.boresight.angle_axis_deg[2])}},
+          {"standard_error_deg",
+           {Num(L.boresight.standard_error_deg[0]),
+            Num(L.boresight.standard_error_deg[1]),
+            Num(L.boresight.standard_error_deg[2])}},
+          {"angle_deg", Num(L.boresight.angle_deg)}};
       lj["cases"] = nullptr;  // streamed
       out << (l ? ",\n" : "") << pad;
       StreamObject(out, lj, depth + 1, "cases", [&](int case_depth) {
@@ -305,7 +344,8 @@ bool WriteText(const fs::path& path, const std::string& text, std::string* error
 
 // A report file written straight to disk by `write`, so no file of a large
 // study is held in memory as a whole.
-bool WriteStream(const fs::path& path, const std::function<void(std::ostream&)>& write, std::string* error) {
+bool WriteStream(const fs::path& path, const std::function<void(std::ostream&)>& write,
+                 std::string* error) {
   std::ofstream out(path, std::ios::binary);
   write(out);
   out.close();
@@ -321,10 +361,11 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
   fs::create_directories(dir / "plots");
   std::ostringstream by_sigma;
   for (std::size_t c = 0; c < study.cases.size(); ++c) {
-    by_sigma << "# case " << study.cases[c].id << ": sigma_px rot_median_deg rot_p95_deg pos_median_mm\n";
+    by_sigma << "# case " << study.cases[c].id
+             << ": sigma_px rot_median_deg rot_p95_deg pos_median_mm\n";
     for (const auto& L : result.levels)
-      by_sigma << Sigma(L.sigma_px) << " " << F(L.cases[c].rotation_error_deg.median, 6) << " "
-               << F(L.cases[c].rotation_error_deg.p95, 6) << " "
+      by_sigma << Sigma(L.sigma_px) << " " << F(L.cases[c].rotation_error_deg.median, 6)
+               << " " << F(L.cases[c].rotation_error_deg.p95, 6) << " "
                << F(L.cases[c].position_error_mm.median, 6) << "\n";
     by_sigma << "\n\n";
   }
@@ -337,9 +378,12 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
   std::ostringstream hist;
   for (std::size_t l = 0; l < result.levels.size(); ++l) {
     std::vector<int> counts(bins, 0);
-    for (double e : result.levels[l].pooled_rotation_error_deg) counts[std::min(bins - 1, static_cast<int>(e / top * bins))]++;
-    hist << "# sigma " << Sigma(result.levels[l].sigma_px) << " px: bin_centre_deg count\n";
-    for (int b = 0; b < bins; ++b) hist << F((b + 0.5) * top / bins, 6) << " " << counts[b] << "\n";
+    for (double e : result.levels[l].pooled_rotation_error_deg)
+      counts[std::min(bins - 1, static_cast<int>(e / top * bins))]++;
+    hist << "# sigma " << Sigma(result.levels[l].sigma_px)
+         << " px: bin_centre_deg count\n";
+    for (int b = 0; b < bins; ++b)
+      hist << F((b + 0.5) * top / bins, 6) << " " << counts[b] << "\n";
     hist << "\n\n";
   }
   if (!WriteText(dir / "plots/rotation_histogram.dat", hist.str(), error)) return false;
@@ -347,17 +391,20 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
   for (const char* term : {"pngcairo size 900,600", "svg size 900,600"}) {
     const std::string ext = std::string(term).rfind("png", 0) == 0 ? "png" : "svg";
     gp << "set terminal " << term << "\nset output 'error_vs_sigma." << ext << "'\n"
-       << "set xlabel 'pixel noise sigma (px)'\nset ylabel 'median rotation error (deg)'\n"
+       << "set xlabel 'pixel noise sigma (px)'\nset ylabel 'median rotation error "
+          "(deg)'\n"
        << "set key outside right\nset grid\nplot ";
     // At most 20 cases drawn (a line each); the .dat file has them all.
     for (std::size_t c = 0; c < std::min<std::size_t>(study.cases.size(), 20); ++c)
       gp << (c ? ", " : "") << "'error_vs_sigma.dat' index " << c
          << " using 1:2 with linespoints title 'case " << study.cases[c].id << "'";
     gp << "\nset output 'rotation_histogram." << ext << "'\n"
-       << "set xlabel 'rotation error (deg)'\nset ylabel 'trials'\nset style fill transparent solid 0.4\nplot ";
+       << "set xlabel 'rotation error (deg)'\nset ylabel 'trials'\nset style fill "
+          "transparent solid 0.4\nplot ";
     for (std::size_t l = 0; l < result.levels.size(); ++l)
       gp << (l ? ", " : "") << "'rotation_histogram.dat' index " << l
-         << " using 1:2 with boxes title 'sigma " << Sigma(result.levels[l].sigma_px) << " px'";
+         << " using 1:2 with boxes title 'sigma " << Sigma(result.levels[l].sigma_px)
+         << " px'";
     gp << "\n";
   }
   if (!WriteText(dir / "plots/plots.gp", gp.str(), error)) return false;
@@ -366,20 +413,28 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
 
 }  // namespace
 
-bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
-                           const ReportOptions& options, std::vector<std::string>* notes, std::string* error) {
+bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result,
+                           const std::string& dir, const ReportOptions& options,
+                           std::vector<std::string>* notes, std::string* error) {
   const fs::path tmp(dir);
   if (!fs::exists(tmp / "trials.csv")) {
     if (result.trials.empty() && !study.cases.empty()) {
-      if (error) *error = "trials.csv: the study was run without keeping its trials (RunGroundStudyReport streams them)";
+      if (error)
+        *error =
+            "trials.csv: the study was run without keeping its trials "
+            "(RunGroundStudyReport streams them)";
       return false;
     }
-    const bool ok = WriteStream(tmp / "trials.csv", [&](std::ostream& out) {
-      TrialsCsvHeader(out);
-      for (std::size_t l = 0; l < result.trials.size(); ++l)
-        for (std::size_t c = 0; c < result.trials[l].size(); ++c)
-          TrialsCsvRows(out, study, static_cast<int>(l), static_cast<int>(c), result.trials[l][c]);
-    }, error);
+    const bool ok = WriteStream(
+        tmp / "trials.csv",
+        [&](std::ostream& out) {
+          TrialsCsvHeader(out);
+          for (std::size_t l = 0; l < result.trials.size(); ++l)
+            for (std::size_t c = 0; c < result.trials[l].size(); ++c)
+              TrialsCsvRows(out, study, static_cast<int>(l), static_cast<int>(c),
+                            result.trials[l][c]);
+        },
+        error);
     if (!ok) return false;
   }
   bool have_plots = false;
@@ -392,15 +447,23 @@ bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, 
       have_plots = true;
     }
   }
-  return WriteStream(tmp / "report.md", [&](std::ostream& o) { Markdown(o, study, result, have_plots); }, error) &&
-         WriteStream(tmp / "table.tex", [&](std::ostream& o) { Latex(o, study, result); }, error) &&
-         WriteStream(tmp / "summary.csv", [&](std::ostream& o) { SummaryCsv(o, result); }, error) &&
-         WriteStream(tmp / "summary.json", [&](std::ostream& o) { SummaryJson(o, study, result); }, error);
+  return WriteStream(
+             tmp / "report.md",
+             [&](std::ostream& o) { Markdown(o, study, result, have_plots); }, error) &&
+         WriteStream(
+             tmp / "table.tex", [&](std::ostream& o) { Latex(o, study, result); },
+             error) &&
+         WriteStream(
+             tmp / "summary.csv", [&](std::ostream& o) { SummaryCsv(o, result); },
+             error) &&
+         WriteStream(
+             tmp / "summary.json",
+             [&](std::ostream& o) { SummaryJson(o, study, result); }, error);
 }
 
-std::optional<GroundStudyResult> RunGroundStudyReport(const Study& study, GroundRunOptions run, const std::string& dir,
-                                                      const ReportOptions& options, std::vector<std::string>* notes,
-                                                      std::string* error) {
+std::optional<GroundStudyResult> RunGroundStudyReport(
+    const Study& study, GroundRunOptions run, const std::string& dir,
+    const ReportOptions& options, std::vector<std::string>* notes, std::string* error) {
   const fs::path path = fs::path(dir) / "trials.csv";
   std::ofstream trials(path, std::ios::binary);
   TrialsCsvHeader(trials);
@@ -415,7 +478,8 @@ std::optional<GroundStudyResult> RunGroundStudyReport(const Study& study, Ground
     if (error) *error = path.string() + ": write failed (disk full?)";
     return std::nullopt;
   }
-  if (!FillGroundStudyReport(study, result, dir, options, notes, error)) return std::nullopt;
+  if (!FillGroundStudyReport(study, result, dir, options, notes, error))
+    return std::nullopt;
   return result;
 }
 

@@ -24,25 +24,28 @@ Vector6d PoseVector(const Rigid3d& pose) {
   return v;
 }
 
-TrialOutcome RunTrial(const Study& study, const GroundCase& c, const std::vector<Eigen::Vector3d>& P,
-                      double sigma_px, std::mt19937_64* rng) {
+TrialOutcome RunTrial(const Study& study, const GroundCase& c,
+                      const std::vector<Eigen::Vector3d>& P, double sigma_px,
+                      std::mt19937_64* rng) {
   const StudySettings& s = study.settings;
   const auto pixels = AddPixelNoise(c.pixels_px, sigma_px, rng);
   TrialOutcome t;
   std::optional<Rigid3d> pose;
   if (s.solver.rfind("opencv-", 0) == 0) {
-    const OpenCvPnpResult r = SolveOpenCvPnp(study.camera, P, pixels,
-                                             *ParseOpenCvPnpMethod(s.solver.substr(7)),
-                                             s.opencv_refine_lm);
+    const OpenCvPnpResult r =
+        SolveOpenCvPnp(study.camera, P, pixels, *ParseOpenCvPnpMethod(s.solver.substr(7)),
+                       s.opencv_refine_lm);
     t.status = PoseStatusName(r.status);
     if (r.ok()) {
       pose = r.solutions[0];
       if (r.rms_px.size() > 1 && r.rms_px[0] > 0.0)
-        t.ambiguous = (r.rms_px[1] * r.rms_px[1]) / (r.rms_px[0] * r.rms_px[0]) < s.ambiguity_cost_ratio;
+        t.ambiguous = (r.rms_px[1] * r.rms_px[1]) / (r.rms_px[0] * r.rms_px[0]) <
+                      s.ambiguity_cost_ratio;
     }
   } else {
     PoseEstimatorOptions options;
-    // The study measures errors of every trial; it counts failures, not fits it deems inconsistent.
+    // The study measures errors of every trial; it counts failures, not fits it deems
+    // inconsistent.
     options.consistency_gate_sigmas = 0.0;
     options.refine = s.solver == "rpnp+refine";
     // At sigma 0 the covariance is scaled by the residuals' own estimate.
@@ -51,7 +54,8 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c, const std::vector
     t.status = PoseStatusName(e.status);
     if (e.ok()) {
       pose = e.best().cam_from_station;
-      t.ambiguous = e.candidates.size() > 1 && e.second_to_best_cost_ratio < s.ambiguity_cost_ratio;
+      t.ambiguous =
+          e.candidates.size() > 1 && e.second_to_best_cost_ratio < s.ambiguity_cost_ratio;
       if (e.covariance.valid && sigma_px > 0.0) {
         t.has_predicted_sigma = true;
         t.predicted_sigma << e.covariance.yaw_sigma_deg, e.covariance.pitch_sigma_deg,
@@ -67,7 +71,8 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c, const std::vector
   for (int a = 0; a < 3; ++a) t.error[a] = AngleDifferenceDeg(t.estimate[a], truth[a]);
   for (int a = 3; a < 6; ++a) t.error[a] = t.estimate[a] - truth[a];
   t.rotation_error_deg =
-      RotationDistanceRad(pose->rotation, c.truth_cam_from_station.rotation) * 180.0 / M_PI;
+      RotationDistanceRad(pose->rotation, c.truth_cam_from_station.rotation) * 180.0 /
+      M_PI;
   t.position_error_mm = (pose->translation - c.truth_cam_from_station.translation).norm();
   return t;
 }
@@ -98,21 +103,24 @@ CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
     for (int a = 0; a < 6; ++a) abs_axis[a].push_back(std::abs(t.error[a]));
     rot.push_back(t.rotation_error_deg);
     pos.push_back(t.position_error_mm);
-    rel.push_back(100.0 * t.position_error_mm / c.truth_cam_from_station.translation.norm());
+    rel.push_back(100.0 * t.position_error_mm /
+                  c.truth_cam_from_station.translation.norm());
     rot_sum += t.rotation;
     if (t.has_predicted_sigma) {
       pred += t.predicted_sigma;
       ++with_pred;
     }
   }
-  for (int a = 0; a < 6; ++a) r.abs_axis_error.push_back(dockbench::Summarize(abs_axis[a]));
+  for (int a = 0; a < 6; ++a)
+    r.abs_axis_error.push_back(dockbench::Summarize(abs_axis[a]));
   r.rotation_error_deg = dockbench::Summarize(rot);
   r.position_error_mm = dockbench::Summarize(pos);
   r.relative_position_error_percent = dockbench::Summarize(rel);
   if (ok > 0) {
     const Vector6d mean_err = err_sum / ok;
     r.mean_estimate = r.truth + mean_err;
-    for (int a = 0; a < 3; ++a) r.mean_estimate[a] = AngleDifferenceDeg(r.mean_estimate[a], 0.0);
+    for (int a = 0; a < 3; ++a)
+      r.mean_estimate[a] = AngleDifferenceDeg(r.mean_estimate[a], 0.0);
     r.paper_abs_error = mean_err.cwiseAbs();
     r.observed_std =
         (sum_sq / ok - mean_err.cwiseProduct(mean_err)).cwiseMax(0.0).cwiseSqrt() *
@@ -133,7 +141,8 @@ CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
 }  // namespace
 
 std::uint64_t TrialSeed(std::uint64_t seed, int level, int case_index, int trial) {
-  return DeriveSeed(seed, static_cast<std::uint64_t>(level), static_cast<std::uint64_t>(case_index),
+  return DeriveSeed(seed, static_cast<std::uint64_t>(level),
+                    static_cast<std::uint64_t>(case_index),
                     static_cast<std::uint64_t>(trial));
 }
 
@@ -142,36 +151,43 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
   const int num_levels = static_cast<int>(s.noise_levels_px.size());
   const int num_cases = static_cast<int>(study.cases.size());
   GroundStudyResult result;
-  if (options.keep_trials) result.trials.assign(num_levels, std::vector<std::vector<TrialOutcome>>(num_cases));
+  if (options.keep_trials)
+    result.trials.assign(num_levels, std::vector<std::vector<TrialOutcome>>(num_cases));
   std::vector<std::vector<Eigen::Vector3d>> points(num_cases);
   for (int c = 0; c < num_cases; ++c)
     for (int id : study.cases[c].landmark_ids)
-      points[c].push_back(study.layout.landmarks[study.layout.IndexOf(id)].position_in_station_mm);
+      points[c].push_back(
+          study.layout.landmarks[study.layout.IndexOf(id)].position_in_station_mm);
 
   // Tasks (level, case) run in windows: a window is solved in parallel, then
   // summarised and handed to the sink in task order, and its trials are
   // dropped. Memory holds one window's trials, not the study's, and every
   // number is independent of the thread count.
   const int total = num_levels * num_cases;
-  const int window = std::max(1, std::min(total, static_cast<int>(std::max(1L, options.window_trials) / std::max(1, s.trials))));
+  const int window =
+      std::max(1, std::min(total, static_cast<int>(std::max(1L, options.window_trials) /
+                                                   std::max(1, s.trials))));
   std::vector<std::vector<TrialOutcome>> trials(window);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(options.threads > 0 ? options.threads
+                                            : tbb::task_arena::automatic);
   std::vector<std::vector<double>> rot(num_levels), pos(num_levels);
   result.levels.resize(num_levels);
   for (int begin = 0; begin < total && !result.stopped; begin += window) {
     const int end = std::min(total, begin + window);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(begin, end, 1), [&](const tbb::blocked_range<int>& range) {
-        for (int task = range.begin(); task != range.end(); ++task) {
-          const int level = task / num_cases, c = task % num_cases;
-          auto& out = trials[task - begin];
-          out.resize(s.trials);
-          for (int k = 0; k < s.trials; ++k) {
-            std::mt19937_64 rng(TrialSeed(s.seed, level, c, k));
-            out[k] = RunTrial(study, study.cases[c], points[c], s.noise_levels_px[level], &rng);
-          }
-        }
-      });
+      tbb::parallel_for(tbb::blocked_range<int>(begin, end, 1),
+                        [&](const tbb::blocked_range<int>& range) {
+                          for (int task = range.begin(); task != range.end(); ++task) {
+                            const int level = task / num_cases, c = task % num_cases;
+                            auto& out = trials[task - begin];
+                            out.resize(s.trials);
+                            for (int k = 0; k < s.trials; ++k) {
+                              std::mt19937_64 rng(TrialSeed(s.seed, level, c, k));
+                              out[k] = RunTrial(study, study.cases[c], points[c],
+                                                s.noise_levels_px[level], &rng);
+                            }
+                          }
+                        });
     });
     for (int task = begin; task < end; ++task) {
       const int level = task / num_cases, c = task % num_cases;

@@ -10,8 +10,8 @@
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/opencv_pnp.h"
 #include "dockbench/pose/internal/yaml_util.h"
+#include "dockbench/pose/opencv_pnp.h"
 
 namespace dockbench {
 namespace {
@@ -23,7 +23,6 @@ using yaml_util::AsString;
 using yaml_util::FieldError;
 using yaml_util::HasValue;
 using yaml_util::Required;
-
 
 Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
   const auto v = AsFiniteList(n, field);
@@ -46,48 +45,64 @@ GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
   yaml_util::RejectUnknownKeys(n, {"latitude_deg", "longitude_deg", "height_m"}, field);
   GeodeticPosition g;
   g.latitude_deg = AsFinite(Required(n, "latitude_deg", field), field + ".latitude_deg");
-  g.longitude_deg = AsFinite(Required(n, "longitude_deg", field), field + ".longitude_deg");
+  g.longitude_deg =
+      AsFinite(Required(n, "longitude_deg", field), field + ".longitude_deg");
   g.height_m = AsFinite(Required(n, "height_m", field), field + ".height_m");
-  if (std::abs(g.latitude_deg) > 90.0) throw FieldError{field + ".latitude_deg", "must be in [-90, 90]"};
+  if (std::abs(g.latitude_deg) > 90.0)
+    throw FieldError{field + ".latitude_deg", "must be in [-90, 90]"};
   return g;
 }
 
 void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase* c) {
-  yaml_util::RejectUnknownKeys(gt, {"yaw_pitch_roll_deg", "position_mm", "compass", "geodetic"}, field);
+  yaml_util::RejectUnknownKeys(
+      gt, {"yaw_pitch_roll_deg", "position_mm", "compass", "geodetic"}, field);
   std::optional<CompassReading> camera_compass;
   if (HasValue(gt, "yaw_pitch_roll_deg")) {
-    const Eigen::Vector3d ypr = Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
-    c->truth_cam_from_station.rotation = RotationFromYawPitchRoll({ypr[0], ypr[1], ypr[2]});
+    const Eigen::Vector3d ypr =
+        Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
+    c->truth_cam_from_station.rotation =
+        RotationFromYawPitchRoll({ypr[0], ypr[1], ypr[2]});
     c->orientation_source = "yaw_pitch_roll";
   } else if (HasValue(gt, "compass")) {
     const YAML::Node compass = gt["compass"];
     const std::string f = field + ".compass";
-    yaml_util::RejectUnknownKeys(compass, {"convention", "mounting", "camera", "station"}, f);
+    yaml_util::RejectUnknownKeys(compass, {"convention", "mounting", "camera", "station"},
+                                 f);
     const std::string convention =
-        HasValue(compass, "convention") ? AsString(compass["convention"], f + ".convention") : "ned-zyx";
+        HasValue(compass, "convention")
+            ? AsString(compass["convention"], f + ".convention")
+            : "ned-zyx";
     if (!IsSupportedCompassConvention(convention))
-      throw FieldError{f + ".convention", "unknown convention '" + convention + "' (supported: ned-zyx)"};
-    const std::string mounting =
-        HasValue(compass, "mounting") ? AsString(compass["mounting"], f + ".mounting") : "optical";
+      throw FieldError{f + ".convention",
+                       "unknown convention '" + convention + "' (supported: ned-zyx)"};
+    const std::string mounting = HasValue(compass, "mounting")
+                                     ? AsString(compass["mounting"], f + ".mounting")
+                                     : "optical";
     if (!IsSupportedMounting(mounting))
-      throw FieldError{f + ".mounting", "unknown mounting '" + mounting + "' (supported: optical)"};
+      throw FieldError{f + ".mounting",
+                       "unknown mounting '" + mounting + "' (supported: optical)"};
     camera_compass = ReadCompass(Required(compass, "camera", f), f + ".camera");
-    const CompassReading station = ReadCompass(Required(compass, "station", f), f + ".station");
+    const CompassReading station =
+        ReadCompass(Required(compass, "station", f), f + ".station");
     c->truth_cam_from_station.rotation = CamFromStationRotation(*camera_compass, station);
     c->orientation_source = "compass";
   } else {
     throw FieldError{field, "needs yaw_pitch_roll_deg or compass"};
   }
   if (HasValue(gt, "position_mm")) {
-    c->truth_cam_from_station.translation = Vec3(gt["position_mm"], field + ".position_mm");
+    c->truth_cam_from_station.translation =
+        Vec3(gt["position_mm"], field + ".position_mm");
     c->position_source = "position_mm";
   } else if (HasValue(gt, "geodetic")) {
     const std::string f = field + ".geodetic";
     yaml_util::RejectUnknownKeys(gt["geodetic"], {"camera", "station"}, f);
     if (!camera_compass)
-      throw FieldError{f, "geodetic positions need the camera compass (ground_truth.compass)"};
-    const GeodeticPosition cam = ReadGeodetic(Required(gt["geodetic"], "camera", f), f + ".camera");
-    const GeodeticPosition st = ReadGeodetic(Required(gt["geodetic"], "station", f), f + ".station");
+      throw FieldError{
+          f, "geodetic positions need the camera compass (ground_truth.compass)"};
+    const GeodeticPosition cam =
+        ReadGeodetic(Required(gt["geodetic"], "camera", f), f + ".camera");
+    const GeodeticPosition st =
+        ReadGeodetic(Required(gt["geodetic"], "station", f), f + ".station");
     c->truth_cam_from_station.translation = StationInCameraMm(cam, st, *camera_compass);
     c->position_source = "geodetic";
   } else {
@@ -99,7 +114,8 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   // gave infinite errors.
   const double range_mm = c->truth_cam_from_station.translation.norm();
   if (range_mm < 1.0 || range_mm > 1e8)
-    throw FieldError{field, "the station is " + std::to_string(range_mm) + " mm away (expected 1 mm to 100 km)"};
+    throw FieldError{field, "the station is " + std::to_string(range_mm) +
+                                " mm away (expected 1 mm to 100 km)"};
 }
 
 std::string Resolve(const std::string& base_dir, const std::string& path) {
@@ -112,20 +128,23 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
 
 bool CheckStudySize(const Study& study, std::string* error) {
   const long long total = static_cast<long long>(study.cases.size()) *
-                          static_cast<long long>(study.settings.noise_levels_px.size()) * study.settings.trials;
+                          static_cast<long long>(study.settings.noise_levels_px.size()) *
+                          study.settings.trials;
   if (total <= kMaxGroundTrials) return true;
   if (error)
-    *error = study.path + ": trials: " + std::to_string(study.cases.size()) + " cases x " +
-             std::to_string(study.settings.noise_levels_px.size()) + " noise levels x " +
-             std::to_string(study.settings.trials) + " trials is " + std::to_string(total) + ", more than " +
-             std::to_string(kMaxGroundTrials) + " (docs/groundtest.md)";
+    *error = study.path + ": trials: " + std::to_string(study.cases.size()) +
+             " cases x " + std::to_string(study.settings.noise_levels_px.size()) +
+             " noise levels x " + std::to_string(study.settings.trials) + " trials is " +
+             std::to_string(total) + ", more than " + std::to_string(kMaxGroundTrials) +
+             " (docs/groundtest.md)";
   return false;
 }
 
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {
   const auto text = ReadTextFile(path, error);
   if (!text) return std::nullopt;
-  return ParseStudyYaml(*text, path, std::filesystem::path(path).parent_path().string(), error);
+  return ParseStudyYaml(*text, path, std::filesystem::path(path).parent_path().string(),
+                        error);
 }
 
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& path,
@@ -135,11 +154,15 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
     study.path = path;
     const YAML::Node root = yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
-    yaml_util::RejectUnknownKeys(root, {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
-                                        "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},
-                                 "");
-    study.camera_path = Resolve(base_dir, AsString(Required(root, "camera", ""), "camera"));
-    study.layout_path = Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
+    yaml_util::RejectUnknownKeys(
+        root,
+        {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
+         "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},
+        "");
+    study.camera_path =
+        Resolve(base_dir, AsString(Required(root, "camera", ""), "camera"));
+    study.layout_path =
+        Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
     std::string sub_error;
     const auto camera = ReadCameraFile(study.camera_path, &sub_error);
     if (!camera) throw FieldError{"camera", sub_error};
@@ -153,19 +176,22 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       s.noise_levels_px = AsFiniteList(root["noise_levels_px"], "noise_levels_px");
       if (s.noise_levels_px.empty()) throw FieldError{"noise_levels_px", "empty"};
       for (double v : s.noise_levels_px)
-        if (v < 0.0 || v > 1000.0) throw FieldError{"noise_levels_px", "sigma must be in [0, 1000] px"};
+        if (v < 0.0 || v > 1000.0)
+          throw FieldError{"noise_levels_px", "sigma must be in [0, 1000] px"};
     }
     if (HasValue(root, "trials")) {
       s.trials = AsInt(root["trials"], "trials");
-      if (s.trials < 1 || s.trials > 10000000) throw FieldError{"trials", "must be in [1, 1e7]"};
+      if (s.trials < 1 || s.trials > 10000000)
+        throw FieldError{"trials", "must be in [1, 1e7]"};
     }
     if (HasValue(root, "seed")) s.seed = yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
     if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
         !(s.solver.rfind("opencv-", 0) == 0 && ParseOpenCvPnpMethod(s.solver.substr(7))))
-      throw FieldError{"solver", "unknown solver '" + s.solver +
-                                     "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
-                                     "opencv-sqpnp, opencv-ippe)"};
+      throw FieldError{"solver",
+                       "unknown solver '" + s.solver +
+                           "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
+                           "opencv-sqpnp, opencv-ippe)"};
     if (HasValue(root, "opencv_refine_lm")) {
       try {
         s.opencv_refine_lm = root["opencv_refine_lm"].as<bool>();
@@ -174,7 +200,8 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       }
     }
     if (HasValue(root, "ambiguity_cost_ratio")) {
-      s.ambiguity_cost_ratio = AsFinite(root["ambiguity_cost_ratio"], "ambiguity_cost_ratio");
+      s.ambiguity_cost_ratio =
+          AsFinite(root["ambiguity_cost_ratio"], "ambiguity_cost_ratio");
       if (!(s.ambiguity_cost_ratio >= 1.0))
         throw FieldError{"ambiguity_cost_ratio", "must be >= 1"};
     }
@@ -189,12 +216,14 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
       GroundCase c;
       c.id = AsString(Required(item, "id", field), field + ".id");
-      yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"}, "case '" + c.id + "'");
+      yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"},
+                                   "case '" + c.id + "'");
       field = "case '" + c.id + "'";
       if (!ids.insert(c.id).second) throw FieldError{field, "duplicate case id"};
       if (HasValue(item, "image")) c.image = AsString(item["image"], field + ".image");
       const YAML::Node pixels = Required(item, "pixels", field);
-      if (!pixels.IsMap()) throw FieldError{field + ".pixels", "expected {id: [u, v], ...}"};
+      if (!pixels.IsMap())
+        throw FieldError{field + ".pixels", "expected {id: [u, v], ...}"};
       std::map<int, Eigen::Vector2d> by_id;
       for (const auto& kv : pixels) {
         const std::string key = kv.first.Scalar();
@@ -206,14 +235,16 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
         }
         const std::string f = field + ".pixels." + key;
         if (study.layout.IndexOf(id) < 0)
-          throw FieldError{f, "landmark id " + key + " is not in the layout " + study.layout_path};
+          throw FieldError{
+              f, "landmark id " + key + " is not in the layout " + study.layout_path};
         const auto uv = AsFiniteList(kv.second, f);
         if (uv.size() != 2) throw FieldError{f, "expected [u, v]"};
         const Eigen::Vector2d px(uv[0], uv[1]);
         if (!study.camera.InImage(px))
-          throw FieldError{f, "pixel (" + std::to_string(uv[0]) + ", " + std::to_string(uv[1]) +
-                                  ") is outside the " + std::to_string(study.camera.width_px) +
-                                  " x " + std::to_string(study.camera.height_px) + " image"};
+          throw FieldError{f, "pixel (" + std::to_string(uv[0]) + ", " +
+                                  std::to_string(uv[1]) + ") is outside the " +
+                                  std::to_string(study.camera.width_px) + " x " +
+                                  std::to_string(study.camera.height_px) + " image"};
         by_id[id] = px;
       }
       std::string missing;
@@ -227,14 +258,17 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
         c.pixels_px.push_back(it->second);
       }
       if (!missing.empty())
-        throw FieldError{field + ".pixels", "missing landmarks " + missing +
-                                                " (every light of the layout must be labeled)"};
+        throw FieldError{field + ".pixels",
+                         "missing landmarks " + missing +
+                             " (every light of the layout must be labeled)"};
       ReadGroundTruth(Required(item, "ground_truth", field), field + ".ground_truth", &c);
       study.cases.push_back(std::move(c));
     }
-    if (study.cases.size() * study.settings.noise_levels_px.size() * static_cast<std::size_t>(study.settings.trials) >
+    if (study.cases.size() * study.settings.noise_levels_px.size() *
+            static_cast<std::size_t>(study.settings.trials) >
         static_cast<std::size_t>(kMaxGroundTrials))
-      throw FieldError{"trials", "cases x noise levels x trials is more than " + std::to_string(kMaxGroundTrials) +
+      throw FieldError{"trials", "cases x noise levels x trials is more than " +
+                                     std::to_string(kMaxGroundTrials) +
                                      " (docs/groundtest.md)"};
     return study;
   });

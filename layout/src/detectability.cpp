@@ -6,20 +6,25 @@
 
 namespace dockbench {
 
-double ReceivedIrradiance(double relative_intensity, double attenuation_per_m, double range_m) {
-  return relative_intensity * std::exp(-attenuation_per_m * range_m) / (range_m * range_m);
+double ReceivedIrradiance(double relative_intensity, double attenuation_per_m,
+                          double range_m) {
+  return relative_intensity * std::exp(-attenuation_per_m * range_m) /
+         (range_m * range_m);
 }
 
 double MaxUsableRangeM(const Envelope& e, const WaterType& water) {
   // Irradiance falls monotonically with range: bisect on [1 mm, 10 km].
   double lo = 1e-3, hi = 1e4;
-  if (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, hi) >= e.detection_threshold)
+  if (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, hi) >=
+      e.detection_threshold)
     return hi;
-  if (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, lo) < e.detection_threshold)
+  if (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, lo) <
+      e.detection_threshold)
     return 0.0;
   for (int it = 0; it < 200 && hi - lo > 1e-9 * hi; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, mid) >= e.detection_threshold
+    (ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, mid) >=
+             e.detection_threshold
          ? lo
          : hi) = mid;
   }
@@ -44,16 +49,21 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
     const bool inside = camera.InImage(*px);
     d.in_image += inside;
     // Emission axis: station -z, towards an approaching vehicle.
-    const Eigen::Vector3d to_camera = (camera_in_station - l.position_in_station_mm).normalized();
-    const double half = l.emission_half_angle_deg > 0.0 ? l.emission_half_angle_deg : e.emission_half_angle_deg;
-    const double off_axis_deg = std::acos(std::clamp(-to_camera.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    const Eigen::Vector3d to_camera =
+        (camera_in_station - l.position_in_station_mm).normalized();
+    const double half = l.emission_half_angle_deg > 0.0 ? l.emission_half_angle_deg
+                                                        : e.emission_half_angle_deg;
+    const double off_axis_deg =
+        std::acos(std::clamp(-to_camera.z(), -1.0, 1.0)) * 180.0 / M_PI;
     const bool facing = off_axis_deg <= half;
     d.facing += facing;
     const double range_m = X.norm() / 1000.0;
-    const double blob = std::max(e.min_blob_px, camera.fx_px * e.light_diameter_mm / X.norm());
+    const double blob =
+        std::max(e.min_blob_px, camera.fx_px * e.light_diameter_mm / X.norm());
     d.blob_diameter_px = std::max(d.blob_diameter_px, blob);
     if (facing) {
-      const double irradiance = ReceivedIrradiance(e.light_relative_intensity, water.attenuation_per_m, range_m);
+      const double irradiance = ReceivedIrradiance(e.light_relative_intensity,
+                                                   water.attenuation_per_m, range_m);
       d.min_irradiance = std::min(d.min_irradiance, irradiance);
       d.detected += inside && irradiance >= e.detection_threshold;
     }

@@ -1,12 +1,12 @@
 #include "dockbench/layout/symmetry.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <array>
+#include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <cstdio>
 #include <set>
+#include <unordered_map>
 
 #include "dockbench/pose/rigid3.h"
 
@@ -26,8 +26,10 @@ Eigen::Matrix3d FrameOf(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 // the 27 cells around a position (every point within one cell size).
 class CellGrid {
  public:
-  CellGrid(const std::vector<Eigen::Vector3d>& points, double cell) : cell_(std::max(cell, 1e-6)) {
-    for (int i = 0; i < static_cast<int>(points.size()); ++i) cells_[Key(points[i])].push_back(i);
+  CellGrid(const std::vector<Eigen::Vector3d>& points, double cell)
+      : cell_(std::max(cell, 1e-6)) {
+    for (int i = 0; i < static_cast<int>(points.size()); ++i)
+      cells_[Key(points[i])].push_back(i);
   }
   void Near(const Eigen::Vector3d& p, std::vector<int>* out) const {
     out->clear();
@@ -36,21 +38,26 @@ class CellGrid {
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
           const auto it = cells_.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it != cells_.end()) out->insert(out->end(), it->second.begin(), it->second.end());
+          if (it != cells_.end())
+            out->insert(out->end(), it->second.begin(), it->second.end());
         }
   }
 
  private:
   std::array<std::int64_t, 3> Key(const Eigen::Vector3d& p) const {
     std::array<std::int64_t, 3> k;
-    for (int a = 0; a < 3; ++a) k[a] = static_cast<std::int64_t>(std::floor(std::clamp(p[a] / cell_, -1e15, 1e15)));
+    for (int a = 0; a < 3; ++a)
+      k[a] = static_cast<std::int64_t>(std::floor(std::clamp(p[a] / cell_, -1e15, 1e15)));
     return k;
   }
   double cell_;
   struct KeyHash {
     std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
-      const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v); };  // wraps, no overflow
-      return static_cast<std::size_t>(u(k[0]) * 73856093u ^ u(k[1]) * 19349663u ^ u(k[2]) * 83492791u);
+      const auto u = [](std::int64_t v) {
+        return static_cast<std::uint64_t>(v);
+      };  // wraps, no overflow
+      return static_cast<std::size_t>(u(k[0]) * 73856093u ^ u(k[1]) * 19349663u ^
+                                      u(k[2]) * 83492791u);
     }
   };
   std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, KeyHash> cells_;
@@ -86,7 +93,8 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
     const double c = q[a].cross(q[i]).norm();
     if (c > best) best = c, b = i;
   }
-  if (b < 0 || !(q[a].norm() > tolerance_mm)) return report;  // collinear or a point: Validate rejects
+  if (b < 0 || !(q[a].norm() > tolerance_mm))
+    return report;  // collinear or a point: Validate rejects
   const Eigen::Matrix3d F = FrameOf(q[a], q[b]);
   // Matching a rotated light to its nearest light through a grid of cells
   // twice the tolerance wide: linear in the lights per candidate rotation, so
@@ -97,7 +105,8 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
     if (std::abs(q[ia].norm() - q[a].norm()) > tolerance_mm) continue;
     for (int ib = 0; ib < n; ++ib) {
       if (ib == ia || std::abs(q[ib].norm() - q[b].norm()) > tolerance_mm) continue;
-      if (std::abs((q[ia] - q[ib]).norm() - (q[a] - q[b]).norm()) > tolerance_mm) continue;
+      if (std::abs((q[ia] - q[ib]).norm() - (q[a] - q[b]).norm()) > tolerance_mm)
+        continue;
       if (q[ia].cross(q[ib]).norm() < 1e-9 * q[a].norm() * q[b].norm()) continue;
       const Eigen::Matrix3d R = FrameOf(q[ia], q[ib]) * F.transpose();
       // Keep the side the lights shine from (station -z stays towards -z).
@@ -105,7 +114,8 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
       // Match with twice the tolerance, fit the rotation to all matches
       // (the reference pair alone may sit off by up to the tolerance), then
       // match again with the tolerance itself.
-      auto match_all = [&](const Eigen::Matrix3d& rot, double tol, std::vector<int>* perm, double* worst) {
+      auto match_all = [&](const Eigen::Matrix3d& rot, double tol, std::vector<int>* perm,
+                           double* worst) {
         perm->assign(n, -1);
         *worst = 0.0;
         std::vector<bool> used(n, false);
@@ -138,7 +148,8 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
         Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
         for (int i = 0; i < n; ++i) cov += q[coarse[i]] * q[i].transpose();
         s.rotation = NearestRotation(cov);
-        ok = s.rotation(2, 2) > 0.0 && match_all(s.rotation, tolerance_mm, &s.permutation, &s.max_residual_mm);
+        ok = s.rotation(2, 2) > 0.0 &&
+             match_all(s.rotation, tolerance_mm, &s.permutation, &s.max_residual_mm);
       }
       if (!ok) continue;
       bool identity = true;
@@ -149,25 +160,30 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
       for (int i = 0; i < n; ++i) {
         const auto& from = layout.landmarks[i];
         const auto& to = layout.landmarks[s.permutation[i]];
-        s.attributes_match = s.attributes_match && from.colour == to.colour && from.group == to.group;
+        s.attributes_match =
+            s.attributes_match && from.colour == to.colour && from.group == to.group;
       }
       report.symmetries.push_back(s);
     }
   }
   std::sort(report.symmetries.begin(), report.symmetries.end(),
-            [](const LayoutSymmetry& x, const LayoutSymmetry& y) { return x.angle_deg < y.angle_deg; });
+            [](const LayoutSymmetry& x, const LayoutSymmetry& y) {
+              return x.angle_deg < y.angle_deg;
+            });
   for (const auto& s : report.symmetries) report.surviving += s.attributes_match;
   report.correspondence_ambiguous = report.surviving > 0;
   if (report.symmetries.empty())
-    report.explanation = "no rotation maps the layout onto itself within " + Mm(tolerance_mm) +
-                         " mm: the geometry fixes the labeling";
+    report.explanation = "no rotation maps the layout onto itself within " +
+                         Mm(tolerance_mm) + " mm: the geometry fixes the labeling";
   else if (report.surviving == 0)
-    report.explanation = std::to_string(report.symmetries.size()) +
-                         " geometric symmetries, all broken by the lights' attributes (colour/group)";
+    report.explanation =
+        std::to_string(report.symmetries.size()) +
+        " geometric symmetries, all broken by the lights' attributes (colour/group)";
   else
-    report.explanation = std::to_string(report.surviving) +
-                         " relabelings explain an image as well as the true one: distinguish a "
-                         "light (colour or size), or add or offset one";
+    report.explanation =
+        std::to_string(report.surviving) +
+        " relabelings explain an image as well as the true one: distinguish a "
+        "light (colour or size), or add or offset one";
   return report;
 }
 

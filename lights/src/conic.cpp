@@ -12,7 +12,8 @@ bool Conic::IsEllipse() const {
 double Conic::SampsonDistance(const Eigen::Vector2d& p) const {
   const double x = p.x(), y = p.y();
   const auto& k = coeffs;
-  const double value = k[0] * x * x + k[1] * x * y + k[2] * y * y + k[3] * x + k[4] * y + k[5];
+  const double value =
+      k[0] * x * x + k[1] * x * y + k[2] * y * y + k[3] * x + k[4] * y + k[5];
   const double gx = 2.0 * k[0] * x + k[1] * y + k[3];
   const double gy = k[1] * x + 2.0 * k[2] * y + k[4];
   const double g = std::hypot(gx, gy);
@@ -41,7 +42,8 @@ std::optional<Conic> ConicThrough(const Eigen::Vector2d* const points[5]) {
   if (lu.rank() < 5) return std::nullopt;  // degenerate five points
   const Eigen::Matrix<double, 6, 1> n = lu.kernel().col(0).normalized();
   // Substitute q = (p - m) / s: expand each term in p.
-  const double a = n[0] / (scale * scale), b = n[1] / (scale * scale), c = n[2] / (scale * scale);
+  const double a = n[0] / (scale * scale), b = n[1] / (scale * scale),
+               c = n[2] / (scale * scale);
   const double d = n[3] / scale, e = n[4] / scale, f = n[5];
   const double mx = mean.x(), my = mean.y();
   Conic conic;

@@ -2,8 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
@@ -23,8 +23,8 @@ double Median(std::vector<double>* v) {
 
 // Background level of `plane` just outside `box`: the median of the
 // perimeter of the box grown by `margin`, skipping other blobs' pixels.
-double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box, int margin,
-                       double fallback) {
+double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box,
+                       int margin, double fallback) {
   const cv::Rect grown(box.x - margin, box.y - margin, box.width + 2 * margin,
                        box.height + 2 * margin);
   std::vector<double> values;
@@ -77,15 +77,19 @@ Blob MergeBlobs(const std::vector<Blob>& parts) {
 std::vector<Blob> MergeByDistance(const std::vector<Blob>& blobs, double factor) {
   std::vector<int> parent(blobs.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
+  std::function<int(int)> find = [&](int i) {
+    return parent[i] == i ? i : parent[i] = find(parent[i]);
+  };
   for (std::size_t i = 0; i < blobs.size(); ++i)
     for (std::size_t j = i + 1; j < blobs.size(); ++j) {
-      const double ri = std::sqrt(blobs[i].area_px / M_PI), rj = std::sqrt(blobs[j].area_px / M_PI);
+      const double ri = std::sqrt(blobs[i].area_px / M_PI),
+                   rj = std::sqrt(blobs[j].area_px / M_PI);
       if ((blobs[i].centroid_px - blobs[j].centroid_px).norm() < factor * (ri + rj))
         parent[find(static_cast<int>(i))] = find(static_cast<int>(j));
     }
   std::vector<std::vector<Blob>> groups(blobs.size());
-  for (std::size_t i = 0; i < blobs.size(); ++i) groups[find(static_cast<int>(i))].push_back(blobs[i]);
+  for (std::size_t i = 0; i < blobs.size(); ++i)
+    groups[find(static_cast<int>(i))].push_back(blobs[i]);
   std::vector<Blob> out;
   for (auto& g : groups)
     if (!g.empty()) out.push_back(g.size() == 1 ? g.front() : MergeBlobs(g));
@@ -103,7 +107,8 @@ std::vector<Blob> MergeByKMeans(const std::vector<Blob>& blobs, int k) {
   // frame always gives the same clusters.
   cv::theRNG().state = 0x6b6d65616e73ULL;
   cv::Mat labels;
-  cv::kmeans(points, k, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-3),
+  cv::kmeans(points, k, labels,
+             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-3),
              5, cv::KMEANS_PP_CENTERS);
   std::vector<std::vector<Blob>> groups(k);
   for (int i = 0; i < points.rows; ++i) groups[labels.at<int>(i)].push_back(blobs[i]);
@@ -120,8 +125,8 @@ int ColourIndex(const std::string& colour) {
 // Foreground of a colour key (ColourKeyOptions) into ws->mask, holes filled
 // where the light's channel is bright; ws->weakest is the weaker of the two
 // channels other than the light's.
-void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key, double full_scale,
-                   DetectorWorkspace* ws) {
+void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key,
+                   double full_scale, DetectorWorkspace* ws) {
   const int light = ColourIndex(key.colour);
   cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], ws->weakest);
   cv::subtract(planes[light], ws->weakest, ws->excess);  // saturates at 0
@@ -156,15 +161,21 @@ cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
 
 bool ColourKeyOptions::Validate(std::string* error) const {
   if (!colour.empty() && ColourIndex(colour) < 0) {
-    if (error) *error = "colour key: unknown colour '" + colour + "' (blue, green, red, or empty for off)";
+    if (error)
+      *error = "colour key: unknown colour '" + colour +
+               "' (blue, green, red, or empty for off)";
     return false;
   }
   if (!(min_area_fraction >= 0.0 && min_area_fraction <= 1.0)) {
     if (error) *error = "colour key: min_area_fraction must be in [0, 1]";
     return false;
   }
-  if (!(min_level > 0.0 && min_level <= 1.0) || !(min_excess > 0.0 && min_excess <= 1.0)) {
-    if (error) *error = "colour key: min_level and min_excess must be in (0, 1] (fractions of full scale)";
+  if (!(min_level > 0.0 && min_level <= 1.0) ||
+      !(min_excess > 0.0 && min_excess <= 1.0)) {
+    if (error)
+      *error =
+          "colour key: min_level and min_excess must be in (0, 1] (fractions of full "
+          "scale)";
     return false;
   }
   return true;
@@ -172,27 +183,37 @@ bool ColourKeyOptions::Validate(std::string* error) const {
 
 const char* DetectionStatusName(DetectionStatus s) {
   switch (s) {
-    case DetectionStatus::kOk: return "ok";
-    case DetectionStatus::kInvalidOptions: return "invalid_options";
-    case DetectionStatus::kInvalidImage: return "invalid_image";
-    case DetectionStatus::kInvalidRoi: return "invalid_roi";
-    case DetectionStatus::kNoLights: return "no_lights";
-    case DetectionStatus::kSaturated: return "saturated";
+    case DetectionStatus::kOk:
+      return "ok";
+    case DetectionStatus::kInvalidOptions:
+      return "invalid_options";
+    case DetectionStatus::kInvalidImage:
+      return "invalid_image";
+    case DetectionStatus::kInvalidRoi:
+      return "invalid_roi";
+    case DetectionStatus::kNoLights:
+      return "no_lights";
+    case DetectionStatus::kSaturated:
+      return "saturated";
   }
   return "unknown";
 }
 
 bool DetectorOptions::Validate(std::string* error) const {
-  if (!channel.Validate(error) || !threshold.Validate(error) || !colour_key.Validate(error)) return false;
+  if (!channel.Validate(error) || !threshold.Validate(error) ||
+      !colour_key.Validate(error))
+    return false;
   auto fail = [&](const char* what) {
     if (error) *error = what;
     return false;
   };
-  if (min_area_px < 1 || max_area_px < 0 || (max_area_px > 0 && max_area_px < min_area_px))
+  if (min_area_px < 1 || max_area_px < 0 ||
+      (max_area_px > 0 && max_area_px < min_area_px))
     return fail("blob area limits: need 1 <= min_area_px <= max_area_px (0: automatic)");
   if (!(max_elongation >= 1.0) || !(min_fill >= 0.0 && min_fill <= 1.0))
     return fail("blob shape limits: max_elongation >= 1, min_fill in [0, 1]");
-  if (!(merge_factor >= 0.0 && merge_factor < 100.0)) return fail("merge_factor: must be in [0, 100)");
+  if (!(merge_factor >= 0.0 && merge_factor < 100.0))
+    return fail("merge_factor: must be in [0, 100)");
   if (merge == MergeMethod::kKMeans && expected_lights < 1)
     return fail("k-means merging needs expected_lights >= 1");
   if (!(centroid_sigma_floor_px >= 0.0 && centroid_sigma_floor_px < 100.0))
@@ -206,7 +227,8 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
   return DetectLights(image, o, &workspace);
 }
 
-LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, DetectorWorkspace* ws) {
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
+                            DetectorWorkspace* ws) {
   LightDetection d;
   auto fail = [&](DetectionStatus status, const std::string& what) {
     d.status = status;
@@ -223,16 +245,18 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
   if (image.channels() == 4) {
     cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
   } else if (image.channels() != 1 && image.channels() != 3) {
-    return fail(DetectionStatus::kInvalidImage,
-                "unsupported channel count " + std::to_string(image.channels()) + " (1, 3 or 4)");
+    return fail(
+        DetectionStatus::kInvalidImage,
+        "unsupported channel count " + std::to_string(image.channels()) + " (1, 3 or 4)");
   }
   d.colour = bgr.channels() == 3;
   const cv::Rect full(0, 0, bgr.cols, bgr.rows);
   const cv::Rect roi = o.roi.area() > 0 ? o.roi : full;
   if ((roi & full) != roi)
     return fail(DetectionStatus::kInvalidRoi,
-                "region of interest " + std::to_string(roi.width) + "x" + std::to_string(roi.height) +
-                    "+" + std::to_string(roi.x) + "+" + std::to_string(roi.y) + " is not inside the " +
+                "region of interest " + std::to_string(roi.width) + "x" +
+                    std::to_string(roi.height) + "+" + std::to_string(roi.x) + "+" +
+                    std::to_string(roi.y) + " is not inside the " +
                     std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " image");
   const cv::Mat region = bgr(roi);
   std::vector<cv::Mat>& all_planes = ws->planes;
@@ -246,10 +270,12 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
   // the core, where the light saturates every channel, while the light's own
   // channel is saturated over the whole halo, whose extent depends on what is
   // behind it (a halo over a bright structure reaches further).
-  const double full_scale = region.depth() == CV_8U ? 255.0 : 65535.0;  // the channel's depth too
+  const double full_scale =
+      region.depth() == CV_8U ? 255.0 : 65535.0;  // the channel's depth too
   if (d.colour_keyed) ColourKeyMask(all_planes, o.colour_key, full_scale, ws);
-  const cv::Mat channel = d.colour_keyed ? ws->weakest
-                                         : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
+  const cv::Mat channel =
+      d.colour_keyed ? ws->weakest
+                     : SelectChannel(region, o.channel, d.colour ? &all_planes : nullptr);
   // Dead bands along the edges (analogue video's black border: the pool
   // footage has 11 black columns on the left): a light reaching one is cut
   // as at the image's edge. A band is columns (rows) from the edge whose
@@ -257,11 +283,14 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
   const cv::Rect live = LiveRegion(region, 0.02 * full_scale);
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
-    return fail(DetectionStatus::kSaturated, "the region is saturated (background median " +
-                                                 std::to_string(d.background.median) + " of " +
-                                                 std::to_string(full_scale) + ")");
+    return fail(DetectionStatus::kSaturated,
+                "the region is saturated (background median " +
+                    std::to_string(d.background.median) + " of " +
+                    std::to_string(full_scale) + ")");
 
-  if (!d.colour_keyed) BradleyRothThreshold(channel, o.threshold, d.background, &ws->mask, &ws->integral, &ws->above);
+  if (!d.colour_keyed)
+    BradleyRothThreshold(channel, o.threshold, d.background, &ws->mask, &ws->integral,
+                         &ws->above);
   const cv::Mat& mask = ws->mask;
   // Connected components on the bands of rows that hold foreground, not on
   // the whole frame: labelling a 1280 x 960 mask costs several ms on one
@@ -276,39 +305,46 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
     else
       bands.push_back({r, r});
   }
-  if (bands.empty()) return fail(DetectionStatus::kNoLights, "no pixel above the threshold");
+  if (bands.empty())
+    return fail(DetectionStatus::kNoLights, "no pixel above the threshold");
 
-  const int max_area = o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
+  const int max_area =
+      o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
   const double sigma_n = d.background.sigma;
   std::vector<Blob> accepted;
   for (const auto& [band_r0, band_r1] : bands) {
     const cv::Rect extent = cv::boundingRect(mask.rowRange(band_r0, band_r1 + 1));
     const int band_c0 = extent.x, band_c1 = extent.x + extent.width - 1;
-    const cv::Rect crop = cv::Rect(band_c0 - margin, band_r0 - margin, band_c1 - band_c0 + 1 + 2 * margin,
-                                   band_r1 - band_r0 + 1 + 2 * margin) &
-                          cv::Rect(0, 0, mask.cols, mask.rows);
+    const cv::Rect crop =
+        cv::Rect(band_c0 - margin, band_r0 - margin, band_c1 - band_c0 + 1 + 2 * margin,
+                 band_r1 - band_r0 + 1 + 2 * margin) &
+        cv::Rect(0, 0, mask.cols, mask.rows);
     const cv::Mat crop_channel = channel(crop);
     std::vector<cv::Mat> planes;
     for (const auto& p : all_planes) planes.push_back(p(crop));
     const cv::Point offset = roi.tl() + crop.tl();
     cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
+    const int n =
+        cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
     d.components += n - 1;
     for (int k = 1; k < n; ++k) {
       Blob b;
       b.area_px = stats.at<int>(k, cv::CC_STAT_AREA);
-      b.bbox = cv::Rect(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-                        stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+      b.bbox = cv::Rect(
+          stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+          stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
       b.fill = static_cast<double>(b.area_px) / std::max(1, b.bbox.area());
       if (b.area_px < o.min_area_px || b.area_px > max_area) {
-        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x, centroids.at<double>(k, 1) + offset.y);
+        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
+                                        centroids.at<double>(k, 1) + offset.y);
         b.bbox += offset;
         d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
         continue;
       }
       for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
         for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-          if (labels.at<int>(r, c) == k) b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
+          if (labels.at<int>(r, c) == k)
+            b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
       b.saturated = b.peak >= full_scale;
       double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
       // A keyed blob's core: pixels within 20 % of its peak in the weakest
@@ -318,7 +354,8 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
       // The blob plus its rim: pixels just outside the threshold still carry
       // the light's flux and, left out, bias the centroid towards the brighter side.
       const int m = 2;
-      const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m, b.bbox.height + 2 * m) &
+      const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m,
+                                     b.bbox.height + 2 * m) &
                             cv::Rect(0, 0, crop.width, crop.height);
       // Both passes below weigh the same pixels: the component's own, and
       // unlabelled rim pixels clearly above the background.
@@ -366,8 +403,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
         }
       if (d.colour) {
         for (int ch = 0; ch < 3; ++ch)
-          colour[ch] = std::max(0.0, colour[ch] / b.area_px -
-                                         LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
+          colour[ch] =
+              std::max(0.0, colour[ch] / b.area_px -
+                                LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
       } else {
         colour.setConstant(b.peak - bg);
       }
@@ -376,19 +414,23 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o, Dete
       b.centroid_px = Eigen::Vector2d(u + offset.x, v + offset.y);
       const double var_u = sigma_n * sigma_n * spread_u / (w_sum * w_sum);
       const double var_v = sigma_n * sigma_n * spread_v / (w_sum * w_sum);
-      b.centroid_sigma_px = std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+      b.centroid_sigma_px =
+          std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
       // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
       // one-pixel-wide blobs finite.
       Eigen::Matrix2d moments;
-      moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum, svv / w_sum + 1.0 / 12.0;
-      const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
+      moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum,
+          svv / w_sum + 1.0 / 12.0;
+      const Eigen::Vector2d ev =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
       b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
       // Touching the region's edge: the light may continue outside it.
       b.border_cut = b.bbox.x + crop.x <= live.x || b.bbox.y + crop.y <= live.y ||
                      b.bbox.x + crop.x + b.bbox.width >= live.x + live.width ||
                      b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
       if (b.border_cut)
-        b.centroid_sigma_px = std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
+        b.centroid_sigma_px =
+            std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
       b.bbox += offset;
       // Shape statistics of a handful of pixels say nothing.
       if (b.area_px >= 6 && b.elongation > o.max_elongation) {

@@ -5,7 +5,8 @@
 namespace dockbench {
 namespace {
 double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+      .count();
 }
 }  // namespace
 
@@ -17,12 +18,17 @@ std::string LayoutLightColour(const Layout& layout) {
   return colour == "blue" || colour == "green" || colour == "red" ? colour : "";
 }
 
-bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyOptions* key, std::string* error) {
-  key->colour = choice == "off" ? "" : choice == "layout" ? LayoutLightColour(layout) : choice;
+bool ChooseColourKey(const std::string& choice, const Layout& layout,
+                     ColourKeyOptions* key, std::string* error) {
+  key->colour = choice == "off"      ? ""
+                : choice == "layout" ? LayoutLightColour(layout)
+                                     : choice;
   if (choice == "layout" && key->colour.empty()) {
     if (error)
-      *error = "colour key 'layout': the layout does not give one light colour (blue, green or red) for every "
-               "light; name the colour instead";
+      *error =
+          "colour key 'layout': the layout does not give one light colour (blue, green "
+          "or red) for every "
+          "light; name the colour instead";
     return false;
   }
   return key->Validate(error);
@@ -44,7 +50,8 @@ CameraModel FieldCamera(const CameraModel& camera, int parity) {
   return c;
 }
 
-std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera, const Layout& layout,
+std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera,
+                                                   const Layout& layout,
                                                    const FramePipelineOptions& options,
                                                    std::string* error) {
   std::string why;
@@ -62,10 +69,13 @@ std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera, co
 
 FrameResult FramePipeline::Process(const cv::Mat& image) {
   FrameResult f;
-  if (!image.empty() && (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
+  if (!image.empty() &&
+      (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
     f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
-    f.message = "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                ", the camera " + std::to_string(camera_.width_px) + "x" + std::to_string(camera_.height_px);
+    f.message = "image is " + std::to_string(image.cols) + "x" +
+                std::to_string(image.rows) + ", the camera " +
+                std::to_string(camera_.width_px) + "x" +
+                std::to_string(camera_.height_px);
     f.detection.status = DetectionStatus::kInvalidImage;
     f.detection.message = f.message;
   } else {

@@ -1,21 +1,20 @@
 #include "dockbench/lights/layout_fit.h"
 
 #include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/image_io.h"
 #include "dockbench/pose/report_format.h"
-
-#include <ceres/rotation.h>
-
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <functional>
-#include <array>
-#include <map>
 
 namespace dockbench {
 namespace {
@@ -88,7 +87,8 @@ struct GaugeCost {
     T c[3] = {T(0), T(0), T(0)};
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < 3; ++k) c[k] += lights[i][k] / T(n);
-    for (int k = 0; k < 3; ++k) residual[k] = (c[k] - T(start_centroid_mm[k])) * T(kGaugeWeightPerMm);
+    for (int k = 0; k < 3; ++k)
+      residual[k] = (c[k] - T(start_centroid_mm[k])) * T(kGaugeWeightPerMm);
     T cross[3] = {T(0), T(0), T(0)};
     T radius2(0);
     for (int i = 0; i < n; ++i) {
@@ -105,17 +105,22 @@ struct GaugeCost {
     for (int k = 0; k < 3; ++k) residual[3 + k] = cross[k] / norm * T(kGaugeWeightPerMm);
     if (scale_a >= 0) {
       T d2(0);
-      for (int k = 0; k < 3; ++k) d2 += (lights[scale_a][k] - lights[scale_b][k]) * (lights[scale_a][k] - lights[scale_b][k]);
+      for (int k = 0; k < 3; ++k)
+        d2 += (lights[scale_a][k] - lights[scale_b][k]) *
+              (lights[scale_a][k] - lights[scale_b][k]);
       residual[6] = (sqrt(d2) - T(scale_distance_mm)) * T(kGaugeWeightPerMm);
     } else {
-      residual[6] = (sqrt(radius2 / T(n)) - T(start_rms_radius_mm)) * T(kGaugeWeightPerMm);
+      residual[6] =
+          (sqrt(radius2 / T(n)) - T(start_rms_radius_mm)) * T(kGaugeWeightPerMm);
     }
     return true;
   }
 };
 
 // The reports' number format, with -0 written as 0.
-std::string Fixed(double v, int digits) { return report_format::Fixed(v == 0.0 ? 0.0 : v, digits); }
+std::string Fixed(double v, int digits) {
+  return report_format::Fixed(v == 0.0 ? 0.0 : v, digits);
+}
 
 struct Observation {
   int frame, light;
@@ -127,11 +132,16 @@ struct Observation {
 
 const char* LayoutFitStatusName(LayoutFitStatus s) {
   switch (s) {
-    case LayoutFitStatus::kOk: return "ok";
-    case LayoutFitStatus::kInvalidInput: return "invalid_input";
-    case LayoutFitStatus::kTooFewFrames: return "too_few_frames";
-    case LayoutFitStatus::kNoConvergence: return "no_convergence";
-    case LayoutFitStatus::kSingular: return "singular";
+    case LayoutFitStatus::kOk:
+      return "ok";
+    case LayoutFitStatus::kInvalidInput:
+      return "invalid_input";
+    case LayoutFitStatus::kTooFewFrames:
+      return "too_few_frames";
+    case LayoutFitStatus::kNoConvergence:
+      return "no_convergence";
+    case LayoutFitStatus::kSingular:
+      return "singular";
   }
   return "unknown";
 }
@@ -141,21 +151,28 @@ bool LayoutFitOptions::Validate(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(huber_sigmas > 0.0 && huber_sigmas < 1e6)) return fail("huber_sigmas: must be in (0, 1e6)");
-  if (!(sigma_floor_px >= 0.0 && sigma_floor_px < 1e3)) return fail("sigma_floor_px: must be in [0, 1000)");
-  if (!(scale_distance_mm >= 0.0 && scale_distance_mm < 1e9)) return fail("scale_distance_mm: must be >= 0");
+  if (!(huber_sigmas > 0.0 && huber_sigmas < 1e6))
+    return fail("huber_sigmas: must be in (0, 1e6)");
+  if (!(sigma_floor_px >= 0.0 && sigma_floor_px < 1e3))
+    return fail("sigma_floor_px: must be in [0, 1000)");
+  if (!(scale_distance_mm >= 0.0 && scale_distance_mm < 1e9))
+    return fail("scale_distance_mm: must be >= 0");
   if (scale_distance_mm > 0.0 && scale_ids[0] == scale_ids[1])
     return fail("scale distance: the two light ids must differ");
-  if (min_lights_per_frame < 3 || min_lights_per_frame > 1000) return fail("min_lights_per_frame: must be in [3, 1000]");
-  if (max_iterations < 1 || max_iterations > 100000) return fail("max_iterations: must be in [1, 100000]");
+  if (min_lights_per_frame < 3 || min_lights_per_frame > 1000)
+    return fail("min_lights_per_frame: must be in [3, 1000]");
+  if (max_iterations < 1 || max_iterations > 100000)
+    return fail("max_iterations: must be in [1, 100000]");
   if (!(max_frame_rms_factor >= 0.0 && max_frame_rms_factor < 1e6) ||
       !(min_frame_rms_limit_px >= 0.0 && min_frame_rms_limit_px < 1e6))
-    return fail("frame rejection: max_frame_rms_factor and min_frame_rms_limit_px must be >= 0");
+    return fail(
+        "frame rejection: max_frame_rms_factor and min_frame_rms_limit_px must be >= 0");
   return true;
 }
 
 LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
-                          const std::vector<LayoutFitFrame>& frames, const LayoutFitOptions& o) {
+                          const std::vector<LayoutFitFrame>& frames,
+                          const LayoutFitOptions& o) {
   LayoutFitResult r;
   auto fail = [&](LayoutFitStatus status, const std::string& why) {
     r.status = status;
@@ -164,11 +181,13 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   };
   std::string why;
   if (!o.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, why);
-  if (!start.Validate(&why)) return fail(LayoutFitStatus::kInvalidInput, "layout: " + why);
+  if (!start.Validate(&why))
+    return fail(LayoutFitStatus::kInvalidInput, "layout: " + why);
   if (o.free_intrinsics && (camera.HasPort() || camera.skew_px != 0.0 ||
                             camera.distortion_model == DistortionModel::kFisheye))
     return fail(LayoutFitStatus::kInvalidInput,
-                "free intrinsics: only a pinhole with radial-tangential (or no) distortion, no port and no skew");
+                "free intrinsics: only a pinhole with radial-tangential (or no) "
+                "distortion, no port and no skew");
   r.camera = camera;
   r.intrinsics_free = o.free_intrinsics;
   const int n = static_cast<int>(start.landmarks.size());
@@ -176,7 +195,9 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   if (o.scale_distance_mm > 0.0) {
     scale_a = start.IndexOf(o.scale_ids[0]);
     scale_b = start.IndexOf(o.scale_ids[1]);
-    if (scale_a < 0 || scale_b < 0) return fail(LayoutFitStatus::kInvalidInput, "scale distance: a light id is not in the layout");
+    if (scale_a < 0 || scale_b < 0)
+      return fail(LayoutFitStatus::kInvalidInput,
+                  "scale distance: a light id is not in the layout");
   }
 
   // Usable frames and their observations.
@@ -185,9 +206,11 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   for (const auto& f : frames) {
     if (f.landmark_ids.size() != f.pixels_px.size() ||
         (!f.sigmas_px.empty() && f.sigmas_px.size() != f.pixels_px.size()))
-      return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": ids, pixels and sigmas differ in number");
+      return fail(LayoutFitStatus::kInvalidInput,
+                  "frame " + f.name + ": ids, pixels and sigmas differ in number");
     if (!f.cam_from_station.AllFinite())
-      return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": the starting pose is not finite");
+      return fail(LayoutFitStatus::kInvalidInput,
+                  "frame " + f.name + ": the starting pose is not finite");
     if (static_cast<int>(f.landmark_ids.size()) < o.min_lights_per_frame) continue;
     const int frame = static_cast<int>(poses.size());
     std::map<int, int> seen;
@@ -195,14 +218,18 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       const int light = start.IndexOf(f.landmark_ids[k]);
       if (light < 0)
         return fail(LayoutFitStatus::kInvalidInput,
-                    "frame " + f.name + ": light id " + std::to_string(f.landmark_ids[k]) + " is not in the layout");
+                    "frame " + f.name + ": light id " +
+                        std::to_string(f.landmark_ids[k]) + " is not in the layout");
       if (seen[light]++)
         return fail(LayoutFitStatus::kInvalidInput,
-                    "frame " + f.name + ": light id " + std::to_string(f.landmark_ids[k]) + " given twice");
+                    "frame " + f.name + ": light id " +
+                        std::to_string(f.landmark_ids[k]) + " given twice");
       const double sigma =
-          std::max(o.sigma_floor_px, f.sigmas_px.empty() || !(f.sigmas_px[k] > 0.0) ? 1.0 : f.sigmas_px[k]);
+          std::max(o.sigma_floor_px,
+                   f.sigmas_px.empty() || !(f.sigmas_px[k] > 0.0) ? 1.0 : f.sigmas_px[k]);
       if (!f.pixels_px[k].allFinite() || !std::isfinite(sigma))
-        return fail(LayoutFitStatus::kInvalidInput, "frame " + f.name + ": a pixel or sigma is not finite");
+        return fail(LayoutFitStatus::kInvalidInput,
+                    "frame " + f.name + ": a pixel or sigma is not finite");
       obs.push_back({frame, light, f.pixels_px[k], sigma});
     }
     std::array<double, 6> p;
@@ -215,8 +242,9 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     r.frames_used.push_back(f.name);
   }
   if (poses.size() < 2)
-    return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames with at least " +
-                                                    std::to_string(o.min_lights_per_frame) + " identified lights");
+    return fail(LayoutFitStatus::kTooFewFrames,
+                "fewer than 2 frames with at least " +
+                    std::to_string(o.min_lights_per_frame) + " identified lights");
   r.lights.resize(n);
 
   std::vector<Eigen::Vector3d> start_mm = start.Positions();
@@ -224,7 +252,8 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) lights[i][k] = start_mm[i][k];
 
-  std::array<double, 12> intrinsics{camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px};
+  std::array<double, 12> intrinsics{camera.fx_px, camera.fy_px, camera.cx_px,
+                                    camera.cy_px};
   for (int k = 0; k < 8; ++k) intrinsics[4 + k] = camera.distortion[k];
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
@@ -232,22 +261,26 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   for (std::size_t k = 0; k < obs.size(); ++k) {
     const Observation& ob = obs[k];
     if (o.free_intrinsics) {
-      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionWithIntrinsicsCost, 2, 6, 3, 12>(
-          new ReprojectionWithIntrinsicsCost{ob.pixel, 1.0 / ob.sigma});
-      block_of[k] = problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
+      auto* cost =
+          new ceres::AutoDiffCostFunction<ReprojectionWithIntrinsicsCost, 2, 6, 3, 12>(
+              new ReprojectionWithIntrinsicsCost{ob.pixel, 1.0 / ob.sigma});
+      block_of[k] = problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas),
+                                             poses[ob.frame].data(),
                                              lights[ob.light].data(), intrinsics.data());
     } else {
       auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(
           new ReprojectionCost{&camera, ob.pixel, 1.0 / ob.sigma});
-      block_of[k] = problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), poses[ob.frame].data(),
-                                             lights[ob.light].data());
+      block_of[k] =
+          problem.AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas),
+                                   poses[ob.frame].data(), lights[ob.light].data());
     }
   }
   std::vector<bool> frame_active(poses.size(), true);
   // Held through the first solve; then fx, fy, cx, cy, k1, k2 free.
   if (o.free_intrinsics) problem.SetParameterBlockConstant(intrinsics.data());
   for (int i = 0; i < n; ++i)
-    if (!problem.HasParameterBlock(lights[i].data())) problem.AddParameterBlock(lights[i].data(), 3);
+    if (!problem.HasParameterBlock(lights[i].data()))
+      problem.AddParameterBlock(lights[i].data(), 3);
 
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
@@ -268,15 +301,17 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       const Observation& ob = obs[k];
       double residual[2];
       if (o.free_intrinsics)
-        ReprojectionWithIntrinsicsCost{ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(),
-                                                      intrinsics.data(), residual);
+        ReprojectionWithIntrinsicsCost{ob.pixel, 1.0}(
+            poses[ob.frame].data(), lights[ob.light].data(), intrinsics.data(), residual);
       else
-        ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(), lights[ob.light].data(), residual);
+        ReprojectionCost{&camera, ob.pixel, 1.0}(poses[ob.frame].data(),
+                                                 lights[ob.light].data(), residual);
       squared[k] = residual[0] * residual[0] + residual[1] * residual[1];
     }
     return squared;
   };
-  auto rms_over = [&](const std::vector<double>& squared, const std::function<bool(const Observation&)>& take) {
+  auto rms_over = [&](const std::vector<double>& squared,
+                      const std::function<bool(const Observation&)>& take) {
     double sum = 0.0;
     int count = 0;
     for (std::size_t k = 0; k < obs.size(); ++k)
@@ -289,7 +324,9 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   for (int i = 0; i < n; ++i) problem.SetParameterBlockConstant(lights[i].data());
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return fail(LayoutFitStatus::kNoConvergence, "posing the frames on the starting layout: " + summary.message);
+  if (!summary.IsSolutionUsable())
+    return fail(LayoutFitStatus::kNoConvergence,
+                "posing the frames on the starting layout: " + summary.message);
   // Kept per observation: the "before" is reported over the frames the fit keeps.
   const std::vector<double> start_squared = squared_residuals();
 
@@ -302,14 +339,17 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       if (ob.light == i) ++frames_of[ob.frame];
     if (frames_of.size() >= 2) {
       problem.SetParameterBlockVariable(lights[i].data());
-      if (o.planar) problem.SetManifold(lights[i].data(), new ceres::SubsetManifold(3, {2}));
+      if (o.planar)
+        problem.SetManifold(lights[i].data(), new ceres::SubsetManifold(3, {2}));
     }
   }
   if (o.free_intrinsics) {
     problem.SetParameterBlockVariable(intrinsics.data());
-    problem.SetManifold(intrinsics.data(), new ceres::SubsetManifold(12, {6, 7, 8, 9, 10, 11}));
+    problem.SetManifold(intrinsics.data(),
+                        new ceres::SubsetManifold(12, {6, 7, 8, 9, 10, 11}));
   }
-  auto* g = new GaugeCost{start_mm, Eigen::Vector3d::Zero(), 0.0, scale_a, scale_b, o.scale_distance_mm};
+  auto* g = new GaugeCost{start_mm, Eigen::Vector3d::Zero(), 0.0, scale_a,
+                          scale_b,  o.scale_distance_mm};
   for (const auto& q : start_mm) g->start_centroid_mm += q / n;
   double r2 = 0.0;
   for (const auto& q : start_mm) r2 += (q - g->start_centroid_mm).squaredNorm();
@@ -328,8 +368,10 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
       return fail(LayoutFitStatus::kNoConvergence,
                   "the bundle adjustment: " + summary.message +
                       (o.planar ? std::string()
-                                : " (frames from nearly one viewpoint leave each light's depth undetermined: "
-                                  "keep the lights in their plane, or add frames from other viewpoints)"));
+                                : " (frames from nearly one viewpoint leave each light's "
+                                  "depth undetermined: "
+                                  "keep the lights in their plane, or add frames from "
+                                  "other viewpoints)"));
     if (round == kMaxRejectionRounds || !(o.max_frame_rms_factor > 0.0)) break;
     const std::vector<double> squared = squared_residuals();
     std::vector<double> sum(poses.size(), 0.0);
@@ -343,7 +385,8 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     for (std::size_t f = 0; f < poses.size(); ++f)
       if (frame_active[f]) rms.push_back(std::sqrt(sum[f] / count[f]));
     std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-    const double limit = std::max(o.max_frame_rms_factor * rms[rms.size() / 2], o.min_frame_rms_limit_px);
+    const double limit =
+        std::max(o.max_frame_rms_factor * rms[rms.size() / 2], o.min_frame_rms_limit_px);
     bool dropped = false;
     for (std::size_t f = 0; f < poses.size(); ++f) {
       if (!frame_active[f] || std::sqrt(sum[f] / count[f]) <= limit) continue;
@@ -356,7 +399,9 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     }
     if (!dropped) break;
     if (std::count(frame_active.begin(), frame_active.end(), true) < 2)
-      return fail(LayoutFitStatus::kTooFewFrames, "fewer than 2 frames left after dropping those the fit does not explain");
+      return fail(
+          LayoutFitStatus::kTooFewFrames,
+          "fewer than 2 frames left after dropping those the fit does not explain");
   }
   const std::vector<double> fitted_squared = squared_residuals();
   r.rms_fitted_px = rms_over(fitted_squared, every);
@@ -371,7 +416,8 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   // on the rim), and the residuals say how much.
   std::vector<std::pair<const double*, const double*>> blocks;
   for (int i = 0; i < n; ++i)
-    if (!problem.IsParameterBlockConstant(lights[i].data())) blocks.push_back({lights[i].data(), lights[i].data()});
+    if (!problem.IsParameterBlockConstant(lights[i].data()))
+      blocks.push_back({lights[i].data(), lights[i].data()});
   ceres::Covariance::Options cov_options;
   // The gauge residual makes the system full rank: a sparse QR suffices.
   cov_options.algorithm_type = ceres::SPARSE_QR;
@@ -379,13 +425,17 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   if (o.free_intrinsics) blocks.push_back({intrinsics.data(), intrinsics.data()});
   // Degrees of freedom over the frames kept: a dropped frame's pose is no
   // longer a parameter, nor are its observations data.
-  const int kept_frames = static_cast<int>(std::count(frame_active.begin(), frame_active.end(), true));
-  const int dof = 2 * r.observations - 6 * kept_frames -
-                  (o.planar ? 2 : 3) * static_cast<int>(blocks.size() - (o.free_intrinsics ? 1 : 0)) + 7 -
-                  (o.free_intrinsics ? 6 : 0);
+  const int kept_frames =
+      static_cast<int>(std::count(frame_active.begin(), frame_active.end(), true));
+  const int dof =
+      2 * r.observations - 6 * kept_frames -
+      (o.planar ? 2 : 3) * static_cast<int>(blocks.size() - (o.free_intrinsics ? 1 : 0)) +
+      7 - (o.free_intrinsics ? 6 : 0);
   const double variance = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
   const bool have_covariance = covariance.Compute(blocks, &problem);
-  if (!have_covariance) return fail(LayoutFitStatus::kSingular, "the lights' covariance is singular: frames too alike or too few");
+  if (!have_covariance)
+    return fail(LayoutFitStatus::kSingular,
+                "the lights' covariance is singular: frames too alike or too few");
 
   if (o.free_intrinsics) {
     r.camera.fx_px = intrinsics[0];
@@ -400,7 +450,8 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     r.camera.num_distortion = std::max(r.camera.num_distortion, 2);
     std::vector<double> c(144);
     covariance.GetCovarianceBlock(intrinsics.data(), intrinsics.data(), c.data());
-    for (int k = 0; k < 6; ++k) r.intrinsic_sigmas[k] = std::sqrt(std::max(0.0, c[13 * k] * variance));
+    for (int k = 0; k < 6; ++k)
+      r.intrinsic_sigmas[k] = std::sqrt(std::max(0.0, c[13 * k] * variance));
   }
   r.layout = start;
   for (int i = 0; i < n; ++i) {
@@ -412,9 +463,11 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     if (!problem.IsParameterBlockConstant(lights[i].data())) {
       double c[9];
       covariance.GetCovarianceBlock(lights[i].data(), lights[i].data(), c);
-      for (int k = 0; k < 3; ++k) l.sigma_mm[k] = std::sqrt(std::max(0.0, c[4 * k] * variance));
+      for (int k = 0; k < 3; ++k)
+        l.sigma_mm[k] = std::sqrt(std::max(0.0, c[4 * k] * variance));
     }
-    l.rms_px = rms_over(fitted_squared, [i](const Observation& ob) { return ob.light == i; });
+    l.rms_px =
+        rms_over(fitted_squared, [i](const Observation& ob) { return ob.light == i; });
   }
   std::vector<std::string> used;
   for (std::size_t f = 0; f < poses.size(); ++f) {
@@ -427,15 +480,16 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
     r.cam_from_station.push_back(t);
   }
   r.frames_used = used;
-  if (!r.layout.Validate(&why)) return fail(LayoutFitStatus::kSingular, "the fitted layout is degenerate: " + why);
+  if (!r.layout.Validate(&why))
+    return fail(LayoutFitStatus::kSingular, "the fitted layout is degenerate: " + why);
   r.status = LayoutFitStatus::kOk;
   return r;
 }
 
-LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const Layout& start,
-                                              const std::vector<std::string>& image_paths,
-                                              const FramePipelineOptions& pipeline_options,
-                                              const LayoutFitOptions& options) {
+LayoutFitFromImagesResult FitLayoutFromImages(
+    const CameraModel& camera, const Layout& start,
+    const std::vector<std::string>& image_paths,
+    const FramePipelineOptions& pipeline_options, const LayoutFitOptions& options) {
   LayoutFitFromImagesResult out;
   std::string error;
   auto pipeline = FramePipeline::Create(camera, start, pipeline_options, &error);
@@ -460,7 +514,8 @@ LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const L
     LayoutFitFrame frame;
     frame.name = path;
     frame.cam_from_station = f.match.best.cam_from_station;
-    for (std::size_t landmark = 0; landmark < f.match.best.blob_of_light.size(); ++landmark) {
+    for (std::size_t landmark = 0; landmark < f.match.best.blob_of_light.size();
+         ++landmark) {
       const int blob = f.match.best.blob_of_light[landmark];
       if (blob < 0) continue;
       frame.landmark_ids.push_back(start.landmarks[landmark].id);
@@ -474,54 +529,66 @@ LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const L
   return out;
 }
 
-std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& r, const std::string& layout_path) {
+std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& r,
+                                    const std::string& layout_path) {
   std::ostringstream md;
   const LayoutFitResult& f = r.fit;
   md << "# Layout fitted from footage\n\n";
-  md << "Starting layout: `" << layout_path << "`. Images: " << r.frames << "; frame statuses:";
+  md << "Starting layout: `" << layout_path << "`. Images: " << r.frames
+     << "; frame statuses:";
   for (const auto& [status, n] : r.statuses) md << " " << status << " " << n << ";";
   md << " status of the fit: " << LayoutFitStatusName(f.status);
   if (!f.message.empty()) md << " (" << f.message << ")";
   md << ".\n\n";
   if (!f.ok()) return md.str();
   md << "Frames used: " << f.frames_used.size() << " (status ok), " << f.observations
-     << " light observations. Reprojection RMS with each frame posed on the starting layout: "
-     << Fixed(f.rms_start_px, 3) << " px; after the fit: " << Fixed(f.rms_fitted_px, 3) << " px ("
-     << f.iterations << " iterations).\n\n";
+     << " light observations. Reprojection RMS with each frame posed on the starting "
+        "layout: "
+     << Fixed(f.rms_start_px, 3) << " px; after the fit: " << Fixed(f.rms_fitted_px, 3)
+     << " px (" << f.iterations << " iterations).\n\n";
   if (!f.frames_rejected.empty()) {
-    md << "Frames dropped as unexplained (RMS above " << "3x the median frame's and 2 px, then re-solved):";
-    for (const auto& [name, rms] : f.frames_rejected) md << " " << std::filesystem::path(name).filename().string() << " (" << Fixed(rms, 1) << " px);";
+    md << "Frames dropped as unexplained (RMS above "
+       << "3x the median frame's and 2 px, then re-solved):";
+    for (const auto& [name, rms] : f.frames_rejected)
+      md << " " << std::filesystem::path(name).filename().string() << " ("
+         << Fixed(rms, 1) << " px);";
     md << "\n\n";
   }
   if (f.intrinsics_free) {
     const auto& c = f.camera;
     const auto& e = f.intrinsic_sigmas;
-    md << "Intrinsics freed (fx, fy, cx, cy, k1, k2; 1-sigma): fx " << Fixed(c.fx_px, 2) << " +- " << Fixed(e[0], 2)
-       << ", fy " << Fixed(c.fy_px, 2) << " +- " << Fixed(e[1], 2) << ", cx " << Fixed(c.cx_px, 2) << " +- "
-       << Fixed(e[2], 2) << ", cy " << Fixed(c.cy_px, 2) << " +- " << Fixed(e[3], 2) << ", k1 "
-       << Fixed(c.distortion[0], 4) << " +- " << Fixed(e[4], 4) << ", k2 " << Fixed(c.distortion[1], 4) << " +- "
-       << Fixed(e[5], 4) << ".\n\n";
+    md << "Intrinsics freed (fx, fy, cx, cy, k1, k2; 1-sigma): fx " << Fixed(c.fx_px, 2)
+       << " +- " << Fixed(e[0], 2) << ", fy " << Fixed(c.fy_px, 2) << " +- "
+       << Fixed(e[1], 2) << ", cx " << Fixed(c.cx_px, 2) << " +- " << Fixed(e[2], 2)
+       << ", cy " << Fixed(c.cy_px, 2) << " +- " << Fixed(e[3], 2) << ", k1 "
+       << Fixed(c.distortion[0], 4) << " +- " << Fixed(e[4], 4) << ", k2 "
+       << Fixed(c.distortion[1], 4) << " +- " << Fixed(e[5], 4) << ".\n\n";
   }
   md << "Gauge: centroid and orientation of the starting layout; scale "
-     << "as stated when the fit was run (see the layout file's header). Sigmas are 1-sigma in that gauge, "
+     << "as stated when the fit was run (see the layout file's header). Sigmas are "
+        "1-sigma in that gauge, "
      << "scaled by the fit's residual variance.\n\n";
-  md << "| id | start x, y, z (mm) | fitted x, y, z (mm) | shift (mm) | sigma x, y, z (mm) | observations | RMS (px) |\n";
+  md << "| id | start x, y, z (mm) | fitted x, y, z (mm) | shift (mm) | sigma x, y, z "
+        "(mm) | observations | RMS (px) |\n";
   md << "|---|---|---|---|---|---|---|\n";
   auto triple = [](const Eigen::Vector3d& v, int digits) {
-    return Fixed(v.x(), digits) + ", " + Fixed(v.y(), digits) + ", " + Fixed(v.z(), digits);
+    return Fixed(v.x(), digits) + ", " + Fixed(v.y(), digits) + ", " +
+           Fixed(v.z(), digits);
   };
   for (const auto& l : f.lights)
-    md << "| " << l.id << " | " << triple(l.start_mm, 1) << " | " << triple(l.fitted_mm, 1) << " | "
-       << Fixed((l.fitted_mm - l.start_mm).norm(), 1) << " | "
-       << (l.observations >= 2 ? triple(l.sigma_mm, 1) : std::string("not fitted (seen in < 2 frames)")) << " | "
-       << l.observations << " | " << Fixed(l.rms_px, 3) << " |\n";
+    md << "| " << l.id << " | " << triple(l.start_mm, 1) << " | "
+       << triple(l.fitted_mm, 1) << " | " << Fixed((l.fitted_mm - l.start_mm).norm(), 1)
+       << " | "
+       << (l.observations >= 2 ? triple(l.sigma_mm, 1)
+                               : std::string("not fitted (seen in < 2 frames)"))
+       << " | " << l.observations << " | " << Fixed(l.rms_px, 3) << " |\n";
   return md.str();
 }
 
 std::string FittedLayoutYaml(const LayoutFitResult& f, const std::string& layout_path) {
   std::ostringstream y;
-  y << "# Fitted by `dockbench layout fit` from " << f.frames_used.size() << " frames (" << f.observations
-    << " observations), starting from " << layout_path << ".\n";
+  y << "# Fitted by `dockbench layout fit` from " << f.frames_used.size() << " frames ("
+    << f.observations << " observations), starting from " << layout_path << ".\n";
   y << "# Reprojection RMS " << Fixed(f.rms_start_px, 3) << " px on the start, "
     << Fixed(f.rms_fitted_px, 3) << " px fitted. 1-sigma per light (mm):\n";
   for (const auto& l : f.lights)

@@ -1,4 +1,3 @@
-#include "dockbench/pose/chi_square.h"
 #include "dockbench/lights/match.h"
 
 #include <algorithm>
@@ -8,10 +7,11 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include "conic.h"
+#include "dockbench/pose/chi_square.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/euler.h"
 
@@ -22,8 +22,8 @@ struct BlobView {
   int index = 0;                   // into the caller's blob list
   Eigen::Vector2d pixel;           // as detected (distorted)
   Eigen::Vector2d ideal;           // undistorted, in pixels of an ideal pinhole
-  double sigma = 0.1;               // for the covariance
-  double gate_sigma = 0.25;         // for the gate and the scores
+  double sigma = 0.1;              // for the covariance
+  double gate_sigma = 0.25;        // for the gate and the scores
   Eigen::Vector2d colour_feature;  // log(G/B), log(R/B)
   double size_feature = 0.0;       // log sqrt(area)
 };
@@ -32,7 +32,8 @@ Eigen::Vector2d ColourFeature(const Eigen::Vector3d& bgr) {
   // Channels below 5 % of the strongest carry noise, not colour: clip there
   // so a dark channel does not dominate the log ratios.
   const double floor = std::max(0.05 * bgr.maxCoeff(), 1e-9);
-  const double b = std::max(bgr[0], floor), g = std::max(bgr[1], floor), r = std::max(bgr[2], floor);
+  const double b = std::max(bgr[0], floor), g = std::max(bgr[1], floor),
+               r = std::max(bgr[2], floor);
   return {std::log(g / b), std::log(r / b)};
 }
 
@@ -63,7 +64,8 @@ void ForEachCombination(int n, int k, F&& f) {
 }
 
 // Orders blob views by angle about their mean (image u right, v down).
-std::vector<int> OrderByAngle(const std::vector<BlobView>& views, std::vector<int> members) {
+std::vector<int> OrderByAngle(const std::vector<BlobView>& views,
+                              std::vector<int> members) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (int m : members) mean += views[m].ideal;
   mean /= static_cast<double>(members.size());
@@ -76,8 +78,9 @@ std::vector<int> OrderByAngle(const std::vector<BlobView>& views, std::vector<in
 
 bool ConvexPosition(const std::vector<BlobView>& views, const std::vector<int>& members) {
   std::vector<cv::Point2f> pts;
-  for (int m : members) pts.emplace_back(static_cast<float>(views[m].ideal.x()),
-                                         static_cast<float>(views[m].ideal.y()));
+  for (int m : members)
+    pts.emplace_back(static_cast<float>(views[m].ideal.x()),
+                     static_cast<float>(views[m].ideal.y()));
   std::vector<int> hull;
   cv::convexHull(pts, hull);
   return hull.size() == members.size();
@@ -87,11 +90,16 @@ bool ConvexPosition(const std::vector<BlobView>& views, const std::vector<int>& 
 
 const char* MatchStatusName(MatchStatus s) {
   switch (s) {
-    case MatchStatus::kOk: return "ok";
-    case MatchStatus::kAmbiguous: return "ambiguous";
-    case MatchStatus::kPartialObservation: return "partial_observation";
-    case MatchStatus::kNoConsistentAssignment: return "no_consistent_assignment";
-    case MatchStatus::kInvalidInput: return "invalid_input";
+    case MatchStatus::kOk:
+      return "ok";
+    case MatchStatus::kAmbiguous:
+      return "ambiguous";
+    case MatchStatus::kPartialObservation:
+      return "partial_observation";
+    case MatchStatus::kNoConsistentAssignment:
+      return "no_consistent_assignment";
+    case MatchStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -107,22 +115,29 @@ bool MatchOptions::Validate(std::string* error) const {
     return fail("centroid_sigma_px: must be >= 0 (0: per blob)");
   if (!finite_pos(sigma_floor_px) || !finite_pos(gate_sigma_floor_px))
     return fail("sigma_floor_px / gate_sigma_floor_px: must be > 0");
-  if (!(ambiguity_chi2 >= 0.0 && std::isfinite(ambiguity_chi2))) return fail("ambiguity_chi2: must be >= 0");
-  if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4)) return fail("layout_sigma_mm: must be in [0, 1e4]");
+  if (!(ambiguity_chi2 >= 0.0 && std::isfinite(ambiguity_chi2)))
+    return fail("ambiguity_chi2: must be >= 0");
+  if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4))
+    return fail("layout_sigma_mm: must be in [0, 1e4]");
   if (min_lights < 4) return fail("min_lights: a pose needs at least 4 lights");
-  if (!finite_pos(colour_sigma) || !finite_pos(size_sigma)) return fail("cue sigmas: must be > 0");
+  if (!finite_pos(colour_sigma) || !finite_pos(size_sigma))
+    return fail("cue sigmas: must be > 0");
   if (!finite_pos(conic_tolerance_px) || !finite_pos(reprojection_gate_px))
     return fail("conic_tolerance_px / reprojection_gate_px: must be > 0");
   if (max_blobs < 4 || max_blobs > 64) return fail("max_blobs: must be in [4, 64]");
   if (max_hypotheses < 1) return fail("max_hypotheses: must be >= 1");
-  if (attitude_prior && !(attitude_prior->sigma_deg > 0.0 && std::isfinite(attitude_prior->sigma_deg) &&
-                          std::isfinite(attitude_prior->pitch_deg) && std::isfinite(attitude_prior->roll_deg)))
+  if (attitude_prior &&
+      !(attitude_prior->sigma_deg > 0.0 && std::isfinite(attitude_prior->sigma_deg) &&
+        std::isfinite(attitude_prior->pitch_deg) &&
+        std::isfinite(attitude_prior->roll_deg)))
     return fail("attitude_prior: finite angles and a sigma > 0");
   return true;
 }
 
-std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera, const Layout& layout,
-                                                 const MatchOptions& options, std::string* error) {
+std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
+                                                 const Layout& layout,
+                                                 const MatchOptions& options,
+                                                 std::string* error) {
   std::string why;
   if (!camera.Validate(&why)) {
     if (error) *error = "camera: " + why;
@@ -148,14 +163,17 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera, cons
   // its convex-hull members in angular order about +z.
   std::map<long long, std::vector<int>> by_z;
   for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
-    by_z[std::llround(layout.landmarks[i].position_in_station_mm.z())].push_back(static_cast<int>(i));
+    by_z[std::llround(layout.landmarks[i].position_in_station_mm.z())].push_back(
+        static_cast<int>(i));
   std::vector<int> group;
   double group_spread = -1.0;
   for (const auto& [z, members] : by_z) {
     (void)z;
     double spread = 0.0;
-    for (int i : members) spread += layout.landmarks[i].position_in_station_mm.head<2>().norm();
-    if (members.size() > group.size() || (members.size() == group.size() && spread > group_spread)) {
+    for (int i : members)
+      spread += layout.landmarks[i].position_in_station_mm.head<2>().norm();
+    if (members.size() > group.size() ||
+        (members.size() == group.size() && spread > group_spread)) {
       group = members;
       group_spread = spread;
     }
@@ -163,8 +181,9 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera, cons
   if (group.size() >= 4) {
     std::vector<cv::Point2f> pts;
     for (int i : group)
-      pts.emplace_back(static_cast<float>(layout.landmarks[i].position_in_station_mm.x()),
-                       static_cast<float>(layout.landmarks[i].position_in_station_mm.y()));
+      pts.emplace_back(
+          static_cast<float>(layout.landmarks[i].position_in_station_mm.x()),
+          static_cast<float>(layout.landmarks[i].position_in_station_mm.y()));
     std::vector<int> hull;
     cv::convexHull(pts, hull);
     if (hull.size() >= 4) {
@@ -173,15 +192,18 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera, cons
       for (int i : m.ring_) c += layout.landmarks[i].position_in_station_mm;
       m.ring_centroid_ = c / static_cast<double>(m.ring_.size());
       std::sort(m.ring_.begin(), m.ring_.end(), [&](int a, int b) {
-        const Eigen::Vector3d da = layout.landmarks[a].position_in_station_mm - m.ring_centroid_;
-        const Eigen::Vector3d db = layout.landmarks[b].position_in_station_mm - m.ring_centroid_;
+        const Eigen::Vector3d da =
+            layout.landmarks[a].position_in_station_mm - m.ring_centroid_;
+        const Eigen::Vector3d db =
+            layout.landmarks[b].position_in_station_mm - m.ring_centroid_;
         return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
       });
     }
   }
   // Colour classes: only when the layout names at least two colours.
   std::map<std::string, int> classes;
-  for (const auto& l : layout.landmarks) classes.emplace(l.colour, static_cast<int>(classes.size()));
+  for (const auto& l : layout.landmarks)
+    classes.emplace(l.colour, static_cast<int>(classes.size()));
   m.colour_class_.assign(layout.landmarks.size(), -1);
   m.colour_cue_ = classes.size() >= 2;
   if (m.colour_cue_)
@@ -214,7 +236,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       unusable.push_back({static_cast<int>(i), "non-finite centroid"});
       continue;
     }
-    if (!camera_.InImage(b.centroid_px)) {  // no detector gives one; a caller's list might
+    if (!camera_.InImage(
+            b.centroid_px)) {  // no detector gives one; a caller's list might
       unusable.push_back({static_cast<int>(i), "outside the image"});
       continue;
     }
@@ -222,15 +245,18 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     // ring's image is a conic in these ideal pixels.
     const PortRay ray = BackProjectWaterRay(camera_, b.centroid_px);
     if (!ray.ok() || !(ray.direction.z() > 0.0)) {
-      unusable.push_back({static_cast<int>(i), "outside the camera model's valid region"});
+      unusable.push_back(
+          {static_cast<int>(i), "outside the camera model's valid region"});
       continue;
     }
     BlobView v;
     v.index = static_cast<int>(i);
     v.pixel = b.centroid_px;
-    v.ideal = Eigen::Vector2d(camera_.fx_px * ray.direction.x() / ray.direction.z() + camera_.cx_px,
-                              camera_.fy_px * ray.direction.y() / ray.direction.z() + camera_.cy_px);
-    v.sigma = std::max(o.sigma_floor_px, o.centroid_sigma_px > 0.0 ? o.centroid_sigma_px : b.centroid_sigma_px);
+    v.ideal = Eigen::Vector2d(
+        camera_.fx_px * ray.direction.x() / ray.direction.z() + camera_.cx_px,
+        camera_.fy_px * ray.direction.y() / ray.direction.z() + camera_.cy_px);
+    v.sigma = std::max(o.sigma_floor_px, o.centroid_sigma_px > 0.0 ? o.centroid_sigma_px
+                                                                   : b.centroid_sigma_px);
     v.gate_sigma = std::max(v.sigma, o.gate_sigma_floor_px);
     v.colour_feature = ColourFeature(b.colour_bgr);
     v.size_feature = 0.5 * std::log(std::max(1, b.area_px));
@@ -239,16 +265,19 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   const int N = static_cast<int>(views.size());
   if (N < o.min_lights) {
     result.status = MatchStatus::kPartialObservation;
-    result.message = std::to_string(N) + " usable blob(s), a pose needs " + std::to_string(o.min_lights);
+    result.message = std::to_string(N) + " usable blob(s), a pose needs " +
+                     std::to_string(o.min_lights);
     result.unmatched = unusable;
-    for (const auto& v : views) result.unmatched.push_back({v.index, "too few blobs for a pose"});
+    for (const auto& v : views)
+      result.unmatched.push_back({v.index, "too few blobs for a pose"});
     return result;
   }
 
   const bool colour_cue = o.use_colour && colour_image && colour_cue_;
   const bool size_cue = o.use_size && size_cue_;
   PoseEstimatorOptions eo;
-  eo.consistency_gate_sigmas = 0.0;  // the assignment gate (chi2 with the centroid sigmas) decides
+  eo.consistency_gate_sigmas =
+      0.0;  // the assignment gate (chi2 with the centroid sigmas) decides
   eo.compute_covariance = false;
   eo.refine_options.attitude_prior = o.attitude_prior;
   // The prior weighs like one centroid: its residual is in that sigma.
@@ -262,8 +291,11 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   // the light's depth under `pose`.
   const double focal_px = std::sqrt(camera_.fx_px * camera_.fy_px);
   // The layout's error in pixels at a light's depth (mm), one sigma.
-  auto layout_error_px = [&](double depth_mm) { return focal_px * o.layout_sigma_mm / std::max(depth_mm, 1.0); };
-  auto gate_variance = [&](int view, const Eigen::Vector3d& p_station, const Rigid3d& pose) {
+  auto layout_error_px = [&](double depth_mm) {
+    return focal_px * o.layout_sigma_mm / std::max(depth_mm, 1.0);
+  };
+  auto gate_variance = [&](int view, const Eigen::Vector3d& p_station,
+                           const Rigid3d& pose) {
     const double s = views[view].gate_sigma;
     if (!(o.layout_sigma_mm > 0.0)) return s * s;
     const double l = layout_error_px((pose * p_station).z());
@@ -281,16 +313,17 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
 
   // Scores a complete set of (landmark, view) pairs from a starting pose,
   // refined on them unless it is already their refined pose.
-  auto score = [&](const std::vector<std::pair<int, int>>& pairs, const Rigid3d& start, bool refine,
-                   LightAssignment* out) -> bool {
+  auto score = [&](const std::vector<std::pair<int, int>>& pairs, const Rigid3d& start,
+                   bool refine, LightAssignment* out) -> bool {
     std::vector<Eigen::Vector3d> P;
     std::vector<Eigen::Vector2d> px;
     for (const auto& [l, v] : pairs) {
       P.push_back(layout_.landmarks[l].position_in_station_mm);
       px.push_back(views[v].pixel);
     }
-    const RefineResult r = refine ? RefinePose(camera_, P, px, start, eo.refine_options)
-                                  : EvaluatePose(camera_, P, px, start, eo.refine_options);
+    const RefineResult r = refine
+                               ? RefinePose(camera_, P, px, start, eo.refine_options)
+                               : EvaluatePose(camera_, P, px, start, eo.refine_options);
     if (!r.usable) return false;
     LightAssignment a;
     a.blob_of_light.assign(M, -1);
@@ -299,14 +332,15 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     double sum_sq = 0.0;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       a.blob_of_light[pairs[i].first] = views[pairs[i].second].index;
-      a.chi2 += r.residuals_px[i].squaredNorm() / gate_variance(pairs[i].second, P[i], r.cam_from_station);
+      a.chi2 += r.residuals_px[i].squaredNorm() /
+                gate_variance(pairs[i].second, P[i], r.cam_from_station);
       sum_sq += r.residuals_px[i].squaredNorm();
     }
     a.dof = 2 * a.matched - 6;
     a.rms_px = r.rms_px;
-    a.prior_cost = o.attitude_prior
-                       ? std::max(0.0, 2.0 * r.cost - sum_sq) / (prior_sigma_px * prior_sigma_px)
-                       : 0.0;
+    a.prior_cost = o.attitude_prior ? std::max(0.0, 2.0 * r.cost - sum_sq) /
+                                          (prior_sigma_px * prior_sigma_px)
+                                    : 0.0;
     if (colour_cue || size_cue) {
       // Within-class scatter of the blobs' features about their class mean:
       // it asks only that lights of one colour (size) look alike and unlike
@@ -315,10 +349,12 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       std::map<int, std::pair<Eigen::Vector2d, int>> colour_sum;
       std::map<double, std::pair<double, int>> size_sum;
       for (const auto& [l, v] : pairs) {
-        auto& c = colour_sum.try_emplace(colour_class_[l], Eigen::Vector2d::Zero(), 0).first->second;
+        auto& c = colour_sum.try_emplace(colour_class_[l], Eigen::Vector2d::Zero(), 0)
+                      .first->second;
         c.first += views[v].colour_feature;
         ++c.second;
-        auto& z = size_sum.try_emplace(layout_.landmarks[l].diameter_mm, 0.0, 0).first->second;
+        auto& z =
+            size_sum.try_emplace(layout_.landmarks[l].diameter_mm, 0.0, 0).first->second;
         z.first += views[v].size_feature;
         ++z.second;
       }
@@ -346,7 +382,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   };
 
   // Nearest free view within the gate for each landmark not yet paired.
-  auto add_by_reprojection = [&](const Rigid3d& pose, std::vector<std::pair<int, int>>* pairs, double gate) {
+  auto add_by_reprojection = [&](const Rigid3d& pose,
+                                 std::vector<std::pair<int, int>>* pairs, double gate) {
     std::vector<bool> light_used(M, false), view_used(N, false);
     for (const auto& [l, v] : *pairs) {
       light_used[l] = true;
@@ -359,7 +396,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     std::vector<Candidate> cands;
     for (int l = 0; l < M; ++l) {
       if (light_used[l]) continue;
-      const Eigen::Vector3d in_camera = pose * layout_.landmarks[l].position_in_station_mm;
+      const Eigen::Vector3d in_camera =
+          pose * layout_.landmarks[l].position_in_station_mm;
       const auto p = Project(camera_, in_camera);
       if (!p) continue;
       // A stated layout error moves the light's prediction too: widen the
@@ -375,7 +413,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
         if (d <= light_gate) cands.push_back({d, l, v});
       }
     }
-    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.d < b.d; });
+    std::sort(cands.begin(), cands.end(),
+              [](const Candidate& a, const Candidate& b) { return a.d < b.d; });
     for (const auto& c : cands) {
       if (light_used[c.l] || view_used[c.v]) continue;
       light_used[c.l] = view_used[c.v] = true;
@@ -410,14 +449,16 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       // Consistent only from behind: what a reflection of the station does.
       double chi2 = 0.0;
       for (std::size_t i = 0; i < view_ids.size(); ++i)
-        chi2 += e.best().residuals_px[i].squaredNorm() / gate_variance(view_ids[i], P[i], e.best().cam_from_station);
+        chi2 += e.best().residuals_px[i].squaredNorm() /
+                gate_variance(view_ids[i], P[i], e.best().cam_from_station);
       const int dof = 2 * static_cast<int>(view_ids.size()) - 6;
       if (dof > 0 && chi2 <= ChiSquareQuantile(dof, o.gate_sigmas))
         for (int v : view_ids) reflection[v] = true;
       return true;
     }
     std::vector<std::pair<int, int>> pairs;
-    for (std::size_t i = 0; i < lights.size(); ++i) pairs.push_back({lights[i], view_ids[i]});
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      pairs.push_back({lights[i], view_ids[i]});
     const std::size_t before = pairs.size();
     add_by_reprojection(chosen->cam_from_station, &pairs, o.reprojection_gate_px);
     LightAssignment a;
@@ -429,7 +470,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       pairs.resize(before);
       pass = score(pairs, chosen->cam_from_station, false, &a);
     }
-    if (pass && lit_side(a.cam_from_station) && seen.insert(a.blob_of_light).second) passing.push_back(a);
+    if (pass && lit_side(a.cam_from_station) && seen.insert(a.blob_of_light).second)
+      passing.push_back(a);
     return true;
   };
 
@@ -438,8 +480,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     std::vector<std::pair<int, int>> pairs;
     add_by_reprojection(*predicted, &pairs, 3.0 * o.reprojection_gate_px);
     LightAssignment a;
-    if (static_cast<int>(pairs.size()) >= o.min_lights && score(pairs, *predicted, true, &a) &&
-        lit_side(a.cam_from_station)) {
+    if (static_cast<int>(pairs.size()) >= o.min_lights &&
+        score(pairs, *predicted, true, &a) && lit_side(a.cam_from_station)) {
       // Lights the prediction missed but the refined pose finds.
       std::vector<std::pair<int, int>> more;
       for (int l = 0; l < M; ++l)
@@ -481,7 +523,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
           return true;
         });
       } else {
-        std::mt19937_64 rng(0x636f6e6963ULL);  // fixed: the same frame gives the same result
+        std::mt19937_64 rng(
+            0x636f6e6963ULL);  // fixed: the same frame gives the same result
         std::vector<int> idx(N);
         std::iota(idx.begin(), idx.end(), 0);
         for (int s = 0; s < 20000; ++s) {
@@ -557,7 +600,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       // ring's conic: retry each set without one of its blobs.
       std::set<std::vector<int>> retried;
       for (const auto& subset : subsets) {
-        if (static_cast<int>(subset.size()) <= o.min_lights || static_cast<int>(subset.size()) > K) continue;
+        if (static_cast<int>(subset.size()) <= o.min_lights ||
+            static_cast<int>(subset.size()) > K)
+          continue;
         for (std::size_t drop = 0; drop < subset.size() && !truncated; ++drop) {
           std::vector<int> smaller = subset;
           smaller.erase(smaller.begin() + static_cast<std::ptrdiff_t>(drop));
@@ -579,8 +624,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
         } while (std::next_permutation(perm.begin(), perm.end()));
       } else {
         result.status = MatchStatus::kNoConsistentAssignment;
-        result.message = "the layout has no ring of 4 or more coplanar lights in convex position, and "
-                         "an exhaustive search needs as many blobs as lights (at most 7)";
+        result.message =
+            "the layout has no ring of 4 or more coplanar lights in convex position, and "
+            "an exhaustive search needs as many blobs as lights (at most 7)";
         return result;
       }
     }
@@ -588,31 +634,38 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
 
   if (passing.empty()) {
     result.status = MatchStatus::kNoConsistentAssignment;
-    result.message = "no assignment of " + std::to_string(N) + " blob(s) to the layout passes the gate (" +
-                     std::to_string(result.hypotheses) + " hypotheses" + (truncated ? ", search truncated" : "") + ")";
+    result.message = "no assignment of " + std::to_string(N) +
+                     " blob(s) to the layout passes the gate (" +
+                     std::to_string(result.hypotheses) + " hypotheses" +
+                     (truncated ? ", search truncated" : "") + ")";
     // Every light matched with residuals of a few px, evenly spread: the
     // signature of a layout or intrinsics error, not of a wrong assignment
     // (which leaves some lights pixels off and others far off).
-    if (best_failing && best_failing->matched >= std::min(M, N) && best_failing->matched >= 6 &&
-        best_failing->rms_px < o.reprojection_gate_px) {
+    if (best_failing && best_failing->matched >= std::min(M, N) &&
+        best_failing->matched >= 6 && best_failing->rms_px < o.reprojection_gate_px) {
       std::ostringstream hint;
       hint.precision(3);
-      hint << "; the best assignment matches " << best_failing->matched << " of " << M << " lights at RMS "
-           << best_failing->rms_px << " px against a median gate sigma of " << prior_sigma_px
-           << " px: residuals that even point at the layout or the intrinsics, not the assignment (if the layout "
-              "is known to a few cm only, say so: layout sigma, dockbench pose --layout-sigma)";
+      hint << "; the best assignment matches " << best_failing->matched << " of " << M
+           << " lights at RMS " << best_failing->rms_px
+           << " px against a median gate sigma of " << prior_sigma_px
+           << " px: residuals that even point at the layout or the intrinsics, not the "
+              "assignment (if the layout "
+              "is known to a few cm only, say so: layout sigma, dockbench pose "
+              "--layout-sigma)";
       result.message += hint.str();
     }
     result.unmatched = unusable;
     for (int v = 0; v < N; ++v)
-      result.unmatched.push_back({views[v].index, reflection[v] ? "reflection: fits the layout only from behind"
-                                                                 : "not explained by the layout"});
+      result.unmatched.push_back(
+          {views[v].index, reflection[v] ? "reflection: fits the layout only from behind"
+                                         : "not explained by the layout"});
     return result;
   }
-  std::sort(passing.begin(), passing.end(), [](const LightAssignment& a, const LightAssignment& b) {
-    if (a.matched != b.matched) return a.matched > b.matched;
-    return a.score < b.score;
-  });
+  std::sort(passing.begin(), passing.end(),
+            [](const LightAssignment& a, const LightAssignment& b) {
+              if (a.matched != b.matched) return a.matched > b.matched;
+              return a.score < b.score;
+            });
   auto blob_set = [](const LightAssignment& a) {
     std::set<int> s;
     for (int b : a.blob_of_light)
@@ -639,7 +692,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     for (const auto& a : passing) {
       if (a.matched != result.best.matched || !disjoint(a, result.best)) continue;
       const auto lower = [&](const LightAssignment& x) {
-        return x.cam_from_station.translation.dot(down_cam) / x.cam_from_station.translation.norm();
+        return x.cam_from_station.translation.dot(down_cam) /
+               x.cam_from_station.translation.norm();
       };
       LightAssignment upper = a;
       if (lower(a) > lower(result.best)) {
@@ -650,10 +704,12 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     }
   }
   for (const auto& a : passing)
-    if (a.blob_of_light != result.best.blob_of_light && a.matched == result.best.matched &&
-        !disjoint(a, result.best) && a.score <= result.best.score + o.ambiguity_chi2)
+    if (a.blob_of_light != result.best.blob_of_light &&
+        a.matched == result.best.matched && !disjoint(a, result.best) &&
+        a.score <= result.best.score + o.ambiguity_chi2)
       result.alternatives.push_back(a);
-  result.status = result.alternatives.empty() ? MatchStatus::kOk : MatchStatus::kAmbiguous;
+  result.status =
+      result.alternatives.empty() ? MatchStatus::kOk : MatchStatus::kAmbiguous;
   if (predicted && result.status == MatchStatus::kAmbiguous) {
     // Continuity decides between symmetric assignments when exactly one is
     // near the prediction.
@@ -661,7 +717,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     all.insert(all.end(), result.alternatives.begin(), result.alternatives.end());
     int near = -1, count_near = 0;
     for (std::size_t i = 0; i < all.size(); ++i)
-      if (RotationDistanceRad(all[i].cam_from_station.rotation, predicted->rotation) < 10.0 * M_PI / 180.0) {
+      if (RotationDistanceRad(all[i].cam_from_station.rotation, predicted->rotation) <
+          10.0 * M_PI / 180.0) {
         near = static_cast<int>(i);
         ++count_near;
       }
@@ -690,7 +747,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   }
   result.pixel_sigma_px = std::sqrt(sum_s2 / static_cast<double>(P.size()));
   PoseEstimate& e = result.estimate;
-  const RefineResult r = EvaluatePose(camera_, P, px, result.best.cam_from_station, eo.refine_options);
+  const RefineResult r =
+      EvaluatePose(camera_, P, px, result.best.cam_from_station, eo.refine_options);
   e.status = PoseStatus::kOk;
   PoseCandidateResult c;
   c.cam_from_station = result.best.cam_from_station;
@@ -702,9 +760,11 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   // The planar ambiguity's other minimum, for the ratio the pose tools report.
   const LayoutPlane plane = FitLayoutPlane(P, 1.0);
   if (plane.planar) {
-    const Rigid3d flip = MirrorAboutLineOfSight(c.cam_from_station, plane.centroid_mm, plane.normal);
+    const Rigid3d flip =
+        MirrorAboutLineOfSight(c.cam_from_station, plane.centroid_mm, plane.normal);
     const RefineResult f = RefinePose(camera_, P, px, flip, eo.refine_options);
-    if (f.usable && RotationDistanceRad(f.cam_from_station.rotation, c.cam_from_station.rotation) > 1e-3) {
+    if (f.usable && RotationDistanceRad(f.cam_from_station.rotation,
+                                        c.cam_from_station.rotation) > 1e-3) {
       PoseCandidateResult second;
       second.cam_from_station = f.cam_from_station;
       second.cost = f.cost;
@@ -717,15 +777,16 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   e.second_to_best_cost_ratio = e.candidates.size() > 1 && c.cost > 0.0
                                     ? e.candidates[1].cost / c.cost
                                     : std::numeric_limits<double>::infinity();
-  e.covariance = ComputePoseCovariance(camera_, P, px, c.cam_from_station, result.pixel_sigma_px,
-                                       eo.refine_options);
+  e.covariance = ComputePoseCovariance(camera_, P, px, c.cam_from_station,
+                                       result.pixel_sigma_px, eo.refine_options);
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)
     if (!used[views[v].index])
       result.unmatched.push_back(
-          {views[v].index, reflection[v]                       ? "reflection: fits the layout only from behind"
-                           : is_reflection_blob[views[v].index] ? "reflection: a second image of the station above it"
-                                                                : "not explained by the layout"});
+          {views[v].index, reflection[v] ? "reflection: fits the layout only from behind"
+                           : is_reflection_blob[views[v].index]
+                               ? "reflection: a second image of the station above it"
+                               : "not explained by the layout"});
   return result;
 }
 

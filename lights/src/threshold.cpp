@@ -8,12 +8,16 @@
 namespace dockbench {
 
 bool ChannelSelection::Validate(std::string* error) const {
-  static const char* kModes[] = {"auto", "gray", "blue", "green", "red", "max", "weights"};
+  static const char* kModes[] = {"auto", "gray", "blue",   "green",
+                                 "red",  "max",  "weights"};
   if (std::find(std::begin(kModes), std::end(kModes), mode) == std::end(kModes)) {
-    if (error) *error = "channel: unknown mode '" + mode + "' (auto, gray, blue, green, red, max, weights)";
+    if (error)
+      *error = "channel: unknown mode '" + mode +
+               "' (auto, gray, blue, green, red, max, weights)";
     return false;
   }
-  if (!weights_bgr.allFinite() || (weights_bgr.array() < 0).any() || weights_bgr.sum() <= 0.0) {
+  if (!weights_bgr.allFinite() || (weights_bgr.array() < 0).any() ||
+      weights_bgr.sum() <= 0.0) {
     if (error) *error = "channel weights: must be finite, >= 0, not all zero";
     return false;
   }
@@ -51,10 +55,12 @@ cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
 
 bool ThresholdOptions::Validate(std::string* error) const {
   if (window_px < 0 || window_px > 100000) {
-    if (error) *error = "threshold window: must be 0 (automatic) or a positive size in px";
+    if (error)
+      *error = "threshold window: must be 0 (automatic) or a positive size in px";
     return false;
   }
-  if (!(percent >= 0.0 && percent < 1000.0) || !(floor_sigmas >= 0.0 && floor_sigmas < 1000.0)) {
+  if (!(percent >= 0.0 && percent < 1000.0) ||
+      !(floor_sigmas >= 0.0 && floor_sigmas < 1000.0)) {
     if (error) *error = "threshold percent / floor sigmas: must be finite and >= 0";
     return false;
   }
@@ -66,7 +72,8 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
   // A coarse grid is enough for a median and a MAD, and keeps this stage
   // far below the threshold's cost.
   const int step = channel.total() > 1000000 ? 8 : 4;
-  samples.reserve(static_cast<std::size_t>(channel.rows / step + 1) * (channel.cols / step + 1));
+  samples.reserve(static_cast<std::size_t>(channel.rows / step + 1) *
+                  (channel.cols / step + 1));
   for (int r = step / 2; r < channel.rows; r += step)
     for (int c = step / 2; c < channel.cols; c += step)
       samples.push_back(channel.depth() == CV_8U ? channel.at<std::uint8_t>(r, c)
@@ -87,8 +94,8 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
 namespace {
 
 template <typename Pixel, typename Sum>
-void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half, double factor,
-                   double floor, cv::Mat* mask, cv::Mat* above_buffer) {
+void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half,
+                   double factor, double floor, cv::Mat* mask, cv::Mat* above_buffer) {
   const int rows = channel.rows, cols = channel.cols;
   // Rows without a pixel above the floor (most of them) are skipped whole.
   // (countNonZero per row: cv::reduce is 20x slower on 8-bit rows.)
@@ -121,23 +128,28 @@ cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
   return mask;
 }
 
-void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o, const BackgroundStats& background,
-                          cv::Mat* mask, cv::Mat* integral, cv::Mat* above) {
+void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
+                          const BackgroundStats& background, cv::Mat* mask,
+                          cv::Mat* integral, cv::Mat* above) {
   mask->create(channel.size(), CV_8U);
   mask->setTo(cv::Scalar(0));
-  const int window = o.window_px > 0 ? o.window_px : std::max(channel.cols, channel.rows) / 8;
+  const int window =
+      o.window_px > 0 ? o.window_px : std::max(channel.cols, channel.rows) / 8;
   const int half = std::max(1, window / 2);
   const double factor = 1.0 + o.percent / 100.0;
   const double floor = background.median + o.floor_sigmas * background.sigma;
   if (channel.depth() == CV_8U && channel.total() < (1u << 23)) {
     cv::integral(channel, *integral, CV_32S);  // 255 * 2^23 px fits in int32
-    ThresholdRows<std::uint8_t, std::int32_t>(channel, *integral, half, factor, floor, mask, above);
+    ThresholdRows<std::uint8_t, std::int32_t>(channel, *integral, half, factor, floor,
+                                              mask, above);
   } else if (channel.depth() == CV_8U) {
     cv::integral(channel, *integral, CV_64F);
-    ThresholdRows<std::uint8_t, double>(channel, *integral, half, factor, floor, mask, above);
+    ThresholdRows<std::uint8_t, double>(channel, *integral, half, factor, floor, mask,
+                                        above);
   } else {
     cv::integral(channel, *integral, CV_64F);
-    ThresholdRows<std::uint16_t, double>(channel, *integral, half, factor, floor, mask, above);
+    ThresholdRows<std::uint16_t, double>(channel, *integral, half, factor, floor, mask,
+                                         above);
   }
 }
 

@@ -1,12 +1,12 @@
 #include "dockbench/pose/camera.h"
 
-#include "dockbench/pose/image_io.h"
-
 #include <ceres/jet.h>
 
 #include <Eigen/LU>
 #include <cmath>
 #include <sstream>
+
+#include "dockbench/pose/image_io.h"
 
 namespace dockbench {
 
@@ -33,25 +33,30 @@ bool CameraModel::Validate(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (width_px <= 0 || height_px <= 0) return fail("image_width/image_height must be positive");
+  if (width_px <= 0 || height_px <= 0)
+    return fail("image_width/image_height must be positive");
   for (double v : {fx_px, fy_px, cx_px, cy_px, skew_px}) {
     if (!std::isfinite(v)) return fail("camera_matrix has a non-finite entry");
   }
-  if (!(fx_px > 0.0) || !(fy_px > 0.0)) return fail("focal lengths fx, fy must be positive");
+  if (!(fx_px > 0.0) || !(fy_px > 0.0))
+    return fail("focal lengths fx, fy must be positive");
   if (flat_port) {
     std::string why;
     if (!flat_port->Validate(&why)) return fail(why);
   }
   if (dome_port) {
     std::string why;
-    if (flat_port) return fail("flat_port and dome_port: a camera looks through one port, not two");
+    if (flat_port)
+      return fail("flat_port and dome_port: a camera looks through one port, not two");
     if (!dome_port->Validate(&why)) return fail(why);
   }
   // Beyond these no real camera exists and squares start to lose all digits.
   if (width_px > kMaxImageSidePx || height_px > kMaxImageSidePx)
-    return fail("image_width/image_height above " + std::to_string(kMaxImageSidePx) + " px");
+    return fail("image_width/image_height above " + std::to_string(kMaxImageSidePx) +
+                " px");
   if (static_cast<std::int64_t>(width_px) * height_px > kMaxImagePixels)
-    return fail("image_width x image_height above " + std::to_string(kMaxImagePixels / 1000000) +
+    return fail("image_width x image_height above " +
+                std::to_string(kMaxImagePixels / 1000000) +
                 " megapixels (the largest image dockbench reads)");
   if (fx_px > 1e7 || fy_px > 1e7) return fail("focal lengths above 1e7 px");
   // Below a pixel every projection is a rounding error (4.9e-324 made NaN poses).
@@ -73,7 +78,8 @@ bool CameraModel::Validate(std::string* error) const {
         return fail("radtan takes 0 to 8 distortion coefficients");
       break;
     case DistortionModel::kFisheye:
-      if (num_distortion != 4) return fail("fisheye takes exactly 4 distortion coefficients");
+      if (num_distortion != 4)
+        return fail("fisheye takes exactly 4 distortion coefficients");
       break;
   }
   return true;
@@ -157,8 +163,8 @@ UndistortResult Unproject(const CameraModel& camera, const Eigen::Vector2d& pixe
   }
   if (!(result.residual_px <= max_residual_px) || !x.allFinite()) {
     std::ostringstream msg;
-    msg << "undistortion did not converge (residual " << result.residual_px << " px after "
-        << result.iterations << " iterations)";
+    msg << "undistortion did not converge (residual " << result.residual_px
+        << " px after " << result.iterations << " iterations)";
     result.message = msg.str();
     return result;
   }

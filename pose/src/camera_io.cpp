@@ -1,6 +1,5 @@
 #include "dockbench/pose/camera_io.h"
 
-
 #include "dockbench/pose/file_util.h"
 #include "dockbench/pose/internal/yaml_util.h"
 
@@ -23,7 +22,8 @@ std::vector<double> ReadMatrix(const YAML::Node& node, const std::string& field,
   *cols = yaml_util::AsInt(yaml_util::Required(node, "cols", field), field + ".cols");
   std::vector<double> data =
       yaml_util::AsFiniteList(yaml_util::Required(node, "data", field), field + ".data");
-  if (*rows < 0 || *cols < 0 || static_cast<long>(*rows) * *cols != static_cast<long>(data.size()))
+  if (*rows < 0 || *cols < 0 ||
+      static_cast<long>(*rows) * *cols != static_cast<long>(data.size()))
     throw FieldError{field, "rows x cols = " + std::to_string(*rows) + " x " +
                                 std::to_string(*cols) + " does not match " +
                                 std::to_string(data.size()) + " data entries"};
@@ -43,16 +43,23 @@ std::string StripOpenCvHeader(const std::string& text) {
 // may stand for water_index (WaterRefractiveIndex).
 void ParseWater(const YAML::Node& node, double* water_index) {
   if (!node["water"].IsDefined() || node["water"].IsNull()) return;
-  if (node["water_index"].IsDefined()) throw FieldError{"water", "give water or water_index, not both"};
+  if (node["water_index"].IsDefined())
+    throw FieldError{"water", "give water or water_index, not both"};
   const YAML::Node w = node["water"];
-  if (!w.IsMap()) throw FieldError{"water", "expected {salinity_ppt, temperature_c, wavelength_nm}"};
-  yaml_util::RejectUnknownKeys(w, {"salinity_ppt", "temperature_c", "wavelength_nm"}, "water");
+  if (!w.IsMap())
+    throw FieldError{"water", "expected {salinity_ppt, temperature_c, wavelength_nm}"};
+  yaml_util::RejectUnknownKeys(w, {"salinity_ppt", "temperature_c", "wavelength_nm"},
+                               "water");
   double salinity = 0.0, temperature = 15.0, wavelength = 550.0;
-  if (w["salinity_ppt"].IsDefined()) salinity = yaml_util::AsFinite(w["salinity_ppt"], "water.salinity_ppt");
-  if (w["temperature_c"].IsDefined()) temperature = yaml_util::AsFinite(w["temperature_c"], "water.temperature_c");
-  if (w["wavelength_nm"].IsDefined()) wavelength = yaml_util::AsFinite(w["wavelength_nm"], "water.wavelength_nm");
+  if (w["salinity_ppt"].IsDefined())
+    salinity = yaml_util::AsFinite(w["salinity_ppt"], "water.salinity_ppt");
+  if (w["temperature_c"].IsDefined())
+    temperature = yaml_util::AsFinite(w["temperature_c"], "water.temperature_c");
+  if (w["wavelength_nm"].IsDefined())
+    wavelength = yaml_util::AsFinite(w["wavelength_nm"], "water.wavelength_nm");
   std::string why;
-  if (!WaterRefractiveIndex(salinity, temperature, wavelength, water_index, &why)) throw FieldError{"water", why};
+  if (!WaterRefractiveIndex(salinity, temperature, wavelength, water_index, &why))
+    throw FieldError{"water", why};
 }
 
 // dockbench's extension of both formats: the flat port in front of the
@@ -60,17 +67,21 @@ void ParseWater(const YAML::Node& node, double* water_index) {
 // `prefix` names the block in errors ("flat_port." in a camera file, "" in
 // a port file). A port file may give `water:` (salinity_ppt, temperature_c,
 // wavelength_nm) instead of water_index.
-FlatPort ParseFlatPort(const YAML::Node& node, const std::string& prefix, bool allow_water) {
+FlatPort ParseFlatPort(const YAML::Node& node, const std::string& prefix,
+                       bool allow_water) {
   const std::string block = prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1);
-  if (!node.IsMap()) throw FieldError{block.empty() ? "(root)" : block, "expected a mapping"};
-  std::initializer_list<const char*> keys = {"distance_mm", "tilt_x_deg", "tilt_y_deg", "glass_thickness_mm",
-                                             "glass_index", "water_index", "inside_index"};
-  std::initializer_list<const char*> keys_water = {"type",        "distance_mm", "tilt_x_deg",
-                                                   "tilt_y_deg",  "glass_thickness_mm", "glass_index",
-                                                   "water_index", "inside_index", "water"};
+  if (!node.IsMap())
+    throw FieldError{block.empty() ? "(root)" : block, "expected a mapping"};
+  std::initializer_list<const char*> keys = {
+      "distance_mm", "tilt_x_deg",  "tilt_y_deg",  "glass_thickness_mm",
+      "glass_index", "water_index", "inside_index"};
+  std::initializer_list<const char*> keys_water = {
+      "type",        "distance_mm", "tilt_x_deg",   "tilt_y_deg", "glass_thickness_mm",
+      "glass_index", "water_index", "inside_index", "water"};
   yaml_util::RejectUnknownKeys(node, allow_water ? keys_water : keys, block);
   FlatPort port;
-  port.distance_mm = yaml_util::AsFinite(yaml_util::Required(node, "distance_mm", block), prefix + "distance_mm");
+  port.distance_mm = yaml_util::AsFinite(yaml_util::Required(node, "distance_mm", block),
+                                         prefix + "distance_mm");
   auto optional = [&](const char* key, double* value) {
     if (node[key].IsDefined() && !node[key].IsNull())
       *value = yaml_util::AsFinite(node[key], prefix + key);
@@ -90,33 +101,46 @@ FlatPort ParseFlatPort(const YAML::Node& node, const std::string& prefix, bool a
 // The dome port in front of the camera (pose/dome_port.h): inner_radius_mm
 // and outer_radius_mm (or thickness_mm) are required; camera_offset_mm is
 // [x, y, z], zero (centred) when absent.
-DomePort ParseDomePort(const YAML::Node& node, const std::string& prefix, bool allow_water) {
+DomePort ParseDomePort(const YAML::Node& node, const std::string& prefix,
+                       bool allow_water) {
   const std::string block = prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1);
-  if (!node.IsMap()) throw FieldError{block.empty() ? "(root)" : block, "expected a mapping"};
-  std::initializer_list<const char*> keys = {"inner_radius_mm", "outer_radius_mm", "thickness_mm", "glass_index",
-                                             "water_index",     "inside_index",    "camera_offset_mm"};
-  std::initializer_list<const char*> keys_file = {"type",        "inner_radius_mm", "outer_radius_mm",
-                                                  "thickness_mm", "glass_index",    "water_index",
-                                                  "inside_index", "camera_offset_mm", "water"};
+  if (!node.IsMap())
+    throw FieldError{block.empty() ? "(root)" : block, "expected a mapping"};
+  std::initializer_list<const char*> keys = {
+      "inner_radius_mm", "outer_radius_mm", "thickness_mm",    "glass_index",
+      "water_index",     "inside_index",    "camera_offset_mm"};
+  std::initializer_list<const char*> keys_file = {
+      "type",        "inner_radius_mm", "outer_radius_mm",  "thickness_mm", "glass_index",
+      "water_index", "inside_index",    "camera_offset_mm", "water"};
   yaml_util::RejectUnknownKeys(node, allow_water ? keys_file : keys, block);
   DomePort dome;
-  dome.inner_radius_mm =
-      yaml_util::AsFinite(yaml_util::Required(node, "inner_radius_mm", block), prefix + "inner_radius_mm");
-  const bool outer = node["outer_radius_mm"].IsDefined(), thickness = node["thickness_mm"].IsDefined();
+  dome.inner_radius_mm = yaml_util::AsFinite(
+      yaml_util::Required(node, "inner_radius_mm", block), prefix + "inner_radius_mm");
+  const bool outer = node["outer_radius_mm"].IsDefined(),
+             thickness = node["thickness_mm"].IsDefined();
   if (outer == thickness)
-    throw FieldError{prefix + "outer_radius_mm", "give outer_radius_mm or thickness_mm (one of the two)"};
-  if (outer) dome.outer_radius_mm = yaml_util::AsFinite(node["outer_radius_mm"], prefix + "outer_radius_mm");
+    throw FieldError{prefix + "outer_radius_mm",
+                     "give outer_radius_mm or thickness_mm (one of the two)"};
+  if (outer)
+    dome.outer_radius_mm =
+        yaml_util::AsFinite(node["outer_radius_mm"], prefix + "outer_radius_mm");
   if (thickness)
-    dome.outer_radius_mm = dome.inner_radius_mm + yaml_util::AsFinite(node["thickness_mm"], prefix + "thickness_mm");
+    dome.outer_radius_mm =
+        dome.inner_radius_mm +
+        yaml_util::AsFinite(node["thickness_mm"], prefix + "thickness_mm");
   auto optional = [&](const char* key, double* value) {
-    if (node[key].IsDefined() && !node[key].IsNull()) *value = yaml_util::AsFinite(node[key], prefix + key);
+    if (node[key].IsDefined() && !node[key].IsNull())
+      *value = yaml_util::AsFinite(node[key], prefix + key);
   };
   optional("glass_index", &dome.glass_index);
   optional("water_index", &dome.water_index);
   optional("inside_index", &dome.inside_index);
   if (node["camera_offset_mm"].IsDefined() && !node["camera_offset_mm"].IsNull()) {
-    const std::vector<double> v = yaml_util::AsFiniteList(node["camera_offset_mm"], prefix + "camera_offset_mm");
-    if (v.size() != 3) throw FieldError{prefix + "camera_offset_mm", "expected [x, y, z] (mm, camera axes)"};
+    const std::vector<double> v =
+        yaml_util::AsFiniteList(node["camera_offset_mm"], prefix + "camera_offset_mm");
+    if (v.size() != 3)
+      throw FieldError{prefix + "camera_offset_mm",
+                       "expected [x, y, z] (mm, camera axes)"};
     dome.camera_offset_mm = Eigen::Vector3d(v[0], v[1], v[2]);
   }
   if (allow_water) ParseWater(node, &dome.water_index);
@@ -124,7 +148,6 @@ DomePort ParseDomePort(const YAML::Node& node, const std::string& prefix, bool a
   if (!dome.Validate(&why)) throw FieldError{block.empty() ? "port" : block, why};
   return dome;
 }
-
 
 void EmitFlatPort(YAML::Emitter& out, const FlatPort& p) {
   out << YAML::Key << "flat_port" << YAML::Value << YAML::BeginMap;
@@ -145,8 +168,9 @@ void EmitDomePort(YAML::Emitter& out, const DomePort& p) {
   out << YAML::Key << "glass_index" << YAML::Value << p.glass_index;
   out << YAML::Key << "water_index" << YAML::Value << p.water_index;
   out << YAML::Key << "inside_index" << YAML::Value << p.inside_index;
-  out << YAML::Key << "camera_offset_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq << p.camera_offset_mm.x()
-      << p.camera_offset_mm.y() << p.camera_offset_mm.z() << YAML::EndSeq;
+  out << YAML::Key << "camera_offset_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq
+      << p.camera_offset_mm.x() << p.camera_offset_mm.y() << p.camera_offset_mm.z()
+      << YAML::EndSeq;
   out << YAML::EndMap;
 }
 
@@ -160,12 +184,13 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   CameraModel camera;
   if (root["camera_name"].IsDefined() && !root["camera_name"].IsNull())
     camera.name = yaml_util::AsString(root["camera_name"], "camera_name");
-  camera.width_px = yaml_util::AsInt(yaml_util::Required(root, "image_width", ""), "image_width");
+  camera.width_px =
+      yaml_util::AsInt(yaml_util::Required(root, "image_width", ""), "image_width");
   camera.height_px =
       yaml_util::AsInt(yaml_util::Required(root, "image_height", ""), "image_height");
   int rows = 0, cols = 0;
-  const std::vector<double> k =
-      ReadMatrix(yaml_util::Required(root, "camera_matrix", ""), "camera_matrix", &rows, &cols);
+  const std::vector<double> k = ReadMatrix(yaml_util::Required(root, "camera_matrix", ""),
+                                           "camera_matrix", &rows, &cols);
   if (k.size() != 9) throw FieldError{"camera_matrix", "expected 3 x 3 = 9 entries"};
   if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0)
     throw FieldError{"camera_matrix", "expected [fx s cx; 0 fy cy; 0 0 1]"};
@@ -179,10 +204,13 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   if (root["distortion_model"].IsDefined() && !root["distortion_model"].IsNull())
     model_name = yaml_util::AsString(root["distortion_model"], "distortion_model");
   std::vector<double> d;
-  if (root["distortion_coefficients"].IsDefined() && !root["distortion_coefficients"].IsNull())
-    d = ReadMatrix(root["distortion_coefficients"], "distortion_coefficients", &rows, &cols);
+  if (root["distortion_coefficients"].IsDefined() &&
+      !root["distortion_coefficients"].IsNull())
+    d = ReadMatrix(root["distortion_coefficients"], "distortion_coefficients", &rows,
+                   &cols);
   if (model_name.empty()) model_name = d.empty() ? "none" : "radtan";
-  if (model_name == "plumb_bob" || model_name == "rational_polynomial" || model_name == "radtan") {
+  if (model_name == "plumb_bob" || model_name == "rational_polynomial" ||
+      model_name == "radtan") {
     camera.distortion_model = DistortionModel::kRadTan;
     if (d.size() > 8)
       throw FieldError{"distortion_coefficients", "radtan takes at most 8 coefficients"};
@@ -193,19 +221,22 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
   } else if (model_name == "none") {
     camera.distortion_model = DistortionModel::kNone;
     for (double v : d)
-      if (v != 0.0) throw FieldError{"distortion_coefficients", "non-zero with model 'none'"};
+      if (v != 0.0)
+        throw FieldError{"distortion_coefficients", "non-zero with model 'none'"};
     d.clear();
   } else {
-    throw FieldError{"distortion_model", "unknown model '" + model_name +
-                                             "' (plumb_bob, rational_polynomial, equidistant, "
-                                             "radtan, fisheye, none)"};
+    throw FieldError{"distortion_model",
+                     "unknown model '" + model_name +
+                         "' (plumb_bob, rational_polynomial, equidistant, "
+                         "radtan, fisheye, none)"};
   }
   camera.num_distortion = static_cast<int>(d.size());
   for (std::size_t i = 0; i < d.size(); ++i) camera.distortion[i] = d[i];
   if (root["flat_port"].IsDefined() && !root["flat_port"].IsNull())
     camera.flat_port = ParseFlatPort(root["flat_port"], "flat_port.", false);
   if (root["dome_port"].IsDefined() && !root["dome_port"].IsNull()) {
-    if (camera.flat_port) throw FieldError{"dome_port", "a camera has a flat_port or a dome_port, not both"};
+    if (camera.flat_port)
+      throw FieldError{"dome_port", "a camera has a flat_port or a dome_port, not both"};
     camera.dome_port = ParseDomePort(root["dome_port"], "dome_port.", false);
   }
   std::string why;
@@ -215,12 +246,12 @@ CameraModel ParseCameraNode(const YAML::Node& root) {
 
 // {rows, cols, data} with the data as a flow list, optionally tagged
 // !!opencv-matrix as OpenCV's FileStorage writes it.
-void EmitMatrix(YAML::Emitter& out, const char* key, int rows, int cols, const std::vector<double>& data,
-                bool opencv) {
+void EmitMatrix(YAML::Emitter& out, const char* key, int rows, int cols,
+                const std::vector<double>& data, bool opencv) {
   out << YAML::Key << key << YAML::Value;
   if (opencv) out << YAML::SecondaryTag("opencv-matrix");
-  out << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << rows << YAML::Key << "cols" << YAML::Value
-      << cols;
+  out << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << rows << YAML::Key
+      << "cols" << YAML::Value << cols;
   if (opencv) out << YAML::Key << "dt" << YAML::Value << "d";
   out << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (double v : data) out << v;
@@ -228,7 +259,8 @@ void EmitMatrix(YAML::Emitter& out, const char* key, int rows, int cols, const s
 }
 
 std::vector<double> Distortion(const CameraModel& c) {
-  return std::vector<double>(c.distortion.begin(), c.distortion.begin() + c.num_distortion);
+  return std::vector<double>(c.distortion.begin(),
+                             c.distortion.begin() + c.num_distortion);
 }
 
 std::vector<double> KMatrix(const CameraModel& c) {
@@ -264,7 +296,8 @@ void PortDescription::ApplyTo(CameraModel* camera) const {
 
 const char* PortDescription::Kind() const { return dome ? "dome" : "flat"; }
 
-std::optional<PortDescription> ParsePortYaml(const std::string& text, const std::string& source_name,
+std::optional<PortDescription> ParsePortYaml(const std::string& text,
+                                             const std::string& source_name,
                                              std::string* error) {
   return yaml_util::ParseReporting(source_name, error, [&]() {
     const YAML::Node root = yaml_util::LoadYaml(text);
@@ -301,11 +334,13 @@ std::string CameraToRosYaml(const CameraModel& c) {
   if (c.distortion_model == DistortionModel::kRadTan && c.num_distortion > 5)
     model = "rational_polynomial";
   std::vector<double> d = Distortion(c);
-  if (c.distortion_model != DistortionModel::kFisheye) d.resize(c.num_distortion > 5 ? 8 : 5, 0.0);
+  if (c.distortion_model != DistortionModel::kFisheye)
+    d.resize(c.num_distortion > 5 ? 8 : 5, 0.0);
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
-  out << YAML::Key << "camera_name" << YAML::Value << (c.name.empty() ? std::string("camera") : c.name);
+  out << YAML::Key << "camera_name" << YAML::Value
+      << (c.name.empty() ? std::string("camera") : c.name);
   out << YAML::Key << "image_width" << YAML::Value << c.width_px;
   out << YAML::Key << "image_height" << YAML::Value << c.height_px;
   EmitMatrix(out, "camera_matrix", 3, 3, KMatrix(c), false);
@@ -327,7 +362,8 @@ std::string CameraToOpenCvYaml(const CameraModel& c) {
   out << YAML::Key << "image_width" << YAML::Value << c.width_px;
   out << YAML::Key << "image_height" << YAML::Value << c.height_px;
   EmitMatrix(out, "camera_matrix", 3, 3, KMatrix(c), true);
-  out << YAML::Key << "distortion_model" << YAML::Value << DistortionModelName(c.distortion_model);
+  out << YAML::Key << "distortion_model" << YAML::Value
+      << DistortionModelName(c.distortion_model);
   EmitMatrix(out, "distortion_coefficients", 1, static_cast<int>(d.size()), d, true);
   EmitPort(out, c);
   out << YAML::EndMap;

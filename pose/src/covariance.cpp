@@ -15,9 +15,11 @@ namespace {
 constexpr double kDegPerRad = 180.0 / M_PI;
 using Jet6 = ceres::Jet<double, 6>;
 
-Eigen::Matrix<double, 2, 6> PriorJacobian(const Rigid3d& pose, const RefineOptions& options) {
+Eigen::Matrix<double, 2, 6> PriorJacobian(const Rigid3d& pose,
+                                          const RefineOptions& options) {
   // Only the Jacobian is used, so the prior's own values do not matter.
-  const internal::AttitudePriorResidual prior = internal::MakeAttitudePrior(pose.rotation, options);
+  const internal::AttitudePriorResidual prior =
+      internal::MakeAttitudePrior(pose.rotation, options);
   Jet6 params[6];
   for (int i = 0; i < 6; ++i) params[i] = Jet6(0.0, i);
   Jet6 res[2];
@@ -30,8 +32,9 @@ Eigen::Matrix<double, 2, 6> PriorJacobian(const Rigid3d& pose, const RefineOptio
 
 }  // namespace
 
-bool ReprojectionJacobian(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
-                          const Rigid3d& pose, Eigen::MatrixXd* jacobian) {
+bool ReprojectionJacobian(const CameraModel& camera,
+                          const std::vector<Eigen::Vector3d>& P, const Rigid3d& pose,
+                          Eigen::MatrixXd* jacobian) {
   jacobian->resize(2 * static_cast<Eigen::Index>(P.size()), 6);
   Jet6 params[6];
   for (int i = 0; i < 3; ++i) params[i] = Jet6(0.0, i);
@@ -40,7 +43,8 @@ bool ReprojectionJacobian(const CameraModel& camera, const std::vector<Eigen::Ve
   for (std::size_t k = 0; k < P.size(); ++k) {
     const Eigen::Vector3d Xc = pose * P[k];
     if (!(Xc.z() > 0.0)) return false;
-    internal::PointResidual r{&camera, pose.rotation * P[k], Eigen::Vector2d::Zero(), 1.0};
+    internal::PointResidual r{&camera, pose.rotation * P[k], Eigen::Vector2d::Zero(),
+                              1.0};
     Jet6 res[2];
     r(params, res);
     jacobian->row(2 * k) = res[0].v.transpose();
@@ -112,13 +116,15 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
     return out;
   }
   // Euler-angle sigmas through the Jacobian of yaw/pitch/roll w.r.t. delta.
-  ceres::Jet<double, 3> delta[3] = {ceres::Jet<double, 3>(0.0, 0), ceres::Jet<double, 3>(0.0, 1),
+  ceres::Jet<double, 3> delta[3] = {ceres::Jet<double, 3>(0.0, 0),
+                                    ceres::Jet<double, 3>(0.0, 1),
                                     ceres::Jet<double, 3>(0.0, 2)};
   ceres::Jet<double, 3> Rd[9], R[9];
   ceres::AngleAxisToRotationMatrix(delta, ceres::RowMajorAdapter3x3(Rd));
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      R[3 * r + c] = Rd[3 * r] * pose.rotation(0, c) + Rd[3 * r + 1] * pose.rotation(1, c) +
+      R[3 * r + c] = Rd[3 * r] * pose.rotation(0, c) +
+                     Rd[3 * r + 1] * pose.rotation(1, c) +
                      Rd[3 * r + 2] * pose.rotation(2, c);
   ceres::Jet<double, 3> yaw, pitch, roll;
   YawPitchRollRadFromRotation(R, &yaw, &pitch, &roll);
@@ -126,7 +132,8 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   Je.row(0) = yaw.v.transpose();
   Je.row(1) = pitch.v.transpose();
   Je.row(2) = roll.v.transpose();
-  const Eigen::Matrix3d cov_euler = Je * out.covariance.topLeftCorner<3, 3>() * Je.transpose();
+  const Eigen::Matrix3d cov_euler =
+      Je * out.covariance.topLeftCorner<3, 3>() * Je.transpose();
   out.yaw_sigma_deg = std::sqrt(cov_euler(0, 0)) * kDegPerRad;
   out.pitch_sigma_deg = std::sqrt(cov_euler(1, 1)) * kDegPerRad;
   out.roll_sigma_deg = std::sqrt(cov_euler(2, 2)) * kDegPerRad;
@@ -136,10 +143,11 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   if (!(out.rotation_rms_rad <= kMaxObservableRotationRad) ||
       !(out.position_rms_mm <= std::max(pose.translation.norm(), 1.0))) {
     char buf[200];
-    std::snprintf(buf, sizeof(buf),
-                  "unobservable: 1-sigma rotation %.3g deg, position %.3g mm at a range of %.3g mm "
-                  "(near-degenerate geometry, e.g. lights nearly on a line)",
-                  out.rotation_rms_rad * kDegPerRad, out.position_rms_mm, pose.translation.norm());
+    std::snprintf(
+        buf, sizeof(buf),
+        "unobservable: 1-sigma rotation %.3g deg, position %.3g mm at a range of %.3g mm "
+        "(near-degenerate geometry, e.g. lights nearly on a line)",
+        out.rotation_rms_rad * kDegPerRad, out.position_rms_mm, pose.translation.norm());
     out.message = buf;
     out.valid = false;
     out.unobservable = true;
@@ -147,7 +155,8 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   return out;
 }
 
-PoseCovariance CramerRaoBound(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+PoseCovariance CramerRaoBound(const CameraModel& camera,
+                              const std::vector<Eigen::Vector3d>& P,
                               const Rigid3d& true_pose, double pixel_sigma_px) {
   if (!(pixel_sigma_px > 0.0)) {
     PoseCovariance out;

@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "dockbench/pose/chi_square.h"
-
 #include "dockbench/pose/layout.h"
 
 namespace dockbench {
@@ -30,13 +29,15 @@ PoseEstimate Fail(PoseStatus status, std::string message) {
 bool PoseEstimatorOptions::Validate(std::string* error) const {
   if (!rpnp.Validate(error)) return false;
   if (!refine_options.Validate(error)) return false;
-  if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px) || pixel_sigma_px > 1000.0) {
+  if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px) ||
+      pixel_sigma_px > 1000.0) {
     if (error) *error = "pixel_sigma_px: must be in [0, 1000]";
     return false;
   }
   if (!(consistency_gate_sigmas >= 0.0 && consistency_gate_sigmas <= 100.0) ||
       !(consistency_sigma_px > 0.0 && consistency_sigma_px <= 1000.0)) {
-    if (error) *error = "consistency_gate_sigmas: in [0, 100]; consistency_sigma_px: in (0, 1000]";
+    if (error)
+      *error = "consistency_gate_sigmas: in [0, 100]; consistency_sigma_px: in (0, 1000]";
     return false;
   }
   return true;
@@ -57,7 +58,8 @@ Rigid3d MirrorAboutLineOfSight(const Rigid3d& pose, const Eigen::Vector3d& centr
   return out;
 }
 
-PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+PoseEstimate EstimatePose(const CameraModel& camera,
+                          const std::vector<Eigen::Vector3d>& P,
                           const std::vector<Eigen::Vector2d>& pixels,
                           const PoseEstimatorOptions& options) {
   std::string why;
@@ -73,7 +75,8 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   for (std::size_t i = 0; i < pixels.size(); ++i) {
     const UndistortResult u = Unproject(camera, pixels[i]);
     if (!u.ok)
-      return Fail(PoseStatus::kUndistortFailed, "pixel " + std::to_string(i) + ": " + u.message);
+      return Fail(PoseStatus::kUndistortFailed,
+                  "pixel " + std::to_string(i) + ": " + u.message);
     normalized[i] = u.normalized;
     if (camera.HasPort()) {
       // Behind a port the camera is not central: RPnP starts
@@ -83,7 +86,8 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
       const PortRay ray = BackProjectWaterRay(camera, pixels[i]);
       if (!ray.ok())
         return Fail(PoseStatus::kUndistortFailed,
-                    "pixel " + std::to_string(i) + ": through the port: " + PortStatusName(ray.status));
+                    "pixel " + std::to_string(i) +
+                        ": through the port: " + PortStatusName(ray.status));
       normalized[i] = ray.direction.head<2>() / ray.direction.z();
     }
   }
@@ -104,7 +108,8 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     // other minimum there is.
     const std::size_t num = starts.size();
     for (std::size_t i = 0; i < num; ++i) {
-      const Rigid3d flipped = MirrorAboutLineOfSight(starts[i].pose, plane.centroid_mm, plane.normal);
+      const Rigid3d flipped =
+          MirrorAboutLineOfSight(starts[i].pose, plane.centroid_mm, plane.normal);
       bool duplicate = false;
       for (const auto& s : starts)
         duplicate = duplicate || SamePose(s.pose, flipped, 2.0 * M_PI / 180.0, 0.02);
@@ -116,9 +121,9 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
   estimate.rpnp_axis_i1 = rpnp.axis_i1;
   estimate.rpnp_axis_i2 = rpnp.axis_i2;
   auto refine_start = [&](const Start& s) {
-    const RefineResult r = options.refine
-                               ? RefinePose(camera, P, pixels, s.pose, options.refine_options)
-                               : EvaluatePose(camera, P, pixels, s.pose, options.refine_options);
+    const RefineResult r =
+        options.refine ? RefinePose(camera, P, pixels, s.pose, options.refine_options)
+                       : EvaluatePose(camera, P, pixels, s.pose, options.refine_options);
     if (!r.usable) return;
     PoseCandidateResult c;
     c.cam_from_station = r.cam_from_station;
@@ -135,17 +140,20 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     // The mirror of the best refined pose starts much closer to the other
     // minimum than the mirror of a raw RPnP pose; refine it unless a
     // candidate is already there.
-    const auto best = std::min_element(
-        estimate.candidates.begin(), estimate.candidates.end(),
-        [](const PoseCandidateResult& a, const PoseCandidateResult& b) { return a.cost < b.cost; });
+    const auto best =
+        std::min_element(estimate.candidates.begin(), estimate.candidates.end(),
+                         [](const PoseCandidateResult& a, const PoseCandidateResult& b) {
+                           return a.cost < b.cost;
+                         });
     const Rigid3d mirrored =
         MirrorAboutLineOfSight(best->cam_from_station, plane.centroid_mm, plane.normal);
     // Only a converged candidate stands for the other minimum: one that
     // stopped on its way must not keep the mirror from being refined.
     bool present = false;
     for (const auto& c : estimate.candidates)
-      present = present || (c.termination.rfind("converged", 0) == 0 &&
-                            SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02));
+      present =
+          present || (c.termination.rfind("converged", 0) == 0 &&
+                      SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02));
     if (!present) refine_start({mirrored, "refined-flip"});
   }
   std::sort(estimate.candidates.begin(), estimate.candidates.end(),
@@ -165,33 +173,38 @@ PoseEstimate EstimatePose(const CameraModel& camera, const std::vector<Eigen::Ve
     return Fail(PoseStatus::kNoSolution, "no candidate pose survived refinement");
 
   estimate.status = PoseStatus::kOk;
-  const int dof = 2 * static_cast<int>(P.size()) - 6 + (options.refine_options.attitude_prior ? 2 : 0);
+  const int dof = 2 * static_cast<int>(P.size()) - 6 +
+                  (options.refine_options.attitude_prior ? 2 : 0);
   // The test holds for a least-squares fit; an unrefined RPnP pose is not one.
   if (options.refine && options.consistency_gate_sigmas > 0.0 && dof > 0) {
-    const double sigma = options.pixel_sigma_px > 0.0 ? options.pixel_sigma_px : options.consistency_sigma_px;
+    const double sigma = options.pixel_sigma_px > 0.0 ? options.pixel_sigma_px
+                                                      : options.consistency_sigma_px;
     const double chi2 = 2.0 * estimate.best().cost / (sigma * sigma);
     const double gate = ChiSquareQuantile(dof, options.consistency_gate_sigmas);
     if (!(chi2 <= gate)) {
       estimate.status = PoseStatus::kInconsistentFit;
       char buf[256];
       std::snprintf(buf, sizeof(buf),
-                    "the best pose leaves %.3g px RMS: chi-square %.4g above %.4g (%d dof, %.2f sigma gate) for a "
+                    "the best pose leaves %.3g px RMS: chi-square %.4g above %.4g (%d "
+                    "dof, %.2f sigma gate) for a "
                     "pixel sigma of %.3g px: wrong correspondences, layout or intrinsics",
-                    estimate.best().rms_px, chi2, gate, dof, options.consistency_gate_sigmas, sigma);
+                    estimate.best().rms_px, chi2, gate, dof,
+                    options.consistency_gate_sigmas, sigma);
       estimate.message = buf;
     }
   }
   if (estimate.candidates.size() > 1 && estimate.candidates[0].cost > 0.0)
-    estimate.second_to_best_cost_ratio = estimate.candidates[1].cost / estimate.candidates[0].cost;
+    estimate.second_to_best_cost_ratio =
+        estimate.candidates[1].cost / estimate.candidates[0].cost;
   else
     estimate.second_to_best_cost_ratio = std::numeric_limits<double>::infinity();
   if (!options.compute_covariance) {
     estimate.covariance.message = "not computed (compute_covariance = false)";
     return estimate;
   }
-  estimate.covariance = ComputePoseCovariance(camera, P, pixels,
-                                              estimate.best().cam_from_station,
-                                              options.pixel_sigma_px, options.refine_options);
+  estimate.covariance =
+      ComputePoseCovariance(camera, P, pixels, estimate.best().cam_from_station,
+                            options.pixel_sigma_px, options.refine_options);
   return estimate;
 }
 

@@ -26,7 +26,8 @@ YawPitchRollDeg YawPitchRollFromRotation(const Eigen::Matrix3d& R) {
     out.pitch_deg = sin_pitch > 0 ? 90.0 : -90.0;
     out.roll_deg = 0.0;
     // With c = 0: R(0,0) = cos a, R(0,1) = sin a sin b.
-    out.yaw_deg = std::atan2(R(0, 1) * (sin_pitch > 0 ? 1.0 : -1.0), R(0, 0)) * kDegPerRad;
+    out.yaw_deg =
+        std::atan2(R(0, 1) * (sin_pitch > 0 ? 1.0 : -1.0), R(0, 0)) * kDegPerRad;
     return out;
   }
   const double Rm[9] = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),

@@ -1,7 +1,6 @@
 #include "dockbench/pose/file_util.h"
 
-#include "dockbench/pose/output_set.h"
-
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,7 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/stat.h>
+
+#include "dockbench/pose/output_set.h"
 
 namespace dockbench {
 
@@ -56,7 +56,8 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents,
                          std::string* error) {
   OutputSet outputs;
   outputs.AddFile(path, "");
-  return outputs.Check(error) && outputs.StageFile(path, contents, error) && outputs.Commit("", error);
+  return outputs.Check(error) && outputs.StageFile(path, contents, error) &&
+         outputs.Commit("", error);
 }
 
 bool WriteDirectoryAtomically(
@@ -83,12 +84,13 @@ bool ProgramOnPath(const std::string& program) {
   return std::system(cmd.c_str()) == 0;
 }
 
-bool RunGnuplot(const std::string& program, const std::string& dir, const std::string& script,
-                std::string* error) {
+bool RunGnuplot(const std::string& program, const std::string& dir,
+                const std::string& script, std::string* error) {
   const std::string cmd = "cd " + ShellQuote(dir) + " && " + ShellQuote(program) + " " +
                           ShellQuote(script) + " > /dev/null 2>&1";
   if (std::system(cmd.c_str()) == 0) return true;
-  if (error) *error = "gnuplot failed on " + (std::filesystem::path(dir) / script).string();
+  if (error)
+    *error = "gnuplot failed on " + (std::filesystem::path(dir) / script).string();
   return false;
 }
 

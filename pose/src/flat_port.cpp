@@ -11,19 +11,23 @@ namespace dockbench {
 Eigen::Vector3d FlatPort::Normal() const {
   const double d = M_PI / 180.0;
   return (Eigen::AngleAxisd(tilt_x_deg * d, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(tilt_y_deg * d, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitZ());
+          Eigen::AngleAxisd(tilt_y_deg * d, Eigen::Vector3d::UnitY()) *
+          Eigen::Vector3d::UnitZ());
 }
 
 bool FlatPort::Validate(std::string* error) const {
   std::string why;
-  for (double v : {distance_mm, tilt_x_deg, tilt_y_deg, glass_thickness_mm, glass_index, water_index, inside_index})
+  for (double v : {distance_mm, tilt_x_deg, tilt_y_deg, glass_thickness_mm, glass_index,
+                   water_index, inside_index})
     if (!std::isfinite(v)) why = "flat_port: a non-finite value";
   if (!why.empty()) {
   } else if (!(distance_mm > 0.0) || distance_mm > 1e5) {
     why = "flat_port.distance_mm: must be in (0, 1e5]";
   } else if (std::abs(tilt_x_deg) >= 60.0 || std::abs(tilt_y_deg) >= 60.0) {
-    why = "flat_port.tilt_x_deg / tilt_y_deg: must be below 60 deg (a port normal tilted further makes "
-          "most rays miss the interface)";
+    why =
+        "flat_port.tilt_x_deg / tilt_y_deg: must be below 60 deg (a port normal tilted "
+        "further makes "
+        "most rays miss the interface)";
   } else if (!(glass_thickness_mm >= 0.0) || glass_thickness_mm > 1e3) {
     why = "flat_port.glass_thickness_mm: must be in [0, 1000]";
   } else if (!(glass_index >= 1.0 && glass_index <= 2.0)) {
@@ -37,9 +41,14 @@ bool FlatPort::Validate(std::string* error) const {
   return why.empty();
 }
 
-bool WaterRefractiveIndex(double S, double T, double lambda, double* index, std::string* error) {
-  if (!(S >= 0.0 && S <= 35.0) || !(T >= 0.0 && T <= 30.0) || !(lambda >= 400.0 && lambda <= 700.0)) {
-    if (error) *error = "water index: salinity 0-35 ppt, temperature 0-30 C, wavelength 400-700 nm (Quan & Fry's range)";
+bool WaterRefractiveIndex(double S, double T, double lambda, double* index,
+                          std::string* error) {
+  if (!(S >= 0.0 && S <= 35.0) || !(T >= 0.0 && T <= 30.0) ||
+      !(lambda >= 400.0 && lambda <= 700.0)) {
+    if (error)
+      *error =
+          "water index: salinity 0-35 ppt, temperature 0-30 C, wavelength 400-700 nm "
+          "(Quan & Fry's range)";
     return false;
   }
   *index = 1.31405 + (1.779e-4 - 1.05e-6 * T + 1.6e-8 * T * T) * S - 2.02e-6 * T * T +
@@ -50,11 +59,16 @@ bool WaterRefractiveIndex(double S, double T, double lambda, double* index, std:
 
 const char* PortStatusName(PortStatus s) {
   switch (s) {
-    case PortStatus::kOk: return "ok";
-    case PortStatus::kMissesInterface: return "misses_interface";
-    case PortStatus::kTotalInternalReflection: return "total_internal_reflection";
-    case PortStatus::kNotInWater: return "not_in_water";
-    case PortStatus::kNoConvergence: return "no_convergence";
+    case PortStatus::kOk:
+      return "ok";
+    case PortStatus::kMissesInterface:
+      return "misses_interface";
+    case PortStatus::kTotalInternalReflection:
+      return "total_internal_reflection";
+    case PortStatus::kNotInWater:
+      return "not_in_water";
+    case PortStatus::kNoConvergence:
+      return "no_convergence";
   }
   return "unknown";
 }
@@ -82,7 +96,8 @@ PortRay RefractThroughPort(const FlatPort& port, const Eigen::Vector3d& air_dire
       ray.status = PortStatus::kTotalInternalReflection;
       return ray;
     }
-  } else if (!internal::Refract(dir, n, port.inside_index, port.water_index, &ray.direction)) {
+  } else if (!internal::Refract(dir, n, port.inside_index, port.water_index,
+                                &ray.direction)) {
     ray.status = PortStatus::kTotalInternalReflection;
     return ray;
   }

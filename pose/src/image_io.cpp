@@ -22,10 +22,12 @@ std::mutex& StderrMutex() {
 }
 
 std::uint32_t Be32(const unsigned char* p) {
-  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3];
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) |
+         (std::uint32_t(p[2]) << 8) | p[3];
 }
 std::uint32_t Le32(const unsigned char* p) {
-  return (std::uint32_t(p[3]) << 24) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[1]) << 8) | p[0];
+  return (std::uint32_t(p[3]) << 24) | (std::uint32_t(p[2]) << 16) |
+         (std::uint32_t(p[1]) << 8) | p[0];
 }
 
 // JPEG: the first start-of-frame marker (SOF0..SOF15 but DHT, JPG, DAC).
@@ -83,7 +85,8 @@ std::optional<ImageSize> ReadImageHeader(const std::string& path) {
   const auto got = static_cast<std::size_t>(in.gcount()) + 2;
   in.clear();
   static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (got >= 24 && std::memcmp(h.data(), kPng, 8) == 0 && std::memcmp(h.data() + 12, "IHDR", 4) == 0) {
+  if (got >= 24 && std::memcmp(h.data(), kPng, 8) == 0 &&
+      std::memcmp(h.data() + 12, "IHDR", 4) == 0) {
     const std::uint32_t w = Be32(h.data() + 16), hh = Be32(h.data() + 20);
     return ImageSize{static_cast<int>(std::min<std::uint32_t>(w, 1u << 30)),
                      static_cast<int>(std::min<std::uint32_t>(hh, 1u << 30))};
@@ -91,7 +94,8 @@ std::optional<ImageSize> ReadImageHeader(const std::string& path) {
   if (h[0] == 0xFF && h[1] == 0xD8) return JpegSize(in);
   if (got >= 26 && h[0] == 'B' && h[1] == 'M') {
     const std::int64_t w = static_cast<std::int32_t>(Le32(h.data() + 18));
-    const std::int64_t hh = static_cast<std::int32_t>(Le32(h.data() + 22));  // negative: top-down
+    const std::int64_t hh =
+        static_cast<std::int32_t>(Le32(h.data() + 22));  // negative: top-down
     return ImageSize{static_cast<int>(std::min<std::int64_t>(std::abs(w), 1 << 30)),
                      static_cast<int>(std::min<std::int64_t>(std::abs(hh), 1 << 30))};
   }
@@ -100,12 +104,15 @@ std::optional<ImageSize> ReadImageHeader(const std::string& path) {
 }
 
 std::string ImageSizeProblem(int width_px, int height_px) {
-  const std::string size = std::to_string(width_px) + " x " + std::to_string(height_px) + " px";
+  const std::string size =
+      std::to_string(width_px) + " x " + std::to_string(height_px) + " px";
   if (width_px <= 0 || height_px <= 0) return "the header gives " + size;
   if (width_px > kMaxImageSidePx || height_px > kMaxImageSidePx)
-    return size + ", above the limit of " + std::to_string(kMaxImageSidePx) + " px a side";
+    return size + ", above the limit of " + std::to_string(kMaxImageSidePx) +
+           " px a side";
   if (static_cast<std::int64_t>(width_px) * height_px > kMaxImagePixels)
-    return size + ", above the limit of " + std::to_string(kMaxImagePixels / 1000000) + " megapixels";
+    return size + ", above the limit of " + std::to_string(kMaxImagePixels / 1000000) +
+           " megapixels";
   return "";
 }
 
@@ -116,9 +123,11 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
   };
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) return fail(std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) return fail(S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
+  if (!S_ISREG(st.st_mode))
+    return fail(S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
   if (static_cast<std::uint64_t>(st.st_size) > kMaxImageFileBytes)
-    return fail("larger than the " + std::to_string(kMaxImageFileBytes >> 20) + " MiB an image file may have");
+    return fail("larger than the " + std::to_string(kMaxImageFileBytes >> 20) +
+                " MiB an image file may have");
   if (const auto size = ReadImageHeader(path)) {
     const std::string why = ImageSizeProblem(size->width_px, size->height_px);
     if (!why.empty()) return fail("not decoded: " + why);
@@ -130,7 +139,9 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
   } catch (const cv::Exception& e) {
     return fail("cannot decode (" + std::string(e.err) + ")");
   }
-  if (image.empty()) return fail("cannot read as an image (truncated, or not an image format OpenCV reads)");
+  if (image.empty())
+    return fail(
+        "cannot read as an image (truncated, or not an image format OpenCV reads)");
   const std::string why = ImageSizeProblem(image.cols, image.rows);
   if (!why.empty()) return fail(why);
   return image;

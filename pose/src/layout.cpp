@@ -36,14 +36,16 @@ bool Layout::Validate(std::string* error, double min_separation_mm) const {
                 std::to_string(landmarks.size()));
   std::set<int> ids;
   for (const auto& l : landmarks) {
-    if (!ids.insert(l.id).second) return fail("landmarks: duplicate id " + std::to_string(l.id));
+    if (!ids.insert(l.id).second)
+      return fail("landmarks: duplicate id " + std::to_string(l.id));
     if (!l.position_in_station_mm.allFinite())
-      return fail("landmarks[id " + std::to_string(l.id) + "].position_mm: must be finite");
+      return fail("landmarks[id " + std::to_string(l.id) +
+                  "].position_mm: must be finite");
   }
   for (std::size_t i = 0; i < landmarks.size(); ++i)
     for (std::size_t j = i + 1; j < landmarks.size(); ++j)
-      if ((landmarks[i].position_in_station_mm - landmarks[j].position_in_station_mm).norm() <=
-          min_separation_mm)
+      if ((landmarks[i].position_in_station_mm - landmarks[j].position_in_station_mm)
+              .norm() <= min_separation_mm)
         return fail("landmarks: ids " + std::to_string(landmarks[i].id) + " and " +
                     std::to_string(landmarks[j].id) + " coincide");
   // Collinear: the second principal direction carries no spread.
@@ -68,7 +70,8 @@ Layout MakeRingLayout(int n, double radius_mm, double start_angle_deg) {
     const double a = (start_angle_deg + 360.0 * k / n) * M_PI / 180.0;
     Landmark l;
     l.id = k;
-    l.position_in_station_mm = Eigen::Vector3d(radius_mm * std::cos(a), radius_mm * std::sin(a), 0.0);
+    l.position_in_station_mm =
+        Eigen::Vector3d(radius_mm * std::cos(a), radius_mm * std::sin(a), 0.0);
     layout.landmarks.push_back(l);
   }
   return layout;
@@ -81,7 +84,8 @@ Layout MakePaperStationLayout() {
   return layout;
 }
 
-std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string& source_name,
+std::optional<Layout> ParseLayoutYaml(const std::string& text,
+                                      const std::string& source_name,
                                       std::string* error) {
   using yaml_util::FieldError;
   return yaml_util::ParseReporting(source_name, error, [&]() {
@@ -97,25 +101,28 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string
       const std::string field = "landmarks[" + std::to_string(i) + "]";
       const YAML::Node item = list[i];
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
-      yaml_util::RejectUnknownKeys(item, {"id", "position_mm", "colour", "group", "emission_half_angle_deg",
-                                          "diameter_mm"},
+      yaml_util::RejectUnknownKeys(item,
+                                   {"id", "position_mm", "colour", "group",
+                                    "emission_half_angle_deg", "diameter_mm"},
                                    field);
       Landmark l;
       l.id = yaml_util::AsInt(yaml_util::Required(item, "id", field), field + ".id");
-      const auto p = yaml_util::AsFiniteList(yaml_util::Required(item, "position_mm", field),
-                                             field + ".position_mm");
+      const auto p = yaml_util::AsFiniteList(
+          yaml_util::Required(item, "position_mm", field), field + ".position_mm");
       if (p.size() != 3) throw FieldError{field + ".position_mm", "expected [x, y, z]"};
       for (double v : p)
         if (std::abs(v) > kMaxCoordinateMm)
-          throw FieldError{field + ".position_mm", "coordinates beyond 10 km are not a docking station"};
+          throw FieldError{field + ".position_mm",
+                           "coordinates beyond 10 km are not a docking station"};
       l.position_in_station_mm = Eigen::Vector3d(p[0], p[1], p[2]);
       if (item["colour"].IsDefined() && !item["colour"].IsNull())
         l.colour = yaml_util::AsString(item["colour"], field + ".colour");
       if (item["group"].IsDefined() && !item["group"].IsNull())
         l.group = yaml_util::AsString(item["group"], field + ".group");
-      if (item["emission_half_angle_deg"].IsDefined() && !item["emission_half_angle_deg"].IsNull()) {
-        l.emission_half_angle_deg = yaml_util::AsFinite(item["emission_half_angle_deg"],
-                                                        field + ".emission_half_angle_deg");
+      if (item["emission_half_angle_deg"].IsDefined() &&
+          !item["emission_half_angle_deg"].IsNull()) {
+        l.emission_half_angle_deg = yaml_util::AsFinite(
+            item["emission_half_angle_deg"], field + ".emission_half_angle_deg");
         if (!(l.emission_half_angle_deg > 0.0 && l.emission_half_angle_deg <= 180.0))
           throw FieldError{field + ".emission_half_angle_deg", "must be in (0, 180]"};
       }
@@ -151,20 +158,23 @@ std::string LayoutToYaml(const Layout& layout) {
   for (const auto& l : layout.landmarks) {
     const auto& p = l.position_in_station_mm;
     out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << l.id;
-    out << YAML::Key << "position_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq << p.x() << p.y()
-        << p.z() << YAML::EndSeq;
+    out << YAML::Key << "position_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << p.x() << p.y() << p.z() << YAML::EndSeq;
     if (!l.colour.empty()) out << YAML::Key << "colour" << YAML::Value << l.colour;
     if (!l.group.empty()) out << YAML::Key << "group" << YAML::Value << l.group;
     if (l.emission_half_angle_deg > 0.0)
-      out << YAML::Key << "emission_half_angle_deg" << YAML::Value << l.emission_half_angle_deg;
-    if (l.diameter_mm > 0.0) out << YAML::Key << "diameter_mm" << YAML::Value << l.diameter_mm;
+      out << YAML::Key << "emission_half_angle_deg" << YAML::Value
+          << l.emission_half_angle_deg;
+    if (l.diameter_mm > 0.0)
+      out << YAML::Key << "diameter_mm" << YAML::Value << l.diameter_mm;
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 
-LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm, double tolerance_mm) {
+LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm,
+                           double tolerance_mm) {
   LayoutPlane plane;
   if (points_mm.empty()) return plane;
   for (const auto& p : points_mm) plane.centroid_mm += p;
@@ -177,8 +187,8 @@ LayoutPlane FitLayoutPlane(const std::vector<Eigen::Vector3d>& points_mm, double
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(scatter, Eigen::ComputeFullU);
   plane.normal = svd.matrixU().col(2);
   for (const auto& p : points_mm)
-    plane.max_distance_mm =
-        std::max(plane.max_distance_mm, std::abs(plane.normal.dot(p - plane.centroid_mm)));
+    plane.max_distance_mm = std::max(plane.max_distance_mm,
+                                     std::abs(plane.normal.dot(p - plane.centroid_mm)));
   plane.planar = plane.max_distance_mm <= tolerance_mm;
   return plane;
 }

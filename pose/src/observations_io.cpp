@@ -50,15 +50,18 @@ bool ParseInt(const std::string& s, int* v) {
 // Groups rows by frame in order of first appearance and rejects repeated ids.
 class FrameCollector {
  public:
-  bool Add(const std::string& frame, int id, const Eigen::Vector2d& px, std::string* why) {
+  bool Add(const std::string& frame, int id, const Eigen::Vector2d& px,
+           std::string* why) {
     auto it = index_.find(frame);
     if (it == index_.end()) {
       it = index_.emplace(frame, frames_.size()).first;
       frames_.push_back({frame, {}, {}});
     }
     FrameObservation& f = frames_[it->second];
-    if (std::find(f.landmark_ids.begin(), f.landmark_ids.end(), id) != f.landmark_ids.end()) {
-      *why = "landmark id " + std::to_string(id) + " given twice in frame '" + frame + "'";
+    if (std::find(f.landmark_ids.begin(), f.landmark_ids.end(), id) !=
+        f.landmark_ids.end()) {
+      *why =
+          "landmark id " + std::to_string(id) + " given twice in frame '" + frame + "'";
       return false;
     }
     f.landmark_ids.push_back(id);
@@ -73,15 +76,15 @@ class FrameCollector {
 };
 
 std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return s;
 }
 
 }  // namespace
 
-std::optional<std::vector<FrameObservation>> ParseObservationsCsv(const std::string& text,
-                                                                  const std::string& source,
-                                                                  std::string* error) {
+std::optional<std::vector<FrameObservation>> ParseObservationsCsv(
+    const std::string& text, const std::string& source, std::string* error) {
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
@@ -101,7 +104,8 @@ std::optional<std::vector<FrameObservation>> ParseObservationsCsv(const std::str
       for (std::size_t i = 0; i < cells.size(); ++i) {
         const std::string c = Lower(cells[i]);
         if (c == "frame" || c == "frame_id") col_frame = static_cast<int>(i);
-        if (c == "id" || c == "landmark" || c == "landmark_id") col_id = static_cast<int>(i);
+        if (c == "id" || c == "landmark" || c == "landmark_id")
+          col_id = static_cast<int>(i);
         if (c == "u" || c == "u_px") col_u = static_cast<int>(i);
         if (c == "v" || c == "v_px") col_v = static_cast<int>(i);
       }
@@ -116,11 +120,16 @@ std::optional<std::vector<FrameObservation>> ParseObservationsCsv(const std::str
     int id;
     double u, v;
     if (cells[col_frame].empty()) return fail("column 'frame': empty");
-    if (!ParseInt(cells[col_id], &id)) return fail("column 'id': not an integer: '" + cells[col_id] + "'");
-    if (!ParseDouble(cells[col_u], &u)) return fail("column 'u': not a number: '" + cells[col_u] + "'");
-    if (!ParseDouble(cells[col_v], &v)) return fail("column 'v': not a number: '" + cells[col_v] + "'");
-    if (!std::isfinite(u) || !std::isfinite(v)) return fail("columns 'u', 'v': must be finite");
-    if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) return fail("columns 'u', 'v': beyond 1e7 px");
+    if (!ParseInt(cells[col_id], &id))
+      return fail("column 'id': not an integer: '" + cells[col_id] + "'");
+    if (!ParseDouble(cells[col_u], &u))
+      return fail("column 'u': not a number: '" + cells[col_u] + "'");
+    if (!ParseDouble(cells[col_v], &v))
+      return fail("column 'v': not a number: '" + cells[col_v] + "'");
+    if (!std::isfinite(u) || !std::isfinite(v))
+      return fail("columns 'u', 'v': must be finite");
+    if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel)
+      return fail("columns 'u', 'v': beyond 1e7 px");
     std::string why;
     if (!frames.Add(cells[col_frame], id, {u, v}, &why)) return fail(why);
   }
@@ -151,7 +160,8 @@ std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
     if (Trim(line).empty()) continue;
     std::string duplicate;
     const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
-    if (!duplicate.empty()) return fail("key '" + duplicate + "' given twice in one object");
+    if (!duplicate.empty())
+      return fail("key '" + duplicate + "' given twice in one object");
     if (j.is_discarded()) return fail("malformed JSON");
     if (!j.is_object()) return fail("expected a JSON object per line");
     if (!j.contains("frame")) return fail("field 'frame': missing");
@@ -167,11 +177,14 @@ std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
     if (j["pixels"].empty()) return fail("field 'pixels': empty");
     for (const auto& [key, value] : j["pixels"].items()) {
       int id;
-      if (!ParseInt(key, &id)) return fail("field 'pixels': key '" + key + "' is not an integer id");
-      if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
+      if (!ParseInt(key, &id))
+        return fail("field 'pixels': key '" + key + "' is not an integer id");
+      if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
+          !value[1].is_number())
         return fail("field 'pixels." + key + "': expected [u, v]");
       const double u = value[0].get<double>(), v = value[1].get<double>();
-      if (!std::isfinite(u) || !std::isfinite(v)) return fail("field 'pixels." + key + "': not finite");
+      if (!std::isfinite(u) || !std::isfinite(v))
+        return fail("field 'pixels." + key + "': not finite");
       if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel)
         return fail("field 'pixels." + key + "': beyond 1e7 px");
       std::string why;

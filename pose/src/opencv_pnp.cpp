@@ -29,14 +29,15 @@ std::optional<OpenCvPnpMethod> ParseOpenCvPnpMethod(const std::string& name) {
   return std::nullopt;
 }
 
-OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
+                               const std::vector<Eigen::Vector3d>& P,
                                const std::vector<Eigen::Vector2d>& pixels,
                                OpenCvPnpMethod method, bool refine_lm,
                                bool refine_all_solutions) {
   OpenCvPnpResult result;
   if (P.size() != pixels.size() || P.size() < 4) {
-    result.status = P.size() != pixels.size() ? PoseStatus::kInvalidInput
-                                              : PoseStatus::kTooFewPoints;
+    result.status =
+        P.size() != pixels.size() ? PoseStatus::kInvalidInput : PoseStatus::kTooFewPoints;
     result.message = "need at least 4 correspondences of equal count";
     return result;
   }
@@ -59,10 +60,14 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera, const std::vector<Eige
     }
   } else {
     for (const auto& px : pixels) image.emplace_back(px.x(), px.y());
-    if (camera.distortion_model == DistortionModel::kRadTan && camera.num_distortion > 0) {
-      const int count = camera.num_distortion <= 4 ? 4 : camera.num_distortion <= 5 ? 5 : 8;
+    if (camera.distortion_model == DistortionModel::kRadTan &&
+        camera.num_distortion > 0) {
+      const int count = camera.num_distortion <= 4   ? 4
+                        : camera.num_distortion <= 5 ? 5
+                                                     : 8;
       dist = cv::Mat::zeros(1, count, CV_64F);
-      for (int i = 0; i < camera.num_distortion; ++i) dist.at<double>(i) = camera.distortion[i];
+      for (int i = 0; i < camera.num_distortion; ++i)
+        dist.at<double>(i) = camera.distortion[i];
     }
   }
   int flag = cv::SOLVEPNP_ITERATIVE;
@@ -84,8 +89,8 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera, const std::vector<Eige
   try {
     std::vector<double> errors;
     cv::solvePnPGeneric(object, image, K, dist, rvecs, tvecs, false,
-                        static_cast<cv::SolvePnPMethod>(flag), cv::noArray(), cv::noArray(),
-                        errors);
+                        static_cast<cv::SolvePnPMethod>(flag), cv::noArray(),
+                        cv::noArray(), errors);
     // As cv::solvePnP + cv::solvePnPRefineLM: refine the best solution only.
     if (refine_lm && !rvecs.empty()) {
       const std::size_t best = static_cast<std::size_t>(

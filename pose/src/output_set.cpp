@@ -35,8 +35,8 @@ bool IsWithin(const fs::path& inner, const fs::path& outer) {
 
 bool SameFile(const std::string& a, const std::string& b) {
   struct stat sa, sb;
-  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
-         sa.st_ino == sb.st_ino;
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 &&
+         sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
 // A device, pipe or socket: written into, never replaced.
@@ -49,19 +49,21 @@ bool IsSpecial(const fs::path& p) {
 // Short hidden names beside the destination: a destination name that is
 // valid (up to NAME_MAX) stays valid, whatever its length.
 fs::path SiblingName(const fs::path& dest, std::size_t index, const char* suffix) {
-  return dest.parent_path() /
-         (".dockbench-" + std::to_string(::getpid()) + "-" + std::to_string(index) + suffix);
+  return dest.parent_path() / (".dockbench-" + std::to_string(::getpid()) + "-" +
+                               std::to_string(index) + suffix);
 }
 
 // Every file and folder below `dir`, relative, links included as they are.
 std::vector<std::string> Contents(const fs::path& dir, std::string* error) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     std::string name = it->path().lexically_relative(dir).generic_string();
-    if (it->is_symlink(ec)) name += " (link)";
-    else if (it->is_directory(ec)) name += "/";
+    if (it->is_symlink(ec))
+      name += " (link)";
+    else if (it->is_directory(ec))
+      name += "/";
     names.push_back(name);
   }
   if (ec && error) *error = dir.string() + ": cannot list: " + ec.message();
@@ -80,19 +82,22 @@ std::string WhyNotReplaceable(const fs::path& dir) {
   if (names.empty()) return "";
   std::ifstream in(dir / kManifest);
   if (!in)
-    return "exists, is not empty and was not written by dockbench (no " + std::string(kManifest) +
-           "): not replaced; name a new folder";
+    return "exists, is not empty and was not written by dockbench (no " +
+           std::string(kManifest) + "): not replaced; name a new folder";
   std::set<std::string> listed = {kManifest};
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
     listed.insert(line);
     // The folders on the way to a listed file are dockbench's too.
-    for (auto slash = line.find('/'); slash != std::string::npos; slash = line.find('/', slash + 1))
+    for (auto slash = line.find('/'); slash != std::string::npos;
+         slash = line.find('/', slash + 1))
       listed.insert(line.substr(0, slash + 1));
   }
   for (const auto& n : names)
     if (!listed.count(n))
-      return "holds '" + n + "', which dockbench did not write: not replaced; move it out or name a new folder";
+      return "holds '" + n +
+             "', which dockbench did not write: not replaced; move it out or name a new "
+             "folder";
   return "";
 }
 
@@ -107,11 +112,13 @@ void OutputSet::AddInput(const std::string& path) {
 }
 
 void OutputSet::AddFile(const std::string& path, const std::string& what) {
-  if (!path.empty() && path != "-") outputs_.push_back({path, what, false, "", false, false});
+  if (!path.empty() && path != "-")
+    outputs_.push_back({path, what, false, "", false, false});
 }
 
 void OutputSet::AddFolder(const std::string& path, const std::string& what) {
-  if (!path.empty() && path != "-") outputs_.push_back({path, what, true, "", false, false});
+  if (!path.empty() && path != "-")
+    outputs_.push_back({path, what, true, "", false, false});
 }
 
 bool OutputSet::Check(std::string* error) const {
@@ -127,13 +134,15 @@ bool OutputSet::Check(std::string* error) const {
     for (const auto& input : inputs_) {
       const fs::path in = Resolved(input);
       if (o.folder ? IsWithin(in, dest) : (in == dest || SameFile(input, o.path)))
-        return fail(o, in == dest || !o.folder ? "is also an input (" + input + "): not overwritten"
-                                               : "holds the input " + input + ": not replaced");
+        return fail(o, in == dest || !o.folder
+                           ? "is also an input (" + input + "): not overwritten"
+                           : "holds the input " + input + ": not replaced");
     }
     for (std::size_t j = 0; j < outputs_.size(); ++j) {
       if (j == k) continue;
       const fs::path other = Resolved(outputs_[j].path);
-      if (other == dest && j < k) return fail(o, "is also the output of " + outputs_[j].what);
+      if (other == dest && j < k)
+        return fail(o, "is also the output of " + outputs_[j].what);
       if (outputs_[j].folder && other != dest && IsWithin(dest, other))
         return fail(o, "lies inside the folder of " + outputs_[j].what);
     }
@@ -141,7 +150,8 @@ bool OutputSet::Check(std::string* error) const {
     const bool exists = !ec && fs::exists(st);
     if (o.folder) {
       if (IsWithin(cwd, dest))
-        return fail(o, dest == cwd ? "is the current folder: not replaced" : "holds the current folder: not replaced");
+        return fail(o, dest == cwd ? "is the current folder: not replaced"
+                                   : "holds the current folder: not replaced");
       if (exists && !fs::is_directory(st)) return fail(o, "exists and is not a folder");
       if (exists) {
         const std::string why = WhyNotReplaceable(dest);
@@ -150,20 +160,25 @@ bool OutputSet::Check(std::string* error) const {
     } else {
       if (exists && fs::is_directory(st)) return fail(o, "is a folder, not a file");
       const fs::path parent = dest.parent_path();
-      if (!fs::is_directory(parent, ec)) return fail(o, "folder " + parent.string() + " does not exist");
+      if (!fs::is_directory(parent, ec))
+        return fail(o, "folder " + parent.string() + " does not exist");
     }
   }
   return true;
 }
 
-OutputSet::Entry* OutputSet::Find(const std::string& path, bool folder, std::string* error) {
+OutputSet::Entry* OutputSet::Find(const std::string& path, bool folder,
+                                  std::string* error) {
   for (auto& o : outputs_)
     if (o.path == path && o.folder == folder) return &o;
-  if (error) *error = path + ": not a declared " + (folder ? "folder" : "file") + " output (a dockbench bug)";
+  if (error)
+    *error = path + ": not a declared " + (folder ? "folder" : "file") +
+             " output (a dockbench bug)";
   return nullptr;
 }
 
-bool OutputSet::StageFile(const std::string& path, const std::string& contents, std::string* error) {
+bool OutputSet::StageFile(const std::string& path, const std::string& contents,
+                          std::string* error) {
   Entry* o = Find(path, false, error);
   if (!o) return false;
   const fs::path dest = Resolved(path);
@@ -172,7 +187,8 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents, 
     o->special = true;
     return true;
   }
-  const fs::path tmp = SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
+  const fs::path tmp =
+      SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
@@ -190,7 +206,8 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents, 
   return true;
 }
 
-std::optional<std::string> OutputSet::StagingFolder(const std::string& path, std::string* error) {
+std::optional<std::string> OutputSet::StagingFolder(const std::string& path,
+                                                    std::string* error) {
   Entry* o = Find(path, true, error);
   if (!o) return std::nullopt;
   if (!o->staged.empty()) return o->staged;
@@ -198,21 +215,26 @@ std::optional<std::string> OutputSet::StagingFolder(const std::string& path, std
   std::error_code ec;
   // Missing parents are made (and removed again when nothing is committed).
   std::vector<fs::path> missing;
-  for (fs::path p = dest.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+  for (fs::path p = dest.parent_path(); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
     missing.push_back(p);
     if (p == p.parent_path()) break;
   }
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
     if (!fs::create_directory(*it, ec) && ec) {
-      if (error) *error = o->what + " " + path + ": cannot create " + it->string() + ": " + ec.message();
+      if (error)
+        *error = o->what + " " + path + ": cannot create " + it->string() + ": " +
+                 ec.message();
       return std::nullopt;
     }
     created_parents_.push_back(*it);
   }
-  const fs::path staging = SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".partial");
+  const fs::path staging =
+      SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".partial");
   if (!fs::create_directory(staging, ec)) {
-    if (error) *error = o->what + " " + path + ": cannot create a folder in " + dest.parent_path().string() + ": " +
-                        (ec ? ec.message() : "exists");
+    if (error)
+      *error = o->what + " " + path + ": cannot create a folder in " +
+               dest.parent_path().string() + ": " + (ec ? ec.message() : "exists");
     return std::nullopt;
   }
   o->staged = staging.string();
@@ -230,12 +252,15 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
     std::string why;
     const std::vector<std::string> names = Contents(o.staged, &why);
     std::ofstream manifest(fs::path(o.staged) / kManifest);
-    manifest << "# Written by `dockbench " << command << "`. dockbench replaces this folder only while it\n"
+    manifest << "# Written by `dockbench " << command
+             << "`. dockbench replaces this folder only while it\n"
              << "# holds nothing but the files listed here.\n";
     for (const auto& n : names) manifest << n << "\n";
     manifest.flush();
     if (!why.empty() || !manifest) {
-      if (error) *error = o.what + " " + o.path + ": " + (why.empty() ? "cannot write the manifest" : why);
+      if (error)
+        *error = o.what + " " + o.path + ": " +
+                 (why.empty() ? "cannot write the manifest" : why);
       Discard();
       return false;
     }
@@ -249,7 +274,8 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
     std::error_code ignored;
     for (auto it = done.rbegin(); it != done.rend(); ++it) {
       if (it->entry->committed) {
-        fs::rename(it->dest, it->entry->staged, ignored);  // staged again, removed by Discard
+        fs::rename(it->dest, it->entry->staged,
+                   ignored);  // staged again, removed by Discard
         it->entry->committed = false;
       }
       if (!it->backup.empty()) fs::rename(it->backup, it->dest, ignored);
@@ -269,11 +295,15 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
         fs::permissions(o.staged, fs::status(m.dest, perm_ec).permissions(), perm_ec);
       }
       fs::rename(m.dest, m.backup, ec);
-      if (ec) return roll_back(o.what + " " + o.path + ": cannot move the old one aside: " + ec.message());
+      if (ec)
+        return roll_back(o.what + " " + o.path +
+                         ": cannot move the old one aside: " + ec.message());
     }
     done.push_back(m);
     fs::rename(o.staged, m.dest, ec);
-    if (ec) return roll_back(o.what + " " + o.path + ": cannot move into place: " + ec.message());
+    if (ec)
+      return roll_back(o.what + " " + o.path +
+                       ": cannot move into place: " + ec.message());
     o.committed = true;
   }
   for (const auto& m : done)
@@ -300,7 +330,8 @@ void OutputSet::Discard() {
     if (!o.special) fs::remove_all(o.staged, ec);
     o.staged.clear();
   }
-  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) fs::remove(*it, ec);  // if empty
+  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it)
+    fs::remove(*it, ec);  // if empty
   created_parents_.clear();
 }
 

@@ -29,7 +29,8 @@ double BracketedRoot(const double* p, const double* dp, int degree, double a, do
     const double d = Eval(dp, degree - 1, x);
     double next = d != 0.0 ? x - f / d : 0.5 * (a + b);
     if (!(next > a && next < b)) next = 0.5 * (a + b);
-    if (std::abs(next - x) <= 1e-15 * std::max(1.0, std::abs(x)) || b - a <= 1e-15 * std::max(1.0, std::abs(x)))
+    if (std::abs(next - x) <= 1e-15 * std::max(1.0, std::abs(x)) ||
+        b - a <= 1e-15 * std::max(1.0, std::abs(x)))
       return next;
     x = next;
   }

@@ -27,7 +27,8 @@ Problem MakeProblem(const CameraModel& camera, const std::vector<Eigen::Vector3d
   problem.points.reserve(P.size());
   for (std::size_t i = 0; i < P.size(); ++i)
     problem.points.push_back({&camera, start.rotation * P[i], pixels[i], scale_mm});
-  if (options.attitude_prior) problem.prior = internal::MakeAttitudePrior(start.rotation, options);
+  if (options.attitude_prior)
+    problem.prior = internal::MakeAttitudePrior(start.rotation, options);
   return problem;
 }
 
@@ -51,7 +52,8 @@ struct StackedResiduals {
   }
 };
 
-Rigid3d Apply(const Rigid3d& start, const Eigen::Matrix<double, 6, 1>& x, double scale_mm) {
+Rigid3d Apply(const Rigid3d& start, const Eigen::Matrix<double, 6, 1>& x,
+              double scale_mm) {
   Rigid3d out;
   out.rotation = NearestRotation(RotationFromAngleAxis(x.head<3>()) * start.rotation);
   out.translation = x.tail<3>() * scale_mm;
@@ -116,7 +118,8 @@ bool RefineOptions::Validate(std::string* error) const {
   return true;
 }
 
-RefineResult EvaluatePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+RefineResult EvaluatePose(const CameraModel& camera,
+                          const std::vector<Eigen::Vector3d>& P,
                           const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& pose,
                           const RefineOptions& options) {
   RefineResult r;
@@ -152,8 +155,8 @@ RefineResult EvaluatePose(const CameraModel& camera, const std::vector<Eigen::Ve
 }
 
 RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
-                        const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& initial,
-                        const RefineOptions& options) {
+                        const std::vector<Eigen::Vector2d>& pixels,
+                        const Rigid3d& initial, const RefineOptions& options) {
   RefineResult failed;
   std::string why;
   if (!options.Validate(&why) || P.size() != pixels.size() || P.empty() ||
@@ -176,7 +179,8 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     x << 0, 0, 0, pose.translation / scale_mm;
     if (options.loss == RobustLoss::kNone) {
       StackedResiduals stacked{&problem};
-      using AutoDiff = ceres::TinySolverAutoDiffFunction<StackedResiduals, Eigen::Dynamic, 6>;
+      using AutoDiff =
+          ceres::TinySolverAutoDiffFunction<StackedResiduals, Eigen::Dynamic, 6>;
       AutoDiff f(stacked);
       ceres::TinySolver<AutoDiff> solver;
       solver.options.max_num_iterations = options.max_iterations;
@@ -210,13 +214,13 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem cp(problem_options);
       for (const auto& p : problem.points) {
-        ceres::LossFunction* loss =
-            options.loss == RobustLoss::kHuber
-                ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(options.loss_scale_px))
-                : new ceres::CauchyLoss(options.loss_scale_px);
-        cp.AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 2, 6>(
-                                new PointResidual(p)),
-                            loss, x.data());
+        ceres::LossFunction* loss = options.loss == RobustLoss::kHuber
+                                        ? static_cast<ceres::LossFunction*>(
+                                              new ceres::HuberLoss(options.loss_scale_px))
+                                        : new ceres::CauchyLoss(options.loss_scale_px);
+        cp.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<PointResidual, 2, 6>(new PointResidual(p)),
+            loss, x.data());
       }
       if (problem.prior)
         cp.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudePriorResidual, 2, 6>(
@@ -240,7 +244,8 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     pose = next;
     if (!pose.AllFinite()) break;
     const bool at_cap = termination.rfind("no convergence", 0) == 0;
-    const double cost = at_cap ? EvaluatePose(camera, P, pixels, pose, options).cost : 0.0;
+    const double cost =
+        at_cap ? EvaluatePose(camera, P, pixels, pose, options).cost : 0.0;
     if (at_cap && cost < last_cost * (1.0 - 1e-9)) {
       last_cost = cost;
       continue;

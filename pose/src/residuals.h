@@ -71,7 +71,8 @@ struct AttitudePriorResidual {
     T R[9];
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
-        R[3 * r + c] = Rd[3 * r] * R0(0, c) + Rd[3 * r + 1] * R0(1, c) + Rd[3 * r + 2] * R0(2, c);
+        R[3 * r + c] =
+            Rd[3 * r] * R0(0, c) + Rd[3 * r + 1] * R0(1, c) + Rd[3 * r + 2] * R0(2, c);
     T yaw, pitch, roll;
     YawPitchRollRadFromRotation(R, &yaw, &pitch, &roll);
     T droll = roll - roll_rad;
@@ -86,7 +87,8 @@ struct AttitudePriorResidual {
 
 // The prior of options.attitude_prior (which must be set) about the chart
 // centred at R0, weighted as RefineOptions documents.
-inline AttitudePriorResidual MakeAttitudePrior(const Eigen::Matrix3d& R0, const RefineOptions& options) {
+inline AttitudePriorResidual MakeAttitudePrior(const Eigen::Matrix3d& R0,
+                                               const RefineOptions& options) {
   const auto& a = *options.attitude_prior;
   constexpr double kRadPerDeg = M_PI / 180.0;
   return AttitudePriorResidual{R0, a.pitch_deg * kRadPerDeg, a.roll_deg * kRadPerDeg,

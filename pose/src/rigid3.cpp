@@ -12,7 +12,9 @@ Rigid3d Rigid3d::Inverse() const {
   return inv;
 }
 
-bool Rigid3d::AllFinite() const { return rotation.allFinite() && translation.allFinite(); }
+bool Rigid3d::AllFinite() const {
+  return rotation.allFinite() && translation.allFinite();
+}
 
 Rigid3d operator*(const Rigid3d& a_from_b, const Rigid3d& b_from_c) {
   Rigid3d a_from_c;
@@ -48,7 +50,8 @@ double RotationDistanceRad(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
   d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
   return svd.matrixU() * d * svd.matrixV().transpose();

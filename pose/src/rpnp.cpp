@@ -89,7 +89,8 @@ Rigid3d AlignPoints(const std::vector<Vec3>& P, const std::vector<Vec3>& Y) {
 bool FindCoincident(const std::vector<Vec3>& P, double tol, int* a, int* b) {
   std::vector<int> order(P.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int i, int j) { return P[i].x() < P[j].x(); });
+  std::sort(order.begin(), order.end(),
+            [&](int i, int j) { return P[i].x() < P[j].x(); });
   for (std::size_t i = 0; i < order.size(); ++i) {
     for (std::size_t j = i + 1; j < order.size(); ++j) {
       if (P[order[j]].x() - P[order[i]].x() > tol) break;
@@ -110,12 +111,13 @@ bool RpnpOptions::Validate(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (forced_axis_pair &&
-      (forced_axis_pair->first < 0 || forced_axis_pair->second < 0 ||
-       forced_axis_pair->first == forced_axis_pair->second))
+  if (forced_axis_pair && (forced_axis_pair->first < 0 || forced_axis_pair->second < 0 ||
+                           forced_axis_pair->first == forced_axis_pair->second))
     return fail("forced_axis_pair: two different non-negative indices required");
-  if (exhaustive_pair_search_max_n < 0) return fail("exhaustive_pair_search_max_n: must be >= 0");
-  if (!(min_bearing_spread_rad >= 0.0)) return fail("min_bearing_spread_rad: must be >= 0");
+  if (exhaustive_pair_search_max_n < 0)
+    return fail("exhaustive_pair_search_max_n: must be >= 0");
+  if (!(min_bearing_spread_rad >= 0.0))
+    return fail("min_bearing_spread_rad: must be >= 0");
   if (!(degeneracy_tolerance >= 0.0 && degeneracy_tolerance < 1.0))
     return fail("degeneracy_tolerance: must be in [0, 1)");
   return true;
@@ -147,11 +149,12 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
   const Eigen::SelfAdjointEigenSolver<Mat3> scatter_eig(scatter, Eigen::EigenvaluesOnly);
   const Vec3 ev = scatter_eig.eigenvalues().cwiseMax(0.0);  // ascending
   const double extent = std::sqrt(ev(2) / n);
-  if (!(extent > 0.0)) return Fail(PoseStatus::kDegenerate, "all station points coincide");
+  if (!(extent > 0.0))
+    return Fail(PoseStatus::kDegenerate, "all station points coincide");
   int ca = -1, cb = -1;
   if (FindCoincident(P, options.degeneracy_tolerance * extent, &ca, &cb))
-    return Fail(PoseStatus::kDegenerate, "station points " + std::to_string(ca) + " and " +
-                                             std::to_string(cb) + " coincide");
+    return Fail(PoseStatus::kDegenerate, "station points " + std::to_string(ca) +
+                                             " and " + std::to_string(cb) + " coincide");
   if (!(std::sqrt(ev(1)) > options.degeneracy_tolerance * std::sqrt(ev(2))))
     return Fail(PoseStatus::kDegenerate, "station points are collinear");
 
@@ -165,8 +168,9 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
     i1 = options.forced_axis_pair->first;
     i2 = options.forced_axis_pair->second;
     if (i1 >= n || i2 >= n)
-      return Fail(PoseStatus::kInvalidOptions, "forced_axis_pair: index out of range for " +
-                                                   std::to_string(n) + " points");
+      return Fail(
+          PoseStatus::kInvalidOptions,
+          "forced_axis_pair: index out of range for " + std::to_string(n) + " points");
   } else if (n <= options.exhaustive_pair_search_max_n) {
     double best = 2.0;
     for (int i = 0; i < n; ++i)
@@ -200,9 +204,10 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
   result.axis_i1 = i1;
   result.axis_i2 = i2;
   if (!(spread > options.min_bearing_spread_rad))
-    return Fail(PoseStatus::kDegenerate,
-                "all points project to (almost) the same image point: widest bearing angle " +
-                    std::to_string(spread) + " rad");
+    return Fail(
+        PoseStatus::kDegenerate,
+        "all points project to (almost) the same image point: widest bearing angle " +
+            std::to_string(spread) + " rad");
   const double s1 = std::sqrt(1.0 - c1 * c1);
 
   // Step 2: intermediate object frame with P_i1 P_i2 on its x-axis.
@@ -234,7 +239,8 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
     return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial vanishes");
   int degree = 7;
   while (degree > 0 && std::abs(dH[degree]) <= 1e-14 * scale) --degree;
-  if (degree < 1) return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial is constant");
+  if (degree < 1)
+    return Fail(PoseStatus::kDegenerate, "the RPnP cost polynomial is constant");
   double coeffs[8];
   for (int i = 0; i <= degree; ++i) coeffs[i] = dH[i] / scale;
   double roots[8];
@@ -246,7 +252,8 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
   int num_minima = 0;
   for (int i = 0; i < num_roots; ++i)
     if (PolyEval(d2H, degree - 1, roots[i]) > 0.0) minima[num_minima++] = roots[i];
-  if (num_minima == 0) return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
+  if (num_minima == 0)
+    return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
 
   // Step 5: a pose from each minimum.
   std::vector<Vec3> Y(n);
@@ -267,8 +274,10 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
       const Vec3 g1 = qx * k1;             // constant part
       const double u = m[j].x(), v = m[j].y();
       Vec6 row_u, row_v;
-      row_u << u * gc.z() - gc.x(), u * gs.z() - gs.x(), -1.0, 0.0, u, u * g1.z() - g1.x();
-      row_v << v * gc.z() - gc.y(), v * gs.z() - gs.y(), 0.0, -1.0, v, v * g1.z() - g1.y();
+      row_u << u * gc.z() - gc.x(), u * gs.z() - gs.x(), -1.0, 0.0, u,
+          u * g1.z() - g1.x();
+      row_v << v * gc.z() - gc.y(), v * gs.z() - gs.y(), 0.0, -1.0, v,
+          v * g1.z() - g1.y();
       AtA.noalias() += row_u * row_u.transpose();
       AtA.noalias() += row_v * row_v.transpose();
     }

@@ -4,7 +4,8 @@
 
 namespace dockbench {
 
-Rigid3d MakeCamFromStation(const YawPitchRollDeg& angles, const Eigen::Vector3d& t_cam_station_mm) {
+Rigid3d MakeCamFromStation(const YawPitchRollDeg& angles,
+                           const Eigen::Vector3d& t_cam_station_mm) {
   Rigid3d pose;
   pose.rotation = RotationFromYawPitchRoll(angles);
   pose.translation = t_cam_station_mm;
@@ -26,9 +27,9 @@ Rigid3d SampleDockingPose(const CameraModel& camera, const DockingPoseSampler& s
   return MakeCamFromStation(angles, s.range_mm * ray.normalized());
 }
 
-std::optional<std::vector<Eigen::Vector2d>> ProjectPoints(const CameraModel& camera,
-                                                          const std::vector<Eigen::Vector3d>& P,
-                                                          const Rigid3d& pose) {
+std::optional<std::vector<Eigen::Vector2d>> ProjectPoints(
+    const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
+    const Rigid3d& pose) {
   std::vector<Eigen::Vector2d> out;
   out.reserve(P.size());
   for (const auto& p : P) {
@@ -61,7 +62,8 @@ std::uint64_t SplitMix64(std::uint64_t x) {
 }
 }  // namespace
 
-std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b,
+                         std::uint64_t c) {
   std::uint64_t h = SplitMix64(seed);
   h = SplitMix64(h ^ a);
   h = SplitMix64(h ^ b);

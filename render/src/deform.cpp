@@ -10,7 +10,8 @@ bool ImageDeformation::Validate(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 50.0)) return fail("blur_sigma_px: must be in [0, 50]");
+  if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 50.0))
+    return fail("blur_sigma_px: must be in [0, 50]");
   if (!(hsv_scale > 0.0 && hsv_scale <= 1.0)) return fail("hsv_scale: must be in (0, 1]");
   if (!(gamma > 0.0 && gamma <= 10.0)) return fail("gamma: must be in (0, 10]");
   if (!(illumination_strength >= 0.0 && illumination_strength < 1.0))
@@ -19,7 +20,8 @@ bool ImageDeformation::Validate(std::string* error) const {
 }
 
 bool ImageDeformation::IsIdentity() const {
-  return blur_sigma_px == 0.0 && hsv_scale == 1.0 && gamma == 1.0 && illumination_strength == 0.0;
+  return blur_sigma_px == 0.0 && hsv_scale == 1.0 && gamma == 1.0 &&
+         illumination_strength == 0.0;
 }
 
 void ApplyDeformation(const ImageDeformation& d, cv::Mat* image) {
@@ -30,7 +32,8 @@ void ApplyDeformation(const ImageDeformation& d, cv::Mat* image) {
     for (int r = 0; r < image->rows; ++r) {
       float* row = field.ptr<float>(r);
       for (int c = 0; c < image->cols; ++c)
-        row[c] = static_cast<float>(1.0 - d.illumination_strength * std::hypot(c - cx, r - cy) / diag);
+        row[c] = static_cast<float>(1.0 - d.illumination_strength *
+                                              std::hypot(c - cx, r - cy) / diag);
     }
     if (image->channels() == 3) cv::cvtColor(field, field, cv::COLOR_GRAY2BGR);
     cv::multiply(*image, field, *image);
@@ -49,7 +52,8 @@ void ApplyDeformation(const ImageDeformation& d, cv::Mat* image) {
     cv::max(*image, 0.0, *image);
     cv::pow(*image, d.gamma, *image);
   }
-  if (d.blur_sigma_px > 0.0) cv::GaussianBlur(*image, *image, cv::Size(0, 0), d.blur_sigma_px);
+  if (d.blur_sigma_px > 0.0)
+    cv::GaussianBlur(*image, *image, cv::Size(0, 0), d.blur_sigma_px);
 }
 
 }  // namespace dockbench

@@ -23,9 +23,11 @@ void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
   const double r = std::max(e.radius_px, 0.05);
   const double reach = std::max(r + 1.5, r + 4.0 * e.halo_sigma_px);
   const int c0 = std::max(0, static_cast<int>(std::floor(e.pixel.x() - reach)));
-  const int c1 = std::min(layer->cols - 1, static_cast<int>(std::ceil(e.pixel.x() + reach)));
+  const int c1 =
+      std::min(layer->cols - 1, static_cast<int>(std::ceil(e.pixel.x() + reach)));
   const int r0 = std::max(0, static_cast<int>(std::floor(e.pixel.y() - reach)));
-  const int r1 = std::min(layer->rows - 1, static_cast<int>(std::ceil(e.pixel.y() + reach)));
+  const int r1 =
+      std::min(layer->rows - 1, static_cast<int>(std::ceil(e.pixel.y() + reach)));
   if (c0 > c1 || r0 > r1) return;
   const double disk_flux = M_PI * r * r;
   const double halo_peak =
@@ -44,14 +46,16 @@ void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
         int inside = 0;
         for (int i = 0; i < supersample; ++i)
           for (int j = 0; j < supersample; ++j) {
-            const double sx = dx - 0.5 + (j + 0.5) * step, sy = dy - 0.5 + (i + 0.5) * step;
+            const double sx = dx - 0.5 + (j + 0.5) * step,
+                         sy = dy - 0.5 + (i + 0.5) * step;
             inside += (sx * sx + sy * sy <= r * r);
           }
         coverage = static_cast<double>(inside) / (supersample * supersample);
       }
       const double w = coverage + halo_peak * std::exp(-(dx * dx + dy * dy) * inv_two_s2);
       if (w <= 0.0) continue;
-      for (int ch = 0; ch < 3; ++ch) px[col][ch] += static_cast<float>(w * e.surface_bgr[ch]);
+      for (int ch = 0; ch < 3; ++ch)
+        px[col][ch] += static_cast<float>(w * e.surface_bgr[ch]);
     }
   }
 }
@@ -72,36 +76,45 @@ bool RenderOptions::Validate(std::string* error) const {
     return false;
   };
   if (bit_depth != 8 && bit_depth != 16) return fail("bit_depth: must be 8 or 16");
-  if (!water.attenuation_per_m_bgr.allFinite() || (water.attenuation_per_m_bgr.array() < 0).any())
+  if (!water.attenuation_per_m_bgr.allFinite() ||
+      (water.attenuation_per_m_bgr.array() < 0).any())
     return fail("water: attenuation must be finite and >= 0");
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!positive(default_diameter_mm)) return fail("default_diameter_mm: must be > 0");
-  if (!(default_emission_half_angle_deg > 0.0 && default_emission_half_angle_deg <= 180.0))
+  if (!(default_emission_half_angle_deg > 0.0 &&
+        default_emission_half_angle_deg <= 180.0))
     return fail("default_emission_half_angle_deg: must be in (0, 180]");
   if (!positive(power)) return fail("power: must be > 0");
-  if (!non_negative(halo_fraction) || !positive(halo_sigma_factor) || !non_negative(psf_sigma_px))
+  if (!non_negative(halo_fraction) || !positive(halo_sigma_factor) ||
+      !non_negative(psf_sigma_px))
     return fail("halo/psf: must be finite and >= 0");
   // Sizes in pixels become kernel and loop bounds: beyond these no frame is meant.
   if (halo_fraction > 100.0 || halo_sigma_factor > 100.0 || psf_sigma_px > 50.0)
-    return fail("halo/psf: halo fraction and sigma factor at most 100, psf sigma at most 50 px");
+    return fail(
+        "halo/psf: halo fraction and sigma factor at most 100, psf sigma at most 50 px");
   if (!non_negative(background) || !non_negative(background_gradient) ||
       !non_negative(read_noise) || !non_negative(shot_noise))
     return fail("background/noise: must be finite and >= 0");
   if (surface) {
     if (!surface->up_in_station.allFinite() || surface->up_in_station.norm() < 1e-9)
       return fail("surface.up_in_station: must be a finite non-zero vector");
-    if (!std::isfinite(surface->height_above_station_mm) || !non_negative(surface->reflectance) ||
-        !non_negative(surface->ripple_px))
+    if (!std::isfinite(surface->height_above_station_mm) ||
+        !non_negative(surface->reflectance) || !non_negative(surface->ripple_px))
       return fail("surface: height, reflectance and ripple must be finite (>= 0)");
-    if (std::abs(surface->height_above_station_mm) > 1e6 || surface->reflectance > 1.0 || surface->ripple_px > 100.0)
-      return fail("surface: height within 1 km, reflectance at most 1, ripple at most 100 px");
+    if (std::abs(surface->height_above_station_mm) > 1e6 || surface->reflectance > 1.0 ||
+        surface->ripple_px > 100.0)
+      return fail(
+          "surface: height within 1 km, reflectance at most 1, ripple at most 100 px");
   }
-  if (random_lamps < 0 || random_lamps > 1000) return fail("random_lamps: must be in [0, 1000]");
+  if (random_lamps < 0 || random_lamps > 1000)
+    return fail("random_lamps: must be in [0, 1000]");
   for (const auto& l : lamps)
-    if (!l.pixel.allFinite() || !positive(l.radius_px) || !non_negative(l.brightness) || l.radius_px > 1000.0 ||
-        l.pixel.cwiseAbs().maxCoeff() > 1e6)
-      return fail("lamps: pixel, radius and brightness must be finite and positive (radius at most 1000 px)");
+    if (!l.pixel.allFinite() || !positive(l.radius_px) || !non_negative(l.brightness) ||
+        l.radius_px > 1000.0 || l.pixel.cwiseAbs().maxCoeff() > 1e6)
+      return fail(
+          "lamps: pixel, radius and brightness must be finite and positive (radius at "
+          "most 1000 px)");
   if (supersample < 1 || supersample > 16) return fail("supersample: must be in [1, 16]");
   std::string why;
   if (!deformation.Validate(&why)) return fail("deformation." + why);
@@ -145,8 +158,8 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   const Eigen::Vector3d facing_in_station = -Eigen::Vector3d::UnitZ();
 
   // One light (or its reflection) at a station-frame position and facing.
-  auto add_light = [&](const Landmark& l, const Eigen::Vector3d& position, const Eigen::Vector3d& facing,
-                       double gain, double jitter_px) {
+  auto add_light = [&](const Landmark& l, const Eigen::Vector3d& position,
+                       const Eigen::Vector3d& facing, double gain, double jitter_px) {
     RenderedLight out;
     out.id = l.id;
     const Eigen::Vector3d p_cam = cam_from_station * position;
@@ -160,20 +173,24 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     }
     out.pixel = *pixel + jitter_px * Eigen::Vector2d(normal(rng), normal(rng));
     out.in_image = out.pixel.x() >= -0.5 && out.pixel.y() >= -0.5 &&
-                   out.pixel.x() <= camera.width_px - 0.5 && out.pixel.y() <= camera.height_px - 0.5;
+                   out.pixel.x() <= camera.width_px - 0.5 &&
+                   out.pixel.y() <= camera.height_px - 0.5;
     const double diameter = l.diameter_mm > 0.0 ? l.diameter_mm : o.default_diameter_mm;
     out.radius_px = 0.5 * diameter * camera.fx_px / p_cam.z();
     const double half_angle =
-        (l.emission_half_angle_deg > 0.0 ? l.emission_half_angle_deg : o.default_emission_half_angle_deg) *
+        (l.emission_half_angle_deg > 0.0 ? l.emission_half_angle_deg
+                                         : o.default_emission_half_angle_deg) *
         M_PI / 180.0;
     const Eigen::Vector3d to_camera_cam = -p_cam.normalized();
     const Eigen::Vector3d facing_cam = cam_from_station.rotation * facing;
-    const double off_axis = std::acos(std::clamp(facing_cam.dot(to_camera_cam), -1.0, 1.0));
+    const double off_axis =
+        std::acos(std::clamp(facing_cam.dot(to_camera_cam), -1.0, 1.0));
     out.emitting_towards_camera = off_axis < half_angle;
     if (!out.emitting_towards_camera) return out;
     const double emission = std::cos(0.5 * M_PI * off_axis / half_angle);
     const double range_m = out.range_mm * 1e-3;
-    const Eigen::Vector3d colour = NominalLightColourBgr(l.colour.empty() ? o.default_colour : l.colour);
+    const Eigen::Vector3d colour =
+        NominalLightColourBgr(l.colour.empty() ? o.default_colour : l.colour);
     Emitter e;
     e.pixel = out.pixel;
     e.radius_px = out.radius_px;
@@ -189,14 +206,16 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   };
 
   for (const auto& l : layout.landmarks)
-    frame.lights.push_back(add_light(l, l.position_in_station_mm, facing_in_station, 1.0, 0.0));
+    frame.lights.push_back(
+        add_light(l, l.position_in_station_mm, facing_in_station, 1.0, 0.0));
   if (o.surface) {
     const Eigen::Vector3d up = o.surface->up_in_station.normalized();
     const double h = o.surface->height_above_station_mm;
     for (const auto& l : layout.landmarks) {
       const Eigen::Vector3d& p = l.position_in_station_mm;
       const Eigen::Vector3d mirrored = p - 2.0 * (p.dot(up) - h) * up;
-      const Eigen::Vector3d facing = facing_in_station - 2.0 * facing_in_station.dot(up) * up;
+      const Eigen::Vector3d facing =
+          facing_in_station - 2.0 * facing_in_station.dot(up) * up;
       frame.reflections.push_back(
           add_light(l, mirrored, facing, o.surface->reflectance, o.surface->ripple_px));
     }
@@ -204,7 +223,8 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   frame.lamps = o.lamps;
   for (int i = 0; i < o.random_lamps; ++i) {
     ExtraLamp lamp;
-    lamp.pixel = Eigen::Vector2d(uniform(rng) * camera.width_px, uniform(rng) * camera.height_px);
+    lamp.pixel =
+        Eigen::Vector2d(uniform(rng) * camera.width_px, uniform(rng) * camera.height_px);
     lamp.radius_px = 1.5 + 6.5 * uniform(rng);
     lamp.brightness = 0.3 + 0.7 * uniform(rng);
     frame.lamps.push_back(lamp);
@@ -218,7 +238,8 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     e.halo_sigma_px = o.halo_sigma_factor * std::max(lamp.radius_px, 1.0);
     DrawEmitter(e, o.supersample, &layer);
   }
-  if (o.psf_sigma_px > 0.0) cv::GaussianBlur(layer, layer, cv::Size(0, 0), o.psf_sigma_px);
+  if (o.psf_sigma_px > 0.0)
+    cv::GaussianBlur(layer, layer, cv::Size(0, 0), o.psf_sigma_px);
 
   // Background: water lit from above, brighter at the top of the image and
   // towards the centre, tinted by the water.
@@ -228,9 +249,11 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     auto* px = layer.ptr<cv::Vec3f>(row);
     for (int col = 0; col < layer.cols; ++col) {
       const double radial = std::hypot((col - 0.5 * w) / w, (row - 0.5 * h) / h);
-      const double level = o.background * (1.0 + o.background_gradient / std::max(o.background, 1e-9) *
-                                                      (0.5 - row / h - radial));
-      for (int ch = 0; ch < 3; ++ch) px[col][ch] += static_cast<float>(std::max(0.0, level) * tint[ch]);
+      const double level =
+          o.background * (1.0 + o.background_gradient / std::max(o.background, 1e-9) *
+                                    (0.5 - row / h - radial));
+      for (int ch = 0; ch < 3; ++ch)
+        px[col][ch] += static_cast<float>(std::max(0.0, level) * tint[ch]);
     }
   }
   // Sensor noise, from the seeded stream (cv::RNG seeded from it keeps the
@@ -244,14 +267,16 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     for (int col = 0; col < layer.cols; ++col)
       for (int ch = 0; ch < 3; ++ch) {
         const double s = std::min<double>(px[col][ch], 1.0);
-        const double sigma = std::sqrt(o.read_noise * o.read_noise + o.shot_noise * o.shot_noise * s);
+        const double sigma =
+            std::sqrt(o.read_noise * o.read_noise + o.shot_noise * o.shot_noise * s);
         px[col][ch] = static_cast<float>(std::clamp(s + sigma * n[col][ch], 0.0, 1.0));
       }
   }
   if (!o.colour) cv::cvtColor(layer, layer, cv::COLOR_BGR2GRAY);
   ApplyDeformation(o.deformation, &layer);
   const double full_scale = o.bit_depth == 8 ? 255.0 : 65535.0;
-  layer.convertTo(frame.image, o.bit_depth == 8 ? CV_8U : CV_16U, full_scale);  // saturates
+  layer.convertTo(frame.image, o.bit_depth == 8 ? CV_8U : CV_16U,
+                  full_scale);  // saturates
   return frame;
 }
 

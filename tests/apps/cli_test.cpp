@@ -12,10 +12,10 @@
 #include "cli_run.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/render_target.h"
-#include "dockbench/pose/synthetic.h"
-#include "dockbench/pose/euler.h"
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
 namespace {
@@ -26,7 +26,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("dockbench_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("dockbench_cli_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -46,8 +47,8 @@ const double kTruth[4][6] = {{0, 4.5, -0.8, 99.2, -73.6, 3686.5},
                              {5, -20, 170, -500, 400, 12000}};
 
 TEST_F(CliTest, PoseOnFixtureRecoversTruthWithinPredictedSigma) {
-  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
-                           "--pixel-sigma", "0.5"});
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                              "--pixels", kPixels, "--pixel-sigma", "0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -61,8 +62,10 @@ TEST_F(CliTest, PoseOnFixtureRecoversTruthWithinPredictedSigma) {
     // 5 sigma: a fixed seed, so this either always passes or never does.
     EXPECT_NEAR(t[2].get<double>(), kTruth[frame][5], 5 * sigma["z_mm"].get<double>());
     EXPECT_NEAR(t[0].get<double>(), kTruth[frame][3], 5 * sigma["x_mm"].get<double>());
-    EXPECT_NEAR(ypr[0].get<double>(), kTruth[frame][0], 5 * sigma["yaw_deg"].get<double>());
-    EXPECT_NEAR(ypr[2].get<double>(), kTruth[frame][2], 5 * sigma["roll_deg"].get<double>());
+    EXPECT_NEAR(ypr[0].get<double>(), kTruth[frame][0],
+                5 * sigma["yaw_deg"].get<double>());
+    EXPECT_NEAR(ypr[2].get<double>(), kTruth[frame][2],
+                5 * sigma["roll_deg"].get<double>());
     EXPECT_LT(j["rms_px"].get<double>(), 1.5);
     ++frame;
   }
@@ -71,8 +74,9 @@ TEST_F(CliTest, PoseOnFixtureRecoversTruthWithinPredictedSigma) {
 
 TEST_F(CliTest, CsvOutputToFileAndOpenCvSolver) {
   const std::string out = (dir / "poses.csv").string();
-  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
-                           "--solver", "opencv-ippe", "--opencv-refine-lm", "-o", out});
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+                 "--solver", "opencv-ippe", "--opencv-refine-lm", "-o", out});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out);
   std::string header, row;
@@ -92,8 +96,8 @@ TEST_F(CliTest, JsonLinesInputAndAllCandidates) {
       "{\"frame\": \"a\", \"pixels\": {\"0\": [829.26, 457.40], \"1\": [782.10, 572.76], "
       "\"2\": [667.86, 621.29], \"3\": [552.19, 574.96], \"4\": [503.74, 459.89], "
       "\"5\": [550.23, 344.49], \"6\": [665.73, 296.98], \"7\": [780.68, 343.19]}}\n");
-  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels,
-                           "--all-candidates", "--loss", "huber"});
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                              "--pixels", pixels, "--all-candidates", "--loss", "huber"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "ok");
@@ -101,15 +105,17 @@ TEST_F(CliTest, JsonLinesInputAndAllCandidates) {
 }
 
 TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
-  const std::string pixels = Write("few.csv", "frame,id,u,v\nf,0,1,2\nf,1,3,4\nf,2,5,7\n");
-  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
+  const std::string pixels =
+      Write("few.csv", "frame,id,u,v\nf,0,1,2\nf,1,3,4\nf,2,5,7\n");
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "too_few_points");
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air", "calib-water", "calib-compare",
-                          "render", "robustness"}) {
+  for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air",
+                          "calib-water", "calib-compare", "render", "robustness"}) {
     const CliRun r = Dockbench({sub, "--help"});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -129,47 +135,59 @@ TEST_F(CliTest, BadInputIsOneLineNamingTheCause) {
   const std::vector<BadCase> cases = {
       {{}, "A subcommand is required"},
       {{"pose"}, "--camera is required"},
-      {{"pose", "--camera", "/no/such.yaml", "--layout", kLayout, "--pixels", kPixels}, "/no/such.yaml"},
-      {{"pose", "--camera", bad_yaml, "--layout", kLayout, "--pixels", kPixels}, "malformed YAML"},
-      {{"pose", "--camera", kCamera, "--layout", bad_yaml, "--pixels", kPixels}, "bad.yaml"},
-      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", unknown_id, "-o", out},
+      {{"pose", "--camera", "/no/such.yaml", "--layout", kLayout, "--pixels", kPixels},
+       "/no/such.yaml"},
+      {{"pose", "--camera", bad_yaml, "--layout", kLayout, "--pixels", kPixels},
+       "malformed YAML"},
+      {{"pose", "--camera", kCamera, "--layout", bad_yaml, "--pixels", kPixels},
+       "bad.yaml"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", unknown_id, "-o",
+        out},
        "landmark id 9 is not in layout"},
-      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--loss", "l1"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--loss",
+        "l1"},
        "--loss"},
-      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--solver", "p3p"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--solver",
+        "p3p"},
        "--solver"},
-      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels, "--attitude-prior",
-        "0,0,-1"},
+      {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+        "--attitude-prior", "0,0,-1"},
        "sigma_deg"},
-      {{"simulate", "--camera", kCamera, "--layout", kLayout, "--pose=1,2,3"}, "expected YAW"},
+      {{"simulate", "--camera", kCamera, "--layout", kLayout, "--pose=1,2,3"},
+       "expected YAW"},
   };
   for (const auto& c : cases) {
     const CliRun r = Dockbench(c.args);
     EXPECT_NE(r.code, 0) << c.expected;
     EXPECT_EQ(r.err.rfind("dockbench: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(c.expected), std::string::npos) << "'" << r.err << "' lacks '" << c.expected << "'";
+    EXPECT_NE(r.err.find(c.expected), std::string::npos)
+        << "'" << r.err << "' lacks '" << c.expected << "'";
   }
   EXPECT_FALSE(fs::exists(out)) << "a failed run left an output file";
 }
 
 TEST_F(CliTest, GroundtestWritesItsReportFolder) {
   const std::string out = (dir / "report").string();
-  const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out,
-                              "--trials", "20", "--quiet", "--no-plots", "--seed", "5"});
+  const CliRun r =
+      Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out,
+                 "--trials", "20", "--quiet", "--no-plots", "--seed", "5"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("paper metric"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("seed 5"), std::string::npos) << r.err;
-  for (const char* f : {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"})
+  for (const char* f :
+       {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
-  const auto summary = nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
+  const auto summary =
+      nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
   EXPECT_EQ(summary["levels"].size(), 3u);
   EXPECT_EQ(summary["seed"], 5);
   EXPECT_EQ(summary["trials_per_level"], 20);
 }
 
 TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
-  const std::string study = Write("study.yaml", "camera: nowhere.yaml\nlayout: x.yaml\ncases: []\n");
+  const std::string study =
+      Write("study.yaml", "camera: nowhere.yaml\nlayout: x.yaml\ncases: []\n");
   const std::string out = (dir / "report").string();
   const CliRun r = Dockbench({"groundtest", study, "-o", out});
   EXPECT_EQ(r.code, 2);
@@ -180,38 +198,45 @@ TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
 
 TEST_F(CliTest, LayoutCheckAndCompare) {
   const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
-  const std::string envelope = Write("env.yaml",
-                                     "distances_m: [3, 12]\nbearings_deg: [0, 20]\ntrials_per_cell: 20\n"
-                                     "requirements: [{range_m: 12, max_position_error_mm: 1000, "
-                                     "max_rotation_error_deg: 90}]\n");
+  const std::string envelope =
+      Write("env.yaml",
+            "distances_m: [3, 12]\nbearings_deg: [0, 20]\ntrials_per_cell: 20\n"
+            "requirements: [{range_m: 12, max_position_error_mm: 1000, "
+            "max_rotation_error_deg: 90}]\n");
   const std::string out = (dir / "check").string();
-  CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", envelope,
-                        "-o", out, "--quiet", "--no-plots"});
+  CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera,
+                        "--envelope", envelope, "-o", out, "--quiet", "--no-plots"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("PASS"), std::string::npos) << r.out;
   const auto report = nlohmann::json::parse(std::ifstream(fs::path(out) / "report.json"));
   EXPECT_EQ(report["layouts"][0]["cells"].size(), 4u);
   EXPECT_TRUE(report["layouts"][0]["symmetry"]["correspondence_ambiguous"].get<bool>());
   const std::string cmp = (dir / "compare").string();
-  r = Dockbench({"layout", "compare", "--layouts", kLayout, kFixtures + "/layouts/ring8_plus_offplane.yaml",
-                 "--camera", camera, "--envelope", envelope, "-o", cmp, "--quiet", "--no-plots"});
+  r = Dockbench({"layout", "compare", "--layouts", kLayout,
+                 kFixtures + "/layouts/ring8_plus_offplane.yaml", "--camera", camera,
+                 "--envelope", envelope, "-o", cmp, "--quiet", "--no-plots"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream md(fs::path(cmp) / "report.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(md)),
+                         std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("ring8-plus-offplane"), std::string::npos);
   EXPECT_NE(text.find("paper-station"), std::string::npos);
   // Bad input: too few lights, an empty envelope.
   const std::string three = Write("three.yaml",
-                                  "landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+                                  "landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - "
+                                  "{id: 1, position_mm: [1, 0, 0]}\n"
                                   "  - {id: 2, position_mm: [2, 2, 0]}\n");
-  r = Dockbench({"layout", "check", "--layout", three, "--camera", camera, "--envelope", envelope});
+  r = Dockbench(
+      {"layout", "check", "--layout", three, "--camera", camera, "--envelope", envelope});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("at least 4 landmarks"), std::string::npos) << r.err;
   const std::string empty = Write("empty.yaml", "distances_m: []\n");
-  r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", empty});
+  r = Dockbench(
+      {"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", empty});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("envelope is empty"), std::string::npos) << r.err;
-  r = Dockbench({"layout", "compare", "--layouts", kLayout, "--camera", camera, "--envelope", envelope});
+  r = Dockbench({"layout", "compare", "--layouts", kLayout, "--camera", camera,
+                 "--envelope", envelope});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("at least two layouts"), std::string::npos) << r.err;
 }
@@ -219,17 +244,20 @@ TEST_F(CliTest, LayoutCheckAndCompare) {
 TEST_F(CliTest, LayoutReportIsByteIdenticalForAnyThreadCount) {
   const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
   const std::string envelope =
-      Write("env.yaml", "distances_m: [4, 9, 14]\nbearings_deg: [-10, 10]\ntrials_per_cell: 30\n"
-                        "pointing_jitter_deg: 1\nattitude_prior_sigma_deg: 1\nseed: 11\n");
+      Write("env.yaml",
+            "distances_m: [4, 9, 14]\nbearings_deg: [-10, 10]\ntrials_per_cell: 30\n"
+            "pointing_jitter_deg: 1\nattitude_prior_sigma_deg: 1\nseed: 11\n");
   std::string text[2];
   for (int i = 0; i < 2; ++i) {
     const std::string out = (dir / ("t" + std::to_string(i))).string();
-    const CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope",
-                                envelope, "-o", out, "--quiet", "--no-plots", "--threads", i ? "2" : "1"});
+    const CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera",
+                                camera, "--envelope", envelope, "-o", out, "--quiet",
+                                "--no-plots", "--threads", i ? "2" : "1"});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("seed 11"), std::string::npos) << r.err;
     std::ifstream in(fs::path(out) / "report.json");
-    text[i].assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text[i].assign((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
   }
   EXPECT_FALSE(text[0].empty());
   EXPECT_EQ(text[0], text[1]);
@@ -239,11 +267,13 @@ TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
   std::string text[2];
   for (int i = 0; i < 2; ++i) {
     const std::string out = (dir / ("g" + std::to_string(i))).string();
-    const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out, "--trials",
-                                "25", "--quiet", "--no-plots", "--threads", i ? "2" : "1"});
+    const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml",
+                                "-o", out, "--trials", "25", "--quiet", "--no-plots",
+                                "--threads", i ? "2" : "1"});
     ASSERT_EQ(r.code, 0) << r.err;
     std::ifstream in(fs::path(out) / "report.md");
-    text[i].assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text[i].assign((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
   }
   EXPECT_FALSE(text[0].empty());
   EXPECT_EQ(text[0], text[1]);
@@ -251,11 +281,13 @@ TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
 
 TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   const std::string left = kFixtures + "/calib/opencv-left";
-  const std::string out = (dir / "left.yaml").string(), report = (dir / "left.json").string();
+  const std::string out = (dir / "left.yaml").string(),
+                    report = (dir / "left.json").string();
   const std::string report_dir = (dir / "left-report").string();
-  const CliRun r = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                              "--json", report, "--report", report_dir, "--fix-aspect-ratio", "--subpix-eps", "0.1", "--quiet",
-                              "--folds", "3"});
+  const CliRun r =
+      Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o",
+                 out, "--json", report, "--report", report_dir, "--fix-aspect-ratio",
+                 "--subpix-eps", "0.1", "--quiet", "--folds", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
   const auto camera = ReadCameraFile(out, &error);
@@ -267,7 +299,8 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   const auto j = nlohmann::json::parse(std::ifstream(report));
   EXPECT_NEAR(j["rms_px"].get<double>(), 0.39259, 1e-3);
   EXPECT_EQ(j["views"].size(), 13u);
-  EXPECT_GT(j["cross_validation"]["test_rms_px"].get<double>(), j["cross_validation"]["train_rms_px"].get<double>());
+  EXPECT_GT(j["cross_validation"]["test_rms_px"].get<double>(),
+            j["cross_validation"]["train_rms_px"].get<double>());
   // Ours against the published file: the same camera to a hundredth of a pixel.
   const CliRun cmp = Dockbench({"calib-compare", out, left + "/left_intrinsics.yml"});
   ASSERT_EQ(cmp.code, 0) << cmp.err;
@@ -282,37 +315,47 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
 // detector settings invalidate it.
 TEST_F(CliTest, CalibAirReportCacheAndVideo) {
   const std::string left = kFixtures + "/calib/opencv-left";
-  const std::string out = (dir / "cam.yaml").string(), cache = (dir / "cache.json").string();
+  const std::string out = (dir / "cam.yaml").string(),
+                    cache = (dir / "cache.json").string();
   const std::string report = (dir / "report").string();
-  const CliRun first = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                                  "--cache", cache, "--report", report, "--quiet"});
+  const CliRun first =
+      Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o",
+                 out, "--cache", cache, "--report", report, "--quiet"});
   ASSERT_EQ(first.code, 0) << first.err;
   EXPECT_EQ(first.out.find("from the cache"), std::string::npos);
-  for (const char* f : {"report.md", "report.json", "residuals.png", "per_view_rms.png", "coverage.png",
-                        "uncertainty.png"})
+  for (const char* f : {"report.md", "report.json", "residuals.png", "per_view_rms.png",
+                        "coverage.png", "uncertainty.png"})
     EXPECT_TRUE(fs::exists(fs::path(report) / f)) << f;
   const auto j = nlohmann::json::parse(std::ifstream(fs::path(report) / "report.json"));
   EXPECT_EQ(j["views"].size(), 13u);
-  EXPECT_GT(j["projection_uncertainty"]["max_px"].get<double>(), j["projection_uncertainty"]["centre_px"].get<double>());
-  const CliRun second = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                                   "--cache", cache, "--fix-k3", "--outlier-sigma", "5", "--quiet"});
+  EXPECT_GT(j["projection_uncertainty"]["max_px"].get<double>(),
+            j["projection_uncertainty"]["centre_px"].get<double>());
+  const CliRun second =
+      Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o",
+                 out, "--cache", cache, "--fix-k3", "--outlier-sigma", "5", "--quiet"});
   ASSERT_EQ(second.code, 0) << second.err;
-  EXPECT_NE(second.out.find("13 detections from the cache"), std::string::npos) << second.out;
-  const CliRun third = Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o", out,
-                                  "--cache", cache, "--subpix-eps", "0.1"});
+  EXPECT_NE(second.out.find("13 detections from the cache"), std::string::npos)
+      << second.out;
+  const CliRun third =
+      Dockbench({"calib-air", "--target", left + "/target.yaml", "--images", left, "-o",
+                 out, "--cache", cache, "--subpix-eps", "0.1"});
   ASSERT_EQ(third.code, 0) << third.err;
   EXPECT_EQ(third.out.find("from the cache"), std::string::npos);
-  EXPECT_NE(third.err.find("another target or detector settings"), std::string::npos) << third.err;
+  EXPECT_NE(third.err.find("another target or detector settings"), std::string::npos)
+      << third.err;
 
   // The same images as a video (MJPEG), every second frame.
   const std::string video = (dir / "left.avi").string();
   {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0, cv::Size(640, 480), false);
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0,
+                           cv::Size(640, 480), false);
     ASSERT_TRUE(writer.isOpened());
-    for (const auto& path : ListImages(left)) writer.write(cv::imread(path, cv::IMREAD_GRAYSCALE));
+    for (const auto& path : ListImages(left))
+      writer.write(cv::imread(path, cv::IMREAD_GRAYSCALE));
   }
-  const CliRun from_video = Dockbench({"calib-air", "--target", left + "/target.yaml", "--video", video,
-                                       "--frame-stride", "2", "-o", out, "--quiet"});
+  const CliRun from_video =
+      Dockbench({"calib-air", "--target", left + "/target.yaml", "--video", video,
+                 "--frame-stride", "2", "-o", out, "--quiet"});
   ASSERT_EQ(from_video.code, 0) << from_video.err;
   EXPECT_NE(from_video.out.find("of 7 views"), std::string::npos) << from_video.out;
 }
@@ -345,26 +388,51 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
         *d = ray.direction;
         return ray.ok();
       },
-      640, 480, board, [] {
+      640, 480, board,
+      [] {
         TargetRenderOptions o;
         o.supersample = 1;  // enough for corners here, and fast under the sanitizers
         return o;
       }());
   fs::create_directories(dir / "water");
-  const double poses[8][5] = {{10, -15, 5, -100, 700}, {-20, 10, -5, -150, 800}, {25, 20, 0, -80, 650},
-                              {-15, -25, 8, -120, 900}, {5, 28, -3, -60, 750},   {-28, 0, 4, -110, 850},
-                              {18, -8, -6, -90, 700},   {-8, 18, 2, -140, 950}};
+  const double poses[8][5] = {{10, -15, 5, -100, 700}, {-20, 10, -5, -150, 800},
+                              {25, 20, 0, -80, 650},   {-15, -25, 8, -120, 900},
+                              {5, 28, -3, -60, 750},   {-28, 0, 4, -110, 850},
+                              {18, -8, -6, -90, 700},  {-8, 18, 2, -140, 950}};
   for (int i = 0; i < 8; ++i) {
-    const Rigid3d pose = MakeCamFromStation({poses[i][0], poses[i][1], poses[i][2]}, {poses[i][3], -60.0, poses[i][4]});
-    cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(), renderer.Render(pose, i));
+    const Rigid3d pose = MakeCamFromStation({poses[i][0], poses[i][1], poses[i][2]},
+                                            {poses[i][3], -60.0, poses[i][4]});
+    cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(),
+                renderer.Render(pose, i));
   }
   const std::string air_path = Write("air.yaml", CameraToRosYaml(air));
-  const std::string port_path = Write("port.yaml", "distance_mm: 15\nglass_thickness_mm: 8\nwater:\n  salinity_ppt: 35\n  temperature_c: 15\n");
-  const std::string target = Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
-  const std::string out = (dir / "water.yaml").string(), report = (dir / "water-report").string();
-  const CliRun r = Dockbench({"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
-                              air_path, "--port", port_path, "--fix-k3", "--folds", "2", "--layout", kLayout, "-o",
-                              out, "--pinhole-output", (dir / "pinhole.yaml").string(), "--report", report,
+  const std::string port_path = Write("port.yaml",
+                                      "distance_mm: 15\nglass_thickness_mm: 8\nwater:\n  "
+                                      "salinity_ppt: 35\n  temperature_c: 15\n");
+  const std::string target =
+      Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
+  const std::string out = (dir / "water.yaml").string(),
+                    report = (dir / "water-report").string();
+  const CliRun r = Dockbench({"calib-water",
+                              "--target",
+                              target,
+                              "--images",
+                              (dir / "water").string(),
+                              "--air",
+                              air_path,
+                              "--port",
+                              port_path,
+                              "--fix-k3",
+                              "--folds",
+                              "2",
+                              "--layout",
+                              kLayout,
+                              "-o",
+                              out,
+                              "--pinhole-output",
+                              (dir / "pinhole.yaml").string(),
+                              "--report",
+                              report,
                               "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
@@ -374,14 +442,16 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
   EXPECT_NEAR(estimated->flat_port->distance_mm, 40.0, 15.0);
   EXPECT_NEAR(estimated->flat_port->tilt_x_deg, 2.0, 1.0);
   EXPECT_TRUE(fs::exists(dir / "pinhole.yaml"));
-  for (const char* f : {"report.md", "report.json", "pinhole/report.md", "pinhole/residuals.png"})
+  for (const char* f :
+       {"report.md", "report.json", "pinhole/report.md", "pinhole/residuals.png"})
     EXPECT_TRUE(fs::exists(fs::path(report) / f)) << f;
   const auto j = nlohmann::json::parse(std::ifstream(fs::path(report) / "report.json"));
   EXPECT_TRUE(j["models"].contains("pinhole"));
   EXPECT_TRUE(j["models"].contains("refractive"));
   EXPECT_TRUE(j["models"].contains("predicted"));
   EXPECT_EQ(j["pinhole_error_by_range"]["rows"].size(), 7u);
-  EXPECT_GT(j["models"]["refractive"]["cross_validation"]["test_rms_px"].get<double>(), 0.0);
+  EXPECT_GT(j["models"]["refractive"]["cross_validation"]["test_rms_px"].get<double>(),
+            0.0);
   // Sea water at 15 C from the port file's water block.
   EXPECT_NEAR(j["port_description"]["water_index"].get<double>(), 1.340, 0.002);
 
@@ -399,15 +469,17 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
     csv << "0," << lm.id << "," << px->x() << "," << px->y() << "\n";
   }
   const std::string pixels = Write("port_pixels.csv", csv.str());
-  const CliRun pose = Dockbench({"pose", "--camera", out, "--layout", kLayout, "--pixels", pixels});
+  const CliRun pose =
+      Dockbench({"pose", "--camera", out, "--layout", kLayout, "--pixels", pixels});
   ASSERT_EQ(pose.code, 0) << pose.err;
   const auto p = nlohmann::json::parse(pose.out);
   ASSERT_EQ(p["status"], "ok") << pose.out;
   EXPECT_NEAR(p["pose"]["t_cam_station_mm"][2].get<double>(), 6000.0, 60.0);
 
   // Prediction alone, no images.
-  const CliRun predict = Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
-                                    (dir / "predicted.yaml").string()});
+  const CliRun predict =
+      Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
+                 (dir / "predicted.yaml").string()});
   ASSERT_EQ(predict.code, 0) << predict.err;
   const auto predicted = ReadCameraFile((dir / "predicted.yaml").string(), &error);
   ASSERT_TRUE(predicted) << error;
@@ -416,27 +488,32 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
 
   const std::string never = (dir / "never.yaml").string();
   const std::vector<BadCase> cases = {
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--model", "refractive", "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(),
+        "--model", "refractive", "-o", never},
        "the refractive model needs the in-air calibration (--air)"},
-      {{"calib-water", "--predict", "--air", air_path, "-o", never}, "needs --air (the in-air calibration) and --port"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", out, "-o", never},
+      {{"calib-water", "--predict", "--air", air_path, "-o", never},
+       "needs --air (the in-air calibration) and --port"},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        out, "-o", never},
        "has a flat_port; --air takes the in-air calibration"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", kCamera, "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        kCamera, "-o", never},
        "the in-air calibration is 1280 x 960, the water images 640 x 480"},
-      {{"calib-water", "--predict", "--air", air_path, "--port", Write("p1.yaml", "distance_mm: 20\nwater_index: 1.6\n"),
-        "-o", never},
+      {{"calib-water", "--predict", "--air", air_path, "--port",
+        Write("p1.yaml", "distance_mm: 20\nwater_index: 1.6\n"), "-o", never},
        "water_index: must be in [1.29, 1.40]"},
-      {{"calib-water", "--predict", "--air", air_path, "--port", Write("p2.yaml", "distance_mm: 20\ntilt_x_deg: 75\n"),
-        "-o", never},
+      {{"calib-water", "--predict", "--air", air_path, "--port",
+        Write("p2.yaml", "distance_mm: 20\ntilt_x_deg: 75\n"), "-o", never},
        "must be below 60 deg"},
-      {{"calib-water", "--predict", "--air", air_path,
-        "--port", Write("p3.yaml", "distance_mm: 20\nwater: {temperature_c: 45}\n"), "-o", never},
+      {{"calib-water", "--predict", "--air", air_path, "--port",
+        Write("p3.yaml", "distance_mm: 20\nwater: {temperature_c: 45}\n"), "-o", never},
        "temperature 0-30 C"},
   };
   for (const auto& c : cases) {
     const CliRun bad = Dockbench(c.args);
     EXPECT_EQ(bad.code, 2) << c.expected << " / " << bad.err;
-    EXPECT_NE(bad.err.find(c.expected), std::string::npos) << "'" << bad.err << "' lacks '" << c.expected << "'";
+    EXPECT_NE(bad.err.find(c.expected), std::string::npos)
+        << "'" << bad.err << "' lacks '" << c.expected << "'";
   }
   EXPECT_FALSE(fs::exists(never));
 }
@@ -470,28 +547,36 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
         *d = ray.direction;
         return ray.ok();
       },
-      640, 480, board, [] {
+      640, 480, board,
+      [] {
         TargetRenderOptions o;
         o.supersample = 1;
         return o;
       }());
   fs::create_directories(dir / "water");
   // Near enough for squares of 20 px and more (cornerSubPix's window).
-  const double poses[8][5] = {{10, -15, 5, -100, 450}, {-20, 10, -5, -130, 520}, {25, 20, 0, -80, 420},
-                              {-15, -25, 8, -120, 580}, {5, 28, -3, -60, 480},   {-28, 0, 4, -110, 550},
-                              {18, -8, -6, -90, 440},   {-8, 18, 2, -120, 600}};
+  const double poses[8][5] = {{10, -15, 5, -100, 450}, {-20, 10, -5, -130, 520},
+                              {25, 20, 0, -80, 420},   {-15, -25, 8, -120, 580},
+                              {5, 28, -3, -60, 480},   {-28, 0, 4, -110, 550},
+                              {18, -8, -6, -90, 440},  {-8, 18, 2, -120, 600}};
   for (int i = 0; i < 8; ++i) {
-    const Rigid3d pose = MakeCamFromStation({poses[i][0], poses[i][1], poses[i][2]}, {poses[i][3], -60.0, poses[i][4]});
-    cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(), renderer.Render(pose, i));
+    const Rigid3d pose = MakeCamFromStation({poses[i][0], poses[i][1], poses[i][2]},
+                                            {poses[i][3], -60.0, poses[i][4]});
+    cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(),
+                renderer.Render(pose, i));
   }
   const std::string air_path = Write("air.yaml", CameraToRosYaml(air));
   const std::string port_path =
-      Write("dome.yaml", "type: dome\ninner_radius_mm: 43.5\nthickness_mm: 3.8\nglass_index: 1.495\n");
-  const std::string target = Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
-  const std::string out = (dir / "water.yaml").string(), report = (dir / "water-report").string();
-  const CliRun r = Dockbench({"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
-                              air_path, "--port", port_path, "--fix-k3", "--folds", "2", "-o", out, "--report",
-                              report, "--no-plots", "--quiet"});
+      Write("dome.yaml",
+            "type: dome\ninner_radius_mm: 43.5\nthickness_mm: 3.8\nglass_index: 1.495\n");
+  const std::string target =
+      Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
+  const std::string out = (dir / "water.yaml").string(),
+                    report = (dir / "water-report").string();
+  const CliRun r =
+      Dockbench({"calib-water", "--target", target, "--images", (dir / "water").string(),
+                 "--air", air_path, "--port", port_path, "--fix-k3", "--folds", "2", "-o",
+                 out, "--report", report, "--no-plots", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("dome port RMS"), std::string::npos) << r.out;
   std::string error;
@@ -502,11 +587,13 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
   const auto j = nlohmann::json::parse(std::ifstream(fs::path(report) / "report.json"));
   EXPECT_EQ(j["port_type"], "dome");
   EXPECT_TRUE(j["models"]["refractive"]["camera"].contains("dome_port"));
-  EXPECT_GT(j["models"]["refractive"]["cross_validation"]["test_rms_px"].get<double>(), 0.0);
+  EXPECT_GT(j["models"]["refractive"]["cross_validation"]["test_rms_px"].get<double>(),
+            0.0);
   EXPECT_EQ(j["models"]["refractive"]["target_range_m"].size(), 2u);
   bool unchanged_scored = false;
   for (const auto& c : j["prediction_checks"])
-    unchanged_scored = unchanged_scored || (c["name"].get<std::string>().rfind("in-air intrinsics unchanged", 0) == 0 &&
+    unchanged_scored = unchanged_scored || (c["name"].get<std::string>().rfind(
+                                                "in-air intrinsics unchanged", 0) == 0 &&
                                             c.contains("water_views_rms_px"));
   EXPECT_TRUE(unchanged_scored) << j["prediction_checks"].dump();
 
@@ -522,16 +609,17 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
     ASSERT_TRUE(px);
     csv << "0," << lm.id << "," << px->x() << "," << px->y() << "\n";
   }
-  const CliRun pose =
-      Dockbench({"pose", "--camera", out, "--layout", kLayout, "--pixels", Write("dome_pixels.csv", csv.str())});
+  const CliRun pose = Dockbench({"pose", "--camera", out, "--layout", kLayout, "--pixels",
+                                 Write("dome_pixels.csv", csv.str())});
   ASSERT_EQ(pose.code, 0) << pose.err;
   const auto p = nlohmann::json::parse(pose.out);
   ASSERT_EQ(p["status"], "ok") << pose.out;
   EXPECT_NEAR(p["pose"]["t_cam_station_mm"][2].get<double>(), 6000.0, 60.0);
 
   // A centred dome predicts the in-air camera itself.
-  const CliRun predict = Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
-                                    (dir / "predicted.yaml").string()});
+  const CliRun predict =
+      Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
+                 (dir / "predicted.yaml").string()});
   ASSERT_EQ(predict.code, 0) << predict.err;
   const auto predicted = ReadCameraFile((dir / "predicted.yaml").string(), &error);
   ASSERT_TRUE(predicted) << error;
@@ -541,28 +629,32 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
   const std::string never = (dir / "never.yaml").string();
   const std::string flat = Write("flat.yaml", "distance_mm: 20\n");
   const std::vector<BadCase> cases = {
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", air_path, "--port",
-        port_path, "--hold-distance", "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        air_path, "--port", port_path, "--hold-distance", "-o", never},
        "--hold-distance / --hold-tilt: flat-port options"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", air_path, "--port", flat,
-        "--radius-tolerance", "0.5", "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        air_path, "--port", flat, "--radius-tolerance", "0.5", "-o", never},
        "--hold-offset / --radius-tolerance: dome-port options"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", out, "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        out, "-o", never},
        "has a dome_port; --air takes the in-air calibration"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air", air_path, "--port",
-        port_path, "--radius-tolerance", "3", "-o", never},
+      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
+        air_path, "--port", port_path, "--radius-tolerance", "3", "-o", never},
        "radius_tolerance_mm: must be below half the shell's thickness"},
-      {{"calib-water", "--predict", "--air", air_path, "--port", Write("cyl.yaml", "type: cylinder\n"), "-o", never},
+      {{"calib-water", "--predict", "--air", air_path, "--port",
+        Write("cyl.yaml", "type: cylinder\n"), "-o", never},
        "type: unknown port type 'cylinder' (flat, dome)"},
       {{"calib-water", "--predict", "--air", air_path, "--port",
-        Write("inside.yaml", "inner_radius_mm: 40\nouter_radius_mm: 44\ncamera_offset_mm: [0, 0, 38]\n"), "-o",
-        never},
+        Write("inside.yaml",
+              "inner_radius_mm: 40\nouter_radius_mm: 44\ncamera_offset_mm: [0, 0, 38]\n"),
+        "-o", never},
        "the camera centre must lie inside the dome"},
   };
   for (const auto& c : cases) {
     const CliRun bad = Dockbench(c.args);
     EXPECT_EQ(bad.code, 2) << c.expected << " / " << bad.err;
-    EXPECT_NE(bad.err.find(c.expected), std::string::npos) << "'" << bad.err << "' lacks '" << c.expected << "'";
+    EXPECT_NE(bad.err.find(c.expected), std::string::npos)
+        << "'" << bad.err << "' lacks '" << c.expected << "'";
   }
   EXPECT_FALSE(fs::exists(never));
 }
@@ -579,44 +671,62 @@ TEST_F(CliTest, CalibAirBadInputNamesTheCause) {
   std::ofstream(dir / "broken" / "b.png") << "not an image";
   // Images of another size: a 320 x 240 PGM written by hand.
   fs::create_directories(dir / "sizes");
-  for (const char* f : {"left01.jpg", "left03.jpg"}) fs::copy_file(left + "/" + f, dir / "sizes" / f);
+  for (const char* f : {"left01.jpg", "left03.jpg"})
+    fs::copy_file(left + "/" + f, dir / "sizes" / f);
   {
     std::ofstream pgm(dir / "sizes" / "small.pgm", std::ios::binary);
     pgm << "P5\n320 240\n255\n" << std::string(320 * 240, '\x80');
   }
-  const std::string other_target = Write("t.yaml", "type: chessboard\ninner_corners: [12, 10]\nsquare_mm: 10\n");
+  const std::string other_target =
+      Write("t.yaml", "type: chessboard\ninner_corners: [12, 10]\nsquare_mm: 10\n");
   const std::vector<BadCase> cases = {
-      {{"calib-air", "--target", target, "--images", (dir / "none").string(), "-o", out}, "no images"},
-      {{"calib-air", "--target", target, "--images", (dir / "two").string(), "-o", out, "--quiet"},
+      {{"calib-air", "--target", target, "--images", (dir / "none").string(), "-o", out},
+       "no images"},
+      {{"calib-air", "--target", target, "--images", (dir / "two").string(), "-o", out,
+        "--quiet"},
        "found in only 2 of 2 images"},
-      {{"calib-air", "--target", target, "--images", (dir / "broken").string(), "-o", out, "--quiet"}, "b.png"},
-      {{"calib-air", "--target", Write("bad.yaml", "type: chessboard\n"), "--images", left, "-o", out},
+      {{"calib-air", "--target", target, "--images", (dir / "broken").string(), "-o", out,
+        "--quiet"},
+       "b.png"},
+      {{"calib-air", "--target", Write("bad.yaml", "type: chessboard\n"), "--images",
+        left, "-o", out},
        "inner_corners: missing"},
-      {{"calib-air", "--target", other_target, "--images", (dir / "two").string(), "-o", out, "--quiet"},
+      {{"calib-air", "--target", other_target, "--images", (dir / "two").string(), "-o",
+        out, "--quiet"},
        "found in none of 2 images"},
-      {{"calib-air", "--target", target, "--images", (dir / "sizes").string(), "-o", out, "--quiet"},
+      {{"calib-air", "--target", target, "--images", (dir / "sizes").string(), "-o", out,
+        "--quiet"},
        "small.pgm: image is 320 x 240, the others 640 x 480"},
-      {{"calib-air", "--target", target, "--images", left, "--video", left + "/left01.jpg", "-o", out},
+      {{"calib-air", "--target", target, "--images", left, "--video",
+        left + "/left01.jpg", "-o", out},
        "exactly one of --images and --video"},
-      {{"calib-air", "--target", target, "--video", (dir / "none.avi").string(), "-o", out}, "none.avi: no such file"},
-      {{"calib-air", "--target", target, "--images", left, "-o", out, "--model", "fisheye", "--fix-k3"},
+      {{"calib-air", "--target", target, "--video", (dir / "none.avi").string(), "-o",
+        out},
+       "none.avi: no such file"},
+      {{"calib-air", "--target", target, "--images", left, "-o", out, "--model",
+        "fisheye", "--fix-k3"},
        "the fisheye model has neither"},
-      {{"calib-air", "--target", target, "--images", left, "-o", out, "--outlier-sigma", "1"}, "outlier_sigma"},
-      {{"calib-air", "--target", Write("c.yaml", "type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\n"),
+      {{"calib-air", "--target", target, "--images", left, "-o", out, "--outlier-sigma",
+        "1"},
+       "outlier_sigma"},
+      {{"calib-air", "--target",
+        Write("c.yaml", "type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\n"),
         "--images", left, "-o", out},
        "dictionary: missing"},
   };
   for (const auto& c : cases) {
     const CliRun r = Dockbench(c.args);
     EXPECT_EQ(r.code, 2) << c.expected << " / " << r.err;
-    EXPECT_NE(r.err.find(c.expected), std::string::npos) << "'" << r.err << "' lacks '" << c.expected << "'";
+    EXPECT_NE(r.err.find(c.expected), std::string::npos)
+        << "'" << r.err << "' lacks '" << c.expected << "'";
   }
   EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(CliTest, LayoutRingWritesALoadableLayout) {
   const std::string out = (dir / "ring.yaml").string();
-  const CliRun r = Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});
+  const CliRun r =
+      Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
   const auto l = ReadLayoutFile(out, &error);
@@ -636,20 +746,23 @@ TEST_F(CliTest, SimulateIsDeterministicForASeed) {
   EXPECT_NE(run("3").find("seed 3"), std::string::npos);
 }
 
-
 // Rendered frames through `dockbench pose --images`: the CSV has a row per
 // frame with the pose the renderer used, and the navigation fix.
 TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
   const std::string layout = kFixtures + "/layouts/ring8_distinguished.yaml";
   const std::string frames = (dir / "frames").string();
-  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames, "--approach", "12,3,4",
-                        "--surface", "1500", "--lamps", "2", "--seed", "3"});
+  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames,
+                        "--approach", "12,3,4", "--surface", "1500", "--lamps", "2",
+                        "--seed", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(frames + "/frame00003.png"));
-  const std::string survey = Write("survey.yaml", "latitude_deg: 36\nlongitude_deg: 120\ndepth_m: 20\nheading_deg: 90\n");
+  const std::string survey =
+      Write("survey.yaml",
+            "latitude_deg: 36\nlongitude_deg: 120\ndepth_m: 20\nheading_deg: 90\n");
   const std::string csv = (dir / "poses.csv").string();
-  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames, "-o", csv, "--track",
-                 "--survey", survey, "--annotate", (dir / "annotated").string()});
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "-o", csv, "--track", "--survey", survey, "--annotate",
+                 (dir / "annotated").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(csv);
   std::string header, line;
@@ -668,8 +781,10 @@ TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
     while (std::getline(ts, cell, ',')) tcells.push_back(cell);
     EXPECT_EQ(cells[0], tcells[0]);
     EXPECT_EQ(cells[1], "ok") << line;
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(cells[4 + k]), std::stod(tcells[1 + k]), 30.0) << line;
-    EXPECT_NEAR(std::stod(cells[cells.size() - 4]), 20.0, 3.0);  // depth_m: within a few metres of the station
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(std::stod(cells[4 + k]), std::stod(tcells[1 + k]), 30.0) << line;
+    EXPECT_NEAR(std::stod(cells[cells.size() - 4]), 20.0,
+                3.0);  // depth_m: within a few metres of the station
   }
   EXPECT_EQ(rows, 4);
   EXPECT_TRUE(fs::exists(dir / "annotated" / "frame00000.png"));
@@ -681,44 +796,65 @@ TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
 // mode those four change the output.
 TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
   const std::string frames = (dir / "frames").string();
-  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames, "--pose",
-                       "0,0,0,0,0,5000"}).code, 0);
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
   const std::string image = frames + "/frame00000.png";
-  const std::vector<std::vector<std::string>> pixel_only = {
-      {"--solver", "opencv-epnp"}, {"--opencv-refine-lm"}, {"--axis-pair", "1,2"}, {"--no-refine"},
-      {"--no-flip"}, {"--loss", "huber"}, {"--loss-scale", "3"}, {"--pixel-sigma", "0.5"},
-      {"--consistency-gate", "2"}};
+  const std::vector<std::vector<std::string>> pixel_only = {{"--solver", "opencv-epnp"},
+                                                            {"--opencv-refine-lm"},
+                                                            {"--axis-pair", "1,2"},
+                                                            {"--no-refine"},
+                                                            {"--no-flip"},
+                                                            {"--loss", "huber"},
+                                                            {"--loss-scale", "3"},
+                                                            {"--pixel-sigma", "0.5"},
+                                                            {"--consistency-gate", "2"}};
   for (const auto& option : pixel_only) {
-    std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--image", image};
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--image",  image};
     args.insert(args.end(), option.begin(), option.end());
     const CliRun r = Dockbench(args);
     EXPECT_EQ(r.code, 2) << option[0] << ": " << r.err;
-    EXPECT_NE(r.err.find(option[0] + ": apply to --pixels only"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(option[0] + ": apply to --pixels only"), std::string::npos)
+        << r.err;
   }
   const std::vector<std::vector<std::string>> image_only = {
-      {"--annotate", (dir / "a").string()}, {"--track"}, {"--roi", "0,0,100,100"}, {"--frame-stride", "2"},
-      {"--channel", "gray"}, {"--merge", "none"}, {"--threshold-window", "31"}, {"--threshold-percent", "10"},
-      {"--centroid-sigma", "0.3"}, {"--layout-sigma", "20"}, {"--colour-key", "blue"},
-      {"--report", (dir / "r").string()}, {"--no-plots"}};
+      {"--annotate", (dir / "a").string()},
+      {"--track"},
+      {"--roi", "0,0,100,100"},
+      {"--frame-stride", "2"},
+      {"--channel", "gray"},
+      {"--merge", "none"},
+      {"--threshold-window", "31"},
+      {"--threshold-percent", "10"},
+      {"--centroid-sigma", "0.3"},
+      {"--layout-sigma", "20"},
+      {"--colour-key", "blue"},
+      {"--report", (dir / "r").string()},
+      {"--no-plots"}};
   for (const auto& option : image_only) {
-    std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels};
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--pixels", kPixels};
     args.insert(args.end(), option.begin(), option.end());
     const CliRun r = Dockbench(args);
     EXPECT_EQ(r.code, 2) << option[0] << ": " << r.err;
-    EXPECT_NE(r.err.find(option[0] + ": apply to camera frames"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(option[0] + ": apply to camera frames"), std::string::npos)
+        << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "a"));
   EXPECT_FALSE(fs::exists(dir / "r"));
   // In image mode a report of the sequence.
-  const CliRun report = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames, "--report",
-                                   (dir / "r").string(), "--no-plots", "-o", (dir / "poses.jsonl").string()});
+  const CliRun report = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                                   "--images", frames, "--report", (dir / "r").string(),
+                                   "--no-plots", "-o", (dir / "poses.jsonl").string()});
   EXPECT_EQ(report.code, 0) << report.err;
   EXPECT_TRUE(fs::exists(dir / "r" / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "r" / "track.csv"));
   // In pixel mode each of the four changes what is written.
   auto pose = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
-                                     "--all-candidates"};
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--pixels", kPixels, "--all-candidates"};
     args.insert(args.end(), extra.begin(), extra.end());
     const CliRun r = Dockbench(args);
     EXPECT_EQ(r.code, 0) << r.err;
@@ -726,7 +862,9 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
   };
   const std::string plain = pose({});
   for (const auto& extra : std::vector<std::vector<std::string>>{
-           {"--pixel-sigma", "0.5"}, {"--no-flip"}, {"--loss", "cauchy", "--loss-scale", "0.05"}})
+           {"--pixel-sigma", "0.5"},
+           {"--no-flip"},
+           {"--loss", "cauchy", "--loss-scale", "0.05"}})
     EXPECT_NE(pose(extra), plain) << extra[0];
 }
 
@@ -734,10 +872,15 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
   // A ring with one distinguished light, so that every frame's identities are decided.
   const std::string distinguished = kFixtures + "/layouts/ring8_distinguished.yaml";
   const std::string frames = (dir / "frames").string();
-  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", distinguished, "-o", frames, "--approach", "9,4,8"}).code, 0);
-  const std::string fitted = (dir / "fitted.yaml").string(), report = (dir / "fit.md").string();
-  const CliRun r = Dockbench({"layout", "fit", "--camera", kCamera, "--layout", distinguished, "--images", frames, "-o",
-                              fitted, "--report", report, "--track"});
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", distinguished, "-o",
+                       frames, "--approach", "9,4,8"})
+                .code,
+            0);
+  const std::string fitted = (dir / "fitted.yaml").string(),
+                    report = (dir / "fit.md").string();
+  const CliRun r =
+      Dockbench({"layout", "fit", "--camera", kCamera, "--layout", distinguished,
+                 "--images", frames, "-o", fitted, "--report", report, "--track"});
   ASSERT_EQ(r.code, 0) << r.err;
   // Rendered from the layout itself: the fit has nothing to move.
   std::string error;
@@ -745,9 +888,13 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
   const auto layout = ReadLayoutFile(fitted, &error);
   ASSERT_TRUE(start && layout) << error;
   for (std::size_t i = 0; i < start->landmarks.size(); ++i)
-    EXPECT_LT((layout->landmarks[i].position_in_station_mm - start->landmarks[i].position_in_station_mm).norm(), 5.0);
+    EXPECT_LT((layout->landmarks[i].position_in_station_mm -
+               start->landmarks[i].position_in_station_mm)
+                  .norm(),
+              5.0);
   std::ifstream md(report);
-  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(md)),
+                         std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("| id | start x, y, z (mm) |"), std::string::npos) << text;
   struct Case {
     std::vector<std::string> extra;
@@ -755,13 +902,18 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
   };
   for (const Case& c : std::vector<Case>{
            {{"--images", (dir / "none").string()}, "no image"},
-           {{"--images", frames, "--scale-distance", "1,1,100"}, "the two light ids must differ"},
+           {{"--images", frames, "--scale-distance", "1,1,100"},
+            "the two light ids must differ"},
            {{"--images", frames, "--scale-distance", "1,99,100"}, "not in the layout"},
-           {{"--images", frames, "--camera-output", (dir / "c.yaml").string()}, "only with --free-intrinsics"},
-           {{"--images", frames, "--colour-key", "layout"}, "does not give one light colour"}}) {
+           {{"--images", frames, "--camera-output", (dir / "c.yaml").string()},
+            "only with --free-intrinsics"},
+           {{"--images", frames, "--colour-key", "layout"},
+            "does not give one light colour"}}) {
     // ring4.yaml names no colour; the other cases fail before the layout matters.
-    std::vector<std::string> args = {"layout", "fit", "--camera", kCamera, "--layout",
-                                     kFixtures + "/layouts/ring4.yaml", "-o", (dir / "bad.yaml").string()};
+    std::vector<std::string> args = {"layout",   "fit",
+                                     "--camera", kCamera,
+                                     "--layout", kFixtures + "/layouts/ring4.yaml",
+                                     "-o",       (dir / "bad.yaml").string()};
     args.insert(args.end(), c.extra.begin(), c.extra.end());
     const CliRun bad = Dockbench(args);
     EXPECT_EQ(bad.code, 2) << c.message << ": " << bad.err;
@@ -772,8 +924,10 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
 
 TEST_F(CliTest, PoseOnImagesBadInput) {
   const std::string frames = (dir / "frames").string();
-  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames, "--pose",
-                       "0,0,0,0,0,5000"}).code, 0);
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
   const std::string bad = Write("broken.png", "not a png");
   struct Case {
     std::vector<std::string> extra;
@@ -785,9 +939,13 @@ TEST_F(CliTest, PoseOnImagesBadInput) {
       {{"--images", (dir / "empty").string()}, "no images"},
       {{"--video", (dir / "none.avi").string()}, "none.avi: no such file"},
       {{"--video", bad}, "broken.png: no frame could be read"},
-      {{"--image", frames + "/frame00000.png", "--roi", "1200,0,200,100"}, "--roi: 200x100+1200+0 is not inside"},
-      {{"--image", frames + "/frame00000.png", "--merge", "median"}, "--merge: unknown method"},
-      {{"--image", frames + "/frame00000.png", "--survey", Write("s.yaml", "latitude_deg: 1\n")}, "s.yaml: longitude_deg: missing"},
+      {{"--image", frames + "/frame00000.png", "--roi", "1200,0,200,100"},
+       "--roi: 200x100+1200+0 is not inside"},
+      {{"--image", frames + "/frame00000.png", "--merge", "median"},
+       "--merge: unknown method"},
+      {{"--image", frames + "/frame00000.png", "--survey",
+        Write("s.yaml", "latitude_deg: 1\n")},
+       "s.yaml: longitude_deg: missing"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout};
@@ -799,16 +957,24 @@ TEST_F(CliTest, PoseOnImagesBadInput) {
   }
   // In a folder, an unreadable frame is a row with its status, not the end of the run.
   fs::copy_file(bad, frames + "/frame00001.png");
-  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames});
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"status\":\"ambiguous\""), std::string::npos) << r.out;  // a symmetric ring
+  EXPECT_NE(r.out.find("\"status\":\"ambiguous\""), std::string::npos)
+      << r.out;  // a symmetric ring
   EXPECT_NE(r.out.find("\"status\":\"invalid_image\""), std::string::npos) << r.out;
 }
 
 TEST_F(CliTest, RobustnessTableIsDeterministic) {
-  const std::vector<std::string> args = {"robustness", "--camera", kCamera, "--layout",
-                                         kFixtures + "/layouts/ring8_distinguished.yaml", "--trials", "1",
-                                         "--ranges", "4"};
+  const std::vector<std::string> args = {"robustness",
+                                         "--camera",
+                                         kCamera,
+                                         "--layout",
+                                         kFixtures + "/layouts/ring8_distinguished.yaml",
+                                         "--trials",
+                                         "1",
+                                         "--ranges",
+                                         "4"};
   const CliRun a = Dockbench(args), b = Dockbench(args);
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_EQ(a.out, b.out);

@@ -32,7 +32,8 @@ class OutputSafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("dockbench_output_safety_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("dockbench_output_safety_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     user = dir / "user";
     fs::create_directories(user / "views");
@@ -49,14 +50,18 @@ class OutputSafetyTest : public ::testing::Test {
     for (const char* v : {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg"})
       fs::copy_file(kFixtures + "/calib/opencv-left/" + v, user / "views" / v);
     std::string study = Slurp(kFixtures + "/groundtest/paper_cases.yaml");
-    study = std::regex_replace(study, std::regex("\ncamera: .*"), "\ncamera: camera.yaml");
-    study = std::regex_replace(study, std::regex("\nlayout: .*"), "\nlayout: layout.yaml");
+    study =
+        std::regex_replace(study, std::regex("\ncamera: .*"), "\ncamera: camera.yaml");
+    study =
+        std::regex_replace(study, std::regex("\nlayout: .*"), "\nlayout: layout.yaml");
     std::ofstream(user / "study.yaml") << study;
-    std::ofstream(user / "envelope.yaml") << "distances_m: [3, 6]\nbearings_deg: [0]\nelevations_deg: [0]\n"
-                                             "trials_per_cell: 2\nseed: 1\n";
-    const CliRun r = Dockbench({"render", "--camera", (user / "camera.yaml").string(), "--layout",
-                                (user / "layout.yaml").string(), "--pose=0,0,0,0,0,5000", "-o",
-                                (dir / "rendered").string()});
+    std::ofstream(user / "envelope.yaml")
+        << "distances_m: [3, 6]\nbearings_deg: [0]\nelevations_deg: [0]\n"
+           "trials_per_cell: 2\nseed: 1\n";
+    const CliRun r =
+        Dockbench({"render", "--camera", (user / "camera.yaml").string(), "--layout",
+                   (user / "layout.yaml").string(), "--pose=0,0,0,0,0,5000", "-o",
+                   (dir / "rendered").string()});
     ASSERT_EQ(r.code, 0) << r.err;
     fs::copy_file(dir / "rendered" / "frame00000.png", user / "frame.png");
     fs::remove_all(dir / "rendered");
@@ -69,57 +74,90 @@ class OutputSafetyTest : public ::testing::Test {
   std::string U(const std::string& name) const { return (user / name).string(); }
 
   std::vector<OutputOption> Options() const {
-    const std::vector<std::string> cam_layout = {"--camera", U("camera.yaml"), "--layout", U("layout.yaml")};
+    const std::vector<std::string> cam_layout = {"--camera", U("camera.yaml"), "--layout",
+                                                 U("layout.yaml")};
     auto with = [](std::vector<std::string> head, const std::vector<std::string>& tail) {
       head.insert(head.end(), tail.begin(), tail.end());
       return head;
     };
-    const std::vector<std::string> calib_air = {"calib-air", "--target", U("target.yaml"), "--images", U("views"),
-                                                "--quiet", "--no-plots"};
-    const std::vector<std::string> water_images = {"calib-water", "--target", U("target.yaml"), "--images",
-                                                   U("views"), "--model", "pinhole", "--quiet", "--no-plots",
-                                                   "-o", U("new-water.yaml")};
-    const std::vector<std::string> predict = {"calib-water", "--predict", "--air", U("air.yaml"), "--port",
-                                              U("port.yaml"), "--no-plots"};
+    const std::vector<std::string> calib_air = {"calib-air", "--target", U("target.yaml"),
+                                                "--images",  U("views"), "--quiet",
+                                                "--no-plots"};
+    const std::vector<std::string> water_images = {
+        "calib-water", "--target", U("target.yaml"),   "--images",
+        U("views"),    "--model",  "pinhole",          "--quiet",
+        "--no-plots",  "-o",       U("new-water.yaml")};
+    const std::vector<std::string> predict = {"calib-water", "--predict", "--air",
+                                              U("air.yaml"), "--port",    U("port.yaml"),
+                                              "--no-plots"};
     const std::vector<std::string> air_ins = {"target.yaml", "views", "views/left01.jpg"};
     return {
-        {"pose -o", with(with({"pose"}, cam_layout), {"--pixels", U("pixels.csv"), "-o", "{OUT}"}), false,
+        {"pose -o",
+         with(with({"pose"}, cam_layout), {"--pixels", U("pixels.csv"), "-o", "{OUT}"}),
+         false,
          {"camera.yaml", "layout.yaml", "pixels.csv"}},
         {"pose --annotate",
-         with(with({"pose"}, cam_layout), {"--image", U("frame.png"), "-o", U("new.json"), "--annotate", "{OUT}"}),
-         true, {"camera.yaml", "layout.yaml", "frame.png"}},
-        {"simulate -o", with(with({"simulate"}, cam_layout), {"--pose=0,0,0,0,0,5000", "-o", "{OUT}"}), false,
+         with(with({"pose"}, cam_layout),
+              {"--image", U("frame.png"), "-o", U("new.json"), "--annotate", "{OUT}"}),
+         true,
+         {"camera.yaml", "layout.yaml", "frame.png"}},
+        {"simulate -o",
+         with(with({"simulate"}, cam_layout), {"--pose=0,0,0,0,0,5000", "-o", "{OUT}"}),
+         false,
          {"camera.yaml", "layout.yaml"}},
-        {"groundtest -o", {"groundtest", U("study.yaml"), "--trials", "2", "--no-plots", "--quiet", "-o", "{OUT}"},
-         true, {"study.yaml", "camera.yaml", "layout.yaml"}},
+        {"groundtest -o",
+         {"groundtest", U("study.yaml"), "--trials", "2", "--no-plots", "--quiet", "-o",
+          "{OUT}"},
+         true,
+         {"study.yaml", "camera.yaml", "layout.yaml"}},
         {"layout check -o",
-         {"layout", "check", "--layout", U("layout.yaml"), "--camera", U("camera.yaml"), "--envelope",
-          U("envelope.yaml"), "--no-plots", "--quiet", "-o", "{OUT}"},
-         true, {"layout.yaml", "camera.yaml", "envelope.yaml"}},
-        {"layout compare -o",
-         {"layout", "compare", "--layouts", U("layout.yaml"), U("layout2.yaml"), "--camera", U("camera.yaml"),
+         {"layout", "check", "--layout", U("layout.yaml"), "--camera", U("camera.yaml"),
           "--envelope", U("envelope.yaml"), "--no-plots", "--quiet", "-o", "{OUT}"},
-         true, {"layout2.yaml", "camera.yaml", "envelope.yaml"}},
+         true,
+         {"layout.yaml", "camera.yaml", "envelope.yaml"}},
+        {"layout compare -o",
+         {"layout", "compare", "--layouts", U("layout.yaml"), U("layout2.yaml"),
+          "--camera", U("camera.yaml"), "--envelope", U("envelope.yaml"), "--no-plots",
+          "--quiet", "-o", "{OUT}"},
+         true,
+         {"layout2.yaml", "camera.yaml", "envelope.yaml"}},
         {"layout ring -o", {"layout", "ring", "--n", "8", "-o", "{OUT}"}, false, {}},
         {"calib-air -o", with(calib_air, {"-o", "{OUT}"}), false, air_ins},
-        {"calib-air --report", with(calib_air, {"-o", U("new-air.yaml"), "--report", "{OUT}"}), true, air_ins},
-        {"calib-air --json", with(calib_air, {"-o", U("new-air.yaml"), "--json", "{OUT}"}), false, air_ins},
-        {"calib-air --cache", with(calib_air, {"-o", U("new-air.yaml"), "--cache", "{OUT}"}), false, air_ins},
-        {"calib-water -o", with(predict, {"-o", "{OUT}"}), false, {"air.yaml", "port.yaml"}},
-        {"calib-water --report", with(predict, {"-o", U("new-water.yaml"), "--report", "{OUT}"}), true,
+        {"calib-air --report",
+         with(calib_air, {"-o", U("new-air.yaml"), "--report", "{OUT}"}), true, air_ins},
+        {"calib-air --json",
+         with(calib_air, {"-o", U("new-air.yaml"), "--json", "{OUT}"}), false, air_ins},
+        {"calib-air --cache",
+         with(calib_air, {"-o", U("new-air.yaml"), "--cache", "{OUT}"}), false, air_ins},
+        {"calib-water -o",
+         with(predict, {"-o", "{OUT}"}),
+         false,
          {"air.yaml", "port.yaml"}},
-        {"calib-water --json", with(predict, {"-o", U("new-water.yaml"), "--json", "{OUT}"}), false,
+        {"calib-water --report",
+         with(predict, {"-o", U("new-water.yaml"), "--report", "{OUT}"}),
+         true,
          {"air.yaml", "port.yaml"}},
-        {"calib-water --pinhole-output", with(water_images, {"--pinhole-output", "{OUT}"}), false, air_ins},
+        {"calib-water --json",
+         with(predict, {"-o", U("new-water.yaml"), "--json", "{OUT}"}),
+         false,
+         {"air.yaml", "port.yaml"}},
+        {"calib-water --pinhole-output",
+         with(water_images, {"--pinhole-output", "{OUT}"}), false, air_ins},
         {"calib-water --cache", with(water_images, {"--cache", "{OUT}"}), false, air_ins},
-        {"render -o", with(with({"render"}, cam_layout), {"--pose=0,0,0,0,0,5000", "-o", "{OUT}"}), true,
+        {"render -o",
+         with(with({"render"}, cam_layout), {"--pose=0,0,0,0,0,5000", "-o", "{OUT}"}),
+         true,
          {"camera.yaml", "layout.yaml"}},
-        {"robustness -o", with(with({"robustness"}, cam_layout), {"--trials", "1", "--ranges", "5", "-o", "{OUT}"}),
-         false, {"camera.yaml", "layout.yaml"}},
+        {"robustness -o",
+         with(with({"robustness"}, cam_layout),
+              {"--trials", "1", "--ranges", "5", "-o", "{OUT}"}),
+         false,
+         {"camera.yaml", "layout.yaml"}},
     };
   }
 
-  static std::vector<std::string> WithOut(std::vector<std::string> args, const std::string& out) {
+  static std::vector<std::string> WithOut(std::vector<std::string> args,
+                                          const std::string& out) {
     for (auto& a : args)
       if (a == "{OUT}") a = out;
     return args;
@@ -142,9 +180,12 @@ TEST_F(OutputSafetyTest, EveryOutputOptionRefusesToDestroyTheUsersFiles) {
       const CliRun r = Dockbench(WithOut(o.args, target));
       fs::current_path(old_cwd);
       EXPECT_EQ(r.code, 2) << o.name << " " << target << ": " << r.err;
-      EXPECT_EQ(r.err.rfind("dockbench: ", 0), 0u) << o.name << " " << target << ": " << r.err;
-      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << o.name << " " << target << ": " << r.err;
-      EXPECT_EQ(Tree(dir), before) << o.name << " " << target << " changed the user's files: " << r.err;
+      EXPECT_EQ(r.err.rfind("dockbench: ", 0), 0u)
+          << o.name << " " << target << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+          << o.name << " " << target << ": " << r.err;
+      EXPECT_EQ(Tree(dir), before)
+          << o.name << " " << target << " changed the user's files: " << r.err;
     }
   }
 }
@@ -177,9 +218,12 @@ TEST_F(OutputSafetyTest, ARunAddsItsOutputsAndChangesNothingElse) {
     fs::remove_all(dir / "fresh");
     // Only the other new files the command was told to write appear in the user's folder.
     auto after = Tree(dir);
-    for (const char* extra : {"user/new.json", "user/new-air.yaml", "user/new-water.yaml"}) after.erase(extra);
+    for (const char* extra :
+         {"user/new.json", "user/new-air.yaml", "user/new-water.yaml"})
+      after.erase(extra);
     EXPECT_EQ(after, before) << o.name;
-    for (const char* extra : {"new.json", "new-air.yaml", "new-water.yaml"}) fs::remove(user / extra);
+    for (const char* extra : {"new.json", "new-air.yaml", "new-water.yaml"})
+      fs::remove(user / extra);
   }
 }
 
@@ -187,31 +231,34 @@ TEST_F(OutputSafetyTest, SeveralOutputsAreWrittenAllOrNone) {
   const auto before = Tree(dir);
   // The third output's folder does not exist: refused before anything is
   // read, and the first two are not written.
-  CliRun r = Dockbench({"calib-air", "--target", U("target.yaml"), "--images", U("views"), "--quiet", "-o",
-                        U("cam.yaml"), "--report", U("report"), "--json", U("no/such/folder/r.json")});
+  CliRun r = Dockbench({"calib-air", "--target", U("target.yaml"), "--images", U("views"),
+                        "--quiet", "-o", U("cam.yaml"), "--report", U("report"), "--json",
+                        U("no/such/folder/r.json")});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--json"), std::string::npos) << r.err;
   EXPECT_EQ(Tree(dir), before);
   // A run that fails after reading (too few views with the target) writes none of them.
   fs::create_directories(dir / "few");
   fs::copy_file(user / "views" / "left01.jpg", dir / "few" / "left01.jpg");
-  r = Dockbench({"calib-air", "--target", U("target.yaml"), "--images", (dir / "few").string(), "--quiet", "-o",
-                 U("cam.yaml"), "--report", U("report"), "--json", U("r.json"), "--cache", U("cache.json")});
+  r = Dockbench({"calib-air", "--target", U("target.yaml"), "--images",
+                 (dir / "few").string(), "--quiet", "-o", U("cam.yaml"), "--report",
+                 U("report"), "--json", U("r.json"), "--cache", U("cache.json")});
   EXPECT_EQ(r.code, 2) << r.err;
   fs::remove_all(dir / "few");
   EXPECT_EQ(Tree(dir), before);
   // --annotate on an unreadable frame: no folder is left.
   std::ofstream(dir / "broken.png") << "not a png";
-  r = Dockbench({"pose", "--camera", U("camera.yaml"), "--layout", U("layout.yaml"), "--image",
-                 (dir / "broken.png").string(), "--annotate", U("annotated")});
+  r = Dockbench({"pose", "--camera", U("camera.yaml"), "--layout", U("layout.yaml"),
+                 "--image", (dir / "broken.png").string(), "--annotate", U("annotated")});
   EXPECT_EQ(r.code, 2);
   fs::remove(dir / "broken.png");
   EXPECT_EQ(Tree(dir), before);
 }
 
 TEST_F(OutputSafetyTest, ACacheThatIsNotACacheIsNotOverwritten) {
-  const CliRun r = Dockbench({"calib-air", "--target", U("target.yaml"), "--images", U("views"), "--quiet", "-o",
-                              U("cam.yaml"), "--cache", U("keep.txt")});
+  const CliRun r =
+      Dockbench({"calib-air", "--target", U("target.yaml"), "--images", U("views"),
+                 "--quiet", "-o", U("cam.yaml"), "--cache", U("keep.txt")});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("not a detection cache"), std::string::npos) << r.err;
   EXPECT_EQ(Slurp(user / "keep.txt"), "the user's own notes\n");

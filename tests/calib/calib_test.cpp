@@ -1,17 +1,17 @@
 #include <gtest/gtest.h>
 
-#include <opencv2/calib3d.hpp>
-#include <cstdlib>
 #include <Eigen/Eigenvalues>
+#include <cstdlib>
+#include <opencv2/calib3d.hpp>
 #include <random>
 #include <tuple>
 
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/compare.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/uncertainty.h"
+#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
 
@@ -22,7 +22,8 @@ const std::string kLeft = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-l
 
 CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
 
-std::vector<CalibrationView> DetectLeft(const DetectionOptions& options, int* width, int* height) {
+std::vector<CalibrationView> DetectLeft(const DetectionOptions& options, int* width,
+                                        int* height) {
   std::vector<CalibrationView> views;
   const CalibrationTarget board = Board();
   for (const auto& path : ListImages(kLeft)) {
@@ -68,7 +69,9 @@ TEST(CalibAir, MatchesOpenCvOnTheSameCorners) {
   EXPECT_GT(r.parameter_sigma[0], 0.0);
   EXPECT_LT(r.parameter_sigma[0], 5.0);
   // left02 is the worst view with classic corners (../shared/data/README.md).
-  const auto worst = std::max_element(r.per_view_rms_px.begin(), r.per_view_rms_px.end()) - r.per_view_rms_px.begin();
+  const auto worst =
+      std::max_element(r.per_view_rms_px.begin(), r.per_view_rms_px.end()) -
+      r.per_view_rms_px.begin();
   EXPECT_NE(views[worst].name.find("left02"), std::string::npos);
 }
 
@@ -107,21 +110,28 @@ TEST(CalibAir, RecoversASyntheticCamera) {
   std::uniform_real_distribution<double> ang(-35, 35), off(-150, 150);
   std::vector<CalibrationView> views;
   while (views.size() < 15) {
-    Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 600 + 2 * std::abs(off(rng))});
+    Rigid3d pose =
+        MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
+                           {off(rng) - 100, off(rng) - 60, 600 + 2 * std::abs(off(rng))});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;
     for (const auto& p : *px) inside = inside && truth.InImage(p);
     if (!inside) continue;
-    views.push_back({"v" + std::to_string(views.size()), P, AddPixelNoise(*px, 0.1, &rng)});
+    views.push_back(
+        {"v" + std::to_string(views.size()), P, AddPixelNoise(*px, 0.1, &rng)});
   }
   const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.parameter_sigma.size(), 9u);
-  const double est[9] = {r.camera.fx_px, r.camera.fy_px, r.camera.cx_px, r.camera.cy_px, r.camera.distortion[0],
-                         r.camera.distortion[1], r.camera.distortion[2], r.camera.distortion[3], r.camera.distortion[4]};
-  const double tru[9] = {truth.fx_px, truth.fy_px, truth.cx_px, truth.cy_px, -0.3, 0.12, 0.001, -0.0008, -0.02};
-  for (int i = 0; i < 9; ++i) EXPECT_LT(std::abs(est[i] - tru[i]), 5.0 * r.parameter_sigma[i] + 1e-9) << i;
+  const double est[9] = {
+      r.camera.fx_px,         r.camera.fy_px,         r.camera.cx_px,
+      r.camera.cy_px,         r.camera.distortion[0], r.camera.distortion[1],
+      r.camera.distortion[2], r.camera.distortion[3], r.camera.distortion[4]};
+  const double tru[9] = {truth.fx_px, truth.fy_px, truth.cx_px, truth.cy_px, -0.3,
+                         0.12,        0.001,       -0.0008,     -0.02};
+  for (int i = 0; i < 9; ++i)
+    EXPECT_LT(std::abs(est[i] - tru[i]), 5.0 * r.parameter_sigma[i] + 1e-9) << i;
   // Per-point RMS of 0.1 px noise on each coordinate: 0.1 sqrt(2).
   EXPECT_NEAR(r.rms_px, 0.1 * std::sqrt(2.0), 0.01);
 }
@@ -154,10 +164,12 @@ TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
   const CalibrationResult reference = CalibrateCamera(clean, w, h, with_rule);
   ASSERT_TRUE(reference.ok());
   auto views = clean;
-  for (int i : {5, 6, 7}) views[3].image_points_px[i] += Eigen::Vector2d(4.0, -3.0);  // 5 px off
+  for (int i : {5, 6, 7})
+    views[3].image_points_px[i] += Eigen::Vector2d(4.0, -3.0);  // 5 px off
   std::mt19937_64 rng(3);
   std::normal_distribution<double> noise(0.0, 2.0);
-  for (auto& p : views[8].image_points_px) p += Eigen::Vector2d(noise(rng), noise(rng));  // a shaken view
+  for (auto& p : views[8].image_points_px)
+    p += Eigen::Vector2d(noise(rng), noise(rng));  // a shaken view
   const CalibrationResult plain = CalibrateCamera(views, w, h, options);
   ASSERT_TRUE(plain.ok());
   EXPECT_TRUE(plain.rejected_corners.empty());
@@ -173,13 +185,17 @@ TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
   // The shaken view goes: its corners beyond 5 sigma one by one, and the view
   // itself when fewer than 4 are left or its RMS is 3x the median (which of
   // these happens hangs on a corner or two; both are the rule).
-  const bool shaken_view_dropped = r.rejected_views.size() == 1 && r.rejected_views[0].view == 8;
-  EXPECT_TRUE(shaken_view_dropped || shaken_dropped >= 0.8 * views[8].image_points_px.size())
-      << r.rejected_views.size() << " views, " << shaken_dropped << " corners of the shaken view dropped";
+  const bool shaken_view_dropped =
+      r.rejected_views.size() == 1 && r.rejected_views[0].view == 8;
+  EXPECT_TRUE(shaken_view_dropped ||
+              shaken_dropped >= 0.8 * views[8].image_points_px.size())
+      << r.rejected_views.size() << " views, " << shaken_dropped
+      << " corners of the shaken view dropped";
   EXPECT_LE(r.rejected_views.size(), 1u);
   EXPECT_TRUE(reference.rejected_views.empty());
   // Back near the rule's result on clean corners; the plain solve is pulled away.
-  EXPECT_LT(std::abs(r.camera.fx_px - reference.camera.fx_px), std::abs(plain.camera.fx_px - reference.camera.fx_px));
+  EXPECT_LT(std::abs(r.camera.fx_px - reference.camera.fx_px),
+            std::abs(plain.camera.fx_px - reference.camera.fx_px));
   EXPECT_NEAR(r.camera.fx_px / reference.camera.fx_px, 1.0, 2e-3);
   EXPECT_LT(r.rms_px, 0.6 * plain.rms_px);
   CalibrationOptions bad = options;
@@ -199,18 +215,22 @@ TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
     std::vector<CalibrationView> views;
     while (views.size() < 12) {
       // Boards kept to the middle two thirds of the image.
-      const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 700});
+      const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
+                                              {off(rng) - 100, off(rng) - 60, 700});
       const auto px = ProjectPoints(truth, P, pose);
       if (!px) continue;
       bool inside = true;
-      for (const auto& p : *px) inside = inside && std::abs(p.x() - 640) < 420 && std::abs(p.y() - 480) < 320;
+      for (const auto& p : *px)
+        inside = inside && std::abs(p.x() - 640) < 420 && std::abs(p.y() - 480) < 320;
       if (inside) views.push_back({"v", P, AddPixelNoise(*px, noise_px, &rng)});
     }
     CalibrationOptions options;
     options.fix_k3 = true;
-    const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+    const CalibrationResult r =
+        CalibrateCamera(views, truth.width_px, truth.height_px, options);
     EXPECT_TRUE(r.ok()) << r.message;
-    return ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance, 0.0, 40.0);
+    return ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance, 0.0,
+                                    40.0);
   };
   const UncertaintyMap a = make(0.1), b = make(0.2);
   ASSERT_TRUE(a.ok) << a.message;
@@ -221,7 +241,8 @@ TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
   EXPECT_NEAR(b.centre_px / a.centre_px, 2.0, 0.2);
   EXPECT_NEAR(b.median_px / a.median_px, 2.0, 0.3);
   EXPECT_GT(b.max_px, a.max_px);
-  EXPECT_FALSE(ProjectionUncertaintyMap(truth, {Rigid3d{}}, Eigen::MatrixXd::Identity(3, 3)).ok);
+  EXPECT_FALSE(
+      ProjectionUncertaintyMap(truth, {Rigid3d{}}, Eigen::MatrixXd::Identity(3, 3)).ok);
 }
 
 TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
@@ -231,7 +252,8 @@ TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
   std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);
   std::vector<CalibrationView> views;
   while (views.size() < 160) {
-    const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 800});
+    const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
+                                            {off(rng) - 100, off(rng) - 60, 800});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;
@@ -241,13 +263,15 @@ TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
   CalibrationOptions options;
   options.fix_k3 = true;
   options.compare_with_opencv = false;
-  const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+  const CalibrationResult r =
+      CalibrateCamera(views, truth.width_px, truth.height_px, options);
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.parameter_sigma.size(), 9u);
   EXPECT_GT(r.parameter_sigma[0], 0.0);
   EXPECT_LT(std::abs(r.camera.fx_px - 800.0), 5.0 * r.parameter_sigma[0]);
   EXPECT_EQ(r.state_covariance.size(), 0);
-  EXPECT_NE(r.covariance_note.find("more than 150 views"), std::string::npos) << r.covariance_note;
+  EXPECT_NE(r.covariance_note.find("more than 150 views"), std::string::npos)
+      << r.covariance_note;
 }
 
 TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
@@ -261,7 +285,8 @@ TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
   longer.fx_px *= 1.01;
   longer.fy_px *= 1.01;
   const ProjectionDifference d = CompareProjections(*published, longer);
-  // 1 % of focal length moves the corner farthest from the centre by about 1 % of its radius.
+  // 1 % of focal length moves the corner farthest from the centre by about 1 % of its
+  // radius.
   EXPECT_GT(d.max_px, 3.0);
   EXPECT_LT(d.max_px, 6.0);
   CameraModel other = *published;
@@ -273,7 +298,8 @@ TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
 // which scripts/test.sh sets when the folder exists; skipped otherwise.
 using test_data::SharedData;
 
-std::vector<CalibrationView> DetectAll(const std::string& folder, const CalibrationTarget& board, int* found,
+std::vector<CalibrationView> DetectAll(const std::string& folder,
+                                       const CalibrationTarget& board, int* found,
                                        int* total, int* w, int* h) {
   std::vector<CalibrationView> views;
   *found = *total = 0;
@@ -295,7 +321,8 @@ std::vector<CalibrationView> DetectAll(const std::string& folder, const Calibrat
 // water (laser3d-water): a focal ratio of 1.32 to 1.35.
 TEST(CalibAirRealData, Laser3dAirAndWater) {
   const std::string air = SharedData("laser3d-air"), water = SharedData("laser3d-water");
-  if (air.empty() || water.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/laser3d-* not available";
+  if (air.empty() || water.empty())
+    GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/laser3d-* not available";
   CalibrationTarget board;
   board.cols = 6;
   board.rows = 5;
@@ -346,7 +373,8 @@ TEST(CalibAir, CharucoFixtureCalibratesFromPartialViews) {
   // All 21 usable views give fx 2839.7 (../shared/data/README.md: about
   // 2840); six views pin it down less, and the reported sigma says by how much.
   ASSERT_FALSE(r.parameter_sigma.empty());
-  EXPECT_LT(std::abs(r.camera.fx_px - 2839.7), 3.0 * r.parameter_sigma[0]) << r.camera.fx_px << " +- " << r.parameter_sigma[0];
+  EXPECT_LT(std::abs(r.camera.fx_px - 2839.7), 3.0 * r.parameter_sigma[0])
+      << r.camera.fx_px << " +- " << r.parameter_sigma[0];
   EXPECT_LT(r.parameter_sigma[0], 0.03 * 2840.0);
   EXPECT_LT(r.rms_px, 1.5);
   EXPECT_NEAR(r.rms_px, r.opencv_rms_px, 1e-3);
@@ -355,13 +383,14 @@ TEST(CalibAir, CharucoFixtureCalibratesFromPartialViews) {
 // charuco-cam1 / cam2 in full (../shared/data/README.md, FIX_K3): fx about
 // 2834 / 2840, RMS 1.31 / 0.79.
 TEST(CalibAirRealData, CharucoCam1AndCam2) {
-  for (const auto& [set, fx, rms] : {std::tuple<const char*, double, double>{"charuco-cam1", 2834.0, 1.31},
-                                     {"charuco-cam2", 2840.0, 0.79}}) {
+  for (const auto& [set, fx, rms] :
+       {std::tuple<const char*, double, double>{"charuco-cam1", 2834.0, 1.31},
+        {"charuco-cam2", 2840.0, 0.79}}) {
     const std::string dir = SharedData(set);
     if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/" << set << " not available";
     std::string error;
-    const auto target =
-        ReadTargetFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/charuco-cam2/target.yaml", &error);
+    const auto target = ReadTargetFile(
+        std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/charuco-cam2/target.yaml", &error);
     ASSERT_TRUE(target) << error;
     const std::vector<CalibrationView> views = test_data::ViewsWithTarget(dir, *target);
     CalibrationOptions options;
@@ -379,9 +408,11 @@ TEST(CalibAirRealData, CharucoCam1AndCam2) {
 // 2.4 / 2.6, cc 367.9 / 227.3 +- 2.6 / 3.2; README), of which 15 are shared.
 TEST(CalibAirRealData, DonnPoolSquareBoard) {
   const std::string dir = SharedData("donn-pool/calibration");
-  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool/calibration not available";
+  if (dir.empty())
+    GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool/calibration not available";
   std::string error;
-  const auto target = ParseTargetYaml("type: chessboard\ninner_corners: [9, 9]\nsquare_mm: 30\n", "t", &error);
+  const auto target = ParseTargetYaml(
+      "type: chessboard\ninner_corners: [9, 9]\nsquare_mm: 30\n", "t", &error);
   ASSERT_TRUE(target) << error;
   EXPECT_TRUE(target->RotationAmbiguous());
   // The classic detector's fast check alone finds 6 of the 15; with the full
@@ -419,23 +450,35 @@ TEST(CalibAir, BadInputGetsAStatus) {
 TEST(CalibTarget, FileErrorsNameTheField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"type: chessboard\ninner_corners: [9, 6]", "square_mm: missing"},
-      {"type: circle\ninner_corners: [9, 6]\nsquare_mm: 25", "unknown target type 'circle'"},
-      {"type: circles\ninner_corners: [9, 6]\nsquare_mm: 25", "inner_corners: unknown field"},
+      {"type: circle\ninner_corners: [9, 6]\nsquare_mm: 25",
+       "unknown target type 'circle'"},
+      {"type: circles\ninner_corners: [9, 6]\nsquare_mm: 25",
+       "inner_corners: unknown field"},
       {"type: circles\ncircles: [4, 11]", "spacing_mm: missing"},
-      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 45\ndictionary: DICT_4X4_50", "marker_mm: must be positive and smaller"},
-      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\ndictionary: DICT_4X4", "unknown ArUco dictionary"},
-      {"type: charuco\nsquares: [20, 20]\nsquare_mm: 4\nmarker_mm: 3\ndictionary: DICT_4X4_50", "holds 50 markers"},
-      {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25", "inner_corners: expected [columns, rows]"},
-      {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1", "square_mm: must be positive"},
+      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 45\ndictionary: "
+       "DICT_4X4_50",
+       "marker_mm: must be positive and smaller"},
+      {"type: charuco\nsquares: [5, 7]\nsquare_mm: 40\nmarker_mm: 30\ndictionary: "
+       "DICT_4X4",
+       "unknown ArUco dictionary"},
+      {"type: charuco\nsquares: [20, 20]\nsquare_mm: 4\nmarker_mm: 3\ndictionary: "
+       "DICT_4X4_50",
+       "holds 50 markers"},
+      {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25",
+       "inner_corners: expected [columns, rows]"},
+      {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1",
+       "square_mm: must be positive"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare: 25", "square: unknown field"},
   };
   for (const auto& [text, expected] : cases) {
     std::string error;
     EXPECT_FALSE(ParseTargetYaml(text, "t.yaml", &error)) << text;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
   std::string error;
-  const auto t = ParseTargetYaml("type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n", "t", &error);
+  const auto t = ParseTargetYaml(
+      "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n", "t", &error);
   ASSERT_TRUE(t) << error;
   EXPECT_EQ(t->ObjectPoints().size(), 54u);
   EXPECT_EQ(t->ObjectPoints()[10], Eigen::Vector3d(25, 25, 0));

@@ -1,12 +1,13 @@
 // The refractive solver on projected corners (no rendering, so it runs in
 // the sanitized suite too): a known dome offset and flat-port distance come
 // back within their stated uncertainty.
+#include "dockbench/calib/refractive.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "dockbench/calib/refractive.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
@@ -22,13 +23,17 @@ CameraModel InAirCamera() {
 
 // Views of a 9 x 6 board of 25 mm squares through `camera`, its corners
 // projected exactly plus Gaussian noise of sigma_px.
-std::vector<CalibrationView> ProjectedViews(const CameraModel& camera, int n, double sigma_px) {
+std::vector<CalibrationView> ProjectedViews(const CameraModel& camera, int n,
+                                            double sigma_px) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, sigma_px);
-  std::uniform_real_distribution<double> tilt(-25.0, 25.0), shift(-40.0, 40.0), depth(300.0, 700.0);
+  std::uniform_real_distribution<double> tilt(-25.0, 25.0), shift(-40.0, 40.0),
+      depth(300.0, 700.0);
   std::vector<CalibrationView> views;
   for (int v = 0; v < n; ++v) {
-    const Rigid3d pose = MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng)}, {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
+    const Rigid3d pose =
+        MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng)},
+                           {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
     CalibrationView view;
     view.name = "v" + std::to_string(v);
     for (int r = 0; r < 6; ++r)
@@ -59,9 +64,11 @@ TEST(Refractive, DomeOffsetFromProjectedCorners) {
   const RefractiveResult r = CalibrateDomePort(InAirCamera(), views, options);
   ASSERT_TRUE(r.ok()) << r.message;
   for (int k = 0; k < 3; ++k)
-    EXPECT_LT(std::abs(r.camera.dome_port->camera_offset_mm[k] - dome.camera_offset_mm[k]),
-              4.0 * r.parameter_sigma[k])
-        << k << ": " << r.camera.dome_port->camera_offset_mm[k] << " +- " << r.parameter_sigma[k];
+    EXPECT_LT(
+        std::abs(r.camera.dome_port->camera_offset_mm[k] - dome.camera_offset_mm[k]),
+        4.0 * r.parameter_sigma[k])
+        << k << ": " << r.camera.dome_port->camera_offset_mm[k] << " +- "
+        << r.parameter_sigma[k];
   EXPECT_NEAR(r.rms_px, 0.1 * std::sqrt(2.0), 0.01);  // a 2-D residual of 0.1 px per axis
   options.radius_tolerance_mm = 0.3;
   const RefractiveResult free_radii = CalibrateDomePort(InAirCamera(), views, options);

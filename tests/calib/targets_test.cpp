@@ -31,8 +31,9 @@ CalibrationTarget Target(TargetType type, int cols, int rows, double square_mm) 
 
 // A pose looking at the pattern centre from `distance_mm`, tilted by the two
 // angles (deg), rolled, and with the centre shifted in the image.
-Rigid3d LookAt(const CalibrationTarget& t, double distance_mm, double tilt_x_deg, double tilt_y_deg,
-               double roll_deg, double shift_x_mm = 0.0, double shift_y_mm = 0.0) {
+Rigid3d LookAt(const CalibrationTarget& t, double distance_mm, double tilt_x_deg,
+               double tilt_y_deg, double roll_deg, double shift_x_mm = 0.0,
+               double shift_y_mm = 0.0) {
   const Eigen::Vector2d c2 = 0.5 * (t.PatternMin() + t.PatternMax());
   const Eigen::Vector3d centre(c2.x(), c2.y(), 0.0);
   Rigid3d pose;
@@ -41,7 +42,8 @@ Rigid3d LookAt(const CalibrationTarget& t, double distance_mm, double tilt_x_deg
                    Eigen::AngleAxisd(tilt_x_deg * d, Eigen::Vector3d::UnitX()) *
                    Eigen::AngleAxisd(tilt_y_deg * d, Eigen::Vector3d::UnitY()))
                       .toRotationMatrix();
-  pose.translation = Eigen::Vector3d(shift_x_mm, shift_y_mm, distance_mm) - pose.rotation * centre;
+  pose.translation =
+      Eigen::Vector3d(shift_x_mm, shift_y_mm, distance_mm) - pose.rotation * centre;
   return pose;
 }
 
@@ -54,38 +56,45 @@ struct Rendered {
 };
 
 Rendered RenderAndDetect(const CameraModel& camera, const CalibrationTarget& target,
-                         const std::vector<Rigid3d>& poses, const TargetRenderOptions& render = {},
+                         const std::vector<Rigid3d>& poses,
+                         const TargetRenderOptions& render = {},
                          const DetectionOptions& detect = {}) {
   Rendered out;
-  const TargetRenderer renderer(CentralCameraRays(camera), camera.width_px, camera.height_px, target, render);
+  const TargetRenderer renderer(CentralCameraRays(camera), camera.width_px,
+                                camera.height_px, target, render);
   const auto object = target.ObjectPoints();
   std::vector<Eigen::Vector2d> errors;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const cv::Mat image = renderer.Render(poses[i], i);
-    const ViewDetection d = DetectTargetInImage(image, "view" + std::to_string(i), target, detect);
+    const ViewDetection d =
+        DetectTargetInImage(image, "view" + std::to_string(i), target, detect);
     ++out.rendered;
     if (!d.found) continue;
     ++out.found;
     for (std::size_t k = 0; k < d.point_ids.size(); ++k) {
       const auto truth = Project(camera, poses[i] * object[d.point_ids[k]]);
-      const Eigen::Vector2d e = truth ? Eigen::Vector2d(d.corners_px[k] - *truth) : Eigen::Vector2d(1e9, 1e9);
+      const Eigen::Vector2d e =
+          truth ? Eigen::Vector2d(d.corners_px[k] - *truth) : Eigen::Vector2d(1e9, 1e9);
       out.max_id_error_px = std::max(out.max_id_error_px, e.norm());
       errors.push_back(e);
     }
     out.views.push_back(ViewFromDetection(d, target));
   }
   for (const auto& e : errors) out.mean_error_px += e / errors.size();
-  for (const auto& e : errors) out.max_error_about_mean_px = std::max(out.max_error_about_mean_px, (e - out.mean_error_px).norm());
+  for (const auto& e : errors)
+    out.max_error_about_mean_px =
+        std::max(out.max_error_about_mean_px, (e - out.mean_error_px).norm());
   return out;
 }
 
 std::vector<Rigid3d> Poses(const CalibrationTarget& t, double distance_mm, int n) {
   std::vector<Rigid3d> poses;
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-15.0, 15.0), shift(-0.12, 0.12);
+  std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-15.0, 15.0),
+      shift(-0.12, 0.12);
   for (int i = 0; i < n; ++i)
-    poses.push_back(LookAt(t, distance_mm, tilt(rng), tilt(rng), roll(rng), shift(rng) * distance_mm,
-                           shift(rng) * distance_mm));
+    poses.push_back(LookAt(t, distance_mm, tilt(rng), tilt(rng), roll(rng),
+                           shift(rng) * distance_mm, shift(rng) * distance_mm));
   return poses;
 }
 
@@ -100,7 +109,8 @@ CameraModel DistortedCamera() {
   return c;
 }
 
-void ExpectCamera(const CameraModel& truth, const CalibrationResult& r, double focal_rel, double centre_px) {
+void ExpectCamera(const CameraModel& truth, const CalibrationResult& r, double focal_rel,
+                  double centre_px) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_NEAR(r.camera.fx_px / truth.fx_px, 1.0, focal_rel);
   EXPECT_NEAR(r.camera.fy_px / truth.fy_px, 1.0, focal_rel);
@@ -126,12 +136,15 @@ TEST(CalibTargets, ChessboardThroughStrongDistortion) {
   EXPECT_LT(r.max_id_error_px, 0.3);
   CalibrationOptions options;
   options.fix_k3 = true;
-  const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
+  const CalibrationResult c =
+      CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
   ExpectCamera(truth, c, 2e-3, 1.0);
   EXPECT_NEAR(c.camera.distortion[0], -0.32, 0.01);
   EXPECT_LT(c.rms_px, 0.1);
   for (std::size_t i = 0; i < 4; ++i)
-    EXPECT_LT(std::abs((&c.camera.fx_px)[i] - (&truth.fx_px)[i]), 6.0 * c.parameter_sigma[i] + 0.05) << i;
+    EXPECT_LT(std::abs((&c.camera.fx_px)[i] - (&truth.fx_px)[i]),
+              6.0 * c.parameter_sigma[i] + 0.05)
+        << i;
 }
 
 // A square board (7 x 7) in views rolled by 0, 90, 180 and 270 deg: the
@@ -144,16 +157,19 @@ TEST(CalibTargets, SquareBoardInQuarterTurnedViews) {
   ASSERT_TRUE(board.RotationAmbiguous());
   std::vector<Rigid3d> poses;
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-10.0, 10.0), shift(-50.0, 50.0);
+  std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-10.0, 10.0),
+      shift(-50.0, 50.0);
   for (int i = 0; i < 12; ++i)
-    poses.push_back(LookAt(board, 450.0, tilt(rng), tilt(rng), 90.0 * (i % 4) + roll(rng), shift(rng), shift(rng)));
+    poses.push_back(LookAt(board, 450.0, tilt(rng), tilt(rng), 90.0 * (i % 4) + roll(rng),
+                           shift(rng), shift(rng)));
   TargetRenderOptions render;
   render.noise_sigma = 2.0;
   const Rendered r = RenderAndDetect(truth, board, poses, render);
   EXPECT_GE(r.found, 11);
   CalibrationOptions options;
   options.fix_k3 = true;
-  const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
+  const CalibrationResult c =
+      CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
   ExpectCamera(truth, c, 3e-3, 1.5);
   EXPECT_LT(c.rms_px, 0.15);
 }
@@ -161,7 +177,9 @@ TEST(CalibTargets, SquareBoardInQuarterTurnedViews) {
 TEST(CalibTargets, SymmetricAndAsymmetricCircleGrids) {
   const CameraModel truth = DistortedCamera();
   for (TargetType type : {TargetType::kCircles, TargetType::kAsymmetricCircles}) {
-    const CalibrationTarget grid = type == TargetType::kCircles ? Target(type, 7, 5, 30.0) : Target(type, 4, 11, 15.0);
+    const CalibrationTarget grid = type == TargetType::kCircles
+                                       ? Target(type, 7, 5, 30.0)
+                                       : Target(type, 4, 11, 15.0);
     const Rendered r = RenderAndDetect(truth, grid, Poses(grid, 550.0, 10));
     EXPECT_GE(r.found, 9) << TargetTypeName(type);
     // A circle's centroid is not the image of its centre under perspective
@@ -169,7 +187,8 @@ TEST(CalibTargets, SymmetricAndAsymmetricCircleGrids) {
     EXPECT_LT(r.max_id_error_px, 0.5) << TargetTypeName(type);
     CalibrationOptions options;
     options.fix_k3 = true;
-    const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
+    const CalibrationResult c =
+        CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
     ExpectCamera(truth, c, 6e-3, 3.0);
   }
 }
@@ -193,7 +212,8 @@ TEST(CalibTargets, CharucoWithPartialViews) {
   EXPECT_LT(static_cast<int>(r.views[8].image_points_px.size()), all);
   EXPECT_LT(static_cast<int>(r.views[9].image_points_px.size()), all);
   EXPECT_GE(static_cast<int>(r.views[9].image_points_px.size()), 8);
-  const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, {});
+  const CalibrationResult c =
+      CalibrateCamera(r.views, truth.width_px, truth.height_px, {});
   ExpectCamera(truth, c, 3e-3, 1.5 + r.mean_error_px.norm());
 }
 
@@ -216,7 +236,8 @@ TEST(CalibTargets, Fisheye) {
   EXPECT_LT(r.max_id_error_px, 0.3);
   CalibrationOptions options;
   options.model = DistortionModel::kFisheye;
-  const CalibrationResult c = CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
+  const CalibrationResult c =
+      CalibrateCamera(r.views, truth.width_px, truth.height_px, options);
   ExpectCamera(truth, c, 3e-3, 1.5);
   EXPECT_EQ(c.camera.distortion_model, DistortionModel::kFisheye);
   EXPECT_LT(c.rms_px, 0.1);

@@ -40,7 +40,8 @@ inline std::string SharedData(const char* set) {
 }
 
 // The views of the images of `dir` in which the target is found.
-inline std::vector<CalibrationView> ViewsWithTarget(const std::string& dir, const CalibrationTarget& target) {
+inline std::vector<CalibrationView> ViewsWithTarget(const std::string& dir,
+                                                    const CalibrationTarget& target) {
   std::vector<CalibrationView> views;
   for (const auto& path : ListImages(dir)) {
     const ViewDetection d = DetectTarget(path, target);

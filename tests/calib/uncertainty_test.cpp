@@ -1,13 +1,14 @@
 // The projection-uncertainty map against Monte Carlo calibrations: 40
 // solves, a minute under the sanitizers, so it runs with the slow label
 // (the Release suite), apart from the quick calibration tests.
+#include "dockbench/calib/uncertainty.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <random>
 
 #include "dockbench/calib/calibrate.h"
-#include "dockbench/calib/uncertainty.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
 
@@ -17,10 +18,10 @@ namespace {
 CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
 
 // The map's sigma against Monte Carlo: 40 calibrations from fresh corner
-// noise; at four pixels from the centre to near the frame's corner the scatter of where each calibration projects the point (seen
-// through the true camera at that pixel, at infinity, re-aligned by the mean
-// view rotation) matches the predicted worst-direction sigma within 35 % (a factor of 2 at
-// the last, where no corner was).
+// noise; at four pixels from the centre to near the frame's corner the scatter of where
+// each calibration projects the point (seen through the true camera at that pixel, at
+// infinity, re-aligned by the mean view rotation) matches the predicted worst-direction
+// sigma within 35 % (a factor of 2 at the last, where no corner was).
 TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   const CameraModel truth = test_data::UncertaintyCamera();
   const CalibrationTarget board = Board();
@@ -30,8 +31,9 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   std::vector<Rigid3d> poses;
   std::vector<std::vector<Eigen::Vector2d>> clean;
   while (poses.size() < 12) {
-    const Rigid3d pose = MakeCamFromStation({ang(pose_rng), ang(pose_rng), ang(pose_rng)},
-                                            {off(pose_rng) - 100, off(pose_rng) - 60, 700});
+    const Rigid3d pose =
+        MakeCamFromStation({ang(pose_rng), ang(pose_rng), ang(pose_rng)},
+                           {off(pose_rng) - 100, off(pose_rng) - 60, 700});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;
@@ -40,7 +42,8 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
     poses.push_back(pose);
     clean.push_back(*px);
   }
-  const std::vector<Eigen::Vector2d> pixels = {{640, 480}, {850, 640}, {1050, 780}, {1200, 900}};
+  const std::vector<Eigen::Vector2d> pixels = {
+      {640, 480}, {850, 640}, {1050, 780}, {1200, 900}};
   CalibrationOptions options;
   options.fix_k3 = true;
   options.compare_with_opencv = false;
@@ -50,8 +53,10 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   constexpr int kTrials = 40;
   for (int t = 0; t < kTrials; ++t) {
     std::vector<CalibrationView> views;
-    for (std::size_t v = 0; v < poses.size(); ++v) views.push_back({"v", P, AddPixelNoise(clean[v], 0.2, &noise_rng)});
-    const CalibrationResult r = CalibrateCamera(views, truth.width_px, truth.height_px, options);
+    for (std::size_t v = 0; v < poses.size(); ++v)
+      views.push_back({"v", P, AddPixelNoise(clean[v], 0.2, &noise_rng)});
+    const CalibrationResult r =
+        CalibrateCamera(views, truth.width_px, truth.height_px, options);
     ASSERT_TRUE(r.ok()) << r.message;
     for (std::size_t k = 0; k < pixels.size(); ++k) {
       const UndistortResult ray = Unproject(truth, pixels[k]);
@@ -65,9 +70,11 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
       errors[k].push_back(*p - pixels[k]);
       if (t == 0) {
         // The map's grid of 10 px has a node at each of the pixels.
-        const UncertaintyMap m = ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance, 0.0, 10.0);
+        const UncertaintyMap m = ProjectionUncertaintyMap(r.camera, r.cam_from_target,
+                                                          r.state_covariance, 0.0, 10.0);
         ASSERT_TRUE(m.ok) << m.message;
-        predicted[k] = m.At(static_cast<int>(pixels[k].x() / 10), static_cast<int>(pixels[k].y() / 10));
+        predicted[k] = m.At(static_cast<int>(pixels[k].x() / 10),
+                            static_cast<int>(pixels[k].y() / 10));
       }
     }
   }
@@ -75,12 +82,15 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& e : errors[k]) mean += e / kTrials;
     Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
-    for (const auto& e : errors[k]) C += (e - mean) * (e - mean).transpose() / (kTrials - 1);
-    const double measured = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff());
+    for (const auto& e : errors[k])
+      C += (e - mean) * (e - mean).transpose() / (kTrials - 1);
+    const double measured = std::sqrt(
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff());
     // Near the frame's corner, where the sigma is tens of pixels, the
     // linearisation only gives the order of magnitude.
     EXPECT_NEAR(measured / predicted[k], 1.0, k < 3 ? 0.35 : 1.0)
-        << "pixel " << pixels[k].transpose() << ": measured " << measured << " px, predicted " << predicted[k] << " px";
+        << "pixel " << pixels[k].transpose() << ": measured " << measured
+        << " px, predicted " << predicted[k] << " px";
   }
 }
 

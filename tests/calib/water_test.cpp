@@ -50,7 +50,8 @@ CalibrationTarget Board() {
 }
 
 PixelRayFunction PortRays(const CameraModel& camera) {
-  return [camera](const Eigen::Vector2d& px, Eigen::Vector3d* origin, Eigen::Vector3d* direction) {
+  return [camera](const Eigen::Vector2d& px, Eigen::Vector3d* origin,
+                  Eigen::Vector3d* direction) {
     const PortRay ray = BackProjectWaterRay(camera, px);
     if (!ray.ok()) return false;
     *origin = ray.origin_mm;
@@ -60,28 +61,37 @@ PixelRayFunction PortRays(const CameraModel& camera) {
 }
 
 // Rendered views through the port (ray-traced per pixel), detected.
-std::vector<CalibrationView> WaterViews(const CameraModel& port_camera, int n, double noise, double near_mm = 650.0,
-                                       double far_mm = 950.0) {
+std::vector<CalibrationView> WaterViews(const CameraModel& port_camera, int n,
+                                        double noise, double near_mm = 650.0,
+                                        double far_mm = 950.0) {
   const CalibrationTarget board = Board();
   TargetRenderOptions render;
   render.noise_sigma = noise;
-  const TargetRenderer renderer(PortRays(port_camera), port_camera.width_px, port_camera.height_px, board, render);
+  const TargetRenderer renderer(PortRays(port_camera), port_camera.width_px,
+                                port_camera.height_px, board, render);
   std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> tilt(-30.0, 30.0), shift(-60.0, 60.0), depth(near_mm, far_mm);
+  std::uniform_real_distribution<double> tilt(-30.0, 30.0), shift(-60.0, 60.0),
+      depth(near_mm, far_mm);
   std::vector<CalibrationView> views;
   for (int i = 0; views.size() < static_cast<std::size_t>(n) && i < 20 * n; ++i) {
-    const Rigid3d pose = MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng) / 2}, {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
+    const Rigid3d pose =
+        MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng) / 2},
+                           {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
     // The board and its paper margin well inside the image, as a careful
     // user frames it: corners at the border are where detection drifts.
     bool inside = true;
     for (double x : {-1.0, board.cols + 0.0})
       for (double y : {-1.0, board.rows + 0.0}) {
-        const auto px = Project(port_camera, pose * Eigen::Vector3d(x * board.square_mm, y * board.square_mm, 0.0));
-        inside = inside && px && px->x() > 20.0 && px->y() > 20.0 && px->x() < port_camera.width_px - 20.0 &&
+        const auto px = Project(
+            port_camera,
+            pose * Eigen::Vector3d(x * board.square_mm, y * board.square_mm, 0.0));
+        inside = inside && px && px->x() > 20.0 && px->y() > 20.0 &&
+                 px->x() < port_camera.width_px - 20.0 &&
                  px->y() < port_camera.height_px - 20.0;
       }
     if (!inside) continue;
-    const ViewDetection d = DetectTargetInImage(renderer.Render(pose, i), "w" + std::to_string(i), board);
+    const ViewDetection d =
+        DetectTargetInImage(renderer.Render(pose, i), "w" + std::to_string(i), board);
     if (d.found) views.push_back(ViewFromDetection(d, board));
   }
   return views;
@@ -122,19 +132,23 @@ TEST(CalibWater, RefractiveBadInputGetsAStatus) {
   ASSERT_GE(views.size(), 3u);
   RefractiveOptions options;
   options.initial_port = TruePort();
-  EXPECT_EQ(CalibrateFlatPort(truth, views, options).status, PoseStatus::kInvalidInput);  // has a port already
-  EXPECT_EQ(CalibrateFlatPort(InAir(), {views[0], views[1]}, options).status, PoseStatus::kTooFewPoints);
+  EXPECT_EQ(CalibrateFlatPort(truth, views, options).status,
+            PoseStatus::kInvalidInput);  // has a port already
+  EXPECT_EQ(CalibrateFlatPort(InAir(), {views[0], views[1]}, options).status,
+            PoseStatus::kTooFewPoints);
   options.initial_port.tilt_x_deg = 70.0;
   const RefractiveResult r = CalibrateFlatPort(InAir(), views, options);
   EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("tilt"), std::string::npos);
   options.initial_port = TruePort();
   options.initial_port.water_index = 1.6;
-  EXPECT_EQ(CalibrateFlatPort(InAir(), views, options).status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(CalibrateFlatPort(InAir(), views, options).status,
+            PoseStatus::kInvalidOptions);
 }
 
 // A port at (almost) zero distance keeps the camera central: its best pinhole
-// is as right at every range as at any. At 40 mm it is not: the error is largest close up.
+// is as right at every range as at any. At 40 mm it is not: the error is largest close
+// up.
 TEST(CalibWater, PinholeApproximationByRange) {
   std::vector<double> ranges = {1000, 2000, 5000, 15000};
   CameraModel thin = InAir();
@@ -144,13 +158,15 @@ TEST(CalibWater, PinholeApproximationByRange) {
   const EquivalentPinhole central = FitEquivalentPinhole(thin);
   ASSERT_TRUE(central.ok) << central.message;
   EXPECT_NEAR(central.pinhole.fx_px / (InAir().fx_px * 1.337), 1.0, 0.01);
-  EXPECT_GT(central.pinhole.distortion[0], InAir().distortion[0]);  // water adds pincushion
+  EXPECT_GT(central.pinhole.distortion[0],
+            InAir().distortion[0]);  // water adds pincushion
   const auto flat = PinholeErrorByRange(thin, central.pinhole, ranges, {});
   for (const auto& e : flat) {
     // The radtan polynomial's limit over a wide view (k3 held), not range.
     EXPECT_LT(e.rms_px, 0.6) << e.range_mm;
-    EXPECT_NEAR(e.rms_px, flat.front().rms_px, 0.01) << e.range_mm;  // no range dependence
-    EXPECT_TRUE(std::isnan(e.position_error_mm));                     // no layout given
+    EXPECT_NEAR(e.rms_px, flat.front().rms_px, 0.01)
+        << e.range_mm;                             // no range dependence
+    EXPECT_TRUE(std::isnan(e.position_error_mm));  // no layout given
   }
   CameraModel port = InAir();
   port.flat_port = TruePort();
@@ -158,9 +174,11 @@ TEST(CalibWater, PinholeApproximationByRange) {
   ASSERT_TRUE(best.ok) << best.message;
   std::vector<Eigen::Vector3d> ring;
   for (int i = 0; i < 8; ++i)
-    ring.emplace_back(250.0 * std::cos(i * M_PI / 4), 250.0 * std::sin(i * M_PI / 4), 0.0);
+    ring.emplace_back(250.0 * std::cos(i * M_PI / 4), 250.0 * std::sin(i * M_PI / 4),
+                      0.0);
   const auto by_range = PinholeErrorByRange(port, best.pinhole, ranges, ring);
-  EXPECT_GT(by_range.front().rms_px, 2.0 * std::min(by_range[1].rms_px, by_range[2].rms_px));
+  EXPECT_GT(by_range.front().rms_px,
+            2.0 * std::min(by_range[1].rms_px, by_range[2].rms_px));
   for (const auto& e : by_range) {
     EXPECT_TRUE(std::isfinite(e.position_error_mm)) << e.range_mm;
     EXPECT_LT(e.position_error_percent, 5.0) << e.range_mm;
@@ -204,7 +222,8 @@ TEST(CalibWater, RecoversTheDomeOffsetFromRenderedViews) {
   const Eigen::Vector3d& o = r.camera.dome_port->camera_offset_mm;
   for (int k = 0; k < 3; ++k) {
     EXPECT_GT(r.parameter_sigma[k], 0.0) << k;
-    EXPECT_LT(std::abs(o[k] - TrueDome().camera_offset_mm[k]), 4.0 * r.parameter_sigma[k] + 0.05)
+    EXPECT_LT(std::abs(o[k] - TrueDome().camera_offset_mm[k]),
+              4.0 * r.parameter_sigma[k] + 0.05)
         << k << ": " << o[k] << " +- " << r.parameter_sigma[k];
   }
   EXPECT_EQ(r.parameter_sigma[3], 0.0);  // radii held
@@ -233,20 +252,24 @@ TEST(CalibWater, DomeBadInputGetsAStatus) {
   ASSERT_GE(views.size(), 3u);
   DomeRefractiveOptions options;
   options.initial_dome = TrueDome();
-  EXPECT_EQ(CalibrateDomePort(truth, views, options).status, PoseStatus::kInvalidInput);  // has a port already
-  EXPECT_EQ(CalibrateDomePort(InAir(), {views[0], views[1]}, options).status, PoseStatus::kTooFewPoints);
+  EXPECT_EQ(CalibrateDomePort(truth, views, options).status,
+            PoseStatus::kInvalidInput);  // has a port already
+  EXPECT_EQ(CalibrateDomePort(InAir(), {views[0], views[1]}, options).status,
+            PoseStatus::kTooFewPoints);
   options.radius_tolerance_mm = 2.0;  // more than half the 3.8 mm shell
   RefractiveResult r = CalibrateDomePort(InAir(), views, options);
   EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("radius_tolerance_mm"), std::string::npos) << r.message;
   options.radius_tolerance_mm = 0.0;
-  options.initial_dome.camera_offset_mm = {0.0, 0.0, 30.0};  // inside, but beyond the solver's box
+  options.initial_dome.camera_offset_mm = {0.0, 0.0,
+                                           30.0};  // inside, but beyond the solver's box
   r = CalibrateDomePort(InAir(), views, options);
   EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("camera_offset_mm"), std::string::npos) << r.message;
   options.initial_dome = TrueDome();
   options.initial_dome.outer_radius_mm = 40.0;
-  EXPECT_EQ(CalibrateDomePort(InAir(), views, options).status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(CalibrateDomePort(InAir(), views, options).status,
+            PoseStatus::kInvalidOptions);
 }
 
 // A centred dome's best pinhole is the in-air camera itself; a decentred
@@ -268,7 +291,8 @@ TEST(CalibWater, DomePinholeApproximationByRange) {
   far.max_range_mm = 10000.0;
   const EquivalentPinhole best = FitEquivalentPinhole(decentred, far);
   ASSERT_TRUE(best.ok) << best.message;
-  EXPECT_GT(best.pinhole.fx_px, InAir().fx_px);  // in front of the centre: a longer focal length
+  EXPECT_GT(best.pinhole.fx_px,
+            InAir().fx_px);  // in front of the centre: a longer focal length
   const auto by_range = PinholeErrorByRange(decentred, best.pinhole, ranges, {});
   // Close up the decentring's error; far, the floor of a radtan model of a
   // laterally decentred dome (about 0.25 px here).
@@ -286,14 +310,16 @@ using test_data::SharedData;
 
 TEST(CalibWaterRealData, Laser3dAllThreeModels) {
   const std::string air = SharedData("laser3d-air"), water = SharedData("laser3d-water");
-  if (air.empty() || water.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/laser3d-* not available";
+  if (air.empty() || water.empty())
+    GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/laser3d-* not available";
   CalibrationTarget board;
   board.cols = 6;
   board.rows = 5;
   board.square_mm = 33.8;
   CalibrationOptions fix_k3;
   fix_k3.fix_k3 = true;
-  const CalibrationResult a = CalibrateCamera(test_data::ViewsWithTarget(air, board), 648, 486, fix_k3);
+  const CalibrationResult a =
+      CalibrateCamera(test_data::ViewsWithTarget(air, board), 648, 486, fix_k3);
   ASSERT_TRUE(a.ok());
   const auto water_views = test_data::ViewsWithTarget(water, board);
   const CalibrationResult w = CalibrateCamera(water_views, 648, 486, fix_k3);
@@ -326,15 +352,18 @@ TEST(CalibWaterRealData, Laser3dAllThreeModels) {
   ASSERT_TRUE(predicted.ok) << predicted.message;
   EXPECT_GT(predicted.pinhole.distortion[0], 0.0);
   const ProjectionDifference p = CompareProjectionsAligned(predicted.pinhole, w.camera);
-  const ProjectionDifference h = CompareProjectionsAligned(ScaledFocalPinhole(a.camera, 1.333), w.camera);
+  const ProjectionDifference h =
+      CompareProjectionsAligned(ScaledFocalPinhole(a.camera, 1.333), w.camera);
   ASSERT_GT(p.compared, 0);
   EXPECT_LT(p.rms_px, 0.5 * h.rms_px) << p.rms_px << " vs " << h.rms_px;
   EXPECT_NEAR(predicted.pinhole.fx_px / w.camera.fx_px, 1.0, 0.01);
 }
 
 TEST(CalibWaterRealData, DomePortAirAndWater) {
-  const std::string air = SharedData("dome-port/air"), water = SharedData("dome-port/water");
-  if (air.empty() || water.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/dome-port not available";
+  const std::string air = SharedData("dome-port/air"),
+                    water = SharedData("dome-port/water");
+  if (air.empty() || water.empty())
+    GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/dome-port not available";
   CalibrationTarget board;
   board.cols = 8;
   board.rows = 6;
@@ -369,9 +398,11 @@ TEST(CalibWaterRealData, DomePortAirAndWater) {
   // Held out, three parameters on the in-air intrinsics do as well as nine
   // re-calibrated ones.
   const CrossValidation dcv = CrossValidateDomePort(a.camera, water_views, options, 5);
-  const CrossValidation pcv = CrossValidateCalibration(water_views, 1440, 1080, fix_k3, 5);
+  const CrossValidation pcv =
+      CrossValidateCalibration(water_views, 1440, 1080, fix_k3, 5);
   ASSERT_TRUE(dcv.ok && pcv.ok) << dcv.message << pcv.message;
-  EXPECT_LE(dcv.test_rms_px_all, 1.01 * pcv.test_rms_px_all) << dcv.test_rms_px_all << " vs " << pcv.test_rms_px_all;
+  EXPECT_LE(dcv.test_rms_px_all, 1.01 * pcv.test_rms_px_all)
+      << dcv.test_rms_px_all << " vs " << pcv.test_rms_px_all;
   // The pinhole predicted from air + dome + the fitted offset fits the water
   // views far better than the in-air intrinsics unchanged.
   EquivalentPinholeOptions near;
@@ -383,7 +414,8 @@ TEST(CalibWaterRealData, DomePortAirAndWater) {
   const PosedViews with_prediction = PoseViewsWithCamera(predicted.pinhole, water_views);
   const PosedViews unchanged = PoseViewsWithCamera(a.camera, water_views);
   ASSERT_TRUE(with_prediction.ok && unchanged.ok);
-  EXPECT_LT(with_prediction.rms_px, 0.9 * unchanged.rms_px) << with_prediction.rms_px << " vs " << unchanged.rms_px;
+  EXPECT_LT(with_prediction.rms_px, 0.9 * unchanged.rms_px)
+      << with_prediction.rms_px << " vs " << unchanged.rms_px;
 }
 
 }  // namespace

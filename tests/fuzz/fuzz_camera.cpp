@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   std::string why;
   FUZZ_CHECK(camera->Validate(&why));
   // Within the size and focal bounds every image of it can be processed in.
-  FUZZ_CHECK(static_cast<std::int64_t>(camera->width_px) * camera->height_px <= dockbench::kMaxImagePixels);
+  FUZZ_CHECK(static_cast<std::int64_t>(camera->width_px) * camera->height_px <=
+             dockbench::kMaxImagePixels);
   FUZZ_CHECK(camera->fx_px >= 1.0 && camera->fy_px >= 1.0);
   for (double u : {0.0, 0.5, 1.0})
     for (double v : {0.0, 0.5, 1.0}) {
@@ -35,15 +36,18 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
       const dockbench::PortRay ray = dockbench::BackProjectWaterRay(*camera, pixel);
       if (!ray.ok()) continue;
       FUZZ_CHECK(ray.origin_mm.allFinite() && ray.direction.allFinite());
-      const auto back = dockbench::Project(*camera, ray.origin_mm + 1000.0 * ray.direction);
-      if (camera->HasPort() && !back) continue;  // a ray that leaves the camera's front half-space
+      const auto back =
+          dockbench::Project(*camera, ray.origin_mm + 1000.0 * ray.direction);
+      if (camera->HasPort() && !back)
+        continue;  // a ray that leaves the camera's front half-space
       FUZZ_CHECK(back.has_value());
       // The refraction point is solved to the last bit of its fraction; in
       // extreme geometry that is a little coarser than a plain projection.
       const double tolerance = camera->HasPort() ? 1e-4 : 1e-6;
       FUZZ_CHECK((*back - pixel).norm() <= tolerance * (1.0 + pixel.norm()) + tolerance);
     }
-  const auto again = dockbench::ParseCameraYaml(dockbench::CameraToRosYaml(*camera), "again", &why);
+  const auto again =
+      dockbench::ParseCameraYaml(dockbench::CameraToRosYaml(*camera), "again", &why);
   FUZZ_CHECK(again.has_value());
   return 0;
 }

@@ -13,7 +13,8 @@
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
-  static const std::string path = "/tmp/dockbench_fuzz_image_" + std::to_string(::getpid());
+  static const std::string path =
+      "/tmp/dockbench_fuzz_image_" + std::to_string(::getpid());
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
@@ -29,13 +30,16 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     FUZZ_CHECK(dockbench::ImageSizeProblem(image.cols, image.rows).empty());
   }
   // The same bytes as a seed: accepted only as plain decimal digits in range.
-  const std::string text(reinterpret_cast<const char*>(data), std::min<std::size_t>(size, 32));
+  const std::string text(reinterpret_cast<const char*>(data),
+                         std::min<std::size_t>(size, 32));
   std::uint64_t seed = 0;
   if (dockbench::ParseSeed(text, &seed)) {
-    FUZZ_CHECK(!text.empty() && text.find_first_not_of("0123456789") == std::string::npos);
-    FUZZ_CHECK(std::to_string(seed) == text.substr(text.find_first_not_of('0') == std::string::npos
-                                                       ? text.size() - 1
-                                                       : text.find_first_not_of('0')));
+    FUZZ_CHECK(!text.empty() &&
+               text.find_first_not_of("0123456789") == std::string::npos);
+    FUZZ_CHECK(std::to_string(seed) ==
+               text.substr(text.find_first_not_of('0') == std::string::npos
+                               ? text.size() - 1
+                               : text.find_first_not_of('0')));
   }
   return 0;
 }

@@ -17,8 +17,10 @@ namespace {
 const dockbench::LightMatcher& Matcher() {
   static const dockbench::LightMatcher matcher = [] {
     std::string error;
-    const auto camera = dockbench::ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
-    const auto layout = dockbench::ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
+    const auto camera = dockbench::ReadCameraFile(
+        DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
+    const auto layout = dockbench::ReadLayoutFile(
+        DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
     // A bounded search: with at most 40 hypotheses an input costs
     // milliseconds even under the sanitizers (the default, 20000, can take
     // seconds there on a few blobs off any ring); truncation is a path too.
@@ -38,14 +40,16 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   // At most 12 blobs: the matcher's cost grows with the 5-subsets of blobs.
   for (std::size_t i = 1; i + 8 <= size && blobs.size() < 12; i += 8) {
     dockbench::Blob b;
-    b.centroid_px = Eigen::Vector2d((data[i] | data[i + 1] << 8) / 16.0, (data[i + 2] | data[i + 3] << 8) / 16.0);
+    b.centroid_px = Eigen::Vector2d((data[i] | data[i + 1] << 8) / 16.0,
+                                    (data[i + 2] | data[i + 3] << 8) / 16.0);
     b.area_px = 1 + data[i + 4];
     b.centroid_sigma_px = 0.05;
     b.colour_bgr = Eigen::Vector3d(data[i + 5], data[i + 6], data[i + 7]);
     blobs.push_back(b);
   }
   std::optional<dockbench::Rigid3d> predicted;
-  if (flags & 2) predicted = dockbench::MakeCamFromStation({0.0, 0.0, 0.0}, {0.0, 0.0, 6000.0});
+  if (flags & 2)
+    predicted = dockbench::MakeCamFromStation({0.0, 0.0, 0.0}, {0.0, 0.0, 6000.0});
   const dockbench::MatchResult r = Matcher().Match(blobs, (flags & 1) != 0, predicted);
   FUZZ_CHECK(std::string(dockbench::MatchStatusName(r.status)) != "unknown");
   if (!r.has_pose()) return 0;
@@ -59,6 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   }
   FUZZ_CHECK(matched == r.best.matched);
   FUZZ_CHECK(r.best.cam_from_station.AllFinite() && std::isfinite(r.best.score));
-  for (const auto& u : r.unmatched) FUZZ_CHECK(u.blob >= 0 && u.blob < static_cast<int>(blobs.size()));
+  for (const auto& u : r.unmatched)
+    FUZZ_CHECK(u.blob >= 0 && u.blob < static_cast<int>(blobs.size()));
   return 0;
 }

@@ -10,15 +10,17 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::string error;
   for (int format = 0; format < 2; ++format) {
-    const auto frames = format == 0 ? dockbench::ParseObservationsCsv(text, "fuzz", &error)
-                                    : dockbench::ParseObservationsJsonLines(text, "fuzz", &error);
+    const auto frames = format == 0
+                            ? dockbench::ParseObservationsCsv(text, "fuzz", &error)
+                            : dockbench::ParseObservationsJsonLines(text, "fuzz", &error);
     if (!frames) {
       FUZZ_CHECK(error.rfind("fuzz", 0) == 0);
       continue;
     }
     for (const auto& f : *frames) {
       FUZZ_CHECK(f.landmark_ids.size() == f.pixels_px.size());
-      // No landmark twice in a frame: a key given twice in JSON, a row twice in CSV, are refused.
+      // No landmark twice in a frame: a key given twice in JSON, a row twice in CSV, are
+      // refused.
       std::set<int> ids(f.landmark_ids.begin(), f.landmark_ids.end());
       FUZZ_CHECK(ids.size() == f.landmark_ids.size());
       for (const auto& p : f.pixels_px) FUZZ_CHECK(p.allFinite());

@@ -74,7 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     // Refining the answer again from itself stays finite.
     const dockbench::RefineResult again =
         dockbench::RefinePose(camera, P, px, e.best().cam_from_station, {});
-    if (again.usable) FUZZ_CHECK(again.cam_from_station.AllFinite() && std::isfinite(again.cost));
+    if (again.usable)
+      FUZZ_CHECK(again.cam_from_station.AllFinite() && std::isfinite(again.cost));
   } else {
     FUZZ_CHECK(e.candidates.empty());
     FUZZ_CHECK(!e.message.empty());

@@ -65,12 +65,14 @@ TEST(Instruments, StationHeadingIsYaw) {
 TEST(Instruments, PitchAndRollSigns) {
   // Station nose up 10 deg: its axis points up, i.e. towards the camera's -y:
   // positive pitch in docs/frames.md.
-  EXPECT_NEAR(YawPitchRollFromRotation(CamFromStationRotation({0, 0, 0}, {0, 10, 0})).pitch_deg,
-              10.0, 1e-9);
+  EXPECT_NEAR(
+      YawPitchRollFromRotation(CamFromStationRotation({0, 0, 0}, {0, 10, 0})).pitch_deg,
+      10.0, 1e-9);
   // Station rolled right side down 5 deg: about its own axis, positive roll
   // takes station +x (right) towards +y (down).
-  EXPECT_NEAR(YawPitchRollFromRotation(CamFromStationRotation({0, 0, 0}, {0, 0, 5})).roll_deg,
-              5.0, 1e-9);
+  EXPECT_NEAR(
+      YawPitchRollFromRotation(CamFromStationRotation({0, 0, 0}, {0, 0, 5})).roll_deg,
+      5.0, 1e-9);
 }
 
 TEST(Instruments, ConventionNames) {

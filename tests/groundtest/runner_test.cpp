@@ -13,7 +13,8 @@ namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kStudy = std::string(DOCKBENCH_FIXTURES_DIR) + "/groundtest/paper_cases.yaml";
+const std::string kStudy =
+    std::string(DOCKBENCH_FIXTURES_DIR) + "/groundtest/paper_cases.yaml";
 
 Study LoadFixture(int trials) {
   std::string error;
@@ -36,7 +37,8 @@ TEST(GroundStudy, ExactPixelsAtZeroNoiseGiveTheTruth) {
   // Replace the fixture's labeled pixels with exact projections.
   for (auto& c : s.cases) {
     std::vector<Eigen::Vector3d> P;
-    for (int id : c.landmark_ids) P.push_back(s.layout.landmarks[s.layout.IndexOf(id)].position_in_station_mm);
+    for (int id : c.landmark_ids)
+      P.push_back(s.layout.landmarks[s.layout.IndexOf(id)].position_in_station_mm);
     c.pixels_px = *ProjectPoints(s.camera, P, c.truth_cam_from_station);
   }
   const GroundStudyResult r = RunGroundStudy(s);
@@ -76,7 +78,8 @@ TEST(GroundStudy, RecoversAnInjectedBoresight) {
   const Eigen::Matrix3d B = RotationFromAngleAxis(Eigen::Vector3d(0.02, -0.025, 0.01));
   for (auto& c : s.cases) {
     std::vector<Eigen::Vector3d> P;
-    for (int id : c.landmark_ids) P.push_back(s.layout.landmarks[s.layout.IndexOf(id)].position_in_station_mm);
+    for (int id : c.landmark_ids)
+      P.push_back(s.layout.landmarks[s.layout.IndexOf(id)].position_in_station_mm);
     c.pixels_px = *ProjectPoints(s.camera, P, c.truth_cam_from_station);
     c.truth_cam_from_station.rotation = B.transpose() * c.truth_cam_from_station.rotation;
   }
@@ -84,7 +87,8 @@ TEST(GroundStudy, RecoversAnInjectedBoresight) {
   const Boresight& b = r.levels[0].boresight;
   ASSERT_TRUE(b.valid);
   EXPECT_LT(RotationDistanceRad(b.rotation, B) * 180 / M_PI, 0.3);
-  EXPECT_LT(r.levels[0].paper_without_boresight.orientation_deg, 0.5 * r.levels[0].paper.orientation_deg);
+  EXPECT_LT(r.levels[0].paper_without_boresight.orientation_deg,
+            0.5 * r.levels[0].paper.orientation_deg);
 }
 
 TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
@@ -101,7 +105,9 @@ TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
     options.threads = 1;
     options.keep_trials = true;
     const GroundStudyResult r = RunGroundStudy(s, options);
-    ASSERT_TRUE(WriteGroundStudyReport(s, r, (base / "1").string(), report, &notes, &error)) << error;
+    ASSERT_TRUE(
+        WriteGroundStudyReport(s, r, (base / "1").string(), report, &notes, &error))
+        << error;
   }
   {
     // Two threads, trials streamed to disk in windows of three (level, case) tasks.
@@ -109,9 +115,12 @@ TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
     options.threads = 2;
     options.window_trials = 3 * 50;
     fs::create_directories(base / "2");
-    ASSERT_TRUE(RunGroundStudyReport(s, options, (base / "2").string(), report, &notes, &error)) << error;
+    ASSERT_TRUE(
+        RunGroundStudyReport(s, options, (base / "2").string(), report, &notes, &error))
+        << error;
   }
-  for (const char* f : {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"}) {
+  for (const char* f :
+       {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"}) {
     const std::string a = Slurp(base / "1" / f), b = Slurp(base / "2" / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
@@ -120,7 +129,8 @@ TEST(GroundStudy, ReportIsByteIdenticalForAnyThreadCount) {
   Study other = s;
   other.settings.seed += 1;
   fs::create_directories(base / "other");
-  ASSERT_TRUE(RunGroundStudyReport(other, {}, (base / "other").string(), report, &notes, &error));
+  ASSERT_TRUE(
+      RunGroundStudyReport(other, {}, (base / "other").string(), report, &notes, &error));
   EXPECT_NE(Slurp(base / "1" / "trials.csv"), Slurp(base / "other" / "trials.csv"));
   fs::remove_all(base);
 }
@@ -141,7 +151,8 @@ TEST(GroundStudy, FailedReportLeavesNothingBehind) {
   EXPECT_NE(error.find("gnuplot failed"), std::string::npos) << error;
   EXPECT_FALSE(fs::exists(out));
   for (const auto& entry : fs::directory_iterator(fs::temp_directory_path()))
-    EXPECT_EQ(entry.path().filename().string().rfind(".dockbench-", 0), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().rfind(".dockbench-", 0), std::string::npos)
+        << entry.path();
 }
 
 TEST(GroundStudy, TrialSeedsAreDistinct) {

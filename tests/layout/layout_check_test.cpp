@@ -35,11 +35,13 @@ TEST(LayoutSymmetry, RingIsAmbiguousUntilALightIsDistinguished) {
   const SymmetryReport ring = FindLayoutSymmetries(Load("paper_ring8.yaml"), 1.0);
   EXPECT_EQ(ring.symmetries.size(), 7u);  // rotations by k * 45 deg about the axis
   EXPECT_TRUE(ring.correspondence_ambiguous);
-  const SymmetryReport marked = FindLayoutSymmetries(Load("ring8_distinguished.yaml"), 1.0);
+  const SymmetryReport marked =
+      FindLayoutSymmetries(Load("ring8_distinguished.yaml"), 1.0);
   EXPECT_EQ(marked.symmetries.size(), 7u);
   EXPECT_EQ(marked.surviving, 0);
   EXPECT_FALSE(marked.correspondence_ambiguous);
-  EXPECT_NE(marked.explanation.find("broken by the lights' attributes"), std::string::npos);
+  EXPECT_NE(marked.explanation.find("broken by the lights' attributes"),
+            std::string::npos);
   const SymmetryReport mast = FindLayoutSymmetries(Load("ring8_plus_offplane.yaml"), 1.0);
   EXPECT_TRUE(mast.symmetries.empty());
   EXPECT_FALSE(mast.correspondence_ambiguous);
@@ -57,7 +59,8 @@ TEST(LayoutSymmetry, NearSymmetryWithinTolerance) {
   for (int k = 0; k < 8; ++k) {
     Landmark m;
     m.id = k;
-    m.position_in_station_mm = {600 * std::cos(angles[k] * M_PI / 180), 600 * std::sin(angles[k] * M_PI / 180), 0};
+    m.position_in_station_mm = {600 * std::cos(angles[k] * M_PI / 180),
+                                600 * std::sin(angles[k] * M_PI / 180), 0};
     l.landmarks.push_back(m);
   }
   EXPECT_EQ(FindLayoutSymmetries(l, 1.0).surviving, 3);
@@ -77,8 +80,11 @@ TEST(LayoutSymmetry, PoolStationDrawingIsFourFold) {
     EXPECT_EQ(m.id, k + 1);
     EXPECT_NEAR(m.position_in_station_mm.head<2>().norm(), 1061.0, 1e-3);
     // Drawing: counter-clockwise from +x with y up; station: y down.
-    const double a = std::atan2(-m.position_in_station_mm.y(), m.position_in_station_mm.x()) * 180.0 / M_PI;
-    EXPECT_NEAR(std::remainder(a - drawn_deg[k], 360.0), 0.0, 1e-4) << m.id;  // positions to 1 um
+    const double a =
+        std::atan2(-m.position_in_station_mm.y(), m.position_in_station_mm.x()) * 180.0 /
+        M_PI;
+    EXPECT_NEAR(std::remainder(a - drawn_deg[k], 360.0), 0.0, 1e-4)
+        << m.id;  // positions to 1 um
   }
   const SymmetryReport s = FindLayoutSymmetries(drawing, 1.0);
   EXPECT_EQ(s.surviving, 3);
@@ -86,7 +92,9 @@ TEST(LayoutSymmetry, PoolStationDrawingIsFourFold) {
   ASSERT_EQ(s.light_ids.size(), 8u);
   EXPECT_EQ(s.light_ids.front(), 1);
   for (const auto& sym : s.symmetries)
-    EXPECT_TRUE(std::abs(sym.angle_deg - 90.0) < 1e-3 || std::abs(sym.angle_deg - 180.0) < 1e-3) << sym.angle_deg;
+    EXPECT_TRUE(std::abs(sym.angle_deg - 90.0) < 1e-3 ||
+                std::abs(sym.angle_deg - 180.0) < 1e-3)
+        << sym.angle_deg;
 }
 
 TEST(Detectability, HandComputedFrontalRing) {
@@ -105,11 +113,13 @@ TEST(Detectability, HandComputedFrontalRing) {
   EXPECT_TRUE(d.all_usable());
   // At 1 m the lights at +-90 deg (600 px above and below the centre) leave
   // the 960-px-high image; the ones at 45 deg (424 px) stay.
-  const Detectability near = EvaluateDetectability(camera, ring, CellCamFromStation(1.0, 0, 0), e, e.water[0]);
+  const Detectability near =
+      EvaluateDetectability(camera, ring, CellCamFromStation(1.0, 0, 0), e, e.water[0]);
   EXPECT_EQ(near.in_image, 6);
   EXPECT_FALSE(near.all_usable());
   // 70 deg off the axis, beyond a 60 deg emission half-angle: no light faces the camera.
-  const Detectability side = EvaluateDetectability(camera, ring, CellCamFromStation(5.0, 70.0, 0), e, e.water[0]);
+  const Detectability side = EvaluateDetectability(
+      camera, ring, CellCamFromStation(5.0, 70.0, 0), e, e.water[0]);
   EXPECT_EQ(side.facing, 0);
   EXPECT_EQ(side.detected, 0);
 }
@@ -129,7 +139,8 @@ TEST(Detectability, UsableRangeMeetsTheThreshold) {
 TEST(LayoutCheck, MonteCarloMatchesTheBoundAtLowNoise) {
   const CameraModel camera = MakePinholeCamera(1000.0, 1280, 960);
   for (const char* name : {"paper_ring8.yaml", "two_depths.yaml"}) {
-    const LayoutCheckResult r = RunLayoutCheck(Load(name), camera, OneCell(3.0, 0.3, 500));
+    const LayoutCheckResult r =
+        RunLayoutCheck(Load(name), camera, OneCell(3.0, 0.3, 500));
     ASSERT_EQ(r.cells.size(), 1u);
     const CellResult& c = r.cells[0];
     EXPECT_EQ(c.solved, 500);
@@ -144,7 +155,8 @@ TEST(LayoutCheck, OutOfPlaneLightRemovesTheFarRangeAmbiguity) {
   const CameraModel camera = MakePinholeCamera(1000.0, 1280, 960);
   Envelope e = OneCell(15.0, 1.0, 300);
   const CellResult ring = RunLayoutCheck(Load("paper_ring8.yaml"), camera, e).cells[0];
-  const CellResult mast = RunLayoutCheck(Load("ring8_plus_offplane.yaml"), camera, e).cells[0];
+  const CellResult mast =
+      RunLayoutCheck(Load("ring8_plus_offplane.yaml"), camera, e).cells[0];
   EXPECT_GT(ring.gross_rate, 0.05);
   EXPECT_LT(mast.gross_rate, 0.5 * ring.gross_rate);
   EXPECT_LT(mast.crlb_rotation_deg, ring.crlb_rotation_deg);
@@ -180,11 +192,14 @@ TEST(Envelope, BadFilesNameTheField) {
       {"distances_m: [5, -1]", "distances must be positive"},
       {"distances_m: {min: 5, max: 1, count: 3}", "max is below min"},
       {"distances_m: [5]\nbearings_deg: [95]", "bearings_deg"},
-      {"distances_m: [5]\nwater: [{name: mud, attenuation_per_m: 40}]", "water[0].attenuation_per_m: not physical"},
+      {"distances_m: [5]\nwater: [{name: mud, attenuation_per_m: 40}]",
+       "water[0].attenuation_per_m: not physical"},
       {"distances_m: [5]\nwater: [{name: mud, attenuation_per_m: -1}]", "not physical"},
       {"distances_m: [5]\npixel_sigma_px: 0", "pixel_sigma_px: must be positive"},
-      {"distances_m: [5]\nrequirements: [{range_m: 5}]", "requirements[0].max_position_error_mm: missing"},
-      {"distances_m: [5]\nrequirements: [{range_m: 5, max_position_error_mm: 1, max_rotation_error_deg: 1, confidence: 2}]",
+      {"distances_m: [5]\nrequirements: [{range_m: 5}]",
+       "requirements[0].max_position_error_mm: missing"},
+      {"distances_m: [5]\nrequirements: [{range_m: 5, max_position_error_mm: 1, "
+       "max_rotation_error_deg: 1, confidence: 2}]",
        "confidence: must be in (0, 1)"},
       {"distances_m: [5", "malformed YAML"},
       {"distance_m: [5]", "distance_m: unknown field"},
@@ -196,7 +211,8 @@ TEST(Envelope, BadFilesNameTheField) {
     std::string error;
     EXPECT_FALSE(ParseEnvelopeYaml(text, "env.yaml", &error)) << text;
     EXPECT_NE(error.find("env.yaml"), std::string::npos) << error;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
   std::string error;
   const auto ok = ReadEnvelopeFile(kFixtures + "/layouts/envelope_approach.yaml", &error);

@@ -15,7 +15,8 @@ namespace dockbench::test_fixtures {
 // fixtures/cameras/<name>.yaml
 inline CameraModel FixtureCamera(const std::string& name = "synthetic_1280x960") {
   std::string error;
-  const auto c = ReadCameraFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/" + name + ".yaml", &error);
+  const auto c = ReadCameraFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/" + name + ".yaml", &error);
   EXPECT_TRUE(c) << error;
   return c ? *c : CameraModel{};
 }
@@ -23,7 +24,8 @@ inline CameraModel FixtureCamera(const std::string& name = "synthetic_1280x960")
 // fixtures/layouts/<name>.yaml
 inline Layout FixtureLayout(const std::string& name) {
   std::string error;
-  const auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
+  const auto l = ReadLayoutFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
   EXPECT_TRUE(l) << error;
   return l ? *l : Layout{};
 }

@@ -1,14 +1,15 @@
 // The layout fit (bundle adjustment over frames) on synthetic ground truth:
 // a station built off its drawing, seen in many frames with pixel noise.
+#include "dockbench/lights/layout_fit.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
-#include "fixtures.h"
-#include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
+#include "fixtures.h"
 
 namespace dockbench {
 namespace {
@@ -19,7 +20,8 @@ Layout Drawing() { return test_fixtures::FixtureLayout("donn_pool_station_drawin
 // The built station: each light off the drawing by up to 40 mm (z too), then
 // brought into the fit's gauge (centroid, Procrustes orientation and RMS
 // radius of the drawing), where the fit must find it.
-std::vector<Eigen::Vector3d> BuiltStationInTheGauge(const Layout& drawing, std::mt19937* rng) {
+std::vector<Eigen::Vector3d> BuiltStationInTheGauge(const Layout& drawing,
+                                                    std::mt19937* rng) {
   std::uniform_real_distribution<double> off(-40.0, 40.0);
   const std::vector<Eigen::Vector3d> q = drawing.Positions();
   std::vector<Eigen::Vector3d> p;
@@ -48,11 +50,13 @@ struct Footage {
   std::vector<Rigid3d> truth;
 };
 
-Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vector<Eigen::Vector3d>& built,
-              double noise_px, std::mt19937* rng) {
+Footage SeeIt(const CameraModel& camera, const Layout& drawing,
+              const std::vector<Eigen::Vector3d>& built, double noise_px,
+              std::mt19937* rng) {
   Footage f;
   std::normal_distribution<double> noise(0.0, noise_px);
-  std::uniform_real_distribution<double> angle(-25.0, 25.0), lateral(-600.0, 600.0), range(3500.0, 7000.0);
+  std::uniform_real_distribution<double> angle(-25.0, 25.0), lateral(-600.0, 600.0),
+      range(3500.0, 7000.0);
   for (int k = 0; k < 24; ++k) {
     double a[3], t[3];
     for (double& v : a) v = angle(*rng);
@@ -63,7 +67,8 @@ Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vecto
     LayoutFitFrame frame;
     frame.name = "frame " + std::to_string(k);
     // The matcher's pose would come from the drawing: start a little off.
-    frame.cam_from_station = MakeCamFromStation({1.0, -1.0, 0.5}, {20.0, -15.0, 40.0}) * pose;
+    frame.cam_from_station =
+        MakeCamFromStation({1.0, -1.0, 0.5}, {20.0, -15.0, 40.0}) * pose;
     for (std::size_t i = 0; i < built.size(); ++i) {
       if ((k + i) % 5 == 0) continue;  // not every light in every frame
       const auto px = Project(camera, pose * built[i]);
@@ -80,13 +85,15 @@ Footage SeeIt(const CameraModel& camera, const Layout& drawing, const std::vecto
 }
 
 TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
-  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.ABuiltStationOffItsDrawingIsRecovered"));
+  std::mt19937 rng(
+      std::hash<std::string>{}("LayoutFit.ABuiltStationOffItsDrawingIsRecovered"));
   const CameraModel camera = PoolCamera();
   const Layout drawing = Drawing();
   const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
   const double noise_px = 0.3;
   const Footage footage = SeeIt(camera, drawing, built, noise_px, &rng);
-  const LayoutFitResult r = FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
+  const LayoutFitResult r =
+      FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.frames_used.size(), footage.frames.size());
   // Posed on the drawing, residuals are several px; fitted, they are the noise.
@@ -96,18 +103,23 @@ TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
     const LightFit& l = r.lights[i];
     for (int k = 0; k < 3; ++k) {
       // Within 4 sigma per axis, and the sigma neither zero nor uselessly wide.
-      EXPECT_LT(std::abs(l.fitted_mm[k] - built[i][k]), 4.0 * l.sigma_mm[k]) << "light " << l.id << " axis " << k;
+      EXPECT_LT(std::abs(l.fitted_mm[k] - built[i][k]), 4.0 * l.sigma_mm[k])
+          << "light " << l.id << " axis " << k;
       EXPECT_GT(l.sigma_mm[k], 0.05);
       EXPECT_LT(l.sigma_mm[k], 15.0);
     }
-    EXPECT_NEAR((l.fitted_mm - l.start_mm).norm(), (built[i] - drawing.Positions()[i]).norm(), 10.0);
+    EXPECT_NEAR((l.fitted_mm - l.start_mm).norm(),
+                (built[i] - drawing.Positions()[i]).norm(), 10.0);
   }
   // The poses come back too: a single frame of 6-7 lights at 0.3 px and
   // 3.5-7 m holds its rotation to about a degree (0.5-1.2 measured over
   // seeds; a pose's own uncertainty, not the fit's).
   for (std::size_t k = 0; k < footage.truth.size(); ++k) {
-    EXPECT_LT((r.cam_from_station[k].translation - footage.truth[k].translation).norm(), 30.0);
-    EXPECT_LT(RotationDistanceRad(r.cam_from_station[k].rotation, footage.truth[k].rotation), 2.0 * M_PI / 180.0);
+    EXPECT_LT((r.cam_from_station[k].translation - footage.truth[k].translation).norm(),
+              30.0);
+    EXPECT_LT(
+        RotationDistanceRad(r.cam_from_station[k].rotation, footage.truth[k].rotation),
+        2.0 * M_PI / 180.0);
   }
 }
 
@@ -142,10 +154,12 @@ TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
   const Footage footage = SeeIt(camera, drawing, built, 0.3, &rng);
   LayoutFitFrame wrong = footage.frames[5];
   wrong.name = "wrong";
-  std::rotate(wrong.pixels_px.begin(), wrong.pixels_px.begin() + 1, wrong.pixels_px.end());
+  std::rotate(wrong.pixels_px.begin(), wrong.pixels_px.begin() + 1,
+              wrong.pixels_px.end());
   std::vector<LayoutFitFrame> with_wrong = footage.frames;
   with_wrong.push_back(wrong);
-  const LayoutFitResult clean = FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
+  const LayoutFitResult clean =
+      FitLayout(camera, drawing, footage.frames, LayoutFitOptions{});
   const LayoutFitResult r = FitLayout(camera, drawing, with_wrong, LayoutFitOptions{});
   ASSERT_TRUE(clean.ok() && r.ok()) << clean.message << r.message;
   ASSERT_TRUE(clean.frames_rejected.empty());
@@ -155,7 +169,8 @@ TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
   for (std::size_t i = 0; i < built.size(); ++i) {
     EXPECT_LT((r.lights[i].fitted_mm - clean.lights[i].fitted_mm).norm(), 1e-3);
     for (int k = 0; k < 3; ++k)
-      EXPECT_NEAR(r.lights[i].sigma_mm[k], clean.lights[i].sigma_mm[k], 1e-4 * clean.lights[i].sigma_mm[k]);
+      EXPECT_NEAR(r.lights[i].sigma_mm[k], clean.lights[i].sigma_mm[k],
+                  1e-4 * clean.lights[i].sigma_mm[k]);
   }
 }
 
@@ -174,16 +189,20 @@ TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
   EXPECT_NE(r.message.find("frame 3: light id 99"), std::string::npos) << r.message;
   bad = footage;
   bad.frames[2].pixels_px[1].x() = std::nan("");
-  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status, LayoutFitStatus::kInvalidInput);
+  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status,
+            LayoutFitStatus::kInvalidInput);
   bad = footage;
   bad.frames[2].landmark_ids[1] = bad.frames[2].landmark_ids[0];
-  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status, LayoutFitStatus::kInvalidInput);
+  EXPECT_EQ(FitLayout(camera, drawing, bad.frames, LayoutFitOptions{}).status,
+            LayoutFitStatus::kInvalidInput);
   LayoutFitOptions o;
   o.scale_distance_mm = 100.0;  // ids equal
-  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status, LayoutFitStatus::kInvalidInput);
+  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status,
+            LayoutFitStatus::kInvalidInput);
   o.scale_ids[0] = 1;
   o.scale_ids[1] = 42;
-  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status, LayoutFitStatus::kInvalidInput);
+  EXPECT_EQ(FitLayout(camera, drawing, footage.frames, o).status,
+            LayoutFitStatus::kInvalidInput);
 }
 
 }  // namespace

@@ -5,13 +5,13 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "fixtures.h"
 #include "dockbench/groundtest/survey.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"
+#include "fixtures.h"
 
 namespace dockbench {
 namespace {
@@ -26,7 +26,8 @@ Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
 TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
   cv::Mat img(200, 300, CV_8U);
   for (int r = 0; r < img.rows; ++r)
-    for (int c = 0; c < img.cols; ++c) img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(20 + c / 10);
+    for (int c = 0; c < img.cols; ++c)
+      img.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(20 + c / 10);
   cv::circle(img, cv::Point(150, 100), 5, cv::Scalar(200), -1);
   const BackgroundStats bg = EstimateBackground(img);
   const cv::Mat mask = BradleyRothThreshold(img, ThresholdOptions{}, bg);
@@ -53,7 +54,9 @@ TEST(Render, RejectsInvalidOptionsWithAMessage) {
   RenderOptions o;
   o.bit_depth = 12;
   std::string error;
-  EXPECT_TRUE(RenderStation(FixtureCamera(), MakePaperStationLayout(), FrontPose(5000), o, &error).image.empty());
+  EXPECT_TRUE(
+      RenderStation(FixtureCamera(), MakePaperStationLayout(), FrontPose(5000), o, &error)
+          .image.empty());
   EXPECT_NE(error.find("bit_depth"), std::string::npos);
 }
 
@@ -95,16 +98,19 @@ TEST(Detect, CentroidsAreSubPixelAndTheirSigmaIsRealistic) {
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
   const CameraModel cam = FixtureCamera();
   RenderOptions o;
-  const RenderedFrame f8 = RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  const RenderedFrame f8 =
+      RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
   o.bit_depth = 16;
-  const RenderedFrame f16 = RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  const RenderedFrame f16 =
+      RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
   const LightDetection d8 = DetectLights(f8.image, DetectorOptions{});
   const LightDetection d16 = DetectLights(f16.image, DetectorOptions{});
   ASSERT_EQ(d8.blobs.size(), 8u);
   ASSERT_EQ(d16.blobs.size(), 8u);
   for (const auto& b : d16.blobs) {
     double best = 1e9;
-    for (const auto& c : d8.blobs) best = std::min(best, (b.centroid_px - c.centroid_px).norm());
+    for (const auto& c : d8.blobs)
+      best = std::min(best, (b.centroid_px - c.centroid_px).norm());
     EXPECT_LT(best, 0.05);
   }
 }
@@ -112,23 +118,30 @@ TEST(Detect, SixteenBitGivesTheSameCentroids) {
 TEST(Detect, BadImagesGiveAStatusNotACrash) {
   DetectorOptions o;
   EXPECT_EQ(DetectLights(cv::Mat(), o).status, DetectionStatus::kInvalidImage);
-  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_32F, cv::Scalar(0)), o).status, DetectionStatus::kInvalidImage);
-  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_8UC2, cv::Scalar(0)), o).status, DetectionStatus::kInvalidImage);
-  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status, DetectionStatus::kNoLights);
-  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(255)), o).status, DetectionStatus::kSaturated);
-  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_16U, cv::Scalar(65535)), o).status, DetectionStatus::kSaturated);
+  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_32F, cv::Scalar(0)), o).status,
+            DetectionStatus::kInvalidImage);
+  EXPECT_EQ(DetectLights(cv::Mat(10, 10, CV_8UC2, cv::Scalar(0)), o).status,
+            DetectionStatus::kInvalidImage);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status,
+            DetectionStatus::kNoLights);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(255)), o).status,
+            DetectionStatus::kSaturated);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_16U, cv::Scalar(65535)), o).status,
+            DetectionStatus::kSaturated);
   o.roi = cv::Rect(50, 50, 100, 10);
   const LightDetection d = DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o);
   EXPECT_EQ(d.status, DetectionStatus::kInvalidRoi);
   EXPECT_NE(d.message.find("not inside"), std::string::npos);
   o.roi = cv::Rect();
   o.min_area_px = 0;
-  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status, DetectionStatus::kInvalidOptions);
+  EXPECT_EQ(DetectLights(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), o).status,
+            DetectionStatus::kInvalidOptions);
 }
 
 TEST(Detect, RoiLimitsTheSearchAndKeepsImageCoordinates) {
   const CameraModel cam = FixtureCamera();
-  const RenderedFrame f = RenderStation(cam, MakePaperStationLayout(), FrontPose(5000), RenderOptions{});
+  const RenderedFrame f =
+      RenderStation(cam, MakePaperStationLayout(), FrontPose(5000), RenderOptions{});
   DetectorOptions o;
   o.roi = cv::Rect(0, 0, 640 + 140, 960);  // the right-most light (0) is outside
   const LightDetection d = DetectLights(f.image, o);
@@ -136,17 +149,20 @@ TEST(Detect, RoiLimitsTheSearchAndKeepsImageCoordinates) {
   EXPECT_EQ(d.blobs.size(), 7u);
   for (const auto& b : d.blobs) {
     double best = 1e9;
-    for (const auto& l : f.lights) best = std::min(best, (b.centroid_px - l.pixel).norm());
+    for (const auto& l : f.lights)
+      best = std::min(best, (b.centroid_px - l.pixel).norm());
     EXPECT_LT(best, 0.2);
   }
 }
 
 TEST(Detect, AFragmentedLightIsMergedBack) {
   const CameraModel cam = FixtureCamera();
-  const RenderedFrame f = RenderStation(cam, MakePaperStationLayout(), FrontPose(2000), RenderOptions{});
+  const RenderedFrame f =
+      RenderStation(cam, MakePaperStationLayout(), FrontPose(2000), RenderOptions{});
   cv::Mat cut = f.image.clone();
   const cv::Point c(cvRound(f.lights[0].pixel.x()), cvRound(f.lights[0].pixel.y()));
-  cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0), 2);  // a strut in front
+  cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0),
+           2);  // a strut in front
   DetectorOptions o;
   o.merge = MergeMethod::kNone;
   EXPECT_EQ(DetectLights(cut, o).blobs.size(), 9u);
@@ -165,20 +181,26 @@ void DrawBlueLed(cv::Mat* image, const Eigen::Vector2d& centre_px, double halo_p
       const double d2 = (Eigen::Vector2d(c, r) - centre_px).squaredNorm();
       const double t = std::exp(-d2 / (2.0 * halo_px * halo_px));
       auto& p = image->at<cv::Vec3b>(r, c);
-      const double add[3] = {400.0 * t, 300.0 * std::pow(t, 1.5), 250.0 * std::pow(t, 3.0)};
-      for (int ch = 0; ch < 3; ++ch) p[ch] = cv::saturate_cast<std::uint8_t>(std::max<double>(p[ch], p[ch] + add[ch]));
+      const double add[3] = {400.0 * t, 300.0 * std::pow(t, 1.5),
+                             250.0 * std::pow(t, 3.0)};
+      for (int ch = 0; ch < 3; ++ch)
+        p[ch] = cv::saturate_cast<std::uint8_t>(std::max<double>(p[ch], p[ch] + add[ch]));
     }
 }
 
 TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {
-  cv::Mat image(300, 420, CV_8UC3, cv::Scalar(80, 100, 105));  // green pool water (B, G, R)
+  cv::Mat image(300, 420, CV_8UC3,
+                cv::Scalar(80, 100, 105));  // green pool water (B, G, R)
   cv::Mat noise(image.size(), CV_8UC3);
   cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(6));
   image += noise;
   // The funnel: a saturated white disc inside a dimmer cyan annulus.
-  cv::circle(image, cv::Point(230, 170), 90, cv::Scalar(200, 170, 110), cv::FILLED, cv::LINE_AA);
-  cv::circle(image, cv::Point(230, 170), 35, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
-  const std::vector<Eigen::Vector2d> leds = {{60.3, 70.6}, {150.7, 40.2}, {330.4, 60.8}, {325.2, 170.1}};
+  cv::circle(image, cv::Point(230, 170), 90, cv::Scalar(200, 170, 110), cv::FILLED,
+             cv::LINE_AA);
+  cv::circle(image, cv::Point(230, 170), 35, cv::Scalar(255, 255, 255), cv::FILLED,
+             cv::LINE_AA);
+  const std::vector<Eigen::Vector2d> leds = {
+      {60.3, 70.6}, {150.7, 40.2}, {330.4, 60.8}, {325.2, 170.1}};
   for (const auto& c : leds) DrawBlueLed(&image, c, 6.0);
   const Eigen::Vector2d at_border(2.0, 250.0);
   DrawBlueLed(&image, at_border, 6.0);
@@ -193,7 +215,8 @@ TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {
   const LightDetection plain = DetectLights(image, DetectorOptions{});
   ASSERT_EQ(plain.status, DetectionStatus::kOk);
   ASSERT_NE(nearest(plain, {230, 170}), nullptr);
-  EXPECT_LT((nearest(plain, {230, 170})->centroid_px - Eigen::Vector2d(230, 170)).norm(), 20.0);
+  EXPECT_LT((nearest(plain, {230, 170})->centroid_px - Eigen::Vector2d(230, 170)).norm(),
+            20.0);
 
   DetectorOptions keyed;
   keyed.colour_key.colour = "blue";
@@ -226,7 +249,8 @@ TEST(Field, AFieldsCameraProjectsToItsRows) {
   for (int parity : {0, 1}) {
     const CameraModel field = FieldCamera(cam, parity);
     EXPECT_EQ(field.height_px, cam.height_px / 2);
-    for (const Eigen::Vector3d& p : {Eigen::Vector3d(300, -200, 4000), Eigen::Vector3d(-900, 700, 6000)}) {
+    for (const Eigen::Vector3d& p :
+         {Eigen::Vector3d(300, -200, 4000), Eigen::Vector3d(-900, 700, 6000)}) {
       const auto full = Project(cam, p);
       const auto half = Project(field, p);
       ASSERT_TRUE(full && half);
@@ -254,10 +278,12 @@ TEST(Detect, ALightReachingADeadBorderBandIsBorderCut) {
   keyed.colour_key.colour = "blue";
   const LightDetection d = DetectLights(image, keyed);
   ASSERT_EQ(d.blobs.size(), 2u);
-  for (const auto& b : d.blobs) EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
+  for (const auto& b : d.blobs)
+    EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
 }
 
-FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f, FramePipelineOptions o = {}) {
+FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f,
+                        FramePipelineOptions o = {}) {
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
   EXPECT_TRUE(p) << error;
@@ -268,7 +294,8 @@ TEST(Match, DistinguishedLightFixesTheAssignment) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   for (double range : {2000.0, 6000.0, 12000.0}) {
     const Rigid3d truth = FrontPose(range, 30.0);
-    const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const RenderedFrame f =
+        RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
     ASSERT_EQ(r.status, "ok") << r.message << " at " << range;
     const FrameScore s = ScoreFrame(f, truth, r);
@@ -308,9 +335,11 @@ TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
   ASSERT_EQ(r.status, "ok") << r.message;
   EXPECT_TRUE(ScoreFrame(f, truth, r).correct);
   int reflections = 0;
-  for (const auto& u : r.match.unmatched) reflections += u.reason.rfind("reflection", 0) == 0;
+  for (const auto& u : r.match.unmatched)
+    reflections += u.reason.rfind("reflection", 0) == 0;
   EXPECT_EQ(reflections, 8);
-  EXPECT_GE(r.match.unmatched.size(), 8u + 3u);  // lamps may overlap a light or leave the frame
+  EXPECT_GE(r.match.unmatched.size(),
+            8u + 3u);  // lamps may overlap a light or leave the frame
 }
 
 TEST(Match, OffRingLightsAreMatchedByReprojection) {
@@ -319,14 +348,16 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
   for (const char* name : {"ring8_plus_offplane", "two_depths"}) {
     const Layout layout = FixtureLayout(name);
     const Rigid3d truth = FrontPose(5000, 20.0);
-    const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const RenderedFrame f =
+        RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
     ASSERT_TRUE(r.has_pose()) << name << ": " << r.status << " " << r.message;
     EXPECT_EQ(r.match.best.matched, static_cast<int>(layout.landmarks.size())) << name;
     if (std::string(name) == "two_depths") {
       EXPECT_EQ(r.status, "ambiguous");
       EXPECT_EQ(r.match.alternatives.size(), 3u);
-      EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(), 5.0);
+      EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(),
+                5.0);
     } else {
       EXPECT_EQ(r.status, "ok");
       EXPECT_TRUE(ScoreFrame(f, truth, r).correct) << name;
@@ -336,7 +367,8 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
 
 TEST(Match, TooFewLightsIsAPartialObservation) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const RenderedFrame f = RenderStation(FixtureCamera(), layout, FrontPose(4000), RenderOptions{});
+  const RenderedFrame f =
+      RenderStation(FixtureCamera(), layout, FrontPose(4000), RenderOptions{});
   FramePipelineOptions o;
   o.detector.roi = cv::Rect(0, 0, 560, 960);  // the left-most lights only
   const FrameResult r = RunPipeline(layout, f, o);
@@ -361,15 +393,19 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   Layout built = drawing;
   std::mt19937_64 rng(5);
   std::normal_distribution<double> mm(0.0, 20.0);
-  for (auto& lm : built.landmarks) lm.position_in_station_mm += Eigen::Vector3d(mm(rng), mm(rng), 0.0);
+  for (auto& lm : built.landmarks)
+    lm.position_in_station_mm += Eigen::Vector3d(mm(rng), mm(rng), 0.0);
   const Rigid3d truth = FrontPose(3000, 30.0);
   const RenderedFrame f = RenderStation(FixtureCamera(), built, truth, RenderOptions{});
   FramePipelineOptions o;
   o.match.max_hypotheses = 2000;
   const FrameResult strict = RunPipeline(drawing, f, o);
-  EXPECT_FALSE(strict.has_pose() && strict.match.best.matched == 8) << strict.status << ": " << strict.message;
+  EXPECT_FALSE(strict.has_pose() && strict.match.best.matched == 8)
+      << strict.status << ": " << strict.message;
   if (strict.status == "no_consistent_assignment") {
-    EXPECT_NE(strict.message.find("point at the layout or the intrinsics"), std::string::npos) << strict.message;
+    EXPECT_NE(strict.message.find("point at the layout or the intrinsics"),
+              std::string::npos)
+        << strict.message;
   }
   o.match.layout_sigma_mm = 20.0;
   const FrameResult stated = RunPipeline(drawing, f, o);
@@ -386,7 +422,8 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
 
 TEST(Match, BlobsOutsideTheImageAreNamed) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const RenderedFrame f = RenderStation(FixtureCamera(), layout, FrontPose(5000), RenderOptions{});
+  const RenderedFrame f =
+      RenderStation(FixtureCamera(), layout, FrontPose(5000), RenderOptions{});
   FramePipelineOptions o;
   const FrameResult clean = RunPipeline(layout, f, o);
   ASSERT_TRUE(clean.has_pose()) << clean.message;
@@ -400,7 +437,9 @@ TEST(Match, BlobsOutsideTheImageAreNamed) {
   const MatchResult r = matcher->Match(blobs, true);
   ASSERT_TRUE(r.has_pose()) << r.message;
   bool named = false;
-  for (const auto& u : r.unmatched) named = named || (u.blob == static_cast<int>(blobs.size()) - 1 && u.reason == "outside the image");
+  for (const auto& u : r.unmatched)
+    named = named || (u.blob == static_cast<int>(blobs.size()) - 1 &&
+                      u.reason == "outside the image");
   EXPECT_TRUE(named);
 }
 
@@ -422,18 +461,23 @@ TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
   s.depth_m = 20.0;
   s.attitude.heading_deg = 90.0;  // station z (into the dock) points east
   // 10 m in front of the dock (station -z) and 2 m above it (station -y).
-  const NavigationFix fix = CameraNavigationFix(s, Eigen::Vector3d(0.0, -2000.0, -10000.0));
+  const NavigationFix fix =
+      CameraNavigationFix(s, Eigen::Vector3d(0.0, -2000.0, -10000.0));
   EXPECT_NEAR(fix.ned_from_station_m.x(), 0.0, 1e-9);
   EXPECT_NEAR(fix.ned_from_station_m.y(), -10.0, 1e-9);
   EXPECT_NEAR(fix.ned_from_station_m.z(), -2.0, 1e-9);
   EXPECT_NEAR(fix.depth_m, 18.0, 1e-3);
   EXPECT_NEAR(fix.latitude_deg, 36.0, 1e-6);
   EXPECT_LT(fix.longitude_deg, 120.0);
-  EXPECT_NEAR((120.0 - fix.longitude_deg) * 111320.0 * std::cos(36.0 * M_PI / 180.0), 10.0, 0.05);
+  EXPECT_NEAR((120.0 - fix.longitude_deg) * 111320.0 * std::cos(36.0 * M_PI / 180.0),
+              10.0, 0.05);
   std::string error;
-  EXPECT_FALSE(ParseStationSurveyYaml("latitude_deg: 95\nlongitude_deg: 0\ndepth_m: 1\nheading_deg: 0\n", "s.yaml", &error));
+  EXPECT_FALSE(ParseStationSurveyYaml(
+      "latitude_deg: 95\nlongitude_deg: 0\ndepth_m: 1\nheading_deg: 0\n", "s.yaml",
+      &error));
   EXPECT_NE(error.find("s.yaml: latitude_deg"), std::string::npos) << error;
-  EXPECT_FALSE(ParseStationSurveyYaml("latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
+  EXPECT_FALSE(ParseStationSurveyYaml(
+      "latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
   EXPECT_NE(error.find("depth_m: missing"), std::string::npos) << error;
 }
 
@@ -441,7 +485,8 @@ TEST(Robustness, StudyRunsAndUndeformedFramesAreCorrect) {
   RobustnessOptions o;
   o.trials = 3;
   std::string error;
-  const auto rows = RunRobustnessStudy(FixtureCamera(), FixtureLayout("ring8_distinguished"), o, &error);
+  const auto rows = RunRobustnessStudy(FixtureCamera(),
+                                       FixtureLayout("ring8_distinguished"), o, &error);
   ASSERT_FALSE(rows.empty()) << error;
   EXPECT_EQ(rows.front().deformation, "none");
   EXPECT_EQ(rows.front().correct, 3);
@@ -464,7 +509,8 @@ TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
   // The same assignment and position, the rotation 3 deg off: over the 2 deg bound.
   FrameResult turned = r;
   turned.match.best.cam_from_station.rotation =
-      RotationFromAngleAxis(Eigen::Vector3d(0, 0, 3.0 * M_PI / 180.0)) * r.match.best.cam_from_station.rotation;
+      RotationFromAngleAxis(Eigen::Vector3d(0, 0, 3.0 * M_PI / 180.0)) *
+      r.match.best.cam_from_station.rotation;
   const FrameScore s = ScoreFrame(f, pose, turned);
   EXPECT_TRUE(s.assignment_correct);
   EXPECT_NEAR(s.rotation_error_deg, 3.0, 0.5);

@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
-#include <opencv2/imgcodecs.hpp>
 
-#include "fixtures.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
+#include "fixtures.h"
 
 namespace dockbench {
 namespace {
@@ -28,7 +28,9 @@ std::string Frames() {
   return std::filesystem::exists(dir + "/frame_6116.jpg") ? dir : "";
 }
 
-std::string Frame(const std::string& dir, int n) { return dir + "/frame_" + std::to_string(n) + ".jpg"; }
+std::string Frame(const std::string& dir, int n) {
+  return dir + "/frame_" + std::to_string(n) + ".jpg";
+}
 
 struct Pool {
   CameraModel camera;
@@ -41,7 +43,8 @@ Pool PoolSetUp() {
   std::string error;
   p.camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   p.layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
-  EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error)) << error;
+  EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error))
+      << error;
   // The options docs/lights.md recommends for this footage: the station
   // hangs roughly upright, the drawing is a few centimetres off, identities
   // carry from frame to frame.
@@ -59,7 +62,8 @@ TEST(PoolFootage, TheColourKeyFindsTheLedsAndNotTheFunnel) {
   ASSERT_FALSE(image.empty());
   // The six visible LED cores of frame 6116, read by eye on 6x crops
   // (within about 2 px): the white core's centre inside each blue halo.
-  const std::vector<Eigen::Vector2d> cores = {{487, 352}, {605, 337}, {671, 402}, {428, 430}, {671, 521}, {436, 547}};
+  const std::vector<Eigen::Vector2d> cores = {{487, 352}, {605, 337}, {671, 402},
+                                              {428, 430}, {671, 521}, {436, 547}};
   const LightDetection d = DetectLights(image, pool.options.detector);
   ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
   EXPECT_TRUE(d.colour_keyed);
@@ -83,7 +87,8 @@ TEST(PoolFootage, NoPoseFromTheUnlitClipAndPosesFromALitOne) {
   std::string error;
   auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
   ASSERT_TRUE(pipeline) << error;
-  for (int n = 6001; n <= 6010; ++n) EXPECT_FALSE(pipeline->Process(cv::imread(Frame(dir, n))).has_pose()) << n;
+  for (int n = 6001; n <= 6010; ++n)
+    EXPECT_FALSE(pipeline->Process(cv::imread(Frame(dir, n))).has_pose()) << n;
   int ok = 0;
   for (int n = 6110; n <= 6119; ++n) {
     const FrameResult f = pipeline->Process(cv::imread(Frame(dir, n)));
@@ -102,7 +107,8 @@ TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
   const Pool pool = PoolSetUp();
   std::vector<std::string> images;
   for (int n = 6101; n <= 6130; n += 2) images.push_back(Frame(dir, n));
-  const LayoutFitFromImagesResult r = FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
+  const LayoutFitFromImagesResult r =
+      FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
   ASSERT_TRUE(r.fit.ok()) << r.fit.message;
   EXPECT_GE(r.fit.frames_used.size(), 10u);
   EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);
@@ -128,7 +134,8 @@ std::map<std::string, std::vector<Label>> ReadLabels() {
     std::getline(ss, v, ',');
     std::getline(ss, source, ',');
     auto& list = labels[frame];
-    if (std::stoi(id) >= 0) list.push_back({std::stoi(id), {std::stod(u), std::stod(v)}, source});
+    if (std::stoi(id) >= 0)
+      list.push_back({std::stoi(id), {std::stod(u), std::stod(v)}, source});
   }
   return labels;
 }
@@ -145,7 +152,9 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   ASSERT_EQ(labels.size(), 30u);
   const std::map<std::string, std::string> known_failures = {
       {"frame_6225.jpg", "light 6, half hidden at the bottom edge, is left unmatched"},
-      {"frame_6415.jpg", "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named one off"},
+      {"frame_6415.jpg",
+       "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named one "
+       "off"},
   };
 
   const Pool pool = PoolSetUp();
@@ -154,14 +163,16 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   for (int clip = 6000; clip <= 6900; clip += 100) {
     auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
     ASSERT_TRUE(pipeline) << error;
-    for (int n = clip + 1; n <= clip + 25; ++n) {  // tracking runs from the clip's first frame
+    for (int n = clip + 1; n <= clip + 25;
+         ++n) {  // tracking runs from the clip's first frame
       const FrameResult f = pipeline->Process(cv::imread(Frame(dir, n)));
       const std::string name = "frame_" + std::to_string(n) + ".jpg";
       const auto it = labels.find(name);
       if (it == labels.end()) continue;
       const std::vector<Label>& lights = it->second;
       if (lights.size() < 4) {
-        EXPECT_FALSE(f.has_pose()) << name << ": " << lights.size() << " lights in view, yet " << f.status;
+        EXPECT_FALSE(f.has_pose())
+            << name << ": " << lights.size() << " lights in view, yet " << f.status;
         continue;
       }
       if (lights.size() < 5) continue;
@@ -172,8 +183,9 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
         int nearest = -1;
         for (std::size_t b = 0; b < f.detection.blobs.size(); ++b)
           if ((f.detection.blobs[b].centroid_px - l.pixel_px).norm() <= tolerance &&
-              (nearest < 0 || (f.detection.blobs[b].centroid_px - l.pixel_px).norm() <
-                                  (f.detection.blobs[nearest].centroid_px - l.pixel_px).norm()))
+              (nearest < 0 ||
+               (f.detection.blobs[b].centroid_px - l.pixel_px).norm() <
+                   (f.detection.blobs[nearest].centroid_px - l.pixel_px).norm()))
             nearest = static_cast<int>(b);
         const int index = pool.layout.IndexOf(l.id);
         if (nearest < 0)
@@ -184,14 +196,17 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
       const bool ok = why.empty();
       passed += ok;
       if (known_failures.count(name))
-        EXPECT_FALSE(ok) << name << " now passes: remove it from the known failures (" << known_failures.at(name) << ")";
+        EXPECT_FALSE(ok) << name << " now passes: remove it from the known failures ("
+                         << known_failures.at(name) << ")";
       else
         EXPECT_TRUE(ok) << name << ":" << why;
     }
   }
   EXPECT_EQ(checked, 12);
   EXPECT_EQ(passed, 10);
-  std::printf("pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n", passed, checked);
+  std::printf(
+      "pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n",
+      passed, checked);
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
 // The sequence report's figures on a made-up track with known jumps.
+#include "dockbench/lights/sequence_report.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
-#include "dockbench/lights/sequence_report.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
@@ -20,8 +21,9 @@ std::vector<SequenceFrame> Track() {
     f.time_ms = 1.0 + k;
     if (k != 3) {
       // The camera 10 mm further along x and 1 deg more yaw each frame.
-      const Rigid3d station_from_cam{RotationFromAngleAxis(Eigen::Vector3d(0, 0, k * M_PI / 180.0)),
-                                     Eigen::Vector3d(10.0 * k, 0, -5000)};
+      const Rigid3d station_from_cam{
+          RotationFromAngleAxis(Eigen::Vector3d(0, 0, k * M_PI / 180.0)),
+          Eigen::Vector3d(10.0 * k, 0, -5000)};
       f.cam_from_station = station_from_cam.Inverse();
       f.lights = k < 3 ? 8 : 5;
       f.rms_px = 0.5 * (k + 1);
@@ -49,7 +51,8 @@ TEST(SequenceReport, CountsJumpsAndTurnsBetweenConsecutivePosedFrames) {
 }
 
 TEST(SequenceReport, WritesTheTableAndTheTrack) {
-  const auto dir = std::filesystem::temp_directory_path() / ("dockbench-seq-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dockbench-seq-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::string error;
   ASSERT_TRUE(FillSequenceReport(dir.string(), "clip", Track(), false, &error)) << error;
@@ -60,8 +63,11 @@ TEST(SequenceReport, WritesTheTableAndTheTrack) {
   EXPECT_EQ(header.rfind("frame,name,status", 0), 0u);
   EXPECT_EQ(first.rfind("0,frame_0.jpg,ok,", 0), 0u) << first;
   std::ifstream md(dir / "report.md");
-  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("| 6 | 5 | no_consistent_assignment 1, ok 5 | 5: 2, 8: 3 |"), std::string::npos) << text;
+  const std::string text((std::istreambuf_iterator<char>(md)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| 6 | 5 | no_consistent_assignment 1, ok 5 | 5: 2, 8: 3 |"),
+            std::string::npos)
+      << text;
   EXPECT_FALSE(std::filesystem::exists(dir / "track.png"));
   std::filesystem::remove_all(dir);
 }

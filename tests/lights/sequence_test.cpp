@@ -4,11 +4,11 @@
 // reported covariance; frames that see too few lights say so.
 #include <gtest/gtest.h>
 
-#include "fixtures.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"
+#include "fixtures.h"
 
 namespace dockbench {
 namespace {
@@ -37,20 +37,24 @@ Totals RunApproach(const RenderOptions& base, bool track) {
     // "Visible" also asks for a light bright enough to stand out: 10 % of
     // full scale after the water (coastal water at 15 m leaves less).
     bool all_visible = true;
-    for (const auto& l : f.lights) all_visible = all_visible && l.visible() && l.peak >= 0.1;
+    for (const auto& l : f.lights)
+      all_visible = all_visible && l.visible() && l.peak >= 0.1;
     const FrameScore s = ScoreFrame(f, poses[i], r);
     if (all_visible && LightsSeparable(f.lights, 3.0)) {
       ++t.all_visible;
       t.correct_when_all_visible += s.correct;
-      EXPECT_TRUE(s.correct) << "frame " << i << " (" << poses[i].translation.norm() << " mm): " << r.status
-                             << " " << r.message << " position error " << s.position_error_mm;
+      EXPECT_TRUE(s.correct) << "frame " << i << " (" << poses[i].translation.norm()
+                             << " mm): " << r.status << " " << r.message
+                             << " position error " << s.position_error_mm;
     }
     if (r.status == "partial_observation") ++t.partial;
     if (r.has_pose()) {
       ++t.with_pose;
       if (s.correct && r.match.estimate.covariance.valid) {
-        const Eigen::Vector3d d = r.match.best.cam_from_station.translation - poses[i].translation;
-        const Eigen::Matrix3d C = r.match.estimate.covariance.covariance.bottomRightCorner<3, 3>();
+        const Eigen::Vector3d d =
+            r.match.best.cam_from_station.translation - poses[i].translation;
+        const Eigen::Matrix3d C =
+            r.match.estimate.covariance.covariance.bottomRightCorner<3, 3>();
         t.nees_sum += d.dot(C.ldlt().solve(d));
         ++t.nees_n;
       }

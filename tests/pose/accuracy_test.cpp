@@ -33,7 +33,8 @@ MonteCarlo RunRing(double range_mm, double sigma_px, std::mt19937_64* rng) {
   MonteCarlo mc;
   PoseEstimatorOptions refined, rpnp_only;
   refined.pixel_sigma_px = rpnp_only.pixel_sigma_px = sigma_px;
-  // Accuracy of every fit, not the consistency gate (which rejects 0.1 % of these by design).
+  // Accuracy of every fit, not the consistency gate (which rejects 0.1 % of these by
+  // design).
   refined.consistency_gate_sigmas = 0.0;
   rpnp_only.refine = false;
   rpnp_only.add_planar_flip_candidates = false;
@@ -47,10 +48,14 @@ MonteCarlo RunRing(double range_mm, double sigma_px, std::mt19937_64* rng) {
     const PoseCovariance bound = CramerRaoBound(camera, P, truth, sigma_px);
     EXPECT_TRUE(bound.valid);
     auto sq = [](double v) { return v * v; };
-    mc.refined_rot_rms_rad += sq(RotationDistanceRad(a.best().cam_from_station.rotation, truth.rotation));
-    mc.refined_pos_rms_mm += (a.best().cam_from_station.translation - truth.translation).squaredNorm();
-    mc.rpnp_rot_rms_rad += sq(RotationDistanceRad(b.best().cam_from_station.rotation, truth.rotation));
-    mc.rpnp_pos_rms_mm += (b.best().cam_from_station.translation - truth.translation).squaredNorm();
+    mc.refined_rot_rms_rad +=
+        sq(RotationDistanceRad(a.best().cam_from_station.rotation, truth.rotation));
+    mc.refined_pos_rms_mm +=
+        (a.best().cam_from_station.translation - truth.translation).squaredNorm();
+    mc.rpnp_rot_rms_rad +=
+        sq(RotationDistanceRad(b.best().cam_from_station.rotation, truth.rotation));
+    mc.rpnp_pos_rms_mm +=
+        (b.best().cam_from_station.translation - truth.translation).squaredNorm();
     mc.bound_rot_rms_rad += sq(bound.rotation_rms_rad);
     mc.bound_pos_rms_mm += sq(bound.position_rms_mm);
   }
@@ -63,8 +68,10 @@ MonteCarlo RunRing(double range_mm, double sigma_px, std::mt19937_64* rng) {
 void ExpectNearBound(const MonteCarlo& mc, const char* label) {
   const double rot = mc.refined_rot_rms_rad / mc.bound_rot_rms_rad;
   const double pos = mc.refined_pos_rms_mm / mc.bound_pos_rms_mm;
-  ::testing::Test::RecordProperty(std::string(label) + "_refined_rotation_over_bound", std::to_string(rot));
-  ::testing::Test::RecordProperty(std::string(label) + "_refined_position_over_bound", std::to_string(pos));
+  ::testing::Test::RecordProperty(std::string(label) + "_refined_rotation_over_bound",
+                                  std::to_string(rot));
+  ::testing::Test::RecordProperty(std::string(label) + "_refined_position_over_bound",
+                                  std::to_string(pos));
   // Within 10 % of the bound; an estimate far below it would mean the bound is wrong.
   EXPECT_GT(rot, 0.9) << label;
   EXPECT_LT(rot, 1.1) << label;
@@ -101,11 +108,13 @@ TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
       MakeCamFromStation({-30, -10, 170}, {-200, -350, 5000})};
   for (double sigma : {1.0, 3.0}) {
     for (std::size_t p = 0; p < poses.size(); ++p) {
-      if (sigma > 1.0 && poses[p].translation.norm() > 4000) continue;  // 3 px only at 3 m
+      if (sigma > 1.0 && poses[p].translation.norm() > 4000)
+        continue;  // 3 px only at 3 m
       const Rigid3d& truth = poses[p];
       PoseEstimatorOptions options;
       options.pixel_sigma_px = sigma;
-      options.consistency_gate_sigmas = 0.0;  // every trial's spread; the gate would drop 0.1 %
+      options.consistency_gate_sigmas =
+          0.0;  // every trial's spread; the gate would drop 0.1 %
       Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero(), sum_sq = sum,
                                   predicted = sum;
       const YawPitchRollDeg ypr_true = YawPitchRollFromRotation(truth.rotation);
@@ -113,15 +122,17 @@ TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
         const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), sigma, &rng);
         const PoseEstimate e = EstimatePose(camera, P, pixels, options);
         ASSERT_TRUE(e.ok() && e.covariance.valid);
-        const YawPitchRollDeg ypr = YawPitchRollFromRotation(e.best().cam_from_station.rotation);
+        const YawPitchRollDeg ypr =
+            YawPitchRollFromRotation(e.best().cam_from_station.rotation);
         Eigen::Matrix<double, 6, 1> v;
         v << ypr.yaw_deg - ypr_true.yaw_deg, ypr.pitch_deg - ypr_true.pitch_deg,
-            ypr.roll_deg - ypr_true.roll_deg, e.best().cam_from_station.translation - truth.translation;
+            ypr.roll_deg - ypr_true.roll_deg,
+            e.best().cam_from_station.translation - truth.translation;
         sum += v;
         sum_sq += v.cwiseProduct(v);
         Eigen::Matrix<double, 6, 1> s;
-        s << e.covariance.yaw_sigma_deg, e.covariance.pitch_sigma_deg, e.covariance.roll_sigma_deg,
-            e.covariance.position_sigma_mm;
+        s << e.covariance.yaw_sigma_deg, e.covariance.pitch_sigma_deg,
+            e.covariance.roll_sigma_deg, e.covariance.position_sigma_mm;
         predicted += s;
       }
       const Eigen::Matrix<double, 6, 1> mean = sum / kTrials;
@@ -171,7 +182,8 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
     // with our refined candidates. Unrefined, IPPE's second solution is
     // sometimes near the truth where the cost has no minimum there at all
     // (docs/benchmarks.md); that is counted apart.
-    const OpenCvPnpResult ippe = SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true);
+    const OpenCvPnpResult ippe =
+        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true);
     const OpenCvPnpResult ippe_pair =
         SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
     const OpenCvPnpResult ippe_raw =
@@ -180,7 +192,8 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
     if (ippe.ok() && ippe_pair.ok() && ippe_raw.ok()) {
       out.ippe_lm_gross += !near(ippe.solutions[0]);
       bool covered_refined = false, covered_raw = false;
-      for (const auto& s : ippe_pair.solutions) covered_refined = covered_refined || near(s);
+      for (const auto& s : ippe_pair.solutions)
+        covered_refined = covered_refined || near(s);
       for (const auto& s : ippe_raw.solutions) covered_raw = covered_raw || near(s);
       out.ippe_pair_covers += covered_refined;
       out.ippe_raw_pair_covers += covered_raw;
@@ -188,8 +201,8 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
     // A 1-degree attitude prior (pitch, roll) drawn around the truth.
     const YawPitchRollDeg ypr = YawPitchRollFromRotation(truth.rotation);
     PoseEstimatorOptions with_prior = options;
-    with_prior.refine_options.attitude_prior =
-        AttitudePrior{ypr.pitch_deg + prior_noise(*rng), ypr.roll_deg + prior_noise(*rng), 1.0};
+    with_prior.refine_options.attitude_prior = AttitudePrior{
+        ypr.pitch_deg + prior_noise(*rng), ypr.roll_deg + prior_noise(*rng), 1.0};
     const PoseEstimate ep = EstimatePose(camera, P, pixels, with_prior);
     EXPECT_TRUE(ep.ok());
     if (ep.ok()) out.prior_best_gross += !near(ep.best().cam_from_station);
@@ -199,11 +212,14 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
 
 void ExpectFarRange(const FarRange& r, const char* label) {
   ::testing::Test::RecordProperty(std::string(label) + "_best_gross", r.best_gross);
-  ::testing::Test::RecordProperty(std::string(label) + "_two_best_cover", r.covered_by_two_best);
+  ::testing::Test::RecordProperty(std::string(label) + "_two_best_cover",
+                                  r.covered_by_two_best);
   ::testing::Test::RecordProperty(std::string(label) + "_ippe_cover", r.ippe_pair_covers);
-  ::testing::Test::RecordProperty(std::string(label) + "_ippe_raw_cover", r.ippe_raw_pair_covers);
+  ::testing::Test::RecordProperty(std::string(label) + "_ippe_raw_cover",
+                                  r.ippe_raw_pair_covers);
   ::testing::Test::RecordProperty(std::string(label) + "_ippe_lm_gross", r.ippe_lm_gross);
-  ::testing::Test::RecordProperty(std::string(label) + "_prior_best_gross", r.prior_best_gross);
+  ::testing::Test::RecordProperty(std::string(label) + "_prior_best_gross",
+                                  r.prior_best_gross);
   // At least as good as IPPE (+ RefineLM) on the same pixels. One trial in
   // 500 of slack keeps the test from hinging on a single rounding-level tie.
   EXPECT_GE(r.covered_by_two_best, r.ippe_pair_covers - 1) << label;

@@ -118,8 +118,10 @@ TEST(CameraIo, BadFilesNameTheField) {
       {"", "expected a mapping"},
       {"camera_matrix: [1, 2", "malformed YAML"},
       {replace("image_width: 720\n", ""), "image_width: missing"},
-      {replace("image_width: 720", "image_width: wide"), "image_width: expected an integer"},
-      {replace("699.5, 0, 360.2", "699.5, 0, .nan"), "camera_matrix.data[2]: must be finite"},
+      {replace("image_width: 720", "image_width: wide"),
+       "image_width: expected an integer"},
+      {replace("699.5, 0, 360.2", "699.5, 0, .nan"),
+       "camera_matrix.data[2]: must be finite"},
       {replace("699.5, 0, 360.2, 0, 700.1", "699.5, 0, 360.2, 0"), "camera_matrix"},
       {replace("plumb_bob", "pinhole-magic"), "distortion_model: unknown model"},
       {replace("699.5, 0, 360.2", "-699.5, 0, 360.2"), "focal"},
@@ -131,7 +133,8 @@ TEST(CameraIo, BadFilesNameTheField) {
          return s.replace(s.find("image_height: 576"), 17, "image_height: 60000");
        }(),
        "above 100 megapixels"},
-      {replace("image_width: 720", "image_width: 720\nimage_width: 640"), "image_width: given twice"},
+      {replace("image_width: 720", "image_width: 720\nimage_width: 640"),
+       "image_width: given twice"},
       {replace("-0.1, 0.02", "-1e9, 0.02"), "magnitude above"},
   };
   for (const auto& c : cases) {

@@ -40,7 +40,8 @@ void ExpectRoundTrip(const CameraModel& camera, double max_err_px) {
       const Eigen::Vector2d pixel(u, v);
       const UndistortResult r = Unproject(camera, pixel);
       ASSERT_TRUE(r.ok) << "pixel " << u << "," << v << ": " << r.message;
-      const auto back = Project(camera, Eigen::Vector3d(r.normalized.x(), r.normalized.y(), 1.0));
+      const auto back =
+          Project(camera, Eigen::Vector3d(r.normalized.x(), r.normalized.y(), 1.0));
       ASSERT_TRUE(back);
       EXPECT_LT((*back - pixel).norm(), max_err_px) << "pixel " << u << "," << v;
       ++checked;
@@ -70,7 +71,9 @@ TEST(Camera, RadTanMatchesOpenCvFormula) {
   EXPECT_NEAR(p->y(), 805 * yd + 470, 1e-9);
 }
 
-TEST(Camera, UnprojectInvertsRadTan) { ExpectRoundTrip(RadTan({-0.25, 0.08, 0.001, -0.0005, -0.01}), 1e-6); }
+TEST(Camera, UnprojectInvertsRadTan) {
+  ExpectRoundTrip(RadTan({-0.25, 0.08, 0.001, -0.0005, -0.01}), 1e-6);
+}
 TEST(Camera, UnprojectInvertsRationalModel) {
   ExpectRoundTrip(RadTan({0.3, -0.1, 0.0005, 0.0002, 0.02, 0.35, -0.05, 0.03}), 1e-6);
 }

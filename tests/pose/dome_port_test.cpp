@@ -2,6 +2,8 @@
 // decentred one is an exact inverse pair with Snell at both spheres and a
 // derivative Ceres can use, impossible geometry gets a status, poses go
 // through it, and camera and port files carry it.
+#include "dockbench/pose/dome_port.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/dome_port.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
@@ -71,8 +72,9 @@ TEST(DomePort, CentredDomeIsTheInAirPinhole) {
 // lateral offset): forward and backward projection are inverses to 1e-8 px
 // over the image at every range from 0.1 to 15 m.
 TEST(DomePort, ForwardAndBackwardAreInverses) {
-  for (const Eigen::Vector3d& offset : {Eigen::Vector3d(-0.03, 0.08, -7.2), Eigen::Vector3d(3.0, -2.0, 5.0),
-                                        Eigen::Vector3d(0.0, 0.0, 15.0)}) {
+  for (const Eigen::Vector3d& offset :
+       {Eigen::Vector3d(-0.03, 0.08, -7.2), Eigen::Vector3d(3.0, -2.0, 5.0),
+        Eigen::Vector3d(0.0, 0.0, 15.0)}) {
     const CameraModel camera = DomeCamera(offset);
     double worst = 0.0;
     int checked = 0;
@@ -88,7 +90,8 @@ TEST(DomePort, ForwardAndBackwardAreInverses) {
           ++checked;
         }
       }
-    EXPECT_LT(worst, 1e-8) << "offset " << offset.transpose() << ", over " << checked << " points";
+    EXPECT_LT(worst, 1e-8) << "offset " << offset.transpose() << ", over " << checked
+                           << " points";
   }
 }
 
@@ -100,18 +103,22 @@ TEST(DomePort, SnellAtBothSpheres) {
   const Eigen::Vector3d C = dome.CentreInCameraMm();
   const UndistortResult u = Unproject(camera, {1300.0, 150.0});
   ASSERT_TRUE(u.ok);
-  const Eigen::Vector3d d0 = Eigen::Vector3d(u.normalized.x(), u.normalized.y(), 1.0).normalized();
+  const Eigen::Vector3d d0 =
+      Eigen::Vector3d(u.normalized.x(), u.normalized.y(), 1.0).normalized();
   const PortRay ray = RefractThroughDome(dome, d0);
   ASSERT_TRUE(ray.ok());
   EXPECT_NEAR((ray.origin_mm - C).norm(), dome.outer_radius_mm, 1e-9);
   // Back from the exit point: the in-glass segment ends on the inner sphere
   // where the air ray meets it.
-  const double b = d0.dot(-C), c = C.squaredNorm() - dome.inner_radius_mm * dome.inner_radius_mm;
+  const double b = d0.dot(-C),
+               c = C.squaredNorm() - dome.inner_radius_mm * dome.inner_radius_mm;
   const Eigen::Vector3d x1 = (-b + std::sqrt(b * b - c)) * d0;
   const Eigen::Vector3d d1 = (ray.origin_mm - x1).normalized();
   const Eigen::Vector3d n1 = (x1 - C).normalized(), n2 = (ray.origin_mm - C).normalized();
-  EXPECT_NEAR(dome.inside_index * d0.cross(n1).norm(), dome.glass_index * d1.cross(n1).norm(), 1e-12);
-  EXPECT_NEAR(dome.glass_index * d1.cross(n2).norm(), dome.water_index * ray.direction.cross(n2).norm(), 1e-12);
+  EXPECT_NEAR(dome.inside_index * d0.cross(n1).norm(),
+              dome.glass_index * d1.cross(n1).norm(), 1e-12);
+  EXPECT_NEAR(dome.glass_index * d1.cross(n2).norm(),
+              dome.water_index * ray.direction.cross(n2).norm(), 1e-12);
   // Coplanar with the centre: the plane of C, the camera centre and d0.
   const Eigen::Vector3d normal = C.cross(d0).normalized();
   EXPECT_LT(std::abs(normal.dot(ray.direction)), 1e-12);
@@ -126,8 +133,10 @@ TEST(DomePort, ImpossibleGeometryGetsAStatus) {
   EXPECT_TRUE(dome.Validate(&error)) << error;
   // Inside the dome, or in its shell: not in the water.
   EXPECT_EQ(AirRayToWaterPoint(dome, {0.0, 0.0, 20.0}).status, PortStatus::kNotInWater);
-  EXPECT_EQ(AirRayToWaterPoint(dome, {0.0, 0.0, 7.0 + 45.0}).status, PortStatus::kNotInWater);
-  EXPECT_EQ(AirRayToWaterPoint(dome, {0.0, 0.0, std::nan("")}).status, PortStatus::kNotInWater);
+  EXPECT_EQ(AirRayToWaterPoint(dome, {0.0, 0.0, 7.0 + 45.0}).status,
+            PortStatus::kNotInWater);
+  EXPECT_EQ(AirRayToWaterPoint(dome, {0.0, 0.0, std::nan("")}).status,
+            PortStatus::kNotInWater);
   EXPECT_TRUE(AirRayToWaterPoint(dome, {0.0, 0.0, 1000.0}).ok());
   EXPECT_FALSE(RefractThroughDome(dome, {std::nan(""), 0.0, 1.0}).ok());
   // A strongly decentred camera behind a dense shell: grazing rays reflect.
@@ -135,12 +144,18 @@ TEST(DomePort, ImpossibleGeometryGetsAStatus) {
   grazing.camera_offset_mm = {0.85 * dome.inner_radius_mm, 0.0, 0.0};
   grazing.inside_index = 1.9;
   grazing.glass_index = 1.0;
-  EXPECT_EQ(RefractThroughDome(grazing, {0.0, 0.0, 1.0}).status, PortStatus::kTotalInternalReflection);
+  EXPECT_EQ(RefractThroughDome(grazing, {0.0, 0.0, 1.0}).status,
+            PortStatus::kTotalInternalReflection);
   // What Validate refuses.
   const std::vector<std::pair<std::function<void(DomePort*)>, std::string>> cases = {
-      {[](DomePort* d) { d->outer_radius_mm = d->inner_radius_mm; }, "must exceed inner_radius_mm"},
-      {[](DomePort* d) { d->inner_radius_mm = 0.0; }, "inner_radius_mm: must be in (0, 1e5]"},
-      {[](DomePort* d) { d->camera_offset_mm = {0.0, 0.0, -40.0}; }, "inside the dome"},
+      {[](DomePort* d) { d->outer_radius_mm = d->inner_radius_mm; },
+       "must exceed inner_radius_mm"},
+      {[](DomePort* d) { d->inner_radius_mm = 0.0; },
+       "inner_radius_mm: must be in (0, 1e5]"},
+      {[](DomePort* d) {
+         d->camera_offset_mm = {0.0, 0.0, -40.0};
+       },
+       "inside the dome"},
       {[](DomePort* d) { d->camera_offset_mm.x() = std::nan(""); }, "non-finite"},
       {[](DomePort* d) { d->water_index = 1.6; }, "water_index: must be in [1.29, 1.40]"},
   };
@@ -148,7 +163,8 @@ TEST(DomePort, ImpossibleGeometryGetsAStatus) {
     DomePort d = dome;
     change(&d);
     EXPECT_FALSE(d.Validate(&error)) << expected;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
 }
 
@@ -156,7 +172,8 @@ TEST(DomePort, ImpossibleGeometryGetsAStatus) {
 // function) agrees with central differences.
 TEST(DomePort, ProjectionDerivativeMatchesDifferences) {
   const CameraModel camera = DomeCamera({1.0, -0.5, -7.2});
-  for (const Eigen::Vector3d& X : {Eigen::Vector3d(120.0, -90.0, 600.0), Eigen::Vector3d(-40.0, 70.0, 3000.0)})
+  for (const Eigen::Vector3d& X :
+       {Eigen::Vector3d(120.0, -90.0, 600.0), Eigen::Vector3d(-40.0, 70.0, 3000.0)})
     EXPECT_TRUE(testing::ProjectionDerivativeMatches(camera, X, 1e-5)) << X.transpose();
 }
 
@@ -172,7 +189,9 @@ TEST(DomePort, DecentringGivesARangeDependentError) {
     for (double v = 60.0; v < camera.height_px; v += 120.0)
       for (double u = 60.0; u < camera.width_px; u += 120.0) {
         const PortRay ray = BackProjectWaterRay(camera, {u, v});
-        sq += (*Project(air, ray.origin_mm + range_mm * ray.direction) - Eigen::Vector2d(u, v)).squaredNorm();
+        sq += (*Project(air, ray.origin_mm + range_mm * ray.direction) -
+               Eigen::Vector2d(u, v))
+                  .squaredNorm();
         ++n;
       }
     return std::sqrt(sq / n);
@@ -187,7 +206,8 @@ TEST(DomePort, DecentringGivesARangeDependentError) {
 TEST(DomePort, PoseThroughTheDome) {
   const CameraModel camera = DomeCamera({0.5, -0.4, -7.2});
   std::string error;
-  const auto layout = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
+  const auto layout = ReadLayoutFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
   ASSERT_TRUE(layout) << error;
   const auto P = layout->Positions();
   for (double range_mm : {4000.0, 8000.0, 15000.0}) {
@@ -196,11 +216,14 @@ TEST(DomePort, PoseThroughTheDome) {
     for (const auto& p : P) pixels.push_back(*Project(camera, truth * p));
     const PoseEstimate e = EstimatePose(camera, P, pixels);
     ASSERT_TRUE(e.ok()) << e.message;
-    EXPECT_LT((e.best().cam_from_station.translation - truth.translation).norm(), 1e-6 * range_mm) << range_mm;
+    EXPECT_LT((e.best().cam_from_station.translation - truth.translation).norm(),
+              1e-6 * range_mm)
+        << range_mm;
     EXPECT_LT(e.best().rms_px, 1e-6);
     const PoseEstimate wrong = EstimatePose(InAir(camera), P, pixels);
     ASSERT_TRUE(wrong.ok());
-    EXPECT_GT((wrong.best().cam_from_station.translation - truth.translation).norm(), 1e-3 * range_mm);
+    EXPECT_GT((wrong.best().cam_from_station.translation - truth.translation).norm(),
+              1e-3 * range_mm);
   }
 }
 
@@ -221,14 +244,19 @@ TEST(DomePort, CameraAndPortFilesCarryTheDome) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"dome_port: {outer_radius_mm: 50}", "dome_port.inner_radius_mm: missing"},
       {"dome_port: {inner_radius_mm: 40}", "give outer_radius_mm or thickness_mm"},
-      {"dome_port: {inner_radius_mm: 40, outer_radius_mm: 44, camera_offset_mm: [1, 2]}", "expected [x, y, z]"},
-      {"dome_port: {inner_radius_mm: 40, outer_radius_mm: 44, camera_offset_mm: [0, 0, 39]}", "inside the dome"},
-      {"dome_port: {inner_radius_mm: 40, thickness_mm: 4}\nflat_port: {distance_mm: 20}", "not both"},
+      {"dome_port: {inner_radius_mm: 40, outer_radius_mm: 44, camera_offset_mm: [1, 2]}",
+       "expected [x, y, z]"},
+      {"dome_port: {inner_radius_mm: 40, outer_radius_mm: 44, camera_offset_mm: [0, 0, "
+       "39]}",
+       "inside the dome"},
+      {"dome_port: {inner_radius_mm: 40, thickness_mm: 4}\nflat_port: {distance_mm: 20}",
+       "not both"},
   };
   for (const auto& [extra, expected] : cases) {
     std::string error;
     EXPECT_FALSE(ParseCameraYaml(base + extra + "\n", "dome.yaml", &error)) << extra;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
   // A port description: type dome (or inner_radius_mm), thickness for the
   // outer radius, water from salinity and temperature.
@@ -243,7 +271,9 @@ TEST(DomePort, CameraAndPortFilesCarryTheDome) {
   EXPECT_NEAR(port->dome->outer_radius_mm, 47.302, 1e-12);
   EXPECT_NEAR(port->WaterIndex(), 1.3330, 2e-4);
   EXPECT_EQ(port->dome->camera_offset_mm, Eigen::Vector3d::Zero());
-  EXPECT_TRUE(ParsePortYaml("inner_radius_mm: 40\nouter_radius_mm: 44\n", "dome.yaml", &error)->dome);
+  EXPECT_TRUE(
+      ParsePortYaml("inner_radius_mm: 40\nouter_radius_mm: 44\n", "dome.yaml", &error)
+          ->dome);
   EXPECT_TRUE(ParsePortYaml("distance_mm: 20\n", "flat.yaml", &error)->flat);
   EXPECT_FALSE(ParsePortYaml("type: cylinder\ndistance_mm: 20\n", "p.yaml", &error));
   EXPECT_NE(error.find("type: unknown port type 'cylinder'"), std::string::npos) << error;

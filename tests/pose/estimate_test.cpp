@@ -23,7 +23,8 @@ TEST(EstimatePose, ExactDataGivesTruthAndMirrorCandidate) {
     const Rigid3d truth = SampleDockingPose(camera, s, &rng);
     PoseEstimatorOptions options;
     options.pixel_sigma_px = 1.0;
-    const PoseEstimate e = EstimatePose(camera, P, *ProjectPoints(camera, P, truth), options);
+    const PoseEstimate e =
+        EstimatePose(camera, P, *ProjectPoints(camera, P, truth), options);
     ASSERT_TRUE(e.ok()) << e.message;
     EXPECT_TRUE(PoseNear(truth, e.best().cam_from_station, 1e-8, 1e-8)) << k;
     EXPECT_LT(e.best().rms_px, 1e-6);
@@ -32,8 +33,9 @@ TEST(EstimatePose, ExactDataGivesTruthAndMirrorCandidate) {
     if (e.candidates.size() > 1) {
       ++with_second;
       EXPECT_GT(e.candidates[1].cost, e.candidates[0].cost);
-      EXPECT_GT(RotationDistanceRad(e.candidates[1].cam_from_station.rotation, truth.rotation),
-                1e-3);
+      EXPECT_GT(
+          RotationDistanceRad(e.candidates[1].cam_from_station.rotation, truth.rotation),
+          1e-3);
     }
   }
   // Beyond a few metres the planar ring nearly always has the mirror minimum.
@@ -42,8 +44,10 @@ TEST(EstimatePose, ExactDataGivesTruthAndMirrorCandidate) {
 
 TEST(EstimatePose, MirrorAboutLineOfSightIsAnInvolutionForFrontoParallelAxis) {
   const Rigid3d pose = MakeCamFromStation({25, -12, 40}, {300, -200, 6000});
-  const Rigid3d m = MirrorAboutLineOfSight(pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
-  const Rigid3d mm = MirrorAboutLineOfSight(m, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const Rigid3d m =
+      MirrorAboutLineOfSight(pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const Rigid3d mm =
+      MirrorAboutLineOfSight(m, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
   EXPECT_TRUE(PoseNear(pose, mm, 1e-9, 1e-12));
   // Same station centre, normal reflected about the line of sight.
   EXPECT_TRUE(m.translation.isApprox(pose.translation));
@@ -60,8 +64,8 @@ TEST(EstimatePose, NoRefineStillScoresCandidates) {
   PoseEstimatorOptions options;
   options.refine = false;
   options.pixel_sigma_px = 1.0;
-  const PoseEstimate e =
-      EstimatePose(camera, P, AddPixelNoise(*ProjectPoints(camera, P, truth), 1.0, &rng), options);
+  const PoseEstimate e = EstimatePose(
+      camera, P, AddPixelNoise(*ProjectPoints(camera, P, truth), 1.0, &rng), options);
   ASSERT_TRUE(e.ok());
   EXPECT_EQ(e.best().termination, "not refined");
   EXPECT_GT(e.best().rms_px, 0.0);
@@ -72,7 +76,8 @@ TEST(EstimatePose, BadInputGetsStatus) {
   const auto P = MakePaperStationLayout().Positions();
   const Rigid3d truth = MakeCamFromStation({0, 0, 0}, {0, 0, 4000});
   auto pixels = *ProjectPoints(camera, P, truth);
-  EXPECT_EQ(EstimatePose(camera, {P.begin(), P.begin() + 3}, {pixels.begin(), pixels.begin() + 3})
+  EXPECT_EQ(EstimatePose(camera, {P.begin(), P.begin() + 3},
+                         {pixels.begin(), pixels.begin() + 3})
                 .status,
             PoseStatus::kTooFewPoints);
   auto nan_pixels = pixels;
@@ -120,15 +125,17 @@ TEST_P(PeerComparison, NeverWorseThanAPeerAtLongRange) {
     if (!exact) continue;
     const auto pixels = AddPixelNoise(*exact, 0.5 + (k % 4), &rng);
     const PoseEstimate e = EstimatePose(camera, P, pixels, options);
-    const OpenCvPnpResult peer = SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
+    const OpenCvPnpResult peer =
+        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
     if (!e.ok() || !peer.ok()) continue;
     ++compared;
     const double peer_cost = 0.5 * peer.rms_px[0] * peer.rms_px[0] * P.size();
     if (e.best().cost > peer_cost * (1.0 + 1e-6) + 1e-9) {
       ++worse;
       if (first_worse.empty())
-        first_worse = "k " + std::to_string(k) + ": cost " + std::to_string(e.best().cost) + " (" +
-                      e.best().termination + ") vs the peer's " + std::to_string(peer_cost);
+        first_worse = "k " + std::to_string(k) + ": cost " +
+                      std::to_string(e.best().cost) + " (" + e.best().termination +
+                      ") vs the peer's " + std::to_string(peer_cost);
     }
   }
   EXPECT_GT(compared, 900);
@@ -154,7 +161,8 @@ TEST(EstimatePose, ChiSquareGateSeparatesGarbageFromNoise) {
   int garbage_ok = 0, garbage_inconsistent = 0, noisy_rejected = 0, noisy = 0;
   for (int k = 0; k < 200; ++k) {
     std::vector<Eigen::Vector2d> random;
-    for (std::size_t i = 0; i < P.size(); ++i) random.emplace_back(1280 * u(rng), 960 * u(rng));
+    for (std::size_t i = 0; i < P.size(); ++i)
+      random.emplace_back(1280 * u(rng), 960 * u(rng));
     const PoseEstimate e = EstimatePose(camera, P, random);
     garbage_ok += e.ok();
     if (e.status == PoseStatus::kInconsistentFit) {
@@ -172,16 +180,19 @@ TEST(EstimatePose, ChiSquareGateSeparatesGarbageFromNoise) {
     if (!exact) continue;
     PoseEstimatorOptions options;
     options.pixel_sigma_px = 1.5;
-    const PoseEstimate e = EstimatePose(camera, P, AddPixelNoise(*exact, 1.5, &rng), options);
+    const PoseEstimate e =
+        EstimatePose(camera, P, AddPixelNoise(*exact, 1.5, &rng), options);
     ++noisy;
     noisy_rejected += e.status == PoseStatus::kInconsistentFit;
   }
   EXPECT_GT(noisy, 1900);
-  EXPECT_LE(noisy_rejected, noisy / 100) << "a 0.1 % gate rejected " << noisy_rejected << " of " << noisy;
+  EXPECT_LE(noisy_rejected, noisy / 100)
+      << "a 0.1 % gate rejected " << noisy_rejected << " of " << noisy;
   PoseEstimatorOptions off;
   off.consistency_gate_sigmas = 0.0;
   std::vector<Eigen::Vector2d> random;
-  for (std::size_t i = 0; i < P.size(); ++i) random.emplace_back(1280 * u(rng), 960 * u(rng));
+  for (std::size_t i = 0; i < P.size(); ++i)
+    random.emplace_back(1280 * u(rng), 960 * u(rng));
   const PoseEstimate e = EstimatePose(camera, P, random, off);
   EXPECT_NE(e.status, PoseStatus::kInconsistentFit);
 }

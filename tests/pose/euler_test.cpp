@@ -15,24 +15,27 @@ TEST(Euler, ZeroIsIdentity) {
 // The definitions of docs/frames.md, one axis at a time.
 TEST(Euler, EachAngleTurnsAboutItsCameraAxis) {
   const Eigen::Matrix3d yaw = RotationFromYawPitchRoll({90, 0, 0});
-  // Yaw about camera y (down): station +z (forward) turns to camera +x (right)... by right hand:
-  // Ry(90) maps z -> x.
+  // Yaw about camera y (down): station +z (forward) turns to camera +x (right)... by
+  // right hand: Ry(90) maps z -> x.
   EXPECT_TRUE((yaw * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
   EXPECT_TRUE((yaw * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
   const Eigen::Matrix3d pitch = RotationFromYawPitchRoll({0, 90, 0});
   // Rx(90) maps y -> z and z -> -y.
-  EXPECT_TRUE((pitch * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
-  EXPECT_TRUE((pitch * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE(
+      (pitch * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(
+      (pitch * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
   const Eigen::Matrix3d roll = RotationFromYawPitchRoll({0, 0, 90});
   // Rz(90) maps x -> y.
-  EXPECT_TRUE((roll * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(
+      (roll * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
 }
 
 TEST(Euler, OrderIsYawThenPitchThenRoll) {
   const YawPitchRollDeg a{20, -10, 35};
-  const Eigen::Matrix3d expected =
-      RotationFromYawPitchRoll({20, 0, 0}) * RotationFromYawPitchRoll({0, -10, 0}) *
-      RotationFromYawPitchRoll({0, 0, 35});
+  const Eigen::Matrix3d expected = RotationFromYawPitchRoll({20, 0, 0}) *
+                                   RotationFromYawPitchRoll({0, -10, 0}) *
+                                   RotationFromYawPitchRoll({0, 0, 35});
   EXPECT_TRUE(RotationFromYawPitchRoll(a).isApprox(expected, 1e-14));
 }
 

@@ -1,5 +1,7 @@
 // The flat-port model: exact inverse pair, Snell at every interface, the
 // statuses of impossible geometry, and poses computed through a port.
+#include "dockbench/pose/flat_port.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
-#include "dockbench/pose/flat_port.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_util.h"
@@ -37,7 +38,8 @@ CameraModel PortCamera(double tilt_x, double tilt_y, double glass_mm) {
 // image and at every range from 0.3 to 15 m, with and without glass, with a
 // tilted port.
 TEST(FlatPort, ForwardAndBackwardAreInverses) {
-  for (const auto& camera : {PortCamera(0, 0, 0), PortCamera(3.0, -2.0, 12.0), PortCamera(-8.0, 5.0, 30.0)}) {
+  for (const auto& camera :
+       {PortCamera(0, 0, 0), PortCamera(3.0, -2.0, 12.0), PortCamera(-8.0, 5.0, 30.0)}) {
     double worst = 0.0;
     int checked = 0;
     for (double v = 0.0; v <= camera.height_px; v += 40.0)
@@ -85,17 +87,22 @@ TEST(FlatPort, ImpossibleGeometryGetsAStatus) {
   FlatPort port;
   port.distance_mm = 20.0;
   // A ray parallel to the port never reaches it.
-  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(1.0, 0.0, 0.0)).status, PortStatus::kMissesInterface);
-  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(0.0, 0.0, -1.0)).status, PortStatus::kMissesInterface);
+  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(1.0, 0.0, 0.0)).status,
+            PortStatus::kMissesInterface);
+  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(0.0, 0.0, -1.0)).status,
+            PortStatus::kMissesInterface);
   // A point inside the housing or on the port is not in the water.
-  EXPECT_EQ(AirRayToWaterPoint(port, Eigen::Vector3d(0, 0, 10.0)).status, PortStatus::kNotInWater);
+  EXPECT_EQ(AirRayToWaterPoint(port, Eigen::Vector3d(0, 0, 10.0)).status,
+            PortStatus::kNotInWater);
   // An oil-filled housing (index 1.5, above water's): steep rays reflect.
   port.inside_index = 1.5;
   // Beyond asin(1.333 / 1.5) = 62.7 deg in the oil:
-  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(1.0, 0.0, 0.3)).status, PortStatus::kTotalInternalReflection);
+  EXPECT_EQ(RefractThroughPort(port, Eigen::Vector3d(1.0, 0.0, 0.3)).status,
+            PortStatus::kTotalInternalReflection);
   EXPECT_TRUE(RefractThroughPort(port, Eigen::Vector3d(1.0, 0.0, 0.8)).ok());
   // Every water point is still reached (by a ray below the critical angle).
-  const PortPoint far_out = AirRayToWaterPoint(port, Eigen::Vector3d(5000.0, 0.0, 1000.0));
+  const PortPoint far_out =
+      AirRayToWaterPoint(port, Eigen::Vector3d(5000.0, 0.0, 1000.0));
   ASSERT_TRUE(far_out.ok());
   EXPECT_TRUE(RefractThroughPort(port, far_out.air_direction).ok());
   std::string error;
@@ -134,7 +141,8 @@ TEST(FlatPort, WaterIndexFromSalinityAndTemperature) {
 // function) agrees with central differences.
 TEST(FlatPort, ProjectionDerivativeMatchesDifferences) {
   const CameraModel camera = PortCamera(3.0, -2.0, 12.0);
-  EXPECT_TRUE(testing::ProjectionDerivativeMatches(camera, Eigen::Vector3d(800.0, -450.0, 3000.0), 1e-6));
+  EXPECT_TRUE(testing::ProjectionDerivativeMatches(
+      camera, Eigen::Vector3d(800.0, -450.0, 3000.0), 1e-6));
 }
 
 // A pose through the port: the ring projected through the port is posed
@@ -143,7 +151,8 @@ TEST(FlatPort, ProjectionDerivativeMatchesDifferences) {
 TEST(FlatPort, PoseThroughThePort) {
   const CameraModel camera = PortCamera(2.0, -1.0, 10.0);
   std::string error;
-  const auto layout = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
+  const auto layout = ReadLayoutFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
   ASSERT_TRUE(layout) << error;
   const auto P = layout->Positions();
   for (double range_mm : {2000.0, 6000.0, 12000.0}) {
@@ -152,13 +161,16 @@ TEST(FlatPort, PoseThroughThePort) {
     for (const auto& p : P) pixels.push_back(*Project(camera, truth * p));
     const PoseEstimate e = EstimatePose(camera, P, pixels);
     ASSERT_TRUE(e.ok()) << e.message;
-    EXPECT_LT((e.best().cam_from_station.translation - truth.translation).norm(), 1e-6 * range_mm) << range_mm;
+    EXPECT_LT((e.best().cam_from_station.translation - truth.translation).norm(),
+              1e-6 * range_mm)
+        << range_mm;
     EXPECT_LT(e.best().rms_px, 1e-6);
     CameraModel in_air = camera;
     in_air.flat_port.reset();
     const PoseEstimate wrong = EstimatePose(in_air, P, pixels);
     ASSERT_TRUE(wrong.ok());
-    EXPECT_GT((wrong.best().cam_from_station.translation - truth.translation).norm(), 0.1 * range_mm);
+    EXPECT_GT((wrong.best().cam_from_station.translation - truth.translation).norm(),
+              0.1 * range_mm);
   }
 }
 
@@ -183,14 +195,16 @@ TEST(FlatPort, CameraFilesCarryThePort) {
   const std::string base = CameraToRosYaml(MakePinholeCamera(700.0, 640, 480));
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"flat_port: {tilt_x_deg: 2}", "flat_port.distance_mm: missing"},
-      {"flat_port: {distance_mm: 20, water_index: 1.7}", "water_index: must be in [1.29, 1.40]"},
+      {"flat_port: {distance_mm: 20, water_index: 1.7}",
+       "water_index: must be in [1.29, 1.40]"},
       {"flat_port: {distance_mm: 20, tilt_y_deg: 80}", "must be below 60 deg"},
       {"flat_port: {distance_mm: 20, glas_index: 1.5}", "glas_index: unknown field"},
   };
   for (const auto& [extra, expected] : cases) {
     std::string error;
     EXPECT_FALSE(ParseCameraYaml(base + extra + "\n", "port.yaml", &error)) << extra;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
 }
 

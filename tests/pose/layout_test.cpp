@@ -14,8 +14,10 @@ TEST(Layout, PaperStationIsEightLightsOn600mm) {
     EXPECT_NEAR(m.position_in_station_mm.norm(), 600.0, 1e-9);
     EXPECT_EQ(m.position_in_station_mm.z(), 0.0);
   }
-  EXPECT_NEAR((l.landmarks[0].position_in_station_mm - l.landmarks[1].position_in_station_mm).norm(),
-              2 * 600 * std::sin(M_PI / 8), 1e-9);
+  EXPECT_NEAR(
+      (l.landmarks[0].position_in_station_mm - l.landmarks[1].position_in_station_mm)
+          .norm(),
+      2 * 600 * std::sin(M_PI / 8), 1e-9);
   std::string why;
   EXPECT_TRUE(l.Validate(&why)) << why;
   EXPECT_TRUE(FitLayoutPlane(l.Positions()).planar);
@@ -38,7 +40,8 @@ TEST(Layout, YamlRoundTrip) {
   EXPECT_EQ(back->landmarks[8].id, 42);
   EXPECT_EQ(back->landmarks[8].colour, "white");
   EXPECT_EQ(back->landmarks[3].group, "marker");
-  EXPECT_TRUE(back->landmarks[8].position_in_station_mm.isApprox(Eigen::Vector3d(0, 0, -150)));
+  EXPECT_TRUE(
+      back->landmarks[8].position_in_station_mm.isApprox(Eigen::Vector3d(0, 0, -150)));
   EXPECT_FALSE(FitLayoutPlane(back->Positions()).planar);
 }
 
@@ -57,7 +60,8 @@ TEST(Layout, YamlRoundTripQuotesAndKeepsEveryDigit) {
   EXPECT_EQ(back->landmarks[0].colour, l.landmarks[0].colour);
   EXPECT_EQ(back->landmarks[1].group, "[rim]");
   for (std::size_t i = 0; i < l.landmarks.size(); ++i)
-    EXPECT_EQ(back->landmarks[i].position_in_station_mm, l.landmarks[i].position_in_station_mm);
+    EXPECT_EQ(back->landmarks[i].position_in_station_mm,
+              l.landmarks[i].position_in_station_mm);
 }
 
 TEST(Layout, BadFilesNameTheField) {
@@ -66,39 +70,49 @@ TEST(Layout, BadFilesNameTheField) {
       {"name: x", "landmarks: missing"},
       {"landmarks: 3", "landmarks: expected a list"},
       {"landmarks:\n  - {position_mm: [0, 0, 0]}", "landmarks[0].id: missing"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 0]}", "landmarks[0].position_mm: expected [x, y, z]"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0]}",
+       "landmarks[0].position_mm: expected [x, y, z]"},
       {"landmarks:\n  - {id: 0, position_mm: [0, .nan, 0]}", "must be finite"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 1, position_mm: [1, 0, "
+       "0]}\n"
        "  - {id: 2, position_mm: [2, 0, 0]}",
        "at least 4 landmarks"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 0, position_mm: [1, 0, 0]}\n"
+      {"landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - {id: 0, position_mm: [1, 0, "
+       "0]}\n"
        "  - {id: 2, position_mm: [2, 0, 0]}\n  - {id: 3, position_mm: [3, 3, 0]}",
        "duplicate id 0"},
-      {"landmarks:\n  - {id: 0, position_mm: [1, 0, 0]}\n  - {id: 1, position_mm: [1, 0, 0]}\n"
+      {"landmarks:\n  - {id: 0, position_mm: [1, 0, 0]}\n  - {id: 1, position_mm: [1, 0, "
+       "0]}\n"
        "  - {id: 2, position_mm: [2, 0, 0]}\n  - {id: 3, position_mm: [3, 3, 0]}",
        "coincide"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0]}\n  - {id: 1, position_mm: [1, 1, 1]}\n"
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0]}\n  - {id: 1, position_mm: [1, 1, "
+       "1]}\n"
        "  - {id: 2, position_mm: [2, 2, 2]}\n  - {id: 3, position_mm: [3, 3, 3]}",
        "one line"},
       {"nmae: x\nlandmarks: []", "nmae: unknown field (known: name, landmarks)"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0], color: red}", "landmarks[0].color: unknown field"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0], color: red}",
+       "landmarks[0].color: unknown field"},
       {"landmarks:\n  - {id: 0, position_mm: [1e9, 0, 0]}", "beyond 10 km"},
       {"landmarks:\n  - {id: 0, position_mm: [0, 0, 0], emission_half_angle_deg: 0}",
        "emission_half_angle_deg: must be in (0, 180]"},
-      {"landmarks:\n  - {id: x, position_mm: [0, 0, 0]}", "landmarks[0].id: expected an integer"},
-      {"landmarks:\n  - {id: 0, position_mm: [0, 0, zz]}", "position_mm[2]: expected a number"},
+      {"landmarks:\n  - {id: x, position_mm: [0, 0, 0]}",
+       "landmarks[0].id: expected an integer"},
+      {"landmarks:\n  - {id: 0, position_mm: [0, 0, zz]}",
+       "position_mm[2]: expected a number"},
   };
   for (const auto& [text, expected] : cases) {
     std::string error;
     EXPECT_FALSE(ParseLayoutYaml(text, "layout.yaml", &error)) << text;
     EXPECT_NE(error.find("layout.yaml"), std::string::npos) << error;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
 }
 
 TEST(Layout, BundledFixtureLoads) {
   std::string error;
-  const auto l = ReadLayoutFile(std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/paper_ring8.yaml", &error);
+  const auto l = ReadLayoutFile(
+      std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/paper_ring8.yaml", &error);
   ASSERT_TRUE(l) << error;
   EXPECT_EQ(l->landmarks.size(), 8u);
   const Layout expected = MakePaperStationLayout();

@@ -56,7 +56,8 @@ TEST(Observations, BadCsvNamesLineAndColumn) {
     std::string error;
     EXPECT_FALSE(ParseObservationsCsv(text, "obs.csv", &error)) << text;
     EXPECT_NE(error.find("obs.csv"), std::string::npos) << error;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
 }
 
@@ -73,7 +74,8 @@ TEST(Observations, BadJsonNamesLineAndField) {
   for (const auto& [text, expected] : cases) {
     std::string error;
     EXPECT_FALSE(ParseObservationsJsonLines(text, "obs.jsonl", &error)) << text;
-    EXPECT_NE(error.find(expected), std::string::npos) << "'" << error << "' lacks '" << expected << "'";
+    EXPECT_NE(error.find(expected), std::string::npos)
+        << "'" << error << "' lacks '" << expected << "'";
   }
 }
 

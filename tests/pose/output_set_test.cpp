@@ -22,7 +22,8 @@ class OutputSetTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("dockbench_outputs_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("dockbench_outputs_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     old_cwd = fs::current_path();
@@ -62,7 +63,8 @@ TEST_F(OutputSetTest, WritesFilesAndFoldersAndMarksTheFolders) {
   EXPECT_NE(manifest.find("report.md\n"), std::string::npos);
   EXPECT_NE(manifest.find("plots/a.png\n"), std::string::npos);
   // Nothing staged is left beside them.
-  EXPECT_EQ(Tree(dir).size(), 6u);  // a.yaml, report/, its manifest, report.md, plots/, plots/a.png
+  EXPECT_EQ(Tree(dir).size(),
+            6u);  // a.yaml, report/, its manifest, report.md, plots/, plots/a.png
 }
 
 TEST_F(OutputSetTest, ReplacesOnlyAFolderItWroteItself) {
@@ -89,18 +91,18 @@ TEST_F(OutputSetTest, ReplacesOnlyAFolderItWroteItself) {
   // A non-empty folder without the manifest: never replaced.
   Write("theirs/data.csv", "1,2");
   EXPECT_FALSE(WriteDirectoryAtomically(
-      (dir / "theirs").string(), [](const std::string&, std::string*) { return true; }, &error));
+      (dir / "theirs").string(), [](const std::string&, std::string*) { return true; },
+      &error));
   EXPECT_NE(error.find("not written by dockbench"), std::string::npos) << error;
   EXPECT_EQ(Slurp(dir / "theirs" / "data.csv"), "1,2");
   // An empty folder is used.
   fs::create_directories(dir / "empty");
-  EXPECT_TRUE(WriteDirectoryAtomically(
-      (dir / "empty").string(),
-      [](const std::string& staging, std::string*) {
-        std::ofstream(fs::path(staging) / "x") << "x";
-        return true;
-      },
-      &error))
+  EXPECT_TRUE(WriteDirectoryAtomically((dir / "empty").string(),
+                                       [](const std::string& staging, std::string*) {
+                                         std::ofstream(fs::path(staging) / "x") << "x";
+                                         return true;
+                                       },
+                                       &error))
       << error;
   EXPECT_EQ(Slurp(dir / "empty" / "x"), "x");
 }
@@ -110,7 +112,8 @@ TEST_F(OutputSetTest, RefusesTheCurrentFolderItsParentsAndFoldersHoldingInputs) 
   fs::create_directories(dir / "work");
   fs::current_path(dir / "work");
   std::string error;
-  for (const std::string& out : {std::string("."), (dir / "work").string(), dir.string(), std::string("..")}) {
+  for (const std::string& out :
+       {std::string("."), (dir / "work").string(), dir.string(), std::string("..")}) {
     OutputSet s;
     s.AddFolder(out, "-o");
     EXPECT_FALSE(s.Check(&error)) << out;
@@ -125,7 +128,8 @@ TEST_F(OutputSetTest, RefusesTheCurrentFolderItsParentsAndFoldersHoldingInputs) 
   }
   // The same file by another name: a link, a path with "..".
   fs::create_symlink(dir / "inputs" / "camera.yaml", dir / "link.yaml");
-  for (const fs::path& out : {dir / "inputs" / "camera.yaml", dir / "link.yaml", dir / "work" / ".." / "inputs" / "camera.yaml"}) {
+  for (const fs::path& out : {dir / "inputs" / "camera.yaml", dir / "link.yaml",
+                              dir / "work" / ".." / "inputs" / "camera.yaml"}) {
     OutputSet s;
     s.AddInput((dir / "inputs" / "camera.yaml").string());
     s.AddFile(out.string(), "-o");
@@ -228,7 +232,8 @@ TEST_F(OutputSetTest, MissingParentsOfAFolderAreMadeAndRemovedOnFailure) {
   }
   EXPECT_FALSE(fs::exists(dir / "a"));
   EXPECT_TRUE(WriteDirectoryAtomically(
-      (dir / "a" / "b" / "report").string(), [](const std::string&, std::string*) { return true; }, &error));
+      (dir / "a" / "b" / "report").string(),
+      [](const std::string&, std::string*) { return true; }, &error));
   EXPECT_TRUE(fs::is_directory(dir / "a" / "b" / "report"));
 }
 
@@ -236,11 +241,13 @@ TEST(ReadTextFile, RefusesDevicesPipesAndFilesAboveTheCap) {
   std::string error;
   EXPECT_FALSE(ReadTextFile("/dev/zero", &error));
   EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
-  const fs::path fifo = fs::temp_directory_path() / ("dockbench_fifo_" + std::to_string(::getpid()));
+  const fs::path fifo =
+      fs::temp_directory_path() / ("dockbench_fifo_" + std::to_string(::getpid()));
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_FALSE(ReadTextFile(fifo.string(), &error));  // and does not wait for a writer
   fs::remove(fifo);
-  const fs::path big = fs::temp_directory_path() / ("dockbench_big_" + std::to_string(::getpid()));
+  const fs::path big =
+      fs::temp_directory_path() / ("dockbench_big_" + std::to_string(::getpid()));
   {
     std::ofstream out(big);
     out.seekp(static_cast<std::streamoff>(kMaxInputFileBytes));

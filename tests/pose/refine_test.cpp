@@ -22,9 +22,11 @@ CameraModel DistortedCamera() {
 Rigid3d Perturb(const Rigid3d& pose, double rot_rad, double rel_t, std::mt19937_64* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Rigid3d out = pose;
-  out.rotation = RotationFromAngleAxis(rot_rad * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized()) *
+  out.rotation = RotationFromAngleAxis(
+                     rot_rad * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized()) *
                  pose.rotation;
-  out.translation += rel_t * pose.translation.norm() * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+  out.translation += rel_t * pose.translation.norm() *
+                     Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
   return out;
 }
 
@@ -39,7 +41,8 @@ TEST(Refine, ConvergesToTruthThroughDistortion) {
     const Rigid3d truth = SampleDockingPose(camera, s, &rng);
     const auto pixels = ProjectPoints(camera, P, truth);
     ASSERT_TRUE(pixels);
-    const RefineResult r = RefinePose(camera, P, *pixels, Perturb(truth, 0.05, 0.05, &rng), {});
+    const RefineResult r =
+        RefinePose(camera, P, *pixels, Perturb(truth, 0.05, 0.05, &rng), {});
     ASSERT_TRUE(r.usable) << r.termination;
     EXPECT_TRUE(PoseNear(truth, r.cam_from_station, 1e-8, 1e-8)) << "trial " << k;
     EXPECT_LT(r.rms_px, 1e-6);
@@ -63,7 +66,8 @@ TEST(Refine, RobustLossDownweightsAnOutlier) {
   const double err_plain = (a.cam_from_station.translation - truth.translation).norm();
   const double err_robust = (b.cam_from_station.translation - truth.translation).norm();
   EXPECT_LT(err_robust, 0.3 * err_plain) << err_robust << " vs " << err_plain;
-  EXPECT_GT(b.residuals_px[3].norm(), 30.0);  // the outlier stays visible in the residuals
+  EXPECT_GT(b.residuals_px[3].norm(),
+            30.0);  // the outlier stays visible in the residuals
 }
 
 TEST(Refine, HuberEqualsPlainForSmallResiduals) {
@@ -109,7 +113,8 @@ TEST(Refine, RejectsBadOptionsAndInput) {
   Rigid3d nan_start = truth;
   nan_start.translation.x() = std::nan("");
   EXPECT_FALSE(RefinePose(camera, P, pixels, nan_start, {}).usable);
-  EXPECT_FALSE(RefinePose(camera, P, {pixels.begin(), pixels.end() - 1}, truth, {}).usable);
+  EXPECT_FALSE(
+      RefinePose(camera, P, {pixels.begin(), pixels.end() - 1}, truth, {}).usable);
 }
 
 // Jacobian against central finite differences of the projection.
@@ -124,7 +129,8 @@ TEST(Covariance, JacobianMatchesFiniteDifferences) {
     Rigid3d plus = pose, minus = pose;
     if (p < 3) {
       plus.rotation = RotationFromAngleAxis(h * Eigen::Vector3d::Unit(p)) * pose.rotation;
-      minus.rotation = RotationFromAngleAxis(-h * Eigen::Vector3d::Unit(p)) * pose.rotation;
+      minus.rotation =
+          RotationFromAngleAxis(-h * Eigen::Vector3d::Unit(p)) * pose.rotation;
     } else {
       plus.translation[p - 3] += h;
       minus.translation[p - 3] -= h;

@@ -37,10 +37,11 @@ TEST(RpnpQuartic, VanishesAtTrueDepthRatio) {
     const double D1 = (P[0] - P[1]).norm();
     for (int j = 2; j < 6; ++j) {
       const double c2 = b[0].dot(b[j]), c3 = b[1].dot(b[j]);
-      const auto q = rpnp_internal::QuarticCoefficients(c1, c2, c3, s1, std::sqrt(1 - c2 * c2),
-                                                        D1, (P[0] - P[j]).norm(),
-                                                        (P[1] - P[j]).norm());
-      const double h = (((q[0] * x_true + q[1]) * x_true + q[2]) * x_true + q[3]) * x_true + q[4];
+      const auto q =
+          rpnp_internal::QuarticCoefficients(c1, c2, c3, s1, std::sqrt(1 - c2 * c2), D1,
+                                             (P[0] - P[j]).norm(), (P[1] - P[j]).norm());
+      const double h =
+          (((q[0] * x_true + q[1]) * x_true + q[2]) * x_true + q[3]) * x_true + q[4];
       const double magnitude = std::abs(q[0]) + std::abs(q[1]) + std::abs(q[2]) +
                                std::abs(q[3]) + std::abs(q[4]);
       EXPECT_LT(std::abs(h), 1e-9 * magnitude) << "trial " << trial << " point " << j;
@@ -113,8 +114,8 @@ TEST(Rpnp, ResultDoesNotDependOnPointOrder) {
     }
     const RpnpResult a = SolveRpnp(P, m), b = SolveRpnp(P2, m2);
     ASSERT_TRUE(a.ok() && b.ok());
-    EXPECT_TRUE(PoseNear(a.candidates[0].cam_from_station, b.candidates[0].cam_from_station,
-                         1e-9, 1e-9));
+    EXPECT_TRUE(PoseNear(a.candidates[0].cam_from_station,
+                         b.candidates[0].cam_from_station, 1e-9, 1e-9));
     // The same physical axis pair was chosen.
     EXPECT_EQ(order[b.axis_i1], a.axis_i1);
     EXPECT_EQ(order[b.axis_i2], a.axis_i2);
@@ -172,7 +173,8 @@ class RpnpBadInput : public ::testing::Test {
 
 TEST_F(RpnpBadInput, TooFewPoints) {
   for (int n : {0, 1, 2, 3}) {
-    const RpnpResult r = SolveRpnp({P.begin(), P.begin() + n}, {m.begin(), m.begin() + n});
+    const RpnpResult r =
+        SolveRpnp({P.begin(), P.begin() + n}, {m.begin(), m.begin() + n});
     EXPECT_EQ(r.status, PoseStatus::kTooFewPoints) << n;
     EXPECT_TRUE(r.candidates.empty());
     EXPECT_FALSE(r.message.empty());
@@ -209,7 +211,8 @@ TEST_F(RpnpBadInput, AllPointsCoincide) {
 
 TEST_F(RpnpBadInput, CollinearPoints) {
   std::vector<Eigen::Vector3d> line;
-  for (int i = 0; i < 8; ++i) line.emplace_back(100.0 * i - 350.0, 0.5 * (100.0 * i - 350.0), 0);
+  for (int i = 0; i < 8; ++i)
+    line.emplace_back(100.0 * i - 350.0, 0.5 * (100.0 * i - 350.0), 0);
   const auto ml = Normalize(*ProjectPoints(camera, line, truth), camera);
   const RpnpResult r = SolveRpnp(line, ml);
   EXPECT_EQ(r.status, PoseStatus::kDegenerate);

@@ -1,9 +1,8 @@
 // Shared helpers for the pose tests: synthetic scenes and pose comparison.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <random>
 #include <vector>
@@ -25,13 +24,15 @@ inline std::mt19937_64 TestRng() {
 // ProjectPoint's derivative (on ceres::Jet) against central differences of
 // Project at X, to rel_tol of each entry (ports solve for a refraction
 // point: the derivative comes through its implicit function).
-inline ::testing::AssertionResult ProjectionDerivativeMatches(const CameraModel& camera, const Eigen::Vector3d& X,
+inline ::testing::AssertionResult ProjectionDerivativeMatches(const CameraModel& camera,
+                                                              const Eigen::Vector3d& X,
                                                               double rel_tol) {
   using Jet = ceres::Jet<double, 3>;
   const Jet Xj[3] = {Jet(X.x(), 0), Jet(X.y(), 1), Jet(X.z(), 2)};
   Jet px[2];
   const auto value = Project(camera, X);
-  if (!ProjectPoint(camera, Xj, px) || !value) return ::testing::AssertionFailure() << "no projection";
+  if (!ProjectPoint(camera, Xj, px) || !value)
+    return ::testing::AssertionFailure() << "no projection";
   if (std::abs(px[0].a - value->x()) > 1e-12 || std::abs(px[1].a - value->y()) > 1e-12)
     return ::testing::AssertionFailure() << "the Jet's value differs from Project's";
   for (int k = 0; k < 3; ++k) {
@@ -40,8 +41,9 @@ inline ::testing::AssertionResult ProjectionDerivativeMatches(const CameraModel&
     const Eigen::Vector2d d = (*Project(camera, X + e) - *Project(camera, X - e)) / 2e-3;
     for (int r = 0; r < 2; ++r)
       if (std::abs(px[r].v[k] - d(r)) > rel_tol * std::abs(d(r)) + 1e-9)
-        return ::testing::AssertionFailure() << "d pixel[" << r << "] / dX[" << k << "]: " << px[r].v[k]
-                                             << " vs differences " << d(r);
+        return ::testing::AssertionFailure()
+               << "d pixel[" << r << "] / dX[" << k << "]: " << px[r].v[k]
+               << " vs differences " << d(r);
   }
   return ::testing::AssertionSuccess();
 }
@@ -55,9 +57,9 @@ inline ::testing::AssertionResult PoseNear(const Rigid3d& truth, const Rigid3d& 
   const double rel_t =
       (truth.translation - estimate.translation).norm() / truth.translation.norm();
   if (rot <= rot_tol_rad && rel_t <= rel_t_tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rotation error " << rot << " rad (tol " << rot_tol_rad
-                                       << "), relative translation error " << rel_t << " (tol "
-                                       << rel_t_tol << ")";
+  return ::testing::AssertionFailure()
+         << "rotation error " << rot << " rad (tol " << rot_tol_rad
+         << "), relative translation error " << rel_t << " (tol " << rel_t_tol << ")";
 }
 
 inline std::vector<Eigen::Vector2d> Normalize(const std::vector<Eigen::Vector2d>& pixels,

@@ -27,12 +27,12 @@ namespace dockbench {
 
 struct CalibrationOptions {
   DistortionModel model = DistortionModel::kRadTan;  // kRadTan or kFisheye
-  bool fix_k3 = false;              // radtan: k3 = 0
-  bool zero_tangent = false;        // radtan: p1 = p2 = 0
-  bool fix_aspect_ratio = false;    // fy = fx (CALIB_FIX_ASPECT_RATIO with ratio 1)
-  bool fix_principal_point = false; // cx, cy at the image centre
-  double huber_px = 0.0;            // > 0: Huber loss with this scale on every corner
-  double outlier_sigma = 0.0;       // > 0: the outlier rule above, e.g. 5
+  bool fix_k3 = false;                               // radtan: k3 = 0
+  bool zero_tangent = false;                         // radtan: p1 = p2 = 0
+  bool fix_aspect_ratio = false;     // fy = fx (CALIB_FIX_ASPECT_RATIO with ratio 1)
+  bool fix_principal_point = false;  // cx, cy at the image centre
+  double huber_px = 0.0;             // > 0: Huber loss with this scale on every corner
+  double outlier_sigma = 0.0;        // > 0: the outlier rule above, e.g. 5
   double view_outlier_ratio = 3.0;
   int max_iterations = 200;
   // Also run cv::calibrateCamera on the same corners and flags, for the
@@ -42,8 +42,8 @@ struct CalibrationOptions {
 };
 
 struct RejectedCorner {
-  int view = 0;          // index into the input views
-  int point = 0;         // index into the view's points
+  int view = 0;   // index into the input views
+  int point = 0;  // index into the view's points
   double residual_px = 0.0;
 };
 struct RejectedView {
@@ -55,7 +55,7 @@ struct CalibrationResult {
   PoseStatus status = PoseStatus::kNoSolution;
   std::string message;
   CameraModel camera;
-  double rms_px = 0.0;          // sqrt(sum |r|^2 / number of corners), as OpenCV reports it
+  double rms_px = 0.0;  // sqrt(sum |r|^2 / number of corners), as OpenCV reports it
   double opencv_rms_px = -1.0;  // calibrateCamera's on the same corners; < 0 when not run
   CameraModel opencv_camera;    // calibrateCamera's result when run
   // Views kept (indices into the input) and, per kept view, its RMS, pose and
@@ -97,7 +97,7 @@ struct CrossValidation {
   bool ok = false;
   std::string message;
   int folds = 0;
-  std::vector<double> train_rms_px, test_rms_px;  // per fold
+  std::vector<double> train_rms_px, test_rms_px;         // per fold
   double train_rms_px_all = 0.0, test_rms_px_all = 0.0;  // over all corners of all folds
 };
 // Each view posed with `camera` fixed (the pose tools, refined, no gate):
@@ -110,9 +110,11 @@ struct PosedViews {
   double rms_px = 0.0, sum_sq_px = 0.0;
   long points = 0;
 };
-PosedViews PoseViewsWithCamera(const CameraModel& camera, const std::vector<CalibrationView>& views);
+PosedViews PoseViewsWithCamera(const CameraModel& camera,
+                               const std::vector<CalibrationView>& views);
 
-CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views, int width_px,
-                                         int height_px, const CalibrationOptions& options, int folds);
+CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& views,
+                                         int width_px, int height_px,
+                                         const CalibrationOptions& options, int folds);
 
 }  // namespace dockbench

@@ -24,14 +24,16 @@ struct ProjectionDifference {
 
 // A grid of `step_px` spacing over A's image; the two cameras must have the
 // same image size.
-ProjectionDifference CompareProjections(const CameraModel& a, const CameraModel& b, double step_px = 20.0);
+ProjectionDifference CompareProjections(const CameraModel& a, const CameraModel& b,
+                                        double step_px = 20.0);
 
 // The same after the rotation of B's frame that best aligns the two (as
 // mrcal's projection difference does): two calibrations of one camera
 // differ in cx, cy partly by a small rotation of the camera frame that every
 // view's pose absorbed, which is no difference in what the camera sees.
 // `rotation_deg` is that rotation's angle.
-ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const CameraModel& b, double step_px = 20.0,
+ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const CameraModel& b,
+                                               double step_px = 20.0,
                                                double* rotation_deg = nullptr);
 
 }  // namespace dockbench

@@ -20,11 +20,12 @@
 namespace dockbench {
 
 struct DetectionOptions {
-  bool use_sector_based = false;  // findChessboardCornersSB instead of the classic detector
-  int subpix_half_window = 11;    // cv::Size(11, 11): a 23 x 23 search window
+  bool use_sector_based =
+      false;                    // findChessboardCornersSB instead of the classic detector
+  int subpix_half_window = 11;  // cv::Size(11, 11): a 23 x 23 search window
   int subpix_max_iterations = 30;
   double subpix_epsilon = 1e-4;
-  int charuco_min_corners = 8;    // fewer ChArUco corners: the view is not used
+  int charuco_min_corners = 8;  // fewer ChArUco corners: the view is not used
   bool Validate(std::string* error) const;
 };
 
@@ -33,7 +34,7 @@ struct ViewDetection {
   bool readable = false;
   bool found = false;
   int width_px = 0, height_px = 0;
-  std::vector<int> point_ids;               // indices into CalibrationTarget::ObjectPoints()
+  std::vector<int> point_ids;  // indices into CalibrationTarget::ObjectPoints()
   std::vector<Eigen::Vector2d> corners_px;  // pixel of each point id
   std::string message;                      // why not found / not readable
 };
@@ -42,10 +43,12 @@ ViewDetection DetectTarget(const std::string& image_path, const CalibrationTarge
                            const DetectionOptions& options = {});
 // The same on an image in memory (8-bit gray or BGR); `name` labels it.
 ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
-                                  const CalibrationTarget& target, const DetectionOptions& options = {});
+                                  const CalibrationTarget& target,
+                                  const DetectionOptions& options = {});
 
 // The view of a detection: the object points of its point ids.
-CalibrationView ViewFromDetection(const ViewDetection& detection, const CalibrationTarget& target);
+CalibrationView ViewFromDetection(const ViewDetection& detection,
+                                  const CalibrationTarget& target);
 
 // Image files of a folder (sorted by name) or of a glob pattern.
 std::vector<std::string> ListImages(const std::string& folder_or_glob);

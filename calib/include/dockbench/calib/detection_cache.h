@@ -15,7 +15,8 @@
 namespace dockbench {
 
 // Everything a detection depends on besides the image.
-std::string DetectionSettingsKey(const CalibrationTarget& target, const DetectionOptions& options);
+std::string DetectionSettingsKey(const CalibrationTarget& target,
+                                 const DetectionOptions& options);
 // "size:mtime" of a file, or "" when it cannot be read.
 std::string FileStamp(const std::string& path);
 
@@ -26,14 +27,17 @@ class DetectionCache {
   // file that is not a detection cache at all (another file named by
   // mistake), or that cannot be read, is refused (nullopt, *error): saving
   // would overwrite it.
-  static std::optional<DetectionCache> Load(const std::string& path, const std::string& settings_key,
+  static std::optional<DetectionCache> Load(const std::string& path,
+                                            const std::string& settings_key,
                                             std::string* note, std::string* error);
   // The same from the file's text; `source` names it in the note.
-  static DetectionCache Parse(const std::string& text, const std::string& source, const std::string& settings_key,
-                              std::string* note);
+  static DetectionCache Parse(const std::string& text, const std::string& source,
+                              const std::string& settings_key, std::string* note);
   // An entry whose ids exceed the target's num_points is not used.
-  std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp, int num_points) const;
-  void Store(const std::string& name, const std::string& stamp, const ViewDetection& detection);
+  std::optional<ViewDetection> Find(const std::string& name, const std::string& stamp,
+                                    int num_points) const;
+  void Store(const std::string& name, const std::string& stamp,
+             const ViewDetection& detection);
   // The file's text, and writing it atomically.
   std::string ToJson() const;
   bool Save(const std::string& path, std::string* error) const;
@@ -41,7 +45,8 @@ class DetectionCache {
 
  private:
   std::string key_;
-  std::map<std::string, std::pair<std::string, ViewDetection>> entries_;  // name -> (stamp, detection)
+  std::map<std::string, std::pair<std::string, ViewDetection>>
+      entries_;  // name -> (stamp, detection)
 };
 
 }  // namespace dockbench

@@ -21,7 +21,7 @@
 namespace dockbench {
 
 struct RefractiveOptions {
-  FlatPort initial_port;          // start, and the fixed glass / indices
+  FlatPort initial_port;  // start, and the fixed glass / indices
   bool estimate_distance = true;
   bool estimate_tilt = true;
   bool estimate_water_index = false;
@@ -31,7 +31,7 @@ struct RefractiveOptions {
 };
 
 struct DomeRefractiveOptions {
-  DomePort initial_dome;             // start (offset), and the radii / indices
+  DomePort initial_dome;  // start (offset), and the radii / indices
   bool estimate_offset = true;
   // > 0: both radii estimated too, drawn to initial_dome's by a Gaussian
   // prior of this 1-sigma (below half the shell's thickness).
@@ -62,20 +62,24 @@ struct RefractiveResult {
 
 // `in_air` must be a calibrated camera without a port (the in-air
 // calibration); `views` are in-water views of the target.
-RefractiveResult CalibrateFlatPort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+RefractiveResult CalibrateFlatPort(const CameraModel& in_air,
+                                   const std::vector<CalibrationView>& views,
                                    const RefractiveOptions& options);
 
 // The same through a dome port.
-RefractiveResult CalibrateDomePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+RefractiveResult CalibrateDomePort(const CameraModel& in_air,
+                                   const std::vector<CalibrationView>& views,
                                    const DomeRefractiveOptions& options);
 
 // k-fold over views as CrossValidateCalibration: the port is estimated on
 // the other folds, each held-out view is posed through it (pose tools, port
 // model) and its RMS taken.
 struct CrossValidation;
-CrossValidation CrossValidateFlatPort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+CrossValidation CrossValidateFlatPort(const CameraModel& in_air,
+                                      const std::vector<CalibrationView>& views,
                                       const RefractiveOptions& options, int folds);
-CrossValidation CrossValidateDomePort(const CameraModel& in_air, const std::vector<CalibrationView>& views,
+CrossValidation CrossValidateDomePort(const CameraModel& in_air,
+                                      const std::vector<CalibrationView>& views,
                                       const DomeRefractiveOptions& options, int folds);
 
 }  // namespace dockbench

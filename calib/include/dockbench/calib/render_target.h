@@ -21,24 +21,26 @@ namespace dockbench {
 // The ray of a pixel in the camera frame: origin (mm) and direction; false
 // when the pixel has no ray (outside the model's valid region).
 using PixelRayFunction =
-    std::function<bool(const Eigen::Vector2d& pixel, Eigen::Vector3d* origin_mm, Eigen::Vector3d* direction)>;
+    std::function<bool(const Eigen::Vector2d& pixel, Eigen::Vector3d* origin_mm,
+                       Eigen::Vector3d* direction)>;
 
 // Rays of a central camera model through its projection centre.
 PixelRayFunction CentralCameraRays(const CameraModel& camera);
 
 struct TargetRenderOptions {
-  int supersample = 3;          // samples per pixel along each axis
-  double blur_sigma_px = 0.0;   // Gaussian optical blur after sampling
-  double noise_sigma = 0.0;     // Gaussian noise, gray levels of 255
+  int supersample = 3;         // samples per pixel along each axis
+  double blur_sigma_px = 0.0;  // Gaussian optical blur after sampling
+  double noise_sigma = 0.0;    // Gaussian noise, gray levels of 255
   std::uint64_t seed = 1;
   double paper_margin_squares = 1.0;  // white paper around the pattern
-  int background = 90;                 // gray level where no paper is seen
+  int background = 90;                // gray level where no paper is seen
 };
 
 // Renders views of one target through one camera; the rays are traced once.
 class TargetRenderer {
  public:
-  TargetRenderer(const PixelRayFunction& rays, int width_px, int height_px, const CalibrationTarget& target,
+  TargetRenderer(const PixelRayFunction& rays, int width_px, int height_px,
+                 const CalibrationTarget& target,
                  const TargetRenderOptions& options = {});
   ~TargetRenderer();
   // 8-bit gray image of the target seen with pose cam_from_target (mm).

@@ -24,7 +24,8 @@ struct CalibrationReportInput {
   DetectionOptions detection;
   CalibrationOptions options;
   std::vector<ViewDetection> detections;  // every image or frame, in order
-  std::vector<int> detection_of_view;     // calibration view i came from detections[detection_of_view[i]]
+  std::vector<int>
+      detection_of_view;  // calibration view i came from detections[detection_of_view[i]]
   CalibrationResult result;
   std::optional<CrossValidation> cross_validation;
   UncertaintyMap uncertainty;
@@ -35,10 +36,11 @@ std::string CalibrationReportMarkdown(const CalibrationReportInput& in);
 
 // Writes report.md, report.json and (when plots, and gnuplot is on the
 // PATH) the PNGs into out_dir, atomically: all or nothing.
-bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportInput& in, bool plots,
-                            std::string* error);
+bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportInput& in,
+                            bool plots, std::string* error);
 // The same files into an existing folder, not atomically (for reports that
 // nest this one in their own staging folder).
-bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput& in, bool plots, std::string* error);
+bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput& in,
+                           bool plots, std::string* error);
 
 }  // namespace dockbench

@@ -30,15 +30,17 @@ struct CalibrationTarget {
   // Chessboard: inner corners; circle grids: circles per row and rows;
   // ChArUco: squares along x and y.
   int cols = 0, rows = 0;
-  double square_mm = 0.0;   // chessboard and ChArUco square side; circle-grid spacing
-  double marker_mm = 0.0;   // ChArUco marker side
-  std::string dictionary;   // ChArUco: an OpenCV predefined dictionary name, e.g. DICT_4X4_1000
+  double square_mm = 0.0;  // chessboard and ChArUco square side; circle-grid spacing
+  double marker_mm = 0.0;  // ChArUco marker side
+  std::string
+      dictionary;  // ChArUco: an OpenCV predefined dictionary name, e.g. DICT_4X4_1000
 
   bool PartialViews() const { return type == TargetType::kCharuco; }
   // A square grid of corners or circles: turned by 90 deg it reads the same,
   // so the views' poses hold only up to that turn (intrinsics are unaffected).
   bool RotationAmbiguous() const {
-    return cols == rows && (type == TargetType::kChessboard || type == TargetType::kCircles);
+    return cols == rows &&
+           (type == TargetType::kChessboard || type == TargetType::kCircles);
   }
   // Number of point ids: all corners or circle centres.
   int NumPoints() const;
@@ -53,8 +55,10 @@ struct CalibrationTarget {
 // OpenCV's predefined ArUco dictionary id of a name, or -1.
 int ArucoDictionaryId(const std::string& name);
 
-std::optional<CalibrationTarget> ReadTargetFile(const std::string& path, std::string* error);
-std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text, const std::string& source,
+std::optional<CalibrationTarget> ReadTargetFile(const std::string& path,
+                                                std::string* error);
+std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
+                                                 const std::string& source,
                                                  std::string* error);
 
 }  // namespace dockbench

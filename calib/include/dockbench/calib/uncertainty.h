@@ -26,19 +26,22 @@ struct UncertaintyMap {
   bool ok = false;
   std::string message;
   double step_px = 0.0;
-  double distance_mm = 0.0;         // 0: at infinity
-  int cols = 0, rows = 0;           // grid nodes at u = i step, v = j step
-  std::vector<double> sigma_px;     // row-major; NaN where the pixel has no ray
+  double distance_mm = 0.0;      // 0: at infinity
+  int cols = 0, rows = 0;        // grid nodes at u = i step, v = j step
+  std::vector<double> sigma_px;  // row-major; NaN where the pixel has no ray
   double min_px = 0.0, median_px = 0.0, max_px = 0.0;
-  double centre_px = 0.0;           // at the principal point
-  double At(int col, int row) const { return sigma_px[static_cast<std::size_t>(row) * cols + col]; }
+  double centre_px = 0.0;  // at the principal point
+  double At(int col, int row) const {
+    return sigma_px[static_cast<std::size_t>(row) * cols + col];
+  }
 };
 
 // `covariance` is CalibrationResult::state_covariance: fx, fy, cx, cy, the
 // model's distortion coefficients (radtan: 5, fisheye: 4), then per view of
 // `cam_from_target` its angle-axis and translation (mm).
-UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera, const std::vector<Rigid3d>& cam_from_target,
-                                        const Eigen::MatrixXd& covariance, double distance_mm = 0.0,
-                                        double step_px = 20.0);
+UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera,
+                                        const std::vector<Rigid3d>& cam_from_target,
+                                        const Eigen::MatrixXd& covariance,
+                                        double distance_mm = 0.0, double step_px = 20.0);
 
 }  // namespace dockbench

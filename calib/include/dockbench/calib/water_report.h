@@ -21,9 +21,10 @@
 namespace dockbench {
 
 struct PredictionCheck {
-  std::string name;                 // "predicted (port)", "focal x 1.333"
+  std::string name;  // "predicted (port)", "focal x 1.333"
   CameraModel camera;
-  ProjectionDifference vs_water;    // aligned by the best rotation; compared == 0 when there is no water pinhole
+  ProjectionDifference vs_water;  // aligned by the best rotation; compared == 0 when
+                                  // there is no water pinhole
   double rotation_deg = 0.0;
   // The water views posed with this camera fixed (PoseViewsWithCamera):
   // its RMS on the real corners, when there are views.
@@ -54,8 +55,10 @@ std::string WaterReportJson(const WaterReportInput& in);
 std::string WaterReportMarkdown(const WaterReportInput& in);
 // report.md, report.json, and pinhole/ (the in-air tool's report of model 1)
 // into out_dir, atomically.
-bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots, std::string* error);
+bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots,
+                      std::string* error);
 // The same files into an existing folder (a command's OutputSet staging folder).
-bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool plots, std::string* error);
+bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool plots,
+                     std::string* error);
 
 }  // namespace dockbench

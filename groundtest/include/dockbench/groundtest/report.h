@@ -28,14 +28,15 @@ struct ReportOptions {
 // command's OutputSet staging folder), streaming every trial to trials.csv
 // as it is solved: memory does not hold the trials (docs/groundtest.md
 // states what it holds). nullopt and *error when a file cannot be written.
-std::optional<GroundStudyResult> RunGroundStudyReport(const Study& study, GroundRunOptions run, const std::string& dir,
-                                                      const ReportOptions& options, std::vector<std::string>* notes,
-                                                      std::string* error);
+std::optional<GroundStudyResult> RunGroundStudyReport(
+    const Study& study, GroundRunOptions run, const std::string& dir,
+    const ReportOptions& options, std::vector<std::string>* notes, std::string* error);
 // The report's files, written into the existing folder `dir`, for a result
 // run with GroundRunOptions::keep_trials (or into a folder whose trials.csv
 // was streamed already).
-bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result, const std::string& dir,
-                           const ReportOptions& options, std::vector<std::string>* notes, std::string* error);
+bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result,
+                           const std::string& dir, const ReportOptions& options,
+                           std::vector<std::string>* notes, std::string* error);
 // FillGroundStudyReport as one output folder under OutputSet's rules.
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,

@@ -36,12 +36,12 @@ namespace dockbench {
 
 struct GroundCase {
   std::string id;
-  std::string image;                 // optional
-  std::vector<int> landmark_ids;     // in layout order
+  std::string image;              // optional
+  std::vector<int> landmark_ids;  // in layout order
   std::vector<Eigen::Vector2d> pixels_px;
   Rigid3d truth_cam_from_station;
-  std::string orientation_source;    // "yaw_pitch_roll" or "compass"
-  std::string position_source;       // "position_mm" or "geodetic"
+  std::string orientation_source;  // "yaw_pitch_roll" or "compass"
+  std::string position_source;     // "position_mm" or "geodetic"
 };
 
 struct StudySettings {

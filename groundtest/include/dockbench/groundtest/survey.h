@@ -30,7 +30,8 @@ struct NavigationFix {
   double latitude_deg = 0.0;
   double longitude_deg = 0.0;
   double depth_m = 0.0;
-  Eigen::Vector3d ned_from_station_m = Eigen::Vector3d::Zero();  // north, east, down offsets
+  Eigen::Vector3d ned_from_station_m =
+      Eigen::Vector3d::Zero();  // north, east, down offsets
 };
 
 // GeographicLib::LocalCartesian at the station; depth = -ellipsoidal height
@@ -41,6 +42,7 @@ NavigationFix CameraNavigationFix(const StationSurvey& survey,
 std::optional<StationSurvey> ParseStationSurveyYaml(const std::string& text,
                                                     const std::string& source_name,
                                                     std::string* error);
-std::optional<StationSurvey> ReadStationSurveyFile(const std::string& path, std::string* error);
+std::optional<StationSurvey> ReadStationSurveyFile(const std::string& path,
+                                                   std::string* error);
 
 }  // namespace dockbench

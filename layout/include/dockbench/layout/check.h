@@ -30,15 +30,17 @@ Rigid3d CellCamFromStation(double distance_m, double bearing_deg, double elevati
 
 struct CellResult {
   double distance_m = 0, bearing_deg = 0, elevation_deg = 0;
-  Rigid3d cam_from_station;       // nominal, no jitter
-  double crlb_rotation_deg = 0;   // RMS bound (sqrt trace), at the nominal pose
+  Rigid3d cam_from_station;      // nominal, no jitter
+  double crlb_rotation_deg = 0;  // RMS bound (sqrt trace), at the nominal pose
   double crlb_position_mm = 0;
   bool crlb_valid = false;
-  bool crlb_unobservable = false;  // full rank but barely: the pose is not determined (PoseCovariance)
-  Detectability detectability;    // at the nominal pose, first water type
-  int trials = 0, solved = 0;     // solved: all lights in the image and a pose returned
-  double rotation_rms_deg = 0, rotation_p95_deg = 0, position_rms_mm = 0, position_p95_mm = 0;
-  double gross_rate = 0;          // rotation error > 10 deg
+  bool crlb_unobservable =
+      false;  // full rank but barely: the pose is not determined (PoseCovariance)
+  Detectability detectability;  // at the nominal pose, first water type
+  int trials = 0, solved = 0;   // solved: all lights in the image and a pose returned
+  double rotation_rms_deg = 0, rotation_p95_deg = 0, position_rms_mm = 0,
+         position_p95_mm = 0;
+  double gross_rate = 0;              // rotation error > 10 deg
   double gross_rate_with_prior = -1;  // -1 when the envelope has no prior
   // The Monte-Carlo RMS within 20 % of the bound (gross trials excluded):
   // where false, the linearisation behind the bound does not hold.
@@ -55,7 +57,7 @@ struct LayoutCheckResult {
   std::vector<double> max_usable_range_m;  // per water type
   std::vector<CellResult> cells;           // distance-major, then bearing, then elevation
   bool pass = true;
-  std::vector<std::string> failures;       // one line per failing (cell, requirement)
+  std::vector<std::string> failures;  // one line per failing (cell, requirement)
 };
 
 struct LayoutCheckOptions {
@@ -64,6 +66,7 @@ struct LayoutCheckOptions {
 };
 
 LayoutCheckResult RunLayoutCheck(const Layout& layout, const CameraModel& camera,
-                                 const Envelope& envelope, const LayoutCheckOptions& options = {});
+                                 const Envelope& envelope,
+                                 const LayoutCheckOptions& options = {});
 
 }  // namespace dockbench

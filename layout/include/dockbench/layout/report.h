@@ -23,13 +23,14 @@ struct LayoutReportInput {
 
 // The report's files, written into the existing folder `dir` (a command's
 // OutputSet staging folder).
-bool FillLayoutReport(const std::vector<LayoutReportInput>& layouts, const Envelope& envelope,
-                      const std::string& camera_path, const std::string& envelope_path, const std::string& dir,
+bool FillLayoutReport(const std::vector<LayoutReportInput>& layouts,
+                      const Envelope& envelope, const std::string& camera_path,
+                      const std::string& envelope_path, const std::string& dir,
                       bool plots, std::vector<std::string>* notes, std::string* error);
 // The same as one output folder under OutputSet's rules.
-bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts, const Envelope& envelope,
-                       const std::string& camera_path, const std::string& envelope_path,
-                       const std::string& out_dir, bool plots, std::vector<std::string>* notes,
-                       std::string* error);
+bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts,
+                       const Envelope& envelope, const std::string& camera_path,
+                       const std::string& envelope_path, const std::string& out_dir,
+                       bool plots, std::vector<std::string>* notes, std::string* error);
 
 }  // namespace dockbench

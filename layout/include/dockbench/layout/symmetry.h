@@ -13,10 +13,10 @@
 namespace dockbench {
 
 struct LayoutSymmetry {
-  std::vector<int> permutation;      // light i maps onto light permutation[i] (indices)
+  std::vector<int> permutation;  // light i maps onto light permutation[i] (indices)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   double angle_deg = 0.0;
-  double max_residual_mm = 0.0;      // worst distance of a mapped light to its image
+  double max_residual_mm = 0.0;  // worst distance of a mapped light to its image
   bool attributes_match = false;
 };
 

@@ -26,17 +26,17 @@ namespace dockbench {
 struct Blob {
   Eigen::Vector2d centroid_px = Eigen::Vector2d::Zero();
   double centroid_sigma_px = 0.0;
-  int area_px = 0;             // thresholded pixels
-  double flux = 0.0;           // background-subtracted sum, channel units
-  double peak = 0.0;           // brightest pixel, channel units
-  bool saturated = false;      // a pixel at the full scale of the image
-  double elongation = 1.0;     // sqrt of the ratio of the second moments' eigenvalues
-  double fill = 1.0;           // area / bounding-box area
+  int area_px = 0;          // thresholded pixels
+  double flux = 0.0;        // background-subtracted sum, channel units
+  double peak = 0.0;        // brightest pixel, channel units
+  bool saturated = false;   // a pixel at the full scale of the image
+  double elongation = 1.0;  // sqrt of the ratio of the second moments' eigenvalues
+  double fill = 1.0;        // area / bounding-box area
   cv::Rect bbox;
   // Mean background-subtracted colour over the blob, (B, G, R); for a gray
   // image all three are the gray level.
   Eigen::Vector3d colour_bgr = Eigen::Vector3d::Zero();
-  int fragments = 1;           // >1 when merged from several components
+  int fragments = 1;  // >1 when merged from several components
   // The blob touches the edge of the image (or region of interest): part of
   // the light may lie outside, so its centroid is biased inwards; its sigma
   // is raised to a quarter of its radius.
@@ -71,7 +71,8 @@ enum class MergeMethod {
 struct ColourKeyOptions {
   std::string colour;       // "" (off), "blue", "green" or "red"
   double min_level = 0.90;  // the light's channel, fraction of full scale
-  double min_excess = 0.20; // light channel minus the weakest other, fraction of full scale
+  double min_excess =
+      0.20;  // light channel minus the weakest other, fraction of full scale
   // Keyed blobs smaller than this fraction of the frame's largest are
   // rejected: lights of one station at one range differ in area by a few
   // times, the blue-lit slivers of rim beside them by a hundred. Keyed blobs
@@ -93,7 +94,7 @@ struct DetectorOptions {
   double min_fill = 0.25;
   MergeMethod merge = MergeMethod::kDistance;
   double merge_factor = 1.5;
-  int expected_lights = 0;     // for kKMeans
+  int expected_lights = 0;  // for kKMeans
   double centroid_sigma_floor_px = 0.02;
   // Region of interest (e.g. a detector's bounding box); empty: whole image.
   cv::Rect roi;
@@ -103,23 +104,23 @@ struct DetectorOptions {
 
 enum class DetectionStatus {
   kOk,
-  kInvalidOptions, // DetectorOptions::Validate failed
-  kInvalidImage,   // empty, wrong depth or channel count
-  kInvalidRoi,     // region of interest not inside the image
-  kNoLights,       // nothing above the threshold (all-black or flat frame)
-  kSaturated,      // most of the region at full scale: no usable blob
+  kInvalidOptions,  // DetectorOptions::Validate failed
+  kInvalidImage,    // empty, wrong depth or channel count
+  kInvalidRoi,      // region of interest not inside the image
+  kNoLights,        // nothing above the threshold (all-black or flat frame)
+  kSaturated,       // most of the region at full scale: no usable blob
 };
 const char* DetectionStatusName(DetectionStatus status);
 
 struct LightDetection {
   DetectionStatus status = DetectionStatus::kOk;
   std::string message;
-  std::vector<Blob> blobs;              // brightest (flux) first
+  std::vector<Blob> blobs;  // brightest (flux) first
   std::vector<RejectedBlob> rejected;
   BackgroundStats background;
-  int components = 0;                   // before rejection and merging
-  bool colour = false;                  // the input had three channels
-  bool colour_keyed = false;            // the colour key made the mask (colour input only)
+  int components = 0;         // before rejection and merging
+  bool colour = false;        // the input had three channels
+  bool colour_keyed = false;  // the colour key made the mask (colour input only)
 };
 
 // Buffers DetectLights reuses from one call to the next (frames of one size):
@@ -133,6 +134,7 @@ struct DetectorWorkspace {
 
 // image: CV_8U or CV_16U, 1 or 3 (BGR) channels.
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options);
-LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options, DetectorWorkspace* workspace);
+LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options,
+                            DetectorWorkspace* workspace);
 
 }  // namespace dockbench

@@ -30,7 +30,9 @@ struct FrameResult {
   // search while tracking), "lost" (tracking on, no pose), "started".
   std::string tracking = "off";
   double detect_ms = 0.0, match_ms = 0.0;
-  bool has_pose() const { return match.has_pose() && detection.status == DetectionStatus::kOk; }
+  bool has_pose() const {
+    return match.has_pose() && detection.status == DetectionStatus::kOk;
+  }
 };
 
 // The colour every light of the layout has, when it is one a colour key
@@ -38,7 +40,8 @@ struct FrameResult {
 std::string LayoutLightColour(const Layout& layout);
 // A user's colour-key choice: "off", "layout" (LayoutLightColour, an error
 // when the layout has none) or a colour name, into the detector's options.
-bool ChooseColourKey(const std::string& choice, const Layout& layout, ColourKeyOptions* key, std::string* error);
+bool ChooseColourKey(const std::string& choice, const Layout& layout,
+                     ColourKeyOptions* key, std::string* error);
 
 // One field of an interlaced frame: rows parity, parity + 2, ... (parity 0:
 // the even rows). Its camera maps a point to field pixels: v_field =
@@ -49,15 +52,19 @@ CameraModel FieldCamera(const CameraModel& camera, int parity);
 
 class FramePipeline {
  public:
-  static std::optional<FramePipeline> Create(const CameraModel& camera, const Layout& layout,
-                                             const FramePipelineOptions& options, std::string* error);
+  static std::optional<FramePipeline> Create(const CameraModel& camera,
+                                             const Layout& layout,
+                                             const FramePipelineOptions& options,
+                                             std::string* error);
   // The image must have the camera's size.
   FrameResult Process(const cv::Mat& image);
   void ResetTrack() { previous_.reset(); }
 
  private:
   FramePipeline(CameraModel camera, FramePipelineOptions options, LightMatcher matcher)
-      : camera_(std::move(camera)), options_(std::move(options)), matcher_(std::move(matcher)) {}
+      : camera_(std::move(camera)),
+        options_(std::move(options)),
+        matcher_(std::move(matcher)) {}
   CameraModel camera_;
   FramePipelineOptions options_;
   LightMatcher matcher_;

@@ -29,11 +29,11 @@
 namespace dockbench {
 
 struct LayoutFitFrame {
-  std::string name;                  // for reports (e.g. the image file)
-  Rigid3d cam_from_station;          // starting pose (the matcher's)
-  std::vector<int> landmark_ids;     // identified lights
+  std::string name;               // for reports (e.g. the image file)
+  Rigid3d cam_from_station;       // starting pose (the matcher's)
+  std::vector<int> landmark_ids;  // identified lights
   std::vector<Eigen::Vector2d> pixels_px;
-  std::vector<double> sigmas_px;     // centroid sigma per light; <= 0: 1 px
+  std::vector<double> sigmas_px;  // centroid sigma per light; <= 0: 1 px
 };
 
 struct LayoutFitOptions {
@@ -70,10 +70,10 @@ struct LayoutFitOptions {
 
 enum class LayoutFitStatus {
   kOk,
-  kInvalidInput,      // options, layout, frames (unknown ids, non-finite values)
-  kTooFewFrames,      // fewer than 2 usable frames, or a light seen in fewer than 2
-  kNoConvergence,     // the solver failed or stopped without converging
-  kSingular,          // the covariance is rank-deficient (e.g. frames all from one view)
+  kInvalidInput,   // options, layout, frames (unknown ids, non-finite values)
+  kTooFewFrames,   // fewer than 2 usable frames, or a light seen in fewer than 2
+  kNoConvergence,  // the solver failed or stopped without converging
+  kSingular,       // the covariance is rank-deficient (e.g. frames all from one view)
 };
 const char* LayoutFitStatusName(LayoutFitStatus status);
 
@@ -81,7 +81,8 @@ struct LightFit {
   int id = 0;
   Eigen::Vector3d start_mm = Eigen::Vector3d::Zero();
   Eigen::Vector3d fitted_mm = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sigma_mm = Eigen::Vector3d::Zero();  // 1-sigma per axis, in the gauge above
+  Eigen::Vector3d sigma_mm =
+      Eigen::Vector3d::Zero();  // 1-sigma per axis, in the gauge above
   int observations = 0;
   double rms_px = 0.0;  // this light's reprojection RMS after the fit
 };
@@ -94,9 +95,11 @@ struct LayoutFitResult {
   std::vector<LightFit> lights;  // in the layout's order
   std::vector<Rigid3d> cam_from_station;  // per usable frame, after the fit
   std::vector<std::string> frames_used;
-  std::vector<std::pair<std::string, double>> frames_rejected;  // name, RMS (px) when dropped
+  std::vector<std::pair<std::string, double>>
+      frames_rejected;  // name, RMS (px) when dropped
   int observations = 0;
-  double rms_start_px = 0.0;  // each frame posed on the starting layout (poses refined alone)
+  double rms_start_px =
+      0.0;  // each frame posed on the starting layout (poses refined alone)
   double rms_fitted_px = 0.0;
   int iterations = 0;
   // The camera after the fit (the given one unless free_intrinsics), and the
@@ -107,25 +110,28 @@ struct LayoutFitResult {
 };
 
 LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
-                          const std::vector<LayoutFitFrame>& frames, const LayoutFitOptions& options);
+                          const std::vector<LayoutFitFrame>& frames,
+                          const LayoutFitOptions& options);
 
 // The whole workflow on footage: every image through the lights pipeline
 // (frame.h; give it the cue a symmetric ring needs), the frames with status
 // ok and at least min_lights_per_frame lights into FitLayout.
 struct LayoutFitFromImagesResult {
   LayoutFitResult fit;
-  int frames = 0;                               // images read
+  int frames = 0;                                     // images read
   std::vector<std::pair<std::string, int>> statuses;  // frame status name -> count
 };
 struct FramePipelineOptions;
-LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera, const Layout& start,
+LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera,
+                                              const Layout& start,
                                               const std::vector<std::string>& image_paths,
                                               const FramePipelineOptions& pipeline,
                                               const LayoutFitOptions& options);
 
 // Markdown report: the fit's figures and, per light, start, fitted, shift,
 // 1-sigma and residual.
-std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& result, const std::string& layout_path);
+std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& result,
+                                    const std::string& layout_path);
 // The fitted layout as a layout file, with a comment header saying where it came from.
 std::string FittedLayoutYaml(const LayoutFitResult& fit, const std::string& layout_path);
 

@@ -64,8 +64,8 @@ struct MatchOptions {
   bool require_lit_side = true;
   bool use_colour = true;
   bool use_size = true;
-  double colour_sigma = 0.1;   // log colour ratio
-  double size_sigma = 0.3;     // log blob size
+  double colour_sigma = 0.1;  // log colour ratio
+  double size_sigma = 0.3;    // log blob size
   double conic_tolerance_px = 3.0;
   // Lights off the ring (and lights tracked from a prediction) are matched
   // to the nearest blob within this radius of their reprojection.
@@ -77,36 +77,38 @@ struct MatchOptions {
   // of two consistent images on disjoint blobs keep the lower one ("down" is
   // the camera's +y, turned by the attitude prior when there is one).
   bool prefer_lower_of_two_images = true;
-  int max_blobs = 40;          // brightest blobs considered
+  int max_blobs = 40;  // brightest blobs considered
   int max_hypotheses = 20000;
 
   bool Validate(std::string* error) const;
 };
 
 struct LightAssignment {
-  std::vector<int> blob_of_light;  // per layout landmark (layout order), -1 when not matched
+  std::vector<int>
+      blob_of_light;  // per layout landmark (layout order), -1 when not matched
   Rigid3d cam_from_station;
   int matched = 0;
   double chi2 = 0.0;      // reprojection, in sigma units
   int dof = 0;            // 2 matched - 6
   double cue_cost = 0.0;  // colour and size terms
   double prior_cost = 0.0;
-  double score = 0.0;     // chi2 + cue_cost + prior_cost
+  double score = 0.0;  // chi2 + cue_cost + prior_cost
   double rms_px = 0.0;
 };
 
 enum class MatchStatus {
   kOk,
-  kAmbiguous,             // best pose given, alternatives explain the image as well
-  kPartialObservation,    // fewer usable blobs than min_lights: no pose
+  kAmbiguous,           // best pose given, alternatives explain the image as well
+  kPartialObservation,  // fewer usable blobs than min_lights: no pose
   kNoConsistentAssignment,
   kInvalidInput,
 };
 const char* MatchStatusName(MatchStatus status);
 
 struct UnmatchedBlob {
-  int blob = 0;          // index into the blob list given to Match
-  std::string reason;    // "reflection (fits the layout only from behind)", "not on the layout", ...
+  int blob = 0;        // index into the blob list given to Match
+  std::string reason;  // "reflection (fits the layout only from behind)", "not on the
+                       // layout", ...
 };
 
 struct MatchResult {
@@ -119,21 +121,27 @@ struct MatchResult {
   double pixel_sigma_px = 0.0;  // RMS of the matched centroids' sigmas
   std::string method;           // "track", "ring", "ring+track", "exhaustive"
   int hypotheses = 0;
-  bool has_pose() const { return status == MatchStatus::kOk || status == MatchStatus::kAmbiguous; }
+  bool has_pose() const {
+    return status == MatchStatus::kOk || status == MatchStatus::kAmbiguous;
+  }
 };
 
 class LightMatcher {
  public:
   // Checks the camera, layout and options once; nullopt with *error otherwise.
-  static std::optional<LightMatcher> Create(const CameraModel& camera, const Layout& layout,
-                                            const MatchOptions& options, std::string* error);
+  static std::optional<LightMatcher> Create(const CameraModel& camera,
+                                            const Layout& layout,
+                                            const MatchOptions& options,
+                                            std::string* error);
 
   // colour_image: whether blob colours are meaningful. predicted: a pose to
   // track from (the previous frame's).
   MatchResult Match(const std::vector<Blob>& blobs, bool colour_image,
                     const std::optional<Rigid3d>& predicted = std::nullopt) const;
 
-  const std::vector<int>& ring() const { return ring_; }  // landmark indices in cyclic order
+  const std::vector<int>& ring() const {
+    return ring_;
+  }  // landmark indices in cyclic order
 
  private:
   LightMatcher() = default;
@@ -143,7 +151,7 @@ class LightMatcher {
   std::vector<int> ring_;
   Eigen::Vector3d ring_centroid_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d ring_normal_ = Eigen::Vector3d::UnitZ();  // towards station +z
-  std::vector<int> colour_class_;  // per landmark
+  std::vector<int> colour_class_;                           // per landmark
   bool colour_cue_ = false;
   bool size_cue_ = false;
 };

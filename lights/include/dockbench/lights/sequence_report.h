@@ -44,7 +44,8 @@ SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames);
 
 // Writes report.md, track.csv and, when gnuplot is on the PATH and plots is
 // set, track.png (position and yaw/pitch/roll against frame number) into dir.
-bool FillSequenceReport(const std::string& dir, const std::string& title, const std::vector<SequenceFrame>& frames,
-                        bool plots, std::string* error);
+bool FillSequenceReport(const std::string& dir, const std::string& title,
+                        const std::vector<SequenceFrame>& frames, bool plots,
+                        std::string* error);
 
 }  // namespace dockbench

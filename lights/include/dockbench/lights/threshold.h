@@ -30,8 +30,9 @@ cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& selection,
                       const std::vector<cv::Mat>* bgr_planes = nullptr);
 
 struct ThresholdOptions {
-  int window_px = 0;         // side of the square window; 0: max(width, height) / 8 (Bradley's s)
-  double percent = 15.0;     // Bradley's t
+  int window_px =
+      0;  // side of the square window; 0: max(width, height) / 8 (Bradley's s)
+  double percent = 15.0;  // Bradley's t
   // Absolute floor: background median + floor_sigmas * background noise
   // sigma (robust, from a subsample of the image).
   double floor_sigmas = 6.0;
@@ -55,6 +56,7 @@ cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& opt
 // the given buffers: a caller that keeps them across frames of one size
 // (FramePipeline) touches no fresh memory per frame.
 void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
-                          const BackgroundStats& background, cv::Mat* mask, cv::Mat* integral, cv::Mat* above);
+                          const BackgroundStats& background, cv::Mat* mask,
+                          cv::Mat* integral, cv::Mat* above);
 
 }  // namespace dockbench

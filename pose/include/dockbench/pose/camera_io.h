@@ -42,10 +42,12 @@ struct PortDescription {
   double WaterIndex() const;
   const char* Kind() const;  // "flat", "dome"
   bool Validate(std::string* error) const;
-  void ApplyTo(CameraModel* camera) const;  // the camera then looks through this port alone
+  void ApplyTo(
+      CameraModel* camera) const;  // the camera then looks through this port alone
 };
 std::optional<PortDescription> ReadPortFile(const std::string& path, std::string* error);
-std::optional<PortDescription> ParsePortYaml(const std::string& text, const std::string& source_name,
+std::optional<PortDescription> ParsePortYaml(const std::string& text,
+                                             const std::string& source_name,
                                              std::string* error);
 
 std::string CameraToRosYaml(const CameraModel& camera);

@@ -38,7 +38,8 @@ struct PoseCovariance {
   double pixel_sigma_px = 0.0;             // the sigma it was scaled with
   // 1-sigma of the derived quantities.
   double yaw_sigma_deg = 0.0, pitch_sigma_deg = 0.0, roll_sigma_deg = 0.0;
-  Eigen::Vector3d position_sigma_mm = Eigen::Vector3d::Zero();  // x, y, z of t_cam_station
+  Eigen::Vector3d position_sigma_mm =
+      Eigen::Vector3d::Zero();  // x, y, z of t_cam_station
   // sqrt(trace) of the rotation block (rad) and of the translation block (mm):
   // the predicted RMS of the geodesic rotation error and of the position error.
   double rotation_rms_rad = 0.0;
@@ -51,15 +52,15 @@ constexpr double kMaxObservableRotationRad = 1.0;  // 57 deg
 // pixel_sigma_px == 0 estimates sigma from the residuals
 // (sqrt(sum r^2 / (2n - 6)), needs n > 3). An attitude prior adds its
 // information (weighted as in RefineOptions).
-PoseCovariance ComputePoseCovariance(const CameraModel& camera,
-                                     const std::vector<Eigen::Vector3d>& points_in_station_mm,
-                                     const std::vector<Eigen::Vector2d>& pixels,
-                                     const Rigid3d& cam_from_station, double pixel_sigma_px,
-                                     const RefineOptions& refine_options = {});
+PoseCovariance ComputePoseCovariance(
+    const CameraModel& camera, const std::vector<Eigen::Vector3d>& points_in_station_mm,
+    const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& cam_from_station,
+    double pixel_sigma_px, const RefineOptions& refine_options = {});
 
 // The Cramer-Rao bound at the true pose for pixel noise sigma (no prior).
 PoseCovariance CramerRaoBound(const CameraModel& camera,
                               const std::vector<Eigen::Vector3d>& points_in_station_mm,
-                              const Rigid3d& true_cam_from_station, double pixel_sigma_px);
+                              const Rigid3d& true_cam_from_station,
+                              double pixel_sigma_px);
 
 }  // namespace dockbench

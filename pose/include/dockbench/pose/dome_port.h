@@ -35,10 +35,12 @@ namespace dockbench {
 struct DomePort {
   double inner_radius_mm = 0.0;
   double outer_radius_mm = 0.0;
-  double glass_index = 1.49;  // acrylic; 1.495 for the dome-port set's glass; 1.52 for BK7
+  double glass_index =
+      1.49;  // acrylic; 1.495 for the dome-port set's glass; 1.52 for BK7
   double water_index = 1.333;
   double inside_index = 1.0;
-  Eigen::Vector3d camera_offset_mm = Eigen::Vector3d::Zero();  // camera centre - dome centre, camera axes
+  Eigen::Vector3d camera_offset_mm =
+      Eigen::Vector3d::Zero();  // camera centre - dome centre, camera axes
 
   double ThicknessMm() const { return outer_radius_mm - inner_radius_mm; }
   Eigen::Vector3d CentreInCameraMm() const { return -camera_offset_mm; }
@@ -53,6 +55,7 @@ struct DomePort {
 PortRay RefractThroughDome(const DomePort& dome, const Eigen::Vector3d& air_direction);
 
 // The in-air ray that reaches the water point X_cam (mm) through the dome.
-PortPoint AirRayToWaterPoint(const DomePort& dome, const Eigen::Vector3d& point_in_cam_mm);
+PortPoint AirRayToWaterPoint(const DomePort& dome,
+                             const Eigen::Vector3d& point_in_cam_mm);
 
 }  // namespace dockbench

@@ -48,7 +48,7 @@ struct PoseEstimatorOptions {
 
 struct PoseCandidateResult {
   Rigid3d cam_from_station;
-  double cost = 0.0;     // as RefineResult::cost
+  double cost = 0.0;  // as RefineResult::cost
   double rms_px = 0.0;
   std::vector<Eigen::Vector2d> residuals_px;
   int iterations = 0;

@@ -27,15 +27,15 @@ bool WriteFileAtomically(const std::string& path, const std::string& contents,
 // which replaces out_dir only when fill succeeds and out_dir is absent,
 // empty or a folder dockbench wrote (OutputSet's rules); on failure the
 // staging folder is removed and out_dir is left as it was.
-bool WriteDirectoryAtomically(const std::string& out_dir,
-                              const std::function<bool(const std::string& staging_dir,
-                                                       std::string* error)>& fill,
-                              std::string* error);
+bool WriteDirectoryAtomically(
+    const std::string& out_dir,
+    const std::function<bool(const std::string& staging_dir, std::string* error)>& fill,
+    std::string* error);
 
 // gnuplot for the report plots: whether `program` is on the PATH, and running
 // it on `script` (a file name inside `dir`) with `dir` as working directory.
 bool ProgramOnPath(const std::string& program);
-bool RunGnuplot(const std::string& program, const std::string& dir, const std::string& script,
-                std::string* error);
+bool RunGnuplot(const std::string& program, const std::string& dir,
+                const std::string& script, std::string* error);
 
 }  // namespace dockbench

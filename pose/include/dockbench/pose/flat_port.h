@@ -24,10 +24,10 @@
 namespace dockbench {
 
 struct FlatPort {
-  double distance_mm = 0.0;      // camera centre to the inner interface, along n
+  double distance_mm = 0.0;  // camera centre to the inner interface, along n
   double tilt_x_deg = 0.0, tilt_y_deg = 0.0;
   double glass_thickness_mm = 0.0;
-  double glass_index = 1.49;     // acrylic; 1.52 for BK7 glass
+  double glass_index = 1.49;  // acrylic; 1.52 for BK7 glass
   double water_index = 1.333;
   double inside_index = 1.0;
 
@@ -41,14 +41,14 @@ struct FlatPort {
 // and Halikas' data): salinity in ppt (0 fresh, 35 sea), temperature in deg C,
 // wavelength in nm; valid 0-30 C, 0-35 ppt, 400-700 nm (fresh 20 C 589 nm:
 // 1.3330; sea water: 1.3394). False outside the range of the fit.
-bool WaterRefractiveIndex(double salinity_ppt, double temperature_c, double wavelength_nm, double* index,
-                          std::string* error);
+bool WaterRefractiveIndex(double salinity_ppt, double temperature_c, double wavelength_nm,
+                          double* index, std::string* error);
 
 enum class PortStatus {
   kOk = 0,
-  kMissesInterface,       // the ray never reaches the port (points away from it)
+  kMissesInterface,  // the ray never reaches the port (points away from it)
   kTotalInternalReflection,
-  kNotInWater,            // forward: the point is not beyond the port
+  kNotInWater,  // forward: the point is not beyond the port
   kNoConvergence,
 };
 const char* PortStatusName(PortStatus status);
@@ -66,12 +66,14 @@ PortRay RefractThroughPort(const FlatPort& port, const Eigen::Vector3d& air_dire
 
 struct PortPoint {
   PortStatus status = PortStatus::kNotInWater;
-  Eigen::Vector3d air_direction = Eigen::Vector3d::Zero();  // camera centre -> inner interface point
+  Eigen::Vector3d air_direction =
+      Eigen::Vector3d::Zero();  // camera centre -> inner interface point
   int iterations = 0;
   bool ok() const { return status == PortStatus::kOk; }
 };
 
 // The in-air ray that reaches the water point X_cam (mm) through the port.
-PortPoint AirRayToWaterPoint(const FlatPort& port, const Eigen::Vector3d& point_in_cam_mm);
+PortPoint AirRayToWaterPoint(const FlatPort& port,
+                             const Eigen::Vector3d& point_in_cam_mm);
 
 }  // namespace dockbench

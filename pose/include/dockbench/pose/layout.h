@@ -55,8 +55,8 @@ Layout MakeRingLayout(int n, double radius_mm, double start_angle_deg = 0.0);
 Layout MakePaperStationLayout();
 
 std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error);
-std::optional<Layout> ParseLayoutYaml(const std::string& text, const std::string& source_name,
-                                      std::string* error);
+std::optional<Layout> ParseLayoutYaml(const std::string& text,
+                                      const std::string& source_name, std::string* error);
 std::string LayoutToYaml(const Layout& layout);
 
 // Plane fitted through the landmarks: planar when every landmark is within

@@ -24,9 +24,8 @@ struct FrameObservation {
 // Format by extension: .csv, or .jsonl / .ndjson / .json (JSON lines).
 std::optional<std::vector<FrameObservation>> ReadObservationsFile(const std::string& path,
                                                                   std::string* error);
-std::optional<std::vector<FrameObservation>> ParseObservationsCsv(const std::string& text,
-                                                                  const std::string& source,
-                                                                  std::string* error);
+std::optional<std::vector<FrameObservation>> ParseObservationsCsv(
+    const std::string& text, const std::string& source, std::string* error);
 std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
     const std::string& text, const std::string& source, std::string* error);
 

@@ -22,8 +22,8 @@ std::optional<OpenCvPnpMethod> ParseOpenCvPnpMethod(const std::string& name);
 struct OpenCvPnpResult {
   PoseStatus status = PoseStatus::kNoSolution;
   std::string message;
-  std::vector<Rigid3d> solutions;   // lowest RMS first
-  std::vector<double> rms_px;       // RMS reprojection error per solution
+  std::vector<Rigid3d> solutions;  // lowest RMS first
+  std::vector<double> rms_px;      // RMS reprojection error per solution
   bool ok() const { return status == PoseStatus::kOk; }
 };
 

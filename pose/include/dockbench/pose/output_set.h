@@ -46,7 +46,8 @@ class OutputSet {
   bool Check(std::string* error) const;
 
   // The contents of a declared file output.
-  bool StageFile(const std::string& path, const std::string& contents, std::string* error);
+  bool StageFile(const std::string& path, const std::string& contents,
+                 std::string* error);
   // The staging folder of a declared folder output, created on first use:
   // fill it, and Commit() moves it into place.
   std::optional<std::string> StagingFolder(const std::string& path, std::string* error);
@@ -63,7 +64,8 @@ class OutputSet {
   struct Entry {
     std::string path, what;
     bool folder = false;
-    std::string staged;    // staged file or folder ("" until staged); a special file's contents
+    std::string
+        staged;  // staged file or folder ("" until staged); a special file's contents
     bool special = false;  // a device or pipe: written into at commit
     bool committed = false;
   };
@@ -72,7 +74,8 @@ class OutputSet {
 
   std::vector<std::string> inputs_;
   std::vector<Entry> outputs_;
-  std::vector<std::string> created_parents_;  // made for a folder output; removed again on failure
+  std::vector<std::string>
+      created_parents_;  // made for a folder output; removed again on failure
 };
 
 }  // namespace dockbench

@@ -68,7 +68,8 @@ struct RefineResult {
 RefineResult RefinePose(const CameraModel& camera,
                         const std::vector<Eigen::Vector3d>& points_in_station_mm,
                         const std::vector<Eigen::Vector2d>& pixels,
-                        const Rigid3d& initial_cam_from_station, const RefineOptions& options);
+                        const Rigid3d& initial_cam_from_station,
+                        const RefineOptions& options);
 
 // Residuals and cost of a pose without optimising (loss and prior as above).
 RefineResult EvaluatePose(const CameraModel& camera,

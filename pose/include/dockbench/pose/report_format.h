@@ -18,8 +18,12 @@ inline std::string Fixed(double v, int digits) {
 }
 
 // The same for a CSV field: empty when not finite (no "nan" in any output).
-inline std::string CsvFixed(double v, int digits) { return std::isfinite(v) ? Fixed(v, digits) : std::string(); }
+inline std::string CsvFixed(double v, int digits) {
+  return std::isfinite(v) ? Fixed(v, digits) : std::string();
+}
 
-inline nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+inline nlohmann::json Number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace dockbench::report_format

@@ -15,12 +15,13 @@
 namespace dockbench {
 
 // Station origin at t_cam_station_mm, orientation from yaw/pitch/roll.
-Rigid3d MakeCamFromStation(const YawPitchRollDeg& angles, const Eigen::Vector3d& t_cam_station_mm);
+Rigid3d MakeCamFromStation(const YawPitchRollDeg& angles,
+                           const Eigen::Vector3d& t_cam_station_mm);
 
 struct DockingPoseSampler {
-  double range_mm = 5000.0;        // distance from the camera to the station origin
-  double max_yaw_pitch_deg = 40.0; // |yaw|, |pitch| uniform up to this
-  double max_roll_deg = 180.0;     // |roll| uniform up to this
+  double range_mm = 5000.0;         // distance from the camera to the station origin
+  double max_yaw_pitch_deg = 40.0;  // |yaw|, |pitch| uniform up to this
+  double max_roll_deg = 180.0;      // |roll| uniform up to this
   // The station origin's bearing is uniform within this fraction of the half
   // field of view, so the whole station normally stays in the image.
   double field_fraction = 0.5;

@@ -10,9 +10,9 @@
 namespace dockbench {
 
 struct ImageDeformation {
-  double blur_sigma_px = 0.0;     // 0: none
-  double hsv_scale = 1.0;         // multiplies S and V; 1: none
-  double gamma = 1.0;             // out = in^gamma; 1: none
+  double blur_sigma_px = 0.0;  // 0: none
+  double hsv_scale = 1.0;      // multiplies S and V; 1: none
+  double gamma = 1.0;          // out = in^gamma; 1: none
   // Illumination multiplied by 1 - strength * (distance from a bright spot
   // at (0.3 W, 0.3 H) / image diagonal); 0: none.
   double illumination_strength = 0.0;

@@ -56,48 +56,51 @@ struct ExtraLamp {
 };
 
 struct RenderOptions {
-  int bit_depth = 8;    // 8 or 16
-  bool colour = true;   // BGR, else one gray channel
+  int bit_depth = 8;   // 8 or 16
+  bool colour = true;  // BGR, else one gray channel
   WaterType water = *WaterTypeByName("clear");
   // For lights whose layout entry leaves them unset.
   double default_diameter_mm = 50.0;
   double default_emission_half_angle_deg = 70.0;
   std::string default_colour = "blue";  // see NominalLightColourBgr
-  double power = 1.5;          // surface brightness at the source, fraction of full scale
+  double power = 1.5;  // surface brightness at the source, fraction of full scale
   double halo_fraction = 0.15;
   double halo_sigma_factor = 1.0;  // halo sigma = factor * max(radius, 1 px) + scatter
   double psf_sigma_px = 0.6;
-  double background = 0.04;            // fraction of full scale
-  double background_gradient = 0.04;   // top-to-bottom and radial variation of the background
-  double read_noise = 0.004;           // sigma, fraction of full scale
-  double shot_noise = 0.01;            // sigma at full scale, scales with sqrt(signal)
+  double background = 0.04;  // fraction of full scale
+  double background_gradient =
+      0.04;                   // top-to-bottom and radial variation of the background
+  double read_noise = 0.004;  // sigma, fraction of full scale
+  double shot_noise = 0.01;   // sigma at full scale, scales with sqrt(signal)
   std::optional<WaterSurface> surface;
   std::vector<ExtraLamp> lamps;
-  int random_lamps = 0;  // this many lamps at seeded random places, sizes and brightnesses
+  int random_lamps =
+      0;  // this many lamps at seeded random places, sizes and brightnesses
   ImageDeformation deformation;
   std::uint64_t seed = 1;
-  int supersample = 4;   // per axis, at disk edges
+  int supersample = 4;  // per axis, at disk edges
 
   bool Validate(std::string* error) const;
 };
 
 struct RenderedLight {
   int id = 0;
-  bool in_front = false;       // Z > 0 in the camera frame
-  bool in_image = false;       // centre pixel inside the image
-  bool emitting_towards_camera = false;  // inside the emission half-angle
+  bool in_front = false;                            // Z > 0 in the camera frame
+  bool in_image = false;                            // centre pixel inside the image
+  bool emitting_towards_camera = false;             // inside the emission half-angle
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // projected centre (distorted)
   double radius_px = 0.0;
   double range_mm = 0.0;
-  double peak = 0.0;           // surface brightness after attenuation (max channel)
+  double peak = 0.0;  // surface brightness after attenuation (max channel)
   bool visible() const { return in_front && in_image && emitting_towards_camera; }
 };
 
 struct RenderedFrame {
-  cv::Mat image;                        // CV_8U or CV_16U, 1 or 3 channels
-  std::vector<RenderedLight> lights;    // in layout order
-  std::vector<RenderedLight> reflections;  // mirror images, in layout order (empty without surface)
-  std::vector<ExtraLamp> lamps;         // every extra lamp drawn, random ones included
+  cv::Mat image;                      // CV_8U or CV_16U, 1 or 3 channels
+  std::vector<RenderedLight> lights;  // in layout order
+  std::vector<RenderedLight>
+      reflections;               // mirror images, in layout order (empty without surface)
+  std::vector<ExtraLamp> lamps;  // every extra lamp drawn, random ones included
 };
 
 // The camera must be valid and the layout non-empty (checked: an invalid

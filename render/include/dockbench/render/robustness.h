@@ -34,12 +34,14 @@ struct FrameScore {
   double rotation_error_deg = 0.0;
 };
 FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& true_cam_from_station,
-                      const FrameResult& result, double max_position_error_fraction = 0.05,
+                      const FrameResult& result,
+                      double max_position_error_fraction = 0.05,
                       double max_rotation_error_deg = 2.0);
 
 struct RobustnessOptions {
-  int trials = 40;                 // frames per level
-  std::vector<double> ranges_mm = {3000.0, 8000.0, 15000.0};  // trials cycle through these
+  int trials = 40;  // frames per level
+  std::vector<double> ranges_mm = {3000.0, 8000.0,
+                                   15000.0};  // trials cycle through these
   std::uint64_t seed = 1;
   // The base: the "none" row renders it as given; every other row sets its
   // own deformation (blur, hsv, gamma or illumination) to the row's level in
@@ -59,10 +61,14 @@ struct RobustnessRow {
 
 // The paper's levels: blur sigma 1-10 px, HSV scale 0.5-1, gamma 0.2-3.5,
 // plus a non-uniform illumination strength 0.2-0.8.
-std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera, const Layout& layout,
-                                              const RobustnessOptions& options, std::string* error);
+std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera,
+                                              const Layout& layout,
+                                              const RobustnessOptions& options,
+                                              std::string* error);
 
-std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows, const RobustnessOptions& options,
-                               const std::string& camera_name, const std::string& layout_name);
+std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows,
+                               const RobustnessOptions& options,
+                               const std::string& camera_name,
+                               const std::string& layout_name);
 
 }  // namespace dockbench

@@ -31,7 +31,8 @@ void DistortFisheye(const K* k, const T& x, const T& y, T* xd, T* yd) {
     const T r = sqrt(r2);
     const T theta = atan(r);
     const T t2 = theta * theta;
-    const T theta_d = theta * (T(1.0) + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
+    const T theta_d =
+        theta * (T(1.0) + t2 * (k[0] + t2 * (k[1] + t2 * (k[2] + t2 * k[3]))));
     scale = theta_d / r;
   }
   *xd = x * scale;
@@ -62,10 +63,12 @@ bool ProjectPoint(const CameraModel& camera, const T* point_in_cam, T* pixel) {
   T through_port[3];
   const T* p = point_in_cam;
   if (camera.flat_port) {
-    if (!internal::AirDirectionThroughPort(*camera.flat_port, point_in_cam, through_port)) return false;
+    if (!internal::AirDirectionThroughPort(*camera.flat_port, point_in_cam, through_port))
+      return false;
     p = through_port;
   } else if (camera.dome_port) {
-    if (internal::AirDirectionThroughDome(*camera.dome_port, point_in_cam, through_port) != PortStatus::kOk)
+    if (internal::AirDirectionThroughDome(*camera.dome_port, point_in_cam,
+                                          through_port) != PortStatus::kOk)
       return false;
     p = through_port;
   }

@@ -49,15 +49,18 @@ PortStatus TraceDome2(const DomePort& dome, const T o[2], const T d[2], T q[2], 
   T x1[2], d1[2];
   if (!ExitCircle(o, d, dome.inner_radius_mm, x1)) return PortStatus::kMissesInterface;
   const T n1[2] = {x1[0] / dome.inner_radius_mm, x1[1] / dome.inner_radius_mm};
-  if (!Refract2(d, n1, dome.inside_index, dome.glass_index, d1)) return PortStatus::kTotalInternalReflection;
+  if (!Refract2(d, n1, dome.inside_index, dome.glass_index, d1))
+    return PortStatus::kTotalInternalReflection;
   if (!ExitCircle(x1, d1, dome.outer_radius_mm, q)) return PortStatus::kMissesInterface;
   const T n2[2] = {q[0] / dome.outer_radius_mm, q[1] / dome.outer_radius_mm};
-  if (!Refract2(d1, n2, dome.glass_index, dome.water_index, e)) return PortStatus::kTotalInternalReflection;
+  if (!Refract2(d1, n2, dome.glass_index, dome.water_index, e))
+    return PortStatus::kTotalInternalReflection;
   return PortStatus::kOk;
 }
 
 template <typename T>
-PortStatus DomeAngleResidual(const DomePort& dome, const T o[2], const T& p_u, const T& theta, T* g) {
+PortStatus DomeAngleResidual(const DomePort& dome, const T o[2], const T& p_u,
+                             const T& theta, T* g) {
   using std::atan2;
   using std::cos;
   using std::sin;
@@ -74,11 +77,13 @@ PortStatus DomeAngleResidual(const DomePort& dome, const T o[2], const T& p_u, c
 // (p_u, 0): the root of DomeAngleResidual, bracketed outwards from the
 // straight line to P (the root is within the few milliradians a dome bends
 // a ray by), then regula falsi (Illinois) to the last bit.
-inline PortStatus SolveDomeAngle(const DomePort& dome, double o_u, double o_w, double p_u, double* theta,
-                                 int* iterations) {
+inline PortStatus SolveDomeAngle(const DomePort& dome, double o_u, double o_w, double p_u,
+                                 double* theta, int* iterations) {
   *iterations = 0;
   const double o[2] = {o_u, o_w};
-  auto g = [&](double t, double* value) { return DomeAngleResidual(dome, o, p_u, t, value); };
+  auto g = [&](double t, double* value) {
+    return DomeAngleResidual(dome, o, p_u, t, value);
+  };
   const double t0 = std::atan2(-o_w, p_u - o_u);
   double g0 = 0.0;
   PortStatus s = g(t0, &g0);
@@ -97,8 +102,8 @@ inline PortStatus SolveDomeAngle(const DomePort& dome, double o_u, double o_w, d
   if (g(t0 + h, &g_h) == PortStatus::kOk && g_h != g0) {
     const double step = -1.5 * g0 * h / (g_h - g0);
     double v = 0.0;
-    if (std::isfinite(step) && std::abs(step) < 0.8 && g(t0 + step, &v) == PortStatus::kOk &&
-        (v < 0.0) != (g0 < 0.0)) {
+    if (std::isfinite(step) && std::abs(step) < 0.8 &&
+        g(t0 + step, &v) == PortStatus::kOk && (v < 0.0) != (g0 < 0.0)) {
       lo = std::min(t0, t0 + step);
       hi = std::max(t0, t0 + step);
       g_lo = step < 0.0 ? v : g0;
@@ -151,7 +156,8 @@ inline PortStatus SolveDomeAngle(const DomePort& dome, double o_u, double o_w, d
 // the dome, in any scalar type: solved in double, then one Newton step in T
 // from the root carries the implicit-function derivative.
 template <typename T>
-PortStatus AirDirectionThroughDome(const DomePort& dome, const T* X, T* direction, int* iterations = nullptr) {
+PortStatus AirDirectionThroughDome(const DomePort& dome, const T* X, T* direction,
+                                   int* iterations = nullptr) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -159,7 +165,8 @@ PortStatus AirDirectionThroughDome(const DomePort& dome, const T* X, T* directio
   const Eigen::Vector3d& off = dome.camera_offset_mm;
   const T p[3] = {X[0] + off.x(), X[1] + off.y(), X[2] + off.z()};  // dome-centred
   const T p_u = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  if (!(ValueOf(p_u) > dome.outer_radius_mm) || !std::isfinite(ValueOf(p_u))) return PortStatus::kNotInWater;
+  if (!(ValueOf(p_u) > dome.outer_radius_mm) || !std::isfinite(ValueOf(p_u)))
+    return PortStatus::kNotInWater;
   const T u[3] = {p[0] / p_u, p[1] / p_u, p[2] / p_u};
   const T o_u = off.x() * u[0] + off.y() * u[1] + off.z() * u[2];
   const T w_raw[3] = {off.x() - o_u * u[0], off.y() - o_u * u[1], off.z() - o_u * u[2]};
@@ -172,7 +179,8 @@ PortStatus AirDirectionThroughDome(const DomePort& dome, const T* X, T* directio
   }
   double theta = 0.0;
   int its = 0;
-  const PortStatus s = SolveDomeAngle(dome, ValueOf(o_u), ValueOf(o_w), ValueOf(p_u), &theta, &its);
+  const PortStatus s =
+      SolveDomeAngle(dome, ValueOf(o_u), ValueOf(o_w), ValueOf(p_u), &theta, &its);
   if (iterations) *iterations = its;
   if (s != PortStatus::kOk) return s;
   // d(residual)/d(theta) at the root, central differences (the Newton step
@@ -187,7 +195,8 @@ PortStatus AirDirectionThroughDome(const DomePort& dome, const T* X, T* directio
   if (!(std::abs(slope) > 0.0)) return PortStatus::kNoConvergence;
   const T o2[2] = {o_u, o_w};
   T g_at = T(0.0);
-  if (DomeAngleResidual(dome, o2, p_u, T(theta), &g_at) != PortStatus::kOk) return PortStatus::kNoConvergence;
+  if (DomeAngleResidual(dome, o2, p_u, T(theta), &g_at) != PortStatus::kOk)
+    return PortStatus::kNoConvergence;
   const T theta_t = T(theta) - g_at / slope;
   const T c = cos(theta_t), sn = sin(theta_t);
   for (int i = 0; i < 3; ++i) direction[i] = c * u[i] + sn * (w_raw[i] / o_w);

@@ -39,15 +39,18 @@ T PortSnellResidual(const FlatPort& p, const T& z, const T& r, const T& s) {
 // The paraxial limit of s as r -> 0 (small angles in the same condition).
 inline double ParaxialPortFraction(const FlatPort& p, double z) {
   const double h = z - p.distance_mm - p.glass_thickness_mm;
-  return 1.0 / (1.0 + p.inside_index * p.glass_thickness_mm / (p.glass_index * p.distance_mm) +
-                p.inside_index * h / (p.water_index * p.distance_mm));
+  return 1.0 /
+         (1.0 + p.inside_index * p.glass_thickness_mm / (p.glass_index * p.distance_mm) +
+          p.inside_index * h / (p.water_index * p.distance_mm));
 }
 
 // Solves PortSnellResidual(s) = 0 on the bracket where every interface lets
 // the ray through: regula falsi (Illinois) to the last bit.
-inline PortStatus SolvePortFraction(const FlatPort& p, double z, double r, double* s, int* iterations) {
+inline PortStatus SolvePortFraction(const FlatPort& p, double z, double r, double* s,
+                                    int* iterations) {
   *iterations = 0;
-  if (!(z > p.distance_mm + p.glass_thickness_mm) || !std::isfinite(z) || !std::isfinite(r))
+  if (!(z > p.distance_mm + p.glass_thickness_mm) || !std::isfinite(z) ||
+      !std::isfinite(r))
     return PortStatus::kNotInWater;
   if (r < 1e-12 * z) {
     *s = ParaxialPortFraction(p, z);
@@ -55,14 +58,16 @@ inline PortStatus SolvePortFraction(const FlatPort& p, double z, double r, doubl
   }
   double lo = 0.0, hi = 1.0;
   // An inside index above the glass's or the water's bounds the air angle.
-  const double limit = std::min(p.glass_thickness_mm > 0.0 ? p.glass_index : 1e9, p.water_index);
+  const double limit =
+      std::min(p.glass_thickness_mm > 0.0 ? p.glass_index : 1e9, p.water_index);
   if (p.inside_index > limit) {
     const double sin_max = limit / p.inside_index;
     const double a_max = p.distance_mm * sin_max / std::sqrt(1.0 - sin_max * sin_max);
     hi = std::min(1.0, (1.0 - 1e-12) * a_max / r);
   }
   double g_lo = PortSnellResidual(p, z, r, lo), g_hi = PortSnellResidual(p, z, r, hi);
-  if (!(g_hi >= 0.0)) return PortStatus::kTotalInternalReflection;  // beyond the critical angle
+  if (!(g_hi >= 0.0))
+    return PortStatus::kTotalInternalReflection;  // beyond the critical angle
   if (!(g_lo < 0.0)) {
     *s = lo;
     return PortStatus::kOk;
@@ -99,7 +104,8 @@ inline PortStatus SolvePortFraction(const FlatPort& p, double z, double r, doubl
 // only needs it to about 1e-8).
 inline double PortSnellSlope(const FlatPort& p, double z, double r, double s) {
   const double h = 1e-7;
-  return (PortSnellResidual(p, z, r, s + h) - PortSnellResidual(p, z, r, s - h)) / (2.0 * h);
+  return (PortSnellResidual(p, z, r, s + h) - PortSnellResidual(p, z, r, s - h)) /
+         (2.0 * h);
 }
 
 // The in-air ray direction (any length) that reaches X through the port, in
@@ -120,7 +126,8 @@ bool AirDirectionThroughPort(const FlatPort& p, const T* X, T* direction) {
   if (SolvePortFraction(p, zd, rd, &s, &iterations) != PortStatus::kOk) return false;
   T sT = T(s);
   if (rd >= 1e-12 * zd) {
-    const T r = sqrt(radial[0] * radial[0] + radial[1] * radial[1] + radial[2] * radial[2]);
+    const T r =
+        sqrt(radial[0] * radial[0] + radial[1] * radial[1] + radial[2] * radial[2]);
     sT = T(s) - PortSnellResidual<T>(p, z, r, T(s)) / PortSnellSlope(p, zd, rd, s);
   }
   for (int i = 0; i < 3; ++i) direction[i] = p.distance_mm * n[i] + sT * radial[i];

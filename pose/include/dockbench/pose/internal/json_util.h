@@ -12,10 +12,12 @@ namespace dockbench::json_util {
 
 // The parsed value, or a discarded value when the text is malformed or a key
 // repeats (then *duplicate names the key).
-inline nlohmann::json ParseRejectingDuplicateKeys(const std::string& text, std::string* duplicate) {
+inline nlohmann::json ParseRejectingDuplicateKeys(const std::string& text,
+                                                  std::string* duplicate) {
   std::vector<std::set<std::string>> keys;  // one set per open object
   duplicate->clear();
-  nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+  nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
     if (event == E::object_start) keys.emplace_back();
     if (event == E::object_end && !keys.empty()) keys.pop_back();

@@ -4,13 +4,13 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "dockbench/pose/seed.h"
-
 #include <cmath>
 #include <optional>
 #include <string>
 #include <unordered_set>
 #include <vector>
+
+#include "dockbench/pose/seed.h"
 
 namespace dockbench::yaml_util {
 
@@ -59,7 +59,8 @@ inline int AsInt(const YAML::Node& node, const std::string& field) {
 inline std::uint64_t AsSeed(const YAML::Node& node, const std::string& field) {
   std::uint64_t seed = 0;
   if (!node.IsScalar() || !ParseSeed(node.Scalar(), &seed))
-    throw FieldError{field, "expected an integer in [0, 2^64 - 1], got '" + (node.IsScalar() ? node.Scalar() : "") + "'"};
+    throw FieldError{field, "expected an integer in [0, 2^64 - 1], got '" +
+                                (node.IsScalar() ? node.Scalar() : "") + "'"};
   return seed;
 }
 
@@ -68,7 +69,8 @@ inline std::string AsString(const YAML::Node& node, const std::string& field) {
   return node.Scalar();
 }
 
-inline std::vector<double> AsFiniteList(const YAML::Node& node, const std::string& field) {
+inline std::vector<double> AsFiniteList(const YAML::Node& node,
+                                        const std::string& field) {
   if (!node.IsSequence()) throw FieldError{field, "expected a list of numbers"};
   std::vector<double> out;
   for (std::size_t i = 0; i < node.size(); ++i)
@@ -89,11 +91,13 @@ inline void RejectDuplicateKeys(const YAML::Node& root) {
       for (const auto& kv : node) {
         const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(complex key)";
         const std::string field = path.empty() ? key : path + "." + key;
-        if (!seen.insert(key).second) throw FieldError{field, "given twice (the second would be ignored)"};
+        if (!seen.insert(key).second)
+          throw FieldError{field, "given twice (the second would be ignored)"};
         stack.push_back({kv.second, field});
       }
     } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) stack.push_back({node[i], path + "[" + std::to_string(i) + "]"});
+      for (std::size_t i = 0; i < node.size(); ++i)
+        stack.push_back({node[i], path + "[" + std::to_string(i) + "]"});
     }
   }
 }
@@ -105,9 +109,9 @@ inline YAML::Node LoadYaml(const std::string& text) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw FieldError{"(syntax)", "malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                                     ", column " + std::to_string(e.mark.column + 1) + ": " +
-                                     e.msg};
+    throw FieldError{"(syntax)", "malformed YAML at line " +
+                                     std::to_string(e.mark.line + 1) + ", column " +
+                                     std::to_string(e.mark.column + 1) + ": " + e.msg};
   }
   RejectDuplicateKeys(root);
   return root;
@@ -115,7 +119,8 @@ inline YAML::Node LoadYaml(const std::string& text) {
 
 // Our own formats (layout, study, envelope) reject keys they do not know, so
 // a misspelt option ("trails: 1000") is an error, not a silently ignored line.
-inline void RejectUnknownKeys(const YAML::Node& map, std::initializer_list<const char*> known,
+inline void RejectUnknownKeys(const YAML::Node& map,
+                              std::initializer_list<const char*> known,
                               const std::string& field) {
   if (!map.IsMap()) return;
   for (const auto& kv : map) {
@@ -125,7 +130,8 @@ inline void RejectUnknownKeys(const YAML::Node& map, std::initializer_list<const
     if (ok) continue;
     std::string list;
     for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-    throw FieldError{field.empty() ? key : field + "." + key, "unknown field (known: " + list + ")"};
+    throw FieldError{field.empty() ? key : field + "." + key,
+                     "unknown field (known: " + list + ")"};
   }
 }
 
@@ -133,7 +139,8 @@ inline void RejectUnknownKeys(const YAML::Node& map, std::initializer_list<const
 // against values whose squares overflow.
 inline double AsBounded(const YAML::Node& node, const std::string& field, double limit) {
   const double v = AsFinite(node, field);
-  if (std::abs(v) > limit) throw FieldError{field, "magnitude above " + std::to_string(limit)};
+  if (std::abs(v) > limit)
+    throw FieldError{field, "magnitude above " + std::to_string(limit)};
   return v;
 }
 
