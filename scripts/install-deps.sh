@@ -8,7 +8,7 @@ packages=(
   libceres-dev libeigen3-dev libopencv-dev libopencv-contrib-dev
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev gnuplot-nox
-  clang libclang-rt-14-dev lld
+  clang libclang-rt-14-dev lld clang-format
 )
 
 missing=()

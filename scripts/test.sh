@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds dockbench and runs every test: the quick and slow suites, the quick
+# Checks the C++ sources against .clang-format, builds dockbench and runs
+# every test: the quick and slow suites, the quick
 # suite again under AddressSanitizer + UndefinedBehaviorSanitizer, and each
 # libFuzzer target for a fixed number of seeded inputs from its seed corpus.
 # Tests that use the shared real data find it through DOCKBENCH_SHARED_DATA
@@ -7,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/check-format.sh
 bash scripts/build.sh
 if [ -z "${DOCKBENCH_SHARED_DATA:-}" ] && [ -d ../shared/data ]; then
   DOCKBENCH_SHARED_DATA="$(cd ../shared/data && pwd)"
