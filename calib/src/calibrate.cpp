@@ -10,6 +10,7 @@
 
 #include "cross_validation.h"
 #include "dockbench/pose/estimate.h"
+#include "dockbench/pose/solver_tolerances.h"
 #include "intrinsics.h"
 
 namespace dockbench {
@@ -358,9 +359,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-15;
-  so.gradient_tolerance = 1e-15;
-  so.parameter_tolerance = 1e-14;
+  ApplyTolerances(kCalibrationTolerances, &so);
   so.logging_type = ceres::SILENT;
   // Outlier rounds end when nothing is dropped; each drops at least one
   // corner or view, and the bound stops a pathological set early.

@@ -112,6 +112,9 @@ ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const Camer
           nullptr, aa);
     }
   ceres::Solver::Options so;
+  // Ceres's default tolerances (not solver_tolerances.h): three rotation
+  // parameters that only align two projections for a comparison, not a
+  // result anything downstream refines from.
   so.linear_solver_type = ceres::DENSE_QR;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dockbench/pose/estimate.h"
+#include "dockbench/pose/solver_tolerances.h"
 #include "dockbench/pose/synthetic.h"
 #include "intrinsics.h"
 
@@ -123,9 +124,7 @@ EquivalentPinhole FitEquivalentPinhole(const CameraModel& port_camera,
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
-  so.function_tolerance = 1e-15;
-  so.gradient_tolerance = 1e-15;
-  so.parameter_tolerance = 1e-14;
+  ApplyTolerances(kCalibrationTolerances, &so);
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);

@@ -12,6 +12,7 @@
 #include "cross_validation.h"
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/pose/estimate.h"
+#include "dockbench/pose/solver_tolerances.h"
 
 namespace dockbench {
 namespace {
@@ -220,9 +221,7 @@ RefractiveResult SolvePort(const CameraModel& in_air,
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = max_iterations;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-12;
+  ApplyTolerances(kRefractiveTolerances, &so);
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);

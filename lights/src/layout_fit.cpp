@@ -15,6 +15,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/image_io.h"
 #include "dockbench/pose/report_format.h"
+#include "dockbench/pose/solver_tolerances.h"
 
 namespace dockbench {
 namespace {
@@ -285,12 +286,7 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_SCHUR;
   solver.max_num_iterations = o.max_iterations;
-  // A relative cost change of 1e-12 is far below what the pixels resolve
-  // (the pose refinement and the calibration stop at 1e-14 and 1e-15: their
-  // problems are smaller, and this one has hundreds of poses).
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-12;
+  ApplyTolerances(kLayoutFitTolerances, &solver);
   solver.num_threads = 1;
 
   // Each observation's squared reprojection error (px^2) at the current

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dockbench/pose/solver_tolerances.h"
 #include "residuals.h"
 
 namespace dockbench {
@@ -184,12 +185,7 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       AutoDiff f(stacked);
       ceres::TinySolver<AutoDiff> solver;
       solver.options.max_num_iterations = options.max_iterations;
-      // TinySolver's function tolerance is absolute (px^2); 1e-12 px^2 and a
-      // relative step of 1e-10 are far below any pixel noise yet stop the
-      // iterations that only chase rounding.
-      solver.options.gradient_tolerance = 1e-12;
-      solver.options.parameter_tolerance = 1e-10;
-      solver.options.function_tolerance = 1e-12;
+      ApplyTolerances(kPoseRefineTinySolverTolerances, &solver.options);
       const auto& summary = solver.Solve(f, &x);
       iterations += summary.iterations;
       switch (summary.status) {
@@ -229,9 +225,7 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       ceres::Solver::Options so;
       so.linear_solver_type = ceres::DENSE_QR;
       so.max_num_iterations = options.max_iterations;
-      so.function_tolerance = 1e-14;
-      so.gradient_tolerance = 1e-14;
-      so.parameter_tolerance = 1e-12;
+      ApplyTolerances(kPoseRefineTolerances, &so);
       so.logging_type = ceres::SILENT;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cp, &summary);
