@@ -39,9 +39,11 @@ if(DOCKBENCH_USE_LLD AND DOCKBENCH_LLD)
   add_link_options(-fuse-ld=lld)
 endif()
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio aruco)
+set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d imgcodecs videoio aruco)
+find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS})
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -86,6 +88,32 @@ add_subdirectory(layout)
 add_subdirectory(render)
 add_subdirectory(lights)
 add_subdirectory(apps)
+
+# Install: the libraries with their public headers, the command line, a CMake
+# package (find_package(dockbench CONFIG)) and a pkg-config file; the test
+# suite builds a small consumer against an installed tree (tests/install/).
+set(dockbench_libraries dockbench_pose dockbench_calib dockbench_groundtest dockbench_layout
+  dockbench_render dockbench_lights)
+install(TARGETS ${dockbench_libraries} EXPORT dockbenchTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS dockbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir pose calib groundtest layout render lights)
+  install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+set(dockbench_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/dockbench)
+install(EXPORT dockbenchTargets NAMESPACE dockbench:: DESTINATION ${dockbench_cmake_dir})
+include(CMakePackageConfigHelpers)
+string(REPLACE ";" " " DOCKBENCH_OPENCV_COMPONENTS "${DOCKBENCH_OPENCV_COMPONENTS}")
+configure_package_config_file(cmake/dockbenchConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dockbenchConfig.cmake INSTALL_DESTINATION ${dockbench_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dockbenchConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dockbenchConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/dockbenchConfigVersion.cmake DESTINATION ${dockbench_cmake_dir})
+configure_file(cmake/dockbench.pc.in ${CMAKE_CURRENT_BINARY_DIR}/dockbench.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dockbench.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(DOCKBENCH_BUILD_TESTS)
   enable_testing()

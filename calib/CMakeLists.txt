@@ -13,8 +13,10 @@ add_library(dockbench_calib
 )
 add_library(dockbench::calib ALIAS dockbench_calib)
 target_include_directories(dockbench_calib PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_calib PROPERTIES EXPORT_NAME calib)
 target_link_libraries(dockbench_calib
   PUBLIC dockbench::pose
-  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_calib <ceres/ceres.h>)

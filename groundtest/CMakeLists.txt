@@ -8,9 +8,11 @@ add_library(dockbench_groundtest
 )
 add_library(dockbench::groundtest ALIAS dockbench_groundtest)
 target_include_directories(dockbench_groundtest PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_groundtest PROPERTIES EXPORT_NAME groundtest)
 target_link_libraries(dockbench_groundtest
   PUBLIC dockbench::pose
-  PRIVATE ${GeographicLib_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json dockbench_warnings)
+  PRIVATE ${GeographicLib_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_groundtest)
-target_include_directories(dockbench_groundtest PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_include_directories(dockbench_groundtest PRIVATE $<BUILD_INTERFACE:${GeographicLib_INCLUDE_DIRS}>)

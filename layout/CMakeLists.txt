@@ -7,8 +7,10 @@ add_library(dockbench_layout
 )
 add_library(dockbench::layout ALIAS dockbench_layout)
 target_include_directories(dockbench_layout PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_layout PROPERTIES EXPORT_NAME layout)
 target_link_libraries(dockbench_layout
   PUBLIC dockbench::pose
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json dockbench_warnings)
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_layout)

@@ -11,8 +11,10 @@ add_library(dockbench_lights
 )
 add_library(dockbench::lights ALIAS dockbench_lights)
 target_include_directories(dockbench_lights PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_lights PROPERTIES EXPORT_NAME lights)
 target_link_libraries(dockbench_lights
   PUBLIC dockbench::pose ${OpenCV_LIBS}
-  PRIVATE dockbench_warnings)
+  PRIVATE $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_lights)

@@ -21,8 +21,10 @@ add_library(dockbench_pose
 )
 add_library(dockbench::pose ALIAS dockbench_pose)
 target_include_directories(dockbench_pose PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_pose PROPERTIES EXPORT_NAME pose)
 target_link_libraries(dockbench_pose
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
-  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json dockbench_warnings)
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_pose <ceres/ceres.h>)

@@ -9,8 +9,10 @@ add_library(dockbench_render
 )
 add_library(dockbench::render ALIAS dockbench_render)
 target_include_directories(dockbench_render PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(dockbench_render PROPERTIES EXPORT_NAME render)
 target_link_libraries(dockbench_render
   PUBLIC dockbench::pose dockbench::lights ${OpenCV_LIBS}
-  PRIVATE fmt::fmt dockbench_warnings)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_render)

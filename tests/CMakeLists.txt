@@ -39,6 +39,17 @@ add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(lights)
 
+# An installed tree is consumable: find_package(dockbench CONFIG) and
+# pkg-config each build a small program against it (tests/install/run.sh).
+# Not in the sanitized build, whose libraries need the sanitizer runtime.
+if(NOT DOCKBENCH_SANITIZE AND NOT DOCKBENCH_FUZZ)
+  add_test(NAME Install.AConsumerBuildsAgainstTheInstalledTree
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+  set_tests_properties(Install.AConsumerBuildsAgainstTheInstalledTree PROPERTIES
+    LABELS install TIMEOUT 300)
+endif()
+
 # The labelling aid for the real-footage labels (tests/data/README.md); built
 # with the slow suites, which use the labels.
 if(DOCKBENCH_SLOW_TESTS)

@@ -10,8 +10,8 @@
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/yaml_util.h"
 #include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/pose/yaml_fields.h"
 
 namespace dockbench {
 namespace {

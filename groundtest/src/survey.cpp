@@ -3,7 +3,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/yaml_util.h"
+#include "dockbench/pose/yaml_fields.h"
 
 namespace dockbench {
 

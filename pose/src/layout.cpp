@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/yaml_util.h"
+#include "dockbench/pose/yaml_fields.h"
 
 namespace dockbench {
 namespace {

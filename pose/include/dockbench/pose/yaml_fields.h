@@ -1,5 +1,6 @@
-// Helpers for reading YAML fields with errors that name the field. Shared by
-// the loaders of every dockbench library; not part of the stable API.
+// Reading YAML fields with errors that name the field: the helpers every
+// dockbench loader (camera, layout, target, study, survey, envelope) uses,
+// public so that each library reads its files the same way.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

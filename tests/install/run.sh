@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the build tree into a fresh prefix and builds a program outside the
+# tree against it twice: through find_package(dockbench CONFIG) and through
+# pkg-config. Each build runs and checks its answers (consumer/consumer.cpp).
+#   run.sh BUILD_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+build="$1" src="$2" work="$3"
+rm -rf "$work"
+mkdir -p "$work"
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+test -x "$prefix/bin/dockbench" || { echo "install: no bin/dockbench"; exit 1; }
+"$prefix/bin/dockbench" --help > /dev/null
+
+# CMake package. Only the installed prefix is searched: nothing of the build
+# tree or the sources can leak in.
+cmake -S "$src/tests/install/consumer" -B "$work/cmake-build" -G Ninja \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF > "$work/cmake-configure.log" 2>&1 ||
+  { cat "$work/cmake-configure.log"; exit 1; }
+cmake --build "$work/cmake-build" > "$work/cmake-build.log" 2>&1 ||
+  { tail -n 40 "$work/cmake-build.log"; exit 1; }
+"$work/cmake-build/consumer" "$src/fixtures"
+
+# pkg-config, relocated with the prefix.
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+pkg-config --exists dockbench
+# shellcheck disable=SC2046
+c++ -std=c++17 -O1 "$src/tests/install/consumer/consumer.cpp" -o "$work/consumer-pc" \
+  $(pkg-config --cflags --libs dockbench) > "$work/pkg-config-build.log" 2>&1 ||
+  { tail -n 40 "$work/pkg-config-build.log"; exit 1; }
+"$work/consumer-pc" "$src/fixtures"
