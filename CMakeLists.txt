@@ -42,8 +42,11 @@ endif()
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
-set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d imgcodecs videoio aruco)
-find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS})
+# Each library links the OpenCV modules its sources use, and only those:
+# videoio (with its ffmpeg/GStreamer tree) only in the command line, so a
+# program or binding that links the libraries does not load it.
+set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d features2d imgcodecs aruco)
+find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS} videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

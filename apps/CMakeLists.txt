@@ -15,7 +15,7 @@ target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli
   PUBLIC dockbench::pose dockbench::calib dockbench::groundtest dockbench::layout dockbench::lights
     dockbench::render
-  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
+  PRIVATE opencv_videoio opencv_imgcodecs opencv_imgproc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
 dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 
 add_executable(dockbench main.cpp)

@@ -15,6 +15,6 @@ target_include_directories(dockbench_lights PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_lights PROPERTIES EXPORT_NAME lights)
 target_link_libraries(dockbench_lights
-  PUBLIC dockbench::pose ${OpenCV_LIBS}
-  PRIVATE $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC dockbench::pose opencv_core
+  PRIVATE opencv_imgcodecs opencv_imgproc $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_lights)

@@ -25,6 +25,6 @@ target_include_directories(dockbench_pose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_pose PROPERTIES EXPORT_NAME pose)
 target_link_libraries(dockbench_pose
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
-  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC Eigen3::Eigen opencv_core yaml-cpp
+  PRIVATE opencv_calib3d opencv_imgcodecs Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_pose <ceres/ceres.h>)
