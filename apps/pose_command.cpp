@@ -626,7 +626,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
         f.covariance = e.covariance;
         f.ratio = e.second_to_best_cost_ratio;
         f.iterations = e.best().iterations;
-        f.termination = e.best().termination;
+        f.termination = e.best().termination_message;
       }
     }
     if (format == "csv")

@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "cross_validation.h"
+#include "dockbench/pose/ceres_termination.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/solver_tolerances.h"
 #include "intrinsics.h"
@@ -372,7 +373,9 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem.get(), &summary);
     r.iterations += static_cast<int>(summary.iterations.size());
-    r.termination = summary.message;
+    r.termination =
+        TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
+    r.termination_message = summary.message;
     if (!summary.IsSolutionUsable()) {
       Fail(&r, PoseStatus::kNoSolution, "Ceres: " + summary.message);
       return r;

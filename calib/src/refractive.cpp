@@ -11,6 +11,7 @@
 
 #include "cross_validation.h"
 #include "dockbench/calib/calibrate.h"
+#include "dockbench/pose/ceres_termination.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/solver_tolerances.h"
 
@@ -227,7 +228,9 @@ RefractiveResult SolvePort(const CameraModel& in_air,
   ceres::Solve(so, &problem, &summary);
   RefractiveResult r;
   r.iterations = static_cast<int>(summary.iterations.size());
-  r.termination = summary.message;
+  r.termination =
+      TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
+  r.termination_message = summary.message;
   if (!summary.IsSolutionUsable())
     return Fail(PoseStatus::kNoSolution, "Ceres: " + summary.message);
   r.camera = in_air;

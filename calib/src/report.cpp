@@ -83,7 +83,7 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
                  {"outlier_sigma", o.outlier_sigma},
                  {"view_outlier_ratio", o.view_outlier_ratio},
                  {"iterations", r.iterations},
-                 {"termination", r.termination}};
+                 {"termination", r.termination_message}};
   j["camera"] = CameraJson(r.camera);
   j["rms_px"] = Number(r.rms_px);
   j["corner_sigma_px"] = Number(r.corner_sigma_px);

@@ -116,7 +116,7 @@ std::string WaterReportJson(const WaterReportInput& in) {
     nlohmann::json m = {
         {"camera", CameraJson(r.camera)},       {"rms_px", r.rms_px},
         {"per_view_rms_px", r.per_view_rms_px}, {"views", in.view_names},
-        {"iterations", r.iterations},           {"termination", r.termination}};
+        {"iterations", r.iterations},           {"termination", r.termination_message}};
     nlohmann::json sigma = nlohmann::json::object();
     for (std::size_t i = 0; i < r.parameter_sigma.size(); ++i)
       sigma[r.parameter_names[i]] = Number(r.parameter_sigma[i]);

@@ -131,7 +131,8 @@ PoseEstimate EstimatePose(const CameraModel& camera,
     c.rms_px = r.rms_px;
     c.residuals_px = r.residuals_px;
     c.iterations = r.iterations;
-    c.termination = options.refine ? r.termination : "not refined";
+    c.termination = options.refine ? r.termination : Termination::kNotRun;
+    c.termination_message = options.refine ? r.termination_message : "not refined";
     c.origin = s.origin;
     estimate.candidates.push_back(std::move(c));
   };
@@ -152,7 +153,7 @@ PoseEstimate EstimatePose(const CameraModel& camera,
     bool present = false;
     for (const auto& c : estimate.candidates)
       present =
-          present || (c.termination.rfind("converged", 0) == 0 &&
+          present || (c.termination == Termination::kConverged &&
                       SamePose(c.cam_from_station, mirrored, 2.0 * M_PI / 180.0, 0.02));
     if (!present) refine_start({mirrored, "refined-flip"});
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dockbench/pose/ceres_termination.h"
 #include "dockbench/pose/solver_tolerances.h"
 #include "residuals.h"
 
@@ -141,7 +142,7 @@ RefineResult EvaluatePose(const CameraModel& camera,
   }
   if (!r.usable) {
     r.residuals_px.clear();
-    r.termination = "pose puts a point behind the camera";
+    r.termination_message = "pose puts a point behind the camera";
     return r;
   }
   r.rms_px = std::sqrt(sum_sq / static_cast<double>(P.size()));
@@ -162,12 +163,13 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
   std::string why;
   if (!options.Validate(&why) || P.size() != pixels.size() || P.empty() ||
       !initial.AllFinite()) {
-    failed.termination = why.empty() ? "invalid input" : why;
+    failed.termination_message = why.empty() ? "invalid input" : why;
     return failed;
   }
   Rigid3d pose = initial;
   int iterations = 0;
-  std::string termination;
+  Termination termination = Termination::kNotRun;
+  std::string message;
   // Re-centre the increment chart when a solve moved far, so delta stays
   // small; and go on while a pass ends at its iteration cap and still lowers
   // the cost, so that the cap does not decide the answer (a long flat valley
@@ -188,21 +190,23 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       ApplyTolerances(kPoseRefineTinySolverTolerances, &solver.options);
       const auto& summary = solver.Solve(f, &x);
       iterations += summary.iterations;
+      termination = Termination::kConverged;
       switch (summary.status) {
         case decltype(solver)::GRADIENT_TOO_SMALL:
-          termination = "converged: gradient tolerance";
+          message = "converged: gradient tolerance";
           break;
         case decltype(solver)::RELATIVE_STEP_SIZE_TOO_SMALL:
-          termination = "converged: parameter tolerance";
+          message = "converged: parameter tolerance";
           break;
         case decltype(solver)::COST_TOO_SMALL:
-          termination = "converged: cost below threshold";
+          message = "converged: cost below threshold";
           break;
         case decltype(solver)::COST_CHANGE_TOO_SMALL:
-          termination = "converged: function tolerance";
+          message = "converged: function tolerance";
           break;
         default:
-          termination = "no convergence: maximum iterations";
+          termination = Termination::kIterationLimit;
+          message = "no convergence: maximum iterations";
       }
     } else {
       ceres::Problem::Options problem_options;
@@ -230,14 +234,21 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cp, &summary);
       iterations += static_cast<int>(summary.iterations.size());
-      termination = std::string(summary.IsSolutionUsable() ? "converged: " : "failed: ") +
-                    summary.message;
+      // A solve stopped at its cap goes on to another pass, as TinySolver's
+      // does (it used to count as converged and stop there).
+      termination =
+          TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
+      const char* prefix = termination == Termination::kConverged ? "converged: "
+                           : termination == Termination::kIterationLimit
+                               ? "no convergence: "
+                               : "failed: ";
+      message = prefix + summary.message;
     }
     const Rigid3d next = Apply(pose, x, scale_mm);
     const double moved = x.head<3>().norm();
     pose = next;
     if (!pose.AllFinite()) break;
-    const bool at_cap = termination.rfind("no convergence", 0) == 0;
+    const bool at_cap = termination == Termination::kIterationLimit;
     const double cost =
         at_cap ? EvaluatePose(camera, P, pixels, pose, options).cost : 0.0;
     if (at_cap && cost < last_cost * (1.0 - 1e-9)) {
@@ -248,7 +259,12 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
   }
   RefineResult r = EvaluatePose(camera, P, pixels, pose, options);
   r.iterations = iterations;
-  if (r.usable) r.termination = termination;
+  if (r.usable) {
+    r.termination = termination;
+    r.termination_message = message;
+  } else {
+    r.termination = Termination::kFailed;  // the message says why
+  }
   return r;
 }
 

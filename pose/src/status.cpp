@@ -1,5 +1,7 @@
 #include "dockbench/pose/status.h"
 
+#include "dockbench/pose/termination.h"
+
 namespace dockbench {
 
 const char* PoseStatusName(PoseStatus status) {
@@ -22,6 +24,20 @@ const char* PoseStatusName(PoseStatus status) {
       return "invalid_input";
     case PoseStatus::kInconsistentFit:
       return "inconsistent_fit";
+  }
+  return "unknown";
+}
+
+const char* TerminationName(Termination termination) {
+  switch (termination) {
+    case Termination::kNotRun:
+      return "not_run";
+    case Termination::kConverged:
+      return "converged";
+    case Termination::kIterationLimit:
+      return "iteration_limit";
+    case Termination::kFailed:
+      return "failed";
   }
   return "unknown";
 }

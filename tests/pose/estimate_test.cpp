@@ -67,7 +67,8 @@ TEST(EstimatePose, NoRefineStillScoresCandidates) {
   const PoseEstimate e = EstimatePose(
       camera, P, AddPixelNoise(*ProjectPoints(camera, P, truth), 1.0, &rng), options);
   ASSERT_TRUE(e.ok());
-  EXPECT_EQ(e.best().termination, "not refined");
+  EXPECT_EQ(e.best().termination, Termination::kNotRun);
+  EXPECT_EQ(e.best().termination_message, "not refined");
   EXPECT_GT(e.best().rms_px, 0.0);
 }
 
@@ -133,9 +134,9 @@ TEST_P(PeerComparison, NeverWorseThanAPeerAtLongRange) {
     if (e.best().cost > peer_cost * (1.0 + 1e-6) + 1e-9) {
       ++worse;
       if (first_worse.empty())
-        first_worse = "k " + std::to_string(k) + ": cost " +
-                      std::to_string(e.best().cost) + " (" + e.best().termination +
-                      ") vs the peer's " + std::to_string(peer_cost);
+        first_worse =
+            "k " + std::to_string(k) + ": cost " + std::to_string(e.best().cost) + " (" +
+            e.best().termination_message + ") vs the peer's " + std::to_string(peer_cost);
     }
   }
   EXPECT_GT(compared, 900);

@@ -43,11 +43,41 @@ TEST(Refine, ConvergesToTruthThroughDistortion) {
     ASSERT_TRUE(pixels);
     const RefineResult r =
         RefinePose(camera, P, *pixels, Perturb(truth, 0.05, 0.05, &rng), {});
-    ASSERT_TRUE(r.usable) << r.termination;
+    ASSERT_TRUE(r.usable) << r.termination_message;
     EXPECT_TRUE(PoseNear(truth, r.cam_from_station, 1e-8, 1e-8)) << "trial " << k;
     EXPECT_LT(r.rms_px, 1e-6);
     EXPECT_EQ(r.residuals_px.size(), P.size());
   }
+}
+
+// Both solvers (TinySolver without a loss, Ceres with one) report how they
+// ended in one vocabulary: a converged solve, one stopped at a cap of one
+// iteration per pass from far off, and refused input.
+TEST(Refine, TerminationSaysHowEachSolverEnded) {
+  auto rng = TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d truth = MakeCamFromStation({10, -5, 20}, {150, -80, 6000});
+  const auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 0.3, &rng);
+  const Rigid3d start = Perturb(truth, 0.15, 0.2, &rng);
+  for (const RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber}) {
+    RefineOptions options;
+    options.loss = loss;
+    const RefineResult converged = RefinePose(camera, P, pixels, start, options);
+    ASSERT_TRUE(converged.usable) << converged.termination_message;
+    EXPECT_EQ(converged.termination, Termination::kConverged)
+        << converged.termination_message;
+    EXPECT_EQ(converged.termination_message.rfind("converged: ", 0), 0u);
+    options.max_iterations = 1;
+    const RefineResult capped = RefinePose(camera, P, pixels, start, options);
+    EXPECT_EQ(capped.termination, Termination::kIterationLimit)
+        << TerminationName(capped.termination) << ": " << capped.termination_message;
+  }
+  const RefineResult refused = RefinePose(camera, P, {}, start, {});
+  EXPECT_FALSE(refused.usable);
+  EXPECT_EQ(refused.termination, Termination::kNotRun);
+  EXPECT_EQ(refused.termination_message, "invalid input");
+  EXPECT_STREQ(TerminationName(Termination::kIterationLimit), "iteration_limit");
 }
 
 TEST(Refine, RobustLossDownweightsAnOutlier) {
@@ -62,7 +92,8 @@ TEST(Refine, RobustLossDownweightsAnOutlier) {
   cauchy.loss_scale_px = 1.0;
   const RefineResult a = RefinePose(camera, P, pixels, truth, plain);
   const RefineResult b = RefinePose(camera, P, pixels, truth, cauchy);
-  ASSERT_TRUE(a.usable && b.usable) << a.termination << " / " << b.termination;
+  ASSERT_TRUE(a.usable && b.usable)
+      << a.termination_message << " / " << b.termination_message;
   const double err_plain = (a.cam_from_station.translation - truth.translation).norm();
   const double err_robust = (b.cam_from_station.translation - truth.translation).norm();
   EXPECT_LT(err_robust, 0.3 * err_plain) << err_robust << " vs " << err_plain;

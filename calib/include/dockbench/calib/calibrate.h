@@ -22,6 +22,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
+#include "dockbench/pose/termination.h"
 
 namespace dockbench {
 
@@ -81,7 +82,8 @@ struct CalibrationResult {
   Eigen::MatrixXd state_covariance;
   std::string covariance_note;  // why either covariance is missing
   int iterations = 0;
-  std::string termination;
+  Termination termination = Termination::kNotRun;
+  std::string termination_message;  // Ceres's summary message
   bool ok() const { return status == PoseStatus::kOk; }
 };
 

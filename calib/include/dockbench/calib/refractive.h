@@ -17,6 +17,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
+#include "dockbench/pose/termination.h"
 
 namespace dockbench {
 
@@ -56,7 +57,8 @@ struct RefractiveResult {
   std::vector<std::string> parameter_names;
   std::vector<double> parameter_sigma;
   int iterations = 0;
-  std::string termination;
+  Termination termination = Termination::kNotRun;
+  std::string termination_message;  // Ceres's summary message
   bool ok() const { return status == PoseStatus::kOk; }
 };
 

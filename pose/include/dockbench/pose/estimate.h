@@ -52,7 +52,8 @@ struct PoseCandidateResult {
   double rms_px = 0.0;
   std::vector<Eigen::Vector2d> residuals_px;
   int iterations = 0;
-  std::string termination;
+  Termination termination = Termination::kNotRun;
+  std::string termination_message;  // as RefineResult's; "not refined" without refinement
   // "rpnp", "rpnp-flip" (mirror of an RPnP pose) or "refined-flip" (mirror of
   // the best refined pose).
   std::string origin;

@@ -19,6 +19,7 @@
 
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/termination.h"
 
 namespace dockbench {
 
@@ -55,7 +56,8 @@ struct RefineOptions {
 
 struct RefineResult {
   bool usable = false;  // finite, every point in front of the camera
-  std::string termination;
+  Termination termination = Termination::kNotRun;
+  std::string termination_message;  // the solver's words, or why it did not run
   int iterations = 0;
   Rigid3d cam_from_station;
   // 1/2 sum of squared residuals (reprojection in px, plus the prior), with the
