@@ -35,9 +35,9 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   const DetectionSource input = DetectionSourceOf(a, "calib-air");
   const DetectionOptions detection = DetectionOptionsOf(a);
   const CalibrationOptions options = CalibrationOptionsOf(a);
-  const Detections d = DetectViews(input, *target, detection, context);
+  const ViewSet d = DetectViews(input, *target, detection, context);
 
-  const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
+  const CalibrationResult r = CalibrateCamera(d.views, d.width_px, d.height_px, options);
   if (!r.ok()) {
     throw RunError("calibration failed: " + r.message);
   }

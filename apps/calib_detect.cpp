@@ -3,99 +3,46 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <functional>
-#include <optional>
 #include <ostream>
 
-#include "dockbench/calib/detection_cache.h"
+#include "dockbench/calib/detection_cache.h"  // FileStamp
 #include "dockbench/calib/uncertainty.h"
 #include "frame_source.h"
 
 namespace dockbench {
-namespace {
 
-void AddDetection(ViewDetection d, const CalibrationTarget& target, Detections* out) {
-  if (out->width == 0) {
-    out->width = d.width_px;
-    out->height = d.height_px;
-  } else if (d.width_px != out->width || d.height_px != out->height) {
-    throw InputError(d.image_path + ": image is " + std::to_string(d.width_px) + " x " +
-                     std::to_string(d.height_px) + ", the others " +
-                     std::to_string(out->width) + " x " + std::to_string(out->height));
-  }
-  if (d.found) {
-    out->views.push_back(ViewFromDetection(d, target));
-    out->detection_of_view.push_back(static_cast<int>(out->all.size()));
-  }
-  out->all.push_back(std::move(d));
-}
-
-}  // namespace
-
-Detections DetectViews(const DetectionSource& a, const CalibrationTarget& target,
-                       const DetectionOptions& options, CommandContext* context) {
-  const std::string source = a.video.empty() ? a.images : a.video;
-  std::string note;
-  DetectionCache cache;
-  if (!a.cache_path.empty()) {
-    std::string error;
-    auto loaded = DetectionCache::Load(
-        a.cache_path, DetectionSettingsKey(target, options), &note, &error);
-    if (!loaded) throw InputError("--cache " + error);
-    cache = std::move(*loaded);
-    if (!note.empty() && !a.quiet) *context->err << a.command << ": " << note << "\n";
-  }
+ViewSet DetectViews(const DetectionSource& a, const CalibrationTarget& target,
+                    const DetectionOptions& detection, CommandContext* context) {
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
-  Detections out;
-  // One image or frame: from the cache when it has it, else detected (and
-  // cached when readable; an unreadable one stops the command).
-  auto take = [&](const std::string& id, const std::string& stamp,
-                  const std::function<ViewDetection()>& detect) {
-    std::optional<ViewDetection> d = cache.Find(id, stamp, target.NumPoints());
-    if (d) {
-      ++out.cached;
-    } else {
-      d = detect();
-      if (d->readable) cache.Store(id, stamp, *d);
-    }
-    if (!d->readable) throw InputError(id + ": " + d->message);
-    AddDetection(std::move(*d), target, &out);
-  };
+  ViewSetOptions options;
+  options.detection = detection;
+  options.cache_path = a.cache_path;
+  if (progress)
+    options.progress = [&](int index, int total, const std::string& name) {
+      if (a.video.empty())
+        *context->err << "\r" << a.command << ": detecting " << index + 1 << "/" << total
+                      << std::flush;
+      else
+        *context->err << "\r" << a.command << ": " << name << std::flush;
+    };
+  ViewSet views;
   if (!a.video.empty()) {
     FrameSource frames("", "", a.video, a.frame_stride);
-    const std::string stamp = FileStamp(a.video);
-    std::string id, error;
-    cv::Mat frame;
-    while (frames.Next(&id, &frame, &error)) {
-      if (progress) *context->err << "\r" << a.command << ": " << id << std::flush;
-      take(id, stamp, [&] { return DetectTargetInImage(frame, id, target, options); });
-    }
-    if (out.all.empty()) throw InputError(a.video + ": no frame could be decoded");
+    views = DetectViewsInFrames(
+        [&](std::string* name, cv::Mat* image, std::string* error) {
+          return frames.Next(name, image, error);
+        },
+        frames.total(), a.video, FileStamp(a.video), target, options);
   } else {
-    const std::vector<std::string> images = ListImages(a.images);
-    if (images.empty())
-      throw InputError(a.images + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
-    for (std::size_t i = 0; i < images.size(); ++i) {
-      if (progress)
-        *context->err << "\r" << a.command << ": detecting " << i + 1 << "/"
-                      << images.size() << std::flush;
-      take(images[i], FileStamp(images[i]),
-           [&] { return DetectTarget(images[i], target, options); });
-    }
+    views = DetectViewsInImages(a.images, target, options);
   }
-  if (progress) *context->err << "\n";
-  if (!a.cache_path.empty()) out.cache_json = cache.ToJson();
-  if (out.views.empty())
-    throw InputError(
-        source + ": the target (" + std::string(TargetTypeName(target.type)) + " " +
-        std::to_string(target.cols) + " x " + std::to_string(target.rows) +
-        ") was found in none of " + std::to_string(out.all.size()) + " images");
-  if (out.views.size() < 3)
-    throw InputError(source + ": the target was found in only " +
-                     std::to_string(out.views.size()) + " of " +
-                     std::to_string(out.all.size()) +
-                     " images; calibration needs at least 3");
-  return out;
+  if (progress && !views.all.empty()) *context->err << "\n";
+  if (!views.cache_note.empty() && !a.quiet)
+    *context->err << a.command << ": " << views.cache_note << "\n";
+  if (views.status == ViewSetStatus::kCacheUnreadable)
+    throw InputError("--cache " + views.message);
+  if (!views.ok()) throw InputError(views.message);
+  return views;
 }
 
 void DeclareCalibOutputs(const CalibFlags& a, CommandOutputs* outputs) {
@@ -194,8 +141,7 @@ CalibrationReportInput PinholeReportInput(const CalibFlags& a,
                                           const CalibrationTarget& target,
                                           const DetectionOptions& detection,
                                           const CalibrationOptions& options,
-                                          const Detections& d,
-                                          const CalibrationResult& r) {
+                                          const ViewSet& d, const CalibrationResult& r) {
   CalibrationReportInput in;
   in.target_path = a.target_path;
   in.images_source = a.video.empty() ? a.images : a.video;
@@ -207,7 +153,7 @@ CalibrationReportInput PinholeReportInput(const CalibFlags& a,
   in.result = r;
   if (a.folds != 0) {
     in.cross_validation =
-        CrossValidateCalibration(d.views, d.width, d.height, options, a.folds);
+        CrossValidateCalibration(d.views, d.width_px, d.height_px, options, a.folds);
     if (!in.cross_validation->ok)
       throw InputError("--folds: " + in.cross_validation->message);
   }

@@ -11,6 +11,7 @@
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
+#include "dockbench/calib/view_set.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -21,18 +22,6 @@ struct DetectionSource {
   std::string cache_path;
   bool quiet = false;
   std::string command;  // names the progress line and notes
-};
-
-// The detections of every image or frame, the views with the target, and
-// the image size they share.
-struct Detections {
-  std::vector<ViewDetection> all;
-  std::vector<CalibrationView> views;
-  std::vector<int> detection_of_view;
-  int width = 0, height = 0;
-  int cached = 0;
-  std::string
-      cache_json;  // the updated cache, for the command to write with its other outputs
 };
 
 // The options calib-air and calib-water share: input, detection, the
@@ -58,11 +47,11 @@ DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
 CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
 DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& command);
 
-// Throws InputError on unreadable input, differing sizes, or fewer than 3
-// views with the target. Writes nothing: the updated cache comes back in
-// Detections::cache_json.
-Detections DetectViews(const DetectionSource& source, const CalibrationTarget& target,
-                       const DetectionOptions& options, CommandContext* context);
+// calib/view_set.h's detection with the command's progress line and cache
+// note; throws InputError when it fails. Writes nothing: the updated cache
+// comes back in ViewSet::cache_json.
+ViewSet DetectViews(const DetectionSource& source, const CalibrationTarget& target,
+                    const DetectionOptions& options, CommandContext* context);
 
 // The in-air tool's report of a pinhole calibration of these detections:
 // cross-validation (--folds) and the uncertainty map included.
@@ -70,7 +59,7 @@ CalibrationReportInput PinholeReportInput(const CalibFlags& flags,
                                           const CalibrationTarget& target,
                                           const DetectionOptions& detection,
                                           const CalibrationOptions& options,
-                                          const Detections& detections,
+                                          const ViewSet& detections,
                                           const CalibrationResult& result);
 
 }  // namespace dockbench

@@ -186,17 +186,18 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     refractive_options.huber_px = a.huber_px;
     if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
   }
-  const Detections d = DetectViews(input, *target, detection, context);
+  const ViewSet d = DetectViews(input, *target, detection, context);
   if (report.in_air &&
-      (report.in_air->width_px != d.width || report.in_air->height_px != d.height))
+      (report.in_air->width_px != d.width_px || report.in_air->height_px != d.height_px))
     throw InputError(a.air_path + ": the in-air calibration is " +
                      std::to_string(report.in_air->width_px) + " x " +
                      std::to_string(report.in_air->height_px) + ", the water images " +
-                     std::to_string(d.width) + " x " + std::to_string(d.height));
+                     std::to_string(d.width_px) + " x " + std::to_string(d.height_px));
 
   std::optional<CalibrationResult> pinhole;
   if (run_pinhole) {
-    const CalibrationResult r = CalibrateCamera(d.views, d.width, d.height, options);
+    const CalibrationResult r =
+        CalibrateCamera(d.views, d.width_px, d.height_px, options);
     if (!r.ok()) {
       throw RunError("calib-water: pinhole model failed: " + r.message);
     }

@@ -10,6 +10,7 @@ add_library(dockbench_calib
   src/uncertainty.cpp
   src/water_report.cpp
   src/target.cpp
+  src/view_set.cpp
 )
 add_library(dockbench::calib ALIAS dockbench_calib)
 target_include_directories(dockbench_calib PUBLIC
