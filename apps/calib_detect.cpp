@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "dockbench/calib/detection_cache.h"  // FileStamp
-#include "dockbench/calib/uncertainty.h"
+#include "dockbench/calib/water_calibration.h"
 #include "frame_source.h"
 
 namespace dockbench {
@@ -137,31 +137,26 @@ DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& comman
   return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
 }
 
+PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& a) {
+  PinholeReportOptions o;
+  o.target_path = a.target_path;
+  o.images_source = a.video.empty() ? a.images : a.video;
+  o.folds = a.folds;
+  o.uncertainty_distance_mm = 1000.0 * a.uncertainty_distance_m;
+  o.uncertainty_step_px = a.uncertainty_step_px;
+  return o;
+}
+
 CalibrationReportInput PinholeReportInput(const CalibFlags& a,
                                           const CalibrationTarget& target,
                                           const DetectionOptions& detection,
                                           const CalibrationOptions& options,
                                           const ViewSet& d, const CalibrationResult& r) {
   CalibrationReportInput in;
-  in.target_path = a.target_path;
-  in.images_source = a.video.empty() ? a.images : a.video;
-  in.target = target;
-  in.detection = detection;
-  in.options = options;
-  in.detections = d.all;
-  in.detection_of_view = d.detection_of_view;
-  in.result = r;
-  if (a.folds != 0) {
-    in.cross_validation =
-        CrossValidateCalibration(d.views, d.width_px, d.height_px, options, a.folds);
-    if (!in.cross_validation->ok)
-      throw InputError("--folds: " + in.cross_validation->message);
-  }
-  in.uncertainty =
-      ProjectionUncertaintyMap(r.camera, r.cam_from_target, r.state_covariance,
-                               1000.0 * a.uncertainty_distance_m, a.uncertainty_step_px);
-  if (!in.uncertainty.ok && !r.covariance_note.empty())
-    in.uncertainty.message = r.covariance_note;
+  std::string error;
+  if (!MakePinholeReportInput(d, target, detection, options, r, PinholeReportOptionsOf(a),
+                              &in, &error))
+    throw InputError("--folds: " + error);
   return in;
 }
 

@@ -12,6 +12,7 @@
 #include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/view_set.h"
+#include "dockbench/calib/water_calibration.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -53,6 +54,8 @@ DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& co
 ViewSet DetectViews(const DetectionSource& source, const CalibrationTarget& target,
                     const DetectionOptions& options, CommandContext* context);
 
+// The report options these flags give (calib/water_calibration.h).
+PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& flags);
 // The in-air tool's report of a pinhole calibration of these detections:
 // cross-validation (--folds) and the uncertainty map included.
 CalibrationReportInput PinholeReportInput(const CalibFlags& flags,

@@ -10,9 +10,7 @@
 
 #include "calib_detect.h"
 #include "commands.h"
-#include "dockbench/calib/port_prediction.h"
-#include "dockbench/calib/refractive.h"
-#include "dockbench/calib/uncertainty.h"
+#include "dockbench/calib/water_calibration.h"
 #include "dockbench/calib/water_report.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/file_util.h"
@@ -70,20 +68,6 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     throw InputError(
         "--hold-offset / --radius-tolerance: dome-port options; give a dome description "
         "with --port");
-  // The pinhole a user would take without any port model: the in-air one
-  // behind a dome (a centred dome changes nothing), focal x n behind a flat
-  // port (the hand rule).
-  auto naive_pinhole = [&](double water_index) {
-    if (dome) {
-      CameraModel c = *report.in_air;
-      c.name = "in-air intrinsics unchanged";
-      return std::make_pair(
-          std::string("in-air intrinsics unchanged (a centred dome's pinhole)"), c);
-    }
-    return std::make_pair(
-        "focal x " + std::to_string(water_index).substr(0, 5) + " (hand rule)",
-        ScaledFocalPinhole(*report.in_air, water_index));
-  };
   std::vector<Eigen::Vector3d> landmarks;
   if (!a.layout_path.empty()) {
     const auto layout = ReadLayoutFile(a.layout_path, &error);
@@ -96,18 +80,23 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
       throw InputError("--ranges: each in (0, 1000] m");
     ranges_mm.push_back(1000.0 * r);
   }
-  EquivalentPinholeOptions fit;
-  fit.min_range_mm = *std::min_element(ranges_mm.begin(), ranges_mm.end());
-  fit.max_range_mm = *std::max_element(ranges_mm.begin(), ranges_mm.end());
-  // The range table of a port camera against its best pinhole (fitted once,
-  // by the caller, who also shows it among the predictions).
-  auto range_study = [&](const CameraModel& port_camera, const std::string& of,
-                         const EquivalentPinhole& best) {
-    if (!best.ok)
-      throw InputError("pinhole approximation of the " + of + ": " + best.message);
-    report.range_study_of = of;
-    report.best_pinhole = best;
-    report.ranges = PinholeErrorByRange(port_camera, best.pinhole, ranges_mm, landmarks);
+  WaterCalibrationOptions water;
+  water.ranges_mm = ranges_mm;
+  water.landmarks_mm = landmarks;
+  water.folds = a.folds;
+  // A failed solve is a failure while running (exit 1); folds that cannot be
+  // made and a port no pinhole approximates are bad input (exit 2).
+  auto raise = [](const WaterCalibration& w, const std::string& folds_or_fit_prefix) {
+    switch (w.status) {
+      case WaterCalibrationStatus::kPinholeFailed:
+        throw RunError("calib-water: pinhole model failed: " + w.message);
+      case WaterCalibrationStatus::kRefractiveFailed:
+        throw RunError("calib-water: refractive model failed: " + w.message);
+      case WaterCalibrationStatus::kCrossValidationFailed:
+        throw InputError("--folds: " + w.message);
+      default:
+        throw InputError(folds_or_fit_prefix + w.message);
+    }
   };
 
   if (a.predict) {
@@ -117,26 +106,17 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
           "description)");
     if (!a.images.empty() || !a.video.empty())
       throw InputError("--predict: uses no images; drop --images / --video");
-    CameraModel port_camera = *report.in_air;
-    report.port_description->ApplyTo(&port_camera);
-    const EquivalentPinhole predicted = FitEquivalentPinhole(port_camera, fit);
-    if (!predicted.ok) throw InputError("--predict: " + predicted.message);
-    report.predicted = predicted;
-    report.checks.push_back(
-        {"predicted (port description)", predicted.pinhole, {}, 0.0, {}});
-    const auto naive = naive_pinhole(report.port_description->WaterIndex());
-    report.checks.push_back(
-        {dome ? naive.first : "focal x water index", naive.second, {}, 0.0, {}});
-    range_study(port_camera, "described port camera", predicted);
-    CameraModel out = predicted.pinhole;
-    out.name = "calib-water-predicted";
+    const WaterCalibration w = PredictInWater(report, water);
+    if (!w.ok()) raise(w, "--predict: ");
+    const CameraModel& out = w.camera;
+    const EquivalentPinhole& predicted = *w.report.predicted;
     if (!a.pinhole_output.empty())
       throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
     if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
     if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir),
-                                                  report, !a.no_plots, &error))
+                                                  w.report, !a.no_plots, &error))
       throw InputError(error);
-    if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
+    if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(w.report));
     outputs.Stage(a.output_path, CameraYaml(out, a.format));
     outputs.Commit();
     if (a.output_path != "-" && !a.output_path.empty())
@@ -163,8 +143,12 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   const DetectionSource input = DetectionSourceOf(a, "calib-water");
   const DetectionOptions detection = DetectionOptionsOf(a);
   const CalibrationOptions options = CalibrationOptionsOf(a);
-  RefractiveOptions refractive_options;
-  DomeRefractiveOptions dome_options;
+  water.pinhole = run_pinhole;
+  water.refractive = run_refractive;
+  water.pinhole_options = options;
+  water.pinhole_report = PinholeReportOptionsOf(a);
+  RefractiveOptions& refractive_options = water.flat_options;
+  DomeRefractiveOptions& dome_options = water.dome_options;
   if (dome) {
     dome_options.initial_dome = *report.port_description->dome;
     dome_options.estimate_offset = !a.hold_offset;
@@ -194,73 +178,11 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
                      std::to_string(report.in_air->height_px) + ", the water images " +
                      std::to_string(d.width_px) + " x " + std::to_string(d.height_px));
 
-  std::optional<CalibrationResult> pinhole;
-  if (run_pinhole) {
-    const CalibrationResult r =
-        CalibrateCamera(d.views, d.width_px, d.height_px, options);
-    if (!r.ok()) {
-      throw RunError("calib-water: pinhole model failed: " + r.message);
-    }
-    pinhole = r;
-    report.pinhole = PinholeReportInput(a, *target, detection, options, d, r);
-  }
-  if (run_refractive) {
-    const RefractiveResult r =
-        dome ? CalibrateDomePort(*report.in_air, d.views, dome_options)
-             : CalibrateFlatPort(*report.in_air, d.views, refractive_options);
-    if (!r.ok()) {
-      throw RunError("calib-water: refractive model failed: " + r.message);
-    }
-    report.refractive = r;
-    for (const auto& v : d.views) report.view_names.push_back(v.name);
-    if (a.folds != 0) {
-      report.refractive_cv =
-          dome ? CrossValidateDomePort(*report.in_air, d.views, dome_options, a.folds)
-               : CrossValidateFlatPort(*report.in_air, d.views, refractive_options,
-                                       a.folds);
-      if (!report.refractive_cv->ok)
-        throw InputError("--folds: " + report.refractive_cv->message);
-    }
-  }
-  std::optional<CameraModel> described;
-  if (report.in_air && report.port_description) {
-    described = *report.in_air;
-    report.port_description->ApplyTo(&*described);
-  }
-  std::optional<EquivalentPinhole> from_estimate;
-  if (report.refractive)
-    from_estimate = FitEquivalentPinhole(report.refractive->camera, fit);
-  if (report.in_air) {
-    auto check = [&](const std::string& name, const CameraModel& c) {
-      PredictionCheck k{name, c, {}, 0.0, {}};
-      if (pinhole)
-        k.vs_water = CompareProjectionsAligned(c, pinhole->camera, 20.0, &k.rotation_deg);
-      const PosedViews posed = PoseViewsWithCamera(c, d.views);
-      if (posed.ok) k.views_rms_px = posed.rms_px;
-      report.checks.push_back(k);
-    };
-    if (described) {
-      const EquivalentPinhole predicted = FitEquivalentPinhole(*described, fit);
-      if (predicted.ok) {
-        report.predicted = predicted;
-        check("predicted from the port description (no water images)", predicted.pinhole);
-      }
-    }
-    if (from_estimate && from_estimate->ok)
-      check("pinhole of the estimated port", from_estimate->pinhole);
-    const double n = report.refractive         ? report.refractive->camera.WaterIndex()
-                     : report.port_description ? report.port_description->WaterIndex()
-                                               : 1.333;
-    const auto naive = naive_pinhole(n);
-    check(naive.first, naive.second);
-  }
-  if (report.refractive)
-    range_study(report.refractive->camera, "estimated port camera", *from_estimate);
-  else if (report.predicted && described)
-    range_study(*described, "described port camera", *report.predicted);
-
-  CameraModel out = report.refractive ? report.refractive->camera : pinhole->camera;
-  out.name = report.refractive ? "calib-water-refractive" : "calib-water-pinhole";
+  const WaterCalibration w = CalibrateInWater(report, d, *target, detection, water);
+  if (!w.ok()) raise(w, "");
+  const std::optional<CalibrationResult>& pinhole = w.pinhole;
+  report = w.report;
+  const CameraModel& out = w.camera;
   if (!a.pinhole_output.empty()) {
     CameraModel p = pinhole->camera;
     p.name = "calib-water-pinhole";

@@ -11,6 +11,7 @@ add_library(dockbench_calib
   src/water_report.cpp
   src/target.cpp
   src/view_set.cpp
+  src/water_calibration.cpp
 )
 add_library(dockbench::calib ALIAS dockbench_calib)
 target_include_directories(dockbench_calib PUBLIC

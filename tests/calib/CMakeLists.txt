@@ -1,5 +1,6 @@
 dockbench_test(calib_tests
   SOURCES calib_test.cpp refractive_test.cpp view_set_test.cpp
+          water_calibration_test.cpp
   LIBS dockbench::calib ${OpenCV_LIBS})
 # Ray-traced renders of every view: seconds in Release, minutes under the
 # sanitizers, so these run with the slow label (the Release suite only).
