@@ -68,8 +68,11 @@ CellResult RunCell(const Layout& layout, const CameraModel& camera, const Envelo
     Rigid3d truth = c.cam_from_station;
     if (e.pointing_jitter_deg > 0.0) {
       // The camera's aim wanders about its own x and y axes.
-      const Eigen::Vector3d delta(unit(rng) * e.pointing_jitter_deg * kRadPerDeg,
-                                  unit(rng) * e.pointing_jitter_deg * kRadPerDeg, 0.0);
+      // One draw per statement: argument order is unspecified (gcc and
+      // clang differ), and a seed must give one report.
+      const double about_x = unit(rng) * e.pointing_jitter_deg * kRadPerDeg;
+      const double about_y = unit(rng) * e.pointing_jitter_deg * kRadPerDeg;
+      const Eigen::Vector3d delta(about_x, about_y, 0.0);
       const Eigen::Matrix3d R_jitter = RotationFromAngleAxis(delta);
       truth.rotation = R_jitter * truth.rotation;
       truth.translation = R_jitter * truth.translation;

@@ -86,6 +86,15 @@ bool ConvexPosition(const std::vector<BlobView>& views, const std::vector<int>& 
   return hull.size() == members.size();
 }
 
+// Of two images of the station on disjoint blobs, the lower (the station
+// below its reflection) may have lost a light or two the reflection kept: a
+// lamp or glint merged into it, a light at the border. It competes with up
+// to a quarter fewer lights than the most any assignment explains.
+int FewestForTheLowerImage(int most, const MatchOptions& o) {
+  if (!o.prefer_lower_of_two_images) return most;
+  return std::max(o.min_lights, most - std::max(1, most / 4));
+}
+
 }  // namespace
 
 const char* MatchStatusName(MatchStatus s) {
@@ -588,21 +597,36 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       const int L = static_cast<int>(subset.size());
       if (L < o.min_lights || L > K) continue;
       // A smaller set cannot give an assignment with more lights than one
-      // found already (lights off its conic would be on a larger one).
+      // found already (lights off its conic would be on a larger one); it
+      // can still be the station below a reflection that kept more lights
+      // (prefer_lower_of_two_images), so those keep being searched.
       int best_matched = 0;
       for (const auto& a : passing) best_matched = std::max(best_matched, a.matched);
-      if (L + (M - K) < best_matched) continue;
+      if (L + (M - K) < FewestForTheLowerImage(best_matched, o)) continue;
       try_ring_set(subset);
       if (truncated) break;
     }
-    if (passing.empty() && !truncated) {
-      // A lamp on top of a light moves its centroid but can stay on the
-      // ring's conic: retry each set without one of its blobs.
+    // A lamp on top of a light moves its centroid but can stay on the
+    // ring's conic: retry each set without one of its blobs. When something
+    // passed already, only the sets on blobs none of it uses: the station
+    // below a reflection that passed on all its lights can be such a set.
+    const bool retry_every_set = passing.empty();
+    std::set<int> blobs_passed;
+    for (const auto& a : passing)
+      for (int b : a.blob_of_light)
+        if (b >= 0) blobs_passed.insert(b);
+    auto uses_passed_blob = [&](const std::vector<int>& subset) {
+      for (int v : subset)
+        if (blobs_passed.count(views[v].index)) return true;
+      return false;
+    };
+    if ((retry_every_set || o.prefer_lower_of_two_images) && !truncated) {
       std::set<std::vector<int>> retried;
       for (const auto& subset : subsets) {
         if (static_cast<int>(subset.size()) <= o.min_lights ||
             static_cast<int>(subset.size()) > K)
           continue;
+        if (!retry_every_set && uses_passed_blob(subset)) continue;
         for (std::size_t drop = 0; drop < subset.size() && !truncated; ++drop) {
           std::vector<int> smaller = subset;
           smaller.erase(smaller.begin() + static_cast<std::ptrdiff_t>(drop));
@@ -689,8 +713,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       YawPitchRollDeg ypr{0.0, o.attitude_prior->pitch_deg, o.attitude_prior->roll_deg};
       down_cam = RotationFromYawPitchRoll(ypr) * Eigen::Vector3d::UnitY();
     }
+    const int fewest = FewestForTheLowerImage(result.best.matched, o);
     for (const auto& a : passing) {
-      if (a.matched != result.best.matched || !disjoint(a, result.best)) continue;
+      if (a.matched < fewest || !disjoint(a, result.best)) continue;
       const auto lower = [&](const LightAssignment& x) {
         return x.cam_from_station.translation.dot(down_cam) /
                x.cam_from_station.translation.norm();

@@ -22,8 +22,11 @@ Rigid3d SampleDockingPose(const CameraModel& camera, const DockingPoseSampler& s
   // Bearing of the station origin inside a fraction of the field of view.
   const double half_x = 0.5 * camera.width_px / camera.fx_px;
   const double half_y = 0.5 * camera.height_px / camera.fy_px;
-  const Eigen::Vector3d ray(s.field_fraction * half_x * unit(*rng),
-                            s.field_fraction * half_y * unit(*rng), 1.0);
+  // One draw per statement: the order of a call's arguments is unspecified
+  // (gcc and clang differ), and the same seed must give the same pose.
+  const double x = s.field_fraction * half_x * unit(*rng);
+  const double y = s.field_fraction * half_y * unit(*rng);
+  const Eigen::Vector3d ray(x, y, 1.0);
   return MakeCamFromStation(angles, s.range_mm * ray.normalized());
 }
 

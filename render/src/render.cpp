@@ -171,7 +171,11 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
       out.in_front = false;
       return out;
     }
-    out.pixel = *pixel + jitter_px * Eigen::Vector2d(normal(rng), normal(rng));
+    // One draw per statement: argument order is unspecified (gcc and clang
+    // differ), and a seed must give one frame.
+    const double du = normal(rng);
+    const double dv = normal(rng);
+    out.pixel = *pixel + jitter_px * Eigen::Vector2d(du, dv);
     out.in_image = out.pixel.x() >= -0.5 && out.pixel.y() >= -0.5 &&
                    out.pixel.x() <= camera.width_px - 0.5 &&
                    out.pixel.y() <= camera.height_px - 0.5;
@@ -223,8 +227,9 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   frame.lamps = o.lamps;
   for (int i = 0; i < o.random_lamps; ++i) {
     ExtraLamp lamp;
-    lamp.pixel =
-        Eigen::Vector2d(uniform(rng) * camera.width_px, uniform(rng) * camera.height_px);
+    const double u = uniform(rng) * camera.width_px;  // one draw per statement
+    const double v = uniform(rng) * camera.height_px;
+    lamp.pixel = Eigen::Vector2d(u, v);
     lamp.radius_px = 1.5 + 6.5 * uniform(rng);
     lamp.brightness = 0.3 + 0.7 * uniform(rng);
     frame.lamps.push_back(lamp);

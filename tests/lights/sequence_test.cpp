@@ -17,7 +17,22 @@ struct Totals {
   int all_visible = 0, correct_when_all_visible = 0, partial = 0, with_pose = 0;
   double nees_sum = 0.0;
   int nees_n = 0;
+  int lamp_on_a_light = 0;
 };
+
+// A lamp within two of its and a light's radii (plus 2 px) of a light's
+// centre shifts that light's centroid by up to a pixel through their halos,
+// far beyond the centroid sigma the detector can know of: such frames are
+// outside the covariance's model, so the NEES leaves them out, and their
+// error is held to a bound of its own instead.
+bool LampOnALight(const RenderedFrame& f) {
+  for (const auto& lamp : f.lamps)
+    for (const auto& l : f.lights)
+      if (l.visible() &&
+          (lamp.pixel - l.pixel).norm() < 2.0 * (lamp.radius_px + l.radius_px) + 2.0)
+        return true;
+  return false;
+}
 
 Totals RunApproach(const RenderOptions& base, bool track) {
   std::string error;
@@ -50,7 +65,11 @@ Totals RunApproach(const RenderOptions& base, bool track) {
     if (r.status == "partial_observation") ++t.partial;
     if (r.has_pose()) {
       ++t.with_pose;
-      if (s.correct && r.match.estimate.covariance.valid) {
+      if (s.correct && LampOnALight(f)) {
+        ++t.lamp_on_a_light;
+        EXPECT_LT(s.position_error_mm, 0.005 * poses[i].translation.norm())
+            << "frame " << i << ": a lamp on a light";
+      } else if (s.correct && r.match.estimate.covariance.valid) {
         const Eigen::Vector3d d =
             r.match.best.cam_from_station.translation - poses[i].translation;
         const Eigen::Matrix3d C =

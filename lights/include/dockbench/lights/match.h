@@ -75,7 +75,8 @@ struct MatchOptions {
   // of it, and a layout that is mirror symmetric about a horizontal axis (a
   // ring) fits it as well as the station. The surface is always above:
   // of two consistent images on disjoint blobs keep the lower one ("down" is
-  // the camera's +y, turned by the attitude prior when there is one).
+  // the camera's +y, turned by the attitude prior when there is one), also
+  // when it explains up to a quarter fewer lights than the upper one.
   bool prefer_lower_of_two_images = true;
   int max_blobs = 40;  // brightest blobs considered
   int max_hypotheses = 20000;
