@@ -17,6 +17,7 @@ function(dockbench_test name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
     DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")

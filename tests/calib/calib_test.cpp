@@ -14,6 +14,7 @@
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -106,13 +107,13 @@ TEST(CalibAir, RecoversASyntheticCamera) {
   truth.distortion = {-0.3, 0.12, 0.001, -0.0008, -0.02, 0, 0, 0};
   const CalibrationTarget board = Board();
   const auto P = board.ObjectPoints();
-  std::mt19937_64 rng(42);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> ang(-35, 35), off(-150, 150);
   std::vector<CalibrationView> views;
   while (views.size() < 15) {
-    Rigid3d pose =
-        MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
-                           {off(rng) - 100, off(rng) - 60, 600 + 2 * std::abs(off(rng))});
+    Rigid3d pose = test_random::PoseFrom(
+        {{ang(rng), ang(rng), ang(rng)},
+         {off(rng) - 100, off(rng) - 60, 600 + 2 * std::abs(off(rng))}});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;
@@ -166,10 +167,10 @@ TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
   auto views = clean;
   for (int i : {5, 6, 7})
     views[3].image_points_px[i] += Eigen::Vector2d(4.0, -3.0);  // 5 px off
-  std::mt19937_64 rng(3);
+  std::mt19937_64 rng = test_random::TestRng();
   std::normal_distribution<double> noise(0.0, 2.0);
   for (auto& p : views[8].image_points_px)
-    p += Eigen::Vector2d(noise(rng), noise(rng));  // a shaken view
+    p += Eigen::Vector2d{noise(rng), noise(rng)};  // a shaken view
   const CalibrationResult plain = CalibrateCamera(views, w, h, options);
   ASSERT_TRUE(plain.ok());
   EXPECT_TRUE(plain.rejected_corners.empty());
@@ -210,13 +211,13 @@ TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
   const CalibrationTarget board = Board();
   const auto P = board.ObjectPoints();
   auto make = [&](double noise_px) {
-    std::mt19937_64 rng(11);
+    std::mt19937_64 rng = test_random::TestRng();
     std::uniform_real_distribution<double> ang(-30, 30), off(-120, 120);
     std::vector<CalibrationView> views;
     while (views.size() < 12) {
       // Boards kept to the middle two thirds of the image.
-      const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
-                                              {off(rng) - 100, off(rng) - 60, 700});
+      const Rigid3d pose = test_random::PoseFrom(
+          {{ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 700}});
       const auto px = ProjectPoints(truth, P, pose);
       if (!px) continue;
       bool inside = true;
@@ -248,12 +249,12 @@ TEST(CalibAir, ProjectionUncertaintyGrowsAwayFromTheData) {
 TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
   const CameraModel truth = test_data::UncertaintyCamera();
   const auto P = Board().ObjectPoints();
-  std::mt19937_64 rng(13);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);
   std::vector<CalibrationView> views;
   while (views.size() < 160) {
-    const Rigid3d pose = MakeCamFromStation({ang(rng), ang(rng), ang(rng)},
-                                            {off(rng) - 100, off(rng) - 60, 800});
+    const Rigid3d pose = test_random::PoseFrom(
+        {{ang(rng), ang(rng), ang(rng)}, {off(rng) - 100, off(rng) - 60, 800}});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "dockbench/pose/synthetic.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -25,15 +26,15 @@ CameraModel InAirCamera() {
 // projected exactly plus Gaussian noise of sigma_px.
 std::vector<CalibrationView> ProjectedViews(const CameraModel& camera, int n,
                                             double sigma_px) {
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng = test_random::TestRng();
   std::normal_distribution<double> noise(0.0, sigma_px);
   std::uniform_real_distribution<double> tilt(-25.0, 25.0), shift(-40.0, 40.0),
       depth(300.0, 700.0);
   std::vector<CalibrationView> views;
   for (int v = 0; v < n; ++v) {
     const Rigid3d pose =
-        MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng)},
-                           {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
+        test_random::PoseFrom({{tilt(rng), tilt(rng), tilt(rng)},
+                               {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)}});
     CalibrationView view;
     view.name = "v" + std::to_string(v);
     for (int r = 0; r < 6; ++r)
@@ -42,7 +43,7 @@ std::vector<CalibrationView> ProjectedViews(const CameraModel& camera, int n,
         const auto px = Project(camera, pose * X);
         if (!px) continue;
         view.object_points_mm.push_back(X);
-        view.image_points_px.push_back(*px + Eigen::Vector2d(noise(rng), noise(rng)));
+        view.image_points_px.push_back(*px + Eigen::Vector2d{noise(rng), noise(rng)});
       }
     views.push_back(view);
   }

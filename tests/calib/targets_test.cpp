@@ -12,6 +12,7 @@
 #include "dockbench/calib/render_target.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/pose/synthetic.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -89,12 +90,14 @@ Rendered RenderAndDetect(const CameraModel& camera, const CalibrationTarget& tar
 
 std::vector<Rigid3d> Poses(const CalibrationTarget& t, double distance_mm, int n) {
   std::vector<Rigid3d> poses;
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-15.0, 15.0),
       shift(-0.12, 0.12);
-  for (int i = 0; i < n; ++i)
-    poses.push_back(LookAt(t, distance_mm, tilt(rng), tilt(rng), roll(rng),
-                           shift(rng) * distance_mm, shift(rng) * distance_mm));
+  for (int i = 0; i < n; ++i) {
+    const double d[5] = {tilt(rng), tilt(rng), roll(rng), shift(rng), shift(rng)};
+    poses.push_back(
+        LookAt(t, distance_mm, d[0], d[1], d[2], d[3] * distance_mm, d[4] * distance_mm));
+  }
   return poses;
 }
 
@@ -156,12 +159,13 @@ TEST(CalibTargets, SquareBoardInQuarterTurnedViews) {
   const CalibrationTarget board = Target(TargetType::kChessboard, 7, 7, 25.0);
   ASSERT_TRUE(board.RotationAmbiguous());
   std::vector<Rigid3d> poses;
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> tilt(-30.0, 30.0), roll(-10.0, 10.0),
       shift(-50.0, 50.0);
-  for (int i = 0; i < 12; ++i)
-    poses.push_back(LookAt(board, 450.0, tilt(rng), tilt(rng), 90.0 * (i % 4) + roll(rng),
-                           shift(rng), shift(rng)));
+  for (int i = 0; i < 12; ++i) {
+    const double d[5] = {tilt(rng), tilt(rng), roll(rng), shift(rng), shift(rng)};
+    poses.push_back(LookAt(board, 450.0, d[0], d[1], 90.0 * (i % 4) + d[2], d[3], d[4]));
+  }
   TargetRenderOptions render;
   render.noise_sigma = 2.0;
   const Rendered r = RenderAndDetect(truth, board, poses, render);

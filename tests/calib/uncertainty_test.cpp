@@ -11,6 +11,7 @@
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -21,19 +22,20 @@ CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
 // noise; at four pixels from the centre to near the frame's corner the scatter of where
 // each calibration projects the point (seen through the true camera at that pixel, at
 // infinity, re-aligned by the mean view rotation) matches the predicted worst-direction
-// sigma within 35 % (a factor of 2 at the last, where no corner was).
+// sigma within 35 % (a factor of 2 at the last, where no corner was, or no
+// ray at all there when the fitted distortion folds before it).
 TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   const CameraModel truth = test_data::UncertaintyCamera();
   const CalibrationTarget board = Board();
   const auto P = board.ObjectPoints();
-  std::mt19937_64 pose_rng(5);
+  std::mt19937_64 pose_rng = test_random::TestRng("poses");
   std::uniform_real_distribution<double> ang(-30, 30), off(-150, 150);
   std::vector<Rigid3d> poses;
   std::vector<std::vector<Eigen::Vector2d>> clean;
   while (poses.size() < 12) {
     const Rigid3d pose =
-        MakeCamFromStation({ang(pose_rng), ang(pose_rng), ang(pose_rng)},
-                           {off(pose_rng) - 100, off(pose_rng) - 60, 700});
+        test_random::PoseFrom({{ang(pose_rng), ang(pose_rng), ang(pose_rng)},
+                               {off(pose_rng) - 100, off(pose_rng) - 60, 700}});
     const auto px = ProjectPoints(truth, P, pose);
     if (!px) continue;
     bool inside = true;
@@ -49,7 +51,7 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
   options.compare_with_opencv = false;
   std::vector<std::vector<Eigen::Vector2d>> errors(pixels.size());
   std::vector<double> predicted(pixels.size(), 0.0);
-  std::mt19937_64 noise_rng(9);
+  std::mt19937_64 noise_rng = test_random::TestRng("noise");
   constexpr int kTrials = 40;
   for (int t = 0; t < kTrials; ++t) {
     std::vector<CalibrationView> views;
@@ -78,6 +80,7 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
       }
     }
   }
+  std::vector<double> measured_px(pixels.size());
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& e : errors[k]) mean += e / kTrials;
@@ -86,6 +89,15 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
       C += (e - mean) * (e - mean).transpose() / (kTrials - 1);
     const double measured = std::sqrt(
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff());
+    measured_px[k] = measured;
+    if (k == 3 && !std::isfinite(predicted[k])) {
+      // Near the frame's corner the fitted distortion may fold before the
+      // pixel (no corner constrains it there; it depends on the views the
+      // test's seed draws): the map has no ray, and must not have one where
+      // the calibrations scatter by tens of pixels.
+      EXPECT_GT(measured, 10.0 * measured_px[0]) << "corner: measured " << measured;
+      continue;
+    }
     // Near the frame's corner, where the sigma is tens of pixels, the
     // linearisation only gives the order of magnitude.
     EXPECT_NEAR(measured / predicted[k], 1.0, k < 3 ? 0.35 : 1.0)

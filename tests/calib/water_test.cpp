@@ -15,6 +15,7 @@
 #include "dockbench/calib/render_target.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -69,14 +70,14 @@ std::vector<CalibrationView> WaterViews(const CameraModel& port_camera, int n,
   render.noise_sigma = noise;
   const TargetRenderer renderer(PortRays(port_camera), port_camera.width_px,
                                 port_camera.height_px, board, render);
-  std::mt19937_64 rng(21);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> tilt(-30.0, 30.0), shift(-60.0, 60.0),
       depth(near_mm, far_mm);
   std::vector<CalibrationView> views;
   for (int i = 0; views.size() < static_cast<std::size_t>(n) && i < 20 * n; ++i) {
     const Rigid3d pose =
-        MakeCamFromStation({tilt(rng), tilt(rng), tilt(rng) / 2},
-                           {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)});
+        test_random::PoseFrom({{tilt(rng), tilt(rng), tilt(rng) / 2},
+                               {shift(rng) - 100.0, shift(rng) - 60.0, depth(rng)}});
     // The board and its paper margin well inside the image, as a careful
     // user frames it: corners at the border are where detection drifts.
     bool inside = true;

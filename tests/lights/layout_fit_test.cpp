@@ -10,6 +10,7 @@
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "fixtures.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -21,7 +22,7 @@ Layout Drawing() { return test_fixtures::FixtureLayout("donn_pool_station_drawin
 // brought into the fit's gauge (centroid, Procrustes orientation and RMS
 // radius of the drawing), where the fit must find it.
 std::vector<Eigen::Vector3d> BuiltStationInTheGauge(const Layout& drawing,
-                                                    std::mt19937* rng) {
+                                                    std::mt19937_64* rng) {
   std::uniform_real_distribution<double> off(-40.0, 40.0);
   const std::vector<Eigen::Vector3d> q = drawing.Positions();
   std::vector<Eigen::Vector3d> p;
@@ -52,7 +53,7 @@ struct Footage {
 
 Footage SeeIt(const CameraModel& camera, const Layout& drawing,
               const std::vector<Eigen::Vector3d>& built, double noise_px,
-              std::mt19937* rng) {
+              std::mt19937_64* rng) {
   Footage f;
   std::normal_distribution<double> noise(0.0, noise_px);
   std::uniform_real_distribution<double> angle(-25.0, 25.0), lateral(-600.0, 600.0),
@@ -85,8 +86,7 @@ Footage SeeIt(const CameraModel& camera, const Layout& drawing,
 }
 
 TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
-  std::mt19937 rng(
-      std::hash<std::string>{}("LayoutFit.ABuiltStationOffItsDrawingIsRecovered"));
+  std::mt19937_64 rng = test_random::TestRng();
   const CameraModel camera = PoolCamera();
   const Layout drawing = Drawing();
   const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
@@ -124,7 +124,7 @@ TEST(LayoutFit, ABuiltStationOffItsDrawingIsRecoveredWithinItsSigmas) {
 }
 
 TEST(LayoutFit, AMeasuredDistanceSetsTheScaleAndPlanarKeepsZ) {
-  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.AMeasuredDistanceSetsTheScale"));
+  std::mt19937_64 rng = test_random::TestRng();
   const CameraModel camera = PoolCamera();
   const Layout drawing = Drawing();
   const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
@@ -147,7 +147,7 @@ TEST(LayoutFit, AMeasuredDistanceSetsTheScaleAndPlanarKeepsZ) {
 // neighbour's pixel) is dropped, and then counts for nothing: the fit and its sigmas are
 // those of the footage without it.
 TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
-  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.ADroppedFrameLeavesTheFit"));
+  std::mt19937_64 rng = test_random::TestRng();
   const CameraModel camera = PoolCamera();
   const Layout drawing = Drawing();
   const std::vector<Eigen::Vector3d> built = BuiltStationInTheGauge(drawing, &rng);
@@ -175,7 +175,7 @@ TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
 }
 
 TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
-  std::mt19937 rng(std::hash<std::string>{}("LayoutFit.BadInputGivesAStatus"));
+  std::mt19937_64 rng = test_random::TestRng();
   const CameraModel camera = PoolCamera();
   const Layout drawing = Drawing();
   Footage footage = SeeIt(camera, drawing, drawing.Positions(), 0.3, &rng);

@@ -12,6 +12,7 @@
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"
 #include "fixtures.h"
+#include "test_random.h"
 
 namespace dockbench {
 namespace {
@@ -391,10 +392,10 @@ TEST(Match, TooFewLightsIsAPartialObservation) {
 TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   const Layout drawing = FixtureLayout("ring8_distinguished");
   Layout built = drawing;
-  std::mt19937_64 rng(5);
+  std::mt19937_64 rng = test_random::TestRng();
   std::normal_distribution<double> mm(0.0, 20.0);
   for (auto& lm : built.landmarks)
-    lm.position_in_station_mm += Eigen::Vector3d(mm(rng), mm(rng), 0.0);
+    lm.position_in_station_mm += Eigen::Vector3d{mm(rng), mm(rng), 0.0};
   const Rigid3d truth = FrontPose(3000, 30.0);
   const RenderedFrame f = RenderStation(FixtureCamera(), built, truth, RenderOptions{});
   FramePipelineOptions o;

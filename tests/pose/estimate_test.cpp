@@ -163,7 +163,7 @@ TEST(EstimatePose, ChiSquareGateSeparatesGarbageFromNoise) {
   for (int k = 0; k < 200; ++k) {
     std::vector<Eigen::Vector2d> random;
     for (std::size_t i = 0; i < P.size(); ++i)
-      random.emplace_back(1280 * u(rng), 960 * u(rng));
+      random.push_back(Eigen::Vector2d{1280 * u(rng), 960 * u(rng)});
     const PoseEstimate e = EstimatePose(camera, P, random);
     garbage_ok += e.ok();
     if (e.status == PoseStatus::kInconsistentFit) {
@@ -193,7 +193,7 @@ TEST(EstimatePose, ChiSquareGateSeparatesGarbageFromNoise) {
   off.consistency_gate_sigmas = 0.0;
   std::vector<Eigen::Vector2d> random;
   for (std::size_t i = 0; i < P.size(); ++i)
-    random.emplace_back(1280 * u(rng), 960 * u(rng));
+    random.push_back(Eigen::Vector2d{1280 * u(rng), 960 * u(rng)});
   const PoseEstimate e = EstimatePose(camera, P, random, off);
   EXPECT_NE(e.status, PoseStatus::kInconsistentFit);
 }

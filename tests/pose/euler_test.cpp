@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "test_random.h"
+
 namespace dockbench {
 namespace {
 
@@ -40,7 +42,7 @@ TEST(Euler, OrderIsYawThenPitchThenRoll) {
 }
 
 TEST(Euler, RoundTrips) {
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> ang(-179.9, 179.9), pitch(-89.9, 89.9);
   for (int k = 0; k < 10000; ++k) {
     const YawPitchRollDeg a{ang(rng), pitch(rng), ang(rng)};

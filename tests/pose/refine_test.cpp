@@ -23,10 +23,10 @@ Rigid3d Perturb(const Rigid3d& pose, double rot_rad, double rel_t, std::mt19937_
   std::normal_distribution<double> n(0.0, 1.0);
   Rigid3d out = pose;
   out.rotation = RotationFromAngleAxis(
-                     rot_rad * Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized()) *
+                     rot_rad * Eigen::Vector3d{n(*rng), n(*rng), n(*rng)}.normalized()) *
                  pose.rotation;
   out.translation += rel_t * pose.translation.norm() *
-                     Eigen::Vector3d(n(*rng), n(*rng), n(*rng)).normalized();
+                     Eigen::Vector3d{n(*rng), n(*rng), n(*rng)}.normalized();
   return out;
 }
 

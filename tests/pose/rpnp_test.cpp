@@ -262,8 +262,8 @@ TEST_F(RpnpBadInput, RandomGarbageNeverGivesNaN) {
     std::vector<Eigen::Vector3d> Pg;
     std::vector<Eigen::Vector2d> mg;
     for (int i = 0; i < n; ++i) {
-      Pg.emplace_back(u(rng), u(rng), k % 3 == 0 ? 0.0 : u(rng));
-      mg.emplace_back(un(rng), un(rng));
+      Pg.push_back(Eigen::Vector3d{u(rng), u(rng), k % 3 == 0 ? 0.0 : u(rng)});
+      mg.push_back(Eigen::Vector2d{un(rng), un(rng)});
     }
     const RpnpResult r = SolveRpnp(Pg, mg);
     if (r.ok())

@@ -11,15 +11,12 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/synthetic.h"
+#include "test_random.h"
 
 namespace dockbench::testing {
 
-// A seed per test, derived from its name: reproducible, independent of the clock.
-inline std::mt19937_64 TestRng() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string name = std::string(info->test_suite_name()) + "." + info->name();
-  return std::mt19937_64(SeedFromName(name.c_str()));
-}
+// A seed per test, derived from its name (test_random.h).
+inline std::mt19937_64 TestRng() { return test_random::TestRng(); }
 
 // ProjectPoint's derivative (on ceres::Jet) against central differences of
 // Project at X, to rel_tol of each entry (ports solve for a refraction
@@ -73,7 +70,10 @@ inline std::vector<Eigen::Vector3d> RandomPoints(std::mt19937_64* rng, int n, bo
                                                  double half_extent_mm = 1000.0) {
   std::uniform_real_distribution<double> u(-half_extent_mm, half_extent_mm);
   std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i < n; ++i) out.emplace_back(u(*rng), u(*rng), planar ? 0.0 : u(*rng));
+  // Braced: its elements are drawn left to right (a call's arguments are
+  // evaluated in an unspecified order, and gcc and clang differ).
+  for (int i = 0; i < n; ++i)
+    out.push_back(Eigen::Vector3d{u(*rng), u(*rng), planar ? 0.0 : u(*rng)});
   return out;
 }
 
