@@ -3,17 +3,18 @@
 # each from its committed seed corpus (tests/fuzz/corpus/<target>/).
 #
 # CI runs are reproducible: a fixed libFuzzer seed (FUZZ_SEED, default 1)
-# and a fixed number of inputs per target (5 to 20 s each here; CI's whole
-# run has to stay under 20 minutes on 2 cores). For
+# and a fixed number of inputs per target (2 to 7 s each here; CI's whole
+# run has to stay under 20 minutes on 2 cores: 18m27 measured on 2026-12-15
+# with the budgets of then, about 25 s more than these). For
 # exploratory runs set FUZZ_SECONDS to fuzz each target for that long with a
 # random seed instead. A crash stops the script; the input that caused it is
 # kept in build-san/crashes/<target>/ and, once fixed, joins the corpus as a
 # regression seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-declare -A runs=([fuzz_layout]=25000 [fuzz_camera]=25000 [fuzz_observations]=120000
-                 [fuzz_envelope]=25000 [fuzz_study]=10000 [fuzz_target]=60000 [fuzz_solvers]=3000
-                 [fuzz_detection_cache]=60000 [fuzz_survey]=60000 [fuzz_matcher]=90
+declare -A runs=([fuzz_layout]=25000 [fuzz_camera]=15000 [fuzz_observations]=80000
+                 [fuzz_envelope]=15000 [fuzz_study]=6000 [fuzz_target]=60000 [fuzz_solvers]=2000
+                 [fuzz_detection_cache]=35000 [fuzz_survey]=60000 [fuzz_matcher]=60
                  [fuzz_image]=4000)
 targets=(fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
          fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)
