@@ -14,9 +14,9 @@
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
-#include "dockbench/groundtest/survey.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/sequence_report.h"
+#include "dockbench/navigation/survey.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"

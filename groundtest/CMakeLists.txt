@@ -1,10 +1,8 @@
 add_library(dockbench_groundtest
-  src/instruments.cpp
   src/metrics.cpp
   src/report.cpp
   src/runner.cpp
   src/study.cpp
-  src/survey.cpp
 )
 add_library(dockbench::groundtest ALIAS dockbench_groundtest)
 target_include_directories(dockbench_groundtest PUBLIC
@@ -12,7 +10,6 @@ target_include_directories(dockbench_groundtest PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_groundtest PROPERTIES EXPORT_NAME groundtest)
 target_link_libraries(dockbench_groundtest
-  PUBLIC dockbench::pose
-  PRIVATE ${GeographicLib_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC dockbench::pose dockbench::navigation
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_groundtest)
-target_include_directories(dockbench_groundtest PRIVATE $<BUILD_INTERFACE:${GeographicLib_INCLUDE_DIRS}>)

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <set>
 
-#include "dockbench/groundtest/instruments.h"
+#include "dockbench/navigation/instruments.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "dockbench/groundtest/survey.h"
+#include "dockbench/navigation/survey.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {

@@ -1,6 +1,6 @@
 dockbench_test(lights_tests
   SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp
-  LIBS dockbench::lights dockbench::render dockbench::groundtest)
+  LIBS dockbench::lights dockbench::render dockbench::navigation)
 dockbench_test(lights_sequence_tests
   SOURCES sequence_test.cpp pool_footage_test.cpp
   LIBS dockbench::lights dockbench::render

@@ -5,8 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "dockbench/groundtest/survey.h"
 #include "dockbench/lights/frame.h"
+#include "dockbench/navigation/survey.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"

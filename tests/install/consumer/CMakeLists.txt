@@ -7,4 +7,4 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(dockbench 0.1 CONFIG REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE dockbench::lights dockbench::render dockbench::calib
-  dockbench::groundtest dockbench::layout)
+  dockbench::navigation dockbench::groundtest dockbench::layout)

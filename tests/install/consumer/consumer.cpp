@@ -11,6 +11,7 @@
 #include "dockbench/groundtest/study.h"
 #include "dockbench/layout/symmetry.h"
 #include "dockbench/lights/detect.h"
+#include "dockbench/navigation/survey.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
@@ -55,6 +56,13 @@ int main(int argc, char** argv) {
     return Fail(error);
   if (!db::ReadStudyFile(fixtures + "/groundtest/paper_cases.yaml", &error))
     return Fail(error);
+  const auto survey = db::ParseStationSurveyYaml(
+      "latitude_deg: 36.06\nlongitude_deg: 120.32\ndepth_m: 12.5\nheading_deg: 90\n",
+      "survey", &error);
+  if (!survey) return Fail(error);
+  const db::NavigationFix fix =
+      db::CameraNavigationFix(*survey, Eigen::Vector3d(0.0, 0.0, -10000.0));
+  if (!(std::abs(fix.depth_m - 12.5) < 0.01)) return Fail("navigation fix: depth");
   const db::SymmetryReport symmetry = db::FindLayoutSymmetries(*layout, 1.0);
   std::printf("consumer: %zu lights found, pose within %.2g mm, %s\n",
               lights.blobs.size(), error_mm, symmetry.explanation.c_str());

@@ -1,4 +1,4 @@
-#include "dockbench/groundtest/instruments.h"
+#include "dockbench/navigation/instruments.h"
 
 #include <gtest/gtest.h>
 

@@ -15,7 +15,7 @@
 #include <optional>
 #include <string>
 
-#include "dockbench/groundtest/instruments.h"
+#include "dockbench/navigation/instruments.h"
 
 namespace dockbench {
 

@@ -1,4 +1,4 @@
-#include "dockbench/groundtest/survey.h"
+#include "dockbench/navigation/survey.h"
 
 #include <GeographicLib/LocalCartesian.hpp>
 
