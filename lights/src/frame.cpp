@@ -54,16 +54,18 @@ std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera,
                                                    const Layout& layout,
                                                    const FramePipelineOptions& options,
                                                    std::string* error) {
-  std::string why;
-  if (!options.detector.Validate(&why)) {
-    if (error) *error = "detector options: " + why;
-    return std::nullopt;
-  }
-  auto matcher = LightMatcher::Create(camera, layout, options.match, error);
-  if (!matcher) return std::nullopt;
+  // k-means merging expects as many lights as the layout has unless told
+  // otherwise; filled before the check, which refuses 0.
   FramePipelineOptions o = options;
   if (o.detector.merge == MergeMethod::kKMeans && o.detector.expected_lights == 0)
     o.detector.expected_lights = static_cast<int>(layout.landmarks.size());
+  std::string why;
+  if (!o.detector.Validate(&why)) {
+    if (error) *error = "detector options: " + why;
+    return std::nullopt;
+  }
+  auto matcher = LightMatcher::Create(camera, layout, o.match, error);
+  if (!matcher) return std::nullopt;
   return FramePipeline(camera, o, std::move(*matcher));
 }
 

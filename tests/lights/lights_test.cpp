@@ -174,6 +174,23 @@ TEST(Detect, AFragmentedLightIsMergedBack) {
   EXPECT_EQ(DetectLights(cut, o).blobs.size(), 8u);
 }
 
+// The command line's --merge kmeans gives no light count: the pipeline takes
+// the layout's (it refused every frame before, "needs expected_lights >= 1").
+TEST(Detect, KMeansMergingInThePipelineExpectsTheLayoutsLights) {
+  const CameraModel cam = FixtureCamera();
+  const Layout layout = MakePaperStationLayout();
+  const RenderedFrame f = RenderStation(cam, layout, FrontPose(2000), RenderOptions{});
+  cv::Mat cut = f.image.clone();
+  const cv::Point c(cvRound(f.lights[0].pixel.x()), cvRound(f.lights[0].pixel.y()));
+  cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0), 2);
+  FramePipelineOptions o;
+  o.detector.merge = MergeMethod::kKMeans;
+  std::string error;
+  auto pipeline = FramePipeline::Create(cam, layout, o, &error);
+  ASSERT_TRUE(pipeline) << error;
+  EXPECT_EQ(pipeline->Process(cut).detection.blobs.size(), 8u);
+}
+
 // A blue LED as the pool footage shows one (docs/lights.md): a saturated
 // white core inside a saturated blue halo whose green and red fall off faster.
 void DrawBlueLed(cv::Mat* image, const Eigen::Vector2d& centre_px, double halo_px) {
