@@ -14,6 +14,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/image_io.h"
 #include "dockbench/pose/layout.h"
 #include "outputs.h"
 

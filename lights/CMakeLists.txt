@@ -1,11 +1,13 @@
 # From camera frames to poses: light extraction, correspondence of blobs to
-# the layout's lights, and the per-frame pipeline. What runs on a vehicle.
+# the layout's lights, the per-frame pipeline and the frame loop with its
+# writers (pose_frames.h). What runs on a vehicle.
 add_library(dockbench_lights
   src/conic.cpp
   src/detect.cpp
   src/frame.cpp
   src/layout_fit.cpp
   src/match.cpp
+  src/pose_frames.cpp
   src/sequence_report.cpp
   src/threshold.cpp
 )
@@ -15,6 +17,6 @@ target_include_directories(dockbench_lights PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_lights PROPERTIES EXPORT_NAME lights)
 target_link_libraries(dockbench_lights
-  PUBLIC dockbench::pose opencv_core
+  PUBLIC dockbench::pose dockbench::navigation opencv_core
   PRIVATE opencv_imgcodecs opencv_imgproc $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_lights)

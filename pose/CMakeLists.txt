@@ -5,8 +5,10 @@ add_library(dockbench_pose
   src/estimate.cpp
   src/euler.cpp
   src/file_util.cpp
+  src/frame_reader.cpp
   src/image_io.cpp
   src/output_set.cpp
+  src/pose_writer.cpp
   src/flat_port.cpp
   src/dome_port.cpp
   src/layout.cpp
@@ -25,6 +27,6 @@ target_include_directories(dockbench_pose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_pose PROPERTIES EXPORT_NAME pose)
 target_link_libraries(dockbench_pose
-  PUBLIC Eigen3::Eigen opencv_core yaml-cpp
-  PRIVATE opencv_calib3d opencv_imgcodecs Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE opencv_calib3d opencv_imgcodecs Ceres::ceres $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_pose <ceres/ceres.h>)

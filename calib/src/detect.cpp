@@ -184,30 +184,4 @@ CalibrationView ViewFromDetection(const ViewDetection& detection,
   return view;
 }
 
-std::vector<std::string> ListImages(const std::string& folder_or_glob) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> out;
-  std::error_code ec;
-  if (fs::is_directory(folder_or_glob, ec)) {
-    for (const auto& e : fs::directory_iterator(folder_or_glob, ec)) {
-      if (!e.is_regular_file()) continue;
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" ||
-          ext == ".tif" || ext == ".tiff" || ext == ".pgm" || ext == ".ppm")
-        out.push_back(e.path().string());
-    }
-  } else {
-    std::vector<cv::String> found;
-    try {
-      cv::glob(folder_or_glob, found, false);
-    } catch (const cv::Exception&) {
-      found.clear();  // a pattern in a missing folder matches nothing
-    }
-    for (const auto& f : found) out.push_back(f);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 }  // namespace dockbench

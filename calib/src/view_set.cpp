@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "dockbench/calib/detection_cache.h"
+#include "dockbench/pose/image_io.h"
 
 namespace dockbench {
 namespace {

@@ -4,10 +4,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -165,6 +167,32 @@ QuietStderr::~QuietStderr() {
     ::close(saved_);
   }
   StderrMutex().unlock();
+}
+
+std::vector<std::string> ListImages(const std::string& folder_or_glob) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (fs::is_directory(folder_or_glob, ec)) {
+    for (const auto& e : fs::directory_iterator(folder_or_glob, ec)) {
+      if (!e.is_regular_file()) continue;
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" ||
+          ext == ".tif" || ext == ".tiff" || ext == ".pgm" || ext == ".ppm")
+        out.push_back(e.path().string());
+    }
+  } else {
+    std::vector<cv::String> found;
+    try {
+      cv::glob(folder_or_glob, found, false);
+    } catch (const cv::Exception&) {
+      found.clear();  // a pattern in a missing folder matches nothing
+    }
+    for (const auto& f : found) out.push_back(f);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace dockbench

@@ -14,6 +14,7 @@
 #include "dockbench/calib/render_target.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/image_io.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 

@@ -12,6 +12,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/uncertainty.h"
 #include "dockbench/pose/camera_io.h"
+#include "dockbench/pose/image_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "test_data.h"
 #include "test_random.h"

@@ -9,6 +9,7 @@
 
 #include "dockbench/calib/detect.h"
 #include "dockbench/pose/camera.h"
+#include "dockbench/pose/image_io.h"
 
 namespace dockbench::test_data {
 

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dockbench/calib/detect.h"
+#include "dockbench/pose/image_io.h"
 #include "test_data.h"
 
 namespace dockbench {

@@ -1,5 +1,5 @@
 dockbench_test(lights_tests
-  SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp
+  SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp pose_frames_test.cpp
   LIBS dockbench::lights dockbench::render dockbench::navigation)
 dockbench_test(lights_sequence_tests
   SOURCES sequence_test.cpp pool_footage_test.cpp

@@ -50,7 +50,4 @@ ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
 CalibrationView ViewFromDetection(const ViewDetection& detection,
                                   const CalibrationTarget& target);
 
-// Image files of a folder (sorted by name) or of a glob pattern.
-std::vector<std::string> ListImages(const std::string& folder_or_glob);
-
 }  // namespace dockbench

@@ -11,6 +11,7 @@
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
+#include "dockbench/pose/frame_reader.h"
 
 namespace dockbench {
 
@@ -57,8 +58,6 @@ ViewSet DetectViewsInImages(const std::string& folder_or_glob,
 // Frames from `next` (false at the end; an empty image with *error set for
 // a frame that cannot be decoded); `stamp` identifies the video's content for
 // the cache (FileStamp of the file).
-using FrameReader =
-    std::function<bool(std::string* name, cv::Mat* image, std::string* error)>;
 ViewSet DetectViewsInFrames(const FrameReader& next, int total_frames,
                             const std::string& source, const std::string& stamp,
                             const CalibrationTarget& target,

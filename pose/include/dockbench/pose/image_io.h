@@ -9,6 +9,7 @@
 #include <opencv2/core/mat.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace dockbench {
 
@@ -47,5 +48,8 @@ class QuietStderr {
  private:
   int saved_ = -1;
 };
+
+// Image files of a folder (sorted by name) or of a glob pattern.
+std::vector<std::string> ListImages(const std::string& folder_or_glob);
 
 }  // namespace dockbench

@@ -1,0 +1,126 @@
+// Pose from camera frames, the workflow `dockbench pose --image / --images /
+// --video` runs: per frame, take the field (interlaced video), detect and
+// match the lights (frame.h), track, and add the camera's navigation fix
+// when the station's survey is known. One options struct holds every
+// image-mode option, so an option a caller can set is one that acts.
+#pragma once
+
+#include <functional>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/lights/frame.h"
+#include "dockbench/lights/sequence_report.h"
+#include "dockbench/navigation/survey.h"
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/frame_reader.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/pose_writer.h"
+#include "dockbench/pose/refine.h"
+
+namespace dockbench {
+
+// Each field is the command-line option of the same name (pose --help).
+struct FramePoseOptions {
+  std::string channel = "auto";  // auto, gray, blue, green, red, max, weights
+  int threshold_window_px = 0;   // Bradley-Roth window; 0: image size / 8
+  double threshold_percent = 15.0;
+  std::string merge = "distance";  // distance, kmeans, none
+  std::string colour_key = "off";  // off, layout, blue, green, red
+  // Region of interest {x, y, width, height} inside the image; empty: all.
+  std::vector<int> roi;
+  double centroid_sigma_px = 0.0;  // 0: each blob's own estimate
+  double layout_sigma_mm = 0.0;    // how well the layout is known
+  std::optional<AttitudePrior> attitude_prior;
+  bool track = false;
+  std::string field = "frame";  // frame, even, odd (interlaced video)
+  std::optional<StationSurvey> survey;
+};
+
+// One frame's outcome.
+struct FramePose {
+  std::string frame;  // the reader's name for it
+  FrameResult lights;
+  std::vector<int> matched_ids;  // layout ids of the matched lights, layout order
+  std::optional<NavigationFix> navigation;
+  bool has_pose() const { return lights.has_pose(); }
+};
+
+class FramePoser {
+ public:
+  // Errors name the option: "--roi: 200x100+1200+0 is not inside the
+  // 1280x960 image", "--merge: unknown method ...".
+  static std::optional<FramePoser> Create(const CameraModel& camera, const Layout& layout,
+                                          const FramePoseOptions& options,
+                                          std::string* error);
+  // `image` as read (a full frame; the field is taken here). A non-empty
+  // read_error (the reader's) gives status "invalid_image" and that message.
+  // pipeline_image, when given, receives the image the pipeline saw (the
+  // field with field even or odd), which AnnotateFrame draws on.
+  FramePose Process(const std::string& frame, const cv::Mat& image,
+                    const std::string& read_error = "",
+                    cv::Mat* pipeline_image = nullptr);
+  // The camera the pipeline poses with: the field's with field even or odd.
+  const CameraModel& pipeline_camera() const { return pipeline_camera_; }
+  const Layout& layout() const { return layout_; }
+  const FramePoseOptions& options() const { return options_; }
+
+ private:
+  FramePoser(CameraModel camera, CameraModel pipeline_camera, Layout layout,
+             FramePoseOptions options, FramePipeline pipeline, int field_parity)
+      : camera_(std::move(camera)),
+        pipeline_camera_(std::move(pipeline_camera)),
+        layout_(std::move(layout)),
+        options_(std::move(options)),
+        pipeline_(std::move(pipeline)),
+        field_parity_(field_parity) {}
+  CameraModel camera_, pipeline_camera_;
+  Layout layout_;
+  FramePoseOptions options_;
+  FramePipeline pipeline_;
+  int field_parity_ = -1;
+};
+
+// The frame loop: every frame of `next` through `poser`, each handed to
+// `on_frame` (with the image the pipeline saw) as it is done; `on_frame` returns false
+// with *error to stop the run. keep_sequence collects what a sequence report
+// (sequence_report.h) needs.
+enum class FramesStatus {
+  kOk,
+  kNoFrames,  // the reader gave no frame
+  kStopped,   // on_frame returned false
+};
+struct FramesResult {
+  FramesStatus status = FramesStatus::kOk;
+  std::string message;
+  int frames = 0;
+  std::vector<SequenceFrame> sequence;  // with keep_sequence
+  bool ok() const { return status == FramesStatus::kOk; }
+};
+using FramePoseSink =
+    std::function<bool(const FramePose& pose, const cv::Mat& image, std::string* error)>;
+FramesResult PoseFrames(FramePoser& poser, const FrameReader& next,
+                        const FramePoseSink& on_frame, bool keep_sequence);
+
+// What `dockbench pose` prints for a frame of camera frames: the pose
+// record (pose_writer.h) with the pipeline's status, the detection, the
+// assignment, the measured centre of every matched light and unmatched blob,
+// tracking and the navigation fix.
+PoseRecord PoseRecordFromFrame(const FramePose& pose);
+nlohmann::json FramePoseJson(const FramePose& pose, const Layout& layout,
+                             bool all_candidates, bool track);
+// The CSV header (with its newline): PoseCsvHeader's columns, then blobs,
+// matched ids, unmatched blobs, tracking and the navigation fix.
+std::string FramePoseCsvHeader();
+std::string FramePoseCsvRow(const FramePose& pose);
+
+// The frame drawn for a human: blobs (yellow), unmatched ones (red cross),
+// matched ones with their light id, the layout reprojected at the pose
+// (green) and the station axes (x red, y green, z blue, 300 mm); `camera`
+// is the pipeline's (FramePoser::pipeline_camera). A BGR 8-bit image.
+cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
+                      const Layout& layout, const FrameResult& result);
+
+}  // namespace dockbench

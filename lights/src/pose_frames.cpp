@@ -1,0 +1,268 @@
+#include "dockbench/lights/pose_frames.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+namespace dockbench {
+
+using nlohmann::json;
+
+std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
+                                             const Layout& layout,
+                                             const FramePoseOptions& options,
+                                             std::string* error) {
+  FramePipelineOptions o;
+  o.detector.channel.mode = options.channel;
+  o.detector.threshold.window_px = options.threshold_window_px;
+  o.detector.threshold.percent = options.threshold_percent;
+  if (std::string why;
+      !ChooseColourKey(options.colour_key, layout, &o.detector.colour_key, &why)) {
+    *error = "--colour-key: " + why;
+    return std::nullopt;
+  }
+  if (options.merge == "none") {
+    o.detector.merge = MergeMethod::kNone;
+  } else if (options.merge == "kmeans") {
+    o.detector.merge = MergeMethod::kKMeans;
+  } else if (options.merge != "distance") {
+    *error = "--merge: unknown method '" + options.merge + "' (distance, kmeans, none)";
+    return std::nullopt;
+  }
+  if (!options.roi.empty()) {
+    const auto& r = options.roi;
+    if (r.size() != 4) {
+      *error = "--roi: expected X,Y,WIDTH,HEIGHT";
+      return std::nullopt;
+    }
+    o.detector.roi = cv::Rect(r[0], r[1], r[2], r[3]);
+    if (r[2] <= 0 || r[3] <= 0 ||
+        (o.detector.roi & cv::Rect(0, 0, camera.width_px, camera.height_px)) !=
+            o.detector.roi) {
+      *error = "--roi: " + std::to_string(r[2]) + "x" + std::to_string(r[3]) + "+" +
+               std::to_string(r[0]) + "+" + std::to_string(r[1]) + " is not inside the " +
+               std::to_string(camera.width_px) + "x" + std::to_string(camera.height_px) +
+               " image";
+      return std::nullopt;
+    }
+  }
+  o.match.centroid_sigma_px = options.centroid_sigma_px;
+  o.match.layout_sigma_mm = options.layout_sigma_mm;
+  o.match.attitude_prior = options.attitude_prior;
+  o.track = options.track;
+  int parity = -1;
+  if (options.field == "even") {
+    parity = 0;
+  } else if (options.field == "odd") {
+    parity = 1;
+  } else if (options.field != "frame") {
+    *error = "--field: unknown field '" + options.field + "' (frame, even, odd)";
+    return std::nullopt;
+  }
+  // Interlaced video: one field, with the camera of that field.
+  CameraModel pipeline_camera = parity >= 0 ? FieldCamera(camera, parity) : camera;
+  auto pipeline = FramePipeline::Create(pipeline_camera, layout, o, error);
+  if (!pipeline) return std::nullopt;
+  return FramePoser(camera, std::move(pipeline_camera), layout, options,
+                    std::move(*pipeline), parity);
+}
+
+FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
+                              const std::string& read_error, cv::Mat* pipeline_image) {
+  FramePose pose;
+  pose.frame = frame;
+  cv::Mat seen = image;
+  if (read_error.empty()) {
+    if (field_parity_ >= 0 && !seen.empty() && seen.rows == camera_.height_px)
+      seen = ExtractField(seen, field_parity_);
+    pose.lights = pipeline_.Process(seen);
+  } else {
+    pose.lights.status = "invalid_image";
+    pose.lights.message = read_error;
+  }
+  if (pipeline_image) *pipeline_image = seen;
+  if (!pose.has_pose()) return pose;
+  for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
+    if (pose.lights.match.best.blob_of_light[l] >= 0)
+      pose.matched_ids.push_back(layout_.landmarks[l].id);
+  if (options_.survey && !pose.lights.match.estimate.candidates.empty())
+    pose.navigation = CameraNavigationFix(
+        *options_.survey,
+        pose.lights.match.estimate.candidates[0].cam_from_station.Inverse().translation);
+  return pose;
+}
+
+FramesResult PoseFrames(FramePoser& poser, const FrameReader& next,
+                        const FramePoseSink& on_frame, bool keep_sequence) {
+  FramesResult result;
+  std::string name, read_error;
+  cv::Mat image, seen;
+  while (next(&name, &image, &read_error)) {
+    ++result.frames;
+    const FramePose pose = poser.Process(name, image, read_error, &seen);
+    if (keep_sequence) result.sequence.push_back(SequenceFrameFrom(name, pose.lights));
+    if (std::string why; !on_frame(pose, seen, &why)) {
+      result.status = FramesStatus::kStopped;
+      result.message = why;
+      return result;
+    }
+  }
+  if (result.frames == 0) {
+    result.status = FramesStatus::kNoFrames;
+    result.message = "no frame could be read";
+  }
+  return result;
+}
+
+PoseRecord PoseRecordFromFrame(const FramePose& pose) {
+  const FrameResult& lf = pose.lights;
+  PoseRecord r;
+  r.frame = pose.frame;
+  r.solver = "dockbench-lights";
+  r.message = lf.message;
+  r.status = lf.status;
+  r.ok = lf.has_pose();
+  if (r.ok) {
+    r.ids = pose.matched_ids;
+    r.candidates = lf.match.estimate.candidates;
+    r.covariance = lf.match.estimate.covariance;
+    r.second_to_best_cost_ratio = lf.match.estimate.second_to_best_cost_ratio;
+  }
+  return r;
+}
+
+json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candidates,
+                   bool track) {
+  const FrameResult& lf = pose.lights;
+  json j = PoseRecordJson(PoseRecordFromFrame(pose), all_candidates);
+  j["detection"] = {{"status", DetectionStatusName(lf.detection.status)},
+                    {"blobs", lf.detection.blobs.size()},
+                    {"components", lf.detection.components},
+                    {"rejected", lf.detection.rejected.size()},
+                    {"colour_keyed", lf.detection.colour_keyed}};
+  j["time_ms"] = {{"detect", lf.detect_ms}, {"match", lf.match_ms}};
+  // What was measured, so a user can check an identity against the image.
+  auto blob_json = [&](int index, json entry) {
+    if (index < 0 || index >= static_cast<int>(lf.detection.blobs.size())) return entry;
+    const Blob& b = lf.detection.blobs[index];
+    entry["pixel"] = {b.centroid_px.x(), b.centroid_px.y()};
+    entry["sigma_px"] = b.centroid_sigma_px;
+    entry["area_px"] = b.area_px;
+    if (b.border_cut) entry["border_cut"] = true;
+    return entry;
+  };
+  json unmatched = json::array();
+  for (const auto& u : lf.match.unmatched)
+    unmatched.push_back(blob_json(u.blob, {{"blob", u.blob}, {"reason", u.reason}}));
+  j["unmatched_blobs"] = unmatched;
+  if (pose.has_pose()) {
+    j["matched_ids"] = pose.matched_ids;
+    json lights = json::array();
+    for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
+      if (const int blob = lf.match.best.blob_of_light[l]; blob >= 0)
+        lights.push_back(
+            blob_json(blob, {{"id", layout.landmarks[l].id}, {"blob", blob}}));
+    j["lights"] = lights;
+    j["assignment"] = {{"method", lf.match.method},
+                       {"hypotheses", lf.match.hypotheses},
+                       {"chi2", lf.match.best.chi2},
+                       {"dof", lf.match.best.dof},
+                       {"cue_cost", lf.match.best.cue_cost},
+                       {"centroid_sigma_px", lf.match.pixel_sigma_px}};
+    if (!lf.match.alternatives.empty()) {
+      json alternatives = json::array();
+      for (const auto& alt : lf.match.alternatives) {
+        json p = PoseJson(alt.cam_from_station);
+        p["score_minus_best"] = alt.score - lf.match.best.score;
+        alternatives.push_back(p);
+      }
+      j["assignment"]["alternatives"] = alternatives;
+    }
+  }
+  if (track) j["tracking"] = lf.tracking;
+  if (const auto& fix = pose.navigation)
+    j["navigation"] = {{"latitude_deg", fix->latitude_deg},
+                       {"longitude_deg", fix->longitude_deg},
+                       {"depth_m", fix->depth_m},
+                       {"ned_from_station_m",
+                        {fix->ned_from_station_m.x(), fix->ned_from_station_m.y(),
+                         fix->ned_from_station_m.z()}}};
+  return j;
+}
+
+std::string FramePoseCsvHeader() {
+  const std::string pose = PoseCsvHeader();
+  return pose.substr(0, pose.size() - 1) +
+         ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,"
+         "depth_m,north_m,east_m,down_m\n";
+}
+
+std::string FramePoseCsvRow(const FramePose& pose) {
+  const FrameResult& lf = pose.lights;
+  std::ostringstream ss;
+  ss.precision(12);
+  ss << PoseCsvRow(PoseRecordFromFrame(pose)) << "," << lf.detection.blobs.size() << ",";
+  for (std::size_t i = 0; i < pose.matched_ids.size(); ++i)
+    ss << (i ? ";" : "") << pose.matched_ids[i];
+  ss << "," << lf.match.unmatched.size() << "," << lf.tracking;
+  if (const auto& fix = pose.navigation)
+    ss << "," << fix->latitude_deg << "," << fix->longitude_deg << "," << fix->depth_m
+       << "," << fix->ned_from_station_m.x() << "," << fix->ned_from_station_m.y() << ","
+       << fix->ned_from_station_m.z();
+  else
+    ss << ",,,,,,";
+  return ss.str();
+}
+
+cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
+                      const Layout& layout, const FrameResult& f) {
+  cv::Mat view;
+  if (image.depth() == CV_16U)
+    image.convertTo(view, CV_8U, 1.0 / 257.0);
+  else
+    view = image.clone();
+  if (view.channels() == 1) cv::cvtColor(view, view, cv::COLOR_GRAY2BGR);
+  if (view.channels() == 4) cv::cvtColor(view, view, cv::COLOR_BGRA2BGR);
+  auto pt = [](const Eigen::Vector2d& p) {
+    return cv::Point(cvRound(p.x()), cvRound(p.y()));
+  };
+  const auto& blobs = f.detection.blobs;
+  for (const auto& b : blobs)
+    cv::circle(view, pt(b.centroid_px),
+               std::max(4, cvRound(std::sqrt(b.area_px / M_PI)) + 3),
+               cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+  for (const auto& u : f.match.unmatched) {
+    if (u.blob < 0 || u.blob >= static_cast<int>(blobs.size())) continue;
+    cv::drawMarker(view, pt(blobs[u.blob].centroid_px), cv::Scalar(0, 0, 255),
+                   cv::MARKER_TILTED_CROSS, 12, 2);
+  }
+  if (f.has_pose()) {
+    const Rigid3d& pose = f.match.best.cam_from_station;
+    for (std::size_t l = 0; l < layout.landmarks.size(); ++l) {
+      const auto p = Project(camera, pose * layout.landmarks[l].position_in_station_mm);
+      if (p)
+        cv::drawMarker(view, pt(*p), cv::Scalar(0, 255, 0), cv::MARKER_CROSS, 14, 1,
+                       cv::LINE_AA);
+      const int b = f.match.best.blob_of_light[l];
+      if (b >= 0)
+        cv::putText(view, std::to_string(layout.landmarks[l].id),
+                    pt(blobs[b].centroid_px) + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX,
+                    0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    }
+    const auto origin = Project(camera, pose.translation);
+    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                     Eigen::Vector3d::UnitZ()};
+    const cv::Scalar colours[3] = {cv::Scalar(0, 0, 255), cv::Scalar(0, 255, 0),
+                                   cv::Scalar(255, 0, 0)};
+    for (int i = 0; i < 3 && origin; ++i) {
+      const auto tip = Project(camera, pose * (300.0 * axes[i]));
+      if (tip) cv::arrowedLine(view, pt(*origin), pt(*tip), colours[i], 2, cv::LINE_AA);
+    }
+  }
+  cv::putText(view, f.status, cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+              f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2,
+              cv::LINE_AA);
+  return view;
+}
+
+}  // namespace dockbench

@@ -1,0 +1,23 @@
+// A source of camera frames, one at a time: image files, a video (the
+// command line's, which alone links OpenCV's videoio), or a program's own.
+// The calibration views (calib/view_set.h) and pose-from-frames
+// (lights/pose_frames.h) both read through it.
+#pragma once
+
+#include <functional>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+namespace dockbench {
+
+// False at the end. A frame that cannot be decoded gives true, an empty
+// image and *error ("<file>: <reason>"); otherwise *error is cleared.
+using FrameReader =
+    std::function<bool(std::string* name, cv::Mat* image, std::string* error)>;
+
+// The files in the given order (ReadImageFile, unchanged depth and
+// channels); a frame's name is its file name.
+FrameReader ImageFileReader(std::vector<std::string> paths);
+
+}  // namespace dockbench

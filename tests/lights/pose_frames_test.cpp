@@ -1,0 +1,243 @@
+// Pose from frames as a library call (pose_frames.h): the options, the frame
+// loop and its writers, on rendered frames with known truth.
+#include "dockbench/lights/pose_frames.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "dockbench/pose/synthetic.h"
+#include "dockbench/render/render.h"
+#include "fixtures.h"
+
+namespace dockbench {
+namespace {
+
+using test_fixtures::FixtureCamera;
+using test_fixtures::FixtureLayout;
+
+Rigid3d Approach(double range_mm) {
+  return MakeCamFromStation({6.0, -4.0, 20.0}, {120.0, -80.0, range_mm});
+}
+
+// A reader over rendered frames at the given ranges; a range of 0 is a frame
+// that cannot be decoded.
+FrameReader RenderedFrames(const Layout& layout, const std::vector<double>& ranges_mm) {
+  auto index = std::make_shared<std::size_t>(0);
+  return [=](std::string* name, cv::Mat* image, std::string* error) {
+    if (*index >= ranges_mm.size()) return false;
+    const double range = ranges_mm[(*index)++];
+    *name = "frame" + std::to_string(*index);
+    error->clear();
+    if (range == 0.0) {
+      *image = cv::Mat();
+      *error = *name + ": cannot read as an image";
+      return true;
+    }
+    *image =
+        RenderStation(FixtureCamera(), layout, Approach(range), RenderOptions{}).image;
+    return true;
+  };
+}
+
+std::size_t CsvFields(const std::string& line) {
+  return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+}
+
+TEST(PoseFrames, EachBadOptionIsRefusedByItsName) {
+  const CameraModel camera = FixtureCamera();
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const auto refused = [&](FramePoseOptions o) {
+    std::string error;
+    EXPECT_FALSE(FramePoser::Create(camera, layout, o, &error));
+    return error;
+  };
+  FramePoseOptions o;
+  o.roi = {1200, 0, 200, 100};
+  EXPECT_EQ(refused(o), "--roi: 200x100+1200+0 is not inside the 1280x960 image");
+  o.roi = {0, 0, 10};
+  EXPECT_EQ(refused(o), "--roi: expected X,Y,WIDTH,HEIGHT");
+  o = {};
+  o.merge = "median";
+  EXPECT_EQ(refused(o), "--merge: unknown method 'median' (distance, kmeans, none)");
+  o = {};
+  o.field = "top";
+  EXPECT_EQ(refused(o), "--field: unknown field 'top' (frame, even, odd)");
+  o = {};
+  o.colour_key = "layout";  // the ring's lights have no colour
+  EXPECT_EQ(refused(o).rfind("--colour-key: ", 0), 0u);
+  o = {};
+  o.threshold_percent = -5.0;
+  EXPECT_FALSE(refused(o).empty());
+  o = {};
+  o.centroid_sigma_px = -1.0;
+  EXPECT_FALSE(refused(o).empty());
+}
+
+TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  FramePoseOptions o;
+  o.track = true;
+  o.survey = StationSurvey{36.06, 120.32, 12.5, CompassReading{270.0, 0.0, 0.0}};
+  std::string error;
+  auto poser = FramePoser::Create(FixtureCamera(), layout, o, &error);
+  ASSERT_TRUE(poser) << error;
+  const std::vector<double> ranges = {3000.0, 3100.0, 0.0, 3300.0};
+  std::vector<FramePose> seen;
+  const FramesResult run = PoseFrames(
+      *poser, RenderedFrames(layout, ranges),
+      [&](const FramePose& pose, const cv::Mat&, std::string*) {
+        seen.push_back(pose);
+        return true;
+      },
+      /*keep_sequence=*/true);
+  ASSERT_TRUE(run.ok()) << run.message;
+  EXPECT_EQ(run.frames, 4);
+  ASSERT_EQ(run.sequence.size(), 4u);
+  ASSERT_EQ(seen.size(), 4u);
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const FramePose& f = seen[i];
+    EXPECT_EQ(f.frame, "frame" + std::to_string(i + 1));
+    if (ranges[i] == 0.0) {
+      EXPECT_EQ(f.lights.status, "invalid_image");
+      EXPECT_EQ(f.lights.message, "frame3: cannot read as an image");
+      EXPECT_FALSE(f.has_pose());
+      EXPECT_FALSE(f.navigation);
+      continue;
+    }
+    ASSERT_TRUE(f.has_pose()) << f.lights.status << " " << f.lights.message;
+    EXPECT_EQ(f.matched_ids.size(), 8u);
+    const Rigid3d truth = Approach(ranges[i]);
+    const Rigid3d& best = f.lights.match.estimate.candidates[0].cam_from_station;
+    // Rendered centroids: well under 0.5 % of the range.
+    EXPECT_LT((best.translation - truth.translation).norm(), 0.005 * ranges[i]);
+    ASSERT_TRUE(f.navigation);
+    const NavigationFix truth_fix =
+        CameraNavigationFix(*o.survey, truth.Inverse().translation);
+    EXPECT_NEAR(f.navigation->depth_m, truth_fix.depth_m, 0.005 * ranges[i] / 1000.0);
+    EXPECT_LT((f.navigation->ned_from_station_m - truth_fix.ned_from_station_m).norm(),
+              0.005 * ranges[i] / 1000.0);
+  }
+  // Tracking: the unreadable frame never reaches the pipeline, so the track
+  // goes on from the frame before it.
+  EXPECT_EQ(seen[0].lights.tracking, "started");
+  EXPECT_EQ(seen[1].lights.tracking, "tracked");
+  EXPECT_EQ(seen[3].lights.tracking, "tracked");
+}
+
+TEST(PoseFrames, ASinkThatFailsStopsTheRunAndNoFramesIsAStatus) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  std::string error;
+  auto poser = FramePoser::Create(FixtureCamera(), layout, {}, &error);
+  ASSERT_TRUE(poser) << error;
+  int calls = 0;
+  const FramesResult stopped = PoseFrames(
+      *poser, RenderedFrames(layout, {4000.0, 5000.0}),
+      [&](const FramePose&, const cv::Mat&, std::string* why) {
+        ++calls;
+        *why = "disk full";
+        return false;
+      },
+      false);
+  EXPECT_EQ(stopped.status, FramesStatus::kStopped);
+  EXPECT_EQ(stopped.message, "disk full");
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(stopped.frames, 1);
+  const FramesResult none = PoseFrames(
+      *poser, RenderedFrames(layout, {}),
+      [](const FramePose&, const cv::Mat&, std::string*) { return true; }, false);
+  EXPECT_EQ(none.status, FramesStatus::kNoFrames);
+  EXPECT_EQ(none.frames, 0);
+}
+
+TEST(PoseFrames, EachDetectorChoiceStillPosesARenderedFrame) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const Rigid3d truth = Approach(5000.0);
+  const cv::Mat image =
+      RenderStation(FixtureCamera(), layout, truth, RenderOptions{}).image;
+  std::vector<FramePoseOptions> choices(5);
+  choices[0].merge = "kmeans";  // the paper's merging, as many clusters as lights
+  choices[1].merge = "none";
+  choices[2].channel = "max";
+  choices[3].roi = {200, 100, 900, 760};
+  choices[4].threshold_window_px = 64;
+  choices[4].threshold_percent = 20.0;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    std::string error;
+    auto poser = FramePoser::Create(FixtureCamera(), layout, choices[i], &error);
+    ASSERT_TRUE(poser) << i << ": " << error;
+    const FramePose f = poser->Process("f", image);
+    ASSERT_TRUE(f.has_pose()) << i << ": " << f.lights.status << " " << f.lights.message;
+    EXPECT_LT((f.lights.match.estimate.candidates[0].cam_from_station.translation -
+               truth.translation)
+                  .norm(),
+              25.0)
+        << i;  // 0.5 % of the range
+  }
+}
+
+TEST(PoseFrames, AFieldIsPosedWithTheFieldsCamera) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const CameraModel camera = FixtureCamera();
+  const Rigid3d truth = Approach(5000.0);
+  const cv::Mat frame = RenderStation(camera, layout, truth, RenderOptions{}).image;
+  FramePoseOptions o;
+  o.field = "even";
+  std::string error;
+  auto poser = FramePoser::Create(camera, layout, o, &error);
+  ASSERT_TRUE(poser) << error;
+  EXPECT_EQ(poser->pipeline_camera().height_px, camera.height_px / 2);
+  EXPECT_DOUBLE_EQ(poser->pipeline_camera().fy_px, camera.fy_px / 2.0);
+  cv::Mat seen;
+  const FramePose f = poser->Process("f", frame, "", &seen);
+  EXPECT_EQ(seen.rows, frame.rows / 2);
+  ASSERT_TRUE(f.has_pose()) << f.lights.status << " " << f.lights.message;
+  // Half the rows: the vertical centroid is half as well sampled; 1 % of range.
+  EXPECT_LT((f.lights.match.estimate.candidates[0].cam_from_station.translation -
+             truth.translation)
+                .norm(),
+            50.0);
+}
+
+TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const RenderedFrame rendered =
+      RenderStation(FixtureCamera(), layout, Approach(4000.0), RenderOptions{});
+  std::string error;
+  auto poser = FramePoser::Create(FixtureCamera(), layout, {}, &error);
+  ASSERT_TRUE(poser) << error;
+  const FramePose f = poser->Process("f", rendered.image);
+  ASSERT_TRUE(f.has_pose());
+  const nlohmann::json j = FramePoseJson(f, layout, false, false);
+  EXPECT_EQ(j["status"], f.lights.status);
+  EXPECT_EQ(j["solver"], "dockbench-lights");
+  EXPECT_EQ(j["num_points"], 8);
+  EXPECT_FALSE(j.contains("tracking"));
+  const Eigen::Vector3d t =
+      f.lights.match.estimate.candidates[0].cam_from_station.translation;
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(j["pose"]["t_cam_station_mm"][k], t[k]);
+  // Every matched light's measured centre, next to where it was drawn.
+  ASSERT_EQ(j["lights"].size(), 8u);
+  for (const auto& light : j["lights"]) {
+    const int index = layout.IndexOf(light["id"]);
+    ASSERT_GE(index, 0);
+    const Eigen::Vector2d drawn = rendered.lights[index].pixel;
+    EXPECT_LT((Eigen::Vector2d(light["pixel"][0], light["pixel"][1]) - drawn).norm(),
+              0.5);
+  }
+  EXPECT_EQ(j["residuals_px"].size(), 8u);
+  EXPECT_TRUE(j["sigma"].contains("x_mm"));
+  const std::string header = FramePoseCsvHeader();
+  const std::string row = FramePoseCsvRow(f);
+  EXPECT_EQ(CsvFields(row), CsvFields(header.substr(0, header.size() - 1)));
+  EXPECT_EQ(row.find("nan"), std::string::npos);
+  EXPECT_NE(row.find(",0;1;2;3;4;5;6;7,"), std::string::npos) << row;
+  // Annotation: a BGR image of the frame's size.
+  const cv::Mat drawn =
+      AnnotateFrame(rendered.image, poser->pipeline_camera(), layout, f.lights);
+  EXPECT_EQ(drawn.type(), CV_8UC3);
+  EXPECT_EQ(drawn.size(), rendered.image.size());
+}
+
+}  // namespace
+}  // namespace dockbench
