@@ -134,6 +134,8 @@ DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& comman
   if (a.images.empty() == a.video.empty())
     throw InputError("give exactly one of --images and --video");
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be at least 1");
+  if (a.frame_stride != 1 && a.video.empty())
+    throw InputError("--frame-stride: applies to --video (every Nth frame of it)");
   return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
 }
 

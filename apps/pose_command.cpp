@@ -95,6 +95,37 @@ void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
       "pixel sigma is --centroid-sigma)");
 }
 
+// Options that would be accepted and then have no effect in this run are
+// refused by name, as the other mode's are.
+void RefuseOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) {
+  if (format == "csv" && a.all_candidates)
+    throw InputError(
+        "--all-candidates: lists the candidates in JSON output; a CSV row "
+        "holds the best pose");
+  if (!a.pixels_path.empty()) {
+    const bool opencv = a.solver != "dockbench";
+    std::string refused;
+    if (opencv) {
+      for (const char* name :
+           {"--no-refine", "--no-flip", "--loss", "--loss-scale", "--pixel-sigma",
+            "--consistency-gate", "--axis-pair", "--attitude-prior"})
+        if (a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
+      if (!refused.empty())
+        throw InputError(refused + ": apply to the dockbench solver, not to --solver " +
+                         a.solver);
+    } else if (a.opencv_refine_lm) {
+      throw InputError("--opencv-refine-lm: applies to an OpenCV --solver");
+    }
+    if (a.given("--loss-scale") && a.loss == "none")
+      throw InputError("--loss-scale: applies to a robust --loss (huber, cauchy)");
+    return;
+  }
+  if (a.given("--frame-stride") && a.video_path.empty())
+    throw InputError("--frame-stride: applies to --video (every Nth frame of it)");
+  if (a.no_plots && a.report_dir.empty())
+    throw InputError("--no-plots: applies to --report");
+}
+
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
                      const PoseEstimatorOptions& pose_options, const std::string& format,
                      CommandOutputs* outputs, CommandContext* context) {
@@ -209,6 +240,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
     format = (dot != std::string::npos && a.output_path.substr(dot) == ".csv") ? "csv"
                                                                                : "json";
   }
+  RefuseOptionsThatWouldNotAct(a, format);
 
   PoseEstimatorOptions options;
   options.refine = !a.no_refine;

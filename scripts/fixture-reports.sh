@@ -19,7 +19,7 @@ $db groundtest fixtures/groundtest/paper_cases.yaml -o "$out/groundtest" > /dev/
 $db pose --camera "$cam" --layout "$ring" --pixels fixtures/pose/approach_pixels.csv \
   --pixel-sigma 0.5 -o "$out/poses.jsonl"
 $db pose --camera "$cam" --layout "$ring" --pixels fixtures/pose/approach_pixels.csv \
-  --pixel-sigma 0.5 --format csv --loss huber --all-candidates -o "$out/poses-huber.csv"
+  --pixel-sigma 0.5 --format csv --loss huber -o "$out/poses-huber.csv"
 $db pose --camera "$cam" --layout "$ring" --pixels fixtures/pose/approach_pixels.csv \
   --solver opencv-sqpnp -o "$out/poses-sqpnp.jsonl"
 $db render --camera "$cam" --layout "$ring" --approach 12,4,6 --water coastal --surface 1500 \

@@ -1,3 +1,3 @@
 dockbench_test(cli_tests
   SOURCES cli_test.cpp output_safety_test.cpp bad_input_test.cpp
-  LIBS dockbench_cli nlohmann_json::nlohmann_json)
+  LIBS dockbench_cli nlohmann_json::nlohmann_json opencv_imgproc)

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
@@ -862,11 +863,149 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
     return r.out;
   };
   const std::string plain = pose({});
-  for (const auto& extra : std::vector<std::vector<std::string>>{
-           {"--pixel-sigma", "0.5"},
-           {"--no-flip"},
-           {"--loss", "cauchy", "--loss-scale", "0.05"}})
+  for (const auto& extra :
+       std::vector<std::vector<std::string>>{{"--pixel-sigma", "0.5"},
+                                             {"--no-flip"},
+                                             {"--no-refine"},
+                                             {"--axis-pair", "1,5"},
+                                             {"--attitude-prior", "0,0,10"},
+                                             {"--loss", "huber"},
+                                             {"--solver", "opencv-epnp"}})
     EXPECT_NE(pose(extra), plain) << extra[0];
+  EXPECT_NE(pose({"--loss", "cauchy", "--loss-scale", "0.05"}),
+            pose({"--loss", "cauchy"}));
+  EXPECT_NE(pose({"--solver", "opencv-epnp", "--opencv-refine-lm"}),
+            pose({"--solver", "opencv-epnp"}));
+  // The gate acts on a fit near its threshold: at 0.01 px every frame fails it.
+  EXPECT_NE(pose({"--pixel-sigma", "0.01", "--consistency-gate", "0"}),
+            pose({"--pixel-sigma", "0.01"}));
+}
+
+// Within a mode, an option that would have no effect in the run is refused
+// by name rather than accepted and ignored.
+TEST_F(CliTest, PoseOptionsThatWouldNotActAreRefused) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
+  const std::vector<std::string> pixels = {"pose",  "--camera", kCamera, "--layout",
+                                           kLayout, "--pixels", kPixels};
+  const std::vector<std::string> images = {"pose",  "--camera", kCamera, "--layout",
+                                           kLayout, "--images", frames};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--format", "csv", "--all-candidates"}, "--all-candidates: lists the candidates"},
+      {{"--solver", "opencv-ippe", "--no-refine"}, "--no-refine: apply to the dockbench"},
+      {{"--solver", "opencv-ippe", "--no-flip", "--loss", "huber"},
+       "--no-flip, --loss: apply to the dockbench solver"},
+      {{"--solver", "opencv-ippe", "--pixel-sigma", "1"}, "--pixel-sigma: apply"},
+      {{"--solver", "opencv-ippe", "--consistency-gate", "1"},
+       "--consistency-gate: apply"},
+      {{"--solver", "opencv-ippe", "--axis-pair", "1,2"}, "--axis-pair: apply"},
+      {{"--solver", "opencv-ippe", "--attitude-prior", "0,0,10"},
+       "--attitude-prior: apply"},
+      {{"--opencv-refine-lm"}, "--opencv-refine-lm: applies to an OpenCV --solver"},
+      {{"--loss-scale", "3"}, "--loss-scale: applies to a robust --loss"}};
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = pixels;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << extra[0];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  for (const auto& [extra, message] :
+       std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--frame-stride", "2"}, "--frame-stride: applies to --video"},
+           {{"--no-plots"}, "--no-plots: applies to --report"},
+           {{"--format", "csv", "--all-candidates"}, "--all-candidates: lists"}}) {
+    std::vector<std::string> args = images;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << extra[0];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  const CliRun calib =
+      Dockbench({"calib-air", "--target", kFixtures + "/calib/opencv-left/target.yaml",
+                 "--images", kFixtures + "/calib/opencv-left", "--frame-stride", "2",
+                 "-o", (dir / "c.yaml").string()});
+  EXPECT_EQ(calib.code, 2);
+  EXPECT_NE(calib.err.find("--frame-stride: applies to --video"), std::string::npos)
+      << calib.err;
+  EXPECT_FALSE(fs::exists(dir / "c.yaml"));
+}
+
+// Every image-mode option changes what is written (its time columns aside)
+// on a frame where it can: a strut cuts one light in two and a lamp shines
+// inside the ring, so each merging method acts.
+TEST_F(CliTest, EveryImageModeOptionChangesTheOutput) {
+  const std::string frames = (dir / "strut").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "5,-3,10,100,-50,2000"})
+                .code,
+            0);
+  std::ifstream truth(frames + "/truth_pixels.csv");
+  std::string line;
+  std::getline(truth, line);  // header
+  ASSERT_TRUE(std::getline(truth, line));
+  std::vector<std::string> fields;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) fields.push_back(line);
+  ASSERT_EQ(fields.size(), 4u);
+  const cv::Point light(static_cast<int>(std::stod(fields[2])),
+                        static_cast<int>(std::stod(fields[3])));
+  cv::Mat image = cv::imread(frames + "/frame00000.png", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(image.empty());
+  cv::line(image, light + cv::Point(0, -40), light + cv::Point(0, 40), cv::Scalar::all(0),
+           2);
+  // A lamp inside the ring: k-means into eight clusters merges it into a light.
+  cv::circle(image, cv::Point(640, 480), 10, cv::Scalar::all(255), cv::FILLED);
+  ASSERT_TRUE(cv::imwrite(frames + "/frame00000.png", image));
+  const std::string survey = (dir / "survey.yaml").string();
+  std::ofstream(survey) << "latitude_deg: 36.06\nlongitude_deg: 120.32\ndepth_m: 12.5\n"
+                           "heading_deg: 270\n";
+  auto pose = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--images", frames};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 0) << extra[0] << ": " << r.err;
+    std::string out;
+    std::stringstream lines(r.out);
+    for (std::string l; std::getline(lines, l);) {
+      nlohmann::json j = nlohmann::json::parse(l);
+      j.erase("time_ms");
+      out += j.dump() + "\n";
+    }
+    return out;
+  };
+  const std::string plain = pose({});
+  ASSERT_FALSE(plain.empty());
+  for (const auto& extra :
+       std::vector<std::vector<std::string>>{{"--track"},
+                                             {"--roi", "0,0,100,100"},
+                                             {"--channel", "red"},
+                                             {"--merge", "none"},
+                                             {"--merge", "kmeans"},
+                                             {"--threshold-window", "8"},
+                                             {"--threshold-percent", "200"},
+                                             {"--centroid-sigma", "0.3"},
+                                             {"--layout-sigma", "20"},
+                                             {"--colour-key", "blue"},
+                                             {"--field", "even"},
+                                             {"--attitude-prior", "5,10,5"},
+                                             {"--survey", survey},
+                                             {"--all-candidates"}})
+    EXPECT_NE(pose(extra), plain) << extra[0];
+  // The folder options write their folders; --no-plots leaves the plot out.
+  const fs::path annotate = dir / "annotated", report = dir / "report",
+                 bare = dir / "bare";
+  EXPECT_EQ(pose({"--annotate", annotate.string()}), plain);
+  EXPECT_TRUE(fs::exists(annotate / "frame00000.png"));
+  pose({"--report", report.string()});
+  pose({"--report", bare.string(), "--no-plots"});
+  EXPECT_TRUE(fs::exists(report / "report.md"));
+  EXPECT_TRUE(fs::exists(bare / "report.md"));
+  EXPECT_TRUE(fs::exists(report / "track.png"));
+  EXPECT_FALSE(fs::exists(bare / "track.png"));
 }
 
 TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
