@@ -24,9 +24,7 @@ std::string C(double v, int digits) { return report_format::CsvFixed(v, digits);
 
 std::string Sigma(double s) { return F(s, 2); }
 
-nlohmann::json Num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+nlohmann::json Num(double v) { return report_format::Number(v); }
 
 nlohmann::json DistJson(const Distribution& d) {
   return {{"count", d.count},

@@ -13,6 +13,7 @@
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {
@@ -138,13 +139,7 @@ CellResult RunCell(const Layout& layout, const CameraModel& camera, const Envelo
   return c;
 }
 
-std::string Fmt(double v, int digits) {
-  std::ostringstream ss;
-  ss.setf(std::ios::fixed);
-  ss.precision(digits);
-  ss << v;
-  return ss.str();
-}
+std::string Fmt(double v, int digits) { return report_format::Fixed(v, digits); }
 
 }  // namespace
 

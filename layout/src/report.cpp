@@ -9,22 +9,16 @@
 #include <sstream>
 
 #include "dockbench/pose/file_util.h"
+#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string F(double v, int digits = 2) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
-nlohmann::json Num(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+// The reports' number formats (report_format.h), two decimals by default.
+std::string F(double v, int digits = 2) { return report_format::Fixed(v, digits); }
+nlohmann::json Num(double v) { return report_format::Number(v); }
 
 // Per distance: means over bearings and elevations.
 struct DistanceRow {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "dockbench/pose/euler.h"
+#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/status.h"
 
 namespace dockbench {
@@ -19,7 +20,7 @@ json Mat(const Eigen::Matrix3d& m) {
   return rows;
 }
 
-json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json NumberOrNull(double v) { return report_format::Number(v); }
 
 json CovarianceJson(const PoseCovariance& c, json* sigma) {
   if (!c.valid) {
