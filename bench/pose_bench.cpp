@@ -121,7 +121,7 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
             const OpenCvPnpResult r =
                 SolveOpenCvPnp(s.camera, s.points, t.pixels, method, lm);
             if (!r.ok()) return std::nullopt;
-            return r.solutions[0];
+            return r.best().cam_from_station;
           });
     }
   }

@@ -37,10 +37,12 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
                        s.opencv_refine_lm);
     t.status = PoseStatusName(r.status);
     if (r.ok()) {
-      pose = r.solutions[0];
-      if (r.rms_px.size() > 1 && r.rms_px[0] > 0.0)
-        t.ambiguous = (r.rms_px[1] * r.rms_px[1]) / (r.rms_px[0] * r.rms_px[0]) <
-                      s.ambiguity_cost_ratio;
+      pose = r.best().cam_from_station;
+      const auto& cands = r.candidates;
+      if (cands.size() > 1 && cands[0].rms_px > 0.0)
+        t.ambiguous =
+            (cands[1].rms_px * cands[1].rms_px) / (cands[0].rms_px * cands[0].rms_px) <
+            s.ambiguity_cost_ratio;
     }
   } else {
     PoseEstimatorOptions options;

@@ -1,6 +1,8 @@
 #include "dockbench/pose/opencv_pnp.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -128,10 +130,14 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
   std::sort(solutions.begin(), solutions.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& s : solutions) {
-    result.rms_px.push_back(s.first);
-    result.solutions.push_back(s.second);
+    PoseCandidateResult c;
+    c.cam_from_station = s.second;
+    c.rms_px = s.first;
+    c.cost = std::numeric_limits<double>::quiet_NaN();
+    c.origin = std::string("opencv-") + OpenCvPnpMethodName(method);
+    result.candidates.push_back(std::move(c));
   }
-  if (result.solutions.empty()) {
+  if (result.candidates.empty()) {
     result.status = PoseStatus::kNoSolution;
     result.message = "OpenCV returned no finite solution";
     return result;

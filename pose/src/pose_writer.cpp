@@ -78,14 +78,7 @@ PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>
                                 const OpenCvPnpResult& result) {
   PoseRecord r = RecordOf(frame, ids, solver, result.status, result.message);
   r.has_cost = false;
-  for (std::size_t i = 0; i < result.solutions.size(); ++i) {
-    PoseCandidateResult c;
-    c.cam_from_station = result.solutions[i];
-    c.rms_px = i < result.rms_px.size() ? result.rms_px[i]
-                                        : std::numeric_limits<double>::quiet_NaN();
-    c.origin = "opencv";
-    r.candidates.push_back(std::move(c));
-  }
+  r.candidates = result.candidates;
   return r;
 }
 

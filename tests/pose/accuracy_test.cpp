@@ -190,11 +190,12 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
         SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, false);
     EXPECT_TRUE(ippe.ok() && ippe_pair.ok() && ippe_raw.ok());
     if (ippe.ok() && ippe_pair.ok() && ippe_raw.ok()) {
-      out.ippe_lm_gross += !near(ippe.solutions[0]);
+      out.ippe_lm_gross += !near(ippe.best().cam_from_station);
       bool covered_refined = false, covered_raw = false;
-      for (const auto& s : ippe_pair.solutions)
-        covered_refined = covered_refined || near(s);
-      for (const auto& s : ippe_raw.solutions) covered_raw = covered_raw || near(s);
+      for (const auto& c : ippe_pair.candidates)
+        covered_refined = covered_refined || near(c.cam_from_station);
+      for (const auto& c : ippe_raw.candidates)
+        covered_raw = covered_raw || near(c.cam_from_station);
       out.ippe_pair_covers += covered_refined;
       out.ippe_raw_pair_covers += covered_raw;
     }

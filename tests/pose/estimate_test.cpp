@@ -130,7 +130,7 @@ TEST_P(PeerComparison, NeverWorseThanAPeerAtLongRange) {
         SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
     if (!e.ok() || !peer.ok()) continue;
     ++compared;
-    const double peer_cost = 0.5 * peer.rms_px[0] * peer.rms_px[0] * P.size();
+    const double peer_cost = 0.5 * peer.best().rms_px * peer.best().rms_px * P.size();
     if (e.best().cost > peer_cost * (1.0 + 1e-6) + 1e-9) {
       ++worse;
       if (first_worse.empty())

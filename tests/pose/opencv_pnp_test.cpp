@@ -20,7 +20,7 @@ TEST(OpenCvPnp, EveryMethodRecoversExactRingPose) {
       // OpenCV's EPnP alone is not exact on a planar ring (measured 0.4 % in
       // translation on this pose); everything else is.
       const double tol = (m == OpenCvPnpMethod::kEpnp && !lm) ? 1e-2 : 1e-4;
-      EXPECT_TRUE(testing::PoseNear(truth, r.solutions[0], tol, tol))
+      EXPECT_TRUE(testing::PoseNear(truth, r.best().cam_from_station, tol, tol))
           << OpenCvPnpMethodName(m);
     }
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dockbench/pose/camera.h"
+#include "dockbench/pose/candidate.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/refine.h"
 #include "dockbench/pose/rigid3.h"
@@ -44,19 +45,6 @@ struct PoseEstimatorOptions {
   double consistency_sigma_px = 2.0;
 
   bool Validate(std::string* error) const;
-};
-
-struct PoseCandidateResult {
-  Rigid3d cam_from_station;
-  double cost = 0.0;  // as RefineResult::cost
-  double rms_px = 0.0;
-  std::vector<Eigen::Vector2d> residuals_px;
-  int iterations = 0;
-  Termination termination = Termination::kNotRun;
-  std::string termination_message;  // as RefineResult's; "not refined" without refinement
-  // "rpnp", "rpnp-flip" (mirror of an RPnP pose) or "refined-flip" (mirror of
-  // the best refined pose).
-  std::string origin;
 };
 
 struct PoseEstimate {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dockbench/pose/camera.h"
+#include "dockbench/pose/candidate.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
@@ -22,9 +23,11 @@ std::optional<OpenCvPnpMethod> ParseOpenCvPnpMethod(const std::string& name);
 struct OpenCvPnpResult {
   PoseStatus status = PoseStatus::kNoSolution;
   std::string message;
-  std::vector<Rigid3d> solutions;  // lowest RMS first
-  std::vector<double> rms_px;      // RMS reprojection error per solution
+  // Lowest RMS first: the pose and its RMS reprojection error (OpenCV's
+  // projection); no cost or residuals.
+  std::vector<PoseCandidateResult> candidates;
   bool ok() const { return status == PoseStatus::kOk; }
+  const PoseCandidateResult& best() const { return candidates.front(); }
 };
 
 // cv::solvePnPGeneric with the given method (all solutions, e.g. both of
