@@ -1,4 +1,5 @@
 add_library(dockbench_calib
+  src/calibration_status.cpp
   src/calibrate.cpp
   src/compare.cpp
   src/detect.cpp

@@ -289,7 +289,8 @@ void CompareWithOpenCv(const std::vector<CalibrationView>& views, const Active& 
   for (int i = 0; i < c.num_distortion; ++i) c.distortion[i] = dist.at<double>(i);
 }
 
-PoseStatus Fail(CalibrationResult* r, PoseStatus s, const std::string& why) {
+CalibrationStatus Fail(CalibrationResult* r, CalibrationStatus s,
+                       const std::string& why) {
   r->status = s;
   r->message = why;
   return s;
@@ -319,29 +320,29 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   CalibrationResult r;
   std::string why;
   if (!options.Validate(&why)) {
-    Fail(&r, PoseStatus::kInvalidOptions, why);
+    Fail(&r, CalibrationStatus::kInvalidOptions, why);
     return r;
   }
   if (views.size() < 3) {
-    Fail(&r, PoseStatus::kTooFewPoints,
+    Fail(&r, CalibrationStatus::kTooFewViews,
          "calibration needs at least 3 views with the target, got " +
              std::to_string(views.size()));
     return r;
   }
   if (width <= 0 || height <= 0) {
-    Fail(&r, PoseStatus::kInvalidInput, "image size must be positive");
+    Fail(&r, CalibrationStatus::kInvalidInput, "image size must be positive");
     return r;
   }
   for (const auto& view : views) {
     if (view.object_points_mm.size() != view.image_points_px.size() ||
         view.object_points_mm.size() < 4) {
-      Fail(&r, PoseStatus::kInvalidInput,
+      Fail(&r, CalibrationStatus::kInvalidInput,
            "view '" + view.name + "': needs at least 4 corners with object points");
       return r;
     }
     for (std::size_t i = 0; i < view.object_points_mm.size(); ++i)
       if (!view.object_points_mm[i].allFinite() || !view.image_points_px[i].allFinite()) {
-        Fail(&r, PoseStatus::kNonFiniteInput,
+        Fail(&r, CalibrationStatus::kNonFiniteInput,
              "view '" + view.name + "': non-finite corner");
         return r;
       }
@@ -349,7 +350,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   State s;
   why = Initialise(views, width, height, options, &s);
   if (!why.empty()) {
-    Fail(&r, PoseStatus::kDegenerate, why);
+    Fail(&r, CalibrationStatus::kDegenerate, why);
     return r;
   }
   Active active;
@@ -377,12 +378,12 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
         TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
     r.termination_message = summary.message;
     if (!summary.IsSolutionUsable()) {
-      Fail(&r, PoseStatus::kNoSolution, "Ceres: " + summary.message);
+      Fail(&r, CalibrationStatus::kSolverFailed, "Ceres: " + summary.message);
       return r;
     }
     const CameraModel camera = ToCamera(s, options, width, height);
     if (!camera.Validate(&why)) {
-      Fail(&r, PoseStatus::kNoSolution, "calibration diverged: " + why);
+      Fail(&r, CalibrationStatus::kSolverFailed, "calibration diverged: " + why);
       return r;
     }
     std::vector<std::vector<double>> norms(views.size());
@@ -393,7 +394,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
       for (std::size_t i = 0; i < norms[v].size(); ++i) {
         if (!active.point[v][i]) continue;
         if (!std::isfinite(norms[v][i])) {
-          Fail(&r, PoseStatus::kNoSolution,
+          Fail(&r, CalibrationStatus::kSolverFailed,
                "view '" + views[v].name + "': a corner ends up behind the camera");
           return r;
         }
@@ -441,7 +442,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
         dropped = true;
       }
     if (std::count(active.view.begin(), active.view.end(), 1) < 3) {
-      Fail(&r, PoseStatus::kTooFewPoints,
+      Fail(&r, CalibrationStatus::kTooFewViews,
            "fewer than 3 views are left after the outlier rule");
       return r;
     }
@@ -551,7 +552,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   }
   if (options.compare_with_opencv)
     CompareWithOpenCv(views, active, width, height, options, &r);
-  r.status = PoseStatus::kOk;
+  r.status = CalibrationStatus::kOk;
   return r;
 }
 

@@ -117,7 +117,7 @@ class PortCornerCost final : public ceres::SizedCostFunction<2, N, 6> {
   Eigen::Vector2d observed_;
 };
 
-RefractiveResult Fail(PoseStatus s, const std::string& why) {
+RefractiveResult Fail(CalibrationStatus s, const std::string& why) {
   RefractiveResult r;
   r.status = s;
   r.message = why;
@@ -151,12 +151,12 @@ RefractiveResult SolvePort(const CameraModel& in_air,
                            PortParameters<N> model, double huber_px, int max_iterations) {
   std::string why;
   if (!in_air.Validate(&why))
-    return Fail(PoseStatus::kInvalidInput, "in-air camera: " + why);
+    return Fail(CalibrationStatus::kInvalidInput, "in-air camera: " + why);
   if (in_air.HasPort())
-    return Fail(PoseStatus::kInvalidInput,
+    return Fail(CalibrationStatus::kInvalidInput,
                 "in-air camera: already has a port; give the in-air calibration");
   if (views.size() < 3)
-    return Fail(PoseStatus::kTooFewPoints,
+    return Fail(CalibrationStatus::kTooFewViews,
                 "the refractive model needs at least 3 in-water views, got " +
                     std::to_string(views.size()));
   CameraModel start = in_air;
@@ -168,14 +168,15 @@ RefractiveResult SolvePort(const CameraModel& in_air,
   for (std::size_t v = 0; v < views.size(); ++v) {
     if (views[v].object_points_mm.size() < 4 ||
         views[v].object_points_mm.size() != views[v].image_points_px.size())
-      return Fail(PoseStatus::kInvalidInput,
+      return Fail(CalibrationStatus::kInvalidInput,
                   "view '" + views[v].name + "': needs at least 4 corners");
     // Each view's start: posed through the initial port by the pose tools.
     const PoseEstimate e = EstimatePose(start, views[v].object_points_mm,
                                         views[v].image_points_px, pose_options);
     if (!e.ok())
-      return Fail(e.status, "view '" + views[v].name +
-                                "': no start pose through the port: " + e.message);
+      return Fail(
+          CalibrationStatus::kNoStartPose,
+          "view '" + views[v].name + "': no start pose through the port: " + e.message);
     const Eigen::Vector3d aa = AngleAxisFromRotation(e.best().cam_from_station.rotation);
     for (int i = 0; i < 3; ++i) {
       poses[v][i] = aa[i];
@@ -232,11 +233,12 @@ RefractiveResult SolvePort(const CameraModel& in_air,
       TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
   r.termination_message = summary.message;
   if (!summary.IsSolutionUsable())
-    return Fail(PoseStatus::kNoSolution, "Ceres: " + summary.message);
+    return Fail(CalibrationStatus::kSolverFailed, "Ceres: " + summary.message);
   r.camera = in_air;
   model.apply(model, port.data(), &r.camera);
   if (!r.camera.Validate(&why))
-    return Fail(PoseStatus::kNoSolution, "port estimate left the physical range: " + why);
+    return Fail(CalibrationStatus::kSolverFailed,
+                "port estimate left the physical range: " + why);
   double total_sq = 0.0;
   int total = 0;
   for (std::size_t v = 0; v < views.size(); ++v) {
@@ -249,7 +251,7 @@ RefractiveResult SolvePort(const CameraModel& in_air,
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       const auto px = Project(r.camera, pose * views[v].object_points_mm[i]);
       if (!px)
-        return Fail(PoseStatus::kNoSolution,
+        return Fail(CalibrationStatus::kSolverFailed,
                     "view '" + views[v].name + "': a corner is not in the water");
       sq += (*px - views[v].image_points_px[i]).squaredNorm();
     }
@@ -277,7 +279,7 @@ RefractiveResult SolvePort(const CameraModel& in_air,
         r.parameter_sigma.push_back(std::sqrt(std::max(0.0, c[(N + 1) * i] * s2)));
     }
   }
-  r.status = PoseStatus::kOk;
+  r.status = CalibrationStatus::kOk;
   return r;
 }
 
@@ -317,7 +319,7 @@ RefractiveResult CalibrateFlatPort(const CameraModel& in_air,
                                    const std::vector<CalibrationView>& views,
                                    const RefractiveOptions& options) {
   std::string why;
-  if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
+  if (!options.Validate(&why)) return Fail(CalibrationStatus::kInvalidOptions, why);
   PortParameters<4> m;
   const FlatPort& p = options.initial_port;
   m.values = {p.distance_mm, p.tilt_x_deg, p.tilt_y_deg, p.water_index};
@@ -338,7 +340,7 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air,
                                    const std::vector<CalibrationView>& views,
                                    const DomeRefractiveOptions& options) {
   std::string why;
-  if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
+  if (!options.Validate(&why)) return Fail(CalibrationStatus::kInvalidOptions, why);
   PortParameters<6> m;
   const DomePort& d = options.initial_dome;
   m.values = {d.camera_offset_mm.x(), d.camera_offset_mm.y(), d.camera_offset_mm.z(),
@@ -369,11 +371,11 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air,
   if (!options.estimate_water_index) m.held.push_back(5);
   if (options.radius_tolerance_mm > 0.0 &&
       !(3.0 * options.radius_tolerance_mm < 0.5 * d.inner_radius_mm))
-    return Fail(PoseStatus::kInvalidOptions,
+    return Fail(CalibrationStatus::kInvalidOptions,
                 "radius_tolerance_mm: must be below a sixth of the inner radius");
   for (int k = 0; k < 3; ++k)
     if (!(std::abs(m.values[k]) < box))
-      return Fail(PoseStatus::kInvalidOptions,
+      return Fail(CalibrationStatus::kInvalidOptions,
                   "camera_offset_mm: the start must lie within +-" + std::to_string(box) +
                       " mm of the dome centre on each axis");
   m.apply = ApplyDome;

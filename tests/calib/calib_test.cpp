@@ -202,7 +202,7 @@ TEST(CalibAir, OutlierRuleDropsAndListsCorruptedCornersAndViews) {
   EXPECT_LT(r.rms_px, 0.6 * plain.rms_px);
   CalibrationOptions bad = options;
   bad.outlier_sigma = 1.0;
-  EXPECT_EQ(CalibrateCamera(views, w, h, bad).status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(CalibrateCamera(views, w, h, bad).status, CalibrationStatus::kInvalidOptions);
 }
 
 // The projection-uncertainty map: small where the corners were, large where
@@ -440,10 +440,10 @@ TEST(CalibAir, BadInputGetsAStatus) {
   int w = 0, h = 0;
   auto views = DetectLeft({}, &w, &h);
   views.resize(2);
-  EXPECT_EQ(CalibrateCamera(views, w, h).status, PoseStatus::kTooFewPoints);
+  EXPECT_EQ(CalibrateCamera(views, w, h).status, CalibrationStatus::kTooFewViews);
   views = DetectLeft({}, &w, &h);
   views[3].image_points_px[5].x() = std::nan("");
-  EXPECT_EQ(CalibrateCamera(views, w, h).status, PoseStatus::kNonFiniteInput);
+  EXPECT_EQ(CalibrateCamera(views, w, h).status, CalibrationStatus::kNonFiniteInput);
   const ViewDetection missing = DetectTarget("/no/such.png", Board());
   EXPECT_FALSE(missing.readable);
   EXPECT_FALSE(missing.message.empty());

@@ -134,17 +134,27 @@ TEST(CalibWater, RefractiveBadInputGetsAStatus) {
   RefractiveOptions options;
   options.initial_port = TruePort();
   EXPECT_EQ(CalibrateFlatPort(truth, views, options).status,
-            PoseStatus::kInvalidInput);  // has a port already
+            CalibrationStatus::kInvalidInput);  // has a port already
   EXPECT_EQ(CalibrateFlatPort(InAir(), {views[0], views[1]}, options).status,
-            PoseStatus::kTooFewPoints);
+            CalibrationStatus::kTooFewViews);
   options.initial_port.tilt_x_deg = 70.0;
   const RefractiveResult r = CalibrateFlatPort(InAir(), views, options);
-  EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(r.status, CalibrationStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("tilt"), std::string::npos);
   options.initial_port = TruePort();
   options.initial_port.water_index = 1.6;
   EXPECT_EQ(CalibrateFlatPort(InAir(), views, options).status,
-            PoseStatus::kInvalidOptions);
+            CalibrationStatus::kInvalidOptions);
+  // A view whose corners lie on one line has no start pose through the port.
+  options.initial_port = TruePort();
+  auto collinear = views;
+  for (std::size_t i = 0; i < collinear[1].object_points_mm.size(); ++i)
+    collinear[1].object_points_mm[i] = Eigen::Vector3d(10.0 * i, 0.0, 0.0);
+  const RefractiveResult no_start = CalibrateFlatPort(InAir(), collinear, options);
+  EXPECT_EQ(no_start.status, CalibrationStatus::kNoStartPose);
+  EXPECT_STREQ(CalibrationStatusName(no_start.status), "no_start_pose");
+  EXPECT_NE(no_start.message.find("no start pose"), std::string::npos)
+      << no_start.message;
 }
 
 // A port at (almost) zero distance keeps the camera central: its best pinhole
@@ -254,23 +264,23 @@ TEST(CalibWater, DomeBadInputGetsAStatus) {
   DomeRefractiveOptions options;
   options.initial_dome = TrueDome();
   EXPECT_EQ(CalibrateDomePort(truth, views, options).status,
-            PoseStatus::kInvalidInput);  // has a port already
+            CalibrationStatus::kInvalidInput);  // has a port already
   EXPECT_EQ(CalibrateDomePort(InAir(), {views[0], views[1]}, options).status,
-            PoseStatus::kTooFewPoints);
+            CalibrationStatus::kTooFewViews);
   options.radius_tolerance_mm = 2.0;  // more than half the 3.8 mm shell
   RefractiveResult r = CalibrateDomePort(InAir(), views, options);
-  EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(r.status, CalibrationStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("radius_tolerance_mm"), std::string::npos) << r.message;
   options.radius_tolerance_mm = 0.0;
   options.initial_dome.camera_offset_mm = {0.0, 0.0,
                                            30.0};  // inside, but beyond the solver's box
   r = CalibrateDomePort(InAir(), views, options);
-  EXPECT_EQ(r.status, PoseStatus::kInvalidOptions);
+  EXPECT_EQ(r.status, CalibrationStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("camera_offset_mm"), std::string::npos) << r.message;
   options.initial_dome = TrueDome();
   options.initial_dome.outer_radius_mm = 40.0;
   EXPECT_EQ(CalibrateDomePort(InAir(), views, options).status,
-            PoseStatus::kInvalidOptions);
+            CalibrationStatus::kInvalidOptions);
 }
 
 // A centred dome's best pinhole is the in-air camera itself; a decentred

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/calib/calibration_status.h"
 #include "dockbench/calib/view.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
-#include "dockbench/pose/status.h"
 #include "dockbench/pose/termination.h"
 
 namespace dockbench {
@@ -53,7 +53,7 @@ struct RejectedView {
 };
 
 struct CalibrationResult {
-  PoseStatus status = PoseStatus::kNoSolution;
+  CalibrationStatus status = CalibrationStatus::kSolverFailed;
   std::string message;
   CameraModel camera;
   double rms_px = 0.0;  // sqrt(sum |r|^2 / number of corners), as OpenCV reports it
@@ -84,7 +84,7 @@ struct CalibrationResult {
   int iterations = 0;
   Termination termination = Termination::kNotRun;
   std::string termination_message;  // Ceres's summary message
-  bool ok() const { return status == PoseStatus::kOk; }
+  bool ok() const { return status == CalibrationStatus::kOk; }
 };
 
 CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width_px,

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/calib/calibration_status.h"
 #include "dockbench/calib/view.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
-#include "dockbench/pose/status.h"
 #include "dockbench/pose/termination.h"
 
 namespace dockbench {
@@ -44,7 +44,7 @@ struct DomeRefractiveOptions {
 };
 
 struct RefractiveResult {
-  PoseStatus status = PoseStatus::kNoSolution;
+  CalibrationStatus status = CalibrationStatus::kSolverFailed;
   std::string message;
   CameraModel camera;  // the in-air camera with the estimated flat_port or dome_port
   double rms_px = 0.0;
@@ -59,7 +59,7 @@ struct RefractiveResult {
   int iterations = 0;
   Termination termination = Termination::kNotRun;
   std::string termination_message;  // Ceres's summary message
-  bool ok() const { return status == PoseStatus::kOk; }
+  bool ok() const { return status == CalibrationStatus::kOk; }
 };
 
 // `in_air` must be a calibrated camera without a port (the in-air
