@@ -6,7 +6,6 @@ add_library(dockbench_calib
   src/detection_cache.cpp
   src/port_prediction.cpp
   src/refractive.cpp
-  src/render_target.cpp
   src/report.cpp
   src/uncertainty.cpp
   src/water_report.cpp

@@ -12,12 +12,12 @@
 
 #include "cli_run.h"
 #include "dockbench/calib/detect.h"
-#include "dockbench/calib/render_target.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/image_io.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
+#include "dockbench/render/target.h"
 
 namespace dockbench {
 namespace {

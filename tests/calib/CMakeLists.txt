@@ -6,7 +6,7 @@ dockbench_test(calib_tests
 # sanitizers, so these run with the slow label (the Release suite only).
 dockbench_test(calib_render_tests
   SOURCES targets_test.cpp water_test.cpp
-  LIBS dockbench::calib ${OpenCV_LIBS}
+  LIBS dockbench::calib dockbench::render ${OpenCV_LIBS}
   LABEL slow)
 # Monte Carlo over calibrations: the slow label too.
 dockbench_test(calib_sampling_tests

@@ -9,9 +9,9 @@
 
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
-#include "dockbench/calib/render_target.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/pose/synthetic.h"
+#include "dockbench/render/target.h"
 #include "test_random.h"
 
 namespace dockbench {

@@ -12,8 +12,8 @@
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/port_prediction.h"
 #include "dockbench/calib/refractive.h"
-#include "dockbench/calib/render_target.h"
 #include "dockbench/pose/synthetic.h"
+#include "dockbench/render/target.h"
 #include "test_data.h"
 #include "test_random.h"
 

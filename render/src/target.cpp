@@ -1,4 +1,4 @@
-#include "dockbench/calib/render_target.h"
+#include "dockbench/render/target.h"
 
 #include <cmath>
 #include <opencv2/aruco/charuco.hpp>
