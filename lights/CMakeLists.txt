@@ -7,6 +7,7 @@ add_library(dockbench_lights
   src/frame.cpp
   src/layout_fit.cpp
   src/match.cpp
+  src/match_stages.cpp
   src/pose_frames.cpp
   src/sequence_report.cpp
   src/threshold.cpp

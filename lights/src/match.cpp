@@ -14,88 +14,11 @@
 #include "dockbench/pose/chi_square.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/euler.h"
+#include "match_stages.h"
 
 namespace dockbench {
-namespace {
 
-struct BlobView {
-  int index = 0;                   // into the caller's blob list
-  Eigen::Vector2d pixel;           // as detected (distorted)
-  Eigen::Vector2d ideal;           // undistorted, in pixels of an ideal pinhole
-  double sigma = 0.1;              // for the covariance
-  double gate_sigma = 0.25;        // for the gate and the scores
-  Eigen::Vector2d colour_feature;  // log(G/B), log(R/B)
-  double size_feature = 0.0;       // log sqrt(area)
-};
-
-Eigen::Vector2d ColourFeature(const Eigen::Vector3d& bgr) {
-  // Channels below 5 % of the strongest carry noise, not colour: clip there
-  // so a dark channel does not dominate the log ratios.
-  const double floor = std::max(0.05 * bgr.maxCoeff(), 1e-9);
-  const double b = std::max(bgr[0], floor), g = std::max(bgr[1], floor),
-               r = std::max(bgr[2], floor);
-  return {std::log(g / b), std::log(r / b)};
-}
-
-std::uint64_t Bit(int i) { return std::uint64_t{1} << i; }
-
-long long Binomial(int n, int k) {
-  if (k < 0 || k > n) return 0;
-  long long r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
-
-// Calls f(indices) for every k-combination of 0..n-1 in lexicographic order;
-// stops when f returns false.
-template <typename F>
-void ForEachCombination(int n, int k, F&& f) {
-  if (k > n || k <= 0) return;
-  std::vector<int> c(k);
-  std::iota(c.begin(), c.end(), 0);
-  while (true) {
-    if (!f(c)) return;
-    int i = k - 1;
-    while (i >= 0 && c[i] == n - k + i) --i;
-    if (i < 0) return;
-    ++c[i];
-    for (int j = i + 1; j < k; ++j) c[j] = c[j - 1] + 1;
-  }
-}
-
-// Orders blob views by angle about their mean (image u right, v down).
-std::vector<int> OrderByAngle(const std::vector<BlobView>& views,
-                              std::vector<int> members) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (int m : members) mean += views[m].ideal;
-  mean /= static_cast<double>(members.size());
-  std::sort(members.begin(), members.end(), [&](int a, int b) {
-    const Eigen::Vector2d da = views[a].ideal - mean, db = views[b].ideal - mean;
-    return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
-  });
-  return members;
-}
-
-bool ConvexPosition(const std::vector<BlobView>& views, const std::vector<int>& members) {
-  std::vector<cv::Point2f> pts;
-  for (int m : members)
-    pts.emplace_back(static_cast<float>(views[m].ideal.x()),
-                     static_cast<float>(views[m].ideal.y()));
-  std::vector<int> hull;
-  cv::convexHull(pts, hull);
-  return hull.size() == members.size();
-}
-
-// Of two images of the station on disjoint blobs, the lower (the station
-// below its reflection) may have lost a light or two the reflection kept: a
-// lamp or glint merged into it, a light at the border. It competes with up
-// to a quarter fewer lights than the most any assignment explains.
-int FewestForTheLowerImage(int most, const MatchOptions& o) {
-  if (!o.prefer_lower_of_two_images) return most;
-  return std::max(o.min_lights, most - std::max(1, most / 4));
-}
-
-}  // namespace
+using namespace match_stages;
 
 const char* MatchStatusName(MatchStatus s) {
   switch (s) {
@@ -233,44 +156,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   MatchResult result;
   const MatchOptions& o = options_;
   const int M = static_cast<int>(layout_.landmarks.size());
-  std::vector<BlobView> views;
-  std::vector<UnmatchedBlob> unusable;
-  for (std::size_t i = 0; i < blobs.size(); ++i) {
-    if (static_cast<int>(views.size()) >= o.max_blobs) {
-      unusable.push_back({static_cast<int>(i), "beyond the brightest max_blobs"});
-      continue;
-    }
-    const Blob& b = blobs[i];
-    if (!b.centroid_px.allFinite()) {
-      unusable.push_back({static_cast<int>(i), "non-finite centroid"});
-      continue;
-    }
-    if (!camera_.InImage(
-            b.centroid_px)) {  // no detector gives one; a caller's list might
-      unusable.push_back({static_cast<int>(i), "outside the image"});
-      continue;
-    }
-    // The direction of the blob's ray (in the water behind a flat port): a
-    // ring's image is a conic in these ideal pixels.
-    const PortRay ray = BackProjectWaterRay(camera_, b.centroid_px);
-    if (!ray.ok() || !(ray.direction.z() > 0.0)) {
-      unusable.push_back(
-          {static_cast<int>(i), "outside the camera model's valid region"});
-      continue;
-    }
-    BlobView v;
-    v.index = static_cast<int>(i);
-    v.pixel = b.centroid_px;
-    v.ideal = Eigen::Vector2d(
-        camera_.fx_px * ray.direction.x() / ray.direction.z() + camera_.cx_px,
-        camera_.fy_px * ray.direction.y() / ray.direction.z() + camera_.cy_px);
-    v.sigma = std::max(o.sigma_floor_px, o.centroid_sigma_px > 0.0 ? o.centroid_sigma_px
-                                                                   : b.centroid_sigma_px);
-    v.gate_sigma = std::max(v.sigma, o.gate_sigma_floor_px);
-    v.colour_feature = ColourFeature(b.colour_bgr);
-    v.size_feature = 0.5 * std::log(std::max(1, b.area_px));
-    views.push_back(v);
-  }
+  const UsableViews usable = MakeUsableViews(camera_, blobs, o);
+  const std::vector<BlobView>& views = usable.views;
+  const std::vector<UnmatchedBlob>& unusable = usable.unusable;
   const int N = static_cast<int>(views.size());
   if (N < o.min_lights) {
     result.status = MatchStatus::kPartialObservation;
@@ -508,75 +396,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
 
   if (passing.empty()) {
     const int K = static_cast<int>(ring_.size());
-    std::vector<std::vector<int>> subsets;  // view indices, unordered
-    if (K >= 5 && N >= 5) {
-      result.method = "ring";
-      std::map<std::uint64_t, int> masks;
-      auto try_five = [&](const std::vector<int>& c) {
-        const Eigen::Vector2d* pts[5];
-        for (int i = 0; i < 5; ++i) pts[i] = &views[c[i]].ideal;
-        const auto conic = internal::ConicThrough(pts);
-        if (!conic || !conic->IsEllipse()) return;
-        std::uint64_t mask = 0;
-        int count = 0;
-        for (int v = 0; v < N; ++v)
-          if (conic->SampsonDistance(views[v].ideal) <= o.conic_tolerance_px) {
-            mask |= Bit(v);
-            ++count;
-          }
-        if (count >= 5) masks[mask] = count;
-      };
-      if (Binomial(N, 5) <= 20000) {
-        ForEachCombination(N, 5, [&](const std::vector<int>& c) {
-          try_five(c);
-          return true;
-        });
-      } else {
-        std::mt19937_64 rng(
-            0x636f6e6963ULL);  // fixed: the same frame gives the same result
-        std::vector<int> idx(N);
-        std::iota(idx.begin(), idx.end(), 0);
-        for (int s = 0; s < 20000; ++s) {
-          for (int i = 0; i < 5; ++i) std::swap(idx[i], idx[i + rng() % (N - i)]);
-          std::vector<int> c(idx.begin(), idx.begin() + 5);
-          try_five(c);
-        }
-      }
-      std::vector<std::pair<int, std::uint64_t>> ranked;
-      for (const auto& [mask, count] : masks) ranked.push_back({count, mask});
-      std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first > b.first : a.second < b.second;
-      });
-      std::vector<std::uint64_t> taken;
-      for (const auto& [count, mask] : ranked) {
-        if (taken.size() >= 16) break;
-        bool covered = false;
-        for (auto t : taken) covered = covered || ((mask & t) == mask);
-        if (covered) continue;
-        taken.push_back(mask);
-        std::vector<int> members;
-        for (int v = 0; v < N; ++v)
-          if (mask & Bit(v)) members.push_back(v);
-        if (count <= K) {
-          subsets.push_back(members);
-        } else if (Binomial(count, K) <= 256) {
-          ForEachCombination(count, K, [&](const std::vector<int>& c) {
-            std::vector<int> s;
-            for (int i : c) s.push_back(members[i]);
-            subsets.push_back(s);
-            return true;
-          });
-        }
-      }
-    }
-    if (subsets.empty() && K >= 4 && (K == 4 || N <= 6)) {
-      result.method = "ring";
-      const int n = std::min(N, 12);
-      ForEachCombination(n, 4, [&](const std::vector<int>& c) {
-        if (ConvexPosition(views, c)) subsets.push_back(c);
-        return true;
-      });
-    }
+    const RingSets ring_sets = RingCandidateSets(views, K, o);
+    if (ring_sets.searched) result.method = "ring";
+    const std::vector<std::vector<int>>& subsets = ring_sets.sets;
     // Every assignment of a set of blobs, in their cyclic order, to the ring
     // that keeps the order: which ring positions are seen, and the rotation.
     auto try_ring_set = [&](const std::vector<int>& set) {
@@ -591,8 +413,6 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
         return true;
       });
     };
-    std::stable_sort(subsets.begin(), subsets.end(),
-                     [](const auto& a, const auto& b) { return a.size() > b.size(); });
     for (const auto& subset : subsets) {
       const int L = static_cast<int>(subset.size());
       if (L < o.min_lights || L > K) continue;
@@ -612,9 +432,10 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     // below a reflection that passed on all its lights can be such a set.
     const bool retry_every_set = passing.empty();
     std::set<int> blobs_passed;
-    for (const auto& a : passing)
-      for (int b : a.blob_of_light)
-        if (b >= 0) blobs_passed.insert(b);
+    for (const auto& a : passing) {
+      const std::set<int> s = BlobSet(a);
+      blobs_passed.insert(s.begin(), s.end());
+    }
     auto uses_passed_blob = [&](const std::vector<int>& subset) {
       for (int v : subset)
         if (blobs_passed.count(views[v].index)) return true;
@@ -690,120 +511,17 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
               if (a.matched != b.matched) return a.matched > b.matched;
               return a.score < b.score;
             });
-  auto blob_set = [](const LightAssignment& a) {
-    std::set<int> s;
-    for (int b : a.blob_of_light)
-      if (b >= 0) s.insert(b);
-    return s;
-  };
-  auto disjoint = [&](const LightAssignment& a, const LightAssignment& b) {
-    const auto sa = blob_set(a);
-    for (int x : blob_set(b))
-      if (sa.count(x)) return false;
-    return true;
-  };
   std::vector<bool> is_reflection_blob(blobs.size(), false);
-  result.best = passing.front();
-  if (o.prefer_lower_of_two_images) {
-    Eigen::Vector3d down_cam = Eigen::Vector3d::UnitY();
-    if (o.attitude_prior) {
-      // The station's own down (its +y, the optical mounting) in the camera
-      // frame at the prior's pitch and roll: yaw does not move it out of the
-      // vertical plane that matters here.
-      YawPitchRollDeg ypr{0.0, o.attitude_prior->pitch_deg, o.attitude_prior->roll_deg};
-      down_cam = RotationFromYawPitchRoll(ypr) * Eigen::Vector3d::UnitY();
-    }
-    const int fewest = FewestForTheLowerImage(result.best.matched, o);
-    for (const auto& a : passing) {
-      if (a.matched < fewest || !disjoint(a, result.best)) continue;
-      const auto lower = [&](const LightAssignment& x) {
-        return x.cam_from_station.translation.dot(down_cam) /
-               x.cam_from_station.translation.norm();
-      };
-      LightAssignment upper = a;
-      if (lower(a) > lower(result.best)) {
-        upper = result.best;
-        result.best = a;
-      }
-      for (int b : blob_set(upper)) is_reflection_blob[b] = true;
-    }
-  }
-  for (const auto& a : passing)
-    if (a.blob_of_light != result.best.blob_of_light &&
-        a.matched == result.best.matched && !disjoint(a, result.best) &&
-        a.score <= result.best.score + o.ambiguity_chi2)
-      result.alternatives.push_back(a);
+  result.best = ChooseLowerImage(passing, o, &is_reflection_blob);
+  result.alternatives = Alternatives(passing, result.best, o);
   result.status =
       result.alternatives.empty() ? MatchStatus::kOk : MatchStatus::kAmbiguous;
-  if (predicted && result.status == MatchStatus::kAmbiguous) {
-    // Continuity decides between symmetric assignments when exactly one is
-    // near the prediction.
-    std::vector<LightAssignment> all = {result.best};
-    all.insert(all.end(), result.alternatives.begin(), result.alternatives.end());
-    int near = -1, count_near = 0;
-    for (std::size_t i = 0; i < all.size(); ++i)
-      if (RotationDistanceRad(all[i].cam_from_station.rotation, predicted->rotation) <
-          10.0 * M_PI / 180.0) {
-        near = static_cast<int>(i);
-        ++count_near;
-      }
-    if (count_near == 1) {
-      result.best = all[near];
-      result.alternatives.clear();
-      result.status = MatchStatus::kOk;
-      result.method += "+track";
-    }
-  }
+  if (predicted && result.status == MatchStatus::kAmbiguous)
+    ContinuityDecides(*predicted, &result);
   if (truncated) result.message = "search truncated at max_hypotheses";
+  const std::vector<bool> used =
+      FinishPose(camera_, layout_, blobs, views, eo.refine_options, &result);
 
-  // The final pose and its covariance, with the matched centroids' sigma.
-  std::vector<Eigen::Vector3d> P;
-  std::vector<Eigen::Vector2d> px;
-  double sum_s2 = 0.0;
-  std::vector<bool> used(blobs.size(), false);
-  for (int l = 0; l < M; ++l) {
-    const int b = result.best.blob_of_light[l];
-    if (b < 0) continue;
-    used[b] = true;
-    P.push_back(layout_.landmarks[l].position_in_station_mm);
-    px.push_back(blobs[b].centroid_px);
-    for (const auto& v : views)
-      if (v.index == b) sum_s2 += v.sigma * v.sigma;
-  }
-  result.pixel_sigma_px = std::sqrt(sum_s2 / static_cast<double>(P.size()));
-  PoseEstimate& e = result.estimate;
-  const RefineResult r =
-      EvaluatePose(camera_, P, px, result.best.cam_from_station, eo.refine_options);
-  e.status = PoseStatus::kOk;
-  PoseCandidateResult c;
-  c.cam_from_station = result.best.cam_from_station;
-  c.cost = r.cost;
-  c.rms_px = r.rms_px;
-  c.residuals_px = r.residuals_px;
-  c.origin = result.method;
-  e.candidates.push_back(c);
-  // The planar ambiguity's other minimum, for the ratio the pose tools report.
-  const LayoutPlane plane = FitLayoutPlane(P, 1.0);
-  if (plane.planar) {
-    const Rigid3d flip =
-        MirrorAboutLineOfSight(c.cam_from_station, plane.centroid_mm, plane.normal);
-    const RefineResult f = RefinePose(camera_, P, px, flip, eo.refine_options);
-    if (f.usable && RotationDistanceRad(f.cam_from_station.rotation,
-                                        c.cam_from_station.rotation) > 1e-3) {
-      PoseCandidateResult second;
-      second.cam_from_station = f.cam_from_station;
-      second.cost = f.cost;
-      second.rms_px = f.rms_px;
-      second.residuals_px = f.residuals_px;
-      second.origin = "refined-flip";
-      e.candidates.push_back(second);
-    }
-  }
-  e.second_to_best_cost_ratio = e.candidates.size() > 1 && c.cost > 0.0
-                                    ? e.candidates[1].cost / c.cost
-                                    : std::numeric_limits<double>::infinity();
-  e.covariance = ComputePoseCovariance(camera_, P, px, c.cam_from_station,
-                                       result.pixel_sigma_px, eo.refine_options);
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)
     if (!used[views[v].index])
