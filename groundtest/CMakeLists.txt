@@ -11,5 +11,5 @@ target_include_directories(dockbench_groundtest PUBLIC
 set_target_properties(dockbench_groundtest PROPERTIES EXPORT_NAME groundtest)
 target_link_libraries(dockbench_groundtest
   PUBLIC dockbench::pose dockbench::navigation
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE dockbench::peer TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_groundtest)

@@ -13,7 +13,6 @@ add_library(dockbench_pose
   src/dome_port.cpp
   src/layout.cpp
   src/observations_io.cpp
-  src/opencv_pnp.cpp
   src/refine.cpp
   src/rigid3.cpp
   src/real_roots.cpp
@@ -28,5 +27,5 @@ target_include_directories(dockbench_pose PUBLIC
 set_target_properties(dockbench_pose PROPERTIES EXPORT_NAME pose)
 target_link_libraries(dockbench_pose
   PUBLIC Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE opencv_calib3d opencv_imgcodecs Ceres::ceres $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE opencv_imgcodecs Ceres::ceres $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_pose <ceres/ceres.h>)

@@ -9,9 +9,9 @@
 #include <mutex>
 #include <random>
 
+#include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/opencv_pnp.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {

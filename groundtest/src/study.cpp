@@ -7,10 +7,10 @@
 #include <set>
 
 #include "dockbench/navigation/instruments.h"
+#include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/file_util.h"
-#include "dockbench/pose/opencv_pnp.h"
 #include "dockbench/pose/yaml_fields.h"
 
 namespace dockbench {

@@ -43,10 +43,11 @@ json CovarianceJson(const PoseCovariance& c, json* sigma) {
       {"matrix", matrix}};
 }
 
-// What every solver's record starts with.
-PoseRecord RecordOf(const std::string& frame, const std::vector<int>& ids,
-                    const std::string& solver, PoseStatus status,
-                    const std::string& message) {
+}  // namespace
+
+PoseRecord PoseRecordOf(const std::string& frame, const std::vector<int>& ids,
+                        const std::string& solver, PoseStatus status,
+                        const std::string& message) {
   PoseRecord r;
   r.frame = frame;
   r.ids = ids;
@@ -58,27 +59,16 @@ PoseRecord RecordOf(const std::string& frame, const std::vector<int>& ids,
   return r;
 }
 
-}  // namespace
-
 PoseRecord PoseRecordFromEstimate(const std::string& frame, const std::vector<int>& ids,
                                   const std::string& solver,
                                   const PoseEstimate& estimate) {
-  PoseRecord r = RecordOf(frame, ids, solver, estimate.status, estimate.message);
+  PoseRecord r = PoseRecordOf(frame, ids, solver, estimate.status, estimate.message);
   r.candidates = estimate.candidates;
   if (estimate.ok()) {
     r.covariance = estimate.covariance;
     r.second_to_best_cost_ratio = estimate.second_to_best_cost_ratio;
     r.print_termination = !estimate.best().termination_message.empty();
   }
-  return r;
-}
-
-PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
-                                const std::string& solver,
-                                const OpenCvPnpResult& result) {
-  PoseRecord r = RecordOf(frame, ids, solver, result.status, result.message);
-  r.has_cost = false;
-  r.candidates = result.candidates;
   return r;
 }
 

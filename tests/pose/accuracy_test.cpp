@@ -5,10 +5,10 @@
 
 #include <cmath>
 
+#include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/opencv_pnp.h"
 #include "test_util.h"
 
 namespace dockbench {

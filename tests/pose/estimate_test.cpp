@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/peer/opencv_pnp.h"
 #include "test_util.h"
 
 namespace dockbench {

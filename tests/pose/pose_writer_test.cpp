@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/euler.h"
 #include "test_util.h"
 

@@ -13,8 +13,8 @@
 
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
-#include "dockbench/pose/opencv_pnp.h"
 #include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/status.h"
 
 namespace dockbench {
 
@@ -41,10 +41,10 @@ struct PoseRecord {
 PoseRecord PoseRecordFromEstimate(const std::string& frame, const std::vector<int>& ids,
                                   const std::string& solver,
                                   const PoseEstimate& estimate);
-// From an OpenCV solver's result: its solutions with their RMS; no cost,
-// residuals or covariance.
-PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
-                                const std::string& solver, const OpenCvPnpResult& result);
+// The record every solver's starts from (OpenCV's: peer/opencv_pnp.h).
+PoseRecord PoseRecordOf(const std::string& frame, const std::vector<int>& ids,
+                        const std::string& solver, PoseStatus status,
+                        const std::string& message);
 
 // The pose of a candidate as reported: t_cam_station_mm, yaw/pitch/roll,
 // R_cam_station and the camera's position in the station frame.

@@ -1,4 +1,4 @@
-#include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/peer/opencv_pnp.h"
 
 #include <gtest/gtest.h>
 

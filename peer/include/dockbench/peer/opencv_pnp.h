@@ -1,5 +1,6 @@
-// OpenCV's solvePnP family on the same input, for side-by-side comparison.
-// This file is the one place where dockbench poses meet OpenCV rvec/tvec.
+// OpenCV's solvePnP family on the same input, for side-by-side comparison:
+// the peer library (dockbench::peer), the one place where dockbench poses
+// meet OpenCV rvec/tvec and the only one linking OpenCV's calib3d for poses.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +10,7 @@
 
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/candidate.h"
+#include "dockbench/pose/pose_writer.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
@@ -43,5 +45,10 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
                                const std::vector<Eigen::Vector2d>& pixels,
                                OpenCvPnpMethod method, bool refine_lm,
                                bool refine_all_solutions = false);
+
+// What `dockbench pose` prints for it (pose_writer.h): the solutions with
+// their RMS; no cost, residuals or covariance.
+PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
+                                const std::string& solver, const OpenCvPnpResult& result);
 
 }  // namespace dockbench

@@ -1,4 +1,4 @@
-#include "dockbench/pose/opencv_pnp.h"
+#include "dockbench/peer/opencv_pnp.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,6 +144,15 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
   }
   result.status = PoseStatus::kOk;
   return result;
+}
+
+PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
+                                const std::string& solver,
+                                const OpenCvPnpResult& result) {
+  PoseRecord r = PoseRecordOf(frame, ids, solver, result.status, result.message);
+  r.has_cost = false;
+  r.candidates = result.candidates;
+  return r;
 }
 
 }  // namespace dockbench
