@@ -85,6 +85,7 @@ function(dockbench_precompile target)
 endfunction()
 
 add_subdirectory(pose)
+add_subdirectory(io)
 add_subdirectory(peer)
 add_subdirectory(calib)
 add_subdirectory(navigation)
@@ -97,14 +98,14 @@ add_subdirectory(apps)
 # Install: the libraries with their public headers, the command line, a CMake
 # package (find_package(dockbench CONFIG)) and a pkg-config file; the test
 # suite builds a small consumer against an installed tree (tests/install/).
-set(dockbench_libraries dockbench_pose dockbench_peer dockbench_calib dockbench_navigation dockbench_groundtest dockbench_layout
+set(dockbench_libraries dockbench_pose dockbench_io dockbench_peer dockbench_calib dockbench_navigation dockbench_groundtest dockbench_layout
   dockbench_render dockbench_lights)
 install(TARGETS ${dockbench_libraries} EXPORT dockbenchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dockbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir pose peer calib navigation groundtest layout render lights)
+foreach(dir pose io peer calib navigation groundtest layout render lights)
   install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 set(dockbench_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/dockbench)

@@ -14,8 +14,8 @@
 #include "dockbench/calib/report.h"
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/uncertainty.h"
-#include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/file_util.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
 #include "outputs.h"
 
 namespace dockbench {

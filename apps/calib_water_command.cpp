@@ -12,8 +12,9 @@
 #include "commands.h"
 #include "dockbench/calib/water_calibration.h"
 #include "dockbench/calib/water_report.h"
-#include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/file_util.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/layout.h"
 
 namespace dockbench {

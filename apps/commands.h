@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dockbench/pose/seed.h"
+#include "dockbench/io/seed.h"
 
 namespace dockbench {
 

@@ -6,7 +6,7 @@
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 namespace dockbench {
 

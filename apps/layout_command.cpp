@@ -8,13 +8,14 @@
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
-#include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/image_io.h"
 #include "dockbench/pose/layout.h"
 #include "outputs.h"
 

@@ -3,7 +3,7 @@
 #include <ostream>
 
 #include "dockbench/calib/detect.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 namespace dockbench {
 

@@ -1,4 +1,4 @@
-// A command's inputs and outputs under OutputSet's rules (pose/output_set.h),
+// A command's inputs and outputs under OutputSet's rules (io/output_set.h),
 // with "-" (or no path) meaning the standard output. Declared and checked
 // before the command reads anything; committed all together at its end.
 #pragma once
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "dockbench/pose/output_set.h"
+#include "dockbench/io/output_set.h"
 
 namespace dockbench {
 

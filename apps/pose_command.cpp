@@ -7,16 +7,17 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/observations_io.h"
+#include "dockbench/io/pose_writer.h"
 #include "dockbench/lights/pose_frames.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/peer/opencv_pnp.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
-#include "dockbench/pose/file_util.h"
 #include "dockbench/pose/layout.h"
-#include "dockbench/pose/observations_io.h"
-#include "dockbench/pose/pose_writer.h"
 #include "frame_source.h"
 #include "outputs.h"
 

@@ -7,9 +7,10 @@
 #include <sstream>
 
 #include "commands.h"
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/file_util.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"

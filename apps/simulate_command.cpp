@@ -5,9 +5,10 @@
 #include <sstream>
 
 #include "commands.h"
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/observations_io.h"
 #include "dockbench/pose/layout.h"
-#include "dockbench/pose/observations_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "outputs.h"
 

@@ -1,5 +1,5 @@
 add_executable(pose_bench pose_bench.cpp)
-target_link_libraries(pose_bench PRIVATE dockbench::pose dockbench::peer benchmark::benchmark dockbench_warnings)
+target_link_libraries(pose_bench PRIVATE dockbench::pose dockbench::io dockbench::peer benchmark::benchmark dockbench_warnings)
 
 add_executable(groundtest_bench groundtest_bench.cpp)
 target_link_libraries(groundtest_bench PRIVATE dockbench::groundtest benchmark::benchmark dockbench_warnings)

@@ -20,7 +20,7 @@
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/refractive.h"
 #include "dockbench/calib/target.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {

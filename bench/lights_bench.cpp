@@ -16,9 +16,10 @@
 #include <sstream>
 #include <tuple>
 
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/report_format.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 

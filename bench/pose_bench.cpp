@@ -15,12 +15,12 @@
 #include <map>
 #include <sstream>
 
+#include "dockbench/io/report_format.h"
 #include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/rpnp.h"
 #include "dockbench/pose/synthetic.h"
 

@@ -10,6 +10,6 @@ target_include_directories(dockbench_groundtest PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_groundtest PROPERTIES EXPORT_NAME groundtest)
 target_link_libraries(dockbench_groundtest
-  PUBLIC dockbench::pose dockbench::navigation
+  PUBLIC dockbench::pose dockbench::io dockbench::navigation
   PRIVATE dockbench::peer TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_groundtest)

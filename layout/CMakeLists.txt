@@ -11,6 +11,6 @@ target_include_directories(dockbench_layout PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_layout PROPERTIES EXPORT_NAME layout)
 target_link_libraries(dockbench_layout
-  PUBLIC dockbench::pose
+  PUBLIC dockbench::pose dockbench::io
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_layout)

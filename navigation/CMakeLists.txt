@@ -12,6 +12,6 @@ target_include_directories(dockbench_navigation PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_navigation PROPERTIES EXPORT_NAME navigation)
 target_link_libraries(dockbench_navigation
-  PUBLIC dockbench::pose
+  PUBLIC dockbench::pose dockbench::io
   PRIVATE ${GeographicLib_LIBRARIES} $<BUILD_INTERFACE:dockbench_warnings>)
 target_include_directories(dockbench_navigation PRIVATE $<BUILD_INTERFACE:${GeographicLib_INCLUDE_DIRS}>)

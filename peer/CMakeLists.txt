@@ -11,5 +11,5 @@ target_include_directories(dockbench_peer PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_peer PROPERTIES EXPORT_NAME peer)
 target_link_libraries(dockbench_peer
-  PUBLIC dockbench::pose
+  PUBLIC dockbench::pose dockbench::io
   PRIVATE opencv_calib3d $<BUILD_INTERFACE:dockbench_warnings>)

@@ -1,18 +1,15 @@
+# The core: geometry, the camera model with its ports, layouts, RPnP, the
+# refinement, covariance and the pose pipeline. No files, no OpenCV beyond
+# core types: reading and writing is dockbench::io, OpenCV's solvers
+# dockbench::peer.
 add_library(dockbench_pose
   src/camera.cpp
-  src/camera_io.cpp
   src/covariance.cpp
   src/estimate.cpp
   src/euler.cpp
-  src/file_util.cpp
-  src/frame_reader.cpp
-  src/image_io.cpp
-  src/output_set.cpp
-  src/pose_writer.cpp
   src/flat_port.cpp
   src/dome_port.cpp
   src/layout.cpp
-  src/observations_io.cpp
   src/refine.cpp
   src/rigid3.cpp
   src/real_roots.cpp
@@ -26,6 +23,6 @@ target_include_directories(dockbench_pose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_pose PROPERTIES EXPORT_NAME pose)
 target_link_libraries(dockbench_pose
-  PUBLIC Eigen3::Eigen opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE opencv_imgcodecs Ceres::ceres $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC Eigen3::Eigen opencv_core
+  PRIVATE Ceres::ceres $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_pose <ceres/ceres.h>)

@@ -15,6 +15,6 @@ target_include_directories(dockbench_render PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_render PROPERTIES EXPORT_NAME render)
 target_link_libraries(dockbench_render
-  PUBLIC dockbench::pose dockbench::lights dockbench::calib opencv_core
+  PUBLIC dockbench::pose dockbench::io dockbench::lights dockbench::calib opencv_core
   PRIVATE opencv_aruco opencv_imgproc fmt::fmt $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_render)

@@ -34,6 +34,7 @@ function(dockbench_test name)
 endfunction()
 
 add_subdirectory(pose)
+add_subdirectory(io)
 add_subdirectory(peer)
 add_subdirectory(calib)
 add_subdirectory(apps)

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 namespace dockbench {
 namespace {

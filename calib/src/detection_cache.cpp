@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "dockbench/pose/file_util.h"
+#include "dockbench/io/file_util.h"
 
 namespace dockbench {
 

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "dockbench/calib/detection_cache.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 namespace dockbench {
 namespace {

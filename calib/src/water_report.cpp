@@ -8,8 +8,8 @@
 #include <sstream>
 #include <utility>
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/report_format.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/report_format.h"
 
 namespace dockbench {
 namespace {

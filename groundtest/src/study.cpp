@@ -6,12 +6,13 @@
 #include <filesystem>
 #include <set>
 
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/yaml_fields.h"
 #include "dockbench/navigation/instruments.h"
 #include "dockbench/peer/opencv_pnp.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/yaml_fields.h"
 
 namespace dockbench {
 namespace {

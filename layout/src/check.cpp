@@ -10,10 +10,10 @@
 #include <random>
 #include <sstream>
 
+#include "dockbench/io/report_format.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench {

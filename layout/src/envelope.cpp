@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/yaml_fields.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/yaml_fields.h"
 
 namespace dockbench {
 namespace {

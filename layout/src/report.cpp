@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/report_format.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/report_format.h"
 
 namespace dockbench {
 namespace {

@@ -12,9 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/report_format.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/pose/image_io.h"
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/solver_tolerances.h"
 
 namespace dockbench {

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/report_format.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/report_format.h"
 
 namespace dockbench {
 namespace {

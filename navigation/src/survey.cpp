@@ -2,8 +2,8 @@
 
 #include <GeographicLib/LocalCartesian.hpp>
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/yaml_fields.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/yaml_fields.h"
 
 namespace dockbench {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "dockbench/pose/image_io.h"
+#include "dockbench/pose/image_limits.h"
 
 namespace dockbench {
 

@@ -12,9 +12,10 @@
 
 #include "cli_run.h"
 #include "dockbench/calib/detect.h"
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/image_io.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/target.h"

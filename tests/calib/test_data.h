@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "dockbench/calib/detect.h"
+#include "dockbench/io/image_io.h"
 #include "dockbench/pose/camera.h"
-#include "dockbench/pose/image_io.h"
 
 namespace dockbench::test_data {
 

@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dockbench/calib/detect.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 #include "test_data.h"
 
 namespace dockbench {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
 #include "test_data.h"
 
 namespace dockbench {

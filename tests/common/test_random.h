@@ -15,9 +15,9 @@
 #include <random>
 #include <string>
 
+#include "dockbench/io/seed.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/rigid3.h"
-#include "dockbench/pose/seed.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench::test_random {

@@ -3,7 +3,7 @@
 foreach(target fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
        fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE dockbench::pose dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout
+  target_link_libraries(${target} PRIVATE dockbench::pose dockbench::io dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout
                         dockbench::lights)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dockbench/pose/camera_io.h"
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/image_io.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {

@@ -8,8 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "dockbench/pose/image_io.h"
-#include "dockbench/pose/seed.h"
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/seed.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {

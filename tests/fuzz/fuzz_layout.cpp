@@ -1,6 +1,7 @@
 // Layout files: any bytes give a layout that validates, or an error naming the file.
 #include <string>
 
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/layout.h"
 #include "fuzz_check.h"
 

@@ -7,8 +7,9 @@
 #include <set>
 #include <string>
 
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/lights/match.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "fuzz_check.h"
 

@@ -3,7 +3,7 @@
 #include <set>
 #include <string>
 
-#include "dockbench/pose/observations_io.h"
+#include "dockbench/io/observations_io.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dockbench/io/layout_io.h"
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/detectability.h"
 #include "dockbench/layout/envelope.h"

@@ -7,7 +7,8 @@
 
 #include <string>
 
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/layout.h"
 
 namespace dockbench::test_fixtures {

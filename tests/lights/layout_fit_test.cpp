@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <random>
 
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "fixtures.h"
 #include "test_random.h"

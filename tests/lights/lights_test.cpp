@@ -5,9 +5,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/navigation/survey.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"

@@ -13,9 +13,9 @@
 #include <set>
 #include <sstream>
 
+#include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
-#include "dockbench/pose/camera_io.h"
 #include "fixtures.h"
 
 namespace dockbench {

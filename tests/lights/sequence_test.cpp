@@ -4,8 +4,8 @@
 // reported covariance; frames that see too few lights say so.
 #include <gtest/gtest.h>
 
+#include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/render/render.h"
 #include "dockbench/render/robustness.h"
 #include "fixtures.h"

@@ -9,8 +9,9 @@
 #include <cmath>
 #include <functional>
 
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/pose/camera.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"

@@ -4,6 +4,8 @@
 
 #include <fstream>
 
+#include "dockbench/io/layout_io.h"
+
 namespace dockbench {
 namespace {
 

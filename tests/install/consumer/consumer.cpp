@@ -9,10 +9,11 @@
 
 #include "dockbench/calib/target.h"
 #include "dockbench/groundtest/study.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
 #include "dockbench/layout/symmetry.h"
 #include "dockbench/lights/detect.h"
 #include "dockbench/navigation/survey.h"
-#include "dockbench/pose/camera_io.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/render/render.h"

@@ -11,7 +11,7 @@
 #include "dockbench/calib/calibrate.h"
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
-#include "dockbench/pose/frame_reader.h"
+#include "dockbench/io/frame_reader.h"
 
 namespace dockbench {
 

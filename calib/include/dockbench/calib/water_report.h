@@ -16,7 +16,7 @@
 #include "dockbench/calib/port_prediction.h"
 #include "dockbench/calib/refractive.h"
 #include "dockbench/calib/report.h"
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
 
 namespace dockbench {
 

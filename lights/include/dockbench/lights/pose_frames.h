@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/io/frame_reader.h"
+#include "dockbench/io/pose_writer.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/pose/camera.h"
-#include "dockbench/pose/frame_reader.h"
 #include "dockbench/pose/layout.h"
-#include "dockbench/pose/pose_writer.h"
 #include "dockbench/pose/refine.h"
 
 namespace dockbench {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/io/pose_writer.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/candidate.h"
-#include "dockbench/pose/pose_writer.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 

@@ -3,16 +3,8 @@
 // Station frame: origin at the centre of the landmark circle, x and y in the
 // ring plane, z along the cone axis (pointing into the dock, away from an
 // approaching camera). Millimetres.
-//
-// File format (YAML):
-//   name: paper-station
-//   landmarks:
-//     - id: 0
-//       position_mm: [600, 0, 0]
-//       colour: blue        # optional attribute
-//       group: rim          # optional attribute
-//       emission_half_angle_deg: 60   # optional
-//       diameter_mm: 40      # optional: size of the light's emitting area
+
+// Files: dockbench/io/layout_io.h.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,11 +45,6 @@ struct Layout {
 Layout MakeRingLayout(int n, double radius_mm, double start_angle_deg = 0.0);
 // The paper's station: 8 lights on a 600 mm radius.
 Layout MakePaperStationLayout();
-
-std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error);
-std::optional<Layout> ParseLayoutYaml(const std::string& text,
-                                      const std::string& source_name, std::string* error);
-std::string LayoutToYaml(const Layout& layout);
 
 // Plane fitted through the landmarks: planar when every landmark is within
 // tolerance_mm of it. Normal is unit length; centroid in the station frame.

@@ -1,6 +1,6 @@
 // The pose writers (pose_writer.h): what each solver's result prints, on
 // exact synthetic pixels.
-#include "dockbench/pose/pose_writer.h"
+#include "dockbench/io/pose_writer.h"
 
 #include <gtest/gtest.h>
 

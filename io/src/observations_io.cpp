@@ -1,4 +1,4 @@
-#include "dockbench/pose/observations_io.h"
+#include "dockbench/io/observations_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/internal/json_util.h"
+#include "dockbench/io/file_util.h"
+#include "json_util.h"
 
 namespace dockbench {
 namespace {

@@ -1,4 +1,4 @@
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -11,13 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/pose/image_limits.h"
+
 namespace dockbench {
 
-// The largest image, and so the largest camera, dockbench accepts: each side
-// at most 65535 px (PNG's and JPEG's own limit) and 100 megapixels in all
-// (12000 x 8000; a 16-bit BGR frame of that size is 600 MB).
-constexpr int kMaxImageSidePx = 65535;
-constexpr std::int64_t kMaxImagePixels = 100'000'000;
 // An image file larger than this is not read.
 constexpr std::uint64_t kMaxImageFileBytes = 1ull << 30;
 

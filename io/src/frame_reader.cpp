@@ -1,10 +1,10 @@
-#include "dockbench/pose/frame_reader.h"
+#include "dockbench/io/frame_reader.h"
 
 #include <filesystem>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 
-#include "dockbench/pose/image_io.h"
+#include "dockbench/io/image_io.h"
 
 namespace dockbench {
 

@@ -1,4 +1,4 @@
-#include "dockbench/pose/file_util.h"
+#include "dockbench/io/file_util.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "dockbench/pose/output_set.h"
+#include "dockbench/io/output_set.h"
 
 namespace dockbench {
 

@@ -1,4 +1,4 @@
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "dockbench/pose/output_set.h"
+#include "dockbench/io/output_set.h"
 
 #include <sys/stat.h>
 #include <unistd.h>

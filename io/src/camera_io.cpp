@@ -1,7 +1,7 @@
-#include "dockbench/pose/camera_io.h"
+#include "dockbench/io/camera_io.h"
 
-#include "dockbench/pose/file_util.h"
-#include "dockbench/pose/yaml_fields.h"
+#include "dockbench/io/file_util.h"
+#include "dockbench/io/yaml_fields.h"
 
 namespace dockbench {
 namespace {

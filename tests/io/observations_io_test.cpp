@@ -1,4 +1,4 @@
-#include "dockbench/pose/observations_io.h"
+#include "dockbench/io/observations_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "dockbench/pose/pose_writer.h"
+#include "dockbench/io/pose_writer.h"
 
 #include <cmath>
 #include <sstream>
 
+#include "dockbench/io/report_format.h"
 #include "dockbench/pose/euler.h"
-#include "dockbench/pose/report_format.h"
 #include "dockbench/pose/status.h"
 
 namespace dockbench {

@@ -1,5 +1,5 @@
 // OutputSet: what a command may write, and that a failure changes nothing.
-#include "dockbench/pose/output_set.h"
+#include "dockbench/io/output_set.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "../file_tree.h"
-#include "dockbench/pose/file_util.h"
+#include "dockbench/io/file_util.h"
 
 namespace dockbench {
 namespace {

@@ -11,7 +11,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "dockbench/pose/seed.h"
+#include "dockbench/io/seed.h"
 
 namespace dockbench::yaml_util {
 
