@@ -399,6 +399,18 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     const RingSets ring_sets = RingCandidateSets(views, K, o);
     if (ring_sets.searched) result.method = "ring";
     const std::vector<std::vector<int>>& subsets = ring_sets.sets;
+    // Whether a set of views uses a blob of an assignment that passed.
+    auto SharesABlob = [&](const std::vector<int>& subset,
+                           const std::vector<LightAssignment>& assignments) {
+      std::set<int> used;
+      for (const auto& a : assignments) {
+        const std::set<int> b = BlobSet(a);
+        used.insert(b.begin(), b.end());
+      }
+      for (int v : subset)
+        if (used.count(views[v].index)) return true;
+      return false;
+    };
     // Every assignment of a set of blobs, in their cyclic order, to the ring
     // that keeps the order: which ring positions are seen, and the rotation.
     auto try_ring_set = [&](const std::vector<int>& set) {
@@ -419,10 +431,14 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
       // A smaller set cannot give an assignment with more lights than one
       // found already (lights off its conic would be on a larger one); it
       // can still be the station below a reflection that kept more lights
-      // (prefer_lower_of_two_images), so those keep being searched.
+      // (prefer_lower_of_two_images), so those keep being searched, but only
+      // when none of their blobs is used by what passed: the lower image is
+      // disjoint from the upper. (Searching every smaller set cost 10x on a
+      // frame with a reflection and lamps: docs/bench/lights.md.)
       int best_matched = 0;
       for (const auto& a : passing) best_matched = std::max(best_matched, a.matched);
       if (L + (M - K) < FewestForTheLowerImage(best_matched, o)) continue;
+      if (L + (M - K) < best_matched && SharesABlob(subset, passing)) continue;
       try_ring_set(subset);
       if (truncated) break;
     }
@@ -431,23 +447,13 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     // passed already, only the sets on blobs none of it uses: the station
     // below a reflection that passed on all its lights can be such a set.
     const bool retry_every_set = passing.empty();
-    std::set<int> blobs_passed;
-    for (const auto& a : passing) {
-      const std::set<int> s = BlobSet(a);
-      blobs_passed.insert(s.begin(), s.end());
-    }
-    auto uses_passed_blob = [&](const std::vector<int>& subset) {
-      for (int v : subset)
-        if (blobs_passed.count(views[v].index)) return true;
-      return false;
-    };
     if ((retry_every_set || o.prefer_lower_of_two_images) && !truncated) {
       std::set<std::vector<int>> retried;
       for (const auto& subset : subsets) {
         if (static_cast<int>(subset.size()) <= o.min_lights ||
             static_cast<int>(subset.size()) > K)
           continue;
-        if (!retry_every_set && uses_passed_blob(subset)) continue;
+        if (!retry_every_set && SharesABlob(subset, passing)) continue;
         for (std::size_t drop = 0; drop < subset.size() && !truncated; ++drop) {
           std::vector<int> smaller = subset;
           smaller.erase(smaller.begin() + static_cast<std::ptrdiff_t>(drop));

@@ -358,6 +358,10 @@ TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
   EXPECT_EQ(reflections, 8);
   EXPECT_GE(r.match.unmatched.size(),
             8u + 3u);  // lamps may overlap a light or leave the frame
+  // The search for the station below its reflection stays bounded: smaller
+  // sets on blobs either image uses are not searched again (72 hypotheses
+  // here; 464 when they were, and 10x the time: docs/benchmarks.md).
+  EXPECT_LT(r.match.hypotheses, 200) << r.match.hypotheses;
 }
 
 TEST(Match, OffRingLightsAreMatchedByReprojection) {
