@@ -42,6 +42,7 @@ add_subdirectory(navigation)
 add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(lights)
+add_subdirectory(render)
 
 # An installed tree is consumable: find_package(dockbench CONFIG) and
 # pkg-config each build a small program against it (tests/install/run.sh).

@@ -36,31 +36,6 @@ TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
   EXPECT_EQ(cv::countNonZero(mask), cv::countNonZero(img > 100));  // exactly the spot
 }
 
-TEST(Render, SameSeedSameImageOtherSeedOtherNoise) {
-  const CameraModel cam = FixtureCamera();
-  const Layout layout = MakePaperStationLayout();
-  RenderOptions o;
-  o.seed = 5;
-  const RenderedFrame a = RenderStation(cam, layout, FrontPose(5000), o);
-  const RenderedFrame b = RenderStation(cam, layout, FrontPose(5000), o);
-  ASSERT_FALSE(a.image.empty());
-  EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);
-  o.seed = 6;
-  const RenderedFrame c = RenderStation(cam, layout, FrontPose(5000), o);
-  EXPECT_GT(cv::norm(a.image, c.image, cv::NORM_INF), 0.0);
-  for (const auto& l : a.lights) EXPECT_TRUE(l.visible());
-}
-
-TEST(Render, RejectsInvalidOptionsWithAMessage) {
-  RenderOptions o;
-  o.bit_depth = 12;
-  std::string error;
-  EXPECT_TRUE(
-      RenderStation(FixtureCamera(), MakePaperStationLayout(), FrontPose(5000), o, &error)
-          .image.empty());
-  EXPECT_NE(error.find("bit_depth"), std::string::npos);
-}
-
 // Centroids against the true projections: sub-pixel, and the detector's own
 // sigma (what the covariance uses) within a factor 3 of the measured error
 // once floored.
@@ -305,7 +280,7 @@ FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f,
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
   EXPECT_TRUE(p) << error;
-  return p->Process(f.image);
+  return p ? p->Process(f.image) : FrameResult{};
 }
 
 TEST(Match, DistinguishedLightFixesTheAssignment) {
@@ -501,42 +476,6 @@ TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
   EXPECT_FALSE(ParseStationSurveyYaml(
       "latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
   EXPECT_NE(error.find("depth_m: missing"), std::string::npos) << error;
-}
-
-TEST(Robustness, StudyRunsAndUndeformedFramesAreCorrect) {
-  RobustnessOptions o;
-  o.trials = 3;
-  std::string error;
-  const auto rows = RunRobustnessStudy(FixtureCamera(),
-                                       FixtureLayout("ring8_distinguished"), o, &error);
-  ASSERT_FALSE(rows.empty()) << error;
-  EXPECT_EQ(rows.front().deformation, "none");
-  EXPECT_EQ(rows.front().correct, 3);
-  const std::string md = RobustnessMarkdown(rows, o, "cam", "layout");
-  EXPECT_NE(md.find("| blur | 10 |"), std::string::npos);
-  EXPECT_NE(md.find("base rendering as given (no deformation)"), std::string::npos);
-}
-
-TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
-  const CameraModel cam = FixtureCamera();
-  const Layout layout = FixtureLayout("ring8_distinguished");
-  const Rigid3d pose = FrontPose(6000);
-  const RenderedFrame f = RenderStation(cam, layout, pose, RenderOptions{});
-  const FrameResult r = RunPipeline(layout, f);
-  ASSERT_TRUE(r.has_pose());
-  EXPECT_TRUE(ScoreFrame(f, pose, r).correct);
-  FrameResult ambiguous = r;
-  ambiguous.match.status = MatchStatus::kAmbiguous;
-  EXPECT_FALSE(ScoreFrame(f, pose, ambiguous).correct);
-  // The same assignment and position, the rotation 3 deg off: over the 2 deg bound.
-  FrameResult turned = r;
-  turned.match.best.cam_from_station.rotation =
-      RotationFromAngleAxis(Eigen::Vector3d(0, 0, 3.0 * M_PI / 180.0)) *
-      r.match.best.cam_from_station.rotation;
-  const FrameScore s = ScoreFrame(f, pose, turned);
-  EXPECT_TRUE(s.assignment_correct);
-  EXPECT_NEAR(s.rotation_error_deg, 3.0, 0.5);
-  EXPECT_FALSE(s.correct);
 }
 
 }  // namespace
