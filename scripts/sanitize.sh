@@ -17,6 +17,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # the command in the dome's CLI test), the stated-layout-error match on a
 # rendered 1280 x 960 frame (its gate code runs here in the matcher's other
 # tests) and the layout-fit CLI test on eight rendered frames (the fit runs
-# here in LayoutFit.*).
+# here in LayoutFit.*), the ChArUco real-data calibration (its detection and
+# solver run here in CalibAir.* on the bundled ChArUco views) and the test
+# that every pose image option changes the output (the options' code runs
+# here in PoseFrames.* and the other CLI pose tests).
 ctest --test-dir build-san --output-on-failure -j2 -L quick \
-  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput)$'
+  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput|CalibAirRealData\.CharucoCam1AndCam2|CliTest\.EveryImageModeOptionChangesTheOutput)$'

@@ -18,6 +18,12 @@ function(dockbench_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+  # The code under test is the libraries', built as configured; the tests'
+  # own code (fixtures, assertions, gtest) needs no -O3, and compiling it at
+  # -O1 saves about a minute of the Release build (CI has 20 minutes).
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   target_compile_definitions(${name} PRIVATE
     DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
     DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")
