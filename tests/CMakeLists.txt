@@ -19,8 +19,9 @@ function(dockbench_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   # The code under test is the libraries', built as configured; the tests'
-  # own code (fixtures, assertions, gtest) needs no -O3, and compiling it at
-  # -O1 saves about a minute of the Release build (CI has 20 minutes).
+  # own code (fixtures, assertions, gtest) needs no -O3. -O1 saves little:
+  # 290 -> 267 s of compile CPU in a clean CI build (header parsing, not
+  # optimisation, dominates these files).
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(${name} PRIVATE -O1)
   endif()
