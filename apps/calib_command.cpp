@@ -30,27 +30,30 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   DeclareCalibOutputs(a, &outputs);
   outputs.File(a.output_path, "-o").Check();
   std::string error;
-  const auto target = ReadTargetFile(a.target_path, &error);
+  const auto target = calib::ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
   const DetectionSource input = DetectionSourceOf(a, "calib-air");
-  const DetectionOptions detection = DetectionOptionsOf(a);
-  const CalibrationOptions options = CalibrationOptionsOf(a);
-  const ViewSet d = DetectViews(input, *target, detection, context);
+  const calib::DetectionOptions detection = DetectionOptionsOf(a);
+  const calib::CalibrationOptions options = CalibrationOptionsOf(a);
+  const calib::ViewSet d = DetectViews(input, *target, detection, context);
 
-  const CalibrationResult r = CalibrateCamera(d.views, d.width_px, d.height_px, options);
+  const calib::CalibrationResult r =
+      calib::CalibrateCamera(d.views, d.width_px, d.height_px, options);
   if (!r.ok()) {
     throw RunError("calibration failed: " + r.message);
   }
-  const CalibrationReportInput report =
+  const calib::CalibrationReportInput report =
       PinholeReportInput(a, *target, detection, options, d, r);
   CameraModel camera = r.camera;
   camera.name = "calib-air";
   const std::string yaml =
-      a.format == "opencv" ? CameraToOpenCvYaml(camera) : CameraToRosYaml(camera);
-  if (!a.report_dir.empty() && !FillCalibrationReport(outputs.StagingFolder(a.report_dir),
-                                                      report, !a.no_plots, &error))
+      a.format == "opencv" ? io::CameraToOpenCvYaml(camera) : io::CameraToRosYaml(camera);
+  if (!a.report_dir.empty() &&
+      !calib::FillCalibrationReport(outputs.StagingFolder(a.report_dir), report,
+                                    !a.no_plots, &error))
     throw InputError(error);
-  if (!a.json_path.empty()) outputs.Stage(a.json_path, CalibrationReportJson(report));
+  if (!a.json_path.empty())
+    outputs.Stage(a.json_path, calib::CalibrationReportJson(report));
   if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
   outputs.Stage(a.output_path, yaml);
   outputs.Commit();
@@ -103,11 +106,11 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
   cmp->add_option("--step", *step, "Grid spacing (px)")->check(CLI::PositiveNumber);
   cmp->callback([compare, step, context]() {
     std::string error;
-    const auto a = ReadCameraFile((*compare)[0], &error);
+    const auto a = io::ReadCameraFile((*compare)[0], &error);
     if (!a) throw InputError(error);
-    const auto b = ReadCameraFile((*compare)[1], &error);
+    const auto b = io::ReadCameraFile((*compare)[1], &error);
     if (!b) throw InputError(error);
-    const ProjectionDifference d = CompareProjections(*a, *b, *step);
+    const calib::ProjectionDifference d = calib::CompareProjections(*a, *b, *step);
     if (d.compared == 0)
       throw InputError((*compare)[0] + " vs " + (*compare)[1] + ": " + d.message);
     nlohmann::json j = {

@@ -11,10 +11,12 @@
 
 namespace dockbench {
 
-ViewSet DetectViews(const DetectionSource& a, const CalibrationTarget& target,
-                    const DetectionOptions& detection, CommandContext* context) {
+calib::ViewSet DetectViews(const DetectionSource& a,
+                           const calib::CalibrationTarget& target,
+                           const calib::DetectionOptions& detection,
+                           CommandContext* context) {
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
-  ViewSetOptions options;
+  calib::ViewSetOptions options;
   options.detection = detection;
   options.cache_path = a.cache_path;
   if (progress)
@@ -25,21 +27,21 @@ ViewSet DetectViews(const DetectionSource& a, const CalibrationTarget& target,
       else
         *context->err << "\r" << a.command << ": " << name << std::flush;
     };
-  ViewSet views;
+  calib::ViewSet views;
   if (!a.video.empty()) {
     FrameSource frames("", "", a.video, a.frame_stride);
-    views = DetectViewsInFrames(
+    views = calib::DetectViewsInFrames(
         [&](std::string* name, cv::Mat* image, std::string* error) {
           return frames.Next(name, image, error);
         },
-        frames.total(), a.video, FileStamp(a.video), target, options);
+        frames.total(), a.video, calib::FileStamp(a.video), target, options);
   } else {
-    views = DetectViewsInImages(a.images, target, options);
+    views = calib::DetectViewsInImages(a.images, target, options);
   }
   if (progress && !views.all.empty()) *context->err << "\n";
   if (!views.cache_note.empty() && !a.quiet)
     *context->err << a.command << ": " << views.cache_note << "\n";
-  if (views.status == ViewSetStatus::kCacheUnreadable)
+  if (views.status == calib::ViewSetStatus::kCacheUnreadable)
     throw InputError("--cache " + views.message);
   if (!views.ok()) throw InputError(views.message);
   return views;
@@ -100,8 +102,8 @@ void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
   cmd->add_flag("--quiet", a->quiet, "No progress display");
 }
 
-DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
-  DetectionOptions detection;
+calib::DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
+  calib::DetectionOptions detection;
   detection.use_sector_based = a.sector_based;
   detection.subpix_half_window = a.subpix_window;
   detection.subpix_max_iterations = a.subpix_iterations;
@@ -112,8 +114,8 @@ DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
   return detection;
 }
 
-CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
-  CalibrationOptions options;
+calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
+  calib::CalibrationOptions options;
   options.model =
       a.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kRadTan;
   options.fix_k3 = a.fix_k3;
@@ -139,8 +141,8 @@ DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& comman
   return {a.images, a.video, a.frame_stride, a.cache_path, a.quiet, command};
 }
 
-PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& a) {
-  PinholeReportOptions o;
+calib::PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& a) {
+  calib::PinholeReportOptions o;
   o.target_path = a.target_path;
   o.images_source = a.video.empty() ? a.images : a.video;
   o.folds = a.folds;
@@ -149,15 +151,16 @@ PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& a) {
   return o;
 }
 
-CalibrationReportInput PinholeReportInput(const CalibFlags& a,
-                                          const CalibrationTarget& target,
-                                          const DetectionOptions& detection,
-                                          const CalibrationOptions& options,
-                                          const ViewSet& d, const CalibrationResult& r) {
-  CalibrationReportInput in;
+calib::CalibrationReportInput PinholeReportInput(const CalibFlags& a,
+                                                 const calib::CalibrationTarget& target,
+                                                 const calib::DetectionOptions& detection,
+                                                 const calib::CalibrationOptions& options,
+                                                 const calib::ViewSet& d,
+                                                 const calib::CalibrationResult& r) {
+  calib::CalibrationReportInput in;
   std::string error;
-  if (!MakePinholeReportInput(d, target, detection, options, r, PinholeReportOptionsOf(a),
-                              &in, &error))
+  if (!calib::MakePinholeReportInput(d, target, detection, options, r,
+                                     PinholeReportOptionsOf(a), &in, &error))
     throw InputError("--folds: " + error);
   return in;
 }

@@ -44,25 +44,27 @@ void DeclareCalibOutputs(const CalibFlags& flags, CommandOutputs* outputs);
 // `target_required`: calib-water's --predict needs no images.
 void AddCalibFlags(CLI::App* cmd, CalibFlags* flags, bool target_required);
 // Checked options; InputError naming the flag otherwise.
-DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
-CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
+calib::DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
+calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
 DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& command);
 
 // calib/view_set.h's detection with the command's progress line and cache
 // note; throws InputError when it fails. Writes nothing: the updated cache
 // comes back in ViewSet::cache_json.
-ViewSet DetectViews(const DetectionSource& source, const CalibrationTarget& target,
-                    const DetectionOptions& options, CommandContext* context);
+calib::ViewSet DetectViews(const DetectionSource& source,
+                           const calib::CalibrationTarget& target,
+                           const calib::DetectionOptions& options,
+                           CommandContext* context);
 
 // The report options these flags give (calib/water_calibration.h).
-PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& flags);
+calib::PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& flags);
 // The in-air tool's report of a pinhole calibration of these detections:
 // cross-validation (--folds) and the uncertainty map included.
-CalibrationReportInput PinholeReportInput(const CalibFlags& flags,
-                                          const CalibrationTarget& target,
-                                          const DetectionOptions& detection,
-                                          const CalibrationOptions& options,
-                                          const ViewSet& detections,
-                                          const CalibrationResult& result);
+calib::CalibrationReportInput PinholeReportInput(const CalibFlags& flags,
+                                                 const calib::CalibrationTarget& target,
+                                                 const calib::DetectionOptions& detection,
+                                                 const calib::CalibrationOptions& options,
+                                                 const calib::ViewSet& detections,
+                                                 const calib::CalibrationResult& result);
 
 }  // namespace dockbench

@@ -30,7 +30,7 @@ struct WaterArgs : CalibFlags {
 };
 
 std::string CameraYaml(const CameraModel& c, const std::string& format) {
-  return format == "opencv" ? CameraToOpenCvYaml(c) : CameraToRosYaml(c);
+  return format == "opencv" ? io::CameraToOpenCvYaml(c) : io::CameraToRosYaml(c);
 }
 
 void RunCalibWater(const WaterArgs& a, CommandContext* context) {
@@ -39,12 +39,12 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   outputs.Input(a.air_path).Input(a.port_path).Input(a.layout_path);
   outputs.File(a.output_path, "-o").File(a.pinhole_output, "--pinhole-output").Check();
   std::string error;
-  WaterReportInput report;
+  calib::WaterReportInput report;
   report.air_path = a.air_path;
   report.port_path = a.port_path;
   report.layout_path = a.layout_path;
   if (!a.air_path.empty()) {
-    const auto air = ReadCameraFile(a.air_path, &error);
+    const auto air = io::ReadCameraFile(a.air_path, &error);
     if (!air) throw InputError(error);
     if (air->HasPort())
       throw InputError(a.air_path + ": has a " +
@@ -57,7 +57,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     report.in_air = *air;
   }
   if (!a.port_path.empty()) {
-    const auto port = ReadPortFile(a.port_path, &error);
+    const auto port = io::ReadPortFile(a.port_path, &error);
     if (!port) throw InputError(error);
     report.port_description = *port;
   }
@@ -71,7 +71,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
         "with --port");
   std::vector<Eigen::Vector3d> landmarks;
   if (!a.layout_path.empty()) {
-    const auto layout = ReadLayoutFile(a.layout_path, &error);
+    const auto layout = io::ReadLayoutFile(a.layout_path, &error);
     if (!layout) throw InputError(error);
     landmarks = layout->Positions();
   }
@@ -81,19 +81,20 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
       throw InputError("--ranges: each in (0, 1000] m");
     ranges_mm.push_back(1000.0 * r);
   }
-  WaterCalibrationOptions water;
+  calib::WaterCalibrationOptions water;
   water.ranges_mm = ranges_mm;
   water.landmarks_mm = landmarks;
   water.folds = a.folds;
   // A failed solve is a failure while running (exit 1); folds that cannot be
   // made and a port no pinhole approximates are bad input (exit 2).
-  auto raise = [](const WaterCalibration& w, const std::string& folds_or_fit_prefix) {
+  auto raise = [](const calib::WaterCalibration& w,
+                  const std::string& folds_or_fit_prefix) {
     switch (w.status) {
-      case WaterCalibrationStatus::kPinholeFailed:
+      case calib::WaterCalibrationStatus::kPinholeFailed:
         throw RunError("calib-water: pinhole model failed: " + w.message);
-      case WaterCalibrationStatus::kRefractiveFailed:
+      case calib::WaterCalibrationStatus::kRefractiveFailed:
         throw RunError("calib-water: refractive model failed: " + w.message);
-      case WaterCalibrationStatus::kCrossValidationFailed:
+      case calib::WaterCalibrationStatus::kCrossValidationFailed:
         throw InputError("--folds: " + w.message);
       default:
         throw InputError(folds_or_fit_prefix + w.message);
@@ -107,17 +108,19 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
           "description)");
     if (!a.images.empty() || !a.video.empty())
       throw InputError("--predict: uses no images; drop --images / --video");
-    const WaterCalibration w = PredictInWater(report, water);
+    const calib::WaterCalibration w = calib::PredictInWater(report, water);
     if (!w.ok()) raise(w, "--predict: ");
     const CameraModel& out = w.camera;
-    const EquivalentPinhole& predicted = *w.report.predicted;
+    const calib::EquivalentPinhole& predicted = *w.report.predicted;
     if (!a.pinhole_output.empty())
       throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
     if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
-    if (!a.report_dir.empty() && !FillWaterReport(outputs.StagingFolder(a.report_dir),
-                                                  w.report, !a.no_plots, &error))
+    if (!a.report_dir.empty() &&
+        !calib::FillWaterReport(outputs.StagingFolder(a.report_dir), w.report,
+                                !a.no_plots, &error))
       throw InputError(error);
-    if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(w.report));
+    if (!a.json_path.empty())
+      outputs.Stage(a.json_path, calib::WaterReportJson(w.report));
     outputs.Stage(a.output_path, CameraYaml(out, a.format));
     outputs.Commit();
     if (a.output_path != "-" && !a.output_path.empty())
@@ -139,17 +142,17 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
                      ": the refractive model needs the in-air calibration (--air)");
   if (a.target_path.empty())
     throw InputError("--target: required with images (or use --predict)");
-  const auto target = ReadTargetFile(a.target_path, &error);
+  const auto target = calib::ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
   const DetectionSource input = DetectionSourceOf(a, "calib-water");
-  const DetectionOptions detection = DetectionOptionsOf(a);
-  const CalibrationOptions options = CalibrationOptionsOf(a);
+  const calib::DetectionOptions detection = DetectionOptionsOf(a);
+  const calib::CalibrationOptions options = CalibrationOptionsOf(a);
   water.pinhole = run_pinhole;
   water.refractive = run_refractive;
   water.pinhole_options = options;
   water.pinhole_report = PinholeReportOptionsOf(a);
-  RefractiveOptions& refractive_options = water.flat_options;
-  DomeRefractiveOptions& dome_options = water.dome_options;
+  calib::RefractiveOptions& refractive_options = water.flat_options;
+  calib::DomeRefractiveOptions& dome_options = water.dome_options;
   if (dome) {
     dome_options.initial_dome = *report.port_description->dome;
     dome_options.estimate_offset = !a.hold_offset;
@@ -171,7 +174,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     refractive_options.huber_px = a.huber_px;
     if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
   }
-  const ViewSet d = DetectViews(input, *target, detection, context);
+  const calib::ViewSet d = DetectViews(input, *target, detection, context);
   if (report.in_air &&
       (report.in_air->width_px != d.width_px || report.in_air->height_px != d.height_px))
     throw InputError(a.air_path + ": the in-air calibration is " +
@@ -179,9 +182,10 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
                      std::to_string(report.in_air->height_px) + ", the water images " +
                      std::to_string(d.width_px) + " x " + std::to_string(d.height_px));
 
-  const WaterCalibration w = CalibrateInWater(report, d, *target, detection, water);
+  const calib::WaterCalibration w =
+      calib::CalibrateInWater(report, d, *target, detection, water);
   if (!w.ok()) raise(w, "");
-  const std::optional<CalibrationResult>& pinhole = w.pinhole;
+  const std::optional<calib::CalibrationResult>& pinhole = w.pinhole;
   report = w.report;
   const CameraModel& out = w.camera;
   if (!a.pinhole_output.empty()) {
@@ -190,9 +194,10 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     outputs.Stage(a.pinhole_output, CameraYaml(p, a.format));
   }
   if (!a.report_dir.empty() &&
-      !FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots, &error))
+      !calib::FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots,
+                              &error))
     throw InputError(error);
-  if (!a.json_path.empty()) outputs.Stage(a.json_path, WaterReportJson(report));
+  if (!a.json_path.empty()) outputs.Stage(a.json_path, calib::WaterReportJson(report));
   if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
   outputs.Stage(a.output_path, CameraYaml(out, a.format));
   outputs.Commit();

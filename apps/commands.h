@@ -32,7 +32,7 @@ inline CLI::Validator SeedText() {
   return CLI::Validator(
       [](std::string& text) {
         std::uint64_t seed;
-        return ParseSeed(text, &seed)
+        return io::ParseSeed(text, &seed)
                    ? std::string()
                    : "expected an integer in [0, 2^64 - 1], got '" + text + "'";
       },

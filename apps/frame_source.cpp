@@ -24,15 +24,15 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
     // wrong. FFmpeg alone reads files; the others are not tried.
     ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
     {
-      QuietStderr quiet;
+      io::QuietStderr quiet;
       video_.open(video_path, cv::CAP_FFMPEG);
     }
     if (!video_.isOpened()) throw InputError(video_path + ": cannot open as a video");
     const double w = video_.get(cv::CAP_PROP_FRAME_WIDTH),
                  h = video_.get(cv::CAP_PROP_FRAME_HEIGHT);
     if (w > 0 && h > 0) {  // 0: not known before a frame is read
-      const std::string why = ImageSizeProblem(static_cast<int>(std::min(w, 1e9)),
-                                               static_cast<int>(std::min(h, 1e9)));
+      const std::string why = io::ImageSizeProblem(static_cast<int>(std::min(w, 1e9)),
+                                                   static_cast<int>(std::min(h, 1e9)));
       if (!why.empty()) throw InputError(video_path + ": frames of " + why);
     }
     name_ = std::filesystem::path(video_path).filename().string();
@@ -42,7 +42,7 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
     files_.push_back(image_path);
     total_ = 1;
   } else {
-    files_ = ListImages(images_path);
+    files_ = io::ListImages(images_path);
     if (files_.empty())
       throw InputError(images_path + ": no images (png, jpg, bmp, tif, pgm/ppm)");
     total_ = static_cast<int>(files_.size());
@@ -52,7 +52,7 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
 bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   error->clear();
   if (video_.isOpened()) {
-    QuietStderr quiet;
+    io::QuietStderr quiet;
     for (int skip = 0; skip < (index_ == 0 ? 0 : stride_ - 1); ++skip)
       if (!video_.grab()) return false;
     if (!video_.read(*image) || image->empty()) return false;
@@ -63,7 +63,7 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   if (index_ >= static_cast<int>(files_.size())) return false;
   const std::string& path = files_[index_++];
   *id = std::filesystem::path(path).filename().string();
-  *image = ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
+  *image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
   return true;
 }
 

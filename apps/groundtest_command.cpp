@@ -29,7 +29,7 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   CommandOutputs outputs("groundtest", context);
   outputs.Input(a.study_path).Folder(out_dir, "-o").Check();
   std::string error;
-  auto study = ReadStudyFile(a.study_path, &error);
+  auto study = groundtest::ReadStudyFile(a.study_path, &error);
   if (!study) throw InputError(error);
   outputs.Input(study->camera_path)
       .Input(study->layout_path)
@@ -37,7 +37,7 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   if (a.trials < 0 || a.trials > 10000000)
     throw InputError("--trials: must be in [1, 1e7]");
   if (a.trials > 0) study->settings.trials = a.trials;
-  if (!CheckStudySize(*study, &error))
+  if (!groundtest::CheckStudySize(*study, &error))
     throw InputError(a.trials > 0 ? "--trials " + std::to_string(a.trials) + ": " + error
                                   : error);
   if (a.seed) study->settings.seed = *a.seed;
@@ -48,7 +48,7 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
                 << study->settings.noise_levels_px.size() << " noise levels x "
                 << study->settings.trials << " trials, solver " << study->settings.solver
                 << ", seed " << study->settings.seed << "\n";
-  GroundRunOptions options;
+  groundtest::GroundRunOptions options;
   options.threads = a.threads;
   // A progress line only where a person watches: \r-updated lines are noise in a log.
   if (!a.quiet && ::isatty(STDERR_FILENO))
@@ -58,12 +58,12 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
     };
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> notes;
-  ReportOptions report;
+  groundtest::ReportOptions report;
   report.plots = !a.no_plots;
-  const auto run = RunGroundStudyReport(*study, options, outputs.StagingFolder(out_dir),
-                                        report, &notes, &error);
+  const auto run = groundtest::RunGroundStudyReport(
+      *study, options, outputs.StagingFolder(out_dir), report, &notes, &error);
   if (!run) throw RunError(error);
-  const GroundStudyResult& result = *run;
+  const groundtest::GroundStudyResult& result = *run;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.Commit();

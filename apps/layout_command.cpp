@@ -49,9 +49,9 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   for (const auto& p : a.layout_paths) outputs.Input(p);
   outputs.Folder(out_dir, "-o").Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
-  auto envelope = ReadEnvelopeFile(a.envelope_path, &error);
+  auto envelope = layout::ReadEnvelopeFile(a.envelope_path, &error);
   if (!envelope) throw InputError(error);
   if (a.trials < 0) throw InputError("--trials: must be positive");
   if (a.threads < 0 || a.threads > 1024)
@@ -63,7 +63,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
     throw InputError("layout compare: give at least two layouts");
   std::vector<Layout> layouts;
   for (const auto& p : a.layout_paths) {
-    auto l = ReadLayoutFile(p, &error);
+    auto l = io::ReadLayoutFile(p, &error);
     if (!l) throw InputError(error);
     if (l->name.empty()) l->name = std::filesystem::path(p).stem().string();
     layouts.push_back(*l);
@@ -71,10 +71,10 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   *context->err << "layout: " << layouts.size() << " layout(s) x " << envelope->NumCells()
                 << " cells x " << envelope->trials_per_cell << " trials, seed "
                 << envelope->seed << "\n";
-  std::vector<LayoutReportInput> inputs;
+  std::vector<layout::LayoutReportInput> inputs;
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < layouts.size(); ++i) {
-    LayoutCheckOptions options;
+    layout::LayoutCheckOptions options;
     options.threads = a.threads;
     const std::string label = layouts[i].name;
     if (!a.quiet && ::isatty(STDERR_FILENO))
@@ -82,14 +82,15 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
         *context->err << "\rlayout " << label << ": " << done << "/" << total << " cells"
                       << (done == total ? "\n" : "") << std::flush;
       };
-    inputs.push_back(
-        {a.layout_paths[i], RunLayoutCheck(layouts[i], *camera, *envelope, options)});
+    inputs.push_back({a.layout_paths[i],
+                      layout::RunLayoutCheck(layouts[i], *camera, *envelope, options)});
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;
-  if (!FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path,
-                        outputs.StagingFolder(out_dir), !a.no_plots, &notes, &error)) {
+  if (!layout::FillLayoutReport(inputs, *envelope, a.camera_path, a.envelope_path,
+                                outputs.StagingFolder(out_dir), !a.no_plots, &notes,
+                                &error)) {
     throw RunError(error);
   }
   outputs.Commit();
@@ -129,22 +130,22 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (!a.camera_output.empty()) outputs.File(a.camera_output, "--camera-output");
   outputs.Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
-  const std::vector<std::string> images = ListImages(a.images);
+  const std::vector<std::string> images = io::ListImages(a.images);
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
-  FramePipelineOptions pipeline;
+  lights::FramePipelineOptions pipeline;
   if (!a.attitude_prior.empty())
     pipeline.match.attitude_prior =
         AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
   pipeline.match.layout_sigma_mm = a.layout_sigma_mm;
   pipeline.track = a.track;
-  if (std::string why;
-      !ChooseColourKey(a.colour_key, *layout, &pipeline.detector.colour_key, &why))
+  if (std::string why; !lights::ChooseColourKey(a.colour_key, *layout,
+                                                &pipeline.detector.colour_key, &why))
     throw InputError("--colour-key: " + why);
-  LayoutFitOptions options;
+  lights::LayoutFitOptions options;
   options.planar = a.planar;
   options.free_intrinsics = a.free_intrinsics;
   options.max_iterations = a.max_iterations;
@@ -165,15 +166,17 @@ void RunFit(const FitArgs& a, CommandContext* context) {
           "--scale-distance: expected ID,ID,MM with integer ids and a positive distance");
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
-  const LayoutFitFromImagesResult r =
-      FitLayoutFromImages(*camera, *layout, images, pipeline, options);
-  if (r.fit.status == LayoutFitStatus::kInvalidInput) throw InputError(r.fit.message);
+  const lights::LayoutFitFromImagesResult r =
+      lights::FitLayoutFromImages(*camera, *layout, images, pipeline, options);
+  if (r.fit.status == lights::LayoutFitStatus::kInvalidInput)
+    throw InputError(r.fit.message);
   if (!r.fit.ok())
-    throw RunError(std::string(LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
-  outputs.Stage(a.output, FittedLayoutYaml(r.fit, a.layout_path));
-  outputs.Stage(a.report, LayoutFitReportMarkdown(r, a.layout_path));
+    throw RunError(std::string(lights::LayoutFitStatusName(r.fit.status)) + ": " +
+                   r.fit.message);
+  outputs.Stage(a.output, lights::FittedLayoutYaml(r.fit, a.layout_path));
+  outputs.Stage(a.report, lights::LayoutFitReportMarkdown(r, a.layout_path));
   if (!a.camera_output.empty())
-    outputs.Stage(a.camera_output, CameraToRosYaml(r.fit.camera));
+    outputs.Stage(a.camera_output, io::CameraToRosYaml(r.fit.camera));
   outputs.Commit();
   *context->err << "layout fit: " << r.fit.frames_used.size() << " of " << r.frames
                 << " frames used, RMS " << r.fit.rms_start_px << " px on the start, "
@@ -292,7 +295,7 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
     outputs.File(ring->output, "-o").Check();
     Layout l = MakeRingLayout(ring->n, ring->radius_mm, ring->start_deg);
     if (!ring->name.empty()) l.name = ring->name;
-    outputs.Stage(ring->output, LayoutToYaml(l));
+    outputs.Stage(ring->output, io::LayoutToYaml(l));
     outputs.Commit();
   });
 }

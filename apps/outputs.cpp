@@ -15,7 +15,7 @@ CommandOutputs& CommandOutputs::Input(const std::string& path) {
 CommandOutputs& CommandOutputs::Images(const std::string& folder_or_glob) {
   if (folder_or_glob.empty()) return *this;
   set_.AddInput(folder_or_glob);
-  for (const auto& image : ListImages(folder_or_glob)) set_.AddInput(image);
+  for (const auto& image : io::ListImages(folder_or_glob)) set_.AddInput(image);
   return *this;
 }
 

@@ -35,7 +35,7 @@ class CommandOutputs {
  private:
   std::string command_;
   CommandContext* context_;
-  OutputSet set_;
+  io::OutputSet set_;
   std::string stdout_;
 };
 

@@ -130,7 +130,7 @@ void RefuseOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) 
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
                      const PoseEstimatorOptions& pose_options, const std::string& format,
                      CommandOutputs* outputs, CommandContext* context) {
-  FramePoseOptions o;
+  lights::FramePoseOptions o;
   o.channel = a.channel;
   o.threshold_window_px = a.threshold_window_px;
   o.threshold_percent = a.threshold_percent;
@@ -145,17 +145,17 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be >= 1");
   std::string error;
   if (!a.survey_path.empty()) {
-    o.survey = ReadStationSurveyFile(a.survey_path, &error);
+    o.survey = navigation::ReadStationSurveyFile(a.survey_path, &error);
     if (!o.survey) throw InputError(error);
   }
-  auto poser = FramePoser::Create(camera, layout, o, &error);
+  auto poser = lights::FramePoser::Create(camera, layout, o, &error);
   if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.frame_stride);
-  std::string output = format == "csv" ? FramePoseCsvHeader() : "";
+  std::string output = format == "csv" ? lights::FramePoseCsvHeader() : "";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string annotate_staging;  // made at the first annotated frame
   int count = 0;
-  const FrameReader next = [&](std::string* id, cv::Mat* image, std::string* why) {
+  const io::FrameReader next = [&](std::string* id, cv::Mat* image, std::string* why) {
     if (!source.Next(id, image, why)) return false;
     ++count;
     if (progress)
@@ -164,21 +164,23 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                     << std::flush;
     return true;
   };
-  const FramePoseSink write = [&](const FramePose& pose, const cv::Mat& image,
-                                  std::string* why) {
+  const lights::FramePoseSink write = [&](const lights::FramePose& pose,
+                                          const cv::Mat& image, std::string* why) {
     // One image that cannot be read is the run's error, not a frame's.
     if (!a.image_path.empty() && pose.lights.status == "invalid_image") {
       *why = pose.lights.message;
       return false;
     }
-    output += (format == "csv"
-                   ? FramePoseCsvRow(pose)
-                   : FramePoseJson(pose, layout, a.all_candidates, a.track).dump()) +
-              "\n";
+    output +=
+        (format == "csv"
+             ? lights::FramePoseCsvRow(pose)
+             : lights::FramePoseJson(pose, layout, a.all_candidates, a.track).dump()) +
+        "\n";
     if (a.annotate_dir.empty() || image.empty()) return true;
     std::vector<unsigned char> png;
     cv::imencode(
-        ".png", AnnotateFrame(image, poser->pipeline_camera(), layout, pose.lights), png);
+        ".png",
+        lights::AnnotateFrame(image, poser->pipeline_camera(), layout, pose.lights), png);
     std::string name = a.video_path.empty()
                            ? std::filesystem::path(pose.frame).stem().string()
                            : pose.frame;
@@ -197,18 +199,19 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     }
     return true;
   };
-  const FramesResult run = PoseFrames(*poser, next, write, !a.report_dir.empty());
+  const lights::FramesResult run =
+      lights::PoseFrames(*poser, next, write, !a.report_dir.empty());
   if (progress) *context->err << "\n";
-  if (run.status == FramesStatus::kStopped) throw InputError(run.message);
-  if (run.status == FramesStatus::kNoFrames)
+  if (run.status == lights::FramesStatus::kStopped) throw InputError(run.message);
+  if (run.status == lights::FramesStatus::kNoFrames)
     throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                      ": no frame could be read (not a video OpenCV can decode?)");
   outputs->Stage(a.output_path, output);
   if (!a.report_dir.empty()) {
     const std::string title =
         "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
-    if (!FillSequenceReport(outputs->StagingFolder(a.report_dir), title, run.sequence,
-                            !a.no_plots, &error))
+    if (!lights::FillSequenceReport(outputs->StagingFolder(a.report_dir), title,
+                                    run.sequence, !a.no_plots, &error))
       throw RunError("--report: " + error);
   }
   outputs->Commit();
@@ -225,9 +228,9 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
       .Folder(a.report_dir, "--report")
       .Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
   const int sources = !a.pixels_path.empty() + !a.image_path.empty() +
                       !a.images_path.empty() + !a.video_path.empty();
@@ -262,10 +265,10 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
       options.refine_options.prior_pixel_sigma_px = a.pixel_sigma_px;
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
-  std::optional<OpenCvPnpMethod> opencv_method;
+  std::optional<peer::OpenCvPnpMethod> opencv_method;
   if (a.solver != "dockbench") {
     if (a.solver.rfind("opencv-", 0) == 0)
-      opencv_method = ParseOpenCvPnpMethod(a.solver.substr(7));
+      opencv_method = peer::ParseOpenCvPnpMethod(a.solver.substr(7));
     if (!opencv_method)
       throw InputError(
           "--solver: unknown solver '" + a.solver +
@@ -277,10 +280,10 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
     RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
     return;
   }
-  const auto frames = ReadObservationsFile(a.pixels_path, &error);
+  const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
 
-  std::string output = format == "csv" ? PoseCsvHeader() : "";
+  std::string output = format == "csv" ? io::PoseCsvHeader() : "";
   for (const auto& frame : *frames) {
     std::vector<Eigen::Vector3d> points;
     for (int id : frame.landmark_ids) {
@@ -291,14 +294,15 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
                          a.layout_path);
       points.push_back(layout->landmarks[index].position_in_station_mm);
     }
-    PoseRecord record;
+    io::PoseRecord record;
     if (opencv_method) {
       const std::string solver = std::string("opencv-") +
-                                 OpenCvPnpMethodName(*opencv_method) +
+                                 peer::OpenCvPnpMethodName(*opencv_method) +
                                  (a.opencv_refine_lm ? "+refine-lm" : "");
-      record = PoseRecordFromOpenCv(frame.frame_id, frame.landmark_ids, solver,
-                                    SolveOpenCvPnp(*camera, points, frame.pixels_px,
-                                                   *opencv_method, a.opencv_refine_lm));
+      record = peer::PoseRecordFromOpenCv(
+          frame.frame_id, frame.landmark_ids, solver,
+          peer::SolveOpenCvPnp(*camera, points, frame.pixels_px, *opencv_method,
+                               a.opencv_refine_lm));
     } else {
       PoseEstimatorOptions frame_options = options;
       if (!a.axis_pair_ids.empty()) {
@@ -312,13 +316,13 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
                            frame.frame_id + "'");
         frame_options.rpnp.forced_axis_pair = std::make_pair(i1, i2);
       }
-      record = PoseRecordFromEstimate(
+      record = io::PoseRecordFromEstimate(
           frame.frame_id, frame.landmark_ids,
           options.refine ? "dockbench-rpnp+refine" : "dockbench-rpnp",
           EstimatePose(*camera, points, frame.pixels_px, frame_options));
     }
-    output += (format == "csv" ? PoseCsvRow(record)
-                               : PoseRecordJson(record, a.all_candidates).dump()) +
+    output += (format == "csv" ? io::PoseCsvRow(record)
+                               : io::PoseRecordJson(record, a.all_candidates).dump()) +
               "\n";
   }
   outputs.Stage(a.output_path, output);

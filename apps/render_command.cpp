@@ -31,17 +31,17 @@ struct RenderArgs {
   std::uint64_t seed = 1;
 };
 
-RenderOptions MakeRenderOptions(const RenderArgs& a) {
-  RenderOptions o;
-  const auto water = WaterTypeByName(a.water);
+render::RenderOptions MakeRenderOptions(const RenderArgs& a) {
+  render::RenderOptions o;
+  const auto water = render::WaterTypeByName(a.water);
   if (!water)
     throw InputError("--water: unknown water type '" + a.water + "' (" +
-                     WaterTypeNames() + ")");
+                     render::WaterTypeNames() + ")");
   o.water = *water;
   if (a.ripple_px != 0.0 && a.surface_mm == 0.0)
     throw InputError("--ripple: needs --surface (the reflection it ripples)");
   if (a.surface_mm != 0.0) {
-    o.surface = WaterSurface{};
+    o.surface = render::WaterSurface{};
     o.surface->height_above_station_mm = a.surface_mm;
     o.surface->ripple_px = a.ripple_px;
   }
@@ -59,7 +59,8 @@ RenderOptions MakeRenderOptions(const RenderArgs& a) {
 }
 
 void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
-  cmd->add_option("--water", a->water, std::string("Water type: ") + WaterTypeNames());
+  cmd->add_option("--water", a->water,
+                  std::string("Water type: ") + render::WaterTypeNames());
   cmd->add_option(
       "--surface", a->surface_mm,
       "Water surface this far above the station origin (mm): adds its reflection");
@@ -80,11 +81,11 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   CommandOutputs outputs("render", context);
   outputs.Input(a.camera_path).Input(a.layout_path).Folder(a.out_dir, "-o").Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
-  RenderOptions o = MakeRenderOptions(a);
+  render::RenderOptions o = MakeRenderOptions(a);
   std::vector<Rigid3d> poses;
   if (!a.pose.empty() == !a.approach.empty())
     throw InputError("give exactly one of --pose, --approach");
@@ -102,8 +103,8 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
           std::isfinite(a.approach[1])))
       throw InputError(
           "--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
-    poses = ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0,
-                          static_cast<int>(a.approach[2]));
+    poses = render::ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0,
+                                  static_cast<int>(a.approach[2]));
   }
   // Each frame is rendered and written straight into the staging folder, so
   // a long sequence is never held in memory; the folder replaces the output
@@ -115,10 +116,10 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   truth << "frame,id,u,v\n";
   poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    RenderOptions frame_options = o;
+    render::RenderOptions frame_options = o;
     frame_options.seed = DeriveSeed(o.seed, i);
-    const RenderedFrame f =
-        RenderStation(*camera, *layout, poses[i], frame_options, &error);
+    const render::RenderedFrame f =
+        render::RenderStation(*camera, *layout, poses[i], frame_options, &error);
     if (f.image.empty()) throw InputError(error);
     char name[32];
     std::snprintf(name, sizeof(name), "frame%05zu.png", i);
@@ -155,11 +156,11 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
       .File(a.output_path, "-o")
       .Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.render.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.render.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = ReadLayoutFile(a.render.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.render.layout_path, &error);
   if (!layout) throw InputError(error);
-  RobustnessOptions o;
+  render::RobustnessOptions o;
   o.render = MakeRenderOptions(a.render);
   o.trials = a.trials;
   o.seed = a.render.seed;
@@ -171,10 +172,10 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
       throw InputError("--ranges: each range must be in (0, 1000) m");
     o.ranges_mm.push_back(r * 1000.0);
   }
-  const auto rows = RunRobustnessStudy(*camera, *layout, o, &error);
+  const auto rows = render::RunRobustnessStudy(*camera, *layout, o, &error);
   if (rows.empty()) throw InputError(error);
   outputs.Stage(a.output_path,
-                RobustnessMarkdown(
+                render::RobustnessMarkdown(
                     rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
                     layout->name.empty() ? a.render.layout_path : layout->name));
   outputs.Commit();

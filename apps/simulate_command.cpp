@@ -28,14 +28,14 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
   CommandOutputs outputs("simulate", context);
   outputs.Input(a.camera_path).Input(a.layout_path).File(a.output_path, "-o").Check();
   std::string error;
-  const auto camera = ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = ReadLayoutFile(a.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
   if (!(a.sigma_px >= 0.0 && a.sigma_px <= 1000.0))
     throw InputError("--sigma: must be in [0, 1000] px");
   std::mt19937_64 rng(a.seed);
-  std::vector<FrameObservation> frames;
+  std::vector<io::FrameObservation> frames;
   for (std::size_t i = 0; i < a.poses.size(); ++i) {
     std::vector<double> v;
     std::stringstream ss(a.poses[i]);
@@ -58,7 +58,7 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
           "--pose " + std::to_string(i + 1) +
           ": the station must be 1 mm to 100 km away, angles within 1e6 deg");
     const Rigid3d pose = MakeCamFromStation({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
-    FrameObservation f;
+    io::FrameObservation f;
     f.frame_id = "pose" + std::to_string(i + 1);
     for (const auto& l : layout->landmarks) {
       const auto px = Project(*camera, pose * l.position_in_station_mm);
@@ -76,7 +76,7 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
   for (std::size_t i = 0; i < a.poses.size(); ++i)
     header << "# pose" << i + 1 << ": yaw,pitch,roll,x,y,z = " << a.poses[i] << "\n";
   if (a.format == "csv") {
-    outputs.Stage(a.output_path, header.str() + ObservationsToCsv(frames));
+    outputs.Stage(a.output_path, header.str() + io::ObservationsToCsv(frames));
     outputs.Commit();
     return;
   }

@@ -27,9 +27,9 @@ namespace dockbench {
 namespace {
 
 struct Set {
-  CalibrationTarget target;
+  calib::CalibrationTarget target;
   std::vector<cv::Mat> images;
-  std::vector<CalibrationView> views;
+  std::vector<calib::CalibrationView> views;
   int width = 0, height = 0;
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image_points;
@@ -43,14 +43,15 @@ const Set& GetSet(const std::string& name) {
   const std::string dir = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/" + name;
   std::string error;
   Set s;
-  s.target = *ReadTargetFile(dir + "/target.yaml", &error);
-  for (const auto& path : ListImages(dir)) {
+  s.target = *calib::ReadTargetFile(dir + "/target.yaml", &error);
+  for (const auto& path : io::ListImages(dir)) {
     s.images.push_back(cv::imread(path, cv::IMREAD_GRAYSCALE));
-    const ViewDetection d = DetectTargetInImage(s.images.back(), path, s.target);
+    const calib::ViewDetection d =
+        calib::DetectTargetInImage(s.images.back(), path, s.target);
     if (!d.found) continue;
     s.width = d.width_px;
     s.height = d.height_px;
-    s.views.push_back(ViewFromDetection(d, s.target));
+    s.views.push_back(calib::ViewFromDetection(d, s.target));
     s.object.emplace_back();
     s.image_points.emplace_back();
     for (std::size_t i = 0; i < s.views.back().object_points_mm.size(); ++i) {
@@ -71,8 +72,8 @@ void BM_Detect(benchmark::State& state) {
   const Set& s = GetSet(kSets[state.range(0)]);
   std::size_t i = 0;
   for (auto _ : state) {
-    const ViewDetection d =
-        DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target);
+    const calib::ViewDetection d =
+        calib::DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target);
     benchmark::DoNotOptimize(d.corners_px.data());
   }
   state.SetLabel(std::string(kSets[state.range(0)]) + ", per image");
@@ -81,12 +82,12 @@ BENCHMARK(BM_Detect)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_DetectSectorBased(benchmark::State& state) {
   const Set& s = GetSet("opencv-left");
-  DetectionOptions o;
+  calib::DetectionOptions o;
   o.use_sector_based = true;
   std::size_t i = 0;
   for (auto _ : state) {
-    const ViewDetection d =
-        DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target, o);
+    const calib::ViewDetection d =
+        calib::DetectTargetInImage(s.images[i++ % s.images.size()], "x", s.target, o);
     benchmark::DoNotOptimize(d.corners_px.data());
   }
   state.SetLabel("opencv-left, findChessboardCornersSB, per image");
@@ -96,11 +97,12 @@ BENCHMARK(BM_DetectSectorBased)->Unit(benchmark::kMillisecond);
 // range(0): set; range(1): 0 = 5 free coefficients, 1 = fix k3.
 void BM_SolveDockbench(benchmark::State& state) {
   const Set& s = GetSet(kSets[state.range(0)]);
-  CalibrationOptions o;
+  calib::CalibrationOptions o;
   o.compare_with_opencv = false;
   o.fix_k3 = state.range(1) == 1;
   for (auto _ : state) {
-    const CalibrationResult r = CalibrateCamera(s.views, s.width, s.height, o);
+    const calib::CalibrationResult r =
+        calib::CalibrateCamera(s.views, s.width, s.height, o);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(r.rms_px);
   }
@@ -136,11 +138,12 @@ BENCHMARK(BM_SolveOpenCv)
 // The fisheye model against cv::fisheye::calibrate on the same corners.
 void BM_SolveFisheye(benchmark::State& state) {
   const Set& s = GetSet("opencv-left");
-  CalibrationOptions o;
+  calib::CalibrationOptions o;
   o.compare_with_opencv = false;
   o.model = DistortionModel::kFisheye;
   for (auto _ : state) {
-    const CalibrationResult r = CalibrateCamera(s.views, s.width, s.height, o);
+    const calib::CalibrationResult r =
+        calib::CalibrateCamera(s.views, s.width, s.height, o);
     benchmark::DoNotOptimize(r.rms_px);
   }
   state.SetLabel("opencv-left, dockbench fisheye");
@@ -248,20 +251,20 @@ BENCHMARK(BM_OpenCvProjectPoint);
 
 // The views of a shared set (../shared/data through DOCKBENCH_SHARED_DATA)
 // that show the board; empty when the set is not there.
-std::vector<CalibrationView> SharedSetViews(const std::string& set,
-                                            const CalibrationTarget& board) {
+std::vector<calib::CalibrationView> SharedSetViews(
+    const std::string& set, const calib::CalibrationTarget& board) {
   const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
-  std::vector<CalibrationView> views;
+  std::vector<calib::CalibrationView> views;
   if (!root || !*root) return views;
-  for (const auto& path : ListImages(std::string(root) + "/" + set)) {
-    const ViewDetection d = DetectTarget(path, board);
-    if (d.found) views.push_back(ViewFromDetection(d, board));
+  for (const auto& path : io::ListImages(std::string(root) + "/" + set)) {
+    const calib::ViewDetection d = calib::DetectTarget(path, board);
+    if (d.found) views.push_back(calib::ViewFromDetection(d, board));
   }
   return views;
 }
 
-CalibrationTarget Chessboard(int cols, int rows, double square_mm) {
-  CalibrationTarget board;
+calib::CalibrationTarget Chessboard(int cols, int rows, double square_mm) {
+  calib::CalibrationTarget board;
   board.cols = cols;
   board.rows = rows;
   board.square_mm = square_mm;
@@ -270,21 +273,22 @@ CalibrationTarget Chessboard(int cols, int rows, double square_mm) {
 
 void BM_RefractiveSolveLaser3d(benchmark::State& state) {
   cv::setNumThreads(1);
-  const CalibrationTarget board = Chessboard(6, 5, 33.8);
+  const calib::CalibrationTarget board = Chessboard(6, 5, 33.8);
   const auto water = SharedSetViews("laser3d-water", board);
   if (water.empty()) {
     state.SkipWithError("DOCKBENCH_SHARED_DATA/laser3d-* not available");
     return;
   }
-  CalibrationOptions air_options;
+  calib::CalibrationOptions air_options;
   air_options.fix_k3 = true;
   air_options.compare_with_opencv = false;
-  const CalibrationResult air =
-      CalibrateCamera(SharedSetViews("laser3d-air", board), 648, 486, air_options);
-  RefractiveOptions options;
+  const calib::CalibrationResult air =
+      calib::CalibrateCamera(SharedSetViews("laser3d-air", board), 648, 486, air_options);
+  calib::RefractiveOptions options;
   options.initial_port.distance_mm = 20.0;
   for (auto _ : state) {
-    const RefractiveResult r = CalibrateFlatPort(air.camera, water, options);
+    const calib::RefractiveResult r =
+        calib::CalibrateFlatPort(air.camera, water, options);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(r.rms_px);
   }
@@ -296,23 +300,24 @@ BENCHMARK(BM_RefractiveSolveLaser3d)->Unit(benchmark::kMillisecond);
 // dome offset and every water view's pose on water/ (25 views x 48 corners).
 void BM_DomeSolveDomePortSet(benchmark::State& state) {
   cv::setNumThreads(1);
-  const CalibrationTarget board = Chessboard(8, 6, 30.0);
+  const calib::CalibrationTarget board = Chessboard(8, 6, 30.0);
   const auto water = SharedSetViews("dome-port/water", board);
   if (water.empty()) {
     state.SkipWithError("DOCKBENCH_SHARED_DATA/dome-port not available");
     return;
   }
-  CalibrationOptions air_options;
+  calib::CalibrationOptions air_options;
   air_options.fix_k3 = true;
   air_options.compare_with_opencv = false;
-  const CalibrationResult air =
-      CalibrateCamera(SharedSetViews("dome-port/air", board), 1440, 1080, air_options);
-  DomeRefractiveOptions options;
+  const calib::CalibrationResult air = calib::CalibrateCamera(
+      SharedSetViews("dome-port/air", board), 1440, 1080, air_options);
+  calib::DomeRefractiveOptions options;
   options.initial_dome.inner_radius_mm = 43.552;
   options.initial_dome.outer_radius_mm = 47.302;
   options.initial_dome.glass_index = 1.495;
   for (auto _ : state) {
-    const RefractiveResult r = CalibrateDomePort(air.camera, water, options);
+    const calib::RefractiveResult r =
+        calib::CalibrateDomePort(air.camera, water, options);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(r.rms_px);
   }
@@ -331,7 +336,7 @@ void BM_OpenCvPinholeDomePortWater(benchmark::State& state) {
   }
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image;
-  for (const CalibrationView& v : views) {
+  for (const calib::CalibrationView& v : views) {
     object.emplace_back();
     image.emplace_back();
     for (std::size_t i = 0; i < v.object_points_mm.size(); ++i) {

@@ -11,7 +11,7 @@ namespace {
 
 void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
   std::string error;
-  auto study = dockbench::ReadStudyFile(
+  auto study = dockbench::groundtest::ReadStudyFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/groundtest/paper_cases.yaml", &error);
   if (!study) {
     state.SkipWithError(error.c_str());
@@ -19,11 +19,11 @@ void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
   }
   study->settings.solver = solver;
   study->settings.opencv_refine_lm = refine_lm;
-  dockbench::GroundRunOptions options;
+  dockbench::groundtest::GroundRunOptions options;
   options.threads = static_cast<int>(state.range(0));
   double sink = 0.0;
   for (auto _ : state) {
-    const auto result = dockbench::RunGroundStudy(*study, options);
+    const auto result = dockbench::groundtest::RunGroundStudy(*study, options);
     sink += result.levels[0].paper.orientation_deg;
   }
   benchmark::DoNotOptimize(sink);

@@ -10,7 +10,7 @@
 namespace {
 
 void PaperRingEnvelope(benchmark::State& state) {
-  dockbench::Envelope e;
+  dockbench::layout::Envelope e;
   for (int i = 0; i < 15; ++i) e.distances_m.push_back(1.0 + i);
   for (int i = 0; i < 12; ++i) e.bearings_deg.push_back(-33.0 + 6.0 * i);
   for (int i = 0; i < 6; ++i) e.elevations_deg.push_back(-15.0 + 6.0 * i);
@@ -20,10 +20,10 @@ void PaperRingEnvelope(benchmark::State& state) {
   e.water = {{"clear", 0.05}};
   const auto camera = dockbench::MakePinholeCamera(1000.0, 1280, 960);
   const auto layout = dockbench::MakePaperStationLayout();
-  dockbench::LayoutCheckOptions options;
+  dockbench::layout::LayoutCheckOptions options;
   options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    const auto r = dockbench::RunLayoutCheck(layout, camera, e, options);
+    const auto r = dockbench::layout::RunLayoutCheck(layout, camera, e, options);
     benchmark::DoNotOptimize(r.cells.size());
   }
   state.counters["cells"] = e.NumCells();

@@ -38,19 +38,19 @@ const Scene& GetScene(int range_m, bool cluttered) {
   if (it != scenes.end()) return it->second;
   std::string error;
   Scene s;
-  s.camera =
-      *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
-  s.layout =
-      *ReadLayoutFile(DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
-  RenderOptions o;
+  s.camera = *io::ReadCameraFile(
+      DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
+  s.layout = *io::ReadLayoutFile(
+      DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
+  render::RenderOptions o;
   if (cluttered) {
-    o.surface = WaterSurface{};
+    o.surface = render::WaterSurface{};
     o.surface->height_above_station_mm = 1500.0;
     o.random_lamps = 3;
   }
   const Rigid3d pose =
       MakeCamFromStation({8.0, -5.0, 3.0}, {150.0, 600.0, 1000.0 * range_m});
-  s.image = RenderStation(s.camera, s.layout, pose, o).image;
+  s.image = render::RenderStation(s.camera, s.layout, pose, o).image;
   return scenes.emplace(std::make_pair(range_m, cluttered), s).first->second;
 }
 
@@ -60,31 +60,32 @@ void BM_Channel(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
   for (auto _ : state)
-    benchmark::DoNotOptimize(SelectChannel(s.image, ChannelSelection{}));
+    benchmark::DoNotOptimize(lights::SelectChannel(s.image, lights::ChannelSelection{}));
 }
 
 void BM_BradleyRoth(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
-  const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
-  const BackgroundStats bg = EstimateBackground(channel);
+  const cv::Mat channel = lights::SelectChannel(s.image, lights::ChannelSelection{});
+  const lights::BackgroundStats bg = lights::EstimateBackground(channel);
   for (auto _ : state)
-    benchmark::DoNotOptimize(BradleyRothThreshold(channel, ThresholdOptions{}, bg));
+    benchmark::DoNotOptimize(
+        lights::BradleyRothThreshold(channel, lights::ThresholdOptions{}, bg));
 }
 
 void BM_BradleyRothWithBackground(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
-  const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
+  const cv::Mat channel = lights::SelectChannel(s.image, lights::ChannelSelection{});
   for (auto _ : state)
-    benchmark::DoNotOptimize(
-        BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel)));
+    benchmark::DoNotOptimize(lights::BradleyRothThreshold(
+        channel, lights::ThresholdOptions{}, lights::EstimateBackground(channel)));
 }
 
 void BM_OpenCvAdaptiveThreshold(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
-  const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
+  const cv::Mat channel = lights::SelectChannel(s.image, lights::ChannelSelection{});
   const int window = (std::max(channel.cols, channel.rows) / 8) | 1;
   cv::Mat out;
   for (auto _ : state) {
@@ -97,9 +98,9 @@ void BM_OpenCvAdaptiveThreshold(benchmark::State& state) {
 void BM_OpenCvComponentsWholeFrame(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
-  const cv::Mat channel = SelectChannel(s.image, ChannelSelection{});
-  const cv::Mat mask =
-      BradleyRothThreshold(channel, ThresholdOptions{}, EstimateBackground(channel));
+  const cv::Mat channel = lights::SelectChannel(s.image, lights::ChannelSelection{});
+  const cv::Mat mask = lights::BradleyRothThreshold(channel, lights::ThresholdOptions{},
+                                                    lights::EstimateBackground(channel));
   cv::Mat labels, stats, centroids;
   for (auto _ : state)
     benchmark::DoNotOptimize(
@@ -109,15 +110,18 @@ void BM_OpenCvComponentsWholeFrame(benchmark::State& state) {
 void BM_Detect(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
-  for (auto _ : state) benchmark::DoNotOptimize(DetectLights(s.image, DetectorOptions{}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(lights::DetectLights(s.image, lights::DetectorOptions{}));
 }
 
 void BM_Match(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
-  const LightDetection d = DetectLights(s.image, DetectorOptions{});
+  const lights::LightDetection d =
+      lights::DetectLights(s.image, lights::DetectorOptions{});
   std::string error;
-  const auto matcher = LightMatcher::Create(s.camera, s.layout, MatchOptions{}, &error);
+  const auto matcher =
+      lights::LightMatcher::Create(s.camera, s.layout, lights::MatchOptions{}, &error);
   for (auto _ : state) benchmark::DoNotOptimize(matcher->Match(d.blobs, d.colour));
 }
 
@@ -125,8 +129,8 @@ void BM_WholeFrame(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
   std::string error;
-  auto pipeline =
-      FramePipeline::Create(s.camera, s.layout, FramePipelineOptions{}, &error);
+  auto pipeline = lights::FramePipeline::Create(s.camera, s.layout,
+                                                lights::FramePipelineOptions{}, &error);
   for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(s.image));
 }
 
@@ -134,9 +138,9 @@ void BM_WholeFrameTracked(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
   std::string error;
-  FramePipelineOptions o;
+  lights::FramePipelineOptions o;
   o.track = true;
-  auto pipeline = FramePipeline::Create(s.camera, s.layout, o, &error);
+  auto pipeline = lights::FramePipeline::Create(s.camera, s.layout, o, &error);
   pipeline->Process(s.image);  // seeds the track
   for (auto _ : state) benchmark::DoNotOptimize(pipeline->Process(s.image));
 }
@@ -148,7 +152,7 @@ struct PoolFootage {
   CameraModel camera;
   Layout layout;
   std::vector<cv::Mat> frames;
-  FramePipelineOptions options;
+  lights::FramePipelineOptions options;
 };
 
 const PoolFootage* GetPoolFootage() {
@@ -160,9 +164,9 @@ const PoolFootage* GetPoolFootage() {
   if (!root || !*root) return nullptr;
   PoolFootage p;
   std::string error;
-  p.camera =
-      *ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml", &error);
-  p.layout = *ReadLayoutFile(
+  p.camera = *io::ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml",
+                                 &error);
+  p.layout = *io::ReadLayoutFile(
       DOCKBENCH_FIXTURES_DIR "/layouts/donn_pool_station_drawing.yaml", &error);
   for (int n = 6110; n <= 6119; ++n) {
     cv::Mat m = cv::imread(std::string(root) + "/donn-pool/frames/frame_" +
@@ -170,7 +174,7 @@ const PoolFootage* GetPoolFootage() {
     if (m.empty()) return nullptr;
     p.frames.push_back(m);
   }
-  ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error);
+  lights::ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error);
   p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
   p.options.match.layout_sigma_mm = 40.0;
   pool = std::move(p);
@@ -187,7 +191,7 @@ void BM_PoolDetect(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
+        lights::DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
 }
 
 void BM_PoolWholeFrame(benchmark::State& state) {
@@ -197,10 +201,10 @@ void BM_PoolWholeFrame(benchmark::State& state) {
     state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
     return;
   }
-  FramePipelineOptions o = p->options;
+  lights::FramePipelineOptions o = p->options;
   o.track = state.range(0) != 0;
   std::string error;
-  auto pipeline = FramePipeline::Create(p->camera, p->layout, o, &error);
+  auto pipeline = lights::FramePipeline::Create(p->camera, p->layout, o, &error);
   std::size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
@@ -242,7 +246,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
 };
 
-using report_format::Fixed;
+using io::report_format::Fixed;
 
 }  // namespace
 }  // namespace dockbench

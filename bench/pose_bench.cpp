@@ -110,16 +110,16 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
                      if (!e.ok()) return std::nullopt;
                      return e.best().cam_from_station;
                    });
-  for (auto method : {OpenCvPnpMethod::kIterative, OpenCvPnpMethod::kEpnp,
-                      OpenCvPnpMethod::kSqpnp, OpenCvPnpMethod::kIppe}) {
-    if (method == OpenCvPnpMethod::kIppe && !planar) continue;
+  for (auto method : {peer::OpenCvPnpMethod::kIterative, peer::OpenCvPnpMethod::kEpnp,
+                      peer::OpenCvPnpMethod::kSqpnp, peer::OpenCvPnpMethod::kIppe}) {
+    if (method == peer::OpenCvPnpMethod::kIppe && !planar) continue;
     for (bool lm : {false, true}) {
-      std::string name = std::string("OpenCV ") + OpenCvPnpMethodName(method) +
+      std::string name = std::string("OpenCV ") + peer::OpenCvPnpMethodName(method) +
                          (lm ? " + RefineLM" : "");
       m.emplace_back(
           name, [method, lm](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
-            const OpenCvPnpResult r =
-                SolveOpenCvPnp(s.camera, s.points, t.pixels, method, lm);
+            const peer::OpenCvPnpResult r =
+                peer::SolveOpenCvPnp(s.camera, s.points, t.pixels, method, lm);
             if (!r.ok()) return std::nullopt;
             return r.best().cam_from_station;
           });
@@ -185,7 +185,7 @@ class CapturingReporter : public benchmark::ConsoleReporter {
   }
 };
 
-using report_format::Fixed;
+using io::report_format::Fixed;
 
 }  // namespace
 }  // namespace dockbench

@@ -14,11 +14,11 @@
 #include "dockbench/pose/solver_tolerances.h"
 #include "intrinsics.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
-using calib_internal::NumDistortion;
-using calib_internal::ProjectNormalized;
+using internal::NumDistortion;
+using internal::ProjectNormalized;
 
 // Pixel residual (projected - observed) of one corner. Blocks: intrinsics
 // (fx, fy, cx, cy), distortion, the view's pose (angle-axis, t in mm).
@@ -556,7 +556,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   return r;
 }
 
-namespace calib_internal {
+namespace internal {
 
 CrossValidation CrossValidateViews(
     const std::vector<CalibrationView>& views, int folds,
@@ -596,7 +596,7 @@ CrossValidation CrossValidateViews(
   return cv;
 }
 
-}  // namespace calib_internal
+}  // namespace internal
 
 PosedViews PoseViewsWithCamera(const CameraModel& camera,
                                const std::vector<CalibrationView>& views) {
@@ -630,13 +630,13 @@ CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& vie
                                          int folds) {
   CalibrationOptions options = options_in;
   options.compare_with_opencv = false;
-  return calib_internal::CrossValidateViews(
+  return internal::CrossValidateViews(
       views, folds, [&](const std::vector<CalibrationView>& train) {
         const CalibrationResult r = CalibrateCamera(train, width, height, options);
-        calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+        internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
         for (const auto& pts : r.used_points) fit.points += static_cast<long>(pts.size());
         return fit;
       });
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -1,6 +1,6 @@
 #include "dockbench/calib/calibration_status.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 const char* CalibrationStatusName(CalibrationStatus status) {
   switch (status) {
@@ -24,4 +24,4 @@ const char* CalibrationStatusName(CalibrationStatus status) {
   return "unknown";
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -7,7 +7,7 @@
 
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 // Pixel of A's ray rotated by the angle-axis into B, minus A's pixel.
@@ -124,4 +124,4 @@ ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const Camer
   return Compare(a, b, step_px, RotationFromAngleAxis(w));
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -10,7 +10,7 @@
 
 #include "dockbench/calib/calibrate.h"
 
-namespace dockbench::calib_internal {
+namespace dockbench::calib::internal {
 
 struct FoldFit {
   bool ok = false;
@@ -24,4 +24,4 @@ CrossValidation CrossValidateViews(
     const std::vector<CalibrationView>& views, int folds,
     const std::function<FoldFit(const std::vector<CalibrationView>& train)>& fit);
 
-}  // namespace dockbench::calib_internal
+}  // namespace dockbench::calib::internal

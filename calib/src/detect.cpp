@@ -12,7 +12,7 @@
 
 #include "dockbench/io/image_io.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 bool DetectChessboard(const cv::Mat& gray, const CalibrationTarget& target,
@@ -161,7 +161,7 @@ ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
 ViewDetection DetectTarget(const std::string& image_path, const CalibrationTarget& target,
                            const DetectionOptions& options) {
   std::string error;
-  const cv::Mat image = ReadImageFile(image_path, cv::IMREAD_GRAYSCALE, &error);
+  const cv::Mat image = io::ReadImageFile(image_path, cv::IMREAD_GRAYSCALE, &error);
   if (image.empty()) {
     ViewDetection v;
     v.image_path = image_path;
@@ -184,4 +184,4 @@ CalibrationView ViewFromDetection(const ViewDetection& detection,
   return view;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

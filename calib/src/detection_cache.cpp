@@ -6,7 +6,7 @@
 
 #include "dockbench/io/file_util.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 std::string DetectionSettingsKey(const CalibrationTarget& t, const DetectionOptions& o) {
   std::ostringstream s;
@@ -37,7 +37,7 @@ std::optional<DetectionCache> DetectionCache::Load(const std::string& path,
   cache.key_ = key;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return cache;
-  const auto text = ReadTextFile(path, error);
+  const auto text = io::ReadTextFile(path, error);
   if (!text) return std::nullopt;
   // Saving replaces the file: only a file that is a detection cache may be replaced.
   const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
@@ -128,7 +128,7 @@ std::string DetectionCache::ToJson() const {
 }
 
 bool DetectionCache::Save(const std::string& path, std::string* error) const {
-  return WriteFileAtomically(path, ToJson(), error);
+  return io::WriteFileAtomically(path, ToJson(), error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

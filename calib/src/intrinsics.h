@@ -6,7 +6,7 @@
 
 #include "dockbench/pose/camera.h"
 
-namespace dockbench::calib_internal {
+namespace dockbench::calib::internal {
 
 inline int NumDistortion(DistortionModel model) {
   return model == DistortionModel::kFisheye ? 4 : 5;
@@ -28,4 +28,4 @@ void ProjectNormalized(DistortionModel model, bool same_focal, const T* intrinsi
   *v = (same_focal ? intrinsics[0] : intrinsics[1]) * yd + intrinsics[3];
 }
 
-}  // namespace dockbench::calib_internal
+}  // namespace dockbench::calib::internal

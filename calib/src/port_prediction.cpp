@@ -10,7 +10,7 @@
 #include "dockbench/pose/synthetic.h"
 #include "intrinsics.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 // Pixel residual of a water point under a central radtan camera at the origin.
@@ -20,9 +20,9 @@ struct PinholeResidual {
   template <typename T>
   bool operator()(const T* intrinsics, const T* distortion, T* residual) const {
     T u, v;
-    calib_internal::ProjectNormalized(DistortionModel::kRadTan, false, intrinsics,
-                                      distortion, T(point.x() / point.z()),
-                                      T(point.y() / point.z()), &u, &v);
+    internal::ProjectNormalized(DistortionModel::kRadTan, false, intrinsics, distortion,
+                                T(point.x() / point.z()), T(point.y() / point.z()), &u,
+                                &v);
     residual[0] = u - pixel.x();
     residual[1] = v - pixel.y();
     return true;
@@ -226,4 +226,4 @@ std::vector<RangeError> PinholeErrorByRange(
   return out;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

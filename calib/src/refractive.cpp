@@ -15,7 +15,7 @@
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/solver_tolerances.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 // A port model's free parameters: their start, names, bounds (the physical
@@ -408,10 +408,10 @@ CrossValidation CrossValidatePort(const CameraModel& in_air,
                                   const std::vector<CalibrationView>& views,
                                   const Options& options, int folds,
                                   Calibrate calibrate) {
-  return calib_internal::CrossValidateViews(
+  return internal::CrossValidateViews(
       views, folds, [&](const std::vector<CalibrationView>& train) {
         const RefractiveResult r = calibrate(in_air, train, options);
-        calib_internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
+        internal::FoldFit fit{r.ok(), r.message, r.camera, r.rms_px, 0};
         for (const auto& v : train)
           fit.points += static_cast<long>(v.object_points_mm.size());
         return fit;
@@ -432,4 +432,4 @@ CrossValidation CrossValidateDomePort(const CameraModel& in_air,
   return CrossValidatePort(in_air, views, options, folds, CalibrateDomePort);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

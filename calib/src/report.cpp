@@ -10,12 +10,12 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/report_format.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 namespace fs = std::filesystem;
-using report_format::Fixed;
-using report_format::Number;
+using io::report_format::Fixed;
+using io::report_format::Number;
 
 std::string Base(const std::string& path) {
   const fs::path p(path);
@@ -342,7 +342,7 @@ bool WritePlots(const std::string& dir, const CalibrationReportInput& in,
      << "set yrange [0:*]\nplot 'per_view.dat' using 1:2:xtic(3) with boxes lc rgb "
         "'#1f4e79' notitle\n";
   std::ofstream(fs::path(dir) / "plots.gp") << gp.str();
-  return RunGnuplot("gnuplot", dir, "plots.gp", error);
+  return io::RunGnuplot("gnuplot", dir, "plots.gp", error);
 }
 
 }  // namespace
@@ -351,7 +351,7 @@ bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput&
                            bool plots, std::string* error) {
   std::ofstream(fs::path(dir) / "report.md") << CalibrationReportMarkdown(in);
   std::ofstream(fs::path(dir) / "report.json") << CalibrationReportJson(in);
-  if (plots && ProgramOnPath("gnuplot")) {
+  if (plots && io::ProgramOnPath("gnuplot")) {
     if (!WritePlots(dir, in, error)) return false;
     for (const char* f :
          {"corners.dat", "per_view.dat", "uncertainty.dat", "rejected.dat", "plots.gp"})
@@ -362,7 +362,7 @@ bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput&
 
 bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportInput& in,
                             bool plots, std::string* error) {
-  return WriteDirectoryAtomically(
+  return io::WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
         return FillCalibrationReport(staging, in, plots, why);
@@ -370,4 +370,4 @@ bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportI
       error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

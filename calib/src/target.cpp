@@ -5,7 +5,7 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 struct DictionaryName {
@@ -113,13 +113,13 @@ Eigen::Vector2d CalibrationTarget::PatternMax() const {
 std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
                                                  const std::string& source,
                                                  std::string* error) {
-  using yaml_util::FieldError;
-  return yaml_util::ParseReporting(source, error, [&]() {
-    const YAML::Node root = yaml_util::LoadYaml(text);
+  using io::yaml_util::FieldError;
+  return io::yaml_util::ParseReporting(source, error, [&]() {
+    const YAML::Node root = io::yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
     CalibrationTarget t;
     const std::string type =
-        yaml_util::AsString(yaml_util::Required(root, "type", ""), "type");
+        io::yaml_util::AsString(io::yaml_util::Required(root, "type", ""), "type");
     std::string count_field, size_field;
     if (type == "chessboard") {
       t.type = TargetType::kChessboard;
@@ -139,18 +139,18 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
                       "' (supported: chessboard, circles, asymmetric_circles, charuco)"};
     }
     if (t.type == TargetType::kCharuco)
-      yaml_util::RejectUnknownKeys(
+      io::yaml_util::RejectUnknownKeys(
           root, {"type", "squares", "square_mm", "marker_mm", "dictionary"}, "");
     else
-      yaml_util::RejectUnknownKeys(root,
-                                   {"type", count_field.c_str(), size_field.c_str()}, "");
-    const YAML::Node counts = yaml_util::Required(root, count_field, "");
+      io::yaml_util::RejectUnknownKeys(
+          root, {"type", count_field.c_str(), size_field.c_str()}, "");
+    const YAML::Node counts = io::yaml_util::Required(root, count_field, "");
     if (!counts.IsSequence() || counts.size() != 2)
       throw FieldError{count_field, t.type == TargetType::kCharuco
                                         ? "expected [squares along x, along y]"
                                         : "expected [columns, rows]"};
-    t.cols = yaml_util::AsInt(counts[0], count_field + "[0]");
-    t.rows = yaml_util::AsInt(counts[1], count_field + "[1]");
+    t.cols = io::yaml_util::AsInt(counts[0], count_field + "[0]");
+    t.rows = io::yaml_util::AsInt(counts[1], count_field + "[1]");
     const int min_count = t.type == TargetType::kCharuco ? 3 : 2;
     if (t.cols < min_count || t.rows < min_count || t.cols > 200 || t.rows > 200)
       throw FieldError{count_field,
@@ -161,16 +161,16 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
     // intrinsics need (Bouguet's toolbox and OpenCV accept such boards); the
     // views' poses are then defined only up to the board's symmetry, and the
     // report says so (CalibrationTarget::RotationAmbiguous).
-    t.square_mm =
-        yaml_util::AsBounded(yaml_util::Required(root, size_field, ""), size_field, 1e5);
+    t.square_mm = io::yaml_util::AsBounded(io::yaml_util::Required(root, size_field, ""),
+                                           size_field, 1e5);
     if (!(t.square_mm > 0.0)) throw FieldError{size_field, "must be positive"};
     if (t.type == TargetType::kCharuco) {
-      t.marker_mm = yaml_util::AsBounded(yaml_util::Required(root, "marker_mm", ""),
-                                         "marker_mm", 1e5);
+      t.marker_mm = io::yaml_util::AsBounded(
+          io::yaml_util::Required(root, "marker_mm", ""), "marker_mm", 1e5);
       if (!(t.marker_mm > 0.0) || !(t.marker_mm < t.square_mm))
         throw FieldError{"marker_mm", "must be positive and smaller than square_mm"};
-      t.dictionary =
-          yaml_util::AsString(yaml_util::Required(root, "dictionary", ""), "dictionary");
+      t.dictionary = io::yaml_util::AsString(
+          io::yaml_util::Required(root, "dictionary", ""), "dictionary");
       const int id = ArucoDictionaryId(t.dictionary);
       if (id < 0)
         throw FieldError{"dictionary", "unknown ArUco dictionary '" + t.dictionary +
@@ -189,9 +189,9 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
 
 std::optional<CalibrationTarget> ReadTargetFile(const std::string& path,
                                                 std::string* error) {
-  const auto text = ReadTextFile(path, error);
+  const auto text = io::ReadTextFile(path, error);
   if (!text) return std::nullopt;
   return ParseTargetYaml(*text, path, error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

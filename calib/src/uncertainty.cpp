@@ -6,15 +6,14 @@
 
 #include "intrinsics.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 Eigen::Vector2d ProjectState(DistortionModel model, const Eigen::VectorXd& intrinsics,
                              const Eigen::Vector3d& q) {
   double u, v;
-  calib_internal::ProjectNormalized(model, false, intrinsics.data(),
-                                    intrinsics.data() + 4, q.x() / q.z(), q.y() / q.z(),
-                                    &u, &v);
+  internal::ProjectNormalized(model, false, intrinsics.data(), intrinsics.data() + 4,
+                              q.x() / q.z(), q.y() / q.z(), &u, &v);
   return {u, v};
 }
 
@@ -40,7 +39,7 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera,
     return map;
   }
   const DistortionModel model = camera.distortion_model;
-  const int nd = calib_internal::NumDistortion(model);
+  const int nd = internal::NumDistortion(model);
   const int np = 4 + nd;
   const int views = static_cast<int>(cam_from_target.size());
   const int n = np + 6 * views;
@@ -142,4 +141,4 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera,
   return map;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -6,7 +6,7 @@
 #include "dockbench/calib/detection_cache.h"
 #include "dockbench/io/image_io.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 // The cache and the accumulating set of one run.
@@ -96,7 +96,7 @@ ViewSet DetectViewsInImages(const std::string& folder_or_glob,
                             const ViewSetOptions& options) {
   ViewSetBuilder builder(target, options);
   if (!builder.LoadCache()) return builder.Failed();
-  const std::vector<std::string> images = ListImages(folder_or_glob);
+  const std::vector<std::string> images = io::ListImages(folder_or_glob);
   if (images.empty()) {
     builder.Fail(ViewSetStatus::kNoImages,
                  folder_or_glob + ": no images (png, jpg, bmp, tif, pgm, ppm) found");
@@ -112,7 +112,7 @@ ViewSet DetectViewsInImages(const std::string& folder_or_glob,
   return builder.Finish(folder_or_glob);
 }
 
-ViewSet DetectViewsInFrames(const FrameReader& next, int total_frames,
+ViewSet DetectViewsInFrames(const io::FrameReader& next, int total_frames,
                             const std::string& source, const std::string& stamp,
                             const CalibrationTarget& target,
                             const ViewSetOptions& options) {
@@ -134,4 +134,4 @@ ViewSet DetectViewsInFrames(const FrameReader& next, int total_frames,
   return builder.Finish(source);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

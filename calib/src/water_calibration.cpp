@@ -7,7 +7,7 @@
 #include "dockbench/calib/port_prediction.h"
 #include "dockbench/calib/uncertainty.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 WaterCalibration Failed(WaterCalibration w, WaterCalibrationStatus status,
@@ -207,4 +207,4 @@ WaterCalibration CalibrateInWater(const WaterReportInput& described, const ViewS
   return w;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -11,12 +11,12 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/report_format.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 namespace fs = std::filesystem;
-using report_format::Fixed;
-using report_format::Number;
+using io::report_format::Fixed;
+using io::report_format::Number;
 
 nlohmann::json CameraJson(const CameraModel& c) {
   nlohmann::json j = {
@@ -55,7 +55,7 @@ nlohmann::json CvJson(const CrossValidation& cv) {
           {"test_rms_px", cv.test_rms_px_all}};
 }
 
-std::string PortText(const PortDescription& d) {
+std::string PortText(const io::PortDescription& d) {
   std::ostringstream s;
   if (d.dome) {
     const DomePort& p = *d.dome;
@@ -302,7 +302,7 @@ bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool pl
 
 bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots,
                       std::string* error) {
-  return WriteDirectoryAtomically(
+  return io::WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
         return FillWaterReport(staging, in, plots, why);
@@ -310,4 +310,4 @@ bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bo
       error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -5,7 +5,7 @@
 
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 
 double AngleDifferenceDeg(double a, double b) {
   double d = std::fmod(a - b, 360.0);
@@ -80,4 +80,4 @@ Boresight EstimateBoresight(const std::vector<Eigen::Matrix3d>& R_truth,
   return b;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

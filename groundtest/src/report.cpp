@@ -13,18 +13,18 @@
 #include "dockbench/io/report_format.h"
 #include "dockbench/pose/euler.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
 namespace fs = std::filesystem;
 const char* kAxes[6] = {"yaw", "pitch", "roll", "x", "y", "z"};
 
-std::string F(double v, int digits = 3) { return report_format::Fixed(v, digits); }
-std::string C(double v, int digits) { return report_format::CsvFixed(v, digits); }
+std::string F(double v, int digits = 3) { return io::report_format::Fixed(v, digits); }
+std::string C(double v, int digits) { return io::report_format::CsvFixed(v, digits); }
 
 std::string Sigma(double s) { return F(s, 2); }
 
-nlohmann::json Num(double v) { return report_format::Number(v); }
+nlohmann::json Num(double v) { return io::report_format::Number(v); }
 
 nlohmann::json DistJson(const Distribution& d) {
   return {{"count", d.count},
@@ -406,7 +406,7 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
     gp << "\n";
   }
   if (!WriteText(dir / "plots/plots.gp", gp.str(), error)) return false;
-  return RunGnuplot(options.gnuplot, (dir / "plots").string(), "plots.gp", error);
+  return io::RunGnuplot(options.gnuplot, (dir / "plots").string(), "plots.gp", error);
 }
 
 }  // namespace
@@ -437,7 +437,7 @@ bool FillGroundStudyReport(const Study& study, const GroundStudyResult& result,
   }
   bool have_plots = false;
   if (options.plots) {
-    if (!ProgramOnPath(options.gnuplot)) {
+    if (!io::ProgramOnPath(options.gnuplot)) {
       if (notes) notes->push_back("gnuplot not found: no plots written");
     } else if (!WritePlots(study, result, tmp, options, error)) {
       return false;
@@ -484,7 +484,7 @@ std::optional<GroundStudyResult> RunGroundStudyReport(
 bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error) {
-  return WriteDirectoryAtomically(
+  return io::WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
         return FillGroundStudyReport(study, result, staging, options, notes, why);
@@ -492,4 +492,4 @@ bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
       error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

@@ -14,7 +14,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
 Vector6d PoseVector(const Rigid3d& pose) {
@@ -32,9 +32,9 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
   TrialOutcome t;
   std::optional<Rigid3d> pose;
   if (s.solver.rfind("opencv-", 0) == 0) {
-    const OpenCvPnpResult r =
-        SolveOpenCvPnp(study.camera, P, pixels, *ParseOpenCvPnpMethod(s.solver.substr(7)),
-                       s.opencv_refine_lm);
+    const peer::OpenCvPnpResult r = peer::SolveOpenCvPnp(
+        study.camera, P, pixels, *peer::ParseOpenCvPnpMethod(s.solver.substr(7)),
+        s.opencv_refine_lm);
     t.status = PoseStatusName(r.status);
     if (r.ok()) {
       pose = r.best().cam_from_station;
@@ -79,8 +79,8 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
   return t;
 }
 
-CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
-                          const std::vector<TrialOutcome>& trials) {
+CaseLevelResult SummarizeCase(const GroundCase& c, double sigma_px,
+                              const std::vector<TrialOutcome>& trials) {
   CaseLevelResult r;
   r.case_id = c.id;
   r.sigma_px = sigma_px;
@@ -113,11 +113,10 @@ CaseLevelResult Summarize(const GroundCase& c, double sigma_px,
       ++with_pred;
     }
   }
-  for (int a = 0; a < 6; ++a)
-    r.abs_axis_error.push_back(dockbench::Summarize(abs_axis[a]));
-  r.rotation_error_deg = dockbench::Summarize(rot);
-  r.position_error_mm = dockbench::Summarize(pos);
-  r.relative_position_error_percent = dockbench::Summarize(rel);
+  for (int a = 0; a < 6; ++a) r.abs_axis_error.push_back(Summarize(abs_axis[a]));
+  r.rotation_error_deg = Summarize(rot);
+  r.position_error_mm = Summarize(pos);
+  r.relative_position_error_percent = Summarize(rel);
   if (ok > 0) {
     const Vector6d mean_err = err_sum / ok;
     r.mean_estimate = r.truth + mean_err;
@@ -195,7 +194,7 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
       const int level = task / num_cases, c = task % num_cases;
       auto& out = trials[task - begin];
       LevelResult& L = result.levels[level];
-      L.cases.push_back(Summarize(study.cases[c], s.noise_levels_px[level], out));
+      L.cases.push_back(SummarizeCase(study.cases[c], s.noise_levels_px[level], out));
       for (const auto& t : out)
         if (t.ok) {
           rot[level].push_back(t.rotation_error_deg);
@@ -229,8 +228,8 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
       }
     }
     L.paper = ComputePaperMetric(truths, means);
-    L.rotation_error_deg = dockbench::Summarize(rot[level]);
-    L.position_error_mm = dockbench::Summarize(std::move(pos[level]));
+    L.rotation_error_deg = Summarize(rot[level]);
+    L.position_error_mm = Summarize(std::move(pos[level]));
     L.pooled_rotation_error_deg = std::move(rot[level]);
     L.boresight = EstimateBoresight(R_truth, R_mean);
     if (L.boresight.valid) {
@@ -248,4 +247,4 @@ GroundStudyResult RunGroundStudy(const Study& study, const GroundRunOptions& opt
   return result;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

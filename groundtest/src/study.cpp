@@ -14,16 +14,16 @@
 #include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/euler.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
-using yaml_util::AsFinite;
-using yaml_util::AsFiniteList;
-using yaml_util::AsInt;
-using yaml_util::AsString;
-using yaml_util::FieldError;
-using yaml_util::HasValue;
-using yaml_util::Required;
+using io::yaml_util::AsFinite;
+using io::yaml_util::AsFiniteList;
+using io::yaml_util::AsInt;
+using io::yaml_util::AsString;
+using io::yaml_util::FieldError;
+using io::yaml_util::HasValue;
+using io::yaml_util::Required;
 
 Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
   const auto v = AsFiniteList(n, field);
@@ -33,18 +33,19 @@ Eigen::Vector3d Vec3(const YAML::Node& n, const std::string& field) {
   return {v[0], v[1], v[2]};
 }
 
-CompassReading ReadCompass(const YAML::Node& n, const std::string& field) {
-  yaml_util::RejectUnknownKeys(n, {"heading_deg", "pitch_deg", "roll_deg"}, field);
-  CompassReading r;
+navigation::CompassReading ReadCompass(const YAML::Node& n, const std::string& field) {
+  io::yaml_util::RejectUnknownKeys(n, {"heading_deg", "pitch_deg", "roll_deg"}, field);
+  navigation::CompassReading r;
   r.heading_deg = AsFinite(Required(n, "heading_deg", field), field + ".heading_deg");
   r.pitch_deg = AsFinite(Required(n, "pitch_deg", field), field + ".pitch_deg");
   r.roll_deg = AsFinite(Required(n, "roll_deg", field), field + ".roll_deg");
   return r;
 }
 
-GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
-  yaml_util::RejectUnknownKeys(n, {"latitude_deg", "longitude_deg", "height_m"}, field);
-  GeodeticPosition g;
+navigation::GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
+  io::yaml_util::RejectUnknownKeys(n, {"latitude_deg", "longitude_deg", "height_m"},
+                                   field);
+  navigation::GeodeticPosition g;
   g.latitude_deg = AsFinite(Required(n, "latitude_deg", field), field + ".latitude_deg");
   g.longitude_deg =
       AsFinite(Required(n, "longitude_deg", field), field + ".longitude_deg");
@@ -55,9 +56,9 @@ GeodeticPosition ReadGeodetic(const YAML::Node& n, const std::string& field) {
 }
 
 void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase* c) {
-  yaml_util::RejectUnknownKeys(
+  io::yaml_util::RejectUnknownKeys(
       gt, {"yaw_pitch_roll_deg", "position_mm", "compass", "geodetic"}, field);
-  std::optional<CompassReading> camera_compass;
+  std::optional<navigation::CompassReading> camera_compass;
   if (HasValue(gt, "yaw_pitch_roll_deg")) {
     const Eigen::Vector3d ypr =
         Vec3(gt["yaw_pitch_roll_deg"], field + ".yaw_pitch_roll_deg");
@@ -67,25 +68,26 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   } else if (HasValue(gt, "compass")) {
     const YAML::Node compass = gt["compass"];
     const std::string f = field + ".compass";
-    yaml_util::RejectUnknownKeys(compass, {"convention", "mounting", "camera", "station"},
-                                 f);
+    io::yaml_util::RejectUnknownKeys(compass,
+                                     {"convention", "mounting", "camera", "station"}, f);
     const std::string convention =
         HasValue(compass, "convention")
             ? AsString(compass["convention"], f + ".convention")
             : "ned-zyx";
-    if (!IsSupportedCompassConvention(convention))
+    if (!navigation::IsSupportedCompassConvention(convention))
       throw FieldError{f + ".convention",
                        "unknown convention '" + convention + "' (supported: ned-zyx)"};
     const std::string mounting = HasValue(compass, "mounting")
                                      ? AsString(compass["mounting"], f + ".mounting")
                                      : "optical";
-    if (!IsSupportedMounting(mounting))
+    if (!navigation::IsSupportedMounting(mounting))
       throw FieldError{f + ".mounting",
                        "unknown mounting '" + mounting + "' (supported: optical)"};
     camera_compass = ReadCompass(Required(compass, "camera", f), f + ".camera");
-    const CompassReading station =
+    const navigation::CompassReading station =
         ReadCompass(Required(compass, "station", f), f + ".station");
-    c->truth_cam_from_station.rotation = CamFromStationRotation(*camera_compass, station);
+    c->truth_cam_from_station.rotation =
+        navigation::CamFromStationRotation(*camera_compass, station);
     c->orientation_source = "compass";
   } else {
     throw FieldError{field, "needs yaw_pitch_roll_deg or compass"};
@@ -96,15 +98,16 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
     c->position_source = "position_mm";
   } else if (HasValue(gt, "geodetic")) {
     const std::string f = field + ".geodetic";
-    yaml_util::RejectUnknownKeys(gt["geodetic"], {"camera", "station"}, f);
+    io::yaml_util::RejectUnknownKeys(gt["geodetic"], {"camera", "station"}, f);
     if (!camera_compass)
       throw FieldError{
           f, "geodetic positions need the camera compass (ground_truth.compass)"};
-    const GeodeticPosition cam =
+    const navigation::GeodeticPosition cam =
         ReadGeodetic(Required(gt["geodetic"], "camera", f), f + ".camera");
-    const GeodeticPosition st =
+    const navigation::GeodeticPosition st =
         ReadGeodetic(Required(gt["geodetic"], "station", f), f + ".station");
-    c->truth_cam_from_station.translation = StationInCameraMm(cam, st, *camera_compass);
+    c->truth_cam_from_station.translation =
+        navigation::StationInCameraMm(cam, st, *camera_compass);
     c->position_source = "geodetic";
   } else {
     throw FieldError{field, "needs position_mm or geodetic"};
@@ -142,7 +145,7 @@ bool CheckStudySize(const Study& study, std::string* error) {
 }
 
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {
-  const auto text = ReadTextFile(path, error);
+  const auto text = io::ReadTextFile(path, error);
   if (!text) return std::nullopt;
   return ParseStudyYaml(*text, path, std::filesystem::path(path).parent_path().string(),
                         error);
@@ -150,12 +153,12 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) 
 
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& path,
                                     const std::string& base_dir, std::string* error) {
-  return yaml_util::ParseReporting(path, error, [&]() {
+  return io::yaml_util::ParseReporting(path, error, [&]() {
     Study study;
     study.path = path;
-    const YAML::Node root = yaml_util::LoadYaml(text);
+    const YAML::Node root = io::yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
-    yaml_util::RejectUnknownKeys(
+    io::yaml_util::RejectUnknownKeys(
         root,
         {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
          "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},
@@ -165,9 +168,9 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
     study.layout_path =
         Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
     std::string sub_error;
-    const auto camera = ReadCameraFile(study.camera_path, &sub_error);
+    const auto camera = io::ReadCameraFile(study.camera_path, &sub_error);
     if (!camera) throw FieldError{"camera", sub_error};
-    const auto layout = ReadLayoutFile(study.layout_path, &sub_error);
+    const auto layout = io::ReadLayoutFile(study.layout_path, &sub_error);
     if (!layout) throw FieldError{"layout", sub_error};
     study.camera = *camera;
     study.layout = *layout;
@@ -185,10 +188,11 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       if (s.trials < 1 || s.trials > 10000000)
         throw FieldError{"trials", "must be in [1, 1e7]"};
     }
-    if (HasValue(root, "seed")) s.seed = yaml_util::AsSeed(root["seed"], "seed");
+    if (HasValue(root, "seed")) s.seed = io::yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
     if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
-        !(s.solver.rfind("opencv-", 0) == 0 && ParseOpenCvPnpMethod(s.solver.substr(7))))
+        !(s.solver.rfind("opencv-", 0) == 0 &&
+          peer::ParseOpenCvPnpMethod(s.solver.substr(7))))
       throw FieldError{"solver",
                        "unknown solver '" + s.solver +
                            "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
@@ -217,8 +221,8 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
       if (!item.IsMap()) throw FieldError{field, "expected a mapping"};
       GroundCase c;
       c.id = AsString(Required(item, "id", field), field + ".id");
-      yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"},
-                                   "case '" + c.id + "'");
+      io::yaml_util::RejectUnknownKeys(item, {"id", "image", "pixels", "ground_truth"},
+                                       "case '" + c.id + "'");
       field = "case '" + c.id + "'";
       if (!ids.insert(c.id).second) throw FieldError{field, "duplicate case id"};
       if (HasValue(item, "image")) c.image = AsString(item["image"], field + ".image");
@@ -275,4 +279,4 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
   });
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

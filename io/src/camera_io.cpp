@@ -3,7 +3,7 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 using yaml_util::FieldError;
@@ -376,4 +376,4 @@ bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,
   return WriteFileAtomically(path, CameraToRosYaml(camera), error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

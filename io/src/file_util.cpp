@@ -13,7 +13,7 @@
 
 #include "dockbench/io/output_set.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 std::optional<std::string> ReadTextFile(const std::string& path, std::string* error) {
   // Checked before it is opened: opening a pipe would wait for a writer.
@@ -94,4 +94,4 @@ bool RunGnuplot(const std::string& program, const std::string& dir,
   return false;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

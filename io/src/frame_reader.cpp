@@ -6,7 +6,7 @@
 
 #include "dockbench/io/image_io.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 FrameReader ImageFileReader(std::vector<std::string> paths) {
   auto files = std::make_shared<std::vector<std::string>>(std::move(paths));
@@ -21,4 +21,4 @@ FrameReader ImageFileReader(std::vector<std::string> paths) {
   };
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

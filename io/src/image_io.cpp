@@ -15,7 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 std::mutex& StderrMutex() {
@@ -195,4 +195,4 @@ std::vector<std::string> ListImages(const std::string& folder_or_glob) {
   return out;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

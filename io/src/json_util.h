@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench::json_util {
+namespace dockbench::io::json_util {
 
 // The parsed value, or a discarded value when the text is malformed or a key
 // repeats (then *duplicate names the key).
@@ -32,4 +32,4 @@ inline nlohmann::json ParseRejectingDuplicateKeys(const std::string& text,
   return j;
 }
 
-}  // namespace dockbench::json_util
+}  // namespace dockbench::io::json_util

@@ -7,7 +7,7 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 // A coordinate beyond 10 km is a unit mistake, not a station.
 constexpr double kMaxCoordinateMm = 1e7;
@@ -102,4 +102,4 @@ std::string LayoutToYaml(const Layout& layout) {
   return std::string(out.c_str()) + "\n";
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -10,7 +10,7 @@
 #include "dockbench/io/file_util.h"
 #include "json_util.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 constexpr double kMaxPixel = 1e7;
@@ -222,4 +222,4 @@ std::string ObservationsToCsv(const std::vector<FrameObservation>& frames) {
   return ss.str();
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

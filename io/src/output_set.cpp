@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -335,4 +335,4 @@ void OutputSet::Discard() {
   created_parents_.clear();
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -7,7 +7,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/status.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 using nlohmann::json;
@@ -179,4 +179,4 @@ std::string PoseCsvRow(const PoseRecord& f) {
   return ss.str();
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -16,7 +16,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 namespace {
 
 constexpr double kRadPerDeg = M_PI / 180.0;
@@ -139,7 +139,7 @@ CellResult RunCell(const Layout& layout, const CameraModel& camera, const Envelo
   return c;
 }
 
-std::string Fmt(double v, int digits) { return report_format::Fixed(v, digits); }
+std::string Fmt(double v, int digits) { return io::report_format::Fixed(v, digits); }
 
 }  // namespace
 
@@ -227,4 +227,4 @@ LayoutCheckResult RunLayoutCheck(const Layout& layout, const CameraModel& camera
   return result;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

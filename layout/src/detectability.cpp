@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace dockbench {
+namespace dockbench::layout {
 
 double ReceivedIrradiance(double relative_intensity, double attenuation_per_m,
                           double range_m) {
@@ -76,4 +76,4 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
   return d;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

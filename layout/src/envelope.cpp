@@ -5,16 +5,16 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 namespace {
 
-using yaml_util::AsFinite;
-using yaml_util::AsFiniteList;
-using yaml_util::AsInt;
-using yaml_util::AsString;
-using yaml_util::FieldError;
-using yaml_util::HasValue;
-using yaml_util::Required;
+using io::yaml_util::AsFinite;
+using io::yaml_util::AsFiniteList;
+using io::yaml_util::AsInt;
+using io::yaml_util::AsString;
+using io::yaml_util::FieldError;
+using io::yaml_util::HasValue;
+using io::yaml_util::Required;
 
 // Either a list of values or {min, max, count} (count >= 1, evenly spaced).
 std::vector<double> Grid(const YAML::Node& n, const std::string& field) {
@@ -47,10 +47,10 @@ double Positive(const YAML::Node& n, const std::string& field) {
 
 std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
                                           const std::string& source, std::string* error) {
-  return yaml_util::ParseReporting(source, error, [&]() {
-    const YAML::Node root = yaml_util::LoadYaml(text);
+  return io::yaml_util::ParseReporting(source, error, [&]() {
+    const YAML::Node root = io::yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
-    yaml_util::RejectUnknownKeys(
+    io::yaml_util::RejectUnknownKeys(
         root,
         {"distances_m", "bearings_deg", "elevations_deg", "pointing_jitter_deg",
          "pixel_sigma_px", "trials_per_cell", "seed", "attitude_prior_sigma_deg", "water",
@@ -92,7 +92,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
       if (e.trials_per_cell < 1 || e.trials_per_cell > 1000000)
         throw FieldError{"trials_per_cell", "must be in [1, 1e6]"};
     }
-    if (HasValue(root, "seed")) e.seed = yaml_util::AsSeed(root["seed"], "seed");
+    if (HasValue(root, "seed")) e.seed = io::yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "attitude_prior_sigma_deg"))
       e.attitude_prior_sigma_deg =
           Positive(root["attitude_prior_sigma_deg"], "attitude_prior_sigma_deg");
@@ -102,7 +102,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
         throw FieldError{"water", "expected a non-empty list"};
       for (std::size_t i = 0; i < w.size(); ++i) {
         const std::string f = "water[" + std::to_string(i) + "]";
-        yaml_util::RejectUnknownKeys(w[i], {"name", "attenuation_per_m"}, f);
+        io::yaml_util::RejectUnknownKeys(w[i], {"name", "attenuation_per_m"}, f);
         WaterType t;
         t.name = AsString(Required(w[i], "name", f), f + ".name");
         t.attenuation_per_m =
@@ -117,7 +117,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
     }
     if (HasValue(root, "light")) {
       const YAML::Node l = root["light"];
-      yaml_util::RejectUnknownKeys(
+      io::yaml_util::RejectUnknownKeys(
           l, {"relative_intensity", "diameter_mm", "emission_half_angle_deg"}, "light");
       if (HasValue(l, "relative_intensity"))
         e.light_relative_intensity =
@@ -133,7 +133,7 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
     }
     if (HasValue(root, "detection")) {
       const YAML::Node d = root["detection"];
-      yaml_util::RejectUnknownKeys(d, {"threshold", "min_blob_px"}, "detection");
+      io::yaml_util::RejectUnknownKeys(d, {"threshold", "min_blob_px"}, "detection");
       if (HasValue(d, "threshold"))
         e.detection_threshold = Positive(d["threshold"], "detection.threshold");
       if (HasValue(d, "min_blob_px"))
@@ -144,10 +144,11 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
       if (!r.IsSequence()) throw FieldError{"requirements", "expected a list"};
       for (std::size_t i = 0; i < r.size(); ++i) {
         const std::string f = "requirements[" + std::to_string(i) + "]";
-        yaml_util::RejectUnknownKeys(r[i],
-                                     {"min_range_m", "range_m", "max_position_error_mm",
-                                      "max_rotation_error_deg", "confidence"},
-                                     f);
+        io::yaml_util::RejectUnknownKeys(
+            r[i],
+            {"min_range_m", "range_m", "max_position_error_mm", "max_rotation_error_deg",
+             "confidence"},
+            f);
         Requirement q;
         q.range_m = Positive(Required(r[i], "range_m", f), f + ".range_m");
         if (HasValue(r[i], "min_range_m")) {
@@ -197,9 +198,9 @@ bool Envelope::CheckSize(std::string* error) const {
 }
 
 std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* error) {
-  const auto text = ReadTextFile(path, error);
+  const auto text = io::ReadTextFile(path, error);
   if (!text) return std::nullopt;
   return ParseEnvelopeYaml(*text, path, error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -11,14 +11,14 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/report_format.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 namespace {
 
 namespace fs = std::filesystem;
 
 // The reports' number formats (report_format.h), two decimals by default.
-std::string F(double v, int digits = 2) { return report_format::Fixed(v, digits); }
-nlohmann::json Num(double v) { return report_format::Number(v); }
+std::string F(double v, int digits = 2) { return io::report_format::Fixed(v, digits); }
+nlohmann::json Num(double v) { return io::report_format::Number(v); }
 
 // Per distance: means over bearings and elevations.
 struct DistanceRow {
@@ -319,7 +319,7 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& d
     }
   }
   std::ofstream(dir / "plots.gp") << gp.str();
-  return RunGnuplot("gnuplot", dir.string(), "plots.gp", error);
+  return io::RunGnuplot("gnuplot", dir.string(), "plots.gp", error);
 }
 
 }  // namespace
@@ -331,7 +331,7 @@ bool FillLayoutReport(const std::vector<LayoutReportInput>& layouts,
   const fs::path tmp(dir);
   bool have_plots = false;
   if (plots) {
-    if (!ProgramOnPath("gnuplot")) {
+    if (!io::ProgramOnPath("gnuplot")) {
       if (notes) notes->push_back("gnuplot not found: no plots written");
     } else if (!WritePlots(layouts, tmp / "plots", error)) {
       return false;
@@ -357,7 +357,7 @@ bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts,
                        const Envelope& envelope, const std::string& camera_path,
                        const std::string& envelope_path, const std::string& out_dir,
                        bool plots, std::vector<std::string>* notes, std::string* error) {
-  return WriteDirectoryAtomically(
+  return io::WriteDirectoryAtomically(
       out_dir,
       [&](const std::string& staging, std::string* why) {
         return FillLayoutReport(layouts, envelope, camera_path, envelope_path, staging,
@@ -366,4 +366,4 @@ bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts,
       error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

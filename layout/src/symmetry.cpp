@@ -10,7 +10,7 @@
 
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 namespace {
 
 // Orthonormal frame from two non-parallel vectors.
@@ -187,4 +187,4 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   return report;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -3,7 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
-namespace dockbench::internal {
+namespace dockbench::lights::internal {
 
 bool Conic::IsEllipse() const {
   return coeffs[1] * coeffs[1] - 4.0 * coeffs[0] * coeffs[2] < 0.0;
@@ -52,4 +52,4 @@ std::optional<Conic> ConicThrough(const Eigen::Vector2d* const points[5]) {
   return conic;
 }
 
-}  // namespace dockbench::internal
+}  // namespace dockbench::lights::internal

@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-namespace dockbench::internal {
+namespace dockbench::lights::internal {
 
 // a x^2 + b x y + c y^2 + d x + e y + f = 0 in the coordinates it was fitted in.
 struct Conic {
@@ -18,4 +18,4 @@ struct Conic {
 // The conic through five points; nullopt when four are (nearly) collinear.
 std::optional<Conic> ConicThrough(const Eigen::Vector2d* const points[5]);
 
-}  // namespace dockbench::internal
+}  // namespace dockbench::lights::internal

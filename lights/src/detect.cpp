@@ -7,7 +7,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 double PixelValue(const cv::Mat& m, int r, int c) {
@@ -470,4 +470,4 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   return d;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

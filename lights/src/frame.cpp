@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -105,7 +105,7 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
       const bool used_prediction = f.match.method.find("track") != std::string::npos;
       f.tracking = used_prediction ? "tracked" : ever_tracked_ ? "reacquired" : "started";
       // An ambiguous frame does not seed the next: its roll is a guess.
-      if (f.match.status == MatchStatus::kOk) previous_ = f.match.best.cam_from_station;
+      if (f.match.ok()) previous_ = f.match.best.cam_from_station;
       ever_tracked_ = true;
     } else {
       f.tracking = ever_tracked_ ? "lost" : "off";
@@ -115,4 +115,4 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
   return f;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -18,7 +18,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/solver_tolerances.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 // Weight of the gauge conditions (residuals in mm). The reprojection cost is
@@ -121,7 +121,7 @@ struct GaugeCost {
 
 // The reports' number format, with -0 written as 0.
 std::string Fixed(double v, int digits) {
-  return report_format::Fixed(v == 0.0 ? 0.0 : v, digits);
+  return io::report_format::Fixed(v == 0.0 ? 0.0 : v, digits);
 }
 
 struct Observation {
@@ -498,7 +498,7 @@ LayoutFitFromImagesResult FitLayoutFromImages(
   std::map<std::string, int> counts;
   std::vector<LayoutFitFrame> frames;
   for (const auto& path : image_paths) {
-    const cv::Mat image = ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
+    const cv::Mat image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
     ++out.frames;
     if (image.empty()) {
       out.fit.status = LayoutFitStatus::kInvalidInput;
@@ -507,7 +507,7 @@ LayoutFitFromImagesResult FitLayoutFromImages(
     }
     const FrameResult f = pipeline->Process(image);
     ++counts[f.status];
-    if (f.match.status != MatchStatus::kOk || !f.has_pose()) continue;
+    if (!f.ok()) continue;
     LayoutFitFrame frame;
     frame.name = path;
     frame.cam_from_station = f.match.best.cam_from_station;
@@ -591,8 +591,8 @@ std::string FittedLayoutYaml(const LayoutFitResult& f, const std::string& layout
   for (const auto& l : f.lights)
     y << "#   " << l.id << ": " << Fixed(l.sigma_mm.x(), 1) << ", "
       << Fixed(l.sigma_mm.y(), 1) << ", " << Fixed(l.sigma_mm.z(), 1) << "\n";
-  y << LayoutToYaml(f.layout);
+  y << io::LayoutToYaml(f.layout);
   return y.str();
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

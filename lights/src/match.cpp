@@ -16,7 +16,7 @@
 #include "dockbench/pose/euler.h"
 #include "match_stages.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 using namespace match_stages;
 
@@ -539,4 +539,4 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   return result;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -13,7 +13,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/flat_port.h"
 
-namespace dockbench::match_stages {
+namespace dockbench::lights::match_stages {
 
 Eigen::Vector2d ColourFeature(const Eigen::Vector3d& bgr) {
   // Channels below 5 % of the strongest carry noise, not colour: clip there
@@ -313,4 +313,4 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
   return used;
 }
 
-}  // namespace dockbench::match_stages
+}  // namespace dockbench::lights::match_stages

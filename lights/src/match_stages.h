@@ -20,7 +20,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
 
-namespace dockbench::match_stages {
+namespace dockbench::lights::match_stages {
 
 struct BlobView {
   int index = 0;                   // into the caller's blob list
@@ -117,4 +117,4 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<BlobView>& views,
                              const RefineOptions& refine_options, MatchResult* result);
 
-}  // namespace dockbench::match_stages
+}  // namespace dockbench::lights::match_stages

@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-namespace dockbench {
+namespace dockbench::lights {
 
 using nlohmann::json;
 
@@ -86,13 +86,13 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     if (pose.lights.match.best.blob_of_light[l] >= 0)
       pose.matched_ids.push_back(layout_.landmarks[l].id);
   if (options_.survey && !pose.lights.match.estimate.candidates.empty())
-    pose.navigation = CameraNavigationFix(
+    pose.navigation = navigation::CameraNavigationFix(
         *options_.survey,
         pose.lights.match.estimate.candidates[0].cam_from_station.Inverse().translation);
   return pose;
 }
 
-FramesResult PoseFrames(FramePoser& poser, const FrameReader& next,
+FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
                         const FramePoseSink& on_frame, bool keep_sequence) {
   FramesResult result;
   std::string name, read_error;
@@ -114,9 +114,9 @@ FramesResult PoseFrames(FramePoser& poser, const FrameReader& next,
   return result;
 }
 
-PoseRecord PoseRecordFromFrame(const FramePose& pose) {
+io::PoseRecord PoseRecordFromFrame(const FramePose& pose) {
   const FrameResult& lf = pose.lights;
-  PoseRecord r;
+  io::PoseRecord r;
   r.frame = pose.frame;
   r.solver = "dockbench-lights";
   r.message = lf.message;
@@ -134,7 +134,7 @@ PoseRecord PoseRecordFromFrame(const FramePose& pose) {
 json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candidates,
                    bool track) {
   const FrameResult& lf = pose.lights;
-  json j = PoseRecordJson(PoseRecordFromFrame(pose), all_candidates);
+  json j = io::PoseRecordJson(PoseRecordFromFrame(pose), all_candidates);
   j["detection"] = {{"status", DetectionStatusName(lf.detection.status)},
                     {"blobs", lf.detection.blobs.size()},
                     {"components", lf.detection.components},
@@ -172,7 +172,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
     if (!lf.match.alternatives.empty()) {
       json alternatives = json::array();
       for (const auto& alt : lf.match.alternatives) {
-        json p = PoseJson(alt.cam_from_station);
+        json p = io::PoseJson(alt.cam_from_station);
         p["score_minus_best"] = alt.score - lf.match.best.score;
         alternatives.push_back(p);
       }
@@ -191,7 +191,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
 }
 
 std::string FramePoseCsvHeader() {
-  const std::string pose = PoseCsvHeader();
+  const std::string pose = io::PoseCsvHeader();
   return pose.substr(0, pose.size() - 1) +
          ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,"
          "depth_m,north_m,east_m,down_m\n";
@@ -201,7 +201,8 @@ std::string FramePoseCsvRow(const FramePose& pose) {
   const FrameResult& lf = pose.lights;
   std::ostringstream ss;
   ss.precision(12);
-  ss << PoseCsvRow(PoseRecordFromFrame(pose)) << "," << lf.detection.blobs.size() << ",";
+  ss << io::PoseCsvRow(PoseRecordFromFrame(pose)) << "," << lf.detection.blobs.size()
+     << ",";
   for (std::size_t i = 0; i < pose.matched_ids.size(); ++i)
     ss << (i ? ";" : "") << pose.matched_ids[i];
   ss << "," << lf.match.unmatched.size() << "," << lf.tracking;
@@ -265,4 +266,4 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
   return view;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -10,12 +10,12 @@
 #include "dockbench/io/report_format.h"
 #include "dockbench/pose/euler.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 namespace fs = std::filesystem;
 
-using report_format::Fixed;
+using io::report_format::Fixed;
 
 // The q-quantile (nearest rank) of v, 0 when empty.
 double Quantile(std::vector<double> v, double q) {
@@ -124,7 +124,7 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
     }
     csv << "," << Fixed(f.time_ms, 2) << "\n";
   }
-  const bool plot = plots && s.with_pose > 0 && ProgramOnPath("gnuplot");
+  const bool plot = plots && s.with_pose > 0 && io::ProgramOnPath("gnuplot");
   if (plot)
     md << "![pose track](track.png)\n\nCamera position in the station frame and the "
           "station's yaw, pitch and roll "
@@ -146,9 +146,9 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
      << "'' every ::1 using 1:12 with linespoints pt 7 ps 0.5 title 'roll'\nunset "
         "multiplot\n";
   std::ofstream(fs::path(dir) / "track.gp") << gp.str();
-  const bool ok = RunGnuplot("gnuplot", dir, "track.gp", error);
+  const bool ok = io::RunGnuplot("gnuplot", dir, "track.gp", error);
   fs::remove(fs::path(dir) / "track.gp");
   return ok;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

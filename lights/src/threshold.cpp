@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::lights {
 
 bool ChannelSelection::Validate(std::string* error) const {
   static const char* kModes[] = {"auto", "gray", "blue",   "green",
@@ -153,4 +153,4 @@ void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
   }
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -3,7 +3,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
-namespace dockbench {
+namespace dockbench::navigation {
 namespace {
 
 constexpr double kRadPerDeg = M_PI / 180.0;
@@ -54,4 +54,4 @@ Eigen::Vector3d StationInCameraMm(const GeodeticPosition& camera,
   return ned_from_cam.transpose() * (-camera_in_ned_m) * 1000.0;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::navigation

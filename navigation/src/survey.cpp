@@ -5,7 +5,7 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
 
-namespace dockbench {
+namespace dockbench::navigation {
 
 NavigationFix CameraNavigationFix(const StationSurvey& s,
                                   const Eigen::Vector3d& camera_in_station_mm) {
@@ -25,32 +25,33 @@ NavigationFix CameraNavigationFix(const StationSurvey& s,
 std::optional<StationSurvey> ParseStationSurveyYaml(const std::string& text,
                                                     const std::string& source,
                                                     std::string* error) {
-  using yaml_util::FieldError;
-  return yaml_util::ParseReporting(source, error, [&]() {
-    const YAML::Node root = yaml_util::LoadYaml(text);
+  using io::yaml_util::FieldError;
+  return io::yaml_util::ParseReporting(source, error, [&]() {
+    const YAML::Node root = io::yaml_util::LoadYaml(text);
     if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
-    yaml_util::RejectUnknownKeys(root,
-                                 {"latitude_deg", "longitude_deg", "depth_m",
-                                  "heading_deg", "pitch_deg", "roll_deg"},
-                                 "");
+    io::yaml_util::RejectUnknownKeys(root,
+                                     {"latitude_deg", "longitude_deg", "depth_m",
+                                      "heading_deg", "pitch_deg", "roll_deg"},
+                                     "");
     StationSurvey s;
-    s.latitude_deg = yaml_util::AsFinite(yaml_util::Required(root, "latitude_deg", ""),
-                                         "latitude_deg");
+    s.latitude_deg = io::yaml_util::AsFinite(
+        io::yaml_util::Required(root, "latitude_deg", ""), "latitude_deg");
     if (std::abs(s.latitude_deg) > 90.0)
       throw FieldError{"latitude_deg", "must be in [-90, 90]"};
-    s.longitude_deg = yaml_util::AsFinite(yaml_util::Required(root, "longitude_deg", ""),
-                                          "longitude_deg");
+    s.longitude_deg = io::yaml_util::AsFinite(
+        io::yaml_util::Required(root, "longitude_deg", ""), "longitude_deg");
     if (std::abs(s.longitude_deg) > 180.0)
       throw FieldError{"longitude_deg", "must be in [-180, 180]"};
-    s.depth_m = yaml_util::AsFinite(yaml_util::Required(root, "depth_m", ""), "depth_m");
+    s.depth_m =
+        io::yaml_util::AsFinite(io::yaml_util::Required(root, "depth_m", ""), "depth_m");
     if (s.depth_m < -100.0 || s.depth_m > 11000.0)
       throw FieldError{"depth_m", "must be in [-100, 11000] m"};
-    s.attitude.heading_deg =
-        yaml_util::AsFinite(yaml_util::Required(root, "heading_deg", ""), "heading_deg");
-    if (yaml_util::HasValue(root, "pitch_deg"))
-      s.attitude.pitch_deg = yaml_util::AsFinite(root["pitch_deg"], "pitch_deg");
-    if (yaml_util::HasValue(root, "roll_deg"))
-      s.attitude.roll_deg = yaml_util::AsFinite(root["roll_deg"], "roll_deg");
+    s.attitude.heading_deg = io::yaml_util::AsFinite(
+        io::yaml_util::Required(root, "heading_deg", ""), "heading_deg");
+    if (io::yaml_util::HasValue(root, "pitch_deg"))
+      s.attitude.pitch_deg = io::yaml_util::AsFinite(root["pitch_deg"], "pitch_deg");
+    if (io::yaml_util::HasValue(root, "roll_deg"))
+      s.attitude.roll_deg = io::yaml_util::AsFinite(root["roll_deg"], "roll_deg");
     for (double a : {s.attitude.heading_deg, s.attitude.pitch_deg, s.attitude.roll_deg})
       if (std::abs(a) > 360.0)
         throw FieldError{"heading_deg/pitch_deg/roll_deg", "must be within +-360 deg"};
@@ -60,9 +61,9 @@ std::optional<StationSurvey> ParseStationSurveyYaml(const std::string& text,
 
 std::optional<StationSurvey> ReadStationSurveyFile(const std::string& path,
                                                    std::string* error) {
-  const auto text = ReadTextFile(path, error);
+  const auto text = io::ReadTextFile(path, error);
   if (!text) return std::nullopt;
   return ParseStationSurveyYaml(*text, path, error);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::navigation

@@ -7,7 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
-namespace dockbench {
+namespace dockbench::peer {
 
 const char* OpenCvPnpMethodName(OpenCvPnpMethod method) {
   switch (method) {
@@ -146,13 +146,13 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
   return result;
 }
 
-PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
-                                const std::string& solver,
-                                const OpenCvPnpResult& result) {
-  PoseRecord r = PoseRecordOf(frame, ids, solver, result.status, result.message);
+io::PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
+                                    const std::string& solver,
+                                    const OpenCvPnpResult& result) {
+  io::PoseRecord r = io::PoseRecordOf(frame, ids, solver, result.status, result.message);
   r.has_cost = false;
   r.candidates = result.candidates;
   return r;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::peer

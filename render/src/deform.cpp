@@ -3,7 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-namespace dockbench {
+namespace dockbench::render {
 
 bool ImageDeformation::Validate(std::string* error) const {
   auto fail = [&](const char* what) {
@@ -56,4 +56,4 @@ void ApplyDeformation(const ImageDeformation& d, cv::Mat* image) {
     cv::GaussianBlur(*image, *image, cv::Size(0, 0), d.blur_sigma_px);
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::render

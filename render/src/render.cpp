@@ -7,7 +7,7 @@
 
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::render {
 namespace {
 
 struct Emitter {
@@ -285,4 +285,4 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   return frame;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::render

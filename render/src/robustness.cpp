@@ -8,7 +8,7 @@
 
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 std::vector<Rigid3d> ApproachPoses(double from_mm, double to_mm, int n) {
   std::vector<Rigid3d> poses;
@@ -27,7 +27,7 @@ std::vector<Rigid3d> ApproachPoses(double from_mm, double to_mm, int n) {
 }
 
 FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& pose,
-                      const FrameResult& r, double max_fraction,
+                      const lights::FrameResult& r, double max_fraction,
                       double max_rotation_deg) {
   FrameScore s;
   s.has_pose = r.has_pose();
@@ -49,7 +49,7 @@ FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& pose,
         nearest = false;
     s.assignment_correct = s.assignment_correct && nearest;
   }
-  s.correct = s.assignment_correct && r.match.status != MatchStatus::kAmbiguous &&
+  s.correct = s.assignment_correct && r.match.status != lights::MatchStatus::kAmbiguous &&
               s.position_error_mm <= max_fraction * pose.translation.norm() &&
               s.rotation_error_deg <= max_rotation_deg;
   return s;
@@ -69,9 +69,9 @@ std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera,
       if (error) *error = "robustness: ranges must be finite and > 0";
       return rows;
     }
-  FramePipelineOptions po = o.pipeline;
+  lights::FramePipelineOptions po = o.pipeline;
   po.track = false;  // every frame on its own: the table measures single frames
-  auto pipeline = FramePipeline::Create(camera, layout, po, error);
+  auto pipeline = lights::FramePipeline::Create(camera, layout, po, error);
   if (!pipeline) return rows;
   struct Level {
     const char* name;
@@ -105,7 +105,7 @@ std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera,
       if (name == "illumination") ro.deformation.illumination_strength = level.value;
       const RenderedFrame frame = RenderStation(camera, layout, pose, ro, error);
       if (frame.image.empty()) return {};
-      const FrameResult result = pipeline->Process(frame.image);
+      const lights::FrameResult result = pipeline->Process(frame.image);
       const FrameScore score = ScoreFrame(frame, pose, result);
       ++row.frames;
       row.with_pose += score.has_pose;
@@ -175,4 +175,4 @@ std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows,
   return md;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::render

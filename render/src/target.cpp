@@ -8,7 +8,7 @@
 
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 struct TargetRenderer::Impl {
   int width = 0, height = 0;
@@ -45,7 +45,7 @@ struct TargetRenderer::Impl {
 namespace {
 
 // The printed pattern, about 4000 texels along its longer side.
-void MakeTexture(const CalibrationTarget& t, TargetRenderer::Impl* impl) {
+void MakeTexture(const calib::CalibrationTarget& t, TargetRenderer::Impl* impl) {
   const Eigen::Vector2d lo = t.PatternMin(), hi = t.PatternMax();
   const Eigen::Vector2d size = hi - lo;
   impl->texels_per_mm = 4000.0 / std::max(size.x(), size.y());
@@ -71,13 +71,13 @@ void MakeTexture(const CalibrationTarget& t, TargetRenderer::Impl* impl) {
                                            texel((y + 1) * t.square_mm, lo.y()))),
                         cv::Scalar(0), cv::FILLED);
   };
-  if (t.type == TargetType::kCharuco) {
+  if (t.type == calib::TargetType::kCharuco) {
     // Drawn here rather than with CharucoBoard::draw, which places squares at
     // truncated texel positions: squares exactly, markers from the board's
     // own marker corners.
     black_squares(0, 0, t.cols, t.rows);
     const auto dictionary =
-        cv::aruco::getPredefinedDictionary(ArucoDictionaryId(t.dictionary));
+        cv::aruco::getPredefinedDictionary(calib::ArucoDictionaryId(t.dictionary));
     const auto board =
         cv::aruco::CharucoBoard::create(t.cols, t.rows, static_cast<float>(t.square_mm),
                                         static_cast<float>(t.marker_mm), dictionary);
@@ -90,7 +90,7 @@ void MakeTexture(const CalibrationTarget& t, TargetRenderer::Impl* impl) {
       const cv::Rect where(corner, cv::Size(side, side));
       if ((where & cv::Rect(0, 0, w, h)) == where) marker.copyTo(impl->texture(where));
     }
-  } else if (t.type == TargetType::kChessboard) {
+  } else if (t.type == calib::TargetType::kChessboard) {
     black_squares(-1, -1, t.cols, t.rows);
   } else {
     const int shift = 4;  // sub-texel circle centres
@@ -122,7 +122,7 @@ PixelRayFunction CentralCameraRays(const CameraModel& camera) {
 }
 
 TargetRenderer::TargetRenderer(const PixelRayFunction& rays, int width, int height,
-                               const CalibrationTarget& target,
+                               const calib::CalibrationTarget& target,
                                const TargetRenderOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->width = width;
@@ -187,4 +187,4 @@ cv::Mat TargetRenderer::Render(const Rigid3d& cam_from_target,
   return out;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::render

@@ -1,6 +1,6 @@
 #include "dockbench/render/water.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 std::optional<WaterType> WaterTypeByName(const std::string& name) {
   WaterType w;
@@ -29,4 +29,4 @@ std::optional<WaterType> WaterTypeByName(const std::string& name) {
 
 const char* WaterTypeNames() { return "air, clear, coastal, turbid"; }
 
-}  // namespace dockbench
+}  // namespace dockbench::render

@@ -293,9 +293,9 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
                  "--subpix-eps", "0.1", "--quiet", "--folds", "3"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
-  const auto camera = ReadCameraFile(out, &error);
+  const auto camera = io::ReadCameraFile(out, &error);
   ASSERT_TRUE(camera) << error;
-  const auto published = ReadCameraFile(left + "/left_intrinsics.yml", &error);
+  const auto published = io::ReadCameraFile(left + "/left_intrinsics.yml", &error);
   ASSERT_TRUE(published) << error;
   EXPECT_NEAR(camera->fx_px / published->fx_px, 1.0, 5e-4);
   EXPECT_NEAR(camera->cx_px, published->cx_px, 0.5);
@@ -353,7 +353,7 @@ TEST_F(CliTest, CalibAirReportCacheAndVideo) {
     cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5.0,
                            cv::Size(640, 480), false);
     ASSERT_TRUE(writer.isOpened());
-    for (const auto& path : ListImages(left))
+    for (const auto& path : io::ListImages(left))
       writer.write(cv::imread(path, cv::IMREAD_GRAYSCALE));
   }
   const CliRun from_video =
@@ -380,11 +380,11 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
   port.water_index = 1.337;
   CameraModel truth = air;
   truth.flat_port = port;
-  CalibrationTarget board;
+  calib::CalibrationTarget board;
   board.cols = 9;
   board.rows = 6;
   board.square_mm = 25.0;
-  const TargetRenderer renderer(
+  const render::TargetRenderer renderer(
       [&](const Eigen::Vector2d& px, Eigen::Vector3d* o, Eigen::Vector3d* d) {
         const PortRay ray = BackProjectWaterRay(truth, px);
         *o = ray.origin_mm;
@@ -393,7 +393,7 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
       },
       640, 480, board,
       [] {
-        TargetRenderOptions o;
+        render::TargetRenderOptions o;
         o.supersample = 1;  // enough for corners here, and fast under the sanitizers
         return o;
       }());
@@ -408,7 +408,7 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
     cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(),
                 renderer.Render(pose, i));
   }
-  const std::string air_path = Write("air.yaml", CameraToRosYaml(air));
+  const std::string air_path = Write("air.yaml", io::CameraToRosYaml(air));
   const std::string port_path = Write("port.yaml",
                                       "distance_mm: 15\nglass_thickness_mm: 8\nwater:\n  "
                                       "salinity_ppt: 35\n  temperature_c: 15\n");
@@ -439,7 +439,7 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
                               "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
-  const auto estimated = ReadCameraFile(out, &error);
+  const auto estimated = io::ReadCameraFile(out, &error);
   ASSERT_TRUE(estimated) << error;
   ASSERT_TRUE(estimated->flat_port);
   EXPECT_NEAR(estimated->flat_port->distance_mm, 40.0, 15.0);
@@ -461,7 +461,7 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
   // `dockbench pose` with the refractive camera file: pixels of the station
   // projected through the true port are posed through the estimated one.
   std::string layout_error;
-  const auto layout = ReadLayoutFile(kLayout, &layout_error);
+  const auto layout = io::ReadLayoutFile(kLayout, &layout_error);
   ASSERT_TRUE(layout) << layout_error;
   const Rigid3d station = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, -100.0, 6000.0});
   std::ostringstream csv;
@@ -484,7 +484,7 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
       Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
                  (dir / "predicted.yaml").string()});
   ASSERT_EQ(predict.code, 0) << predict.err;
-  const auto predicted = ReadCameraFile((dir / "predicted.yaml").string(), &error);
+  const auto predicted = io::ReadCameraFile((dir / "predicted.yaml").string(), &error);
   ASSERT_TRUE(predicted) << error;
   EXPECT_FALSE(predicted->flat_port);
   EXPECT_NEAR(predicted->fx_px / (520.0 * 1.340), 1.0, 0.02);
@@ -539,11 +539,11 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
   dome.camera_offset_mm = {1.0, -1.0, 5.0};
   CameraModel truth = air;
   truth.dome_port = dome;
-  CalibrationTarget board;
+  calib::CalibrationTarget board;
   board.cols = 9;
   board.rows = 6;
   board.square_mm = 25.0;
-  const TargetRenderer renderer(
+  const render::TargetRenderer renderer(
       [&](const Eigen::Vector2d& px, Eigen::Vector3d* o, Eigen::Vector3d* d) {
         const PortRay ray = BackProjectWaterRay(truth, px);
         *o = ray.origin_mm;
@@ -552,7 +552,7 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
       },
       640, 480, board,
       [] {
-        TargetRenderOptions o;
+        render::TargetRenderOptions o;
         o.supersample = 1;
         return o;
       }());
@@ -568,7 +568,7 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
     cv::imwrite((dir / "water" / ("w" + std::to_string(i) + ".png")).string(),
                 renderer.Render(pose, i));
   }
-  const std::string air_path = Write("air.yaml", CameraToRosYaml(air));
+  const std::string air_path = Write("air.yaml", io::CameraToRosYaml(air));
   const std::string port_path =
       Write("dome.yaml",
             "type: dome\ninner_radius_mm: 43.5\nthickness_mm: 3.8\nglass_index: 1.495\n");
@@ -583,7 +583,7 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("dome port RMS"), std::string::npos) << r.out;
   std::string error;
-  const auto estimated = ReadCameraFile(out, &error);
+  const auto estimated = io::ReadCameraFile(out, &error);
   ASSERT_TRUE(estimated) << error;
   ASSERT_TRUE(estimated->dome_port);
   EXPECT_NEAR(estimated->dome_port->camera_offset_mm.z(), 5.0, 1.0);
@@ -602,7 +602,7 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
 
   // `dockbench pose` through the dome of the camera file.
   std::string layout_error;
-  const auto layout = ReadLayoutFile(kLayout, &layout_error);
+  const auto layout = io::ReadLayoutFile(kLayout, &layout_error);
   ASSERT_TRUE(layout) << layout_error;
   const Rigid3d station = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, -100.0, 6000.0});
   std::ostringstream csv;
@@ -624,7 +624,7 @@ TEST_F(CliTest, CalibWaterDomeAndPoseThroughTheDome) {
       Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
                  (dir / "predicted.yaml").string()});
   ASSERT_EQ(predict.code, 0) << predict.err;
-  const auto predicted = ReadCameraFile((dir / "predicted.yaml").string(), &error);
+  const auto predicted = io::ReadCameraFile((dir / "predicted.yaml").string(), &error);
   ASSERT_TRUE(predicted) << error;
   EXPECT_FALSE(predicted->HasPort());
   EXPECT_NEAR(predicted->fx_px, 520.0, 1e-6);
@@ -732,7 +732,7 @@ TEST_F(CliTest, LayoutRingWritesALoadableLayout) {
       Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});
   ASSERT_EQ(r.code, 0) << r.err;
   std::string error;
-  const auto l = ReadLayoutFile(out, &error);
+  const auto l = io::ReadLayoutFile(out, &error);
   ASSERT_TRUE(l) << error;
   EXPECT_EQ(l->landmarks.size(), 6u);
   EXPECT_NEAR(l->landmarks[2].position_in_station_mm.norm(), 400.0, 1e-6);
@@ -1025,8 +1025,8 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
   ASSERT_EQ(r.code, 0) << r.err;
   // Rendered from the layout itself: the fit has nothing to move.
   std::string error;
-  const auto start = ReadLayoutFile(distinguished, &error);
-  const auto layout = ReadLayoutFile(fitted, &error);
+  const auto start = io::ReadLayoutFile(distinguished, &error);
+  const auto layout = io::ReadLayoutFile(fitted, &error);
   ASSERT_TRUE(start && layout) << error;
   for (std::size_t i = 0; i < start->landmarks.size(); ++i)
     EXPECT_LT((layout->landmarks[i].position_in_station_mm -

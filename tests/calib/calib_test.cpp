@@ -17,7 +17,7 @@
 #include "test_data.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 const std::string kLeft = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-left";
@@ -28,7 +28,7 @@ std::vector<CalibrationView> DetectLeft(const DetectionOptions& options, int* wi
                                         int* height) {
   std::vector<CalibrationView> views;
   const CalibrationTarget board = Board();
-  for (const auto& path : ListImages(kLeft)) {
+  for (const auto& path : io::ListImages(kLeft)) {
     const ViewDetection d = DetectTarget(path, board, options);
     EXPECT_TRUE(d.readable) << path;
     if (!d.found) continue;
@@ -278,7 +278,7 @@ TEST(CalibAir, ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing) {
 
 TEST(CalibCompare, SameCameraIsZeroAndAFocalChangeIsSeen) {
   std::string error;
-  const auto published = ReadCameraFile(kLeft + "/left_intrinsics.yml", &error);
+  const auto published = io::ReadCameraFile(kLeft + "/left_intrinsics.yml", &error);
   ASSERT_TRUE(published) << error;
   const ProjectionDifference same = CompareProjections(*published, *published);
   EXPECT_EQ(same.compared, same.grid_points);
@@ -305,7 +305,7 @@ std::vector<CalibrationView> DetectAll(const std::string& folder,
                                        int* total, int* w, int* h) {
   std::vector<CalibrationView> views;
   *found = *total = 0;
-  for (const auto& path : ListImages(folder)) {
+  for (const auto& path : io::ListImages(folder)) {
     ++*total;
     const ViewDetection d = DetectTarget(path, board);
     if (!d.found) continue;
@@ -360,7 +360,7 @@ TEST(CalibAir, CharucoFixtureCalibratesFromPartialViews) {
   ASSERT_TRUE(target) << error;
   std::vector<CalibrationView> views;
   int partial = 0;
-  for (const auto& path : ListImages(dir)) {
+  for (const auto& path : io::ListImages(dir)) {
     const ViewDetection d = DetectTarget(path, *target);
     ASSERT_TRUE(d.found) << path << ": " << d.message;
     partial += static_cast<int>(d.point_ids.size()) < target->NumPoints();
@@ -487,4 +487,4 @@ TEST(CalibTarget, FileErrorsNameTheField) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -11,7 +11,7 @@
 #include "dockbench/pose/synthetic.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 CameraModel InAirCamera() {
@@ -94,4 +94,4 @@ TEST(Refractive, FlatPortDistanceFromProjectedCorners) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -14,7 +14,7 @@
 #include "dockbench/render/target.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 CalibrationTarget Target(TargetType type, int cols, int rows, double square_mm) {
@@ -58,11 +58,12 @@ struct Rendered {
 
 Rendered RenderAndDetect(const CameraModel& camera, const CalibrationTarget& target,
                          const std::vector<Rigid3d>& poses,
-                         const TargetRenderOptions& render = {},
+                         const render::TargetRenderOptions& render = {},
                          const DetectionOptions& detect = {}) {
   Rendered out;
-  const TargetRenderer renderer(CentralCameraRays(camera), camera.width_px,
-                                camera.height_px, target, render);
+  const render::TargetRenderer renderer(render::CentralCameraRays(camera),
+                                        camera.width_px, camera.height_px, target,
+                                        render);
   const auto object = target.ObjectPoints();
   std::vector<Eigen::Vector2d> errors;
   for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -129,7 +130,7 @@ void ExpectCamera(const CameraModel& truth, const CalibrationResult& r, double f
 TEST(CalibTargets, ChessboardThroughStrongDistortion) {
   const CameraModel truth = DistortedCamera();
   const CalibrationTarget board = Target(TargetType::kChessboard, 9, 6, 25.0);
-  TargetRenderOptions render;
+  render::TargetRenderOptions render;
   render.noise_sigma = 2.0;
   const Rendered r = RenderAndDetect(truth, board, Poses(board, 500.0, 10), render);
   EXPECT_EQ(r.found, 10);
@@ -166,7 +167,7 @@ TEST(CalibTargets, SquareBoardInQuarterTurnedViews) {
     const double d[5] = {tilt(rng), tilt(rng), roll(rng), shift(rng), shift(rng)};
     poses.push_back(LookAt(board, 450.0, d[0], d[1], 90.0 * (i % 4) + d[2], d[3], d[4]));
   }
-  TargetRenderOptions render;
+  render::TargetRenderOptions render;
   render.noise_sigma = 2.0;
   const Rendered r = RenderAndDetect(truth, board, poses, render);
   EXPECT_GE(r.found, 11);
@@ -251,14 +252,15 @@ TEST(CalibTargets, Fisheye) {
 TEST(CalibTargets, RenderingIsDeterministic) {
   const CameraModel truth = DistortedCamera();
   const CalibrationTarget board = Target(TargetType::kChessboard, 9, 6, 25.0);
-  TargetRenderOptions render;
+  render::TargetRenderOptions render;
   render.noise_sigma = 3.0;
   render.supersample = 1;
-  const TargetRenderer a(CentralCameraRays(truth), 640, 480, board, render);
+  const render::TargetRenderer a(render::CentralCameraRays(truth), 640, 480, board,
+                                 render);
   const Rigid3d pose = LookAt(board, 500.0, 10.0, 5.0, 0.0);
   EXPECT_EQ(cv::norm(a.Render(pose, 3), a.Render(pose, 3), cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.Render(pose, 3), a.Render(pose, 4), cv::NORM_INF), 0.0);
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -11,7 +11,7 @@
 #include "dockbench/io/image_io.h"
 #include "dockbench/pose/camera.h"
 
-namespace dockbench::test_data {
+namespace dockbench::calib::test_data {
 
 // The board of OpenCV's left01..14 samples: 9 x 6 inner corners, 25 mm.
 inline CalibrationTarget OpenCvLeftBoard() {
@@ -37,18 +37,18 @@ inline std::string SharedData(const char* set) {
   const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
   if (!root || !*root) return "";
   const std::string path = std::string(root) + "/" + set;
-  return ListImages(path).empty() ? "" : path;
+  return io::ListImages(path).empty() ? "" : path;
 }
 
 // The views of the images of `dir` in which the target is found.
 inline std::vector<CalibrationView> ViewsWithTarget(const std::string& dir,
                                                     const CalibrationTarget& target) {
   std::vector<CalibrationView> views;
-  for (const auto& path : ListImages(dir)) {
+  for (const auto& path : io::ListImages(dir)) {
     const ViewDetection d = DetectTarget(path, target);
     if (d.found) views.push_back(ViewFromDetection(d, target));
   }
   return views;
 }
 
-}  // namespace dockbench::test_data
+}  // namespace dockbench::calib::test_data

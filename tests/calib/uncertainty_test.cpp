@@ -13,7 +13,7 @@
 #include "test_data.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 CalibrationTarget Board() { return test_data::OpenCvLeftBoard(); }
@@ -110,4 +110,4 @@ TEST(CalibAir, ProjectionUncertaintyMatchesMonteCarlo) {
 // (sparse QR of the intrinsic blocks), the whole-state covariance and with
 // it the uncertainty map do not, and the result says why.
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

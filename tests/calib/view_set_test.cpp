@@ -12,7 +12,7 @@
 #include "dockbench/io/image_io.h"
 #include "test_data.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 namespace fs = std::filesystem;
@@ -72,9 +72,10 @@ TEST(ViewSet, FindsTheBoardInEveryViewAndTheCacheGivesTheSame) {
 // the files, and a frame that cannot be decoded ends the run naming it.
 TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
   const CalibrationTarget board = test_data::OpenCvLeftBoard();
-  const std::vector<std::string> files = ListImages(kLeft);
+  const std::vector<std::string> files = io::ListImages(kLeft);
   std::size_t next = 0;
-  const FrameReader reader = [&](std::string* name, cv::Mat* image, std::string* error) {
+  const io::FrameReader reader = [&](std::string* name, cv::Mat* image,
+                                     std::string* error) {
     if (next == 4) return false;
     *name = "frame " + std::to_string(next);
     *image = cv::imread(files[next++], cv::IMREAD_UNCHANGED);
@@ -87,7 +88,8 @@ TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
   EXPECT_EQ(set.views[2].name, "frame 2");
 
   next = 0;
-  const FrameReader broken = [&](std::string* name, cv::Mat* image, std::string* error) {
+  const io::FrameReader broken = [&](std::string* name, cv::Mat* image,
+                                     std::string* error) {
     if (next == 3) return false;
     *name = "frame " + std::to_string(next);
     *image = next++ == 1 ? cv::Mat() : cv::imread(files[0], cv::IMREAD_UNCHANGED);
@@ -98,7 +100,7 @@ TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
   EXPECT_EQ(bad.status, ViewSetStatus::kUnreadableInput);
   EXPECT_EQ(bad.message.rfind("frame 1: ", 0), 0u) << bad.message;
 
-  const FrameReader none = [](std::string*, cv::Mat*, std::string*) { return false; };
+  const io::FrameReader none = [](std::string*, cv::Mat*, std::string*) { return false; };
   const ViewSet empty = DetectViewsInFrames(none, 0, "clip.avi", "stamp", board, {});
   EXPECT_EQ(empty.status, ViewSetStatus::kUnreadableInput);
   EXPECT_EQ(empty.message, "clip.avi: no frame could be decoded");
@@ -108,7 +110,7 @@ TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
 TEST(ViewSet, BadInputGetsAStatusNamingTheFile) {
   const CalibrationTarget board = test_data::OpenCvLeftBoard();
   const fs::path dir = Scratch();
-  const std::vector<std::string> files = ListImages(kLeft);
+  const std::vector<std::string> files = io::ListImages(kLeft);
 
   const ViewSet none = DetectViewsInImages((dir / "nothing").string(), board, {});
   EXPECT_EQ(none.status, ViewSetStatus::kNoImages);
@@ -151,4 +153,4 @@ TEST(ViewSet, BadInputGetsAStatusNamingTheFile) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -5,7 +5,7 @@
 #include "dockbench/io/camera_io.h"
 #include "test_data.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
@@ -14,11 +14,12 @@ WaterReportInput Described(bool with_port) {
   WaterReportInput in;
   std::string error;
   const auto air =
-      ReadCameraFile(kFixtures + "/calib/opencv-left/left_intrinsics.yml", &error);
+      io::ReadCameraFile(kFixtures + "/calib/opencv-left/left_intrinsics.yml", &error);
   EXPECT_TRUE(air) << error;
   in.in_air = *air;
   if (with_port) {
-    const auto port = ReadPortFile(kFixtures + "/ports/acrylic_20mm_sea.yaml", &error);
+    const auto port =
+        io::ReadPortFile(kFixtures + "/ports/acrylic_20mm_sea.yaml", &error);
     EXPECT_TRUE(port) << error;
     in.port_description = *port;
   }
@@ -83,4 +84,4 @@ TEST(WaterCalibration, PinholeModelOnViewsAndItsFailures) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

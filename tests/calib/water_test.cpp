@@ -17,7 +17,7 @@
 #include "test_data.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 CameraModel InAir() {
@@ -50,7 +50,7 @@ CalibrationTarget Board() {
   return t;
 }
 
-PixelRayFunction PortRays(const CameraModel& camera) {
+render::PixelRayFunction PortRays(const CameraModel& camera) {
   return [camera](const Eigen::Vector2d& px, Eigen::Vector3d* origin,
                   Eigen::Vector3d* direction) {
     const PortRay ray = BackProjectWaterRay(camera, px);
@@ -66,10 +66,10 @@ std::vector<CalibrationView> WaterViews(const CameraModel& port_camera, int n,
                                         double noise, double near_mm = 650.0,
                                         double far_mm = 950.0) {
   const CalibrationTarget board = Board();
-  TargetRenderOptions render;
+  render::TargetRenderOptions render;
   render.noise_sigma = noise;
-  const TargetRenderer renderer(PortRays(port_camera), port_camera.width_px,
-                                port_camera.height_px, board, render);
+  const render::TargetRenderer renderer(PortRays(port_camera), port_camera.width_px,
+                                        port_camera.height_px, board, render);
   std::mt19937_64 rng = test_random::TestRng();
   std::uniform_real_distribution<double> tilt(-30.0, 30.0), shift(-60.0, 60.0),
       depth(near_mm, far_mm);
@@ -312,9 +312,9 @@ TEST(CalibWater, DomePinholeApproximationByRange) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib
 
-namespace dockbench {
+namespace dockbench::calib {
 namespace {
 
 using test_data::SharedData;
@@ -430,4 +430,4 @@ TEST(CalibWaterRealData, DomePortAirAndWater) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::calib

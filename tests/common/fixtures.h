@@ -16,7 +16,7 @@ namespace dockbench::test_fixtures {
 // fixtures/cameras/<name>.yaml
 inline CameraModel FixtureCamera(const std::string& name = "synthetic_1280x960") {
   std::string error;
-  const auto c = ReadCameraFile(
+  const auto c = io::ReadCameraFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/cameras/" + name + ".yaml", &error);
   EXPECT_TRUE(c) << error;
   return c ? *c : CameraModel{};
@@ -25,7 +25,7 @@ inline CameraModel FixtureCamera(const std::string& name = "synthetic_1280x960")
 // fixtures/layouts/<name>.yaml
 inline Layout FixtureLayout(const std::string& name) {
   std::string error;
-  const auto l = ReadLayoutFile(
+  const auto l = io::ReadLayoutFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
   EXPECT_TRUE(l) << error;
   return l ? *l : Layout{};

@@ -11,13 +11,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   std::string error;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  const auto port = dockbench::ParsePortYaml(text, "port.yaml", &error);
+  const auto port = dockbench::io::ParsePortYaml(text, "port.yaml", &error);
   if (port) {
     FUZZ_CHECK(port->Validate(&error));
   } else {
     FUZZ_CHECK(error.rfind("port.yaml", 0) == 0);
   }
-  const auto camera = dockbench::ParseCameraYaml(text, "fuzz.yaml", &error);
+  const auto camera = dockbench::io::ParseCameraYaml(text, "fuzz.yaml", &error);
   if (!camera) {
     FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
     return 0;
@@ -46,8 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
       const double tolerance = camera->HasPort() ? 1e-4 : 1e-6;
       FUZZ_CHECK((*back - pixel).norm() <= tolerance * (1.0 + pixel.norm()) + tolerance);
     }
-  const auto again =
-      dockbench::ParseCameraYaml(dockbench::CameraToRosYaml(*camera), "again", &why);
+  const auto again = dockbench::io::ParseCameraYaml(
+      dockbench::io::CameraToRosYaml(*camera), "again", &why);
   FUZZ_CHECK(again.has_value());
   return 0;
 }

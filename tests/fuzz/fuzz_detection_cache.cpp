@@ -8,7 +8,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   std::string note;
   const std::string key = "chessboard 9x6";
-  const auto cache = dockbench::DetectionCache::Parse(
+  const auto cache = dockbench::calib::DetectionCache::Parse(
       std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", key, &note);
   if (cache.size() == 0) return 0;
   FUZZ_CHECK(note.empty());

@@ -19,21 +19,21 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
-  if (const auto header = dockbench::ReadImageHeader(path)) {
+  if (const auto header = dockbench::io::ReadImageHeader(path)) {
     FUZZ_CHECK(header->width_px >= 0 && header->height_px >= 0);
   }
   std::string error;
-  const cv::Mat image = dockbench::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
+  const cv::Mat image = dockbench::io::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
   if (image.empty()) {
     FUZZ_CHECK(error.rfind(path + ": ", 0) == 0);
   } else {
-    FUZZ_CHECK(dockbench::ImageSizeProblem(image.cols, image.rows).empty());
+    FUZZ_CHECK(dockbench::io::ImageSizeProblem(image.cols, image.rows).empty());
   }
   // The same bytes as a seed: accepted only as plain decimal digits in range.
   const std::string text(reinterpret_cast<const char*>(data),
                          std::min<std::size_t>(size, 32));
   std::uint64_t seed = 0;
-  if (dockbench::ParseSeed(text, &seed)) {
+  if (dockbench::io::ParseSeed(text, &seed)) {
     FUZZ_CHECK(!text.empty() &&
                text.find_first_not_of("0123456789") == std::string::npos);
     FUZZ_CHECK(std::to_string(seed) ==

@@ -7,13 +7,14 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   std::string error;
-  const auto layout = dockbench::ParseLayoutYaml(
+  const auto layout = dockbench::io::ParseLayoutYaml(
       std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", &error);
   if (layout) {
     std::string why;
     FUZZ_CHECK(layout->Validate(&why));
     // What we write we read back.
-    FUZZ_CHECK(dockbench::ParseLayoutYaml(dockbench::LayoutToYaml(*layout), "again", &why)
+    FUZZ_CHECK(dockbench::io::ParseLayoutYaml(dockbench::io::LayoutToYaml(*layout),
+                                              "again", &why)
                    .has_value());
   } else {
     FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);

@@ -15,19 +15,19 @@
 
 namespace {
 
-const dockbench::LightMatcher& Matcher() {
-  static const dockbench::LightMatcher matcher = [] {
+const dockbench::lights::LightMatcher& Matcher() {
+  static const dockbench::lights::LightMatcher matcher = [] {
     std::string error;
-    const auto camera = dockbench::ReadCameraFile(
+    const auto camera = dockbench::io::ReadCameraFile(
         DOCKBENCH_FIXTURES_DIR "/cameras/synthetic_1280x960.yaml", &error);
-    const auto layout = dockbench::ReadLayoutFile(
+    const auto layout = dockbench::io::ReadLayoutFile(
         DOCKBENCH_FIXTURES_DIR "/layouts/ring8_distinguished.yaml", &error);
     // A bounded search: with at most 40 hypotheses an input costs
     // milliseconds even under the sanitizers (the default, 20000, can take
     // seconds there on a few blobs off any ring); truncation is a path too.
-    dockbench::MatchOptions options;
+    dockbench::lights::MatchOptions options;
     options.max_hypotheses = 40;
-    return *dockbench::LightMatcher::Create(*camera, *layout, options, &error);
+    return *dockbench::lights::LightMatcher::Create(*camera, *layout, options, &error);
   }();
   return matcher;
 }
@@ -37,10 +37,10 @@ const dockbench::LightMatcher& Matcher() {
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   if (size < 1) return 0;
   const unsigned flags = data[0];
-  std::vector<dockbench::Blob> blobs;
+  std::vector<dockbench::lights::Blob> blobs;
   // At most 12 blobs: the matcher's cost grows with the 5-subsets of blobs.
   for (std::size_t i = 1; i + 8 <= size && blobs.size() < 12; i += 8) {
-    dockbench::Blob b;
+    dockbench::lights::Blob b;
     b.centroid_px = Eigen::Vector2d((data[i] | data[i + 1] << 8) / 16.0,
                                     (data[i + 2] | data[i + 3] << 8) / 16.0);
     b.area_px = 1 + data[i + 4];
@@ -51,8 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   std::optional<dockbench::Rigid3d> predicted;
   if (flags & 2)
     predicted = dockbench::MakeCamFromStation({0.0, 0.0, 0.0}, {0.0, 0.0, 6000.0});
-  const dockbench::MatchResult r = Matcher().Match(blobs, (flags & 1) != 0, predicted);
-  FUZZ_CHECK(std::string(dockbench::MatchStatusName(r.status)) != "unknown");
+  const dockbench::lights::MatchResult r =
+      Matcher().Match(blobs, (flags & 1) != 0, predicted);
+  FUZZ_CHECK(std::string(dockbench::lights::MatchStatusName(r.status)) != "unknown");
   if (!r.has_pose()) return 0;
   std::set<int> used;
   int matched = 0;

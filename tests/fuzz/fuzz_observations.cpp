@@ -10,9 +10,9 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::string error;
   for (int format = 0; format < 2; ++format) {
-    const auto frames = format == 0
-                            ? dockbench::ParseObservationsCsv(text, "fuzz", &error)
-                            : dockbench::ParseObservationsJsonLines(text, "fuzz", &error);
+    const auto frames =
+        format == 0 ? dockbench::io::ParseObservationsCsv(text, "fuzz", &error)
+                    : dockbench::io::ParseObservationsJsonLines(text, "fuzz", &error);
     if (!frames) {
       FUZZ_CHECK(error.rfind("fuzz", 0) == 0);
       continue;

@@ -6,9 +6,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
   std::string error;
-  const auto s =
-      dockbench::ParseStudyYaml(std::string(reinterpret_cast<const char*>(data), size),
-                                "fuzz.yaml", DOCKBENCH_FIXTURES_DIR, &error);
+  const auto s = dockbench::groundtest::ParseStudyYaml(
+      std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml",
+      DOCKBENCH_FIXTURES_DIR, &error);
   if (!s) {
     FUZZ_CHECK(error.rfind("fuzz.yaml", 0) == 0);
     return 0;
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   FUZZ_CHECK(static_cast<long long>(s->cases.size()) *
                  static_cast<long long>(s->settings.noise_levels_px.size()) *
                  s->settings.trials <=
-             dockbench::kMaxGroundTrials);
+             dockbench::groundtest::kMaxGroundTrials);
   for (double sigma : s->settings.noise_levels_px)
     FUZZ_CHECK(sigma >= 0.0 && sigma <= 1000.0);
   for (const auto& c : s->cases) {

@@ -5,7 +5,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
 // Ground truth and the paper's mean estimates (../shared/docs/system.md):
@@ -105,4 +105,4 @@ TEST(Boresight, RecoversAConstantMisalignment) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

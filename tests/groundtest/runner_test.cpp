@@ -9,7 +9,7 @@
 #include "dockbench/groundtest/report.h"
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
 namespace fs = std::filesystem;
@@ -162,4 +162,4 @@ TEST(GroundStudy, TrialSeedsAreDistinct) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

@@ -7,7 +7,7 @@
 
 #include "dockbench/pose/euler.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 namespace {
 
 namespace fs = std::filesystem;
@@ -140,4 +140,4 @@ TEST_F(StudyTest, BadStudiesNameFileCaseAndField) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

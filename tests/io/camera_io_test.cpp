@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 const char* kRos = R"(image_width: 720
@@ -153,4 +153,4 @@ TEST(CameraIo, MissingFileNamesThePath) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::io

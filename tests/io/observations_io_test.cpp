@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 TEST(Observations, CsvGroupsRowsByFrame) {
@@ -80,4 +80,4 @@ TEST(Observations, BadJsonNamesLineAndField) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::io

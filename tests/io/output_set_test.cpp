@@ -13,7 +13,7 @@
 #include "../file_tree.h"
 #include "dockbench/io/file_util.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -259,4 +259,4 @@ TEST(ReadTextFile, RefusesDevicesPipesAndFilesAboveTheCap) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -10,7 +10,7 @@
 #include "dockbench/pose/euler.h"
 #include "test_util.h"
 
-namespace dockbench {
+namespace dockbench::io {
 namespace {
 
 std::size_t CsvFields(const std::string& line) {
@@ -60,10 +60,10 @@ TEST(PoseWriter, ARefinedPosePrintsItsPoseResidualsSigmasAndTermination) {
 
 TEST(PoseWriter, AnOpenCvPoseHasNoCostAndAFailureOnlyItsStatus) {
   const Scene s;
-  const PoseRecord cv =
-      PoseRecordFromOpenCv("f2", s.ids(), "opencv-ippe",
-                           SolveOpenCvPnp(s.camera, s.layout.Positions(), s.pixels,
-                                          OpenCvPnpMethod::kIppe, true));
+  const PoseRecord cv = peer::PoseRecordFromOpenCv(
+      "f2", s.ids(), "opencv-ippe",
+      peer::SolveOpenCvPnp(s.camera, s.layout.Positions(), s.pixels,
+                           peer::OpenCvPnpMethod::kIppe, true));
   ASSERT_TRUE(cv.ok);
   const nlohmann::json j = PoseRecordJson(cv, true);
   EXPECT_FALSE(j.contains("cost"));
@@ -105,4 +105,4 @@ TEST(PoseWriter, NonFiniteNumbersAreNullOrEmptyNeverNan) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::io

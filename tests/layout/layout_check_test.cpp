@@ -9,14 +9,14 @@
 #include "dockbench/layout/symmetry.h"
 #include "dockbench/pose/layout.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 namespace {
 
 const std::string kFixtures = DOCKBENCH_FIXTURES_DIR;
 
 Layout Load(const std::string& name) {
   std::string error;
-  auto l = ReadLayoutFile(kFixtures + "/layouts/" + name, &error);
+  auto l = io::ReadLayoutFile(kFixtures + "/layouts/" + name, &error);
   EXPECT_TRUE(l) << error;
   return *l;
 }
@@ -223,4 +223,4 @@ TEST(Envelope, BadFilesNameTheField) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -12,7 +12,7 @@
 #include "fixtures.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 CameraModel PoolCamera() { return test_fixtures::FixtureCamera("donn_pool_720x576"); }
@@ -206,4 +206,4 @@ TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -14,7 +14,7 @@
 #include "fixtures.h"
 #include "test_random.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 using test_fixtures::FixtureCamera;
@@ -46,9 +46,10 @@ TEST(Detect, CentroidsAreSubPixelAndTheirSigmaIsRealistic) {
     double sum_sq = 0.0, sum_sigma_sq = 0.0;
     int n = 0;
     for (int t = 0; t < 10; ++t) {
-      RenderOptions o;
+      render::RenderOptions o;
       o.seed = static_cast<std::uint64_t>(t + 1);
-      const RenderedFrame f = RenderStation(cam, layout, FrontPose(range, 10.0 * t), o);
+      const render::RenderedFrame f =
+          render::RenderStation(cam, layout, FrontPose(range, 10.0 * t), o);
       const LightDetection d = DetectLights(f.image, DetectorOptions{});
       ASSERT_EQ(d.status, DetectionStatus::kOk);
       ASSERT_EQ(d.blobs.size(), 8u) << "range " << range;
@@ -73,12 +74,12 @@ TEST(Detect, CentroidsAreSubPixelAndTheirSigmaIsRealistic) {
 
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
   const CameraModel cam = FixtureCamera();
-  RenderOptions o;
-  const RenderedFrame f8 =
-      RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  render::RenderOptions o;
+  const render::RenderedFrame f8 =
+      render::RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
   o.bit_depth = 16;
-  const RenderedFrame f16 =
-      RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
+  const render::RenderedFrame f16 =
+      render::RenderStation(cam, MakePaperStationLayout(), FrontPose(6000), o);
   const LightDetection d8 = DetectLights(f8.image, DetectorOptions{});
   const LightDetection d16 = DetectLights(f16.image, DetectorOptions{});
   ASSERT_EQ(d8.blobs.size(), 8u);
@@ -116,8 +117,8 @@ TEST(Detect, BadImagesGiveAStatusNotACrash) {
 
 TEST(Detect, RoiLimitsTheSearchAndKeepsImageCoordinates) {
   const CameraModel cam = FixtureCamera();
-  const RenderedFrame f =
-      RenderStation(cam, MakePaperStationLayout(), FrontPose(5000), RenderOptions{});
+  const render::RenderedFrame f = render::RenderStation(
+      cam, MakePaperStationLayout(), FrontPose(5000), render::RenderOptions{});
   DetectorOptions o;
   o.roi = cv::Rect(0, 0, 640 + 140, 960);  // the right-most light (0) is outside
   const LightDetection d = DetectLights(f.image, o);
@@ -133,8 +134,8 @@ TEST(Detect, RoiLimitsTheSearchAndKeepsImageCoordinates) {
 
 TEST(Detect, AFragmentedLightIsMergedBack) {
   const CameraModel cam = FixtureCamera();
-  const RenderedFrame f =
-      RenderStation(cam, MakePaperStationLayout(), FrontPose(2000), RenderOptions{});
+  const render::RenderedFrame f = render::RenderStation(
+      cam, MakePaperStationLayout(), FrontPose(2000), render::RenderOptions{});
   cv::Mat cut = f.image.clone();
   const cv::Point c(cvRound(f.lights[0].pixel.x()), cvRound(f.lights[0].pixel.y()));
   cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0),
@@ -154,7 +155,8 @@ TEST(Detect, AFragmentedLightIsMergedBack) {
 TEST(Detect, KMeansMergingInThePipelineExpectsTheLayoutsLights) {
   const CameraModel cam = FixtureCamera();
   const Layout layout = MakePaperStationLayout();
-  const RenderedFrame f = RenderStation(cam, layout, FrontPose(2000), RenderOptions{});
+  const render::RenderedFrame f =
+      render::RenderStation(cam, layout, FrontPose(2000), render::RenderOptions{});
   cv::Mat cut = f.image.clone();
   const cv::Point c(cvRound(f.lights[0].pixel.x()), cvRound(f.lights[0].pixel.y()));
   cv::line(cut, c + cv::Point(0, -40), c + cv::Point(0, 40), cv::Scalar::all(0), 2);
@@ -275,7 +277,7 @@ TEST(Detect, ALightReachingADeadBorderBandIsBorderCut) {
     EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
 }
 
-FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f,
+FrameResult RunPipeline(const Layout& layout, const render::RenderedFrame& f,
                         FramePipelineOptions o = {}) {
   std::string error;
   auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
@@ -287,11 +289,11 @@ TEST(Match, DistinguishedLightFixesTheAssignment) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   for (double range : {2000.0, 6000.0, 12000.0}) {
     const Rigid3d truth = FrontPose(range, 30.0);
-    const RenderedFrame f =
-        RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const render::RenderedFrame f =
+        render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
     ASSERT_EQ(r.status, "ok") << r.message << " at " << range;
-    const FrameScore s = ScoreFrame(f, truth, r);
+    const render::FrameScore s = render::ScoreFrame(f, truth, r);
     EXPECT_TRUE(s.correct) << range << " position error " << s.position_error_mm;
     EXPECT_LT(s.rotation_error_deg, 0.5);
     EXPECT_EQ(r.match.best.matched, 8);
@@ -301,9 +303,12 @@ TEST(Match, DistinguishedLightFixesTheAssignment) {
 TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   const Layout layout = MakePaperStationLayout();
   const Rigid3d truth = FrontPose(5000, 10.0);
-  const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+  const render::RenderedFrame f =
+      render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
   const FrameResult r = RunPipeline(layout, f);
   ASSERT_EQ(r.status, "ambiguous");
+  EXPECT_TRUE(r.has_pose());  // a pose, but not ok(): which light is which is a guess
+  EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.match.alternatives.size(), 7u);  // the other 7 rotations of the ring
   // The position does not depend on which light is which.
   EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(), 5.0);
@@ -312,21 +317,23 @@ TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   o.match.attitude_prior = AttitudePrior{ypr.pitch_deg, ypr.roll_deg, 3.0};
   const FrameResult with_prior = RunPipeline(layout, f, o);
   ASSERT_EQ(with_prior.status, "ok");
-  EXPECT_TRUE(ScoreFrame(f, truth, with_prior).correct);
+  EXPECT_TRUE(with_prior.ok());
+  EXPECT_TRUE(render::ScoreFrame(f, truth, with_prior).correct);
 }
 
 TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d truth = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, 900.0, 9000.0});
-  RenderOptions o;
-  o.surface = WaterSurface{};
+  render::RenderOptions o;
+  o.surface = render::WaterSurface{};
   o.surface->height_above_station_mm = 1500.0;
   o.random_lamps = 4;
-  const RenderedFrame f = RenderStation(FixtureCamera(), layout, truth, o);
+  const render::RenderedFrame f =
+      render::RenderStation(FixtureCamera(), layout, truth, o);
   for (const auto& m : f.reflections) ASSERT_TRUE(m.visible());
   const FrameResult r = RunPipeline(layout, f);
   ASSERT_EQ(r.status, "ok") << r.message;
-  EXPECT_TRUE(ScoreFrame(f, truth, r).correct);
+  EXPECT_TRUE(render::ScoreFrame(f, truth, r).correct);
   int reflections = 0;
   for (const auto& u : r.match.unmatched)
     reflections += u.reason.rfind("reflection", 0) == 0;
@@ -345,8 +352,8 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
   for (const char* name : {"ring8_plus_offplane", "two_depths"}) {
     const Layout layout = FixtureLayout(name);
     const Rigid3d truth = FrontPose(5000, 20.0);
-    const RenderedFrame f =
-        RenderStation(FixtureCamera(), layout, truth, RenderOptions{});
+    const render::RenderedFrame f =
+        render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
     ASSERT_TRUE(r.has_pose()) << name << ": " << r.status << " " << r.message;
     EXPECT_EQ(r.match.best.matched, static_cast<int>(layout.landmarks.size())) << name;
@@ -357,15 +364,15 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
                 5.0);
     } else {
       EXPECT_EQ(r.status, "ok");
-      EXPECT_TRUE(ScoreFrame(f, truth, r).correct) << name;
+      EXPECT_TRUE(render::ScoreFrame(f, truth, r).correct) << name;
     }
   }
 }
 
 TEST(Match, TooFewLightsIsAPartialObservation) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const RenderedFrame f =
-      RenderStation(FixtureCamera(), layout, FrontPose(4000), RenderOptions{});
+  const render::RenderedFrame f = render::RenderStation(
+      FixtureCamera(), layout, FrontPose(4000), render::RenderOptions{});
   FramePipelineOptions o;
   o.detector.roi = cv::Rect(0, 0, 560, 960);  // the left-most lights only
   const FrameResult r = RunPipeline(layout, f, o);
@@ -393,7 +400,8 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   for (auto& lm : built.landmarks)
     lm.position_in_station_mm += Eigen::Vector3d{mm(rng), mm(rng), 0.0};
   const Rigid3d truth = FrontPose(3000, 30.0);
-  const RenderedFrame f = RenderStation(FixtureCamera(), built, truth, RenderOptions{});
+  const render::RenderedFrame f =
+      render::RenderStation(FixtureCamera(), built, truth, render::RenderOptions{});
   FramePipelineOptions o;
   o.match.max_hypotheses = 2000;
   const FrameResult strict = RunPipeline(drawing, f, o);
@@ -408,7 +416,7 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   const FrameResult stated = RunPipeline(drawing, f, o);
   ASSERT_TRUE(stated.has_pose()) << stated.status << ": " << stated.message;
   EXPECT_EQ(stated.match.best.matched, 8);
-  const FrameScore score = ScoreFrame(f, truth, stated);
+  const render::FrameScore score = render::ScoreFrame(f, truth, stated);
   // The right lights; the pose carries the layout's error, in position and
   // in rotation (7.3 deg measured: 2 cm per light tilts a 3 m view of a
   // planar ring), more than the robustness score's 2 deg allows.
@@ -419,8 +427,8 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
 
 TEST(Match, BlobsOutsideTheImageAreNamed) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const RenderedFrame f =
-      RenderStation(FixtureCamera(), layout, FrontPose(5000), RenderOptions{});
+  const render::RenderedFrame f = render::RenderStation(
+      FixtureCamera(), layout, FrontPose(5000), render::RenderOptions{});
   FramePipelineOptions o;
   const FrameResult clean = RunPipeline(layout, f, o);
   ASSERT_TRUE(clean.has_pose()) << clean.message;
@@ -442,7 +450,7 @@ TEST(Match, BlobsOutsideTheImageAreNamed) {
 
 TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
   const Layout layout = MakePaperStationLayout();
-  RenderedFrame f;
+  render::RenderedFrame f;
   f.image = cv::Mat(960, 1280, CV_8UC3, cv::Scalar::all(0));
   EXPECT_EQ(RunPipeline(layout, f).status, "no_lights");
   f.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
@@ -452,14 +460,14 @@ TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
 }
 
 TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
-  StationSurvey s;
+  navigation::StationSurvey s;
   s.latitude_deg = 36.0;
   s.longitude_deg = 120.0;
   s.depth_m = 20.0;
   s.attitude.heading_deg = 90.0;  // station z (into the dock) points east
   // 10 m in front of the dock (station -z) and 2 m above it (station -y).
-  const NavigationFix fix =
-      CameraNavigationFix(s, Eigen::Vector3d(0.0, -2000.0, -10000.0));
+  const navigation::NavigationFix fix =
+      navigation::CameraNavigationFix(s, Eigen::Vector3d(0.0, -2000.0, -10000.0));
   EXPECT_NEAR(fix.ned_from_station_m.x(), 0.0, 1e-9);
   EXPECT_NEAR(fix.ned_from_station_m.y(), -10.0, 1e-9);
   EXPECT_NEAR(fix.ned_from_station_m.z(), -2.0, 1e-9);
@@ -469,14 +477,14 @@ TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
   EXPECT_NEAR((120.0 - fix.longitude_deg) * 111320.0 * std::cos(36.0 * M_PI / 180.0),
               10.0, 0.05);
   std::string error;
-  EXPECT_FALSE(ParseStationSurveyYaml(
+  EXPECT_FALSE(navigation::ParseStationSurveyYaml(
       "latitude_deg: 95\nlongitude_deg: 0\ndepth_m: 1\nheading_deg: 0\n", "s.yaml",
       &error));
   EXPECT_NE(error.find("s.yaml: latitude_deg"), std::string::npos) << error;
-  EXPECT_FALSE(ParseStationSurveyYaml(
+  EXPECT_FALSE(navigation::ParseStationSurveyYaml(
       "latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
   EXPECT_NE(error.find("depth_m: missing"), std::string::npos) << error;
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -11,7 +11,7 @@
 #include "dockbench/pose/synthetic.h"
 #include "fixtures.h"
 
-namespace dockbench::match_stages {
+namespace dockbench::lights::match_stages {
 namespace {
 
 using test_fixtures::FixtureCamera;
@@ -191,4 +191,4 @@ TEST(MatchStages, CombinationsAndAngularOrder) {
 }
 
 }  // namespace
-}  // namespace dockbench::match_stages
+}  // namespace dockbench::lights::match_stages

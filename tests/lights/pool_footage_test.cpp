@@ -18,7 +18,7 @@
 #include "dockbench/lights/layout_fit.h"
 #include "fixtures.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 std::string Frames() {
@@ -210,4 +210,4 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -10,7 +10,7 @@
 #include "dockbench/render/render.h"
 #include "fixtures.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 using test_fixtures::FixtureCamera;
@@ -22,7 +22,8 @@ Rigid3d Approach(double range_mm) {
 
 // A reader over rendered frames at the given ranges; a range of 0 is a frame
 // that cannot be decoded.
-FrameReader RenderedFrames(const Layout& layout, const std::vector<double>& ranges_mm) {
+io::FrameReader RenderedFrames(const Layout& layout,
+                               const std::vector<double>& ranges_mm) {
   auto index = std::make_shared<std::size_t>(0);
   return [=](std::string* name, cv::Mat* image, std::string* error) {
     if (*index >= ranges_mm.size()) return false;
@@ -34,8 +35,9 @@ FrameReader RenderedFrames(const Layout& layout, const std::vector<double>& rang
       *error = *name + ": cannot read as an image";
       return true;
     }
-    *image =
-        RenderStation(FixtureCamera(), layout, Approach(range), RenderOptions{}).image;
+    *image = render::RenderStation(FixtureCamera(), layout, Approach(range),
+                                   render::RenderOptions{})
+                 .image;
     return true;
   };
 }
@@ -78,7 +80,8 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   FramePoseOptions o;
   o.track = true;
-  o.survey = StationSurvey{36.06, 120.32, 12.5, CompassReading{270.0, 0.0, 0.0}};
+  o.survey = navigation::StationSurvey{36.06, 120.32, 12.5,
+                                       navigation::CompassReading{270.0, 0.0, 0.0}};
   std::string error;
   auto poser = FramePoser::Create(FixtureCamera(), layout, o, &error);
   ASSERT_TRUE(poser) << error;
@@ -112,8 +115,8 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
     // Rendered centroids: well under 0.5 % of the range.
     EXPECT_LT((best.translation - truth.translation).norm(), 0.005 * ranges[i]);
     ASSERT_TRUE(f.navigation);
-    const NavigationFix truth_fix =
-        CameraNavigationFix(*o.survey, truth.Inverse().translation);
+    const navigation::NavigationFix truth_fix =
+        navigation::CameraNavigationFix(*o.survey, truth.Inverse().translation);
     EXPECT_NEAR(f.navigation->depth_m, truth_fix.depth_m, 0.005 * ranges[i] / 1000.0);
     EXPECT_LT((f.navigation->ned_from_station_m - truth_fix.ned_from_station_m).norm(),
               0.005 * ranges[i] / 1000.0);
@@ -154,7 +157,8 @@ TEST(PoseFrames, EachDetectorChoiceStillPosesARenderedFrame) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d truth = Approach(5000.0);
   const cv::Mat image =
-      RenderStation(FixtureCamera(), layout, truth, RenderOptions{}).image;
+      render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{})
+          .image;
   std::vector<FramePoseOptions> choices(5);
   choices[0].merge = "kmeans";  // the paper's merging, as many clusters as lights
   choices[1].merge = "none";
@@ -180,7 +184,8 @@ TEST(PoseFrames, AFieldIsPosedWithTheFieldsCamera) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const CameraModel camera = FixtureCamera();
   const Rigid3d truth = Approach(5000.0);
-  const cv::Mat frame = RenderStation(camera, layout, truth, RenderOptions{}).image;
+  const cv::Mat frame =
+      render::RenderStation(camera, layout, truth, render::RenderOptions{}).image;
   FramePoseOptions o;
   o.field = "even";
   std::string error;
@@ -201,8 +206,8 @@ TEST(PoseFrames, AFieldIsPosedWithTheFieldsCamera) {
 
 TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const RenderedFrame rendered =
-      RenderStation(FixtureCamera(), layout, Approach(4000.0), RenderOptions{});
+  const render::RenderedFrame rendered = render::RenderStation(
+      FixtureCamera(), layout, Approach(4000.0), render::RenderOptions{});
   std::string error;
   auto poser = FramePoser::Create(FixtureCamera(), layout, {}, &error);
   ASSERT_TRUE(poser) << error;
@@ -240,4 +245,4 @@ TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

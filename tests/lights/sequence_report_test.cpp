@@ -9,7 +9,7 @@
 
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 std::vector<SequenceFrame> Track() {
@@ -73,4 +73,4 @@ TEST(SequenceReport, WritesTheTableAndTheTrack) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

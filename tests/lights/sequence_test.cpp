@@ -10,7 +10,7 @@
 #include "dockbench/render/robustness.h"
 #include "fixtures.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 namespace {
 
 struct Totals {
@@ -25,7 +25,7 @@ struct Totals {
 // far beyond the centroid sigma the detector can know of: such frames are
 // outside the covariance's model, so the NEES leaves them out, and their
 // error is held to a bound of its own instead.
-bool LampOnALight(const RenderedFrame& f) {
+bool LampOnALight(const render::RenderedFrame& f) {
   for (const auto& lamp : f.lamps)
     for (const auto& l : f.lights)
       if (l.visible() &&
@@ -34,7 +34,7 @@ bool LampOnALight(const RenderedFrame& f) {
   return false;
 }
 
-Totals RunApproach(const RenderOptions& base, bool track) {
+Totals RunApproach(const render::RenderOptions& base, bool track) {
   std::string error;
   const CameraModel camera = test_fixtures::FixtureCamera();
   const Layout layout = test_fixtures::FixtureLayout("ring8_distinguished");
@@ -43,19 +43,20 @@ Totals RunApproach(const RenderOptions& base, bool track) {
   auto pipeline = FramePipeline::Create(camera, layout, o, &error);
   EXPECT_TRUE(pipeline) << error;
   Totals t;
-  const auto poses = ApproachPoses(15000.0, 1000.0, 60);
+  const auto poses = render::ApproachPoses(15000.0, 1000.0, 60);
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    RenderOptions ro = base;
+    render::RenderOptions ro = base;
     ro.seed = 100 + i;
-    const RenderedFrame f = RenderStation(camera, layout, poses[i], ro, &error);
+    const render::RenderedFrame f =
+        render::RenderStation(camera, layout, poses[i], ro, &error);
     const FrameResult r = pipeline->Process(f.image);
     // "Visible" also asks for a light bright enough to stand out: 10 % of
     // full scale after the water (coastal water at 15 m leaves less).
     bool all_visible = true;
     for (const auto& l : f.lights)
       all_visible = all_visible && l.visible() && l.peak >= 0.1;
-    const FrameScore s = ScoreFrame(f, poses[i], r);
-    if (all_visible && LightsSeparable(f.lights, 3.0)) {
+    const render::FrameScore s = render::ScoreFrame(f, poses[i], r);
+    if (all_visible && render::LightsSeparable(f.lights, 3.0)) {
       ++t.all_visible;
       t.correct_when_all_visible += s.correct;
       EXPECT_TRUE(s.correct) << "frame " << i << " (" << poses[i].translation.norm()
@@ -93,25 +94,27 @@ void ExpectConsistent(const Totals& t) {
   EXPECT_LT(nees, 9.0) << "covariance too optimistic";
 }
 
-TEST(Approach, ClearWater) { ExpectConsistent(RunApproach(RenderOptions{}, false)); }
+TEST(Approach, ClearWater) {
+  ExpectConsistent(RunApproach(render::RenderOptions{}, false));
+}
 
 TEST(Approach, ReflectionAndLamps) {
-  RenderOptions o;
-  o.surface = WaterSurface{};
+  render::RenderOptions o;
+  o.surface = render::WaterSurface{};
   o.surface->height_above_station_mm = 1500.0;
   o.random_lamps = 3;
   ExpectConsistent(RunApproach(o, false));
 }
 
 TEST(Approach, TrackingWithReflectionAndLamps) {
-  RenderOptions o;
-  o.surface = WaterSurface{};
+  render::RenderOptions o;
+  o.surface = render::WaterSurface{};
   o.surface->height_above_station_mm = 1500.0;
   o.surface->ripple_px = 0.5;
   o.random_lamps = 3;
-  o.water = *WaterTypeByName("coastal");
+  o.water = *render::WaterTypeByName("coastal");
   ExpectConsistent(RunApproach(o, true));
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -6,7 +6,7 @@
 
 #include "dockbench/pose/euler.h"
 
-namespace dockbench {
+namespace dockbench::navigation {
 namespace {
 
 const GeodeticPosition kStation{38.9, 121.6, -2.0};  // a pool near the paper's lab
@@ -83,4 +83,4 @@ TEST(Instruments, ConventionNames) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::navigation

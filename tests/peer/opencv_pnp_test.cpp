@@ -4,7 +4,7 @@
 
 #include "test_util.h"
 
-namespace dockbench {
+namespace dockbench::peer {
 namespace {
 
 TEST(OpenCvPnp, EveryMethodRecoversExactRingPose) {
@@ -44,4 +44,4 @@ TEST(OpenCvPnp, NamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::peer

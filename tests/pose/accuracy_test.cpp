@@ -182,12 +182,12 @@ FarRange RunFarRange(double range_mm, std::mt19937_64* rng) {
     // with our refined candidates. Unrefined, IPPE's second solution is
     // sometimes near the truth where the cost has no minimum there at all
     // (docs/benchmarks.md); that is counted apart.
-    const OpenCvPnpResult ippe =
-        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true);
-    const OpenCvPnpResult ippe_pair =
-        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
-    const OpenCvPnpResult ippe_raw =
-        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, false);
+    const peer::OpenCvPnpResult ippe =
+        peer::SolveOpenCvPnp(camera, P, pixels, peer::OpenCvPnpMethod::kIppe, true);
+    const peer::OpenCvPnpResult ippe_pair =
+        peer::SolveOpenCvPnp(camera, P, pixels, peer::OpenCvPnpMethod::kIppe, true, true);
+    const peer::OpenCvPnpResult ippe_raw =
+        peer::SolveOpenCvPnp(camera, P, pixels, peer::OpenCvPnpMethod::kIppe, false);
     EXPECT_TRUE(ippe.ok() && ippe_pair.ok() && ippe_raw.ok());
     if (ippe.ok() && ippe_pair.ok() && ippe_raw.ok()) {
       out.ippe_lm_gross += !near(ippe.best().cam_from_station);

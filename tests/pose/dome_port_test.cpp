@@ -207,7 +207,7 @@ TEST(DomePort, DecentringGivesARangeDependentError) {
 TEST(DomePort, PoseThroughTheDome) {
   const CameraModel camera = DomeCamera({0.5, -0.4, -7.2});
   std::string error;
-  const auto layout = ReadLayoutFile(
+  const auto layout = io::ReadLayoutFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
   ASSERT_TRUE(layout) << error;
   const auto P = layout->Positions();
@@ -230,9 +230,10 @@ TEST(DomePort, PoseThroughTheDome) {
 
 TEST(DomePort, CameraAndPortFilesCarryTheDome) {
   const CameraModel camera = DomeCamera({-0.03, 0.08, -7.2});
-  for (const std::string& text : {CameraToRosYaml(camera), CameraToOpenCvYaml(camera)}) {
+  for (const std::string& text :
+       {io::CameraToRosYaml(camera), io::CameraToOpenCvYaml(camera)}) {
     std::string error;
-    const auto back = ParseCameraYaml(text, "dome.yaml", &error);
+    const auto back = io::ParseCameraYaml(text, "dome.yaml", &error);
     ASSERT_TRUE(back) << error;
     ASSERT_TRUE(back->dome_port);
     EXPECT_FALSE(back->flat_port);
@@ -241,7 +242,7 @@ TEST(DomePort, CameraAndPortFilesCarryTheDome) {
     EXPECT_EQ(back->dome_port->camera_offset_mm, camera.dome_port->camera_offset_mm);
     EXPECT_EQ(back->dome_port->glass_index, 1.495);
   }
-  const std::string base = CameraToRosYaml(MakePinholeCamera(700.0, 640, 480));
+  const std::string base = io::CameraToRosYaml(MakePinholeCamera(700.0, 640, 480));
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"dome_port: {outer_radius_mm: 50}", "dome_port.inner_radius_mm: missing"},
       {"dome_port: {inner_radius_mm: 40}", "give outer_radius_mm or thickness_mm"},
@@ -255,14 +256,14 @@ TEST(DomePort, CameraAndPortFilesCarryTheDome) {
   };
   for (const auto& [extra, expected] : cases) {
     std::string error;
-    EXPECT_FALSE(ParseCameraYaml(base + extra + "\n", "dome.yaml", &error)) << extra;
+    EXPECT_FALSE(io::ParseCameraYaml(base + extra + "\n", "dome.yaml", &error)) << extra;
     EXPECT_NE(error.find(expected), std::string::npos)
         << "'" << error << "' lacks '" << expected << "'";
   }
   // A port description: type dome (or inner_radius_mm), thickness for the
   // outer radius, water from salinity and temperature.
   std::string error;
-  const auto port = ParsePortYaml(
+  const auto port = io::ParsePortYaml(
       "type: dome\ninner_radius_mm: 43.552\nthickness_mm: 3.75\nglass_index: 1.495\n"
       "water: {salinity_ppt: 0, temperature_c: 20, wavelength_nm: 589}\n",
       "dome.yaml", &error);
@@ -273,12 +274,12 @@ TEST(DomePort, CameraAndPortFilesCarryTheDome) {
   EXPECT_NEAR(port->WaterIndex(), 1.3330, 2e-4);
   EXPECT_EQ(port->dome->camera_offset_mm, Eigen::Vector3d::Zero());
   EXPECT_TRUE(
-      ParsePortYaml("inner_radius_mm: 40\nouter_radius_mm: 44\n", "dome.yaml", &error)
+      io::ParsePortYaml("inner_radius_mm: 40\nouter_radius_mm: 44\n", "dome.yaml", &error)
           ->dome);
-  EXPECT_TRUE(ParsePortYaml("distance_mm: 20\n", "flat.yaml", &error)->flat);
-  EXPECT_FALSE(ParsePortYaml("type: cylinder\ndistance_mm: 20\n", "p.yaml", &error));
+  EXPECT_TRUE(io::ParsePortYaml("distance_mm: 20\n", "flat.yaml", &error)->flat);
+  EXPECT_FALSE(io::ParsePortYaml("type: cylinder\ndistance_mm: 20\n", "p.yaml", &error));
   EXPECT_NE(error.find("type: unknown port type 'cylinder'"), std::string::npos) << error;
-  EXPECT_FALSE(ParsePortYaml("type: dome\ndistance_mm: 20\n", "p.yaml", &error));
+  EXPECT_FALSE(io::ParsePortYaml("type: dome\ndistance_mm: 20\n", "p.yaml", &error));
   EXPECT_NE(error.find("distance_mm: unknown field"), std::string::npos) << error;
 }
 

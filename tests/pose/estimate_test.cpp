@@ -126,8 +126,8 @@ TEST_P(PeerComparison, NeverWorseThanAPeerAtLongRange) {
     if (!exact) continue;
     const auto pixels = AddPixelNoise(*exact, 0.5 + (k % 4), &rng);
     const PoseEstimate e = EstimatePose(camera, P, pixels, options);
-    const OpenCvPnpResult peer =
-        SolveOpenCvPnp(camera, P, pixels, OpenCvPnpMethod::kIppe, true, true);
+    const peer::OpenCvPnpResult peer =
+        peer::SolveOpenCvPnp(camera, P, pixels, peer::OpenCvPnpMethod::kIppe, true, true);
     if (!e.ok() || !peer.ok()) continue;
     ++compared;
     const double peer_cost = 0.5 * peer.best().rms_px * peer.best().rms_px * P.size();

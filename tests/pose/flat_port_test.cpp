@@ -152,7 +152,7 @@ TEST(FlatPort, ProjectionDerivativeMatchesDifferences) {
 TEST(FlatPort, PoseThroughThePort) {
   const CameraModel camera = PortCamera(2.0, -1.0, 10.0);
   std::string error;
-  const auto layout = ReadLayoutFile(
+  const auto layout = io::ReadLayoutFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/ring8_distinguished.yaml", &error);
   ASSERT_TRUE(layout) << error;
   const auto P = layout->Positions();
@@ -183,9 +183,10 @@ namespace {
 
 TEST(FlatPort, CameraFilesCarryThePort) {
   CameraModel camera = PortCamera(3.0, -2.0, 12.0);
-  for (const std::string& text : {CameraToRosYaml(camera), CameraToOpenCvYaml(camera)}) {
+  for (const std::string& text :
+       {io::CameraToRosYaml(camera), io::CameraToOpenCvYaml(camera)}) {
     std::string error;
-    const auto back = ParseCameraYaml(text, "port.yaml", &error);
+    const auto back = io::ParseCameraYaml(text, "port.yaml", &error);
     ASSERT_TRUE(back) << error;
     ASSERT_TRUE(back->flat_port);
     EXPECT_EQ(back->flat_port->distance_mm, 25.0);
@@ -193,7 +194,7 @@ TEST(FlatPort, CameraFilesCarryThePort) {
     EXPECT_EQ(back->flat_port->glass_thickness_mm, 12.0);
     EXPECT_EQ(back->flat_port->water_index, 1.339);
   }
-  const std::string base = CameraToRosYaml(MakePinholeCamera(700.0, 640, 480));
+  const std::string base = io::CameraToRosYaml(MakePinholeCamera(700.0, 640, 480));
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"flat_port: {tilt_x_deg: 2}", "flat_port.distance_mm: missing"},
       {"flat_port: {distance_mm: 20, water_index: 1.7}",
@@ -203,7 +204,7 @@ TEST(FlatPort, CameraFilesCarryThePort) {
   };
   for (const auto& [extra, expected] : cases) {
     std::string error;
-    EXPECT_FALSE(ParseCameraYaml(base + extra + "\n", "port.yaml", &error)) << extra;
+    EXPECT_FALSE(io::ParseCameraYaml(base + extra + "\n", "port.yaml", &error)) << extra;
     EXPECT_NE(error.find(expected), std::string::npos)
         << "'" << error << "' lacks '" << expected << "'";
   }

@@ -36,7 +36,7 @@ TEST(Layout, YamlRoundTrip) {
   l.landmarks[3].group = "marker";
   l.landmarks.push_back({42, {0, 0, -150}, "white", "centre"});
   std::string error;
-  const auto back = ParseLayoutYaml(LayoutToYaml(l), "mem", &error);
+  const auto back = io::ParseLayoutYaml(io::LayoutToYaml(l), "mem", &error);
   ASSERT_TRUE(back) << error;
   ASSERT_EQ(back->landmarks.size(), 9u);
   EXPECT_EQ(back->landmarks[8].id, 42);
@@ -56,8 +56,8 @@ TEST(Layout, YamlRoundTripQuotesAndKeepsEveryDigit) {
   l.landmarks[1].group = "[rim]";
   l.landmarks[2].position_in_station_mm.x() = 1.0 / 3.0;
   std::string error;
-  const auto back = ParseLayoutYaml(LayoutToYaml(l), "mem", &error);
-  ASSERT_TRUE(back) << error << "\n" << LayoutToYaml(l);
+  const auto back = io::ParseLayoutYaml(io::LayoutToYaml(l), "mem", &error);
+  ASSERT_TRUE(back) << error << "\n" << io::LayoutToYaml(l);
   EXPECT_EQ(back->name, l.name);
   EXPECT_EQ(back->landmarks[0].colour, l.landmarks[0].colour);
   EXPECT_EQ(back->landmarks[1].group, "[rim]");
@@ -104,7 +104,7 @@ TEST(Layout, BadFilesNameTheField) {
   };
   for (const auto& [text, expected] : cases) {
     std::string error;
-    EXPECT_FALSE(ParseLayoutYaml(text, "layout.yaml", &error)) << text;
+    EXPECT_FALSE(io::ParseLayoutYaml(text, "layout.yaml", &error)) << text;
     EXPECT_NE(error.find("layout.yaml"), std::string::npos) << error;
     EXPECT_NE(error.find(expected), std::string::npos)
         << "'" << error << "' lacks '" << expected << "'";
@@ -113,7 +113,7 @@ TEST(Layout, BadFilesNameTheField) {
 
 TEST(Layout, BundledFixtureLoads) {
   std::string error;
-  const auto l = ReadLayoutFile(
+  const auto l = io::ReadLayoutFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/paper_ring8.yaml", &error);
   ASSERT_TRUE(l) << error;
   EXPECT_EQ(l->landmarks.size(), 8u);

@@ -13,7 +13,7 @@
 #include "dockbench/render/water.h"
 #include "fixtures.h"
 
-namespace dockbench {
+namespace dockbench::render {
 namespace {
 
 using test_fixtures::FixtureCamera;
@@ -106,4 +106,4 @@ TEST(Deform, EachDeformationDoesWhatItSays) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::render

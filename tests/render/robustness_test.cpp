@@ -11,17 +11,17 @@
 #include "dockbench/render/render.h"
 #include "fixtures.h"
 
-namespace dockbench {
+namespace dockbench::render {
 namespace {
 
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
 
-FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f) {
+lights::FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f) {
   std::string error;
-  auto p = FramePipeline::Create(FixtureCamera(), layout, {}, &error);
+  auto p = lights::FramePipeline::Create(FixtureCamera(), layout, {}, &error);
   EXPECT_TRUE(p) << error;
-  return p ? p->Process(f.image) : FrameResult{};
+  return p ? p->Process(f.image) : lights::FrameResult{};
 }
 
 Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
@@ -47,14 +47,14 @@ TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d pose = FrontPose(6000);
   const RenderedFrame f = RenderStation(cam, layout, pose, RenderOptions{});
-  const FrameResult r = RunPipeline(layout, f);
+  const lights::FrameResult r = RunPipeline(layout, f);
   ASSERT_TRUE(r.has_pose());
   EXPECT_TRUE(ScoreFrame(f, pose, r).correct);
-  FrameResult ambiguous = r;
-  ambiguous.match.status = MatchStatus::kAmbiguous;
+  lights::FrameResult ambiguous = r;
+  ambiguous.match.status = lights::MatchStatus::kAmbiguous;
   EXPECT_FALSE(ScoreFrame(f, pose, ambiguous).correct);
   // The same assignment and position, the rotation 3 deg off: over the 2 deg bound.
-  FrameResult turned = r;
+  lights::FrameResult turned = r;
   turned.match.best.cam_from_station.rotation =
       RotationFromAngleAxis(Eigen::Vector3d(0, 0, 3.0 * M_PI / 180.0)) *
       r.match.best.cam_from_station.rotation;
@@ -65,4 +65,4 @@ TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
 }
 
 }  // namespace
-}  // namespace dockbench
+}  // namespace dockbench::render

@@ -30,17 +30,19 @@ int main(int argc, char** argv) {
   const std::string fixtures = argv[1];
   std::string error;
   const auto camera =
-      db::ReadCameraFile(fixtures + "/cameras/synthetic_1280x960.yaml", &error);
+      db::io::ReadCameraFile(fixtures + "/cameras/synthetic_1280x960.yaml", &error);
   if (!camera) return Fail(error);
-  const auto layout = db::ReadLayoutFile(fixtures + "/layouts/paper_ring8.yaml", &error);
+  const auto layout =
+      db::io::ReadLayoutFile(fixtures + "/layouts/paper_ring8.yaml", &error);
   if (!layout) return Fail(error);
 
   db::Rigid3d cam_from_station;
   cam_from_station.translation = Eigen::Vector3d(300.0, -200.0, 8000.0);
-  const db::RenderedFrame frame =
-      db::RenderStation(*camera, *layout, cam_from_station, db::RenderOptions{}, &error);
+  const db::render::RenderedFrame frame = db::render::RenderStation(
+      *camera, *layout, cam_from_station, db::render::RenderOptions{}, &error);
   if (frame.image.empty()) return Fail("render: " + error);
-  const db::LightDetection lights = db::DetectLights(frame.image, db::DetectorOptions{});
+  const db::lights::LightDetection lights =
+      db::lights::DetectLights(frame.image, db::lights::DetectorOptions{});
   if (lights.blobs.size() != layout->landmarks.size())
     return Fail("detect: " + std::to_string(lights.blobs.size()) + " blobs, expected " +
                 std::to_string(layout->landmarks.size()));
@@ -53,18 +55,19 @@ int main(int argc, char** argv) {
       (pose.best().cam_from_station.translation - cam_from_station.translation).norm();
   if (!(error_mm < 1e-3)) return Fail("pose: off by " + std::to_string(error_mm) + " mm");
 
-  if (!db::ReadTargetFile(fixtures + "/calib/opencv-left/target.yaml", &error))
+  if (!db::calib::ReadTargetFile(fixtures + "/calib/opencv-left/target.yaml", &error))
     return Fail(error);
-  if (!db::ReadStudyFile(fixtures + "/groundtest/paper_cases.yaml", &error))
+  if (!db::groundtest::ReadStudyFile(fixtures + "/groundtest/paper_cases.yaml", &error))
     return Fail(error);
-  const auto survey = db::ParseStationSurveyYaml(
+  const auto survey = db::navigation::ParseStationSurveyYaml(
       "latitude_deg: 36.06\nlongitude_deg: 120.32\ndepth_m: 12.5\nheading_deg: 90\n",
       "survey", &error);
   if (!survey) return Fail(error);
-  const db::NavigationFix fix =
-      db::CameraNavigationFix(*survey, Eigen::Vector3d(0.0, 0.0, -10000.0));
+  const db::navigation::NavigationFix fix =
+      db::navigation::CameraNavigationFix(*survey, Eigen::Vector3d(0.0, 0.0, -10000.0));
   if (!(std::abs(fix.depth_m - 12.5) < 0.01)) return Fail("navigation fix: depth");
-  const db::SymmetryReport symmetry = db::FindLayoutSymmetries(*layout, 1.0);
+  const db::layout::SymmetryReport symmetry =
+      db::layout::FindLayoutSymmetries(*layout, 1.0);
   std::printf("consumer: %zu lights found, pose within %.2g mm, %s\n",
               lights.blobs.size(), error_mm, symmetry.explanation.c_str());
   return 0;

@@ -24,7 +24,7 @@
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/termination.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct CalibrationOptions {
   DistortionModel model = DistortionModel::kRadTan;  // kRadTan or kFisheye
@@ -119,4 +119,4 @@ CrossValidation CrossValidateCalibration(const std::vector<CalibrationView>& vie
                                          int width_px, int height_px,
                                          const CalibrationOptions& options, int folds);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -2,7 +2,7 @@
 // vocabulary, not the pose solvers' (status.h).
 #pragma once
 
-namespace dockbench {
+namespace dockbench::calib {
 
 enum class CalibrationStatus {
   kOk = 0,
@@ -21,4 +21,4 @@ enum class CalibrationStatus {
 // "too_few_views", "degenerate", "no_start_pose", "solver_failed".
 const char* CalibrationStatusName(CalibrationStatus status);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

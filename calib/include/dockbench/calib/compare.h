@@ -10,7 +10,7 @@
 
 #include "dockbench/pose/camera.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 // The finest comparison grid: 1e7 points (a 4000 x 2500 image at 1 px).
 constexpr double kMaxCompareGridPoints = 1e7;
@@ -36,4 +36,4 @@ ProjectionDifference CompareProjectionsAligned(const CameraModel& a, const Camer
                                                double step_px = 20.0,
                                                double* rotation_deg = nullptr);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -17,7 +17,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/view.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct DetectionOptions {
   bool use_sector_based =
@@ -50,4 +50,4 @@ ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
 CalibrationView ViewFromDetection(const ViewDetection& detection,
                                   const CalibrationTarget& target);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

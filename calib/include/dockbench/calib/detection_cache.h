@@ -12,7 +12,7 @@
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/target.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 // Everything a detection depends on besides the image.
 std::string DetectionSettingsKey(const CalibrationTarget& target,
@@ -49,4 +49,4 @@ class DetectionCache {
       entries_;  // name -> (stamp, detection)
 };
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

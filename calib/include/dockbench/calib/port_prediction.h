@@ -13,7 +13,7 @@
 
 #include "dockbench/pose/camera.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct EquivalentPinholeOptions {
   double min_range_mm = 1000.0,
@@ -60,4 +60,4 @@ std::vector<RangeError> PinholeErrorByRange(
     const std::vector<double>& ranges_mm,
     const std::vector<Eigen::Vector3d>& landmarks_mm, double grid_step_px = 40.0);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -19,7 +19,7 @@
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/termination.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct RefractiveOptions {
   FlatPort initial_port;  // start, and the fixed glass / indices
@@ -84,4 +84,4 @@ CrossValidation CrossValidateDomePort(const CameraModel& in_air,
                                       const std::vector<CalibrationView>& views,
                                       const DomeRefractiveOptions& options, int folds);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

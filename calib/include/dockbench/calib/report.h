@@ -15,7 +15,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/uncertainty.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct CalibrationReportInput {
   std::string title = "calib-air";
@@ -43,4 +43,4 @@ bool WriteCalibrationReport(const std::string& out_dir, const CalibrationReportI
 bool FillCalibrationReport(const std::string& dir, const CalibrationReportInput& in,
                            bool plots, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::calib {
 
 enum class TargetType { kChessboard, kCircles, kAsymmetricCircles, kCharuco };
 
@@ -61,4 +61,4 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
                                                  const std::string& source,
                                                  std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -20,7 +20,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct UncertaintyMap {
   bool ok = false;
@@ -44,4 +44,4 @@ UncertaintyMap ProjectionUncertaintyMap(const CameraModel& camera,
                                         const Eigen::MatrixXd& covariance,
                                         double distance_mm = 0.0, double step_px = 20.0);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

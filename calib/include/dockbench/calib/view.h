@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct CalibrationView {
   std::string name;
@@ -13,4 +13,4 @@ struct CalibrationView {
   std::vector<Eigen::Vector2d> image_points_px;
 };
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

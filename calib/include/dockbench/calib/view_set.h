@@ -13,7 +13,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/io/frame_reader.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 enum class ViewSetStatus {
   kOk,
@@ -58,9 +58,9 @@ ViewSet DetectViewsInImages(const std::string& folder_or_glob,
 // Frames from `next` (false at the end; an empty image with *error set for
 // a frame that cannot be decoded); `stamp` identifies the video's content for
 // the cache (FileStamp of the file).
-ViewSet DetectViewsInFrames(const FrameReader& next, int total_frames,
+ViewSet DetectViewsInFrames(const io::FrameReader& next, int total_frames,
                             const std::string& source, const std::string& stamp,
                             const CalibrationTarget& target,
                             const ViewSetOptions& options);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

@@ -18,7 +18,7 @@
 #include "dockbench/calib/view_set.h"
 #include "dockbench/calib/water_report.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 // The in-air tool's report of a pinhole calibration of these views:
 // cross-validation (folds >= 2) and the projection-uncertainty map included.
@@ -85,4 +85,4 @@ WaterCalibration CalibrateInWater(const WaterReportInput& described, const ViewS
 WaterCalibration PredictInWater(const WaterReportInput& described,
                                 const WaterCalibrationOptions& options);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

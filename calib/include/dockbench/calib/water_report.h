@@ -18,7 +18,7 @@
 #include "dockbench/calib/report.h"
 #include "dockbench/io/camera_io.h"
 
-namespace dockbench {
+namespace dockbench::calib {
 
 struct PredictionCheck {
   std::string name;  // "predicted (port)", "focal x 1.333"
@@ -34,7 +34,7 @@ struct PredictionCheck {
 struct WaterReportInput {
   std::string air_path, port_path, layout_path;
   std::optional<CameraModel> in_air;
-  std::optional<PortDescription> port_description;
+  std::optional<io::PortDescription> port_description;
   // Model 1, with the in-air tool's full report (written to pinhole/).
   std::optional<CalibrationReportInput> pinhole;
   // Model 2.
@@ -61,4 +61,4 @@ bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bo
 bool FillWaterReport(const std::string& dir, const WaterReportInput& in, bool plots,
                      std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::calib

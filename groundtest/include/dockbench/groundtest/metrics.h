@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::groundtest {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;  // yaw, pitch, roll (deg), x, y, z (mm)
 
@@ -42,4 +42,4 @@ struct Boresight {
 Boresight EstimateBoresight(const std::vector<Eigen::Matrix3d>& R_truth,
                             const std::vector<Eigen::Matrix3d>& R_estimate);
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

@@ -17,7 +17,7 @@
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 
 struct ReportOptions {
   bool plots = true;
@@ -42,4 +42,4 @@ bool WriteGroundStudyReport(const Study& study, const GroundStudyResult& result,
                             const std::string& out_dir, const ReportOptions& options,
                             std::vector<std::string>* notes, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

@@ -12,7 +12,7 @@
 #include "dockbench/groundtest/metrics.h"
 #include "dockbench/groundtest/study.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 
 struct TrialOutcome {
   bool ok = false;
@@ -87,4 +87,4 @@ GroundStudyResult RunGroundStudy(const Study& study,
 // The per-trial seed: SplitMix64 of the study seed mixed with the indices.
 std::uint64_t TrialSeed(std::uint64_t seed, int level, int case_index, int trial);
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

@@ -32,7 +32,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::groundtest {
 
 struct GroundCase {
   std::string id;
@@ -78,4 +78,4 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& source,
                                     const std::string& base_dir, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::groundtest

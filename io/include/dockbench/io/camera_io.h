@@ -22,7 +22,7 @@
 
 #include "dockbench/pose/camera.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 std::optional<CameraModel> ReadCameraFile(const std::string& path, std::string* error);
 // Same, from YAML text; `source_name` is used in error messages.
@@ -55,4 +55,4 @@ std::string CameraToOpenCvYaml(const CameraModel& camera);
 bool WriteCameraRosYaml(const CameraModel& camera, const std::string& path,
                         std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace dockbench {
+namespace dockbench::io {
 
 // The largest input file any loader reads (a study of 50,000 cases is ~12 MB).
 constexpr std::uint64_t kMaxInputFileBytes = 64ull << 20;
@@ -38,4 +38,4 @@ bool ProgramOnPath(const std::string& program);
 bool RunGnuplot(const std::string& program, const std::string& dir,
                 const std::string& script, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::io {
 
 // False at the end. A frame that cannot be decoded gives true, an empty
 // image and *error ("<file>: <reason>"); otherwise *error is cleared.
@@ -20,4 +20,4 @@ using FrameReader =
 // channels); a frame's name is its file name.
 FrameReader ImageFileReader(std::vector<std::string> paths);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -13,7 +13,7 @@
 
 #include "dockbench/pose/image_limits.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 // An image file larger than this is not read.
 constexpr std::uint64_t kMaxImageFileBytes = 1ull << 30;
@@ -49,4 +49,4 @@ class QuietStderr {
 // Image files of a folder (sorted by name) or of a glob pattern.
 std::vector<std::string> ListImages(const std::string& folder_or_glob);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -15,11 +15,11 @@
 
 #include "dockbench/pose/layout.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error);
 std::optional<Layout> ParseLayoutYaml(const std::string& text,
                                       const std::string& source_name, std::string* error);
 std::string LayoutToYaml(const Layout& layout);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::io {
 
 struct FrameObservation {
   std::string frame_id;
@@ -31,4 +31,4 @@ std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
 
 std::string ObservationsToCsv(const std::vector<FrameObservation>& frames);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

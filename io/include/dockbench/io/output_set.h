@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::io {
 
 class OutputSet {
  public:
@@ -78,4 +78,4 @@ class OutputSet {
       created_parents_;  // made for a folder output; removed again on failure
 };
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -16,7 +16,7 @@
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
-namespace dockbench {
+namespace dockbench::io {
 
 struct PoseRecord {
   std::string frame;
@@ -59,4 +59,4 @@ std::string PoseCsvRow(const PoseRecord& record);
 // A CSV field, quoted when it holds a comma, quote or newline.
 std::string CsvQuote(const std::string& field);
 
-}  // namespace dockbench
+}  // namespace dockbench::io

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace dockbench::report_format {
+namespace dockbench::io::report_format {
 
 inline std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
@@ -26,4 +26,4 @@ inline nlohmann::json Number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-}  // namespace dockbench::report_format
+}  // namespace dockbench::io::report_format

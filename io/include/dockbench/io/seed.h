@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace dockbench {
+namespace dockbench::io {
 
 // True and *seed for digits only, without sign, exponent or overflow.
 inline bool ParseSeed(const std::string& text, std::uint64_t* seed) {
@@ -22,4 +22,4 @@ inline bool ParseSeed(const std::string& text, std::uint64_t* seed) {
   return true;
 }
 
-}  // namespace dockbench
+}  // namespace dockbench::io

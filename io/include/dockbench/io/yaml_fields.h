@@ -13,7 +13,7 @@
 
 #include "dockbench/io/seed.h"
 
-namespace dockbench::yaml_util {
+namespace dockbench::io::yaml_util {
 
 // Thrown inside loaders only and turned into "<file>: <field>: <what>" at the
 // loader's boundary; never escapes a public function.
@@ -164,4 +164,4 @@ auto ParseReporting(const std::string& source, std::string* error, Parse parse)
   return std::nullopt;
 }
 
-}  // namespace dockbench::yaml_util
+}  // namespace dockbench::io::yaml_util

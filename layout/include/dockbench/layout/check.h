@@ -19,7 +19,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 
 // The camera's pose for a cell: at distance_m from the station origin, in the
 // direction given by bearing (about the station's y axis, positive towards
@@ -69,4 +69,4 @@ LayoutCheckResult RunLayoutCheck(const Layout& layout, const CameraModel& camera
                                  const Envelope& envelope,
                                  const LayoutCheckOptions& options = {});
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -9,7 +9,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 
 struct Detectability {
   int num_lights = 0;
@@ -33,4 +33,4 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
                                     const Rigid3d& cam_from_station,
                                     const Envelope& envelope, const WaterType& water);
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::layout {
 
 struct WaterType {
   std::string name;
@@ -64,4 +64,4 @@ std::optional<Envelope> ReadEnvelopeFile(const std::string& path, std::string* e
 std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
                                           const std::string& source, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

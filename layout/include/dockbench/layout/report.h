@@ -14,7 +14,7 @@
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/envelope.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 
 struct LayoutReportInput {
   std::string layout_path;
@@ -33,4 +33,4 @@ bool WriteLayoutReport(const std::vector<LayoutReportInput>& layouts,
                        const std::string& envelope_path, const std::string& out_dir,
                        bool plots, std::vector<std::string>* notes, std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -10,7 +10,7 @@
 
 #include "dockbench/pose/layout.h"
 
-namespace dockbench {
+namespace dockbench::layout {
 
 struct LayoutSymmetry {
   std::vector<int> permutation;  // light i maps onto light permutation[i] (indices)
@@ -33,4 +33,4 @@ struct SymmetryReport {
 // tolerance_mm: how far a mapped light may be from its image and still count.
 SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm);
 
-}  // namespace dockbench
+}  // namespace dockbench::layout

@@ -21,7 +21,7 @@
 
 #include "dockbench/lights/threshold.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 struct Blob {
   Eigen::Vector2d centroid_px = Eigen::Vector2d::Zero();
@@ -137,4 +137,4 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& options,
                             DetectorWorkspace* workspace);
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

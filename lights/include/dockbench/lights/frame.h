@@ -9,7 +9,7 @@
 #include "dockbench/lights/detect.h"
 #include "dockbench/lights/match.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 struct FramePipelineOptions {
   DetectorOptions detector;
@@ -30,6 +30,8 @@ struct FrameResult {
   // search while tracking), "lost" (tracking on, no pose), "started".
   std::string tracking = "off";
   double detect_ms = 0.0, match_ms = 0.0;
+  // As MatchResult's: ok() unambiguous, has_pose() ok or ambiguous.
+  bool ok() const { return match.ok() && detection.status == DetectionStatus::kOk; }
   bool has_pose() const {
     return match.has_pose() && detection.status == DetectionStatus::kOk;
   }
@@ -73,4 +75,4 @@ class FramePipeline {
   DetectorWorkspace workspace_;
 };
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

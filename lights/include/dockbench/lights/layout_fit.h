@@ -26,7 +26,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 struct LayoutFitFrame {
   std::string name;               // for reports (e.g. the image file)
@@ -135,4 +135,4 @@ std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& result,
 // The fitted layout as a layout file, with a comment header saying where it came from.
 std::string FittedLayoutYaml(const LayoutFitResult& fit, const std::string& layout_path);
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -37,7 +37,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 struct MatchOptions {
   // Gate: chi2 <= the chi-square quantile of 2n - 6 degrees of freedom at
@@ -122,6 +122,10 @@ struct MatchResult {
   double pixel_sigma_px = 0.0;  // RMS of the matched centroids' sigmas
   std::string method;           // "track", "ring", "ring+track", "exhaustive"
   int hypotheses = 0;
+  // ok(): one assignment explains the image (status kOk), as ok() means on
+  // every dockbench result. has_pose(): a pose is given, also when it is
+  // ambiguous (its identities one of several; see alternatives).
+  bool ok() const { return status == MatchStatus::kOk; }
   bool has_pose() const {
     return status == MatchStatus::kOk || status == MatchStatus::kAmbiguous;
   }
@@ -157,8 +161,4 @@ class LightMatcher {
   bool size_cue_ = false;
 };
 
-// Chi-square quantile for dof degrees of freedom at normal deviate z
-// (Wilson-Hilferty; within 1 % of the exact value for dof >= 2 at z = 3).
-double ChiSquareQuantile(int dof, double z);
-
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -20,7 +20,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 // Each field is the command-line option of the same name (pose --help).
 struct FramePoseOptions {
@@ -36,7 +36,7 @@ struct FramePoseOptions {
   std::optional<AttitudePrior> attitude_prior;
   bool track = false;
   std::string field = "frame";  // frame, even, odd (interlaced video)
-  std::optional<StationSurvey> survey;
+  std::optional<navigation::StationSurvey> survey;
 };
 
 // One frame's outcome.
@@ -44,7 +44,8 @@ struct FramePose {
   std::string frame;  // the reader's name for it
   FrameResult lights;
   std::vector<int> matched_ids;  // layout ids of the matched lights, layout order
-  std::optional<NavigationFix> navigation;
+  std::optional<navigation::NavigationFix> navigation;
+  bool ok() const { return lights.ok(); }
   bool has_pose() const { return lights.has_pose(); }
 };
 
@@ -101,14 +102,14 @@ struct FramesResult {
 };
 using FramePoseSink =
     std::function<bool(const FramePose& pose, const cv::Mat& image, std::string* error)>;
-FramesResult PoseFrames(FramePoser& poser, const FrameReader& next,
+FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
                         const FramePoseSink& on_frame, bool keep_sequence);
 
 // What `dockbench pose` prints for a frame of camera frames: the pose
 // record (pose_writer.h) with the pipeline's status, the detection, the
 // assignment, the measured centre of every matched light and unmatched blob,
 // tracking and the navigation fix.
-PoseRecord PoseRecordFromFrame(const FramePose& pose);
+io::PoseRecord PoseRecordFromFrame(const FramePose& pose);
 nlohmann::json FramePoseJson(const FramePose& pose, const Layout& layout,
                              bool all_candidates, bool track);
 // The CSV header (with its newline): PoseCsvHeader's columns, then blobs,
@@ -123,4 +124,4 @@ std::string FramePoseCsvRow(const FramePose& pose);
 cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
                       const Layout& layout, const FrameResult& result);
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -12,7 +12,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::lights {
 
 struct SequenceFrame {
   std::string name;
@@ -48,4 +48,4 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
                         const std::vector<SequenceFrame>& frames, bool plots,
                         std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace dockbench {
+namespace dockbench::lights {
 
 // Which single channel the detector works on.
 struct ChannelSelection {
@@ -59,4 +59,4 @@ void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& option
                           const BackgroundStats& background, cv::Mat* mask,
                           cv::Mat* integral, cv::Mat* above);
 
-}  // namespace dockbench
+}  // namespace dockbench::lights

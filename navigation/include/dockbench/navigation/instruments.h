@@ -22,7 +22,7 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::navigation {
 
 struct CompassReading {
   double heading_deg = 0.0;
@@ -58,4 +58,4 @@ Eigen::Vector3d StationInCameraMm(const GeodeticPosition& camera,
                                   const GeodeticPosition& station,
                                   const CompassReading& camera_compass);
 
-}  // namespace dockbench
+}  // namespace dockbench::navigation

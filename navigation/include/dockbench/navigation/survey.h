@@ -17,7 +17,7 @@
 
 #include "dockbench/navigation/instruments.h"
 
-namespace dockbench {
+namespace dockbench::navigation {
 
 struct StationSurvey {
   double latitude_deg = 0.0;
@@ -45,4 +45,4 @@ std::optional<StationSurvey> ParseStationSurveyYaml(const std::string& text,
 std::optional<StationSurvey> ReadStationSurveyFile(const std::string& path,
                                                    std::string* error);
 
-}  // namespace dockbench
+}  // namespace dockbench::navigation

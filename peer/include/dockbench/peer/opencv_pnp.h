@@ -14,7 +14,7 @@
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
-namespace dockbench {
+namespace dockbench::peer {
 
 enum class OpenCvPnpMethod { kIterative, kEpnp, kSqpnp, kIppe };
 
@@ -48,7 +48,8 @@ OpenCvPnpResult SolveOpenCvPnp(const CameraModel& camera,
 
 // What `dockbench pose` prints for it (pose_writer.h): the solutions with
 // their RMS; no cost, residuals or covariance.
-PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
-                                const std::string& solver, const OpenCvPnpResult& result);
+io::PoseRecord PoseRecordFromOpenCv(const std::string& frame, const std::vector<int>& ids,
+                                    const std::string& solver,
+                                    const OpenCvPnpResult& result);
 
-}  // namespace dockbench
+}  // namespace dockbench::peer

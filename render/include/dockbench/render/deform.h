@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-namespace dockbench {
+namespace dockbench::render {
 
 struct ImageDeformation {
   double blur_sigma_px = 0.0;  // 0: none
@@ -24,4 +24,4 @@ struct ImageDeformation {
 // In place on a CV_32FC1 or CV_32FC3 image with values in [0, 1].
 void ApplyDeformation(const ImageDeformation& deformation, cv::Mat* image_f32);
 
-}  // namespace dockbench
+}  // namespace dockbench::render

@@ -35,7 +35,7 @@
 #include "dockbench/render/deform.h"
 #include "dockbench/render/water.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 // A horizontal water surface above the station, mirroring its lights.
 struct WaterSurface {
@@ -117,4 +117,4 @@ Eigen::Vector3d NominalLightColourBgr(const std::string& colour);
 // detector cannot be expected to separate them.
 bool LightsSeparable(const std::vector<RenderedLight>& lights, double min_gap_px = 2.0);
 
-}  // namespace dockbench
+}  // namespace dockbench::render

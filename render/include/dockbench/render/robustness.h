@@ -14,7 +14,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/render/render.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 // A straight approach along the station axis from from_mm to to_mm (range
 // of the station origin), n frames, with a slow lateral weave and small
@@ -34,7 +34,7 @@ struct FrameScore {
   double rotation_error_deg = 0.0;
 };
 FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& true_cam_from_station,
-                      const FrameResult& result,
+                      const lights::FrameResult& result,
                       double max_position_error_fraction = 0.05,
                       double max_rotation_error_deg = 2.0);
 
@@ -47,7 +47,7 @@ struct RobustnessOptions {
   // own deformation (blur, hsv, gamma or illumination) to the row's level in
   // place of the base's value of that one and keeps the base's others.
   RenderOptions render;
-  FramePipelineOptions pipeline;
+  lights::FramePipelineOptions pipeline;
 };
 
 struct RobustnessRow {
@@ -71,4 +71,4 @@ std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows,
                                const std::string& camera_name,
                                const std::string& layout_name);
 
-}  // namespace dockbench
+}  // namespace dockbench::render

@@ -16,7 +16,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench {
+namespace dockbench::render {
 
 // The ray of a pixel in the camera frame: origin (mm) and direction; false
 // when the pixel has no ray (outside the model's valid region).
@@ -40,7 +40,7 @@ struct TargetRenderOptions {
 class TargetRenderer {
  public:
   TargetRenderer(const PixelRayFunction& rays, int width_px, int height_px,
-                 const CalibrationTarget& target,
+                 const calib::CalibrationTarget& target,
                  const TargetRenderOptions& options = {});
   ~TargetRenderer();
   // 8-bit gray image of the target seen with pose cam_from_target (mm).
@@ -52,4 +52,4 @@ class TargetRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace dockbench
+}  // namespace dockbench::render

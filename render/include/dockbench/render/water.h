@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-namespace dockbench {
+namespace dockbench::render {
 
 struct WaterType {
   std::string name;
@@ -30,4 +30,4 @@ std::optional<WaterType> WaterTypeByName(const std::string& name);
 // The names WaterTypeByName knows, comma separated (for messages).
 const char* WaterTypeNames();
 
-}  // namespace dockbench
+}  // namespace dockbench::render
