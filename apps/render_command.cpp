@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "dockbench/groundtest/robustness.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/layout_io.h"
@@ -14,7 +15,6 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
-#include "dockbench/render/robustness.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -103,8 +103,8 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
           std::isfinite(a.approach[1])))
       throw InputError(
           "--approach: expected FROM_M,TO_M,FRAMES (positive, at most 100000 frames)");
-    poses = render::ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0,
-                                  static_cast<int>(a.approach[2]));
+    poses = groundtest::ApproachPoses(a.approach[0] * 1000.0, a.approach[1] * 1000.0,
+                                      static_cast<int>(a.approach[2]));
   }
   // Each frame is rendered and written straight into the staging folder, so
   // a long sequence is never held in memory; the folder replaces the output
@@ -160,7 +160,7 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.render.layout_path, &error);
   if (!layout) throw InputError(error);
-  render::RobustnessOptions o;
+  groundtest::RobustnessOptions o;
   o.render = MakeRenderOptions(a.render);
   o.trials = a.trials;
   o.seed = a.render.seed;
@@ -172,10 +172,10 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
       throw InputError("--ranges: each range must be in (0, 1000) m");
     o.ranges_mm.push_back(r * 1000.0);
   }
-  const auto rows = render::RunRobustnessStudy(*camera, *layout, o, &error);
+  const auto rows = groundtest::RunRobustnessStudy(*camera, *layout, o, &error);
   if (rows.empty()) throw InputError(error);
   outputs.Stage(a.output_path,
-                render::RobustnessMarkdown(
+                groundtest::RobustnessMarkdown(
                     rows, o, camera->name.empty() ? a.render.camera_path : camera->name,
                     layout->name.empty() ? a.render.layout_path : layout->name));
   outputs.Commit();

@@ -5,12 +5,12 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "dockbench/groundtest/robustness.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
-#include "dockbench/render/robustness.h"
 #include "fixtures.h"
 #include "test_random.h"
 
@@ -293,7 +293,7 @@ TEST(Match, DistinguishedLightFixesTheAssignment) {
         render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
     ASSERT_EQ(r.status, "ok") << r.message << " at " << range;
-    const render::FrameScore s = render::ScoreFrame(f, truth, r);
+    const groundtest::FrameScore s = groundtest::ScoreFrame(f, truth, r);
     EXPECT_TRUE(s.correct) << range << " position error " << s.position_error_mm;
     EXPECT_LT(s.rotation_error_deg, 0.5);
     EXPECT_EQ(r.match.best.matched, 8);
@@ -318,7 +318,7 @@ TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   const FrameResult with_prior = RunPipeline(layout, f, o);
   ASSERT_EQ(with_prior.status, "ok");
   EXPECT_TRUE(with_prior.ok());
-  EXPECT_TRUE(render::ScoreFrame(f, truth, with_prior).correct);
+  EXPECT_TRUE(groundtest::ScoreFrame(f, truth, with_prior).correct);
 }
 
 TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
@@ -333,7 +333,7 @@ TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
   for (const auto& m : f.reflections) ASSERT_TRUE(m.visible());
   const FrameResult r = RunPipeline(layout, f);
   ASSERT_EQ(r.status, "ok") << r.message;
-  EXPECT_TRUE(render::ScoreFrame(f, truth, r).correct);
+  EXPECT_TRUE(groundtest::ScoreFrame(f, truth, r).correct);
   int reflections = 0;
   for (const auto& u : r.match.unmatched)
     reflections += u.reason.rfind("reflection", 0) == 0;
@@ -364,7 +364,7 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
                 5.0);
     } else {
       EXPECT_EQ(r.status, "ok");
-      EXPECT_TRUE(render::ScoreFrame(f, truth, r).correct) << name;
+      EXPECT_TRUE(groundtest::ScoreFrame(f, truth, r).correct) << name;
     }
   }
 }
@@ -416,7 +416,7 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   const FrameResult stated = RunPipeline(drawing, f, o);
   ASSERT_TRUE(stated.has_pose()) << stated.status << ": " << stated.message;
   EXPECT_EQ(stated.match.best.matched, 8);
-  const render::FrameScore score = render::ScoreFrame(f, truth, stated);
+  const groundtest::FrameScore score = groundtest::ScoreFrame(f, truth, stated);
   // The right lights; the pose carries the layout's error, in position and
   // in rotation (7.3 deg measured: 2 cm per light tilts a 3 m view of a
   // planar ring), more than the robustness score's 2 deg allows.

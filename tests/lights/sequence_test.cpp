@@ -4,10 +4,10 @@
 // reported covariance; frames that see too few lights say so.
 #include <gtest/gtest.h>
 
+#include "dockbench/groundtest/robustness.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/render/render.h"
-#include "dockbench/render/robustness.h"
 #include "fixtures.h"
 
 namespace dockbench::lights {
@@ -43,7 +43,7 @@ Totals RunApproach(const render::RenderOptions& base, bool track) {
   auto pipeline = FramePipeline::Create(camera, layout, o, &error);
   EXPECT_TRUE(pipeline) << error;
   Totals t;
-  const auto poses = render::ApproachPoses(15000.0, 1000.0, 60);
+  const auto poses = groundtest::ApproachPoses(15000.0, 1000.0, 60);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     render::RenderOptions ro = base;
     ro.seed = 100 + i;
@@ -55,7 +55,7 @@ Totals RunApproach(const render::RenderOptions& base, bool track) {
     bool all_visible = true;
     for (const auto& l : f.lights)
       all_visible = all_visible && l.visible() && l.peak >= 0.1;
-    const render::FrameScore s = render::ScoreFrame(f, poses[i], r);
+    const groundtest::FrameScore s = groundtest::ScoreFrame(f, poses[i], r);
     if (all_visible && render::LightsSeparable(f.lights, 3.0)) {
       ++t.all_visible;
       t.correct_when_all_visible += s.correct;

@@ -1,3 +1,3 @@
 dockbench_test(render_tests
-  SOURCES render_test.cpp robustness_test.cpp
-  LIBS dockbench::render dockbench::lights)
+  SOURCES render_test.cpp
+  LIBS dockbench::render)

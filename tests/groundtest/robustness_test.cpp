@@ -1,5 +1,5 @@
 // The robustness study (robustness.h): its rows and what counts as correct.
-#include "dockbench/render/robustness.h"
+#include "dockbench/groundtest/robustness.h"
 
 #include <gtest/gtest.h>
 
@@ -11,13 +11,13 @@
 #include "dockbench/render/render.h"
 #include "fixtures.h"
 
-namespace dockbench::render {
+namespace dockbench::groundtest {
 namespace {
 
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
 
-lights::FrameResult RunPipeline(const Layout& layout, const RenderedFrame& f) {
+lights::FrameResult RunPipeline(const Layout& layout, const render::RenderedFrame& f) {
   std::string error;
   auto p = lights::FramePipeline::Create(FixtureCamera(), layout, {}, &error);
   EXPECT_TRUE(p) << error;
@@ -46,7 +46,8 @@ TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
   const CameraModel cam = FixtureCamera();
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d pose = FrontPose(6000);
-  const RenderedFrame f = RenderStation(cam, layout, pose, RenderOptions{});
+  const render::RenderedFrame f =
+      render::RenderStation(cam, layout, pose, render::RenderOptions{});
   const lights::FrameResult r = RunPipeline(layout, f);
   ASSERT_TRUE(r.has_pose());
   EXPECT_TRUE(ScoreFrame(f, pose, r).correct);
@@ -65,4 +66,4 @@ TEST(Robustness, AnAmbiguousOrTurnedPoseIsNotCorrect) {
 }
 
 }  // namespace
-}  // namespace dockbench::render
+}  // namespace dockbench::groundtest

@@ -2,7 +2,9 @@
 // deformations, measured on rendered frames with known truth: per
 // deformation and level, the share of frames with a correct pose and the
 // median position error. `dockbench robustness` prints it; docs/ keeps the
-// generated table.
+// generated table. A study like the ground study, so it lives with it: it
+// renders (render/) and runs the pipeline (lights/), which link neither
+// each other nor this.
 #pragma once
 
 #include <cstdint>
@@ -14,7 +16,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/render/render.h"
 
-namespace dockbench::render {
+namespace dockbench::groundtest {
 
 // A straight approach along the station axis from from_mm to to_mm (range
 // of the station origin), n frames, with a slow lateral weave and small
@@ -33,7 +35,8 @@ struct FrameScore {
   double position_error_mm = 0.0;
   double rotation_error_deg = 0.0;
 };
-FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& true_cam_from_station,
+FrameScore ScoreFrame(const render::RenderedFrame& truth,
+                      const Rigid3d& true_cam_from_station,
                       const lights::FrameResult& result,
                       double max_position_error_fraction = 0.05,
                       double max_rotation_error_deg = 2.0);
@@ -46,7 +49,7 @@ struct RobustnessOptions {
   // The base: the "none" row renders it as given; every other row sets its
   // own deformation (blur, hsv, gamma or illumination) to the row's level in
   // place of the base's value of that one and keeps the base's others.
-  RenderOptions render;
+  render::RenderOptions render;
   lights::FramePipelineOptions pipeline;
 };
 
@@ -71,4 +74,4 @@ std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows,
                                const std::string& camera_name,
                                const std::string& layout_name);
 
-}  // namespace dockbench::render
+}  // namespace dockbench::groundtest

@@ -1,4 +1,4 @@
-#include "dockbench/render/robustness.h"
+#include "dockbench/groundtest/robustness.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "dockbench/pose/synthetic.h"
 
-namespace dockbench::render {
+namespace dockbench::groundtest {
 
 std::vector<Rigid3d> ApproachPoses(double from_mm, double to_mm, int n) {
   std::vector<Rigid3d> poses;
@@ -26,7 +26,7 @@ std::vector<Rigid3d> ApproachPoses(double from_mm, double to_mm, int n) {
   return poses;
 }
 
-FrameScore ScoreFrame(const RenderedFrame& truth, const Rigid3d& pose,
+FrameScore ScoreFrame(const render::RenderedFrame& truth, const Rigid3d& pose,
                       const lights::FrameResult& r, double max_fraction,
                       double max_rotation_deg) {
   FrameScore s;
@@ -96,14 +96,15 @@ std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera,
       sampler.max_roll_deg = 15.0;
       sampler.field_fraction = 0.4;
       const Rigid3d pose = SampleDockingPose(camera, sampler, &rng);
-      RenderOptions ro = o.render;
+      render::RenderOptions ro = o.render;
       ro.seed = DeriveSeed(o.seed, t, 1);
       const std::string name = level.name;
       if (name == "blur") ro.deformation.blur_sigma_px = level.value;
       if (name == "hsv") ro.deformation.hsv_scale = level.value;
       if (name == "gamma") ro.deformation.gamma = level.value;
       if (name == "illumination") ro.deformation.illumination_strength = level.value;
-      const RenderedFrame frame = RenderStation(camera, layout, pose, ro, error);
+      const render::RenderedFrame frame =
+          render::RenderStation(camera, layout, pose, ro, error);
       if (frame.image.empty()) return {};
       const lights::FrameResult result = pipeline->Process(frame.image);
       const FrameScore score = ScoreFrame(frame, pose, result);
@@ -125,7 +126,7 @@ std::vector<RobustnessRow> RunRobustnessStudy(const CameraModel& camera,
 
 namespace {
 // The base's deformations, for the header: " (blur 2 px, gamma 0.5)" or "".
-std::string BaseDeformationText(const RenderOptions& r) {
+std::string BaseDeformationText(const render::RenderOptions& r) {
   std::string parts;
   auto add = [&](const std::string& p) { parts += (parts.empty() ? "" : ", ") + p; };
   if (r.deformation.blur_sigma_px > 0.0)
@@ -175,4 +176,4 @@ std::string RobustnessMarkdown(const std::vector<RobustnessRow>& rows,
   return md;
 }
 
-}  // namespace dockbench::render
+}  // namespace dockbench::groundtest
