@@ -6,6 +6,7 @@ add_library(dockbench_lights
   src/detect.cpp
   src/frame.cpp
   src/layout_fit.cpp
+  src/assignment_search.cpp
   src/match.cpp
   src/match_stages.cpp
   src/pose_frames.cpp

@@ -1,6 +1,7 @@
 // The light matcher's stages (match.h), internal to the library: each a
 // function of its inputs so that it can be tested alone
-// (tests/lights/match_stages_test.cpp). LightMatcher::Match runs them in
+// (tests/lights/match_stages_test.cpp); the search itself is
+// AssignmentSearch (assignment_search.h). LightMatcher::Match runs them in
 // order: usable views, tracking from the prediction, the ring's candidate
 // sets, the assignment search on them (with its drop-one retry and the
 // exhaustive search for layouts without a ring), the lower of two images,

@@ -1,5 +1,6 @@
-// The light matcher's stages one at a time (lights/src/match_stages.h), on
-// exact projections of a ring: what each stage keeps, drops and decides.
+// The light matcher's stages one at a time (lights/src/match_stages.h and
+// the assignment search, assignment_search.h), on exact projections of a
+// ring: what each stage keeps, drops and decides.
 #include "match_stages.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "assignment_search.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/synthetic.h"
 #include "fixtures.h"
@@ -188,6 +190,123 @@ TEST(MatchStages, CombinationsAndAngularOrder) {
   EXPECT_TRUE(ConvexPosition(views, {0, 1, 2, 3}));
   views[3].ideal = {0.0, 0.0};  // inside the triangle of the others
   EXPECT_FALSE(ConvexPosition(views, {0, 1, 2, 3}));
+}
+
+// The paper's ring of 8, its lights in angular order as LightMatcher finds
+// them, and exact views of it from truth.
+struct RingScene {
+  CameraModel camera = FixtureCamera();
+  Layout layout = MakePaperStationLayout();
+  Rigid3d truth = MakeCamFromStation({10.0, -5.0, 20.0}, {100, 50, 6000});
+  LayoutCues cues;
+  std::vector<BlobView> views;
+  MatchOptions options;
+  RingScene() {
+    for (int i = 0; i < static_cast<int>(layout.landmarks.size()); ++i)
+      cues.ring.push_back(i);
+    std::sort(cues.ring.begin(), cues.ring.end(), [&](int a, int b) {
+      const Eigen::Vector3d& pa = layout.landmarks[a].position_in_station_mm;
+      const Eigen::Vector3d& pb = layout.landmarks[b].position_in_station_mm;
+      return std::atan2(pa.y(), pa.x()) < std::atan2(pb.y(), pb.x());
+    });
+    cues.colour_class.assign(layout.landmarks.size(), -1);
+    views = MakeUsableViews(camera, RingBlobs(camera, layout, truth), options).views;
+  }
+  int ViewOfBlob(int blob) const {
+    for (int v = 0; v < static_cast<int>(views.size()); ++v)
+      if (views[v].index == blob) return v;
+    return -1;
+  }
+  std::vector<LightViewPair> TruePairs() const {
+    std::vector<LightViewPair> pairs;
+    for (int l = 0; l < static_cast<int>(layout.landmarks.size()); ++l)
+      pairs.push_back({l, ViewOfBlob(l)});
+    return pairs;
+  }
+};
+
+TEST(AssignmentSearch, TheTruePairsPassAndASwapFailsAsTheBestFailing) {
+  const RingScene s;
+  ASSERT_EQ(s.views.size(), 8u);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  LightAssignment a;
+  ASSERT_TRUE(search.Score(s.TruePairs(), s.truth, true, &a));
+  EXPECT_EQ(a.matched, 8);
+  EXPECT_EQ(a.dof, 10);
+  EXPECT_LT(a.chi2, 1e-3);  // exact pixels
+  for (int l = 0; l < 8; ++l) EXPECT_EQ(a.blob_of_light[l], l);
+  EXPECT_FALSE(search.best_failing());
+  std::vector<LightViewPair> swapped = s.TruePairs();
+  std::swap(swapped[0].second, swapped[1].second);  // neighbours
+  LightAssignment b;
+  EXPECT_FALSE(search.Score(swapped, s.truth, true, &b));
+  EXPECT_EQ(b.matched, 8);
+  EXPECT_TRUE(search.LitSide(b.cam_from_station))
+      << b.cam_from_station.translation.transpose();
+  ASSERT_TRUE(search.best_failing());
+  EXPECT_EQ(search.best_failing()->matched, 8);
+  EXPECT_GT(search.best_failing()->chi2, 100.0);
+}
+
+TEST(AssignmentSearch, ReprojectionPairsEachLightWithItsOwnBlobAndNoneFarOff) {
+  const RingScene s;
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  std::vector<LightViewPair> pairs = {{0, s.ViewOfBlob(0)}};
+  search.AddByReprojection(s.truth, &pairs, 2.0);
+  ASSERT_EQ(pairs.size(), 8u);
+  for (const auto& [l, v] : pairs) EXPECT_EQ(s.views[v].index, l);
+  Rigid3d off = s.truth;
+  off.translation.x() += 500.0;  // about 60 px at 6 m
+  std::vector<LightViewPair> none;
+  search.AddByReprojection(off, &none, 2.0);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST(AssignmentSearch, AHypothesisIsKeptOnceAndTheBudgetTruncatesTheSearch) {
+  RingScene s;
+  s.options.max_hypotheses = 2;
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  const std::vector<int> lights = {0, 1, 2, 3};
+  const std::vector<int> views = {s.ViewOfBlob(0), s.ViewOfBlob(1), s.ViewOfBlob(2),
+                                  s.ViewOfBlob(3)};
+  ASSERT_TRUE(search.Evaluate(lights, views));
+  ASSERT_EQ(search.passing().size(), 1u);
+  EXPECT_EQ(search.passing()[0].matched, 8);  // completed by reprojection
+  ASSERT_TRUE(search.Evaluate(lights, views));
+  EXPECT_EQ(search.passing().size(), 1u);  // the same assignment again
+  EXPECT_FALSE(search.truncated());
+  EXPECT_FALSE(search.Evaluate(lights, views));
+  EXPECT_TRUE(search.truncated());
+  EXPECT_EQ(search.hypotheses(), 2);
+}
+
+TEST(AssignmentSearch, TrackingFromANearPredictionFindsEveryLightAndAFarOneNothing) {
+  const RingScene s;
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  Rigid3d near = s.truth;
+  near.translation += Eigen::Vector3d(20.0, -10.0, 50.0);
+  ASSERT_TRUE(search.Track(near));
+  ASSERT_EQ(search.passing().size(), 1u);
+  EXPECT_EQ(search.passing()[0].matched, 8);
+  EXPECT_LT(
+      (search.passing()[0].cam_from_station.translation - s.truth.translation).norm(),
+      1.0);
+  AssignmentSearch far_search(s.camera, s.layout, s.options, s.cues, s.views);
+  Rigid3d far = s.truth;
+  far.translation.x() += 2000.0;
+  EXPECT_FALSE(far_search.Track(far));
+  EXPECT_TRUE(far_search.passing().empty());
+}
+
+TEST(AssignmentSearch, TheRingSearchFindsTheEightRotationsOfASymmetricRing) {
+  const RingScene s;
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  search.SearchRing(RingCandidateSets(s.views, 8, s.options));
+  // Eight-fold symmetry: every rotation of the ring explains the image.
+  EXPECT_EQ(search.passing().size(), 8u);
+  for (const auto& a : search.passing()) EXPECT_EQ(a.matched, 8);
+  EXPECT_FALSE(search.truncated());
+  EXPECT_FALSE(search.SearchExhaustive());  // 8 lights: more than 7
 }
 
 }  // namespace

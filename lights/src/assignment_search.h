@@ -1,0 +1,118 @@
+// Stage 3 of the light matcher (match_stages.h): the search for assignments
+// of blob views to the layout's lights that pass the gate, internal to the
+// library. Hypotheses come from the tracking prediction, from the ring's
+// candidate sets (each set in its cyclic order against every rotation and
+// subset of the ring, then each set less one blob) or, for layouts without a
+// ring, from every permutation. Each hypothesis is posed, completed by
+// reprojection and scored; what passes is collected, what fails best is kept
+// for the message. One object per Match call: it holds the call's state.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "dockbench/lights/match.h"
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/estimate.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+#include "match_stages.h"
+
+namespace dockbench::lights::match_stages {
+
+// What the layout offers the search: its ring (landmark indices in angular
+// order), the side the station is lit from, and the per-light cues.
+struct LayoutCues {
+  std::vector<int> ring;
+  Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ring_normal = Eigen::Vector3d::UnitZ();  // towards station +z
+  std::vector<int> colour_class;                           // per landmark; -1 without
+  bool colour_cue = false;  // the image is in colour and the layout has colours
+  bool size_cue = false;    // the layout has lights of different sizes
+};
+
+// A (landmark, view) pair: landmark index into the layout, view index into
+// the views.
+using LightViewPair = std::pair<int, int>;
+
+class AssignmentSearch {
+ public:
+  // views must have at least one element; camera, layout, cues and views
+  // must outlive the search.
+  AssignmentSearch(const CameraModel& camera, const Layout& layout, const MatchOptions& o,
+                   const LayoutCues& cues, const std::vector<BlobView>& views);
+
+  // The options the hypotheses are posed and refined with (the attitude
+  // prior, weighted like one median centroid).
+  const PoseEstimatorOptions& estimator_options() const { return estimator_options_; }
+  double prior_sigma_px() const { return prior_sigma_px_; }
+
+  // Whether a camera at cam_from_station sees the lit side of the ring
+  // (always, unless require_lit_side).
+  bool LitSide(const Rigid3d& cam_from_station) const;
+  // A pair's gate variance (px^2): the centroid's, and the stated layout
+  // error seen at the light's depth under pose.
+  double GateVariance(int view, const Eigen::Vector3d& p_station,
+                      const Rigid3d& pose) const;
+
+  // Adds, for each landmark not yet paired, the nearest free view within
+  // gate_px of its projection under pose (widened by the layout error).
+  void AddByReprojection(const Rigid3d& pose, std::vector<LightViewPair>* pairs,
+                         double gate_px) const;
+  // Scores a complete set of pairs from start, refined on them unless it is
+  // already their refined pose: chi2 against the gate, cue and prior costs.
+  // Returns whether it passes; *out is filled whenever the refinement is
+  // usable. A failing lit-side assignment may become best_failing().
+  bool Score(const std::vector<LightViewPair>& pairs, const Rigid3d& start, bool refine,
+             LightAssignment* out);
+  // One hypothesis (lights[i] seen in view_ids[i]): posed, completed by
+  // reprojection, scored, kept when it passes and is new. A hypothesis that
+  // fits only from behind marks its views as a reflection. Returns false when
+  // the hypothesis budget (max_hypotheses) is spent.
+  bool Evaluate(const std::vector<int>& lights, const std::vector<int>& view_ids);
+
+  // The prediction's reprojection decides the pairs; true when that passes.
+  bool Track(const Rigid3d& predicted);
+  // Every ring candidate set, then (when nothing passed, or to find the
+  // lower of two images) each set less one blob.
+  void SearchRing(const RingSets& ring_sets);
+  // Every permutation of as many views as lights (layouts without a ring);
+  // false when that is not possible (views != lights or more than 7).
+  bool SearchExhaustive();
+
+  const std::vector<LightAssignment>& passing() const { return passing_; }
+  const std::optional<LightAssignment>& best_failing() const { return best_failing_; }
+  bool is_reflection(int view) const { return reflection_[view]; }
+  int hypotheses() const { return hypotheses_; }
+  bool truncated() const { return truncated_; }
+
+ private:
+  void AddPassing(const LightAssignment& a);
+  // Whether a set of views uses a blob of an assignment that passed.
+  bool SharesAPassingBlob(const std::vector<int>& set) const;
+  // Every assignment of a set of views, in their cyclic order, to the ring
+  // that keeps the order: which ring positions are seen, and the rotation.
+  void TryRingSet(const std::vector<int>& set);
+  double LayoutErrorPx(double depth_mm) const;
+
+  const CameraModel& camera_;
+  const Layout& layout_;
+  const MatchOptions& o_;
+  const LayoutCues& cues_;
+  const std::vector<BlobView>& views_;
+  PoseEstimatorOptions estimator_options_;
+  double prior_sigma_px_ = 0.0;
+  double focal_px_ = 0.0;
+  std::vector<LightAssignment> passing_;
+  std::set<std::vector<int>> seen_;  // blob_of_light of each passing assignment
+  std::set<int> passing_blobs_;      // the blobs they use
+  std::optional<LightAssignment> best_failing_;
+  std::vector<bool> reflection_;
+  int hypotheses_ = 0;
+  bool truncated_ = false;
+};
+
+}  // namespace dockbench::lights::match_stages
