@@ -1,5 +1,5 @@
 dockbench_test(calib_tests
-  SOURCES calib_test.cpp refractive_test.cpp view_set_test.cpp
+  SOURCES calib_test.cpp detection_cache_test.cpp refractive_test.cpp view_set_test.cpp
           water_calibration_test.cpp
   LIBS dockbench::calib ${OpenCV_LIBS})
 # Ray-traced renders of every view: seconds in Release, minutes under the

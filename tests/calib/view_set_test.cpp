@@ -10,6 +10,7 @@
 
 #include "dockbench/calib/detect.h"
 #include "dockbench/io/image_io.h"
+#include "fixtures.h"
 #include "test_data.h"
 
 namespace dockbench::calib {
@@ -18,16 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kLeft = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-left";
 
-// A fresh folder per test, named after it.
-fs::path Scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / (std::string("dockbench_view_set_") + info->name() +
-                                   "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Scratch() { return test_fixtures::ScratchDir("dockbench_view_set"); }
 
 // The 13 real views of the OpenCV sample board: every one found, in the
 // order ListImages gives, each view pointing at its detection; a second run

@@ -1,10 +1,12 @@
-// The bundled cameras and layouts the lights tests use (fixtures/), read
-// through the product's own readers; a fixture that does not read is a
-// test failure, not a crash.
+// The bundled cameras and layouts the tests use (fixtures/), read through
+// the product's own readers (a fixture that does not read is a test
+// failure, not a crash), and a scratch folder per test.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <string>
 
 #include "dockbench/io/camera_io.h"
@@ -29,6 +31,18 @@ inline Layout FixtureLayout(const std::string& name) {
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
   EXPECT_TRUE(l) << error;
   return l ? *l : Layout{};
+}
+
+// A fresh, empty folder under the system's temporary one, named after the
+// running test and the process (parallel ctest runs do not collide).
+inline std::filesystem::path ScratchDir(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + "_" + info->name() + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace dockbench::test_fixtures

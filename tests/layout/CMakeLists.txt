@@ -1,3 +1,3 @@
 dockbench_test(layout_tests
-  SOURCES layout_check_test.cpp
+  SOURCES check_test.cpp detectability_test.cpp envelope_test.cpp symmetry_test.cpp
   LIBS dockbench::layout)
