@@ -16,29 +16,37 @@ declare -A runs=([fuzz_layout]=25000 [fuzz_camera]=15000 [fuzz_observations]=800
                  [fuzz_envelope]=15000 [fuzz_study]=6000 [fuzz_target]=60000 [fuzz_solvers]=2000
                  [fuzz_detection_cache]=35000 [fuzz_survey]=60000 [fuzz_matcher]=60
                  [fuzz_image]=4000)
-targets=(fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
-         fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)
+# Longest first, so that the two lanes end together.
+targets=(fuzz_layout fuzz_camera fuzz_target fuzz_observations fuzz_detection_cache fuzz_survey
+         fuzz_matcher fuzz_envelope fuzz_study fuzz_solvers fuzz_image)
 bash scripts/configure-san.sh
 cmake --build build-san -j2 --target "${targets[@]}" >> build-san.log 2>&1 || { tail -n 60 build-san.log; exit 1; }
-for t in "${targets[@]}"; do
-  work="build-san/corpus/$t"
-  crashes="build-san/crashes/$t"
+# Two targets at a time (each libFuzzer run is one process): the machine's
+# two cores. Each prints one line; a failure prints its log's tail.
+run_one() {
+  local t=$1 runs=$2
+  local work="build-san/corpus/$t"
+  local crashes="build-san/crashes/$t"
   rm -rf "$work" "$crashes"
   mkdir -p "$work" "$crashes"
   if [ -n "${FUZZ_SECONDS:-}" ]; then
-    budget=(-max_total_time="$FUZZ_SECONDS")
+    local budget=(-max_total_time="$FUZZ_SECONDS")
   else
-    budget=(-runs="${runs[$t]}" -seed="${FUZZ_SEED:-1}")
+    local budget=(-runs="$runs" -seed="${FUZZ_SEED:-1}")
   fi
   if ! ./build-san/tests/fuzz/"$t" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="$crashes/" -print_final_stats=1 "$work" "tests/fuzz/corpus/$t" \
       > "build-san/$t.log" 2>&1; then
     tail -n 40 "build-san/$t.log"
     echo "fuzz: $t FAILED; reproducer in $crashes/"
-    exit 1
+    return 1
   fi
   done_runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-san/$t.log" | grep -o '[0-9]*$' || echo "?")
   secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "build-san/$t.log" | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "?")
   if [ -n "${FUZZ_SECONDS:-}" ]; then seed_note="random seed"; else seed_note="seed ${FUZZ_SEED:-1}"; fi
   echo "fuzz: $t ok ($done_runs inputs, ${secs} s, $seed_note)"
-done
+}
+export -f run_one
+export FUZZ_SECONDS FUZZ_SEED
+for t in "${targets[@]}"; do echo "$t ${runs[$t]}"; done \
+  | xargs -P 2 -L 1 bash -c 'run_one "$0" "$1"' || { echo "fuzz: FAILED"; exit 1; }

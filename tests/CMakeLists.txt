@@ -19,12 +19,10 @@ function(dockbench_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   # The code under test is the libraries', built as configured; the tests'
-  # own code (fixtures, assertions, gtest) needs no -O3. -O1 saves little:
-  # 290 -> 267 s of compile CPU in a clean CI build (header parsing, not
-  # optimisation, dominates these files).
-  if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(${name} PRIVATE -O1)
-  endif()
+  # own code (fixtures, assertions, gtest) is not optimised: -O0 compiles
+  # lights_test.cpp in 4.7 s against 6.7 s at -O1 and 7.1 s at -O3 (gcc,
+  # here), and the suites' run time is the libraries'.
+  target_compile_options(${name} PRIVATE -O0)
   target_compile_definitions(${name} PRIVATE
     DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
     DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")
