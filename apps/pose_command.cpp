@@ -16,6 +16,7 @@
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/peer/opencv_pnp.h"
+#include "dockbench/peer/pose_pixels.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 #include "frame_source.h"
@@ -246,7 +247,8 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   }
   RefuseOptionsThatWouldNotAct(a, format);
 
-  PoseEstimatorOptions options;
+  peer::PixelPoseOptions pixel_options;
+  PoseEstimatorOptions& options = pixel_options.estimator;
   options.refine = !a.no_refine;
   options.add_planar_flip_candidates = !a.no_flip;
   options.pixel_sigma_px = a.pixel_sigma_px;
@@ -264,67 +266,26 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
     if (a.pixel_sigma_px > 0.0)
       options.refine_options.prior_pixel_sigma_px = a.pixel_sigma_px;
   }
-  if (!options.Validate(&error)) throw InputError("options: " + error);
+  pixel_options.solver = a.solver;
+  pixel_options.opencv_refine_lm = a.opencv_refine_lm;
+  pixel_options.axis_pair_ids = a.axis_pair_ids;
   std::optional<peer::OpenCvPnpMethod> opencv_method;
-  if (a.solver != "dockbench") {
-    if (a.solver.rfind("opencv-", 0) == 0)
-      opencv_method = peer::ParseOpenCvPnpMethod(a.solver.substr(7));
-    if (!opencv_method)
-      throw InputError(
-          "--solver: unknown solver '" + a.solver +
-          "' (dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe)");
-  }
-  if (!a.axis_pair_ids.empty() && a.axis_pair_ids.size() != 2)
-    throw InputError("--axis-pair: expected two landmark ids ID1,ID2");
+  if (!peer::CheckPixelPoseOptions(pixel_options, &opencv_method, &error))
+    throw InputError(error);
   if (a.pixels_path.empty()) {
     RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
     return;
   }
   const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
-
+  const auto records = peer::PosePixelFrames(*camera, *layout, *frames, pixel_options,
+                                             a.pixels_path, a.layout_path, &error);
+  if (!records) throw InputError(error);
   std::string output = format == "csv" ? io::PoseCsvHeader() : "";
-  for (const auto& frame : *frames) {
-    std::vector<Eigen::Vector3d> points;
-    for (int id : frame.landmark_ids) {
-      const int index = layout->IndexOf(id);
-      if (index < 0)
-        throw InputError(a.pixels_path + ": frame '" + frame.frame_id +
-                         "': landmark id " + std::to_string(id) + " is not in layout " +
-                         a.layout_path);
-      points.push_back(layout->landmarks[index].position_in_station_mm);
-    }
-    io::PoseRecord record;
-    if (opencv_method) {
-      const std::string solver = std::string("opencv-") +
-                                 peer::OpenCvPnpMethodName(*opencv_method) +
-                                 (a.opencv_refine_lm ? "+refine-lm" : "");
-      record = peer::PoseRecordFromOpenCv(
-          frame.frame_id, frame.landmark_ids, solver,
-          peer::SolveOpenCvPnp(*camera, points, frame.pixels_px, *opencv_method,
-                               a.opencv_refine_lm));
-    } else {
-      PoseEstimatorOptions frame_options = options;
-      if (!a.axis_pair_ids.empty()) {
-        int i1 = -1, i2 = -1;
-        for (std::size_t i = 0; i < frame.landmark_ids.size(); ++i) {
-          if (frame.landmark_ids[i] == a.axis_pair_ids[0]) i1 = static_cast<int>(i);
-          if (frame.landmark_ids[i] == a.axis_pair_ids[1]) i2 = static_cast<int>(i);
-        }
-        if (i1 < 0 || i2 < 0)
-          throw InputError("--axis-pair: landmark ids not both observed in frame '" +
-                           frame.frame_id + "'");
-        frame_options.rpnp.forced_axis_pair = std::make_pair(i1, i2);
-      }
-      record = io::PoseRecordFromEstimate(
-          frame.frame_id, frame.landmark_ids,
-          options.refine ? "dockbench-rpnp+refine" : "dockbench-rpnp",
-          EstimatePose(*camera, points, frame.pixels_px, frame_options));
-    }
+  for (const auto& record : *records)
     output += (format == "csv" ? io::PoseCsvRow(record)
                                : io::PoseRecordJson(record, a.all_candidates).dump()) +
               "\n";
-  }
   outputs.Stage(a.output_path, output);
   outputs.Commit();
 }

@@ -1,0 +1,51 @@
+// Pose on labelled pixels, frame by frame (what `dockbench pose --pixels`
+// runs): each frame's landmark ids looked up in the layout, then posed by
+// dockbench's solver (RPnP + refinement) or, for comparison, one of
+// OpenCV's, into the records the writers print (io/pose_writer.h). Here, in
+// the peer library, because the solver is the caller's choice between the
+// two.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dockbench/io/observations_io.h"
+#include "dockbench/io/pose_writer.h"
+#include "dockbench/peer/opencv_pnp.h"
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/estimate.h"
+#include "dockbench/pose/layout.h"
+
+namespace dockbench::peer {
+
+struct PixelPoseOptions {
+  // dockbench's solver (ignored with an OpenCV one).
+  PoseEstimatorOptions estimator;
+  // "dockbench", or "opencv-iterative", "opencv-epnp", "opencv-sqpnp",
+  // "opencv-ippe".
+  std::string solver = "dockbench";
+  bool opencv_refine_lm = false;  // cv::solvePnPRefineLM after an OpenCV solver
+  // Two landmark ids that RPnP takes as its axis, in every frame; empty:
+  // RPnP's own choice.
+  std::vector<int> axis_pair_ids;
+};
+
+// false and *error (naming the option: "options: ...", "--solver: ...",
+// "--axis-pair: ...") when the options cannot act; *opencv_method is the
+// OpenCV solver chosen, nullopt for dockbench's.
+bool CheckPixelPoseOptions(const PixelPoseOptions& options,
+                           std::optional<OpenCvPnpMethod>* opencv_method,
+                           std::string* error);
+
+// One record per frame, in order. nullopt and *error when a frame names a
+// landmark id the layout does not have ("<source>: frame 'f': landmark id 9
+// is not in layout <layout_name>") or lacks an axis-pair id; the options
+// are checked first (CheckPixelPoseOptions). source and layout_name only
+// label the messages.
+std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
+    const CameraModel& camera, const Layout& layout,
+    const std::vector<io::FrameObservation>& frames, const PixelPoseOptions& options,
+    const std::string& source, const std::string& layout_name, std::string* error);
+
+}  // namespace dockbench::peer

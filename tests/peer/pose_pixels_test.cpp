@@ -1,0 +1,102 @@
+// Pose on labelled pixels (peer/pose_pixels.h): the frame loop `dockbench
+// pose --pixels` runs, with either solver, on exact projections of the
+// paper's ring; each refusal names its option or the frame and id.
+#include "dockbench/peer/pose_pixels.h"
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace dockbench::peer {
+namespace {
+
+struct Frames {
+  CameraModel camera = testing::TestCamera();
+  Layout layout = MakePaperStationLayout();
+  Rigid3d truth = MakeCamFromStation({15, -20, 70}, {250, -150, 4500});
+  std::vector<io::FrameObservation> frames;
+  Frames() {
+    // Frame "a": every light; frame "b": lights 5, 1, 2, 7 in that order.
+    const auto pixels = *ProjectPoints(camera, layout.Positions(), truth);
+    io::FrameObservation a{"a", {}, {}};
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      a.landmark_ids.push_back(layout.landmarks[i].id);
+      a.pixels_px.push_back(pixels[i]);
+    }
+    io::FrameObservation b{"b", {}, {}};
+    for (int i : {5, 1, 2, 7}) {
+      b.landmark_ids.push_back(layout.landmarks[i].id);
+      b.pixels_px.push_back(pixels[i]);
+    }
+    frames = {a, b};
+  }
+};
+
+TEST(PosePixels, EachSolverPosesEveryFrameInOrderWithItsName) {
+  const Frames f;
+  for (const std::string solver : {"dockbench", "opencv-sqpnp"}) {
+    PixelPoseOptions o;
+    o.solver = solver;
+    std::string error;
+    const auto records =
+        PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error);
+    ASSERT_TRUE(records) << error;
+    ASSERT_EQ(records->size(), 2u);
+    EXPECT_EQ((*records)[0].frame, "a");
+    EXPECT_EQ((*records)[1].frame, "b");
+    EXPECT_EQ((*records)[1].ids, f.frames[1].landmark_ids);
+    for (const auto& r : *records) {
+      EXPECT_TRUE(r.ok) << solver << " " << r.frame << ": " << r.message;
+      EXPECT_EQ(r.solver, solver == "dockbench" ? "dockbench-rpnp+refine" : solver);
+      ASSERT_FALSE(r.candidates.empty());
+      EXPECT_TRUE(
+          testing::PoseNear(f.truth, r.candidates[0].cam_from_station, 1e-4, 1e-4))
+          << solver << " " << r.frame;
+    }
+  }
+}
+
+TEST(PosePixels, RefusalsNameTheOptionOrTheFrameAndId) {
+  Frames f;
+  std::string error;
+  PixelPoseOptions o;
+  o.solver = "opencv-magic";
+  EXPECT_FALSE(
+      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));
+  EXPECT_EQ(error.rfind("--solver: unknown solver 'opencv-magic'", 0), 0u) << error;
+  o = PixelPoseOptions{};
+  o.axis_pair_ids = {1};
+  EXPECT_FALSE(
+      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));
+  EXPECT_EQ(error.rfind("--axis-pair:", 0), 0u) << error;
+  o.axis_pair_ids = {f.layout.landmarks[0].id, f.layout.landmarks[4].id};  // not in "b"
+  EXPECT_FALSE(
+      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));
+  EXPECT_NE(error.find("frame 'b'"), std::string::npos) << error;
+  o = PixelPoseOptions{};
+  o.estimator.pixel_sigma_px = -1.0;
+  EXPECT_FALSE(
+      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));
+  EXPECT_EQ(error.rfind("options:", 0), 0u) << error;
+  f.frames[1].landmark_ids[2] = 99;
+  EXPECT_FALSE(PosePixelFrames(f.camera, f.layout, f.frames, PixelPoseOptions{}, "px.csv",
+                               "ring.yaml", &error));
+  EXPECT_EQ(error, "px.csv: frame 'b': landmark id 99 is not in layout ring.yaml");
+}
+
+TEST(PosePixels, AnAxisPairIsUsedInEveryFrame) {
+  Frames f;
+  f.frames.resize(1);
+  PixelPoseOptions o;
+  o.axis_pair_ids = {f.layout.landmarks[2].id, f.layout.landmarks[6].id};
+  std::string error;
+  const auto records =
+      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error);
+  ASSERT_TRUE(records) << error;
+  ASSERT_TRUE((*records)[0].ok);
+  EXPECT_TRUE(testing::PoseNear(f.truth, (*records)[0].candidates[0].cam_from_station,
+                                1e-4, 1e-4));
+}
+
+}  // namespace
+}  // namespace dockbench::peer
