@@ -22,6 +22,8 @@ dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 # at -O3 (gcc, here).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(dockbench_cli PRIVATE -O1)
+elseif(DOCKBENCH_SANITIZE)
+  target_compile_options(dockbench_cli PRIVATE -O0)
 endif()
 
 add_executable(dockbench main.cpp)

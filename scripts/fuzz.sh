@@ -3,19 +3,20 @@
 # each from its committed seed corpus (tests/fuzz/corpus/<target>/).
 #
 # CI runs are reproducible: a fixed libFuzzer seed (FUZZ_SEED, default 1)
-# and a fixed number of inputs per target (2 to 7 s each here; CI's whole
-# run has to stay under 20 minutes on 2 cores: 18m27 measured on 2026-12-15
-# with the budgets of then, about 25 s more than these). For
+# and a fixed number of inputs per target (2 to 6 s each here, two targets
+# at a time; CI's whole run has to stay under 20 minutes on 2 cores, so the
+# budgets are 60 % of the previous ones since the Python module joined the
+# build, 2026-12-15). For
 # exploratory runs set FUZZ_SECONDS to fuzz each target for that long with a
 # random seed instead. A crash stops the script; the input that caused it is
 # kept in build-san/crashes/<target>/ and, once fixed, joins the corpus as a
 # regression seed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-declare -A runs=([fuzz_layout]=25000 [fuzz_camera]=15000 [fuzz_observations]=80000
-                 [fuzz_envelope]=15000 [fuzz_study]=6000 [fuzz_target]=60000 [fuzz_solvers]=2000
-                 [fuzz_detection_cache]=35000 [fuzz_survey]=60000 [fuzz_matcher]=60
-                 [fuzz_image]=4000)
+declare -A runs=([fuzz_layout]=15000 [fuzz_camera]=9000 [fuzz_observations]=50000
+                 [fuzz_envelope]=9000 [fuzz_study]=4000 [fuzz_target]=36000 [fuzz_solvers]=1200
+                 [fuzz_detection_cache]=21000 [fuzz_survey]=36000 [fuzz_matcher]=40
+                 [fuzz_image]=2500)
 # Longest first, so that the two lanes end together.
 targets=(fuzz_layout fuzz_camera fuzz_target fuzz_observations fuzz_detection_cache fuzz_survey
          fuzz_matcher fuzz_envelope fuzz_study fuzz_solvers fuzz_image)

@@ -20,6 +20,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # here in LayoutFit.*), the ChArUco real-data calibration (its detection and
 # solver run here in CalibAir.* on the bundled ChArUco views) and the test
 # that every pose image option changes the output (the options' code runs
-# here in PoseFrames.* and the other CLI pose tests).
+# here in PoseFrames.* and the other CLI pose tests); and two long ones (the
+# output-safety run of every command: its file handling runs here in the
+# other OutputSafetyTest and OutputSetTest tests; calibration on many views:
+# the same code runs here in the other CalibAir tests).
 ctest --test-dir build-san --output-on-failure -j2 -L quick \
-  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput|CalibAirRealData\.CharucoCam1AndCam2|CliTest\.EveryImageModeOptionChangesTheOutput)$'
+  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput|CalibAirRealData\.CharucoCam1AndCam2|CliTest\.EveryImageModeOptionChangesTheOutput|OutputSafetyTest\.ARunAddsItsOutputsAndChangesNothingElse|CalibAir\.ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing)$'

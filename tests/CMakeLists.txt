@@ -18,11 +18,15 @@ function(dockbench_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dockbench_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
-  # The code under test is the libraries', built as configured; the tests'
-  # own code (fixtures, assertions, gtest) is not optimised: -O0 compiles
-  # lights_test.cpp in 4.7 s against 6.7 s at -O1 and 7.1 s at -O3 (gcc,
-  # here), and the suites' run time is the libraries'.
-  target_compile_options(${name} PRIVATE -O0)
+  # The code under test is the libraries', built as configured; in the
+  # Release build the tests' own code (fixtures, assertions, gtest) is not
+  # optimised: -O0 compiles lights_test.cpp in 4.7 s against 6.7 s at -O1
+  # and 7.1 s at -O3 (gcc, here), and the suite's run time stays the
+  # libraries'. Not in the sanitized build: instrumented -O0 test code made
+  # its suite 252 -> 381 s of CPU.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   target_compile_definitions(${name} PRIVATE
     DOCKBENCH_FIXTURES_DIR="${DOCKBENCH_FIXTURES_DIR}"
     DOCKBENCH_TESTS_DATA_DIR="${DOCKBENCH_TESTS_DATA_DIR}")
