@@ -16,6 +16,34 @@ option(DOCKBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOCKBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DOCKBENCH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DOCKBENCH_FUZZ "Also build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+# The Python module (python/, docs/python.md): pybind11 from Debian. Not in
+# the sanitized build (an interpreter would need the sanitizer runtime
+# preloaded).
+if(DOCKBENCH_SANITIZE OR DOCKBENCH_FUZZ)
+  set(dockbench_python_default OFF)
+else()
+  set(dockbench_python_default ON)
+endif()
+option(DOCKBENCH_PYTHON "Build the dockbench Python module" ${dockbench_python_default})
+if(DOCKBENCH_PYTHON)
+  # The static libraries are linked into the module, a shared object, so
+  # they are position independent. Hidden visibility (nothing of theirs is
+  # exported from any binary: the executables export nothing, the module
+  # only its init function) and -fno-semantic-interposition let calls and
+  # data within them stay direct, as in the (PIE) executables.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+  set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+  # Debian's interpreter, whose numpy and pytest scripts/install-deps.sh
+  # installs, unless told otherwise (-DPython3_EXECUTABLE=...): a python3
+  # found first on PATH (pyenv, a venv) has neither.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python module")
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 if(DOCKBENCH_SANITIZE OR DOCKBENCH_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -94,6 +122,9 @@ add_subdirectory(layout)
 add_subdirectory(render)
 add_subdirectory(lights)
 add_subdirectory(apps)
+if(DOCKBENCH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Install: the libraries with their public headers, the command line, a CMake
 # package (find_package(dockbench CONFIG)) and a pkg-config file; the test

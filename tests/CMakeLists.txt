@@ -53,6 +53,15 @@ add_subdirectory(layout)
 add_subdirectory(lights)
 add_subdirectory(render)
 
+# The Python module's tests (pytest, tests/python/): against the build tree's
+# module and command line, writing nothing into the source tree.
+if(DOCKBENCH_PYTHON)
+  add_test(NAME Python.Module
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES LABELS quick ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DOCKBENCH_FIXTURES_DIR=${DOCKBENCH_FIXTURES_DIR};DOCKBENCH_CLI=$<TARGET_FILE:dockbench>")
+endif()
+
 # An installed tree is consumable: find_package(dockbench CONFIG) and
 # pkg-config each build a small program against it (tests/install/run.sh).
 # Not in the sanitized build, whose libraries need the sanitizer runtime.

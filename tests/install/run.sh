@@ -30,3 +30,17 @@ c++ -std=c++17 -O1 "$src/tests/install/consumer/consumer.cpp" -o "$work/consumer
   $(pkg-config --cflags --libs dockbench) > "$work/pkg-config-build.log" 2>&1 ||
   { tail -n 40 "$work/pkg-config-build.log"; exit 1; }
 "$work/consumer-pc" "$src/fixtures"
+
+# The Python module, when the build has one: importable from the prefix's
+# site-packages with its type stubs beside it.
+if ls "$build"/python/dockbench*.so > /dev/null 2>&1; then
+  site=$(ls -d "$prefix"/lib/python3*/dist-packages)
+  python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
+  test -f "$site/dockbench.pyi" || { echo "install: no dockbench.pyi in $site"; exit 1; }
+  (cd "$work" && PYTHONPATH="$site" "$python" -c "
+import dockbench, sys
+camera = dockbench.Camera.load(sys.argv[1] + '/cameras/synthetic_1280x960.yaml')
+assert camera.width_px == 1280, camera
+assert dockbench.__file__.startswith('$site'), dockbench.__file__
+print('consumer: python module from', dockbench.__file__)" "$src/fixtures")
+fi

@@ -1,0 +1,514 @@
+// The `dockbench` Python module: the libraries' own functions on numpy
+// arrays, no shelling out. Frames and units are in the names as in C++
+// (R_cam_station, t_cam_station_mm, pixels_px). Every failure the C++ side
+// reports as a status or message is a ValueError carrying the same one-line
+// message; no input reaches a C++ function unchecked (shapes, finiteness,
+// ids), so no call can crash the interpreter.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "dockbench/groundtest/runner.h"
+#include "dockbench/groundtest/study.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/pose_writer.h"
+#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/estimate.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/layout.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace dockbench::python {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+[[noreturn]] void Fail(const std::string& message) { throw py::value_error(message); }
+
+// An (N, k) float array as rows, refusing other shapes and non-finite values
+// with the argument's name.
+template <int K>
+std::vector<Eigen::Matrix<double, K, 1>> Rows(const py::array& array, const char* name,
+                                              bool allow_nan = false) {
+  const auto a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!a) Fail(std::string(name) + ": not a numeric array");
+  if (a.ndim() != 2 || a.shape(1) != K)
+    Fail(std::string(name) + ": expected shape (N, " + std::to_string(K) + ")");
+  std::vector<Eigen::Matrix<double, K, 1>> rows(static_cast<std::size_t>(a.shape(0)));
+  const auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    for (int k = 0; k < K; ++k) {
+      const double v = r(i, k);
+      if (!allow_nan && !std::isfinite(v))
+        Fail(std::string(name) + ": row " + std::to_string(i) + " is not finite");
+      rows[static_cast<std::size_t>(i)](k) = v;
+    }
+  return rows;
+}
+
+// The options of `dockbench pose --pixels`, under the flags' names.
+struct PoseOptions {
+  bool refine = true;
+  bool flip = true;
+  double pixel_sigma_px = 0.0;
+  std::string loss = "none";
+  double loss_scale_px = 2.0;
+  std::optional<std::tuple<double, double, double>> attitude_prior;
+  double consistency_gate = 3.09;
+  std::string solver = "dockbench";
+  bool opencv_refine_lm = false;
+};
+
+peer::PixelPoseOptions PixelOptions(const PoseOptions& p) {
+  peer::PixelPoseOptions o;
+  PoseEstimatorOptions& e = o.estimator;
+  e.refine = p.refine;
+  e.add_planar_flip_candidates = p.flip;
+  e.pixel_sigma_px = p.pixel_sigma_px;
+  e.consistency_gate_sigmas = p.consistency_gate;
+  const auto loss = ParseRobustLoss(p.loss);
+  if (!loss) Fail("loss: unknown loss '" + p.loss + "' (none, huber, cauchy)");
+  e.refine_options.loss = *loss;
+  e.refine_options.loss_scale_px = p.loss_scale_px;
+  if (p.attitude_prior) {
+    const auto [pitch, roll, sigma] = *p.attitude_prior;
+    e.refine_options.attitude_prior = AttitudePrior{pitch, roll, sigma};
+    if (p.pixel_sigma_px > 0.0) e.refine_options.prior_pixel_sigma_px = p.pixel_sigma_px;
+  }
+  o.solver = p.solver;
+  o.opencv_refine_lm = p.opencv_refine_lm;
+  std::optional<peer::OpenCvPnpMethod> method;
+  std::string error;
+  if (!peer::CheckPixelPoseOptions(o, &method, &error)) Fail(error);
+  return o;
+}
+
+struct Candidate {
+  Eigen::Matrix3d R_cam_station;
+  Eigen::Vector3d t_cam_station_mm;
+  double cost = 0.0, rms_px = 0.0;
+  std::string origin;
+};
+
+// One frame's pose: what `dockbench pose` prints, as arrays.
+struct PoseResult {
+  std::string status, message, solver;
+  bool ok = false;
+  std::vector<Candidate> candidates;
+  std::optional<Eigen::Matrix<double, 6, 6>>
+      covariance;  // rotation (rad), translation (mm)
+  std::optional<Eigen::Vector3d> ypr_sigma_deg, position_sigma_mm;
+  double second_to_best_cost_ratio = kNaN;
+};
+
+PoseResult ResultOf(const io::PoseRecord& r) {
+  PoseResult p;
+  p.status = r.status;
+  p.message = r.message;
+  p.solver = r.solver;
+  p.ok = r.ok;
+  for (const auto& c : r.candidates)
+    p.candidates.push_back({c.cam_from_station.rotation, c.cam_from_station.translation,
+                            r.has_cost ? c.cost : kNaN, c.rms_px, c.origin});
+  if (r.ok && r.covariance && r.covariance->valid) {
+    p.covariance = r.covariance->covariance;
+    p.ypr_sigma_deg =
+        Eigen::Vector3d(r.covariance->yaw_sigma_deg, r.covariance->pitch_sigma_deg,
+                        r.covariance->roll_sigma_deg);
+    p.position_sigma_mm = r.covariance->position_sigma_mm;
+  }
+  p.second_to_best_cost_ratio = r.second_to_best_cost_ratio;
+  return p;
+}
+
+io::FrameObservation Frame(const std::string& name, const std::vector<int>& ids,
+                           const std::vector<Eigen::Vector2d>& pixels) {
+  return io::FrameObservation{name, ids, pixels};
+}
+
+std::vector<int> IdsOf(const Layout& layout, const std::optional<std::vector<int>>& ids,
+                       std::size_t n) {
+  if (ids) {
+    if (ids->size() != n)
+      Fail("ids: " + std::to_string(ids->size()) + " ids for " + std::to_string(n) +
+           " pixels");
+    return *ids;
+  }
+  if (n != layout.landmarks.size())
+    Fail("pixels: " + std::to_string(n) + " rows for a layout of " +
+         std::to_string(layout.landmarks.size()) + " lights; give ids= to say which");
+  std::vector<int> all;
+  for (const auto& l : layout.landmarks) all.push_back(l.id);
+  return all;
+}
+
+std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layout,
+                                   const std::vector<io::FrameObservation>& frames,
+                                   const PoseOptions& options) {
+  const peer::PixelPoseOptions o = PixelOptions(options);
+  std::string error;
+  std::optional<std::vector<io::PoseRecord>> records;
+  {
+    py::gil_scoped_release release;  // the C++ loop touches no Python object
+    records =
+        peer::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout", &error);
+  }
+  if (!records) Fail(error);
+  std::vector<PoseResult> out;
+  for (const auto& r : *records) out.push_back(ResultOf(r));
+  return out;
+}
+
+py::dict DistributionDict(const groundtest::Distribution& d) {
+  return py::dict("count"_a = d.count, "mean"_a = d.mean, "median"_a = d.median,
+                  "p95"_a = d.p95, "max"_a = d.max);
+}
+
+// The ground study of a study file, with the command's overrides; the
+// summary per level as dicts and every trial as arrays [level, case, trial].
+py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
+                            std::optional<std::uint64_t> seed,
+                            std::optional<std::vector<double>> noise_levels_px,
+                            int threads) {
+  std::string error;
+  auto study = groundtest::ReadStudyFile(path, &error);
+  if (!study) Fail(error);
+  if (trials) {
+    if (*trials < 1) Fail("trials: must be >= 1");
+    study->settings.trials = *trials;
+  }
+  if (seed) study->settings.seed = *seed;
+  if (noise_levels_px) {
+    if (noise_levels_px->empty()) Fail("noise_levels_px: give at least one level");
+    for (double s : *noise_levels_px)
+      if (!(s >= 0.0 && std::isfinite(s))) Fail("noise_levels_px: levels must be >= 0");
+    study->settings.noise_levels_px = *noise_levels_px;
+  }
+  if (threads < 0) Fail("threads: must be >= 0 (0: all cores)");
+  if (!groundtest::CheckStudySize(*study, &error)) Fail(error);
+  groundtest::GroundRunOptions options;
+  options.threads = threads;
+  options.keep_trials = true;
+  groundtest::GroundStudyResult result;
+  {
+    py::gil_scoped_release release;
+    result = groundtest::RunGroundStudy(*study, options);
+  }
+  const auto& s = study->settings;
+  const py::ssize_t L = static_cast<py::ssize_t>(result.levels.size());
+  const py::ssize_t C = static_cast<py::ssize_t>(study->cases.size());
+  const py::ssize_t T = s.trials;
+  py::array_t<bool> ok({L, C, T});
+  py::array_t<bool> ambiguous({L, C, T});
+  py::array_t<double> position_error_mm({L, C, T});
+  py::array_t<double> rotation_error_deg({L, C, T});
+  py::array_t<double> error6({L, C, T, py::ssize_t{6}});
+  auto o = ok.mutable_unchecked<3>();
+  auto am = ambiguous.mutable_unchecked<3>();
+  auto pe = position_error_mm.mutable_unchecked<3>();
+  auto re = rotation_error_deg.mutable_unchecked<3>();
+  auto e6 = error6.mutable_unchecked<4>();
+  for (py::ssize_t l = 0; l < L; ++l)
+    for (py::ssize_t c = 0; c < C; ++c)
+      for (py::ssize_t t = 0; t < T; ++t) {
+        const groundtest::TrialOutcome& x = result.trials[l][c][t];
+        o(l, c, t) = x.ok;
+        am(l, c, t) = x.ambiguous;
+        pe(l, c, t) = x.ok ? x.position_error_mm : kNaN;
+        re(l, c, t) = x.ok ? x.rotation_error_deg : kNaN;
+        for (int k = 0; k < 6; ++k) e6(l, c, t, k) = x.ok ? x.error(k) : kNaN;
+      }
+  py::list levels;
+  for (const auto& level : result.levels) {
+    levels.append(
+        py::dict("sigma_px"_a = level.sigma_px, "trials"_a = level.trials,
+                 "failures"_a = level.failures, "ambiguous"_a = level.ambiguous,
+                 "paper_orientation_deg"_a = level.paper.orientation_deg,
+                 "paper_position_mm"_a = level.paper.position_mm,
+                 "rotation_error_deg"_a = DistributionDict(level.rotation_error_deg),
+                 "position_error_mm"_a = DistributionDict(level.position_error_mm)));
+  }
+  py::list case_ids;
+  for (const auto& c : study->cases) case_ids.append(c.id);
+  return py::dict("seed"_a = s.seed, "solver"_a = s.solver, "trials"_a = s.trials,
+                  "noise_levels_px"_a = s.noise_levels_px, "case_ids"_a = case_ids,
+                  "levels"_a = levels, "ok"_a = ok, "ambiguous"_a = ambiguous,
+                  "position_error_mm"_a = position_error_mm,
+                  "rotation_error_deg"_a = rotation_error_deg,
+                  "error_ypr_deg_xyz_mm"_a = error6);
+}
+
+}  // namespace
+}  // namespace dockbench::python
+
+PYBIND11_MODULE(dockbench, m) {
+  using namespace dockbench;
+  using namespace dockbench::python;
+  m.doc() =
+      "dockbench: pose of a docking station from its lights, calibration and studies.\n"
+      "Frames and units are in the names: R_cam_station and t_cam_station_mm map "
+      "station\n"
+      "points (mm) into the camera frame (x right, y down, z forward); pixels_px are\n"
+      "(u, v) with the origin at the top-left pixel's centre.";
+
+  py::class_<CameraModel>(m, "Camera", "A camera's intrinsics, distortion and port.")
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            std::string error;
+            const auto camera = io::ReadCameraFile(path, &error);
+            if (!camera) Fail(error);
+            return *camera;
+          },
+          "path"_a, "Reads a ROS camera_info or OpenCV YAML file (ValueError naming it).")
+      .def_static(
+          "pinhole",
+          [](double focal_px, int width_px, int height_px) {
+            CameraModel c = MakePinholeCamera(focal_px, width_px, height_px);
+            std::string error;
+            if (!c.Validate(&error)) Fail(error);
+            return c;
+          },
+          "focal_px"_a, "width_px"_a, "height_px"_a,
+          "An ideal pinhole, principal point centred.")
+      .def_readonly("name", &CameraModel::name)
+      .def_readonly("width_px", &CameraModel::width_px)
+      .def_readonly("height_px", &CameraModel::height_px)
+      .def_readonly("fx_px", &CameraModel::fx_px)
+      .def_readonly("fy_px", &CameraModel::fy_px)
+      .def_readonly("cx_px", &CameraModel::cx_px)
+      .def_readonly("cy_px", &CameraModel::cy_px)
+      .def_property_readonly(
+          "distortion",
+          [](const CameraModel& c) {
+            return std::vector<double>(c.distortion.begin(),
+                                       c.distortion.begin() + c.num_distortion);
+          },
+          "The model's coefficients (k1, k2, p1, p2, k3, ... for plumb_bob).")
+      .def_property_readonly(
+          "port",
+          [](const CameraModel& c) {
+            return std::string(c.flat_port ? "flat" : c.dome_port ? "dome" : "none");
+          },
+          "'none', 'flat' or 'dome'.")
+      .def(
+          "project",
+          [](const CameraModel& c, const py::array& points_in_cam_mm) {
+            const auto points = Rows<3>(points_in_cam_mm, "points_in_cam_mm");
+            py::array_t<double> out(
+                {static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+            auto o = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < points.size(); ++i) {
+              const auto p = Project(c, points[i]);
+              o(i, 0) = p ? p->x() : kNaN;
+              o(i, 1) = p ? p->y() : kNaN;
+            }
+            return out;
+          },
+          "points_in_cam_mm"_a,
+          "(N, 3) camera-frame points (mm; water points through the port, if any) to (N, "
+          "2)\n"
+          "pixels_px; NaN rows for points the model cannot project (behind, outside its\n"
+          "valid region).")
+      .def("to_ros_yaml", &io::CameraToRosYaml,
+           "The camera as ROS camera_info YAML text.")
+      .def("__repr__", [](const CameraModel& c) {
+        return "<dockbench.Camera '" + c.name + "' " + std::to_string(c.width_px) + "x" +
+               std::to_string(c.height_px) + " fx " + std::to_string(c.fx_px) + ">";
+      });
+
+  py::class_<Layout>(m, "Layout",
+                     "The station's lights: ids and positions (station frame, mm).")
+      .def_static(
+          "load",
+          [](const std::string& path) {
+            std::string error;
+            const auto layout = io::ReadLayoutFile(path, &error);
+            if (!layout) Fail(error);
+            return *layout;
+          },
+          "path"_a, "Reads a layout YAML file (ValueError naming it and the field).")
+      .def_static(
+          "from_positions",
+          [](const py::array& positions_in_station_mm,
+             std::optional<std::vector<int>> ids, const std::string& name) {
+            const auto rows = Rows<3>(positions_in_station_mm, "positions_in_station_mm");
+            Layout l;
+            l.name = name;
+            if (ids && ids->size() != rows.size())
+              Fail("ids: " + std::to_string(ids->size()) + " ids for " +
+                   std::to_string(rows.size()) + " positions");
+            for (std::size_t i = 0; i < rows.size(); ++i) {
+              Landmark k;
+              k.id = ids ? (*ids)[i] : static_cast<int>(i);
+              k.position_in_station_mm = rows[i];
+              l.landmarks.push_back(k);
+            }
+            std::string error;
+            if (!l.Validate(&error)) Fail("layout: " + error);
+            return l;
+          },
+          "positions_in_station_mm"_a, "ids"_a = py::none(), "name"_a = "",
+          "A layout from (N, 3) positions (mm); ids default to 0..N-1.")
+      .def_readonly("name", &Layout::name)
+      .def_property_readonly("ids",
+                             [](const Layout& l) {
+                               std::vector<int> ids;
+                               for (const auto& k : l.landmarks) ids.push_back(k.id);
+                               return ids;
+                             })
+      .def_property_readonly(
+          "positions_in_station_mm",
+          [](const Layout& l) {
+            RowsX3 p(static_cast<Eigen::Index>(l.landmarks.size()), 3);
+            for (std::size_t i = 0; i < l.landmarks.size(); ++i)
+              p.row(static_cast<Eigen::Index>(i)) = l.landmarks[i].position_in_station_mm;
+            return p;
+          },
+          "(N, 3), layout order.")
+      .def("to_yaml", &io::LayoutToYaml, "The layout as YAML text (every digit kept).")
+      .def("__len__", [](const Layout& l) { return l.landmarks.size(); })
+      .def("__repr__", [](const Layout& l) {
+        return "<dockbench.Layout '" + l.name + "' " +
+               std::to_string(l.landmarks.size()) + " lights>";
+      });
+
+  py::class_<Candidate>(m, "Candidate", "One pose a solver proposes, with its cost.")
+      .def_readonly("R_cam_station", &Candidate::R_cam_station)
+      .def_readonly("t_cam_station_mm", &Candidate::t_cam_station_mm)
+      .def_readonly("cost", &Candidate::cost,
+                    "Half the sum of squared residuals (px^2); NaN for OpenCV's.")
+      .def_readonly("rms_px", &Candidate::rms_px)
+      .def_readonly("origin", &Candidate::origin);
+
+  py::class_<PoseResult>(m, "PoseResult",
+                         "One frame's pose, as `dockbench pose` prints it.")
+      .def_readonly("status", &PoseResult::status,
+                    "'ok', 'too_few_points', 'inconsistent_fit', ...")
+      .def_readonly("ok", &PoseResult::ok)
+      .def_readonly("message", &PoseResult::message)
+      .def_readonly("solver", &PoseResult::solver)
+      .def_readonly("candidates", &PoseResult::candidates, "Best first.")
+      .def_property_readonly("R_cam_station",
+                             [](const PoseResult& p) -> py::object {
+                               if (p.candidates.empty()) return py::none();
+                               return py::cast(p.candidates[0].R_cam_station);
+                             })
+      .def_property_readonly("t_cam_station_mm",
+                             [](const PoseResult& p) -> py::object {
+                               if (p.candidates.empty()) return py::none();
+                               return py::cast(p.candidates[0].t_cam_station_mm);
+                             })
+      .def_property_readonly(
+          "ypr_deg",
+          [](const PoseResult& p) -> py::object {
+            if (p.candidates.empty()) return py::none();
+            const auto e = YawPitchRollFromRotation(p.candidates[0].R_cam_station);
+            return py::cast(Eigen::Vector3d(e.yaw_deg, e.pitch_deg, e.roll_deg));
+          },
+          "Yaw, pitch, roll of the best candidate (deg, the paper's convention).")
+      .def_readonly(
+          "covariance", &PoseResult::covariance,
+          "6 x 6, as the command line orders it: rotation tangent (rad, left increment\n"
+          "about camera axes), then t_cam_station (mm); None when not valid.")
+      .def_readonly("ypr_sigma_deg", &PoseResult::ypr_sigma_deg)
+      .def_readonly("position_sigma_mm", &PoseResult::position_sigma_mm)
+      .def_readonly("second_to_best_cost_ratio", &PoseResult::second_to_best_cost_ratio);
+
+  auto pose_doc = [](const char* what) {
+    return std::string(what) +
+           "\nKeyword options as `dockbench pose --pixels`: refine, flip, "
+           "pixel_sigma_px,\n"
+           "loss ('none', 'huber', 'cauchy'), loss_scale_px, attitude_prior (pitch_deg,\n"
+           "roll_deg, sigma_deg), consistency_gate, solver ('dockbench', 'opencv-ippe',\n"
+           "'opencv-sqpnp', 'opencv-epnp', 'opencv-iterative'), opencv_refine_lm.\n"
+           "ValueError on bad input; a solver's failure is a status in the result.";
+  };
+  // One signature for both: the options under the command line's names.
+  auto with_options = [](auto f) {
+    return
+        [f](const CameraModel& camera, const Layout& layout, const py::array& pixels_px,
+            std::optional<std::vector<int>> ids, bool refine, bool flip,
+            double pixel_sigma_px, const std::string& loss, double loss_scale_px,
+            std::optional<std::tuple<double, double, double>> attitude_prior,
+            double consistency_gate, const std::string& solver, bool opencv_refine_lm) {
+          const PoseOptions o{refine,          flip,           pixel_sigma_px,   loss,
+                              loss_scale_px,   attitude_prior, consistency_gate, solver,
+                              opencv_refine_lm};
+          return f(camera, layout, pixels_px, ids, o);
+        };
+  };
+  auto estimate_one = [](const CameraModel& camera, const Layout& layout,
+                         const py::array& pixels_px, std::optional<std::vector<int>> ids,
+                         const PoseOptions& o) {
+    const auto pixels = Rows<2>(pixels_px, "pixels_px");
+    const std::vector<io::FrameObservation> frames = {
+        Frame("0", IdsOf(layout, ids, pixels.size()), pixels)};
+    return PoseFrames(camera, layout, frames, o).front();
+  };
+  auto estimate_many = [](const CameraModel& camera, const Layout& layout,
+                          const py::array& pixels_px, std::optional<std::vector<int>> ids,
+                          const PoseOptions& o) {
+    const auto a =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pixels_px);
+    if (!a || a.ndim() != 3 || a.shape(2) != 2)
+      Fail("pixels_px: expected shape (F, N, 2)");
+    const auto r = a.unchecked<3>();
+    const std::vector<int> frame_ids =
+        IdsOf(layout, ids, static_cast<std::size_t>(a.shape(1)));
+    std::vector<io::FrameObservation> frames;
+    for (py::ssize_t f = 0; f < a.shape(0); ++f) {
+      std::vector<Eigen::Vector2d> pixels;
+      for (py::ssize_t i = 0; i < a.shape(1); ++i) {
+        const Eigen::Vector2d p(r(f, i, 0), r(f, i, 1));
+        if (!p.allFinite())
+          Fail("pixels_px: frame " + std::to_string(f) + " row " + std::to_string(i) +
+               " is not finite");
+        pixels.push_back(p);
+      }
+      frames.push_back(Frame(std::to_string(f), frame_ids, pixels));
+    }
+    return PoseFrames(camera, layout, frames, o);
+  };
+#define DOCKBENCH_POSE_ARGS                                                    \
+  "camera"_a, "layout"_a, "pixels_px"_a,                                       \
+      "ids"_a = py::none(), py::kw_only(), "refine"_a = true, "flip"_a = true, \
+      "pixel_sigma_px"_a = 0.0, "loss"_a = "none", "loss_scale_px"_a = 2.0,    \
+      "attitude_prior"_a = py::none(), "consistency_gate"_a = 3.09,            \
+      "solver"_a = "dockbench", "opencv_refine_lm"_a = false
+  m.def("estimate_pose", with_options(estimate_one), DOCKBENCH_POSE_ARGS,
+        pose_doc(
+            "Pose from (N, 2) pixels_px of the layout's lights (ids: which, in order;\n"
+            "default all, layout order).")
+            .c_str());
+  m.def("estimate_poses", with_options(estimate_many), DOCKBENCH_POSE_ARGS,
+        pose_doc(
+            "Poses of F frames, (F, N, 2) pixels_px, in one call that releases the GIL\n"
+            "while it solves. Returns a list of PoseResult.")
+            .c_str());
+#undef DOCKBENCH_POSE_ARGS
+
+  m.def("run_ground_study", &RunGroundStudyFile, "study_path"_a, "trials"_a = py::none(),
+        "seed"_a = py::none(), "noise_levels_px"_a = py::none(), "threads"_a = 0,
+        "The ground study of a study file (`dockbench groundtest`), with its overrides.\n"
+        "Returns a dict: the settings used (seed, solver, trials, noise_levels_px,\n"
+        "case_ids), 'levels' (per noise level: failures, the paper's metric, error\n"
+        "distributions) and per-trial arrays of shape (levels, cases, trials): ok,\n"
+        "ambiguous, position_error_mm, rotation_error_deg (NaN where not ok), and\n"
+        "error_ypr_deg_xyz_mm (..., 6). The same seed gives the same arrays.");
+}
