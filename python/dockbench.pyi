@@ -87,3 +87,8 @@ def run_ground_study(study_path: str, trials: Optional[int] = None,
                      noise_levels_px: Optional[Sequence[float]] = None,
                      threads: int = 0) -> Dict[str, Any]:
     """Settings, per-level summaries and per-trial arrays (levels, cases, trials)."""
+
+def check_layout(camera: Camera, layout: Layout, envelope_path: str,
+                 trials: Optional[int] = None, seed: Optional[int] = None,
+                 threads: int = 0) -> Dict[str, Any]:
+    """Verdict, failures, symmetry and per-cell arrays of `dockbench layout check`."""

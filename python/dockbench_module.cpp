@@ -21,6 +21,8 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/pose_writer.h"
+#include "dockbench/layout/check.h"
+#include "dockbench/layout/envelope.h"
 #include "dockbench/peer/pose_pixels.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/estimate.h"
@@ -251,6 +253,64 @@ py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
                   "position_error_mm"_a = position_error_mm,
                   "rotation_error_deg"_a = rotation_error_deg,
                   "error_ypr_deg_xyz_mm"_a = error6);
+}
+
+// `dockbench layout check` of one layout: per-cell arrays in the envelope's
+// order (distance-major, then bearing, then elevation) and the verdict.
+py::dict CheckLayout(const CameraModel& camera, const Layout& layout,
+                     const std::string& envelope_path, std::optional<int> trials,
+                     std::optional<std::uint64_t> seed, int threads) {
+  std::string error;
+  auto envelope = layout::ReadEnvelopeFile(envelope_path, &error);
+  if (!envelope) Fail(error);
+  if (trials) {
+    if (*trials < 1) Fail("trials: must be >= 1");
+    envelope->trials_per_cell = *trials;
+  }
+  if (seed) envelope->seed = *seed;
+  if (threads < 0) Fail("threads: must be >= 0 (0: all cores)");
+  if (!envelope->CheckSize(&error)) Fail(error);
+  layout::LayoutCheckOptions options;
+  options.threads = threads;
+  layout::LayoutCheckResult r;
+  {
+    py::gil_scoped_release release;
+    r = layout::RunLayoutCheck(layout, camera, *envelope, options);
+  }
+  const auto n = static_cast<py::ssize_t>(r.cells.size());
+  auto column = [&](auto get) {
+    py::array_t<double> a(n);
+    auto m = a.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) m(i) = get(r.cells[static_cast<std::size_t>(i)]);
+    return a;
+  };
+  using Cell = layout::CellResult;
+  // Monte Carlo figures only where some trial was solved, as the report.
+  auto solved = [](const Cell& c, double v) { return c.solved > 0 ? v : kNaN; };
+  py::dict cells(
+      "distance_m"_a = column([](const Cell& c) { return c.distance_m; }),
+      "bearing_deg"_a = column([](const Cell& c) { return c.bearing_deg; }),
+      "elevation_deg"_a = column([](const Cell& c) { return c.elevation_deg; }),
+      "crlb_rotation_deg"_a =
+          column([](const Cell& c) { return c.crlb_valid ? c.crlb_rotation_deg : kNaN; }),
+      "crlb_position_mm"_a =
+          column([](const Cell& c) { return c.crlb_valid ? c.crlb_position_mm : kNaN; }),
+      "trials"_a = column([](const Cell& c) { return static_cast<double>(c.trials); }),
+      "solved"_a = column([](const Cell& c) { return static_cast<double>(c.solved); }),
+      "rotation_rms_deg"_a =
+          column([&](const Cell& c) { return solved(c, c.rotation_rms_deg); }),
+      "rotation_p95_deg"_a =
+          column([&](const Cell& c) { return solved(c, c.rotation_p95_deg); }),
+      "position_rms_mm"_a =
+          column([&](const Cell& c) { return solved(c, c.position_rms_mm); }),
+      "position_p95_mm"_a =
+          column([&](const Cell& c) { return solved(c, c.position_p95_mm); }),
+      "gross_rate"_a = column([&](const Cell& c) { return solved(c, c.gross_rate); }));
+  return py::dict("layout"_a = r.layout_name, "num_lights"_a = r.num_lights,
+                  "planar"_a = r.planar, "symmetry"_a = r.symmetry.explanation,
+                  "max_usable_range_m"_a = r.max_usable_range_m, "pass"_a = r.pass,
+                  "failures"_a = r.failures, "seed"_a = envelope->seed,
+                  "trials_per_cell"_a = envelope->trials_per_cell, "cells"_a = cells);
 }
 
 }  // namespace
@@ -503,6 +563,16 @@ PYBIND11_MODULE(dockbench, m) {
             .c_str());
 #undef DOCKBENCH_POSE_ARGS
 
+  m.def("check_layout", &CheckLayout, "camera"_a, "layout"_a, "envelope_path"_a,
+        "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = 0,
+        "`dockbench layout check` of one layout over an envelope file, with its "
+        "overrides.\n"
+        "Returns a dict: layout, num_lights, planar, symmetry (its explanation),\n"
+        "max_usable_range_m (per water type), pass, failures, seed, trials_per_cell and\n"
+        "'cells': arrays per cell (distance-major, then bearing, then elevation) of\n"
+        "distance_m, bearing_deg, elevation_deg, crlb_rotation_deg, crlb_position_mm,\n"
+        "trials, solved, rotation_rms_deg, rotation_p95_deg, position_rms_mm,\n"
+        "position_p95_mm, gross_rate (NaN where not defined, as 'n/a' in cells.csv).");
   m.def("run_ground_study", &RunGroundStudyFile, "study_path"_a, "trials"_a = py::none(),
         "seed"_a = py::none(), "noise_levels_px"_a = py::none(), "threads"_a = 0,
         "The ground study of a study file (`dockbench groundtest`), with its overrides.\n"

@@ -197,3 +197,34 @@ def test_the_ground_study_matches_the_command_lines_trials(tmp_path):
         if row["status"] == "ok":
             assert abs(float(row["pos_err_mm"]) - study["position_error_mm"][level, c, k]) \
                 <= 5e-7 + 1e-9 * abs(float(row["pos_err_mm"]))
+
+
+def test_the_layout_check_matches_the_command_lines_cells(scene, tmp_path):
+    camera, layout, _, _ = scene
+    envelope = os.path.join(FIXTURES, "layouts", "envelope_approach.yaml")
+    check = dockbench.check_layout(camera, layout, envelope, trials=20, threads=2)
+    out = tmp_path / "lc"
+    subprocess.run([CLI, "layout", "check", "--layout", LAYOUT, "--camera", CAMERA,
+                    "--envelope", envelope, "--trials", "20", "--quiet", "--no-plots",
+                    "-o", str(out)], check=True)
+    with open(out / "cells.csv") as f:
+        rows = list(csv.DictReader(f))
+    cells = check["cells"]
+    assert len(rows) == len(cells["distance_m"]) > 0
+    assert check["trials_per_cell"] == 20 and check["layout"] == rows[0]["layout"]
+    for k, row in enumerate(rows):
+        for name in ["distance_m", "bearing_deg", "crlb_rotation_deg", "crlb_position_mm",
+                     "solved", "rotation_rms_deg", "position_p95_mm", "gross_rate"]:
+            printed = row[name]
+            if printed == "n/a":
+                assert np.isnan(cells[name][k]), (k, name)
+            else:
+                assert abs(float(printed) - cells[name][k]) <= 5e-4 * max(1.0, abs(float(printed))), \
+                    (k, name, printed, cells[name][k])
+    again = dockbench.check_layout(camera, layout, envelope, trials=20, threads=1)
+    assert np.array_equal(again["cells"]["position_rms_mm"], cells["position_rms_mm"],
+                          equal_nan=True)
+    with pytest.raises(ValueError, match="trials: must be >= 1"):
+        dockbench.check_layout(camera, layout, envelope, trials=0)
+    with pytest.raises(ValueError, match="nonexistent"):
+        dockbench.check_layout(camera, layout, "/nonexistent/envelope.yaml")
