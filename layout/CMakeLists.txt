@@ -1,6 +1,7 @@
 add_library(dockbench_layout
   src/check.cpp
   src/detectability.cpp
+  src/distance_summary.cpp
   src/envelope.cpp
   src/report.cpp
   src/symmetry.cpp

@@ -10,6 +10,7 @@
 
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/report_format.h"
+#include "dockbench/layout/distance_summary.h"
 
 namespace dockbench::layout {
 namespace {
@@ -19,48 +20,6 @@ namespace fs = std::filesystem;
 // The reports' number formats (report_format.h), two decimals by default.
 std::string F(double v, int digits = 2) { return io::report_format::Fixed(v, digits); }
 nlohmann::json Num(double v) { return io::report_format::Number(v); }
-
-// Per distance: means over bearings and elevations.
-struct DistanceRow {
-  double distance_m = 0;
-  // Means over the cells of the distance that solved at least one trial
-  // (NaN when none did, e.g. lights outside the image at close range).
-  double crlb_rot = 0, mc_rot = 0, crlb_pos = 0, mc_pos = 0, gross = 0, gross_prior = 0;
-  double min_separation = 1e300, blob = 0;
-  int cells = 0, solved_cells = 0, prior_cells = 0, usable = 0, linear = 0;
-};
-
-std::vector<DistanceRow> ByDistance(const LayoutCheckResult& r) {
-  std::map<double, DistanceRow> rows;
-  for (const auto& c : r.cells) {
-    DistanceRow& d = rows[c.distance_m];
-    d.distance_m = c.distance_m;
-    ++d.cells;
-    d.min_separation = std::min(d.min_separation, c.detectability.min_separation_px);
-    d.blob = std::max(d.blob, c.detectability.blob_diameter_px);
-    d.usable += c.detectability.all_usable();
-    d.linear += c.linearisation_holds;
-    if (c.solved == 0) continue;
-    ++d.solved_cells;
-    d.crlb_rot += c.crlb_rotation_deg;
-    d.mc_rot += c.rotation_rms_deg;
-    d.crlb_pos += c.crlb_position_mm;
-    d.mc_pos += c.position_rms_mm;
-    d.gross += c.gross_rate;
-    if (c.gross_rate_with_prior >= 0.0 && std::isfinite(c.gross_rate_with_prior)) {
-      d.gross_prior += c.gross_rate_with_prior;
-      ++d.prior_cells;
-    }
-  }
-  std::vector<DistanceRow> out;
-  for (auto& [k, d] : rows) {
-    for (double* v : {&d.crlb_rot, &d.mc_rot, &d.crlb_pos, &d.mc_pos, &d.gross})
-      *v = d.solved_cells ? *v / d.solved_cells : std::nan("");
-    d.gross_prior = d.prior_cells ? d.gross_prior / d.prior_cells : std::nan("");
-    out.push_back(d);
-  }
-  return out;
-}
 
 std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelope& e,
                      const std::string& camera_path, const std::string& envelope_path,
@@ -80,8 +39,8 @@ std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelo
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& in : layouts) {
     const auto& r = in.result;
-    const auto rows = ByDistance(r);
-    const DistanceRow& far = rows.back();
+    const auto rows = SummarizeByDistance(r);
+    const DistanceSummary& far = rows.back();
     std::string ranges;
     for (std::size_t w = 0; w < e.water.size(); ++w)
       ranges += (w ? ", " : "") + e.water[w].name + " " + F(r.max_usable_range_m[w], 1);
@@ -90,9 +49,9 @@ std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelo
        << (e.requirements.empty() ? "no requirements" : (r.pass ? "PASS" : "FAIL"))
        << " | " << r.symmetry.surviving
        << (r.symmetry.correspondence_ambiguous ? " (ambiguous)" : "") << " | " << ranges
-       << " | " << F(far.mc_rot) << " | " << F(far.crlb_rot) << " | "
-       << F(100 * far.gross, 1) << "% | "
-       << (e.attitude_prior_sigma_deg ? F(100 * far.gross_prior, 1) + "%" : "-")
+       << " | " << F(far.rotation_rms_deg) << " | " << F(far.crlb_rotation_deg) << " | "
+       << F(100 * far.gross_rate, 1) << "% | "
+       << (e.attitude_prior_sigma_deg ? F(100 * far.gross_rate_with_prior, 1) + "%" : "-")
        << " |\n";
   }
   for (const auto& in : layouts) {
@@ -128,13 +87,14 @@ std::string Markdown(const std::vector<LayoutReportInput>& layouts, const Envelo
           " gross with prior | cells usable | linearisation holds | min separation (px) "
           "| blob (px) |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& d : ByDistance(r))
-      md << "| " << F(d.distance_m, 1) << " | " << F(d.mc_rot, 3) << " | "
-         << F(d.crlb_rot, 3) << " | " << F(d.mc_pos, 1) << " | " << F(d.crlb_pos, 1)
-         << " | " << F(100 * d.gross, 1) << "% | "
-         << (e.attitude_prior_sigma_deg ? F(100 * d.gross_prior, 1) + "%" : "-") << " | "
-         << d.usable << "/" << d.cells << " | " << d.linear << "/" << d.cells << " | "
-         << F(d.min_separation, 1) << " | " << F(d.blob, 1) << " |\n";
+    for (const auto& d : SummarizeByDistance(r))
+      md << "| " << F(d.distance_m, 1) << " | " << F(d.rotation_rms_deg, 3) << " | "
+         << F(d.crlb_rotation_deg, 3) << " | " << F(d.position_rms_mm, 1) << " | "
+         << F(d.crlb_position_mm, 1) << " | " << F(100 * d.gross_rate, 1) << "% | "
+         << (e.attitude_prior_sigma_deg ? F(100 * d.gross_rate_with_prior, 1) + "%" : "-")
+         << " | " << d.usable_cells << "/" << d.cells << " | " << d.linearised_cells
+         << "/" << d.cells << " | " << F(d.min_separation_px, 1) << " | "
+         << F(d.max_blob_diameter_px, 1) << " |\n";
     md << "\nMeans over the bearings and elevations of each distance. Where the "
           "linearisation does "
           "not hold (gross trials, or the Monte-Carlo RMS more than 20 % from the bound) "
@@ -265,9 +225,10 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& d
   for (const auto& in : layouts) {
     dist << "# " << in.result.layout_name
          << ": distance_m mc_rot_rms_deg crlb_rot_deg min_separation_px blob_px\n";
-    for (const auto& d : ByDistance(in.result))
-      dist << F(d.distance_m, 3) << " " << F(d.mc_rot, 6) << " " << F(d.crlb_rot, 6)
-           << " " << F(d.min_separation, 3) << " " << F(d.blob, 3) << "\n";
+    for (const auto& d : SummarizeByDistance(in.result))
+      dist << F(d.distance_m, 3) << " " << F(d.rotation_rms_deg, 6) << " "
+           << F(d.crlb_rotation_deg, 6) << " " << F(d.min_separation_px, 3) << " "
+           << F(d.max_blob_diameter_px, 3) << "\n";
     dist << "\n\n";
   }
   std::ofstream(dir / "by_distance.dat") << dist.str();
