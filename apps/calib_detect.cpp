@@ -125,10 +125,10 @@ calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
   options.huber_px = a.huber_px;
   options.outlier_sigma = a.outlier_sigma;
   options.view_outlier_ratio = a.view_outlier_ratio;
-  std::string error;
-  if (!options.Validate(&error)) throw InputError("solver options: " + error);
   if (options.model == DistortionModel::kFisheye && (a.fix_k3 || a.zero_tangent))
     throw InputError("--fix-k3 / --zero-tangent: the fisheye model has neither");
+  std::string error;
+  if (!options.Validate(&error)) throw InputError("solver options: " + error);
   return options;
 }
 

@@ -302,6 +302,8 @@ bool CalibrationOptions::Validate(std::string* error) const {
   std::string why;
   if (model != DistortionModel::kRadTan && model != DistortionModel::kFisheye)
     why = "model: radtan or fisheye";
+  else if (model == DistortionModel::kFisheye && (fix_k3 || zero_tangent))
+    why = "fix_k3 / zero_tangent: the fisheye model has neither";
   else if (max_iterations < 1)
     why = "max_iterations: must be at least 1";
   else if (!(huber_px >= 0.0) || !std::isfinite(huber_px))

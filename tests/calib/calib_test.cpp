@@ -488,3 +488,29 @@ TEST(CalibTarget, FileErrorsNameTheField) {
 
 }  // namespace
 }  // namespace dockbench::calib
+
+namespace dockbench::calib {
+namespace {
+
+// The solver's options refuse what they cannot mean, naming the option (the
+// command line and the Python module both rely on it).
+TEST(CalibrationOptions, ValidateNamesTheContradiction) {
+  CalibrationOptions o;
+  std::string error;
+  EXPECT_TRUE(o.Validate(&error)) << error;
+  o.model = DistortionModel::kFisheye;
+  EXPECT_TRUE(o.Validate(&error)) << error;
+  o.fix_k3 = true;
+  EXPECT_FALSE(o.Validate(&error));
+  EXPECT_EQ(error, "fix_k3 / zero_tangent: the fisheye model has neither");
+  o.fix_k3 = false;
+  o.zero_tangent = true;
+  EXPECT_FALSE(o.Validate(&error));
+  o = CalibrationOptions{};
+  o.outlier_sigma = 1.0;
+  EXPECT_FALSE(o.Validate(&error));
+  EXPECT_EQ(error, "outlier_sigma: 0 (off) or at least 2");
+}
+
+}  // namespace
+}  // namespace dockbench::calib
