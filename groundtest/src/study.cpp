@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -142,6 +143,63 @@ bool CheckStudySize(const Study& study, std::string* error) {
              std::to_string(total) + ", more than " + std::to_string(kMaxGroundTrials) +
              " (docs/groundtest.md)";
   return false;
+}
+
+bool CheckStudy(const Study& study, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  const StudySettings& s = study.settings;
+  if (s.noise_levels_px.empty()) return fail("noise_levels_px: empty");
+  for (double v : s.noise_levels_px)
+    if (!(v >= 0.0 && v <= 1000.0))
+      return fail("noise_levels_px: sigma must be in [0, 1000] px");
+  if (s.trials < 1 || s.trials > 10000000) return fail("trials: must be in [1, 1e7]");
+  if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
+      !(s.solver.rfind("opencv-", 0) == 0 &&
+        peer::ParseOpenCvPnpMethod(s.solver.substr(7))))
+    return fail("solver: unknown solver '" + s.solver +
+                "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, opencv-sqpnp, "
+                "opencv-ippe)");
+  if (!(s.ambiguity_cost_ratio >= 1.0) || !std::isfinite(s.ambiguity_cost_ratio))
+    return fail("ambiguity_cost_ratio: must be >= 1");
+  if (study.cases.empty()) return fail("cases: the study has no cases");
+  std::set<std::string> ids;
+  for (const GroundCase& c : study.cases) {
+    const std::string field = "case '" + c.id + "'";
+    if (!ids.insert(c.id).second) return fail(field + ": duplicate case id");
+    if (c.pixels_px.size() != study.layout.landmarks.size() ||
+        c.landmark_ids.size() != c.pixels_px.size())
+      return fail(field + ".pixels_px: " + std::to_string(c.pixels_px.size()) +
+                  " pixels for a layout of " +
+                  std::to_string(study.layout.landmarks.size()) +
+                  " lights (every light of the layout must be labeled, in layout order)");
+    for (std::size_t i = 0; i < c.pixels_px.size(); ++i) {
+      if (c.landmark_ids[i] != study.layout.landmarks[i].id)
+        return fail(field + ".ids: not the layout's ids in layout order");
+      if (!c.pixels_px[i].allFinite() || !study.camera.InImage(c.pixels_px[i]))
+        return fail(field + ".pixels_px: row " + std::to_string(i) +
+                    " is not a pixel inside the " +
+                    std::to_string(study.camera.width_px) + " x " +
+                    std::to_string(study.camera.height_px) + " image");
+    }
+    const Rigid3d& truth = c.truth_cam_from_station;
+    if (!truth.rotation.allFinite() ||
+        !(truth.rotation.transpose() * truth.rotation).isIdentity(1e-9) ||
+        !(truth.rotation.determinant() > 0.0))
+      return fail(field + ".R_cam_station: not a rotation");
+    if (!truth.translation.allFinite() || !(truth.translation.z() > 0.0))
+      return fail(
+          field +
+          ".t_cam_station_mm: the station is not in front of the camera (z <= 0)");
+    const double range_mm = truth.translation.norm();
+    if (range_mm < 1.0 || range_mm > 1e8)
+      return fail(field + ".t_cam_station_mm: the station is " +
+                  std::to_string(range_mm) + " mm away (expected 1 mm to 100 km)");
+  }
+  if (!CheckStudySize(study, error)) return false;
+  return true;
 }
 
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "dockbench/pose/euler.h"
 
@@ -137,6 +138,60 @@ TEST_F(StudyTest, BadStudiesNameFileCaseAndField) {
   EXPECT_NE(error.find("noise_levels_px"), std::string::npos) << error;
   EXPECT_FALSE(ReadStudyFile((dir / "none.yaml").string(), &error));
   EXPECT_NE(error.find("none.yaml"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace dockbench::groundtest
+
+namespace dockbench::groundtest {
+namespace {
+
+// A study built in memory (the Python module's cases) meets the rules the
+// study file's parser applies; each broken rule is named.
+TEST(CheckStudy, InMemoryStudiesMeetTheFilesRules) {
+  std::string error;
+  const auto fixture = ReadStudyFile(kFixtures + "/groundtest/paper_cases.yaml", &error);
+  ASSERT_TRUE(fixture) << error;
+  EXPECT_TRUE(CheckStudy(*fixture, &error)) << error;
+  const auto broken = [&](const std::function<void(Study*)>& edit) {
+    Study s = *fixture;
+    edit(&s);
+    std::string why;
+    EXPECT_FALSE(CheckStudy(s, &why));
+    return why;
+  };
+  EXPECT_NE(broken([](Study* s) { s->cases[0].pixels_px.pop_back(); }).find("7 pixels"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) {
+              std::swap(s->cases[0].landmark_ids[0], s->cases[0].landmark_ids[1]);
+            }).find("layout order"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) {
+              s->cases[0].pixels_px[2].x() = -5.0;
+            }).find("row 2 is not a pixel inside"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) {
+              s->cases[0].truth_cam_from_station.rotation *= 1.01;
+            }).find("R_cam_station: not a rotation"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) {
+              s->cases[0].truth_cam_from_station.translation.z() = -1;
+            }).find("not in front"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) { s->cases.push_back(s->cases[0]); }).find("duplicate"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) { s->settings.solver = "p3p"; }).find("solver"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) { s->settings.trials = 0; }).find("trials"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) {
+              s->settings.noise_levels_px = {-1.0};
+            }).find("noise_levels_px"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) { s->cases.clear(); }).find("no cases"),
+            std::string::npos);
+  EXPECT_NE(broken([](Study* s) { s->settings.trials = 10000000; }).find("more than"),
+            std::string::npos);
 }
 
 }  // namespace

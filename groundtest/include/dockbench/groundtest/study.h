@@ -73,6 +73,13 @@ constexpr long long kMaxGroundTrials = 20000000;
 // override) is larger than that.
 bool CheckStudySize(const Study& study, std::string* error);
 
+// The rules a study file's parser applies, for a study built in memory (the
+// Python module's cases): settings in range, at least one case, unique ids,
+// every light labelled once in layout order with a finite pixel inside the
+// image, a rotation for the truth and the station 1 mm to 100 km in front of
+// the camera. False with *error naming the case and field.
+bool CheckStudy(const Study& study, std::string* error);
+
 std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
 // Same from text; camera and layout paths resolve against base_dir.
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& source,
