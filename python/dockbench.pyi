@@ -3,7 +3,8 @@
 Frames and units are in the names: R_cam_station and t_cam_station_mm map
 station points (mm) into the camera frame (x right, y down, z forward);
 pixels_px are (u, v). Every function raises ValueError with a one-line
-message on bad input.
+message on bad input (TypeError for an argument of the wrong type), and
+RuntimeError when a calibration's solver fails.
 """
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -22,10 +23,23 @@ class Camera:
     def distortion(self) -> List[float]: ...
     @property
     def port(self) -> str: ...  # "none", "flat", "dome"
+    @property
+    def model(self) -> str: ...  # "none", "radtan", "fisheye"
+    @property
+    def K(self) -> npt.NDArray[np.float64]: ...  # (3, 3), px
     @staticmethod
     def load(path: str) -> "Camera": ...
     @staticmethod
+    def from_yaml(text: str) -> "Camera": ...
+    @staticmethod
     def pinhole(focal_px: float, width_px: int, height_px: int) -> "Camera": ...
+    @staticmethod
+    def from_matrix(K: npt.ArrayLike, width_px: int, height_px: int,
+                    distortion: Optional[Sequence[float]] = None, model: str = "radtan",
+                    name: str = "") -> "Camera":
+        """K = [[fx, skew, cx], [0, fy, cy], [0, 0, 1]] (px); OpenCV's coefficients."""
+    def save(self, path: str, format: str = "ros", overwrite: bool = False) -> None:
+        """ROS camera_info or OpenCV YAML, atomically; an existing file only with overwrite."""
     def project(self, points_in_cam_mm: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """(N, 3) camera-frame points (mm) to (N, 2) pixels_px; NaN rows where not projectable."""
     def to_ros_yaml(self) -> str: ...
@@ -39,9 +53,12 @@ class Layout:
     @staticmethod
     def load(path: str) -> "Layout": ...
     @staticmethod
+    def from_yaml(text: str) -> "Layout": ...
+    @staticmethod
     def from_positions(positions_in_station_mm: npt.ArrayLike,
                        ids: Optional[Sequence[int]] = None, name: str = "") -> "Layout": ...
     def to_yaml(self) -> str: ...
+    def save(self, path: str, overwrite: bool = False) -> None: ...
     def __len__(self) -> int: ...
 
 class Candidate:
@@ -92,3 +109,70 @@ def check_layout(camera: Camera, layout: Layout, envelope_path: str,
                  trials: Optional[int] = None, seed: Optional[int] = None,
                  threads: int = 0) -> Dict[str, Any]:
     """Verdict, failures, symmetry and per-cell arrays of `dockbench layout check`."""
+
+def compare_layouts(camera: Camera, layouts: Sequence[Layout], envelope_path: str,
+                    trials: Optional[int] = None, seed: Optional[int] = None,
+                    threads: int = 0) -> Dict[str, Any]:
+    """Each layout's check_layout dict and 'by_distance', the report's table as arrays."""
+
+def run_ground_study_cases(camera: Camera, layout: Layout, cases: Sequence[Dict[str, Any]], *,
+                           noise_levels_px: Sequence[float] = (0.0, 3.0, 5.0),
+                           trials: int = 1000, seed: int = 1, solver: str = "rpnp+refine",
+                           opencv_refine_lm: bool = False, ambiguity_cost_ratio: float = 2.0,
+                           threads: int = 0) -> Dict[str, Any]:
+    """Cases as dicts: id, pixels_px (N, 2) in layout order, R_cam_station, t_cam_station_mm."""
+
+class LightFrame:
+    name: str
+    status: str    # "ok", "ambiguous", "partial_observation", "no_lights", ...
+    message: str
+    ok: bool
+    has_pose: bool
+    pose: PoseResult
+    blobs: Dict[str, npt.NDArray[Any]]      # centroid_px (B, 2), centroid_sigma_px, area_px, ...
+    detection: Dict[str, Any]
+    blob_of_light: npt.NDArray[np.int32]    # (N,), layout order; -1 unmatched
+    matched_ids: List[int]
+    assignment: Dict[str, Any]
+    tracking: str
+    detect_ms: float
+    match_ms: float
+
+class LightPoser:
+    def __init__(self, camera: Camera, layout: Layout, *, channel: str = "auto",
+                 threshold_window_px: int = 0, threshold_percent: float = 15.0,
+                 merge: str = "distance", colour_key: str = "off",
+                 roi: Optional[Sequence[int]] = None, centroid_sigma_px: float = 0.0,
+                 layout_sigma_mm: float = 0.0,
+                 attitude_prior: Optional[Tuple[float, float, float]] = None,
+                 track: bool = False, field: str = "frame") -> None: ...
+    def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
+        """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
+    @property
+    def layout(self) -> Layout: ...
+    @property
+    def pipeline_camera(self) -> Camera: ...
+
+def read_image(path: str) -> npt.NDArray[Any]:
+    """The file decoded as the command line does: uint8 or uint16, BGR."""
+
+def calibrate_images(target_path: str, images: str, *, sector_based: bool = False,
+                     subpix_window: int = 11, charuco_min_corners: int = 8,
+                     model: str = "radtan", fix_k3: bool = False, zero_tangent: bool = False,
+                     fix_aspect_ratio: bool = False, fix_principal_point: bool = False,
+                     huber_px: float = 0.0, outlier_sigma: float = 0.0,
+                     view_outlier_ratio: float = 3.0, compare_with_opencv: bool = True,
+                     folds: int = 0, uncertainty_step_px: float = 20.0,
+                     uncertainty_distance_m: float = 0.0) -> Dict[str, Any]:
+    """`dockbench calib-air`: camera, figures, report (its JSON) and the uncertainty map."""
+
+def calibrate_corners(object_points_mm: Sequence[npt.ArrayLike],
+                      image_points_px: Sequence[npt.ArrayLike], width_px: int, height_px: int,
+                      *, model: str = "radtan", fix_k3: bool = False,
+                      zero_tangent: bool = False, fix_aspect_ratio: bool = False,
+                      fix_principal_point: bool = False, huber_px: float = 0.0,
+                      outlier_sigma: float = 0.0, view_outlier_ratio: float = 3.0,
+                      compare_with_opencv: bool = True, folds: int = 0,
+                      uncertainty_step_px: float = 20.0,
+                      uncertainty_distance_m: float = 0.0) -> Dict[str, Any]:
+    """The same solver on per-view (N, 3) target points (mm) and (N, 2) pixels_px."""

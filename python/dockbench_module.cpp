@@ -10,18 +10,22 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "binding.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
 #include "dockbench/io/camera_io.h"
+#include "dockbench/io/file_util.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/layout/check.h"
+#include "dockbench/layout/distance_summary.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/peer/pose_pixels.h"
 #include "dockbench/pose/camera.h"
@@ -29,39 +33,12 @@
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
 
-namespace py = pybind11;
 using namespace pybind11::literals;
 
 namespace dockbench::python {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-
-[[noreturn]] void Fail(const std::string& message) { throw py::value_error(message); }
-
-// An (N, k) float array as rows, refusing other shapes and non-finite values
-// with the argument's name.
-template <int K>
-std::vector<Eigen::Matrix<double, K, 1>> Rows(const py::array& array, const char* name,
-                                              bool allow_nan = false) {
-  const auto a =
-      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
-  if (!a) Fail(std::string(name) + ": not a numeric array");
-  if (a.ndim() != 2 || a.shape(1) != K)
-    Fail(std::string(name) + ": expected shape (N, " + std::to_string(K) + ")");
-  std::vector<Eigen::Matrix<double, K, 1>> rows(static_cast<std::size_t>(a.shape(0)));
-  const auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i)
-    for (int k = 0; k < K; ++k) {
-      const double v = r(i, k);
-      if (!allow_nan && !std::isfinite(v))
-        Fail(std::string(name) + ": row " + std::to_string(i) + " is not finite");
-      rows[static_cast<std::size_t>(i)](k) = v;
-    }
-  return rows;
-}
 
 // The options of `dockbench pose --pixels`, under the flags' names.
 struct PoseOptions {
@@ -100,23 +77,7 @@ peer::PixelPoseOptions PixelOptions(const PoseOptions& p) {
   return o;
 }
 
-struct Candidate {
-  Eigen::Matrix3d R_cam_station;
-  Eigen::Vector3d t_cam_station_mm;
-  double cost = 0.0, rms_px = 0.0;
-  std::string origin;
-};
-
-// One frame's pose: what `dockbench pose` prints, as arrays.
-struct PoseResult {
-  std::string status, message, solver;
-  bool ok = false;
-  std::vector<Candidate> candidates;
-  std::optional<Eigen::Matrix<double, 6, 6>>
-      covariance;  // rotation (rad), translation (mm)
-  std::optional<Eigen::Vector3d> ypr_sigma_deg, position_sigma_mm;
-  double second_to_best_cost_ratio = kNaN;
-};
+}  // namespace
 
 PoseResult ResultOf(const io::PoseRecord& r) {
   PoseResult p;
@@ -137,6 +98,8 @@ PoseResult ResultOf(const io::PoseRecord& r) {
   p.second_to_best_cost_ratio = r.second_to_best_cost_ratio;
   return p;
 }
+
+namespace {
 
 io::FrameObservation Frame(const std::string& name, const std::vector<int>& ids,
                            const std::vector<Eigen::Vector2d>& pixels) {
@@ -181,6 +144,8 @@ py::dict DistributionDict(const groundtest::Distribution& d) {
                   "p95"_a = d.p95, "max"_a = d.max);
 }
 
+py::dict StudyDict(const groundtest::Study& study, int threads);
+
 // The ground study of a study file, with the command's overrides; the
 // summary per level as dicts and every trial as arrays [level, case, trial].
 py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
@@ -201,8 +166,60 @@ py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
       if (!(s >= 0.0 && std::isfinite(s))) Fail("noise_levels_px: levels must be >= 0");
     study->settings.noise_levels_px = *noise_levels_px;
   }
-  if (threads < 0) Fail("threads: must be >= 0 (0: all cores)");
   if (!groundtest::CheckStudySize(*study, &error)) Fail(error);
+  return StudyDict(*study, threads);
+}
+
+// The study of in-memory cases: dicts with id, pixels_px (N, 2) of every
+// light in layout order, R_cam_station and t_cam_station_mm (the truth).
+py::dict RunGroundStudyCases(const CameraModel& camera, const Layout& layout,
+                             const py::sequence& cases,
+                             const std::vector<double>& noise_levels_px, int trials,
+                             std::uint64_t seed, const std::string& solver,
+                             bool opencv_refine_lm, double ambiguity_cost_ratio,
+                             int threads) {
+  groundtest::Study study;
+  study.path = "cases";
+  study.camera = camera;
+  study.layout = layout;
+  study.settings = {noise_levels_px, trials,           seed,
+                    solver,          opencv_refine_lm, ambiguity_cost_ratio};
+  if (py::len(cases) > 1000000) Fail("cases: more than 1e6 cases");
+  for (std::size_t i = 0; i < py::len(cases); ++i) {
+    const std::string field = "cases[" + std::to_string(i) + "]";
+    if (!py::isinstance<py::dict>(cases[i])) Fail(field + ": expected a dict");
+    const auto c = py::reinterpret_borrow<py::dict>(cases[i]);
+    for (const char* key : {"pixels_px", "R_cam_station", "t_cam_station_mm"})
+      if (!c.contains(key)) Fail(field + ": needs '" + key + "'");
+    for (const auto& kv : c) {
+      const std::string key = py::str(kv.first);
+      if (key != "id" && key != "pixels_px" && key != "R_cam_station" &&
+          key != "t_cam_station_mm")
+        Fail(field + ": unknown key '" + key +
+             "' (id, pixels_px, R_cam_station, t_cam_station_mm)");
+    }
+    groundtest::GroundCase g;
+    g.id = c.contains("id") ? std::string(py::str(c["id"])) : std::to_string(i);
+    g.pixels_px = Rows<2>(c["pixels_px"], field + ".pixels_px");
+    for (const auto& l : layout.landmarks) g.landmark_ids.push_back(l.id);
+    const auto R = Rows<3>(c["R_cam_station"], field + ".R_cam_station");
+    if (R.size() != 3) Fail(field + ".R_cam_station: expected shape (3, 3)");
+    for (int r = 0; r < 3; ++r)
+      g.truth_cam_from_station.rotation.row(r) = R[r].transpose();
+    g.truth_cam_from_station.translation =
+        Vector<3>(c["t_cam_station_mm"], field + ".t_cam_station_mm");
+    g.orientation_source = "R_cam_station";
+    g.position_source = "t_cam_station_mm";
+    study.cases.push_back(std::move(g));
+  }
+  std::string error;
+  if (!groundtest::CheckStudy(study, &error)) Fail(error);
+  return StudyDict(study, threads);
+}
+
+py::dict StudyDict(const groundtest::Study& study_in, int threads) {
+  const groundtest::Study* study = &study_in;
+  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
   groundtest::GroundRunOptions options;
   options.threads = threads;
   options.keep_trials = true;
@@ -255,28 +272,87 @@ py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
                   "error_ypr_deg_xyz_mm"_a = error6);
 }
 
-// `dockbench layout check` of one layout: per-cell arrays in the envelope's
-// order (distance-major, then bearing, then elevation) and the verdict.
-py::dict CheckLayout(const CameraModel& camera, const Layout& layout,
-                     const std::string& envelope_path, std::optional<int> trials,
-                     std::optional<std::uint64_t> seed, int threads) {
+// A camera from its 3 x 3 matrix K (fx, skew, cx; 0, fy, cy; 0, 0, 1) and
+// OpenCV's coefficients.
+CameraModel CameraFromMatrix(const py::array& K, int width_px, int height_px,
+                             const std::optional<std::vector<double>>& distortion,
+                             const std::string& model, const std::string& name) {
+  const auto rows = Rows<3>(K, "K");
+  if (rows.size() != 3) Fail("K: expected shape (3, 3)");
+  if (rows[1](0) != 0.0 || rows[2](0) != 0.0 || rows[2](1) != 0.0 || rows[2](2) != 1.0)
+    Fail("K: expected [[fx, skew, cx], [0, fy, cy], [0, 0, 1]]");
+  CameraModel c;
+  c.name = name;
+  c.width_px = width_px;
+  c.height_px = height_px;
+  c.fx_px = rows[0](0);
+  c.skew_px = rows[0](1);
+  c.cx_px = rows[0](2);
+  c.fy_px = rows[1](1);
+  c.cy_px = rows[1](2);
+  const std::vector<double> k = distortion.value_or(std::vector<double>{});
+  if (model == "radtan") {
+    if (k.size() > 8)
+      Fail("distortion: radtan has at most 8 coefficients (k1 k2 p1 p2 k3 k4 k5 k6)");
+    c.distortion_model = k.empty() ? DistortionModel::kNone : DistortionModel::kRadTan;
+  } else if (model == "fisheye") {
+    if (k.size() != 4) Fail("distortion: fisheye has 4 coefficients (k1 k2 k3 k4)");
+    c.distortion_model = DistortionModel::kFisheye;
+  } else {
+    Fail("model: unknown model '" + model + "' (radtan, fisheye)");
+  }
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if (!std::isfinite(k[i]))
+      Fail("distortion: coefficient " + std::to_string(i) + " is not finite");
+    c.distortion[i] = k[i];
+  }
+  c.num_distortion = static_cast<int>(k.size());
   std::string error;
-  auto envelope = layout::ReadEnvelopeFile(envelope_path, &error);
+  if (!c.Validate(&error)) Fail("camera: " + error);
+  return c;
+}
+
+// Writes text the module produced to a file, atomically; an existing file
+// is replaced only with overwrite=True (dockbench never overwrites what the
+// user did not ask it to).
+void SaveText(const std::string& path, const std::string& text, bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) Fail(path + ": is a folder, not a file");
+  if (fs::exists(status) && !overwrite)
+    Fail(path + ": exists; pass overwrite=True to replace it");
+  std::string error;
+  if (!io::WriteFileAtomically(path, text, &error)) Fail(error);
+}
+
+// An envelope file with the command's overrides.
+layout::Envelope LoadEnvelope(const std::string& path, std::optional<int> trials,
+                              std::optional<std::uint64_t> seed, int threads) {
+  std::string error;
+  auto envelope = layout::ReadEnvelopeFile(path, &error);
   if (!envelope) Fail(error);
   if (trials) {
     if (*trials < 1) Fail("trials: must be >= 1");
     envelope->trials_per_cell = *trials;
   }
   if (seed) envelope->seed = *seed;
-  if (threads < 0) Fail("threads: must be >= 0 (0: all cores)");
+  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
   if (!envelope->CheckSize(&error)) Fail(error);
+  return *envelope;
+}
+
+layout::LayoutCheckResult RunCheck(const CameraModel& camera, const Layout& layout,
+                                   const layout::Envelope& envelope, int threads) {
   layout::LayoutCheckOptions options;
   options.threads = threads;
-  layout::LayoutCheckResult r;
-  {
-    py::gil_scoped_release release;
-    r = layout::RunLayoutCheck(layout, camera, *envelope, options);
-  }
+  py::gil_scoped_release release;
+  return layout::RunLayoutCheck(layout, camera, envelope, options);
+}
+
+// One layout's verdict and per-cell arrays in the envelope's order
+// (distance-major, then bearing, then elevation), as cells.csv.
+py::dict CheckDict(const layout::LayoutCheckResult& r, const layout::Envelope& envelope) {
   const auto n = static_cast<py::ssize_t>(r.cells.size());
   auto column = [&](auto get) {
     py::array_t<double> a(n);
@@ -305,12 +381,76 @@ py::dict CheckLayout(const CameraModel& camera, const Layout& layout,
           column([&](const Cell& c) { return solved(c, c.position_rms_mm); }),
       "position_p95_mm"_a =
           column([&](const Cell& c) { return solved(c, c.position_p95_mm); }),
-      "gross_rate"_a = column([&](const Cell& c) { return solved(c, c.gross_rate); }));
+      "gross_rate"_a = column([&](const Cell& c) { return solved(c, c.gross_rate); }),
+      "min_separation_px"_a =
+          column([](const Cell& c) { return c.detectability.min_separation_px; }),
+      "blob_diameter_px"_a =
+          column([](const Cell& c) { return c.detectability.blob_diameter_px; }),
+      "usable"_a = column([](const Cell& c) {
+        return static_cast<double>(c.detectability.all_usable());
+      }));
   return py::dict("layout"_a = r.layout_name, "num_lights"_a = r.num_lights,
                   "planar"_a = r.planar, "symmetry"_a = r.symmetry.explanation,
                   "max_usable_range_m"_a = r.max_usable_range_m, "pass"_a = r.pass,
-                  "failures"_a = r.failures, "seed"_a = envelope->seed,
-                  "trials_per_cell"_a = envelope->trials_per_cell, "cells"_a = cells);
+                  "failures"_a = r.failures, "seed"_a = envelope.seed,
+                  "trials_per_cell"_a = envelope.trials_per_cell, "cells"_a = cells);
+}
+
+py::dict CheckLayout(const CameraModel& camera, const Layout& layout,
+                     const std::string& envelope_path, std::optional<int> trials,
+                     std::optional<std::uint64_t> seed, int threads) {
+  const layout::Envelope envelope = LoadEnvelope(envelope_path, trials, seed, threads);
+  return CheckDict(RunCheck(camera, layout, envelope, threads), envelope);
+}
+
+// `dockbench layout compare`: every layout over one envelope and seed, and
+// the report's per-distance table as arrays, one row per (layout, distance).
+py::dict CompareLayouts(const CameraModel& camera, const std::vector<Layout>& layouts,
+                        const std::string& envelope_path, std::optional<int> trials,
+                        std::optional<std::uint64_t> seed, int threads) {
+  if (layouts.size() < 2) Fail("layouts: give at least two layouts");
+  const layout::Envelope envelope = LoadEnvelope(envelope_path, trials, seed, threads);
+  py::list checks;
+  std::vector<std::string> names;
+  std::vector<layout::DistanceSummary> rows;
+  for (std::size_t i = 0; i < layouts.size(); ++i) {
+    const layout::LayoutCheckResult r = RunCheck(camera, layouts[i], envelope, threads);
+    checks.append(CheckDict(r, envelope));
+    for (const auto& d : layout::SummarizeByDistance(r)) {
+      names.push_back(r.layout_name.empty() ? "layout " + std::to_string(i)
+                                            : r.layout_name);
+      rows.push_back(d);
+    }
+  }
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  auto column = [&](auto get) {
+    py::array_t<double> a(n);
+    for (py::ssize_t i = 0; i < n; ++i)
+      a.mutable_at(i) = get(rows[static_cast<std::size_t>(i)]);
+    return a;
+  };
+  using D = layout::DistanceSummary;
+  py::dict table(
+      "layout"_a = names,
+      "distance_m"_a = column([](const D& d) { return d.distance_m; }),
+      "rotation_rms_deg"_a = column([](const D& d) { return d.rotation_rms_deg; }),
+      "crlb_rotation_deg"_a = column([](const D& d) { return d.crlb_rotation_deg; }),
+      "position_rms_mm"_a = column([](const D& d) { return d.position_rms_mm; }),
+      "crlb_position_mm"_a = column([](const D& d) { return d.crlb_position_mm; }),
+      "gross_rate"_a = column([](const D& d) { return d.gross_rate; }),
+      "gross_rate_with_prior"_a =
+          column([](const D& d) { return d.gross_rate_with_prior; }),
+      "cells"_a = column([](const D& d) { return static_cast<double>(d.cells); }),
+      "usable_cells"_a =
+          column([](const D& d) { return static_cast<double>(d.usable_cells); }),
+      "linearised_cells"_a =
+          column([](const D& d) { return static_cast<double>(d.linearised_cells); }),
+      "min_separation_px"_a = column([](const D& d) { return d.min_separation_px; }),
+      "max_blob_diameter_px"_a =
+          column([](const D& d) { return d.max_blob_diameter_px; }));
+  return py::dict("seed"_a = envelope.seed,
+                  "trials_per_cell"_a = envelope.trials_per_cell, "layouts"_a = checks,
+                  "by_distance"_a = table);
 }
 
 }  // namespace
@@ -346,6 +486,47 @@ PYBIND11_MODULE(dockbench, m) {
           },
           "focal_px"_a, "width_px"_a, "height_px"_a,
           "An ideal pinhole, principal point centred.")
+      .def_static(
+          "from_matrix", &CameraFromMatrix, "K"_a, "width_px"_a, "height_px"_a,
+          "distortion"_a = py::none(), "model"_a = "radtan", "name"_a = "",
+          "A camera from its 3 x 3 matrix [[fx, skew, cx], [0, fy, cy], [0, 0, 1]] "
+          "(px)\n"
+          "and OpenCV's coefficients: radtan (k1 k2 p1 p2 [k3 [k4 k5 k6]]; none:\n"
+          "no distortion) or fisheye (k1..k4).")
+      .def_static(
+          "from_yaml",
+          [](const std::string& text) {
+            std::string error;
+            const auto camera = io::ParseCameraYaml(text, "camera YAML", &error);
+            if (!camera) Fail(error);
+            return *camera;
+          },
+          "text"_a, "A camera from YAML text (the files' formats).")
+      .def(
+          "save",
+          [](const CameraModel& c, const std::string& path, const std::string& format,
+             bool overwrite) {
+            if (format != "ros" && format != "opencv")
+              Fail("format: '" + format + "' (ros, opencv)");
+            SaveText(path,
+                     format == "ros" ? io::CameraToRosYaml(c) : io::CameraToOpenCvYaml(c),
+                     overwrite);
+          },
+          "path"_a, "format"_a = "ros", "overwrite"_a = false,
+          "Writes the camera file (ROS camera_info or OpenCV FileStorage YAML),\n"
+          "atomically; an existing file only with overwrite=True.")
+      .def_property_readonly(
+          "K",
+          [](const CameraModel& c) {
+            Eigen::Matrix3d K;
+            K << c.fx_px, c.skew_px, c.cx_px, 0.0, c.fy_px, c.cy_px, 0.0, 0.0, 1.0;
+            return K;
+          },
+          "The 3 x 3 camera matrix (px).")
+      .def_property_readonly(
+          "model",
+          [](const CameraModel& c) { return DistortionModelName(c.distortion_model); },
+          "'none', 'radtan' or 'fisheye'.")
       .def_readonly("name", &CameraModel::name)
       .def_readonly("width_px", &CameraModel::width_px)
       .def_readonly("height_px", &CameraModel::height_px)
@@ -441,7 +622,24 @@ PYBIND11_MODULE(dockbench, m) {
             return p;
           },
           "(N, 3), layout order.")
+      .def_static(
+          "from_yaml",
+          [](const std::string& text) {
+            std::string error;
+            const auto layout = io::ParseLayoutYaml(text, "layout YAML", &error);
+            if (!layout) Fail(error);
+            return *layout;
+          },
+          "text"_a, "A layout from YAML text (the file format).")
       .def("to_yaml", &io::LayoutToYaml, "The layout as YAML text (every digit kept).")
+      .def(
+          "save",
+          [](const Layout& l, const std::string& path, bool overwrite) {
+            SaveText(path, io::LayoutToYaml(l), overwrite);
+          },
+          "path"_a, "overwrite"_a = false,
+          "Writes the layout file, atomically; an existing file only with "
+          "overwrite=True.")
       .def("__len__", [](const Layout& l) { return l.landmarks.size(); })
       .def("__repr__", [](const Layout& l) {
         return "<dockbench.Layout '" + l.name + "' " +
@@ -563,6 +761,9 @@ PYBIND11_MODULE(dockbench, m) {
             .c_str());
 #undef DOCKBENCH_POSE_ARGS
 
+  BindLights(m);
+  BindCalibration(m);
+
   m.def("check_layout", &CheckLayout, "camera"_a, "layout"_a, "envelope_path"_a,
         "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = 0,
         "`dockbench layout check` of one layout over an envelope file, with its "
@@ -573,6 +774,24 @@ PYBIND11_MODULE(dockbench, m) {
         "distance_m, bearing_deg, elevation_deg, crlb_rotation_deg, crlb_position_mm,\n"
         "trials, solved, rotation_rms_deg, rotation_p95_deg, position_rms_mm,\n"
         "position_p95_mm, gross_rate (NaN where not defined, as 'n/a' in cells.csv).");
+  m.def("compare_layouts", &CompareLayouts, "camera"_a, "layouts"_a, "envelope_path"_a,
+        "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = 0,
+        "`dockbench layout compare`: two or more layouts over one envelope and seed.\n"
+        "Returns a dict: seed, trials_per_cell, 'layouts' (check_layout's dict of\n"
+        "each) and 'by_distance', the report's table as arrays with one row per\n"
+        "(layout, distance): layout, distance_m, rotation_rms_deg, crlb_rotation_deg,\n"
+        "position_rms_mm, crlb_position_mm, gross_rate, gross_rate_with_prior (means\n"
+        "over the cells that solved; NaN where none did), cells, usable_cells,\n"
+        "linearised_cells, min_separation_px, max_blob_diameter_px.");
+  m.def("run_ground_study_cases", &RunGroundStudyCases, "camera"_a, "layout"_a, "cases"_a,
+        py::kw_only(), "noise_levels_px"_a = std::vector<double>{0.0, 3.0, 5.0},
+        "trials"_a = 1000, "seed"_a = 1, "solver"_a = "rpnp+refine",
+        "opencv_refine_lm"_a = false, "ambiguity_cost_ratio"_a = 2.0, "threads"_a = 0,
+        "The ground study of cases in memory: each a dict with id (optional),\n"
+        "pixels_px (N, 2) of every light of the layout in layout order, and the truth\n"
+        "R_cam_station (3, 3) and t_cam_station_mm (3,). Settings as a study file's\n"
+        "(solver: rpnp, rpnp+refine, opencv-iterative|epnp|sqpnp|ippe). Returns what\n"
+        "run_ground_study returns.");
   m.def("run_ground_study", &RunGroundStudyFile, "study_path"_a, "trials"_a = py::none(),
         "seed"_a = py::none(), "noise_levels_px"_a = py::none(), "threads"_a = 0,
         "The ground study of a study file (`dockbench groundtest`), with its overrides.\n"
