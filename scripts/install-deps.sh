@@ -9,7 +9,7 @@ packages=(
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev gnuplot-nox
   clang libclang-rt-14-dev lld clang-format
-  python3-dev pybind11-dev python3-numpy python3-pytest
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

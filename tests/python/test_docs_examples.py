@@ -13,6 +13,10 @@ def test_the_page_has_examples():
 
 
 @pytest.mark.parametrize("code", BLOCKS, ids=[f"example{i}" for i in range(len(BLOCKS))])
-def test_example_runs(code, capsys):
+def test_example_runs(code, capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("DOCKBENCH_FIGURE_DIR", str(tmp_path))
     exec(compile(code, DOC, "exec"), {})
     assert capsys.readouterr().out
+    # A figure an example draws is written where it is told, and nowhere else.
+    for figure in re.findall(r'"([a-z_]+\.png)"', code):
+        assert (tmp_path / figure).stat().st_size > 10000
