@@ -73,6 +73,19 @@ void BM_BradleyRoth(benchmark::State& state) {
         lights::BradleyRothThreshold(channel, lights::ThresholdOptions{}, bg));
 }
 
+// The same with the frame's floor alone (ThresholdOptions::local_floor off):
+// what the local floor costs.
+void BM_BradleyRothFrameFloor(benchmark::State& state) {
+  SingleCore();
+  const Scene& s = GetScene(8, false);
+  const cv::Mat channel = lights::SelectChannel(s.image, lights::ChannelSelection{});
+  const lights::BackgroundStats bg = lights::EstimateBackground(channel);
+  lights::ThresholdOptions frame_floor;
+  frame_floor.local_floor = false;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(lights::BradleyRothThreshold(channel, frame_floor, bg));
+}
+
 void BM_BradleyRothWithBackground(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(8, false);
@@ -219,6 +232,7 @@ void Scenes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Channel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BradleyRoth)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BradleyRothFrameFloor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BradleyRothWithBackground)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvAdaptiveThreshold)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvComponentsWholeFrame)->Unit(benchmark::kMillisecond);
@@ -288,6 +302,9 @@ int main(int argc, char** argv) {
   ratio("BM_BradleyRoth", "BM_OpenCvAdaptiveThreshold",
         "Bradley-Roth threshold vs OpenCV adaptiveThreshold (MEAN_C, same window), "
         "OpenCV's time over ours");
+  ratio("BM_BradleyRothFrameFloor", "BM_BradleyRoth",
+        "\nBradley-Roth with the local floor vs the frame's floor alone, local over "
+        "frame");
   ratio("BM_Detect/range_m:8/cluttered:0", "BM_OpenCvComponentsWholeFrame",
         "\nWhole detection at 8 m vs OpenCV's connected components alone on the whole "
         "frame, theirs over ours");

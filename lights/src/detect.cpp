@@ -290,7 +290,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
 
   if (!d.colour_keyed)
     BradleyRothThreshold(channel, o.threshold, d.background, &ws->mask, &ws->integral,
-                         &ws->above);
+                         &ws->above, &ws->floor);
   const cv::Mat& mask = ws->mask;
   // Connected components on the bands of rows that hold foreground, not on
   // the whole frame: labelling a 1280 x 960 mask costs several ms on one

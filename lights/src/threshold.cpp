@@ -1,6 +1,7 @@
 #include "dockbench/lights/threshold.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -67,50 +68,156 @@ bool ThresholdOptions::Validate(std::string* error) const {
   return true;
 }
 
-BackgroundStats EstimateBackground(const cv::Mat& channel) {
-  std::vector<float> samples;
-  // A coarse grid is enough for a median and a MAD, and keeps this stage
-  // far below the threshold's cost.
-  const int step = channel.total() > 1000000 ? 8 : 4;
-  samples.reserve(static_cast<std::size_t>(channel.rows / step + 1) *
-                  (channel.cols / step + 1));
-  for (int r = step / 2; r < channel.rows; r += step)
-    for (int c = step / 2; c < channel.cols; c += step)
-      samples.push_back(channel.depth() == CV_8U ? channel.at<std::uint8_t>(r, c)
-                                                 : channel.at<std::uint16_t>(r, c));
-  BackgroundStats stats;
-  if (samples.empty()) return stats;
+namespace {
+
+// Median and robust sigma of every step-th pixel of a tile, into reused
+// buffers (the 64 tiles of a frame cost about as much as the frame's own
+// estimate).
+void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, double* median,
+               double* sigma) {
+  samples->clear();
+  for (int r = step / 2; r < tile.rows; r += step) {
+    if (tile.depth() == CV_8U) {
+      const std::uint8_t* row = tile.ptr<std::uint8_t>(r);
+      for (int c = step / 2; c < tile.cols; c += step) samples->push_back(row[c]);
+    } else {
+      const std::uint16_t* row = tile.ptr<std::uint16_t>(r);
+      for (int c = step / 2; c < tile.cols; c += step) samples->push_back(row[c]);
+    }
+  }
+  if (samples->empty()) {  // a tile or image smaller than the sampling step
+    *median = *sigma = 0.0;
+    return;
+  }
   auto median_of = [](std::vector<float>& v) {
     auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
     std::nth_element(v.begin(), mid, v.end());
     return static_cast<double>(*mid);
   };
-  stats.median = median_of(samples);
-  for (auto& s : samples) s = std::abs(s - static_cast<float>(stats.median));
-  stats.sigma = std::max(0.5, 1.4826 * median_of(samples));
+  *median = median_of(*samples);
+  for (auto& x : *samples) x = std::abs(x - static_cast<float>(*median));
+  *sigma = std::max(0.5, 1.4826 * median_of(*samples));
+}
+
+}  // namespace
+
+BackgroundStats EstimateBackground(const cv::Mat& channel) {
+  // A coarse grid is enough for a median and a MAD, and keeps this stage
+  // far below the threshold's cost.
+  BackgroundStats stats;
+  if (channel.empty()) return stats;
+  std::vector<float> samples;
+  TileStats(channel, channel.total() > 1000000 ? 8 : 4, &samples, &stats.median,
+            &stats.sigma);
   return stats;
+}
+
+namespace {
+
+double MedianOf(std::vector<double> v) {
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+namespace {
+
+constexpr int kTiles = 8;
+
+// The floor of each tile, in the channel's units, rounded down (a pixel p,
+// an integer, is above a floor f exactly when p > floor(f)). Returns false
+// when every tile has the frame's floor, which the caller then applies as
+// one number.
+bool FloorGrid(const cv::Mat& channel, const ThresholdOptions& o,
+               const BackgroundStats& background, cv::Mat* grid, double* frame_level) {
+  const double full_scale = channel.depth() == CV_8U ? 255.0 : 65535.0;
+  const double frame_floor = background.median + o.floor_sigmas * background.sigma;
+  auto level = [&](double f) { return std::clamp(std::floor(f), 0.0, full_scale); };
+  *frame_level = level(frame_floor);
+  if (!o.local_floor || channel.cols < 4 * kTiles || channel.rows < 4 * kTiles)
+    return false;
+  const int step = std::max(2, std::min(channel.cols, channel.rows) / (kTiles * 12));
+  std::array<double, kTiles * kTiles> medians, sigmas;
+  std::vector<float> samples;
+  for (int ty = 0; ty < kTiles; ++ty)
+    for (int tx = 0; tx < kTiles; ++tx) {
+      const int x0 = tx * channel.cols / kTiles, x1 = (tx + 1) * channel.cols / kTiles;
+      const int y0 = ty * channel.rows / kTiles, y1 = (ty + 1) * channel.rows / kTiles;
+      TileStats(channel(cv::Range(y0, y1), cv::Range(x0, x1)), step, &samples,
+                &medians[ty * kTiles + tx], &sigmas[ty * kTiles + tx]);
+    }
+  grid->create(kTiles, kTiles, channel.type());
+  bool uniform = true;
+  std::vector<double> m, s;
+  for (int ty = 0; ty < kTiles; ++ty)
+    for (int tx = 0; tx < kTiles; ++tx) {
+      m.clear();
+      s.clear();
+      for (int y = std::max(0, ty - 1); y <= std::min(kTiles - 1, ty + 1); ++y)
+        for (int x = std::max(0, tx - 1); x <= std::min(kTiles - 1, tx + 1); ++x) {
+          m.push_back(medians[y * kTiles + x]);
+          s.push_back(sigmas[y * kTiles + x]);
+        }
+      // The noise no less than the frame's: a flat tile of an 8-bit frame
+      // has a MAD of 0 counts, and a floor there would let every faint halo
+      // fringe through.
+      const double local =
+          MedianOf(m) + o.floor_sigmas * std::max(background.sigma, MedianOf(s));
+      const double tile_level = level(std::min(frame_floor, local));
+      uniform = uniform && tile_level == *frame_level;
+      if (channel.depth() == CV_8U)
+        grid->at<std::uint8_t>(ty, tx) = static_cast<std::uint8_t>(tile_level);
+      else
+        grid->at<std::uint16_t>(ty, tx) = static_cast<std::uint16_t>(tile_level);
+    }
+  return !uniform;
+}
+
+}  // namespace
+
+void LocalFloor(const cv::Mat& channel, const ThresholdOptions& o,
+                const BackgroundStats& background, cv::Mat* floor) {
+  cv::Mat grid;
+  double frame_level = 0.0;
+  if (!FloorGrid(channel, o, background, &grid, &frame_level)) {
+    floor->create(channel.size(), channel.type());
+    floor->setTo(cv::Scalar(frame_level));
+    return;
+  }
+  // Between tile centres the floor runs linearly (in the channel's own
+  // depth: values between two tiles' floors, never above the frame's).
+  cv::resize(grid, *floor, channel.size(), 0, 0, cv::INTER_LINEAR);
 }
 
 namespace {
 
 template <typename Pixel, typename Sum>
 void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half,
-                   double factor, double floor, cv::Mat* mask, cv::Mat* above_buffer) {
+                   double factor, const cv::Mat* floor_image, double floor_level,
+                   cv::Mat* mask, cv::Mat* above_buffer) {
   const int rows = channel.rows, cols = channel.cols;
   // Rows without a pixel above the floor (most of them) are skipped whole.
   // (countNonZero per row: cv::reduce is 20x slower on 8-bit rows.)
   cv::Mat& above = *above_buffer;
-  cv::compare(channel, floor, above, cv::CMP_GT);
+  // One number where every tile has the frame's floor (the usual frame):
+  // comparing with a number costs a fraction of comparing with an image.
+  if (floor_image)
+    cv::compare(channel, *floor_image, above, cv::CMP_GT);
+  else
+    cv::compare(channel, floor_level, above, cv::CMP_GT);
   for (int r = 0; r < rows; ++r) {
     if (cv::countNonZero(above.row(r)) == 0) continue;
     const Pixel* in = channel.ptr<Pixel>(r);
+    const std::uint8_t* is_above = above.ptr<std::uint8_t>(r);
     std::uint8_t* out = mask->ptr<std::uint8_t>(r);
     const int r0 = std::max(0, r - half), r1 = std::min(rows, r + half + 1);
     const Sum* top = integral.ptr<Sum>(r0);
     const Sum* bottom = integral.ptr<Sum>(r1);
     for (int c = 0; c < cols; ++c) {
       // Most of an underwater frame is dark: one comparison decides it.
-      if (in[c] <= floor) continue;
+      if (!is_above[c]) continue;
       const int c0 = std::max(0, c - half), c1 = std::min(cols, c + half + 1);
       const double sum = static_cast<double>(bottom[c1] - bottom[c0] - top[c1] + top[c0]);
       const double count = static_cast<double>((r1 - r0) * (c1 - c0));
@@ -123,33 +230,37 @@ void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half,
 
 cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
                              const BackgroundStats& background) {
-  cv::Mat mask, integral, above;
-  BradleyRothThreshold(channel, o, background, &mask, &integral, &above);
+  cv::Mat mask, integral, above, floor;
+  BradleyRothThreshold(channel, o, background, &mask, &integral, &above, &floor);
   return mask;
 }
 
 void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
                           const BackgroundStats& background, cv::Mat* mask,
-                          cv::Mat* integral, cv::Mat* above) {
+                          cv::Mat* integral, cv::Mat* above, cv::Mat* floor_buffer) {
   mask->create(channel.size(), CV_8U);
   mask->setTo(cv::Scalar(0));
   const int window =
       o.window_px > 0 ? o.window_px : std::max(channel.cols, channel.rows) / 8;
   const int half = std::max(1, window / 2);
   const double factor = 1.0 + o.percent / 100.0;
-  const double floor = background.median + o.floor_sigmas * background.sigma;
+  cv::Mat grid;
+  double frame_level = 0.0;
+  const bool local = FloorGrid(channel, o, background, &grid, &frame_level);
+  if (local) cv::resize(grid, *floor_buffer, channel.size(), 0, 0, cv::INTER_LINEAR);
+  const cv::Mat* floor = local ? floor_buffer : nullptr;
   if (channel.depth() == CV_8U && channel.total() < (1u << 23)) {
     cv::integral(channel, *integral, CV_32S);  // 255 * 2^23 px fits in int32
     ThresholdRows<std::uint8_t, std::int32_t>(channel, *integral, half, factor, floor,
-                                              mask, above);
+                                              frame_level, mask, above);
   } else if (channel.depth() == CV_8U) {
     cv::integral(channel, *integral, CV_64F);
-    ThresholdRows<std::uint8_t, double>(channel, *integral, half, factor, floor, mask,
-                                        above);
+    ThresholdRows<std::uint8_t, double>(channel, *integral, half, factor, floor,
+                                        frame_level, mask, above);
   } else {
     cv::integral(channel, *integral, CV_64F);
-    ThresholdRows<std::uint16_t, double>(channel, *integral, half, factor, floor, mask,
-                                         above);
+    ThresholdRows<std::uint16_t, double>(channel, *integral, half, factor, floor,
+                                         frame_level, mask, above);
   }
 }
 

@@ -36,6 +36,54 @@ TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
   EXPECT_EQ(cv::countNonZero(mask), cv::countNonZero(img > 100));  // exactly the spot
 }
 
+// A bright patch over 60 % of the frame (sunlit sand, a lit hull) lifts the
+// frame's background median to the patch's level: with the frame's floor
+// alone every dim light in the dark part is below it. The local floor finds
+// them, and stays the frame's wherever the neighbourhood is as bright.
+TEST(Threshold, ALocalFloorFindsDimLightsBesideABrightPatch) {
+  cv::Mat img(480, 640, CV_8U);
+  cv::randn(img, cv::Scalar(12), cv::Scalar(2));
+  cv::Mat patch = img(cv::Rect(0, 192, 640, 288));
+  cv::randn(patch, cv::Scalar(150), cv::Scalar(2));
+  const std::vector<cv::Point> lights = {{100, 60}, {320, 90}, {540, 50}, {220, 140}};
+  for (const auto& p : lights) cv::circle(img, p, 4, cv::Scalar(70), -1);
+  const BackgroundStats bg = EstimateBackground(img);
+  ASSERT_GT(bg.median, 140.0);  // the patch decides the frame's statistics
+  ThresholdOptions frame_only;
+  frame_only.local_floor = false;
+  const cv::Mat global = BradleyRothThreshold(img, frame_only, bg);
+  const cv::Mat local = BradleyRothThreshold(img, ThresholdOptions{}, bg);
+  for (const auto& p : lights) {
+    EXPECT_EQ(global.at<std::uint8_t>(p), 0) << p;  // today's floor hides it
+    EXPECT_EQ(local.at<std::uint8_t>(p), 255) << p;
+  }
+  // No blob in the dark part but the lights: a stray noise pixel or two
+  // (the robust sigma of 8-bit noise of 2 counts is underestimated by its
+  // quantisation), never two together, which the detector's smallest blob is.
+  cv::Mat dark_mask = local(cv::Rect(0, 0, 640, 180)).clone();
+  for (const auto& p : lights) cv::circle(dark_mask, p, 6, cv::Scalar(0), -1);
+  EXPECT_LE(cv::countNonZero(dark_mask), 5);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(dark_mask, labels, stats, centroids, 8);
+  for (int i = 1; i < n; ++i) EXPECT_LT(stats.at<int>(i, cv::CC_STAT_AREA), 2);
+  // The floor is never above the frame's: in the dark part it is the dark
+  // level plus the frame's six sigmas (the tiles' own noise is not trusted
+  // below the frame's), inside the patch the frame's.
+  cv::Mat floor;
+  LocalFloor(img, ThresholdOptions{}, bg, &floor);
+  const double frame_floor = std::floor(bg.median + 6.0 * bg.sigma);
+  double lowest, highest;
+  cv::minMaxLoc(floor, &lowest, &highest);
+  EXPECT_LE(highest, frame_floor);
+  EXPECT_LE(lowest, std::floor(13.0 + 6.0 * bg.sigma));
+  EXPECT_EQ(floor.at<std::uint8_t>(400, 320), frame_floor);
+  // Without it, the floor is the frame's everywhere.
+  LocalFloor(img, frame_only, bg, &floor);
+  cv::minMaxLoc(floor, &lowest, &highest);
+  EXPECT_EQ(lowest, frame_floor);
+  EXPECT_EQ(highest, frame_floor);
+}
+
 // Centroids against the true projections: sub-pixel, and the detector's own
 // sigma (what the covariance uses) within a factor 3 of the measured error
 // once floored.

@@ -128,7 +128,7 @@ struct LightDetection {
 // more than the thresholding itself (docs/benchmarks.md). One per thread.
 struct DetectorWorkspace {
   std::vector<cv::Mat> planes;
-  cv::Mat channel, weakest, excess, bright, mask, filled, integral, above;
+  cv::Mat channel, weakest, excess, bright, mask, filled, integral, above, floor;
   std::vector<std::vector<cv::Point>> outlines;
 };
 

@@ -34,8 +34,16 @@ struct ThresholdOptions {
       0;  // side of the square window; 0: max(width, height) / 8 (Bradley's s)
   double percent = 15.0;  // Bradley's t
   // Absolute floor: background median + floor_sigmas * background noise
-  // sigma (robust, from a subsample of the image).
+  // sigma (robust, from a subsample of the image), and lower where the
+  // neighbourhood is darker: over a grid of 8 x 8 tiles, each tile's floor
+  // is the same figure from the median and sigma of the 3 x 3 tiles around
+  // it (the median of their medians and of their sigmas, so that a light
+  // filling a tile does not lift it; the sigma no less than the frame's),
+  // capped at the frame's. A bright
+  // patch or a gradient over half the frame no longer hides dim far
+  // lights in the darker half (LocalFloor, tests/lights).
   double floor_sigmas = 6.0;
+  bool local_floor = true;
 
   bool Validate(std::string* error) const;
 };
@@ -49,6 +57,12 @@ struct BackgroundStats {
 // 8th above a megapixel).
 BackgroundStats EstimateBackground(const cv::Mat& channel);
 
+// The floor per pixel (ThresholdOptions), in the channel's depth: a pixel
+// is above it when its value is greater. The frame's floor everywhere
+// without local_floor.
+void LocalFloor(const cv::Mat& channel, const ThresholdOptions& options,
+                const BackgroundStats& background, cv::Mat* floor);
+
 // CV_8U mask (255 = foreground) of a CV_8U or CV_16U single-channel image.
 cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
                              const BackgroundStats& background);
@@ -57,6 +71,6 @@ cv::Mat BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& opt
 // (FramePipeline) touches no fresh memory per frame.
 void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& options,
                           const BackgroundStats& background, cv::Mat* mask,
-                          cv::Mat* integral, cv::Mat* above);
+                          cv::Mat* integral, cv::Mat* above, cv::Mat* floor);
 
 }  // namespace dockbench::lights
