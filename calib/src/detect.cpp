@@ -91,6 +91,25 @@ std::string DetectCharuco(const cv::Mat& gray, const CalibrationTarget& target,
   return "";
 }
 
+// Why a chessboard or circle grid was not found: what was tried, and what
+// else there is to try (OpenCV's detectors say only yes or no).
+std::string NotFound(const CalibrationTarget& target, const DetectionOptions& options) {
+  const std::string size =
+      std::to_string(target.cols) + " x " + std::to_string(target.rows);
+  if (target.type == TargetType::kChessboard)
+    return options.use_sector_based
+               ? "no " + size +
+                     " inner-corner chessboard found by findChessboardCornersSB "
+                     "(normalised image); without --sb the classic detector is tried"
+               : "no " + size +
+                     " inner-corner chessboard found by findChessboardCorners (fast "
+                     "check, then the full search, adaptive threshold, normalised "
+                     "image); --sb tries findChessboardCornersSB";
+  return "no " + size +
+         " grid of circles found by findCirclesGrid (blobs of 9 px^2 up to " +
+         "a sixteenth of the image)";
+}
+
 }  // namespace
 
 bool DetectionOptions::Validate(std::string* error) const {
@@ -149,7 +168,7 @@ ViewDetection DetectTargetInImage(const cv::Mat& image, const std::string& name,
   }
   if (!v.found) {
     v.point_ids.clear();
-    v.message = why.empty() ? "target not found" : why;
+    v.message = why.empty() ? NotFound(target, options) : why;
     return v;
   }
   if (target.type != TargetType::kCharuco)
