@@ -228,3 +228,26 @@ def test_the_layout_check_matches_the_command_lines_cells(scene, tmp_path):
         dockbench.check_layout(camera, layout, envelope, trials=0)
     with pytest.raises(ValueError, match="nonexistent"):
         dockbench.check_layout(camera, layout, "/nonexistent/envelope.yaml")
+
+
+def test_the_type_stubs_name_every_public_name():
+    """dockbench.pyi declares each class and function the module has, and each
+    class's public attributes, so that an editor's completion is the module."""
+    import ast
+    stubs = ast.parse(open(os.path.join(os.path.dirname(dockbench.__file__),
+                                        "dockbench.pyi")).read())
+    declared = {}
+    for node in stubs.body:
+        if isinstance(node, ast.ClassDef):
+            declared[node.name] = {n.name if not isinstance(n, ast.AnnAssign) else n.target.id
+                                   for n in node.body
+                                   if isinstance(n, (ast.FunctionDef, ast.AnnAssign))}
+        elif isinstance(node, ast.FunctionDef):
+            declared[node.name] = set()
+    public = {n for n in dir(dockbench) if not n.startswith("_")}
+    assert public == set(declared), public ^ set(declared)
+    for name in public:
+        member = getattr(dockbench, name)
+        if isinstance(member, type):
+            attributes = {a for a in dir(member) if not a.startswith("_")}
+            assert attributes <= declared[name], (name, attributes - declared[name])
