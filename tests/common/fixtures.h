@@ -12,6 +12,7 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/synthetic.h"
 
 namespace dockbench::test_fixtures {
 
@@ -31,6 +32,12 @@ inline Layout FixtureLayout(const std::string& name) {
       std::string(DOCKBENCH_FIXTURES_DIR) + "/layouts/" + name + ".yaml", &error);
   EXPECT_TRUE(l) << error;
   return l ? *l : Layout{};
+}
+
+// The station in front of the camera, slightly turned, as the image
+// pipeline's tests render it (yaw 8, pitch -5 deg, the given roll).
+inline Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
+  return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});
 }
 
 // A fresh, empty folder under the system's temporary one, named after the

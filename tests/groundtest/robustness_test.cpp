@@ -10,23 +10,15 @@
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "fixtures.h"
+#include "pipeline.h"
 
 namespace dockbench::groundtest {
 namespace {
 
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
-
-lights::FrameResult RunPipeline(const Layout& layout, const render::RenderedFrame& f) {
-  std::string error;
-  auto p = lights::FramePipeline::Create(FixtureCamera(), layout, {}, &error);
-  EXPECT_TRUE(p) << error;
-  return p ? p->Process(f.image) : lights::FrameResult{};
-}
-
-Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
-  return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});
-}
+using test_fixtures::FrontPose;
+using test_fixtures::RunPipeline;
 
 TEST(Robustness, StudyRunsAndUndeformedFramesAreCorrect) {
   RobustnessOptions o;

@@ -12,6 +12,7 @@
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "fixtures.h"
+#include "pipeline.h"
 #include "test_random.h"
 
 namespace dockbench::lights {
@@ -19,10 +20,8 @@ namespace {
 
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
-
-Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
-  return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});
-}
+using test_fixtures::FrontPose;
+using test_fixtures::RunPipeline;
 
 TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
   cv::Mat img(200, 300, CV_8U);
@@ -323,14 +322,6 @@ TEST(Detect, ALightReachingADeadBorderBandIsBorderCut) {
   ASSERT_EQ(d.blobs.size(), 2u);
   for (const auto& b : d.blobs)
     EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
-}
-
-FrameResult RunPipeline(const Layout& layout, const render::RenderedFrame& f,
-                        FramePipelineOptions o = {}) {
-  std::string error;
-  auto p = FramePipeline::Create(FixtureCamera(), layout, o, &error);
-  EXPECT_TRUE(p) << error;
-  return p ? p->Process(f.image) : FrameResult{};
 }
 
 TEST(Match, DistinguishedLightFixesTheAssignment) {

@@ -18,10 +18,7 @@ namespace {
 
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
-
-Rigid3d FrontPose(double range_mm, double roll_deg = 5.0) {
-  return MakeCamFromStation({8.0, -5.0, roll_deg}, {150.0, -100.0, range_mm});
-}
+using test_fixtures::FrontPose;
 
 TEST(Render, SameSeedSameImageOtherSeedOtherNoise) {
   const CameraModel cam = FixtureCamera();
