@@ -25,12 +25,23 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   throw py::value_error(message);
 }
 
+// An array's numbers are real: float, int or unsigned (a complex array would
+// lose its imaginary part to the cast without a word).
+inline void RequireReal(const py::handle& value, const std::string& name) {
+  if (!py::isinstance<py::array>(value)) return;
+  const char kind = py::reinterpret_borrow<py::array>(value).dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    Fail(name + ": not an array of real numbers (dtype kind '" + std::string(1, kind) +
+         "')");
+}
+
 // An (N, k) float array as rows, refusing other shapes and non-finite values
 // with the argument's name.
 template <int K>
 std::vector<Eigen::Matrix<double, K, 1>> Rows(const py::handle& array,
                                               const std::string& name,
                                               bool allow_nan = false) {
+  RequireReal(array, name);
   const auto a =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
   if (!a) Fail(name + ": not a numeric array");
@@ -51,6 +62,7 @@ std::vector<Eigen::Matrix<double, K, 1>> Rows(const py::handle& array,
 // A vector of K finite values (any array-like of that size).
 template <int K>
 Eigen::Matrix<double, K, 1> Vector(const py::handle& value, const std::string& name) {
+  RequireReal(value, name);
   const auto a =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   if (!a || a.size() != K) Fail(name + ": expected " + std::to_string(K) + " numbers");

@@ -38,6 +38,9 @@ class Camera:
                     distortion: Optional[Sequence[float]] = None, model: str = "radtan",
                     name: str = "") -> "Camera":
         """K = [[fx, skew, cx], [0, fy, cy], [0, 0, 1]] (px); OpenCV's coefficients."""
+    def with_port(self, path: str) -> "Camera":
+        """A copy behind the port of a port file (flat or dome, with its water)."""
+    def with_port_yaml(self, text: str) -> "Camera": ...
     def save(self, path: str, format: str = "ros", overwrite: bool = False) -> None:
         """ROS camera_info or OpenCV YAML, atomically; an existing file only with overwrite."""
     def project(self, points_in_cam_mm: npt.ArrayLike) -> npt.NDArray[np.float64]:

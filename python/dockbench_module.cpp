@@ -515,6 +515,33 @@ PYBIND11_MODULE(dockbench, m) {
           "path"_a, "format"_a = "ros", "overwrite"_a = false,
           "Writes the camera file (ROS camera_info or OpenCV FileStorage YAML),\n"
           "atomically; an existing file only with overwrite=True.")
+      .def(
+          "with_port",
+          [](const CameraModel& c, const std::string& path) {
+            std::string error;
+            const auto port = io::ReadPortFile(path, &error);
+            if (!port) Fail(error);
+            CameraModel out = c;
+            port->ApplyTo(&out);
+            if (!out.Validate(&error)) Fail(path + ": " + error);
+            return out;
+          },
+          "path"_a,
+          "A copy behind the port of a port file (as `calib-water --port`: a flat or "
+          "dome\n"
+          "port, its water); project() then maps water points through it.")
+      .def(
+          "with_port_yaml",
+          [](const CameraModel& c, const std::string& text) {
+            std::string error;
+            const auto port = io::ParsePortYaml(text, "port YAML", &error);
+            if (!port) Fail(error);
+            CameraModel out = c;
+            port->ApplyTo(&out);
+            if (!out.Validate(&error)) Fail("port YAML: " + error);
+            return out;
+          },
+          "text"_a, "The same from the port description's YAML text.")
       .def_property_readonly(
           "K",
           [](const CameraModel& c) {
@@ -722,6 +749,7 @@ PYBIND11_MODULE(dockbench, m) {
   auto estimate_many = [](const CameraModel& camera, const Layout& layout,
                           const py::array& pixels_px, std::optional<std::vector<int>> ids,
                           const PoseOptions& o) {
+    RequireReal(pixels_px, "pixels_px");
     const auto a =
         py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pixels_px);
     if (!a || a.ndim() != 3 || a.shape(2) != 2)

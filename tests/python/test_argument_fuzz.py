@@ -106,6 +106,7 @@ CALLS = [
 ]
 
 
+@pytest.mark.filterwarnings("error")  # a silent cast (complex to real) is a defect too
 @pytest.mark.parametrize("function, positional, keywords, count", CALLS,
                          ids=[c[0].__qualname__ if hasattr(c[0], "__qualname__")
                               else str(c[0]) for c in CALLS])

@@ -395,3 +395,32 @@ def test_ground_study_of_cases_in_memory_is_the_study_files(tmp_path):
         dockbench.run_ground_study_cases(camera, layout, cases, solver="p3p")
     with pytest.raises(ValueError, match="trials"):
         dockbench.run_ground_study_cases(camera, layout, cases, trials=0)
+
+
+def test_a_port_from_its_file_projects_through_it_and_is_saved(tmp_path):
+    camera = dockbench.Camera.from_matrix(
+        np.array([[1000.0, 0, 640], [0, 1000.0, 480], [0, 0, 1]]), 1280, 960)
+    port_file = os.path.join(FIXTURES, "ports", "acrylic_20mm_sea.yaml")
+    wet = camera.with_port(port_file)
+    assert wet.port == "flat" and camera.port == "none"
+    # A point in the water off the axis appears further from the centre than
+    # in air: a flat port narrows the field of view by about the water's
+    # index (1.34).
+    point = np.array([[500.0, 0.0, 3000.0]])
+    dry_u = camera.project(point)[0, 0] - 640.0
+    wet_u = wet.project(point)[0, 0] - 640.0
+    assert 1.25 < wet_u / dry_u < 1.4
+    with open(port_file) as f:
+        again = camera.with_port_yaml(f.read())
+    assert np.array_equal(again.project(point), wet.project(point))
+    path = tmp_path / "wet.yaml"
+    wet.save(str(path))
+    back = dockbench.Camera.load(str(path))
+    assert back.port == "flat" and np.array_equal(back.project(point), wet.project(point))
+    with pytest.raises(ValueError, match="missing.yaml"):
+        camera.with_port("missing.yaml")
+    with pytest.raises(ValueError, match="port YAML"):
+        camera.with_port_yaml("distance_mm: -5")
+    # A complex array is refused, not cast to its real part.
+    with pytest.raises(ValueError, match="real numbers"):
+        camera.project(np.zeros((2, 3), dtype=complex) + 1j)
