@@ -153,8 +153,8 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   const std::map<std::string, std::string> known_failures = {
       {"frame_6225.jpg", "light 6, half hidden at the bottom edge, is left unmatched"},
       {"frame_6415.jpg",
-       "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named one "
-       "off"},
+       "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named "
+       "right"},
   };
 
   const Pool pool = PoolSetUp();
@@ -195,10 +195,12 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
       }
       const bool ok = why.empty();
       passed += ok;
-      if (known_failures.count(name))
+      if (known_failures.count(name)) {
         EXPECT_FALSE(ok) << name << " now passes: remove it from the known failures ("
                          << known_failures.at(name) << ")";
-      else
+        std::printf("pool labels: %s, a known failure:%s (%s)\n", name.c_str(),
+                    why.c_str(), f.status.c_str());
+      } else
         EXPECT_TRUE(ok) << name << ":" << why;
     }
   }
