@@ -12,12 +12,14 @@ namespace dockbench::lights::match_stages {
 
 AssignmentSearch::AssignmentSearch(const CameraModel& camera, const Layout& layout,
                                    const MatchOptions& o, const LayoutCues& cues,
-                                   const std::vector<BlobView>& views)
+                                   bool colour_image, const std::vector<BlobView>& views)
     : camera_(camera),
       layout_(layout),
       o_(o),
       cues_(cues),
       views_(views),
+      colour_cue_(o.use_colour && colour_image && cues.colour_cue),
+      size_cue_(o.use_size && cues.size_cue),
       focal_px_(std::sqrt(camera.fx_px * camera.fy_px)),
       reflection_(views.size(), false) {
   // The assignment gate (chi2 with the centroid sigmas) decides, not the
@@ -82,7 +84,7 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
   a.prior_cost = o_.attitude_prior ? std::max(0.0, 2.0 * r.cost - sum_sq) /
                                          (prior_sigma_px_ * prior_sigma_px_)
                                    : 0.0;
-  if (cues_.colour_cue || cues_.size_cue) {
+  if (colour_cue_ || size_cue_) {
     // Within-class scatter of the blobs' features about their class mean: it
     // asks only that lights of one colour (size) look alike and unlike the
     // others, never what colour water leaves of a light, which depends on the
@@ -100,12 +102,12 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
       ++z.second;
     }
     for (const auto& [l, v] : pairs) {
-      if (cues_.colour_cue) {
+      if (colour_cue_) {
         const auto& c = colour_sum[cues_.colour_class[l]];
         a.cue_cost += (views_[v].colour_feature - c.first / c.second).squaredNorm() /
                       (o_.colour_sigma * o_.colour_sigma);
       }
-      if (cues_.size_cue) {
+      if (size_cue_) {
         const auto& z = size_sum[layout_.landmarks[l].diameter_mm];
         const double e = views_[v].size_feature - z.first / z.second;
         a.cue_cost += e * e / (o_.size_sigma * o_.size_sigma);

@@ -23,17 +23,6 @@
 
 namespace dockbench::lights::match_stages {
 
-// What the layout offers the search: its ring (landmark indices in angular
-// order), the side the station is lit from, and the per-light cues.
-struct LayoutCues {
-  std::vector<int> ring;
-  Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ring_normal = Eigen::Vector3d::UnitZ();  // towards station +z
-  std::vector<int> colour_class;                           // per landmark; -1 without
-  bool colour_cue = false;  // the image is in colour and the layout has colours
-  bool size_cue = false;    // the layout has lights of different sizes
-};
-
 // A (landmark, view) pair: landmark index into the layout, view index into
 // the views.
 using LightViewPair = std::pair<int, int>;
@@ -41,9 +30,11 @@ using LightViewPair = std::pair<int, int>;
 class AssignmentSearch {
  public:
   // views must have at least one element; camera, layout, cues and views
-  // must outlive the search.
+  // must outlive the search. colour_image: whether the blobs' colours mean
+  // anything (the layout's colour cue is used only then).
   AssignmentSearch(const CameraModel& camera, const Layout& layout, const MatchOptions& o,
-                   const LayoutCues& cues, const std::vector<BlobView>& views);
+                   const LayoutCues& cues, bool colour_image,
+                   const std::vector<BlobView>& views);
 
   // The options the hypotheses are posed and refined with (the attitude
   // prior, weighted like one median centroid).
@@ -103,6 +94,7 @@ class AssignmentSearch {
   const MatchOptions& o_;
   const LayoutCues& cues_;
   const std::vector<BlobView>& views_;
+  bool colour_cue_ = false, size_cue_ = false;  // the cues this search uses
   PoseEstimatorOptions estimator_options_;
   double prior_sigma_px_ = 0.0;
   double focal_px_ = 0.0;

@@ -113,15 +113,15 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
     std::vector<int> hull;
     cv::convexHull(pts, hull);
     if (hull.size() >= 4) {
-      for (int h : hull) m.ring_.push_back(group[h]);
+      for (int h : hull) m.cues_.ring.push_back(group[h]);
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (int i : m.ring_) c += layout.landmarks[i].position_in_station_mm;
-      m.ring_centroid_ = c / static_cast<double>(m.ring_.size());
-      std::sort(m.ring_.begin(), m.ring_.end(), [&](int a, int b) {
+      for (int i : m.cues_.ring) c += layout.landmarks[i].position_in_station_mm;
+      m.cues_.ring_centroid = c / static_cast<double>(m.cues_.ring.size());
+      std::sort(m.cues_.ring.begin(), m.cues_.ring.end(), [&](int a, int b) {
         const Eigen::Vector3d da =
-            layout.landmarks[a].position_in_station_mm - m.ring_centroid_;
+            layout.landmarks[a].position_in_station_mm - m.cues_.ring_centroid;
         const Eigen::Vector3d db =
-            layout.landmarks[b].position_in_station_mm - m.ring_centroid_;
+            layout.landmarks[b].position_in_station_mm - m.cues_.ring_centroid;
         return std::atan2(da.y(), da.x()) < std::atan2(db.y(), db.x());
       });
     }
@@ -130,18 +130,18 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
   std::map<std::string, int> classes;
   for (const auto& l : layout.landmarks)
     classes.emplace(l.colour, static_cast<int>(classes.size()));
-  m.colour_class_.assign(layout.landmarks.size(), -1);
-  m.colour_cue_ = classes.size() >= 2;
-  if (m.colour_cue_)
+  m.cues_.colour_class.assign(layout.landmarks.size(), -1);
+  m.cues_.colour_cue = classes.size() >= 2;
+  if (m.cues_.colour_cue)
     for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
-      m.colour_class_[i] = classes[layout.landmarks[i].colour];
+      m.cues_.colour_class[i] = classes[layout.landmarks[i].colour];
   std::set<double> diameters;
   bool all_sized = true;
   for (const auto& l : layout.landmarks) {
     all_sized = all_sized && l.diameter_mm > 0.0;
     diameters.insert(l.diameter_mm);
   }
-  m.size_cue_ = all_sized && diameters.size() >= 2;
+  m.cues_.size_cue = all_sized && diameters.size() >= 2;
   return m;
 }
 
@@ -164,21 +164,14 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     return result;
   }
 
-  LayoutCues cues;
-  cues.ring = ring_;
-  cues.ring_centroid = ring_centroid_;
-  cues.ring_normal = ring_normal_;
-  cues.colour_class = colour_class_;
-  cues.colour_cue = o.use_colour && colour_image && colour_cue_;
-  cues.size_cue = o.use_size && size_cue_;
-  AssignmentSearch search(camera_, layout_, o, cues, views);
+  AssignmentSearch search(camera_, layout_, o, cues_, colour_image, views);
   if (predicted && search.Track(*predicted)) result.method = "track";
   if (search.passing().empty()) {
     const RingSets ring_sets =
-        RingCandidateSets(views, static_cast<int>(ring_.size()), o);
+        RingCandidateSets(views, static_cast<int>(cues_.ring.size()), o);
     if (ring_sets.searched) result.method = "ring";
     search.SearchRing(ring_sets);
-    if (ring_.size() < 4) {
+    if (cues_.ring.size() < 4) {
       result.method = "exhaustive";
       if (!search.SearchExhaustive()) {
         result.hypotheses = search.hypotheses();

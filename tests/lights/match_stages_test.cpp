@@ -228,7 +228,7 @@ struct RingScene {
 TEST(AssignmentSearch, TheTruePairsPassAndASwapFailsAsTheBestFailing) {
   const RingScene s;
   ASSERT_EQ(s.views.size(), 8u);
-  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   LightAssignment a;
   ASSERT_TRUE(search.Score(s.TruePairs(), s.truth, true, &a));
   EXPECT_EQ(a.matched, 8);
@@ -250,7 +250,7 @@ TEST(AssignmentSearch, TheTruePairsPassAndASwapFailsAsTheBestFailing) {
 
 TEST(AssignmentSearch, ReprojectionPairsEachLightWithItsOwnBlobAndNoneFarOff) {
   const RingScene s;
-  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   std::vector<LightViewPair> pairs = {{0, s.ViewOfBlob(0)}};
   search.AddByReprojection(s.truth, &pairs, 2.0);
   ASSERT_EQ(pairs.size(), 8u);
@@ -265,7 +265,7 @@ TEST(AssignmentSearch, ReprojectionPairsEachLightWithItsOwnBlobAndNoneFarOff) {
 TEST(AssignmentSearch, AHypothesisIsKeptOnceAndTheBudgetTruncatesTheSearch) {
   RingScene s;
   s.options.max_hypotheses = 2;
-  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   const std::vector<int> lights = {0, 1, 2, 3};
   const std::vector<int> views = {s.ViewOfBlob(0), s.ViewOfBlob(1), s.ViewOfBlob(2),
                                   s.ViewOfBlob(3)};
@@ -282,7 +282,7 @@ TEST(AssignmentSearch, AHypothesisIsKeptOnceAndTheBudgetTruncatesTheSearch) {
 
 TEST(AssignmentSearch, TrackingFromANearPredictionFindsEveryLightAndAFarOneNothing) {
   const RingScene s;
-  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   Rigid3d near = s.truth;
   near.translation += Eigen::Vector3d(20.0, -10.0, 50.0);
   ASSERT_TRUE(search.Track(near));
@@ -291,7 +291,7 @@ TEST(AssignmentSearch, TrackingFromANearPredictionFindsEveryLightAndAFarOneNothi
   EXPECT_LT(
       (search.passing()[0].cam_from_station.translation - s.truth.translation).norm(),
       1.0);
-  AssignmentSearch far_search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch far_search(s.camera, s.layout, s.options, s.cues, false, s.views);
   Rigid3d far = s.truth;
   far.translation.x() += 2000.0;
   EXPECT_FALSE(far_search.Track(far));
@@ -300,7 +300,7 @@ TEST(AssignmentSearch, TrackingFromANearPredictionFindsEveryLightAndAFarOneNothi
 
 TEST(AssignmentSearch, TheRingSearchFindsTheEightRotationsOfASymmetricRing) {
   const RingScene s;
-  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, s.views);
+  AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   search.SearchRing(RingCandidateSets(s.views, 8, s.options));
   // Eight-fold symmetry: every rotation of the ring explains the image.
   EXPECT_EQ(search.passing().size(), 8u);

@@ -131,6 +131,18 @@ struct MatchResult {
   }
 };
 
+// What the matcher derives from the layout once: its ring (landmark indices
+// in angular order), the side the station is lit from, and the cues its
+// lights offer.
+struct LayoutCues {
+  std::vector<int> ring;
+  Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ring_normal = Eigen::Vector3d::UnitZ();  // towards station +z
+  std::vector<int> colour_class;                           // per landmark; -1 without
+  bool colour_cue = false;  // the layout names at least two colours
+  bool size_cue = false;    // the layout has lights of different sizes
+};
+
 class LightMatcher {
  public:
   // Checks the camera, layout and options once; nullopt with *error otherwise.
@@ -144,21 +156,16 @@ class LightMatcher {
   MatchResult Match(const std::vector<Blob>& blobs, bool colour_image,
                     const std::optional<Rigid3d>& predicted = std::nullopt) const;
 
-  const std::vector<int>& ring() const {
-    return ring_;
-  }  // landmark indices in cyclic order
+  // Landmark indices in cyclic order.
+  const std::vector<int>& ring() const { return cues_.ring; }
+  const LayoutCues& cues() const { return cues_; }
 
  private:
   LightMatcher() = default;
   CameraModel camera_;
   Layout layout_;
   MatchOptions options_;
-  std::vector<int> ring_;
-  Eigen::Vector3d ring_centroid_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ring_normal_ = Eigen::Vector3d::UnitZ();  // towards station +z
-  std::vector<int> colour_class_;                           // per landmark
-  bool colour_cue_ = false;
-  bool size_cue_ = false;
+  LayoutCues cues_;
 };
 
 }  // namespace dockbench::lights
