@@ -71,10 +71,7 @@ peer::PixelPoseOptions PixelOptions(const PoseOptions& p) {
   }
   o.solver = p.solver;
   o.opencv_refine_lm = p.opencv_refine_lm;
-  std::optional<peer::OpenCvPnpMethod> method;
-  std::string error;
-  if (!peer::CheckPixelPoseOptions(o, &method, &error)) Fail(error);
-  return o;
+  return o;  // checked as a whole by peer::PosePixelFrames, as for the command
 }
 
 }  // namespace
