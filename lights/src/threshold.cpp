@@ -70,6 +70,14 @@ bool ThresholdOptions::Validate(std::string* error) const {
 
 namespace {
 
+// The upper median of v (reordered).
+template <typename T>
+double MedianInPlace(std::vector<T>& v) {
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return static_cast<double>(*mid);
+}
+
 // Median and robust sigma of every step-th pixel of a tile, into reused
 // buffers (the 64 tiles of a frame cost about as much as the frame's own
 // estimate).
@@ -89,14 +97,9 @@ void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, doubl
     *median = *sigma = 0.0;
     return;
   }
-  auto median_of = [](std::vector<float>& v) {
-    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return static_cast<double>(*mid);
-  };
-  *median = median_of(*samples);
+  *median = MedianInPlace(*samples);
   for (auto& x : *samples) x = std::abs(x - static_cast<float>(*median));
-  *sigma = std::max(0.5, 1.4826 * median_of(*samples));
+  *sigma = std::max(0.5, 1.4826 * MedianInPlace(*samples));
 }
 
 }  // namespace
@@ -111,16 +114,6 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
             &stats.sigma);
   return stats;
 }
-
-namespace {
-
-double MedianOf(std::vector<double> v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-}  // namespace
 
 namespace {
 
@@ -163,8 +156,8 @@ bool FloorGrid(const cv::Mat& channel, const ThresholdOptions& o,
       // The noise no less than the frame's: a flat tile of an 8-bit frame
       // has a MAD of 0 counts, and a floor there would let every faint halo
       // fringe through.
-      const double local =
-          MedianOf(m) + o.floor_sigmas * std::max(background.sigma, MedianOf(s));
+      const double local = MedianInPlace(m) +
+                           o.floor_sigmas * std::max(background.sigma, MedianInPlace(s));
       const double tile_level = level(std::min(frame_floor, local));
       uniform = uniform && tile_level == *frame_level;
       if (channel.depth() == CV_8U)
@@ -175,20 +168,28 @@ bool FloorGrid(const cv::Mat& channel, const ThresholdOptions& o,
   return !uniform;
 }
 
+// The floor per pixel into *floor when some tile's differs from the frame's
+// (true); otherwise false with *floor untouched and *frame_level the one
+// number that applies everywhere.
+bool PerPixelFloor(const cv::Mat& channel, const ThresholdOptions& o,
+                   const BackgroundStats& background, cv::Mat* floor,
+                   double* frame_level) {
+  cv::Mat grid;
+  if (!FloorGrid(channel, o, background, &grid, frame_level)) return false;
+  // Between tile centres the floor runs linearly (in the channel's own
+  // depth: values between two tiles' floors, never above the frame's).
+  cv::resize(grid, *floor, channel.size(), 0, 0, cv::INTER_LINEAR);
+  return true;
+}
+
 }  // namespace
 
 void LocalFloor(const cv::Mat& channel, const ThresholdOptions& o,
                 const BackgroundStats& background, cv::Mat* floor) {
-  cv::Mat grid;
   double frame_level = 0.0;
-  if (!FloorGrid(channel, o, background, &grid, &frame_level)) {
-    floor->create(channel.size(), channel.type());
-    floor->setTo(cv::Scalar(frame_level));
-    return;
-  }
-  // Between tile centres the floor runs linearly (in the channel's own
-  // depth: values between two tiles' floors, never above the frame's).
-  cv::resize(grid, *floor, channel.size(), 0, 0, cv::INTER_LINEAR);
+  if (PerPixelFloor(channel, o, background, floor, &frame_level)) return;
+  floor->create(channel.size(), channel.type());
+  floor->setTo(cv::Scalar(frame_level));
 }
 
 namespace {
@@ -244,11 +245,10 @@ void BradleyRothThreshold(const cv::Mat& channel, const ThresholdOptions& o,
       o.window_px > 0 ? o.window_px : std::max(channel.cols, channel.rows) / 8;
   const int half = std::max(1, window / 2);
   const double factor = 1.0 + o.percent / 100.0;
-  cv::Mat grid;
   double frame_level = 0.0;
-  const bool local = FloorGrid(channel, o, background, &grid, &frame_level);
-  if (local) cv::resize(grid, *floor_buffer, channel.size(), 0, 0, cv::INTER_LINEAR);
-  const cv::Mat* floor = local ? floor_buffer : nullptr;
+  const cv::Mat* floor = PerPixelFloor(channel, o, background, floor_buffer, &frame_level)
+                             ? floor_buffer
+                             : nullptr;
   if (channel.depth() == CV_8U && channel.total() < (1u << 23)) {
     cv::integral(channel, *integral, CV_32S);  // 255 * 2^23 px fits in int32
     ThresholdRows<std::uint8_t, std::int32_t>(channel, *integral, half, factor, floor,
