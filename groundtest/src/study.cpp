@@ -18,6 +18,45 @@
 namespace dockbench::groundtest {
 namespace {
 
+// The rules a study's settings and truths obey, shared by the file's parser
+// and CheckStudy (the studies built in memory): "" or what is wrong, without
+// the field's name.
+std::string NoiseLevelsProblem(const std::vector<double>& levels) {
+  if (levels.empty()) return "empty";
+  for (double v : levels)
+    if (!(v >= 0.0 && v <= 1000.0)) return "sigma must be in [0, 1000] px";
+  return "";
+}
+
+std::string TrialsProblem(int trials) {
+  return trials < 1 || trials > 10000000 ? "must be in [1, 1e7]" : "";
+}
+
+std::string SolverProblem(const std::string& solver) {
+  if (solver == "rpnp" || solver == "rpnp+refine" ||
+      (solver.rfind("opencv-", 0) == 0 && peer::ParseOpenCvPnpMethod(solver.substr(7))))
+    return "";
+  return "unknown solver '" + solver +
+         "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, opencv-sqpnp, "
+         "opencv-ippe)";
+}
+
+std::string AmbiguityRatioProblem(double ratio) {
+  return !(ratio >= 1.0) || !std::isfinite(ratio) ? "must be >= 1" : "";
+}
+
+// The station's position in the camera frame: in front, and at a range the
+// relative position error can divide by (1e-300 mm gave infinite errors).
+std::string StationPositionProblem(const Eigen::Vector3d& t_cam_station_mm) {
+  if (!t_cam_station_mm.allFinite() || !(t_cam_station_mm.z() > 0.0))
+    return "the station is not in front of the camera (z <= 0)";
+  const double range_mm = t_cam_station_mm.norm();
+  if (range_mm < 1.0 || range_mm > 1e8)
+    return "the station is " + std::to_string(range_mm) +
+           " mm away (expected 1 mm to 100 km)";
+  return "";
+}
+
 using io::yaml_util::AsFinite;
 using io::yaml_util::AsFiniteList;
 using io::yaml_util::AsInt;
@@ -113,14 +152,10 @@ void ReadGroundTruth(const YAML::Node& gt, const std::string& field, GroundCase*
   } else {
     throw FieldError{field, "needs position_mm or geodetic"};
   }
-  if (!(c->truth_cam_from_station.translation.z() > 0.0))
-    throw FieldError{field, "the station is not in front of the camera (z <= 0)"};
-  // The relative position error divides by the range: a range of 1e-300 mm
-  // gave infinite errors.
-  const double range_mm = c->truth_cam_from_station.translation.norm();
-  if (range_mm < 1.0 || range_mm > 1e8)
-    throw FieldError{field, "the station is " + std::to_string(range_mm) +
-                                " mm away (expected 1 mm to 100 km)"};
+  if (const std::string why =
+          StationPositionProblem(c->truth_cam_from_station.translation);
+      !why.empty())
+    throw FieldError{field, why};
 }
 
 std::string Resolve(const std::string& base_dir, const std::string& path) {
@@ -151,19 +186,13 @@ bool CheckStudy(const Study& study, std::string* error) {
     return false;
   };
   const StudySettings& s = study.settings;
-  if (s.noise_levels_px.empty()) return fail("noise_levels_px: empty");
-  for (double v : s.noise_levels_px)
-    if (!(v >= 0.0 && v <= 1000.0))
-      return fail("noise_levels_px: sigma must be in [0, 1000] px");
-  if (s.trials < 1 || s.trials > 10000000) return fail("trials: must be in [1, 1e7]");
-  if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
-      !(s.solver.rfind("opencv-", 0) == 0 &&
-        peer::ParseOpenCvPnpMethod(s.solver.substr(7))))
-    return fail("solver: unknown solver '" + s.solver +
-                "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, opencv-sqpnp, "
-                "opencv-ippe)");
-  if (!(s.ambiguity_cost_ratio >= 1.0) || !std::isfinite(s.ambiguity_cost_ratio))
-    return fail("ambiguity_cost_ratio: must be >= 1");
+  for (const auto& [field, why] :
+       {std::pair<const char*, std::string>{"noise_levels_px",
+                                            NoiseLevelsProblem(s.noise_levels_px)},
+        {"trials", TrialsProblem(s.trials)},
+        {"solver", SolverProblem(s.solver)},
+        {"ambiguity_cost_ratio", AmbiguityRatioProblem(s.ambiguity_cost_ratio)}})
+    if (!why.empty()) return fail(std::string(field) + ": " + why);
   if (study.cases.empty()) return fail("cases: the study has no cases");
   std::set<std::string> ids;
   for (const GroundCase& c : study.cases) {
@@ -189,14 +218,8 @@ bool CheckStudy(const Study& study, std::string* error) {
         !(truth.rotation.transpose() * truth.rotation).isIdentity(1e-9) ||
         !(truth.rotation.determinant() > 0.0))
       return fail(field + ".R_cam_station: not a rotation");
-    if (!truth.translation.allFinite() || !(truth.translation.z() > 0.0))
-      return fail(
-          field +
-          ".t_cam_station_mm: the station is not in front of the camera (z <= 0)");
-    const double range_mm = truth.translation.norm();
-    if (range_mm < 1.0 || range_mm > 1e8)
-      return fail(field + ".t_cam_station_mm: the station is " +
-                  std::to_string(range_mm) + " mm away (expected 1 mm to 100 km)");
+    if (const std::string why = StationPositionProblem(truth.translation); !why.empty())
+      return fail(field + ".t_cam_station_mm: " + why);
   }
   if (!CheckStudySize(study, error)) return false;
   return true;
@@ -236,25 +259,18 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
     StudySettings& s = study.settings;
     if (HasValue(root, "noise_levels_px")) {
       s.noise_levels_px = AsFiniteList(root["noise_levels_px"], "noise_levels_px");
-      if (s.noise_levels_px.empty()) throw FieldError{"noise_levels_px", "empty"};
-      for (double v : s.noise_levels_px)
-        if (v < 0.0 || v > 1000.0)
-          throw FieldError{"noise_levels_px", "sigma must be in [0, 1000] px"};
+      if (const std::string why = NoiseLevelsProblem(s.noise_levels_px); !why.empty())
+        throw FieldError{"noise_levels_px", why};
     }
     if (HasValue(root, "trials")) {
       s.trials = AsInt(root["trials"], "trials");
-      if (s.trials < 1 || s.trials > 10000000)
-        throw FieldError{"trials", "must be in [1, 1e7]"};
+      if (const std::string why = TrialsProblem(s.trials); !why.empty())
+        throw FieldError{"trials", why};
     }
     if (HasValue(root, "seed")) s.seed = io::yaml_util::AsSeed(root["seed"], "seed");
     if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
-    if (s.solver != "rpnp" && s.solver != "rpnp+refine" &&
-        !(s.solver.rfind("opencv-", 0) == 0 &&
-          peer::ParseOpenCvPnpMethod(s.solver.substr(7))))
-      throw FieldError{"solver",
-                       "unknown solver '" + s.solver +
-                           "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
-                           "opencv-sqpnp, opencv-ippe)"};
+    if (const std::string why = SolverProblem(s.solver); !why.empty())
+      throw FieldError{"solver", why};
     if (HasValue(root, "opencv_refine_lm")) {
       try {
         s.opencv_refine_lm = root["opencv_refine_lm"].as<bool>();
@@ -265,8 +281,9 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
     if (HasValue(root, "ambiguity_cost_ratio")) {
       s.ambiguity_cost_ratio =
           AsFinite(root["ambiguity_cost_ratio"], "ambiguity_cost_ratio");
-      if (!(s.ambiguity_cost_ratio >= 1.0))
-        throw FieldError{"ambiguity_cost_ratio", "must be >= 1"};
+      if (const std::string why = AmbiguityRatioProblem(s.ambiguity_cost_ratio);
+          !why.empty())
+        throw FieldError{"ambiguity_cost_ratio", why};
     }
 
     const YAML::Node cases = Required(root, "cases", "");
