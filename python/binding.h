@@ -74,6 +74,25 @@ Eigen::Matrix<double, K, 1> Vector(const py::handle& value, const std::string& n
   return v;
 }
 
+// The value a dockbench reader returns, or its message as a ValueError:
+// `std::string error; return OrFail(io::ReadCameraFile(path, &error), error);`
+template <typename T>
+T OrFail(std::optional<T> value, const std::string& error) {
+  if (!value) Fail(error);
+  return std::move(*value);
+}
+
+// One array of a field per row (cells, table rows): what the module returns
+// for each column of a table.
+template <typename Row, typename Get>
+py::array_t<double> Column(const std::vector<Row>& rows, Get get) {
+  py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
+  auto m = a.template mutable_unchecked<1>();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    m(static_cast<py::ssize_t>(i)) = static_cast<double>(get(rows[i]));
+  return a;
+}
+
 // Rows back to an (N, k) float array.
 template <int K>
 py::array_t<double> ArrayOfRows(const std::vector<Eigen::Matrix<double, K, 1>>& rows) {

@@ -129,9 +129,8 @@ py::dict CalibrationDict(const calib::CalibrationReportInput& in,
 calib::CalibrationReportInput Solve(const calib::ViewSet& views,
                                     const calib::CalibrationTarget& target,
                                     const calib::DetectionOptions& detection,
-                                    const CalibrationArgs& args) {
-  const calib::CalibrationOptions options = SolverOptions(args);
-  const calib::PinholeReportOptions report = ReportOptions(args);
+                                    const calib::CalibrationOptions& options,
+                                    const calib::PinholeReportOptions& report) {
   calib::CalibrationReportInput in;
   std::string error;
   bool made = false;
@@ -159,15 +158,17 @@ py::dict CalibrateImages(const std::string& target_path, const std::string& imag
   options.detection.subpix_half_window = subpix_window;
   options.detection.charuco_min_corners = charuco_min_corners;
   if (!options.detection.Validate(&error)) Fail(error);
-  SolverOptions(args);  // bad options before the detection's minutes
-  ReportOptions(args);
+  // Bad options before the detection's minutes.
+  const calib::CalibrationOptions solver = SolverOptions(args);
+  const calib::PinholeReportOptions report = ReportOptions(args);
   calib::ViewSet views;
   {
     py::gil_scoped_release release;
     views = calib::DetectViewsInImages(images, *target, options);
   }
   if (!views.ok()) Fail(views.message);
-  calib::CalibrationReportInput in = Solve(views, *target, options.detection, args);
+  calib::CalibrationReportInput in =
+      Solve(views, *target, options.detection, solver, report);
   in.target_path = target_path;
   in.images_source = images;
   py::dict out = CalibrationDict(in, views.views);
@@ -241,10 +242,12 @@ calib::ViewSet ViewsOf(const py::sequence& object_points_mm,
 py::dict CalibrateCorners(const py::sequence& object_points_mm,
                           const py::sequence& image_points_px, int width_px,
                           int height_px, const CalibrationArgs& args) {
+  const calib::CalibrationOptions solver = SolverOptions(args);
+  const calib::PinholeReportOptions report = ReportOptions(args);
   const calib::ViewSet views =
       ViewsOf(object_points_mm, image_points_px, width_px, height_px);
   calib::CalibrationTarget no_target;  // the report's target is not used here
-  const calib::CalibrationReportInput in = Solve(views, no_target, {}, args);
+  const calib::CalibrationReportInput in = Solve(views, no_target, {}, solver, report);
   return CalibrationDict(in, views.views);
 }
 

@@ -141,6 +141,11 @@ py::dict DistributionDict(const groundtest::Distribution& d) {
                   "p95"_a = d.p95, "max"_a = d.max);
 }
 
+// The command line's bound on --threads.
+void CheckThreads(int threads) {
+  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
+}
+
 py::dict StudyDict(const groundtest::Study& study, int threads);
 
 // The ground study of a study file, with the command's overrides; the
@@ -214,20 +219,19 @@ py::dict RunGroundStudyCases(const CameraModel& camera, const Layout& layout,
   return StudyDict(study, threads);
 }
 
-py::dict StudyDict(const groundtest::Study& study_in, int threads) {
-  const groundtest::Study* study = &study_in;
-  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
+py::dict StudyDict(const groundtest::Study& study, int threads) {
+  CheckThreads(threads);
   groundtest::GroundRunOptions options;
   options.threads = threads;
   options.keep_trials = true;
   groundtest::GroundStudyResult result;
   {
     py::gil_scoped_release release;
-    result = groundtest::RunGroundStudy(*study, options);
+    result = groundtest::RunGroundStudy(study, options);
   }
-  const auto& s = study->settings;
+  const auto& s = study.settings;
   const py::ssize_t L = static_cast<py::ssize_t>(result.levels.size());
-  const py::ssize_t C = static_cast<py::ssize_t>(study->cases.size());
+  const py::ssize_t C = static_cast<py::ssize_t>(study.cases.size());
   const py::ssize_t T = s.trials;
   py::array_t<bool> ok({L, C, T});
   py::array_t<bool> ambiguous({L, C, T});
@@ -260,7 +264,7 @@ py::dict StudyDict(const groundtest::Study& study_in, int threads) {
                  "position_error_mm"_a = DistributionDict(level.position_error_mm)));
   }
   py::list case_ids;
-  for (const auto& c : study->cases) case_ids.append(c.id);
+  for (const auto& c : study.cases) case_ids.append(c.id);
   return py::dict("seed"_a = s.seed, "solver"_a = s.solver, "trials"_a = s.trials,
                   "noise_levels_px"_a = s.noise_levels_px, "case_ids"_a = case_ids,
                   "levels"_a = levels, "ok"_a = ok, "ambiguous"_a = ambiguous,
@@ -309,6 +313,16 @@ CameraModel CameraFromMatrix(const py::array& K, int width_px, int height_px,
   return c;
 }
 
+// A copy of the camera looking through the port; source names it in errors.
+CameraModel BehindPort(const CameraModel& camera, const io::PortDescription& port,
+                       const std::string& source) {
+  CameraModel out = camera;
+  port.ApplyTo(&out);
+  std::string error;
+  if (!out.Validate(&error)) Fail(source + ": " + error);
+  return out;
+}
+
 // Writes text the module produced to a file, atomically; an existing file
 // is replaced only with overwrite=True (dockbench never overwrites what the
 // user did not ask it to).
@@ -334,7 +348,7 @@ layout::Envelope LoadEnvelope(const std::string& path, std::optional<int> trials
     envelope->trials_per_cell = *trials;
   }
   if (seed) envelope->seed = *seed;
-  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
+  CheckThreads(threads);
   if (!envelope->CheckSize(&error)) Fail(error);
   return *envelope;
 }
@@ -350,13 +364,7 @@ layout::LayoutCheckResult RunCheck(const CameraModel& camera, const Layout& layo
 // One layout's verdict and per-cell arrays in the envelope's order
 // (distance-major, then bearing, then elevation), as cells.csv.
 py::dict CheckDict(const layout::LayoutCheckResult& r, const layout::Envelope& envelope) {
-  const auto n = static_cast<py::ssize_t>(r.cells.size());
-  auto column = [&](auto get) {
-    py::array_t<double> a(n);
-    auto m = a.mutable_unchecked<1>();
-    for (py::ssize_t i = 0; i < n; ++i) m(i) = get(r.cells[static_cast<std::size_t>(i)]);
-    return a;
-  };
+  auto column = [&](auto get) { return Column(r.cells, get); };
   using Cell = layout::CellResult;
   // Monte Carlo figures only where some trial was solved, as the report.
   auto solved = [](const Cell& c, double v) { return c.solved > 0 ? v : kNaN; };
@@ -368,8 +376,8 @@ py::dict CheckDict(const layout::LayoutCheckResult& r, const layout::Envelope& e
           column([](const Cell& c) { return c.crlb_valid ? c.crlb_rotation_deg : kNaN; }),
       "crlb_position_mm"_a =
           column([](const Cell& c) { return c.crlb_valid ? c.crlb_position_mm : kNaN; }),
-      "trials"_a = column([](const Cell& c) { return static_cast<double>(c.trials); }),
-      "solved"_a = column([](const Cell& c) { return static_cast<double>(c.solved); }),
+      "trials"_a = column([](const Cell& c) { return c.trials; }),
+      "solved"_a = column([](const Cell& c) { return c.solved; }),
       "rotation_rms_deg"_a =
           column([&](const Cell& c) { return solved(c, c.rotation_rms_deg); }),
       "rotation_p95_deg"_a =
@@ -383,9 +391,7 @@ py::dict CheckDict(const layout::LayoutCheckResult& r, const layout::Envelope& e
           column([](const Cell& c) { return c.detectability.min_separation_px; }),
       "blob_diameter_px"_a =
           column([](const Cell& c) { return c.detectability.blob_diameter_px; }),
-      "usable"_a = column([](const Cell& c) {
-        return static_cast<double>(c.detectability.all_usable());
-      }));
+      "usable"_a = column([](const Cell& c) { return c.detectability.all_usable(); }));
   return py::dict("layout"_a = r.layout_name, "num_lights"_a = r.num_lights,
                   "planar"_a = r.planar, "symmetry"_a = r.symmetry.explanation,
                   "max_usable_range_m"_a = r.max_usable_range_m, "pass"_a = r.pass,
@@ -419,13 +425,7 @@ py::dict CompareLayouts(const CameraModel& camera, const std::vector<Layout>& la
       rows.push_back(d);
     }
   }
-  const auto n = static_cast<py::ssize_t>(rows.size());
-  auto column = [&](auto get) {
-    py::array_t<double> a(n);
-    for (py::ssize_t i = 0; i < n; ++i)
-      a.mutable_at(i) = get(rows[static_cast<std::size_t>(i)]);
-    return a;
-  };
+  auto column = [&](auto get) { return Column(rows, get); };
   using D = layout::DistanceSummary;
   py::dict table(
       "layout"_a = names,
@@ -437,11 +437,9 @@ py::dict CompareLayouts(const CameraModel& camera, const std::vector<Layout>& la
       "gross_rate"_a = column([](const D& d) { return d.gross_rate; }),
       "gross_rate_with_prior"_a =
           column([](const D& d) { return d.gross_rate_with_prior; }),
-      "cells"_a = column([](const D& d) { return static_cast<double>(d.cells); }),
-      "usable_cells"_a =
-          column([](const D& d) { return static_cast<double>(d.usable_cells); }),
-      "linearised_cells"_a =
-          column([](const D& d) { return static_cast<double>(d.linearised_cells); }),
+      "cells"_a = column([](const D& d) { return d.cells; }),
+      "usable_cells"_a = column([](const D& d) { return d.usable_cells; }),
+      "linearised_cells"_a = column([](const D& d) { return d.linearised_cells; }),
       "min_separation_px"_a = column([](const D& d) { return d.min_separation_px; }),
       "max_blob_diameter_px"_a =
           column([](const D& d) { return d.max_blob_diameter_px; }));
@@ -468,9 +466,7 @@ PYBIND11_MODULE(dockbench, m) {
           "load",
           [](const std::string& path) {
             std::string error;
-            const auto camera = io::ReadCameraFile(path, &error);
-            if (!camera) Fail(error);
-            return *camera;
+            return OrFail(io::ReadCameraFile(path, &error), error);
           },
           "path"_a, "Reads a ROS camera_info or OpenCV YAML file (ValueError naming it).")
       .def_static(
@@ -494,9 +490,7 @@ PYBIND11_MODULE(dockbench, m) {
           "from_yaml",
           [](const std::string& text) {
             std::string error;
-            const auto camera = io::ParseCameraYaml(text, "camera YAML", &error);
-            if (!camera) Fail(error);
-            return *camera;
+            return OrFail(io::ParseCameraYaml(text, "camera YAML", &error), error);
           },
           "text"_a, "A camera from YAML text (the files' formats).")
       .def(
@@ -516,12 +510,7 @@ PYBIND11_MODULE(dockbench, m) {
           "with_port",
           [](const CameraModel& c, const std::string& path) {
             std::string error;
-            const auto port = io::ReadPortFile(path, &error);
-            if (!port) Fail(error);
-            CameraModel out = c;
-            port->ApplyTo(&out);
-            if (!out.Validate(&error)) Fail(path + ": " + error);
-            return out;
+            return BehindPort(c, OrFail(io::ReadPortFile(path, &error), error), path);
           },
           "path"_a,
           "A copy behind the port of a port file (as `calib-water --port`: a flat or "
@@ -531,12 +520,9 @@ PYBIND11_MODULE(dockbench, m) {
           "with_port_yaml",
           [](const CameraModel& c, const std::string& text) {
             std::string error;
-            const auto port = io::ParsePortYaml(text, "port YAML", &error);
-            if (!port) Fail(error);
-            CameraModel out = c;
-            port->ApplyTo(&out);
-            if (!out.Validate(&error)) Fail("port YAML: " + error);
-            return out;
+            return BehindPort(c,
+                              OrFail(io::ParsePortYaml(text, "port YAML", &error), error),
+                              "port YAML");
           },
           "text"_a, "The same from the port description's YAML text.")
       .def_property_readonly(
@@ -603,9 +589,7 @@ PYBIND11_MODULE(dockbench, m) {
           "load",
           [](const std::string& path) {
             std::string error;
-            const auto layout = io::ReadLayoutFile(path, &error);
-            if (!layout) Fail(error);
-            return *layout;
+            return OrFail(io::ReadLayoutFile(path, &error), error);
           },
           "path"_a, "Reads a layout YAML file (ValueError naming it and the field).")
       .def_static(
@@ -650,9 +634,7 @@ PYBIND11_MODULE(dockbench, m) {
           "from_yaml",
           [](const std::string& text) {
             std::string error;
-            const auto layout = io::ParseLayoutYaml(text, "layout YAML", &error);
-            if (!layout) Fail(error);
-            return *layout;
+            return OrFail(io::ParseLayoutYaml(text, "layout YAML", &error), error);
           },
           "text"_a, "A layout from YAML text (the file format).")
       .def("to_yaml", &io::LayoutToYaml, "The layout as YAML text (every digit kept).")
