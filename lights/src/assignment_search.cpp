@@ -7,6 +7,7 @@
 
 #include "dockbench/pose/chi_square.h"
 #include "dockbench/pose/refine.h"
+#include "dockbench/pose/solver_tolerances.h"
 
 namespace dockbench::lights::match_stages {
 
@@ -35,6 +36,11 @@ AssignmentSearch::AssignmentSearch(const CameraModel& camera, const Layout& layo
                    sigmas.end());
   prior_sigma_px_ = sigmas[mid];
   estimator_options_.refine_options.prior_pixel_sigma_px = prior_sigma_px_;
+  refine_options_ = estimator_options_.refine_options;
+  RefineOptions& screening = estimator_options_.refine_options;
+  screening.screening_relative_cost = kHypothesisScreening.relative_cost;
+  screening.max_iterations = kHypothesisScreening.max_iterations;
+  screening.max_passes = kHypothesisScreening.max_passes;
 }
 
 double AssignmentSearch::LayoutErrorPx(double depth_mm) const {
@@ -56,9 +62,10 @@ bool AssignmentSearch::LitSide(const Rigid3d& cam_from_station) const {
 }
 
 bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
-                             const Rigid3d& start, bool refine, LightAssignment* out) {
+                             const Rigid3d& start, bool refine, bool screening,
+                             LightAssignment* out) {
   const int M = static_cast<int>(layout_.landmarks.size());
-  const RefineOptions& ro = estimator_options_.refine_options;
+  const RefineOptions& ro = screening ? estimator_options_.refine_options : refine_options_;
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
   for (const auto& [l, v] : pairs) {
@@ -166,6 +173,17 @@ void AssignmentSearch::AddByReprojection(const Rigid3d& pose,
   }
 }
 
+void AssignmentSearch::Polish(LightAssignment* a) {
+  std::vector<LightViewPair> pairs;
+  for (int l = 0; l < static_cast<int>(a->blob_of_light.size()); ++l)
+    for (int v = 0; v < static_cast<int>(views_.size()); ++v)
+      if (a->blob_of_light[l] >= 0 && views_[v].index == a->blob_of_light[l])
+        pairs.push_back({l, v});
+  LightAssignment polished;
+  Score(pairs, a->cam_from_station, true, false, &polished);
+  if (polished.blob_of_light == a->blob_of_light) *a = polished;
+}
+
 void AssignmentSearch::AddPassing(const LightAssignment& a) {
   passing_.push_back(a);
   const std::set<int> blobs = BlobSet(a);
@@ -217,12 +235,12 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
   AddByReprojection(chosen->cam_from_station, &pairs, o_.reprojection_gate_px);
   LightAssignment a;
   // EstimatePose refined the hypothesis's own pairs already.
-  bool pass = Score(pairs, chosen->cam_from_station, pairs.size() > before, &a);
+  bool pass = Score(pairs, chosen->cam_from_station, pairs.size() > before, true, &a);
   if (!pass && pairs.size() > before) {
     // A blob added by reprojection can be a lamp on top of a light: keep the
     // hypothesis without the additions rather than lose it.
     pairs.resize(before);
-    pass = Score(pairs, chosen->cam_from_station, false, &a);
+    pass = Score(pairs, chosen->cam_from_station, false, true, &a);
   }
   if (pass && LitSide(a.cam_from_station) && seen_.insert(a.blob_of_light).second)
     AddPassing(a);
@@ -236,7 +254,7 @@ bool AssignmentSearch::Track(const Rigid3d& predicted) {
   AddByReprojection(predicted, &pairs, 3.0 * o_.reprojection_gate_px);
   LightAssignment a;
   if (static_cast<int>(pairs.size()) < o_.min_lights ||
-      !Score(pairs, predicted, true, &a) || !LitSide(a.cam_from_station))
+      !Score(pairs, predicted, true, false, &a) || !LitSide(a.cam_from_station))
     return false;
   // Lights the prediction missed but the refined pose finds.
   std::vector<LightViewPair> more;
@@ -246,7 +264,8 @@ bool AssignmentSearch::Track(const Rigid3d& predicted) {
         if (views_[v].index == a.blob_of_light[l]) more.push_back({l, v});
   AddByReprojection(a.cam_from_station, &more, o_.reprojection_gate_px);
   LightAssignment b;
-  if (more.size() > pairs.size() && Score(more, a.cam_from_station, true, &b)) a = b;
+  if (more.size() > pairs.size() && Score(more, a.cam_from_station, true, false, &b))
+    a = b;
   AddPassing(a);
   seen_.insert(a.blob_of_light);
   return true;

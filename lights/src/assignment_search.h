@@ -37,8 +37,10 @@ class AssignmentSearch {
                    const std::vector<BlobView>& views);
 
   // The options the hypotheses are posed and refined with (the attitude
-  // prior, weighted like one median centroid).
+  // prior, weighted like one median centroid; screening tolerances,
+  // solver_tolerances.h), and the same without screening, for answers.
   const PoseEstimatorOptions& estimator_options() const { return estimator_options_; }
+  const RefineOptions& refine_options() const { return refine_options_; }
   double prior_sigma_px() const { return prior_sigma_px_; }
 
   // Whether a camera at cam_from_station sees the lit side of the ring
@@ -54,11 +56,15 @@ class AssignmentSearch {
   void AddByReprojection(const Rigid3d& pose, std::vector<LightViewPair>* pairs,
                          double gate_px) const;
   // Scores a complete set of pairs from start, refined on them unless it is
-  // already their refined pose: chi2 against the gate, cue and prior costs.
-  // Returns whether it passes; *out is filled whenever the refinement is
-  // usable. A failing lit-side assignment may become best_failing().
+  // already their refined pose (screening: with the hypotheses' tolerances):
+  // chi2 against the gate, cue and prior costs. Returns whether it passes;
+  // *out is filled whenever the refinement is usable. A failing lit-side
+  // assignment may become best_failing().
   bool Score(const std::vector<LightViewPair>& pairs, const Rigid3d& start, bool refine,
-             LightAssignment* out);
+             bool screening, LightAssignment* out);
+  // An assignment found by the search, refined fully on its pairs and scored
+  // again: its pose and figures as an answer reports them.
+  void Polish(LightAssignment* a);
   // One hypothesis (lights[i] seen in view_ids[i]): posed, completed by
   // reprojection, scored, kept when it passes and is new. A hypothesis that
   // fits only from behind marks its views as a reflection. Returns false when
@@ -96,6 +102,7 @@ class AssignmentSearch {
   const std::vector<BlobView>& views_;
   bool colour_cue_ = false, size_cue_ = false;  // the cues this search uses
   PoseEstimatorOptions estimator_options_;
+  RefineOptions refine_options_;
   double prior_sigma_px_ = 0.0;
   double focal_px_ = 0.0;
   std::vector<LightAssignment> passing_;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "assignment_search.h"
 #include "match_stages.h"
@@ -216,11 +217,19 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
                                                    : "not explained by the layout"});
     return result;
   }
+  // The search screened its hypotheses with loose tolerances: what passed
+  // is refined to the full ones before it is ranked.
   std::vector<LightAssignment> passing = search.passing();
+  for (auto& a : passing) search.Polish(&a);
+  // Exact relabelings of a symmetric layout score the same to rounding:
+  // scores equal to 1e-8 are ranked by their blobs, so that rounding does not
+  // decide which of them is listed first.
+  const auto rank = [](const LightAssignment& a) {
+    return std::make_tuple(-a.matched, std::llround(a.score * 1e8), a.blob_of_light);
+  };
   std::sort(passing.begin(), passing.end(),
-            [](const LightAssignment& a, const LightAssignment& b) {
-              if (a.matched != b.matched) return a.matched > b.matched;
-              return a.score < b.score;
+            [&](const LightAssignment& a, const LightAssignment& b) {
+              return rank(a) < rank(b);
             });
   std::vector<bool> is_reflection_blob(blobs.size(), false);
   result.best = ChooseLowerImage(passing, o, &is_reflection_blob);
@@ -231,7 +240,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     ContinuityDecides(*predicted, &result);
   if (search.truncated()) result.message = "search truncated at max_hypotheses";
   const std::vector<bool> used = FinishPose(
-      camera_, layout_, blobs, views, search.estimator_options().refine_options, &result);
+      camera_, layout_, blobs, views, search.refine_options(), &result);
 
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)

@@ -4,6 +4,7 @@
 #include <ceres/tiny_solver.h>
 #include <ceres/tiny_solver_autodiff_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -108,6 +109,9 @@ bool RefineOptions::Validate(std::string* error) const {
   if (!(loss_scale_px > 0.0) || !std::isfinite(loss_scale_px))
     return fail("loss_scale_px: must be positive and finite");
   if (max_iterations < 1) return fail("max_iterations: must be at least 1");
+  if (max_passes < 1 || max_passes > 100) return fail("max_passes: must be in [1, 100]");
+  if (!(screening_relative_cost >= 0.0 && screening_relative_cost < 1.0))
+    return fail("screening_relative_cost: must be in [0, 1)");
   if (!(prior_pixel_sigma_px > 0.0) || !std::isfinite(prior_pixel_sigma_px))
     return fail("prior_pixel_sigma_px: must be positive and finite");
   if (attitude_prior) {
@@ -175,7 +179,7 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
   // the cost, so that the cap does not decide the answer (a long flat valley
   // of the planar ambiguity at range needs more than one pass).
   double last_cost = std::numeric_limits<double>::infinity();
-  for (int pass = 0; pass < kMaxRefinePasses; ++pass) {
+  for (int pass = 0; pass < options.max_passes; ++pass) {
     const double scale_mm = std::max(pose.translation.norm(), 1e-9);
     const Problem problem = MakeProblem(camera, P, pixels, pose, options, scale_mm);
     Eigen::Matrix<double, 6, 1> x;
@@ -188,6 +192,15 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       ceres::TinySolver<AutoDiff> solver;
       solver.options.max_num_iterations = options.max_iterations;
       ApplyTolerances(kPoseRefineTinySolverTolerances, &solver.options);
+      if (options.screening_relative_cost > 0.0) {
+        // TinySolver's function tolerance is an absolute change of
+        // ||f||^2: scale it by the pass's starting value.
+        Eigen::VectorXd f0(stacked.NumResiduals());
+        stacked(x.data(), f0.data());
+        solver.options.function_tolerance = std::max(
+            solver.options.function_tolerance,
+            options.screening_relative_cost * f0.squaredNorm());
+      }
       const auto& summary = solver.Solve(f, &x);
       iterations += summary.iterations;
       termination = Termination::kConverged;
@@ -230,6 +243,8 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       so.linear_solver_type = ceres::DENSE_QR;
       so.max_num_iterations = options.max_iterations;
       ApplyTolerances(kPoseRefineTolerances, &so);
+      so.function_tolerance =
+          std::max(so.function_tolerance, options.screening_relative_cost);  // relative here
       so.logging_type = ceres::SILENT;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cp, &summary);

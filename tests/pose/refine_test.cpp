@@ -130,6 +130,45 @@ TEST(Refine, AttitudePriorPullsTowardPrior) {
   EXPECT_NEAR(ypr.roll_deg, 0.0, 0.05);
 }
 
+// Screening (the light matcher's hypotheses): a wrong correspondence leaves
+// large residuals and converges slowly; screened, it stops in fewer
+// iterations with the cost within 1e-3 of the full solve's; a right one,
+// screened and then refined fully, ends where the full solve does.
+TEST(Refine, ScreeningStopsEarlyOnAWrongCorrespondenceAndPolishesToTheSameMinimum) {
+  auto rng = TestRng();
+  const CameraModel camera = DistortedCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  RefineOptions screening;
+  screening.screening_relative_cost = 1e-6;
+  screening.max_iterations = 20;
+  screening.max_passes = 2;
+  int fewer = 0;
+  for (int k = 0; k < 50; ++k) {
+    DockingPoseSampler s;
+    s.range_mm = 3000 + 200 * k;
+    const Rigid3d truth = SampleDockingPose(camera, s, &rng);
+    const auto right = AddPixelNoise(*ProjectPoints(camera, P, truth), 0.5, &rng);
+    auto wrong = right;
+    std::swap(wrong[1], wrong[4]);
+    const Rigid3d start = Perturb(truth, 0.05, 0.05, &rng);
+    const RefineResult full = RefinePose(camera, P, wrong, start, {});
+    const RefineResult screened = RefinePose(camera, P, wrong, start, screening);
+    ASSERT_TRUE(full.usable && screened.usable) << "trial " << k;
+    EXPECT_LE(screened.iterations, full.iterations) << "trial " << k;
+    fewer += screened.iterations < full.iterations;
+    EXPECT_GE(screened.cost, full.cost * (1.0 - 1e-9)) << "trial " << k;
+    EXPECT_LE(screened.cost, full.cost * (1.0 + 1e-3)) << "trial " << k;
+
+    const RefineResult direct = RefinePose(camera, P, right, start, {});
+    const RefineResult first = RefinePose(camera, P, right, start, screening);
+    const RefineResult polished = RefinePose(camera, P, right, first.cam_from_station, {});
+    ASSERT_TRUE(direct.usable && polished.usable) << "trial " << k;
+    EXPECT_TRUE(PoseNear(direct.cam_from_station, polished.cam_from_station, 1e-7, 1e-7))
+        << "trial " << k;
+  }
+  EXPECT_GT(fewer, 25);
+}
+
 TEST(Refine, RejectsBadOptionsAndInput) {
   const CameraModel camera = testing::TestCamera();
   const auto P = MakePaperStationLayout().Positions();
@@ -140,6 +179,14 @@ TEST(Refine, RejectsBadOptionsAndInput) {
   EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable);
   bad = {};
   bad.attitude_prior = AttitudePrior{0, 0, 0};
+  EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable);
+  for (const double screening : {-1e-6, 1.0, std::nan("")}) {
+    bad = {};
+    bad.screening_relative_cost = screening;
+    EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable) << screening;
+  }
+  bad = {};
+  bad.max_passes = 0;
   EXPECT_FALSE(RefinePose(camera, P, pixels, truth, bad).usable);
   Rigid3d nan_start = truth;
   nan_start.translation.x() = std::nan("");

@@ -38,7 +38,7 @@ struct AttitudePrior {
 };
 
 // Passes of max_iterations each: a pass that ends at its cap and still
-// lowers the cost is followed by another, up to this many.
+// lowers the cost is followed by another, up to this many (max_passes).
 constexpr int kMaxRefinePasses = 8;
 
 struct RefineOptions {
@@ -50,6 +50,16 @@ struct RefineOptions {
   // prior residual = pixel_sigma_px * (angle - prior) / sigma_deg, so the
   // whole cost stays in px^2.
   double prior_pixel_sigma_px = 1.0;
+  int max_passes = kMaxRefinePasses;
+  // Screening (0: off): a pass also stops once a step lowers the cost by less
+  // than this fraction of the pass's starting cost. A wrong correspondence
+  // leaves large residuals, from which Gauss-Newton converges only linearly:
+  // to the tolerances of solver_tolerances.h that is 20-50 iterations spent
+  // on a hypothesis the gate rejects anyway. The cost is then good to about
+  // this fraction, the pose is not (a planar pose's flat valley); refine an
+  // answer again without it (the light matcher's search does:
+  // solver_tolerances.h, kHypothesisScreening).
+  double screening_relative_cost = 0.0;
 
   bool Validate(std::string* error) const;
 };

@@ -23,6 +23,21 @@ struct SolverTolerances {
 // iterations of the minimum at any range the envelope reaches.
 inline constexpr SolverTolerances kPoseRefineTinySolverTolerances{1e-12, 1e-12, 1e-10};
 
+// Screening a correspondence hypothesis (RefineOptions: the light matcher's
+// search poses up to thousands per frame): a pass stops at a cost change of
+// 1e-6 of its starting cost, after 20 iterations, and there are at most two
+// passes. On the pool footage (300 frames searched without a prediction,
+// docs/lights.md) every status, identity and alternative is the same as
+// with the full tolerances and the answers, refined again fully, the same
+// poses (to 5e-7); the median frame took 11 ms instead of 20, the worst 65
+// instead of 150.
+struct ScreeningTolerances {
+  double relative_cost = 0.0;
+  int max_iterations = 0;
+  int max_passes = 0;
+};
+inline constexpr ScreeningTolerances kHypothesisScreening{1e-6, 20, 2};
+
 // Pose refinement with a robust loss (ceres::Solver, relative): one pose of
 // six parameters, so a tight relative stop costs only an iteration or two.
 inline constexpr SolverTolerances kPoseRefineTolerances{1e-14, 1e-14, 1e-12};
