@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 
@@ -38,6 +39,7 @@ AssignmentSearch::AssignmentSearch(const CameraModel& camera, const Layout& layo
   estimator_options_.refine_options.prior_pixel_sigma_px = prior_sigma_px_;
   refine_options_ = estimator_options_.refine_options;
   RefineOptions& screening = estimator_options_.refine_options;
+  screening.attitude_prior.reset();
   screening.screening_relative_cost = kHypothesisScreening.relative_cost;
   screening.max_iterations = kHypothesisScreening.max_iterations;
   screening.max_passes = kHypothesisScreening.max_passes;
@@ -88,9 +90,13 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
   }
   a.dof = 2 * a.matched - 6;
   a.rms_px = r.rms_px;
-  a.prior_cost = o_.attitude_prior ? std::max(0.0, 2.0 * r.cost - sum_sq) /
-                                         (prior_sigma_px_ * prior_sigma_px_)
-                                   : 0.0;
+  if (o_.attitude_prior) {
+    // The screening refinement leaves the prior out: its cost at the pose.
+    const double cost = screening
+                            ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
+                            : r.cost;
+    a.prior_cost = std::max(0.0, 2.0 * cost - sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
+  }
   if (colour_cue_ || size_cue_) {
     // Within-class scatter of the blobs' features about their class mean: it
     // asks only that lights of one colour (size) look alike and unlike the
@@ -173,15 +179,21 @@ void AssignmentSearch::AddByReprojection(const Rigid3d& pose,
   }
 }
 
-void AssignmentSearch::Polish(LightAssignment* a) {
-  std::vector<LightViewPair> pairs;
-  for (int l = 0; l < static_cast<int>(a->blob_of_light.size()); ++l)
-    for (int v = 0; v < static_cast<int>(views_.size()); ++v)
-      if (a->blob_of_light[l] >= 0 && views_[v].index == a->blob_of_light[l])
-        pairs.push_back({l, v});
-  LightAssignment polished;
-  Score(pairs, a->cam_from_station, true, false, &polished);
-  if (polished.blob_of_light == a->blob_of_light) *a = polished;
+void AssignmentSearch::PolishPassing() {
+  std::vector<LightAssignment> screened;
+  screened.swap(passing_);
+  passing_blobs_.clear();
+  for (const auto& a : screened) {
+    std::vector<LightViewPair> pairs;
+    for (int l = 0; l < static_cast<int>(a.blob_of_light.size()); ++l)
+      for (int v = 0; v < static_cast<int>(views_.size()); ++v)
+        if (a.blob_of_light[l] >= 0 && views_[v].index == a.blob_of_light[l])
+          pairs.push_back({l, v});
+    LightAssignment polished;
+    if (Score(pairs, a.cam_from_station, true, false, &polished) &&
+        LitSide(polished.cam_from_station))
+      AddPassing(polished);
+  }
 }
 
 void AssignmentSearch::AddPassing(const LightAssignment& a) {
@@ -194,6 +206,75 @@ bool AssignmentSearch::SharesAPassingBlob(const std::vector<int>& set) const {
   for (int v : set)
     if (passing_blobs_.count(views_[v].index)) return true;
   return false;
+}
+
+const Rigid3d* AssignmentSearch::LeastCostLitSide(
+    const std::vector<Rigid3d>& poses, const std::vector<Eigen::Vector3d>& P,
+    const std::vector<Eigen::Vector2d>& px) const {
+  const Rigid3d* best = nullptr;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& pose : poses) {
+    if (!LitSide(pose)) continue;
+    if (!o_.attitude_prior) return &pose;  // the minima come in order of cost
+    const RefineResult r = EvaluatePose(camera_, P, px, pose, refine_options_);
+    if (r.usable && r.cost < best_cost) {
+      best_cost = r.cost;
+      best = &pose;
+    }
+  }
+  return best;
+}
+
+std::vector<Rigid3d> AssignmentSearch::Minima(const std::vector<int>& lights,
+                                              const std::vector<Eigen::Vector3d>& P,
+                                              const std::vector<Eigen::Vector2d>& px) {
+  const auto pose_it = [&] {
+    std::vector<Rigid3d> out;
+    const PoseEstimate e = EstimatePose(camera_, P, px, estimator_options_);
+    if (e.ok())
+      for (const auto& c : e.candidates) out.push_back(c.cam_from_station);
+    return out;
+  };
+  if (!share_minima_ || cues_.rotations.empty()) return pose_it();
+  // The family's least member, key = rotation via applied to lights.
+  std::vector<int> key = lights;
+  const LayoutRotation* via = nullptr;
+  for (const auto& rot : cues_.rotations) {
+    std::vector<int> image(lights.size());
+    for (std::size_t i = 0; i < lights.size(); ++i) image[i] = rot.permutation[lights[i]];
+    if (image < key) {
+      key = std::move(image);
+      via = &rot;
+    }
+  }
+  // Light l at p seen where the key's light at c + S (p - c) is: a pose
+  // (R, t) of this hypothesis is (R S^T, t + (R - R S^T) c) of the key's.
+  const auto to_key = [&](const Rigid3d& x) {
+    Rigid3d y = x;
+    if (via) {
+      y.rotation = x.rotation * via->rotation.transpose();
+      y.translation = x.translation + (x.rotation - y.rotation) * via->centroid_mm;
+    }
+    return y;
+  };
+  const auto from_key = [&](const Rigid3d& y) {
+    Rigid3d x = y;
+    if (via) {
+      x.rotation = y.rotation * via->rotation;
+      x.translation = y.translation + (y.rotation - x.rotation) * via->centroid_mm;
+    }
+    return x;
+  };
+  const auto found = family_minima_.find(key);
+  if (found != family_minima_.end()) {
+    std::vector<Rigid3d> out;
+    for (const auto& y : found->second) out.push_back(from_key(y));
+    return out;
+  }
+  std::vector<Rigid3d> mine = pose_it();
+  std::vector<Rigid3d>& keyed = family_minima_[key];
+  for (const auto& x : mine) keyed.push_back(to_key(x));
+  return mine;
 }
 
 bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
@@ -209,20 +290,18 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
     P.push_back(layout_.landmarks[lights[i]].position_in_station_mm);
     px.push_back(views_[view_ids[i]].pixel);
   }
-  const PoseEstimate e = EstimatePose(camera_, P, px, estimator_options_);
-  if (!e.ok()) return true;
-  const PoseCandidateResult* chosen = nullptr;
-  for (const auto& c : e.candidates)
-    if (LitSide(c.cam_from_station)) {
-      chosen = &c;
-      break;
-    }
+  const std::vector<Rigid3d> minima = Minima(lights, P, px);
+  if (minima.empty()) return true;
+  const Rigid3d* chosen = LeastCostLitSide(minima, P, px);
   if (!chosen) {
     // Consistent only from behind: what a reflection of the station does.
+    const RefineResult r =
+        EvaluatePose(camera_, P, px, minima.front(), estimator_options_.refine_options);
+    if (!r.usable) return true;
     double chi2 = 0.0;
     for (std::size_t i = 0; i < view_ids.size(); ++i)
-      chi2 += e.best().residuals_px[i].squaredNorm() /
-              GateVariance(view_ids[i], P[i], e.best().cam_from_station);
+      chi2 += r.residuals_px[i].squaredNorm() /
+              GateVariance(view_ids[i], P[i], minima.front());
     const int dof = 2 * static_cast<int>(view_ids.size()) - 6;
     if (dof > 0 && chi2 <= ChiSquareQuantile(dof, o_.gate_sigmas))
       for (int v : view_ids) reflection_[v] = true;
@@ -232,15 +311,15 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
   for (std::size_t i = 0; i < lights.size(); ++i)
     pairs.push_back({lights[i], view_ids[i]});
   const std::size_t before = pairs.size();
-  AddByReprojection(chosen->cam_from_station, &pairs, o_.reprojection_gate_px);
+  AddByReprojection(*chosen, &pairs, o_.reprojection_gate_px);
   LightAssignment a;
-  // EstimatePose refined the hypothesis's own pairs already.
-  bool pass = Score(pairs, chosen->cam_from_station, pairs.size() > before, true, &a);
+  // The minima are the hypothesis's own pairs refined already.
+  bool pass = Score(pairs, *chosen, pairs.size() > before, true, &a);
   if (!pass && pairs.size() > before) {
     // A blob added by reprojection can be a lamp on top of a light: keep the
     // hypothesis without the additions rather than lose it.
     pairs.resize(before);
-    pass = Score(pairs, chosen->cam_from_station, false, true, &a);
+    pass = Score(pairs, *chosen, false, true, &a);
   }
   if (pass && LitSide(a.cam_from_station) && seen_.insert(a.blob_of_light).second)
     AddPassing(a);
@@ -275,6 +354,8 @@ void AssignmentSearch::TryRingSet(const std::vector<int>& set) {
   const int K = static_cast<int>(cues_.ring.size());
   const int L = static_cast<int>(set.size());
   const std::vector<int> ordered = OrderByAngle(views_, set);
+  family_minima_.clear();  // they hold for these views only
+  share_minima_ = true;
   ForEachCombination(K, L, [&](const std::vector<int>& positions) {
     for (int r = 0; r < L; ++r) {
       std::vector<int> lights(L);
@@ -330,6 +411,7 @@ bool AssignmentSearch::SearchExhaustive() {
   const int M = static_cast<int>(layout_.landmarks.size());
   const int N = static_cast<int>(views_.size());
   if (N != M || M > 7) return false;
+  share_minima_ = false;
   std::vector<int> perm(N);
   std::iota(perm.begin(), perm.end(), 0);
   std::vector<int> lights(M);

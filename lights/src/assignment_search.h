@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <set>
 #include <utility>
@@ -36,9 +37,11 @@ class AssignmentSearch {
                    const LayoutCues& cues, bool colour_image,
                    const std::vector<BlobView>& views);
 
-  // The options the hypotheses are posed and refined with (the attitude
-  // prior, weighted like one median centroid; screening tolerances,
-  // solver_tolerances.h), and the same without screening, for answers.
+  // The options the hypotheses are posed and refined with: screening
+  // tolerances (solver_tolerances.h) and no attitude prior, whose cost is
+  // added at the pose found (so that hypotheses that differ by a rotation of
+  // the layout share their poses); and the options answers are refined with,
+  // the prior in (weighted like one median centroid), full tolerances.
   const PoseEstimatorOptions& estimator_options() const { return estimator_options_; }
   const RefineOptions& refine_options() const { return refine_options_; }
   double prior_sigma_px() const { return prior_sigma_px_; }
@@ -62,9 +65,9 @@ class AssignmentSearch {
   // assignment may become best_failing().
   bool Score(const std::vector<LightViewPair>& pairs, const Rigid3d& start, bool refine,
              bool screening, LightAssignment* out);
-  // An assignment found by the search, refined fully on its pairs and scored
-  // again: its pose and figures as an answer reports them.
-  void Polish(LightAssignment* a);
+  // Every passing assignment refined fully on its pairs (the prior in) and
+  // scored again, as an answer reports it; those that fail then are dropped.
+  void PolishPassing();
   // One hypothesis (lights[i] seen in view_ids[i]): posed, completed by
   // reprojection, scored, kept when it passes and is new. A hypothesis that
   // fits only from behind marks its views as a reflection. Returns false when
@@ -94,6 +97,17 @@ class AssignmentSearch {
   // that keeps the order: which ring positions are seen, and the rotation.
   void TryRingSet(const std::vector<int>& set);
   double LayoutErrorPx(double depth_mm) const;
+  // The lit-side pose of a hypothesis with the least cost, the prior's
+  // included, of the reprojection minima in poses (nullptr: none).
+  const Rigid3d* LeastCostLitSide(const std::vector<Rigid3d>& poses,
+                                  const std::vector<Eigen::Vector3d>& P,
+                                  const std::vector<Eigen::Vector2d>& px) const;
+  // The reprojection minima of a hypothesis (best first; empty when it
+  // cannot be posed): from the family's shared ones when a rotation of the
+  // layout relates it to a hypothesis posed before on the same views.
+  std::vector<Rigid3d> Minima(const std::vector<int>& lights,
+                              const std::vector<Eigen::Vector3d>& P,
+                              const std::vector<Eigen::Vector2d>& px);
 
   const CameraModel& camera_;
   const Layout& layout_;
@@ -110,6 +124,11 @@ class AssignmentSearch {
   std::set<int> passing_blobs_;      // the blobs they use
   std::optional<LightAssignment> best_failing_;
   std::vector<bool> reflection_;
+  // The minima of each family of hypotheses on the current views (ring
+  // search: one set of views at a time), keyed by the family's least member
+  // and in its labelling; share_minima_: whether to use it.
+  std::map<std::vector<int>, std::vector<Rigid3d>> family_minima_;
+  bool share_minima_ = false;
   int hypotheses_ = 0;
   bool truncated_ = false;
 };

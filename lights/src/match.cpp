@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "assignment_search.h"
+#include "dockbench/layout/symmetry.h"
 #include "match_stages.h"
 
 namespace dockbench::lights {
@@ -136,6 +137,17 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
   if (m.cues_.colour_cue)
     for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
       m.cues_.colour_class[i] = classes[layout.landmarks[i].colour];
+  // Rotations of the layout onto itself, to a hundredth of a millimetre (a
+  // file's rounding, far below any layout's accuracy: the poses one
+  // hypothesis lends another are then off by that, and answers are refined
+  // on their own labelling). Attributes do not matter: the search scores
+  // each hypothesis's own.
+  constexpr double kRotationToleranceMm = 0.01;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
+  centroid /= static_cast<double>(layout.landmarks.size());
+  for (const auto& sym : layout::FindLayoutSymmetries(layout, kRotationToleranceMm).symmetries)
+    m.cues_.rotations.push_back({sym.permutation, sym.rotation, centroid});
   std::set<double> diameters;
   bool all_sized = true;
   for (const auto& l : layout.landmarks) {
@@ -183,6 +195,9 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
         return result;
       }
     }
+    // The search screened its hypotheses (loose tolerances, the prior's cost
+    // added after): what passed is refined fully and gated again.
+    search.PolishPassing();
   }
   result.hypotheses = search.hypotheses();
 
@@ -217,10 +232,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
                                                    : "not explained by the layout"});
     return result;
   }
-  // The search screened its hypotheses with loose tolerances: what passed
-  // is refined to the full ones before it is ranked.
   std::vector<LightAssignment> passing = search.passing();
-  for (auto& a : passing) search.Polish(&a);
   // Exact relabelings of a symmetric layout score the same to rounding:
   // scores equal to 1e-8 are ranked by their blobs, so that rounding does not
   // decide which of them is listed first.

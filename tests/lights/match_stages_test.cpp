@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <string>
 
 #include "assignment_search.h"
 #include "dockbench/pose/euler.h"
@@ -307,6 +309,51 @@ TEST(AssignmentSearch, TheRingSearchFindsTheEightRotationsOfASymmetricRing) {
   for (const auto& a : search.passing()) EXPECT_EQ(a.matched, 8);
   EXPECT_FALSE(search.truncated());
   EXPECT_FALSE(search.SearchExhaustive());  // 8 lights: more than 7
+}
+
+// The search poses one hypothesis of each family related by a rotation of
+// the layout onto itself and turns its poses for the others: with the
+// rotations (the matcher finds the paper ring's seven) the search finds the
+// same assignments, figures and poses as without, on noisy blobs with a
+// lamp and an attitude prior.
+TEST(AssignmentSearch, HypothesesRelatedByARotationOfTheLayoutShareTheirPoses) {
+  const RingScene s;
+  MatchOptions options = s.options;
+  options.attitude_prior = AttitudePrior{-5.0, 20.0, 15.0};
+  std::string error;
+  const auto matcher = LightMatcher::Create(s.camera, s.layout, options, &error);
+  ASSERT_TRUE(matcher) << error;
+  ASSERT_EQ(matcher->cues().rotations.size(), 7u);
+  LayoutCues shared = s.cues;
+  shared.rotations = matcher->cues().rotations;
+  std::mt19937_64 rng(20261218);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<Blob> blobs = RingBlobs(s.camera, s.layout, s.truth);
+  for (auto& b : blobs) b.centroid_px += Eigen::Vector2d(noise(rng), noise(rng));
+  blobs.push_back(BlobAt(blobs[2].centroid_px + Eigen::Vector2d(60.0, 45.0)));  // a lamp
+  const std::vector<BlobView> views = MakeUsableViews(s.camera, blobs, options).views;
+  const RingSets sets = RingCandidateSets(views, 8, options);
+  AssignmentSearch plain(s.camera, s.layout, options, s.cues, false, views);
+  AssignmentSearch turned(s.camera, s.layout, options, shared, false, views);
+  for (AssignmentSearch* search : {&plain, &turned}) {
+    search->SearchRing(sets);
+    search->PolishPassing();
+  }
+  EXPECT_EQ(plain.hypotheses(), turned.hypotheses());
+  ASSERT_EQ(plain.passing().size(), 8u);
+  ASSERT_EQ(turned.passing().size(), plain.passing().size());
+  for (const auto& a : plain.passing()) {
+    const LightAssignment* b = nullptr;
+    for (const auto& c : turned.passing())
+      if (c.blob_of_light == a.blob_of_light) b = &c;
+    ASSERT_NE(b, nullptr);
+    EXPECT_NEAR(b->chi2, a.chi2, 1e-6 * (1.0 + a.chi2));
+    EXPECT_NEAR(b->score, a.score, 1e-6 * (1.0 + a.score));
+    EXPECT_LT(RotationDistanceRad(a.cam_from_station.rotation, b->cam_from_station.rotation),
+              1e-7);
+    EXPECT_LT((a.cam_from_station.translation - b->cam_from_station.translation).norm(),
+              1e-3);
+  }
 }
 
 }  // namespace

@@ -134,6 +134,16 @@ struct MatchResult {
 // What the matcher derives from the layout once: its ring (landmark indices
 // in angular order), the side the station is lit from, and the cues its
 // lights offer.
+// A rotation of the layout onto itself (to rounding): light i lands on light
+// permutation[i], p -> centroid_mm + rotation (p - centroid_mm) in the
+// station frame. Hypotheses that differ by one have the same reprojection
+// minima, turned: the search poses one of each family.
+struct LayoutRotation {
+  std::vector<int> permutation;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();
+};
+
 struct LayoutCues {
   std::vector<int> ring;
   Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
@@ -141,6 +151,7 @@ struct LayoutCues {
   std::vector<int> colour_class;                           // per landmark; -1 without
   bool colour_cue = false;  // the layout names at least two colours
   bool size_cue = false;    // the layout has lights of different sizes
+  std::vector<LayoutRotation> rotations;  // non-identity, geometry only
 };
 
 class LightMatcher {
