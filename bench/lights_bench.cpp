@@ -5,9 +5,12 @@
 // reflection and three lamps in the "cluttered" variant.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -223,6 +226,72 @@ void BM_PoolWholeFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
 }
 
+// Every frame of the ten clips (300 frames), each JPEG decoded outside the
+// timing: per frame the time of Process (detection through pose), whose
+// median, 90th percentile and worst the counters give: issue 14's targets
+// are a median under 3 ms and the worst under 20 ms. tracked: each clip a
+// sequence from its first frame, which is searched without a prediction
+// (the re-acquisitions too); untracked: every frame searched. The run's
+// first Process (the process's first use of OpenCV and of fresh memory, once
+// per run) is made before the timing.
+void BM_PoolFootage(benchmark::State& state) {
+  SingleCore();
+  const PoolFootage* p = GetPoolFootage();
+  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
+  if (!p || !root) {
+    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
+    return;
+  }
+  static std::vector<std::vector<std::vector<uchar>>> clips;  // JPEG bytes per clip
+  if (clips.empty())
+    for (int first = 6001; first <= 6901; first += 100) {
+      clips.emplace_back();
+      for (int n = first; n < first + 30; ++n) {
+        std::ifstream in(std::string(root) + "/donn-pool/frames/frame_" +
+                             std::to_string(n) + ".jpg",
+                         std::ios::binary);
+        clips.back().emplace_back(std::istreambuf_iterator<char>(in),
+                                  std::istreambuf_iterator<char>());
+        if (clips.back().back().empty()) {
+          clips.clear();
+          state.SkipWithError("a donn-pool frame is missing");
+          return;
+        }
+      }
+    }
+  lights::FramePipelineOptions o = p->options;
+  o.track = state.range(0) != 0;
+  std::string error;
+  auto pipeline = lights::FramePipeline::Create(p->camera, p->layout, o, &error);
+  pipeline->Process(p->frames.front());
+  std::vector<double> ms;
+  for (auto _ : state) {
+    ms.clear();
+    double total_ms = 0.0;
+    for (const auto& clip : clips) {
+      pipeline->ResetTrack();
+      for (const auto& jpeg : clip) {
+        const cv::Mat image = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+        const auto t0 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(pipeline->Process(image));
+        const std::chrono::duration<double, std::milli> d =
+            std::chrono::steady_clock::now() - t0;
+        ms.push_back(d.count());
+        total_ms += d.count();
+      }
+    }
+    state.SetIterationTime(total_ms / 1000.0);
+  }
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&](double q) {
+    return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1))];
+  };
+  state.counters["frames"] = static_cast<double>(ms.size());
+  state.counters["median_ms"] = at(0.5);
+  state.counters["p90_ms"] = at(0.9);
+  state.counters["worst_ms"] = ms.back();
+}
+
 void Scenes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"range_m", "cluttered"});
   for (int r : {3, 8, 15}) b->Args({r, 0});
@@ -246,16 +315,25 @@ BENCHMARK(BM_PoolWholeFrame)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoolFootage)
+    ->ArgName("tracked")
+    ->Arg(0)
+    ->Arg(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Captures each run's wall and CPU time per iteration for the Markdown table.
 class CapturingReporter : public benchmark::ConsoleReporter {
  public:
   std::vector<std::tuple<std::string, double, double>> rows;  // name, wall ms, CPU ms
+  std::map<std::string, benchmark::UserCounters> counters;    // of those that have them
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
-      if (r.run_type == Run::RT_Iteration && !r.error_occurred)
+      if (r.run_type == Run::RT_Iteration && !r.error_occurred) {
         rows.emplace_back(r.benchmark_name(), r.GetAdjustedRealTime(),
                           r.GetAdjustedCPUTime());
+        if (!r.counters.empty()) counters[r.benchmark_name()] = r.counters;
+      }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -298,6 +376,15 @@ int main(int argc, char** argv) {
        << what << ": " << Fixed(t[peer].first / t[ours].first, 2) << "x (wall "
        << Fixed(t[ours].first, 3) << " vs " << Fixed(t[peer].first, 3) << " ms).";
   };
+  if (!reporter.counters.empty()) {
+    md << "\nPer frame (BM_PoolFootage: every frame of the pool footage; the row above "
+          "is the whole footage's total):\n\n| benchmark | frames | median (ms) | 90 % (ms) "
+          "| worst (ms) |\n|---|---:|---:|---:|---:|\n";
+    for (auto& [name, c] : reporter.counters)
+      md << "| " << name << " | " << Fixed(c["frames"].value, 0) << " | "
+         << Fixed(c["median_ms"].value, 2) << " | " << Fixed(c["p90_ms"].value, 2) << " | "
+         << Fixed(c["worst_ms"].value, 2) << " |\n";
+  }
   md << "\n";
   ratio("BM_BradleyRoth", "BM_OpenCvAdaptiveThreshold",
         "Bradley-Roth threshold vs OpenCV adaptiveThreshold (MEAN_C, same window), "
