@@ -247,9 +247,9 @@ void BM_PoolFootage(benchmark::State& state) {
     for (int first = 6001; first <= 6901; first += 100) {
       clips.emplace_back();
       for (int n = first; n < first + 30; ++n) {
-        std::ifstream in(std::string(root) + "/donn-pool/frames/frame_" +
-                             std::to_string(n) + ".jpg",
-                         std::ios::binary);
+        std::ifstream in(
+            std::string(root) + "/donn-pool/frames/frame_" + std::to_string(n) + ".jpg",
+            std::ios::binary);
         clips.back().emplace_back(std::istreambuf_iterator<char>(in),
                                   std::istreambuf_iterator<char>());
         if (clips.back().back().empty()) {
@@ -378,12 +378,13 @@ int main(int argc, char** argv) {
   };
   if (!reporter.counters.empty()) {
     md << "\nPer frame (BM_PoolFootage: every frame of the pool footage; the row above "
-          "is the whole footage's total):\n\n| benchmark | frames | median (ms) | 90 % (ms) "
+          "is the whole footage's total):\n\n| benchmark | frames | median (ms) | 90 % "
+          "(ms) "
           "| worst (ms) |\n|---|---:|---:|---:|---:|\n";
     for (auto& [name, c] : reporter.counters)
       md << "| " << name << " | " << Fixed(c["frames"].value, 0) << " | "
-         << Fixed(c["median_ms"].value, 2) << " | " << Fixed(c["p90_ms"].value, 2) << " | "
-         << Fixed(c["worst_ms"].value, 2) << " |\n";
+         << Fixed(c["median_ms"].value, 2) << " | " << Fixed(c["p90_ms"].value, 2)
+         << " | " << Fixed(c["worst_ms"].value, 2) << " |\n";
   }
   md << "\n";
   ratio("BM_BradleyRoth", "BM_OpenCvAdaptiveThreshold",

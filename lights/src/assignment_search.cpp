@@ -67,7 +67,8 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
                              const Rigid3d& start, bool refine, bool screening,
                              LightAssignment* out) {
   const int M = static_cast<int>(layout_.landmarks.size());
-  const RefineOptions& ro = screening ? estimator_options_.refine_options : refine_options_;
+  const RefineOptions& ro =
+      screening ? estimator_options_.refine_options : refine_options_;
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
   for (const auto& [l, v] : pairs) {
@@ -92,10 +93,11 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
   a.rms_px = r.rms_px;
   if (o_.attitude_prior) {
     // The screening refinement leaves the prior out: its cost at the pose.
-    const double cost = screening
-                            ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
-                            : r.cost;
-    a.prior_cost = std::max(0.0, 2.0 * cost - sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
+    const double cost =
+        screening ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
+                  : r.cost;
+    a.prior_cost =
+        std::max(0.0, 2.0 * cost - sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
   }
   if (colour_cue_ || size_cue_) {
     // Within-class scatter of the blobs' features about their class mean: it

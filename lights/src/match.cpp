@@ -146,7 +146,8 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
   centroid /= static_cast<double>(layout.landmarks.size());
-  for (const auto& sym : layout::FindLayoutSymmetries(layout, kRotationToleranceMm).symmetries)
+  for (const auto& sym :
+       layout::FindLayoutSymmetries(layout, kRotationToleranceMm).symmetries)
     m.cues_.rotations.push_back({sym.permutation, sym.rotation, centroid});
   std::set<double> diameters;
   bool all_sized = true;
@@ -251,8 +252,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   if (predicted && result.status == MatchStatus::kAmbiguous)
     ContinuityDecides(*predicted, &result);
   if (search.truncated()) result.message = "search truncated at max_hypotheses";
-  const std::vector<bool> used = FinishPose(
-      camera_, layout_, blobs, views, search.refine_options(), &result);
+  const std::vector<bool> used =
+      FinishPose(camera_, layout_, blobs, views, search.refine_options(), &result);
 
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)

@@ -197,9 +197,9 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
         // ||f||^2: scale it by the pass's starting value.
         Eigen::VectorXd f0(stacked.NumResiduals());
         stacked(x.data(), f0.data());
-        solver.options.function_tolerance = std::max(
-            solver.options.function_tolerance,
-            options.screening_relative_cost * f0.squaredNorm());
+        solver.options.function_tolerance =
+            std::max(solver.options.function_tolerance,
+                     options.screening_relative_cost * f0.squaredNorm());
       }
       const auto& summary = solver.Solve(f, &x);
       iterations += summary.iterations;
@@ -243,8 +243,8 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
       so.linear_solver_type = ceres::DENSE_QR;
       so.max_num_iterations = options.max_iterations;
       ApplyTolerances(kPoseRefineTolerances, &so);
-      so.function_tolerance =
-          std::max(so.function_tolerance, options.screening_relative_cost);  // relative here
+      so.function_tolerance = std::max(so.function_tolerance,
+                                       options.screening_relative_cost);  // relative here
       so.logging_type = ceres::SILENT;
       ceres::Solver::Summary summary;
       ceres::Solve(so, &cp, &summary);

@@ -349,8 +349,9 @@ TEST(AssignmentSearch, HypothesesRelatedByARotationOfTheLayoutShareTheirPoses) {
     ASSERT_NE(b, nullptr);
     EXPECT_NEAR(b->chi2, a.chi2, 1e-6 * (1.0 + a.chi2));
     EXPECT_NEAR(b->score, a.score, 1e-6 * (1.0 + a.score));
-    EXPECT_LT(RotationDistanceRad(a.cam_from_station.rotation, b->cam_from_station.rotation),
-              1e-7);
+    EXPECT_LT(
+        RotationDistanceRad(a.cam_from_station.rotation, b->cam_from_station.rotation),
+        1e-7);
     EXPECT_LT((a.cam_from_station.translation - b->cam_from_station.translation).norm(),
               1e-3);
   }

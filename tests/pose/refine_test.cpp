@@ -161,7 +161,8 @@ TEST(Refine, ScreeningStopsEarlyOnAWrongCorrespondenceAndPolishesToTheSameMinimu
 
     const RefineResult direct = RefinePose(camera, P, right, start, {});
     const RefineResult first = RefinePose(camera, P, right, start, screening);
-    const RefineResult polished = RefinePose(camera, P, right, first.cam_from_station, {});
+    const RefineResult polished =
+        RefinePose(camera, P, right, first.cam_from_station, {});
     ASSERT_TRUE(direct.usable && polished.usable) << "trial " << k;
     EXPECT_TRUE(PoseNear(direct.cam_from_station, polished.cam_from_station, 1e-7, 1e-7))
         << "trial " << k;

@@ -149,8 +149,8 @@ struct LayoutCues {
   Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d ring_normal = Eigen::Vector3d::UnitZ();  // towards station +z
   std::vector<int> colour_class;                           // per landmark; -1 without
-  bool colour_cue = false;  // the layout names at least two colours
-  bool size_cue = false;    // the layout has lights of different sizes
+  bool colour_cue = false;                // the layout names at least two colours
+  bool size_cue = false;                  // the layout has lights of different sizes
   std::vector<LayoutRotation> rotations;  // non-identity, geometry only
 };
 
