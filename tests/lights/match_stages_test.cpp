@@ -314,8 +314,8 @@ TEST(AssignmentSearch, TheRingSearchFindsTheEightRotationsOfASymmetricRing) {
 // The search poses one hypothesis of each family related by a rotation of
 // the layout onto itself and turns its poses for the others: with the
 // rotations (the matcher finds the paper ring's seven) the search finds the
-// same assignments, figures and poses as without, on noisy blobs with a
-// lamp and an attitude prior.
+// same assignments, figures and poses as without, on noisy blobs (0.1 px)
+// with a lamp and an attitude prior.
 TEST(AssignmentSearch, HypothesesRelatedByARotationOfTheLayoutShareTheirPoses) {
   const RingScene s;
   MatchOptions options = s.options;
@@ -327,7 +327,9 @@ TEST(AssignmentSearch, HypothesesRelatedByARotationOfTheLayoutShareTheirPoses) {
   LayoutCues shared = s.cues;
   shared.rotations = matcher->cues().rotations;
   std::mt19937_64 rng(20261218);
-  std::normal_distribution<double> noise(0.0, 0.3);
+  // Well inside the gate (sigma floor 0.25 px): at 0.3 px the eight lights'
+  // chi-square sat at the gate and compilers' rounding decided.
+  std::normal_distribution<double> noise(0.0, 0.1);
   std::vector<Blob> blobs = RingBlobs(s.camera, s.layout, s.truth);
   for (auto& b : blobs) b.centroid_px += Eigen::Vector2d(noise(rng), noise(rng));
   blobs.push_back(BlobAt(blobs[2].centroid_px + Eigen::Vector2d(60.0, 45.0)));  // a lamp
