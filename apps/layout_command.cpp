@@ -16,6 +16,7 @@
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
+#include "dockbench/lights/pose_frames.h"
 #include "dockbench/pose/layout.h"
 #include "outputs.h"
 
@@ -136,15 +137,16 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (!layout) throw InputError(error);
   const std::vector<std::string> images = io::ListImages(a.images);
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
-  lights::FramePipelineOptions pipeline;
+  lights::FramePoseOptions frame_options;  // the pose command's, as far as fit has them
   if (!a.attitude_prior.empty())
-    pipeline.match.attitude_prior =
+    frame_options.attitude_prior =
         AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
-  pipeline.match.layout_sigma_mm = a.layout_sigma_mm;
-  pipeline.track = a.track;
-  if (std::string why; !lights::ChooseColourKey(a.colour_key, *layout,
-                                                &pipeline.detector.colour_key, &why))
-    throw InputError("--colour-key: " + why);
+  frame_options.layout_sigma_mm = a.layout_sigma_mm;
+  frame_options.colour_key = a.colour_key;
+  frame_options.track = a.track;
+  const std::optional<lights::FramePipelineOptions> pipeline =
+      lights::PipelineOptionsOf(*camera, *layout, frame_options, &error);
+  if (!pipeline) throw InputError(error);
   lights::LayoutFitOptions options;
   options.planar = a.planar;
   options.free_intrinsics = a.free_intrinsics;
@@ -167,7 +169,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
   const lights::LayoutFitFromImagesResult r =
-      lights::FitLayoutFromImages(*camera, *layout, images, pipeline, options);
+      lights::FitLayoutFromImages(*camera, *layout, images, *pipeline, options);
   if (r.fit.status == lights::LayoutFitStatus::kInvalidInput)
     throw InputError(r.fit.message);
   if (!r.fit.ok())

@@ -8,10 +8,10 @@ namespace dockbench::lights {
 
 using nlohmann::json;
 
-std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
-                                             const Layout& layout,
-                                             const FramePoseOptions& options,
-                                             std::string* error) {
+std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
+                                                      const Layout& layout,
+                                                      const FramePoseOptions& options,
+                                                      std::string* error) {
   FramePipelineOptions o;
   o.detector.channel.mode = options.channel;
   o.detector.threshold.window_px = options.threshold_window_px;
@@ -50,6 +50,16 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   o.match.layout_sigma_mm = options.layout_sigma_mm;
   o.match.attitude_prior = options.attitude_prior;
   o.track = options.track;
+  return o;
+}
+
+std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
+                                             const Layout& layout,
+                                             const FramePoseOptions& options,
+                                             std::string* error) {
+  const std::optional<FramePipelineOptions> o =
+      PipelineOptionsOf(camera, layout, options, error);
+  if (!o) return std::nullopt;
   int parity = -1;
   if (options.field == "even") {
     parity = 0;
@@ -61,7 +71,7 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   }
   // Interlaced video: one field, with the camera of that field.
   CameraModel pipeline_camera = parity >= 0 ? FieldCamera(camera, parity) : camera;
-  auto pipeline = FramePipeline::Create(pipeline_camera, layout, o, error);
+  auto pipeline = FramePipeline::Create(pipeline_camera, layout, *o, error);
   if (!pipeline) return std::nullopt;
   return FramePoser(camera, std::move(pipeline_camera), layout, options,
                     std::move(*pipeline), parity);

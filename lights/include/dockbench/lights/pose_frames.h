@@ -39,6 +39,14 @@ struct FramePoseOptions {
   std::optional<navigation::StationSurvey> survey;
 };
 
+// The pipeline's options from the command line's (all but field and survey,
+// which FramePoser applies around the pipeline); nullopt with *error naming
+// the option otherwise. The layout fit (layout_fit.h) takes the same.
+std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
+                                                      const Layout& layout,
+                                                      const FramePoseOptions& options,
+                                                      std::string* error);
+
 // One frame's outcome.
 struct FramePose {
   std::string frame;  // the reader's name for it
