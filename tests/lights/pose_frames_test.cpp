@@ -76,6 +76,40 @@ TEST(PoseFrames, EachBadOptionIsRefusedByItsName) {
   EXPECT_FALSE(refused(o).empty());
 }
 
+// The mapping the pose command and the layout fit share: each option lands
+// in its pipeline field, and a bad one is refused by its name there too.
+TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
+  const CameraModel camera = FixtureCamera();
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  FramePoseOptions o;
+  o.channel = "blue";
+  o.threshold_window_px = 120;
+  o.threshold_percent = 25.0;
+  o.merge = "none";
+  o.roi = {10, 20, 300, 200};
+  o.centroid_sigma_px = 0.3;
+  o.layout_sigma_mm = 15.0;
+  o.attitude_prior = AttitudePrior{2.0, -3.0, 10.0};
+  o.track = true;
+  std::string error;
+  const auto p = PipelineOptionsOf(camera, layout, o, &error);
+  ASSERT_TRUE(p) << error;
+  EXPECT_EQ(p->detector.channel.mode, "blue");
+  EXPECT_EQ(p->detector.threshold.window_px, 120);
+  EXPECT_EQ(p->detector.threshold.percent, 25.0);
+  EXPECT_EQ(p->detector.merge, MergeMethod::kNone);
+  EXPECT_EQ(p->detector.roi, cv::Rect(10, 20, 300, 200));
+  EXPECT_EQ(p->match.centroid_sigma_px, 0.3);
+  EXPECT_EQ(p->match.layout_sigma_mm, 15.0);
+  ASSERT_TRUE(p->match.attitude_prior);
+  EXPECT_EQ(p->match.attitude_prior->roll_deg, -3.0);
+  EXPECT_TRUE(p->track);
+  o = {};
+  o.merge = "median";
+  EXPECT_FALSE(PipelineOptionsOf(camera, layout, o, &error));
+  EXPECT_EQ(error, "--merge: unknown method 'median' (distance, kmeans, none)");
+}
+
 TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   FramePoseOptions o;
