@@ -75,8 +75,9 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
     P.push_back(layout_.landmarks[l].position_in_station_mm);
     px.push_back(views_[v].pixel);
   }
+  // An evaluation takes the prior in, whatever a screening refinement left out.
   const RefineResult r = refine ? RefinePose(camera_, P, px, start, ro)
-                                : EvaluatePose(camera_, P, px, start, ro);
+                                : EvaluatePose(camera_, P, px, start, refine_options_);
   if (!r.usable) return false;
   LightAssignment a;
   a.blob_of_light.assign(M, -1);
@@ -94,8 +95,9 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
   if (o_.attitude_prior) {
     // The screening refinement leaves the prior out: its cost at the pose.
     const double cost =
-        screening ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
-                  : r.cost;
+        screening && refine
+            ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
+            : r.cost;
     a.prior_cost =
         std::max(0.0, 2.0 * cost - sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
   }
@@ -181,18 +183,22 @@ void AssignmentSearch::AddByReprojection(const Rigid3d& pose,
   }
 }
 
+std::vector<LightViewPair> AssignmentSearch::PairsOf(const LightAssignment& a) const {
+  std::vector<LightViewPair> pairs;
+  for (int l = 0; l < static_cast<int>(a.blob_of_light.size()); ++l)
+    if (a.blob_of_light[l] >= 0)
+      for (int v = 0; v < static_cast<int>(views_.size()); ++v)
+        if (views_[v].index == a.blob_of_light[l]) pairs.push_back({l, v});
+  return pairs;
+}
+
 void AssignmentSearch::PolishPassing() {
   std::vector<LightAssignment> screened;
   screened.swap(passing_);
   passing_blobs_.clear();
   for (const auto& a : screened) {
-    std::vector<LightViewPair> pairs;
-    for (int l = 0; l < static_cast<int>(a.blob_of_light.size()); ++l)
-      for (int v = 0; v < static_cast<int>(views_.size()); ++v)
-        if (a.blob_of_light[l] >= 0 && views_[v].index == a.blob_of_light[l])
-          pairs.push_back({l, v});
     LightAssignment polished;
-    if (Score(pairs, a.cam_from_station, true, false, &polished) &&
+    if (Score(PairsOf(a), a.cam_from_station, true, false, &polished) &&
         LitSide(polished.cam_from_station))
       AddPassing(polished);
   }
@@ -250,32 +256,26 @@ std::vector<Rigid3d> AssignmentSearch::Minima(const std::vector<int>& lights,
     }
   }
   // Light l at p seen where the key's light at c + S (p - c) is: a pose
-  // (R, t) of this hypothesis is (R S^T, t + (R - R S^T) c) of the key's.
-  const auto to_key = [&](const Rigid3d& x) {
+  // (R, t) of this hypothesis is (R S^T, t + (R - R S^T) c) of the key's,
+  // and back with S for S^T.
+  const auto turn = [&](const Rigid3d& x, const Eigen::Matrix3d& M) {
     Rigid3d y = x;
     if (via) {
-      y.rotation = x.rotation * via->rotation.transpose();
+      y.rotation = x.rotation * M;
       y.translation = x.translation + (x.rotation - y.rotation) * via->centroid_mm;
     }
     return y;
   };
-  const auto from_key = [&](const Rigid3d& y) {
-    Rigid3d x = y;
-    if (via) {
-      x.rotation = y.rotation * via->rotation;
-      x.translation = y.translation + (y.rotation - x.rotation) * via->centroid_mm;
-    }
-    return x;
-  };
+  const Eigen::Matrix3d S = via ? via->rotation : Eigen::Matrix3d::Identity();
   const auto found = family_minima_.find(key);
   if (found != family_minima_.end()) {
     std::vector<Rigid3d> out;
-    for (const auto& y : found->second) out.push_back(from_key(y));
+    for (const auto& y : found->second) out.push_back(turn(y, S));
     return out;
   }
   std::vector<Rigid3d> mine = pose_it();
   std::vector<Rigid3d>& keyed = family_minima_[key];
-  for (const auto& x : mine) keyed.push_back(to_key(x));
+  for (const auto& x : mine) keyed.push_back(turn(x, S.transpose()));
   return mine;
 }
 
@@ -329,8 +329,6 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
 }
 
 bool AssignmentSearch::Track(const Rigid3d& predicted) {
-  const int M = static_cast<int>(layout_.landmarks.size());
-  const int N = static_cast<int>(views_.size());
   std::vector<LightViewPair> pairs;
   AddByReprojection(predicted, &pairs, 3.0 * o_.reprojection_gate_px);
   LightAssignment a;
@@ -338,11 +336,7 @@ bool AssignmentSearch::Track(const Rigid3d& predicted) {
       !Score(pairs, predicted, true, false, &a) || !LitSide(a.cam_from_station))
     return false;
   // Lights the prediction missed but the refined pose finds.
-  std::vector<LightViewPair> more;
-  for (int l = 0; l < M; ++l)
-    if (a.blob_of_light[l] >= 0)
-      for (int v = 0; v < N; ++v)
-        if (views_[v].index == a.blob_of_light[l]) more.push_back({l, v});
+  std::vector<LightViewPair> more = PairsOf(a);
   AddByReprojection(a.cam_from_station, &more, o_.reprojection_gate_px);
   LightAssignment b;
   if (more.size() > pairs.size() && Score(more, a.cam_from_station, true, false, &b))

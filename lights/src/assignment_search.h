@@ -91,6 +91,8 @@ class AssignmentSearch {
 
  private:
   void AddPassing(const LightAssignment& a);
+  // The (landmark, view) pairs of an assignment's blobs.
+  std::vector<LightViewPair> PairsOf(const LightAssignment& a) const;
   // Whether a set of views uses a blob of an assignment that passed.
   bool SharesAPassingBlob(const std::vector<int>& set) const;
   // Every assignment of a set of views, in their cyclic order, to the ring
