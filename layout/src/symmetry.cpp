@@ -80,6 +80,7 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
   centroid /= n;
+  report.centroid_mm = centroid;
   std::vector<Eigen::Vector3d> q;
   for (const auto& l : layout.landmarks) q.push_back(l.position_in_station_mm - centroid);
   // Two reference lights spanning a plane through the centroid: the one

@@ -143,12 +143,10 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
   // on their own labelling). Attributes do not matter: the search scores
   // each hypothesis's own.
   constexpr double kRotationToleranceMm = 0.01;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
-  centroid /= static_cast<double>(layout.landmarks.size());
-  for (const auto& sym :
-       layout::FindLayoutSymmetries(layout, kRotationToleranceMm).symmetries)
-    m.cues_.rotations.push_back({sym.permutation, sym.rotation, centroid});
+  const layout::SymmetryReport symmetry =
+      layout::FindLayoutSymmetries(layout, kRotationToleranceMm);
+  for (const auto& sym : symmetry.symmetries)
+    m.cues_.rotations.push_back({sym.permutation, sym.rotation, symmetry.centroid_mm});
   std::set<double> diameters;
   bool all_sized = true;
   for (const auto& l : layout.landmarks) {

@@ -22,8 +22,9 @@ struct LayoutSymmetry {
 
 struct SymmetryReport {
   double tolerance_mm = 0.0;
-  std::vector<LayoutSymmetry> symmetries;  // non-identity ones, geometric
-  int surviving = 0;                       // of those, attributes matching too
+  Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();  // the rotations' centre
+  std::vector<LayoutSymmetry> symmetries;                 // non-identity ones, geometric
+  int surviving = 0;  // of those, attributes matching too
   // More than one labeling explains an image equally well.
   bool correspondence_ambiguous = false;
   std::string explanation;

@@ -131,9 +131,6 @@ struct MatchResult {
   }
 };
 
-// What the matcher derives from the layout once: its ring (landmark indices
-// in angular order), the side the station is lit from, and the cues its
-// lights offer.
 // A rotation of the layout onto itself (to rounding): light i lands on light
 // permutation[i], p -> centroid_mm + rotation (p - centroid_mm) in the
 // station frame. Hypotheses that differ by one have the same reprojection
@@ -144,6 +141,9 @@ struct LayoutRotation {
   Eigen::Vector3d centroid_mm = Eigen::Vector3d::Zero();
 };
 
+// What the matcher derives from the layout once: its ring (landmark indices
+// in angular order), the side the station is lit from, the cues its lights
+// offer and its rotations onto itself.
 struct LayoutCues {
   std::vector<int> ring;
   Eigen::Vector3d ring_centroid = Eigen::Vector3d::Zero();
