@@ -165,6 +165,7 @@ void BM_WholeFrameTracked(benchmark::State& state) {
 // skipped without it): the ten frames 6110-6119 in turn, colour-keyed, with
 // the drawing's layout and the pose prior docs/lights.md uses.
 struct PoolFootage {
+  std::string frames_dir;  // DOCKBENCH_SHARED_DATA/donn-pool/frames
   CameraModel camera;
   Layout layout;
   std::vector<cv::Mat> frames;
@@ -179,14 +180,14 @@ const PoolFootage* GetPoolFootage() {
   const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
   if (!root || !*root) return nullptr;
   PoolFootage p;
+  p.frames_dir = std::string(root) + "/donn-pool/frames";
   std::string error;
   p.camera = *io::ReadCameraFile(DOCKBENCH_FIXTURES_DIR "/cameras/donn_pool_720x576.yaml",
                                  &error);
   p.layout = *io::ReadLayoutFile(
       DOCKBENCH_FIXTURES_DIR "/layouts/donn_pool_station_drawing.yaml", &error);
   for (int n = 6110; n <= 6119; ++n) {
-    cv::Mat m = cv::imread(std::string(root) + "/donn-pool/frames/frame_" +
-                           std::to_string(n) + ".jpg");
+    cv::Mat m = cv::imread(p.frames_dir + "/frame_" + std::to_string(n) + ".jpg");
     if (m.empty()) return nullptr;
     p.frames.push_back(m);
   }
@@ -197,13 +198,26 @@ const PoolFootage* GetPoolFootage() {
   return &*pool;
 }
 
-void BM_PoolDetect(benchmark::State& state) {
+// One core, and the pool footage or the benchmark skipped (nullptr).
+const PoolFootage* PoolOrSkip(benchmark::State& state) {
   SingleCore();
   const PoolFootage* p = GetPoolFootage();
-  if (!p) {
-    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
-    return;
-  }
+  if (!p) state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
+  return p;
+}
+
+// The pool options' pipeline, tracking when state.range(0) says so.
+std::optional<lights::FramePipeline> PoolPipeline(const PoolFootage& p,
+                                                  const benchmark::State& state) {
+  lights::FramePipelineOptions o = p.options;
+  o.track = state.range(0) != 0;
+  std::string error;
+  return lights::FramePipeline::Create(p.camera, p.layout, o, &error);
+}
+
+void BM_PoolDetect(benchmark::State& state) {
+  const PoolFootage* p = PoolOrSkip(state);
+  if (!p) return;
   std::size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(
@@ -211,16 +225,9 @@ void BM_PoolDetect(benchmark::State& state) {
 }
 
 void BM_PoolWholeFrame(benchmark::State& state) {
-  SingleCore();
-  const PoolFootage* p = GetPoolFootage();
-  if (!p) {
-    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
-    return;
-  }
-  lights::FramePipelineOptions o = p->options;
-  o.track = state.range(0) != 0;
-  std::string error;
-  auto pipeline = lights::FramePipeline::Create(p->camera, p->layout, o, &error);
+  const PoolFootage* p = PoolOrSkip(state);
+  if (!p) return;
+  auto pipeline = PoolPipeline(*p, state);
   std::size_t k = 0;
   for (auto _ : state)
     benchmark::DoNotOptimize(pipeline->Process(p->frames[k++ % p->frames.size()]));
@@ -235,21 +242,15 @@ void BM_PoolWholeFrame(benchmark::State& state) {
 // first Process (the process's first use of OpenCV and of fresh memory, once
 // per run) is made before the timing.
 void BM_PoolFootage(benchmark::State& state) {
-  SingleCore();
-  const PoolFootage* p = GetPoolFootage();
-  const char* root = std::getenv("DOCKBENCH_SHARED_DATA");
-  if (!p || !root) {
-    state.SkipWithError("DOCKBENCH_SHARED_DATA/donn-pool not available");
-    return;
-  }
+  const PoolFootage* p = PoolOrSkip(state);
+  if (!p) return;
   static std::vector<std::vector<std::vector<uchar>>> clips;  // JPEG bytes per clip
   if (clips.empty())
     for (int first = 6001; first <= 6901; first += 100) {
       clips.emplace_back();
       for (int n = first; n < first + 30; ++n) {
-        std::ifstream in(
-            std::string(root) + "/donn-pool/frames/frame_" + std::to_string(n) + ".jpg",
-            std::ios::binary);
+        std::ifstream in(p->frames_dir + "/frame_" + std::to_string(n) + ".jpg",
+                         std::ios::binary);
         clips.back().emplace_back(std::istreambuf_iterator<char>(in),
                                   std::istreambuf_iterator<char>());
         if (clips.back().back().empty()) {
@@ -259,10 +260,7 @@ void BM_PoolFootage(benchmark::State& state) {
         }
       }
     }
-  lights::FramePipelineOptions o = p->options;
-  o.track = state.range(0) != 0;
-  std::string error;
-  auto pipeline = lights::FramePipeline::Create(p->camera, p->layout, o, &error);
+  auto pipeline = PoolPipeline(*p, state);
   pipeline->Process(p->frames.front());
   std::vector<double> ms;
   for (auto _ : state) {
