@@ -178,6 +178,11 @@ bool ColourKeyOptions::Validate(std::string* error) const {
           "scale)";
     return false;
   }
+  if (!(min_peak_excess >= 0.0 && min_peak_excess <= 1.0)) {
+    if (error)
+      *error = "colour key: min_peak_excess must be in [0, 1] (a fraction of full scale)";
+    return false;
+  }
   return true;
 }
 
@@ -312,6 +317,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
       o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
   const double sigma_n = d.background.sigma;
   std::vector<Blob> accepted;
+  // Per accepted blob, its area for the colour key's area test: a cut
+  // disc's with its mirror image (below).
+  std::vector<int> completed_area_px;
   for (const auto& [band_r0, band_r1] : bands) {
     const cv::Rect extent = cv::boundingRect(mask.rowRange(band_r0, band_r1 + 1));
     const int band_c0 = extent.x, band_c1 = extent.x + extent.width - 1;
@@ -320,6 +328,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                  band_r1 - band_r0 + 1 + 2 * margin) &
         cv::Rect(0, 0, mask.cols, mask.rows);
     const cv::Mat crop_channel = channel(crop);
+    const cv::Mat crop_excess = d.colour_keyed ? ws->excess(crop) : cv::Mat();
     std::vector<cv::Mat> planes;
     for (const auto& p : all_planes) planes.push_back(p(crop));
     const cv::Point offset = roi.tl() + crop.tl();
@@ -341,11 +350,22 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
         d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
         continue;
       }
+      double peak_excess = 0.0;
       for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
         for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-          if (labels.at<int>(r, c) == k)
+          if (labels.at<int>(r, c) == k) {
             b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
+            if (d.colour_keyed)
+              peak_excess = std::max(peak_excess, PixelValue(crop_excess, r, c));
+          }
       b.saturated = b.peak >= full_scale;
+      if (d.colour_keyed && peak_excess < o.colour_key.min_peak_excess * full_scale) {
+        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
+                                        centroids.at<double>(k, 1) + offset.y);
+        b.bbox += offset;
+        d.rejected.push_back({b, "weakly coloured"});
+        continue;
+      }
       double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
       // A keyed blob's core: pixels within 20 % of its peak in the weakest
       // channel. A halo's far side may lie on a bright rim or vane that lifts
@@ -382,6 +402,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
       }
       const double u = wu / w_sum, v = wv / w_sum;
       double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
+      // The component's pixels, unweighted: its outline, for the shape test
+      // of a border-cut blob (a light cut by the edge may show only halo).
+      double pu = 0.0, pv = 0.0, puu = 0.0, pvv = 0.0;
       Eigen::Vector3d colour = Eigen::Vector3d::Zero();
       for (int r = area.y; r < area.y + area.height; ++r)
         for (int c = area.x; c < area.x + area.width; ++c) {
@@ -398,7 +421,12 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
             spread_u += (c - u) * (c - u);
             spread_v += (r - v) * (r - v);
           }
-          if (label == k && d.colour)
+          if (label != k) continue;
+          pu += c;
+          pv += r;
+          puu += static_cast<double>(c) * c;
+          pvv += static_cast<double>(r) * r;
+          if (d.colour)
             for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
         }
       if (d.colour) {
@@ -425,20 +453,65 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
       b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
       // Touching the region's edge: the light may continue outside it.
-      b.border_cut = b.bbox.x + crop.x <= live.x || b.bbox.y + crop.y <= live.y ||
-                     b.bbox.x + crop.x + b.bbox.width >= live.x + live.width ||
-                     b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
-      if (b.border_cut)
+      const bool cut_left = b.bbox.x + crop.x <= live.x;
+      const bool cut_top = b.bbox.y + crop.y <= live.y;
+      const bool cut_right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
+      const bool cut_bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
+      b.border_cut = cut_left || cut_top || cut_right || cut_bottom;
+      double shape_elongation = b.elongation;
+      int completed_area = b.area_px;
+      if (b.border_cut) {
         b.centroid_sigma_px =
             std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
+        // A light cut by an edge may show only a cap of its halo: elongated
+        // along the edge, and small beside whole lights. Mirrored across the
+        // edge (the line half a pixel outside the last live pixel) a cap makes
+        // a lens wider along the edge than across it, or a disc; a disc of
+        // radius r whose centre lies d inside the edge makes a shape about
+        // (r + d) / r long across it. A blob whose mirrored outline is within
+        // 1.5 across (centres beyond the edge to r / 2 inside it: a disc shown
+        // more than that is round enough on its own) and max_elongation along
+        // is taken as a cut disc: it passes the shape test and counts the
+        // union's area in the colour key's area test. A sliver of rim running
+        // into the edge mirrors into a longer sliver across it and is tested
+        // as it is. The union is centred on the edge, so it has no cross
+        // moment and its moment across the edge is the blob's about the edge
+        // line; unweighted (the outline), since a cap may hold no core.
+        const double count = b.area_px, mean_u = pu / count, mean_v = pv / count;
+        const double outline_uu = puu / count - mean_u * mean_u + 1.0 / 12.0;
+        const double outline_vv = pvv / count - mean_v * mean_v + 1.0 / 12.0;
+        const bool across_u = cut_left || cut_right, across_v = cut_top || cut_bottom;
+        const double u_edge =
+            cut_left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
+        const double v_edge =
+            cut_top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
+        const double muu =
+            outline_uu + (across_u ? (mean_u - u_edge) * (mean_u - u_edge) : 0.0);
+        const double mvv =
+            outline_vv + (across_v ? (mean_v - v_edge) * (mean_v - v_edge) : 0.0);
+        // Along the edge: v for a left or right edge, u for a top or bottom
+        // one; in a corner either.
+        const double along = across_u && across_v ? std::max(muu, mvv)
+                             : across_u           ? mvv
+                                                  : muu;
+        const double across = across_u && across_v ? std::min(muu, mvv)
+                              : across_u           ? muu
+                                                   : mvv;
+        if (std::sqrt(across / along) <= 1.5 &&
+            std::sqrt(along / across) <= o.max_elongation) {
+          shape_elongation = 1.0;
+          completed_area *= (across_u ? 2 : 1) * (across_v ? 2 : 1);
+        }
+      }
       b.bbox += offset;
       // Shape statistics of a handful of pixels say nothing.
-      if (b.area_px >= 6 && b.elongation > o.max_elongation) {
+      if (b.area_px >= 6 && shape_elongation > o.max_elongation) {
         d.rejected.push_back({b, "elongated"});
       } else if (b.area_px >= 9 && b.fill < o.min_fill) {
         d.rejected.push_back({b, "irregular"});
       } else {
         accepted.push_back(b);
+        completed_area_px.push_back(completed_area);
       }
     }
   }
@@ -450,8 +523,9 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
     int largest = 0;
     for (const auto& b : accepted) largest = std::max(largest, b.area_px);
     std::vector<Blob> kept;
-    for (auto& b : accepted) {
-      if (b.area_px < o.colour_key.min_area_fraction * largest)
+    for (std::size_t i = 0; i < accepted.size(); ++i) {
+      Blob& b = accepted[i];
+      if (completed_area_px[i] < o.colour_key.min_area_fraction * largest)
         d.rejected.push_back({b, "too small beside the largest light"});
       else
         kept.push_back(b);

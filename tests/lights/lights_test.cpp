@@ -324,6 +324,61 @@ TEST(Detect, ALightReachingADeadBorderBandIsBorderCut) {
     EXPECT_EQ(b.border_cut, b.centroid_px.x() < 75.0) << b.centroid_px.transpose();
 }
 
+// A cyan-white patch of the pool funnel crosses the key by a few levels (B
+// 245-254, R 190-200: B - R just over 20 % of full scale) and is as large as
+// a small light: without a strongly coloured pixel it is no light.
+TEST(Detect, ANearWhitePatchThatJustCrossesTheKeyIsNotALight) {
+  cv::Mat image(200, 300, CV_8UC3, cv::Scalar(80, 100, 105));
+  DrawBlueLed(&image, {80.0, 100.0}, 8.0);
+  cv::rectangle(image, cv::Rect(200, 90, 20, 15), cv::Scalar(250, 245, 196), cv::FILLED);
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  keyed.colour_key.min_peak_excess = 0.0;  // the key alone takes it
+  ASSERT_EQ(DetectLights(image, keyed).blobs.size(), 2u);
+  keyed.colour_key = ColourKeyOptions{};
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  ASSERT_EQ(d.blobs.size(), 1u);
+  EXPECT_LT((d.blobs[0].centroid_px - Eigen::Vector2d(80.0, 100.0)).norm(), 0.1);
+  bool patch_rejected = false;
+  for (const auto& r : d.rejected)
+    patch_rejected |= r.reason == "weakly coloured" &&
+                      (r.blob.centroid_px - Eigen::Vector2d(209.5, 97.0)).norm() < 1.0;
+  EXPECT_TRUE(patch_rejected);
+  keyed.colour_key.min_peak_excess = 1.5;
+  std::string error;
+  EXPECT_FALSE(keyed.colour_key.Validate(&error));
+  EXPECT_NE(error.find("min_peak_excess"), std::string::npos) << error;
+}
+
+// A light whose centre lies beyond the image's edge shows a cap of its halo:
+// elongated along the edge and, beside close lights, under the key's 5 % of
+// the largest. It is kept (border-cut); a sliver of lit rim running into the
+// edge is not.
+TEST(Detect, ALightCutByTheEdgeBeyondItsCentreIsKeptAndARimSliverIsNot) {
+  cv::Mat image(300, 400, CV_8UC3, cv::Scalar(80, 100, 105));
+  DrawBlueLed(&image, {70.0, 80.0}, 25.0);    // a close light: the largest blob
+  DrawBlueLed(&image, {160.0, 305.5}, 10.0);  // centre 6 px below the last row
+  cv::rectangle(image, cv::Rect(250, 0, 6, 40), cv::Scalar(255, 200, 150), cv::FILLED);
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  ASSERT_EQ(d.blobs.size(), 2u);
+  const Blob& cap =
+      d.blobs[0].centroid_px.y() > d.blobs[1].centroid_px.y() ? d.blobs[0] : d.blobs[1];
+  EXPECT_TRUE(cap.border_cut);
+  EXPECT_NEAR(cap.centroid_px.x(), 160.0, 0.5);  // along the edge: symmetric
+  EXPECT_GT(cap.centroid_px.y(), 290.0);         // across: biased inwards, as it must be
+  const int largest = std::max(d.blobs[0].area_px, d.blobs[1].area_px);
+  EXPECT_LT(cap.area_px, keyed.colour_key.min_area_fraction * largest);
+  bool sliver_rejected = false;
+  for (const auto& r : d.rejected)
+    sliver_rejected |=
+        r.reason == "elongated" && std::abs(r.blob.centroid_px.x() - 252.5) < 1.0;
+  EXPECT_TRUE(sliver_rejected);
+}
+
 TEST(Match, DistinguishedLightFixesTheAssignment) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   for (double range : {2000.0, 6000.0, 12000.0}) {

@@ -151,7 +151,6 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   const auto labels = ReadLabels();
   ASSERT_EQ(labels.size(), 30u);
   const std::map<std::string, std::string> known_failures = {
-      {"frame_6225.jpg", "light 6, half hidden at the bottom edge, is left unmatched"},
       {"frame_6415.jpg",
        "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named "
        "right"},
@@ -205,7 +204,7 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
     }
   }
   EXPECT_EQ(checked, 12);
-  EXPECT_EQ(passed, 10);
+  EXPECT_EQ(passed, 11);
   std::printf(
       "pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n",
       passed, checked);

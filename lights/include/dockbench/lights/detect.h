@@ -39,13 +39,16 @@ struct Blob {
   int fragments = 1;  // >1 when merged from several components
   // The blob touches the edge of the image (or region of interest): part of
   // the light may lie outside, so its centroid is biased inwards; its sigma
-  // is raised to a quarter of its radius.
+  // is raised to a quarter of its radius. A disc cut by an edge is elongated
+  // along it, so the shape test (max_elongation) takes such a blob together
+  // with its mirror image across the edge: the disc it may have been.
   bool border_cut = false;
 };
 
 struct RejectedBlob {
   Blob blob;
-  std::string reason;  // "too small", "too large", "elongated", "irregular"
+  // "too small", "too large", "weakly coloured", "elongated", "irregular", ...
+  std::string reason;
 };
 
 enum class MergeMethod {
@@ -78,6 +81,13 @@ struct ColourKeyOptions {
   // times, the blue-lit slivers of rim beside them by a hundred. Keyed blobs
   // are not merged (each light is one filled disc).
   double min_area_fraction = 0.05;
+  // A keyed blob must hold a pixel whose excess reaches this (fraction of
+  // full scale), as hysteresis thresholding does: a light's halo is strongly
+  // coloured somewhere, a near-white structure that crosses min_excess by
+  // a few levels is not. On the pool footage (all 300 frames) every LED's
+  // strongest pixel has B - R >= 92 (0.36), the cyan-white funnel patches
+  // that pass the key at most 78 (0.31).
+  double min_peak_excess = 0.33;
 
   bool enabled() const { return !colour.empty(); }
   bool Validate(std::string* error) const;
