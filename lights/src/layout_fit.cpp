@@ -483,6 +483,24 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
   return r;
 }
 
+LayoutFitFrame LayoutFitFrameOf(const FrameResult& result, const Layout& layout,
+                                const std::string& name) {
+  LayoutFitFrame frame;
+  frame.name = name;
+  frame.cam_from_station = result.match.best.cam_from_station;
+  const std::vector<int>& blob_of_light = result.match.best.blob_of_light;
+  for (std::size_t landmark = 0; landmark < blob_of_light.size(); ++landmark) {
+    const int blob = blob_of_light[landmark];
+    if (blob < 0 || blob >= static_cast<int>(result.detection.blobs.size()) ||
+        result.detection.blobs[blob].border_cut)
+      continue;
+    frame.landmark_ids.push_back(layout.landmarks[landmark].id);
+    frame.pixels_px.push_back(result.detection.blobs[blob].centroid_px);
+    frame.sigmas_px.push_back(result.detection.blobs[blob].centroid_sigma_px);
+  }
+  return frame;
+}
+
 LayoutFitFromImagesResult FitLayoutFromImages(
     const CameraModel& camera, const Layout& start,
     const std::vector<std::string>& image_paths,
@@ -508,18 +526,7 @@ LayoutFitFromImagesResult FitLayoutFromImages(
     const FrameResult f = pipeline->Process(image);
     ++counts[f.status];
     if (!f.ok()) continue;
-    LayoutFitFrame frame;
-    frame.name = path;
-    frame.cam_from_station = f.match.best.cam_from_station;
-    for (std::size_t landmark = 0; landmark < f.match.best.blob_of_light.size();
-         ++landmark) {
-      const int blob = f.match.best.blob_of_light[landmark];
-      if (blob < 0) continue;
-      frame.landmark_ids.push_back(start.landmarks[landmark].id);
-      frame.pixels_px.push_back(f.detection.blobs[blob].centroid_px);
-      frame.sigmas_px.push_back(f.detection.blobs[blob].centroid_sigma_px);
-    }
-    frames.push_back(std::move(frame));
+    frames.push_back(LayoutFitFrameOf(f, start, path));
   }
   out.statuses.assign(counts.begin(), counts.end());
   out.fit = FitLayout(camera, start, frames, options);

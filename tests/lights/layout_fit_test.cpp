@@ -8,6 +8,7 @@
 #include <random>
 
 #include "dockbench/io/camera_io.h"
+#include "dockbench/lights/frame.h"
 #include "dockbench/pose/synthetic.h"
 #include "fixtures.h"
 #include "test_random.h"
@@ -172,6 +173,28 @@ TEST(LayoutFit, ADroppedFrameLeavesTheFitAndItsSigmasAsWithoutIt) {
       EXPECT_NEAR(r.lights[i].sigma_mm[k], clean.lights[i].sigma_mm[k],
                   1e-4 * clean.lights[i].sigma_mm[k]);
   }
+}
+
+TEST(LayoutFit, AFrameGivesItsMatchedLightsButNotOnesCutByTheEdge) {
+  const Layout drawing = Drawing();
+  FrameResult r;
+  r.match.best.cam_from_station.translation = Eigen::Vector3d(10.0, 20.0, 4000.0);
+  r.match.best.blob_of_light = {2, -1, 0, -1, -1, -1, 1, 3};
+  for (int i = 0; i < 4; ++i) {
+    Blob b;
+    b.centroid_px = Eigen::Vector2d(100.0 + i, 200.0 + i);
+    b.centroid_sigma_px = std::vector<double>{0.1, 0.2, 0.3, 0.4}[i];
+    b.border_cut = i == 1;  // light 7's blob touches the edge
+    r.detection.blobs.push_back(b);
+  }
+  const LayoutFitFrame f = LayoutFitFrameOf(r, drawing, "frame_1.jpg");
+  EXPECT_EQ(f.name, "frame_1.jpg");
+  EXPECT_EQ(f.cam_from_station.translation, r.match.best.cam_from_station.translation);
+  EXPECT_EQ(f.landmark_ids, (std::vector<int>{1, 3, 8}));
+  ASSERT_EQ(f.pixels_px.size(), 3u);
+  EXPECT_EQ(f.pixels_px[0], Eigen::Vector2d(102.0, 202.0));
+  EXPECT_EQ(f.pixels_px[2], Eigen::Vector2d(103.0, 203.0));
+  EXPECT_EQ(f.sigmas_px, (std::vector<double>{0.3, 0.1, 0.4}));
 }
 
 TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {

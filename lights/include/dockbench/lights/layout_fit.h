@@ -122,6 +122,13 @@ struct LayoutFitFromImagesResult {
   std::vector<std::pair<std::string, int>> statuses;  // frame status name -> count
 };
 struct FramePipelineOptions;
+struct FrameResult;
+// What one pipeline result gives the fit: its pose and each matched light's
+// centroid and sigma, except lights cut by the image's edge (Blob::border_cut):
+// the centroid of the part in view is biased inwards by up to the light's
+// radius, which a bundle adjustment would take for the light's position.
+LayoutFitFrame LayoutFitFrameOf(const FrameResult& result, const Layout& layout,
+                                const std::string& name);
 LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera,
                                               const Layout& start,
                                               const std::vector<std::string>& image_paths,
