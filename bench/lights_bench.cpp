@@ -323,6 +323,9 @@ BENCHMARK(BM_PoolFootage)
 // Captures each run's wall and CPU time per iteration for the Markdown table.
 class CapturingReporter : public benchmark::ConsoleReporter {
  public:
+  // Without colour codes: the output is kept in docs/bench, and
+  // --benchmark_color only reaches the library's own reporter.
+  CapturingReporter() : ConsoleReporter(OO_Tabular) {}
   std::vector<std::tuple<std::string, double, double>> rows;  // name, wall ms, CPU ms
   std::map<std::string, benchmark::UserCounters> counters;    // of those that have them
   void ReportRuns(const std::vector<Run>& runs) override {

@@ -176,6 +176,9 @@ struct Row {
 // Captures each benchmark's time per iteration for the Markdown table.
 class CapturingReporter : public benchmark::ConsoleReporter {
  public:
+  // Without colour codes: the output is kept in docs/bench, and
+  // --benchmark_color only reaches the library's own reporter.
+  CapturingReporter() : ConsoleReporter(OO_Tabular) {}
   std::map<std::string, double> time_us;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)

@@ -5,12 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p docs/bench
-./build/bench/pose_bench --markdown=docs/bench/pose.md --benchmark_min_time=0.5 > docs/bench/pose.txt
-./build/bench/groundtest_bench --benchmark_min_time=2 > docs/bench/groundtest.txt
-./build/bench/layout_bench > docs/bench/layout.txt
-DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/lights_bench --benchmark_min_time=0.5 \
+./build/bench/pose_bench --benchmark_color=false --markdown=docs/bench/pose.md --benchmark_min_time=0.5 > docs/bench/pose.txt
+./build/bench/groundtest_bench --benchmark_color=false --benchmark_min_time=2 > docs/bench/groundtest.txt
+./build/bench/layout_bench --benchmark_color=false > docs/bench/layout.txt
+DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/lights_bench --benchmark_color=false --benchmark_min_time=0.5 \
   --markdown=docs/bench/lights.md > docs/bench/lights.txt
-DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/calib_bench --benchmark_min_time=0.5 > docs/bench/calib.txt
+DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/calib_bench --benchmark_color=false --benchmark_min_time=0.5 > docs/bench/calib.txt
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
   --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 -o docs/robustness.md
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
