@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only): configure with -DDOCKBENCH_FUZZ=ON and
 # CXX=clang++; scripts/fuzz.sh builds and runs each for a bounded time.
 foreach(target fuzz_layout fuzz_camera fuzz_observations fuzz_envelope fuzz_study fuzz_target fuzz_solvers
-       fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image)
+       fuzz_detection_cache fuzz_survey fuzz_matcher fuzz_image fuzz_detector)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE dockbench::pose dockbench::io dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout
                         dockbench::lights)
