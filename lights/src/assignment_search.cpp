@@ -64,11 +64,11 @@ bool AssignmentSearch::LitSide(const Rigid3d& cam_from_station) const {
 }
 
 bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
-                             const Rigid3d& start, bool refine, bool screening,
-                             LightAssignment* out) {
+                             const Rigid3d& start, ScoreMode mode, LightAssignment* out) {
   const int M = static_cast<int>(layout_.landmarks.size());
+  const bool refine = mode != ScoreMode::kEvaluate;
   const RefineOptions& ro =
-      screening ? estimator_options_.refine_options : refine_options_;
+      mode == ScoreMode::kScreen ? estimator_options_.refine_options : refine_options_;
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
   for (const auto& [l, v] : pairs) {
@@ -95,7 +95,7 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
   if (o_.attitude_prior) {
     // The screening refinement leaves the prior out: its cost at the pose.
     const double cost =
-        screening && refine
+        mode == ScoreMode::kScreen
             ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
             : r.cost;
     a.prior_cost =
@@ -198,7 +198,7 @@ void AssignmentSearch::PolishPassing() {
   passing_blobs_.clear();
   for (const auto& a : screened) {
     LightAssignment polished;
-    if (Score(PairsOf(a), a.cam_from_station, true, false, &polished) &&
+    if (Score(PairsOf(a), a.cam_from_station, ScoreMode::kRefine, &polished) &&
         LitSide(polished.cam_from_station))
       AddPassing(polished);
   }
@@ -316,12 +316,14 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
   AddByReprojection(*chosen, &pairs, o_.reprojection_gate_px);
   LightAssignment a;
   // The minima are the hypothesis's own pairs refined already.
-  bool pass = Score(pairs, *chosen, pairs.size() > before, true, &a);
+  bool pass =
+      Score(pairs, *chosen,
+            pairs.size() > before ? ScoreMode::kScreen : ScoreMode::kEvaluate, &a);
   if (!pass && pairs.size() > before) {
     // A blob added by reprojection can be a lamp on top of a light: keep the
     // hypothesis without the additions rather than lose it.
     pairs.resize(before);
-    pass = Score(pairs, *chosen, false, true, &a);
+    pass = Score(pairs, *chosen, ScoreMode::kEvaluate, &a);
   }
   if (pass && LitSide(a.cam_from_station) && seen_.insert(a.blob_of_light).second)
     AddPassing(a);
@@ -333,13 +335,14 @@ bool AssignmentSearch::Track(const Rigid3d& predicted) {
   AddByReprojection(predicted, &pairs, 3.0 * o_.reprojection_gate_px);
   LightAssignment a;
   if (static_cast<int>(pairs.size()) < o_.min_lights ||
-      !Score(pairs, predicted, true, false, &a) || !LitSide(a.cam_from_station))
+      !Score(pairs, predicted, ScoreMode::kRefine, &a) || !LitSide(a.cam_from_station))
     return false;
   // Lights the prediction missed but the refined pose finds.
   std::vector<LightViewPair> more = PairsOf(a);
   AddByReprojection(a.cam_from_station, &more, o_.reprojection_gate_px);
   LightAssignment b;
-  if (more.size() > pairs.size() && Score(more, a.cam_from_station, true, false, &b))
+  if (more.size() > pairs.size() &&
+      Score(more, a.cam_from_station, ScoreMode::kRefine, &b))
     a = b;
   AddPassing(a);
   seen_.insert(a.blob_of_light);

@@ -58,13 +58,17 @@ class AssignmentSearch {
   // gate_px of its projection under pose (widened by the layout error).
   void AddByReprojection(const Rigid3d& pose, std::vector<LightViewPair>* pairs,
                          double gate_px) const;
-  // Scores a complete set of pairs from start, refined on them unless it is
-  // already their refined pose (screening: with the hypotheses' tolerances):
-  // chi2 against the gate, cue and prior costs. Returns whether it passes;
-  // *out is filled whenever the refinement is usable. A failing lit-side
-  // assignment may become best_failing().
-  bool Score(const std::vector<LightViewPair>& pairs, const Rigid3d& start, bool refine,
-             bool screening, LightAssignment* out);
+  enum class ScoreMode {
+    kEvaluate,  // start is already the pairs' refined pose: evaluated, prior in
+    kScreen,    // refined with the hypotheses' tolerances, the prior left out
+    kRefine,    // refined fully with the prior, as an answer reports it
+  };
+  // Scores a complete set of pairs from start (mode): chi2 against the gate,
+  // cue and prior costs. Returns whether it passes; *out is filled whenever
+  // the refinement is usable. A failing lit-side assignment may become
+  // best_failing().
+  bool Score(const std::vector<LightViewPair>& pairs, const Rigid3d& start,
+             ScoreMode mode, LightAssignment* out);
   // Every passing assignment refined fully on its pairs (the prior in) and
   // scored again, as an answer reports it; those that fail then are dropped.
   void PolishPassing();

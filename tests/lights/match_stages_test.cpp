@@ -232,7 +232,8 @@ TEST(AssignmentSearch, TheTruePairsPassAndASwapFailsAsTheBestFailing) {
   ASSERT_EQ(s.views.size(), 8u);
   AssignmentSearch search(s.camera, s.layout, s.options, s.cues, false, s.views);
   LightAssignment a;
-  ASSERT_TRUE(search.Score(s.TruePairs(), s.truth, true, false, &a));
+  ASSERT_TRUE(
+      search.Score(s.TruePairs(), s.truth, AssignmentSearch::ScoreMode::kRefine, &a));
   EXPECT_EQ(a.matched, 8);
   EXPECT_EQ(a.dof, 10);
   EXPECT_LT(a.chi2, 1e-3);  // exact pixels
@@ -241,7 +242,7 @@ TEST(AssignmentSearch, TheTruePairsPassAndASwapFailsAsTheBestFailing) {
   std::vector<LightViewPair> swapped = s.TruePairs();
   std::swap(swapped[0].second, swapped[1].second);  // neighbours
   LightAssignment b;
-  EXPECT_FALSE(search.Score(swapped, s.truth, true, false, &b));
+  EXPECT_FALSE(search.Score(swapped, s.truth, AssignmentSearch::ScoreMode::kRefine, &b));
   EXPECT_EQ(b.matched, 8);
   EXPECT_TRUE(search.LitSide(b.cam_from_station))
       << b.cam_from_station.translation.transpose();
