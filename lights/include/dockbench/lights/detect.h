@@ -40,8 +40,9 @@ struct Blob {
   // The blob touches the edge of the image (or region of interest): part of
   // the light may lie outside, so its centroid is biased inwards; its sigma
   // is raised to a quarter of its radius. A disc cut by an edge is elongated
-  // along it, so the shape test (max_elongation) takes such a blob together
-  // with its mirror image across the edge: the disc it may have been.
+  // along it and small: when such a blob with its mirror image across the
+  // edge is round (the disc it may have been), that union is what the shape
+  // test (max_elongation) and the colour key's area test judge.
   bool border_cut = false;
 };
 
