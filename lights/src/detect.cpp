@@ -141,6 +141,53 @@ void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& k
   cv::bitwise_or(ws->mask, ws->filled, ws->mask);
 }
 
+// A component's pixels, unweighted: its outline, for the shape test of a
+// border-cut blob (a light cut by the edge may show only halo, no core).
+struct Outline {
+  double count = 0.0, u = 0.0, v = 0.0, uu = 0.0, vv = 0.0;
+  void Add(int c, int r) {
+    count += 1.0;
+    u += c;
+    v += r;
+    uu += static_cast<double>(c) * c;
+    vv += static_cast<double>(r) * r;
+  }
+};
+
+// The edges of the live region a blob touches, and the edge lines (half a
+// pixel outside the last live column, row) it would be mirrored across.
+struct CutEdges {
+  bool left = false, top = false, right = false, bottom = false;
+  double u = 0.0, v = 0.0;
+  bool across_u() const { return left || right; }
+  bool across_v() const { return top || bottom; }
+};
+
+// A light cut by an edge may show only a cap of its halo: elongated along
+// the edge, and small beside whole lights. Mirrored across the edge a cap
+// makes a lens wider along the edge than across it, or a disc; a disc of
+// radius r whose centre lies d inside the edge makes a shape about
+// (r + d) / r long across it. A blob whose mirrored outline is within 1.5
+// across (centres beyond the edge to r / 2 inside it: a disc shown more than
+// that is round enough on its own) and max_elongation along is taken as a
+// cut disc. A sliver of rim running into the edge mirrors into a longer
+// sliver across it and is not. The union is centred on the edge, so it has
+// no cross moment and its moment across the edge is the blob's about the
+// edge line.
+bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
+  const double mean_u = o.u / o.count, mean_v = o.v / o.count;
+  const double muu = o.uu / o.count - mean_u * mean_u + 1.0 / 12.0 +
+                     (e.across_u() ? (mean_u - e.u) * (mean_u - e.u) : 0.0);
+  const double mvv = o.vv / o.count - mean_v * mean_v + 1.0 / 12.0 +
+                     (e.across_v() ? (mean_v - e.v) * (mean_v - e.v) : 0.0);
+  // Along the edge: v for a left or right edge, u for a top or bottom one;
+  // in a corner either.
+  const bool corner = e.across_u() && e.across_v();
+  const double along = corner ? std::max(muu, mvv) : e.across_u() ? mvv : muu;
+  const double across = corner ? std::min(muu, mvv) : e.across_u() ? muu : mvv;
+  return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
+}
+
 // The part of `region` inside its dead edge bands (see DetectLights).
 cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
   auto dead = [&](const cv::Mat& line) {
@@ -343,11 +390,15 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
           stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
           stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
       b.fill = static_cast<double>(b.area_px) / std::max(1, b.bbox.area());
-      if (b.area_px < o.min_area_px || b.area_px > max_area) {
+      // Rejected before its photometry: the component's plain centroid.
+      auto reject_unmeasured = [&](const char* reason) {
         b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
                                         centroids.at<double>(k, 1) + offset.y);
         b.bbox += offset;
-        d.rejected.push_back({b, b.area_px < o.min_area_px ? "too small" : "too large"});
+        d.rejected.push_back({b, reason});
+      };
+      if (b.area_px < o.min_area_px || b.area_px > max_area) {
+        reject_unmeasured(b.area_px < o.min_area_px ? "too small" : "too large");
         continue;
       }
       double peak_excess = 0.0;
@@ -360,10 +411,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
           }
       b.saturated = b.peak >= full_scale;
       if (d.colour_keyed && peak_excess < o.colour_key.min_peak_excess * full_scale) {
-        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
-                                        centroids.at<double>(k, 1) + offset.y);
-        b.bbox += offset;
-        d.rejected.push_back({b, "weakly coloured"});
+        reject_unmeasured("weakly coloured");
         continue;
       }
       double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
@@ -402,9 +450,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
       }
       const double u = wu / w_sum, v = wv / w_sum;
       double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
-      // The component's pixels, unweighted: its outline, for the shape test
-      // of a border-cut blob (a light cut by the edge may show only halo).
-      double pu = 0.0, pv = 0.0, puu = 0.0, pvv = 0.0;
+      Outline outline;
       Eigen::Vector3d colour = Eigen::Vector3d::Zero();
       for (int r = area.y; r < area.y + area.height; ++r)
         for (int c = area.x; c < area.x + area.width; ++c) {
@@ -422,10 +468,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
             spread_v += (r - v) * (r - v);
           }
           if (label != k) continue;
-          pu += c;
-          pv += r;
-          puu += static_cast<double>(c) * c;
-          pvv += static_cast<double>(r) * r;
+          outline.Add(c, r);
           if (d.colour)
             for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
         }
@@ -453,54 +496,24 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
       b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
       // Touching the region's edge: the light may continue outside it.
-      const bool cut_left = b.bbox.x + crop.x <= live.x;
-      const bool cut_top = b.bbox.y + crop.y <= live.y;
-      const bool cut_right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
-      const bool cut_bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
-      b.border_cut = cut_left || cut_top || cut_right || cut_bottom;
+      CutEdges edges;  // in crop coordinates, as the outline's sums
+      edges.left = b.bbox.x + crop.x <= live.x;
+      edges.top = b.bbox.y + crop.y <= live.y;
+      edges.right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
+      edges.bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
+      edges.u = edges.left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
+      edges.v = edges.top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
+      b.border_cut = edges.across_u() || edges.across_v();
       double shape_elongation = b.elongation;
       int completed_area = b.area_px;
       if (b.border_cut) {
         b.centroid_sigma_px =
             std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
-        // A light cut by an edge may show only a cap of its halo: elongated
-        // along the edge, and small beside whole lights. Mirrored across the
-        // edge (the line half a pixel outside the last live pixel) a cap makes
-        // a lens wider along the edge than across it, or a disc; a disc of
-        // radius r whose centre lies d inside the edge makes a shape about
-        // (r + d) / r long across it. A blob whose mirrored outline is within
-        // 1.5 across (centres beyond the edge to r / 2 inside it: a disc shown
-        // more than that is round enough on its own) and max_elongation along
-        // is taken as a cut disc: it passes the shape test and counts the
-        // union's area in the colour key's area test. A sliver of rim running
-        // into the edge mirrors into a longer sliver across it and is tested
-        // as it is. The union is centred on the edge, so it has no cross
-        // moment and its moment across the edge is the blob's about the edge
-        // line; unweighted (the outline), since a cap may hold no core.
-        const double count = b.area_px, mean_u = pu / count, mean_v = pv / count;
-        const double outline_uu = puu / count - mean_u * mean_u + 1.0 / 12.0;
-        const double outline_vv = pvv / count - mean_v * mean_v + 1.0 / 12.0;
-        const bool across_u = cut_left || cut_right, across_v = cut_top || cut_bottom;
-        const double u_edge =
-            cut_left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
-        const double v_edge =
-            cut_top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
-        const double muu =
-            outline_uu + (across_u ? (mean_u - u_edge) * (mean_u - u_edge) : 0.0);
-        const double mvv =
-            outline_vv + (across_v ? (mean_v - v_edge) * (mean_v - v_edge) : 0.0);
-        // Along the edge: v for a left or right edge, u for a top or bottom
-        // one; in a corner either.
-        const double along = across_u && across_v ? std::max(muu, mvv)
-                             : across_u           ? mvv
-                                                  : muu;
-        const double across = across_u && across_v ? std::min(muu, mvv)
-                              : across_u           ? muu
-                                                   : mvv;
-        if (std::sqrt(across / along) <= 1.5 &&
-            std::sqrt(along / across) <= o.max_elongation) {
+        // A cut disc passes the shape test, and the colour key's area test
+        // counts it with its mirror image.
+        if (IsCutDisc(outline, edges, o.max_elongation)) {
           shape_elongation = 1.0;
-          completed_area *= (across_u ? 2 : 1) * (across_v ? 2 : 1);
+          completed_area *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
         }
       }
       b.bbox += offset;
