@@ -188,6 +188,59 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
+// A light whose halo lies on a bright structure (the funnel's rim) keeps
+// only the halo's far side under the key: a U open towards the structure,
+// too elongated to pass for a light, whose white core is no hole to fill.
+// The core is where every channel is near full scale (level); a patch of
+// such pixels, outside the key, that lies wholly inside the convex hull of
+// the U is that light's core and joins component k. The structure the halo
+// lies on runs out of the hull and stays out. Planes and labels are the
+// band's crop; returns whether anything was added (b's area, box and fill
+// then include it).
+bool CompleteOpenCore(int k, double level, const cv::Mat& weakest, const cv::Mat& bright,
+                      const cv::Mat& keyed, cv::Mat* labels, Blob* b,
+                      DetectorWorkspace* ws) {
+  ws->points.clear();
+  for (int r = b->bbox.y; r < b->bbox.y + b->bbox.height; ++r)
+    for (int c = b->bbox.x; c < b->bbox.x + b->bbox.width; ++c)
+      if (labels->at<int>(r, c) == k) ws->points.emplace_back(c, r);
+  cv::convexHull(ws->points, ws->hull);
+  // One pixel beyond the hull's box: a patch that reaches it is not inside.
+  const cv::Rect near =
+      cv::Rect(b->bbox.x - 1, b->bbox.y - 1, b->bbox.width + 2, b->bbox.height + 2) &
+      cv::Rect(0, 0, labels->cols, labels->rows);
+  cv::compare(weakest(near), level, ws->core, cv::CMP_GE);
+  cv::bitwise_and(ws->core, bright(near), ws->core);
+  cv::bitwise_and(ws->core, ~keyed(near), ws->core);
+  if (cv::countNonZero(ws->core) == 0) return false;
+  ws->inside.create(near.size(), CV_8U);
+  ws->inside.setTo(cv::Scalar(0));
+  for (auto& q : ws->hull) q -= near.tl();
+  cv::fillConvexPoly(ws->inside, ws->hull, cv::Scalar(255));
+  const int n = cv::connectedComponents(ws->core, ws->core_labels, 8, CV_32S);
+  std::vector<bool> out_of_hull(n, false);
+  for (int r = 0; r < near.height; ++r)
+    for (int c = 0; c < near.width; ++c) {
+      const int label = ws->core_labels.at<int>(r, c);
+      if (label > 0 && ws->inside.at<std::uint8_t>(r, c) == 0) out_of_hull[label] = true;
+    }
+  int added = 0;
+  cv::Rect box = b->bbox;
+  for (int r = 0; r < near.height; ++r)
+    for (int c = 0; c < near.width; ++c) {
+      const int label = ws->core_labels.at<int>(r, c);
+      if (label == 0 || out_of_hull[label]) continue;
+      labels->at<int>(r + near.y, c + near.x) = k;
+      box |= cv::Rect(c + near.x, r + near.y, 1, 1);
+      ++added;
+    }
+  if (added == 0) return false;
+  b->area_px += added;
+  b->bbox = box;
+  b->fill = static_cast<double>(b->area_px) / std::max(1, box.area());
+  return true;
+}
+
 // The part of `region` inside its dead edge bands (see DetectLights).
 cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
   auto dead = [&](const cv::Mat& line) {
@@ -401,121 +454,136 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
         reject_unmeasured(b.area_px < o.min_area_px ? "too small" : "too large");
         continue;
       }
-      double peak_excess = 0.0;
-      for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
-        for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-          if (labels.at<int>(r, c) == k) {
-            b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
-            if (d.colour_keyed)
-              peak_excess = std::max(peak_excess, PixelValue(crop_excess, r, c));
-          }
-      b.saturated = b.peak >= full_scale;
-      if (d.colour_keyed && peak_excess < o.colour_key.min_peak_excess * full_scale) {
-        reject_unmeasured("weakly coloured");
-        continue;
-      }
-      double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
-      // A keyed blob's core: pixels within 20 % of its peak in the weakest
-      // channel. A halo's far side may lie on a bright rim or vane that lifts
-      // this channel too, but not to the core's level.
-      if (d.colour_keyed) bg = std::max(bg, 0.8 * b.peak);
-      // The blob plus its rim: pixels just outside the threshold still carry
-      // the light's flux and, left out, bias the centroid towards the brighter side.
-      const int m = 2;
-      const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m,
-                                     b.bbox.height + 2 * m) &
-                            cv::Rect(0, 0, crop.width, crop.height);
-      // Both passes below weigh the same pixels: the component's own, and
-      // unlabelled rim pixels clearly above the background.
-      // A keyed blob is the whole light, core and halo: a rim pixel outside it
-      // is other structure (the bright rim a halo touches), not the light.
-      auto weighed = [&](int label, double w) {
-        return label == k || (!d.colour_keyed && label == 0 && w > 3.0 * sigma_n);
-      };
-      double w_sum = 0.0, wu = 0.0, wv = 0.0;
-      for (int r = area.y; r < area.y + area.height; ++r)
-        for (int c = area.x; c < area.x + area.width; ++c) {
-          const int label = labels.at<int>(r, c);
-          const double value = PixelValue(crop_channel, r, c);
-          const double w = value - bg;
-          if (!weighed(label, w)) continue;
-          if (w <= 0.0) continue;
-          w_sum += w;
-          wu += w * c;
-          wv += w * r;
+      double shape_elongation = 1.0;
+      int completed_area = 0;
+      // The blob's photometry and shape from its pixels in labels; false when
+      // it is rejected before it can be measured.
+      const auto measure = [&]() -> bool {
+        double peak_excess = 0.0;
+        b.peak = 0.0;
+        for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
+          for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
+            if (labels.at<int>(r, c) == k) {
+              b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
+              if (d.colour_keyed)
+                peak_excess = std::max(peak_excess, PixelValue(crop_excess, r, c));
+            }
+        b.saturated = b.peak >= full_scale;
+        if (d.colour_keyed && peak_excess < o.colour_key.min_peak_excess * full_scale) {
+          reject_unmeasured("weakly coloured");
+          return false;
         }
-      if (!(w_sum > 0.0)) {
-        d.rejected.push_back({b, "no flux above the local background"});
-        continue;
-      }
-      const double u = wu / w_sum, v = wv / w_sum;
-      double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
-      Outline outline;
-      Eigen::Vector3d colour = Eigen::Vector3d::Zero();
-      for (int r = area.y; r < area.y + area.height; ++r)
-        for (int c = area.x; c < area.x + area.width; ++c) {
-          const int label = labels.at<int>(r, c);
-          const double w = PixelValue(crop_channel, r, c) - bg;
-          if (!weighed(label, w)) continue;
-          if (w > 0.0) {
-            suu += w * (c - u) * (c - u);
-            svv += w * (r - v) * (r - v);
-            suv += w * (c - u) * (r - v);
+        double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
+        // A keyed blob's core: pixels within 20 % of its peak in the weakest
+        // channel. A halo's far side may lie on a bright rim or vane that lifts
+        // this channel too, but not to the core's level.
+        if (d.colour_keyed) bg = std::max(bg, 0.8 * b.peak);
+        // The blob plus its rim: pixels just outside the threshold still carry
+        // the light's flux and, left out, bias the centroid towards the brighter side.
+        const int m = 2;
+        const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m,
+                                       b.bbox.height + 2 * m) &
+                              cv::Rect(0, 0, crop.width, crop.height);
+        // Both passes below weigh the same pixels: the component's own, and
+        // unlabelled rim pixels clearly above the background.
+        // A keyed blob is the whole light, core and halo: a rim pixel outside it
+        // is other structure (the bright rim a halo touches), not the light.
+        auto weighed = [&](int label, double w) {
+          return label == k || (!d.colour_keyed && label == 0 && w > 3.0 * sigma_n);
+        };
+        double w_sum = 0.0, wu = 0.0, wv = 0.0;
+        for (int r = area.y; r < area.y + area.height; ++r)
+          for (int c = area.x; c < area.x + area.width; ++c) {
+            const int label = labels.at<int>(r, c);
+            const double value = PixelValue(crop_channel, r, c);
+            const double w = value - bg;
+            if (!weighed(label, w)) continue;
+            if (w <= 0.0) continue;
+            w_sum += w;
+            wu += w * c;
+            wv += w * r;
           }
-          // A keyed blob's centroid uses its core alone: only those pixels' noise counts.
-          if (w > 0.0 || !d.colour_keyed) {
-            spread_u += (c - u) * (c - u);
-            spread_v += (r - v) * (r - v);
-          }
-          if (label != k) continue;
-          outline.Add(c, r);
-          if (d.colour)
-            for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
+        if (!(w_sum > 0.0)) {
+          d.rejected.push_back({b, "no flux above the local background"});
+          return false;
         }
-      if (d.colour) {
-        for (int ch = 0; ch < 3; ++ch)
-          colour[ch] =
-              std::max(0.0, colour[ch] / b.area_px -
-                                LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
-      } else {
-        colour.setConstant(b.peak - bg);
-      }
-      b.colour_bgr = colour;
-      b.flux = w_sum;
-      b.centroid_px = Eigen::Vector2d(u + offset.x, v + offset.y);
-      const double var_u = sigma_n * sigma_n * spread_u / (w_sum * w_sum);
-      const double var_v = sigma_n * sigma_n * spread_v / (w_sum * w_sum);
-      b.centroid_sigma_px =
-          std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
-      // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
-      // one-pixel-wide blobs finite.
-      Eigen::Matrix2d moments;
-      moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum,
-          svv / w_sum + 1.0 / 12.0;
-      const Eigen::Vector2d ev =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
-      b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
-      // Touching the region's edge: the light may continue outside it.
-      CutEdges edges;  // in crop coordinates, as the outline's sums
-      edges.left = b.bbox.x + crop.x <= live.x;
-      edges.top = b.bbox.y + crop.y <= live.y;
-      edges.right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
-      edges.bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
-      edges.u = edges.left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
-      edges.v = edges.top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
-      b.border_cut = edges.across_u() || edges.across_v();
-      double shape_elongation = b.elongation;
-      int completed_area = b.area_px;
-      if (b.border_cut) {
+        const double u = wu / w_sum, v = wv / w_sum;
+        double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
+        Outline outline;
+        Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+        for (int r = area.y; r < area.y + area.height; ++r)
+          for (int c = area.x; c < area.x + area.width; ++c) {
+            const int label = labels.at<int>(r, c);
+            const double w = PixelValue(crop_channel, r, c) - bg;
+            if (!weighed(label, w)) continue;
+            if (w > 0.0) {
+              suu += w * (c - u) * (c - u);
+              svv += w * (r - v) * (r - v);
+              suv += w * (c - u) * (r - v);
+            }
+            // A keyed blob's centroid uses its core alone: only those pixels' noise
+            // counts.
+            if (w > 0.0 || !d.colour_keyed) {
+              spread_u += (c - u) * (c - u);
+              spread_v += (r - v) * (r - v);
+            }
+            if (label != k) continue;
+            outline.Add(c, r);
+            if (d.colour)
+              for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
+          }
+        if (d.colour) {
+          for (int ch = 0; ch < 3; ++ch)
+            colour[ch] =
+                std::max(0.0, colour[ch] / b.area_px -
+                                  LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
+        } else {
+          colour.setConstant(b.peak - bg);
+        }
+        b.colour_bgr = colour;
+        b.flux = w_sum;
+        b.centroid_px = Eigen::Vector2d(u + offset.x, v + offset.y);
+        const double var_u = sigma_n * sigma_n * spread_u / (w_sum * w_sum);
+        const double var_v = sigma_n * sigma_n * spread_v / (w_sum * w_sum);
         b.centroid_sigma_px =
-            std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
-        // A cut disc passes the shape test, and the colour key's area test
-        // counts it with its mirror image.
-        if (IsCutDisc(outline, edges, o.max_elongation)) {
-          shape_elongation = 1.0;
-          completed_area *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
+            std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+        // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
+        // one-pixel-wide blobs finite.
+        Eigen::Matrix2d moments;
+        moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum,
+            svv / w_sum + 1.0 / 12.0;
+        const Eigen::Vector2d ev =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
+        b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
+        // Touching the region's edge: the light may continue outside it.
+        CutEdges edges;  // in crop coordinates, as the outline's sums
+        edges.left = b.bbox.x + crop.x <= live.x;
+        edges.top = b.bbox.y + crop.y <= live.y;
+        edges.right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
+        edges.bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
+        edges.u = edges.left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
+        edges.v = edges.top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
+        b.border_cut = edges.across_u() || edges.across_v();
+        shape_elongation = b.elongation;
+        completed_area = b.area_px;
+        if (b.border_cut) {
+          b.centroid_sigma_px =
+              std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
+          // A cut disc passes the shape test, and the colour key's area test
+          // counts it with its mirror image.
+          if (IsCutDisc(outline, edges, o.max_elongation)) {
+            shape_elongation = 1.0;
+            completed_area *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
+          }
         }
-      }
+        return true;
+      };
+      if (!measure()) continue;
+      if (d.colour_keyed && b.area_px >= 6 && shape_elongation > o.max_elongation &&
+          CompleteOpenCore(k, o.colour_key.min_level * full_scale, ws->weakest(crop),
+                           ws->bright(crop), mask(crop), &labels, &b, ws) &&
+          !measure())
+        continue;
       b.bbox += offset;
       // Shape statistics of a handful of pixels say nothing.
       if (b.area_px >= 6 && shape_elongation > o.max_elongation) {

@@ -379,6 +379,34 @@ TEST(Detect, ALightCutByTheEdgeBeyondItsCentreIsKeptAndARimSliverIsNot) {
   EXPECT_TRUE(sliver_rejected);
 }
 
+// A light whose halo runs onto a bright rim keeps only part of its halo under
+// the key: a U open towards the rim, whose strongly lit inner side is a
+// shallow arc (rejected as elongated) and whose white core is no hole to
+// fill. The core lies inside the U's convex hull and joins it; the rim runs
+// out of the hull and stays out.
+TEST(Detect, ALightWhoseHaloRunsOntoARimIsFoundByItsCoreInsideTheU) {
+  cv::Mat image(200, 200, CV_8UC3, cv::Scalar(80, 100, 105));
+  const Eigen::Vector2d centre(100.0, 100.0);
+  DrawBlueLed(&image, centre, 10.0);  // keyed out to 14 px, white core 6.8 px
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) {
+      auto& p = image.at<cv::Vec3b>(r, c);
+      const bool core = p[0] >= 230 && p[1] >= 230 && p[2] >= 230;
+      if (r <= 89)
+        p = cv::Vec3b(255, 255, 255);  // the rim, across the image
+      else if (!core && r <= 107 && (Eigen::Vector2d(c, r) - centre).norm() < 11.0)
+        p = cv::Vec3b(255, 210, 210);  // washed out: too white for the key, not a core
+    }
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  ASSERT_EQ(d.blobs.size(), 1u);
+  EXPECT_LT((d.blobs[0].centroid_px - centre).norm(), 0.5) << d.blobs[0].centroid_px;
+  EXPECT_LT(d.blobs[0].elongation, 1.5);
+  EXPECT_GT(d.blobs[0].bbox.y, 89);  // the rim stayed out
+}
+
 TEST(Match, DistinguishedLightFixesTheAssignment) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   for (double range : {2000.0, 6000.0, 12000.0}) {

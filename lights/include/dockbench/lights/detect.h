@@ -68,7 +68,10 @@ enum class MergeMethod {
 // blue halos pass (B 240-255, B - R 60-150) and the white funnel (B - R
 // near 0) and its dimmer cyan interior (B 190-205) do not. The LEDs' cores
 // saturate to white; holes of a keyed blob that are bright in the light's
-// channel are filled, so a light is one disc, not a ring. The centroid is
+// channel are filled, so a light is one disc, not a ring. A halo that runs
+// onto a bright rim leaves a U open towards it, too elongated for a light:
+// the white core (every channel near min_level) wholly inside the U's convex
+// hull completes it. The centroid is
 // weighed in the weakest other channel (red for blue), which rises only in
 // the core. Replaces the adaptive threshold when set; a gray image keeps the
 // threshold (LightDetection::colour_keyed says which ran).
@@ -141,6 +144,8 @@ struct DetectorWorkspace {
   std::vector<cv::Mat> planes;
   cv::Mat channel, weakest, excess, bright, mask, filled, integral, above, floor;
   std::vector<std::vector<cv::Point>> outlines;
+  std::vector<cv::Point> points, hull;
+  cv::Mat core, inside, core_labels;
 };
 
 // image: CV_8U or CV_16U, 1 or 3 (BGR) channels.
