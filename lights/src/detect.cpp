@@ -200,11 +200,6 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
 bool CompleteOpenCore(int k, double level, const cv::Mat& weakest, const cv::Mat& bright,
                       const cv::Mat& keyed, cv::Mat* labels, Blob* b,
                       DetectorWorkspace* ws) {
-  ws->points.clear();
-  for (int r = b->bbox.y; r < b->bbox.y + b->bbox.height; ++r)
-    for (int c = b->bbox.x; c < b->bbox.x + b->bbox.width; ++c)
-      if (labels->at<int>(r, c) == k) ws->points.emplace_back(c, r);
-  cv::convexHull(ws->points, ws->hull);
   // One pixel beyond the hull's box: a patch that reaches it is not inside.
   const cv::Rect near =
       cv::Rect(b->bbox.x - 1, b->bbox.y - 1, b->bbox.width + 2, b->bbox.height + 2) &
@@ -212,7 +207,14 @@ bool CompleteOpenCore(int k, double level, const cv::Mat& weakest, const cv::Mat
   cv::compare(weakest(near), level, ws->core, cv::CMP_GE);
   cv::bitwise_and(ws->core, bright(near), ws->core);
   cv::bitwise_and(ws->core, ~keyed(near), ws->core);
+  // Most blobs rejected as elongated are rim slivers with no core beside
+  // them: their hull is not worth computing.
   if (cv::countNonZero(ws->core) == 0) return false;
+  ws->points.clear();
+  for (int r = b->bbox.y; r < b->bbox.y + b->bbox.height; ++r)
+    for (int c = b->bbox.x; c < b->bbox.x + b->bbox.width; ++c)
+      if (labels->at<int>(r, c) == k) ws->points.emplace_back(c, r);
+  cv::convexHull(ws->points, ws->hull);
   ws->inside.create(near.size(), CV_8U);
   ws->inside.setTo(cv::Scalar(0));
   for (auto& q : ws->hull) q -= near.tl();
