@@ -10,6 +10,7 @@ add_library(dockbench_pose
   src/flat_port.cpp
   src/dome_port.cpp
   src/layout.cpp
+  src/projection_jacobian.cpp
   src/refine.cpp
   src/rigid3.cpp
   src/real_roots.cpp

@@ -1,15 +1,22 @@
 #include "dockbench/pose/refine.h"
 
 #include <ceres/ceres.h>
+#include <ceres/jet.h>
+// TinySolver leaves its cost unset when the function fails, which ours never
+// does; gcc (12, -O3) warns about it inside the header once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <ceres/tiny_solver.h>
-#include <ceres/tiny_solver_autodiff_function.h>
+#pragma GCC diagnostic pop
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "dockbench/pose/ceres_termination.h"
 #include "dockbench/pose/solver_tolerances.h"
+#include "projection_jacobian.h"
 #include "residuals.h"
 
 namespace dockbench {
@@ -17,6 +24,7 @@ namespace {
 
 using internal::AttitudePriorResidual;
 using internal::PointResidual;
+using internal::ProjectWithJacobian;
 
 struct Problem {
   std::vector<PointResidual> points;
@@ -35,22 +43,74 @@ Problem MakeProblem(const CameraModel& camera, const std::vector<Eigen::Vector3d
   return problem;
 }
 
-// All residuals stacked, for ceres::TinySolver.
+// All residuals stacked for ceres::TinySolver, with their Jacobian by the
+// chain rule instead of autodiff in all six parameters: the rotation
+// increment's derivative once per evaluation, each camera-frame point linear
+// in it and in the translation, and the projection's derivative in the
+// point's three coordinates (projection_jacobian.h). Autodiff of the whole
+// residual carried six derivatives through every operation of the projection
+// and distortion, where most of the hypothesis screening's time went
+// (docs/benchmarks.md).
 struct StackedResiduals {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 6 };
   const Problem* problem;
+
   int NumResiduals() const {
     return 2 * static_cast<int>(problem->points.size()) + (problem->prior ? 2 : 0);
   }
-  template <typename T>
-  bool operator()(const T* params, T* residuals) const {
-    T Rd[9];
-    ceres::AngleAxisToRotationMatrix(params, ceres::RowMajorAdapter3x3(Rd));
+
+  bool operator()(const double* params, double* residuals, double* jacobian) const {
+    if (!jacobian) {
+      double Rd[9];
+      ceres::AngleAxisToRotationMatrix(params, ceres::RowMajorAdapter3x3(Rd));
+      int k = 0;
+      for (const auto& p : problem->points) {
+        p.WithRotation(Rd, params, residuals + k);
+        k += 2;
+      }
+      if (problem->prior) (*problem->prior)(params, residuals + k);
+      return true;
+    }
+    using Jet3 = ceres::Jet<double, 3>;
+    const Jet3 delta[3] = {Jet3(params[0], 0), Jet3(params[1], 1), Jet3(params[2], 2)};
+    Jet3 Rd[9];
+    ceres::AngleAxisToRotationMatrix(delta, ceres::RowMajorAdapter3x3(Rd));
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 6>> J(jacobian, NumResiduals(), 6);
     int k = 0;
     for (const auto& p : problem->points) {
-      p.WithRotation(Rd, params, residuals + k);
+      Eigen::Vector3d x;  // the camera-frame point
+      Eigen::Matrix<double, 3, 6> d_x;
+      d_x.rightCols<3>() = p.translation_scale_mm * Eigen::Matrix3d::Identity();
+      for (int r = 0; r < 3; ++r) {
+        const Jet3 row = Rd[3 * r] * p.rotated_point.x() +
+                         Rd[3 * r + 1] * p.rotated_point.y() +
+                         Rd[3 * r + 2] * p.rotated_point.z();
+        x[r] = row.a + params[3 + r] * p.translation_scale_mm;
+        d_x.block<1, 3>(r, 0) = row.v.transpose();
+      }
+      Eigen::Vector2d pixel;
+      Eigen::Matrix<double, 2, 3> d_pixel;
+      if (ProjectWithJacobian(*p.camera, x, &pixel, &d_pixel)) {
+        residuals[k] = pixel.x() - p.observed_px.x();
+        residuals[k + 1] = pixel.y() - p.observed_px.y();
+        J.middleRows<2>(k) = d_pixel * d_x;
+      } else {
+        residuals[k] = residuals[k + 1] = PointResidual::kBehindCameraResidualPx;
+        J.middleRows<2>(k).setZero();
+      }
       k += 2;
     }
-    if (problem->prior) (*problem->prior)(params, residuals + k);
+    if (problem->prior) {
+      using Jet6 = ceres::Jet<double, 6>;
+      Jet6 all[6], prior[2];
+      for (int i = 0; i < 6; ++i) all[i] = Jet6(params[i], i);
+      (*problem->prior)(all, prior);
+      for (int i = 0; i < 2; ++i) {
+        residuals[k + i] = prior[i].a;
+        J.row(k + i) = prior[i].v.transpose();
+      }
+    }
     return true;
   }
 };
@@ -186,22 +246,22 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     x << 0, 0, 0, pose.translation / scale_mm;
     if (options.loss == RobustLoss::kNone) {
       StackedResiduals stacked{&problem};
-      using AutoDiff =
-          ceres::TinySolverAutoDiffFunction<StackedResiduals, Eigen::Dynamic, 6>;
-      AutoDiff f(stacked);
-      ceres::TinySolver<AutoDiff> solver;
+      // Cholesky without pivoting, cheaper than TinySolver's default LDLT: the
+      // damped normal equations are positive definite, TinySolver adding
+      // u * max(J'J_ii, 1e-6) > 0 to every diagonal entry.
+      ceres::TinySolver<StackedResiduals, Eigen::LLT<Eigen::Matrix<double, 6, 6>>> solver;
       solver.options.max_num_iterations = options.max_iterations;
       ApplyTolerances(kPoseRefineTinySolverTolerances, &solver.options);
       if (options.screening_relative_cost > 0.0) {
         // TinySolver's function tolerance is an absolute change of
         // ||f||^2: scale it by the pass's starting value.
         Eigen::VectorXd f0(stacked.NumResiduals());
-        stacked(x.data(), f0.data());
+        stacked(x.data(), f0.data(), nullptr);
         solver.options.function_tolerance =
             std::max(solver.options.function_tolerance,
                      options.screening_relative_cost * f0.squaredNorm());
       }
-      const auto& summary = solver.Solve(f, &x);
+      const auto& summary = solver.Solve(stacked, &x);
       iterations += summary.iterations;
       termination = Termination::kConverged;
       switch (summary.status) {
