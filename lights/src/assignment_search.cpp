@@ -71,6 +71,8 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
       mode == ScoreMode::kScreen ? estimator_options_.refine_options : refine_options_;
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
+  P.reserve(pairs.size());
+  px.reserve(pairs.size());
   for (const auto& [l, v] : pairs) {
     P.push_back(layout_.landmarks[l].position_in_station_mm);
     px.push_back(views_[v].pixel);
@@ -288,6 +290,8 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
   ++hypotheses_;
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
+  P.reserve(lights.size());
+  px.reserve(lights.size());
   for (std::size_t i = 0; i < lights.size(); ++i) {
     P.push_back(layout_.landmarks[lights[i]].position_in_station_mm);
     px.push_back(views_[view_ids[i]].pixel);
@@ -310,6 +314,7 @@ bool AssignmentSearch::Evaluate(const std::vector<int>& lights,
     return true;
   }
   std::vector<LightViewPair> pairs;
+  pairs.reserve(layout_.landmarks.size());  // room for the additions too
   for (std::size_t i = 0; i < lights.size(); ++i)
     pairs.push_back({lights[i], view_ids[i]});
   const std::size_t before = pairs.size();

@@ -193,6 +193,7 @@ RefineResult EvaluatePose(const CameraModel& camera,
   r.usable = pose.AllFinite() && P.size() == pixels.size() && !P.empty();
   double sum_sq = 0.0;
   r.cost = 0.0;
+  r.residuals_px.reserve(P.size());  // a search evaluates thousands of poses
   for (std::size_t i = 0; i < P.size() && r.usable; ++i) {
     const auto pixel = Project(camera, pose * P[i]);
     if (!pixel) {
