@@ -25,18 +25,23 @@ inline constexpr SolverTolerances kPoseRefineTinySolverTolerances{1e-12, 1e-12, 
 
 // Screening a correspondence hypothesis (RefineOptions: the light matcher's
 // search poses up to thousands per frame): a pass stops at a cost change of
-// 1e-6 of its starting cost, after 20 iterations, and there are at most two
-// passes. On the pool footage (300 frames searched without a prediction,
-// docs/lights.md) every status, identity and alternative is the same as
-// with the full tolerances and the answers, refined again fully, the same
-// poses (to 5e-7); the median frame took 11 ms instead of 20, the worst 65
-// instead of 150.
+// 1e-3 of its starting cost, after 20 iterations, and there are at most two
+// passes. A screened pose only has to be near enough to its minimum for the
+// assignment gate to decide; whatever passes is refined again with the full
+// tolerances. On the pool footage (300 frames searched without a prediction
+// and the ten clips tracked, docs/lights.md) every status, identity,
+// alternative, hypothesis count and chi-square is the same with 1e-3 as with
+// the 1e-6 used until 2026-12-21 (and as with the full tolerances before
+// that), the poses the same to 2e-4 mm; the whole frame costs 8 % fewer
+// instructions than at 1e-6. (1e-2 still changed nothing there and saved 3.5 %
+// more; not taken, as a pass stopped at 1 % of a start far from its minimum
+// can leave a right assignment's cost above the gate.)
 struct ScreeningTolerances {
   double relative_cost = 0.0;
   int max_iterations = 0;
   int max_passes = 0;
 };
-inline constexpr ScreeningTolerances kHypothesisScreening{1e-6, 20, 2};
+inline constexpr ScreeningTolerances kHypothesisScreening{1e-3, 20, 2};
 
 // Pose refinement with a robust loss (ceres::Solver, relative): one pose of
 // six parameters, so a tight relative stop costs only an iteration or two.
