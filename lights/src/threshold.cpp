@@ -78,22 +78,48 @@ double MedianInPlace(std::vector<T>& v) {
   return static_cast<double>(*mid);
 }
 
+// The upper median (the value at index n / 2 in sorted order, as
+// MedianInPlace gives) of n samples counted in an 8-bit histogram.
+int HistogramMedian(const std::array<int, 256>& histogram, int n) {
+  int below = 0;
+  for (int v = 0; v < 256; ++v) {
+    below += histogram[v];
+    if (below > n / 2) return v;
+  }
+  return 255;
+}
+
 // Median and robust sigma of every step-th pixel of a tile, into reused
 // buffers (the 64 tiles of a frame cost about as much as the frame's own
-// estimate).
+// estimate). An 8-bit tile is counted in a histogram, whose median and MAD
+// are the sorted samples' exactly, at a tenth of nth_element's cost on a
+// frame's 26 000 samples.
 void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, double* median,
                double* sigma) {
+  if (tile.depth() == CV_8U) {
+    std::array<int, 256> histogram{};
+    int n = 0;
+    for (int r = step / 2; r < tile.rows; r += step) {
+      const std::uint8_t* row = tile.ptr<std::uint8_t>(r);
+      for (int c = step / 2; c < tile.cols; c += step, ++n) ++histogram[row[c]];
+    }
+    if (n == 0) {  // a tile or image smaller than the sampling step
+      *median = *sigma = 0.0;
+      return;
+    }
+    const int m = HistogramMedian(histogram, n);
+    std::array<int, 256> deviations{};
+    for (int v = 0; v < 256; ++v) deviations[std::abs(v - m)] += histogram[v];
+    *median = m;
+    *sigma = std::max(0.5, 1.4826 * HistogramMedian(deviations, n));
+    return;
+  }
   samples->clear();
   for (int r = step / 2; r < tile.rows; r += step) {
-    if (tile.depth() == CV_8U) {
-      const std::uint8_t* row = tile.ptr<std::uint8_t>(r);
-      for (int c = step / 2; c < tile.cols; c += step) samples->push_back(row[c]);
-    } else {
-      const std::uint16_t* row = tile.ptr<std::uint16_t>(r);
-      for (int c = step / 2; c < tile.cols; c += step) samples->push_back(row[c]);
-    }
+    const std::uint16_t* row = tile.ptr<std::uint16_t>(r);
+    for (int c = step / 2; c < tile.cols; c += step) samples->push_back(row[c]);
   }
-  if (samples->empty()) {  // a tile or image smaller than the sampling step
+  if (samples->empty()) {
     *median = *sigma = 0.0;
     return;
   }

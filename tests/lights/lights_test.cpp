@@ -35,6 +35,36 @@ TEST(Threshold, BrightSpotOnGradientIsForegroundAndBackgroundIsNot) {
   EXPECT_EQ(cv::countNonZero(mask), cv::countNonZero(img > 100));  // exactly the spot
 }
 
+// An 8-bit channel's statistics are counted in a histogram, a 16-bit one's
+// sorted: the same pixel values give the same median, sigma and threshold
+// mask either way, on frames of every size the detector samples differently
+// (a step of 4 below a megapixel, 8 above; tiles of a few samples).
+TEST(Threshold, AnEightBitChannelHasTheSameStatisticsAsTheSameValuesInSixteen) {
+  auto rng = test_random::TestRng();
+  for (const cv::Size size : {cv::Size(720, 576), cv::Size(1280, 960), cv::Size(37, 41),
+                              cv::Size(3, 2), cv::Size(1400, 1000)}) {
+    cv::Mat img(size, CV_8U);
+    cv::theRNG().state = rng();
+    cv::randn(img, cv::Scalar(40), cv::Scalar(9));
+    // A brighter half and lights, so the tiles' floors differ from the frame's.
+    img(cv::Rect(0, 0, size.width / 2, size.height)) += cv::Scalar(60);
+    for (int i = 0; i < 6; ++i)
+      cv::circle(img,
+                 cv::Point(static_cast<int>(rng() % size.width),
+                           static_cast<int>(rng() % size.height)),
+                 3, cv::Scalar(250), -1);
+    cv::Mat wide;
+    img.convertTo(wide, CV_16U);
+    const BackgroundStats a = EstimateBackground(img), b = EstimateBackground(wide);
+    EXPECT_EQ(a.median, b.median) << size;
+    EXPECT_EQ(a.sigma, b.sigma) << size;
+    EXPECT_EQ(cv::countNonZero(BradleyRothThreshold(img, ThresholdOptions{}, a) !=
+                               BradleyRothThreshold(wide, ThresholdOptions{}, b)),
+              0)
+        << size;
+  }
+}
+
 // A bright patch over 60 % of the frame (sunlit sand, a lit hull) lifts the
 // frame's background median to the patch's level: with the frame's floor
 // alone every dim light in the dark part is below it. The local floor finds
