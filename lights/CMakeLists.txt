@@ -2,6 +2,7 @@
 # the layout's lights, the per-frame pipeline and the frame loop with its
 # writers (pose_frames.h). What runs on a vehicle.
 add_library(dockbench_lights
+  src/blob_photometry.cpp
   src/conic.cpp
   src/detect.cpp
   src/frame.cpp

@@ -7,42 +7,10 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "blob_photometry.h"
+
 namespace dockbench::lights {
 namespace {
-
-double PixelValue(const cv::Mat& m, int r, int c) {
-  return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
-}
-
-double Median(std::vector<double>* v) {
-  if (v->empty()) return 0.0;
-  auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
-  std::nth_element(v->begin(), mid, v->end());
-  return *mid;
-}
-
-// Background level of `plane` just outside `box`: the median of the
-// perimeter of the box grown by `margin`, skipping other blobs' pixels.
-double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box,
-                       int margin, double fallback) {
-  const cv::Rect grown(box.x - margin, box.y - margin, box.width + 2 * margin,
-                       box.height + 2 * margin);
-  std::vector<double> values;
-  auto take = [&](int r, int c) {
-    if (r < 0 || c < 0 || r >= plane.rows || c >= plane.cols) return;
-    if (labels.at<int>(r, c) != 0) return;
-    values.push_back(PixelValue(plane, r, c));
-  };
-  for (int c = grown.x; c < grown.x + grown.width; ++c) {
-    take(grown.y, c);
-    take(grown.y + grown.height - 1, c);
-  }
-  for (int r = grown.y + 1; r < grown.y + grown.height - 1; ++r) {
-    take(r, grown.x);
-    take(r, grown.x + grown.width - 1);
-  }
-  return values.size() >= 4 ? Median(&values) : fallback;
-}
 
 Blob MergeBlobs(const std::vector<Blob>& parts) {
   Blob m = parts.front();
@@ -139,53 +107,6 @@ void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& k
   cv::drawContours(ws->filled, ws->outlines, -1, cv::Scalar(255), cv::FILLED);
   cv::bitwise_and(ws->filled, ws->bright, ws->filled);
   cv::bitwise_or(ws->mask, ws->filled, ws->mask);
-}
-
-// A component's pixels, unweighted: its outline, for the shape test of a
-// border-cut blob (a light cut by the edge may show only halo, no core).
-struct Outline {
-  double count = 0.0, u = 0.0, v = 0.0, uu = 0.0, vv = 0.0;
-  void Add(int c, int r) {
-    count += 1.0;
-    u += c;
-    v += r;
-    uu += static_cast<double>(c) * c;
-    vv += static_cast<double>(r) * r;
-  }
-};
-
-// The edges of the live region a blob touches, and the edge lines (half a
-// pixel outside the last live column, row) it would be mirrored across.
-struct CutEdges {
-  bool left = false, top = false, right = false, bottom = false;
-  double u = 0.0, v = 0.0;
-  bool across_u() const { return left || right; }
-  bool across_v() const { return top || bottom; }
-};
-
-// A light cut by an edge may show only a cap of its halo: elongated along
-// the edge, and small beside whole lights. Mirrored across the edge a cap
-// makes a lens wider along the edge than across it, or a disc; a disc of
-// radius r whose centre lies d inside the edge makes a shape about
-// (r + d) / r long across it. A blob whose mirrored outline is within 1.5
-// across (centres beyond the edge to r / 2 inside it: a disc shown more than
-// that is round enough on its own) and max_elongation along is taken as a
-// cut disc. A sliver of rim running into the edge mirrors into a longer
-// sliver across it and is not. The union is centred on the edge, so it has
-// no cross moment and its moment across the edge is the blob's about the
-// edge line.
-bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
-  const double mean_u = o.u / o.count, mean_v = o.v / o.count;
-  const double muu = o.uu / o.count - mean_u * mean_u + 1.0 / 12.0 +
-                     (e.across_u() ? (mean_u - e.u) * (mean_u - e.u) : 0.0);
-  const double mvv = o.vv / o.count - mean_v * mean_v + 1.0 / 12.0 +
-                     (e.across_v() ? (mean_v - e.v) * (mean_v - e.v) : 0.0);
-  // Along the edge: v for a left or right edge, u for a top or bottom one;
-  // in a corner either.
-  const bool corner = e.across_u() && e.across_v();
-  const double along = corner ? std::max(muu, mvv) : e.across_u() ? mvv : muu;
-  const double across = corner ? std::min(muu, mvv) : e.across_u() ? muu : mvv;
-  return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
 // A light whose halo lies on a bright structure (the funnel's rim) keeps
@@ -417,7 +338,16 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
 
   const int max_area =
       o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
-  const double sigma_n = d.background.sigma;
+  internal::PhotometryContext photometry;
+  photometry.colour = d.colour;
+  photometry.colour_keyed = d.colour_keyed;
+  photometry.full_scale = full_scale;
+  photometry.background_median = d.background.median;
+  photometry.sigma_n = d.background.sigma;
+  photometry.min_peak_excess = o.colour_key.min_peak_excess;
+  photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
+  photometry.max_elongation = o.max_elongation;
+  photometry.live = live;
   std::vector<Blob> accepted;
   // Per accepted blob, its area for the colour key's area test: a cut
   // disc's with its mirror image (below).
@@ -429,14 +359,17 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
         cv::Rect(band_c0 - margin, band_r0 - margin, band_c1 - band_c0 + 1 + 2 * margin,
                  band_r1 - band_r0 + 1 + 2 * margin) &
         cv::Rect(0, 0, mask.cols, mask.rows);
-    const cv::Mat crop_channel = channel(crop);
-    const cv::Mat crop_excess = d.colour_keyed ? ws->excess(crop) : cv::Mat();
-    std::vector<cv::Mat> planes;
-    for (const auto& p : all_planes) planes.push_back(p(crop));
     const cv::Point offset = roi.tl() + crop.tl();
     cv::Mat labels, stats, centroids;
     const int n =
         cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
+    internal::BandCrop band;
+    band.rect = crop;
+    band.channel = channel(crop);
+    if (d.colour_keyed) band.excess = ws->excess(crop);
+    for (const auto& p : all_planes) band.planes.push_back(p(crop));
+    band.labels = &labels;
+    band.offset = offset;
     d.components += n - 1;
     for (int k = 1; k < n; ++k) {
       Blob b;
@@ -456,136 +389,25 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
         reject_unmeasured(b.area_px < o.min_area_px ? "too small" : "too large");
         continue;
       }
-      double shape_elongation = 1.0;
-      int completed_area = 0;
-      // The blob's photometry and shape from its pixels in labels; false when
-      // it is rejected before it can be measured.
-      const auto measure = [&]() -> bool {
-        double peak_excess = 0.0;
-        b.peak = 0.0;
-        for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
-          for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-            if (labels.at<int>(r, c) == k) {
-              b.peak = std::max(b.peak, PixelValue(crop_channel, r, c));
-              if (d.colour_keyed)
-                peak_excess = std::max(peak_excess, PixelValue(crop_excess, r, c));
-            }
-        b.saturated = b.peak >= full_scale;
-        if (d.colour_keyed && peak_excess < o.colour_key.min_peak_excess * full_scale) {
-          reject_unmeasured("weakly coloured");
-          return false;
-        }
-        double bg = LocalBackground(crop_channel, labels, b.bbox, 3, d.background.median);
-        // A keyed blob's core: pixels within 20 % of its peak in the weakest
-        // channel. A halo's far side may lie on a bright rim or vane that lifts
-        // this channel too, but not to the core's level.
-        if (d.colour_keyed) bg = std::max(bg, 0.8 * b.peak);
-        // The blob plus its rim: pixels just outside the threshold still carry
-        // the light's flux and, left out, bias the centroid towards the brighter side.
-        const int m = 2;
-        const cv::Rect area = cv::Rect(b.bbox.x - m, b.bbox.y - m, b.bbox.width + 2 * m,
-                                       b.bbox.height + 2 * m) &
-                              cv::Rect(0, 0, crop.width, crop.height);
-        // Both passes below weigh the same pixels: the component's own, and
-        // unlabelled rim pixels clearly above the background.
-        // A keyed blob is the whole light, core and halo: a rim pixel outside it
-        // is other structure (the bright rim a halo touches), not the light.
-        auto weighed = [&](int label, double w) {
-          return label == k || (!d.colour_keyed && label == 0 && w > 3.0 * sigma_n);
-        };
-        double w_sum = 0.0, wu = 0.0, wv = 0.0;
-        for (int r = area.y; r < area.y + area.height; ++r)
-          for (int c = area.x; c < area.x + area.width; ++c) {
-            const int label = labels.at<int>(r, c);
-            const double value = PixelValue(crop_channel, r, c);
-            const double w = value - bg;
-            if (!weighed(label, w)) continue;
-            if (w <= 0.0) continue;
-            w_sum += w;
-            wu += w * c;
-            wv += w * r;
-          }
-        if (!(w_sum > 0.0)) {
-          d.rejected.push_back({b, "no flux above the local background"});
-          return false;
-        }
-        const double u = wu / w_sum, v = wv / w_sum;
-        double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
-        Outline outline;
-        Eigen::Vector3d colour = Eigen::Vector3d::Zero();
-        for (int r = area.y; r < area.y + area.height; ++r)
-          for (int c = area.x; c < area.x + area.width; ++c) {
-            const int label = labels.at<int>(r, c);
-            const double w = PixelValue(crop_channel, r, c) - bg;
-            if (!weighed(label, w)) continue;
-            if (w > 0.0) {
-              suu += w * (c - u) * (c - u);
-              svv += w * (r - v) * (r - v);
-              suv += w * (c - u) * (r - v);
-            }
-            // A keyed blob's centroid uses its core alone: only those pixels' noise
-            // counts.
-            if (w > 0.0 || !d.colour_keyed) {
-              spread_u += (c - u) * (c - u);
-              spread_v += (r - v) * (r - v);
-            }
-            if (label != k) continue;
-            outline.Add(c, r);
-            if (d.colour)
-              for (int ch = 0; ch < 3; ++ch) colour[ch] += PixelValue(planes[ch], r, c);
-          }
-        if (d.colour) {
-          for (int ch = 0; ch < 3; ++ch)
-            colour[ch] =
-                std::max(0.0, colour[ch] / b.area_px -
-                                  LocalBackground(planes[ch], labels, b.bbox, 3, 0.0));
-        } else {
-          colour.setConstant(b.peak - bg);
-        }
-        b.colour_bgr = colour;
-        b.flux = w_sum;
-        b.centroid_px = Eigen::Vector2d(u + offset.x, v + offset.y);
-        const double var_u = sigma_n * sigma_n * spread_u / (w_sum * w_sum);
-        const double var_v = sigma_n * sigma_n * spread_v / (w_sum * w_sum);
-        b.centroid_sigma_px =
-            std::max(o.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
-        // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
-        // one-pixel-wide blobs finite.
-        Eigen::Matrix2d moments;
-        moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum,
-            svv / w_sum + 1.0 / 12.0;
-        const Eigen::Vector2d ev =
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
-        b.elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
-        // Touching the region's edge: the light may continue outside it.
-        CutEdges edges;  // in crop coordinates, as the outline's sums
-        edges.left = b.bbox.x + crop.x <= live.x;
-        edges.top = b.bbox.y + crop.y <= live.y;
-        edges.right = b.bbox.x + crop.x + b.bbox.width >= live.x + live.width;
-        edges.bottom = b.bbox.y + crop.y + b.bbox.height >= live.y + live.height;
-        edges.u = edges.left ? live.x - 0.5 - crop.x : live.x + live.width - 0.5 - crop.x;
-        edges.v = edges.top ? live.y - 0.5 - crop.y : live.y + live.height - 0.5 - crop.y;
-        b.border_cut = edges.across_u() || edges.across_v();
-        shape_elongation = b.elongation;
-        completed_area = b.area_px;
-        if (b.border_cut) {
-          b.centroid_sigma_px =
-              std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
-          // A cut disc passes the shape test, and the colour key's area test
-          // counts it with its mirror image.
-          if (IsCutDisc(outline, edges, o.max_elongation)) {
-            shape_elongation = 1.0;
-            completed_area *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
-          }
-        }
-        return true;
+      // Measured again when the core of a U is added (CompleteOpenCore).
+      auto measure = [&]() {
+        const internal::Photometry p = internal::MeasureBlob(band, k, photometry, &b);
+        if (p.rejected_unmeasured)
+          reject_unmeasured(p.rejected);
+        else if (p.rejected)
+          d.rejected.push_back({b, p.rejected});
+        return p;
       };
-      if (!measure()) continue;
-      if (d.colour_keyed && b.area_px >= 6 && shape_elongation > o.max_elongation &&
+      internal::Photometry p = measure();
+      if (p.rejected) continue;
+      if (d.colour_keyed && b.area_px >= 6 && p.shape_elongation > o.max_elongation &&
           CompleteOpenCore(k, o.colour_key.min_level * full_scale, ws->weakest(crop),
-                           ws->bright(crop), mask(crop), &labels, &b, ws) &&
-          !measure())
-        continue;
+                           ws->bright(crop), mask(crop), &labels, &b, ws)) {
+        p = measure();
+        if (p.rejected) continue;
+      }
+      const double shape_elongation = p.shape_elongation;
+      const int completed_area = p.completed_area_px;
       b.bbox += offset;
       // Shape statistics of a handful of pixels say nothing.
       if (b.area_px >= 6 && shape_elongation > o.max_elongation) {

@@ -1,0 +1,238 @@
+#include "blob_photometry.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace dockbench::lights::internal {
+namespace {
+
+double PixelValue(const cv::Mat& m, int r, int c) {
+  return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
+}
+
+double Median(std::vector<double>* v) {
+  if (v->empty()) return 0.0;
+  auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
+  std::nth_element(v->begin(), mid, v->end());
+  return *mid;
+}
+
+// The median of the unlabelled pixels on the ring `margin` outside box, or
+// fallback when fewer than four of them are in the plane.
+double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box,
+                       int margin, double fallback) {
+  const cv::Rect grown(box.x - margin, box.y - margin, box.width + 2 * margin,
+                       box.height + 2 * margin);
+  std::vector<double> values;
+  auto take = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= plane.rows || c >= plane.cols) return;
+    if (labels.at<int>(r, c) != 0) return;
+    values.push_back(PixelValue(plane, r, c));
+  };
+  for (int c = grown.x; c < grown.x + grown.width; ++c) {
+    take(grown.y, c);
+    take(grown.y + grown.height - 1, c);
+  }
+  for (int r = grown.y + 1; r < grown.y + grown.height - 1; ++r) {
+    take(r, grown.x);
+    take(r, grown.x + grown.width - 1);
+  }
+  return values.size() >= 4 ? Median(&values) : fallback;
+}
+
+// A component's pixels, unweighted: its outline, for the shape test of a
+// border-cut blob (a light cut by the edge may show only halo, no core).
+struct Outline {
+  double count = 0.0, u = 0.0, v = 0.0, uu = 0.0, vv = 0.0;
+  void Add(int c, int r) {
+    count += 1.0;
+    u += c;
+    v += r;
+    uu += static_cast<double>(c) * c;
+    vv += static_cast<double>(r) * r;
+  }
+};
+
+// The edges of the live region a blob touches, and the edge lines (half a
+// pixel outside the last live column, row) it would be mirrored across.
+struct CutEdges {
+  bool left = false, top = false, right = false, bottom = false;
+  double u = 0.0, v = 0.0;
+  bool across_u() const { return left || right; }
+  bool across_v() const { return top || bottom; }
+};
+
+// A light cut by an edge may show only a cap of its halo: elongated along
+// the edge, and small beside whole lights. Mirrored across the edge a cap
+// makes a lens wider along the edge than across it, or a disc; a disc of
+// radius r whose centre lies d inside the edge makes a shape about
+// (r + d) / r long across it. A blob whose mirrored outline is within 1.5
+// across (centres beyond the edge to r / 2 inside it: a disc shown more than
+// that is round enough on its own) and max_elongation along is taken as a
+// cut disc. A sliver of rim running into the edge mirrors into a longer
+// sliver across it and is not. The union is centred on the edge, so it has
+// no cross moment and its moment across the edge is the blob's about the
+// edge line.
+bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
+  const double mean_u = o.u / o.count, mean_v = o.v / o.count;
+  const double muu = o.uu / o.count - mean_u * mean_u + 1.0 / 12.0 +
+                     (e.across_u() ? (mean_u - e.u) * (mean_u - e.u) : 0.0);
+  const double mvv = o.vv / o.count - mean_v * mean_v + 1.0 / 12.0 +
+                     (e.across_v() ? (mean_v - e.v) * (mean_v - e.v) : 0.0);
+  // Along the edge: v for a left or right edge, u for a top or bottom one;
+  // in a corner either.
+  const bool corner = e.across_u() && e.across_v();
+  const double along = corner ? std::max(muu, mvv) : e.across_u() ? mvv : muu;
+  const double across = corner ? std::min(muu, mvv) : e.across_u() ? muu : mvv;
+  return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
+}
+
+// The pixel loops read rows through pointers of the crop's depth: a
+// per-pixel Mat::at with a depth test cost a sixth of the detection.
+template <typename Pixel>
+Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob* b) {
+  Photometry out;
+  const cv::Mat& labels = *crop.labels;
+  const cv::Rect& box = b->bbox;
+  double peak_excess = 0.0;
+  b->peak = 0.0;
+  for (int r = box.y; r < box.y + box.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = crop.channel.ptr<Pixel>(r);
+    const Pixel* excess = x.colour_keyed ? crop.excess.ptr<Pixel>(r) : nullptr;
+    for (int c = box.x; c < box.x + box.width; ++c)
+      if (label[c] == k) {
+        b->peak = std::max(b->peak, static_cast<double>(value[c]));
+        if (excess) peak_excess = std::max(peak_excess, static_cast<double>(excess[c]));
+      }
+  }
+  b->saturated = b->peak >= x.full_scale;
+  if (x.colour_keyed && peak_excess < x.min_peak_excess * x.full_scale) {
+    out.rejected = "weakly coloured";
+    out.rejected_unmeasured = true;
+    return out;
+  }
+  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median);
+  // A keyed blob's core: pixels within 20 % of its peak in the weakest
+  // channel. A halo's far side may lie on a bright rim or vane that lifts
+  // this channel too, but not to the core's level.
+  if (x.colour_keyed) bg = std::max(bg, 0.8 * b->peak);
+  // The blob plus its rim: pixels just outside the threshold still carry
+  // the light's flux and, left out, bias the centroid towards the brighter side.
+  const int m = 2;
+  const cv::Rect area =
+      cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) &
+      cv::Rect(0, 0, crop.rect.width, crop.rect.height);
+  // Both passes below weigh the same pixels: the component's own, and
+  // unlabelled rim pixels clearly above the background.
+  // A keyed blob is the whole light, core and halo: a rim pixel outside it
+  // is other structure (the bright rim a halo touches), not the light.
+  const double rim_level = 3.0 * x.sigma_n;
+  auto weighed = [&](int label, double w) {
+    return label == k || (!x.colour_keyed && label == 0 && w > rim_level);
+  };
+  double w_sum = 0.0, wu = 0.0, wv = 0.0;
+  for (int r = area.y; r < area.y + area.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = crop.channel.ptr<Pixel>(r);
+    for (int c = area.x; c < area.x + area.width; ++c) {
+      const double w = static_cast<double>(value[c]) - bg;
+      if (!weighed(label[c], w)) continue;
+      if (w <= 0.0) continue;
+      w_sum += w;
+      wu += w * c;
+      wv += w * r;
+    }
+  }
+  if (!(w_sum > 0.0)) {
+    out.rejected = "no flux above the local background";
+    return out;
+  }
+  const double u = wu / w_sum, v = wv / w_sum;
+  double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
+  Outline outline;
+  Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+  const Pixel* plane_rows[3] = {nullptr, nullptr, nullptr};
+  for (int r = area.y; r < area.y + area.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = crop.channel.ptr<Pixel>(r);
+    if (x.colour)
+      for (int ch = 0; ch < 3; ++ch) plane_rows[ch] = crop.planes[ch].ptr<Pixel>(r);
+    for (int c = area.x; c < area.x + area.width; ++c) {
+      const double w = static_cast<double>(value[c]) - bg;
+      if (!weighed(label[c], w)) continue;
+      if (w > 0.0) {
+        suu += w * (c - u) * (c - u);
+        svv += w * (r - v) * (r - v);
+        suv += w * (c - u) * (r - v);
+      }
+      // A keyed blob's centroid uses its core alone: only those pixels'
+      // noise counts.
+      if (w > 0.0 || !x.colour_keyed) {
+        spread_u += (c - u) * (c - u);
+        spread_v += (r - v) * (r - v);
+      }
+      if (label[c] != k) continue;
+      outline.Add(c, r);
+      if (x.colour)
+        for (int ch = 0; ch < 3; ++ch) colour[ch] += static_cast<double>(plane_rows[ch][c]);
+    }
+  }
+  if (x.colour) {
+    for (int ch = 0; ch < 3; ++ch)
+      colour[ch] = std::max(0.0, colour[ch] / b->area_px -
+                                     LocalBackground(crop.planes[ch], labels, box, 3, 0.0));
+  } else {
+    colour.setConstant(b->peak - bg);
+  }
+  b->colour_bgr = colour;
+  b->flux = w_sum;
+  b->centroid_px = Eigen::Vector2d(u + crop.offset.x, v + crop.offset.y);
+  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum);
+  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum);
+  b->centroid_sigma_px =
+      std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+  // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
+  // one-pixel-wide blobs finite.
+  Eigen::Matrix2d moments;
+  moments << suu / w_sum + 1.0 / 12.0, suv / w_sum, suv / w_sum, svv / w_sum + 1.0 / 12.0;
+  const Eigen::Vector2d ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(moments).eigenvalues();
+  b->elongation = std::sqrt(ev[1] / std::max(ev[0], 1e-12));
+  // Touching the region's edge: the light may continue outside it.
+  const cv::Rect& live = x.live;
+  const cv::Rect& cr = crop.rect;
+  CutEdges edges;  // in crop coordinates, as the outline's sums
+  edges.left = box.x + cr.x <= live.x;
+  edges.top = box.y + cr.y <= live.y;
+  edges.right = box.x + cr.x + box.width >= live.x + live.width;
+  edges.bottom = box.y + cr.y + box.height >= live.y + live.height;
+  edges.u = edges.left ? live.x - 0.5 - cr.x : live.x + live.width - 0.5 - cr.x;
+  edges.v = edges.top ? live.y - 0.5 - cr.y : live.y + live.height - 0.5 - cr.y;
+  b->border_cut = edges.across_u() || edges.across_v();
+  out.shape_elongation = b->elongation;
+  out.completed_area_px = b->area_px;
+  if (b->border_cut) {
+    b->centroid_sigma_px =
+        std::max(b->centroid_sigma_px, 0.25 * std::sqrt(b->area_px / M_PI));
+    // A cut disc passes the shape test, and the colour key's area test
+    // counts it with its mirror image.
+    if (IsCutDisc(outline, edges, x.max_elongation)) {
+      out.shape_elongation = 1.0;
+      out.completed_area_px *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,
+                       Blob* b) {
+  return crop.channel.depth() == CV_8U ? Measure<std::uint8_t>(crop, k, context, b)
+                                       : Measure<std::uint16_t>(crop, k, context, b);
+}
+
+}  // namespace dockbench::lights::internal

@@ -1,0 +1,53 @@
+// The photometry of one connected component of the detector's mask (private
+// to the detector): its peak, centroid and centroid sigma, flux, colour and
+// shape, from its pixels in a band's crop.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "dockbench/lights/detect.h"
+
+namespace dockbench::lights::internal {
+
+// A band's crop of every image the photometry reads, all of one depth (8 or
+// 16 bit) but the labels.
+struct BandCrop {
+  cv::Rect rect;                 // the crop, in region pixels
+  cv::Mat channel;               // the detection channel (keyed: the weakest other)
+  cv::Mat excess;                // keyed: the light's channel over the weakest
+  std::vector<cv::Mat> planes;   // B, G, R of a colour frame; empty otherwise
+  const cv::Mat* labels = nullptr;  // CV_32S components of the band's mask
+  cv::Point offset;              // crop pixels to image pixels
+};
+
+// What the photometry needs of the frame and the options.
+struct PhotometryContext {
+  bool colour = false, colour_keyed = false;
+  double full_scale = 255.0;
+  double background_median = 0.0;  // the frame's, a fallback for the local one
+  double sigma_n = 0.0;            // the frame's pixel noise
+  double min_peak_excess = 0.0;    // keyed: a fraction of full scale
+  double centroid_sigma_floor_px = 0.0;
+  double max_elongation = 0.0;
+  cv::Rect live;  // the region inside its dead edge bands, region pixels
+};
+
+struct Photometry {
+  // Set when the blob is rejected: why, and whether before its photometry
+  // (then its plain centroid is all there is).
+  const char* rejected = nullptr;
+  bool rejected_unmeasured = false;
+  // For the shape test and the key's area test: a disc cut by the edge has
+  // elongation 1 and the area of itself with its mirror image.
+  double shape_elongation = 1.0;
+  int completed_area_px = 0;
+};
+
+// Measures component k of *crop.labels into *b, whose bbox (crop pixels)
+// and area are the component's on entry; the centroid comes out in image
+// pixels, the bbox stays in crop pixels.
+Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,
+                       Blob* b);
+
+}  // namespace dockbench::lights::internal
