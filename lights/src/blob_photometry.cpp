@@ -111,7 +111,6 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->saturated = b->peak >= x.full_scale;
   if (x.colour_keyed && peak_excess < x.min_peak_excess * x.full_scale) {
     out.rejected = "weakly coloured";
-    out.rejected_unmeasured = true;
     return out;
   }
   double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median);
@@ -177,13 +176,15 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       if (label[c] != k) continue;
       outline.Add(c, r);
       if (x.colour)
-        for (int ch = 0; ch < 3; ++ch) colour[ch] += static_cast<double>(plane_rows[ch][c]);
+        for (int ch = 0; ch < 3; ++ch)
+          colour[ch] += static_cast<double>(plane_rows[ch][c]);
     }
   }
   if (x.colour) {
     for (int ch = 0; ch < 3; ++ch)
-      colour[ch] = std::max(0.0, colour[ch] / b->area_px -
-                                     LocalBackground(crop.planes[ch], labels, box, 3, 0.0));
+      colour[ch] =
+          std::max(0.0, colour[ch] / b->area_px -
+                            LocalBackground(crop.planes[ch], labels, box, 3, 0.0));
   } else {
     colour.setConstant(b->peak - bg);
   }

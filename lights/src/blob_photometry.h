@@ -13,12 +13,12 @@ namespace dockbench::lights::internal {
 // A band's crop of every image the photometry reads, all of one depth (8 or
 // 16 bit) but the labels.
 struct BandCrop {
-  cv::Rect rect;                 // the crop, in region pixels
-  cv::Mat channel;               // the detection channel (keyed: the weakest other)
-  cv::Mat excess;                // keyed: the light's channel over the weakest
-  std::vector<cv::Mat> planes;   // B, G, R of a colour frame; empty otherwise
+  cv::Rect rect;                    // the crop, in region pixels
+  cv::Mat channel;                  // the detection channel (keyed: the weakest other)
+  cv::Mat excess;                   // keyed: the light's channel over the weakest
+  std::vector<cv::Mat> planes;      // B, G, R of a colour frame; empty otherwise
   const cv::Mat* labels = nullptr;  // CV_32S components of the band's mask
-  cv::Point offset;              // crop pixels to image pixels
+  cv::Point offset;                 // crop pixels to image pixels
 };
 
 // What the photometry needs of the frame and the options.
@@ -34,10 +34,9 @@ struct PhotometryContext {
 };
 
 struct Photometry {
-  // Set when the blob is rejected: why, and whether before its photometry
-  // (then its plain centroid is all there is).
+  // Set when the blob is rejected, which is before its centroid is measured:
+  // the component's plain centroid is all there is.
   const char* rejected = nullptr;
-  bool rejected_unmeasured = false;
   // For the shape test and the key's area test: a disc cut by the edge has
   // elongation 1 and the area of itself with its mirror image.
   double shape_elongation = 1.0;

@@ -392,10 +392,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
       // Measured again when the core of a U is added (CompleteOpenCore).
       auto measure = [&]() {
         const internal::Photometry p = internal::MeasureBlob(band, k, photometry, &b);
-        if (p.rejected_unmeasured)
-          reject_unmeasured(p.rejected);
-        else if (p.rejected)
-          d.rejected.push_back({b, p.rejected});
+        if (p.rejected) reject_unmeasured(p.rejected);
         return p;
       };
       internal::Photometry p = measure();

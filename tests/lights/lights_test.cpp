@@ -381,6 +381,28 @@ TEST(Detect, ANearWhitePatchThatJustCrossesTheKeyIsNotALight) {
   EXPECT_NE(error.find("min_peak_excess"), std::string::npos) << error;
 }
 
+// A keyed blob lying in something brighter than itself (a blue patch in a
+// white panel, its weakest channel below the panel's) has no flux above its
+// local background. It is rejected, and the rejection names where it is, in
+// the image's pixels as every other rejection does (it used to carry the
+// band's crop coordinates and no centroid).
+TEST(Detect, ABlobWithNoFluxAboveItsBackgroundIsRejectedWhereItIs) {
+  cv::Mat image(200, 300, CV_8UC3, cv::Scalar(30, 30, 30));
+  cv::rectangle(image, cv::Rect(180, 100, 40, 40), cv::Scalar(250, 250, 250), cv::FILLED);
+  cv::rectangle(image, cv::Rect(197, 117, 6, 6), cv::Scalar(255, 90, 90), cv::FILLED);
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection d = DetectLights(image, keyed);
+  bool found = false;
+  for (const auto& r : d.rejected) {
+    if (r.reason != "no flux above the local background") continue;
+    found = true;
+    EXPECT_EQ(r.blob.bbox, cv::Rect(197, 117, 6, 6));
+    EXPECT_LT((r.blob.centroid_px - Eigen::Vector2d(199.5, 119.5)).norm(), 1e-9);
+  }
+  EXPECT_TRUE(found) << d.rejected.size() << " rejected, " << d.blobs.size() << " blobs";
+}
+
 // A light whose centre lies beyond the image's edge shows a cap of its halo:
 // elongated along the edge and, beside close lights, under the key's 5 % of
 // the largest. It is kept (border-cut); a sliver of lit rim running into the
