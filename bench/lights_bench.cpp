@@ -126,8 +126,11 @@ void BM_OpenCvComponentsWholeFrame(benchmark::State& state) {
 void BM_Detect(benchmark::State& state) {
   SingleCore();
   const Scene& s = GetScene(static_cast<int>(state.range(0)), state.range(1) != 0);
+  // Buffers reused frame to frame, as FramePipeline does.
+  lights::DetectorWorkspace workspace;
   for (auto _ : state)
-    benchmark::DoNotOptimize(lights::DetectLights(s.image, lights::DetectorOptions{}));
+    benchmark::DoNotOptimize(
+        lights::DetectLights(s.image, lights::DetectorOptions{}, &workspace));
 }
 
 void BM_Match(benchmark::State& state) {
@@ -219,9 +222,10 @@ void BM_PoolDetect(benchmark::State& state) {
   const PoolFootage* p = PoolOrSkip(state);
   if (!p) return;
   std::size_t k = 0;
+  lights::DetectorWorkspace workspace;  // reused, as FramePipeline does
   for (auto _ : state)
-    benchmark::DoNotOptimize(
-        lights::DetectLights(p->frames[k++ % p->frames.size()], p->options.detector));
+    benchmark::DoNotOptimize(lights::DetectLights(p->frames[k++ % p->frames.size()],
+                                                  p->options.detector, &workspace));
 }
 
 void BM_PoolWholeFrame(benchmark::State& state) {
