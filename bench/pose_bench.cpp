@@ -40,6 +40,7 @@ struct Scene {
   CameraModel camera;
   std::vector<Eigen::Vector3d> points;
   std::vector<Trial> trials;
+  double sigma_px = 0;  // the pixel noise the trials were drawn with
   double crlb_rot_rms_deg = 0, crlb_pos_rms_mm = 0;
 };
 
@@ -49,6 +50,7 @@ Scene MakeScene(const std::string& name, std::vector<Eigen::Vector3d> points,
   s.name = name;
   s.camera = MakePinholeCamera(1000.0, 1280, 960);
   s.points = std::move(points);
+  s.sigma_px = sigma_px;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> prior_noise(0.0, 1.0);
   DockingPoseSampler sampler;
@@ -88,6 +90,7 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
                  [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
                    PoseEstimatorOptions o;
                    o.compute_covariance = false;
+                   o.pixel_sigma_px = s.sigma_px;
                    const PoseEstimate e = EstimatePose(s.camera, s.points, t.pixels, o);
                    if (!e.ok()) return std::nullopt;
                    return e.best().cam_from_station;
@@ -95,7 +98,7 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
   m.emplace_back("dockbench RPnP + refine + covariance",
                  [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
                    PoseEstimatorOptions o;
-                   o.pixel_sigma_px = 1.0;
+                   o.pixel_sigma_px = s.sigma_px;
                    const PoseEstimate e = EstimatePose(s.camera, s.points, t.pixels, o);
                    if (!e.ok()) return std::nullopt;
                    return e.best().cam_from_station;
@@ -105,6 +108,7 @@ std::vector<std::pair<std::string, Method>> Methods(bool planar) {
                    [](const Scene& s, const Trial& t) -> std::optional<Rigid3d> {
                      PoseEstimatorOptions o;
                      o.compute_covariance = false;
+                     o.pixel_sigma_px = s.sigma_px;
                      o.refine_options.attitude_prior = t.prior;
                      const PoseEstimate e = EstimatePose(s.camera, s.points, t.pixels, o);
                      if (!e.ok()) return std::nullopt;
