@@ -6,7 +6,8 @@
 # and a fixed number of inputs per target (2 to 6 s each here, two targets
 # at a time; CI's whole run has to stay under 20 minutes on 2 cores, so the
 # budgets are 60 % of the previous ones since the Python module joined the
-# build, 2026-12-15). For
+# build, 2026-12-15; fuzz_matcher's 40 became 200 when the pose refinement
+# got twice as fast, 2026-12-21: 3 s). For
 # exploratory runs set FUZZ_SECONDS to fuzz each target for that long with a
 # random seed instead. A crash stops the script; the input that caused it is
 # kept in build-san/crashes/<target>/ and, once fixed, joins the corpus as a
@@ -15,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 declare -A runs=([fuzz_layout]=15000 [fuzz_camera]=9000 [fuzz_observations]=50000
                  [fuzz_envelope]=9000 [fuzz_study]=4000 [fuzz_target]=36000 [fuzz_solvers]=1200
-                 [fuzz_detection_cache]=21000 [fuzz_survey]=36000 [fuzz_matcher]=40
+                 [fuzz_detection_cache]=21000 [fuzz_survey]=36000 [fuzz_matcher]=200
                  [fuzz_image]=2500 [fuzz_detector]=3000)
 # Longest first, so that the two lanes end together.
 targets=(fuzz_layout fuzz_camera fuzz_target fuzz_observations fuzz_detection_cache fuzz_survey
