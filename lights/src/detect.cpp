@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "blob_photometry.h"
+#include "mask_rows.h"
 
 namespace dockbench::lights {
 namespace {
@@ -101,9 +102,20 @@ void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& k
   cv::compare(planes[light], key.min_level * full_scale, ws->bright, cv::CMP_GE);
   cv::compare(ws->excess, key.min_excess * full_scale, ws->mask, cv::CMP_GE);
   cv::bitwise_and(ws->mask, ws->bright, ws->mask);
-  cv::findContours(ws->mask, ws->outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   ws->filled.create(ws->mask.size(), CV_8U);
   ws->filled.setTo(cv::Scalar(0));
+  // Outlines only over the rows the key holds: the rows around them are
+  // empty, and findContours pads its input with zeros, so they are the same
+  // outlines as the whole frame's.
+  int r0 = 0, r1 = ws->mask.rows - 1;
+  while (r0 <= r1 && !internal::RowHasNonZero(ws->mask, r0)) ++r0;
+  while (r1 >= r0 && !internal::RowHasNonZero(ws->mask, r1)) --r1;
+  if (r0 > r1) {  // nothing keyed
+    ws->outlines.clear();
+    return;
+  }
+  cv::findContours(ws->mask.rowRange(r0, r1 + 1), ws->outlines, cv::RETR_EXTERNAL,
+                   cv::CHAIN_APPROX_SIMPLE, cv::Point(0, r0));
   cv::drawContours(ws->filled, ws->outlines, -1, cv::Scalar(255), cv::FILLED);
   cv::bitwise_and(ws->filled, ws->bright, ws->filled);
   cv::bitwise_or(ws->mask, ws->filled, ws->mask);
@@ -327,7 +339,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   const int margin = 6;
   std::vector<std::pair<int, int>> bands;
   for (int r = 0; r < mask.rows; ++r) {
-    if (cv::countNonZero(mask.row(r)) == 0) continue;
+    if (!internal::RowHasNonZero(mask, r)) continue;
     if (!bands.empty() && r - bands.back().second <= 2 * margin)
       bands.back().second = r;
     else

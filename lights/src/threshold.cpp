@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "mask_rows.h"
+
 namespace dockbench::lights {
 
 bool ChannelSelection::Validate(std::string* error) const {
@@ -226,7 +228,8 @@ void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half,
                    cv::Mat* mask, cv::Mat* above_buffer) {
   const int rows = channel.rows, cols = channel.cols;
   // Rows without a pixel above the floor (most of them) are skipped whole.
-  // (countNonZero per row: cv::reduce is 20x slower on 8-bit rows.)
+  // (An OR per row: cv::reduce is 20x slower on 8-bit rows, and
+  // cv::countNonZero costs more in its call than in the row.)
   cv::Mat& above = *above_buffer;
   // One number where every tile has the frame's floor (the usual frame):
   // comparing with a number costs a fraction of comparing with an image.
@@ -235,7 +238,7 @@ void ThresholdRows(const cv::Mat& channel, const cv::Mat& integral, int half,
   else
     cv::compare(channel, floor_level, above, cv::CMP_GT);
   for (int r = 0; r < rows; ++r) {
-    if (cv::countNonZero(above.row(r)) == 0) continue;
+    if (!internal::RowHasNonZero(above, r)) continue;
     const Pixel* in = channel.ptr<Pixel>(r);
     const std::uint8_t* is_above = above.ptr<std::uint8_t>(r);
     std::uint8_t* out = mask->ptr<std::uint8_t>(r);
