@@ -20,12 +20,14 @@ double Median(std::vector<double>* v) {
 }
 
 // The median of the unlabelled pixels on the ring `margin` outside box, or
-// fallback when fewer than four of them are in the plane.
+// fallback when fewer than four of them are in the plane. buffer: reused
+// across the calls of one blob.
 double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Rect& box,
-                       int margin, double fallback) {
+                       int margin, double fallback, std::vector<double>* buffer) {
   const cv::Rect grown(box.x - margin, box.y - margin, box.width + 2 * margin,
                        box.height + 2 * margin);
-  std::vector<double> values;
+  std::vector<double>& values = *buffer;
+  values.clear();
   auto take = [&](int r, int c) {
     if (r < 0 || c < 0 || r >= plane.rows || c >= plane.cols) return;
     if (labels.at<int>(r, c) != 0) return;
@@ -113,7 +115,8 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     out.rejected = "weakly coloured";
     return out;
   }
-  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median);
+  std::vector<double> ring;  // LocalBackground's buffer
+  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
   // A keyed blob's core: pixels within 20 % of its peak in the weakest
   // channel. A halo's far side may lie on a bright rim or vane that lifts
   // this channel too, but not to the core's level.
@@ -184,7 +187,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     for (int ch = 0; ch < 3; ++ch)
       colour[ch] =
           std::max(0.0, colour[ch] / b->area_px -
-                            LocalBackground(crop.planes[ch], labels, box, 3, 0.0));
+                            LocalBackground(crop.planes[ch], labels, box, 3, 0.0, &ring));
   } else {
     colour.setConstant(b->peak - bg);
   }
