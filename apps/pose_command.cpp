@@ -30,7 +30,7 @@ struct PoseArgs {
   // Image mode.
   std::string image_path, images_path, video_path, annotate_dir, survey_path, report_dir;
   bool no_plots = false;
-  bool track = false, quiet = false;
+  bool track = false, quiet = false, no_second_look = false;
   int frame_stride = 1;
   std::vector<int> roi;  // x, y, w, h
   std::string channel = "auto", merge = "distance", colour_key = "off", field = "frame";
@@ -62,6 +62,7 @@ constexpr const char* kPixelModeOnly[] = {
 constexpr const char* kImageModeOnly[] = {"--annotate",
                                           "--survey",
                                           "--track",
+                                          "--no-second-look",
                                           "--roi",
                                           "--frame-stride",
                                           "--channel",
@@ -142,6 +143,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   o.layout_sigma_mm = a.layout_sigma_mm;
   o.attitude_prior = pose_options.refine_options.attitude_prior;
   o.track = a.track;
+  o.second_look = !a.no_second_look;
   o.field = a.field;
   if (a.frame_stride < 1) throw InputError("--frame-stride: must be >= 1");
   std::string error;
@@ -322,6 +324,10 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
       "navigation fix");
   cmd->add_flag("--track", args->track,
                 "Seed each frame's correspondence with the previous frame's pose");
+  cmd->add_flag(
+      "--no-second-look", args->no_second_look,
+      "With a colour key: do not look again, where a frame's pose puts a light the "
+      "detection missed, for its white core (docs/lights.md, the second look)");
   cmd->add_option("--roi", args->roi,
                   "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)")
       ->delimiter(',')

@@ -11,6 +11,7 @@ add_library(dockbench_lights
   src/match.cpp
   src/match_stages.cpp
   src/pose_frames.cpp
+  src/second_look.cpp
   src/sequence_report.cpp
   src/threshold.cpp
 )

@@ -148,7 +148,8 @@ class LightPoser:
                  roi: Optional[Sequence[int]] = None, centroid_sigma_px: float = 0.0,
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
-                 track: bool = False, field: str = "frame") -> None: ...
+                 track: bool = False, field: str = "frame",
+                 second_look: bool = True) -> None: ...
     def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
         """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
     @property

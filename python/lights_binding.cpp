@@ -56,7 +56,7 @@ py::dict BlobArrays(const std::vector<lights::Blob>& blobs) {
   py::array_t<double> centroid({n, py::ssize_t{2}}), colour({n, py::ssize_t{3}});
   py::array_t<double> sigma(n), flux(n), peak(n), elongation(n), fill(n);
   py::array_t<int> area(n), fragments(n);
-  py::array_t<bool> saturated(n), border_cut(n);
+  py::array_t<bool> saturated(n), border_cut(n), found_at_prediction(n);
   auto c = centroid.mutable_unchecked<2>();
   auto col = colour.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < n; ++i) {
@@ -73,12 +73,14 @@ py::dict BlobArrays(const std::vector<lights::Blob>& blobs) {
     fragments.mutable_at(i) = b.fragments;
     saturated.mutable_at(i) = b.saturated;
     border_cut.mutable_at(i) = b.border_cut;
+    found_at_prediction.mutable_at(i) = b.found_at_prediction;
   }
   return py::dict("centroid_px"_a = centroid, "centroid_sigma_px"_a = sigma,
                   "area_px"_a = area, "flux"_a = flux, "peak"_a = peak,
                   "saturated"_a = saturated, "elongation"_a = elongation, "fill"_a = fill,
                   "colour_bgr"_a = colour, "fragments"_a = fragments,
-                  "border_cut"_a = border_cut);
+                  "border_cut"_a = border_cut,
+                  "found_at_prediction"_a = found_at_prediction);
 }
 
 // One frame through the pipeline, as `dockbench pose --images` prints it.
@@ -142,7 +144,7 @@ lights::FramePoseOptions PoseOptionsOf(
     const std::optional<std::vector<int>>& roi, double centroid_sigma_px,
     double layout_sigma_mm,
     const std::optional<std::tuple<double, double, double>>& attitude_prior, bool track,
-    const std::string& field) {
+    const std::string& field, bool second_look) {
   lights::FramePoseOptions o;
   o.channel = channel;
   o.threshold_window_px = threshold_window_px;
@@ -158,6 +160,7 @@ lights::FramePoseOptions PoseOptionsOf(
   }
   o.track = track;
   o.field = field;
+  o.second_look = second_look;
   return o;
 }
 
@@ -237,9 +240,10 @@ void BindLights(py::module_& m) {
       .def_property_readonly(
           "blobs",
           [](const LightFrame& f) { return BlobArrays(f.pose.lights.detection.blobs); },
-          "Dict of arrays, brightest first: centroid_px (B, 2), centroid_sigma_px,\n"
-          "area_px, flux, peak, saturated, elongation, fill, colour_bgr (B, 3),\n"
-          "fragments, border_cut.")
+          "Dict of arrays, brightest first (the second look's finds after the\n"
+          "detection's): centroid_px (B, 2), centroid_sigma_px, area_px, flux, peak,\n"
+          "saturated, elongation, fill, colour_bgr (B, 3), fragments, border_cut,\n"
+          "found_at_prediction.")
       .def_property_readonly("detection", &Detection,
                              "Dict: status, message, components (before rejection), "
                              "colour, colour_keyed,\n"
@@ -276,24 +280,26 @@ void BindLights(py::module_& m) {
                       const std::string& colour_key, std::optional<std::vector<int>> roi,
                       double centroid_sigma_px, double layout_sigma_mm,
                       std::optional<std::tuple<double, double, double>> attitude_prior,
-                      bool track, const std::string& field) {
+                      bool track, const std::string& field, bool second_look) {
             return std::make_unique<LightPoser>(
                 camera, layout,
                 PoseOptionsOf(channel, threshold_window_px, threshold_percent, merge,
                               colour_key, roi, centroid_sigma_px, layout_sigma_mm,
-                              attitude_prior, track, field));
+                              attitude_prior, track, field, second_look));
           }),
           "camera"_a, "layout"_a, py::kw_only(), "channel"_a = "auto",
           "threshold_window_px"_a = 0, "threshold_percent"_a = 15.0,
           "merge"_a = "distance", "colour_key"_a = "off", "roi"_a = py::none(),
           "centroid_sigma_px"_a = 0.0, "layout_sigma_mm"_a = 0.0,
           "attitude_prior"_a = py::none(), "track"_a = false, "field"_a = "frame",
+          "second_look"_a = true,
           "Options as `dockbench pose --images`: channel (auto, gray, blue, green, red,\n"
           "max, weights), threshold_window_px (0: image size / 8), threshold_percent,\n"
           "merge (distance, kmeans, none), colour_key (off, layout, blue, green, red),\n"
           "roi [x, y, width, height], centroid_sigma_px (0: each blob's own),\n"
           "layout_sigma_mm, attitude_prior (pitch_deg, roll_deg, sigma_deg), track,\n"
-          "field (frame, even, odd: one field of interlaced video). ValueError naming\n"
+          "field (frame, even, odd: one field of interlaced video), second_look (off:\n"
+          "--no-second-look). ValueError naming\n"
           "the option when one is bad.")
       .def("process", &LightPoser::Process, "image"_a, "name"_a = "",
            "One image: (H, W) or (H, W, 3) BGR, uint8 or uint16, the camera's size\n"

@@ -233,6 +233,21 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
 
 }  // namespace
 
+cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
+  auto dead = [&](const cv::Mat& line) {
+    double max_value = 0.0;
+    cv::minMaxLoc(line.reshape(1), nullptr, &max_value);
+    return max_value < dead_level;
+  };
+  int left = 0, right = region.cols, top = 0, bottom = region.rows;
+  // At most a quarter of the region from each side: a dark frame is not a border.
+  while (left < region.cols / 4 && dead(region.col(left))) ++left;
+  while (right > region.cols - region.cols / 4 && dead(region.col(right - 1))) --right;
+  while (top < region.rows / 4 && dead(region.row(top))) ++top;
+  while (bottom > region.rows - region.rows / 4 && dead(region.row(bottom - 1))) --bottom;
+  return cv::Rect(left, top, right - left, bottom - top);
+}
+
 Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,
                        Blob* b) {
   return crop.channel.depth() == CV_8U ? Measure<std::uint8_t>(crop, k, context, b)

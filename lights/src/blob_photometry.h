@@ -43,6 +43,11 @@ struct Photometry {
   int completed_area_px = 0;
 };
 
+// The part of `region` inside its dead edge bands: columns (rows) from each
+// edge whose brightest pixel stays under dead_level in every channel (the
+// black border of analogue video), at most a quarter of the region per side.
+cv::Rect LiveRegion(const cv::Mat& region, double dead_level);
+
 // Measures component k of *crop.labels into *b, whose bbox (crop pixels)
 // and area are the component's on entry; the centroid comes out in image
 // pixels, the bbox stays in crop pixels.

@@ -176,22 +176,6 @@ bool CompleteOpenCore(int k, double level, const cv::Mat& weakest, const cv::Mat
   return true;
 }
 
-// The part of `region` inside its dead edge bands (see DetectLights).
-cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
-  auto dead = [&](const cv::Mat& line) {
-    double max_value = 0.0;
-    cv::minMaxLoc(line.reshape(1), nullptr, &max_value);
-    return max_value < dead_level;
-  };
-  int left = 0, right = region.cols, top = 0, bottom = region.rows;
-  // At most a quarter of the region from each side: a dark frame is not a border.
-  while (left < region.cols / 4 && dead(region.col(left))) ++left;
-  while (right > region.cols - region.cols / 4 && dead(region.col(right - 1))) --right;
-  while (top < region.rows / 4 && dead(region.row(top))) ++top;
-  while (bottom > region.rows - region.rows / 4 && dead(region.row(bottom - 1))) --bottom;
-  return cv::Rect(left, top, right - left, bottom - top);
-}
-
 }  // namespace
 
 bool ColourKeyOptions::Validate(std::string* error) const {
@@ -320,7 +304,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   // footage has 11 black columns on the left): a light reaching one is cut
   // as at the image's edge. A band is columns (rows) from the edge whose
   // brightest pixel stays under 2 % of full scale in every channel.
-  const cv::Rect live = LiveRegion(region, 0.02 * full_scale);
+  const cv::Rect live = internal::LiveRegion(region, 0.02 * full_scale);
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
     return fail(DetectionStatus::kSaturated,

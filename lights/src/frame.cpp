@@ -1,6 +1,10 @@
 #include "dockbench/lights/frame.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include "dockbench/lights/second_look.h"
 
 namespace dockbench::lights {
 namespace {
@@ -66,7 +70,89 @@ std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera,
   }
   auto matcher = LightMatcher::Create(camera, layout, o.match, error);
   if (!matcher) return std::nullopt;
-  return FramePipeline(camera, o, std::move(*matcher));
+  return FramePipeline(camera, layout, o, std::move(*matcher));
+}
+
+int FramePipeline::LookAgain(const cv::Mat& image, const LightDetection& detection,
+                             MatchResult* match, std::vector<Blob>* blobs) const {
+  const auto& landmarks = layout_.landmarks;
+  int added = 0;
+  for (int l = 0; l < static_cast<int>(landmarks.size()); ++l) {
+    const LightAssignment& best = match->best;
+    if (best.blob_of_light[l] >= 0) continue;
+    const Eigen::Vector3d p_cam =
+        best.cam_from_station * landmarks[l].position_in_station_mm;
+    if (!(p_cam.z() > 0.0)) continue;
+    const auto predicted = Project(camera_, p_cam);
+    if (!predicted) continue;
+    // The window: three times the light's pixel uncertainty, the fit's own
+    // residuals and the stated layout error at the light's depth.
+    const double layout_px = camera_.fx_px * options_.match.layout_sigma_mm / p_cam.z();
+    const double radius_px =
+        std::clamp(3.0 * std::hypot(best.rms_px, layout_px), 8.0, 48.0);
+    std::optional<Blob> found =
+        FindKeyedLightNear(image, options_.detector, detection, *predicted, radius_px);
+    if (!found) continue;
+    // A blob the detection gave there already had its chance in the match.
+    bool taken = false;
+    for (const Blob& b : *blobs)
+      taken = taken || (b.bbox & found->bbox).area() > 0 ||
+              (b.centroid_px - found->centroid_px).norm() < 3.0;
+    if (taken) continue;
+    blobs->push_back(*found);
+    std::optional<MatchResult> extended = matcher_.Extend(
+        *blobs, detection.colour, *match, {{l, static_cast<int>(blobs->size()) - 1}});
+    if (extended) {
+      *match = std::move(*extended);
+      ++added;
+    } else {
+      blobs->pop_back();
+    }
+  }
+  return added;
+}
+
+void FramePipeline::SecondLook(const cv::Mat& image, FrameResult* f) const {
+  if (f->match.ok()) {
+    std::vector<Blob> blobs = f->detection.blobs;
+    if (LookAgain(image, f->detection, &f->match, &blobs) > 0)
+      f->detection.blobs = std::move(blobs);
+    return;
+  }
+  if (f->match.status != MatchStatus::kAmbiguous) return;
+  // Assignments that explain the image equally well predict their missing
+  // lights in different places: the one whose predictions are there, alone,
+  // explains more of the image, which the matcher ranks first.
+  std::vector<LightAssignment> candidates = {f->match.best};
+  candidates.insert(candidates.end(), f->match.alternatives.begin(),
+                    f->match.alternatives.end());
+  int most = 0, with_most = 0;
+  MatchResult chosen;
+  std::vector<Blob> chosen_blobs;
+  for (const LightAssignment& a : candidates) {
+    MatchResult m = f->match;
+    m.status = MatchStatus::kOk;
+    m.best = a;
+    m.alternatives.clear();
+    std::vector<Blob> blobs = f->detection.blobs;
+    const int added = LookAgain(image, f->detection, &m, &blobs);
+    if (added > most) {
+      most = added;
+      with_most = 1;
+      chosen = std::move(m);
+      chosen_blobs = std::move(blobs);
+    } else if (added == most && added > 0) {
+      ++with_most;
+    }
+  }
+  if (with_most != 1) return;
+  chosen.message = "the second look decided between " +
+                   std::to_string(candidates.size()) +
+                   " assignments: " + std::to_string(most) +
+                   " more light(s) where this one "
+                   "puts them";
+  f->match = std::move(chosen);
+  f->detection.blobs = std::move(chosen_blobs);
 }
 
 FrameResult FramePipeline::Process(const cv::Mat& image) {
@@ -95,6 +181,7 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     const auto t0 = std::chrono::steady_clock::now();
     f.match = matcher_.Match(f.detection.blobs, f.detection.colour,
                              options_.track ? previous_ : std::nullopt);
+    if (options_.second_look && f.detection.colour_keyed) SecondLook(image, &f);
     f.match_ms = MsSince(t0);
     f.status = MatchStatusName(f.match.status);
     f.message = f.match.message;

@@ -265,4 +265,59 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   return result;
 }
 
+std::optional<MatchResult> LightMatcher::Extend(
+    const std::vector<Blob>& blobs, bool colour_image, const MatchResult& base,
+    const std::vector<std::pair<int, int>>& added) const {
+  const int M = static_cast<int>(layout_.landmarks.size());
+  if (!base.ok() || static_cast<int>(base.best.blob_of_light.size()) != M ||
+      added.empty())
+    return std::nullopt;
+  const UsableViews usable = MakeUsableViews(camera_, blobs, options_);
+  const std::vector<BlobView>& views = usable.views;
+  std::vector<int> view_of_blob(blobs.size(), -1);
+  for (int v = 0; v < static_cast<int>(views.size()); ++v)
+    view_of_blob[views[v].index] = v;
+  std::vector<int> blob_of_light = base.best.blob_of_light;
+  for (const auto& [light, blob] : added) {
+    if (light < 0 || light >= M || blob_of_light[light] >= 0 || blob < 0 ||
+        blob >= static_cast<int>(blobs.size()))
+      return std::nullopt;
+    blob_of_light[light] = blob;
+  }
+  std::vector<std::pair<int, int>> pairs;
+  for (int l = 0; l < M; ++l) {
+    if (blob_of_light[l] < 0) continue;
+    const int v = blob_of_light[l] < static_cast<int>(view_of_blob.size())
+                      ? view_of_blob[blob_of_light[l]]
+                      : -1;
+    if (v < 0) return std::nullopt;
+    pairs.push_back({l, v});
+  }
+  AssignmentSearch search(camera_, layout_, options_, cues_, colour_image, views);
+  LightAssignment a;
+  if (!search.Score(pairs, base.best.cam_from_station,
+                    AssignmentSearch::ScoreMode::kRefine, &a) ||
+      !search.LitSide(a.cam_from_station))
+    return std::nullopt;
+  MatchResult result;
+  result.status = MatchStatus::kOk;
+  result.message = base.message;
+  result.method = base.method;
+  result.hypotheses = base.hypotheses;
+  result.best = a;
+  const std::vector<bool> used =
+      FinishPose(camera_, layout_, blobs, views, search.refine_options(), &result);
+  // base's reasons where it gave one (a reflection, say); a blob base's own
+  // assignment used and this one does not is unexplained.
+  result.unmatched = usable.unusable;
+  for (const BlobView& v : views) {
+    if (used[v.index]) continue;
+    UnmatchedBlob u{v.index, "not explained by the layout"};
+    for (const UnmatchedBlob& b : base.unmatched)
+      if (b.blob == v.index) u.reason = b.reason;
+    result.unmatched.push_back(u);
+  }
+  return result;
+}
+
 }  // namespace dockbench::lights

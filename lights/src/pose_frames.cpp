@@ -50,6 +50,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
   o.match.layout_sigma_mm = options.layout_sigma_mm;
   o.match.attitude_prior = options.attitude_prior;
   o.track = options.track;
+  o.second_look = options.second_look;
   return o;
 }
 
@@ -159,6 +160,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
     entry["sigma_px"] = b.centroid_sigma_px;
     entry["area_px"] = b.area_px;
     if (b.border_cut) entry["border_cut"] = true;
+    if (b.found_at_prediction) entry["found_at_prediction"] = true;
     return entry;
   };
   json unmatched = json::array();

@@ -19,6 +19,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/target.h"
+#include "drawn_lights.h"
 
 namespace dockbench {
 namespace {
@@ -834,6 +835,7 @@ TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
       {"--centroid-sigma", "0.3"},
       {"--layout-sigma", "20"},
       {"--colour-key", "blue"},
+      {"--no-second-look"},
       {"--report", (dir / "r").string()},
       {"--no-plots"}};
   for (const auto& option : image_only) {
@@ -1061,6 +1063,55 @@ TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
     EXPECT_NE(bad.err.find(c.message), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(dir / "bad.yaml"));
   }
+}
+
+// The second look on a frame of the paper's ring drawn as pool LEDs, one
+// of them washed out and combed as on the funnel's rim: the output names the
+// light it found where the pose put it; --no-second-look leaves it out.
+TEST_F(CliTest, PoseSaysWhichLightTheSecondLookFoundAndNoSecondLookLeavesItOut) {
+  std::string error;
+  const auto camera = io::ReadCameraFile(kCamera, &error);
+  const auto layout = io::ReadLayoutFile(kLayout, &error);
+  ASSERT_TRUE(camera && layout) << error;
+  const Rigid3d truth = MakeCamFromStation({8.0, -5.0, 10.0}, {150.0, -100.0, 3000.0});
+  cv::Mat image(camera->height_px, camera->width_px, CV_8UC3, cv::Scalar(80, 100, 105));
+  std::vector<Eigen::Vector2d> px;
+  for (const auto& l : layout->landmarks) {
+    px.push_back(*Project(*camera, truth * l.position_in_station_mm));
+    test_fixtures::DrawBlueLed(&image, px.back(), 8.0);
+  }
+  test_fixtures::WashOutAndComb(&image, px[2], 13.0, 2);
+  const fs::path frames = dir / "frames";
+  fs::create_directories(frames);
+  ASSERT_TRUE(cv::imwrite((frames / "frame.png").string(), image));
+  const auto ypr = YawPitchRollFromRotation(truth.rotation);
+  const std::string prior =
+      std::to_string(ypr.pitch_deg) + "," + std::to_string(ypr.roll_deg) + ",5";
+  auto lights = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {
+        "pose",          "--camera",     kCamera, "--layout",         kLayout, "--images",
+        frames.string(), "--colour-key", "blue",  "--attitude-prior", prior};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "ok") << r.out;
+    return j["lights"];
+  };
+  const nlohmann::json with = lights({});
+  ASSERT_EQ(with.size(), 8u);
+  int found = 0;
+  for (const auto& l : with)
+    if (l.value("found_at_prediction", false)) {
+      ++found;
+      EXPECT_EQ(l["id"], layout->landmarks[2].id);
+      EXPECT_NEAR(l["pixel"][0].get<double>(), px[2].x(), 1.0);
+      EXPECT_NEAR(l["pixel"][1].get<double>(), px[2].y(), 1.0);
+    }
+  EXPECT_EQ(found, 1);
+  const nlohmann::json without = lights({"--no-second-look"});
+  EXPECT_EQ(without.size(), 7u);
+  for (const auto& l : without) EXPECT_FALSE(l.contains("found_at_prediction"));
 }
 
 TEST_F(CliTest, PoseOnImagesBadInput) {

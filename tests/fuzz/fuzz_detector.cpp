@@ -4,11 +4,13 @@
 // lights, merged ones and specks all occur. Flags: colour key, 16-bit depth,
 // gray image, a region of interest, merging. Whatever the image, the detector
 // returns a status; every blob it keeps lies inside the image with finite
-// figures, and every rejection says why.
+// figures, and every rejection says why; so does a second look
+// (second_look.h) at a prediction from the same bytes.
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "dockbench/lights/detect.h"
+#include "dockbench/lights/second_look.h"
 #include "fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size) {
@@ -53,5 +55,27 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     FUZZ_CHECK((b.bbox & cv::Rect(0, 0, width, height)) == b.bbox);
   }
   for (const auto& r : d.rejected) FUZZ_CHECK(!r.reason.empty());
+  // The second look at a prediction anywhere near the image, with any
+  // radius: a light it finds is a blob like the detection's, inside the
+  // region of interest.
+  const double look_u = (size > 5 ? data[4] : 0) % (width + 20) - 10.0;
+  const double look_v = (size > 6 ? data[5] : 0) % (height + 20) - 10.0;
+  const double look_radius = (size > 7 ? data[6] : 0) % 60;
+  const std::optional<dockbench::lights::Blob> found =
+      dockbench::lights::FindKeyedLightNear(image, options, d,
+                                            Eigen::Vector2d(look_u, look_v), look_radius);
+  if (found) {
+    FUZZ_CHECK(d.colour_keyed && found->found_at_prediction);
+    FUZZ_CHECK(found->centroid_px.allFinite());
+    const cv::Rect region =
+        options.roi.area() > 0 ? options.roi : cv::Rect(0, 0, width, height);
+    FUZZ_CHECK(found->centroid_px.x() >= region.x - 0.5 &&
+               found->centroid_px.x() <= region.x + region.width - 0.5);
+    FUZZ_CHECK(found->centroid_px.y() >= region.y - 0.5 &&
+               found->centroid_px.y() <= region.y + region.height - 0.5);
+    FUZZ_CHECK(std::isfinite(found->centroid_sigma_px) && found->centroid_sigma_px > 0.0);
+    FUZZ_CHECK(found->area_px >= 1 && (found->bbox & region) == found->bbox);
+    FUZZ_CHECK(std::isfinite(found->flux) && found->colour_bgr.allFinite());
+  }
   return 0;
 }

@@ -11,6 +11,7 @@
 #include "dockbench/navigation/survey.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
+#include "drawn_lights.h"
 #include "fixtures.h"
 #include "pipeline.h"
 #include "test_random.h"
@@ -18,6 +19,7 @@
 namespace dockbench::lights {
 namespace {
 
+using test_fixtures::DrawBlueLed;
 using test_fixtures::FixtureCamera;
 using test_fixtures::FixtureLayout;
 using test_fixtures::FrontPose;
@@ -243,21 +245,6 @@ TEST(Detect, KMeansMergingInThePipelineExpectsTheLayoutsLights) {
   auto pipeline = FramePipeline::Create(cam, layout, o, &error);
   ASSERT_TRUE(pipeline) << error;
   EXPECT_EQ(pipeline->Process(cut).detection.blobs.size(), 8u);
-}
-
-// A blue LED as the pool footage shows one (docs/lights.md): a saturated
-// white core inside a saturated blue halo whose green and red fall off faster.
-void DrawBlueLed(cv::Mat* image, const Eigen::Vector2d& centre_px, double halo_px) {
-  for (int r = 0; r < image->rows; ++r)
-    for (int c = 0; c < image->cols; ++c) {
-      const double d2 = (Eigen::Vector2d(c, r) - centre_px).squaredNorm();
-      const double t = std::exp(-d2 / (2.0 * halo_px * halo_px));
-      auto& p = image->at<cv::Vec3b>(r, c);
-      const double add[3] = {400.0 * t, 300.0 * std::pow(t, 1.5),
-                             250.0 * std::pow(t, 3.0)};
-      for (int ch = 0; ch < 3; ++ch)
-        p[ch] = cv::saturate_cast<std::uint8_t>(std::max<double>(p[ch], p[ch] + add[ch]));
-    }
 }
 
 TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {

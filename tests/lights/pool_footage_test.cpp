@@ -150,12 +150,6 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
   const auto labels = ReadLabels();
   ASSERT_EQ(labels.size(), 30u);
-  const std::map<std::string, std::string> known_failures = {
-      {"frame_6415.jpg",
-       "light 4 (combed, on the funnel's rim) is not keyed; the 4 others are named "
-       "right"},
-  };
-
   const Pool pool = PoolSetUp();
   std::string error;
   int checked = 0, passed = 0;
@@ -194,17 +188,13 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
       }
       const bool ok = why.empty();
       passed += ok;
-      if (known_failures.count(name)) {
-        EXPECT_FALSE(ok) << name << " now passes: remove it from the known failures ("
-                         << known_failures.at(name) << ")";
-        std::printf("pool labels: %s, a known failure:%s (%s)\n", name.c_str(),
-                    why.c_str(), f.status.c_str());
-      } else
-        EXPECT_TRUE(ok) << name << ":" << why;
+      EXPECT_TRUE(ok) << name << ":" << why;
     }
   }
   EXPECT_EQ(checked, 12);
-  EXPECT_EQ(passed, 11);
+  // 11 until the second look (2026-12-22): light 4 of 6415, combed on the
+  // funnel's rim, was not keyed.
+  EXPECT_EQ(passed, 12);
   std::printf(
       "pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n",
       passed, checked);

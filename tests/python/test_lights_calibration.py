@@ -60,6 +60,8 @@ def assert_frame_is_the_commands(frame, record, layout_ids):
             assert index == light["blob"]
             assert np.array_equal(frame.blobs["centroid_px"][index], light["pixel"])
             assert frame.blobs["centroid_sigma_px"][index] == light["sigma_px"]
+            assert (bool(frame.blobs["found_at_prediction"][index]) ==
+                    light.get("found_at_prediction", False))
     assert [u[0] for u in frame.assignment["unmatched"]] == [
         u["blob"] for u in record["unmatched_blobs"]]
 
@@ -84,10 +86,11 @@ def test_light_poser_gives_the_commands_frames(rendered, kind):
 def test_light_poser_tracks_with_the_commands_options(rendered):
     camera = dockbench.Camera.load(CAMERA)
     layout = dockbench.Layout.load(LAYOUT)
-    options = ["--track", "--attitude-prior", "0,0,20", "--merge", "none"]
+    options = ["--track", "--attitude-prior", "0,0,20", "--merge", "none",
+               "--no-second-look"]
     records = cli_poses(CAMERA, LAYOUT, rendered["bgr8"], *options)
     poser = dockbench.LightPoser(camera, layout, track=True, attitude_prior=(0, 0, 20),
-                                 merge="none")
+                                 merge="none", second_look=False)
     for path, record in zip(frames_of(rendered["bgr8"]), records):
         frame = poser.process(dockbench.read_image(path))
         assert frame.tracking == record["tracking"]

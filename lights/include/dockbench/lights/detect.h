@@ -44,6 +44,9 @@ struct Blob {
   // edge is round (the disc it may have been), that union is what the shape
   // test (max_elongation) and the colour key's area test judge.
   bool border_cut = false;
+  // Found by the second look (second_look.h) where the pose put a light the
+  // detection had not given, not by the detection itself.
+  bool found_at_prediction = false;
 };
 
 struct RejectedBlob {

@@ -17,6 +17,11 @@ struct FramePipelineOptions {
   // Use the previous frame's pose to seed the correspondence and to choose
   // between symmetric assignments.
   bool track = false;
+  // After a pose, look again for each light the pose puts in the image but
+  // the detection missed (second_look.h), and keep those the matcher's gate
+  // accepts; of an ambiguous result's assignments, the one alone to gain
+  // lights so becomes the result. Colour-keyed detection only.
+  bool second_look = true;
 };
 
 struct FrameResult {
@@ -63,11 +68,21 @@ class FramePipeline {
   void ResetTrack() { previous_.reset(); }
 
  private:
-  FramePipeline(CameraModel camera, FramePipelineOptions options, LightMatcher matcher)
+  FramePipeline(CameraModel camera, Layout layout, FramePipelineOptions options,
+                LightMatcher matcher)
       : camera_(std::move(camera)),
+        layout_(std::move(layout)),
         options_(std::move(options)),
         matcher_(std::move(matcher)) {}
+  // The second look (FramePipelineOptions::second_look) on f's ok or
+  // ambiguous match.
+  void SecondLook(const cv::Mat& image, FrameResult* f) const;
+  // Each light match's (ok) pose puts in the image without a blob, looked for
+  // and, when the gate passes, added to *match and *blobs; how many.
+  int LookAgain(const cv::Mat& image, const LightDetection& detection, MatchResult* match,
+                std::vector<Blob>* blobs) const;
   CameraModel camera_;
+  Layout layout_;
   FramePipelineOptions options_;
   LightMatcher matcher_;
   std::optional<Rigid3d> previous_;

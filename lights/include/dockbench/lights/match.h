@@ -167,6 +167,14 @@ class LightMatcher {
   MatchResult Match(const std::vector<Blob>& blobs, bool colour_image,
                     const std::optional<Rigid3d>& predicted = std::nullopt) const;
 
+  // base (an ok result on a prefix of blobs) with more lights: its pairs and
+  // each (landmark index, blob index) of added, refined from its pose and
+  // gated as an answer is (the second look, second_look.h). nullopt when that
+  // does not pass, when a blob is not usable, or when base is not ok.
+  std::optional<MatchResult> Extend(const std::vector<Blob>& blobs, bool colour_image,
+                                    const MatchResult& base,
+                                    const std::vector<std::pair<int, int>>& added) const;
+
   // Landmark indices in cyclic order.
   const std::vector<int>& ring() const { return cues_.ring; }
   const LayoutCues& cues() const { return cues_; }

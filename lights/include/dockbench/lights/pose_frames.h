@@ -35,6 +35,7 @@ struct FramePoseOptions {
   double layout_sigma_mm = 0.0;    // how well the layout is known
   std::optional<AttitudePrior> attitude_prior;
   bool track = false;
+  bool second_look = true;      // off: --no-second-look
   std::string field = "frame";  // frame, even, odd (interlaced video)
   std::optional<navigation::StationSurvey> survey;
 };

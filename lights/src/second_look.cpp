@@ -1,0 +1,145 @@
+#include "dockbench/lights/second_look.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <opencv2/imgproc.hpp>
+
+#include "blob_photometry.h"
+
+namespace dockbench::lights {
+
+std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptions& o,
+                                       const LightDetection& detection,
+                                       const Eigen::Vector2d& predicted_px,
+                                       double radius_px) {
+  const ColourKeyOptions& key = o.colour_key;
+  const int light = key.colour == "blue"    ? 0
+                    : key.colour == "green" ? 1
+                    : key.colour == "red"   ? 2
+                                            : -1;
+  if (detection.status != DetectionStatus::kOk || !detection.colour_keyed || light < 0 ||
+      image.empty() || (image.channels() != 3 && image.channels() != 4) ||
+      !predicted_px.allFinite() || !(radius_px >= 1.0) || radius_px > 512.0)
+    return std::nullopt;
+  const cv::Rect full(0, 0, image.cols, image.rows);
+  const cv::Rect roi = o.roi.area() > 0 ? o.roi & full : full;
+  const double full_scale = image.depth() == CV_8U ? 255.0 : 65535.0;
+  // Dead bands are found on the whole region, as the detection found them.
+  cv::Mat region = image(roi);
+  if (image.channels() == 4) cv::cvtColor(region, region, cv::COLOR_BGRA2BGR);
+  const cv::Rect live = internal::LiveRegion(region, 0.02 * full_scale);
+  const Eigen::Vector2d p = predicted_px - Eigen::Vector2d(roi.x, roi.y);
+  if (!(std::abs(p.x()) < 1e6 && std::abs(p.y()) < 1e6)) return std::nullopt;
+  const int R = static_cast<int>(std::ceil(radius_px));
+  const cv::Rect window =
+      cv::Rect(static_cast<int>(std::lround(p.x())) - R,
+               static_cast<int>(std::lround(p.y())) - R, 2 * R + 1, 2 * R + 1) &
+      live;
+  if (window.width < 5 || window.height < 5) return std::nullopt;
+
+  std::vector<cv::Mat> planes;
+  cv::split(region(window), planes);
+  cv::Mat weakest, excess, bright, keyed, core;
+  cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], weakest);
+  cv::subtract(planes[light], weakest, excess);
+  cv::compare(planes[light], key.min_level * full_scale, bright, cv::CMP_GE);
+  cv::compare(excess, key.min_excess * full_scale, keyed, cv::CMP_GE);
+  cv::bitwise_and(keyed, bright, keyed);
+  cv::compare(weakest, key.min_level * full_scale, core, cv::CMP_GE);
+  cv::bitwise_and(core, bright, core);
+  cv::bitwise_and(core, ~keyed, core);
+  // Interlaced video of a moving light combs its core into alternate rows
+  // (the two fields, exposed 20 ms apart, shifted sideways); a vertical
+  // closing joins them again. Here only: over the whole frame the closing
+  // moved the centres of lights that were whole.
+  cv::morphologyEx(core, core, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, 3)));
+
+  cv::Mat labels, stats, centroids;
+  const int n =
+      cv::connectedComponentsWithStats(core, labels, stats, centroids, 8, CV_32S);
+  const Eigen::Vector2d centre = p - Eigen::Vector2d(window.x, window.y);
+  // The largest core within the radius: the combing's stray rows and the
+  // glints beside a light are smaller than its core.
+  int best = 0;
+  int best_area = 0;
+  for (int k = 1; k < n; ++k) {
+    const int x = stats.at<int>(k, cv::CC_STAT_LEFT),
+              y = stats.at<int>(k, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(k, cv::CC_STAT_WIDTH),
+              h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    // A patch that reaches the window's edge runs out of it: structure
+    // (a rim, a funnel), or a light the window cuts, whose centre it cannot give.
+    if (x == 0 || y == 0 || x + w == window.width || y + h == window.height) continue;
+    if (stats.at<int>(k, cv::CC_STAT_AREA) < o.min_area_px) continue;
+    const double d =
+        (Eigen::Vector2d(centroids.at<double>(k, 0), centroids.at<double>(k, 1)) - centre)
+            .norm();
+    if (d <= radius_px && stats.at<int>(k, cv::CC_STAT_AREA) > best_area) {
+      best_area = stats.at<int>(k, cv::CC_STAT_AREA);
+      best = k;
+    }
+  }
+  if (best == 0) return std::nullopt;
+
+  // The light: its core and the keyed pixels within a core's radius and two
+  // pixels of the core's box (its halo, however the combing broke it up).
+  const cv::Rect core_box(
+      stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+      stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  const int grow = 2 + static_cast<int>(std::ceil(
+                           std::sqrt(stats.at<int>(best, cv::CC_STAT_AREA) / M_PI)));
+  const cv::Rect halo_box =
+      cv::Rect(core_box.x - grow, core_box.y - grow, core_box.width + 2 * grow,
+               core_box.height + 2 * grow) &
+      cv::Rect(0, 0, window.width, window.height);
+  cv::Mat blob_labels(window.size(), CV_32S, cv::Scalar(0));
+  Blob b;
+  cv::Rect box;
+  // Label 1 is the light; 2 the other cores and keyed pixels, so that the
+  // local background's ring (blob_photometry.h) does not take a rim beside
+  // the light for background.
+  for (int r = 0; r < window.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const std::uint8_t* halo = keyed.ptr<std::uint8_t>(r);
+    int* out = blob_labels.ptr<int>(r);
+    for (int c = 0; c < window.width; ++c) {
+      const bool in_halo = halo[c] != 0 && halo_box.contains(cv::Point(c, r));
+      if (label[c] != best && !in_halo) {
+        if (label[c] != 0 || halo[c] != 0) out[c] = 2;
+        continue;
+      }
+      out[c] = 1;
+      box = b.area_px == 0 ? cv::Rect(c, r, 1, 1) : box | cv::Rect(c, r, 1, 1);
+      ++b.area_px;
+    }
+  }
+  b.bbox = box;
+  b.fill = static_cast<double>(b.area_px) / std::max(1, box.area());
+
+  internal::BandCrop crop;
+  crop.rect = window;
+  crop.channel = weakest;
+  crop.excess = excess;
+  crop.planes = planes;
+  crop.labels = &blob_labels;
+  crop.offset = roi.tl() + window.tl();
+  internal::PhotometryContext context;
+  context.colour = true;
+  context.colour_keyed = true;
+  context.full_scale = full_scale;
+  context.background_median = detection.background.median;
+  context.sigma_n = detection.background.sigma;
+  context.min_peak_excess = key.min_peak_excess;
+  context.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
+  context.max_elongation = o.max_elongation;
+  context.live = live;
+  // No halo strongly coloured anywhere near: a white patch, not a light.
+  if (internal::MeasureBlob(crop, 1, context, &b).rejected) return std::nullopt;
+  b.bbox += crop.offset;
+  b.found_at_prediction = true;
+  return b;
+}
+
+}  // namespace dockbench::lights
