@@ -305,6 +305,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   // as at the image's edge. A band is columns (rows) from the edge whose
   // brightest pixel stays under 2 % of full scale in every channel.
   const cv::Rect live = internal::LiveRegion(region, 0.02 * full_scale);
+  d.live = live + roi.tl();
   d.background = EstimateBackground(channel);
   if (d.background.median >= 0.9 * full_scale)
     return fail(DetectionStatus::kSaturated,

@@ -25,10 +25,9 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   const cv::Rect full(0, 0, image.cols, image.rows);
   const cv::Rect roi = o.roi.area() > 0 ? o.roi & full : full;
   const double full_scale = image.depth() == CV_8U ? 255.0 : 65535.0;
-  // Dead bands are found on the whole region, as the detection found them.
-  cv::Mat region = image(roi);
-  if (image.channels() == 4) cv::cvtColor(region, region, cv::COLOR_BGRA2BGR);
-  const cv::Rect live = internal::LiveRegion(region, 0.02 * full_scale);
+  // The detection's dead bands, in region pixels.
+  const cv::Rect live =
+      (detection.live - roi.tl()) & cv::Rect(0, 0, roi.width, roi.height);
   const Eigen::Vector2d p = predicted_px - Eigen::Vector2d(roi.x, roi.y);
   if (!(std::abs(p.x()) < 1e6 && std::abs(p.y()) < 1e6)) return std::nullopt;
   const int R = static_cast<int>(std::ceil(radius_px));
@@ -38,8 +37,10 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
       live;
   if (window.width < 5 || window.height < 5) return std::nullopt;
 
+  cv::Mat pixels = image(roi)(window);
+  if (pixels.channels() == 4) cv::cvtColor(pixels, pixels, cv::COLOR_BGRA2BGR);
   std::vector<cv::Mat> planes;
-  cv::split(region(window), planes);
+  cv::split(pixels, planes);
   cv::Mat weakest, excess, bright, keyed, core;
   cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], weakest);
   cv::subtract(planes[light], weakest, excess);
@@ -49,6 +50,9 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   cv::compare(weakest, key.min_level * full_scale, core, cv::CMP_GE);
   cv::bitwise_and(core, bright, core);
   cv::bitwise_and(core, ~keyed, core);
+  // Most windows hold no core at all (a light out of view behind the frame's
+  // clutter, a prediction off the station).
+  if (cv::countNonZero(core) == 0) return std::nullopt;
   // Interlaced video of a moving light combs its core into alternate rows
   // (the two fields, exposed 20 ms apart, shifted sideways); a vertical
   // closing joins them again. Here only: over the whole frame the closing

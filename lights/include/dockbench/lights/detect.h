@@ -135,6 +135,10 @@ struct LightDetection {
   std::vector<Blob> blobs;  // brightest (flux) first
   std::vector<RejectedBlob> rejected;
   BackgroundStats background;
+  // The region searched (the region of interest, or the image) inside its
+  // dead edge bands, in image pixels: where a light touching the edge is
+  // border_cut.
+  cv::Rect live;
   int components = 0;         // before rejection and merging
   bool colour = false;        // the input had three channels
   bool colour_keyed = false;  // the colour key made the mask (colour input only)
