@@ -1,6 +1,5 @@
 #include "dockbench/lights/detect.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>

@@ -30,13 +30,7 @@ CameraModel DomeCamera(const Eigen::Vector3d& offset_mm) {
   c.distortion_model = DistortionModel::kRadTan;
   c.num_distortion = 5;
   c.distortion = {-0.37, 0.2, 0.0015, 0.0004, 0.0, 0, 0, 0};
-  DomePort dome;
-  dome.inner_radius_mm = 43.552;
-  dome.outer_radius_mm = 47.302;
-  dome.glass_index = 1.495;
-  dome.water_index = 1.333;
-  dome.camera_offset_mm = offset_mm;
-  c.dome_port = dome;
+  c.dome_port = testing::TestDomePort(offset_mm);
   return c;
 }
 

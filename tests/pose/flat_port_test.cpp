@@ -24,14 +24,7 @@ CameraModel PortCamera(double tilt_x, double tilt_y, double glass_mm) {
   c.distortion_model = DistortionModel::kRadTan;
   c.num_distortion = 5;
   c.distortion = {-0.12, 0.04, 0.0005, -0.0003, 0.0, 0, 0, 0};
-  FlatPort port;
-  port.distance_mm = 25.0;
-  port.tilt_x_deg = tilt_x;
-  port.tilt_y_deg = tilt_y;
-  port.glass_thickness_mm = glass_mm;
-  port.glass_index = 1.49;
-  port.water_index = 1.339;
-  c.flat_port = port;
+  c.flat_port = testing::TestFlatPort(glass_mm, tilt_x, tilt_y);
   return c;
 }
 

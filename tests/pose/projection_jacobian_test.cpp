@@ -42,23 +42,10 @@ std::vector<NamedCamera> Cameras() {
   f.distortion = {-0.02, 0.004, -0.001, 0.0002, 0, 0, 0, 0};
   out.push_back({"fisheye", f});
   CameraModel flat = out[1].camera;
-  FlatPort port;
-  port.distance_mm = 25.0;
-  port.tilt_x_deg = 3.0;
-  port.tilt_y_deg = -2.0;
-  port.glass_thickness_mm = 12.0;
-  port.glass_index = 1.49;
-  port.water_index = 1.339;
-  flat.flat_port = port;
+  flat.flat_port = testing::TestFlatPort(12.0, 3.0, -2.0);
   out.push_back({"flat port", flat});
   CameraModel dome = out[1].camera;
-  DomePort d;
-  d.inner_radius_mm = 43.552;
-  d.outer_radius_mm = 47.302;
-  d.glass_index = 1.495;
-  d.water_index = 1.333;
-  d.camera_offset_mm = {0.4, -0.3, 1.5};
-  dome.dome_port = d;
+  dome.dome_port = testing::TestDomePort({0.4, -0.3, 1.5});
   out.push_back({"dome port", dome});
   return out;
 }

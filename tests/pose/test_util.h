@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "dockbench/pose/camera.h"
+#include "dockbench/pose/dome_port.h"
+#include "dockbench/pose/flat_port.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/synthetic.h"
@@ -46,6 +48,30 @@ inline ::testing::AssertionResult ProjectionDerivativeMatches(const CameraModel&
 }
 
 inline CameraModel TestCamera() { return MakePinholeCamera(1000.0, 1280, 960); }
+
+// The ports the pose tests put in front of their cameras: a flat port 25 mm
+// from the centre, glass_mm of glass (index 1.49), tilted; and the dome of
+// fixtures/ports/dome_port_set.yaml (radii 43.552 and 47.302 mm) with the
+// camera offset_mm from its centre.
+inline FlatPort TestFlatPort(double glass_mm, double tilt_x_deg, double tilt_y_deg) {
+  FlatPort port;
+  port.distance_mm = 25.0;
+  port.tilt_x_deg = tilt_x_deg;
+  port.tilt_y_deg = tilt_y_deg;
+  port.glass_thickness_mm = glass_mm;
+  port.glass_index = 1.49;
+  port.water_index = 1.339;
+  return port;
+}
+inline DomePort TestDomePort(const Eigen::Vector3d& offset_mm) {
+  DomePort dome;
+  dome.inner_radius_mm = 43.552;
+  dome.outer_radius_mm = 47.302;
+  dome.glass_index = 1.495;
+  dome.water_index = 1.333;
+  dome.camera_offset_mm = offset_mm;
+  return dome;
+}
 
 // Relative errors of a pose against ground truth; NaN never passes.
 inline ::testing::AssertionResult PoseNear(const Rigid3d& truth, const Rigid3d& estimate,
