@@ -240,10 +240,12 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
     return cv::Point(cvRound(p.x()), cvRound(p.y()));
   };
   const auto& blobs = f.detection.blobs;
+  // Blobs of the second look in orange, the detection's in yellow.
   for (const auto& b : blobs)
     cv::circle(view, pt(b.centroid_px),
                std::max(4, cvRound(std::sqrt(b.area_px / M_PI)) + 3),
-               cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+               b.found_at_prediction ? cv::Scalar(0, 140, 255) : cv::Scalar(0, 255, 255),
+               b.found_at_prediction ? 2 : 1, cv::LINE_AA);
   for (const auto& u : f.match.unmatched) {
     if (u.blob < 0 || u.blob >= static_cast<int>(blobs.size())) continue;
     cv::drawMarker(view, pt(blobs[u.blob].centroid_px), cv::Scalar(0, 0, 255),

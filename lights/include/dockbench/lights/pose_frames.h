@@ -126,10 +126,11 @@ nlohmann::json FramePoseJson(const FramePose& pose, const Layout& layout,
 std::string FramePoseCsvHeader();
 std::string FramePoseCsvRow(const FramePose& pose);
 
-// The frame drawn for a human: blobs (yellow), unmatched ones (red cross),
-// matched ones with their light id, the layout reprojected at the pose
-// (green) and the station axes (x red, y green, z blue, 300 mm); `camera`
-// is the pipeline's (FramePoser::pipeline_camera). A BGR 8-bit image.
+// The frame drawn for a human: blobs (yellow; orange, thicker: found by the
+// second look), unmatched ones (red cross), matched ones with their light
+// id, the layout reprojected at the pose (green) and the station axes (x
+// red, y green, z blue, 300 mm); `camera` is the pipeline's
+// (FramePoser::pipeline_camera). A BGR 8-bit image.
 cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
                       const Layout& layout, const FrameResult& result);
 
