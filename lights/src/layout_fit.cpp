@@ -492,7 +492,8 @@ LayoutFitFrame LayoutFitFrameOf(const FrameResult& result, const Layout& layout,
   for (std::size_t landmark = 0; landmark < blob_of_light.size(); ++landmark) {
     const int blob = blob_of_light[landmark];
     if (blob < 0 || blob >= static_cast<int>(result.detection.blobs.size()) ||
-        result.detection.blobs[blob].border_cut)
+        result.detection.blobs[blob].border_cut ||
+        result.detection.blobs[blob].found_at_prediction)
       continue;
     frame.landmark_ids.push_back(layout.landmarks[landmark].id);
     frame.pixels_px.push_back(result.detection.blobs[blob].centroid_px);

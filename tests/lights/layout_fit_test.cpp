@@ -197,6 +197,24 @@ TEST(LayoutFit, AFrameGivesItsMatchedLightsButNotOnesCutByTheEdge) {
   EXPECT_EQ(f.sigmas_px, (std::vector<double>{0.3, 0.1, 0.4}));
 }
 
+// A light the second look found is left out too: found where the starting
+// layout put it, it would pull the fit towards that layout.
+TEST(LayoutFit, AFrameLeavesOutTheLightsItsSecondLookFound) {
+  const Layout drawing = Drawing();
+  FrameResult r;
+  r.match.best.cam_from_station.translation = Eigen::Vector3d(10.0, 20.0, 4000.0);
+  r.match.best.blob_of_light = {0, 1, 2, 3, -1, -1, -1, -1};
+  for (int i = 0; i < 4; ++i) {
+    Blob b;
+    b.centroid_px = Eigen::Vector2d(100.0 + i, 200.0 + i);
+    b.centroid_sigma_px = 0.2;
+    b.found_at_prediction = i == 3;
+    r.detection.blobs.push_back(b);
+  }
+  const LayoutFitFrame f = LayoutFitFrameOf(r, drawing, "frame_2.jpg");
+  EXPECT_EQ(f.landmark_ids, (std::vector<int>{1, 2, 3}));
+}
+
 TEST(LayoutFit, BadInputGivesAStatusAndAMessage) {
   std::mt19937_64 rng = test_random::TestRng();
   const CameraModel camera = PoolCamera();

@@ -126,7 +126,9 @@ struct FrameResult;
 // What one pipeline result gives the fit: its pose and each matched light's
 // centroid and sigma, except lights cut by the image's edge (Blob::border_cut):
 // the centroid of the part in view is biased inwards by up to the light's
-// radius, which a bundle adjustment would take for the light's position.
+// radius, which a bundle adjustment would take for the light's position;
+// and lights the second look found (Blob::found_at_prediction): found where
+// the starting layout predicted them, they are the least independent of it.
 LayoutFitFrame LayoutFitFrameOf(const FrameResult& result, const Layout& layout,
                                 const std::string& name);
 LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera,
