@@ -77,20 +77,25 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
     P.push_back(layout_.landmarks[l].position_in_station_mm);
     px.push_back(views_[v].pixel);
   }
+  std::vector<double> weights;
+  weights.reserve(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    weights.push_back(Weight(pairs[i].second, P[i], start));
   // An evaluation takes the prior in, whatever a screening refinement left out.
-  const RefineResult r = refine ? RefinePose(camera_, P, px, start, ro)
-                                : EvaluatePose(camera_, P, px, start, refine_options_);
+  const RefineResult r =
+      refine ? RefinePose(camera_, P, px, start, ro, weights)
+             : EvaluatePose(camera_, P, px, start, refine_options_, weights);
   if (!r.usable) return false;
   LightAssignment a;
   a.blob_of_light.assign(M, -1);
   a.cam_from_station = r.cam_from_station;
   a.matched = static_cast<int>(pairs.size());
-  double sum_sq = 0.0;
+  double weighted_sum_sq = 0.0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     a.blob_of_light[pairs[i].first] = views_[pairs[i].second].index;
     a.chi2 += r.residuals_px[i].squaredNorm() /
               GateVariance(pairs[i].second, P[i], r.cam_from_station);
-    sum_sq += r.residuals_px[i].squaredNorm();
+    weighted_sum_sq += weights[i] * weights[i] * r.residuals_px[i].squaredNorm();
   }
   a.dof = 2 * a.matched - 6;
   a.rms_px = r.rms_px;
@@ -98,10 +103,11 @@ bool AssignmentSearch::Score(const std::vector<LightViewPair>& pairs,
     // The screening refinement leaves the prior out: its cost at the pose.
     const double cost =
         mode == ScoreMode::kScreen
-            ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_).cost
+            ? EvaluatePose(camera_, P, px, r.cam_from_station, refine_options_, weights)
+                  .cost
             : r.cost;
     a.prior_cost =
-        std::max(0.0, 2.0 * cost - sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
+        std::max(0.0, 2.0 * cost - weighted_sum_sq) / (prior_sigma_px_ * prior_sigma_px_);
   }
   if (colour_cue_ || size_cue_) {
     // Within-class scatter of the blobs' features about their class mean: it
@@ -192,6 +198,14 @@ std::vector<LightViewPair> AssignmentSearch::PairsOf(const LightAssignment& a) c
       for (int v = 0; v < static_cast<int>(views_.size()); ++v)
         if (views_[v].index == a.blob_of_light[l]) pairs.push_back({l, v});
   return pairs;
+}
+
+std::vector<double> AssignmentSearch::WeightsOfLights(const LightAssignment& a) const {
+  std::vector<double> weights(a.blob_of_light.size(), 1.0);
+  for (const auto& [l, v] : PairsOf(a))
+    weights[l] =
+        Weight(v, layout_.landmarks[l].position_in_station_mm, a.cam_from_station);
+  return weights;
 }
 
 void AssignmentSearch::PolishPassing() {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
@@ -53,6 +54,16 @@ class AssignmentSearch {
   // error seen at the light's depth under pose.
   double GateVariance(int view, const Eigen::Vector3d& p_station,
                       const Rigid3d& pose) const;
+  // The pair's weight in the refinements (RefinePose's weights): the median
+  // gate sigma over the pair's, so that they minimise the gate's chi-square
+  // (with the prior, the score) and a light known less well (a cut one, a
+  // far one under a stated layout error) pulls the pose less.
+  double Weight(int view, const Eigen::Vector3d& p_station, const Rigid3d& pose) const {
+    return prior_sigma_px_ / std::sqrt(GateVariance(view, p_station, pose));
+  }
+  // Weight of each landmark's pair in a (at its pose), layout order; 1 where
+  // unmatched. For FinishPose.
+  std::vector<double> WeightsOfLights(const LightAssignment& a) const;
 
   // Adds, for each landmark not yet paired, the nearest free view within
   // gate_px of its projection under pose (widened by the layout error).

@@ -251,7 +251,8 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
     ContinuityDecides(*predicted, &result);
   if (search.truncated()) result.message = "search truncated at max_hypotheses";
   const std::vector<bool> used =
-      FinishPose(camera_, layout_, blobs, views, search.refine_options(), &result);
+      FinishPose(camera_, layout_, blobs, views, search.refine_options(),
+                 search.WeightsOfLights(result.best), &result);
 
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)
@@ -306,7 +307,8 @@ std::optional<MatchResult> LightMatcher::Extend(
   result.hypotheses = base.hypotheses;
   result.best = a;
   const std::vector<bool> used =
-      FinishPose(camera_, layout_, blobs, views, search.refine_options(), &result);
+      FinishPose(camera_, layout_, blobs, views, search.refine_options(),
+                 search.WeightsOfLights(result.best), &result);
   // base's reasons where it gave one (a reflection, say); a blob base's own
   // assignment used and this one does not is unexplained.
   result.unmatched = usable.unusable;

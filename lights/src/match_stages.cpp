@@ -260,11 +260,14 @@ void ContinuityDecides(const Rigid3d& predicted, MatchResult* result) {
 std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<Blob>& blobs,
                              const std::vector<BlobView>& views,
-                             const RefineOptions& refine_options, MatchResult* result) {
+                             const RefineOptions& refine_options,
+                             const std::vector<double>& weight_of_light,
+                             MatchResult* result) {
   const int M = static_cast<int>(layout.landmarks.size());
   // The final pose and its covariance, with the matched centroids' sigma.
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
+  std::vector<double> weights;
   double sum_s2 = 0.0;
   std::vector<bool> used(blobs.size(), false);
   for (int l = 0; l < M; ++l) {
@@ -273,13 +276,14 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
     used[b] = true;
     P.push_back(layout.landmarks[l].position_in_station_mm);
     px.push_back(blobs[b].centroid_px);
+    weights.push_back(weight_of_light[l]);
     for (const auto& v : views)
       if (v.index == b) sum_s2 += v.sigma * v.sigma;
   }
   result->pixel_sigma_px = std::sqrt(sum_s2 / static_cast<double>(P.size()));
   PoseEstimate& e = result->estimate;
   const RefineResult r =
-      EvaluatePose(camera, P, px, result->best.cam_from_station, refine_options);
+      EvaluatePose(camera, P, px, result->best.cam_from_station, refine_options, weights);
   e.status = PoseStatus::kOk;
   PoseCandidateResult c;
   c.cam_from_station = result->best.cam_from_station;
@@ -293,7 +297,7 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
   if (plane.planar) {
     const Rigid3d flip =
         MirrorAboutLineOfSight(c.cam_from_station, plane.centroid_mm, plane.normal);
-    const RefineResult f = RefinePose(camera, P, px, flip, refine_options);
+    const RefineResult f = RefinePose(camera, P, px, flip, refine_options, weights);
     if (f.usable && RotationDistanceRad(f.cam_from_station.rotation,
                                         c.cam_from_station.rotation) > 1e-3) {
       PoseCandidateResult second;

@@ -110,12 +110,16 @@ std::vector<LightAssignment> Alternatives(const std::vector<LightAssignment>& pa
 void ContinuityDecides(const Rigid3d& predicted, MatchResult* result);
 
 // Stage 5: result->estimate for result->best: its pose, the refined mirror
-// candidate of a planar set and their cost ratio, and the covariance with the
-// matched centroids' RMS sigma (result->pixel_sigma_px). Returns which of the
-// caller's blobs the best assignment uses.
+// candidate of a planar set and their cost ratio (both with the matched
+// lights' weight_of_light, per landmark in layout order: the search's
+// weights), and the covariance with the matched centroids' RMS sigma
+// (result->pixel_sigma_px). Returns which of the caller's blobs the best
+// assignment uses.
 std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<Blob>& blobs,
                              const std::vector<BlobView>& views,
-                             const RefineOptions& refine_options, MatchResult* result);
+                             const RefineOptions& refine_options,
+                             const std::vector<double>& weight_of_light,
+                             MatchResult* result);
 
 }  // namespace dockbench::lights::match_stages

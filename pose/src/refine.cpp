@@ -33,11 +33,13 @@ struct Problem {
 
 Problem MakeProblem(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
                     const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& start,
-                    const RefineOptions& options, double scale_mm) {
+                    const RefineOptions& options, double scale_mm,
+                    const std::vector<double>& weights) {
   Problem problem;
   problem.points.reserve(P.size());
   for (std::size_t i = 0; i < P.size(); ++i)
-    problem.points.push_back({&camera, start.rotation * P[i], pixels[i], scale_mm});
+    problem.points.push_back({&camera, start.rotation * P[i], pixels[i], scale_mm,
+                              weights.empty() ? 1.0 : weights[i]});
   if (options.attitude_prior)
     problem.prior = internal::MakeAttitudePrior(start.rotation, options);
   return problem;
@@ -92,9 +94,9 @@ struct StackedResiduals {
       Eigen::Vector2d pixel;
       Eigen::Matrix<double, 2, 3> d_pixel;
       if (ProjectWithJacobian(*p.camera, x, &pixel, &d_pixel)) {
-        residuals[k] = pixel.x() - p.observed_px.x();
-        residuals[k + 1] = pixel.y() - p.observed_px.y();
-        J.middleRows<2>(k) = d_pixel * d_x;
+        residuals[k] = (pixel.x() - p.observed_px.x()) * p.weight;
+        residuals[k + 1] = (pixel.y() - p.observed_px.y()) * p.weight;
+        J.middleRows<2>(k) = p.weight * (d_pixel * d_x);
       } else {
         residuals[k] = residuals[k + 1] = PointResidual::kBehindCameraResidualPx;
         J.middleRows<2>(k).setZero();
@@ -184,13 +186,25 @@ bool RefineOptions::Validate(std::string* error) const {
   return true;
 }
 
+namespace {
+bool WeightsUsable(const std::vector<double>& weights, std::size_t n) {
+  if (weights.empty()) return true;
+  if (weights.size() != n) return false;
+  for (double w : weights)
+    if (!(w > 0.0) || !std::isfinite(w)) return false;
+  return true;
+}
+}  // namespace
+
 RefineResult EvaluatePose(const CameraModel& camera,
                           const std::vector<Eigen::Vector3d>& P,
                           const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& pose,
-                          const RefineOptions& options) {
+                          const RefineOptions& options,
+                          const std::vector<double>& weights) {
   RefineResult r;
   r.cam_from_station = pose;
-  r.usable = pose.AllFinite() && P.size() == pixels.size() && !P.empty();
+  r.usable = pose.AllFinite() && P.size() == pixels.size() && !P.empty() &&
+             WeightsUsable(weights, P.size());
   double sum_sq = 0.0;
   r.cost = 0.0;
   r.residuals_px.reserve(P.size());  // a search evaluates thousands of poses
@@ -203,11 +217,16 @@ RefineResult EvaluatePose(const CameraModel& camera,
     const Eigen::Vector2d res = *pixel - pixels[i];
     r.residuals_px.push_back(res);
     sum_sq += res.squaredNorm();
-    r.cost += 0.5 * LossRho(options.loss, options.loss_scale_px, res.squaredNorm());
+    const double w = weights.empty() ? 1.0 : weights[i];
+    r.cost +=
+        0.5 * LossRho(options.loss, options.loss_scale_px, w * w * res.squaredNorm());
   }
   if (!r.usable) {
     r.residuals_px.clear();
-    r.termination_message = "pose puts a point behind the camera";
+    r.termination_message =
+        WeightsUsable(weights, P.size())
+            ? "pose puts a point behind the camera"
+            : "weights: one positive, finite weight per point expected";
     return r;
   }
   r.rms_px = std::sqrt(sum_sq / static_cast<double>(P.size()));
@@ -223,12 +242,18 @@ RefineResult EvaluatePose(const CameraModel& camera,
 
 RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& P,
                         const std::vector<Eigen::Vector2d>& pixels,
-                        const Rigid3d& initial, const RefineOptions& options) {
+                        const Rigid3d& initial, const RefineOptions& options,
+                        const std::vector<double>& weights) {
   RefineResult failed;
   std::string why;
   if (!options.Validate(&why) || P.size() != pixels.size() || P.empty() ||
       !initial.AllFinite()) {
     failed.termination_message = why.empty() ? "invalid input" : why;
+    return failed;
+  }
+  if (!WeightsUsable(weights, P.size())) {
+    failed.termination_message =
+        "weights: one positive, finite weight per point expected";
     return failed;
   }
   Rigid3d pose = initial;
@@ -242,7 +267,8 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
   double last_cost = std::numeric_limits<double>::infinity();
   for (int pass = 0; pass < options.max_passes; ++pass) {
     const double scale_mm = std::max(pose.translation.norm(), 1e-9);
-    const Problem problem = MakeProblem(camera, P, pixels, pose, options, scale_mm);
+    const Problem problem =
+        MakeProblem(camera, P, pixels, pose, options, scale_mm, weights);
     Eigen::Matrix<double, 6, 1> x;
     x << 0, 0, 0, pose.translation / scale_mm;
     if (options.loss == RobustLoss::kNone) {
@@ -326,14 +352,14 @@ RefineResult RefinePose(const CameraModel& camera, const std::vector<Eigen::Vect
     if (!pose.AllFinite()) break;
     const bool at_cap = termination == Termination::kIterationLimit;
     const double cost =
-        at_cap ? EvaluatePose(camera, P, pixels, pose, options).cost : 0.0;
+        at_cap ? EvaluatePose(camera, P, pixels, pose, options, weights).cost : 0.0;
     if (at_cap && cost < last_cost * (1.0 - 1e-9)) {
       last_cost = cost;
       continue;
     }
     if (moved < 0.3) break;
   }
-  RefineResult r = EvaluatePose(camera, P, pixels, pose, options);
+  RefineResult r = EvaluatePose(camera, P, pixels, pose, options, weights);
   r.iterations = iterations;
   if (r.usable) {
     r.termination = termination;

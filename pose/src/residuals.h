@@ -19,6 +19,9 @@ struct PointResidual {
   Eigen::Vector3d rotated_point;  // R0 * P, camera-frame orientation, mm
   Eigen::Vector2d observed_px;
   double translation_scale_mm;
+  // The residual's weight (RefinePose's weights): 1, or a typical sigma over
+  // this point's.
+  double weight = 1.0;
 
   // Residual given when a point falls behind the camera: large and flat, so
   // any step that gets there is rejected by the trust region.
@@ -52,8 +55,8 @@ struct PointResidual {
       residual[1] = T(kBehindCameraResidualPx);
       return true;
     }
-    residual[0] = pixel[0] - observed_px.x();
-    residual[1] = pixel[1] - observed_px.y();
+    residual[0] = (pixel[0] - observed_px.x()) * weight;
+    residual[1] = (pixel[1] - observed_px.y()) * weight;
     return true;
   }
 };

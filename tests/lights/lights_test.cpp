@@ -586,6 +586,31 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   EXPECT_LT(score.rotation_error_deg, 10.0);
 }
 
+// A light cut by the image's edge shows part of its disc: its centroid lies
+// inwards of the light's (here 3.8 px), and its sigma says so (a quarter of
+// its radius). The refinement weighs each light by its sigma, so the cut
+// light barely moves the pose: 0.50 deg of rotation error when it weighed as
+// much as the seven whole ones (checked), under 0.05 deg now.
+TEST(Match, ALightCutByTheEdgePullsThePoseOnlyByItsSigma) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const Rigid3d truth = MakeCamFromStation({5.0, -3.0, 10.0}, {1380.0, -100.0, 3000.0});
+  const render::RenderedFrame f =
+      render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
+  const FrameResult r = RunPipeline(layout, f);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.match.best.matched, 8);
+  const int cut = r.match.best.blob_of_light[0];
+  ASSERT_GE(cut, 0);
+  const Blob& b = r.detection.blobs[cut];
+  ASSERT_TRUE(b.border_cut);
+  EXPECT_GT((b.centroid_px - f.lights[0].pixel).norm(), 2.0);  // biased inwards
+  EXPECT_GT(b.centroid_sigma_px, 1.0);
+  const groundtest::FrameScore s = groundtest::ScoreFrame(f, truth, r);
+  EXPECT_TRUE(s.correct);
+  EXPECT_LT(s.rotation_error_deg, 0.05);
+  EXPECT_LT(s.position_error_mm, 0.5);
+}
+
 TEST(Match, BlobsOutsideTheImageAreNamed) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const render::RenderedFrame f = render::RenderStation(

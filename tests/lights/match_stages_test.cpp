@@ -163,7 +163,9 @@ TEST(MatchStages, TheFinalPoseHasItsMirrorRatioAndCovariance) {
   r.best.blob_of_light = {0, 1, 2, 3, 4, 5, 6, 7};
   r.best.matched = 8;
   r.best.cam_from_station = truth;
-  const std::vector<bool> used = FinishPose(camera, layout, blobs, u.views, {}, &r);
+  const std::vector<bool> used =
+      FinishPose(camera, layout, blobs, u.views, {},
+                 std::vector<double>(layout.landmarks.size(), 1.0), &r);
   EXPECT_EQ(used,
             (std::vector<bool>{true, true, true, true, true, true, true, true, false}));
   // Every centroid sigma is 0.05, floored at 0.02: their RMS.

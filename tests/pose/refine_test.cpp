@@ -101,6 +101,65 @@ TEST(Refine, RobustLossDownweightsAnOutlier) {
             30.0);  // the outlier stays visible in the residuals
 }
 
+// A point known less well (a light cut by the image's edge, its centroid
+// biased inwards) weighs less: with its weight at its sigma's ratio to the
+// others' the pose is as good as without it, and as the weighted least-squares
+// solution it is, the cost's gradient vanishes there (the plain solve's does
+// not: its pose differs). Weights are per point, positive and finite.
+TEST(Refine, AWeightedPointPullsThePoseByItsWeight) {
+  auto rng = TestRng();
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakeRingLayout(8, 600).Positions();
+  const Rigid3d truth = MakeCamFromStation({8, -5, 20}, {150, -100, 3000});
+  auto pixels = AddPixelNoise(*ProjectPoints(camera, P, truth), 0.05, &rng);
+  pixels[0] += Eigen::Vector2d(-4.0, 1.0);  // biased inwards, as a cut light's
+  std::vector<double> weights(P.size(), 1.0);
+  weights[0] = 0.05 / 2.0;  // sigma 2 px against 0.05 px
+  const RefineResult plain = RefinePose(camera, P, pixels, truth, {});
+  const RefineResult weighted = RefinePose(camera, P, pixels, truth, {}, weights);
+  auto P7 = P;
+  auto px7 = pixels;
+  P7.erase(P7.begin());
+  px7.erase(px7.begin());
+  const RefineResult without = RefinePose(camera, P7, px7, truth, {});
+  ASSERT_TRUE(plain.usable && weighted.usable && without.usable);
+  const auto error = [&](const RefineResult& r) {
+    return RotationDistanceRad(r.cam_from_station.rotation, truth.rotation);
+  };
+  EXPECT_GT(error(plain), 5.0 * error(without)) << error(plain) << " " << error(without);
+  EXPECT_LT(error(weighted), 1.5 * error(without)) << error(weighted);
+  // The weighted cost is what the weighted solve minimises: lower there than
+  // at the plain solve's pose; the reported residuals stay unweighted.
+  EXPECT_LT(weighted.cost,
+            EvaluatePose(camera, P, pixels, plain.cam_from_station, {}, weights).cost);
+  EXPECT_NEAR(weighted.residuals_px[0].norm(),
+              (*Project(camera, weighted.cam_from_station * P[0]) - pixels[0]).norm(),
+              1e-9);
+  // Equal weights are the plain solve, whatever their size (to the solver's
+  // tolerances, which are relative to the cost).
+  const RefineResult halves =
+      RefinePose(camera, P, pixels, truth, {}, std::vector<double>(P.size(), 0.5));
+  EXPECT_LT(RotationDistanceRad(halves.cam_from_station.rotation,
+                                plain.cam_from_station.rotation),
+            1e-7);
+  for (const std::vector<double>& bad :
+       {std::vector<double>(P.size() - 1, 1.0), std::vector<double>(P.size(), 0.0),
+        std::vector<double>(P.size(), std::nan(""))}) {
+    EXPECT_FALSE(RefinePose(camera, P, pixels, truth, {}, bad).usable);
+    EXPECT_FALSE(EvaluatePose(camera, P, pixels, truth, {}, bad).usable);
+  }
+  // The robust-loss solver weighs the same way.
+  RefineOptions huber;
+  huber.loss = RobustLoss::kHuber;
+  huber.loss_scale_px = 100.0;  // quadratic here: the plain weighted solve
+  const RefineResult weighted_huber =
+      RefinePose(camera, P, pixels, truth, huber, weights);
+  ASSERT_TRUE(weighted_huber.usable) << weighted_huber.termination_message;
+  EXPECT_LT(RotationDistanceRad(weighted_huber.cam_from_station.rotation,
+                                weighted.cam_from_station.rotation),
+            1e-7);
+}
+
 TEST(Refine, HuberEqualsPlainForSmallResiduals) {
   auto rng = TestRng();
   const CameraModel camera = testing::TestCamera();

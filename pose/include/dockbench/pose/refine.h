@@ -77,16 +77,25 @@ struct RefineResult {
   std::vector<Eigen::Vector2d> residuals_px;  // projection - observed
 };
 
+// weights (empty: all 1; else one per point, positive and finite) multiply
+// each point's residual: a typical sigma over the point's own, so that a
+// point known less well (a light cut by the image's edge) pulls the pose
+// less, and the cost stays in px^2 of a typical point, as the attitude
+// prior's prior_pixel_sigma_px assumes. residuals_px and rms_px stay
+// unweighted; cost is weighted. A bad weights vector is an unusable result.
 RefineResult RefinePose(const CameraModel& camera,
                         const std::vector<Eigen::Vector3d>& points_in_station_mm,
                         const std::vector<Eigen::Vector2d>& pixels,
                         const Rigid3d& initial_cam_from_station,
-                        const RefineOptions& options);
+                        const RefineOptions& options,
+                        const std::vector<double>& weights = {});
 
-// Residuals and cost of a pose without optimising (loss and prior as above).
+// Residuals and cost of a pose without optimising (loss, prior and weights
+// as above).
 RefineResult EvaluatePose(const CameraModel& camera,
                           const std::vector<Eigen::Vector3d>& points_in_station_mm,
                           const std::vector<Eigen::Vector2d>& pixels,
-                          const Rigid3d& cam_from_station, const RefineOptions& options);
+                          const Rigid3d& cam_from_station, const RefineOptions& options,
+                          const std::vector<double>& weights = {});
 
 }  // namespace dockbench
