@@ -68,14 +68,21 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   // glints beside a light are smaller than its core.
   int best = 0;
   int best_area = 0;
+  bool best_cut = false;
   for (int k = 1; k < n; ++k) {
     const int x = stats.at<int>(k, cv::CC_STAT_LEFT),
               y = stats.at<int>(k, cv::CC_STAT_TOP);
     const int w = stats.at<int>(k, cv::CC_STAT_WIDTH),
               h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-    // A patch that reaches the window's edge runs out of it: structure
-    // (a rim, a funnel), or a light the window cuts, whose centre it cannot give.
-    if (x == 0 || y == 0 || x + w == window.width || y + h == window.height) continue;
+    // Distances to the image's live edges (region pixels).
+    const int left = window.x + x - live.x, top = window.y + y - live.y;
+    const int right = live.x + live.width - (window.x + x + w);
+    const int bottom = live.y + live.height - (window.y + y + h);
+    // A patch that reaches a side of the window inside the image runs out of
+    // it: structure (a rim, a funnel), or a light the window cuts.
+    if ((x == 0 && left > 0) || (y == 0 && top > 0) ||
+        (x + w == window.width && right > 0) || (y + h == window.height && bottom > 0))
+      continue;
     if (stats.at<int>(k, cv::CC_STAT_AREA) < o.min_area_px) continue;
     const double d =
         (Eigen::Vector2d(centroids.at<double>(k, 0), centroids.at<double>(k, 1)) - centre)
@@ -83,6 +90,10 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
     if (d <= radius_px && stats.at<int>(k, cv::CC_STAT_AREA) > best_area) {
       best_area = stats.at<int>(k, cv::CC_STAT_AREA);
       best = k;
+      // A core at the image's edge, or within 2 px of it (analogue video's
+      // last columns are dimmer: the pool footage's last has red 180-210
+      // inside a saturated core), is a light the edge may cut.
+      best_cut = std::min({left, top, right, bottom}) < 2;
     }
   }
   if (best == 0) return std::nullopt;
@@ -143,6 +154,13 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   if (internal::MeasureBlob(crop, 1, context, &b).rejected) return std::nullopt;
   b.bbox += crop.offset;
   b.found_at_prediction = true;
+  if (best_cut) {
+    // As the detector marks a cut light (blob_photometry.cpp): its centroid
+    // is that of the part in view, its sigma a quarter of its radius.
+    b.border_cut = true;
+    b.centroid_sigma_px =
+        std::max(b.centroid_sigma_px, 0.25 * std::sqrt(b.area_px / M_PI));
+  }
   return b;
 }
 

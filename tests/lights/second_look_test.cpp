@@ -69,6 +69,32 @@ TEST(SecondLook, ACombedCoreBelowARimIsFoundNearItsPredictionAndNothingElseIs) {
   const LightDetection dw = DetectLights(white, keyed);
   ASSERT_EQ(dw.status, DetectionStatus::kOk) << dw.message;
   EXPECT_FALSE(FindKeyedLightNear(white, keyed, dw, {120.0, 120.0}, 20.0));
+  // A light cut by the right edge, whose core ends a column short of it
+  // because the image's last column is dimmer (as analogue video's): found,
+  // and marked cut, with a sigma of a quarter of its radius; one 47 px
+  // further in is found whole.
+  cv::Mat edge(200, 200, CV_8UC3, cv::Scalar(80, 100, 105));
+  DrawBlueLed(&edge, {40.0, 40.0}, 8.0);
+  DrawBlueLed(&edge, {197.0, 120.0}, 8.0);
+  DrawBlueLed(&edge, {150.0, 160.0}, 8.0);
+  for (int r = 0; r < edge.rows; ++r) {
+    auto& p = edge.at<cv::Vec3b>(r, edge.cols - 1);
+    p = cv::Vec3b(p[0], static_cast<std::uint8_t>(p[1] * 0.75),
+                  static_cast<std::uint8_t>(p[2] * 0.75));
+  }
+  const LightDetection de = DetectLights(edge, keyed);
+  ASSERT_EQ(de.status, DetectionStatus::kOk) << de.message;
+  const std::optional<Blob> cut =
+      FindKeyedLightNear(edge, keyed, de, {193.0, 118.0}, 12.0);
+  ASSERT_TRUE(cut);
+  EXPECT_TRUE(cut->border_cut);
+  EXPECT_GT(cut->centroid_sigma_px, 1.0);
+  EXPECT_LT(cut->centroid_px.x(), 197.0);  // the part in view: inwards
+  const std::optional<Blob> inside =
+      FindKeyedLightNear(edge, keyed, de, {146.0, 158.0}, 12.0);
+  ASSERT_TRUE(inside);
+  EXPECT_FALSE(inside->border_cut);
+  EXPECT_LT((inside->centroid_px - Eigen::Vector2d(150.0, 160.0)).norm(), 0.3);
 }
 
 // The paper's ring drawn as pool LEDs, one of them washed out and combed:
