@@ -233,6 +233,21 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
 
 }  // namespace
 
+int ColourIndex(const std::string& colour) {
+  return colour == "blue" ? 0 : colour == "green" ? 1 : colour == "red" ? 2 : -1;
+}
+
+void KeyChannels(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key,
+                 double full_scale, cv::Mat* weakest, cv::Mat* excess, cv::Mat* bright,
+                 cv::Mat* keyed) {
+  const int light = ColourIndex(key.colour);
+  cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], *weakest);
+  cv::subtract(planes[light], *weakest, *excess);
+  cv::compare(planes[light], key.min_level * full_scale, *bright, cv::CMP_GE);
+  cv::compare(*excess, key.min_excess * full_scale, *keyed, cv::CMP_GE);
+  cv::bitwise_and(*keyed, *bright, *keyed);
+}
+
 cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
   auto dead = [&](const cv::Mat& line) {
     double max_value = 0.0;

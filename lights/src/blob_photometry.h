@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "dockbench/lights/detect.h"
@@ -42,6 +43,17 @@ struct Photometry {
   double shape_elongation = 1.0;
   int completed_area_px = 0;
 };
+
+// The plane (B 0, G 1, R 2) of a colour key's light colour; -1 for another name.
+int ColourIndex(const std::string& colour);
+// A colour key's channels of B, G, R planes: the weaker of the two channels
+// other than the light's, the light's excess over it (saturating at 0), where
+// the light's channel is bright (min_level), and the keyed pixels (bright
+// and an excess of min_excess). The detection's mask and the second look's
+// window are both made so.
+void KeyChannels(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key,
+                 double full_scale, cv::Mat* weakest, cv::Mat* excess, cv::Mat* bright,
+                 cv::Mat* keyed);
 
 // The part of `region` inside its dead edge bands: columns (rows) from each
 // edge whose brightest pixel stays under dead_level in every channel (the

@@ -86,21 +86,13 @@ std::vector<Blob> MergeByKMeans(const std::vector<Blob>& blobs, int k) {
   return out;
 }
 
-int ColourIndex(const std::string& colour) {
-  return colour == "blue" ? 0 : colour == "green" ? 1 : colour == "red" ? 2 : -1;
-}
-
 // Foreground of a colour key (ColourKeyOptions) into ws->mask, holes filled
 // where the light's channel is bright; ws->weakest is the weaker of the two
 // channels other than the light's.
 void ColourKeyMask(const std::vector<cv::Mat>& planes, const ColourKeyOptions& key,
                    double full_scale, DetectorWorkspace* ws) {
-  const int light = ColourIndex(key.colour);
-  cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], ws->weakest);
-  cv::subtract(planes[light], ws->weakest, ws->excess);  // saturates at 0
-  cv::compare(planes[light], key.min_level * full_scale, ws->bright, cv::CMP_GE);
-  cv::compare(ws->excess, key.min_excess * full_scale, ws->mask, cv::CMP_GE);
-  cv::bitwise_and(ws->mask, ws->bright, ws->mask);
+  internal::KeyChannels(planes, key, full_scale, &ws->weakest, &ws->excess, &ws->bright,
+                        &ws->mask);
   ws->filled.create(ws->mask.size(), CV_8U);
   ws->filled.setTo(cv::Scalar(0));
   // Outlines only over the rows the key holds: the rows around them are
@@ -178,7 +170,7 @@ bool CompleteOpenCore(int k, double level, const cv::Mat& weakest, const cv::Mat
 }  // namespace
 
 bool ColourKeyOptions::Validate(std::string* error) const {
-  if (!colour.empty() && ColourIndex(colour) < 0) {
+  if (!colour.empty() && internal::ColourIndex(colour) < 0) {
     if (error)
       *error = "colour key: unknown colour '" + colour +
                "' (blue, green, red, or empty for off)";

@@ -14,13 +14,10 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
                                        const Eigen::Vector2d& predicted_px,
                                        double radius_px) {
   const ColourKeyOptions& key = o.colour_key;
-  const int light = key.colour == "blue"    ? 0
-                    : key.colour == "green" ? 1
-                    : key.colour == "red"   ? 2
-                                            : -1;
-  if (detection.status != DetectionStatus::kOk || !detection.colour_keyed || light < 0 ||
-      image.empty() || (image.channels() != 3 && image.channels() != 4) ||
-      !predicted_px.allFinite() || !(radius_px >= 1.0) || radius_px > 512.0)
+  if (detection.status != DetectionStatus::kOk || !detection.colour_keyed ||
+      internal::ColourIndex(key.colour) < 0 || image.empty() ||
+      (image.channels() != 3 && image.channels() != 4) || !predicted_px.allFinite() ||
+      !(radius_px >= 1.0) || radius_px > 512.0)
     return std::nullopt;
   const cv::Rect full(0, 0, image.cols, image.rows);
   const cv::Rect roi = o.roi.area() > 0 ? o.roi & full : full;
@@ -42,11 +39,7 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   std::vector<cv::Mat> planes;
   cv::split(pixels, planes);
   cv::Mat weakest, excess, bright, keyed, core;
-  cv::min(planes[(light + 1) % 3], planes[(light + 2) % 3], weakest);
-  cv::subtract(planes[light], weakest, excess);
-  cv::compare(planes[light], key.min_level * full_scale, bright, cv::CMP_GE);
-  cv::compare(excess, key.min_excess * full_scale, keyed, cv::CMP_GE);
-  cv::bitwise_and(keyed, bright, keyed);
+  internal::KeyChannels(planes, key, full_scale, &weakest, &excess, &bright, &keyed);
   cv::compare(weakest, key.min_level * full_scale, core, cv::CMP_GE);
   cv::bitwise_and(core, bright, core);
   cv::bitwise_and(core, ~keyed, core);
