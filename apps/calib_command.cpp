@@ -16,6 +16,7 @@
 #include "dockbench/calib/uncertainty.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -68,12 +69,12 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   if (!r.rejected_corners.empty() || !r.rejected_views.empty())
     line << "; dropped " << r.rejected_corners.size() << " corners, "
          << r.rejected_views.size() << " views";
-  *context->out << line.str() << "; wrote " << a.output_path << "\n";
+  outputs.Notes() << line.str() << "; wrote " << a.output_path << "\n";
   if (report.cross_validation)
-    *context->out << "calib-air: " << report.cross_validation->folds
-                  << "-fold cross-validation: train RMS "
-                  << report.cross_validation->train_rms_px_all << " px, held-out RMS "
-                  << report.cross_validation->test_rms_px_all << " px\n";
+    outputs.Notes() << "calib-air: " << report.cross_validation->folds
+                    << "-fold cross-validation: train RMS "
+                    << report.cross_validation->train_rms_px_all << " px, held-out RMS "
+                    << report.cross_validation->test_rms_px_all << " px\n";
 }
 
 }  // namespace
@@ -118,7 +119,7 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
         {"grid_points", d.grid_points}, {"compared", d.compared},
         {"mean_px", d.mean_px},         {"rms_px", d.rms_px},
         {"max_px", d.max_px},           {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
-    *context->out << j.dump() << "\n";
+    *context->out << io::JsonText(j) << "\n";
   });
 }
 

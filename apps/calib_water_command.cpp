@@ -124,10 +124,10 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     outputs.Stage(a.output_path, CameraYaml(out, a.format));
     outputs.Commit();
     if (a.output_path != "-" && !a.output_path.empty())
-      *context->out << "calib-water: predicted pinhole fx " << out.fx_px << ", fy "
-                    << out.fy_px << ", k1 " << out.distortion[0] << " (fit RMS "
-                    << predicted.rms_px << " px over " << a.ranges_m.front() << "-"
-                    << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
+      outputs.Notes() << "calib-water: predicted pinhole fx " << out.fx_px << ", fy "
+                      << out.fy_px << ", k1 " << out.distortion[0] << " (fit RMS "
+                      << predicted.rms_px << " px over " << a.ranges_m.front() << "-"
+                      << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
     return;
   }
 
@@ -217,7 +217,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     line << "; dome port RMS " << report.refractive->rms_px << " px (camera offset "
          << o.x() << ", " << o.y() << ", " << o.z() << " mm)";
   }
-  *context->out << line.str() << "; wrote " << a.output_path << "\n";
+  outputs.Notes() << line.str() << "; wrote " << a.output_path << "\n";
 }
 
 }  // namespace
@@ -241,24 +241,35 @@ void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
                   "camera_offset_mm), with water_index or water: {salinity_ppt, "
                   "temperature_c, wavelength_nm}: "
                   "the refractive start and the prediction");
-  cmd->add_option("--model", args->water_model,
-                  "pinhole, refractive or both (default: both with --air)")
-      ->check(CLI::IsMember({"pinhole", "refractive", "both"}));
-  cmd->add_flag("--predict", args->predict,
-                "No images: predict the in-water pinhole from --air and --port, and its "
-                "error by range");
+  CLI::Option* model =
+      cmd->add_option("--model", args->water_model,
+                      "pinhole, refractive or both (default: both with --air)")
+          ->check(CLI::IsMember({"pinhole", "refractive", "both"}));
+  CLI::Option* predict =
+      cmd->add_flag(
+             "--predict", args->predict,
+             "No images: predict the in-water pinhole from --air and --port, and its "
+             "error by range")
+          ->excludes(model);
+  // The fit's options mean nothing to --predict, which fits nothing: refused
+  // by name rather than ignored.
   cmd->add_flag("--estimate-index", args->estimate_index,
-                "Refractive: estimate the water index too");
+                "Refractive: estimate the water index too")
+      ->excludes(predict);
   cmd->add_flag("--hold-distance", args->hold_distance,
-                "Refractive: keep the port distance of --port");
+                "Refractive: keep the port distance of --port")
+      ->excludes(predict);
   cmd->add_flag("--hold-tilt", args->hold_tilt,
-                "Refractive: keep the port tilt of --port");
+                "Refractive: keep the port tilt of --port")
+      ->excludes(predict);
   cmd->add_flag("--hold-offset", args->hold_offset,
-                "Dome: keep the camera offset of --port (default: estimate it)");
+                "Dome: keep the camera offset of --port (default: estimate it)")
+      ->excludes(predict);
   cmd->add_option(
          "--radius-tolerance", args->radius_tolerance_mm,
          "Dome: estimate both radii within +- this many mm of --port's (default 0: held)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(CLI::Range(0.0, 1000.0))
+      ->excludes(predict);
   cmd->add_option(
       "--layout", args->layout_path,
       "Station layout: the range table adds the pose error a pinhole model gives");

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "commands.h"
+#include "dockbench/io/json_text.h"
 
 namespace dockbench {
 
@@ -61,6 +62,18 @@ std::string NonFiniteArgument(int argc, const char* const* argv) {
   return "";
 }
 
+// A name that is not UTF-8 is valid on Linux; JSON cannot hold it as it is
+// (io/json_text.h). Said once, so that a U+FFFD in a JSON output is explained.
+void NoteNonUtf8Arguments(int argc, const char* const* argv, std::ostream& err) {
+  for (int i = 1; i < argc; ++i)
+    if (!io::IsValidUtf8(argv[i])) {
+      err << "dockbench: note: " << OneLine(argv[i])
+          << " is not UTF-8: JSON outputs write its invalid bytes as U+FFFD; "
+             "file names, YAML, CSV and Markdown keep them as they are\n";
+      return;
+    }
+}
+
 }  // namespace
 
 int RunDockbench(int argc, const char* const* argv, std::ostream& out,
@@ -82,6 +95,7 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out,
         << ": not a finite number (numbers must be finite)\n";
     return 2;
   }
+  NoteNonUtf8Arguments(argc, argv, err);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -101,6 +115,13 @@ int RunDockbench(int argc, const char* const* argv, std::ostream& out,
     return 1;
   } catch (...) {
     err << "dockbench: internal error of an unknown kind\n";
+    return 1;
+  }
+  // What went to the standard output must have arrived (a full disk, a
+  // closed pipe): a lost result is a failure, not a success.
+  if (!out.flush()) {
+    err << "dockbench: the standard output: write failed (disk full, or the reader "
+           "gone?)\n";
     return 1;
   }
   return context.exit_code;

@@ -19,11 +19,6 @@ CommandOutputs& CommandOutputs::Images(const std::string& folder_or_glob) {
   return *this;
 }
 
-CommandOutputs& CommandOutputs::File(const std::string& path, const std::string& what) {
-  set_.AddFile(path, what);
-  return *this;
-}
-
 CommandOutputs& CommandOutputs::Folder(const std::string& path, const std::string& what) {
   set_.AddFolder(path, what);
   return *this;
@@ -34,13 +29,25 @@ void CommandOutputs::Check() const {
   if (!set_.Check(&error)) throw InputError(error);
 }
 
+CommandOutputs& CommandOutputs::File(const std::string& path, const std::string& what) {
+  set_.AddFile(path, what);
+  if (path == "-") stdout_claimed_ = true;
+  return *this;
+}
+
 void CommandOutputs::Stage(const std::string& path, const std::string& contents) {
-  if (path.empty() || path == "-") {
-    stdout_ += contents;
-    return;
-  }
   std::string error;
-  if (!set_.StageFile(path, contents, &error)) throw InputError(error);
+  if (path.empty() && !stdout_claimed_) File("-", "the output");
+  if (!set_.StageFile(path.empty() ? "-" : path, contents, &error)) Fail(error);
+}
+
+std::ostream& CommandOutputs::Notes() const {
+  return stdout_claimed_ ? *context_->err : *context_->out;
+}
+
+void CommandOutputs::Fail(const std::string& error) const {
+  if (set_.write_failed()) throw RunError(error);
+  throw InputError(error);
 }
 
 std::string CommandOutputs::StagingFolder(const std::string& path) {
@@ -52,9 +59,7 @@ std::string CommandOutputs::StagingFolder(const std::string& path) {
 
 void CommandOutputs::Commit() {
   std::string error;
-  if (!set_.Commit(command_, &error)) throw InputError(error);
-  *context_->out << stdout_;
-  stdout_.clear();
+  if (!set_.Commit(command_, &error, context_->out)) Fail(error);
 }
 
 }  // namespace dockbench

@@ -24,19 +24,25 @@ class CommandOutputs {
   // InputError naming the option and path when a rule is broken.
   void Check() const;
 
-  // A declared file output's contents; "-" or "": kept for the standard output.
+  // A declared file output's contents; "-" or "": the standard output's.
   void Stage(const std::string& path, const std::string& contents);
+  // Where a command's human notes ("wrote cam.yaml") go: the standard error
+  // when an output is on the standard output, so as not to mix into it.
+  std::ostream& Notes() const;
   // A declared folder output's staging folder (InputError if it cannot be made).
   std::string StagingFolder(const std::string& path);
-  // Moves everything into place (InputError on failure, nothing changed),
-  // then prints what goes to the standard output.
+  // Writes the standard output and devices, then moves everything into place;
+  // on failure nothing is changed: InputError for a broken rule, RunError
+  // for a write that failed (exit 1).
   void Commit();
 
  private:
   std::string command_;
   CommandContext* context_;
+  [[noreturn]] void Fail(const std::string& error) const;
+
   io::OutputSet set_;
-  std::string stdout_;
+  bool stdout_claimed_ = false;
 };
 
 }  // namespace dockbench

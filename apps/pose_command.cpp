@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/observations_io.h"
 #include "dockbench/io/pose_writer.h"
@@ -24,6 +25,23 @@
 
 namespace dockbench {
 namespace {
+
+// One frame's JSON line. A frame named by a file or a pixels row may not be
+// UTF-8 (io/json_text.h): its invalid bytes become U+FFFD, said once.
+struct JsonLine {
+  std::ostream* err;
+  bool noted = false;
+  std::string operator()(const nlohmann::json& j) {
+    bool replaced = false;
+    std::string text = io::JsonText(j, -1, &replaced);
+    if (replaced && !noted) {
+      noted = true;
+      *err << "dockbench: note: a frame name is not UTF-8: the JSON output writes its "
+              "invalid bytes as U+FFFD\n";
+    }
+    return text;
+  }
+};
 
 struct PoseArgs {
   std::string camera_path, layout_path, pixels_path, output_path = "-", format;
@@ -167,6 +185,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                     << std::flush;
     return true;
   };
+  JsonLine json_line{context->err};
   const lights::FramePoseSink write = [&](const lights::FramePose& pose,
                                           const cv::Mat& image, std::string* why) {
     // One image that cannot be read is the run's error, not a frame's.
@@ -174,11 +193,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       *why = pose.lights.message;
       return false;
     }
-    output +=
-        (format == "csv"
-             ? lights::FramePoseCsvRow(pose)
-             : lights::FramePoseJson(pose, layout, a.all_candidates, a.track).dump()) +
-        "\n";
+    output += (format == "csv" ? lights::FramePoseCsvRow(pose)
+                               : json_line(lights::FramePoseJson(
+                                     pose, layout, a.all_candidates, a.track))) +
+              "\n";
     if (a.annotate_dir.empty() || image.empty()) return true;
     std::vector<unsigned char> png;
     cv::imencode(
@@ -284,10 +302,12 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
                                              a.pixels_path, a.layout_path, &error);
   if (!records) throw InputError(error);
   std::string output = format == "csv" ? io::PoseCsvHeader() : "";
+  JsonLine json_line{context->err};
   for (const auto& record : *records)
-    output += (format == "csv" ? io::PoseCsvRow(record)
-                               : io::PoseRecordJson(record, a.all_candidates).dump()) +
-              "\n";
+    output +=
+        (format == "csv" ? io::PoseCsvRow(record)
+                         : json_line(io::PoseRecordJson(record, a.all_candidates))) +
+        "\n";
   outputs.Stage(a.output_path, output);
   outputs.Commit();
 }

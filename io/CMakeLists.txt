@@ -6,6 +6,7 @@ add_library(dockbench_io
   src/file_util.cpp
   src/frame_reader.cpp
   src/image_io.cpp
+  src/json_text.cpp
   src/layout_io.cpp
   src/observations_io.cpp
   src/output_set.cpp

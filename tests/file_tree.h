@@ -19,9 +19,12 @@ inline std::string Slurp(const std::filesystem::path& p) {
 
 inline std::map<std::string, std::string> Tree(const std::filesystem::path& dir) {
   std::map<std::string, std::string> t;
+  // Links as links (a loop or a dangling one included), never followed.
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
     t[e.path().lexically_relative(dir).string()] =
-        e.is_regular_file() ? Slurp(e.path()) : "<dir>";
+        e.is_symlink() ? "<link to " + std::filesystem::read_symlink(e).string() + ">"
+        : e.is_regular_file() ? Slurp(e.path())
+                              : "<dir>";
   return t;
 }
 

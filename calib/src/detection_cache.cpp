@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 
 namespace dockbench::calib {
 
@@ -124,7 +125,7 @@ std::string DetectionCache::ToJson() const {
                       {"corners", corners}});
   }
   const nlohmann::json j = {{"settings", key_}, {"images", images}};
-  return j.dump() + "\n";
+  return io::JsonText(j) + "\n";
 }
 
 bool DetectionCache::Save(const std::string& path, std::string* error) const {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/report_format.h"
 
 namespace dockbench::calib {
@@ -170,7 +171,7 @@ std::string CalibrationReportJson(const CalibrationReportInput& in) {
                                    {"distance_mm", u.distance_mm},
                                    {"sigma_px", grid}};
   }
-  return j.dump(1) + "\n";
+  return io::JsonText(j, 1) + "\n";
 }
 
 std::string CalibrationReportMarkdown(const CalibrationReportInput& in) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/report_format.h"
 
 namespace dockbench::calib {
@@ -158,7 +159,7 @@ std::string WaterReportJson(const WaterReportInput& in) {
                                    {"fit_rms_px", in.best_pinhole->rms_px},
                                    {"rows", rows}};
   }
-  return j.dump(1) + "\n";
+  return io::JsonText(j, 1) + "\n";
 }
 
 std::string WaterReportMarkdown(const WaterReportInput& in) {

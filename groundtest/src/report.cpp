@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/report_format.h"
 #include "dockbench/pose/euler.h"
 
@@ -242,7 +243,7 @@ nlohmann::json CaseJson(const CaseLevelResult& r) {
 
 // `value` as dump(2) prints it, nested `depth` levels deep.
 void Indented(std::ostream& out, const nlohmann::json& value, int depth) {
-  const std::string text = value.dump(2);
+  const std::string text = io::JsonText(value, 2);
   const std::string pad(2 * depth, ' ');
   for (char ch : text) {
     out << ch;
@@ -260,7 +261,7 @@ void StreamObject(std::ostream& out, const nlohmann::json& object, int depth,
   out << "{\n";
   bool first = true;
   for (const auto& [key, value] : object.items()) {
-    out << (first ? "" : ",\n") << pad << nlohmann::json(key).dump() << ": ";
+    out << (first ? "" : ",\n") << pad << io::JsonText(nlohmann::json(key)) << ": ";
     first = false;
     if (key == streamed)
       write_member(depth + 1);

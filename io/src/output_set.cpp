@@ -33,6 +33,51 @@ bool IsWithin(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
+// Where a file or folder output lands: `path` with every link resolved, the
+// last one included even when its target does not exist yet, so that a
+// dangling link's target is created and the link itself kept. nullopt with
+// *why for a loop or a chain of more links than the kernel follows.
+std::optional<fs::path> Destination(const std::string& path, std::string* why) {
+  constexpr int kMaxLinks = 40;  // the kernel's own limit (ELOOP)
+  std::error_code ec;
+  fs::path p = fs::absolute(path, ec);
+  for (int hops = 0;; ++hops) {
+    if (!fs::is_symlink(fs::symlink_status(p, ec)) || ec) break;
+    if (hops == kMaxLinks) {
+      *why = "is a link loop or a chain of more than " + std::to_string(kMaxLinks) +
+             " links: not written";
+      return std::nullopt;
+    }
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) {
+      *why = "cannot read the link: " + ec.message();
+      return std::nullopt;
+    }
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return Resolved(p.string());
+}
+
+// The process's umask, read without changing it (umask(2) can only set it).
+mode_t CurrentUmask() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Umask:", 0) == 0)
+      return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+  const mode_t mask = ::umask(022);
+  ::umask(mask);
+  return mask;
+}
+
+// A replaced file keeps its permission bits, less what the umask takes and
+// never setuid, setgid or sticky; a new file has what open(2) gives it (0666
+// less the umask).
+void KeepPermissions(const fs::path& old_file, const fs::path& staged) {
+  struct stat st;
+  if (::stat(old_file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  ::chmod(staged.c_str(), (st.st_mode & 0777) & ~CurrentUmask());
+}
+
 bool SameFile(const std::string& a, const std::string& b) {
   struct stat sa, sb;
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 &&
@@ -112,13 +157,21 @@ void OutputSet::AddInput(const std::string& path) {
 }
 
 void OutputSet::AddFile(const std::string& path, const std::string& what) {
-  if (!path.empty() && path != "-")
-    outputs_.push_back({path, what, false, "", false, false});
+  if (path.empty()) return;
+  Entry e;
+  e.path = path;
+  e.what = what;
+  e.to_stdout = path == "-";
+  outputs_.push_back(e);
 }
 
 void OutputSet::AddFolder(const std::string& path, const std::string& what) {
-  if (!path.empty() && path != "-")
-    outputs_.push_back({path, what, true, "", false, false});
+  if (path.empty() || path == "-") return;
+  Entry e;
+  e.path = path;
+  e.what = what;
+  e.folder = true;
+  outputs_.push_back(e);
 }
 
 bool OutputSet::Check(std::string* error) const {
@@ -128,9 +181,26 @@ bool OutputSet::Check(std::string* error) const {
   };
   std::error_code ec;
   const fs::path cwd = Resolved(fs::current_path(ec).string());
+  std::vector<fs::path> dests(outputs_.size());
   for (std::size_t k = 0; k < outputs_.size(); ++k) {
     const Entry& o = outputs_[k];
-    const fs::path dest = Resolved(o.path);
+    if (o.to_stdout) {
+      for (std::size_t j = 0; j < k; ++j)
+        if (outputs_[j].to_stdout)
+          return fail(o, "the standard output already carries " + outputs_[j].what +
+                             ": at most one output may be '-'; give " + o.what +
+                             " a file");
+      continue;
+    }
+    std::string why;
+    const auto dest = Destination(o.path, &why);
+    if (!dest) return fail(o, why);
+    dests[k] = *dest;
+  }
+  for (std::size_t k = 0; k < outputs_.size(); ++k) {
+    const Entry& o = outputs_[k];
+    if (o.to_stdout) continue;
+    const fs::path& dest = dests[k];
     for (const auto& input : inputs_) {
       const fs::path in = Resolved(input);
       if (o.folder ? IsWithin(in, dest) : (in == dest || SameFile(input, o.path)))
@@ -139,8 +209,8 @@ bool OutputSet::Check(std::string* error) const {
                            : "holds the input " + input + ": not replaced");
     }
     for (std::size_t j = 0; j < outputs_.size(); ++j) {
-      if (j == k) continue;
-      const fs::path other = Resolved(outputs_[j].path);
+      if (j == k || outputs_[j].to_stdout) continue;
+      const fs::path& other = dests[j];
       if (other == dest && j < k)
         return fail(o, "is also the output of " + outputs_[j].what);
       if (outputs_[j].folder && other != dest && IsWithin(dest, other))
@@ -177,22 +247,36 @@ OutputSet::Entry* OutputSet::Find(const std::string& path, bool folder,
   return nullptr;
 }
 
+std::optional<fs::path> OutputSet::DestinationOf(const Entry& o, std::string* error) {
+  std::string why;
+  const auto dest = Destination(o.path, &why);
+  if (!dest && error) *error = (o.what.empty() ? "" : o.what + " ") + o.path + ": " + why;
+  return dest;
+}
+
 bool OutputSet::StageFile(const std::string& path, const std::string& contents,
                           std::string* error) {
+  write_failed_ = false;
   Entry* o = Find(path, false, error);
   if (!o) return false;
-  const fs::path dest = Resolved(path);
-  if (IsSpecial(dest)) {  // written at commit
+  if (o->to_stdout) {
+    o->staged = contents;
+    o->special = true;
+    return true;
+  }
+  const auto dest = DestinationOf(*o, error);
+  if (!dest) return false;
+  if (IsSpecial(*dest)) {  // written at commit
     o->staged = contents;
     o->special = true;
     return true;
   }
   const fs::path tmp =
-      SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
+      SiblingName(*dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
-      if (error) *error = path + ": cannot write in " + dest.parent_path().string();
+      if (error) *error = path + ": cannot write in " + dest->parent_path().string();
       return false;
     }
     o->staged = tmp.string();
@@ -200,6 +284,7 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents,
     out.flush();
     if (!out) {
       if (error) *error = path + ": write failed (disk full?)";
+      write_failed_ = true;
       return false;
     }
   }
@@ -211,7 +296,9 @@ std::optional<std::string> OutputSet::StagingFolder(const std::string& path,
   Entry* o = Find(path, true, error);
   if (!o) return std::nullopt;
   if (!o->staged.empty()) return o->staged;
-  const fs::path dest = Resolved(path);
+  const auto resolved = DestinationOf(*o, error);
+  if (!resolved) return std::nullopt;
+  const fs::path dest = *resolved;
   std::error_code ec;
   // Missing parents are made (and removed again when nothing is committed).
   std::vector<fs::path> missing;
@@ -241,12 +328,7 @@ std::optional<std::string> OutputSet::StagingFolder(const std::string& path,
   return o->staged;
 }
 
-bool OutputSet::Commit(const std::string& command, std::string* error) {
-  if (!Check(error)) {
-    Discard();
-    return false;
-  }
-  std::error_code ec;
+bool OutputSet::WriteManifests(const std::string& command, std::string* error) {
   for (auto& o : outputs_) {
     if (!o.folder || o.staged.empty()) continue;
     std::string why;
@@ -261,9 +343,56 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
       if (error)
         *error = o.what + " " + o.path + ": " +
                  (why.empty() ? "cannot write the manifest" : why);
-      Discard();
+      write_failed_ = why.empty();
       return false;
     }
+  }
+  return true;
+}
+
+// Devices, pipes and the standard output cannot be staged and renamed: they
+// are written first, so that a failed write leaves every file and folder
+// output as it was.
+bool OutputSet::WriteStreams(std::ostream* standard_output, std::string* error) {
+  for (auto& o : outputs_) {
+    if (!o.special) continue;
+    bool ok;
+    if (o.to_stdout) {
+      if (!standard_output) {
+        if (error) *error = o.what + " -: no standard output here; name a file";
+        return false;
+      }
+      *standard_output << o.staged;
+      standard_output->flush();
+      ok = static_cast<bool>(*standard_output);
+    } else {
+      const auto dest = DestinationOf(o, error);
+      if (!dest) return false;
+      std::ofstream out(*dest, std::ios::binary);
+      out << o.staged;
+      out.flush();
+      ok = static_cast<bool>(out);
+    }
+    if (!ok) {
+      if (error)
+        *error = (o.what.empty() ? "" : o.what + " ") +
+                 (o.to_stdout ? std::string("- (the standard output)") : o.path) +
+                 ": write failed (disk full, or the reader gone?)";
+      write_failed_ = true;
+      return false;
+    }
+    o.committed = true;
+  }
+  return true;
+}
+
+bool OutputSet::Commit(const std::string& command, std::string* error,
+                       std::ostream* standard_output) {
+  write_failed_ = false;
+  if (!Check(error) || !WriteManifests(command, error) ||
+      !WriteStreams(standard_output, error)) {
+    Discard();
+    return false;
   }
   struct Move {
     Entry* entry;
@@ -284,16 +413,17 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
     Discard();
     return false;
   };
+  std::error_code ec;
   for (std::size_t k = 0; k < outputs_.size(); ++k) {
     Entry& o = outputs_[k];
     if (o.staged.empty() || o.special) continue;
-    Move m{&o, Resolved(o.path), {}};
+    std::string why;
+    const auto dest = Destination(o.path, &why);
+    if (!dest) return roll_back(o.what + " " + o.path + ": " + why);
+    Move m{&o, *dest, {}};
     if (fs::exists(fs::symlink_status(m.dest, ec))) {
       m.backup = SiblingName(m.dest, k, ".old");
-      if (!o.folder) {
-        std::error_code perm_ec;
-        fs::permissions(o.staged, fs::status(m.dest, perm_ec).permissions(), perm_ec);
-      }
+      if (!o.folder) KeepPermissions(m.dest, o.staged);
       fs::rename(m.dest, m.backup, ec);
       if (ec)
         return roll_back(o.what + " " + o.path +
@@ -308,17 +438,6 @@ bool OutputSet::Commit(const std::string& command, std::string* error) {
   }
   for (const auto& m : done)
     if (!m.backup.empty()) fs::remove_all(m.backup, ec);  // checked above: replaceable
-  for (auto& o : outputs_) {
-    if (!o.special) continue;
-    std::ofstream out(Resolved(o.path), std::ios::binary);
-    out << o.staged;
-    out.flush();
-    o.committed = true;
-    if (!out) {
-      if (error) *error = o.what + " " + o.path + ": write failed";
-      return false;
-    }
-  }
   created_parents_.clear();
   return true;
 }

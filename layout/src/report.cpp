@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/report_format.h"
 #include "dockbench/layout/distance_summary.h"
 
@@ -302,7 +303,7 @@ bool FillLayoutReport(const std::vector<LayoutReportInput>& layouts,
   }
   std::ofstream md(tmp / "report.md"), js(tmp / "report.json"), csv(tmp / "cells.csv");
   md << Markdown(layouts, envelope, camera_path, envelope_path, have_plots);
-  js << Json(layouts, envelope).dump(2) << "\n";
+  js << io::JsonText(Json(layouts, envelope), 2) << "\n";
   csv << Csv(layouts);
   md.close();
   js.close();

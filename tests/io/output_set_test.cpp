@@ -237,6 +237,155 @@ TEST_F(OutputSetTest, MissingParentsOfAFolderAreMadeAndRemovedOnFailure) {
   EXPECT_TRUE(fs::is_directory(dir / "a" / "b" / "report"));
 }
 
+// A stream whose every write fails, as std::cout does into a full disk.
+class FullStream : public std::ostream {
+ public:
+  FullStream() : std::ostream(&buf_) {}
+
+ private:
+  struct Buf : std::streambuf {
+    int_type overflow(int_type) override { return traits_type::eof(); }
+  } buf_;
+};
+
+mode_t Mode(const fs::path& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 ? st.st_mode & 07777 : 0;
+}
+
+TEST_F(OutputSetTest, ADanglingLinkGetsItsTargetAndALoopIsRefused) {
+  std::string error;
+  // The link to a file not yet made: the target is created, the link kept.
+  fs::create_symlink("new.csv", dir / "link.csv");
+  ASSERT_TRUE(WriteFileAtomically((dir / "link.csv").string(), "a\n", &error)) << error;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(fs::read_symlink(dir / "link.csv"), "new.csv");
+  EXPECT_EQ(Slurp(dir / "new.csv"), "a\n");
+  // Through a chain of two links, one of them relative to another folder.
+  fs::create_directories(dir / "sub");
+  fs::create_symlink("../sub/target.csv", dir / "sub" / "hop");
+  fs::create_symlink(dir / "sub" / "hop", dir / "first");
+  ASSERT_TRUE(WriteFileAtomically((dir / "first").string(), "b\n", &error)) << error;
+  EXPECT_EQ(Slurp(dir / "sub" / "target.csv"), "b\n");
+  EXPECT_TRUE(fs::is_symlink(dir / "first") && fs::is_symlink(dir / "sub" / "hop"));
+  // A folder output through a dangling link: made at the link's target.
+  fs::create_symlink("report-target", dir / "report-link");
+  ASSERT_TRUE(WriteDirectoryAtomically((dir / "report-link").string(),
+                                       [](const std::string& d, std::string*) {
+                                         std::ofstream(fs::path(d) / "r.md") << "r";
+                                         return true;
+                                       },
+                                       &error))
+      << error;
+  EXPECT_TRUE(fs::is_symlink(dir / "report-link"));
+  EXPECT_EQ(Slurp(dir / "report-target" / "r.md"), "r");
+  // A loop, for a file and a folder: refused by name, nothing written.
+  fs::create_symlink("loop-b", dir / "loop-a");
+  fs::create_symlink("loop-a", dir / "loop-b");
+  const auto before = Tree(dir);
+  for (bool folder : {false, true}) {
+    OutputSet s;
+    if (folder)
+      s.AddFolder((dir / "loop-a").string(), "--report");
+    else
+      s.AddFile((dir / "loop-a").string(), "-o");
+    EXPECT_FALSE(s.Check(&error));
+    EXPECT_NE(error.find("link loop"), std::string::npos) << error;
+    EXPECT_EQ(error.rfind(folder ? "--report " : "-o ", 0), 0u) << error;
+  }
+  EXPECT_EQ(Tree(dir), before);
+}
+
+TEST_F(OutputSetTest, NoFileIsMadeSetuidOrWiderThanTheUmask) {
+  const mode_t old_mask = ::umask(027);
+  std::string error;
+  // A new file, directly and through a dangling link: 0666 less the umask.
+  fs::create_symlink("via-link.csv", dir / "link.csv");
+  for (const char* name : {"new.csv", "link.csv"})
+    ASSERT_TRUE(WriteFileAtomically((dir / name).string(), "x", &error)) << error;
+  EXPECT_EQ(Mode(dir / "new.csv"), 0640u);
+  EXPECT_EQ(Mode(dir / "via-link.csv"), 0640u);
+  // A replaced file keeps its bits less the umask's, never the special ones.
+  const fs::path old = Write("old.csv", "old");
+  ASSERT_EQ(::chmod(old.c_str(), 07777), 0);
+  ASSERT_TRUE(WriteFileAtomically(old.string(), "new", &error)) << error;
+  EXPECT_EQ(Slurp(old), "new");
+  EXPECT_EQ(Mode(old), 0750u);
+  ASSERT_EQ(::chmod(old.c_str(), 0600), 0);
+  ASSERT_TRUE(WriteFileAtomically(old.string(), "newer", &error)) << error;
+  EXPECT_EQ(Mode(old), 0600u);
+  // A folder output and what is written into it.
+  ASSERT_TRUE(WriteDirectoryAtomically((dir / "report").string(),
+                                       [](const std::string& d, std::string*) {
+                                         std::ofstream(fs::path(d) / "r.md") << "r";
+                                         return true;
+                                       },
+                                       &error))
+      << error;
+  EXPECT_EQ(Mode(dir / "report") & 07000, 0u);
+  EXPECT_EQ(Mode(dir / "report") & 0027, 0u);
+  EXPECT_EQ(Mode(dir / "report" / "r.md"), 0640u);
+  ::umask(old_mask);
+}
+
+TEST_F(OutputSetTest, AtMostOneOutputIsTheStandardOutput) {
+  OutputSet s;
+  s.AddFile("-", "-o");
+  s.AddFile("-", "--json");
+  std::string error;
+  EXPECT_FALSE(s.Check(&error));
+  EXPECT_EQ(error,
+            "--json -: the standard output already carries -o: at most one output may be "
+            "'-'; give --json a file");
+  // One is written, into the stream Commit is given.
+  OutputSet one;
+  one.AddFile("-", "-o");
+  ASSERT_TRUE(one.Check(&error)) << error;
+  ASSERT_TRUE(one.StageFile("-", "text\n", &error)) << error;
+  std::ostringstream out;
+  ASSERT_TRUE(one.Commit("test", &error, &out)) << error;
+  EXPECT_EQ(out.str(), "text\n");
+}
+
+TEST_F(OutputSetTest, AStreamOrDeviceThatFailsLeavesEveryFileAsItWas) {
+  Write("cam.yaml", "old camera");
+  const auto before = Tree(dir);
+  std::string error;
+  {
+    // The standard output fails: the file and the folder are not committed.
+    OutputSet s;
+    s.AddFile((dir / "cam.yaml").string(), "-o");
+    s.AddFolder((dir / "report").string(), "--report");
+    s.AddFile("-", "--json");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    ASSERT_TRUE(s.StageFile((dir / "cam.yaml").string(), "new camera", &error));
+    const auto staging = s.StagingFolder((dir / "report").string(), &error);
+    ASSERT_TRUE(staging) << error;
+    std::ofstream(fs::path(*staging) / "report.md") << "# r\n";
+    ASSERT_TRUE(s.StageFile("-", "{}", &error));
+    FullStream full;
+    EXPECT_FALSE(s.Commit("test", &error, &full));
+    EXPECT_TRUE(s.write_failed());
+    EXPECT_NE(error.find("--json - (the standard output): write failed"),
+              std::string::npos)
+        << error;
+  }
+  EXPECT_EQ(Tree(dir), before);
+  {
+    // A device that fails (/dev/full): the same.
+    OutputSet s;
+    s.AddFile((dir / "cam.yaml").string(), "-o");
+    s.AddFile("/dev/full", "--json");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    ASSERT_TRUE(s.StageFile((dir / "cam.yaml").string(), "new camera", &error));
+    ASSERT_TRUE(s.StageFile("/dev/full", "{}", &error));
+    EXPECT_FALSE(s.Commit("test", &error));
+    EXPECT_TRUE(s.write_failed());
+    EXPECT_NE(error.find("--json /dev/full: write failed"), std::string::npos) << error;
+  }
+  EXPECT_EQ(Tree(dir), before);
+}
+
 TEST(ReadTextFile, RefusesDevicesPipesAndFilesAboveTheCap) {
   std::string error;
   EXPECT_FALSE(ReadTextFile("/dev/zero", &error));

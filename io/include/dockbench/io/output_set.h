@@ -18,10 +18,18 @@
 // removes what was staged.
 //
 // A file output names the file to replace: an existing regular file there is
-// replaced (atomically); a link is followed and its target replaced; a
-// device or pipe there (/dev/null, a FIFO) is written into, not replaced.
+// replaced (atomically) and keeps its permission bits less the umask's; a
+// new one gets 0666 less the umask; no file is ever made setuid, setgid or
+// sticky. A link is followed and its target replaced, or created when the
+// link dangles; the link itself is never replaced, and a link loop is refused.
+// A device or pipe there (/dev/null, a FIFO) is written into, not replaced.
+// "-" is the standard output, which at most one output may be. Devices,
+// pipes and the standard output are written before any file is moved into
+// place, so that a write that fails there leaves every other output as it was.
 #pragma once
 
+#include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,8 +43,8 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
-  // `what` names the option in errors ("-o", "--report"). "" and "-" (the
-  // standard output) are not paths and are ignored.
+  // `what` names the option in errors ("-o", "--report"). "" is ignored; "-"
+  // is the standard output for a file (at most one), ignored for the others.
   void AddInput(const std::string& path);
   void AddFile(const std::string& path, const std::string& what);
   void AddFolder(const std::string& path, const std::string& what);
@@ -45,17 +53,23 @@ class OutputSet {
   // option and the path.
   bool Check(std::string* error) const;
 
-  // The contents of a declared file output.
+  // The contents of a declared file output ("-": of the standard output).
   bool StageFile(const std::string& path, const std::string& contents,
                  std::string* error);
   // The staging folder of a declared folder output, created on first use:
   // fill it, and Commit() moves it into place.
   std::optional<std::string> StagingFolder(const std::string& path, std::string* error);
 
-  // Checks again (the run may have been long), then moves every staged
-  // output into place; on failure restores what was there. Outputs never
-  // staged are left alone.
-  bool Commit(const std::string& command, std::string* error);
+  // Checks again (the run may have been long), writes the devices and the
+  // standard output (into *standard_output; a "-" output without one fails),
+  // then moves every staged output into place; on failure restores what was
+  // there. Outputs never staged are left alone.
+  bool Commit(const std::string& command, std::string* error,
+              std::ostream* standard_output = nullptr);
+
+  // Whether the last failure of StageFile or Commit was a write that failed
+  // (a full disk, a device, a closed standard output) rather than a rule.
+  bool write_failed() const { return write_failed_; }
 
   // The manifest's file name.
   static const char* ManifestName();
@@ -66,16 +80,21 @@ class OutputSet {
     bool folder = false;
     std::string
         staged;  // staged file or folder ("" until staged); a special file's contents
-    bool special = false;  // a device or pipe: written into at commit
+    bool special = false;  // a device, pipe or the standard output: written at commit
+    bool to_stdout = false;
     bool committed = false;
   };
   Entry* Find(const std::string& path, bool folder, std::string* error);
+  std::optional<std::filesystem::path> DestinationOf(const Entry& o, std::string* error);
+  bool WriteManifests(const std::string& command, std::string* error);
+  bool WriteStreams(std::ostream* standard_output, std::string* error);
   void Discard();
 
   std::vector<std::string> inputs_;
   std::vector<Entry> outputs_;
   std::vector<std::string>
       created_parents_;  // made for a folder output; removed again on failure
+  bool write_failed_ = false;
 };
 
 }  // namespace dockbench::io
