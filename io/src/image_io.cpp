@@ -174,8 +174,14 @@ std::vector<std::string> ListImages(const std::string& folder_or_glob) {
   std::vector<std::string> out;
   std::error_code ec;
   if (fs::is_directory(folder_or_glob, ec)) {
-    for (const auto& e : fs::directory_iterator(folder_or_glob, ec)) {
-      if (!e.is_regular_file()) continue;
+    // An entry whose type cannot be told (a link loop, a dangling link) is
+    // listed: reading it fails, and that frame is reported unreadable while
+    // the run goes on. Folders are not listed.
+    for (fs::directory_iterator it(folder_or_glob, ec), end; !ec && it != end;
+         it.increment(ec)) {
+      const fs::directory_entry& e = *it;
+      std::error_code type_ec;
+      if (e.is_directory(type_ec) && !type_ec) continue;
       std::string ext = e.path().extension().string();
       std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" ||

@@ -160,10 +160,10 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
   if (!image.empty() &&
       (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
     f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
-    f.message = "image is " + std::to_string(image.cols) + "x" +
-                std::to_string(image.rows) + ", the camera " +
-                std::to_string(camera_.width_px) + "x" +
-                std::to_string(camera_.height_px);
+    f.message = "the image is " + std::to_string(image.cols) + " x " +
+                std::to_string(image.rows) + " px, the camera file's " +
+                std::to_string(camera_.width_px) + " x " +
+                std::to_string(camera_.height_px) + " px";
     f.detection.status = DetectionStatus::kInvalidImage;
     f.detection.message = f.message;
   } else {

@@ -157,8 +157,11 @@ bool LayoutFitOptions::Validate(std::string* error) const {
     return fail("huber_sigmas: must be in (0, 1e6)");
   if (!(sigma_floor_px >= 0.0 && sigma_floor_px < 1e3))
     return fail("sigma_floor_px: must be in [0, 1000)");
-  if (!(scale_distance_mm >= 0.0 && scale_distance_mm < 1e9))
-    return fail("scale_distance_mm: must be >= 0");
+  if (!(scale_distance_mm == 0.0 || (scale_distance_mm >= kMinScaleDistanceMm &&
+                                     scale_distance_mm <= kMaxScaleDistanceMm)))
+    return fail(
+        "scale_distance_mm: the distance between two lights must be in [1, 100000] mm "
+        "(0: no scale)");
   if (scale_distance_mm > 0.0 && scale_ids[0] == scale_ids[1])
     return fail("scale distance: the two light ids must differ");
   if (min_lights_per_frame < 3 || min_lights_per_frame > 1000)
@@ -515,22 +518,41 @@ LayoutFitFromImagesResult FitLayoutFromImages(
     return out;
   }
   std::map<std::string, int> counts;
+  std::map<std::string, std::string> first_message;  // status -> its first frame's why
   std::vector<LayoutFitFrame> frames;
   for (const auto& path : image_paths) {
-    const cv::Mat image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
     ++out.frames;
+    // A frame that cannot be read (a link loop, a truncated file) or is not
+    // the camera's size is counted and passed over, as pose does.
+    const cv::Mat image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
+    FrameResult f;
     if (image.empty()) {
-      out.fit.status = LayoutFitStatus::kInvalidInput;
-      out.fit.message = error;
-      return out;
+      f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+      f.message = error;
+    } else {
+      f = pipeline->Process(image);
+      if (!f.ok() && !f.message.empty()) f.message = path + ": " + f.message;
     }
-    const FrameResult f = pipeline->Process(image);
     ++counts[f.status];
+    first_message.emplace(f.status, f.message);
     if (!f.ok()) continue;
     frames.push_back(LayoutFitFrameOf(f, start, path));
   }
   out.statuses.assign(counts.begin(), counts.end());
   out.fit = FitLayout(camera, start, frames, options);
+  if (out.fit.status == LayoutFitStatus::kTooFewFrames) {
+    // Why frames were not used is the user's next question: the largest
+    // class of unused frames, with its first frame's reason.
+    std::pair<std::string, int> worst{"", 0};
+    for (const auto& [status, n] : counts)
+      if (status != "ok" && n > worst.second) worst = {status, n};
+    if (worst.second > 0)
+      out.fit.message += "; " + std::to_string(worst.second) + " of " +
+                         std::to_string(out.frames) + " frames " + worst.first +
+                         (first_message[worst.first].empty()
+                              ? std::string()
+                              : " (first: " + first_message[worst.first] + ")");
+  }
   return out;
 }
 

@@ -72,8 +72,20 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   }
   // Interlaced video: one field, with the camera of that field.
   CameraModel pipeline_camera = parity >= 0 ? FieldCamera(camera, parity) : camera;
+  if (parity >= 0 && pipeline_camera.height_px < 1) {
+    *error = "--field " + options.field + ": the camera's images have " +
+             std::to_string(camera.height_px) + " row(s): no " + options.field + " field";
+    return std::nullopt;
+  }
   auto pipeline = FramePipeline::Create(pipeline_camera, layout, *o, error);
-  if (!pipeline) return std::nullopt;
+  if (!pipeline) {
+    if (parity >= 0)
+      *error = "--field " + options.field + " (a " + std::to_string(camera.width_px) +
+               " x " + std::to_string(pipeline_camera.height_px) + " field of the " +
+               std::to_string(camera.width_px) + " x " +
+               std::to_string(camera.height_px) + " camera): " + *error;
+    return std::nullopt;
+  }
   return FramePoser(camera, std::move(pipeline_camera), layout, options,
                     std::move(*pipeline), parity);
 }
@@ -83,7 +95,17 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
   FramePose pose;
   pose.frame = frame;
   cv::Mat seen = image;
-  if (read_error.empty()) {
+  if (read_error.empty() && !image.empty() &&
+      (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
+    // Said here, with the frame's name and the user's camera (not the field's).
+    pose.lights.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+    pose.lights.message = frame + ": the image is " + std::to_string(image.cols) + " x " +
+                          std::to_string(image.rows) + " px, the camera file's " +
+                          std::to_string(camera_.width_px) + " x " +
+                          std::to_string(camera_.height_px) + " px";
+    pose.lights.detection.status = DetectionStatus::kInvalidImage;
+    pose.lights.detection.message = pose.lights.message;
+  } else if (read_error.empty()) {
     if (field_parity_ >= 0 && !seen.empty() && seen.rows == camera_.height_px)
       seen = ExtractField(seen, field_parity_);
     pose.lights = pipeline_.Process(seen);

@@ -642,7 +642,7 @@ TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
   f.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
   const FrameResult r = RunPipeline(layout, f);
   EXPECT_EQ(r.status, "invalid_image");
-  EXPECT_NE(r.message.find("640x480"), std::string::npos);
+  EXPECT_NE(r.message.find("640 x 480 px"), std::string::npos) << r.message;
 }
 
 TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {

@@ -153,7 +153,7 @@ def test_bad_images_and_options_raise_with_the_reason():
     assert dark.status == "no_lights" and not dark.has_pose and dark.pose.t_cam_station_mm is None
     assert (dark.blob_of_light == -1).all()
     small = poser.process(np.zeros((480, 640, 3), np.uint8))
-    assert small.status == "invalid_image" and "1280x960" in small.message
+    assert small.status == "invalid_image" and "1280 x 960 px" in small.message
     for options, reason in [({"merge": "median"}, "merge"), ({"channel": "uv"}, "channel"),
                             ({"roi": [0, 0, 5000, 10]}, "roi"), ({"field": "top"}, "field"),
                             ({"colour_key": "purple"}, "colour")]:
