@@ -15,7 +15,8 @@
 
 namespace dockbench::io {
 
-std::optional<std::string> ReadTextFile(const std::string& path, std::string* error) {
+std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,
+                                        std::uint64_t max_bytes) {
   // Checked before it is opened: opening a pipe would wait for a writer.
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) {
@@ -30,10 +31,10 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
     if (error) *error = path + ": not a regular file (a device, pipe or socket)";
     return std::nullopt;
   }
-  if (static_cast<std::uint64_t>(st.st_size) > kMaxInputFileBytes) {
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
     if (error)
       *error = path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
-               std::to_string(kMaxInputFileBytes >> 20) + " MiB an input file may have";
+               std::to_string(max_bytes >> 20) + " MiB this file may have";
     return std::nullopt;
   }
   std::ifstream in(path, std::ios::binary);

@@ -26,6 +26,10 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text,
       layout.name = yaml_util::AsString(root["name"], "name");
     const YAML::Node list = yaml_util::Required(root, "landmarks", "");
     if (!list.IsSequence()) throw FieldError{"landmarks", "expected a list"};
+    if (list.size() > kMaxLandmarks)
+      throw FieldError{"landmarks",
+                       std::to_string(list.size()) + " landmarks, more than the " +
+                           std::to_string(kMaxLandmarks) + " a layout may have"};
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string field = "landmarks[" + std::to_string(i) + "]";
       const YAML::Node item = list[i];
@@ -70,7 +74,10 @@ std::optional<Layout> ParseLayoutYaml(const std::string& text,
 }
 
 std::optional<Layout> ReadLayoutFile(const std::string& path, std::string* error) {
-  const auto text = ReadTextFile(path, error);
+  // yaml-cpp holds about 90 times its text in nodes: 1 MiB is several times
+  // what kMaxLandmarks lights with every field take, and bounds the memory.
+  constexpr std::uint64_t kMaxLayoutFileBytes = 1ull << 20;
+  const auto text = ReadTextFile(path, error, kMaxLayoutFileBytes);
   if (!text) return std::nullopt;
   return ParseLayoutYaml(*text, path, error);
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unordered_set>
 
 #include "dockbench/io/file_util.h"
 #include "json_util.h"
@@ -56,10 +57,10 @@ class FrameCollector {
     if (it == index_.end()) {
       it = index_.emplace(frame, frames_.size()).first;
       frames_.push_back({frame, {}, {}});
+      ids_.emplace_back();
     }
     FrameObservation& f = frames_[it->second];
-    if (std::find(f.landmark_ids.begin(), f.landmark_ids.end(), id) !=
-        f.landmark_ids.end()) {
+    if (!ids_[it->second].insert(id).second) {
       *why =
           "landmark id " + std::to_string(id) + " given twice in frame '" + frame + "'";
       return false;
@@ -73,6 +74,7 @@ class FrameCollector {
  private:
   std::map<std::string, std::size_t> index_;
   std::vector<FrameObservation> frames_;
+  std::vector<std::unordered_set<int>> ids_;  // per frame: a repeat is found in O(1)
 };
 
 std::string Lower(std::string s) {

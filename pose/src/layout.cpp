@@ -1,11 +1,64 @@
 #include "dockbench/pose/layout.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <sstream>
+#include <unordered_map>
+#include <utility>
 
 namespace dockbench {
+namespace {
+
+// Two landmarks no farther apart than min_separation_mm, found on a grid of
+// cells (about one landmark a cell) in O(n) for a spread layout instead of
+// comparing every pair.
+std::optional<std::pair<std::size_t, std::size_t>> CoincidingPair(
+    const std::vector<Landmark>& landmarks, double min_separation_mm) {
+  if (landmarks.size() < 2) return std::nullopt;
+  Eigen::Vector3d lo = landmarks[0].position_in_station_mm, hi = lo;
+  for (const auto& l : landmarks) {
+    lo = lo.cwiseMin(l.position_in_station_mm);
+    hi = hi.cwiseMax(l.position_in_station_mm);
+  }
+  const double extent = (hi - lo).maxCoeff();
+  const double cell =
+      std::max({min_separation_mm,
+                extent / std::cbrt(static_cast<double>(landmarks.size())), 1e-9});
+  using Key = std::array<std::int64_t, 3>;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return std::hash<std::int64_t>()(k[0] * 73856093 ^ k[1] * 19349663 ^
+                                       k[2] * 83492791);
+    }
+  };
+  std::unordered_map<Key, std::vector<std::size_t>, KeyHash> grid;
+  auto key_of = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = ((p - lo) / cell).array().floor();
+    return Key{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
+               static_cast<std::int64_t>(c.z())};
+  };
+  for (std::size_t i = 0; i < landmarks.size(); ++i) {
+    const Eigen::Vector3d& p = landmarks[i].position_in_station_mm;
+    const Key k = key_of(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(Key{k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second)
+            if ((landmarks[j].position_in_station_mm - p).norm() <= min_separation_mm)
+              return std::make_pair(j, i);
+        }
+    grid[k].push_back(i);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 int Layout::IndexOf(int id) const {
   for (std::size_t i = 0; i < landmarks.size(); ++i)
@@ -25,6 +78,10 @@ bool Layout::Validate(std::string* error, double min_separation_mm) const {
     if (error) *error = what;
     return false;
   };
+  if (landmarks.size() > kMaxLandmarks)
+    return fail("landmarks: " + std::to_string(landmarks.size()) +
+                " landmarks, more than the " + std::to_string(kMaxLandmarks) +
+                " a layout may have");
   if (landmarks.size() < 4)
     return fail("landmarks: a pose needs at least 4 landmarks, layout has " +
                 std::to_string(landmarks.size()));
@@ -36,12 +93,10 @@ bool Layout::Validate(std::string* error, double min_separation_mm) const {
       return fail("landmarks[id " + std::to_string(l.id) +
                   "].position_mm: must be finite");
   }
-  for (std::size_t i = 0; i < landmarks.size(); ++i)
-    for (std::size_t j = i + 1; j < landmarks.size(); ++j)
-      if ((landmarks[i].position_in_station_mm - landmarks[j].position_in_station_mm)
-              .norm() <= min_separation_mm)
-        return fail("landmarks: ids " + std::to_string(landmarks[i].id) + " and " +
-                    std::to_string(landmarks[j].id) + " coincide");
+  const auto pair = CoincidingPair(landmarks, min_separation_mm);
+  if (pair)
+    return fail("landmarks: ids " + std::to_string(landmarks[pair->first].id) + " and " +
+                std::to_string(landmarks[pair->second].id) + " coincide");
   // Collinear: the second principal direction carries no spread.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& l : landmarks) mean += l.position_in_station_mm;

@@ -13,8 +13,10 @@ constexpr std::uint64_t kMaxInputFileBytes = 64ull << 20;
 
 // Whole file as a string; nullopt with *error = "<path>: <reason>" on failure:
 // missing, a folder, not a regular file (/dev/zero, a pipe), or larger than
-// kMaxInputFileBytes.
-std::optional<std::string> ReadTextFile(const std::string& path, std::string* error);
+// max_bytes (a loader whose parser needs many times its input in memory
+// gives a smaller cap).
+std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,
+                                        std::uint64_t max_bytes = kMaxInputFileBytes);
 
 // One output written under the rules of OutputSet (output_set.h): staged
 // beside path, then renamed over it, so readers never see a half-written

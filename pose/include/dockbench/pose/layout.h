@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct Landmark {
   double diameter_mm = 0.0;
 };
 
+// The most lights a layout may have: a docking station has tens; a larger
+// file is a mistake (or an attack on the tools' time), refused at once.
+constexpr std::size_t kMaxLandmarks = 1000;
+
 struct Layout {
   std::string name;
   std::vector<Landmark> landmarks;
@@ -34,8 +39,8 @@ struct Layout {
   // Index of the landmark with this id, or -1.
   int IndexOf(int id) const;
   std::vector<Eigen::Vector3d> Positions() const;
-  // Ids unique, positions finite, at least 4 landmarks, no two closer than
-  // min_separation_mm, not all on one line.
+  // Ids unique, positions finite, 4 to kMaxLandmarks landmarks, no two
+  // closer than min_separation_mm, not all on one line.
   bool Validate(std::string* error, double min_separation_mm = 1e-6) const;
 };
 
