@@ -347,18 +347,35 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air,
               d.inner_radius_mm,      d.outer_radius_mm,      d.water_index};
   m.names = {"offset_x_mm",     "offset_y_mm",     "offset_z_mm",
              "inner_radius_mm", "outer_radius_mm", "water_index"};
-  // The offset stays inside the dome (Validate asks for 0.9 of the inner
-  // radius; a box of 0.5 keeps its corners within that). The radii are not
-  // bounded by the tolerance but drawn to the description by a prior of that
-  // 1-sigma: the radii and the offset nearly trade for one another (a larger
-  // dome with a larger offset bends rays alike), and hard bounds left the
-  // trust region crawling along them; these bounds only keep the shell whole.
+  // The offset stays inside the dome by Validate's one rule (|offset| below
+  // 0.9 of the inner radius), which bounds per axis cannot say: the box is
+  // the start's magnitudes widened by one margin until its corner meets that
+  // sphere, so every start Validate takes is inside it and no point of it
+  // leaves the rule. The radii are not bounded by the tolerance but drawn to
+  // the description by a prior of that 1-sigma: the radii and the offset
+  // nearly trade for one another (a larger dome with a larger offset bends
+  // rays alike), and hard bounds left the trust region crawling along them;
+  // these bounds only keep the shell whole.
   const double tol = options.radius_tolerance_mm;
-  const double box = 0.5 * (d.inner_radius_mm - 3.0 * tol);
   const double reach = std::max(std::min(3.0 * tol, 0.49 * d.ThicknessMm()), 1e-9);
-  m.bounds = {{{-box, box},
-               {-box, box},
-               {-box, box},
+  if (options.radius_tolerance_mm > 0.0 &&
+      !(3.0 * options.radius_tolerance_mm < 0.5 * d.inner_radius_mm))
+    return Fail(CalibrationStatus::kInvalidOptions,
+                "radius_tolerance_mm: must be below a sixth of the inner radius");
+  // With the radii free the inner radius may shrink by `reach`.
+  const double sphere = 0.9 * (d.inner_radius_mm - (tol > 0.0 ? reach : 0.0));
+  const Eigen::Vector3d start = d.camera_offset_mm.cwiseAbs();
+  if (!(start.norm() < sphere))
+    return Fail(CalibrationStatus::kInvalidOptions,
+                "camera_offset_mm: with the radii free (radius_tolerance_mm) the offset "
+                "must stay below 0.9 of the smallest inner radius the fit may reach (" +
+                    std::to_string(sphere / 0.9) + " mm)");
+  const double s1 = start.sum(), s2 = start.squaredNorm();
+  const double margin = (-s1 + std::sqrt(s1 * s1 - 3.0 * (s2 - sphere * sphere))) / 3.0;
+  const Eigen::Vector3d box = start.array() + margin;
+  m.bounds = {{{-box.x(), box.x()},
+               {-box.y(), box.y()},
+               {-box.z(), box.z()},
                {d.inner_radius_mm - reach, d.inner_radius_mm + reach},
                {d.outer_radius_mm - reach, d.outer_radius_mm + reach},
                {1.29, 1.40}}};
@@ -369,15 +386,6 @@ RefractiveResult CalibrateDomePort(const CameraModel& in_air,
     m.held.push_back(4);
   }
   if (!options.estimate_water_index) m.held.push_back(5);
-  if (options.radius_tolerance_mm > 0.0 &&
-      !(3.0 * options.radius_tolerance_mm < 0.5 * d.inner_radius_mm))
-    return Fail(CalibrationStatus::kInvalidOptions,
-                "radius_tolerance_mm: must be below a sixth of the inner radius");
-  for (int k = 0; k < 3; ++k)
-    if (!(std::abs(m.values[k]) < box))
-      return Fail(CalibrationStatus::kInvalidOptions,
-                  "camera_offset_mm: the start must lie within +-" + std::to_string(box) +
-                      " mm of the dome centre on each axis");
   m.apply = ApplyDome;
   m.dome_base = d;
   if (!(tol > 0.0))

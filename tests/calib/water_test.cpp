@@ -272,8 +272,17 @@ TEST(CalibWater, DomeBadInputGetsAStatus) {
   EXPECT_EQ(r.status, CalibrationStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("radius_tolerance_mm"), std::string::npos) << r.message;
   options.radius_tolerance_mm = 0.0;
-  options.initial_dome.camera_offset_mm = {0.0, 0.0,
-                                           30.0};  // inside, but beyond the solver's box
+  // One rule for the offset, |offset| below 0.9 of the inner radius: a start
+  // that keeps it is taken (it once failed a box of half the radius per
+  // axis), one that breaks it is refused by name.
+  const double inner = options.initial_dome.inner_radius_mm;
+  options.initial_dome.camera_offset_mm = {0.0, 0.0, 0.85 * inner};
+  r = CalibrateDomePort(InAir(), views, options);
+  EXPECT_NE(r.status, CalibrationStatus::kInvalidOptions) << r.message;
+  options.initial_dome.camera_offset_mm = {0.5 * inner, 0.5 * inner, 0.5 * inner};
+  r = CalibrateDomePort(InAir(), views, options);
+  EXPECT_NE(r.status, CalibrationStatus::kInvalidOptions) << r.message;
+  options.initial_dome.camera_offset_mm = {0.0, 0.0, 0.95 * inner};
   r = CalibrateDomePort(InAir(), views, options);
   EXPECT_EQ(r.status, CalibrationStatus::kInvalidOptions);
   EXPECT_NE(r.message.find("camera_offset_mm"), std::string::npos) << r.message;
