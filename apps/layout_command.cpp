@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <ostream>
+#include <sstream>
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
@@ -163,9 +164,16 @@ void RunFit(const FitArgs& a, CommandContext* context) {
     options.scale_ids[1] = static_cast<int>(a.scale_distance[1]);
     options.scale_distance_mm = a.scale_distance[2];
     if (options.scale_ids[0] != a.scale_distance[0] ||
-        options.scale_ids[1] != a.scale_distance[1] || !(a.scale_distance[2] > 0.0))
-      throw InputError(
-          "--scale-distance: expected ID,ID,MM with integer ids and a positive distance");
+        options.scale_ids[1] != a.scale_distance[1])
+      throw InputError("--scale-distance: expected ID,ID,MM with integer ids");
+    if (!(a.scale_distance[2] >= lights::kMinScaleDistanceMm &&
+          a.scale_distance[2] <= lights::kMaxScaleDistanceMm)) {
+      std::ostringstream why;
+      why << "--scale-distance: " << a.scale_distance[2]
+          << " mm: the distance between the two lights must be in [1, 100000] mm (a "
+             "tape measurement, in millimetres)";
+      throw InputError(why.str());
+    }
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
   const lights::LayoutFitFromImagesResult r =

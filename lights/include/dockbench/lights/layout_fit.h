@@ -36,6 +36,9 @@ struct LayoutFitFrame {
   std::vector<double> sigmas_px;  // centroid sigma per light; <= 0: 1 px
 };
 
+constexpr double kMinScaleDistanceMm = 1.0;
+constexpr double kMaxScaleDistanceMm = 1e5;
+
 struct LayoutFitOptions {
   // Huber scale in units of each light's sigma (pixels / sigma).
   double huber_sigmas = 3.0;
@@ -47,6 +50,8 @@ struct LayoutFitOptions {
   // Scale: the starting layout's RMS radius about its centroid (default), or
   // when scale_distance_mm > 0 the distance between the two lights
   // scale_ids (a tape measurement on the built station).
+  // 0, or in [kMinScaleDistanceMm, kMaxScaleDistanceMm]: a tape
+  // measurement between a station's lights, not a unit mistake.
   double scale_distance_mm = 0.0;
   int scale_ids[2] = {0, 0};
   // Keep the lights in one plane (z = 0 of the station frame): a ring of
