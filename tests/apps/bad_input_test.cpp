@@ -6,10 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "../file_tree.h"
 #include "cli_run.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/io/observations_io.h"
 
 namespace dockbench {
 namespace {
@@ -185,6 +189,250 @@ TEST_F(BadInputTest, EachIsOneLineNamingTheCauseAndWritesNothing) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos)
         << "'" << r.err << "' lacks '" << c.expected << "'";
     EXPECT_FALSE(fs::exists(out)) << c.expected << ": an output was written";
+  }
+}
+
+// A JSON output's text parses, and its strings are valid UTF-8 (a parse
+// would throw otherwise).
+nlohmann::json ParsesAsJson(const std::string& text) {
+  return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/true);
+}
+
+// Linux names are bytes: a Latin-1 file, layout, case or camera name is valid
+// input. JSON outputs write its invalid bytes as U+FFFD (said once on
+// stderr), the others keep it byte-exact; no command ends in an exception.
+TEST_F(BadInputTest, NamesThatAreNotUtf8AreWrittenNotACrash) {
+  const std::string latin1 = "caf\xe9";  // "café" in Latin-1: not UTF-8
+  const std::string replaced = "caf\xef\xbf\xbd";
+  const fs::path frames = dir / "frames";
+  const std::string distinguished = kFixtures + "/layouts/ring8_distinguished.yaml";
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", distinguished,
+                       "--pose=0,0,0,0,0,5000", "-o", frames.string()})
+                .code,
+            0);
+  fs::create_directories(dir / "latin");
+  fs::copy_file(frames / "frame00000.png", dir / "latin" / (latin1 + ".png"));
+  const std::string camera = (dir / (latin1 + ".yaml")).string();
+  fs::copy_file(kCamera, camera);
+  // pose on a folder whose image is so named, with a camera so named.
+  CliRun r = Dockbench({"pose", "--camera", camera, "--layout", distinguished, "--images",
+                        (dir / "latin").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json frame = ParsesAsJson(r.out);
+  EXPECT_EQ(frame["status"], "ok") << r.out.substr(0, 300);
+  EXPECT_NE(frame["frame"].get<std::string>().find(replaced), std::string::npos);
+  EXPECT_NE(r.err.find("is not UTF-8"), std::string::npos) << r.err;
+  // CSV keeps the name byte-exact.
+  r = Dockbench({"pose", "--camera", camera, "--layout", kLayout, "--images",
+                 (dir / "latin").string(), "--format", "csv"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(latin1 + ".png"), std::string::npos);
+  // Pixel frames so named.
+  std::string renamed;
+  {
+    std::istringstream in(Slurp(kPixels));
+    bool header = false;
+    for (std::string line; std::getline(in, line);) {
+      const bool row = header && !line.empty() && line[0] != '#';
+      header = header || line.rfind("frame", 0) == 0;
+      renamed += (row ? latin1 : "") + line + "\n";
+    }
+  }
+  const std::string pixels = Write("pixels.csv", renamed);
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) ParsesAsJson(line);
+  // calib-compare names both cameras in its JSON.
+  r = Dockbench({"calib-compare", camera, kCamera});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(
+      ParsesAsJson(r.out)["first"].get<std::string>().find(replaced) != std::string::npos,
+      true);
+  // A layout named so, in layout check's report.json.
+  const std::string layout =
+      Edit(kLayout, "latin-layout.yaml", "\nname: [^\n]*", "\nname: \"" + latin1 + "\"");
+  const std::string envelope = Write(
+      "env.yaml",
+      "distances_m: [3]\nbearings_deg: [0]\nelevations_deg: [0]\ntrials_per_cell: 2\n"
+      "seed: 1\n");
+  r = Dockbench({"layout", "check", "--layout", layout, "--camera", kCamera, "--envelope",
+                 envelope, "--no-plots", "--quiet", "-o", (dir / "check").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ParsesAsJson(Slurp(dir / "check" / "report.json"));
+  // A study case so named, in groundtest's JSON.
+  std::string study = Slurp(kStudy);
+  study = std::regex_replace(study, std::regex("\ncamera: \\.\\./"),
+                             "\ncamera: " + kFixtures + "/");
+  study = std::regex_replace(study, std::regex("\nlayout: \\.\\./"),
+                             "\nlayout: " + kFixtures + "/");
+  study =
+      std::regex_replace(study, std::regex("- id: a\n"), "- id: \"" + latin1 + "\"\n");
+  const std::string study_path = Write("study.yaml", study);
+  r = Dockbench({"groundtest", study_path, "--trials", "2", "--no-plots", "--quiet", "-o",
+                 (dir / "gt").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ParsesAsJson(Slurp(dir / "gt" / "summary.json"));
+  // calib-air's JSON report lists its views by file name.
+  fs::create_directories(dir / "views");
+  int k = 0;
+  for (const char* v : {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg"})
+    fs::copy_file(kFixtures + "/calib/opencv-left/" + v,
+                  dir / "views" / (latin1 + std::to_string(k++) + ".jpg"));
+  r = Dockbench({"calib-air", "--target", kFixtures + "/calib/opencv-left/target.yaml",
+                 "--images", (dir / "views").string(), "--quiet", "-o",
+                 (dir / "cam.yaml").string(), "--json", (dir / "cam.json").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ParsesAsJson(Slurp(dir / "cam.json"));
+}
+
+// A link loop (or a dangling link) inside an --images folder is one
+// unreadable frame, never an uncaught exception: pose gives its row
+// invalid_image and layout fit counts it, and both go on; calib-air names it.
+TEST_F(BadInputTest, ALinkLoopInAnImagesFolderIsOneUnreadableFrame) {
+  const fs::path frames = dir / "frames";
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout",
+                       kFixtures + "/layouts/ring8_distinguished.yaml", "-o",
+                       frames.string(), "--approach", "9,4,6"})
+                .code,
+            0);
+  fs::create_symlink("b.png", frames / "a.png");
+  fs::create_symlink("a.png", frames / "b.png");
+  fs::create_symlink("missing.png", frames / "c.png");
+  CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout",
+                        kFixtures + "/layouts/ring8_distinguished.yaml", "--images",
+                        frames.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int invalid = 0, ok = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = ParsesAsJson(line);
+    invalid += j["status"] == "invalid_image";
+    ok += j["status"] == "ok";
+  }
+  EXPECT_EQ(invalid, 3);
+  EXPECT_EQ(ok, 6);
+  r = Dockbench({"layout", "fit", "--camera", kCamera, "--layout",
+                 kFixtures + "/layouts/ring8_distinguished.yaml", "--images",
+                 frames.string(), "-o", (dir / "fitted.yaml").string(), "--report",
+                 (dir / "fit.md").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(Slurp(dir / "fit.md").find("invalid_image 3"), std::string::npos)
+      << Slurp(dir / "fit.md").substr(0, 400);
+  fs::create_directories(dir / "views");
+  for (const char* v : {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg"})
+    fs::copy_file(kFixtures + "/calib/opencv-left/" + v, dir / "views" / v);
+  fs::create_symlink("x.jpg", dir / "views" / "y.jpg");
+  fs::create_symlink("y.jpg", dir / "views" / "x.jpg");
+  // A calibration does not pass over a view it was given: one line naming it.
+  r = Dockbench({"calib-air", "--target", kFixtures + "/calib/opencv-left/target.yaml",
+                 "--images", (dir / "views").string(), "--quiet", "-o",
+                 (dir / "cam.yaml").string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("x.jpg: Too many levels of symbolic links"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "cam.yaml"));
+}
+
+// Errors that name what is wrong: the option, the frame, the user's camera.
+TEST_F(BadInputTest, ErrorsNameTheOptionTheFrameAndTheUsersCamera) {
+  const fs::path frames = dir / "frames";
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout,
+                       "--pose=0,0,0,0,0,5000", "-o", frames.string()})
+                .code,
+            0);
+  // A camera of one row with --field odd names --field, not the camera's height.
+  const std::string one_row =
+      Edit(kCamera, "one-row.yaml", "image_height: 960", "image_height: 1");
+  CliRun r = Dockbench({"pose", "--camera", one_row, "--layout", kLayout, "--images",
+                        frames.string(), "--field", "odd"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--field odd: the camera's images have 1 row(s)"),
+            std::string::npos)
+      << r.err;
+  // An image of another size: the frame's file and the user's camera, also with --field.
+  const std::string small =
+      Edit(Edit(kCamera, "s1.yaml", "image_width: 1280", "image_width: 640"),
+           "small.yaml", "image_height: 960", "image_height: 480");
+  for (const std::string field : {"frame", "even"}) {
+    r = Dockbench({"pose", "--camera", small, "--layout", kLayout, "--images",
+                   frames.string(), "--field", field});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = ParsesAsJson(r.out);
+    EXPECT_EQ(j["status"], "invalid_image");
+    EXPECT_NE(j["message"].get<std::string>().find(
+                  "frame00000.png: the image is 1280 x 960 px, the camera file's 640 x "
+                  "480 px"),
+              std::string::npos)
+        << field << ": " << j["message"];
+  }
+  // layout fit over frames of another size says so, not only too_few_frames.
+  r = Dockbench({"layout", "fit", "--camera", small, "--layout", kLayout, "--images",
+                 frames.string(), "-o", (dir / "f.yaml").string()});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("the camera file's 640 x 480 px"), std::string::npos) << r.err;
+  // --scale-distance beyond a tape measurement, both ways.
+  for (const char* d : {"0,4,1e-300", "0,4,1e308"}) {
+    r = Dockbench({"layout", "fit", "--camera", kCamera, "--layout", kLayout, "--images",
+                   frames.string(), "-o", (dir / "f.yaml").string(), "--scale-distance",
+                   d});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--scale-distance: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("must be in [1, 100000] mm"), std::string::npos) << r.err;
+  }
+  // --predict fits nothing: the fit's options are refused, not ignored.
+  r = Dockbench({"calib-water", "--predict", "--air",
+                 kFixtures + "/cameras/opencv_left_intrinsics.yml", "--port",
+                 kFixtures + "/ports/acrylic_20mm_sea.yaml", "--estimate-index", "-o",
+                 (dir / "w.yaml").string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--predict excludes --estimate-index"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "w.yaml"));
+}
+
+// Loaders stay linear in their input: a frame of 200,000 pixel rows is read
+// (a linear search per row was 2e10 comparisons), a repeated id in it is
+// still found; a layout above the stated bound is refused at once, and one
+// at the bound is checked for coinciding lights without comparing every pair.
+TEST_F(BadInputTest, LoadersAreLinearAndLayoutsHaveABound) {
+  std::string csv = "frame,id,u,v\n";
+  for (int i = 0; i < 200000; ++i) csv += "f," + std::to_string(i) + ",1,2\n";
+  std::string error;
+  const auto frames = io::ParseObservationsCsv(csv, "big.csv", &error);
+  ASSERT_TRUE(frames) << error;
+  EXPECT_EQ(frames->at(0).landmark_ids.size(), 200000u);
+  EXPECT_FALSE(io::ParseObservationsCsv(csv + "f,199999,3,4\n", "big.csv", &error));
+  EXPECT_NE(error.find("landmark id 199999 given twice in frame 'f'"), std::string::npos)
+      << error;
+  auto grid_layout = [](int n, bool coincide) {
+    std::ostringstream y;
+    y << "landmarks:\n";
+    for (int i = 0; i < n; ++i)
+      y << "  - {id: " << i << ", position_mm: [" << (i % 40) * 50 << ", "
+        << (i / 40) * 50 << ", " << (i % 7) << "]}\n";
+    if (coincide) y << "  - {id: " << n << ", position_mm: [0, 0, 0]}\n";
+    return y.str();
+  };
+  EXPECT_TRUE(io::ParseLayoutYaml(grid_layout(1000, false), "l.yaml", &error)) << error;
+  EXPECT_FALSE(io::ParseLayoutYaml(grid_layout(999, true), "l.yaml", &error));
+  EXPECT_NE(error.find("ids 0 and 999 coincide"), std::string::npos) << error;
+  EXPECT_FALSE(io::ParseLayoutYaml(grid_layout(1001, false), "l.yaml", &error));
+  EXPECT_NE(error.find("1001 landmarks, more than the 1000 a layout may have"),
+            std::string::npos)
+      << error;
+  // Through the command line: above the bound, and a file too large to parse
+  // in bounded memory (100,000 lights, 5 MB; yaml-cpp needs ~90x its text).
+  for (const auto& [n, expected] : std::vector<std::pair<int, std::string>>{
+           {1001, "more than the 1000 a layout may have"},
+           {100000, "more than the 1 MiB this file may have"}}) {
+    const std::string big = Write("big.yaml", grid_layout(n, false));
+    const CliRun r = Dockbench({"layout", "check", "--layout", big, "--camera", kCamera,
+                                "--envelope", kEnvelope, "-o", (dir / "out").string()});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
   }
 }
 

@@ -4,6 +4,7 @@
 // anything is read or written; pointed at new places, a run adds its outputs
 // and changes nothing else; a run that fails leaves nothing behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -263,6 +264,117 @@ TEST_F(OutputSafetyTest, ACacheThatIsNotACacheIsNotOverwritten) {
   EXPECT_NE(r.err.find("not a detection cache"), std::string::npos) << r.err;
   EXPECT_EQ(Slurp(user / "keep.txt"), "the user's own notes\n");
   EXPECT_FALSE(fs::exists(user / "cam.yaml"));
+}
+
+// Every file output through a link to a file not yet made: the target is
+// written with the umask's mode and the link stays; through a loop, every
+// output (file or folder) is refused with one line and nothing changes.
+TEST_F(OutputSafetyTest, LinksAreFollowedNeverReplacedAndALoopIsRefused) {
+  const mode_t old_mask = ::umask(022);
+  fs::create_symlink("loop-b", user / "loop-a");
+  fs::create_symlink("loop-a", user / "loop-b");
+  for (const OutputOption& o : Options()) {
+    const auto before = Tree(dir);
+    const CliRun loop = Dockbench(WithOut(o.args, U("loop-a")));
+    EXPECT_EQ(loop.code, 2) << o.name << ": " << loop.err;
+    EXPECT_NE(loop.err.find("link loop"), std::string::npos)
+        << o.name << ": " << loop.err;
+    EXPECT_EQ(std::count(loop.err.begin(), loop.err.end(), '\n'), 1) << loop.err;
+    EXPECT_EQ(Tree(dir), before) << o.name;
+    if (o.folder) continue;
+    fs::create_symlink("made-by-link", user / "link");
+    const CliRun r = Dockbench(WithOut(o.args, U("link")));
+    EXPECT_EQ(r.code, 0) << o.name << ": " << r.err;
+    EXPECT_TRUE(fs::is_symlink(user / "link")) << o.name;
+    EXPECT_TRUE(fs::is_regular_file(user / "made-by-link")) << o.name;
+    EXPECT_EQ(fs::status(user / "made-by-link").permissions(),
+              fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                  fs::perms::others_read)
+        << o.name;
+    fs::remove(user / "link");
+    fs::remove(user / "made-by-link");
+    for (const char* extra : {"new.json", "new-air.yaml", "new-water.yaml"})
+      fs::remove(user / extra);
+  }
+  ::umask(old_mask);
+}
+
+// Two outputs may not share the standard output; each pair is refused by
+// name before anything is read.
+TEST_F(OutputSafetyTest, AtMostOneOutputIsTheStandardOutput) {
+  const auto before = Tree(dir);
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"layout", "fit", "--camera", U("camera.yaml"), "--layout", U("layout.yaml"),
+        "--images", U("views"), "-o", "-"},
+       "--report -: the standard output already carries -o"},
+      {{"calib-air", "--target", U("target.yaml"), "--images", U("views"), "--quiet",
+        "-o", "-", "--json", "-"},
+       "at most one output may be '-'"},
+      {{"calib-water", "--predict", "--air", U("air.yaml"), "--port", U("port.yaml"),
+        "-o", "-", "--json", "-"},
+       "at most one output may be '-'"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out.substr(0, 200);
+  }
+  EXPECT_EQ(Tree(dir), before);
+}
+
+// A stream whose every write fails, as the standard output into a full disk.
+class FullStream : public std::ostream {
+ public:
+  FullStream() : std::ostream(&buf_) {}
+
+ private:
+  struct Buf : std::streambuf {
+    int_type overflow(int_type) override { return traits_type::eof(); }
+  } buf_;
+};
+
+CliRun DockbenchInto(std::ostream& out, std::vector<std::string> args) {
+  args.insert(args.begin(), "dockbench");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream err;
+  const int code = RunDockbench(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, "", err.str()};
+}
+
+// A write that fails after the run (a full disk, a device, a full standard
+// output) is exit 1 with one line, and every file output is as it was.
+TEST_F(OutputSafetyTest, AFailedStreamOrDeviceLeavesEveryOtherOutputAsItWas) {
+  std::ofstream(user / "cam.yaml") << "the user's camera\n";
+  const auto before = Tree(dir);
+  const std::vector<std::string> air = {"calib-air", "--target", U("target.yaml"),
+                                        "--images",  U("views"), "--quiet"};
+  auto with = [](std::vector<std::string> head, const std::vector<std::string>& tail) {
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+  CliRun r = Dockbench(with(air, {"-o", U("cam.yaml"), "--json", "/dev/full"}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--json /dev/full: write failed"), std::string::npos) << r.err;
+  EXPECT_EQ(Tree(dir), before);
+  FullStream full;
+  r = DockbenchInto(full, with(air, {"-o", U("cam.yaml"), "--json", "-", "--report",
+                                     U("report"), "--no-plots"}));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("the standard output"), std::string::npos) << r.err;
+  EXPECT_EQ(Tree(dir), before);
+  r = Dockbench({"pose", "--camera", U("camera.yaml"), "--layout", U("layout.yaml"),
+                 "--image", U("frame.png"), "-o", "/dev/full", "--report", U("rep"),
+                 "--annotate", U("annotated")});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(Tree(dir), before);
+  // A full standard output after a successful run is a failure too.
+  r = DockbenchInto(full, {"pose", "--camera", U("camera.yaml"), "--layout",
+                           U("layout.yaml"), "--pixels", U("pixels.csv")});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 // Landmark-pixel files, CSV and JSON lines.
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/observations_io.h"
 #include "fuzz_check.h"
 
@@ -24,6 +26,15 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
       std::set<int> ids(f.landmark_ids.begin(), f.landmark_ids.end());
       FUZZ_CHECK(ids.size() == f.landmark_ids.size());
       for (const auto& p : f.pixels_px) FUZZ_CHECK(p.allFinite());
+      // A frame name of any bytes is written to JSON, never an exception;
+      // a name that is UTF-8 comes back as it was.
+      bool replaced = false;
+      const std::string text =
+          dockbench::io::JsonText(nlohmann::json{{"frame", f.frame_id}}, -1, &replaced);
+      FUZZ_CHECK(dockbench::io::IsValidUtf8(text));
+      FUZZ_CHECK(replaced != dockbench::io::IsValidUtf8(f.frame_id));
+      if (!replaced)
+        FUZZ_CHECK(nlohmann::json::parse(text)["frame"].get<std::string>() == f.frame_id);
     }
   }
   return 0;
