@@ -4,7 +4,6 @@ add_library(dockbench_layout
   src/distance_summary.cpp
   src/envelope.cpp
   src/report.cpp
-  src/symmetry.cpp
 )
 add_library(dockbench::layout ALIAS dockbench_layout)
 target_include_directories(dockbench_layout PUBLIC

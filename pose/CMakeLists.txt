@@ -1,7 +1,7 @@
-# The core: geometry, the camera model with its ports, layouts, RPnP, the
-# refinement, covariance and the pose pipeline. No files, no OpenCV beyond
-# core types: reading and writing is dockbench::io, OpenCV's solvers
-# dockbench::peer.
+# The core: geometry, the camera model with its ports, layouts and their
+# symmetries, RPnP, the refinement, covariance and the pose pipeline. No
+# files, no OpenCV beyond core types: reading and writing is dockbench::io,
+# OpenCV's solvers dockbench::peer.
 add_library(dockbench_pose
   src/camera.cpp
   src/covariance.cpp
@@ -16,6 +16,7 @@ add_library(dockbench_pose
   src/real_roots.cpp
   src/rpnp.cpp
   src/status.cpp
+  src/symmetry.cpp
   src/synthetic.cpp
 )
 add_library(dockbench::pose ALIAS dockbench_pose)

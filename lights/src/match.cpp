@@ -9,7 +9,7 @@
 #include <tuple>
 
 #include "assignment_search.h"
-#include "dockbench/layout/symmetry.h"
+#include "dockbench/pose/symmetry.h"
 #include "match_stages.h"
 
 namespace dockbench::lights {
@@ -143,8 +143,7 @@ std::optional<LightMatcher> LightMatcher::Create(const CameraModel& camera,
   // on their own labelling). Attributes do not matter: the search scores
   // each hypothesis's own.
   constexpr double kRotationToleranceMm = 0.01;
-  const layout::SymmetryReport symmetry =
-      layout::FindLayoutSymmetries(layout, kRotationToleranceMm);
+  const SymmetryReport symmetry = FindLayoutSymmetries(layout, kRotationToleranceMm);
   for (const auto& sym : symmetry.symmetries)
     m.cues_.rotations.push_back({sym.permutation, sym.rotation, symmetry.centroid_mm});
   std::set<double> diameters;

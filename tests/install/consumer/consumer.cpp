@@ -11,11 +11,11 @@
 #include "dockbench/groundtest/study.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/layout_io.h"
-#include "dockbench/layout/symmetry.h"
 #include "dockbench/lights/detect.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/symmetry.h"
 #include "dockbench/render/render.h"
 
 namespace db = dockbench;
@@ -66,8 +66,7 @@ int main(int argc, char** argv) {
   const db::navigation::NavigationFix fix =
       db::navigation::CameraNavigationFix(*survey, Eigen::Vector3d(0.0, 0.0, -10000.0));
   if (!(std::abs(fix.depth_m - 12.5) < 0.01)) return Fail("navigation fix: depth");
-  const db::layout::SymmetryReport symmetry =
-      db::layout::FindLayoutSymmetries(*layout, 1.0);
+  const db::SymmetryReport symmetry = db::FindLayoutSymmetries(*layout, 1.0);
   std::printf("consumer: %zu lights found, pose within %.2g mm, %s\n",
               lights.blobs.size(), error_mm, symmetry.explanation.c_str());
   return 0;

@@ -14,10 +14,10 @@
 
 #include "dockbench/layout/detectability.h"
 #include "dockbench/layout/envelope.h"
-#include "dockbench/layout/symmetry.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
+#include "dockbench/pose/symmetry.h"
 
 namespace dockbench::layout {
 

@@ -1,4 +1,4 @@
-#include "dockbench/layout/symmetry.h"
+#include "dockbench/pose/symmetry.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench::layout {
+namespace dockbench {
 namespace {
 
 // Orthonormal frame from two non-parallel vectors.
@@ -188,4 +188,4 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   return report;
 }
 
-}  // namespace dockbench::layout
+}  // namespace dockbench

@@ -10,7 +10,7 @@
 
 #include "dockbench/pose/layout.h"
 
-namespace dockbench::layout {
+namespace dockbench {
 
 struct LayoutSymmetry {
   std::vector<int> permutation;  // light i maps onto light permutation[i] (indices)
@@ -34,4 +34,4 @@ struct SymmetryReport {
 // tolerance_mm: how far a mapped light may be from its image and still count.
 SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm);
 
-}  // namespace dockbench::layout
+}  // namespace dockbench

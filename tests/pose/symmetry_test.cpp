@@ -1,35 +1,36 @@
-// Layout symmetries (layout/symmetry.h): which relabelings leave a layout
+// Layout symmetries (pose/symmetry.h): which relabelings leave a layout
 // unchanged, within a tolerance, on rings and on the pool station's drawing.
-#include "dockbench/layout/symmetry.h"
+#include "dockbench/pose/symmetry.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "test_layouts.h"
+#include "fixtures.h"
 
-namespace dockbench::layout {
+namespace dockbench {
 namespace {
 
-using test_layouts::Load;
+using test_fixtures::FixtureLayout;
 
 TEST(LayoutSymmetry, RingIsAmbiguousUntilALightIsDistinguished) {
-  const SymmetryReport ring = FindLayoutSymmetries(Load("paper_ring8.yaml"), 1.0);
+  const SymmetryReport ring = FindLayoutSymmetries(FixtureLayout("paper_ring8"), 1.0);
   EXPECT_EQ(ring.symmetries.size(), 7u);  // rotations by k * 45 deg about the axis
   EXPECT_TRUE(ring.correspondence_ambiguous);
   const SymmetryReport marked =
-      FindLayoutSymmetries(Load("ring8_distinguished.yaml"), 1.0);
+      FindLayoutSymmetries(FixtureLayout("ring8_distinguished"), 1.0);
   EXPECT_EQ(marked.symmetries.size(), 7u);
   EXPECT_EQ(marked.surviving, 0);
   EXPECT_FALSE(marked.correspondence_ambiguous);
   EXPECT_NE(marked.explanation.find("broken by the lights' attributes"),
             std::string::npos);
-  const SymmetryReport mast = FindLayoutSymmetries(Load("ring8_plus_offplane.yaml"), 1.0);
+  const SymmetryReport mast =
+      FindLayoutSymmetries(FixtureLayout("ring8_plus_offplane"), 1.0);
   EXPECT_TRUE(mast.symmetries.empty());
   EXPECT_FALSE(mast.correspondence_ambiguous);
-  EXPECT_EQ(FindLayoutSymmetries(Load("ring4.yaml"), 1.0).surviving, 3);
-  EXPECT_EQ(FindLayoutSymmetries(Load("ring12.yaml"), 1.0).surviving, 11);
-  EXPECT_EQ(FindLayoutSymmetries(Load("two_depths.yaml"), 1.0).surviving, 3);
+  EXPECT_EQ(FindLayoutSymmetries(FixtureLayout("ring4"), 1.0).surviving, 3);
+  EXPECT_EQ(FindLayoutSymmetries(FixtureLayout("ring12"), 1.0).surviving, 11);
+  EXPECT_EQ(FindLayoutSymmetries(FixtureLayout("two_depths"), 1.0).surviving, 3);
 }
 
 TEST(LayoutSymmetry, NearSymmetryWithinTolerance) {
@@ -55,7 +56,7 @@ TEST(LayoutSymmetry, NearSymmetryWithinTolerance) {
 // half turns about the axis), and the symmetries named by the layout's ids.
 
 TEST(LayoutSymmetry, PoolStationDrawingIsFourFold) {
-  const Layout drawing = Load("donn_pool_station_drawing.yaml");
+  const Layout drawing = FixtureLayout("donn_pool_station_drawing");
   ASSERT_EQ(drawing.landmarks.size(), 8u);
   const double drawn_deg[8] = {63, 27, 333, 297, 243, 207, 153, 117};
   for (int k = 0; k < 8; ++k) {
@@ -81,4 +82,4 @@ TEST(LayoutSymmetry, PoolStationDrawingIsFourFold) {
 }
 
 }  // namespace
-}  // namespace dockbench::layout
+}  // namespace dockbench
