@@ -189,7 +189,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   const lights::FramePoseSink write = [&](const lights::FramePose& pose,
                                           const cv::Mat& image, std::string* why) {
     // One image that cannot be read is the run's error, not a frame's.
-    if (!a.image_path.empty() && pose.lights.status == "invalid_image") {
+    if (!a.image_path.empty() &&
+        pose.lights.status == lights::FrameStatus::kInvalidImage) {
       *why = pose.lights.message;
       return false;
     }

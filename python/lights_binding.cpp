@@ -223,7 +223,10 @@ void BindLights(py::module_& m) {
                          "assignment of blobs to lights, pose.")
       .def_readonly("name", &LightFrame::name)
       .def_property_readonly(
-          "status", [](const LightFrame& f) { return f.pose.lights.status; },
+          "status",
+          [](const LightFrame& f) {
+            return std::string(lights::FrameStatusName(f.pose.lights.status));
+          },
           "'ok', 'ambiguous', 'partial_observation', "
           "'no_consistent_assignment', 'no_lights', 'invalid_image', ...")
       .def_property_readonly("message",
@@ -258,14 +261,18 @@ void BindLights(py::module_& m) {
                              "centroid_sigma_px,\n"
                              "alternatives (R_cam_station, t_cam_station_mm, "
                              "score_minus_best), unmatched [(blob, reason)].")
-      .def_property_readonly("tracking",
-                             [](const LightFrame& f) { return f.pose.lights.tracking; })
+      .def_property_readonly(
+          "tracking",
+          [](const LightFrame& f) {
+            return std::string(lights::TrackingStateName(f.pose.lights.tracking));
+          })
       .def_property_readonly("detect_ms",
                              [](const LightFrame& f) { return f.pose.lights.detect_ms; })
       .def_property_readonly("match_ms",
                              [](const LightFrame& f) { return f.pose.lights.match_ms; })
       .def("__repr__", [](const LightFrame& f) {
-        return "<dockbench.LightFrame '" + f.name + "' " + f.pose.lights.status + ", " +
+        return "<dockbench.LightFrame '" + f.name + "' " +
+               lights::FrameStatusName(f.pose.lights.status) + ", " +
                std::to_string(f.pose.lights.detection.blobs.size()) + " blobs>";
       });
 

@@ -7,6 +7,90 @@
 #include "dockbench/lights/second_look.h"
 
 namespace dockbench::lights {
+
+const char* FrameStatusName(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::kOk:
+      return MatchStatusName(MatchStatus::kOk);
+    case FrameStatus::kAmbiguous:
+      return MatchStatusName(MatchStatus::kAmbiguous);
+    case FrameStatus::kPartialObservation:
+      return MatchStatusName(MatchStatus::kPartialObservation);
+    case FrameStatus::kNoConsistentAssignment:
+      return MatchStatusName(MatchStatus::kNoConsistentAssignment);
+    case FrameStatus::kInvalidInput:
+      return MatchStatusName(MatchStatus::kInvalidInput);
+    case FrameStatus::kInvalidOptions:
+      return DetectionStatusName(DetectionStatus::kInvalidOptions);
+    case FrameStatus::kInvalidImage:
+      return DetectionStatusName(DetectionStatus::kInvalidImage);
+    case FrameStatus::kInvalidRoi:
+      return DetectionStatusName(DetectionStatus::kInvalidRoi);
+    case FrameStatus::kNoLights:
+      return DetectionStatusName(DetectionStatus::kNoLights);
+    case FrameStatus::kSaturated:
+      return DetectionStatusName(DetectionStatus::kSaturated);
+  }
+  return "unknown";
+}
+
+FrameStatus FrameStatusOf(DetectionStatus status) {
+  switch (status) {
+    case DetectionStatus::kOk:
+      return FrameStatus::kOk;
+    case DetectionStatus::kInvalidOptions:
+      return FrameStatus::kInvalidOptions;
+    case DetectionStatus::kInvalidImage:
+      return FrameStatus::kInvalidImage;
+    case DetectionStatus::kInvalidRoi:
+      return FrameStatus::kInvalidRoi;
+    case DetectionStatus::kNoLights:
+      return FrameStatus::kNoLights;
+    case DetectionStatus::kSaturated:
+      return FrameStatus::kSaturated;
+  }
+  return FrameStatus::kInvalidInput;
+}
+
+FrameStatus FrameStatusOf(MatchStatus status) {
+  switch (status) {
+    case MatchStatus::kOk:
+      return FrameStatus::kOk;
+    case MatchStatus::kAmbiguous:
+      return FrameStatus::kAmbiguous;
+    case MatchStatus::kPartialObservation:
+      return FrameStatus::kPartialObservation;
+    case MatchStatus::kNoConsistentAssignment:
+      return FrameStatus::kNoConsistentAssignment;
+    case MatchStatus::kInvalidInput:
+      return FrameStatus::kInvalidInput;
+  }
+  return FrameStatus::kInvalidInput;
+}
+
+std::ostream& operator<<(std::ostream& out, FrameStatus status) {
+  return out << FrameStatusName(status);
+}
+
+std::ostream& operator<<(std::ostream& out, TrackingState state) {
+  return out << TrackingStateName(state);
+}
+
+const char* TrackingStateName(TrackingState state) {
+  switch (state) {
+    case TrackingState::kOff:
+      return "off";
+    case TrackingState::kStarted:
+      return "started";
+    case TrackingState::kTracked:
+      return "tracked";
+    case TrackingState::kReacquired:
+      return "reacquired";
+    case TrackingState::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
 namespace {
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -159,7 +243,7 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
   FrameResult f;
   if (!image.empty() &&
       (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
-    f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+    f.status = FrameStatus::kInvalidImage;
     f.message = "the image is " + std::to_string(image.cols) + " x " +
                 std::to_string(image.rows) + " px, the camera file's " +
                 std::to_string(camera_.width_px) + " x " +
@@ -172,10 +256,8 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     f.detect_ms = MsSince(t0);
   }
   if (f.detection.status != DetectionStatus::kOk) {
-    if (f.status.empty()) {
-      f.status = DetectionStatusName(f.detection.status);
-      f.message = f.detection.message;
-    }
+    f.status = FrameStatusOf(f.detection.status);
+    f.message = f.detection.message;
     f.match.status = MatchStatus::kPartialObservation;
   } else {
     const auto t0 = std::chrono::steady_clock::now();
@@ -183,19 +265,21 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
                              options_.track ? previous_ : std::nullopt);
     if (options_.second_look && f.detection.colour_keyed) SecondLook(image, &f);
     f.match_ms = MsSince(t0);
-    f.status = MatchStatusName(f.match.status);
+    f.status = FrameStatusOf(f.match.status);
     f.message = f.match.message;
   }
   if (options_.track) {
     if (f.has_pose()) {
       // The matcher's method is "track" or "ring+track" when the prediction decided.
       const bool used_prediction = f.match.method.find("track") != std::string::npos;
-      f.tracking = used_prediction ? "tracked" : ever_tracked_ ? "reacquired" : "started";
+      f.tracking = used_prediction ? TrackingState::kTracked
+                   : ever_tracked_ ? TrackingState::kReacquired
+                                   : TrackingState::kStarted;
       // An ambiguous frame does not seed the next: its roll is a guess.
       if (f.match.ok()) previous_ = f.match.best.cam_from_station;
       ever_tracked_ = true;
     } else {
-      f.tracking = ever_tracked_ ? "lost" : "off";
+      f.tracking = ever_tracked_ ? TrackingState::kLost : TrackingState::kOff;
       previous_.reset();
     }
   }

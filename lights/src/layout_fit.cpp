@@ -527,14 +527,15 @@ LayoutFitFromImagesResult FitLayoutFromImages(
     const cv::Mat image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, &error);
     FrameResult f;
     if (image.empty()) {
-      f.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+      f.status = FrameStatus::kInvalidImage;
+      f.detection.status = DetectionStatus::kInvalidImage;
       f.message = error;
     } else {
       f = pipeline->Process(image);
       if (!f.ok() && !f.message.empty()) f.message = path + ": " + f.message;
     }
-    ++counts[f.status];
-    first_message.emplace(f.status, f.message);
+    ++counts[FrameStatusName(f.status)];
+    first_message.emplace(FrameStatusName(f.status), f.message);
     if (!f.ok()) continue;
     frames.push_back(LayoutFitFrameOf(f, start, path));
   }

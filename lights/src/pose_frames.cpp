@@ -98,7 +98,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
   if (read_error.empty() && !image.empty() &&
       (image.cols != camera_.width_px || image.rows != camera_.height_px)) {
     // Said here, with the frame's name and the user's camera (not the field's).
-    pose.lights.status = DetectionStatusName(DetectionStatus::kInvalidImage);
+    pose.lights.status = FrameStatus::kInvalidImage;
     pose.lights.message = frame + ": the image is " + std::to_string(image.cols) + " x " +
                           std::to_string(image.rows) + " px, the camera file's " +
                           std::to_string(camera_.width_px) + " x " +
@@ -110,7 +110,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
       seen = ExtractField(seen, field_parity_);
     pose.lights = pipeline_.Process(seen);
   } else {
-    pose.lights.status = "invalid_image";
+    pose.lights.status = FrameStatus::kInvalidImage;
     pose.lights.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
@@ -153,7 +153,7 @@ io::PoseRecord PoseRecordFromFrame(const FramePose& pose) {
   r.frame = pose.frame;
   r.solver = "dockbench-lights";
   r.message = lf.message;
-  r.status = lf.status;
+  r.status = FrameStatusName(lf.status);
   r.ok = lf.has_pose();
   if (r.ok) {
     r.ids = pose.matched_ids;
@@ -213,7 +213,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
       j["assignment"]["alternatives"] = alternatives;
     }
   }
-  if (track) j["tracking"] = lf.tracking;
+  if (track) j["tracking"] = TrackingStateName(lf.tracking);
   if (const auto& fix = pose.navigation)
     j["navigation"] = {{"latitude_deg", fix->latitude_deg},
                        {"longitude_deg", fix->longitude_deg},
@@ -239,7 +239,7 @@ std::string FramePoseCsvRow(const FramePose& pose) {
      << ",";
   for (std::size_t i = 0; i < pose.matched_ids.size(); ++i)
     ss << (i ? ";" : "") << pose.matched_ids[i];
-  ss << "," << lf.match.unmatched.size() << "," << lf.tracking;
+  ss << "," << lf.match.unmatched.size() << "," << TrackingStateName(lf.tracking);
   if (const auto& fix = pose.navigation)
     ss << "," << fix->latitude_deg << "," << fix->longitude_deg << "," << fix->depth_m
        << "," << fix->ned_from_station_m.x() << "," << fix->ned_from_station_m.y() << ","
@@ -296,9 +296,9 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
       if (tip) cv::arrowedLine(view, pt(*origin), pt(*tip), colours[i], 2, cv::LINE_AA);
     }
   }
-  cv::putText(view, f.status, cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
-              f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2,
-              cv::LINE_AA);
+  cv::putText(
+      view, FrameStatusName(f.status), cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+      f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
   return view;
 }
 

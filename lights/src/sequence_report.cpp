@@ -48,7 +48,7 @@ SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames) {
   std::vector<double> rms, jumps, turns, times;
   const SequenceFrame* previous = nullptr;
   for (const auto& f : frames) {
-    ++s.statuses[f.status];
+    ++s.statuses[FrameStatusName(f.status)];
     times.push_back(f.time_ms);
     if (f.cam_from_station) {
       ++s.with_pose;
@@ -111,8 +111,9 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
          "deg,time_ms\n";
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto& f = frames[k];
-    csv << k << "," << fs::path(f.name).filename().string() << "," << f.status << ","
-        << f.tracking << "," << f.lights << ",";
+    csv << k << "," << fs::path(f.name).filename().string() << ","
+        << FrameStatusName(f.status) << "," << TrackingStateName(f.tracking) << ","
+        << f.lights << ",";
     if (f.cam_from_station) {
       const Eigen::Vector3d p = f.cam_from_station->Inverse().translation;
       const YawPitchRollDeg a = YawPitchRollFromRotation(f.cam_from_station->rotation);

@@ -453,7 +453,7 @@ TEST(Match, DistinguishedLightFixesTheAssignment) {
     const render::RenderedFrame f =
         render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
     const FrameResult r = RunPipeline(layout, f);
-    ASSERT_EQ(r.status, "ok") << r.message << " at " << range;
+    ASSERT_EQ(r.status, FrameStatus::kOk) << r.message << " at " << range;
     const groundtest::FrameScore s = groundtest::ScoreFrame(f, truth, r);
     EXPECT_TRUE(s.correct) << range << " position error " << s.position_error_mm;
     EXPECT_LT(s.rotation_error_deg, 0.5);
@@ -467,7 +467,7 @@ TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   const render::RenderedFrame f =
       render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
   const FrameResult r = RunPipeline(layout, f);
-  ASSERT_EQ(r.status, "ambiguous");
+  ASSERT_EQ(r.status, FrameStatus::kAmbiguous);
   EXPECT_TRUE(r.has_pose());  // a pose, but not ok(): which light is which is a guess
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.match.alternatives.size(), 7u);  // the other 7 rotations of the ring
@@ -477,7 +477,7 @@ TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   const auto ypr = YawPitchRollFromRotation(truth.rotation);
   o.match.attitude_prior = AttitudePrior{ypr.pitch_deg, ypr.roll_deg, 3.0};
   const FrameResult with_prior = RunPipeline(layout, f, o);
-  ASSERT_EQ(with_prior.status, "ok");
+  ASSERT_EQ(with_prior.status, FrameStatus::kOk);
   EXPECT_TRUE(with_prior.ok());
   EXPECT_TRUE(groundtest::ScoreFrame(f, truth, with_prior).correct);
 }
@@ -493,7 +493,7 @@ TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
       render::RenderStation(FixtureCamera(), layout, truth, o);
   for (const auto& m : f.reflections) ASSERT_TRUE(m.visible());
   const FrameResult r = RunPipeline(layout, f);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, FrameStatus::kOk) << r.message;
   EXPECT_TRUE(groundtest::ScoreFrame(f, truth, r).correct);
   int reflections = 0;
   for (const auto& u : r.match.unmatched)
@@ -519,12 +519,12 @@ TEST(Match, OffRingLightsAreMatchedByReprojection) {
     ASSERT_TRUE(r.has_pose()) << name << ": " << r.status << " " << r.message;
     EXPECT_EQ(r.match.best.matched, static_cast<int>(layout.landmarks.size())) << name;
     if (std::string(name) == "two_depths") {
-      EXPECT_EQ(r.status, "ambiguous");
+      EXPECT_EQ(r.status, FrameStatus::kAmbiguous);
       EXPECT_EQ(r.match.alternatives.size(), 3u);
       EXPECT_LT((r.match.best.cam_from_station.translation - truth.translation).norm(),
                 5.0);
     } else {
-      EXPECT_EQ(r.status, "ok");
+      EXPECT_EQ(r.status, FrameStatus::kOk);
       EXPECT_TRUE(groundtest::ScoreFrame(f, truth, r).correct) << name;
     }
   }
@@ -537,7 +537,7 @@ TEST(Match, TooFewLightsIsAPartialObservation) {
   FramePipelineOptions o;
   o.detector.roi = cv::Rect(0, 0, 560, 960);  // the left-most lights only
   const FrameResult r = RunPipeline(layout, f, o);
-  EXPECT_EQ(r.status, "partial_observation");
+  EXPECT_EQ(r.status, FrameStatus::kPartialObservation);
   EXPECT_FALSE(r.has_pose());
   EXPECT_GE(r.detection.blobs.size(), 1u);
   EXPECT_LT(r.detection.blobs.size(), 4u);
@@ -568,7 +568,7 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
   const FrameResult strict = RunPipeline(drawing, f, o);
   EXPECT_FALSE(strict.has_pose() && strict.match.best.matched == 8)
       << strict.status << ": " << strict.message;
-  if (strict.status == "no_consistent_assignment") {
+  if (strict.status == FrameStatus::kNoConsistentAssignment) {
     EXPECT_NE(strict.message.find("point at the layout or the intrinsics"),
               std::string::npos)
         << strict.message;
@@ -597,7 +597,7 @@ TEST(Match, ALightCutByTheEdgePullsThePoseOnlyByItsSigma) {
   const render::RenderedFrame f =
       render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
   const FrameResult r = RunPipeline(layout, f);
-  ASSERT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.status, FrameStatus::kOk) << r.message;
   ASSERT_EQ(r.match.best.matched, 8);
   const int cut = r.match.best.blob_of_light[0];
   ASSERT_GE(cut, 0);
@@ -638,10 +638,10 @@ TEST(Match, BlackFrameAndWrongSizeHaveAStatus) {
   const Layout layout = MakePaperStationLayout();
   render::RenderedFrame f;
   f.image = cv::Mat(960, 1280, CV_8UC3, cv::Scalar::all(0));
-  EXPECT_EQ(RunPipeline(layout, f).status, "no_lights");
+  EXPECT_EQ(RunPipeline(layout, f).status, FrameStatus::kNoLights);
   f.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
   const FrameResult r = RunPipeline(layout, f);
-  EXPECT_EQ(r.status, "invalid_image");
+  EXPECT_EQ(r.status, FrameStatus::kInvalidImage);
   EXPECT_NE(r.message.find("640 x 480 px"), std::string::npos) << r.message;
 }
 

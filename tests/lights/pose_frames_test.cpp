@@ -136,7 +136,7 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
     const FramePose& f = seen[i];
     EXPECT_EQ(f.frame, "frame" + std::to_string(i + 1));
     if (ranges[i] == 0.0) {
-      EXPECT_EQ(f.lights.status, "invalid_image");
+      EXPECT_EQ(f.lights.status, FrameStatus::kInvalidImage);
       EXPECT_EQ(f.lights.message, "frame3: cannot read as an image");
       EXPECT_FALSE(f.has_pose());
       EXPECT_FALSE(f.navigation);
@@ -157,9 +157,9 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   }
   // Tracking: the unreadable frame never reaches the pipeline, so the track
   // goes on from the frame before it.
-  EXPECT_EQ(seen[0].lights.tracking, "started");
-  EXPECT_EQ(seen[1].lights.tracking, "tracked");
-  EXPECT_EQ(seen[3].lights.tracking, "tracked");
+  EXPECT_EQ(seen[0].lights.tracking, TrackingState::kStarted);
+  EXPECT_EQ(seen[1].lights.tracking, TrackingState::kTracked);
+  EXPECT_EQ(seen[3].lights.tracking, TrackingState::kTracked);
 }
 
 TEST(PoseFrames, ASinkThatFailsStopsTheRunAndNoFramesIsAStatus) {
@@ -248,7 +248,7 @@ TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
   const FramePose f = poser->Process("f", rendered.image);
   ASSERT_TRUE(f.has_pose());
   const nlohmann::json j = FramePoseJson(f, layout, false, false);
-  EXPECT_EQ(j["status"], f.lights.status);
+  EXPECT_EQ(j["status"], FrameStatusName(f.lights.status));
   EXPECT_EQ(j["solver"], "dockbench-lights");
   EXPECT_EQ(j["num_points"], 8);
   EXPECT_FALSE(j.contains("tracking"));

@@ -128,14 +128,14 @@ TEST(SecondLook, ThePipelineAddsAMissedLightThroughTheGate) {
   auto p0 = FramePipeline::Create(camera, layout, without, &error);
   ASSERT_TRUE(p0) << error;
   const FrameResult before = p0->Process(combed);
-  ASSERT_EQ(before.status, "ok") << before.message;
+  ASSERT_EQ(before.status, FrameStatus::kOk) << before.message;
   ASSERT_EQ(before.match.best.matched, 7);
   ASSERT_EQ(before.match.best.blob_of_light[damaged], -1);
 
   auto p1 = FramePipeline::Create(camera, layout, o, &error);
   ASSERT_TRUE(p1) << error;
   const FrameResult after = p1->Process(combed);
-  ASSERT_EQ(after.status, "ok") << after.message;
+  ASSERT_EQ(after.status, FrameStatus::kOk) << after.message;
   EXPECT_EQ(after.match.best.matched, 8);
   const int blob = after.match.best.blob_of_light[damaged];
   ASSERT_GE(blob, 0);
@@ -150,7 +150,7 @@ TEST(SecondLook, ThePipelineAddsAMissedLightThroughTheGate) {
 
   // The light is not there: nothing to add.
   const FrameResult absent = p1->Process(draw(damaged));
-  ASSERT_EQ(absent.status, "ok") << absent.message;
+  ASSERT_EQ(absent.status, FrameStatus::kOk) << absent.message;
   EXPECT_EQ(absent.match.best.matched, 7);
   EXPECT_EQ(absent.detection.blobs.size(), 7u);
   // A white patch where it should be: no halo, no light.

@@ -17,7 +17,7 @@ std::vector<SequenceFrame> Track() {
   for (int k = 0; k < 6; ++k) {
     SequenceFrame f;
     f.name = "clip/frame_" + std::to_string(k) + ".jpg";
-    f.status = k == 3 ? "no_consistent_assignment" : "ok";
+    f.status = k == 3 ? FrameStatus::kNoConsistentAssignment : FrameStatus::kOk;
     f.time_ms = 1.0 + k;
     if (k != 3) {
       // The camera 10 mm further along x and 1 deg more yaw each frame.

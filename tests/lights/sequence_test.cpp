@@ -63,7 +63,7 @@ Totals RunApproach(const render::RenderOptions& base, bool track) {
                              << " mm): " << r.status << " " << r.message
                              << " position error " << s.position_error_mm;
     }
-    if (r.status == "partial_observation") ++t.partial;
+    if (r.status == FrameStatus::kPartialObservation) ++t.partial;
     if (r.has_pose()) {
       ++t.with_pose;
       if (s.correct && LampOnALight(f)) {

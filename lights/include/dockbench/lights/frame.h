@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include "dockbench/lights/detect.h"
@@ -24,16 +25,44 @@ struct FramePipelineOptions {
   bool second_look = true;
 };
 
+// A frame's outcome: its detection's status when detection failed, else its
+// match's. Printed by FrameStatusName with the detection's and the match's
+// own names ("ok", "ambiguous", "no_lights", "invalid_image", ...).
+enum class FrameStatus {
+  kOk,
+  kAmbiguous,               // MatchStatus::kAmbiguous
+  kPartialObservation,      // MatchStatus::kPartialObservation
+  kNoConsistentAssignment,  // MatchStatus::kNoConsistentAssignment
+  kInvalidInput,            // MatchStatus::kInvalidInput
+  kInvalidOptions,          // DetectionStatus::kInvalidOptions
+  kInvalidImage,            // DetectionStatus::kInvalidImage (also unreadable)
+  kInvalidRoi,              // DetectionStatus::kInvalidRoi
+  kNoLights,                // DetectionStatus::kNoLights
+  kSaturated,               // DetectionStatus::kSaturated
+};
+const char* FrameStatusName(FrameStatus status);
+FrameStatus FrameStatusOf(DetectionStatus status);
+FrameStatus FrameStatusOf(MatchStatus status);
+
+// Where a tracked frame's identities came from.
+enum class TrackingState {
+  kOff,         // tracking off, or on and never had a pose
+  kStarted,     // the first pose while tracking
+  kTracked,     // matched from the prediction
+  kReacquired,  // full search while tracking, after a loss
+  kLost,        // tracking on, no pose
+};
+const char* TrackingStateName(TrackingState state);
+// The names, for messages and test failures.
+std::ostream& operator<<(std::ostream& out, FrameStatus status);
+std::ostream& operator<<(std::ostream& out, TrackingState state);
+
 struct FrameResult {
-  // A detection status name (detect.h) when detection failed, else a match
-  // status name (match.h): "ok", "ambiguous", "partial_observation", ...
-  std::string status;
+  FrameStatus status = FrameStatus::kNoConsistentAssignment;
   std::string message;
   LightDetection detection;
   MatchResult match;
-  // "off", "tracked" (matched from the prediction), "reacquired" (full
-  // search while tracking), "lost" (tracking on, no pose), "started".
-  std::string tracking = "off";
+  TrackingState tracking = TrackingState::kOff;
   double detect_ms = 0.0, match_ms = 0.0;
   // As MatchResult's: ok() unambiguous, has_pose() ok or ambiguous.
   bool ok() const { return match.ok() && detection.status == DetectionStatus::kOk; }

@@ -16,10 +16,10 @@ namespace dockbench::lights {
 
 struct SequenceFrame {
   std::string name;
-  std::string status;    // FrameResult::status
-  std::string tracking;  // FrameResult::tracking
-  int lights = 0;        // matched lights
-  double rms_px = 0.0;   // reprojection RMS, when there is a pose
+  FrameStatus status = FrameStatus::kNoConsistentAssignment;
+  TrackingState tracking = TrackingState::kOff;
+  int lights = 0;       // matched lights
+  double rms_px = 0.0;  // reprojection RMS, when there is a pose
   std::optional<Rigid3d> cam_from_station;
   double time_ms = 0.0;  // detection + match
 };
@@ -28,8 +28,8 @@ SequenceFrame SequenceFrameFrom(const std::string& name, const FrameResult& resu
 
 struct SequenceSummary {
   int frames = 0;
-  std::map<std::string, int> statuses;
-  std::map<int, int> lights_used;  // lights -> frames, over frames with a pose
+  std::map<std::string, int> statuses;  // by FrameStatusName, as reports print them
+  std::map<int, int> lights_used;       // lights -> frames, over frames with a pose
   int with_pose = 0;
   double rms_median_px = 0.0, rms_p90_px = 0.0;
   // Between consecutive frames that both have a pose: the camera's position
