@@ -112,6 +112,8 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
   } else {
     pose.lights.status = FrameStatus::kInvalidImage;
     pose.lights.message = read_error;
+    pose.lights.detection.status = DetectionStatus::kInvalidImage;
+    pose.lights.detection.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
   if (!pose.has_pose()) return pose;

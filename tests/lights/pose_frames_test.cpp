@@ -137,6 +137,8 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
     EXPECT_EQ(f.frame, "frame" + std::to_string(i + 1));
     if (ranges[i] == 0.0) {
       EXPECT_EQ(f.lights.status, FrameStatus::kInvalidImage);
+      // The detection says so too (its JSON said "ok" for an unreadable frame).
+      EXPECT_EQ(f.lights.detection.status, DetectionStatus::kInvalidImage);
       EXPECT_EQ(f.lights.message, "frame3: cannot read as an image");
       EXPECT_FALSE(f.has_pose());
       EXPECT_FALSE(f.navigation);
