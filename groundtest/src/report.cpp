@@ -212,7 +212,7 @@ void TrialsCsvRows(std::ostream& csv, const Study& study, int level, int c,
   for (std::size_t k = 0; k < trials.size(); ++k) {
     const TrialOutcome& t = trials[k];
     csv << Sigma(study.settings.noise_levels_px[level]) << "," << study.cases[c].id << ","
-        << k << "," << t.status;
+        << k << "," << PoseStatusName(t.status);
     for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.estimate[a], 6) : "");
     for (int a = 0; a < 6; ++a) csv << "," << (t.ok ? C(t.error[a], 6) : "");
     csv << "," << (t.ok ? C(t.rotation_error_deg, 6) : "") << ","

@@ -35,7 +35,7 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
     const peer::OpenCvPnpResult r = peer::SolveOpenCvPnp(
         study.camera, P, pixels, *peer::ParseOpenCvPnpMethod(s.solver.substr(7)),
         s.opencv_refine_lm);
-    t.status = PoseStatusName(r.status);
+    t.status = r.status;
     if (r.ok()) {
       pose = r.best().cam_from_station;
       const auto& cands = r.candidates;
@@ -53,7 +53,7 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
     // At sigma 0 the covariance is scaled by the residuals' own estimate.
     options.pixel_sigma_px = sigma_px;
     const PoseEstimate e = EstimatePose(study.camera, P, pixels, options);
-    t.status = PoseStatusName(e.status);
+    t.status = e.status;
     if (e.ok()) {
       pose = e.best().cam_from_station;
       t.ambiguous =

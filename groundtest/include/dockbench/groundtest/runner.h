@@ -11,12 +11,13 @@
 
 #include "dockbench/groundtest/metrics.h"
 #include "dockbench/groundtest/study.h"
+#include "dockbench/pose/status.h"
 
 namespace dockbench::groundtest {
 
 struct TrialOutcome {
   bool ok = false;
-  std::string status;                    // pose status name
+  PoseStatus status = PoseStatus::kNoSolution;
   Vector6d estimate = Vector6d::Zero();  // yaw, pitch, roll (deg), x, y, z (mm)
   Vector6d error = Vector6d::Zero();     // estimate - truth, angles wrapped
   double rotation_error_deg = 0.0;       // geodesic
