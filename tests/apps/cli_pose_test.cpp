@@ -1,0 +1,455 @@
+// `dockbench pose` (and render, which feeds it frames) end to end.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "cli_fixture.h"
+#include "cli_run.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/synthetic.h"
+#include "dockbench/render/target.h"
+#include "drawn_lights.h"
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The fixture's true poses (fixtures/README.md): yaw, pitch, roll, x, y, z.
+const double kTruth[4][6] = {{0, 4.5, -0.8, 99.2, -73.6, 3686.5},
+                             {18.9, -0.4, -2.3, -1212.8, -167.8, 3453.7},
+                             {-12, 10, 40, 300, -200, 8000},
+                             {5, -20, 170, -500, 400, 12000}};
+
+TEST_F(CliTest, PoseOnFixtureRecoversTruthWithinPredictedSigma) {
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                              "--pixels", kPixels, "--pixel-sigma", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int frame = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ASSERT_EQ(j["status"], "ok") << line;
+    const auto t = j["pose"]["t_cam_station_mm"];
+    const auto ypr = j["pose"]["yaw_pitch_roll_deg"];
+    const auto sigma = j["sigma"];
+    // 5 sigma: a fixed seed, so this either always passes or never does.
+    EXPECT_NEAR(t[2].get<double>(), kTruth[frame][5], 5 * sigma["z_mm"].get<double>());
+    EXPECT_NEAR(t[0].get<double>(), kTruth[frame][3], 5 * sigma["x_mm"].get<double>());
+    EXPECT_NEAR(ypr[0].get<double>(), kTruth[frame][0],
+                5 * sigma["yaw_deg"].get<double>());
+    EXPECT_NEAR(ypr[2].get<double>(), kTruth[frame][2],
+                5 * sigma["roll_deg"].get<double>());
+    EXPECT_LT(j["rms_px"].get<double>(), 1.5);
+    ++frame;
+  }
+  EXPECT_EQ(frame, 4);
+}
+
+TEST_F(CliTest, CsvOutputToFileAndOpenCvSolver) {
+  const std::string out = (dir / "poses.csv").string();
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+                 "--solver", "opencv-ippe", "--opencv-refine-lm", "-o", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("frame,status,solver", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    EXPECT_NE(row.find(",ok,opencv-ippe+refine-lm,8,"), std::string::npos) << row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+}
+
+TEST_F(CliTest, JsonLinesInputAndAllCandidates) {
+  const std::string pixels = Write(
+      "frame.jsonl",
+      "{\"frame\": \"a\", \"pixels\": {\"0\": [829.26, 457.40], \"1\": [782.10, 572.76], "
+      "\"2\": [667.86, 621.29], \"3\": [552.19, 574.96], \"4\": [503.74, 459.89], "
+      "\"5\": [550.23, 344.49], \"6\": [665.73, 296.98], \"7\": [780.68, 343.19]}}\n");
+  const CliRun r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                              "--pixels", pixels, "--all-candidates", "--loss", "huber"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_GE(j["candidates"].size(), 1u);
+}
+
+TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
+  const std::string pixels =
+      Write("few.csv", "frame,id,u,v\nf,0,1,2\nf,1,3,4\nf,2,5,7\n");
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "too_few_points");
+}
+
+TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
+  const std::string layout = kFixtures + "/layouts/ring8_distinguished.yaml";
+  const std::string frames = (dir / "frames").string();
+  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames,
+                        "--approach", "12,3,4", "--surface", "1500", "--lamps", "2",
+                        "--seed", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(frames + "/frame00003.png"));
+  const std::string survey =
+      Write("survey.yaml",
+            "latitude_deg: 36\nlongitude_deg: 120\ndepth_m: 20\nheading_deg: 90\n");
+  const std::string csv = (dir / "poses.csv").string();
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "-o", csv, "--track", "--survey", survey, "--annotate",
+                 (dir / "annotated").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_NE(header.find("latitude_deg"), std::string::npos);
+  std::ifstream truth(frames + "/truth_poses.csv");
+  std::string truth_line;
+  std::getline(truth, truth_line);
+  int rows = 0;
+  while (std::getline(in, line) && std::getline(truth, truth_line)) {
+    ++rows;
+    std::vector<std::string> cells, tcells;
+    std::stringstream ss(line), ts(truth_line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    while (std::getline(ts, cell, ',')) tcells.push_back(cell);
+    EXPECT_EQ(cells[0], tcells[0]);
+    EXPECT_EQ(cells[1], "ok") << line;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(std::stod(cells[4 + k]), std::stod(tcells[1 + k]), 30.0) << line;
+    EXPECT_NEAR(std::stod(cells[cells.size() - 4]), 20.0,
+                3.0);  // depth_m: within a few metres of the station
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_TRUE(fs::exists(dir / "annotated" / "frame00000.png"));
+}
+
+// An option that is accepted acts: each option of one mode is refused in
+// the other, with its name in the message (image mode used to accept and
+// ignore --pixel-sigma, --loss, --loss-scale and --no-flip), and in pixel
+// mode those four change the output.
+
+TEST_F(CliTest, PoseOptionsActOrAreRefusedInEachMode) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
+  const std::string image = frames + "/frame00000.png";
+  const std::vector<std::vector<std::string>> pixel_only = {{"--solver", "opencv-epnp"},
+                                                            {"--opencv-refine-lm"},
+                                                            {"--axis-pair", "1,2"},
+                                                            {"--no-refine"},
+                                                            {"--no-flip"},
+                                                            {"--loss", "huber"},
+                                                            {"--loss-scale", "3"},
+                                                            {"--pixel-sigma", "0.5"},
+                                                            {"--consistency-gate", "2"}};
+  for (const auto& option : pixel_only) {
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--image",  image};
+    args.insert(args.end(), option.begin(), option.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << option[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(option[0] + ": apply to --pixels only"), std::string::npos)
+        << r.err;
+  }
+  const std::vector<std::vector<std::string>> image_only = {
+      {"--annotate", (dir / "a").string()},
+      {"--track"},
+      {"--roi", "0,0,100,100"},
+      {"--frame-stride", "2"},
+      {"--channel", "gray"},
+      {"--merge", "none"},
+      {"--threshold-window", "31"},
+      {"--threshold-percent", "10"},
+      {"--centroid-sigma", "0.3"},
+      {"--layout-sigma", "20"},
+      {"--colour-key", "blue"},
+      {"--no-second-look"},
+      {"--report", (dir / "r").string()},
+      {"--no-plots"}};
+  for (const auto& option : image_only) {
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--pixels", kPixels};
+    args.insert(args.end(), option.begin(), option.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << option[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(option[0] + ": apply to camera frames"), std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_FALSE(fs::exists(dir / "r"));
+  // In image mode a report of the sequence.
+  const CliRun report = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout,
+                                   "--images", frames, "--report", (dir / "r").string(),
+                                   "--no-plots", "-o", (dir / "poses.jsonl").string()});
+  EXPECT_EQ(report.code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(dir / "r" / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "r" / "track.csv"));
+  // In pixel mode each of the four changes what is written.
+  auto pose = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--pixels", kPixels, "--all-candidates"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.out;
+  };
+  const std::string plain = pose({});
+  for (const auto& extra :
+       std::vector<std::vector<std::string>>{{"--pixel-sigma", "0.5"},
+                                             {"--no-flip"},
+                                             {"--no-refine"},
+                                             {"--axis-pair", "1,5"},
+                                             {"--attitude-prior", "0,0,10"},
+                                             {"--loss", "huber"},
+                                             {"--solver", "opencv-epnp"}})
+    EXPECT_NE(pose(extra), plain) << extra[0];
+  EXPECT_NE(pose({"--loss", "cauchy", "--loss-scale", "0.05"}),
+            pose({"--loss", "cauchy"}));
+  EXPECT_NE(pose({"--solver", "opencv-epnp", "--opencv-refine-lm"}),
+            pose({"--solver", "opencv-epnp"}));
+  // The gate acts on a fit near its threshold: at 0.01 px every frame fails it.
+  EXPECT_NE(pose({"--pixel-sigma", "0.01", "--consistency-gate", "0"}),
+            pose({"--pixel-sigma", "0.01"}));
+}
+
+// Within a mode, an option that would have no effect in the run is refused
+// by name rather than accepted and ignored.
+
+TEST_F(CliTest, PoseOptionsThatWouldNotActAreRefused) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
+  const std::vector<std::string> pixels = {"pose",  "--camera", kCamera, "--layout",
+                                           kLayout, "--pixels", kPixels};
+  const std::vector<std::string> images = {"pose",  "--camera", kCamera, "--layout",
+                                           kLayout, "--images", frames};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--format", "csv", "--all-candidates"}, "--all-candidates: lists the candidates"},
+      {{"--solver", "opencv-ippe", "--no-refine"}, "--no-refine: apply to the dockbench"},
+      {{"--solver", "opencv-ippe", "--no-flip", "--loss", "huber"},
+       "--no-flip, --loss: apply to the dockbench solver"},
+      {{"--solver", "opencv-ippe", "--pixel-sigma", "1"}, "--pixel-sigma: apply"},
+      {{"--solver", "opencv-ippe", "--consistency-gate", "1"},
+       "--consistency-gate: apply"},
+      {{"--solver", "opencv-ippe", "--axis-pair", "1,2"}, "--axis-pair: apply"},
+      {{"--solver", "opencv-ippe", "--attitude-prior", "0,0,10"},
+       "--attitude-prior: apply"},
+      {{"--opencv-refine-lm"}, "--opencv-refine-lm: applies to an OpenCV --solver"},
+      {{"--loss-scale", "3"}, "--loss-scale: applies to a robust --loss"}};
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = pixels;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << extra[0];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  for (const auto& [extra, message] :
+       std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--frame-stride", "2"}, "--frame-stride: applies to --video"},
+           {{"--no-plots"}, "--no-plots: applies to --report"},
+           {{"--format", "csv", "--all-candidates"}, "--all-candidates: lists"}}) {
+    std::vector<std::string> args = images;
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << extra[0];
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  const CliRun calib =
+      Dockbench({"calib-air", "--target", kFixtures + "/calib/opencv-left/target.yaml",
+                 "--images", kFixtures + "/calib/opencv-left", "--frame-stride", "2",
+                 "-o", (dir / "c.yaml").string()});
+  EXPECT_EQ(calib.code, 2);
+  EXPECT_NE(calib.err.find("--frame-stride: applies to --video"), std::string::npos)
+      << calib.err;
+  EXPECT_FALSE(fs::exists(dir / "c.yaml"));
+}
+
+// Every image-mode option changes what is written (its time columns aside)
+// on a frame where it can: a strut cuts one light in two and a lamp shines
+// inside the ring, so each merging method acts.
+
+TEST_F(CliTest, EveryImageModeOptionChangesTheOutput) {
+  const std::string frames = (dir / "strut").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "5,-3,10,100,-50,2000"})
+                .code,
+            0);
+  std::ifstream truth(frames + "/truth_pixels.csv");
+  std::string line;
+  std::getline(truth, line);  // header
+  ASSERT_TRUE(std::getline(truth, line));
+  std::vector<std::string> fields;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) fields.push_back(line);
+  ASSERT_EQ(fields.size(), 4u);
+  const cv::Point light(static_cast<int>(std::stod(fields[2])),
+                        static_cast<int>(std::stod(fields[3])));
+  cv::Mat image = cv::imread(frames + "/frame00000.png", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(image.empty());
+  cv::line(image, light + cv::Point(0, -40), light + cv::Point(0, 40), cv::Scalar::all(0),
+           2);
+  // A lamp inside the ring: k-means into eight clusters merges it into a light.
+  cv::circle(image, cv::Point(640, 480), 10, cv::Scalar::all(255), cv::FILLED);
+  ASSERT_TRUE(cv::imwrite(frames + "/frame00000.png", image));
+  const std::string survey = (dir / "survey.yaml").string();
+  std::ofstream(survey) << "latitude_deg: 36.06\nlongitude_deg: 120.32\ndepth_m: 12.5\n"
+                           "heading_deg: 270\n";
+  auto pose = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"pose",  "--camera", kCamera, "--layout",
+                                     kLayout, "--images", frames};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 0) << extra[0] << ": " << r.err;
+    std::string out;
+    std::stringstream lines(r.out);
+    for (std::string l; std::getline(lines, l);) {
+      nlohmann::json j = nlohmann::json::parse(l);
+      j.erase("time_ms");
+      out += j.dump() + "\n";
+    }
+    return out;
+  };
+  const std::string plain = pose({});
+  ASSERT_FALSE(plain.empty());
+  for (const auto& extra :
+       std::vector<std::vector<std::string>>{{"--track"},
+                                             {"--roi", "0,0,100,100"},
+                                             {"--channel", "red"},
+                                             {"--merge", "none"},
+                                             {"--merge", "kmeans"},
+                                             {"--threshold-window", "8"},
+                                             {"--threshold-percent", "200"},
+                                             {"--centroid-sigma", "0.3"},
+                                             {"--layout-sigma", "20"},
+                                             {"--colour-key", "blue"},
+                                             {"--field", "even"},
+                                             {"--attitude-prior", "5,10,5"},
+                                             {"--survey", survey},
+                                             {"--all-candidates"}})
+    EXPECT_NE(pose(extra), plain) << extra[0];
+  // The folder options write their folders; --no-plots leaves the plot out.
+  const fs::path annotate = dir / "annotated", report = dir / "report",
+                 bare = dir / "bare";
+  EXPECT_EQ(pose({"--annotate", annotate.string()}), plain);
+  EXPECT_TRUE(fs::exists(annotate / "frame00000.png"));
+  pose({"--report", report.string()});
+  pose({"--report", bare.string(), "--no-plots"});
+  EXPECT_TRUE(fs::exists(report / "report.md"));
+  EXPECT_TRUE(fs::exists(bare / "report.md"));
+  EXPECT_TRUE(fs::exists(report / "track.png"));
+  EXPECT_FALSE(fs::exists(bare / "track.png"));
+}
+
+TEST_F(CliTest, PoseSaysWhichLightTheSecondLookFoundAndNoSecondLookLeavesItOut) {
+  std::string error;
+  const auto camera = io::ReadCameraFile(kCamera, &error);
+  const auto layout = io::ReadLayoutFile(kLayout, &error);
+  ASSERT_TRUE(camera && layout) << error;
+  const Rigid3d truth = MakeCamFromStation({8.0, -5.0, 10.0}, {150.0, -100.0, 3000.0});
+  cv::Mat image(camera->height_px, camera->width_px, CV_8UC3, cv::Scalar(80, 100, 105));
+  std::vector<Eigen::Vector2d> px;
+  for (const auto& l : layout->landmarks) {
+    px.push_back(*Project(*camera, truth * l.position_in_station_mm));
+    test_fixtures::DrawBlueLed(&image, px.back(), 8.0);
+  }
+  test_fixtures::WashOutAndComb(&image, px[2], 13.0, 2);
+  const fs::path frames = dir / "frames";
+  fs::create_directories(frames);
+  ASSERT_TRUE(cv::imwrite((frames / "frame.png").string(), image));
+  const auto ypr = YawPitchRollFromRotation(truth.rotation);
+  const std::string prior =
+      std::to_string(ypr.pitch_deg) + "," + std::to_string(ypr.roll_deg) + ",5";
+  auto lights = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {
+        "pose",          "--camera",     kCamera, "--layout",         kLayout, "--images",
+        frames.string(), "--colour-key", "blue",  "--attitude-prior", prior};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "ok") << r.out;
+    return j["lights"];
+  };
+  const nlohmann::json with = lights({});
+  ASSERT_EQ(with.size(), 8u);
+  int found = 0;
+  for (const auto& l : with)
+    if (l.value("found_at_prediction", false)) {
+      ++found;
+      EXPECT_EQ(l["id"], layout->landmarks[2].id);
+      EXPECT_NEAR(l["pixel"][0].get<double>(), px[2].x(), 1.0);
+      EXPECT_NEAR(l["pixel"][1].get<double>(), px[2].y(), 1.0);
+    }
+  EXPECT_EQ(found, 1);
+  const nlohmann::json without = lights({"--no-second-look"});
+  EXPECT_EQ(without.size(), 7u);
+  for (const auto& l : without) EXPECT_FALSE(l.contains("found_at_prediction"));
+}
+
+TEST_F(CliTest, PoseOnImagesBadInput) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "-o", frames,
+                       "--pose", "0,0,0,0,0,5000"})
+                .code,
+            0);
+  const std::string bad = Write("broken.png", "not a png");
+  struct Case {
+    std::vector<std::string> extra;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {{"--image", bad}, "broken.png: cannot read as an image"},
+      {{"--image", frames + "/frame00000.png", "--pixels", kPixels}, "exactly one of"},
+      {{"--images", (dir / "empty").string()}, "no images"},
+      {{"--video", (dir / "none.avi").string()}, "none.avi: no such file"},
+      {{"--video", bad}, "broken.png: no frame could be read"},
+      {{"--image", frames + "/frame00000.png", "--roi", "1200,0,200,100"},
+       "--roi: 200x100+1200+0 is not inside"},
+      {{"--image", frames + "/frame00000.png", "--merge", "median"},
+       "--merge: unknown method"},
+      {{"--image", frames + "/frame00000.png", "--survey",
+        Write("s.yaml", "latitude_deg: 1\n")},
+       "s.yaml: longitude_deg: missing"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"pose", "--camera", kCamera, "--layout", kLayout};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << c.expected;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // In a folder, an unreadable frame is a row with its status, not the end of the run.
+  fs::copy_file(bad, frames + "/frame00001.png");
+  const CliRun r =
+      Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--images", frames});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"status\":\"ambiguous\""), std::string::npos)
+      << r.out;  // a symmetric ring
+  EXPECT_NE(r.out.find("\"status\":\"invalid_image\""), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace dockbench

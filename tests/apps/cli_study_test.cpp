@@ -1,0 +1,244 @@
+// The studies and layouts end to end: `groundtest`, `layout check|compare|
+// ring|fit`, `simulate` and `robustness`.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "cli_fixture.h"
+#include "cli_run.h"
+#include "dockbench/calib/detect.h"
+#include "dockbench/io/camera_io.h"
+#include "dockbench/io/image_io.h"
+#include "dockbench/io/layout_io.h"
+#include "dockbench/pose/euler.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/synthetic.h"
+#include "dockbench/render/target.h"
+#include "drawn_lights.h"
+
+namespace dockbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST_F(CliTest, GroundtestWritesItsReportFolder) {
+  const std::string out = (dir / "report").string();
+  const CliRun r =
+      Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml", "-o", out,
+                 "--trials", "20", "--quiet", "--no-plots", "--seed", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("paper metric"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("seed 5"), std::string::npos) << r.err;
+  for (const char* f :
+       {"report.md", "summary.json", "summary.csv", "trials.csv", "table.tex"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const auto summary =
+      nlohmann::json::parse(std::ifstream(fs::path(out) / "summary.json"));
+  EXPECT_EQ(summary["levels"].size(), 3u);
+  EXPECT_EQ(summary["seed"], 5);
+  EXPECT_EQ(summary["trials_per_level"], 20);
+}
+
+TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
+  const std::string study =
+      Write("study.yaml", "camera: nowhere.yaml\nlayout: x.yaml\ncases: []\n");
+  const std::string out = (dir / "report").string();
+  const CliRun r = Dockbench({"groundtest", study, "-o", out});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("study.yaml: camera:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nowhere.yaml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, LayoutCheckAndCompare) {
+  const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
+  const std::string envelope =
+      Write("env.yaml",
+            "distances_m: [3, 12]\nbearings_deg: [0, 20]\ntrials_per_cell: 20\n"
+            "requirements: [{range_m: 12, max_position_error_mm: 1000, "
+            "max_rotation_error_deg: 90}]\n");
+  const std::string out = (dir / "check").string();
+  CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera", camera,
+                        "--envelope", envelope, "-o", out, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("PASS"), std::string::npos) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(fs::path(out) / "report.json"));
+  EXPECT_EQ(report["layouts"][0]["cells"].size(), 4u);
+  EXPECT_TRUE(report["layouts"][0]["symmetry"]["correspondence_ambiguous"].get<bool>());
+  const std::string cmp = (dir / "compare").string();
+  r = Dockbench({"layout", "compare", "--layouts", kLayout,
+                 kFixtures + "/layouts/ring8_plus_offplane.yaml", "--camera", camera,
+                 "--envelope", envelope, "-o", cmp, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream md(fs::path(cmp) / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("ring8-plus-offplane"), std::string::npos);
+  EXPECT_NE(text.find("paper-station"), std::string::npos);
+  // Bad input: too few lights, an empty envelope.
+  const std::string three = Write("three.yaml",
+                                  "landmarks:\n  - {id: 0, position_mm: [0, 1, 0]}\n  - "
+                                  "{id: 1, position_mm: [1, 0, 0]}\n"
+                                  "  - {id: 2, position_mm: [2, 2, 0]}\n");
+  r = Dockbench(
+      {"layout", "check", "--layout", three, "--camera", camera, "--envelope", envelope});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("at least 4 landmarks"), std::string::npos) << r.err;
+  const std::string empty = Write("empty.yaml", "distances_m: []\n");
+  r = Dockbench(
+      {"layout", "check", "--layout", kLayout, "--camera", camera, "--envelope", empty});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("envelope is empty"), std::string::npos) << r.err;
+  r = Dockbench({"layout", "compare", "--layouts", kLayout, "--camera", camera,
+                 "--envelope", envelope});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("at least two layouts"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, LayoutReportIsByteIdenticalForAnyThreadCount) {
+  const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
+  const std::string envelope =
+      Write("env.yaml",
+            "distances_m: [4, 9, 14]\nbearings_deg: [-10, 10]\ntrials_per_cell: 30\n"
+            "pointing_jitter_deg: 1\nattitude_prior_sigma_deg: 1\nseed: 11\n");
+  std::string text[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = (dir / ("t" + std::to_string(i))).string();
+    const CliRun r = Dockbench({"layout", "check", "--layout", kLayout, "--camera",
+                                camera, "--envelope", envelope, "-o", out, "--quiet",
+                                "--no-plots", "--threads", i ? "2" : "1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("seed 11"), std::string::npos) << r.err;
+    std::ifstream in(fs::path(out) / "report.json");
+    text[i].assign((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  }
+  EXPECT_FALSE(text[0].empty());
+  EXPECT_EQ(text[0], text[1]);
+}
+
+TEST_F(CliTest, GroundtestReportIsByteIdenticalForAnyThreadCount) {
+  std::string text[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = (dir / ("g" + std::to_string(i))).string();
+    const CliRun r = Dockbench({"groundtest", kFixtures + "/groundtest/paper_cases.yaml",
+                                "-o", out, "--trials", "25", "--quiet", "--no-plots",
+                                "--threads", i ? "2" : "1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(fs::path(out) / "report.md");
+    text[i].assign((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  }
+  EXPECT_FALSE(text[0].empty());
+  EXPECT_EQ(text[0], text[1]);
+}
+
+TEST_F(CliTest, LayoutRingWritesALoadableLayout) {
+  const std::string out = (dir / "ring.yaml").string();
+  const CliRun r =
+      Dockbench({"layout", "ring", "--n", "6", "--radius", "400", "-o", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string error;
+  const auto l = io::ReadLayoutFile(out, &error);
+  ASSERT_TRUE(l) << error;
+  EXPECT_EQ(l->landmarks.size(), 6u);
+  EXPECT_NEAR(l->landmarks[2].position_in_station_mm.norm(), 400.0, 1e-6);
+}
+
+TEST_F(CliTest, SimulateIsDeterministicForASeed) {
+  auto run = [&](const char* seed) {
+    return Dockbench({"simulate", "--camera", kCamera, "--layout", kLayout,
+                      "--pose=10,5,30,0,0,5000", "--sigma", "1", "--seed", seed})
+        .out;
+  };
+  EXPECT_EQ(run("3"), run("3"));
+  EXPECT_NE(run("3"), run("4"));
+  EXPECT_NE(run("3").find("seed 3"), std::string::npos);
+}
+
+// Rendered frames through `dockbench pose --images`: the CSV has a row per
+// frame with the pose the renderer used, and the navigation fix.
+
+TEST_F(CliTest, LayoutFitFromRenderedFramesAndBadInput) {
+  // A ring with one distinguished light, so that every frame's identities are decided.
+  const std::string distinguished = kFixtures + "/layouts/ring8_distinguished.yaml";
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", distinguished, "-o",
+                       frames, "--approach", "9,4,8"})
+                .code,
+            0);
+  const std::string fitted = (dir / "fitted.yaml").string(),
+                    report = (dir / "fit.md").string();
+  const CliRun r =
+      Dockbench({"layout", "fit", "--camera", kCamera, "--layout", distinguished,
+                 "--images", frames, "-o", fitted, "--report", report, "--track"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Rendered from the layout itself: the fit has nothing to move.
+  std::string error;
+  const auto start = io::ReadLayoutFile(distinguished, &error);
+  const auto layout = io::ReadLayoutFile(fitted, &error);
+  ASSERT_TRUE(start && layout) << error;
+  for (std::size_t i = 0; i < start->landmarks.size(); ++i)
+    EXPECT_LT((layout->landmarks[i].position_in_station_mm -
+               start->landmarks[i].position_in_station_mm)
+                  .norm(),
+              5.0);
+  std::ifstream md(report);
+  const std::string text((std::istreambuf_iterator<char>(md)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| id | start x, y, z (mm) |"), std::string::npos) << text;
+  struct Case {
+    std::vector<std::string> extra;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"--images", (dir / "none").string()}, "no image"},
+           {{"--images", frames, "--scale-distance", "1,1,100"},
+            "the two light ids must differ"},
+           {{"--images", frames, "--scale-distance", "1,99,100"}, "not in the layout"},
+           {{"--images", frames, "--camera-output", (dir / "c.yaml").string()},
+            "only with --free-intrinsics"},
+           {{"--images", frames, "--colour-key", "layout"},
+            "does not give one light colour"}}) {
+    // ring4.yaml names no colour; the other cases fail before the layout matters.
+    std::vector<std::string> args = {"layout",   "fit",
+                                     "--camera", kCamera,
+                                     "--layout", kFixtures + "/layouts/ring4.yaml",
+                                     "-o",       (dir / "bad.yaml").string()};
+    args.insert(args.end(), c.extra.begin(), c.extra.end());
+    const CliRun bad = Dockbench(args);
+    EXPECT_EQ(bad.code, 2) << c.message << ": " << bad.err;
+    EXPECT_NE(bad.err.find(c.message), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "bad.yaml"));
+  }
+}
+
+// The second look on a frame of the paper's ring drawn as pool LEDs, one
+// of them washed out and combed as on the funnel's rim: the output names the
+// light it found where the pose put it; --no-second-look leaves it out.
+
+TEST_F(CliTest, RobustnessTableIsDeterministic) {
+  const std::vector<std::string> args = {"robustness",
+                                         "--camera",
+                                         kCamera,
+                                         "--layout",
+                                         kFixtures + "/layouts/ring8_distinguished.yaml",
+                                         "--trials",
+                                         "1",
+                                         "--ranges",
+                                         "4"};
+  const CliRun a = Dockbench(args), b = Dockbench(args);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out.find("| none | 0 | 100 % |"), std::string::npos) << a.out;
+}
+
+}  // namespace
+}  // namespace dockbench
