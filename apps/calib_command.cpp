@@ -87,6 +87,7 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
                          "circle grid or ChArUco board (OpenCV start, "
                          "Ceres refinement, report)");
   AddCalibFlags(cmd, args.get(), true);
+  AddOverwriteFlag(cmd, context);
   cmd->add_option("-o,--output", args->output_path,
                   "Camera file to write ('-' for stdout)")
       ->required();

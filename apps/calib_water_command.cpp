@@ -230,6 +230,7 @@ void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
       "the in-air intrinsics, "
       "and the prediction from in-air intrinsics and a port description, side by side");
   AddCalibFlags(cmd, args.get(), false);
+  AddOverwriteFlag(cmd, context);
   cmd->add_option(
       "--air", args->air_path,
       "In-air calibration (calib-air's output): the refractive model keeps it");

@@ -15,7 +15,17 @@ struct CommandContext {
   std::ostream* out;
   std::ostream* err;
   int exit_code = 0;
+  bool overwrite = false;  // --overwrite of the subcommand that runs
 };
+
+// --overwrite on a subcommand with file outputs: an existing file that
+// dockbench did not write may then be replaced (folders never are).
+inline void AddOverwriteFlag(CLI::App* cmd, CommandContext* context) {
+  cmd->add_flag("--overwrite", context->overwrite,
+                "Replace an existing output file that dockbench did not write (without "
+                "it such a file is kept and the run refused; folders are never "
+                "replaced unless dockbench wrote them)");
+}
 
 // Thrown by a command for bad input; RunDockbench prints it as one line, exit 2.
 struct InputError : std::runtime_error {

@@ -230,6 +230,7 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
       layout->add_subcommand("fit",
                              "Fit the station as built from footage: a bundle adjustment "
                              "of every light's position over many frames");
+  AddOverwriteFlag(fit_cmd, context);
   fit_cmd->add_option("--camera", fit->camera_path, "Camera intrinsics of the footage")
       ->required();
   fit_cmd->add_option("--layout", fit->layout_path, "Starting layout (e.g. the drawing)")
@@ -290,6 +291,7 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
   auto ring = std::make_shared<RingArgs>();
   CLI::App* cmd =
       layout->add_subcommand("ring", "Write a ring layout: n lights on a circle");
+  AddOverwriteFlag(cmd, context);
   cmd->add_option("--n", ring->n, "Number of lights")->check(CLI::Range(4, 1000));
   cmd->add_option("--radius", ring->radius_mm, "Radius (mm)")->check(CLI::PositiveNumber);
   cmd->add_option("--start", ring->start_deg,

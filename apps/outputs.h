@@ -14,7 +14,9 @@ namespace dockbench {
 class CommandOutputs {
  public:
   CommandOutputs(std::string command, CommandContext* context)
-      : command_(std::move(command)), context_(context) {}
+      : command_(std::move(command)), context_(context) {
+    set_.AllowOverwrite(context->overwrite);
+  }
 
   CommandOutputs& Input(const std::string& path);
   // A folder or glob of images: the folder and every image it lists.

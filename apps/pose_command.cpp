@@ -319,6 +319,7 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
   auto args = std::make_shared<PoseArgs>();
   CLI::App* cmd = app.add_subcommand(
       "pose", "Estimate the station pose from landmark pixels (RPnP + Ceres refinement)");
+  AddOverwriteFlag(cmd, context);
   cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")
       ->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();

@@ -206,6 +206,7 @@ void AddRenderCommand(CLI::App& app, CommandContext* context) {
   CLI::App* rob = app.add_subcommand(
       "robustness",
       "Robustness of light detection + pose to the paper's image deformations");
+  AddOverwriteFlag(rob, context);
   rob->add_option("--camera", rargs->render.camera_path,
                   "Camera intrinsics (ROS or OpenCV YAML)")
       ->required();

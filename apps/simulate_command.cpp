@@ -109,6 +109,7 @@ void AddSimulateCommand(CLI::App& app, CommandContext* context) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "Landmark pixels (CSV) of a layout seen from given poses, with seeded noise");
+  AddOverwriteFlag(cmd, context);
   cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")
       ->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();

@@ -323,18 +323,13 @@ CameraModel BehindPort(const CameraModel& camera, const io::PortDescription& por
   return out;
 }
 
-// Writes text the module produced to a file, atomically; an existing file
-// is replaced only with overwrite=True (dockbench never overwrites what the
-// user did not ask it to).
+// Writes text the module produced to a file, atomically, under the command
+// line's rules (io/output_set.h): an existing file is replaced when
+// dockbench wrote it or with overwrite=True.
 void SaveText(const std::string& path, const std::string& text, bool overwrite) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (fs::is_directory(status)) Fail(path + ": is a folder, not a file");
-  if (fs::exists(status) && !overwrite)
-    Fail(path + ": exists; pass overwrite=True to replace it");
   std::string error;
-  if (!io::WriteFileAtomically(path, text, &error)) Fail(error);
+  if (!io::WriteFileAtomically(path, text, &error, overwrite, "overwrite=True"))
+    Fail(error);
 }
 
 // An envelope file with the command's overrides.

@@ -12,10 +12,10 @@ DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/l
   --markdown=docs/bench/lights.md > docs/bench/lights.txt
 DOCKBENCH_SHARED_DATA="${DOCKBENCH_SHARED_DATA:-../shared/data}" ./build/bench/calib_bench --benchmark_color=false --benchmark_min_time=0.5 > docs/bench/calib.txt
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
-  --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 -o docs/robustness.md
+  --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 --overwrite -o docs/robustness.md
 ./build/apps/dockbench robustness --camera fixtures/cameras/synthetic_1280x960.yaml \
   --layout fixtures/layouts/ring8_distinguished.yaml --trials 60 --seed 1 --water coastal \
-  --surface 1500 --ripple 0.5 --lamps 3 -o docs/robustness-coastal-clutter.md
+  --surface 1500 --ripple 0.5 --lamps 3 --overwrite -o docs/robustness-coastal-clutter.md
 tmp=$(mktemp -d)
 ./build/apps/dockbench layout compare --quiet --no-plots \
   --layouts fixtures/layouts/paper_ring8.yaml fixtures/layouts/ring8_distinguished.yaml \

@@ -42,7 +42,7 @@ done
 mv "$index.tmp" "$index"
 # The station as built, from every clip.
 $db layout fit --camera "$camera" --layout "$layout" --images "$frames/frame_6*.jpg" "${options[@]}" --planar \
-  --max-iterations 1000 -o "$out/fitted_layout.yaml" --report "$out/layout-fit.md" ||
+  --max-iterations 1000 --overwrite -o "$out/fitted_layout.yaml" --report "$out/layout-fit.md" ||
   echo "pool-footage: layout fit failed (see above)" >&2
 # Held out: fitted on the odd clips, scored on the even ones against the drawing.
 tmp=$(mktemp -d)

@@ -54,9 +54,11 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& contents,
-                         std::string* error) {
+                         std::string* error, bool overwrite,
+                         const std::string& overwrite_how) {
   OutputSet outputs;
   outputs.AddFile(path, "");
+  outputs.AllowOverwrite(overwrite, overwrite_how);
   return outputs.Check(error) && outputs.StageFile(path, contents, error) &&
          outputs.Commit("", error);
 }

@@ -1,6 +1,7 @@
 #include "dockbench/io/output_set.h"
 
 #include <sys/stat.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -117,6 +118,16 @@ std::vector<std::string> Contents(const fs::path& dir, std::string* error) {
 }
 
 const char kManifest[] = ".dockbench-output";
+// The mark of a file dockbench wrote; its value names the command.
+const char kMarkAttribute[] = "user.dockbench.output";
+
+// Set on the staged file, so that it arrives with the file. A file system
+// without user attributes (some network mounts) leaves the file unmarked:
+// a re-run then asks for --overwrite, which is the safe side.
+void Mark(const fs::path& staged, const std::string& command) {
+  const std::string value = command.empty() ? "dockbench" : "dockbench " + command;
+  ::setxattr(staged.c_str(), kMarkAttribute, value.data(), value.size(), 0);
+}
 
 // Why the existing folder `dir` may not be replaced, or "" when it may:
 // empty, or holding only what its manifest lists.
@@ -149,6 +160,11 @@ std::string WhyNotReplaceable(const fs::path& dir) {
 }  // namespace
 
 const char* OutputSet::ManifestName() { return kManifest; }
+
+bool OutputSet::WrittenByDockbench(const std::string& path) {
+  char value[64];
+  return ::getxattr(path.c_str(), kMarkAttribute, value, sizeof(value)) > 0;
+}
 
 OutputSet::~OutputSet() { Discard(); }
 
@@ -229,6 +245,10 @@ bool OutputSet::Check(std::string* error) const {
       }
     } else {
       if (exists && fs::is_directory(st)) return fail(o, "is a folder, not a file");
+      if (exists && fs::is_regular_file(st) && !overwrite_ &&
+          !WrittenByDockbench(dest.string()))
+        return fail(o, "exists and was not written by dockbench: not replaced (" +
+                           overwrite_how_ + " replaces it)");
       const fs::path parent = dest.parent_path();
       if (!fs::is_directory(parent, ec))
         return fail(o, "folder " + parent.string() + " does not exist");
@@ -421,6 +441,7 @@ bool OutputSet::Commit(const std::string& command, std::string* error,
     const auto dest = Destination(o.path, &why);
     if (!dest) return roll_back(o.what + " " + o.path + ": " + why);
     Move m{&o, *dest, {}};
+    if (!o.folder) Mark(o.staged, command);
     if (fs::exists(fs::symlink_status(m.dest, ec))) {
       m.backup = SiblingName(m.dest, k, ".old");
       if (!o.folder) KeepPermissions(m.dest, o.staged);

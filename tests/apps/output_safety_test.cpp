@@ -172,10 +172,8 @@ TEST_F(OutputSafetyTest, EveryOutputOptionRefusesToDestroyTheUsersFiles) {
   for (const OutputOption& o : Options()) {
     std::vector<std::string> targets = {user.string(), dir.string(), ".", ".."};
     for (const auto& in : o.inputs) targets.push_back(U(in));
-    if (o.folder) {
-      targets.push_back(U("theirs"));    // a folder of the user's, not empty
-      targets.push_back(U("keep.txt"));  // a file
-    }
+    targets.push_back(U("keep.txt"));              // a file of the user's
+    if (o.folder) targets.push_back(U("theirs"));  // a folder of the user's, not empty
     for (const auto& target : targets) {
       fs::current_path(user);  // "." is the user's folder, ".." holds it
       const CliRun r = Dockbench(WithOut(o.args, target));
@@ -257,13 +255,50 @@ TEST_F(OutputSafetyTest, SeveralOutputsAreWrittenAllOrNone) {
 }
 
 TEST_F(OutputSafetyTest, ACacheThatIsNotACacheIsNotOverwritten) {
-  const CliRun r =
-      Dockbench({"calib-air", "--target", U("target.yaml"), "--images", U("views"),
-                 "--quiet", "-o", U("cam.yaml"), "--cache", U("keep.txt")});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("not a detection cache"), std::string::npos) << r.err;
-  EXPECT_EQ(Slurp(user / "keep.txt"), "the user's own notes\n");
-  EXPECT_FALSE(fs::exists(user / "cam.yaml"));
+  // A file of the user's: kept, as every file output keeps one; and with
+  // --overwrite still, since it is not a detection cache.
+  for (bool overwrite : {false, true}) {
+    std::vector<std::string> args = {
+        "calib-air", "--target", U("target.yaml"), "--images", U("views"),
+        "--quiet",   "-o",       U("cam.yaml"),    "--cache",  U("keep.txt")};
+    if (overwrite) args.push_back("--overwrite");
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(
+        r.err.find(overwrite ? "not a detection cache" : "not written by dockbench"),
+        std::string::npos)
+        << r.err;
+    EXPECT_EQ(Slurp(user / "keep.txt"), "the user's own notes\n");
+    EXPECT_FALSE(fs::exists(user / "cam.yaml"));
+  }
+}
+
+// A file output onto a file the user has (a ROS calibration of another
+// tool, notes) is refused with one line and the file kept; with --overwrite
+// it is replaced; a file dockbench wrote is replaced without (the re-run of
+// ARunAddsItsOutputsAndChangesNothingElse).
+TEST_F(OutputSafetyTest, AFileTheUserHasIsReplacedOnlyWithOverwrite) {
+  for (const OutputOption& o : Options()) {
+    if (o.folder || o.name == "calib-air --cache" || o.name == "calib-water --cache")
+      continue;  // a cache is replaced only by a cache (the test above)
+    std::ofstream(user / "theirs.yaml") << "the user's own file\n";
+    const auto before = Tree(dir);
+    const CliRun kept = Dockbench(WithOut(o.args, U("theirs.yaml")));
+    EXPECT_EQ(kept.code, 2) << o.name << ": " << kept.err;
+    EXPECT_NE(kept.err.find("exists and was not written by dockbench: not replaced "
+                            "(--overwrite replaces it)"),
+              std::string::npos)
+        << o.name << ": " << kept.err;
+    EXPECT_EQ(Tree(dir), before) << o.name;
+    std::vector<std::string> args = WithOut(o.args, U("theirs.yaml"));
+    args.push_back("--overwrite");
+    const CliRun replaced = Dockbench(args);
+    EXPECT_EQ(replaced.code, 0) << o.name << ": " << replaced.err;
+    EXPECT_NE(Slurp(user / "theirs.yaml"), "the user's own file\n") << o.name;
+    fs::remove(user / "theirs.yaml");
+    for (const char* extra : {"new.json", "new-air.yaml", "new-water.yaml"})
+      fs::remove(user / extra);
+  }
 }
 
 // Every file output through a link to a file not yet made: the target is
@@ -355,13 +390,14 @@ TEST_F(OutputSafetyTest, AFailedStreamOrDeviceLeavesEveryOtherOutputAsItWas) {
     head.insert(head.end(), tail.begin(), tail.end());
     return head;
   };
-  CliRun r = Dockbench(with(air, {"-o", U("cam.yaml"), "--json", "/dev/full"}));
+  CliRun r =
+      Dockbench(with(air, {"-o", U("cam.yaml"), "--overwrite", "--json", "/dev/full"}));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("--json /dev/full: write failed"), std::string::npos) << r.err;
   EXPECT_EQ(Tree(dir), before);
   FullStream full;
-  r = DockbenchInto(full, with(air, {"-o", U("cam.yaml"), "--json", "-", "--report",
-                                     U("report"), "--no-plots"}));
+  r = DockbenchInto(full, with(air, {"-o", U("cam.yaml"), "--overwrite", "--json", "-",
+                                     "--report", U("report"), "--no-plots"}));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("the standard output"), std::string::npos) << r.err;
   EXPECT_EQ(Tree(dir), before);

@@ -38,6 +38,13 @@ class OutputSetTest : public ::testing::Test {
     std::ofstream(p) << text;
     return p;
   }
+  // A file as a previous dockbench run left it (carrying its mark).
+  fs::path WriteAsDockbench(const std::string& name, const std::string& text) {
+    const fs::path p = dir / name;
+    std::string error;
+    EXPECT_TRUE(WriteFileAtomically(p.string(), text, &error)) << error;
+    return p;
+  }
   fs::path dir, old_cwd;
 };
 
@@ -172,7 +179,7 @@ TEST_F(OutputSetTest, RefusesClashingOutputsAndMissingFolders) {
 }
 
 TEST_F(OutputSetTest, AFailedCommitOrAnExceptionChangesNothing) {
-  Write("old.yaml", "old");
+  WriteAsDockbench("old.yaml", "old");
   const auto before = Tree(dir);
   std::string error;
   {
@@ -212,7 +219,7 @@ TEST_F(OutputSetTest, ALongValidNameStaysValidAndLinksAndDevicesAreWrittenThroug
   ASSERT_TRUE(WriteFileAtomically((dir / name).string(), "x", &error)) << error;
   EXPECT_EQ(Slurp(dir / name), "x");
   // A link is followed: its target is replaced, the link kept.
-  Write("target.yaml", "old");
+  WriteAsDockbench("target.yaml", "old");
   fs::create_symlink(dir / "target.yaml", dir / "link.yaml");
   ASSERT_TRUE(WriteFileAtomically((dir / "link.yaml").string(), "new", &error)) << error;
   EXPECT_TRUE(fs::is_symlink(dir / "link.yaml"));
@@ -235,6 +242,41 @@ TEST_F(OutputSetTest, MissingParentsOfAFolderAreMadeAndRemovedOnFailure) {
       (dir / "a" / "b" / "report").string(),
       [](const std::string&, std::string*) { return true; }, &error));
   EXPECT_TRUE(fs::is_directory(dir / "a" / "b" / "report"));
+}
+
+// An existing file is replaced only when dockbench wrote it (its mark) or
+// overwriting is allowed; a copy of dockbench's file, or a file the user
+// made, is the user's.
+TEST_F(OutputSetTest, AFileDockbenchDidNotWriteIsKeptUnlessOverwriteIsAllowed) {
+  Write("mine.yaml", "the user's calibration");
+  const auto before = Tree(dir);
+  std::string error;
+  EXPECT_FALSE(WriteFileAtomically((dir / "mine.yaml").string(), "new", &error));
+  EXPECT_EQ(error, (dir / "mine.yaml").string() +
+                       ": exists and was not written by dockbench: not replaced "
+                       "(--overwrite replaces it)");
+  EXPECT_FALSE(WriteFileAtomically((dir / "mine.yaml").string(), "new", &error, false,
+                                   "overwrite=True"));
+  EXPECT_NE(error.find("(overwrite=True replaces it)"), std::string::npos) << error;
+  EXPECT_EQ(Tree(dir), before);
+  // Allowed: replaced, and marked as dockbench's from then on.
+  ASSERT_TRUE(WriteFileAtomically((dir / "mine.yaml").string(), "new", &error, true))
+      << error;
+  EXPECT_EQ(Slurp(dir / "mine.yaml"), "new");
+  EXPECT_TRUE(OutputSet::WrittenByDockbench((dir / "mine.yaml").string()));
+  ASSERT_TRUE(WriteFileAtomically((dir / "mine.yaml").string(), "newer", &error))
+      << error;
+  EXPECT_EQ(Slurp(dir / "mine.yaml"), "newer");
+  // A copy (cp keeps no attributes) is the user's again.
+  fs::copy_file(dir / "mine.yaml", dir / "copy.yaml");
+  EXPECT_FALSE(OutputSet::WrittenByDockbench((dir / "copy.yaml").string()));
+  EXPECT_FALSE(WriteFileAtomically((dir / "copy.yaml").string(), "x", &error));
+  // Through a link to the user's file: the same rule for its target.
+  fs::create_symlink("copy.yaml", dir / "link.yaml");
+  EXPECT_FALSE(WriteFileAtomically((dir / "link.yaml").string(), "x", &error));
+  EXPECT_EQ(Slurp(dir / "copy.yaml"), "newer");
+  // Devices are written into whatever the rule: they hold no file of the user's.
+  EXPECT_TRUE(WriteFileAtomically("/dev/null", "x", &error)) << error;
 }
 
 // A stream whose every write fails, as std::cout does into a full disk.
@@ -306,7 +348,7 @@ TEST_F(OutputSetTest, NoFileIsMadeSetuidOrWiderThanTheUmask) {
   EXPECT_EQ(Mode(dir / "new.csv"), 0640u);
   EXPECT_EQ(Mode(dir / "via-link.csv"), 0640u);
   // A replaced file keeps its bits less the umask's, never the special ones.
-  const fs::path old = Write("old.csv", "old");
+  const fs::path old = WriteAsDockbench("old.csv", "old");
   ASSERT_EQ(::chmod(old.c_str(), 07777), 0);
   ASSERT_TRUE(WriteFileAtomically(old.string(), "new", &error)) << error;
   EXPECT_EQ(Slurp(old), "new");
@@ -348,7 +390,7 @@ TEST_F(OutputSetTest, AtMostOneOutputIsTheStandardOutput) {
 }
 
 TEST_F(OutputSetTest, AStreamOrDeviceThatFailsLeavesEveryFileAsItWas) {
-  Write("cam.yaml", "old camera");
+  WriteAsDockbench("cam.yaml", "old camera");
   const auto before = Tree(dir);
   std::string error;
   {

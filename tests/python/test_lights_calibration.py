@@ -300,15 +300,19 @@ def test_camera_and_layout_files_round_trip(tmp_path):
     opencv = tmp_path / "camera_opencv.yml"
     camera.save(str(opencv), format="opencv")
     assert np.array_equal(dockbench.Camera.load(str(opencv)).K, K)
-    # An existing file is replaced only when asked, and stays as it was otherwise.
+    # An existing file the user made is replaced only when asked, and stays
+    # as it was otherwise; one dockbench wrote is replaced (the command
+    # line's rule).
     mine = tmp_path / "notes.yaml"
     mine.write_text("my notes\n")
-    with pytest.raises(ValueError, match="exists; pass overwrite=True"):
+    with pytest.raises(ValueError, match=r"not written by dockbench: not replaced \(overwrite=True"):
         camera.save(str(mine))
     assert mine.read_text() == "my notes\n"
     with pytest.raises(ValueError, match="is a folder"):
         camera.save(str(tmp_path))
-    camera.save(str(path), overwrite=True)
+    camera.save(str(path))
+    camera.save(str(mine), overwrite=True)
+    assert dockbench.Camera.load(str(mine)).K.shape == (3, 3)
     layout = dockbench.Layout.load(LAYOUT)
     layout_path = tmp_path / "layout.yaml"
     layout.save(str(layout_path))

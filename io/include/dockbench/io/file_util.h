@@ -22,8 +22,11 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
 // beside path, then renamed over it, so readers never see a half-written
 // file and a failed run leaves the old file (or none) behind. Commands with
 // inputs or several outputs use an OutputSet themselves.
+// An existing file dockbench did not write is replaced only with overwrite
+// (refused naming `overwrite_how`, e.g. "pass overwrite=True to replace it").
 bool WriteFileAtomically(const std::string& path, const std::string& contents,
-                         std::string* error);
+                         std::string* error, bool overwrite = false,
+                         const std::string& overwrite_how = "--overwrite");
 
 // The same for a folder: `fill` writes into a staging folder beside out_dir,
 // which replaces out_dir only when fill succeeds and out_dir is absent,

@@ -18,7 +18,11 @@
 // removes what was staged.
 //
 // A file output names the file to replace: an existing regular file there is
-// replaced (atomically) and keeps its permission bits less the umask's; a
+// replaced only when dockbench wrote it (each file it writes carries the
+// extended attribute user.dockbench.output, the files' counterpart of a
+// folder's manifest; a copy, or a file edited into a new one, is the
+// user's) or when the caller allows overwriting (--overwrite); it is
+// replaced atomically and keeps its permission bits less the umask's; a
 // new one gets 0666 less the umask; no file is ever made setuid, setgid or
 // sticky. A link is followed and its target replaced, or created when the
 // link dangles; the link itself is never replaced, and a link loop is refused.
@@ -48,6 +52,12 @@ class OutputSet {
   void AddInput(const std::string& path);
   void AddFile(const std::string& path, const std::string& what);
   void AddFolder(const std::string& path, const std::string& what);
+  // Lets file outputs replace existing files dockbench did not write; `how`
+  // names the way to ask for it in the refusal ("--overwrite").
+  void AllowOverwrite(bool allow, std::string how = "--overwrite") {
+    overwrite_ = allow;
+    overwrite_how_ = std::move(how);
+  }
 
   // Every rule above, for every declared path; false with *error naming the
   // option and the path.
@@ -73,6 +83,8 @@ class OutputSet {
 
   // The manifest's file name.
   static const char* ManifestName();
+  // Whether the regular file at `path` carries dockbench's mark.
+  static bool WrittenByDockbench(const std::string& path);
 
  private:
   struct Entry {
@@ -95,6 +107,8 @@ class OutputSet {
   std::vector<std::string>
       created_parents_;  // made for a folder output; removed again on failure
   bool write_failed_ = false;
+  bool overwrite_ = false;
+  std::string overwrite_how_ = "--overwrite";
 };
 
 }  // namespace dockbench::io
