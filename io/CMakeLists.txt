@@ -11,6 +11,7 @@ add_library(dockbench_io
   src/observations_io.cpp
   src/output_set.cpp
   src/pose_writer.cpp
+  src/yaml_expansion.cpp
 )
 add_library(dockbench::io ALIAS dockbench_io)
 target_include_directories(dockbench_io PUBLIC

@@ -436,6 +436,48 @@ TEST_F(BadInputTest, LoadersAreLinearAndLayoutsHaveABound) {
   }
 }
 
+// A "billion laughs" file: nine levels of ten aliases name 10^9 nodes in
+// 600 bytes, and every loader walks its tree. Refused from the parser's
+// events before the walk, in any YAML input; a modest alias still works.
+TEST_F(BadInputTest, YamlAliasBombsAreRefusedBeforeTheyExpand) {
+  std::string bomb = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i <= 8; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  const std::string camera = Write("camera.yaml", bomb + "image_width: *a8\n");
+  const std::string layout = Write("layout.yaml", bomb + "landmarks: *a8\n");
+  const std::string envelope = Write("envelope.yaml", bomb + "distances_m: *a8\n");
+  const std::string out = (dir / "out").string();
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"calib-compare", camera, kCamera},
+           {"layout", "check", "--layout", layout, "--camera", kCamera, "--envelope",
+            kEnvelope, "-o", out},
+           {"layout", "check", "--layout", kLayout, "--camera", kCamera, "--envelope",
+            envelope, "-o", out}}) {
+    const CliRun r = Dockbench(args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("YAML aliases expand the document to more than"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // One anchor used a few times is a document like any other.
+  const std::string aliased =
+      Write("aliased.yaml",
+            "landmarks:\n"
+            "  - {id: 0, position_mm: [600, 0, 0], colour: &c blue}\n"
+            "  - {id: 1, position_mm: [0, 600, 0], colour: *c}\n"
+            "  - {id: 2, position_mm: [-600, 0, 0], colour: *c}\n"
+            "  - {id: 3, position_mm: [0, -600, 10], colour: *c}\n");
+  std::string error;
+  const auto read = io::ReadLayoutFile(aliased, &error);
+  ASSERT_TRUE(read) << error;
+  EXPECT_EQ(read->landmarks[3].colour, "blue");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // No successful run writes NaN or infinity: at a noise of 900 px trials
 // fail and means do not exist; the report prints n/a and empty fields.
 TEST_F(BadInputTest, NoOutputHoldsNanOrInfinity) {

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <unordered_set>
@@ -103,11 +104,25 @@ inline void RejectDuplicateKeys(const YAML::Node& root) {
   }
 }
 
+// Whether a traversal of the YAML text visits at most `limit` nodes, an
+// alias counting as the node it names (computed from the parser's events,
+// without expanding). Throws YAML::ParserException on malformed text.
+bool ExpandsWithin(const std::string& text, std::uint64_t limit);
+
 // Loads YAML text; a syntax error becomes a FieldError naming line and
-// column, a key given twice one naming the key.
+// column, a key given twice one naming the key. Aliases that would expand
+// the document beyond what its text could hold without them (a "billion
+// laughs" file: every loader walks the tree, so the walk would take hours)
+// are refused before it is walked.
 inline YAML::Node LoadYaml(const std::string& text) {
   YAML::Node root;
   try {
+    // Without aliases a document has at most one node per byte.
+    const std::uint64_t limit = text.size() + 10000;
+    if (!ExpandsWithin(text, limit))
+      throw FieldError{"(aliases)", "YAML aliases expand the document to more than " +
+                                        std::to_string(limit) +
+                                        " nodes: not read (write the values out)"};
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw FieldError{"(syntax)", "malformed YAML at line " +
