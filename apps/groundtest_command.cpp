@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 
 #include "commands.h"
@@ -17,7 +18,7 @@ namespace {
 struct GroundtestArgs {
   std::string study_path, output_dir;
   int threads = 0;
-  int trials = 0;
+  std::optional<int> trials;  // given: in [1, 1e7] (0 is refused, not ignored)
   std::optional<std::uint64_t> seed;
   bool no_plots = false, quiet = false;
 };
@@ -34,12 +35,12 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   outputs.Input(study->camera_path)
       .Input(study->layout_path)
       .Check();  // the files the study names
-  if (a.trials < 0 || a.trials > 10000000)
+  if (a.trials && (*a.trials < 1 || *a.trials > 10000000))
     throw InputError("--trials: must be in [1, 1e7]");
-  if (a.trials > 0) study->settings.trials = a.trials;
+  if (a.trials) study->settings.trials = *a.trials;
   if (!groundtest::CheckStudySize(*study, &error))
-    throw InputError(a.trials > 0 ? "--trials " + std::to_string(a.trials) + ": " + error
-                                  : error);
+    throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
+                              : error);
   if (a.seed) study->settings.seed = *a.seed;
   if (a.threads < 0 || a.threads > 1024)
     throw InputError("--threads: must be in [0, 1024] (0: all cores)");

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -28,7 +29,7 @@ struct LayoutArgs {
   std::vector<std::string> layout_paths;
   std::string camera_path, envelope_path, output_dir;
   int threads = 0;
-  int trials = 0;
+  std::optional<int> trials;  // given: at least 1 (0 is refused, not ignored)
   bool no_plots = false, quiet = false;
 };
 
@@ -55,12 +56,13 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   if (!camera) throw InputError(error);
   auto envelope = layout::ReadEnvelopeFile(a.envelope_path, &error);
   if (!envelope) throw InputError(error);
-  if (a.trials < 0) throw InputError("--trials: must be positive");
+  if (a.trials && *a.trials < 1) throw InputError("--trials: must be at least 1");
   if (a.threads < 0 || a.threads > 1024)
     throw InputError("--threads: must be in [0, 1024] (0: all cores)");
-  if (a.trials > 0) envelope->trials_per_cell = a.trials;
+  if (a.trials) envelope->trials_per_cell = *a.trials;
   if (!envelope->CheckSize(&error))
-    throw InputError("--trials " + std::to_string(a.trials) + ": " + error);
+    throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
+                              : error);
   if (compare && a.layout_paths.size() < 2)
     throw InputError("layout compare: give at least two layouts");
   std::vector<Layout> layouts;

@@ -163,11 +163,13 @@ std::optional<CalibrationTarget> ParseTargetYaml(const std::string& text,
     // report says so (CalibrationTarget::RotationAmbiguous).
     t.square_mm = io::yaml_util::AsBounded(io::yaml_util::Required(root, size_field, ""),
                                            size_field, 1e5);
-    if (!(t.square_mm > 0.0)) throw FieldError{size_field, "must be positive"};
+    // Below a hundredth of a millimetre no board is printed, and the
+    // calibration failed only after the solve (1e-300 mm squares).
+    if (!(t.square_mm >= 0.01)) throw FieldError{size_field, "must be in [0.01, 1e5] mm"};
     if (t.type == TargetType::kCharuco) {
       t.marker_mm = io::yaml_util::AsBounded(
           io::yaml_util::Required(root, "marker_mm", ""), "marker_mm", 1e5);
-      if (!(t.marker_mm > 0.0) || !(t.marker_mm < t.square_mm))
+      if (!(t.marker_mm >= 0.005) || !(t.marker_mm < t.square_mm))
         throw FieldError{"marker_mm", "must be positive and smaller than square_mm"};
       t.dictionary = io::yaml_util::AsString(
           io::yaml_util::Required(root, "dictionary", ""), "dictionary");

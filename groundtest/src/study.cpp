@@ -13,6 +13,7 @@
 #include "dockbench/io/yaml_fields.h"
 #include "dockbench/navigation/instruments.h"
 #include "dockbench/peer/opencv_pnp.h"
+#include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 
 namespace dockbench::groundtest {
@@ -24,7 +25,8 @@ namespace {
 std::string NoiseLevelsProblem(const std::vector<double>& levels) {
   if (levels.empty()) return "empty";
   for (double v : levels)
-    if (!(v >= 0.0 && v <= 1000.0)) return "sigma must be in [0, 1000] px";
+    if (!(v == 0.0 || (v >= kMinPixelSigmaPx && v <= 1000.0)))
+      return "sigma must be 0 or in [1e-06, 1000] px";
   return "";
 }
 

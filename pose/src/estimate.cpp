@@ -29,9 +29,12 @@ PoseEstimate Fail(PoseStatus status, std::string message) {
 bool PoseEstimatorOptions::Validate(std::string* error) const {
   if (!rpnp.Validate(error)) return false;
   if (!refine_options.Validate(error)) return false;
-  if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px) ||
-      pixel_sigma_px > 1000.0) {
-    if (error) *error = "pixel_sigma_px: must be in [0, 1000]";
+  if (!(pixel_sigma_px == 0.0 ||
+        (pixel_sigma_px >= kMinPixelSigmaPx && pixel_sigma_px <= 1000.0))) {
+    if (error)
+      *error =
+          "pixel_sigma_px: must be 0 (unknown) or in [1e-06, 1000] px (a smaller sigma "
+          "makes the chi-square overflow)";
     return false;
   }
   if (!(consistency_gate_sigmas >= 0.0 && consistency_gate_sigmas <= 100.0) ||

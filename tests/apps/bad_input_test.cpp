@@ -141,7 +141,7 @@ TEST_F(BadInputTest, EachIsOneLineNamingTheCauseAndWritesNothing) {
       {with({"pose", "--camera", tiny_fx, "--layout", kLayout, "--pixels", kPixels}, {}),
        "focal lengths below 1 px"},
       {{"groundtest", study_noise, "-o", out},
-       "noise_levels_px: sigma must be in [0, 1000] px"},
+       "noise_levels_px: sigma must be 0 or in [1e-06, 1000] px"},
       {{"groundtest", study_near, "-o", out}, "mm away (expected 1 mm to 100 km)"},
       {{"simulate", "--camera", kCamera, "--layout", kLayout, "--pose=0,0,0,0,0,1e-300"},
        "1 mm to 100 km away"},
@@ -476,6 +476,34 @@ TEST_F(BadInputTest, YamlAliasBombsAreRefusedBeforeTheyExpand) {
   ASSERT_TRUE(read) << error;
   EXPECT_EQ(read->landmarks[3].colour, "blue");
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Values that got through and failed late or printed infinity: each is now
+// refused where it is given, naming it.
+TEST_F(BadInputTest, TrialsZeroATinySigmaAndATinySquareAreRefusedByName) {
+  const std::string out = (dir / "out").string();
+  const std::string tiny_square =
+      Edit(kFixtures + "/calib/opencv-left/target.yaml", "target.yaml",
+           "square_mm: [0-9.]+", "square_mm: 1e-300");
+  for (const Case& c :
+       std::vector<Case>{{{"groundtest", kStudy, "--trials", "0", "-o", out},
+                          "--trials: must be in [1, 1e7]"},
+                         {{"layout", "check", "--layout", kLayout, "--camera", kCamera,
+                           "--envelope", kEnvelope, "--trials", "0", "-o", out},
+                          "--trials: must be at least 1"},
+                         {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels",
+                           kPixels, "--pixel-sigma", "1e-300", "-o", out},
+                          "pixel_sigma_px: must be 0 (unknown) or in [1e-06, 1000] px"},
+                         {{"calib-air", "--target", tiny_square, "--images",
+                           kFixtures + "/calib/opencv-left", "--quiet", "-o", out},
+                          "square_mm: must be in [0.01, 1e5] mm"}}) {
+    const CliRun r = Dockbench(c.args);
+    EXPECT_EQ(r.code, 2) << c.expected << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos)
+        << "'" << r.err << "' lacks '" << c.expected << "'";
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 // No successful run writes NaN or infinity: at a noise of 900 px trials

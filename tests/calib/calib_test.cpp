@@ -469,7 +469,7 @@ TEST(CalibTarget, FileErrorsNameTheField) {
       {"type: chessboard\ninner_corners: [9]\nsquare_mm: 25",
        "inner_corners: expected [columns, rows]"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare_mm: -1",
-       "square_mm: must be positive"},
+       "square_mm: must be in [0.01, 1e5] mm"},
       {"type: chessboard\ninner_corners: [9, 6]\nsquare: 25", "square: unknown field"},
   };
   for (const auto& [text, expected] : cases) {

@@ -18,6 +18,10 @@
 
 namespace dockbench {
 
+// The smallest pixel sigma a caller may state: below it (1e-300) the
+// chi-square of any residual overflows to infinity.
+constexpr double kMinPixelSigmaPx = 1e-6;
+
 struct PoseEstimatorOptions {
   RpnpOptions rpnp;
   bool refine = true;
@@ -28,7 +32,7 @@ struct PoseEstimatorOptions {
   // the mirror of each RPnP candidate is added instead.
   bool add_planar_flip_candidates = true;
   // Sigma of the pixel noise for the covariance; 0 estimates it from the
-  // residuals of the best candidate.
+  // residuals of the best candidate; else in [kMinPixelSigmaPx, 1000].
   double pixel_sigma_px = 0.0;
   // The covariance of the best candidate costs about as much as one
   // refinement; callers that only need the pose can skip it.
