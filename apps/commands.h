@@ -27,6 +27,10 @@ inline void AddOverwriteFlag(CLI::App* cmd, CommandContext* context) {
                 "replaced unless dockbench wrote them)");
 }
 
+// `layout check`'s exit code when the check ran and a layout failed one of
+// the envelope's requirements (2: bad input, 1: a failure while running).
+constexpr int kExitRequirementsFailed = 3;
+
 // Thrown by a command for bad input; RunDockbench prints it as one line, exit 2.
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -113,6 +113,11 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
                           : " (" + std::to_string(in.result.failures.size()) +
                                 " failing cells)")
                   << "; " << in.result.symmetry.explanation << "\n";
+  // A failed verdict is the check's answer, not an error: exit 3, so that a
+  // build script can gate on it (compare reports and exits 0).
+  if (!compare && !envelope->requirements.empty())
+    for (const auto& in : inputs)
+      if (!in.result.pass) context->exit_code = kExitRequirementsFailed;
 }
 
 struct FitArgs {
@@ -207,7 +212,9 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
         compare ? "compare" : "check",
         compare ? "Several layouts side by side over one approach envelope"
                 : "Accuracy, ambiguity, symmetry and detectability of a layout over an "
-                  "approach envelope");
+                  "approach envelope. Exit 0 when it meets the envelope's requirements "
+                  "(or there are none), 3 when it fails one, 2 for bad input, 1 for a "
+                  "failure while running");
     if (compare)
       cmd->add_option("--layouts", args->layout_paths, "Layout YAML files")->required();
     else

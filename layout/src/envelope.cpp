@@ -1,6 +1,8 @@
 #include "dockbench/layout/envelope.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/yaml_fields.h"
@@ -164,6 +166,20 @@ std::optional<Envelope> ParseEnvelopeYaml(const std::string& text,
           q.confidence = AsFinite(r[i]["confidence"], f + ".confidence");
           if (!(q.confidence > 0.0 && q.confidence < 1.0))
             throw FieldError{f + ".confidence", "must be in (0, 1)"};
+        }
+        // The same tolerance as the check's: a requirement that applies to
+        // no cell would pass whatever the layout does.
+        bool covers = false;
+        for (double d : e.distances_m)
+          covers = covers || (d <= q.range_m + 1e-9 && d >= q.min_range_m - 1e-9);
+        if (!covers) {
+          std::ostringstream why;
+          why << "covers no distance of the envelope (" << q.min_range_m << " to "
+              << q.range_m << " m; distances_m "
+              << *std::min_element(e.distances_m.begin(), e.distances_m.end()) << " to "
+              << *std::max_element(e.distances_m.begin(), e.distances_m.end())
+              << " m): it would pass whatever the layout";
+          throw FieldError{f, why.str()};
         }
         e.requirements.push_back(q);
       }

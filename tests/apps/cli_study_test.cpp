@@ -9,8 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
 #include <sstream>
 
+#include "../file_tree.h"
 #include "cli_fixture.h"
 #include "cli_run.h"
 #include "dockbench/calib/detect.h"
@@ -238,6 +240,45 @@ TEST_F(CliTest, RobustnessTableIsDeterministic) {
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_EQ(a.out, b.out);
   EXPECT_NE(a.out.find("| none | 0 | 100 % |"), std::string::npos) << a.out;
+}
+
+// layout check gates a build script: exit 0 when the layout meets the
+// envelope's requirements, 3 when it fails one (the report still written), and
+// a requirement that covers no distance of the envelope is bad input.
+TEST_F(CliTest, LayoutCheckExitsThreeOnFailAndRefusesARequirementOfNoCell) {
+  const std::string envelope =
+      Write("envelope.yaml",
+            "distances_m: [3, 6]\nbearings_deg: [0]\nelevations_deg: [0]\n"
+            "trials_per_cell: 20\nseed: 1\nrequirements:\n"
+            "  - {range_m: 6, max_position_error_mm: MM, max_rotation_error_deg: 90}\n");
+  auto with_mm = [&](const std::string& mm) {
+    std::string text = Slurp(envelope);
+    text.replace(text.find("MM"), 2, mm);
+    return Write("envelope-" + mm + ".yaml", text);
+  };
+  auto check = [&](const std::string& env, const std::string& out) {
+    return Dockbench({"layout", "check", "--layout",
+                      kFixtures + "/layouts/ring8_distinguished.yaml", "--camera",
+                      kCamera, "--envelope", env, "--quiet", "--no-plots", "-o",
+                      (dir / out).string()});
+  };
+  CliRun r = check(with_mm("100000"), "pass");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": PASS;"), std::string::npos) << r.out;
+  r = check(with_mm("0.001"), "fail");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.out.find(": FAIL ("), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "fail" / "report.md"));
+  const std::string far =
+      Write("far.yaml", std::regex_replace(Slurp(with_mm("50")), std::regex("range_m: 6"),
+                                           "min_range_m: 20, range_m: 50"));
+  r = check(far, "far");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("requirements[0]: covers no distance of the envelope (20 to 50 m; "
+                       "distances_m 3 to 6 m)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "far"));
 }
 
 }  // namespace

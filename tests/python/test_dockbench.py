@@ -204,9 +204,11 @@ def test_the_layout_check_matches_the_command_lines_cells(scene, tmp_path):
     envelope = os.path.join(FIXTURES, "layouts", "envelope_approach.yaml")
     check = dockbench.check_layout(camera, layout, envelope, trials=20, threads=2)
     out = tmp_path / "lc"
-    subprocess.run([CLI, "layout", "check", "--layout", LAYOUT, "--camera", CAMERA,
-                    "--envelope", envelope, "--trials", "20", "--quiet", "--no-plots",
-                    "-o", str(out)], check=True)
+    # The paper's ring fails this envelope's requirements: exit 3, the report written.
+    run = subprocess.run([CLI, "layout", "check", "--layout", LAYOUT, "--camera", CAMERA,
+                          "--envelope", envelope, "--trials", "20", "--quiet", "--no-plots",
+                          "-o", str(out)])
+    assert run.returncode == 3 and check["pass"] is False
     with open(out / "cells.csv") as f:
         rows = list(csv.DictReader(f))
     cells = check["cells"]
