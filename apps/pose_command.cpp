@@ -1,10 +1,14 @@
 // `dockbench pose`: poses from landmark pixels, frame by frame.
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
@@ -176,9 +180,22 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string annotate_staging;  // made at the first annotated frame
   int count = 0;
+  std::string wrong_camera;  // the first frame is not the camera's size
   const io::FrameReader next = [&](std::string* id, cv::Mat* image, std::string* why) {
     if (!source.Next(id, image, why)) return false;
     ++count;
+    // A camera file of other images is the user's mistake, said at once
+    // rather than as invalid_image on every frame; a later frame of another
+    // size is that frame's problem (invalid_image, the run goes on).
+    if (count == 1 && why->empty() && !image->empty() &&
+        (image->cols != camera.width_px || image->rows != camera.height_px)) {
+      wrong_camera = *id + ": the image is " + std::to_string(image->cols) + " x " +
+                     std::to_string(image->rows) + " px, the camera file " +
+                     a.camera_path + " is for " + std::to_string(camera.width_px) +
+                     " x " + std::to_string(camera.height_px) +
+                     " px: give the camera of these images";
+      return false;
+    }
     if (progress)
       *context->err << "\rframe " << count
                     << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
@@ -186,8 +203,11 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     return true;
   };
   JsonLine json_line{context->err};
+  std::map<std::string, int> statuses;
+  const auto start = std::chrono::steady_clock::now();
   const lights::FramePoseSink write = [&](const lights::FramePose& pose,
                                           const cv::Mat& image, std::string* why) {
+    ++statuses[lights::FrameStatusName(pose.lights.status)];
     // One image that cannot be read is the run's error, not a frame's.
     if (!a.image_path.empty() &&
         pose.lights.status == lights::FrameStatus::kInvalidImage) {
@@ -224,6 +244,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   const lights::FramesResult run =
       lights::PoseFrames(*poser, next, write, !a.report_dir.empty());
   if (progress) *context->err << "\n";
+  if (!wrong_camera.empty()) throw InputError(wrong_camera);
   if (run.status == lights::FramesStatus::kStopped) throw InputError(run.message);
   if (run.status == lights::FramesStatus::kNoFrames)
     throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
@@ -237,6 +258,17 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       throw RunError("--report: " + error);
   }
   outputs->Commit();
+  // What the run found, in one line, terminal or not (a log, a script).
+  if (a.quiet) return;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::ostringstream line;
+  line << "pose: " << run.frames << " frame(s) in " << std::fixed << std::setprecision(2)
+       << seconds << " s:";
+  for (const auto& [status, n] : statuses) line << " " << status << " " << n << ",";
+  std::string text = line.str();
+  text.pop_back();
+  *context->err << text << "\n";
 }
 
 void RunPose(const PoseArgs& a, CommandContext* context) {

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <regex>
 #include <sstream>
 
@@ -351,19 +353,39 @@ TEST_F(BadInputTest, ErrorsNameTheOptionTheFrameAndTheUsersCamera) {
   EXPECT_NE(r.err.find("--field odd: the camera's images have 1 row(s)"),
             std::string::npos)
       << r.err;
-  // An image of another size: the frame's file and the user's camera, also with --field.
+  // A camera file of other images: refused at the first frame, naming it.
   const std::string small =
       Edit(Edit(kCamera, "s1.yaml", "image_width: 1280", "image_width: 640"),
            "small.yaml", "image_height: 960", "image_height: 480");
+  r = Dockbench({"pose", "--camera", small, "--layout", kLayout, "--images",
+                 frames.string(), "-o", (dir / "p.jsonl").string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("frame00000.png: the image is 1280 x 960 px, the camera file " +
+                       small + " is for 640 x 480 px: give the camera of these images"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "p.jsonl"));
+  // A later frame of another size: that frame's row names its file and the
+  // user's camera, also with --field.
+  const fs::path mixed = dir / "mixed";
+  fs::create_directories(mixed);
+  cv::Mat first;
+  cv::resize(cv::imread((frames / "frame00000.png").string()), first, cv::Size(640, 480));
+  cv::imwrite((mixed / "a.png").string(), first);
+  fs::copy_file(frames / "frame00000.png", mixed / "b.png");
   for (const std::string field : {"frame", "even"}) {
     r = Dockbench({"pose", "--camera", small, "--layout", kLayout, "--images",
-                   frames.string(), "--field", field});
+                   mixed.string(), "--field", field});
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto j = ParsesAsJson(r.out);
+    std::istringstream lines(r.out);
+    std::string line;
+    std::getline(lines, line);
+    std::getline(lines, line);
+    const auto j = ParsesAsJson(line);
     EXPECT_EQ(j["status"], "invalid_image");
     EXPECT_NE(j["message"].get<std::string>().find(
-                  "frame00000.png: the image is 1280 x 960 px, the camera file's 640 x "
-                  "480 px"),
+                  "b.png: the image is 1280 x 960 px, the camera file's 640 x 480 px"),
               std::string::npos)
         << field << ": " << j["message"];
   }

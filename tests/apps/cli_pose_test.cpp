@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
 #include <sstream>
 
 #include "cli_fixture.h"
@@ -449,6 +450,38 @@ TEST_F(CliTest, PoseOnImagesBadInput) {
   EXPECT_NE(r.out.find("\"status\":\"ambiguous\""), std::string::npos)
       << r.out;  // a symmetric ring
   EXPECT_NE(r.out.find("\"status\":\"invalid_image\""), std::string::npos) << r.out;
+}
+
+// Every image-mode run ends with one line on stderr, terminal or not:
+// frames, time and the statuses; --quiet leaves it out.
+TEST_F(CliTest, PoseOnImagesEndsWithAOneLineSummary) {
+  const std::string frames = (dir / "frames").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout",
+                       kFixtures + "/layouts/ring8_distinguished.yaml", "-o", frames,
+                       "--approach", "9,4,3"})
+                .code,
+            0);
+  std::ofstream(dir / "frames" / "zz.png") << "not an image";
+  const std::vector<std::string> args = {"pose",
+                                         "--camera",
+                                         kCamera,
+                                         "--layout",
+                                         kFixtures + "/layouts/ring8_distinguished.yaml",
+                                         "--images",
+                                         frames,
+                                         "-o",
+                                         (dir / "p.jsonl").string()};
+  CliRun r = Dockbench(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex("^pose: 4 frame\\(s\\) in [0-9.]+ s: invalid_image 1, ok 3\n$")))
+      << r.err;
+  std::vector<std::string> quiet = args;
+  quiet.push_back("--quiet");
+  fs::remove(dir / "p.jsonl");
+  r = Dockbench(quiet);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
 }
 
 }  // namespace
