@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <ostream>
 
 #include "dockbench/calib/detection_cache.h"  // FileStamp
@@ -19,6 +20,9 @@ calib::ViewSet DetectViews(const DetectionSource& a,
   calib::ViewSetOptions options;
   options.detection = detection;
   options.cache_path = a.cache_path;
+  // Not a terminal (a log, a script): a line every few seconds instead of
+  // a counter in place, so that a long detection is seen to go on.
+  auto last_line = std::chrono::steady_clock::now();
   if (progress)
     options.progress = [&](int index, int total, const std::string& name) {
       if (a.video.empty())
@@ -26,6 +30,15 @@ calib::ViewSet DetectViews(const DetectionSource& a,
                       << std::flush;
       else
         *context->err << "\r" << a.command << ": " << name << std::flush;
+    };
+  else if (!a.quiet)
+    options.progress = [&](int index, int total, const std::string& name) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_line < std::chrono::seconds(5)) return;
+      last_line = now;
+      *context->err << a.command << ": detecting " << index + 1
+                    << (total > 0 ? "/" + std::to_string(total) : std::string()) << " ("
+                    << name << ")\n";
     };
   calib::ViewSet views;
   if (!a.video.empty()) {

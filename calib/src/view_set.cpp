@@ -81,6 +81,7 @@ class ViewSetBuilder {
 
   ViewSet Failed() { return std::move(out_); }
   std::size_t num_detections() const { return out_.all.size(); }
+  std::size_t num_views() const { return out_.views.size(); }
 
  private:
   const CalibrationTarget& target_;
@@ -88,6 +89,37 @@ class ViewSetBuilder {
   DetectionCache cache_;
   ViewSet out_;
 };
+
+// A chessboard counted by its squares instead of its inner corners (9 x 7
+// for 8 x 6) is found in no view, after the whole folder. Once the first
+// kFirstViews views find nothing, the neighbouring counts are tried on
+// them; one found in most of them is the answer to give, at once.
+constexpr int kFirstViews = 3;
+
+std::string MiscountedBoard(const std::vector<std::string>& images,
+                            const CalibrationTarget& target,
+                            const DetectionOptions& detection) {
+  if (target.type != TargetType::kChessboard) return "";
+  for (int d : {-1, +1}) {
+    CalibrationTarget other = target;
+    other.cols += d;
+    other.rows += d;
+    if (other.cols < 2 || other.rows < 2) continue;
+    int found = 0;
+    for (int i = 0; i < kFirstViews; ++i)
+      found += DetectTarget(images[i], other, detection).found;
+    if (2 * found > kFirstViews)
+      return "the chessboard " + std::to_string(target.cols) + " x " +
+             std::to_string(target.rows) + " was found in none of the first " +
+             std::to_string(kFirstViews) + " images, but is found as " +
+             std::to_string(other.cols) + " x " + std::to_string(other.rows) +
+             " inner corners in " + std::to_string(found) + " of them" +
+             (d < 0 ? ": did you count squares? inner_corners counts the corners "
+                      "where four squares meet, one fewer than the squares a side"
+                    : ": inner_corners counts the corners where four squares meet");
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -108,6 +140,13 @@ ViewSet DetectViewsInImages(const std::string& folder_or_glob,
     if (!builder.Take(images[i], FileStamp(images[i]),
                       [&] { return DetectTarget(images[i], target, options.detection); }))
       return builder.Failed();
+    if (i + 1 == kFirstViews && builder.num_views() == 0 && total > kFirstViews) {
+      const std::string why = MiscountedBoard(images, target, options.detection);
+      if (!why.empty()) {
+        builder.Fail(ViewSetStatus::kTooFewViews, folder_or_glob + ": " + why);
+        return builder.Failed();
+      }
+    }
   }
   return builder.Finish(folder_or_glob);
 }

@@ -474,5 +474,27 @@ TEST_F(CliTest, CalibAirBadInputNamesTheCause) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A chessboard counted by its squares (10 x 7 for OpenCV's 9 x 6 board), or
+// one short: said after the first three views, naming the count that is
+// found, instead of "found in none" after the whole folder.
+TEST_F(CliTest, CalibAirSaysWhenTheBoardWasCountedBySquares) {
+  for (const auto& [counts, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"[10, 7]",
+            "the chessboard 10 x 7 was found in none of the first 3 images, but "
+            "is found as 9 x 6 inner corners in 3 of them: did you count "
+            "squares?"},
+           {"[8, 5]", "is found as 9 x 6 inner corners in 3 of them"}}) {
+    const std::string target =
+        Write("target.yaml",
+              "type: chessboard\ninner_corners: " + counts + "\nsquare_mm: 25\n");
+    const CliRun r = Dockbench({"calib-air", "--target", target, "--images",
+                                kFixtures + "/calib/opencv-left", "--quiet", "-o",
+                                (dir / "cam.yaml").string()});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "cam.yaml"));
+  }
+}
+
 }  // namespace
 }  // namespace dockbench
