@@ -73,6 +73,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   if (!a.layout_path.empty()) {
     const auto layout = io::ReadLayoutFile(a.layout_path, &error);
     if (!layout) throw InputError(error);
+    NoteLayoutUnits(*layout, a.layout_path, context);
     landmarks = layout->Positions();
   }
   std::vector<double> ranges_mm;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dockbench/io/seed.h"
+#include "dockbench/pose/layout.h"
 
 namespace dockbench {
 
@@ -40,6 +41,14 @@ struct InputError : std::runtime_error {
 struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A layout that reads as a few millimetres across (one written in metres):
+// a note on stderr naming the file, once per file read; the run goes on.
+inline void NoteLayoutUnits(const Layout& layout, const std::string& path,
+                            CommandContext* context) {
+  const std::string why = LayoutUnitWarning(layout);
+  if (!why.empty()) *context->err << "dockbench: note: " << path << ": " << why << "\n";
+}
 
 // CLI11 check for --seed, run on the text before it becomes a number.
 inline CLI::Validator SeedText() {

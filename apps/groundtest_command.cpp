@@ -32,6 +32,8 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   std::string error;
   auto study = groundtest::ReadStudyFile(a.study_path, &error);
   if (!study) throw InputError(error);
+  for (const auto& why : groundtest::StudyUnitWarnings(*study))
+    *context->err << "dockbench: note: " << a.study_path << ": " << why << "\n";
   outputs.Input(study->camera_path)
       .Input(study->layout_path)
       .Check();  // the files the study names

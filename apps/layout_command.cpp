@@ -69,6 +69,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   for (const auto& p : a.layout_paths) {
     auto l = io::ReadLayoutFile(p, &error);
     if (!l) throw InputError(error);
+    NoteLayoutUnits(*l, p, context);
     if (l->name.empty()) l->name = std::filesystem::path(p).stem().string();
     layouts.push_back(*l);
   }
@@ -143,6 +144,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
+  NoteLayoutUnits(*layout, a.layout_path, context);
   const std::vector<std::string> images = io::ListImages(a.images);
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
   lights::FramePoseOptions frame_options;  // the pose command's, as far as fit has them

@@ -286,6 +286,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
+  NoteLayoutUnits(*layout, a.layout_path, context);
   const int sources = !a.pixels_path.empty() + !a.image_path.empty() +
                       !a.images_path.empty() + !a.video_path.empty();
   if (sources != 1)

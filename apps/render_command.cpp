@@ -85,6 +85,7 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
+  NoteLayoutUnits(*layout, a.layout_path, context);
   render::RenderOptions o = MakeRenderOptions(a);
   std::vector<Rigid3d> poses;
   if (!a.pose.empty() == !a.approach.empty())
@@ -160,6 +161,7 @@ void RunRobustness(const RobustnessArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.render.layout_path, &error);
   if (!layout) throw InputError(error);
+  NoteLayoutUnits(*layout, a.render.layout_path, context);
   groundtest::RobustnessOptions o;
   o.render = MakeRenderOptions(a.render);
   o.trials = a.trials;

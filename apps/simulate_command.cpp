@@ -32,6 +32,7 @@ void RunSimulate(const SimulateArgs& a, CommandContext* context) {
   if (!camera) throw InputError(error);
   const auto layout = io::ReadLayoutFile(a.layout_path, &error);
   if (!layout) throw InputError(error);
+  NoteLayoutUnits(*layout, a.layout_path, context);
   if (!(a.sigma_px >= 0.0 && a.sigma_px <= 1000.0))
     throw InputError("--sigma: must be in [0, 1000] px");
   std::mt19937_64 rng(a.seed);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/file_util.h"
@@ -354,6 +355,19 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
                                      " (docs/groundtest.md)"};
     return study;
   });
+}
+
+std::vector<std::string> StudyUnitWarnings(const Study& study) {
+  std::vector<std::string> out;
+  for (const auto& c : study.cases) {
+    const double range_mm = c.truth_cam_from_station.translation.norm();
+    if (range_mm >= 100.0) continue;
+    std::ostringstream why;
+    why << "case " << c.id << ": the station is " << range_mm
+        << " mm from the camera: positions are read in millimetres (metres?)";
+    out.push_back(why.str());
+  }
+  return out;
 }
 
 }  // namespace dockbench::groundtest

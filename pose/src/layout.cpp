@@ -112,6 +112,22 @@ bool Layout::Validate(std::string* error, double min_separation_mm) const {
   return true;
 }
 
+std::string LayoutUnitWarning(const Layout& layout) {
+  if (layout.landmarks.empty()) return "";
+  Eigen::Vector3d lo = layout.landmarks[0].position_in_station_mm, hi = lo;
+  for (const auto& l : layout.landmarks) {
+    lo = lo.cwiseMin(l.position_in_station_mm);
+    hi = hi.cwiseMax(l.position_in_station_mm);
+  }
+  const double span_mm = (hi - lo).norm();
+  if (span_mm >= 20.0) return "";
+  std::ostringstream why;
+  why << "the lights lie within " << span_mm
+      << " mm of one another: positions are read in millimetres (a layout in "
+         "metres?)";
+  return why.str();
+}
+
 Layout MakeRingLayout(int n, double radius_mm, double start_angle_deg) {
   Layout layout;
   layout.name = "ring-" + std::to_string(n);

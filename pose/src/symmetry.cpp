@@ -76,7 +76,10 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   for (const auto& lm : layout.landmarks) report.light_ids.push_back(lm.id);
   report.tolerance_mm = tolerance_mm;
   const int n = static_cast<int>(layout.landmarks.size());
-  if (n < 2) return report;
+  if (n < 2) {
+    report.explanation = "fewer than two lights: nothing to relabel";
+    return report;
+  }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
   centroid /= n;
@@ -94,8 +97,19 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
     const double c = q[a].cross(q[i]).norm();
     if (c > best) best = c, b = i;
   }
-  if (b < 0 || !(q[a].norm() > tolerance_mm))
-    return report;  // collinear or a point: Validate rejects
+  if (b < 0) {
+    report.explanation = "the lights lie on one line: no labeling is fixed by them";
+    report.correspondence_ambiguous = true;
+    return report;  // Validate rejects such a layout
+  }
+  if (!(q[a].norm() > tolerance_mm)) {
+    // Every light within the tolerance of the centre: any relabeling fits.
+    report.explanation = "every light lies within the tolerance (" + Mm(tolerance_mm) +
+                         " mm) of the centre, so any relabeling explains an image; "
+                         "positions are millimetres: is the layout in metres?";
+    report.correspondence_ambiguous = true;
+    return report;
+  }
   const Eigen::Matrix3d F = FrameOf(q[a], q[b]);
   // Matching a rotated light to its nearest light through a grid of cells
   // twice the tolerance wide: linear in the lights per candidate rotation, so

@@ -528,6 +528,51 @@ TEST_F(BadInputTest, TrialsZeroATinySigmaAndATinySquareAreRefusedByName) {
   }
 }
 
+// A layout or a study written in metres reads as a few millimetres: said in
+// a note naming the file and the likely unit; the layout report's symmetry
+// line says why every relabeling fits instead of ending empty.
+TEST_F(BadInputTest, PositionsThatLookLikeMetresAreSaid) {
+  const std::string metres = Write("metres.yaml",
+                                   "name: in-metres\nlandmarks:\n"
+                                   "  - {id: 0, position_mm: [0.6, 0, 0]}\n"
+                                   "  - {id: 1, position_mm: [0, 0.6, 0]}\n"
+                                   "  - {id: 2, position_mm: [-0.6, 0, 0]}\n"
+                                   "  - {id: 3, position_mm: [0, -0.6, 0.1]}\n");
+  const std::string envelope = Write(
+      "env.yaml",
+      "distances_m: [3]\nbearings_deg: [0]\nelevations_deg: [0]\ntrials_per_cell: 2\n"
+      "seed: 1\n");
+  CliRun r =
+      Dockbench({"layout", "check", "--layout", metres, "--camera", kCamera, "--envelope",
+                 envelope, "--quiet", "--no-plots", "-o", (dir / "check").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(
+      r.err.find("dockbench: note: " + metres +
+                 ": the lights lie within 1.7 mm of one another: positions are read in "
+                 "millimetres "
+                 "(a layout in metres?)"),
+      std::string::npos)
+      << r.err;
+  EXPECT_NE(Slurp(dir / "check" / "report.md")
+                .find("so any relabeling explains an image; positions are millimetres"),
+            std::string::npos);
+  // A study case 3.69 "mm" from the camera.
+  std::string study = Slurp(kStudy);
+  study = std::regex_replace(study, std::regex("\ncamera: \\.\\./"),
+                             "\ncamera: " + kFixtures + "/");
+  study = std::regex_replace(study, std::regex("\nlayout: \\.\\./"),
+                             "\nlayout: " + kFixtures + "/");
+  study = std::regex_replace(study, std::regex("position_mm: \\[99.2, -73.6, 3686.5\\]"),
+                             "position_mm: [0.0992, -0.0736, 3.6865]");
+  const std::string study_path = Write("study.yaml", study);
+  r = Dockbench({"groundtest", study_path, "--trials", "2", "--no-plots", "--quiet", "-o",
+                 (dir / "gt").string()});
+  EXPECT_NE(r.err.find("case a: the station is 3.68"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mm from the camera: positions are read in millimetres (metres?)"),
+            std::string::npos)
+      << r.err;
+}
+
 // No successful run writes NaN or infinity: at a noise of 900 px trials
 // fail and means do not exist; the report prints n/a and empty fields.
 TEST_F(BadInputTest, NoOutputHoldsNanOrInfinity) {

@@ -85,4 +85,9 @@ std::optional<Study> ReadStudyFile(const std::string& path, std::string* error);
 std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& source,
                                     const std::string& base_dir, std::string* error);
 
+// Cases whose ground truth puts the station within 100 mm of the camera (a
+// position written in metres: a 3.69 "mm" range): one warning each, naming
+// the case and the distance; empty when none.
+std::vector<std::string> StudyUnitWarnings(const Study& study);
+
 }  // namespace dockbench::groundtest

@@ -44,6 +44,11 @@ struct Layout {
   bool Validate(std::string* error, double min_separation_mm = 1e-6) const;
 };
 
+// A layout too small to be a docking station in millimetres (its lights
+// within 20 mm of one another: a layout written in metres, radius 0.6):
+// the warning to give, naming the span; "" otherwise.
+std::string LayoutUnitWarning(const Layout& layout);
+
 // n lights uniformly on a circle of radius_mm in the station z = 0 plane,
 // light k at angle start_angle_deg + k * 360/n (measured from station +x
 // towards +y), ids 0..n-1.
