@@ -202,6 +202,8 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
   outputs.Stage(a.output_path, CameraYaml(out, a.format));
   outputs.Commit();
+  if (const calib::WaterModelVerdict v = calib::JudgeWaterModels(report); v.warn)
+    *context->err << "calib-water: warning: " << v.text << "\n";
   if (a.output_path == "-" || a.output_path.empty()) return;
   std::ostringstream line;
   line << "calib-water: " << d.views.size() << " of " << d.all.size() << " views";

@@ -1,6 +1,7 @@
 #include "dockbench/calib/water_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -162,6 +163,31 @@ std::string WaterReportJson(const WaterReportInput& in) {
   return io::JsonText(j, 1) + "\n";
 }
 
+WaterModelVerdict JudgeWaterModels(const WaterReportInput& in) {
+  WaterModelVerdict v;
+  if (!in.pinhole || !in.refractive) return v;
+  const bool held_out = in.pinhole->cross_validation &&
+                        in.pinhole->cross_validation->ok && in.refractive_cv &&
+                        in.refractive_cv->ok;
+  const double pinhole = held_out ? in.pinhole->cross_validation->test_rms_px_all
+                                  : in.pinhole->result.rms_px;
+  const double port =
+      held_out ? in.refractive_cv->test_rms_px_all : in.refractive->rms_px;
+  const std::string which = held_out ? "held-out RMS" : "RMS";
+  const std::string model = in.refractive->camera.flat_port ? "flat-port" : "dome-port";
+  v.warn = port > 1.2 * pinhole && port > pinhole + 0.05;
+  v.text = "the camera file (-o) holds the " + model + " model; the " + which +
+           " favours the " +
+           (port <= pinhole ? model + " model" : std::string("pinhole")) + " (" +
+           Fixed(port, 4) + " px against the pinhole's " + Fixed(pinhole, 4) + " px)";
+  if (v.warn)
+    v.text +=
+        ": the port model fits clearly worse, so the port file may describe "
+        "another housing or medium; check it, or write the pinhole with --model "
+        "pinhole";
+  return v;
+}
+
 std::string WaterReportMarkdown(const WaterReportInput& in) {
   std::ostringstream md;
   md << "# calib-water report\n\n";
@@ -221,6 +247,10 @@ std::string WaterReportMarkdown(const WaterReportInput& in) {
   md << "\nHeld-out RMS: k-fold over views; each held-out view is posed with the fold's "
         "model fixed. A model "
         "earns its parameters when its held-out RMS is lower.\n";
+  if (WaterModelVerdict v = JudgeWaterModels(in); !v.text.empty()) {
+    if (!v.warn) v.text[0] = static_cast<char>(std::toupper(v.text[0]));
+    md << "\n" << (v.warn ? "**Warning:** " : "") << v.text << ".\n";
+  }
   if (in.refractive && !in.refractive->cam_from_target.empty()) {
     const auto [near_m, far_m] = ViewRangeM(*in.refractive);
     md << "The views show the target (its origin corner) at " << Fixed(near_m, 2)

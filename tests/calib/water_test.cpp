@@ -12,6 +12,7 @@
 #include "dockbench/calib/detect.h"
 #include "dockbench/calib/port_prediction.h"
 #include "dockbench/calib/refractive.h"
+#include "dockbench/calib/water_report.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/target.h"
 #include "test_data.h"
@@ -439,4 +440,40 @@ TEST(CalibWaterRealData, DomePortAirAndWater) {
 }
 
 }  // namespace
+// The verdict on two fitted models: a port model clearly worse than the
+// pinhole (the real dome views with a flat-port file: 0.986 against 0.222 px)
+// warns; a near tie names the better one without a warning.
+TEST(CalibWater, AClearlyWorsePortModelIsSaid) {
+  WaterReportInput in;
+  EXPECT_TRUE(JudgeWaterModels(in).text.empty());  // one model or none: nothing to judge
+  in.pinhole.emplace();
+  in.pinhole->result.rms_px = 0.222;
+  in.refractive.emplace();
+  in.refractive->rms_px = 0.986;
+  in.refractive->camera.flat_port = FlatPort{};
+  WaterModelVerdict v = JudgeWaterModels(in);
+  EXPECT_TRUE(v.warn);
+  EXPECT_NE(
+      v.text.find("holds the flat-port model; the RMS favours the pinhole (0.9860 px "
+                  "against the pinhole's 0.2220 px): the port model fits clearly worse"),
+      std::string::npos)
+      << v.text;
+  in.refractive->rms_px = 0.24;  // within 1.2x and 0.05 px
+  v = JudgeWaterModels(in);
+  EXPECT_FALSE(v.warn);
+  EXPECT_NE(v.text.find("the RMS favours the pinhole"), std::string::npos) << v.text;
+  // Held-out RMS decides when both models have it.
+  in.pinhole->cross_validation = CrossValidation{};
+  in.pinhole->cross_validation->ok = true;
+  in.pinhole->cross_validation->test_rms_px_all = 0.31;
+  in.refractive_cv = CrossValidation{};
+  in.refractive_cv->ok = true;
+  in.refractive_cv->test_rms_px_all = 0.30;
+  v = JudgeWaterModels(in);
+  EXPECT_FALSE(v.warn);
+  EXPECT_NE(v.text.find("the held-out RMS favours the flat-port model"),
+            std::string::npos)
+      << v.text;
+}
+
 }  // namespace dockbench::calib

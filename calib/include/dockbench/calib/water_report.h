@@ -53,6 +53,17 @@ struct WaterReportInput {
 
 std::string WaterReportJson(const WaterReportInput& in);
 std::string WaterReportMarkdown(const WaterReportInput& in);
+
+// With both models fitted: which one the camera file holds (the refractive
+// one), which the held-out RMS (else the fit RMS) favours, and `warn` when
+// the port model fits clearly worse than the pinhole (above 1.2 times its
+// RMS and by more than 0.05 px: a port file of another housing, or of
+// another medium). `text` is empty when only one model ran.
+struct WaterModelVerdict {
+  std::string text;
+  bool warn = false;
+};
+WaterModelVerdict JudgeWaterModels(const WaterReportInput& in);
 // report.md, report.json, and pinhole/ (the in-air tool's report of model 1)
 // into out_dir, atomically.
 bool WriteWaterReport(const std::string& out_dir, const WaterReportInput& in, bool plots,
