@@ -27,7 +27,14 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // An array's numbers are real: float, int or unsigned (a complex array would
 // lose its imaginary part to the cast without a word).
+// Anything numpy can convert is taken (a list, a tuple, an array); a string
+// or None is the wrong type, not a bad array.
 inline void RequireReal(const py::handle& value, const std::string& name) {
+  if (value.is_none() || py::isinstance<py::str>(value) ||
+      py::isinstance<py::bytes>(value))
+    throw py::type_error(
+        name + ": expected an array of numbers, got " +
+        std::string(py::str(py::type::handle_of(value).attr("__name__"))));
   if (!py::isinstance<py::array>(value)) return;
   const char kind = py::reinterpret_borrow<py::array>(value).dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')

@@ -275,7 +275,7 @@ py::dict StudyDict(const groundtest::Study& study, int threads) {
 
 // A camera from its 3 x 3 matrix K (fx, skew, cx; 0, fy, cy; 0, 0, 1) and
 // OpenCV's coefficients.
-CameraModel CameraFromMatrix(const py::array& K, int width_px, int height_px,
+CameraModel CameraFromMatrix(const py::object& K, int width_px, int height_px,
                              const std::optional<std::vector<double>>& distortion,
                              const std::string& model, const std::string& name) {
   const auto rows = Rows<3>(K, "K");
@@ -554,7 +554,7 @@ PYBIND11_MODULE(dockbench, m) {
           "'none', 'flat' or 'dome'.")
       .def(
           "project",
-          [](const CameraModel& c, const py::array& points_in_cam_mm) {
+          [](const CameraModel& c, const py::object& points_in_cam_mm) {
             const auto points = Rows<3>(points_in_cam_mm, "points_in_cam_mm");
             py::array_t<double> out(
                 {static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
@@ -589,7 +589,7 @@ PYBIND11_MODULE(dockbench, m) {
           "path"_a, "Reads a layout YAML file (ValueError naming it and the field).")
       .def_static(
           "from_positions",
-          [](const py::array& positions_in_station_mm,
+          [](const py::object& positions_in_station_mm,
              std::optional<std::vector<int>> ids, const std::string& name) {
             const auto rows = Rows<3>(positions_in_station_mm, "positions_in_station_mm");
             Layout l;
@@ -701,7 +701,7 @@ PYBIND11_MODULE(dockbench, m) {
   // One signature for both: the options under the command line's names.
   auto with_options = [](auto f) {
     return
-        [f](const CameraModel& camera, const Layout& layout, const py::array& pixels_px,
+        [f](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
             std::optional<std::vector<int>> ids, bool refine, bool flip,
             double pixel_sigma_px, const std::string& loss, double loss_scale_px,
             std::optional<std::tuple<double, double, double>> attitude_prior,
@@ -713,7 +713,7 @@ PYBIND11_MODULE(dockbench, m) {
         };
   };
   auto estimate_one = [](const CameraModel& camera, const Layout& layout,
-                         const py::array& pixels_px, std::optional<std::vector<int>> ids,
+                         const py::object& pixels_px, std::optional<std::vector<int>> ids,
                          const PoseOptions& o) {
     const auto pixels = Rows<2>(pixels_px, "pixels_px");
     const std::vector<io::FrameObservation> frames = {
@@ -721,8 +721,8 @@ PYBIND11_MODULE(dockbench, m) {
     return PoseFrames(camera, layout, frames, o).front();
   };
   auto estimate_many = [](const CameraModel& camera, const Layout& layout,
-                          const py::array& pixels_px, std::optional<std::vector<int>> ids,
-                          const PoseOptions& o) {
+                          const py::object& pixels_px,
+                          std::optional<std::vector<int>> ids, const PoseOptions& o) {
     RequireReal(pixels_px, "pixels_px");
     const auto a =
         py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pixels_px);

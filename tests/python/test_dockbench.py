@@ -59,6 +59,24 @@ def test_projection_is_the_pinhole_of_a_pinhole_camera():
     assert np.isnan(px[1]).all()  # behind the camera
 
 
+def test_plain_python_lists_are_taken_where_arrays_are(scene):
+    # The stubs say ArrayLike: what numpy converts is taken, a string is a TypeError.
+    camera, layout, R, t = scene
+    pixels = view(camera, layout, R, t)
+    from_list = dockbench.estimate_pose(camera, layout, pixels.tolist())
+    assert from_list.ok and np.allclose(from_list.t_cam_station_mm, t, atol=1e-4)
+    again = dockbench.Layout.from_positions(layout.positions_in_station_mm.tolist(),
+                                            list(layout.ids))
+    assert np.array_equal(again.positions_in_station_mm, layout.positions_in_station_mm)
+    px = camera.project([[100.0, -50.0, 2000.0]])
+    assert px.shape == (1, 2)
+    assert np.allclose(dockbench.Camera.from_matrix(camera.K.tolist(), 1280, 960).K, camera.K)
+    with pytest.raises(TypeError, match="pixels_px: expected an array of numbers"):
+        dockbench.estimate_pose(camera, layout, "pixels")
+    with pytest.raises(ValueError, match="pixels_px"):
+        dockbench.estimate_pose(camera, layout, [[1, 2], ["a", "b"]])
+
+
 def test_an_exact_view_gives_the_pose_back(scene):
     camera, layout, R, t = scene
     pose = dockbench.estimate_pose(camera, layout, view(camera, layout, R, t))
