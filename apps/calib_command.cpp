@@ -100,13 +100,16 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
 
   auto compare = std::make_shared<std::array<std::string, 2>>();
   auto step = std::make_shared<double>(20.0);
+  auto json = std::make_shared<bool>(false);
   CLI::App* cmp = app.add_subcommand(
       "calib-compare",
       "Difference in projection (px) between two calibrations over the image");
   cmp->add_option("first", (*compare)[0], "Camera file A")->required();
   cmp->add_option("second", (*compare)[1], "Camera file B")->required();
   cmp->add_option("--step", *step, "Grid spacing (px)")->check(CLI::PositiveNumber);
-  cmp->callback([compare, step, context]() {
+  cmp->add_flag("--json", *json,
+                "The figures as one JSON object instead of the summary lines");
+  cmp->callback([compare, step, json, context]() {
     std::string error;
     const auto a = io::ReadCameraFile((*compare)[0], &error);
     if (!a) throw InputError(error);
@@ -115,12 +118,40 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
     const calib::ProjectionDifference d = calib::CompareProjections(*a, *b, *step);
     if (d.compared == 0)
       throw InputError((*compare)[0] + " vs " + (*compare)[1] + ": " + d.message);
-    nlohmann::json j = {
-        {"first", (*compare)[0]},       {"second", (*compare)[1]},
-        {"grid_points", d.grid_points}, {"compared", d.compared},
-        {"mean_px", d.mean_px},         {"rms_px", d.rms_px},
-        {"max_px", d.max_px},           {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
-    *context->out << io::JsonText(j) << "\n";
+    double rotation_deg = 0.0;
+    const calib::ProjectionDifference aligned =
+        calib::CompareProjectionsAligned(*a, *b, *step, &rotation_deg);
+    if (*json) {
+      nlohmann::json j = {
+          {"first", (*compare)[0]},       {"second", (*compare)[1]},
+          {"grid_points", d.grid_points}, {"compared", d.compared},
+          {"mean_px", d.mean_px},         {"rms_px", d.rms_px},
+          {"max_px", d.max_px},           {"max_at_px", {d.max_at_u_px, d.max_at_v_px}}};
+      if (aligned.compared > 0)
+        j["aligned"] = {{"rotation_deg", rotation_deg},
+                        {"mean_px", aligned.mean_px},
+                        {"rms_px", aligned.rms_px},
+                        {"max_px", aligned.max_px},
+                        {"max_at_px", {aligned.max_at_u_px, aligned.max_at_v_px}}};
+      *context->out << io::JsonText(j) << "\n";
+      return;
+    }
+    // What a person reads first: how far apart the two put a pixel, the worst
+    // place, and how much of it a small rotation of the camera frame explains.
+    std::ostringstream s;
+    s.precision(3);
+    s << "calib-compare: " << (*compare)[0] << " vs " << (*compare)[1] << ", "
+      << d.compared << " of " << d.grid_points << " grid points (" << *step
+      << " px step)\n"
+      << "  projection difference: mean " << d.mean_px << " px, RMS " << d.rms_px
+      << " px, max " << d.max_px << " px at (" << d.max_at_u_px << ", " << d.max_at_v_px
+      << ")\n";
+    if (aligned.compared > 0)
+      s << "  after the best rotation of the camera frame (" << rotation_deg
+        << " deg, which every pose absorbs): mean " << aligned.mean_px << " px, RMS "
+        << aligned.rms_px << " px, max " << aligned.max_px << " px at ("
+        << aligned.max_at_u_px << ", " << aligned.max_at_v_px << ")\n";
+    *context->out << s.str();
   });
 }
 

@@ -246,7 +246,7 @@ TEST_F(BadInputTest, NamesThatAreNotUtf8AreWrittenNotACrash) {
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) ParsesAsJson(line);
   // calib-compare names both cameras in its JSON.
-  r = Dockbench({"calib-compare", camera, kCamera});
+  r = Dockbench({"calib-compare", camera, kCamera, "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(
       ParsesAsJson(r.out)["first"].get<std::string>().find(replaced) != std::string::npos,

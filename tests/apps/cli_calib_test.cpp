@@ -50,9 +50,20 @@ TEST_F(CliTest, CalibAirReproducesThePublishedIntrinsics) {
   EXPECT_GT(j["cross_validation"]["test_rms_px"].get<double>(),
             j["cross_validation"]["train_rms_px"].get<double>());
   // Ours against the published file: the same camera to a hundredth of a pixel.
-  const CliRun cmp = Dockbench({"calib-compare", out, left + "/left_intrinsics.yml"});
+  const CliRun cmp =
+      Dockbench({"calib-compare", out, left + "/left_intrinsics.yml", "--json"});
   ASSERT_EQ(cmp.code, 0) << cmp.err;
   EXPECT_LT(nlohmann::json::parse(cmp.out)["max_px"].get<double>(), 0.05);
+  EXPECT_LE(nlohmann::json::parse(cmp.out)["aligned"]["rms_px"].get<double>(),
+            nlohmann::json::parse(cmp.out)["rms_px"].get<double>());
+  // Without --json: the summary a person reads.
+  const CliRun summary = Dockbench({"calib-compare", out, left + "/left_intrinsics.yml"});
+  ASSERT_EQ(summary.code, 0) << summary.err;
+  EXPECT_NE(summary.out.find("  projection difference: mean "), std::string::npos)
+      << summary.out;
+  EXPECT_NE(summary.out.find("after the best rotation of the camera frame ("),
+            std::string::npos)
+      << summary.out;
   const CliRun bad = Dockbench({"calib-compare", out, kCamera});
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("image sizes differ"), std::string::npos) << bad.err;
