@@ -30,9 +30,9 @@ $db calib-air --target fixtures/calib/opencv-left/target.yaml --images fixtures/
   --fix-aspect-ratio --subpix-eps 0.1 --quiet -o "$out/left.yaml" --report "$out/calib-air"
 $db calib-water --predict --air "$out/left.yaml" --port fixtures/ports/acrylic_20mm_sea.yaml \
   --layout "$ring" -o "$out/left-in-water.yaml" --report "$out/calib-water"
-$db layout check --layout "$ring" --camera "$cam" --envelope fixtures/layouts/envelope_approach.yaml \
+$db layout check --layout "$ring" --camera "$cam" --envelope fixtures/envelopes/envelope_approach.yaml \
   --quiet --no-plots --trials 20 -o "$out/layout-check" > /dev/null || [ $? -eq 3 ]  # 3: FAIL, reported
-$db layout compare --quiet --no-plots --trials 20 --camera "$cam" --envelope fixtures/layouts/envelope_approach.yaml \
+$db layout compare --quiet --no-plots --trials 20 --camera "$cam" --envelope fixtures/envelopes/envelope_approach.yaml \
   --layouts fixtures/layouts/{paper_ring8,ring4,ring12,ring8_distinguished}.yaml \
   -o "$out/layout-compare" > /dev/null
 

@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kStudy = kFixtures + "/groundtest/paper_cases.yaml";
-const std::string kEnvelope = kFixtures + "/layouts/envelope_approach.yaml";
+const std::string kEnvelope = kFixtures + "/envelopes/envelope_approach.yaml";
 
 class BadInputTest : public ::testing::Test {
  protected:

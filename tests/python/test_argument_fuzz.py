@@ -14,7 +14,7 @@ import dockbench
 FIXTURES = os.environ["DOCKBENCH_FIXTURES_DIR"]
 CAMERA = dockbench.Camera.load(os.path.join(FIXTURES, "cameras", "synthetic_1280x960.yaml"))
 LAYOUT = dockbench.Layout.load(os.path.join(FIXTURES, "layouts", "paper_ring8.yaml"))
-ENVELOPE = os.path.join(FIXTURES, "layouts", "envelope_approach.yaml")
+ENVELOPE = os.path.join(FIXTURES, "envelopes", "envelope_approach.yaml")
 STUDY = os.path.join(FIXTURES, "groundtest", "paper_cases.yaml")
 SEED = int(os.environ.get("FUZZ_SEED", "20261218"))
 ALLOWED = (ValueError, TypeError, RuntimeError)

@@ -219,7 +219,7 @@ def test_the_ground_study_matches_the_command_lines_trials(tmp_path):
 
 def test_the_layout_check_matches_the_command_lines_cells(scene, tmp_path):
     camera, layout, _, _ = scene
-    envelope = os.path.join(FIXTURES, "layouts", "envelope_approach.yaml")
+    envelope = os.path.join(FIXTURES, "envelopes", "envelope_approach.yaml")
     check = dockbench.check_layout(camera, layout, envelope, trials=20, threads=2)
     out = tmp_path / "lc"
     # The paper's ring fails this envelope's requirements: exit 3, the report written.

@@ -17,7 +17,7 @@ CLI = os.environ["DOCKBENCH_CLI"]
 SHARED = os.environ.get("DOCKBENCH_SHARED_DATA", "")
 CAMERA = os.path.join(FIXTURES, "cameras", "synthetic_1280x960.yaml")
 LAYOUT = os.path.join(FIXTURES, "layouts", "paper_ring8.yaml")
-ENVELOPE = os.path.join(FIXTURES, "layouts", "envelope_approach.yaml")
+ENVELOPE = os.path.join(FIXTURES, "envelopes", "envelope_approach.yaml")
 OPENCV_LEFT = os.path.join(FIXTURES, "calib", "opencv-left")
 
 
