@@ -247,15 +247,26 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
         {"camera", "layout", "noise_levels_px", "trials", "seed", "solver",
          "opencv_refine_lm", "ambiguity_cost_ratio", "cases"},
         "");
-    study.camera_path =
-        Resolve(base_dir, AsString(Required(root, "camera", ""), "camera"));
-    study.layout_path =
-        Resolve(base_dir, AsString(Required(root, "layout", ""), "layout"));
+    const std::string camera_given = AsString(Required(root, "camera", ""), "camera");
+    const std::string layout_given = AsString(Required(root, "layout", ""), "layout");
+    study.camera_path = Resolve(base_dir, camera_given);
+    study.layout_path = Resolve(base_dir, layout_given);
+    // A relative path is the study file's folder's (a copied study keeps
+    // its text but not its neighbours): say so when it does not resolve.
+    auto relative_note = [&](const std::string& given) {
+      std::error_code ec;
+      return std::filesystem::path(given).is_absolute() ||
+                     std::filesystem::exists(Resolve(base_dir, given), ec)
+                 ? std::string()
+                 : " ('" + given +
+                       "' is relative to the study file's folder; a copied "
+                       "study needs its paths made absolute or its files beside it)";
+    };
     std::string sub_error;
     const auto camera = io::ReadCameraFile(study.camera_path, &sub_error);
-    if (!camera) throw FieldError{"camera", sub_error};
+    if (!camera) throw FieldError{"camera", sub_error + relative_note(camera_given)};
     const auto layout = io::ReadLayoutFile(study.layout_path, &sub_error);
-    if (!layout) throw FieldError{"layout", sub_error};
+    if (!layout) throw FieldError{"layout", sub_error + relative_note(layout_given)};
     study.camera = *camera;
     study.layout = *layout;
 

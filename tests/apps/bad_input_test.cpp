@@ -568,6 +568,13 @@ TEST_F(BadInputTest, PositionsThatLookLikeMetresAreSaid) {
   r = Dockbench({"groundtest", study_path, "--trials", "2", "--no-plots", "--quiet", "-o",
                  (dir / "gt").string()});
   EXPECT_NE(r.err.find("case a: the station is 3.68"), std::string::npos) << r.err;
+  // A study copied away from its relative camera: the error says why.
+  const std::string copied = Write("copied.yaml", Slurp(kStudy));
+  const CliRun lost = Dockbench({"groundtest", copied, "--trials", "2", "--quiet", "-o",
+                                 (dir / "gt-copied").string()});
+  EXPECT_EQ(lost.code, 2);
+  EXPECT_NE(lost.err.find("is relative to the study file's folder"), std::string::npos)
+      << lost.err;
   EXPECT_NE(r.err.find("mm from the camera: positions are read in millimetres (metres?)"),
             std::string::npos)
       << r.err;

@@ -41,7 +41,8 @@ TEST(Envelope, BadFilesNameTheField) {
         << "'" << error << "' lacks '" << expected << "'";
   }
   std::string error;
-  const auto ok = ReadEnvelopeFile(kFixtures + "/envelopes/envelope_approach.yaml", &error);
+  const auto ok =
+      ReadEnvelopeFile(kFixtures + "/envelopes/envelope_approach.yaml", &error);
   ASSERT_TRUE(ok) << error;
   EXPECT_EQ(ok->NumCells(), 15 * 5 * 3);
   EXPECT_EQ(ok->requirements.size(), 2u);
