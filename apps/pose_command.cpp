@@ -353,6 +353,19 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
   CLI::App* cmd = app.add_subcommand(
       "pose", "Estimate the station pose from landmark pixels (RPnP + Ceres refinement)");
   AddOverwriteFlag(cmd, context);
+  // Two runs that work, from the repository's root: the options that make
+  // the real pool footage pose were only in docs/lights.md.
+  cmd->footer(
+      "Examples (from the repository's root):\n"
+      "  dockbench pose --camera fixtures/cameras/synthetic_1280x960.yaml --layout "
+      "fixtures/layouts/paper_ring8.yaml --pixels fixtures/pose/approach_pixels.csv "
+      "--pixel-sigma 0.5\n"
+      "  dockbench pose --camera fixtures/cameras/donn_pool_720x576.yaml --layout "
+      "fixtures/layouts/donn_pool_station_drawing.yaml --images "
+      "'../shared/data/donn-pool/frames/frame_62*.jpg' --colour-key layout "
+      "--attitude-prior 0,0,20 --layout-sigma 40 --track --report pool-report\n"
+      "(the pool footage: LEDs found by colour, the station roughly upright, the drawing "
+      "a few centimetres off, identities carried from frame to frame; docs/lights.md)");
   cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")
       ->required();
   cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();

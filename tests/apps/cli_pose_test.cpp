@@ -1,7 +1,9 @@
 // `dockbench pose` (and render, which feeds it frames) end to end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -482,6 +484,49 @@ TEST_F(CliTest, PoseOnImagesEndsWithAOneLineSummary) {
   r = Dockbench(quiet);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
+}
+
+// pose --help ends with worked examples; each one runs as printed, from the
+// repository's root (the footage one when the shared data is there).
+TEST_F(CliTest, PoseHelpExamplesRunAsPrinted) {
+  const CliRun help = Dockbench({"pose", "--help"});
+  ASSERT_EQ(help.code, 0);
+  std::istringstream lines(help.out);
+  int ran = 0;
+  const fs::path root = fs::path(kFixtures).parent_path();
+  const fs::path old_cwd = fs::current_path();
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  dockbench pose ", 0) != 0) continue;
+    std::vector<std::string> args;
+    std::istringstream words(line.substr(std::string("  dockbench ").size()));
+    for (std::string w; words >> w;) {
+      if (w.size() > 1 && w.front() == '\'' && w.back() == '\'')
+        w = w.substr(1, w.size() - 2);
+      if (w == "pool-report") w = (dir / "pool-report").string();
+      args.push_back(w);
+    }
+    // The shared footage only through DOCKBENCH_SHARED_DATA, as every test.
+    const auto images = std::find(args.begin(), args.end(), "--images");
+    const std::string shared = "../shared/data/";
+    if (images != args.end() && (images + 1)->rfind(shared, 0) == 0) {
+      const char* data = std::getenv("DOCKBENCH_SHARED_DATA");
+      if (!data || !*data) continue;  // skipped without the shared data
+      *(images + 1) = std::string(data) + "/" + (images + 1)->substr(shared.size());
+    }
+    args.push_back("-o");
+    args.push_back((dir / ("example" + std::to_string(ran) + ".jsonl")).string());
+    args.push_back("--quiet");
+    fs::current_path(root);
+    const CliRun r = Dockbench(args);
+    fs::current_path(old_cwd);
+    EXPECT_EQ(r.code, 0) << line << ": " << r.err;
+    EXPECT_NE(
+        r.out.size() + fs::file_size(dir / ("example" + std::to_string(ran) + ".jsonl")),
+        0u);
+    ++ran;
+  }
+  const char* data = std::getenv("DOCKBENCH_SHARED_DATA");
+  EXPECT_EQ(ran, data && *data ? 2 : 1) << help.out;
 }
 
 }  // namespace
