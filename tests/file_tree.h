@@ -1,10 +1,12 @@
-// Test helpers for what commands write: a file's bytes, and a folder's whole
-// tree, which compares equal only if nothing was added, removed or changed.
+// Test helpers for what commands write: a file's bytes, a folder's whole
+// tree, which compares equal only if nothing was added, removed or changed,
+// and a stream that refuses every write.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -27,5 +29,16 @@ inline std::map<std::string, std::string> Tree(const std::filesystem::path& dir)
                               : "<dir>";
   return t;
 }
+
+// A stream whose every write fails, as the standard output into a full disk.
+class FullStream : public std::ostream {
+ public:
+  FullStream() : std::ostream(&buf_) {}
+
+ private:
+  struct Buf : std::streambuf {
+    int_type overflow(int_type) override { return traits_type::eof(); }
+  } buf_;
+};
 
 }  // namespace dockbench

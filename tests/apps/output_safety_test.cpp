@@ -359,17 +359,6 @@ TEST_F(OutputSafetyTest, AtMostOneOutputIsTheStandardOutput) {
   EXPECT_EQ(Tree(dir), before);
 }
 
-// A stream whose every write fails, as the standard output into a full disk.
-class FullStream : public std::ostream {
- public:
-  FullStream() : std::ostream(&buf_) {}
-
- private:
-  struct Buf : std::streambuf {
-    int_type overflow(int_type) override { return traits_type::eof(); }
-  } buf_;
-};
-
 CliRun DockbenchInto(std::ostream& out, std::vector<std::string> args) {
   args.insert(args.begin(), "dockbench");
   std::vector<const char*> argv;

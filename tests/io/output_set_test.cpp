@@ -279,17 +279,6 @@ TEST_F(OutputSetTest, AFileDockbenchDidNotWriteIsKeptUnlessOverwriteIsAllowed) {
   EXPECT_TRUE(WriteFileAtomically("/dev/null", "x", &error)) << error;
 }
 
-// A stream whose every write fails, as std::cout does into a full disk.
-class FullStream : public std::ostream {
- public:
-  FullStream() : std::ostream(&buf_) {}
-
- private:
-  struct Buf : std::streambuf {
-    int_type overflow(int_type) override { return traits_type::eof(); }
-  } buf_;
-};
-
 mode_t Mode(const fs::path& p) {
   struct stat st;
   return ::stat(p.c_str(), &st) == 0 ? st.st_mode & 07777 : 0;
