@@ -2,58 +2,44 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdint>
+#include <optional>
 #include <set>
 #include <sstream>
-#include <unordered_map>
 #include <utility>
+
+#include "cell_grid.h"
 
 namespace dockbench {
 namespace {
 
-// Two landmarks no farther apart than min_separation_mm, found on a grid of
-// cells (about one landmark a cell) in O(n) for a spread layout instead of
+// Two landmarks no farther apart than min_separation_mm, the first (in
+// index order) of the later one, found through the symmetry search's cell
+// grid (about one landmark a cell) in O(n) for a spread layout instead of
 // comparing every pair.
 std::optional<std::pair<std::size_t, std::size_t>> CoincidingPair(
     const std::vector<Landmark>& landmarks, double min_separation_mm) {
   if (landmarks.size() < 2) return std::nullopt;
-  Eigen::Vector3d lo = landmarks[0].position_in_station_mm, hi = lo;
-  for (const auto& l : landmarks) {
-    lo = lo.cwiseMin(l.position_in_station_mm);
-    hi = hi.cwiseMax(l.position_in_station_mm);
-  }
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& l : landmarks) points.push_back(l.position_in_station_mm);
+  Eigen::Vector3d lo = points[0], hi = lo;
+  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double extent = (hi - lo).maxCoeff();
-  const double cell =
-      std::max({min_separation_mm,
-                extent / std::cbrt(static_cast<double>(landmarks.size())), 1e-9});
-  using Key = std::array<std::int64_t, 3>;
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return std::hash<std::int64_t>()(k[0] * 73856093 ^ k[1] * 19349663 ^
-                                       k[2] * 83492791);
-    }
-  };
-  std::unordered_map<Key, std::vector<std::size_t>, KeyHash> grid;
-  auto key_of = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d c = ((p - lo) / cell).array().floor();
-    return Key{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()),
-               static_cast<std::int64_t>(c.z())};
-  };
-  for (std::size_t i = 0; i < landmarks.size(); ++i) {
-    const Eigen::Vector3d& p = landmarks[i].position_in_station_mm;
-    const Key k = key_of(p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(Key{k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == grid.end()) continue;
-          for (std::size_t j : it->second)
-            if ((landmarks[j].position_in_station_mm - p).norm() <= min_separation_mm)
-              return std::make_pair(j, i);
-        }
-    grid[k].push_back(i);
+  // Cells no smaller than the separation, so the 27 around a light hold
+  // every light that close.
+  const internal::CellGrid grid(
+      points, std::max(min_separation_mm,
+                       extent / std::cbrt(static_cast<double>(points.size()))));
+  std::vector<int> near;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    grid.Near(points[i], &near);
+    std::optional<std::size_t> first;
+    for (int j : near)
+      if (static_cast<std::size_t>(j) < i &&
+          (!first || static_cast<std::size_t>(j) < *first) &&
+          (points[j] - points[i]).norm() <= min_separation_mm)
+        first = static_cast<std::size_t>(j);
+    if (first) return std::make_pair(*first, i);
   }
   return std::nullopt;
 }

@@ -8,6 +8,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "cell_grid.h"
 #include "dockbench/pose/rigid3.h"
 
 namespace dockbench {
@@ -21,47 +22,6 @@ Eigen::Matrix3d FrameOf(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   f << u, v, u.cross(v);
   return f;
 }
-
-// Points hashed into cubic cells: Near() gives the indices of the points in
-// the 27 cells around a position (every point within one cell size).
-class CellGrid {
- public:
-  CellGrid(const std::vector<Eigen::Vector3d>& points, double cell)
-      : cell_(std::max(cell, 1e-6)) {
-    for (int i = 0; i < static_cast<int>(points.size()); ++i)
-      cells_[Key(points[i])].push_back(i);
-  }
-  void Near(const Eigen::Vector3d& p, std::vector<int>* out) const {
-    out->clear();
-    const auto k = Key(p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it != cells_.end())
-            out->insert(out->end(), it->second.begin(), it->second.end());
-        }
-  }
-
- private:
-  std::array<std::int64_t, 3> Key(const Eigen::Vector3d& p) const {
-    std::array<std::int64_t, 3> k;
-    for (int a = 0; a < 3; ++a)
-      k[a] = static_cast<std::int64_t>(std::floor(std::clamp(p[a] / cell_, -1e15, 1e15)));
-    return k;
-  }
-  double cell_;
-  struct KeyHash {
-    std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
-      const auto u = [](std::int64_t v) {
-        return static_cast<std::uint64_t>(v);
-      };  // wraps, no overflow
-      return static_cast<std::size_t>(u(k[0]) * 73856093u ^ u(k[1]) * 19349663u ^
-                                      u(k[2]) * 83492791u);
-    }
-  };
-  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, KeyHash> cells_;
-};
 
 std::string Mm(double v) {
   char buf[32];
@@ -114,7 +74,7 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
   // Matching a rotated light to its nearest light through a grid of cells
   // twice the tolerance wide: linear in the lights per candidate rotation, so
   // a ring of 1000 lights is checked in seconds, not minutes.
-  const CellGrid grid(q, 2.0 * tolerance_mm);
+  const internal::CellGrid grid(q, 2.0 * tolerance_mm);
   std::set<std::vector<int>> seen, seen_coarse;
   for (int ia = 0; ia < n; ++ia) {
     if (std::abs(q[ia].norm() - q[a].norm()) > tolerance_mm) continue;
