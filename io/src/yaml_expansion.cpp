@@ -32,12 +32,12 @@ class ExpansionCounter : public YAML::EventHandler {
   }
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
-    open_.push_back({1, anchor});
+    Begin(anchor);
   }
   void OnSequenceEnd() override { Close(); }
   void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
-    open_.push_back({1, anchor});
+    Begin(anchor);
   }
   void OnMapEnd() override { Close(); }
 
@@ -50,6 +50,12 @@ class ExpansionCounter : public YAML::EventHandler {
     if (anchor == YAML::NullAnchor) return;
     if (anchor >= sizes_.size()) sizes_.resize(anchor + 1, 1);
     sizes_[anchor] = size;
+  }
+  // Until it closes, an anchored collection counts as endless: an alias
+  // inside it names the node itself, and the loaders' walk never ends.
+  void Begin(YAML::anchor_t anchor) {
+    Record(anchor, limit_ + 1);
+    open_.push_back({1, anchor});
   }
   void Leaf(YAML::anchor_t anchor) {
     Record(anchor, 1);
