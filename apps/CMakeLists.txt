@@ -13,7 +13,7 @@ add_library(dockbench_cli
 )
 target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli
-  PUBLIC dockbench::pose dockbench::io dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout dockbench::lights
+  PUBLIC dockbench::pose dockbench::io dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout dockbench::lights dockbench::workflow
     dockbench::render
   PRIVATE opencv_videoio opencv_imgcodecs opencv_imgproc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
 dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)

@@ -18,7 +18,7 @@
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
-#include "dockbench/lights/pose_frames.h"
+#include "dockbench/workflow/pose_frames.h"
 #include "dockbench/pose/layout.h"
 #include "outputs.h"
 
@@ -147,7 +147,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   NoteLayoutUnits(*layout, a.layout_path, context);
   const std::vector<std::string> images = io::ListImages(a.images);
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
-  lights::FramePoseOptions frame_options;  // the pose command's, as far as fit has them
+  workflow::FramePoseOptions frame_options;  // the pose command's, as far as fit has them
   if (!a.attitude_prior.empty())
     frame_options.attitude_prior =
         AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
@@ -155,7 +155,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   frame_options.colour_key = a.colour_key;
   frame_options.track = a.track;
   const std::optional<lights::FramePipelineOptions> pipeline =
-      lights::PipelineOptionsOf(*camera, *layout, frame_options, &error);
+      workflow::PipelineOptionsOf(*camera, *layout, frame_options, &error);
   if (!pipeline) throw InputError(error);
   lights::LayoutFitOptions options;
   options.planar = a.planar;

@@ -17,11 +17,11 @@
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/observations_io.h"
 #include "dockbench/io/pose_writer.h"
-#include "dockbench/lights/pose_frames.h"
+#include "dockbench/workflow/pose_frames.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/navigation/survey.h"
 #include "dockbench/peer/opencv_pnp.h"
-#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 #include "frame_source.h"
@@ -154,7 +154,7 @@ void RefuseOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) 
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
                      const PoseEstimatorOptions& pose_options, const std::string& format,
                      CommandOutputs* outputs, CommandContext* context) {
-  lights::FramePoseOptions o;
+  workflow::FramePoseOptions o;
   o.channel = a.channel;
   o.threshold_window_px = a.threshold_window_px;
   o.threshold_percent = a.threshold_percent;
@@ -173,10 +173,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     o.survey = navigation::ReadStationSurveyFile(a.survey_path, &error);
     if (!o.survey) throw InputError(error);
   }
-  auto poser = lights::FramePoser::Create(camera, layout, o, &error);
+  auto poser = workflow::FramePoser::Create(camera, layout, o, &error);
   if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.frame_stride);
-  std::string output = format == "csv" ? lights::FramePoseCsvHeader() : "";
+  std::string output = format == "csv" ? workflow::FramePoseCsvHeader() : "";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string annotate_staging;  // made at the first annotated frame
   int count = 0;
@@ -205,7 +205,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   JsonLine json_line{context->err};
   std::map<std::string, int> statuses;
   const auto start = std::chrono::steady_clock::now();
-  const lights::FramePoseSink write = [&](const lights::FramePose& pose,
+  const workflow::FramePoseSink write = [&](const workflow::FramePose& pose,
                                           const cv::Mat& image, std::string* why) {
     ++statuses[lights::FrameStatusName(pose.lights.status)];
     // One image that cannot be read is the run's error, not a frame's.
@@ -214,15 +214,15 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       *why = pose.lights.message;
       return false;
     }
-    output += (format == "csv" ? lights::FramePoseCsvRow(pose)
-                               : json_line(lights::FramePoseJson(
+    output += (format == "csv" ? workflow::FramePoseCsvRow(pose)
+                               : json_line(workflow::FramePoseJson(
                                      pose, layout, a.all_candidates, a.track))) +
               "\n";
     if (a.annotate_dir.empty() || image.empty()) return true;
     std::vector<unsigned char> png;
     cv::imencode(
         ".png",
-        lights::AnnotateFrame(image, poser->pipeline_camera(), layout, pose.lights), png);
+        workflow::AnnotateFrame(image, poser->pipeline_camera(), layout, pose.lights), png);
     std::string name = a.video_path.empty()
                            ? std::filesystem::path(pose.frame).stem().string()
                            : pose.frame;
@@ -241,12 +241,12 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     }
     return true;
   };
-  const lights::FramesResult run =
-      lights::PoseFrames(*poser, next, write, !a.report_dir.empty());
+  const workflow::FramesResult run =
+      workflow::PoseFrames(*poser, next, write, !a.report_dir.empty());
   if (progress) *context->err << "\n";
   if (!wrong_camera.empty()) throw InputError(wrong_camera);
-  if (run.status == lights::FramesStatus::kStopped) throw InputError(run.message);
-  if (run.status == lights::FramesStatus::kNoFrames)
+  if (run.status == workflow::FramesStatus::kStopped) throw InputError(run.message);
+  if (run.status == workflow::FramesStatus::kNoFrames)
     throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                      ": no frame could be read (not a video OpenCV can decode?)");
   outputs->Stage(a.output_path, output);
@@ -301,7 +301,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   }
   RefuseOptionsThatWouldNotAct(a, format);
 
-  peer::PixelPoseOptions pixel_options;
+  workflow::PixelPoseOptions pixel_options;
   PoseEstimatorOptions& options = pixel_options.estimator;
   options.refine = !a.no_refine;
   options.add_planar_flip_candidates = !a.no_flip;
@@ -324,7 +324,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   pixel_options.opencv_refine_lm = a.opencv_refine_lm;
   pixel_options.axis_pair_ids = a.axis_pair_ids;
   std::optional<peer::OpenCvPnpMethod> opencv_method;
-  if (!peer::CheckPixelPoseOptions(pixel_options, &opencv_method, &error))
+  if (!workflow::CheckPixelPoseOptions(pixel_options, &opencv_method, &error))
     throw InputError(error);
   if (a.pixels_path.empty()) {
     RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
@@ -332,7 +332,7 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
   }
   const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
-  const auto records = peer::PosePixelFrames(*camera, *layout, *frames, pixel_options,
+  const auto records = workflow::PosePixelFrames(*camera, *layout, *frames, pixel_options,
                                              a.pixels_path, a.layout_path, &error);
   if (!records) throw InputError(error);
   std::string output = format == "csv" ? io::PoseCsvHeader() : "";

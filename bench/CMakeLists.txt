@@ -17,4 +17,4 @@ target_link_libraries(calib_bench PRIVATE dockbench::calib ${OpenCV_LIBS} benchm
 target_compile_definitions(calib_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
 
 add_executable(pose_pixels_bench pose_pixels_bench.cpp)
-target_link_libraries(pose_pixels_bench PRIVATE dockbench::peer benchmark::benchmark dockbench_warnings)
+target_link_libraries(pose_pixels_bench PRIVATE dockbench::workflow benchmark::benchmark dockbench_warnings)

@@ -1,4 +1,4 @@
-// The C++ loop the Python module's estimate_poses wraps: peer::PosePixelFrames
+// The C++ loop the Python module's estimate_poses wraps: workflow::PosePixelFrames
 // over the frames of a pixels file (`dockbench pose --pixels` without the
 // file writing). bench/python_batch.py runs it beside the Python calls on
 // the same frames and reports the ratio (docs/python.md).
@@ -12,7 +12,7 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/observations_io.h"
-#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/workflow/pose_pixels.h"
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const bool covariance : {true, false}) {
-    dockbench::peer::PixelPoseOptions options;
+    dockbench::workflow::PixelPoseOptions options;
     options.estimator.pixel_sigma_px = 0.5;
     options.estimator.compute_covariance = covariance;
     benchmark::RegisterBenchmark(
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
         [=](benchmark::State& state) {
           std::string e;
           for (auto _ : state) {
-            auto records = dockbench::peer::PosePixelFrames(
+            auto records = dockbench::workflow::PosePixelFrames(
                 *camera, *layout, *frames, options, "pixels", "layout", &e);
             benchmark::DoNotOptimize(records);
           }

@@ -2,7 +2,7 @@
 """The Python module's pose calls against the C++ loop they wrap, on the same
 frames in the same run: estimate_poses (one call over every frame, the GIL
 released) and estimate_pose in a Python loop, each as a ratio to
-peer::PosePixelFrames timed by bench/pose_pixels_bench. Prints a Markdown
+workflow::PosePixelFrames timed by bench/pose_pixels_bench. Prints a Markdown
 table (docs/python.md keeps one).
 
   PYTHONPATH=build/python python3 bench/python_batch.py [--frames N] [--seed S]
@@ -76,7 +76,7 @@ def main():
     print()
     print("| call | us per frame | ratio to the C++ loop |")
     print("|---|---:|---:|")
-    for name, s in [("C++ peer::PosePixelFrames", cpp_s),
+    for name, s in [("C++ workflow::PosePixelFrames", cpp_s),
                     ("Python estimate_poses (one call)", batch_s),
                     ("Python estimate_pose in a loop", loop_s)]:
         print(f"| {name} | {1e6 * s / n:.1f} | {s / cpp_s:.2f} |")

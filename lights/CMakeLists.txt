@@ -1,6 +1,6 @@
 # From camera frames to poses: light extraction, correspondence of blobs to
-# the layout's lights, the per-frame pipeline and the frame loop with its
-# writers (pose_frames.h). What runs on a vehicle.
+# the layout's lights, the per-frame pipeline and the
+# sequence report. What runs on a vehicle.
 add_library(dockbench_lights
   src/blob_photometry.cpp
   src/conic.cpp
@@ -10,7 +10,6 @@ add_library(dockbench_lights
   src/assignment_search.cpp
   src/match.cpp
   src/match_stages.cpp
-  src/pose_frames.cpp
   src/second_look.cpp
   src/sequence_report.cpp
   src/threshold.cpp
@@ -21,7 +20,7 @@ target_include_directories(dockbench_lights PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_lights PROPERTIES EXPORT_NAME lights)
 target_link_libraries(dockbench_lights
-  PUBLIC dockbench::pose dockbench::io dockbench::navigation opencv_core
+  PUBLIC dockbench::pose dockbench::io opencv_core
   PRIVATE opencv_imgcodecs opencv_imgproc
           $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_lights)

@@ -4,7 +4,6 @@
 # only estimates poses (dockbench::pose) does not.
 add_library(dockbench_peer
   src/opencv_pnp.cpp
-  src/pose_pixels.cpp
 )
 add_library(dockbench::peer ALIAS dockbench_peer)
 target_include_directories(dockbench_peer PUBLIC

@@ -8,7 +8,7 @@ pybind11_add_module(dockbench_python NO_EXTRAS dockbench_module.cpp lights_bindi
 set_target_properties(dockbench_python PROPERTIES OUTPUT_NAME dockbench
   CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(dockbench_python PRIVATE dockbench::pose dockbench::io dockbench::peer
-  dockbench::groundtest dockbench::layout dockbench::lights dockbench::calib
+  dockbench::groundtest dockbench::layout dockbench::lights dockbench::workflow dockbench::calib
   dockbench_warnings)
 # Glue between Python and the libraries, which keep their own optimisation.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

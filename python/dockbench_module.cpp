@@ -27,7 +27,7 @@
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/distance_summary.h"
 #include "dockbench/layout/envelope.h"
-#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
@@ -53,8 +53,8 @@ struct PoseOptions {
   bool opencv_refine_lm = false;
 };
 
-peer::PixelPoseOptions PixelOptions(const PoseOptions& p) {
-  peer::PixelPoseOptions o;
+workflow::PixelPoseOptions PixelOptions(const PoseOptions& p) {
+  workflow::PixelPoseOptions o;
   PoseEstimatorOptions& e = o.estimator;
   e.refine = p.refine;
   e.add_planar_flip_candidates = p.flip;
@@ -71,7 +71,7 @@ peer::PixelPoseOptions PixelOptions(const PoseOptions& p) {
   }
   o.solver = p.solver;
   o.opencv_refine_lm = p.opencv_refine_lm;
-  return o;  // checked as a whole by peer::PosePixelFrames, as for the command
+  return o;  // checked as a whole by workflow::PosePixelFrames, as for the command
 }
 
 }  // namespace
@@ -122,13 +122,13 @@ std::vector<int> IdsOf(const Layout& layout, const std::optional<std::vector<int
 std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layout,
                                    const std::vector<io::FrameObservation>& frames,
                                    const PoseOptions& options) {
-  const peer::PixelPoseOptions o = PixelOptions(options);
+  const workflow::PixelPoseOptions o = PixelOptions(options);
   std::string error;
   std::optional<std::vector<io::PoseRecord>> records;
   {
     py::gil_scoped_release release;  // the C++ loop touches no Python object
     records =
-        peer::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout", &error);
+        workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout", &error);
   }
   if (!records) Fail(error);
   std::vector<PoseResult> out;

@@ -1,4 +1,4 @@
-// Lights on images from Python: `LightPoser` is lights::FramePoser, the
+// Lights on images from Python: `LightPoser` is workflow::FramePoser, the
 // per-frame pipeline of `dockbench pose --image/--images/--video` (detect,
 // match, pose, track), on numpy images; `read_image` decodes a file as the
 // command line does. The image is wrapped, not copied, and the poser's state
@@ -17,7 +17,7 @@
 
 #include "binding.h"
 #include "dockbench/io/image_io.h"
-#include "dockbench/lights/pose_frames.h"
+#include "dockbench/workflow/pose_frames.h"
 
 using namespace pybind11::literals;
 
@@ -86,12 +86,12 @@ py::dict BlobArrays(const std::vector<lights::Blob>& blobs) {
 // One frame through the pipeline, as `dockbench pose --images` prints it.
 struct LightFrame {
   std::string name;
-  lights::FramePose pose;
+  workflow::FramePose pose;
   std::vector<int> layout_ids;
 };
 
 py::object Pose(const LightFrame& f) {
-  return py::cast(ResultOf(lights::PoseRecordFromFrame(f.pose)));
+  return py::cast(ResultOf(workflow::PoseRecordFromFrame(f.pose)));
 }
 
 py::dict Detection(const LightFrame& f) {
@@ -138,14 +138,14 @@ py::dict Assignment(const LightFrame& f) {
 }
 
 // The image-mode options of `dockbench pose`, under the flags' names.
-lights::FramePoseOptions PoseOptionsOf(
+workflow::FramePoseOptions PoseOptionsOf(
     const std::string& channel, int threshold_window_px, double threshold_percent,
     const std::string& merge, const std::string& colour_key,
     const std::optional<std::vector<int>>& roi, double centroid_sigma_px,
     double layout_sigma_mm,
     const std::optional<std::tuple<double, double, double>>& attitude_prior, bool track,
     const std::string& field, bool second_look) {
-  lights::FramePoseOptions o;
+  workflow::FramePoseOptions o;
   o.channel = channel;
   o.threshold_window_px = threshold_window_px;
   o.threshold_percent = threshold_percent;
@@ -167,11 +167,11 @@ lights::FramePoseOptions PoseOptionsOf(
 class LightPoser {
  public:
   LightPoser(const CameraModel& camera, const Layout& layout,
-             const lights::FramePoseOptions& options) {
+             const workflow::FramePoseOptions& options) {
     std::string error;
-    auto poser = lights::FramePoser::Create(camera, layout, options, &error);
+    auto poser = workflow::FramePoser::Create(camera, layout, options, &error);
     if (!poser) Fail(error);
-    poser_ = std::make_unique<lights::FramePoser>(std::move(*poser));
+    poser_ = std::make_unique<workflow::FramePoser>(std::move(*poser));
     for (const auto& l : layout.landmarks) ids_.push_back(l.id);
   }
 
@@ -189,10 +189,10 @@ class LightPoser {
     return f;
   }
 
-  const lights::FramePoser& poser() const { return *poser_; }
+  const workflow::FramePoser& poser() const { return *poser_; }
 
  private:
-  std::unique_ptr<lights::FramePoser> poser_;
+  std::unique_ptr<workflow::FramePoser> poser_;
   std::vector<int> ids_;
   std::mutex mutex_;
 };

@@ -52,6 +52,7 @@ add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(lights)
 add_subdirectory(render)
+add_subdirectory(workflow)
 
 # The Python module's tests (pytest, tests/python/): against the build tree's
 # module and command line, writing nothing into the source tree.

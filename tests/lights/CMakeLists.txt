@@ -1,5 +1,5 @@
 dockbench_test(lights_tests
-  SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp pose_frames_test.cpp
+  SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp
           match_stages_test.cpp second_look_test.cpp
   LIBS dockbench::lights dockbench::render dockbench::navigation dockbench::groundtest)
 # The matcher's stages are internal to the library: their header is in its src/.

@@ -1,7 +1,7 @@
 // A source of camera frames, one at a time: image files, a video (the
 // command line's, which alone links OpenCV's videoio), or a program's own.
 // The calibration views (calib/view_set.h) and pose-from-frames
-// (lights/pose_frames.h) both read through it.
+// (workflow/pose_frames.h) both read through it.
 #pragma once
 
 #include <functional>

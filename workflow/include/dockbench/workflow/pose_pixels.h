@@ -1,9 +1,7 @@
 // Pose on labelled pixels, frame by frame (what `dockbench pose --pixels`
 // runs): each frame's landmark ids looked up in the layout, then posed by
 // dockbench's solver (RPnP + refinement) or, for comparison, one of
-// OpenCV's, into the records the writers print (io/pose_writer.h). Here, in
-// the peer library, because the solver is the caller's choice between the
-// two.
+// OpenCV's (peer/), into the records the writers print (io/pose_writer.h).
 #pragma once
 
 #include <optional>
@@ -17,7 +15,7 @@
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
 
-namespace dockbench::peer {
+namespace dockbench::workflow {
 
 struct PixelPoseOptions {
   // dockbench's solver (ignored with an OpenCV one).
@@ -35,7 +33,7 @@ struct PixelPoseOptions {
 // "--axis-pair: ...") when the options cannot act; *opencv_method is the
 // OpenCV solver chosen, nullopt for dockbench's.
 bool CheckPixelPoseOptions(const PixelPoseOptions& options,
-                           std::optional<OpenCvPnpMethod>* opencv_method,
+                           std::optional<peer::OpenCvPnpMethod>* opencv_method,
                            std::string* error);
 
 // One record per frame, in order. nullopt and *error when a frame names a
@@ -48,4 +46,4 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
     const std::vector<io::FrameObservation>& frames, const PixelPoseOptions& options,
     const std::string& source, const std::string& layout_name, std::string* error);
 
-}  // namespace dockbench::peer
+}  // namespace dockbench::workflow

@@ -1,6 +1,6 @@
 // Pose from frames as a library call (pose_frames.h): the options, the frame
 // loop and its writers, on rendered frames with known truth.
-#include "dockbench/lights/pose_frames.h"
+#include "dockbench/workflow/pose_frames.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "dockbench/render/render.h"
 #include "fixtures.h"
 
-namespace dockbench::lights {
+namespace dockbench::workflow {
 namespace {
 
 using test_fixtures::FixtureCamera;
@@ -97,7 +97,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   EXPECT_EQ(p->detector.channel.mode, "blue");
   EXPECT_EQ(p->detector.threshold.window_px, 120);
   EXPECT_EQ(p->detector.threshold.percent, 25.0);
-  EXPECT_EQ(p->detector.merge, MergeMethod::kNone);
+  EXPECT_EQ(p->detector.merge, lights::MergeMethod::kNone);
   EXPECT_EQ(p->detector.roi, cv::Rect(10, 20, 300, 200));
   EXPECT_EQ(p->match.centroid_sigma_px, 0.3);
   EXPECT_EQ(p->match.layout_sigma_mm, 15.0);
@@ -136,9 +136,9 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
     const FramePose& f = seen[i];
     EXPECT_EQ(f.frame, "frame" + std::to_string(i + 1));
     if (ranges[i] == 0.0) {
-      EXPECT_EQ(f.lights.status, FrameStatus::kInvalidImage);
+      EXPECT_EQ(f.lights.status, lights::FrameStatus::kInvalidImage);
       // The detection says so too (its JSON said "ok" for an unreadable frame).
-      EXPECT_EQ(f.lights.detection.status, DetectionStatus::kInvalidImage);
+      EXPECT_EQ(f.lights.detection.status, lights::DetectionStatus::kInvalidImage);
       EXPECT_EQ(f.lights.message, "frame3: cannot read as an image");
       EXPECT_FALSE(f.has_pose());
       EXPECT_FALSE(f.navigation);
@@ -159,9 +159,9 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   }
   // Tracking: the unreadable frame never reaches the pipeline, so the track
   // goes on from the frame before it.
-  EXPECT_EQ(seen[0].lights.tracking, TrackingState::kStarted);
-  EXPECT_EQ(seen[1].lights.tracking, TrackingState::kTracked);
-  EXPECT_EQ(seen[3].lights.tracking, TrackingState::kTracked);
+  EXPECT_EQ(seen[0].lights.tracking, lights::TrackingState::kStarted);
+  EXPECT_EQ(seen[1].lights.tracking, lights::TrackingState::kTracked);
+  EXPECT_EQ(seen[3].lights.tracking, lights::TrackingState::kTracked);
 }
 
 TEST(PoseFrames, ASinkThatFailsStopsTheRunAndNoFramesIsAStatus) {
@@ -281,4 +281,4 @@ TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
 }
 
 }  // namespace
-}  // namespace dockbench::lights
+}  // namespace dockbench::workflow

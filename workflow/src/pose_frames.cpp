@@ -1,10 +1,19 @@
-#include "dockbench/lights/pose_frames.h"
+#include "dockbench/workflow/pose_frames.h"
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-namespace dockbench::lights {
+namespace dockbench::workflow {
+
+// The per-frame pipeline's vocabulary, which this loop prints.
+using lights::Blob;
+using lights::DetectionStatus;
+using lights::FramePipeline;
+using lights::FramePipelineOptions;
+using lights::FrameResult;
+using lights::FrameStatus;
+
 
 using nlohmann::json;
 
@@ -22,9 +31,9 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
     return std::nullopt;
   }
   if (options.merge == "none") {
-    o.detector.merge = MergeMethod::kNone;
+    o.detector.merge = lights::MergeMethod::kNone;
   } else if (options.merge == "kmeans") {
-    o.detector.merge = MergeMethod::kKMeans;
+    o.detector.merge = lights::MergeMethod::kKMeans;
   } else if (options.merge != "distance") {
     *error = "--merge: unknown method '" + options.merge + "' (distance, kmeans, none)";
     return std::nullopt;
@@ -71,7 +80,7 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
     return std::nullopt;
   }
   // Interlaced video: one field, with the camera of that field.
-  CameraModel pipeline_camera = parity >= 0 ? FieldCamera(camera, parity) : camera;
+  CameraModel pipeline_camera = parity >= 0 ? lights::FieldCamera(camera, parity) : camera;
   if (parity >= 0 && pipeline_camera.height_px < 1) {
     *error = "--field " + options.field + ": the camera's images have " +
              std::to_string(camera.height_px) + " row(s): no " + options.field + " field";
@@ -107,7 +116,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     pose.lights.detection.message = pose.lights.message;
   } else if (read_error.empty()) {
     if (field_parity_ >= 0 && !seen.empty() && seen.rows == camera_.height_px)
-      seen = ExtractField(seen, field_parity_);
+      seen = lights::ExtractField(seen, field_parity_);
     pose.lights = pipeline_.Process(seen);
   } else {
     pose.lights.status = FrameStatus::kInvalidImage;
@@ -304,4 +313,4 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
   return view;
 }
 
-}  // namespace dockbench::lights
+}  // namespace dockbench::workflow

@@ -1,9 +1,9 @@
-#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/workflow/pose_pixels.h"
 
-namespace dockbench::peer {
+namespace dockbench::workflow {
 
 bool CheckPixelPoseOptions(const PixelPoseOptions& options,
-                           std::optional<OpenCvPnpMethod>* opencv_method,
+                           std::optional<peer::OpenCvPnpMethod>* opencv_method,
                            std::string* error) {
   std::string why;
   if (!options.estimator.Validate(&why)) {
@@ -13,7 +13,7 @@ bool CheckPixelPoseOptions(const PixelPoseOptions& options,
   opencv_method->reset();
   if (options.solver != "dockbench") {
     if (options.solver.rfind("opencv-", 0) == 0)
-      *opencv_method = ParseOpenCvPnpMethod(options.solver.substr(7));
+      *opencv_method = peer::ParseOpenCvPnpMethod(options.solver.substr(7));
     if (!*opencv_method) {
       *error = "--solver: unknown solver '" + options.solver +
                "' (dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe)";
@@ -31,7 +31,7 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
     const CameraModel& camera, const Layout& layout,
     const std::vector<io::FrameObservation>& frames, const PixelPoseOptions& options,
     const std::string& source, const std::string& layout_name, std::string* error) {
-  std::optional<OpenCvPnpMethod> method;
+  std::optional<peer::OpenCvPnpMethod> method;
   if (!CheckPixelPoseOptions(options, &method, error)) return std::nullopt;
   std::vector<io::PoseRecord> records;
   records.reserve(frames.size());
@@ -47,11 +47,11 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
       points.push_back(layout.landmarks[index].position_in_station_mm);
     }
     if (method) {
-      const std::string solver = std::string("opencv-") + OpenCvPnpMethodName(*method) +
+      const std::string solver = std::string("opencv-") + peer::OpenCvPnpMethodName(*method) +
                                  (options.opencv_refine_lm ? "+refine-lm" : "");
       records.push_back(
-          PoseRecordFromOpenCv(frame.frame_id, frame.landmark_ids, solver,
-                               SolveOpenCvPnp(camera, points, frame.pixels_px, *method,
+          peer::PoseRecordFromOpenCv(frame.frame_id, frame.landmark_ids, solver,
+                               peer::SolveOpenCvPnp(camera, points, frame.pixels_px, *method,
                                               options.opencv_refine_lm)));
       continue;
     }
@@ -77,4 +77,4 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
   return records;
 }
 
-}  // namespace dockbench::peer
+}  // namespace dockbench::workflow

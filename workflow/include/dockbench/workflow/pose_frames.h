@@ -20,7 +20,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
 
-namespace dockbench::lights {
+namespace dockbench::workflow {
 
 // Each field is the command-line option of the same name (pose --help).
 struct FramePoseOptions {
@@ -43,7 +43,7 @@ struct FramePoseOptions {
 // The pipeline's options from the command line's (all but field and survey,
 // which FramePoser applies around the pipeline); nullopt with *error naming
 // the option otherwise. The layout fit (layout_fit.h) takes the same.
-std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
+std::optional<lights::FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
                                                       const Layout& layout,
                                                       const FramePoseOptions& options,
                                                       std::string* error);
@@ -51,7 +51,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
 // One frame's outcome.
 struct FramePose {
   std::string frame;  // the reader's name for it
-  FrameResult lights;
+  lights::FrameResult lights;
   std::vector<int> matched_ids;  // layout ids of the matched lights, layout order
   std::optional<navigation::NavigationFix> navigation;
   bool ok() const { return lights.ok(); }
@@ -79,7 +79,7 @@ class FramePoser {
 
  private:
   FramePoser(CameraModel camera, CameraModel pipeline_camera, Layout layout,
-             FramePoseOptions options, FramePipeline pipeline, int field_parity)
+             FramePoseOptions options, lights::FramePipeline pipeline, int field_parity)
       : camera_(std::move(camera)),
         pipeline_camera_(std::move(pipeline_camera)),
         layout_(std::move(layout)),
@@ -89,14 +89,14 @@ class FramePoser {
   CameraModel camera_, pipeline_camera_;
   Layout layout_;
   FramePoseOptions options_;
-  FramePipeline pipeline_;
+  lights::FramePipeline pipeline_;
   int field_parity_ = -1;
 };
 
 // The frame loop: every frame of `next` through `poser`, each handed to
 // `on_frame` (with the image the pipeline saw) as it is done; `on_frame` returns false
 // with *error to stop the run. keep_sequence collects what a sequence report
-// (sequence_report.h) needs.
+// (lights/sequence_report.h) needs.
 enum class FramesStatus {
   kOk,
   kNoFrames,  // the reader gave no frame
@@ -106,7 +106,7 @@ struct FramesResult {
   FramesStatus status = FramesStatus::kOk;
   std::string message;
   int frames = 0;
-  std::vector<SequenceFrame> sequence;  // with keep_sequence
+  std::vector<lights::SequenceFrame> sequence;  // with keep_sequence
   bool ok() const { return status == FramesStatus::kOk; }
 };
 using FramePoseSink =
@@ -132,6 +132,6 @@ std::string FramePoseCsvRow(const FramePose& pose);
 // red, y green, z blue, 300 mm); `camera` is the pipeline's
 // (FramePoser::pipeline_camera). A BGR 8-bit image.
 cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
-                      const Layout& layout, const FrameResult& result);
+                      const Layout& layout, const lights::FrameResult& result);
 
-}  // namespace dockbench::lights
+}  // namespace dockbench::workflow

@@ -1,13 +1,13 @@
-// Pose on labelled pixels (peer/pose_pixels.h): the frame loop `dockbench
+// Pose on labelled pixels (workflow/pose_pixels.h): the frame loop `dockbench
 // pose --pixels` runs, with either solver, on exact projections of the
 // paper's ring; each refusal names its option or the frame and id.
-#include "dockbench/peer/pose_pixels.h"
+#include "dockbench/workflow/pose_pixels.h"
 
 #include <gtest/gtest.h>
 
 #include "test_util.h"
 
-namespace dockbench::peer {
+namespace dockbench::workflow {
 namespace {
 
 struct Frames {
@@ -99,4 +99,4 @@ TEST(PosePixels, AnAxisPairIsUsedInEveryFrame) {
 }
 
 }  // namespace
-}  // namespace dockbench::peer
+}  // namespace dockbench::workflow
