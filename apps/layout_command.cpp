@@ -18,8 +18,9 @@
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/lights/layout_fit.h"
-#include "dockbench/workflow/pose_frames.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_frames.h"
+#include "option_flags.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -123,11 +124,10 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
 
 struct FitArgs {
   std::string camera_path, layout_path, images, output, report = "-";
-  std::vector<double> attitude_prior;  // pitch, roll, sigma (deg)
+  // The pose command's options that fit has (kFitFrameOptions).
+  workflow::PoseOptions frame_options;
   std::vector<double> scale_distance;  // id, id, mm
-  double layout_sigma_mm = 0.0;
-  std::string colour_key = "off";
-  bool planar = false, free_intrinsics = false, track = false;
+  bool planar = false, free_intrinsics = false;
   int min_lights = 5, max_iterations = 200;
   double huber_sigmas = 3.0, sigma_floor_px = 0.5;
   std::string camera_output;
@@ -147,15 +147,10 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   NoteLayoutUnits(*layout, a.layout_path, context);
   const std::vector<std::string> images = io::ListImages(a.images);
   if (images.empty()) throw InputError("--images: no image in '" + a.images + "'");
-  workflow::FramePoseOptions frame_options;  // the pose command's, as far as fit has them
-  if (!a.attitude_prior.empty())
-    frame_options.attitude_prior =
-        AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
-  frame_options.layout_sigma_mm = a.layout_sigma_mm;
-  frame_options.colour_key = a.colour_key;
-  frame_options.track = a.track;
+  if (!a.frame_options.Validate(workflow::kCameraFrames, false, &error))
+    throw InputError(error);
   const std::optional<lights::FramePipelineOptions> pipeline =
-      workflow::PipelineOptionsOf(*camera, *layout, frame_options, &error);
+      workflow::PipelineOptionsOf(*camera, *layout, a.frame_options, &error);
   if (!pipeline) throw InputError(error);
   lights::LayoutFitOptions options;
   options.planar = a.planar;
@@ -249,20 +244,11 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
   fit_cmd->add_option("--images", fit->images, "A folder or glob of frames")->required();
   fit_cmd->add_option("-o,--output", fit->output, "Fitted layout YAML")->required();
   fit_cmd->add_option("--report", fit->report, "Markdown report ('-': standard output)");
-  fit_cmd
-      ->add_option("--attitude-prior", fit->attitude_prior,
-                   "Prior on the station's pitch and roll for the light identities: "
-                   "PITCH_DEG,ROLL_DEG,SIGMA_DEG")
-      ->delimiter(',')
-      ->expected(3);
-  fit_cmd
-      ->add_option("--layout-sigma", fit->layout_sigma_mm,
-                   "How well the starting layout is known (mm), for the gate")
-      ->check(CLI::Range(0.0, 1e4));
-  fit_cmd
-      ->add_option("--colour-key", fit->colour_key,
-                   "off, layout, blue, green, red (as for pose)")
-      ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
+  // The light identities as pose finds them, with pose's options (--track:
+  // frames in name order, one clip after another).
+  AddOptionFlags(fit_cmd, workflow::PoseOptionTable(),
+                 std::shared_ptr<workflow::PoseOptions>(fit, &fit->frame_options),
+                 {"--attitude-prior", "--layout-sigma", "--colour-key", "--track"});
   fit_cmd
       ->add_option("--scale-distance", fit->scale_distance,
                    "Fix the scale by a measured distance between two lights: ID,ID,MM "
@@ -270,10 +256,6 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
                    "layout's RMS radius)")
       ->delimiter(',')
       ->expected(3);
-  fit_cmd->add_flag("--track", fit->track,
-                    "Seed each frame's identities with the previous frame's pose (frames "
-                    "in name order, one clip "
-                    "after another)");
   fit_cmd->add_flag("--planar", fit->planar,
                     "Keep every light in the station's z = 0 plane");
   fit_cmd->add_flag(

@@ -19,12 +19,11 @@
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "dockbench/lights/sequence_report.h"
-#include "dockbench/navigation/survey.h"
-#include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/workflow/pose_pixels.h"
-#include "dockbench/pose/estimate.h"
+#include "dockbench/workflow/pose_request.h"
 #include "dockbench/pose/layout.h"
 #include "frame_source.h"
+#include "option_flags.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -47,104 +46,34 @@ struct JsonLine {
   }
 };
 
+// The command line's own part of a run: the sources (one of them becomes
+// the request's), the outputs and how they are printed. The job's options
+// are the request's, set through its table (option_flags.h).
 struct PoseArgs {
-  std::string camera_path, layout_path, pixels_path, output_path = "-", format;
-  // Image mode.
-  std::string image_path, images_path, video_path, annotate_dir, survey_path, report_dir;
-  bool no_plots = false;
-  bool track = false, quiet = false, no_second_look = false;
-  int frame_stride = 1;
-  std::vector<int> roi;  // x, y, w, h
-  std::string channel = "auto", merge = "distance", colour_key = "off", field = "frame";
-  int threshold_window_px = 0;
-  double threshold_percent = 15.0;
-  double centroid_sigma_px = 0.0;
-  double layout_sigma_mm = 0.0;
-  std::string solver = "dockbench";
-  bool no_refine = false, no_flip = false, all_candidates = false,
-       opencv_refine_lm = false;
-  std::string loss = "none";
-  double loss_scale_px = 2.0;
-  double pixel_sigma_px = 0.0;
-  double consistency_gate = 3.09;
-  std::vector<int> axis_pair_ids;
-  std::vector<double> attitude_prior;  // pitch, roll, sigma (deg)
-  // Whether the user gave an option (CLI11's count), so that an option of
-  // the other mode is refused rather than silently ignored.
+  workflow::PoseRequest request;
+  std::string pixels_path, image_path, images_path, video_path;
+  std::string output_path = "-", format, annotate_dir, report_dir;
+  bool no_plots = false, quiet = false, all_candidates = false;
   std::function<bool(const char*)> given = [](const char*) { return false; };
 };
 
-// Options that act in one mode only. The lights pipeline (image mode)
-// solves with its own assignment gate, centroid sigmas and planar check, so
-// the pixel-mode solver options do not reach it; --centroid-sigma is its
-// --pixel-sigma.
-constexpr const char* kPixelModeOnly[] = {
-    "--solver", "--opencv-refine-lm", "--axis-pair",   "--no-refine",       "--no-flip",
-    "--loss",   "--loss-scale",       "--pixel-sigma", "--consistency-gate"};
-constexpr const char* kImageModeOnly[] = {"--annotate",
-                                          "--survey",
-                                          "--track",
-                                          "--no-second-look",
-                                          "--roi",
-                                          "--frame-stride",
-                                          "--channel",
-                                          "--merge",
-                                          "--threshold-window",
-                                          "--threshold-percent",
-                                          "--centroid-sigma",
-                                          "--layout-sigma",
-                                          "--colour-key",
-                                          "--report",
-                                          "--no-plots",
-                                          "--field"};
-
-void RefuseOptionsOfTheOtherMode(const PoseArgs& a) {
+// Output options that would be accepted and then have no effect in this run
+// are refused by name, as the job's own are (PoseOptions::Validate).
+void RefuseOutputOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) {
   const bool pixels = !a.pixels_path.empty();
   std::string refused;
-  auto collect = [&](const auto& names) {
-    for (const char* name : names)
-      if (a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
-  };
-  if (pixels)
-    collect(kImageModeOnly);
-  else
-    collect(kPixelModeOnly);
-  if (refused.empty()) return;
-  if (pixels)
+  for (const char* name : {"--annotate", "--report", "--no-plots"})
+    if (pixels && a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
+  if (a.given("--frame-stride") && pixels)
+    refused += (refused.empty() ? "" : ", ") + std::string("--frame-stride");
+  if (!refused.empty())
     throw InputError(
-        refused +
-        ": apply to camera frames (--image, --images, --video), not to --pixels");
-  throw InputError(
-      refused +
-      ": apply to --pixels only; with camera frames the lights pipeline solves (its "
-      "pixel sigma is --centroid-sigma)");
-}
-
-// Options that would be accepted and then have no effect in this run are
-// refused by name, as the other mode's are.
-void RefuseOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) {
+        refused + ": apply to camera frames (--image, --images, --video), not to --pixels");
   if (format == "csv" && a.all_candidates)
     throw InputError(
         "--all-candidates: lists the candidates in JSON output; a CSV row "
         "holds the best pose");
-  if (!a.pixels_path.empty()) {
-    const bool opencv = a.solver != "dockbench";
-    std::string refused;
-    if (opencv) {
-      for (const char* name :
-           {"--no-refine", "--no-flip", "--loss", "--loss-scale", "--pixel-sigma",
-            "--consistency-gate", "--axis-pair", "--attitude-prior"})
-        if (a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
-      if (!refused.empty())
-        throw InputError(refused + ": apply to the dockbench solver, not to --solver " +
-                         a.solver);
-    } else if (a.opencv_refine_lm) {
-      throw InputError("--opencv-refine-lm: applies to an OpenCV --solver");
-    }
-    if (a.given("--loss-scale") && a.loss == "none")
-      throw InputError("--loss-scale: applies to a robust --loss (huber, cauchy)");
-    return;
-  }
+  if (pixels) return;
   if (a.given("--frame-stride") && a.video_path.empty())
     throw InputError("--frame-stride: applies to --video (every Nth frame of it)");
   if (a.no_plots && a.report_dir.empty())
@@ -152,30 +81,12 @@ void RefuseOptionsThatWouldNotAct(const PoseArgs& a, const std::string& format) 
 }
 
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
-                     const PoseEstimatorOptions& pose_options, const std::string& format,
-                     CommandOutputs* outputs, CommandContext* context) {
-  workflow::FramePoseOptions o;
-  o.channel = a.channel;
-  o.threshold_window_px = a.threshold_window_px;
-  o.threshold_percent = a.threshold_percent;
-  o.merge = a.merge;
-  o.colour_key = a.colour_key;
-  o.roi = a.roi;
-  o.centroid_sigma_px = a.centroid_sigma_px;
-  o.layout_sigma_mm = a.layout_sigma_mm;
-  o.attitude_prior = pose_options.refine_options.attitude_prior;
-  o.track = a.track;
-  o.second_look = !a.no_second_look;
-  o.field = a.field;
-  if (a.frame_stride < 1) throw InputError("--frame-stride: must be >= 1");
+                     const std::string& format, CommandOutputs* outputs,
+                     CommandContext* context) {
   std::string error;
-  if (!a.survey_path.empty()) {
-    o.survey = navigation::ReadStationSurveyFile(a.survey_path, &error);
-    if (!o.survey) throw InputError(error);
-  }
-  auto poser = workflow::FramePoser::Create(camera, layout, o, &error);
+  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error);
   if (!poser) throw InputError(error);
-  FrameSource source(a.image_path, a.images_path, a.video_path, a.frame_stride);
+  FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
   std::string output = format == "csv" ? workflow::FramePoseCsvHeader() : "";
   const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
   std::string annotate_staging;  // made at the first annotated frame
@@ -191,7 +102,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
         (image->cols != camera.width_px || image->rows != camera.height_px)) {
       wrong_camera = *id + ": the image is " + std::to_string(image->cols) + " x " +
                      std::to_string(image->rows) + " px, the camera file " +
-                     a.camera_path + " is for " + std::to_string(camera.width_px) +
+                     a.request.camera_path + " is for " + std::to_string(camera.width_px) +
                      " x " + std::to_string(camera.height_px) +
                      " px: give the camera of these images";
       return false;
@@ -216,7 +127,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
     }
     output += (format == "csv" ? workflow::FramePoseCsvRow(pose)
                                : json_line(workflow::FramePoseJson(
-                                     pose, layout, a.all_candidates, a.track))) +
+                                     pose, layout, a.all_candidates,
+                                     a.request.options.track))) +
               "\n";
     if (a.annotate_dir.empty() || image.empty()) return true;
     std::vector<unsigned char> png;
@@ -271,10 +183,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   *context->err << text << "\n";
 }
 
-void RunPose(const PoseArgs& a, CommandContext* context) {
+void RunPose(PoseArgs& a, CommandContext* context) {
   CommandOutputs outputs("pose", context);
-  for (const auto* input : {&a.camera_path, &a.layout_path, &a.pixels_path, &a.image_path,
-                            &a.video_path, &a.survey_path})
+  for (const auto* input : {&a.request.camera_path, &a.request.layout_path, &a.pixels_path,
+                            &a.image_path, &a.video_path, &a.request.options.survey_path})
     outputs.Input(*input);
   outputs.Images(a.images_path);
   outputs.File(a.output_path, "-o")
@@ -282,58 +194,41 @@ void RunPose(const PoseArgs& a, CommandContext* context) {
       .Folder(a.report_dir, "--report")
       .Check();
   std::string error;
-  const auto camera = io::ReadCameraFile(a.camera_path, &error);
+  const auto camera = io::ReadCameraFile(a.request.camera_path, &error);
   if (!camera) throw InputError(error);
-  const auto layout = io::ReadLayoutFile(a.layout_path, &error);
+  const auto layout = io::ReadLayoutFile(a.request.layout_path, &error);
   if (!layout) throw InputError(error);
-  NoteLayoutUnits(*layout, a.layout_path, context);
+  NoteLayoutUnits(*layout, a.request.layout_path, context);
   const int sources = !a.pixels_path.empty() + !a.image_path.empty() +
                       !a.images_path.empty() + !a.video_path.empty();
   if (sources != 1)
     throw InputError("give exactly one of --pixels, --image, --images, --video");
-  RefuseOptionsOfTheOtherMode(a);
-
+  workflow::PoseRequest& request = a.request;
+  using workflow::PoseSource;
+  request.source = !a.pixels_path.empty()   ? PoseSource::kPixels
+                   : !a.image_path.empty()  ? PoseSource::kImage
+                   : !a.images_path.empty() ? PoseSource::kImages
+                                            : PoseSource::kVideo;
+  request.source_path = a.pixels_path + a.image_path + a.images_path + a.video_path;
   std::string format = a.format;
   if (format.empty()) {
     const auto dot = a.output_path.find_last_of('.');
     format = (dot != std::string::npos && a.output_path.substr(dot) == ".csv") ? "csv"
                                                                                : "json";
   }
-  RefuseOptionsThatWouldNotAct(a, format);
-
-  workflow::PixelPoseOptions pixel_options;
-  PoseEstimatorOptions& options = pixel_options.estimator;
-  options.refine = !a.no_refine;
-  options.add_planar_flip_candidates = !a.no_flip;
-  options.pixel_sigma_px = a.pixel_sigma_px;
-  options.consistency_gate_sigmas = a.consistency_gate;
-  const auto loss = ParseRobustLoss(a.loss);
-  if (!loss)
-    throw InputError("--loss: unknown loss '" + a.loss + "' (none, huber, cauchy)");
-  options.refine_options.loss = *loss;
-  options.refine_options.loss_scale_px = a.loss_scale_px;
-  if (!a.attitude_prior.empty()) {
-    if (a.attitude_prior.size() != 3)
-      throw InputError("--attitude-prior: expected PITCH_DEG,ROLL_DEG,SIGMA_DEG");
-    options.refine_options.attitude_prior =
-        AttitudePrior{a.attitude_prior[0], a.attitude_prior[1], a.attitude_prior[2]};
-    if (a.pixel_sigma_px > 0.0)
-      options.refine_options.prior_pixel_sigma_px = a.pixel_sigma_px;
-  }
-  pixel_options.solver = a.solver;
-  pixel_options.opencv_refine_lm = a.opencv_refine_lm;
-  pixel_options.axis_pair_ids = a.axis_pair_ids;
-  std::optional<peer::OpenCvPnpMethod> opencv_method;
-  if (!workflow::CheckPixelPoseOptions(pixel_options, &opencv_method, &error))
-    throw InputError(error);
-  if (a.pixels_path.empty()) {
-    RunPoseOnImages(a, *camera, *layout, options, format, &outputs, context);
+  RefuseOutputOptionsThatWouldNotAct(a, format);
+  if (!request.Validate(&error)) throw InputError(error);
+  if (request.source != PoseSource::kPixels) {
+    RunPoseOnImages(a, *camera, *layout, format, &outputs, context);
     return;
   }
+  const workflow::PixelPoseOptions pixel_options =
+      workflow::PixelPoseOptionsOf(request.options);
+  if (!workflow::CheckPixelPoseOptions(pixel_options, &error)) throw InputError(error);
   const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
   const auto records = workflow::PosePixelFrames(*camera, *layout, *frames, pixel_options,
-                                             a.pixels_path, a.layout_path, &error);
+                                                 a.pixels_path, a.request.layout_path, &error);
   if (!records) throw InputError(error);
   std::string output = format == "csv" ? io::PoseCsvHeader() : "";
   JsonLine json_line{context->err};
@@ -366,9 +261,11 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
       "--attitude-prior 0,0,20 --layout-sigma 40 --track --report pool-report\n"
       "(the pool footage: LEDs found by colour, the station roughly upright, the drawing "
       "a few centimetres off, identities carried from frame to frame; docs/lights.md)");
-  cmd->add_option("--camera", args->camera_path, "Camera intrinsics (ROS or OpenCV YAML)")
+  cmd->add_option("--camera", args->request.camera_path,
+                  "Camera intrinsics (ROS or OpenCV YAML)")
       ->required();
-  cmd->add_option("--layout", args->layout_path, "Landmark layout YAML")->required();
+  cmd->add_option("--layout", args->request.layout_path, "Landmark layout YAML")
+      ->required();
   cmd->add_option("--pixels", args->pixels_path,
                   "Landmark pixels: CSV (frame,id,u,v) or JSON lines");
   cmd->add_option("--image", args->image_path,
@@ -376,7 +273,7 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--images", args->images_path,
                   "A folder or glob of images, in name order");
   cmd->add_option("--video", args->video_path, "A video file (OpenCV VideoCapture)");
-  cmd->add_option("--frame-stride", args->frame_stride,
+  cmd->add_option("--frame-stride", args->request.frame_stride,
                   "With --video: use every Nth frame");
   cmd->add_option(
       "--annotate", args->annotate_dir,
@@ -386,78 +283,14 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
                   "time, the pose track "
                   "(track.csv, track.png) and its frame-to-frame jumps");
   cmd->add_flag("--no-plots", args->no_plots, "With --report: do not run gnuplot");
-  cmd->add_option(
-      "--survey", args->survey_path,
-      "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
-      "navigation fix");
-  cmd->add_flag("--track", args->track,
-                "Seed each frame's correspondence with the previous frame's pose");
-  cmd->add_flag(
-      "--no-second-look", args->no_second_look,
-      "With a colour key: do not look again, where a frame's pose puts a light the "
-      "detection missed, for its white core (docs/lights.md, the second look)");
-  cmd->add_option("--roi", args->roi,
-                  "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)")
-      ->delimiter(',')
-      ->expected(4);
-  cmd->add_option("--channel", args->channel,
-                  "auto, gray, blue, green, red, max, weights");
-  cmd->add_option("--colour-key", args->colour_key,
-                  "Find lights by colour instead of the adaptive threshold: saturated "
-                  "light channel well above the "
-                  "weakest other (for LEDs beside white structure); off, layout (the "
-                  "layout's light colour), blue, "
-                  "green, red")
-      ->check(CLI::IsMember({"off", "layout", "blue", "green", "red"}));
-  cmd->add_option("--field", args->field,
-                  "Interlaced video: detect and pose on one field (even or odd rows) "
-                  "with that field's camera "
-                  "(fy and cy halved); pixels in the output are field pixels")
-      ->check(CLI::IsMember({"frame", "even", "odd"}));
-  cmd->add_option("--threshold-window", args->threshold_window_px,
-                  "Bradley-Roth window (px); 0: image size / 8");
-  cmd->add_option("--threshold-percent", args->threshold_percent,
-                  "Bradley-Roth percentage");
-  cmd->add_option("--merge", args->merge,
-                  "Blob merging: distance, kmeans (the paper's), none");
-  cmd->add_option("--centroid-sigma", args->centroid_sigma_px,
-                  "Centroid sigma for the covariance (px); 0: each blob's own estimate");
-  cmd->add_option("--layout-sigma", args->layout_sigma_mm,
-                  "How well the layout is known (mm, 1-sigma per light): widens the "
-                  "correspondence gate by its "
-                  "pixel equivalent at each light's depth; 0: exact")
-      ->check(CLI::Range(0.0, 1e4));
   cmd->add_flag("-q,--quiet", args->quiet, "No progress display");
   cmd->add_option("-o,--output", args->output_path, "Output file ('-' for stdout)");
   cmd->add_option("--format", args->format, "json (one object per line) or csv")
       ->check(CLI::IsMember({"json", "csv"}));
-  cmd->add_option("--solver", args->solver,
-                  "dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe");
-  cmd->add_flag("--opencv-refine-lm", args->opencv_refine_lm,
-                "With an OpenCV solver: follow it with solvePnPRefineLM");
-  cmd->add_flag("--no-refine", args->no_refine, "RPnP only, no least-squares refinement");
-  cmd->add_flag("--no-flip", args->no_flip,
-                "Do not add the mirrored planar-ambiguity candidates");
-  cmd->add_option("--loss", args->loss, "Robust loss: none, huber, cauchy");
-  cmd->add_option("--loss-scale", args->loss_scale_px, "Robust loss scale (px)");
   cmd->add_flag("--all-candidates", args->all_candidates, "List every refined candidate");
-  cmd->add_option("--axis-pair", args->axis_pair_ids,
-                  "Force RPnP's rotation-axis pair: two landmark ids")
-      ->delimiter(',')
-      ->expected(2);
-  cmd->add_option(
-      "--pixel-sigma", args->pixel_sigma_px,
-      "Pixel noise sigma for the covariance (px); 0 estimates it from residuals");
-  cmd->add_option("--consistency-gate", args->consistency_gate,
-                  "A fit whose chi-square (residuals over --pixel-sigma, or 2 px when "
-                  "none is given) exceeds "
-                  "the chi-square quantile at this many normal sigmas is "
-                  "'inconsistent_fit', not 'ok' "
-                  "(3.09: 0.1 % of consistent fits; 0: off)");
-  cmd->add_option("--attitude-prior", args->attitude_prior,
-                  "Prior on the station's pitch and roll: PITCH_DEG,ROLL_DEG,SIGMA_DEG")
-      ->delimiter(',')
-      ->expected(3);
+  // The job's options, from the table Python's keywords come from too.
+  AddOptionFlags(cmd, workflow::PoseOptionTable(),
+                 std::shared_ptr<workflow::PoseOptions>(args, &args->request.options));
   args->given = [cmd](const char* name) { return cmd->count(name) > 0; };
   cmd->callback([args, context]() { RunPose(*args, context); });
 }

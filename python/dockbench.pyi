@@ -91,7 +91,8 @@ def estimate_pose(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                   loss_scale_px: float = 2.0,
                   attitude_prior: Optional[Tuple[float, float, float]] = None,
                   consistency_gate: float = 3.09, solver: str = "dockbench",
-                  opencv_refine_lm: bool = False) -> PoseResult: ...
+                  opencv_refine_lm: bool = False,
+                  axis_pair: Optional[Sequence[int]] = None) -> PoseResult: ...
 
 def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    ids: Optional[Sequence[int]] = None, *, refine: bool = True,
@@ -99,8 +100,12 @@ def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    loss_scale_px: float = 2.0,
                    attitude_prior: Optional[Tuple[float, float, float]] = None,
                    consistency_gate: float = 3.09, solver: str = "dockbench",
-                   opencv_refine_lm: bool = False) -> List[PoseResult]:
+                   opencv_refine_lm: bool = False,
+                   axis_pair: Optional[Sequence[int]] = None) -> List[PoseResult]:
     """(F, N, 2) pixels_px: one pose per frame; releases the GIL while solving."""
+
+def pose_options() -> List[Dict[str, Any]]:
+    """flag, keyword, help, default and runs of each option of `dockbench pose`."""
 
 def run_ground_study(study_path: str, trials: Optional[int] = None,
                      seed: Optional[int] = None,
@@ -138,6 +143,7 @@ class LightFrame:
     matched_ids: List[int]
     assignment: Dict[str, Any]
     tracking: str
+    navigation: Optional[Dict[str, Any]]
     detect_ms: float
     match_ms: float
 
@@ -149,7 +155,7 @@ class LightPoser:
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",
-                 second_look: bool = True) -> None: ...
+                 second_look: bool = True, survey: Optional[str] = None) -> None: ...
     def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
         """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
     @property

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "binding.h"
+#include "option_keywords.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
 #include "dockbench/io/camera_io.h"
@@ -28,6 +29,7 @@
 #include "dockbench/layout/distance_summary.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/workflow/pose_pixels.h"
+#include "dockbench/workflow/pose_request.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
@@ -39,40 +41,6 @@ namespace dockbench::python {
 namespace {
 
 using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
-// The options of `dockbench pose --pixels`, under the flags' names.
-struct PoseOptions {
-  bool refine = true;
-  bool flip = true;
-  double pixel_sigma_px = 0.0;
-  std::string loss = "none";
-  double loss_scale_px = 2.0;
-  std::optional<std::tuple<double, double, double>> attitude_prior;
-  double consistency_gate = 3.09;
-  std::string solver = "dockbench";
-  bool opencv_refine_lm = false;
-};
-
-workflow::PixelPoseOptions PixelOptions(const PoseOptions& p) {
-  workflow::PixelPoseOptions o;
-  PoseEstimatorOptions& e = o.estimator;
-  e.refine = p.refine;
-  e.add_planar_flip_candidates = p.flip;
-  e.pixel_sigma_px = p.pixel_sigma_px;
-  e.consistency_gate_sigmas = p.consistency_gate;
-  const auto loss = ParseRobustLoss(p.loss);
-  if (!loss) Fail("loss: unknown loss '" + p.loss + "' (none, huber, cauchy)");
-  e.refine_options.loss = *loss;
-  e.refine_options.loss_scale_px = p.loss_scale_px;
-  if (p.attitude_prior) {
-    const auto [pitch, roll, sigma] = *p.attitude_prior;
-    e.refine_options.attitude_prior = AttitudePrior{pitch, roll, sigma};
-    if (p.pixel_sigma_px > 0.0) e.refine_options.prior_pixel_sigma_px = p.pixel_sigma_px;
-  }
-  o.solver = p.solver;
-  o.opencv_refine_lm = p.opencv_refine_lm;
-  return o;  // checked as a whole by workflow::PosePixelFrames, as for the command
-}
 
 }  // namespace
 
@@ -119,10 +87,44 @@ std::vector<int> IdsOf(const Layout& layout, const std::optional<std::vector<int
   return all;
 }
 
+// (F, N, 2) pixels of F frames, each of the same ids.
+std::vector<io::FrameObservation> FramesOf(const Layout& layout, const py::object& pixels_px,
+                                           const std::optional<std::vector<int>>& ids) {
+  RequireReal(pixels_px, "pixels_px");
+  const auto a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pixels_px);
+  if (!a || a.ndim() != 3 || a.shape(2) != 2) Fail("pixels_px: expected shape (F, N, 2)");
+  const auto r = a.unchecked<3>();
+  const std::vector<int> frame_ids =
+      IdsOf(layout, ids, static_cast<std::size_t>(a.shape(1)));
+  std::vector<io::FrameObservation> frames;
+  for (py::ssize_t f = 0; f < a.shape(0); ++f) {
+    std::vector<Eigen::Vector2d> pixels;
+    for (py::ssize_t i = 0; i < a.shape(1); ++i) {
+      const Eigen::Vector2d p(r(f, i, 0), r(f, i, 1));
+      if (!p.allFinite())
+        Fail("pixels_px: frame " + std::to_string(f) + " row " + std::to_string(i) +
+             " is not finite");
+      pixels.push_back(p);
+    }
+    frames.push_back(Frame(std::to_string(f), frame_ids, pixels));
+  }
+  return frames;
+}
+
+// The options of `dockbench pose --pixels`, from the call's keywords.
+workflow::PixelPoseOptions PixelOptionsOf(const py::kwargs& kwargs, const char* function) {
+  workflow::PoseOptions options;
+  ApplyKeywords(workflow::PoseOptionTable(), workflow::kLabelledPixels, kwargs, function,
+                &options);
+  std::string error;
+  if (!options.Validate(workflow::kLabelledPixels, true, &error)) Fail(error);
+  return workflow::PixelPoseOptionsOf(options);
+}
+
 std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layout,
                                    const std::vector<io::FrameObservation>& frames,
-                                   const PoseOptions& options) {
-  const workflow::PixelPoseOptions o = PixelOptions(options);
+                                   const workflow::PixelPoseOptions& o) {
   std::string error;
   std::optional<std::vector<io::PoseRecord>> records;
   {
@@ -689,79 +691,60 @@ PYBIND11_MODULE(dockbench, m) {
       .def_readonly("position_sigma_mm", &PoseResult::position_sigma_mm)
       .def_readonly("second_to_best_cost_ratio", &PoseResult::second_to_best_cost_ratio);
 
-  auto pose_doc = [](const char* what) {
-    return std::string(what) +
-           "\nKeyword options as `dockbench pose --pixels`: refine, flip, "
-           "pixel_sigma_px,\n"
-           "loss ('none', 'huber', 'cauchy'), loss_scale_px, attitude_prior (pitch_deg,\n"
-           "roll_deg, sigma_deg), consistency_gate, solver ('dockbench', 'opencv-ippe',\n"
-           "'opencv-sqpnp', 'opencv-epnp', 'opencv-iterative'), opencv_refine_lm.\n"
-           "ValueError on bad input; a solver's failure is a status in the result.";
-  };
-  // One signature for both: the options under the command line's names.
-  auto with_options = [](auto f) {
-    return
-        [f](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
-            std::optional<std::vector<int>> ids, bool refine, bool flip,
-            double pixel_sigma_px, const std::string& loss, double loss_scale_px,
-            std::optional<std::tuple<double, double, double>> attitude_prior,
-            double consistency_gate, const std::string& solver, bool opencv_refine_lm) {
-          const PoseOptions o{refine,          flip,           pixel_sigma_px,   loss,
-                              loss_scale_px,   attitude_prior, consistency_gate, solver,
-                              opencv_refine_lm};
-          return f(camera, layout, pixels_px, ids, o);
-        };
-  };
-  auto estimate_one = [](const CameraModel& camera, const Layout& layout,
-                         const py::object& pixels_px, std::optional<std::vector<int>> ids,
-                         const PoseOptions& o) {
-    const auto pixels = Rows<2>(pixels_px, "pixels_px");
-    const std::vector<io::FrameObservation> frames = {
-        Frame("0", IdsOf(layout, ids, pixels.size()), pixels)};
-    return PoseFrames(camera, layout, frames, o).front();
-  };
-  auto estimate_many = [](const CameraModel& camera, const Layout& layout,
-                          const py::object& pixels_px,
-                          std::optional<std::vector<int>> ids, const PoseOptions& o) {
-    RequireReal(pixels_px, "pixels_px");
-    const auto a =
-        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pixels_px);
-    if (!a || a.ndim() != 3 || a.shape(2) != 2)
-      Fail("pixels_px: expected shape (F, N, 2)");
-    const auto r = a.unchecked<3>();
-    const std::vector<int> frame_ids =
-        IdsOf(layout, ids, static_cast<std::size_t>(a.shape(1)));
-    std::vector<io::FrameObservation> frames;
-    for (py::ssize_t f = 0; f < a.shape(0); ++f) {
-      std::vector<Eigen::Vector2d> pixels;
-      for (py::ssize_t i = 0; i < a.shape(1); ++i) {
-        const Eigen::Vector2d p(r(f, i, 0), r(f, i, 1));
-        if (!p.allFinite())
-          Fail("pixels_px: frame " + std::to_string(f) + " row " + std::to_string(i) +
-               " is not finite");
-        pixels.push_back(p);
-      }
-      frames.push_back(Frame(std::to_string(f), frame_ids, pixels));
-    }
-    return PoseFrames(camera, layout, frames, o);
-  };
-#define DOCKBENCH_POSE_ARGS                                                    \
-  "camera"_a, "layout"_a, "pixels_px"_a,                                       \
-      "ids"_a = py::none(), py::kw_only(), "refine"_a = true, "flip"_a = true, \
-      "pixel_sigma_px"_a = 0.0, "loss"_a = "none", "loss_scale_px"_a = 2.0,    \
-      "attitude_prior"_a = py::none(), "consistency_gate"_a = 3.09,            \
-      "solver"_a = "dockbench", "opencv_refine_lm"_a = false
-  m.def("estimate_pose", with_options(estimate_one), DOCKBENCH_POSE_ARGS,
-        pose_doc(
-            "Pose from (N, 2) pixels_px of the layout's lights (ids: which, in order;\n"
-            "default all, layout order).")
-            .c_str());
-  m.def("estimate_poses", with_options(estimate_many), DOCKBENCH_POSE_ARGS,
-        pose_doc(
-            "Poses of F frames, (F, N, 2) pixels_px, in one call that releases the GIL\n"
-            "while it solves. Returns a list of PoseResult.")
-            .c_str());
-#undef DOCKBENCH_POSE_ARGS
+  const std::string pose_keywords =
+      "\nKeyword options as `dockbench pose --pixels` (None: the default); ValueError\n"
+      "on bad input; a solver's failure is a status in the result:\n" +
+      KeywordDoc(workflow::PoseOptionTable(), workflow::kLabelledPixels);
+  m.def(
+      "estimate_pose",
+      [](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
+         std::optional<std::vector<int>> ids, const py::kwargs& kwargs) {
+        const workflow::PixelPoseOptions o = PixelOptionsOf(kwargs, "estimate_pose");
+        const auto pixels = Rows<2>(pixels_px, "pixels_px");
+        const std::vector<io::FrameObservation> frames = {
+            Frame("0", IdsOf(layout, ids, pixels.size()), pixels)};
+        return PoseFrames(camera, layout, frames, o).front();
+      },
+      "camera"_a, "layout"_a, "pixels_px"_a, "ids"_a = py::none(),
+      ("estimate_pose(camera, layout, pixels_px, ids=None, **options): pose from\n"
+       "(N, 2) pixels_px of the layout's lights (ids: which, in order; default all,\n"
+       "layout order)." +
+       pose_keywords)
+          .c_str());
+  m.def(
+      "estimate_poses",
+      [](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
+         std::optional<std::vector<int>> ids, const py::kwargs& kwargs) {
+        const workflow::PixelPoseOptions o = PixelOptionsOf(kwargs, "estimate_poses");
+        return PoseFrames(camera, layout, FramesOf(layout, pixels_px, ids), o);
+      },
+      "camera"_a, "layout"_a, "pixels_px"_a, "ids"_a = py::none(),
+      ("estimate_poses(camera, layout, pixels_px, ids=None, **options): poses of F\n"
+       "frames, (F, N, 2) pixels_px, in one call that releases the GIL while it\n"
+       "solves. Returns a list of PoseResult." +
+       pose_keywords)
+          .c_str());
+
+  m.def(
+      "pose_options",
+      [] {
+        py::list out;
+        const workflow::PoseOptions defaults;
+        for (const auto& e : workflow::PoseOptionTable()) {
+          py::list runs;
+          if (e.scope & workflow::kLabelledPixels) runs.append("pixels");
+          if (e.scope & workflow::kCameraFrames) runs.append("frames");
+          out.append(py::dict("flag"_a = e.flag, "keyword"_a = e.keyword,
+                              "help"_a = e.help,
+                              "default"_a = workflow::OptionValueText(e.get(defaults)),
+                              "runs"_a = runs));
+        }
+        return out;
+      },
+      "The options of `dockbench pose`, from the one table the command line and\n"
+      "these keywords are made of: a list of dicts with flag, keyword, help,\n"
+      "default (as the command line prints it) and runs ('pixels': estimate_pose,\n"
+      "estimate_poses; 'frames': LightPoser).");
 
   BindLights(m);
   BindCalibration(m);

@@ -18,6 +18,8 @@
 #include "binding.h"
 #include "dockbench/io/image_io.h"
 #include "dockbench/workflow/pose_frames.h"
+#include "dockbench/workflow/pose_request.h"
+#include "option_keywords.h"
 
 using namespace pybind11::literals;
 
@@ -137,37 +139,10 @@ py::dict Assignment(const LightFrame& f) {
                   "alternatives"_a = alternatives, "unmatched"_a = unmatched);
 }
 
-// The image-mode options of `dockbench pose`, under the flags' names.
-workflow::FramePoseOptions PoseOptionsOf(
-    const std::string& channel, int threshold_window_px, double threshold_percent,
-    const std::string& merge, const std::string& colour_key,
-    const std::optional<std::vector<int>>& roi, double centroid_sigma_px,
-    double layout_sigma_mm,
-    const std::optional<std::tuple<double, double, double>>& attitude_prior, bool track,
-    const std::string& field, bool second_look) {
-  workflow::FramePoseOptions o;
-  o.channel = channel;
-  o.threshold_window_px = threshold_window_px;
-  o.threshold_percent = threshold_percent;
-  o.merge = merge;
-  o.colour_key = colour_key;
-  if (roi) o.roi = *roi;
-  o.centroid_sigma_px = centroid_sigma_px;
-  o.layout_sigma_mm = layout_sigma_mm;
-  if (attitude_prior) {
-    const auto [pitch, roll, sigma] = *attitude_prior;
-    o.attitude_prior = AttitudePrior{pitch, roll, sigma};
-  }
-  o.track = track;
-  o.field = field;
-  o.second_look = second_look;
-  return o;
-}
-
 class LightPoser {
  public:
   LightPoser(const CameraModel& camera, const Layout& layout,
-             const workflow::FramePoseOptions& options) {
+             const workflow::PoseOptions& options) {
     std::string error;
     auto poser = workflow::FramePoser::Create(camera, layout, options, &error);
     if (!poser) Fail(error);
@@ -266,6 +241,17 @@ void BindLights(py::module_& m) {
           [](const LightFrame& f) {
             return std::string(lights::TrackingStateName(f.pose.lights.tracking));
           })
+      .def_property_readonly(
+          "navigation",
+          [](const LightFrame& f) -> py::object {
+            if (!f.pose.navigation) return py::none();
+            const navigation::NavigationFix& n = *f.pose.navigation;
+            return py::dict("latitude_deg"_a = n.latitude_deg,
+                            "longitude_deg"_a = n.longitude_deg, "depth_m"_a = n.depth_m,
+                            "ned_from_station_m"_a = n.ned_from_station_m);
+          },
+          "With survey=: the camera's fix (latitude_deg, longitude_deg, depth_m,\n"
+          "ned_from_station_m) as `dockbench pose --survey` prints it; None without.")
       .def_property_readonly("detect_ms",
                              [](const LightFrame& f) { return f.pose.lights.detect_ms; })
       .def_property_readonly("match_ms",
@@ -280,34 +266,21 @@ void BindLights(py::module_& m) {
                          "The lights pipeline of `dockbench pose --images` on numpy "
                          "images: one per\n"
                          "sequence (it keeps the track and its buffers).")
-      .def(
-          py::init([](const CameraModel& camera, const Layout& layout,
-                      const std::string& channel, int threshold_window_px,
-                      double threshold_percent, const std::string& merge,
-                      const std::string& colour_key, std::optional<std::vector<int>> roi,
-                      double centroid_sigma_px, double layout_sigma_mm,
-                      std::optional<std::tuple<double, double, double>> attitude_prior,
-                      bool track, const std::string& field, bool second_look) {
-            return std::make_unique<LightPoser>(
-                camera, layout,
-                PoseOptionsOf(channel, threshold_window_px, threshold_percent, merge,
-                              colour_key, roi, centroid_sigma_px, layout_sigma_mm,
-                              attitude_prior, track, field, second_look));
-          }),
-          "camera"_a, "layout"_a, py::kw_only(), "channel"_a = "auto",
-          "threshold_window_px"_a = 0, "threshold_percent"_a = 15.0,
-          "merge"_a = "distance", "colour_key"_a = "off", "roi"_a = py::none(),
-          "centroid_sigma_px"_a = 0.0, "layout_sigma_mm"_a = 0.0,
-          "attitude_prior"_a = py::none(), "track"_a = false, "field"_a = "frame",
-          "second_look"_a = true,
-          "Options as `dockbench pose --images`: channel (auto, gray, blue, green, red,\n"
-          "max, weights), threshold_window_px (0: image size / 8), threshold_percent,\n"
-          "merge (distance, kmeans, none), colour_key (off, layout, blue, green, red),\n"
-          "roi [x, y, width, height], centroid_sigma_px (0: each blob's own),\n"
-          "layout_sigma_mm, attitude_prior (pitch_deg, roll_deg, sigma_deg), track,\n"
-          "field (frame, even, odd: one field of interlaced video), second_look (off:\n"
-          "--no-second-look). ValueError naming\n"
-          "the option when one is bad.")
+      .def(py::init([](const CameraModel& camera, const Layout& layout,
+                       const py::kwargs& kwargs) {
+             workflow::PoseOptions options;
+             ApplyKeywords(workflow::PoseOptionTable(), workflow::kCameraFrames, kwargs,
+                           "LightPoser", &options);
+             std::string error;
+             if (!options.Validate(workflow::kCameraFrames, true, &error)) Fail(error);
+             return std::make_unique<LightPoser>(camera, layout, options);
+           }),
+           "camera"_a, "layout"_a,
+           ("LightPoser(camera, layout, **options): the options of `dockbench pose\n"
+            "--images`, as keywords (None: the default). ValueError naming the option\n"
+            "when one is bad:\n" +
+            KeywordDoc(workflow::PoseOptionTable(), workflow::kCameraFrames))
+               .c_str())
       .def("process", &LightPoser::Process, "image"_a, "name"_a = "",
            "One image: (H, W) or (H, W, 3) BGR, uint8 or uint16, the camera's size\n"
            "(a wrong size is status 'invalid_image'). Returns a LightFrame; releases\n"

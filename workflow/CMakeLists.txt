@@ -5,6 +5,7 @@
 add_library(dockbench_workflow
   src/pose_frames.cpp
   src/pose_pixels.cpp
+  src/pose_request.cpp
 )
 add_library(dockbench::workflow ALIAS dockbench_workflow)
 target_include_directories(dockbench_workflow PUBLIC

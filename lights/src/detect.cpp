@@ -196,6 +196,18 @@ bool ColourKeyOptions::Validate(std::string* error) const {
   return true;
 }
 
+const char* MergeMethodName(MergeMethod method) {
+  switch (method) {
+    case MergeMethod::kNone:
+      return "none";
+    case MergeMethod::kDistance:
+      return "distance";
+    case MergeMethod::kKMeans:
+      return "kmeans";
+  }
+  return "?";
+}
+
 const char* DetectionStatusName(DetectionStatus s) {
   switch (s) {
     case DetectionStatus::kOk:

@@ -106,12 +106,28 @@ std::string LayoutLightColour(const Layout& layout) {
   return colour == "blue" || colour == "green" || colour == "red" ? colour : "";
 }
 
-bool ChooseColourKey(const std::string& choice, const Layout& layout,
+const char* ColourKeyChoiceName(ColourKeyChoice choice) {
+  switch (choice) {
+    case ColourKeyChoice::kOff:
+      return "off";
+    case ColourKeyChoice::kLayout:
+      return "layout";
+    case ColourKeyChoice::kBlue:
+      return "blue";
+    case ColourKeyChoice::kGreen:
+      return "green";
+    case ColourKeyChoice::kRed:
+      return "red";
+  }
+  return "?";
+}
+
+bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout,
                      ColourKeyOptions* key, std::string* error) {
-  key->colour = choice == "off"      ? ""
-                : choice == "layout" ? LayoutLightColour(layout)
-                                     : choice;
-  if (choice == "layout" && key->colour.empty()) {
+  key->colour = choice == ColourKeyChoice::kOff      ? ""
+                : choice == ColourKeyChoice::kLayout ? LayoutLightColour(layout)
+                                                     : ColourKeyChoiceName(choice);
+  if (choice == ColourKeyChoice::kLayout && key->colour.empty()) {
     if (error)
       *error =
           "colour key 'layout': the layout does not give one light colour (blue, green "

@@ -10,15 +10,27 @@
 
 namespace dockbench::lights {
 
-bool ChannelSelection::Validate(std::string* error) const {
-  static const char* kModes[] = {"auto", "gray", "blue",   "green",
-                                 "red",  "max",  "weights"};
-  if (std::find(std::begin(kModes), std::end(kModes), mode) == std::end(kModes)) {
-    if (error)
-      *error = "channel: unknown mode '" + mode +
-               "' (auto, gray, blue, green, red, max, weights)";
-    return false;
+const char* ChannelModeName(ChannelMode mode) {
+  switch (mode) {
+    case ChannelMode::kAuto:
+      return "auto";
+    case ChannelMode::kGray:
+      return "gray";
+    case ChannelMode::kBlue:
+      return "blue";
+    case ChannelMode::kGreen:
+      return "green";
+    case ChannelMode::kRed:
+      return "red";
+    case ChannelMode::kMax:
+      return "max";
+    case ChannelMode::kWeights:
+      return "weights";
   }
+  return "?";
+}
+
+bool ChannelSelection::Validate(std::string* error) const {
   if (!weights_bgr.allFinite() || (weights_bgr.array() < 0).any() ||
       weights_bgr.sum() <= 0.0) {
     if (error) *error = "channel weights: must be finite, >= 0, not all zero";
@@ -30,9 +42,8 @@ bool ChannelSelection::Validate(std::string* error) const {
 cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
                       const std::vector<cv::Mat>* bgr_planes) {
   if (image.channels() == 1) return image;
-  const std::string mode = s.mode == "auto" ? "weights" : s.mode;
   cv::Mat out;
-  if (mode == "gray") {
+  if (s.mode == ChannelMode::kGray) {
     cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
     return out;
   }
@@ -42,9 +53,10 @@ cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
     bgr_planes = &own;
   }
   const std::vector<cv::Mat>& planes = *bgr_planes;
-  if (mode == "blue" || mode == "green" || mode == "red") {
-    out = planes[mode == "blue" ? 0 : mode == "green" ? 1 : 2];
-  } else if (mode == "max") {
+  if (s.mode == ChannelMode::kBlue || s.mode == ChannelMode::kGreen ||
+      s.mode == ChannelMode::kRed) {
+    out = planes[s.mode == ChannelMode::kBlue ? 0 : s.mode == ChannelMode::kGreen ? 1 : 2];
+  } else if (s.mode == ChannelMode::kMax) {
     out = cv::max(cv::max(planes[0], planes[1]), planes[2]);
   } else {
     // Two addWeighted passes on the planes: 4x faster than cv::transform,

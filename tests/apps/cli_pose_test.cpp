@@ -431,7 +431,7 @@ TEST_F(CliTest, PoseOnImagesBadInput) {
       {{"--image", frames + "/frame00000.png", "--roi", "1200,0,200,100"},
        "--roi: 200x100+1200+0 is not inside"},
       {{"--image", frames + "/frame00000.png", "--merge", "median"},
-       "--merge: unknown method"},
+       "--merge: unknown merge 'median' (distance, kmeans, none)"},
       {{"--image", frames + "/frame00000.png", "--survey",
         Write("s.yaml", "latitude_deg: 1\n")},
        "s.yaml: longitude_deg: missing"},

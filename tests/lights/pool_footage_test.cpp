@@ -43,7 +43,7 @@ Pool PoolSetUp() {
   std::string error;
   p.camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   p.layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
-  EXPECT_TRUE(ChooseColourKey("layout", p.layout, &p.options.detector.colour_key, &error))
+  EXPECT_TRUE(ChooseColourKey(ColourKeyChoice::kLayout, p.layout, &p.options.detector.colour_key, &error))
       << error;
   // The options docs/lights.md recommends for this footage: the station
   // hangs roughly upright, the drawing is a few centimetres off, identities

@@ -155,7 +155,7 @@ def test_subsets_of_lights_by_id(scene):
     (lambda c, l, p: dockbench.estimate_pose(c, l, p, ids=list(range(90, 98))),
      "landmark id 90 is not in layout"),
     (lambda c, l, p: dockbench.estimate_pose(c, l, p, loss="l1"), "loss: unknown loss"),
-    (lambda c, l, p: dockbench.estimate_pose(c, l, p, solver="opencv-x"), "--solver:"),
+    (lambda c, l, p: dockbench.estimate_pose(c, l, p, solver="opencv-x"), "solver: unknown solver"),
     (lambda c, l, p: dockbench.estimate_pose(c, l, p, pixel_sigma_px=-1), "options:"),
     (lambda c, l, p: dockbench.estimate_poses(c, l, p), "expected shape (F, N, 2)"),
     (lambda c, l, p: dockbench.Camera.load("/nonexistent/cam.yaml"), "/nonexistent/cam.yaml"),
@@ -271,3 +271,71 @@ def test_the_type_stubs_name_every_public_name():
         if isinstance(member, type):
             attributes = {a for a in dir(member) if not a.startswith("_")}
             assert attributes <= declared[name], (name, attributes - declared[name])
+
+
+def test_each_pose_option_is_one_flag_and_one_keyword_of_the_same_table():
+    """The command line's flags and these keywords come from one table
+    (workflow/pose_request.h): every option has its flag in `dockbench pose
+    --help`, its keyword in the stubs of the calls of its run, and each call
+    takes exactly the keywords of its run."""
+    import ast
+    import subprocess
+    options = dockbench.pose_options()
+    assert len(options) >= 20
+    help_text = subprocess.run([os.environ["DOCKBENCH_CLI"], "pose", "--help"],
+                               capture_output=True, text=True, check=True).stdout
+    stubs = ast.parse(open(os.path.join(os.path.dirname(dockbench.__file__),
+                                        "dockbench.pyi")).read())
+
+    def keywords(name, cls=None):
+        for node in stubs.body:
+            if cls and isinstance(node, ast.ClassDef) and node.name == cls:
+                node = next(n for n in node.body if getattr(n, "name", "") == name)
+            elif cls or not (isinstance(node, ast.FunctionDef) and node.name == name):
+                continue
+            return {a.arg for a in node.args.kwonlyargs}
+        raise AssertionError(name)
+
+    runs = {"pixels": [keywords("estimate_pose"), keywords("estimate_poses")],
+            "frames": [keywords("__init__", "LightPoser")]}
+    for run, stub_sets in runs.items():
+        wanted = {o["keyword"] for o in options if run in o["runs"]}
+        for stub in stub_sets:
+            assert stub == wanted, (run, stub ^ wanted)
+    for o in options:
+        assert o["flag"] + " " in help_text, o["flag"]
+    # Each call takes its run's keywords and refuses the other run's by name.
+    camera = dockbench.Camera.pinhole(800.0, 1280, 960)
+    layout = dockbench.Layout.from_positions(
+        [[300.0 * np.cos(a), 300.0 * np.sin(a), 0.0] for a in np.linspace(0, 6, 8)])
+    pixels = camera.project(layout.positions_in_station_mm + [0.0, 0.0, 5000.0])
+    for o in options:
+        if "pixels" in o["runs"]:
+            dockbench.estimate_pose(camera, layout, pixels, **{o["keyword"]: None})
+        else:
+            with pytest.raises(TypeError, match=o["keyword"]):
+                dockbench.estimate_pose(camera, layout, pixels, **{o["keyword"]: None})
+        if "frames" in o["runs"]:
+            dockbench.LightPoser(camera, layout, **{o["keyword"]: None})
+        else:
+            with pytest.raises(TypeError, match=o["keyword"]):
+                dockbench.LightPoser(camera, layout, **{o["keyword"]: None})
+
+
+def test_a_keyword_of_the_wrong_type_is_a_type_error_naming_it():
+    camera = dockbench.Camera.pinhole(800.0, 1280, 960)
+    layout = dockbench.Layout.from_positions(
+        [[300.0 * np.cos(a), 300.0 * np.sin(a), 0.0] for a in np.linspace(0, 6, 8)])
+    for kwargs, kind in [({"track": 1}, TypeError), ({"threshold_window_px": 2.5}, TypeError),
+                         ({"threshold_percent": "15"}, TypeError),
+                         ({"roi": np.float64(3.0)}, TypeError),
+                         ({"roi": [0, 0, 10]}, ValueError),
+                         ({"threshold_window_px": 2**70}, ValueError),
+                         ({"layout_sigma_mm": float("nan")}, ValueError),
+                         ({"merge": "median"}, ValueError)]:
+        with pytest.raises(kind, match=next(iter(kwargs))):
+            dockbench.LightPoser(camera, layout, **kwargs)
+    poser = dockbench.LightPoser(camera, layout, roi=np.array([0, 0, 640, 480]),
+                                 attitude_prior=np.array([0.0, 0.0, 20.0]),
+                                 threshold_window_px=np.int64(31))
+    assert poser.layout.ids == layout.ids

@@ -83,18 +83,30 @@ def test_light_poser_gives_the_commands_frames(rendered, kind):
         assert_frame_is_the_commands(frame, record, poser.layout.ids)
 
 
-def test_light_poser_tracks_with_the_commands_options(rendered):
+def test_light_poser_tracks_with_the_commands_options(rendered, tmp_path):
     camera = dockbench.Camera.load(CAMERA)
     layout = dockbench.Layout.load(LAYOUT)
+    survey = tmp_path / "survey.yaml"
+    survey.write_text("latitude_deg: 36.06\nlongitude_deg: 120.32\ndepth_m: 12.5\n"
+                      "heading_deg: 270\n")
     options = ["--track", "--attitude-prior", "0,0,20", "--merge", "none",
-               "--no-second-look"]
+               "--no-second-look", "--survey", str(survey)]
     records = cli_poses(CAMERA, LAYOUT, rendered["bgr8"], *options)
     poser = dockbench.LightPoser(camera, layout, track=True, attitude_prior=(0, 0, 20),
-                                 merge="none", second_look=False)
+                                 merge="none", second_look=False, survey=str(survey))
+    fixes = 0
     for path, record in zip(frames_of(rendered["bgr8"]), records):
         frame = poser.process(dockbench.read_image(path))
         assert frame.tracking == record["tracking"]
         assert_frame_is_the_commands(frame, record, poser.layout.ids)
+        assert (frame.navigation is None) == ("navigation" not in record)
+        if frame.navigation is not None:
+            fixes += 1
+            for key in ("latitude_deg", "longitude_deg", "depth_m"):
+                assert frame.navigation[key] == record["navigation"][key]
+    assert fixes >= 3
+    with pytest.raises(ValueError, match="no-such-survey.yaml"):
+        dockbench.LightPoser(camera, layout, survey=str(tmp_path / "no-such-survey.yaml"))
 
 
 def test_the_image_is_read_in_any_memory_order(rendered):

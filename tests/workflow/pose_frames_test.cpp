@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "dockbench/pose/synthetic.h"
@@ -49,24 +51,18 @@ std::size_t CsvFields(const std::string& line) {
 TEST(PoseFrames, EachBadOptionIsRefusedByItsName) {
   const CameraModel camera = FixtureCamera();
   const Layout layout = FixtureLayout("ring8_distinguished");
-  const auto refused = [&](FramePoseOptions o) {
+  const auto refused = [&](PoseOptions o) {
     std::string error;
     EXPECT_FALSE(FramePoser::Create(camera, layout, o, &error));
     return error;
   };
-  FramePoseOptions o;
+  PoseOptions o;
   o.roi = {1200, 0, 200, 100};
   EXPECT_EQ(refused(o), "--roi: 200x100+1200+0 is not inside the 1280x960 image");
   o.roi = {0, 0, 10};
   EXPECT_EQ(refused(o), "--roi: expected X,Y,WIDTH,HEIGHT");
   o = {};
-  o.merge = "median";
-  EXPECT_EQ(refused(o), "--merge: unknown method 'median' (distance, kmeans, none)");
-  o = {};
-  o.field = "top";
-  EXPECT_EQ(refused(o), "--field: unknown field 'top' (frame, even, odd)");
-  o = {};
-  o.colour_key = "layout";  // the ring's lights have no colour
+  o.colour_key = lights::ColourKeyChoice::kLayout;  // the ring's lights have no colour
   EXPECT_EQ(refused(o).rfind("--colour-key: ", 0), 0u);
   o = {};
   o.threshold_percent = -5.0;
@@ -81,11 +77,11 @@ TEST(PoseFrames, EachBadOptionIsRefusedByItsName) {
 TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   const CameraModel camera = FixtureCamera();
   const Layout layout = FixtureLayout("ring8_distinguished");
-  FramePoseOptions o;
-  o.channel = "blue";
+  PoseOptions o;
+  o.channel = lights::ChannelMode::kBlue;
   o.threshold_window_px = 120;
   o.threshold_percent = 25.0;
-  o.merge = "none";
+  o.merge = lights::MergeMethod::kNone;
   o.roi = {10, 20, 300, 200};
   o.centroid_sigma_px = 0.3;
   o.layout_sigma_mm = 15.0;
@@ -94,7 +90,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   std::string error;
   const auto p = PipelineOptionsOf(camera, layout, o, &error);
   ASSERT_TRUE(p) << error;
-  EXPECT_EQ(p->detector.channel.mode, "blue");
+  EXPECT_EQ(p->detector.channel.mode, lights::ChannelMode::kBlue);
   EXPECT_EQ(p->detector.threshold.window_px, 120);
   EXPECT_EQ(p->detector.threshold.percent, 25.0);
   EXPECT_EQ(p->detector.merge, lights::MergeMethod::kNone);
@@ -105,17 +101,22 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   EXPECT_EQ(p->match.attitude_prior->roll_deg, -3.0);
   EXPECT_TRUE(p->track);
   o = {};
-  o.merge = "median";
+  o.roi = {0, 0, 0, 10};
   EXPECT_FALSE(PipelineOptionsOf(camera, layout, o, &error));
-  EXPECT_EQ(error, "--merge: unknown method 'median' (distance, kmeans, none)");
+  EXPECT_EQ(error.rfind("--roi: ", 0), 0u) << error;
 }
 
 TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   const Layout layout = FixtureLayout("ring8_distinguished");
-  FramePoseOptions o;
+  PoseOptions o;
   o.track = true;
-  o.survey = navigation::StationSurvey{36.06, 120.32, 12.5,
-                                       navigation::CompassReading{270.0, 0.0, 0.0}};
+  const navigation::StationSurvey survey{36.06, 120.32, 12.5,
+                                        navigation::CompassReading{270.0, 0.0, 0.0}};
+  const std::filesystem::path survey_file =
+      std::filesystem::path(::testing::TempDir()) / "pose_frames_survey.yaml";
+  std::ofstream(survey_file) << "latitude_deg: 36.06\nlongitude_deg: 120.32\n"
+                                "depth_m: 12.5\nheading_deg: 270\n";
+  o.survey_path = survey_file.string();
   std::string error;
   auto poser = FramePoser::Create(FixtureCamera(), layout, o, &error);
   ASSERT_TRUE(poser) << error;
@@ -152,7 +153,7 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
     EXPECT_LT((best.translation - truth.translation).norm(), 0.005 * ranges[i]);
     ASSERT_TRUE(f.navigation);
     const navigation::NavigationFix truth_fix =
-        navigation::CameraNavigationFix(*o.survey, truth.Inverse().translation);
+        navigation::CameraNavigationFix(survey, truth.Inverse().translation);
     EXPECT_NEAR(f.navigation->depth_m, truth_fix.depth_m, 0.005 * ranges[i] / 1000.0);
     EXPECT_LT((f.navigation->ned_from_station_m - truth_fix.ned_from_station_m).norm(),
               0.005 * ranges[i] / 1000.0);
@@ -195,10 +196,10 @@ TEST(PoseFrames, EachDetectorChoiceStillPosesARenderedFrame) {
   const cv::Mat image =
       render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{})
           .image;
-  std::vector<FramePoseOptions> choices(5);
-  choices[0].merge = "kmeans";  // the paper's merging, as many clusters as lights
-  choices[1].merge = "none";
-  choices[2].channel = "max";
+  std::vector<PoseOptions> choices(5);
+  choices[0].merge = lights::MergeMethod::kKMeans;  // the paper's merging, as many clusters as lights
+  choices[1].merge = lights::MergeMethod::kNone;
+  choices[2].channel = lights::ChannelMode::kMax;
   choices[3].roi = {200, 100, 900, 760};
   choices[4].threshold_window_px = 64;
   choices[4].threshold_percent = 20.0;
@@ -222,8 +223,8 @@ TEST(PoseFrames, AFieldIsPosedWithTheFieldsCamera) {
   const Rigid3d truth = Approach(5000.0);
   const cv::Mat frame =
       render::RenderStation(camera, layout, truth, render::RenderOptions{}).image;
-  FramePoseOptions o;
-  o.field = "even";
+  PoseOptions o;
+  o.field = VideoField::kEven;
   std::string error;
   auto poser = FramePoser::Create(camera, layout, o, &error);
   ASSERT_TRUE(poser) << error;

@@ -34,9 +34,11 @@ struct Frames {
 
 TEST(PosePixels, EachSolverPosesEveryFrameInOrderWithItsName) {
   const Frames f;
-  for (const std::string solver : {"dockbench", "opencv-sqpnp"}) {
-    PixelPoseOptions o;
-    o.solver = solver;
+  for (const PoseSolver choice : {PoseSolver::kDockbench, PoseSolver::kOpenCvSqpnp}) {
+    PoseOptions request;
+    request.solver = choice;
+    const PixelPoseOptions o = PixelPoseOptionsOf(request);
+    const std::string solver = PoseSolverName(choice);
     std::string error;
     const auto records =
         PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error);
@@ -60,11 +62,6 @@ TEST(PosePixels, RefusalsNameTheOptionOrTheFrameAndId) {
   Frames f;
   std::string error;
   PixelPoseOptions o;
-  o.solver = "opencv-magic";
-  EXPECT_FALSE(
-      PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));
-  EXPECT_EQ(error.rfind("--solver: unknown solver 'opencv-magic'", 0), 0u) << error;
-  o = PixelPoseOptions{};
   o.axis_pair_ids = {1};
   EXPECT_FALSE(
       PosePixelFrames(f.camera, f.layout, f.frames, o, "px.csv", "ring.yaml", &error));

@@ -19,7 +19,7 @@ using nlohmann::json;
 
 std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
                                                       const Layout& layout,
-                                                      const FramePoseOptions& options,
+                                                      const PoseOptions& options,
                                                       std::string* error) {
   FramePipelineOptions o;
   o.detector.channel.mode = options.channel;
@@ -30,14 +30,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
     *error = "--colour-key: " + why;
     return std::nullopt;
   }
-  if (options.merge == "none") {
-    o.detector.merge = lights::MergeMethod::kNone;
-  } else if (options.merge == "kmeans") {
-    o.detector.merge = lights::MergeMethod::kKMeans;
-  } else if (options.merge != "distance") {
-    *error = "--merge: unknown method '" + options.merge + "' (distance, kmeans, none)";
-    return std::nullopt;
-  }
+  o.detector.merge = options.merge;
   if (!options.roi.empty()) {
     const auto& r = options.roi;
     if (r.size() != 4) {
@@ -65,37 +58,37 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
 
 std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                                              const Layout& layout,
-                                             const FramePoseOptions& options,
+                                             const PoseOptions& options,
                                              std::string* error) {
   const std::optional<FramePipelineOptions> o =
       PipelineOptionsOf(camera, layout, options, error);
   if (!o) return std::nullopt;
-  int parity = -1;
-  if (options.field == "even") {
-    parity = 0;
-  } else if (options.field == "odd") {
-    parity = 1;
-  } else if (options.field != "frame") {
-    *error = "--field: unknown field '" + options.field + "' (frame, even, odd)";
-    return std::nullopt;
+  std::optional<navigation::StationSurvey> survey;
+  if (!options.survey_path.empty()) {
+    survey = navigation::ReadStationSurveyFile(options.survey_path, error);
+    if (!survey) return std::nullopt;
   }
+  const int parity = options.field == VideoField::kEven  ? 0
+                     : options.field == VideoField::kOdd ? 1
+                                                         : -1;
+  const std::string field = VideoFieldName(options.field);
   // Interlaced video: one field, with the camera of that field.
   CameraModel pipeline_camera = parity >= 0 ? lights::FieldCamera(camera, parity) : camera;
   if (parity >= 0 && pipeline_camera.height_px < 1) {
-    *error = "--field " + options.field + ": the camera's images have " +
-             std::to_string(camera.height_px) + " row(s): no " + options.field + " field";
+    *error = "--field " + field + ": the camera's images have " +
+             std::to_string(camera.height_px) + " row(s): no " + field + " field";
     return std::nullopt;
   }
   auto pipeline = FramePipeline::Create(pipeline_camera, layout, *o, error);
   if (!pipeline) {
     if (parity >= 0)
-      *error = "--field " + options.field + " (a " + std::to_string(camera.width_px) +
+      *error = "--field " + field + " (a " + std::to_string(camera.width_px) +
                " x " + std::to_string(pipeline_camera.height_px) + " field of the " +
                std::to_string(camera.width_px) + " x " +
                std::to_string(camera.height_px) + " camera): " + *error;
     return std::nullopt;
   }
-  return FramePoser(camera, std::move(pipeline_camera), layout, options,
+  return FramePoser(camera, std::move(pipeline_camera), layout, options, std::move(survey),
                     std::move(*pipeline), parity);
 }
 
@@ -129,9 +122,9 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
   for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
     if (pose.lights.match.best.blob_of_light[l] >= 0)
       pose.matched_ids.push_back(layout_.landmarks[l].id);
-  if (options_.survey && !pose.lights.match.estimate.candidates.empty())
+  if (survey_ && !pose.lights.match.estimate.candidates.empty())
     pose.navigation = navigation::CameraNavigationFix(
-        *options_.survey,
+        *survey_,
         pose.lights.match.estimate.candidates[0].cam_from_station.Inverse().translation);
   return pose;
 }

@@ -2,23 +2,30 @@
 
 namespace dockbench::workflow {
 
-bool CheckPixelPoseOptions(const PixelPoseOptions& options,
-                           std::optional<peer::OpenCvPnpMethod>* opencv_method,
-                           std::string* error) {
+PixelPoseOptions PixelPoseOptionsOf(const PoseOptions& p) {
+  PixelPoseOptions o;
+  PoseEstimatorOptions& e = o.estimator;
+  e.refine = p.refine;
+  e.add_planar_flip_candidates = p.flip;
+  e.pixel_sigma_px = p.pixel_sigma_px;
+  e.consistency_gate_sigmas = p.consistency_gate;
+  e.refine_options.loss = p.loss;
+  e.refine_options.loss_scale_px = p.loss_scale_px;
+  e.refine_options.attitude_prior = p.attitude_prior;
+  // The prior is weighed against the pixels' stated noise when there is one.
+  if (p.attitude_prior && p.pixel_sigma_px > 0.0)
+    e.refine_options.prior_pixel_sigma_px = p.pixel_sigma_px;
+  o.opencv_method = OpenCvMethodOf(p.solver);
+  o.opencv_refine_lm = p.opencv_refine_lm;
+  o.axis_pair_ids = p.axis_pair_ids;
+  return o;
+}
+
+bool CheckPixelPoseOptions(const PixelPoseOptions& options, std::string* error) {
   std::string why;
   if (!options.estimator.Validate(&why)) {
     *error = "options: " + why;
     return false;
-  }
-  opencv_method->reset();
-  if (options.solver != "dockbench") {
-    if (options.solver.rfind("opencv-", 0) == 0)
-      *opencv_method = peer::ParseOpenCvPnpMethod(options.solver.substr(7));
-    if (!*opencv_method) {
-      *error = "--solver: unknown solver '" + options.solver +
-               "' (dockbench, opencv-iterative, opencv-epnp, opencv-sqpnp, opencv-ippe)";
-      return false;
-    }
   }
   if (!options.axis_pair_ids.empty() && options.axis_pair_ids.size() != 2) {
     *error = "--axis-pair: expected two landmark ids ID1,ID2";
@@ -31,8 +38,8 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
     const CameraModel& camera, const Layout& layout,
     const std::vector<io::FrameObservation>& frames, const PixelPoseOptions& options,
     const std::string& source, const std::string& layout_name, std::string* error) {
-  std::optional<peer::OpenCvPnpMethod> method;
-  if (!CheckPixelPoseOptions(options, &method, error)) return std::nullopt;
+  if (!CheckPixelPoseOptions(options, error)) return std::nullopt;
+  const std::optional<peer::OpenCvPnpMethod> method = options.opencv_method;
   std::vector<io::PoseRecord> records;
   records.reserve(frames.size());
   for (const auto& frame : frames) {

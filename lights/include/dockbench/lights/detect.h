@@ -63,6 +63,8 @@ enum class MergeMethod {
   // on the centroids (flux-weighted) into expected_lights clusters.
   kKMeans,
 };
+// "none", "distance", "kmeans".
+const char* MergeMethodName(MergeMethod method);
 
 // Colour keying, for coloured lights beside bright neutral clutter (a white
 // funnel, sunlit sand, a rim glint): a pixel belongs to a light when the

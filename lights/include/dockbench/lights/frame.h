@@ -74,9 +74,13 @@ struct FrameResult {
 // The colour every light of the layout has, when it is one a colour key
 // knows (blue, green, red); empty otherwise.
 std::string LayoutLightColour(const Layout& layout);
-// A user's colour-key choice: "off", "layout" (LayoutLightColour, an error
-// when the layout has none) or a colour name, into the detector's options.
-bool ChooseColourKey(const std::string& choice, const Layout& layout,
+// A user's colour-key choice: off, the layout's (LayoutLightColour, an error
+// when the layout has none) or a colour.
+enum class ColourKeyChoice { kOff, kLayout, kBlue, kGreen, kRed };
+// "off", "layout", "blue", "green", "red".
+const char* ColourKeyChoiceName(ColourKeyChoice choice);
+// The choice into the detector's options.
+bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout,
                      ColourKeyOptions* key, std::string* error);
 
 // One field of an interlaced frame: rows parity, parity + 2, ... (parity 0:

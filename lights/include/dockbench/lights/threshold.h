@@ -12,10 +12,14 @@
 
 namespace dockbench::lights {
 
-// Which single channel the detector works on.
+// Which single channel the detector works on: auto is gray for gray images,
+// weights for colour; max is the largest channel.
+enum class ChannelMode { kAuto, kGray, kBlue, kGreen, kRed, kMax, kWeights };
+// "auto", "gray", "blue", "green", "red", "max", "weights".
+const char* ChannelModeName(ChannelMode mode);
+
 struct ChannelSelection {
-  // "gray", "blue", "green", "red", "max" (largest channel) or "weights".
-  std::string mode = "auto";  // auto: gray for gray images, weights for colour
+  ChannelMode mode = ChannelMode::kAuto;
   // (B, G, R) weights for mode "weights"/"auto" on a colour image: suited to
   // blue and green LEDs under water, where red carries mostly background.
   Eigen::Vector3d weights_bgr = Eigen::Vector3d(0.5, 0.4, 0.1);

@@ -1,8 +1,8 @@
 // Pose from camera frames, the workflow `dockbench pose --image / --images /
 // --video` runs: per frame, take the field (interlaced video), detect and
 // match the lights (frame.h), track, and add the camera's navigation fix
-// when the station's survey is known. One options struct holds every
-// image-mode option, so an option a caller can set is one that acts.
+// when the station's survey is known. The options are the request's
+// (pose_request.h), those of camera frames.
 #pragma once
 
 #include <functional>
@@ -19,34 +19,17 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
+#include "dockbench/workflow/pose_request.h"
 
 namespace dockbench::workflow {
 
-// Each field is the command-line option of the same name (pose --help).
-struct FramePoseOptions {
-  std::string channel = "auto";  // auto, gray, blue, green, red, max, weights
-  int threshold_window_px = 0;   // Bradley-Roth window; 0: image size / 8
-  double threshold_percent = 15.0;
-  std::string merge = "distance";  // distance, kmeans, none
-  std::string colour_key = "off";  // off, layout, blue, green, red
-  // Region of interest {x, y, width, height} inside the image; empty: all.
-  std::vector<int> roi;
-  double centroid_sigma_px = 0.0;  // 0: each blob's own estimate
-  double layout_sigma_mm = 0.0;    // how well the layout is known
-  std::optional<AttitudePrior> attitude_prior;
-  bool track = false;
-  bool second_look = true;      // off: --no-second-look
-  std::string field = "frame";  // frame, even, odd (interlaced video)
-  std::optional<navigation::StationSurvey> survey;
-};
-
-// The pipeline's options from the command line's (all but field and survey,
+// The pipeline's options from the request's (all but field and survey,
 // which FramePoser applies around the pipeline); nullopt with *error naming
 // the option otherwise. The layout fit (layout_fit.h) takes the same.
 std::optional<lights::FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
-                                                      const Layout& layout,
-                                                      const FramePoseOptions& options,
-                                                      std::string* error);
+                                                              const Layout& layout,
+                                                              const PoseOptions& options,
+                                                              std::string* error);
 
 // One frame's outcome.
 struct FramePose {
@@ -61,10 +44,9 @@ struct FramePose {
 class FramePoser {
  public:
   // Errors name the option: "--roi: 200x100+1200+0 is not inside the
-  // 1280x960 image", "--merge: unknown method ...".
+  // 1280x960 image"; the survey file's own errors as io's readers say them.
   static std::optional<FramePoser> Create(const CameraModel& camera, const Layout& layout,
-                                          const FramePoseOptions& options,
-                                          std::string* error);
+                                          const PoseOptions& options, std::string* error);
   // `image` as read (a full frame; the field is taken here). A non-empty
   // read_error (the reader's) gives status "invalid_image" and that message.
   // pipeline_image, when given, receives the image the pipeline saw (the
@@ -75,20 +57,23 @@ class FramePoser {
   // The camera the pipeline poses with: the field's with field even or odd.
   const CameraModel& pipeline_camera() const { return pipeline_camera_; }
   const Layout& layout() const { return layout_; }
-  const FramePoseOptions& options() const { return options_; }
+  const PoseOptions& options() const { return options_; }
 
  private:
   FramePoser(CameraModel camera, CameraModel pipeline_camera, Layout layout,
-             FramePoseOptions options, lights::FramePipeline pipeline, int field_parity)
+             PoseOptions options, std::optional<navigation::StationSurvey> survey,
+             lights::FramePipeline pipeline, int field_parity)
       : camera_(std::move(camera)),
         pipeline_camera_(std::move(pipeline_camera)),
         layout_(std::move(layout)),
         options_(std::move(options)),
+        survey_(std::move(survey)),
         pipeline_(std::move(pipeline)),
         field_parity_(field_parity) {}
   CameraModel camera_, pipeline_camera_;
   Layout layout_;
-  FramePoseOptions options_;
+  PoseOptions options_;
+  std::optional<navigation::StationSurvey> survey_;
   lights::FramePipeline pipeline_;
   int field_parity_ = -1;
 };

@@ -14,27 +14,27 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_request.h"
 
 namespace dockbench::workflow {
 
+// The solvers' settings of a run.
 struct PixelPoseOptions {
   // dockbench's solver (ignored with an OpenCV one).
   PoseEstimatorOptions estimator;
-  // "dockbench", or "opencv-iterative", "opencv-epnp", "opencv-sqpnp",
-  // "opencv-ippe".
-  std::string solver = "dockbench";
+  std::optional<peer::OpenCvPnpMethod> opencv_method;  // nullopt: dockbench's
   bool opencv_refine_lm = false;  // cv::solvePnPRefineLM after an OpenCV solver
   // Two landmark ids that RPnP takes as its axis, in every frame; empty:
   // RPnP's own choice.
   std::vector<int> axis_pair_ids;
 };
 
-// false and *error (naming the option: "options: ...", "--solver: ...",
-// "--axis-pair: ...") when the options cannot act; *opencv_method is the
-// OpenCV solver chosen, nullopt for dockbench's.
-bool CheckPixelPoseOptions(const PixelPoseOptions& options,
-                           std::optional<peer::OpenCvPnpMethod>* opencv_method,
-                           std::string* error);
+// The request's options (pose_request.h) as the solvers take them.
+PixelPoseOptions PixelPoseOptionsOf(const PoseOptions& options);
+
+// false and *error (naming the option: "options: ...", "--axis-pair: ...")
+// when the options cannot act.
+bool CheckPixelPoseOptions(const PixelPoseOptions& options, std::string* error);
 
 // One record per frame, in order. nullopt and *error when a frame names a
 // landmark id the layout does not have ("<source>: frame 'f': landmark id 9

@@ -1,0 +1,72 @@
+// A job's option table (workflow/option_table.h) as CLI11 flags: each entry
+// becomes one flag with its help and default, which sets the options
+// through the table's own setter (python/option_keywords.h does the same
+// for keywords), so neither front-end maps an option by hand.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dockbench/workflow/option_table.h"
+
+namespace dockbench {
+
+// only: the flags to add (a command that runs part of a job); empty: all.
+template <class Options>
+void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
+                    std::shared_ptr<Options> options,
+                    const std::vector<std::string>& only = {}) {
+  using workflow::OptionKind;
+  using workflow::OptionValue;
+  const Options defaults{};
+  for (const auto& entry : table) {
+    if (!only.empty() && std::find(only.begin(), only.end(), entry.flag) == only.end())
+      continue;
+    const auto* e = &entry;  // the table outlives the command
+    auto apply = [e, options](const OptionValue& value) {
+      std::string error;
+      if (!workflow::ApplyOption(*e, value, false, options.get(), &error))
+        throw InputError(error);
+    };
+    CLI::Option* flag = nullptr;
+    switch (e->kind) {
+      case OptionKind::kSwitch:
+        cmd->add_flag_callback(
+            e->flag, [apply, e] { apply(e->switch_sets); }, e->help);
+        continue;
+      case OptionKind::kInt:
+        flag = cmd->add_option_function<int>(
+            e->flag, [apply](const int& v) { apply(v); }, e->help);
+        break;
+      case OptionKind::kReal:
+        flag = cmd->add_option_function<double>(
+            e->flag, [apply](const double& v) { apply(v); }, e->help);
+        break;
+      case OptionKind::kText:
+      case OptionKind::kChoice:
+        flag = cmd->add_option_function<std::string>(
+            e->flag, [apply](const std::string& v) { apply(v); }, e->help);
+        break;
+      case OptionKind::kInts:
+        flag = cmd->add_option_function<std::vector<int>>(
+                      e->flag, [apply](const std::vector<int>& v) { apply(v); }, e->help)
+                   ->delimiter(',');
+        break;
+      case OptionKind::kReals:
+        flag = cmd->add_option_function<std::vector<double>>(
+                      e->flag, [apply](const std::vector<double>& v) { apply(v); },
+                      e->help)
+                   ->delimiter(',');
+        break;
+    }
+    if (e->count > 0) flag->expected(e->count);
+    const std::string shown = workflow::OptionValueText(e->get(defaults));
+    if (!shown.empty()) flag->default_str(shown);
+  }
+}
+
+}  // namespace dockbench
