@@ -1,27 +1,22 @@
-// `dockbench pose`: poses from landmark pixels, frame by frame.
+// `dockbench pose`: the flags of its request (workflow/pose_request.h), the
+// frame source, and the staging of what the job returns.
 #include <unistd.h>
 
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
-#include <map>
-#include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
-#include "dockbench/io/file_util.h"
 #include "dockbench/io/json_text.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/observations_io.h"
 #include "dockbench/io/pose_writer.h"
-#include "dockbench/workflow/pose_frames.h"
 #include "dockbench/lights/sequence_report.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_frames.h"
 #include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
-#include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_run.h"
 #include "frame_source.h"
 #include "option_flags.h"
 #include "outputs.h"
@@ -87,81 +82,54 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error);
   if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
-  std::string output = format == "csv" ? workflow::FramePoseCsvHeader() : "";
-  const bool progress = !a.quiet && ::isatty(STDERR_FILENO);
+  workflow::CameraFramesRunSettings settings;
+  settings.format =
+      format == "csv" ? workflow::PoseOutputFormat::kCsv : workflow::PoseOutputFormat::kJson;
+  settings.all_candidates = a.all_candidates;
+  settings.annotate = !a.annotate_dir.empty();
+  settings.keep_sequence = !a.report_dir.empty();
+  settings.single_image = !a.image_path.empty();
+  settings.frames_are_files = a.video_path.empty();
+  settings.camera_path = a.request.camera_path;
   std::string annotate_staging;  // made at the first annotated frame
-  int count = 0;
-  std::string wrong_camera;  // the first frame is not the camera's size
-  const io::FrameReader next = [&](std::string* id, cv::Mat* image, std::string* why) {
-    if (!source.Next(id, image, why)) return false;
-    ++count;
-    // A camera file of other images is the user's mistake, said at once
-    // rather than as invalid_image on every frame; a later frame of another
-    // size is that frame's problem (invalid_image, the run goes on).
-    if (count == 1 && why->empty() && !image->empty() &&
-        (image->cols != camera.width_px || image->rows != camera.height_px)) {
-      wrong_camera = *id + ": the image is " + std::to_string(image->cols) + " x " +
-                     std::to_string(image->rows) + " px, the camera file " +
-                     a.request.camera_path + " is for " + std::to_string(camera.width_px) +
-                     " x " + std::to_string(camera.height_px) +
-                     " px: give the camera of these images";
-      return false;
-    }
-    if (progress)
-      *context->err << "\rframe " << count
-                    << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
-                    << std::flush;
-    return true;
+  const workflow::AnnotatedFrameSink annotated =
+      [&](const std::string& name, const std::vector<unsigned char>& png, std::string* why) {
+        if (annotate_staging.empty())
+          annotate_staging = outputs->StagingFolder(a.annotate_dir);
+        std::ofstream file(std::filesystem::path(annotate_staging) / name, std::ios::binary);
+        file.write(reinterpret_cast<const char*>(png.data()),
+                   static_cast<std::streamsize>(png.size()));
+        if (file.flush()) return true;
+        *why = a.annotate_dir + ": cannot write " + name + " (disk full?)";
+        return false;
+      };
+  const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
+  const workflow::FrameProgress progress = [&](int frames) {
+    *context->err << "\rframe " << frames
+                  << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
+                  << std::flush;
   };
-  JsonLine json_line{context->err};
-  std::map<std::string, int> statuses;
-  const auto start = std::chrono::steady_clock::now();
-  const workflow::FramePoseSink write = [&](const workflow::FramePose& pose,
-                                          const cv::Mat& image, std::string* why) {
-    ++statuses[lights::FrameStatusName(pose.lights.status)];
-    // One image that cannot be read is the run's error, not a frame's.
-    if (!a.image_path.empty() &&
-        pose.lights.status == lights::FrameStatus::kInvalidImage) {
-      *why = pose.lights.message;
-      return false;
-    }
-    output += (format == "csv" ? workflow::FramePoseCsvRow(pose)
-                               : json_line(workflow::FramePoseJson(
-                                     pose, layout, a.all_candidates,
-                                     a.request.options.track))) +
-              "\n";
-    if (a.annotate_dir.empty() || image.empty()) return true;
-    std::vector<unsigned char> png;
-    cv::imencode(
-        ".png",
-        workflow::AnnotateFrame(image, poser->pipeline_camera(), layout, pose.lights), png);
-    std::string name = a.video_path.empty()
-                           ? std::filesystem::path(pose.frame).stem().string()
-                           : pose.frame;
-    for (char& c : name)
-      if (c == '/' || c == ':') c = '_';
-    if (annotate_staging.empty())
-      annotate_staging = outputs->StagingFolder(a.annotate_dir);
-    const std::string path =
-        (std::filesystem::path(annotate_staging) / (name + ".png")).string();
-    std::ofstream file(path, std::ios::binary);
-    file.write(reinterpret_cast<const char*>(png.data()),
-               static_cast<std::streamsize>(png.size()));
-    if (!file.flush()) {
-      *why = a.annotate_dir + ": cannot write " + name + ".png (disk full?)";
-      return false;
-    }
-    return true;
-  };
-  const workflow::FramesResult run =
-      workflow::PoseFrames(*poser, next, write, !a.report_dir.empty());
-  if (progress) *context->err << "\n";
-  if (!wrong_camera.empty()) throw InputError(wrong_camera);
-  if (run.status == workflow::FramesStatus::kStopped) throw InputError(run.message);
-  if (run.status == workflow::FramesStatus::kNoFrames)
-    throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
-                     ": no frame could be read (not a video OpenCV can decode?)");
-  outputs->Stage(a.output_path, output);
+  const workflow::CameraFramesRun run = workflow::PoseCameraFrames(
+      *poser,
+      [&](std::string* id, cv::Mat* image, std::string* why) {
+        return source.Next(id, image, why);
+      },
+      settings, annotated, show_progress ? progress : workflow::FrameProgress{});
+  if (show_progress) *context->err << "\n";
+  if (run.replaced_invalid_utf8)
+    *context->err << "dockbench: note: a frame name is not UTF-8: the JSON output writes "
+                     "its invalid bytes as U+FFFD\n";
+  switch (run.status) {
+    case workflow::CameraFramesRunStatus::kOk:
+      break;
+    case workflow::CameraFramesRunStatus::kWrongCamera:
+    case workflow::CameraFramesRunStatus::kStopped:
+      throw InputError(run.message);
+    case workflow::CameraFramesRunStatus::kNoFrames:
+      throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
+                       ": no frame could be read (not a video OpenCV can decode?)");
+  }
+  outputs->Stage(a.output_path, run.output);
   if (!a.report_dir.empty()) {
     const std::string title =
         "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
@@ -171,16 +139,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   }
   outputs->Commit();
   // What the run found, in one line, terminal or not (a log, a script).
-  if (a.quiet) return;
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::ostringstream line;
-  line << "pose: " << run.frames << " frame(s) in " << std::fixed << std::setprecision(2)
-       << seconds << " s:";
-  for (const auto& [status, n] : statuses) line << " " << status << " " << n << ",";
-  std::string text = line.str();
-  text.pop_back();
-  *context->err << text << "\n";
+  if (!a.quiet) *context->err << run.Summary() << "\n";
 }
 
 void RunPose(PoseArgs& a, CommandContext* context) {

@@ -6,6 +6,7 @@ add_library(dockbench_workflow
   src/pose_frames.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp
+  src/pose_run.cpp
 )
 add_library(dockbench::workflow ALIAS dockbench_workflow)
 target_include_directories(dockbench_workflow PUBLIC
@@ -15,5 +16,5 @@ set_target_properties(dockbench_workflow PROPERTIES EXPORT_NAME workflow)
 target_link_libraries(dockbench_workflow
   PUBLIC dockbench::lights dockbench::peer dockbench::navigation dockbench::io dockbench::pose
          opencv_core
-  PRIVATE opencv_imgproc $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_workflow)

@@ -1,6 +1,7 @@
 // Pose from frames as a library call (pose_frames.h): the options, the frame
 // loop and its writers, on rendered frames with known truth.
 #include "dockbench/workflow/pose_frames.h"
+#include "dockbench/workflow/pose_run.h"
 
 #include <gtest/gtest.h>
 
@@ -279,6 +280,79 @@ TEST(PoseFrames, TheWritersPrintWhatWasMeasured) {
       AnnotateFrame(rendered.image, poser->pipeline_camera(), layout, f.lights);
   EXPECT_EQ(drawn.type(), CV_8UC3);
   EXPECT_EQ(drawn.size(), rendered.image.size());
+}
+
+// The whole camera-frames run (pose_run.h): output lines, annotated frames
+// by name, the first frame's size checked against the camera, the summary.
+TEST(PoseCameraFrames, RunsEveryFrameIntoTheOutputAndNamesTheAnnotatedOnes) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  std::string error;
+  auto poser = FramePoser::Create(FixtureCamera(), layout, PoseOptions{}, &error);
+  ASSERT_TRUE(poser) << error;
+  CameraFramesRunSettings settings;
+  settings.annotate = true;
+  settings.keep_sequence = true;
+  std::vector<std::string> drawn;
+  const AnnotatedFrameSink annotated = [&](const std::string& name,
+                                           const std::vector<unsigned char>& png,
+                                           std::string*) {
+    EXPECT_GT(png.size(), 1000u);
+    drawn.push_back(name);
+    return true;
+  };
+  int progress = 0;
+  const CameraFramesRun run =
+      PoseCameraFrames(*poser, RenderedFrames(layout, {3000.0, 0.0, 3200.0}), settings,
+                       annotated, [&](int n) { progress = n; });
+  ASSERT_TRUE(run.ok()) << run.message;
+  EXPECT_EQ(run.frames, 3);
+  EXPECT_EQ(progress, 3);
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 3);
+  EXPECT_EQ(drawn, (std::vector<std::string>{"frame1.png", "frame3.png"}));
+  EXPECT_EQ(run.sequence.size(), 3u);
+  EXPECT_EQ(run.frames_by_status.at("ok"), 2);
+  EXPECT_EQ(run.frames_by_status.at("invalid_image"), 1);
+  EXPECT_EQ(run.pipeline_ms.size(), 2u);  // the unreadable frame has no time
+  EXPECT_EQ(run.Summary().rfind("pose: 3 frame(s) in ", 0), 0u) << run.Summary();
+  EXPECT_NE(run.Summary().find("): invalid_image 1, ok 2"), std::string::npos)
+      << run.Summary();
+  // CSV: the header, then a row a frame.
+  settings = {};
+  settings.format = PoseOutputFormat::kCsv;
+  auto csv_poser = FramePoser::Create(FixtureCamera(), layout, PoseOptions{}, &error);
+  const CameraFramesRun csv =
+      PoseCameraFrames(*csv_poser, RenderedFrames(layout, {3000.0}), settings);
+  EXPECT_EQ(csv.output.rfind(FramePoseCsvHeader(), 0), 0u);
+  EXPECT_EQ(std::count(csv.output.begin(), csv.output.end(), '\n'), 2);
+}
+
+TEST(PoseCameraFrames, AWrongCameraAnUnreadableSingleImageAndNoFramesStopTheRun) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  CameraModel small = FixtureCamera();
+  small.width_px /= 2;
+  small.height_px /= 2;
+  small.cx_px /= 2;
+  small.cy_px /= 2;
+  std::string error;
+  auto poser = FramePoser::Create(small, layout, PoseOptions{}, &error);
+  ASSERT_TRUE(poser) << error;
+  CameraFramesRunSettings settings;
+  settings.camera_path = "half.yaml";
+  const CameraFramesRun wrong =
+      PoseCameraFrames(*poser, RenderedFrames(layout, {3000.0}), settings);
+  EXPECT_EQ(wrong.status, CameraFramesRunStatus::kWrongCamera);
+  EXPECT_EQ(wrong.message,
+            "frame1: the image is 1280 x 960 px, the camera file half.yaml is for 640 x "
+            "480 px: give the camera of these images");
+  EXPECT_TRUE(wrong.output.empty());
+  poser = FramePoser::Create(FixtureCamera(), layout, PoseOptions{}, &error);
+  settings.single_image = true;
+  const CameraFramesRun unreadable =
+      PoseCameraFrames(*poser, RenderedFrames(layout, {0.0}), settings);
+  EXPECT_EQ(unreadable.status, CameraFramesRunStatus::kStopped);
+  EXPECT_EQ(unreadable.message, "frame1: cannot read as an image");
+  const CameraFramesRun none = PoseCameraFrames(*poser, RenderedFrames(layout, {}), {});
+  EXPECT_EQ(none.status, CameraFramesRunStatus::kNoFrames);
 }
 
 }  // namespace

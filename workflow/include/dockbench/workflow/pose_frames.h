@@ -54,6 +54,8 @@ class FramePoser {
   FramePose Process(const std::string& frame, const cv::Mat& image,
                     const std::string& read_error = "",
                     cv::Mat* pipeline_image = nullptr);
+  // The camera of the frames, as given.
+  const CameraModel& camera() const { return camera_; }
   // The camera the pipeline poses with: the field's with field even or odd.
   const CameraModel& pipeline_camera() const { return pipeline_camera_; }
   const Layout& layout() const { return layout_; }

@@ -1,0 +1,124 @@
+#include "dockbench/workflow/pose_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "dockbench/io/json_text.h"
+
+namespace dockbench::workflow {
+
+namespace {
+
+// The annotated frame's file name: a file's stem, or a video's frame name,
+// with no folder separators or drive-like colons.
+std::string AnnotatedName(const std::string& frame, bool frames_are_files) {
+  std::string name =
+      frames_are_files ? std::filesystem::path(frame).stem().string() : frame;
+  for (char& c : name)
+    if (c == '/' || c == ':') c = '_';
+  return name + ".png";
+}
+
+std::string WrongCamera(const std::string& frame, const cv::Mat& image,
+                        const CameraModel& camera, const std::string& camera_path) {
+  return frame + ": the image is " + std::to_string(image.cols) + " x " +
+         std::to_string(image.rows) + " px, the camera file " + camera_path + " is for " +
+         std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px) +
+         " px: give the camera of these images";
+}
+
+}  // namespace
+
+CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
+                                 const CameraFramesRunSettings& settings,
+                                 const AnnotatedFrameSink& annotated,
+                                 const FrameProgress& progress) {
+  CameraFramesRun run;
+  const CameraModel& camera = poser.camera();
+  const Layout& layout = poser.layout();
+  const bool csv = settings.format == PoseOutputFormat::kCsv;
+  if (csv) run.output = FramePoseCsvHeader();
+  const auto start = std::chrono::steady_clock::now();
+  int read = 0;
+  // A camera file of other images is the user's mistake, said at once rather
+  // than as invalid_image on every frame; a later frame of another size is
+  // that frame's problem (invalid_image, the run goes on).
+  const io::FrameReader checked = [&](std::string* id, cv::Mat* image, std::string* why) {
+    if (!next(id, image, why)) return false;
+    ++read;
+    if (read == 1 && why->empty() && !image->empty() &&
+        (image->cols != camera.width_px || image->rows != camera.height_px)) {
+      run.status = CameraFramesRunStatus::kWrongCamera;
+      run.message = WrongCamera(*id, *image, camera, settings.camera_path);
+      return false;
+    }
+    if (progress) progress(read);
+    return true;
+  };
+  const FramePoseSink on_frame = [&](const FramePose& pose, const cv::Mat& image,
+                                     std::string* why) {
+    ++run.frames_by_status[lights::FrameStatusName(pose.lights.status)];
+    // Time of the frames the pipeline ran on (not of those it could not read).
+    if (pose.lights.status != lights::FrameStatus::kInvalidImage)
+      run.pipeline_ms.push_back(pose.lights.detect_ms + pose.lights.match_ms);
+    if (settings.single_image && pose.lights.status == lights::FrameStatus::kInvalidImage) {
+      *why = pose.lights.message;
+      return false;
+    }
+    if (csv) {
+      run.output += FramePoseCsvRow(pose) + "\n";
+    } else {
+      bool replaced = false;
+      run.output += io::JsonText(FramePoseJson(pose, layout, settings.all_candidates,
+                                               poser.options().track),
+                                 -1, &replaced) +
+                    "\n";
+      run.replaced_invalid_utf8 |= replaced;
+    }
+    if (!settings.annotate || !annotated || image.empty()) return true;
+    std::vector<unsigned char> png;
+    cv::imencode(".png", AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights),
+                 png);
+    return annotated(AnnotatedName(pose.frame, settings.frames_are_files), png, why);
+  };
+  const FramesResult frames = PoseFrames(poser, checked, on_frame, settings.keep_sequence);
+  run.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.frames = frames.frames;
+  run.sequence = frames.sequence;
+  if (run.status != CameraFramesRunStatus::kOk) return run;  // the wrong camera
+  if (frames.status == FramesStatus::kStopped) {
+    run.status = CameraFramesRunStatus::kStopped;
+    run.message = frames.message;
+  } else if (frames.status == FramesStatus::kNoFrames) {
+    run.status = CameraFramesRunStatus::kNoFrames;
+    run.message = frames.message;
+  }
+  return run;
+}
+
+std::string CameraFramesRun::Summary() const {
+  std::ostringstream line;
+  line << "pose: " << frames << " frame(s) in " << std::fixed << std::setprecision(2)
+       << seconds << " s";
+  if (frames > 0 && !pipeline_ms.empty()) {
+    std::vector<double> ms = pipeline_ms;
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    const double median = ms[ms.size() / 2];
+    const double worst = *std::max_element(ms.begin(), ms.end());
+    line << std::setprecision(1) << " (" << 1000.0 * seconds / frames
+         << " ms a frame, reading included; detection through pose: median " << median
+         << " ms, worst " << worst << " ms)";
+  }
+  line << ":";
+  for (const auto& [status, n] : frames_by_status) line << " " << status << " " << n << ",";
+  std::string text = line.str();
+  text.pop_back();
+  return text;
+}
+
+}  // namespace dockbench::workflow
