@@ -13,6 +13,7 @@ add_library(dockbench_lights
   src/second_look.cpp
   src/sequence_report.cpp
   src/threshold.cpp
+  src/unseen_lights.cpp
 )
 add_library(dockbench::lights ALIAS dockbench_lights)
 target_include_directories(dockbench_lights PUBLIC

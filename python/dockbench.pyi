@@ -155,7 +155,8 @@ class LightPoser:
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",
-                 second_look: bool = True, survey: Optional[str] = None) -> None: ...
+                 second_look: bool = True, max_unseen_per_seen: float = 0.25,
+                 survey: Optional[str] = None) -> None: ...
     def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
         """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
     @property

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "dockbench/lights/second_look.h"
+#include "dockbench/lights/unseen_lights.h"
 
 namespace dockbench::lights {
 
@@ -20,6 +21,8 @@ const char* FrameStatusName(FrameStatus status) {
       return MatchStatusName(MatchStatus::kNoConsistentAssignment);
     case FrameStatus::kInvalidInput:
       return MatchStatusName(MatchStatus::kInvalidInput);
+    case FrameStatus::kUnseenLights:
+      return MatchStatusName(MatchStatus::kUnseenLights);
     case FrameStatus::kInvalidOptions:
       return DetectionStatusName(DetectionStatus::kInvalidOptions);
     case FrameStatus::kInvalidImage:
@@ -64,6 +67,8 @@ FrameStatus FrameStatusOf(MatchStatus status) {
       return FrameStatus::kNoConsistentAssignment;
     case MatchStatus::kInvalidInput:
       return FrameStatus::kInvalidInput;
+    case MatchStatus::kUnseenLights:
+      return FrameStatus::kUnseenLights;
   }
   return FrameStatus::kInvalidInput;
 }
@@ -280,6 +285,9 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     f.match = matcher_.Match(f.detection.blobs, f.detection.colour,
                              options_.track ? previous_ : std::nullopt);
     if (options_.second_look && f.detection.colour_keyed) SecondLook(image, &f);
+    if (options_.max_unseen_per_seen >= 0.0 && f.match.has_pose())
+      RefuseUnseenLights(camera_, layout_, f.detection.blobs, options_.max_unseen_per_seen,
+                         &f.match);
     f.match_ms = MsSince(t0);
     f.status = FrameStatusOf(f.match.status);
     f.message = f.match.message;

@@ -28,6 +28,8 @@ const char* MatchStatusName(MatchStatus s) {
       return "no_consistent_assignment";
     case MatchStatus::kInvalidInput:
       return "invalid_input";
+    case MatchStatus::kUnseenLights:
+      return "unseen_lights";
   }
   return "unknown";
 }

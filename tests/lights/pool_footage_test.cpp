@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -99,6 +100,47 @@ TEST(PoolFootage, NoPoseFromTheUnlitClipAndPosesFromALitOne) {
   }
   // Measured: all 10 (clip 6101-6130: 30 of 30, docs/pool-footage/index.md).
   EXPECT_GE(ok, 9);
+}
+
+// Negatives: the unlit clip 6001-6030 and the pool's own calibration views
+// (a checkerboard, no station, same camera and water), with the options
+// docs/lights.md recommends, tracked and frame by frame. Before the
+// unseen-lights check two views gave a pose: Image7 `ok` from six white
+// squares, Image6 `ambiguous`.
+TEST(PoolFootage, NoStationWhereThereIsNone) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const std::string views = dir + "/../calibration";
+  std::vector<std::string> negatives;
+  for (int n = 6001; n <= 6030; ++n) negatives.push_back(Frame(dir, n));
+  for (int n = 1; n <= 15; ++n)
+    negatives.push_back(views + "/Image" + std::to_string(n) + ".jpg");
+  for (const bool track : {false, true}) {
+    Pool pool = PoolSetUp();
+    pool.options.track = track;
+    std::string error;
+    auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+    ASSERT_TRUE(pipeline) << error;
+    std::map<std::string, int> statuses;
+    for (const std::string& path : negatives) {
+      const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+      ASSERT_FALSE(image.empty()) << path;
+      const FrameResult f = pipeline->Process(image);
+      ++statuses[FrameStatusName(f.status)];
+      EXPECT_FALSE(f.has_pose()) << path << ": " << FrameStatusName(f.status) << " "
+                                 << f.message;
+    }
+    std::string counts;
+    for (const auto& [status, n] : statuses) counts += " " + status + " " + std::to_string(n);
+    std::cout << "negatives (track " << track << "):" << counts << "\n";
+  }
+  // And the check costs the lit clips nothing: 6101-6130 still all ok.
+  Pool pool = PoolSetUp();
+  std::string error;
+  auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  for (int n = 6101; n <= 6130; ++n)
+    EXPECT_TRUE(pipeline->Process(cv::imread(Frame(dir, n))).ok()) << n;
 }
 
 TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {

@@ -88,6 +88,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   o.layout_sigma_mm = 15.0;
   o.attitude_prior = AttitudePrior{2.0, -3.0, 10.0};
   o.track = true;
+  o.max_unseen_per_seen = 0.5;
   std::string error;
   const auto p = PipelineOptionsOf(camera, layout, o, &error);
   ASSERT_TRUE(p) << error;
@@ -101,6 +102,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   ASSERT_TRUE(p->match.attitude_prior);
   EXPECT_EQ(p->match.attitude_prior->roll_deg, -3.0);
   EXPECT_TRUE(p->track);
+  EXPECT_EQ(p->max_unseen_per_seen, 0.5);
   o = {};
   o.roi = {0, 0, 0, 10};
   EXPECT_FALSE(PipelineOptionsOf(camera, layout, o, &error));

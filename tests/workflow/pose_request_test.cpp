@@ -87,9 +87,9 @@ TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
     }
   }
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
-  // pixels, 12 of camera frames, the attitude prior of both. A new field
+  // pixels, 13 of camera frames, the attitude prior of both. A new field
   // without an entry fails here (and has neither a flag nor a keyword).
-  EXPECT_EQ(PoseOptionTable().size(), 22u);
+  EXPECT_EQ(PoseOptionTable().size(), 23u);
 }
 
 TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {

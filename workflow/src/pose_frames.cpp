@@ -53,6 +53,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
   o.match.attitude_prior = options.attitude_prior;
   o.track = options.track;
   o.second_look = options.second_look;
+  o.max_unseen_per_seen = options.max_unseen_per_seen;
   return o;
 }
 

@@ -154,6 +154,12 @@ void AddCameraFrameOptions(Table* t) {
       "With a colour key: do not look again, where a frame's pose puts a light the "
       "detection missed, for its white core (docs/lights.md, the second look)",
       &O::second_look, false, s));
+  t->push_back(FieldOption(
+      "--max-unseen-per-seen", "max_unseen_per_seen",
+      "A pose that puts more lights in clear view where the image has none than this "
+      "fraction of the lights it matched is not the station: status unseen_lights, no "
+      "pose (docs/lights.md, no station where there is none); negative: no such check",
+      &O::max_unseen_per_seen, s));
   t->push_back(ListOption("--roi", "roi",
                           "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)",
                           &O::roi, 4, s));

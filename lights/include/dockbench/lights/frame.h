@@ -23,6 +23,12 @@ struct FramePipelineOptions {
   // accepts; of an ambiguous result's assignments, the one alone to gain
   // lights so becomes the result. Colour-keyed detection only.
   bool second_look = true;
+  // A station's lights are emitters: one the pose puts in clear view is in
+  // the image. An assignment whose pose puts more unseen lights there than
+  // this fraction of the lights it matched is not the station (a
+  // checkerboard's white squares, a lamp-lit wall) and gives no pose
+  // (status unseen_lights; unseen_lights.h). Negative: no such check.
+  double max_unseen_per_seen = 0.25;
 };
 
 // A frame's outcome: its detection's status when detection failed, else its
@@ -34,6 +40,7 @@ enum class FrameStatus {
   kPartialObservation,      // MatchStatus::kPartialObservation
   kNoConsistentAssignment,  // MatchStatus::kNoConsistentAssignment
   kInvalidInput,            // MatchStatus::kInvalidInput
+  kUnseenLights,            // MatchStatus::kUnseenLights
   kInvalidOptions,          // DetectionStatus::kInvalidOptions
   kInvalidImage,            // DetectionStatus::kInvalidImage (also unreadable)
   kInvalidRoi,              // DetectionStatus::kInvalidRoi

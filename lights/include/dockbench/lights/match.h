@@ -103,6 +103,9 @@ enum class MatchStatus {
   kPartialObservation,  // fewer usable blobs than min_lights: no pose
   kNoConsistentAssignment,
   kInvalidInput,
+  // The best assignment's pose puts lights in clear view that the image
+  // does not show (unseen_lights.h): not the station. No pose.
+  kUnseenLights,
 };
 const char* MatchStatusName(MatchStatus status);
 

@@ -61,6 +61,7 @@ struct PoseOptions {
   double layout_sigma_mm = 0.0;    // how well the layout is known
   bool track = false;
   bool second_look = true;
+  double max_unseen_per_seen = 0.25;  // lights/frame.h; negative: no check
   VideoField field = VideoField::kFrame;
   std::string survey_path;  // the station's survey: a navigation fix per frame
 
