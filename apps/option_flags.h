@@ -57,10 +57,10 @@ void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
                    ->delimiter(',');
         break;
       case OptionKind::kReals:
-        flag = cmd->add_option_function<std::vector<double>>(
-                      e->flag, [apply](const std::vector<double>& v) { apply(v); },
-                      e->help)
-                   ->delimiter(',');
+        flag =
+            cmd->add_option_function<std::vector<double>>(
+                   e->flag, [apply](const std::vector<double>& v) { apply(v); }, e->help)
+                ->delimiter(',');
         break;
     }
     if (e->count > 0) flag->expected(e->count);

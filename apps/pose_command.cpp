@@ -58,12 +58,14 @@ void RefuseOutputOptionsThatWouldNotAct(const PoseArgs& a, const std::string& fo
   const bool pixels = !a.pixels_path.empty();
   std::string refused;
   for (const char* name : {"--annotate", "--report", "--no-plots"})
-    if (pixels && a.given(name)) refused += (refused.empty() ? "" : ", ") + std::string(name);
+    if (pixels && a.given(name))
+      refused += (refused.empty() ? "" : ", ") + std::string(name);
   if (a.given("--frame-stride") && pixels)
     refused += (refused.empty() ? "" : ", ") + std::string("--frame-stride");
   if (!refused.empty())
     throw InputError(
-        refused + ": apply to camera frames (--image, --images, --video), not to --pixels");
+        refused +
+        ": apply to camera frames (--image, --images, --video), not to --pixels");
   if (format == "csv" && a.all_candidates)
     throw InputError(
         "--all-candidates: lists the candidates in JSON output; a CSV row "
@@ -83,8 +85,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
   workflow::CameraFramesRunSettings settings;
-  settings.format =
-      format == "csv" ? workflow::PoseOutputFormat::kCsv : workflow::PoseOutputFormat::kJson;
+  settings.format = format == "csv" ? workflow::PoseOutputFormat::kCsv
+                                    : workflow::PoseOutputFormat::kJson;
   settings.all_candidates = a.all_candidates;
   settings.annotate = !a.annotate_dir.empty();
   settings.keep_sequence = !a.report_dir.empty();
@@ -93,10 +95,12 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   settings.camera_path = a.request.camera_path;
   std::string annotate_staging;  // made at the first annotated frame
   const workflow::AnnotatedFrameSink annotated =
-      [&](const std::string& name, const std::vector<unsigned char>& png, std::string* why) {
+      [&](const std::string& name, const std::vector<unsigned char>& png,
+          std::string* why) {
         if (annotate_staging.empty())
           annotate_staging = outputs->StagingFolder(a.annotate_dir);
-        std::ofstream file(std::filesystem::path(annotate_staging) / name, std::ios::binary);
+        std::ofstream file(std::filesystem::path(annotate_staging) / name,
+                           std::ios::binary);
         file.write(reinterpret_cast<const char*>(png.data()),
                    static_cast<std::streamsize>(png.size()));
         if (file.flush()) return true;
@@ -144,8 +148,9 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
 
 void RunPose(PoseArgs& a, CommandContext* context) {
   CommandOutputs outputs("pose", context);
-  for (const auto* input : {&a.request.camera_path, &a.request.layout_path, &a.pixels_path,
-                            &a.image_path, &a.video_path, &a.request.options.survey_path})
+  for (const auto* input :
+       {&a.request.camera_path, &a.request.layout_path, &a.pixels_path, &a.image_path,
+        &a.video_path, &a.request.options.survey_path})
     outputs.Input(*input);
   outputs.Images(a.images_path);
   outputs.File(a.output_path, "-o")
@@ -186,8 +191,9 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   if (!workflow::CheckPixelPoseOptions(pixel_options, &error)) throw InputError(error);
   const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
   if (!frames) throw InputError(error);
-  const auto records = workflow::PosePixelFrames(*camera, *layout, *frames, pixel_options,
-                                                 a.pixels_path, a.request.layout_path, &error);
+  const auto records =
+      workflow::PosePixelFrames(*camera, *layout, *frames, pixel_options, a.pixels_path,
+                                a.request.layout_path, &error);
   if (!records) throw InputError(error);
   std::string output = format == "csv" ? io::PoseCsvHeader() : "";
   JsonLine json_line{context->err};

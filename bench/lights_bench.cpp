@@ -194,7 +194,8 @@ const PoolFootage* GetPoolFootage() {
     if (m.empty()) return nullptr;
     p.frames.push_back(m);
   }
-  lights::ChooseColourKey(lights::ColourKeyChoice::kLayout, p.layout, &p.options.detector.colour_key, &error);
+  lights::ChooseColourKey(lights::ColourKeyChoice::kLayout, p.layout,
+                          &p.options.detector.colour_key, &error);
   p.options.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
   p.options.match.layout_sigma_mm = 40.0;
   pool = std::move(p);

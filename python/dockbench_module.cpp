@@ -18,7 +18,6 @@
 #include <vector>
 
 #include "binding.h"
-#include "option_keywords.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
 #include "dockbench/io/camera_io.h"
@@ -28,12 +27,13 @@
 #include "dockbench/layout/check.h"
 #include "dockbench/layout/distance_summary.h"
 #include "dockbench/layout/envelope.h"
-#include "dockbench/workflow/pose_pixels.h"
-#include "dockbench/workflow/pose_request.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_pixels.h"
+#include "dockbench/workflow/pose_request.h"
+#include "option_keywords.h"
 
 using namespace pybind11::literals;
 
@@ -88,7 +88,8 @@ std::vector<int> IdsOf(const Layout& layout, const std::optional<std::vector<int
 }
 
 // (F, N, 2) pixels of F frames, each of the same ids.
-std::vector<io::FrameObservation> FramesOf(const Layout& layout, const py::object& pixels_px,
+std::vector<io::FrameObservation> FramesOf(const Layout& layout,
+                                           const py::object& pixels_px,
                                            const std::optional<std::vector<int>>& ids) {
   RequireReal(pixels_px, "pixels_px");
   const auto a =
@@ -113,7 +114,8 @@ std::vector<io::FrameObservation> FramesOf(const Layout& layout, const py::objec
 }
 
 // The options of `dockbench pose --pixels`, from the call's keywords.
-workflow::PixelPoseOptions PixelOptionsOf(const py::kwargs& kwargs, const char* function) {
+workflow::PixelPoseOptions PixelOptionsOf(const py::kwargs& kwargs,
+                                          const char* function) {
   workflow::PoseOptions options;
   ApplyKeywords(workflow::PoseOptionTable(), workflow::kLabelledPixels, kwargs, function,
                 &options);
@@ -129,8 +131,8 @@ std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layo
   std::optional<std::vector<io::PoseRecord>> records;
   {
     py::gil_scoped_release release;  // the C++ loop touches no Python object
-    records =
-        workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout", &error);
+    records = workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout",
+                                        &error);
   }
   if (!records) Fail(error);
   std::vector<PoseResult> out;
@@ -734,10 +736,9 @@ PYBIND11_MODULE(dockbench, m) {
           py::list runs;
           if (e.scope & workflow::kLabelledPixels) runs.append("pixels");
           if (e.scope & workflow::kCameraFrames) runs.append("frames");
-          out.append(py::dict("flag"_a = e.flag, "keyword"_a = e.keyword,
-                              "help"_a = e.help,
-                              "default"_a = workflow::OptionValueText(e.get(defaults)),
-                              "runs"_a = runs));
+          out.append(py::dict(
+              "flag"_a = e.flag, "keyword"_a = e.keyword, "help"_a = e.help,
+              "default"_a = workflow::OptionValueText(e.get(defaults)), "runs"_a = runs));
         }
         return out;
       },

@@ -53,7 +53,8 @@ inline int IntOf(const std::string& keyword, const py::handle& v) {
 inline double RealOf(const std::string& keyword, const py::handle& v) {
   if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v) ||
       py::isinstance<py::bytes>(v) || PyComplex_Check(v.ptr()) ||
-      !(PyFloat_Check(v.ptr()) || IsInteger(v) || PyObject_HasAttrString(v.ptr(), "__float__")))
+      !(PyFloat_Check(v.ptr()) || IsInteger(v) ||
+        PyObject_HasAttrString(v.ptr(), "__float__")))
     WrongType(keyword, "a number", v);
   const double x = PyFloat_AsDouble(v.ptr());
   if (x == -1.0 && PyErr_Occurred()) throw py::error_already_set();
@@ -107,17 +108,17 @@ workflow::OptionValue ValueOf(const workflow::OptionEntry<Options>& e,
 // an option as it is (its default). `function` names the call in a
 // TypeError for an unknown keyword.
 template <class Options>
-void ApplyKeywords(const workflow::OptionTable<Options>& table, workflow::OptionScope scope,
-                   const py::kwargs& kwargs, const std::string& function,
-                   Options* options) {
+void ApplyKeywords(const workflow::OptionTable<Options>& table,
+                   workflow::OptionScope scope, const py::kwargs& kwargs,
+                   const std::string& function, Options* options) {
   for (const auto& [key, value] : kwargs) {
     const std::string keyword = py::str(key);
     const workflow::OptionEntry<Options>* entry = nullptr;
     for (const auto& e : table)
       if (e.keyword == keyword && (e.scope & scope) != 0) entry = &e;
     if (!entry)
-      throw py::type_error(function + "() got an unexpected keyword argument '" + keyword +
-                           "'");
+      throw py::type_error(function + "() got an unexpected keyword argument '" +
+                           keyword + "'");
     if (value.is_none()) continue;
     std::string error;
     if (!workflow::ApplyOption(*entry, internal::ValueOf(*entry, value), true, options,
@@ -142,7 +143,8 @@ std::string KeywordDoc(const workflow::OptionTable<Options>& table,
       shown = workflow::OptionValueText(e.get(defaults));
       if (shown.empty())
         shown = "None";
-      else if (e.kind == workflow::OptionKind::kText || e.kind == workflow::OptionKind::kChoice)
+      else if (e.kind == workflow::OptionKind::kText ||
+               e.kind == workflow::OptionKind::kChoice)
         shown = "'" + shown + "'";
     }
     doc += "  " + e.keyword + "=" + shown + " (" + e.flag + "): " + e.help + "\n";

@@ -127,8 +127,8 @@ const char* ColourKeyChoiceName(ColourKeyChoice choice) {
   return "?";
 }
 
-bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout,
-                     ColourKeyOptions* key, std::string* error) {
+bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout, ColourKeyOptions* key,
+                     std::string* error) {
   key->colour = choice == ColourKeyChoice::kOff      ? ""
                 : choice == ColourKeyChoice::kLayout ? LayoutLightColour(layout)
                                                      : ColourKeyChoiceName(choice);
@@ -286,8 +286,8 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
                              options_.track ? previous_ : std::nullopt);
     if (options_.second_look && f.detection.colour_keyed) SecondLook(image, &f);
     if (options_.max_unseen_per_seen >= 0.0 && f.match.has_pose())
-      RefuseUnseenLights(camera_, layout_, f.detection.blobs, options_.max_unseen_per_seen,
-                         &f.match);
+      RefuseUnseenLights(camera_, layout_, f.detection.blobs,
+                         options_.max_unseen_per_seen, &f.match);
     f.match_ms = MsSince(t0);
     f.status = FrameStatusOf(f.match.status);
     f.message = f.match.message;

@@ -55,7 +55,9 @@ cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
   const std::vector<cv::Mat>& planes = *bgr_planes;
   if (s.mode == ChannelMode::kBlue || s.mode == ChannelMode::kGreen ||
       s.mode == ChannelMode::kRed) {
-    out = planes[s.mode == ChannelMode::kBlue ? 0 : s.mode == ChannelMode::kGreen ? 1 : 2];
+    out = planes[s.mode == ChannelMode::kBlue    ? 0
+                 : s.mode == ChannelMode::kGreen ? 1
+                                                 : 2];
   } else if (s.mode == ChannelMode::kMax) {
     out = cv::max(cv::max(planes[0], planes[1]), planes[2]);
   } else {

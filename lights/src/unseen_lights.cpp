@@ -17,11 +17,13 @@ UnseenLights CountUnseenLights(const CameraModel& camera, const Layout& layout,
     radius_px = std::max(radius_px, std::sqrt(blobs[b].area_px / M_PI));
   }
   u.margin_px = std::max(16.0, radius_px);
-  const Eigen::Vector3d camera_in_station = assignment.cam_from_station.Inverse().translation;
+  const Eigen::Vector3d camera_in_station =
+      assignment.cam_from_station.Inverse().translation;
   for (std::size_t l = 0; l < layout.landmarks.size(); ++l) {
     if (l < assignment.blob_of_light.size() && assignment.blob_of_light[l] >= 0) continue;
     const Landmark& light = layout.landmarks[l];
-    const Eigen::Vector3d p_cam = assignment.cam_from_station * light.position_in_station_mm;
+    const Eigen::Vector3d p_cam =
+        assignment.cam_from_station * light.position_in_station_mm;
     if (!(p_cam.z() > 0.0)) continue;
     // Emission axis: station -z, towards an approaching vehicle.
     const Eigen::Vector3d to_camera =

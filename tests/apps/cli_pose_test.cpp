@@ -476,9 +476,10 @@ TEST_F(CliTest, PoseOnImagesEndsWithAOneLineSummary) {
   CliRun r = Dockbench(args);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(std::regex_search(
-      r.err, std::regex("^pose: 4 frame\\(s\\) in [0-9.]+ s \\([0-9.]+ ms a frame, reading "
-                        "included; detection through pose: median [0-9.]+ ms, worst "
-                        "[0-9.]+ ms\\): invalid_image 1, ok 3\n$")))
+      r.err,
+      std::regex("^pose: 4 frame\\(s\\) in [0-9.]+ s \\([0-9.]+ ms a frame, reading "
+                 "included; detection through pose: median [0-9.]+ ms, worst "
+                 "[0-9.]+ ms\\): invalid_image 1, ok 3\n$")))
       << r.err;
   std::vector<std::string> quiet = args;
   quiet.push_back("--quiet");

@@ -44,7 +44,8 @@ Pool PoolSetUp() {
   std::string error;
   p.camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   p.layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
-  EXPECT_TRUE(ChooseColourKey(ColourKeyChoice::kLayout, p.layout, &p.options.detector.colour_key, &error))
+  EXPECT_TRUE(ChooseColourKey(ColourKeyChoice::kLayout, p.layout,
+                              &p.options.detector.colour_key, &error))
       << error;
   // The options docs/lights.md recommends for this footage: the station
   // hangs roughly upright, the drawing is a few centimetres off, identities
@@ -127,11 +128,12 @@ TEST(PoolFootage, NoStationWhereThereIsNone) {
       ASSERT_FALSE(image.empty()) << path;
       const FrameResult f = pipeline->Process(image);
       ++statuses[FrameStatusName(f.status)];
-      EXPECT_FALSE(f.has_pose()) << path << ": " << FrameStatusName(f.status) << " "
-                                 << f.message;
+      EXPECT_FALSE(f.has_pose())
+          << path << ": " << FrameStatusName(f.status) << " " << f.message;
     }
     std::string counts;
-    for (const auto& [status, n] : statuses) counts += " " + status + " " + std::to_string(n);
+    for (const auto& [status, n] : statuses)
+      counts += " " + status + " " + std::to_string(n);
     std::cout << "negatives (track " << track << "):" << counts << "\n";
   }
   // And the check costs the lit clips nothing: 6101-6130 still all ok.

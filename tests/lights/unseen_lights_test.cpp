@@ -38,9 +38,9 @@ TEST(UnseenLights, TwoDarkLightsOfEightInClearViewAreNotTheStationOneIs) {
   const FrameResult refused = RunPipeline(layout, two);
   EXPECT_EQ(refused.status, FrameStatus::kUnseenLights) << refused.message;
   EXPECT_FALSE(refused.has_pose());
-  EXPECT_NE(refused.message.find("puts light(s) " + std::to_string(layout.landmarks[2].id) +
-                                 ", " + std::to_string(layout.landmarks[5].id) +
-                                 " in clear view"),
+  EXPECT_NE(refused.message.find(
+                "puts light(s) " + std::to_string(layout.landmarks[2].id) + ", " +
+                std::to_string(layout.landmarks[5].id) + " in clear view"),
             std::string::npos)
       << refused.message;
   // It is the check that refuses: without it the same frame has a pose.
@@ -82,14 +82,16 @@ TEST(UnseenLights, OnlyLightsInClearViewCount) {
       moved.cam_from_station.translation.x() +=
           (target_px - px->x()) * p_cam.z() / camera.fx_px;
     }
-    EXPECT_TRUE(CountUnseenLights(camera, layout, r.detection.blobs, moved).unseen.empty())
+    EXPECT_TRUE(
+        CountUnseenLights(camera, layout, r.detection.blobs, moved).unseen.empty())
         << target_px;
   }
   // Seen from behind (the unlit side) a light is not expected either.
   LightAssignment behind = a;
   behind.cam_from_station.rotation =
       a.cam_from_station.rotation * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY());
-  EXPECT_TRUE(CountUnseenLights(camera, layout, r.detection.blobs, behind).unseen.empty());
+  EXPECT_TRUE(
+      CountUnseenLights(camera, layout, r.detection.blobs, behind).unseen.empty());
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // Pose from frames as a library call (pose_frames.h): the options, the frame
 // loop and its writers, on rendered frames with known truth.
 #include "dockbench/workflow/pose_frames.h"
-#include "dockbench/workflow/pose_run.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +10,7 @@
 
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
+#include "dockbench/workflow/pose_run.h"
 #include "fixtures.h"
 
 namespace dockbench::workflow {
@@ -114,7 +114,7 @@ TEST(PoseFrames, TheLoopPosesEachFrameAndNamesTheOneItCannotRead) {
   PoseOptions o;
   o.track = true;
   const navigation::StationSurvey survey{36.06, 120.32, 12.5,
-                                        navigation::CompassReading{270.0, 0.0, 0.0}};
+                                         navigation::CompassReading{270.0, 0.0, 0.0}};
   const std::filesystem::path survey_file =
       std::filesystem::path(::testing::TempDir()) / "pose_frames_survey.yaml";
   std::ofstream(survey_file) << "latitude_deg: 36.06\nlongitude_deg: 120.32\n"
@@ -200,7 +200,8 @@ TEST(PoseFrames, EachDetectorChoiceStillPosesARenderedFrame) {
       render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{})
           .image;
   std::vector<PoseOptions> choices(5);
-  choices[0].merge = lights::MergeMethod::kKMeans;  // the paper's merging, as many clusters as lights
+  choices[0].merge =
+      lights::MergeMethod::kKMeans;  // the paper's merging, as many clusters as lights
   choices[1].merge = lights::MergeMethod::kNone;
   choices[2].channel = lights::ChannelMode::kMax;
   choices[3].roi = {200, 100, 900, 760};
@@ -295,13 +296,12 @@ TEST(PoseCameraFrames, RunsEveryFrameIntoTheOutputAndNamesTheAnnotatedOnes) {
   settings.annotate = true;
   settings.keep_sequence = true;
   std::vector<std::string> drawn;
-  const AnnotatedFrameSink annotated = [&](const std::string& name,
-                                           const std::vector<unsigned char>& png,
-                                           std::string*) {
-    EXPECT_GT(png.size(), 1000u);
-    drawn.push_back(name);
-    return true;
-  };
+  const AnnotatedFrameSink annotated =
+      [&](const std::string& name, const std::vector<unsigned char>& png, std::string*) {
+        EXPECT_GT(png.size(), 1000u);
+        drawn.push_back(name);
+        return true;
+      };
   int progress = 0;
   const CameraFramesRun run =
       PoseCameraFrames(*poser, RenderedFrames(layout, {3000.0, 0.0, 3200.0}), settings,

@@ -97,18 +97,20 @@ TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {
   std::string error;
   EXPECT_FALSE(ApplyOption(EntryOf("--merge"), std::string("median"), false, &o, &error));
   EXPECT_EQ(error, "--merge: unknown merge 'median' (distance, kmeans, none)");
-  EXPECT_FALSE(ApplyOption(EntryOf("--colour-key"), std::string("cyan"), true, &o, &error));
-  EXPECT_EQ(error, "colour_key: unknown colour key 'cyan' (off, layout, blue, green, red)");
-  EXPECT_FALSE(ApplyOption(EntryOf("--solver"), std::string("opencv-magic"), true, &o,
-                           &error));
+  EXPECT_FALSE(
+      ApplyOption(EntryOf("--colour-key"), std::string("cyan"), true, &o, &error));
+  EXPECT_EQ(error,
+            "colour_key: unknown colour key 'cyan' (off, layout, blue, green, red)");
+  EXPECT_FALSE(
+      ApplyOption(EntryOf("--solver"), std::string("opencv-magic"), true, &o, &error));
   EXPECT_EQ(error.rfind("solver: unknown solver 'opencv-magic' (dockbench, opencv-", 0),
             0u)
       << error;
   EXPECT_FALSE(
       ApplyOption(EntryOf("--roi"), std::vector<int>{1, 2, 3}, false, &o, &error));
   EXPECT_EQ(error, "--roi: expected 4 values, got 3");
-  EXPECT_FALSE(ApplyOption(EntryOf("--attitude-prior"), std::vector<double>{1.0}, true, &o,
-                           &error));
+  EXPECT_FALSE(ApplyOption(EntryOf("--attitude-prior"), std::vector<double>{1.0}, true,
+                           &o, &error));
   EXPECT_EQ(error, "attitude_prior: expected PITCH_DEG,ROLL_DEG,SIGMA_DEG");
   EXPECT_TRUE(o.given.empty());
   EXPECT_FALSE(o.attitude_prior);
@@ -129,8 +131,9 @@ TEST(PoseOptionTable, AnOptionGivenToARunItDoesNotActInIsRefusedByName) {
   o.solver = PoseSolver::kOpenCvIppe;
   o.given = {"--solver", "--no-refine", "--attitude-prior"};
   EXPECT_FALSE(o.Validate(kLabelledPixels, true, &error));
-  EXPECT_EQ(error, "refine, attitude_prior: apply to the dockbench solver, not to solver "
-                   "opencv-ippe");
+  EXPECT_EQ(error,
+            "refine, attitude_prior: apply to the dockbench solver, not to solver "
+            "opencv-ippe");
   o = {};
   o.opencv_refine_lm = true;
   EXPECT_FALSE(o.Validate(kLabelledPixels, false, &error));

@@ -14,7 +14,6 @@ using lights::FramePipelineOptions;
 using lights::FrameResult;
 using lights::FrameStatus;
 
-
 using nlohmann::json;
 
 std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
@@ -74,7 +73,8 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                                                          : -1;
   const std::string field = VideoFieldName(options.field);
   // Interlaced video: one field, with the camera of that field.
-  CameraModel pipeline_camera = parity >= 0 ? lights::FieldCamera(camera, parity) : camera;
+  CameraModel pipeline_camera =
+      parity >= 0 ? lights::FieldCamera(camera, parity) : camera;
   if (parity >= 0 && pipeline_camera.height_px < 1) {
     *error = "--field " + field + ": the camera's images have " +
              std::to_string(camera.height_px) + " row(s): no " + field + " field";
@@ -83,14 +83,14 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   auto pipeline = FramePipeline::Create(pipeline_camera, layout, *o, error);
   if (!pipeline) {
     if (parity >= 0)
-      *error = "--field " + field + " (a " + std::to_string(camera.width_px) +
-               " x " + std::to_string(pipeline_camera.height_px) + " field of the " +
+      *error = "--field " + field + " (a " + std::to_string(camera.width_px) + " x " +
+               std::to_string(pipeline_camera.height_px) + " field of the " +
                std::to_string(camera.width_px) + " x " +
                std::to_string(camera.height_px) + " camera): " + *error;
     return std::nullopt;
   }
-  return FramePoser(camera, std::move(pipeline_camera), layout, options, std::move(survey),
-                    std::move(*pipeline), parity);
+  return FramePoser(camera, std::move(pipeline_camera), layout, options,
+                    std::move(survey), std::move(*pipeline), parity);
 }
 
 FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,

@@ -54,12 +54,13 @@ std::optional<std::vector<io::PoseRecord>> PosePixelFrames(
       points.push_back(layout.landmarks[index].position_in_station_mm);
     }
     if (method) {
-      const std::string solver = std::string("opencv-") + peer::OpenCvPnpMethodName(*method) +
+      const std::string solver = std::string("opencv-") +
+                                 peer::OpenCvPnpMethodName(*method) +
                                  (options.opencv_refine_lm ? "+refine-lm" : "");
-      records.push_back(
-          peer::PoseRecordFromOpenCv(frame.frame_id, frame.landmark_ids, solver,
-                               peer::SolveOpenCvPnp(camera, points, frame.pixels_px, *method,
-                                              options.opencv_refine_lm)));
+      records.push_back(peer::PoseRecordFromOpenCv(
+          frame.frame_id, frame.landmark_ids, solver,
+          peer::SolveOpenCvPnp(camera, points, frame.pixels_px, *method,
+                               options.opencv_refine_lm)));
       continue;
     }
     PoseEstimatorOptions frame_options = options.estimator;

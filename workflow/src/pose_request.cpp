@@ -114,13 +114,14 @@ void AddLabelledPixelOptions(Table* t) {
                             "With an OpenCV solver: follow it with solvePnPRefineLM",
                             &O::opencv_refine_lm, true, s));
   t->push_back(SwitchOption("--no-refine", "refine",
-                            "RPnP only, no least-squares refinement", &O::refine, false, s));
+                            "RPnP only, no least-squares refinement", &O::refine, false,
+                            s));
   t->push_back(SwitchOption("--no-flip", "flip",
-                            "Do not add the mirrored planar-ambiguity candidates", &O::flip,
-                            false, s));
-  t->push_back(ChoiceOption("--loss", "loss", "Robust loss: none, huber, cauchy", &O::loss,
-                            {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy},
-                            RobustLossName, s));
+                            "Do not add the mirrored planar-ambiguity candidates",
+                            &O::flip, false, s));
+  t->push_back(ChoiceOption(
+      "--loss", "loss", "Robust loss: none, huber, cauchy", &O::loss,
+      {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}, RobustLossName, s));
   t->push_back(FieldOption("--loss-scale", "loss_scale_px", "Robust loss scale (px)",
                            &O::loss_scale_px, s));
   t->push_back(ListOption("--axis-pair", "axis_pair",
@@ -146,9 +147,10 @@ void AddCameraFrameOptions(Table* t) {
       "Station survey YAML (latitude, longitude, depth, heading): add the camera's "
       "navigation fix",
       &O::survey_path, s));
-  t->push_back(SwitchOption("--track", "track",
-                            "Seed each frame's correspondence with the previous frame's pose",
-                            &O::track, true, s));
+  t->push_back(
+      SwitchOption("--track", "track",
+                   "Seed each frame's correspondence with the previous frame's pose",
+                   &O::track, true, s));
   t->push_back(SwitchOption(
       "--no-second-look", "second_look",
       "With a colour key: do not look again, where a frame's pose puts a light the "
@@ -183,8 +185,8 @@ void AddCameraFrameOptions(Table* t) {
       "--field", "field",
       "Interlaced video: detect and pose on one field (even or odd rows) with that "
       "field's camera (fy and cy halved); pixels in the output are field pixels",
-      &O::field, {VideoField::kFrame, VideoField::kEven, VideoField::kOdd}, VideoFieldName,
-      s));
+      &O::field, {VideoField::kFrame, VideoField::kEven, VideoField::kOdd},
+      VideoFieldName, s));
   t->push_back(FieldOption("--threshold-window", "threshold_window_px",
                            "Bradley-Roth window (px); 0: image size / 8",
                            &O::threshold_window_px, s));
@@ -195,10 +197,10 @@ void AddCameraFrameOptions(Table* t) {
       {lights::MergeMethod::kDistance, lights::MergeMethod::kKMeans,
        lights::MergeMethod::kNone},
       lights::MergeMethodName, s));
-  t->push_back(FieldOption(
-      "--centroid-sigma", "centroid_sigma_px",
-      "Centroid sigma for the covariance (px); 0: each blob's own estimate",
-      &O::centroid_sigma_px, s));
+  t->push_back(
+      FieldOption("--centroid-sigma", "centroid_sigma_px",
+                  "Centroid sigma for the covariance (px); 0: each blob's own estimate",
+                  &O::centroid_sigma_px, s));
   t->push_back(FieldOption(
       "--layout-sigma", "layout_sigma_mm",
       "How well the layout is known (mm, 1-sigma per light): widens the correspondence "
@@ -250,7 +252,7 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
   if (run == kLabelledPixels) {
     if (solver != PoseSolver::kDockbench) {
       const std::set<std::string> dockbench_only = {
-          "--no-refine",  "--no-flip",          "--loss",      "--loss-scale",
+          "--no-refine",   "--no-flip",          "--loss",      "--loss-scale",
           "--pixel-sigma", "--consistency-gate", "--axis-pair", "--attitude-prior"};
       const std::string refused = given_of([&](const OptionEntry<PoseOptions>& e) {
         return dockbench_only.count(e.flag) > 0;

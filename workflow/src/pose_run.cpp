@@ -65,7 +65,8 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
     // Time of the frames the pipeline ran on (not of those it could not read).
     if (pose.lights.status != lights::FrameStatus::kInvalidImage)
       run.pipeline_ms.push_back(pose.lights.detect_ms + pose.lights.match_ms);
-    if (settings.single_image && pose.lights.status == lights::FrameStatus::kInvalidImage) {
+    if (settings.single_image &&
+        pose.lights.status == lights::FrameStatus::kInvalidImage) {
       *why = pose.lights.message;
       return false;
     }
@@ -81,11 +82,12 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
     }
     if (!settings.annotate || !annotated || image.empty()) return true;
     std::vector<unsigned char> png;
-    cv::imencode(".png", AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights),
-                 png);
+    cv::imencode(".png",
+                 AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights), png);
     return annotated(AnnotatedName(pose.frame, settings.frames_are_files), png, why);
   };
-  const FramesResult frames = PoseFrames(poser, checked, on_frame, settings.keep_sequence);
+  const FramesResult frames =
+      PoseFrames(poser, checked, on_frame, settings.keep_sequence);
   run.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.frames = frames.frames;
@@ -115,7 +117,8 @@ std::string CameraFramesRun::Summary() const {
          << " ms, worst " << worst << " ms)";
   }
   line << ":";
-  for (const auto& [status, n] : frames_by_status) line << " " << status << " " << n << ",";
+  for (const auto& [status, n] : frames_by_status)
+    line << " " << status << " " << n << ",";
   std::string text = line.str();
   text.pop_back();
   return text;

@@ -87,8 +87,8 @@ enum class ColourKeyChoice { kOff, kLayout, kBlue, kGreen, kRed };
 // "off", "layout", "blue", "green", "red".
 const char* ColourKeyChoiceName(ColourKeyChoice choice);
 // The choice into the detector's options.
-bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout,
-                     ColourKeyOptions* key, std::string* error);
+bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout, ColourKeyOptions* key,
+                     std::string* error);
 
 // One field of an interlaced frame: rows parity, parity + 2, ... (parity 0:
 // the even rows). Its camera maps a point to field pixels: v_field =

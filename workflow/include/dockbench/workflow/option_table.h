@@ -40,7 +40,7 @@ struct OptionEntry {
   OptionScope scope = ~0u;
   int count = 0;                     // kInts, kReals: exactly this many values (0: any)
   std::vector<std::string> choices;  // kChoice
-  bool switch_sets = true;           // kSwitch: the value the flag sets (--no-refine: false)
+  bool switch_sets = true;  // kSwitch: the value the flag sets (--no-refine: false)
   // false and *error (without the option's name) when the value cannot be
   // taken: an unknown choice, the wrong number of values.
   std::function<bool(Options&, const OptionValue&, std::string* error)> set;
@@ -140,8 +140,8 @@ OptionEntry<Options> ListOption(std::string flag, std::string keyword, std::stri
 // An enum field, under the names `name_of` prints for `values`.
 template <class Options, class E, class NameOf>
 OptionEntry<Options> ChoiceOption(std::string flag, std::string keyword, std::string help,
-                                  E Options::*field, std::vector<E> values, NameOf name_of,
-                                  OptionScope scope) {
+                                  E Options::*field, std::vector<E> values,
+                                  NameOf name_of, OptionScope scope) {
   OptionEntry<Options> e;
   e.flag = std::move(flag);
   e.keyword = std::move(keyword);
@@ -161,8 +161,10 @@ OptionEntry<Options> ChoiceOption(std::string flag, std::string keyword, std::st
         return true;
       }
     std::string list;
-    for (E value : values) list += (list.empty() ? "" : ", ") + std::string(name_of(value));
-    *why = "unknown " + what + " '" + (name ? *name : std::string("?")) + "' (" + list + ")";
+    for (E value : values)
+      list += (list.empty() ? "" : ", ") + std::string(name_of(value));
+    *why =
+        "unknown " + what + " '" + (name ? *name : std::string("?")) + "' (" + list + ")";
     return false;
   };
   e.get = [field, name_of](const Options& o) {

@@ -20,7 +20,13 @@ namespace dockbench::workflow {
 
 // The solver of labelled pixels: dockbench's (RPnP + refinement) or, for
 // comparison, one of OpenCV's.
-enum class PoseSolver { kDockbench, kOpenCvIterative, kOpenCvEpnp, kOpenCvSqpnp, kOpenCvIppe };
+enum class PoseSolver {
+  kDockbench,
+  kOpenCvIterative,
+  kOpenCvEpnp,
+  kOpenCvSqpnp,
+  kOpenCvIppe
+};
 // "dockbench", "opencv-iterative", "opencv-epnp", "opencv-sqpnp", "opencv-ippe".
 const char* PoseSolverName(PoseSolver solver);
 // nullopt for dockbench's.

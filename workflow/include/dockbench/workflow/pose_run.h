@@ -34,8 +34,9 @@ struct CameraFramesRunSettings {
 
 // An annotated frame: its file name ("<frame>.png") and its PNG bytes; false
 // and *error stop the run.
-using AnnotatedFrameSink = std::function<bool(
-    const std::string& file_name, const std::vector<unsigned char>& png, std::string* error)>;
+using AnnotatedFrameSink =
+    std::function<bool(const std::string& file_name,
+                       const std::vector<unsigned char>& png, std::string* error)>;
 // Frames read so far (from 1), for a progress display.
 using FrameProgress = std::function<void(int frames_read)>;
 
@@ -56,8 +57,8 @@ struct CameraFramesRun {
   bool replaced_invalid_utf8 = false;
   std::map<std::string, int> frames_by_status;  // by printed name
   std::vector<lights::SequenceFrame> sequence;  // with keep_sequence
-  double seconds = 0.0;                       // wall time, reading included
-  std::vector<double> pipeline_ms;  // per frame read: detection through pose
+  double seconds = 0.0;                         // wall time, reading included
+  std::vector<double> pipeline_ms;              // per frame read: detection through pose
   bool ok() const { return status == CameraFramesRunStatus::kOk; }
   // "pose: 30 frame(s) in 0.31 s (10.2 ms a frame; detection through pose:
   // median 2.1 ms, worst 9.8 ms): ok 28, ambiguous 2".
