@@ -86,16 +86,13 @@ void AddCalibCommand(CLI::App& app, CommandContext* context) {
                          "In-air intrinsic calibration from images of a chessboard, "
                          "circle grid or ChArUco board (OpenCV start, "
                          "Ceres refinement, report)");
-  AddCalibFlags(cmd, args.get(), true);
+  AddCalibFlags(cmd, args, true, false);
   AddOverwriteFlag(cmd, context);
   cmd->add_option("-o,--output", args->output_path,
                   "Camera file to write ('-' for stdout)")
       ->required();
   cmd->add_option("--format", args->format, "ros (camera_info) or opencv (FileStorage)")
       ->check(CLI::IsMember({"ros", "opencv"}));
-  cmd->add_option("--model", args->model,
-                  "radtan (pinhole, k1 k2 p1 p2 k3) or fisheye (equidistant, k1..k4)")
-      ->check(CLI::IsMember({"radtan", "fisheye"}));
   cmd->callback([args, context]() { RunCalibAir(*args, context); });
 
   auto compare = std::make_shared<std::array<std::string, 2>>();

@@ -9,6 +9,7 @@
 #include "dockbench/calib/detection_cache.h"  // FileStamp
 #include "dockbench/calib/water_calibration.h"
 #include "frame_source.h"
+#include "option_flags.h"
 
 namespace dockbench {
 
@@ -67,7 +68,8 @@ void DeclareCalibOutputs(const CalibFlags& a, CommandOutputs* outputs) {
       .File(a.cache_path, "--cache");
 }
 
-void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
+void AddCalibFlags(CLI::App* cmd, std::shared_ptr<CalibFlags> a, bool target_required,
+                   bool own_model) {
   auto* target =
       cmd->add_option("--target", a->target_path,
                       "Target YAML (type: chessboard | circles | asymmetric_circles | "
@@ -81,68 +83,28 @@ void AddCalibFlags(CLI::App* cmd, CalibFlags* a, bool target_required) {
   cmd->add_option(
       "--cache", a->cache_path,
       "Detection cache (JSON): a re-run with other solver options does not detect again");
-  cmd->add_flag("--fix-k3", a->fix_k3, "Keep k3 at 0");
-  cmd->add_flag("--zero-tangent", a->zero_tangent, "Keep p1 = p2 = 0");
-  cmd->add_flag("--fix-aspect-ratio", a->fix_aspect_ratio, "fy = fx");
-  cmd->add_flag("--fix-principal-point", a->fix_principal_point,
-                "cx, cy at the image centre");
-  cmd->add_option(
-      "--huber", a->huber_px,
-      "Huber loss with this scale (px) on every corner; 0: plain least squares");
-  cmd->add_option(
-      "--outlier-sigma", a->outlier_sigma,
-      "Drop corners beyond this many sigma of the robust corner error, then views above "
-      "--view-outlier-ratio x the median view RMS, and solve again (0: off; e.g. 5)");
-  cmd->add_option("--view-outlier-ratio", a->view_outlier_ratio,
-                  "See --outlier-sigma (default 3)");
-  cmd->add_flag("--sb", a->sector_based,
-                "findChessboardCornersSB instead of the classic detector");
-  cmd->add_option("--subpix-window", a->subpix_window,
-                  "cornerSubPix half window (11: a 23 x 23 window)");
-  cmd->add_option("--subpix-iterations", a->subpix_iterations, "cornerSubPix iterations");
-  cmd->add_option("--subpix-eps", a->subpix_epsilon, "cornerSubPix termination epsilon");
-  cmd->add_option("--charuco-min-corners", a->charuco_min_corners,
-                  "ChArUco: fewer corners and the view is unused");
-  cmd->add_option("--folds", a->folds,
-                  "k-fold cross-validation over views (k >= 2; 0: off)");
-  cmd->add_option("--uncertainty-step", a->uncertainty_step_px,
-                  "Grid of the projection-uncertainty map (px)")
-      ->check(CLI::Range(1.0, 1000.0));
-  cmd->add_option("--uncertainty-distance", a->uncertainty_distance_m,
-                  "Range (m) of the points the uncertainty map projects; 0: at infinity")
-      ->check(CLI::Range(0.0, 1e6));
+  // Detection, solver and report: the table Python's keywords come from too.
+  AddOptionFlags(cmd, workflow::CalibOptionTable(),
+                 std::shared_ptr<workflow::CalibOptions>(a, &a->options),
+                 own_model ? AllFlagsBut({"--model"}) : nullptr);
   cmd->add_flag("--no-plots", a->no_plots, "Report without PNG plots");
   cmd->add_flag("--quiet", a->quiet, "No progress display");
 }
 
 calib::DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
-  calib::DetectionOptions detection;
-  detection.use_sector_based = a.sector_based;
-  detection.subpix_half_window = a.subpix_window;
-  detection.subpix_max_iterations = a.subpix_iterations;
-  detection.subpix_epsilon = a.subpix_epsilon;
-  detection.charuco_min_corners = a.charuco_min_corners;
   std::string error;
-  if (!detection.Validate(&error)) throw InputError("detection options: " + error);
-  return detection;
+  if (!a.options.Validate(workflow::kTargetDetection | workflow::kCalibrationSolve, false,
+                          &error))
+    throw InputError(error);
+  return workflow::DetectionOptionsOf(a.options);
 }
 
 calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
-  calib::CalibrationOptions options;
-  options.model =
-      a.model == "fisheye" ? DistortionModel::kFisheye : DistortionModel::kRadTan;
-  options.fix_k3 = a.fix_k3;
-  options.zero_tangent = a.zero_tangent;
-  options.fix_aspect_ratio = a.fix_aspect_ratio;
-  options.fix_principal_point = a.fix_principal_point;
-  options.huber_px = a.huber_px;
-  options.outlier_sigma = a.outlier_sigma;
-  options.view_outlier_ratio = a.view_outlier_ratio;
-  if (options.model == DistortionModel::kFisheye && (a.fix_k3 || a.zero_tangent))
-    throw InputError("--fix-k3 / --zero-tangent: the fisheye model has neither");
   std::string error;
-  if (!options.Validate(&error)) throw InputError("solver options: " + error);
-  return options;
+  if (!a.options.Validate(workflow::kTargetDetection | workflow::kCalibrationSolve, false,
+                          &error))
+    throw InputError(error);
+  return workflow::CalibrationOptionsOf(a.options);
 }
 
 DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& command) {
@@ -155,12 +117,9 @@ DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& comman
 }
 
 calib::PinholeReportOptions PinholeReportOptionsOf(const CalibFlags& a) {
-  calib::PinholeReportOptions o;
+  calib::PinholeReportOptions o = workflow::PinholeReportOptionsOf(a.options);
   o.target_path = a.target_path;
   o.images_source = a.video.empty() ? a.images : a.video;
-  o.folds = a.folds;
-  o.uncertainty_distance_mm = 1000.0 * a.uncertainty_distance_m;
-  o.uncertainty_step_px = a.uncertainty_step_px;
   return o;
 }
 

@@ -3,6 +3,7 @@
 // sizes that must agree, and the errors when too few views have the target.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "dockbench/calib/target.h"
 #include "dockbench/calib/view_set.h"
 #include "dockbench/calib/water_calibration.h"
+#include "dockbench/workflow/calib_request.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -25,24 +27,22 @@ struct DetectionSource {
   std::string command;  // names the progress line and notes
 };
 
-// The options calib-air and calib-water share: input, detection, the
-// pinhole solver, the report.
+// The options calib-air and calib-water share: input, outputs, and the
+// job's options (detection, the pinhole solver, the report), which are the
+// table's (workflow/calib_request.h).
 struct CalibFlags {
   std::string target_path, images, video, cache_path, report_dir, json_path;
-  std::string model = "radtan";
-  bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false,
-       fix_principal_point = false;
-  bool sector_based = false, quiet = false, no_plots = false;
-  int subpix_window = 11, subpix_iterations = 30, folds = 0, frame_stride = 1,
-      charuco_min_corners = 8;
-  double subpix_epsilon = 1e-4, huber_px = 0.0, outlier_sigma = 0.0,
-         view_outlier_ratio = 3.0;
-  double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
+  bool quiet = false, no_plots = false;
+  int frame_stride = 1;
+  workflow::CalibOptions options;
 };
 // The inputs and outputs these flags name (the cache is read and written).
 void DeclareCalibOutputs(const CalibFlags& flags, CommandOutputs* outputs);
-// `target_required`: calib-water's --predict needs no images.
-void AddCalibFlags(CLI::App* cmd, CalibFlags* flags, bool target_required);
+// `target_required`: calib-water's --predict needs no images. `own_model`:
+// the command has a --model of its own (calib-water's water models), so the
+// table's distortion model is not a flag.
+void AddCalibFlags(CLI::App* cmd, std::shared_ptr<CalibFlags> flags, bool target_required,
+                   bool own_model);
 // Checked options; InputError naming the flag otherwise.
 calib::DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
 calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);

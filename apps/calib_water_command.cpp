@@ -85,7 +85,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
   calib::WaterCalibrationOptions water;
   water.ranges_mm = ranges_mm;
   water.landmarks_mm = landmarks;
-  water.folds = a.folds;
+  water.folds = a.options.folds;
   // A failed solve is a failure while running (exit 1); folds that cannot be
   // made and a port no pinhole approximates are bad input (exit 2).
   auto raise = [](const calib::WaterCalibration& w,
@@ -159,7 +159,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     dome_options.estimate_offset = !a.hold_offset;
     dome_options.radius_tolerance_mm = a.radius_tolerance_mm;
     dome_options.estimate_water_index = a.estimate_index;
-    dome_options.huber_px = a.huber_px;
+    dome_options.huber_px = a.options.huber_px;
     if (!dome_options.Validate(&error))
       throw InputError("--port / --radius-tolerance: " + error);
   } else {
@@ -172,7 +172,7 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     refractive_options.estimate_distance = !a.hold_distance;
     refractive_options.estimate_tilt = !a.hold_tilt;
     refractive_options.estimate_water_index = a.estimate_index;
-    refractive_options.huber_px = a.huber_px;
+    refractive_options.huber_px = a.options.huber_px;
     if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
   }
   const calib::ViewSet d = DetectViews(input, *target, detection, context);
@@ -232,7 +232,7 @@ void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
       "Underwater calibration: pinhole in water, flat- or dome-port refractive model on "
       "the in-air intrinsics, "
       "and the prediction from in-air intrinsics and a port description, side by side");
-  AddCalibFlags(cmd, args.get(), false);
+  AddCalibFlags(cmd, args, false, true);
   AddOverwriteFlag(cmd, context);
   cmd->add_option(
       "--air", args->air_path,

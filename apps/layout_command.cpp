@@ -246,9 +246,10 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
   fit_cmd->add_option("--report", fit->report, "Markdown report ('-': standard output)");
   // The light identities as pose finds them, with pose's options (--track:
   // frames in name order, one clip after another).
-  AddOptionFlags(fit_cmd, workflow::PoseOptionTable(),
-                 std::shared_ptr<workflow::PoseOptions>(fit, &fit->frame_options),
-                 {"--attitude-prior", "--layout-sigma", "--colour-key", "--track"});
+  AddOptionFlags(
+      fit_cmd, workflow::PoseOptionTable(),
+      std::shared_ptr<workflow::PoseOptions>(fit, &fit->frame_options),
+      OnlyFlags({"--attitude-prior", "--layout-sigma", "--colour-key", "--track"}));
   fit_cmd
       ->add_option("--scale-distance", fit->scale_distance,
                    "Fix the scale by a measured distance between two lights: ID,ID,MM "

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,17 +16,17 @@
 
 namespace dockbench {
 
-// only: the flags to add (a command that runs part of a job); empty: all.
+// keep: which flags to add (a command that runs part of a job, or has its
+// own option of a name); empty: all.
 template <class Options>
 void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
                     std::shared_ptr<Options> options,
-                    const std::vector<std::string>& only = {}) {
+                    const std::function<bool(const std::string& flag)>& keep = {}) {
   using workflow::OptionKind;
   using workflow::OptionValue;
   const Options defaults{};
   for (const auto& entry : table) {
-    if (!only.empty() && std::find(only.begin(), only.end(), entry.flag) == only.end())
-      continue;
+    if (keep && !keep(entry.flag)) continue;
     const auto* e = &entry;  // the table outlives the command
     auto apply = [e, options](const OptionValue& value) {
       std::string error;
@@ -67,6 +68,19 @@ void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
     const std::string shown = workflow::OptionValueText(e->get(defaults));
     if (!shown.empty()) flag->default_str(shown);
   }
+}
+
+// A keep predicate for AddOptionFlags: these flags only, or all but these.
+inline std::function<bool(const std::string&)> OnlyFlags(std::vector<std::string> flags) {
+  return [flags](const std::string& f) {
+    return std::find(flags.begin(), flags.end(), f) != flags.end();
+  };
+}
+inline std::function<bool(const std::string&)> AllFlagsBut(
+    std::vector<std::string> flags) {
+  return [flags](const std::string& f) {
+    return std::find(flags.begin(), flags.end(), f) == flags.end();
+  };
 }
 
 }  // namespace dockbench

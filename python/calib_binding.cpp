@@ -18,55 +18,22 @@
 #include "dockbench/calib/uncertainty.h"
 #include "dockbench/calib/view_set.h"
 #include "dockbench/calib/water_calibration.h"
+#include "dockbench/workflow/calib_request.h"
+#include "option_keywords.h"
 
 using namespace pybind11::literals;
 
 namespace dockbench::python {
 namespace {
 
-// The solver's and the report's options, under calib-air's flag names.
-struct CalibrationArgs {
-  std::string model = "radtan";
-  bool fix_k3 = false, zero_tangent = false, fix_aspect_ratio = false,
-       fix_principal_point = false;
-  double huber_px = 0.0, outlier_sigma = 0.0, view_outlier_ratio = 3.0;
-  bool compare_with_opencv = true;
-  int folds = 0;
-  double uncertainty_step_px = 20.0, uncertainty_distance_m = 0.0;
-};
-
-calib::CalibrationOptions SolverOptions(const CalibrationArgs& a) {
-  calib::CalibrationOptions o;
-  if (a.model == "radtan")
-    o.model = DistortionModel::kRadTan;
-  else if (a.model == "fisheye")
-    o.model = DistortionModel::kFisheye;
-  else
-    Fail("model: unknown model '" + a.model + "' (radtan, fisheye)");
-  o.fix_k3 = a.fix_k3;
-  o.zero_tangent = a.zero_tangent;
-  o.fix_aspect_ratio = a.fix_aspect_ratio;
-  o.fix_principal_point = a.fix_principal_point;
-  o.huber_px = a.huber_px;
-  o.outlier_sigma = a.outlier_sigma;
-  o.view_outlier_ratio = a.view_outlier_ratio;
-  o.compare_with_opencv = a.compare_with_opencv;
+// The options of the call's scope from its keywords (calib-air's table,
+// workflow/calib_request.h), checked.
+workflow::CalibOptions OptionsOf(const py::kwargs& kwargs, workflow::OptionScope scope,
+                                 const char* function) {
+  workflow::CalibOptions o;
+  ApplyKeywords(workflow::CalibOptionTable(), scope, kwargs, function, &o);
   std::string error;
-  if (!o.Validate(&error)) Fail(error);
-  return o;
-}
-
-calib::PinholeReportOptions ReportOptions(const CalibrationArgs& a) {
-  // The command line's ranges (calib-air --help).
-  if (!(a.uncertainty_step_px >= 1.0 && a.uncertainty_step_px <= 1000.0))
-    Fail("uncertainty_step_px: must be in [1, 1000]");
-  if (!(a.uncertainty_distance_m >= 0.0 && a.uncertainty_distance_m <= 1e6))
-    Fail("uncertainty_distance_m: must be in [0, 1e6] (0: at infinity)");
-  if (a.folds < 0 || a.folds == 1) Fail("folds: 0 (off) or at least 2");
-  calib::PinholeReportOptions o;
-  o.folds = a.folds;
-  o.uncertainty_step_px = a.uncertainty_step_px;
-  o.uncertainty_distance_mm = 1000.0 * a.uncertainty_distance_m;
+  if (!o.Validate(scope, true, &error)) Fail(error);
   return o;
 }
 
@@ -148,19 +115,14 @@ calib::CalibrationReportInput Solve(const calib::ViewSet& views,
 }
 
 py::dict CalibrateImages(const std::string& target_path, const std::string& images,
-                         bool sector_based, int subpix_window, int charuco_min_corners,
-                         const CalibrationArgs& args) {
+                         const workflow::CalibOptions& args) {
   std::string error;
   const auto target = calib::ReadTargetFile(target_path, &error);
   if (!target) Fail(error);
   calib::ViewSetOptions options;
-  options.detection.use_sector_based = sector_based;
-  options.detection.subpix_half_window = subpix_window;
-  options.detection.charuco_min_corners = charuco_min_corners;
-  if (!options.detection.Validate(&error)) Fail(error);
-  // Bad options before the detection's minutes.
-  const calib::CalibrationOptions solver = SolverOptions(args);
-  const calib::PinholeReportOptions report = ReportOptions(args);
+  options.detection = workflow::DetectionOptionsOf(args);
+  const calib::CalibrationOptions solver = workflow::CalibrationOptionsOf(args);
+  const calib::PinholeReportOptions report = workflow::PinholeReportOptionsOf(args);
   calib::ViewSet views;
   {
     py::gil_scoped_release release;
@@ -241,9 +203,9 @@ calib::ViewSet ViewsOf(const py::sequence& object_points_mm,
 
 py::dict CalibrateCorners(const py::sequence& object_points_mm,
                           const py::sequence& image_points_px, int width_px,
-                          int height_px, const CalibrationArgs& args) {
-  const calib::CalibrationOptions solver = SolverOptions(args);
-  const calib::PinholeReportOptions report = ReportOptions(args);
+                          int height_px, const workflow::CalibOptions& args) {
+  const calib::CalibrationOptions solver = workflow::CalibrationOptionsOf(args);
+  const calib::PinholeReportOptions report = workflow::PinholeReportOptionsOf(args);
   const calib::ViewSet views =
       ViewsOf(object_points_mm, image_points_px, width_px, height_px);
   calib::CalibrationTarget no_target;  // the report's target is not used here
@@ -254,23 +216,6 @@ py::dict CalibrateCorners(const py::sequence& object_points_mm,
 }  // namespace
 
 void BindCalibration(py::module_& m) {
-  // The solver's options, under calib-air's flag names, after the inputs.
-#define DOCKBENCH_CALIB_PARAMS                                                     \
-  const std::string &model, bool fix_k3, bool zero_tangent, bool fix_aspect_ratio, \
-      bool fix_principal_point, double huber_px, double outlier_sigma,             \
-      double view_outlier_ratio, bool compare_with_opencv, int folds,              \
-      double uncertainty_step_px, double uncertainty_distance_m
-#define DOCKBENCH_CALIB_ARGS                                                      \
-  CalibrationArgs {                                                               \
-    model, fix_k3, zero_tangent, fix_aspect_ratio, fix_principal_point, huber_px, \
-        outlier_sigma, view_outlier_ratio, compare_with_opencv, folds,            \
-        uncertainty_step_px, uncertainty_distance_m                               \
-  }
-#define DOCKBENCH_CALIB_KWARGS                                                           \
-  "model"_a = "radtan", "fix_k3"_a = false, "zero_tangent"_a = false,                    \
-  "fix_aspect_ratio"_a = false, "fix_principal_point"_a = false, "huber_px"_a = 0.0,     \
-  "outlier_sigma"_a = 0.0, "view_outlier_ratio"_a = 3.0, "compare_with_opencv"_a = true, \
-  "folds"_a = 0, "uncertainty_step_px"_a = 20.0, "uncertainty_distance_m"_a = 0.0
   const std::string returns =
       "Returns a dict: camera (Camera), rms_px, opencv_rms_px and opencv_camera\n"
       "(cv::calibrateCamera on the same corners and flags; NaN / None when not run),\n"
@@ -280,43 +225,42 @@ void BindCalibration(py::module_& m) {
       "residual_px)], rejected_views [(view, rms_px)], cross_validation (with folds),\n"
       "and uncertainty: the projection-uncertainty map (docs/calibration.md) as\n"
       "sigma_px (rows, cols; NaN where a pixel has no ray) over the grid u_px, v_px.\n"
-      "Options as calib-air's flags: model (radtan, fisheye), fix_k3, zero_tangent,\n"
-      "fix_aspect_ratio, fix_principal_point, huber_px, outlier_sigma,\n"
-      "view_outlier_ratio, compare_with_opencv, folds, uncertainty_step_px,\n"
-      "uncertainty_distance_m (0: points at infinity). ValueError on bad input,\n"
-      "RuntimeError when the solver fails.";
+      "ValueError on bad input, RuntimeError when the solver fails. Options as\n"
+      "calib-air's flags (None: the default):\n";
+  using workflow::kCalibrationSolve;
+  using workflow::kTargetDetection;
   m.def(
       "calibrate_images",
-      [](const std::string& target_path, const std::string& images, bool sector_based,
-         int subpix_window, int charuco_min_corners, DOCKBENCH_CALIB_PARAMS) {
-        return CalibrateImages(target_path, images, sector_based, subpix_window,
-                               charuco_min_corners, DOCKBENCH_CALIB_ARGS);
+      [](const std::string& target_path, const std::string& images,
+         const py::kwargs& kwargs) {
+        return CalibrateImages(
+            target_path, images,
+            OptionsOf(kwargs, kTargetDetection | kCalibrationSolve, "calibrate_images"));
       },
-      "target_path"_a, "images"_a, py::kw_only(), "sector_based"_a = false,
-      "subpix_window"_a = 11, "charuco_min_corners"_a = 8, DOCKBENCH_CALIB_KWARGS,
-      ("`dockbench calib-air --target T --images I`: detect the target in a folder or\n"
-       "glob of images and calibrate. Also detections (per image: found, corners,\n"
-       "why not), object_points_mm and image_points_px (per view, for\n"
-       "calibrate_corners) and report (the command's report.json as a dict).\n" +
-       returns)
+      "target_path"_a, "images"_a,
+      ("calibrate_images(target_path, images, **options): `dockbench calib-air\n"
+       "--target T --images I`: detect the target in a folder or glob of images and\n"
+       "calibrate. Also detections (per image: found, corners, why not),\n"
+       "object_points_mm and image_points_px (per view, for calibrate_corners) and\n"
+       "report (the command's report.json as a dict).\n" +
+       returns +
+       KeywordDoc(workflow::CalibOptionTable(), kTargetDetection | kCalibrationSolve))
           .c_str());
   m.def(
       "calibrate_corners",
       [](const py::sequence& object_points_mm, const py::sequence& image_points_px,
-         int width_px, int height_px, DOCKBENCH_CALIB_PARAMS) {
-        return CalibrateCorners(object_points_mm, image_points_px, width_px, height_px,
-                                DOCKBENCH_CALIB_ARGS);
+         int width_px, int height_px, const py::kwargs& kwargs) {
+        return CalibrateCorners(
+            object_points_mm, image_points_px, width_px, height_px,
+            OptionsOf(kwargs, kCalibrationSolve, "calibrate_corners"));
       },
       "object_points_mm"_a, "image_points_px"_a, "width_px"_a, "height_px"_a,
-      py::kw_only(), DOCKBENCH_CALIB_KWARGS,
-      ("The same solver on corners you have: per view an (N, 3) array of target\n"
-       "points (mm, the target's frame, z = 0 for a planar board) and an (N, 2) array\n"
-       "of their pixels_px, at least 3 views. " +
-       returns)
+      ("calibrate_corners(object_points_mm, image_points_px, width_px, height_px,\n"
+       "**options): the same solver on corners you have: per view an (N, 3) array of\n"
+       "target points (mm, the target's frame, z = 0 for a planar board) and an\n"
+       "(N, 2) array of their pixels_px, at least 3 views. " +
+       returns + KeywordDoc(workflow::CalibOptionTable(), kCalibrationSolve))
           .c_str());
-#undef DOCKBENCH_CALIB_PARAMS
-#undef DOCKBENCH_CALIB_ARGS
-#undef DOCKBENCH_CALIB_KWARGS
 }
 
 }  // namespace dockbench::python

@@ -107,6 +107,9 @@ def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
 def pose_options() -> List[Dict[str, Any]]:
     """flag, keyword, help, default and runs of each option of `dockbench pose`."""
 
+def calib_options() -> List[Dict[str, Any]]:
+    """flag, keyword, help, default and runs of each option of `dockbench calib-air`."""
+
 def run_ground_study(study_path: str, trials: Optional[int] = None,
                      seed: Optional[int] = None,
                      noise_levels_px: Optional[Sequence[float]] = None,
@@ -168,7 +171,8 @@ def read_image(path: str) -> npt.NDArray[Any]:
     """The file decoded as the command line does: uint8 or uint16, BGR."""
 
 def calibrate_images(target_path: str, images: str, *, sector_based: bool = False,
-                     subpix_window: int = 11, charuco_min_corners: int = 8,
+                     subpix_window: int = 11, subpix_iterations: int = 30,
+                     subpix_epsilon: float = 1e-4, charuco_min_corners: int = 8,
                      model: str = "radtan", fix_k3: bool = False, zero_tangent: bool = False,
                      fix_aspect_ratio: bool = False, fix_principal_point: bool = False,
                      huber_px: float = 0.0, outlier_sigma: float = 0.0,

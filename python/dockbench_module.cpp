@@ -31,6 +31,7 @@
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/calib_request.h"
 #include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
 #include "option_keywords.h"
@@ -730,22 +731,24 @@ PYBIND11_MODULE(dockbench, m) {
   m.def(
       "pose_options",
       [] {
-        py::list out;
-        const workflow::PoseOptions defaults;
-        for (const auto& e : workflow::PoseOptionTable()) {
-          py::list runs;
-          if (e.scope & workflow::kLabelledPixels) runs.append("pixels");
-          if (e.scope & workflow::kCameraFrames) runs.append("frames");
-          out.append(py::dict(
-              "flag"_a = e.flag, "keyword"_a = e.keyword, "help"_a = e.help,
-              "default"_a = workflow::OptionValueText(e.get(defaults)), "runs"_a = runs));
-        }
-        return out;
+        return OptionTableList(
+            workflow::PoseOptionTable(),
+            {{workflow::kLabelledPixels, "pixels"}, {workflow::kCameraFrames, "frames"}});
       },
       "The options of `dockbench pose`, from the one table the command line and\n"
       "these keywords are made of: a list of dicts with flag, keyword, help,\n"
       "default (as the command line prints it) and runs ('pixels': estimate_pose,\n"
       "estimate_poses; 'frames': LightPoser).");
+  m.def(
+      "calib_options",
+      [] {
+        return OptionTableList(workflow::CalibOptionTable(),
+                               {{workflow::kTargetDetection, "images"},
+                                {workflow::kCalibrationSolve, "corners"}});
+      },
+      "The options of `dockbench calib-air`, as pose_options() lists pose's; runs\n"
+      "'images' (calibrate_images takes every option) and 'corners'\n"
+      "(calibrate_corners: the solver's and the report's).");
 
   BindLights(m);
   BindCalibration(m);

@@ -152,4 +152,25 @@ std::string KeywordDoc(const workflow::OptionTable<Options>& table,
   return doc;
 }
 
+// The table as Python sees it: a list of dicts (flag, keyword, help, the
+// default as the command line prints it, and the names of the runs it acts
+// in).
+template <class Options>
+py::list OptionTableList(
+    const workflow::OptionTable<Options>& table,
+    const std::vector<std::pair<workflow::OptionScope, const char*>>& runs) {
+  py::list out;
+  const Options defaults{};
+  for (const auto& e : table) {
+    py::list in;
+    for (const auto& [scope, name] : runs)
+      if (e.scope & scope) in.append(name);
+    out.append(py::dict(py::arg("flag") = e.flag, py::arg("keyword") = e.keyword,
+                        py::arg("help") = e.help,
+                        py::arg("default") = workflow::OptionValueText(e.get(defaults)),
+                        py::arg("runs") = in));
+  }
+  return out;
+}
+
 }  // namespace dockbench::python

@@ -3,6 +3,7 @@
 # and from camera frames (pose_frames.h), with the records and rows they
 # print.
 add_library(dockbench_workflow
+  src/calib_request.cpp
   src/pose_frames.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp
@@ -14,7 +15,7 @@ target_include_directories(dockbench_workflow PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_workflow PROPERTIES EXPORT_NAME workflow)
 target_link_libraries(dockbench_workflow
-  PUBLIC dockbench::lights dockbench::peer dockbench::navigation dockbench::io dockbench::pose
+  PUBLIC dockbench::lights dockbench::peer dockbench::calib dockbench::navigation dockbench::io dockbench::pose
          opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_workflow)

@@ -339,3 +339,32 @@ def test_a_keyword_of_the_wrong_type_is_a_type_error_naming_it():
                                  attitude_prior=np.array([0.0, 0.0, 20.0]),
                                  threshold_window_px=np.int64(31))
     assert poser.layout.ids == layout.ids
+
+
+def test_each_calib_option_is_one_flag_and_one_keyword_of_the_same_table():
+    """calib-air's flags and calibrate_images' / calibrate_corners' keywords
+    come from one table (workflow/calib_request.h), as pose's do."""
+    import ast
+    import subprocess
+    options = dockbench.calib_options()
+    help_text = subprocess.run([os.environ["DOCKBENCH_CLI"], "calib-air", "--help"],
+                               capture_output=True, text=True, check=True).stdout
+    water_help = subprocess.run([os.environ["DOCKBENCH_CLI"], "calib-water", "--help"],
+                                capture_output=True, text=True, check=True).stdout
+    stubs = ast.parse(open(os.path.join(os.path.dirname(dockbench.__file__),
+                                        "dockbench.pyi")).read())
+    kw = {node.name: {a.arg for a in node.args.kwonlyargs} for node in stubs.body
+          if isinstance(node, ast.FunctionDef)}
+    assert kw["calibrate_images"] == {o["keyword"] for o in options}
+    assert kw["calibrate_corners"] == {o["keyword"] for o in options if "corners" in o["runs"]}
+    for o in options:
+        assert o["flag"] + " " in help_text, o["flag"]
+        # calib-water's --model is its own (the water model): the others are shared.
+        if o["flag"] != "--model":
+            assert o["flag"] + " " in water_help, o["flag"]
+    with pytest.raises(TypeError, match="subpix_window"):
+        dockbench.calibrate_corners([], [], 640, 480, subpix_window=5)
+    with pytest.raises(ValueError, match="fix_k3 / zero_tangent: the fisheye model"):
+        dockbench.calibrate_corners([], [], 640, 480, model="fisheye", fix_k3=True)
+    with pytest.raises(ValueError, match="folds: 0 .off. or at least 2"):
+        dockbench.calibrate_corners([], [], 640, 480, folds=1)
