@@ -10,6 +10,7 @@ add_library(dockbench_lights
   src/assignment_search.cpp
   src/match.cpp
   src/match_stages.cpp
+  src/outcome.cpp
   src/second_look.cpp
   src/sequence_report.cpp
   src/threshold.cpp

@@ -15,6 +15,7 @@ add_library(dockbench_pose
   src/rigid3.cpp
   src/real_roots.cpp
   src/rpnp.cpp
+  src/outcome.cpp
   src/status.cpp
   src/symmetry.cpp
   src/synthetic.cpp

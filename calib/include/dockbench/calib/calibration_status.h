@@ -2,6 +2,8 @@
 // vocabulary, not the pose solvers' (status.h).
 #pragma once
 
+#include "dockbench/pose/outcome.h"
+
 namespace dockbench::calib {
 
 enum class CalibrationStatus {
@@ -20,5 +22,7 @@ enum class CalibrationStatus {
 // "ok", "invalid_options", "invalid_input", "non_finite_input",
 // "too_few_views", "degenerate", "no_start_pose", "solver_failed".
 const char* CalibrationStatusName(CalibrationStatus status);
+// Its shared outcome (pose/outcome.h).
+Outcome OutcomeOf(CalibrationStatus status);
 
 }  // namespace dockbench::calib

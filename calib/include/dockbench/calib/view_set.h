@@ -23,6 +23,8 @@ enum class ViewSetStatus {
   kSizeMismatch,     // the images do not all have one size
   kTooFewViews,      // the target was found in fewer than 3
 };
+// Its shared outcome (pose/outcome.h).
+Outcome OutcomeOf(ViewSetStatus status);
 
 struct ViewSetOptions {
   DetectionOptions detection;

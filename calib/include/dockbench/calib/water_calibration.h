@@ -45,6 +45,8 @@ enum class WaterCalibrationStatus {
   kPinholeApproximationFailed,  // no pinhole fits the port camera over the ranges
   kMissingInput,                // a model needs what was not given (in-air, port)
 };
+// Its shared outcome (pose/outcome.h).
+Outcome OutcomeOf(WaterCalibrationStatus status);
 
 struct WaterCalibrationOptions {
   bool pinhole = true;     // calibrate a pinhole in water (model 1)

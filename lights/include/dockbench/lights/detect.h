@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dockbench/lights/threshold.h"
+#include "dockbench/pose/outcome.h"
 
 namespace dockbench::lights {
 
@@ -130,6 +131,8 @@ enum class DetectionStatus {
   kSaturated,       // most of the region at full scale: no usable blob
 };
 const char* DetectionStatusName(DetectionStatus status);
+// Its shared outcome (pose/outcome.h).
+Outcome OutcomeOf(DetectionStatus status);
 
 struct LightDetection {
   DetectionStatus status = DetectionStatus::kOk;

@@ -48,6 +48,8 @@ enum class FrameStatus {
   kSaturated,               // DetectionStatus::kSaturated
 };
 const char* FrameStatusName(FrameStatus status);
+// Its shared outcome (pose/outcome.h): its detection's or its match's.
+Outcome OutcomeOf(FrameStatus status);
 FrameStatus FrameStatusOf(DetectionStatus status);
 FrameStatus FrameStatusOf(MatchStatus status);
 

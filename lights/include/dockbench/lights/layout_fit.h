@@ -24,6 +24,7 @@
 
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/outcome.h"
 #include "dockbench/pose/rigid3.h"
 
 namespace dockbench::lights {
@@ -81,6 +82,8 @@ enum class LayoutFitStatus {
   kSingular,       // the covariance is rank-deficient (e.g. frames all from one view)
 };
 const char* LayoutFitStatusName(LayoutFitStatus status);
+// Its shared outcome (pose/outcome.h).
+Outcome OutcomeOf(LayoutFitStatus status);
 
 struct LightFit {
   int id = 0;

@@ -108,6 +108,9 @@ enum class MatchStatus {
   kUnseenLights,
 };
 const char* MatchStatusName(MatchStatus status);
+// Its shared outcome (pose/outcome.h); ambiguous is no_result, as ok() is
+// false for it (has_pose() says a pose is given).
+Outcome OutcomeOf(MatchStatus status);
 
 struct UnmatchedBlob {
   int blob = 0;        // index into the blob list given to Match
