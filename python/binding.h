@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "dockbench/io/file_util.h"
 #include "dockbench/io/pose_writer.h"
 
 namespace dockbench::python {
@@ -130,8 +131,22 @@ struct PoseResult {
 
 PoseResult ResultOf(const io::PoseRecord& record);
 
-// The bindings of each part, called by the module's definition.
+// Writes text the module produced to a file, atomically, under the command
+// line's rules (io/output_set.h): an existing file is replaced when
+// dockbench wrote it or with overwrite=True.
+inline void SaveText(const std::string& path, const std::string& text, bool overwrite) {
+  std::string error;
+  if (!io::WriteFileAtomically(path, text, &error, overwrite, "overwrite=True"))
+    Fail(error);
+}
+
+// The bindings of each part (one file each), called by the module's
+// definition in this order: a part may use the types of those before it.
+void BindCamera(py::module_& m);
+void BindLayout(py::module_& m);
+void BindPose(py::module_& m);
 void BindLights(py::module_& m);
 void BindCalibration(py::module_& m);
+void BindStudies(py::module_& m);
 
 }  // namespace dockbench::python
