@@ -1,6 +1,8 @@
 #include "dockbench/workflow/pose_frames.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -254,6 +256,84 @@ std::string FramePoseCsvRow(const FramePose& pose) {
   return ss.str();
 }
 
+namespace {
+
+// Text readable on a bright halo or a dark background: a dark outline under it.
+void OutlinedText(cv::Mat* view, const std::string& text, cv::Point at, double scale,
+                  const cv::Scalar& colour, int thickness = 1) {
+  cv::putText(*view, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0),
+              thickness + 3, cv::LINE_AA);
+  cv::putText(*view, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, thickness,
+              cv::LINE_AA);
+}
+
+// The rejected blobs' reasons, most frequent first: "12 too small, 3 weakly
+// coloured".
+std::string RejectionCounts(const lights::LightDetection& d) {
+  std::map<std::string, int> counts;
+  for (const auto& r : d.rejected) ++counts[r.reason];
+  std::vector<std::pair<int, std::string>> order;
+  for (const auto& [reason, n] : counts) order.push_back({-n, reason});
+  std::sort(order.begin(), order.end());
+  std::string text;
+  for (std::size_t i = 0; i < order.size() && i < 3; ++i)
+    text += (i ? ", " : "") + std::to_string(-order[i].first) + " " + order[i].second;
+  if (order.size() > 3) text += ", ...";
+  return text;
+}
+
+// What each mark means, in the bottom-left corner.
+void DrawLegend(cv::Mat* view, const lights::FrameResult& f) {
+  struct Entry {
+    cv::Scalar colour;
+    int marker;  // -1: a circle
+    std::string text;
+  };
+  std::vector<Entry> entries = {
+      {cv::Scalar(0, 255, 255), -1, "blob (the detection's)"},
+      {cv::Scalar(0, 140, 255), -1, "blob found by the second look"},
+      {cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, "blob no light explains"},
+      {cv::Scalar(0, 255, 0), cv::MARKER_CROSS,
+       "layout at the pose; axes x red, y green, z blue"}};
+  if (!f.detection.rejected.empty())
+    entries.push_back(
+        {cv::Scalar(160, 160, 160), -1, "rejected: " + RejectionCounts(f.detection)});
+  const int line = 18;
+  int y = view->rows - 10 - line * static_cast<int>(entries.size() - 1);
+  for (const Entry& e : entries) {
+    const cv::Point mark(16, y - 5);
+    if (e.marker < 0)
+      cv::circle(*view, mark, 6, e.colour, 2, cv::LINE_AA);
+    else
+      cv::drawMarker(*view, mark, e.colour, e.marker, 12, 2);
+    OutlinedText(view, e.text, cv::Point(30, y), 0.45, cv::Scalar(255, 255, 255));
+    y += line;
+  }
+}
+
+// The frame's status and, with a pose, how well it fits, in the top-left.
+void DrawStatus(cv::Mat* view, const lights::FrameResult& f) {
+  std::ostringstream line;
+  line << FrameStatusName(f.status);
+  if (f.has_pose()) {
+    line.precision(2);
+    line << std::fixed << ": " << f.match.best.matched << " lights, RMS "
+         << f.match.best.rms_px << " px, chi2 " << f.match.best.chi2 << " / "
+         << f.match.best.dof;
+  }
+  // Green: one assignment explains the frame; orange: a pose among others
+  // (ambiguous); red: no pose.
+  const cv::Scalar colour = f.ok()         ? cv::Scalar(0, 255, 0)
+                            : f.has_pose() ? cv::Scalar(0, 165, 255)
+                                           : cv::Scalar(0, 0, 255);
+  OutlinedText(view, line.str(), cv::Point(10, 24), 0.65, colour, 2);
+  if (!f.has_pose() && !f.message.empty())
+    OutlinedText(view, f.message.substr(0, 110), cv::Point(10, 46), 0.45,
+                 cv::Scalar(255, 255, 255));
+}
+
+}  // namespace
+
 cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
                       const Layout& layout, const FrameResult& f) {
   cv::Mat view;
@@ -266,6 +346,10 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
   auto pt = [](const Eigen::Vector2d& p) {
     return cv::Point(cvRound(p.x()), cvRound(p.y()));
   };
+  for (const auto& r : f.detection.rejected)
+    cv::circle(view, pt(r.blob.centroid_px),
+               std::max(3, cvRound(std::sqrt(r.blob.area_px / M_PI))),
+               cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
   const auto& blobs = f.detection.blobs;
   // Blobs of the second look in orange, the detection's in yellow.
   for (const auto& b : blobs)
@@ -287,9 +371,9 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
                        cv::LINE_AA);
       const int b = f.match.best.blob_of_light[l];
       if (b >= 0)
-        cv::putText(view, std::to_string(layout.landmarks[l].id),
-                    pt(blobs[b].centroid_px) + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX,
-                    0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+        OutlinedText(&view, std::to_string(layout.landmarks[l].id),
+                     pt(blobs[b].centroid_px) + cv::Point(8, -8), 0.55,
+                     cv::Scalar(255, 255, 255));
     }
     const auto origin = Project(camera, pose.translation);
     const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
@@ -301,9 +385,8 @@ cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
       if (tip) cv::arrowedLine(view, pt(*origin), pt(*tip), colours[i], 2, cv::LINE_AA);
     }
   }
-  cv::putText(
-      view, FrameStatusName(f.status), cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
-      f.has_pose() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+  DrawStatus(&view, f);
+  DrawLegend(&view, f);
   return view;
 }
 

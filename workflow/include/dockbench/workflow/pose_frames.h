@@ -114,10 +114,13 @@ std::string FramePoseCsvHeader();
 std::string FramePoseCsvRow(const FramePose& pose);
 
 // The frame drawn for a human: blobs (yellow; orange, thicker: found by the
-// second look), unmatched ones (red cross), matched ones with their light
-// id, the layout reprojected at the pose (green) and the station axes (x
-// red, y green, z blue, 300 mm); `camera` is the pipeline's
-// (FramePoser::pipeline_camera). A BGR 8-bit image.
+// second look), rejected ones (grey), unmatched ones (red cross), matched
+// ones with their light id (outlined, readable on a halo), the layout
+// reprojected at the pose (green) and the station axes (x red, y green, z
+// blue, 300 mm); the status with the pose's lights, RMS and chi-square (or
+// the reason for no pose) top left, a legend with the rejections' reasons
+// bottom left. `camera` is the pipeline's (FramePoser::pipeline_camera). A
+// BGR 8-bit image.
 cv::Mat AnnotateFrame(const cv::Mat& image, const CameraModel& camera,
                       const Layout& layout, const lights::FrameResult& result);
 
