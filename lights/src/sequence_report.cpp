@@ -1,6 +1,7 @@
 #include "dockbench/lights/sequence_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,52 @@ double Quantile(std::vector<double> v, double q) {
   const auto k =
       static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * v.size())));
   return v[k];
+}
+
+// Each frame's number: the integer that ends every name's stem when they all
+// have one and it increases (frame_6201.jpg -> 6201, a video's frame
+// numbers), else its index in the sequence.
+std::vector<long> FrameNumbers(const std::vector<SequenceFrame>& frames) {
+  std::vector<long> numbers;
+  for (const auto& f : frames) {
+    const std::string stem = fs::path(f.name).stem().string();
+    std::size_t start = stem.size();
+    while (start > 0 && std::isdigit(static_cast<unsigned char>(stem[start - 1])))
+      --start;
+    if (start == stem.size() || stem.size() - start > 15) break;
+    const long n = std::stol(stem.substr(start));
+    if (!numbers.empty() && n <= numbers.back()) break;
+    numbers.push_back(n);
+  }
+  if (numbers.size() == frames.size()) return numbers;
+  numbers.clear();
+  for (std::size_t k = 0; k < frames.size(); ++k) numbers.push_back(static_cast<long>(k));
+  return numbers;
+}
+
+// track.png: the camera's position and the station's angles against frame
+// number, lines broken where a frame has no pose, ambiguous frames ringed.
+// It plots track.plot.csv, track.csv with NaN for the empty fields (gnuplot
+// joins a line across a record it skips, and breaks it at a NaN).
+std::string TrackPlotScript() {
+  auto series = [](int column, const char* title) {
+    std::ostringstream s;
+    s << "'track.plot.csv' every ::1 using 1:" << column
+      << " with linespoints pt 7 ps 0.5 title '" << title << "', "
+      << "'' every ::1 using 1:(strcol(3) eq 'ambiguous' ? $" << column
+      << " : 1/0) with points pt 6 ps 1.4 lc rgb 'black' notitle";
+    return s.str();
+  };
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,600 noenhanced\nset output 'track.png'\n"
+     << "set datafile separator ','\nset multiplot layout 2,1 title 'gaps: no pose; "
+        "rings: ambiguous'\nset key outside right\nset grid\n"
+     << "set ylabel 'camera in station (mm)'\nplot " << series(7, "x") << ", "
+     << series(8, "y") << ", " << series(9, "z") << "\n"
+     << "set xlabel 'frame'\nset ylabel 'R_cam_station (deg)'\nplot " << series(10, "yaw")
+     << ", " << series(11, "pitch") << ", " << series(12, "roll")
+     << "\nunset multiplot\n";
+  return gp.str();
 }
 
 }  // namespace
@@ -106,12 +153,19 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
      << " pairs); turns: the rotation between them. Time: detection and correspondence, "
         "decoding excluded, one run.\n\n";
 
+  md << "track.csv: `frame` is the number the frame's name ends in (its index when "
+        "the names have none); camera_position_in_station_*_mm is the JSON's "
+        "camera_position_in_station_mm (the camera in the station frame), yaw/pitch/roll "
+        "the JSON's yaw_pitch_roll_deg (of R_cam_station, the paper's convention); empty "
+        "where a frame has no pose.\n\n";
   std::ostringstream csv;
-  csv << "frame,name,status,tracking,lights,rms_px,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_"
-         "deg,time_ms\n";
+  csv << "frame,name,status,tracking,lights,rms_px,camera_position_in_station_x_mm,"
+         "camera_position_in_station_y_mm,camera_position_in_station_z_mm,yaw_deg,"
+         "pitch_deg,roll_deg,time_ms\n";
+  const std::vector<long> numbers = FrameNumbers(frames);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto& f = frames[k];
-    csv << k << "," << fs::path(f.name).filename().string() << ","
+    csv << numbers[k] << "," << fs::path(f.name).filename().string() << ","
         << FrameStatusName(f.status) << "," << TrackingStateName(f.tracking) << ","
         << f.lights << ",";
     if (f.cam_from_station) {
@@ -129,26 +183,22 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
   if (plot)
     md << "![pose track](track.png)\n\nCamera position in the station frame and the "
           "station's yaw, pitch and roll "
-          "against frame number (gaps: no pose).\n";
+          "against frame number (gaps: no pose; rings: ambiguous frames).\n";
   std::ofstream(fs::path(dir) / "report.md") << md.str();
   std::ofstream(fs::path(dir) / "track.csv") << csv.str();
   if (!plot) return true;
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,600 noenhanced\nset output 'track.png'\nset "
-        "datafile separator ','\n"
-     << "set multiplot layout 2,1\nset key outside right\nset grid\nset ylabel 'camera "
-        "in station (mm)'\n"
-     << "plot 'track.csv' every ::1 using 1:7 with linespoints pt 7 ps 0.5 title 'x', "
-     << "'' every ::1 using 1:8 with linespoints pt 7 ps 0.5 title 'y', "
-     << "'' every ::1 using 1:9 with linespoints pt 7 ps 0.5 title 'z'\n"
-     << "set xlabel 'frame'\nset ylabel 'deg'\n"
-     << "plot 'track.csv' every ::1 using 1:10 with linespoints pt 7 ps 0.5 title 'yaw', "
-     << "'' every ::1 using 1:11 with linespoints pt 7 ps 0.5 title 'pitch', "
-     << "'' every ::1 using 1:12 with linespoints pt 7 ps 0.5 title 'roll'\nunset "
-        "multiplot\n";
-  std::ofstream(fs::path(dir) / "track.gp") << gp.str();
+  const std::string table = csv.str();
+  std::string plot_csv;  // the empty fields of a frame without a pose as NaN
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    plot_csv += table[k];
+    if (table[k] == ',' && (k + 1 == table.size() || table[k + 1] == ','))
+      plot_csv += "NaN";
+  }
+  std::ofstream(fs::path(dir) / "track.plot.csv") << plot_csv;
+  std::ofstream(fs::path(dir) / "track.gp") << TrackPlotScript();
   const bool ok = io::RunGnuplot("gnuplot", dir, "track.gp", error);
   fs::remove(fs::path(dir) / "track.gp");
+  fs::remove(fs::path(dir) / "track.plot.csv");
   return ok;
 }
 

@@ -72,5 +72,39 @@ TEST(SequenceReport, WritesTheTableAndTheTrack) {
   std::filesystem::remove_all(dir);
 }
 
+// track.csv's first column is the frame's number from its name (a clip of
+// footage starts at 6201, a folder may skip frames), its index when names
+// carry none; the position columns say which frame they are in.
+TEST(SequenceReport, TheTrackIsByFrameNumberWithItsFramesNamed) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dockbench-seq-n-" + std::to_string(::getpid()));
+  auto first_column = [&](std::vector<SequenceFrame> frames) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::string error;
+    EXPECT_TRUE(FillSequenceReport(dir.string(), "clip", frames, false, &error)) << error;
+    std::ifstream csv(dir / "track.csv");
+    std::string line, header;
+    std::getline(csv, header);
+    EXPECT_NE(header.find(",camera_position_in_station_x_mm,"), std::string::npos)
+        << header;
+    std::vector<std::string> firsts;
+    while (std::getline(csv, line)) firsts.push_back(line.substr(0, line.find(',')));
+    return firsts;
+  };
+  std::vector<SequenceFrame> frames = Track();
+  const std::vector<int> numbers = {6201, 6202, 6205, 6206, 6210, 6211};
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    frames[k].name = "clip/frame_" + std::to_string(numbers[k]) + ".jpg";
+  EXPECT_EQ(first_column(frames),
+            (std::vector<std::string>{"6201", "6202", "6205", "6206", "6210", "6211"}));
+  frames[4].name = "clip/frame_6203.jpg";  // not increasing: the index instead
+  EXPECT_EQ(first_column(frames),
+            (std::vector<std::string>{"0", "1", "2", "3", "4", "5"}));
+  frames[4].name = "clip/still.jpg";  // no number
+  EXPECT_EQ(first_column(frames).back(), "5");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace dockbench::lights
