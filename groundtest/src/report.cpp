@@ -380,7 +380,8 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
     for (double e : result.levels[l].pooled_rotation_error_deg)
       counts[std::min(bins - 1, static_cast<int>(e / top * bins))]++;
     hist << "# sigma " << Sigma(result.levels[l].sigma_px)
-         << " px: bin_centre_deg count\n";
+         << " px: bin_centre_deg count; the last bin counts every error >= "
+         << F(top * (bins - 1) / bins, 6) << " deg (overflow)\n";
     for (int b = 0; b < bins; ++b)
       hist << F((b + 0.5) * top / bins, 6) << " " << counts[b] << "\n";
     hist << "\n\n";
@@ -399,12 +400,14 @@ bool WritePlots(const Study& study, const GroundStudyResult& result, const fs::p
          << " using 1:2 with linespoints title 'case " << study.cases[c].id << "'";
     gp << "\nset output 'rotation_histogram." << ext << "'\n"
        << "set xlabel 'rotation error (deg)'\nset ylabel 'trials'\nset style fill "
-          "transparent solid 0.4\nplot ";
+          "transparent solid 0.4\n"
+       << "set label 1 'last bin: every error >= " << F(top * (bins - 1) / bins, 3)
+       << " deg' at graph 0.98, graph 0.95 right\nplot ";
     for (std::size_t l = 0; l < result.levels.size(); ++l)
       gp << (l ? ", " : "") << "'rotation_histogram.dat' index " << l
          << " using 1:2 with boxes title 'sigma " << Sigma(result.levels[l].sigma_px)
          << " px'";
-    gp << "\n";
+    gp << "\nunset label 1\n";
   }
   if (!WriteText(dir / "plots/plots.gp", gp.str(), error)) return false;
   return io::RunGnuplot(options.gnuplot, (dir / "plots").string(), "plots.gp", error);

@@ -257,11 +257,14 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& d
     for (const auto& in : layouts) {
       const std::string name = SafeName(in.result.layout_name);
       std::ostringstream heat;
-      // Mean over elevations per (bearing, distance).
+      // Mean over the elevations that solved, per (bearing, distance); NaN
+      // (drawn grey: n/a) where none did: a cell where the station does not
+      // fit the image or no trial solved is not an error of 0 deg.
       std::map<std::pair<double, double>, std::pair<double, int>> cells;
       for (const auto& c : in.result.cells) {
         auto& v = cells[{c.bearing_deg, c.distance_m}];
-        v.first += std::isfinite(c.rotation_rms_deg) ? c.rotation_rms_deg : 0.0;
+        if (!std::isfinite(c.rotation_rms_deg)) continue;
+        v.first += c.rotation_rms_deg;
         v.second += 1;
       }
       double last_bearing = std::nan("");
@@ -269,15 +272,17 @@ bool WritePlots(const std::vector<LayoutReportInput>& layouts, const fs::path& d
         if (std::isfinite(last_bearing) && key.first != last_bearing) heat << "\n";
         last_bearing = key.first;
         heat << F(key.first, 3) << " " << F(key.second, 3) << " "
-             << F(v.first / v.second, 6) << "\n";
+             << (v.second > 0 ? F(v.first / v.second, 6) : std::string("NaN")) << "\n";
       }
       std::ofstream(dir / ("heatmap_" + name + ".dat")) << heat.str();
       gp << "set output 'heatmap_" << name << "." << ext
          << "'\nset view map\nset xlabel 'bearing (deg)'\n"
          << "set ylabel 'distance (m)'\nset cblabel 'rotation RMS (deg)'\nset title '"
-         << name << "'\n"
+         << name << " (grey: n/a, the station unusable there)'\n"
+         << "set object 1 rectangle from graph 0, graph 0 to graph 1, graph 1 behind "
+            "fillcolor rgb 'gray75' fillstyle solid noborder\n"
          << "splot 'heatmap_" << name
-         << ".dat' using 1:2:3 with pm3d notitle\nunset title\n";
+         << ".dat' using 1:2:3 with pm3d notitle\nunset title\nunset object 1\n";
     }
   }
   std::ofstream(dir / "plots.gp") << gp.str();
