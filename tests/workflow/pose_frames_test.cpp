@@ -357,5 +357,45 @@ TEST(PoseCameraFrames, AWrongCameraAnUnreadableSingleImageAndNoFramesStopTheRun)
   EXPECT_EQ(none.status, CameraFramesRunStatus::kNoFrames);
 }
 
+// A run where most frames find no station names the documented options
+// that would cure it (issue 34: the pool footage with --help's options gave
+// 0 poses of 300 and said nothing).
+TEST(PoseCameraFrames, MostFramesWithoutAStationNameTheOptionsThatWouldCureIt) {
+  // Frames of a 12-light ring, matched against the paper's 8 blue lights.
+  const Layout shown = FixtureLayout("ring12");
+  const Layout expected = FixtureLayout("paper_ring8");
+  auto index = std::make_shared<int>(0);
+  const io::FrameReader frames = [=](std::string* name, cv::Mat* image,
+                                     std::string* error) {
+    if (*index >= 3) return false;
+    *name = "frame" + std::to_string((*index)++);
+    error->clear();
+    *image =
+        render::RenderStation(FixtureCamera(), shown, Approach(4000.0 + 100 * *index),
+                              render::RenderOptions{})
+            .image;
+    return true;
+  };
+  PoseOptions o;
+  o.colour_key = lights::ColourKeyChoice::kOff;
+  std::string error;
+  auto poser = FramePoser::Create(FixtureCamera(), expected, o, &error);
+  ASSERT_TRUE(poser) << error;
+  const CameraFramesRun run = PoseCameraFrames(*poser, frames, {});
+  ASSERT_TRUE(run.ok()) << run.message;
+  EXPECT_EQ(run.frames_by_status.count("ok"), 0u) << run.Summary();
+  std::string hints;
+  for (const auto& h : run.hints) hints += h + "\n";
+  EXPECT_NE(hints.find("--colour-key layout"), std::string::npos) << run.Summary();
+  EXPECT_NE(run.Summary().find("\npose: hint: "), std::string::npos);
+  // A run that works has no hint.
+  auto good = FramePoser::Create(FixtureCamera(), FixtureLayout("ring8_distinguished"),
+                                 PoseOptions{}, &error);
+  ASSERT_TRUE(good) << error;
+  const CameraFramesRun fine = PoseCameraFrames(
+      *good, RenderedFrames(FixtureLayout("ring8_distinguished"), {3000.0, 3100.0}), {});
+  EXPECT_TRUE(fine.hints.empty()) << fine.Summary();
+}
+
 }  // namespace
 }  // namespace dockbench::workflow

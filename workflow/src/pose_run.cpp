@@ -31,6 +31,36 @@ std::string WrongCamera(const std::string& frame, const cv::Mat& image,
          " px: give the camera of these images";
 }
 
+// Options that cure what most frames show, from the options given and the
+// statuses: a user's first run on footage with what --help shows gave 0 ok
+// poses of 300, and the options that worked were only in docs/lights.md.
+std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
+                               const Layout& layout, bool colour_frames) {
+  auto count = [&](const char* status) {
+    const auto it = run.frames_by_status.find(status);
+    return it == run.frames_by_status.end() ? 0 : it->second;
+  };
+  const int frames = std::max(run.frames, 1);
+  const int unsolved = count("no_consistent_assignment") + count("unseen_lights");
+  std::vector<std::string> hints;
+  const std::string colour = lights::LayoutLightColour(layout);
+  if (2 * unsolved > frames && o.colour_key == lights::ColourKeyChoice::kOff &&
+      !colour.empty() && colour_frames)
+    hints.push_back("the layout's lights are " + colour +
+                    " and the frames are in colour: --colour-key layout finds the LEDs "
+                    "by colour, not brightness (beside white structure; docs/lights.md)");
+  if (2 * count("no_consistent_assignment") > frames && !(o.layout_sigma_mm > 0.0))
+    hints.push_back(
+        "--layout-sigma MM when the layout is known to a few centimetres only (a "
+        "drawing): it widens the correspondence gate by that error at each light's "
+        "depth");
+  if (2 * (count("ambiguous") + count("unseen_lights")) > frames && !o.attitude_prior)
+    hints.push_back(
+        "--attitude-prior PITCH,ROLL,SIGMA (e.g. 0,0,20) when the station hangs upright: "
+        "it decides among the layout's symmetric relabelings (docs/layout.md)");
+  return hints;
+}
+
 }  // namespace
 
 CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
@@ -86,12 +116,18 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                  AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights), png);
     return annotated(AnnotatedName(pose.frame, settings.frames_are_files), png, why);
   };
-  const FramesResult frames =
-      PoseFrames(poser, checked, on_frame, settings.keep_sequence);
+  bool colour_frames = false;
+  const FramePoseSink watched = [&](const FramePose& pose, const cv::Mat& image,
+                                    std::string* why) {
+    colour_frames = colour_frames || pose.lights.detection.colour;
+    return on_frame(pose, image, why);
+  };
+  const FramesResult frames = PoseFrames(poser, checked, watched, settings.keep_sequence);
   run.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.frames = frames.frames;
   run.sequence = frames.sequence;
+  run.hints = Hints(run, poser.options(), layout, colour_frames);
   if (run.status != CameraFramesRunStatus::kOk) return run;  // the wrong camera
   if (frames.status == FramesStatus::kStopped) {
     run.status = CameraFramesRunStatus::kStopped;
@@ -121,6 +157,7 @@ std::string CameraFramesRun::Summary() const {
     line << " " << status << " " << n << ",";
   std::string text = line.str();
   text.pop_back();
+  for (const std::string& hint : hints) text += "\npose: hint: " + hint;
   return text;
 }
 

@@ -59,9 +59,12 @@ struct CameraFramesRun {
   std::vector<lights::SequenceFrame> sequence;  // with keep_sequence
   double seconds = 0.0;                         // wall time, reading included
   std::vector<double> pipeline_ms;              // per frame read: detection through pose
+  // When most frames have no pose or are ambiguous: the documented options
+  // that would likely cure it, each a sentence naming the option.
+  std::vector<std::string> hints;
   bool ok() const { return status == CameraFramesRunStatus::kOk; }
   // "pose: 30 frame(s) in 0.31 s (10.2 ms a frame; detection through pose:
-  // median 2.1 ms, worst 9.8 ms): ok 28, ambiguous 2".
+  // median 2.1 ms, worst 9.8 ms): ok 28, ambiguous 2", then a line per hint.
   std::string Summary() const;
 };
 
