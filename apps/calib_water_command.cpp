@@ -16,6 +16,7 @@
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/calib_water_request.h"
 
 namespace dockbench {
 namespace {
@@ -23,21 +24,19 @@ namespace {
 struct WaterArgs : CalibFlags {
   std::string air_path, port_path, layout_path, output_path, pinhole_output,
       format = "ros", water_model;
-  bool predict = false, estimate_index = false, hold_distance = false, hold_tilt = false,
-       hold_offset = false;
-  double radius_tolerance_mm = 0.0;
-  std::vector<double> ranges_m = {1, 2, 3, 5, 8, 12, 15};
+  bool predict = false;
+  workflow::WaterFitOptions fit;
 };
 
 std::string CameraYaml(const CameraModel& c, const std::string& format) {
   return format == "opencv" ? io::CameraToOpenCvYaml(c) : io::CameraToRosYaml(c);
 }
 
-void RunCalibWater(const WaterArgs& a, CommandContext* context) {
-  CommandOutputs outputs("calib-water", context);
-  DeclareCalibOutputs(a, &outputs);
-  outputs.Input(a.air_path).Input(a.port_path).Input(a.layout_path);
-  outputs.File(a.output_path, "-o").File(a.pinhole_output, "--pinhole-output").Check();
+// The in-air calibration and the port description, as --air and --port name
+// them; the station's lights for the range table.
+calib::WaterReportInput ReadWaterInputs(const WaterArgs& a,
+                                        std::vector<Eigen::Vector3d>* landmarks,
+                                        CommandContext* context) {
   std::string error;
   calib::WaterReportInput report;
   report.air_path = a.air_path;
@@ -61,155 +60,71 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     if (!port) throw InputError(error);
     report.port_description = *port;
   }
-  const bool dome = report.port_description && report.port_description->dome;
-  if (dome && (a.hold_distance || a.hold_tilt))
-    throw InputError("--hold-distance / --hold-tilt: flat-port options; " + a.port_path +
-                     " describes a dome");
-  if (!dome && (a.hold_offset || a.radius_tolerance_mm != 0.0))
-    throw InputError(
-        "--hold-offset / --radius-tolerance: dome-port options; give a dome description "
-        "with --port");
-  std::vector<Eigen::Vector3d> landmarks;
   if (!a.layout_path.empty()) {
     const auto layout = io::ReadLayoutFile(a.layout_path, &error);
     if (!layout) throw InputError(error);
     NoteLayoutUnits(*layout, a.layout_path, context);
-    landmarks = layout->Positions();
+    *landmarks = layout->Positions();
   }
-  std::vector<double> ranges_mm;
-  for (double r : a.ranges_m) {
-    if (!(r > 0.0) || !std::isfinite(r) || r > 1000.0)
-      throw InputError("--ranges: each in (0, 1000] m");
-    ranges_mm.push_back(1000.0 * r);
+  return report;
+}
+
+// A failed solve is a failure while running (exit 1); folds that cannot be
+// made and a port no pinhole approximates are bad input (exit 2).
+[[noreturn]] void Raise(const calib::WaterCalibration& w, const std::string& prefix) {
+  switch (w.status) {
+    case calib::WaterCalibrationStatus::kPinholeFailed:
+      throw RunError("calib-water: pinhole model failed: " + w.message);
+    case calib::WaterCalibrationStatus::kRefractiveFailed:
+      throw RunError("calib-water: refractive model failed: " + w.message);
+    case calib::WaterCalibrationStatus::kCrossValidationFailed:
+      throw InputError("--folds: " + w.message);
+    default:
+      throw InputError(prefix + w.message);
   }
+}
+
+void RunPredict(const WaterArgs& a, const calib::WaterReportInput& report,
+                const std::vector<Eigen::Vector3d>& landmarks, CommandOutputs* outputs) {
+  std::string error;
   calib::WaterCalibrationOptions water;
-  water.ranges_mm = ranges_mm;
-  water.landmarks_mm = landmarks;
-  water.folds = a.options.folds;
-  // A failed solve is a failure while running (exit 1); folds that cannot be
-  // made and a port no pinhole approximates are bad input (exit 2).
-  auto raise = [](const calib::WaterCalibration& w,
-                  const std::string& folds_or_fit_prefix) {
-    switch (w.status) {
-      case calib::WaterCalibrationStatus::kPinholeFailed:
-        throw RunError("calib-water: pinhole model failed: " + w.message);
-      case calib::WaterCalibrationStatus::kRefractiveFailed:
-        throw RunError("calib-water: refractive model failed: " + w.message);
-      case calib::WaterCalibrationStatus::kCrossValidationFailed:
-        throw InputError("--folds: " + w.message);
-      default:
-        throw InputError(folds_or_fit_prefix + w.message);
-    }
-  };
-
-  if (a.predict) {
-    if (!report.in_air || !report.port_description)
-      throw InputError(
-          "--predict: needs --air (the in-air calibration) and --port (the port "
-          "description)");
-    if (!a.images.empty() || !a.video.empty())
-      throw InputError("--predict: uses no images; drop --images / --video");
-    const calib::WaterCalibration w = calib::PredictInWater(report, water);
-    if (!w.ok()) raise(w, "--predict: ");
-    const CameraModel& out = w.camera;
-    const calib::EquivalentPinhole& predicted = *w.report.predicted;
-    if (!a.pinhole_output.empty())
-      throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
-    if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
-    if (!a.report_dir.empty() &&
-        !calib::FillWaterReport(outputs.StagingFolder(a.report_dir), w.report,
-                                !a.no_plots, &error))
-      throw InputError(error);
-    if (!a.json_path.empty())
-      outputs.Stage(a.json_path, calib::WaterReportJson(w.report));
-    outputs.Stage(a.output_path, CameraYaml(out, a.format));
-    outputs.Commit();
-    if (a.output_path != "-" && !a.output_path.empty())
-      outputs.Notes() << "calib-water: predicted pinhole fx " << out.fx_px << ", fy "
-                      << out.fy_px << ", k1 " << out.distortion[0] << " (fit RMS "
-                      << predicted.rms_px << " px over " << a.ranges_m.front() << "-"
-                      << a.ranges_m.back() << " m); wrote " << a.output_path << "\n";
-    return;
-  }
-
-  const std::string model =
-      a.water_model.empty() ? (report.in_air ? "both" : "pinhole") : a.water_model;
-  const bool run_pinhole = model != "refractive", run_refractive = model != "pinhole";
-  if (!a.pinhole_output.empty() && !run_pinhole)
+  if (!workflow::WaterPredictOptionsOf(a.fit, landmarks, &water, &error))
+    throw InputError(error);
+  if (!report.in_air || !report.port_description)
     throw InputError(
-        "--pinhole-output: the pinhole model does not run with --model refractive");
-  if (run_refractive && !report.in_air)
-    throw InputError("--model " + model +
-                     ": the refractive model needs the in-air calibration (--air)");
-  if (a.target_path.empty())
-    throw InputError("--target: required with images (or use --predict)");
-  const auto target = calib::ReadTargetFile(a.target_path, &error);
-  if (!target) throw InputError(error);
-  const DetectionSource input = DetectionSourceOf(a, "calib-water");
-  const calib::DetectionOptions detection = DetectionOptionsOf(a);
-  const calib::CalibrationOptions options = CalibrationOptionsOf(a);
-  water.pinhole = run_pinhole;
-  water.refractive = run_refractive;
-  water.pinhole_options = options;
-  water.pinhole_report = PinholeReportOptionsOf(a);
-  calib::RefractiveOptions& refractive_options = water.flat_options;
-  calib::DomeRefractiveOptions& dome_options = water.dome_options;
-  if (dome) {
-    dome_options.initial_dome = *report.port_description->dome;
-    dome_options.estimate_offset = !a.hold_offset;
-    dome_options.radius_tolerance_mm = a.radius_tolerance_mm;
-    dome_options.estimate_water_index = a.estimate_index;
-    dome_options.huber_px = a.options.huber_px;
-    if (!dome_options.Validate(&error))
-      throw InputError("--port / --radius-tolerance: " + error);
-  } else {
-    if (report.port_description) {
-      refractive_options.initial_port = *report.port_description->flat;
-    } else {
-      refractive_options.initial_port.distance_mm =
-          20.0;  // a start; the port file gives a better one
-    }
-    refractive_options.estimate_distance = !a.hold_distance;
-    refractive_options.estimate_tilt = !a.hold_tilt;
-    refractive_options.estimate_water_index = a.estimate_index;
-    refractive_options.huber_px = a.options.huber_px;
-    if (!refractive_options.Validate(&error)) throw InputError("--port: " + error);
-  }
-  const calib::ViewSet d = DetectViews(input, *target, detection, context);
-  if (report.in_air &&
-      (report.in_air->width_px != d.width_px || report.in_air->height_px != d.height_px))
-    throw InputError(a.air_path + ": the in-air calibration is " +
-                     std::to_string(report.in_air->width_px) + " x " +
-                     std::to_string(report.in_air->height_px) + ", the water images " +
-                     std::to_string(d.width_px) + " x " + std::to_string(d.height_px));
-
-  const calib::WaterCalibration w =
-      calib::CalibrateInWater(report, d, *target, detection, water);
-  if (!w.ok()) raise(w, "");
-  const std::optional<calib::CalibrationResult>& pinhole = w.pinhole;
-  report = w.report;
+        "--predict: needs --air (the in-air calibration) and --port (the port "
+        "description)");
+  if (!a.images.empty() || !a.video.empty())
+    throw InputError("--predict: uses no images; drop --images / --video");
+  const calib::WaterCalibration w = calib::PredictInWater(report, water);
+  if (!w.ok()) Raise(w, "--predict: ");
   const CameraModel& out = w.camera;
-  if (!a.pinhole_output.empty()) {
-    CameraModel p = pinhole->camera;
-    p.name = "calib-water-pinhole";
-    outputs.Stage(a.pinhole_output, CameraYaml(p, a.format));
-  }
+  const calib::EquivalentPinhole& predicted = *w.report.predicted;
+  if (!a.pinhole_output.empty())
+    throw InputError("--pinhole-output: no pinhole is calibrated with --predict");
+  if (!a.cache_path.empty()) throw InputError("--cache: --predict detects nothing");
   if (!a.report_dir.empty() &&
-      !calib::FillWaterReport(outputs.StagingFolder(a.report_dir), report, !a.no_plots,
+      !calib::FillWaterReport(outputs->StagingFolder(a.report_dir), w.report, !a.no_plots,
                               &error))
     throw InputError(error);
-  if (!a.json_path.empty()) outputs.Stage(a.json_path, calib::WaterReportJson(report));
-  if (!a.cache_path.empty()) outputs.Stage(a.cache_path, d.cache_json);
-  outputs.Stage(a.output_path, CameraYaml(out, a.format));
-  outputs.Commit();
-  if (const calib::WaterModelVerdict v = calib::JudgeWaterModels(report); v.warn)
-    *context->err << "calib-water: warning: " << v.text << "\n";
-  if (a.output_path == "-" || a.output_path.empty()) return;
+  if (!a.json_path.empty()) outputs->Stage(a.json_path, calib::WaterReportJson(w.report));
+  outputs->Stage(a.output_path, CameraYaml(out, a.format));
+  outputs->Commit();
+  if (a.output_path != "-" && !a.output_path.empty())
+    outputs->Notes() << "calib-water: predicted pinhole fx " << out.fx_px << ", fy "
+                     << out.fy_px << ", k1 " << out.distortion[0] << " (fit RMS "
+                     << predicted.rms_px << " px over " << a.fit.ranges_m.front() << "-"
+                     << a.fit.ranges_m.back() << " m); wrote " << a.output_path << "\n";
+}
+
+// "calib-water: 25 of 25 views; pinhole RMS ... ; dome port RMS ...".
+std::string FitSummary(const calib::ViewSet& d, const calib::WaterCalibration& w) {
   std::ostringstream line;
   line << "calib-water: " << d.views.size() << " of " << d.all.size() << " views";
-  if (pinhole)
-    line << "; pinhole RMS " << pinhole->rms_px << " px (fx " << pinhole->camera.fx_px
+  if (w.pinhole)
+    line << "; pinhole RMS " << w.pinhole->rms_px << " px (fx " << w.pinhole->camera.fx_px
          << ")";
+  const calib::WaterReportInput& report = w.report;
   if (report.refractive && report.refractive->camera.flat_port) {
     const FlatPort& p = *report.refractive->camera.flat_port;
     line << "; flat port RMS " << report.refractive->rms_px << " px (distance "
@@ -220,7 +135,69 @@ void RunCalibWater(const WaterArgs& a, CommandContext* context) {
     line << "; dome port RMS " << report.refractive->rms_px << " px (camera offset "
          << o.x() << ", " << o.y() << ", " << o.z() << " mm)";
   }
-  outputs.Notes() << line.str() << "; wrote " << a.output_path << "\n";
+  return line.str();
+}
+
+void RunFit(const WaterArgs& a, const calib::WaterReportInput& inputs,
+            const std::vector<Eigen::Vector3d>& landmarks, CommandOutputs* outputs,
+            CommandContext* context) {
+  std::string error;
+  calib::WaterCalibrationOptions water;
+  workflow::WaterFitOptions fit = a.fit;
+  fit.pinhole_output = !a.pinhole_output.empty();
+  if (!a.water_model.empty()) {
+    const auto model = workflow::ParseWaterModelChoice(a.water_model);
+    if (!model) throw InputError("--model: unknown model '" + a.water_model + "'");
+    fit.model = *model;
+  }
+  if (!workflow::WaterFitOptionsOf(fit, inputs, a.options, landmarks, &water, &error))
+    throw InputError(error);
+  if (a.target_path.empty())
+    throw InputError("--target: required with images (or use --predict)");
+  const auto target = calib::ReadTargetFile(a.target_path, &error);
+  if (!target) throw InputError(error);
+  const DetectionSource input = DetectionSourceOf(a, "calib-water");
+  const calib::DetectionOptions detection = DetectionOptionsOf(a);
+  const calib::ViewSet d = DetectViews(input, *target, detection, context);
+  if (inputs.in_air &&
+      (inputs.in_air->width_px != d.width_px || inputs.in_air->height_px != d.height_px))
+    throw InputError(a.air_path + ": the in-air calibration is " +
+                     std::to_string(inputs.in_air->width_px) + " x " +
+                     std::to_string(inputs.in_air->height_px) + ", the water images " +
+                     std::to_string(d.width_px) + " x " + std::to_string(d.height_px));
+  const calib::WaterCalibration w =
+      calib::CalibrateInWater(inputs, d, *target, detection, water);
+  if (!w.ok()) Raise(w, "");
+  if (!a.pinhole_output.empty()) {
+    CameraModel p = w.pinhole->camera;
+    p.name = "calib-water-pinhole";
+    outputs->Stage(a.pinhole_output, CameraYaml(p, a.format));
+  }
+  if (!a.report_dir.empty() &&
+      !calib::FillWaterReport(outputs->StagingFolder(a.report_dir), w.report, !a.no_plots,
+                              &error))
+    throw InputError(error);
+  if (!a.json_path.empty()) outputs->Stage(a.json_path, calib::WaterReportJson(w.report));
+  if (!a.cache_path.empty()) outputs->Stage(a.cache_path, d.cache_json);
+  outputs->Stage(a.output_path, CameraYaml(w.camera, a.format));
+  outputs->Commit();
+  if (const calib::WaterModelVerdict v = calib::JudgeWaterModels(w.report); v.warn)
+    *context->err << "calib-water: warning: " << v.text << "\n";
+  if (a.output_path == "-" || a.output_path.empty()) return;
+  outputs->Notes() << FitSummary(d, w) << "; wrote " << a.output_path << "\n";
+}
+
+void RunCalibWater(const WaterArgs& a, CommandContext* context) {
+  CommandOutputs outputs("calib-water", context);
+  DeclareCalibOutputs(a, &outputs);
+  outputs.Input(a.air_path).Input(a.port_path).Input(a.layout_path);
+  outputs.File(a.output_path, "-o").File(a.pinhole_output, "--pinhole-output").Check();
+  std::vector<Eigen::Vector3d> landmarks;
+  const calib::WaterReportInput inputs = ReadWaterInputs(a, &landmarks, context);
+  if (a.predict)
+    RunPredict(a, inputs, landmarks, &outputs);
+  else
+    RunFit(a, inputs, landmarks, &outputs, context);
 }
 
 }  // namespace
@@ -257,27 +234,27 @@ void AddCalibWaterCommand(CLI::App& app, CommandContext* context) {
           ->excludes(model);
   // The fit's options mean nothing to --predict, which fits nothing: refused
   // by name rather than ignored.
-  cmd->add_flag("--estimate-index", args->estimate_index,
+  cmd->add_flag("--estimate-index", args->fit.estimate_index,
                 "Refractive: estimate the water index too")
       ->excludes(predict);
-  cmd->add_flag("--hold-distance", args->hold_distance,
+  cmd->add_flag("--hold-distance", args->fit.hold_distance,
                 "Refractive: keep the port distance of --port")
       ->excludes(predict);
-  cmd->add_flag("--hold-tilt", args->hold_tilt,
+  cmd->add_flag("--hold-tilt", args->fit.hold_tilt,
                 "Refractive: keep the port tilt of --port")
       ->excludes(predict);
-  cmd->add_flag("--hold-offset", args->hold_offset,
+  cmd->add_flag("--hold-offset", args->fit.hold_offset,
                 "Dome: keep the camera offset of --port (default: estimate it)")
       ->excludes(predict);
   cmd->add_option(
-         "--radius-tolerance", args->radius_tolerance_mm,
+         "--radius-tolerance", args->fit.radius_tolerance_mm,
          "Dome: estimate both radii within +- this many mm of --port's (default 0: held)")
       ->check(CLI::Range(0.0, 1000.0))
       ->excludes(predict);
   cmd->add_option(
       "--layout", args->layout_path,
       "Station layout: the range table adds the pose error a pinhole model gives");
-  cmd->add_option("--ranges", args->ranges_m,
+  cmd->add_option("--ranges", args->fit.ranges_m,
                   "Ranges (m) of the pinhole-error table (default 1,2,3,5,8,12,15)")
       ->delimiter(',');
   cmd->add_option("-o,--output", args->output_path,

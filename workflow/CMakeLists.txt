@@ -4,6 +4,7 @@
 # print.
 add_library(dockbench_workflow
   src/calib_request.cpp
+  src/calib_water_request.cpp
   src/pose_frames.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp
