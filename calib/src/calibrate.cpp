@@ -317,49 +317,103 @@ bool CalibrationOptions::Validate(std::string* error) const {
   return why.empty();
 }
 
-CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width,
-                                  int height, const CalibrationOptions& options) {
-  CalibrationResult r;
+namespace {
+
+// The views' shapes and values, before anything is solved.
+bool CheckViews(const std::vector<CalibrationView>& views, int width, int height,
+                const CalibrationOptions& options, CalibrationResult* r) {
   std::string why;
   if (!options.Validate(&why)) {
-    Fail(&r, CalibrationStatus::kInvalidOptions, why);
-    return r;
+    Fail(r, CalibrationStatus::kInvalidOptions, why);
+    return false;
   }
   if (views.size() < 3) {
-    Fail(&r, CalibrationStatus::kTooFewViews,
+    Fail(r, CalibrationStatus::kTooFewViews,
          "calibration needs at least 3 views with the target, got " +
              std::to_string(views.size()));
-    return r;
+    return false;
   }
   if (width <= 0 || height <= 0) {
-    Fail(&r, CalibrationStatus::kInvalidInput, "image size must be positive");
-    return r;
+    Fail(r, CalibrationStatus::kInvalidInput, "image size must be positive");
+    return false;
   }
   for (const auto& view : views) {
     if (view.object_points_mm.size() != view.image_points_px.size() ||
         view.object_points_mm.size() < 4) {
-      Fail(&r, CalibrationStatus::kInvalidInput,
+      Fail(r, CalibrationStatus::kInvalidInput,
            "view '" + view.name + "': needs at least 4 corners with object points");
-      return r;
+      return false;
     }
     for (std::size_t i = 0; i < view.object_points_mm.size(); ++i)
       if (!view.object_points_mm[i].allFinite() || !view.image_points_px[i].allFinite()) {
-        Fail(&r, CalibrationStatus::kNonFiniteInput,
+        Fail(r, CalibrationStatus::kNonFiniteInput,
              "view '" + view.name + "': non-finite corner");
-        return r;
+        return false;
       }
   }
-  State s;
-  why = Initialise(views, width, height, options, &s);
-  if (!why.empty()) {
-    Fail(&r, CalibrationStatus::kDegenerate, why);
-    return r;
-  }
-  Active active;
-  active.view.assign(views.size(), 1);
-  for (const auto& view : views)
-    active.point.emplace_back(view.object_points_mm.size(), 1);
+  return true;
+}
 
+// The outlier rule on one round's residual norms: corners beyond
+// outlier_sigma robust sigmas, then views left with too few corners or
+// above view_outlier_ratio x the median view RMS. *dropped: whether it
+// dropped anything; false (with r's status) when fewer than 3 views remain.
+bool ApplyOutlierRule(const std::vector<CalibrationView>& views,
+                      const std::vector<std::vector<double>>& norms,
+                      const CalibrationOptions& options, Active* active,
+                      CalibrationResult* r, bool* dropped) {
+  *dropped = false;
+  const double limit = options.outlier_sigma * r->corner_sigma_px;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    if (!active->view[v]) continue;
+    for (std::size_t i = 0; i < norms[v].size(); ++i)
+      if (active->point[v][i] && norms[v][i] > limit) {
+        active->point[v][i] = 0;
+        r->rejected_corners.push_back(
+            {static_cast<int>(v), static_cast<int>(i), norms[v][i]});
+        *dropped = true;
+      }
+  }
+  std::vector<double> view_rms(views.size(), 0.0), kept;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    if (!active->view[v]) continue;
+    double sq = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < norms[v].size(); ++i)
+      if (active->point[v][i]) {
+        sq += norms[v][i] * norms[v][i];
+        ++n;
+      }
+    view_rms[v] = n > 0 ? std::sqrt(sq / n) : 0.0;
+    if (n < 4) {  // too few corners left to hold a pose
+      active->view[v] = 0;
+      r->rejected_views.push_back({static_cast<int>(v), view_rms[v]});
+      *dropped = true;
+      continue;
+    }
+    kept.push_back(view_rms[v]);
+  }
+  const double view_limit = options.view_outlier_ratio * Median(kept);
+  for (std::size_t v = 0; v < views.size(); ++v)
+    if (active->view[v] && view_rms[v] > view_limit) {
+      active->view[v] = 0;
+      r->rejected_views.push_back({static_cast<int>(v), view_rms[v]});
+      *dropped = true;
+    }
+  if (std::count(active->view.begin(), active->view.end(), 1) < 3) {
+    Fail(r, CalibrationStatus::kTooFewViews,
+         "fewer than 3 views are left after the outlier rule");
+    return false;
+  }
+  return true;
+}
+
+// Solves, then applies the outlier rule and solves again until it drops
+// nothing. *problem is the last round's (the covariance's).
+bool SolveWithOutlierRule(const std::vector<CalibrationView>& views, int width,
+                          int height, const CalibrationOptions& options, State* s,
+                          Active* active, std::unique_ptr<ceres::Problem>* problem,
+                          int* num_residuals, CalibrationResult* r) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = options.max_iterations;
@@ -368,128 +422,94 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
   // Outlier rounds end when nothing is dropped; each drops at least one
   // corner or view, and the bound stops a pathological set early.
   constexpr int kMaxRounds = 10;
-  std::unique_ptr<ceres::Problem> problem;
-  int num_residuals = 0;
+  std::string why;
   for (int round = 0;; ++round) {
-    problem = std::make_unique<ceres::Problem>();
-    BuildProblem(views, options, active, &s, problem.get(), &num_residuals);
+    *problem = std::make_unique<ceres::Problem>();
+    BuildProblem(views, options, *active, s, problem->get(), num_residuals);
     ceres::Solver::Summary summary;
-    ceres::Solve(so, problem.get(), &summary);
-    r.iterations += static_cast<int>(summary.iterations.size());
-    r.termination =
+    ceres::Solve(so, problem->get(), &summary);
+    r->iterations += static_cast<int>(summary.iterations.size());
+    r->termination =
         TerminationFromCeres(summary.termination_type, summary.IsSolutionUsable());
-    r.termination_message = summary.message;
+    r->termination_message = summary.message;
     if (!summary.IsSolutionUsable()) {
-      Fail(&r, CalibrationStatus::kSolverFailed, "Ceres: " + summary.message);
-      return r;
+      Fail(r, CalibrationStatus::kSolverFailed, "Ceres: " + summary.message);
+      return false;
     }
-    const CameraModel camera = ToCamera(s, options, width, height);
+    const CameraModel camera = ToCamera(*s, options, width, height);
     if (!camera.Validate(&why)) {
-      Fail(&r, CalibrationStatus::kSolverFailed, "calibration diverged: " + why);
-      return r;
+      Fail(r, CalibrationStatus::kSolverFailed, "calibration diverged: " + why);
+      return false;
     }
     std::vector<std::vector<double>> norms(views.size());
     std::vector<double> all;
     for (std::size_t v = 0; v < views.size(); ++v) {
-      if (!active.view[v]) continue;
-      norms[v] = ResidualNorms(views[v], camera, PoseOf(s.poses[v]), active.point[v]);
+      if (!active->view[v]) continue;
+      norms[v] = ResidualNorms(views[v], camera, PoseOf(s->poses[v]), active->point[v]);
       for (std::size_t i = 0; i < norms[v].size(); ++i) {
-        if (!active.point[v][i]) continue;
+        if (!active->point[v][i]) continue;
         if (!std::isfinite(norms[v][i])) {
-          Fail(&r, CalibrationStatus::kSolverFailed,
+          Fail(r, CalibrationStatus::kSolverFailed,
                "view '" + views[v].name + "': a corner ends up behind the camera");
-          return r;
+          return false;
         }
         all.push_back(norms[v][i]);
       }
     }
-    r.corner_sigma_px = Median(all) / 1.1774;
-    if (options.outlier_sigma <= 0.0 || round == kMaxRounds) break;
+    r->corner_sigma_px = Median(all) / 1.1774;
+    if (options.outlier_sigma <= 0.0 || round == kMaxRounds) return true;
     bool dropped = false;
-    const double limit = options.outlier_sigma * r.corner_sigma_px;
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      if (!active.view[v]) continue;
-      for (std::size_t i = 0; i < norms[v].size(); ++i)
-        if (active.point[v][i] && norms[v][i] > limit) {
-          active.point[v][i] = 0;
-          r.rejected_corners.push_back(
-              {static_cast<int>(v), static_cast<int>(i), norms[v][i]});
-          dropped = true;
-        }
-    }
-    std::vector<double> view_rms(views.size(), 0.0), kept;
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      if (!active.view[v]) continue;
-      double sq = 0.0;
-      int n = 0;
-      for (std::size_t i = 0; i < norms[v].size(); ++i)
-        if (active.point[v][i]) {
-          sq += norms[v][i] * norms[v][i];
-          ++n;
-        }
-      view_rms[v] = n > 0 ? std::sqrt(sq / n) : 0.0;
-      if (n < 4) {  // too few corners left to hold a pose
-        active.view[v] = 0;
-        r.rejected_views.push_back({static_cast<int>(v), view_rms[v]});
-        dropped = true;
-        continue;
-      }
-      kept.push_back(view_rms[v]);
-    }
-    const double view_limit = options.view_outlier_ratio * Median(kept);
-    for (std::size_t v = 0; v < views.size(); ++v)
-      if (active.view[v] && view_rms[v] > view_limit) {
-        active.view[v] = 0;
-        r.rejected_views.push_back({static_cast<int>(v), view_rms[v]});
-        dropped = true;
-      }
-    if (std::count(active.view.begin(), active.view.end(), 1) < 3) {
-      Fail(&r, CalibrationStatus::kTooFewViews,
-           "fewer than 3 views are left after the outlier rule");
-      return r;
-    }
-    if (!dropped) break;
+    if (!ApplyOutlierRule(views, norms, options, active, r, &dropped)) return false;
+    if (!dropped) return true;
   }
+}
 
-  r.camera = ToCamera(s, options, width, height);
+// The used views' poses and residuals; the sum of squared residuals.
+double CollectResiduals(const std::vector<CalibrationView>& views, const Active& active,
+                        const State& s, CalibrationResult* r) {
   double total_sq = 0.0;
   int total_points = 0;
   for (std::size_t v = 0; v < views.size(); ++v) {
     if (!active.view[v]) continue;
     const Rigid3d pose = PoseOf(s.poses[v]);
-    r.used_views.push_back(static_cast<int>(v));
-    r.cam_from_target.push_back(pose);
-    r.used_points.emplace_back();
-    r.residuals_px.emplace_back();
+    r->used_views.push_back(static_cast<int>(v));
+    r->cam_from_target.push_back(pose);
+    r->used_points.emplace_back();
+    r->residuals_px.emplace_back();
     double sq = 0.0;
     for (std::size_t i = 0; i < views[v].object_points_mm.size(); ++i) {
       if (!active.point[v][i]) continue;
-      const Eigen::Vector2d e = *Project(r.camera, pose * views[v].object_points_mm[i]) -
+      const Eigen::Vector2d e = *Project(r->camera, pose * views[v].object_points_mm[i]) -
                                 views[v].image_points_px[i];
-      r.used_points.back().push_back(static_cast<int>(i));
-      r.residuals_px.back().push_back(e);
+      r->used_points.back().push_back(static_cast<int>(i));
+      r->residuals_px.back().push_back(e);
       sq += e.squaredNorm();
     }
-    r.per_view_rms_px.push_back(std::sqrt(sq / r.used_points.back().size()));
+    r->per_view_rms_px.push_back(std::sqrt(sq / r->used_points.back().size()));
     total_sq += sq;
-    total_points += static_cast<int>(r.used_points.back().size());
+    total_points += static_cast<int>(r->used_points.back().size());
   }
-  r.rms_px = std::sqrt(total_sq / total_points);
+  r->rms_px = std::sqrt(total_sq / total_points);
+  return total_sq;
+}
 
-  // Parameter covariance: (J^T J)^-1 of the intrinsic blocks with the poses
-  // marginalised, scaled by the residual variance with the free parameters
-  // counted.
+// Parameter covariance: (J^T J)^-1 of the intrinsic blocks with the poses
+// marginalised, scaled by the residual variance with the free parameters
+// counted; the whole state's for the projection-uncertainty map.
+void ParameterCovariance(const CalibrationOptions& options, const State& s,
+                         ceres::Problem* problem, int num_residuals, double total_sq,
+                         CalibrationResult* r) {
   const int nd = NumDistortion(options.model);
   const int np = 4 + nd;
-  r.parameter_names = {"fx", "fy", "cx", "cy"};
+  r->parameter_names = {"fx", "fy", "cx", "cy"};
   if (options.model == DistortionModel::kFisheye)
-    r.parameter_names.insert(r.parameter_names.end(), {"k1", "k2", "k3", "k4"});
+    r->parameter_names.insert(r->parameter_names.end(), {"k1", "k2", "k3", "k4"});
   else
-    r.parameter_names.insert(r.parameter_names.end(), {"k1", "k2", "p1", "p2", "k3"});
+    r->parameter_names.insert(r->parameter_names.end(), {"k1", "k2", "p1", "p2", "k3"});
   const int free_params = np -
                           static_cast<int>(FixedIntrinsics(options).size() +
                                            FixedDistortion(options).size()) +
-                          6 * static_cast<int>(r.used_views.size());
+                          6 * static_cast<int>(r->used_views.size());
   if (num_residuals > free_params) {
     // Every block of the state (intrinsics, distortion, each kept view's
     // pose), for the projection-uncertainty map; the intrinsic corner of it
@@ -497,25 +517,25 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     // the cube of the views; beyond kMaxViewsForStateCovariance (a long video
     // at stride 1) only the intrinsic blocks are taken, by sparse QR.
     constexpr std::size_t kMaxViewsForStateCovariance = 150;
-    const bool whole_state = r.used_views.size() <= kMaxViewsForStateCovariance;
+    const bool whole_state = r->used_views.size() <= kMaxViewsForStateCovariance;
     ceres::Covariance::Options co;
     if (whole_state) {
       co.algorithm_type = ceres::DENSE_SVD;
       co.null_space_rank = -1;
     } else {
       co.algorithm_type = ceres::SPARSE_QR;
-      r.covariance_note =
+      r->covariance_note =
           "the projection-uncertainty map needs the covariance of every view's pose, not "
           "computed for "
           "more than " +
           std::to_string(kMaxViewsForStateCovariance) + " views (" +
-          std::to_string(r.used_views.size()) +
+          std::to_string(r->used_views.size()) +
           " here; a larger --frame-stride gives fewer)";
     }
     ceres::Covariance covariance(co);
     std::vector<const double*> block = {s.intrinsics.data(), s.distortion.data()};
     std::vector<int> size = {4, nd}, offset = {0, 4};
-    for (int v : whole_state ? r.used_views : std::vector<int>{}) {
+    for (int v : whole_state ? r->used_views : std::vector<int>{}) {
       offset.push_back(offset.back() + size.back());
       block.push_back(s.poses[v].data());
       size.push_back(6);
@@ -525,7 +545,7 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
     for (std::size_t a = 0; a < block.size(); ++a)
       for (std::size_t b = a; b < block.size(); ++b)
         pairs.emplace_back(block[a], block[b]);
-    if (covariance.Compute(pairs, problem.get())) {
+    if (covariance.Compute(pairs, problem)) {
       Eigen::MatrixXd C(n, n);
       std::vector<double> buffer;
       for (std::size_t a = 0; a < block.size(); ++a)
@@ -542,16 +562,42 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int
         C.col(1) = C.col(0);
       }
       const double s2 = total_sq / (num_residuals - free_params);
-      if (whole_state) r.state_covariance = C * s2;
-      r.parameter_covariance = C.topLeftCorner(np, np) * s2;
+      if (whole_state) r->state_covariance = C * s2;
+      r->parameter_covariance = C.topLeftCorner(np, np) * s2;
       for (int i = 0; i < np; ++i)
-        r.parameter_sigma.push_back(
-            std::sqrt(std::max(0.0, r.parameter_covariance(i, i))));
-    } else if (r.covariance_note.empty()) {
-      r.covariance_note =
+        r->parameter_sigma.push_back(
+            std::sqrt(std::max(0.0, r->parameter_covariance(i, i))));
+    } else if (r->covariance_note.empty()) {
+      r->covariance_note =
           "the covariance could not be computed (rank deficient Jacobian)";
     }
   }
+}
+
+}  // namespace
+
+CalibrationResult CalibrateCamera(const std::vector<CalibrationView>& views, int width,
+                                  int height, const CalibrationOptions& options) {
+  CalibrationResult r;
+  if (!CheckViews(views, width, height, options, &r)) return r;
+  State s;
+  const std::string why = Initialise(views, width, height, options, &s);
+  if (!why.empty()) {
+    Fail(&r, CalibrationStatus::kDegenerate, why);
+    return r;
+  }
+  Active active;
+  active.view.assign(views.size(), 1);
+  for (const auto& view : views)
+    active.point.emplace_back(view.object_points_mm.size(), 1);
+  std::unique_ptr<ceres::Problem> problem;
+  int num_residuals = 0;
+  if (!SolveWithOutlierRule(views, width, height, options, &s, &active, &problem,
+                            &num_residuals, &r))
+    return r;
+  r.camera = ToCamera(s, options, width, height);
+  const double total_sq = CollectResiduals(views, active, s, &r);
+  ParameterCovariance(options, s, problem.get(), num_residuals, total_sq, &r);
   if (options.compare_with_opencv)
     CompareWithOpenCv(views, active, width, height, options, &r);
   r.status = CalibrationStatus::kOk;
