@@ -254,6 +254,140 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
   return DetectLights(image, o, &workspace);
 }
 
+namespace {
+
+// Bands of rows that hold foreground, closer than twice the margin joined,
+// so that no component is split or seen twice.
+std::vector<std::pair<int, int>> ForegroundBands(const cv::Mat& mask, int margin) {
+  std::vector<std::pair<int, int>> bands;
+  for (int r = 0; r < mask.rows; ++r) {
+    if (!internal::RowHasNonZero(mask, r)) continue;
+    if (!bands.empty() && r - bands.back().second <= 2 * margin)
+      bands.back().second = r;
+    else
+      bands.push_back({r, r});
+  }
+  return bands;
+}
+
+// What the components of every band share.
+struct BandScan {
+  const DetectorOptions& o;
+  const internal::PhotometryContext& photometry;
+  const cv::Mat& channel;
+  const std::vector<cv::Mat>& planes;
+  cv::Rect roi;
+  int margin = 6;
+  int max_area = 0;
+  double full_scale = 255.0;
+};
+
+// One band's components, measured: accepted ones with their area for the
+// colour key's area test (a cut disc's with its mirror image), rejected ones
+// into the detection with the reason.
+void ScanBand(const BandScan& x, std::pair<int, int> rows, DetectorWorkspace* ws,
+              LightDetection* d, std::vector<Blob>* accepted,
+              std::vector<int>* completed_area_px) {
+  const DetectorOptions& o = x.o;
+  const cv::Mat& mask = ws->mask;
+  const cv::Rect extent = cv::boundingRect(mask.rowRange(rows.first, rows.second + 1));
+  const int band_c0 = extent.x, band_c1 = extent.x + extent.width - 1;
+  const cv::Rect crop = cv::Rect(band_c0 - x.margin, rows.first - x.margin,
+                                 band_c1 - band_c0 + 1 + 2 * x.margin,
+                                 rows.second - rows.first + 1 + 2 * x.margin) &
+                        cv::Rect(0, 0, mask.cols, mask.rows);
+  const cv::Point offset = x.roi.tl() + crop.tl();
+  cv::Mat labels, stats, centroids;
+  const int n =
+      cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
+  internal::BandCrop band;
+  band.rect = crop;
+  band.channel = x.channel(crop);
+  if (d->colour_keyed) band.excess = ws->excess(crop);
+  for (const auto& p : x.planes) band.planes.push_back(p(crop));
+  band.labels = &labels;
+  band.offset = offset;
+  d->components += n - 1;
+  for (int k = 1; k < n; ++k) {
+    Blob b;
+    b.area_px = stats.at<int>(k, cv::CC_STAT_AREA);
+    b.bbox = cv::Rect(
+        stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+        stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    b.fill = static_cast<double>(b.area_px) / std::max(1, b.bbox.area());
+    // Rejected before its photometry: the component's plain centroid.
+    auto reject_unmeasured = [&](const char* reason) {
+      b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
+                                      centroids.at<double>(k, 1) + offset.y);
+      b.bbox += offset;
+      d->rejected.push_back({b, reason});
+    };
+    if (b.area_px < o.min_area_px || b.area_px > x.max_area) {
+      reject_unmeasured(b.area_px < o.min_area_px ? "too small" : "too large");
+      continue;
+    }
+    // Measured again when the core of a U is added (CompleteOpenCore).
+    auto measure = [&]() {
+      const internal::Photometry p = internal::MeasureBlob(band, k, x.photometry, &b);
+      if (p.rejected) reject_unmeasured(p.rejected);
+      return p;
+    };
+    internal::Photometry p = measure();
+    if (p.rejected) continue;
+    if (d->colour_keyed && b.area_px >= 6 && p.shape_elongation > o.max_elongation &&
+        CompleteOpenCore(k, o.colour_key.min_level * x.full_scale, ws->weakest(crop),
+                         ws->bright(crop), mask(crop), &labels, &b, ws)) {
+      p = measure();
+      if (p.rejected) continue;
+    }
+    b.bbox += offset;
+    // Shape statistics of a handful of pixels say nothing.
+    if (b.area_px >= 6 && p.shape_elongation > o.max_elongation) {
+      d->rejected.push_back({b, "elongated"});
+    } else if (b.area_px >= 9 && b.fill < o.min_fill) {
+      d->rejected.push_back({b, "irregular"});
+    } else {
+      accepted->push_back(b);
+      completed_area_px->push_back(p.completed_area_px);
+    }
+  }
+}
+
+// The accepted blobs as lights: keyed ones far smaller than the frame's
+// largest dropped, others merged by the chosen method; brightest first.
+std::vector<Blob> LightsOf(std::vector<Blob> accepted,
+                           const std::vector<int>& completed_area_px,
+                           const DetectorOptions& o, LightDetection* d) {
+  if (d->colour_keyed) {
+    // A keyed light is one filled disc, so there are no fragments to merge;
+    // merging by distance joined two bloomed LEDs 36 degrees apart on the
+    // pool footage. What is left beside the lights are slivers of rim and
+    // vane lit blue by a halo: far smaller than any light of the frame.
+    int largest = 0;
+    for (const auto& b : accepted) largest = std::max(largest, b.area_px);
+    std::vector<Blob> kept;
+    for (std::size_t i = 0; i < accepted.size(); ++i) {
+      Blob& b = accepted[i];
+      if (completed_area_px[i] < o.colour_key.min_area_fraction * largest)
+        d->rejected.push_back({b, "too small beside the largest light"});
+      else
+        kept.push_back(b);
+    }
+    accepted = std::move(kept);
+  } else if (o.merge == MergeMethod::kDistance && o.merge_factor > 0.0) {
+    accepted = MergeByDistance(accepted, o.merge_factor);
+  } else if (o.merge == MergeMethod::kKMeans) {
+    accepted = MergeByKMeans(accepted, o.expected_lights);
+  }
+  std::sort(accepted.begin(), accepted.end(), [](const Blob& a, const Blob& b) {
+    if (a.flux != b.flux) return a.flux > b.flux;
+    return a.centroid_px.x() < b.centroid_px.x();
+  });
+  return accepted;
+}
+
+}  // namespace
+
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                             DetectorWorkspace* ws) {
   LightDetection d;
@@ -315,29 +449,16 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                 "the region is saturated (background median " +
                     std::to_string(d.background.median) + " of " +
                     std::to_string(full_scale) + ")");
-
   if (!d.colour_keyed)
     BradleyRothThreshold(channel, o.threshold, d.background, &ws->mask, &ws->integral,
                          &ws->above, &ws->floor);
-  const cv::Mat& mask = ws->mask;
   // Connected components on the bands of rows that hold foreground, not on
   // the whole frame: labelling a 1280 x 960 mask costs several ms on one
-  // core, the few crops around the lights a fraction of that. Bands closer
-  // than twice the margin are joined so no component is split or seen twice.
+  // core, the few crops around the lights a fraction of that.
   const int margin = 6;
-  std::vector<std::pair<int, int>> bands;
-  for (int r = 0; r < mask.rows; ++r) {
-    if (!internal::RowHasNonZero(mask, r)) continue;
-    if (!bands.empty() && r - bands.back().second <= 2 * margin)
-      bands.back().second = r;
-    else
-      bands.push_back({r, r});
-  }
+  const std::vector<std::pair<int, int>> bands = ForegroundBands(ws->mask, margin);
   if (bands.empty())
     return fail(DetectionStatus::kNoLights, "no pixel above the threshold");
-
-  const int max_area =
-      o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20);
   internal::PhotometryContext photometry;
   photometry.colour = d.colour;
   photometry.colour_keyed = d.colour_keyed;
@@ -348,101 +469,20 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.max_elongation = o.max_elongation;
   photometry.live = live;
+  const BandScan scan{
+      o,
+      photometry,
+      channel,
+      all_planes,
+      roi,
+      margin,
+      o.max_area_px > 0 ? o.max_area_px : std::max(o.min_area_px, roi.area() / 20),
+      full_scale};
   std::vector<Blob> accepted;
-  // Per accepted blob, its area for the colour key's area test: a cut
-  // disc's with its mirror image (below).
   std::vector<int> completed_area_px;
-  for (const auto& [band_r0, band_r1] : bands) {
-    const cv::Rect extent = cv::boundingRect(mask.rowRange(band_r0, band_r1 + 1));
-    const int band_c0 = extent.x, band_c1 = extent.x + extent.width - 1;
-    const cv::Rect crop =
-        cv::Rect(band_c0 - margin, band_r0 - margin, band_c1 - band_c0 + 1 + 2 * margin,
-                 band_r1 - band_r0 + 1 + 2 * margin) &
-        cv::Rect(0, 0, mask.cols, mask.rows);
-    const cv::Point offset = roi.tl() + crop.tl();
-    cv::Mat labels, stats, centroids;
-    const int n =
-        cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
-    internal::BandCrop band;
-    band.rect = crop;
-    band.channel = channel(crop);
-    if (d.colour_keyed) band.excess = ws->excess(crop);
-    for (const auto& p : all_planes) band.planes.push_back(p(crop));
-    band.labels = &labels;
-    band.offset = offset;
-    d.components += n - 1;
-    for (int k = 1; k < n; ++k) {
-      Blob b;
-      b.area_px = stats.at<int>(k, cv::CC_STAT_AREA);
-      b.bbox = cv::Rect(
-          stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
-          stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
-      b.fill = static_cast<double>(b.area_px) / std::max(1, b.bbox.area());
-      // Rejected before its photometry: the component's plain centroid.
-      auto reject_unmeasured = [&](const char* reason) {
-        b.centroid_px = Eigen::Vector2d(centroids.at<double>(k, 0) + offset.x,
-                                        centroids.at<double>(k, 1) + offset.y);
-        b.bbox += offset;
-        d.rejected.push_back({b, reason});
-      };
-      if (b.area_px < o.min_area_px || b.area_px > max_area) {
-        reject_unmeasured(b.area_px < o.min_area_px ? "too small" : "too large");
-        continue;
-      }
-      // Measured again when the core of a U is added (CompleteOpenCore).
-      auto measure = [&]() {
-        const internal::Photometry p = internal::MeasureBlob(band, k, photometry, &b);
-        if (p.rejected) reject_unmeasured(p.rejected);
-        return p;
-      };
-      internal::Photometry p = measure();
-      if (p.rejected) continue;
-      if (d.colour_keyed && b.area_px >= 6 && p.shape_elongation > o.max_elongation &&
-          CompleteOpenCore(k, o.colour_key.min_level * full_scale, ws->weakest(crop),
-                           ws->bright(crop), mask(crop), &labels, &b, ws)) {
-        p = measure();
-        if (p.rejected) continue;
-      }
-      const double shape_elongation = p.shape_elongation;
-      const int completed_area = p.completed_area_px;
-      b.bbox += offset;
-      // Shape statistics of a handful of pixels say nothing.
-      if (b.area_px >= 6 && shape_elongation > o.max_elongation) {
-        d.rejected.push_back({b, "elongated"});
-      } else if (b.area_px >= 9 && b.fill < o.min_fill) {
-        d.rejected.push_back({b, "irregular"});
-      } else {
-        accepted.push_back(b);
-        completed_area_px.push_back(completed_area);
-      }
-    }
-  }
-  if (d.colour_keyed) {
-    // A keyed light is one filled disc, so there are no fragments to merge;
-    // merging by distance joined two bloomed LEDs 36 degrees apart on the
-    // pool footage. What is left beside the lights are slivers of rim and
-    // vane lit blue by a halo: far smaller than any light of the frame.
-    int largest = 0;
-    for (const auto& b : accepted) largest = std::max(largest, b.area_px);
-    std::vector<Blob> kept;
-    for (std::size_t i = 0; i < accepted.size(); ++i) {
-      Blob& b = accepted[i];
-      if (completed_area_px[i] < o.colour_key.min_area_fraction * largest)
-        d.rejected.push_back({b, "too small beside the largest light"});
-      else
-        kept.push_back(b);
-    }
-    accepted = std::move(kept);
-  } else if (o.merge == MergeMethod::kDistance && o.merge_factor > 0.0) {
-    accepted = MergeByDistance(accepted, o.merge_factor);
-  } else if (o.merge == MergeMethod::kKMeans) {
-    accepted = MergeByKMeans(accepted, o.expected_lights);
-  }
-  std::sort(accepted.begin(), accepted.end(), [](const Blob& a, const Blob& b) {
-    if (a.flux != b.flux) return a.flux > b.flux;
-    return a.centroid_px.x() < b.centroid_px.x();
-  });
-  d.blobs = std::move(accepted);
+  for (const auto& rows : bands)
+    ScanBand(scan, rows, ws, &d, &accepted, &completed_area_px);
+  d.blobs = LightsOf(std::move(accepted), completed_area_px, o, &d);
   return d;
 }
 
