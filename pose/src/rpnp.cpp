@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "real_roots.h"
 
@@ -123,8 +124,13 @@ bool RpnpOptions::Validate(std::string* error) const {
   return true;
 }
 
-RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
-                     const std::vector<Eigen::Vector2d>& m, const RpnpOptions& options) {
+namespace {
+
+// The correspondences' count and values, and the station points' geometry
+// (coincident, collinear); nullopt when they can be solved.
+std::optional<RpnpResult> CheckCorrespondences(const std::vector<Vec3>& P,
+                                               const std::vector<Eigen::Vector2d>& m,
+                                               const RpnpOptions& options) {
   std::string why;
   if (!options.Validate(&why)) return Fail(PoseStatus::kInvalidOptions, why);
   if (P.size() != m.size())
@@ -139,7 +145,6 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
     if (!P[i].allFinite() || !m[i].allFinite())
       return Fail(PoseStatus::kNonFiniteInput,
                   "correspondence " + std::to_string(i) + " has a non-finite value");
-
   // Degeneracy of the station points: coincident or collinear.
   Vec3 centroid = Vec3::Zero();
   for (const auto& p : P) centroid += p;
@@ -157,12 +162,17 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
                                              " and " + std::to_string(cb) + " coincide");
   if (!(std::sqrt(ev(1)) > options.degeneracy_tolerance * std::sqrt(ev(2))))
     return Fail(PoseStatus::kDegenerate, "station points are collinear");
+  return std::nullopt;
+}
 
-  // Bearings.
-  std::vector<Vec3> b(n);
-  for (int i = 0; i < n; ++i) b[i] = Vec3(m[i].x(), m[i].y(), 1.0).normalized();
-
-  // Step 1: the rotation-axis pair, the two bearings farthest apart.
+// Step 1: the rotation-axis pair, the two bearings farthest apart (or the
+// forced one), ordered by station coordinates so that the result does not
+// depend on the input's order; nullopt on success.
+std::optional<RpnpResult> ChooseAxisPair(const std::vector<Vec3>& P,
+                                         const std::vector<Vec3>& b,
+                                         const RpnpOptions& options, int* i1_out,
+                                         int* i2_out) {
+  const int n = static_cast<int>(P.size());
   int i1 = 0, i2 = 1;
   if (options.forced_axis_pair) {
     i1 = options.forced_axis_pair->first;
@@ -192,32 +202,24 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
     for (int i = 0; i < n; ++i)
       if (i != i1 && b[i].dot(b[i1]) < worst) worst = b[i].dot(b[i1]), i2 = i;
   }
-  // Which end of the axis is i1 changes the cost function under noise; order
-  // the pair by station coordinates so the result does not depend on input order.
+  // Which end of the axis is i1 changes the cost function under noise.
   if (!options.forced_axis_pair &&
       std::lexicographical_compare(P[i2].data(), P[i2].data() + 3, P[i1].data(),
                                    P[i1].data() + 3))
     std::swap(i1, i2);
-  const double c1 = std::clamp(b[i1].dot(b[i2]), -1.0, 1.0);
-  const double spread = std::acos(c1);
-  RpnpResult result;
-  result.axis_i1 = i1;
-  result.axis_i2 = i2;
-  if (!(spread > options.min_bearing_spread_rad))
-    return Fail(
-        PoseStatus::kDegenerate,
-        "all points project to (almost) the same image point: widest bearing angle " +
-            std::to_string(spread) + " rad");
-  const double s1 = std::sqrt(1.0 - c1 * c1);
+  *i1_out = i1;
+  *i2_out = i2;
+  return std::nullopt;
+}
 
-  // Step 2: intermediate object frame with P_i1 P_i2 on its x-axis.
-  const Vec3 p0 = 0.5 * (P[i1] + P[i2]);
-  const Mat3 Ro = BasisFromAxis((P[i2] - p0).normalized());
-  std::vector<Vec3> Q(n);
-  for (int i = 0; i < n; ++i) Q[i] = Ro.transpose() * (P[i] - p0);
-  const double D1 = (P[i1] - P[i2]).norm();
-
-  // Steps 3-4: quartics and the derivative of their summed squares.
+// Steps 3-4: the quartics of every third point and the minima of their
+// summed squares (the roots of its derivative where it rises); nullopt on
+// success.
+std::optional<RpnpResult> CostMinima(const std::vector<Vec3>& P,
+                                     const std::vector<Vec3>& b, int i1, int i2,
+                                     double c1, double s1, double D1,
+                                     std::vector<double>* minima) {
+  const int n = static_cast<int>(P.size());
   double dH[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // increasing powers, degree 7
   for (int j = 0; j < n; ++j) {
     if (j == i1 || j == i2) continue;
@@ -248,65 +250,106 @@ RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
   // Minima of H are the roots of H' where H' goes from negative to positive.
   double d2H[7] = {0, 0, 0, 0, 0, 0, 0};
   for (int i = 1; i <= degree; ++i) d2H[i - 1] = i * coeffs[i];
-  double minima[8];
-  int num_minima = 0;
   for (int i = 0; i < num_roots; ++i)
-    if (PolyEval(d2H, degree - 1, roots[i]) > 0.0) minima[num_minima++] = roots[i];
-  if (num_minima == 0)
+    if (PolyEval(d2H, degree - 1, roots[i]) > 0.0) minima->push_back(roots[i]);
+  if (minima->empty())
     return Fail(PoseStatus::kNoSolution, "the RPnP cost has no minimum");
+  return std::nullopt;
+}
 
-  // Step 5: a pose from each minimum.
-  std::vector<Vec3> Y(n);
-  for (int mi = 0; mi < num_minima; ++mi) {
-    const double x = minima[mi];
-    const Vec3 r1 = ((c1 + x) * b[i2] - b[i1]).normalized();
-    if (!r1.allFinite()) continue;
-    const Mat3 Rx = BasisFromAxis(r1);
-    const Vec3 k1 = Rx.col(0), k2 = Rx.col(1), k3 = Rx.col(2);
-    Mat6 AtA = Mat6::Zero();
-    // Object coordinates in units of D1 keep the normal matrix well scaled
-    // (its null vector is what we need, and mm-sized entries next to 1 cost digits).
-    const double inv_d1 = 1.0 / D1;
-    for (int j = 0; j < n; ++j) {
-      const double qx = Q[j].x() * inv_d1, qy = Q[j].y() * inv_d1, qz = Q[j].z() * inv_d1;
-      const Vec3 gc = qy * k2 + qz * k3;   // multiplies cos(alpha)
-      const Vec3 gs = -qz * k2 + qy * k3;  // multiplies sin(alpha)
-      const Vec3 g1 = qx * k1;             // constant part
-      const double u = m[j].x(), v = m[j].y();
-      Vec6 row_u, row_v;
-      row_u << u * gc.z() - gc.x(), u * gs.z() - gs.x(), -1.0, 0.0, u,
-          u * g1.z() - g1.x();
-      row_v << v * gc.z() - gc.y(), v * gs.z() - gs.y(), 0.0, -1.0, v,
-          v * g1.z() - g1.y();
-      AtA.noalias() += row_u * row_u.transpose();
-      AtA.noalias() += row_v * row_v.transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Mat6> eig(AtA);
-    Vec6 w = eig.eigenvectors().col(0);
-    if (!(std::abs(w(5)) > 1e-300)) continue;
-    w /= w(5);
-    const double c = w(0), s = w(1);
-    const Vec3 t = D1 * Vec3(w(2), w(3), w(4));
-    for (int j = 0; j < n; ++j) {
-      const Vec3 Xc = Q[j].x() * k1 + (c * Q[j].y() - s * Q[j].z()) * k2 +
-                      (s * Q[j].y() + c * Q[j].z()) * k3 + t;
-      Y[j] = Xc.norm() * b[j];
-    }
-    RpnpCandidate cand;
-    cand.root_x = x;
-    cand.cam_from_station = AlignPoints(P, Y);
-    if (!cand.cam_from_station.AllFinite()) continue;
-    bool in_front = true;
-    double err = 0.0;
-    for (int j = 0; j < n && in_front; ++j) {
-      const Vec3 Xc = cand.cam_from_station * P[j];
-      if (!(Xc.z() > 0.0)) in_front = false;
-      err += (Xc.head<2>() / Xc.z() - m[j]).norm();
-    }
-    if (!in_front) continue;
-    cand.mean_reprojection_error = err / n;
-    result.candidates.push_back(cand);
+// What the candidates at the minima share: the bearings, the axis pair and
+// the points in the intermediate frame with P_i1 P_i2 on its x-axis.
+struct AxisFrame {
+  const std::vector<Vec3>& P;
+  const std::vector<Eigen::Vector2d>& m;
+  const std::vector<Vec3>& b;
+  int i1, i2;
+  double c1, D1;
+  std::vector<Vec3> Q;
+};
+
+// Step 5: the pose at one minimum x, nullopt when it is not finite or puts a
+// point behind the camera.
+std::optional<RpnpCandidate> CandidateAt(const AxisFrame& f, double x) {
+  const int n = static_cast<int>(f.P.size());
+  const Vec3 r1 = ((f.c1 + x) * f.b[f.i2] - f.b[f.i1]).normalized();
+  if (!r1.allFinite()) return std::nullopt;
+  const Mat3 Rx = BasisFromAxis(r1);
+  const Vec3 k1 = Rx.col(0), k2 = Rx.col(1), k3 = Rx.col(2);
+  Mat6 AtA = Mat6::Zero();
+  // Object coordinates in units of D1 keep the normal matrix well scaled
+  // (its null vector is what we need, and mm-sized entries next to 1 cost digits).
+  const double inv_d1 = 1.0 / f.D1;
+  for (int j = 0; j < n; ++j) {
+    const double qx = f.Q[j].x() * inv_d1, qy = f.Q[j].y() * inv_d1,
+                 qz = f.Q[j].z() * inv_d1;
+    const Vec3 gc = qy * k2 + qz * k3;   // multiplies cos(alpha)
+    const Vec3 gs = -qz * k2 + qy * k3;  // multiplies sin(alpha)
+    const Vec3 g1 = qx * k1;             // constant part
+    const double u = f.m[j].x(), v = f.m[j].y();
+    Vec6 row_u, row_v;
+    row_u << u * gc.z() - gc.x(), u * gs.z() - gs.x(), -1.0, 0.0, u, u * g1.z() - g1.x();
+    row_v << v * gc.z() - gc.y(), v * gs.z() - gs.y(), 0.0, -1.0, v, v * g1.z() - g1.y();
+    AtA.noalias() += row_u * row_u.transpose();
+    AtA.noalias() += row_v * row_v.transpose();
   }
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(AtA);
+  Vec6 w = eig.eigenvectors().col(0);
+  if (!(std::abs(w(5)) > 1e-300)) return std::nullopt;
+  w /= w(5);
+  const double c = w(0), s = w(1);
+  const Vec3 t = f.D1 * Vec3(w(2), w(3), w(4));
+  std::vector<Vec3> Y(n);
+  for (int j = 0; j < n; ++j) {
+    const Vec3 Xc = f.Q[j].x() * k1 + (c * f.Q[j].y() - s * f.Q[j].z()) * k2 +
+                    (s * f.Q[j].y() + c * f.Q[j].z()) * k3 + t;
+    Y[j] = Xc.norm() * f.b[j];
+  }
+  RpnpCandidate cand;
+  cand.root_x = x;
+  cand.cam_from_station = AlignPoints(f.P, Y);
+  if (!cand.cam_from_station.AllFinite()) return std::nullopt;
+  double err = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const Vec3 Xc = cand.cam_from_station * f.P[j];
+    if (!(Xc.z() > 0.0)) return std::nullopt;
+    err += (Xc.head<2>() / Xc.z() - f.m[j]).norm();
+  }
+  cand.mean_reprojection_error = err / n;
+  return cand;
+}
+
+}  // namespace
+
+RpnpResult SolveRpnp(const std::vector<Eigen::Vector3d>& P,
+                     const std::vector<Eigen::Vector2d>& m, const RpnpOptions& options) {
+  if (auto failed = CheckCorrespondences(P, m, options)) return *failed;
+  const int n = static_cast<int>(P.size());
+  // Bearings.
+  std::vector<Vec3> b(n);
+  for (int i = 0; i < n; ++i) b[i] = Vec3(m[i].x(), m[i].y(), 1.0).normalized();
+  int i1 = 0, i2 = 1;
+  if (auto failed = ChooseAxisPair(P, b, options, &i1, &i2)) return *failed;
+  const double c1 = std::clamp(b[i1].dot(b[i2]), -1.0, 1.0);
+  const double spread = std::acos(c1);
+  RpnpResult result;
+  result.axis_i1 = i1;
+  result.axis_i2 = i2;
+  if (!(spread > options.min_bearing_spread_rad))
+    return Fail(
+        PoseStatus::kDegenerate,
+        "all points project to (almost) the same image point: widest bearing angle " +
+            std::to_string(spread) + " rad");
+  const double s1 = std::sqrt(1.0 - c1 * c1);
+  // Step 2: intermediate object frame with P_i1 P_i2 on its x-axis.
+  const Vec3 p0 = 0.5 * (P[i1] + P[i2]);
+  const Mat3 Ro = BasisFromAxis((P[i2] - p0).normalized());
+  AxisFrame frame{P, m, b, i1, i2, c1, (P[i1] - P[i2]).norm(), std::vector<Vec3>(n)};
+  for (int i = 0; i < n; ++i) frame.Q[i] = Ro.transpose() * (P[i] - p0);
+  std::vector<double> minima;
+  if (auto failed = CostMinima(P, b, i1, i2, c1, s1, frame.D1, &minima)) return *failed;
+  for (double x : minima)
+    if (auto candidate = CandidateAt(frame, x)) result.candidates.push_back(*candidate);
   if (result.candidates.empty())
     return Fail(PoseStatus::kNoSolution,
                 "no RPnP candidate puts every point in front of the camera");
