@@ -17,8 +17,8 @@
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/lights/layout_fit.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/layout_fit.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "option_flags.h"
 #include "outputs.h"
@@ -152,7 +152,7 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   const std::optional<lights::FramePipelineOptions> pipeline =
       workflow::PipelineOptionsOf(*camera, *layout, a.frame_options, &error);
   if (!pipeline) throw InputError(error);
-  lights::LayoutFitOptions options;
+  calib::LayoutFitOptions options;
   options.planar = a.planar;
   options.free_intrinsics = a.free_intrinsics;
   options.max_iterations = a.max_iterations;
@@ -170,8 +170,8 @@ void RunFit(const FitArgs& a, CommandContext* context) {
     if (options.scale_ids[0] != a.scale_distance[0] ||
         options.scale_ids[1] != a.scale_distance[1])
       throw InputError("--scale-distance: expected ID,ID,MM with integer ids");
-    if (!(a.scale_distance[2] >= lights::kMinScaleDistanceMm &&
-          a.scale_distance[2] <= lights::kMaxScaleDistanceMm)) {
+    if (!(a.scale_distance[2] >= calib::kMinScaleDistanceMm &&
+          a.scale_distance[2] <= calib::kMaxScaleDistanceMm)) {
       std::ostringstream why;
       why << "--scale-distance: " << a.scale_distance[2]
           << " mm: the distance between the two lights must be in [1, 100000] mm (a "
@@ -180,15 +180,15 @@ void RunFit(const FitArgs& a, CommandContext* context) {
     }
   }
   if (!options.Validate(&error)) throw InputError("options: " + error);
-  const lights::LayoutFitFromImagesResult r =
-      lights::FitLayoutFromImages(*camera, *layout, images, *pipeline, options);
-  if (r.fit.status == lights::LayoutFitStatus::kInvalidInput)
+  const workflow::LayoutFitFromImagesResult r =
+      workflow::FitLayoutFromImages(*camera, *layout, images, *pipeline, options);
+  if (r.fit.status == calib::LayoutFitStatus::kInvalidInput)
     throw InputError(r.fit.message);
   if (!r.fit.ok())
-    throw RunError(std::string(lights::LayoutFitStatusName(r.fit.status)) + ": " +
+    throw RunError(std::string(calib::LayoutFitStatusName(r.fit.status)) + ": " +
                    r.fit.message);
-  outputs.Stage(a.output, lights::FittedLayoutYaml(r.fit, a.layout_path));
-  outputs.Stage(a.report, lights::LayoutFitReportMarkdown(r, a.layout_path));
+  outputs.Stage(a.output, calib::FittedLayoutYaml(r.fit, a.layout_path));
+  outputs.Stage(a.report, workflow::LayoutFitReportMarkdown(r, a.layout_path));
   if (!a.camera_output.empty())
     outputs.Stage(a.camera_output, io::CameraToRosYaml(r.fit.camera));
   outputs.Commit();

@@ -3,6 +3,7 @@ add_library(dockbench_calib
   src/calibrate.cpp
   src/compare.cpp
   src/detect.cpp
+  src/layout_bundle.cpp
   src/detection_cache.cpp
   src/port_prediction.cpp
   src/refractive.cpp

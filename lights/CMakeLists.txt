@@ -6,7 +6,6 @@ add_library(dockbench_lights
   src/conic.cpp
   src/detect.cpp
   src/frame.cpp
-  src/layout_fit.cpp
   src/assignment_search.cpp
   src/match.cpp
   src/match_stages.cpp

@@ -1,7 +1,6 @@
 // The lights' statuses onto the shared outcomes (pose/outcome.h).
 #include "dockbench/lights/detect.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/lights/layout_fit.h"
 #include "dockbench/lights/match.h"
 
 namespace dockbench::lights {
@@ -61,21 +60,6 @@ Outcome OutcomeOf(FrameStatus status) {
       return OutcomeOf(DetectionStatus::kNoLights);
     case FrameStatus::kSaturated:
       return OutcomeOf(DetectionStatus::kSaturated);
-  }
-  return Outcome::kNoResult;
-}
-
-Outcome OutcomeOf(LayoutFitStatus status) {
-  switch (status) {
-    case LayoutFitStatus::kOk:
-      return Outcome::kOk;
-    case LayoutFitStatus::kInvalidInput:
-      return Outcome::kInvalidInput;
-    case LayoutFitStatus::kSingular:  // the frames do not determine every light
-      return Outcome::kDegenerate;
-    case LayoutFitStatus::kTooFewFrames:
-    case LayoutFitStatus::kNoConvergence:
-      return Outcome::kNoResult;
   }
   return Outcome::kNoResult;
 }

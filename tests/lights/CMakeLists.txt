@@ -1,10 +1,10 @@
 dockbench_test(lights_tests
-  SOURCES lights_test.cpp layout_fit_test.cpp sequence_report_test.cpp
+  SOURCES lights_test.cpp sequence_report_test.cpp
           match_stages_test.cpp second_look_test.cpp unseen_lights_test.cpp
   LIBS dockbench::lights dockbench::render dockbench::navigation dockbench::groundtest)
 # The matcher's stages are internal to the library: their header is in its src/.
 target_include_directories(lights_tests PRIVATE ${PROJECT_SOURCE_DIR}/lights/src)
 dockbench_test(lights_sequence_tests
   SOURCES sequence_test.cpp pool_footage_test.cpp
-  LIBS dockbench::lights dockbench::render dockbench::groundtest
+  LIBS dockbench::lights dockbench::workflow dockbench::render dockbench::groundtest
   LABEL slow)

@@ -16,7 +16,7 @@
 
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/lights/layout_fit.h"
+#include "dockbench/workflow/layout_fit.h"
 #include "fixtures.h"
 
 namespace dockbench::lights {
@@ -151,8 +151,8 @@ TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
   const Pool pool = PoolSetUp();
   std::vector<std::string> images;
   for (int n = 6101; n <= 6130; n += 2) images.push_back(Frame(dir, n));
-  const LayoutFitFromImagesResult r =
-      FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
+  const workflow::LayoutFitFromImagesResult r =
+      workflow::FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, {});
   ASSERT_TRUE(r.fit.ok()) << r.fit.message;
   EXPECT_GE(r.fit.frames_used.size(), 10u);
   EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "dockbench/calib/calibration_status.h"
+#include "dockbench/calib/layout_bundle.h"
 #include "dockbench/calib/view_set.h"
 #include "dockbench/calib/water_calibration.h"
 #include "dockbench/lights/frame.h"
-#include "dockbench/lights/layout_fit.h"
 
 namespace dockbench {
 namespace {
@@ -46,8 +46,8 @@ TEST(Outcome, EveryModulesStatusesMapOntoTheSharedOutcomesByName) {
                                 lights::MatchStatusName, "match");
   ExpectEveryValueMapsByItsName(lights::FrameStatus::kSaturated, lights::FrameStatusName,
                                 "frame");
-  ExpectEveryValueMapsByItsName(lights::LayoutFitStatus::kSingular,
-                                lights::LayoutFitStatusName, "layout fit");
+  ExpectEveryValueMapsByItsName(calib::LayoutFitStatus::kSingular,
+                                calib::LayoutFitStatusName, "layout fit");
   // A frame's outcome is its detection's or its match's.
   EXPECT_EQ(lights::OutcomeOf(lights::FrameStatus::kInvalidImage),
             lights::OutcomeOf(lights::DetectionStatus::kInvalidImage));

@@ -1,6 +1,6 @@
 // The layout fit (bundle adjustment over frames) on synthetic ground truth:
 // a station built off its drawing, seen in many frames with pixel noise.
-#include "dockbench/lights/layout_fit.h"
+#include "dockbench/workflow/layout_fit.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,14 @@
 
 namespace dockbench::lights {
 namespace {
+
+using calib::FitLayout;
+using calib::LayoutFitFrame;
+using calib::LayoutFitOptions;
+using calib::LayoutFitResult;
+using calib::LayoutFitStatus;
+using calib::LightFit;
+using workflow::LayoutFitFrameOf;
 
 CameraModel PoolCamera() { return test_fixtures::FixtureCamera("donn_pool_720x576"); }
 Layout Drawing() { return test_fixtures::FixtureLayout("donn_pool_station_drawing"); }

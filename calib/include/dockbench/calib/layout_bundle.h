@@ -1,5 +1,7 @@
-// Fitting a station's layout from footage: a bundle adjustment over many
-// frames, each frame's pose and every light's position free.
+// Fitting a station's layout from identified lights in many frames: a
+// bundle adjustment, each frame's pose and every light's position free,
+// beside the calibration's (calibrate.h). workflow/layout_fit.h gets the
+// frames from footage.
 //
 // A drawing is not the station that was built. Given frames whose lights
 // have been identified (the matcher, with a cue for a symmetric ring), the
@@ -27,7 +29,7 @@
 #include "dockbench/pose/outcome.h"
 #include "dockbench/pose/rigid3.h"
 
-namespace dockbench::lights {
+namespace dockbench::calib {
 
 struct LayoutFitFrame {
   std::string name;               // for reports (e.g. the image file)
@@ -121,35 +123,7 @@ LayoutFitResult FitLayout(const CameraModel& camera, const Layout& start,
                           const std::vector<LayoutFitFrame>& frames,
                           const LayoutFitOptions& options);
 
-// The whole workflow on footage: every image through the lights pipeline
-// (frame.h; give it the cue a symmetric ring needs), the frames with status
-// ok and at least min_lights_per_frame lights into FitLayout.
-struct LayoutFitFromImagesResult {
-  LayoutFitResult fit;
-  int frames = 0;                                     // images read
-  std::vector<std::pair<std::string, int>> statuses;  // frame status name -> count
-};
-struct FramePipelineOptions;
-struct FrameResult;
-// What one pipeline result gives the fit: its pose and each matched light's
-// centroid and sigma, except lights cut by the image's edge (Blob::border_cut):
-// the centroid of the part in view is biased inwards by up to the light's
-// radius, which a bundle adjustment would take for the light's position;
-// and lights the second look found (Blob::found_at_prediction): found where
-// the starting layout predicted them, they are the least independent of it.
-LayoutFitFrame LayoutFitFrameOf(const FrameResult& result, const Layout& layout,
-                                const std::string& name);
-LayoutFitFromImagesResult FitLayoutFromImages(const CameraModel& camera,
-                                              const Layout& start,
-                                              const std::vector<std::string>& image_paths,
-                                              const FramePipelineOptions& pipeline,
-                                              const LayoutFitOptions& options);
-
-// Markdown report: the fit's figures and, per light, start, fitted, shift,
-// 1-sigma and residual.
-std::string LayoutFitReportMarkdown(const LayoutFitFromImagesResult& result,
-                                    const std::string& layout_path);
 // The fitted layout as a layout file, with a comment header saying where it came from.
 std::string FittedLayoutYaml(const LayoutFitResult& fit, const std::string& layout_path);
 
-}  // namespace dockbench::lights
+}  // namespace dockbench::calib
