@@ -121,6 +121,7 @@ struct Candidate {
 // One frame's pose: what `dockbench pose` prints, as arrays.
 struct PoseResult {
   std::string status, message, solver;
+  std::string outcome;  // OutcomeName of the shared vocabulary
   bool ok = false;
   std::vector<Candidate> candidates;
   std::optional<Eigen::Matrix<double, 6, 6>>

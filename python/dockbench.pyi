@@ -73,6 +73,7 @@ class Candidate:
 
 class PoseResult:
     status: str    # "ok", "too_few_points", "inconsistent_fit", ...
+    outcome: str
     ok: bool
     message: str
     solver: str

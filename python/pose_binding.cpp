@@ -24,6 +24,7 @@ namespace dockbench::python {
 PoseResult ResultOf(const io::PoseRecord& r) {
   PoseResult p;
   p.status = r.status;
+  p.outcome = OutcomeName(r.outcome);
   p.message = r.message;
   p.solver = r.solver;
   p.ok = r.ok;
@@ -132,6 +133,11 @@ void BindPose(py::module_& m) {
                          "One frame's pose, as `dockbench pose` prints it.")
       .def_readonly("status", &PoseResult::status,
                     "'ok', 'too_few_points', 'inconsistent_fit', ...")
+      .def_readonly(
+          "outcome", &PoseResult::outcome,
+          "The status in the vocabulary every dockbench status shares: 'ok',\n"
+          "'invalid_options', 'invalid_input', 'non_finite_input', 'degenerate',\n"
+          "'no_result' (sound input, no answer: status says why).")
       .def_readonly("ok", &PoseResult::ok)
       .def_readonly("message", &PoseResult::message)
       .def_readonly("solver", &PoseResult::solver)

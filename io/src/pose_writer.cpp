@@ -53,6 +53,7 @@ PoseRecord PoseRecordOf(const std::string& frame, const std::vector<int>& ids,
   r.ids = ids;
   r.solver = solver;
   r.status = PoseStatusName(status);
+  r.outcome = OutcomeOf(status);
   r.ok = status == PoseStatus::kOk;
   r.inconsistent_fit = status == PoseStatus::kInconsistentFit;
   r.message = message;

@@ -368,3 +368,14 @@ def test_each_calib_option_is_one_flag_and_one_keyword_of_the_same_table():
         dockbench.calibrate_corners([], [], 640, 480, model="fisheye", fix_k3=True)
     with pytest.raises(ValueError, match="folds: 0 .off. or at least 2"):
         dockbench.calibrate_corners([], [], 640, 480, folds=1)
+
+
+def test_a_pose_says_its_outcome_in_the_shared_vocabulary():
+    camera = dockbench.Camera.pinhole(800.0, 1280, 960)
+    layout = dockbench.Layout.from_positions(
+        [[300.0 * np.cos(a), 300.0 * np.sin(a), 0.0] for a in np.linspace(0, 6, 8)])
+    pixels = camera.project(layout.positions_in_station_mm + [0.0, 0.0, 5000.0])
+    good = dockbench.estimate_pose(camera, layout, pixels, pixel_sigma_px=0.5)
+    assert (good.status, good.outcome) == ("ok", "ok")
+    few = dockbench.estimate_pose(camera, layout, pixels[:3], ids=layout.ids[:3])
+    assert (few.status, few.outcome) == ("too_few_points", "no_result")

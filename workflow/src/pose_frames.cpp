@@ -161,6 +161,7 @@ io::PoseRecord PoseRecordFromFrame(const FramePose& pose) {
   r.solver = "dockbench-lights";
   r.message = lf.message;
   r.status = FrameStatusName(lf.status);
+  r.outcome = OutcomeOf(lf.status);
   r.ok = lf.has_pose();
   if (r.ok) {
     r.ids = pose.matched_ids;

@@ -13,6 +13,7 @@
 
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/estimate.h"
+#include "dockbench/pose/outcome.h"
 #include "dockbench/pose/rigid3.h"
 #include "dockbench/pose/status.h"
 
@@ -21,6 +22,9 @@ namespace dockbench::io {
 struct PoseRecord {
   std::string frame;
   std::string status = "no_solution";  // the status name printed
+  // The status in the shared vocabulary (pose/outcome.h), for a caller that
+  // acts on it rather than prints it.
+  Outcome outcome = Outcome::kNoResult;
   // Pose fields are printed when true; an inconsistent fit with candidates
   // prints them too (see PoseRecordJson).
   bool ok = false;
