@@ -20,6 +20,7 @@ struct GroundtestArgs {
   int threads = 0;
   std::optional<int> trials;  // given: in [1, 1e7] (0 is refused, not ignored)
   std::optional<std::uint64_t> seed;
+  std::vector<double> noise_levels_px;  // given: replaces the study's
   bool no_plots = false, quiet = false;
 };
 
@@ -44,6 +45,14 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
     throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
                               : error);
   if (a.seed) study->settings.seed = *a.seed;
+  if (!a.noise_levels_px.empty()) {
+    for (double s : a.noise_levels_px)
+      if (!(s >= 0.0 && std::isfinite(s)))
+        throw InputError("--noise-levels: levels must be >= 0 px");
+    study->settings.noise_levels_px = a.noise_levels_px;
+    if (!groundtest::CheckStudySize(*study, &error))
+      throw InputError("--noise-levels: " + error);
+  }
   if (a.threads < 0 || a.threads > 1024)
     throw InputError("--threads: must be in [0, 1024] (0: all cores)");
 
@@ -99,6 +108,10 @@ void AddGroundtestCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
   cmd->add_option("--trials", args->trials, "Override the study's trials per level");
   cmd->add_option("--seed", args->seed, "Override the study's seed")->check(SeedText());
+  // Python's run_ground_study takes noise_levels_px= too.
+  cmd->add_option("--noise-levels", args->noise_levels_px,
+                  "Override the study's pixel noise levels: SIGMA_PX,SIGMA_PX,...")
+      ->delimiter(',');
   cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
   cmd->add_flag("--quiet", args->quiet, "No progress display");
   cmd->callback([args, context]() { RunGroundtest(*args, context); });

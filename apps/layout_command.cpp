@@ -31,6 +31,7 @@ struct LayoutArgs {
   std::string camera_path, envelope_path, output_dir;
   int threads = 0;
   std::optional<int> trials;  // given: at least 1 (0 is refused, not ignored)
+  std::optional<std::uint64_t> seed;
   bool no_plots = false, quiet = false;
 };
 
@@ -61,6 +62,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   if (a.threads < 0 || a.threads > 1024)
     throw InputError("--threads: must be in [0, 1024] (0: all cores)");
   if (a.trials) envelope->trials_per_cell = *a.trials;
+  if (a.seed) envelope->seed = *a.seed;
   if (!envelope->CheckSize(&error))
     throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
                               : error);
@@ -227,6 +229,9 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
     cmd->add_option("-o,--output", args->output_dir, "Report folder");
     cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
     cmd->add_option("--trials", args->trials, "Override the envelope's trials per cell");
+    // Python's check_layout and compare_layouts take seed= too.
+    cmd->add_option("--seed", args->seed, "Override the envelope's seed")
+        ->check(SeedText());
     cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
     cmd->add_flag("--quiet", args->quiet, "No progress display");
     cmd->callback([args, context, compare]() { RunCheck(*args, context, compare); });

@@ -48,6 +48,36 @@ TEST_F(CliTest, GroundtestWritesItsReportFolder) {
   EXPECT_EQ(summary["trials_per_level"], 20);
 }
 
+// The overrides Python's run_ground_study and check_layout take exist as
+// flags too: --noise-levels for the study, --seed for the layout check.
+TEST_F(CliTest, TheStudyAndTheLayoutCheckTakeTheOverridesPythonDoes) {
+  const std::string study = kFixtures + "/groundtest/paper_cases.yaml";
+  const CliRun levels =
+      Dockbench({"groundtest", study, "-o", (dir / "levels").string(), "--trials", "5",
+                 "--quiet", "--no-plots", "--noise-levels", "0,2"});
+  ASSERT_EQ(levels.code, 0) << levels.err;
+  EXPECT_NE(levels.err.find("x 2 noise levels x"), std::string::npos) << levels.err;
+  const CliRun negative = Dockbench(
+      {"groundtest", study, "-o", (dir / "neg").string(), "--noise-levels", "1,-2"});
+  EXPECT_EQ(negative.code, 2);
+  EXPECT_NE(negative.err.find("--noise-levels: levels must be >= 0"), std::string::npos)
+      << negative.err;
+  EXPECT_FALSE(fs::exists(dir / "neg"));
+  auto check = [&](const std::string& seed, const std::string& out) {
+    const CliRun r = Dockbench(
+        {"layout", "check", "--layout", kFixtures + "/layouts/ring8_distinguished.yaml",
+         "--camera", kCamera, "--envelope",
+         kFixtures + "/envelopes/envelope_approach.yaml", "--trials", "4", "--quiet",
+         "--no-plots", "--seed", seed, "-o", (dir / out).string()});
+    EXPECT_TRUE(r.code == 0 || r.code == 3) << r.err;
+    return Slurp(dir / out / "cells.csv");
+  };
+  const std::string a = check("42", "a"), b = check("42", "b"), c = check("43", "c");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(Slurp(dir / "a" / "report.md").find("seed 42"), std::string::npos);
+}
+
 TEST_F(CliTest, GroundtestBadStudyLeavesNoReport) {
   const std::string study =
       Write("study.yaml", "camera: nowhere.yaml\nlayout: x.yaml\ncases: []\n");
