@@ -154,7 +154,7 @@ class LightFrame:
 class LightPoser:
     def __init__(self, camera: Camera, layout: Layout, *, channel: str = "auto",
                  threshold_window_px: int = 0, threshold_percent: float = 15.0,
-                 merge: str = "distance", colour_key: str = "off",
+                 merge: str = "distance", colour_key: str = "auto",
                  roi: Optional[Sequence[int]] = None, centroid_sigma_px: float = 0.0,
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,

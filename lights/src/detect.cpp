@@ -388,8 +388,27 @@ std::vector<Blob> LightsOf(std::vector<Blob> accepted,
 
 }  // namespace
 
+namespace {
+LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
+                          DetectorWorkspace* ws);
+}  // namespace
+
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                             DetectorWorkspace* ws) {
+  LightDetection d = DetectOnce(image, o, ws);
+  if (d.colour_keyed && d.status == DetectionStatus::kNoLights &&
+      o.colour_key.fall_back_to_threshold) {
+    DetectorOptions unkeyed = o;
+    unkeyed.colour_key.colour.clear();
+    d = DetectOnce(image, unkeyed, ws);
+  }
+  return d;
+}
+
+namespace {
+
+LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
+                          DetectorWorkspace* ws) {
   LightDetection d;
   auto fail = [&](DetectionStatus status, const std::string& what) {
     d.status = status;
@@ -485,5 +504,7 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   d.blobs = LightsOf(std::move(accepted), completed_area_px, o, &d);
   return d;
 }
+
+}  // namespace
 
 }  // namespace dockbench::lights

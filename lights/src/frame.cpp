@@ -123,15 +123,19 @@ const char* ColourKeyChoiceName(ColourKeyChoice choice) {
       return "green";
     case ColourKeyChoice::kRed:
       return "red";
+    case ColourKeyChoice::kAuto:
+      return "auto";
   }
   return "?";
 }
 
 bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout, ColourKeyOptions* key,
                      std::string* error) {
-  key->colour = choice == ColourKeyChoice::kOff      ? ""
-                : choice == ColourKeyChoice::kLayout ? LayoutLightColour(layout)
-                                                     : ColourKeyChoiceName(choice);
+  key->colour = choice == ColourKeyChoice::kOff ? ""
+                : choice == ColourKeyChoice::kLayout || choice == ColourKeyChoice::kAuto
+                    ? LayoutLightColour(layout)
+                    : ColourKeyChoiceName(choice);
+  key->fall_back_to_threshold = choice == ColourKeyChoice::kAuto;
   if (choice == ColourKeyChoice::kLayout && key->colour.empty()) {
     if (error)
       *error =

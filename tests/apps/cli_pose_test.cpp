@@ -346,7 +346,9 @@ TEST_F(CliTest, EveryImageModeOptionChangesTheOutput) {
                                              {"--threshold-percent", "200"},
                                              {"--centroid-sigma", "0.3"},
                                              {"--layout-sigma", "20"},
-                                             {"--colour-key", "blue"},
+                                             // the layout's lights are blue: the
+                                             // key is the default (auto)
+                                             {"--colour-key", "off"},
                                              {"--field", "even"},
                                              {"--attitude-prior", "5,10,5"},
                                              {"--survey", survey},

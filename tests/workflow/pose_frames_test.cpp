@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "dockbench/pose/synthetic.h"
@@ -395,6 +396,45 @@ TEST(PoseCameraFrames, MostFramesWithoutAStationNameTheOptionsThatWouldCureIt) {
   const CameraFramesRun fine = PoseCameraFrames(
       *good, RenderedFrames(FixtureLayout("ring8_distinguished"), {3000.0, 3100.0}), {});
   EXPECT_TRUE(fine.hints.empty()) << fine.Summary();
+}
+
+// --colour-key auto, the default: the layout's colour when every light has
+// one; the threshold where the key finds no light, when a threshold option
+// is given, or when the layout has no single colour.
+TEST(PoseFrames, TheColourKeyIsTheDefaultWhereItCanActAndTheThresholdElsewhere) {
+  const CameraModel camera = FixtureCamera();
+  const Layout blue = FixtureLayout("paper_ring8");
+  std::string error;
+  PoseOptions o;  // auto
+  auto p = PipelineOptionsOf(camera, blue, o, &error);
+  ASSERT_TRUE(p) << error;
+  EXPECT_EQ(p->detector.colour_key.colour, "blue");
+  EXPECT_TRUE(p->detector.colour_key.fall_back_to_threshold);
+  o.given = {"--threshold-window"};
+  p = PipelineOptionsOf(camera, blue, o, &error);
+  ASSERT_TRUE(p) << error;
+  EXPECT_FALSE(p->detector.colour_key.enabled());
+  o = {};
+  p = PipelineOptionsOf(camera, FixtureLayout("ring8_distinguished"), o, &error);
+  ASSERT_TRUE(p) << error;  // no single colour: the threshold, and no error
+  EXPECT_FALSE(p->detector.colour_key.enabled());
+  // The lights neutral in a colour frame (a camera without the halo's
+  // colour): the key finds none, the threshold does.
+  const cv::Mat rendered =
+      render::RenderStation(camera, blue, Approach(4000.0), render::RenderOptions{})
+          .image;
+  cv::Mat gray, frame;
+  cv::cvtColor(rendered, gray, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(gray, frame, cv::COLOR_GRAY2BGR);
+  lights::DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  EXPECT_EQ(lights::DetectLights(frame, keyed).status,
+            lights::DetectionStatus::kNoLights);
+  keyed.colour_key.fall_back_to_threshold = true;
+  const lights::LightDetection d = lights::DetectLights(frame, keyed);
+  EXPECT_EQ(d.status, lights::DetectionStatus::kOk) << d.message;
+  EXPECT_FALSE(d.colour_keyed);
+  EXPECT_EQ(d.blobs.size(), blue.landmarks.size());
 }
 
 }  // namespace

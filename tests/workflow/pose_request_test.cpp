@@ -99,8 +99,9 @@ TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {
   EXPECT_EQ(error, "--merge: unknown merge 'median' (distance, kmeans, none)");
   EXPECT_FALSE(
       ApplyOption(EntryOf("--colour-key"), std::string("cyan"), true, &o, &error));
-  EXPECT_EQ(error,
-            "colour_key: unknown colour key 'cyan' (off, layout, blue, green, red)");
+  EXPECT_EQ(
+      error,
+      "colour_key: unknown colour key 'cyan' (auto, off, layout, blue, green, red)");
   EXPECT_FALSE(
       ApplyOption(EntryOf("--solver"), std::string("opencv-magic"), true, &o, &error));
   EXPECT_EQ(error.rfind("solver: unknown solver 'opencv-magic' (dockbench, opencv-", 0),

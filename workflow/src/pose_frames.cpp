@@ -26,8 +26,14 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
   o.detector.channel.mode = options.channel;
   o.detector.threshold.window_px = options.threshold_window_px;
   o.detector.threshold.percent = options.threshold_percent;
-  if (std::string why;
-      !ChooseColourKey(options.colour_key, layout, &o.detector.colour_key, &why)) {
+  // The key by default, unless the user set up the threshold: an option of
+  // the threshold's asks for it (and would not act under the key).
+  lights::ColourKeyChoice key = options.colour_key;
+  if (key == lights::ColourKeyChoice::kAuto)
+    for (const char* threshold_option :
+         {"--channel", "--merge", "--threshold-window", "--threshold-percent"})
+      if (options.given.count(threshold_option)) key = lights::ColourKeyChoice::kOff;
+  if (std::string why; !ChooseColourKey(key, layout, &o.detector.colour_key, &why)) {
     *error = "--colour-key: " + why;
     return std::nullopt;
   }

@@ -174,12 +174,14 @@ void AddCameraFrameOptions(Table* t) {
   t->push_back(ChoiceOption(
       "--colour-key", "colour_key",
       "Find lights by colour instead of the adaptive threshold: saturated light channel "
-      "well above the weakest other (for LEDs beside white structure); off, layout (the "
-      "layout's light colour), blue, green, red",
+      "well above the weakest other (for LEDs beside white structure); auto (the "
+      "layout's light colour when every light has one, the threshold where it finds "
+      "none or when a threshold option is given), off (the threshold), layout (the "
+      "layout's colour, an error without one), blue, green, red",
       &O::colour_key,
-      {lights::ColourKeyChoice::kOff, lights::ColourKeyChoice::kLayout,
-       lights::ColourKeyChoice::kBlue, lights::ColourKeyChoice::kGreen,
-       lights::ColourKeyChoice::kRed},
+      {lights::ColourKeyChoice::kAuto, lights::ColourKeyChoice::kOff,
+       lights::ColourKeyChoice::kLayout, lights::ColourKeyChoice::kBlue,
+       lights::ColourKeyChoice::kGreen, lights::ColourKeyChoice::kRed},
       lights::ColourKeyChoiceName, s));
   t->push_back(ChoiceOption(
       "--field", "field",

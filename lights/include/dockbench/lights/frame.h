@@ -84,9 +84,11 @@ struct FrameResult {
 // knows (blue, green, red); empty otherwise.
 std::string LayoutLightColour(const Layout& layout);
 // A user's colour-key choice: off, the layout's (LayoutLightColour, an error
-// when the layout has none) or a colour.
-enum class ColourKeyChoice { kOff, kLayout, kBlue, kGreen, kRed };
-// "off", "layout", "blue", "green", "red".
+// when the layout has none), auto (the layout's when it gives one, else off;
+// a frame where the key finds no light is detected by the threshold) or a
+// colour.
+enum class ColourKeyChoice { kOff, kLayout, kBlue, kGreen, kRed, kAuto };
+// "off", "layout", "blue", "green", "red", "auto".
 const char* ColourKeyChoiceName(ColourKeyChoice choice);
 // The choice into the detector's options.
 bool ChooseColourKey(ColourKeyChoice choice, const Layout& layout, ColourKeyOptions* key,

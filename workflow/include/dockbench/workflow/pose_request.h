@@ -61,7 +61,9 @@ struct PoseOptions {
   int threshold_window_px = 0;  // Bradley-Roth window; 0: image size / 8
   double threshold_percent = 15.0;
   lights::MergeMethod merge = lights::MergeMethod::kDistance;
-  lights::ColourKeyChoice colour_key = lights::ColourKeyChoice::kOff;
+  // auto: the layout's light colour when every light has one a key knows,
+  // a frame where it finds no light detected by the threshold; else off.
+  lights::ColourKeyChoice colour_key = lights::ColourKeyChoice::kAuto;
   std::vector<int> roi;            // x, y, width, height; empty: the whole image
   double centroid_sigma_px = 0.0;  // 0: each blob's own estimate
   double layout_sigma_mm = 0.0;    // how well the layout is known
