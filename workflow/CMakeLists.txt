@@ -6,6 +6,7 @@ add_library(dockbench_workflow
   src/calib_request.cpp
   src/calib_water_request.cpp
   src/layout_fit.cpp
+  src/option_table.cpp
   src/pose_frames.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp

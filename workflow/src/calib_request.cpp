@@ -83,15 +83,10 @@ const OptionTable<CalibOptions>& CalibOptionTable() {
 bool CalibOptions::Validate(OptionScope scope, bool by_keyword,
                             std::string* error) const {
   const Table& table = CalibOptionTable();
-  const auto name = [&](const char* flag) {
-    for (const auto& e : table)
-      if (e.flag == flag) return by_keyword ? e.keyword : e.flag;
-    return std::string(flag);
-  };
-  std::string other;
-  for (const auto& e : table)
-    if (given.count(e.flag) && (e.scope & scope) == 0)
-      other += (other.empty() ? "" : ", ") + (by_keyword ? e.keyword : e.flag);
+  const auto name = [&](const char* flag) { return OptionName(table, flag, by_keyword); };
+  const std::string other = GivenOptionNames(
+      table, given, by_keyword,
+      [&](const OptionEntry<CalibOptions>& e) { return (e.scope & scope) == 0; });
   if (!other.empty()) {
     *error = other + ": apply to finding the target in images, not to given corners";
     return false;

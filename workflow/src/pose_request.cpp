@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace dockbench::workflow {
 
@@ -48,24 +47,6 @@ const char* VideoFieldName(VideoField field) {
       return "odd";
   }
   return "?";
-}
-
-std::string OptionValueText(const OptionValue& value) {
-  std::ostringstream text;
-  std::visit(
-      [&](const auto& v) {
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, bool>) {
-          text << (v ? "true" : "false");
-        } else if constexpr (std::is_same_v<T, std::vector<int>> ||
-                             std::is_same_v<T, std::vector<double>>) {
-          for (std::size_t i = 0; i < v.size(); ++i) text << (i ? "," : "") << v[i];
-        } else {
-          text << v;
-        }
-      },
-      value);
-  return text.str();
 }
 
 namespace {
@@ -227,14 +208,8 @@ const OptionTable<PoseOptions>& PoseOptionTable() {
 
 bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) const {
   const Table& table = PoseOptionTable();
-  auto name = [&](const OptionEntry<PoseOptions>& e) {
-    return by_keyword ? e.keyword : e.flag;
-  };
-  auto given_of = [&](auto keep) {
-    std::string names;
-    for (const auto& e : table)
-      if (given.count(e.flag) && keep(e)) names += (names.empty() ? "" : ", ") + name(e);
-    return names;
+  auto given_of = [&](auto select) {
+    return GivenOptionNames(table, given, by_keyword, select);
   };
   const std::string other =
       given_of([&](const OptionEntry<PoseOptions>& e) { return (e.scope & run) == 0; });
@@ -246,11 +221,7 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
                             "pipeline solves (its pixel sigma is --centroid-sigma)");
     return false;
   }
-  const auto flag = [&](const char* f) {
-    for (const auto& e : table)
-      if (e.flag == f) return name(e);
-    return std::string(f);
-  };
+  const auto flag = [&](const char* f) { return OptionName(table, f, by_keyword); };
   if (run == kLabelledPixels) {
     if (solver != PoseSolver::kDockbench) {
       const std::set<std::string> dockbench_only = {

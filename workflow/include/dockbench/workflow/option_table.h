@@ -65,6 +65,29 @@ bool ApplyOption(const OptionEntry<Options>& entry, const OptionValue& value,
   return true;
 }
 
+// An option's name as the front-end says it: its flag, or with by_keyword
+// its Python keyword; a flag not in the table is named as given.
+template <class Options>
+std::string OptionName(const OptionTable<Options>& table, const std::string& flag,
+                       bool by_keyword) {
+  for (const auto& e : table)
+    if (e.flag == flag) return by_keyword ? e.keyword : e.flag;
+  return flag;
+}
+
+// The names (as OptionName says them, table order, comma-separated) of the
+// options in `given` that `select` picks; "" when none: what a refusal lists.
+template <class Options, class Select>
+std::string GivenOptionNames(const OptionTable<Options>& table,
+                             const std::set<std::string>& given, bool by_keyword,
+                             Select select) {
+  std::string names;
+  for (const auto& e : table)
+    if (given.count(e.flag) && select(e))
+      names += (names.empty() ? "" : ", ") + (by_keyword ? e.keyword : e.flag);
+  return names;
+}
+
 // The value as the command line would print it ("3.09", "huber", "0,0,20";
 // "" for an empty list), for help texts and Python's signatures.
 std::string OptionValueText(const OptionValue& value);
