@@ -34,8 +34,9 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
   const auto target = calib::ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
   const DetectionSource input = DetectionSourceOf(a, "calib-air");
-  const calib::DetectionOptions detection = DetectionOptionsOf(a);
-  const calib::CalibrationOptions options = CalibrationOptionsOf(a);
+  CheckCalibOptions(a);
+  const calib::DetectionOptions detection = workflow::DetectionOptionsOf(a.options);
+  const calib::CalibrationOptions options = workflow::CalibrationOptionsOf(a.options);
   const calib::ViewSet d = DetectViews(input, *target, detection, context);
 
   const calib::CalibrationResult r =

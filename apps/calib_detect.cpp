@@ -91,20 +91,11 @@ void AddCalibFlags(CLI::App* cmd, std::shared_ptr<CalibFlags> a, bool target_req
   cmd->add_flag("--quiet", a->quiet, "No progress display");
 }
 
-calib::DetectionOptions DetectionOptionsOf(const CalibFlags& a) {
+void CheckCalibOptions(const CalibFlags& a) {
   std::string error;
   if (!a.options.Validate(workflow::kTargetDetection | workflow::kCalibrationSolve, false,
                           &error))
     throw InputError(error);
-  return workflow::DetectionOptionsOf(a.options);
-}
-
-calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& a) {
-  std::string error;
-  if (!a.options.Validate(workflow::kTargetDetection | workflow::kCalibrationSolve, false,
-                          &error))
-    throw InputError(error);
-  return workflow::CalibrationOptionsOf(a.options);
 }
 
 DetectionSource DetectionSourceOf(const CalibFlags& a, const std::string& command) {

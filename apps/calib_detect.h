@@ -43,9 +43,10 @@ void DeclareCalibOutputs(const CalibFlags& flags, CommandOutputs* outputs);
 // table's distortion model is not a flag.
 void AddCalibFlags(CLI::App* cmd, std::shared_ptr<CalibFlags> flags, bool target_required,
                    bool own_model);
-// Checked options; InputError naming the flag otherwise.
-calib::DetectionOptions DetectionOptionsOf(const CalibFlags& flags);
-calib::CalibrationOptions CalibrationOptionsOf(const CalibFlags& flags);
+// The job's options checked once (workflow::CalibOptions::Validate);
+// InputError naming the flag otherwise. workflow::DetectionOptionsOf and
+// CalibrationOptionsOf then give the libraries' options.
+void CheckCalibOptions(const CalibFlags& flags);
 DetectionSource DetectionSourceOf(const CalibFlags& flags, const std::string& command);
 
 // calib/view_set.h's detection with the command's progress line and cache

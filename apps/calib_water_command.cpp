@@ -157,7 +157,8 @@ void RunFit(const WaterArgs& a, const calib::WaterReportInput& inputs,
   const auto target = calib::ReadTargetFile(a.target_path, &error);
   if (!target) throw InputError(error);
   const DetectionSource input = DetectionSourceOf(a, "calib-water");
-  const calib::DetectionOptions detection = DetectionOptionsOf(a);
+  // Checked with the fit's options (WaterFitOptionsOf).
+  const calib::DetectionOptions detection = workflow::DetectionOptionsOf(a.options);
   const calib::ViewSet d = DetectViews(input, *target, detection, context);
   if (inputs.in_air &&
       (inputs.in_air->width_px != d.width_px || inputs.in_air->height_px != d.height_px))
