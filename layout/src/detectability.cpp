@@ -48,14 +48,9 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
     pixels.push_back(*px);
     const bool inside = camera.InImage(*px);
     d.in_image += inside;
-    // Emission axis: station -z, towards an approaching vehicle.
-    const Eigen::Vector3d to_camera =
-        (camera_in_station - l.position_in_station_mm).normalized();
     const double half = l.emission_half_angle_deg > 0.0 ? l.emission_half_angle_deg
                                                         : e.emission_half_angle_deg;
-    const double off_axis_deg =
-        std::acos(std::clamp(-to_camera.z(), -1.0, 1.0)) * 180.0 / M_PI;
-    const bool facing = off_axis_deg <= half;
+    const bool facing = OffEmissionAxisDeg(l, camera_in_station) <= half;
     d.facing += facing;
     const double range_m = X.norm() / 1000.0;
     const double blob =

@@ -25,13 +25,9 @@ UnseenLights CountUnseenLights(const CameraModel& camera, const Layout& layout,
     const Eigen::Vector3d p_cam =
         assignment.cam_from_station * light.position_in_station_mm;
     if (!(p_cam.z() > 0.0)) continue;
-    // Emission axis: station -z, towards an approaching vehicle.
-    const Eigen::Vector3d to_camera =
-        (camera_in_station - light.position_in_station_mm).normalized();
     const double half_deg =
         light.emission_half_angle_deg > 0.0 ? light.emission_half_angle_deg : 90.0;
-    if (std::acos(std::clamp(-to_camera.z(), -1.0, 1.0)) * 180.0 / M_PI >= half_deg)
-      continue;
+    if (OffEmissionAxisDeg(light, camera_in_station) >= half_deg) continue;
     const auto px = Project(camera, p_cam);
     if (!px) continue;
     const double m = u.margin_px;

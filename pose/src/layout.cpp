@@ -98,6 +98,13 @@ bool Layout::Validate(std::string* error, double min_separation_mm) const {
   return true;
 }
 
+double OffEmissionAxisDeg(const Landmark& light,
+                          const Eigen::Vector3d& camera_in_station_mm) {
+  const Eigen::Vector3d to_camera =
+      (camera_in_station_mm - light.position_in_station_mm).normalized();
+  return std::acos(std::clamp(-to_camera.z(), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
 std::string LayoutUnitWarning(const Layout& layout) {
   if (layout.landmarks.empty()) return "";
   Eigen::Vector3d lo = layout.landmarks[0].position_in_station_mm, hi = lo;

@@ -28,6 +28,13 @@ struct Landmark {
   double diameter_mm = 0.0;
 };
 
+// The angle (deg) between a light's emission axis, station -z (towards an
+// approaching vehicle), and the direction from the light to the camera: 0
+// head-on, 90 and more from the unlit side. Compared with
+// emission_half_angle_deg to say whether the camera is in the light's cone.
+double OffEmissionAxisDeg(const Landmark& light,
+                          const Eigen::Vector3d& camera_in_station_mm);
+
 // The most lights a layout may have: a docking station has tens; a larger
 // file is a mistake (or an attack on the tools' time), refused at once.
 constexpr std::size_t kMaxLandmarks = 1000;
