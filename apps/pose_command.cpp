@@ -24,8 +24,14 @@
 namespace dockbench {
 namespace {
 
-// One frame's JSON line. A frame named by a file or a pixels row may not be
-// UTF-8 (io/json_text.h): its invalid bytes become U+FFFD, said once.
+// A frame named by a file or a pixels row may not be UTF-8 (io/json_text.h):
+// its invalid bytes become U+FFFD in the JSON output, said once a run.
+void NoteReplacedFrameNames(std::ostream* err) {
+  *err << "dockbench: note: a frame name is not UTF-8: the JSON output writes its "
+          "invalid bytes as U+FFFD\n";
+}
+
+// One frame's JSON line, noting the first replaced name.
 struct JsonLine {
   std::ostream* err;
   bool noted = false;
@@ -34,8 +40,7 @@ struct JsonLine {
     std::string text = io::JsonText(j, -1, &replaced);
     if (replaced && !noted) {
       noted = true;
-      *err << "dockbench: note: a frame name is not UTF-8: the JSON output writes its "
-              "invalid bytes as U+FFFD\n";
+      NoteReplacedFrameNames(err);
     }
     return text;
   }
@@ -120,9 +125,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       },
       settings, annotated, show_progress ? progress : workflow::FrameProgress{});
   if (show_progress) *context->err << "\n";
-  if (run.replaced_invalid_utf8)
-    *context->err << "dockbench: note: a frame name is not UTF-8: the JSON output writes "
-                     "its invalid bytes as U+FFFD\n";
+  if (run.replaced_invalid_utf8) NoteReplacedFrameNames(context->err);
   switch (run.status) {
     case workflow::CameraFramesRunStatus::kOk:
       break;

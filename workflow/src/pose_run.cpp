@@ -36,12 +36,14 @@ std::string WrongCamera(const std::string& frame, const cv::Mat& image,
 // poses of 300, and the options that worked were only in docs/lights.md.
 std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
                                const Layout& layout, bool colour_frames) {
-  auto count = [&](const char* status) {
-    const auto it = run.frames_by_status.find(status);
+  // By the printed names the run counts under (FrameStatusName).
+  auto count = [&](lights::FrameStatus status) {
+    const auto it = run.frames_by_status.find(lights::FrameStatusName(status));
     return it == run.frames_by_status.end() ? 0 : it->second;
   };
   const int frames = std::max(run.frames, 1);
-  const int unsolved = count("no_consistent_assignment") + count("unseen_lights");
+  const int unsolved = count(lights::FrameStatus::kNoConsistentAssignment) +
+                       count(lights::FrameStatus::kUnseenLights);
   std::vector<std::string> hints;
   const std::string colour = lights::LayoutLightColour(layout);
   if (2 * unsolved > frames && o.colour_key == lights::ColourKeyChoice::kOff &&
@@ -49,12 +51,16 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
     hints.push_back("the layout's lights are " + colour +
                     " and the frames are in colour: --colour-key layout finds the LEDs "
                     "by colour, not brightness (beside white structure; docs/lights.md)");
-  if (2 * count("no_consistent_assignment") > frames && !(o.layout_sigma_mm > 0.0))
+  if (2 * count(lights::FrameStatus::kNoConsistentAssignment) > frames &&
+      !(o.layout_sigma_mm > 0.0))
     hints.push_back(
         "--layout-sigma MM when the layout is known to a few centimetres only (a "
         "drawing): it widens the correspondence gate by that error at each light's "
         "depth");
-  if (2 * (count("ambiguous") + count("unseen_lights")) > frames && !o.attitude_prior)
+  if (2 * (count(lights::FrameStatus::kAmbiguous) +
+           count(lights::FrameStatus::kUnseenLights)) >
+          frames &&
+      !o.attitude_prior)
     hints.push_back(
         "--attitude-prior PITCH,ROLL,SIGMA (e.g. 0,0,20) when the station hangs upright: "
         "it decides among the layout's symmetric relabelings (docs/layout.md)");
