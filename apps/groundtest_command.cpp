@@ -3,13 +3,14 @@
 
 #include <chrono>
 #include <filesystem>
-#include <optional>
 #include <ostream>
 
 #include "commands.h"
 #include "dockbench/groundtest/report.h"
 #include "dockbench/groundtest/runner.h"
 #include "dockbench/groundtest/study.h"
+#include "dockbench/workflow/study_request.h"
+#include "option_flags.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -17,10 +18,8 @@ namespace {
 
 struct GroundtestArgs {
   std::string study_path, output_dir;
-  int threads = 0;
-  std::optional<int> trials;  // given: in [1, 1e7] (0 is refused, not ignored)
-  std::optional<std::uint64_t> seed;
-  std::vector<double> noise_levels_px;  // given: replaces the study's
+  workflow::GroundStudyOverrides
+      overrides;  // --trials, --seed, --noise-levels, --threads
   bool no_plots = false, quiet = false;
 };
 
@@ -38,30 +37,14 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
   outputs.Input(study->camera_path)
       .Input(study->layout_path)
       .Check();  // the files the study names
-  if (a.trials && (*a.trials < 1 || *a.trials > 10000000))
-    throw InputError("--trials: must be in [1, 1e7]");
-  if (a.trials) study->settings.trials = *a.trials;
-  if (!groundtest::CheckStudySize(*study, &error))
-    throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
-                              : error);
-  if (a.seed) study->settings.seed = *a.seed;
-  if (!a.noise_levels_px.empty()) {
-    for (double s : a.noise_levels_px)
-      if (!(s >= 0.0 && std::isfinite(s)))
-        throw InputError("--noise-levels: levels must be >= 0 px");
-    study->settings.noise_levels_px = a.noise_levels_px;
-    if (!groundtest::CheckStudySize(*study, &error))
-      throw InputError("--noise-levels: " + error);
-  }
-  if (a.threads < 0 || a.threads > 1024)
-    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+  if (!a.overrides.ApplyTo(&*study, false, &error)) throw InputError(error);
 
   *context->err << "groundtest: " << study->cases.size() << " cases x "
                 << study->settings.noise_levels_px.size() << " noise levels x "
                 << study->settings.trials << " trials, solver " << study->settings.solver
                 << ", seed " << study->settings.seed << "\n";
   groundtest::GroundRunOptions options;
-  options.threads = a.threads;
+  options.threads = a.overrides.threads;
   // A progress line only where a person watches: \r-updated lines are noise in a log.
   if (!a.quiet && ::isatty(STDERR_FILENO))
     options.progress = [context](int done, int total) {
@@ -105,13 +88,8 @@ void AddGroundtestCommand(CLI::App& app, CommandContext* context) {
       ->required();
   cmd->add_option("-o,--output", args->output_dir,
                   "Report folder (default: groundtest-<study name>)");
-  cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
-  cmd->add_option("--trials", args->trials, "Override the study's trials per level");
-  cmd->add_option("--seed", args->seed, "Override the study's seed")->check(SeedText());
-  // Python's run_ground_study takes noise_levels_px= too.
-  cmd->add_option("--noise-levels", args->noise_levels_px,
-                  "Override the study's pixel noise levels: SIGMA_PX,SIGMA_PX,...")
-      ->delimiter(',');
+  AddOptionFlags(cmd, workflow::GroundStudyOverrideTable(),
+                 std::shared_ptr<workflow::GroundStudyOverrides>(args, &args->overrides));
   cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
   cmd->add_flag("--quiet", args->quiet, "No progress display");
   cmd->callback([args, context]() { RunGroundtest(*args, context); });

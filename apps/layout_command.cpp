@@ -20,6 +20,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/workflow/layout_fit.h"
 #include "dockbench/workflow/pose_frames.h"
+#include "dockbench/workflow/study_request.h"
 #include "option_flags.h"
 #include "outputs.h"
 
@@ -29,9 +30,7 @@ namespace {
 struct LayoutArgs {
   std::vector<std::string> layout_paths;
   std::string camera_path, envelope_path, output_dir;
-  int threads = 0;
-  std::optional<int> trials;  // given: at least 1 (0 is refused, not ignored)
-  std::optional<std::uint64_t> seed;
+  workflow::LayoutCheckOverrides overrides;  // --trials, --seed, --threads
   bool no_plots = false, quiet = false;
 };
 
@@ -58,14 +57,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   if (!camera) throw InputError(error);
   auto envelope = layout::ReadEnvelopeFile(a.envelope_path, &error);
   if (!envelope) throw InputError(error);
-  if (a.trials && *a.trials < 1) throw InputError("--trials: must be at least 1");
-  if (a.threads < 0 || a.threads > 1024)
-    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
-  if (a.trials) envelope->trials_per_cell = *a.trials;
-  if (a.seed) envelope->seed = *a.seed;
-  if (!envelope->CheckSize(&error))
-    throw InputError(a.trials ? "--trials " + std::to_string(*a.trials) + ": " + error
-                              : error);
+  if (!a.overrides.ApplyTo(&*envelope, false, &error)) throw InputError(error);
   if (compare && a.layout_paths.size() < 2)
     throw InputError("layout compare: give at least two layouts");
   std::vector<Layout> layouts;
@@ -83,7 +75,7 @@ void RunCheck(const LayoutArgs& a, CommandContext* context, bool compare) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < layouts.size(); ++i) {
     layout::LayoutCheckOptions options;
-    options.threads = a.threads;
+    options.threads = a.overrides.threads;
     const std::string label = layouts[i].name;
     if (!a.quiet && ::isatty(STDERR_FILENO))
       options.progress = [context, label](int done, int total) {
@@ -227,11 +219,9 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
                     "Approach envelope YAML (docs/layout.md)")
         ->required();
     cmd->add_option("-o,--output", args->output_dir, "Report folder");
-    cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)");
-    cmd->add_option("--trials", args->trials, "Override the envelope's trials per cell");
-    // Python's check_layout and compare_layouts take seed= too.
-    cmd->add_option("--seed", args->seed, "Override the envelope's seed")
-        ->check(SeedText());
+    AddOptionFlags(
+        cmd, workflow::LayoutCheckOverrideTable(),
+        std::shared_ptr<workflow::LayoutCheckOverrides>(args, &args->overrides));
     cmd->add_flag("--no-plots", args->no_plots, "Do not run gnuplot");
     cmd->add_flag("--quiet", args->quiet, "No progress display");
     cmd->callback([args, context, compare]() { RunCheck(*args, context, compare); });

@@ -52,6 +52,11 @@ void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
         flag = cmd->add_option_function<std::string>(
             e->flag, [apply](const std::string& v) { apply(v); }, e->help);
         break;
+      case OptionKind::kSeed:
+        flag = cmd->add_option_function<std::uint64_t>(
+                      e->flag, [apply](const std::uint64_t& v) { apply(v); }, e->help)
+                   ->check(SeedText());
+        break;
       case OptionKind::kInts:
         flag = cmd->add_option_function<std::vector<int>>(
                       e->flag, [apply](const std::vector<int>& v) { apply(v); }, e->help)
@@ -66,7 +71,7 @@ void AddOptionFlags(CLI::App* cmd, const workflow::OptionTable<Options>& table,
     }
     if (e->count > 0) flag->expected(e->count);
     const std::string shown = workflow::OptionValueText(e->get(defaults));
-    if (!shown.empty()) flag->default_str(shown);
+    if (e->has_default && !shown.empty()) flag->default_str(shown);
   }
 }
 

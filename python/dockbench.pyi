@@ -111,18 +111,21 @@ def pose_options() -> List[Dict[str, Any]]:
 def calib_options() -> List[Dict[str, Any]]:
     """flag, keyword, help, default and runs of each option of `dockbench calib-air`."""
 
-def run_ground_study(study_path: str, trials: Optional[int] = None,
+def study_options() -> Dict[str, List[Dict[str, Any]]]:
+    """The overrides of run_ground_study and check_layout / compare_layouts."""
+
+def run_ground_study(study_path: str, *, trials: Optional[int] = None,
                      seed: Optional[int] = None,
                      noise_levels_px: Optional[Sequence[float]] = None,
                      threads: int = 0) -> Dict[str, Any]:
     """Settings, per-level summaries and per-trial arrays (levels, cases, trials)."""
 
-def check_layout(camera: Camera, layout: Layout, envelope_path: str,
+def check_layout(camera: Camera, layout: Layout, envelope_path: str, *,
                  trials: Optional[int] = None, seed: Optional[int] = None,
                  threads: int = 0) -> Dict[str, Any]:
     """Verdict, failures, symmetry and per-cell arrays of `dockbench layout check`."""
 
-def compare_layouts(camera: Camera, layouts: Sequence[Layout], envelope_path: str,
+def compare_layouts(camera: Camera, layouts: Sequence[Layout], envelope_path: str, *,
                     trials: Optional[int] = None, seed: Optional[int] = None,
                     threads: int = 0) -> Dict[str, Any]:
     """Each layout's check_layout dict and 'by_distance', the report's table as arrays."""

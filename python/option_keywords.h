@@ -48,6 +48,20 @@ inline int IntOf(const std::string& keyword, const py::handle& v) {
   return static_cast<int>(x);
 }
 
+// An int (or numpy integer) in [0, 2^64 - 1]: a seed.
+inline std::uint64_t SeedOf(const std::string& keyword, const py::handle& v) {
+  if (!IsInteger(v)) WrongType(keyword, "an int", v);
+  const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()));
+  if (!i) throw py::error_already_set();
+  const unsigned long long x = PyLong_AsUnsignedLongLong(i.ptr());
+  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    Fail(keyword + ": expected an integer in [0, 2^64 - 1], got " +
+         std::string(py::str(v)));
+  }
+  return static_cast<std::uint64_t>(x);
+}
+
 // A float, an int or a numpy number; not a bool, a str (float("3") would
 // parse it) or a complex.
 inline double RealOf(const std::string& keyword, const py::handle& v) {
@@ -74,6 +88,8 @@ workflow::OptionValue ValueOf(const workflow::OptionEntry<Options>& e,
       return IntOf(e.keyword, v);
     case OptionKind::kReal:
       return RealOf(e.keyword, v);
+    case OptionKind::kSeed:
+      return SeedOf(e.keyword, v);
     case OptionKind::kText:
     case OptionKind::kChoice:
       if (!py::isinstance<py::str>(v)) WrongType(e.keyword, "a str", v);
@@ -137,7 +153,9 @@ std::string KeywordDoc(const workflow::OptionTable<Options>& table,
   for (const auto& e : table) {
     if ((e.scope & scope) == 0) continue;
     std::string shown;
-    if (e.kind == workflow::OptionKind::kSwitch) {
+    if (!e.has_default) {
+      shown = "None";
+    } else if (e.kind == workflow::OptionKind::kSwitch) {
       shown = std::get<bool>(e.get(defaults)) ? "True" : "False";
     } else {
       shown = workflow::OptionValueText(e.get(defaults));
@@ -165,10 +183,12 @@ py::list OptionTableList(
     py::list in;
     for (const auto& [scope, name] : runs)
       if (e.scope & scope) in.append(name);
-    out.append(py::dict(py::arg("flag") = e.flag, py::arg("keyword") = e.keyword,
-                        py::arg("help") = e.help,
-                        py::arg("default") = workflow::OptionValueText(e.get(defaults)),
-                        py::arg("runs") = in));
+    out.append(py::dict(
+        py::arg("flag") = e.flag, py::arg("keyword") = e.keyword,
+        py::arg("help") = e.help,
+        py::arg("default") =
+            e.has_default ? workflow::OptionValueText(e.get(defaults)) : std::string(),
+        py::arg("runs") = in));
   }
   return out;
 }

@@ -22,6 +22,8 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/study_request.h"
+#include "option_keywords.h"
 
 using namespace pybind11::literals;
 
@@ -33,35 +35,27 @@ py::dict DistributionDict(const groundtest::Distribution& d) {
                   "p95"_a = d.p95, "max"_a = d.max);
 }
 
-// The command line's bound on --threads.
+// The command line's bound on --threads, for the cases' study (which has
+// no file to override).
 void CheckThreads(int threads) {
-  if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024] (0: all cores)");
+  if (threads < 0 || threads > workflow::kMaxStudyThreads)
+    Fail("threads: must be in [0, 1024] (0: all cores)");
 }
 
 py::dict StudyDict(const groundtest::Study& study, int threads);
 
-// The ground study of a study file, with the command's overrides; the
-// summary per level as dicts and every trial as arrays [level, case, trial].
-py::dict RunGroundStudyFile(const std::string& path, std::optional<int> trials,
-                            std::optional<std::uint64_t> seed,
-                            std::optional<std::vector<double>> noise_levels_px,
-                            int threads) {
+// The ground study of a study file, with the command's overrides
+// (GroundStudyOverrideTable); the summary per level as dicts and every trial
+// as arrays [level, case, trial].
+py::dict RunGroundStudyFile(const std::string& path, const py::kwargs& kwargs) {
+  workflow::GroundStudyOverrides overrides;
+  ApplyKeywords(workflow::GroundStudyOverrideTable(), ~0u, kwargs, "run_ground_study",
+                &overrides);
   std::string error;
   auto study = groundtest::ReadStudyFile(path, &error);
   if (!study) Fail(error);
-  if (trials) {
-    if (*trials < 1) Fail("trials: must be >= 1");
-    study->settings.trials = *trials;
-  }
-  if (seed) study->settings.seed = *seed;
-  if (noise_levels_px) {
-    if (noise_levels_px->empty()) Fail("noise_levels_px: give at least one level");
-    for (double s : *noise_levels_px)
-      if (!(s >= 0.0 && std::isfinite(s))) Fail("noise_levels_px: levels must be >= 0");
-    study->settings.noise_levels_px = *noise_levels_px;
-  }
-  if (!groundtest::CheckStudySize(*study, &error)) Fail(error);
-  return StudyDict(*study, threads);
+  if (!overrides.ApplyTo(&*study, true, &error)) Fail(error);
+  return StudyDict(*study, overrides.threads);
 }
 
 // The study of in-memory cases: dicts with id, pixels_px (N, 2) of every
@@ -165,20 +159,21 @@ py::dict StudyDict(const groundtest::Study& study, int threads) {
                   "error_ypr_deg_xyz_mm"_a = error6);
 }
 
-// An envelope file with the command's overrides.
-layout::Envelope LoadEnvelope(const std::string& path, std::optional<int> trials,
-                              std::optional<std::uint64_t> seed, int threads) {
+// An envelope file with the command's overrides (LayoutCheckOverrideTable).
+layout::Envelope LoadEnvelope(const std::string& path,
+                              const workflow::LayoutCheckOverrides& overrides) {
   std::string error;
   auto envelope = layout::ReadEnvelopeFile(path, &error);
   if (!envelope) Fail(error);
-  if (trials) {
-    if (*trials < 1) Fail("trials: must be >= 1");
-    envelope->trials_per_cell = *trials;
-  }
-  if (seed) envelope->seed = *seed;
-  CheckThreads(threads);
-  if (!envelope->CheckSize(&error)) Fail(error);
+  if (!overrides.ApplyTo(&*envelope, true, &error)) Fail(error);
   return *envelope;
+}
+
+workflow::LayoutCheckOverrides OverridesOf(const py::kwargs& kwargs,
+                                           const std::string& function) {
+  workflow::LayoutCheckOverrides overrides;
+  ApplyKeywords(workflow::LayoutCheckOverrideTable(), ~0u, kwargs, function, &overrides);
+  return overrides;
 }
 
 layout::LayoutCheckResult RunCheck(const CameraModel& camera, const Layout& layout,
@@ -228,24 +223,24 @@ py::dict CheckDict(const layout::LayoutCheckResult& r, const layout::Envelope& e
 }
 
 py::dict CheckLayout(const CameraModel& camera, const Layout& layout,
-                     const std::string& envelope_path, std::optional<int> trials,
-                     std::optional<std::uint64_t> seed, int threads) {
-  const layout::Envelope envelope = LoadEnvelope(envelope_path, trials, seed, threads);
-  return CheckDict(RunCheck(camera, layout, envelope, threads), envelope);
+                     const std::string& envelope_path, const py::kwargs& kwargs) {
+  const workflow::LayoutCheckOverrides o = OverridesOf(kwargs, "check_layout");
+  const layout::Envelope envelope = LoadEnvelope(envelope_path, o);
+  return CheckDict(RunCheck(camera, layout, envelope, o.threads), envelope);
 }
 
 // `dockbench layout compare`: every layout over one envelope and seed, and
 // the report's per-distance table as arrays, one row per (layout, distance).
 py::dict CompareLayouts(const CameraModel& camera, const std::vector<Layout>& layouts,
-                        const std::string& envelope_path, std::optional<int> trials,
-                        std::optional<std::uint64_t> seed, int threads) {
+                        const std::string& envelope_path, const py::kwargs& kwargs) {
+  const workflow::LayoutCheckOverrides o = OverridesOf(kwargs, "compare_layouts");
   if (layouts.size() < 2) Fail("layouts: give at least two layouts");
-  const layout::Envelope envelope = LoadEnvelope(envelope_path, trials, seed, threads);
+  const layout::Envelope envelope = LoadEnvelope(envelope_path, o);
   py::list checks;
   std::vector<std::string> names;
   std::vector<layout::DistanceSummary> rows;
   for (std::size_t i = 0; i < layouts.size(); ++i) {
-    const layout::LayoutCheckResult r = RunCheck(camera, layouts[i], envelope, threads);
+    const layout::LayoutCheckResult r = RunCheck(camera, layouts[i], envelope, o.threads);
     checks.append(CheckDict(r, envelope));
     for (const auto& d : layout::SummarizeByDistance(r)) {
       names.push_back(r.layout_name.empty() ? "layout " + std::to_string(i)
@@ -279,25 +274,43 @@ py::dict CompareLayouts(const CameraModel& camera, const std::vector<Layout>& la
 }  // namespace
 
 void BindStudies(py::module_& m) {
-  m.def("check_layout", &CheckLayout, "camera"_a, "layout"_a, "envelope_path"_a,
-        "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = 0,
-        "`dockbench layout check` of one layout over an envelope file, with its "
-        "overrides.\n"
-        "Returns a dict: layout, num_lights, planar, symmetry (its explanation),\n"
-        "max_usable_range_m (per water type), pass, failures, seed, trials_per_cell and\n"
-        "'cells': arrays per cell (distance-major, then bearing, then elevation) of\n"
-        "distance_m, bearing_deg, elevation_deg, crlb_rotation_deg, crlb_position_mm,\n"
-        "trials, solved, rotation_rms_deg, rotation_p95_deg, position_rms_mm,\n"
-        "position_p95_mm, gross_rate (NaN where not defined, as 'n/a' in cells.csv).");
+  const std::string check_keywords =
+      KeywordDoc(workflow::LayoutCheckOverrideTable(), ~0u);
+  m.def(
+      "check_layout", &CheckLayout, "camera"_a, "layout"_a, "envelope_path"_a,
+      ("`dockbench layout check` of one layout over an envelope file, with its "
+       "overrides.\n"
+       "Returns a dict: layout, num_lights, planar, symmetry (its explanation),\n"
+       "max_usable_range_m (per water type), pass, failures, seed, trials_per_cell and\n"
+       "'cells': arrays per cell (distance-major, then bearing, then elevation) of\n"
+       "distance_m, bearing_deg, elevation_deg, crlb_rotation_deg, crlb_position_mm,\n"
+       "trials, solved, rotation_rms_deg, rotation_p95_deg, position_rms_mm,\n"
+       "position_p95_mm, gross_rate (NaN where not defined, as 'n/a' in cells.csv).\n"
+       "Keywords:\n" +
+       check_keywords)
+          .c_str());
   m.def("compare_layouts", &CompareLayouts, "camera"_a, "layouts"_a, "envelope_path"_a,
-        "trials"_a = py::none(), "seed"_a = py::none(), "threads"_a = 0,
-        "`dockbench layout compare`: two or more layouts over one envelope and seed.\n"
-        "Returns a dict: seed, trials_per_cell, 'layouts' (check_layout's dict of\n"
-        "each) and 'by_distance', the report's table as arrays with one row per\n"
-        "(layout, distance): layout, distance_m, rotation_rms_deg, crlb_rotation_deg,\n"
-        "position_rms_mm, crlb_position_mm, gross_rate, gross_rate_with_prior (means\n"
-        "over the cells that solved; NaN where none did), cells, usable_cells,\n"
-        "linearised_cells, min_separation_px, max_blob_diameter_px.");
+        ("`dockbench layout compare`: two or more layouts over one envelope and seed.\n"
+         "Returns a dict: seed, trials_per_cell, 'layouts' (check_layout's dict of\n"
+         "each) and 'by_distance', the report's table as arrays with one row per\n"
+         "(layout, distance): layout, distance_m, rotation_rms_deg, crlb_rotation_deg,\n"
+         "position_rms_mm, crlb_position_mm, gross_rate, gross_rate_with_prior (means\n"
+         "over the cells that solved; NaN where none did), cells, usable_cells,\n"
+         "linearised_cells, min_separation_px, max_blob_diameter_px.\n"
+         "Keywords:\n" +
+         check_keywords)
+            .c_str());
+  m.def(
+      "study_options",
+      [] {
+        return py::dict("run_ground_study"_a = OptionTableList(
+                            workflow::GroundStudyOverrideTable(), {{~0u, "study"}}),
+                        "check_layout"_a = OptionTableList(
+                            workflow::LayoutCheckOverrideTable(), {{~0u, "check"}}));
+      },
+      "The overrides of `dockbench groundtest` (run_ground_study) and `dockbench\n"
+      "layout check|compare` (check_layout, compare_layouts), from the tables both\n"
+      "front-ends are made of, as pose_options() lists pose's.");
   m.def("run_ground_study_cases", &RunGroundStudyCases, "camera"_a, "layout"_a, "cases"_a,
         py::kw_only(), "noise_levels_px"_a = std::vector<double>{0.0, 3.0, 5.0},
         "trials"_a = 1000, "seed"_a = 1, "solver"_a = "rpnp+refine",
@@ -307,14 +320,17 @@ void BindStudies(py::module_& m) {
         "R_cam_station (3, 3) and t_cam_station_mm (3,). Settings as a study file's\n"
         "(solver: rpnp, rpnp+refine, opencv-iterative|epnp|sqpnp|ippe). Returns what\n"
         "run_ground_study returns.");
-  m.def("run_ground_study", &RunGroundStudyFile, "study_path"_a, "trials"_a = py::none(),
-        "seed"_a = py::none(), "noise_levels_px"_a = py::none(), "threads"_a = 0,
-        "The ground study of a study file (`dockbench groundtest`), with its overrides.\n"
-        "Returns a dict: the settings used (seed, solver, trials, noise_levels_px,\n"
-        "case_ids), 'levels' (per noise level: failures, the paper's metric, error\n"
-        "distributions) and per-trial arrays of shape (levels, cases, trials): ok,\n"
-        "ambiguous, position_error_mm, rotation_error_deg (NaN where not ok), and\n"
-        "error_ypr_deg_xyz_mm (..., 6). The same seed gives the same arrays.");
+  m.def(
+      "run_ground_study", &RunGroundStudyFile, "study_path"_a,
+      ("The ground study of a study file (`dockbench groundtest`), with its overrides.\n"
+       "Returns a dict: the settings used (seed, solver, trials, noise_levels_px,\n"
+       "case_ids), 'levels' (per noise level: failures, the paper's metric, error\n"
+       "distributions) and per-trial arrays of shape (levels, cases, trials): ok,\n"
+       "ambiguous, position_error_mm, rotation_error_deg (NaN where not ok), and\n"
+       "error_ypr_deg_xyz_mm (..., 6). The same seed gives the same arrays.\n"
+       "Keywords:\n" +
+       KeywordDoc(workflow::GroundStudyOverrideTable(), ~0u))
+          .c_str());
 }
 
 }  // namespace dockbench::python

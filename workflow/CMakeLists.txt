@@ -11,6 +11,7 @@ add_library(dockbench_workflow
   src/pose_pixels.cpp
   src/pose_request.cpp
   src/pose_run.cpp
+  src/study_request.cpp
 )
 add_library(dockbench::workflow ALIAS dockbench_workflow)
 target_include_directories(dockbench_workflow PUBLIC
@@ -18,7 +19,7 @@ target_include_directories(dockbench_workflow PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_workflow PROPERTIES EXPORT_NAME workflow)
 target_link_libraries(dockbench_workflow
-  PUBLIC dockbench::lights dockbench::peer dockbench::calib dockbench::navigation dockbench::io dockbench::pose
+  PUBLIC dockbench::lights dockbench::peer dockbench::calib dockbench::groundtest dockbench::layout dockbench::navigation dockbench::io dockbench::pose
          opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_workflow)

@@ -512,7 +512,7 @@ TEST_F(BadInputTest, TrialsZeroATinySigmaAndATinySquareAreRefusedByName) {
                           "--trials: must be in [1, 1e7]"},
                          {{"layout", "check", "--layout", kLayout, "--camera", kCamera,
                            "--envelope", kEnvelope, "--trials", "0", "-o", out},
-                          "--trials: must be at least 1"},
+                          "--trials: must be in [1, 1e7]"},
                          {{"pose", "--camera", kCamera, "--layout", kLayout, "--pixels",
                            kPixels, "--pixel-sigma", "1e-300", "-o", out},
                           "pixel_sigma_px: must be 0 (unknown) or in [1e-06, 1000] px"},

@@ -161,7 +161,7 @@ def test_subsets_of_lights_by_id(scene):
     (lambda c, l, p: dockbench.Camera.load("/nonexistent/cam.yaml"), "/nonexistent/cam.yaml"),
     (lambda c, l, p: dockbench.Layout.load(CAMERA), "synthetic_1280x960.yaml"),
     (lambda c, l, p: dockbench.Layout.from_positions(np.zeros((3, 3))), "layout:"),
-    (lambda c, l, p: dockbench.run_ground_study(STUDY, trials=0), "trials: must be >= 1"),
+    (lambda c, l, p: dockbench.run_ground_study(STUDY, trials=0), "trials: must be in [1, 1e7]"),
     (lambda c, l, p: dockbench.run_ground_study("/nonexistent.yaml"), "/nonexistent.yaml"),
 ])
 def test_bad_input_is_a_value_error_with_one_line(scene, call, message):
@@ -244,7 +244,7 @@ def test_the_layout_check_matches_the_command_lines_cells(scene, tmp_path):
     again = dockbench.check_layout(camera, layout, envelope, trials=20, threads=1)
     assert np.array_equal(again["cells"]["position_rms_mm"], cells["position_rms_mm"],
                           equal_nan=True)
-    with pytest.raises(ValueError, match="trials: must be >= 1"):
+    with pytest.raises(ValueError, match=r"trials: must be in \[1, 1e7\]"):
         dockbench.check_layout(camera, layout, envelope, trials=0)
     with pytest.raises(ValueError, match="nonexistent"):
         dockbench.check_layout(camera, layout, "/nonexistent/envelope.yaml")
@@ -368,6 +368,39 @@ def test_each_calib_option_is_one_flag_and_one_keyword_of_the_same_table():
         dockbench.calibrate_corners([], [], 640, 480, model="fisheye", fix_k3=True)
     with pytest.raises(ValueError, match="folds: 0 .off. or at least 2"):
         dockbench.calibrate_corners([], [], 640, 480, folds=1)
+
+
+def test_each_study_override_is_one_flag_and_one_keyword_of_the_same_table():
+    """groundtest's and layout check's overrides come from one table each
+    (workflow/study_request.h): the flag in the command's help, the keyword
+    in the stubs, the same checks under either name."""
+    import ast
+    import subprocess
+    tables = dockbench.study_options()
+    stubs = ast.parse(open(os.path.join(os.path.dirname(dockbench.__file__),
+                                        "dockbench.pyi")).read())
+    kw = {node.name: {a.arg for a in node.args.kwonlyargs} for node in stubs.body
+          if isinstance(node, ast.FunctionDef)}
+    for call, command, calls in [("run_ground_study", ["groundtest"], ["run_ground_study"]),
+                                 ("check_layout", ["layout", "check"],
+                                  ["check_layout", "compare_layouts"])]:
+        help_text = subprocess.run([os.environ["DOCKBENCH_CLI"], *command, "--help"],
+                                   capture_output=True, text=True, check=True).stdout
+        for stub in calls:
+            assert kw[stub] == {o["keyword"] for o in tables[call]}, stub
+        for o in tables[call]:
+            assert o["flag"] + " " in help_text, (command, o["flag"])
+    with pytest.raises(ValueError, match=r"threads: must be in \[0, 1024\]"):
+        dockbench.run_ground_study(STUDY, threads=-1)
+    with pytest.raises(ValueError, match=r"seed: expected an integer in \[0, 2\^64 - 1\]"):
+        dockbench.run_ground_study(STUDY, seed=-1)
+    with pytest.raises(TypeError, match="seed: expected an int"):
+        dockbench.run_ground_study(STUDY, seed=1.5)
+    camera = dockbench.Camera.pinhole(800.0, 1280, 960)
+    layout = dockbench.Layout.from_positions(
+        [[300.0 * np.cos(a), 300.0 * np.sin(a), 0.0] for a in np.linspace(0, 6, 8)])
+    with pytest.raises(TypeError, match="unexpected keyword argument 'noise_levels_px'"):
+        dockbench.check_layout(camera, layout, "x.yaml", noise_levels_px=[1.0])
 
 
 def test_a_pose_says_its_outcome_in_the_shared_vocabulary():

@@ -5,44 +5,15 @@
 
 #include <set>
 
+#include "option_table_check.h"
+
 namespace dockbench::workflow {
 namespace {
 
 using Entry = OptionEntry<CalibOptions>;
 
-OptionValue OtherValue(const Entry& e) {
-  const OptionValue current = e.get(CalibOptions{});
-  switch (e.kind) {
-    case OptionKind::kSwitch:
-      return e.switch_sets;
-    case OptionKind::kInt:
-      return std::get<int>(current) + 3;
-    case OptionKind::kReal:
-      return std::get<double>(current) + 0.5;
-    case OptionKind::kChoice:
-      for (const auto& c : e.choices)
-        if (c != std::get<std::string>(current)) return c;
-      break;
-    default:
-      break;
-  }
-  return current;
-}
-
 TEST(CalibOptionTable, EachOptionHasOneFlagOneKeywordAndSetsItsField) {
-  std::set<std::string> flags, keywords;
-  for (const Entry& e : CalibOptionTable()) {
-    EXPECT_TRUE(flags.insert(e.flag).second) << e.flag;
-    EXPECT_TRUE(keywords.insert(e.keyword).second) << e.keyword;
-    EXPECT_FALSE(e.help.empty()) << e.flag;
-    CalibOptions o;
-    std::string error;
-    const OptionValue other = OtherValue(e);
-    ASSERT_TRUE(ApplyOption(e, other, false, &o, &error)) << e.flag << ": " << error;
-    EXPECT_EQ(e.get(o), other) << e.flag;
-    EXPECT_NE(e.get(o), e.get(CalibOptions{})) << e.flag;
-    EXPECT_EQ(o.given, std::set<std::string>{e.flag});
-  }
+  testing::ExpectEachEntrySetsItsFieldOnly(CalibOptionTable());
   // Every field of CalibOptions but `given`: 5 of detection, 12 of the
   // solver and its report.
   EXPECT_EQ(CalibOptionTable().size(), 17u);

@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <cctype>
 #include <set>
 
 #include "dockbench/workflow/pose_pixels.h"
+#include "option_table_check.h"
 
 namespace dockbench::workflow {
 namespace {
@@ -21,71 +21,10 @@ const Entry& EntryOf(const std::string& flag) {
   return PoseOptionTable().front();
 }
 
-// A value of the entry's kind other than its default.
-OptionValue OtherValue(const Entry& e) {
-  const OptionValue current = e.get(PoseOptions{});
-  switch (e.kind) {
-    case OptionKind::kSwitch:
-      return e.switch_sets;
-    case OptionKind::kInt:
-      return std::get<int>(current) + 7;
-    case OptionKind::kReal:
-      return std::get<double>(current) + 1.25;
-    case OptionKind::kText:
-      return std::string("other.yaml");
-    case OptionKind::kChoice:
-      for (const auto& c : e.choices)
-        if (c != std::get<std::string>(current)) return c;
-      break;
-    case OptionKind::kInts: {
-      std::vector<int> v;
-      for (int i = 0; i < e.count; ++i) v.push_back(10 * (i + 1));
-      return v;
-    }
-    case OptionKind::kReals: {
-      std::vector<double> v;
-      for (int i = 0; i < e.count; ++i) v.push_back(1.5 * (i + 1));
-      return v;
-    }
-  }
-  return current;
-}
-
-bool IsKeyword(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  for (char c : s)
-    if (!(std::islower(static_cast<unsigned char>(c)) ||
-          std::isdigit(static_cast<unsigned char>(c)) || c == '_'))
-      return false;
-  return true;
-}
-
 TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
-  std::set<std::string> flags, keywords;
-  for (const Entry& e : PoseOptionTable()) {
-    EXPECT_EQ(e.flag.rfind("--", 0), 0u) << e.flag;
-    EXPECT_TRUE(IsKeyword(e.keyword)) << e.keyword;
-    EXPECT_FALSE(e.help.empty()) << e.flag;
+  testing::ExpectEachEntrySetsItsFieldOnly(PoseOptionTable());
+  for (const Entry& e : PoseOptionTable())
     EXPECT_NE(e.scope & (kLabelledPixels | kCameraFrames), 0u) << e.flag;
-    EXPECT_TRUE(flags.insert(e.flag).second) << "two entries of " << e.flag;
-    EXPECT_TRUE(keywords.insert(e.keyword).second) << "two entries of " << e.keyword;
-    if (e.kind == OptionKind::kChoice) {
-      EXPECT_GE(e.choices.size(), 2u) << e.flag;
-    }
-    // Setting a value other than the default reaches the field and is
-    // recorded as given; nothing else changes.
-    PoseOptions o;
-    std::string error;
-    const OptionValue other = OtherValue(e);
-    ASSERT_TRUE(ApplyOption(e, other, false, &o, &error)) << e.flag << ": " << error;
-    EXPECT_EQ(e.get(o), other) << e.flag;
-    EXPECT_NE(e.get(o), e.get(PoseOptions{})) << e.flag;
-    EXPECT_EQ(o.given, std::set<std::string>{e.flag});
-    for (const Entry& rest : PoseOptionTable()) {
-      if (rest.flag == e.flag) continue;
-      EXPECT_EQ(rest.get(o), rest.get(PoseOptions{})) << rest.flag;
-    }
-  }
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
   // pixels, 13 of camera frames, the attitude prior of both. A new field
   // without an entry fails here (and has neither a flag nor a keyword).

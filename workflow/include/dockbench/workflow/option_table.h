@@ -6,6 +6,7 @@
 // job can refuse, by name, an option that would not act in its run.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <set>
 #include <string>
@@ -22,11 +23,12 @@ enum class OptionKind {
   kChoice,  // one of `choices` (an enum's printed names)
   kInts,    // comma-separated on the command line, a sequence in Python
   kReals,
+  kSeed,  // an integer in [0, 2^64 - 1]
 };
 
 // A value as a front-end hands it over, of the entry's kind.
-using OptionValue =
-    std::variant<bool, int, double, std::string, std::vector<int>, std::vector<double>>;
+using OptionValue = std::variant<bool, int, double, std::string, std::vector<int>,
+                                 std::vector<double>, std::uint64_t>;
 
 // Which runs of a job an option acts in (a bit set; a job's own scopes).
 using OptionScope = unsigned;
@@ -41,6 +43,9 @@ struct OptionEntry {
   int count = 0;                     // kInts, kReals: exactly this many values (0: any)
   std::vector<std::string> choices;  // kChoice
   bool switch_sets = true;  // kSwitch: the value the flag sets (--no-refine: false)
+  // false: the option overrides what an input file says, so its field's
+  // value when not given is no default to show (help, Python's None).
+  bool has_default = true;
   // false and *error (without the option's name) when the value cannot be
   // taken: an unknown choice, the wrong number of values.
   std::function<bool(Options&, const OptionValue&, std::string* error)> set;
@@ -110,6 +115,8 @@ OptionEntry<Options> FieldOption(std::string flag, std::string keyword, std::str
     e.kind = OptionKind::kReal;
   } else if constexpr (std::is_same_v<T, std::string>) {
     e.kind = OptionKind::kText;
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    e.kind = OptionKind::kSeed;
   } else if constexpr (std::is_same_v<T, std::vector<int>>) {
     e.kind = OptionKind::kInts;
   } else {
@@ -136,6 +143,18 @@ OptionEntry<Options> SwitchOption(std::string flag, std::string keyword, std::st
   OptionEntry<Options> e =
       FieldOption(std::move(flag), std::move(keyword), std::move(help), field, scope);
   e.switch_sets = sets;
+  return e;
+}
+
+// An option that replaces the value an input file gives (a study's trials,
+// an envelope's seed): the job applies it only when given.
+template <class Options, class T>
+OptionEntry<Options> OverrideOption(std::string flag, std::string keyword,
+                                    std::string help, T Options::*field,
+                                    OptionScope scope) {
+  OptionEntry<Options> e =
+      FieldOption(std::move(flag), std::move(keyword), std::move(help), field, scope);
+  e.has_default = false;
   return e;
 }
 
