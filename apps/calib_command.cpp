@@ -41,9 +41,8 @@ void RunCalibAir(const CalibArgs& a, CommandContext* context) {
 
   const calib::CalibrationResult r =
       calib::CalibrateCamera(d.views, d.width_px, d.height_px, options);
-  if (!r.ok()) {
-    throw RunError("calibration failed: " + r.message);
-  }
+  if (!r.ok())
+    RaiseOutcome(calib::OutcomeOf(r.status), "calibration failed: " + r.message);
   const calib::CalibrationReportInput report =
       PinholeReportInput(a, *target, detection, options, d, r);
   CameraModel camera = r.camera;

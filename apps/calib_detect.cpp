@@ -57,7 +57,7 @@ calib::ViewSet DetectViews(const DetectionSource& a,
     *context->err << a.command << ": " << views.cache_note << "\n";
   if (views.status == calib::ViewSetStatus::kCacheUnreadable)
     throw InputError("--cache " + views.message);
-  if (!views.ok()) throw InputError(views.message);
+  if (!views.ok()) RaiseOutcome(calib::OutcomeOf(views.status), views.message);
   return views;
 }
 

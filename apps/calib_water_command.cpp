@@ -69,18 +69,20 @@ calib::WaterReportInput ReadWaterInputs(const WaterArgs& a,
   return report;
 }
 
-// A failed solve is a failure while running (exit 1); folds that cannot be
-// made and a port no pinhole approximates are bad input (exit 2).
+// The exit code is the status's outcome's (RaiseOutcome): a failed solve
+// exit 1, folds that cannot be made or missing input exit 2.
 [[noreturn]] void Raise(const calib::WaterCalibration& w, const std::string& prefix) {
   switch (w.status) {
     case calib::WaterCalibrationStatus::kPinholeFailed:
-      throw RunError("calib-water: pinhole model failed: " + w.message);
+      RaiseOutcome(calib::OutcomeOf(w.status),
+                   "calib-water: pinhole model failed: " + w.message);
     case calib::WaterCalibrationStatus::kRefractiveFailed:
-      throw RunError("calib-water: refractive model failed: " + w.message);
+      RaiseOutcome(calib::OutcomeOf(w.status),
+                   "calib-water: refractive model failed: " + w.message);
     case calib::WaterCalibrationStatus::kCrossValidationFailed:
-      throw InputError("--folds: " + w.message);
+      RaiseOutcome(calib::OutcomeOf(w.status), "--folds: " + w.message);
     default:
-      throw InputError(prefix + w.message);
+      RaiseOutcome(calib::OutcomeOf(w.status), prefix + w.message);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "dockbench/io/seed.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/outcome.h"
 
 namespace dockbench {
 
@@ -41,6 +42,24 @@ struct InputError : std::runtime_error {
 struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A job that gave no result, as its status's shared outcome (pose/outcome.h)
+// says: what the user gave cannot be used (options, input, non-finite
+// values, a degenerate geometry: exit 2, change the input) or sound input
+// gave no answer (exit 1: no convergence, too few views with the target).
+[[noreturn]] inline void RaiseOutcome(Outcome outcome, const std::string& message) {
+  switch (outcome) {
+    case Outcome::kInvalidOptions:
+    case Outcome::kInvalidInput:
+    case Outcome::kNonFiniteInput:
+    case Outcome::kDegenerate:
+      throw InputError(message);
+    case Outcome::kOk:
+    case Outcome::kNoResult:
+      break;
+  }
+  throw RunError(message);
+}
 
 // A layout that reads as a few millimetres across (one written in metres):
 // a note on stderr naming the file, once per file read; the run goes on.

@@ -179,8 +179,9 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   if (r.fit.status == calib::LayoutFitStatus::kInvalidInput)
     throw InputError(r.fit.message);
   if (!r.fit.ok())
-    throw RunError(std::string(calib::LayoutFitStatusName(r.fit.status)) + ": " +
-                   r.fit.message);
+    RaiseOutcome(
+        calib::OutcomeOf(r.fit.status),
+        std::string(calib::LayoutFitStatusName(r.fit.status)) + ": " + r.fit.message);
   outputs.Stage(a.output, calib::FittedLayoutYaml(r.fit, a.layout_path));
   outputs.Stage(a.report, workflow::LayoutFitReportMarkdown(r, a.layout_path));
   if (!a.camera_output.empty())

@@ -55,9 +55,10 @@ Outcome OutcomeOf(ViewSetStatus status) {
     case ViewSetStatus::kNoImages:
     case ViewSetStatus::kUnreadableInput:
     case ViewSetStatus::kSizeMismatch:
-      return Outcome::kInvalidInput;
+    // Images without the target, or a target file that does not describe
+    // the board (squares counted for inner corners): the input to change.
     case ViewSetStatus::kTooFewViews:
-      return Outcome::kNoResult;
+      return Outcome::kInvalidInput;
   }
   return Outcome::kNoResult;
 }
