@@ -41,8 +41,9 @@ void RunGroundtest(const GroundtestArgs& a, CommandContext* context) {
 
   *context->err << "groundtest: " << study->cases.size() << " cases x "
                 << study->settings.noise_levels_px.size() << " noise levels x "
-                << study->settings.trials << " trials, solver " << study->settings.solver
-                << ", seed " << study->settings.seed << "\n";
+                << study->settings.trials << " trials, solver "
+                << groundtest::StudySolverName(study->settings.solver) << ", seed "
+                << study->settings.seed << "\n";
   groundtest::GroundRunOptions options;
   options.threads = a.overrides.threads;
   // A progress line only where a person watches: \r-updated lines are noise in a log.

@@ -9,7 +9,8 @@
 
 namespace {
 
-void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
+void Study(benchmark::State& state, dockbench::groundtest::StudySolver solver,
+           bool refine_lm) {
   std::string error;
   auto study = dockbench::groundtest::ReadStudyFile(
       std::string(DOCKBENCH_FIXTURES_DIR) + "/groundtest/paper_cases.yaml", &error);
@@ -32,25 +33,29 @@ void Study(benchmark::State& state, const std::string& solver, bool refine_lm) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(Study, dockbench_rpnp_refine, std::string("rpnp+refine"), false)
+BENCHMARK_CAPTURE(Study, dockbench_rpnp_refine,
+                  dockbench::groundtest::StudySolver::kRpnpRefine, false)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Study, dockbench_rpnp, std::string("rpnp"), false)
+BENCHMARK_CAPTURE(Study, dockbench_rpnp, dockbench::groundtest::StudySolver::kRpnp, false)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Study, opencv_ippe_refine_lm, std::string("opencv-ippe"), true)
+BENCHMARK_CAPTURE(Study, opencv_ippe_refine_lm,
+                  dockbench::groundtest::StudySolver::kOpenCvIppe, true)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Study, opencv_sqpnp, std::string("opencv-sqpnp"), false)
+BENCHMARK_CAPTURE(Study, opencv_sqpnp, dockbench::groundtest::StudySolver::kOpenCvSqpnp,
+                  false)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Study, opencv_iterative, std::string("opencv-iterative"), false)
+BENCHMARK_CAPTURE(Study, opencv_iterative,
+                  dockbench::groundtest::StudySolver::kOpenCvIterative, false)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -70,8 +70,11 @@ py::dict RunGroundStudyCases(const CameraModel& camera, const Layout& layout,
   study.path = "cases";
   study.camera = camera;
   study.layout = layout;
+  const std::optional<groundtest::StudySolver> study_solver =
+      groundtest::ParseStudySolver(solver);
+  if (!study_solver) Fail("solver: " + groundtest::UnknownStudySolver(solver));
   study.settings = {noise_levels_px, trials,           seed,
-                    solver,          opencv_refine_lm, ambiguity_cost_ratio};
+                    *study_solver,   opencv_refine_lm, ambiguity_cost_ratio};
   if (py::len(cases) > 1000000) Fail("cases: more than 1e6 cases");
   for (std::size_t i = 0; i < py::len(cases); ++i) {
     const std::string field = "cases[" + std::to_string(i) + "]";
@@ -151,10 +154,10 @@ py::dict StudyDict(const groundtest::Study& study, int threads) {
   }
   py::list case_ids;
   for (const auto& c : study.cases) case_ids.append(c.id);
-  return py::dict("seed"_a = s.seed, "solver"_a = s.solver, "trials"_a = s.trials,
-                  "noise_levels_px"_a = s.noise_levels_px, "case_ids"_a = case_ids,
-                  "levels"_a = levels, "ok"_a = ok, "ambiguous"_a = ambiguous,
-                  "position_error_mm"_a = position_error_mm,
+  return py::dict("seed"_a = s.seed, "solver"_a = groundtest::StudySolverName(s.solver),
+                  "trials"_a = s.trials, "noise_levels_px"_a = s.noise_levels_px,
+                  "case_ids"_a = case_ids, "levels"_a = levels, "ok"_a = ok,
+                  "ambiguous"_a = ambiguous, "position_error_mm"_a = position_error_mm,
                   "rotation_error_deg"_a = rotation_error_deg,
                   "error_ypr_deg_xyz_mm"_a = error6);
 }

@@ -45,7 +45,7 @@ void Markdown(std::ostream& md, const Study& study, const GroundStudyResult& res
               bool have_plots) {
   const auto& s = study.settings;
   md << "# Ground study: " << study.path << "\n\n"
-     << "dockbench 0.1.0; solver `" << s.solver
+     << "dockbench 0.1.0; solver `" << StudySolverName(s.solver)
      << (s.opencv_refine_lm ? " + RefineLM" : "") << "`; " << s.trials
      << " trials per noise level; seed " << s.seed
      << " (trial k of case c at level l draws from SplitMix64(seed, l, c, k)).\n"
@@ -276,7 +276,7 @@ void SummaryJson(std::ostream& out, const Study& study, const GroundStudyResult&
   j["study"] = study.path;
   j["camera"] = study.camera_path;
   j["layout"] = study.layout_path;
-  j["solver"] = study.settings.solver;
+  j["solver"] = StudySolverName(study.settings.solver);
   j["opencv_refine_lm"] = study.settings.opencv_refine_lm;
   j["trials_per_level"] = study.settings.trials;
   j["seed"] = study.settings.seed;

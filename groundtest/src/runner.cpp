@@ -24,6 +24,23 @@ Vector6d PoseVector(const Rigid3d& pose) {
   return v;
 }
 
+std::optional<peer::OpenCvPnpMethod> OpenCvMethodOf(StudySolver solver) {
+  switch (solver) {
+    case StudySolver::kOpenCvIterative:
+      return peer::OpenCvPnpMethod::kIterative;
+    case StudySolver::kOpenCvEpnp:
+      return peer::OpenCvPnpMethod::kEpnp;
+    case StudySolver::kOpenCvSqpnp:
+      return peer::OpenCvPnpMethod::kSqpnp;
+    case StudySolver::kOpenCvIppe:
+      return peer::OpenCvPnpMethod::kIppe;
+    case StudySolver::kRpnp:
+    case StudySolver::kRpnpRefine:
+      break;
+  }
+  return std::nullopt;
+}
+
 TrialOutcome RunTrial(const Study& study, const GroundCase& c,
                       const std::vector<Eigen::Vector3d>& P, double sigma_px,
                       std::mt19937_64* rng) {
@@ -31,10 +48,9 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
   const auto pixels = AddPixelNoise(c.pixels_px, sigma_px, rng);
   TrialOutcome t;
   std::optional<Rigid3d> pose;
-  if (s.solver.rfind("opencv-", 0) == 0) {
-    const peer::OpenCvPnpResult r = peer::SolveOpenCvPnp(
-        study.camera, P, pixels, *peer::ParseOpenCvPnpMethod(s.solver.substr(7)),
-        s.opencv_refine_lm);
+  if (const std::optional<peer::OpenCvPnpMethod> method = OpenCvMethodOf(s.solver)) {
+    const peer::OpenCvPnpResult r =
+        peer::SolveOpenCvPnp(study.camera, P, pixels, *method, s.opencv_refine_lm);
     t.status = r.status;
     if (r.ok()) {
       pose = r.best().cam_from_station;
@@ -49,7 +65,7 @@ TrialOutcome RunTrial(const Study& study, const GroundCase& c,
     // The study measures errors of every trial; it counts failures, not fits it deems
     // inconsistent.
     options.consistency_gate_sigmas = 0.0;
-    options.refine = s.solver == "rpnp+refine";
+    options.refine = s.solver == StudySolver::kRpnpRefine;
     // At sigma 0 the covariance is scaled by the residuals' own estimate.
     options.pixel_sigma_px = sigma_px;
     const PoseEstimate e = EstimatePose(study.camera, P, pixels, options);

@@ -35,15 +35,6 @@ std::string TrialsProblem(int trials) {
   return trials < 1 || trials > 10000000 ? "must be in [1, 1e7]" : "";
 }
 
-std::string SolverProblem(const std::string& solver) {
-  if (solver == "rpnp" || solver == "rpnp+refine" ||
-      (solver.rfind("opencv-", 0) == 0 && peer::ParseOpenCvPnpMethod(solver.substr(7))))
-    return "";
-  return "unknown solver '" + solver +
-         "' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, opencv-sqpnp, "
-         "opencv-ippe)";
-}
-
 std::string AmbiguityRatioProblem(double ratio) {
   return !(ratio >= 1.0) || !std::isfinite(ratio) ? "must be >= 1" : "";
 }
@@ -167,7 +158,42 @@ std::string Resolve(const std::string& base_dir, const std::string& path) {
   return (std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
+constexpr StudySolver kStudySolvers[] = {
+    StudySolver::kRpnp,       StudySolver::kRpnpRefine,  StudySolver::kOpenCvIterative,
+    StudySolver::kOpenCvEpnp, StudySolver::kOpenCvSqpnp, StudySolver::kOpenCvIppe};
+
 }  // namespace
+
+const char* StudySolverName(StudySolver solver) {
+  switch (solver) {
+    case StudySolver::kRpnp:
+      return "rpnp";
+    case StudySolver::kRpnpRefine:
+      return "rpnp+refine";
+    case StudySolver::kOpenCvIterative:
+      return "opencv-iterative";
+    case StudySolver::kOpenCvEpnp:
+      return "opencv-epnp";
+    case StudySolver::kOpenCvSqpnp:
+      return "opencv-sqpnp";
+    case StudySolver::kOpenCvIppe:
+      return "opencv-ippe";
+  }
+  return "?";
+}
+
+std::optional<StudySolver> ParseStudySolver(const std::string& name) {
+  for (StudySolver s : kStudySolvers)
+    if (name == StudySolverName(s)) return s;
+  return std::nullopt;
+}
+
+std::string UnknownStudySolver(const std::string& name) {
+  std::string list;
+  for (StudySolver s : kStudySolvers)
+    list += (list.empty() ? "" : ", ") + std::string(StudySolverName(s));
+  return "unknown solver '" + name + "' (" + list + ")";
+}
 
 bool CheckStudySize(const Study& study, std::string* error) {
   const long long total = static_cast<long long>(study.cases.size()) *
@@ -193,7 +219,6 @@ bool CheckStudy(const Study& study, std::string* error) {
        {std::pair<const char*, std::string>{"noise_levels_px",
                                             NoiseLevelsProblem(s.noise_levels_px)},
         {"trials", TrialsProblem(s.trials)},
-        {"solver", SolverProblem(s.solver)},
         {"ambiguity_cost_ratio", AmbiguityRatioProblem(s.ambiguity_cost_ratio)}})
     if (!why.empty()) return fail(std::string(field) + ": " + why);
   if (study.cases.empty()) return fail("cases: the study has no cases");
@@ -282,9 +307,12 @@ std::optional<Study> ParseStudyYaml(const std::string& text, const std::string& 
         throw FieldError{"trials", why};
     }
     if (HasValue(root, "seed")) s.seed = io::yaml_util::AsSeed(root["seed"], "seed");
-    if (HasValue(root, "solver")) s.solver = AsString(root["solver"], "solver");
-    if (const std::string why = SolverProblem(s.solver); !why.empty())
-      throw FieldError{"solver", why};
+    if (HasValue(root, "solver")) {
+      const std::string name = AsString(root["solver"], "solver");
+      const std::optional<StudySolver> solver = ParseStudySolver(name);
+      if (!solver) throw FieldError{"solver", UnknownStudySolver(name)};
+      s.solver = *solver;
+    }
     if (HasValue(root, "opencv_refine_lm")) {
       try {
         s.opencv_refine_lm = root["opencv_refine_lm"].as<bool>();

@@ -148,6 +148,17 @@ namespace {
 
 // A study built in memory (the Python module's cases) meets the rules the
 // study file's parser applies; each broken rule is named.
+TEST(StudySolver, EachNameReadsBackAndAnUnknownOneIsListedAgainstThem) {
+  for (StudySolver solver :
+       {StudySolver::kRpnp, StudySolver::kRpnpRefine, StudySolver::kOpenCvIterative,
+        StudySolver::kOpenCvEpnp, StudySolver::kOpenCvSqpnp, StudySolver::kOpenCvIppe})
+    EXPECT_EQ(ParseStudySolver(StudySolverName(solver)), solver);
+  EXPECT_FALSE(ParseStudySolver("p3p"));
+  EXPECT_EQ(UnknownStudySolver("p3p"),
+            "unknown solver 'p3p' (rpnp, rpnp+refine, opencv-iterative, opencv-epnp, "
+            "opencv-sqpnp, opencv-ippe)");
+}
+
 TEST(CheckStudy, InMemoryStudiesMeetTheFilesRules) {
   std::string error;
   const auto fixture = ReadStudyFile(kFixtures + "/groundtest/paper_cases.yaml", &error);
@@ -179,8 +190,6 @@ TEST(CheckStudy, InMemoryStudiesMeetTheFilesRules) {
             }).find("not in front"),
             std::string::npos);
   EXPECT_NE(broken([](Study* s) { s->cases.push_back(s->cases[0]); }).find("duplicate"),
-            std::string::npos);
-  EXPECT_NE(broken([](Study* s) { s->settings.solver = "p3p"; }).find("solver"),
             std::string::npos);
   EXPECT_NE(broken([](Study* s) { s->settings.trials = 0; }).find("trials"),
             std::string::npos);

@@ -44,13 +44,29 @@ struct GroundCase {
   std::string position_source;     // "position_mm" or "geodetic"
 };
 
+// The solver each trial runs: RPnP alone, RPnP and the refinement
+// (dockbench's), or one of OpenCV's solvePnP methods (the peer).
+enum class StudySolver {
+  kRpnp,
+  kRpnpRefine,
+  kOpenCvIterative,
+  kOpenCvEpnp,
+  kOpenCvSqpnp,
+  kOpenCvIppe,
+};
+// "rpnp", "rpnp+refine", "opencv-iterative", ... as the study file says.
+const char* StudySolverName(StudySolver solver);
+// nullopt for a name that is none of those.
+std::optional<StudySolver> ParseStudySolver(const std::string& name);
+// "unknown solver 'x' (rpnp, rpnp+refine, ...)".
+std::string UnknownStudySolver(const std::string& name);
+
 struct StudySettings {
   std::vector<double> noise_levels_px = {0.0, 3.0, 5.0};
   int trials = 1000;
   std::uint64_t seed = 1;
-  // "rpnp", "rpnp+refine", or "opencv-<iterative|epnp|sqpnp|ippe>", with
-  // opencv_refine_lm for solvePnPRefineLM after an OpenCV solver.
-  std::string solver = "rpnp+refine";
+  // With opencv_refine_lm, solvePnPRefineLM after an OpenCV solver.
+  StudySolver solver = StudySolver::kRpnpRefine;
   bool opencv_refine_lm = false;
   // A trial is ambiguous when the second-best candidate's cost is within this
   // factor of the best's.
