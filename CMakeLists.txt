@@ -71,7 +71,8 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 # Each library links the OpenCV modules its sources use, and only those:
-# videoio (with its ffmpeg/GStreamer tree) only in the command line, so a
+# videoio (with its ffmpeg/GStreamer tree) only in the video plugin that a run
+# with --video loads (apps/video_plugin.h), so the command line, a
 # program or binding that links the libraries does not load it.
 set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d features2d imgcodecs aruco)
 find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS} videoio)
@@ -137,6 +138,7 @@ install(TARGETS ${dockbench_libraries} EXPORT dockbenchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dockbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS dockbench_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dockbench)
 foreach(dir pose io peer calib navigation groundtest layout render lights workflow)
   install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()

@@ -1,6 +1,5 @@
 #include "frame_source.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
@@ -19,25 +18,11 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
       throw InputError(video_path + ": no such file");
     if (!std::filesystem::is_regular_file(video_path, ec))
       throw InputError(video_path + ": not a regular file (a folder, device or pipe)");
-    // FFmpeg logs its own complaints to stderr, and other back-ends
-    // (GStreamer) print several lines: dockbench's one line says what went
-    // wrong. FFmpeg alone reads files; the others are not tried.
-    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-    {
-      io::QuietStderr quiet;
-      video_.open(video_path, cv::CAP_FFMPEG);
-    }
-    if (!video_.isOpened()) throw InputError(video_path + ": cannot open as a video");
-    const double w = video_.get(cv::CAP_PROP_FRAME_WIDTH),
-                 h = video_.get(cv::CAP_PROP_FRAME_HEIGHT);
-    if (w > 0 && h > 0) {  // 0: not known before a frame is read
-      const std::string why = io::ImageSizeProblem(static_cast<int>(std::min(w, 1e9)),
-                                                   static_cast<int>(std::min(h, 1e9)));
-      if (!why.empty()) throw InputError(video_path + ": frames of " + why);
-    }
+    std::string error;
+    video_ = OpenVideo(video_path, frame_stride, &error);
+    if (!video_) throw InputError(error);
     name_ = std::filesystem::path(video_path).filename().string();
-    const double n = video_.get(cv::CAP_PROP_FRAME_COUNT);
-    total_ = n > 0 ? static_cast<int>((n + stride_ - 1) / stride_) : -1;
+    total_ = video_->total();
   } else if (!image_path.empty()) {
     files_.push_back(image_path);
     total_ = 1;
@@ -51,11 +36,9 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
 
 bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   error->clear();
-  if (video_.isOpened()) {
-    io::QuietStderr quiet;
-    for (int skip = 0; skip < (index_ == 0 ? 0 : stride_ - 1); ++skip)
-      if (!video_.grab()) return false;
-    if (!video_.read(*image) || image->empty()) return false;
+  if (video_) {
+    io::QuietStderr quiet;  // FFmpeg's and GStreamer's own messages
+    if (!video_->Next(image)) return false;
     *id = name_ + ":" + std::to_string(index_ * stride_);
     ++index_;
     return true;

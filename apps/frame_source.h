@@ -1,10 +1,12 @@
 // Frames of --image, --images or --video, one at a time (apps/ only).
 #pragma once
 
+#include <memory>
 #include <opencv2/core/mat.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
+
+#include "video_plugin.h"
 
 namespace dockbench {
 
@@ -16,13 +18,13 @@ class FrameSource {
               const std::string& video_path, int frame_stride);
   // Frames to come (-1 when the video does not say).
   int total() const { return total_; }
-  bool is_video() const { return video_.isOpened(); }
+  bool is_video() const { return video_ != nullptr; }
   // False at the end. An unreadable file gives an empty image and *error.
   bool Next(std::string* id, cv::Mat* image, std::string* error);
 
  private:
   std::vector<std::string> files_;
-  cv::VideoCapture video_;
+  std::unique_ptr<VideoReader> video_;  // the plugin's (video_plugin.h)
   std::string name_;
   int stride_ = 1, index_ = 0, total_ = -1;
 };

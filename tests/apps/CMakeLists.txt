@@ -1,4 +1,15 @@
 dockbench_test(cli_tests
   SOURCES cli_test.cpp cli_pose_test.cpp cli_calib_test.cpp cli_study_test.cpp
           output_safety_test.cpp bad_input_test.cpp
-  LIBS dockbench_cli nlohmann_json::nlohmann_json opencv_imgproc)
+  # videoio for the tests that write a video to read back (the commands load it
+  # through the video plugin).
+  LIBS dockbench_cli nlohmann_json::nlohmann_json opencv_imgproc opencv_videoio)
+# The commands run in-process here: they find --video's plugin by name.
+target_compile_definitions(cli_tests PRIVATE
+  DOCKBENCH_VIDEO_PLUGIN_FOR_TESTS="$<TARGET_FILE:dockbench_video>")
+
+# What start-up loads: no video back-end, a bounded count of libraries
+# (162 at this writing, 263 when videoio was linked).
+add_test(NAME Startup.NoVideoBackEndAndABoundedLibraryCount
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries.sh $<TARGET_FILE:dockbench> 175)
+set_tests_properties(Startup.NoVideoBackEndAndABoundedLibraryCount PROPERTIES LABELS quick)

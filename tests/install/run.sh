@@ -11,6 +11,17 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 test -x "$prefix/bin/dockbench" || { echo "install: no bin/dockbench"; exit 1; }
 "$prefix/bin/dockbench" --help > /dev/null
+# --video's reader is a plugin the installed dockbench finds in its prefix:
+# a file that is no video gets the reader's answer, not "cannot be loaded".
+test -f "$prefix/lib/dockbench/libdockbench_video.so" ||
+  { echo "install: no lib/dockbench/libdockbench_video.so"; exit 1; }
+video_error=$(env -u DOCKBENCH_VIDEO_PLUGIN "$prefix/bin/dockbench" pose \
+  --camera "$src/fixtures/cameras/synthetic_1280x960.yaml" \
+  --layout "$src/fixtures/layouts/paper_ring8.yaml" --video "$src/README.md" -o - 2>&1 || true)
+case "$video_error" in
+  *"cannot open as a video"*) ;;
+  *) echo "install: --video: $video_error"; exit 1 ;;
+esac
 
 # CMake package. Only the installed prefix is searched: nothing of the build
 # tree or the sources can leak in.

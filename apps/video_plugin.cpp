@@ -1,0 +1,54 @@
+// libdockbench_video.so: cv::VideoCapture behind VideoReader.
+#include "video_plugin.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <opencv2/videoio.hpp>
+
+namespace dockbench {
+namespace {
+
+class CaptureReader : public VideoReader {
+ public:
+  CaptureReader(cv::VideoCapture capture, int stride, int total)
+      : capture_(std::move(capture)), stride_(stride), total_(total) {}
+  int total() const override { return total_; }
+  int width_px() const override {
+    return static_cast<int>(std::min(capture_.get(cv::CAP_PROP_FRAME_WIDTH), 1e9));
+  }
+  int height_px() const override {
+    return static_cast<int>(std::min(capture_.get(cv::CAP_PROP_FRAME_HEIGHT), 1e9));
+  }
+  bool Next(cv::Mat* image) override {
+    for (int skip = 0; skip < (first_ ? 0 : stride_ - 1); ++skip)
+      if (!capture_.grab()) return false;
+    first_ = false;
+    return capture_.read(*image) && !image->empty();
+  }
+
+ private:
+  cv::VideoCapture capture_;
+  int stride_ = 1, total_ = -1;
+  bool first_ = true;
+};
+
+}  // namespace
+
+extern "C" VideoReader* DockbenchOpenVideo(const std::string& path, int stride,
+                                           std::string* error) {
+  // FFmpeg logs its own complaints to stderr, and other back-ends
+  // (GStreamer) print several lines: dockbench's one line says what went
+  // wrong. FFmpeg alone reads files; the others are not tried.
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  cv::VideoCapture capture;
+  capture.open(path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) {
+    *error = path + ": cannot open as a video";
+    return nullptr;
+  }
+  const double n = capture.get(cv::CAP_PROP_FRAME_COUNT);
+  const int total = n > 0 ? static_cast<int>((n + stride - 1) / stride) : -1;
+  return new CaptureReader(std::move(capture), stride, total);
+}
+
+}  // namespace dockbench

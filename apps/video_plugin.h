@@ -1,0 +1,39 @@
+// The reader of --video, built as a plugin (libdockbench_video.so) that only
+// a run with --video loads. OpenCV's videoio links FFmpeg and GStreamer,
+// about a hundred shared libraries whose loading and relocation were most of
+// the start-up of every other run (`dockbench --version`, `pose --pixels`,
+// image folders): docs/benchmarks.md, "Start-up".
+#pragma once
+
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <string>
+
+namespace dockbench {
+
+class VideoReader {
+ public:
+  virtual ~VideoReader() = default;
+  // Frames to come after the stride (-1 when the file does not say).
+  virtual int total() const = 0;
+  // The frame size the file states (0 when it does not before a frame).
+  virtual int width_px() const = 0;
+  virtual int height_px() const = 0;
+  // The next frame after skipping stride - 1; false at the end.
+  virtual bool Next(cv::Mat* image) = 0;
+};
+
+// The plugin's one entry point (C linkage and exported, so dlsym finds it
+// by this name): the video opened with FFmpeg, or nullptr and *error
+// "<file>: <reason>". The plugin links videoio alone: the caller silences
+// the decoders' own messages (io::QuietStderr) and checks the frame size.
+extern "C" __attribute__((visibility("default"))) VideoReader* DockbenchOpenVideo(
+    const std::string& path, int stride, std::string* error);
+
+// Loads the plugin (beside the executable, the installed library folder, the
+// build tree) and opens the video, the decoders silenced; nullptr and *error
+// when the plugin cannot be loaded, the video opened or its frame size used.
+std::unique_ptr<VideoReader> OpenVideo(const std::string& path, int stride,
+                                       std::string* error);
+
+}  // namespace dockbench
