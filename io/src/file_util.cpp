@@ -15,25 +15,48 @@
 
 namespace dockbench::io {
 
-std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,
-                                        std::uint64_t max_bytes) {
-  // Checked before it is opened: opening a pipe would wait for a writer.
+namespace {
+
+// The checks before a file is opened (opening a pipe would wait for a
+// writer); its size in *bytes.
+bool CheckInputFile(const std::string& path, std::uint64_t* bytes, std::string* error) {
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) {
     if (error) *error = path + ": " + std::strerror(errno);
-    return std::nullopt;
+    return false;
   }
   if (S_ISDIR(st.st_mode)) {
     if (error) *error = path + ": is a directory";
-    return std::nullopt;
+    return false;
   }
   if (!S_ISREG(st.st_mode)) {
     if (error) *error = path + ": not a regular file (a device, pipe or socket)";
-    return std::nullopt;
+    return false;
   }
-  if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
+  *bytes = static_cast<std::uint64_t>(st.st_size);
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<std::istream> OpenInputFile(const std::string& path, std::string* error) {
+  std::uint64_t bytes = 0;
+  if (!CheckInputFile(path, &bytes, error)) return nullptr;
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) {
+    if (error) *error = path + ": cannot open for reading";
+    return nullptr;
+  }
+  return in;
+}
+
+std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,
+                                        std::uint64_t max_bytes) {
+  std::uint64_t bytes = 0;
+  if (!CheckInputFile(path, &bytes, error)) return std::nullopt;
+  if (bytes > max_bytes) {
     if (error)
-      *error = path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
+      *error = path + ": " + std::to_string(bytes) + " bytes, more than the " +
                std::to_string(max_bytes >> 20) + " MiB this file may have";
     return std::nullopt;
   }
@@ -42,8 +65,8 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
     if (error) *error = path + ": cannot open for reading";
     return std::nullopt;
   }
-  // Read at most the cap even if the file grows meanwhile.
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  // Read at most the size found even if the file grows meanwhile.
+  std::string text(static_cast<std::size_t>(bytes), '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) {

@@ -48,170 +48,322 @@ bool ParseInt(const std::string& s, int* v) {
   return true;
 }
 
-// Groups rows by frame in order of first appearance and rejects repeated ids.
-class FrameCollector {
- public:
-  bool Add(const std::string& frame, int id, const Eigen::Vector2d& px,
-           std::string* why) {
-    auto it = index_.find(frame);
-    if (it == index_.end()) {
-      it = index_.emplace(frame, frames_.size()).first;
-      frames_.push_back({frame, {}, {}});
-      ids_.emplace_back();
-    }
-    FrameObservation& f = frames_[it->second];
-    if (!ids_[it->second].insert(id).second) {
-      *why =
-          "landmark id " + std::to_string(id) + " given twice in frame '" + frame + "'";
-      return false;
-    }
-    f.landmark_ids.push_back(id);
-    f.pixels_px.push_back(px);
-    return true;
-  }
-  std::vector<FrameObservation> Take() { return std::move(frames_); }
-
- private:
-  std::map<std::string, std::size_t> index_;
-  std::vector<FrameObservation> frames_;
-  std::vector<std::unordered_set<int>> ids_;  // per frame: a repeat is found in O(1)
-};
-
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return s;
 }
 
+// A line longer than this is refused (a CSV row is a few dozen bytes; a JSON
+// line one frame), so that a file without newlines cannot fill the memory.
+constexpr std::size_t kMaxLineBytes = 16u << 20;
+// Rows of one frame at most (a frame is held whole while it is read).
+constexpr std::size_t kMaxRowsPerFrame = 1000000;
+// Finished frames' hashes kept unsorted before they are merged.
+constexpr std::size_t kRecentFrames = 4096;
+
+std::uint64_t FrameHash(const std::string& frame) {
+  // FNV-1a, 64 bits: a frame id is found again by its hash alone.
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : frame) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::optional<std::vector<FrameObservation>> Collect(ObservationStream stream,
+                                                     std::string* error) {
+  std::vector<FrameObservation> frames;
+  FrameObservation f;
+  std::string why;
+  while (stream.Next(&f, &why)) frames.push_back(std::move(f));
+  if (!why.empty()) {
+    if (error) *error = why;
+    return std::nullopt;
+  }
+  return frames;
+}
+
 }  // namespace
 
-std::optional<std::vector<FrameObservation>> ParseObservationsCsv(
-    const std::string& text, const std::string& source, std::string* error) {
-  std::istringstream in(text);
+ObservationStream::ObservationStream(std::unique_ptr<std::istream> in, Format format,
+                                     std::string source)
+    : in_(std::move(in)), format_(format), source_(std::move(source)) {}
+
+std::unique_ptr<ObservationStream> ObservationStream::Open(const std::string& path,
+                                                           std::string* error) {
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? "" : Lower(path.substr(dot + 1));
+  Format format;
+  if (ext == "csv") {
+    format = Format::kCsv;
+  } else if (ext == "jsonl" || ext == "ndjson" || ext == "json") {
+    format = Format::kJsonLines;
+  } else {
+    if (error) *error = path + ": unknown observation format (use .csv or .jsonl)";
+    return nullptr;
+  }
+  auto in = OpenInputFile(path, error);
+  if (!in) return nullptr;
+  return std::make_unique<ObservationStream>(std::move(in), format, path);
+}
+
+bool ObservationStream::ReadLine(std::string* line, std::string* why) {
+  line->clear();
+  std::streambuf* buf = in_->rdbuf();
+  bool any = false;
+  for (int c = buf->sbumpc(); c != std::char_traits<char>::eof(); c = buf->sbumpc()) {
+    any = true;
+    if (c == '\n') break;
+    if (line->size() >= kMaxLineBytes) {
+      *why = "a line longer than 16 MiB";
+      return false;
+    }
+    line->push_back(static_cast<char>(c));
+  }
+  if (!any) {
+    ended_ = true;
+    return false;
+  }
+  ++line_no_;
+  return true;
+}
+
+// A new frame: refused when it was read before, after another frame.
+bool ObservationStream::Begin(const std::string& frame_id, std::string* why) {
+  if (!current_.empty() || frames_read_ > 0) {
+    const std::uint64_t h = FrameHash(current_);
+    seen_recent_.insert(h);
+    if (seen_recent_.size() >= kRecentFrames) {
+      std::vector<std::uint64_t> merged(seen_recent_.begin(), seen_recent_.end());
+      std::sort(merged.begin(), merged.end());
+      std::vector<std::uint64_t> all;
+      all.reserve(seen_sorted_.size() + merged.size());
+      std::merge(seen_sorted_.begin(), seen_sorted_.end(), merged.begin(), merged.end(),
+                 std::back_inserter(all));
+      seen_sorted_.swap(all);
+      seen_recent_.clear();
+    }
+  }
+  const std::uint64_t h = FrameHash(frame_id);
+  if (seen_recent_.count(h) ||
+      std::binary_search(seen_sorted_.begin(), seen_sorted_.end(), h)) {
+    *why = "frame '" + frame_id +
+           "' appears again after other frames (a frame's rows must be together)";
+    return false;
+  }
+  current_ = frame_id;
+  ids_.clear();
+  return true;
+}
+
+bool ObservationStream::Add(FrameObservation* f, int id, const Eigen::Vector2d& px,
+                            std::string* why) {
+  if (!ids_.insert(id).second) {
+    *why = "landmark id " + std::to_string(id) + " given twice in frame '" + f->frame_id +
+           "'";
+    return false;
+  }
+  if (f->landmark_ids.size() >= kMaxRowsPerFrame) {
+    *why = "frame '" + f->frame_id + "': more than 1e6 landmarks";
+    return false;
+  }
+  f->landmark_ids.push_back(id);
+  f->pixels_px.push_back(px);
+  return true;
+}
+
+// The next data row (the header read first); false at the end or, with
+// *why, on a bad row.
+bool ObservationStream::ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d* px,
+                                   std::string* why) {
   std::string line;
-  int line_no = 0;
-  int col_frame = -1, col_id = -1, col_u = -1, col_v = -1;
-  std::size_t num_cols = 0;
-  FrameCollector frames;
-  auto fail = [&](const std::string& what) {
-    if (error) *error = source + ":" + std::to_string(line_no) + ": " + what;
-    return std::nullopt;
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
+  while (ReadLine(&line, why)) {
     const std::string t = Trim(line);
     if (t.empty() || t[0] == '#') continue;
     const auto cells = SplitCsvLine(t);
-    if (col_frame < 0) {
+    if (col_frame_ < 0) {
       for (std::size_t i = 0; i < cells.size(); ++i) {
         const std::string c = Lower(cells[i]);
-        if (c == "frame" || c == "frame_id") col_frame = static_cast<int>(i);
+        if (c == "frame" || c == "frame_id") col_frame_ = static_cast<int>(i);
         if (c == "id" || c == "landmark" || c == "landmark_id")
-          col_id = static_cast<int>(i);
-        if (c == "u" || c == "u_px") col_u = static_cast<int>(i);
-        if (c == "v" || c == "v_px") col_v = static_cast<int>(i);
+          col_id_ = static_cast<int>(i);
+        if (c == "u" || c == "u_px") col_u_ = static_cast<int>(i);
+        if (c == "v" || c == "v_px") col_v_ = static_cast<int>(i);
       }
-      if (col_frame < 0 || col_id < 0 || col_u < 0 || col_v < 0)
-        return fail("header must name the columns frame, id, u, v");
-      num_cols = cells.size();
+      if (col_frame_ < 0 || col_id_ < 0 || col_u_ < 0 || col_v_ < 0) {
+        *why = "header must name the columns frame, id, u, v";
+        return false;
+      }
+      num_cols_ = cells.size();
       continue;
     }
-    if (cells.size() != num_cols)
-      return fail("expected " + std::to_string(num_cols) + " columns, got " +
-                  std::to_string(cells.size()));
-    int id;
-    double u, v;
-    if (cells[col_frame].empty()) return fail("column 'frame': empty");
-    if (!ParseInt(cells[col_id], &id))
-      return fail("column 'id': not an integer: '" + cells[col_id] + "'");
-    if (!ParseDouble(cells[col_u], &u))
-      return fail("column 'u': not a number: '" + cells[col_u] + "'");
-    if (!ParseDouble(cells[col_v], &v))
-      return fail("column 'v': not a number: '" + cells[col_v] + "'");
-    if (!std::isfinite(u) || !std::isfinite(v))
-      return fail("columns 'u', 'v': must be finite");
-    if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel)
-      return fail("columns 'u', 'v': beyond 1e7 px");
-    std::string why;
-    if (!frames.Add(cells[col_frame], id, {u, v}, &why)) return fail(why);
+    if (cells.size() != num_cols_) {
+      *why = "expected " + std::to_string(num_cols_) + " columns, got " +
+             std::to_string(cells.size());
+      return false;
+    }
+    double u = 0.0, v = 0.0;
+    if (cells[col_frame_].empty()) {
+      *why = "column 'frame': empty";
+    } else if (!ParseInt(cells[col_id_], id)) {
+      *why = "column 'id': not an integer: '" + cells[col_id_] + "'";
+    } else if (!ParseDouble(cells[col_u_], &u)) {
+      *why = "column 'u': not a number: '" + cells[col_u_] + "'";
+    } else if (!ParseDouble(cells[col_v_], &v)) {
+      *why = "column 'v': not a number: '" + cells[col_v_] + "'";
+    } else if (!std::isfinite(u) || !std::isfinite(v)) {
+      *why = "columns 'u', 'v': must be finite";
+    } else if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) {
+      *why = "columns 'u', 'v': beyond 1e7 px";
+    }
+    if (!why->empty()) return false;
+    *frame = cells[col_frame_];
+    *px = {u, v};
+    return true;
   }
-  if (col_frame < 0) {
-    if (error) *error = source + ": empty file (expected a header frame,id,u,v)";
-    return std::nullopt;
+  return false;
+}
+
+bool ObservationStream::NextCsv(FrameObservation* f, std::string* why) {
+  if (!has_pending_) {
+    if (!ReadCsvRow(&pending_frame_, &pending_id_, &pending_px_, why)) return false;
+    has_pending_ = true;
   }
-  auto out = frames.Take();
-  if (out.empty()) {
-    if (error) *error = source + ": no observation rows";
-    return std::nullopt;
+  *f = {pending_frame_, {}, {}};
+  const int first_line = line_no_;
+  if (!Begin(pending_frame_, why)) {
+    line_no_ = first_line;
+    return false;
   }
-  return out;
+  if (!Add(f, pending_id_, pending_px_, why)) return false;
+  has_pending_ = false;
+  std::string frame;
+  int id;
+  Eigen::Vector2d px;
+  while (ReadCsvRow(&frame, &id, &px, why)) {
+    if (frame != f->frame_id) {
+      pending_frame_ = frame;
+      pending_id_ = id;
+      pending_px_ = px;
+      has_pending_ = true;
+      return true;
+    }
+    if (!Add(f, id, px, why)) return false;
+  }
+  return why->empty();
+}
+
+bool ObservationStream::NextJson(FrameObservation* f, std::string* why) {
+  // Consecutive lines of one frame are one frame: read one line ahead.
+  std::string line;
+  bool have = false;
+  while (true) {
+    if (has_pending_) {
+      line = pending_frame_;  // the line read ahead
+      has_pending_ = false;
+    } else if (!ReadLine(&line, why)) {
+      return have && why->empty();
+    }
+    if (Trim(line).empty()) continue;
+    std::string duplicate;
+    const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
+    if (!duplicate.empty()) {
+      *why = "key '" + duplicate + "' given twice in one object";
+    } else if (j.is_discarded()) {
+      *why = "malformed JSON";
+    } else if (!j.is_object()) {
+      *why = "expected a JSON object per line";
+    } else if (!j.contains("frame")) {
+      *why = "field 'frame': missing";
+    } else if (!j["frame"].is_string() && !j["frame"].is_number_integer()) {
+      *why = "field 'frame': expected a string or an integer";
+    } else if (!j.contains("pixels") || !j["pixels"].is_object()) {
+      *why = "field 'pixels': expected an object {\"<id>\": [u, v]}";
+    } else if (j["pixels"].empty()) {
+      *why = "field 'pixels': empty";
+    }
+    if (!why->empty()) return false;
+    const std::string frame = j["frame"].is_string()
+                                  ? j["frame"].get<std::string>()
+                                  : std::to_string(j["frame"].get<long long>());
+    if (have && frame != f->frame_id) {
+      pending_frame_ = line;  // the next frame's first line, read again
+      has_pending_ = true;
+      return true;
+    }
+    if (!have) {
+      *f = {frame, {}, {}};
+      if (!Begin(frame, why)) return false;
+      have = true;
+    }
+    for (const auto& [key, value] : j["pixels"].items()) {
+      int id;
+      if (!ParseInt(key, &id)) {
+        *why = "field 'pixels': key '" + key + "' is not an integer id";
+        return false;
+      }
+      if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
+          !value[1].is_number()) {
+        *why = "field 'pixels." + key + "': expected [u, v]";
+        return false;
+      }
+      const double u = value[0].get<double>(), v = value[1].get<double>();
+      if (!std::isfinite(u) || !std::isfinite(v)) {
+        *why = "field 'pixels." + key + "': not finite";
+        return false;
+      }
+      if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) {
+        *why = "field 'pixels." + key + "': beyond 1e7 px";
+        return false;
+      }
+      if (!Add(f, id, {u, v}, why)) return false;
+    }
+  }
+}
+
+bool ObservationStream::Next(FrameObservation* frame, std::string* error) {
+  error->clear();
+  std::string why;
+  const bool got =
+      !ended_ || has_pending_
+          ? (format_ == Format::kCsv ? NextCsv(frame, &why) : NextJson(frame, &why))
+          : false;
+  if (!why.empty()) {
+    *error = source_ + ":" + std::to_string(line_no_) + ": " + why;
+    return false;
+  }
+  if (got) {
+    ++frames_read_;
+    return true;
+  }
+  if (frames_read_ == 0) {
+    if (format_ == Format::kCsv)
+      *error = col_frame_ < 0 ? source_ + ": empty file (expected a header frame,id,u,v)"
+                              : source_ + ": no observation rows";
+    else
+      *error = source_ + ": no frames";
+  }
+  return false;
+}
+
+std::optional<std::vector<FrameObservation>> ParseObservationsCsv(
+    const std::string& text, const std::string& source, std::string* error) {
+  return Collect(ObservationStream(std::make_unique<std::istringstream>(text),
+                                   ObservationStream::Format::kCsv, source),
+                 error);
 }
 
 std::optional<std::vector<FrameObservation>> ParseObservationsJsonLines(
     const std::string& text, const std::string& source, std::string* error) {
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  FrameCollector frames;
-  auto fail = [&](const std::string& what) {
-    if (error) *error = source + ":" + std::to_string(line_no) + ": " + what;
-    return std::nullopt;
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (Trim(line).empty()) continue;
-    std::string duplicate;
-    const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
-    if (!duplicate.empty())
-      return fail("key '" + duplicate + "' given twice in one object");
-    if (j.is_discarded()) return fail("malformed JSON");
-    if (!j.is_object()) return fail("expected a JSON object per line");
-    if (!j.contains("frame")) return fail("field 'frame': missing");
-    std::string frame;
-    if (j["frame"].is_string())
-      frame = j["frame"].get<std::string>();
-    else if (j["frame"].is_number_integer())
-      frame = std::to_string(j["frame"].get<long long>());
-    else
-      return fail("field 'frame': expected a string or an integer");
-    if (!j.contains("pixels") || !j["pixels"].is_object())
-      return fail("field 'pixels': expected an object {\"<id>\": [u, v]}");
-    if (j["pixels"].empty()) return fail("field 'pixels': empty");
-    for (const auto& [key, value] : j["pixels"].items()) {
-      int id;
-      if (!ParseInt(key, &id))
-        return fail("field 'pixels': key '" + key + "' is not an integer id");
-      if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
-          !value[1].is_number())
-        return fail("field 'pixels." + key + "': expected [u, v]");
-      const double u = value[0].get<double>(), v = value[1].get<double>();
-      if (!std::isfinite(u) || !std::isfinite(v))
-        return fail("field 'pixels." + key + "': not finite");
-      if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel)
-        return fail("field 'pixels." + key + "': beyond 1e7 px");
-      std::string why;
-      if (!frames.Add(frame, id, {u, v}, &why)) return fail(why);
-    }
-  }
-  auto out = frames.Take();
-  if (out.empty()) {
-    if (error) *error = source + ": no frames";
-    return std::nullopt;
-  }
-  return out;
+  return Collect(ObservationStream(std::make_unique<std::istringstream>(text),
+                                   ObservationStream::Format::kJsonLines, source),
+                 error);
 }
 
 std::optional<std::vector<FrameObservation>> ReadObservationsFile(const std::string& path,
                                                                   std::string* error) {
-  const auto text = ReadTextFile(path, error);
-  if (!text) return std::nullopt;
-  const auto dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? "" : Lower(path.substr(dot + 1));
-  if (ext == "csv") return ParseObservationsCsv(*text, path, error);
-  if (ext == "jsonl" || ext == "ndjson" || ext == "json")
-    return ParseObservationsJsonLines(*text, path, error);
-  if (error) *error = path + ": unknown observation format (use .csv or .jsonl)";
-  return std::nullopt;
+  auto stream = ObservationStream::Open(path, error);
+  if (!stream) return std::nullopt;
+  return Collect(std::move(*stream), error);
 }
 
 std::string ObservationsToCsv(const std::vector<FrameObservation>& frames) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -280,6 +281,7 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents,
   Entry* o = Find(path, false, error);
   if (!o) return false;
   if (o->to_stdout) {
+    RemoveSpool(o);
     o->staged = contents;
     o->special = true;
     return true;
@@ -287,6 +289,7 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents,
   const auto dest = DestinationOf(*o, error);
   if (!dest) return false;
   if (IsSpecial(*dest)) {  // written at commit
+    RemoveSpool(o);
     o->staged = contents;
     o->special = true;
     return true;
@@ -309,6 +312,44 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents,
     }
   }
   return true;
+}
+
+std::optional<std::string> OutputSet::StagingFile(const std::string& path,
+                                                  std::string* error) {
+  write_failed_ = false;
+  Entry* o = Find(path, false, error);
+  if (!o) return std::nullopt;
+  std::optional<fs::path> dest;
+  if (!o->to_stdout) {
+    dest = DestinationOf(*o, error);
+    if (!dest) return std::nullopt;
+  }
+  if (o->to_stdout || IsSpecial(*dest)) {
+    if (o->spool.empty()) {
+      std::error_code ec;
+      std::string name =
+          (fs::temp_directory_path(ec) / "dockbench-spool-XXXXXX").string();
+      const int fd = ::mkstemp(name.data());
+      if (fd < 0) {
+        if (error) *error = path + ": cannot make a spool file in the temporary folder";
+        return std::nullopt;
+      }
+      ::close(fd);
+      o->spool = name;
+    }
+    o->staged.clear();
+    o->special = true;
+    return o->spool;
+  }
+  const fs::path tmp =
+      SiblingName(*dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    if (error) *error = path + ": cannot write in " + dest->parent_path().string();
+    return std::nullopt;
+  }
+  o->staged = tmp.string();
+  return o->staged;
 }
 
 std::optional<std::string> OutputSet::StagingFolder(const std::string& path,
@@ -370,6 +411,26 @@ bool OutputSet::WriteManifests(const std::string& command, std::string* error) {
   return true;
 }
 
+// A special output's contents, from memory or from its spool file.
+bool OutputSet::WriteContents(const Entry& o, std::ostream* out) {
+  if (o.spool.empty()) {
+    *out << o.staged;
+  } else {
+    std::ifstream in(o.spool, std::ios::binary);
+    if (!in) return false;
+    if (in.peek() != std::ifstream::traits_type::eof()) *out << in.rdbuf();
+  }
+  out->flush();
+  return static_cast<bool>(*out);
+}
+
+void OutputSet::RemoveSpool(Entry* o) {
+  if (o->spool.empty()) return;
+  std::error_code ec;
+  fs::remove(o->spool, ec);
+  o->spool.clear();
+}
+
 // Devices, pipes and the standard output cannot be staged and renamed: they
 // are written first, so that a failed write leaves every file and folder
 // output as it was.
@@ -382,17 +443,14 @@ bool OutputSet::WriteStreams(std::ostream* standard_output, std::string* error) 
         if (error) *error = o.what + " -: no standard output here; name a file";
         return false;
       }
-      *standard_output << o.staged;
-      standard_output->flush();
-      ok = static_cast<bool>(*standard_output);
+      ok = WriteContents(o, standard_output);
     } else {
       const auto dest = DestinationOf(o, error);
       if (!dest) return false;
       std::ofstream out(*dest, std::ios::binary);
-      out << o.staged;
-      out.flush();
-      ok = static_cast<bool>(out);
+      ok = WriteContents(o, &out);
     }
+    RemoveSpool(&o);
     if (!ok) {
       if (error)
         *error = (o.what.empty() ? "" : o.what + " ") +
@@ -466,6 +524,7 @@ bool OutputSet::Commit(const std::string& command, std::string* error,
 void OutputSet::Discard() {
   std::error_code ec;
   for (auto& o : outputs_) {
+    RemoveSpool(&o);
     if (o.staged.empty() || o.committed) continue;
     if (!o.special) fs::remove_all(o.staged, ec);
     o.staged.clear();

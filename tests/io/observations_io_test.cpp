@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 namespace dockbench::io {
 namespace {
 
@@ -15,6 +17,55 @@ TEST(Observations, CsvGroupsRowsByFrame) {
   EXPECT_EQ((*f)[0].landmark_ids, (std::vector<int>{0, 1}));
   EXPECT_EQ((*f)[0].pixels_px[0], Eigen::Vector2d(1.5, 2));
   EXPECT_EQ((*f)[1].pixels_px[0], Eigen::Vector2d(5, 6));
+}
+
+// The file is read as a stream: a frame's rows are consecutive, and a frame
+// named again after another is refused at its line (grouping it would need
+// the whole file in memory).
+TEST(Observations, AFramesRowsAreTogetherAndAFrameNamedAgainIsRefused) {
+  std::string error;
+  EXPECT_FALSE(ParseObservationsCsv("frame,id,u,v\na,0,1,2\nb,0,3,4\na,1,5,6\n",
+                                    "obs.csv", &error));
+  EXPECT_EQ(error,
+            "obs.csv:4: frame 'a' appears again after other frames (a frame's rows must "
+            "be together)");
+  // Many frames between: the finished frames' ids are kept compactly, not
+  // forgotten.
+  std::string csv = "frame,id,u,v\n";
+  for (int i = 0; i < 20000; ++i) csv += "f" + std::to_string(i) + ",0,1,2\n";
+  const auto many = ParseObservationsCsv(csv, "obs.csv", &error);
+  ASSERT_TRUE(many) << error;
+  EXPECT_EQ(many->size(), 20000u);
+  EXPECT_FALSE(ParseObservationsCsv(csv + "f7,1,1,2\n", "obs.csv", &error));
+  EXPECT_EQ(error.rfind("obs.csv:20002: frame 'f7' appears again", 0), 0u) << error;
+  // JSON lines: consecutive lines of one frame are that frame's.
+  const auto j = ParseObservationsJsonLines(
+      "{\"frame\": \"a\", \"pixels\": {\"0\": [1, 2]}}\n"
+      "{\"frame\": \"a\", \"pixels\": {\"1\": [3, 4]}}\n"
+      "{\"frame\": \"b\", \"pixels\": {\"0\": [5, 6]}}\n",
+      "obs.jsonl", &error);
+  ASSERT_TRUE(j) << error;
+  ASSERT_EQ(j->size(), 2u);
+  EXPECT_EQ((*j)[0].landmark_ids, (std::vector<int>{0, 1}));
+  EXPECT_FALSE(
+      ParseObservationsJsonLines("{\"frame\": \"a\", \"pixels\": {\"0\": [1, 2]}}\n"
+                                 "{\"frame\": \"b\", \"pixels\": {\"0\": [5, 6]}}\n"
+                                 "{\"frame\": \"a\", \"pixels\": {\"1\": [3, 4]}}\n",
+                                 "obs.jsonl", &error));
+  EXPECT_EQ(error.rfind("obs.jsonl:3: frame 'a' appears again", 0), 0u) << error;
+  // A stream hands the frames out one at a time, and says the end.
+  ObservationStream stream(
+      std::make_unique<std::istringstream>("frame,id,u,v\na,0,1,2\na,1,3,4\nb,0,5,6"),
+      ObservationStream::Format::kCsv, "mem");
+  FrameObservation f;
+  ASSERT_TRUE(stream.Next(&f, &error)) << error;
+  EXPECT_EQ(f.landmark_ids.size(), 2u);
+  ASSERT_TRUE(stream.Next(&f, &error)) << error;
+  EXPECT_EQ(f.frame_id, "b");
+  EXPECT_EQ(f.pixels_px[0], Eigen::Vector2d(5, 6));  // the last row without a newline
+  EXPECT_FALSE(stream.Next(&f, &error));
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(stream.frames_read(), 2);
 }
 
 TEST(Observations, CsvRoundTrip) {

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -415,6 +416,68 @@ TEST_F(OutputSetTest, AStreamOrDeviceThatFailsLeavesEveryFileAsItWas) {
     EXPECT_NE(error.find("--json /dev/full: write failed"), std::string::npos) << error;
   }
   EXPECT_EQ(Tree(dir), before);
+}
+
+// An output written as the run goes (a pose log too long for memory): a
+// file's beside it, the standard output's in a spool file of the temporary
+// folder that neither a commit nor a failure leaves behind.
+TEST_F(OutputSetTest, AStagingFileIsWrittenAsTheRunGoesAndItsSpoolNeverStays) {
+  const fs::path tmp = dir / "tmp";
+  fs::create_directories(tmp);
+  const char* old_tmpdir = std::getenv("TMPDIR");
+  const std::string saved = old_tmpdir ? old_tmpdir : "";
+  ::setenv("TMPDIR", tmp.c_str(), 1);
+  std::string error;
+  {
+    OutputSet s;
+    s.AddFile((dir / "poses.jsonl").string(), "-o");
+    s.AddFile("-", "--json");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    const auto file = s.StagingFile((dir / "poses.jsonl").string(), &error);
+    ASSERT_TRUE(file) << error;
+    EXPECT_EQ(fs::path(*file).parent_path(), dir);
+    std::ofstream(*file) << "a\n";
+    const auto spool = s.StagingFile("-", &error);
+    ASSERT_TRUE(spool) << error;
+    EXPECT_EQ(fs::path(*spool).parent_path(), tmp);
+    std::ofstream(*spool) << "b\n";
+    EXPECT_FALSE(fs::exists(dir / "poses.jsonl"));  // nothing until the commit
+    std::ostringstream out;
+    ASSERT_TRUE(s.Commit("test", &error, &out)) << error;
+    EXPECT_EQ(out.str(), "b\n");
+    std::ifstream in(dir / "poses.jsonl");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "a\n");
+    EXPECT_TRUE(fs::is_empty(tmp));
+  }
+  {
+    // Not committed (an error in the run): the spool goes, the stream
+    // gets nothing.
+    OutputSet s;
+    s.AddFile("-", "-o");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    const auto spool = s.StagingFile("-", &error);
+    ASSERT_TRUE(spool) << error;
+    std::ofstream(*spool) << "partial\n";
+    EXPECT_FALSE(fs::is_empty(tmp));
+  }
+  EXPECT_TRUE(fs::is_empty(tmp));
+  {
+    // A failing stream: the spool goes too.
+    OutputSet s;
+    s.AddFile("-", "-o");
+    ASSERT_TRUE(s.Check(&error)) << error;
+    const auto spool = s.StagingFile("-", &error);
+    ASSERT_TRUE(spool) << error;
+    std::ofstream(*spool) << "x\n";
+    FullStream full;
+    EXPECT_FALSE(s.Commit("test", &error, &full));
+    EXPECT_TRUE(s.write_failed());
+  }
+  EXPECT_TRUE(fs::is_empty(tmp));
+  if (old_tmpdir)
+    ::setenv("TMPDIR", saved.c_str(), 1);
+  else
+    ::unsetenv("TMPDIR");
 }
 
 TEST(ReadTextFile, RefusesDevicesPipesAndFilesAboveTheCap) {

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -17,6 +19,11 @@ constexpr std::uint64_t kMaxInputFileBytes = 64ull << 20;
 // gives a smaller cap).
 std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,
                                         std::uint64_t max_bytes = kMaxInputFileBytes);
+
+// The file opened for a reader that streams it (no size cap: the reader
+// bounds what it holds); nullptr with *error as ReadTextFile's when it is
+// missing, a folder, not a regular file, or cannot be opened.
+std::unique_ptr<std::istream> OpenInputFile(const std::string& path, std::string* error);
 
 // One output written under the rules of OutputSet (output_set.h): staged
 // beside path, then renamed over it, so readers never see a half-written

@@ -5,12 +5,19 @@
 //   f0001,0,812.4,455.1
 // JSON lines (one frame per line):
 //   {"frame": "f0001", "pixels": {"0": [812.4, 455.1], "1": [...]}}
-// A frame may list any subset of the layout's landmarks.
+// A frame may list any subset of the layout's landmarks. A frame's rows (or
+// lines) are consecutive: the file is read as a stream, one frame at a time,
+// so that its length costs time and not memory (a frame named again after
+// another frame is refused, naming the line).
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <istream>
+#include <memory>
 #include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace dockbench::io {
@@ -19,6 +26,50 @@ struct FrameObservation {
   std::string frame_id;
   std::vector<int> landmark_ids;
   std::vector<Eigen::Vector2d> pixels_px;
+};
+
+// The frames of a text, one at a time; what the parsers below collect.
+class ObservationStream {
+ public:
+  enum class Format { kCsv, kJsonLines };
+  // `source` names the text in messages ("<source>:<line>: <reason>").
+  ObservationStream(std::unique_ptr<std::istream> in, Format format, std::string source);
+  // Opens a file, format by extension: .csv, or .jsonl / .ndjson / .json.
+  // nullptr and *error "<path>: <reason>" when it cannot be read.
+  static std::unique_ptr<ObservationStream> Open(const std::string& path,
+                                                 std::string* error);
+  // The next frame: true and *frame; false at the end (*error empty) or on
+  // bad input (*error "<source>:<line>: <reason>", or the file's lack of
+  // frames). No frame at all is an error.
+  bool Next(FrameObservation* frame, std::string* error);
+  int frames_read() const { return frames_read_; }
+
+ private:
+  bool ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d* px, std::string* why);
+  bool NextCsv(FrameObservation* frame, std::string* error);
+  bool NextJson(FrameObservation* frame, std::string* error);
+  bool ReadLine(std::string* line, std::string* why);
+  bool Begin(const std::string& frame_id, std::string* why);
+  bool Add(FrameObservation* frame, int id, const Eigen::Vector2d& px, std::string* why);
+
+  std::unique_ptr<std::istream> in_;
+  Format format_;
+  std::string source_;
+  int line_no_ = 0, frames_read_ = 0;
+  bool ended_ = false;
+  // CSV: the header's columns, and a row read ahead (the next frame's first).
+  int col_frame_ = -1, col_id_ = -1, col_u_ = -1, col_v_ = -1;
+  std::size_t num_cols_ = 0;
+  bool has_pending_ = false;
+  std::string pending_frame_;
+  int pending_id_ = 0, pending_line_ = 0;
+  Eigen::Vector2d pending_px_;
+  // The current frame's ids, and every finished frame's id (its 64-bit
+  // hash: 8 bytes a frame) to refuse a frame named again.
+  std::unordered_set<int> ids_;
+  std::vector<std::uint64_t> seen_sorted_;
+  std::unordered_set<std::uint64_t> seen_recent_;
+  std::string current_;
 };
 
 // Format by extension: .csv, or .jsonl / .ndjson / .json (JSON lines).

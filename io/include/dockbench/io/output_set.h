@@ -66,6 +66,12 @@ class OutputSet {
   // The contents of a declared file output ("-": of the standard output).
   bool StageFile(const std::string& path, const std::string& contents,
                  std::string* error);
+  // A file to write a declared file output into, for an output too long to
+  // hold in memory (a pose log of millions of frames): the caller writes and
+  // closes it, and Commit() moves it into place. A file output's is staged
+  // beside it; the standard output's or a device's is a spool file in the
+  // temporary folder, copied out at commit and removed whatever happens.
+  std::optional<std::string> StagingFile(const std::string& path, std::string* error);
   // The staging folder of a declared folder output, created on first use:
   // fill it, and Commit() moves it into place.
   std::optional<std::string> StagingFolder(const std::string& path, std::string* error);
@@ -93,10 +99,13 @@ class OutputSet {
     std::string
         staged;  // staged file or folder ("" until staged); a special file's contents
     bool special = false;  // a device, pipe or the standard output: written at commit
+    std::string spool;     // special, from StagingFile: its contents are this file's
     bool to_stdout = false;
     bool committed = false;
   };
   Entry* Find(const std::string& path, bool folder, std::string* error);
+  static bool WriteContents(const Entry& o, std::ostream* out);
+  static void RemoveSpool(Entry* o);
   std::optional<std::filesystem::path> DestinationOf(const Entry& o, std::string* error);
   bool WriteManifests(const std::string& command, std::string* error);
   bool WriteStreams(std::ostream* standard_output, std::string* error);
