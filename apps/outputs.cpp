@@ -50,6 +50,14 @@ void CommandOutputs::Fail(const std::string& error) const {
   throw InputError(error);
 }
 
+std::string CommandOutputs::StagingFile(const std::string& path) {
+  std::string error;
+  if (path.empty() && !stdout_claimed_) File("-", "the output");
+  const auto file = set_.StagingFile(path.empty() ? "-" : path, &error);
+  if (!file) Fail(error);
+  return *file;
+}
+
 std::string CommandOutputs::StagingFolder(const std::string& path) {
   std::string error;
   const auto dir = set_.StagingFolder(path, &error);

@@ -31,6 +31,9 @@ class CommandOutputs {
   // Where a command's human notes ("wrote cam.yaml") go: the standard error
   // when an output is on the standard output, so as not to mix into it.
   std::ostream& Notes() const;
+  // A file to write a declared file output into as the run goes (an output
+  // too long to hold in memory); "-" or "": the standard output's spool.
+  std::string StagingFile(const std::string& path);
   // A declared folder output's staging folder (InputError if it cannot be made).
   std::string StagingFolder(const std::string& path);
   // Writes the standard output and devices, then moves everything into place;

@@ -118,12 +118,16 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                   << (source.total() > 0 ? "/" + std::to_string(source.total()) : "")
                   << std::flush;
   };
+  // Written as the run goes: a long clip costs time, not memory.
+  std::ofstream output(outputs->StagingFile(a.output_path),
+                       std::ios::binary | std::ios::trunc);
   const workflow::CameraFramesRun run = workflow::PoseCameraFrames(
       *poser,
       [&](std::string* id, cv::Mat* image, std::string* why) {
         return source.Next(id, image, why);
       },
-      settings, annotated, show_progress ? progress : workflow::FrameProgress{});
+      settings, annotated, show_progress ? progress : workflow::FrameProgress{},
+      [&output](const std::string& text) { output << text; });
   if (show_progress) *context->err << "\n";
   if (run.replaced_invalid_utf8) NoteReplacedFrameNames(context->err);
   switch (run.status) {
@@ -136,7 +140,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                        ": no frame could be read (not a video OpenCV can decode?)");
   }
-  outputs->Stage(a.output_path, run.output);
+  output.close();
+  if (!output) throw RunError(a.output_path + ": write failed (disk full?)");
   if (!a.report_dir.empty()) {
     const std::string title =
         "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
@@ -192,20 +197,27 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   const workflow::PixelPoseOptions pixel_options =
       workflow::PixelPoseOptionsOf(request.options);
   if (!workflow::CheckPixelPoseOptions(pixel_options, &error)) throw InputError(error);
-  const auto frames = io::ReadObservationsFile(a.pixels_path, &error);
-  if (!frames) throw InputError(error);
-  const auto records =
-      workflow::PosePixelFrames(*camera, *layout, *frames, pixel_options, a.pixels_path,
-                                a.request.layout_path, &error);
-  if (!records) throw InputError(error);
-  std::string output = format == "csv" ? io::PoseCsvHeader() : "";
+  // Frame by frame, read, posed and written: a log of millions of frames
+  // costs time, not memory (docs/benchmarks.md, "Memory").
+  const auto stream = io::ObservationStream::Open(a.pixels_path, &error);
+  if (!stream) throw InputError(error);
+  const std::string staged = outputs.StagingFile(a.output_path);
+  std::ofstream out(staged, std::ios::binary | std::ios::trunc);
+  if (format == "csv") out << io::PoseCsvHeader();
   JsonLine json_line{context->err};
-  for (const auto& record : *records)
-    output +=
-        (format == "csv" ? io::PoseCsvRow(record)
-                         : json_line(io::PoseRecordJson(record, a.all_candidates))) +
-        "\n";
-  outputs.Stage(a.output_path, output);
+  io::FrameObservation frame;
+  while (stream->Next(&frame, &error)) {
+    const auto record =
+        workflow::PosePixelFrame(*camera, *layout, frame, pixel_options, a.pixels_path,
+                                 a.request.layout_path, &error);
+    if (!record) throw InputError(error);
+    out << (format == "csv" ? io::PoseCsvRow(*record)
+                            : json_line(io::PoseRecordJson(*record, a.all_candidates)))
+        << "\n";
+  }
+  if (!error.empty()) throw InputError(error);
+  out.close();
+  if (!out) throw RunError(a.output_path + ": write failed (disk full?)");
   outputs.Commit();
 }
 

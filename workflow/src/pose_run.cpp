@@ -72,12 +72,13 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
 CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                                  const CameraFramesRunSettings& settings,
                                  const AnnotatedFrameSink& annotated,
-                                 const FrameProgress& progress) {
+                                 const FrameProgress& progress, const TextSink& text) {
   CameraFramesRun run;
   const CameraModel& camera = poser.camera();
   const Layout& layout = poser.layout();
   const bool csv = settings.format == PoseOutputFormat::kCsv;
-  if (csv) run.output = FramePoseCsvHeader();
+  const TextSink emit = text ? text : [&run](const std::string& t) { run.output += t; };
+  if (csv) emit(FramePoseCsvHeader());
   const auto start = std::chrono::steady_clock::now();
   int read = 0;
   // A camera file of other images is the user's mistake, said at once rather
@@ -107,13 +108,13 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
       return false;
     }
     if (csv) {
-      run.output += FramePoseCsvRow(pose) + "\n";
+      emit(FramePoseCsvRow(pose) + "\n");
     } else {
       bool replaced = false;
-      run.output += io::JsonText(FramePoseJson(pose, layout, settings.all_candidates,
-                                               poser.options().track),
-                                 -1, &replaced) +
-                    "\n";
+      emit(io::JsonText(FramePoseJson(pose, layout, settings.all_candidates,
+                                      poser.options().track),
+                        -1, &replaced) +
+           "\n");
       run.replaced_invalid_utf8 |= replaced;
     }
     if (!settings.annotate || !annotated || image.empty()) return true;

@@ -36,6 +36,14 @@ PixelPoseOptions PixelPoseOptionsOf(const PoseOptions& options);
 // when the options cannot act.
 bool CheckPixelPoseOptions(const PixelPoseOptions& options, std::string* error);
 
+// One frame's record (the options checked first by CheckPixelPoseOptions);
+// nullopt and *error as PosePixelFrames says. What a run that streams its
+// frames calls per frame.
+std::optional<io::PoseRecord> PosePixelFrame(
+    const CameraModel& camera, const Layout& layout, const io::FrameObservation& frame,
+    const PixelPoseOptions& options, const std::string& source,
+    const std::string& layout_name, std::string* error);
+
 // One record per frame, in order. nullopt and *error when a frame names a
 // landmark id the layout does not have ("<source>: frame 'f': landmark id 9
 // is not in layout <layout_name>") or lacks an axis-pair id; the options

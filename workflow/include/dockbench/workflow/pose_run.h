@@ -37,6 +37,10 @@ struct CameraFramesRunSettings {
 using AnnotatedFrameSink =
     std::function<bool(const std::string& file_name,
                        const std::vector<unsigned char>& png, std::string* error)>;
+// The output's text as the run makes it (the CSV header, then a line a
+// frame), for a caller that writes it as it goes: with one, the run's
+// `output` stays empty and the memory flat in the number of frames.
+using TextSink = std::function<void(const std::string& text)>;
 // Frames read so far (from 1), for a progress display.
 using FrameProgress = std::function<void(int frames_read)>;
 
@@ -51,7 +55,8 @@ struct CameraFramesRun {
   CameraFramesRunStatus status = CameraFramesRunStatus::kOk;
   std::string message;
   int frames = 0;
-  std::string output;  // the JSON lines or the CSV (header first), newline-ended
+  std::string output;  // the JSON lines or the CSV (header first), newline-ended;
+                       // empty with a TextSink, which got it
   // A frame name was not UTF-8: the JSON output has U+FFFD for its invalid
   // bytes (io/json_text.h).
   bool replaced_invalid_utf8 = false;
@@ -71,6 +76,7 @@ struct CameraFramesRun {
 CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                                  const CameraFramesRunSettings& settings,
                                  const AnnotatedFrameSink& annotated = {},
-                                 const FrameProgress& progress = {});
+                                 const FrameProgress& progress = {},
+                                 const TextSink& text = {});
 
 }  // namespace dockbench::workflow
