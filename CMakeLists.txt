@@ -43,6 +43,9 @@ if(DOCKBENCH_PYTHON)
   endif()
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
+  set(DOCKBENCH_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the Python module, under the prefix")
 endif()
 
 if(DOCKBENCH_SANITIZE OR DOCKBENCH_FUZZ)
@@ -113,6 +116,9 @@ function(dockbench_precompile target)
   endif()
 endfunction()
 
+# The plugins (io/plugin.h) of the build tree, where its programs, tests and
+# Python module find them.
+set(DOCKBENCH_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/dockbench)
 add_subdirectory(pose)
 add_subdirectory(io)
 add_subdirectory(peer)
@@ -138,7 +144,7 @@ install(TARGETS ${dockbench_libraries} EXPORT dockbenchTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dockbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS dockbench_video LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dockbench)
+install(TARGETS dockbench_video dockbench_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dockbench)
 foreach(dir pose io peer calib navigation groundtest layout render lights workflow)
   install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()

@@ -16,7 +16,7 @@ target_include_directories(dockbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dockbench_cli
   PUBLIC dockbench::pose dockbench::io dockbench::peer dockbench::calib dockbench::navigation dockbench::groundtest dockbench::layout dockbench::lights dockbench::workflow
     dockbench::render
-  PRIVATE ${CMAKE_DL_LIBS} opencv_imgcodecs opencv_imgproc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
+  PRIVATE opencv_imgproc CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt dockbench_warnings)
 dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 
 # --video's reader, loaded only by a run with --video (apps/video_plugin.h):
@@ -25,9 +25,7 @@ dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 add_library(dockbench_video MODULE video_plugin.cpp)
 target_link_libraries(dockbench_video PRIVATE opencv_videoio opencv_core dockbench_warnings)
 set_target_properties(dockbench_video PROPERTIES PREFIX "lib" OUTPUT_NAME dockbench_video
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_definitions(dockbench_cli PRIVATE
-  DOCKBENCH_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+  LIBRARY_OUTPUT_DIRECTORY ${DOCKBENCH_PLUGIN_DIR})
 add_dependencies(dockbench_cli dockbench_video)
 # The commands parse flags and print; the work is in the libraries, built as
 # configured. -O1 compiles calib_water_command.cpp in 8.2 s against 11.9 s

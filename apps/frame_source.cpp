@@ -1,7 +1,7 @@
 #include "frame_source.h"
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"

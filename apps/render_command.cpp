@@ -3,13 +3,13 @@
 // pipeline's robustness table on rendered frames.
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "commands.h"
 #include "dockbench/groundtest/robustness.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/file_util.h"
+#include "dockbench/io/image_io.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/layout.h"
@@ -124,8 +124,8 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     if (f.image.empty()) throw InputError(error);
     char name[32];
     std::snprintf(name, sizeof(name), "frame%05zu.png", i);
-    if (!cv::imwrite((dir / name).string(), f.image))
-      throw InputError(a.out_dir + ": cannot write " + name);
+    if (!io::WriteImageFile((dir / name).string(), f.image, &error))
+      throw InputError(a.out_dir + ": cannot write " + name + " (" + error + ")");
     for (const auto& l : f.lights)
       if (l.visible())
         truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";

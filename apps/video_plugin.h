@@ -30,8 +30,8 @@ class VideoReader {
 extern "C" __attribute__((visibility("default"))) VideoReader* DockbenchOpenVideo(
     const std::string& path, int stride, std::string* error);
 
-// Loads the plugin (beside the executable, the installed library folder, the
-// build tree) and opens the video, the decoders silenced; nullptr and *error
+// Loads the plugin (io::PluginSymbol: the build tree's or the installed
+// tree's lib/dockbench) and opens the video, the decoders silenced; nullptr and *error
 // when the plugin cannot be loaded, the video opened or its frame size used.
 std::unique_ptr<VideoReader> OpenVideo(const std::string& path, int stride,
                                        std::string* error);

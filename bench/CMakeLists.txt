@@ -9,7 +9,7 @@ add_executable(layout_bench layout_bench.cpp)
 target_link_libraries(layout_bench PRIVATE dockbench::layout benchmark::benchmark dockbench_warnings)
 
 add_executable(lights_bench lights_bench.cpp)
-target_link_libraries(lights_bench PRIVATE dockbench::lights dockbench::render benchmark::benchmark dockbench_warnings)
+target_link_libraries(lights_bench PRIVATE dockbench::lights dockbench::render opencv_imgcodecs benchmark::benchmark dockbench_warnings)
 target_compile_definitions(lights_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")
 
 add_executable(calib_bench calib_bench.cpp)

@@ -21,6 +21,6 @@ target_include_directories(dockbench_calib PUBLIC
 set_target_properties(dockbench_calib PROPERTIES EXPORT_NAME calib)
 target_link_libraries(dockbench_calib
   PUBLIC dockbench::pose dockbench::io opencv_core
-  PRIVATE opencv_aruco opencv_calib3d opencv_features2d opencv_imgcodecs opencv_imgproc
+  PRIVATE opencv_aruco opencv_calib3d opencv_features2d opencv_imgproc
     Ceres::ceres nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_calib <ceres/ceres.h>)

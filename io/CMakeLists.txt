@@ -10,6 +10,7 @@ add_library(dockbench_io
   src/layout_io.cpp
   src/observations_io.cpp
   src/output_set.cpp
+  src/plugin.cpp
   src/pose_writer.cpp
   src/yaml_expansion.cpp
 )
@@ -19,6 +20,28 @@ target_include_directories(dockbench_io PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(dockbench_io
-  PUBLIC dockbench::pose opencv_core yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE opencv_imgcodecs $<BUILD_INTERFACE:dockbench_warnings>)
+  PUBLIC dockbench::pose opencv_core yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+  PRIVATE $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_io)
+
+# The plugins (io/plugin.h) are found relative to the program or module that
+# loads them: the build tree's lib/dockbench, the installed tree's
+# <libdir>/dockbench (from bin/, and from the Python module's folder), then
+# the configured prefix's.
+if(DOCKBENCH_PYTHON)
+  set(dockbench_python_dir "${DOCKBENCH_PYTHON_INSTALL_DIR}")
+else()
+  set(dockbench_python_dir "${CMAKE_INSTALL_BINDIR}")
+endif()
+file(RELATIVE_PATH dockbench_python_to_plugins "/prefix/${dockbench_python_dir}"
+  "/prefix/${CMAKE_INSTALL_LIBDIR}/dockbench")
+set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DOCKBENCH_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";DOCKBENCH_PYTHON_TO_PLUGINS=\"${dockbench_python_to_plugins}\";DOCKBENCH_INSTALLED_PLUGINS=\"${CMAKE_INSTALL_FULL_LIBDIR}/dockbench\"")
+
+# libdockbench_codecs.so: OpenCV's imgcodecs, loaded by the first image read
+# or written (io/src/codecs_plugin.cpp).
+add_library(dockbench_codecs MODULE src/codecs_plugin.cpp)
+target_link_libraries(dockbench_codecs PRIVATE opencv_imgcodecs opencv_core dockbench_warnings)
+set_target_properties(dockbench_codecs PROPERTIES PREFIX "lib"
+  LIBRARY_OUTPUT_DIRECTORY ${DOCKBENCH_PLUGIN_DIR})
+add_dependencies(dockbench_io dockbench_codecs)

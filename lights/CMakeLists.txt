@@ -22,6 +22,6 @@ target_include_directories(dockbench_lights PUBLIC
 set_target_properties(dockbench_lights PROPERTIES EXPORT_NAME lights)
 target_link_libraries(dockbench_lights
   PUBLIC dockbench::pose dockbench::io opencv_core
-  PRIVATE opencv_imgcodecs opencv_imgproc
+  PRIVATE opencv_imgproc
           $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_lights)

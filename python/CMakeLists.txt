@@ -14,9 +14,6 @@ target_link_libraries(dockbench_python PRIVATE dockbench::pose dockbench::io doc
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(dockbench_python PRIVATE -O1)
 endif()
-set(DOCKBENCH_PYTHON_INSTALL_DIR
-  "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
-  CACHE STRING "Where cmake --install puts the Python module, under the prefix")
 install(TARGETS dockbench_python LIBRARY DESTINATION ${DOCKBENCH_PYTHON_INSTALL_DIR})
 # The type stubs beside the module, in the build tree and installed.
 configure_file(dockbench.pyi ${CMAKE_CURRENT_BINARY_DIR}/dockbench.pyi COPYONLY)

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 #include <string>
 #include <tuple>
 #include <vector>

@@ -21,5 +21,5 @@ set_target_properties(dockbench_workflow PROPERTIES EXPORT_NAME workflow)
 target_link_libraries(dockbench_workflow
   PUBLIC dockbench::lights dockbench::peer dockbench::calib dockbench::groundtest dockbench::layout dockbench::navigation dockbench::io dockbench::pose
          opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE opencv_imgproc $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_workflow)

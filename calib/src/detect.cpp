@@ -6,7 +6,7 @@
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 #include <opencv2/imgproc.hpp>
 #include <set>
 

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 
 #include "dockbench/io/image_io.h"
 

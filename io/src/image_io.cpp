@@ -12,11 +12,19 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <vector>
+
+#include "dockbench/io/plugin.h"
 
 namespace dockbench::io {
 namespace {
+
+constexpr const char* kCodecsPlugin = "libdockbench_codecs.so";
+using DecodeFunction = bool (*)(const std::string&, int, cv::Mat*, std::string*);
+using EncodeFunction = bool (*)(const std::string&, const cv::Mat&,
+                                std::vector<unsigned char>*, std::string*);
 
 std::mutex& StderrMutex() {
   static std::mutex m;
@@ -134,12 +142,14 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
     const std::string why = ImageSizeProblem(size->width_px, size->height_px);
     if (!why.empty()) return fail("not decoded: " + why);
   }
+  std::string why_not;
+  const auto decode = reinterpret_cast<DecodeFunction>(
+      PluginSymbol(kCodecsPlugin, "DockbenchDecodeImage", &why_not));
+  if (!decode) return fail("the image codecs cannot be loaded (" + why_not + ")");
   cv::Mat image;
-  try {
+  {
     QuietStderr quiet;
-    image = cv::imread(path, imread_flags);
-  } catch (const cv::Exception& e) {
-    return fail("cannot decode (" + std::string(e.err) + ")");
+    if (!decode(path, imread_flags, &image, &why_not)) return fail(why_not);
   }
   if (image.empty())
     return fail(
@@ -147,6 +157,40 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
   const std::string why = ImageSizeProblem(image.cols, image.rows);
   if (!why.empty()) return fail(why);
   return image;
+}
+
+bool EncodeImage(const std::string& extension, const cv::Mat& image,
+                 std::vector<unsigned char>* bytes, std::string* error) {
+  std::string why;
+  const auto encode = reinterpret_cast<EncodeFunction>(
+      PluginSymbol(kCodecsPlugin, "DockbenchEncodeImage", &why));
+  if (!encode) {
+    if (error) *error = "the image codecs cannot be loaded (" + why + ")";
+    return false;
+  }
+  QuietStderr quiet;
+  if (encode(extension, image, bytes, &why)) return true;
+  if (error) *error = why;
+  return false;
+}
+
+bool WriteImageFile(const std::string& path, const cv::Mat& image, std::string* error) {
+  const auto dot = path.find_last_of('.');
+  std::vector<unsigned char> bytes;
+  if (dot == std::string::npos || !EncodeImage(path.substr(dot), image, &bytes, error)) {
+    if (error && dot == std::string::npos) *error = "no extension to name the format";
+    if (error) *error = path + ": " + *error;
+    return false;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  out.flush();
+  if (!out) {
+    if (error) *error = path + ": cannot write (disk full?)";
+    return false;
+  }
+  return true;
 }
 
 QuietStderr::QuietStderr() {

@@ -3,13 +3,11 @@ dockbench_test(cli_tests
           output_safety_test.cpp bad_input_test.cpp
   # videoio for the tests that write a video to read back (the commands load it
   # through the video plugin).
-  LIBS dockbench_cli nlohmann_json::nlohmann_json opencv_imgproc opencv_videoio)
-# The commands run in-process here: they find --video's plugin by name.
-target_compile_definitions(cli_tests PRIVATE
-  DOCKBENCH_VIDEO_PLUGIN_FOR_TESTS="$<TARGET_FILE:dockbench_video>")
+  LIBS dockbench_cli nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio)
 
-# What start-up loads: no video back-end, a bounded count of libraries
-# (162 at this writing, 263 when videoio was linked).
+# What start-up loads: no video back-end and no image codecs (plugins that
+# a run loads when it reads video or images), a bounded count of libraries
+# (45 at this writing; 263 when videoio and imgcodecs were linked).
 add_test(NAME Startup.NoVideoBackEndAndABoundedLibraryCount
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries.sh $<TARGET_FILE:dockbench> 175)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_libraries.sh $<TARGET_FILE:dockbench> 60)
 set_tests_properties(Startup.NoVideoBackEndAndABoundedLibraryCount PROPERTIES LABELS quick)

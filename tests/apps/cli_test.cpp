@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,13 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The commands run in this process, not beside their plugin: say where
-// --video's reader is (apps/video_plugin.h), before any test runs.
-const bool kVideoPluginNamed =
-    ::setenv("DOCKBENCH_VIDEO_PLUGIN", DOCKBENCH_VIDEO_PLUGIN_FOR_TESTS, 1) == 0;
-
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  EXPECT_TRUE(kVideoPluginNamed);
   for (const char* sub : {"pose", "simulate", "groundtest", "layout", "calib-air",
                           "calib-water", "calib-compare", "render", "robustness"}) {
     const CliRun r = Dockbench({sub, "--help"});

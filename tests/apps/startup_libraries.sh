@@ -2,16 +2,17 @@
 # The shared libraries `dockbench` loads before its first line (the loader's
 # own list, LD_TRACE_LOADED_OBJECTS: deterministic, unlike a time): most of
 # the start-up is their loading and relocation (docs/benchmarks.md,
-# "Start-up"). No video back-end (videoio, FFmpeg, GStreamer) unless --video
-# asks for one, and at most BOUND libraries in all.
+# "Start-up"). No video back-end (videoio, FFmpeg, GStreamer) and no image
+# codecs (imgcodecs, GDAL): plugins a run loads when it reads video or
+# images; and at most BOUND libraries in all.
 #   startup_libraries.sh DOCKBENCH BOUND
 set -euo pipefail
 binary="$1" bound="$2"
 list=$(LD_TRACE_LOADED_OBJECTS=1 "$binary")
 count=$(printf '%s\n' "$list" | grep -c .)
 echo "startup: $count shared libraries (bound $bound)"
-if printf '%s\n' "$list" | grep -E 'libopencv_videoio|libavcodec|libavformat|libgst'; then
-  echo "startup: a video back-end is loaded at start-up (above)"
+if printf '%s\n' "$list" | grep -E 'libopencv_videoio|libavcodec|libavformat|libgst|libopencv_imgcodecs|libgdal'; then
+  echo "startup: a video back-end or the image codecs are loaded at start-up (above)"
   exit 1
 fi
 [ "$count" -le "$bound" ] || { echo "startup: more than $bound"; exit 1; }

@@ -13,14 +13,25 @@ test -x "$prefix/bin/dockbench" || { echo "install: no bin/dockbench"; exit 1; }
 "$prefix/bin/dockbench" --help > /dev/null
 # --video's reader is a plugin the installed dockbench finds in its prefix:
 # a file that is no video gets the reader's answer, not "cannot be loaded".
-test -f "$prefix/lib/dockbench/libdockbench_video.so" ||
-  { echo "install: no lib/dockbench/libdockbench_video.so"; exit 1; }
-video_error=$(env -u DOCKBENCH_VIDEO_PLUGIN "$prefix/bin/dockbench" pose \
+for plugin in libdockbench_video.so libdockbench_codecs.so; do
+  test -f "$prefix/lib/dockbench/$plugin" || { echo "install: no lib/dockbench/$plugin"; exit 1; }
+done
+video_error=$(env -u DOCKBENCH_PLUGIN_DIR "$prefix/bin/dockbench" pose \
   --camera "$src/fixtures/cameras/synthetic_1280x960.yaml" \
   --layout "$src/fixtures/layouts/paper_ring8.yaml" --video "$src/README.md" -o - 2>&1 || true)
 case "$video_error" in
   *"cannot open as a video"*) ;;
   *) echo "install: --video: $video_error"; exit 1 ;;
+esac
+# And an image through the installed image codecs: decoded, it is found to
+# be another camera's size.
+image_error=$(env -u DOCKBENCH_PLUGIN_DIR "$prefix/bin/dockbench" pose \
+  --camera "$src/fixtures/cameras/synthetic_1280x960.yaml" \
+  --layout "$src/fixtures/layouts/paper_ring8.yaml" \
+  --image "$src/fixtures/calib/opencv-left/left01.jpg" -o - 2>&1 || true)
+case "$image_error" in
+  *"the image is 640 x 480 px"*) ;;
+  *) echo "install: --image: $image_error"; exit 1 ;;
 esac
 
 # CMake package. Only the installed prefix is searched: nothing of the build
@@ -53,5 +64,7 @@ import dockbench, sys
 camera = dockbench.Camera.load(sys.argv[1] + '/cameras/synthetic_1280x960.yaml')
 assert camera.width_px == 1280, camera
 assert dockbench.__file__.startswith('$site'), dockbench.__file__
+image = dockbench.read_image(sys.argv[1] + '/calib/opencv-left/left01.jpg')
+assert image.shape[:2] == (480, 640), image.shape
 print('consumer: python module from', dockbench.__file__)" "$src/fixtures")
 fi

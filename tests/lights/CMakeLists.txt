@@ -7,4 +7,5 @@ target_include_directories(lights_tests PRIVATE ${PROJECT_SOURCE_DIR}/lights/src
 dockbench_test(lights_sequence_tests
   SOURCES sequence_test.cpp pool_footage_test.cpp
   LIBS dockbench::lights dockbench::workflow dockbench::render dockbench::groundtest
+    opencv_imgcodecs
   LABEL slow)

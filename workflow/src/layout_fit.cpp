@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 #include <sstream>
 
 #include "dockbench/io/image_io.h"

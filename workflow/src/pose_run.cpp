@@ -4,9 +4,9 @@
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "dockbench/io/image_io.h"
 #include "dockbench/io/json_text.h"
 
 namespace dockbench::workflow {
@@ -119,8 +119,10 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
     }
     if (!settings.annotate || !annotated || image.empty()) return true;
     std::vector<unsigned char> png;
-    cv::imencode(".png",
-                 AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights), png);
+    if (!io::EncodeImage(
+            ".png", AnnotateFrame(image, poser.pipeline_camera(), layout, pose.lights),
+            &png, why))
+      return false;
     return annotated(AnnotatedName(pose.frame, settings.frames_are_files), png, why);
   };
   bool colour_frames = false;

@@ -30,8 +30,17 @@ std::optional<ImageSize> ReadImageHeader(const std::string& path);
 std::string ImageSizeProblem(int width_px, int height_px);
 
 // cv::imread(path, flags) after the checks above; an empty Mat and *error =
-// "<path>: <reason>" on failure.
+// "<path>: <reason>" on failure. The decoders are OpenCV's imgcodecs in a
+// plugin (io/plugin.h) that the first image read or written loads.
 cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* error);
+
+// The image in the format of `extension` (".png"), as cv::imencode; false
+// and *error on failure.
+bool EncodeImage(const std::string& extension, const cv::Mat& image,
+                 std::vector<unsigned char>* bytes, std::string* error);
+// The image written to `path` in the format its extension names (a file the
+// caller stages: this writes it directly); false and *error "<path>: ...".
+bool WriteImageFile(const std::string& path, const cv::Mat& image, std::string* error);
 
 // While alive, file descriptor 2 points at /dev/null: for third-party
 // decoders that print (libpng, GStreamer). Serialised process-wide.

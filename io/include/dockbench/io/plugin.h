@@ -1,0 +1,24 @@
+// dockbench's plugins: shared objects loaded at run time, only by a run that
+// needs them, so that what they link stays out of every other run's
+// start-up (docs/benchmarks.md, "Start-up"): the image codecs
+// (libdockbench_codecs.so, OpenCV's imgcodecs, which brings GDAL and its
+// tree) and the video reader (libdockbench_video.so, videoio with FFmpeg
+// and GStreamer).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dockbench::io {
+
+// The folders searched for a plugin, in order: $DOCKBENCH_PLUGIN_DIR, then,
+// relative to the program or module holding this code, its own folder, the
+// build tree's and the installed tree's lib/dockbench, then the configured
+// install prefix's.
+std::vector<std::string> PluginFolders();
+
+// The plugin's exported `symbol`, the plugin loaded once and kept; nullptr
+// and *error naming the plugin and where it was looked for.
+void* PluginSymbol(const std::string& file_name, const char* symbol, std::string* error);
+
+}  // namespace dockbench::io
