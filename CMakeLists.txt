@@ -80,6 +80,10 @@ find_package(Ceres 2.1 REQUIRED)
 set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d features2d imgcodecs aruco)
 find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS} videoio)
 find_package(yaml-cpp REQUIRED)
+# The footage's JPEGs and dockbench's PNGs are read and written with these
+# directly (io/src/image_codecs.h); imgcodecs, in a plugin, has the rest.
+find_package(JPEG REQUIRED)
+find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)

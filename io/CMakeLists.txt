@@ -5,6 +5,7 @@ add_library(dockbench_io
   src/camera_io.cpp
   src/file_util.cpp
   src/frame_reader.cpp
+  src/image_codecs.cpp
   src/image_io.cpp
   src/json_text.cpp
   src/layout_io.cpp
@@ -21,7 +22,7 @@ target_include_directories(dockbench_io PUBLIC
 set_target_properties(dockbench_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(dockbench_io
   PUBLIC dockbench::pose opencv_core yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
-  PRIVATE $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE JPEG::JPEG PNG::PNG $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_io)
 
 # The plugins (io/plugin.h) are found relative to the program or module that

@@ -14,14 +14,44 @@
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_UNCHANGED only: no imgcodecs call here
 #include <vector>
 
 #include "dockbench/io/plugin.h"
+#include "image_codecs.h"
 
 namespace dockbench::io {
 namespace {
 
 constexpr const char* kCodecsPlugin = "libdockbench_codecs.so";
+
+enum class Magic { kOther, kJpeg, kPng };
+
+Magic MagicOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[8] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof(h));
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (in.gcount() == 8 && std::memcmp(h, kPng, 8) == 0) return Magic::kPng;
+  if (in.gcount() >= 3 && h[0] == 0xFF && h[1] == 0xD8 && h[2] == 0xFF)
+    return Magic::kJpeg;
+  return Magic::kOther;
+}
+
+// The footage's JPEGs and dockbench's PNGs, read as they are, without the
+// plugin (image_codecs.h); false: the plugin's to decode.
+bool ReadDirectly(const std::string& path, int imread_flags, cv::Mat* image) {
+  if (imread_flags != cv::IMREAD_UNCHANGED) return false;
+  switch (MagicOf(path)) {
+    case Magic::kJpeg:
+      return codecs::ReadJpeg(path, image);
+    case Magic::kPng:
+      return codecs::ReadPng(path, image);
+    case Magic::kOther:
+      break;
+  }
+  return false;
+}
 using DecodeFunction = bool (*)(const std::string&, int, cv::Mat*, std::string*);
 using EncodeFunction = bool (*)(const std::string&, const cv::Mat&,
                                 std::vector<unsigned char>*, std::string*);
@@ -142,12 +172,12 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
     const std::string why = ImageSizeProblem(size->width_px, size->height_px);
     if (!why.empty()) return fail("not decoded: " + why);
   }
-  std::string why_not;
-  const auto decode = reinterpret_cast<DecodeFunction>(
-      PluginSymbol(kCodecsPlugin, "DockbenchDecodeImage", &why_not));
-  if (!decode) return fail("the image codecs cannot be loaded (" + why_not + ")");
   cv::Mat image;
-  {
+  if (!ReadDirectly(path, imread_flags, &image)) {
+    std::string why_not;
+    const auto decode = reinterpret_cast<DecodeFunction>(
+        PluginSymbol(kCodecsPlugin, "DockbenchDecodeImage", &why_not));
+    if (!decode) return fail("the image codecs cannot be loaded (" + why_not + ")");
     QuietStderr quiet;
     if (!decode(path, imread_flags, &image, &why_not)) return fail(why_not);
   }
@@ -161,6 +191,10 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
 
 bool EncodeImage(const std::string& extension, const cv::Mat& image,
                  std::vector<unsigned char>* bytes, std::string* error) {
+  std::string lower = extension;
+  for (char& c : lower)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == ".png" && codecs::EncodePng(image, bytes)) return true;
   std::string why;
   const auto encode = reinterpret_cast<EncodeFunction>(
       PluginSymbol(kCodecsPlugin, "DockbenchEncodeImage", &why));

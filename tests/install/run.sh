@@ -23,16 +23,19 @@ case "$video_error" in
   *"cannot open as a video"*) ;;
   *) echo "install: --video: $video_error"; exit 1 ;;
 esac
-# And an image through the installed image codecs: decoded, it is found to
-# be another camera's size.
-image_error=$(env -u DOCKBENCH_PLUGIN_DIR "$prefix/bin/dockbench" pose \
-  --camera "$src/fixtures/cameras/synthetic_1280x960.yaml" \
-  --layout "$src/fixtures/layouts/paper_ring8.yaml" \
-  --image "$src/fixtures/calib/opencv-left/left01.jpg" -o - 2>&1 || true)
-case "$image_error" in
-  *"the image is 640 x 480 px"*) ;;
-  *) echo "install: --image: $image_error"; exit 1 ;;
-esac
+# And images: a JPEG (read by io itself) and a PGM (through the installed
+# codecs plugin); decoded, each is found to be another camera's size.
+pgm="$work/gray.pgm"
+{ printf 'P5\n640 480\n255\n'; head -c 307200 /dev/zero; } > "$pgm"
+for image in "$src/fixtures/calib/opencv-left/left01.jpg" "$pgm"; do
+  image_error=$(env -u DOCKBENCH_PLUGIN_DIR "$prefix/bin/dockbench" pose \
+    --camera "$src/fixtures/cameras/synthetic_1280x960.yaml" \
+    --layout "$src/fixtures/layouts/paper_ring8.yaml" --image "$image" -o - 2>&1 || true)
+  case "$image_error" in
+    *"the image is 640 x 480 px"*) ;;
+    *) echo "install: --image $image: $image_error"; exit 1 ;;
+  esac
+done
 
 # CMake package. Only the installed prefix is searched: nothing of the build
 # tree or the sources can leak in.
@@ -64,7 +67,8 @@ import dockbench, sys
 camera = dockbench.Camera.load(sys.argv[1] + '/cameras/synthetic_1280x960.yaml')
 assert camera.width_px == 1280, camera
 assert dockbench.__file__.startswith('$site'), dockbench.__file__
-image = dockbench.read_image(sys.argv[1] + '/calib/opencv-left/left01.jpg')
-assert image.shape[:2] == (480, 640), image.shape
+for name in (sys.argv[1] + '/calib/opencv-left/left01.jpg', '$pgm'):
+    image = dockbench.read_image(name)  # the PGM through the installed plugin
+    assert image.shape[:2] == (480, 640), (name, image.shape)
 print('consumer: python module from', dockbench.__file__)" "$src/fixtures")
 fi
