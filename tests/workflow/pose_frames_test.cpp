@@ -398,6 +398,30 @@ TEST(PoseCameraFrames, MostFramesWithoutAStationNameTheOptionsThatWouldCureIt) {
   EXPECT_TRUE(fine.hints.empty()) << fine.Summary();
 }
 
+// The attitude prior's hint gives a sigma that decides between the layout's
+// relabelings: the paper's uniform ring is 45 deg from itself, and a 20 deg
+// prior (the pool station's, 90 deg) leaves its frames ambiguous.
+TEST(PoseCameraFrames, TheAttitudePriorsHintFitsTheLayoutsSymmetry) {
+  const Layout ring = FixtureLayout("paper_ring8");
+  auto run_with = [&](double sigma_deg) {
+    PoseOptions o;
+    o.attitude_prior = AttitudePrior{-4.0, 20.0, sigma_deg};  // the frames' pitch, roll
+    std::string error;
+    auto poser = FramePoser::Create(FixtureCamera(), ring, o, &error);
+    EXPECT_TRUE(poser) << error;
+    return PoseCameraFrames(*poser, RenderedFrames(ring, {5000.0, 6000.0, 7000.0}), {});
+  };
+  const CameraFramesRun wide = run_with(20.0);
+  std::string hints;
+  for (const auto& h : wide.hints) hints += h + "\n";
+  EXPECT_NE(hints.find("relabelings, 45 deg apart; a sigma of at most 10 deg"),
+            std::string::npos)
+      << wide.Summary();
+  const CameraFramesRun tight = run_with(10.0);
+  EXPECT_EQ(tight.frames_by_status.count("ambiguous"), 0u) << tight.Summary();
+  EXPECT_TRUE(tight.hints.empty()) << tight.Summary();
+}
+
 // --colour-key auto, the default: the layout's colour when every light has
 // one; the threshold where the key finds no light, when a threshold option
 // is given, or when the layout has no single colour.

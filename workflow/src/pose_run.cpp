@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include "dockbench/io/image_io.h"
 #include "dockbench/io/json_text.h"
+#include "dockbench/pose/symmetry.h"
 
 namespace dockbench::workflow {
 
@@ -29,6 +31,16 @@ std::string WrongCamera(const std::string& frame, const cv::Mat& image,
          std::to_string(image.rows) + " px, the camera file " + camera_path + " is for " +
          std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px) +
          " px: give the camera of these images";
+}
+
+// The smallest rotation among the layout's symmetric relabelings (the
+// attributes matching too), 360 when it has none.
+double SmallestRelabelingDeg(const Layout& layout) {
+  const SymmetryReport symmetry = FindLayoutSymmetries(layout, 0.01);
+  double smallest = 360.0;
+  for (const auto& s : symmetry.symmetries)
+    if (s.attributes_match) smallest = std::min(smallest, std::abs(s.angle_deg));
+  return smallest;
 }
 
 // Options that cure what most frames show, from the options given and the
@@ -57,13 +69,32 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
         "--layout-sigma MM when the layout is known to a few centimetres only (a "
         "drawing): it widens the correspondence gate by that error at each light's "
         "depth");
-  if (2 * (count(lights::FrameStatus::kAmbiguous) +
-           count(lights::FrameStatus::kUnseenLights)) >
-          frames &&
-      !o.attitude_prior)
+  const bool mostly_ambiguous = 2 * (count(lights::FrameStatus::kAmbiguous) +
+                                     count(lights::FrameStatus::kUnseenLights)) >
+                                frames;
+  // A prior decides between relabelings that far apart when its sigma is at
+  // most about a fifth of their angle: on the paper's ring (45 deg apart) 20
+  // deg left all 150 rendered frames ambiguous and 10 solved them all; the
+  // pool's station (90 deg) is solved with 20.
+  const double sigma_deg = std::floor(SmallestRelabelingDeg(layout) / 4.5 + 1e-9);
+  const std::string example =
+      "0,0," + std::to_string(static_cast<int>(std::clamp(sigma_deg, 1.0, 20.0)));
+  if (mostly_ambiguous && !o.attitude_prior)
+    hints.push_back("--attitude-prior PITCH,ROLL,SIGMA (e.g. " + example +
+                    ") when the station hangs upright: it decides among the layout's "
+                    "symmetric relabelings (docs/layout.md)");
+  if (mostly_ambiguous && o.attitude_prior && o.attitude_prior->sigma_deg > sigma_deg &&
+      sigma_deg >= 1.0) {
+    std::ostringstream given;
+    given << o.attitude_prior->sigma_deg;
     hints.push_back(
-        "--attitude-prior PITCH,ROLL,SIGMA (e.g. 0,0,20) when the station hangs upright: "
-        "it decides among the layout's symmetric relabelings (docs/layout.md)");
+        "--attitude-prior ...," + given.str() +
+        ": a sigma that wide does not decide between this layout's "
+        "relabelings, " +
+        std::to_string(static_cast<int>(std::lround(SmallestRelabelingDeg(layout)))) +
+        " deg apart; a sigma of at most " + std::to_string(static_cast<int>(sigma_deg)) +
+        " deg (e.g. " + example + ") does");
+  }
   return hints;
 }
 
