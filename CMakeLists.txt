@@ -82,6 +82,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS} videoio
 find_package(yaml-cpp REQUIRED)
 # The footage's JPEGs and dockbench's PNGs are read and written with these
 # directly (io/src/image_codecs.h); imgcodecs, in a plugin, has the rest.
+find_package(Threads REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

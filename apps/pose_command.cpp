@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
+#include "dockbench/io/frame_reader.h"
 #include "dockbench/io/json_text.h"
 #include "dockbench/io/layout_io.h"
 #include "dockbench/io/observations_io.h"
@@ -121,13 +122,16 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   // Written as the run goes: a long clip costs time, not memory.
   std::ofstream output(outputs->StagingFile(a.output_path),
                        std::ios::binary | std::ios::trunc);
-  const workflow::CameraFramesRun run = workflow::PoseCameraFrames(
-      *poser,
-      [&](std::string* id, cv::Mat* image, std::string* why) {
+  // The next frame decoded while this one is posed (destroyed before the
+  // source it reads).
+  const io::FrameReader frames =
+      io::ReadAhead([&](std::string* id, cv::Mat* image, std::string* why) {
         return source.Next(id, image, why);
-      },
-      settings, annotated, show_progress ? progress : workflow::FrameProgress{},
-      [&output](const std::string& text) { output << text; });
+      });
+  const workflow::CameraFramesRun run =
+      workflow::PoseCameraFrames(*poser, frames, settings, annotated,
+                                 show_progress ? progress : workflow::FrameProgress{},
+                                 [&output](const std::string& text) { output << text; });
   if (show_progress) *context->err << "\n";
   if (run.replaced_invalid_utf8) NoteReplacedFrameNames(context->err);
   switch (run.status) {

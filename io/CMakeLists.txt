@@ -22,6 +22,7 @@ target_include_directories(dockbench_io PUBLIC
 set_target_properties(dockbench_io PROPERTIES EXPORT_NAME io)
 target_link_libraries(dockbench_io
   PUBLIC dockbench::pose opencv_core yaml-cpp nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+    Threads::Threads
   PRIVATE JPEG::JPEG PNG::PNG $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_io)
 

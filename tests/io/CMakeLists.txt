@@ -1,5 +1,6 @@
 dockbench_test(io_tests
-  SOURCES camera_io_test.cpp image_codecs_test.cpp image_io_test.cpp layout_io_test.cpp
+  SOURCES camera_io_test.cpp frame_reader_test.cpp image_codecs_test.cpp image_io_test.cpp
+          layout_io_test.cpp
           observations_io_test.cpp
           output_set_test.cpp pose_writer_test.cpp
   LIBS dockbench::io dockbench::peer opencv_imgcodecs)

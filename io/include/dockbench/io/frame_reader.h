@@ -20,4 +20,12 @@ using FrameReader =
 // channels); a frame's name is its file name.
 FrameReader ImageFileReader(std::vector<std::string> paths);
 
+// `next` run on a thread of its own, up to `depth` frames ahead, its frames
+// handed out in order: the next frame is decoded while the caller works on
+// this one (on the pool footage, decoding is as long as detection through
+// pose). Nothing else may call `next` meanwhile; the thread stops when the
+// last copy of the returned reader goes, so it must go before what `next`
+// reads from.
+FrameReader ReadAhead(FrameReader next, int depth = 2);
+
 }  // namespace dockbench::io
