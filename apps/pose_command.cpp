@@ -128,10 +128,14 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       io::ReadAhead([&](std::string* id, cv::Mat* image, std::string* why) {
         return source.Next(id, image, why);
       });
-  const workflow::CameraFramesRun run =
-      workflow::PoseCameraFrames(*poser, frames, settings, annotated,
-                                 show_progress ? progress : workflow::FrameProgress{},
-                                 [&output](const std::string& text) { output << text; });
+  // The sequence report's frames in a temporary file: any clip length.
+  lights::SequenceLog sequence;
+  if (settings.keep_sequence && !sequence.Open(&error))
+    throw RunError("--report: " + error);
+  const workflow::CameraFramesRun run = workflow::PoseCameraFrames(
+      *poser, frames, settings, annotated,
+      show_progress ? progress : workflow::FrameProgress{},
+      [&output](const std::string& text) { output << text; }, &sequence);
   if (show_progress) *context->err << "\n";
   if (run.replaced_invalid_utf8) NoteReplacedFrameNames(context->err);
   switch (run.status) {
@@ -149,8 +153,11 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   if (!a.report_dir.empty()) {
     const std::string title =
         "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
+    const lights::SequenceSource frames_logged =
+        [&sequence](const std::function<void(const lights::SequenceFrame&)>& visit,
+                    std::string* why) { return sequence.ForEach(visit, why); };
     if (!lights::FillSequenceReport(outputs->StagingFolder(a.report_dir), title,
-                                    run.sequence, !a.no_plots, &error))
+                                    frames_logged, !a.no_plots, &error))
       throw RunError("--report: " + error);
   }
   outputs->Commit();

@@ -11,6 +11,7 @@ add_library(dockbench_lights
   src/match_stages.cpp
   src/outcome.cpp
   src/second_look.cpp
+  src/sequence_log.cpp
   src/sequence_report.cpp
   src/threshold.cpp
   src/unseen_lights.cpp

@@ -29,24 +29,77 @@ double Quantile(std::vector<double> v, double q) {
 
 // Each frame's number: the integer that ends every name's stem when they all
 // have one and it increases (frame_6201.jpg -> 6201, a video's frame
-// numbers), else its index in the sequence.
-std::vector<long> FrameNumbers(const std::vector<SequenceFrame>& frames) {
-  std::vector<long> numbers;
-  for (const auto& f : frames) {
-    const std::string stem = fs::path(f.name).stem().string();
+// numbers), else its index in the sequence. Fed a name at a time: 8 bytes
+// a frame while the names have numbers, none once one has not.
+class FrameNumbers {
+ public:
+  void Add(const std::string& name) {
+    ++count_;
+    if (!numbered_) return;
+    const std::string stem = fs::path(name).stem().string();
     std::size_t start = stem.size();
     while (start > 0 && std::isdigit(static_cast<unsigned char>(stem[start - 1])))
       --start;
-    if (start == stem.size() || stem.size() - start > 15) break;
+    if (start == stem.size() || stem.size() - start > 15) return Drop();
     const long n = std::stol(stem.substr(start));
-    if (!numbers.empty() && n <= numbers.back()) break;
-    numbers.push_back(n);
+    if (!numbers_.empty() && n <= numbers_.back()) return Drop();
+    numbers_.push_back(n);
   }
-  if (numbers.size() == frames.size()) return numbers;
-  numbers.clear();
-  for (std::size_t k = 0; k < frames.size(); ++k) numbers.push_back(static_cast<long>(k));
-  return numbers;
-}
+  long operator[](std::size_t k) const { return numbered_ ? numbers_[k] : long(k); }
+
+ private:
+  void Drop() {
+    numbered_ = false;
+    numbers_.clear();
+    numbers_.shrink_to_fit();
+  }
+  std::vector<long> numbers_;
+  bool numbered_ = true;
+  std::size_t count_ = 0;
+};
+
+// The summary, a frame at a time: the quantiles need each figure's values
+// (8 bytes a frame each), nothing else is kept.
+class SummaryBuilder {
+ public:
+  void Add(const SequenceFrame& f) {
+    ++s_.frames;
+    ++s_.statuses[FrameStatusName(f.status)];
+    times_.push_back(f.time_ms);
+    if (f.cam_from_station) {
+      ++s_.with_pose;
+      ++s_.lights_used[f.lights];
+      rms_.push_back(f.rms_px);
+      if (previous_) {
+        const Rigid3d& a = *previous_;
+        const Rigid3d& b = *f.cam_from_station;
+        jumps_.push_back((a.Inverse().translation - b.Inverse().translation).norm());
+        turns_.push_back(RotationDistanceRad(a.rotation, b.rotation) * 180.0 / M_PI);
+      }
+    }
+    previous_ = f.cam_from_station;
+  }
+  SequenceSummary Finish() {
+    auto max_of = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    };
+    s_.rms_median_px = Quantile(rms_, 0.5);
+    s_.rms_p90_px = Quantile(rms_, 0.9);
+    s_.jumps = static_cast<int>(jumps_.size());
+    s_.jump_median_mm = Quantile(jumps_, 0.5);
+    s_.jump_max_mm = max_of(jumps_);
+    s_.turn_median_deg = Quantile(turns_, 0.5);
+    s_.turn_max_deg = max_of(turns_);
+    s_.time_median_ms = Quantile(times_, 0.5);
+    s_.time_max_ms = max_of(times_);
+    return s_;
+  }
+
+ private:
+  SequenceSummary s_;
+  std::vector<double> rms_, jumps_, turns_, times_;
+  std::optional<Rigid3d> previous_;
+};
 
 // track.png: the camera's position and the station's angles against frame
 // number, lines broken where a frame has no pose, ambiguous frames ringed.
@@ -90,42 +143,46 @@ SequenceFrame SequenceFrameFrom(const std::string& name, const FrameResult& f) {
 }
 
 SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames) {
-  SequenceSummary s;
-  s.frames = static_cast<int>(frames.size());
-  std::vector<double> rms, jumps, turns, times;
-  const SequenceFrame* previous = nullptr;
-  for (const auto& f : frames) {
-    ++s.statuses[FrameStatusName(f.status)];
-    times.push_back(f.time_ms);
-    if (f.cam_from_station) {
-      ++s.with_pose;
-      ++s.lights_used[f.lights];
-      rms.push_back(f.rms_px);
-      if (previous && previous->cam_from_station) {
-        const Rigid3d& a = *previous->cam_from_station;
-        const Rigid3d& b = *f.cam_from_station;
-        jumps.push_back((a.Inverse().translation - b.Inverse().translation).norm());
-        turns.push_back(RotationDistanceRad(a.rotation, b.rotation) * 180.0 / M_PI);
-      }
-    }
-    previous = &f;
-  }
-  s.rms_median_px = Quantile(rms, 0.5);
-  s.rms_p90_px = Quantile(rms, 0.9);
-  s.jumps = static_cast<int>(jumps.size());
-  s.jump_median_mm = Quantile(jumps, 0.5);
-  s.jump_max_mm = jumps.empty() ? 0.0 : *std::max_element(jumps.begin(), jumps.end());
-  s.turn_median_deg = Quantile(turns, 0.5);
-  s.turn_max_deg = turns.empty() ? 0.0 : *std::max_element(turns.begin(), turns.end());
-  s.time_median_ms = Quantile(times, 0.5);
-  s.time_max_ms = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
-  return s;
+  SummaryBuilder summary;
+  for (const auto& f : frames) summary.Add(f);
+  return summary.Finish();
 }
 
-bool FillSequenceReport(const std::string& dir, const std::string& title,
-                        const std::vector<SequenceFrame>& frames, bool plots,
-                        std::string* error) {
-  const SequenceSummary s = SummariseSequence(frames);
+namespace {
+
+// One track.csv row.
+std::string TrackRow(long number, const SequenceFrame& f) {
+  std::ostringstream csv;
+  csv << number << "," << fs::path(f.name).filename().string() << ","
+      << FrameStatusName(f.status) << "," << TrackingStateName(f.tracking) << ","
+      << f.lights << ",";
+  if (f.cam_from_station) {
+    const Eigen::Vector3d p = f.cam_from_station->Inverse().translation;
+    const YawPitchRollDeg a = YawPitchRollFromRotation(f.cam_from_station->rotation);
+    csv << Fixed(f.rms_px, 3) << "," << Fixed(p.x(), 1) << "," << Fixed(p.y(), 1) << ","
+        << Fixed(p.z(), 1) << "," << Fixed(a.yaw_deg, 2) << "," << Fixed(a.pitch_deg, 2)
+        << "," << Fixed(a.roll_deg, 2);
+  } else {
+    csv << ",,,,,,";
+  }
+  csv << "," << Fixed(f.time_ms, 2) << "\n";
+  return csv.str();
+}
+
+// The row as gnuplot reads it: the empty fields of a frame without a pose
+// as NaN (gnuplot joins a line across a record it skips, and breaks it at a
+// NaN).
+std::string PlotRow(const std::string& row) {
+  std::string out;
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    out += row[k];
+    if (row[k] == ',' && (k + 1 == row.size() || row[k + 1] == ',')) out += "NaN";
+  }
+  return out;
+}
+
+std::string ReportMarkdown(const std::string& title, const SequenceSummary& s,
+                           bool plot) {
   std::ostringstream md;
   md << "# " << title << "\n\n";
   md << "No pose ground truth: judge the track's smoothness, the residuals and the "
@@ -152,54 +209,73 @@ bool FillSequenceReport(const std::string& dir, const std::string& title,
      << s.jumps
      << " pairs); turns: the rotation between them. Time: detection and correspondence, "
         "decoding excluded, one run.\n\n";
-
   md << "track.csv: `frame` is the number the frame's name ends in (its index when "
         "the names have none); camera_position_in_station_*_mm is the JSON's "
         "camera_position_in_station_mm (the camera in the station frame), yaw/pitch/roll "
         "the JSON's yaw_pitch_roll_deg (of R_cam_station, the paper's convention); empty "
         "where a frame has no pose.\n\n";
-  std::ostringstream csv;
-  csv << "frame,name,status,tracking,lights,rms_px,camera_position_in_station_x_mm,"
-         "camera_position_in_station_y_mm,camera_position_in_station_z_mm,yaw_deg,"
-         "pitch_deg,roll_deg,time_ms\n";
-  const std::vector<long> numbers = FrameNumbers(frames);
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    const auto& f = frames[k];
-    csv << numbers[k] << "," << fs::path(f.name).filename().string() << ","
-        << FrameStatusName(f.status) << "," << TrackingStateName(f.tracking) << ","
-        << f.lights << ",";
-    if (f.cam_from_station) {
-      const Eigen::Vector3d p = f.cam_from_station->Inverse().translation;
-      const YawPitchRollDeg a = YawPitchRollFromRotation(f.cam_from_station->rotation);
-      csv << Fixed(f.rms_px, 3) << "," << Fixed(p.x(), 1) << "," << Fixed(p.y(), 1) << ","
-          << Fixed(p.z(), 1) << "," << Fixed(a.yaw_deg, 2) << "," << Fixed(a.pitch_deg, 2)
-          << "," << Fixed(a.roll_deg, 2);
-    } else {
-      csv << ",,,,,,";
-    }
-    csv << "," << Fixed(f.time_ms, 2) << "\n";
-  }
-  const bool plot = plots && s.with_pose > 0 && io::ProgramOnPath("gnuplot");
   if (plot)
     md << "![pose track](track.png)\n\nCamera position in the station frame and the "
           "station's yaw, pitch and roll "
           "against frame number (gaps: no pose; rings: ambiguous frames).\n";
-  std::ofstream(fs::path(dir) / "report.md") << md.str();
-  std::ofstream(fs::path(dir) / "track.csv") << csv.str();
+  return md.str();
+}
+
+}  // namespace
+
+bool FillSequenceReport(const std::string& dir, const std::string& title,
+                        const SequenceSource& frames, bool plots, std::string* error) {
+  // Two passes over the frames: the numbering and the summary, then the rows.
+  FrameNumbers numbers;
+  SummaryBuilder summary;
+  if (!frames(
+          [&](const SequenceFrame& f) {
+            numbers.Add(f.name);
+            summary.Add(f);
+          },
+          error))
+    return false;
+  const SequenceSummary s = summary.Finish();
+  const bool plot = plots && s.with_pose > 0 && io::ProgramOnPath("gnuplot");
+  std::ofstream(fs::path(dir) / "report.md") << ReportMarkdown(title, s, plot);
+  const std::string header =
+      "frame,name,status,tracking,lights,rms_px,camera_position_in_station_x_mm,"
+      "camera_position_in_station_y_mm,camera_position_in_station_z_mm,yaw_deg,"
+      "pitch_deg,roll_deg,time_ms\n";
+  std::ofstream csv(fs::path(dir) / "track.csv");
+  std::ofstream plot_csv;
+  if (plot) plot_csv.open(fs::path(dir) / "track.plot.csv");
+  csv << header;
+  if (plot) plot_csv << header;
+  std::size_t k = 0;
+  if (!frames(
+          [&](const SequenceFrame& f) {
+            const std::string row = TrackRow(numbers[k++], f);
+            csv << row;
+            if (plot) plot_csv << PlotRow(row);
+          },
+          error))
+    return false;
+  csv.close();
   if (!plot) return true;
-  const std::string table = csv.str();
-  std::string plot_csv;  // the empty fields of a frame without a pose as NaN
-  for (std::size_t k = 0; k < table.size(); ++k) {
-    plot_csv += table[k];
-    if (table[k] == ',' && (k + 1 == table.size() || table[k + 1] == ','))
-      plot_csv += "NaN";
-  }
-  std::ofstream(fs::path(dir) / "track.plot.csv") << plot_csv;
+  plot_csv.close();
   std::ofstream(fs::path(dir) / "track.gp") << TrackPlotScript();
   const bool ok = io::RunGnuplot("gnuplot", dir, "track.gp", error);
   fs::remove(fs::path(dir) / "track.gp");
   fs::remove(fs::path(dir) / "track.plot.csv");
   return ok;
+}
+
+bool FillSequenceReport(const std::string& dir, const std::string& title,
+                        const std::vector<SequenceFrame>& frames, bool plots,
+                        std::string* error) {
+  return FillSequenceReport(
+      dir, title,
+      [&frames](const std::function<void(const SequenceFrame&)>& visit, std::string*) {
+        for (const auto& f : frames) visit(f);
+        return true;
+      },
+      plots, error);
 }
 
 }  // namespace dockbench::lights

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "dockbench/lights/sequence_log.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench::lights {
@@ -103,6 +104,59 @@ TEST(SequenceReport, TheTrackIsByFrameNumberWithItsFramesNamed) {
             (std::vector<std::string>{"0", "1", "2", "3", "4", "5"}));
   frames[4].name = "clip/still.jpg";  // no number
   EXPECT_EQ(first_column(frames).back(), "5");
+  std::filesystem::remove_all(dir);
+}
+
+// The frames kept in a temporary file as a run makes them (any clip length)
+// give the same report as the frames in memory, byte for byte, and the file
+// goes with the log.
+TEST(SequenceLog, GivesTheReportOfTheFramesInMemory) {
+  std::vector<SequenceFrame> frames = Track();
+  frames[1].name = "odd, name\nwith a newline.jpg";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dockbench-seqlog-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "memory");
+  std::filesystem::create_directories(dir / "log");
+  std::string error;
+  ASSERT_TRUE(
+      FillSequenceReport((dir / "memory").string(), "clip", frames, false, &error));
+  {
+    SequenceLog log;
+    ASSERT_TRUE(log.Open(&error)) << error;
+    for (const auto& f : frames) ASSERT_TRUE(log.Add(f));
+    EXPECT_EQ(log.frames(), 6);
+    std::vector<SequenceFrame> back;
+    ASSERT_TRUE(log.ForEach([&](const SequenceFrame& f) { back.push_back(f); }, &error));
+    ASSERT_EQ(back.size(), frames.size());
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      EXPECT_EQ(back[k].name, frames[k].name);
+      EXPECT_EQ(back[k].status, frames[k].status);
+      EXPECT_EQ(back[k].cam_from_station.has_value(),
+                frames[k].cam_from_station.has_value());
+      if (frames[k].cam_from_station) {
+        EXPECT_EQ(back[k].cam_from_station->translation,
+                  frames[k].cam_from_station->translation);
+        EXPECT_EQ(back[k].cam_from_station->rotation,
+                  frames[k].cam_from_station->rotation);
+      }
+    }
+    const SequenceSource source = [&log](const auto& visit, std::string* why) {
+      return log.ForEach(visit, why);
+    };
+    ASSERT_TRUE(FillSequenceReport((dir / "log").string(), "clip", source, false, &error))
+        << error;
+    // Frames added after a read-back follow the earlier ones.
+    ASSERT_TRUE(log.Add(frames[0]));
+    int n = 0;
+    ASSERT_TRUE(log.ForEach([&](const SequenceFrame&) { ++n; }, &error));
+    EXPECT_EQ(n, 7);
+  }
+  for (const char* file : {"report.md", "track.csv"}) {
+    std::ifstream a(dir / "memory" / file), b(dir / "log" / file);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+              std::string(std::istreambuf_iterator<char>(b), {}))
+        << file;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -103,7 +103,8 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
 CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                                  const CameraFramesRunSettings& settings,
                                  const AnnotatedFrameSink& annotated,
-                                 const FrameProgress& progress, const TextSink& text) {
+                                 const FrameProgress& progress, const TextSink& text,
+                                 lights::SequenceLog* sequence_log) {
   CameraFramesRun run;
   const CameraModel& camera = poser.camera();
   const Layout& layout = poser.layout();
@@ -157,16 +158,23 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
     return annotated(AnnotatedName(pose.frame, settings.frames_are_files), png, why);
   };
   bool colour_frames = false;
+  const bool to_log = settings.keep_sequence && sequence_log;
   const FramePoseSink watched = [&](const FramePose& pose, const cv::Mat& image,
                                     std::string* why) {
     colour_frames = colour_frames || pose.lights.detection.colour;
+    if (to_log &&
+        !sequence_log->Add(lights::SequenceFrameFrom(pose.frame, pose.lights))) {
+      *why = "--report: the sequence's temporary file could not be written (disk full?)";
+      return false;
+    }
     return on_frame(pose, image, why);
   };
-  const FramesResult frames = PoseFrames(poser, checked, watched, settings.keep_sequence);
+  FramesResult frames =
+      PoseFrames(poser, checked, watched, settings.keep_sequence && !to_log);
   run.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.frames = frames.frames;
-  run.sequence = frames.sequence;
+  run.sequence = std::move(frames.sequence);
   run.hints = Hints(run, poser.options(), layout, colour_frames);
   if (run.status != CameraFramesRunStatus::kOk) return run;  // the wrong camera
   if (frames.status == FramesStatus::kStopped) {

@@ -4,6 +4,7 @@
 // ground truth is judged by these: smoothness, residuals and identity.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,5 +48,14 @@ SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames);
 bool FillSequenceReport(const std::string& dir, const std::string& title,
                         const std::vector<SequenceFrame>& frames, bool plots,
                         std::string* error);
+
+// The frames from a source that hands each to `visit`, in order, each time
+// it is called (twice: a SequenceLog's file, sequence_log.h), false and
+// *error when it cannot: the report of a clip of any length, a few numbers
+// a frame in memory.
+using SequenceSource = std::function<bool(
+    const std::function<void(const SequenceFrame&)>& visit, std::string* error)>;
+bool FillSequenceReport(const std::string& dir, const std::string& title,
+                        const SequenceSource& frames, bool plots, std::string* error);
 
 }  // namespace dockbench::lights

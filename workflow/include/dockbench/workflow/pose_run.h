@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dockbench/io/frame_reader.h"
+#include "dockbench/lights/sequence_log.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/workflow/pose_frames.h"
 
@@ -41,6 +42,8 @@ using AnnotatedFrameSink =
 // frame), for a caller that writes it as it goes: with one, the run's
 // `output` stays empty and the memory flat in the number of frames.
 using TextSink = std::function<void(const std::string& text)>;
+// With keep_sequence and a SequenceLog (opened), the sequence goes into the
+// log, not the run's `sequence`: a few numbers a frame in memory.
 // Frames read so far (from 1), for a progress display.
 using FrameProgress = std::function<void(int frames_read)>;
 
@@ -61,7 +64,7 @@ struct CameraFramesRun {
   // bytes (io/json_text.h).
   bool replaced_invalid_utf8 = false;
   std::map<std::string, int> frames_by_status;  // by printed name
-  std::vector<lights::SequenceFrame> sequence;  // with keep_sequence
+  std::vector<lights::SequenceFrame> sequence;  // with keep_sequence and no log
   double seconds = 0.0;                         // wall time, reading included
   std::vector<double> pipeline_ms;              // per frame read: detection through pose
   // When most frames have no pose or are ambiguous: the documented options
@@ -77,6 +80,7 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                                  const CameraFramesRunSettings& settings,
                                  const AnnotatedFrameSink& annotated = {},
                                  const FrameProgress& progress = {},
-                                 const TextSink& text = {});
+                                 const TextSink& text = {},
+                                 lights::SequenceLog* sequence_log = nullptr);
 
 }  // namespace dockbench::workflow
