@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,26 @@ std::unique_ptr<std::istream> OpenInputFile(const std::string& path, std::string
     return nullptr;
   }
   return in;
+}
+
+std::optional<std::string> MakeTemporaryFile(const std::string& prefix,
+                                             std::string* error) {
+  std::error_code ec;
+  std::string name =
+      (std::filesystem::temp_directory_path(ec) / (prefix + "-XXXXXX")).string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) {
+    if (error) *error = "cannot make a file in the temporary folder (" + name + ")";
+    return std::nullopt;
+  }
+  ::close(fd);
+  return name;
+}
+
+std::string LowerAscii(std::string text) {
+  for (char& c : text)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return text;
 }
 
 std::optional<std::string> ReadTextFile(const std::string& path, std::string* error,

@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>  // IMREAD_UNCHANGED only: no imgcodecs call here
 #include <vector>
 
+#include "dockbench/io/file_util.h"
 #include "dockbench/io/plugin.h"
 #include "image_codecs.h"
 
@@ -25,33 +26,6 @@ namespace {
 
 constexpr const char* kCodecsPlugin = "libdockbench_codecs.so";
 
-enum class Magic { kOther, kJpeg, kPng };
-
-Magic MagicOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char h[8] = {};
-  in.read(reinterpret_cast<char*>(h), sizeof(h));
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (in.gcount() == 8 && std::memcmp(h, kPng, 8) == 0) return Magic::kPng;
-  if (in.gcount() >= 3 && h[0] == 0xFF && h[1] == 0xD8 && h[2] == 0xFF)
-    return Magic::kJpeg;
-  return Magic::kOther;
-}
-
-// The footage's JPEGs and dockbench's PNGs, read as they are, without the
-// plugin (image_codecs.h); false: the plugin's to decode.
-bool ReadDirectly(const std::string& path, int imread_flags, cv::Mat* image) {
-  if (imread_flags != cv::IMREAD_UNCHANGED) return false;
-  switch (MagicOf(path)) {
-    case Magic::kJpeg:
-      return codecs::ReadJpeg(path, image);
-    case Magic::kPng:
-      return codecs::ReadPng(path, image);
-    case Magic::kOther:
-      break;
-  }
-  return false;
-}
 using DecodeFunction = bool (*)(const std::string&, int, cv::Mat*, std::string*);
 using EncodeFunction = bool (*)(const std::string&, const cv::Mat&,
                                 std::vector<unsigned char>*, std::string*);
@@ -115,32 +89,66 @@ std::optional<ImageSize> PnmSize(std::ifstream& in) {
                    static_cast<int>(std::min(values[1], long(1) << 30))};
 }
 
-}  // namespace
+enum class Format { kOther, kJpeg, kPng };
 
-std::optional<ImageSize> ReadImageHeader(const std::string& path) {
+struct Header {
+  Format format = Format::kOther;
+  std::optional<ImageSize> size;  // for PNG, JPEG, BMP, PNM when readable
+};
+
+// One read of the file's first bytes: its format and the size it claims.
+Header ReadHeader(const std::string& path) {
+  Header header;
   std::ifstream in(path, std::ios::binary);
   std::array<unsigned char, 26> h{};
-  if (!in.read(reinterpret_cast<char*>(h.data()), 2)) return std::nullopt;
+  if (!in.read(reinterpret_cast<char*>(h.data()), 2)) return header;
   in.read(reinterpret_cast<char*>(h.data()) + 2, h.size() - 2);
   const auto got = static_cast<std::size_t>(in.gcount()) + 2;
   in.clear();
   static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  if (got >= 24 && std::memcmp(h.data(), kPng, 8) == 0 &&
-      std::memcmp(h.data() + 12, "IHDR", 4) == 0) {
-    const std::uint32_t w = Be32(h.data() + 16), hh = Be32(h.data() + 20);
-    return ImageSize{static_cast<int>(std::min<std::uint32_t>(w, 1u << 30)),
-                     static_cast<int>(std::min<std::uint32_t>(hh, 1u << 30))};
-  }
-  if (h[0] == 0xFF && h[1] == 0xD8) return JpegSize(in);
-  if (got >= 26 && h[0] == 'B' && h[1] == 'M') {
+  if (got >= 8 && std::memcmp(h.data(), kPng, 8) == 0) {
+    header.format = Format::kPng;
+    if (got >= 24 && std::memcmp(h.data() + 12, "IHDR", 4) == 0) {
+      const std::uint32_t w = Be32(h.data() + 16), hh = Be32(h.data() + 20);
+      header.size = ImageSize{static_cast<int>(std::min<std::uint32_t>(w, 1u << 30)),
+                              static_cast<int>(std::min<std::uint32_t>(hh, 1u << 30))};
+    }
+  } else if (h[0] == 0xFF && h[1] == 0xD8) {
+    header.format = Format::kJpeg;
+    header.size = JpegSize(in);
+  } else if (got >= 26 && h[0] == 'B' && h[1] == 'M') {
     const std::int64_t w = static_cast<std::int32_t>(Le32(h.data() + 18));
     const std::int64_t hh =
         static_cast<std::int32_t>(Le32(h.data() + 22));  // negative: top-down
-    return ImageSize{static_cast<int>(std::min<std::int64_t>(std::abs(w), 1 << 30)),
-                     static_cast<int>(std::min<std::int64_t>(std::abs(hh), 1 << 30))};
+    header.size =
+        ImageSize{static_cast<int>(std::min<std::int64_t>(std::abs(w), 1 << 30)),
+                  static_cast<int>(std::min<std::int64_t>(std::abs(hh), 1 << 30))};
+  } else if (h[0] == 'P' && h[1] >= '1' && h[1] <= '6') {
+    header.size = PnmSize(in);
   }
-  if (h[0] == 'P' && h[1] >= '1' && h[1] <= '6') return PnmSize(in);
-  return std::nullopt;
+  return header;
+}
+
+// The footage's JPEGs and dockbench's PNGs, read as they are, without the
+// plugin (image_codecs.h); false: the plugin's to decode.
+bool ReadDirectly(const std::string& path, Format format, int imread_flags,
+                  cv::Mat* image) {
+  if (imread_flags != cv::IMREAD_UNCHANGED) return false;
+  switch (format) {
+    case Format::kJpeg:
+      return codecs::ReadJpeg(path, image);
+    case Format::kPng:
+      return codecs::ReadPng(path, image);
+    case Format::kOther:
+      break;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::optional<ImageSize> ReadImageHeader(const std::string& path) {
+  return ReadHeader(path).size;
 }
 
 std::string ImageSizeProblem(int width_px, int height_px) {
@@ -168,12 +176,14 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
   if (static_cast<std::uint64_t>(st.st_size) > kMaxImageFileBytes)
     return fail("larger than the " + std::to_string(kMaxImageFileBytes >> 20) +
                 " MiB an image file may have");
-  if (const auto size = ReadImageHeader(path)) {
-    const std::string why = ImageSizeProblem(size->width_px, size->height_px);
+  const Header header = ReadHeader(path);
+  if (header.size) {
+    const std::string why =
+        ImageSizeProblem(header.size->width_px, header.size->height_px);
     if (!why.empty()) return fail("not decoded: " + why);
   }
   cv::Mat image;
-  if (!ReadDirectly(path, imread_flags, &image)) {
+  if (!ReadDirectly(path, header.format, imread_flags, &image)) {
     std::string why_not;
     const auto decode = reinterpret_cast<DecodeFunction>(
         PluginSymbol(kCodecsPlugin, "DockbenchDecodeImage", &why_not));
@@ -191,10 +201,7 @@ cv::Mat ReadImageFile(const std::string& path, int imread_flags, std::string* er
 
 bool EncodeImage(const std::string& extension, const cv::Mat& image,
                  std::vector<unsigned char>* bytes, std::string* error) {
-  std::string lower = extension;
-  for (char& c : lower)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (lower == ".png" && codecs::EncodePng(image, bytes)) return true;
+  if (LowerAscii(extension) == ".png" && codecs::EncodePng(image, bytes)) return true;
   std::string why;
   const auto encode = reinterpret_cast<EncodeFunction>(
       PluginSymbol(kCodecsPlugin, "DockbenchEncodeImage", &why));
@@ -260,8 +267,7 @@ std::vector<std::string> ListImages(const std::string& folder_or_glob) {
       const fs::directory_entry& e = *it;
       std::error_code type_ec;
       if (e.is_directory(type_ec) && !type_ec) continue;
-      std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      const std::string ext = LowerAscii(e.path().extension().string());
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" ||
           ext == ".tif" || ext == ".tiff" || ext == ".pgm" || ext == ".ppm")
         out.push_back(e.path().string());

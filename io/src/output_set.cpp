@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "dockbench/io/file_util.h"
+
 namespace dockbench::io {
 namespace {
 
@@ -294,24 +296,33 @@ bool OutputSet::StageFile(const std::string& path, const std::string& contents,
     o->special = true;
     return true;
   }
-  const fs::path tmp =
-      SiblingName(*dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      if (error) *error = path + ": cannot write in " + dest->parent_path().string();
-      return false;
-    }
-    o->staged = tmp.string();
-    out << contents;
-    out.flush();
-    if (!out) {
-      if (error) *error = path + ": write failed (disk full?)";
-      write_failed_ = true;
-      return false;
-    }
+  const auto staged = StageBeside(o, *dest, path, error);
+  if (!staged) return false;
+  std::ofstream out(*staged, std::ios::binary | std::ios::trunc);
+  out << contents;
+  out.flush();
+  if (!out) {
+    if (error) *error = path + ": write failed (disk full?)";
+    write_failed_ = true;
+    return false;
   }
   return true;
+}
+
+// The hidden file beside a file output's destination that Commit moves into
+// place, made empty.
+std::optional<std::string> OutputSet::StageBeside(Entry* o, const fs::path& dest,
+                                                  const std::string& path,
+                                                  std::string* error) {
+  const fs::path tmp =
+      SiblingName(dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    if (error) *error = path + ": cannot write in " + dest.parent_path().string();
+    return std::nullopt;
+  }
+  o->staged = tmp.string();
+  return o->staged;
 }
 
 std::optional<std::string> OutputSet::StagingFile(const std::string& path,
@@ -326,30 +337,19 @@ std::optional<std::string> OutputSet::StagingFile(const std::string& path,
   }
   if (o->to_stdout || IsSpecial(*dest)) {
     if (o->spool.empty()) {
-      std::error_code ec;
-      std::string name =
-          (fs::temp_directory_path(ec) / "dockbench-spool-XXXXXX").string();
-      const int fd = ::mkstemp(name.data());
-      if (fd < 0) {
-        if (error) *error = path + ": cannot make a spool file in the temporary folder";
+      std::string why;
+      const auto spool = MakeTemporaryFile("dockbench-spool", &why);
+      if (!spool) {
+        if (error) *error = path + ": no spool file: " + why;
         return std::nullopt;
       }
-      ::close(fd);
-      o->spool = name;
+      o->spool = *spool;
     }
     o->staged.clear();
     o->special = true;
     return o->spool;
   }
-  const fs::path tmp =
-      SiblingName(*dest, static_cast<std::size_t>(o - outputs_.data()), ".tmp");
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    if (error) *error = path + ": cannot write in " + dest->parent_path().string();
-    return std::nullopt;
-  }
-  o->staged = tmp.string();
-  return o->staged;
+  return StageBeside(o, *dest, path, error);
 }
 
 std::optional<std::string> OutputSet::StagingFolder(const std::string& path,

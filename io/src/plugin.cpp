@@ -32,32 +32,34 @@ std::vector<std::string> PluginFolders() {
 }
 
 void* PluginSymbol(const std::string& file_name, const char* symbol, std::string* error) {
-  static std::mutex mutex;
-  static std::map<std::string, void*> loaded;  // file name -> handle (nullptr: failed)
-  static std::map<std::string, std::string> why_not;
-  std::lock_guard<std::mutex> lock(mutex);
-  if (!loaded.count(file_name)) {
-    void* handle = nullptr;
+  struct Plugin {
+    void* handle = nullptr;  // nullptr: not loaded, `why` says why
     std::string why;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Plugin> plugins;  // by file name, loaded once
+  std::lock_guard<std::mutex> lock(mutex);
+  auto [it, first] = plugins.try_emplace(file_name);
+  Plugin& plugin = it->second;
+  if (first) {
+    std::string looked_in;
     for (const auto& folder : PluginFolders()) {
       const fs::path path = fs::path(folder) / file_name;
+      looked_in += (looked_in.empty() ? "" : ", ") + folder;
       std::error_code ec;
       if (!fs::is_regular_file(path, ec)) continue;
-      handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (handle) break;
-      why = path.string() + ": " + ::dlerror();
+      plugin.handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (plugin.handle) break;
+      plugin.why = path.string() + ": " + ::dlerror();
     }
-    if (!handle && why.empty())
-      why = "not found (looked in " + PluginFolders().front() +
-            " and beside the program; DOCKBENCH_PLUGIN_DIR names another folder)";
-    loaded[file_name] = handle;
-    why_not[file_name] = why;
+    if (!plugin.handle && plugin.why.empty())
+      plugin.why =
+          "not found in " + looked_in + " (DOCKBENCH_PLUGIN_DIR names another folder)";
   }
-  void* handle = loaded[file_name];
-  void* found = handle ? ::dlsym(handle, symbol) : nullptr;
+  void* found = plugin.handle ? ::dlsym(plugin.handle, symbol) : nullptr;
   if (!found && error)
     *error = file_name + ": " +
-             (handle ? std::string("no ") + symbol + " in it" : why_not[file_name]);
+             (plugin.handle ? std::string("no ") + symbol + " in it" : plugin.why);
   return found;
 }
 

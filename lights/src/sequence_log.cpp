@@ -1,10 +1,8 @@
 #include "dockbench/lights/sequence_log.h"
 
-#include <unistd.h>
+#include <cstdint>
 
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
+#include "dockbench/io/file_util.h"
 
 namespace dockbench::lights {
 namespace {
@@ -26,16 +24,17 @@ SequenceLog::~SequenceLog() {
 }
 
 bool SequenceLog::Open(std::string* error) {
-  std::error_code ec;
-  std::string name =
-      (std::filesystem::temp_directory_path(ec) / "dockbench-sequence-XXXXXX").string();
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0 || !(file_ = ::fdopen(fd, "w+b"))) {
-    if (fd >= 0) ::close(fd);
-    if (error) *error = "cannot make a temporary file for the sequence report";
+  std::string why;
+  const auto path = io::MakeTemporaryFile("dockbench-sequence", &why);
+  if (!path || !(file_ = std::fopen(path->c_str(), "w+b"))) {
+    if (path) {
+      why = *path + ": cannot open";
+      std::remove(path->c_str());
+    }
+    if (error) *error = "no temporary file for the sequence report: " + why;
     return false;
   }
-  path_ = name;
+  path_ = *path;
   return true;
 }
 

@@ -25,6 +25,15 @@ std::optional<std::string> ReadTextFile(const std::string& path, std::string* er
 // missing, a folder, not a regular file, or cannot be opened.
 std::unique_ptr<std::istream> OpenInputFile(const std::string& path, std::string* error);
 
+// A new empty file of dockbench's in the temporary folder ($TMPDIR), named
+// from `prefix` ("dockbench-spool"); nullopt and *error when it cannot be
+// made. The caller removes it.
+std::optional<std::string> MakeTemporaryFile(const std::string& prefix,
+                                             std::string* error);
+
+// ASCII letters lowered (file extensions, CSV headers).
+std::string LowerAscii(std::string text);
+
 // One output written under the rules of OutputSet (output_set.h): staged
 // beside path, then renamed over it, so readers never see a half-written
 // file and a failed run leaves the old file (or none) behind. Commands with

@@ -104,6 +104,8 @@ class OutputSet {
     bool committed = false;
   };
   Entry* Find(const std::string& path, bool folder, std::string* error);
+  std::optional<std::string> StageBeside(Entry* o, const std::filesystem::path& dest,
+                                         const std::string& path, std::string* error);
   static bool WriteContents(const Entry& o, std::ostream* out);
   static void RemoveSpool(Entry* o);
   std::optional<std::filesystem::path> DestinationOf(const Entry& o, std::string* error);
