@@ -48,12 +48,6 @@ bool ParseInt(const std::string& s, int* v) {
   return true;
 }
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
 // A line longer than this is refused (a CSV row is a few dozen bytes; a JSON
 // line one frame), so that a file without newlines cannot fill the memory.
 constexpr std::size_t kMaxLineBytes = 16u << 20;
@@ -91,7 +85,8 @@ ObservationStream::ObservationStream(std::unique_ptr<std::istream> in, Format fo
 std::unique_ptr<ObservationStream> ObservationStream::Open(const std::string& path,
                                                            std::string* error) {
   const auto dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? "" : Lower(path.substr(dot + 1));
+  const std::string ext =
+      dot == std::string::npos ? "" : LowerAscii(path.substr(dot + 1));
   Format format;
   if (ext == "csv") {
     format = Format::kCsv;
@@ -119,40 +114,30 @@ bool ObservationStream::ReadLine(std::string* line, std::string* why) {
     }
     line->push_back(static_cast<char>(c));
   }
-  if (!any) {
-    ended_ = true;
-    return false;
-  }
+  if (!any) return false;
   ++line_no_;
   return true;
 }
 
-// A new frame: refused when it was read before, after another frame.
-bool ObservationStream::Begin(const std::string& frame_id, std::string* why) {
-  if (!current_.empty() || frames_read_ > 0) {
-    const std::uint64_t h = FrameHash(current_);
-    seen_recent_.insert(h);
-    if (seen_recent_.size() >= kRecentFrames) {
-      std::vector<std::uint64_t> merged(seen_recent_.begin(), seen_recent_.end());
-      std::sort(merged.begin(), merged.end());
-      std::vector<std::uint64_t> all;
-      all.reserve(seen_sorted_.size() + merged.size());
-      std::merge(seen_sorted_.begin(), seen_sorted_.end(), merged.begin(), merged.end(),
-                 std::back_inserter(all));
-      seen_sorted_.swap(all);
-      seen_recent_.clear();
-    }
-  }
+bool ObservationStream::Seen(const std::string& frame_id) const {
   const std::uint64_t h = FrameHash(frame_id);
-  if (seen_recent_.count(h) ||
-      std::binary_search(seen_sorted_.begin(), seen_sorted_.end(), h)) {
-    *why = "frame '" + frame_id +
-           "' appears again after other frames (a frame's rows must be together)";
-    return false;
-  }
-  current_ = frame_id;
-  ids_.clear();
-  return true;
+  return seen_recent_.count(h) ||
+         std::binary_search(seen_sorted_.begin(), seen_sorted_.end(), h);
+}
+
+// A finished frame's id, kept as its hash; the recent ones are merged into
+// the sorted list a few thousand at a time.
+void ObservationStream::Remember(const std::string& frame_id) {
+  seen_recent_.insert(FrameHash(frame_id));
+  if (seen_recent_.size() < kRecentFrames) return;
+  std::vector<std::uint64_t> recent(seen_recent_.begin(), seen_recent_.end());
+  std::sort(recent.begin(), recent.end());
+  std::vector<std::uint64_t> all;
+  all.reserve(seen_sorted_.size() + recent.size());
+  std::merge(seen_sorted_.begin(), seen_sorted_.end(), recent.begin(), recent.end(),
+             std::back_inserter(all));
+  seen_sorted_.swap(all);
+  seen_recent_.clear();
 }
 
 bool ObservationStream::Add(FrameObservation* f, int id, const Eigen::Vector2d& px,
@@ -171,10 +156,15 @@ bool ObservationStream::Add(FrameObservation* f, int id, const Eigen::Vector2d& 
   return true;
 }
 
+bool ObservationStream::ReadRecord(Record* record, std::string* why) {
+  record->pixels.clear();
+  return format_ == Format::kCsv ? ReadCsvRecord(record, why)
+                                 : ReadJsonRecord(record, why);
+}
+
 // The next data row (the header read first); false at the end or, with
 // *why, on a bad row.
-bool ObservationStream::ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d* px,
-                                   std::string* why) {
+bool ObservationStream::ReadCsvRecord(Record* record, std::string* why) {
   std::string line;
   while (ReadLine(&line, why)) {
     const std::string t = Trim(line);
@@ -182,7 +172,7 @@ bool ObservationStream::ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d*
     const auto cells = SplitCsvLine(t);
     if (col_frame_ < 0) {
       for (std::size_t i = 0; i < cells.size(); ++i) {
-        const std::string c = Lower(cells[i]);
+        const std::string c = LowerAscii(cells[i]);
         if (c == "frame" || c == "frame_id") col_frame_ = static_cast<int>(i);
         if (c == "id" || c == "landmark" || c == "landmark_id")
           col_id_ = static_cast<int>(i);
@@ -201,10 +191,11 @@ bool ObservationStream::ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d*
              std::to_string(cells.size());
       return false;
     }
+    int id = 0;
     double u = 0.0, v = 0.0;
     if (cells[col_frame_].empty()) {
       *why = "column 'frame': empty";
-    } else if (!ParseInt(cells[col_id_], id)) {
+    } else if (!ParseInt(cells[col_id_], &id)) {
       *why = "column 'id': not an integer: '" + cells[col_id_] + "'";
     } else if (!ParseDouble(cells[col_u_], &u)) {
       *why = "column 'u': not a number: '" + cells[col_u_] + "'";
@@ -216,106 +207,84 @@ bool ObservationStream::ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d*
       *why = "columns 'u', 'v': beyond 1e7 px";
     }
     if (!why->empty()) return false;
-    *frame = cells[col_frame_];
-    *px = {u, v};
+    record->frame = cells[col_frame_];
+    record->pixels.emplace_back(id, Eigen::Vector2d(u, v));
     return true;
   }
   return false;
 }
 
-bool ObservationStream::NextCsv(FrameObservation* f, std::string* why) {
-  if (!has_pending_) {
-    if (!ReadCsvRow(&pending_frame_, &pending_id_, &pending_px_, why)) return false;
-    has_pending_ = true;
+// The next non-blank line; false at the end or, with *why, on a bad line.
+bool ObservationStream::ReadJsonRecord(Record* record, std::string* why) {
+  std::string line;
+  do {
+    if (!ReadLine(&line, why)) return false;
+  } while (Trim(line).empty());
+  std::string duplicate;
+  const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
+  if (!duplicate.empty()) {
+    *why = "key '" + duplicate + "' given twice in one object";
+  } else if (j.is_discarded()) {
+    *why = "malformed JSON";
+  } else if (!j.is_object()) {
+    *why = "expected a JSON object per line";
+  } else if (!j.contains("frame")) {
+    *why = "field 'frame': missing";
+  } else if (!j["frame"].is_string() && !j["frame"].is_number_integer()) {
+    *why = "field 'frame': expected a string or an integer";
+  } else if (!j.contains("pixels") || !j["pixels"].is_object()) {
+    *why = "field 'pixels': expected an object {\"<id>\": [u, v]}";
+  } else if (j["pixels"].empty()) {
+    *why = "field 'pixels': empty";
   }
-  *f = {pending_frame_, {}, {}};
-  const int first_line = line_no_;
-  if (!Begin(pending_frame_, why)) {
-    line_no_ = first_line;
-    return false;
-  }
-  if (!Add(f, pending_id_, pending_px_, why)) return false;
-  has_pending_ = false;
-  std::string frame;
-  int id;
-  Eigen::Vector2d px;
-  while (ReadCsvRow(&frame, &id, &px, why)) {
-    if (frame != f->frame_id) {
-      pending_frame_ = frame;
-      pending_id_ = id;
-      pending_px_ = px;
-      has_pending_ = true;
-      return true;
+  if (!why->empty()) return false;
+  record->frame = j["frame"].is_string() ? j["frame"].get<std::string>()
+                                         : std::to_string(j["frame"].get<long long>());
+  for (const auto& [key, value] : j["pixels"].items()) {
+    int id;
+    if (!ParseInt(key, &id)) {
+      *why = "field 'pixels': key '" + key + "' is not an integer id";
+      return false;
     }
-    if (!Add(f, id, px, why)) return false;
+    if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
+        !value[1].is_number()) {
+      *why = "field 'pixels." + key + "': expected [u, v]";
+      return false;
+    }
+    const double u = value[0].get<double>(), v = value[1].get<double>();
+    if (!std::isfinite(u) || !std::isfinite(v)) {
+      *why = "field 'pixels." + key + "': not finite";
+      return false;
+    }
+    if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) {
+      *why = "field 'pixels." + key + "': beyond 1e7 px";
+      return false;
+    }
+    record->pixels.emplace_back(id, Eigen::Vector2d(u, v));
   }
-  return why->empty();
+  return true;
 }
 
-bool ObservationStream::NextJson(FrameObservation* f, std::string* why) {
-  // Consecutive lines of one frame are one frame: read one line ahead.
-  std::string line;
-  bool have = false;
+// The records of one frame, up to the first of the next (kept as pending).
+bool ObservationStream::NextFrame(FrameObservation* f, std::string* why) {
+  if (!has_pending_ && !ReadRecord(&pending_, why)) return false;
+  has_pending_ = false;
+  if (Seen(pending_.frame)) {
+    *why = "frame '" + pending_.frame +
+           "' appears again after other frames (a frame's rows must be together)";
+    return false;
+  }
+  *f = {pending_.frame, {}, {}};
+  ids_.clear();
+  Record record = std::move(pending_);
   while (true) {
-    if (has_pending_) {
-      line = pending_frame_;  // the line read ahead
-      has_pending_ = false;
-    } else if (!ReadLine(&line, why)) {
-      return have && why->empty();
-    }
-    if (Trim(line).empty()) continue;
-    std::string duplicate;
-    const nlohmann::json j = json_util::ParseRejectingDuplicateKeys(line, &duplicate);
-    if (!duplicate.empty()) {
-      *why = "key '" + duplicate + "' given twice in one object";
-    } else if (j.is_discarded()) {
-      *why = "malformed JSON";
-    } else if (!j.is_object()) {
-      *why = "expected a JSON object per line";
-    } else if (!j.contains("frame")) {
-      *why = "field 'frame': missing";
-    } else if (!j["frame"].is_string() && !j["frame"].is_number_integer()) {
-      *why = "field 'frame': expected a string or an integer";
-    } else if (!j.contains("pixels") || !j["pixels"].is_object()) {
-      *why = "field 'pixels': expected an object {\"<id>\": [u, v]}";
-    } else if (j["pixels"].empty()) {
-      *why = "field 'pixels': empty";
-    }
-    if (!why->empty()) return false;
-    const std::string frame = j["frame"].is_string()
-                                  ? j["frame"].get<std::string>()
-                                  : std::to_string(j["frame"].get<long long>());
-    if (have && frame != f->frame_id) {
-      pending_frame_ = line;  // the next frame's first line, read again
+    for (const auto& [id, px] : record.pixels)
+      if (!Add(f, id, px, why)) return false;
+    if (!ReadRecord(&record, why)) return why->empty();
+    if (record.frame != f->frame_id) {
+      pending_ = std::move(record);
       has_pending_ = true;
       return true;
-    }
-    if (!have) {
-      *f = {frame, {}, {}};
-      if (!Begin(frame, why)) return false;
-      have = true;
-    }
-    for (const auto& [key, value] : j["pixels"].items()) {
-      int id;
-      if (!ParseInt(key, &id)) {
-        *why = "field 'pixels': key '" + key + "' is not an integer id";
-        return false;
-      }
-      if (!value.is_array() || value.size() != 2 || !value[0].is_number() ||
-          !value[1].is_number()) {
-        *why = "field 'pixels." + key + "': expected [u, v]";
-        return false;
-      }
-      const double u = value[0].get<double>(), v = value[1].get<double>();
-      if (!std::isfinite(u) || !std::isfinite(v)) {
-        *why = "field 'pixels." + key + "': not finite";
-        return false;
-      }
-      if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) {
-        *why = "field 'pixels." + key + "': beyond 1e7 px";
-        return false;
-      }
-      if (!Add(f, id, {u, v}, why)) return false;
     }
   }
 }
@@ -323,15 +292,13 @@ bool ObservationStream::NextJson(FrameObservation* f, std::string* why) {
 bool ObservationStream::Next(FrameObservation* frame, std::string* error) {
   error->clear();
   std::string why;
-  const bool got =
-      !ended_ || has_pending_
-          ? (format_ == Format::kCsv ? NextCsv(frame, &why) : NextJson(frame, &why))
-          : false;
+  const bool got = NextFrame(frame, &why);
   if (!why.empty()) {
     *error = source_ + ":" + std::to_string(line_no_) + ": " + why;
     return false;
   }
   if (got) {
+    Remember(frame->frame_id);
     ++frames_read_;
     return true;
   }

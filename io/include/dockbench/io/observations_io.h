@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace dockbench::io {
@@ -45,31 +46,36 @@ class ObservationStream {
   int frames_read() const { return frames_read_; }
 
  private:
-  bool ReadCsvRow(std::string* frame, int* id, Eigen::Vector2d* px, std::string* why);
-  bool NextCsv(FrameObservation* frame, std::string* error);
-  bool NextJson(FrameObservation* frame, std::string* error);
+  // One CSV row or one JSON line: a frame's id and the pixels it gives;
+  // consecutive records of one frame are that frame.
+  struct Record {
+    std::string frame;
+    std::vector<std::pair<int, Eigen::Vector2d>> pixels;
+  };
   bool ReadLine(std::string* line, std::string* why);
-  bool Begin(const std::string& frame_id, std::string* why);
+  bool ReadRecord(Record* record, std::string* why);
+  bool ReadCsvRecord(Record* record, std::string* why);
+  bool ReadJsonRecord(Record* record, std::string* why);
+  bool NextFrame(FrameObservation* frame, std::string* why);
   bool Add(FrameObservation* frame, int id, const Eigen::Vector2d& px, std::string* why);
+  bool Seen(const std::string& frame_id) const;
+  void Remember(const std::string& frame_id);
 
   std::unique_ptr<std::istream> in_;
   Format format_;
   std::string source_;
   int line_no_ = 0, frames_read_ = 0;
-  bool ended_ = false;
-  // CSV: the header's columns, and a row read ahead (the next frame's first).
+  // CSV: the header's columns.
   int col_frame_ = -1, col_id_ = -1, col_u_ = -1, col_v_ = -1;
   std::size_t num_cols_ = 0;
+  // The record read ahead: the next frame's first.
   bool has_pending_ = false;
-  std::string pending_frame_;
-  int pending_id_ = 0, pending_line_ = 0;
-  Eigen::Vector2d pending_px_;
+  Record pending_;
   // The current frame's ids, and every finished frame's id (its 64-bit
   // hash: 8 bytes a frame) to refuse a frame named again.
   std::unordered_set<int> ids_;
   std::vector<std::uint64_t> seen_sorted_;
   std::unordered_set<std::uint64_t> seen_recent_;
-  std::string current_;
 };
 
 // Format by extension: .csv, or .jsonl / .ndjson / .json (JSON lines).
