@@ -50,12 +50,18 @@ void CommandOutputs::Fail(const std::string& error) const {
   throw InputError(error);
 }
 
-std::string CommandOutputs::StagingFile(const std::string& path) {
+std::ofstream CommandOutputs::StagingStream(const std::string& path) {
   std::string error;
   if (path.empty() && !stdout_claimed_) File("-", "the output");
   const auto file = set_.StagingFile(path.empty() ? "-" : path, &error);
   if (!file) Fail(error);
-  return *file;
+  return std::ofstream(*file, std::ios::binary | std::ios::trunc);
+}
+
+void CommandOutputs::CloseStream(std::ofstream* stream, const std::string& path) {
+  stream->close();
+  if (!*stream)
+    throw RunError((path.empty() ? "-" : path) + ": write failed (disk full?)");
 }
 
 std::string CommandOutputs::StagingFolder(const std::string& path) {

@@ -3,6 +3,7 @@
 // before the command reads anything; committed all together at its end.
 #pragma once
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,12 @@ class CommandOutputs {
   // Where a command's human notes ("wrote cam.yaml") go: the standard error
   // when an output is on the standard output, so as not to mix into it.
   std::ostream& Notes() const;
-  // A file to write a declared file output into as the run goes (an output
-  // too long to hold in memory); "-" or "": the standard output's spool.
-  std::string StagingFile(const std::string& path);
+  // A stream to write a declared file output into as the run goes (an
+  // output too long to hold in memory); "-" or "": the standard output's
+  // spool. Close it with CloseStream before Commit.
+  std::ofstream StagingStream(const std::string& path);
+  // RunError naming the output when its writes failed (a full disk).
+  static void CloseStream(std::ofstream* stream, const std::string& path);
   // A declared folder output's staging folder (InputError if it cannot be made).
   std::string StagingFolder(const std::string& path);
   // Writes the standard output and devices, then moves everything into place;

@@ -120,8 +120,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                   << std::flush;
   };
   // Written as the run goes: a long clip costs time, not memory.
-  std::ofstream output(outputs->StagingFile(a.output_path),
-                       std::ios::binary | std::ios::trunc);
+  std::ofstream output = outputs->StagingStream(a.output_path);
   // The next frame decoded while this one is posed (destroyed before the
   // source it reads).
   const io::FrameReader frames =
@@ -148,8 +147,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
       throw InputError((a.video_path.empty() ? a.images_path : a.video_path) +
                        ": no frame could be read (not a video OpenCV can decode?)");
   }
-  output.close();
-  if (!output) throw RunError(a.output_path + ": write failed (disk full?)");
+  CommandOutputs::CloseStream(&output, a.output_path);
   if (!a.report_dir.empty()) {
     const std::string title =
         "Pose track: " + (a.video_path.empty() ? a.images_path : a.video_path);
@@ -212,8 +210,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   // costs time, not memory (docs/benchmarks.md, "Memory").
   const auto stream = io::ObservationStream::Open(a.pixels_path, &error);
   if (!stream) throw InputError(error);
-  const std::string staged = outputs.StagingFile(a.output_path);
-  std::ofstream out(staged, std::ios::binary | std::ios::trunc);
+  std::ofstream out = outputs.StagingStream(a.output_path);
   if (format == "csv") out << io::PoseCsvHeader();
   JsonLine json_line{context->err};
   io::FrameObservation frame;
@@ -227,8 +224,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
         << "\n";
   }
   if (!error.empty()) throw InputError(error);
-  out.close();
-  if (!out) throw RunError(a.output_path + ": write failed (disk full?)");
+  CommandOutputs::CloseStream(&out, a.output_path);
   outputs.Commit();
 }
 

@@ -36,6 +36,7 @@ std::string WrongCamera(const std::string& frame, const cv::Mat& image,
 // The smallest rotation among the layout's symmetric relabelings (the
 // attributes matching too), 360 when it has none.
 double SmallestRelabelingDeg(const Layout& layout) {
+  // The matcher's tolerance (lights/src/match.cpp): the relabelings it finds.
   const SymmetryReport symmetry = FindLayoutSymmetries(layout, 0.01);
   double smallest = 360.0;
   for (const auto& s : symmetry.symmetries)
@@ -72,28 +73,29 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
   const bool mostly_ambiguous = 2 * (count(lights::FrameStatus::kAmbiguous) +
                                      count(lights::FrameStatus::kUnseenLights)) >
                                 frames;
+  if (!mostly_ambiguous) return hints;
   // A prior decides between relabelings that far apart when its sigma is at
   // most about a fifth of their angle: on the paper's ring (45 deg apart) 20
   // deg left all 150 rendered frames ambiguous and 10 solved them all; the
   // pool's station (90 deg) is solved with 20.
-  const double sigma_deg = std::floor(SmallestRelabelingDeg(layout) / 4.5 + 1e-9);
+  const double relabeling_deg = SmallestRelabelingDeg(layout);
+  const double sigma_deg = std::floor(relabeling_deg / 4.5 + 1e-9);
   const std::string example =
       "0,0," + std::to_string(static_cast<int>(std::clamp(sigma_deg, 1.0, 20.0)));
-  if (mostly_ambiguous && !o.attitude_prior)
+  if (!o.attitude_prior) {
     hints.push_back("--attitude-prior PITCH,ROLL,SIGMA (e.g. " + example +
                     ") when the station hangs upright: it decides among the layout's "
                     "symmetric relabelings (docs/layout.md)");
-  if (mostly_ambiguous && o.attitude_prior && o.attitude_prior->sigma_deg > sigma_deg &&
-      sigma_deg >= 1.0) {
+  } else if (o.attitude_prior->sigma_deg > sigma_deg && sigma_deg >= 1.0) {
     std::ostringstream given;
     given << o.attitude_prior->sigma_deg;
-    hints.push_back(
-        "--attitude-prior ...," + given.str() +
-        ": a sigma that wide does not decide between this layout's "
-        "relabelings, " +
-        std::to_string(static_cast<int>(std::lround(SmallestRelabelingDeg(layout)))) +
-        " deg apart; a sigma of at most " + std::to_string(static_cast<int>(sigma_deg)) +
-        " deg (e.g. " + example + ") does");
+    hints.push_back("--attitude-prior ...," + given.str() +
+                    ": a sigma that wide does not decide between this layout's "
+                    "relabelings, " +
+                    std::to_string(static_cast<int>(std::lround(relabeling_deg))) +
+                    " deg apart; a sigma of at most " +
+                    std::to_string(static_cast<int>(sigma_deg)) + " deg (e.g. " +
+                    example + ") does");
   }
   return hints;
 }
