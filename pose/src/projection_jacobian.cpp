@@ -1,8 +1,8 @@
-#include "projection_jacobian.h"
+#include "dockbench/pose/projection_jacobian.h"
 
 #include <ceres/jet.h>
 
-namespace dockbench::internal {
+namespace dockbench {
 namespace {
 
 bool ByAutodiff(const CameraModel& camera, const Eigen::Vector3d& point_in_cam,
@@ -59,4 +59,4 @@ bool ProjectWithJacobian(const CameraModel& camera, const Eigen::Vector3d& point
   return true;
 }
 
-}  // namespace dockbench::internal
+}  // namespace dockbench

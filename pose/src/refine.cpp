@@ -15,8 +15,8 @@
 #include <limits>
 
 #include "dockbench/pose/ceres_termination.h"
+#include "dockbench/pose/projection_jacobian.h"
 #include "dockbench/pose/solver_tolerances.h"
-#include "projection_jacobian.h"
 #include "residuals.h"
 
 namespace dockbench {
@@ -24,7 +24,6 @@ namespace {
 
 using internal::AttitudePriorResidual;
 using internal::PointResidual;
-using internal::ProjectWithJacobian;
 
 struct Problem {
   std::vector<PointResidual> points;

@@ -1,7 +1,7 @@
-// The refinement's projection derivative (pose/src/projection_jacobian.h)
+// The refinement's projection derivative (dockbench/pose/projection_jacobian.h)
 // against autodiff of ProjectPoint, for every camera model the refinement
 // meets: the closed form where there is one, the autodiff fallback elsewhere.
-#include "projection_jacobian.h"
+#include "dockbench/pose/projection_jacobian.h"
 
 #include <gtest/gtest.h>
 
@@ -77,7 +77,7 @@ TEST(ProjectionJacobian, MatchesAutodiffOfProjectPoint) {
       Eigen::Vector2d pixel;
       Eigen::Matrix<double, 2, 3> d_pixel;
       const bool projects = ProjectPoint(camera, Xj, reference);
-      ASSERT_EQ(internal::ProjectWithJacobian(camera, X, &pixel, &d_pixel), projects)
+      ASSERT_EQ(ProjectWithJacobian(camera, X, &pixel, &d_pixel), projects)
           << name << " at " << X.transpose();
       if (!projects) continue;
       ++compared;
@@ -99,7 +99,7 @@ TEST(ProjectionJacobian, BehindTheCameraIsRefusedAndLeavesTheOutputs) {
     Eigen::Matrix<double, 2, 3> d_pixel = Eigen::Matrix<double, 2, 3>::Constant(3.0);
     for (const Eigen::Vector3d& X :
          {Eigen::Vector3d(10, 20, -1000), Eigen::Vector3d(1, 1, 0)}) {
-      EXPECT_FALSE(internal::ProjectWithJacobian(camera, X, &pixel, &d_pixel)) << name;
+      EXPECT_FALSE(ProjectWithJacobian(camera, X, &pixel, &d_pixel)) << name;
       EXPECT_EQ(pixel, Eigen::Vector2d(7.0, 8.0)) << name;
       EXPECT_TRUE((d_pixel.array() == 3.0).all()) << name;
     }

@@ -1,12 +1,12 @@
-// A camera-frame point's pixel with its derivative in the point (private: the
-// pose refinement's Jacobian is built from it).
+// A camera-frame point's pixel with its derivative in the point: the pose
+// refinement's Jacobian and the tracker's measurement model are built from it.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "dockbench/pose/camera.h"
 
-namespace dockbench::internal {
+namespace dockbench {
 
 // The pixel of point_in_cam (mm) and d pixel / d point_in_cam. False where
 // ProjectPoint is false (behind the camera, or no path through the port);
@@ -16,4 +16,4 @@ namespace dockbench::internal {
 bool ProjectWithJacobian(const CameraModel& camera, const Eigen::Vector3d& point_in_cam,
                          Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 3>* d_pixel);
 
-}  // namespace dockbench::internal
+}  // namespace dockbench
