@@ -133,6 +133,7 @@ add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(render)
 add_subdirectory(lights)
+add_subdirectory(track)
 add_subdirectory(workflow)
 add_subdirectory(apps)
 if(DOCKBENCH_PYTHON)
@@ -143,14 +144,14 @@ endif()
 # package (find_package(dockbench CONFIG)) and a pkg-config file; the test
 # suite builds a small consumer against an installed tree (tests/install/).
 set(dockbench_libraries dockbench_pose dockbench_io dockbench_peer dockbench_calib dockbench_navigation dockbench_groundtest dockbench_layout
-  dockbench_render dockbench_lights dockbench_workflow)
+  dockbench_render dockbench_lights dockbench_track dockbench_workflow)
 install(TARGETS ${dockbench_libraries} EXPORT dockbenchTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dockbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS dockbench_video dockbench_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dockbench)
-foreach(dir pose io peer calib navigation groundtest layout render lights workflow)
+foreach(dir pose io peer calib navigation groundtest layout render lights track workflow)
   install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 set(dockbench_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/dockbench)

@@ -51,6 +51,7 @@ add_subdirectory(navigation)
 add_subdirectory(groundtest)
 add_subdirectory(layout)
 add_subdirectory(lights)
+add_subdirectory(track)
 add_subdirectory(render)
 add_subdirectory(workflow)
 

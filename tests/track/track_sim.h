@@ -1,0 +1,110 @@
+// Trajectories with truth for the tracker's tests and benchmark: a camera
+// whose motion is the tracker's own model (white acceleration in its axes),
+// and a docking approach with surge, sway, heave and yaw/pitch oscillation
+// down to contact; each frame's light pixels with Gaussian noise.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+#include "dockbench/track/tracker.h"
+
+namespace dockbench::track_sim {
+
+struct TruthFrame {
+  double time_s = 0.0;
+  Eigen::Matrix3d R_station_cam = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_station_cam_mm = Eigen::Vector3d::Zero();
+  Rigid3d CamFromStation() const {
+    Rigid3d out;
+    out.rotation = R_station_cam.transpose();
+    out.translation = -out.rotation * p_station_cam_mm;
+    return out;
+  }
+};
+
+// The model's own motion from a start's rates: body rates driven by white acceleration of
+// the given densities (tracker.h's units), integrated in 20 sub-steps a frame.
+inline std::vector<TruthFrame> RandomWalk(std::mt19937_64& rng, int frames, double fps,
+                                          double accel_m_s2, double angular_deg_s2,
+                                          const Eigen::Vector3d& start_mm,
+                                          const Eigen::Vector3d& velocity_mm_s,
+                                          const Eigen::Vector3d& rate_rad_s) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const int sub = 50;
+  const double h = 1.0 / (fps * sub);
+  const double sa = 1000.0 * accel_m_s2 / std::sqrt(h);
+  const double sw = angular_deg_s2 * M_PI / 180.0 / std::sqrt(h);
+  TruthFrame x;
+  x.p_station_cam_mm = start_mm;
+  Eigen::Vector3d v = velocity_mm_s, w = rate_rad_s;
+  std::vector<TruthFrame> out;
+  for (int f = 0; f < frames; ++f) {
+    x.time_s = f / fps;
+    out.push_back(x);
+    for (int s = 0; s < sub; ++s) {
+      const Eigen::Vector3d a{sa * n01(rng), sa * n01(rng), sa * n01(rng)};
+      const Eigen::Vector3d alpha{sw * n01(rng), sw * n01(rng), sw * n01(rng)};
+      x.p_station_cam_mm += x.R_station_cam * v * h;
+      x.R_station_cam = x.R_station_cam * RotationFromAngleAxis(w * h);
+      v += a * h;
+      w += alpha * h;
+    }
+  }
+  return out;
+}
+
+// A docking approach: from `from_m` to `to_m` in front of the station at
+// `speed_m_s`, swaying, heaving and surging around it, yawing and pitching.
+inline std::vector<TruthFrame> Approach(double fps, double from_m, double to_m,
+                                        double speed_m_s) {
+  std::vector<TruthFrame> out;
+  const double duration = (from_m - to_m) / speed_m_s;
+  for (int f = 0; f <= static_cast<int>(duration * fps); ++f) {
+    const double t = f / fps;
+    TruthFrame x;
+    x.time_s = t;
+    const double range_mm = 1000.0 * (from_m - speed_m_s * t) + 40.0 * std::sin(1.3 * t);
+    x.p_station_cam_mm =
+        Eigen::Vector3d(150.0 * std::sin(0.4 * t) + 100.0,
+                        80.0 * std::sin(0.55 * t + 1.0) - 50.0, -range_mm);
+    const double yaw = 2.5 * std::sin(0.7 * t) * M_PI / 180.0;
+    const double pitch = 1.5 * std::sin(0.9 * t + 0.5) * M_PI / 180.0;
+    const double roll = 1.0 * std::sin(0.3 * t) * M_PI / 180.0;
+    x.R_station_cam = RotationFromAngleAxis(Eigen::Vector3d(0, yaw, 0)) *
+                      RotationFromAngleAxis(Eigen::Vector3d(pitch, 0, 0)) *
+                      RotationFromAngleAxis(Eigen::Vector3d(0, 0, roll));
+    out.push_back(x);
+  }
+  return out;
+}
+
+// The lights of `layout` the camera sees at `truth` (projected inside the
+// image), each with noise of sigma_px; identified when `ids`.
+inline track::TrackFrame Observe(const CameraModel& camera, const Layout& layout,
+                                 const TruthFrame& truth, double sigma_px,
+                                 std::mt19937_64& rng, bool ids) {
+  std::normal_distribution<double> noise(0.0, sigma_px);
+  track::TrackFrame frame;
+  frame.time_s = truth.time_s;
+  frame.ids_given = ids;
+  const Rigid3d pose = truth.CamFromStation();
+  for (const Landmark& l : layout.landmarks) {
+    const auto px = Project(camera, pose * l.position_in_station_mm);
+    if (!px || !camera.InImage(*px)) continue;
+    track::TrackBlob b;
+    const Eigen::Vector2d n{noise(rng), noise(rng)};
+    b.pixel_px = *px + n;
+    b.sigma_px = sigma_px;
+    b.light_id = ids ? l.id : -1;
+    frame.blobs.push_back(b);
+  }
+  return frame;
+}
+
+}  // namespace dockbench::track_sim

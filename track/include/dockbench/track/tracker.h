@@ -1,0 +1,191 @@
+// A filter over the station's light observations through a docking
+// approach: an iterated error-state Kalman filter on SE(3) with a constant
+// velocity model, updated straight from the lights' pixels.
+//
+// Why this filter: the station is fixed and the camera moves, so the state
+// is the camera's pose in the station frame and its body rates (the
+// vehicle's surge/sway/heave and turn rates in its own axes), which a
+// constant-velocity model describes in the terms a vehicle moves in. The
+// update is tightly coupled: each identified light's pixel, with its own
+// sigma, through the full camera model (distortion, flat or dome port), so
+// that 3, 2 or 1 light still corrects the state where a per-frame pose
+// needs 4. It is iterated (Gauss-Newton on the prior plus the pixels,
+// relinearised at each iterate): at close range a light's pixel is far from
+// linear in the pose over the prior's spread, and one linearisation at the
+// prediction would put the update where the linear model, not the camera,
+// says. A fixed-lag Ceres smoother would also do; the filter's per-frame
+// cost (one 12x12 update) and its covariance are what a vehicle needs, and
+// the offline smoother (smoother.h) gives the recorded clip's best poses.
+//
+// Error state, 12: [0..2] rotation, a right increment of R_station_cam
+// (radians, camera axes); [3..5] the camera's position in the station (mm);
+// [6..8] angular rate (rad/s, camera axes); [9..11] velocity (mm/s, camera
+// axes).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/covariance.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench::track {
+
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+
+struct TrackerOptions {
+  // The motion model's white acceleration, as the sigma one second of it
+  // adds to the velocity (m/s per sqrt(s); the continuous noise's density
+  // is its square), linear and angular. A docking vehicle in a pool or at
+  // sea: surge and sway change by a few tenths of a m/s in a second, yaw and
+  // pitch oscillate by some tens of deg/s.
+  double accel_noise_m_s2 = 0.5;
+  double angular_accel_noise_deg_s2 = 30.0;
+  // The rates' sigma when a track starts (the pose's comes from the lights).
+  double start_speed_sigma_m_s = 1.0;
+  double start_rate_sigma_deg_s = 30.0;
+  // A light's pixel passes when its innovation's Mahalanobis distance
+  // squared is within the chi-square (2 dof) quantile of this probability.
+  double gate_probability = 0.999;
+  // Without an accepted light for longer than this the track is lost.
+  double max_coast_s = 1.0;
+  // Gauss-Newton iterations of one update, and the step (in sigmas of the
+  // prior) under which it has converged.
+  int max_iterations = 6;
+  double convergence_sigmas = 1e-3;
+  // A track that explains fewer than half of a frame's blobs while the
+  // frame's start pose (the per-frame pipeline's) lies outside its gate
+  // (6-dof Mahalanobis beyond the gate_probability quantile), in this many
+  // consecutive frames, restarts from that pose.
+  int restart_after_frames = 3;
+
+  // Every field finite and in range; *error names the field.
+  bool Validate(std::string* error) const;
+};
+
+// A measured light centre. light_id >= 0: the light it is (labels, or the
+// matcher's at a start); -1: a blob whose identity the prediction decides.
+struct TrackBlob {
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+  int light_id = -1;
+};
+
+struct TrackFrame {
+  double time_s = 0.0;
+  std::vector<TrackBlob> blobs;
+  // The blobs' ids are the user's (a pixels file): associated by id and
+  // gated, not re-associated by the prediction.
+  bool ids_given = false;
+  // The per-frame pipeline's unambiguous pose of this frame (>= 4 lights),
+  // when it has one: the start of a track, and the restart of a diverged one.
+  std::optional<Rigid3d> start_pose;
+  // Its covariance (covariance.h's order and convention), which the test
+  // of a diverged track adds to the prediction's; without it the
+  // prediction's alone, which is stricter.
+  std::optional<Matrix6d> start_covariance;
+};
+
+enum class TrackStatus {
+  kInitialising,  // no track yet, and this frame cannot start one
+  kStarted,       // the track started (or restarted) at this frame
+  kTracking,      // updated by at least one light
+  kCoasting,      // predicted only: no light passed (within max_coast_s)
+  kLost,          // no light for longer than max_coast_s: the track ended
+  kInvalidTime,   // the frame's time is not finite or not after the last
+                  // frame's; the frame is skipped, the state kept
+};
+const char* TrackStatusName(TrackStatus status);
+std::ostream& operator<<(std::ostream& out, TrackStatus status);
+
+// The state at a frame's time.
+struct TrackState {
+  double time_s = 0.0;
+  Eigen::Matrix3d R_station_cam = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_station_cam_mm =
+      Eigen::Vector3d::Zero();                            // the camera in the station
+  Eigen::Vector3d w_cam_rad_s = Eigen::Vector3d::Zero();  // camera axes
+  Eigen::Vector3d v_cam_mm_s = Eigen::Vector3d::Zero();   // camera axes
+  Matrix12d covariance = Matrix12d::Zero();               // error state above
+
+  Rigid3d CamFromStation() const;
+  // The pose's covariance in covariance.h's order and convention (a left
+  // increment of R_cam_station, then t_cam_station_mm).
+  Matrix6d CamFromStationCovariance() const;
+};
+
+// What became of one light this frame.
+struct LightUse {
+  int light_id = -1;
+  int blob = -1;  // index into the frame's blobs; -1: predicted, no blob
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();      // measured
+  Eigen::Vector2d predicted_px = Eigen::Vector2d::Zero();  // before the update
+  double mahalanobis_sq = 0.0;  // of its innovation at the prediction
+  bool used = false;            // false: failed the gate (named, not averaged in)
+};
+
+struct TrackStep {
+  TrackStatus status = TrackStatus::kInitialising;
+  std::string message;  // why, for kInvalidTime, kLost and restarts
+  bool has_state = false;
+  TrackState state;                     // after the update
+  std::vector<LightUse> lights;         // associated blobs, used or rejected
+  std::vector<int> unassociated_blobs;  // blobs no light's gate took
+  // Normalised innovation squared of the used lights at the prediction,
+  // and its degrees of freedom (2 per light); 0 dof when nothing was used.
+  double nis = 0.0;
+  int nis_dof = 0;
+  int iterations = 0;
+  double since_update_s = 0.0;  // time since the last frame with a used light
+};
+
+// For the offline smoother: one frame's prediction, the update and the
+// transition that led to it.
+struct TrackRecord {
+  bool starts_segment = false;  // a start or restart: nothing before it counts
+  bool skipped = false;         // kInvalidTime, kInitialising or kLost: no state
+  TrackState predicted, updated;
+  Matrix12d transition = Matrix12d::Identity();  // from the previous record's update
+};
+
+class Tracker {
+ public:
+  // Errors name the field (options) or the camera's or layout's problem.
+  static std::optional<Tracker> Create(const CameraModel& camera, const Layout& layout,
+                                       const TrackerOptions& options, std::string* error);
+  TrackStep Step(const TrackFrame& frame);
+  // With keep_history, every step's record, for Smooth (smoother.h).
+  void KeepHistory(bool keep) { keep_history_ = keep; }
+  const std::vector<TrackRecord>& history() const { return history_; }
+  bool tracking() const { return state_.has_value(); }
+  const std::optional<TrackState>& state() const { return state_; }
+  const CameraModel& camera() const { return camera_; }
+  const Layout& layout() const { return layout_; }
+
+ private:
+  Tracker(CameraModel camera, Layout layout, TrackerOptions options)
+      : camera_(std::move(camera)), layout_(std::move(layout)), options_(options) {}
+  TrackStep Start(const TrackFrame& frame, const Rigid3d& pose, const std::string& why);
+  TrackStep Continue(const TrackFrame& frame, double dt_s);
+  bool StartPoseDisagrees(const TrackState& predicted, const TrackFrame& frame) const;
+  void Record(const TrackRecord& record);
+  void RecordSkipped();  // a frame without a state
+
+  CameraModel camera_;
+  Layout layout_;
+  TrackerOptions options_;
+  std::optional<TrackState> state_;
+  std::optional<double> last_time_s_;
+  double last_update_s_ = 0.0;
+  int disagreeing_frames_ = 0;
+  bool keep_history_ = false;
+  std::vector<TrackRecord> history_;
+};
+
+}  // namespace dockbench::track

@@ -1,0 +1,125 @@
+#include "association.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <limits>
+
+namespace dockbench::track::internal {
+namespace {
+
+struct Predicted {
+  bool ok = false;
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // H P H^T
+};
+
+Predicted PredictLight(const CameraModel& camera, const TrackState& x,
+                       const Eigen::Vector3d& point) {
+  Predicted p;
+  Matrix2x12d H;
+  p.ok = PredictPixel(camera, x, point, &p.pixel_px, &H);
+  if (p.ok) p.covariance = H * x.covariance * H.transpose();
+  return p;
+}
+
+double MahalanobisSq(const Predicted& p, const TrackBlob& blob) {
+  Eigen::Matrix2d S = p.covariance;
+  S.diagonal().array() += blob.sigma_px * blob.sigma_px;
+  const Eigen::Vector2d r = blob.pixel_px - p.pixel_px;
+  const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
+  const double d = r.dot(ldlt.solve(r));
+  return std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
+}
+
+void Take(const Layout& layout, int light, int blob, const TrackFrame& frame,
+          const Predicted& p, double d2, bool used, Association* out) {
+  LightUse use;
+  use.light_id = layout.landmarks[light].id;
+  use.blob = blob;
+  use.pixel_px = frame.blobs[blob].pixel_px;
+  use.predicted_px = p.pixel_px;
+  use.mahalanobis_sq = d2;
+  use.used = used;
+  out->lights.push_back(use);
+  if (!used) return;
+  LightMeasurement m;
+  m.point_in_station_mm = layout.landmarks[light].position_in_station_mm;
+  m.pixel_px = frame.blobs[blob].pixel_px;
+  m.sigma_px = frame.blobs[blob].sigma_px;
+  out->measurements.push_back(m);
+}
+
+Association ByIds(const CameraModel& camera, const Layout& layout, const TrackState& x,
+                  const TrackFrame& frame, double gate_sq) {
+  Association out;
+  for (int b = 0; b < static_cast<int>(frame.blobs.size()); ++b) {
+    const int light = layout.IndexOf(frame.blobs[b].light_id);
+    const Predicted p =
+        light >= 0
+            ? PredictLight(camera, x, layout.landmarks[light].position_in_station_mm)
+            : Predicted{};
+    if (!p.ok) {
+      out.unassociated_blobs.push_back(b);
+      continue;
+    }
+    const double d2 = MahalanobisSq(p, frame.blobs[b]);
+    Take(layout, light, b, frame, p, d2, d2 <= gate_sq, &out);
+  }
+  return out;
+}
+
+Association ByPrediction(const CameraModel& camera, const Layout& layout,
+                         const TrackState& x, const TrackFrame& frame, double gate_sq) {
+  Association out;
+  const int n_lights = static_cast<int>(layout.landmarks.size());
+  const int n_blobs = static_cast<int>(frame.blobs.size());
+  std::vector<Predicted> predicted(n_lights);
+  for (int l = 0; l < n_lights; ++l)
+    predicted[l] = PredictLight(camera, x, layout.landmarks[l].position_in_station_mm);
+  struct Pair {
+    double d2;
+    int light, blob;
+  };
+  std::vector<Pair> pairs;
+  std::vector<Pair> nearest(n_blobs, {std::numeric_limits<double>::infinity(), -1, -1});
+  for (int l = 0; l < n_lights; ++l) {
+    if (!predicted[l].ok) continue;
+    for (int b = 0; b < n_blobs; ++b) {
+      const double d2 = MahalanobisSq(predicted[l], frame.blobs[b]);
+      if (d2 < nearest[b].d2) nearest[b] = {d2, l, b};
+      if (d2 <= gate_sq) pairs.push_back({d2, l, b});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.d2 < b.d2 || (a.d2 == b.d2 && (a.light < b.light ||
+                                            (a.light == b.light && a.blob < b.blob)));
+  });
+  std::vector<bool> light_taken(n_lights, false), blob_taken(n_blobs, false);
+  for (const Pair& p : pairs) {
+    if (light_taken[p.light] || blob_taken[p.blob]) continue;
+    light_taken[p.light] = blob_taken[p.blob] = true;
+    Take(layout, p.light, p.blob, frame, predicted[p.light], p.d2, true, &out);
+  }
+  for (int b = 0; b < n_blobs; ++b) {
+    if (blob_taken[b]) continue;
+    const Pair& near = nearest[b];
+    if (near.light >= 0 && !light_taken[near.light]) {
+      light_taken[near.light] = true;
+      Take(layout, near.light, b, frame, predicted[near.light], near.d2, false, &out);
+    } else {
+      out.unassociated_blobs.push_back(b);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Association Associate(const CameraModel& camera, const Layout& layout,
+                      const TrackState& predicted, const TrackFrame& frame, bool by_ids,
+                      double gate_sq) {
+  return by_ids ? ByIds(camera, layout, predicted, frame, gate_sq)
+                : ByPrediction(camera, layout, predicted, frame, gate_sq);
+}
+
+}  // namespace dockbench::track::internal

@@ -1,0 +1,41 @@
+// The tracker's measurement model and update: a station light's pixel at a
+// state, its Jacobian in the error state, and the iterated update on a set
+// of identified lights.
+#pragma once
+
+#include <vector>
+
+#include "dockbench/track/tracker.h"
+
+namespace dockbench::track::internal {
+
+using Matrix2x12d = Eigen::Matrix<double, 2, 12>;
+
+// The pixel of a station point (mm) at state x and d pixel / d error state;
+// false when the camera model cannot project it (behind the camera, no path
+// through the port).
+bool PredictPixel(const CameraModel& camera, const TrackState& x,
+                  const Eigen::Vector3d& point_in_station_mm, Eigen::Vector2d* pixel,
+                  Matrix2x12d* jacobian);
+
+struct LightMeasurement {
+  Eigen::Vector3d point_in_station_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+};
+
+struct UpdateResult {
+  bool ok = false;  // false: a light became unprojectable, or no finite step
+  TrackState state;
+  double nis = 0.0;  // at the prior
+  int iterations = 0;
+};
+
+// Gauss-Newton on the prior and the lights' pixels, relinearised at each
+// iterate (the iterated Kalman update); the covariance from the last
+// linearisation (Joseph form).
+UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
+                            const std::vector<LightMeasurement>& lights,
+                            const TrackerOptions& options);
+
+}  // namespace dockbench::track::internal
