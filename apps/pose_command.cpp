@@ -14,6 +14,7 @@
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
@@ -87,7 +88,8 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                      const std::string& format, CommandOutputs* outputs,
                      CommandContext* context) {
   std::string error;
-  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error);
+  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error,
+                                            a.request.frame_stride);
   if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
   workflow::CameraFramesRunSettings settings;
@@ -210,8 +212,18 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   // costs time, not memory (docs/benchmarks.md, "Memory").
   const auto stream = io::ObservationStream::Open(a.pixels_path, &error);
   if (!stream) throw InputError(error);
+  std::optional<workflow::PoseFilter> filter;
+  if (request.options.filter) {
+    filter = workflow::PoseFilter::Create(*camera, *layout, request.options, 1, &error);
+    if (!filter) throw InputError(error);
+  }
   std::ofstream out = outputs.StagingStream(a.output_path);
-  if (format == "csv") out << io::PoseCsvHeader();
+  if (format == "csv") {
+    const std::string header = io::PoseCsvHeader();
+    out << (filter
+                ? header.substr(0, header.size() - 1) + workflow::FilterCsvHeader() + "\n"
+                : header);
+  }
   JsonLine json_line{context->err};
   io::FrameObservation frame;
   while (stream->Next(&frame, &error)) {
@@ -219,9 +231,16 @@ void RunPose(PoseArgs& a, CommandContext* context) {
         workflow::PosePixelFrame(*camera, *layout, frame, pixel_options, a.pixels_path,
                                  a.request.layout_path, &error);
     if (!record) throw InputError(error);
-    out << (format == "csv" ? io::PoseCsvRow(*record)
-                            : json_line(io::PoseRecordJson(*record, a.all_candidates)))
-        << "\n";
+    std::optional<track::TrackStep> step;
+    if (filter) step = filter->Step(frame, *record);
+    if (format == "csv") {
+      out << io::PoseCsvRow(*record) << (step ? workflow::FilterCsvColumns(*step) : "");
+    } else {
+      nlohmann::json j = io::PoseRecordJson(*record, a.all_candidates);
+      if (step) j["filter"] = workflow::FilterJson(*step);
+      out << json_line(j);
+    }
+    out << "\n";
   }
   if (!error.empty()) throw InputError(error);
   CommandOutputs::CloseStream(&out, a.output_path);

@@ -4,11 +4,12 @@
 # NO_EXTRAS: no link-time optimisation of the module against libraries built
 # without it; visibility is set below.
 pybind11_add_module(dockbench_python NO_EXTRAS dockbench_module.cpp camera_binding.cpp
-  layout_binding.cpp pose_binding.cpp lights_binding.cpp calib_binding.cpp study_binding.cpp)
+  layout_binding.cpp pose_binding.cpp lights_binding.cpp track_binding.cpp calib_binding.cpp
+  study_binding.cpp)
 set_target_properties(dockbench_python PROPERTIES OUTPUT_NAME dockbench
   CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(dockbench_python PRIVATE dockbench::pose dockbench::io dockbench::peer
-  dockbench::groundtest dockbench::layout dockbench::lights dockbench::workflow dockbench::calib
+  dockbench::groundtest dockbench::layout dockbench::lights dockbench::track dockbench::workflow dockbench::calib
   dockbench_warnings)
 # Glue between Python and the libraries, which keep their own optimisation.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

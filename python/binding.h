@@ -128,9 +128,14 @@ struct PoseResult {
       covariance;  // rotation (rad), translation (mm)
   std::optional<Eigen::Vector3d> ypr_sigma_deg, position_sigma_mm;
   double second_to_best_cost_ratio = kNaN;
+  std::optional<std::string> filter_json;  // with filter=True: pose_filter.h's JSON
 };
 
 PoseResult ResultOf(const io::PoseRecord& record);
+// A JSON text as Python objects (json.loads).
+inline py::object FromJsonText(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
 
 // Writes text the module produced to a file, atomically, under the command
 // line's rules (io/output_set.h): an existing file is replaced when
@@ -147,6 +152,7 @@ void BindCamera(py::module_& m);
 void BindLayout(py::module_& m);
 void BindPose(py::module_& m);
 void BindLights(py::module_& m);
+void BindTrack(py::module_& m);
 void BindCalibration(py::module_& m);
 void BindStudies(py::module_& m);
 

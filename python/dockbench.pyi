@@ -6,7 +6,7 @@ pixels_px are (u, v). Every function raises ValueError with a one-line
 message on bad input (TypeError for an argument of the wrong type), and
 RuntimeError when a calibration's solver fails.
 """
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -85,6 +85,7 @@ class PoseResult:
     ypr_sigma_deg: Optional[npt.NDArray[np.float64]]
     position_sigma_mm: Optional[npt.NDArray[np.float64]]
     second_to_best_cost_ratio: float
+    filter: Optional[Dict[str, Any]]  # with filter=True: as `pose --filter` prints it
 
 def estimate_pose(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                   ids: Optional[Sequence[int]] = None, *, refine: bool = True,
@@ -93,7 +94,9 @@ def estimate_pose(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                   attitude_prior: Optional[Tuple[float, float, float]] = None,
                   consistency_gate: float = 3.09, solver: str = "dockbench",
                   opencv_refine_lm: bool = False,
-                  axis_pair: Optional[Sequence[int]] = None) -> PoseResult: ...
+                  axis_pair: Optional[Sequence[int]] = None,
+                  filter: bool = False, fps: float = 0.0, accel_noise_m_s2: float = 0.5,
+                  angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0) -> PoseResult: ...
 
 def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    ids: Optional[Sequence[int]] = None, *, refine: bool = True,
@@ -102,7 +105,9 @@ def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    attitude_prior: Optional[Tuple[float, float, float]] = None,
                    consistency_gate: float = 3.09, solver: str = "dockbench",
                    opencv_refine_lm: bool = False,
-                   axis_pair: Optional[Sequence[int]] = None) -> List[PoseResult]:
+                   axis_pair: Optional[Sequence[int]] = None,
+                   filter: bool = False, fps: float = 0.0, accel_noise_m_s2: float = 0.5,
+                   angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0) -> List[PoseResult]:
     """(F, N, 2) pixels_px: one pose per frame; releases the GIL while solving."""
 
 def pose_options() -> List[Dict[str, Any]]:
@@ -151,6 +156,7 @@ class LightFrame:
     assignment: Dict[str, Any]
     tracking: str
     navigation: Optional[Dict[str, Any]]
+    filter: Optional[Dict[str, Any]]  # with filter=True: as `pose --filter` prints it
     detect_ms: float
     match_ms: float
 
@@ -163,13 +169,28 @@ class LightPoser:
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",
                  second_look: bool = True, max_unseen_per_seen: float = 0.25,
-                 survey: Optional[str] = None) -> None: ...
+                 survey: Optional[str] = None, filter: bool = False, fps: float = 0.0,
+                 accel_noise_m_s2: float = 0.5, angular_accel_noise_deg_s2: float = 30.0,
+                 max_coast_s: float = 1.0) -> None: ...
     def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
         """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
     @property
     def layout(self) -> Layout: ...
     @property
     def pipeline_camera(self) -> Camera: ...
+
+class Tracker:
+    def __init__(self, camera: Camera, layout: Layout, *, accel_noise_m_s2: float = 0.5,
+                 angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0,
+                 layout_sigma_mm: float = 0.0, keep_history: bool = False) -> None: ...
+    def step(self, time_s: float, pixels_px: npt.ArrayLike,
+             ids: Optional[Sequence[int]] = None, sigma_px: Union[float, npt.ArrayLike] = 1.0,
+             start: Optional[PoseResult] = None) -> Dict[str, Any]:
+        """One frame's lights at time_s: as `pose --filter` prints its "filter"."""
+    @property
+    def tracking(self) -> bool: ...
+    def smoothed(self) -> List[Optional[Dict[str, Any]]]:
+        """With keep_history=True: every step's smoothed state (None where none)."""
 
 def read_image(path: str) -> npt.NDArray[Any]:
     """The file decoded as the command line does: uint8 or uint16, BGR."""

@@ -22,6 +22,7 @@ PYBIND11_MODULE(dockbench, m) {
   BindLayout(m);
   BindPose(m);
   BindLights(m);
+  BindTrack(m);
   BindCalibration(m);
   BindStudies(m);
 }

@@ -17,6 +17,7 @@
 
 #include "binding.h"
 #include "dockbench/io/image_io.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "dockbench/workflow/pose_request.h"
 #include "option_keywords.h"
@@ -252,6 +253,14 @@ void BindLights(py::module_& m) {
           },
           "With survey=: the camera's fix (latitude_deg, longitude_deg, depth_m,\n"
           "ned_from_station_m) as `dockbench pose --survey` prints it; None without.")
+      .def_property_readonly(
+          "filter",
+          [](const LightFrame& f) -> py::object {
+            if (!f.pose.filter) return py::none();
+            return FromJsonText(io::JsonText(workflow::FilterJson(*f.pose.filter)));
+          },
+          "With filter=True: the tracker's state after this frame, as `dockbench\n"
+          "pose --filter` prints its \"filter\" (docs/tracking.md); None without.")
       .def_property_readonly("detect_ms",
                              [](const LightFrame& f) { return f.pose.lights.detect_ms; })
       .def_property_readonly("match_ms",

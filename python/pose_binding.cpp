@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "binding.h"
+#include "dockbench/io/json_text.h"
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/workflow/calib_request.h"
+#include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
 #include "option_keywords.h"
@@ -92,29 +94,44 @@ std::vector<io::FrameObservation> FramesOf(const Layout& layout,
 }
 
 // The options of `dockbench pose --pixels`, from the call's keywords.
-workflow::PixelPoseOptions PixelOptionsOf(const py::kwargs& kwargs,
-                                          const char* function) {
+workflow::PoseOptions PixelOptionsOf(const py::kwargs& kwargs, const char* function) {
   workflow::PoseOptions options;
   ApplyKeywords(workflow::PoseOptionTable(), workflow::kLabelledPixels, kwargs, function,
                 &options);
   std::string error;
   if (!options.Validate(workflow::kLabelledPixels, true, &error)) Fail(error);
-  return workflow::PixelPoseOptionsOf(options);
+  return options;
 }
 
+// The frames posed, and with filter=True filtered in order (pose_filter.h),
+// as `dockbench pose --pixels [--filter]` does.
 std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layout,
                                    const std::vector<io::FrameObservation>& frames,
-                                   const workflow::PixelPoseOptions& o) {
+                                   const workflow::PoseOptions& options) {
+  const workflow::PixelPoseOptions o = workflow::PixelPoseOptionsOf(options);
   std::string error;
+  std::optional<workflow::PoseFilter> filter;
+  if (options.filter) {
+    filter = workflow::PoseFilter::Create(camera, layout, options, 1, &error);
+    if (!filter) Fail(error);
+  }
   std::optional<std::vector<io::PoseRecord>> records;
+  std::vector<std::string> filtered;
   {
     py::gil_scoped_release release;  // the C++ loop touches no Python object
     records = workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout",
                                         &error);
+    if (records && filter)
+      for (std::size_t f = 0; f < frames.size(); ++f)
+        filtered.push_back(
+            io::JsonText(workflow::FilterJson(filter->Step(frames[f], (*records)[f]))));
   }
   if (!records) Fail(error);
   std::vector<PoseResult> out;
-  for (const auto& r : *records) out.push_back(ResultOf(r));
+  for (std::size_t f = 0; f < records->size(); ++f) {
+    out.push_back(ResultOf((*records)[f]));
+    if (filter) out.back().filter_json = filtered[f];
+  }
   return out;
 }
 
@@ -166,7 +183,14 @@ void BindPose(py::module_& m) {
           "about camera axes), then t_cam_station (mm); None when not valid.")
       .def_readonly("ypr_sigma_deg", &PoseResult::ypr_sigma_deg)
       .def_readonly("position_sigma_mm", &PoseResult::position_sigma_mm)
-      .def_readonly("second_to_best_cost_ratio", &PoseResult::second_to_best_cost_ratio);
+      .def_readonly("second_to_best_cost_ratio", &PoseResult::second_to_best_cost_ratio)
+      .def_property_readonly(
+          "filter",
+          [](const PoseResult& p) -> py::object {
+            return p.filter_json ? FromJsonText(*p.filter_json) : py::none();
+          },
+          "With filter=True: the tracker's state after this frame, as `dockbench\n"
+          "pose --filter` prints its \"filter\" (docs/tracking.md); None without.");
 
   const std::string pose_keywords =
       "\nKeyword options as `dockbench pose --pixels` (None: the default); ValueError\n"
@@ -176,7 +200,7 @@ void BindPose(py::module_& m) {
       "estimate_pose",
       [](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
          std::optional<std::vector<int>> ids, const py::kwargs& kwargs) {
-        const workflow::PixelPoseOptions o = PixelOptionsOf(kwargs, "estimate_pose");
+        const workflow::PoseOptions o = PixelOptionsOf(kwargs, "estimate_pose");
         const auto pixels = Rows<2>(pixels_px, "pixels_px");
         const std::vector<io::FrameObservation> frames = {
             Frame("0", IdsOf(layout, ids, pixels.size()), pixels)};
@@ -192,7 +216,7 @@ void BindPose(py::module_& m) {
       "estimate_poses",
       [](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
          std::optional<std::vector<int>> ids, const py::kwargs& kwargs) {
-        const workflow::PixelPoseOptions o = PixelOptionsOf(kwargs, "estimate_poses");
+        const workflow::PoseOptions o = PixelOptionsOf(kwargs, "estimate_poses");
         return PoseFrames(camera, layout, FramesOf(layout, pixels_px, ids), o);
       },
       "camera"_a, "layout"_a, "pixels_px"_a, "ids"_a = py::none(),

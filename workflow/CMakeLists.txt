@@ -7,6 +7,7 @@ add_library(dockbench_workflow
   src/calib_water_request.cpp
   src/layout_fit.cpp
   src/option_table.cpp
+  src/pose_filter.cpp
   src/pose_frames.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp
@@ -19,7 +20,7 @@ target_include_directories(dockbench_workflow PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(dockbench_workflow PROPERTIES EXPORT_NAME workflow)
 target_link_libraries(dockbench_workflow
-  PUBLIC dockbench::lights dockbench::peer dockbench::calib dockbench::groundtest dockbench::layout dockbench::navigation dockbench::io dockbench::pose
+  PUBLIC dockbench::lights dockbench::track dockbench::peer dockbench::calib dockbench::groundtest dockbench::layout dockbench::navigation dockbench::io dockbench::pose
          opencv_core
   PRIVATE opencv_imgproc $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_workflow)

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace dockbench::track::internal {
@@ -11,20 +12,35 @@ struct Predicted {
   bool ok = false;
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // H P H^T
+  double layout_px = 0.0;  // layout_sigma_mm's pixel equivalent at its depth
 };
 
 Predicted PredictLight(const CameraModel& camera, const TrackState& x,
-                       const Eigen::Vector3d& point) {
+                       const Eigen::Vector3d& point, const TrackerOptions& options) {
   Predicted p;
   Matrix2x12d H;
   p.ok = PredictPixel(camera, x, point, &p.pixel_px, &H);
-  if (p.ok) p.covariance = H * x.covariance * H.transpose();
+  if (!p.ok) return p;
+  p.covariance = H * x.covariance * H.transpose();
+  const double depth_mm =
+      (x.R_station_cam.transpose() * (point - x.p_station_cam_mm)).z();
+  const double focal_px = 0.5 * (camera.fx_px + camera.fy_px);
+  p.layout_px = depth_mm > 0.0 ? focal_px * options.layout_sigma_mm / depth_mm : 0.0;
   return p;
 }
 
-double MahalanobisSq(const Predicted& p, const TrackBlob& blob) {
+// A blob's sigma as the update weighs it (TrackerOptions::sigma_floor_px,
+// layout_sigma_mm).
+double EffectiveSigma(const Predicted& p, const TrackBlob& blob,
+                      const TrackerOptions& options) {
+  const double s = std::max(blob.sigma_px, options.sigma_floor_px);
+  return std::hypot(s, p.layout_px);
+}
+
+double MahalanobisSq(const Predicted& p, const TrackBlob& blob,
+                     const TrackerOptions& options) {
   Eigen::Matrix2d S = p.covariance;
-  S.diagonal().array() += blob.sigma_px * blob.sigma_px;
+  S.diagonal().array() += std::pow(EffectiveSigma(p, blob, options), 2);
   const Eigen::Vector2d r = blob.pixel_px - p.pixel_px;
   const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
   const double d = r.dot(ldlt.solve(r));
@@ -32,7 +48,8 @@ double MahalanobisSq(const Predicted& p, const TrackBlob& blob) {
 }
 
 void Take(const Layout& layout, int light, int blob, const TrackFrame& frame,
-          const Predicted& p, double d2, bool used, Association* out) {
+          const Predicted& p, double d2, bool used, const TrackerOptions& options,
+          Association* out) {
   LightUse use;
   use.light_id = layout.landmarks[light].id;
   use.blob = blob;
@@ -45,37 +62,40 @@ void Take(const Layout& layout, int light, int blob, const TrackFrame& frame,
   LightMeasurement m;
   m.point_in_station_mm = layout.landmarks[light].position_in_station_mm;
   m.pixel_px = frame.blobs[blob].pixel_px;
-  m.sigma_px = frame.blobs[blob].sigma_px;
+  m.sigma_px = EffectiveSigma(p, frame.blobs[blob], options);
   out->measurements.push_back(m);
 }
 
 Association ByIds(const CameraModel& camera, const Layout& layout, const TrackState& x,
-                  const TrackFrame& frame, double gate_sq) {
+                  const TrackFrame& frame, double gate_sq,
+                  const TrackerOptions& options) {
   Association out;
   for (int b = 0; b < static_cast<int>(frame.blobs.size()); ++b) {
     const int light = layout.IndexOf(frame.blobs[b].light_id);
     const Predicted p =
-        light >= 0
-            ? PredictLight(camera, x, layout.landmarks[light].position_in_station_mm)
-            : Predicted{};
+        light >= 0 ? PredictLight(camera, x,
+                                  layout.landmarks[light].position_in_station_mm, options)
+                   : Predicted{};
     if (!p.ok) {
       out.unassociated_blobs.push_back(b);
       continue;
     }
-    const double d2 = MahalanobisSq(p, frame.blobs[b]);
-    Take(layout, light, b, frame, p, d2, d2 <= gate_sq, &out);
+    const double d2 = MahalanobisSq(p, frame.blobs[b], options);
+    Take(layout, light, b, frame, p, d2, d2 <= gate_sq, options, &out);
   }
   return out;
 }
 
 Association ByPrediction(const CameraModel& camera, const Layout& layout,
-                         const TrackState& x, const TrackFrame& frame, double gate_sq) {
+                         const TrackState& x, const TrackFrame& frame, double gate_sq,
+                         const TrackerOptions& options) {
   Association out;
   const int n_lights = static_cast<int>(layout.landmarks.size());
   const int n_blobs = static_cast<int>(frame.blobs.size());
   std::vector<Predicted> predicted(n_lights);
   for (int l = 0; l < n_lights; ++l)
-    predicted[l] = PredictLight(camera, x, layout.landmarks[l].position_in_station_mm);
+    predicted[l] =
+        PredictLight(camera, x, layout.landmarks[l].position_in_station_mm, options);
   struct Pair {
     double d2;
     int light, blob;
@@ -85,7 +105,7 @@ Association ByPrediction(const CameraModel& camera, const Layout& layout,
   for (int l = 0; l < n_lights; ++l) {
     if (!predicted[l].ok) continue;
     for (int b = 0; b < n_blobs; ++b) {
-      const double d2 = MahalanobisSq(predicted[l], frame.blobs[b]);
+      const double d2 = MahalanobisSq(predicted[l], frame.blobs[b], options);
       if (d2 < nearest[b].d2) nearest[b] = {d2, l, b};
       if (d2 <= gate_sq) pairs.push_back({d2, l, b});
     }
@@ -98,14 +118,15 @@ Association ByPrediction(const CameraModel& camera, const Layout& layout,
   for (const Pair& p : pairs) {
     if (light_taken[p.light] || blob_taken[p.blob]) continue;
     light_taken[p.light] = blob_taken[p.blob] = true;
-    Take(layout, p.light, p.blob, frame, predicted[p.light], p.d2, true, &out);
+    Take(layout, p.light, p.blob, frame, predicted[p.light], p.d2, true, options, &out);
   }
   for (int b = 0; b < n_blobs; ++b) {
     if (blob_taken[b]) continue;
     const Pair& near = nearest[b];
     if (near.light >= 0 && !light_taken[near.light]) {
       light_taken[near.light] = true;
-      Take(layout, near.light, b, frame, predicted[near.light], near.d2, false, &out);
+      Take(layout, near.light, b, frame, predicted[near.light], near.d2, false, options,
+           &out);
     } else {
       out.unassociated_blobs.push_back(b);
     }
@@ -117,9 +138,9 @@ Association ByPrediction(const CameraModel& camera, const Layout& layout,
 
 Association Associate(const CameraModel& camera, const Layout& layout,
                       const TrackState& predicted, const TrackFrame& frame, bool by_ids,
-                      double gate_sq) {
-  return by_ids ? ByIds(camera, layout, predicted, frame, gate_sq)
-                : ByPrediction(camera, layout, predicted, frame, gate_sq);
+                      double gate_sq, const TrackerOptions& options) {
+  return by_ids ? ByIds(camera, layout, predicted, frame, gate_sq, options)
+                : ByPrediction(camera, layout, predicted, frame, gate_sq, options);
 }
 
 }  // namespace dockbench::track::internal

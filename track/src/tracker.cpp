@@ -86,6 +86,10 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("start_speed_sigma_m_s: must be > 0 and at most 1000 m/s");
   if (!in(start_rate_sigma_deg_s, 0.0, 1e5))
     return fail("start_rate_sigma_deg_s: must be > 0 and at most 1e5 deg/s");
+  if (!(sigma_floor_px >= 0.0 && sigma_floor_px <= 100.0))
+    return fail("sigma_floor_px: must be in [0, 100] px");
+  if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4))
+    return fail("layout_sigma_mm: must be in [0, 10000] mm");
   if (!(gate_probability > 0.5 && gate_probability < 1.0 - 1e-12))
     return fail("gate_probability: must be in (0.5, 1)");
   if (!in(max_coast_s, 0.0, 3600.0))
@@ -175,7 +179,7 @@ TrackStep Tracker::Start(const TrackFrame& frame, const Rigid3d& pose,
   bool by_ids = false;
   for (const TrackBlob& b : frame.blobs) by_ids = by_ids || b.light_id >= 0;
   internal::Association a =
-      internal::Associate(camera_, layout_, prior, frame, by_ids, gate_sq);
+      internal::Associate(camera_, layout_, prior, frame, by_ids, gate_sq, options_);
   internal::UpdateResult u;
   if (!a.measurements.empty())
     u = internal::IteratedUpdate(camera_, prior, a.measurements, options_);
@@ -227,7 +231,7 @@ TrackStep Tracker::Continue(const TrackFrame& frame, double dt) {
   TrackStep step;
   const double gate_sq = ChiSquareAt(2, options_.gate_probability);
   internal::Association a = internal::Associate(camera_, layout_, prediction.state, frame,
-                                                frame.ids_given, gate_sq);
+                                                frame.ids_given, gate_sq, options_);
   // A diverged track explains few of the frame's blobs, and the per-frame
   // pose lies outside its gate; either alone is not enough (a per-frame
   // pose flipped by the planar ambiguity at range, a frame of reflections).

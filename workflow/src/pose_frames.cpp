@@ -67,7 +67,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
 std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                                              const Layout& layout,
                                              const PoseOptions& options,
-                                             std::string* error) {
+                                             std::string* error, int frame_stride) {
   const std::optional<FramePipelineOptions> o =
       PipelineOptionsOf(camera, layout, options, error);
   if (!o) return std::nullopt;
@@ -97,8 +97,14 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                std::to_string(camera.height_px) + " camera): " + *error;
     return std::nullopt;
   }
+  std::optional<PoseFilter> filter;
+  if (options.filter) {
+    // The blobs are the pipeline's pixels: a field's with --field.
+    filter = PoseFilter::Create(pipeline_camera, layout, options, frame_stride, error);
+    if (!filter) return std::nullopt;
+  }
   return FramePoser(camera, std::move(pipeline_camera), layout, options,
-                    std::move(survey), std::move(*pipeline), parity);
+                    std::move(survey), std::move(*pipeline), parity, std::move(filter));
 }
 
 FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
@@ -127,6 +133,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     pose.lights.detection.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
+  if (filter_) pose.filter = filter_->Step(pose.lights);
   if (!pose.has_pose()) return pose;
   for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
     if (pose.lights.match.best.blob_of_light[l] >= 0)
@@ -228,6 +235,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
     }
   }
   if (track) j["tracking"] = TrackingStateName(lf.tracking);
+  if (pose.filter) j["filter"] = FilterJson(*pose.filter);
   if (const auto& fix = pose.navigation)
     j["navigation"] = {{"latitude_deg", fix->latitude_deg},
                        {"longitude_deg", fix->longitude_deg},
@@ -238,11 +246,12 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
   return j;
 }
 
-std::string FramePoseCsvHeader() {
+std::string FramePoseCsvHeader(bool filter) {
   const std::string pose = io::PoseCsvHeader();
   return pose.substr(0, pose.size() - 1) +
          ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,"
-         "depth_m,north_m,east_m,down_m\n";
+         "depth_m,north_m,east_m,down_m" +
+         (filter ? FilterCsvHeader() : std::string()) + "\n";
 }
 
 std::string FramePoseCsvRow(const FramePose& pose) {
@@ -260,6 +269,7 @@ std::string FramePoseCsvRow(const FramePose& pose) {
        << fix->ned_from_station_m.z();
   else
     ss << ",,,,,,";
+  if (pose.filter) ss << FilterCsvColumns(*pose.filter);
   return ss.str();
 }
 

@@ -191,11 +191,38 @@ void AddCameraFrameOptions(Table* t) {
       &O::layout_sigma_mm, s));
 }
 
+void AddFilterOptions(Table* t) {
+  using O = PoseOptions;
+  t->push_back(SwitchOption(
+      "--filter", "filter",
+      "Track the station over the frames with a Kalman filter on the lights' pixels "
+      "(docs/tracking.md): per frame a filtered pose, velocity, covariance, NIS and "
+      "status; needs --fps",
+      &O::filter, true, kBoth));
+  t->push_back(FieldOption("--fps", "fps",
+                           "With --filter: the frames' rate (frame k at k / fps seconds; "
+                           "a video's frame number / fps)",
+                           &O::fps, kBoth));
+  t->push_back(FieldOption(
+      "--accel-noise", "accel_noise_m_s2",
+      "With --filter: the motion model's white acceleration (m/s^2: the velocity's "
+      "sigma one second of it adds)",
+      &O::accel_noise_m_s2, kBoth));
+  t->push_back(FieldOption("--angular-accel-noise", "angular_accel_noise_deg_s2",
+                           "With --filter: the same for the turn rates (deg/s^2)",
+                           &O::angular_accel_noise_deg_s2, kBoth));
+  t->push_back(
+      FieldOption("--max-coast", "max_coast_s",
+                  "With --filter: seconds without a light before the track is lost",
+                  &O::max_coast_s, kBoth));
+}
+
 Table MakeTable() {
   Table t;
   AddCameraFrameOptions(&t);
   AddLabelledPixelOptions(&t);
   t.push_back(AttitudePriorOption());
+  AddFilterOptions(&t);
   return t;
 }
 
@@ -244,6 +271,24 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
                " (huber, cauchy)";
       return false;
     }
+  }
+  const std::string filter_only = given_of([&](const OptionEntry<PoseOptions>& e) {
+    return e.flag == "--fps" || e.flag == "--accel-noise" ||
+           e.flag == "--angular-accel-noise" || e.flag == "--max-coast";
+  });
+  if (!filter && !filter_only.empty()) {
+    *error = filter_only + ": apply with " + flag("--filter");
+    return false;
+  }
+  if (filter && run == kLabelledPixels && !(pixel_sigma_px > 0.0)) {
+    *error = flag("--filter") + " on labelled pixels needs " + flag("--pixel-sigma") +
+             " (the pixels' noise, px): the filter weighs each pixel by it";
+    return false;
+  }
+  if (filter && !(fps > 0.0 && fps <= 1e6)) {
+    *error = flag("--filter") + " needs " + flag("--fps") +
+             " (the frames' rate, in (0, 1e6]): a frame's time is its number / fps";
+    return false;
   }
   if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4)) {
     *error = flag("--layout-sigma") + ": must be in [0, 10000] mm";

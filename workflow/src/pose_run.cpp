@@ -112,7 +112,7 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
   const Layout& layout = poser.layout();
   const bool csv = settings.format == PoseOutputFormat::kCsv;
   const TextSink emit = text ? text : [&run](const std::string& t) { run.output += t; };
-  if (csv) emit(FramePoseCsvHeader());
+  if (csv) emit(FramePoseCsvHeader(poser.options().filter));
   const auto start = std::chrono::steady_clock::now();
   int read = 0;
   // A camera file of other images is the user's mistake, said at once rather

@@ -50,6 +50,13 @@ struct TrackerOptions {
   // The rates' sigma when a track starts (the pose's comes from the lights).
   double start_speed_sigma_m_s = 1.0;
   double start_rate_sigma_deg_s = 30.0;
+  // A light's pixel sigma is its blob's, floored at sigma_floor_px, with
+  // the pixel equivalent of layout_sigma_mm (how well the lights' positions
+  // are known, 1-sigma per axis) at the light's predicted depth added in
+  // quadrature: a drawing a few centimetres off is an error the pixels
+  // carry, and a filter that did not know it would trust them too much.
+  double sigma_floor_px = 0.25;
+  double layout_sigma_mm = 0.0;
   // A light's pixel passes when its innovation's Mahalanobis distance
   // squared is within the chi-square (2 dof) quantile of this probability.
   double gate_probability = 0.999;

@@ -19,6 +19,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/refine.h"
+#include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_request.h"
 
 namespace dockbench::workflow {
@@ -37,6 +38,7 @@ struct FramePose {
   lights::FrameResult lights;
   std::vector<int> matched_ids;  // layout ids of the matched lights, layout order
   std::optional<navigation::NavigationFix> navigation;
+  std::optional<track::TrackStep> filter;  // with --filter
   bool ok() const { return lights.ok(); }
   bool has_pose() const { return lights.has_pose(); }
 };
@@ -45,8 +47,10 @@ class FramePoser {
  public:
   // Errors name the option: "--roi: 200x100+1200+0 is not inside the
   // 1280x960 image"; the survey file's own errors as io's readers say them.
+  // frame_stride: a video's every Nth frame, for the filter's times.
   static std::optional<FramePoser> Create(const CameraModel& camera, const Layout& layout,
-                                          const PoseOptions& options, std::string* error);
+                                          const PoseOptions& options, std::string* error,
+                                          int frame_stride = 1);
   // `image` as read (a full frame; the field is taken here). A non-empty
   // read_error (the reader's) gives status "invalid_image" and that message.
   // pipeline_image, when given, receives the image the pipeline saw (the
@@ -64,20 +68,23 @@ class FramePoser {
  private:
   FramePoser(CameraModel camera, CameraModel pipeline_camera, Layout layout,
              PoseOptions options, std::optional<navigation::StationSurvey> survey,
-             lights::FramePipeline pipeline, int field_parity)
+             lights::FramePipeline pipeline, int field_parity,
+             std::optional<PoseFilter> filter)
       : camera_(std::move(camera)),
         pipeline_camera_(std::move(pipeline_camera)),
         layout_(std::move(layout)),
         options_(std::move(options)),
         survey_(std::move(survey)),
         pipeline_(std::move(pipeline)),
-        field_parity_(field_parity) {}
+        field_parity_(field_parity),
+        filter_(std::move(filter)) {}
   CameraModel camera_, pipeline_camera_;
   Layout layout_;
   PoseOptions options_;
   std::optional<navigation::StationSurvey> survey_;
   lights::FramePipeline pipeline_;
   int field_parity_ = -1;
+  std::optional<PoseFilter> filter_;
 };
 
 // The frame loop: every frame of `next` through `poser`, each handed to
@@ -109,8 +116,9 @@ io::PoseRecord PoseRecordFromFrame(const FramePose& pose);
 nlohmann::json FramePoseJson(const FramePose& pose, const Layout& layout,
                              bool all_candidates, bool track);
 // The CSV header (with its newline): PoseCsvHeader's columns, then blobs,
-// matched ids, unmatched blobs, tracking and the navigation fix.
-std::string FramePoseCsvHeader();
+// matched ids, unmatched blobs, tracking and the navigation fix; with
+// filter, the filter's (pose_filter.h).
+std::string FramePoseCsvHeader(bool filter = false);
 std::string FramePoseCsvRow(const FramePose& pose);
 
 // The frame drawn for a human: blobs (yellow; orange, thicker: found by the

@@ -72,6 +72,13 @@ struct PoseOptions {
   double max_unseen_per_seen = 0.25;  // lights/frame.h; negative: no check
   VideoField field = VideoField::kFrame;
   std::string survey_path;  // the station's survey: a navigation fix per frame
+  // Both runs: the tracker over the frames (pose_filter.h, track/tracker.h),
+  // the frames' rate, its motion model's noise and how long it coasts.
+  bool filter = false;
+  double fps = 0.0;
+  double accel_noise_m_s2 = 0.5;
+  double angular_accel_noise_deg_s2 = 30.0;
+  double max_coast_s = 1.0;
 
   // The flags of the options the caller gave (ApplyOption), whatever their
   // value: an option given to a run it does not act in is refused.

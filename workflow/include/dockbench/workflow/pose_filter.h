@@ -1,0 +1,67 @@
+// `dockbench pose --filter`: the tracker (track/tracker.h) over a pose
+// run's frames, camera frames or labelled pixels, with each frame's time
+// from --fps; and the filter's part of a frame's JSON and CSV.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "dockbench/io/observations_io.h"
+#include "dockbench/io/pose_writer.h"
+#include "dockbench/lights/frame.h"
+#include "dockbench/pose/camera.h"
+#include "dockbench/pose/layout.h"
+#include "dockbench/track/tracker.h"
+#include "dockbench/workflow/pose_request.h"
+
+namespace dockbench::workflow {
+
+// The request's filter options as the tracker takes them (the layout's
+// sigma is --layout-sigma's); nullopt and *error naming the flag (or
+// keyword) otherwise.
+std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options,
+                                                      bool by_keyword,
+                                                      std::string* error);
+
+class PoseFilter {
+ public:
+  // frame_stride: a video's frames taken (each stride-th), so that a frame's
+  // time is its number / --fps.
+  static std::optional<PoseFilter> Create(const CameraModel& camera, const Layout& layout,
+                                          const PoseOptions& options, int frame_stride,
+                                          std::string* error);
+  // A camera frame's lights: every usable blob, named by the prediction; the
+  // pipeline's identities and pose, when it is unambiguous, start a track.
+  track::TrackStep Step(const lights::FrameResult& frame);
+  // Labelled pixels: their ids, gated, at --pixel-sigma; the frame's own
+  // unambiguous pose (the record's) starts a track.
+  track::TrackStep Step(const io::FrameObservation& frame, const io::PoseRecord& record);
+  const track::Tracker& tracker() const { return tracker_; }
+
+ private:
+  PoseFilter(track::Tracker tracker, double interval_s, double pixel_sigma_px)
+      : tracker_(std::move(tracker)),
+        interval_s_(interval_s),
+        pixel_sigma_px_(pixel_sigma_px) {}
+  double NextTime() { return interval_s_ * frames_++; }
+  track::Tracker tracker_;
+  double interval_s_ = 0.0;
+  double pixel_sigma_px_ = 0.0;
+  long long frames_ = 0;
+};
+
+// The "filter" object of a frame's JSON: status, time, the filtered pose
+// (as a pose's JSON), the camera's position, velocity and turn rate, the
+// pose's covariance and 1-sigma, the NIS and its dof, each associated light
+// (used or refused by the gate) and the blobs no gate took.
+nlohmann::json FilterJson(const track::TrackStep& step);
+// A state's part of it (time, pose, velocity, rate, covariance, sigmas): a
+// smoothed state's JSON.
+nlohmann::json FilterStateJson(const track::TrackState& state);
+// The filter's CSV columns, each starting with a comma (header with no
+// newline).
+std::string FilterCsvHeader();
+std::string FilterCsvColumns(const track::TrackStep& step);
+
+}  // namespace dockbench::workflow

@@ -1,0 +1,202 @@
+#include "dockbench/workflow/pose_filter.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "dockbench/pose/euler.h"
+
+namespace dockbench::workflow {
+namespace {
+
+using nlohmann::json;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// An alternative within this (chi-square units) of the best makes a pose
+// ambiguous, as the lights' matcher says it (match.h, ambiguity_chi2).
+constexpr double kAmbiguityChi2 = 9.0;
+
+json Matrix6Json(const Matrix6d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 6; ++r) {
+    json row = json::array();
+    for (int c = 0; c < 6; ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json Vector3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options,
+                                                      bool by_keyword,
+                                                      std::string* error) {
+  const auto& table = PoseOptionTable();
+  const auto flag = [&](const char* f) { return OptionName(table, f, by_keyword); };
+  track::TrackerOptions o;
+  o.accel_noise_m_s2 = options.accel_noise_m_s2;
+  o.angular_accel_noise_deg_s2 = options.angular_accel_noise_deg_s2;
+  o.max_coast_s = options.max_coast_s;
+  o.layout_sigma_mm = options.layout_sigma_mm;
+  std::string why;
+  if (!o.Validate(&why)) {
+    // The tracker names its field; the user knows the flag.
+    const std::string field = why.substr(0, why.find(':'));
+    const char* f = field == "accel_noise_m_s2"             ? "--accel-noise"
+                    : field == "angular_accel_noise_deg_s2" ? "--angular-accel-noise"
+                    : field == "max_coast_s"                ? "--max-coast"
+                    : field == "layout_sigma_mm"            ? "--layout-sigma"
+                                                            : "--filter";
+    *error = flag(f) + why.substr(why.find(':'));
+    return std::nullopt;
+  }
+  return o;
+}
+
+std::optional<PoseFilter> PoseFilter::Create(const CameraModel& camera,
+                                             const Layout& layout,
+                                             const PoseOptions& options, int frame_stride,
+                                             std::string* error) {
+  const auto o = TrackerOptionsOf(options, false, error);
+  if (!o) return std::nullopt;
+  if (!(options.fps > 0.0 && options.fps <= 1e6)) {
+    *error = "--fps: the frames' rate is needed with --filter (a number in (0, 1e6])";
+    return std::nullopt;
+  }
+  auto tracker = track::Tracker::Create(camera, layout, *o, error);
+  if (!tracker) return std::nullopt;
+  return PoseFilter(std::move(*tracker), frame_stride / options.fps,
+                    options.pixel_sigma_px);
+}
+
+track::TrackStep PoseFilter::Step(const lights::FrameResult& frame) {
+  track::TrackFrame f;
+  f.time_s = NextTime();
+  const auto& blobs = frame.detection.blobs;
+  for (const lights::Blob& b : blobs) {
+    track::TrackBlob t;
+    t.pixel_px = b.centroid_px;
+    t.sigma_px = b.centroid_sigma_px;
+    f.blobs.push_back(t);
+  }
+  if (frame.ok()) {
+    const lights::MatchResult& m = frame.match;
+    const Layout& layout = tracker_.layout();
+    for (std::size_t l = 0; l < layout.landmarks.size(); ++l)
+      if (const int b = m.best.blob_of_light[l];
+          b >= 0 && b < static_cast<int>(f.blobs.size()))
+        f.blobs[b].light_id = layout.landmarks[l].id;
+    f.start_pose = m.best.cam_from_station;
+    if (m.estimate.covariance.valid)
+      f.start_covariance = m.estimate.covariance.covariance;
+  }
+  return tracker_.Step(f);
+}
+
+track::TrackStep PoseFilter::Step(const io::FrameObservation& frame,
+                                  const io::PoseRecord& record) {
+  track::TrackFrame f;
+  f.time_s = NextTime();
+  f.ids_given = true;
+  for (std::size_t i = 0; i < frame.pixels_px.size(); ++i) {
+    track::TrackBlob t;
+    t.pixel_px = frame.pixels_px[i];
+    t.sigma_px = pixel_sigma_px_;
+    t.light_id = frame.landmark_ids[i];
+    f.blobs.push_back(t);
+  }
+  if (record.ok && !record.candidates.empty()) {
+    const double s2 = pixel_sigma_px_ * pixel_sigma_px_;
+    const double best = record.candidates[0].cost;
+    const bool unambiguous =
+        record.candidates.size() == 1 ||
+        2.0 * (record.candidates[1].cost - best) / s2 >= kAmbiguityChi2;
+    if (unambiguous) {
+      f.start_pose = record.candidates[0].cam_from_station;
+      if (record.covariance && record.covariance->valid)
+        f.start_covariance = record.covariance->covariance;
+    }
+  }
+  return tracker_.Step(f);
+}
+
+json FilterStateJson(const track::TrackState& x) {
+  json j;
+  j["time_s"] = x.time_s;
+  j["pose"] = io::PoseJson(x.CamFromStation());
+  j["velocity_cam_mm_s"] = Vector3Json(x.v_cam_mm_s);
+  j["rate_cam_deg_s"] = Vector3Json(kRadToDeg * x.w_cam_rad_s);
+  const Matrix6d cov = x.CamFromStationCovariance();
+  j["covariance"] = Matrix6Json(cov);
+  // The sigmas of t_cam_station and of the rotation, as the per-frame
+  // pose's covariance gives them.
+  j["position_sigma_mm"] = std::sqrt(cov.block<3, 3>(3, 3).trace());
+  j["rotation_sigma_deg"] = kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace());
+  return j;
+}
+
+json FilterJson(const track::TrackStep& step) {
+  json j = {{"status", track::TrackStatusName(step.status)}};
+  if (!step.message.empty()) j["message"] = step.message;
+  if (step.has_state) {
+    j.update(FilterStateJson(step.state));
+    j["since_update_s"] = step.since_update_s;
+  }
+  if (step.nis_dof > 0) {
+    j["nis"] = step.nis;
+    j["nis_dof"] = step.nis_dof;
+  }
+  json lights = json::array();
+  for (const track::LightUse& u : step.lights) {
+    json l = {{"id", u.light_id},
+              {"blob", u.blob},
+              {"used", u.used},
+              {"mahalanobis_sq", u.mahalanobis_sq},
+              {"predicted", {u.predicted_px.x(), u.predicted_px.y()}}};
+    lights.push_back(l);
+  }
+  j["lights"] = lights;
+  if (!step.unassociated_blobs.empty()) j["unassociated_blobs"] = step.unassociated_blobs;
+  return j;
+}
+
+std::string FilterCsvHeader() {
+  return ",filter_status,filter_time_s,filter_tx_mm,filter_ty_mm,filter_tz_mm,"
+         "filter_yaw_deg,filter_pitch_deg,filter_roll_deg,filter_position_sigma_mm,"
+         "filter_rotation_sigma_deg,filter_nis,filter_nis_dof,filter_used_ids,"
+         "filter_refused_ids";
+}
+
+std::string FilterCsvColumns(const track::TrackStep& step) {
+  std::ostringstream ss;
+  ss.precision(12);
+  ss << "," << track::TrackStatusName(step.status);
+  if (step.has_state) {
+    const track::TrackState& x = step.state;
+    const Rigid3d pose = x.CamFromStation();
+    const Matrix6d cov = x.CamFromStationCovariance();
+    const YawPitchRollDeg ypr = YawPitchRollFromRotation(pose.rotation);
+    ss << "," << x.time_s << "," << pose.translation.x() << "," << pose.translation.y()
+       << "," << pose.translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << ","
+       << ypr.roll_deg << "," << std::sqrt(cov.block<3, 3>(3, 3).trace()) << ","
+       << kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace());
+  } else {
+    ss << ",,,,,,,,,";
+  }
+  ss << ",";
+  if (step.nis_dof > 0)
+    ss << step.nis << "," << step.nis_dof;
+  else
+    ss << ",";
+  std::string used, refused;
+  for (const track::LightUse& u : step.lights) {
+    std::string& list = u.used ? used : refused;
+    list += (list.empty() ? "" : ";") + std::to_string(u.light_id);
+  }
+  ss << "," << used << "," << refused;
+  return ss.str();
+}
+
+}  // namespace dockbench::workflow
