@@ -182,7 +182,9 @@ class LightPoser:
 class Tracker:
     def __init__(self, camera: Camera, layout: Layout, *, accel_noise_m_s2: float = 0.5,
                  angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0,
-                 layout_sigma_mm: float = 0.0, keep_history: bool = False) -> None: ...
+                 layout_sigma_mm: float = 0.0,
+                 attitude_prior: Optional[Tuple[float, float, float]] = None,
+                 keep_history: bool = False) -> None: ...
     def step(self, time_s: float, pixels_px: npt.ArrayLike,
              ids: Optional[Sequence[int]] = None, sigma_px: Union[float, npt.ArrayLike] = 1.0,
              start: Optional[PoseResult] = None) -> Dict[str, Any]:

@@ -24,7 +24,8 @@ namespace {
 
 // The tracker's keywords of the pose table: the filter's and the layout's sigma.
 const std::set<std::string> kTrackerKeywords = {
-    "accel_noise_m_s2", "angular_accel_noise_deg_s2", "max_coast_s", "layout_sigma_mm"};
+    "accel_noise_m_s2", "angular_accel_noise_deg_s2", "max_coast_s", "layout_sigma_mm",
+    "attitude_prior"};
 
 class Tracker {
  public:
@@ -116,7 +117,8 @@ void BindTrack(py::module_& m) {
            "camera"_a, "layout"_a, py::kw_only(), "keep_history"_a = false,
            ("Tracker(camera, layout, *, keep_history=False, **options): options as\n"
             "`dockbench pose --filter` takes them: accel_noise_m_s2,\n"
-            "angular_accel_noise_deg_s2, max_coast_s, layout_sigma_mm. keep_history\n"
+            "angular_accel_noise_deg_s2, max_coast_s, layout_sigma_mm, attitude_prior. "
+            "keep_history\n"
             "keeps what smoothed() needs (memory grows with the frames).\n"))
       .def("step", &Tracker::Step, "time_s"_a, "pixels_px"_a, "ids"_a = py::none(),
            "sigma_px"_a = 1.0, "start"_a = py::none(),

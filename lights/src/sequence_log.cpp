@@ -14,7 +14,22 @@ struct Record {
   double rms_px = 0.0, time_ms = 0.0;
   std::int32_t has_pose = 0;
   double rotation[9] = {}, translation[3] = {};
+  std::int32_t filter = 0, has_filtered = 0, nis_dof = 0;
+  double nis = 0.0;
+  double filtered_rotation[9] = {}, filtered_translation[3] = {};
 };
+
+void Put(const Rigid3d& pose, double* rotation, double* translation) {
+  for (int i = 0; i < 9; ++i) rotation[i] = pose.rotation(i / 3, i % 3);
+  for (int i = 0; i < 3; ++i) translation[i] = pose.translation(i);
+}
+
+Rigid3d Get(const double* rotation, const double* translation) {
+  Rigid3d pose;
+  for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = rotation[i];
+  for (int i = 0; i < 3; ++i) pose.translation(i) = translation[i];
+  return pose;
+}
 
 }  // namespace
 
@@ -49,9 +64,14 @@ bool SequenceLog::Add(const SequenceFrame& f) {
   r.time_ms = f.time_ms;
   if (f.cam_from_station) {
     r.has_pose = 1;
-    for (int i = 0; i < 9; ++i)
-      r.rotation[i] = f.cam_from_station->rotation(i / 3, i % 3);
-    for (int i = 0; i < 3; ++i) r.translation[i] = f.cam_from_station->translation(i);
+    Put(*f.cam_from_station, r.rotation, r.translation);
+  }
+  r.filter = f.filter;
+  r.nis = f.nis;
+  r.nis_dof = f.nis_dof;
+  if (f.filtered_cam_from_station) {
+    r.has_filtered = 1;
+    Put(*f.filtered_cam_from_station, r.filtered_rotation, r.filtered_translation);
   }
   failed_ = std::fwrite(&r, sizeof(r), 1, file_) != 1 ||
             std::fwrite(f.name.data(), 1, f.name.size(), file_) != f.name.size();
@@ -83,12 +103,13 @@ bool SequenceLog::ForEach(const std::function<void(const SequenceFrame&)>& visit
     f.rms_px = r.rms_px;
     f.time_ms = r.time_ms;
     f.cam_from_station.reset();
-    if (r.has_pose) {
-      Rigid3d pose;
-      for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = r.rotation[i];
-      for (int i = 0; i < 3; ++i) pose.translation(i) = r.translation[i];
-      f.cam_from_station = pose;
-    }
+    if (r.has_pose) f.cam_from_station = Get(r.rotation, r.translation);
+    f.filter = r.filter != 0;
+    f.nis = r.nis;
+    f.nis_dof = r.nis_dof;
+    f.filtered_cam_from_station.reset();
+    if (r.has_filtered)
+      f.filtered_cam_from_station = Get(r.filtered_rotation, r.filtered_translation);
     visit(f);
   }
   std::fseek(file_, 0, SEEK_END);  // further frames append

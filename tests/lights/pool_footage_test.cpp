@@ -17,6 +17,7 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/workflow/layout_fit.h"
+#include "dockbench/workflow/pose_frames.h"
 #include "fixtures.h"
 
 namespace dockbench::lights {
@@ -242,6 +243,75 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   std::printf(
       "pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n",
       passed, checked);
+}
+
+}  // namespace
+}  // namespace dockbench::lights
+
+namespace dockbench::lights {
+namespace {
+
+// The filter (pose --filter, docs/tracking.md) on each lit clip with the
+// documented options at the footage's 60 frames a second: its track turns by
+// less than 5 degrees between consecutive frames in at least 99 % of the
+// pairs (the per-frame pose: one pair in four on clips 6401, 6701, 6901), and
+// it starts on no negative (the unlit clip, the calibration views). No
+// ground truth: smoothness and honesty are what can be held here.
+TEST(PoolFootage, TheFilteredTrackIsSmoothAndStartsOnNoNegative) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  workflow::PoseOptions o;
+  o.colour_key = ColourKeyChoice::kLayout;
+  o.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+  o.layout_sigma_mm = 40.0;
+  o.track = true;
+  o.filter = true;
+  o.fps = 60.0;
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
+  auto run = [&](const std::vector<std::string>& paths) {
+    std::string error;
+    auto poser = workflow::FramePoser::Create(camera, layout, o, &error);
+    EXPECT_TRUE(poser) << error;
+    std::vector<workflow::FramePose> out;
+    for (const std::string& path : paths)
+      out.push_back(poser->Process(path, cv::imread(path, cv::IMREAD_COLOR)));
+    return out;
+  };
+  int pairs = 0, smooth = 0, raw_pairs = 0, raw_turns = 0;
+  for (int clip = 6101; clip <= 6901; clip += 100) {
+    std::vector<std::string> paths;
+    for (int n = clip; n < clip + 30; ++n) paths.push_back(Frame(dir, n));
+    const auto poses = run(paths);
+    for (std::size_t k = 1; k < poses.size(); ++k) {
+      const auto& a = *poses[k - 1].filter;
+      const auto& b = *poses[k].filter;
+      if (a.has_state && b.has_state) {
+        ++pairs;
+        smooth += RotationDistanceRad(a.state.R_station_cam, b.state.R_station_cam) <
+                  5.0 * M_PI / 180.0;
+      }
+      if (poses[k - 1].has_pose() && poses[k].has_pose()) {
+        ++raw_pairs;
+        raw_turns +=
+            RotationDistanceRad(poses[k - 1].lights.match.best.cam_from_station.rotation,
+                                poses[k].lights.match.best.cam_from_station.rotation) >=
+            5.0 * M_PI / 180.0;
+      }
+    }
+  }
+  std::cout << "filtered: " << smooth << " of " << pairs
+            << " consecutive pairs turn by < 5 deg; per-frame: " << raw_turns << " of "
+            << raw_pairs << " turn by more\n";
+  EXPECT_GE(pairs, 190);  // measured 194: 6501 and 6601 never start (no pose in them)
+  EXPECT_GE(smooth, 0.99 * pairs);
+  std::vector<std::string> negatives;
+  for (int n = 6001; n <= 6030; ++n) negatives.push_back(Frame(dir, n));
+  for (int n = 1; n <= 15; ++n)
+    negatives.push_back(dir + "/../calibration/Image" + std::to_string(n) + ".jpg");
+  for (const workflow::FramePose& p : run(negatives))
+    EXPECT_FALSE(p.filter->has_state)
+        << p.frame << ": " << track::TrackStatusName(p.filter->status);
 }
 
 }  // namespace

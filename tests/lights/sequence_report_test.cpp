@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -110,6 +111,68 @@ TEST(SequenceReport, TheTrackIsByFrameNumberWithItsFramesNamed) {
 // The frames kept in a temporary file as a run makes them (any clip length)
 // give the same report as the frames in memory, byte for byte, and the file
 // goes with the log.
+// A filter's states through the gap the per-frame track has, 5 mm and half a
+// degree a frame, with NIS 2 per frame of 4 dof.
+std::vector<SequenceFrame> FilteredTrack() {
+  std::vector<SequenceFrame> frames = Track();
+  for (int k = 0; k < 6; ++k) {
+    SequenceFrame& f = frames[k];
+    f.filter = true;
+    const Rigid3d station_from_cam{
+        RotationFromAngleAxis(Eigen::Vector3d(0, 0, 0.5 * k * M_PI / 180.0)),
+        Eigen::Vector3d(5.0 * k, 0, -5000)};
+    f.filtered_cam_from_station = station_from_cam.Inverse();
+    if (k > 0) {
+      f.nis = 2.0;
+      f.nis_dof = 4;
+    }
+  }
+  return frames;
+}
+
+TEST(SequenceReport, AFiltersTrackHasItsOwnFiguresColumnsAndNis) {
+  const SequenceSummary s = SummariseSequence(FilteredTrack());
+  EXPECT_TRUE(s.filter);
+  EXPECT_EQ(s.filtered, 6);
+  EXPECT_EQ(s.filtered_jumps, 5);  // no gap: the filter had a state in frame 3
+  EXPECT_NEAR(s.filtered_jump_median_mm, 5.0, 1e-9);
+  EXPECT_NEAR(s.filtered_turn_max_deg, 0.5, 1e-9);
+  EXPECT_EQ(s.updates, 5);
+  EXPECT_NEAR(s.nis_per_dof, 0.5, 1e-12);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dockbench-seqfilter-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string error;
+  ASSERT_TRUE(FillSequenceReport(dir.string(), "clip", FilteredTrack(), false, &error));
+  std::ifstream csv(dir / "track.csv");
+  std::string header, first, second;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_NE(header.find(",filtered_camera_position_in_station_x_mm,"), std::string::npos);
+  EXPECT_EQ(header.substr(header.size() - 12), ",nis,nis_dof");
+  auto fields = [](const std::string& line) {
+    return std::count(line.begin(), line.end(), ',');
+  };
+  EXPECT_EQ(fields(first), fields(header));
+  EXPECT_EQ(second.substr(second.size() - 8), ",2.000,4");
+  std::ifstream md(dir / "report.md");
+  const std::string report(std::istreambuf_iterator<char>(md), {});
+  EXPECT_NE(report.find("| 6 | 5.0 / 5.0 | 0.50 / 0.50 | 5 | 0.50 |"), std::string::npos)
+      << report;
+  // A log gives the same report: the filter's fields go through its file.
+  SequenceLog log;
+  ASSERT_TRUE(log.Open(&error)) << error;
+  for (const auto& f : FilteredTrack()) ASSERT_TRUE(log.Add(f));
+  std::vector<SequenceFrame> back;
+  ASSERT_TRUE(log.ForEach([&](const SequenceFrame& f) { back.push_back(f); }, &error));
+  const SequenceSummary from_log = SummariseSequence(back);
+  EXPECT_EQ(from_log.filtered, 6);
+  EXPECT_EQ(from_log.updates, 5);
+  EXPECT_EQ(from_log.filtered_jump_median_mm, s.filtered_jump_median_mm);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SequenceLog, GivesTheReportOfTheFramesInMemory) {
   std::vector<SequenceFrame> frames = Track();
   frames[1].name = "odd, name\nwith a newline.jpg";

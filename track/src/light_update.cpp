@@ -3,28 +3,59 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "dockbench/pose/euler.h"
 #include "dockbench/pose/projection_jacobian.h"
 #include "motion.h"
 
 namespace dockbench::track::internal {
 namespace {
 
-// The stacked pixels and Jacobian of every light at x; false when one
-// cannot be projected.
+// Pitch and roll of R_cam_station (radians, the paper's convention, as the
+// per-frame refinement's prior takes them).
+Eigen::Vector2d PitchRoll(const TrackState& x) {
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R = x.R_station_cam.transpose();
+  double yaw = 0.0, pitch = 0.0, roll = 0.0;
+  YawPitchRollRadFromRotation(R.data(), &yaw, &pitch, &roll);
+  return {pitch, roll};
+}
+
+double Wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// The stacked residuals (measured - predicted) and Jacobian at x: every
+// light's pixel, then with an attitude prior its pitch and roll (the
+// derivative by central differences in the rotation error); false when a
+// light cannot be projected.
 bool Linearise(const CameraModel& camera, const TrackState& x,
-               const std::vector<LightMeasurement>& lights, Eigen::VectorXd* predicted,
+               const std::vector<LightMeasurement>& lights,
+               const std::optional<AttitudePrior>& attitude, Eigen::VectorXd* residual,
                Eigen::MatrixXd* H) {
   const int m = static_cast<int>(lights.size());
-  predicted->resize(2 * m);
-  H->resize(2 * m, 12);
+  const int rows = 2 * m + (attitude ? 2 : 0);
+  residual->resize(rows);
+  H->setZero(rows, 12);
   for (int i = 0; i < m; ++i) {
     Eigen::Vector2d px;
     Matrix2x12d J;
     if (!PredictPixel(camera, x, lights[i].point_in_station_mm, &px, &J)) return false;
-    predicted->segment<2>(2 * i) = px;
+    residual->segment<2>(2 * i) = lights[i].pixel_px - px;
     H->block<2, 12>(2 * i, 0) = J;
   }
-  return true;
+  if (attitude) {
+    const double to_rad = M_PI / 180.0;
+    const Eigen::Vector2d at = PitchRoll(x);
+    (*residual)(2 * m) = Wrap(attitude->pitch_deg * to_rad - at.x());
+    (*residual)(2 * m + 1) = Wrap(attitude->roll_deg * to_rad - at.y());
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Vector12d d = Vector12d::Zero();
+      d(k) = h;
+      const Eigen::Vector2d plus = PitchRoll(Retract(x, d)),
+                            minus = PitchRoll(Retract(x, -d));
+      (*H)(2 * m, k) = Wrap(plus.x() - minus.x()) / (2.0 * h);
+      (*H)(2 * m + 1, k) = Wrap(plus.y() - minus.y()) / (2.0 * h);
+    }
+  }
+  return residual->allFinite() && H->allFinite();
 }
 
 }  // namespace
@@ -48,29 +79,35 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
                             const std::vector<LightMeasurement>& lights,
                             const TrackerOptions& options) {
   UpdateResult out;
-  const int n = 2 * static_cast<int>(lights.size());
-  Eigen::VectorXd z(n), r_diag(n);
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    z.segment<2>(2 * i) = lights[i].pixel_px;
+  const int n_lights = 2 * static_cast<int>(lights.size());
+  const auto& attitude = options.attitude_prior;
+  const int n = n_lights + (attitude ? 2 : 0);
+  Eigen::VectorXd r_diag(n);
+  for (std::size_t i = 0; i < lights.size(); ++i)
     r_diag.segment<2>(2 * i).setConstant(lights[i].sigma_px * lights[i].sigma_px);
-  }
+  if (attitude)
+    r_diag.tail<2>().setConstant(std::pow(attitude->sigma_deg * M_PI / 180.0, 2));
   const Matrix12d& P = prior.covariance;
   // The prior's sigmas scale the convergence test.
   const Vector12d prior_sigma = P.diagonal().cwiseSqrt().cwiseMax(1e-12);
   TrackState x = prior;
   Eigen::MatrixXd H, K;
-  Eigen::VectorXd h;
+  Eigen::VectorXd residual;
   Vector12d delta = Vector12d::Zero();
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (!Linearise(camera, x, lights, &h, &H)) return out;
+    if (!Linearise(camera, x, lights, attitude, &residual, &H)) return out;
     Eigen::MatrixXd S = H * P * H.transpose();
     S.diagonal() += r_diag;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return out;
-    const Eigen::VectorXd innovation = z - h + H * delta;
-    if (it == 0) out.nis = (z - h).dot(llt.solve(z - h));
+    if (it == 0) {
+      // The lights' NIS alone: the attitude prior is not a measurement of
+      // the camera's.
+      const Eigen::VectorXd r = residual.head(n_lights);
+      out.nis = r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
+    }
     K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(n, n));
-    const Vector12d next = K * innovation;
+    const Vector12d next = K * (residual + H * delta);
     if (!next.allFinite()) return out;
     const double step = ((next - delta).cwiseQuotient(prior_sigma)).cwiseAbs().maxCoeff();
     delta = next;

@@ -90,6 +90,11 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("sigma_floor_px: must be in [0, 100] px");
   if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4))
     return fail("layout_sigma_mm: must be in [0, 10000] mm");
+  if (attitude_prior &&
+      !(std::isfinite(attitude_prior->pitch_deg) &&
+        std::isfinite(attitude_prior->roll_deg) && attitude_prior->sigma_deg > 0.0 &&
+        attitude_prior->sigma_deg <= 180.0))
+    return fail("attitude_prior: finite angles and a sigma in (0, 180] deg");
   if (!(gate_probability > 0.5 && gate_probability < 1.0 - 1e-12))
     return fail("gate_probability: must be in (0.5, 1)");
   if (!in(max_coast_s, 0.0, 3600.0))

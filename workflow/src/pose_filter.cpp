@@ -40,6 +40,7 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
   o.angular_accel_noise_deg_s2 = options.angular_accel_noise_deg_s2;
   o.max_coast_s = options.max_coast_s;
   o.layout_sigma_mm = options.layout_sigma_mm;
+  o.attitude_prior = options.attitude_prior;
   std::string why;
   if (!o.Validate(&why)) {
     // The tracker names its field; the user knows the flag.
@@ -48,6 +49,7 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
                     : field == "angular_accel_noise_deg_s2" ? "--angular-accel-noise"
                     : field == "max_coast_s"                ? "--max-coast"
                     : field == "layout_sigma_mm"            ? "--layout-sigma"
+                    : field == "attitude_prior"             ? "--attitude-prior"
                                                             : "--filter";
     *error = flag(f) + why.substr(why.find(':'));
     return std::nullopt;

@@ -153,7 +153,7 @@ FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
   while (next(&name, &image, &read_error)) {
     ++result.frames;
     const FramePose pose = poser.Process(name, image, read_error, &seen);
-    if (keep_sequence) result.sequence.push_back(SequenceFrameFrom(name, pose.lights));
+    if (keep_sequence) result.sequence.push_back(SequenceFrameOf(pose));
     if (std::string why; !on_frame(pose, seen, &why)) {
       result.status = FramesStatus::kStopped;
       result.message = why;
@@ -165,6 +165,17 @@ FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
     result.message = "no frame could be read";
   }
   return result;
+}
+
+lights::SequenceFrame SequenceFrameOf(const FramePose& pose) {
+  lights::SequenceFrame s = lights::SequenceFrameFrom(pose.frame, pose.lights);
+  if (const auto& f = pose.filter) {
+    s.filter = true;
+    if (f->has_state) s.filtered_cam_from_station = f->state.CamFromStation();
+    s.nis = f->nis;
+    s.nis_dof = f->nis_dof;
+  }
+  return s;
 }
 
 io::PoseRecord PoseRecordFromFrame(const FramePose& pose) {

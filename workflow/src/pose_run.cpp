@@ -165,7 +165,7 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
                                     std::string* why) {
     colour_frames = colour_frames || pose.lights.detection.colour;
     if (to_log &&
-        !sequence_log->Add(lights::SequenceFrameFrom(pose.frame, pose.lights))) {
+        !sequence_log->Add(SequenceFrameOf(pose))) {
       *why = "--report: the sequence's temporary file could not be written (disk full?)";
       return false;
     }

@@ -23,6 +23,13 @@ struct SequenceFrame {
   double rms_px = 0.0;  // reprojection RMS, when there is a pose
   std::optional<Rigid3d> cam_from_station;
   double time_ms = 0.0;  // detection + match
+  // With a filter over the frames (pose --filter): its state's pose, when it
+  // has one, and its normalised innovation squared with the dof (0: no
+  // update this frame).
+  bool filter = false;
+  std::optional<Rigid3d> filtered_cam_from_station;
+  double nis = 0.0;
+  int nis_dof = 0;
 };
 
 SequenceFrame SequenceFrameFrom(const std::string& name, const FrameResult& result);
@@ -39,12 +46,21 @@ struct SequenceSummary {
   double jump_median_mm = 0.0, jump_max_mm = 0.0;
   double turn_median_deg = 0.0, turn_max_deg = 0.0;
   double time_median_ms = 0.0, time_max_ms = 0.0;
+  // With a filter: the same jumps and turns of its states, and its NIS
+  // summed over the updates divided by their summed dof (1 when the stated
+  // uncertainty is right).
+  bool filter = false;
+  int filtered = 0, filtered_jumps = 0, updates = 0;
+  double filtered_jump_median_mm = 0.0, filtered_jump_max_mm = 0.0;
+  double filtered_turn_median_deg = 0.0, filtered_turn_max_deg = 0.0;
+  double nis_per_dof = 0.0;
 };
 
 SequenceSummary SummariseSequence(const std::vector<SequenceFrame>& frames);
 
 // Writes report.md, track.csv and, when gnuplot is on the PATH and plots is
-// set, track.png (position and yaw/pitch/roll against frame number) into dir.
+// set, track.png (position and yaw/pitch/roll against frame number; with a
+// filter its track beside the per-frame one and its NIS) into dir.
 bool FillSequenceReport(const std::string& dir, const std::string& title,
                         const std::vector<SequenceFrame>& frames, bool plots,
                         std::string* error);

@@ -32,6 +32,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/covariance.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/pose/refine.h"
 #include "dockbench/pose/rigid3.h"
 
 namespace dockbench::track {
@@ -57,6 +58,11 @@ struct TrackerOptions {
   // carry, and a filter that did not know it would trust them too much.
   double sigma_floor_px = 0.25;
   double layout_sigma_mm = 0.0;
+  // The vehicle's pitch and roll of the station (R_cam_station, as the
+  // per-frame refinement's prior: pose/refine.h), applied in every update:
+  // with few lights and a drawing centimetres off, the rotation about a
+  // weakly seen axis wanders at the motion model's rate without it.
+  std::optional<AttitudePrior> attitude_prior;
   // A light's pixel passes when its innovation's Mahalanobis distance
   // squared is within the chi-square (2 dof) quantile of this probability.
   double gate_probability = 0.999;

@@ -108,6 +108,10 @@ using FramePoseSink =
 FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
                         const FramePoseSink& on_frame, bool keep_sequence);
 
+// A frame's entry of the sequence report: the pipeline's, and the filter's
+// state and NIS with --filter.
+lights::SequenceFrame SequenceFrameOf(const FramePose& pose);
+
 // What `dockbench pose` prints for a frame of camera frames: the pose
 // record (pose_writer.h) with the pipeline's status, the detection, the
 // assignment, the measured centre of every matched light and unmatched blob,
