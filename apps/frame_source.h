@@ -19,6 +19,8 @@ class FrameSource {
   // Frames to come (-1 when the video does not say).
   int total() const { return total_; }
   bool is_video() const { return video_ != nullptr; }
+  // A video's frames a second as the file states them; 0 otherwise.
+  double fps() const { return video_ ? video_->fps() : 0.0; }
   // False at the end. An unreadable file gives an empty image and *error.
   bool Next(std::string* id, cv::Mat* image, std::string* error);
 

@@ -88,10 +88,11 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                      const std::string& format, CommandOutputs* outputs,
                      CommandContext* context) {
   std::string error;
-  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error,
-                                            a.request.frame_stride);
-  if (!poser) throw InputError(error);
   FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
+  // A video's own rate times its frames for the filter when --fps is not given.
+  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error,
+                                            a.request.frame_stride, source.fps());
+  if (!poser) throw InputError(error);
   workflow::CameraFramesRunSettings settings;
   settings.format = format == "csv" ? workflow::PoseOutputFormat::kCsv
                                     : workflow::PoseOutputFormat::kJson;
@@ -214,7 +215,9 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   if (!stream) throw InputError(error);
   std::optional<workflow::PoseFilter> filter;
   if (request.options.filter) {
-    filter = workflow::PoseFilter::Create(*camera, *layout, request.options, 1, &error);
+    filter =
+        workflow::PoseFilter::Create(*camera, *layout, request.options, 1, &error, 0.0,
+                                     /*frames_have_times=*/true);
     if (!filter) throw InputError(error);
   }
   std::ofstream out = outputs.StagingStream(a.output_path);
@@ -232,7 +235,8 @@ void RunPose(PoseArgs& a, CommandContext* context) {
                                  a.request.layout_path, &error);
     if (!record) throw InputError(error);
     std::optional<track::TrackStep> step;
-    if (filter) step = filter->Step(frame, *record);
+    if (filter && !(step = filter->Step(frame, *record, &error)))
+      throw InputError(a.pixels_path + ": " + error);
     if (format == "csv") {
       out << io::PoseCsvRow(*record) << (step ? workflow::FilterCsvColumns(*step) : "");
     } else {

@@ -2,6 +2,7 @@
 #include "video_plugin.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <opencv2/videoio.hpp>
 
@@ -18,6 +19,10 @@ class CaptureReader : public VideoReader {
   }
   int height_px() const override {
     return static_cast<int>(std::min(capture_.get(cv::CAP_PROP_FRAME_HEIGHT), 1e9));
+  }
+  double fps() const override {
+    const double f = capture_.get(cv::CAP_PROP_FPS);
+    return std::isfinite(f) && f > 0.0 && f <= 1e6 ? f : 0.0;
   }
   bool Next(cv::Mat* image) override {
     for (int skip = 0; skip < (first_ ? 0 : stride_ - 1); ++skip)

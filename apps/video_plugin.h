@@ -19,6 +19,8 @@ class VideoReader {
   // The frame size the file states (0 when it does not before a frame).
   virtual int width_px() const = 0;
   virtual int height_px() const = 0;
+  // Frames a second the file states (0 when it does not): a filter's times.
+  virtual double fps() const = 0;
   // The next frame after skipping stride - 1; false at the end.
   virtual bool Next(cv::Mat* image) = 0;
 };

@@ -99,7 +99,8 @@ def estimate_pose(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                   angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0) -> PoseResult: ...
 
 def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
-                   ids: Optional[Sequence[int]] = None, *, refine: bool = True,
+                   ids: Optional[Sequence[int]] = None,
+                   times_s: Optional[Sequence[float]] = None, *, refine: bool = True,
                    flip: bool = True, pixel_sigma_px: float = 0.0, loss: str = "none",
                    loss_scale_px: float = 2.0,
                    attitude_prior: Optional[Tuple[float, float, float]] = None,
@@ -172,7 +173,8 @@ class LightPoser:
                  survey: Optional[str] = None, filter: bool = False, fps: float = 0.0,
                  accel_noise_m_s2: float = 0.5, angular_accel_noise_deg_s2: float = 30.0,
                  max_coast_s: float = 1.0) -> None: ...
-    def process(self, image: npt.NDArray[Any], name: str = "") -> LightFrame:
+    def process(self, image: npt.NDArray[Any], name: str = "",
+                time_s: Optional[float] = None) -> LightFrame:
         """(H, W) or (H, W, 3) BGR, uint8 or uint16; releases the GIL."""
     @property
     def layout(self) -> Layout: ...

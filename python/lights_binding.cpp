@@ -151,7 +151,8 @@ class LightPoser {
     for (const auto& l : layout.landmarks) ids_.push_back(l.id);
   }
 
-  LightFrame Process(const py::handle& image, const std::string& name) {
+  LightFrame Process(const py::handle& image, const std::string& name,
+                     std::optional<double> time_s) {
     py::array keep;
     const cv::Mat mat = ImageOf(image, &keep);
     LightFrame f;
@@ -160,7 +161,7 @@ class LightPoser {
     {
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
-      f.pose = poser_->Process(name, mat);
+      f.pose = poser_->Process(name, mat, "", nullptr, time_s);
     }
     return f;
   }
@@ -291,9 +292,11 @@ void BindLights(py::module_& m) {
             KeywordDoc(workflow::PoseOptionTable(), workflow::kCameraFrames))
                .c_str())
       .def("process", &LightPoser::Process, "image"_a, "name"_a = "",
+           "time_s"_a = py::none(),
            "One image: (H, W) or (H, W, 3) BGR, uint8 or uint16, the camera's size\n"
            "(a wrong size is status 'invalid_image'). Returns a LightFrame; releases\n"
-           "the GIL while it runs.")
+           "the GIL while it runs. time_s: the frame's time for filter=True (else its\n"
+           "number / fps).")
       .def_property_readonly(
           "layout", [](const LightPoser& p) { return p.poser().layout(); },
           "The layout it matches against (blob_of_light is in its order).")

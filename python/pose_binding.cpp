@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,7 +49,7 @@ namespace {
 
 io::FrameObservation Frame(const std::string& name, const std::vector<int>& ids,
                            const std::vector<Eigen::Vector2d>& pixels) {
-  return io::FrameObservation{name, ids, pixels};
+  return io::FrameObservation{name, ids, pixels, std::nullopt};
 }
 
 std::vector<int> IdsOf(const Layout& layout, const std::optional<std::vector<int>>& ids,
@@ -112,7 +113,9 @@ std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layo
   std::string error;
   std::optional<workflow::PoseFilter> filter;
   if (options.filter) {
-    filter = workflow::PoseFilter::Create(camera, layout, options, 1, &error);
+    filter =
+        workflow::PoseFilter::Create(camera, layout, options, 1, &error, 0.0,
+                                     /*frames_have_times=*/true, /*by_keyword=*/true);
     if (!filter) Fail(error);
   }
   std::optional<std::vector<io::PoseRecord>> records;
@@ -122,11 +125,11 @@ std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layo
     records = workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout",
                                         &error);
     if (records && filter)
-      for (std::size_t f = 0; f < frames.size(); ++f)
-        filtered.push_back(
-            io::JsonText(workflow::FilterJson(filter->Step(frames[f], (*records)[f]))));
+      for (std::size_t f = 0; f < frames.size() && error.empty(); ++f)
+        if (const auto step = filter->Step(frames[f], (*records)[f], &error))
+          filtered.push_back(io::JsonText(workflow::FilterJson(*step)));
   }
-  if (!records) Fail(error);
+  if (!records || !error.empty()) Fail(error);
   std::vector<PoseResult> out;
   for (std::size_t f = 0; f < records->size(); ++f) {
     out.push_back(ResultOf((*records)[f]));
@@ -215,14 +218,28 @@ void BindPose(py::module_& m) {
   m.def(
       "estimate_poses",
       [](const CameraModel& camera, const Layout& layout, const py::object& pixels_px,
-         std::optional<std::vector<int>> ids, const py::kwargs& kwargs) {
+         std::optional<std::vector<int>> ids, std::optional<std::vector<double>> times_s,
+         const py::kwargs& kwargs) {
         const workflow::PoseOptions o = PixelOptionsOf(kwargs, "estimate_poses");
-        return PoseFrames(camera, layout, FramesOf(layout, pixels_px, ids), o);
+        std::vector<io::FrameObservation> frames = FramesOf(layout, pixels_px, ids);
+        if (times_s) {
+          if (times_s->size() != frames.size())
+            Fail("times_s: " + std::to_string(times_s->size()) + " times for " +
+                 std::to_string(frames.size()) + " frames");
+          for (std::size_t f = 0; f < frames.size(); ++f) {
+            if (!std::isfinite((*times_s)[f]))
+              Fail("times_s: frame " + std::to_string(f) + " is not finite");
+            frames[f].time_s = (*times_s)[f];
+          }
+        }
+        return PoseFrames(camera, layout, frames, o);
       },
       "camera"_a, "layout"_a, "pixels_px"_a, "ids"_a = py::none(),
-      ("estimate_poses(camera, layout, pixels_px, ids=None, **options): poses of F\n"
-       "frames, (F, N, 2) pixels_px, in one call that releases the GIL while it\n"
-       "solves. Returns a list of PoseResult." +
+      "times_s"_a = py::none(),
+      ("estimate_poses(camera, layout, pixels_px, ids=None, times_s=None, **options):\n"
+       "poses of F frames, (F, N, 2) pixels_px, in one call that releases the GIL\n"
+       "while it solves; times_s (F,): the frames' times for filter=True (else\n"
+       "fps=). Returns a list of PoseResult." +
        pose_keywords)
           .c_str());
 

@@ -178,6 +178,7 @@ bool ObservationStream::ReadCsvRecord(Record* record, std::string* why) {
           col_id_ = static_cast<int>(i);
         if (c == "u" || c == "u_px") col_u_ = static_cast<int>(i);
         if (c == "v" || c == "v_px") col_v_ = static_cast<int>(i);
+        if (c == "time_s") col_time_ = static_cast<int>(i);
       }
       if (col_frame_ < 0 || col_id_ < 0 || col_u_ < 0 || col_v_ < 0) {
         *why = "header must name the columns frame, id, u, v";
@@ -205,6 +206,15 @@ bool ObservationStream::ReadCsvRecord(Record* record, std::string* why) {
       *why = "columns 'u', 'v': must be finite";
     } else if (std::abs(u) > kMaxPixel || std::abs(v) > kMaxPixel) {
       *why = "columns 'u', 'v': beyond 1e7 px";
+    }
+    double time_s = 0.0;
+    if (why->empty() && col_time_ >= 0) {
+      if (!ParseDouble(cells[col_time_], &time_s))
+        *why = "column 'time_s': not a number: '" + cells[col_time_] + "'";
+      else if (!std::isfinite(time_s))
+        *why = "column 'time_s': must be finite";
+      else
+        record->time_s = time_s;
     }
     if (!why->empty()) return false;
     record->frame = cells[col_frame_];
@@ -236,8 +246,17 @@ bool ObservationStream::ReadJsonRecord(Record* record, std::string* why) {
     *why = "field 'pixels': expected an object {\"<id>\": [u, v]}";
   } else if (j["pixels"].empty()) {
     *why = "field 'pixels': empty";
+  } else if (j.contains("time_s") &&
+             (!j["time_s"].is_number() || !std::isfinite(j["time_s"].get<double>()))) {
+    *why = "field 'time_s': expected a finite number (seconds)";
+  } else if (json_times_ && *json_times_ != j.contains("time_s")) {
+    *why = *json_times_
+               ? "field 'time_s': missing (the first frame gave one: all or none)"
+               : "field 'time_s': the first frame gave none (all or none)";
   }
   if (!why->empty()) return false;
+  json_times_ = j.contains("time_s");
+  if (*json_times_) record->time_s = j["time_s"].get<double>();
   record->frame = j["frame"].is_string() ? j["frame"].get<std::string>()
                                          : std::to_string(j["frame"].get<long long>());
   for (const auto& [key, value] : j["pixels"].items()) {
@@ -274,10 +293,14 @@ bool ObservationStream::NextFrame(FrameObservation* f, std::string* why) {
            "' appears again after other frames (a frame's rows must be together)";
     return false;
   }
-  *f = {pending_.frame, {}, {}};
+  *f = {pending_.frame, {}, {}, pending_.time_s};
   ids_.clear();
   Record record = std::move(pending_);
   while (true) {
+    if (record.time_s != f->time_s) {
+      *why = "column 'time_s': frame '" + f->frame_id + "' gives two times";
+      return false;
+    }
     for (const auto& [id, px] : record.pixels)
       if (!Add(f, id, px, why)) return false;
     if (!ReadRecord(&record, why)) return why->empty();
@@ -335,11 +358,16 @@ std::optional<std::vector<FrameObservation>> ReadObservationsFile(const std::str
 
 std::string ObservationsToCsv(const std::vector<FrameObservation>& frames) {
   std::ostringstream ss;
-  ss << std::setprecision(12) << "frame,id,u,v\n";
+  // The times when the frames give them (the format's all or none).
+  const bool times = !frames.empty() && frames.front().time_s.has_value();
+  ss << std::setprecision(12) << "frame,id,u,v" << (times ? ",time_s" : "") << "\n";
   for (const auto& f : frames)
-    for (std::size_t i = 0; i < f.landmark_ids.size(); ++i)
+    for (std::size_t i = 0; i < f.landmark_ids.size(); ++i) {
       ss << f.frame_id << "," << f.landmark_ids[i] << "," << f.pixels_px[i].x() << ","
-         << f.pixels_px[i].y() << "\n";
+         << f.pixels_px[i].y();
+      if (times) ss << "," << f.time_s.value_or(0.0);
+      ss << "\n";
+    }
   return ss.str();
 }
 

@@ -536,3 +536,62 @@ TEST_F(CliTest, PoseHelpExamplesRunAsPrinted) {
 
 }  // namespace
 }  // namespace dockbench
+
+namespace dockbench {
+namespace {
+
+// pose --filter's times: a video's own rate without --fps, a pixels file's
+// time_s column, and a one-line refusal where the frames have none.
+TEST_F(CliTest, FilterTimesComeFromFpsTheVideoOrThePixelsFile) {
+  const std::string layout = kFixtures + "/layouts/ring8_distinguished.yaml";
+  const std::string frames = (dir / "frames").string();
+  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames,
+                        "--approach", "8,6,4", "--seed", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--filter", "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "dockbench: --filter needs --fps (the frames' rate): image files carry "
+                   "no times\n");
+  const std::string video = (dir / "approach.avi").string();
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,
+                           cv::Size(1280, 960), true);
+    ASSERT_TRUE(writer.isOpened());
+    for (int k = 0; k < 4; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "/frame%05d.png", k);
+      writer.write(cv::imread(frames + name, cv::IMREAD_COLOR));
+    }
+  }
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--video", video,
+                 "--filter", "--quiet", "-o", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::vector<double> times;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["filter"].contains("time_s")) times.push_back(j["filter"]["time_s"]);
+  }
+  ASSERT_GE(times.size(), 2u) << r.out;
+  EXPECT_NEAR(times[1] - times[0], 0.1, 1e-9);  // the video's 10 frames a second
+  // A pixels file with its times; and one without, with no --fps.
+  const std::string timed = Write("timed.csv",
+                                  "frame,id,u,v,time_s\n"
+                                  "a,0,600,400,0.5\na,1,700,400,0.5\na,2,700,500,0.5\n"
+                                  "a,3,600,500,0.5\n");
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", timed,
+                 "--filter", "--pixel-sigma", "0.5", "-o", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"filter\":{"), std::string::npos) << r.out;
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", kPixels,
+                 "--filter", "--pixel-sigma", "0.5", "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("approach_pixels.csv: frame 'pose1' has no time_s: give --fps"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace dockbench

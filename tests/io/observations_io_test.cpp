@@ -69,12 +69,42 @@ TEST(Observations, AFramesRowsAreTogetherAndAFrameNamedAgainIsRefused) {
 }
 
 TEST(Observations, CsvRoundTrip) {
-  std::vector<FrameObservation> frames = {{"f1", {3, 4}, {{1, 2}, {3.25, 4.5}}}};
+  std::vector<FrameObservation> frames = {
+      {"f1", {3, 4}, {{1, 2}, {3.25, 4.5}}, std::nullopt}};
   std::string error;
   const auto back = ParseObservationsCsv(ObservationsToCsv(frames), "mem", &error);
   ASSERT_TRUE(back) << error;
   EXPECT_EQ((*back)[0].landmark_ids, frames[0].landmark_ids);
   EXPECT_EQ((*back)[0].pixels_px, frames[0].pixels_px);
+}
+
+TEST(Observations, FramesMayGiveTheirTimesAllOrNone) {
+  std::string error;
+  auto csv = ParseObservationsCsv(
+      "frame,id,u,v,time_s\na,0,1,2,0.5\na,1,3,4,0.5\nb,0,5,6,0.75\n", "t.csv", &error);
+  ASSERT_TRUE(csv) << error;
+  EXPECT_EQ((*csv)[0].time_s, 0.5);
+  EXPECT_EQ((*csv)[1].time_s, 0.75);
+  const auto back = ParseObservationsCsv(ObservationsToCsv(*csv), "mem", &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ((*back)[1].time_s, 0.75);
+  EXPECT_FALSE(ParseObservationsCsv("frame,id,u,v,time_s\na,0,1,2,0.5\na,1,3,4,0.6\n",
+                                    "t.csv", &error));
+  EXPECT_NE(error.find("frame 'a' gives two times"), std::string::npos) << error;
+  EXPECT_FALSE(
+      ParseObservationsCsv("frame,id,u,v,time_s\na,0,1,2,inf\n", "t.csv", &error));
+  EXPECT_NE(error.find("t.csv:2: column 'time_s': must be finite"), std::string::npos)
+      << error;
+  const auto json = ParseObservationsJsonLines(
+      "{\"frame\": \"x\", \"time_s\": 1.5, \"pixels\": {\"0\": [1, 2]}}\n", "t.jsonl",
+      &error);
+  ASSERT_TRUE(json) << error;
+  EXPECT_EQ((*json)[0].time_s, 1.5);
+  EXPECT_FALSE(ParseObservationsJsonLines(
+      "{\"frame\": \"x\", \"time_s\": 1.5, \"pixels\": {\"0\": [1, 2]}}\n"
+      "{\"frame\": \"y\", \"pixels\": {\"0\": [1, 2]}}\n",
+      "t.jsonl", &error));
+  EXPECT_NE(error.find("t.jsonl:2: field 'time_s': missing"), std::string::npos) << error;
 }
 
 TEST(Observations, JsonLines) {

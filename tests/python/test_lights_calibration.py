@@ -443,3 +443,24 @@ def test_a_port_from_its_file_projects_through_it_and_is_saved(tmp_path):
     # A complex array is refused, not cast to its real part.
     with pytest.raises(ValueError, match="real numbers"):
         camera.project(np.zeros((2, 3), dtype=complex) + 1j)
+
+
+def test_light_poser_filter_is_the_commands_and_takes_a_frames_time(rendered):
+    camera = dockbench.Camera.load(CAMERA)
+    layout = dockbench.Layout.load(LAYOUT)
+    records = cli_poses(CAMERA, LAYOUT, rendered["bgr8"], "--filter", "--fps", "2")
+    poser = dockbench.LightPoser(camera, layout, filter=True, fps=2.0)
+    timed = dockbench.LightPoser(camera, layout, filter=True, fps=2.0)
+    for k, (path, record) in enumerate(zip(frames_of(rendered["bgr8"]), records)):
+        image = dockbench.read_image(path)
+        frame = poser.process(image)
+        assert frame.filter["status"] == record["filter"]["status"]
+        if "pose" in record["filter"]:
+            assert np.allclose(frame.filter["pose"]["t_cam_station_mm"],
+                               record["filter"]["pose"]["t_cam_station_mm"], atol=1e-9)
+            assert frame.filter["time_s"] == pytest.approx(0.5 * k)
+        # The caller's clock instead of the frame's number / fps.
+        own = timed.process(image, time_s=10.0 + k)
+        if "time_s" in own.filter:
+            assert own.filter["time_s"] == pytest.approx(10.0 + k)
+    assert dockbench.LightPoser(camera, layout).process(image).filter is None

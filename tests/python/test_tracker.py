@@ -116,6 +116,18 @@ def test_the_tracker_refuses_what_it_cannot_use(scene):
     assert first["status"] == "initialising"
     again = tracker.step(0.5, np.zeros((0, 2)))
     assert again["status"] == "invalid_time" and "not after" in again["message"]
-    with pytest.raises(ValueError, match="needs fps"):
+    with pytest.raises(ValueError, match="frame '0' has no time: give fps"):
         dockbench.estimate_poses(camera, layout, np.zeros((1, 8, 2)), filter=True,
                                  pixel_sigma_px=0.5)
+    with pytest.raises(ValueError, match="times_s: 2 times for 1 frames"):
+        dockbench.estimate_poses(camera, layout, np.zeros((1, 8, 2)), times_s=[0, 1],
+                                 filter=True, pixel_sigma_px=0.5)
+
+
+def test_estimate_poses_takes_the_frames_times(scene):
+    camera, layout = scene
+    pixels = approach_pixels(camera, layout, frames=5)
+    times = [0.0, 0.1, 0.25, 0.3, 0.7]
+    results = dockbench.estimate_poses(camera, layout, pixels, times_s=times, filter=True,
+                                       pixel_sigma_px=0.5)
+    assert [r.filter["time_s"] for r in results] == times

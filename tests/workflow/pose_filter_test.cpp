@@ -43,9 +43,31 @@ TEST(PoseFilter, OptionsAreRefusedByTheirFlagOrKeyword) {
   };
   PoseOptions o = FilterOptions();
   o.fps = 0.0;
-  EXPECT_NE(refused(o, kCameraFrames, false).find("--filter needs --fps"),
-            std::string::npos);
-  EXPECT_NE(refused(o, kCameraFrames, true).find("filter needs fps"), std::string::npos);
+  EXPECT_EQ(refused(o, kCameraFrames, false),
+            "--fps: must be in (0, 1e6] frames a second");
+  PoseOptions pixels = o;
+  pixels.pixel_sigma_px = 0.5;
+  EXPECT_EQ(refused(pixels, kLabelledPixels, true).rfind("fps: must be", 0), 0u);
+  // Not given: image files have no times of their own, a pixels file may.
+  o.given.erase("--fps");
+  std::string error;
+  EXPECT_TRUE(o.Validate(kCameraFrames, false, &error)) << error;
+  EXPECT_FALSE(FramePoser::Create(FixtureCamera(), FixtureLayout("ring8_distinguished"),
+                                  o, &error));
+  EXPECT_EQ(error, "--filter needs --fps (the frames' rate): image files carry no times");
+  o.pixel_sigma_px = 0.5;
+  auto filter = PoseFilter::Create(FixtureCamera(), FixtureLayout("ring8_distinguished"),
+                                   o, 1, &error, 0.0, true);
+  ASSERT_TRUE(filter) << error;
+  io::FrameObservation untimed{"f7", {0}, {{1.0, 2.0}}, std::nullopt};
+  EXPECT_FALSE(filter->Step(untimed, io::PoseRecord{}, &error));
+  EXPECT_EQ(error,
+            "frame 'f7' has no time_s: give --fps (the frames' rate) or a time_s column");
+  io::FrameObservation timed = untimed;
+  timed.time_s = 2.5;
+  const auto step = filter->Step(timed, io::PoseRecord{}, &error);
+  ASSERT_TRUE(step) << error;
+  EXPECT_EQ(step->status, track::TrackStatus::kInitialising);
   o = PoseOptions{};
   o.fps = 30.0;
   o.given = {"--fps"};
@@ -57,7 +79,6 @@ TEST(PoseFilter, OptionsAreRefusedByTheirFlagOrKeyword) {
   for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
     o = FilterOptions();
     o.accel_noise_m_s2 = bad;
-    std::string error;
     EXPECT_FALSE(TrackerOptionsOf(o, false, &error));
     EXPECT_EQ(error.rfind("--accel-noise: must be", 0), 0u) << error;
     o = FilterOptions();
@@ -135,7 +156,7 @@ TEST(PoseFilter, LabelledPixelsOfAnApproach) {
   PoseOptions options = FilterOptions();
   options.pixel_sigma_px = 0.5;
   std::string error;
-  auto filter = PoseFilter::Create(camera, layout, options, 1, &error);
+  auto filter = PoseFilter::Create(camera, layout, options, 1, &error, 0.0, true);
   ASSERT_TRUE(filter) << error;
   const PixelPoseOptions pixel = PixelPoseOptionsOf(options);
   auto rng = test_random::TestRng();
@@ -153,7 +174,9 @@ TEST(PoseFilter, LabelledPixelsOfAnApproach) {
     const auto record =
         PosePixelFrame(camera, layout, frame, pixel, "sim", "drawing", &error);
     ASSERT_TRUE(record) << error;
-    const track::TrackStep s = filter->Step(frame, *record);
+    const auto step = filter->Step(frame, *record, &error);
+    ASSERT_TRUE(step) << error;
+    const track::TrackStep& s = *step;
     if (k == 0) continue;
     EXPECT_EQ(CsvFields(io::PoseCsvRow(*record) + FilterCsvColumns(s)),
               CsvFields(io::PoseCsvHeader()) + CsvFields(FilterCsvHeader()) - 1);

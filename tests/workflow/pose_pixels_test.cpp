@@ -18,12 +18,12 @@ struct Frames {
   Frames() {
     // Frame "a": every light; frame "b": lights 5, 1, 2, 7 in that order.
     const auto pixels = *ProjectPoints(camera, layout.Positions(), truth);
-    io::FrameObservation a{"a", {}, {}};
+    io::FrameObservation a{"a", {}, {}, std::nullopt};
     for (std::size_t i = 0; i < pixels.size(); ++i) {
       a.landmark_ids.push_back(layout.landmarks[i].id);
       a.pixels_px.push_back(pixels[i]);
     }
-    io::FrameObservation b{"b", {}, {}};
+    io::FrameObservation b{"b", {}, {}, std::nullopt};
     for (int i : {5, 1, 2, 7}) {
       b.landmark_ids.push_back(layout.landmarks[i].id);
       b.pixels_px.push_back(pixels[i]);

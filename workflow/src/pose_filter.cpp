@@ -60,22 +60,26 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
 std::optional<PoseFilter> PoseFilter::Create(const CameraModel& camera,
                                              const Layout& layout,
                                              const PoseOptions& options, int frame_stride,
-                                             std::string* error) {
+                                             std::string* error, double source_fps,
+                                             bool frames_have_times, bool by_keyword) {
   const auto o = TrackerOptionsOf(options, false, error);
   if (!o) return std::nullopt;
-  if (!(options.fps > 0.0 && options.fps <= 1e6)) {
-    *error = "--fps: the frames' rate is needed with --filter (a number in (0, 1e6])";
+  const double fps = options.fps > 0.0 ? options.fps : source_fps;
+  if (!(fps > 0.0 && fps <= 1e6) && !frames_have_times) {
+    *error = "--filter needs --fps (the frames' rate): image files carry no times";
     return std::nullopt;
   }
   auto tracker = track::Tracker::Create(camera, layout, *o, error);
   if (!tracker) return std::nullopt;
-  return PoseFilter(std::move(*tracker), frame_stride / options.fps,
-                    options.pixel_sigma_px);
+  return PoseFilter(std::move(*tracker), fps > 0.0 ? frame_stride / fps : 0.0,
+                    options.pixel_sigma_px, by_keyword);
 }
 
-track::TrackStep PoseFilter::Step(const lights::FrameResult& frame) {
+track::TrackStep PoseFilter::Step(const lights::FrameResult& frame,
+                                  std::optional<double> time_s) {
   track::TrackFrame f;
-  f.time_s = NextTime();
+  const double counted = NextTime();
+  f.time_s = time_s ? *time_s : counted;
   const auto& blobs = frame.detection.blobs;
   for (const lights::Blob& b : blobs) {
     track::TrackBlob t;
@@ -97,10 +101,19 @@ track::TrackStep PoseFilter::Step(const lights::FrameResult& frame) {
   return tracker_.Step(f);
 }
 
-track::TrackStep PoseFilter::Step(const io::FrameObservation& frame,
-                                  const io::PoseRecord& record) {
+std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& frame,
+                                                 const io::PoseRecord& record,
+                                                 std::string* error) {
   track::TrackFrame f;
-  f.time_s = NextTime();
+  const double counted = NextTime();
+  if (!frame.time_s && !(interval_s_ > 0.0)) {
+    *error = "frame '" + frame.frame_id +
+             (by_keyword_
+                  ? "' has no time: give fps (the frames' rate) or times_s"
+                  : "' has no time_s: give --fps (the frames' rate) or a time_s column");
+    return std::nullopt;
+  }
+  f.time_s = frame.time_s ? *frame.time_s : counted;
   f.ids_given = true;
   for (std::size_t i = 0; i < frame.pixels_px.size(); ++i) {
     track::TrackBlob t;

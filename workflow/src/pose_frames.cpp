@@ -67,7 +67,8 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
 std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                                              const Layout& layout,
                                              const PoseOptions& options,
-                                             std::string* error, int frame_stride) {
+                                             std::string* error, int frame_stride,
+                                             double source_fps) {
   const std::optional<FramePipelineOptions> o =
       PipelineOptionsOf(camera, layout, options, error);
   if (!o) return std::nullopt;
@@ -100,7 +101,8 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   std::optional<PoseFilter> filter;
   if (options.filter) {
     // The blobs are the pipeline's pixels: a field's with --field.
-    filter = PoseFilter::Create(pipeline_camera, layout, options, frame_stride, error);
+    filter = PoseFilter::Create(pipeline_camera, layout, options, frame_stride, error,
+                                source_fps);
     if (!filter) return std::nullopt;
   }
   return FramePoser(camera, std::move(pipeline_camera), layout, options,
@@ -108,7 +110,8 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
 }
 
 FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
-                              const std::string& read_error, cv::Mat* pipeline_image) {
+                              const std::string& read_error, cv::Mat* pipeline_image,
+                              std::optional<double> time_s) {
   FramePose pose;
   pose.frame = frame;
   cv::Mat seen = image;
@@ -133,7 +136,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     pose.lights.detection.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
-  if (filter_) pose.filter = filter_->Step(pose.lights);
+  if (filter_) pose.filter = filter_->Step(pose.lights, time_s);
   if (!pose.has_pose()) return pose;
   for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
     if (pose.lights.match.best.blob_of_light[l] >= 0)

@@ -197,12 +197,14 @@ void AddFilterOptions(Table* t) {
       "--filter", "filter",
       "Track the station over the frames with a Kalman filter on the lights' pixels "
       "(docs/tracking.md): per frame a filtered pose, velocity, covariance, NIS and "
-      "status; needs --fps",
+      "status; times from --fps, a video's rate or a pixels file's time_s",
       &O::filter, true, kBoth));
-  t->push_back(FieldOption("--fps", "fps",
-                           "With --filter: the frames' rate (frame k at k / fps seconds; "
-                           "a video's frame number / fps)",
-                           &O::fps, kBoth));
+  t->push_back(
+      FieldOption("--fps", "fps",
+                  "With --filter: the frames' rate, frame k at k / fps seconds "
+                  "(a video's frame number / fps; default: the video's own rate, "
+                  "a pixels file's time_s column)",
+                  &O::fps, kBoth));
   t->push_back(FieldOption(
       "--accel-noise", "accel_noise_m_s2",
       "With --filter: the motion model's white acceleration (m/s^2: the velocity's "
@@ -285,9 +287,10 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
              " (the pixels' noise, px): the filter weighs each pixel by it";
     return false;
   }
-  if (filter && !(fps > 0.0 && fps <= 1e6)) {
-    *error = flag("--filter") + " needs " + flag("--fps") +
-             " (the frames' rate, in (0, 1e6]): a frame's time is its number / fps";
+  // Without --fps the frames' own times (a video's rate, a pixels file's
+  // time_s): whether they have them is the run's to say (pose_filter.h).
+  if (given.count("--fps") && !(fps > 0.0 && fps <= 1e6)) {
+    *error = flag("--fps") + ": must be in (0, 1e6] frames a second";
     return false;
   }
   if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4)) {

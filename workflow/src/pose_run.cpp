@@ -164,8 +164,7 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
   const FramePoseSink watched = [&](const FramePose& pose, const cv::Mat& image,
                                     std::string* why) {
     colour_frames = colour_frames || pose.lights.detection.colour;
-    if (to_log &&
-        !sequence_log->Add(SequenceFrameOf(pose))) {
+    if (to_log && !sequence_log->Add(SequenceFrameOf(pose))) {
       *why = "--report: the sequence's temporary file could not be written (disk full?)";
       return false;
     }

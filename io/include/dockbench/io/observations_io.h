@@ -5,8 +5,10 @@
 //   f0001,0,812.4,455.1
 // JSON lines (one frame per line):
 //   {"frame": "f0001", "pixels": {"0": [812.4, 455.1], "1": [...]}}
-// A frame may list any subset of the layout's landmarks. A frame's rows (or
-// lines) are consecutive: the file is read as a stream, one frame at a time,
+// A frame may list any subset of the layout's landmarks. A frame may give
+// its time (seconds; what `pose --filter` tracks by): a `time_s` column,
+// the same on each of its rows, or a "time_s" number; all frames or none.
+// A frame's rows (or lines) are consecutive: the file is read as a stream, one frame at a time,
 // so that its length costs time and not memory (a frame named again after
 // another frame is refused, naming the line).
 #pragma once
@@ -27,6 +29,7 @@ struct FrameObservation {
   std::string frame_id;
   std::vector<int> landmark_ids;
   std::vector<Eigen::Vector2d> pixels_px;
+  std::optional<double> time_s;  // the file's, when it gives times
 };
 
 // The frames of a text, one at a time; what the parsers below collect.
@@ -51,6 +54,7 @@ class ObservationStream {
   struct Record {
     std::string frame;
     std::vector<std::pair<int, Eigen::Vector2d>> pixels;
+    std::optional<double> time_s;
   };
   bool ReadLine(std::string* line, std::string* why);
   bool ReadRecord(Record* record, std::string* why);
@@ -66,7 +70,9 @@ class ObservationStream {
   std::string source_;
   int line_no_ = 0, frames_read_ = 0;
   // CSV: the header's columns.
-  int col_frame_ = -1, col_id_ = -1, col_u_ = -1, col_v_ = -1;
+  int col_frame_ = -1, col_id_ = -1, col_u_ = -1, col_v_ = -1, col_time_ = -1;
+  // JSON lines: whether the first frame gave a time (all or none must).
+  std::optional<bool> json_times_;
   std::size_t num_cols_ = 0;
   // The record read ahead: the next frame's first.
   bool has_pending_ = false;

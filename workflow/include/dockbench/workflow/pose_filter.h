@@ -1,6 +1,7 @@
 // `dockbench pose --filter`: the tracker (track/tracker.h) over a pose
 // run's frames, camera frames or labelled pixels, with each frame's time
-// from --fps; and the filter's part of a frame's JSON and CSV.
+// from --fps (or the frames' own: a video's rate, a pixels file's time_s);
+// and the filter's part of a frame's JSON and CSV.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -27,27 +28,40 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
 class PoseFilter {
  public:
   // frame_stride: a video's frames taken (each stride-th), so that a frame's
-  // time is its number / --fps.
+  // time is its number / fps. fps: options.fps when given, else the
+  // source's own rate (a video's), else 0, which only a run whose frames
+  // carry their times may have (frames_have_times: a pixels file).
+  // by_keyword: messages name Python's keywords (fps, times_s), not flags.
   static std::optional<PoseFilter> Create(const CameraModel& camera, const Layout& layout,
                                           const PoseOptions& options, int frame_stride,
-                                          std::string* error);
+                                          std::string* error, double source_fps = 0.0,
+                                          bool frames_have_times = false,
+                                          bool by_keyword = false);
   // A camera frame's lights: every usable blob, named by the prediction; the
   // pipeline's identities and pose, when it is unambiguous, start a track.
-  track::TrackStep Step(const lights::FrameResult& frame);
+  // At time_s when given, else at the frame's number / fps.
+  track::TrackStep Step(const lights::FrameResult& frame,
+                        std::optional<double> time_s = std::nullopt);
   // Labelled pixels: their ids, gated, at --pixel-sigma; the frame's own
-  // unambiguous pose (the record's) starts a track.
-  track::TrackStep Step(const io::FrameObservation& frame, const io::PoseRecord& record);
+  // unambiguous pose (the record's) starts a track. At its time_s, else at
+  // its number / fps; nullopt and *error ("frame 'f' has no time_s ...")
+  // with neither.
+  std::optional<track::TrackStep> Step(const io::FrameObservation& frame,
+                                       const io::PoseRecord& record, std::string* error);
   const track::Tracker& tracker() const { return tracker_; }
 
  private:
-  PoseFilter(track::Tracker tracker, double interval_s, double pixel_sigma_px)
+  PoseFilter(track::Tracker tracker, double interval_s, double pixel_sigma_px,
+             bool by_keyword)
       : tracker_(std::move(tracker)),
         interval_s_(interval_s),
-        pixel_sigma_px_(pixel_sigma_px) {}
+        pixel_sigma_px_(pixel_sigma_px),
+        by_keyword_(by_keyword) {}
   double NextTime() { return interval_s_ * frames_++; }
   track::Tracker tracker_;
   double interval_s_ = 0.0;
   double pixel_sigma_px_ = 0.0;
+  bool by_keyword_ = false;
   long long frames_ = 0;
 };
 

@@ -47,17 +47,20 @@ class FramePoser {
  public:
   // Errors name the option: "--roi: 200x100+1200+0 is not inside the
   // 1280x960 image"; the survey file's own errors as io's readers say them.
-  // frame_stride: a video's every Nth frame, for the filter's times.
+  // frame_stride: a video's every Nth frame, and source_fps its own rate
+  // (0: none), for the filter's times (pose_filter.h).
   static std::optional<FramePoser> Create(const CameraModel& camera, const Layout& layout,
                                           const PoseOptions& options, std::string* error,
-                                          int frame_stride = 1);
+                                          int frame_stride = 1, double source_fps = 0.0);
   // `image` as read (a full frame; the field is taken here). A non-empty
   // read_error (the reader's) gives status "invalid_image" and that message.
   // pipeline_image, when given, receives the image the pipeline saw (the
-  // field with field even or odd), which AnnotateFrame draws on.
+  // field with field even or odd), which AnnotateFrame draws on. time_s:
+  // the frame's own time for the filter (a caller's clock), else its number
+  // / fps.
   FramePose Process(const std::string& frame, const cv::Mat& image,
-                    const std::string& read_error = "",
-                    cv::Mat* pipeline_image = nullptr);
+                    const std::string& read_error = "", cv::Mat* pipeline_image = nullptr,
+                    std::optional<double> time_s = std::nullopt);
   // The camera of the frames, as given.
   const CameraModel& camera() const { return camera_; }
   // The camera the pipeline poses with: the field's with field even or odd.
