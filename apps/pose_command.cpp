@@ -54,7 +54,7 @@ struct JsonLine {
 struct PoseArgs {
   workflow::PoseRequest request;
   std::string pixels_path, image_path, images_path, video_path;
-  std::string output_path = "-", format, annotate_dir, report_dir;
+  std::string output_path = "-", format, annotate_dir, report_dir, smooth_path;
   bool no_plots = false, quiet = false, all_candidates = false;
   std::function<bool(const char*)> given = [](const char*) { return false; };
 };
@@ -73,6 +73,8 @@ void RefuseOutputOptionsThatWouldNotAct(const PoseArgs& a, const std::string& fo
     throw InputError(
         refused +
         ": apply to camera frames (--image, --images, --video), not to --pixels");
+  if (!a.smooth_path.empty() && !a.request.options.filter)
+    throw InputError("--smooth: applies with --filter (it smooths the filter's track)");
   if (format == "csv" && a.all_candidates)
     throw InputError(
         "--all-candidates: lists the candidates in JSON output; a CSV row "
@@ -84,6 +86,25 @@ void RefuseOutputOptionsThatWouldNotAct(const PoseArgs& a, const std::string& fo
     throw InputError("--no-plots: applies to --report");
 }
 
+// --smooth FILE: the filter's history kept from the first frame, and the
+// smoothed track staged once the run is done (CSV by the file's extension).
+void KeepHistoryForSmoothing(const PoseArgs& a, workflow::PoseFilter* filter) {
+  std::string error;
+  if (!a.smooth_path.empty() && !filter->KeepHistory(&error))
+    throw RunError("--smooth: " + error);
+}
+
+void StageSmoothed(const PoseArgs& a, const workflow::PoseFilter& filter,
+                   CommandOutputs* outputs) {
+  if (a.smooth_path.empty()) return;
+  const auto dot = a.smooth_path.find_last_of('.');
+  const bool csv = dot != std::string::npos && a.smooth_path.substr(dot) == ".csv";
+  std::ofstream out = outputs->StagingStream(a.smooth_path);
+  std::string error;
+  if (!filter.WriteSmoothed(out, csv, &error)) throw RunError("--smooth: " + error);
+  CommandOutputs::CloseStream(&out, a.smooth_path);
+}
+
 void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout& layout,
                      const std::string& format, CommandOutputs* outputs,
                      CommandContext* context) {
@@ -93,6 +114,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error,
                                             a.request.frame_stride, source.fps());
   if (!poser) throw InputError(error);
+  if (poser->filter()) KeepHistoryForSmoothing(a, poser->filter());
   workflow::CameraFramesRunSettings settings;
   settings.format = format == "csv" ? workflow::PoseOutputFormat::kCsv
                                     : workflow::PoseOutputFormat::kJson;
@@ -161,6 +183,7 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                                     frames_logged, !a.no_plots, &error))
       throw RunError("--report: " + error);
   }
+  if (poser->filter()) StageSmoothed(a, *poser->filter(), outputs);
   outputs->Commit();
   // What the run found, in one line, terminal or not (a log, a script).
   if (!a.quiet) *context->err << run.Summary() << "\n";
@@ -176,6 +199,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   outputs.File(a.output_path, "-o")
       .Folder(a.annotate_dir, "--annotate")
       .Folder(a.report_dir, "--report")
+      .File(a.smooth_path, "--smooth")
       .Check();
   std::string error;
   const auto camera = io::ReadCameraFile(a.request.camera_path, &error);
@@ -219,6 +243,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
         workflow::PoseFilter::Create(*camera, *layout, request.options, 1, &error, 0.0,
                                      /*frames_have_times=*/true);
     if (!filter) throw InputError(error);
+    KeepHistoryForSmoothing(a, &*filter);
   }
   std::ofstream out = outputs.StagingStream(a.output_path);
   if (format == "csv") {
@@ -248,6 +273,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   }
   if (!error.empty()) throw InputError(error);
   CommandOutputs::CloseStream(&out, a.output_path);
+  if (filter) StageSmoothed(a, *filter, &outputs);
   outputs.Commit();
 }
 
@@ -293,6 +319,10 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
                   "time, the pose track "
                   "(track.csv, track.png) and its frame-to-frame jumps");
   cmd->add_flag("--no-plots", args->no_plots, "With --report: do not run gnuplot");
+  cmd->add_option("--smooth", args->smooth_path,
+                  "With --filter: write the offline smoother's track (every frame's pose "
+                  "and sigma from all frames of its track) to FILE (.csv: CSV, else JSON "
+                  "lines)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress display");
   cmd->add_option("-o,--output", args->output_path, "Output file ('-' for stdout)");
   cmd->add_option("--format", args->format, "json (one object per line) or csv")

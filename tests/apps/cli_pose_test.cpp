@@ -551,8 +551,9 @@ TEST_F(CliTest, FilterTimesComeFromFpsTheVideoOrThePixelsFile) {
   r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
                  "--filter", "-o", "-"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "dockbench: --filter needs --fps (the frames' rate): image files carry "
-                   "no times\n");
+  EXPECT_EQ(r.err,
+            "dockbench: --filter needs --fps (the frames' rate): image files carry "
+            "no times\n");
   const std::string video = (dir / "approach.avi").string();
   {
     cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,
@@ -576,6 +577,26 @@ TEST_F(CliTest, FilterTimesComeFromFpsTheVideoOrThePixelsFile) {
   }
   ASSERT_GE(times.size(), 2u) << r.out;
   EXPECT_NEAR(times[1] - times[0], 0.1, 1e-9);  // the video's 10 frames a second
+  // --smooth FILE: a row a frame, only with --filter.
+  const std::string smoothed = (dir / "smoothed.csv").string();
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--filter", "--fps", "10", "--smooth", smoothed, "--quiet", "-o", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream smoothed_rows(smoothed);
+  std::string row;
+  std::getline(smoothed_rows, row);
+  EXPECT_EQ(row.rfind("frame,time_s,status,tx_mm", 0), 0u) << row;
+  int rows = 0;
+  while (std::getline(smoothed_rows, row)) {
+    ++rows;
+    EXPECT_NE(row.find(",smoothed,"), std::string::npos) << row;
+  }
+  EXPECT_EQ(rows, 4);
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--smooth", (dir / "unused.csv").string(), "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--smooth: applies with --filter"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "unused.csv"));
   // A pixels file with its times; and one without, with no --fps.
   const std::string timed = Write("timed.csv",
                                   "frame,id,u,v,time_s\n"

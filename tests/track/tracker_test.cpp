@@ -11,6 +11,7 @@
 #include <numeric>
 
 #include "dockbench/pose/estimate.h"
+#include "dockbench/track/history.h"
 #include "dockbench/track/smoother.h"
 #include "fixtures.h"
 #include "test_random.h"
@@ -424,6 +425,52 @@ TEST(Tracker, OptionsOutOfRangeAreRefusedByName) {
     EXPECT_FALSE(Tracker::Create(PoolCamera(), PoolLayout(), o, &error));
     EXPECT_NE(error.find(c.field), std::string::npos) << error;
   }
+}
+
+}  // namespace
+}  // namespace dockbench::track
+
+namespace dockbench::track {
+namespace {
+
+// The smoother over a history file gives what it gives over the records in
+// memory, through a loss and a restart (two tracks, each smoothed alone).
+TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
+  const CameraModel camera = PoolCamera();
+  const Layout layout = PoolLayout();
+  auto rng = test_random::TestRng();
+  const auto truth = track_sim::Approach(30.0, 6.0, 4.0, 0.5);
+  Tracker tracker = MakeTracker(TrackerOptions{});
+  std::string error;
+  auto file = TrackHistory::Open(&error);
+  ASSERT_TRUE(file) << error;
+  tracker.KeepHistory(true);
+  tracker.RecordTo(&*file);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    TrackFrame f = track_sim::Observe(camera, layout, truth[k], 0.5, rng, true);
+    if (k == 0 || k == 80) f.start_pose = truth[k].CamFromStation();
+    if (k >= 30 && k < 70) f.blobs.clear();  // lost after 1 s, then initialising
+    tracker.Step(f);
+  }
+  ASSERT_TRUE(tracker.history_ok());
+  ASSERT_EQ(file->size(), truth.size());
+  const auto in_memory = Smooth(tracker.history());
+  std::size_t visited = 0, states = 0;
+  ASSERT_TRUE(SmoothHistory(
+      *file,
+      [&](std::size_t k, const std::optional<TrackState>& s) {
+        EXPECT_EQ(k, visited++);
+        ASSERT_EQ(s.has_value(), in_memory[k].has_value()) << k;
+        if (!s) return;
+        ++states;
+        EXPECT_EQ(s->p_station_cam_mm, in_memory[k]->p_station_cam_mm) << k;
+        EXPECT_EQ(s->covariance, in_memory[k]->covariance) << k;
+      },
+      &error))
+      << error;
+  EXPECT_EQ(visited, truth.size());
+  EXPECT_GT(states, 60u);
+  EXPECT_LT(states, truth.size());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "association.h"
+#include "dockbench/track/history.h"
 #include "light_update.h"
 #include "motion.h"
 
@@ -289,6 +290,7 @@ TrackStep Tracker::Continue(const TrackFrame& frame, double dt) {
 
 void Tracker::Record(const TrackRecord& record) {
   if (keep_history_) history_.push_back(record);
+  if (history_file_ && history_ok_) history_ok_ = history_file_->Add(record);
 }
 
 void Tracker::RecordSkipped() {

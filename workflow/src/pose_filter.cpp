@@ -1,10 +1,13 @@
 #include "dockbench/workflow/pose_filter.h"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
+#include "dockbench/io/json_text.h"
 #include "dockbench/pose/euler.h"
+#include "dockbench/track/smoother.h"
 
 namespace dockbench::workflow {
 namespace {
@@ -76,7 +79,8 @@ std::optional<PoseFilter> PoseFilter::Create(const CameraModel& camera,
 }
 
 track::TrackStep PoseFilter::Step(const lights::FrameResult& frame,
-                                  std::optional<double> time_s) {
+                                  std::optional<double> time_s, const std::string& name) {
+  Remember(name);
   track::TrackFrame f;
   const double counted = NextTime();
   f.time_s = time_s ? *time_s : counted;
@@ -114,6 +118,7 @@ std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& fra
     return std::nullopt;
   }
   f.time_s = frame.time_s ? *frame.time_s : counted;
+  Remember(frame.frame_id);
   f.ids_given = true;
   for (std::size_t i = 0; i < frame.pixels_px.size(); ++i) {
     track::TrackBlob t;
@@ -135,6 +140,75 @@ std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& fra
     }
   }
   return tracker_.Step(f);
+}
+
+bool PoseFilter::KeepHistory(std::string* error) {
+  auto history = track::TrackHistory::Open(error);
+  std::FILE* names = history ? std::tmpfile() : nullptr;
+  if (!names) {
+    if (history) *error = "no temporary file for the frames' names";
+    return false;
+  }
+  history_ = std::make_shared<track::TrackHistory>(std::move(*history));
+  names_ = std::shared_ptr<std::FILE>(names, std::fclose);
+  tracker_.RecordTo(history_.get());
+  return true;
+}
+
+void PoseFilter::Remember(const std::string& name) {
+  if (!names_ || !names_ok_) return;
+  const std::uint64_t n = name.size();
+  names_ok_ = std::fwrite(&n, sizeof(n), 1, names_.get()) == 1 &&
+              std::fwrite(name.data(), 1, name.size(), names_.get()) == name.size();
+}
+
+bool PoseFilter::WriteSmoothed(std::ostream& out, bool csv, std::string* error) const {
+  if (!history_ || !names_ok_ || !tracker_.history_ok() ||
+      std::fseek(names_.get(), 0, SEEK_SET) != 0) {
+    *error = "the track's history could not be written (disk full?)";
+    return false;
+  }
+  if (csv)
+    out << "frame,time_s,status,tx_mm,ty_mm,tz_mm,yaw_deg,pitch_deg,roll_deg,"
+           "position_sigma_mm,rotation_sigma_deg\n";
+  bool names_read = true;
+  const bool ok = track::SmoothHistory(
+      *history_,
+      [&](std::size_t, const std::optional<track::TrackState>& s) {
+        std::uint64_t n = 0;
+        std::string name;
+        names_read = names_read && std::fread(&n, sizeof(n), 1, names_.get()) == 1 &&
+                     n < (1u << 20);
+        if (names_read) {
+          name.resize(n);
+          names_read = std::fread(name.data(), 1, n, names_.get()) == n;
+        }
+        if (!csv) {
+          json j = {{"frame", name}};
+          j["smoothed"] = s ? FilterStateJson(*s) : json();
+          out << io::JsonText(j) << "\n";
+          return;
+        }
+        out << io::CsvQuote(name);
+        if (!s) {
+          out << ",,none,,,,,,,,\n";
+          return;
+        }
+        const Rigid3d pose = s->CamFromStation();
+        const Matrix6d cov = s->CamFromStationCovariance();
+        const YawPitchRollDeg ypr = YawPitchRollFromRotation(pose.rotation);
+        std::ostringstream row;
+        row.precision(12);
+        row << "," << s->time_s << ",smoothed," << pose.translation.x() << ","
+            << pose.translation.y() << "," << pose.translation.z() << "," << ypr.yaw_deg
+            << "," << ypr.pitch_deg << "," << ypr.roll_deg << ","
+            << std::sqrt(cov.block<3, 3>(3, 3).trace()) << ","
+            << kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace()) << "\n";
+        out << row.str();
+      },
+      error);
+  if (ok && !names_read) *error = "the frames' names could not be read back";
+  return ok && names_read;
 }
 
 json FilterStateJson(const track::TrackState& x) {

@@ -136,7 +136,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     pose.lights.detection.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
-  if (filter_) pose.filter = filter_->Step(pose.lights, time_s);
+  if (filter_) pose.filter = filter_->Step(pose.lights, time_s, frame);
   if (!pose.has_pose()) return pose;
   for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
     if (pose.lights.match.best.blob_of_light[l] >= 0)

@@ -37,6 +37,8 @@
 
 namespace dockbench::track {
 
+class TrackHistory;  // history.h
+
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 
@@ -173,8 +175,12 @@ class Tracker {
   static std::optional<Tracker> Create(const CameraModel& camera, const Layout& layout,
                                        const TrackerOptions& options, std::string* error);
   TrackStep Step(const TrackFrame& frame);
-  // With keep_history, every step's record, for Smooth (smoother.h).
+  // With keep_history, every step's record, for Smooth (smoother.h); or
+  // into a file (history.h) for SmoothHistory, the caller's to keep.
   void KeepHistory(bool keep) { keep_history_ = keep; }
+  void RecordTo(TrackHistory* history) { history_file_ = history; }
+  // False when recording into the file failed (the smoother cannot run).
+  bool history_ok() const { return history_ok_; }
   const std::vector<TrackRecord>& history() const { return history_; }
   bool tracking() const { return state_.has_value(); }
   const std::optional<TrackState>& state() const { return state_; }
@@ -199,6 +205,8 @@ class Tracker {
   int disagreeing_frames_ = 0;
   bool keep_history_ = false;
   std::vector<TrackRecord> history_;
+  TrackHistory* history_file_ = nullptr;
+  bool history_ok_ = true;
 };
 
 }  // namespace dockbench::track

@@ -4,8 +4,11 @@
 // and the filter's part of a frame's JSON and CSV.
 #pragma once
 
+#include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include "dockbench/io/observations_io.h"
@@ -13,6 +16,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/track/history.h"
 #include "dockbench/track/tracker.h"
 #include "dockbench/workflow/pose_request.h"
 
@@ -41,7 +45,8 @@ class PoseFilter {
   // pipeline's identities and pose, when it is unambiguous, start a track.
   // At time_s when given, else at the frame's number / fps.
   track::TrackStep Step(const lights::FrameResult& frame,
-                        std::optional<double> time_s = std::nullopt);
+                        std::optional<double> time_s = std::nullopt,
+                        const std::string& name = "");
   // Labelled pixels: their ids, gated, at --pixel-sigma; the frame's own
   // unambiguous pose (the record's) starts a track. At its time_s, else at
   // its number / fps; nullopt and *error ("frame 'f' has no time_s ...")
@@ -49,6 +54,15 @@ class PoseFilter {
   std::optional<track::TrackStep> Step(const io::FrameObservation& frame,
                                        const io::PoseRecord& record, std::string* error);
   const track::Tracker& tracker() const { return tracker_; }
+
+  // For the offline smoother (`pose --smooth FILE`): every step's record and
+  // frame name kept in temporary files from now on; false and *error when
+  // they cannot be made.
+  bool KeepHistory(std::string* error);
+  // The smoothed track, a frame a line in order, as CSV (the header first)
+  // or JSON lines {"frame": name, "smoothed": FilterStateJson or null};
+  // false and *error when the history cannot be read back.
+  bool WriteSmoothed(std::ostream& out, bool csv, std::string* error) const;
 
  private:
   PoseFilter(track::Tracker tracker, double interval_s, double pixel_sigma_px,
@@ -58,11 +72,17 @@ class PoseFilter {
         pixel_sigma_px_(pixel_sigma_px),
         by_keyword_(by_keyword) {}
   double NextTime() { return interval_s_ * frames_++; }
+  void Remember(const std::string& name);
   track::Tracker tracker_;
   double interval_s_ = 0.0;
   double pixel_sigma_px_ = 0.0;
   bool by_keyword_ = false;
   long long frames_ = 0;
+  // With KeepHistory: the records (shared: a PoseFilter is copied out of
+  // Create) and the names, length-prefixed, in temporary files.
+  std::shared_ptr<track::TrackHistory> history_;
+  std::shared_ptr<std::FILE> names_;
+  bool names_ok_ = true;
 };
 
 // The "filter" object of a frame's JSON: status, time, the filtered pose

@@ -67,6 +67,8 @@ class FramePoser {
   const CameraModel& pipeline_camera() const { return pipeline_camera_; }
   const Layout& layout() const { return layout_; }
   const PoseOptions& options() const { return options_; }
+  // The filter with --filter (pose_filter.h), else nullptr.
+  PoseFilter* filter() { return filter_ ? &*filter_ : nullptr; }
 
  private:
   FramePoser(CameraModel camera, CameraModel pipeline_camera, Layout layout,
