@@ -17,6 +17,7 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
 #include "dockbench/workflow/layout_fit.h"
+#include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "fixtures.h"
 
@@ -312,6 +313,57 @@ TEST(PoolFootage, TheFilteredTrackIsSmoothAndStartsOnNoNegative) {
   for (const workflow::FramePose& p : run(negatives))
     EXPECT_FALSE(p.filter->has_state)
         << p.frame << ": " << track::TrackStatusName(p.filter->status);
+}
+
+}  // namespace
+}  // namespace dockbench::lights
+
+namespace dockbench::lights {
+namespace {
+
+// The filter's look at its prediction on real frames: clip 6201 tracked,
+// then in frame 6220 one light's blob taken out of the detection and the
+// frame made a partial observation (as when the detection misses a light
+// and too few remain for a pose): the look finds that light's core where
+// the track puts it, within 2 px of the detector's own centre, and the
+// update uses it.
+TEST(PoolFootage, TheFilterLooksWhereItPredictsAMissedLight) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  Pool pool = PoolSetUp();
+  std::string error;
+  auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  workflow::PoseOptions o;
+  o.filter = true;
+  o.fps = 60.0;
+  o.layout_sigma_mm = 40.0;
+  o.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+  auto filter = workflow::PoseFilter::Create(pool.camera, pool.layout, o, 1, &error);
+  ASSERT_TRUE(filter) << error;
+  filter->LookWith(pool.options.detector);
+  for (int n = 6201; n < 6220; ++n) {
+    const cv::Mat image = cv::imread(Frame(dir, n), cv::IMREAD_COLOR);
+    ASSERT_TRUE(filter->Step(pipeline->Process(image), std::nullopt, "", image).has_state)
+        << n;
+  }
+  const cv::Mat image = cv::imread(Frame(dir, 6220), cv::IMREAD_COLOR);
+  FrameResult f = pipeline->Process(image);
+  ASSERT_TRUE(f.ok());
+  ASSERT_GE(f.detection.blobs.size(), 4u);
+  const Eigen::Vector2d removed = f.detection.blobs[1].centroid_px;
+  f.detection.blobs.erase(f.detection.blobs.begin() + 1);
+  f.status = FrameStatus::kPartialObservation;
+  f.match.status = MatchStatus::kPartialObservation;
+  const track::TrackStep step = filter->Step(f, std::nullopt, "", image);
+  EXPECT_EQ(filter->found_at_prediction(), 1);
+  bool used = false;
+  for (const track::LightUse& u : step.lights)
+    if (u.blob == static_cast<int>(f.detection.blobs.size())) {
+      used = u.used;
+      EXPECT_LT((u.pixel_px - removed).norm(), 2.0) << u.pixel_px.transpose();
+    }
+  EXPECT_TRUE(used);
 }
 
 }  // namespace

@@ -214,6 +214,25 @@ TrackStep Tracker::Start(const TrackFrame& frame, const Rigid3d& pose,
   return step;
 }
 
+std::vector<PredictedLight> Tracker::PredictLights(double time_s) const {
+  std::vector<PredictedLight> out;
+  if (!state_ || !last_time_s_ || !(time_s > *last_time_s_)) return out;
+  const TrackState x = internal::Predict(*state_, time_s - *last_time_s_, options_).state;
+  for (const Landmark& l : layout_.landmarks) {
+    PredictedLight p;
+    internal::Matrix2x12d H;
+    if (!internal::PredictPixel(camera_, x, l.position_in_station_mm, &p.pixel_px, &H))
+      continue;
+    p.light_id = l.id;
+    p.covariance = H * x.covariance * H.transpose();
+    p.depth_mm =
+        (x.R_station_cam.transpose() * (l.position_in_station_mm - x.p_station_cam_mm))
+            .z();
+    out.push_back(p);
+  }
+  return out;
+}
+
 bool Tracker::StartPoseDisagrees(const TrackState& predicted,
                                  const TrackFrame& frame) const {
   const Rigid3d& pose = *frame.start_pose;

@@ -1,11 +1,13 @@
 #include "dockbench/workflow/pose_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
 
 #include "dockbench/io/json_text.h"
+#include "dockbench/lights/second_look.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/track/smoother.h"
 
@@ -79,7 +81,8 @@ std::optional<PoseFilter> PoseFilter::Create(const CameraModel& camera,
 }
 
 track::TrackStep PoseFilter::Step(const lights::FrameResult& frame,
-                                  std::optional<double> time_s, const std::string& name) {
+                                  std::optional<double> time_s, const std::string& name,
+                                  const cv::Mat& image) {
   Remember(name);
   track::TrackFrame f;
   const double counted = NextTime();
@@ -101,8 +104,40 @@ track::TrackStep PoseFilter::Step(const lights::FrameResult& frame,
     f.start_pose = m.best.cam_from_station;
     if (m.estimate.covariance.valid)
       f.start_covariance = m.estimate.covariance.covariance;
+  } else if (!image.empty()) {
+    LookAtThePrediction(frame, image, f.time_s, &f.blobs);
   }
   return tracker_.Step(f);
+}
+
+void PoseFilter::LookAtThePrediction(const lights::FrameResult& frame,
+                                     const cv::Mat& image, double time_s,
+                                     std::vector<track::TrackBlob>* blobs) {
+  if (!detector_ || !frame.detection.colour_keyed ||
+      frame.detection.status != lights::DetectionStatus::kOk)
+    return;
+  const CameraModel& camera = tracker_.camera();
+  for (const track::PredictedLight& p : tracker_.PredictLights(time_s)) {
+    if (!camera.InImage(p.pixel_px)) continue;
+    // Three sigmas of the prediction (the layout's error included), as the
+    // pipeline's second look sizes its window.
+    const double layout_px =
+        camera.fx_px * tracker_.options().layout_sigma_mm / std::max(p.depth_mm, 1.0);
+    const double radius_px = std::clamp(
+        3.0 * std::sqrt(p.covariance.trace() + layout_px * layout_px), 8.0, 48.0);
+    bool near_a_blob = false;
+    for (const track::TrackBlob& b : *blobs)
+      near_a_blob = near_a_blob || (b.pixel_px - p.pixel_px).norm() < radius_px;
+    if (near_a_blob) continue;
+    const std::optional<lights::Blob> found = lights::FindKeyedLightNear(
+        image, *detector_, frame.detection, p.pixel_px, radius_px);
+    if (!found) continue;
+    track::TrackBlob t;
+    t.pixel_px = found->centroid_px;
+    t.sigma_px = found->centroid_sigma_px;
+    blobs->push_back(t);
+    ++looked_found_;
+  }
 }
 
 std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& frame,

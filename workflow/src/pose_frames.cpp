@@ -104,6 +104,7 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
     filter = PoseFilter::Create(pipeline_camera, layout, options, frame_stride, error,
                                 source_fps);
     if (!filter) return std::nullopt;
+    if (options.second_look) filter->LookWith(o->detector);
   }
   return FramePoser(camera, std::move(pipeline_camera), layout, options,
                     std::move(survey), std::move(*pipeline), parity, std::move(filter));
@@ -136,7 +137,7 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
     pose.lights.detection.message = read_error;
   }
   if (pipeline_image) *pipeline_image = seen;
-  if (filter_) pose.filter = filter_->Step(pose.lights, time_s, frame);
+  if (filter_) pose.filter = filter_->Step(pose.lights, time_s, frame, seen);
   if (!pose.has_pose()) return pose;
   for (std::size_t l = 0; l < layout_.landmarks.size(); ++l)
     if (pose.lights.match.best.blob_of_light[l] >= 0)

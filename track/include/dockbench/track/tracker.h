@@ -160,6 +160,15 @@ struct TrackStep {
   double since_update_s = 0.0;  // time since the last frame with a used light
 };
 
+// Where the track puts a light at a time: its pixel and the pixel's
+// covariance from the state's (H P H^T), for a look where a detection missed it.
+struct PredictedLight {
+  int light_id = -1;
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  double depth_mm = 0.0;
+};
+
 // For the offline smoother: one frame's prediction, the update and the
 // transition that led to it.
 struct TrackRecord {
@@ -175,6 +184,10 @@ class Tracker {
   static std::optional<Tracker> Create(const CameraModel& camera, const Layout& layout,
                                        const TrackerOptions& options, std::string* error);
   TrackStep Step(const TrackFrame& frame);
+  // The layout's lights in front of the camera at time_s, as the track
+  // predicts them (nothing without a track, or at a time not after the
+  // last frame's); the state is not changed.
+  std::vector<PredictedLight> PredictLights(double time_s) const;
   // With keep_history, every step's record, for Smooth (smoother.h); or
   // into a file (history.h) for SmoothHistory, the caller's to keep.
   void KeepHistory(bool keep) { keep_history_ = keep; }
@@ -186,6 +199,7 @@ class Tracker {
   const std::optional<TrackState>& state() const { return state_; }
   const CameraModel& camera() const { return camera_; }
   const Layout& layout() const { return layout_; }
+  const TrackerOptions& options() const { return options_; }
 
  private:
   Tracker(CameraModel camera, Layout layout, TrackerOptions options)

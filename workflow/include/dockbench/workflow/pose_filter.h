@@ -43,10 +43,16 @@ class PoseFilter {
                                           bool by_keyword = false);
   // A camera frame's lights: every usable blob, named by the prediction; the
   // pipeline's identities and pose, when it is unambiguous, start a track.
-  // At time_s when given, else at the frame's number / fps.
+  // At time_s when given, else at the frame's number / fps. With the image
+  // and a colour-keyed detection (LookWith), each light the track puts in
+  // the image where no blob lies is looked for there first (the second
+  // look's FindKeyedLightNear, lights/second_look.h): a found core is one
+  // more blob, after the detection's, for the gate to take or refuse.
   track::TrackStep Step(const lights::FrameResult& frame,
                         std::optional<double> time_s = std::nullopt,
-                        const std::string& name = "");
+                        const std::string& name = "", const cv::Mat& image = cv::Mat());
+  // The detector's options the look measures a core with (the pipeline's).
+  void LookWith(const lights::DetectorOptions& detector) { detector_ = detector; }
   // Labelled pixels: their ids, gated, at --pixel-sigma; the frame's own
   // unambiguous pose (the record's) starts a track. At its time_s, else at
   // its number / fps; nullopt and *error ("frame 'f' has no time_s ...")
@@ -73,6 +79,9 @@ class PoseFilter {
         by_keyword_(by_keyword) {}
   double NextTime() { return interval_s_ * frames_++; }
   void Remember(const std::string& name);
+  // Step's look where the track puts a light no blob lies near.
+  void LookAtThePrediction(const lights::FrameResult& frame, const cv::Mat& image,
+                           double time_s, std::vector<track::TrackBlob>* blobs);
   track::Tracker tracker_;
   double interval_s_ = 0.0;
   double pixel_sigma_px_ = 0.0;
@@ -83,6 +92,12 @@ class PoseFilter {
   std::shared_ptr<track::TrackHistory> history_;
   std::shared_ptr<std::FILE> names_;
   bool names_ok_ = true;
+  std::optional<lights::DetectorOptions> detector_;
+  // Lights the look at the prediction found (for a run's summary).
+  long long looked_found_ = 0;
+
+ public:
+  long long found_at_prediction() const { return looked_found_; }
 };
 
 // The "filter" object of a frame's JSON: status, time, the filtered pose
