@@ -8,9 +8,9 @@
 // A frame may list any subset of the layout's landmarks. A frame may give
 // its time (seconds; what `pose --filter` tracks by): a `time_s` column,
 // the same on each of its rows, or a "time_s" number; all frames or none.
-// A frame's rows (or lines) are consecutive: the file is read as a stream, one frame at a time,
-// so that its length costs time and not memory (a frame named again after
-// another frame is refused, naming the line).
+// A frame's rows (or lines) are consecutive: the file is read as a stream, one frame at a
+// time, so that its length costs time and not memory (a frame named again after another
+// frame is refused, naming the line).
 #pragma once
 
 #include <Eigen/Core>
