@@ -15,6 +15,7 @@
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
+#include "dockbench/render/trajectory.h"
 #include "outputs.h"
 
 namespace dockbench {
@@ -22,8 +23,9 @@ namespace {
 
 struct RenderArgs {
   std::string camera_path, layout_path, out_dir, water = "clear";
-  std::vector<double> pose;      // yaw, pitch, roll (deg), x, y, z (mm)
-  std::vector<double> approach;  // from_m, to_m, frames
+  std::vector<double> pose;        // yaw, pitch, roll (deg), x, y, z (mm)
+  std::vector<double> approach;    // from_m, to_m, frames
+  std::vector<double> trajectory;  // from_m, to_m, speed_m_s, fps
   double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
          illumination = 0.0;
   int lamps = 0, bit_depth = 8;
@@ -88,9 +90,23 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   NoteLayoutUnits(*layout, a.layout_path, context);
   render::RenderOptions o = MakeRenderOptions(a);
   std::vector<Rigid3d> poses;
-  if (!a.pose.empty() == !a.approach.empty())
-    throw InputError("give exactly one of --pose, --approach");
-  if (!a.pose.empty()) {
+  std::vector<double> times_s;  // with --trajectory
+  if (!a.pose.empty() + !a.approach.empty() + !a.trajectory.empty() != 1)
+    throw InputError("give exactly one of --pose, --approach, --trajectory");
+  if (!a.trajectory.empty()) {
+    render::DockingTrajectory d;
+    if (a.trajectory.size() != 4)
+      throw InputError("--trajectory: expected FROM_M,TO_M,SPEED_M_S,FPS");
+    d.from_m = a.trajectory[0];
+    d.to_m = a.trajectory[1];
+    d.speed_m_s = a.trajectory[2];
+    d.fps = a.trajectory[3];
+    if (!d.Validate(&error)) throw InputError("--trajectory: " + error);
+    for (const render::TimedPose& p : render::DockingApproach(d)) {
+      poses.push_back(p.cam_from_station);
+      times_s.push_back(p.time_s);
+    }
+  } else if (!a.pose.empty()) {
     if (a.pose.size() != 6)
       throw InputError("--pose: expected YAW,PITCH,ROLL (deg),X,Y,Z (mm)");
     for (double v : a.pose)
@@ -114,8 +130,12 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   std::ostringstream truth, poses_csv;
   truth.precision(10);
   poses_csv.precision(12);
-  truth << "frame,id,u,v\n";
-  poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n";
+  // With a trajectory each frame's time, which `pose --pixels --filter`
+  // tracks by.
+  const bool timed = !times_s.empty();
+  truth << "frame,id,u,v" << (timed ? ",time_s" : "") << "\n";
+  poses_csv << "frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg"
+            << (timed ? ",time_s" : "") << "\n";
   for (std::size_t i = 0; i < poses.size(); ++i) {
     render::RenderOptions frame_options = o;
     frame_options.seed = DeriveSeed(o.seed, i);
@@ -127,12 +147,17 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     if (!io::WriteImageFile((dir / name).string(), f.image, &error))
       throw InputError(a.out_dir + ": cannot write " + name + " (" + error + ")");
     for (const auto& l : f.lights)
-      if (l.visible())
-        truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y() << "\n";
+      if (l.visible()) {
+        truth << name << "," << l.id << "," << l.pixel.x() << "," << l.pixel.y();
+        if (timed) truth << "," << times_s[i];
+        truth << "\n";
+      }
     const auto ypr = YawPitchRollFromRotation(poses[i].rotation);
     poses_csv << name << "," << poses[i].translation.x() << ","
               << poses[i].translation.y() << "," << poses[i].translation.z() << ","
-              << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg << "\n";
+              << ypr.yaw_deg << "," << ypr.pitch_deg << "," << ypr.roll_deg;
+    if (timed) poses_csv << "," << times_s[i];
+    poses_csv << "\n";
   }
   for (const auto& [name, text] : {std::pair{"truth_pixels.csv", truth.str()},
                                    {"truth_poses.csv", poses_csv.str()}}) {
@@ -201,6 +226,13 @@ void AddRenderCommand(CLI::App& app, CommandContext* context) {
   cmd->add_option("--approach", args->approach, "An approach FROM_M,TO_M,FRAMES")
       ->delimiter(',')
       ->expected(3);
+  cmd->add_option("--trajectory", args->trajectory,
+                  "A docking approach over time FROM_M,TO_M,SPEED_M_S,FPS: sway, heave, "
+                  "surge and yaw/pitch/roll oscillation down to the last metres, where "
+                  "the ring leaves the frame; the truth files gain each frame's time_s "
+                  "(docs/tracking.md)")
+      ->delimiter(',')
+      ->expected(4);
   AddRenderFlags(cmd, args.get());
   cmd->callback([args, context]() { RunRender(*args, context); });
 

@@ -20,6 +20,6 @@ add_executable(pose_pixels_bench pose_pixels_bench.cpp)
 target_link_libraries(pose_pixels_bench PRIVATE dockbench::workflow benchmark::benchmark dockbench_warnings)
 
 add_executable(track_bench track_bench.cpp)
-target_link_libraries(track_bench PRIVATE dockbench::track dockbench::io dockbench::peer benchmark::benchmark dockbench_warnings)
+target_link_libraries(track_bench PRIVATE dockbench::track dockbench::io dockbench::peer dockbench::render benchmark::benchmark dockbench_warnings)
 target_include_directories(track_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/track)
 target_compile_definitions(track_bench PRIVATE DOCKBENCH_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/fixtures")

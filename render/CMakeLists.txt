@@ -6,6 +6,7 @@ add_library(dockbench_render
   src/deform.cpp
   src/render.cpp
   src/target.cpp
+  src/trajectory.cpp
   src/water.cpp
 )
 add_library(dockbench::render ALIAS dockbench_render)

@@ -12,6 +12,7 @@
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
 #include "dockbench/pose/rigid3.h"
+#include "dockbench/render/trajectory.h"
 #include "dockbench/track/tracker.h"
 
 namespace dockbench::track_sim {
@@ -59,26 +60,22 @@ inline std::vector<TruthFrame> RandomWalk(std::mt19937_64& rng, int frames, doub
   return out;
 }
 
-// A docking approach: from `from_m` to `to_m` in front of the station at
+// A docking approach (render/trajectory.h, what `dockbench render
+// --trajectory` draws): from `from_m` to `to_m` in front of the station at
 // `speed_m_s`, swaying, heaving and surging around it, yawing and pitching.
 inline std::vector<TruthFrame> Approach(double fps, double from_m, double to_m,
                                         double speed_m_s) {
+  render::DockingTrajectory d;
+  d.fps = fps;
+  d.from_m = from_m;
+  d.to_m = to_m;
+  d.speed_m_s = speed_m_s;
   std::vector<TruthFrame> out;
-  const double duration = (from_m - to_m) / speed_m_s;
-  for (int f = 0; f <= static_cast<int>(duration * fps); ++f) {
-    const double t = f / fps;
+  for (const render::TimedPose& p : render::DockingApproach(d)) {
     TruthFrame x;
-    x.time_s = t;
-    const double range_mm = 1000.0 * (from_m - speed_m_s * t) + 40.0 * std::sin(1.3 * t);
-    x.p_station_cam_mm =
-        Eigen::Vector3d(150.0 * std::sin(0.4 * t) + 100.0,
-                        80.0 * std::sin(0.55 * t + 1.0) - 50.0, -range_mm);
-    const double yaw = 2.5 * std::sin(0.7 * t) * M_PI / 180.0;
-    const double pitch = 1.5 * std::sin(0.9 * t + 0.5) * M_PI / 180.0;
-    const double roll = 1.0 * std::sin(0.3 * t) * M_PI / 180.0;
-    x.R_station_cam = RotationFromAngleAxis(Eigen::Vector3d(0, yaw, 0)) *
-                      RotationFromAngleAxis(Eigen::Vector3d(pitch, 0, 0)) *
-                      RotationFromAngleAxis(Eigen::Vector3d(0, 0, roll));
+    x.time_s = p.time_s;
+    x.R_station_cam = p.cam_from_station.rotation.transpose();
+    x.p_station_cam_mm = -x.R_station_cam * p.cam_from_station.translation;
     out.push_back(x);
   }
   return out;
