@@ -396,8 +396,12 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                             DetectorWorkspace* ws) {
   LightDetection d = DetectOnce(image, o, ws);
-  if (d.colour_keyed && d.status == DetectionStatus::kNoLights &&
-      o.colour_key.fall_back_to_threshold) {
+  // No usable light by the key: none found, or only components its tests
+  // refused (a render's far LEDs, too small and pale for the key's area
+  // test, were 0 usable blobs of 4 components and no pose).
+  const bool none_usable = d.status == DetectionStatus::kNoLights ||
+                           (d.status == DetectionStatus::kOk && d.blobs.empty());
+  if (d.colour_keyed && none_usable && o.colour_key.fall_back_to_threshold) {
     DetectorOptions unkeyed = o;
     unkeyed.colour_key.colour.clear();
     d = DetectOnce(image, unkeyed, ws);

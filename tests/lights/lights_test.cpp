@@ -11,6 +11,7 @@
 #include "dockbench/navigation/survey.h"
 #include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
+#include "dockbench/render/trajectory.h"
 #include "drawn_lights.h"
 #include "fixtures.h"
 #include "pipeline.h"
@@ -670,6 +671,47 @@ TEST(Survey, CameraFixIsWhereTheStationFrameSaysItIs) {
   EXPECT_FALSE(navigation::ParseStationSurveyYaml(
       "latitude_deg: 1\nlongitude_deg: 0\nheading_deg: 0\n", "s.yaml", &error));
   EXPECT_NE(error.find("depth_m: missing"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace dockbench::lights
+
+namespace dockbench::lights {
+namespace {
+
+// --colour-key auto on a render whose far LEDs the key sees but refuses
+// (4 components, all too small and pale for its tests): the frame is
+// detected again by the threshold, as when the key finds nothing. It was 0
+// usable blobs and no pose for 19 frames of the clear-water approach
+// (docs/tracking-renders.md).
+TEST(ColourKeyAuto, FallsBackToTheThresholdWhenTheKeyRefusesEveryComponent) {
+  const CameraModel camera = FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  render::DockingTrajectory d;
+  d.from_m = 12.0;
+  d.to_m = 0.5;
+  d.speed_m_s = 1.0;
+  d.fps = 15.0;
+  const render::TimedPose frame30 = render::DockingApproach(d)[30];
+  render::RenderOptions ro;
+  ro.water = *render::WaterTypeByName("clear");
+  ro.seed = DeriveSeed(4, 30);
+  const cv::Mat image =
+      render::RenderStation(camera, layout, frame30.cam_from_station, ro).image;
+  DetectorOptions keyed;
+  std::string error;
+  ASSERT_TRUE(
+      ChooseColourKey(ColourKeyChoice::kLayout, layout, &keyed.colour_key, &error));
+  const LightDetection by_key = DetectLights(image, keyed);
+  ASSERT_TRUE(by_key.colour_keyed);
+  EXPECT_GT(by_key.components, 0);
+  EXPECT_TRUE(by_key.blobs.empty());
+  DetectorOptions automatic;
+  ASSERT_TRUE(
+      ChooseColourKey(ColourKeyChoice::kAuto, layout, &automatic.colour_key, &error));
+  const LightDetection fallen_back = DetectLights(image, automatic);
+  EXPECT_FALSE(fallen_back.colour_keyed);
+  EXPECT_EQ(fallen_back.blobs.size(), 8u);
 }
 
 }  // namespace

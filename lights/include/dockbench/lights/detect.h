@@ -100,8 +100,9 @@ struct ColourKeyOptions {
   double min_peak_excess = 0.33;
 
   // The key chosen for the user (--colour-key auto): a frame where it finds
-  // no light at all is detected again by the adaptive threshold, as with
-  // the key off (a render's LEDs, a camera without the halo's colour).
+  // no usable light (none at all, or only components its tests refused) is
+  // detected again by the adaptive threshold, as with the key off (a
+  // render's LEDs, a camera without the halo's colour).
   bool fall_back_to_threshold = false;
   bool enabled() const { return !colour.empty(); }
   bool Validate(std::string* error) const;
