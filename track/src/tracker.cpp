@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "association.h"
+#include "dockbench/pose/chi_square.h"
 #include "dockbench/track/history.h"
 #include "light_update.h"
 #include "motion.h"
@@ -26,8 +27,8 @@ Matrix6d CamFromStationJacobian(const TrackState& x) {
   return J;
 }
 
-// The chi-square quantile of probability p: by bisection on Wilson-Hilferty
-// in the normal quantile (exact for 2 dof).
+// The chi-square quantile of probability p (exact for 2 dof), else
+// pose/chi_square.h's at the normal deviate of p, found by bisection.
 double ChiSquareAt(int dof, double p) {
   if (dof == 2) return -2.0 * std::log1p(-p);
   double lo = 0.0, hi = 10.0;
@@ -35,9 +36,7 @@ double ChiSquareAt(int dof, double p) {
     const double z = 0.5 * (lo + hi);
     (0.5 * std::erfc(z / std::sqrt(2.0)) > 1.0 - p ? lo : hi) = z;
   }
-  const double z = 0.5 * (lo + hi), k = dof, a = 2.0 / (9.0 * k);
-  const double q = 1.0 - a + z * std::sqrt(a);
-  return k * q * q * q;
+  return ChiSquareQuantile(dof, 0.5 * (lo + hi));
 }
 
 std::string Seconds(double s) {

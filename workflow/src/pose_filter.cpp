@@ -33,6 +33,16 @@ json Matrix6Json(const Matrix6d& m) {
 
 json Vector3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// The 1-sigma of t_cam_station (mm) and of the rotation (deg) of a pose
+// covariance in covariance.h's order, as the per-frame pose's gives them.
+struct PoseSigmas {
+  double position_mm = 0.0, rotation_deg = 0.0;
+};
+PoseSigmas SigmasOf(const Matrix6d& cov) {
+  return {std::sqrt(cov.block<3, 3>(3, 3).trace()),
+          kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace())};
+}
+
 }  // namespace
 
 std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options,
@@ -237,8 +247,7 @@ bool PoseFilter::WriteSmoothed(std::ostream& out, bool csv, std::string* error) 
         row << "," << s->time_s << ",smoothed," << pose.translation.x() << ","
             << pose.translation.y() << "," << pose.translation.z() << "," << ypr.yaw_deg
             << "," << ypr.pitch_deg << "," << ypr.roll_deg << ","
-            << std::sqrt(cov.block<3, 3>(3, 3).trace()) << ","
-            << kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace()) << "\n";
+            << SigmasOf(cov).position_mm << "," << SigmasOf(cov).rotation_deg << "\n";
         out << row.str();
       },
       error);
@@ -256,8 +265,8 @@ json FilterStateJson(const track::TrackState& x) {
   j["covariance"] = Matrix6Json(cov);
   // The sigmas of t_cam_station and of the rotation, as the per-frame
   // pose's covariance gives them.
-  j["position_sigma_mm"] = std::sqrt(cov.block<3, 3>(3, 3).trace());
-  j["rotation_sigma_deg"] = kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace());
+  j["position_sigma_mm"] = SigmasOf(cov).position_mm;
+  j["rotation_sigma_deg"] = SigmasOf(cov).rotation_deg;
   return j;
 }
 
@@ -304,8 +313,8 @@ std::string FilterCsvColumns(const track::TrackStep& step) {
     const YawPitchRollDeg ypr = YawPitchRollFromRotation(pose.rotation);
     ss << "," << x.time_s << "," << pose.translation.x() << "," << pose.translation.y()
        << "," << pose.translation.z() << "," << ypr.yaw_deg << "," << ypr.pitch_deg << ","
-       << ypr.roll_deg << "," << std::sqrt(cov.block<3, 3>(3, 3).trace()) << ","
-       << kRadToDeg * std::sqrt(cov.block<3, 3>(0, 0).trace());
+       << ypr.roll_deg << "," << SigmasOf(cov).position_mm << ","
+       << SigmasOf(cov).rotation_deg;
   } else {
     ss << ",,,,,,,,,";
   }
