@@ -15,6 +15,7 @@
 #include "dockbench/pose/estimate.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/synthetic.h"
+#include "stats.h"
 
 namespace dockbench::layout {
 namespace {
@@ -22,19 +23,8 @@ namespace {
 constexpr double kRadPerDeg = M_PI / 180.0;
 constexpr double kGrossDeg = 10.0;
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t k = static_cast<std::size_t>(std::ceil(q * v.size()));
-  return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
-}
-
-double Rms(const std::vector<double>& v) {
-  if (v.empty()) return std::nan("");
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s / v.size());
-}
+using internal::Quantile;
+using internal::Rms;
 
 CellResult RunCell(const Layout& layout, const CameraModel& camera, const Envelope& e,
                    int cell_index, double distance_m, double bearing_deg,

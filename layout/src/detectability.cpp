@@ -44,6 +44,7 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
   for (const auto& l : layout.landmarks) {
     const Eigen::Vector3d X = cam_from_station * l.position_in_station_mm;
     const auto px = Project(camera, X);
+    d.light_detected.push_back(false);
     if (!px) continue;
     pixels.push_back(*px);
     const bool inside = camera.InImage(*px);
@@ -60,7 +61,9 @@ Detectability EvaluateDetectability(const CameraModel& camera, const Layout& lay
       const double irradiance = ReceivedIrradiance(e.light_relative_intensity,
                                                    water.attenuation_per_m, range_m);
       d.min_irradiance = std::min(d.min_irradiance, irradiance);
-      d.detected += inside && irradiance >= e.detection_threshold;
+      const bool detected = inside && irradiance >= e.detection_threshold;
+      d.detected += detected;
+      d.light_detected.back() = detected;
     }
   }
   for (std::size_t i = 0; i < pixels.size(); ++i)

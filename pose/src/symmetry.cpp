@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <set>
 #include <unordered_map>
 
@@ -21,6 +22,31 @@ Eigen::Matrix3d FrameOf(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   Eigen::Matrix3d f;
   f << u, v, u.cross(v);
   return f;
+}
+
+// The lights about their centroid; returns the centroid.
+Eigen::Vector3d Centred(const Layout& layout, std::vector<Eigen::Vector3d>* q) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
+  centroid /= static_cast<double>(layout.landmarks.size());
+  q->clear();
+  for (const auto& l : layout.landmarks) q->push_back(l.position_in_station_mm - centroid);
+  return centroid;
+}
+
+// Two reference lights spanning a plane through the centroid: the one
+// farthest out, and the one least parallel to it (*b = -1: all on a line).
+void ReferencePair(const std::vector<Eigen::Vector3d>& q, int* a, int* b) {
+  const int n = static_cast<int>(q.size());
+  *a = 0;
+  for (int i = 1; i < n; ++i)
+    if (q[i].norm() > q[*a].norm()) *a = i;
+  *b = -1;
+  double best = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double c = q[*a].cross(q[i]).norm();
+    if (c > best) best = c, *b = i;
+  }
 }
 
 std::string Mm(double v) {
@@ -40,23 +66,10 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
     report.explanation = "fewer than two lights: nothing to relabel";
     return report;
   }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
-  centroid /= n;
-  report.centroid_mm = centroid;
   std::vector<Eigen::Vector3d> q;
-  for (const auto& l : layout.landmarks) q.push_back(l.position_in_station_mm - centroid);
-  // Two reference lights spanning a plane through the centroid: the one
-  // farthest out, and the one least parallel to it.
-  int a = 0;
-  for (int i = 1; i < n; ++i)
-    if (q[i].norm() > q[a].norm()) a = i;
-  int b = -1;
-  double best = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double c = q[a].cross(q[i]).norm();
-    if (c > best) best = c, b = i;
-  }
+  report.centroid_mm = Centred(layout, &q);
+  int a = 0, b = -1;
+  ReferencePair(q, &a, &b);
   if (b < 0) {
     report.explanation = "the lights lie on one line: no labeling is fixed by them";
     report.correspondence_ambiguous = true;
@@ -160,6 +173,66 @@ SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm) {
         " relabelings explain an image as well as the true one: distinguish a "
         "light (colour or size), or add or offset one";
   return report;
+}
+
+RelabelingMargin NearestRelabeling(const Layout& layout, bool attributes_must_match) {
+  RelabelingMargin best;
+  best.margin_mm = std::numeric_limits<double>::infinity();
+  const int n = static_cast<int>(layout.landmarks.size());
+  if (n < 3) return best;
+  std::vector<Eigen::Vector3d> q;
+  Centred(layout, &q);
+  int a = 0, b = -1;
+  ReferencePair(q, &a, &b);
+  if (b < 0) return best;
+  auto same = [&](int i, int j) {
+    const auto &x = layout.landmarks[i], &y = layout.landmarks[j];
+    return !attributes_must_match || (x.colour == y.colour && x.group == y.group);
+  };
+  const Eigen::Matrix3d F = FrameOf(q[a], q[b]);
+  std::vector<int> perm(n);
+  std::vector<bool> used(n);
+  // Every pair the reference pair could be carried onto: a relabeling is
+  // fixed by where two non-parallel lights go.
+  for (int ia = 0; ia < n; ++ia) {
+    for (int ib = 0; ib < n; ++ib) {
+      if (ib == ia || !same(a, ia) || !same(b, ib)) continue;
+      if (q[ia].cross(q[ib]).norm() < 1e-9 * q[a].norm() * q[b].norm()) continue;
+      Eigen::Matrix3d R = FrameOf(q[ia], q[ib]) * F.transpose();
+      if (R(2, 2) <= 0.0) continue;
+      // Each light taken for the nearest unused one it can be.
+      std::fill(used.begin(), used.end(), false);
+      bool complete = true;
+      for (int i = 0; i < n && complete; ++i) {
+        const Eigen::Vector3d image = R * q[i];
+        int match = -1;
+        double dmin = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < n; ++j) {
+          const double d = (q[j] - image).norm();
+          if (!used[j] && same(i, j) && d < dmin) dmin = d, match = j;
+        }
+        complete = match >= 0;
+        if (complete) used[match] = true, perm[i] = match;
+      }
+      if (!complete) continue;
+      bool identity = true;
+      for (int i = 0; i < n; ++i) identity = identity && perm[i] == i;
+      if (identity) continue;
+      // The rotation that best carries the lights onto this relabeling.
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int i = 0; i < n; ++i) cov += q[perm[i]] * q[i].transpose();
+      R = NearestRotation(cov);
+      if (R(2, 2) <= 0.0) continue;
+      double worst = 0.0;
+      for (int i = 0; i < n; ++i) worst = std::max(worst, (R * q[i] - q[perm[i]]).norm());
+      if (worst < best.margin_mm) {
+        best.margin_mm = worst;
+        best.permutation = perm;
+        best.angle_deg = AngleAxisFromRotation(R).norm() * 180.0 / M_PI;
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace dockbench

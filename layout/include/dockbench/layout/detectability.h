@@ -4,6 +4,8 @@
 // blob's diameter.
 #pragma once
 
+#include <vector>
+
 #include "dockbench/layout/envelope.h"
 #include "dockbench/pose/camera.h"
 #include "dockbench/pose/layout.h"
@@ -14,11 +16,12 @@ namespace dockbench::layout {
 struct Detectability {
   int num_lights = 0;
   int in_image = 0, facing = 0,
-      detected = 0;                // detected: in image, facing and above threshold
-  double min_separation_px = 0.0;  // between any two projected lights
-  double blob_diameter_px = 0.0;   // the largest blob
-  double min_irradiance = 0.0;     // of the facing lights, relative units
-  bool separable = false;          // min separation > blob diameter
+      detected = 0;                  // detected: in image, facing and above threshold
+  double min_separation_px = 0.0;    // between any two projected lights
+  double blob_diameter_px = 0.0;     // the largest blob
+  double min_irradiance = 0.0;       // of the facing lights, relative units
+  bool separable = false;            // min separation > blob diameter
+  std::vector<bool> light_detected;  // per light, layout order
   bool all_usable() const { return detected == num_lights && separable; }
 };
 

@@ -34,4 +34,19 @@ struct SymmetryReport {
 // tolerance_mm: how far a mapped light may be from its image and still count.
 SymmetryReport FindLayoutSymmetries(const Layout& layout, double tolerance_mm);
 
+// How near the layout comes to a symmetry: over the proper rotations about
+// the centroid that carry the lights onto a relabeling of themselves (the
+// side they shine from kept), the smallest worst distance of a carried light
+// from the light it is taken for. An image of the station can be explained
+// by that relabeling with no pixel further off than this distance's
+// projection, so a layout designer keeps it above the noise.
+struct RelabelingMargin {
+  double margin_mm = 0.0;        // infinity when no rotation relabels the lights
+  std::vector<int> permutation;  // of that nearest relabeling (indices)
+  double angle_deg = 0.0;
+};
+// attributes_must_match: only relabelings that keep each light's colour
+// and group count (the colours are a cue the detector reads).
+RelabelingMargin NearestRelabeling(const Layout& layout, bool attributes_must_match);
+
 }  // namespace dockbench
