@@ -13,7 +13,10 @@
 #include "dockbench/io/camera_io.h"
 #include "dockbench/io/image_io.h"
 #include "dockbench/io/layout_io.h"
+#include "dockbench/io/report_format.h"
 #include "dockbench/layout/check.h"
+#include "dockbench/layout/design.h"
+#include "dockbench/layout/design_report.h"
 #include "dockbench/layout/envelope.h"
 #include "dockbench/layout/report.h"
 #include "dockbench/lights/frame.h"
@@ -33,6 +36,84 @@ struct LayoutArgs {
   workflow::LayoutCheckOverrides overrides;  // --trials, --seed, --threads
   bool no_plots = false, quiet = false;
 };
+
+struct DesignArgs {
+  std::string spec_path, output_dir;
+  int threads = 0;
+  bool no_plots = false, quiet = false;
+};
+
+void RunDesign(const DesignArgs& a, CommandContext* context) {
+  const std::string out_dir =
+      !a.output_dir.empty()
+          ? a.output_dir
+          : "layout-design-" + std::filesystem::path(a.spec_path).stem().string();
+  std::string error;
+  const auto problem = layout::ReadDesignProblem(a.spec_path, &error);
+  if (!problem) throw InputError(error);
+  CommandOutputs outputs("layout design", context);
+  outputs.Input(a.spec_path)
+      .Input(problem->camera_source)
+      .Input(problem->envelope_source);
+  if (!problem->start_source.empty()) outputs.Input(problem->start_source);
+  outputs.Folder(out_dir, "-o").Check();
+  const layout::DesignSpec& s = problem->spec;
+  *context->err << "layout design: " << s.min_lights << " to " << s.max_lights
+                << " lights x " << s.starts << " starts, " << s.iterations
+                << " iterations each, " << s.finalists << " finalists, "
+                << problem->envelope.NumCells() << " cells, seed " << s.seed << "\n";
+  layout::DesignOptions options;
+  options.threads = a.threads;
+  if (!a.quiet && ::isatty(STDERR_FILENO))
+    options.progress = [context](const std::string& stage, int done, int total) {
+      *context->err << "\rlayout design: " << stage << " " << done << "/" << total
+                    << (done == total ? "\n" : "") << std::flush;
+    };
+  const auto t0 = std::chrono::steady_clock::now();
+  const layout::DesignResult result = layout::RunLayoutDesign(*problem, options);
+  const layout::DesignCandidate* best = result.best();
+  if (!best || !best->placed) throw RunError("layout design: no start could be placed");
+  // The best's full check, beside the start layout's when there is one.
+  std::vector<layout::LayoutReportInput> checks;
+  layout::LayoutCheckOptions check_options;
+  check_options.threads = a.threads;
+  if (problem->start)
+    checks.push_back({problem->start_source,
+                      layout::RunLayoutCheck(*problem->start, problem->camera,
+                                             problem->envelope, check_options)});
+  checks.push_back(
+      {"best.yaml", layout::RunLayoutCheck(best->layout, problem->camera,
+                                           problem->envelope, check_options)});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<std::string> notes;
+  if (!layout::FillDesignReport(*problem, result, checks, outputs.StagingFolder(out_dir),
+                                !a.no_plots, &notes, &error))
+    throw RunError(error);
+  outputs.Commit();
+  for (const auto& n : notes) *context->err << "layout design: note: " << n << "\n";
+  const layout::DesignScore& b = best->score;
+  *context->out << "layout design: report in " << out_dir
+                << "/ (report.md, best.yaml, drawing.svg, candidates.csv, design.json, "
+                   "check/); "
+                << seconds << " s\n  best: " << best->num_lights << " lights, "
+                << (b.feasible ? "meets every constraint" : "misses: " + b.violations[0])
+                << "; " << layout::DesignObjectiveName(s.objective) << " "
+                << io::report_format::Fixed(b.mc_objective, 3) << " (Monte Carlo), "
+                << io::report_format::Fixed(b.objective, 3)
+                << " (bound); symmetry margin "
+                << io::report_format::Fixed(b.symmetry_margin_sigma, 1) << " sigma\n";
+  if (result.start)
+    *context->out << "  start " << result.start->layout.name << ": "
+                  << layout::DesignObjectiveName(s.objective) << " "
+                  << io::report_format::Fixed(result.start->score.mc_objective, 3)
+                  << " (Monte Carlo), "
+                  << io::report_format::Fixed(result.start->score.objective, 3)
+                  << " (bound); symmetry margin "
+                  << io::report_format::Fixed(result.start->score.symmetry_margin_sigma,
+                                              1)
+                  << " sigma\n";
+}
 
 struct RingArgs {
   int n = 8;
@@ -277,6 +358,20 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
                    "Use frames with at least this many identified lights")
       ->check(CLI::Range(4, 1000));
   fit_cmd->callback([fit, context]() { RunFit(*fit, context); });
+
+  auto design = std::make_shared<DesignArgs>();
+  CLI::App* design_cmd = layout->add_subcommand(
+      "design",
+      "Search the layouts a spec allows (lights, placement, spacing, colours) for the "
+      "one that poses best over its envelope and meets its constraints (symmetry "
+      "margin, final-approach coverage, a dead light); docs/layout-design.md");
+  design_cmd->add_option("spec", design->spec_path, "Design spec YAML")->required();
+  design_cmd->add_option("-o,--output", design->output_dir, "Report folder");
+  design_cmd->add_option("--threads", design->threads, "Threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  design_cmd->add_flag("--no-plots", design->no_plots, "Do not run gnuplot");
+  design_cmd->add_flag("--quiet", design->quiet, "No progress display");
+  design_cmd->callback([design, context]() { RunDesign(*design, context); });
 
   auto ring = std::make_shared<RingArgs>();
   CLI::App* cmd =

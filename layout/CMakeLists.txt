@@ -1,5 +1,13 @@
 add_library(dockbench_layout
   src/check.cpp
+  src/design_report.cpp
+  src/design.cpp
+  src/design_cells.cpp
+  src/design_json.cpp
+  src/design_placement.cpp
+  src/design_score.cpp
+  src/design_search.cpp
+  src/design_spec.cpp
   src/detectability.cpp
   src/distance_summary.cpp
   src/envelope.cpp
@@ -12,5 +20,5 @@ target_include_directories(dockbench_layout PUBLIC
 set_target_properties(dockbench_layout PROPERTIES EXPORT_NAME layout)
 target_link_libraries(dockbench_layout
   PUBLIC dockbench::pose dockbench::io
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
+  PRIVATE Ceres::ceres TBB::tbb nlohmann_json::nlohmann_json $<BUILD_INTERFACE:dockbench_warnings>)
 dockbench_precompile(dockbench_layout)

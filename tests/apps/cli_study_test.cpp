@@ -134,6 +134,54 @@ TEST_F(CliTest, LayoutCheckAndCompare) {
   EXPECT_NE(r.err.find("at least two layouts"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, LayoutDesignWritesItsFolderAndALayoutThePoseToolsTake) {
+  Write("env.yaml", "distances_m: [3, 6]\nbearings_deg: [0, 20]\ntrials_per_cell: 20\n");
+  const std::string spec = Write(
+      "spec.yaml", "name: small\ncamera: " + kFixtures +
+                       "/cameras/pinhole_1280x960_f1000.yaml\nenvelope: env.yaml\n"
+                       "start_layout: " +
+                       kFixtures +
+                       "/layouts/paper_ring8.yaml\nlights: 8\nplacement: {radius_mm: "
+                       "600, max_height_mm: 100}\nmin_spacing_mm: 150\n"
+                       "search: {seed: 4, starts: 2, iterations: 5, finalists: 1}\n");
+  const std::string out = (dir / "design").string();
+  CliRun r = Dockbench({"layout", "design", spec, "-o", out, "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("seed 4"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("start paper-station"), std::string::npos) << r.out;
+  for (const char* f : {"report.md", "candidates.csv", "design.json", "best.yaml",
+                        "drawing.svg", "check/report.md", "check/cells.csv"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  std::string error;
+  const auto best = io::ReadLayoutFile((fs::path(out) / "best.yaml").string(), &error);
+  ASSERT_TRUE(best) << error;
+  EXPECT_EQ(best->landmarks.size(), 8u);
+  const auto design = nlohmann::json::parse(std::ifstream(fs::path(out) / "design.json"));
+  EXPECT_EQ(design["seed"], 4);
+  EXPECT_EQ(design["ranked"].size(), 2u);
+  EXPECT_LT(design["start"]["score"]["symmetry_margin_sigma"].get<double>(), 1e-9);
+  // Its own folder is replaced on a second run; a spec that cannot be met
+  // is one line naming the file and the field, and no folder.
+  r = Dockbench({"layout", "design", spec, "-o", out, "--quiet", "--no-plots"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::string tight = Write(
+      "tight.yaml", "camera: " + kFixtures +
+                        "/cameras/pinhole_1280x960_f1000.yaml\nenvelope: env.yaml\n"
+                        "lights: 30\nplacement: {radius_mm: 600}\nmin_spacing_mm: 200\n");
+  const std::string out2 = (dir / "design2").string();
+  r = Dockbench({"layout", "design", tight, "-o", out2});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(tight + ": lights: 30 lights do not fit"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out2));
+  const std::string nocam = Write("nocam.yaml",
+                                  "camera: none.yaml\nenvelope: env.yaml\nlights: 8\n"
+                                  "placement: {radius_mm: 600}\n");
+  r = Dockbench({"layout", "design", nocam, "-o", out2});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((dir / "none.yaml").string()), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, LayoutReportIsByteIdenticalForAnyThreadCount) {
   const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
   const std::string envelope =

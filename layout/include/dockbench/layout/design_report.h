@@ -1,0 +1,30 @@
+// Report folder of `dockbench layout design`:
+//   report.md       the problem, the budget and seed, the ranked candidates,
+//                   best beside the start layout, best per number of lights
+//   candidates.csv  one row per candidate;  design.json every figure
+//   best.yaml       the best layout, a layout file the pose tools take
+//   drawing.svg     the start layout and the best, seen from the approach
+//   check/          layout check's report (compare, with the start) of the best
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dockbench/layout/design.h"
+#include "dockbench/layout/report.h"
+
+namespace dockbench::layout {
+
+// Written into the existing folder `dir` (a command's staging folder);
+// `checks` is the best's full layout check (and the start's before it).
+bool FillDesignReport(const DesignProblem& problem, const DesignResult& result,
+                      const std::vector<LayoutReportInput>& checks,
+                      const std::string& dir, bool plots, std::vector<std::string>* notes,
+                      std::string* error);
+
+// The drawing alone (SVG text): each layout's lights, ids and colours, the
+// placement's circles and keep-out zones, side by side.
+std::string DesignDrawingSvg(const DesignProblem& problem,
+                             const std::vector<const Layout*>& layouts);
+
+}  // namespace dockbench::layout

@@ -1,0 +1,71 @@
+#include "design_cells.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dockbench/layout/check.h"
+#include "dockbench/layout/detectability.h"
+#include "dockbench/pose/covariance.h"
+#include "stats.h"
+
+namespace dockbench::layout::internal {
+
+DesignCells::DesignCells(const DesignProblem& problem) : problem_(problem) {
+  const Envelope& e = problem.envelope;
+  for (double d : e.distances_m)
+    for (double b : e.bearings_deg)
+      for (double el : e.elevations_deg) {
+        const Rigid3d pose = CellCamFromStation(d, b, el);
+        // The outer circle in 5 deg steps, in the ring plane.
+        bool fits = true;
+        for (int k = 0; k < 72 && fits; ++k) {
+          const double t = 2.0 * M_PI * k / 72;
+          const Eigen::Vector3d p(problem.spec.max_radius_mm * std::cos(t),
+                                  problem.spec.max_radius_mm * std::sin(t), 0.0);
+          const auto px = Project(problem.camera, pose * p);
+          fits = px && problem.camera.InImage(*px);
+        }
+        poses_.push_back(pose);
+        cruise_.push_back(fits);
+        cruise_count_ += fits;
+      }
+  farthest_mm_ = 1000.0 * *std::max_element(e.distances_m.begin(), e.distances_m.end());
+}
+
+CellBound DesignCells::Bound(const Layout& layout, int cell) const {
+  CellBound b;
+  const Detectability d =
+      EvaluateDetectability(problem_.camera, layout, poses_[cell], problem_.envelope,
+                            problem_.envelope.water.front());
+  std::vector<Eigen::Vector3d> seen;
+  for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
+    if (d.light_detected[i]) seen.push_back(layout.landmarks[i].position_in_station_mm);
+  b.detected = static_cast<int>(seen.size());
+  if (b.detected < 4) return b;
+  const PoseCovariance bound = CramerRaoBound(problem_.camera, seen, poses_[cell],
+                                              problem_.envelope.pixel_sigma_px);
+  if (!bound.valid) return b;
+  b.valid = true;
+  b.rotation_deg = bound.rotation_rms_rad * 180.0 / M_PI;
+  b.position_mm = bound.position_rms_mm;
+  return b;
+}
+
+double DesignCells::Objective(const Layout& layout, double* rotation_p95_deg,
+                              double* position_p95_mm) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> rot, pos;
+  for (int c = 0; c < size(); ++c) {
+    if (!counts(c)) continue;
+    const CellBound b = Bound(layout, c);
+    rot.push_back(b.valid ? b.rotation_deg : inf);
+    pos.push_back(b.valid ? b.position_mm : inf);
+  }
+  const double r = Quantile(rot, 0.95), p = Quantile(pos, 0.95);
+  if (rotation_p95_deg) *rotation_p95_deg = r;
+  if (position_p95_mm) *position_p95_mm = p;
+  return problem_.spec.objective == DesignObjective::kRotationP95 ? r : p;
+}
+
+}  // namespace dockbench::layout::internal

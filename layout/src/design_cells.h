@@ -1,0 +1,43 @@
+// The envelope's cells as a design scores them: each cell's nominal camera
+// pose, whether the placement's outer circle fits its image (a cruise cell)
+// or not (the final approach), and the bound from the lights detected there.
+#pragma once
+
+#include <vector>
+
+#include "dockbench/layout/design_spec.h"
+#include "dockbench/pose/rigid3.h"
+
+namespace dockbench::layout::internal {
+
+struct CellBound {
+  int detected = 0;
+  bool valid = false;  // >= 4 lights detected and a bound
+  double rotation_deg = 0.0, position_mm = 0.0;
+};
+
+class DesignCells {
+ public:
+  explicit DesignCells(const DesignProblem& problem);
+  int size() const { return static_cast<int>(poses_.size()); }
+  bool cruise(int cell) const { return cruise_[cell]; }
+  int cruise_count() const { return cruise_count_; }
+  double farthest_mm() const { return farthest_mm_; }
+  // The cells the objective is taken over: the cruise cells, or every cell
+  // when the circle fits none.
+  bool counts(int cell) const { return cruise_count_ == 0 || cruise_[cell]; }
+  CellBound Bound(const Layout& layout, int cell) const;
+  // The spec's objective over the counted cells (95th percentile, infinite
+  // cells included); rotation and position percentiles beside it.
+  double Objective(const Layout& layout, double* rotation_p95_deg = nullptr,
+                   double* position_p95_mm = nullptr) const;
+
+ private:
+  const DesignProblem& problem_;
+  std::vector<Rigid3d> poses_;
+  std::vector<bool> cruise_;
+  int cruise_count_ = 0;
+  double farthest_mm_ = 0.0;
+};
+
+}  // namespace dockbench::layout::internal
