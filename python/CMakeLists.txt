@@ -5,7 +5,7 @@
 # without it; visibility is set below.
 pybind11_add_module(dockbench_python NO_EXTRAS dockbench_module.cpp camera_binding.cpp
   layout_binding.cpp pose_binding.cpp lights_binding.cpp track_binding.cpp calib_binding.cpp
-  study_binding.cpp)
+  study_binding.cpp design_binding.cpp)
 set_target_properties(dockbench_python PROPERTIES OUTPUT_NAME dockbench
   CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(dockbench_python PRIVATE dockbench::pose dockbench::io dockbench::peer

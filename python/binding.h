@@ -155,5 +155,6 @@ void BindLights(py::module_& m);
 void BindTrack(py::module_& m);
 void BindCalibration(py::module_& m);
 void BindStudies(py::module_& m);
+void BindDesign(py::module_& m);
 
 }  // namespace dockbench::python

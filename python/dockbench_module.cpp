@@ -25,4 +25,5 @@ PYBIND11_MODULE(dockbench, m) {
   BindTrack(m);
   BindCalibration(m);
   BindStudies(m);
+  BindDesign(m);
 }

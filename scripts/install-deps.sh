@@ -10,6 +10,7 @@ packages=(
   libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev gnuplot-nox
   clang libclang-rt-14-dev lld clang-format
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  python3-dask python3-distributed
 )
 
 missing=()

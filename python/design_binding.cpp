@@ -1,0 +1,195 @@
+// Layout design from Python: `design_layout` (`dockbench layout design`),
+// in this process or with its starts and finalists on a Dask cluster. Each
+// start and each finalist is a pure function of the problem and its index
+// (dockbench/layout/design.h), so a cluster's result is the same as one
+// process's for the same seed; the problem travels to the workers as the
+// texts of its files (pickle).
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "binding.h"
+#include "dockbench/layout/design.h"
+#include "dockbench/layout/design_json.h"
+#include "dockbench/layout/design_spec.h"
+
+using namespace pybind11::literals;
+
+namespace dockbench::python {
+namespace {
+
+using layout::DesignCandidate;
+using layout::DesignProblem;
+
+DesignCandidate CandidateOf(const std::string& json) {
+  std::string error;
+  auto c = layout::ParseDesignCandidateJson(json, &error);
+  if (!c) Fail(error);
+  return *c;
+}
+
+py::dict ResultDict(const DesignProblem& problem, const layout::DesignResult& result) {
+  py::dict d = py::module_::import("json").attr("loads")(
+      layout::DesignResultJson(problem, result));
+  if (result.best()) d["best_layout"] = py::cast(result.best()->layout);
+  return d;
+}
+
+// A task a worker runs: a pybind11 function cannot be pickled (cloudpickle
+// meets its capsule), an instance of a module class can, by reference.
+struct DesignTask {
+  bool finalist = false;  // false: a start (problem, num_lights, start_index)
+};
+
+// The starts, then the finalists (and the start layout), as Dask tasks.
+layout::DesignResult RunOnClient(const DesignProblem& problem, const py::object& self,
+                                 const py::object& client) {
+  const py::object start_task = py::cast(DesignTask{false}),
+                   finalist_task = py::cast(DesignTask{true});
+  const py::object shared = client.attr("scatter")(self, "broadcast"_a = true);
+  const auto tasks = layout::DesignStarts(problem);
+  py::list problems, ns, ks;
+  for (const auto& [n, k] : tasks) {
+    problems.append(shared);
+    ns.append(n);
+    ks.append(k);
+  }
+  const py::list done = client.attr("gather")(
+      client.attr("map")(start_task, problems, ns, ks, "pure"_a = false));
+  std::vector<DesignCandidate> starts;
+  for (const auto& j : done) starts.push_back(CandidateOf(j.cast<std::string>()));
+  const std::vector<int> finalists = layout::PickFinalists(problem, starts);
+  py::list fproblems, jsons;
+  for (int i : finalists) {
+    fproblems.append(shared);
+    jsons.append(layout::DesignCandidateJson(starts[i]));
+  }
+  if (problem.start) {
+    fproblems.append(shared);
+    jsons.append(layout::DesignCandidateJson(layout::StartCandidate(problem)));
+  }
+  const py::list checked_json = client.attr("gather")(
+      client.attr("map")(finalist_task, fproblems, jsons, "pure"_a = false));
+  std::vector<DesignCandidate> checked;
+  for (const auto& j : checked_json)
+    checked.push_back(CandidateOf(j.cast<std::string>()));
+  std::optional<DesignCandidate> start;
+  if (problem.start) {
+    start = checked.back();
+    checked.pop_back();
+  }
+  return layout::AssembleDesign(problem, std::move(starts), finalists, std::move(checked),
+                                std::move(start));
+}
+
+DesignProblem ProblemOf(const py::object& spec, py::object* self) {
+  if (py::isinstance<DesignProblem>(spec)) {
+    *self = spec;
+    return spec.cast<DesignProblem>();
+  }
+  const std::string path = py::str(py::module_::import("os").attr("fspath")(spec));
+  std::string error;
+  auto p = layout::ReadDesignProblem(path, &error);
+  if (!p) Fail(error);
+  *self = py::cast(*p);
+  return *p;
+}
+
+}  // namespace
+
+void BindDesign(py::module_& m) {
+  py::class_<DesignProblem>(
+      m, "LayoutDesignProblem",
+      "A layout design spec with the camera, envelope and start layout it names "
+      "(docs/layout-design.md); picklable, so that Dask can send it to workers.")
+      .def_static(
+          "read",
+          [](const py::object& path) {
+            py::object self;
+            return ProblemOf(path, &self);
+          },
+          "path"_a, "Reads a spec file (ValueError naming the file and field).")
+      .def_property_readonly(
+          "starts", [](const DesignProblem& p) { return layout::DesignStarts(p); },
+          "The (num_lights, start_index) of every start.")
+      .def(py::pickle(
+          [](const DesignProblem& p) {
+            return py::make_tuple(p.spec_text, p.spec_source, p.camera_text,
+                                  p.envelope_text, p.start_text, p.camera_source,
+                                  p.envelope_source, p.start_source);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 8) Fail("LayoutDesignProblem: bad pickle state");
+            std::string error;
+            auto p = layout::ParseDesignProblem(
+                t[0].cast<std::string>(), t[1].cast<std::string>(),
+                t[2].cast<std::string>(), t[3].cast<std::string>(),
+                t[4].cast<std::string>(), &error);
+            if (!p) Fail(error);
+            p->camera_source = t[5].cast<std::string>();
+            p->envelope_source = t[6].cast<std::string>();
+            p->start_source = t[7].cast<std::string>();
+            return *p;
+          }));
+  py::class_<DesignTask>(m, "_DesignTask",
+                         "A design_layout task for a Dask worker (picklable).")
+      .def(
+          "__call__",
+          [](const DesignTask& t, const DesignProblem& p, const py::object& a,
+             const py::object& b) -> std::string {
+            const py::module_ mod = py::module_::import("dockbench");
+            return t.finalist
+                       ? mod.attr("check_design_finalist")(p, a).cast<std::string>()
+                       : mod.attr("design_start")(p, a, b).cast<std::string>();
+          },
+          "problem"_a, "a"_a, "b"_a = py::none())
+      .def(py::pickle([](const DesignTask& t) { return py::make_tuple(t.finalist); },
+                      [](const py::tuple& t) { return DesignTask{t[0].cast<bool>()}; }));
+  m.def(
+      "design_start",
+      [](const DesignProblem& p, int num_lights, int start_index) {
+        if (num_lights < p.spec.min_lights || num_lights > p.spec.max_lights)
+          Fail("design_start: num_lights outside the spec's lights");
+        if (start_index < 0) Fail("design_start: start_index must be >= 0");
+        py::gil_scoped_release release;
+        return layout::DesignCandidateJson(
+            layout::RunDesignStart(p, num_lights, start_index));
+      },
+      "problem"_a, "num_lights"_a, "start_index"_a,
+      "One start of the search (a Dask task): its candidate as JSON.");
+  m.def(
+      "check_design_finalist",
+      [](const DesignProblem& p, const std::string& candidate_json) {
+        DesignCandidate c = CandidateOf(candidate_json);
+        py::gil_scoped_release release;
+        return layout::DesignCandidateJson(layout::CheckFinalist(p, std::move(c), 1));
+      },
+      "problem"_a, "candidate_json"_a,
+      "A finalist's Monte Carlo (a Dask task): the candidate as JSON with it.");
+  m.def(
+      "design_layout",
+      [](const py::object& spec, const py::object& client, int threads) {
+        if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024]");
+        py::object self;
+        const DesignProblem problem = ProblemOf(spec, &self);
+        layout::DesignResult result;
+        if (client.is_none()) {
+          py::gil_scoped_release release;
+          layout::DesignOptions options;
+          options.threads = threads;
+          result = layout::RunLayoutDesign(problem, options);
+        } else {
+          result = RunOnClient(problem, self, client);
+        }
+        return ResultDict(problem, result);
+      },
+      "spec"_a, "client"_a = py::none(), "threads"_a = 0,
+      "design_layout(spec, client=None, threads=0): `dockbench layout design` on a "
+      "spec file (or a LayoutDesignProblem). With a dask.distributed Client the starts "
+      "and finalists run on its workers; the result is the same for the same seed. "
+      "Returns design.json's dict plus 'best_layout' (a Layout).");
+}
+
+}  // namespace dockbench::python
