@@ -30,7 +30,8 @@ Eigen::Vector3d Centred(const Layout& layout, std::vector<Eigen::Vector3d>* q) {
   for (const auto& l : layout.landmarks) centroid += l.position_in_station_mm;
   centroid /= static_cast<double>(layout.landmarks.size());
   q->clear();
-  for (const auto& l : layout.landmarks) q->push_back(l.position_in_station_mm - centroid);
+  for (const auto& l : layout.landmarks)
+    q->push_back(l.position_in_station_mm - centroid);
   return centroid;
 }
 
