@@ -30,6 +30,32 @@ DesignCandidate CandidateOf(const std::string& json) {
   return *c;
 }
 
+// A candidate from outside (check_design_finalist's argument): a layout
+// the problem could have made, so that its Monte Carlo is bounded as the
+// search's own.
+DesignCandidate CheckedCandidateOf(const DesignProblem& p, const std::string& json) {
+  DesignCandidate c = CandidateOf(json);
+  std::string error;
+  if (c.placed && !c.layout.Validate(&error)) Fail("candidate_json: " + error);
+  const int n = static_cast<int>(c.layout.landmarks.size());
+  if (c.placed && c.start_index >= 0 &&
+      (n != c.num_lights || n < p.spec.min_lights || n > p.spec.max_lights))
+    Fail("candidate_json: " + std::to_string(n) +
+         " lights, not a candidate of this spec");
+  if (c.placed && n > layout::kMaxDesignLights)
+    Fail("candidate_json: more than " + std::to_string(layout::kMaxDesignLights) +
+         " lights");
+  return c;
+}
+
+// A Dask client, or something that is not one named as such before any work.
+void CheckClient(const py::object& client) {
+  for (const char* method : {"scatter", "map", "gather"})
+    if (!py::hasattr(client, method) || !PyCallable_Check(client.attr(method).ptr()))
+      throw py::type_error(
+          "client: expected a dask.distributed Client (with scatter, map and gather)");
+}
+
 py::dict ResultDict(const DesignProblem& problem, const layout::DesignResult& result) {
   py::dict d = py::module_::import("json").attr("loads")(
       layout::DesignResultJson(problem, result));
@@ -162,7 +188,7 @@ void BindDesign(py::module_& m) {
   m.def(
       "check_design_finalist",
       [](const DesignProblem& p, const std::string& candidate_json) {
-        DesignCandidate c = CandidateOf(candidate_json);
+        DesignCandidate c = CheckedCandidateOf(p, candidate_json);
         py::gil_scoped_release release;
         return layout::DesignCandidateJson(layout::CheckFinalist(p, std::move(c), 1));
       },
@@ -172,6 +198,7 @@ void BindDesign(py::module_& m) {
       "design_layout",
       [](const py::object& spec, const py::object& client, int threads) {
         if (threads < 0 || threads > 1024) Fail("threads: must be in [0, 1024]");
+        if (!client.is_none()) CheckClient(client);
         py::object self;
         const DesignProblem problem = ProblemOf(spec, &self);
         layout::DesignResult result;

@@ -8,6 +8,8 @@ RuntimeError when a calibration's solver fails.
 """
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
+import os
+
 import numpy as np
 import numpy.typing as npt
 
@@ -220,3 +222,20 @@ def calibrate_corners(object_points_mm: Sequence[npt.ArrayLike],
                       uncertainty_step_px: float = 20.0,
                       uncertainty_distance_m: float = 0.0) -> Dict[str, Any]:
     """The same solver on per-view (N, 3) target points (mm) and (N, 2) pixels_px."""
+
+class LayoutDesignProblem:
+    """A layout design spec with its camera, envelope and start layout (picklable)."""
+    @staticmethod
+    def read(path: Union[str, "os.PathLike[str]"]) -> LayoutDesignProblem: ...
+    starts: List[Tuple[int, int]]
+
+def design_start(problem: LayoutDesignProblem, num_lights: int, start_index: int) -> str:
+    """One start of the search (a Dask task): its candidate as JSON."""
+
+def check_design_finalist(problem: LayoutDesignProblem, candidate_json: str) -> str:
+    """A finalist's Monte Carlo (a Dask task): the candidate as JSON with it."""
+
+def design_layout(spec: Union[str, "os.PathLike[str]", LayoutDesignProblem],
+                  client: Any = None, threads: int = 0) -> Dict[str, Any]:
+    """`dockbench layout design`: design.json's dict plus 'best_layout' (a Layout);
+    with a dask.distributed Client, on its workers with the same result."""

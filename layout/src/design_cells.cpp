@@ -52,6 +52,19 @@ CellBound DesignCells::Bound(const Layout& layout, int cell) const {
   return b;
 }
 
+double DesignCells::SoftInView(const Layout& layout, int cell, double scale_px) const {
+  const CameraModel& cam = problem_.camera;
+  double count = 0.0;
+  for (const auto& l : layout.landmarks) {
+    const auto px = Project(cam, poses_[cell] * l.position_in_station_mm);
+    if (!px) continue;
+    const double inside = std::min({px->x() + 0.5, cam.width_px - 0.5 - px->x(),
+                                    px->y() + 0.5, cam.height_px - 0.5 - px->y()});
+    count += 1.0 / (1.0 + std::exp(-inside / scale_px));
+  }
+  return count;
+}
+
 double DesignCells::Objective(const Layout& layout, double* rotation_p95_deg,
                               double* position_p95_mm) const {
   const double inf = std::numeric_limits<double>::infinity();

@@ -22,11 +22,17 @@ class DesignCells {
   int size() const { return static_cast<int>(poses_.size()); }
   bool cruise(int cell) const { return cruise_[cell]; }
   int cruise_count() const { return cruise_count_; }
+  int final_count() const { return size() - cruise_count_; }
   double farthest_mm() const { return farthest_mm_; }
   // The cells the objective is taken over: the cruise cells, or every cell
   // when the circle fits none.
   bool counts(int cell) const { return cruise_count_ == 0 || cruise_[cell]; }
   CellBound Bound(const Layout& layout, int cell) const;
+  // A smooth count of the lights in the cell's image: each light weighs
+  // the logistic of its distance inside the image border over scale_px
+  // (1/2 on the border), so that a refinement feels a light approach the
+  // frame before it enters it.
+  double SoftInView(const Layout& layout, int cell, double scale_px) const;
   // The spec's objective over the counted cells (95th percentile, infinite
   // cells included); rotation and position percentiles beside it.
   double Objective(const Layout& layout, double* rotation_p95_deg = nullptr,

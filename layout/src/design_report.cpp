@@ -17,6 +17,31 @@ namespace fs = std::filesystem;
 std::string F(double v, int digits = 2) { return io::report_format::Fixed(v, digits); }
 std::string C(double v, int digits = 4) { return io::report_format::CsvFixed(v, digits); }
 
+// Names and colours come from files: escaped, so that no name can break
+// (or add to) the drawing.
+std::string Xml(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
 std::string Label(const DesignCandidate& c) {
   return c.start_index < 0 ? std::string("start layout")
                            : std::to_string(c.num_lights) + " lights, start " +
@@ -123,16 +148,19 @@ std::string DesignDrawingSvg(const DesignProblem& problem,
     auto Y = [&](double y) { return cy + scale * y; };
     svg << "<text x=\"" << cx << "\" y=\"18\" text-anchor=\"middle\">" << layouts[k]->name
         << " (" << layouts[k]->landmarks.size() << " lights)</text>\n";
-    for (double r : {s.min_radius_mm, s.max_radius_mm})
+    std::vector<double> circles = {s.max_radius_mm};
+    if (s.min_radius_mm < s.max_radius_mm) circles.push_back(s.min_radius_mm);
+    for (double r : circles) {
       svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << scale * r
           << "\" fill=\"none\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n";
+    }
     for (const auto& z : s.keep_out)
       svg << "<circle cx=\"" << X(z.centre_mm.x()) << "\" cy=\"" << Y(z.centre_mm.y())
           << "\" r=\"" << scale * z.radius_mm
           << "\" fill=\"#f4cccc\" fill-opacity=\"0.6\" stroke=\"#c00\"/>\n";
     for (const auto& m : layouts[k]->landmarks) {
       const auto& p = m.position_in_station_mm;
-      const std::string fill = m.colour.empty() ? "#1f4fd1" : m.colour;
+      const std::string fill = m.colour.empty() ? "#1f4fd1" : Xml(m.colour);
       svg << "<circle cx=\"" << X(p.x()) << "\" cy=\"" << Y(p.y()) << "\" r=\"7\" fill=\""
           << fill << "\" stroke=\"black\"/>\n<text x=\"" << X(p.x()) + 9 << "\" y=\""
           << Y(p.y()) - 9 << "\">" << m.id

@@ -81,10 +81,23 @@ struct RefinementCost {
     // objective is rotation, and the other way round.
     const bool rot = s.objective == DesignObjective::kRotationP95;
     const double w_rot = rot ? 1.0 : 1.0 / 3.0, w_pos = rot ? 1.0 / 3.0 : 1.0;
+    // While the final approach's coverage is short of the spec's, each
+    // uncovered final cell pulls lights into its image (a smooth count).
+    bool short_of_coverage = false;
+    if (s.min_final_approach_coverage > 0.0 && cells->final_count() > 0) {
+      int covered = 0;
+      for (int c = 0; c < cells->size(); ++c)
+        if (!cells->cruise(c)) covered += cells->Bound(scratch, c).valid;
+      short_of_coverage =
+          covered < s.min_final_approach_coverage * cells->final_count() - 1e-9;
+    }
     int k = 0;
     for (int c = 0; c < cells->size(); ++c) {
       if (!cells->counts(c)) {
-        r[k++] = 0.0, r[k++] = 0.0;
+        const double soft = short_of_coverage ? cells->SoftInView(scratch, c, 20.0) : 4.0;
+        r[k++] = penalty_weight * std::max(0.0, 4.0 - soft) / 4.0 /
+                 std::sqrt(std::max(1, cells->final_count()));
+        r[k++] = 0.0;
         continue;
       }
       const internal::CellBound b = cells->Bound(scratch, c);

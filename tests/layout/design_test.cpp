@@ -216,6 +216,28 @@ search: {seed: 2, starts: 3, iterations: 10, finalists: 1, finalist_trials: 20}
   EXPECT_LT(result.best()->score.objective, 1.01 * ring.objective);
 }
 
+TEST(LayoutDesign, PullsLightsIntoTheFinalApproachsImagesWhenCoverageIsRequired) {
+  // At 0.7 m the camera sees 0.9 x 0.67 m: a 600 mm ring, not one light.
+  const std::string envelope =
+      "distances_m: [0.7, 4, 8]\nbearings_deg: [0]\ntrials_per_cell: 10\n";
+  std::string error;
+  const auto problem = Problem(R"(lights: 8
+placement: {radius_mm: {min: 250, max: 600}}
+min_spacing_mm: 120
+constraints: {final_approach_coverage: 1.0}
+search: {seed: 3, starts: 3, iterations: 15, finalists: 1, finalist_trials: 10}
+)",
+                               &error, envelope);
+  ASSERT_TRUE(problem) << error;
+  const DesignScore ring = ScoreLayout(*problem, Load("paper_ring8.yaml"));
+  ASSERT_EQ(ring.final_cells, 1);
+  EXPECT_EQ(ring.final_covered, 0);
+  const DesignResult result = RunLayoutDesign(*problem);
+  ASSERT_TRUE(result.best());
+  EXPECT_TRUE(result.best()->score.feasible) << result.best()->score.violations.front();
+  EXPECT_EQ(result.best()->score.final_covered, 1);
+}
+
 TEST(LayoutDesign, TheSameSeedGivesTheSameResultOnAnyThreadsAndThroughJson) {
   std::string error;
   const auto problem = Problem(R"(lights: {min: 6, max: 7}

@@ -5,6 +5,7 @@ ValueError, TypeError or RuntimeError with a message; it must never crash
 the interpreter, hang, or raise anything else. The seed is printed, and the
 same seed gives the same calls (FUZZ_SEED overrides it)."""
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -17,6 +18,16 @@ LAYOUT = dockbench.Layout.load(os.path.join(FIXTURES, "layouts", "paper_ring8.ya
 ENVELOPE = os.path.join(FIXTURES, "envelopes", "envelope_approach.yaml")
 STUDY = os.path.join(FIXTURES, "groundtest", "paper_cases.yaml")
 SEED = int(os.environ.get("FUZZ_SEED", "20261218"))
+DESIGN_DIR = tempfile.mkdtemp(prefix="dockbench_fuzz_")
+DESIGN_SPEC = os.path.join(DESIGN_DIR, "spec.yaml")
+with open(os.path.join(DESIGN_DIR, "env.yaml"), "w") as f:
+    f.write("distances_m: [4, 8]\ntrials_per_cell: 2\n")
+with open(DESIGN_SPEC, "w") as f:
+    f.write(f"camera: {os.path.abspath(FIXTURES)}/cameras/synthetic_1280x960.yaml\n"
+            "envelope: env.yaml\nlights: 6\nplacement: {radius_mm: 600}\n"
+            "search: {starts: 1, iterations: 1, finalists: 1}\n")
+DESIGN = dockbench.LayoutDesignProblem.read(DESIGN_SPEC)
+CANDIDATE = dockbench.design_start(DESIGN, 6, 0)
 ALLOWED = (ValueError, TypeError, RuntimeError)
 
 
@@ -103,6 +114,10 @@ CALLS = [
      {"trials": lambda r: 1, "noise_levels_px": lambda r: [1.0], "threads": lambda r: 1}, 10),
     (dockbench.check_layout, [lambda r: CAMERA, lambda r: LAYOUT, lambda r: ENVELOPE],
      {"trials": lambda r: 1, "threads": lambda r: 1}, 4),
+    (dockbench.design_layout, [lambda r: DESIGN_SPEC],
+     {"threads": lambda r: 1, "client": lambda r: None}, 12),
+    (dockbench.design_start, [lambda r: DESIGN, lambda r: 6, lambda r: 0], {}, 30),
+    (dockbench.check_design_finalist, [lambda r: DESIGN, lambda r: CANDIDATE], {}, 30),
 ]
 
 
