@@ -46,4 +46,43 @@ with open(f"{out}/index.md", "w") as o:
             "|---|---|---|---|---|---|---|---|---|---|---|\n")
     o.write("\n".join(rows) + "\n")
 PY
+# Without a cue: rendered approaches (12 to 3 m, 10 frames, clear water) of
+# the built pool station and of pool_rim8's proposal, posed by `dockbench
+# pose --images` with no attitude prior; each pose against the render's truth.
+camera=fixtures/cameras/donn_pool_720x576.yaml
+for which in built:fixtures/layouts/donn_pool_station_drawing.yaml proposed:$out/pool_rim8/best.yaml; do
+  name=${which%%:*}; layout=${which#*:}
+  "$db" render --camera "$camera" --layout "$layout" --approach 12,3,10 --water clear \
+    --seed 3 -o "$tmp/render-$name" > /dev/null
+  "$db" pose --quiet --camera "$camera" --layout "$layout" --images "$tmp/render-$name/*.png" \
+    --format csv -o "$tmp/pose-$name.csv"
+done
+python3 - "$tmp" "$out" <<'PY'
+import csv, sys
+tmp, out = sys.argv[1], sys.argv[2]
+lines = ["", "## Without a cue, on rendered approaches", "",
+         "`dockbench render --approach 12,3,10 --water clear --seed 3` of the built pool "
+         "station and of pool_rim8's proposal (its best.yaml), then `dockbench pose --images` "
+         "with no attitude prior; wrong identities: rotation more than 10 deg from the "
+         "render's truth.", "",
+         "| layout | frames | ok | ambiguous | other | wrong identities | worst rotation error of the rest (deg) |",
+         "|---|---|---|---|---|---|---|"]
+for name in ("built", "proposed"):
+    truth = {r["frame"]: r for r in csv.DictReader(open(f"{tmp}/render-{name}/truth_poses.csv"))}
+    rows = list(csv.DictReader(open(f"{tmp}/pose-{name}.csv")))
+    ok = sum(r["status"] == "ok" for r in rows)
+    amb = sum(r["status"] == "ambiguous" for r in rows)
+    wrong, worst = 0, 0.0
+    for r in rows:
+        if r["x_mm"] == "":
+            continue
+        err = max(abs(float(r[k]) - float(truth[r["frame"]][k]))
+                  for k in ("yaw_deg", "pitch_deg", "roll_deg"))
+        if err > 10:
+            wrong += 1
+        else:
+            worst = max(worst, err)
+    lines.append(f"| {name} | {len(rows)} | {ok} | {amb} | {len(rows) - ok - amb} | {wrong} | {worst:.2f} |")
+open(f"{out}/index.md", "a").write("\n".join(lines) + "\n")
+PY
 echo "layout-design: $out/index.md"

@@ -182,6 +182,50 @@ TEST_F(CliTest, LayoutDesignWritesItsFolderAndALayoutThePoseToolsTake) {
   EXPECT_NE(r.err.find((dir / "none.yaml").string()), std::string::npos) << r.err;
 }
 
+// What the design's symmetry margin is for: rendered frames of the built
+// pool station are ambiguous without an attitude cue, often with the wrong
+// identities; the designed rim's are named right.
+TEST_F(CliTest, TheDesignedRimIsNamedWithoutACueWhereTheBuiltOneIsAmbiguous) {
+  const std::string camera = kFixtures + "/cameras/donn_pool_720x576.yaml";
+  for (const char* name : {"donn_pool_station_drawing", "donn_pool_rim_designed"}) {
+    const std::string layout = kFixtures + "/layouts/" + name + ".yaml";
+    const std::string frames = (dir / name).string();
+    CliRun r = Dockbench({"render", "--camera", camera, "--layout", layout, "--approach",
+                          "12,4,3", "--water", "clear", "--seed", "3", "-o", frames});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string csv = (dir / (std::string(name) + ".csv")).string();
+    r = Dockbench({"pose", "--quiet", "--camera", camera, "--layout", layout, "--images",
+                   frames + "/*.png", "--format", "csv", "-o", csv});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto fields = [](const std::string& line) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      return f;
+    };
+    std::ifstream in(csv), truth(frames + "/truth_poses.csv");
+    std::string line, truth_line;
+    std::getline(in, line);
+    std::getline(truth, truth_line);
+    int ok = 0, ambiguous = 0, rows = 0;
+    while (std::getline(in, line) && std::getline(truth, truth_line)) {
+      ++rows;
+      const auto f = fields(line), t = fields(truth_line);  // yaw, pitch, roll: 7-9, 4-6
+      ok += f[1] == "ok";
+      ambiguous += f[1] == "ambiguous";
+      if (f[1] != "ok") continue;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(std::stod(f[7 + k]), std::stod(t[4 + k]), 3.0) << name << " " << f[0];
+    }
+    EXPECT_EQ(rows, 3) << name;
+    if (std::string(name) == "donn_pool_station_drawing") {
+      EXPECT_EQ(ambiguous, 3) << name;
+    } else {
+      EXPECT_EQ(ok, 3) << name;
+    }
+  }
+}
+
 TEST_F(CliTest, LayoutReportIsByteIdenticalForAnyThreadCount) {
   const std::string camera = kFixtures + "/cameras/pinhole_1280x960_f1000.yaml";
   const std::string envelope =
