@@ -52,9 +52,8 @@ void RunDesign(const DesignArgs& a, CommandContext* context) {
   const auto problem = layout::ReadDesignProblem(a.spec_path, &error);
   if (!problem) throw InputError(error);
   CommandOutputs outputs("layout design", context);
-  outputs.Input(a.spec_path)
-      .Input(problem->camera_source)
-      .Input(problem->envelope_source);
+  outputs.Input(a.spec_path).Input(problem->envelope_source);
+  for (const auto& c : problem->camera_sources) outputs.Input(c);
   if (!problem->start_source.empty()) outputs.Input(problem->start_source);
   outputs.Folder(out_dir, "-o").Check();
   const layout::DesignSpec& s = problem->spec;
@@ -73,17 +72,20 @@ void RunDesign(const DesignArgs& a, CommandContext* context) {
   const layout::DesignResult result = layout::RunLayoutDesign(*problem, options);
   const layout::DesignCandidate* best = result.best();
   if (!best || !best->placed) throw RunError("layout design: no start could be placed");
-  // The best's full check, beside the start layout's when there is one.
-  std::vector<layout::LayoutReportInput> checks;
+  // The best's full check through each camera, beside the start layout's
+  // when there is one.
+  std::vector<std::vector<layout::LayoutReportInput>> checks;
   layout::LayoutCheckOptions check_options;
   check_options.threads = a.threads;
-  if (problem->start)
-    checks.push_back({problem->start_source,
-                      layout::RunLayoutCheck(*problem->start, problem->camera,
-                                             problem->envelope, check_options)});
-  checks.push_back(
-      {"best.yaml", layout::RunLayoutCheck(best->layout, problem->camera,
-                                           problem->envelope, check_options)});
+  for (const auto& camera : problem->cameras) {
+    auto& c = checks.emplace_back();
+    if (problem->start)
+      c.push_back({problem->start_source,
+                   layout::RunLayoutCheck(*problem->start, camera, problem->envelope,
+                                          check_options)});
+    c.push_back({"best.yaml", layout::RunLayoutCheck(best->layout, camera,
+                                                     problem->envelope, check_options)});
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;

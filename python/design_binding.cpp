@@ -128,7 +128,7 @@ DesignProblem ProblemOf(const py::object& spec, py::object* self) {
 void BindDesign(py::module_& m) {
   py::class_<DesignProblem>(
       m, "LayoutDesignProblem",
-      "A layout design spec with the camera, envelope and start layout it names "
+      "A layout design spec with the camera(s), envelope and start layout it names "
       "(docs/layout-design.md); picklable, so that Dask can send it to workers.")
       .def_static(
           "read",
@@ -142,8 +142,8 @@ void BindDesign(py::module_& m) {
           "The (num_lights, start_index) of every start.")
       .def(py::pickle(
           [](const DesignProblem& p) {
-            return py::make_tuple(p.spec_text, p.spec_source, p.camera_text,
-                                  p.envelope_text, p.start_text, p.camera_source,
+            return py::make_tuple(p.spec_text, p.spec_source, p.camera_texts,
+                                  p.envelope_text, p.start_text, p.camera_sources,
                                   p.envelope_source, p.start_source);
           },
           [](const py::tuple& t) {
@@ -151,10 +151,10 @@ void BindDesign(py::module_& m) {
             std::string error;
             auto p = layout::ParseDesignProblem(
                 t[0].cast<std::string>(), t[1].cast<std::string>(),
-                t[2].cast<std::string>(), t[3].cast<std::string>(),
+                t[2].cast<std::vector<std::string>>(), t[3].cast<std::string>(),
                 t[4].cast<std::string>(), &error);
             if (!p) Fail(error);
-            p->camera_source = t[5].cast<std::string>();
+            p->camera_sources = t[5].cast<std::vector<std::string>>();
             p->envelope_source = t[6].cast<std::string>();
             p->start_source = t[7].cast<std::string>();
             return *p;

@@ -63,21 +63,26 @@ DesignCandidate CheckFinalist(const DesignProblem& problem, DesignCandidate cand
   if (problem.spec.finalist_trials > 0) e.trials_per_cell = problem.spec.finalist_trials;
   LayoutCheckOptions options;
   options.threads = threads;
-  const LayoutCheckResult check =
-      RunLayoutCheck(candidate.layout, problem.camera, e, options);
-  const internal::DesignCells cells(problem);
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> rot, pos;
-  for (int c = 0; c < cells.size(); ++c) {
-    if (!cells.counts(c)) continue;
-    const CellResult& r = check.cells[c];
-    rot.push_back(r.solved > 0 ? r.rotation_rms_deg : inf);
-    pos.push_back(r.solved > 0 ? r.position_rms_mm : inf);
-  }
   DesignScore& s = candidate.score;
   s.monte_carlo_trials = e.trials_per_cell;
-  s.mc_rotation_p95_deg = internal::Quantile(rot, 0.95);
-  s.mc_position_p95_mm = internal::Quantile(pos, 0.95);
+  s.mc_rotation_p95_deg = s.mc_position_p95_mm = -1.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  // The worst camera's percentiles.
+  for (std::size_t k = 0; k < problem.cameras.size(); ++k) {
+    const LayoutCheckResult check =
+        RunLayoutCheck(candidate.layout, problem.cameras[k], e, options);
+    const internal::DesignCells cells(problem, static_cast<int>(k));
+    std::vector<double> rot, pos;
+    for (int c = 0; c < cells.size(); ++c) {
+      if (!cells.counts(c)) continue;
+      const CellResult& r = check.cells[c];
+      rot.push_back(r.solved > 0 ? r.rotation_rms_deg : inf);
+      pos.push_back(r.solved > 0 ? r.position_rms_mm : inf);
+    }
+    s.mc_rotation_p95_deg =
+        std::max(s.mc_rotation_p95_deg, internal::Quantile(rot, 0.95));
+    s.mc_position_p95_mm = std::max(s.mc_position_p95_mm, internal::Quantile(pos, 0.95));
+  }
   s.mc_objective = problem.spec.objective == DesignObjective::kRotationP95
                        ? s.mc_rotation_p95_deg
                        : s.mc_position_p95_mm;

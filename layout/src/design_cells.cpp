@@ -11,7 +11,8 @@
 
 namespace dockbench::layout::internal {
 
-DesignCells::DesignCells(const DesignProblem& problem) : problem_(problem) {
+DesignCells::DesignCells(const DesignProblem& problem, int camera)
+    : problem_(problem), camera_(problem.cameras[camera]) {
   const Envelope& e = problem.envelope;
   for (double d : e.distances_m)
     for (double b : e.bearings_deg)
@@ -23,8 +24,8 @@ DesignCells::DesignCells(const DesignProblem& problem) : problem_(problem) {
           const double t = 2.0 * M_PI * k / 72;
           const Eigen::Vector3d p(problem.spec.max_radius_mm * std::cos(t),
                                   problem.spec.max_radius_mm * std::sin(t), 0.0);
-          const auto px = Project(problem.camera, pose * p);
-          fits = px && problem.camera.InImage(*px);
+          const auto px = Project(camera_, pose * p);
+          fits = px && camera_.InImage(*px);
         }
         poses_.push_back(pose);
         cruise_.push_back(fits);
@@ -35,16 +36,15 @@ DesignCells::DesignCells(const DesignProblem& problem) : problem_(problem) {
 
 CellBound DesignCells::Bound(const Layout& layout, int cell) const {
   CellBound b;
-  const Detectability d =
-      EvaluateDetectability(problem_.camera, layout, poses_[cell], problem_.envelope,
-                            problem_.envelope.water.front());
+  const Detectability d = EvaluateDetectability(
+      camera_, layout, poses_[cell], problem_.envelope, problem_.envelope.water.front());
   std::vector<Eigen::Vector3d> seen;
   for (std::size_t i = 0; i < layout.landmarks.size(); ++i)
     if (d.light_detected[i]) seen.push_back(layout.landmarks[i].position_in_station_mm);
   b.detected = static_cast<int>(seen.size());
   if (b.detected < 4) return b;
-  const PoseCovariance bound = CramerRaoBound(problem_.camera, seen, poses_[cell],
-                                              problem_.envelope.pixel_sigma_px);
+  const PoseCovariance bound =
+      CramerRaoBound(camera_, seen, poses_[cell], problem_.envelope.pixel_sigma_px);
   if (!bound.valid) return b;
   b.valid = true;
   b.rotation_deg = bound.rotation_rms_rad * 180.0 / M_PI;
@@ -53,7 +53,7 @@ CellBound DesignCells::Bound(const Layout& layout, int cell) const {
 }
 
 double DesignCells::SoftInView(const Layout& layout, int cell, double scale_px) const {
-  const CameraModel& cam = problem_.camera;
+  const CameraModel& cam = camera_;
   double count = 0.0;
   for (const auto& l : layout.landmarks) {
     const auto px = Project(cam, poses_[cell] * l.position_in_station_mm);
@@ -79,6 +79,33 @@ double DesignCells::Objective(const Layout& layout, double* rotation_p95_deg,
   if (rotation_p95_deg) *rotation_p95_deg = r;
   if (position_p95_mm) *position_p95_mm = p;
   return problem_.spec.objective == DesignObjective::kRotationP95 ? r : p;
+}
+
+std::vector<DesignCells> CellsOfEveryCamera(const DesignProblem& problem) {
+  std::vector<DesignCells> cells;
+  for (std::size_t k = 0; k < problem.cameras.size(); ++k)
+    cells.emplace_back(problem, static_cast<int>(k));
+  return cells;
+}
+
+double WorstObjective(const std::vector<DesignCells>& cameras, const Layout& layout,
+                      double* rotation_p95_deg, double* position_p95_mm) {
+  double worst = -1.0, rot = -1.0, pos = -1.0;
+  for (const auto& c : cameras) {
+    double r = 0, p = 0;
+    worst = std::max(worst, c.Objective(layout, &r, &p));
+    rot = std::max(rot, r);
+    pos = std::max(pos, p);
+  }
+  if (rotation_p95_deg) *rotation_p95_deg = rot;
+  if (position_p95_mm) *position_p95_mm = pos;
+  return worst;
+}
+
+double SmallestFocalPx(const DesignProblem& problem) {
+  double f = std::numeric_limits<double>::infinity();
+  for (const auto& c : problem.cameras) f = std::min(f, c.fx_px);
+  return f;
 }
 
 }  // namespace dockbench::layout::internal

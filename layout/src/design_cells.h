@@ -1,6 +1,6 @@
-// The envelope's cells as a design scores them: each cell's nominal camera
-// pose, whether the placement's outer circle fits its image (a cruise cell)
-// or not (the final approach), and the bound from the lights detected there.
+// The envelope's cells as a design scores them, through one of its cameras:
+// each cell's nominal camera pose, whether the placement's outer circle fits its image (a
+// cruise cell) or not (the final approach), and the bound from the lights detected there.
 #pragma once
 
 #include <vector>
@@ -18,7 +18,8 @@ struct CellBound {
 
 class DesignCells {
  public:
-  explicit DesignCells(const DesignProblem& problem);
+  DesignCells(const DesignProblem& problem, int camera);
+  const CameraModel& camera() const { return camera_; }
   int size() const { return static_cast<int>(poses_.size()); }
   bool cruise(int cell) const { return cruise_[cell]; }
   int cruise_count() const { return cruise_count_; }
@@ -40,10 +41,19 @@ class DesignCells {
 
  private:
   const DesignProblem& problem_;
+  const CameraModel& camera_;
   std::vector<Rigid3d> poses_;
   std::vector<bool> cruise_;
   int cruise_count_ = 0;
   double farthest_mm_ = 0.0;
 };
+
+// Every camera's cells; a layout serves as well as its worst camera.
+std::vector<DesignCells> CellsOfEveryCamera(const DesignProblem& problem);
+double WorstObjective(const std::vector<DesignCells>& cameras, const Layout& layout,
+                      double* rotation_p95_deg = nullptr,
+                      double* position_p95_mm = nullptr);
+// The fewest pixels per millimetre at a distance: the cameras' smallest fx.
+double SmallestFocalPx(const DesignProblem& problem);
 
 }  // namespace dockbench::layout::internal

@@ -123,7 +123,7 @@ std::optional<DesignCandidate> ParseDesignCandidateJson(const std::string& text,
 
 std::string DesignResultJson(const DesignProblem& problem, const DesignResult& result) {
   json j = {{"spec", problem.spec_source},
-            {"camera", problem.camera_source},
+            {"cameras", problem.camera_sources},
             {"envelope", problem.envelope_source},
             {"seed", problem.spec.seed},
             {"objective", DesignObjectiveName(problem.spec.objective)},

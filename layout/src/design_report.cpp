@@ -42,6 +42,12 @@ std::string Xml(const std::string& text) {
   return out;
 }
 
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : "`, `") + s;
+  return out;
+}
+
 std::string Label(const DesignCandidate& c) {
   return c.start_index < 0 ? std::string("start layout")
                            : std::to_string(c.num_lights) + " lights, start " +
@@ -62,11 +68,13 @@ std::string Markdown(const DesignProblem& p, const DesignResult& r) {
   const DesignSpec& s = p.spec;
   std::ostringstream md;
   md << "# Layout design" << (s.name.empty() ? "" : ": " + s.name) << "\n\n"
-     << "Spec `" << p.spec_source << "`; camera `" << p.camera_source << "`, envelope `"
-     << p.envelope_source << "` (" << p.envelope.NumCells() << " cells, pixel sigma "
-     << F(p.envelope.pixel_sigma_px) << " px). " << s.min_lights << " to " << s.max_lights
-     << " lights at radius " << F(s.min_radius_mm, 1) << " to " << F(s.max_radius_mm, 1)
-     << " mm, height up to " << F(s.max_height_mm, 1) << " mm, " << s.keep_out.size()
+     << "Spec `" << p.spec_source << "`; camera"
+     << (p.camera_sources.size() > 1 ? "s" : "") << " `" << Join(p.camera_sources)
+     << "` (the worst counts), envelope `" << p.envelope_source << "` ("
+     << p.envelope.NumCells() << " cells, pixel sigma " << F(p.envelope.pixel_sigma_px)
+     << " px). " << s.min_lights << " to " << s.max_lights << " lights at radius "
+     << F(s.min_radius_mm, 1) << " to " << F(s.max_radius_mm, 1) << " mm, height up to "
+     << F(s.max_height_mm, 1) << " mm, " << s.keep_out.size()
      << " keep-out zone(s), spacing >= " << F(s.min_spacing_mm, 1) << " mm"
      << (s.colour_is_cue ? ", colours a cue" : "") << ".\n\nObjective `"
      << DesignObjectiveName(s.objective)
@@ -127,6 +135,10 @@ std::string Csv(const DesignResult& r) {
 
 }  // namespace
 
+std::string CheckFolderName(int camera) {
+  return camera == 0 ? "check" : "check-camera" + std::to_string(camera + 1);
+}
+
 std::string DesignDrawingSvg(const DesignProblem& problem,
                              const std::vector<const Layout*>& layouts) {
   const DesignSpec& s = problem.spec;
@@ -172,7 +184,7 @@ std::string DesignDrawingSvg(const DesignProblem& problem,
 }
 
 bool FillDesignReport(const DesignProblem& problem, const DesignResult& result,
-                      const std::vector<LayoutReportInput>& checks,
+                      const std::vector<std::vector<LayoutReportInput>>& checks,
                       const std::string& dir, bool plots, std::vector<std::string>* notes,
                       std::string* error) {
   const fs::path out(dir);
@@ -189,16 +201,19 @@ bool FillDesignReport(const DesignProblem& problem, const DesignResult& result,
   if (!drawn.empty()) files.push_back({"drawing.svg", DesignDrawingSvg(problem, drawn)});
   for (const auto& [name, text] : files)
     if (!io::WriteFileAtomically((out / name).string(), text, error)) return false;
-  if (checks.empty()) return true;
-  std::error_code ec;
-  fs::create_directory(out / "check", ec);
-  if (ec) {
-    *error = (out / "check").string() + ": " + ec.message();
-    return false;
+  for (std::size_t k = 0; k < checks.size(); ++k) {
+    const fs::path dir_k = out / CheckFolderName(static_cast<int>(k));
+    std::error_code ec;
+    fs::create_directory(dir_k, ec);
+    if (ec) {
+      *error = dir_k.string() + ": " + ec.message();
+      return false;
+    }
+    if (!FillLayoutReport(checks[k], problem.envelope, problem.camera_sources[k],
+                          problem.envelope_source, dir_k.string(), plots, notes, error))
+      return false;
   }
-  return FillLayoutReport(checks, problem.envelope, problem.camera_source,
-                          problem.envelope_source, (out / "check").string(), plots, notes,
-                          error);
+  return true;
 }
 
 }  // namespace dockbench::layout

@@ -39,18 +39,23 @@ void Judge(const DesignSpec& spec, DesignScore* s) {
 
 DesignScore ScoreLayout(const DesignProblem& problem, const Layout& layout) {
   DesignScore s;
-  const internal::DesignCells cells(problem);
-  s.cruise_cells = cells.cruise_count();
-  s.objective = cells.Objective(layout, &s.rotation_p95_deg, &s.position_p95_mm);
-  for (int c = 0; c < cells.size(); ++c) {
-    if (cells.cruise(c)) continue;
-    ++s.final_cells;
-    s.final_covered += cells.Bound(layout, c).valid;
+  const std::vector<internal::DesignCells> cameras =
+      internal::CellsOfEveryCamera(problem);
+  s.objective =
+      internal::WorstObjective(cameras, layout, &s.rotation_p95_deg, &s.position_p95_mm);
+  for (const auto& cells : cameras) {
+    s.cruise_cells += cells.cruise_count();
+    for (int c = 0; c < cells.size(); ++c) {
+      if (cells.cruise(c)) continue;
+      ++s.final_cells;
+      s.final_covered += cells.Bound(layout, c).valid;
+    }
   }
   s.final_coverage = s.final_cells ? double(s.final_covered) / s.final_cells : 1.0;
   const RelabelingMargin m = NearestRelabeling(layout, problem.spec.colour_is_cue);
   s.symmetry_margin_mm = m.margin_mm;
-  s.symmetry_margin_sigma = m.margin_mm * problem.camera.fx_px / cells.farthest_mm() /
+  s.symmetry_margin_sigma = m.margin_mm * internal::SmallestFocalPx(problem) /
+                            cameras.front().farthest_mm() /
                             problem.envelope.pixel_sigma_px;
   s.dead_light_ratio = std::numeric_limits<double>::infinity();
   if (layout.landmarks.size() > 4) {
@@ -58,7 +63,7 @@ DesignScore ScoreLayout(const DesignProblem& problem, const Layout& layout) {
     for (std::size_t k = 0; k < layout.landmarks.size(); ++k) {
       Layout dead = layout;
       dead.landmarks.erase(dead.landmarks.begin() + k);
-      const double o = cells.Objective(dead);
+      const double o = internal::WorstObjective(cameras, dead);
       if (o > worst) worst = o, s.dead_light_id = layout.landmarks[k].id;
     }
     s.dead_light_objective = worst;

@@ -58,7 +58,7 @@ struct Parameterisation {
 
 struct RefinementCost {
   const DesignProblem* problem;
-  const internal::DesignCells* cells;
+  const std::vector<internal::DesignCells>* cameras;
   Parameterisation param;
   Layout layout;  // ids and colours; positions written per evaluation
   double rotation_ref_deg = 1.0, position_ref_mm = 1.0, margin_target_mm = 0.0;
@@ -69,7 +69,9 @@ struct RefinementCost {
 
   int NumResiduals() const {
     const int n = param.n;
-    return 2 * cells->size() + n * (n - 1) / 2 + n + 1;
+    int cells = 0;
+    for (const auto& c : *cameras) cells += c.size();
+    return 2 * cells + n * (n - 1) / 2 + n + 1;
   }
 
   bool operator()(double const* const* x, double* r) const {
@@ -84,26 +86,30 @@ struct RefinementCost {
     // While the final approach's coverage is short of the spec's, each
     // uncovered final cell pulls lights into its image (a smooth count).
     bool short_of_coverage = false;
-    if (s.min_final_approach_coverage > 0.0 && cells->final_count() > 0) {
+    int finals = 0;
+    for (const auto& cells : *cameras) finals += cells.final_count();
+    if (s.min_final_approach_coverage > 0.0 && finals > 0) {
       int covered = 0;
-      for (int c = 0; c < cells->size(); ++c)
-        if (!cells->cruise(c)) covered += cells->Bound(scratch, c).valid;
-      short_of_coverage =
-          covered < s.min_final_approach_coverage * cells->final_count() - 1e-9;
+      for (const auto& cells : *cameras)
+        for (int c = 0; c < cells.size(); ++c)
+          if (!cells.cruise(c)) covered += cells.Bound(scratch, c).valid;
+      short_of_coverage = covered < s.min_final_approach_coverage * finals - 1e-9;
     }
     int k = 0;
-    for (int c = 0; c < cells->size(); ++c) {
-      if (!cells->counts(c)) {
-        const double soft = short_of_coverage ? cells->SoftInView(scratch, c, 20.0) : 4.0;
-        r[k++] = penalty_weight * std::max(0.0, 4.0 - soft) / 4.0 /
-                 std::sqrt(std::max(1, cells->final_count()));
-        r[k++] = 0.0;
-        continue;
+    for (const auto& cells : *cameras)
+      for (int c = 0; c < cells.size(); ++c) {
+        if (!cells.counts(c)) {
+          const double soft =
+              short_of_coverage ? cells.SoftInView(scratch, c, 20.0) : 4.0;
+          r[k++] = penalty_weight * std::max(0.0, 4.0 - soft) / 4.0 /
+                   std::sqrt(std::max(1, finals));
+          r[k++] = 0.0;
+          continue;
+        }
+        const internal::CellBound b = cells.Bound(scratch, c);
+        r[k++] = w_rot * (b.valid ? b.rotation_deg / rotation_ref_deg : kUnposedCell);
+        r[k++] = w_pos * (b.valid ? b.position_mm / position_ref_mm : kUnposedCell);
       }
-      const internal::CellBound b = cells->Bound(scratch, c);
-      r[k++] = w_rot * (b.valid ? b.rotation_deg / rotation_ref_deg : kUnposedCell);
-      r[k++] = w_pos * (b.valid ? b.position_mm / position_ref_mm : kUnposedCell);
-    }
     const auto& L = scratch.landmarks;
     for (int i = 0; i < param.n; ++i)
       for (int j = i + 1; j < param.n; ++j)
@@ -161,11 +167,12 @@ DesignCandidate RunDesignStart(const DesignProblem& problem, int num_lights,
   if (!internal::PlacementSampler(s).Place(num_lights, &rng, &p)) return c;
   c.placed = true;
   c.layout = StartLayout(problem, p, &rng);
-  const internal::DesignCells cells(problem);
+  const std::vector<internal::DesignCells> cameras =
+      internal::CellsOfEveryCamera(problem);
 
   RefinementCost* cost = new RefinementCost;
   cost->problem = &problem;
-  cost->cells = &cells;
+  cost->cameras = &cameras;
   cost->param.n = num_lights;
   cost->param.radii = s.max_radius_mm > s.min_radius_mm;
   cost->param.heights = s.max_height_mm > 0.0;
@@ -174,23 +181,24 @@ DesignCandidate RunDesignStart(const DesignProblem& problem, int num_lights,
   for (auto& z : cost->slack_spec.keep_out) z.radius_mm *= kLimitSlack;
   // Scales: the start's median finite cell bound.
   std::vector<double> rot, pos;
-  for (int k = 0; k < cells.size(); ++k) {
-    if (!cells.counts(k)) continue;
-    const internal::CellBound b = cells.Bound(c.layout, k);
-    if (b.valid) rot.push_back(b.rotation_deg), pos.push_back(b.position_mm);
-  }
+  int counted = 0;
+  for (const auto& cells : cameras)
+    for (int k = 0; k < cells.size(); ++k) {
+      if (!cells.counts(k)) continue;
+      ++counted;
+      const internal::CellBound b = cells.Bound(c.layout, k);
+      if (b.valid) rot.push_back(b.rotation_deg), pos.push_back(b.position_mm);
+    }
   if (!rot.empty()) {
     std::nth_element(rot.begin(), rot.begin() + rot.size() / 2, rot.end());
     std::nth_element(pos.begin(), pos.begin() + pos.size() / 2, pos.end());
     cost->rotation_ref_deg = std::max(1e-9, rot[rot.size() / 2]);
     cost->position_ref_mm = std::max(1e-9, pos[pos.size() / 2]);
   }
-  int counted = 0;
-  for (int k = 0; k < cells.size(); ++k) counted += cells.counts(k);
   cost->penalty_weight = kPenaltyWeight * std::sqrt(std::max(1, counted));
-  cost->margin_target_mm = kMarginSlack * s.min_symmetry_margin_sigma *
-                           problem.envelope.pixel_sigma_px * cells.farthest_mm() /
-                           problem.camera.fx_px;
+  cost->margin_target_mm =
+      kMarginSlack * s.min_symmetry_margin_sigma * problem.envelope.pixel_sigma_px *
+      cameras.front().farthest_mm() / internal::SmallestFocalPx(problem);
 
   std::vector<double> x = cost->param.From(p);
   if (s.iterations > 0) {

@@ -121,20 +121,33 @@ void ReadSearch(const YAML::Node& b, DesignSpec* s) {
 }
 
 struct SpecFiles {
-  std::string camera, envelope, start;  // as written in the spec
+  std::vector<std::string> cameras;
+  std::string envelope, start;  // as written in the spec
 };
 
 DesignSpec ParseSpec(const YAML::Node& root, SpecFiles* files) {
   if (!root.IsMap()) throw FieldError{"(root)", "expected a mapping"};
   io::yaml_util::RejectUnknownKeys(
       root,
-      {"name", "camera", "envelope", "start_layout", "lights", "placement",
+      {"name", "camera", "cameras", "envelope", "start_layout", "lights", "placement",
        "min_spacing_mm", "colours", "colour_is_cue", "emission_half_angle_deg",
        "objective", "constraints", "search"},
       "");
   DesignSpec s;
   if (HasValue(root, "name")) s.name = AsString(root["name"], "name");
-  files->camera = AsString(Required(root, "camera", ""), "camera");
+  if (HasValue(root, "camera") == HasValue(root, "cameras"))
+    throw FieldError{"camera", "give camera (one file) or cameras (a list), not both"};
+  if (HasValue(root, "camera")) {
+    files->cameras = {AsString(root["camera"], "camera")};
+  } else {
+    const YAML::Node c = root["cameras"];
+    if (!c.IsSequence() || c.size() == 0 || c.size() > kMaxDesignCameras)
+      throw FieldError{"cameras", "expected a list of 1 to " +
+                                      std::to_string(kMaxDesignCameras) +
+                                      " camera files"};
+    for (std::size_t i = 0; i < c.size(); ++i)
+      files->cameras.push_back(AsString(c[i], "cameras[" + std::to_string(i) + "]"));
+  }
   files->envelope = AsString(Required(root, "envelope", ""), "envelope");
   if (HasValue(root, "start_layout"))
     files->start = AsString(root["start_layout"], "start_layout");
@@ -223,7 +236,8 @@ const char* DesignObjectiveName(DesignObjective objective) {
 namespace {
 
 struct Texts {
-  std::string camera, envelope, start;
+  std::vector<std::string> cameras;
+  std::string envelope, start;
 };
 
 // The problem from its spec and the texts of the files it names, each
@@ -234,16 +248,24 @@ std::optional<DesignProblem> Build(const DesignSpec& spec, const std::string& sp
   DesignProblem p;
   p.spec = spec;
   p.spec_source = spec_source;
-  p.camera_source = sources.camera;
+  p.camera_sources = sources.cameras;
   p.envelope_source = sources.envelope;
   p.start_source = sources.start;
   p.spec_text = spec_text;
-  p.camera_text = texts.camera;
+  p.camera_texts = texts.cameras;
   p.envelope_text = texts.envelope;
   p.start_text = texts.start;
-  auto camera = io::ParseCameraYaml(texts.camera, sources.camera, error);
-  if (!camera) return std::nullopt;
-  p.camera = *camera;
+  if (texts.cameras.size() != sources.cameras.size()) {
+    if (error)
+      *error = spec_source + ": cameras: " + std::to_string(sources.cameras.size()) +
+               " named, " + std::to_string(texts.cameras.size()) + " given";
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < texts.cameras.size(); ++i) {
+    auto camera = io::ParseCameraYaml(texts.cameras[i], sources.cameras[i], error);
+    if (!camera) return std::nullopt;
+    p.cameras.push_back(*camera);
+  }
   auto envelope = ParseEnvelopeYaml(texts.envelope, sources.envelope, error);
   if (!envelope) return std::nullopt;
   p.envelope = *envelope;
@@ -271,18 +293,16 @@ std::optional<DesignSpec> ParseSpecText(const std::string& text,
 
 }  // namespace
 
-std::optional<DesignProblem> ParseDesignProblem(const std::string& spec_text,
-                                                const std::string& spec_source,
-                                                const std::string& camera_text,
-                                                const std::string& envelope_text,
-                                                const std::string& start_text,
-                                                std::string* error) {
+std::optional<DesignProblem> ParseDesignProblem(
+    const std::string& spec_text, const std::string& spec_source,
+    const std::vector<std::string>& camera_texts, const std::string& envelope_text,
+    const std::string& start_text, std::string* error) {
   SpecFiles files;
   const auto spec = ParseSpecText(spec_text, spec_source, &files, error);
   if (!spec) return std::nullopt;
   if (!start_text.empty() && files.start.empty()) files.start = "start layout";
   return Build(*spec, spec_source, spec_text, files,
-               {camera_text, envelope_text, start_text}, error);
+               {camera_texts, envelope_text, start_text}, error);
 }
 
 std::optional<DesignProblem> ReadDesignProblem(const std::string& spec_path,
@@ -292,11 +312,17 @@ std::optional<DesignProblem> ReadDesignProblem(const std::string& spec_path,
   SpecFiles files;
   const auto spec = ParseSpecText(*spec_text, spec_path, &files, error);
   if (!spec) return std::nullopt;
-  SpecFiles paths{Beside(spec_path, files.camera), Beside(spec_path, files.envelope),
+  SpecFiles paths{{},
+                  Beside(spec_path, files.envelope),
                   files.start.empty() ? "" : Beside(spec_path, files.start)};
   Texts texts;
-  for (auto [path, text] : {std::pair{&paths.camera, &texts.camera},
-                            std::pair{&paths.envelope, &texts.envelope},
+  for (const auto& c : files.cameras) {
+    paths.cameras.push_back(Beside(spec_path, c));
+    const auto t = io::ReadTextFile(paths.cameras.back(), error);
+    if (!t) return std::nullopt;
+    texts.cameras.push_back(*t);
+  }
+  for (auto [path, text] : {std::pair{&paths.envelope, &texts.envelope},
                             std::pair{&paths.start, &texts.start}}) {
     if (path->empty()) continue;
     const auto t = io::ReadTextFile(*path, error);

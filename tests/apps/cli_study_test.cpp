@@ -160,6 +160,17 @@ TEST_F(CliTest, LayoutDesignWritesItsFolderAndALayoutThePoseToolsTake) {
   EXPECT_EQ(design["seed"], 4);
   EXPECT_EQ(design["ranked"].size(), 2u);
   EXPECT_LT(design["start"]["score"]["symmetry_margin_sigma"].get<double>(), 1e-9);
+  // Two cameras: the second's check beside the first's.
+  const std::string two = Write(
+      "two.yaml", "cameras: [" + kFixtures + "/cameras/pinhole_1280x960_f1000.yaml, " +
+                      kFixtures +
+                      "/cameras/donn_pool_720x576.yaml]\nenvelope: env.yaml\n"
+                      "lights: 6\nplacement: {radius_mm: 600}\nmin_spacing_mm: 150\n"
+                      "search: {seed: 4, starts: 1, iterations: 3, finalists: 1}\n");
+  r = Dockbench(
+      {"layout", "design", two, "-o", (dir / "two").string(), "--quiet", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "two" / "check-camera2" / "report.md"));
   // Its own folder is replaced on a second run; a spec that cannot be met
   // is one line naming the file and the field, and no folder.
   r = Dockbench({"layout", "design", spec, "-o", out, "--quiet", "--no-plots"});

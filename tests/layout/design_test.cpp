@@ -48,7 +48,7 @@ std::string Spec(const std::string& body) {
 std::optional<DesignProblem> Problem(const std::string& body, std::string* error,
                                      const std::string& envelope = kEnvelope) {
   return ParseDesignProblem(Spec(body), "spec.yaml",
-                            Text(kFixtures + "/cameras/pinhole_1280x960_f1000.yaml"),
+                            {Text(kFixtures + "/cameras/pinhole_1280x960_f1000.yaml")},
                             envelope, "", error);
 }
 
@@ -190,7 +190,7 @@ TEST(LayoutDesign, BeatsTheBundledRingsAndBreaksTheirSymmetry) {
   Envelope other = problem->envelope;
   other.seed = 99;
   other.trials_per_cell = 400;
-  const LayoutCheckResult check = RunLayoutCheck(best.layout, problem->camera, other);
+  const LayoutCheckResult check = RunLayoutCheck(best.layout, problem->cameras[0], other);
   double mc = 0;
   for (const auto& c : check.cells) mc = std::max(mc, c.rotation_rms_deg);
   const double rel = 3.0 * std::sqrt(1.0 / (2 * best.score.monte_carlo_trials) +
@@ -236,6 +236,40 @@ search: {seed: 3, starts: 3, iterations: 15, finalists: 1, finalist_trials: 10}
   ASSERT_TRUE(result.best());
   EXPECT_TRUE(result.best()->score.feasible) << result.best()->score.violations.front();
   EXPECT_EQ(result.best()->score.final_covered, 1);
+}
+
+TEST(LayoutDesign, SeveralCamerasAreJudgedByTheWorst) {
+  const std::string body = R"(lights: 8
+placement: {radius_mm: 600}
+search: {starts: 1, iterations: 0, finalists: 1, finalist_trials: 10}
+)";
+  const std::string pinhole = Text(kFixtures + "/cameras/pinhole_1280x960_f1000.yaml"),
+                    pool = Text(kFixtures + "/cameras/donn_pool_720x576.yaml");
+  std::string error;
+  auto both = ParseDesignProblem("cameras: [a.yaml, b.yaml]\nenvelope: env.yaml\n" + body,
+                                 "spec.yaml", {pinhole, pool}, kEnvelope, "", &error);
+  ASSERT_TRUE(both) << error;
+  auto a = ParseDesignProblem("camera: a.yaml\nenvelope: env.yaml\n" + body, "spec.yaml",
+                              {pinhole}, kEnvelope, "", &error);
+  auto b = ParseDesignProblem("camera: b.yaml\nenvelope: env.yaml\n" + body, "spec.yaml",
+                              {pool}, kEnvelope, "", &error);
+  ASSERT_TRUE(a && b) << error;
+  const Layout ring = Load("paper_ring8.yaml");
+  const DesignScore sa = ScoreLayout(*a, ring), sb = ScoreLayout(*b, ring),
+                    s = ScoreLayout(*both, ring);
+  EXPECT_EQ(s.objective, std::max(sa.objective, sb.objective));
+  EXPECT_EQ(s.final_cells, sa.final_cells + sb.final_cells);
+  EXPECT_EQ(s.cruise_cells, sa.cruise_cells + sb.cruise_cells);
+  // The pool camera's fx (626 px) is the smaller: its margin in pixels.
+  Layout moved = ring;
+  moved.landmarks[0].position_in_station_mm.x() += 30.0;
+  EXPECT_EQ(ScoreLayout(*both, moved).symmetry_margin_sigma,
+            ScoreLayout(*b, moved).symmetry_margin_sigma);
+  EXPECT_FALSE(
+      ParseDesignProblem("camera: a.yaml\ncameras: [b.yaml]\nenvelope: e\n" + body,
+                         "spec.yaml", {pinhole}, kEnvelope, "", &error));
+  EXPECT_NE(error.find("camera: give camera (one file) or cameras"), std::string::npos)
+      << error;
 }
 
 TEST(LayoutDesign, TheSameSeedGivesTheSameResultOnAnyThreadsAndThroughJson) {

@@ -4,7 +4,8 @@
 //   candidates.csv  one row per candidate;  design.json every figure
 //   best.yaml       the best layout, a layout file the pose tools take
 //   drawing.svg     the start layout and the best, seen from the approach
-//   check/          layout check's report (compare, with the start) of the best
+//   check/          layout check's report (compare, with the start) of the best,
+//                   through the first camera; check-camera2/ ... the others
 #pragma once
 
 #include <string>
@@ -16,11 +17,15 @@
 namespace dockbench::layout {
 
 // Written into the existing folder `dir` (a command's staging folder);
-// `checks` is the best's full layout check (and the start's before it).
+// `checks[k]` is the best's full layout check through camera k (and the
+// start's before it).
 bool FillDesignReport(const DesignProblem& problem, const DesignResult& result,
-                      const std::vector<LayoutReportInput>& checks,
+                      const std::vector<std::vector<LayoutReportInput>>& checks,
                       const std::string& dir, bool plots, std::vector<std::string>* notes,
                       std::string* error);
+
+// "check" for the first camera, "check-camera2" ... for the others.
+std::string CheckFolderName(int camera);
 
 // The drawing alone (SVG text): each layout's lights, ids and colours, the
 // placement's circles and keep-out zones, side by side.

@@ -1,6 +1,7 @@
 // What a station's builder may choose and what the layout must achieve, for
 // `dockbench layout design` (docs/layout-design.md has the file format): the
-// camera and approach envelope it is judged over (layout check's), how many
+// camera (or cameras: the vehicles that will dock) and the approach
+// envelope it is judged over (layout check's), how many
 // lights, where they may go (a rim circle or an annulus, a raised mount,
 // keep-out discs), their spacing and colours, the objective, the
 // constraints, and the search's budget.
@@ -67,29 +68,30 @@ constexpr int kMaxDesignLights = 64;
 constexpr int kMaxDesignStarts = 10000;
 constexpr int kMaxDesignIterations = 1000;
 constexpr int kMaxDesignFinalists = 100;
+constexpr int kMaxDesignCameras = 16;
 
 struct DesignProblem {
   DesignSpec spec;
-  CameraModel camera;
+  std::vector<CameraModel> cameras;  // at least one; a layout is judged by the worst
   Envelope envelope;
   std::optional<Layout> start;  // the layout to compare against, when given
   // Where each part came from (reports name them), and their texts, so that
   // the whole problem can be sent to another process (Dask) and rebuilt there.
-  std::string spec_source, camera_source, envelope_source, start_source;
-  std::string spec_text, camera_text, envelope_text, start_text;
+  std::string spec_source, envelope_source, start_source;
+  std::vector<std::string> camera_sources;
+  std::string spec_text, envelope_text, start_text;
+  std::vector<std::string> camera_texts;
 };
 
-// The spec file with the camera, envelope and start layout it names (paths
+// The spec file with the camera(s), envelope and start layout it names (paths
 // relative to the spec's folder); nullopt and *error naming the file and field.
 std::optional<DesignProblem> ReadDesignProblem(const std::string& spec_path,
                                                std::string* error);
-// The same from the four texts (start_text empty: none); the spec's own
-// camera/envelope/start fields are then only names.
-std::optional<DesignProblem> ParseDesignProblem(const std::string& spec_text,
-                                                const std::string& spec_source,
-                                                const std::string& camera_text,
-                                                const std::string& envelope_text,
-                                                const std::string& start_text,
-                                                std::string* error);
+// The same from the files' texts (start_text empty: none; a camera text per
+// camera the spec names); the spec's own paths are then only names.
+std::optional<DesignProblem> ParseDesignProblem(
+    const std::string& spec_text, const std::string& spec_source,
+    const std::vector<std::string>& camera_texts, const std::string& envelope_text,
+    const std::string& start_text, std::string* error);
 
 }  // namespace dockbench::layout
