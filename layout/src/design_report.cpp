@@ -69,12 +69,12 @@ std::string Markdown(const DesignProblem& p, const DesignResult& r) {
   std::ostringstream md;
   md << "# Layout design" << (s.name.empty() ? "" : ": " + s.name) << "\n\n"
      << "Spec `" << p.spec_source << "`; camera"
-     << (p.camera_sources.size() > 1 ? "s" : "") << " `" << Join(p.camera_sources)
-     << "` (the worst counts), envelope `" << p.envelope_source << "` ("
-     << p.envelope.NumCells() << " cells, pixel sigma " << F(p.envelope.pixel_sigma_px)
-     << " px). " << s.min_lights << " to " << s.max_lights << " lights at radius "
-     << F(s.min_radius_mm, 1) << " to " << F(s.max_radius_mm, 1) << " mm, height up to "
-     << F(s.max_height_mm, 1) << " mm, " << s.keep_out.size()
+     << (p.camera_sources.size() > 1 ? "s" : "") << " `" << Join(p.camera_sources) << "`"
+     << (p.camera_sources.size() > 1 ? " (the worst counts)" : "") << ", envelope `"
+     << p.envelope_source << "` (" << p.envelope.NumCells() << " cells, pixel sigma "
+     << F(p.envelope.pixel_sigma_px) << " px). " << s.min_lights << " to " << s.max_lights
+     << " lights at radius " << F(s.min_radius_mm, 1) << " to " << F(s.max_radius_mm, 1)
+     << " mm, height up to " << F(s.max_height_mm, 1) << " mm, " << s.keep_out.size()
      << " keep-out zone(s), spacing >= " << F(s.min_spacing_mm, 1) << " mm"
      << (s.colour_is_cue ? ", colours a cue" : "") << ".\n\nObjective `"
      << DesignObjectiveName(s.objective)
@@ -85,8 +85,9 @@ std::string Markdown(const DesignProblem& p, const DesignResult& r) {
      << F(s.min_symmetry_margin_sigma, 1)
      << " sigma (the nearest relabeling's worst light at the farthest distance), "
         "final-approach coverage (cells with >= 4 lights detected) >= "
-     << F(s.min_final_approach_coverage, 2) << ", one light dead x"
-     << (s.max_dead_light_ratio > 0 ? F(s.max_dead_light_ratio, 2) : std::string("any"))
+     << F(s.min_final_approach_coverage, 2) << ", one light dead "
+     << (s.max_dead_light_ratio > 0 ? "at most x" + F(s.max_dead_light_ratio, 2)
+                                    : std::string("not constrained"))
      << ".\n\nSearch: seed " << s.seed << ", " << r.starts << " starts (" << s.starts
      << " per light count), " << s.iterations << " Ceres iterations each, "
      << r.evaluations << " bound evaluations; " << s.finalists
