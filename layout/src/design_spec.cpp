@@ -194,11 +194,30 @@ void CheckFeasible(const DesignProblem& p) {
                                           std::to_string(kMaxDesignStarts)};
   const std::int64_t trials =
       s.finalist_trials > 0 ? s.finalist_trials : p.envelope.trials_per_cell;
-  if ((s.finalists + 1) * trials * std::int64_t(p.envelope.NumCells()) >
-      kMaxEnvelopeTrials)
+  const std::int64_t cells = std::int64_t(p.envelope.NumCells()) * p.cameras.size();
+  if ((s.finalists + 1) * trials * cells > kMaxEnvelopeTrials)
     throw FieldError{"search.finalist_trials",
                      "the finalists' Monte Carlo is more than " +
                          std::to_string(kMaxEnvelopeTrials) + " solver trials"};
+  // The refinement's cost: per start, (iterations + 1) Jacobians of two
+  // evaluations per parameter, each over every cell of every camera.
+  const int per_light = 1 + (s.max_radius_mm > s.min_radius_mm) + (s.max_height_mm > 0.0);
+  double bounds = 0.0;
+  for (int n = s.min_lights; n <= s.max_lights; ++n)
+    bounds += double(s.starts) * (s.iterations + 1) * 2.0 * per_light * n * cells;
+  if (bounds > kMaxDesignCellBounds) {
+    std::ostringstream why;
+    why << "about " << bounds << " cell bounds (starts x iterations x parameters x cells)"
+        << " is more than " << kMaxDesignCellBounds
+        << " (some ten hours of one core): fewer starts or iterations, a coarser "
+           "envelope, or split the search over light counts and run the parts on Dask";
+    throw FieldError{"search", why.str()};
+  }
+  if (p.start && p.start->landmarks.size() > std::size_t(kMaxDesignLights))
+    throw FieldError{"start_layout", std::to_string(p.start->landmarks.size()) +
+                                         " lights, more than the " +
+                                         std::to_string(kMaxDesignLights) +
+                                         " a design compares"};
   const internal::PlacementSampler sampler(s);
   if (sampler.empty())
     throw FieldError{"placement.keep_out",

@@ -219,13 +219,21 @@ RelabelingMargin NearestRelabeling(const Layout& layout, bool attributes_must_ma
       bool identity = true;
       for (int i = 0; i < n; ++i) identity = identity && perm[i] == i;
       if (identity) continue;
+      // A rotation keeps lengths: a relabeling that takes a light to one at
+      // a distance from the centroid that differs by the best margin or
+      // more cannot beat it.
+      bool may_beat = true;
+      for (int i = 0; i < n && may_beat; ++i)
+        may_beat = std::abs(q[i].norm() - q[perm[i]].norm()) < best.margin_mm;
+      if (!may_beat) continue;
       // The rotation that best carries the lights onto this relabeling.
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
       for (int i = 0; i < n; ++i) cov += q[perm[i]] * q[i].transpose();
       R = NearestRotation(cov);
       if (R(2, 2) <= 0.0) continue;
       double worst = 0.0;
-      for (int i = 0; i < n; ++i) worst = std::max(worst, (R * q[i] - q[perm[i]]).norm());
+      for (int i = 0; i < n && worst < best.margin_mm; ++i)
+        worst = std::max(worst, (R * q[i] - q[perm[i]]).norm());
       if (worst < best.margin_mm) {
         best.margin_mm = worst;
         best.permutation = perm;

@@ -62,13 +62,17 @@ struct DesignSpec {
   int finalist_trials = 0;  // Monte-Carlo trials per cell; 0: the envelope's
 };
 
-// The bounds the file is held to: a search is at most this many starts in all,
-// and its Monte Carlo is bounded as layout check's envelope is.
+// The bounds the file is held to: a search is at most this many starts in all
+// and kMaxDesignCellBounds of refinement, and its Monte Carlo is bounded as
+// layout check's envelope is.
 constexpr int kMaxDesignLights = 64;
 constexpr int kMaxDesignStarts = 10000;
 constexpr int kMaxDesignIterations = 1000;
 constexpr int kMaxDesignFinalists = 100;
 constexpr int kMaxDesignCameras = 16;
+// The refinement's budget in all: cell bounds (one light set's Cramer-Rao
+// bound at one cell), about 4 us each on this machine's cores.
+constexpr double kMaxDesignCellBounds = 1e10;
 
 struct DesignProblem {
   DesignSpec spec;
