@@ -1,10 +1,12 @@
 #include "frame_source.h"
 
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
+#include "dockbench/io/frame_times.h"
 #include "dockbench/io/image_io.h"
 
 namespace dockbench {
@@ -41,6 +43,10 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
     if (!video_->Next(image)) return false;
     *id = name_ + ":" + std::to_string(index_ * stride_);
     ++index_;
+    if (const double t = video_->time_s(); std::isfinite(t)) {
+      std::lock_guard<std::mutex> lock(video_times_mutex_);
+      video_times_[*id] = t;
+    }
     return true;
   }
   if (index_ >= static_cast<int>(files_.size())) return false;
@@ -48,6 +54,34 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   *id = std::filesystem::path(path).filename().string();
   *image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
   return true;
+}
+
+void FrameSource::UseTimesFile(const std::string& path) {
+  if (video_)
+    throw InputError("--times: a video carries its own times (give --fps to override)");
+  std::string error;
+  auto times = io::ReadFrameTimesFile(path, &error);
+  if (!times) throw InputError("--times: " + error);
+  for (const auto& f : files_) {
+    const std::string name = std::filesystem::path(f).filename().string();
+    if (!times->count(name))
+      throw InputError("--times: " + path + ": no time for frame '" + name + "'");
+  }
+  file_times_ = std::move(*times);
+}
+
+std::optional<double> FrameSource::TimeOf(const std::string& id) {
+  if (!file_times_.empty()) {
+    const auto it = file_times_.find(id);
+    if (it != file_times_.end()) return it->second;
+    return std::nullopt;
+  }
+  std::lock_guard<std::mutex> lock(video_times_mutex_);
+  const auto it = video_times_.find(id);
+  if (it == video_times_.end()) return std::nullopt;
+  const double t = it->second;
+  video_times_.erase(it);
+  return t;
 }
 
 }  // namespace dockbench

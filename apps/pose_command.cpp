@@ -54,7 +54,8 @@ struct JsonLine {
 struct PoseArgs {
   workflow::PoseRequest request;
   std::string pixels_path, image_path, images_path, video_path;
-  std::string output_path = "-", format, annotate_dir, report_dir, smooth_path;
+  std::string output_path = "-", format, annotate_dir, report_dir, smooth_path,
+              times_path;
   bool no_plots = false, quiet = false, all_candidates = false;
   std::function<bool(const char*)> given = [](const char*) { return false; };
 };
@@ -75,6 +76,12 @@ void RefuseOutputOptionsThatWouldNotAct(const PoseArgs& a, const std::string& fo
         ": apply to camera frames (--image, --images, --video), not to --pixels");
   if (!a.smooth_path.empty() && !a.request.options.filter)
     throw InputError("--smooth: applies with --filter (it smooths the filter's track)");
+  if (!a.times_path.empty() && !a.request.options.filter)
+    throw InputError("--times: applies with --filter (the filter's times)");
+  if (!a.times_path.empty() && (pixels || !a.video_path.empty()))
+    throw InputError(
+        "--times: applies to --images and --image (a pixels file gives its time_s "
+        "column, a video its own times)");
   if (format == "csv" && a.all_candidates)
     throw InputError(
         "--all-candidates: lists the candidates in JSON output; a CSV row "
@@ -110,9 +117,13 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
                      CommandContext* context) {
   std::string error;
   FrameSource source(a.image_path, a.images_path, a.video_path, a.request.frame_stride);
-  // A video's own rate times its frames for the filter when --fps is not given.
-  auto poser = workflow::FramePoser::Create(camera, layout, a.request.options, &error,
-                                            a.request.frame_stride, source.fps());
+  if (!a.times_path.empty()) source.UseTimesFile(a.times_path);
+  // The frames' own times (a video's presentation times, a times file's)
+  // unless --fps says the rate; a video's stated rate where it gives none.
+  const bool own_times = source.has_times() && !(a.request.options.fps > 0.0);
+  auto poser =
+      workflow::FramePoser::Create(camera, layout, a.request.options, &error,
+                                   a.request.frame_stride, source.fps(), own_times);
   if (!poser) throw InputError(error);
   if (poser->filter()) KeepHistoryForSmoothing(a, poser->filter());
   workflow::CameraFramesRunSettings settings;
@@ -124,6 +135,10 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   settings.single_image = !a.image_path.empty();
   settings.frames_are_files = a.video_path.empty();
   settings.camera_path = a.request.camera_path;
+  if (own_times)
+    settings.frame_time = [&source](const std::string& name) {
+      return source.TimeOf(name);
+    };
   std::string annotate_staging;  // made at the first annotated frame
   const workflow::AnnotatedFrameSink annotated =
       [&](const std::string& name, const std::vector<unsigned char>& png,
@@ -193,7 +208,7 @@ void RunPose(PoseArgs& a, CommandContext* context) {
   CommandOutputs outputs("pose", context);
   for (const auto* input :
        {&a.request.camera_path, &a.request.layout_path, &a.pixels_path, &a.image_path,
-        &a.video_path, &a.request.options.survey_path})
+        &a.video_path, &a.request.options.survey_path, &a.times_path})
     outputs.Input(*input);
   outputs.Images(a.images_path);
   outputs.File(a.output_path, "-o")
@@ -319,6 +334,9 @@ void AddPoseCommand(CLI::App& app, CommandContext* context) {
                   "time, the pose track "
                   "(track.csv, track.png) and its frame-to-frame jumps");
   cmd->add_flag("--no-plots", args->no_plots, "With --report: do not run gnuplot");
+  cmd->add_option("--times", args->times_path,
+                  "With --filter on --images: a CSV of each frame's time (columns frame, "
+                  "the file name, and time_s); a video gives its own");
   cmd->add_option("--smooth", args->smooth_path,
                   "With --filter: write the offline smoother's track (every frame's pose "
                   "and sigma from all frames of its track) to FILE (.csv: CSV, else JSON "

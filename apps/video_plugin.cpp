@@ -28,13 +28,18 @@ class CaptureReader : public VideoReader {
     for (int skip = 0; skip < (first_ ? 0 : stride_ - 1); ++skip)
       if (!capture_.grab()) return false;
     first_ = false;
-    return capture_.read(*image) && !image->empty();
+    if (!capture_.read(*image) || image->empty()) return false;
+    const double ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+    time_s_ = std::isfinite(ms) && ms >= 0.0 && ms <= 1e12 ? ms / 1000.0 : std::nan("");
+    return true;
   }
+  double time_s() const override { return time_s_; }
 
  private:
   cv::VideoCapture capture_;
   int stride_ = 1, total_ = -1;
   bool first_ = true;
+  double time_s_ = std::nan("");
 };
 
 }  // namespace

@@ -23,6 +23,10 @@ class VideoReader {
   virtual double fps() const = 0;
   // The next frame after skipping stride - 1; false at the end.
   virtual bool Next(cv::Mat* image) = 0;
+  // The time of the frame Next gave last (s, the container's presentation
+  // time; NaN when the file does not say): a filter's times where a video
+  // drops or repeats frames, which its rate cannot tell.
+  virtual double time_s() const = 0;
 };
 
 // The plugin's one entry point (C linkage and exported, so dlsym finds it

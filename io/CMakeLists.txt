@@ -10,6 +10,7 @@ add_library(dockbench_io
   src/json_text.cpp
   src/layout_io.cpp
   src/observations_io.cpp
+  src/frame_times.cpp
   src/output_set.cpp
   src/plugin.cpp
   src/pose_writer.cpp

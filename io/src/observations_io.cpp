@@ -8,6 +8,7 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "csv_cells.h"
 #include "dockbench/io/file_util.h"
 #include "json_util.h"
 
@@ -16,37 +17,10 @@ namespace {
 
 constexpr double kMaxPixel = 1e7;
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
-bool ParseDouble(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();  // all of it: a NUL inside is not the end
-}
-
-bool ParseInt(const std::string& s, int* v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  const long x = std::strtol(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || x < INT32_MIN || x > INT32_MAX) return false;
-  *v = static_cast<int>(x);
-  return true;
-}
+using internal::ParseDouble;
+using internal::ParseInt;
+using internal::SplitCsvLine;
+using internal::Trim;
 
 // A line longer than this is refused (a CSV row is a few dozen bytes; a JSON
 // line one frame), so that a file without newlines cannot fill the memory.

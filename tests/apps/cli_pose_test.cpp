@@ -552,8 +552,46 @@ TEST_F(CliTest, FilterTimesComeFromFpsTheVideoOrThePixelsFile) {
                  "--filter", "-o", "-"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
-            "dockbench: --filter needs --fps (the frames' rate): image files carry "
-            "no times\n");
+            "dockbench: --filter needs --fps (the frames' rate) or --times FILE: image "
+            "files carry no times\n");
+  // A times file: each image's own time, a gap included.
+  const std::string times_file =
+      Write("times.csv",
+            "frame,time_s\nframe00000.png,0\nframe00001.png,0.1\nframe00002.png,"
+            "0.45\nframe00003.png,0.5\n");
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--filter", "--times", times_file, "--quiet", "-o", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  {
+    std::istringstream rows(r.out);
+    std::vector<double> given;
+    for (std::string row; std::getline(rows, row);) {
+      const auto j = nlohmann::json::parse(row);
+      if (j["filter"].contains("time_s")) given.push_back(j["filter"]["time_s"]);
+    }
+    const std::vector<double> expected = {0.0, 0.1, 0.45, 0.5};
+    ASSERT_EQ(given.size(), expected.size()) << r.out;
+    for (std::size_t k = 0; k < given.size(); ++k)
+      EXPECT_NEAR(given[k], expected[k], 1e-6);
+  }
+  const std::string short_times =
+      Write("short.csv", "frame,time_s\nframe00000.png,0\nframe00001.png,0.1\n");
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--filter", "--times", short_times, "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "dockbench: --times: " + short_times +
+                       ": no time for frame 'frame00002.png'\n");
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--times", times_file, "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--times: applies with --filter"), std::string::npos) << r.err;
+  const std::string bad_times = Write("bad.csv", "frame,time_s\nframe00000.png,soon\n");
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--filter", "--times", bad_times, "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(bad_times + ":2: column 'time_s': not a number: 'soon'"),
+            std::string::npos)
+      << r.err;
   const std::string video = (dir / "approach.avi").string();
   {
     cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,
@@ -576,7 +614,13 @@ TEST_F(CliTest, FilterTimesComeFromFpsTheVideoOrThePixelsFile) {
     if (j["filter"].contains("time_s")) times.push_back(j["filter"]["time_s"]);
   }
   ASSERT_GE(times.size(), 2u) << r.out;
-  EXPECT_NEAR(times[1] - times[0], 0.1, 1e-9);  // the video's 10 frames a second
+  // The video's presentation times: 10 frames a second.
+  EXPECT_NEAR(times[0], 0.0, 1e-9);
+  EXPECT_NEAR(times[1] - times[0], 0.1, 1e-9);
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--video", video,
+                 "--filter", "--times", times_file, "-o", "-"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--times: applies to --images"), std::string::npos) << r.err;
   // --smooth FILE: a row a frame, only with --filter.
   const std::string smoothed = (dir / "smoothed.csv").string();
   r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,

@@ -54,7 +54,10 @@ TEST(PoseFilter, OptionsAreRefusedByTheirFlagOrKeyword) {
   EXPECT_TRUE(o.Validate(kCameraFrames, false, &error)) << error;
   EXPECT_FALSE(FramePoser::Create(FixtureCamera(), FixtureLayout("ring8_distinguished"),
                                   o, &error));
-  EXPECT_EQ(error, "--filter needs --fps (the frames' rate): image files carry no times");
+  EXPECT_EQ(
+      error,
+      "--filter needs --fps (the frames' rate) or --times FILE: image files carry no "
+      "times");
   o.pixel_sigma_px = 0.5;
   auto filter = PoseFilter::Create(FixtureCamera(), FixtureLayout("ring8_distinguished"),
                                    o, 1, &error, 0.0, true);

@@ -81,7 +81,9 @@ std::optional<PoseFilter> PoseFilter::Create(const CameraModel& camera,
   if (!o) return std::nullopt;
   const double fps = options.fps > 0.0 ? options.fps : source_fps;
   if (!(fps > 0.0 && fps <= 1e6) && !frames_have_times) {
-    *error = "--filter needs --fps (the frames' rate): image files carry no times";
+    *error =
+        "--filter needs --fps (the frames' rate) or --times FILE: image files carry no "
+        "times";
     return std::nullopt;
   }
   auto tracker = track::Tracker::Create(camera, layout, *o, error);

@@ -68,7 +68,7 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
                                              const Layout& layout,
                                              const PoseOptions& options,
                                              std::string* error, int frame_stride,
-                                             double source_fps) {
+                                             double source_fps, bool frames_have_times) {
   const std::optional<FramePipelineOptions> o =
       PipelineOptionsOf(camera, layout, options, error);
   if (!o) return std::nullopt;
@@ -102,7 +102,7 @@ std::optional<FramePoser> FramePoser::Create(const CameraModel& camera,
   if (options.filter) {
     // The blobs are the pipeline's pixels: a field's with --field.
     filter = PoseFilter::Create(pipeline_camera, layout, options, frame_stride, error,
-                                source_fps);
+                                source_fps, frames_have_times);
     if (!filter) return std::nullopt;
     if (options.second_look) filter->LookWith(o->detector);
   }
@@ -150,13 +150,15 @@ FramePose FramePoser::Process(const std::string& frame, const cv::Mat& image,
 }
 
 FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
-                        const FramePoseSink& on_frame, bool keep_sequence) {
+                        const FramePoseSink& on_frame, bool keep_sequence,
+                        const FrameTimeOf& time_of) {
   FramesResult result;
   std::string name, read_error;
   cv::Mat image, seen;
   while (next(&name, &image, &read_error)) {
     ++result.frames;
-    const FramePose pose = poser.Process(name, image, read_error, &seen);
+    const FramePose pose = poser.Process(name, image, read_error, &seen,
+                                         time_of ? time_of(name) : std::nullopt);
     if (keep_sequence) result.sequence.push_back(SequenceFrameOf(pose));
     if (std::string why; !on_frame(pose, seen, &why)) {
       result.status = FramesStatus::kStopped;

@@ -170,8 +170,8 @@ CameraFramesRun PoseCameraFrames(FramePoser& poser, const io::FrameReader& next,
     }
     return on_frame(pose, image, why);
   };
-  FramesResult frames =
-      PoseFrames(poser, checked, watched, settings.keep_sequence && !to_log);
+  FramesResult frames = PoseFrames(
+      poser, checked, watched, settings.keep_sequence && !to_log, settings.frame_time);
   run.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.frames = frames.frames;

@@ -48,10 +48,12 @@ class FramePoser {
   // Errors name the option: "--roi: 200x100+1200+0 is not inside the
   // 1280x960 image"; the survey file's own errors as io's readers say them.
   // frame_stride: a video's every Nth frame, and source_fps its own rate
-  // (0: none), for the filter's times (pose_filter.h).
+  // (0: none), for the filter's times (pose_filter.h); frames_have_times:
+  // each frame will come with its time (no rate needed).
   static std::optional<FramePoser> Create(const CameraModel& camera, const Layout& layout,
                                           const PoseOptions& options, std::string* error,
-                                          int frame_stride = 1, double source_fps = 0.0);
+                                          int frame_stride = 1, double source_fps = 0.0,
+                                          bool frames_have_times = false);
   // `image` as read (a full frame; the field is taken here). A non-empty
   // read_error (the reader's) gives status "invalid_image" and that message.
   // pipeline_image, when given, receives the image the pipeline saw (the
@@ -110,8 +112,12 @@ struct FramesResult {
 };
 using FramePoseSink =
     std::function<bool(const FramePose& pose, const cv::Mat& image, std::string* error)>;
+// A frame's own time by its name (a video's presentation time, a times
+// file's), nullopt when it has none: the filter then counts from the rate.
+using FrameTimeOf = std::function<std::optional<double>(const std::string& name)>;
 FramesResult PoseFrames(FramePoser& poser, const io::FrameReader& next,
-                        const FramePoseSink& on_frame, bool keep_sequence);
+                        const FramePoseSink& on_frame, bool keep_sequence,
+                        const FrameTimeOf& time_of = {});
 
 // A frame's entry of the sequence report: the pipeline's, and the filter's
 // state and NIS with --filter.

@@ -31,6 +31,7 @@ struct CameraFramesRunSettings {
   // by a video's frame number.
   bool frames_are_files = true;
   std::string camera_path;  // names the camera file in the wrong-camera error
+  FrameTimeOf frame_time;   // each frame's own time, when the source has them
 };
 
 // An annotated frame: its file name ("<frame>.png") and its PNG bytes; false
