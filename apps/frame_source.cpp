@@ -57,8 +57,6 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
 }
 
 void FrameSource::UseTimesFile(const std::string& path) {
-  if (video_)
-    throw InputError("--times: a video carries its own times (give --fps to override)");
   std::string error;
   auto times = io::ReadFrameTimesFile(path, &error);
   if (!times) throw InputError("--times: " + error);

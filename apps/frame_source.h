@@ -26,8 +26,9 @@ class FrameSource {
   double fps() const { return video_ ? video_->fps() : 0.0; }
   // False at the end. An unreadable file gives an empty image and *error.
   bool Next(std::string* id, cv::Mat* image, std::string* error);
-  // Each image's time from a times file (io/frame_times.h): every image the
-  // source will read must be in it (InputError naming the first missing).
+  // Each image's time from a times file (io/frame_times.h), for image files
+  // (the command refuses it with a video): every image the source will read
+  // must be in it (InputError naming the first missing).
   void UseTimesFile(const std::string& path);
   // Whether frames carry times (a video's presentation times, a times file).
   bool has_times() const { return is_video() || !file_times_.empty(); }

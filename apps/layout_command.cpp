@@ -72,20 +72,7 @@ void RunDesign(const DesignArgs& a, CommandContext* context) {
   const layout::DesignResult result = layout::RunLayoutDesign(*problem, options);
   const layout::DesignCandidate* best = result.best();
   if (!best || !best->placed) throw RunError("layout design: no start could be placed");
-  // The best's full check through each camera, beside the start layout's
-  // when there is one.
-  std::vector<std::vector<layout::LayoutReportInput>> checks;
-  layout::LayoutCheckOptions check_options;
-  check_options.threads = a.threads;
-  for (const auto& camera : problem->cameras) {
-    auto& c = checks.emplace_back();
-    if (problem->start)
-      c.push_back({problem->start_source,
-                   layout::RunLayoutCheck(*problem->start, camera, problem->envelope,
-                                          check_options)});
-    c.push_back({"best.yaml", layout::RunLayoutCheck(best->layout, camera,
-                                                     problem->envelope, check_options)});
-  }
+  const auto checks = layout::DesignChecks(*problem, result, a.threads);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> notes;

@@ -69,45 +69,56 @@ struct DesignTask {
   bool finalist = false;  // false: a start (problem, num_lights, start_index)
 };
 
-// The starts, then the finalists (and the start layout), as Dask tasks.
-layout::DesignResult RunOnClient(const DesignProblem& problem, const py::object& self,
-                                 const py::object& client) {
-  const py::object start_task = py::cast(DesignTask{false}),
-                   finalist_task = py::cast(DesignTask{true});
+// One start and one finalist, as design_start and check_design_finalist
+// take them and as the workers run them.
+std::string StartJson(const DesignProblem& p, int num_lights, int start_index) {
+  if (num_lights < p.spec.min_lights || num_lights > p.spec.max_lights)
+    Fail("design_start: num_lights outside the spec's lights");
+  if (start_index < 0) Fail("design_start: start_index must be >= 0");
+  py::gil_scoped_release release;
+  return layout::DesignCandidateJson(layout::RunDesignStart(p, num_lights, start_index));
+}
+
+std::string FinalistJson(const DesignProblem& p, const std::string& candidate_json) {
+  DesignCandidate c = CheckedCandidateOf(p, candidate_json);
+  py::gil_scoped_release release;
+  return layout::DesignCandidateJson(layout::CheckFinalist(p, std::move(c), 1));
+}
+
+// `task` over the argument lists on the client's workers, the problem sent
+// once; the candidates back in order.
+std::vector<DesignCandidate> MapOnClient(const py::object& client,
+                                         const py::object& shared, bool finalist,
+                                         const py::list& a, const py::list& b) {
+  py::list problems;
+  for (std::size_t i = 0; i < a.size(); ++i) problems.append(shared);
+  const py::object task = py::cast(DesignTask{finalist});
+  const py::list done =
+      finalist
+          ? client.attr("gather")(client.attr("map")(task, problems, a, "pure"_a = false))
+          : client.attr("gather")(
+                client.attr("map")(task, problems, a, b, "pure"_a = false));
+  std::vector<DesignCandidate> out;
+  for (const auto& j : done) out.push_back(CandidateOf(j.cast<std::string>()));
+  return out;
+}
+
+// The search's starts and finalists as Dask tasks (RunLayoutDesign's
+// run_starts and check_finalists); the rest is RunLayoutDesign's own.
+layout::DesignOptions ClientOptions(const py::object& self, const py::object& client) {
   const py::object shared = client.attr("scatter")(self, "broadcast"_a = true);
-  const auto tasks = layout::DesignStarts(problem);
-  py::list problems, ns, ks;
-  for (const auto& [n, k] : tasks) {
-    problems.append(shared);
-    ns.append(n);
-    ks.append(k);
-  }
-  const py::list done = client.attr("gather")(
-      client.attr("map")(start_task, problems, ns, ks, "pure"_a = false));
-  std::vector<DesignCandidate> starts;
-  for (const auto& j : done) starts.push_back(CandidateOf(j.cast<std::string>()));
-  const std::vector<int> finalists = layout::PickFinalists(problem, starts);
-  py::list fproblems, jsons;
-  for (int i : finalists) {
-    fproblems.append(shared);
-    jsons.append(layout::DesignCandidateJson(starts[i]));
-  }
-  if (problem.start) {
-    fproblems.append(shared);
-    jsons.append(layout::DesignCandidateJson(layout::StartCandidate(problem)));
-  }
-  const py::list checked_json = client.attr("gather")(
-      client.attr("map")(finalist_task, fproblems, jsons, "pure"_a = false));
-  std::vector<DesignCandidate> checked;
-  for (const auto& j : checked_json)
-    checked.push_back(CandidateOf(j.cast<std::string>()));
-  std::optional<DesignCandidate> start;
-  if (problem.start) {
-    start = checked.back();
-    checked.pop_back();
-  }
-  return layout::AssembleDesign(problem, std::move(starts), finalists, std::move(checked),
-                                std::move(start));
+  layout::DesignOptions options;
+  options.run_starts = [client, shared](const std::vector<std::pair<int, int>>& tasks) {
+    py::list ns, ks;
+    for (const auto& [n, k] : tasks) ns.append(n), ks.append(k);
+    return MapOnClient(client, shared, false, ns, ks);
+  };
+  options.check_finalists = [client, shared](const std::vector<DesignCandidate>& todo) {
+    py::list jsons;
+    for (const auto& c : todo) jsons.append(layout::DesignCandidateJson(c));
+    return MapOnClient(client, shared, true, jsons, py::list());
+  };
+  return options;
 }
 
 DesignProblem ProblemOf(const py::object& spec, py::object* self) {
@@ -165,35 +176,16 @@ void BindDesign(py::module_& m) {
           "__call__",
           [](const DesignTask& t, const DesignProblem& p, const py::object& a,
              const py::object& b) -> std::string {
-            const py::module_ mod = py::module_::import("dockbench");
-            return t.finalist
-                       ? mod.attr("check_design_finalist")(p, a).cast<std::string>()
-                       : mod.attr("design_start")(p, a, b).cast<std::string>();
+            return t.finalist ? FinalistJson(p, a.cast<std::string>())
+                              : StartJson(p, a.cast<int>(), b.cast<int>());
           },
           "problem"_a, "a"_a, "b"_a = py::none())
       .def(py::pickle([](const DesignTask& t) { return py::make_tuple(t.finalist); },
                       [](const py::tuple& t) { return DesignTask{t[0].cast<bool>()}; }));
-  m.def(
-      "design_start",
-      [](const DesignProblem& p, int num_lights, int start_index) {
-        if (num_lights < p.spec.min_lights || num_lights > p.spec.max_lights)
-          Fail("design_start: num_lights outside the spec's lights");
-        if (start_index < 0) Fail("design_start: start_index must be >= 0");
-        py::gil_scoped_release release;
-        return layout::DesignCandidateJson(
-            layout::RunDesignStart(p, num_lights, start_index));
-      },
-      "problem"_a, "num_lights"_a, "start_index"_a,
-      "One start of the search (a Dask task): its candidate as JSON.");
-  m.def(
-      "check_design_finalist",
-      [](const DesignProblem& p, const std::string& candidate_json) {
-        DesignCandidate c = CheckedCandidateOf(p, candidate_json);
-        py::gil_scoped_release release;
-        return layout::DesignCandidateJson(layout::CheckFinalist(p, std::move(c), 1));
-      },
-      "problem"_a, "candidate_json"_a,
-      "A finalist's Monte Carlo (a Dask task): the candidate as JSON with it.");
+  m.def("design_start", &StartJson, "problem"_a, "num_lights"_a, "start_index"_a,
+        "One start of the search (a Dask task): its candidate as JSON.");
+  m.def("check_design_finalist", &FinalistJson, "problem"_a, "candidate_json"_a,
+        "A finalist's Monte Carlo (a Dask task): the candidate as JSON with it.");
   m.def(
       "design_layout",
       [](const py::object& spec, const py::object& client, int threads) {
@@ -208,7 +200,8 @@ void BindDesign(py::module_& m) {
           options.threads = threads;
           result = layout::RunLayoutDesign(problem, options);
         } else {
-          result = RunOnClient(problem, self, client);
+          // The client's callbacks are Python: the lock stays held.
+          result = layout::RunLayoutDesign(problem, ClientOptions(self, client));
         }
         return ResultDict(problem, result);
       },

@@ -43,6 +43,9 @@ std::vector<std::pair<int, int>> DesignStarts(const DesignProblem& problem) {
   return starts;
 }
 
+namespace {
+
+// From the starts' candidates, the indices of the finalists, best first.
 std::vector<int> PickFinalists(const DesignProblem& problem,
                                const std::vector<DesignCandidate>& starts) {
   std::vector<int> order(starts.size());
@@ -55,6 +58,49 @@ std::vector<int> PickFinalists(const DesignProblem& problem,
       picked.push_back(i);
   return picked;
 }
+
+// The spec's start layout as a candidate (index -1), scored by the bound.
+DesignCandidate StartCandidate(const DesignProblem& problem) {
+  DesignCandidate c;
+  if (!problem.start) return c;
+  c.layout = *problem.start;
+  c.num_lights = static_cast<int>(c.layout.landmarks.size());
+  c.placed = true;
+  c.score = ScoreLayout(problem, c.layout);
+  return c;
+}
+
+DesignResult AssembleDesign(std::vector<DesignCandidate> starts,
+                            const std::vector<int>& finalist_indices,
+                            std::vector<DesignCandidate> checked_finalists,
+                            std::optional<DesignCandidate> checked_start) {
+  DesignResult result;
+  result.starts = static_cast<int>(starts.size());
+  for (const auto& c : starts) result.evaluations += c.evaluations;
+  std::vector<bool> is_finalist(starts.size(), false);
+  for (int i : finalist_indices) is_finalist[i] = true;
+  std::sort(checked_finalists.begin(), checked_finalists.end(), RanksBefore);
+  result.ranked = std::move(checked_finalists);
+  std::vector<DesignCandidate> rest;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    if (!is_finalist[i]) rest.push_back(std::move(starts[i]));
+  std::sort(rest.begin(), rest.end(), RanksBefore);
+  for (auto& c : rest) result.ranked.push_back(std::move(c));
+  std::map<int, bool> seen;
+  for (const auto& c : result.ranked)
+    if (c.placed && !seen[c.num_lights]) {
+      seen[c.num_lights] = true;
+      result.best_per_count.push_back(c);
+    }
+  std::sort(result.best_per_count.begin(), result.best_per_count.end(),
+            [](const DesignCandidate& a, const DesignCandidate& b) {
+              return a.num_lights < b.num_lights;
+            });
+  result.start = std::move(checked_start);
+  return result;
+}
+
+}  // namespace
 
 DesignCandidate CheckFinalist(const DesignProblem& problem, DesignCandidate candidate,
                               int threads) {
@@ -89,77 +135,49 @@ DesignCandidate CheckFinalist(const DesignProblem& problem, DesignCandidate cand
   return candidate;
 }
 
-DesignCandidate StartCandidate(const DesignProblem& problem) {
-  DesignCandidate c;
-  if (!problem.start) return c;
-  c.layout = *problem.start;
-  c.num_lights = static_cast<int>(c.layout.landmarks.size());
-  c.placed = true;
-  c.score = ScoreLayout(problem, c.layout);
-  return c;
-}
-
-DesignResult AssembleDesign(const DesignProblem& problem,
-                            std::vector<DesignCandidate> starts,
-                            const std::vector<int>& finalist_indices,
-                            std::vector<DesignCandidate> checked_finalists,
-                            std::optional<DesignCandidate> checked_start) {
-  (void)problem;
-  DesignResult result;
-  result.starts = static_cast<int>(starts.size());
-  for (const auto& c : starts) result.evaluations += c.evaluations;
-  std::vector<bool> is_finalist(starts.size(), false);
-  for (int i : finalist_indices) is_finalist[i] = true;
-  std::sort(checked_finalists.begin(), checked_finalists.end(), RanksBefore);
-  result.ranked = std::move(checked_finalists);
-  std::vector<DesignCandidate> rest;
-  for (std::size_t i = 0; i < starts.size(); ++i)
-    if (!is_finalist[i]) rest.push_back(std::move(starts[i]));
-  std::sort(rest.begin(), rest.end(), RanksBefore);
-  for (auto& c : rest) result.ranked.push_back(std::move(c));
-  std::map<int, bool> seen;
-  for (const auto& c : result.ranked)
-    if (c.placed && !seen[c.num_lights]) {
-      seen[c.num_lights] = true;
-      result.best_per_count.push_back(c);
-    }
-  std::sort(result.best_per_count.begin(), result.best_per_count.end(),
-            [](const DesignCandidate& a, const DesignCandidate& b) {
-              return a.num_lights < b.num_lights;
-            });
-  result.start = std::move(checked_start);
-  return result;
-}
-
 DesignResult RunLayoutDesign(const DesignProblem& problem, const DesignOptions& options) {
   const std::vector<std::pair<int, int>> tasks = DesignStarts(problem);
-  std::vector<DesignCandidate> starts(tasks.size());
-  std::mutex progress_mutex;
-  int done = 0;
-  const int total = static_cast<int>(tasks.size());
-  tbb::task_arena arena(options.threads > 0 ? options.threads
-                                            : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(0, total, [&](int i) {
-      starts[i] = RunDesignStart(problem, tasks[i].first, tasks[i].second);
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress("starts", ++done, total);
-      }
+  std::vector<DesignCandidate> starts;
+  if (options.run_starts) {
+    starts = options.run_starts(tasks);
+  } else {
+    starts.resize(tasks.size());
+    std::mutex progress_mutex;
+    int done = 0;
+    const int total = static_cast<int>(tasks.size());
+    tbb::task_arena arena(options.threads > 0 ? options.threads
+                                              : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(0, total, [&](int i) {
+        starts[i] = RunDesignStart(problem, tasks[i].first, tasks[i].second);
+        if (options.progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          options.progress("starts", ++done, total);
+        }
+      });
     });
-  });
+  }
   const std::vector<int> finalists = PickFinalists(problem, starts);
+  std::vector<DesignCandidate> to_check;
+  for (int i : finalists) to_check.push_back(starts[i]);
+  if (problem.start) to_check.push_back(StartCandidate(problem));
   std::vector<DesignCandidate> checked;
-  for (std::size_t k = 0; k < finalists.size(); ++k) {
-    checked.push_back(CheckFinalist(problem, starts[finalists[k]], options.threads));
-    if (options.progress)
-      options.progress("finalists", static_cast<int>(k) + 1,
-                       static_cast<int>(finalists.size()));
+  if (options.check_finalists) {
+    checked = options.check_finalists(to_check);
+  } else {
+    for (std::size_t k = 0; k < to_check.size(); ++k) {
+      checked.push_back(CheckFinalist(problem, to_check[k], options.threads));
+      if (options.progress)
+        options.progress("finalists", static_cast<int>(k) + 1,
+                         static_cast<int>(to_check.size()));
+    }
   }
   std::optional<DesignCandidate> start;
-  if (problem.start)
-    start = CheckFinalist(problem, StartCandidate(problem), options.threads);
-  return AssembleDesign(problem, std::move(starts), finalists, std::move(checked),
+  if (problem.start) {
+    start = std::move(checked.back());
+    checked.pop_back();
+  }
+  return AssembleDesign(std::move(starts), finalists, std::move(checked),
                         std::move(start));
 }
 

@@ -136,6 +136,24 @@ std::string Csv(const DesignResult& r) {
 
 }  // namespace
 
+std::vector<std::vector<LayoutReportInput>> DesignChecks(const DesignProblem& problem,
+                                                         const DesignResult& result,
+                                                         int threads) {
+  std::vector<std::vector<LayoutReportInput>> checks;
+  LayoutCheckOptions options;
+  options.threads = threads;
+  for (const auto& camera : problem.cameras) {
+    auto& c = checks.emplace_back();
+    if (problem.start)
+      c.push_back({problem.start_source,
+                   RunLayoutCheck(*problem.start, camera, problem.envelope, options)});
+    if (result.best())
+      c.push_back({"best.yaml", RunLayoutCheck(result.best()->layout, camera,
+                                               problem.envelope, options)});
+  }
+  return checks;
+}
+
 std::string CheckFolderName(int camera) {
   return camera == 0 ? "check" : "check-camera" + std::to_string(camera + 1);
 }

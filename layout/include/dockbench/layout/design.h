@@ -81,10 +81,6 @@ bool RanksBefore(const DesignCandidate& a, const DesignCandidate& b);
 
 // The (num_lights, start_index) of every start, in the order they are assembled.
 std::vector<std::pair<int, int>> DesignStarts(const DesignProblem& problem);
-// From the starts' candidates (any order), the indices into them of the
-// finalists to check, best first.
-std::vector<int> PickFinalists(const DesignProblem& problem,
-                               const std::vector<DesignCandidate>& starts);
 
 struct DesignResult {
   std::vector<DesignCandidate> ranked;  // finalists first (by Monte Carlo), then the rest
@@ -95,24 +91,22 @@ struct DesignResult {
   const DesignCandidate* best() const { return ranked.empty() ? nullptr : &ranked[0]; }
 };
 
-// The finished result from the starts and the checked finalists (and the
-// start layout, checked, when the spec gives one).
-DesignResult AssembleDesign(const DesignProblem& problem,
-                            std::vector<DesignCandidate> starts,
-                            const std::vector<int>& finalist_indices,
-                            std::vector<DesignCandidate> checked_finalists,
-                            std::optional<DesignCandidate> checked_start);
-
 struct DesignOptions {
   int threads = 0;  // 0: all cores
   std::function<void(const std::string& stage, int done, int total)> progress;
+  // Where the work runs. Empty: this process's threads. Given (the Python
+  // module's Dask client), each is handed all its tasks at once and returns
+  // their candidates in the same order: RunDesignStart of each (num_lights,
+  // start_index), CheckFinalist of each candidate. The result is the same.
+  std::function<std::vector<DesignCandidate>(const std::vector<std::pair<int, int>>&)>
+      run_starts;
+  std::function<std::vector<DesignCandidate>(const std::vector<DesignCandidate>&)>
+      check_finalists;
 };
 
-// The whole search in this process.
+// The whole search: the starts, the finalists picked from them (and the
+// spec's start layout) checked by the Monte Carlo, the result ranked.
 DesignResult RunLayoutDesign(const DesignProblem& problem,
                              const DesignOptions& options = {});
-
-// The start layout as a candidate (index -1), scored by the bound.
-DesignCandidate StartCandidate(const DesignProblem& problem);
 
 }  // namespace dockbench::layout

@@ -18,11 +18,17 @@ namespace dockbench::layout {
 
 // Written into the existing folder `dir` (a command's staging folder);
 // `checks[k]` is the best's full layout check through camera k (and the
-// start's before it).
+// start's before it): DesignChecks'.
 bool FillDesignReport(const DesignProblem& problem, const DesignResult& result,
                       const std::vector<std::vector<LayoutReportInput>>& checks,
                       const std::string& dir, bool plots, std::vector<std::string>* notes,
                       std::string* error);
+
+// The best's full layout check through each camera, the start layout's
+// before it when the spec gives one, with the envelope's own trials.
+std::vector<std::vector<LayoutReportInput>> DesignChecks(const DesignProblem& problem,
+                                                         const DesignResult& result,
+                                                         int threads);
 
 // "check" for the first camera, "check-camera2" ... for the others.
 std::string CheckFolderName(int camera);
