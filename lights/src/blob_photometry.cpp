@@ -5,8 +5,23 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core_centre.h"
+
 namespace dockbench::lights::internal {
 namespace {
+
+// What touched a core pulled its bright pixels' centroid away from the
+// core's centre; the centre is good to this fraction of that pull. Drawn
+// lights beside a bracket: the error's rms over the stated sigma's 1.07
+// (tests/lights/core_centre_test.cpp); the pool footage's independent
+// labels: error over sigma (with the label's own) a median 0.7 where
+// structure touches (docs/lights.md).
+constexpr double kPullSigma = 0.3;
+// A keyed LED's core stands this far (fraction of full scale) above its
+// surroundings in the weakest channel when it saturates into white, as every
+// light of the pool footage does (core 200-255 against a halo of 90-150); a
+// rendered LED of one pure colour has a flat weakest channel, no core shape.
+constexpr double kMinCoreContrast = 0.25;
 
 double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
@@ -91,6 +106,17 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
+// A keyed blob's LED is its core's centre, apart from a rim or bracket the
+// core touches (core_centre.h); centroid: its bright pixels' centroid, crop
+// pixels. A core under min_core_level keeps the centroid.
+void CentreOnCore(const BandCrop& crop, int k, double min_core_level,
+                  const Eigen::Vector2d& centroid, Blob* b) {
+  const CoreCentreResult core =
+      CoreCentre(crop.channel, *crop.labels, k, b->bbox, centroid, min_core_level);
+  b->centroid_px = core.centre_px + Eigen::Vector2d(crop.offset.x, crop.offset.y);
+  b->centroid_sigma_px = std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px);
+}
+
 // The pixel loops read rows through pointers of the crop's depth: a
 // per-pixel Mat::at with a depth test cost a sixth of the detection.
 template <typename Pixel>
@@ -116,7 +142,9 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     return out;
   }
   std::vector<double> ring;  // LocalBackground's buffer
-  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
+  const double local_bg =
+      LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
+  double bg = local_bg;
   // A keyed blob's core: pixels within 20 % of its peak in the weakest
   // channel. A halo's far side may lie on a bright rim or vane that lifts
   // this channel too, but not to the core's level.
@@ -218,6 +246,9 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->border_cut = edges.across_u() || edges.across_v();
   out.shape_elongation = b->elongation;
   out.completed_area_px = b->area_px;
+  if (x.colour_keyed)
+    CentreOnCore(crop, k, local_bg + kMinCoreContrast * x.full_scale,
+                 Eigen::Vector2d(u, v), b);
   if (b->border_cut) {
     b->centroid_sigma_px =
         std::max(b->centroid_sigma_px, 0.25 * std::sqrt(b->area_px / M_PI));

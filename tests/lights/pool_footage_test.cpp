@@ -5,6 +5,8 @@
 // that fit, a layout fit that explains the frames better than the drawing).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -186,11 +188,15 @@ std::map<std::string, std::vector<Label>> ReadLabels() {
   return labels;
 }
 
-// Every labeled light of a frame with at least 5 of them found within 2 px
-// (3 px for a centre read by eye) and named as labeled; every frame with
-// fewer than 4 lights in view without a pose. The frames that fail today
-// are listed with the reason, and must keep failing until that is fixed (a
-// fix then removes them here): docs/lights.md, "Labels".
+// Every labeled light of a frame with at least 5 of them found and named as
+// labeled; every frame with fewer than 4 lights in view without a pose.
+// These labels' centres are the detector's of 2026-12-15, which lay up to
+// 10 px off a core that touches the rim or a bracket (measured against the
+// independent labels, LightCentresAreOnTheLedCores below): a light is found
+// by the nearest blob within 15 px (a light cut by the edge: the old centre
+// is its halo's, the new one its core's; 3 px for a centre read by eye), so this
+// test holds the identities, and that one the centres. docs/lights.md,
+// "Labels".
 TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   const std::string dir = Frames();
   if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
@@ -218,7 +224,7 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
       ++checked;
       std::string why;
       for (const Label& l : lights) {
-        const double tolerance = l.source == "read" ? 3.0 : 2.0;
+        const double tolerance = l.source == "read" ? 3.0 : 15.0;
         int nearest = -1;
         for (std::size_t b = 0; b < f.detection.blobs.size(); ++b)
           if ((f.detection.blobs[b].centroid_px - l.pixel_px).norm() <= tolerance &&
@@ -244,6 +250,120 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
   std::printf(
       "pool labels: %d of %d frames with >= 5 labeled lights fully found and named\n",
       passed, checked);
+}
+
+struct CoreLabel {
+  std::string frame, kind;  // kind: clear, touching, merged (cut: no centre)
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+};
+
+std::vector<CoreLabel> ReadCoreLabels() {
+  std::ifstream in(std::string(DOCKBENCH_TESTS_DATA_DIR) + "/pool_core_labels.csv");
+  std::vector<CoreLabel> labels;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string frame, id, u, v, kind;
+    std::getline(ss, frame, ',');
+    std::getline(ss, id, ',');
+    std::getline(ss, u, ',');
+    std::getline(ss, v, ',');
+    std::getline(ss, kind, ',');
+    if (kind == "cut") continue;
+    labels.push_back({frame, kind, {std::stod(u), std::stod(v)}});
+  }
+  return labels;
+}
+
+struct CentreErrors {
+  std::vector<double> error_px, normalised;
+  double Within(double px) const {
+    return std::count_if(error_px.begin(), error_px.end(),
+                         [&](double e) { return e <= px; }) /
+           static_cast<double>(std::max<std::size_t>(1, error_px.size()));
+  }
+  double Quantile(double q) const {
+    std::vector<double> e = error_px;
+    std::sort(e.begin(), e.end());
+    return e.empty() ? 0.0 : e[static_cast<std::size_t>(q * (e.size() - 1))];
+  }
+};
+
+// The centres against labels that do not come from the detector:
+// tests/data/pool_core_labels.csv, each LED's core read on the red channel
+// (a circle fitted to the core's outline where halo bounds it, reviewed by
+// eye on 8x crops, read by eye where the fit was off: tests/data/README.md),
+// 227 whole lights of 62 frames over the nine lit clips, 118 clear of any
+// structure, 92 touching the rim, a bracket or a rope, 17 whose saturated
+// core merges with the rim's. Measured 2026-12-23 (the core centre,
+// lights/src/core_centre.h): within 2 px 94 % of the clear, 84 % of all
+// (the blob's centroid before it: 81 % and 47 %, median 2.2 px, p90 8.4).
+// The target, 95 % of all within 2 px, is not reached: the touching
+// lights' labels are themselves good to 1-2 px (docs/lights.md).
+TEST(PoolFootage, LightCentresAreOnTheLedCores) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const std::vector<CoreLabel> labels = ReadCoreLabels();
+  ASSERT_EQ(labels.size(), 227u);
+  Pool pool = PoolSetUp();
+  pool.options.track = false;  // the labelled frames are 4-10 frames apart
+  std::string error;
+  auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  std::map<std::string, CentreErrors> by_kind;
+  std::string frame;
+  FrameResult f;
+  int lost = 0;
+  for (const CoreLabel& l : labels) {
+    if (l.frame != frame) {
+      frame = l.frame;
+      f = pipeline->Process(cv::imread(dir + "/" + frame));
+    }
+    const Blob* nearest = nullptr;
+    for (const Blob& b : f.detection.blobs)
+      if (!nearest || (b.centroid_px - l.pixel_px).norm() <
+                          (nearest->centroid_px - l.pixel_px).norm())
+        nearest = &b;
+    const double e = nearest ? (nearest->centroid_px - l.pixel_px).norm() : HUGE_VAL;
+    if (e > 20.0) {
+      ++lost;
+      ADD_FAILURE() << frame << ": no light within 20 px of " << l.pixel_px.transpose();
+      continue;
+    }
+    // The label's own error: about 0.5 px on a clear core, 1-1.5 px where
+    // structure touches it (the reviewer's reading).
+    const double label_px = l.kind == "clear" ? 0.5 : l.kind == "touching" ? 1.0 : 1.5;
+    for (const std::string& kind : {l.kind, std::string("all")}) {
+      by_kind[kind].error_px.push_back(e);
+      by_kind[kind].normalised.push_back(
+          e / std::hypot(nearest->centroid_sigma_px, label_px));
+    }
+  }
+  EXPECT_EQ(lost, 0);
+  for (const auto& [kind, errors] : by_kind) {
+    std::vector<double> z = errors.normalised;
+    std::sort(z.begin(), z.end());
+    std::printf(
+        "core centres, %-8s %3zu lights: median %.2f px, p90 %.2f, max %.2f; within 2 px "
+        "%.1f %%, 3 px %.1f %%; error / sigma median %.2f\n",
+        kind.c_str(), errors.error_px.size(), errors.Quantile(0.5), errors.Quantile(0.9),
+        errors.Quantile(1.0), 100.0 * errors.Within(2.0), 100.0 * errors.Within(3.0),
+        z[z.size() / 2]);
+  }
+  EXPECT_GE(by_kind["clear"].Within(2.0), 0.90);
+  EXPECT_GE(by_kind["all"].Within(2.0), 0.80);
+  EXPECT_GE(by_kind["all"].Within(3.0), 0.90);
+  EXPECT_LE(by_kind["all"].Quantile(0.5), 1.2);
+  // The stated sigma of a touching or merged core covers what the structure
+  // may have moved it by: its error is within 2.5 sigma (with the label's
+  // own) for nine in ten.
+  for (const std::string kind : {"touching", "merged"}) {
+    const std::vector<double>& z = by_kind[kind].normalised;
+    EXPECT_GE(std::count_if(z.begin(), z.end(), [](double v) { return v <= 2.5; }),
+              0.9 * z.size())
+        << kind;
+  }
 }
 
 }  // namespace

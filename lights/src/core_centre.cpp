@@ -1,0 +1,125 @@
+#include "core_centre.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace dockbench::lights::internal {
+namespace {
+
+// 20 % of the brightest, as the keyed centroid has weighed since the colour
+// key: the halo's far side on a bright rim lifts the weakest channel, not to
+// the core's level.
+constexpr double kCoreLevel = 0.8;
+// The window's radius in inscribed radii. Measured on the pool footage's
+// independent labels (tests/data/pool_core_labels.csv, frames 03, 12, 22,
+// 30 of each clip; 08, 18, 27 held out): 1.0 leaves the core's own rim out
+// of a round light, 1.5 and more reach into a bracket's lobe.
+constexpr double kWindowRadii = 1.25;
+
+// The blob's own pixels, and the unkeyed ones inside its convex hull.
+cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
+                   const cv::Rect& box) {
+  std::vector<cv::Point> own;
+  for (int r = box.y; r < box.y + box.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    for (int c = box.x; c < box.x + box.width; ++c)
+      if (label[c] == k) own.emplace_back(c - region.x, r - region.y);
+  }
+  cv::Mat hull_mask(region.size(), CV_8U, cv::Scalar(0));
+  if (!own.empty()) {
+    std::vector<cv::Point> hull;
+    cv::convexHull(own, hull);
+    cv::fillConvexPoly(hull_mask, hull, cv::Scalar(255));
+  }
+  cv::Mat candidates(region.size(), CV_8U, cv::Scalar(0));
+  for (int r = 0; r < region.height; ++r) {
+    const int* label = labels.ptr<int>(r + region.y) + region.x;
+    const auto* in_hull = hull_mask.ptr<std::uint8_t>(r);
+    auto* out = candidates.ptr<std::uint8_t>(r);
+    for (int c = 0; c < region.width; ++c)
+      out[c] = label[c] == k || (label[c] == 0 && in_hull[c]) ? 255 : 0;
+  }
+  return candidates;
+}
+
+// The connected part of core nearest the centroid (region pixels).
+cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid) {
+  cv::Mat parts;
+  if (cv::connectedComponents(core, parts, 8, CV_32S) < 2) return cv::Mat();
+  int chosen = 0;
+  double nearest = HUGE_VAL;
+  for (int r = 0; r < parts.rows; ++r) {
+    const int* part = parts.ptr<int>(r);
+    for (int c = 0; c < parts.cols; ++c) {
+      if (!part[c]) continue;
+      const double d = (Eigen::Vector2d(c, r) - centroid).squaredNorm();
+      if (d < nearest) {
+        nearest = d;
+        chosen = part[c];
+      }
+    }
+  }
+  return parts == chosen;
+}
+
+}  // namespace
+
+CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
+                            const cv::Rect& box, const Eigen::Vector2d& centroid,
+                            double min_core_level) {
+  CoreCentreResult out;
+  out.centre_px = centroid;
+  const int margin = 3;
+  const cv::Rect region = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin,
+                                   box.height + 2 * margin) &
+                          cv::Rect(0, 0, channel.cols, channel.rows);
+  cv::Mat value;
+  channel(region).convertTo(value, CV_64F);
+  const cv::Mat candidates = Candidates(labels, k, region, box);
+  double top = 0.0;
+  cv::minMaxLoc(value, nullptr, &top, nullptr, nullptr, candidates);
+  if (top < min_core_level) return out;
+  const double level = kCoreLevel * top;
+  cv::Mat core = (value > level) & candidates;
+  const Eigen::Vector2d origin(region.x, region.y);
+  const cv::Mat part = NearestPart(core, centroid - origin);
+  if (part.empty()) return out;
+  cv::Mat distance;
+  cv::distanceTransform(part, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double inscribed = 0.0;
+  cv::minMaxLoc(distance, nullptr, &inscribed);
+  const double radius = std::max(1.5, kWindowRadii * inscribed);
+  // From the part's own centroid: a lobe pulls it off the core's centre,
+  // and the window walks back; a core drawn out along the motion (a flat
+  // ridge of deepest points) keeps its middle.
+  const cv::Moments moments = cv::moments(part, true);
+  Eigen::Vector2d centre(moments.m10 / moments.m00, moments.m01 / moments.m00);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    double w_sum = 0.0, wu = 0.0, wv = 0.0;
+    for (int r = 0; r < part.rows; ++r) {
+      const auto* in = part.ptr<std::uint8_t>(r);
+      const double* v = value.ptr<double>(r);
+      for (int c = 0; c < part.cols; ++c) {
+        if (!in[c] || (Eigen::Vector2d(c, r) - centre).squaredNorm() > radius * radius)
+          continue;
+        const double w = v[c] - level;
+        w_sum += w;
+        wu += w * c;
+        wv += w * r;
+      }
+    }
+    if (!(w_sum > 0.0)) break;
+    const Eigen::Vector2d next(wu / w_sum, wv / w_sum);
+    const bool settled = (next - centre).norm() < 0.01;
+    centre = next;
+    if (settled) break;
+  }
+  out.centre_px = centre + origin;
+  out.pull_px = (out.centre_px - centroid).norm();
+  return out;
+}
+
+}  // namespace dockbench::lights::internal

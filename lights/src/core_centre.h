@@ -1,0 +1,34 @@
+// Where the LED of a keyed blob is (private to the detector and the second
+// look): the centre of its bright core, apart from the structure that
+// touches it. docs/lights.md, "The core's centre".
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace dockbench::lights::internal {
+
+struct CoreCentreResult {
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // crop pixels
+  // How far the core's centre lies from the centroid of every bright pixel
+  // of the blob: what a rim or bracket touching the core pulled that
+  // centroid by, and so how uncertain the core's centre is.
+  double pull_px = 0.0;
+};
+
+// channel: the weakest channel (CV_8U or CV_16U) and labels (CV_32S) of a
+// crop; k the blob's label, box its bounding box in the crop, centroid the
+// weighted centroid of its bright pixels. The core is every pixel within
+// 20 % of the brightest in the weakest channel that is the blob's own or
+// unkeyed inside the blob's convex hull (the white core a halo surrounds,
+// not the rim it runs onto); of its connected parts, the one nearest the
+// centroid. Its centre: the intensity-weighted mean inside a disc of 1.25
+// times the part's largest inscribed radius, moved from the part's deepest
+// point until it settles, so that a lobe of structure joined to the core
+// pulls it by its neck alone. A core whose brightest pixel is under
+// min_core_level has no shape to find: the centroid is returned, pull 0.
+CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
+                            const cv::Rect& box, const Eigen::Vector2d& centroid,
+                            double min_core_level);
+
+}  // namespace dockbench::lights::internal
