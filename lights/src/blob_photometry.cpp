@@ -106,17 +106,6 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
-// A keyed blob's LED is its core's centre, apart from a rim or bracket the
-// core touches (core_centre.h); centroid: its bright pixels' centroid, crop
-// pixels. A core under min_core_level keeps the centroid.
-void CentreOnCore(const BandCrop& crop, int k, double min_core_level,
-                  const Eigen::Vector2d& centroid, Blob* b) {
-  const CoreCentreResult core =
-      CoreCentre(crop.channel, *crop.labels, k, b->bbox, centroid, min_core_level);
-  b->centroid_px = core.centre_px + Eigen::Vector2d(crop.offset.x, crop.offset.y);
-  b->centroid_sigma_px = std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px);
-}
-
 // The pixel loops read rows through pointers of the crop's depth: a
 // per-pixel Mat::at with a depth test cost a sixth of the detection.
 template <typename Pixel>
@@ -142,9 +131,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     return out;
   }
   std::vector<double> ring;  // LocalBackground's buffer
-  const double local_bg =
-      LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
-  double bg = local_bg;
+  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
   // A keyed blob's core: pixels within 20 % of its peak in the weakest
   // channel. A halo's far side may lie on a bright rim or vane that lifts
   // this channel too, but not to the core's level.
@@ -246,9 +233,6 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->border_cut = edges.across_u() || edges.across_v();
   out.shape_elongation = b->elongation;
   out.completed_area_px = b->area_px;
-  if (x.colour_keyed)
-    CentreOnCore(crop, k, local_bg + kMinCoreContrast * x.full_scale,
-                 Eigen::Vector2d(u, v), b);
   if (b->border_cut) {
     b->centroid_sigma_px =
         std::max(b->centroid_sigma_px, 0.25 * std::sqrt(b->area_px / M_PI));
@@ -259,6 +243,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       out.completed_area_px *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
     }
   }
+  if (x.colour_keyed && x.centre_on_core) CentreOnCore(crop, k, x, b);
   return out;
 }
 
@@ -292,6 +277,18 @@ cv::Rect LiveRegion(const cv::Mat& region, double dead_level) {
   while (top < region.rows / 4 && dead(region.row(top))) ++top;
   while (bottom > region.rows - region.rows / 4 && dead(region.row(bottom - 1))) --bottom;
   return cv::Rect(left, top, right - left, bottom - top);
+}
+
+void CentreOnCore(const BandCrop& crop, int k, const PhotometryContext& x, Blob* b) {
+  std::vector<double> ring;
+  const double local_bg =
+      LocalBackground(crop.channel, *crop.labels, b->bbox, 3, x.background_median, &ring);
+  const Eigen::Vector2d offset(crop.offset.x, crop.offset.y);
+  const CoreCentreResult core =
+      CoreCentre(crop.channel, *crop.labels, k, b->bbox, b->centroid_px - offset,
+                 local_bg + kMinCoreContrast * x.full_scale);
+  b->centroid_px = core.centre_px + offset;
+  b->centroid_sigma_px = std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px);
 }
 
 Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,

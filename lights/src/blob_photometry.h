@@ -32,6 +32,10 @@ struct PhotometryContext {
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;
   cv::Rect live;  // the region inside its dead edge bands, region pixels
+  // MeasureBlob ends with CentreOnCore for a keyed blob; the detector turns
+  // this off and calls CentreOnCore on the blobs it accepts (the dozens of
+  // rim slivers a frame rejects need no core).
+  bool centre_on_core = true;
 };
 
 struct Photometry {
@@ -65,5 +69,12 @@ cv::Rect LiveRegion(const cv::Mat& region, double dead_level);
 // pixels, the bbox stays in crop pixels.
 Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,
                        Blob* b);
+
+// A measured keyed blob's centre moved to its LED core's, apart from a rim or
+// bracket the core touches (core_centre.h), and its sigma raised by what
+// pulled it; b's centroid in image pixels, its bbox in crop pixels. A core
+// no brighter than a quarter of full scale above the blob's surroundings in
+// the weakest channel keeps the centroid.
+void CentreOnCore(const BandCrop& crop, int k, const PhotometryContext& context, Blob* b);
 
 }  // namespace dockbench::lights::internal

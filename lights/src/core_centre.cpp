@@ -22,11 +22,20 @@ constexpr double kWindowRadii = 1.25;
 // The blob's own pixels, and the unkeyed ones inside its convex hull.
 cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
                    const cv::Rect& box) {
+  // Each row's first and last pixel of the blob: their hull is the blob's
+  // (sorting every pixel for it cost as much as the rest of the detection).
   std::vector<cv::Point> own;
   for (int r = box.y; r < box.y + box.height; ++r) {
     const int* label = labels.ptr<int>(r);
+    int first = -1, last = -1;
     for (int c = box.x; c < box.x + box.width; ++c)
-      if (label[c] == k) own.emplace_back(c - region.x, r - region.y);
+      if (label[c] == k) {
+        if (first < 0) first = c;
+        last = c;
+      }
+    if (first < 0) continue;
+    own.emplace_back(first - region.x, r - region.y);
+    if (last != first) own.emplace_back(last - region.x, r - region.y);
   }
   cv::Mat hull_mask(region.size(), CV_8U, cv::Scalar(0));
   if (!own.empty()) {
@@ -99,12 +108,19 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   Eigen::Vector2d centre(moments.m10 / moments.m00, moments.m01 / moments.m00);
   for (int iteration = 0; iteration < 30; ++iteration) {
     double w_sum = 0.0, wu = 0.0, wv = 0.0;
-    for (int r = 0; r < part.rows; ++r) {
+    const int r0 = std::max(0, static_cast<int>(std::floor(centre.y() - radius)));
+    const int r1 =
+        std::min(part.rows - 1, static_cast<int>(std::ceil(centre.y() + radius)));
+    const int c0 = std::max(0, static_cast<int>(std::floor(centre.x() - radius)));
+    const int c1 =
+        std::min(part.cols - 1, static_cast<int>(std::ceil(centre.x() + radius)));
+    for (int r = r0; r <= r1; ++r) {
       const auto* in = part.ptr<std::uint8_t>(r);
       const double* v = value.ptr<double>(r);
-      for (int c = 0; c < part.cols; ++c) {
-        if (!in[c] || (Eigen::Vector2d(c, r) - centre).squaredNorm() > radius * radius)
-          continue;
+      const double dv = r - centre.y();
+      for (int c = c0; c <= c1; ++c) {
+        const double du = c - centre.x();
+        if (!in[c] || du * du + dv * dv > radius * radius) continue;
         const double w = v[c] - level;
         w_sum += w;
         wu += w * c;

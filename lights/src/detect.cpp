@@ -347,6 +347,11 @@ void ScanBand(const BandScan& x, std::pair<int, int> rows, DetectorWorkspace* ws
     } else if (b.area_px >= 9 && b.fill < o.min_fill) {
       d->rejected.push_back({b, "irregular"});
     } else {
+      if (d->colour_keyed) {
+        b.bbox -= offset;
+        internal::CentreOnCore(band, k, x.photometry, &b);
+        b.bbox += offset;
+      }
       accepted->push_back(b);
       completed_area_px->push_back(p.completed_area_px);
     }
@@ -490,6 +495,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.sigma_n = d.background.sigma;
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
+  photometry.centre_on_core = false;  // on the accepted blobs only (ScanBand)
   photometry.max_elongation = o.max_elongation;
   photometry.live = live;
   const BandScan scan{
