@@ -16,6 +16,7 @@ add_library(dockbench_lights
   src/sequence_report.cpp
   src/threshold.cpp
   src/unseen_lights.cpp
+  src/ambiguity_spread.cpp
 )
 add_library(dockbench::lights ALIAS dockbench_lights)
 target_include_directories(dockbench_lights PUBLIC

@@ -172,6 +172,7 @@ class LightPoser:
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",
                  second_look: bool = True, max_unseen_per_seen: float = 0.25,
+                 max_ambiguous_spread: Sequence[float] = (0.10, 10.0),
                  survey: Optional[str] = None, filter: bool = False, fps: float = 0.0,
                  accel_noise_m_s2: float = 0.5, angular_accel_noise_deg_s2: float = 30.0,
                  max_coast_s: float = 1.0) -> None: ...

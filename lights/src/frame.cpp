@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "dockbench/lights/ambiguity_spread.h"
 #include "dockbench/lights/second_look.h"
 #include "dockbench/lights/unseen_lights.h"
 
@@ -23,6 +24,8 @@ const char* FrameStatusName(FrameStatus status) {
       return MatchStatusName(MatchStatus::kInvalidInput);
     case FrameStatus::kUnseenLights:
       return MatchStatusName(MatchStatus::kUnseenLights);
+    case FrameStatus::kUndecided:
+      return MatchStatusName(MatchStatus::kUndecided);
     case FrameStatus::kInvalidOptions:
       return DetectionStatusName(DetectionStatus::kInvalidOptions);
     case FrameStatus::kInvalidImage:
@@ -69,6 +72,8 @@ FrameStatus FrameStatusOf(MatchStatus status) {
       return FrameStatus::kInvalidInput;
     case MatchStatus::kUnseenLights:
       return FrameStatus::kUnseenLights;
+    case MatchStatus::kUndecided:
+      return FrameStatus::kUndecided;
   }
   return FrameStatus::kInvalidInput;
 }
@@ -292,6 +297,8 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     if (options_.max_unseen_per_seen >= 0.0 && f.match.has_pose())
       RefuseUnseenLights(camera_, layout_, f.detection.blobs,
                          options_.max_unseen_per_seen, &f.match);
+    RefuseUndecided(layout_, options_.max_ambiguous_offset,
+                    options_.max_ambiguous_axis_deg, &f.match);
     f.match_ms = MsSince(t0);
     f.status = FrameStatusOf(f.match.status);
     f.message = f.match.message;

@@ -30,6 +30,8 @@ const char* MatchStatusName(MatchStatus s) {
       return "invalid_input";
     case MatchStatus::kUnseenLights:
       return "unseen_lights";
+    case MatchStatus::kUndecided:
+      return "undecided";
   }
   return "unknown";
 }

@@ -31,6 +31,7 @@ Outcome OutcomeOf(MatchStatus status) {
     case MatchStatus::kPartialObservation:
     case MatchStatus::kNoConsistentAssignment:
     case MatchStatus::kUnseenLights:
+    case MatchStatus::kUndecided:
       return Outcome::kNoResult;
   }
   return Outcome::kNoResult;
@@ -50,6 +51,8 @@ Outcome OutcomeOf(FrameStatus status) {
       return OutcomeOf(MatchStatus::kInvalidInput);
     case FrameStatus::kUnseenLights:
       return OutcomeOf(MatchStatus::kUnseenLights);
+    case FrameStatus::kUndecided:
+      return OutcomeOf(MatchStatus::kUndecided);
     case FrameStatus::kInvalidOptions:
       return OutcomeOf(DetectionStatus::kInvalidOptions);
     case FrameStatus::kInvalidImage:

@@ -252,6 +252,33 @@ TEST(PoolFootage, LabeledLightsAreFoundAndNamed) {
       passed, checked);
 }
 
+// An ambiguous frame is a pose only when its alternatives agree on where the
+// station is: frame 6704 (4 lights of the 4-fold ring) had its best and
+// alternatives 6-8 m and 120-140 deg apart and was counted "with a pose";
+// 6403's alternatives put the station 54 mm and 8.7 deg apart and keep it.
+TEST(PoolFootage, AnAmbiguousFrameWhoseAlternativesAreMetresApartIsNoPose) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  Pool pool = PoolSetUp();
+  pool.options.track = false;
+  std::string error;
+  auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  const FrameResult apart = pipeline->Process(cv::imread(Frame(dir, 6704)));
+  EXPECT_EQ(apart.status, FrameStatus::kUndecided) << apart.message;
+  EXPECT_FALSE(apart.has_pose());
+  EXPECT_FALSE(apart.match.alternatives.empty());
+  const FrameResult near = pipeline->Process(cv::imread(Frame(dir, 6403)));
+  EXPECT_EQ(near.status, FrameStatus::kAmbiguous) << near.message;
+  EXPECT_TRUE(near.has_pose());
+  // With the test off, 6704 is ambiguous with a pose again.
+  pool.options.max_ambiguous_offset = pool.options.max_ambiguous_axis_deg = -1.0;
+  pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
+  ASSERT_TRUE(pipeline) << error;
+  EXPECT_EQ(pipeline->Process(cv::imread(Frame(dir, 6704))).status,
+            FrameStatus::kAmbiguous);
+}
+
 struct CoreLabel {
   std::string frame, kind;  // kind: clear, touching, merged (cut: no centre)
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();

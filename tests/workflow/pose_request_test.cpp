@@ -26,9 +26,9 @@ TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
   for (const Entry& e : PoseOptionTable())
     EXPECT_NE(e.scope & (kLabelledPixels | kCameraFrames), 0u) << e.flag;
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
-  // pixels, 13 of camera frames, the attitude prior and the filter's 5 of both. A new
+  // pixels, 14 of camera frames, the attitude prior and the filter's 5 of both. A new
   // field without an entry fails here (and has neither a flag nor a keyword).
-  EXPECT_EQ(PoseOptionTable().size(), 28u);
+  EXPECT_EQ(PoseOptionTable().size(), 29u);
 }
 
 TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {

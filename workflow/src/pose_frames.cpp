@@ -61,6 +61,8 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
   o.track = options.track;
   o.second_look = options.second_look;
   o.max_unseen_per_seen = options.max_unseen_per_seen;
+  o.max_ambiguous_offset = options.max_ambiguous_spread.at(0);
+  o.max_ambiguous_axis_deg = options.max_ambiguous_spread.at(1);
   return o;
 }
 

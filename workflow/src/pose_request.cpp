@@ -143,6 +143,12 @@ void AddCameraFrameOptions(Table* t) {
       "fraction of the lights it matched is not the station: status unseen_lights, no "
       "pose (docs/lights.md, no station where there is none); negative: no such check",
       &O::max_unseen_per_seen, s));
+  t->push_back(ListOption(
+      "--max-ambiguous-spread", "max_ambiguous_spread",
+      "FRACTION,DEG: an ambiguous pose whose alternatives put the station further apart "
+      "than FRACTION of its range, or its axis more than DEG, is no pose to steer by: "
+      "status undecided (docs/lights.md); a negative value turns that test off",
+      &O::max_ambiguous_spread, 2, s));
   t->push_back(ListOption("--roi", "roi",
                           "Region of interest X,Y,WIDTH,HEIGHT (e.g. a detector's box)",
                           &O::roi, 4, s));

@@ -71,6 +71,7 @@ std::vector<std::string> Hints(const CameraFramesRun& run, const PoseOptions& o,
         "drawing): it widens the correspondence gate by that error at each light's "
         "depth");
   const bool mostly_ambiguous = 2 * (count(lights::FrameStatus::kAmbiguous) +
+                                     count(lights::FrameStatus::kUndecided) +
                                      count(lights::FrameStatus::kUnseenLights)) >
                                 frames;
   if (!mostly_ambiguous) return hints;

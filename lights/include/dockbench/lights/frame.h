@@ -29,6 +29,14 @@ struct FramePipelineOptions {
   // checkerboard's white squares, a lamp-lit wall) and gives no pose
   // (status unseen_lights; unseen_lights.h). Negative: no such check.
   double max_unseen_per_seen = 0.25;
+  // An ambiguous result whose alternatives put the station further apart
+  // than this fraction of its range, or its axis more than this many
+  // degrees, gives no pose (status undecided; ambiguity_spread.h): a
+  // vehicle cannot steer by one of several places metres apart. The
+  // relabelings of a symmetric ring agree on both and stay ambiguous with
+  // a pose. Negative: no such test.
+  double max_ambiguous_offset = 0.10;
+  double max_ambiguous_axis_deg = 10.0;
 };
 
 // A frame's outcome: its detection's status when detection failed, else its
@@ -41,6 +49,7 @@ enum class FrameStatus {
   kNoConsistentAssignment,  // MatchStatus::kNoConsistentAssignment
   kInvalidInput,            // MatchStatus::kInvalidInput
   kUnseenLights,            // MatchStatus::kUnseenLights
+  kUndecided,               // MatchStatus::kUndecided
   kInvalidOptions,          // DetectionStatus::kInvalidOptions
   kInvalidImage,            // DetectionStatus::kInvalidImage (also unreadable)
   kInvalidRoi,              // DetectionStatus::kInvalidRoi

@@ -106,6 +106,9 @@ enum class MatchStatus {
   // The best assignment's pose puts lights in clear view that the image
   // does not show (unseen_lights.h): not the station. No pose.
   kUnseenLights,
+  // Ambiguous, and the alternatives put the station too far apart to steer
+  // by (ambiguity_spread.h). No pose; the alternatives are kept.
+  kUndecided,
 };
 const char* MatchStatusName(MatchStatus status);
 // Its shared outcome (pose/outcome.h); ambiguous is no_result, as ok() is

@@ -70,6 +70,9 @@ struct PoseOptions {
   bool track = false;
   bool second_look = true;
   double max_unseen_per_seen = 0.25;  // lights/frame.h; negative: no check
+  // lights/frame.h's max_ambiguous_offset and max_ambiguous_axis_deg;
+  // negative: that test off.
+  std::vector<double> max_ambiguous_spread = {0.10, 10.0};
   VideoField field = VideoField::kFrame;
   std::string survey_path;  // the station's survey: a navigation fix per frame
   // Both runs: the tracker over the frames (pose_filter.h, track/tracker.h),
