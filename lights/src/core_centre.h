@@ -23,9 +23,9 @@ struct CoreCentreResult {
 // unkeyed inside the blob's convex hull (the white core a halo surrounds,
 // not the rim it runs onto); of its connected parts, the one nearest the
 // centroid. Its centre: the intensity-weighted mean inside a disc of 1.25
-// times the part's largest inscribed radius, moved from the part's deepest
-// point until it settles, so that a lobe of structure joined to the core
-// pulls it by its neck alone. A core whose brightest pixel is under
+// times the part's largest inscribed radius, moved from the part's centroid
+// until it settles (a mean shift), so that a lobe of structure joined to the
+// core pulls it by its neck alone. A core whose brightest pixel is under
 // min_core_level has no shape to find: the centroid is returned, pull 0.
 CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
                             const cv::Rect& box, const Eigen::Vector2d& centroid,

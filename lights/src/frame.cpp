@@ -182,6 +182,15 @@ std::optional<FramePipeline> FramePipeline::Create(const CameraModel& camera,
     if (error) *error = "detector options: " + why;
     return std::nullopt;
   }
+  // A NaN limit would turn its test off silently (every comparison false).
+  for (const auto& [value, name] :
+       {std::pair{o.max_unseen_per_seen, "max_unseen_per_seen"},
+        std::pair{o.max_ambiguous_offset, "max_ambiguous_offset"},
+        std::pair{o.max_ambiguous_axis_deg, "max_ambiguous_axis_deg"}})
+    if (!std::isfinite(value)) {
+      if (error) *error = std::string(name) + ": must be finite (negative turns it off)";
+      return std::nullopt;
+    }
   auto matcher = LightMatcher::Create(camera, layout, o.match, error);
   if (!matcher) return std::nullopt;
   return FramePipeline(camera, layout, o, std::move(*matcher));

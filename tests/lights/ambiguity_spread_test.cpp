@@ -8,6 +8,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "dockbench/lights/frame.h"
+#include "fixtures.h"
+
 namespace dockbench::lights {
 namespace {
 
@@ -87,6 +90,24 @@ TEST(AmbiguitySpread, ARelabelingOfTheRingKeepsItsPoseAndAPlaceMetresAwayDoesNot
   ok.status = MatchStatus::kOk;
   RefuseUndecided(ring, 0.0, 0.0, &ok);
   EXPECT_EQ(ok.status, MatchStatus::kOk);
+}
+
+// A NaN limit would turn its test off without a word: the pipeline refuses
+// it by name; a negative one is the documented "off".
+TEST(AmbiguitySpread, ANonFiniteLimitIsRefusedByName) {
+  const CameraModel camera = test_fixtures::FixtureCamera();
+  const Layout layout = test_fixtures::FixtureLayout("paper_ring8");
+  std::string error;
+  FramePipelineOptions o;
+  o.max_ambiguous_axis_deg = -1.0;
+  EXPECT_TRUE(FramePipeline::Create(camera, layout, o, &error)) << error;
+  o.max_ambiguous_offset = std::nan("");
+  EXPECT_FALSE(FramePipeline::Create(camera, layout, o, &error));
+  EXPECT_EQ(error, "max_ambiguous_offset: must be finite (negative turns it off)");
+  o = {};
+  o.max_unseen_per_seen = HUGE_VAL;
+  EXPECT_FALSE(FramePipeline::Create(camera, layout, o, &error));
+  EXPECT_EQ(error.rfind("max_unseen_per_seen:", 0), 0u) << error;
 }
 
 }  // namespace
