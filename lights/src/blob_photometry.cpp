@@ -11,12 +11,18 @@ namespace dockbench::lights::internal {
 namespace {
 
 // What touched a core pulled its bright pixels' centroid away from the
-// core's centre; the centre is good to this fraction of that pull. Drawn
-// lights beside a bracket: the error's rms over the stated sigma's 1.07
-// (tests/lights/core_centre_test.cpp); the pool footage's independent
-// labels: error over sigma (with the label's own) a median 0.7 where
-// structure touches (docs/lights.md).
+// core's centre; the centre is good to this fraction of that pull (drawn
+// lights beside a bar: error's rms over the stated sigma's 1.07 with this
+// term alone; docs/lights.md).
 constexpr double kPullSigma = 0.3;
+// A core that runs on into a structure as bright as itself (core_centre.h's
+// merged) is cut by it wherever it is measured: rendered LEDs on a white rim
+// err by an rms 1.8 px. Its sigma gains this times the share of its outline
+// the structure touches: renders' rms error over rms sigma 1.00
+// (tests/lights/rendered_core_test.cpp); the footage's touching and merged
+// labels' error over sigma a median 0.62-0.64, drawn lights beside a bar
+// 0.50 (conservative there: docs/lights.md).
+constexpr double kMergedSigmaPx = 3.5;
 // A keyed LED's core stands this far (fraction of full scale) above its
 // surroundings in the weakest channel when it saturates into white, as every
 // light of the pool footage does (core 200-255 against a halo of 90-150); a
@@ -289,6 +295,9 @@ void CentreOnCore(const BandCrop& crop, int k, const PhotometryContext& x, Blob*
                  local_bg + kMinCoreContrast * x.full_scale);
   b->centroid_px = core.centre_px + offset;
   b->centroid_sigma_px = std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px);
+  if (core.merged)
+    b->centroid_sigma_px =
+        std::hypot(b->centroid_sigma_px, kMergedSigmaPx * core.merged_fraction);
 }
 
 Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,

@@ -92,7 +92,8 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::minMaxLoc(value, nullptr, &top, nullptr, nullptr, candidates);
   if (top < min_core_level) return out;
   const double level = kCoreLevel * top;
-  cv::Mat core = (value > level) & candidates;
+  const cv::Mat bright = value > level;
+  cv::Mat core = bright & candidates;
   const Eigen::Vector2d origin(region.x, region.y);
   const cv::Mat part = NearestPart(core, centroid - origin);
   if (part.empty()) return out;
@@ -100,6 +101,23 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::distanceTransform(part, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double inscribed = 0.0;
   cv::minMaxLoc(distance, nullptr, &inscribed);
+  out.radius_px = inscribed;
+  // Bright pixels outside the candidates (outside the hull, or another
+  // blob's) touching the part: the core merges with a structure.
+  cv::Mat grown, eroded;
+  cv::dilate(part, grown, cv::Mat());
+  cv::erode(part, eroded, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  const cv::Mat touching = grown & bright & ~candidates;
+  out.merged = cv::countNonZero(touching) > 0;
+  if (out.merged) {
+    // The part's outline pixels next to the structure, over all of them.
+    cv::Mat near_structure;
+    cv::dilate(touching, near_structure, cv::Mat());
+    const cv::Mat outline = part & ~eroded;
+    out.merged_fraction =
+        static_cast<double>(cv::countNonZero(outline & near_structure)) /
+        std::max(1, cv::countNonZero(outline));
+  }
   const double radius = std::max(1.5, kWindowRadii * inscribed);
   // From the part's own centroid: a lobe pulls it off the core's centre,
   // and the window walks back; a core drawn out along the motion (a flat

@@ -60,6 +60,57 @@ void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
   }
 }
 
+// The rim's ring (RimStructure) filled into the layer, its outline from 360
+// projected points of each circle; none unless every point is in front of
+// the camera and projects.
+void DrawRim(const CameraModel& camera, const Rigid3d& cam_from_station,
+             const RimStructure& rim, cv::Mat* layer) {
+  if (!(rim.outer_radius_mm > 0.0)) return;
+  constexpr int kPoints = 360;
+  std::vector<std::vector<cv::Point>> outlines(2);
+  for (int circle = 0; circle < 2; ++circle) {
+    const double radius = circle == 0 ? rim.outer_radius_mm : rim.inner_radius_mm;
+    for (int i = 0; i < kPoints; ++i) {
+      const double a = 2.0 * M_PI * i / kPoints;
+      const Eigen::Vector3d p_cam =
+          cam_from_station *
+          Eigen::Vector3d(radius * std::cos(a), radius * std::sin(a), 0.0);
+      if (!(p_cam.z() > 1.0)) return;
+      const auto pixel = Project(camera, p_cam);
+      if (!pixel || !pixel->allFinite() || pixel->cwiseAbs().maxCoeff() > 1e6) return;
+      // 1/16 px fixed point (cv::fillPoly's shift): the ring's edge lands
+      // where it projects, not on the nearest pixel.
+      outlines[circle].emplace_back(static_cast<int>(std::lround(16.0 * pixel->x())),
+                                    static_cast<int>(std::lround(16.0 * pixel->y())));
+    }
+  }
+  cv::Mat ring(layer->size(), CV_8U, cv::Scalar(0));
+  cv::fillPoly(ring, outlines, cv::Scalar(255), cv::LINE_AA, 4);
+  for (int row = 0; row < layer->rows; ++row) {
+    auto* px = layer->ptr<cv::Vec3f>(row);
+    const auto* cover = ring.ptr<std::uint8_t>(row);
+    for (int col = 0; col < layer->cols; ++col)
+      for (int ch = 0; ch < 3; ++ch)
+        px[col][ch] += static_cast<float>(rim.brightness * cover[col] / 255.0);
+  }
+}
+
+// Each channel's light above full scale, times spill, added to the other two.
+void SpillOverFullScale(double spill, cv::Mat* layer) {
+  for (int row = 0; row < layer->rows; ++row) {
+    auto* px = layer->ptr<cv::Vec3f>(row);
+    for (int col = 0; col < layer->cols; ++col) {
+      const cv::Vec3f v = px[col];
+      for (int ch = 0; ch < 3; ++ch) {
+        const double excess = std::max(0.0, static_cast<double>(v[ch]) - 1.0);
+        if (excess <= 0.0) continue;
+        for (int other = 0; other < 3; ++other)
+          if (other != ch) px[col][other] += static_cast<float>(spill * excess);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Vector3d NominalLightColourBgr(const std::string& name) {
@@ -86,6 +137,16 @@ bool RenderOptions::Validate(std::string* error) const {
         default_emission_half_angle_deg <= 180.0))
     return fail("default_emission_half_angle_deg: must be in (0, 180]");
   if (!positive(power)) return fail("power: must be > 0");
+  if (!(std::isfinite(rim.inner_radius_mm) && std::isfinite(rim.outer_radius_mm) &&
+        rim.inner_radius_mm >= 0.0 && rim.outer_radius_mm >= 0.0 &&
+        rim.outer_radius_mm <= 1e6 &&
+        (rim.outer_radius_mm == 0.0 || rim.outer_radius_mm > rim.inner_radius_mm)))
+    return fail(
+        "rim: radii must be finite, 0 <= inner < outer <= 1e6 mm (outer 0: none)");
+  if (!(rim.brightness >= 0.0 && rim.brightness <= 10.0))
+    return fail("rim.brightness: must be in [0, 10]");
+  if (!(saturation_spill >= 0.0 && saturation_spill <= 1.0))
+    return fail("saturation_spill: must be in [0, 1]");
   if (!non_negative(halo_fraction) || !positive(halo_sigma_factor) ||
       !non_negative(psf_sigma_px))
     return fail("halo/psf: must be finite and >= 0");
@@ -209,6 +270,7 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     return out;
   };
 
+  DrawRim(camera, cam_from_station, o.rim, &layer);
   for (const auto& l : layout.landmarks)
     frame.lights.push_back(
         add_light(l, l.position_in_station_mm, facing_in_station, 1.0, 0.0));
@@ -261,6 +323,7 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
         px[col][ch] += static_cast<float>(std::max(0.0, level) * tint[ch]);
     }
   }
+  if (o.saturation_spill > 0.0) SpillOverFullScale(o.saturation_spill, &layer);
   // Sensor noise, from the seeded stream (cv::RNG seeded from it keeps the
   // per-pixel draws fast and deterministic).
   cv::RNG cv_rng(rng());

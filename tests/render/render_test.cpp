@@ -45,6 +45,47 @@ TEST(Render, RejectsInvalidOptionsWithAMessage) {
   EXPECT_NE(error.find("bit_depth"), std::string::npos);
 }
 
+// The rim is a white ring where its radii project, and the saturation
+// spill turns a blue LED's clipped core white, as a real sensor does.
+TEST(Render, TheRimIsWhereItProjectsAndTheSpillWhitensAClippedCore) {
+  const CameraModel cam = FixtureCamera();
+  const Layout layout = MakePaperStationLayout();
+  const Rigid3d pose = FrontPose(5000, 0.0);
+  RenderOptions o;
+  o.power = 3.0;
+  o.rim.inner_radius_mm = 200.0;
+  o.rim.outer_radius_mm = 300.0;
+  const RenderedFrame plain = RenderStation(cam, layout, pose, o);
+  ASSERT_FALSE(plain.image.empty());
+  // 250 mm from the station's centre along its x axis: on the ring; 100 mm
+  // and 400 mm: off it.
+  auto at = [&](const cv::Mat& image, double x_mm) {
+    const auto pixel = Project(cam, pose * Eigen::Vector3d(x_mm, 0.0, 0.0));
+    return image.at<cv::Vec3b>(static_cast<int>(std::lround(pixel->y())),
+                               static_cast<int>(std::lround(pixel->x())));
+  };
+  EXPECT_GE(at(plain.image, 250.0)[2], 230);  // white: red too
+  EXPECT_LE(at(plain.image, 100.0)[2], 40);
+  EXPECT_LE(at(plain.image, 400.0)[2], 40);
+  // A blue LED's centre: red stays dark without the spill, white with it.
+  auto core_red = [&](const RenderedFrame& f) {
+    const Eigen::Vector2d& p = f.lights[0].pixel;
+    return f.image.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())),
+                                 static_cast<int>(std::lround(p.x())))[2];
+  };
+  EXPECT_LT(core_red(plain), 60);
+  o.saturation_spill = 0.5;
+  EXPECT_GE(core_red(RenderStation(cam, layout, pose, o)), 200);
+  std::string error;
+  o.rim.outer_radius_mm = 100.0;  // inside the inner one
+  EXPECT_TRUE(RenderStation(cam, layout, pose, o, &error).image.empty());
+  EXPECT_NE(error.find("rim:"), std::string::npos) << error;
+  o.rim.outer_radius_mm = 300.0;
+  o.saturation_spill = std::nan("");
+  EXPECT_TRUE(RenderStation(cam, layout, pose, o, &error).image.empty());
+  EXPECT_NE(error.find("saturation_spill"), std::string::npos) << error;
+}
+
 TEST(Water, TypesAttenuateInOrderAndUnknownNamesAreRefused) {
   const auto air = WaterTypeByName("air");
   const auto clear = WaterTypeByName("clear");

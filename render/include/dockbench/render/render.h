@@ -55,6 +55,15 @@ struct ExtraLamp {
   double brightness = 0.8;  // surface brightness, fraction of full scale
 };
 
+// A white structure in the station's plane (z = 0): a ring about the
+// station's axis between two radii, as the funnel's rim beside a real
+// station's lights. None while outer_radius_mm is 0.
+struct RimStructure {
+  double inner_radius_mm = 0.0;
+  double outer_radius_mm = 0.0;
+  double brightness = 0.95;  // every channel, fraction of full scale
+};
+
 struct RenderOptions {
   int bit_depth = 8;   // 8 or 16
   bool colour = true;  // BGR, else one gray channel
@@ -79,6 +88,12 @@ struct RenderOptions {
   ImageDeformation deformation;
   std::uint64_t seed = 1;
   int supersample = 4;  // per axis, at disk edges
+  RimStructure rim;
+  // A real sensor saturates every channel in an LED's core (blooming,
+  // cross-talk: the pool footage's blue LEDs have white cores). Light above
+  // full scale in a channel spills this fraction of its excess into the
+  // other two: 0 (the default, every render so far) keeps a pure colour.
+  double saturation_spill = 0.0;
 
   bool Validate(std::string* error) const;
 };

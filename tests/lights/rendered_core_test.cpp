@@ -1,0 +1,110 @@
+// Rendered truth for the core centre (lights/src/core_centre.h) and its
+// sigma: the pool station's drawing rendered with a white ring just inside
+// its lights (render::RimStructure: the real station's white funnel ends at
+// 1027 mm, its lights sit at 1061) and the sensor's saturation spilling
+// into every channel (the real LEDs' white cores), at random ranges,
+// attitudes and gaps between the ring's edge and the lights' circle.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "dockbench/lights/detect.h"
+#include "dockbench/render/render.h"
+#include "fixtures.h"
+
+namespace dockbench::lights {
+namespace {
+
+struct Errors {
+  double sum_e2 = 0.0, sum_s2 = 0.0;
+  int visible = 0, found = 0, within_1px = 0;
+  void Add(double e, double s) {
+    ++found;
+    sum_e2 += e * e;
+    sum_s2 += s * s;
+    within_1px += e <= 1.0;
+  }
+  double RmsError() const { return std::sqrt(sum_e2 / std::max(found, 1)); }
+  double RmsSigma() const { return std::sqrt(sum_s2 / std::max(found, 1)); }
+};
+
+// frames frames of the station 3.5-6 m off, turned up to 15 deg each way,
+// the ring's outer edge a gap (drawn per frame from [min_gap, max_gap] mm)
+// inside the lights' 1061 mm circle; max_gap 0: no ring.
+Errors RenderedLightsBesideTheRim(int frames, double min_gap_mm, double max_gap_mm) {
+  const CameraModel camera = test_fixtures::FixtureCamera();
+  const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  Errors errors;
+  for (int i = 0; i < frames; ++i) {
+    const double range = 3500.0 + 2500.0 * unit(rng);
+    const double yaw = 30.0 * unit(rng) - 15.0, pitch = 30.0 * unit(rng) - 15.0;
+    const double roll = 360.0 * unit(rng);
+    Rigid3d pose;
+    pose.rotation = (Eigen::AngleAxisd(yaw * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(pitch * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
+                     Eigen::AngleAxisd(roll * M_PI / 180.0, Eigen::Vector3d::UnitZ()))
+                        .toRotationMatrix();
+    pose.translation =
+        Eigen::Vector3d(300.0 * unit(rng) - 150.0, 300.0 * unit(rng) - 150.0, range);
+    render::RenderOptions o;
+    o.seed = 1000 + i;
+    o.power = 3.0;  // the LEDs' cores clip, as the footage's do
+    o.saturation_spill = 0.5;
+    if (max_gap_mm > 0.0) {
+      o.rim.outer_radius_mm = 1061.0 - min_gap_mm - (max_gap_mm - min_gap_mm) * unit(rng);
+      o.rim.inner_radius_mm = o.rim.outer_radius_mm - 250.0;
+    }
+    std::string error;
+    const render::RenderedFrame frame =
+        render::RenderStation(camera, layout, pose, o, &error);
+    EXPECT_FALSE(frame.image.empty()) << error;
+    const LightDetection d = DetectLights(frame.image, keyed);
+    for (const render::RenderedLight& light : frame.lights) {
+      if (!light.visible()) continue;
+      ++errors.visible;
+      const Blob* nearest = nullptr;
+      for (const Blob& b : d.blobs)
+        if (!nearest || (b.centroid_px - light.pixel).norm() <
+                            (nearest->centroid_px - light.pixel).norm())
+          nearest = &b;
+      if (!nearest || (nearest->centroid_px - light.pixel).norm() > 8.0) continue;
+      errors.Add((nearest->centroid_px - light.pixel).norm(), nearest->centroid_sigma_px);
+    }
+  }
+  return errors;
+}
+
+void Print(const char* what, const Errors& e) {
+  std::printf(
+      "%s: %d of %d visible lights found; rms error %.3f px, within 1 px %.1f %%; rms "
+      "stated sigma %.3f px (ratio %.2f)\n",
+      what, e.found, e.visible, e.RmsError(), 100.0 * e.within_1px / std::max(e.found, 1),
+      e.RmsSigma(), e.RmsError() / e.RmsSigma());
+}
+
+TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
+  const Errors clear = RenderedLightsBesideTheRim(40, 0.0, 0.0);
+  Print("no rim", clear);
+  EXPECT_GE(clear.found, 0.99 * clear.visible);
+  EXPECT_LT(clear.RmsError(), 0.15);
+  const Errors on_rim = RenderedLightsBesideTheRim(40, 10.0, 60.0);
+  Print("rim 10-60 mm inside the lights", on_rim);
+  // Measured 2026-12-23: 263 of 320 found (a core that merges into the
+  // rim's white is no keyed blob for one light in six), rms 1.78 px; the
+  // stated sigma's rms 1.77 px (with the pull's term alone 0.54 px, ratio
+  // 3.3: the merged core's term is what makes it honest; docs/lights.md).
+  EXPECT_GE(on_rim.found, 0.8 * on_rim.visible);
+  EXPECT_LT(on_rim.RmsError(), 2.5);
+  EXPECT_GT(on_rim.RmsError() / on_rim.RmsSigma(), 0.8);
+  EXPECT_LT(on_rim.RmsError() / on_rim.RmsSigma(), 1.25);
+}
+
+}  // namespace
+}  // namespace dockbench::lights
