@@ -26,8 +26,9 @@ struct RenderArgs {
   std::vector<double> pose;        // yaw, pitch, roll (deg), x, y, z (mm)
   std::vector<double> approach;    // from_m, to_m, frames
   std::vector<double> trajectory;  // from_m, to_m, speed_m_s, fps
+  std::vector<double> rim;         // inner_mm, outer_mm[, brightness]
   double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
-         illumination = 0.0;
+         illumination = 0.0, saturation_spill = 0.0;
   int lamps = 0, bit_depth = 8;
   bool gray = false;
   std::uint64_t seed = 1;
@@ -47,6 +48,17 @@ render::RenderOptions MakeRenderOptions(const RenderArgs& a) {
     o.surface->height_above_station_mm = a.surface_mm;
     o.surface->ripple_px = a.ripple_px;
   }
+  if (!a.rim.empty()) {
+    if (a.rim.size() != 2 && a.rim.size() != 3)
+      throw InputError(
+          "--rim: expected INNER_MM,OUTER_MM or INNER_MM,OUTER_MM,BRIGHTNESS");
+    o.rim.inner_radius_mm = a.rim[0];
+    o.rim.outer_radius_mm = a.rim[1];
+    if (a.rim.size() == 3) o.rim.brightness = a.rim[2];
+    if (!(o.rim.outer_radius_mm > 0.0))
+      throw InputError("--rim: the outer radius must be > 0 mm");
+  }
+  o.saturation_spill = a.saturation_spill;
   o.random_lamps = a.lamps;
   o.bit_depth = a.bit_depth;
   o.colour = !a.gray;
@@ -56,7 +68,13 @@ render::RenderOptions MakeRenderOptions(const RenderArgs& a) {
   o.deformation.gamma = a.gamma;
   o.deformation.illumination_strength = a.illumination;
   std::string error;
-  if (!o.Validate(&error)) throw InputError(error);
+  if (!o.Validate(&error)) {
+    // Said by the flag the user gave, not the library's field.
+    if (error.rfind("rim", 0) == 0) throw InputError("--rim: " + error);
+    if (error.rfind("saturation_spill", 0) == 0)
+      throw InputError("--saturation-spill: " + error);
+    throw InputError(error);
+  }
   return o;
 }
 
@@ -68,6 +86,18 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
       "Water surface this far above the station origin (mm): adds its reflection");
   cmd->add_option("--ripple", a->ripple_px, "Ripple of the reflection (px sigma)");
   cmd->add_option("--lamps", a->lamps, "This many extra lamps at random places");
+  cmd->add_option(
+         "--rim", a->rim,
+         "A white ring in the station's plane between INNER_MM,OUTER_MM "
+         "(,BRIGHTNESS, default 0.95 of full scale): the funnel's rim beside the "
+         "lights (docs/lights.md)")
+      ->delimiter(',')
+      ->expected(2, 3);
+  cmd->add_option(
+      "--saturation-spill", a->saturation_spill,
+      "Fraction [0, 1] of a channel's light above full scale spilled into the "
+      "others, as a real sensor whitens an LED's clipped core (default 0: a "
+      "pure colour)");
   cmd->add_option("--bit-depth", a->bit_depth, "8 or 16");
   cmd->add_flag("--gray", a->gray, "One gray channel instead of BGR");
   cmd->add_option("--blur", a->blur, "Gaussian blur sigma (px)");

@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
 #include "cli_fixture.h"
 #include "cli_run.h"
@@ -101,6 +102,63 @@ TEST_F(CliTest, PartialFrameGetsItsOwnStatus) {
       Dockbench({"pose", "--camera", kCamera, "--layout", kLayout, "--pixels", pixels});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "too_few_points");
+}
+
+// --rim and --saturation-spill: the funnel's white ring and a sensor whose
+// clipped LED cores turn white (docs/lights.md); the pool station's drawing
+// posed on such a frame; bad values named by their flag.
+TEST_F(CliTest, RenderDrawsARimAndWhiteCoresThatPoseStillNames) {
+  const std::string layout = kFixtures + "/layouts/donn_pool_station_drawing.yaml";
+  const std::string frames = (dir / "rim").string();
+  CliRun r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", frames,
+                        "--pose", "0,5,0,100,-50,4500", "--rim", "800,1020",
+                        "--saturation-spill", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat image = cv::imread(frames + "/frame00000.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  // A light's core: its red far above what the same frame without the
+  // spill has there (a pure blue LED's).
+  const std::string pure = (dir / "pure").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o", pure,
+                       "--pose", "0,5,0,100,-50,4500"})
+                .code,
+            0);
+  std::ifstream truth(frames + "/truth_pixels.csv");
+  std::string line;
+  std::getline(truth, line);
+  ASSERT_TRUE(std::getline(truth, line));
+  std::vector<std::string> cells;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) cells.push_back(line);
+  const cv::Point at(static_cast<int>(std::lround(std::stod(cells[2]))),
+                     static_cast<int>(std::lround(std::stod(cells[3]))));
+  const int red = image.at<cv::Vec3b>(at)[2];
+  const int pure_red =
+      cv::imread(pure + "/frame00000.png", cv::IMREAD_COLOR).at<cv::Vec3b>(at)[2];
+  EXPECT_GT(red, pure_red + 30) << "red of a light's core";
+  // The ring is white where it projects: the image's centre column crosses
+  // it above and below the station's centre.
+  int white_rows = 0;
+  for (int row = 0; row < image.rows; ++row) {
+    const cv::Vec3b p = image.at<cv::Vec3b>(row, image.cols / 2 + 8);
+    white_rows += p[0] > 200 && p[1] > 200 && p[2] > 200;
+  }
+  EXPECT_GT(white_rows, 40);
+  r = Dockbench({"pose", "--camera", kCamera, "--layout", layout, "--images", frames,
+                 "--attitude-prior", "0,0,20", "--quiet", "-o", "-"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "ok") << r.out;
+  for (const auto& [flag, value, message] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"--rim", "900,800", "--rim: rim: radii must be finite, 0 <= inner < outer"},
+           {"--rim", "0,0", "--rim: the outer radius must be > 0 mm"},
+           {"--saturation-spill", "2",
+            "--saturation-spill: saturation_spill: must be in"}}) {
+    r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o",
+                   (dir / "bad").string(), "--pose", "0,5,0,100,-50,4500", flag, value});
+    EXPECT_EQ(r.code, 2) << flag << " " << value;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
 }
 
 TEST_F(CliTest, RenderThenPoseOnImagesRecoversTheApproach) {
