@@ -113,9 +113,10 @@ layout::DesignOptions ClientOptions(const py::object& self, const py::object& cl
     for (const auto& [n, k] : tasks) ns.append(n), ks.append(k);
     return MapOnClient(client, shared, false, ns, ks);
   };
-  options.check_finalists = [client, shared](const std::vector<DesignCandidate>& todo) {
+  options.check_finalists = [client,
+                             shared](const std::vector<DesignCandidate>& finalists) {
     py::list jsons;
-    for (const auto& c : todo) jsons.append(layout::DesignCandidateJson(c));
+    for (const auto& c : finalists) jsons.append(layout::DesignCandidateJson(c));
     return MapOnClient(client, shared, true, jsons, py::list());
   };
   return options;

@@ -294,10 +294,10 @@ void CentreOnCore(const BandCrop& crop, int k, const PhotometryContext& x, Blob*
       CoreCentre(crop.channel, *crop.labels, k, b->bbox, b->centroid_px - offset,
                  local_bg + kMinCoreContrast * x.full_scale);
   b->centroid_px = core.centre_px + offset;
-  b->centroid_sigma_px = std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px);
-  if (core.merged)
-    b->centroid_sigma_px =
-        std::hypot(b->centroid_sigma_px, kMergedSigmaPx * core.merged_fraction);
+  // hypot(x, 0) is x: an unmerged core gains nothing from the second term.
+  b->centroid_sigma_px =
+      std::hypot(std::hypot(b->centroid_sigma_px, kPullSigma * core.pull_px),
+                 kMergedSigmaPx * core.merged_fraction);
 }
 
 Photometry MeasureBlob(const BandCrop& crop, int k, const PhotometryContext& context,

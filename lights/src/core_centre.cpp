@@ -101,15 +101,13 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::distanceTransform(part, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double inscribed = 0.0;
   cv::minMaxLoc(distance, nullptr, &inscribed);
-  out.radius_px = inscribed;
   // Bright pixels outside the candidates (outside the hull, or another
   // blob's) touching the part: the core merges with a structure.
   cv::Mat grown, eroded;
   cv::dilate(part, grown, cv::Mat());
   cv::erode(part, eroded, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
   const cv::Mat touching = grown & bright & ~candidates;
-  out.merged = cv::countNonZero(touching) > 0;
-  if (out.merged) {
+  if (cv::countNonZero(touching) > 0) {
     // The part's outline pixels next to the structure, over all of them.
     cv::Mat near_structure;
     cv::dilate(touching, near_structure, cv::Mat());

@@ -14,12 +14,10 @@ struct CoreCentreResult {
   // of the blob: what a rim or bracket touching the core pulled that
   // centroid by, and so how uncertain the core's centre is.
   double pull_px = 0.0;
-  // The core runs on out of the halo's hull into something as bright (the
-  // rim): the part in view is cut by the structure, and its centre is
-  // uncertain by a share of the core's size.
-  bool merged = false;
-  double merged_fraction = 0.0;  // of the part's outline, what touches it
-  double radius_px = 0.0;        // the core part's largest inscribed radius
+  // Where the core runs on out of the halo's hull into something as bright
+  // (the rim), the share of the part's outline that touches it (0: none):
+  // the part in view is cut by the structure, its centre the less sure.
+  double merged_fraction = 0.0;
 };
 
 // channel: the weakest channel (CV_8U or CV_16U) and labels (CV_32S) of a

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <tuple>
@@ -28,6 +29,19 @@
 
 namespace dockbench {
 namespace {
+
+// The first light's true pixel in a render's truth_pixels.csv
+// (frame,id,u,v); nullopt when the file has no such row.
+std::optional<cv::Point2d> FirstTruthPixel(const std::string& frames) {
+  std::ifstream truth(frames + "/truth_pixels.csv");
+  std::string line;
+  std::getline(truth, line);  // header
+  if (!std::getline(truth, line)) return std::nullopt;
+  std::vector<std::string> fields;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) fields.push_back(line);
+  if (fields.size() != 4u) return std::nullopt;
+  return cv::Point2d(std::stod(fields[2]), std::stod(fields[3]));
+}
 
 namespace fs = std::filesystem;
 
@@ -123,14 +137,10 @@ TEST_F(CliTest, RenderDrawsARimAndWhiteCoresThatPoseStillNames) {
                        "--pose", "0,5,0,100,-50,4500"})
                 .code,
             0);
-  std::ifstream truth(frames + "/truth_pixels.csv");
-  std::string line;
-  std::getline(truth, line);
-  ASSERT_TRUE(std::getline(truth, line));
-  std::vector<std::string> cells;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) cells.push_back(line);
-  const cv::Point at(static_cast<int>(std::lround(std::stod(cells[2]))),
-                     static_cast<int>(std::lround(std::stod(cells[3]))));
+  const auto first = FirstTruthPixel(frames);
+  ASSERT_TRUE(first);
+  const cv::Point at(static_cast<int>(std::lround(first->x)),
+                     static_cast<int>(std::lround(first->y)));
   const int red = image.at<cv::Vec3b>(at)[2];
   const int pure_red =
       cv::imread(pure + "/frame00000.png", cv::IMREAD_COLOR).at<cv::Vec3b>(at)[2];
@@ -358,15 +368,9 @@ TEST_F(CliTest, EveryImageModeOptionChangesTheOutput) {
                        "--pose", "5,-3,10,100,-50,2000"})
                 .code,
             0);
-  std::ifstream truth(frames + "/truth_pixels.csv");
-  std::string line;
-  std::getline(truth, line);  // header
-  ASSERT_TRUE(std::getline(truth, line));
-  std::vector<std::string> fields;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) fields.push_back(line);
-  ASSERT_EQ(fields.size(), 4u);
-  const cv::Point light(static_cast<int>(std::stod(fields[2])),
-                        static_cast<int>(std::stod(fields[3])));
+  const auto first = FirstTruthPixel(frames);
+  ASSERT_TRUE(first);
+  const cv::Point light(static_cast<int>(first->x), static_cast<int>(first->y));
   cv::Mat image = cv::imread(frames + "/frame00000.png", cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(image.empty());
   cv::line(image, light + cv::Point(0, -40), light + cv::Point(0, 40), cv::Scalar::all(0),
