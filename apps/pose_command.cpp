@@ -1,9 +1,11 @@
 // `dockbench pose`: the flags of its request (workflow/pose_request.h), the
 // frame source, and the staging of what the job returns.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core/utility.hpp>
 
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
@@ -162,7 +164,14 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   // Written as the run goes: a long clip costs time, not memory.
   std::ofstream output = outputs->StagingStream(a.output_path);
   // The next frame decoded while this one is posed (destroyed before the
-  // source it reads).
+  // source it reads). That thread has the second core: OpenCV's own
+  // workers, spinning for the short per-frame calls, only took turns with it
+  // (a 30-frame pool clip 4 % faster without them; docs/benchmarks.md).
+  // Its decoded frames come from the main heap, whose freed buffers the next
+  // frame reuses (apps/main.cpp): a heap of its own was trimmed and faulted
+  // in again (1,700 of a 30-frame clip's 2,800 page faults).
+  cv::setNumThreads(0);
+  mallopt(M_ARENA_MAX, 1);
   const io::FrameReader frames =
       io::ReadAhead([&](std::string* id, cv::Mat* image, std::string* why) {
         return source.Next(id, image, why);

@@ -4,7 +4,9 @@
 #include <png.h>
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 
 namespace dockbench::io::codecs {
 namespace {
@@ -62,6 +64,45 @@ bool ReadJpeg(const std::string& path, cv::Mat* image) {
   }
   jpeg_finish_decompress(&info);
   jpeg_destroy_decompress(&info);
+  return true;
+}
+
+bool ReadBmp(const std::string& path, cv::Mat* image) {
+  FileCloser in{std::fopen(path.c_str(), "rb")};
+  if (!in.file) return false;
+  unsigned char h[54];
+  if (std::fread(h, 1, sizeof h, in.file) != sizeof h || h[0] != 'B' || h[1] != 'M')
+    return false;
+  auto le32 = [&](int at) {
+    return std::uint32_t(h[at]) | std::uint32_t(h[at + 1]) << 8 |
+           std::uint32_t(h[at + 2]) << 16 | std::uint32_t(h[at + 3]) << 24;
+  };
+  const std::uint32_t offset = le32(10), dib = le32(14), compression = le32(30);
+  const std::int64_t width = static_cast<std::int32_t>(le32(18));
+  const std::int64_t height = static_cast<std::int32_t>(le32(22));
+  const int planes = h[26] | h[27] << 8, bits = h[28] | h[29] << 8;
+  // BITMAPINFOHEADER or its V4/V5 extensions, as imgcodecs reads them.
+  if ((dib != 40 && dib != 108 && dib != 124) || planes != 1 || bits != 24 ||
+      compression != 0 || width <= 0 || height == 0 || width > (1 << 30) ||
+      std::abs(height) > (1 << 30) || offset < 14 + dib)
+    return false;
+  const int rows = static_cast<int>(std::abs(height)), cols = static_cast<int>(width);
+  const long stride = (cols * 3L + 3) / 4 * 4;
+  if (std::fseek(in.file, 0, SEEK_END) != 0 ||
+      std::ftell(in.file) < static_cast<long>(offset) + stride * rows ||
+      std::fseek(in.file, static_cast<long>(offset), SEEK_SET) != 0)
+    return false;  // a short file: imgcodecs' to fill or refuse
+  image->create(rows, cols, CV_8UC3);
+  const std::size_t row_bytes = static_cast<std::size_t>(cols) * 3;
+  const std::size_t padding = static_cast<std::size_t>(stride) - row_bytes;
+  for (int r = 0; r < rows; ++r) {
+    // Bottom-up unless the height is negative; the file's order is BGR.
+    unsigned char* row = image->ptr<unsigned char>(height > 0 ? rows - 1 - r : r);
+    unsigned char pad[3];
+    if (std::fread(row, 1, row_bytes, in.file) != row_bytes ||
+        std::fread(pad, 1, padding, in.file) != padding)
+      return false;
+  }
   return true;
 }
 

@@ -89,7 +89,7 @@ std::optional<ImageSize> PnmSize(std::ifstream& in) {
                    static_cast<int>(std::min(values[1], long(1) << 30))};
 }
 
-enum class Format { kOther, kJpeg, kPng };
+enum class Format { kOther, kJpeg, kPng, kBmp };
 
 struct Header {
   Format format = Format::kOther;
@@ -117,6 +117,7 @@ Header ReadHeader(const std::string& path) {
     header.format = Format::kJpeg;
     header.size = JpegSize(in);
   } else if (got >= 26 && h[0] == 'B' && h[1] == 'M') {
+    header.format = Format::kBmp;
     const std::int64_t w = static_cast<std::int32_t>(Le32(h.data() + 18));
     const std::int64_t hh =
         static_cast<std::int32_t>(Le32(h.data() + 22));  // negative: top-down
@@ -129,7 +130,7 @@ Header ReadHeader(const std::string& path) {
   return header;
 }
 
-// The footage's JPEGs and dockbench's PNGs, read as they are, without the
+// The footage's JPEGs, dockbench's PNGs and plain BMPs, read as they are, without the
 // plugin (image_codecs.h); false: the plugin's to decode.
 bool ReadDirectly(const std::string& path, Format format, int imread_flags,
                   cv::Mat* image) {
@@ -139,6 +140,8 @@ bool ReadDirectly(const std::string& path, Format format, int imread_flags,
       return codecs::ReadJpeg(path, image);
     case Format::kPng:
       return codecs::ReadPng(path, image);
+    case Format::kBmp:
+      return codecs::ReadBmp(path, image);
     case Format::kOther:
       break;
   }

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -98,6 +100,58 @@ TEST_F(ImageCodecs, JpegsReadAsImgcodecsDoes) {
   std::fputs("\xFF\xD8\xFF junk", f);
   std::fclose(f);
   EXPECT_FALSE(codecs::ReadJpeg((dir / "junk.jpg").string(), &read));
+}
+
+// A BMP as render's PNGs are often converted (Pillow, imwrite): 24 bits,
+// rows padded to 4 bytes, bottom-up or (negative height) top-down.
+TEST_F(ImageCodecs, PlainBmpsReadAsImgcodecsDoes) {
+  for (int width : {1, 2, 53, 64}) {
+    cv::Mat m(9, width, CV_8UC3);
+    cv::RNG(width).fill(m, cv::RNG::UNIFORM, 0, 256);
+    const fs::path path = dir / ("w" + std::to_string(width) + ".bmp");
+    ASSERT_TRUE(cv::imwrite(path.string(), m));
+    cv::Mat read;
+    ASSERT_TRUE(codecs::ReadBmp(path.string(), &read)) << path;
+    EXPECT_TRUE(Identical(read, cv::imread(path.string(), cv::IMREAD_UNCHANGED))) << path;
+    EXPECT_TRUE(Identical(read, m)) << path;
+  }
+  // Top-down: the same rows in file order, the height negated.
+  cv::Mat m(5, 7, CV_8UC3);
+  cv::RNG(11).fill(m, cv::RNG::UNIFORM, 0, 256);
+  const fs::path up = dir / "up.bmp", down = dir / "down.bmp";
+  ASSERT_TRUE(cv::imwrite(up.string(), m));
+  std::vector<char> bytes(fs::file_size(up));
+  std::FILE* f = std::fopen(up.c_str(), "rb");
+  ASSERT_EQ(std::fread(bytes.data(), 1, bytes.size(), f), bytes.size());
+  std::fclose(f);
+  const std::size_t offset = static_cast<unsigned char>(bytes[10]), stride = 24;
+  std::vector<char> flipped(bytes.begin(), bytes.begin() + offset);
+  for (int r = 4; r >= 0; --r)
+    flipped.insert(flipped.end(), bytes.begin() + offset + r * stride,
+                   bytes.begin() + offset + (r + 1) * stride);
+  const std::int32_t negative = -5;
+  std::memcpy(flipped.data() + 22, &negative, 4);  // little-endian here
+  f = std::fopen(down.c_str(), "wb");
+  std::fwrite(flipped.data(), 1, flipped.size(), f);
+  std::fclose(f);
+  cv::Mat read;
+  ASSERT_TRUE(codecs::ReadBmp(down.string(), &read));
+  EXPECT_TRUE(Identical(read, m));
+  EXPECT_TRUE(Identical(read, cv::imread(down.string(), cv::IMREAD_UNCHANGED)));
+  // Gray (a palette), 32 bits and a cut file are the plugin's, and
+  // ReadImageFile still reads each as imread does.
+  const fs::path gray = dir / "gray.bmp", cut = dir / "cut.bmp";
+  ASSERT_TRUE(cv::imwrite(gray.string(), cv::Mat(6, 6, CV_8UC1, cv::Scalar(77))));
+  EXPECT_FALSE(codecs::ReadBmp(gray.string(), &read));
+  fs::copy_file(up, cut);
+  fs::resize_file(cut, fs::file_size(up) - 10);
+  EXPECT_FALSE(codecs::ReadBmp(cut.string(), &read));
+  for (const fs::path& p : {gray, up, down}) {
+    std::string error;
+    EXPECT_TRUE(Identical(ReadImageFile(p.string(), cv::IMREAD_UNCHANGED, &error),
+                          cv::imread(p.string(), cv::IMREAD_UNCHANGED)))
+        << p << " " << error;
+  }
 }
 
 // The bundled JPEGs, and with DOCKBENCH_SHARED_DATA every JPEG and PNG of the
