@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
+#include <utility>
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
@@ -53,6 +55,25 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   const std::string& path = files_[index_++];
   *id = std::filesystem::path(path).filename().string();
   *image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
+  return true;
+}
+
+bool FrameSource::NextPending(io::PendingFrame* frame) {
+  if (video_) {
+    auto decoded = std::make_shared<std::pair<cv::Mat, std::string>>();
+    if (!Next(&frame->name, &decoded->first, &decoded->second)) return false;
+    frame->decode = [decoded](std::string* error) {
+      *error = std::move(decoded->second);
+      return std::move(decoded->first);
+    };
+    return true;
+  }
+  if (index_ >= static_cast<int>(files_.size())) return false;
+  const std::string path = files_[index_++];
+  frame->name = std::filesystem::path(path).filename().string();
+  frame->decode = [path](std::string* error) {
+    return io::ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
+  };
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dockbench/io/frame_reader.h"
 #include "video_plugin.h"
 
 namespace dockbench {
@@ -26,6 +27,9 @@ class FrameSource {
   double fps() const { return video_ ? video_->fps() : 0.0; }
   // False at the end. An unreadable file gives an empty image and *error.
   bool Next(std::string* id, cv::Mat* image, std::string* error);
+  // The same frames for io::DecodeAhead: a file's decode is left to the
+  // frame (any thread may run it); a video's frame is decoded here, in order.
+  bool NextPending(io::PendingFrame* frame);
   // Each image's time from a times file (io/frame_times.h), for image files
   // (the command refuses it with a video): every image the source will read
   // must be in it (InputError naming the first missing).

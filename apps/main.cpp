@@ -16,22 +16,27 @@ namespace {
 // its pages in afresh, and the first frame a few thousand of them (a pool
 // clip: 3,500 faults, a quarter of its 30 frames' time). Kept in a heap
 // that is not trimmed, the next frame reuses them; the main heap's first
-// 24 MB, advised as huge pages, fault in 2 MB at a time (pose on frames puts
-// its reader thread's buffers there too: apps/pose_command.cpp). The peak
-// resident memory is unchanged (docs/benchmarks.md, "Frames through the
-// command line").
+// 60 MB, advised as huge pages, fault in 2 MB at a time (pose on frames puts
+// its reader threads' buffers there too: apps/pose_command.cpp). The peak
+// resident memory grows by a few MB (docs/benchmarks.md, "Frames through
+// the command line").
 void KeepFrameBuffersMapped() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
-  const std::uintptr_t size = 24u << 20, huge = 2u << 20;
-  void* block = std::malloc(size);
-  if (!block) return;
-  const auto at = reinterpret_cast<std::uintptr_t>(block);
-  const std::uintptr_t begin = (at + huge - 1) / huge * huge,
-                       end = (at + size) / huge * huge;
-  // Advice only: a kernel without transparent huge pages ignores it.
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  std::free(block);  // back to the heap's top, untouched: nothing resident yet
+  // Two blocks below the mmap threshold come from the heap one after the
+  // other: 60 MB advised, room for the frames a few decoding threads hold.
+  const std::size_t block_size = 30u << 20;
+  void* const blocks[2] = {std::malloc(block_size), std::malloc(block_size)};
+  const std::uintptr_t huge = 2u << 20;
+  const auto first = reinterpret_cast<std::uintptr_t>(blocks[0]);
+  const auto second = reinterpret_cast<std::uintptr_t>(blocks[1]);
+  if (first && second > first) {
+    const std::uintptr_t begin = (first + huge - 1) / huge * huge,
+                         end = (second + block_size) / huge * huge;
+    // Advice only: a kernel without transparent huge pages ignores it.
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+  for (void* block : blocks) std::free(block);  // back to the heap's top, untouched
 }
 
 }  // namespace

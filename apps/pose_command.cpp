@@ -3,9 +3,11 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core/utility.hpp>
+#include <thread>
 
 #include "commands.h"
 #include "dockbench/io/camera_io.h"
@@ -163,19 +165,21 @@ void RunPoseOnImages(const PoseArgs& a, const CameraModel& camera, const Layout&
   };
   // Written as the run goes: a long clip costs time, not memory.
   std::ofstream output = outputs->StagingStream(a.output_path);
-  // The next frame decoded while this one is posed (destroyed before the
-  // source it reads). That thread has the second core: OpenCV's own
-  // workers, spinning for the short per-frame calls, only took turns with it
-  // (a 30-frame pool clip 4 % faster without them; docs/benchmarks.md).
-  // Its decoded frames come from the main heap, whose freed buffers the next
-  // frame reuses (apps/main.cpp): a heap of its own was trimmed and faulted
+  // The next frames decoded while this one is posed (the reader is
+  // destroyed before the source it reads): a file's on each core (a 1280 x
+  // 960 PNG decodes in 15 ms, six times its pose), a video's in order on one
+  // thread. Those threads have the other cores: OpenCV's own workers,
+  // spinning for the short per-frame calls, only took turns with them (a
+  // 30-frame pool clip 4 % faster without them; docs/benchmarks.md). The
+  // decoded frames come from the main heap, whose freed buffers the next
+  // frame reuses (apps/main.cpp): heaps of their own were trimmed and faulted
   // in again (1,700 of a 30-frame clip's 2,800 page faults).
   cv::setNumThreads(0);
   mallopt(M_ARENA_MAX, 1);
-  const io::FrameReader frames =
-      io::ReadAhead([&](std::string* id, cv::Mat* image, std::string* why) {
-        return source.Next(id, image, why);
-      });
+  const int workers =
+      source.is_video() ? 1 : std::clamp<int>(std::thread::hardware_concurrency(), 1, 8);
+  const io::FrameReader frames = io::DecodeAhead(
+      [&](io::PendingFrame* frame) { return source.NextPending(frame); }, workers, 2);
   // The sequence report's frames in a temporary file: any clip length.
   lights::SequenceLog sequence;
   if (settings.keep_sequence && !sequence.Open(&error))

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <condition_variable>
-#include <deque>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
@@ -30,81 +32,151 @@ FrameReader ImageFileReader(std::vector<std::string> paths) {
 namespace {
 
 struct Frame {
-  bool more = false;
   std::string name, error;
   cv::Mat image;
 };
 
-// One worker reading ahead into a bounded queue.
-class ReadAheadState {
+// Workers that take the next frame's name in turn (under source_mutex_, so
+// that `next` runs on one thread at a time and the frames keep its order),
+// decode it outside any lock, and file it under its number; the caller
+// takes the numbers in order.
+class DecodeAheadState {
  public:
-  ReadAheadState(FrameReader next, int depth) : next_(std::move(next)), depth_(depth) {}
-  ~ReadAheadState() {
+  DecodeAheadState(PendingFrames next, int workers, int depth)
+      : next_(std::move(next)), max_workers_(workers), depth_(depth) {}
+  ~DecodeAheadState() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
     }
     changed_.notify_all();
-    if (worker_.joinable()) worker_.join();
+    for (std::thread& t : threads_) t.join();
   }
 
   bool Next(std::string* name, cv::Mat* image, std::string* error) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!worker_.joinable()) worker_ = std::thread([this] { Run(); });
-    changed_.wait(lock, [this] { return !queue_.empty(); });
-    Frame f = std::move(queue_.front());
-    queue_.pop_front();
-    if (f.more)
-      changed_.notify_all();  // room for the next
-    else
-      queue_.push_front(Frame{});  // the end stays the end
-    *name = std::move(f.name);
-    *image = std::move(f.image);
-    *error = std::move(f.error);
-    return f.more;
+    if (threads_.empty()) threads_.emplace_back([this] { Work(false); });
+    auto ready = [this] { return done_.count(handed_) || handed_ >= end_; };
+    // Waiting for frames already being decoded, frame after frame: decoding
+    // is slower than the caller, so another core decodes too. Where it is
+    // faster (a JPEG beside its pose) one thread does, and the cores left
+    // are the caller's.
+    waits_ = ready() ? 0 : waits_ + (taken_ > handed_);
+    if (waits_ >= 3 && static_cast<int>(threads_.size()) < max_workers_) {
+      threads_.emplace_back([this] { Work(true); });
+      waits_ = 0;
+    }
+    changed_.wait(lock, ready);
+    const auto it = done_.find(handed_);
+    if (it == done_.end()) return false;  // the end stays the end
+    *name = std::move(it->second.name);
+    *image = std::move(it->second.image);
+    *error = std::move(it->second.error);
+    done_.erase(it);
+    ++handed_;
+    changed_.notify_all();  // room for the next
+    return true;
   }
 
  private:
-  void Run() {
+  // A helper decodes only while the caller has no frame ready: where the
+  // caller is the slower (a BMP's pose beside its decode) the first thread
+  // keeps up alone and the helper leaves the cores to the caller.
+  void Work(bool helper) {
     while (true) {
+      if (helper) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(
+            lock, [this] { return stop_ || taken_ >= end_ || !done_.count(handed_); });
+        if (stop_ || taken_ >= end_) return;
+      }
+      std::unique_lock<std::mutex> source(source_mutex_);
+      std::int64_t number = 0;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        // Each thread that joined adds a frame in flight.
+        const auto ahead = depth_ + static_cast<std::int64_t>(threads_.size()) - 1;
+        changed_.wait(
+            lock, [&] { return stop_ || taken_ >= end_ || taken_ < handed_ + ahead; });
+        if (stop_ || taken_ >= end_) return;
+        number = taken_;
+      }
+      PendingFrame pending;
       Frame f;
-      bool last = false;
+      bool more = false, last = false;
       try {
-        f.more = next_(&f.name, &f.image, &f.error);
+        more = next_(&pending);
       } catch (const std::exception& e) {
         // Not this thread's to end the process: the frame says it, the
-        // stream ends.
-        f = Frame{true, "", std::string("read failed: ") + e.what(), cv::Mat()};
-        last = true;
+        // stream ends after it.
+        f.error = std::string("read failed: ") + e.what();
+        more = last = true;
       }
-      std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock,
-                    [this] { return stop_ || static_cast<int>(queue_.size()) < depth_; });
-      if (stop_) return;
-      const bool more = f.more;
-      queue_.push_back(std::move(f));
-      if (last) queue_.push_back(Frame{});
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        taken_ = number + 1;
+        if (!more || last) end_ = more ? number + 1 : number;
+      }
       changed_.notify_all();
-      if (!more || last) return;
+      source.unlock();
+      if (!more) return;
+      if (!last) {
+        f.name = std::move(pending.name);
+        try {
+          if (pending.decode) f.image = pending.decode(&f.error);
+        } catch (const std::exception& e) {
+          f.error = f.name + ": decode failed: " + e.what();
+        }
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_[number] = std::move(f);
+      }
+      changed_.notify_all();
+      if (last) return;
     }
   }
 
-  FrameReader next_;
-  const int depth_;
-  std::mutex mutex_;
+  PendingFrames next_;
+  const int max_workers_;
+  const std::int64_t depth_;
+  int waits_ = 0;            // consecutive frames the caller waited for
+  std::mutex source_mutex_;  // held while `next` runs
+  std::mutex mutex_;         // the counters and done_
   std::condition_variable changed_;
-  std::deque<Frame> queue_;
+  std::int64_t taken_ = 0, handed_ = 0;
+  std::int64_t end_ = std::numeric_limits<std::int64_t>::max();  // frames there are
+  std::map<std::int64_t, Frame> done_;
   bool stop_ = false;
-  std::thread worker_;  // started by the first Next, so a reader never read costs nothing
+  std::vector<std::thread>
+      threads_;  // started by the first Next: a reader never read costs nothing
 };
 
 }  // namespace
 
-FrameReader ReadAhead(FrameReader next, int depth) {
-  auto state = std::make_shared<ReadAheadState>(std::move(next), std::max(depth, 1));
+FrameReader DecodeAhead(PendingFrames next, int workers, int depth) {
+  auto state = std::make_shared<DecodeAheadState>(std::move(next), std::max(workers, 1),
+                                                  std::max(depth, 1));
   return [state](std::string* name, cv::Mat* image, std::string* error) {
     return state->Next(name, image, error);
   };
+}
+
+FrameReader ReadAhead(FrameReader next, int depth) {
+  // One worker, the frame decoded by `next` itself: its decode hands it over.
+  auto source = std::make_shared<FrameReader>(std::move(next));
+  return DecodeAhead(
+      [source](PendingFrame* frame) {
+        auto decoded = std::make_shared<Frame>();
+        if (!(*source)(&decoded->name, &decoded->image, &decoded->error)) return false;
+        frame->name = decoded->name;
+        frame->decode = [decoded](std::string* error) {
+          *error = std::move(decoded->error);
+          return std::move(decoded->image);
+        };
+        return true;
+      },
+      1, depth);
 }
 
 }  // namespace dockbench::io

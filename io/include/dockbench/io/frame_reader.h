@@ -28,4 +28,25 @@ FrameReader ImageFileReader(std::vector<std::string> paths);
 // reads from.
 FrameReader ReadAhead(FrameReader next, int depth = 2);
 
+// A frame named but not yet decoded. `decode` may run on any thread, beside
+// other frames' decodes (it reads its own file only); it returns an empty
+// image and *error ("<file>: <reason>") when the frame cannot be decoded.
+struct PendingFrame {
+  std::string name;
+  std::function<cv::Mat(std::string* error)> decode;
+};
+// False at the end.
+using PendingFrames = std::function<bool(PendingFrame* frame)>;
+
+// Frames named by `next` (called in order, by one thread at a time) and
+// decoded by up to `workers` threads at once, up to `depth` frames ahead of
+// the caller (one more for each thread beyond the first), handed out in
+// `next`'s order. One thread decodes until the caller has waited for three
+// frames in a row; then another joins, up to `workers`, and decodes while
+// the caller has no frame ready: a format whose decoding costs more than
+// the pose (a 1280 x 960 PNG: 15 ms against 2.5) gets the cores, one that
+// costs less (the pool's JPEGs, a BMP) leaves them to the caller. Threads
+// as ReadAhead's.
+FrameReader DecodeAhead(PendingFrames next, int workers, int depth);
+
 }  // namespace dockbench::io
