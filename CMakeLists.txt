@@ -124,6 +124,19 @@ endfunction()
 # The plugins (io/plugin.h) of the build tree, where its programs, tests and
 # Python module find them.
 set(DOCKBENCH_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/dockbench)
+# The plugins' interface, named by the files that define it: a plugin left
+# from another build (an older install, a build tree's stale copy) is
+# refused by name instead of called through a vtable it does not have.
+set(dockbench_plugin_interface ${PROJECT_SOURCE_DIR}/apps/video_plugin.h
+    ${PROJECT_SOURCE_DIR}/io/src/codecs_plugin.cpp ${PROJECT_SOURCE_DIR}/io/include/dockbench/io/plugin.h)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dockbench_plugin_interface})
+set(dockbench_plugin_text "${PROJECT_VERSION}")
+foreach(file ${dockbench_plugin_interface})
+  file(READ ${file} text)
+  string(APPEND dockbench_plugin_text "${text}")
+endforeach()
+string(SHA256 dockbench_plugin_hash "${dockbench_plugin_text}")
+string(SUBSTRING ${dockbench_plugin_hash} 0 16 DOCKBENCH_PLUGIN_ABI)
 add_subdirectory(pose)
 add_subdirectory(io)
 add_subdirectory(peer)

@@ -26,6 +26,7 @@ add_library(dockbench_video MODULE video_plugin.cpp)
 target_link_libraries(dockbench_video PRIVATE opencv_videoio opencv_core dockbench_warnings)
 set_target_properties(dockbench_video PROPERTIES PREFIX "lib" OUTPUT_NAME dockbench_video
   LIBRARY_OUTPUT_DIRECTORY ${DOCKBENCH_PLUGIN_DIR})
+target_compile_definitions(dockbench_video PRIVATE DOCKBENCH_PLUGIN_ABI="${DOCKBENCH_PLUGIN_ABI}")
 add_dependencies(dockbench_cli dockbench_video)
 # The commands parse flags and print; the work is in the libraries, built as
 # configured. -O1 compiles calib_water_command.cpp in 8.2 s against 11.9 s

@@ -44,6 +44,11 @@ class CaptureReader : public VideoReader {
 
 }  // namespace
 
+// Which build's interface this plugin has (io/plugin.h).
+extern "C" __attribute__((visibility("default"))) const char* DockbenchPluginAbi() {
+  return DOCKBENCH_PLUGIN_ABI;
+}
+
 extern "C" VideoReader* DockbenchOpenVideo(const std::string& path, int stride,
                                            std::string* error) {
   // FFmpeg logs its own complaints to stderr, and other back-ends

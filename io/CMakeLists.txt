@@ -39,7 +39,7 @@ endif()
 file(RELATIVE_PATH dockbench_python_to_plugins "/prefix/${dockbench_python_dir}"
   "/prefix/${CMAKE_INSTALL_LIBDIR}/dockbench")
 set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
-  "DOCKBENCH_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";DOCKBENCH_PYTHON_TO_PLUGINS=\"${dockbench_python_to_plugins}\";DOCKBENCH_INSTALLED_PLUGINS=\"${CMAKE_INSTALL_FULL_LIBDIR}/dockbench\"")
+  "DOCKBENCH_PLUGIN_ABI=\"${DOCKBENCH_PLUGIN_ABI}\";DOCKBENCH_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";DOCKBENCH_PYTHON_TO_PLUGINS=\"${dockbench_python_to_plugins}\";DOCKBENCH_INSTALLED_PLUGINS=\"${CMAKE_INSTALL_FULL_LIBDIR}/dockbench\"")
 
 # libdockbench_codecs.so: OpenCV's imgcodecs, loaded by the first image read
 # or written (io/src/codecs_plugin.cpp).
@@ -47,4 +47,5 @@ add_library(dockbench_codecs MODULE src/codecs_plugin.cpp)
 target_link_libraries(dockbench_codecs PRIVATE opencv_imgcodecs opencv_core dockbench_warnings)
 set_target_properties(dockbench_codecs PROPERTIES PREFIX "lib"
   LIBRARY_OUTPUT_DIRECTORY ${DOCKBENCH_PLUGIN_DIR})
+target_compile_definitions(dockbench_codecs PRIVATE DOCKBENCH_PLUGIN_ABI="${DOCKBENCH_PLUGIN_ABI}")
 add_dependencies(dockbench_io dockbench_codecs)

@@ -9,6 +9,8 @@
 
 #define DOCKBENCH_EXPORT extern "C" __attribute__((visibility("default")))
 
+DOCKBENCH_EXPORT const char* DockbenchPluginAbi() { return DOCKBENCH_PLUGIN_ABI; }
+
 DOCKBENCH_EXPORT bool DockbenchDecodeImage(const std::string& path, int flags,
                                            cv::Mat* image, std::string* error) {
   try {

@@ -48,9 +48,21 @@ void* PluginSymbol(const std::string& file_name, const char* symbol, std::string
       looked_in += (looked_in.empty() ? "" : ", ") + folder;
       std::error_code ec;
       if (!fs::is_regular_file(path, ec)) continue;
-      plugin.handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (plugin.handle) break;
-      plugin.why = path.string() + ": " + ::dlerror();
+      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        plugin.why = path.string() + ": " + ::dlerror();
+        continue;
+      }
+      const auto abi =
+          reinterpret_cast<const char* (*)()>(::dlsym(handle, kPluginAbiSymbol));
+      const std::string theirs = abi ? abi() : "none";
+      if (theirs == DOCKBENCH_PLUGIN_ABI) {
+        plugin.handle = handle;
+        break;
+      }
+      // Left loaded: unloading what its libraries set up is not safe.
+      plugin.why = path.string() + ": built for another dockbench (plugin interface " +
+                   theirs + ", this one's " + DOCKBENCH_PLUGIN_ABI + ")";
     }
     if (!plugin.handle && plugin.why.empty())
       plugin.why =
