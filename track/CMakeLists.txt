@@ -4,6 +4,7 @@
 # images.
 add_library(dockbench_track
   src/association.cpp
+  src/deciding.cpp
   src/history.cpp
   src/light_update.cpp
   src/motion.cpp

@@ -213,5 +213,71 @@ TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
   EXPECT_LT(states, truth.size());
 }
 
+// An ambiguous first frame: the station's pose and the same station turned a
+// quarter about its axis (the 4-fold ring's relabeling, the same pixels),
+// the wrong one listed first, the blobs unnamed. The attitude prior (roll
+// near 0) prefers the right one by (90/20)^2 = 20 per frame: the next frame
+// decides, and the track is the right one's. Without the prior nothing can
+// tell them apart: the hypotheses are dropped after max_deciding_s, and an
+// unambiguous frame then starts the track.
+TEST(Tracker, AnAmbiguousStartIsDecidedByTheFramesThatFollowOrDropped) {
+  const CameraModel camera = PoolCamera();
+  const Layout layout = PoolLayout();
+  const std::vector<TruthFrame> truth = track_sim::Approach(30.0, 6.0, 4.0, 0.5);
+  auto ambiguous = [&](std::size_t k, std::mt19937_64& rng) {
+    TrackFrame f = track_sim::Observe(camera, layout, truth[k], 0.5, rng, false);
+    Rigid3d turned = truth[k].CamFromStation();
+    turned.rotation =
+        turned.rotation * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+    f.start_alternatives = {turned, truth[k].CamFromStation()};
+    return f;
+  };
+  {
+    std::mt19937_64 rng = test_random::TestRng();
+    TrackerOptions options;
+    options.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+    Tracker tracker = MakeTracker(options);
+    const TrackStep first = tracker.Step(ambiguous(0, rng));
+    EXPECT_EQ(first.status, TrackStatus::kInitialising);
+    EXPECT_FALSE(first.has_state);
+    EXPECT_NE(first.message.find("deciding between 2 start poses"), std::string::npos)
+        << first.message;
+    const TrackStep second =
+        tracker.Step(track_sim::Observe(camera, layout, truth[1], 0.5, rng, false));
+    ASSERT_EQ(second.status, TrackStatus::kStarted) << second.message;
+    EXPECT_NE(second.message.find("decided between 2 start poses"), std::string::npos)
+        << second.message;
+    for (std::size_t k = 2; k < 30; ++k) {
+      const TrackStep step =
+          tracker.Step(track_sim::Observe(camera, layout, truth[k], 0.5, rng, false));
+      ASSERT_EQ(step.status, TrackStatus::kTracking) << k;
+      const Eigen::Matrix<double, 6, 1> e = PoseError(truth[k], step.state);
+      EXPECT_LT(e.head<3>().norm(), 2.0 * M_PI / 180.0) << k;  // not a quarter turn off
+      EXPECT_LT(e.tail<3>().norm(), 100.0) << k;
+    }
+  }
+  {
+    std::mt19937_64 rng = test_random::TestRng();
+    Tracker tracker = MakeTracker(TrackerOptions{});
+    tracker.Step(ambiguous(0, rng));
+    TrackStep step;
+    std::size_t k = 1;
+    for (; k < truth.size() && truth[k].time_s <= 2.0 + 1e-9; ++k) {
+      step = tracker.Step(track_sim::Observe(camera, layout, truth[k], 0.5, rng, false));
+      ASSERT_EQ(step.status, TrackStatus::kInitialising) << k << ": " << step.message;
+      EXPECT_FALSE(step.has_state);
+    }
+    step = tracker.Step(track_sim::Observe(camera, layout, truth[k], 0.5, rng, false));
+    EXPECT_EQ(step.status, TrackStatus::kInitialising);
+    EXPECT_NE(step.message.find("did not decide between 2 start poses"),
+              std::string::npos)
+        << step.message;
+    TrackFrame unambiguous =
+        track_sim::Observe(camera, layout, truth[k + 1], 0.5, rng, false);
+    unambiguous.start_pose = truth[k + 1].CamFromStation();
+    EXPECT_EQ(tracker.Step(unambiguous).status, TrackStatus::kStarted);
+  }
+}
+
 }  // namespace
 }  // namespace dockbench::track

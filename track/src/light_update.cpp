@@ -105,6 +105,7 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
       // the camera's.
       const Eigen::VectorXd r = residual.head(n_lights);
       out.nis = r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
+      out.joint_nis = residual.dot(llt.solve(residual));
     }
     K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(n, n));
     const Vector12d next = K * (residual + H * delta);

@@ -28,6 +28,9 @@ struct UpdateResult {
   bool ok = false;  // false: a light became unprojectable, or no finite step
   TrackState state;
   double nis = 0.0;  // at the prior
+  // The same with the attitude prior's residual, jointly: a start
+  // hypothesis's cost (deciding.cpp).
+  double joint_nis = 0.0;
   int iterations = 0;
 };
 

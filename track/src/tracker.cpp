@@ -9,6 +9,7 @@
 #include "dockbench/track/history.h"
 #include "light_update.h"
 #include "motion.h"
+#include "start.h"
 
 namespace dockbench::track {
 namespace {
@@ -27,6 +28,17 @@ Matrix6d CamFromStationJacobian(const TrackState& x) {
   return J;
 }
 
+std::string Seconds(double s) {
+  std::ostringstream out;
+  out.precision(6);
+  out << s << " s";
+  return out.str();
+}
+
+}  // namespace
+
+namespace internal {
+
 // The chi-square quantile of probability p (exact for 2 dof), else
 // pose/chi_square.h's at the normal deviate of p, found by bisection.
 double ChiSquareAt(int dof, double p) {
@@ -39,14 +51,30 @@ double ChiSquareAt(int dof, double p) {
   return ChiSquareQuantile(dof, 0.5 * (lo + hi));
 }
 
-std::string Seconds(double s) {
-  std::ostringstream out;
-  out.precision(6);
-  out << s << " s";
-  return out.str();
+StartResult StartAt(const CameraModel& camera, const Layout& layout,
+                    const TrackerOptions& options, const TrackFrame& frame,
+                    const Rigid3d& pose, bool by_ids) {
+  StartResult r;
+  TrackState& prior = r.prior;
+  prior.time_s = frame.time_s;
+  prior.R_station_cam = pose.rotation.transpose();
+  prior.p_station_cam_mm = -prior.R_station_cam * pose.translation;
+  // A loose prior around the start pose: the start frame's lights decide.
+  const double range_mm = pose.translation.norm();
+  Vector12d sigma;
+  sigma << Eigen::Vector3d::Constant(0.1),
+      Eigen::Vector3d::Constant(100.0 + 0.1 * range_mm),
+      Eigen::Vector3d::Constant(kDegToRad * options.start_rate_sigma_deg_s),
+      Eigen::Vector3d::Constant(1000.0 * options.start_speed_sigma_m_s);
+  prior.covariance = sigma.array().square().matrix().asDiagonal();
+  const double gate_sq = ChiSquareAt(2, options.gate_probability);
+  r.association = Associate(camera, layout, prior, frame, by_ids, gate_sq, options);
+  if (!r.association.measurements.empty())
+    r.update = IteratedUpdate(camera, prior, r.association.measurements, options);
+  return r;
 }
 
-}  // namespace
+}  // namespace internal
 
 const char* TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -105,6 +133,9 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("convergence_sigmas: must be in (0, 1]");
   if (restart_after_frames < 1 || restart_after_frames > 1000000)
     return fail("restart_after_frames: must be in [1, 1e6]");
+  if (!in(decide_chi2, 0.0, 1e6)) return fail("decide_chi2: must be > 0 and at most 1e6");
+  if (!in(max_deciding_s, 0.0, 3600.0))
+    return fail("max_deciding_s: must be > 0 and at most 3600 s");
   return true;
 }
 
@@ -156,7 +187,16 @@ TrackStep Tracker::Step(const TrackFrame& frame) {
   const double dt = last_time_s_ ? t - *last_time_s_ : 0.0;
   last_time_s_ = t;
   if (state_) return Continue(frame, dt);
-  if (frame.start_pose) return Start(frame, *frame.start_pose, "");
+  if (frame.start_pose) {
+    const bool was_deciding = !hypotheses_.empty();
+    hypotheses_.clear();
+    return Start(frame, *frame.start_pose,
+                 was_deciding
+                     ? "started at an unambiguous frame; the start hypotheses dropped"
+                     : "");
+  }
+  if (!hypotheses_.empty()) return Decide(frame, dt);
+  if (frame.start_alternatives.size() >= 2) return BeginDeciding(frame);
   step.status = TrackStatus::kInitialising;
   step.message = "no track: waiting for a frame with an unambiguous pose";
   RecordSkipped();
@@ -166,28 +206,14 @@ TrackStep Tracker::Step(const TrackFrame& frame) {
 TrackStep Tracker::Start(const TrackFrame& frame, const Rigid3d& pose,
                          const std::string& why) {
   TrackStep step;
-  TrackState prior;
-  prior.time_s = frame.time_s;
-  prior.R_station_cam = pose.rotation.transpose();
-  prior.p_station_cam_mm = -prior.R_station_cam * pose.translation;
-  // A loose prior around the start pose: the start frame's lights decide.
-  const double range_mm = pose.translation.norm();
-  Vector12d sigma;
-  sigma << Eigen::Vector3d::Constant(0.1),
-      Eigen::Vector3d::Constant(100.0 + 0.1 * range_mm),
-      Eigen::Vector3d::Constant(kDegToRad * options_.start_rate_sigma_deg_s),
-      Eigen::Vector3d::Constant(1000.0 * options_.start_speed_sigma_m_s);
-  prior.covariance = sigma.array().square().matrix().asDiagonal();
-  const double gate_sq = ChiSquareAt(2, options_.gate_probability);
   // The pipeline's ids when it gives them; else the start pose's
   // prediction names the blobs, nearest pairs first.
   bool by_ids = false;
   for (const TrackBlob& b : frame.blobs) by_ids = by_ids || b.light_id >= 0;
-  internal::Association a =
-      internal::Associate(camera_, layout_, prior, frame, by_ids, gate_sq, options_);
-  internal::UpdateResult u;
-  if (!a.measurements.empty())
-    u = internal::IteratedUpdate(camera_, prior, a.measurements, options_);
+  internal::StartResult start =
+      internal::StartAt(camera_, layout_, options_, frame, pose, by_ids);
+  const internal::UpdateResult& u = start.update;
+  internal::Association& a = start.association;
   if (!u.ok) {
     state_.reset();
     step.status = TrackStatus::kInitialising;
@@ -205,12 +231,16 @@ TrackStep Tracker::Start(const TrackFrame& frame, const Rigid3d& pose,
   step.lights = std::move(a.lights);
   step.unassociated_blobs = std::move(a.unassociated_blobs);
   step.iterations = u.iterations;
+  RecordStart(start.prior, u.state);
+  return step;
+}
+
+void Tracker::RecordStart(const TrackState& predicted, const TrackState& updated) {
   TrackRecord record;
   record.starts_segment = true;
-  record.predicted = prior;
-  record.updated = u.state;
+  record.predicted = predicted;
+  record.updated = updated;
   Record(record);
-  return step;
 }
 
 std::vector<PredictedLight> Tracker::PredictLights(double time_s) const {
@@ -247,13 +277,13 @@ bool Tracker::StartPoseDisagrees(const TrackState& predicted,
   }
   const Eigen::LDLT<Matrix6d> ldlt(covariance);
   const double d2 = d.dot(ldlt.solve(d));
-  return !(d2 <= ChiSquareAt(6, options_.gate_probability));
+  return !(d2 <= internal::ChiSquareAt(6, options_.gate_probability));
 }
 
 TrackStep Tracker::Continue(const TrackFrame& frame, double dt) {
   const internal::Prediction prediction = internal::Predict(*state_, dt, options_);
   TrackStep step;
-  const double gate_sq = ChiSquareAt(2, options_.gate_probability);
+  const double gate_sq = internal::ChiSquareAt(2, options_.gate_probability);
   internal::Association a = internal::Associate(camera_, layout_, prediction.state, frame,
                                                 frame.ids_given, gate_sq, options_);
   // A diverged track explains few of the frame's blobs, and the per-frame

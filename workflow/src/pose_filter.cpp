@@ -116,8 +116,19 @@ track::TrackStep PoseFilter::Step(const lights::FrameResult& frame,
     f.start_pose = m.best.cam_from_station;
     if (m.estimate.covariance.valid)
       f.start_covariance = m.estimate.covariance.covariance;
-  } else if (!image.empty()) {
-    LookAtThePrediction(frame, image, f.time_s, &f.blobs);
+  } else {
+    // Ambiguous, or undecided (alternatives too far apart for one frame to
+    // steer by): with no track, each pose a start hypothesis for the frames
+    // after it to decide between.
+    const lights::MatchResult& m = frame.match;
+    if ((m.status == lights::MatchStatus::kAmbiguous ||
+         m.status == lights::MatchStatus::kUndecided) &&
+        !m.alternatives.empty()) {
+      f.start_alternatives.push_back(m.best.cam_from_station);
+      for (const lights::LightAssignment& a : m.alternatives)
+        f.start_alternatives.push_back(a.cam_from_station);
+    }
+    if (!image.empty()) LookAtThePrediction(frame, image, f.time_s, &f.blobs);
   }
   return tracker_.Step(f);
 }
@@ -184,6 +195,12 @@ std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& fra
       f.start_pose = record.candidates[0].cam_from_station;
       if (record.covariance && record.covariance->valid)
         f.start_covariance = record.covariance->covariance;
+    } else {
+      // The candidates as good as the best (within the same chi-square):
+      // start hypotheses.
+      for (const auto& c : record.candidates)
+        if (2.0 * (c.cost - best) / s2 < kAmbiguityChi2)
+          f.start_alternatives.push_back(c.cam_from_station);
     }
   }
   return tracker_.Step(f);

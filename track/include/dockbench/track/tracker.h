@@ -79,6 +79,13 @@ struct TrackerOptions {
   // (6-dof Mahalanobis beyond the gate_probability quantile), in this many
   // consecutive frames, restarts from that pose.
   int restart_after_frames = 3;
+  // An ambiguous frame with no track yet starts one hypothesis per start
+  // pose; the frames that follow decide between them when one explains
+  // them better than every other by decide_chi2 (the summed Mahalanobis
+  // distances, each unexplained blob and unseen light counted at the gate),
+  // within max_deciding_s, else the hypotheses are dropped.
+  double decide_chi2 = 13.8;
+  double max_deciding_s = 2.0;
 
   // Every field finite and in range; *error names the field.
   bool Validate(std::string* error) const;
@@ -105,10 +112,14 @@ struct TrackFrame {
   // of a diverged track adds to the prediction's; without it the
   // prediction's alone, which is stricter.
   std::optional<Matrix6d> start_covariance;
+  // An ambiguous frame's poses, best first (no start_pose then): with no
+  // track, each starts a hypothesis for the next frames to decide.
+  std::vector<Rigid3d> start_alternatives;
 };
 
 enum class TrackStatus {
-  kInitialising,  // no track yet, and this frame cannot start one
+  kInitialising,  // no track yet, and this frame cannot start one (or the
+                  // frames are deciding between start hypotheses)
   kStarted,       // the track started (or restarted) at this frame
   kTracking,      // updated by at least one light
   kCoasting,      // predicted only: no light passed (within max_coast_s)
@@ -205,10 +216,15 @@ class Tracker {
   Tracker(CameraModel camera, Layout layout, TrackerOptions options)
       : camera_(std::move(camera)), layout_(std::move(layout)), options_(options) {}
   TrackStep Start(const TrackFrame& frame, const Rigid3d& pose, const std::string& why);
+  // Ambiguous starts (deciding.cpp).
+  TrackStep BeginDeciding(const TrackFrame& frame);
+  TrackStep Decide(const TrackFrame& frame, double dt_s);
   TrackStep Continue(const TrackFrame& frame, double dt_s);
   bool StartPoseDisagrees(const TrackState& predicted, const TrackFrame& frame) const;
   void Record(const TrackRecord& record);
-  void RecordSkipped();  // a frame without a state
+  void RecordStart(const TrackState& predicted,
+                   const TrackState& updated);  // a segment's first
+  void RecordSkipped();                         // a frame without a state
 
   CameraModel camera_;
   Layout layout_;
@@ -217,6 +233,16 @@ class Tracker {
   std::optional<double> last_time_s_;
   double last_update_s_ = 0.0;
   int disagreeing_frames_ = 0;
+  // The start hypotheses being decided between: each one's state, and the
+  // cost of the frames so far (deciding.cpp).
+  struct Hypothesis {
+    TrackState state;
+    double cost = 0.0;
+    double last_update_s = 0.0;
+  };
+  std::vector<Hypothesis> hypotheses_;
+  double deciding_since_s_ = 0.0;
+  int deciding_frames_ = 0;
   bool keep_history_ = false;
   std::vector<TrackRecord> history_;
   TrackHistory* history_file_ = nullptr;
