@@ -277,6 +277,21 @@ TEST(Tracker, AnAmbiguousStartIsDecidedByTheFramesThatFollowOrDropped) {
     unambiguous.start_pose = truth[k + 1].CamFromStation();
     EXPECT_EQ(tracker.Step(unambiguous).status, TrackStatus::kStarted);
   }
+  {
+    // Labelled pixels keep their ids: the turned pose's start is pulled onto
+    // the lights the ids name, the right one's state, and the track starts
+    // within a few frames on the right pose.
+    std::mt19937_64 rng = test_random::TestRng();
+    Tracker tracker = MakeTracker(TrackerOptions{});
+    TrackFrame labelled = track_sim::Observe(camera, layout, truth[0], 0.5, rng, true);
+    labelled.start_alternatives = ambiguous(0, rng).start_alternatives;
+    TrackStep step = tracker.Step(labelled);
+    std::size_t k = 0;
+    while (step.status == TrackStatus::kInitialising && ++k < 10)
+      step = tracker.Step(track_sim::Observe(camera, layout, truth[k], 0.5, rng, true));
+    ASSERT_EQ(step.status, TrackStatus::kStarted) << step.message;
+    EXPECT_LT(PoseError(truth[k], step.state).head<3>().norm(), 5.0 * M_PI / 180.0);
+  }
 }
 
 }  // namespace

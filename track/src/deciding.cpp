@@ -33,8 +33,11 @@ bool SamePose(const TrackState& a, const TrackState& b) {
 }  // namespace
 
 TrackStep Tracker::BeginDeciding(const TrackFrame& frame) {
-  TrackFrame unnamed = frame;  // each hypothesis's prediction names the blobs
-  for (TrackBlob& b : unnamed.blobs) b.light_id = -1;
+  // A labelled frame keeps its ids (its ambiguity is the pose's); else each
+  // hypothesis's prediction names the blobs, not the best one's assignment.
+  TrackFrame unnamed = frame;
+  if (!frame.ids_given)
+    for (TrackBlob& b : unnamed.blobs) b.light_id = -1;
   hypotheses_.clear();
   for (const Rigid3d& pose : frame.start_alternatives) {
     internal::StartResult start =
