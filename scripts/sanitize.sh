@@ -23,6 +23,13 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # here in PoseFrames.* and the other CLI pose tests); and two long ones (the
 # output-safety run of every command: its file handling runs here in the
 # other OutputSafetyTest and OutputSetTest tests; calibration on many views:
-# the same code runs here in the other CalibAir tests).
+# the same code runs here in the other CalibAir tests); and, 10-13 s each
+# here, the CLI's study overrides (their tables run here in
+# StudyOverrideTables.*, GroundStudyOverrides.*, LayoutCheckOverrides.*),
+# the robustness table's determinism (its frames' scoring runs here in
+# Robustness.AnAmbiguousOrTurnedPoseIsNotCorrect, the command in the output
+# safety tests)
+# and the rendered approach through the frame poser (the filter runs here in
+# Tracker.* and the other PoseFilter tests).
 ctest --test-dir build-san --output-on-failure -j2 -L quick \
-  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput|CalibAirRealData\.CharucoCam1AndCam2|CliTest\.EveryImageModeOptionChangesTheOutput|OutputSafetyTest\.ARunAddsItsOutputsAndChangesNothingElse|CalibAir\.ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing)$'
+  -E '^(GroundStudy\.StatisticsFollowTheNoise|GroundStudy\.ReportIsByteIdenticalForAnyThreadCount|Robustness\.StudyRunsAndUndeformedFramesAreCorrect|Detect\.CentroidsAreSubPixelAndTheirSigmaIsRealistic|CliTest\.CalibWaterModelsAndPoseThroughThePort|Match\.AStatedLayoutErrorAdmitsTheRightAssignment|CliTest\.LayoutFitFromRenderedFramesAndBadInput|CalibAirRealData\.CharucoCam1AndCam2|CliTest\.EveryImageModeOptionChangesTheOutput|OutputSafetyTest\.ARunAddsItsOutputsAndChangesNothingElse|CalibAir\.ManyViewsKeepTheSigmasAndSayWhyTheMapIsMissing|CliTest\.TheStudyAndTheLayoutCheckTakeTheOverridesPythonDoes|CliTest\.RobustnessTableIsDeterministic|PoseFilter\.RenderedApproachThroughTheFramePoser)$'
