@@ -2,9 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
-#include <memory>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_* only: decoding is the codecs plugin's
-#include <utility>
 
 #include "commands.h"
 #include "dockbench/calib/detect.h"
@@ -40,32 +38,25 @@ FrameSource::FrameSource(const std::string& image_path, const std::string& image
 
 bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
   error->clear();
-  if (video_) {
-    io::QuietStderr quiet;  // FFmpeg's and GStreamer's own messages
-    if (!video_->Next(image)) return false;
-    *id = name_ + ":" + std::to_string(index_ * stride_);
-    ++index_;
-    if (const double t = video_->time_s(); std::isfinite(t)) {
-      std::lock_guard<std::mutex> lock(video_times_mutex_);
-      video_times_[*id] = t;
-    }
-    return true;
-  }
-  if (index_ >= static_cast<int>(files_.size())) return false;
-  const std::string& path = files_[index_++];
-  *id = std::filesystem::path(path).filename().string();
-  *image = io::ReadImageFile(path, cv::IMREAD_UNCHANGED, error);
+  io::PendingFrame frame;
+  if (!NextPending(&frame)) return false;
+  *id = std::move(frame.name);
+  *image = frame.decode(error);
   return true;
 }
 
 bool FrameSource::NextPending(io::PendingFrame* frame) {
   if (video_) {
-    auto decoded = std::make_shared<std::pair<cv::Mat, std::string>>();
-    if (!Next(&frame->name, &decoded->first, &decoded->second)) return false;
-    frame->decode = [decoded](std::string* error) {
-      *error = std::move(decoded->second);
-      return std::move(decoded->first);
-    };
+    io::QuietStderr quiet;  // FFmpeg's and GStreamer's own messages
+    cv::Mat image;
+    if (!video_->Next(&image)) return false;
+    const std::string id = name_ + ":" + std::to_string(index_ * stride_);
+    ++index_;
+    if (const double t = video_->time_s(); std::isfinite(t)) {
+      std::lock_guard<std::mutex> lock(video_times_mutex_);
+      video_times_[id] = t;
+    }
+    *frame = io::DecodedFrame(id, std::move(image), "");
     return true;
   }
   if (index_ >= static_cast<int>(files_.size())) return false;

@@ -162,18 +162,25 @@ FrameReader DecodeAhead(PendingFrames next, int workers, int depth) {
   };
 }
 
+PendingFrame DecodedFrame(std::string name, cv::Mat image, std::string error) {
+  auto decoded = std::make_shared<Frame>(Frame{"", std::move(error), std::move(image)});
+  PendingFrame frame;
+  frame.name = std::move(name);
+  frame.decode = [decoded](std::string* why) {
+    *why = std::move(decoded->error);
+    return std::move(decoded->image);
+  };
+  return frame;
+}
+
 FrameReader ReadAhead(FrameReader next, int depth) {
-  // One worker, the frame decoded by `next` itself: its decode hands it over.
+  // One worker, the frame decoded by `next` itself.
   auto source = std::make_shared<FrameReader>(std::move(next));
   return DecodeAhead(
       [source](PendingFrame* frame) {
-        auto decoded = std::make_shared<Frame>();
-        if (!(*source)(&decoded->name, &decoded->image, &decoded->error)) return false;
-        frame->name = decoded->name;
-        frame->decode = [decoded](std::string* error) {
-          *error = std::move(decoded->error);
-          return std::move(decoded->image);
-        };
+        Frame f;
+        if (!(*source)(&f.name, &f.image, &f.error)) return false;
+        *frame = DecodedFrame(std::move(f.name), std::move(f.image), std::move(f.error));
         return true;
       },
       1, depth);

@@ -37,6 +37,9 @@ struct PendingFrame {
 };
 // False at the end.
 using PendingFrames = std::function<bool(PendingFrame* frame)>;
+// A frame decoded already (a video's, read in order): its decode hands the
+// image and error over, once.
+PendingFrame DecodedFrame(std::string name, cv::Mat image, std::string error);
 
 // Frames named by `next` (called in order, by one thread at a time) and
 // decoded by up to `workers` threads at once, up to `depth` frames ahead of
