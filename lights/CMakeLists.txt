@@ -3,6 +3,7 @@
 # sequence report. What runs on a vehicle.
 add_library(dockbench_lights
   src/blob_photometry.cpp
+  src/components.cpp
   src/core_centre.cpp
   src/conic.cpp
   src/detect.cpp

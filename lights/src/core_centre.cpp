@@ -54,8 +54,11 @@ cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
   return candidates;
 }
 
-// The connected part of core nearest the centroid (region pixels).
-cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid) {
+// The connected part of core nearest the centroid (region pixels), and its
+// bounding box.
+cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid, cv::Rect* box) {
+  // Without stats: connectedComponentsWithStats cost this function five
+  // times as much, and the box is one more pass here.
   cv::Mat parts;
   if (cv::connectedComponents(core, parts, 8, CV_32S) < 2) return cv::Mat();
   int chosen = 0;
@@ -71,7 +74,21 @@ cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid) {
       }
     }
   }
-  return parts == chosen;
+  cv::Mat chosen_part(parts.size(), CV_8U);
+  int r0 = parts.rows, r1 = -1, c0 = parts.cols, c1 = -1;
+  for (int r = 0; r < parts.rows; ++r) {
+    const int* part = parts.ptr<int>(r);
+    auto* out = chosen_part.ptr<std::uint8_t>(r);
+    for (int c = 0; c < parts.cols; ++c) {
+      const bool in = part[c] == chosen;
+      out[c] = in ? 255 : 0;
+      if (!in) continue;
+      r0 = std::min(r0, r), r1 = std::max(r1, r);
+      c0 = std::min(c0, c), c1 = std::max(c1, c);
+    }
+  }
+  *box = cv::Rect(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
+  return chosen_part;
 }
 
 }  // namespace
@@ -95,8 +112,19 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   const cv::Mat bright = value > level;
   cv::Mat core = bright & candidates;
   const Eigen::Vector2d origin(region.x, region.y);
-  const cv::Mat part = NearestPart(core, centroid - origin);
-  if (part.empty()) return out;
+  cv::Rect part_box;
+  const cv::Mat whole_part = NearestPart(core, centroid - origin, &part_box);
+  if (whole_part.empty()) return out;
+  // Everything below reads the part and what touches it (two pixels out, the
+  // dilations'), so it runs on the part's box grown by two, clipped to the
+  // region: a core is often a fraction of its halo's blob (an 80 px blob
+  // near the camera), and the results are the region's exactly (outside the
+  // window every pixel is off the part; a side clipped is the image's edge
+  // as the region's is).
+  const cv::Rect window =
+      cv::Rect(part_box.x - 2, part_box.y - 2, part_box.width + 4, part_box.height + 4) &
+      cv::Rect(0, 0, region.width, region.height);
+  const cv::Mat part = whole_part(window);
   cv::Mat distance;
   cv::distanceTransform(part, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double inscribed = 0.0;
@@ -106,7 +134,7 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::Mat grown, eroded;
   cv::dilate(part, grown, cv::Mat());
   cv::erode(part, eroded, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
-  const cv::Mat touching = grown & bright & ~candidates;
+  const cv::Mat touching = grown & bright(window) & ~candidates(window);
   if (cv::countNonZero(touching) > 0) {
     // The part's outline pixels next to the structure, over all of them.
     cv::Mat near_structure;
@@ -120,18 +148,21 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   // From the part's own centroid: a lobe pulls it off the core's centre,
   // and the window walks back; a core drawn out along the motion (a flat
   // ridge of deepest points) keeps its middle.
+  // In region pixels: the window's offset added to the integer sums keeps
+  // them exact.
   const cv::Moments moments = cv::moments(part, true);
-  Eigen::Vector2d centre(moments.m10 / moments.m00, moments.m01 / moments.m00);
+  Eigen::Vector2d centre((moments.m10 + window.x * moments.m00) / moments.m00,
+                         (moments.m01 + window.y * moments.m00) / moments.m00);
   for (int iteration = 0; iteration < 30; ++iteration) {
     double w_sum = 0.0, wu = 0.0, wv = 0.0;
-    const int r0 = std::max(0, static_cast<int>(std::floor(centre.y() - radius)));
-    const int r1 =
-        std::min(part.rows - 1, static_cast<int>(std::ceil(centre.y() + radius)));
-    const int c0 = std::max(0, static_cast<int>(std::floor(centre.x() - radius)));
-    const int c1 =
-        std::min(part.cols - 1, static_cast<int>(std::ceil(centre.x() + radius)));
+    const int r0 = std::max(window.y, static_cast<int>(std::floor(centre.y() - radius)));
+    const int r1 = std::min(window.y + window.height - 1,
+                            static_cast<int>(std::ceil(centre.y() + radius)));
+    const int c0 = std::max(window.x, static_cast<int>(std::floor(centre.x() - radius)));
+    const int c1 = std::min(window.x + window.width - 1,
+                            static_cast<int>(std::ceil(centre.x() + radius)));
     for (int r = r0; r <= r1; ++r) {
-      const auto* in = part.ptr<std::uint8_t>(r);
+      const auto* in = whole_part.ptr<std::uint8_t>(r);
       const double* v = value.ptr<double>(r);
       const double dv = r - centre.y();
       for (int c = c0; c <= c1; ++c) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "blob_photometry.h"
+#include "components.h"
 #include "mask_rows.h"
 
 namespace dockbench::lights {
@@ -298,8 +299,7 @@ void ScanBand(const BandScan& x, std::pair<int, int> rows, DetectorWorkspace* ws
                         cv::Rect(0, 0, mask.cols, mask.rows);
   const cv::Point offset = x.roi.tl() + crop.tl();
   cv::Mat labels, stats, centroids;
-  const int n =
-      cv::connectedComponentsWithStats(mask(crop), labels, stats, centroids, 8, CV_32S);
+  const int n = internal::LabelComponents(mask(crop), &labels, &stats, &centroids);
   internal::BandCrop band;
   band.rect = crop;
   band.channel = x.channel(crop);

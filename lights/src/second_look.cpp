@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "blob_photometry.h"
+#include "components.h"
 
 namespace dockbench::lights {
 
@@ -54,8 +55,7 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
                    cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, 3)));
 
   cv::Mat labels, stats, centroids;
-  const int n =
-      cv::connectedComponentsWithStats(core, labels, stats, centroids, 8, CV_32S);
+  const int n = internal::LabelComponents(core, &labels, &stats, &centroids);
   const Eigen::Vector2d centre = p - Eigen::Vector2d(window.x, window.y);
   // The largest core within the radius: the combing's stray rows and the
   // glints beside a light are smaller than its core.
