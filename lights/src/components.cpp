@@ -15,15 +15,22 @@ int LabelComponents(const cv::Mat& mask, cv::Mat* labels, cv::Mat* stats,
     std::uint64_t sum_c = 0, sum_r = 0;
   };
   std::vector<Extent> extent(n, Extent{mask.cols, mask.rows, -1, -1});
+  // By runs of one label along a row: a light's pixels are a few dozen
+  // runs, not thousands of pixels.
   for (int r = 0; r < labels->rows; ++r) {
     const int* label = labels->ptr<int>(r);
-    for (int c = 0; c < labels->cols; ++c) {
-      if (!label[c]) continue;
-      Extent& e = extent[label[c]];
-      e.c0 = std::min(e.c0, c), e.c1 = std::max(e.c1, c);
+    for (int c = 0; c < labels->cols;) {
+      const int k = label[c];
+      const int first = c;
+      while (c < labels->cols && label[c] == k) ++c;
+      if (!k) continue;
+      const int last = c - 1, length = c - first;
+      Extent& e = extent[k];
+      e.c0 = std::min(e.c0, first), e.c1 = std::max(e.c1, last);
       e.r0 = std::min(e.r0, r), e.r1 = std::max(e.r1, r);
-      ++e.area;
-      e.sum_c += c, e.sum_r += r;
+      e.area += length;
+      e.sum_c += static_cast<std::uint64_t>(first + last) * length / 2;
+      e.sum_r += static_cast<std::uint64_t>(r) * length;
     }
   }
   stats->create(n, cv::CC_STAT_MAX, CV_32S);
