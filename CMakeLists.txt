@@ -73,13 +73,15 @@ endif()
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
-# Each library links the OpenCV modules its sources use, and only those:
-# videoio (with its ffmpeg/GStreamer tree) only in the video plugin that a run
-# with --video loads (apps/video_plugin.h), so the command line, a
-# program or binding that links the libraries does not load it.
+# Each library links the OpenCV modules its sources use, and only those
+# (videoio: the tests that write a video to read back). --video's plugin
+# (apps/video_plugin.h) reads with FFmpeg's libraries, which a run without
+# --video does not load.
 set(DOCKBENCH_OPENCV_COMPONENTS core imgproc calib3d features2d imgcodecs aruco)
 find_package(OpenCV 4 REQUIRED COMPONENTS ${DOCKBENCH_OPENCV_COMPONENTS} videoio)
 find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 # The footage's JPEGs and dockbench's PNGs are read and written with these
 # directly (io/src/image_codecs.h); imgcodecs, in a plugin, has the rest.
 find_package(Threads REQUIRED)

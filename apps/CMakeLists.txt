@@ -20,10 +20,9 @@ target_link_libraries(dockbench_cli
 dockbench_precompile(dockbench_cli <CLI/CLI.hpp>)
 
 # --video's reader, loaded only by a run with --video (apps/video_plugin.h):
-# OpenCV's videoio and its FFmpeg and GStreamer trees stay out of every
-# other run's start-up.
+# FFmpeg's libraries stay out of every other run's start-up.
 add_library(dockbench_video MODULE video_plugin.cpp)
-target_link_libraries(dockbench_video PRIVATE opencv_videoio opencv_core dockbench_warnings)
+target_link_libraries(dockbench_video PRIVATE PkgConfig::FFMPEG opencv_core dockbench_warnings)
 set_target_properties(dockbench_video PROPERTIES PREFIX "lib" OUTPUT_NAME dockbench_video
   LIBRARY_OUTPUT_DIRECTORY ${DOCKBENCH_PLUGIN_DIR})
 target_compile_definitions(dockbench_video PRIVATE DOCKBENCH_PLUGIN_ABI="${DOCKBENCH_PLUGIN_ABI}")

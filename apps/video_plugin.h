@@ -1,8 +1,9 @@
 // The reader of --video, built as a plugin (libdockbench_video.so) that only
-// a run with --video loads. OpenCV's videoio links FFmpeg and GStreamer,
-// about a hundred shared libraries whose loading and relocation were most of
-// the start-up of every other run (`dockbench --version`, `pose --pixels`,
-// image folders): docs/benchmarks.md, "Start-up".
+// a run with --video loads. It reads with FFmpeg's libraries, over a
+// hundred shared libraries with theirs, whose loading and relocation were
+// most of the start-up of every other run when OpenCV's videoio was linked
+// (`dockbench --version`, `pose --pixels`, image folders):
+// docs/benchmarks.md, "Start-up".
 #pragma once
 
 #include <memory>
@@ -31,7 +32,7 @@ class VideoReader {
 
 // The plugin's one entry point (C linkage and exported, so dlsym finds it
 // by this name): the video opened with FFmpeg, or nullptr and *error
-// "<file>: <reason>". The plugin links videoio alone: the caller silences
+// "<file>: <reason>". The plugin links FFmpeg alone: the caller silences
 // the decoders' own messages (io::QuietStderr) and checks the frame size.
 extern "C" __attribute__((visibility("default"))) VideoReader* DockbenchOpenVideo(
     const std::string& path, int stride, std::string* error);

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libceres-dev libeigen3-dev libopencv-dev libopencv-contrib-dev libjpeg62-turbo-dev libpng-dev
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev gnuplot-nox
   clang libclang-rt-14-dev lld clang-format

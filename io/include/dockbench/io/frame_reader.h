@@ -1,5 +1,5 @@
 // A source of camera frames, one at a time: image files, a video (the
-// command line's, which alone links OpenCV's videoio), or a program's own.
+// command line's, whose plugin alone reads video), or a program's own.
 // The calibration views (calib/view_set.h) and pose-from-frames
 // (workflow/pose_frames.h) both read through it.
 #pragma once

@@ -2,8 +2,8 @@
 // needs them, so that what they link stays out of every other run's
 // start-up (docs/benchmarks.md, "Start-up"): the image codecs
 // (libdockbench_codecs.so, OpenCV's imgcodecs, which brings GDAL and its
-// tree) and the video reader (libdockbench_video.so, videoio with FFmpeg
-// and GStreamer).
+// tree) and the video reader (libdockbench_video.so, FFmpeg's
+// libraries).
 #pragma once
 
 #include <string>
