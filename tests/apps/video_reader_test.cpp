@@ -3,7 +3,10 @@
 // for bit: videos of three codecs videoio writes, odd sizes, a stride.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -72,6 +75,30 @@ TEST_F(CliTest, VideoFramesTimesAndCountsAreVideoiosBitForBit) {
       EXPECT_EQ(frames, (30 + stride - 1) / stride);
     }
   }
+}
+
+// A damaged stretch of a file (here a tenth of it zeroed, several frames'
+// packets) costs the frames it held, not the rest of the video.
+TEST_F(CliTest, ADamagedVideoGivesTheFramesThatDecode) {
+  const std::string path = (dir / "damaged.avi").string();
+  WriteVideo(path, {"damaged.avi", "MJPG", 320, 240, 10.0}, 40);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 10000u);
+  std::fill(bytes.begin() + bytes.size() * 4 / 10, bytes.begin() + bytes.size() / 2,
+            '\0');
+  std::ofstream(path, std::ios::binary) << bytes;
+  std::string error;
+  const std::unique_ptr<VideoReader> video = OpenVideo(path, 1, &error);
+  ASSERT_TRUE(video) << error;
+  int frames = 0;
+  for (cv::Mat frame; video->Next(&frame); ++frames)
+    ASSERT_EQ(frame.size(), cv::Size(320, 240));
+  EXPECT_GE(frames, 30);
+  EXPECT_LT(frames, 40);
 }
 
 TEST_F(CliTest, AFileThatIsNoVideoIsRefusedByName) {
