@@ -18,9 +18,9 @@
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/lights/sequence_report.h"
 #include "dockbench/pose/layout.h"
+#include "dockbench/workflow/pixel_run.h"
 #include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_frames.h"
-#include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
 #include "dockbench/workflow/pose_run.h"
 #include "frame_source.h"
@@ -36,21 +36,6 @@ void NoteReplacedFrameNames(std::ostream* err) {
   *err << "dockbench: note: a frame name is not UTF-8: the JSON output writes its "
           "invalid bytes as U+FFFD\n";
 }
-
-// One frame's JSON line, noting the first replaced name.
-struct JsonLine {
-  std::ostream* err;
-  bool noted = false;
-  std::string operator()(const nlohmann::json& j) {
-    bool replaced = false;
-    std::string text = io::JsonText(j, -1, &replaced);
-    if (replaced && !noted) {
-      noted = true;
-      NoteReplacedFrameNames(err);
-    }
-    return text;
-  }
-};
 
 // The command line's own part of a run: the sources (one of them becomes
 // the request's), the outputs and how they are printed. The job's options
@@ -258,50 +243,27 @@ void RunPose(PoseArgs& a, CommandContext* context) {
     RunPoseOnImages(a, *camera, *layout, format, &outputs, context);
     return;
   }
-  const workflow::PixelPoseOptions pixel_options =
-      workflow::PixelPoseOptionsOf(request.options);
-  if (!workflow::CheckPixelPoseOptions(pixel_options, &error)) throw InputError(error);
+  auto poser =
+      workflow::PixelPoser::Create(*camera, *layout, request.options, a.pixels_path,
+                                   a.request.layout_path, false, &error);
+  if (!poser) throw InputError(error);
+  if (poser->filter()) KeepHistoryForSmoothing(a, poser->filter());
   // Frame by frame, read, posed and written: a log of millions of frames
   // costs time, not memory (docs/benchmarks.md, "Memory").
   const auto stream = io::ObservationStream::Open(a.pixels_path, &error);
   if (!stream) throw InputError(error);
-  std::optional<workflow::PoseFilter> filter;
-  if (request.options.filter) {
-    filter =
-        workflow::PoseFilter::Create(*camera, *layout, request.options, 1, &error, 0.0,
-                                     /*frames_have_times=*/true);
-    if (!filter) throw InputError(error);
-    KeepHistoryForSmoothing(a, &*filter);
-  }
   std::ofstream out = outputs.StagingStream(a.output_path);
-  if (format == "csv") {
-    const std::string header = io::PoseCsvHeader();
-    out << (filter
-                ? header.substr(0, header.size() - 1) + workflow::FilterCsvHeader() + "\n"
-                : header);
-  }
-  JsonLine json_line{context->err};
-  io::FrameObservation frame;
-  while (stream->Next(&frame, &error)) {
-    const auto record =
-        workflow::PosePixelFrame(*camera, *layout, frame, pixel_options, a.pixels_path,
-                                 a.request.layout_path, &error);
-    if (!record) throw InputError(error);
-    std::optional<track::TrackStep> step;
-    if (filter && !(step = filter->Step(frame, *record, &error)))
-      throw InputError(a.pixels_path + ": " + error);
-    if (format == "csv") {
-      out << io::PoseCsvRow(*record) << (step ? workflow::FilterCsvColumns(*step) : "");
-    } else {
-      nlohmann::json j = io::PoseRecordJson(*record, a.all_candidates);
-      if (step) j["filter"] = workflow::FilterJson(*step);
-      out << json_line(j);
-    }
-    out << "\n";
-  }
-  if (!error.empty()) throw InputError(error);
+  workflow::PixelStreamSettings settings;
+  settings.format = format == "csv" ? workflow::PoseOutputFormat::kCsv
+                                    : workflow::PoseOutputFormat::kJson;
+  settings.all_candidates = a.all_candidates;
+  const auto run = workflow::PosePixelStream(
+      *poser, [&](io::FrameObservation* f, std::string* e) { return stream->Next(f, e); },
+      settings, [&](const std::string& text) { out << text; }, &error);
+  if (!run) throw InputError(error);
+  if (run->replaced_invalid_utf8) NoteReplacedFrameNames(context->err);
   CommandOutputs::CloseStream(&out, a.output_path);
-  if (filter) StageSmoothed(a, *filter, &outputs);
+  if (poser->filter()) StageSmoothed(a, *poser->filter(), &outputs);
   outputs.Commit();
 }
 

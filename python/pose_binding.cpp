@@ -15,8 +15,8 @@
 #include "dockbench/io/pose_writer.h"
 #include "dockbench/pose/euler.h"
 #include "dockbench/workflow/calib_request.h"
+#include "dockbench/workflow/pixel_run.h"
 #include "dockbench/workflow/pose_filter.h"
-#include "dockbench/workflow/pose_pixels.h"
 #include "dockbench/workflow/pose_request.h"
 #include "option_keywords.h"
 
@@ -104,36 +104,31 @@ workflow::PoseOptions PixelOptionsOf(const py::kwargs& kwargs, const char* funct
   return options;
 }
 
-// The frames posed, and with filter=True filtered in order (pose_filter.h),
-// as `dockbench pose --pixels [--filter]` does.
+// The frames posed, and with filter=True filtered in order (pixel_run.h), as
+// `dockbench pose --pixels [--filter]` does.
 std::vector<PoseResult> PoseFrames(const CameraModel& camera, const Layout& layout,
                                    const std::vector<io::FrameObservation>& frames,
                                    const workflow::PoseOptions& options) {
-  const workflow::PixelPoseOptions o = workflow::PixelPoseOptionsOf(options);
   std::string error;
-  std::optional<workflow::PoseFilter> filter;
-  if (options.filter) {
-    filter =
-        workflow::PoseFilter::Create(camera, layout, options, 1, &error, 0.0,
-                                     /*frames_have_times=*/true, /*by_keyword=*/true);
-    if (!filter) Fail(error);
-  }
-  std::optional<std::vector<io::PoseRecord>> records;
-  std::vector<std::string> filtered;
+  auto poser =
+      workflow::PixelPoser::Create(camera, layout, options, "pixels", "the layout",
+                                   /*by_keyword=*/true, &error);
+  if (!poser) Fail(error);
+  std::vector<workflow::PixelFrameResult> results;
   {
     py::gil_scoped_release release;  // the C++ loop touches no Python object
-    records = workflow::PosePixelFrames(camera, layout, frames, o, "pixels", "the layout",
-                                        &error);
-    if (records && filter)
-      for (std::size_t f = 0; f < frames.size() && error.empty(); ++f)
-        if (const auto step = filter->Step(frames[f], (*records)[f], &error))
-          filtered.push_back(io::JsonText(workflow::FilterJson(*step)));
+    for (const io::FrameObservation& frame : frames) {
+      auto result = poser->Process(frame, &error);
+      if (!result) break;
+      results.push_back(std::move(*result));
+    }
   }
-  if (!records || !error.empty()) Fail(error);
+  if (results.size() != frames.size()) Fail(error);
   std::vector<PoseResult> out;
-  for (std::size_t f = 0; f < records->size(); ++f) {
-    out.push_back(ResultOf((*records)[f]));
-    if (filter) out.back().filter_json = filtered[f];
+  for (const workflow::PixelFrameResult& result : results) {
+    out.push_back(ResultOf(result.record));
+    if (result.filtered)
+      out.back().filter_json = io::JsonText(workflow::FilterJson(*result.filtered));
   }
   return out;
 }

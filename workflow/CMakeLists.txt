@@ -9,6 +9,7 @@ add_library(dockbench_workflow
   src/option_table.cpp
   src/pose_filter.cpp
   src/pose_frames.cpp
+  src/pixel_run.cpp
   src/pose_pixels.cpp
   src/pose_request.cpp
   src/pose_run.cpp

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dockbench/workflow/pixel_run.h"
 #include "test_util.h"
 
 namespace dockbench::workflow {
@@ -93,6 +94,55 @@ TEST(PosePixels, AnAxisPairIsUsedInEveryFrame) {
   ASSERT_TRUE((*records)[0].ok);
   EXPECT_TRUE(testing::PoseNear(f.truth, (*records)[0].candidates[0].cam_from_station,
                                 1e-4, 1e-4));
+}
+
+// The stream the command line writes (pixel_run.h): the CSV header with the
+// filter's columns when it filters, a row per frame, and a frame that names
+// an id the layout lacks stops it with the file's name.
+TEST(PosePixelStream, WritesAHeaderAndARowAFrameAndStopsAtABadId) {
+  Frames f;
+  f.frames[0].time_s = 0.0;
+  f.frames[1].time_s = 0.1;
+  PoseOptions request;
+  request.filter = true;
+  request.pixel_sigma_px = 0.5;
+  std::string error;
+  auto poser = PixelPoser::Create(f.camera, f.layout, request, "px.csv", "ring.yaml",
+                                  false, &error);
+  ASSERT_TRUE(poser) << error;
+  ASSERT_TRUE(poser->filter());
+  std::size_t next = 0;
+  const auto frames = [&](io::FrameObservation* frame, std::string*) {
+    if (next == f.frames.size()) return false;
+    *frame = f.frames[next++];
+    return true;
+  };
+  std::string text;
+  PixelStreamSettings settings;
+  settings.format = PoseOutputFormat::kCsv;
+  const auto run = PosePixelStream(
+      *poser, frames, settings, [&](const std::string& t) { text += t; }, &error);
+  ASSERT_TRUE(run) << error;
+  EXPECT_EQ(run->frames, 2);
+  std::vector<std::string> lines;
+  for (std::size_t a = 0, b; (b = text.find('\n', a)) != std::string::npos; a = b + 1)
+    lines.push_back(text.substr(a, b - a));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], io::PoseCsvHeader().substr(0, io::PoseCsvHeader().size() - 1) +
+                          FilterCsvHeader());
+  EXPECT_EQ(lines[1].rfind("a,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("b,", 0), 0u) << lines[2];
+
+  f.frames[1].landmark_ids[0] = 99;
+  next = 0;
+  auto unfiltered = PixelPoser::Create(f.camera, f.layout, PoseOptions{}, "px.csv",
+                                       "ring.yaml", false, &error);
+  ASSERT_TRUE(unfiltered) << error;
+  EXPECT_FALSE(PosePixelStream(
+      *unfiltered, frames, PixelStreamSettings{}, [](const std::string&) {}, &error));
+  EXPECT_NE(error.find("px.csv: frame 'b': landmark id 99 is not in layout ring.yaml"),
+            std::string::npos)
+      << error;
 }
 
 }  // namespace
