@@ -23,6 +23,10 @@ labels are what the person accepted or read (tests/data/README.md).
         the centre
         (magenta), and for `fit` rows the outline points used (green) and
         left out (red).
+    led_core_labels.py overview LABELS.csv FRAMES_DIR OUT_PREFIX
+        Whole frames, four to a sheet at half size, each label circled in
+        green: a person looks for a light in view that carries no circle
+        (one the seeds, where the detector found something, missed).
 
 Method, per seed. The red channel is averaged over each pair of rows
 (interlaced frames comb: the two fields of a moving light differ). The
@@ -298,12 +302,33 @@ def sheet(labels_csv, frames, prefix, per_sheet=16, half=20, scale=8):
         page.save("%s%02d.png" % (prefix, s // per_sheet))
 
 
+def overview(labels_csv, frames, prefix):
+    by_frame = {}
+    for row in csv.DictReader(open(labels_csv)):
+        by_frame.setdefault(row["frame"], []).append(row)
+    names = sorted(by_frame)
+    for s in range(0, len(names), 4):
+        page = Image.new("RGB", (720, 576))
+        for k, name in enumerate(names[s:s + 4]):
+            img = Image.open(Path(frames) / name).convert("RGB")
+            draw = ImageDraw.Draw(img)
+            for row in by_frame[name]:
+                if row.get("u_px"):
+                    u, v = float(row["u_px"]), float(row["v_px"])
+                    draw.ellipse([u - 7, v - 7, u + 7, v + 7], outline=(0, 255, 0), width=3)
+            draw.text((5, 5), name, fill=(255, 255, 0))
+            page.paste(img.resize((360, 288)), ((k % 2) * 360, (k // 2) * 288))
+        page.save("%s%02d.png" % (prefix, s // 4))
+
+
 def main(argv):
     if len(argv) >= 5 and argv[1] == "propose":
         propose(argv[2], argv[3], argv[4])
     elif len(argv) >= 5 and argv[1] == "sheet":
         sheet(argv[2], argv[3], argv[4],
               int(argv[5]) if len(argv) > 5 else 16)
+    elif len(argv) >= 5 and argv[1] == "overview":
+        overview(argv[2], argv[3], argv[4])
     else:
         sys.exit(__doc__)
 
