@@ -114,6 +114,17 @@ else()
   set(dockbench_pch_default OFF)
 endif()
 option(DOCKBENCH_PCH "Precompile third-party headers per target" ${dockbench_pch_default})
+# Unity builds: each target's sources compiled four to a translation unit, so
+# that the headers they share (Eigen, Ceres, OpenCV, gtest, pybind11) are
+# parsed a quarter as often. A clean Release build here (2 cores): 10 min in
+# CI's last run without them (beside other work), 4m15 with them (idle);
+# outputs byte-identical (scripts/fixture-reports.sh, the pool footage) and
+# benchmarks unchanged. The price: a file's names at namespace
+# scope, anonymous ones too, must not clash with its batch's (renamed where
+# they did), and an edit recompiles its batch of four.
+option(DOCKBENCH_UNITY "Compile each target's sources in batches of four" ON)
+set(CMAKE_UNITY_BUILD ${DOCKBENCH_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 4)
 set(DOCKBENCH_PCH_HEADERS <algorithm> <cmath> <filesystem> <fstream> <map> <optional> <sstream>
   <string> <vector> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <opencv2/imgproc.hpp>
   <yaml-cpp/yaml.h> <nlohmann/json.hpp>)

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using io::report_format::Fixed;
 using io::report_format::Number;
 
-nlohmann::json CameraJson(const CameraModel& c) {
+nlohmann::json WaterCameraJson(const CameraModel& c) {
   nlohmann::json j = {
       {"fx", c.fx_px},
       {"fy", c.fy_px},
@@ -90,19 +90,19 @@ std::pair<double, double> ViewRangeM(const RefractiveResult& r) {
 std::string WaterReportJson(const WaterReportInput& in) {
   nlohmann::json j;
   j["air"] = in.air_path;
-  if (in.in_air) j["in_air_camera"] = CameraJson(*in.in_air);
+  if (in.in_air) j["in_air_camera"] = WaterCameraJson(*in.in_air);
   if (!in.port_path.empty()) j["port_file"] = in.port_path;
   if (in.port_description) {
     CameraModel described;
     in.port_description->ApplyTo(&described);
     j["port_description"] =
-        CameraJson(described)[in.port_description->dome ? "dome_port" : "flat_port"];
+        WaterCameraJson(described)[in.port_description->dome ? "dome_port" : "flat_port"];
     j["port_type"] = in.port_description->Kind();
   }
   nlohmann::json models = nlohmann::json::object();
   if (in.pinhole) {
     const CalibrationResult& r = in.pinhole->result;
-    nlohmann::json m = {{"camera", CameraJson(r.camera)},
+    nlohmann::json m = {{"camera", WaterCameraJson(r.camera)},
                         {"rms_px", r.rms_px},
                         {"per_view_rms_px", r.per_view_rms_px}};
     nlohmann::json sigma = nlohmann::json::object();
@@ -116,7 +116,7 @@ std::string WaterReportJson(const WaterReportInput& in) {
   if (in.refractive) {
     const RefractiveResult& r = *in.refractive;
     nlohmann::json m = {
-        {"camera", CameraJson(r.camera)},       {"rms_px", r.rms_px},
+        {"camera", WaterCameraJson(r.camera)},  {"rms_px", r.rms_px},
         {"per_view_rms_px", r.per_view_rms_px}, {"views", in.view_names},
         {"iterations", r.iterations},           {"termination", r.termination_message}};
     nlohmann::json sigma = nlohmann::json::object();
@@ -131,12 +131,12 @@ std::string WaterReportJson(const WaterReportInput& in) {
     models["refractive"] = m;
   }
   if (in.predicted)
-    models["predicted"] = {{"camera", CameraJson(in.predicted->pinhole)},
+    models["predicted"] = {{"camera", WaterCameraJson(in.predicted->pinhole)},
                            {"fit_rms_px", in.predicted->rms_px}};
   j["models"] = models;
   nlohmann::json checks = nlohmann::json::array();
   for (const auto& c : in.checks) {
-    nlohmann::json e = {{"name", c.name}, {"camera", CameraJson(c.camera)}};
+    nlohmann::json e = {{"name", c.name}, {"camera", WaterCameraJson(c.camera)}};
     if (c.vs_water.compared > 0)
       e["vs_water_pinhole"] = {{"rms_px", c.vs_water.rms_px},
                                {"max_px", c.vs_water.max_px},
@@ -154,11 +154,12 @@ std::string WaterReportJson(const WaterReportInput& in) {
                       {"position_error_mm", Number(e.position_error_mm)},
                       {"position_error_percent", Number(e.position_error_percent)},
                       {"rotation_error_deg", Number(e.rotation_error_deg)}});
-    j["pinhole_error_by_range"] = {{"of", in.range_study_of},
-                                   {"layout", in.layout_path},
-                                   {"best_pinhole", CameraJson(in.best_pinhole->pinhole)},
-                                   {"fit_rms_px", in.best_pinhole->rms_px},
-                                   {"rows", rows}};
+    j["pinhole_error_by_range"] = {
+        {"of", in.range_study_of},
+        {"layout", in.layout_path},
+        {"best_pinhole", WaterCameraJson(in.best_pinhole->pinhole)},
+        {"fit_rms_px", in.best_pinhole->rms_px},
+        {"rows", rows}};
   }
   return io::JsonText(j, 1) + "\n";
 }

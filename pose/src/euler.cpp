@@ -4,13 +4,13 @@
 
 namespace dockbench {
 namespace {
-constexpr double kDegPerRad = 180.0 / M_PI;
+constexpr double kDegreesPerRadian = 180.0 / M_PI;
 }
 
 Eigen::Matrix3d RotationFromYawPitchRoll(const YawPitchRollDeg& angles) {
-  const double a = angles.yaw_deg / kDegPerRad;
-  const double b = angles.pitch_deg / kDegPerRad;
-  const double c = angles.roll_deg / kDegPerRad;
+  const double a = angles.yaw_deg / kDegreesPerRadian;
+  const double b = angles.pitch_deg / kDegreesPerRadian;
+  const double c = angles.roll_deg / kDegreesPerRadian;
   Eigen::Matrix3d ry, rx, rz;
   ry << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
   rx << 1, 0, 0, 0, std::cos(b), -std::sin(b), 0, std::sin(b), std::cos(b);
@@ -27,16 +27,16 @@ YawPitchRollDeg YawPitchRollFromRotation(const Eigen::Matrix3d& R) {
     out.roll_deg = 0.0;
     // With c = 0: R(0,0) = cos a, R(0,1) = sin a sin b.
     out.yaw_deg =
-        std::atan2(R(0, 1) * (sin_pitch > 0 ? 1.0 : -1.0), R(0, 0)) * kDegPerRad;
+        std::atan2(R(0, 1) * (sin_pitch > 0 ? 1.0 : -1.0), R(0, 0)) * kDegreesPerRadian;
     return out;
   }
   const double Rm[9] = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
                         R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
   double yaw, pitch, roll;
   YawPitchRollRadFromRotation(Rm, &yaw, &pitch, &roll);
-  out.yaw_deg = yaw * kDegPerRad;
-  out.pitch_deg = pitch * kDegPerRad;
-  out.roll_deg = roll * kDegPerRad;
+  out.yaw_deg = yaw * kDegreesPerRadian;
+  out.pitch_deg = pitch * kDegreesPerRadian;
+  out.roll_deg = roll * kDegreesPerRadian;
   return out;
 }
 

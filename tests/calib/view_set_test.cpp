@@ -17,16 +17,17 @@ namespace dockbench::calib {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kLeft = std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-left";
+const std::string kLeftFolder =
+    std::string(DOCKBENCH_FIXTURES_DIR) + "/calib/opencv-left";
 
-fs::path Scratch() { return test_fixtures::ScratchDir("dockbench_view_set"); }
+fs::path ViewSetScratch() { return test_fixtures::ScratchDir("dockbench_view_set"); }
 
 // The 13 real views of the OpenCV sample board: every one found, in the
 // order ListImages gives, each view pointing at its detection; a second run
 // through the cache takes every detection from it and gives the same corners.
 TEST(ViewSet, FindsTheBoardInEveryViewAndTheCacheGivesTheSame) {
   const CalibrationTarget board = test_data::OpenCvLeftBoard();
-  const fs::path dir = Scratch();
+  const fs::path dir = ViewSetScratch();
   ViewSetOptions options;
   options.cache_path = (dir / "cache.json").string();
   int calls = 0;
@@ -34,7 +35,7 @@ TEST(ViewSet, FindsTheBoardInEveryViewAndTheCacheGivesTheSame) {
     EXPECT_EQ(index, calls++);
     EXPECT_EQ(total, 13);
   };
-  const ViewSet first = DetectViewsInImages(kLeft, board, options);
+  const ViewSet first = DetectViewsInImages(kLeftFolder, board, options);
   ASSERT_TRUE(first.ok()) << first.message;
   EXPECT_EQ(calls, 13);
   ASSERT_EQ(first.all.size(), 13u);
@@ -47,7 +48,7 @@ TEST(ViewSet, FindsTheBoardInEveryViewAndTheCacheGivesTheSame) {
 
   std::ofstream(options.cache_path) << first.cache_json;
   options.progress = nullptr;
-  const ViewSet second = DetectViewsInImages(kLeft, board, options);
+  const ViewSet second = DetectViewsInImages(kLeftFolder, board, options);
   ASSERT_TRUE(second.ok()) << second.message;
   EXPECT_EQ(second.cached, 13);
   EXPECT_TRUE(second.cache_note.empty()) << second.cache_note;
@@ -64,7 +65,7 @@ TEST(ViewSet, FindsTheBoardInEveryViewAndTheCacheGivesTheSame) {
 // the files, and a frame that cannot be decoded ends the run naming it.
 TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
   const CalibrationTarget board = test_data::OpenCvLeftBoard();
-  const std::vector<std::string> files = io::ListImages(kLeft);
+  const std::vector<std::string> files = io::ListImages(kLeftFolder);
   std::size_t next = 0;
   const io::FrameReader reader = [&](std::string* name, cv::Mat* image,
                                      std::string* error) {
@@ -101,8 +102,8 @@ TEST(ViewSet, FramesFromAReaderAndAnUndecodableFrame) {
 // Each failure has its status and a message naming the file.
 TEST(ViewSet, BadInputGetsAStatusNamingTheFile) {
   const CalibrationTarget board = test_data::OpenCvLeftBoard();
-  const fs::path dir = Scratch();
-  const std::vector<std::string> files = io::ListImages(kLeft);
+  const fs::path dir = ViewSetScratch();
+  const std::vector<std::string> files = io::ListImages(kLeftFolder);
 
   const ViewSet none = DetectViewsInImages((dir / "nothing").string(), board, {});
   EXPECT_EQ(none.status, ViewSetStatus::kNoImages);
@@ -138,7 +139,7 @@ TEST(ViewSet, BadInputGetsAStatusNamingTheFile) {
   ViewSetOptions cached;
   cached.cache_path = (dir / "cache.json").string();
   std::ofstream(cached.cache_path) << "{ not json";
-  const ViewSet cache = DetectViewsInImages(kLeft, board, cached);
+  const ViewSet cache = DetectViewsInImages(kLeftFolder, board, cached);
   EXPECT_EQ(cache.status, ViewSetStatus::kCacheUnreadable);
   EXPECT_FALSE(cache.message.empty());
   fs::remove_all(dir);
