@@ -4,7 +4,7 @@
 // Xerces: 244 libraries in all), whose pages were 60 of a video run's 100 MB
 // resident (docs/benchmarks.md, "Memory"). The frames are videoio's, bit for
 // bit: the same conversion (swscale, bicubic, to BGR) of the same decoder's
-// pictures, and the same times and counts (tests/apps/cli_pose_test.cpp).
+// pictures, and the same times and counts (tests/apps/video_reader_test.cpp).
 #include "video_plugin.h"
 
 extern "C" {
@@ -101,14 +101,21 @@ class FfmpegReader : public VideoReader {
 
  private:
   // The next picture into picture_; false at the end or when the stream
-  // stops decoding (kMaxBadPackets in a row: a damaged file ends there).
+  // stops decoding (kMaxBadPackets in a row: a damaged file ends there). A
+  // picture that does not decode is skipped, whether the decoder says so
+  // when given its packet or, decoding on threads, when asked for a picture.
   bool Decode() {
     constexpr int kMaxBadPackets = 512;
     int bad = 0;
     while (true) {
       const int received = avcodec_receive_frame(decoder_, picture_);
       if (received == 0) return true;
-      if (received != AVERROR(EAGAIN) || drained_) return false;
+      if (received == AVERROR_EOF) return false;
+      if (received != AVERROR(EAGAIN)) {
+        if (++bad > kMaxBadPackets) return false;
+        continue;
+      }
+      if (drained_) return false;
       if (av_read_frame(format_, packet_) < 0) {
         drained_ = true;  // the decoder's last pictures, then the end
         avcodec_send_packet(decoder_, nullptr);
