@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dockbench/io/image_io.h"
+#include "fixtures.h"
 
 namespace dockbench::io {
 namespace {
@@ -43,11 +44,9 @@ std::vector<cv::Mat> Kinds() {
 
 class ImageCodecs : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / "dockbench_image_codecs";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
+  // A folder of each test's own: ctest runs this suite's tests side by side,
+  // and one folder shared by them was removed under a test still reading it.
+  void SetUp() override { dir = test_fixtures::ScratchDir("dockbench_image_codecs"); }
   void TearDown() override { fs::remove_all(dir); }
   fs::path dir;
 };
