@@ -47,7 +47,7 @@ bool FrameSource::Next(std::string* id, cv::Mat* image, std::string* error) {
 
 bool FrameSource::NextPending(io::PendingFrame* frame) {
   if (video_) {
-    io::QuietStderr quiet;  // FFmpeg's and GStreamer's own messages
+    io::QuietStderr quiet;  // FFmpeg's codec libraries' own messages
     cv::Mat image;
     if (!video_->Next(&image)) return false;
     const std::string id = name_ + ":" + std::to_string(index_ * stride_);

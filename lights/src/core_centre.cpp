@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "components.h"
+
 namespace dockbench::lights::internal {
 namespace {
 
@@ -57,10 +59,8 @@ cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
 // The connected part of core nearest the centroid (region pixels), and its
 // bounding box.
 cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid, cv::Rect* box) {
-  // Without stats: connectedComponentsWithStats cost this function five
-  // times as much, and the box is one more pass here.
-  cv::Mat parts;
-  if (cv::connectedComponents(core, parts, 8, CV_32S) < 2) return cv::Mat();
+  cv::Mat parts, stats, centroids;
+  if (LabelComponents(core, &parts, &stats, &centroids) < 2) return cv::Mat();
   int chosen = 0;
   double nearest = HUGE_VAL;
   for (int r = 0; r < parts.rows; ++r) {
@@ -74,21 +74,10 @@ cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid, cv::Re
       }
     }
   }
-  cv::Mat chosen_part(parts.size(), CV_8U);
-  int r0 = parts.rows, r1 = -1, c0 = parts.cols, c1 = -1;
-  for (int r = 0; r < parts.rows; ++r) {
-    const int* part = parts.ptr<int>(r);
-    auto* out = chosen_part.ptr<std::uint8_t>(r);
-    for (int c = 0; c < parts.cols; ++c) {
-      const bool in = part[c] == chosen;
-      out[c] = in ? 255 : 0;
-      if (!in) continue;
-      r0 = std::min(r0, r), r1 = std::max(r1, r);
-      c0 = std::min(c0, c), c1 = std::max(c1, c);
-    }
-  }
-  *box = cv::Rect(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
-  return chosen_part;
+  const int* s = stats.ptr<int>(chosen);
+  *box = cv::Rect(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH],
+                  s[cv::CC_STAT_HEIGHT]);
+  return parts == chosen;
 }
 
 }  // namespace
