@@ -3,7 +3,9 @@
 // RPnP + refinement and OpenCV's SQPnP and IPPE + solvePnPRefineLM, the peer
 // users run per frame today. The pool camera (distortion), the pool station's
 // eight lights on an approach from 10 m at 30 fps with 0.5 px of noise;
-// 8, 4, 2 and 1 lights per frame (the per-frame solvers need 4).
+// 8, 4, 2 and 1 lights per frame (the per-frame solvers need 4); and with
+// the layout known to 40 mm (the pool footage's option): the consider
+// analysis of its error (tracker.h) rides along.
 //
 //   ./build/bench/track_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only
@@ -61,11 +63,13 @@ void BM_TrackerStep(benchmark::State& state) {
   const Scenario& s = Scene();
   const int lights = static_cast<int>(state.range(0));
   const bool by_prediction = state.range(1) != 0;
+  track::TrackerOptions options;
+  options.layout_sigma_mm = static_cast<double>(state.range(2));
   std::string error;
   std::optional<track::Tracker> tracker;
   std::size_t k = 0;
   auto restart = [&] {
-    tracker = track::Tracker::Create(s.camera, s.layout, track::TrackerOptions{}, &error);
+    tracker = track::Tracker::Create(s.camera, s.layout, options, &error);
     track::TrackFrame first = s.frames[0];
     first.start_pose = s.truth[0].CamFromStation();
     tracker->Step(first);
@@ -81,14 +85,17 @@ void BM_TrackerStep(benchmark::State& state) {
     benchmark::DoNotOptimize(tracker->Step(Take(s.frames[k++], lights, by_prediction)));
   }
   state.SetLabel(std::to_string(lights) + " lights, " +
-                 (by_prediction ? "named by the prediction" : "ids given"));
+                 (by_prediction ? "named by the prediction" : "ids given") +
+                 (options.layout_sigma_mm > 0.0 ? ", layout to 40 mm" : ""));
 }
 BENCHMARK(BM_TrackerStep)
-    ->Args({8, 0})
-    ->Args({8, 1})
-    ->Args({4, 1})
-    ->Args({2, 1})
-    ->Args({1, 1})
+    ->Args({8, 0, 0})
+    ->Args({8, 1, 0})
+    ->Args({4, 1, 0})
+    ->Args({2, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({8, 1, 40})
+    ->Args({4, 1, 40})
     ->Unit(benchmark::kMicrosecond);
 
 // The per-frame solvers on the same frames' lights.

@@ -32,9 +32,13 @@ struct Consistency {
 
 // Runs of the model's own motion with the model's noise: the filter is then
 // the optimal one, and its NIS and its errors must be what it says.
+// layout_error_mm > 0: each run's tracker is given the layout with every
+// light moved by that 1-sigma per axis (a drawing), and told so
+// (layout_sigma_mm); the pixels come from the true layout.
 Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
-                           const CameraModel& camera) {
+                           const CameraModel& camera, double layout_error_mm = 0.0) {
   TrackerOptions options;
+  options.layout_sigma_mm = layout_error_mm;
   options.accel_noise_m_s2 = 0.1;
   options.angular_accel_noise_deg_s2 = 2.0;
   // The start's rates drawn from the filter's start sigmas (its rates start
@@ -53,7 +57,12 @@ Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
     const auto truth = track_sim::RandomWalk(rng, frames, 30.0, options.accel_noise_m_s2,
                                              options.angular_accel_noise_deg_s2,
                                              {120.0, -80.0, -6000.0}, v0, w0);
-    Tracker tracker = MakeTracker(options, camera);
+    Layout drawing = PoolLayout();
+    for (Landmark& l : drawing.landmarks)
+      if (layout_error_mm > 0.0)  // the other tests' draws unchanged
+        l.position_in_station_mm +=
+            layout_error_mm * Eigen::Vector3d{n01(rng), n01(rng), n01(rng)};
+    Tracker tracker = MakeTracker(options, camera, drawing);
     tracker.KeepHistory(smooth);
     std::vector<TrackStep> steps;
     for (std::size_t k = 0; k < truth.size(); ++k) {
@@ -75,7 +84,7 @@ Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
       c.position_sq_mm2 += e.tail<3>().squaredNorm();
       ++c.states;
       for (int i = 0; i < 6; ++i) {
-        c.inside += std::abs(e[i]) <= std::sqrt(x.covariance(i, i));
+        c.inside += std::abs(e[i]) <= std::sqrt(x.StatedCovariance()(i, i));
         ++c.components;
       }
     }
@@ -94,6 +103,40 @@ TEST(Tracker, NisAndErrorsAreWhatTheFilterStatesOnItsOwnMotionModel) {
       mean, band, c.dof_sum, 100.0 * c.inside / c.components);
   EXPECT_NEAR(mean, 1.0, band);
   EXPECT_NEAR(static_cast<double>(c.inside) / c.components, 0.683, 0.05);
+}
+
+// A layout known to centimetres (a drawing) moves each light's pixel by the
+// same error frame after frame: as white noise the filter's covariance
+// averages it down (measured with 40 mm: 14 % of the errors within 1 sigma,
+// NIS / dof 0.58). The consider analysis (tracker.h) states it: within the
+// linear regime (10 mm at 6 m) the errors are what the tracker states, the
+// filter's and the smoother's; with 40 mm the ring's weakly seen tilt is
+// no longer linear in the offsets and the stated sigma covers less
+// (docs/tracking.md, "The layout's error").
+TEST(Tracker, ALayoutKnownToCentimetresIsAnErrorTheTrackerStates) {
+  for (const double layout_mm : {10.0, 40.0}) {
+    for (const bool smooth : {false, true}) {
+      const Consistency c =
+          RunModelMotion(smooth ? 10 : 40, 150, 0.5, smooth, PoolCamera(), layout_mm);
+      const double mean = c.nis_sum / c.dof_sum;
+      const double band = 1.96 * std::sqrt(2.0 / c.dof_sum);
+      const double inside = static_cast<double>(c.inside) / c.components;
+      std::printf(
+          "layout %.0f mm off, %s: mean NIS / dof %.4f (95 %% band 1 +- %.4f over %.0f "
+          "dof); %.1f %% of errors within 1 sigma\n",
+          layout_mm, smooth ? "smoother" : "filter", mean, band, c.dof_sum,
+          100.0 * inside);
+      // A run's offsets are one draw for all its frames, so the NIS of
+      // one seed strays beyond the band of independent frames: over five
+      // seeds 0.95-1.08 (10 mm) and 0.89-1.03 (40 mm); within 1 sigma
+      // 65-70 % (10 mm, the smoother 64-76 %) and 50-58 % (40 mm).
+      EXPECT_NEAR(mean, 1.0, layout_mm == 10.0 ? 0.1 : 0.15);
+      if (layout_mm == 10.0)
+        EXPECT_NEAR(inside, 0.683, smooth ? 0.08 : 0.05);
+      else
+        EXPECT_GT(inside, 0.45);
+    }
+  }
 }
 
 TEST(Tracker, SmootherIsConsistentAndBetterThanTheFilter) {

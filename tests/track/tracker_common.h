@@ -32,9 +32,10 @@ inline Eigen::Matrix<double, 6, 1> PoseError(const TruthFrame& truth,
 }
 
 inline Tracker MakeTracker(const TrackerOptions& options,
-                           const CameraModel& camera = PoolCamera()) {
+                           const CameraModel& camera = PoolCamera(),
+                           const Layout& layout = PoolLayout()) {
   std::string error;
-  auto t = Tracker::Create(camera, PoolLayout(), options, &error);
+  auto t = Tracker::Create(camera, layout, options, &error);
   EXPECT_TRUE(t) << error;
   return std::move(*t);
 }

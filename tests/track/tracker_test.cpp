@@ -175,12 +175,16 @@ TEST(Tracker, OptionsOutOfRangeAreRefusedByName) {
 
 // The smoother over a history file gives what it gives over the records in
 // memory, through a loss and a restart (two tracks, each smoothed alone).
-TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
+// With the layout known to centimetres, the smoothed states' stated
+// covariance (the update's share of the layout's error, history.h) too.
+void SmoothOverAFileAndInMemory(double layout_sigma_mm) {
   const CameraModel camera = PoolCamera();
   const Layout layout = PoolLayout();
   auto rng = test_random::TestRng();
   const auto truth = track_sim::Approach(30.0, 6.0, 4.0, 0.5);
-  Tracker tracker = MakeTracker(TrackerOptions{});
+  TrackerOptions options;
+  options.layout_sigma_mm = layout_sigma_mm;
+  Tracker tracker = MakeTracker(options);
   std::string error;
   auto file = TrackHistory::Open(&error);
   ASSERT_TRUE(file) << error;
@@ -205,12 +209,27 @@ TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
         ++states;
         EXPECT_EQ(s->p_station_cam_mm, in_memory[k]->p_station_cam_mm) << k;
         EXPECT_EQ(s->covariance, in_memory[k]->covariance) << k;
+        EXPECT_EQ(s->StatedCovariance(), in_memory[k]->StatedCovariance()) << k;
+        // The layout's share is stated on top of the smoother's own.
+        const double share =
+            (s->StatedCovariance() - s->covariance).diagonal().head<6>().minCoeff();
+        if (layout_sigma_mm > 0.0)
+          EXPECT_GT(share, 0.0) << k;
+        else
+          EXPECT_EQ(share, 0.0) << k;
       },
       &error))
       << error;
   EXPECT_EQ(visited, truth.size());
   EXPECT_GT(states, 60u);
   EXPECT_LT(states, truth.size());
+}
+
+TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
+  for (const double layout_sigma_mm : {0.0, 30.0}) {
+    SCOPED_TRACE(layout_sigma_mm);
+    SmoothOverAFileAndInMemory(layout_sigma_mm);
+  }
 }
 
 // An ambiguous first frame: the station's pose and the same station turned a

@@ -63,6 +63,8 @@ void Take(const Layout& layout, int light, int blob, const TrackFrame& frame,
   m.point_in_station_mm = layout.landmarks[light].position_in_station_mm;
   m.pixel_px = frame.blobs[blob].pixel_px;
   m.sigma_px = EffectiveSigma(p, frame.blobs[blob], options);
+  m.noise_sigma_px = std::max(frame.blobs[blob].sigma_px, options.sigma_floor_px);
+  m.landmark = light;
   out->measurements.push_back(m);
 }
 

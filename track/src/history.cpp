@@ -5,9 +5,12 @@
 namespace dockbench::track {
 namespace {
 
-// A state as 163 doubles: time, R (row-major), p, w, v, covariance.
+// A state as 163 doubles: time, R (row-major), p, w, v, covariance; the
+// update's also with its consider share's square root (a flag, 144 doubles;
+// Tracker::Record).
 constexpr std::size_t kStateDoubles = 1 + 9 + 3 + 3 + 3 + 144;
-constexpr std::size_t kRecordDoubles = 2 + 2 * kStateDoubles + 144;
+constexpr std::size_t kShareDoubles = 1 + 144;
+constexpr std::size_t kRecordDoubles = 2 + 2 * kStateDoubles + kShareDoubles + 144;
 using Flat = std::array<double, kRecordDoubles>;
 
 double* PutState(const TrackState& x, double* d) {
@@ -46,6 +49,9 @@ bool TrackHistory::Add(const TrackRecord& r) {
   *d++ = r.skipped;
   d = PutState(r.predicted, d);
   d = PutState(r.updated, d);
+  const auto& share = r.updated.layout_sensitivity;
+  *d++ = share.cols() == 12;
+  for (int i = 0; i < 144; ++i) *d++ = share.cols() == 12 ? share(i / 12, i % 12) : 0.0;
   for (int i = 0; i < 144; ++i) *d++ = r.transition(i / 12, i % 12);
   if (std::fseek(file_.get(), 0, SEEK_END) != 0 ||
       std::fwrite(flat.data(), sizeof(double), flat.size(), file_.get()) != flat.size())
@@ -65,6 +71,10 @@ bool TrackHistory::Get(std::size_t k, TrackRecord* r) const {
   r->skipped = *d++ != 0.0;
   d = GetState(d, &r->predicted);
   d = GetState(d, &r->updated);
+  const bool has_share = *d++ != 0.0;
+  if (has_share) r->updated.layout_sensitivity.resize(12, 12);
+  for (int i = 0; i < 144; ++i, ++d)
+    if (has_share) r->updated.layout_sensitivity(i / 12, i % 12) = *d;
   for (int i = 0; i < 144; ++i) r->transition(i / 12, i % 12) = *d++;
   return true;
 }

@@ -58,6 +58,49 @@ bool Linearise(const CameraModel& camera, const TrackState& x,
   return residual->allFinite() && H->allFinite();
 }
 
+// The pixels' change with the lights' offsets in units of sigma_mm (rows
+// as H's, 3 columns per light of the m / 3): a light's offset moves its
+// pixel as the camera's opposite move does.
+Eigen::MatrixXd OffsetSensitivity(const Eigen::MatrixXd& H,
+                                  const std::vector<LightMeasurement>& lights, int m,
+                                  double sigma_mm) {
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(H.rows(), m);
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const int l = lights[i].landmark;
+    if (l >= 0 && 3 * l + 3 <= m)
+      G.block<2, 3>(2 * i, 3 * l) = -sigma_mm * H.block<2, 3>(2 * i, 3);
+  }
+  return G;
+}
+
+// The lights' NIS against what the consider analysis states: the
+// innovation is H e + G u + noise, e the prior's error (noise part and
+// sensitivity S to the unit offsets u), so its covariance is
+// (H S + G)(H S + G)^T + H P_noise H^T + R_noise.
+double ConsideredNis(const TrackState& prior, const Eigen::MatrixXd& H,
+                     const Eigen::MatrixXd& G, const Eigen::VectorXd& noise_var,
+                     const Eigen::VectorXd& residual, int n_lights) {
+  const Eigen::MatrixXd A = (H * prior.layout_sensitivity + G).topRows(n_lights);
+  const Eigen::MatrixXd Hl = H.topRows(n_lights);
+  Eigen::MatrixXd S = A * A.transpose() + Hl * prior.noise_covariance * Hl.transpose();
+  S.diagonal() += noise_var.head(n_lights);
+  const Eigen::VectorXd r = residual.head(n_lights);
+  return r.dot(S.llt().solve(r));
+}
+
+// The consider analysis through an update of gain K at linearisation H:
+// the noise's covariance in Joseph's form with the pixels' own noise, the
+// sensitivity (I - K H) S - K G.
+void ConsiderUpdate(const TrackState& prior, const Eigen::MatrixXd& H,
+                    const Eigen::MatrixXd& K, const Eigen::MatrixXd& G,
+                    const Eigen::VectorXd& noise_var, TrackState* x) {
+  const Matrix12d I_KH = Matrix12d::Identity() - K * H;
+  const Matrix12d P = I_KH * prior.noise_covariance * I_KH.transpose() +
+                      K * noise_var.asDiagonal() * K.transpose();
+  x->noise_covariance = 0.5 * (P + P.transpose());
+  x->layout_sensitivity = I_KH * prior.layout_sensitivity - K * G;
+}
+
 }  // namespace
 
 bool PredictPixel(const CameraModel& camera, const TrackState& x,
@@ -82,11 +125,19 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   const int n_lights = 2 * static_cast<int>(lights.size());
   const auto& attitude = options.attitude_prior;
   const int n = n_lights + (attitude ? 2 : 0);
-  Eigen::VectorXd r_diag(n);
-  for (std::size_t i = 0; i < lights.size(); ++i)
+  Eigen::VectorXd r_diag(n), noise_var(n);
+  for (std::size_t i = 0; i < lights.size(); ++i) {
     r_diag.segment<2>(2 * i).setConstant(lights[i].sigma_px * lights[i].sigma_px);
-  if (attitude)
+    noise_var.segment<2>(2 * i).setConstant(std::pow(lights[i].noise_sigma_px, 2));
+  }
+  if (attitude) {
     r_diag.tail<2>().setConstant(std::pow(attitude->sigma_deg * M_PI / 180.0, 2));
+    noise_var.tail<2>() = r_diag.tail<2>();
+  }
+  // The consider analysis (TrackState::layout_sensitivity), m unit offsets.
+  const int m = static_cast<int>(prior.layout_sensitivity.cols());
+  const bool consider = m > 0 && prior.noise_covariance.rows() == 12;
+  Eigen::MatrixXd G;
   const Matrix12d& P = prior.covariance;
   // The prior's sigmas scale the convergence test.
   const Vector12d prior_sigma = P.diagonal().cwiseSqrt().cwiseMax(1e-12);
@@ -100,11 +151,13 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
     S.diagonal() += r_diag;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return out;
+    if (consider) G = OffsetSensitivity(H, lights, m, options.layout_sigma_mm);
     if (it == 0) {
       // The lights' NIS alone: the attitude prior is not a measurement of
       // the camera's.
       const Eigen::VectorXd r = residual.head(n_lights);
-      out.nis = r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
+      out.nis = consider ? ConsideredNis(prior, H, G, noise_var, residual, n_lights)
+                         : r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
       out.joint_nis = residual.dot(llt.solve(residual));
     }
     K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(n, n));
@@ -122,8 +175,10 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   Matrix12d updated =
       I_KH * P * I_KH.transpose() + K * r_diag.asDiagonal() * K.transpose();
   x.covariance = 0.5 * (updated + updated.transpose());
+  if (consider) ConsiderUpdate(prior, H, K, G, noise_var, &x);
   out.state = x;
-  out.ok = x.covariance.allFinite();
+  out.ok = x.covariance.allFinite() && x.noise_covariance.allFinite() &&
+           x.layout_sensitivity.allFinite();
   return out;
 }
 

@@ -21,7 +21,11 @@ bool PredictPixel(const CameraModel& camera, const TrackState& x,
 struct LightMeasurement {
   Eigen::Vector3d point_in_station_mm = Eigen::Vector3d::Zero();
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
-  double sigma_px = 1.0;
+  double sigma_px = 1.0;  // as the filter weighs it, the layout's error included
+  // The pixel's own noise, and the light's index in the layout: the consider
+  // analysis's (TrackState::layout_sensitivity).
+  double noise_sigma_px = 1.0;
+  int landmark = -1;
 };
 
 struct UpdateResult {
@@ -36,7 +40,11 @@ struct UpdateResult {
 
 // Gauss-Newton on the prior and the lights' pixels, relinearised at each
 // iterate (the iterated Kalman update); the covariance from the last
-// linearisation (Joseph form).
+// linearisation (Joseph form). With the prior's consider analysis
+// (TrackState::layout_sensitivity) the same gain carries it: the noise's
+// covariance through the pixels' own noise, the sensitivity through the
+// lights' offsets; the NIS is then against the stated covariance and the
+// offsets.
 UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
                             const std::vector<LightMeasurement>& lights,
                             const TrackerOptions& options);

@@ -64,6 +64,13 @@ Prediction Predict(const TrackState& x, double dt, const TrackerOptions& options
   Q.block<3, 3>(9, 9) = qa * dt * I;
   out.state.covariance = F * x.covariance * F.transpose() + Q;
   out.state.covariance = 0.5 * (out.state.covariance + out.state.covariance.transpose());
+  // The consider analysis: the noise's part grows as the filter's does; the
+  // lights' offsets are constants, so only the state's side moves.
+  if (x.layout_sensitivity.cols() > 0 && x.noise_covariance.rows() == 12) {
+    const Matrix12d P = F * x.noise_covariance * F.transpose() + Q;
+    out.state.noise_covariance = 0.5 * (P + P.transpose());
+    out.state.layout_sensitivity = F * x.layout_sensitivity;
+  }
   return out;
 }
 

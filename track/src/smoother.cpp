@@ -7,6 +7,17 @@
 namespace dockbench::track {
 namespace {
 
+// The consider analysis's share of the layout's error (tracker.h): the
+// smoothed pose owes about what the update owed to the lights' offsets
+// (both weigh the same biased pixels), so the smoothed state states its own
+// covariance plus the update's share. Conservative by the layout term the
+// filter's covariance already carries as white noise.
+void AddLayoutShare(const TrackState& updated, TrackState* s) {
+  if (updated.layout_sensitivity.cols() == 0) return;
+  s->noise_covariance = s->covariance;
+  if (s != &updated) s->layout_sensitivity = updated.layout_sensitivity;
+}
+
 // One Rauch-Tung-Striebel step: record r's update corrected by the smoothed
 // state of the later record of its track.
 TrackState SmoothStep(const TrackRecord& r, const TrackRecord& later,
@@ -20,6 +31,7 @@ TrackState SmoothStep(const TrackRecord& r, const TrackRecord& later,
       r.updated.covariance +
       G * (smoothed_later.covariance - later.predicted.covariance) * G.transpose();
   s.covariance = 0.5 * (P + P.transpose());
+  AddLayoutShare(r.updated, &s);
   return s;
 }
 
@@ -35,7 +47,10 @@ bool Backward(
     TrackRecord r;
     if (!get(k, &r)) return false;
     std::optional<TrackState> s;
-    if (!r.skipped) s = later ? SmoothStep(r, *later, *smoothed_later) : r.updated;
+    if (!r.skipped) {
+      s = later ? SmoothStep(r, *later, *smoothed_later) : r.updated;
+      if (!later) AddLayoutShare(r.updated, &*s);
+    }
     if (!put(k, s)) return false;
     if (r.skipped || r.starts_segment) {
       later.reset();
@@ -94,6 +109,9 @@ bool SmoothHistory(const TrackHistory& history, const SmoothedVisit& visit,
       *error = "the smoothed states could not be read back";
       return false;
     }
+    // The file keeps a state's layout share, not its noise part, which for
+    // a smoothed state is its covariance (AddLayoutShare).
+    if (!r.skipped) AddLayoutShare(r.updated, &r.updated);
     visit(k, r.skipped ? std::nullopt : std::optional<TrackState>(r.updated));
   }
   return true;

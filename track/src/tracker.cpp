@@ -1,6 +1,7 @@
 #include "dockbench/track/tracker.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 
@@ -67,6 +68,12 @@ StartResult StartAt(const CameraModel& camera, const Layout& layout,
       Eigen::Vector3d::Constant(kDegToRad * options.start_rate_sigma_deg_s),
       Eigen::Vector3d::Constant(1000.0 * options.start_speed_sigma_m_s);
   prior.covariance = sigma.array().square().matrix().asDiagonal();
+  // The consider analysis (TrackState::layout_sensitivity): the loose prior
+  // owes nothing to the lights' offsets yet.
+  if (options.layout_sigma_mm > 0.0) {
+    prior.noise_covariance = prior.covariance;
+    prior.layout_sensitivity.setZero(12, 3 * static_cast<int>(layout.landmarks.size()));
+  }
   const double gate_sq = ChiSquareAt(2, options.gate_probability);
   r.association = Associate(camera, layout, prior, frame, by_ids, gate_sq, options);
   if (!r.association.measurements.empty())
@@ -146,9 +153,16 @@ Rigid3d TrackState::CamFromStation() const {
   return out;
 }
 
+Matrix12d TrackState::StatedCovariance() const {
+  if (layout_sensitivity.cols() == 0 || noise_covariance.rows() != 12) return covariance;
+  const Matrix12d stated =
+      noise_covariance + layout_sensitivity * layout_sensitivity.transpose();
+  return 0.5 * (stated + stated.transpose());
+}
+
 Matrix6d TrackState::CamFromStationCovariance() const {
   const Matrix6d J = CamFromStationJacobian(*this);
-  return J * covariance.topLeftCorner<6, 6>() * J.transpose();
+  return J * StatedCovariance().topLeftCorner<6, 6>() * J.transpose();
 }
 
 std::optional<Tracker> Tracker::Create(const CameraModel& camera, const Layout& layout,
@@ -336,7 +350,23 @@ TrackStep Tracker::Continue(const TrackFrame& frame, double dt) {
   return step;
 }
 
-void Tracker::Record(const TrackRecord& record) {
+void Tracker::Record(const TrackRecord& full) {
+  if (!keep_history_ && !(history_file_ && history_ok_)) return;
+  // The smoother reads the filter's covariances and, of the consider
+  // analysis, the update's share S S^T only (history.h): 144 doubles as a
+  // square root, not the noise's 144 and S's 36 a light for both states.
+  TrackRecord record = full;
+  for (TrackState* x : {&record.predicted, &record.updated})
+    x->noise_covariance.resize(0, 0);
+  record.predicted.layout_sensitivity.resize(12, 0);
+  if (record.updated.layout_sensitivity.cols() > 0) {
+    const Matrix12d share =
+        record.updated.layout_sensitivity * record.updated.layout_sensitivity.transpose();
+    const Eigen::SelfAdjointEigenSolver<Matrix12d> eigen(0.5 *
+                                                         (share + share.transpose()));
+    record.updated.layout_sensitivity =
+        eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  }
   if (keep_history_) history_.push_back(record);
   if (history_file_ && history_ok_) history_ok_ = history_file_->Add(record);
 }

@@ -1,6 +1,6 @@
 // A tracker's records (tracker.h's TrackRecord) kept in a temporary file
 // rather than in memory, for the offline smoother (smoother.h) of a
-// recording of any length: about 3.8 kB a frame on disk, none in memory.
+// recording of any length: about 4.9 kB a frame on disk, none in memory.
 #pragma once
 
 #include <cstddef>

@@ -58,6 +58,11 @@ struct TrackerOptions {
   // are known, 1-sigma per axis) at the light's predicted depth added in
   // quadrature: a drawing a few centimetres off is an error the pixels
   // carry, and a filter that did not know it would trust them too much.
+  // That error is the same frame after frame, which white noise is not:
+  // the filter's own covariance averages it down over a track. So the
+  // state also carries the error's sensitivity to the lights' offsets (a
+  // consider analysis, TrackState::layout_sensitivity), and what the
+  // tracker states (TrackState::StatedCovariance, the NIS) includes them.
   double sigma_floor_px = 0.25;
   double layout_sigma_mm = 0.0;
   // The vehicle's pitch and roll of the station (R_cam_station, as the
@@ -138,11 +143,29 @@ struct TrackState {
       Eigen::Vector3d::Zero();                            // the camera in the station
   Eigen::Vector3d w_cam_rad_s = Eigen::Vector3d::Zero();  // camera axes
   Eigen::Vector3d v_cam_mm_s = Eigen::Vector3d::Zero();   // camera axes
-  Matrix12d covariance = Matrix12d::Zero();               // error state above
+  // The filter's covariance of the error state above: what weighs and
+  // gates the lights.
+  Matrix12d covariance = Matrix12d::Zero();
+  // With TrackerOptions::layout_sigma_mm > 0 (empty otherwise), a consider
+  // analysis of the layout's error: the error's covariance from the pixels'
+  // noise and the motion alone, and its sensitivity to the lights' offsets
+  // in units of layout_sigma_mm (3 columns per light, the layout's order:
+  // d error / d (offset / sigma)). A record of the history (history.h)
+  // keeps of them only its update's share S S^T, as a 12-column square root
+  // in layout_sensitivity, which the smoother adds to its covariance.
+  // The offsets are not estimated: the filter runs as it would without
+  // them; estimating them, or weighing by their correlation (a
+  // Schmidt-Kalman filter), was tried and made the covariance shrink below
+  // the errors (docs/tracking.md, "The layout's error").
+  Eigen::MatrixXd noise_covariance;
+  Eigen::Matrix<double, 12, Eigen::Dynamic> layout_sensitivity;
+  // What the tracker states of the error: noise_covariance plus the
+  // offsets' share (S S^T) when there are offsets; else covariance.
+  Matrix12d StatedCovariance() const;
 
   Rigid3d CamFromStation() const;
-  // The pose's covariance in covariance.h's order and convention (a left
-  // increment of R_cam_station, then t_cam_station_mm).
+  // The pose's covariance (StatedCovariance's) in covariance.h's order and
+  // convention (a left increment of R_cam_station, then t_cam_station_mm).
   Matrix6d CamFromStationCovariance() const;
 };
 
@@ -163,8 +186,10 @@ struct TrackStep {
   TrackState state;                     // after the update
   std::vector<LightUse> lights;         // associated blobs, used or rejected
   std::vector<int> unassociated_blobs;  // blobs no light's gate took
-  // Normalised innovation squared of the used lights at the prediction,
-  // and its degrees of freedom (2 per light); 0 dof when nothing was used.
+  // Normalised innovation squared of the used lights at the prediction
+  // (against the stated covariance and the lights' offsets, when the layout
+  // has an error), and its degrees of freedom (2 per light); 0 dof when
+  // nothing was used.
   double nis = 0.0;
   int nis_dof = 0;
   int iterations = 0;
