@@ -9,6 +9,7 @@ add_library(dockbench_lights
   src/detect.cpp
   src/frame.cpp
   src/assignment_search.cpp
+  src/attitude_check.cpp
   src/match.cpp
   src/match_stages.cpp
   src/outcome.cpp

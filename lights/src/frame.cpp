@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "attitude_check.h"
 #include "dockbench/lights/ambiguity_spread.h"
 #include "dockbench/lights/second_look.h"
 #include "dockbench/lights/unseen_lights.h"
@@ -306,6 +307,7 @@ FrameResult FramePipeline::Process(const cv::Mat& image) {
     if (options_.max_unseen_per_seen >= 0.0 && f.match.has_pose())
       RefuseUnseenLights(camera_, layout_, f.detection.blobs,
                          options_.max_unseen_per_seen, &f.match);
+    internal::RefuseBeyondAttitudePrior(options_.match, &f.match);
     RefuseUndecided(layout_, options_.max_ambiguous_offset,
                     options_.max_ambiguous_axis_deg, &f.match);
     f.match_ms = MsSince(t0);

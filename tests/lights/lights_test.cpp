@@ -483,6 +483,37 @@ TEST(Match, SymmetricRingIsReportedAmbiguousAndAPriorResolvesIt) {
   EXPECT_TRUE(groundtest::ScoreFrame(f, truth, with_prior).correct);
 }
 
+// The attitude prior checks the answer: a pose whose roll is far beyond it
+// is no pose, however well its pixels fit (on the pool footage with a
+// layout whose right assignment its gate refused, the 4-fold ring's
+// relabelings at 90-180 deg of roll were given as `ok`: lights/src/
+// attitude_check.h). Within 3.7 sigma along one axis the pose stands.
+TEST(Match, APoseFarBeyondTheAttitudePriorIsNoPose) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  FramePipelineOptions o;
+  o.match.attitude_prior = AttitudePrior{0.0, 0.0, 20.0};
+  for (const double roll_deg : {40.0, 120.0}) {
+    const Rigid3d truth = FrontPose(4000, roll_deg);
+    const render::RenderedFrame f =
+        render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{});
+    const FrameResult r = RunPipeline(layout, f, o);
+    if (roll_deg < 74.0) {
+      ASSERT_EQ(r.status, FrameStatus::kOk) << roll_deg << ": " << r.message;
+      EXPECT_TRUE(groundtest::ScoreFrame(f, truth, r).correct) << roll_deg;
+      continue;
+    }
+    EXPECT_FALSE(r.has_pose()) << roll_deg << ": " << r.status;
+    EXPECT_EQ(r.status, FrameStatus::kNoConsistentAssignment) << r.message;
+    EXPECT_NE(r.message.find("roll 120 deg, 6.01 sigma from the attitude prior"),
+              std::string::npos)
+        << r.message;
+    // Without the prior the same frame is the station, turned.
+    const FrameResult free = RunPipeline(layout, f);
+    ASSERT_EQ(free.status, FrameStatus::kOk) << free.message;
+    EXPECT_TRUE(groundtest::ScoreFrame(f, truth, free).correct);
+  }
+}
+
 TEST(Match, ReflectionAndLampsAreRejectedAndNamed) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d truth = MakeCamFromStation({5.0, -3.0, 2.0}, {200.0, 900.0, 9000.0});
