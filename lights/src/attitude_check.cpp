@@ -11,7 +11,8 @@ namespace dockbench::lights::internal {
 void RefuseBeyondAttitudePrior(const MatchOptions& options, MatchResult* match) {
   if (!options.attitude_prior || !match->has_pose()) return;
   const AttitudePrior& prior = *options.attitude_prior;
-  const YawPitchRollDeg at = YawPitchRollFromRotation(match->best.cam_from_station.rotation);
+  const YawPitchRollDeg at =
+      YawPitchRollFromRotation(match->best.cam_from_station.rotation);
   const double pitch_sigmas =
       std::remainder(at.pitch_deg - prior.pitch_deg, 360.0) / prior.sigma_deg;
   const double roll_sigmas =

@@ -255,7 +255,7 @@ MatchResult LightMatcher::Match(const std::vector<Blob>& blobs, bool colour_imag
   if (search.truncated()) result.message = "search truncated at max_hypotheses";
   const std::vector<bool> used =
       FinishPose(camera_, layout_, blobs, views, search.refine_options(),
-                 search.WeightsOfLights(result.best), &result);
+                 search.WeightsOfLights(result.best), options_.layout_sigma_mm, &result);
 
   result.unmatched = unusable;
   for (int v = 0; v < N; ++v)
@@ -311,7 +311,7 @@ std::optional<MatchResult> LightMatcher::Extend(
   result.best = a;
   const std::vector<bool> used =
       FinishPose(camera_, layout_, blobs, views, search.refine_options(),
-                 search.WeightsOfLights(result.best), &result);
+                 search.WeightsOfLights(result.best), options_.layout_sigma_mm, &result);
   // base's reasons where it gave one (a reflection, say); a blob base's own
   // assignment used and this one does not is unexplained.
   result.unmatched = usable.unusable;

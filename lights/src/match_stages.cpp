@@ -262,7 +262,7 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<BlobView>& views,
                              const RefineOptions& refine_options,
                              const std::vector<double>& weight_of_light,
-                             MatchResult* result) {
+                             double layout_sigma_mm, MatchResult* result) {
   const int M = static_cast<int>(layout.landmarks.size());
   // The final pose and its covariance, with the matched centroids' sigma.
   std::vector<Eigen::Vector3d> P;
@@ -312,8 +312,9 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
   e.second_to_best_cost_ratio = e.candidates.size() > 1 && c.cost > 0.0
                                     ? e.candidates[1].cost / c.cost
                                     : std::numeric_limits<double>::infinity();
-  e.covariance = ComputePoseCovariance(camera, P, px, c.cam_from_station,
-                                       result->pixel_sigma_px, refine_options);
+  e.covariance =
+      ComputePoseCovariance(camera, P, px, c.cam_from_station, result->pixel_sigma_px,
+                            refine_options, layout_sigma_mm);
   return used;
 }
 

@@ -113,13 +113,13 @@ void ContinuityDecides(const Rigid3d& predicted, MatchResult* result);
 // candidate of a planar set and their cost ratio (both with the matched
 // lights' weight_of_light, per landmark in layout order: the search's
 // weights), and the covariance with the matched centroids' RMS sigma
-// (result->pixel_sigma_px). Returns which of the caller's blobs the best
-// assignment uses.
+// (result->pixel_sigma_px) and the layout's error (layout_sigma_mm). Returns
+// which of the caller's blobs the best assignment uses.
 std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<Blob>& blobs,
                              const std::vector<BlobView>& views,
                              const RefineOptions& refine_options,
                              const std::vector<double>& weight_of_light,
-                             MatchResult* result);
+                             double layout_sigma_mm, MatchResult* result);
 
 }  // namespace dockbench::lights::match_stages

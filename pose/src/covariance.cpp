@@ -57,7 +57,8 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
                                      const std::vector<Eigen::Vector3d>& P,
                                      const std::vector<Eigen::Vector2d>& pixels,
                                      const Rigid3d& pose, double pixel_sigma_px,
-                                     const RefineOptions& refine_options) {
+                                     const RefineOptions& refine_options,
+                                     double layout_sigma_mm) {
   PoseCovariance out;
   const int n = static_cast<int>(P.size());
   if (n < 3) {
@@ -108,7 +109,21 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   const Matrix6d normalized_inv = eig.eigenvectors() *
                                   eig.eigenvalues().cwiseInverse().asDiagonal() *
                                   eig.eigenvectors().transpose();
-  out.covariance = sigma * sigma * (d.asDiagonal() * normalized_inv * d.asDiagonal());
+  const Matrix6d info_inv = d.asDiagonal() * normalized_inv * d.asDiagonal();
+  out.covariance = sigma * sigma * info_inv;
+  if (layout_sigma_mm > 0.0) {
+    // A point's offset moves its pixel as t_cam_station does, turned into
+    // the station: G_k = J_k(:, 3..5) R. The estimate moves by
+    // info^-1 J^T G offset; offsets independent per point and axis.
+    Matrix6d moved = Matrix6d::Zero();
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Matrix<double, 2, 3> G = J.block<2, 3>(2 * k, 3) * pose.rotation;
+      const Eigen::Matrix<double, 6, 3> A =
+          info_inv * J.block<2, 6>(2 * k, 0).transpose() * G;
+      moved += A * A.transpose();
+    }
+    out.covariance += layout_sigma_mm * layout_sigma_mm * moved;
+  }
   out.pixel_sigma_px = sigma;
   out.valid = out.covariance.allFinite();
   if (!out.valid) {

@@ -165,7 +165,7 @@ TEST(MatchStages, TheFinalPoseHasItsMirrorRatioAndCovariance) {
   r.best.cam_from_station = truth;
   const std::vector<bool> used =
       FinishPose(camera, layout, blobs, u.views, {},
-                 std::vector<double>(layout.landmarks.size(), 1.0), &r);
+                 std::vector<double>(layout.landmarks.size(), 1.0), 0.0, &r);
   EXPECT_EQ(used,
             (std::vector<bool>{true, true, true, true, true, true, true, true, false}));
   // Every centroid sigma is 0.05, floored at 0.02: their RMS.

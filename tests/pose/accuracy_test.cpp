@@ -148,6 +148,64 @@ TEST(PoseAccuracy, PredictedSigmaMatchesMonteCarloSpread) {
   }
 }
 
+// A layout known to layout_sigma_mm (a drawing): the pixels come from the
+// lights where they are, the estimate uses the drawing. The covariance with
+// layout_sigma_mm states the spread (without it the noise alone is stated,
+// 8-16x under here). At 5 m the ring's tilt is no longer linear in 20 mm
+// offsets: its spread is 1.5-2x the stated (docs/pose.md).
+TEST(PoseAccuracy, ALayoutErrorIsInThePredictedSigma) {
+  auto rng = testing::TestRng();
+  std::normal_distribution<double> mm(0.0, 1.0);
+  const CameraModel camera = testing::TestCamera();
+  const auto drawing = MakePaperStationLayout().Positions();
+  const double sigma_px = 0.5, layout_mm = 20.0;
+  const std::vector<Rigid3d> poses = {
+      MakeCamFromStation({10, -15, 30}, {150, -100, 3000}),
+      MakeCamFromStation({20, 20, 100}, {400, 300, 5000})};
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    const Rigid3d& truth = poses[p];
+    PoseEstimatorOptions options;
+    options.pixel_sigma_px = sigma_px;
+    options.consistency_gate_sigmas = 0.0;
+    Eigen::Matrix<double, 6, 1> sum_sq = Eigen::Matrix<double, 6, 1>::Zero(),
+                                predicted = sum_sq, noise_only = sum_sq;
+    for (int k = 0; k < kTrials; ++k) {
+      std::vector<Eigen::Vector3d> built = drawing;
+      for (Eigen::Vector3d& point : built)
+        point += layout_mm * Eigen::Vector3d{mm(rng), mm(rng), mm(rng)};
+      const auto pixels =
+          AddPixelNoise(*ProjectPoints(camera, built, truth), sigma_px, &rng);
+      const PoseEstimate e = EstimatePose(camera, drawing, pixels, options);
+      ASSERT_TRUE(e.ok());
+      const Rigid3d& pose = e.best().cam_from_station;
+      Eigen::Matrix<double, 6, 1> v;
+      v << AngleAxisFromRotation(pose.rotation * truth.rotation.transpose()),
+          pose.translation - truth.translation;
+      sum_sq += v.cwiseProduct(v);
+      const PoseCovariance with =
+          ComputePoseCovariance(camera, drawing, pixels, pose, sigma_px, {}, layout_mm);
+      const PoseCovariance without =
+          ComputePoseCovariance(camera, drawing, pixels, pose, sigma_px, {});
+      ASSERT_TRUE(with.valid && without.valid);
+      predicted += with.covariance.diagonal();
+      noise_only += without.covariance.diagonal();
+    }
+    for (int i = 0; i < 6; ++i) {
+      const double observed = std::sqrt(sum_sq(i) / kTrials);
+      const double stated = std::sqrt(predicted(i) / kTrials);
+      const double stated_noise = std::sqrt(noise_only(i) / kTrials);
+      std::printf(
+          "pose %zu component %d: observed %.4g, stated %.4g (noise alone %.4g)\n", p, i,
+          observed, stated, stated_noise);
+      if (p == 0 || i == 2 || i >= 3)
+        EXPECT_NEAR(stated / observed, 1.0, 0.2) << "pose " << p << " component " << i;
+      else
+        EXPECT_GT(stated / observed, 0.45) << "pose " << p << " component " << i;
+      EXPECT_LT(stated_noise / observed, 0.8) << "pose " << p << " component " << i;
+    }
+  }
+}
+
 struct FarRange {
   int best_gross = 0, covered_by_two_best = 0;
   int ippe_pair_covers = 0, ippe_raw_pair_covers = 0, ippe_lm_gross = 0;

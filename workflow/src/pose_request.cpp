@@ -193,8 +193,8 @@ void AddCameraFrameOptions(Table* t) {
   t->push_back(FieldOption(
       "--layout-sigma", "layout_sigma_mm",
       "How well the layout is known (mm, 1-sigma per light): widens the correspondence "
-      "gate by its pixel equivalent at each light's depth, and --filter states the "
-      "error it leaves in the pose (docs/tracking.md); 0: exact",
+      "gate by its pixel equivalent at each light's depth, and the pose's covariance "
+      "(and --filter's) states the error it leaves (docs/pose.md); 0: exact",
       &O::layout_sigma_mm, s));
 }
 

@@ -51,11 +51,17 @@ constexpr double kMaxObservableRotationRad = 1.0;  // 57 deg
 // Covariance at `cam_from_station`. pixel_sigma_px > 0 scales it directly;
 // pixel_sigma_px == 0 estimates sigma from the residuals
 // (sqrt(sum r^2 / (2n - 6)), needs n > 3). An attitude prior adds its
-// information (weighted as in RefineOptions).
+// information (weighted as in RefineOptions). layout_sigma_mm > 0: the
+// points are known to that (1-sigma per axis and point, independent): the
+// error their offsets move the estimate by is added, info^-1 J^T (G
+// layout_sigma^2 G^T) J info^-1 with G the pixels' Jacobian in the points
+// (the noise's own sigma estimated from residuals would hold some of it
+// twice: give pixel_sigma_px with it).
 PoseCovariance ComputePoseCovariance(
     const CameraModel& camera, const std::vector<Eigen::Vector3d>& points_in_station_mm,
     const std::vector<Eigen::Vector2d>& pixels, const Rigid3d& cam_from_station,
-    double pixel_sigma_px, const RefineOptions& refine_options = {});
+    double pixel_sigma_px, const RefineOptions& refine_options = {},
+    double layout_sigma_mm = 0.0);
 
 // The Cramer-Rao bound at the true pose for pixel noise sigma (no prior).
 PoseCovariance CramerRaoBound(const CameraModel& camera,
