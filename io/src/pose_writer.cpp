@@ -132,12 +132,14 @@ json PoseRecordJson(const PoseRecord& f, bool all_candidates) {
   return j;
 }
 
-std::string PoseCsvHeader() {
+std::string PoseCsvColumns() {
   return "frame,status,solver,num_points,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,rms_"
          "px,"
          "sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_yaw_deg,sigma_pitch_deg,sigma_roll_deg,"
-         "second_to_best_cost_ratio,message\n";
+         "second_to_best_cost_ratio,message";
 }
+
+std::string PoseCsvHeader() { return PoseCsvColumns() + "\n"; }
 
 std::string CsvQuote(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -128,8 +128,7 @@ TEST(PosePixelStream, WritesAHeaderAndARowAFrameAndStopsAtABadId) {
   for (std::size_t a = 0, b; (b = text.find('\n', a)) != std::string::npos; a = b + 1)
     lines.push_back(text.substr(a, b - a));
   ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(lines[0], io::PoseCsvHeader().substr(0, io::PoseCsvHeader().size() - 1) +
-                          FilterCsvHeader());
+  EXPECT_EQ(lines[0], io::PoseCsvColumns() + FilterCsvHeader());
   EXPECT_EQ(lines[1].rfind("a,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("b,", 0), 0u) << lines[2];
 

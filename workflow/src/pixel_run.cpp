@@ -45,9 +45,7 @@ std::optional<PixelStreamRun> PosePixelStream(PixelPoser& poser,
   const bool filtered = poser.filter() != nullptr;
   if (csv) {
     // The pose's columns, then the filter's on the same row.
-    std::string header = io::PoseCsvHeader();
-    if (filtered) header = header.substr(0, header.size() - 1) + FilterCsvHeader() + "\n";
-    text(header);
+    text(io::PoseCsvColumns() + (filtered ? FilterCsvHeader() : std::string()) + "\n");
   }
   error->clear();
   PixelStreamRun run;

@@ -266,8 +266,7 @@ json FramePoseJson(const FramePose& pose, const Layout& layout, bool all_candida
 }
 
 std::string FramePoseCsvHeader(bool filter) {
-  const std::string pose = io::PoseCsvHeader();
-  return pose.substr(0, pose.size() - 1) +
+  return io::PoseCsvColumns() +
          ",num_blobs,matched_ids,unmatched_blobs,tracking,latitude_deg,longitude_deg,"
          "depth_m,north_m,east_m,down_m" +
          (filter ? FilterCsvHeader() : std::string()) + "\n";

@@ -58,7 +58,10 @@ nlohmann::json PoseRecordJson(const PoseRecord& record, bool all_candidates);
 
 // The CSV header line (with its newline) and a row without its newline; the
 // status column prints record.status. Non-finite numbers are empty fields.
+// PoseCsvColumns: the header's names without the newline, for a writer that
+// adds its own columns after them.
 std::string PoseCsvHeader();
+std::string PoseCsvColumns();
 std::string PoseCsvRow(const PoseRecord& record);
 // A CSV field, quoted when it holds a comma, quote or newline.
 std::string CsvQuote(const std::string& field);
