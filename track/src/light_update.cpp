@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "dockbench/pose/euler.h"
 #include "dockbench/pose/projection_jacobian.h"
@@ -84,8 +85,10 @@ double ConsideredNis(const TrackState& prior, const Eigen::MatrixXd& H,
   const Eigen::MatrixXd Hl = H.topRows(n_lights);
   Eigen::MatrixXd S = A * A.transpose() + Hl * prior.noise_covariance * Hl.transpose();
   S.diagonal() += noise_var.head(n_lights);
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
   const Eigen::VectorXd r = residual.head(n_lights);
-  return r.dot(S.llt().solve(r));
+  return r.dot(llt.solve(r));
 }
 
 // The consider analysis through an update of gain K at linearisation H:
@@ -156,8 +159,12 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
       // The lights' NIS alone: the attitude prior is not a measurement of
       // the camera's.
       const Eigen::VectorXd r = residual.head(n_lights);
-      out.nis = consider ? ConsideredNis(prior, H, G, noise_var, residual, n_lights)
-                         : r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
+      out.nis = r.dot(S.topLeftCorner(n_lights, n_lights).llt().solve(r));
+      // The filter's own where the consider analysis' is not positive
+      // definite (it always is, to rounding).
+      const double considered =
+          consider ? ConsideredNis(prior, H, G, noise_var, residual, n_lights) : NAN;
+      if (std::isfinite(considered)) out.nis = considered;
       out.joint_nis = residual.dot(llt.solve(residual));
     }
     K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(n, n));
