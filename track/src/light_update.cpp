@@ -91,17 +91,13 @@ double ConsideredNis(const TrackState& prior, const Eigen::MatrixXd& H,
   return r.dot(llt.solve(r));
 }
 
-// The consider analysis through an update of gain K at linearisation H:
-// the noise's covariance in Joseph's form with the pixels' own noise, the
-// sensitivity (I - K H) S - K G.
-void ConsiderUpdate(const TrackState& prior, const Eigen::MatrixXd& H,
-                    const Eigen::MatrixXd& K, const Eigen::MatrixXd& G,
-                    const Eigen::VectorXd& noise_var, TrackState* x) {
-  const Matrix12d I_KH = Matrix12d::Identity() - K * H;
-  const Matrix12d P = I_KH * prior.noise_covariance * I_KH.transpose() +
-                      K * noise_var.asDiagonal() * K.transpose();
-  x->noise_covariance = 0.5 * (P + P.transpose());
-  x->layout_sensitivity = I_KH * prior.layout_sensitivity - K * G;
+// Joseph's form of a covariance P through an update of gain K, I_KH = I -
+// K H, with measurement variances var: symmetric for any gain.
+Matrix12d JosephUpdate(const Matrix12d& I_KH, const Matrix12d& P,
+                       const Eigen::MatrixXd& K, const Eigen::VectorXd& var) {
+  const Matrix12d updated =
+      I_KH * P * I_KH.transpose() + K * var.asDiagonal() * K.transpose();
+  return 0.5 * (updated + updated.transpose());
 }
 
 }  // namespace
@@ -139,8 +135,7 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   }
   // The consider analysis (TrackState::layout_sensitivity), m unit offsets.
   const int m = static_cast<int>(prior.layout_sensitivity.cols());
-  const bool consider = m > 0 && prior.noise_covariance.rows() == 12;
-  Eigen::MatrixXd G;
+  const bool consider = prior.ConsidersLayout();
   const Matrix12d& P = prior.covariance;
   // The prior's sigmas scale the convergence test.
   const Vector12d prior_sigma = P.diagonal().cwiseSqrt().cwiseMax(1e-12);
@@ -154,7 +149,6 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
     S.diagonal() += r_diag;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return out;
-    if (consider) G = OffsetSensitivity(H, lights, m, options.layout_sigma_mm);
     if (it == 0) {
       // The lights' NIS alone: the attitude prior is not a measurement of
       // the camera's.
@@ -163,7 +157,11 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
       // The filter's own where the consider analysis' is not positive
       // definite (it always is, to rounding).
       const double considered =
-          consider ? ConsideredNis(prior, H, G, noise_var, residual, n_lights) : NAN;
+          consider
+              ? ConsideredNis(prior, H,
+                              OffsetSensitivity(H, lights, m, options.layout_sigma_mm),
+                              noise_var, residual, n_lights)
+              : NAN;
       if (std::isfinite(considered)) out.nis = considered;
       out.joint_nis = residual.dot(llt.solve(residual));
     }
@@ -179,10 +177,14 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   if (out.iterations == 0) return out;
   // The covariance at the last linearisation (H and K of the last iterate).
   const Matrix12d I_KH = Matrix12d::Identity() - K * H;
-  Matrix12d updated =
-      I_KH * P * I_KH.transpose() + K * r_diag.asDiagonal() * K.transpose();
-  x.covariance = 0.5 * (updated + updated.transpose());
-  if (consider) ConsiderUpdate(prior, H, K, G, noise_var, &x);
+  x.covariance = JosephUpdate(I_KH, P, K, r_diag);
+  if (consider) {
+    // The consider analysis through the same gain: the noise's covariance
+    // with the pixels' own noise, the sensitivity (I - K H) S - K G.
+    x.noise_covariance = JosephUpdate(I_KH, prior.noise_covariance, K, noise_var);
+    x.layout_sensitivity = I_KH * prior.layout_sensitivity -
+                           K * OffsetSensitivity(H, lights, m, options.layout_sigma_mm);
+  }
   out.state = x;
   out.ok = x.covariance.allFinite() && x.noise_covariance.allFinite() &&
            x.layout_sensitivity.allFinite();

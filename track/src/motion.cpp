@@ -62,13 +62,16 @@ Prediction Predict(const TrackState& x, double dt, const TrackerOptions& options
   Q.block<3, 3>(3, 9) = qa * d2 * R;
   Q.block<3, 3>(9, 3) = qa * d2 * R.transpose();
   Q.block<3, 3>(9, 9) = qa * dt * I;
+  const auto propagate = [&](const Matrix12d& P) -> Matrix12d {
+    const Matrix12d next = F * P * F.transpose() + Q;
+    return 0.5 * (next + next.transpose());
+  };
   out.state.covariance = F * x.covariance * F.transpose() + Q;
   out.state.covariance = 0.5 * (out.state.covariance + out.state.covariance.transpose());
   // The consider analysis: the noise's part grows as the filter's does; the
   // lights' offsets are constants, so only the state's side moves.
-  if (x.layout_sensitivity.cols() > 0 && x.noise_covariance.rows() == 12) {
-    const Matrix12d P = F * x.noise_covariance * F.transpose() + Q;
-    out.state.noise_covariance = 0.5 * (P + P.transpose());
+  if (x.ConsidersLayout()) {
+    out.state.noise_covariance = propagate(x.noise_covariance);
     out.state.layout_sensitivity = F * x.layout_sensitivity;
   }
   return out;

@@ -154,7 +154,7 @@ Rigid3d TrackState::CamFromStation() const {
 }
 
 Matrix12d TrackState::StatedCovariance() const {
-  if (layout_sensitivity.cols() == 0 || noise_covariance.rows() != 12) return covariance;
+  if (!ConsidersLayout()) return covariance;
   const Matrix12d stated =
       noise_covariance + layout_sensitivity * layout_sensitivity.transpose();
   return 0.5 * (stated + stated.transpose());

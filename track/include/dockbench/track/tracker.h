@@ -159,6 +159,10 @@ struct TrackState {
   // the errors (docs/tracking.md, "The layout's error").
   Eigen::MatrixXd noise_covariance;
   Eigen::Matrix<double, 12, Eigen::Dynamic> layout_sensitivity;
+  // Whether the state carries the consider analysis (both parts).
+  bool ConsidersLayout() const {
+    return layout_sensitivity.cols() > 0 && noise_covariance.rows() == 12;
+  }
   // What the tracker states of the error: noise_covariance plus the
   // offsets' share (S S^T) when there are offsets; else covariance.
   Matrix12d StatedCovariance() const;
