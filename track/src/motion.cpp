@@ -66,8 +66,7 @@ Prediction Predict(const TrackState& x, double dt, const TrackerOptions& options
     const Matrix12d next = F * P * F.transpose() + Q;
     return 0.5 * (next + next.transpose());
   };
-  out.state.covariance = F * x.covariance * F.transpose() + Q;
-  out.state.covariance = 0.5 * (out.state.covariance + out.state.covariance.transpose());
+  out.state.covariance = propagate(x.covariance);
   // The consider analysis: the noise's part grows as the filter's does; the
   // lights' offsets are constants, so only the state's side moves.
   if (x.ConsidersLayout()) {
