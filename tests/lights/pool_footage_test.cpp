@@ -323,11 +323,14 @@ struct CentreErrors {
 // eye on 8x crops, read by eye where the fit was off: tests/data/README.md),
 // 227 whole lights of 62 frames over the nine lit clips, 118 clear of any
 // structure, 92 touching the rim, a bracket or a rope, 17 whose saturated
-// core merges with the rim's. Measured 2026-12-23 (the core centre,
-// lights/src/core_centre.h): within 2 px 94 % of the clear, 84 % of all
-// (the blob's centroid before it: 81 % and 47 %, median 2.2 px, p90 8.4).
-// The target, 95 % of all within 2 px, is not reached: the touching
-// lights' labels are themselves good to 1-2 px (docs/lights.md).
+// core merges with the rim's. Measured 2026-12-24 (the core centre,
+// lights/src/core_centre.h), after the labels' tool lost a half-row shift:
+// within 2 px 90 % of the clear, 80 % of all (94 % and 84 % against the
+// shifted labels; the blob's centroid before the core centre: 81 % and 47 %,
+// median 2.2 px, p90 8.4). The target, 95 % of all within 2 px, is
+// not reached: the touching lights' labels are themselves good to 1-2 px,
+// and a clear core's bright part sits 0.2-0.5 px below the centre of its
+// half-height outline, the labels' (docs/lights.md).
 TEST(PoolFootage, LightCentresAreOnTheLedCores) {
   const std::string dir = Frames();
   if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
@@ -378,8 +381,8 @@ TEST(PoolFootage, LightCentresAreOnTheLedCores) {
         errors.Quantile(1.0), 100.0 * errors.Within(2.0), 100.0 * errors.Within(3.0),
         z[z.size() / 2]);
   }
-  EXPECT_GE(by_kind["clear"].Within(2.0), 0.90);
-  EXPECT_GE(by_kind["all"].Within(2.0), 0.80);
+  EXPECT_GE(by_kind["clear"].Within(2.0), 0.88);
+  EXPECT_GE(by_kind["all"].Within(2.0), 0.78);
   EXPECT_GE(by_kind["all"].Within(3.0), 0.90);
   EXPECT_LE(by_kind["all"].Quantile(0.5), 1.2);
   // The stated sigma of a touching or merged core covers what the structure

@@ -23,13 +23,19 @@ labels are what the person accepted or read (tests/data/README.md).
         the centre
         (magenta), and for `fit` rows the outline points used (green) and
         left out (red).
+    led_core_labels.py levels LABELS.csv FRAMES_DIR
+        A Markdown table: per class of light and level (a share of the way
+        from the crop's 10th percentile to the core's peak), the median
+        offset from the label of the red region above that level which
+        holds the label. 0.97 is the saturated plateau of a clipped core.
     led_core_labels.py overview LABELS.csv FRAMES_DIR OUT_PREFIX
         Whole frames, four to a sheet at half size, each label circled in
         green: a person looks for a light in view that carries no circle
         (one the seeds, where the detector found something, missed).
 
 Method, per seed. The red channel is averaged over each pair of rows
-(interlaced frames comb: the two fields of a moving light differ). The
+(interlaced frames comb: the two fields of a moving light differ), and
+what is found on it moved up by the half row the average shifts it. The
 core's peak is the brightest averaged red within 14 px of the seed whose
 surroundings (8-14 px out) are at least 35 % blue halo (blue minus red >=
 40), of up to six local maxima the one whose outline (below) ends in halo
@@ -67,6 +73,12 @@ MAX_CORE_PX = 25.0  # the largest core radius of the footage is about 20 px
 
 def read_rgb(path):
     return np.asarray(Image.open(path).convert("RGB"), dtype=np.float64)
+
+
+# row_pair_mean's row r is the mean of rows r - 1 and r: it shows the image
+# half a row down, and what is found on it is moved back by this (until
+# 2026-12-24 it was not: every fit read 0.5 px too low).
+PAIR_SHIFT_PX = 0.5
 
 
 def row_pair_mean(channel):
@@ -198,16 +210,23 @@ def propose_one(rgb, u, v):
     blue = row_pair_mean(rgb[:, :, 2])
     halo = (blue - red >= 40) & (blue >= 150)
     best = None
-    for px, py, peak_red in find_peaks(red, halo, u, v):
+    for px, py, peak_red in find_peaks(red, halo, u, v + PAIR_SHIFT_PX):
         fit = fit_from(red, halo, px, py, peak_red)
         if fit is None:
             continue
         key = (len(fit["points"]) * min(fit["r"], CORE_CAP_PX)
                if "u" in fit and fit["r"] <= MAX_CORE_PX else -1,
-               -math.hypot(px - u, py - v))
+               -math.hypot(px - u, py - v - PAIR_SHIFT_PX))
         if best is None or key > best[0]:
             best = (key, fit)
-    return None if best is None else best[1]
+    if best is None:
+        return None
+    fit = best[1]
+    fit["points"] = [(x, y - PAIR_SHIFT_PX, a) for x, y, a in fit["points"]]
+    fit["left_out"] = [(x, y - PAIR_SHIFT_PX) for x, y in fit["left_out"]]
+    if "v" in fit:
+        fit["v"] -= PAIR_SHIFT_PX
+    return fit
 
 
 def propose(seeds_csv, frames, out_csv):
@@ -321,6 +340,58 @@ def overview(labels_csv, frames, prefix):
         page.save("%s%02d.png" % (prefix, s // 4))
 
 
+LEVELS = (0.3, 0.5, 0.7, 0.8, 0.9, 0.97)
+
+
+def level_offsets(red, u, v, radius=30):
+    """Per level (a share of the way from the crop's 10th percentile to the
+    peak within 3 px of the label), the centroid of the region of red above
+    it that holds the label, minus the label; None where the region is not
+    the light's (no region at the label, or one larger than a light)."""
+    h, w = red.shape
+    x0, y0 = max(0, int(round(u)) - radius), max(0, int(round(v)) - radius)
+    crop = red[y0:min(h, int(round(v)) + radius + 1),
+               x0:min(w, int(round(u)) + radius + 1)]
+    yy, xx = np.mgrid[0:crop.shape[0], 0:crop.shape[1]]
+    cu, cv = u - x0, v - y0
+    peak = crop[np.hypot(yy - cv, xx - cu) <= 3].max()
+    base = np.percentile(crop, 10)
+    out = []
+    for level in LEVELS:
+        parts, _ = ndimage.label(crop >= base + level * (peak - base))
+        k = parts[int(round(cv)), int(round(cu))]
+        region = parts == k
+        out.append(None if k == 0 or region.sum() > 2000 else
+                   (xx[region].mean() - cu, yy[region].mean() - cv))
+    return out
+
+
+def levels(labels_csv, frames):
+    """How the centre of a core depends on the level it is cut at: the
+    labels' outline (halfway from the halo to the peak) against the regions
+    above each level, the saturated plateau's at the top. A core whose
+    bright pixels are symmetric about its centre gives 0 at every level."""
+    rows = [r for r in csv.DictReader(open(labels_csv)) if r.get("u_px")]
+    found = {}
+    cache = {}
+    for row in rows:
+        if row["frame"] not in cache:
+            cache.clear()
+            cache[row["frame"]] = read_rgb(Path(frames) / row["frame"])[:, :, 0]
+        offsets = level_offsets(cache[row["frame"]], float(row["u_px"]),
+                                float(row["v_px"]))
+        for key in (row["class"], "all"):
+            found.setdefault(key, []).append(offsets)
+    print("| lights | level | regions | centroid - label, u median (px) | v median (px) |")
+    print("|---|---|---|---|---|")
+    for key in sorted(found):
+        for i, level in enumerate(LEVELS):
+            d = np.array([o[i] for o in found[key] if o[i] is not None])
+            print("| %s %d | %.2f | %d | %+.2f | %+.2f |" % (
+                key, len(found[key]), level, len(d), np.median(d[:, 0]),
+                np.median(d[:, 1])))
+
+
 def main(argv):
     if len(argv) >= 5 and argv[1] == "propose":
         propose(argv[2], argv[3], argv[4])
@@ -329,6 +400,8 @@ def main(argv):
               int(argv[5]) if len(argv) > 5 else 16)
     elif len(argv) >= 5 and argv[1] == "overview":
         overview(argv[2], argv[3], argv[4])
+    elif len(argv) >= 4 and argv[1] == "levels":
+        levels(argv[2], argv[3])
     else:
         sys.exit(__doc__)
 
