@@ -86,6 +86,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   o.merge = lights::MergeMethod::kNone;
   o.roi = {10, 20, 300, 200};
   o.centroid_sigma_px = 0.3;
+  o.centroid_sigma_floor_px = 0.4;
   o.layout_sigma_mm = 15.0;
   o.attitude_prior = AttitudePrior{2.0, -3.0, 10.0};
   o.track = true;
@@ -99,6 +100,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   EXPECT_EQ(p->detector.merge, lights::MergeMethod::kNone);
   EXPECT_EQ(p->detector.roi, cv::Rect(10, 20, 300, 200));
   EXPECT_EQ(p->match.centroid_sigma_px, 0.3);
+  EXPECT_EQ(p->detector.centroid_sigma_floor_px, 0.4);
   EXPECT_EQ(p->match.layout_sigma_mm, 15.0);
   ASSERT_TRUE(p->match.attitude_prior);
   EXPECT_EQ(p->match.attitude_prior->roll_deg, -3.0);
@@ -220,6 +222,43 @@ TEST(PoseFrames, EachDetectorChoiceStillPosesARenderedFrame) {
               25.0)
         << i;  // 0.5 % of the range
   }
+}
+
+// A real camera's centres scatter more than their noise model says (the
+// pool footage: 0.5-0.6 px where it states 0.2, docs/lights.md): the floor
+// raises every light's sigma to it, the pose's covariance with them, and
+// leaves the pose where it was (every light weighed alike on a clean render).
+TEST(PoseFrames, TheCentroidSigmaFloorIsEveryLightsLeastSigmaAndTheCovariancesToo) {
+  const Layout layout = FixtureLayout("ring8_distinguished");
+  const Rigid3d truth = Approach(5000.0);
+  const cv::Mat image =
+      render::RenderStation(FixtureCamera(), layout, truth, render::RenderOptions{})
+          .image;
+  auto run = [&](double floor_px) {
+    PoseOptions o;
+    o.centroid_sigma_floor_px = floor_px;
+    std::string error;
+    auto poser = FramePoser::Create(FixtureCamera(), layout, o, &error);
+    EXPECT_TRUE(poser) << error;
+    return poser->Process("f", image);
+  };
+  const FramePose own = run(0.02), floored = run(0.5);
+  ASSERT_TRUE(own.has_pose() && floored.has_pose());
+  double least = HUGE_VAL, own_most = 0.0;
+  for (const lights::Blob& b : floored.lights.detection.blobs)
+    least = std::min(least, b.centroid_sigma_px);
+  for (const lights::Blob& b : own.lights.detection.blobs)
+    own_most = std::max(own_most, b.centroid_sigma_px);
+  EXPECT_GE(least, 0.5);
+  EXPECT_LT(own_most, 0.5);  // else the floor would change nothing here
+  const auto& a = own.lights.match.estimate;
+  const auto& b = floored.lights.match.estimate;
+  // Range variance: every sigma 0.5 where each was below it.
+  EXPECT_GT(b.covariance.covariance(5, 5), 4.0 * a.covariance.covariance(5, 5));
+  EXPECT_LT((a.candidates[0].cam_from_station.translation -
+             b.candidates[0].cam_from_station.translation)
+                .norm(),
+            2.0);
 }
 
 TEST(PoseFrames, AFieldIsPosedWithTheFieldsCamera) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "dockbench/workflow/pose_pixels.h"
@@ -26,9 +27,9 @@ TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
   for (const Entry& e : PoseOptionTable())
     EXPECT_NE(e.scope & (kLabelledPixels | kCameraFrames), 0u) << e.flag;
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
-  // pixels, 14 of camera frames, the attitude prior and the filter's 5 of both. A new
+  // pixels, 15 of camera frames, the attitude prior and the filter's 5 of both. A new
   // field without an entry fails here (and has neither a flag nor a keyword).
-  EXPECT_EQ(PoseOptionTable().size(), 29u);
+  EXPECT_EQ(PoseOptionTable().size(), 30u);
 }
 
 TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {
@@ -86,6 +87,13 @@ TEST(PoseOptionTable, AnOptionGivenToARunItDoesNotActInIsRefusedByName) {
   o.layout_sigma_mm = 2e4;
   EXPECT_FALSE(o.Validate(kCameraFrames, false, &error));
   EXPECT_EQ(error, "--layout-sigma: must be in [0, 10000] mm");
+  o = {};
+  o.centroid_sigma_floor_px = -0.1;
+  EXPECT_FALSE(o.Validate(kCameraFrames, false, &error));
+  EXPECT_EQ(error, "--centroid-sigma-floor: must be in [0, 100) px");
+  o.centroid_sigma_floor_px = std::nan("");
+  EXPECT_FALSE(o.Validate(kCameraFrames, true, &error));
+  EXPECT_EQ(error, "centroid_sigma_floor_px: must be in [0, 100) px");
 }
 
 TEST(PoseOptionTable, PixelPoseOptionsOfCarriesEachOptionToTheSolvers) {

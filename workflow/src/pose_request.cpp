@@ -191,6 +191,12 @@ void AddCameraFrameOptions(Table* t) {
                   "Centroid sigma for the covariance (px); 0: each blob's own estimate",
                   &O::centroid_sigma_px, s));
   t->push_back(FieldOption(
+      "--centroid-sigma-floor", "centroid_sigma_floor_px",
+      "Each blob's centroid sigma is at least this (px): what its noise model leaves out "
+      "of a real camera's centres (interlacing, compression, a core's asymmetry; 0.5 on "
+      "the pool footage, docs/lights.md)",
+      &O::centroid_sigma_floor_px, s));
+  t->push_back(FieldOption(
       "--layout-sigma", "layout_sigma_mm",
       "How well the layout is known (mm, 1-sigma per light): widens the correspondence "
       "gate by its pixel equivalent at each light's depth, and the pose's covariance "
@@ -302,6 +308,10 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
   }
   if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4)) {
     *error = flag("--layout-sigma") + ": must be in [0, 10000] mm";
+    return false;
+  }
+  if (!(centroid_sigma_floor_px >= 0.0 && centroid_sigma_floor_px < 100.0)) {
+    *error = flag("--centroid-sigma-floor") + ": must be in [0, 100) px";
     return false;
   }
   return true;

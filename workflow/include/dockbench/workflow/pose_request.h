@@ -66,7 +66,10 @@ struct PoseOptions {
   lights::ColourKeyChoice colour_key = lights::ColourKeyChoice::kAuto;
   std::vector<int> roi;            // x, y, width, height; empty: the whole image
   double centroid_sigma_px = 0.0;  // 0: each blob's own estimate
-  double layout_sigma_mm = 0.0;    // how well the layout is known
+  // Each blob's own estimate floored at this (lights/detect.h): what the
+  // noise model leaves out of a real camera's centres.
+  double centroid_sigma_floor_px = 0.02;
+  double layout_sigma_mm = 0.0;  // how well the layout is known
   bool track = false;
   bool second_look = true;
   double max_unseen_per_seen = 0.25;  // lights/frame.h; negative: no check
