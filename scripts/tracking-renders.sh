@@ -29,8 +29,8 @@ out=docs/tracking-renders.md
   echo "pipeline and the filter have a pose; ratios are the filter's (and the"
   echo "smoother's) RMS over the per-frame pose's on those frames."
   echo
-  echo "| fps | water | process noise | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | frames with 1-3 lights used | coasting frames | filter statuses |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| fps | water | process noise | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | filter NIS / dof (dof) | filter position components within 1 sigma | frames with 1-3 lights used | coasting frames | filter statuses |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 } > "$out.tmp"
 for fps in "${rates[@]}"; do
 for water in clear coastal; do
@@ -52,6 +52,7 @@ e = {"p": [], "f": [], "s": []}
 a = {"p": [], "f": [], "s": []}
 statuses = {}
 few = coast = 0
+nis = dof = inside = components = 0
 for d in rows:
     t = truth[d["frame"]]
     xyz = [float(t[k]) for k in ("x_mm", "y_mm", "z_mm")]
@@ -61,6 +62,14 @@ for d in rows:
     used = sum(1 for light in f.get("lights", []) if light["used"])
     few += 1 <= used <= 3
     coast += f["status"] == "coasting"
+    if f.get("nis_dof", 0) > 0:
+        nis += f["nis"]
+        dof += f["nis_dof"]
+    if "pose" in f and "covariance" in f:
+        for i in range(3):
+            sigma = math.sqrt(f["covariance"][3 + i][3 + i])
+            inside += abs(f["pose"]["t_cam_station_mm"][i] - xyz[i]) <= sigma
+            components += 1
     s = smoothed[d["frame"]]
     if "pose" in f and d["status"] in ("ok", "ambiguous") and s["status"] == "smoothed":
         for key, pose in (("p", d["pose"]), ("f", f["pose"])):
@@ -73,7 +82,8 @@ print(f"| {sys.argv[6]} | {sys.argv[4]} | {sys.argv[5]} | {len(rows)} | {len(e['
       f"{rms(e['p']):.1f} / {rms(e['f']):.1f} / {rms(e['s']):.1f} | "
       f"{rms(e['f']) / rms(e['p']):.2f}, {rms(e['s']) / rms(e['p']):.2f} | "
       f"{rms(a['p']):.2f} / {rms(a['f']):.2f} / {rms(a['s']):.2f} | "
-      f"{rms(a['f']) / rms(a['p']):.2f}, {rms(a['s']) / rms(a['p']):.2f} | {few} | {coast} | "
+      f"{rms(a['f']) / rms(a['p']):.2f}, {rms(a['s']) / rms(a['p']):.2f} | "
+      f"{nis / dof:.2f} ({dof}) | {100.0 * inside / components:.1f} % | {few} | {coast} | "
       + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())) + " |")
 PY
   done
@@ -94,11 +104,11 @@ done
   echo "ratios above is lag behind the surge oscillation, which lower noise makes"
   echo "worse. At 60 fps twice the frames fall in the same motion: the same"
   echo "gain keeps 0.48 (default) and 0.36 (0.15 m/s^2), and the position ratio"
-  echo "is 0.56 and 0.42-0.45. Issue 33's 0.5 is met by the angle (0.24-0.38) and"
-  echo "by the smoother (position 0.28-0.50, angle 0.09-0.23) at both rates; the"
+  echo "is 0.55-0.56 and 0.41-0.45. Issue 33's 0.5 is met by the angle (0.24-0.37)"
+  echo "and by the smoother (position 0.25-0.50, angle 0.09-0.21) at both rates; the"
   echo "filter's position meets it at 60 fps with noise set to the vehicle's"
-  echo "motion, not with the default noise (0.56 at 60 fps, 0.67-0.69 at 30) nor"
-  echo "at 30 fps (0.54-0.59). At 15 fps (this table's first version) the default"
+  echo "motion, not with the default noise (0.55-0.56 at 60 fps, 0.67 at 30) nor"
+  echo "at 30 fps (0.53-0.59). At 15 fps (this table's first version) the default"
   echo "gave 0.77-0.80."
   echo "The smoother, using the frames after each one too, does better on both."
   echo "At about 1.4 m the ring leaves this camera's view all at once (its lights"

@@ -156,7 +156,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   auto weighed = [&](int label, double w) {
     return label == k || (!x.colour_keyed && label == 0 && w > rim_level);
   };
-  double w_sum = 0.0, wu = 0.0, wv = 0.0;
+  double w_sum = 0.0, w2_sum = 0.0, wu = 0.0, wv = 0.0;
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
     const Pixel* value = crop.channel.ptr<Pixel>(r);
@@ -165,6 +165,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       if (!weighed(label[c], w)) continue;
       if (w <= 0.0) continue;
       w_sum += w;
+      w2_sum += w * w;
       wu += w * c;
       wv += w * r;
     }
@@ -215,8 +216,18 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->colour_bgr = colour;
   b->flux = w_sum;
   b->centroid_px = Eigen::Vector2d(u + crop.offset.x, v + crop.offset.y);
-  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum);
-  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum);
+  // Where the light falls inside the pixels that weigh: the noise term
+  // alone states a core of one or two pixels exact (no spread), yet its
+  // centre is anywhere in them, uniform over one pixel (1/12 px^2 per axis).
+  // Over n_eff = w_sum^2 / w2_sum weighing pixels it falls as 1 / n_eff^2:
+  // a sampled spot's centroid loses its pixel grid fast as the spot grows.
+  // The power was chosen on rendered approaches with truth (docs/lights.md,
+  // "A centre's pixel grid"): 1 states well-sampled lights at 2-3 times
+  // their error.
+  const double inverse_n_eff = w2_sum / (w_sum * w_sum);
+  const double var_pixel = inverse_n_eff * inverse_n_eff / 12.0;
+  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum) + var_pixel;
+  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum) + var_pixel;
   b->centroid_sigma_px =
       std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
   // Second moments of the weighted blob; a pixel's own extent (1/12) keeps

@@ -152,6 +152,61 @@ TEST(Detect, CentroidsAreSubPixelAndTheirSigmaIsRealistic) {
   }
 }
 
+// A far light's keyed core (the pixels within 20 % of its peak) is one to
+// three pixels: the noise term saw no spread there and stated 0.02 px (the
+// floor) for centres 0.3-0.7 px off, since the light is anywhere in those
+// pixels. The pixel grid's term states them (lights/src/blob_photometry.cpp;
+// docs/lights.md, "A centre's pixel grid"): the pool camera and station at
+// 6-12 m in clear and coastal water, the error over the stated sigma per axis.
+TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  // As `pose --colour-key auto` detects them: the key, and the threshold
+  // where the key finds none (coastal water's far lights are no longer blue).
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  keyed.colour_key.fall_back_to_threshold = true;
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double sum_z2 = 0.0;
+  int n = 0, within = 0, few_pixel = 0;
+  for (const char* water : {"clear", "coastal"})
+    for (int i = 0; i < 24; ++i) {
+      render::RenderOptions o;
+      o.water = *render::WaterTypeByName(water);
+      o.seed = 500 + i;
+      Rigid3d pose = FrontPose(6000.0 + 6000.0 * unit(rng), 360.0 * unit(rng));
+      pose.translation.x() += 400.0 * unit(rng) - 200.0;
+      pose.translation.y() += 400.0 * unit(rng) - 200.0;
+      const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
+      const LightDetection d = DetectLights(f.image, keyed);
+      for (const render::RenderedLight& l : f.lights) {
+        if (!l.visible()) continue;
+        const Blob* nearest = nullptr;
+        for (const Blob& b : d.blobs)
+          if (!nearest ||
+              (b.centroid_px - l.pixel).norm() < (nearest->centroid_px - l.pixel).norm())
+            nearest = &b;
+        if (!nearest || (nearest->centroid_px - l.pixel).norm() > 3.0) continue;
+        const Eigen::Vector2d z =
+            (nearest->centroid_px - l.pixel) / nearest->centroid_sigma_px;
+        sum_z2 += z.squaredNorm();
+        within += (std::abs(z.x()) <= 1.0) + (std::abs(z.y()) <= 1.0);
+        few_pixel += nearest->area_px <= 4;
+        n += 2;
+      }
+    }
+  ASSERT_GT(n, 600);
+  EXPECT_GT(few_pixel, 20);  // the case is in the sample
+  const double rms_z = std::sqrt(sum_z2 / n);
+  std::printf(
+      "far lights: %d axes, error / stated sigma RMS %.2f, within 1 sigma %.1f %%\n", n,
+      rms_z, 100.0 * within / n);
+  EXPECT_GT(rms_z, 0.6);
+  EXPECT_LT(rms_z, 1.5);
+  EXPECT_GT(static_cast<double>(within) / n, 0.55);
+}
+
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
   const CameraModel cam = FixtureCamera();
   render::RenderOptions o;
