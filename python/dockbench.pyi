@@ -168,7 +168,7 @@ class LightPoser:
                  threshold_window_px: int = 0, threshold_percent: float = 15.0,
                  merge: str = "distance", colour_key: str = "auto",
                  roi: Optional[Sequence[int]] = None, centroid_sigma_px: float = 0.0,
-                 centroid_sigma_floor_px: float = 0.02,
+                 centroid_sigma_floor_px: Optional[float] = None,
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",

@@ -91,6 +91,21 @@ TEST(PoseFilter, OptionsAreRefusedByTheirFlagOrKeyword) {
   }
 }
 
+// One floor for a centre's sigma: given, the blobs carry it and the filter
+// adds none of its own; not given, the filter keeps its 0.25 px.
+TEST(PoseFilter, TheCentroidSigmaFloorWhenGivenIsTheFiltersToo) {
+  std::string error;
+  PoseOptions o = FilterOptions();
+  auto t = TrackerOptionsOf(o, false, &error);
+  ASSERT_TRUE(t) << error;
+  EXPECT_EQ(t->sigma_floor_px, track::TrackerOptions{}.sigma_floor_px);
+  o.centroid_sigma_floor_px = 0.05;
+  o.given.insert("--centroid-sigma-floor");
+  t = TrackerOptionsOf(o, false, &error);
+  ASSERT_TRUE(t) << error;
+  EXPECT_EQ(t->sigma_floor_px, 0.05);
+}
+
 // Rendered frames of an approach from 8 m to 2 m through the frame poser:
 // the filter has a state in every frame after its start, names the lights
 // as the renderer placed them, and its error is within what it states. (Not

@@ -87,6 +87,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   o.roi = {10, 20, 300, 200};
   o.centroid_sigma_px = 0.3;
   o.centroid_sigma_floor_px = 0.4;
+  o.given.insert("--centroid-sigma-floor");
   o.layout_sigma_mm = 15.0;
   o.attitude_prior = AttitudePrior{2.0, -3.0, 10.0};
   o.track = true;
@@ -237,6 +238,7 @@ TEST(PoseFrames, TheCentroidSigmaFloorIsEveryLightsLeastSigmaAndTheCovariancesTo
   auto run = [&](double floor_px) {
     PoseOptions o;
     o.centroid_sigma_floor_px = floor_px;
+    o.given.insert("--centroid-sigma-floor");
     std::string error;
     auto poser = FramePoser::Create(FixtureCamera(), layout, o, &error);
     EXPECT_TRUE(poser) << error;

@@ -56,6 +56,10 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
   o.max_coast_s = options.max_coast_s;
   o.layout_sigma_mm = options.layout_sigma_mm;
   o.attitude_prior = options.attitude_prior;
+  // The blobs' sigmas carry the floor already when it is given: the filter
+  // then adds none of its own.
+  if (options.given.count("--centroid-sigma-floor"))
+    o.sigma_floor_px = options.centroid_sigma_floor_px;
   std::string why;
   if (!o.Validate(&why)) {
     // The tracker names its field; the user knows the flag.

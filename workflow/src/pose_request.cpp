@@ -190,11 +190,12 @@ void AddCameraFrameOptions(Table* t) {
       FieldOption("--centroid-sigma", "centroid_sigma_px",
                   "Centroid sigma for the covariance (px); 0: each blob's own estimate",
                   &O::centroid_sigma_px, s));
-  t->push_back(FieldOption(
+  t->push_back(OverrideOption(
       "--centroid-sigma-floor", "centroid_sigma_floor_px",
-      "Each blob's centroid sigma is at least this (px): what its noise model leaves out "
-      "of a real camera's centres (interlacing, compression, a core's asymmetry; 0.5 on "
-      "the pool footage, docs/lights.md)",
+      "Each blob's centroid sigma is at least this (px), in the pose and --filter alike: "
+      "what its noise model leaves out of a real camera's centres (interlacing, "
+      "compression, a core's asymmetry; 0.5 on the pool footage, docs/lights.md). "
+      "Without it the pose floors at 0.02 px and --filter at 0.25",
       &O::centroid_sigma_floor_px, s));
   t->push_back(FieldOption(
       "--layout-sigma", "layout_sigma_mm",

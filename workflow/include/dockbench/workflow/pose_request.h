@@ -67,7 +67,9 @@ struct PoseOptions {
   std::vector<int> roi;            // x, y, width, height; empty: the whole image
   double centroid_sigma_px = 0.0;  // 0: each blob's own estimate
   // Each blob's own estimate floored at this (lights/detect.h): what the
-  // noise model leaves out of a real camera's centres.
+  // noise model leaves out of a real camera's centres. Applied when given,
+  // to the per-frame pose and the filter alike; else each keeps its own
+  // (the detector's 0.02 px, the filter's 0.25: track/tracker.h).
   double centroid_sigma_floor_px = 0.02;
   double layout_sigma_mm = 0.0;  // how well the layout is known
   bool track = false;
