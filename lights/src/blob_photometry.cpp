@@ -28,6 +28,10 @@ constexpr double kMergedSigmaPx = 3.5;
 // light of the pool footage does (core 200-255 against a halo of 90-150); a
 // rendered LED of one pure colour has a flat weakest channel, no core shape.
 constexpr double kMinCoreContrast = 0.25;
+// How far a pure-colour light's excess centroid may move its keyed one
+// (RefineByExcess): the keyed centroid of a flat weakest channel is 0.3-0.4
+// px off on the renders, rarely more than a pixel.
+constexpr double kExcessRefinePx = 1.5;
 
 double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
@@ -112,6 +116,71 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
+// A keyed light of one pure colour (a render's; an LED too dim or far to
+// saturate into white) has a flat weakest channel, and the keyed centroid,
+// the top fifth of that channel, is a centroid of its noise (0.3-0.4 px off
+// on the clear-water renders, and stated about so). Its colour's excess
+// over the weakest channel, with the excess just beyond the key (the
+// light's own fall-off; a white structure has none), is the light itself:
+// that centroid and its sigma (noise and pixel grid, as Measure's). false
+// where no excess is above its surroundings.
+template <typename Pixel>
+bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
+                    const cv::Rect& area, const PhotometryContext& x,
+                    Eigen::Vector2d* centre, double* sigma) {
+  const cv::Mat& labels = *crop.labels;
+  std::vector<double> ring;
+  const double bg = LocalBackground(crop.excess, labels, box, 3, 0.0, &ring);
+  const double rim_level = 3.0 * x.sigma_n;
+  const auto weighs = [&](int label, double w) {
+    return (label == k || (label == 0 && w > rim_level)) && w > 0.0;
+  };
+  double w_sum = 0.0, w2_sum = 0.0, wu = 0.0, wv = 0.0;
+  for (int r = area.y; r < area.y + area.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = crop.excess.ptr<Pixel>(r);
+    for (int c = area.x; c < area.x + area.width; ++c) {
+      const double w = static_cast<double>(value[c]) - bg;
+      if (!weighs(label[c], w)) continue;
+      w_sum += w;
+      w2_sum += w * w;
+      wu += w * c;
+      wv += w * r;
+    }
+  }
+  if (!(w_sum > 0.0)) return false;
+  *centre = Eigen::Vector2d(wu / w_sum, wv / w_sum);
+  double spread = 0.0;  // the noise term's: every weighing pixel's distance
+  for (int r = area.y; r < area.y + area.height; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = crop.excess.ptr<Pixel>(r);
+    for (int c = area.x; c < area.x + area.width; ++c)
+      if (weighs(label[c], static_cast<double>(value[c]) - bg))
+        spread += (Eigen::Vector2d(c, r) - *centre).squaredNorm();
+  }
+  const double inverse_n_eff = w2_sum / (w_sum * w_sum);
+  const double var = x.sigma_n * x.sigma_n * 0.5 * spread / (w_sum * w_sum) +
+                     inverse_n_eff * inverse_n_eff / 12.0;
+  *sigma = std::max(x.centroid_sigma_floor_px, std::sqrt(var));
+  return true;
+}
+
+// The excess centroid replaces the weakest channel's only where it refines
+// it, within kExcessRefinePx: on the pool footage a real core washed out
+// against the rim has as flat a weakest channel, and its excess lies on the
+// rim's side (frame 6402's light 3: 28 px; taken, the frame lost its pose).
+template <typename Pixel>
+void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
+                    const cv::Rect& area, const PhotometryContext& x, Blob* b) {
+  Eigen::Vector2d centre;
+  double sigma = 0.0;
+  if (!ExcessCentroid<Pixel>(crop, k, box, area, x, &centre, &sigma)) return;
+  centre += Eigen::Vector2d(crop.offset.x, crop.offset.y);
+  if ((centre - b->centroid_px).norm() > kExcessRefinePx) return;
+  b->centroid_px = centre;
+  b->centroid_sigma_px = sigma;
+}
+
 // The pixel loops read rows through pointers of the crop's depth: a
 // per-pixel Mat::at with a depth test cost a sixth of the detection.
 template <typename Pixel>
@@ -137,7 +206,9 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     return out;
   }
   std::vector<double> ring;  // LocalBackground's buffer
-  double bg = LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
+  const double channel_bg =
+      LocalBackground(crop.channel, labels, box, 3, x.background_median, &ring);
+  double bg = channel_bg;
   // A keyed blob's core: pixels within 20 % of its peak in the weakest
   // channel. A halo's far side may lie on a bright rim or vane that lifts
   // this channel too, but not to the core's level.
@@ -260,6 +331,9 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       out.completed_area_px *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
     }
   }
+  if (x.colour_keyed && !b->border_cut &&
+      b->peak - channel_bg < kMinCoreContrast * x.full_scale)
+    RefineByExcess<Pixel>(crop, k, box, area, x, b);
   if (x.colour_keyed && x.centre_on_core) CentreOnCore(crop, k, x, b);
   return out;
 }

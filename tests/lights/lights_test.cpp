@@ -207,6 +207,44 @@ TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
   EXPECT_GT(static_cast<double>(within) / n, 0.55);
 }
 
+// A pure blue LED's weakest channel is flat: the keyed centroid of its top
+// fifth was 0.34-0.39 px off at 3-9 m in clear water. The excess over the
+// weakest channel, the light itself, refines it (RefineByExcess,
+// docs/lights.md): the pool camera and station, 3-9 m, clear water.
+TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double sum_e2 = 0.0;
+  int n = 0;
+  for (int i = 0; i < 16; ++i) {
+    render::RenderOptions o;
+    o.seed = 700 + i;
+    const Rigid3d pose = FrontPose(3000.0 + 6000.0 * unit(rng), 360.0 * unit(rng));
+    const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
+    const LightDetection d = DetectLights(f.image, keyed);
+    for (const render::RenderedLight& l : f.lights) {
+      if (!l.visible()) continue;
+      const Blob* nearest = nullptr;
+      for (const Blob& b : d.blobs)
+        if (!nearest ||
+            (b.centroid_px - l.pixel).norm() < (nearest->centroid_px - l.pixel).norm())
+          nearest = &b;
+      if (!nearest || nearest->border_cut || (nearest->centroid_px - l.pixel).norm() > 3.0)
+        continue;
+      sum_e2 += (nearest->centroid_px - l.pixel).squaredNorm();
+      n += 2;
+    }
+  }
+  ASSERT_GT(n, 150);
+  const double rms = std::sqrt(sum_e2 / n);
+  std::printf("pure-colour lights, 3-9 m: %d axes, RMS %.3f px\n", n, rms);
+  EXPECT_LT(rms, 0.15);
+}
+
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
   const CameraModel cam = FixtureCamera();
   render::RenderOptions o;
