@@ -190,6 +190,7 @@ class Tracker:
                  angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0,
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
+                 centroid_sigma_floor_px: Optional[float] = None,
                  keep_history: bool = False) -> None: ...
     def step(self, time_s: float, pixels_px: npt.ArrayLike,
              ids: Optional[Sequence[int]] = None, sigma_px: Union[float, npt.ArrayLike] = 1.0,

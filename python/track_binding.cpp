@@ -22,10 +22,11 @@ using namespace pybind11::literals;
 namespace dockbench::python {
 namespace {
 
-// The tracker's keywords of the pose table: the filter's and the layout's sigma.
+// The tracker's keywords of the pose table: the filter's, the layout's sigma
+// and the floor on a pixel's sigma.
 const std::set<std::string> kTrackerKeywords = {
     "accel_noise_m_s2", "angular_accel_noise_deg_s2", "max_coast_s", "layout_sigma_mm",
-    "attitude_prior"};
+    "attitude_prior",   "centroid_sigma_floor_px"};
 
 class Tracker {
  public:

@@ -233,7 +233,8 @@ TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
         if (!nearest ||
             (b.centroid_px - l.pixel).norm() < (nearest->centroid_px - l.pixel).norm())
           nearest = &b;
-      if (!nearest || nearest->border_cut || (nearest->centroid_px - l.pixel).norm() > 3.0)
+      if (!nearest || nearest->border_cut ||
+          (nearest->centroid_px - l.pixel).norm() > 3.0)
         continue;
       sum_e2 += (nearest->centroid_px - l.pixel).squaredNorm();
       n += 2;

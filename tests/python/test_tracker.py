@@ -16,7 +16,7 @@ LAYOUT = os.path.join(FIXTURES, "layouts", "donn_pool_station_drawing.yaml")
 FPS = 30.0
 
 
-def approach_pixels(camera, layout, frames=90, seed=5):
+def approach_pixels(camera, layout, frames=90, seed=5, noise_px=0.5):
     """An approach from 8 m at 1 m/s, yawing; (F, N, 2) pixels with 0.5 px of noise."""
     rng = np.random.default_rng(seed)
     points = layout.positions_in_station_mm
@@ -27,7 +27,7 @@ def approach_pixels(camera, layout, frames=90, seed=5):
         R = np.array([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]])
         position = np.array([150.0 * np.sin(0.5 * t), -60.0, -(8000.0 - 1000.0 * t)])
         in_cam = (points - position) @ R  # R_station_cam = R: x_cam = R^T (X - p)
-        out.append(camera.project(in_cam) + rng.normal(0.0, 0.5, (len(points), 2)))
+        out.append(camera.project(in_cam) + rng.normal(0.0, noise_px, (len(points), 2)))
     return np.array(out)
 
 
@@ -101,6 +101,25 @@ def test_the_tracker_without_ids_names_the_lights_by_prediction(scene):
     assert step["status"] == "tracking"
     assert [light["id"] for light in sorted(step["lights"], key=lambda l: l["blob"])] == \
         [layout.ids[i] for i in order]
+
+
+def test_the_tracker_floors_each_pixels_sigma_at_the_given_floor(scene):
+    """Pixels stated at 0.02 px: the filter weighs them at its 0.25 px floor
+    unless a floor is given (as pose --centroid-sigma-floor)."""
+    camera, layout = scene
+    pixels = approach_pixels(camera, layout, frames=6, noise_px=0.02)
+    start = dockbench.estimate_pose(camera, layout, pixels[0], pixel_sigma_px=0.02)
+    sigmas = []
+    for options in ({}, {"centroid_sigma_floor_px": 0.02}):
+        tracker = dockbench.Tracker(camera, layout, **options)
+        tracker.step(0.0, pixels[0], ids=layout.ids, sigma_px=0.02, start=start)
+        for k in range(1, len(pixels)):
+            step = tracker.step(k / FPS, pixels[k], ids=layout.ids, sigma_px=0.02)
+        assert step["status"] == "tracking", step
+        sigmas.append(np.sqrt(np.trace(np.asarray(step["covariance"])[3:, 3:])))
+    assert sigmas[1] < 0.5 * sigmas[0], sigmas
+    with pytest.raises(ValueError, match="centroid_sigma_floor_px"):
+        dockbench.Tracker(camera, layout, centroid_sigma_floor_px=-1.0)
 
 
 def test_the_tracker_refuses_what_it_cannot_use(scene):

@@ -69,6 +69,7 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
                     : field == "max_coast_s"                ? "--max-coast"
                     : field == "layout_sigma_mm"            ? "--layout-sigma"
                     : field == "attitude_prior"             ? "--attitude-prior"
+                    : field == "sigma_floor_px"             ? "--centroid-sigma-floor"
                                                             : "--filter";
     *error = flag(f) + why.substr(why.find(':'));
     return std::nullopt;
