@@ -116,6 +116,24 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
+// A centroid's sigma per axis from its weights: the noise term (the frame's
+// pixel noise over the weighing pixels' spread along each axis) and where
+// the light falls inside those pixels. The noise term alone
+// states a core of one or two pixels exact (no spread), yet its centre is
+// anywhere in them, uniform over one pixel (1/12 px^2 per axis); over n_eff
+// = w_sum^2 / w2_sum weighing pixels that falls as 1 / n_eff^2, a sampled
+// spot's centroid losing its pixel grid fast as the spot grows. The power
+// was chosen on rendered approaches with truth (docs/lights.md, "A centre's
+// pixel grid"): 1 states well-sampled lights at 2-3 times their error.
+double CentroidSigma(const PhotometryContext& x, double spread_u, double spread_v,
+                     double w_sum, double w2_sum) {
+  const double inverse_n_eff = w2_sum / (w_sum * w_sum);
+  const double var_pixel = inverse_n_eff * inverse_n_eff / 12.0;
+  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum) + var_pixel;
+  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum) + var_pixel;
+  return std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+}
+
 // A keyed light of one pure colour (a render's; an LED too dim or far to
 // saturate into white) has a flat weakest channel, and the keyed centroid,
 // the top fifth of that channel, is a centroid of its noise (0.3-0.4 px off
@@ -150,18 +168,17 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
   }
   if (!(w_sum > 0.0)) return false;
   *centre = Eigen::Vector2d(wu / w_sum, wv / w_sum);
-  double spread = 0.0;  // the noise term's: every weighing pixel's distance
+  double spread_u = 0.0, spread_v = 0.0;  // every weighing pixel's distance
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
     const Pixel* value = crop.excess.ptr<Pixel>(r);
     for (int c = area.x; c < area.x + area.width; ++c)
-      if (weighs(label[c], static_cast<double>(value[c]) - bg))
-        spread += (Eigen::Vector2d(c, r) - *centre).squaredNorm();
+      if (weighs(label[c], static_cast<double>(value[c]) - bg)) {
+        spread_u += (c - centre->x()) * (c - centre->x());
+        spread_v += (r - centre->y()) * (r - centre->y());
+      }
   }
-  const double inverse_n_eff = w2_sum / (w_sum * w_sum);
-  const double var = x.sigma_n * x.sigma_n * 0.5 * spread / (w_sum * w_sum) +
-                     inverse_n_eff * inverse_n_eff / 12.0;
-  *sigma = std::max(x.centroid_sigma_floor_px, std::sqrt(var));
+  *sigma = CentroidSigma(x, spread_u, spread_v, w_sum, w2_sum);
   return true;
 }
 
@@ -287,20 +304,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->colour_bgr = colour;
   b->flux = w_sum;
   b->centroid_px = Eigen::Vector2d(u + crop.offset.x, v + crop.offset.y);
-  // Where the light falls inside the pixels that weigh: the noise term
-  // alone states a core of one or two pixels exact (no spread), yet its
-  // centre is anywhere in them, uniform over one pixel (1/12 px^2 per axis).
-  // Over n_eff = w_sum^2 / w2_sum weighing pixels it falls as 1 / n_eff^2:
-  // a sampled spot's centroid loses its pixel grid fast as the spot grows.
-  // The power was chosen on rendered approaches with truth (docs/lights.md,
-  // "A centre's pixel grid"): 1 states well-sampled lights at 2-3 times
-  // their error.
-  const double inverse_n_eff = w2_sum / (w_sum * w_sum);
-  const double var_pixel = inverse_n_eff * inverse_n_eff / 12.0;
-  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum) + var_pixel;
-  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum) + var_pixel;
-  b->centroid_sigma_px =
-      std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+  b->centroid_sigma_px = CentroidSigma(x, spread_u, spread_v, w_sum, w2_sum);
   // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
   // one-pixel-wide blobs finite.
   Eigen::Matrix2d moments;
