@@ -284,8 +284,10 @@ struct CoreLabel {
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
 };
 
-std::vector<CoreLabel> ReadCoreLabels() {
-  std::ifstream in(std::string(DOCKBENCH_TESTS_DATA_DIR) + "/pool_core_labels.csv");
+// tests/data's pool_core_labels.csv or pool_plateau_labels.csv: frame, id,
+// u_px, v_px, class first.
+std::vector<CoreLabel> ReadCoreLabels(const std::string& file = "pool_core_labels.csv") {
+  std::ifstream in(std::string(DOCKBENCH_TESTS_DATA_DIR) + "/" + file);
   std::vector<CoreLabel> labels;
   std::string line;
   std::getline(in, line);  // header
@@ -317,31 +319,18 @@ struct CentreErrors {
   }
 };
 
-// The centres against labels that do not come from the detector:
-// tests/data/pool_core_labels.csv, each LED's core read on the red channel
-// (a circle fitted to the core's outline where halo bounds it, reviewed by
-// eye on 8x crops, read by eye where the fit was off: tests/data/README.md),
-// 227 whole lights of 62 frames over the nine lit clips, 118 clear of any
-// structure, 92 touching the rim, a bracket or a rope, 17 whose saturated
-// core merges with the rim's. Measured 2026-12-24 (the core centre,
-// lights/src/core_centre.h), after the labels' tool lost a half-row shift:
-// within 2 px 90 % of the clear, 80 % of all (94 % and 84 % against the
-// shifted labels; the blob's centroid before the core centre: 81 % and 47 %,
-// median 2.2 px, p90 8.4). The issue's target, 95 % of all within 2 px, is
-// not reached: the touching lights' labels are themselves good to 1-2 px,
-// and a clear core's bright part sits 0.2-0.5 px below the centre of its
-// half-height outline, the labels' (docs/lights.md).
-TEST(PoolFootage, LightCentresAreOnTheLedCores) {
-  const std::string dir = Frames();
-  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
-  const std::vector<CoreLabel> labels = ReadCoreLabels();
-  ASSERT_EQ(labels.size(), 227u);
+// Each label's nearest detected light, the distance to it and over the two
+// sigmas (the detector's stated one and the label's own, label_px by class),
+// per class and for all; every label must have a light within 20 px.
+std::map<std::string, CentreErrors> CentreErrorsAgainst(
+    const std::string& dir, const std::vector<CoreLabel>& labels, const char* what) {
   Pool pool = PoolSetUp();
   pool.options.track = false;  // the labelled frames are 4-10 frames apart
   std::string error;
   auto pipeline = FramePipeline::Create(pool.camera, pool.layout, pool.options, &error);
-  ASSERT_TRUE(pipeline) << error;
+  EXPECT_TRUE(pipeline) << error;
   std::map<std::string, CentreErrors> by_kind;
+  if (!pipeline) return by_kind;
   std::string frame;
   FrameResult f;
   int lost = 0;
@@ -375,12 +364,36 @@ TEST(PoolFootage, LightCentresAreOnTheLedCores) {
     std::vector<double> z = errors.normalised;
     std::sort(z.begin(), z.end());
     std::printf(
-        "core centres, %-8s %3zu lights: median %.2f px, p90 %.2f, max %.2f; within 2 px "
+        "%s, %-8s %3zu lights: median %.2f px, p90 %.2f, max %.2f; within 2 px "
         "%.1f %%, 3 px %.1f %%; error / sigma median %.2f\n",
-        kind.c_str(), errors.error_px.size(), errors.Quantile(0.5), errors.Quantile(0.9),
-        errors.Quantile(1.0), 100.0 * errors.Within(2.0), 100.0 * errors.Within(3.0),
-        z[z.size() / 2]);
+        what, kind.c_str(), errors.error_px.size(), errors.Quantile(0.5),
+        errors.Quantile(0.9), errors.Quantile(1.0), 100.0 * errors.Within(2.0),
+        100.0 * errors.Within(3.0), z[z.size() / 2]);
   }
+  return by_kind;
+}
+
+// The centres against labels that do not come from the detector:
+// tests/data/pool_core_labels.csv, each LED's core read on the red channel
+// (a circle fitted to the core's outline where halo bounds it, reviewed by
+// eye on 8x crops, read by eye where the fit was off: tests/data/README.md),
+// 227 whole lights of 62 frames over the nine lit clips, 118 clear of any
+// structure, 92 touching the rim, a bracket or a rope, 17 whose saturated
+// core merges with the rim's. Measured 2026-12-24 (the core centre,
+// lights/src/core_centre.h), after the labels' tool lost a half-row shift:
+// within 2 px 90 % of the clear, 80 % of all (94 % and 84 % against the
+// shifted labels; the blob's centroid before the core centre: 81 % and 47 %,
+// median 2.2 px, p90 8.4). The issue's target, 95 % of all within 2 px, is
+// not reached: the touching lights' labels are themselves good to 1-2 px,
+// and a clear core's bright part sits 0.2-0.5 px below the centre of its
+// half-height outline, the labels' (docs/lights.md).
+TEST(PoolFootage, LightCentresAreOnTheLedCores) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const std::vector<CoreLabel> labels = ReadCoreLabels();
+  ASSERT_EQ(labels.size(), 227u);
+  std::map<std::string, CentreErrors> by_kind =
+      CentreErrorsAgainst(dir, labels, "core centres");
   EXPECT_GE(by_kind["clear"].Within(2.0), 0.88);
   EXPECT_GE(by_kind["all"].Within(2.0), 0.78);
   EXPECT_GE(by_kind["all"].Within(3.0), 0.90);
@@ -394,6 +407,28 @@ TEST(PoolFootage, LightCentresAreOnTheLedCores) {
               0.9 * z.size())
         << kind;
   }
+}
+
+// A second definition that owes nothing to the detector either, the one
+// issue 32 names for a clipped core: the centroid of the saturated red
+// region within 4 px of each core label (tests/tools/led_core_labels.py
+// plateau; tests/data/pool_plateau_labels.csv: 204 of the 227 lights, the
+// others' cores do not clip or join the rim's white). The two definitions
+// disagree with each other more than the detector does with either: the
+// labels' outline centres are within 2 px of their plateaus for 78 % of the
+// clear lights and 56 % of the touching ones (docs/lights.md). Measured
+// 2026-12-24: the core centre within 2 px of the plateau for 95.1 % of the
+// clear lights, 82.2 % of the touching ones.
+TEST(PoolFootage, LightCentresAreOnTheSaturatedPlateaus) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const std::vector<CoreLabel> plateaus = ReadCoreLabels("pool_plateau_labels.csv");
+  ASSERT_EQ(plateaus.size(), 204u);
+  std::map<std::string, CentreErrors> by_kind =
+      CentreErrorsAgainst(dir, plateaus, "plateaus");
+  EXPECT_GE(by_kind["clear"].Within(2.0), 0.93);
+  EXPECT_GE(by_kind["touching"].Within(2.0), 0.78);
+  EXPECT_LE(by_kind["clear"].Quantile(0.5), 0.9);
 }
 
 }  // namespace

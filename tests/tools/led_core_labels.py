@@ -23,6 +23,12 @@ labels are what the person accepted or read (tests/data/README.md).
         the centre
         (magenta), and for `fit` rows the outline points used (green) and
         left out (red).
+    led_core_labels.py plateau LABELS.csv FRAMES_DIR OUT.csv
+        A second definition of each labelled core's centre, for the cores
+        that clip: the centroid of the saturated red (>= 248, 8-connected)
+        region within 4 px of the label, none where it is larger than a
+        light or runs out of the 61 px crop (a rim's white joined to it).
+        OUT.csv: frame,id,u_px,v_px,class,area_px.
     led_core_labels.py levels LABELS.csv FRAMES_DIR
         A Markdown table: per class of light and level (a share of the way
         from the crop's 10th percentile to the core's peak), the median
@@ -340,6 +346,51 @@ def overview(labels_csv, frames, prefix):
         page.save("%s%02d.png" % (prefix, s // 4))
 
 
+SATURATED = 248  # a clipped core's red, JPEG's ringing allowed for
+MAX_PLATEAU_PX = 1500
+
+
+def plateau_of(red, u, v, radius=30):
+    """The centroid of the saturated red region (8-connected) nearest the
+    label within 4 px, and its area; None where the core does not clip, or
+    the region is larger than a light or reaches the crop's edge (a rim's
+    white joined to it)."""
+    h, w = red.shape
+    x0, y0 = max(0, int(u) - radius), max(0, int(v) - radius)
+    crop = red[y0:min(h, int(v) + radius + 1), x0:min(w, int(u) + radius + 1)]
+    parts, n = ndimage.label(crop >= SATURATED, structure=np.ones((3, 3)))
+    yy, xx = np.mgrid[0:crop.shape[0], 0:crop.shape[1]]
+    best = None
+    for k in range(1, n + 1):
+        inside = parts == k
+        d = np.min(np.hypot(xx[inside] - (u - x0), yy[inside] - (v - y0)))
+        if d <= 4.0 and (best is None or d < best[0]):
+            best = (d, inside)
+    if best is None:
+        return None
+    inside = best[1]
+    if (inside.sum() > MAX_PLATEAU_PX or inside[0, :].any() or inside[-1, :].any()
+            or inside[:, 0].any() or inside[:, -1].any()):
+        return None
+    return xx[inside].mean() + x0, yy[inside].mean() + y0, int(inside.sum())
+
+
+def plateau(labels_csv, frames, out_csv):
+    rows = [r for r in csv.DictReader(open(labels_csv)) if r.get("u_px")]
+    cache = {}
+    with open(out_csv, "w", newline="") as f:
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(["frame", "id", "u_px", "v_px", "class", "area_px"])
+        for row in rows:
+            if row["frame"] not in cache:
+                cache.clear()
+                cache[row["frame"]] = read_rgb(Path(frames) / row["frame"])[:, :, 0]
+            found = plateau_of(cache[row["frame"]], float(row["u_px"]), float(row["v_px"]))
+            if found is not None:
+                out.writerow([row["frame"], row["id"], "%.2f" % found[0], "%.2f" % found[1],
+                              row["class"], found[2]])
+
+
 LEVELS = (0.3, 0.5, 0.7, 0.8, 0.9, 0.97)
 
 
@@ -402,6 +453,8 @@ def main(argv):
         overview(argv[2], argv[3], argv[4])
     elif len(argv) >= 4 and argv[1] == "levels":
         levels(argv[2], argv[3])
+    elif len(argv) >= 5 and argv[1] == "plateau":
+        plateau(argv[2], argv[3], argv[4])
     else:
         sys.exit(__doc__)
 
