@@ -182,11 +182,7 @@ TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
       const LightDetection d = DetectLights(f.image, keyed);
       for (const render::RenderedLight& l : f.lights) {
         if (!l.visible()) continue;
-        const Blob* nearest = nullptr;
-        for (const Blob& b : d.blobs)
-          if (!nearest ||
-              (b.centroid_px - l.pixel).norm() < (nearest->centroid_px - l.pixel).norm())
-            nearest = &b;
+        const Blob* nearest = test_fixtures::NearestBlob(d.blobs, l.pixel);
         if (!nearest || (nearest->centroid_px - l.pixel).norm() > 3.0) continue;
         const Eigen::Vector2d z =
             (nearest->centroid_px - l.pixel) / nearest->centroid_sigma_px;
@@ -228,11 +224,7 @@ TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
     const LightDetection d = DetectLights(f.image, keyed);
     for (const render::RenderedLight& l : f.lights) {
       if (!l.visible()) continue;
-      const Blob* nearest = nullptr;
-      for (const Blob& b : d.blobs)
-        if (!nearest ||
-            (b.centroid_px - l.pixel).norm() < (nearest->centroid_px - l.pixel).norm())
-          nearest = &b;
+      const Blob* nearest = test_fixtures::NearestBlob(d.blobs, l.pixel);
       if (!nearest || nearest->border_cut ||
           (nearest->centroid_px - l.pixel).norm() > 3.0)
         continue;

@@ -22,6 +22,7 @@
 #include "dockbench/workflow/pose_filter.h"
 #include "dockbench/workflow/pose_frames.h"
 #include "fixtures.h"
+#include "pipeline.h"
 
 namespace dockbench::lights {
 namespace {
@@ -339,11 +340,7 @@ std::map<std::string, CentreErrors> CentreErrorsAgainst(
       frame = l.frame;
       f = pipeline->Process(cv::imread(dir + "/" + frame));
     }
-    const Blob* nearest = nullptr;
-    for (const Blob& b : f.detection.blobs)
-      if (!nearest || (b.centroid_px - l.pixel_px).norm() <
-                          (nearest->centroid_px - l.pixel_px).norm())
-        nearest = &b;
+    const Blob* nearest = test_fixtures::NearestBlob(f.detection.blobs, l.pixel_px);
     const double e = nearest ? (nearest->centroid_px - l.pixel_px).norm() : HUGE_VAL;
     if (e > 20.0) {
       ++lost;

@@ -14,6 +14,7 @@
 #include "dockbench/lights/detect.h"
 #include "dockbench/render/render.h"
 #include "fixtures.h"
+#include "pipeline.h"
 
 namespace dockbench::lights {
 namespace {
@@ -69,11 +70,7 @@ Errors RenderedLightsBesideTheRim(int frames, double min_gap_mm, double max_gap_
     for (const render::RenderedLight& light : frame.lights) {
       if (!light.visible()) continue;
       ++errors.visible;
-      const Blob* nearest = nullptr;
-      for (const Blob& b : d.blobs)
-        if (!nearest || (b.centroid_px - light.pixel).norm() <
-                            (nearest->centroid_px - light.pixel).norm())
-          nearest = &b;
+      const Blob* nearest = test_fixtures::NearestBlob(d.blobs, light.pixel);
       if (!nearest || (nearest->centroid_px - light.pixel).norm() > 8.0) continue;
       errors.Add((nearest->centroid_px - light.pixel).norm(), nearest->centroid_sigma_px);
     }
