@@ -29,7 +29,7 @@ struct RenderArgs {
   std::vector<double> rim;         // inner_mm, outer_mm[, brightness]
   double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
          illumination = 0.0, saturation_spill = 0.0;
-  int lamps = 0, bit_depth = 8;
+  int lamps = 0, bit_depth = 8, supersample = render::RenderOptions{}.supersample;
   bool gray = false;
   std::uint64_t seed = 1;
 };
@@ -61,6 +61,7 @@ render::RenderOptions MakeRenderOptions(const RenderArgs& a) {
   o.saturation_spill = a.saturation_spill;
   o.random_lamps = a.lamps;
   o.bit_depth = a.bit_depth;
+  o.supersample = a.supersample;
   o.colour = !a.gray;
   o.seed = a.seed;
   o.deformation.blur_sigma_px = a.blur;
@@ -73,6 +74,7 @@ render::RenderOptions MakeRenderOptions(const RenderArgs& a) {
     if (error.rfind("rim", 0) == 0) throw InputError("--rim: " + error);
     if (error.rfind("saturation_spill", 0) == 0)
       throw InputError("--saturation-spill: " + error);
+    if (error.rfind("supersample", 0) == 0) throw InputError("--" + error);
     throw InputError(error);
   }
   return o;
@@ -99,6 +101,10 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
       "others, as a real sensor whitens an LED's clipped core (default 0: a "
       "pure colour)");
   cmd->add_option("--bit-depth", a->bit_depth, "8 or 16");
+  cmd->add_option("--supersample", a->supersample,
+                  "Samples per pixel and axis at a light's disc edge (1-16, default 4): "
+                  "the edge's coverage takes that many squared levels, an error a real "
+                  "sensor, which integrates, does not make (docs/lights.md)");
   cmd->add_flag("--gray", a->gray, "One gray channel instead of BGR");
   cmd->add_option("--blur", a->blur, "Gaussian blur sigma (px)");
   cmd->add_option("--hsv", a->hsv, "HSV saturation/value scale (0.5-1)");

@@ -169,7 +169,7 @@ class LightPoser:
                  merge: str = "distance", colour_key: str = "auto",
                  roi: Optional[Sequence[int]] = None, centroid_sigma_px: float = 0.0,
                  centroid_sigma_floor_px: Optional[float] = None,
-                 layout_sigma_mm: float = 0.0,
+                 shot_noise: float = 0.0, layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  track: bool = False, field: str = "frame",
                  second_look: bool = True, max_unseen_per_seen: float = 0.25,

@@ -116,22 +116,32 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
-// A centroid's sigma per axis from its weights: the noise term (the frame's
-// pixel noise over the weighing pixels' spread along each axis) and where
-// the light falls inside those pixels. The noise term alone
+// A centroid's sigma per axis from its weights: the noise term (each
+// weighing pixel's noise variance times its squared distance from the
+// centroid, over the squared flux: noise_u, noise_v) and where the light
+// falls inside those pixels. The noise term alone
 // states a core of one or two pixels exact (no spread), yet its centre is
 // anywhere in them, uniform over one pixel (1/12 px^2 per axis); over n_eff
 // = w_sum^2 / w2_sum weighing pixels that falls as 1 / n_eff^2, a sampled
 // spot's centroid losing its pixel grid fast as the spot grows. The power
 // was chosen on rendered approaches with truth (docs/lights.md, "A centre's
 // pixel grid"): 1 states well-sampled lights at 2-3 times their error.
-double CentroidSigma(const PhotometryContext& x, double spread_u, double spread_v,
+double CentroidSigma(const PhotometryContext& x, double noise_u, double noise_v,
                      double w_sum, double w2_sum) {
   const double inverse_n_eff = w2_sum / (w_sum * w_sum);
   const double var_pixel = inverse_n_eff * inverse_n_eff / 12.0;
-  const double var_u = x.sigma_n * x.sigma_n * spread_u / (w_sum * w_sum) + var_pixel;
-  const double var_v = x.sigma_n * x.sigma_n * spread_v / (w_sum * w_sum) + var_pixel;
+  const double var_u = noise_u / (w_sum * w_sum) + var_pixel;
+  const double var_v = noise_v / (w_sum * w_sum) + var_pixel;
   return std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+}
+
+// A pixel's shot-noise variance beyond the frame's (sigma_n, measured on the
+// background): photon noise grows with the signal, so a bright light's
+// flanks are noisier than the water around it. x.shot_noise is its sigma at
+// full scale, a fraction of it (the renderer's convention).
+double ShotVariance(const PhotometryContext& x, double value) {
+  const double s = x.shot_noise * x.full_scale;
+  return s * s * std::max(0.0, value) / x.full_scale;
 }
 
 // A keyed light of one pure colour (a render's; an LED too dim or far to
@@ -168,17 +178,29 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
   }
   if (!(w_sum > 0.0)) return false;
   *centre = Eigen::Vector2d(wu / w_sum, wv / w_sum);
-  double spread_u = 0.0, spread_v = 0.0;  // every weighing pixel's distance
+  // The excess is a difference of two channels, each with the frame's noise
+  // and its own level's shot noise (the light's channel is the excess over
+  // the weakest one).
+  double spread_u = 0.0, spread_v = 0.0, shot_u = 0.0, shot_v = 0.0;
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
     const Pixel* value = crop.excess.ptr<Pixel>(r);
+    const Pixel* weakest = crop.channel.ptr<Pixel>(r);
     for (int c = area.x; c < area.x + area.width; ++c)
       if (weighs(label[c], static_cast<double>(value[c]) - bg)) {
-        spread_u += (c - centre->x()) * (c - centre->x());
-        spread_v += (r - centre->y()) * (r - centre->y());
+        const double du2 = (c - centre->x()) * (c - centre->x());
+        const double dv2 = (r - centre->y()) * (r - centre->y());
+        const double low = static_cast<double>(weakest[c]);
+        const double shot = ShotVariance(x, low) + ShotVariance(x, low + value[c]);
+        spread_u += du2;
+        spread_v += dv2;
+        shot_u += du2 * shot;
+        shot_v += dv2 * shot;
       }
   }
-  *sigma = CentroidSigma(x, spread_u, spread_v, w_sum, w2_sum);
+  const double var_n = 2.0 * x.sigma_n * x.sigma_n;
+  *sigma = CentroidSigma(x, var_n * spread_u + shot_u, var_n * spread_v + shot_v, w_sum,
+                         w2_sum);
   return true;
 }
 
@@ -264,6 +286,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   }
   const double u = wu / w_sum, v = wv / w_sum;
   double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
+  double shot_u = 0.0, shot_v = 0.0;
   Outline outline;
   Eigen::Vector3d colour = Eigen::Vector3d::Zero();
   const Pixel* plane_rows[3] = {nullptr, nullptr, nullptr};
@@ -283,8 +306,12 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       // A keyed blob's centroid uses its core alone: only those pixels'
       // noise counts.
       if (w > 0.0 || !x.colour_keyed) {
-        spread_u += (c - u) * (c - u);
-        spread_v += (r - v) * (r - v);
+        const double du2 = (c - u) * (c - u), dv2 = (r - v) * (r - v);
+        const double shot = ShotVariance(x, static_cast<double>(value[c]));
+        spread_u += du2;
+        spread_v += dv2;
+        shot_u += du2 * shot;
+        shot_v += dv2 * shot;
       }
       if (label[c] != k) continue;
       outline.Add(c, r);
@@ -304,7 +331,9 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->colour_bgr = colour;
   b->flux = w_sum;
   b->centroid_px = Eigen::Vector2d(u + crop.offset.x, v + crop.offset.y);
-  b->centroid_sigma_px = CentroidSigma(x, spread_u, spread_v, w_sum, w2_sum);
+  const double var_n = x.sigma_n * x.sigma_n;
+  b->centroid_sigma_px = CentroidSigma(x, var_n * spread_u + shot_u,
+                                       var_n * spread_v + shot_v, w_sum, w2_sum);
   // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
   // one-pixel-wide blobs finite.
   Eigen::Matrix2d moments;

@@ -28,6 +28,7 @@ struct PhotometryContext {
   double full_scale = 255.0;
   double background_median = 0.0;  // the frame's, a fallback for the local one
   double sigma_n = 0.0;            // the frame's pixel noise
+  double shot_noise = 0.0;         // sigma at full scale, a fraction of it
   double min_peak_excess = 0.0;    // keyed: a fraction of full scale
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;

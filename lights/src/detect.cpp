@@ -246,6 +246,8 @@ bool DetectorOptions::Validate(std::string* error) const {
     return fail("k-means merging needs expected_lights >= 1");
   if (!(centroid_sigma_floor_px >= 0.0 && centroid_sigma_floor_px < 100.0))
     return fail("centroid_sigma_floor_px: must be in [0, 100)");
+  if (!(shot_noise >= 0.0 && shot_noise <= 1.0))
+    return fail("shot_noise: must be in [0, 1] of full scale");
   if (roi.width < 0 || roi.height < 0) return fail("roi: negative size");
   return true;
 }
@@ -495,6 +497,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.sigma_n = d.background.sigma;
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
+  photometry.shot_noise = o.shot_noise;
   photometry.centre_on_core = false;  // on the accepted blobs only (ScanBand)
   photometry.max_elongation = o.max_elongation;
   photometry.live = live;

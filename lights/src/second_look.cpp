@@ -141,6 +141,7 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   context.sigma_n = detection.background.sigma;
   context.min_peak_excess = key.min_peak_excess;
   context.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
+  context.shot_noise = o.shot_noise;
   context.max_elongation = o.max_elongation;
   context.live = live;
   // No halo strongly coloured anywhere near: a white patch, not a light.

@@ -162,7 +162,8 @@ TEST_F(CliTest, RenderDrawsARimAndWhiteCoresThatPoseStillNames) {
            {"--rim", "900,800", "--rim: rim: radii must be finite, 0 <= inner < outer"},
            {"--rim", "0,0", "--rim: the outer radius must be > 0 mm"},
            {"--saturation-spill", "2",
-            "--saturation-spill: saturation_spill: must be in"}}) {
+            "--saturation-spill: saturation_spill: must be in"},
+           {"--supersample", "17", "--supersample: must be in [1, 16]"}}) {
     r = Dockbench({"render", "--camera", kCamera, "--layout", layout, "-o",
                    (dir / "bad").string(), "--pose", "0,5,0,100,-50,4500", flag, value});
     EXPECT_EQ(r.code, 2) << flag << " " << value;

@@ -832,4 +832,53 @@ TEST(ColourKeyAuto, FallsBackToTheThresholdWhenTheKeyRefusesEveryComponent) {
 }
 
 }  // namespace
+
+// A bright light's flanks carry the sensor's shot noise, above the noise the
+// background shows (the renderer: 0.01 of full scale at full scale beside a
+// read noise of 0.004). Told it (shot_noise), the stated sigma of near
+// lights in clear water, 2-3.5 m, is their error's; without it they are
+// stated too quiet. Rendered with 16 samples per axis at a disc's edge: the
+// renderer's default 4 quantises the edge's coverage into an error of its
+// own (1.5 times the noise at 4.5 m; docs/lights.md).
+TEST(Detect, ABrightLightsShotNoiseIsInItsSigmaWhenTheCameraStatesIt) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  auto rms_z = [&](double shot_noise) {
+    DetectorOptions keyed;
+    keyed.colour_key.colour = "blue";
+    keyed.centroid_sigma_floor_px = 0.0;  // the noise model alone
+    keyed.shot_noise = shot_noise;
+    double sum_z2 = 0.0;
+    int n = 0;
+    for (int i = 0; i < 30; ++i) {
+      render::RenderOptions o;
+      o.seed = 900 + i;
+      o.supersample = 16;
+      const render::RenderedFrame f =
+          render::RenderStation(camera, layout, FrontPose(2000.0 + 50.0 * i, 7.0 * i), o);
+      const LightDetection d = DetectLights(f.image, keyed);
+      for (const render::RenderedLight& l : f.lights) {
+        if (!l.visible()) continue;
+        const Blob* nearest = test_fixtures::NearestBlob(d.blobs, l.pixel);
+        // Whole lights: a border-cut one's sigma is a quarter of its radius.
+        if (!nearest || nearest->border_cut ||
+            (nearest->centroid_px - l.pixel).norm() > 1.0)
+          continue;
+        sum_z2 +=
+            ((nearest->centroid_px - l.pixel) / nearest->centroid_sigma_px).squaredNorm();
+        n += 2;
+      }
+    }
+    EXPECT_GT(n, 300);
+    return std::sqrt(sum_z2 / n);
+  };
+  const double told = rms_z(render::RenderOptions{}.shot_noise), untold = rms_z(0.0);
+  std::printf(
+      "near lights: error / stated sigma RMS %.2f told the shot noise, %.2f not\n", told,
+      untold);
+  EXPECT_GT(told, 0.8);
+  EXPECT_LT(told, 1.2);
+  EXPECT_GT(untold, 1.15 * told);
+}
+
 }  // namespace dockbench::lights

@@ -27,9 +27,9 @@ TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
   for (const Entry& e : PoseOptionTable())
     EXPECT_NE(e.scope & (kLabelledPixels | kCameraFrames), 0u) << e.flag;
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
-  // pixels, 15 of camera frames, the attitude prior and the filter's 5 of both. A new
+  // pixels, 16 of camera frames, the attitude prior and the filter's 5 of both. A new
   // field without an entry fails here (and has neither a flag nor a keyword).
-  EXPECT_EQ(PoseOptionTable().size(), 30u);
+  EXPECT_EQ(PoseOptionTable().size(), 31u);
 }
 
 TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {
@@ -94,6 +94,13 @@ TEST(PoseOptionTable, AnOptionGivenToARunItDoesNotActInIsRefusedByName) {
   o.centroid_sigma_floor_px = std::nan("");
   EXPECT_FALSE(o.Validate(kCameraFrames, true, &error));
   EXPECT_EQ(error, "centroid_sigma_floor_px: must be in [0, 100) px");
+  o = {};
+  o.shot_noise = 1.5;
+  EXPECT_FALSE(o.Validate(kCameraFrames, false, &error));
+  EXPECT_EQ(error, "--shot-noise: must be in [0, 1] of full scale");
+  o.shot_noise = std::nan("");
+  EXPECT_FALSE(o.Validate(kCameraFrames, true, &error));
+  EXPECT_EQ(error, "shot_noise: must be in [0, 1] of full scale");
 }
 
 TEST(PoseOptionTable, PixelPoseOptionsOfCarriesEachOptionToTheSolvers) {

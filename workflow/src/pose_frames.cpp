@@ -58,6 +58,7 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
   o.match.centroid_sigma_px = options.centroid_sigma_px;
   if (options.given.count("--centroid-sigma-floor"))
     o.detector.centroid_sigma_floor_px = options.centroid_sigma_floor_px;
+  o.detector.shot_noise = options.shot_noise;
   o.match.layout_sigma_mm = options.layout_sigma_mm;
   o.match.attitude_prior = options.attitude_prior;
   o.track = options.track;

@@ -198,6 +198,13 @@ void AddCameraFrameOptions(Table* t) {
       "Without it the pose floors at 0.02 px and --filter at 0.25",
       &O::centroid_sigma_floor_px, s));
   t->push_back(FieldOption(
+      "--shot-noise", "shot_noise",
+      "The camera's shot noise: a pixel's noise sigma at full scale, as a fraction of "
+      "full scale (its variance grows with the pixel's level); the centroid sigmas add "
+      "it to the background's noise, which alone states a bright light's flanks too "
+      "quiet (docs/lights.md). 0: the background's noise only",
+      &O::shot_noise, s));
+  t->push_back(FieldOption(
       "--layout-sigma", "layout_sigma_mm",
       "How well the layout is known (mm, 1-sigma per light): widens the correspondence "
       "gate by its pixel equivalent at each light's depth, and the pose's covariance "
@@ -313,6 +320,10 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
   }
   if (!(centroid_sigma_floor_px >= 0.0 && centroid_sigma_floor_px < 100.0)) {
     *error = flag("--centroid-sigma-floor") + ": must be in [0, 100) px";
+    return false;
+  }
+  if (!(shot_noise >= 0.0 && shot_noise <= 1.0)) {
+    *error = flag("--shot-noise") + ": must be in [0, 1] of full scale";
     return false;
   }
   return true;

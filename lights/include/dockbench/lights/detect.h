@@ -8,8 +8,10 @@
 // the blob), in OpenCV's pixel convention (centre of the top-left pixel is
 // (0, 0)). Each blob carries the standard deviation of its centroid
 // predicted from the image noise:
-//   var(u) = sigma_noise^2 * sum_i (u_i - u)^2 / (sum_i w_i)^2,
-// floored at centroid_sigma_floor_px for what the noise model leaves out
+//   var(u) = sum_i var_i (u_i - u)^2 / (sum_i w_i)^2,
+// var_i the frame's noise (sigma_noise^2, measured on the background) plus
+// the pixel's shot noise (shot_noise), and a pixel-grid term, floored at
+// centroid_sigma_floor_px for what the noise model leaves out
 // (blob asymmetry, saturation, perspective); the pose covariance uses it.
 #pragma once
 
@@ -121,6 +123,11 @@ struct DetectorOptions {
   double merge_factor = 1.5;
   int expected_lights = 0;  // for kKMeans
   double centroid_sigma_floor_px = 0.02;
+  // The sensor's shot noise: a pixel's sigma at full scale (a fraction of
+  // full scale), its variance proportional to the pixel's level, beyond the
+  // frame's noise measured on the background. 0: the background's noise
+  // everywhere (a bright light's flanks are then stated too quiet).
+  double shot_noise = 0.0;
   // Region of interest (e.g. a detector's bounding box); empty: whole image.
   cv::Rect roi;
 

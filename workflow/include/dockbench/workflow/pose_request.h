@@ -71,6 +71,7 @@ struct PoseOptions {
   // to the per-frame pose and the filter alike; else each keeps its own
   // (the detector's 0.02 px, the filter's 0.25: track/tracker.h).
   double centroid_sigma_floor_px = 0.02;
+  double shot_noise = 0.0;       // the sensor's, lights/detect.h
   double layout_sigma_mm = 0.0;  // how well the layout is known
   bool track = false;
   bool second_look = true;
