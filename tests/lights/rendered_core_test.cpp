@@ -103,5 +103,62 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
   EXPECT_LT(on_rim.RmsError() / on_rim.RmsSigma(), 1.25);
 }
 
+// Whole lights without structure, as `pose --colour-key auto --shot-noise
+// 0.01 --centroid-sigma-floor 0` detects them (the noise model alone, told
+// the renderer's sensor noise), 16 x 16 edge samples: a centre's error is
+// its noise, measured as the scatter between two renders of one pose with
+// other seeds, and a bias of about its size that depends on where the light
+// falls, which the noise model does not name; its stated sigma still covers
+// both to within a factor 1.5 at each range (the background's MAD of whole
+// counts overstates the noise by about what the bias adds; docs/lights.md).
+TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBoth) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  keyed.colour_key.fall_back_to_threshold = true;
+  keyed.centroid_sigma_floor_px = 0.0;
+  keyed.shot_noise = render::RenderOptions{}.shot_noise;
+  for (const char* water : {"clear", "coastal"})
+    for (const double range_mm : {2500.0, 4500.0, 7000.0, 10000.0}) {
+      double e2 = 0.0, noise2 = 0.0, s2 = 0.0;
+      int n = 0;
+      for (int i = 0; i < 25; ++i) {
+        const Rigid3d pose = test_fixtures::FrontPose(range_mm + 10.0 * i, 7.0 * i);
+        render::RenderOptions o;
+        o.water = *render::WaterTypeByName(water);
+        o.supersample = 16;
+        o.seed = 900 + i;
+        const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
+        o.seed = 5000 + i;
+        const render::RenderedFrame g = render::RenderStation(camera, layout, pose, o);
+        const LightDetection d = DetectLights(f.image, keyed);
+        const LightDetection h = DetectLights(g.image, keyed);
+        for (const render::RenderedLight& l : f.lights) {
+          if (!l.visible()) continue;
+          const Blob* a = test_fixtures::NearestBlob(d.blobs, l.pixel);
+          const Blob* b = test_fixtures::NearestBlob(h.blobs, l.pixel);
+          if (!a || !b || a->border_cut || (a->centroid_px - l.pixel).norm() > 1.0 ||
+              (b->centroid_px - l.pixel).norm() > 1.0)
+            continue;
+          e2 += (a->centroid_px - l.pixel).squaredNorm();
+          noise2 += 0.5 * (a->centroid_px - b->centroid_px).squaredNorm();
+          s2 += 2.0 * a->centroid_sigma_px * a->centroid_sigma_px;
+          n += 2;
+        }
+      }
+      ASSERT_GT(n, 300) << water << " " << range_mm;
+      const double error = std::sqrt(e2 / n), noise = std::sqrt(noise2 / n),
+                   stated = std::sqrt(s2 / n);
+      std::printf(
+          "%s water, %.1f m: error RMS per axis %.4f px, its noise %.4f, its bias %.4f, "
+          "stated %.4f\n",
+          water, range_mm / 1000.0, error, noise,
+          std::sqrt(std::max(0.0, e2 - noise2) / n), stated);
+      EXPECT_LT(noise, error) << water << " " << range_mm;
+      EXPECT_GT(stated / error, 0.75) << water << " " << range_mm;
+      EXPECT_LT(stated / error, 1.5) << water << " " << range_mm;
+    }
+}
 }  // namespace
 }  // namespace dockbench::lights
