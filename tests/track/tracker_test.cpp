@@ -163,6 +163,9 @@ TEST(Tracker, OptionsOutOfRangeAreRefusedByName) {
       {[](TrackerOptions* o) { o->gate_probability = 1.0; }, "gate_probability"},
       {[](TrackerOptions* o) { o->max_coast_s = 0.0; }, "max_coast_s"},
       {[](TrackerOptions* o) { o->max_iterations = 0; }, "max_iterations"},
+      // The range of --centroid-sigma-floor, [0, 100).
+      {[](TrackerOptions* o) { o->sigma_floor_px = 100.0; }, "sigma_floor_px"},
+      {[](TrackerOptions* o) { o->sigma_floor_px = -0.1; }, "sigma_floor_px"},
   };
   for (const Case& c : cases) {
     TrackerOptions o;

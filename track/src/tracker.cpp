@@ -121,8 +121,9 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("start_speed_sigma_m_s: must be > 0 and at most 1000 m/s");
   if (!in(start_rate_sigma_deg_s, 0.0, 1e5))
     return fail("start_rate_sigma_deg_s: must be > 0 and at most 1e5 deg/s");
-  if (!(sigma_floor_px >= 0.0 && sigma_floor_px <= 100.0))
-    return fail("sigma_floor_px: must be in [0, 100] px");
+  // As the detector's floor and --centroid-sigma-floor: one range for one number.
+  if (!(sigma_floor_px >= 0.0 && sigma_floor_px < 100.0))
+    return fail("sigma_floor_px: must be in [0, 100) px");
   if (!(layout_sigma_mm >= 0.0 && layout_sigma_mm <= 1e4))
     return fail("layout_sigma_mm: must be in [0, 10000] mm");
   if (attitude_prior &&
