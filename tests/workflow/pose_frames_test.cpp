@@ -87,6 +87,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   o.roi = {10, 20, 300, 200};
   o.centroid_sigma_px = 0.3;
   o.centroid_sigma_floor_px = 0.4;
+  o.shot_noise = 0.01;
   o.given.insert("--centroid-sigma-floor");
   o.layout_sigma_mm = 15.0;
   o.attitude_prior = AttitudePrior{2.0, -3.0, 10.0};
@@ -102,6 +103,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   EXPECT_EQ(p->detector.roi, cv::Rect(10, 20, 300, 200));
   EXPECT_EQ(p->match.centroid_sigma_px, 0.3);
   EXPECT_EQ(p->detector.centroid_sigma_floor_px, 0.4);
+  EXPECT_EQ(p->detector.shot_noise, 0.01);
   EXPECT_EQ(p->match.layout_sigma_mm, 15.0);
   ASSERT_TRUE(p->match.attitude_prior);
   EXPECT_EQ(p->match.attitude_prior->roll_deg, -3.0);
