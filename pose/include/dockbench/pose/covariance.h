@@ -63,6 +63,19 @@ PoseCovariance ComputePoseCovariance(
     double pixel_sigma_px, const RefineOptions& refine_options = {},
     double layout_sigma_mm = 0.0);
 
+// The covariance of a weighted refinement (RefinePose with weights; empty:
+// all 1) whose points carry each its own pixel noise sigma (px per
+// coordinate): a light known to 0.1 px and one a rim cut to 2 px are each
+// weighed by what they are worth, where one sigma for all (above) states
+// the pose by their RMS. With the attitude prior of refine_options, whose
+// residual is in px at prior_pixel_sigma_px, and the layout's error as
+// above.
+PoseCovariance ComputeWeightedPoseCovariance(
+    const CameraModel& camera, const std::vector<Eigen::Vector3d>& points_in_station_mm,
+    const Rigid3d& cam_from_station, const std::vector<double>& point_sigmas_px,
+    const std::vector<double>& weights, const RefineOptions& refine_options = {},
+    double layout_sigma_mm = 0.0);
+
 // The Cramer-Rao bound at the true pose for pixel noise sigma (no prior).
 PoseCovariance CramerRaoBound(const CameraModel& camera,
                               const std::vector<Eigen::Vector3d>& points_in_station_mm,
