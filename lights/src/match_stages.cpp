@@ -267,7 +267,7 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
   // The final pose and its covariance, with the matched centroids' sigma.
   std::vector<Eigen::Vector3d> P;
   std::vector<Eigen::Vector2d> px;
-  std::vector<double> weights;
+  std::vector<double> weights, sigmas;
   double sum_s2 = 0.0;
   std::vector<bool> used(blobs.size(), false);
   for (int l = 0; l < M; ++l) {
@@ -277,8 +277,11 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
     P.push_back(layout.landmarks[l].position_in_station_mm);
     px.push_back(blobs[b].centroid_px);
     weights.push_back(weight_of_light[l]);
+    double sigma = 0.0;  // every matched blob has its view
     for (const auto& v : views)
-      if (v.index == b) sum_s2 += v.sigma * v.sigma;
+      if (v.index == b) sigma = v.sigma;
+    sigmas.push_back(sigma);
+    sum_s2 += sigma * sigma;
   }
   result->pixel_sigma_px = std::sqrt(sum_s2 / static_cast<double>(P.size()));
   PoseEstimate& e = result->estimate;
@@ -312,9 +315,11 @@ std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
   e.second_to_best_cost_ratio = e.candidates.size() > 1 && c.cost > 0.0
                                     ? e.candidates[1].cost / c.cost
                                     : std::numeric_limits<double>::infinity();
-  e.covariance =
-      ComputePoseCovariance(camera, P, px, c.cam_from_station, result->pixel_sigma_px,
-                            refine_options, layout_sigma_mm);
+  // Each light by its own sigma, through the weights the refinement used: a
+  // core a rim cut to 2 px beside lights known to 0.2 px does not make them
+  // all 2 px (one sigma for all, their RMS, did).
+  e.covariance = ComputeWeightedPoseCovariance(camera, P, c.cam_from_station, sigmas,
+                                               weights, refine_options, layout_sigma_mm);
   return used;
 }
 

@@ -106,7 +106,8 @@ void Describe(const Rigid3d& pose, PoseCovariance* out) {
   out->yaw_sigma_deg = std::sqrt(cov_euler(0, 0)) * kDegPerRad;
   out->pitch_sigma_deg = std::sqrt(cov_euler(1, 1)) * kDegPerRad;
   out->roll_sigma_deg = std::sqrt(cov_euler(2, 2)) * kDegPerRad;
-  out->position_sigma_mm = out->covariance.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
+  out->position_sigma_mm =
+      out->covariance.bottomRightCorner<3, 3>().diagonal().cwiseSqrt();
   out->rotation_rms_rad = std::sqrt(out->covariance.topLeftCorner<3, 3>().trace());
   out->position_rms_mm = std::sqrt(out->covariance.bottomRightCorner<3, 3>().trace());
   if (!(out->rotation_rms_rad <= kMaxObservableRotationRad) ||
@@ -116,7 +117,8 @@ void Describe(const Rigid3d& pose, PoseCovariance* out) {
         buf, sizeof(buf),
         "unobservable: 1-sigma rotation %.3g deg, position %.3g mm at a range of %.3g mm "
         "(near-degenerate geometry, e.g. lights nearly on a line)",
-        out->rotation_rms_rad * kDegPerRad, out->position_rms_mm, pose.translation.norm());
+        out->rotation_rms_rad * kDegPerRad, out->position_rms_mm,
+        pose.translation.norm());
     out->message = buf;
     out->valid = false;
     out->unobservable = true;
@@ -194,13 +196,10 @@ PoseCovariance ComputePoseCovariance(const CameraModel& camera,
   return out;
 }
 
-PoseCovariance ComputeWeightedPoseCovariance(const CameraModel& camera,
-                                             const std::vector<Eigen::Vector3d>& P,
-                                             const Rigid3d& pose,
-                                             const std::vector<double>& point_sigmas_px,
-                                             const std::vector<double>& weights,
-                                             const RefineOptions& refine_options,
-                                             double layout_sigma_mm) {
+PoseCovariance ComputeWeightedPoseCovariance(
+    const CameraModel& camera, const std::vector<Eigen::Vector3d>& P, const Rigid3d& pose,
+    const std::vector<double>& point_sigmas_px, const std::vector<double>& weights,
+    const RefineOptions& refine_options, double layout_sigma_mm) {
   PoseCovariance out;
   const int n = static_cast<int>(P.size());
   if (n < 3) {
@@ -247,7 +246,8 @@ PoseCovariance ComputeWeightedPoseCovariance(const CameraModel& camera,
   if (layout_sigma_mm > 0.0)
     out.covariance += LayoutShare(J, pose, n, layout_sigma_mm, [&](int k) {
       const double w2 = weights.empty() ? 1.0 : weights[k] * weights[k];
-      return Eigen::Matrix<double, 6, 2>(w2 * H_inv * J.block<2, 6>(2 * k, 0).transpose());
+      return Eigen::Matrix<double, 6, 2>(w2 * H_inv *
+                                         J.block<2, 6>(2 * k, 0).transpose());
     });
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose());
   out.pixel_sigma_px = std::sqrt(sum_s2 / n);

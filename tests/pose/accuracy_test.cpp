@@ -206,6 +206,64 @@ TEST(PoseAccuracy, ALayoutErrorIsInThePredictedSigma) {
   }
 }
 
+// Lights that differ in worth: one of the station's eight known to 2 px (a
+// core a rim cuts), the others to 0.2 px. The refinement weighs each by the
+// median sigma over its own, as the image pipeline does, or all alike; the
+// weighted covariance (each light's sigma and the weights the refinement
+// used) states the error of either to 15 %, where one sigma for all, their
+// RMS (0.73 px), states the weighted estimate at twice its error or more.
+TEST(PoseAccuracy, LightsOfDifferentWorthAreEachInTheWeightedCovariance) {
+  auto rng = testing::TestRng();
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d truth = MakeCamFromStation({10, -15, 30}, {150, -100, 3000});
+  std::vector<double> sigmas(P.size(), 0.2);
+  sigmas[0] = 2.0;
+  const auto exact = *ProjectPoints(camera, P, truth);
+  for (const bool weighted : {true, false}) {
+    std::vector<double> weights(P.size(), 1.0);
+    for (std::size_t k = 0; k < P.size() && weighted; ++k) weights[k] = 0.2 / sigmas[k];
+    RefineOptions options;
+    options.prior_pixel_sigma_px = 0.2;
+    Eigen::Matrix<double, 6, 1> sum_sq = Eigen::Matrix<double, 6, 1>::Zero(),
+                                stated = sum_sq, one_sigma = sum_sq;
+    for (int t = 0; t < kTrials; ++t) {
+      std::vector<Eigen::Vector2d> pixels = exact;
+      for (std::size_t k = 0; k < P.size(); ++k)
+        pixels[k] += sigmas[k] * Eigen::Vector2d(unit(rng), unit(rng));
+      const RefineResult r = RefinePose(camera, P, pixels, truth, options, weights);
+      ASSERT_TRUE(r.usable);
+      const Rigid3d& pose = r.cam_from_station;
+      Eigen::Matrix<double, 6, 1> v;
+      v << AngleAxisFromRotation(pose.rotation * truth.rotation.transpose()),
+          pose.translation - truth.translation;
+      sum_sq += v.cwiseProduct(v);
+      const PoseCovariance c =
+          ComputeWeightedPoseCovariance(camera, P, pose, sigmas, weights, options);
+      const PoseCovariance rms = ComputePoseCovariance(camera, P, pixels, pose, 0.73);
+      ASSERT_TRUE(c.valid && rms.valid) << c.message;
+      stated += c.covariance.diagonal();
+      one_sigma += rms.covariance.diagonal();
+    }
+    double worst_one_sigma = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const double observed = std::sqrt(sum_sq(i) / kTrials);
+      const double s = std::sqrt(stated(i) / kTrials);
+      const double o = std::sqrt(one_sigma(i) / kTrials);
+      std::printf(
+          "%s: component %d observed %.4g, weighted covariance %.4g, one sigma %.4g\n",
+          weighted ? "weighted" : "unweighted", i, observed, s, o);
+      EXPECT_NEAR(s / observed, 1.0, 0.15)
+          << (weighted ? "weighted " : "unweighted ") << i;
+      worst_one_sigma = std::max(worst_one_sigma, o / observed);
+    }
+    if (weighted) {
+      EXPECT_GT(worst_one_sigma, 2.0);
+    }
+  }
+}
+
 struct FarRange {
   int best_gross = 0, covered_by_two_best = 0;
   int ippe_pair_covers = 0, ippe_raw_pair_covers = 0, ippe_lm_gross = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "dockbench/peer/opencv_pnp.h"
+#include "dockbench/pose/covariance.h"
 #include "test_util.h"
 
 namespace dockbench {
@@ -40,6 +41,51 @@ TEST(EstimatePose, ExactDataGivesTruthAndMirrorCandidate) {
   }
   // Beyond a few metres the planar ring nearly always has the mirror minimum.
   EXPECT_GT(with_second, 50);
+}
+
+// One sigma for every point and weights all 1: the weighted covariance is
+// the homoscedastic one, with an attitude prior and a layout error too; a
+// point with twice the sigma and half the weight counts a quarter as much
+// in each, and a bad sigma or weight is a message, not a covariance.
+TEST(WeightedPoseCovariance, ReducesToTheOneSigmaCovarianceAndRefusesBadWeights) {
+  const CameraModel camera = testing::TestCamera();
+  const auto P = MakePaperStationLayout().Positions();
+  const Rigid3d pose = MakeCamFromStation({10, -15, 30}, {150, -100, 3000});
+  RefineOptions options;
+  options.attitude_prior = AttitudePrior{-15.0, 30.0, 5.0};
+  options.prior_pixel_sigma_px = 0.4;
+  const std::vector<double> sigmas(P.size(), 0.4), ones(P.size(), 1.0);
+  const PoseCovariance uniform =
+      ComputePoseCovariance(camera, P, {}, pose, 0.4, options, 20);
+  const PoseCovariance weighted =
+      ComputeWeightedPoseCovariance(camera, P, pose, sigmas, ones, options, 20);
+  ASSERT_TRUE(uniform.valid && weighted.valid) << weighted.message;
+  EXPECT_LT((weighted.covariance - uniform.covariance).norm(),
+            1e-9 * uniform.covariance.norm());
+  EXPECT_DOUBLE_EQ(weighted.pixel_sigma_px, 0.4);
+  // Each point's weight the inverse of its sigma: sigma_k^2 H^-1, one light
+  // known to half as well takes a quarter of its information.
+  std::vector<double> s2 = sigmas, w2(P.size(), 1.0 / 0.4);
+  s2[0] = 0.8;
+  w2[0] = 1.0 / 0.8;
+  options.attitude_prior.reset();
+  Eigen::MatrixXd J;
+  ASSERT_TRUE(ReprojectionJacobian(camera, P, pose, &J));
+  Eigen::MatrixXd W = Eigen::MatrixXd::Identity(J.rows(), J.rows()) / (0.4 * 0.4);
+  W(0, 0) = W(1, 1) = 1.0 / (0.8 * 0.8);
+  const Matrix6d expected = (J.transpose() * W * J).inverse();
+  const PoseCovariance one_worse = ComputeWeightedPoseCovariance(camera, P, pose, s2, w2);
+  ASSERT_TRUE(one_worse.valid) << one_worse.message;
+  EXPECT_LT((one_worse.covariance - expected).norm(), 1e-9 * expected.norm());
+  for (const auto& [sig, w] :
+       std::vector<std::pair<std::vector<double>, std::vector<double>>>{
+           {std::vector<double>(P.size() - 1, 0.4), ones},
+           {std::vector<double>(P.size(), std::nan("")), ones},
+           {sigmas, std::vector<double>(P.size(), 0.0)}}) {
+    const PoseCovariance bad = ComputeWeightedPoseCovariance(camera, P, pose, sig, w);
+    EXPECT_FALSE(bad.valid);
+    EXPECT_EQ(bad.message, "a positive, finite sigma (and weight) per point is needed");
+  }
 }
 
 TEST(EstimatePose, MirrorAboutLineOfSightIsAnInvolutionForFrontoParallelAxis) {

@@ -103,6 +103,7 @@ TEST(PoseFrames, PipelineOptionsOfMapsEachOptionAndRefusesBadOnesByName) {
   EXPECT_EQ(p->detector.roi, cv::Rect(10, 20, 300, 200));
   EXPECT_EQ(p->match.centroid_sigma_px, 0.3);
   EXPECT_EQ(p->detector.centroid_sigma_floor_px, 0.4);
+  EXPECT_EQ(p->match.sigma_floor_px, 0.4);
   EXPECT_EQ(p->detector.shot_noise, 0.01);
   EXPECT_EQ(p->match.layout_sigma_mm, 15.0);
   ASSERT_TRUE(p->match.attitude_prior);

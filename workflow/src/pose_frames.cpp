@@ -56,8 +56,13 @@ std::optional<FramePipelineOptions> PipelineOptionsOf(const CameraModel& camera,
     }
   }
   o.match.centroid_sigma_px = options.centroid_sigma_px;
-  if (options.given.count("--centroid-sigma-floor"))
+  if (options.given.count("--centroid-sigma-floor")) {
     o.detector.centroid_sigma_floor_px = options.centroid_sigma_floor_px;
+    // The matcher floors the sigmas its covariance takes as the detector
+    // does (0.02 px): the given floor is theirs too (the matcher's must be
+    // above 0; its gate keeps its own floor, gate_sigma_floor_px).
+    o.match.sigma_floor_px = std::max(options.centroid_sigma_floor_px, 1e-6);
+  }
   o.detector.shot_noise = options.shot_noise;
   o.match.layout_sigma_mm = options.layout_sigma_mm;
   o.match.attitude_prior = options.attitude_prior;
