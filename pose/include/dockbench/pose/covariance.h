@@ -35,7 +35,8 @@ struct PoseCovariance {
   // (lights 1 mm off a line gave bounds of 1e7 degrees). Not valid then.
   bool unobservable = false;
   Matrix6d covariance = Matrix6d::Zero();  // order above
-  double pixel_sigma_px = 0.0;             // the sigma it was scaled with
+  // The sigma it was scaled with; of a weighted covariance, the points' RMS.
+  double pixel_sigma_px = 0.0;
   // 1-sigma of the derived quantities.
   double yaw_sigma_deg = 0.0, pitch_sigma_deg = 0.0, roll_sigma_deg = 0.0;
   Eigen::Vector3d position_sigma_mm =
