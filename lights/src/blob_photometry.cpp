@@ -144,6 +144,26 @@ double ShotVariance(const PhotometryContext& x, double value) {
   return s * s * std::max(0.0, value) / x.full_scale;
 }
 
+// The noise term's sums over a centroid's weighing pixels: their squared
+// distances from it per axis, and the same weighed by each pixel's shot
+// variance; the frame's noise variance (var_n, the same for every pixel)
+// multiplies the first at the end.
+struct NoiseSums {
+  double spread_u = 0.0, spread_v = 0.0, shot_u = 0.0, shot_v = 0.0;
+  void Add(double du, double dv, double shot_variance) {
+    const double du2 = du * du, dv2 = dv * dv;
+    spread_u += du2;
+    spread_v += dv2;
+    shot_u += du2 * shot_variance;
+    shot_v += dv2 * shot_variance;
+  }
+  double Sigma(const PhotometryContext& x, double var_n, double w_sum,
+               double w2_sum) const {
+    return CentroidSigma(x, var_n * spread_u + shot_u, var_n * spread_v + shot_v, w_sum,
+                         w2_sum);
+  }
+};
+
 // A keyed light of one pure colour (a render's; an LED too dim or far to
 // saturate into white) has a flat weakest channel, and the keyed centroid,
 // the top fifth of that channel, is a centroid of its noise (0.3-0.4 px off
@@ -181,26 +201,19 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
   // The excess is a difference of two channels, each with the frame's noise
   // and its own level's shot noise (the light's channel is the excess over
   // the weakest one).
-  double spread_u = 0.0, spread_v = 0.0, shot_u = 0.0, shot_v = 0.0;
+  NoiseSums noise;
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
     const Pixel* value = crop.excess.ptr<Pixel>(r);
     const Pixel* weakest = crop.channel.ptr<Pixel>(r);
     for (int c = area.x; c < area.x + area.width; ++c)
       if (weighs(label[c], static_cast<double>(value[c]) - bg)) {
-        const double du2 = (c - centre->x()) * (c - centre->x());
-        const double dv2 = (r - centre->y()) * (r - centre->y());
         const double low = static_cast<double>(weakest[c]);
-        const double shot = ShotVariance(x, low) + ShotVariance(x, low + value[c]);
-        spread_u += du2;
-        spread_v += dv2;
-        shot_u += du2 * shot;
-        shot_v += dv2 * shot;
+        noise.Add(c - centre->x(), r - centre->y(),
+                  ShotVariance(x, low) + ShotVariance(x, low + value[c]));
       }
   }
-  const double var_n = 2.0 * x.sigma_n * x.sigma_n;
-  *sigma = CentroidSigma(x, var_n * spread_u + shot_u, var_n * spread_v + shot_v, w_sum,
-                         w2_sum);
+  *sigma = noise.Sigma(x, 2.0 * x.sigma_n * x.sigma_n, w_sum, w2_sum);
   return true;
 }
 
@@ -285,8 +298,8 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     return out;
   }
   const double u = wu / w_sum, v = wv / w_sum;
-  double suu = 0.0, svv = 0.0, suv = 0.0, spread_u = 0.0, spread_v = 0.0;
-  double shot_u = 0.0, shot_v = 0.0;
+  double suu = 0.0, svv = 0.0, suv = 0.0;
+  NoiseSums noise;
   Outline outline;
   Eigen::Vector3d colour = Eigen::Vector3d::Zero();
   const Pixel* plane_rows[3] = {nullptr, nullptr, nullptr};
@@ -305,14 +318,8 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
       }
       // A keyed blob's centroid uses its core alone: only those pixels'
       // noise counts.
-      if (w > 0.0 || !x.colour_keyed) {
-        const double du2 = (c - u) * (c - u), dv2 = (r - v) * (r - v);
-        const double shot = ShotVariance(x, static_cast<double>(value[c]));
-        spread_u += du2;
-        spread_v += dv2;
-        shot_u += du2 * shot;
-        shot_v += dv2 * shot;
-      }
+      if (w > 0.0 || !x.colour_keyed)
+        noise.Add(c - u, r - v, ShotVariance(x, static_cast<double>(value[c])));
       if (label[c] != k) continue;
       outline.Add(c, r);
       if (x.colour)
@@ -331,9 +338,7 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   b->colour_bgr = colour;
   b->flux = w_sum;
   b->centroid_px = Eigen::Vector2d(u + crop.offset.x, v + crop.offset.y);
-  const double var_n = x.sigma_n * x.sigma_n;
-  b->centroid_sigma_px = CentroidSigma(x, var_n * spread_u + shot_u,
-                                       var_n * spread_v + shot_v, w_sum, w2_sum);
+  b->centroid_sigma_px = noise.Sigma(x, x.sigma_n * x.sigma_n, w_sum, w2_sum);
   // Second moments of the weighted blob; a pixel's own extent (1/12) keeps
   // one-pixel-wide blobs finite.
   Eigen::Matrix2d moments;
