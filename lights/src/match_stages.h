@@ -112,8 +112,9 @@ void ContinuityDecides(const Rigid3d& predicted, MatchResult* result);
 // Stage 5: result->estimate for result->best: its pose, the refined mirror
 // candidate of a planar set and their cost ratio (both with the matched
 // lights' weight_of_light, per landmark in layout order: the search's
-// weights), and the covariance with the matched centroids' RMS sigma
-// (result->pixel_sigma_px) and the layout's error (layout_sigma_mm). Returns
+// weights), and the covariance with each matched centroid's own sigma
+// through those weights (ComputeWeightedPoseCovariance; their RMS in
+// result->pixel_sigma_px) and the layout's error (layout_sigma_mm). Returns
 // which of the caller's blobs the best assignment uses.
 std::vector<bool> FinishPose(const CameraModel& camera, const Layout& layout,
                              const std::vector<Blob>& blobs,
