@@ -29,9 +29,17 @@ constexpr double kMergedSigmaPx = 3.5;
 // rendered LED of one pure colour has a flat weakest channel, no core shape.
 constexpr double kMinCoreContrast = 0.25;
 // How far a pure-colour light's excess centroid may move its keyed one
-// (RefineByExcess): the keyed centroid of a flat weakest channel is 0.3-0.4
-// px off on the renders, rarely more than a pixel.
-constexpr double kExcessRefinePx = 1.5;
+// (RefineByExcess). The keyed centroid of a flat weakest channel is the
+// centroid of that channel's few noisiest pixels (one, at worst), which lie
+// anywhere in the blob: 0.3-0.4 px off on the renders at the median, 1.94 px
+// at worst (a light of 10 px then lost to the matcher or weighed at 5
+// sigma), never beyond the blob's radius sqrt(area / pi). Where the excess
+// lies on a structure instead (the footage's washed-out cores beside the
+// rim) it is far beyond that (below). So: the blob's radius, at least
+// kExcessReachMinPx and at most kExcessReachMaxPx; the footage's lights
+// are the same with either this reach or 1.5 px.
+constexpr double kExcessReachMinPx = 1.5;
+constexpr double kExcessReachMaxPx = 3.0;
 
 double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
@@ -218,9 +226,9 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
 }
 
 // The excess centroid replaces the weakest channel's only where it refines
-// it, within kExcessRefinePx: on the pool footage a real core washed out
+// it, within the reach above: on the pool footage a real core washed out
 // against the rim has as flat a weakest channel, and its excess lies on the
-// rim's side (frame 6402's light 3: 28 px; taken, the frame lost its pose).
+// rim's side (frame 6402's light 3: 19 px; taken, the frame lost its pose).
 template <typename Pixel>
 void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
                     const cv::Rect& area, const PhotometryContext& x, Blob* b) {
@@ -228,7 +236,9 @@ void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
   double sigma = 0.0;
   if (!ExcessCentroid<Pixel>(crop, k, box, area, x, &centre, &sigma)) return;
   centre += Eigen::Vector2d(crop.offset.x, crop.offset.y);
-  if ((centre - b->centroid_px).norm() > kExcessRefinePx) return;
+  const double reach =
+      std::clamp(std::sqrt(b->area_px / M_PI), kExcessReachMinPx, kExcessReachMaxPx);
+  if ((centre - b->centroid_px).norm() > reach) return;
   b->centroid_px = centre;
   b->centroid_sigma_px = sigma;
 }

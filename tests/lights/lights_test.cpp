@@ -204,21 +204,22 @@ TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
 }
 
 // A pure blue LED's weakest channel is flat: the keyed centroid of its top
-// fifth was 0.34-0.39 px off at 3-9 m in clear water. The excess over the
-// weakest channel, the light itself, refines it (RefineByExcess,
-// docs/lights.md): the pool camera and station, 3-9 m, clear water.
-TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
+// fifth is that channel's noise. The excess over the weakest channel, the
+// light itself, refines it (RefineByExcess, docs/lights.md). Renders of the
+// pool camera and station at 3-9 m in clear water, at any roll; the centre
+// error of each whole light nearest its truth.
+std::vector<double> PureColourCentreErrors(int frames, unsigned pose_seed,
+                                           int render_seed) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = FixtureLayout("donn_pool_station_drawing");
   DetectorOptions keyed;
   keyed.colour_key.colour = "blue";
-  std::mt19937 rng(20261225);
+  std::mt19937 rng(pose_seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double sum_e2 = 0.0;
-  int n = 0;
-  for (int i = 0; i < 16; ++i) {
+  std::vector<double> errors;
+  for (int i = 0; i < frames; ++i) {
     render::RenderOptions o;
-    o.seed = 700 + i;
+    o.seed = render_seed + i;
     const Rigid3d pose = FrontPose(3000.0 + 6000.0 * unit(rng), 360.0 * unit(rng));
     const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
     const LightDetection d = DetectLights(f.image, keyed);
@@ -226,16 +227,41 @@ TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
       if (!l.visible()) continue;
       const Blob* nearest = test_fixtures::NearestBlob(d.blobs, l.pixel);
       if (!nearest || nearest->border_cut ||
-          (nearest->centroid_px - l.pixel).norm() > 3.0)
+          (nearest->centroid_px - l.pixel).norm() > 5.0)
         continue;
-      sum_e2 += (nearest->centroid_px - l.pixel).squaredNorm();
-      n += 2;
+      errors.push_back((nearest->centroid_px - l.pixel).norm());
     }
   }
-  ASSERT_GT(n, 150);
-  const double rms = std::sqrt(sum_e2 / n);
-  std::printf("pure-colour lights, 3-9 m: %d axes, RMS %.3f px\n", n, rms);
+  return errors;
+}
+
+// The keyed centroid was 0.34-0.39 px off at 3-9 m; refined, RMS below 0.15.
+TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
+  const std::vector<double> errors = PureColourCentreErrors(16, 20261225, 700);
+  ASSERT_GT(errors.size(), 75u);
+  double sum_e2 = 0.0;
+  for (double e : errors) sum_e2 += e * e;
+  const double rms = std::sqrt(sum_e2 / (2.0 * errors.size()));  // per axis
+  std::printf("pure-colour lights, 3-9 m: %zu lights, RMS %.3f px per axis\n",
+              errors.size(), rms);
   EXPECT_LT(rms, 0.15);
+}
+
+// The weakest channel's noisiest pixel may lie anywhere in the blob: about
+// one light in 300 had its keyed centroid 1.5-1.9 px off, beyond the 1.5 px
+// the excess was allowed to move it, and kept it (stated at 0.29 px: one
+// pixel's grid). Such a light is 5 sigma off in the pose or lost to the
+// matcher. Of these 922 lights the old reach kept one, 1.53 px off; all
+// are within 0.08 px now.
+TEST(Detect, APureColourLightIsNeverCentredOnItsWeakestChannelsNoise) {
+  const std::vector<double> errors = PureColourCentreErrors(120, 20261226, 900);
+  ASSERT_GT(errors.size(), 900u);
+  const double worst = *std::max_element(errors.begin(), errors.end());
+  const auto off =
+      std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.5; });
+  std::printf("pure-colour lights, 3-9 m: %zu lights, worst %.3f px, %td beyond 0.5 px\n",
+              errors.size(), worst, off);
+  EXPECT_LT(worst, 0.5);
 }
 
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
