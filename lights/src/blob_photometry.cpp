@@ -30,16 +30,16 @@ constexpr double kMergedSigmaPx = 3.5;
 constexpr double kMinCoreContrast = 0.25;
 // How far a pure-colour light's excess centroid may move its keyed one
 // (RefineByExcess). The keyed centroid of a flat weakest channel is the
-// centroid of that channel's few noisiest pixels (one, at worst), which lie
-// anywhere in the blob: 0.3-0.4 px off on the renders at the median, 1.94 px
-// at worst (a light of 10 px then lost to the matcher or weighed at 5
-// sigma), never beyond the blob's radius sqrt(area / pi). Where the excess
-// lies on a structure instead (the footage's washed-out cores beside the
-// rim) it is far beyond that (below). So: the blob's radius, at least
-// kExcessReachMinPx and at most kExcessReachMaxPx; the footage's lights
-// are the same with either this reach or 1.5 px.
+// centroid of that channel's few brightest pixels (one, at worst): its
+// noise's, anywhere in the blob (on the renders 0.3-0.4 px off at the
+// median, 1.94 px at worst, then lost to the matcher or weighed at 5
+// sigma), or a white rim's pixel at the blob's edge (1.5-4 px off). Within
+// the blob's radius sqrt(area / pi) and a pixel, the excess centroid was
+// within 0.01 px of the truth there. Where it lies on a structure instead
+// (the footage's washed-out cores beside the rim) it is farther (below);
+// the footage's lights are the same with this reach or 1.5 px.
 constexpr double kExcessReachMinPx = 1.5;
-constexpr double kExcessReachMaxPx = 3.0;
+constexpr double kExcessReachMaxPx = 5.0;
 
 double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
@@ -236,8 +236,8 @@ void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
   double sigma = 0.0;
   if (!ExcessCentroid<Pixel>(crop, k, box, area, x, &centre, &sigma)) return;
   centre += Eigen::Vector2d(crop.offset.x, crop.offset.y);
-  const double reach =
-      std::clamp(std::sqrt(b->area_px / M_PI), kExcessReachMinPx, kExcessReachMaxPx);
+  const double reach = std::clamp(std::sqrt(b->area_px / M_PI) + 1.0, kExcessReachMinPx,
+                                  kExcessReachMaxPx);
   if ((centre - b->centroid_px).norm() > reach) return;
   b->centroid_px = centre;
   b->centroid_sigma_px = sigma;

@@ -206,19 +206,24 @@ TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
 // A pure blue LED's weakest channel is flat: the keyed centroid of its top
 // fifth is that channel's noise. The excess over the weakest channel, the
 // light itself, refines it (RefineByExcess, docs/lights.md). Renders of the
-// pool camera and station at 3-9 m in clear water, at any roll; the centre
-// error of each whole light nearest its truth.
-std::vector<double> PureColourCentreErrors(int frames, unsigned pose_seed,
-                                           int render_seed) {
+// pool camera and station at 3-9 m in clear water, at any roll (base: the
+// rest of the render's options); the centre error and stated sigma of each
+// whole light nearest its truth.
+struct CentreError {
+  double error_px = 0.0, sigma_px = 0.0;
+};
+std::vector<CentreError> PureColourCentreErrors(int frames, unsigned pose_seed,
+                                                int render_seed,
+                                                const render::RenderOptions& base = {}) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = FixtureLayout("donn_pool_station_drawing");
   DetectorOptions keyed;
   keyed.colour_key.colour = "blue";
   std::mt19937 rng(pose_seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<double> errors;
+  std::vector<CentreError> errors;
   for (int i = 0; i < frames; ++i) {
-    render::RenderOptions o;
+    render::RenderOptions o = base;
     o.seed = render_seed + i;
     const Rigid3d pose = FrontPose(3000.0 + 6000.0 * unit(rng), 360.0 * unit(rng));
     const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
@@ -229,7 +234,8 @@ std::vector<double> PureColourCentreErrors(int frames, unsigned pose_seed,
       if (!nearest || nearest->border_cut ||
           (nearest->centroid_px - l.pixel).norm() > 5.0)
         continue;
-      errors.push_back((nearest->centroid_px - l.pixel).norm());
+      errors.push_back(
+          {(nearest->centroid_px - l.pixel).norm(), nearest->centroid_sigma_px});
     }
   }
   return errors;
@@ -237,10 +243,10 @@ std::vector<double> PureColourCentreErrors(int frames, unsigned pose_seed,
 
 // The keyed centroid was 0.34-0.39 px off at 3-9 m; refined, RMS below 0.15.
 TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
-  const std::vector<double> errors = PureColourCentreErrors(16, 20261225, 700);
+  const std::vector<CentreError> errors = PureColourCentreErrors(16, 20261225, 700);
   ASSERT_GT(errors.size(), 75u);
   double sum_e2 = 0.0;
-  for (double e : errors) sum_e2 += e * e;
+  for (const CentreError& e : errors) sum_e2 += e.error_px * e.error_px;
   const double rms = std::sqrt(sum_e2 / (2.0 * errors.size()));  // per axis
   std::printf("pure-colour lights, 3-9 m: %zu lights, RMS %.3f px per axis\n",
               errors.size(), rms);
@@ -254,14 +260,40 @@ TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
 // matcher. Of these 922 lights the old reach kept one, 1.53 px off; all
 // are within 0.08 px now.
 TEST(Detect, APureColourLightIsNeverCentredOnItsWeakestChannelsNoise) {
-  const std::vector<double> errors = PureColourCentreErrors(120, 20261226, 900);
+  const std::vector<CentreError> errors = PureColourCentreErrors(120, 20261226, 900);
   ASSERT_GT(errors.size(), 900u);
-  const double worst = *std::max_element(errors.begin(), errors.end());
-  const auto off =
-      std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.5; });
-  std::printf("pure-colour lights, 3-9 m: %zu lights, worst %.3f px, %td beyond 0.5 px\n",
+  double worst = 0.0;
+  int off = 0;
+  for (const CentreError& e : errors) {
+    worst = std::max(worst, e.error_px);
+    off += e.error_px > 0.5;
+  }
+  std::printf("pure-colour lights, 3-9 m: %zu lights, worst %.3f px, %d beyond 0.5 px\n",
               errors.size(), worst, off);
   EXPECT_LT(worst, 0.5);
+}
+
+// Beside a white ring 30 mm inside the lights (the funnel's rim, whitened
+// where the sensor clips), the weakest channel's brightest pixel is the
+// rim's, at the blob's edge: 83 of 1800 lights of a rendered approach
+// (3-10 m) kept that pixel as their centre, 1.5-4 px off and stated at
+// 0.29 px (7 sigma), where the excess centroid was within 0.01 px of the
+// truth but beyond a reach of the blob's radius; 6 of these 446. The reach
+// is its radius and a pixel: none is stated 5 times finer than its error.
+TEST(Detect, APureColourLightBesideTheRimIsNotCentredOnTheRimsPixel) {
+  render::RenderOptions rim;
+  rim.supersample = 16;
+  rim.saturation_spill = 0.5;
+  rim.rim.outer_radius_mm = 1031.0;
+  rim.rim.inner_radius_mm = 761.0;
+  const std::vector<CentreError> errors = PureColourCentreErrors(60, 20261227, 1100, rim);
+  ASSERT_GT(errors.size(), 400u);
+  int understated = 0;
+  for (const CentreError& e : errors) understated += e.error_px > 5.0 * e.sigma_px;
+  std::printf(
+      "pure-colour lights beside the rim, 3-9 m: %zu lights, %d off by over 5 sigma\n",
+      errors.size(), understated);
+  EXPECT_EQ(understated, 0);
 }
 
 TEST(Detect, SixteenBitGivesTheSameCentroids) {
