@@ -12,17 +12,18 @@ namespace {
 
 // What touched a core pulled its bright pixels' centroid away from the
 // core's centre; the centre is good to this fraction of that pull (drawn
-// lights beside a bar: error's rms over the stated sigma's 1.07 with this
-// term alone; docs/lights.md).
-constexpr double kPullSigma = 0.3;
+// lights beside a bar: the error's rms per axis over the stated sigma's
+// 0.98 with this term alone; docs/lights.md).
+constexpr double kPullSigma = 0.23;
 // A core that runs on into a structure as bright as itself (core_centre.h's
 // merged) is cut by it wherever it is measured: rendered LEDs on a white rim
-// err by an rms 1.8 px. Its sigma gains this times the share of its outline
-// the structure touches: renders' rms error over rms sigma 1.00
-// (tests/lights/rendered_core_test.cpp); the footage's touching and merged
-// labels' error over sigma a median 0.62-0.64, drawn lights beside a bar
-// 0.50 (conservative there: docs/lights.md).
-constexpr double kMergedSigmaPx = 3.5;
+// err by an rms 1.26 px per axis. Its sigma gains this times the share of
+// its outline the structure touches: renders' rms error per axis over rms
+// sigma 0.99 (tests/lights/rendered_core_test.cpp); on the footage's
+// touching and merged labels the distance over the sigma has a median
+// 0.72-0.75 (1.18 where right: conservative there), drawn lights beside a
+// bar 0.48 per axis (docs/lights.md).
+constexpr double kMergedSigmaPx = 2.5;
 // A keyed LED's core stands this far (fraction of full scale) above its
 // surroundings in the weakest channel when it saturates into white, as every
 // light of the pool footage does (core 200-255 against a halo of 90-150); a

@@ -78,21 +78,26 @@ TEST(CoreCentre, ALightTouchedByABrightStructureIsCentredOnItsCore) {
     within_1px += t.error_px <= 1.0;
   }
   const double rms_e = std::sqrt(sum_e2 / found), rms_s = std::sqrt(sum_s2 / found);
+  // The sigma is per axis (the pose weighs u and v by it): the distance's
+  // RMS over the two axes is what it states.
+  const double rms_axis = rms_e / std::sqrt(2.0);
   std::printf(
-      "touched lights: %d of %d found; rms error %.3f px, worst %.2f, within 1 px "
-      "%.1f %%; rms stated sigma %.3f px (ratio %.2f)\n",
-      found, n, rms_e, worst, 100.0 * within_1px / found, rms_s, rms_e / rms_s);
+      "touched lights: %d of %d found; rms error %.3f px (%.3f per axis), worst %.2f, "
+      "within 1 px %.1f %%; rms stated sigma %.3f px (ratio per axis %.2f)\n",
+      found, n, rms_e, rms_axis, worst, 100.0 * within_1px / found, rms_s,
+      rms_axis / rms_s);
   EXPECT_GE(found, 0.95 * n);
   // The blob's centroid before the core centre: rms 2.0 px, worst 4.4, its
   // sigma 0.07 px (ratio 28), over 300 such lights.
   EXPECT_LT(rms_e, 0.8);
   EXPECT_LT(worst, 2.5);
   // The stated sigma covers the error. It is twice the error here (ratio
-  // 0.50): the bar cuts into the white core, which the sigma counts as a
+  // 0.48 per axis; 0.98 with the pull's term alone, which kPullSigma is
+  // set by): the bar cuts into the white core, which the sigma counts as a
   // merged core (rendered_core_test.cpp, where it is the error), but the
   // core's centre survives the cut (docs/lights.md).
-  EXPECT_GT(rms_e / rms_s, 0.35);
-  EXPECT_LT(rms_e / rms_s, 1.25);
+  EXPECT_GT(rms_axis / rms_s, 0.35);
+  EXPECT_LT(rms_axis / rms_s, 1.25);
 }
 
 }  // namespace

@@ -348,7 +348,9 @@ std::map<std::string, CentreErrors> CentreErrorsAgainst(
       continue;
     }
     // The label's own error: about 0.5 px on a clear core, 1-1.5 px where
-    // structure touches it (the reviewer's reading).
+    // structure touches it (the reviewer's reading). Both sigmas are per
+    // axis: the distance over them is Rayleigh where they are right, median
+    // sqrt(2 ln 2) = 1.18.
     const double label_px = l.kind == "clear" ? 0.5 : l.kind == "touching" ? 1.0 : 1.5;
     for (const std::string& kind : {l.kind, std::string("all")}) {
       by_kind[kind].error_px.push_back(e);
@@ -362,7 +364,8 @@ std::map<std::string, CentreErrors> CentreErrorsAgainst(
     std::sort(z.begin(), z.end());
     std::printf(
         "%s, %-8s %3zu lights: median %.2f px, p90 %.2f, max %.2f; within 2 px "
-        "%.1f %%, 3 px %.1f %%; error / sigma median %.2f\n",
+        "%.1f %%, 3 px %.1f %%; distance / sigma median %.2f (1.18 if the sigma is "
+        "right)\n",
         what, kind.c_str(), errors.error_px.size(), errors.Quantile(0.5),
         errors.Quantile(0.9), errors.Quantile(1.0), 100.0 * errors.Within(2.0),
         100.0 * errors.Within(3.0), z[z.size() / 2]);

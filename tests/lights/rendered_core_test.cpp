@@ -29,6 +29,9 @@ struct Errors {
     within_1px += e <= 1.0;
   }
   double RmsError() const { return std::sqrt(sum_e2 / std::max(found, 1)); }
+  // What a stated sigma (per axis: the pose weighs u and v by it) is to be
+  // compared with: the distance's RMS over the two axes.
+  double RmsErrorPerAxis() const { return RmsError() / std::sqrt(2.0); }
   double RmsSigma() const { return std::sqrt(sum_s2 / std::max(found, 1)); }
 };
 
@@ -80,10 +83,11 @@ Errors RenderedLightsBesideTheRim(int frames, double min_gap_mm, double max_gap_
 
 void Print(const char* what, const Errors& e) {
   std::printf(
-      "%s: %d of %d visible lights found; rms error %.3f px, within 1 px %.1f %%; rms "
-      "stated sigma %.3f px (ratio %.2f)\n",
-      what, e.found, e.visible, e.RmsError(), 100.0 * e.within_1px / std::max(e.found, 1),
-      e.RmsSigma(), e.RmsError() / e.RmsSigma());
+      "%s: %d of %d visible lights found; rms error %.3f px (%.3f per axis), within 1 px "
+      "%.1f %%; rms stated sigma %.3f px (ratio per axis %.2f)\n",
+      what, e.found, e.visible, e.RmsError(), e.RmsErrorPerAxis(),
+      100.0 * e.within_1px / std::max(e.found, 1), e.RmsSigma(),
+      e.RmsErrorPerAxis() / e.RmsSigma());
 }
 
 TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
@@ -93,14 +97,17 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
   EXPECT_LT(clear.RmsError(), 0.15);
   const Errors on_rim = RenderedLightsBesideTheRim(40, 10.0, 60.0);
   Print("rim 10-60 mm inside the lights", on_rim);
-  // Measured 2026-12-23: 263 of 320 found (a core that merges into the
-  // rim's white is no keyed blob for one light in six), rms 1.78 px; the
-  // stated sigma's rms 1.77 px (with the pull's term alone 0.54 px, ratio
-  // 3.3: the merged core's term is what makes it honest; docs/lights.md).
+  // Measured 2026-12-24: 263 of 320 found (a core that merges into the
+  // rim's white is no keyed blob for one light in six), rms 1.78 px, 1.26
+  // per axis; the stated sigma's rms 1.27 px (with the pull's term alone
+  // 0.42 px, ratio 3.0: the merged core's term, which kMergedSigmaPx is set
+  // by, is what makes it honest; docs/lights.md). Until then the distance
+  // was compared with the sigma, which is per axis: 1.77 px stated, 0.71 of
+  // it the error.
   EXPECT_GE(on_rim.found, 0.8 * on_rim.visible);
   EXPECT_LT(on_rim.RmsError(), 2.5);
-  EXPECT_GT(on_rim.RmsError() / on_rim.RmsSigma(), 0.8);
-  EXPECT_LT(on_rim.RmsError() / on_rim.RmsSigma(), 1.25);
+  EXPECT_GT(on_rim.RmsErrorPerAxis() / on_rim.RmsSigma(), 0.8);
+  EXPECT_LT(on_rim.RmsErrorPerAxis() / on_rim.RmsSigma(), 1.25);
 }
 
 // Whole lights without structure, as `pose --colour-key auto --shot-noise
