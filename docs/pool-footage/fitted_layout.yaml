@@ -1,36 +1,36 @@
 # Fitted by `dockbench layout fit` from 34 frames (194 observations), starting from fixtures/layouts/donn_pool_station_drawing.yaml.
-# Reprojection RMS 6.362 px on the start, 0.382 px fitted. 1-sigma per light (mm):
-#   1: 2.9, 1.0, 0.0
-#   2: 4.6, 1.6, 0.0
-#   3: 3.3, 2.4, 0.0
-#   4: 3.1, 4.0, 0.0
-#   5: 2.9, 4.0, 0.0
-#   6: 1.4, 2.3, 0.0
-#   7: 2.8, 3.1, 0.0
-#   8: 3.6, 2.6, 0.0
+# Reprojection RMS 6.322 px on the start, 0.314 px fitted. 1-sigma per light (mm):
+#   1: 2.4, 0.8, 0.0
+#   2: 3.8, 1.3, 0.0
+#   3: 2.7, 1.9, 0.0
+#   4: 2.5, 3.2, 0.0
+#   5: 2.4, 3.3, 0.0
+#   6: 1.2, 2.0, 0.0
+#   7: 2.3, 2.6, 0.0
+#   8: 3.0, 2.1, 0.0
 name: donn-pool-station-drawing
 landmarks:
   - id: 1
-    position_mm: [482.45887621510929, -962.03010922900944, 0]
+    position_mm: [481.80469540576235, -962.06133312687768, 0]
     colour: blue
   - id: 2
-    position_mm: [1009.1667227655653, -440.98452345929962, 0]
+    position_mm: [1010.0632667048859, -440.67237754399378, 0]
     colour: blue
   - id: 3
-    position_mm: [946.26232221030034, 423.25268138457051, 0]
+    position_mm: [947.00874090969751, 423.55919031048325, 0]
     colour: blue
   - id: 4
-    position_mm: [405.39469982166059, 923.54893557576452, 0]
+    position_mm: [406.17823700782122, 923.78139347747049, 0]
     colour: blue
   - id: 5
-    position_mm: [-438.54467005034013, 977.21499757563606, 0]
+    position_mm: [-439.76793812201026, 976.6191035237199, 0]
     colour: blue
   - id: 6
-    position_mm: [-966.7921670962844, 456.18640658044035, 0]
+    position_mm: [-966.04821030946016, 454.66181900977097, 0]
     colour: blue
   - id: 7
-    position_mm: [-975.99924864603622, -425.51912753570531, 0]
+    position_mm: [-976.15690596157651, -425.2051229788388, 0]
     colour: blue
   - id: 8
-    position_mm: [-461.94653521997537, -951.66926089239701, 0]
+    position_mm: [-463.08188563512124, -950.68267267173337, 0]
     colour: blue

@@ -426,7 +426,7 @@ void CentreOnCore(const BandCrop& crop, int k, const PhotometryContext& x, Blob*
   const Eigen::Vector2d offset(crop.offset.x, crop.offset.y);
   const CoreCentreResult core =
       CoreCentre(crop.channel, *crop.labels, k, b->bbox, b->centroid_px - offset,
-                 local_bg + kMinCoreContrast * x.full_scale);
+                 local_bg, local_bg + kMinCoreContrast * x.full_scale);
   b->centroid_px = core.centre_px + offset;
   // hypot(x, 0) is x: an unmerged core gains nothing from the second term.
   b->centroid_sigma_px =

@@ -20,6 +20,19 @@ constexpr double kCoreLevel = 0.8;
 // 30 of each clip; 08, 18, 27 held out): 1.0 leaves the core's own rim out
 // of a round light, 1.5 and more reach into a bracket's lobe.
 constexpr double kWindowRadii = 1.25;
+// The windowed centre (WindowedCentre): its Gaussian's sigma in inscribed
+// radii (at least a pixel), and where its weights start, this share of the
+// way from the water up to the level at the core's edge. Chosen on the
+// footage's independent labels and the layout fit's residual (docs/lights.md,
+// "The core's flanks"): a wider window or a base nearer the water reaches
+// the halo, which a real LED's lens and the funnel's reflections make
+// lopsided.
+constexpr double kWindowSigmaRadii = 0.7;
+constexpr double kFlankBaseShare = 0.75;
+// The windowed centre is taken where nothing touches the core: not merged,
+// and the core's centre within this of the blob's bright pixels' centroid
+// (a structure pulls that centroid; its pixels would weigh in the window).
+constexpr double kWindowedMaxPullPx = 2.0;
 
 // The blob's own pixels, and the unkeyed ones inside its convex hull.
 cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
@@ -80,11 +93,76 @@ cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid, cv::Re
   return parts == chosen;
 }
 
+// The median of the pixels just outside the part (its one-pixel ring inside
+// the candidates): the level at the core's edge; background where it has
+// none.
+double EdgeLevel(const cv::Mat& value, const cv::Mat& part, const cv::Mat& candidates,
+                 double background) {
+  cv::Mat ring;
+  cv::dilate(part, ring, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  ring = ring & ~part & candidates;
+  std::vector<double> levels;
+  for (int r = 0; r < ring.rows; ++r) {
+    const auto* in = ring.ptr<std::uint8_t>(r);
+    const double* v = value.ptr<double>(r);
+    for (int c = 0; c < ring.cols; ++c)
+      if (in[c]) levels.push_back(v[c]);
+  }
+  if (levels.empty()) return background;
+  auto mid = levels.begin() + static_cast<std::ptrdiff_t>(levels.size() / 2);
+  std::nth_element(levels.begin(), mid, levels.end());
+  return *mid;
+}
+
+// A Gaussian-windowed centroid (SExtractor's windowed positions): the
+// window of sigma sigma_px moves by twice the weighted mean offset until it
+// settles, each pixel of mask weighed by the window and by how far it lies
+// above base. The 0.8-of-peak core the mean shift uses is a few pixels for
+// a far or small light, and its thresholded edge moves with where the light
+// falls on the pixel grid; the flanks below it are smooth. Region pixels.
+Eigen::Vector2d WindowedCentre(const cv::Mat& value, const cv::Mat& mask, double base,
+                               double sigma_px, Eigen::Vector2d centre) {
+  const double reach = 3.0 * sigma_px + 1.0, inverse_2s2 = 0.5 / (sigma_px * sigma_px);
+  std::vector<double> along_u, along_v;  // the window's separable factors
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const int r0 = std::max(0, static_cast<int>(std::floor(centre.y() - reach)));
+    const int r1 =
+        std::min(value.rows - 1, static_cast<int>(std::ceil(centre.y() + reach)));
+    const int c0 = std::max(0, static_cast<int>(std::floor(centre.x() - reach)));
+    const int c1 =
+        std::min(value.cols - 1, static_cast<int>(std::ceil(centre.x() + reach)));
+    along_u.clear();
+    along_v.clear();
+    for (int c = c0; c <= c1; ++c)
+      along_u.push_back(std::exp(-(c - centre.x()) * (c - centre.x()) * inverse_2s2));
+    for (int r = r0; r <= r1; ++r)
+      along_v.push_back(std::exp(-(r - centre.y()) * (r - centre.y()) * inverse_2s2));
+    double w_sum = 0.0, wu = 0.0, wv = 0.0;
+    for (int r = r0; r <= r1; ++r) {
+      const auto* in = mask.ptr<std::uint8_t>(r);
+      const double* v = value.ptr<double>(r);
+      const double gv = along_v[r - r0], dv = r - centre.y();
+      for (int c = c0; c <= c1; ++c) {
+        if (!in[c] || v[c] <= base) continue;
+        const double w = gv * along_u[c - c0] * (v[c] - base);
+        w_sum += w;
+        wu += w * (c - centre.x());
+        wv += w * dv;
+      }
+    }
+    if (!(w_sum > 0.0)) break;
+    const Eigen::Vector2d step(2.0 * wu / w_sum, 2.0 * wv / w_sum);
+    centre += step;
+    if (step.norm() < 1e-3) break;
+  }
+  return centre;
+}
+
 }  // namespace
 
 CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
                             const cv::Rect& box, const Eigen::Vector2d& centroid,
-                            double min_core_level) {
+                            double background, double min_core_level) {
   CoreCentreResult out;
   out.centre_px = centroid;
   const int margin = 3;
@@ -169,8 +247,37 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
     centre = next;
     if (settled) break;
   }
+  // What structure pulled the bright pixels' centroid by: from the core's
+  // own mean, before the window below moves it over the flanks.
+  out.pull_px = (centre + origin - centroid).norm();
+  if (out.merged_fraction == 0.0 && out.pull_px < kWindowedMaxPullPx) {
+    // The core and its flanks, not what lies beyond them in the hull.
+    const double sigma = std::max(1.0, kWindowSigmaRadii * inscribed);
+    const int grow = static_cast<int>(std::ceil(2.0 * sigma));
+    // On the part's box grown by the flanks' reach and a pixel: nothing of
+    // the flanks lies outside it.
+    const cv::Rect roi =
+        cv::Rect(part_box.x - grow - 1, part_box.y - grow - 1,
+                 part_box.width + 2 * grow + 2, part_box.height + 2 * grow + 2) &
+        cv::Rect(0, 0, region.width, region.height);
+    const cv::Mat part_roi = whole_part(roi), candidates_roi = candidates(roi);
+    cv::Mat flanks;
+    cv::dilate(part_roi, flanks,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE,
+                                         cv::Size(2 * grow + 1, 2 * grow + 1)),
+               cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+    flanks &= candidates_roi;
+    const cv::Mat value_roi = value(roi);
+    const double edge = EdgeLevel(value_roi, part_roi, candidates_roi, background);
+    const double base = kFlankBaseShare * edge + (1.0 - kFlankBaseShare) * background;
+    const Eigen::Vector2d corner(roi.x, roi.y);
+    const Eigen::Vector2d windowed =
+        WindowedCentre(value_roi, flanks, base, sigma, centre - corner) + corner;
+    // A window that walked off the core (flanks it cannot balance) is not
+    // a refinement of it.
+    if ((windowed - centre).norm() <= sigma) centre = windowed;
+  }
   out.centre_px = centre + origin;
-  out.pull_px = (out.centre_px - centroid).norm();
   return out;
 }
 

@@ -29,10 +29,14 @@ struct CoreCentreResult {
 // centroid. Its centre: the intensity-weighted mean inside a disc of 1.25
 // times the part's largest inscribed radius, moved from the part's centroid
 // until it settles (a mean shift), so that a lobe of structure joined to the
-// core pulls it by its neck alone. A core whose brightest pixel is under
-// min_core_level has no shape to find: the centroid is returned, pull 0.
+// core pulls it by its neck alone. Where nothing touches the core (not
+// merged, the mean shift within 2 px of the centroid) the centre is then
+// refined by a Gaussian window over the core and its flanks (above a level
+// between the core's edge and background, the water's). A core whose
+// brightest pixel is under min_core_level has no shape to find: the
+// centroid is returned, pull 0.
 CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
                             const cv::Rect& box, const Eigen::Vector2d& centroid,
-                            double min_core_level);
+                            double background, double min_core_level);
 
 }  // namespace dockbench::lights::internal

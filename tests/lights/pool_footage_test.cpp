@@ -163,6 +163,33 @@ TEST(PoolFootage, TheFittedLayoutExplainsTheFramesBetterThanTheDrawing) {
   EXPECT_LT(r.fit.rms_fitted_px, r.fit.rms_start_px);
 }
 
+// How far the footage's centres scatter about one rigid station, a measure
+// that owes nothing to labels: the layout fitted to the frames with five
+// lights or more and status ok (34 frames, 194 lights) leaves 0.314 px RMS
+// with the core centre's window over the flanks, 0.382 px with the
+// 0.8-of-peak core alone (docs/pool-footage/layout-fit.md).
+TEST(PoolFootage, TheCoresCentresAgreeWithOneRigidStation) {
+  const std::string dir = Frames();
+  if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
+  const Pool pool = PoolSetUp();
+  std::vector<std::string> images;
+  for (int n = 6001; n <= 6930; ++n)
+    if (n % 100 >= 1 && n % 100 <= 30) images.push_back(Frame(dir, n));
+  ASSERT_EQ(images.size(), 300u);
+  // As scripts/pool-footage.sh runs `dockbench layout fit` (its --min-lights 5).
+  calib::LayoutFitOptions fit;
+  fit.planar = true;
+  fit.max_iterations = 1000;
+  fit.min_lights_per_frame = 5;
+  const workflow::LayoutFitFromImagesResult r =
+      workflow::FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, fit);
+  ASSERT_TRUE(r.fit.ok()) << r.fit.message;
+  std::printf("layout fit over the footage: %zu frames, %.3f px fitted\n",
+              r.fit.frames_used.size(), r.fit.rms_fitted_px);
+  EXPECT_GE(r.fit.frames_used.size(), 30u);
+  EXPECT_LT(r.fit.rms_fitted_px, 0.35);
+}
+
 struct Label {
   int id = 0;
   Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
@@ -383,7 +410,8 @@ std::map<std::string, CentreErrors> CentreErrorsAgainst(
 // lights/src/core_centre.h), after the labels' tool lost a half-row shift:
 // within 2 px 90 % of the clear, 80 % of all (94 % and 84 % against the
 // shifted labels; the blob's centroid before the core centre: 81 % and 47 %,
-// median 2.2 px, p90 8.4). The target, 95 % of all within 2 px, is
+// median 2.2 px, p90 8.4); with the window over a clear core's flanks 93 %
+// and 81.5 %, median 0.85 px. The target, 95 % of all within 2 px, is
 // not reached: the touching lights' labels are themselves good to 1-2 px,
 // and a clear core's bright part sits 0.2-0.5 px below the centre of its
 // half-height outline, the labels' (docs/lights.md).

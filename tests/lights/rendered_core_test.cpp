@@ -94,7 +94,15 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
   const Errors clear = RenderedLightsBesideTheRim(40, 0.0, 0.0);
   Print("no rim", clear);
   EXPECT_GE(clear.found, 0.99 * clear.visible);
-  EXPECT_LT(clear.RmsError(), 0.15);
+  // A white core with nothing beside it, centred by the window over its
+  // flanks (core_centre.h): 0.026 px per axis (the 0.8-of-peak core's mean
+  // shift alone: 0.047 px). Its sigma is the detector's 0.02 px floor, 1.28
+  // of it (2.3 before): the keyed centroid's noise is below the floor, and
+  // the window's own linearised noise, tried, states 0.013 px with the
+  // sensor's noise told, half the error (the rest is where the light falls
+  // on the grid).
+  EXPECT_LT(clear.RmsErrorPerAxis(), 0.035);
+  EXPECT_LT(clear.RmsErrorPerAxis() / clear.RmsSigma(), 1.5);
   const Errors on_rim = RenderedLightsBesideTheRim(40, 10.0, 60.0);
   Print("rim 10-60 mm inside the lights", on_rim);
   // Measured 2026-12-24: 263 of 320 found (a core that merges into the
