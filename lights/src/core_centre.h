@@ -10,9 +10,10 @@ namespace dockbench::lights::internal {
 
 struct CoreCentreResult {
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // crop pixels
-  // How far the core's centre lies from the centroid of every bright pixel
-  // of the blob: what a rim or bracket touching the core pulled that
-  // centroid by, and so how uncertain the core's centre is.
+  // How far the core's mean shift lies from the centroid of every bright
+  // pixel of the blob (before the flanks' window, which is no structure's
+  // doing): what a rim or bracket touching the core pulled that centroid
+  // by, and so how uncertain the core's centre is.
   double pull_px = 0.0;
   // Where the core runs on out of the halo's hull into something as bright
   // (the rim), the share of the part's outline that touches it (0: none):
