@@ -9,6 +9,7 @@
 #include "dockbench/pose/chi_square.h"
 #include "dockbench/pose/refine.h"
 #include "dockbench/pose/solver_tolerances.h"
+#include "median.h"
 
 namespace dockbench::lights::match_stages {
 
@@ -32,10 +33,7 @@ AssignmentSearch::AssignmentSearch(const CameraModel& camera, const Layout& layo
   // The prior weighs like one centroid: its residual is in that sigma.
   std::vector<double> sigmas;
   for (const auto& v : views) sigmas.push_back(v.gate_sigma);
-  const std::size_t mid = sigmas.size() / 2;
-  std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<std::ptrdiff_t>(mid),
-                   sigmas.end());
-  prior_sigma_px_ = sigmas[mid];
+  prior_sigma_px_ = internal::UpperMedian(&sigmas);
   estimator_options_.refine_options.prior_pixel_sigma_px = prior_sigma_px_;
   refine_options_ = estimator_options_.refine_options;
   RefineOptions& screening = estimator_options_.refine_options;

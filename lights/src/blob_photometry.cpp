@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core_centre.h"
+#include "median.h"
 
 namespace dockbench::lights::internal {
 namespace {
@@ -46,13 +47,6 @@ double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
 }
 
-double Median(std::vector<double>* v) {
-  if (v->empty()) return 0.0;
-  auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
-  std::nth_element(v->begin(), mid, v->end());
-  return *mid;
-}
-
 // The median of the unlabelled pixels on the ring `margin` outside box, or
 // fallback when fewer than four of them are in the plane. buffer: reused
 // across the calls of one blob.
@@ -75,7 +69,7 @@ double LocalBackground(const cv::Mat& plane, const cv::Mat& labels, const cv::Re
     take(r, grown.x);
     take(r, grown.x + grown.width - 1);
   }
-  return values.size() >= 4 ? Median(&values) : fallback;
+  return values.size() >= 4 ? UpperMedian(&values) : fallback;
 }
 
 // A component's pixels, unweighted: its outline, for the shape test of a

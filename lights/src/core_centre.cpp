@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "components.h"
+#include "median.h"
 
 namespace dockbench::lights::internal {
 namespace {
@@ -108,10 +109,7 @@ double EdgeLevel(const cv::Mat& value, const cv::Mat& part, const cv::Mat& candi
     for (int c = 0; c < ring.cols; ++c)
       if (in[c]) levels.push_back(v[c]);
   }
-  if (levels.empty()) return background;
-  auto mid = levels.begin() + static_cast<std::ptrdiff_t>(levels.size() / 2);
-  std::nth_element(levels.begin(), mid, levels.end());
-  return *mid;
+  return levels.empty() ? background : UpperMedian(&levels);
 }
 
 // A Gaussian-windowed centroid (SExtractor's windowed positions): the

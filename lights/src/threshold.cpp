@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mask_rows.h"
+#include "median.h"
 
 namespace dockbench::lights {
 
@@ -86,16 +87,8 @@ bool ThresholdOptions::Validate(std::string* error) const {
 
 namespace {
 
-// The upper median of v (reordered).
-template <typename T>
-double MedianInPlace(std::vector<T>& v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return static_cast<double>(*mid);
-}
-
 // The upper median (the value at index n / 2 in sorted order, as
-// MedianInPlace gives) of n samples counted in an 8-bit histogram.
+// internal::UpperMedian gives) of n samples counted in an 8-bit histogram.
 int HistogramMedian(const std::array<int, 256>& histogram, int n) {
   int below = 0;
   for (int v = 0; v < 256; ++v) {
@@ -139,9 +132,9 @@ void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, doubl
     *median = *sigma = 0.0;
     return;
   }
-  *median = MedianInPlace(*samples);
+  *median = internal::UpperMedian(samples);
   for (auto& x : *samples) x = std::abs(x - static_cast<float>(*median));
-  *sigma = std::max(0.5, 1.4826 * MedianInPlace(*samples));
+  *sigma = std::max(0.5, 1.4826 * internal::UpperMedian(samples));
 }
 
 }  // namespace
@@ -198,8 +191,9 @@ bool FloorGrid(const cv::Mat& channel, const ThresholdOptions& o,
       // The noise no less than the frame's: a flat tile of an 8-bit frame
       // has a MAD of 0 counts, and a floor there would let every faint halo
       // fringe through.
-      const double local = MedianInPlace(m) +
-                           o.floor_sigmas * std::max(background.sigma, MedianInPlace(s));
+      const double local =
+          internal::UpperMedian(&m) +
+          o.floor_sigmas * std::max(background.sigma, internal::UpperMedian(&s));
       const double tile_level = level(std::min(frame_floor, local));
       uniform = uniform && tile_level == *frame_level;
       if (channel.depth() == CV_8U)
