@@ -191,9 +191,9 @@ struct FitArgs {
   // The pose command's options that fit has (kFitFrameOptions).
   workflow::PoseOptions frame_options;
   std::vector<double> scale_distance;  // id, id, mm
-  bool planar = false, free_intrinsics = false;
-  int min_lights = 5, max_iterations = 200;
-  double huber_sigmas = 3.0, sigma_floor_px = 0.5;
+  // The fit's own options, bound to the flags so their defaults are the
+  // library's.
+  calib::LayoutFitOptions fit;
   std::string camera_output;
 };
 
@@ -216,17 +216,11 @@ void RunFit(const FitArgs& a, CommandContext* context) {
   const std::optional<lights::FramePipelineOptions> pipeline =
       workflow::PipelineOptionsOf(*camera, *layout, a.frame_options, &error);
   if (!pipeline) throw InputError(error);
-  calib::LayoutFitOptions options;
-  options.planar = a.planar;
-  options.free_intrinsics = a.free_intrinsics;
-  options.max_iterations = a.max_iterations;
-  options.huber_sigmas = a.huber_sigmas;
-  options.sigma_floor_px = a.sigma_floor_px;
-  if (!a.camera_output.empty() && !a.free_intrinsics)
+  calib::LayoutFitOptions options = a.fit;
+  if (!a.camera_output.empty() && !options.free_intrinsics)
     throw InputError(
         "--camera-output: only with --free-intrinsics (the camera is not changed "
         "otherwise)");
-  options.min_lights_per_frame = a.min_lights;
   if (!a.scale_distance.empty()) {
     options.scale_ids[0] = static_cast<int>(a.scale_distance[0]);
     options.scale_ids[1] = static_cast<int>(a.scale_distance[1]);
@@ -323,29 +317,33 @@ void AddLayoutCommand(CLI::App& app, CommandContext* context) {
                    "layout's RMS radius)")
       ->delimiter(',')
       ->expected(3);
-  fit_cmd->add_flag("--planar", fit->planar,
+  fit_cmd->add_flag("--planar", fit->fit.planar,
                     "Keep every light in the station's z = 0 plane");
   fit_cmd->add_flag(
-      "--free-intrinsics", fit->free_intrinsics,
+      "--free-intrinsics", fit->fit.free_intrinsics,
       "Free fx, fy, cx, cy, k1, k2 too (self-calibration on the footage; a diagnostic)");
   fit_cmd
-      ->add_option("--huber", fit->huber_sigmas,
+      ->add_option("--huber", fit->fit.huber_sigmas,
                    "Huber loss scale, in sigmas of each light's centroid")
+      ->capture_default_str()
       ->check(CLI::Range(0.01, 1e6));
   fit_cmd
-      ->add_option("--sigma-floor", fit->sigma_floor_px,
+      ->add_option("--sigma-floor", fit->fit.sigma_floor_px,
                    "Floor on each light's centroid sigma (px)")
+      ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
   fit_cmd
-      ->add_option("--max-iterations", fit->max_iterations,
+      ->add_option("--max-iterations", fit->fit.max_iterations,
                    "Solver iterations (each solve)")
+      ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   fit_cmd->add_option("--camera-output", fit->camera_output,
                       "With --free-intrinsics: write the fitted camera");
   fit_cmd
-      ->add_option("--min-lights", fit->min_lights,
+      ->add_option("--min-lights", fit->fit.min_lights_per_frame,
                    "Use frames with at least this many identified lights")
-      ->check(CLI::Range(4, 1000));
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
   fit_cmd->callback([fit, context]() { RunFit(*fit, context); });
 
   auto design = std::make_shared<DesignArgs>();

@@ -176,11 +176,11 @@ TEST(PoolFootage, TheCoresCentresAgreeWithOneRigidStation) {
   for (int n = 6001; n <= 6930; ++n)
     if (n % 100 >= 1 && n % 100 <= 30) images.push_back(Frame(dir, n));
   ASSERT_EQ(images.size(), 300u);
-  // As scripts/pool-footage.sh runs `dockbench layout fit` (its --min-lights 5).
+  // As scripts/pool-footage.sh runs `dockbench layout fit` (frames of 5
+  // lights or more, the default).
   calib::LayoutFitOptions fit;
   fit.planar = true;
   fit.max_iterations = 1000;
-  fit.min_lights_per_frame = 5;
   const workflow::LayoutFitFromImagesResult r =
       workflow::FitLayoutFromImages(pool.camera, pool.layout, images, pool.options, fit);
   ASSERT_TRUE(r.fit.ok()) << r.fit.message;

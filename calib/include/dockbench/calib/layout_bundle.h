@@ -60,7 +60,10 @@ struct LayoutFitOptions {
   // Keep the lights in one plane (z = 0 of the station frame): a ring of
   // lights on a rim. Off: z free per light.
   bool planar = false;
-  int min_lights_per_frame = 4;
+  // A frame of 4 lights has 8 residuals for its own 6 pose parameters: it
+  // says little about the layout, and a wrong identity in it hides in the
+  // 2 left over, out of reach of the frame rejection below.
+  int min_lights_per_frame = 5;
   int max_iterations = 200;
   // Free the camera's fx, fy, cx, cy, k1 and k2 as well (self-calibration
   // on the footage): a diagnostic for residuals that the layout cannot
