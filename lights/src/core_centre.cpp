@@ -70,24 +70,29 @@ cv::Mat Candidates(const cv::Mat& labels, int k, const cv::Rect& region,
   return candidates;
 }
 
-// The connected part of core nearest the centroid (region pixels), and its
-// bounding box.
-cv::Mat NearestPart(const cv::Mat& core, const Eigen::Vector2d& centroid, cv::Rect* box) {
+// The connected part of core with the most light above level (value's
+// sum over it; region pixels), and its bounding box. Not the part nearest
+// the blob's centroid: a structure pulls that centroid, and the part
+// nearest it can be the sliver of the structure that the halo's hull
+// reaches over (the pool footage's frame 6722: the rim, 16 px from the
+// LED's core). Nor the largest: where the edge cuts a light, a rope lit
+// beside it covers more pixels than the core's visible rim, but not at the
+// clipped level of an LED's plateau.
+cv::Mat BrightestPart(const cv::Mat& core, const cv::Mat& value, double level,
+                      cv::Rect* box) {
   cv::Mat parts, stats, centroids;
-  if (LabelComponents(core, &parts, &stats, &centroids) < 2) return cv::Mat();
-  int chosen = 0;
-  double nearest = HUGE_VAL;
+  const int n = LabelComponents(core, &parts, &stats, &centroids);
+  if (n < 2) return cv::Mat();
+  std::vector<double> light(n, 0.0);
   for (int r = 0; r < parts.rows; ++r) {
     const int* part = parts.ptr<int>(r);
-    for (int c = 0; c < parts.cols; ++c) {
-      if (!part[c]) continue;
-      const double d = (Eigen::Vector2d(c, r) - centroid).squaredNorm();
-      if (d < nearest) {
-        nearest = d;
-        chosen = part[c];
-      }
-    }
+    const double* v = value.ptr<double>(r);
+    for (int c = 0; c < parts.cols; ++c)
+      if (part[c]) light[part[c]] += v[c] - level;
   }
+  int chosen = 1;
+  for (int i = 2; i < n; ++i)
+    if (light[i] > light[chosen]) chosen = i;
   const int* s = stats.ptr<int>(chosen);
   *box = cv::Rect(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH],
                   s[cv::CC_STAT_HEIGHT]);
@@ -178,7 +183,7 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::Mat core = bright & candidates;
   const Eigen::Vector2d origin(region.x, region.y);
   cv::Rect part_box;
-  const cv::Mat whole_part = NearestPart(core, centroid - origin, &part_box);
+  const cv::Mat whole_part = BrightestPart(core, value, level, &part_box);
   if (whole_part.empty()) return out;
   // Everything below reads the part and what touches it (two pixels out, the
   // dilations'), so it runs on the part's box grown by two, clipped to the

@@ -26,16 +26,18 @@ struct CoreCentreResult {
 // weighted centroid of its bright pixels. The core is every pixel within
 // 20 % of the brightest in the weakest channel that is the blob's own or
 // unkeyed inside the blob's convex hull (the white core a halo surrounds,
-// not the rim it runs onto); of its connected parts, the one nearest the
-// centroid. Its centre: the intensity-weighted mean inside a disc of 1.25
-// times the part's largest inscribed radius, moved from the part's centroid
-// until it settles (a mean shift), so that a lobe of structure joined to the
-// core pulls it by its neck alone. Where nothing touches the core (not
-// merged, the mean shift within 2 px of the centroid) the centre is then
-// refined by a Gaussian window over the core and its flanks (above a level
-// between the core's edge and background, the water's). A core whose
-// brightest pixel is under min_core_level has no shape to find: the
-// centroid is returned, pull 0.
+// not the rim it runs onto); of its connected parts, the one with the most
+// light above that level (the halo's hull may reach over a sliver of
+// structure nearer the centroid, which that structure pulls). Its centre:
+// the intensity-weighted mean inside a disc of 1.25 times the part's
+// largest inscribed radius, moved from the part's centroid until it settles
+// (a mean shift), so that a lobe of structure joined to the core pulls it
+// by its neck alone. Where nothing touches the core (not merged, the mean
+// shift within 2 px of the centroid) the centre is then refined by a
+// Gaussian window over the core and its flanks (above a level between the
+// core's edge and background, the water's). A core whose brightest pixel
+// is under min_core_level has no shape to find: the centroid is returned,
+// pull 0.
 CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k,
                             const cv::Rect& box, const Eigen::Vector2d& centroid,
                             double background, double min_core_level);

@@ -407,11 +407,9 @@ std::map<std::string, CentreErrors> CentreErrorsAgainst(
 // 227 whole lights of 62 frames over the nine lit clips, 118 clear of any
 // structure, 92 touching the rim, a bracket or a rope, 17 whose saturated
 // core merges with the rim's. Measured 2026-12-24 (the core centre,
-// lights/src/core_centre.h), after the labels' tool lost a half-row shift:
-// within 2 px 90 % of the clear, 80 % of all (94 % and 84 % against the
-// shifted labels; the blob's centroid before the core centre: 81 % and 47 %,
-// median 2.2 px, p90 8.4); with the window over a clear core's flanks 93 %
-// and 81.5 %, median 0.85 px. The target, 95 % of all within 2 px, is
+// lights/src/core_centre.h): within 2 px 93 % of the clear, 82.4 % of all,
+// median 0.84 px, the worst 5.5 px (the blob's centroid: 81 % and 47 %,
+// median 2.2 px, p90 8.4). The target, 95 % of all within 2 px, is
 // not reached: the touching lights' labels are themselves good to 1-2 px,
 // and a clear core's bright part sits 0.2-0.5 px below the centre of its
 // half-height outline, the labels' (docs/lights.md).
@@ -424,8 +422,11 @@ TEST(PoolFootage, LightCentresAreOnTheLedCores) {
       CentreErrorsAgainst(dir, labels, "core centres");
   EXPECT_GE(by_kind["clear"].Within(2.0), 0.88);
   EXPECT_GE(by_kind["all"].Within(2.0), 0.78);
-  EXPECT_GE(by_kind["all"].Within(3.0), 0.90);
+  EXPECT_GE(by_kind["all"].Within(3.0), 0.93);
   EXPECT_LE(by_kind["all"].Quantile(0.5), 1.2);
+  // No light centred on the structure beside it (16 px off with the part
+  // nearest the blob's centroid).
+  EXPECT_LE(by_kind["all"].Quantile(1.0), 6.0);
   // The stated sigma of a touching or merged core covers what the structure
   // may have moved it by: its error is within 2.5 sigma (with the label's
   // own) for nine in ten.
@@ -445,8 +446,8 @@ TEST(PoolFootage, LightCentresAreOnTheLedCores) {
 // disagree with each other more than the detector does with either: the
 // labels' outline centres are within 2 px of their plateaus for 78 % of the
 // clear lights and 56 % of the touching ones (docs/lights.md). Measured
-// 2026-12-24: the core centre within 2 px of the plateau for 95.1 % of the
-// clear lights, 82.2 % of the touching ones.
+// 2026-12-24: the core centre within 2 px of the plateau for 96.1 % of the
+// clear lights, 84.4 % of the touching ones, the worst 5.6 px.
 TEST(PoolFootage, LightCentresAreOnTheSaturatedPlateaus) {
   const std::string dir = Frames();
   if (dir.empty()) GTEST_SKIP() << "DOCKBENCH_SHARED_DATA/donn-pool not available";
@@ -455,8 +456,9 @@ TEST(PoolFootage, LightCentresAreOnTheSaturatedPlateaus) {
   std::map<std::string, CentreErrors> by_kind =
       CentreErrorsAgainst(dir, plateaus, "plateaus");
   EXPECT_GE(by_kind["clear"].Within(2.0), 0.93);
-  EXPECT_GE(by_kind["touching"].Within(2.0), 0.78);
+  EXPECT_GE(by_kind["touching"].Within(2.0), 0.8);
   EXPECT_LE(by_kind["clear"].Quantile(0.5), 0.9);
+  EXPECT_LE(by_kind["all"].Quantile(1.0), 6.0);
 }
 
 }  // namespace
