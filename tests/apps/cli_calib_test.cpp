@@ -237,11 +237,45 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
   ASSERT_EQ(p["status"], "ok") << pose.out;
   EXPECT_NEAR(p["pose"]["t_cam_station_mm"][2].get<double>(), 6000.0, 60.0);
 
+  // An in-air calibration of another camera than the water views'.
+  const std::string never = (dir / "never.yaml").string();
+  const CliRun other =
+      Dockbench({"calib-water", "--target", target, "--images", (dir / "water").string(),
+                 "--air", kCamera, "-o", never});
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(
+      other.err.find("the in-air calibration is 1280 x 960, the water images 640 x 480"),
+      std::string::npos)
+      << other.err;
+  EXPECT_FALSE(fs::exists(never));
+}
+
+// calib-water's prediction from the in-air camera and the port alone, and
+// its refusals (a missing --air or --port, a camera with a port where the
+// in-air one belongs, a port file out of range): one line each, nothing
+// written.
+TEST_F(CliTest, CalibWaterPredictsWithoutImagesAndRefusesBadInput) {
+  CameraModel air = MakePinholeCamera(520.0, 640, 480);
+  CameraModel in_water = air;
+  in_water.flat_port = FlatPort{};
+  in_water.flat_port->distance_mm = 40.0;
+  in_water.flat_port->glass_thickness_mm = 8.0;
+  const std::string air_path = Write("air.yaml", io::CameraToRosYaml(air));
+  const std::string out = Write("water.yaml", io::CameraToRosYaml(in_water));
+  const std::string port_path = Write("port.yaml",
+                                      "distance_mm: 15\nglass_thickness_mm: 8\nwater:\n  "
+                                      "salinity_ppt: 35\n  temperature_c: 15\n");
+  const std::string target =
+      Write("board.yaml", "type: chessboard\ninner_corners: [9, 6]\nsquare_mm: 25\n");
+  fs::create_directories(dir / "water");
+  cv::imwrite((dir / "water" / "w0.png").string(),
+              cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
   // Prediction alone, no images.
   const CliRun predict =
       Dockbench({"calib-water", "--predict", "--air", air_path, "--port", port_path, "-o",
                  (dir / "predicted.yaml").string()});
   ASSERT_EQ(predict.code, 0) << predict.err;
+  std::string error;
   const auto predicted = io::ReadCameraFile((dir / "predicted.yaml").string(), &error);
   ASSERT_TRUE(predicted) << error;
   EXPECT_FALSE(predicted->flat_port);
@@ -257,9 +291,6 @@ TEST_F(CliTest, CalibWaterModelsAndPoseThroughThePort) {
       {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
         out, "-o", never},
        "has a flat_port; --air takes the in-air calibration"},
-      {{"calib-water", "--target", target, "--images", (dir / "water").string(), "--air",
-        kCamera, "-o", never},
-       "the in-air calibration is 1280 x 960, the water images 640 x 480"},
       {{"calib-water", "--predict", "--air", air_path, "--port",
         Write("p1.yaml", "distance_mm: 20\nwater_index: 1.6\n"), "-o", never},
        "water_index: must be in [1.29, 1.40]"},
