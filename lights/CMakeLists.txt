@@ -18,6 +18,7 @@ add_library(dockbench_lights
   src/sequence_report.cpp
   src/threshold.cpp
   src/unseen_lights.cpp
+  src/windowed_centroid.cpp
   src/ambiguity_spread.cpp
 )
 add_library(dockbench::lights ALIAS dockbench_lights)

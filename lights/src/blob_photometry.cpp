@@ -7,6 +7,7 @@
 
 #include "core_centre.h"
 #include "median.h"
+#include "windowed_centroid.h"
 
 namespace dockbench::lights::internal {
 namespace {
@@ -42,6 +43,19 @@ constexpr double kMinCoreContrast = 0.25;
 // the footage's lights are the same with this reach or 1.5 px.
 constexpr double kExcessReachMinPx = 1.5;
 constexpr double kExcessReachMaxPx = 5.0;
+// An unkeyed light's windowed centroid (windowed_centroid.h): the window's
+// sigma in the weighted blob's own (its second moments'), at least
+// kMinSpotWindowPx (1.5: the rendered coastal approach's per-frame position
+// RMS 1.5 mm, with 1.0 1.7, the thresholded centroid's 2.7). Only for a
+// blob whose own sigma is at most kMaxSpotSpreadPx: a larger light's
+// threshold edge errs by little for its size, and a wider window reaches
+// what lies beside it (the pool footage's halos by the rim, unkeyed: 4.2 ->
+// 7.1 px median from the independent labels with no limit, 4.3 with this
+// one; with 3 px the rendered approaches' near lights kept the thresholded
+// centroid's pessimistic sigma; docs/lights.md).
+constexpr double kSpotWindowWidths = 1.5;
+constexpr double kMinSpotWindowPx = 0.7;
+constexpr double kMaxSpotSpreadPx = 6.0;
 
 double PixelValue(const cv::Mat& m, int r, int c) {
   return m.depth() == CV_8U ? m.at<std::uint8_t>(r, c) : m.at<std::uint16_t>(r, c);
@@ -119,6 +133,8 @@ bool IsCutDisc(const Outline& o, const CutEdges& e, double max_elongation) {
   return std::sqrt(across / along) <= 1.5 && std::sqrt(along / across) <= max_elongation;
 }
 
+}  // namespace
+
 // A centroid's sigma per axis from its weights: the noise term (each
 // weighing pixel's noise variance times its squared distance from the
 // centroid, over the squared flux: noise_u, noise_v) and where the light
@@ -146,6 +162,8 @@ double ShotVariance(const PhotometryContext& x, double value) {
   const double s = x.shot_noise * x.full_scale;
   return s * s * std::max(0.0, value) / x.full_scale;
 }
+
+namespace {
 
 // The noise term's sums over a centroid's weighing pixels: their squared
 // distances from it per axis, and the same weighed by each pixel's shot
@@ -372,6 +390,16 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
     if (IsCutDisc(outline, edges, x.max_elongation)) {
       out.shape_elongation = 1.0;
       out.completed_area_px *= (edges.across_u() ? 2 : 1) * (edges.across_v() ? 2 : 1);
+    }
+  }
+  const double spread = std::sqrt(std::max(0.0, 0.5 * (suu + svv) / w_sum));
+  if (!x.colour_keyed && !b->border_cut && spread <= kMaxSpotSpreadPx) {
+    const WindowedCentroidResult windowed = WindowedCentroid(
+        crop.channel, labels, k, bg,
+        std::max(kMinSpotWindowPx, kSpotWindowWidths * spread), Eigen::Vector2d(u, v), x);
+    if (windowed.ok) {
+      b->centroid_px = windowed.centre_px + Eigen::Vector2d(crop.offset.x, crop.offset.y);
+      b->centroid_sigma_px = windowed.sigma_px;
     }
   }
   if (x.colour_keyed && !b->border_cut &&

@@ -27,9 +27,15 @@ struct PhotometryContext {
   bool colour = false, colour_keyed = false;
   double full_scale = 255.0;
   double background_median = 0.0;  // the frame's, a fallback for the local one
-  double sigma_n = 0.0;            // the frame's pixel noise
-  double shot_noise = 0.0;         // sigma at full scale, a fraction of it
-  double min_peak_excess = 0.0;    // keyed: a fraction of full scale
+  // The frame's spread (BackgroundStats::sigma), which the centroids' noise
+  // terms take for each pixel's noise: it is the frame's MAD their sigmas
+  // were measured against (docs/lights.md, "A bright light's noise").
+  double sigma_n = 0.0;
+  // A pixel's own noise (BackgroundStats::pixel_noise): the windowed
+  // centroid's, whose window weighs mostly water.
+  double pixel_noise = 0.0;
+  double shot_noise = 0.0;       // sigma at full scale, a fraction of it
+  double min_peak_excess = 0.0;  // keyed: a fraction of full scale
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;
   cv::Rect live;  // the region inside its dead edge bands, region pixels
@@ -48,6 +54,9 @@ struct Photometry {
   double shape_elongation = 1.0;
   int completed_area_px = 0;
 };
+
+// A pixel's shot-noise variance at value, beyond the frame's sigma_n.
+double ShotVariance(const PhotometryContext& x, double value);
 
 // The plane (B 0, G 1, R 2) of a colour key's light colour; -1 for another name.
 int ColourIndex(const std::string& colour);

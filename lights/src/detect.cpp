@@ -495,6 +495,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.full_scale = full_scale;
   photometry.background_median = d.background.median;
   photometry.sigma_n = d.background.sigma;
+  photometry.pixel_noise = d.background.pixel_noise;
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.shot_noise = o.shot_noise;

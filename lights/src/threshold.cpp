@@ -137,6 +137,47 @@ void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, doubl
   *sigma = std::max(0.5, 1.4826 * internal::UpperMedian(samples));
 }
 
+// The absolute differences of every step-th pixel and its right-hand
+// neighbour, counted by whole value into *counts (the last bin holds the
+// larger ones), pairs with a clipped pixel left out; returns their number.
+template <typename Pixel>
+int CountDifferences(const cv::Mat& channel, int step, Pixel clipped,
+                     std::vector<int>* counts) {
+  const int top = static_cast<int>(counts->size()) - 1;
+  int n = 0;
+  for (int r = step / 2; r < channel.rows; r += step) {
+    const Pixel* row = channel.ptr<Pixel>(r);
+    for (int c = step / 2; c + 1 < channel.cols; c += step) {
+      const Pixel a = row[c], b = row[c + 1];
+      if (a == 0 || b == 0 || a == clipped || b == clipped) continue;
+      ++(*counts)[std::min(top, std::abs(static_cast<int>(a) - static_cast<int>(b)))];
+      ++n;
+    }
+  }
+  return n;
+}
+
+// BackgroundStats::pixel_noise: the whole differences' median, each count k
+// spread evenly over [k - 0.5, k + 0.5) (0 over [0, 0.5)).
+double PixelNoise(const cv::Mat& channel, int step) {
+  const bool eight = channel.depth() == CV_8U;
+  std::vector<int> counts(eight ? 256 : 4096, 0);
+  const int n = eight ? CountDifferences<std::uint8_t>(channel, step, 255, &counts)
+                      : CountDifferences<std::uint16_t>(channel, step, 65535, &counts);
+  if (n == 0) return 0.0;
+  const double half = 0.5 * n;
+  double below = 0.0, median = counts.size() - 1.0;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (below + counts[k] >= half) {
+      const double lo = k == 0 ? 0.0 : k - 0.5, width = k == 0 ? 0.5 : 1.0;
+      median = lo + width * (half - below) / counts[k];
+      break;
+    }
+    below += counts[k];
+  }
+  return 1.4826 * median / std::sqrt(2.0);
+}
+
 }  // namespace
 
 BackgroundStats EstimateBackground(const cv::Mat& channel) {
@@ -145,8 +186,9 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
   BackgroundStats stats;
   if (channel.empty()) return stats;
   std::vector<float> samples;
-  TileStats(channel, channel.total() > 1000000 ? 8 : 4, &samples, &stats.median,
-            &stats.sigma);
+  const int step = channel.total() > 1000000 ? 8 : 4;
+  TileStats(channel, step, &samples, &stats.median, &stats.sigma);
+  stats.pixel_noise = PixelNoise(channel, step);
   return stats;
 }
 

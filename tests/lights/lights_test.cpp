@@ -61,10 +61,34 @@ TEST(Threshold, AnEightBitChannelHasTheSameStatisticsAsTheSameValuesInSixteen) {
     const BackgroundStats a = EstimateBackground(img), b = EstimateBackground(wide);
     EXPECT_EQ(a.median, b.median) << size;
     EXPECT_EQ(a.sigma, b.sigma) << size;
+    EXPECT_EQ(a.pixel_noise, b.pixel_noise) << size;
     EXPECT_EQ(cv::countNonZero(BradleyRothThreshold(img, ThresholdOptions{}, a) !=
                                BradleyRothThreshold(wide, ThresholdOptions{}, b)),
               0)
         << size;
+  }
+}
+
+// The pixel noise is the pixels' own, not the scene's spread: over a frame
+// whose level runs across 120 counts (the frame's spread tens of counts),
+// Gaussian noise of 1-4 counts rounded to whole counts (its variance gains
+// 1/12) is measured within 5 % from the neighbouring pixels' differences.
+TEST(Threshold, ThePixelNoiseIsThePixelsNotTheScenes) {
+  auto rng = test_random::TestRng();
+  for (const double noise : {1.0, 1.5, 2.0, 4.0}) {
+    cv::Mat level(576, 720, CV_32F);
+    for (int r = 0; r < level.rows; ++r)
+      for (int c = 0; c < level.cols; ++c)
+        level.at<float>(r, c) = static_cast<float>(40.0 + 0.1 * c + 0.08 * r);
+    cv::Mat grain(level.size(), CV_32F);
+    cv::theRNG().state = rng();
+    cv::randn(grain, cv::Scalar(0), cv::Scalar(noise));
+    cv::Mat img;
+    cv::Mat(level + grain).convertTo(img, CV_8U);  // rounds to whole counts
+    const BackgroundStats bg = EstimateBackground(img);
+    const double truth = std::sqrt(noise * noise + 1.0 / 12.0);
+    EXPECT_NEAR(bg.pixel_noise / truth, 1.0, 0.05) << noise;
+    EXPECT_GT(bg.sigma, 5.0 * truth) << noise;  // the spread is the scene's
   }
 }
 
@@ -201,6 +225,47 @@ TEST(Detect, AFarLightsFewPixelCoreIsStatedAtWhatItsPixelsLeaveUnknown) {
   EXPECT_GT(rms_z, 0.6);
   EXPECT_LT(rms_z, 1.5);
   EXPECT_GT(static_cast<double>(within) / n, 0.55);
+}
+
+// The centroid of an unkeyed light's thresholded pixels and a rim above
+// three sigma has an edge that moves with the light's place on the pixel
+// grid: a bias as large as the noise at 6-12 m. The windowed centroid
+// (lights/src/windowed_centroid.h) has no edge. The pool camera and
+// station at 6-12 m, each pose rendered twice with other seeds (the noise is
+// the scatter between the two, the bias what the error has beyond it), the
+// threshold's detection; per axis.
+TEST(Detect, AnUnkeyedLightsCentreHasNoBiasOfItsThresholdsEdge) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  // The noise model alone: the renderer's shot noise told, no floor.
+  DetectorOptions threshold;
+  threshold.centroid_sigma_floor_px = 0.0;
+  threshold.shot_noise = render::RenderOptions{}.shot_noise;
+  for (const char* water : {"clear", "coastal"}) {
+    test_fixtures::SeedPairErrors errors;
+    for (int i = 0; i < 20; ++i) {
+      render::RenderOptions o;
+      o.water = *render::WaterTypeByName(water);
+      o.supersample = 16;
+      o.seed = 700 + i;
+      const Rigid3d pose = FrontPose(6000.0 + 300.0 * i, 11.0 * i);
+      const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
+      o.seed = 7000 + i;
+      const render::RenderedFrame g = render::RenderStation(camera, layout, pose, o);
+      errors.Add(f, DetectLights(f.image, threshold), DetectLights(g.image, threshold));
+    }
+    ASSERT_GT(errors.n, 200) << water;
+    const double error = errors.Error(), bias = errors.Bias(), stated = errors.Stated();
+    std::printf(
+        "%s water, 6-12 m, unkeyed: error RMS per axis %.4f px, its noise %.4f, its "
+        "bias %.4f, stated %.4f\n",
+        water, error, errors.Noise(), bias, stated);
+    // With the thresholded centroid: bias 0.0128 px in clear water (noise
+    // 0.0113), 0.0321 in coastal (0.0448); windowed 0.0042 and 0.0046.
+    EXPECT_LT(bias, 0.007) << water;
+    EXPECT_GT(stated / error, 0.75) << water;
+    EXPECT_LT(stated / error, 1.5) << water;
+  }
 }
 
 // A pure blue LED's weakest channel is flat: the keyed centroid of its top

@@ -136,8 +136,7 @@ TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBo
   keyed.shot_noise = render::RenderOptions{}.shot_noise;
   for (const char* water : {"clear", "coastal"})
     for (const double range_mm : {2500.0, 4500.0, 7000.0, 10000.0}) {
-      double e2 = 0.0, noise2 = 0.0, s2 = 0.0;
-      int n = 0;
+      test_fixtures::SeedPairErrors errors;
       for (int i = 0; i < 25; ++i) {
         const Rigid3d pose = test_fixtures::FrontPose(range_mm + 10.0 * i, 7.0 * i);
         render::RenderOptions o;
@@ -147,29 +146,15 @@ TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBo
         const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
         o.seed = 5000 + i;
         const render::RenderedFrame g = render::RenderStation(camera, layout, pose, o);
-        const LightDetection d = DetectLights(f.image, keyed);
-        const LightDetection h = DetectLights(g.image, keyed);
-        for (const render::RenderedLight& l : f.lights) {
-          if (!l.visible()) continue;
-          const Blob* a = test_fixtures::NearestBlob(d.blobs, l.pixel);
-          const Blob* b = test_fixtures::NearestBlob(h.blobs, l.pixel);
-          if (!a || !b || a->border_cut || (a->centroid_px - l.pixel).norm() > 1.0 ||
-              (b->centroid_px - l.pixel).norm() > 1.0)
-            continue;
-          e2 += (a->centroid_px - l.pixel).squaredNorm();
-          noise2 += 0.5 * (a->centroid_px - b->centroid_px).squaredNorm();
-          s2 += 2.0 * a->centroid_sigma_px * a->centroid_sigma_px;
-          n += 2;
-        }
+        errors.Add(f, DetectLights(f.image, keyed), DetectLights(g.image, keyed));
       }
-      ASSERT_GT(n, 300) << water << " " << range_mm;
-      const double error = std::sqrt(e2 / n), noise = std::sqrt(noise2 / n),
-                   stated = std::sqrt(s2 / n);
+      ASSERT_GT(errors.n, 300) << water << " " << range_mm;
+      const double error = errors.Error(), noise = errors.Noise(),
+                   stated = errors.Stated();
       std::printf(
           "%s water, %.1f m: error RMS per axis %.4f px, its noise %.4f, its bias %.4f, "
           "stated %.4f\n",
-          water, range_mm / 1000.0, error, noise,
-          std::sqrt(std::max(0.0, e2 - noise2) / n), stated);
+          water, range_mm / 1000.0, error, noise, errors.Bias(), stated);
       EXPECT_LT(noise, error) << water << " " << range_mm;
       EXPECT_GT(stated / error, 0.75) << water << " " << range_mm;
       EXPECT_LT(stated / error, 1.5) << water << " " << range_mm;

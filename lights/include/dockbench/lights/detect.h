@@ -13,6 +13,10 @@
 // the pixel's shot noise (shot_noise), and a pixel-grid term, floored at
 // centroid_sigma_floor_px for what the noise model leaves out
 // (blob asymmetry, saturation, perspective); the pose covariance uses it.
+// A small unkeyed light's centroid is then taken again through a Gaussian
+// window over every pixel around it, which has no threshold edge to move
+// with the pixel grid; its sigma is the window's, from the pixel noise
+// (BackgroundStats::pixel_noise). A keyed light's centre is its core's.
 #pragma once
 
 #include <Eigen/Core>

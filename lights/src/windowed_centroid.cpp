@@ -1,0 +1,108 @@
+#include "windowed_centroid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace dockbench::lights::internal {
+namespace {
+
+// The window's rows and columns within 3 sigma and a pixel of centre, and
+// its separable Gaussian factors over them.
+struct WindowGrid {
+  int r0 = 0, r1 = -1, c0 = 0, c1 = -1;
+  std::vector<double> along_u, along_v;
+  WindowGrid(const cv::Mat& channel, const Eigen::Vector2d& centre, double sigma) {
+    const double reach = 3.0 * sigma + 1.0, inverse_2s2 = 0.5 / (sigma * sigma);
+    r0 = std::max(0, static_cast<int>(std::floor(centre.y() - reach)));
+    r1 = std::min(channel.rows - 1, static_cast<int>(std::ceil(centre.y() + reach)));
+    c0 = std::max(0, static_cast<int>(std::floor(centre.x() - reach)));
+    c1 = std::min(channel.cols - 1, static_cast<int>(std::ceil(centre.x() + reach)));
+    for (int c = c0; c <= c1; ++c)
+      along_u.push_back(std::exp(-(c - centre.x()) * (c - centre.x()) * inverse_2s2));
+    for (int r = r0; r <= r1; ++r)
+      along_v.push_back(std::exp(-(r - centre.y()) * (r - centre.y()) * inverse_2s2));
+  }
+};
+
+template <typename Pixel>
+WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, int k,
+                                double background, double sigma, Eigen::Vector2d centre,
+                                const PhotometryContext& x) {
+  WindowedCentroidResult out;
+  const Eigen::Vector2d start = centre;
+  auto own = [&](int label) { return label == 0 || label == k; };
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const WindowGrid g(channel, centre, sigma);
+    double w_sum = 0.0, wu = 0.0, wv = 0.0;
+    for (int r = g.r0; r <= g.r1; ++r) {
+      const int* label = labels.ptr<int>(r);
+      const Pixel* value = channel.ptr<Pixel>(r);
+      const double gv = g.along_v[r - g.r0];
+      for (int c = g.c0; c <= g.c1; ++c) {
+        if (!own(label[c])) continue;
+        const double w = gv * g.along_u[c - g.c0] * (value[c] - background);
+        w_sum += w;
+        wu += w * (c - centre.x());
+        wv += w * (r - centre.y());
+      }
+    }
+    if (!(w_sum > 0.0)) return out;
+    const Eigen::Vector2d step(2.0 * wu / w_sum, 2.0 * wv / w_sum);
+    centre += step;
+    if (step.norm() < 1e-3) break;
+  }
+  if (!((centre - start).norm() <= sigma)) return out;
+  // At the fixed point F(c) = sum g w (x - c) = 0 a pixel's noise dI moves
+  // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
+  const WindowGrid g(channel, centre, sigma);
+  const double inverse_s2 = 1.0 / (sigma * sigma);
+  // A frame without two neighbouring unclipped pixels has no pixel noise:
+  // its spread then.
+  const double noise_n = x.pixel_noise > 0.0 ? x.pixel_noise : x.sigma_n;
+  double noise_u = 0.0, noise_v = 0.0, slope_u = 0.0, slope_v = 0.0;
+  for (int r = g.r0; r <= g.r1; ++r) {
+    const int* label = labels.ptr<int>(r);
+    const Pixel* value = channel.ptr<Pixel>(r);
+    const double gv = g.along_v[r - g.r0], dv = r - centre.y();
+    for (int c = g.c0; c <= g.c1; ++c) {
+      if (!own(label[c])) continue;
+      const double window = gv * g.along_u[c - g.c0], du = c - centre.x();
+      const double w = window * (value[c] - background);
+      const double var = noise_n * noise_n + ShotVariance(x, value[c]);
+      noise_u += window * window * du * du * var;
+      noise_v += window * window * dv * dv * var;
+      slope_u += w * (1.0 - du * du * inverse_s2);
+      slope_v += w * (1.0 - dv * dv * inverse_s2);
+    }
+  }
+  if (!(slope_u > 0.0 && slope_v > 0.0)) return out;
+  // No pixel grid's term (CentroidSigma's): the window's sum has no edge
+  // for the light's place on the grid to move (its bias on the renders a
+  // third to a seventh of the thresholded centroid's, docs/lights.md).
+  const double var_u = noise_u / (slope_u * slope_u),
+               var_v = noise_v / (slope_v * slope_v);
+  out.sigma_px = std::max(x.centroid_sigma_floor_px, std::sqrt(0.5 * (var_u + var_v)));
+  // A noiseless frame states no sigma to weigh by: the thresholded
+  // centroid's, with its grid term, stays.
+  if (!(out.sigma_px > 0.0 && std::isfinite(out.sigma_px))) return out;
+  out.centre_px = centre;
+  out.ok = true;
+  return out;
+}
+
+}  // namespace
+
+WindowedCentroidResult WindowedCentroid(const cv::Mat& channel, const cv::Mat& labels,
+                                        int k, double background, double window_sigma_px,
+                                        const Eigen::Vector2d& start,
+                                        const PhotometryContext& x) {
+  return channel.depth() == CV_8U
+             ? Windowed<std::uint8_t>(channel, labels, k, background, window_sigma_px,
+                                      start, x)
+             : Windowed<std::uint16_t>(channel, labels, k, background, window_sigma_px,
+                                       start, x);
+}
+
+}  // namespace dockbench::lights::internal

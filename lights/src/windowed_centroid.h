@@ -1,0 +1,36 @@
+// A light's centre free of its threshold's edge (private to the detector):
+// the Gaussian-windowed centroid of SExtractor's windowed positions over
+// every pixel around the blob, background subtracted. docs/lights.md, "A
+// threshold's edge".
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "blob_photometry.h"
+
+namespace dockbench::lights::internal {
+
+struct WindowedCentroidResult {
+  bool ok = false;  // false: no flux in the window, or it walked off the blob
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // crop pixels
+  double sigma_px = 0.0;                                // per axis
+};
+
+// channel and labels: a band's crop (BandCrop); k the blob's label,
+// background its local level in channel's units, start the blob's plain
+// centroid and window_sigma_px the window's Gaussian sigma. The window
+// moves by twice its weighted mean offset until it settles, weighing every
+// pixel within 3 sigma that is the blob's own or in no component (other
+// blobs' pixels are another light's), negative ones too: at its fixed point
+// the window is symmetric about the centre, so an error in the background
+// level cancels, and no pixel enters or leaves the sum as the light moves on
+// the pixel grid, which the thresholded centroid's edge does. Its sigma is
+// the fixed point's linearised noise (each pixel's: the frame's pixel
+// noise and its shot noise), floored at the context's floor.
+WindowedCentroidResult WindowedCentroid(const cv::Mat& channel, const cv::Mat& labels,
+                                        int k, double background, double window_sigma_px,
+                                        const Eigen::Vector2d& start,
+                                        const PhotometryContext& x);
+
+}  // namespace dockbench::lights::internal
