@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "dockbench/io/file_util.h"
 #include "dockbench/io/json_text.h"
@@ -69,10 +70,11 @@ DetectionCache DetectionCache::Parse(const std::string& text, const std::string&
       d.image_path = e.at("name").get<std::string>();
       d.readable = e.at("readable").get<bool>();
       d.found = e.at("found").get<bool>();
-      d.width_px = e.at("width").get<int>();
-      d.height_px = e.at("height").get<int>();
+      d.width_px = io::JsonInt(e.at("width"), "width");
+      d.height_px = io::JsonInt(e.at("height"), "height");
       d.message = e.at("message").get<std::string>();
-      d.point_ids = e.at("ids").get<std::vector<int>>();
+      if (!e.at("ids").is_array()) throw std::runtime_error("ids: expected a list");
+      for (const auto& id : e.at("ids")) d.point_ids.push_back(io::JsonInt(id, "ids"));
       for (const auto& c : e.at("corners"))
         d.corners_px.emplace_back(c.at(0).get<double>(), c.at(1).get<double>());
       if (d.point_ids.size() != d.corners_px.size())

@@ -1,6 +1,9 @@
 #include "dockbench/io/json_text.h"
 
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 namespace dockbench::io {
 
@@ -47,6 +50,20 @@ bool IsValidUtf8(const std::string& text) {
     i += more + 1;
   }
   return true;
+}
+
+int JsonInt(const nlohmann::json& j, const char* field) {
+  if (j.is_number_integer()) {
+    // Compared as the stored type: an unsigned one above int's range too.
+    if (j.is_number_unsigned()
+            ? j.get<std::uint64_t>() <=
+                  static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+            : j.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                  j.get<std::int64_t>() <= std::numeric_limits<int>::max())
+      return static_cast<int>(j.get<std::int64_t>());
+    throw std::runtime_error(std::string(field) + ": beyond an int's range");
+  }
+  throw std::runtime_error(std::string(field) + ": expected a whole number");
 }
 
 }  // namespace dockbench::io

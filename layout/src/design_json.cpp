@@ -47,22 +47,22 @@ json ScoreJson(const DesignScore& s) {
 
 DesignScore ScoreOf(const json& j) {
   DesignScore s;
-  s.cruise_cells = j.at("cruise_cells").get<int>();
+  s.cruise_cells = io::JsonInt(j.at("cruise_cells"), "cruise_cells");
   s.rotation_p95_deg = Get(j, "rotation_p95_deg", kInf);
   s.position_p95_mm = Get(j, "position_p95_mm", kInf);
   s.objective = Get(j, "objective", kInf);
   s.symmetry_margin_mm = Get(j, "symmetry_margin_mm", kInf);
   s.symmetry_margin_sigma = Get(j, "symmetry_margin_sigma", kInf);
-  s.final_cells = j.at("final_cells").get<int>();
-  s.final_covered = j.at("final_covered").get<int>();
+  s.final_cells = io::JsonInt(j.at("final_cells"), "final_cells");
+  s.final_covered = io::JsonInt(j.at("final_covered"), "final_covered");
   s.final_coverage = Get(j, "final_coverage", kNaN);
   s.dead_light_objective = Get(j, "dead_light_objective", kInf);
-  s.dead_light_id = j.at("dead_light_id").get<int>();
+  s.dead_light_id = io::JsonInt(j.at("dead_light_id"), "dead_light_id");
   s.dead_light_ratio = Get(j, "dead_light_ratio", kInf);
   s.placement_violation_mm = Get(j, "placement_violation_mm", kInf);
   s.feasible = j.at("feasible").get<bool>();
   s.violations = j.at("violations").get<std::vector<std::string>>();
-  s.monte_carlo_trials = j.at("monte_carlo_trials").get<int>();
+  s.monte_carlo_trials = io::JsonInt(j.at("monte_carlo_trials"), "monte_carlo_trials");
   s.mc_rotation_p95_deg = Get(j, "mc_rotation_p95_deg", kNaN);
   s.mc_position_p95_mm = Get(j, "mc_position_p95_mm", kNaN);
   s.mc_objective = Get(j, "mc_objective", kNaN);
@@ -99,14 +99,14 @@ std::optional<DesignCandidate> ParseDesignCandidateJson(const std::string& text,
     const json j = json::parse(text);
     DesignCandidate c;
     c.layout.name = j.at("name").get<std::string>();
-    c.num_lights = j.at("num_lights").get<int>();
-    c.start_index = j.at("start_index").get<int>();
+    c.num_lights = io::JsonInt(j.at("num_lights"), "num_lights");
+    c.start_index = io::JsonInt(j.at("start_index"), "start_index");
     c.placed = j.at("placed").get<bool>();
-    c.evaluations = j.at("evaluations").get<int>();
+    c.evaluations = io::JsonInt(j.at("evaluations"), "evaluations");
     c.score = ScoreOf(j.at("score"));
     for (const json& l : j.at("lights")) {
       Landmark m;
-      m.id = l.at("id").get<int>();
+      m.id = io::JsonInt(l.at("id"), "id");
       const auto p = l.at("position_mm").get<std::vector<double>>();
       if (p.size() != 3) throw std::runtime_error("position_mm: expected 3 numbers");
       m.position_in_station_mm = Eigen::Vector3d(p[0], p[1], p[2]);

@@ -163,5 +163,27 @@ search: {seed: 11, starts: 2, iterations: 2, finalists: 2, finalist_trials: 5}
             DesignResultJson(*problem, a));
 }
 
+// A Dask worker's candidate JSON comes back through ParseDesignCandidateJson:
+// a count that is a float or beyond an int is refused with its field (it was
+// cast as it came, undefined behaviour the fuzzers found).
+TEST(DesignJson, ACountThatIsNoIntIsRefusedWithItsField) {
+  DesignCandidate c;
+  c.start_index = 3;
+  const std::string good = DesignCandidateJson(c);
+  std::string error;
+  ASSERT_TRUE(ParseDesignCandidateJson(good, &error)) << error;
+  const std::string field = "\"start_index\":3";
+  ASSERT_NE(good.find(field), std::string::npos) << good;
+  for (const std::string value :
+       {"7777777777777777777777777777777777", "2.5", "4294967296", "-3000000000"}) {
+    std::string bad = good;
+    bad.replace(bad.find(field), field.size(), "\"start_index\":" + value);
+    error.clear();
+    EXPECT_FALSE(ParseDesignCandidateJson(bad, &error)) << value;
+    EXPECT_NE(error.find("design candidate JSON: start_index: "), std::string::npos)
+        << value << ": " << error;
+  }
+}
+
 }  // namespace
 }  // namespace dockbench::layout

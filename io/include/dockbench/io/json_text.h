@@ -19,4 +19,10 @@ std::string JsonText(const nlohmann::json& j, int indent = -1, bool* replaced = 
 // Whether `text` is valid UTF-8 (what JsonText keeps as it is).
 bool IsValidUtf8(const std::string& text);
 
+// j as an int: a JSON integer within int's range, else std::runtime_error
+// naming field. nlohmann's get<int>() casts a float or a larger number
+// as it comes (1e60 to int is undefined behaviour; the fuzzers found it in
+// a Dask worker's candidate JSON).
+int JsonInt(const nlohmann::json& j, const char* field);
+
 }  // namespace dockbench::io
