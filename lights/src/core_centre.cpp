@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "components.h"
+#include "gaussian_window.h"
 #include "median.h"
 
 namespace dockbench::lights::internal {
@@ -117,48 +118,19 @@ double EdgeLevel(const cv::Mat& value, const cv::Mat& part, const cv::Mat& candi
   return levels.empty() ? background : UpperMedian(&levels);
 }
 
-// A Gaussian-windowed centroid (SExtractor's windowed positions): the
-// window of sigma sigma_px moves by twice the weighted mean offset until it
-// settles, each pixel of mask weighed by the window and by how far it lies
-// above base. The 0.8-of-peak core the mean shift uses is a few pixels for
-// a far or small light, and its thresholded edge moves with where the light
-// falls on the pixel grid; the flanks below it are smooth. Region pixels.
+// A Gaussian-windowed centroid (SettleWindow), each pixel of mask weighed
+// by how far it lies above base. The 0.8-of-peak core the mean shift uses
+// is a few pixels for a far or small light, and its thresholded edge moves
+// with where the light falls on the pixel grid; the flanks below it are
+// smooth. Region pixels.
 Eigen::Vector2d WindowedCentre(const cv::Mat& value, const cv::Mat& mask, double base,
-                               double sigma_px, Eigen::Vector2d centre) {
-  const double reach = 3.0 * sigma_px + 1.0, inverse_2s2 = 0.5 / (sigma_px * sigma_px);
-  std::vector<double> along_u, along_v;  // the window's separable factors
-  for (int iteration = 0; iteration < 12; ++iteration) {
-    const int r0 = std::max(0, static_cast<int>(std::floor(centre.y() - reach)));
-    const int r1 =
-        std::min(value.rows - 1, static_cast<int>(std::ceil(centre.y() + reach)));
-    const int c0 = std::max(0, static_cast<int>(std::floor(centre.x() - reach)));
-    const int c1 =
-        std::min(value.cols - 1, static_cast<int>(std::ceil(centre.x() + reach)));
-    along_u.clear();
-    along_v.clear();
-    for (int c = c0; c <= c1; ++c)
-      along_u.push_back(std::exp(-(c - centre.x()) * (c - centre.x()) * inverse_2s2));
-    for (int r = r0; r <= r1; ++r)
-      along_v.push_back(std::exp(-(r - centre.y()) * (r - centre.y()) * inverse_2s2));
-    double w_sum = 0.0, wu = 0.0, wv = 0.0;
-    for (int r = r0; r <= r1; ++r) {
-      const auto* in = mask.ptr<std::uint8_t>(r);
-      const double* v = value.ptr<double>(r);
-      const double gv = along_v[r - r0], dv = r - centre.y();
-      for (int c = c0; c <= c1; ++c) {
-        if (!in[c] || v[c] <= base) continue;
-        const double w = gv * along_u[c - c0] * (v[c] - base);
-        w_sum += w;
-        wu += w * (c - centre.x());
-        wv += w * dv;
-      }
-    }
-    if (!(w_sum > 0.0)) break;
-    const Eigen::Vector2d step(2.0 * wu / w_sum, 2.0 * wv / w_sum);
-    centre += step;
-    if (step.norm() < 1e-3) break;
-  }
-  return centre;
+                               double sigma_px, const Eigen::Vector2d& centre) {
+  return SettleWindow(value.rows, value.cols, sigma_px, centre,
+                      [&](int r, int c) {
+                        const double v = value.ptr<double>(r)[c];
+                        return mask.ptr<std::uint8_t>(r)[c] && v > base ? v - base : 0.0;
+                      })
+      .centre_px;
 }
 
 }  // namespace

@@ -5,58 +5,28 @@
 #include <cstdint>
 #include <vector>
 
+#include "gaussian_window.h"
+
 namespace dockbench::lights::internal {
 namespace {
 
-// The window's rows and columns within 3 sigma and a pixel of centre, and
-// its separable Gaussian factors over them.
-struct WindowGrid {
-  int r0 = 0, r1 = -1, c0 = 0, c1 = -1;
-  std::vector<double> along_u, along_v;
-  WindowGrid(const cv::Mat& channel, const Eigen::Vector2d& centre, double sigma) {
-    const double reach = 3.0 * sigma + 1.0, inverse_2s2 = 0.5 / (sigma * sigma);
-    r0 = std::max(0, static_cast<int>(std::floor(centre.y() - reach)));
-    r1 = std::min(channel.rows - 1, static_cast<int>(std::ceil(centre.y() + reach)));
-    c0 = std::max(0, static_cast<int>(std::floor(centre.x() - reach)));
-    c1 = std::min(channel.cols - 1, static_cast<int>(std::ceil(centre.x() + reach)));
-    for (int c = c0; c <= c1; ++c)
-      along_u.push_back(std::exp(-(c - centre.x()) * (c - centre.x()) * inverse_2s2));
-    for (int r = r0; r <= r1; ++r)
-      along_v.push_back(std::exp(-(r - centre.y()) * (r - centre.y()) * inverse_2s2));
-  }
-};
-
 template <typename Pixel>
 WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, int k,
-                                double background, double sigma, Eigen::Vector2d centre,
+                                double background, double sigma,
+                                const Eigen::Vector2d& start,
                                 const PhotometryContext& x) {
   WindowedCentroidResult out;
-  const Eigen::Vector2d start = centre;
   auto own = [&](int label) { return label == 0 || label == k; };
-  for (int iteration = 0; iteration < 12; ++iteration) {
-    const WindowGrid g(channel, centre, sigma);
-    double w_sum = 0.0, wu = 0.0, wv = 0.0;
-    for (int r = g.r0; r <= g.r1; ++r) {
-      const int* label = labels.ptr<int>(r);
-      const Pixel* value = channel.ptr<Pixel>(r);
-      const double gv = g.along_v[r - g.r0];
-      for (int c = g.c0; c <= g.c1; ++c) {
-        if (!own(label[c])) continue;
-        const double w = gv * g.along_u[c - g.c0] * (value[c] - background);
-        w_sum += w;
-        wu += w * (c - centre.x());
-        wv += w * (r - centre.y());
-      }
-    }
-    if (!(w_sum > 0.0)) return out;
-    const Eigen::Vector2d step(2.0 * wu / w_sum, 2.0 * wv / w_sum);
-    centre += step;
-    if (step.norm() < 1e-3) break;
-  }
+  const SettledWindow settled =
+      SettleWindow(channel.rows, channel.cols, sigma, start, [&](int r, int c) {
+        return own(labels.ptr<int>(r)[c]) ? channel.ptr<Pixel>(r)[c] - background : 0.0;
+      });
+  if (!settled.flux) return out;
+  const Eigen::Vector2d centre = settled.centre_px;
   if (!((centre - start).norm() <= sigma)) return out;
   // At the fixed point F(c) = sum g w (x - c) = 0 a pixel's noise dI moves
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
-  const WindowGrid g(channel, centre, sigma);
+  const GaussianWindow g(channel.rows, channel.cols, centre, sigma);
   const double inverse_s2 = 1.0 / (sigma * sigma);
   // A frame without two neighbouring unclipped pixels has no pixel noise:
   // its spread then.
