@@ -31,7 +31,7 @@ struct PhotometryContext {
   // terms take for each pixel's noise: it is the frame's MAD their sigmas
   // were measured against (docs/lights.md, "A bright light's noise").
   double sigma_n = 0.0;
-  // A pixel's own noise (BackgroundStats::pixel_noise): the windowed
+  // A pixel's own noise (EstimatePixelNoise, threshold.h): the windowed
   // centroid's, whose window weighs mostly water.
   double pixel_noise = 0.0;
   double shot_noise = 0.0;       // sigma at full scale, a fraction of it

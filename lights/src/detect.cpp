@@ -495,7 +495,8 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.full_scale = full_scale;
   photometry.background_median = d.background.median;
   photometry.sigma_n = d.background.sigma;
-  photometry.pixel_noise = d.background.pixel_noise;
+  // Only an unkeyed blob's windowed centroid weighs by it.
+  if (!d.colour_keyed) photometry.pixel_noise = EstimatePixelNoise(channel);
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.shot_noise = o.shot_noise;

@@ -139,7 +139,6 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   context.full_scale = full_scale;
   context.background_median = detection.background.median;
   context.sigma_n = detection.background.sigma;
-  context.pixel_noise = detection.background.pixel_noise;
   context.min_peak_excess = key.min_peak_excess;
   context.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   context.shot_noise = o.shot_noise;

@@ -157,8 +157,12 @@ int CountDifferences(const cv::Mat& channel, int step, Pixel clipped,
   return n;
 }
 
-// BackgroundStats::pixel_noise: the whole differences' median, each count k
-// spread evenly over [k - 0.5, k + 0.5) (0 over [0, 0.5)).
+// The background statistics' grid: every 4th pixel, every 8th above a
+// megapixel.
+int SampleStep(const cv::Mat& channel) { return channel.total() > 1000000 ? 8 : 4; }
+
+// EstimatePixelNoise: the whole differences' median, each count k spread
+// evenly over [k - 0.5, k + 0.5) (0 over [0, 0.5)).
 double PixelNoise(const cv::Mat& channel, int step) {
   const bool eight = channel.depth() == CV_8U;
   std::vector<int> counts(eight ? 256 : 4096, 0);
@@ -186,10 +190,12 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
   BackgroundStats stats;
   if (channel.empty()) return stats;
   std::vector<float> samples;
-  const int step = channel.total() > 1000000 ? 8 : 4;
-  TileStats(channel, step, &samples, &stats.median, &stats.sigma);
-  stats.pixel_noise = PixelNoise(channel, step);
+  TileStats(channel, SampleStep(channel), &samples, &stats.median, &stats.sigma);
   return stats;
+}
+
+double EstimatePixelNoise(const cv::Mat& channel) {
+  return channel.empty() ? 0.0 : PixelNoise(channel, SampleStep(channel));
 }
 
 namespace {

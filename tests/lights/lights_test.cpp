@@ -61,7 +61,7 @@ TEST(Threshold, AnEightBitChannelHasTheSameStatisticsAsTheSameValuesInSixteen) {
     const BackgroundStats a = EstimateBackground(img), b = EstimateBackground(wide);
     EXPECT_EQ(a.median, b.median) << size;
     EXPECT_EQ(a.sigma, b.sigma) << size;
-    EXPECT_EQ(a.pixel_noise, b.pixel_noise) << size;
+    EXPECT_EQ(EstimatePixelNoise(img), EstimatePixelNoise(wide)) << size;
     EXPECT_EQ(cv::countNonZero(BradleyRothThreshold(img, ThresholdOptions{}, a) !=
                                BradleyRothThreshold(wide, ThresholdOptions{}, b)),
               0)
@@ -85,10 +85,10 @@ TEST(Threshold, ThePixelNoiseIsThePixelsNotTheScenes) {
     cv::randn(grain, cv::Scalar(0), cv::Scalar(noise));
     cv::Mat img;
     cv::Mat(level + grain).convertTo(img, CV_8U);  // rounds to whole counts
-    const BackgroundStats bg = EstimateBackground(img);
     const double truth = std::sqrt(noise * noise + 1.0 / 12.0);
-    EXPECT_NEAR(bg.pixel_noise / truth, 1.0, 0.05) << noise;
-    EXPECT_GT(bg.sigma, 5.0 * truth) << noise;  // the spread is the scene's
+    EXPECT_NEAR(EstimatePixelNoise(img) / truth, 1.0, 0.05) << noise;
+    // The spread is the scene's.
+    EXPECT_GT(EstimateBackground(img).sigma, 5.0 * truth) << noise;
   }
 }
 

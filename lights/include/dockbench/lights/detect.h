@@ -16,7 +16,7 @@
 // A small unkeyed light's centroid is then taken again through a Gaussian
 // window over every pixel around it, which has no threshold edge to move
 // with the pixel grid; its sigma is the window's, from the pixel noise
-// (BackgroundStats::pixel_noise). A keyed light's centre is its core's.
+// (EstimatePixelNoise, threshold.h). A keyed light's centre is its core's.
 #pragma once
 
 #include <Eigen/Core>

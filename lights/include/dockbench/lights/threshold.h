@@ -57,18 +57,20 @@ struct BackgroundStats {
   // The frame's spread about its median, 1.4826 * MAD, at least half a
   // count: what a floor must clear, the scene's gradients included.
   double sigma = 0.0;
-  // A pixel's own noise, from the differences of horizontally neighbouring
-  // pixels, in which the scene's slow variation cancels: 1.4826 times their
-  // absolute median over sqrt(2), the median interpolated within its whole
-  // count (a difference that reads one count is any of 0.5-1.5). Pairs with
-  // a clipped pixel (0 or full scale) are left out: they have no noise.
-  // 0 without pairs.
-  double pixel_noise = 0.0;
 };
 
 // Median and robust sigma of a subsample (a grid of every 4th pixel, every
-// 8th above a megapixel), and the pixel noise on the same grid.
+// 8th above a megapixel).
 BackgroundStats EstimateBackground(const cv::Mat& channel);
+
+// A pixel's own noise on the same grid, from the differences of
+// horizontally neighbouring pixels, in which the scene's slow variation
+// cancels: 1.4826 times their absolute median over sqrt(2), the median
+// interpolated within its whole count (a difference that reads one count is
+// any of 0.5-1.5). Pairs with a clipped pixel (0 or full scale) are left
+// out: they have no noise. 0 without pairs. Only an unkeyed detection's
+// windowed centroids use it (detect.h).
+double EstimatePixelNoise(const cv::Mat& channel);
 
 // The floor per pixel (ThresholdOptions), in the channel's depth: a pixel
 // is above it when its value is greater. The frame's floor everywhere
