@@ -26,6 +26,7 @@ struct RenderArgs {
   std::vector<double> pose;        // yaw, pitch, roll (deg), x, y, z (mm)
   std::vector<double> approach;    // from_m, to_m, frames
   std::vector<double> trajectory;  // from_m, to_m, speed_m_s, fps
+  std::vector<double> buffeting;   // accel_m_s2, angular_deg_s2
   std::vector<double> rim;         // inner_mm, outer_mm[, brightness]
   double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
          illumination = 0.0, saturation_spill = 0.0;
@@ -129,6 +130,8 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
   std::vector<double> times_s;  // with --trajectory
   if (!a.pose.empty() + !a.approach.empty() + !a.trajectory.empty() != 1)
     throw InputError("give exactly one of --pose, --approach, --trajectory");
+  if (!a.buffeting.empty() && a.trajectory.empty())
+    throw InputError("--buffeting: needs --trajectory (the approach it buffets)");
   if (!a.trajectory.empty()) {
     render::DockingTrajectory d;
     if (a.trajectory.size() != 4)
@@ -137,7 +140,15 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     d.to_m = a.trajectory[1];
     d.speed_m_s = a.trajectory[2];
     d.fps = a.trajectory[3];
-    if (!d.Validate(&error)) throw InputError("--trajectory: " + error);
+    if (!a.buffeting.empty()) {
+      d.buffeting_accel_m_s2 = a.buffeting[0];
+      d.buffeting_angular_deg_s2 = a.buffeting[1];
+      d.seed = a.seed;
+    }
+    if (!d.Validate(&error))
+      throw InputError(
+          (error.rfind("buffeting", 0) == 0 ? "--buffeting: " : "--trajectory: ") +
+          error);
     for (const render::TimedPose& p : render::DockingApproach(d)) {
       poses.push_back(p.cam_from_station);
       times_s.push_back(p.time_s);
@@ -269,6 +280,13 @@ void AddRenderCommand(CLI::App& app, CommandContext* context) {
                   "(docs/tracking.md)")
       ->delimiter(',')
       ->expected(4);
+  cmd->add_option("--buffeting", args->buffeting,
+                  "With --trajectory: a white acceleration ACCEL_M_S2,ANGULAR_DEG_S2 "
+                  "(densities, as pose --accel-noise) on every axis, held near the "
+                  "line by a slow spring and drawn from --seed: motion a "
+                  "constant-velocity filter describes (render/trajectory.h)")
+      ->delimiter(',')
+      ->expected(2);
   AddRenderFlags(cmd, args.get());
   cmd->callback([args, context]() { RunRender(*args, context); });
 

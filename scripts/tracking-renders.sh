@@ -17,6 +17,12 @@ matched=(--accel-noise 0.15 --angular-accel-noise 5)
 # The renderer's sensor noise told to the detector, no floor: its noise
 # model alone.
 camera_noise=(--centroid-sigma-floor 0 --shot-noise 0.01)
+# Buffeting (render --buffeting): white acceleration, m/s^2 and deg/s^2 per
+# root second, and the filter's noise set to it.
+buffeting=(0.1 1)
+buffeted_matched=(--accel-noise 0.1 --angular-accel-noise 1)
+header="| fps | water | process noise | centre sigma floor | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | filter NIS / dof (dof) | filter position components within 1 sigma | frames with 1-3 lights used | coasting frames | filter statuses |"
+rule="|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 out=docs/tracking-renders.md
@@ -38,71 +44,51 @@ out=docs/tracking-renders.md
   echo "pipeline and the filter have a pose; ratios are the filter's (and the"
   echo "smoother's) RMS over the per-frame pose's on those frames."
   echo
-  echo "| fps | water | process noise | centre sigma floor | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | filter NIS / dof (dof) | filter position components within 1 sigma | frames with 1-3 lights used | coasting frames | filter statuses |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "$header"
+  echo "$rule"
 } > "$out.tmp"
-for fps in "${rates[@]}"; do
-for water in clear coastal; do
-  run="$tmp/$fps-$water"
-  $db render --camera "$camera" --layout "$layout" --trajectory "12,0.5,1,$fps" \
-    --water "$water" --seed 4 --supersample 16 -o "$run" > /dev/null
-  for noise in default matched; do
-  for floor in 0.25 0.02 camera; do
-    extra=()
-    [ "$noise" = matched ] && extra=("${matched[@]}")
-    [ "$floor" = 0.02 ] && extra+=(--centroid-sigma-floor 0.02)
-    [ "$floor" = camera ] && extra+=("${camera_noise[@]}")
-    case="$run-$noise-$floor"
-    $db pose --quiet --camera "$camera" --layout "$layout" --images "$run" \
-      "${options[@]}" --fps "$fps" "${extra[@]}" -o "$case.jsonl" --smooth "$case.csv"
-    python3 - "$case.jsonl" "$case.csv" "$run/truth_poses.csv" \
-      "$water" "$noise" "$fps" "$floor" >> "$out.tmp" <<'PY'
-import csv, json, math, sys
-rows = [json.loads(line) for line in open(sys.argv[1])]
-smoothed = {r["frame"]: r for r in csv.DictReader(open(sys.argv[2]))}
-truth = {r["frame"]: r for r in csv.DictReader(open(sys.argv[3]))}
-e = {"p": [], "f": [], "s": []}
-a = {"p": [], "f": [], "s": []}
-statuses = {}
-few = coast = 0
-nis = dof = inside = components = 0
-for d in rows:
-    t = truth[d["frame"]]
-    xyz = [float(t[k]) for k in ("x_mm", "y_mm", "z_mm")]
-    ypr = [float(t[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
-    f = d["filter"]
-    statuses[f["status"]] = statuses.get(f["status"], 0) + 1
-    used = sum(1 for light in f.get("lights", []) if light["used"])
-    few += 1 <= used <= 3
-    coast += f["status"] == "coasting"
-    if f.get("nis_dof", 0) > 0:
-        nis += f["nis"]
-        dof += f["nis_dof"]
-    if "pose" in f and "covariance" in f:
-        for i in range(3):
-            sigma = math.sqrt(f["covariance"][3 + i][3 + i])
-            inside += abs(f["pose"]["t_cam_station_mm"][i] - xyz[i]) <= sigma
-            components += 1
-    s = smoothed[d["frame"]]
-    if "pose" in f and d["status"] in ("ok", "ambiguous") and s["status"] == "smoothed":
-        for key, pose in (("p", d["pose"]), ("f", f["pose"])):
-            e[key].append(math.dist(pose["t_cam_station_mm"], xyz))
-            a[key].append(math.dist(pose["yaw_pitch_roll_deg"], ypr))
-        e["s"].append(math.dist([float(s[k]) for k in ("tx_mm", "ty_mm", "tz_mm")], xyz))
-        a["s"].append(math.dist([float(s[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")], ypr))
-rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v))
-print(f"| {sys.argv[6]} | {sys.argv[4]} | {sys.argv[5]} | {sys.argv[7]} | {len(rows)} | {len(e['p'])} | "
-      f"{rms(e['p']):.1f} / {rms(e['f']):.1f} / {rms(e['s']):.1f} | "
-      f"{rms(e['f']) / rms(e['p']):.2f}, {rms(e['s']) / rms(e['p']):.2f} | "
-      f"{rms(a['p']):.2f} / {rms(a['f']):.2f} / {rms(a['s']):.2f} | "
-      f"{rms(a['f']) / rms(a['p']):.2f}, {rms(a['s']) / rms(a['p']):.2f} | "
-      f"{nis / dof:.2f} ({dof}) | {100.0 * inside / components:.1f} % | {few} | {coast} | "
-      + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())) + " |")
-PY
+# One table row: the filter and smoother on RUN's frames with the options
+# after the labels.
+row() {
+  local run=$1 water=$2 noise=$3 fps=$4 floor=$5
+  shift 5
+  local case="$run-$noise-$floor"
+  $db pose --quiet --camera "$camera" --layout "$layout" --images "$run" \
+    "${options[@]}" --fps "$fps" "$@" -o "$case.jsonl" --smooth "$case.csv"
+  python3 scripts/tracking-table.py "$case.jsonl" "$case.csv" "$run/truth_poses.csv" \
+    "$water" "$noise" "$fps" "$floor" >> "$out.tmp"
+}
+floor_options() {
+  case $1 in
+    0.02) echo --centroid-sigma-floor 0.02 ;;
+    camera) echo "${camera_noise[@]}" ;;
+  esac
+}
+# One table's rows: renders named NAME at both rates in both waters (the
+# render options after FLOORS), each posed with the default process noise
+# and the array named MATCHED, with every centre sigma floor of FLOORS.
+approaches() {
+  local name=$1 floors=$3
+  local -n matched_noise=$2
+  shift 3
+  for fps in "${rates[@]}"; do
+  for water in clear coastal; do
+    local run="$tmp/$name-$fps-$water"
+    $db render --camera "$camera" --layout "$layout" --trajectory "12,0.5,1,$fps" \
+      --water "$water" --seed 4 --supersample 16 "$@" -o "$run" > /dev/null
+    for noise in default matched; do
+    for floor in $floors; do
+      extra=()
+      [ "$noise" = matched ] && extra=("${matched_noise[@]}")
+      # shellcheck disable=SC2207
+      extra+=($(floor_options "$floor"))
+      row "$run" "$water" "$noise" "$fps" "$floor" "${extra[@]}"
+    done
+    done
   done
   done
-done
-done
+}
+approaches smooth matched "0.25 0.02 camera"
 {
   echo
   echo "Why the filter keeps more of the per-frame error here than on the"
@@ -151,14 +137,107 @@ done
   echo "62-63 %, at the band's lower edge): nearest the band, still below it in"
   echo "NIS. Per light the stated sigma is 0.85-1.38 of the error (test"
   echo "RenderedCores.ACentresError..., docs/lights.md, \"A bright light's"
-  echo "noise\"); what keeps the innovations at 0.6 of what the filter states is"
-  echo "not found here. The filter's floor stays 0.25 px: the real footage's"
+  echo "noise\"). What keeps the innovations at 0.6 of what the filter states is"
+  echo "this trajectory's smoothness (below, \"Process noise on the smooth"
+  echo "approach\" and \"Buffeted approaches\"). The filter's floor stays 0.25 px: the real footage's"
   echo "centres are worse than their noise model (0.5-0.6 px against 0.2 stated,"
   echo "docs/lights.md)."
   echo
   echo "At about 1.4 m the ring leaves this camera's view all at once (its lights"
   echo "are symmetric about the line of sight): the frames after it coast on the"
   echo "motion model, under the 1 s after which the track is lost."
+  echo
+  echo "## Process noise on the smooth approach"
+  echo
+  echo "The approach above at 30 fps with the camera's noise model, the process"
+  echo "noise lowered below the trajectory's (\`--accel-noise A --angular-accel-noise W\`):"
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+for water in clear coastal; do
+  for noise in 0.02,1 0.005,0.3; do
+    row "$tmp/smooth-30-$water" "$water" "$noise" 30 camera --accel-noise "${noise%,*}" \
+      --angular-accel-noise "${noise#*,}" "${camera_noise[@]}"
+  done
+done
+{
+  echo
+  echo "## Buffeted approaches"
+  echo
+  echo "The same approach with \`--buffeting ${buffeting[*]}\` (render/trajectory.h):"
+  echo "white acceleration of ${buffeting[0]} m/s^2 and ${buffeting[1]} deg/s^2 per root second on every"
+  echo "axis about the oscillating line, held near it by a slow spring (120 mm and"
+  echo "1.2 deg RMS), the motion a constant-velocity model describes; \"matched\" is"
+  echo "then \`${buffeted_matched[*]}\`, the buffeting's own density."
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+approaches buffeted buffeted_matched "0.25 camera" \
+  --buffeting "$(IFS=,; echo "${buffeting[*]}")"
+{
+  echo
+  echo "The identified lights' centres on these buffeted runs (matched noise, the"
+  echo "camera's noise model, both rates) against the renderer's truth by range:"
+  echo "the error per axis and the stated sigma (RMS over the lights), and the"
+  echo "mean of (error / sigma)^2 per axis, what each light adds to a NIS per dof:"
+  echo
+  echo "| water | range (m) | lights | error (px) | stated sigma (px) | error / sigma | mean (error / sigma)^2 |"
+  echo "|---|---|---|---|---|---|---|"
+} >> "$out.tmp"
+for water in clear coastal; do
+  files=()
+  for fps in "${rates[@]}"; do
+    files+=("$tmp/buffeted-$fps-$water-matched-camera.jsonl" "$tmp/buffeted-$fps-$water")
+  done
+  python3 scripts/tracking-centres.py "$water" "${files[@]}" >> "$out.tmp"
+done
+{
+  echo
+  echo "Over 1/30 s this approach's oscillation departs from a constant velocity"
+  echo "by about 0.1 mm (0.17 m/s^2 RMS acceleration times dt^2 / 2), while a white"
+  echo "acceleration of 0.15 m/s^2 adds 0.5 mm of uncertainty to each prediction"
+  echo "(sqrt(q dt^3 / 3)) and the lights fix the lateral position to about 0.1"
+  echo "mm. In the six directions of the innovation that the pose explains the"
+  echo "filter then predicts far more than there is, and those dof add almost"
+  echo "nothing to the NIS: with 6-8 lights it falls towards (2n - 6) / 2n,"
+  echo "0.50-0.63, of what the lights' own errors give. The process-noise table"
+  echo "shows it: only under the oscillation's own (0.005 m/s^2, 0.3 deg/s^2)"
+  echo "is the NIS 1 (1.01 clear, 0.97 coastal), and then the filter lags behind"
+  echo "the motion it was told is not there: 45-48 % of its position components"
+  echo "within 1 sigma, its error 0.53-0.98 of the per-frame pose's. On a smooth"
+  echo "trajectory no white-acceleration noise gives both of the issue's"
+  echo "measures; that is the constant-velocity model's limit, not the"
+  echo "centres' sigmas."
+  echo
+  echo "On the buffeted approaches, motion the model describes, the filter with"
+  echo "its noise set to the buffeting and the camera's noise model has a NIS"
+  echo "per dof of 0.87-0.89 in clear water and 0.80-0.85 in coastal (0.57-0.62"
+  echo "on the smooth approach), 72-74 % and 61-62 % of its position components"
+  echo "within 1 sigma, its position error 0.57-0.63 of the per-frame pose's in"
+  echo "clear water and 0.45-0.63 in coastal (here the filter is the optimal one"
+  echo "for the motion, so that ratio is what the buffeting leaves, not a"
+  echo "shortfall of the filter). What remains under 1 in the NIS is the centres:"
+  echo "from 4 to 8 m (table above) their stated sigma is 1.25-1.30 times their"
+  echo "error in clear water and about 1.1 in coastal, a mean (error / sigma)^2"
+  echo "of 0.60-0.61 and 0.79-0.80, beyond 8 m 0.82-1.17. Inside 4 m the table's"
+  echo "RMS is the lights the image's edge cuts as the ring leaves, stated at"
+  echo "over a pixel. Coastal water's 61-62 % within 1 sigma is, in part, a"
+  echo "bias the innovations do not show: at 30 fps the per-frame range is 15-32"
+  echo "ppm long from 2 to 10 m there (0.10-0.14 mm, as large as the range's"
+  echo "scatter from 2 to 6 m; 4-19 ppm in clear water), a scale common to every"
+  echo "light, which no light's innovation can see (measured once from these"
+  echo "runs' outputs, not in the tables)."
+  echo
+  echo "With the 0.25 px floor the buffeted filter is honest (NIS 0.02-0.12,"
+  echo "92-96 % within 1 sigma) and worse than the per-frame pose in clear"
+  echo "water (1.3-1.6 of its error with the default noise, 3.1-4.2 with the"
+  echo "buffeting's): the floor tells it the lights are 25 times worse than they"
+  echo "are, so it follows its model through motion the model cannot predict."
+  echo "The floor is for real footage, whose centres are worse than their noise"
+  echo "model; a camera whose centres are as good as their noise model says"
+  echo "needs \`--centroid-sigma-floor\` lowered to gain from the filter."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 echo "tracking-renders: wrote $out"

@@ -1,3 +1,3 @@
 dockbench_test(render_tests
-  SOURCES render_test.cpp
+  SOURCES render_test.cpp trajectory_test.cpp
   LIBS dockbench::render)

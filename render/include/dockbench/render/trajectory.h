@@ -5,6 +5,7 @@
 // second, through the last metres where the ring leaves the frame.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,17 @@ struct DockingTrajectory {
   // a vehicle holding station in a current).
   double sway_mm = 150.0, heave_mm = 80.0, surge_mm = 40.0;
   double yaw_deg = 2.5, pitch_deg = 1.5, roll_deg = 1.0;
+  // Buffeting: a white acceleration of this density on every axis about the
+  // oscillating line (m/s^2 and deg/s^2 per root second, the tracker's
+  // accel_noise units), the position in the station's axes, the turn in the
+  // camera's, held near the line by a slow spring (a 10 s period, damping
+  // 0.7) as a vehicle's controller would, drawn from seed. The oscillation
+  // alone is smooth: over 1/30 s a constant-velocity model mispredicts it by
+  // a tenth of a millimetre, far less than any process noise that follows it
+  // states, so a filter's innovations there say little about its
+  // covariance; the buffeting is motion such a model describes.
+  double buffeting_accel_m_s2 = 0.0, buffeting_angular_deg_s2 = 0.0;
+  std::uint64_t seed = 1;
   // Positive, finite, from_m > to_m, at most 1e6 frames; *error names the field.
   bool Validate(std::string* error) const;
 };
