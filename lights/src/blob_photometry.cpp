@@ -219,9 +219,12 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
   }
   if (!(w_sum > 0.0)) return false;
   *centre = Eigen::Vector2d(wu / w_sum, wv / w_sum);
-  // The excess is a difference of two channels, each with the frame's noise
+  // The excess is a difference of two channels, each with its pixels' noise
   // and its own level's shot noise (the light's channel is the excess over
-  // the weakest one).
+  // the weakest one). The frame's spread counts the scene: on the renders
+  // 1.48 counts where each channel's pixels have 1.05-1.16, and the sigma
+  // stated the centres at 1.25-1.30 times their error
+  // (docs/tracking-renders.md).
   NoiseSums noise;
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
@@ -234,7 +237,9 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
                   ShotVariance(x, low) + ShotVariance(x, low + value[c]));
       }
   }
-  *sigma = noise.Sigma(x, 2.0 * x.sigma_n * x.sigma_n, w_sum, w2_sum);
+  const double var_n = x.excess_noise > 0.0 ? x.excess_noise * x.excess_noise
+                                            : 2.0 * x.sigma_n * x.sigma_n;
+  *sigma = noise.Sigma(x, var_n, w_sum, w2_sum);
   return true;
 }
 

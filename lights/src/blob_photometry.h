@@ -34,6 +34,9 @@ struct PhotometryContext {
   // A pixel's own noise (EstimatePixelNoise, threshold.h): the windowed
   // centroid's, whose window weighs mostly water.
   double pixel_noise = 0.0;
+  // Keyed: LightDetection::excess_noise, the excess centroid's (0: the
+  // frame's spread in each of its two channels).
+  double excess_noise = 0.0;
   double shot_noise = 0.0;       // sigma at full scale, a fraction of it
   double min_peak_excess = 0.0;  // keyed: a fraction of full scale
   double centroid_sigma_floor_px = 0.0;

@@ -497,6 +497,13 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.sigma_n = d.background.sigma;
   // Only an unkeyed blob's windowed centroid weighs by it.
   if (!d.colour_keyed) photometry.pixel_noise = EstimatePixelNoise(channel);
+  if (const int light_index = internal::ColourIndex(o.colour_key.colour);
+      d.colour_keyed && light_index >= 0) {
+    const double light = EstimatePixelNoise(all_planes[light_index]);
+    const double weakest = EstimatePixelNoise(ws->weakest);
+    if (light > 0.0 && weakest > 0.0) d.excess_noise = std::hypot(light, weakest);
+  }
+  photometry.excess_noise = d.excess_noise;
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.shot_noise = o.shot_noise;

@@ -139,6 +139,7 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   context.full_scale = full_scale;
   context.background_median = detection.background.median;
   context.sigma_n = detection.background.sigma;
+  context.excess_noise = detection.excess_noise;
   context.min_peak_excess = key.min_peak_excess;
   context.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   context.shot_noise = o.shot_noise;

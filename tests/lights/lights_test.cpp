@@ -279,10 +279,12 @@ struct CentreError {
 };
 std::vector<CentreError> PureColourCentreErrors(int frames, unsigned pose_seed,
                                                 int render_seed,
-                                                const render::RenderOptions& base = {}) {
+                                                const render::RenderOptions& base = {},
+                                                DetectorOptions keyed = {},
+                                                double near_mm = 3000.0,
+                                                double far_mm = 9000.0) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = FixtureLayout("donn_pool_station_drawing");
-  DetectorOptions keyed;
   keyed.colour_key.colour = "blue";
   std::mt19937 rng(pose_seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -290,7 +292,8 @@ std::vector<CentreError> PureColourCentreErrors(int frames, unsigned pose_seed,
   for (int i = 0; i < frames; ++i) {
     render::RenderOptions o = base;
     o.seed = render_seed + i;
-    const Rigid3d pose = FrontPose(3000.0 + 6000.0 * unit(rng), 360.0 * unit(rng));
+    const Rigid3d pose =
+        FrontPose(near_mm + (far_mm - near_mm) * unit(rng), 360.0 * unit(rng));
     const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
     const LightDetection d = DetectLights(f.image, keyed);
     for (const render::RenderedLight& l : f.lights) {
@@ -316,6 +319,89 @@ TEST(Detect, APureColourLightIsCentredByItsColoursExcess) {
   std::printf("pure-colour lights, 3-9 m: %zu lights, RMS %.3f px per axis\n",
               errors.size(), rms);
   EXPECT_LT(rms, 0.15);
+}
+
+// A keyed detection's excess noise is its two channels' pixel noise, not the
+// frame's spread, which counts the background's gradient. The truth: two
+// renders of one pose that differ only in the noise's seed, each channel's
+// difference over the water (the light's plane, blue, and the weakest of
+// the other two) over sqrt(2): 1.62, 1.54, 1.53 counts at gradients of 0,
+// 0.04 and 0.08 of full scale, where the frame's spread says 2.10, 2.10,
+// 4.19.
+TEST(Detect, TheExcessNoiseIsTheChannelsPixelsNotTheScenes) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = FixtureLayout("donn_pool_station_drawing");
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  for (double gradient : {0.0, 0.04, 0.08}) {
+    render::RenderOptions o;
+    o.background_gradient = gradient;
+    const render::RenderedFrame a =
+        render::RenderStation(camera, layout, FrontPose(6000.0), o);
+    o.seed = 2;
+    const render::RenderedFrame b =
+        render::RenderStation(camera, layout, FrontPose(6000.0), o);
+    const LightDetection d = DetectLights(a.image, keyed);
+    ASSERT_TRUE(d.colour_keyed);
+    // Each pair's planes, as float: the light's (blue) and the weakest other.
+    const auto planes = [](const cv::Mat& image) {
+      std::vector<cv::Mat> p;
+      cv::split(image, p);
+      cv::Mat blue, weakest;
+      p[0].convertTo(blue, CV_32F);
+      cv::min(p[1], p[2], weakest);
+      weakest.convertTo(weakest, CV_32F);
+      return std::pair{blue, weakest};
+    };
+    const auto [blue_a, weakest_a] = planes(a.image);
+    const auto [blue_b, weakest_b] = planes(b.image);
+    // The water: well away from every light, and no pixel clipped at 0 in
+    // either render (it has no noise; the estimate leaves such pairs out).
+    cv::Mat water(a.image.size(), CV_8U, cv::Scalar(255));
+    for (const render::RenderedLight& l : a.lights)
+      cv::circle(water, cv::Point(l.pixel.x(), l.pixel.y()), 25, cv::Scalar(0), -1);
+    for (const cv::Mat& p : {blue_a, blue_b, weakest_a, weakest_b})
+      water.setTo(cv::Scalar(0), p <= 0.0f);
+    const auto noise = [&](const cv::Mat& x, const cv::Mat& y) {
+      cv::Scalar mean, sd;
+      cv::meanStdDev(x - y, mean, sd, water);
+      return sd[0] / std::sqrt(2.0);
+    };
+    const double truth = std::hypot(noise(blue_a, blue_b), noise(weakest_a, weakest_b));
+    std::printf(
+        "gradient %.2f: excess noise %.3f, from the seeds' difference %.3f, from the "
+        "frame's spread %.3f\n",
+        gradient, d.excess_noise, truth, std::sqrt(2.0) * d.background.sigma);
+    EXPECT_NEAR(d.excess_noise, truth, 0.06 * truth) << gradient;
+  }
+}
+
+// The excess centroid's sigma weighs each of its two channels by its pixels'
+// noise, not the frame's spread, which counts the scene (1.48 counts on
+// these renders where the pixels have 1.05-1.16): with the frame's, the
+// stated sigma was 1.33 times the error per axis. The renderer's shot noise
+// told and no floor (the noise model alone), 16 samples per axis at a
+// disc's edge (the renderer's default 4 errs by its own, docs/lights.md).
+TEST(Detect, APureColourLightsExcessCentroidIsStatedAtItsError) {
+  render::RenderOptions o;
+  o.supersample = 16;
+  DetectorOptions keyed;
+  keyed.centroid_sigma_floor_px = 0.0;
+  keyed.shot_noise = o.shot_noise;
+  const std::vector<CentreError> errors =
+      PureColourCentreErrors(40, 20261227, 1100, o, keyed, 4000.0, 8000.0);
+  ASSERT_GT(errors.size(), 250u);
+  double sum_e2 = 0.0, sum_s2 = 0.0;
+  for (const CentreError& e : errors) {
+    sum_e2 += e.error_px * e.error_px / 2.0;  // per axis
+    sum_s2 += e.sigma_px * e.sigma_px;
+  }
+  const double ratio = std::sqrt(sum_s2 / sum_e2);
+  std::printf(
+      "pure-colour lights, 3-9 m: %zu lights, stated over error RMS per axis %.3f\n",
+      errors.size(), ratio);
+  EXPECT_GT(ratio, 0.85);
+  EXPECT_LT(ratio, 1.2);
 }
 
 // The weakest channel's noisiest pixel may lie anywhere in the blob: about

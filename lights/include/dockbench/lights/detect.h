@@ -16,7 +16,9 @@
 // A small unkeyed light's centroid is then taken again through a Gaussian
 // window over every pixel around it, which has no threshold edge to move
 // with the pixel grid; its sigma is the window's, from the pixel noise
-// (EstimatePixelNoise, threshold.h). A keyed light's centre is its core's.
+// (EstimatePixelNoise, threshold.h). A keyed light's centre is its core's;
+// a pure-colour one's the centroid of its colour's excess, weighed by the
+// two channels' pixel noise (LightDetection::excess_noise).
 #pragma once
 
 #include <Eigen/Core>
@@ -163,6 +165,11 @@ struct LightDetection {
   int components = 0;         // before rejection and merging
   bool colour = false;        // the input had three channels
   bool colour_keyed = false;  // the colour key made the mask (colour input only)
+  // Keyed: a pixel's noise in the key's excess (the light's channel less the
+  // weakest other), from each channel's own (EstimatePixelNoise,
+  // threshold.h): what a pure-colour light's excess centroid weighs by. 0
+  // unkeyed, or where a channel has no unclipped pairs.
+  double excess_noise = 0.0;
 };
 
 // Buffers DetectLights reuses from one call to the next (frames of one size):

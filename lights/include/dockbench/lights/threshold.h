@@ -68,8 +68,9 @@ BackgroundStats EstimateBackground(const cv::Mat& channel);
 // cancels: 1.4826 times their absolute median over sqrt(2), the median
 // interpolated within its whole count (a difference that reads one count is
 // any of 0.5-1.5). Pairs with a clipped pixel (0 or full scale) are left
-// out: they have no noise. 0 without pairs. Only an unkeyed detection's
-// windowed centroids use it (detect.h).
+// out: they have no noise. 0 without pairs. An unkeyed detection's
+// windowed centroids use it, and a keyed one's excess centroids that of
+// their two channels (detect.h).
 double EstimatePixelNoise(const cv::Mat& channel);
 
 // The floor per pixel (ThresholdOptions), in the channel's depth: a pixel
