@@ -263,8 +263,10 @@ TEST(Detect, AnUnkeyedLightsCentreHasNoBiasOfItsThresholdsEdge) {
     // With the thresholded centroid: bias 0.0128 px in clear water (noise
     // 0.0113), 0.0321 in coastal (0.0448); windowed 0.0042 and 0.0046.
     EXPECT_LT(bias, 0.007) << water;
-    EXPECT_GT(stated / error, 0.75) << water;
-    EXPECT_LT(stated / error, 1.5) << water;
+    // Stated over error 0.95 clear, 1.04 coastal; 1.14 in coastal water
+    // while the water's shot noise was counted twice.
+    EXPECT_GT(stated / error, 0.85) << water;
+    EXPECT_LT(stated / error, 1.1) << water;
   }
 }
 
