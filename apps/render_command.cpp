@@ -112,7 +112,7 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
   cmd->add_option("--gamma", a->gamma, "Gamma (0.2-3.5)");
   cmd->add_option("--illumination", a->illumination,
                   "Non-uniform illumination strength [0, 1)");
-  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps and ripples")
+  cmd->add_option("--seed", a->seed, "Seed of the noise, lamps, ripples and buffeting")
       ->check(SeedText());
 }
 
