@@ -26,17 +26,24 @@ Offsets Buffeting(const DockingTrajectory& d, int frames) {
   std::normal_distribution<double> n01(0.0, 1.0);
   Eigen::Vector3d x = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
   Eigen::Vector3d phi = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+  // One substep of a spring's offset and rate under the drive (semi-implicit
+  // Euler: the rate first).
+  const auto step = [&](double drive_sigma, const Eigen::Vector3d& drive,
+                        Eigen::Vector3d* offset, Eigen::Vector3d* rate) {
+    *rate +=
+        (drive_sigma * drive - 2.0 * zeta * omega * *rate - omega * omega * *offset) * h;
+    *offset += *rate * h;
+  };
   Offsets out;
   for (int k = 0; k < frames; ++k) {
     out.position_mm.push_back(x);
     out.turn_rad.push_back(phi);
     for (int s = 0; s < kSubsteps; ++s) {
+      // A braced list draws in order: a seed gives one trajectory.
       const Eigen::Vector3d a{n01(rng), n01(rng), n01(rng)};
       const Eigen::Vector3d alpha{n01(rng), n01(rng), n01(rng)};
-      v += (sa * a - 2.0 * zeta * omega * v - omega * omega * x) * h;
-      w += (sw * alpha - 2.0 * zeta * omega * w - omega * omega * phi) * h;
-      x += v * h;
-      phi += w * h;
+      step(sa, a, &x, &v);
+      step(sw, alpha, &phi, &w);
     }
   }
   return out;
