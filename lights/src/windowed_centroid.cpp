@@ -39,11 +39,12 @@ WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, i
     for (int c = g.c0; c <= g.c1; ++c) {
       if (!own(label[c])) continue;
       const double window = gv * g.along_u[c - g.c0], du = c - centre.x();
-      const double w = window * (value[c] - background);
+      const double above = value[c] - background;
+      const double w = window * above;
       // The pixel noise, measured on the water, has the water's shot noise:
       // only the light's signal above it adds more (counted twice, coastal
       // renders' far lights were stated at 1.14 times their error).
-      const double var = noise_n * noise_n + ShotVariance(x, value[c] - background);
+      const double var = noise_n * noise_n + ShotVariance(x, above);
       noise_u += window * window * du * du * var;
       noise_v += window * window * dv * dv * var;
       slope_u += w * (1.0 - du * du * inverse_s2);
