@@ -2,6 +2,7 @@
 # the layout's lights, the per-frame pipeline and the
 # sequence report. What runs on a vehicle.
 add_library(dockbench_lights
+  src/background_map.cpp
   src/blob_photometry.cpp
   src/components.cpp
   src/core_centre.cpp

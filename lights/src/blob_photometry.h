@@ -11,6 +11,8 @@
 
 namespace dockbench::lights::internal {
 
+class BackgroundMap;
+
 // A band's crop of every image the photometry reads, all of one depth (8 or
 // 16 bit) but the labels.
 struct BandCrop {
@@ -42,6 +44,9 @@ struct PhotometryContext {
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;
   cv::Rect live;  // the region inside its dead edge bands, region pixels
+  // Unkeyed: the water's level over the region (background_map.h), whose
+  // slope the windowed centroid subtracts; none, a level window.
+  const BackgroundMap* background_map = nullptr;
   // MeasureBlob ends with CentreOnCore for a keyed blob; the detector turns
   // this off and calls CentreOnCore on the blobs it accepts (the dozens of
   // rim slivers a frame rejects need no core).

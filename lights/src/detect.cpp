@@ -6,6 +6,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "background_map.h"
 #include "blob_photometry.h"
 #include "components.h"
 #include "mask_rows.h"
@@ -495,8 +496,14 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.full_scale = full_scale;
   photometry.background_median = d.background.median;
   photometry.sigma_n = d.background.sigma;
-  // Only an unkeyed blob's windowed centroid weighs by it.
-  if (!d.colour_keyed) photometry.pixel_noise = EstimatePixelNoise(channel);
+  // Only an unkeyed blob's windowed centroid weighs by it and reads the map.
+  internal::BackgroundMap background_map;
+  if (!d.colour_keyed) {
+    photometry.pixel_noise = EstimatePixelNoise(channel);
+    background_map =
+        internal::BackgroundMap(channel, ws->integral, ws->mask, photometry.pixel_noise);
+    if (!background_map.empty()) photometry.background_map = &background_map;
+  }
   if (const int light_index = internal::ColourIndex(o.colour_key.colour);
       d.colour_keyed && light_index >= 0) {
     const double light = EstimatePixelNoise(all_planes[light_index]);

@@ -5,21 +5,30 @@
 #include <cstdint>
 #include <vector>
 
+#include "background_map.h"
 #include "gaussian_window.h"
 
 namespace dockbench::lights::internal {
 namespace {
 
 template <typename Pixel>
-WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, int k,
-                                double background, double sigma,
-                                const Eigen::Vector2d& start,
+WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels,
+                                const cv::Point& origin, int k, double background,
+                                double sigma, const Eigen::Vector2d& start,
                                 const PhotometryContext& x) {
   WindowedCentroidResult out;
   auto own = [&](int label) { return label == 0 || label == k; };
+  // The ring's level holds at start; the map says how the water rises or
+  // falls from there (on the coastal renders' slope a level window put the
+  // lights 0.01-0.03 px up the slope, the range 15-32 ppm long).
+  const BackgroundMap* map = x.background_map;
+  const double at_start = map ? map->At(start.x() + origin.x, start.y() + origin.y) : 0.0;
+  auto level = [&](int r, int c) {
+    return map ? background + map->At(c + origin.x, r + origin.y) - at_start : background;
+  };
   const SettledWindow settled =
       SettleWindow(channel.rows, channel.cols, sigma, start, [&](int r, int c) {
-        return own(labels.ptr<int>(r)[c]) ? channel.ptr<Pixel>(r)[c] - background : 0.0;
+        return own(labels.ptr<int>(r)[c]) ? channel.ptr<Pixel>(r)[c] - level(r, c) : 0.0;
       });
   if (!settled.flux) return out;
   const Eigen::Vector2d centre = settled.centre_px;
@@ -39,7 +48,7 @@ WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, i
     for (int c = g.c0; c <= g.c1; ++c) {
       if (!own(label[c])) continue;
       const double window = gv * g.along_u[c - g.c0], du = c - centre.x();
-      const double above = value[c] - background;
+      const double above = value[c] - level(r, c);
       const double w = window * above;
       // The pixel noise, measured on the water, has the water's shot noise:
       // only the light's signal above it adds more (counted twice, coastal
@@ -69,14 +78,15 @@ WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels, i
 }  // namespace
 
 WindowedCentroidResult WindowedCentroid(const cv::Mat& channel, const cv::Mat& labels,
-                                        int k, double background, double window_sigma_px,
+                                        const cv::Point& crop_origin, int k,
+                                        double background, double window_sigma_px,
                                         const Eigen::Vector2d& start,
                                         const PhotometryContext& x) {
   return channel.depth() == CV_8U
-             ? Windowed<std::uint8_t>(channel, labels, k, background, window_sigma_px,
-                                      start, x)
-             : Windowed<std::uint16_t>(channel, labels, k, background, window_sigma_px,
-                                       start, x);
+             ? Windowed<std::uint8_t>(channel, labels, crop_origin, k, background,
+                                      window_sigma_px, start, x)
+             : Windowed<std::uint16_t>(channel, labels, crop_origin, k, background,
+                                       window_sigma_px, start, x);
 }
 
 }  // namespace dockbench::lights::internal

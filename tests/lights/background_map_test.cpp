@@ -1,0 +1,177 @@
+// The water's level over the frame (lights/src/background_map.h) and the
+// windowed centroid that subtracts its slope (windowed_centroid.h).
+#include "background_map.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <utility>
+
+#include "blob_photometry.h"
+#include "windowed_centroid.h"
+
+namespace dockbench::lights::internal {
+namespace {
+
+constexpr int kCols = 720, kRows = 576;
+
+// Water lit from above and towards the middle (the renderer's, render.cpp,
+// without the kink its cone has at the middle, which 48 px tiles round by up
+// to 2.5 counts here): 60 counts from top to bottom, 40 from the middle to a
+// corner, five times as steep as the renderer's default, so that a tile's
+// quantisation does not hide it.
+double WaterLevel(double u, double v) {
+  const double x = (u - 0.5 * kCols) / kCols, y = (v - 0.5 * kRows) / kRows;
+  return 100.0 + 60.0 * (0.5 - v / kRows) - 80.0 * (x * x + y * y);
+}
+
+// A Gaussian spot of peak counts and sigma px at centre.
+double Spot(double u, double v, const cv::Point2d& centre, double peak, double sigma) {
+  const double d2 = (u - centre.x) * (u - centre.x) + (v - centre.y) * (v - centre.y);
+  return peak * std::exp(-0.5 * d2 / (sigma * sigma));
+}
+
+BackgroundMap Map(const cv::Mat& channel, const cv::Mat& foreground, double pixel_noise) {
+  cv::Mat integral;
+  cv::integral(channel, integral, CV_64F);
+  return BackgroundMap(channel, integral, foreground, pixel_noise);
+}
+
+TEST(BackgroundMap, FollowsTheWatersSlopeAndNotItsLights) {
+  // A light with a wide halo in the middle of a tile, which it lifts by
+  // more than a pixel's noise.
+  const cv::Point2d kWideHalo(552, 120);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.1);
+  // Bright lights the threshold masks, and their halos (a fifth of the peak,
+  // three times as wide) below it, which no mask covers.
+  const cv::Point2d lights[] = {{100, 100}, {380, 290}, {600, 450}, {250, 500}};
+  cv::Mat channel(kRows, kCols, CV_8U), foreground(kRows, kCols, CV_8U, cv::Scalar(0));
+  for (int r = 0; r < kRows; ++r)
+    for (int c = 0; c < kCols; ++c) {
+      double value = WaterLevel(c, r) + noise(rng);
+      for (const cv::Point2d& p : lights)
+        value += Spot(c, r, p, 150.0, 2.0) + Spot(c, r, p, 30.0, 6.0);
+      value += Spot(c, r, kWideHalo, 150.0, 2.0) + Spot(c, r, kWideHalo, 40.0, 10.0);
+      channel.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(value);
+      if (value - WaterLevel(c, r) > 20.0) foreground.at<std::uint8_t>(r, c) = 255;
+    }
+  const BackgroundMap map = Map(channel, foreground, 1.1);
+  ASSERT_FALSE(map.empty());
+  // What a window sees of the slope: the rise over 10 px either side of a
+  // point, against the water's, everywhere but within a halo's reach of a
+  // light (3 sigma and a tile: a halo lifts tiles by less than a pixel's
+  // noise, which the median keeps).
+  double worst_level = 0.0, worst_rise = 0.0, error2 = 0.0, truth2 = 0.0;
+  int n = 0;
+  for (int v = 10; v < kRows - 10; v += 7)
+    for (int u = 10; u < kCols - 10; u += 7) {
+      bool near = false;
+      for (const cv::Point2d& p : lights) near |= std::hypot(u - p.x, v - p.y) < 66.0;
+      near |= std::hypot(u - kWideHalo.x, v - kWideHalo.y) < 30.0;
+      if (near) continue;
+      worst_level = std::max(worst_level, std::abs(map.At(u, v) - WaterLevel(u, v)));
+      for (const auto& [du, dv] : {std::pair{10, 0}, std::pair{0, 10}}) {
+        const double rise = map.At(u + du, v + dv) - map.At(u - du, v - dv);
+        const double truth = WaterLevel(u + du, v + dv) - WaterLevel(u - du, v - dv);
+        worst_rise = std::max(worst_rise, std::abs(rise - truth));
+        error2 += (rise - truth) * (rise - truth);
+        truth2 += truth * truth;
+        ++n;
+      }
+    }
+  const double rms_error = std::sqrt(error2 / n), rms_truth = std::sqrt(truth2 / n);
+  std::printf(
+      "background map: worst level error %.2f counts; rise over 20 px: rms %.3f "
+      "(water's %.3f), worst %.3f\n",
+      worst_level, rms_error, rms_truth, worst_rise);
+  // Measured 0.36 counts; rise rms 0.05 of the water's 2.0, worst 0.42 at
+  // the top edge, where the outer tiles' slope is the water's 24 px further
+  // in (its curvature, 5e-4 counts per px^2 here). The 3 x 3 median on every
+  // tile: 0.90 counts, rise worst 0.61.
+  EXPECT_LT(worst_level, 0.5);
+  // The wide halo's tile, taken from its neighbours, against its own level
+  // (no tile is an outlier by a billion counts).
+  const BackgroundMap unfiltered = Map(channel, foreground, 1e9);
+  const double lift =
+      map.At(kWideHalo.x, kWideHalo.y) - WaterLevel(kWideHalo.x, kWideHalo.y);
+  const double own =
+      unfiltered.At(kWideHalo.x, kWideHalo.y) - WaterLevel(kWideHalo.x, kWideHalo.y);
+  std::printf("under the wide halo: %.2f counts over the water, its tile's own %.2f\n",
+              lift, own);
+  EXPECT_LT(std::abs(lift), 1.0);
+  EXPECT_LT(std::abs(lift), 0.25 * own);
+  EXPECT_LT(rms_error, 0.1 * rms_truth);
+  EXPECT_LT(worst_rise, 0.5);
+}
+
+// A faint light on the slope, its windowed centre over many noise draws:
+// with the ring's level alone the window leans up the slope, with the map it
+// does not.
+TEST(WindowedCentroid, AFaintLightOnTheWatersSlopeIsNotDrawnUpIt) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.1);
+  // At the upper left, where the water rises towards the middle and the top
+  // (0.06 and 0.05 counts a pixel); the peak 25 counts, sigma 1.2 px.
+  const cv::Point2d truth(160.3, 170.6);
+  const cv::Rect crop(140, 150, 40, 40);
+  PhotometryContext x;
+  x.pixel_noise = 1.1;
+  x.sigma_n = 1.1;
+  // The frame once (its map is the frame's), then the crop's pixels drawn
+  // again for each of the draws.
+  cv::Mat channel(kRows, kCols, CV_8U), foreground(kRows, kCols, CV_8U, cv::Scalar(0));
+  auto draw = [&](const cv::Rect& area) {
+    for (int r = area.y; r < area.y + area.height; ++r)
+      for (int c = area.x; c < area.x + area.width; ++c) {
+        const double light = Spot(c, r, truth, 25.0, 1.2);
+        channel.at<std::uint8_t>(r, c) =
+            cv::saturate_cast<std::uint8_t>(WaterLevel(c, r) + light + noise(rng));
+        if (light > 5.0) foreground.at<std::uint8_t>(r, c) = 255;
+      }
+  };
+  draw(cv::Rect(0, 0, kCols, kRows));
+  const BackgroundMap map = Map(channel, foreground, 1.1);
+  cv::Mat labels(crop.size(), CV_32S, cv::Scalar(0));
+  for (int r = 0; r < crop.height; ++r)
+    for (int c = 0; c < crop.width; ++c)
+      if (foreground.at<std::uint8_t>(r + crop.y, c + crop.x)) labels.at<int>(r, c) = 1;
+  double with_u = 0.0, with_v = 0.0, level_u = 0.0, level_v = 0.0;
+  const int draws = 1000;
+  for (int i = 0; i < draws; ++i) {
+    draw(crop);
+    // The ring's level at the light, as the photometry's median gives it.
+    const double background = WaterLevel(truth.x, truth.y);
+    const Eigen::Vector2d start(truth.x - crop.x + 0.2, truth.y - crop.y - 0.2);
+    x.background_map = &map;
+    const WindowedCentroidResult with =
+        WindowedCentroid(channel(crop), labels, crop.tl(), 1, background, 1.8, start, x);
+    x.background_map = nullptr;
+    const WindowedCentroidResult level =
+        WindowedCentroid(channel(crop), labels, crop.tl(), 1, background, 1.8, start, x);
+    ASSERT_TRUE(with.ok && level.ok);
+    with_u += with.centre_px.x() + crop.x - truth.x;
+    with_v += with.centre_px.y() + crop.y - truth.y;
+    level_u += level.centre_px.x() + crop.x - truth.x;
+    level_v += level.centre_px.y() + crop.y - truth.y;
+  }
+  with_u /= draws, with_v /= draws, level_u /= draws, level_v /= draws;
+  std::printf(
+      "windowed centre's bias on the slope: level window %+.4f, %+.4f px; with the "
+      "map %+.4f, %+.4f px\n",
+      level_u, level_v, with_u, with_v);
+  // Up the slope is +u and -v here. Measured: level window +0.037, -0.028
+  // px; with the map -0.004, +0.007 (the map's own slope error there, a
+  // tenth of a count over the window's width).
+  EXPECT_GT(level_u, 0.01);
+  EXPECT_LT(level_v, -0.01);
+  EXPECT_LT(std::hypot(with_u, with_v), 0.25 * std::hypot(level_u, level_v));
+}
+
+}  // namespace
+}  // namespace dockbench::lights::internal
