@@ -161,8 +161,16 @@ int CountDifferences(const cv::Mat& channel, int step, Pixel clipped,
 // megapixel.
 int SampleStep(const cv::Mat& channel) { return channel.total() > 1000000 ? 8 : 4; }
 
-// EstimatePixelNoise: the whole differences' median, each count k spread
-// evenly over [k - 0.5, k + 0.5) (0 over [0, 0.5)).
+// The variance of a unit Gaussian cut at +-z, over its whole variance.
+double CutGaussianVarianceShare(double z) {
+  const double density = std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
+  return 1.0 - 2.0 * z * density / std::erf(z / std::sqrt(2.0));
+}
+
+// EstimatePixelNoise: a robust start from the whole differences' median
+// (each count k spread evenly over [k - 0.5, k + 0.5), 0 over [0, 0.5)),
+// then, twice over, the RMS of the differences within 3.5 of the last
+// sigma, the cut's edge at K + 0.5 for whole counts up to K.
 double PixelNoise(const cv::Mat& channel, int step) {
   const bool eight = channel.depth() == CV_8U;
   std::vector<int> counts(eight ? 256 : 4096, 0);
@@ -179,7 +187,21 @@ double PixelNoise(const cv::Mat& channel, int step) {
     }
     below += counts[k];
   }
-  return 1.4826 * median / std::sqrt(2.0);
+  // The last bin holds every larger difference: never inside the cut.
+  const int top = static_cast<int>(counts.size()) - 2;
+  double sigma_d = 1.4826 * median;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int cut = std::clamp(static_cast<int>(std::floor(3.5 * sigma_d + 0.5)), 1, top);
+    double sum = 0.0, inside = 0.0;
+    for (int k = 0; k <= cut; ++k) {
+      sum += static_cast<double>(counts[k]) * k * k;
+      inside += counts[k];
+    }
+    const double variance = sum / inside;
+    if (!(variance > 0.0)) return 0.0;
+    sigma_d = std::sqrt(variance / CutGaussianVarianceShare((cut + 0.5) / sigma_d));
+  }
+  return sigma_d / std::sqrt(2.0);
 }
 
 }  // namespace

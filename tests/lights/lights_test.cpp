@@ -71,11 +71,12 @@ TEST(Threshold, AnEightBitChannelHasTheSameStatisticsAsTheSameValuesInSixteen) {
 
 // The pixel noise is the pixels' own, not the scene's spread: over a frame
 // whose level runs across 120 counts (the frame's spread tens of counts),
-// Gaussian noise of 1-4 counts rounded to whole counts (its variance gains
-// 1/12) is measured within 5 % from the neighbouring pixels' differences.
+// Gaussian noise of 0.5-4 counts rounded to whole counts (its variance gains
+// 1/12 but at 0.5, where the rounding is not yet quite random: 1.3 % less)
+// is measured within 2 % from the neighbouring pixels' differences.
 TEST(Threshold, ThePixelNoiseIsThePixelsNotTheScenes) {
   auto rng = test_random::TestRng();
-  for (const double noise : {1.0, 1.5, 2.0, 4.0}) {
+  for (const double noise : {0.5, 0.7, 1.0, 1.5, 2.0, 4.0}) {
     cv::Mat level(576, 720, CV_32F);
     for (int r = 0; r < level.rows; ++r)
       for (int c = 0; c < level.cols; ++c)
@@ -86,7 +87,11 @@ TEST(Threshold, ThePixelNoiseIsThePixelsNotTheScenes) {
     cv::Mat img;
     cv::Mat(level + grain).convertTo(img, CV_8U);  // rounds to whole counts
     const double truth = std::sqrt(noise * noise + 1.0 / 12.0);
-    EXPECT_NEAR(EstimatePixelNoise(img) / truth, 1.0, 0.05) << noise;
+    // The absolute median of whole differences erred -11 % at 0.5 counts,
+    // +5 % at 0.7 and +4 % at 1.
+    std::printf("pixel noise %.1f: estimated / truth %.4f\n", noise,
+                EstimatePixelNoise(img) / truth);
+    EXPECT_NEAR(EstimatePixelNoise(img) / truth, 1.0, 0.02) << noise;
     // The spread is the scene's.
     EXPECT_GT(EstimateBackground(img).sigma, 5.0 * truth) << noise;
   }

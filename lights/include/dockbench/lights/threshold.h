@@ -65,12 +65,15 @@ BackgroundStats EstimateBackground(const cv::Mat& channel);
 
 // A pixel's own noise on the same grid, from the differences of
 // horizontally neighbouring pixels, in which the scene's slow variation
-// cancels: 1.4826 times their absolute median over sqrt(2), the median
-// interpolated within its whole count (a difference that reads one count is
-// any of 0.5-1.5). Pairs with a clipped pixel (0 or full scale) are left
-// out: they have no noise. 0 without pairs. An unkeyed detection's
-// windowed centroids use it, and a keyed one's excess centroids that of
-// their two channels (detect.h).
+// cancels: their RMS over sqrt(2), the differences beyond 3.5 of their
+// robust sigma (the absolute median's, a light's or an edge's) left out and
+// the Gaussian's tails so cut put back. Whole counts' rounding is then part
+// of the noise, as it is of every pixel a centroid sums (the absolute median
+// of whole differences read the renders' 0.83 counts as 0.87 and erred
+// -11 to +5 % at 0.5-1 count). Pairs with a clipped pixel (0 or full scale)
+// are left out: they have no noise. 0 without pairs, or on a noiseless
+// channel. An unkeyed detection's windowed centroids use it, and a keyed
+// one's excess centroids that of their two channels (detect.h).
 double EstimatePixelNoise(const cv::Mat& channel);
 
 // The floor per pixel (ThresholdOptions), in the channel's depth: a pixel
