@@ -150,8 +150,9 @@ BackgroundMap::BackgroundMap(const cv::Mat& channel, const cv::Mat& integral,
 
 double BackgroundMap::At(double u, double v) const {
   // Tile centres at (i + 0.5) tile widths; beyond the outer ones the outer
-  // two tiles' slope goes on to the frame's edge (the water does not level
-  // off there: held level, the edge's lights were drawn as before).
+  // two tiles' slope goes on to the frame's edge: the water does not level
+  // off there, and a map held level would leave a light by the edge leaning
+  // as a level window does.
   auto axis = [](double p, double tile, int n, int* i0, double* f) {
     const double x = std::clamp(p / tile - 0.5, -0.5, n - 0.5);
     *i0 = std::clamp(static_cast<int>(std::floor(x)), 0, std::max(0, n - 2));
