@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mask_rows.h"
+#include "median.h"
 
 namespace dockbench::lights::internal {
 namespace {
@@ -61,9 +62,7 @@ bool FillFromNeighbours(cv::Mat* levels) {
           missing = true;
           continue;
         }
-        std::nth_element(around.begin(), around.begin() + around.size() / 2,
-                         around.end());
-        next.at<float>(r, c) = around[around.size() / 2];
+        next.at<float>(r, c) = static_cast<float>(UpperMedian(&around));
       }
     m = next;
     if (!missing) return true;
