@@ -400,8 +400,8 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   const double spread = std::sqrt(std::max(0.0, 0.5 * (suu + svv) / w_sum));
   if (!x.colour_keyed && !b->border_cut && spread <= kMaxSpotSpreadPx) {
     const WindowedCentroidResult windowed = WindowedCentroid(
-        crop.channel, labels, crop.rect.tl(), k, bg,
-        std::max(kMinSpotWindowPx, kSpotWindowWidths * spread), Eigen::Vector2d(u, v), x);
+        crop, k, bg, std::max(kMinSpotWindowPx, kSpotWindowWidths * spread),
+        Eigen::Vector2d(u, v), x);
     if (windowed.ok) {
       b->centroid_px = windowed.centre_px + Eigen::Vector2d(crop.offset.x, crop.offset.y);
       b->centroid_sigma_px = windowed.sigma_px;

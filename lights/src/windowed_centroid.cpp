@@ -12,10 +12,12 @@ namespace dockbench::lights::internal {
 namespace {
 
 template <typename Pixel>
-WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels,
-                                const cv::Point& origin, int k, double background,
+WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
                                 double sigma, const Eigen::Vector2d& start,
                                 const PhotometryContext& x) {
+  const cv::Mat& channel = crop.channel;
+  const cv::Mat& labels = *crop.labels;
+  const cv::Point origin = crop.rect.tl();
   WindowedCentroidResult out;
   auto own = [&](int label) { return label == 0 || label == k; };
   // The ring's level holds at start; the map says how the water rises or
@@ -77,16 +79,13 @@ WindowedCentroidResult Windowed(const cv::Mat& channel, const cv::Mat& labels,
 
 }  // namespace
 
-WindowedCentroidResult WindowedCentroid(const cv::Mat& channel, const cv::Mat& labels,
-                                        const cv::Point& crop_origin, int k,
-                                        double background, double window_sigma_px,
+WindowedCentroidResult WindowedCentroid(const BandCrop& crop, int k, double background,
+                                        double window_sigma_px,
                                         const Eigen::Vector2d& start,
                                         const PhotometryContext& x) {
-  return channel.depth() == CV_8U
-             ? Windowed<std::uint8_t>(channel, labels, crop_origin, k, background,
-                                      window_sigma_px, start, x)
-             : Windowed<std::uint16_t>(channel, labels, crop_origin, k, background,
-                                       window_sigma_px, start, x);
+  return crop.channel.depth() == CV_8U
+             ? Windowed<std::uint8_t>(crop, k, background, window_sigma_px, start, x)
+             : Windowed<std::uint16_t>(crop, k, background, window_sigma_px, start, x);
 }
 
 }  // namespace dockbench::lights::internal

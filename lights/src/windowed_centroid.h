@@ -17,12 +17,11 @@ struct WindowedCentroidResult {
   double sigma_px = 0.0;                                // per axis
 };
 
-// channel and labels: a band's crop (BandCrop) whose first pixel is
-// crop_origin of the region; k the blob's label, background its local level
-// in channel's units at start, the blob's plain centroid, and
-// window_sigma_px the window's Gaussian sigma. Where the context has a
-// background map, each pixel's level is background plus the map's rise from
-// start to it. The window
+// crop: a band's crop (BandCrop), its channel weighed, its labels telling
+// the blob's pixels; k the blob's label, background its local level in
+// channel's units at start, the blob's plain centroid, and window_sigma_px
+// the window's Gaussian sigma. Where the context has a background map, each
+// pixel's level is background plus the map's rise from start to it. The window
 // moves by twice its weighted mean offset until it settles, weighing every
 // pixel within 3 sigma that is the blob's own or in no component (other
 // blobs' pixels are another light's), negative ones too: at its fixed point
@@ -31,9 +30,8 @@ struct WindowedCentroidResult {
 // the pixel grid, which the thresholded centroid's edge does. Its sigma is
 // the fixed point's linearised noise (each pixel's: the frame's pixel
 // noise and its shot noise), floored at the context's floor.
-WindowedCentroidResult WindowedCentroid(const cv::Mat& channel, const cv::Mat& labels,
-                                        const cv::Point& crop_origin, int k,
-                                        double background, double window_sigma_px,
+WindowedCentroidResult WindowedCentroid(const BandCrop& crop, int k, double background,
+                                        double window_sigma_px,
                                         const Eigen::Vector2d& start,
                                         const PhotometryContext& x);
 

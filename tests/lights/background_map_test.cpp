@@ -141,6 +141,10 @@ TEST(WindowedCentroid, AFaintLightOnTheWatersSlopeIsNotDrawnUpIt) {
   for (int r = 0; r < crop.height; ++r)
     for (int c = 0; c < crop.width; ++c)
       if (foreground.at<std::uint8_t>(r + crop.y, c + crop.x)) labels.at<int>(r, c) = 1;
+  BandCrop band;
+  band.rect = crop;
+  band.channel = channel(crop);
+  band.labels = &labels;
   double with_u = 0.0, with_v = 0.0, level_u = 0.0, level_v = 0.0;
   const int draws = 1000;
   for (int i = 0; i < draws; ++i) {
@@ -150,10 +154,10 @@ TEST(WindowedCentroid, AFaintLightOnTheWatersSlopeIsNotDrawnUpIt) {
     const Eigen::Vector2d start(truth.x - crop.x + 0.2, truth.y - crop.y - 0.2);
     x.background_map = &map;
     const WindowedCentroidResult with =
-        WindowedCentroid(channel(crop), labels, crop.tl(), 1, background, 1.8, start, x);
+        WindowedCentroid(band, 1, background, 1.8, start, x);
     x.background_map = nullptr;
     const WindowedCentroidResult level =
-        WindowedCentroid(channel(crop), labels, crop.tl(), 1, background, 1.8, start, x);
+        WindowedCentroid(band, 1, background, 1.8, start, x);
     ASSERT_TRUE(with.ok && level.ok);
     with_u += with.centre_px.x() + crop.x - truth.x;
     with_v += with.centre_px.y() + crop.y - truth.y;
