@@ -11,6 +11,12 @@
 namespace dockbench::lights::internal {
 namespace {
 
+// How far the window may settle from its start before it reaches the
+// crop's edge, and the narrowest window worth settling (the caller's
+// narrowest is 0.7 px).
+constexpr double kSettleSlackPx = 0.25;
+constexpr double kNarrowestWindowPx = 0.5;
+
 template <typename Pixel>
 WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
                                 double sigma, const Eigen::Vector2d& start,
@@ -28,6 +34,16 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   auto level = [&](int r, int c) {
     return map ? background + map->At(c + origin.x, r + origin.y) - at_start : background;
   };
+  // The window must lie inside the crop (the band's rows and a margin, cut
+  // by the frame): a window the crop's edge cuts is not symmetric about its
+  // centre, and what the level leaves over (a halo's ring, the light's own
+  // wings) then pulls it from the cut side.
+  auto room = [&](const Eigen::Vector2d& p) {
+    return std::min(
+        {p.x(), p.y(), channel.cols - 1.0 - p.x(), channel.rows - 1.0 - p.y()});
+  };
+  sigma = std::min(sigma, (room(start) - 1.0 - kSettleSlackPx) / 3.0);
+  if (!(sigma >= kNarrowestWindowPx)) return out;
   const SettledWindow settled =
       SettleWindow(channel.rows, channel.cols, sigma, start, [&](int r, int c) {
         return own(labels.ptr<int>(r)[c]) ? channel.ptr<Pixel>(r)[c] - level(r, c) : 0.0;
@@ -35,6 +51,7 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   if (!settled.flux) return out;
   const Eigen::Vector2d centre = settled.centre_px;
   if (!((centre - start).norm() <= sigma)) return out;
+  if (!(room(centre) >= 3.0 * sigma + 1.0)) return out;
   // At the fixed point F(c) = sum g w (x - c) = 0 a pixel's noise dI moves
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
   const GaussianWindow g(channel.rows, channel.cols, centre, sigma);

@@ -20,7 +20,8 @@ struct WindowedCentroidResult {
 // crop: a band's crop (BandCrop), its channel weighed, its labels telling
 // the blob's pixels; k the blob's label, background its local level in
 // channel's units at start, the blob's plain centroid, and window_sigma_px
-// the window's Gaussian sigma. Where the context has a background map, each
+// the window's Gaussian sigma, narrowed where its reach (3 sigma and a
+// pixel) would pass the crop's edge. Where the context has a background map, each
 // pixel's level is background plus the map's rise from start to it. The window
 // moves by twice its weighted mean offset until it settles, weighing every
 // pixel within 3 sigma that is the blob's own or in no component (other

@@ -1,5 +1,6 @@
 // The water's level over the frame (lights/src/background_map.h) and the
-// windowed centroid that subtracts its slope (windowed_centroid.h).
+// windowed centroid that subtracts its slope (windowed_centroid.h) and lies
+// inside its crop.
 #include "background_map.h"
 
 #include <gtest/gtest.h>
@@ -175,6 +176,55 @@ TEST(WindowedCentroid, AFaintLightOnTheWatersSlopeIsNotDrawnUpIt) {
   EXPECT_GT(level_u, 0.01);
   EXPECT_LT(level_v, -0.01);
   EXPECT_LT(std::hypot(with_u, with_v), 0.25 * std::hypot(level_u, level_v));
+}
+
+// A near light whose window the crop would cut (the band's rows and their
+// six-pixel margin), measured with the ring's level, which its halo lifts
+// above the water: the window shrinks to lie inside the crop, so what the
+// level leaves over pulls it from neither side.
+TEST(WindowedCentroid, AWindowTheCropWouldCutShrinksToLieInside) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.1);
+  const cv::Point2d truth(40.4, 30.3);
+  // Ten rows below the light, thirty above and to each side.
+  const cv::Rect crop(0, 0, 81, 41);
+  cv::Mat channel(crop.size(), CV_8U), labels(crop.size(), CV_32S, cv::Scalar(0));
+  auto light = [&](int r, int c) {
+    return Spot(c, r, truth, 120.0, 3.5) + Spot(c, r, truth, 30.0, 8.0);
+  };
+  for (int r = 0; r < crop.height; ++r)
+    for (int c = 0; c < crop.width; ++c)
+      if (light(r, c) > 20.0) labels.at<int>(r, c) = 1;
+  PhotometryContext x;
+  x.pixel_noise = 1.1;
+  x.sigma_n = 1.1;
+  BandCrop band;
+  band.rect = crop;
+  band.channel = channel;
+  band.labels = &labels;
+  constexpr double kWater = 40.0;
+  // The ring's median, a few pixels outside the blob: on the halo.
+  const double ring_level = kWater + light(static_cast<int>(truth.y), 52);
+  double bias_u = 0.0, bias_v = 0.0;
+  const int draws = 300;
+  for (int i = 0; i < draws; ++i) {
+    for (int r = 0; r < crop.height; ++r)
+      for (int c = 0; c < crop.width; ++c)
+        channel.at<std::uint8_t>(r, c) =
+            cv::saturate_cast<std::uint8_t>(kWater + light(r, c) + noise(rng));
+    const WindowedCentroidResult w = WindowedCentroid(
+        band, 1, ring_level, 6.0, Eigen::Vector2d(truth.x + 0.1, truth.y - 0.1), x);
+    ASSERT_TRUE(w.ok);
+    bias_u += w.centre_px.x() - truth.x;
+    bias_v += w.centre_px.y() - truth.y;
+  }
+  bias_u /= draws, bias_v /= draws;
+  std::printf("windowed centre by the crop's edge: bias %+.4f, %+.4f px\n", bias_u,
+              bias_v);
+  // Measured +0.0000, -0.0002 px; a window the crop cuts (3 sigma and a
+  // pixel reach 19 px, the crop's edge 10.7) -0.0006, +0.0741.
+  EXPECT_LT(std::abs(bias_u), 0.005);
+  EXPECT_LT(std::abs(bias_v), 0.005);
 }
 
 }  // namespace
