@@ -39,7 +39,14 @@ struct PhotometryContext {
   // Keyed: LightDetection::excess_noise, the excess centroid's (0: the
   // frame's spread in each of its two channels).
   double excess_noise = 0.0;
-  double shot_noise = 0.0;       // sigma at full scale, a fraction of it
+  double shot_noise = 0.0;  // sigma at full scale, a fraction of it
+  // Each plane's weight in the channel of a colour frame (a weighted or gray
+  // channel); zero where the channel is one plane, or their maximum.
+  Eigen::Vector3d plane_weights_bgr = Eigen::Vector3d::Zero();
+  // Their weighted sum's pixel noise (each plane's pixel noise at its
+  // weight's square), which the windowed centroid weighs instead of the
+  // rounded channel; 0: it weighs the channel.
+  double plane_pixel_noise = 0.0;
   double min_peak_excess = 0.0;  // keyed: a fraction of full scale
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;
@@ -65,6 +72,9 @@ struct Photometry {
 
 // A pixel's shot-noise variance at value, beyond the frame's sigma_n.
 double ShotVariance(const PhotometryContext& x, double value);
+// The planes' weights of a channel selection on a colour frame (zero for one
+// plane or their maximum; gray as OpenCV's BGR2GRAY).
+Eigen::Vector3d PlaneWeights(const ChannelSelection& selection);
 
 // The plane (B 0, G 1, R 2) of a colour key's light colour; -1 for another name.
 int ColourIndex(const std::string& colour);

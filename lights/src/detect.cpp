@@ -514,6 +514,17 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.shot_noise = o.shot_noise;
+  if (d.colour && !d.colour_keyed) {
+    photometry.plane_weights_bgr = internal::PlaneWeights(o.channel);
+    double variance = 0.0;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double w = photometry.plane_weights_bgr[ch];
+      if (w == 0.0) continue;
+      const double noise = EstimatePixelNoise(all_planes[ch]);
+      variance += w * w * noise * noise;
+    }
+    photometry.plane_pixel_noise = std::sqrt(variance);
+  }
   photometry.centre_on_core = false;  // on the accepted blobs only (ScanBand)
   photometry.max_elongation = o.max_elongation;
   photometry.live = live;

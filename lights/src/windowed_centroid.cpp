@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "background_map.h"
@@ -44,35 +45,70 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   };
   sigma = std::min(sigma, (room(start) - 1.0 - kSettleSlackPx) / 3.0);
   if (!(sigma >= kNarrowestWindowPx)) return out;
+  // A colour frame's weighted channel is rounded twice to the planes' depth
+  // (two addWeighted passes), which adds 0.14-0.26 count^2 to an 8-bit
+  // pixel's noise, more where the planes' levels make the roundings
+  // disagree (docs/lights.md, "The channel's rounding"): the window weighs
+  // the planes' weighted sum itself.
+  const bool exact = !crop.planes.empty() && x.plane_pixel_noise > 0.0;
+  const Eigen::Vector3d& wp = x.plane_weights_bgr;
+  // Each pixel's value over its level once, over all the window can reach
+  // (it settles within sigma of start): NaN where another blob is.
+  const double reach = 4.0 * sigma + 2.0;
+  const cv::Rect patch =
+      cv::Rect(cv::Point(static_cast<int>(std::floor(start.x() - reach)),
+                         static_cast<int>(std::floor(start.y() - reach))),
+               cv::Point(static_cast<int>(std::ceil(start.x() + reach)) + 1,
+                         static_cast<int>(std::ceil(start.y() + reach)) + 1)) &
+      cv::Rect(0, 0, channel.cols, channel.rows);
+  cv::Mat above(patch.size(), CV_64F);
+  for (int r = 0; r < patch.height; ++r) {
+    const int rr = r + patch.y;
+    const int* label = labels.ptr<int>(rr);
+    const Pixel* value = channel.ptr<Pixel>(rr);
+    const Pixel* b = exact ? crop.planes[0].ptr<Pixel>(rr) : nullptr;
+    const Pixel* gr = exact ? crop.planes[1].ptr<Pixel>(rr) : nullptr;
+    const Pixel* rd = exact ? crop.planes[2].ptr<Pixel>(rr) : nullptr;
+    double* out_row = above.ptr<double>(r);
+    for (int c = 0; c < patch.width; ++c) {
+      const int cc = c + patch.x;
+      const double v =
+          exact ? wp[0] * b[cc] + wp[1] * gr[cc] + wp[2] * rd[cc] : value[cc];
+      out_row[c] =
+          own(label[cc]) ? v - level(rr, cc) : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  const Eigen::Vector2d corner(patch.x, patch.y);
   const SettledWindow settled =
-      SettleWindow(channel.rows, channel.cols, sigma, start, [&](int r, int c) {
-        return own(labels.ptr<int>(r)[c]) ? channel.ptr<Pixel>(r)[c] - level(r, c) : 0.0;
+      SettleWindow(patch.height, patch.width, sigma, start - corner, [&](int r, int c) {
+        const double a = above.ptr<double>(r)[c];
+        return std::isnan(a) ? 0.0 : a;
       });
   if (!settled.flux) return out;
-  const Eigen::Vector2d centre = settled.centre_px;
+  const Eigen::Vector2d centre = settled.centre_px + corner;
   if (!((centre - start).norm() <= sigma)) return out;
   if (!(room(centre) >= 3.0 * sigma + 1.0)) return out;
   // At the fixed point F(c) = sum g w (x - c) = 0 a pixel's noise dI moves
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
-  const GaussianWindow g(channel.rows, channel.cols, centre, sigma);
+  const GaussianWindow g(patch.height, patch.width, centre - corner, sigma);
   const double inverse_s2 = 1.0 / (sigma * sigma);
   // A frame without two neighbouring unclipped pixels has no pixel noise:
   // its spread then.
-  const double noise_n = x.pixel_noise > 0.0 ? x.pixel_noise : x.sigma_n;
+  const double noise_n = exact                 ? x.plane_pixel_noise
+                         : x.pixel_noise > 0.0 ? x.pixel_noise
+                                               : x.sigma_n;
   double noise_u = 0.0, noise_v = 0.0, slope_u = 0.0, slope_v = 0.0;
   for (int r = g.r0; r <= g.r1; ++r) {
-    const int* label = labels.ptr<int>(r);
-    const Pixel* value = channel.ptr<Pixel>(r);
-    const double gv = g.along_v[r - g.r0], dv = r - centre.y();
+    const double* row = above.ptr<double>(r);
+    const double gv = g.along_v[r - g.r0], dv = r + corner.y() - centre.y();
     for (int c = g.c0; c <= g.c1; ++c) {
-      if (!own(label[c])) continue;
-      const double window = gv * g.along_u[c - g.c0], du = c - centre.x();
-      const double above = value[c] - level(r, c);
-      const double w = window * above;
+      if (std::isnan(row[c])) continue;
+      const double window = gv * g.along_u[c - g.c0], du = c + corner.x() - centre.x();
+      const double w = window * row[c];
       // The pixel noise, measured on the water, has the water's shot noise:
       // only the light's signal above it adds more (counted twice, coastal
       // renders' far lights were stated at 1.14 times their error).
-      const double var = noise_n * noise_n + ShotVariance(x, above);
+      const double var = noise_n * noise_n + ShotVariance(x, row[c]);
       noise_u += window * window * du * du * var;
       noise_v += window * window * dv * dv * var;
       slope_u += w * (1.0 - du * du * inverse_s2);

@@ -1,6 +1,7 @@
 // A light's centre free of its threshold's edge (private to the detector):
 // the Gaussian-windowed centroid of SExtractor's windowed positions over
-// every pixel around the blob, background subtracted. docs/lights.md, "A
+// every pixel around the blob, background subtracted (on a colour frame,
+// of the planes' weighted sum rather than the rounded channel). docs/lights.md, "A
 // threshold's edge".
 #pragma once
 

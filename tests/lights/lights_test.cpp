@@ -266,10 +266,14 @@ TEST(Detect, AnUnkeyedLightsCentreHasNoBiasOfItsThresholdsEdge) {
         "bias %.4f, stated %.4f\n",
         water, error, errors.Noise(), bias, stated);
     // With the thresholded centroid: bias 0.0128 px in clear water (noise
-    // 0.0113), 0.0321 in coastal (0.0448); windowed 0.0042 and 0.0046.
+    // 0.0113), 0.0321 in coastal (0.0448); windowed 0.0042 and 0.0046. The
+    // window over the planes' weighted sum, not the rounded channel: error
+    // 0.0074 -> 0.0068 px clear (noise 0.0062 -> 0.0056), 0.0235 -> 0.0213
+    // coastal (0.0231 -> 0.0203), bias 0.0039 and 0.0063.
     EXPECT_LT(bias, 0.007) << water;
-    // Stated over error 0.95 clear, 1.04 coastal; 1.14 in coastal water
-    // while the water's shot noise was counted twice.
+    // Stated over error 0.97 clear, 1.02 coastal (0.95 and 1.03 over the
+    // rounded channel); 1.14 in coastal water while the water's shot noise
+    // was counted twice.
     EXPECT_GT(stated / error, 0.85) << water;
     EXPECT_LT(stated / error, 1.1) << water;
   }
