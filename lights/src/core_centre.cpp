@@ -171,6 +171,12 @@ CoreCentreResult CoreCentre(const cv::Mat& channel, const cv::Mat& labels, int k
   cv::distanceTransform(part, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double inscribed = 0.0;
   cv::minMaxLoc(distance, nullptr, &inscribed);
+  // The transform measures to the nearest zero pixel; a part that fills its
+  // whole window (a core filling a frame of a few pixels) has none, and its
+  // distances are the transform's infinity (a window sized from them asked
+  // for petabytes: fuzz_detector). Its window's edges bound it instead.
+  if (cv::countNonZero(part) == static_cast<int>(part.total()))
+    inscribed = 0.5 * std::min(part.cols, part.rows);
   // Bright pixels outside the candidates (outside the hull, or another
   // blob's) touching the part: the core merges with a structure.
   cv::Mat grown, eroded;
