@@ -12,8 +12,10 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include "blob_photometry.h"
+#include "dockbench/lights/threshold.h"
 #include "windowed_centroid.h"
 
 namespace dockbench::lights::internal {
@@ -225,6 +227,81 @@ TEST(WindowedCentroid, AWindowTheCropWouldCutShrinksToLieInside) {
   // pixel reach 19 px, the crop's edge 10.7) -0.0006, +0.0741.
   EXPECT_LT(std::abs(bias_u), 0.005);
   EXPECT_LT(std::abs(bias_v), 0.005);
+}
+
+// A colour frame's channel is two addWeighted passes, each rounded to 8
+// bits; a faint blue light on dim water, over many noise draws: the window
+// over the planes' own weighted sum scatters less than over the rounded
+// channel, and its stated sigma is that scatter.
+TEST(WindowedCentroid, AColourLightIsWeighedInItsPlanesNotTheRoundedChannel) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1.05);
+  const cv::Point2d truth(30.3, 20.6);
+  const cv::Rect crop(0, 0, 61, 41);
+  // The renders' blue LED at 10 m in coastal water: B and G about 30 counts
+  // over water of 9 (B, G) and 4 (R).
+  const Eigen::Vector3d water(9.0, 9.0, 4.0), light(30.0, 32.0, 1.0);
+  const Eigen::Vector3d weights(0.5, 0.4, 0.1);
+  std::vector<cv::Mat> planes(3);
+  for (auto& p : planes) p.create(crop.size(), CV_8U);
+  cv::Mat channel, labels(crop.size(), CV_32S, cv::Scalar(0));
+  for (int r = 0; r < crop.height; ++r)
+    for (int c = 0; c < crop.width; ++c)
+      if (Spot(c, r, truth, 1.0, 1.2) > 0.2) labels.at<int>(r, c) = 1;
+  PhotometryContext x;
+  x.colour = true;
+  x.plane_weights_bgr = weights;
+  BandCrop band;
+  band.rect = crop;
+  band.labels = &labels;
+  band.planes = planes;
+  std::vector<Eigen::Vector2d> exact, rounded;
+  double stated2 = 0.0;
+  const int draws = 1500;
+  for (int i = 0; i < draws; ++i) {
+    for (int ch = 0; ch < 3; ++ch)
+      for (int r = 0; r < crop.height; ++r)
+        for (int c = 0; c < crop.width; ++c)
+          planes[ch].at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(
+              water[ch] + light[ch] * Spot(c, r, truth, 1.0, 1.2) + noise(rng));
+    // As SelectChannel makes it.
+    cv::addWeighted(planes[0], weights[0], planes[1], weights[1], 0.0, channel);
+    cv::addWeighted(channel, 1.0, planes[2], weights[2], 0.0, channel);
+    band.channel = channel;
+    x.pixel_noise = EstimatePixelNoise(channel);
+    const double level = weights.dot(water);
+    const Eigen::Vector2d start(truth.x + 0.1, truth.y - 0.1);
+    // As the detector reads it: each plane's pixel noise at its weight.
+    double plane_variance = 0.0;
+    for (int ch = 0; ch < 3; ++ch)
+      plane_variance += std::pow(weights[ch] * EstimatePixelNoise(planes[ch]), 2);
+    x.plane_pixel_noise = std::sqrt(plane_variance);
+    const WindowedCentroidResult e = WindowedCentroid(band, 1, level, 1.5, start, x);
+    x.plane_pixel_noise = 0.0;  // the channel's
+    const WindowedCentroidResult c = WindowedCentroid(band, 1, level, 1.5, start, x);
+    ASSERT_TRUE(e.ok && c.ok);
+    exact.push_back(e.centre_px);
+    rounded.push_back(c.centre_px);
+    stated2 += e.sigma_px * e.sigma_px;
+  }
+  auto scatter = [](const std::vector<Eigen::Vector2d>& v) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : v) mean += p / v.size();
+    double s2 = 0.0;
+    for (const auto& p : v) s2 += (p - mean).squaredNorm() / (2.0 * (v.size() - 1));
+    return std::sqrt(s2);
+  };
+  const double exact_scatter = scatter(exact), rounded_scatter = scatter(rounded);
+  const double stated = std::sqrt(stated2 / draws);
+  std::printf(
+      "colour light's windowed centre scatter: planes' sum %.4f px (stated %.4f), "
+      "rounded channel %.4f px\n",
+      exact_scatter, stated, rounded_scatter);
+  // Measured: the planes' sum 0.0213 px, stated 0.0213; the rounded
+  // channel 0.0261.
+  EXPECT_LT(exact_scatter, 0.95 * rounded_scatter);
+  EXPECT_GT(stated / exact_scatter, 0.9);
+  EXPECT_LT(stated / exact_scatter, 1.1);
 }
 
 }  // namespace
