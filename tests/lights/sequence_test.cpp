@@ -91,7 +91,7 @@ void ExpectConsistent(const Totals& t) {
   // above (the centroid sigma is a model, not the truth) and 4 below: the
   // centres' sigmas here are the default 0.02 px floor, about 1.6 times their
   // error on these renders (0.012 px a axis on the reflection's approach), so
-  // the mean sits near 3 x 0.37 = 1.1 (measured 0.92-1.01).
+  // the mean sits near 3 x 0.37 = 1.1 (measured 0.88-1.73).
   const double nees = t.nees_sum / t.nees_n;
   EXPECT_GT(nees, 0.75) << "covariance too pessimistic";
   EXPECT_LT(nees, 9.0) << "covariance too optimistic";
