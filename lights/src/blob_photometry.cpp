@@ -163,18 +163,6 @@ double ShotVariance(const PhotometryContext& x, double value) {
   return s * s * std::max(0.0, value) / x.full_scale;
 }
 
-Eigen::Vector3d PlaneWeights(const ChannelSelection& selection) {
-  switch (selection.mode) {
-    case ChannelMode::kGray:
-      return Eigen::Vector3d(0.114, 0.587, 0.299);
-    case ChannelMode::kAuto:
-    case ChannelMode::kWeights:
-      return selection.weights_bgr / selection.weights_bgr.sum();
-    default:
-      return Eigen::Vector3d::Zero();
-  }
-}
-
 namespace {
 
 // The noise term's sums over a centroid's weighing pixels: their squared

@@ -72,9 +72,6 @@ struct Photometry {
 
 // A pixel's shot-noise variance at value, beyond the frame's sigma_n.
 double ShotVariance(const PhotometryContext& x, double value);
-// The planes' weights of a channel selection on a colour frame (zero for one
-// plane or their maximum; gray as OpenCV's BGR2GRAY).
-Eigen::Vector3d PlaneWeights(const ChannelSelection& selection);
 
 // The plane (B 0, G 1, R 2) of a colour key's light colour; -1 for another name.
 int ColourIndex(const std::string& colour);

@@ -515,7 +515,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   photometry.shot_noise = o.shot_noise;
   if (d.colour && !d.colour_keyed) {
-    photometry.plane_weights_bgr = internal::PlaneWeights(o.channel);
+    photometry.plane_weights_bgr = PlaneWeights(o.channel);
     double variance = 0.0;
     for (int ch = 0; ch < 3; ++ch) {
       const double w = photometry.plane_weights_bgr[ch];

@@ -40,6 +40,22 @@ bool ChannelSelection::Validate(std::string* error) const {
   return true;
 }
 
+Eigen::Vector3d PlaneWeights(const ChannelSelection& selection) {
+  switch (selection.mode) {
+    case ChannelMode::kGray:
+      return Eigen::Vector3d(0.114, 0.587, 0.299);
+    case ChannelMode::kAuto:
+    case ChannelMode::kWeights:
+      return selection.weights_bgr / selection.weights_bgr.sum();
+    case ChannelMode::kBlue:
+    case ChannelMode::kGreen:
+    case ChannelMode::kRed:
+    case ChannelMode::kMax:
+      break;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
                       const std::vector<cv::Mat>* bgr_planes) {
   if (image.channels() == 1) return image;
@@ -63,8 +79,9 @@ cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& s,
     out = cv::max(cv::max(planes[0], planes[1]), planes[2]);
   } else {
     // Two addWeighted passes on the planes: 4x faster than cv::transform,
-    // which works in float per pixel.
-    const Eigen::Vector3d w = s.weights_bgr / s.weights_bgr.sum();
+    // which works in float per pixel. Each rounds; the windowed centroid
+    // weighs the planes' own sum (windowed_centroid.cpp).
+    const Eigen::Vector3d w = PlaneWeights(s);
     cv::addWeighted(planes[0], w[0], planes[1], w[1], 0.0, out);
     cv::addWeighted(out, 1.0, planes[2], w[2], 0.0, out);
   }

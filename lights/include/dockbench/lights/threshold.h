@@ -32,6 +32,9 @@ struct ChannelSelection {
 // has it (the detector needs the planes too; splitting twice is waste).
 cv::Mat SelectChannel(const cv::Mat& image, const ChannelSelection& selection,
                       const std::vector<cv::Mat>* bgr_planes = nullptr);
+// The weight of each of a colour frame's B, G, R planes in that channel:
+// zero where it is one plane or their maximum; gray as OpenCV's BGR2GRAY.
+Eigen::Vector3d PlaneWeights(const ChannelSelection& selection);
 
 struct ThresholdOptions {
   int window_px =
