@@ -103,9 +103,10 @@ void AddRenderFlags(CLI::App* cmd, RenderArgs* a) {
       "pure colour)");
   cmd->add_option("--bit-depth", a->bit_depth, "8 or 16");
   cmd->add_option("--supersample", a->supersample,
-                  "Samples per pixel and axis at a light's disc edge (1-16, default 4): "
-                  "the edge's coverage takes that many squared levels, an error a real "
-                  "sensor, which integrates, does not make (docs/lights.md)");
+                  "Samples per pixel and axis where a light's disc varies (1-16, default "
+                  "4): each pixel integrates the disc through the optics' PSF, smooth "
+                  "enough that 4 are exact to 1e-4 (docs/lights.md, \"The renderer's "
+                  "blur\")");
   cmd->add_flag("--gray", a->gray, "One gray channel instead of BGR");
   cmd->add_option("--blur", a->blur, "Gaussian blur sigma (px)");
   cmd->add_option("--hsv", a->hsv, "HSV saturation/value scale (0.5-1)");

@@ -4,6 +4,7 @@
 # pipeline (lights/) and the calibration (calib/) do not link it.
 add_library(dockbench_render
   src/deform.cpp
+  src/blurred_disc.cpp
   src/render.cpp
   src/target.cpp
   src/trajectory.cpp

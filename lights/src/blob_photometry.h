@@ -33,9 +33,11 @@ struct PhotometryContext {
   // terms take for each pixel's noise: it is the frame's MAD their sigmas
   // were measured against (docs/lights.md, "A bright light's noise").
   double sigma_n = 0.0;
-  // A pixel's own noise (EstimatePixelNoise, threshold.h): the windowed
-  // centroid's, whose window weighs mostly water.
+  // A pixel's own noise (MeasurePixelNoise, threshold.h): the windowed
+  // centroid's, whose window weighs mostly water, and the mean level it was
+  // measured on (its shot noise is that level's).
   double pixel_noise = 0.0;
+  double pixel_noise_level = 0.0;
   // Keyed: LightDetection::excess_noise, the excess centroid's (0: the
   // frame's spread in each of its two channels).
   double excess_noise = 0.0;
@@ -43,10 +45,11 @@ struct PhotometryContext {
   // Each plane's weight in the channel of a colour frame (a weighted or gray
   // channel); zero where the channel is one plane, or their maximum.
   Eigen::Vector3d plane_weights_bgr = Eigen::Vector3d::Zero();
-  // Their weighted sum's pixel noise (each plane's pixel noise at its
-  // weight's square), which the windowed centroid weighs instead of the
-  // rounded channel; 0: it weighs the channel.
-  double plane_pixel_noise = 0.0;
+  // Each plane's pixel noise and the level it was measured on, for the
+  // windowed centroid, which weighs the planes' weighted sum instead of the
+  // rounded channel; zero: it weighs the channel.
+  Eigen::Vector3d plane_noise_bgr = Eigen::Vector3d::Zero();
+  Eigen::Vector3d plane_noise_level_bgr = Eigen::Vector3d::Zero();
   double min_peak_excess = 0.0;  // keyed: a fraction of full scale
   double centroid_sigma_floor_px = 0.0;
   double max_elongation = 0.0;

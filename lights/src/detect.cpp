@@ -499,7 +499,9 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   // Only an unkeyed blob's windowed centroid weighs by it and reads the map.
   internal::BackgroundMap background_map;
   if (!d.colour_keyed) {
-    photometry.pixel_noise = EstimatePixelNoise(channel);
+    const PixelNoiseEstimate noise = MeasurePixelNoise(channel);
+    photometry.pixel_noise = noise.sigma;
+    photometry.pixel_noise_level = noise.level;
     background_map =
         internal::BackgroundMap(channel, ws->integral, ws->mask, photometry.pixel_noise);
     if (!background_map.empty()) photometry.background_map = &background_map;
@@ -516,14 +518,12 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
   photometry.shot_noise = o.shot_noise;
   if (d.colour && !d.colour_keyed) {
     photometry.plane_weights_bgr = PlaneWeights(o.channel);
-    double variance = 0.0;
     for (int ch = 0; ch < 3; ++ch) {
-      const double w = photometry.plane_weights_bgr[ch];
-      if (w == 0.0) continue;
-      const double noise = EstimatePixelNoise(all_planes[ch]);
-      variance += w * w * noise * noise;
+      if (photometry.plane_weights_bgr[ch] == 0.0) continue;
+      const PixelNoiseEstimate noise = MeasurePixelNoise(all_planes[ch]);
+      photometry.plane_noise_bgr[ch] = noise.sigma;
+      photometry.plane_noise_level_bgr[ch] = noise.level;
     }
-    photometry.plane_pixel_noise = std::sqrt(variance);
   }
   photometry.centre_on_core = false;  // on the accepted blobs only (ScanBand)
   photometry.max_elongation = o.max_elongation;

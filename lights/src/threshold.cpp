@@ -156,10 +156,11 @@ void TileStats(const cv::Mat& tile, int step, std::vector<float>* samples, doubl
 
 // The absolute differences of every step-th pixel and its right-hand
 // neighbour, counted by whole value into *counts (the last bin holds the
-// larger ones), pairs with a clipped pixel left out; returns their number.
+// larger ones), and each pair's sum into the same bin of *sums, pairs with a
+// clipped pixel left out; returns their number.
 template <typename Pixel>
 int CountDifferences(const cv::Mat& channel, int step, Pixel clipped,
-                     std::vector<int>* counts) {
+                     std::vector<int>* counts, std::vector<double>* sums) {
   const int top = static_cast<int>(counts->size()) - 1;
   int n = 0;
   for (int r = step / 2; r < channel.rows; r += step) {
@@ -167,7 +168,9 @@ int CountDifferences(const cv::Mat& channel, int step, Pixel clipped,
     for (int c = step / 2; c + 1 < channel.cols; c += step) {
       const Pixel a = row[c], b = row[c + 1];
       if (a == 0 || b == 0 || a == clipped || b == clipped) continue;
-      ++(*counts)[std::min(top, std::abs(static_cast<int>(a) - static_cast<int>(b)))];
+      const int k = std::min(top, std::abs(static_cast<int>(a) - static_cast<int>(b)));
+      ++(*counts)[k];
+      (*sums)[k] += static_cast<double>(a) + b;
       ++n;
     }
   }
@@ -184,16 +187,19 @@ double CutGaussianVarianceShare(double z) {
   return 1.0 - 2.0 * z * density / std::erf(z / std::sqrt(2.0));
 }
 
-// EstimatePixelNoise: a robust start from the whole differences' median
+// MeasurePixelNoise: a robust start from the whole differences' median
 // (each count k spread evenly over [k - 0.5, k + 0.5), 0 over [0, 0.5)),
 // then, twice over, the RMS of the differences within 3.5 of the last
-// sigma, the cut's edge at K + 0.5 for whole counts up to K.
-double PixelNoise(const cv::Mat& channel, int step) {
+// sigma, the cut's edge at K + 0.5 for whole counts up to K; the level is
+// the mean of the pairs inside the last cut.
+PixelNoiseEstimate PixelNoise(const cv::Mat& channel, int step) {
   const bool eight = channel.depth() == CV_8U;
   std::vector<int> counts(eight ? 256 : 4096, 0);
-  const int n = eight ? CountDifferences<std::uint8_t>(channel, step, 255, &counts)
-                      : CountDifferences<std::uint16_t>(channel, step, 65535, &counts);
-  if (n == 0) return 0.0;
+  std::vector<double> sums(counts.size(), 0.0);
+  const int n =
+      eight ? CountDifferences<std::uint8_t>(channel, step, 255, &counts, &sums)
+            : CountDifferences<std::uint16_t>(channel, step, 65535, &counts, &sums);
+  if (n == 0) return {};
   const double half = 0.5 * n;
   double below = 0.0, median = counts.size() - 1.0;
   for (std::size_t k = 0; k < counts.size(); ++k) {
@@ -206,19 +212,21 @@ double PixelNoise(const cv::Mat& channel, int step) {
   }
   // The last bin holds every larger difference: never inside the cut.
   const int top = static_cast<int>(counts.size()) - 2;
-  double sigma_d = 1.4826 * median;
+  double sigma_d = 1.4826 * median, level = 0.0;
   for (int pass = 0; pass < 2; ++pass) {
     const int cut = std::clamp(static_cast<int>(std::floor(3.5 * sigma_d + 0.5)), 1, top);
-    double sum = 0.0, inside = 0.0;
+    double sum = 0.0, inside = 0.0, pairs_sum = 0.0;
     for (int k = 0; k <= cut; ++k) {
       sum += static_cast<double>(counts[k]) * k * k;
       inside += counts[k];
+      pairs_sum += sums[k];
     }
     const double variance = sum / inside;
-    if (!(variance > 0.0)) return 0.0;
+    if (!(variance > 0.0)) return {};
     sigma_d = std::sqrt(variance / CutGaussianVarianceShare((cut + 0.5) / sigma_d));
+    level = pairs_sum / (2.0 * inside);
   }
-  return sigma_d / std::sqrt(2.0);
+  return {sigma_d / std::sqrt(2.0), level};
 }
 
 }  // namespace
@@ -233,8 +241,13 @@ BackgroundStats EstimateBackground(const cv::Mat& channel) {
   return stats;
 }
 
+PixelNoiseEstimate MeasurePixelNoise(const cv::Mat& channel) {
+  return channel.empty() ? PixelNoiseEstimate{}
+                         : PixelNoise(channel, SampleStep(channel));
+}
+
 double EstimatePixelNoise(const cv::Mat& channel) {
-  return channel.empty() ? 0.0 : PixelNoise(channel, SampleStep(channel));
+  return MeasurePixelNoise(channel).sigma;
 }
 
 namespace {

@@ -18,6 +18,49 @@ namespace {
 constexpr double kSettleSlackPx = 0.25;
 constexpr double kNarrowestWindowPx = 0.5;
 
+// A pixel's noise: its read noise, the pixel noise less the shot noise of
+// the level it was measured on (its mean over the frame), and its own shot
+// noise. The water by a light is not that level: the coastal renders'
+// lights at 10 m sit on water 1.4-1.6 times the frame's mean, 1.13 times
+// its variance (docs/lights.md, "The water's own shot noise"). The planes'
+// sum has each plane's noise at its weight's square. A clipped pixel is
+// counted at full scale, not as noiseless: at a saturated core's edge
+// pixels flip in and out of the clip with the noise. A frame without two
+// neighbouring unclipped pixels has no pixel noise: its spread then, at its
+// median. The read noise is never below zero: a shot noise the frame's
+// noise cannot hold is then all the noise there is.
+class PixelVariance {
+ public:
+  PixelVariance(const PhotometryContext& x, bool exact) : x_(x) {
+    auto read = [&](double noise, double level) {
+      return std::max(0.0, noise * noise - ShotVariance(x, level));
+    };
+    if (!exact) {
+      planes_ = 1;
+      weight2_[0] = 1.0;
+      read_[0] = x.pixel_noise > 0.0 ? read(x.pixel_noise, x.pixel_noise_level)
+                                     : read(x.sigma_n, x.background_median);
+      return;
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      weight2_[ch] = x.plane_weights_bgr[ch] * x.plane_weights_bgr[ch];
+      read_[ch] = read(x.plane_noise_bgr[ch], x.plane_noise_level_bgr[ch]);
+    }
+  }
+  // values: the channel's pixel, or each plane's.
+  double operator()(const double* values) const {
+    double variance = 0.0;
+    for (int ch = 0; ch < planes_; ++ch)
+      variance += weight2_[ch] * (read_[ch] + ShotVariance(x_, values[ch]));
+    return variance;
+  }
+
+ private:
+  const PhotometryContext& x_;
+  int planes_ = 3;
+  double weight2_[3] = {0.0, 0.0, 0.0}, read_[3] = {0.0, 0.0, 0.0};
+};
+
 template <typename Pixel>
 WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
                                 double sigma, const Eigen::Vector2d& start,
@@ -50,8 +93,9 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // pixel's noise, more where the planes' levels make the roundings
   // disagree (docs/lights.md, "The channel's rounding"): the window weighs
   // the planes' weighted sum itself.
-  const bool exact = !crop.planes.empty() && x.plane_pixel_noise > 0.0;
+  const bool exact = !crop.planes.empty() && x.plane_noise_bgr.maxCoeff() > 0.0;
   const Eigen::Vector3d& wp = x.plane_weights_bgr;
+  const PixelVariance pixel_variance(x, exact);
   // Each pixel's value over its level once, over all the window can reach
   // (it settles within sigma of start): NaN where another blob is.
   const double reach = 4.0 * sigma + 2.0;
@@ -61,7 +105,8 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
                cv::Point(static_cast<int>(std::ceil(start.x() + reach)) + 1,
                          static_cast<int>(std::ceil(start.y() + reach)) + 1)) &
       cv::Rect(0, 0, channel.cols, channel.rows);
-  cv::Mat above(patch.size(), CV_64F);
+  // And its noise's variance.
+  cv::Mat above(patch.size(), CV_64F), variance(patch.size(), CV_64F);
   for (int r = 0; r < patch.height; ++r) {
     const int rr = r + patch.y;
     const int* label = labels.ptr<int>(rr);
@@ -70,12 +115,17 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
     const Pixel* gr = exact ? crop.planes[1].ptr<Pixel>(rr) : nullptr;
     const Pixel* rd = exact ? crop.planes[2].ptr<Pixel>(rr) : nullptr;
     double* out_row = above.ptr<double>(r);
+    double* variance_row = variance.ptr<double>(r);
     for (int c = 0; c < patch.width; ++c) {
       const int cc = c + patch.x;
       const double v =
           exact ? wp[0] * b[cc] + wp[1] * gr[cc] + wp[2] * rd[cc] : value[cc];
       out_row[c] =
           own(label[cc]) ? v - level(rr, cc) : std::numeric_limits<double>::quiet_NaN();
+      const double values[3] = {exact ? static_cast<double>(b[cc]) : v,
+                                exact ? static_cast<double>(gr[cc]) : 0.0,
+                                exact ? static_cast<double>(rd[cc]) : 0.0};
+      variance_row[c] = pixel_variance(values);
     }
   }
   const Eigen::Vector2d corner(patch.x, patch.y);
@@ -92,11 +142,6 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
   const GaussianWindow g(patch.height, patch.width, centre - corner, sigma);
   const double inverse_s2 = 1.0 / (sigma * sigma);
-  // A frame without two neighbouring unclipped pixels has no pixel noise:
-  // its spread then.
-  const double noise_n = exact                 ? x.plane_pixel_noise
-                         : x.pixel_noise > 0.0 ? x.pixel_noise
-                                               : x.sigma_n;
   double noise_u = 0.0, noise_v = 0.0, slope_u = 0.0, slope_v = 0.0;
   for (int r = g.r0; r <= g.r1; ++r) {
     const double* row = above.ptr<double>(r);
@@ -105,10 +150,7 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
       if (std::isnan(row[c])) continue;
       const double window = gv * g.along_u[c - g.c0], du = c + corner.x() - centre.x();
       const double w = window * row[c];
-      // The pixel noise, measured on the water, has the water's shot noise:
-      // only the light's signal above it adds more (counted twice, coastal
-      // renders' far lights were stated at 1.14 times their error).
-      const double var = noise_n * noise_n + ShotVariance(x, row[c]);
+      const double var = variance.ptr<double>(r)[c];
       noise_u += window * window * du * du * var;
       noise_v += window * window * dv * dv * var;
       slope_u += w * (1.0 - du * du * inverse_s2);

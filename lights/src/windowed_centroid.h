@@ -31,7 +31,9 @@ struct WindowedCentroidResult {
 // level cancels, and no pixel enters or leaves the sum as the light moves on
 // the pixel grid, which the thresholded centroid's edge does. Its sigma is
 // the fixed point's linearised noise (each pixel's: the frame's pixel
-// noise and its shot noise), floored at the context's floor.
+// noise less its level's shot noise, and the pixel's own shot noise; a
+// colour frame's planes each at its weight's square), floored at the
+// context's floor.
 WindowedCentroidResult WindowedCentroid(const BandCrop& crop, int k, double background,
                                         double window_sigma_px,
                                         const Eigen::Vector2d& start,

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "blurred_disc.h"
 #include "dockbench/pose/synthetic.h"
 
 namespace dockbench::render {
@@ -18,8 +19,27 @@ struct Emitter {
   double halo_sigma_px;
 };
 
-// Adds a disk (supersampled at its edge) and its halo to a CV_32FC3 layer.
-void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
+// The share of a pixel dx, dy from a disk's centre that the disk of radius
+// r covers, on supersample x supersample points at its edge.
+double DiskCoverage(double dx, double dy, double r, int supersample) {
+  const double d = std::hypot(dx, dy);
+  if (d <= r - 0.75) return 1.0;
+  if (d >= r + 0.75) return 0.0;
+  const double step = 1.0 / supersample;
+  int inside = 0;
+  for (int i = 0; i < supersample; ++i)
+    for (int j = 0; j < supersample; ++j) {
+      const double sx = dx - 0.5 + (j + 0.5) * step, sy = dy - 0.5 + (i + 0.5) * step;
+      inside += (sx * sx + sy * sy <= r * r);
+    }
+  return static_cast<double>(inside) / (supersample * supersample);
+}
+
+// Adds a disk and its halo: the halo to a CV_32FC3 layer the PSF blurs
+// later, the disk to sharp through the PSF and integrated over each pixel
+// (blurred_disc.h); without a PSF, to the layer, supersampled at its edge.
+void DrawEmitter(const Emitter& e, int supersample, double psf_sigma_px, cv::Mat* layer,
+                 cv::Mat* sharp) {
   const double r = std::max(e.radius_px, 0.05);
   const double reach = std::max(r + 1.5, r + 4.0 * e.halo_sigma_px);
   const int c0 = std::max(0, static_cast<int>(std::floor(e.pixel.x() - reach)));
@@ -29,29 +49,19 @@ void DrawEmitter(const Emitter& e, int supersample, cv::Mat* layer) {
   const int r1 =
       std::min(layer->rows - 1, static_cast<int>(std::ceil(e.pixel.y() + reach)));
   if (c0 > c1 || r0 > r1) return;
+  const bool blurred = psf_sigma_px > 0.0;
+  if (blurred)
+    internal::AddBlurredDisc(e.pixel, internal::BlurredDisc(r, psf_sigma_px),
+                             e.surface_bgr, supersample, sharp);
   const double disk_flux = M_PI * r * r;
   const double halo_peak =
       e.halo_flux_fraction * disk_flux / (2.0 * M_PI * e.halo_sigma_px * e.halo_sigma_px);
   const double inv_two_s2 = 1.0 / (2.0 * e.halo_sigma_px * e.halo_sigma_px);
-  const double step = 1.0 / supersample;
   for (int row = r0; row <= r1; ++row) {
     auto* px = layer->ptr<cv::Vec3f>(row);
     for (int col = c0; col <= c1; ++col) {
       const double dx = col - e.pixel.x(), dy = row - e.pixel.y();
-      const double d = std::hypot(dx, dy);
-      double coverage = 0.0;
-      if (d <= r - 0.75) {
-        coverage = 1.0;
-      } else if (d < r + 0.75) {
-        int inside = 0;
-        for (int i = 0; i < supersample; ++i)
-          for (int j = 0; j < supersample; ++j) {
-            const double sx = dx - 0.5 + (j + 0.5) * step,
-                         sy = dy - 0.5 + (i + 0.5) * step;
-            inside += (sx * sx + sy * sy <= r * r);
-          }
-        coverage = static_cast<double>(inside) / (supersample * supersample);
-      }
+      const double coverage = blurred ? 0.0 : DiskCoverage(dx, dy, r, supersample);
       const double w = coverage + halo_peak * std::exp(-(dx * dx + dy * dy) * inv_two_s2);
       if (w <= 0.0) continue;
       for (int ch = 0; ch < 3; ++ch)
@@ -216,6 +226,8 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
   cv::Mat layer(camera.height_px, camera.width_px, CV_32FC3, cv::Scalar::all(0));
+  // The lights' disks, already through the PSF (DrawEmitter).
+  cv::Mat sharp(layer.size(), CV_32FC3, cv::Scalar::all(0));
   const Eigen::Vector3d facing_in_station = -Eigen::Vector3d::UnitZ();
 
   // One light (or its reflection) at a station-frame position and facing.
@@ -266,7 +278,7 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     e.halo_flux_fraction = o.halo_fraction + o.water.halo_gain_per_m * range_m;
     e.halo_sigma_px = o.halo_sigma_factor * std::max(out.radius_px, 1.0) +
                       camera.fx_px * o.water.scatter_mrad_per_m * 1e-3 * range_m;
-    DrawEmitter(e, o.supersample, &layer);
+    DrawEmitter(e, o.supersample, o.psf_sigma_px, &layer, &sharp);
     return out;
   };
 
@@ -303,10 +315,12 @@ RenderedFrame RenderStation(const CameraModel& camera, const Layout& layout,
     e.surface_bgr = lamp.brightness * Eigen::Vector3d(0.7, 0.9, 1.0);  // warm white
     e.halo_flux_fraction = o.halo_fraction;
     e.halo_sigma_px = o.halo_sigma_factor * std::max(lamp.radius_px, 1.0);
-    DrawEmitter(e, o.supersample, &layer);
+    DrawEmitter(e, o.supersample, o.psf_sigma_px, &layer, &sharp);
   }
-  if (o.psf_sigma_px > 0.0)
+  if (o.psf_sigma_px > 0.0) {
     cv::GaussianBlur(layer, layer, cv::Size(0, 0), o.psf_sigma_px);
+    layer += sharp;
+  }
 
   // Background: water lit from above, brighter at the top of the image and
   // towards the centre, tinted by the water.

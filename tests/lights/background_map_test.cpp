@@ -1,6 +1,6 @@
 // The water's level over the frame (lights/src/background_map.h) and the
-// windowed centroid that subtracts its slope (windowed_centroid.h) and lies
-// inside its crop.
+// windowed centroid that subtracts its slope (windowed_centroid.h), lies
+// inside its crop and states each pixel's noise as a sensor makes it.
 #include "background_map.h"
 
 #include <gtest/gtest.h>
@@ -271,13 +271,10 @@ TEST(WindowedCentroid, AColourLightIsWeighedInItsPlanesNotTheRoundedChannel) {
     x.pixel_noise = EstimatePixelNoise(channel);
     const double level = weights.dot(water);
     const Eigen::Vector2d start(truth.x + 0.1, truth.y - 0.1);
-    // As the detector reads it: each plane's pixel noise at its weight.
-    double plane_variance = 0.0;
-    for (int ch = 0; ch < 3; ++ch)
-      plane_variance += std::pow(weights[ch] * EstimatePixelNoise(planes[ch]), 2);
-    x.plane_pixel_noise = std::sqrt(plane_variance);
+    // As the detector reads it: each plane's pixel noise.
+    for (int ch = 0; ch < 3; ++ch) x.plane_noise_bgr[ch] = EstimatePixelNoise(planes[ch]);
     const WindowedCentroidResult e = WindowedCentroid(band, 1, level, 1.5, start, x);
-    x.plane_pixel_noise = 0.0;  // the channel's
+    x.plane_noise_bgr.setZero();  // the channel's
     const WindowedCentroidResult c = WindowedCentroid(band, 1, level, 1.5, start, x);
     ASSERT_TRUE(e.ok && c.ok);
     exact.push_back(e.centre_px);
@@ -302,6 +299,67 @@ TEST(WindowedCentroid, AColourLightIsWeighedInItsPlanesNotTheRoundedChannel) {
   EXPECT_LT(exact_scatter, 0.95 * rounded_scatter);
   EXPECT_GT(stated / exact_scatter, 0.9);
   EXPECT_LT(stated / exact_scatter, 1.1);
+}
+
+// A gray light on water three times as bright as the frame's mean, where
+// its pixel noise was measured (as MeasurePixelNoise reads a frame whose
+// water is mostly dimmer): read noise 1 count, shot noise 0.01 of full
+// scale (0.0255 count^2 per count). The stated sigma is the centre's
+// scatter over many draws only when the water's own shot noise at the
+// light is counted; taking the pixel noise for the water's there (its
+// level the light's water) states it too small.
+TEST(WindowedCentroid, ALightOnBrighterWaterHasThatWatersShotNoise) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const cv::Point2d truth(30.4, 20.7);
+  const cv::Rect crop(0, 0, 61, 41);
+  const double water = 60.0, frame_level = 20.0, peak = 50.0, read2 = 1.0, shot = 0.0255;
+  cv::Mat channel(crop.size(), CV_8U), labels(crop.size(), CV_32S, cv::Scalar(0));
+  for (int r = 0; r < crop.height; ++r)
+    for (int c = 0; c < crop.width; ++c)
+      if (Spot(c, r, truth, 1.0, 1.2) > 0.2) labels.at<int>(r, c) = 1;
+  PhotometryContext x;
+  x.shot_noise = 0.01;
+  x.pixel_noise = std::sqrt(read2 + shot * frame_level + 1.0 / 12.0);
+  BandCrop band;
+  band.rect = crop;
+  band.labels = &labels;
+  std::vector<Eigen::Vector2d> centres;
+  double stated2 = 0.0, level_stated2 = 0.0;
+  const int draws = 1500;
+  for (int i = 0; i < draws; ++i) {
+    for (int r = 0; r < crop.height; ++r)
+      for (int c = 0; c < crop.width; ++c) {
+        const double value = water + peak * Spot(c, r, truth, 1.0, 1.2);
+        channel.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(
+            value + std::sqrt(read2 + shot * value) * unit(rng));
+      }
+    band.channel = channel;
+    const Eigen::Vector2d start(truth.x - 0.1, truth.y + 0.1);
+    x.pixel_noise_level = frame_level;
+    const WindowedCentroidResult w = WindowedCentroid(band, 1, water, 1.8, start, x);
+    x.pixel_noise_level = water;  // the pixel noise taken for the water's here
+    const WindowedCentroidResult as_water =
+        WindowedCentroid(band, 1, water, 1.8, start, x);
+    ASSERT_TRUE(w.ok && as_water.ok);
+    centres.push_back(w.centre_px);
+    stated2 += w.sigma_px * w.sigma_px;
+    level_stated2 += as_water.sigma_px * as_water.sigma_px;
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : centres) mean += p / draws;
+  double s2 = 0.0;
+  for (const auto& p : centres) s2 += (p - mean).squaredNorm() / (2.0 * (draws - 1));
+  const double scatter = std::sqrt(s2), stated = std::sqrt(stated2 / draws),
+               as_water_stated = std::sqrt(level_stated2 / draws);
+  std::printf(
+      "light on bright water: scatter %.4f px, stated %.4f, with the pixel noise taken "
+      "for the water's %.4f\n",
+      scatter, stated, as_water_stated);
+  // Measured: scatter 0.0313 px, stated 0.0319; taken for the water's
+  // 0.0257 (the windowed centroid's model before 2026-12-25).
+  EXPECT_NEAR(stated / scatter, 1.0, 0.07);
+  EXPECT_LT(as_water_stated / scatter, 0.9);
 }
 
 }  // namespace

@@ -120,12 +120,14 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
 
 // Whole lights without structure, as `pose --colour-key auto --shot-noise
 // 0.01 --centroid-sigma-floor 0` detects them (the noise model alone, told
-// the renderer's sensor noise), 16 x 16 edge samples: a centre's error is
-// its noise, measured as the scatter between two renders of one pose with
-// other seeds, and a bias of about its size that depends on where the light
-// falls, which the noise model does not name; its stated sigma still covers
-// both to within a factor 1.5 at each range (the background's MAD of whole
-// counts overstates the noise by about what the bias adds; docs/lights.md).
+// the renderer's sensor noise): a centre's error is its noise, measured as
+// the scatter between two renders of one pose with other seeds, and a bias
+// that depends on where the light falls, which the noise model does not
+// name; its stated sigma still covers both to within a factor 1.5 at each
+// range. Measured, clear water (keyed at 2.5-7 m, windowed at 10 m): bias
+// 0.0040 / 0.0043 / 0.0058 / 0.0009 px; coastal 0.0015 / 0.0010 / 0.0029 /
+// 0.0009; 0.0027-0.0060 in both before the renderer blurred its discs
+// before sampling them (docs/lights.md, "The renderer's blur").
 TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBoth) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");

@@ -79,6 +79,15 @@ BackgroundStats EstimateBackground(const cv::Mat& channel);
 // one's excess centroids that of their two channels (detect.h).
 double EstimatePixelNoise(const cv::Mat& channel);
 
+// The same sigma, and the mean level of the pixels it was measured on: a
+// sensor's noise grows with its signal (read noise and shot noise), so a
+// light on water brighter than that level has more noise than sigma says.
+struct PixelNoiseEstimate {
+  double sigma = 0.0;
+  double level = 0.0;
+};
+PixelNoiseEstimate MeasurePixelNoise(const cv::Mat& channel);
+
 // The floor per pixel (ThresholdOptions), in the channel's depth: a pixel
 // is above it when its value is greater. The frame's floor everywhere
 // without local_floor.

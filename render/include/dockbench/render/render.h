@@ -8,8 +8,10 @@
 //   - centre pixel: the light's centre through the full camera model;
 //   - a uniformly bright disk of radius f * diameter / (2 Z) px (a resolved
 //     LED dome: its surface brightness does not fall with range, only its
-//     apparent size), anti-aliased by supersampling, then the optics' PSF
-//     (Gaussian, psf_sigma_px);
+//     apparent size) through the optics' PSF (Gaussian, psf_sigma_px), then
+//     integrated over each pixel as a sensor does (the PSF before the
+//     pixels: a filter over sampled pixels keeps the sharp edge's aliasing,
+//     which moves a centre with the pixel grid);
 //   - surface brightness = power * emission(angle off the light's axis)
 //     * exp(-c R) per channel (water.h), emission = cos(90 deg * angle /
 //     half-angle) inside the half-angle, 0 outside;
@@ -87,7 +89,9 @@ struct RenderOptions {
       0;  // this many lamps at seeded random places, sizes and brightnesses
   ImageDeformation deformation;
   std::uint64_t seed = 1;
-  int supersample = 4;  // per axis, at disk edges
+  // Per pixel and axis, where a disk's image varies (its edge through the
+  // PSF; without one, its sharp edge's coverage).
+  int supersample = 4;
   RimStructure rim;
   // A real sensor saturates every channel in an LED's core (blooming,
   // cross-talk: the pool footage's blue LEDs have white cores). Light above
