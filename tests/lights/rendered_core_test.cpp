@@ -125,9 +125,10 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
 // that depends on where the light falls, which the noise model does not
 // name; its stated sigma still covers both to within a factor 1.5 at each
 // range. Measured, clear water (keyed at 2.5-7 m, windowed at 10 m): bias
-// 0.0040 / 0.0043 / 0.0058 / 0.0009 px; coastal 0.0015 / 0.0010 / 0.0029 /
-// 0.0009; 0.0027-0.0060 in both before the renderer blurred its discs
-// before sampling them (docs/lights.md, "The renderer's blur").
+// 0.0040 / 0.0041 / 0.0055 / 0.0009 px; coastal 0.0014 / 0.0012 / 0.0024 /
+// 0.0019; 0.0027-0.0060 in both before the renderer blurred its discs
+// before sampling them (docs/lights.md, "The renderer's blur"), which
+// needed 16 x 16 points at a disc's edge where 4 x 4 now do.
 TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBoth) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
@@ -143,7 +144,6 @@ TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBo
         const Rigid3d pose = test_fixtures::FrontPose(range_mm + 10.0 * i, 7.0 * i);
         render::RenderOptions o;
         o.water = *render::WaterTypeByName(water);
-        o.supersample = 16;
         o.seed = 900 + i;
         const render::RenderedFrame f = render::RenderStation(camera, layout, pose, o);
         o.seed = 5000 + i;
