@@ -95,7 +95,6 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // the planes' weighted sum itself.
   const bool exact = !crop.planes.empty() && x.plane_noise_bgr.maxCoeff() > 0.0;
   const Eigen::Vector3d& wp = x.plane_weights_bgr;
-  const PixelVariance pixel_variance(x, exact);
   // Each pixel's value over its level once, over all the window can reach
   // (it settles within sigma of start): NaN where another blob is.
   const double reach = 4.0 * sigma + 2.0;
@@ -105,8 +104,7 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
                cv::Point(static_cast<int>(std::ceil(start.x() + reach)) + 1,
                          static_cast<int>(std::ceil(start.y() + reach)) + 1)) &
       cv::Rect(0, 0, channel.cols, channel.rows);
-  // And its noise's variance.
-  cv::Mat above(patch.size(), CV_64F), variance(patch.size(), CV_64F);
+  cv::Mat above(patch.size(), CV_64F);
   for (int r = 0; r < patch.height; ++r) {
     const int rr = r + patch.y;
     const int* label = labels.ptr<int>(rr);
@@ -115,17 +113,12 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
     const Pixel* gr = exact ? crop.planes[1].ptr<Pixel>(rr) : nullptr;
     const Pixel* rd = exact ? crop.planes[2].ptr<Pixel>(rr) : nullptr;
     double* out_row = above.ptr<double>(r);
-    double* variance_row = variance.ptr<double>(r);
     for (int c = 0; c < patch.width; ++c) {
       const int cc = c + patch.x;
       const double v =
           exact ? wp[0] * b[cc] + wp[1] * gr[cc] + wp[2] * rd[cc] : value[cc];
       out_row[c] =
           own(label[cc]) ? v - level(rr, cc) : std::numeric_limits<double>::quiet_NaN();
-      const double values[3] = {exact ? static_cast<double>(b[cc]) : v,
-                                exact ? static_cast<double>(gr[cc]) : 0.0,
-                                exact ? static_cast<double>(rd[cc]) : 0.0};
-      variance_row[c] = pixel_variance(values);
     }
   }
   const Eigen::Vector2d corner(patch.x, patch.y);
@@ -142,6 +135,18 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
   const GaussianWindow g(patch.height, patch.width, centre - corner, sigma);
   const double inverse_s2 = 1.0 / (sigma * sigma);
+  // Each pixel's noise at the settled window only: the channel's pixel, or
+  // each plane's.
+  const PixelVariance pixel_variance(x, exact);
+  auto variance_at = [&](int r, int c) {
+    const int rr = r + patch.y, cc = c + patch.x;
+    const double values[3] = {
+        exact ? static_cast<double>(crop.planes[0].ptr<Pixel>(rr)[cc])
+              : static_cast<double>(channel.ptr<Pixel>(rr)[cc]),
+        exact ? static_cast<double>(crop.planes[1].ptr<Pixel>(rr)[cc]) : 0.0,
+        exact ? static_cast<double>(crop.planes[2].ptr<Pixel>(rr)[cc]) : 0.0};
+    return pixel_variance(values);
+  };
   double noise_u = 0.0, noise_v = 0.0, slope_u = 0.0, slope_v = 0.0;
   for (int r = g.r0; r <= g.r1; ++r) {
     const double* row = above.ptr<double>(r);
@@ -150,7 +155,7 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
       if (std::isnan(row[c])) continue;
       const double window = gv * g.along_u[c - g.c0], du = c + corner.x() - centre.x();
       const double w = window * row[c];
-      const double var = variance.ptr<double>(r)[c];
+      const double var = variance_at(r, c);
       noise_u += window * window * du * du * var;
       noise_v += window * window * dv * dv * var;
       slope_u += w * (1.0 - du * du * inverse_s2);
