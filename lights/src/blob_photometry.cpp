@@ -191,12 +191,18 @@ struct NoiseSums {
 // on the clear-water renders, and stated about so). Its colour's excess
 // over the weakest channel, with the excess just beyond the key (the
 // light's own fall-off; a white structure has none), is the light itself:
-// that centroid and its sigma (noise and pixel grid, as Measure's). false
-// where no excess is above its surroundings.
+// that centroid, its sigma (noise and pixel grid, as Measure's), the
+// excess's local level and the weighted excess's spread (RMS per axis).
+// false where no excess is above its surroundings.
+struct ExcessCentroidResult {
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // crop pixels
+  double sigma_px = 0.0, background = 0.0, spread_px = 0.0;
+};
+
 template <typename Pixel>
 bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
                     const cv::Rect& area, const PhotometryContext& x,
-                    Eigen::Vector2d* centre, double* sigma) {
+                    ExcessCentroidResult* out) {
   const cv::Mat& labels = *crop.labels;
   std::vector<double> ring;
   const double bg = LocalBackground(crop.excess, labels, box, 3, 0.0, &ring);
@@ -218,7 +224,7 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
     }
   }
   if (!(w_sum > 0.0)) return false;
-  *centre = Eigen::Vector2d(wu / w_sum, wv / w_sum);
+  const Eigen::Vector2d centre(wu / w_sum, wv / w_sum);
   // The excess is a difference of two channels, each with its pixels' noise
   // and its own level's shot noise (the light's channel is the excess over
   // the weakest one). The frame's spread counts the scene: on the renders
@@ -226,20 +232,27 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
   // stated the centres at 1.25-1.30 times their error
   // (docs/tracking-renders.md).
   NoiseSums noise;
+  double spread2 = 0.0;
   for (int r = area.y; r < area.y + area.height; ++r) {
     const int* label = labels.ptr<int>(r);
     const Pixel* value = crop.excess.ptr<Pixel>(r);
     const Pixel* weakest = crop.channel.ptr<Pixel>(r);
-    for (int c = area.x; c < area.x + area.width; ++c)
-      if (weighs(label[c], static_cast<double>(value[c]) - bg)) {
-        const double low = static_cast<double>(weakest[c]);
-        noise.Add(c - centre->x(), r - centre->y(),
-                  ShotVariance(x, low) + ShotVariance(x, low + value[c]));
-      }
+    for (int c = area.x; c < area.x + area.width; ++c) {
+      const double w = static_cast<double>(value[c]) - bg;
+      if (!weighs(label[c], w)) continue;
+      const double low = static_cast<double>(weakest[c]);
+      noise.Add(c - centre.x(), r - centre.y(),
+                ShotVariance(x, low) + ShotVariance(x, low + value[c]));
+      spread2 +=
+          w * ((c - centre.x()) * (c - centre.x()) + (r - centre.y()) * (r - centre.y()));
+    }
   }
   const double var_n = x.excess_noise > 0.0 ? x.excess_noise * x.excess_noise
                                             : 2.0 * x.sigma_n * x.sigma_n;
-  *sigma = noise.Sigma(x, var_n, w_sum, w2_sum);
+  out->centre_px = centre;
+  out->sigma_px = noise.Sigma(x, var_n, w_sum, w2_sum);
+  out->background = bg;
+  out->spread_px = std::sqrt(0.5 * spread2 / w_sum);
   return true;
 }
 
@@ -247,12 +260,28 @@ bool ExcessCentroid(const BandCrop& crop, int k, const cv::Rect& box,
 // it, within the reach above: on the pool footage a real core washed out
 // against the rim has as flat a weakest channel, and its excess lies on the
 // rim's side (frame 6402's light 3: 19 px; taken, the frame lost its pose).
+// Where the excess is a small spot its centre is then taken again through a
+// Gaussian window, as an unkeyed light's (windowed_centroid.h): the
+// thresholded centroid's pixel-grid term, fitted on renders whose disc
+// edges aliased, stated the clear-water renders' pure-colour lights at 4-9
+// m at 1.1-1.5 times their error (docs/lights.md, "A pure colour's window").
 template <typename Pixel>
 void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
                     const cv::Rect& area, const PhotometryContext& x, Blob* b) {
-  Eigen::Vector2d centre;
-  double sigma = 0.0;
-  if (!ExcessCentroid<Pixel>(crop, k, box, area, x, &centre, &sigma)) return;
+  ExcessCentroidResult excess;
+  if (!ExcessCentroid<Pixel>(crop, k, box, area, x, &excess)) return;
+  Eigen::Vector2d centre = excess.centre_px;
+  double sigma = excess.sigma_px;
+  if (excess.spread_px <= kMaxSpotSpreadPx) {
+    const WindowedCentroidResult windowed =
+        WindowedCentroid(crop, k, excess.background,
+                         std::max(kMinSpotWindowPx, kSpotWindowWidths * excess.spread_px),
+                         centre, x, WindowedSignal::kExcess);
+    if (windowed.ok) {
+      centre = windowed.centre_px;
+      sigma = windowed.sigma_px;
+    }
+  }
   centre += Eigen::Vector2d(crop.offset.x, crop.offset.y);
   const double reach = std::clamp(std::sqrt(b->area_px / M_PI) + 1.0, kExcessReachMinPx,
                                   kExcessReachMaxPx);

@@ -39,8 +39,11 @@ struct PhotometryContext {
   double pixel_noise = 0.0;
   double pixel_noise_level = 0.0;
   // Keyed: LightDetection::excess_noise, the excess centroid's (0: the
-  // frame's spread in each of its two channels).
+  // frame's spread in each of its two channels), and the light's and the
+  // weakest channel's read noise, the windowed excess centroid's (each
+  // pixel's shot noise added at its values).
   double excess_noise = 0.0;
+  double light_read_noise = 0.0, weakest_read_noise = 0.0;
   double shot_noise = 0.0;  // sigma at full scale, a fraction of it
   // Each plane's weight in the channel of a colour frame (a weighted or gray
   // channel); zero where the channel is one plane, or their maximum.

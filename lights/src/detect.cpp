@@ -506,16 +506,26 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
         internal::BackgroundMap(channel, ws->integral, ws->mask, photometry.pixel_noise);
     if (!background_map.empty()) photometry.background_map = &background_map;
   }
+  photometry.shot_noise = o.shot_noise;
   if (const int light_index = internal::ColourIndex(o.colour_key.colour);
       d.colour_keyed && light_index >= 0) {
-    const double light = EstimatePixelNoise(all_planes[light_index]);
-    const double weakest = EstimatePixelNoise(ws->weakest);
-    if (light > 0.0 && weakest > 0.0) d.excess_noise = std::hypot(light, weakest);
+    const PixelNoiseEstimate light = MeasurePixelNoise(all_planes[light_index]);
+    const PixelNoiseEstimate weakest = MeasurePixelNoise(ws->weakest);
+    if (light.sigma > 0.0 && weakest.sigma > 0.0) {
+      d.excess_noise = std::hypot(light.sigma, weakest.sigma);
+      auto read = [&](const PixelNoiseEstimate& e) {
+        return std::sqrt(std::max(
+            0.0, e.sigma * e.sigma - internal::ShotVariance(photometry, e.level)));
+      };
+      d.light_read_noise = read(light);
+      d.weakest_read_noise = read(weakest);
+    }
   }
   photometry.excess_noise = d.excess_noise;
+  photometry.light_read_noise = d.light_read_noise;
+  photometry.weakest_read_noise = d.weakest_read_noise;
   photometry.min_peak_excess = o.colour_key.min_peak_excess;
   photometry.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
-  photometry.shot_noise = o.shot_noise;
   if (d.colour && !d.colour_keyed) {
     photometry.plane_weights_bgr = PlaneWeights(o.channel);
     for (int ch = 0; ch < 3; ++ch) {

@@ -140,6 +140,8 @@ std::optional<Blob> FindKeyedLightNear(const cv::Mat& image, const DetectorOptio
   context.background_median = detection.background.median;
   context.sigma_n = detection.background.sigma;
   context.excess_noise = detection.excess_noise;
+  context.light_read_noise = detection.light_read_noise;
+  context.weakest_read_noise = detection.weakest_read_noise;
   context.min_peak_excess = key.min_peak_excess;
   context.centroid_sigma_floor_px = o.centroid_sigma_floor_px;
   context.shot_noise = o.shot_noise;

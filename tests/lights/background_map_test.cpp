@@ -1,6 +1,7 @@
 // The water's level over the frame (lights/src/background_map.h) and the
 // windowed centroid that subtracts its slope (windowed_centroid.h), lies
-// inside its crop and states each pixel's noise as a sensor makes it.
+// inside its crop, states each pixel's noise as a sensor makes it and a
+// clipped core's pixel grid.
 #include "background_map.h"
 
 #include <gtest/gtest.h>
@@ -360,6 +361,55 @@ TEST(WindowedCentroid, ALightOnBrighterWaterHasThatWatersShotNoise) {
   // 0.0257 (the windowed centroid's model before 2026-12-25).
   EXPECT_NEAR(stated / scatter, 1.0, 0.07);
   EXPECT_LT(as_water_stated / scatter, 0.9);
+}
+
+// A light whose core clips has a knee where it clips, which the window's sum
+// over the pixels aliases (windowed_centroid.cpp, ClipGridVariance): a
+// Gaussian spot clipped at a third of its peak is centred off by where it
+// falls on the pixel grid, beyond its noise, and the sigma states it; an
+// unclipped spot is not, and states none of it.
+TEST(WindowedCentroid, AClippedLightStatesItsPixelGridsError) {
+  const cv::Rect crop(0, 0, 41, 41);
+  const double water = 20.0;
+  cv::Mat channel(crop.size(), CV_8U), labels(crop.size(), CV_32S, cv::Scalar(0));
+  PhotometryContext x;
+  x.pixel_noise = 0.05;  // a sigma to state; the error is the grid's
+  x.pixel_noise_level = water;
+  BandCrop band;
+  band.rect = crop;
+  band.labels = &labels;
+  auto errors = [&](double peak) {
+    double error2 = 0.0, stated2 = 0.0;
+    const int places = 8;
+    for (int i = 0; i < places; ++i)
+      for (int j = 0; j < places; ++j) {
+        const cv::Point2d truth(20.0 + (i + 0.5) / places, 20.0 + (j + 0.5) / places);
+        for (int r = 0; r < crop.height; ++r)
+          for (int c = 0; c < crop.width; ++c) {
+            const double value = water + Spot(c, r, truth, peak, 1.2);
+            channel.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(value);
+            labels.at<int>(r, c) = value > water + 10.0 ? 1 : 0;
+          }
+        band.channel = channel;
+        const WindowedCentroidResult w = WindowedCentroid(
+            band, 1, water, 1.8, Eigen::Vector2d(truth.x + 0.1, truth.y - 0.1), x);
+        EXPECT_TRUE(w.ok);
+        error2 += (w.centre_px - Eigen::Vector2d(truth.x, truth.y)).squaredNorm() / 2.0;
+        stated2 += w.sigma_px * w.sigma_px;
+      }
+    return std::pair{std::sqrt(error2 / (places * places)),
+                     std::sqrt(stated2 / (places * places))};
+  };
+  const auto [clipped_error, clipped_stated] = errors(3.0 * (255.0 - water));
+  const auto [error, stated] = errors(0.8 * (255.0 - water));
+  std::printf(
+      "clipped spot: error RMS per axis %.4f px, stated %.4f; unclipped %.4f, stated "
+      "%.4f\n",
+      clipped_error, clipped_stated, error, stated);
+  EXPECT_GT(clipped_error, 3.0 * error);
+  EXPECT_GT(clipped_stated / clipped_error, 0.7);
+  EXPECT_LT(clipped_stated / clipped_error, 1.4);
+  EXPECT_LT(stated, 0.3 * clipped_stated);
 }
 
 }  // namespace

@@ -417,7 +417,7 @@ TEST(Detect, TheExcessNoiseIsTheChannelsPixelsNotTheScenes) {
   }
 }
 
-// The excess centroid's sigma weighs each of its two channels by its pixels'
+// The excess centre's sigma weighs each of its two channels by its pixels'
 // noise, not the frame's spread, which counts the scene (1.48 counts on
 // these renders where the pixels have 1.05-1.16): with the frame's, the
 // stated sigma was 1.33 times the error per axis. The renderer's shot noise
@@ -439,13 +439,13 @@ TEST(Detect, APureColourLightsExcessCentroidIsStatedAtItsError) {
   std::printf(
       "pure-colour lights, 3-9 m: %zu lights, stated over error RMS per axis %.3f\n",
       errors.size(), ratio);
-  // Measured 1.25, 1.30 in the sanitizers' build (other roundings of a few
-  // pixels' counts move it by that much); 1.04 on the renders before their
-  // discs were blurred before sampling: the aliasing of the disc's edge
-  // added an error the pixel-grid term, fitted on those renders, partly
-  // stood for (docs/lights.md, "The renderer's blur").
+  // Measured 0.98 since the excess is taken again through a window, its
+  // clipped pixels noiseless and its clipped core's grid stated
+  // (docs/lights.md, "A pure colour's window"); 1.25 (1.30 in the
+  // sanitizers' build) with the thresholded excess centroid's pixel-grid
+  // term, fitted on renders whose disc edges aliased.
   EXPECT_GT(ratio, 0.85);
-  EXPECT_LT(ratio, 1.4);
+  EXPECT_LT(ratio, 1.2);
 }
 
 // The weakest channel's noisiest pixel may lie anywhere in the blob: about

@@ -4,6 +4,8 @@
 // reported covariance; frames that see too few lights say so.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "dockbench/groundtest/robustness.h"
 #include "dockbench/io/camera_io.h"
 #include "dockbench/lights/frame.h"
@@ -89,12 +91,13 @@ void ExpectConsistent(const Totals& t) {
   ASSERT_GT(t.nees_n, 30);
   // Mean position NEES of a consistent 3-D estimate is 3; within a factor 3
   // above (the centroid sigma is a model, not the truth) and 20 below: these
-  // keyed lights' sigmas are their keyed centroids' (its pixel grid's term)
-  // or the default 0.02 px floor, 2-4 times their error on renders whose
-  // discs are blurred before sampling (0.012 px a axis before), so the mean
-  // sits near 0.2 (measured 0.215 in clear water and with the reflection,
-  // 1.27 tracked in coastal water; 0.88-1.73 before).
+  // keyed lights' sigmas sit at the pose's default 0.02 px floor, 2-4 times
+  // their error on renders whose discs are blurred before sampling (0.012 px
+  // a axis before), so the mean sits near 0.2 (measured 0.215 in clear water
+  // and with the reflection, 1.35 tracked in coastal water, 1.27 before the
+  // pure-colour lights were windowed; 0.88-1.73 before the renderer blurred).
   const double nees = t.nees_sum / t.nees_n;
+  std::printf("mean position NEES %.3f over %d frames\n", nees, t.nees_n);
   EXPECT_GT(nees, 0.15) << "covariance too pessimistic";
   EXPECT_LT(nees, 9.0) << "covariance too optimistic";
 }

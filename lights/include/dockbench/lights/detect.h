@@ -16,9 +16,11 @@
 // A small unkeyed light's centroid is then taken again through a Gaussian
 // window over every pixel around it, which has no threshold edge to move
 // with the pixel grid; its sigma is the window's, from the pixel noise
-// (EstimatePixelNoise, threshold.h). A keyed light's centre is its core's;
-// a pure-colour one's the centroid of its colour's excess, weighed by the
-// two channels' pixel noise (LightDetection::excess_noise).
+// (EstimatePixelNoise, threshold.h), and, where the light clips, the grid's
+// error of its clipped profile. A keyed light's centre is its core's; a
+// pure-colour one's that of its colour's excess, through the same window
+// where it is small, weighed by the two channels' pixel noise
+// (LightDetection::excess_noise and the read noises).
 #pragma once
 
 #include <Eigen/Core>
@@ -168,8 +170,12 @@ struct LightDetection {
   // Keyed: a pixel's noise in the key's excess (the light's channel less the
   // weakest other), from each channel's own (EstimatePixelNoise,
   // threshold.h): what a pure-colour light's excess centroid weighs by. 0
-  // unkeyed, or where a channel has no unclipped pairs.
+  // unkeyed, or where a channel has no unclipped pairs. light_read_noise,
+  // weakest_read_noise: each of the two channels' less the shot noise
+  // (DetectorOptions::shot_noise) of the level it was measured on, for the
+  // windowed excess centroid, which adds each pixel's own.
   double excess_noise = 0.0;
+  double light_read_noise = 0.0, weakest_read_noise = 0.0;
 };
 
 // Buffers DetectLights reuses from one call to the next (frames of one size):
