@@ -7,11 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "dockbench/lights/detect.h"
+#include "dockbench/pose/synthetic.h"
 #include "dockbench/render/render.h"
 #include "fixtures.h"
 #include "pipeline.h"
@@ -123,12 +126,17 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
 // the renderer's sensor noise): a centre's error is its noise, measured as
 // the scatter between two renders of one pose with other seeds, and a bias
 // that depends on where the light falls, which the noise model does not
-// name; its stated sigma still covers both to within a factor 1.5 at each
-// range. Measured, clear water (keyed at 2.5-7 m, windowed at 10 m): bias
-// 0.0040 / 0.0041 / 0.0055 / 0.0009 px; coastal 0.0014 / 0.0012 / 0.0024 /
-// 0.0019; 0.0027-0.0060 in both before the renderer blurred its discs
-// before sampling them (docs/lights.md, "The renderer's blur"), which
-// needed 16 x 16 points at a disc's edge where 4 x 4 now do.
+// name but where the light clips; its stated sigma covers both to within
+// a factor 1.5 at each range. Measured, clear water (keyed, pure blue, at
+// 2.5-7 m: the excess's window, clipped from 4 m in; windowed at 10 m):
+// bias 0.0045 / 0.0062 / 0.0028 / 0.0009 px, stated 1.24 / 0.96 / 1.11 /
+// 1.00 times the error; coastal 0.0000 / 0.0000 / 0.0023 / 0.0019 since the
+// water's map leaves out the halos (0.0014 / 0.0012 before, docs/lights.md
+// "The halos' tiles"); 0.0027-0.0060 in both before the renderer blurred
+// its discs before sampling them ("The renderer's blur"), which needed 16 x
+// 16 points at a disc's edge where 4 x 4 now do. The noise is at most the
+// error (a tenth over for what two estimates' sampling leaves, where
+// there is no bias).
 TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBoth) {
   const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
   const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
@@ -157,10 +165,60 @@ TEST(RenderedCores, ACentresErrorIsItsNoiseAndABiasOfItsPlaceAndItsSigmaCoversBo
           "%s water, %.1f m: error RMS per axis %.4f px, its noise %.4f, its bias %.4f, "
           "stated %.4f\n",
           water, range_mm / 1000.0, error, noise, errors.Bias(), stated);
-      EXPECT_LT(noise, error) << water << " " << range_mm;
+      EXPECT_LT(noise, 1.1 * error) << water << " " << range_mm;
       EXPECT_GT(stated / error, 0.75) << water << " " << range_mm;
       EXPECT_LT(stated / error, 1.5) << water << " " << range_mm;
     }
+}
+// Near contact in coastal water (2.1 m: lights of 8 px radius, halos of 10
+// px sigma, three of the six within 60 px of the frame's edge), each light's
+// mean centre over 24 seeds against the truth: a halo below the threshold
+// lifted the water's map unevenly about its light, and the window read the
+// lift as the water's slope, 0.004-0.017 px per light (the mean's standard
+// error about 0.0017) until the map left the halos out (docs/lights.md,
+// "The halos' tiles"), 0.001-0.007 now.
+TEST(RenderedCores, ANearLightIsNotLeanedByItsHalosLiftOfTheWater) {
+  const CameraModel camera = test_fixtures::FixtureCamera("donn_pool_720x576");
+  const Layout layout = test_fixtures::FixtureLayout("donn_pool_station_drawing");
+  const Rigid3d pose =
+      MakeCamFromStation({-2.2513, -0.2014, -1.8649}, {-170.45, 91.48, 2098.46});
+  DetectorOptions o;
+  o.centroid_sigma_floor_px = 0.0;
+  o.shot_noise = render::RenderOptions{}.shot_noise;
+  std::vector<Eigen::Vector2d> sum(layout.landmarks.size(), Eigen::Vector2d::Zero());
+  std::vector<int> count(layout.landmarks.size(), 0);
+  std::vector<Eigen::Vector2d> truth(layout.landmarks.size());
+  const int seeds = 24;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    render::RenderOptions ro;
+    ro.water = *render::WaterTypeByName("coastal");
+    ro.seed = seed;
+    const render::RenderedFrame f = render::RenderStation(camera, layout, pose, ro);
+    const LightDetection d = DetectLights(f.image, o);
+    for (size_t i = 0; i < f.lights.size(); ++i) {
+      const render::RenderedLight& l = f.lights[i];
+      if (!l.visible()) continue;
+      const Blob* b = test_fixtures::NearestBlob(d.blobs, l.pixel);
+      if (!b || b->border_cut || (b->centroid_px - l.pixel).norm() > 1.0) continue;
+      sum[i] += b->centroid_px;
+      ++count[i];
+      truth[i] = l.pixel;
+    }
+  }
+  double sum2 = 0.0;
+  int lights = 0;
+  for (size_t i = 0; i < sum.size(); ++i) {
+    if (count[i] < seeds) continue;
+    ++lights;
+    sum2 += (sum[i] / count[i] - truth[i]).squaredNorm();
+  }
+  const double rms = std::sqrt(sum2 / std::max(lights, 1));
+  std::printf("near coastal lights: %d lights, mean centres %.4f px RMS off\n", lights,
+              rms);
+  EXPECT_GE(lights, 5);
+  // Measured 0.0040 (the seeds' noise alone leaves about 0.0017); 0.0093
+  // with the halos in the map.
+  EXPECT_LT(rms, 0.006);
 }
 }  // namespace
 }  // namespace dockbench::lights

@@ -184,6 +184,7 @@ struct LightDetection {
 struct DetectorWorkspace {
   std::vector<cv::Mat> planes;
   cv::Mat channel, weakest, excess, bright, mask, filled, integral, above, floor;
+  cv::Mat map_mask, map_work;  // the mask with the lights' halos, for the water's map
   std::vector<std::vector<cv::Point>> outlines;
   std::vector<cv::Point> points, hull;
   cv::Mat core, inside, core_labels;
