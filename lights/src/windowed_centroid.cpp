@@ -337,9 +337,11 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
     }
   }
   if (!(slope_u > 0.0 && slope_v > 0.0)) return out;
-  // No pixel grid's term (CentroidSigma's): the window's sum has no edge
-  // for the light's place on the grid to move (its bias on the renders a
-  // third to a seventh of the thresholded centroid's, docs/lights.md).
+  // No pixel grid's term of CentroidSigma's kind: the window's sum has no
+  // threshold's edge for the light's place on the grid to move (its bias on
+  // the renders a third to a seventh of the thresholded centroid's,
+  // docs/lights.md); a clipped core's knee is such an edge, and states its
+  // own.
   const double var_clip =
       ClipGridVariance(above, sigma, centre - corner, x.full_scale, brightest);
   const double var_u = noise_u / (slope_u * slope_u) + var_clip,
