@@ -260,45 +260,6 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o) {
 
 namespace {
 
-// The foreground with each light's halo, for the water's map: a halo
-// below the threshold lifts the tiles it reaches, unevenly about the light,
-// and the window then reads that lift as the water's slope. Near contact
-// in coastal water (2 m, 8 px lights, halos of 10 px sigma) the map's
-// slope under a light was 0.006-0.03 counts per px off, which moved
-// the window 0.005-0.015 px, light by light (docs/lights.md, "The halos'
-// tiles"). The mask opened by a pixel (the threshold's specks of noise
-// would cover the frame) and grown by kHaloPx, or'd with the mask; bands:
-// ForegroundBands'.
-const cv::Mat& HaloMask(const std::vector<std::pair<int, int>>& bands,
-                        DetectorWorkspace* ws) {
-  constexpr int kHaloPx = 8;
-  // Each band's rows hold all of its foreground: the opening and the growth
-  // run on them and the rows the growth reaches, not the whole frame (0.31
-  // -> 0.20 ms on the pool footage's unkeyed 720 x 576 frames).
-  const int reach = kHaloPx + 1;
-  const cv::Mat element =
-      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1));
-  ws->map_work.create(ws->mask.size(), CV_8U);
-  ws->map_work.setTo(cv::Scalar(0));
-  ws->map_mask.create(ws->mask.size(), CV_8U);
-  ws->map_mask.setTo(cv::Scalar(0));
-  const int rows = ws->mask.rows;
-  for (const auto& [first, last] : bands) {
-    const cv::Range band(first, last + 1);
-    cv::erode(ws->mask.rowRange(band), ws->map_work.rowRange(band), cv::Mat());
-  }
-  cv::Mat grown;
-  for (const auto& [first, last] : bands) {
-    const cv::Range around(std::max(0, first - reach), std::min(rows, last + 1 + reach));
-    cv::dilate(ws->map_work.rowRange(around), grown, element);
-    // Or'd: two bands' reaches may overlap.
-    cv::Mat out = ws->map_mask.rowRange(around);
-    cv::bitwise_or(out, grown, out);
-  }
-  cv::bitwise_or(ws->map_mask, ws->mask, ws->map_mask);
-  return ws->map_mask;
-}
-
 // Bands of rows that hold foreground, closer than twice the margin joined,
 // so that no component is split or seen twice.
 std::vector<std::pair<int, int>> ForegroundBands(const cv::Mat& mask, int margin) {
@@ -311,6 +272,35 @@ std::vector<std::pair<int, int>> ForegroundBands(const cv::Mat& mask, int margin
       bands.push_back({r, r});
   }
   return bands;
+}
+
+// The foreground with each light's halo, for the water's map: a halo
+// below the threshold lifts the tiles it reaches, unevenly about the light,
+// and the window then reads that lift as the water's slope. Near contact
+// in coastal water (2 m, 8 px lights, halos of 10 px sigma) the map's
+// slope under a light was 0.006-0.03 counts per px off, which moved
+// the window 0.005-0.015 px, light by light (docs/lights.md, "The halos'
+// tiles"). The mask opened by a pixel (the threshold's specks of noise
+// would cover the frame) and grown by kHaloPx, or'd with the mask. The
+// growth runs on the bands of rows that hold what the opening leaves (the
+// lights' cores), not on the whole frame the specks spread over.
+const cv::Mat& HaloMask(DetectorWorkspace* ws) {
+  constexpr int kHaloPx = 8;
+  const int reach = kHaloPx + 1;
+  const cv::Mat element =
+      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1));
+  cv::erode(ws->mask, ws->map_work, cv::Mat());
+  ws->mask.copyTo(ws->map_mask);
+  const int rows = ws->mask.rows;
+  cv::Mat grown;
+  // Bands closer than twice the reach are joined: the growths do not overlap.
+  for (const auto& [first, last] : ForegroundBands(ws->map_work, reach)) {
+    const cv::Range around(std::max(0, first - reach), std::min(rows, last + 1 + reach));
+    cv::dilate(ws->map_work.rowRange(around), grown, element);
+    cv::Mat out = ws->map_mask.rowRange(around);
+    cv::bitwise_or(out, grown, out);
+  }
+  return ws->map_mask;
 }
 
 // What the components of every band share.
@@ -541,7 +531,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
     const PixelNoiseEstimate noise = MeasurePixelNoise(channel);
     photometry.pixel_noise = noise.sigma;
     photometry.pixel_noise_level = noise.level;
-    background_map = internal::BackgroundMap(channel, ws->integral, HaloMask(bands, ws),
+    background_map = internal::BackgroundMap(channel, ws->integral, HaloMask(ws),
                                              photometry.pixel_noise);
     if (!background_map.empty()) photometry.background_map = &background_map;
   }

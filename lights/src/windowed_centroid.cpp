@@ -93,7 +93,7 @@ class PixelVariance {
 // distance from the centre (in the metric of the window's second moments,
 // which a camera's non-square pixels make elliptical), extended inward
 // along its innermost slope and clipped where the light is, is moved over
-// the grid to 4 x 4 places within a pixel; the variance per axis of where
+// the grid to 3 x 3 places within a pixel; the variance per axis of where
 // the window settles on it, about where the model is, is the term (in
 // simulation 0.7-1.0 of the error, about 0.8 at the median).
 // 0 where the window holds no clipped pixel. above: the patch's values
@@ -136,11 +136,20 @@ class ClippedProfile {
         table_.push_back(std::min(clip, at_v[i - 1] + t * (at_v[i] - at_v[i - 1])));
       }
     table_.push_back(std::min(clip, at_v.back()));
+    // Where the light has faded into the water (under a hundredth of the
+    // clip, for good) the model is the water's, none: the places' sums stop
+    // there.
+    size_t last = table_.size();
+    while (last > 1 && std::abs(table_[last - 1]) < 0.01 * clip) --last;
+    table_.resize(last);
+    table_.push_back(0.0);
   }
-  bool ok() const { return !table_.empty(); }
+  bool ok() const { return table_.size() > 1; }
   double At(double d) const {
     return table_[std::min(table_.size() - 1, static_cast<size_t>(d / kTablePx + 0.5))];
   }
+  // The distance beyond which At is 0.
+  double reach_px() const { return (table_.size() - 1) * kTablePx; }
 
  private:
   static constexpr double kBinPx = 0.1, kTablePx = 0.02, kMaxDistancePx = 200.0;
@@ -186,25 +195,40 @@ double ClipGridVariance(const cv::Mat& above, double sigma, const Eigen::Vector2
   // Where the window settles on the model at each place: one Newton step of
   // its fixed point from the place (the window's linearisation, as its
   // noise's below), exact to the error's square, which is 1e-4 of a pixel.
-  constexpr int kPlaces = 4;
+  // 3 x 3 places a third of a pixel apart: a mean square over a pixel's
+  // period, exact for its first harmonic as 4 x 4 are, in 9/16 of the time.
+  constexpr int kPlaces = 3;
   const double inverse_s2 = 1.0 / (sigma * sigma);
+  const double m_uu = metric(0, 0), m_uv = metric(0, 1) + metric(1, 0),
+               m_vv = metric(1, 1);
+  // The model's reach along each axis: its distance's ellipse's extent.
+  const Eigen::Matrix2d inverse = metric.inverse();
+  const double reach_u = profile.reach_px() * std::sqrt(std::max(0.0, inverse(0, 0))),
+               reach_v = profile.reach_px() * std::sqrt(std::max(0.0, inverse(1, 1)));
   double sum = 0.0;
   for (int i = 0; i < kPlaces; ++i)
     for (int j = 0; j < kPlaces; ++j) {
       const Eigen::Vector2d place =
           centre + Eigen::Vector2d((i + 0.5) / kPlaces - 0.5, (j + 0.5) / kPlaces - 0.5);
       const GaussianWindow w(above.rows, above.cols, place, sigma);
+      const int r0 = std::max(w.r0, static_cast<int>(std::floor(place.y() - reach_v))),
+                r1 = std::min(w.r1, static_cast<int>(std::ceil(place.y() + reach_v))),
+                c0 = std::max(w.c0, static_cast<int>(std::floor(place.x() - reach_u))),
+                c1 = std::min(w.c1, static_cast<int>(std::ceil(place.x() + reach_u)));
       double f_u = 0.0, f_v = 0.0, slope_u = 0.0, slope_v = 0.0;
-      for (int r = w.r0; r <= w.r1; ++r) {
+      for (int r = r0; r <= r1; ++r) {
         const double* a = above.ptr<double>(r);
-        for (int c = w.c0; c <= w.c1; ++c) {
+        const double dv = r - place.y(), g_v = w.along_v[r - w.r0];
+        const double dv2 = dv * dv, base = m_vv * dv2;
+        for (int c = c0; c <= c1; ++c) {
           if (std::isnan(a[c])) continue;
-          const Eigen::Vector2d d(c - place.x(), r - place.y());
-          const double gw = w.At(r, c) * profile.At(distance(d));
-          f_u += gw * d.x();
-          f_v += gw * d.y();
-          slope_u += gw * (1.0 - d.x() * d.x() * inverse_s2);
-          slope_v += gw * (1.0 - d.y() * d.y() * inverse_s2);
+          const double du = c - place.x();
+          const double q = std::max(0.0, m_uu * du * du + m_uv * du * dv + base);
+          const double gw = g_v * w.along_u[c - w.c0] * profile.At(std::sqrt(q));
+          f_u += gw * du;
+          f_v += gw * dv;
+          slope_u += gw * (1.0 - du * du * inverse_s2);
+          slope_v += gw * (1.0 - dv2 * inverse_s2);
         }
       }
       if (slope_u > 0.0 && slope_v > 0.0)

@@ -439,7 +439,7 @@ TEST(Detect, APureColourLightsExcessCentroidIsStatedAtItsError) {
   std::printf(
       "pure-colour lights, 3-9 m: %zu lights, stated over error RMS per axis %.3f\n",
       errors.size(), ratio);
-  // Measured 0.98 since the excess is taken again through a window, its
+  // Measured 0.99 since the excess is taken again through a window, its
   // clipped pixels noiseless and its clipped core's grid stated
   // (docs/lights.md, "A pure colour's window"); 1.25 (1.30 in the
   // sanitizers' build) with the thresholded excess centroid's pixel-grid

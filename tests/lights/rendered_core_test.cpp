@@ -129,7 +129,7 @@ TEST(RenderedCores, TheStatedSigmaOfALightOnTheRimIsItsError) {
 // name but where the light clips; its stated sigma covers both to within
 // a factor 1.5 at each range. Measured, clear water (keyed, pure blue, at
 // 2.5-7 m: the excess's window, clipped from 4 m in; windowed at 10 m):
-// bias 0.0045 / 0.0062 / 0.0028 / 0.0009 px, stated 1.24 / 0.96 / 1.11 /
+// bias 0.0045 / 0.0062 / 0.0028 / 0.0009 px, stated 1.25 / 0.96 / 1.11 /
 // 1.00 times the error; coastal 0.0000 / 0.0000 / 0.0023 / 0.0019 since the
 // water's map leaves out the halos (0.0014 / 0.0012 before, docs/lights.md
 // "The halos' tiles"); 0.0027-0.0060 in both before the renderer blurred
