@@ -1,6 +1,7 @@
 // `dockbench render`: synthetic frames of the station (render/), with the
 // true light pixels as a `--pixels` CSV; `dockbench robustness`: the image
 // pipeline's robustness table on rendered frames.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -27,6 +28,7 @@ struct RenderArgs {
   std::vector<double> approach;    // from_m, to_m, frames
   std::vector<double> trajectory;  // from_m, to_m, speed_m_s, fps
   std::vector<double> buffeting;   // accel_m_s2, angular_deg_s2
+  double oscillation = 1.0;        // scale of the trajectory's oscillation
   std::vector<double> rim;         // inner_mm, outer_mm[, brightness]
   double surface_mm = 0.0, ripple_px = 0.0, blur = 0.0, hsv = 1.0, gamma = 1.0,
          illumination = 0.0, saturation_spill = 0.0;
@@ -133,6 +135,10 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     throw InputError("give exactly one of --pose, --approach, --trajectory");
   if (!a.buffeting.empty() && a.trajectory.empty())
     throw InputError("--buffeting: needs --trajectory (the approach it buffets)");
+  if (a.oscillation != 1.0 && a.trajectory.empty())
+    throw InputError("--oscillation: needs --trajectory (the approach it scales)");
+  if (!(std::isfinite(a.oscillation) && a.oscillation >= 0.0 && a.oscillation <= 10.0))
+    throw InputError("--oscillation: a scale in [0, 10]");
   if (!a.trajectory.empty()) {
     render::DockingTrajectory d;
     if (a.trajectory.size() != 4)
@@ -141,6 +147,9 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     d.to_m = a.trajectory[1];
     d.speed_m_s = a.trajectory[2];
     d.fps = a.trajectory[3];
+    for (double* amplitude :
+         {&d.sway_mm, &d.heave_mm, &d.surge_mm, &d.yaw_deg, &d.pitch_deg, &d.roll_deg})
+      *amplitude *= a.oscillation;
     if (!a.buffeting.empty()) {
       d.buffeting_accel_m_s2 = a.buffeting[0];
       d.buffeting_angular_deg_s2 = a.buffeting[1];
@@ -288,6 +297,11 @@ void AddRenderCommand(CLI::App& app, CommandContext* context) {
                   "constant-velocity filter describes (render/trajectory.h)")
       ->delimiter(',')
       ->expected(2);
+  cmd->add_option("--oscillation", args->oscillation,
+                  "With --trajectory: its sway, heave, surge and yaw/pitch/roll "
+                  "oscillation times this (0-10, default 1; 0: a straight approach, "
+                  "with --buffeting the motion a constant-velocity filter describes "
+                  "and nothing else)");
   AddRenderFlags(cmd, args.get());
   cmd->callback([args, context]() { RunRender(*args, context); });
 

@@ -274,6 +274,30 @@ done
   echo "The floor is for real footage, whose centres are worse than their noise"
   echo "model; a camera whose centres are as good as their noise model says"
   echo "needs \`--centroid-sigma-floor\` lowered to gain from the filter."
+  echo
+  echo "## Buffeting alone"
+  echo
+  echo "The buffeted approach with \`--oscillation 0\`: the same buffeting (and"
+  echo "seed) about a straight line, without the sway, heave, surge and turns,"
+  echo "whose accelerations (0.17 m/s^2 RMS) a constant-velocity model does not"
+  echo "have; with the camera's noise model:"
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+approaches still buffeted_matched "camera" \
+  --buffeting "$(IFS=,; echo "${buffeting[*]}")" --oscillation 0
+{
+  echo
+  echo "With noise matched to the buffeting the NIS per dof is 0.98 (30 fps) and"
+  echo "0.98 (60) in clear water and 1.03 and 1.02 in coastal, 68-72 % of the"
+  echo "position components within 1 sigma: inside the issue's bands at both"
+  echo "rates in both waters. The buffeted rows above, the same motion with the"
+  echo "oscillation, sit 0.04 above these at 30 fps and 0.01-0.02 below at 60, in"
+  echo "both waters: over 1/30 s the oscillation changes the velocity by about"
+  echo "0.006 m/s, against the buffeting's 0.018 (0.1 sqrt(1/30)), a tenth more"
+  echo "variance in each prediction than the model states, a twentieth at 60"
+  echo "fps. What is left off 1 there is the motion model's, not the centres'."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 echo "tracking-renders: wrote $out"

@@ -159,6 +159,12 @@ TEST_F(BadInputTest, EachIsOneLineNamingTheCauseAndWritesNothing) {
       {{"render", "--camera", kCamera, "--layout", kLayout, "--trajectory", "3,2,1,5",
         "--buffeting", "0.1,-1", "-o", out},
        "--buffeting: buffeting_angular_deg_s2: in [0, 10] deg/s^2"},
+      {{"render", "--camera", kCamera, "--layout", kLayout, "--pose=0,0,0,0,0,5000",
+        "--oscillation", "0", "-o", out},
+       "--oscillation: needs --trajectory"},
+      {{"render", "--camera", kCamera, "--layout", kLayout, "--trajectory", "3,2,1,5",
+        "--oscillation", "11", "-o", out},
+       "--oscillation: a scale in [0, 10]"},
       // Sizes and counts.
       {with({"pose", "--camera", "/dev/zero", "--layout", kLayout, "--pixels", kPixels},
             {}),

@@ -2,6 +2,8 @@
 // subcommand shares (help, one-line errors).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +44,47 @@ struct BadCase {
   std::vector<std::string> args;
   std::string expected;
 };
+
+// --oscillation 0: the trajectory's line itself, straight (no sway, heave or
+// turn), at the same times as the oscillating one.
+TEST_F(CliTest, RenderOscillationZeroIsAStraightApproach) {
+  const std::string straight = (dir / "straight").string(),
+                    moving = (dir / "moving").string();
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "--trajectory",
+                       "3,2,1,5", "--oscillation", "0", "-o", straight})
+                .code,
+            0);
+  ASSERT_EQ(Dockbench({"render", "--camera", kCamera, "--layout", kLayout, "--trajectory",
+                       "3,2,1,5", "-o", moving})
+                .code,
+            0);
+  auto rows = [](const std::string& folder) {
+    std::ifstream in(folder + "/truth_poses.csv");
+    std::string line;
+    std::getline(in, line);  // frame,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,time_s
+    std::vector<std::vector<double>> out;
+    while (std::getline(in, line)) {
+      std::stringstream cells(line.substr(line.find(',') + 1));
+      std::vector<double> row;
+      for (std::string cell; std::getline(cells, cell, ',');)
+        row.push_back(std::stod(cell));
+      out.push_back(row);
+    }
+    return out;
+  };
+  const auto a = rows(straight), b = rows(moving);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 5u);
+  double moved = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i][0], a[0][0]);                          // x_mm
+    EXPECT_EQ(a[i][1], a[0][1]);                          // y_mm
+    for (int k = 3; k < 6; ++k) EXPECT_EQ(a[i][k], 0.0);  // yaw, pitch, roll
+    EXPECT_EQ(a[i][6], b[i][6]);                          // time_s
+    moved = std::max(moved, std::abs(b[i][0] - b[0][0]));
+  }
+  EXPECT_GT(moved, 1.0);  // the default oscillates
+}
 
 TEST_F(CliTest, BadInputIsOneLineNamingTheCause) {
   const std::string bad_yaml = Write("bad.yaml", "camera_matrix: [1, 2\n");
