@@ -163,6 +163,10 @@ double ShotVariance(const PhotometryContext& x, double value) {
   return s * s * std::max(0.0, value) / x.full_scale;
 }
 
+double ReadVariance(const PhotometryContext& x, double noise, double level) {
+  return std::max(0.0, noise * noise - ShotVariance(x, level));
+}
+
 namespace {
 
 // The noise term's sums over a centroid's weighing pixels: their squared

@@ -78,6 +78,10 @@ struct Photometry {
 
 // A pixel's shot-noise variance at value, beyond the frame's sigma_n.
 double ShotVariance(const PhotometryContext& x, double value);
+// The read noise's variance in a pixel noise measured on pixels of mean
+// level (MeasurePixelNoise's sigma and level): the noise less that level's
+// shot noise, never below zero.
+double ReadVariance(const PhotometryContext& x, double noise, double level);
 
 // The plane (B 0, G 1, R 2) of a colour key's light colour; -1 for another name.
 int ColourIndex(const std::string& colour);

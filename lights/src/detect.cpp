@@ -543,8 +543,7 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
     if (light.sigma > 0.0 && weakest.sigma > 0.0) {
       d.excess_noise = std::hypot(light.sigma, weakest.sigma);
       auto read = [&](const PixelNoiseEstimate& e) {
-        return std::sqrt(std::max(
-            0.0, e.sigma * e.sigma - internal::ShotVariance(photometry, e.level)));
+        return std::sqrt(internal::ReadVariance(photometry, e.sigma, e.level));
       };
       d.light_read_noise = read(light);
       d.weakest_read_noise = read(weakest);

@@ -9,7 +9,6 @@
 
 #include "background_map.h"
 #include "gaussian_window.h"
-#include "median.h"
 
 namespace dockbench::lights::internal {
 namespace {
@@ -39,9 +38,7 @@ class PixelVariance {
  public:
   enum class Source { kChannel, kPlanes, kExcess };
   PixelVariance(const PhotometryContext& x, Source source) : x_(x), source_(source) {
-    auto read = [&](double noise, double level) {
-      return std::max(0.0, noise * noise - ShotVariance(x, level));
-    };
+    auto read = [&](double noise, double level) { return ReadVariance(x, noise, level); };
     switch (source) {
       case Source::kChannel:
         read_[0] = x.pixel_noise > 0.0 ? read(x.pixel_noise, x.pixel_noise_level)
@@ -83,22 +80,6 @@ class PixelVariance {
   double weight2_[3] = {0.0, 0.0, 0.0}, read_[3] = {0.0, 0.0, 0.0};
 };
 
-// The pixel grid's error of a clipped light. Where the light's planes clip,
-// its profile has a knee, and a window's sum over the pixels aliases it as
-// the disc's edge did in the renderer (docs/lights.md, "A clipped core's
-// grid"): a blurred disc 1.5-4 px in radius, clipped anywhere from its
-// peak to a fifth of it, is centred 0.002-0.03 px RMS off over where it
-// falls on the grid, unclipped 0.0001-0.0003. That error is the light's own
-// profile's: its unclipped pixels' mean level in bins of 0.1 px of
-// distance from the centre (in the metric of the window's second moments,
-// which a camera's non-square pixels make elliptical), extended inward
-// along its innermost slope and clipped where the light is, is moved over
-// the grid to 3 x 3 places within a pixel; the variance per axis of where
-// the window settles on it, about where the model is, is the term (in
-// simulation 0.7-1.0 of the error, about 0.8 at the median).
-// 0 where the window holds no clipped pixel. above: the patch's values
-// over their levels (NaN: another blob's); brightest(r, c): the brightest
-// plane at a patch pixel.
 // A clipped light's radial profile (ClipGridVariance): its unclipped
 // pixels' mean level in bins of 0.1 px of distance, extended inward along
 // its innermost slope to at least the clip, clipped, as a table 1/50 px
@@ -156,6 +137,22 @@ class ClippedProfile {
   std::vector<double> table_;
 };
 
+// The pixel grid's error of a clipped light. Where the light's planes clip,
+// its profile has a knee, and a window's sum over the pixels aliases it as
+// the disc's edge did in the renderer (docs/lights.md, "A clipped core's
+// grid"): a blurred disc 1.5-4 px in radius, clipped anywhere from its
+// peak to a fifth of it, is centred 0.002-0.03 px RMS off over where it
+// falls on the grid, unclipped 0.0001-0.0003. That error is the light's own
+// profile's: its unclipped pixels' mean level in bins of 0.1 px of
+// distance from the centre (in the metric of the window's second moments,
+// which a camera's non-square pixels make elliptical), extended inward
+// along its innermost slope and clipped where the light is, is moved over
+// the grid to 3 x 3 places within a pixel; the variance per axis of where
+// the window settles on it, about where the model is, is the term (in
+// simulation 0.7-1.0 of the error, about 0.8 at the median).
+// 0 where the window holds no clipped pixel. above: the patch's values
+// over their levels (NaN: another blob's); brightest(r, c): the brightest
+// plane at a patch pixel.
 template <typename Brightest>
 double ClipGridVariance(const cv::Mat& above, double sigma, const Eigen::Vector2d& centre,
                         double full_scale, const Brightest& brightest) {
@@ -185,11 +182,13 @@ double ClipGridVariance(const cv::Mat& above, double sigma, const Eigen::Vector2
   moments /= weight_sum;
   if (!(moments.determinant() > 0.0)) return 0.0;
   const Eigen::Matrix2d metric = moments.inverse() * (0.5 * moments.trace());
-  auto distance = [&](const Eigen::Vector2d& d) {
-    return std::sqrt(std::max(0.0, d.dot(metric * d)));
+  const double m_uu = metric(0, 0), m_uv = metric(0, 1) + metric(1, 0),
+               m_vv = metric(1, 1);
+  auto distance = [&](double du, double dv) {
+    return std::sqrt(std::max(0.0, m_uu * du * du + m_uv * du * dv + m_vv * dv * dv));
   };
   std::vector<std::pair<double, double>> samples;
-  for (const auto& [d, a] : unclipped) samples.emplace_back(distance(d), a);
+  for (const auto& [d, a] : unclipped) samples.emplace_back(distance(d.x(), d.y()), a);
   const ClippedProfile profile(samples, clip_sum / clipped);
   if (!profile.ok()) return 0.0;
   // Where the window settles on the model at each place: one Newton step of
@@ -199,8 +198,6 @@ double ClipGridVariance(const cv::Mat& above, double sigma, const Eigen::Vector2
   // period, exact for its first harmonic as 4 x 4 are, in 9/16 of the time.
   constexpr int kPlaces = 3;
   const double inverse_s2 = 1.0 / (sigma * sigma);
-  const double m_uu = metric(0, 0), m_uv = metric(0, 1) + metric(1, 0),
-               m_vv = metric(1, 1);
   // The model's reach along each axis: its distance's ellipse's extent.
   const Eigen::Matrix2d inverse = metric.inverse();
   const double reach_u = profile.reach_px() * std::sqrt(std::max(0.0, inverse(0, 0))),
@@ -219,16 +216,14 @@ double ClipGridVariance(const cv::Mat& above, double sigma, const Eigen::Vector2
       for (int r = r0; r <= r1; ++r) {
         const double* a = above.ptr<double>(r);
         const double dv = r - place.y(), g_v = w.along_v[r - w.r0];
-        const double dv2 = dv * dv, base = m_vv * dv2;
         for (int c = c0; c <= c1; ++c) {
           if (std::isnan(a[c])) continue;
           const double du = c - place.x();
-          const double q = std::max(0.0, m_uu * du * du + m_uv * du * dv + base);
-          const double gw = g_v * w.along_u[c - w.c0] * profile.At(std::sqrt(q));
+          const double gw = g_v * w.along_u[c - w.c0] * profile.At(distance(du, dv));
           f_u += gw * du;
           f_v += gw * dv;
           slope_u += gw * (1.0 - du * du * inverse_s2);
-          slope_v += gw * (1.0 - dv2 * inverse_s2);
+          slope_v += gw * (1.0 - dv * dv * inverse_s2);
         }
       }
       if (slope_u > 0.0 && slope_v > 0.0)
@@ -289,8 +284,7 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // The signal at a pixel, and the brightest plane it is made of (a patch
   // pixel): where that clips, the light's profile does.
   auto value = [&](int rr, int cc) {
-    if (excess) return at(crop.excess, rr, cc);
-    if (!exact) return at(channel, rr, cc);
+    if (!exact) return at(channel, rr, cc);  // the excess, where it is the signal
     return wp[0] * at(crop.planes[0], rr, cc) + wp[1] * at(crop.planes[1], rr, cc) +
            wp[2] * at(crop.planes[2], rr, cc);
   };
@@ -328,8 +322,8 @@ WindowedCentroidResult Windowed(const BandCrop& crop, int k, double background,
   // the centre by g (x - c) dI / sum g w (1 - (x - c)^2 / sigma^2) per axis.
   const GaussianWindow g(patch.height, patch.width, centre - corner, sigma);
   const double inverse_s2 = 1.0 / (sigma * sigma);
-  // Each pixel's noise at the settled window only: the channel's pixel, or
-  // each plane's.
+  // Each pixel's noise at the settled window only: the channel's pixel,
+  // each plane's, or the excess's two channels'.
   using Source = PixelVariance::Source;
   const PixelVariance pixel_variance(x, excess  ? Source::kExcess
                                         : exact ? Source::kPlanes
