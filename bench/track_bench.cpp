@@ -65,6 +65,7 @@ void BM_TrackerStep(benchmark::State& state) {
   const bool by_prediction = state.range(1) != 0;
   track::TrackerOptions options;
   options.layout_sigma_mm = static_cast<double>(state.range(2));
+  if (state.range(3) != 0) options.motion_model = track::MotionModel::kSinger;
   std::string error;
   std::optional<track::Tracker> tracker;
   std::size_t k = 0;
@@ -86,16 +87,22 @@ void BM_TrackerStep(benchmark::State& state) {
   }
   state.SetLabel(std::to_string(lights) + " lights, " +
                  (by_prediction ? "named by the prediction" : "ids given") +
-                 (options.layout_sigma_mm > 0.0 ? ", layout to 40 mm" : ""));
+                 (options.layout_sigma_mm > 0.0 ? ", layout to 40 mm" : "") +
+                 (state.range(3) != 0 ? ", Singer's model" : ""));
 }
+// Lights, named by the prediction, the layout's sigma (mm), Singer's model.
 BENCHMARK(BM_TrackerStep)
-    ->Args({8, 0, 0})
-    ->Args({8, 1, 0})
-    ->Args({4, 1, 0})
-    ->Args({2, 1, 0})
-    ->Args({1, 1, 0})
-    ->Args({8, 1, 40})
-    ->Args({4, 1, 40})
+    ->Args({8, 0, 0, 0})
+    ->Args({8, 1, 0, 0})
+    ->Args({4, 1, 0, 0})
+    ->Args({2, 1, 0, 0})
+    ->Args({1, 1, 0, 0})
+    ->Args({8, 1, 40, 0})
+    ->Args({4, 1, 40, 0})
+    ->Args({8, 1, 0, 1})
+    ->Args({4, 1, 0, 1})
+    ->Args({1, 1, 0, 1})
+    ->Args({8, 1, 40, 1})
     ->Unit(benchmark::kMicrosecond);
 
 // The per-frame solvers on the same frames' lights.

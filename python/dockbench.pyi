@@ -98,7 +98,11 @@ def estimate_pose(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                   opencv_refine_lm: bool = False,
                   axis_pair: Optional[Sequence[int]] = None,
                   filter: bool = False, fps: float = 0.0, accel_noise_m_s2: float = 0.5,
-                  angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0) -> PoseResult: ...
+                  angular_accel_noise_deg_s2: float = 30.0,
+                  motion_model: str = "constant-velocity",
+                  manoeuvre_accel_m_s2: float = 0.05,
+                  manoeuvre_angular_accel_deg_s2: float = 1.0,
+                  manoeuvre_time_s: float = 1.5, max_coast_s: float = 1.0) -> PoseResult: ...
 
 def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    ids: Optional[Sequence[int]] = None,
@@ -110,7 +114,11 @@ def estimate_poses(camera: Camera, layout: Layout, pixels_px: npt.ArrayLike,
                    opencv_refine_lm: bool = False,
                    axis_pair: Optional[Sequence[int]] = None,
                    filter: bool = False, fps: float = 0.0, accel_noise_m_s2: float = 0.5,
-                   angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0) -> List[PoseResult]:
+                   angular_accel_noise_deg_s2: float = 30.0,
+                   motion_model: str = "constant-velocity",
+                   manoeuvre_accel_m_s2: float = 0.05,
+                   manoeuvre_angular_accel_deg_s2: float = 1.0,
+                   manoeuvre_time_s: float = 1.5, max_coast_s: float = 1.0) -> List[PoseResult]:
     """(F, N, 2) pixels_px: one pose per frame; releases the GIL while solving."""
 
 def pose_options() -> List[Dict[str, Any]]:
@@ -176,6 +184,8 @@ class LightPoser:
                  max_ambiguous_spread: Sequence[float] = (0.10, 10.0),
                  survey: Optional[str] = None, filter: bool = False, fps: float = 0.0,
                  accel_noise_m_s2: float = 0.5, angular_accel_noise_deg_s2: float = 30.0,
+                 motion_model: str = "constant-velocity", manoeuvre_accel_m_s2: float = 0.05,
+                 manoeuvre_angular_accel_deg_s2: float = 1.0, manoeuvre_time_s: float = 1.5,
                  max_coast_s: float = 1.0) -> None: ...
     def process(self, image: npt.NDArray[Any], name: str = "",
                 time_s: Optional[float] = None) -> LightFrame:
@@ -187,7 +197,10 @@ class LightPoser:
 
 class Tracker:
     def __init__(self, camera: Camera, layout: Layout, *, accel_noise_m_s2: float = 0.5,
-                 angular_accel_noise_deg_s2: float = 30.0, max_coast_s: float = 1.0,
+                 angular_accel_noise_deg_s2: float = 30.0,
+                 motion_model: str = "constant-velocity", manoeuvre_accel_m_s2: float = 0.05,
+                 manoeuvre_angular_accel_deg_s2: float = 1.0, manoeuvre_time_s: float = 1.5,
+                 max_coast_s: float = 1.0,
                  layout_sigma_mm: float = 0.0,
                  attitude_prior: Optional[Tuple[float, float, float]] = None,
                  centroid_sigma_floor_px: Optional[float] = None,

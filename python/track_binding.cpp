@@ -24,9 +24,16 @@ namespace {
 
 // The tracker's keywords of the pose table: the filter's, the layout's sigma
 // and the floor on a pixel's sigma.
-const std::set<std::string> kTrackerKeywords = {
-    "accel_noise_m_s2", "angular_accel_noise_deg_s2", "max_coast_s", "layout_sigma_mm",
-    "attitude_prior",   "centroid_sigma_floor_px"};
+const std::set<std::string> kTrackerKeywords = {"accel_noise_m_s2",
+                                                "angular_accel_noise_deg_s2",
+                                                "motion_model",
+                                                "manoeuvre_accel_m_s2",
+                                                "manoeuvre_angular_accel_deg_s2",
+                                                "manoeuvre_time_s",
+                                                "max_coast_s",
+                                                "layout_sigma_mm",
+                                                "attitude_prior",
+                                                "centroid_sigma_floor_px"};
 
 class Tracker {
  public:
@@ -118,8 +125,9 @@ void BindTrack(py::module_& m) {
            "camera"_a, "layout"_a, py::kw_only(), "keep_history"_a = false,
            ("Tracker(camera, layout, *, keep_history=False, **options): options as\n"
             "`dockbench pose --filter` takes them: accel_noise_m_s2,\n"
-            "angular_accel_noise_deg_s2, max_coast_s, layout_sigma_mm, attitude_prior. "
-            "keep_history\n"
+            "angular_accel_noise_deg_s2, motion_model ('constant-velocity', 'singer'),\n"
+            "manoeuvre_accel_m_s2, manoeuvre_angular_accel_deg_s2, manoeuvre_time_s,\n"
+            "max_coast_s, layout_sigma_mm, attitude_prior. keep_history\n"
             "keeps what smoothed() needs (memory grows with the frames).\n"))
       .def("step", &Tracker::Step, "time_s"_a, "pixels_px"_a, "ids"_a = py::none(),
            "sigma_px"_a = 1.0, "start"_a = py::none(),

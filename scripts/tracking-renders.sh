@@ -21,6 +21,11 @@ camera_noise=(--centroid-sigma-floor 0 --shot-noise 0.01)
 # root second, and the filter's noise set to it.
 buffeting=(0.1 1)
 buffeted_matched=(--accel-noise 0.1 --angular-accel-noise 1)
+# Five times the approach's oscillation (render --oscillation 5), and
+# Singer's model told of its accelerations (about 0.25 m/s^2 and 5 deg/s^2
+# per axis at most, periods of 5-20 s) on the buffeting's white part.
+singer_matched=("${buffeted_matched[@]}" --motion-model singer --manoeuvre-accel 0.25
+  --manoeuvre-angular-accel 5)
 header="| fps | water | process noise | centre sigma floor | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | filter NIS / dof (dof) | filter position components within 1 sigma | frames with 1-3 lights used | coasting frames | filter statuses |"
 rule="|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 tmp=$(mktemp -d)
@@ -65,8 +70,10 @@ floor_options() {
   esac
 }
 # One table's rows: renders named NAME at both rates in both waters (the
-# render options after FLOORS), each posed with the default process noise
-# and the array named MATCHED, with every centre sigma floor of FLOORS.
+# render options after FLOORS; the seed $seed, 4 unless set), each posed with
+# the default process noise and the array named MATCHED (the labels in
+# $noises, "default matched" unless set; "singer": singer_matched), with
+# every centre sigma floor of FLOORS.
 approaches() {
   local name=$1 floors=$3
   local -n matched_noise=$2
@@ -75,11 +82,12 @@ approaches() {
   for water in clear coastal; do
     local run="$tmp/$name-$fps-$water"
     $db render --camera "$camera" --layout "$layout" --trajectory "12,0.5,1,$fps" \
-      --water "$water" --seed 4 --supersample 16 "$@" -o "$run" > /dev/null
-    for noise in default matched; do
+      --water "$water" --seed "${seed:-4}" --supersample 16 "$@" -o "$run" > /dev/null
+    for noise in ${noises:-default matched}; do
     for floor in $floors; do
       extra=()
       [ "$noise" = matched ] && extra=("${matched_noise[@]}")
+      [ "$noise" = singer ] && extra=("${singer_matched[@]}")
       # shellcheck disable=SC2207
       extra+=($(floor_options "$floor"))
       row "$run" "$water" "$noise" "$fps" "$floor" "${extra[@]}"
@@ -224,10 +232,10 @@ done
   echo "dof) at 30 fps in clear water and 1 +- 0.03 (9500) at 60 fps in coastal,"
   echo "outside in the other two, clear water at 60 fps (0.96) below and coastal"
   echo "at 30 fps (1.07) above. At both rates coastal is 0.06 above clear, and"
-  echo "in both waters 30 fps is 0.05-0.06 above 60: the rate's share is the"
-  echo "motion model's (the buffeting's slow spring, which a constant-velocity"
-  echo "model does not have, weighs more over 1/30 s; not measured apart), the"
-  echo "water's the centres'. The centres (table above), mean (error / sigma)^2"
+  echo "in both waters 30 fps is 0.05-0.06 above 60 for this seed; over four"
+  echo "seeds the rates agree and the waters stay a few hundredths either side of"
+  echo "1 (\"Other seeds\"): the water's share is the centres'. The centres (table"
+  echo "above), mean (error / sigma)^2"
   echo "by range: 4-12 m 0.88-1.11 in clear water and 1.00-1.05 in coastal, all"
   echo "under the window (docs/lights.md: \"The renderer's blur\", \"The"
   echo "water's own shot noise\", and since 2026-12-25 \"A pure colour's window\","
@@ -293,11 +301,63 @@ approaches still buffeted_matched "camera" \
   echo "0.98 (60) in clear water and 1.03 and 1.02 in coastal, 68-72 % of the"
   echo "position components within 1 sigma: inside the issue's bands at both"
   echo "rates in both waters. The buffeted rows above, the same motion with the"
-  echo "oscillation, sit 0.04 above these at 30 fps and 0.01-0.02 below at 60, in"
-  echo "both waters: over 1/30 s the oscillation changes the velocity by about"
-  echo "0.006 m/s, against the buffeting's 0.018 (0.1 sqrt(1/30)), a tenth more"
-  echo "variance in each prediction than the model states, a twentieth at 60"
-  echo "fps. What is left off 1 there is the motion model's, not the centres'."
+  echo "oscillation, sit 0.04 above these at 30 fps and 0.01-0.02 below at 60 for"
+  echo "this seed. That is not the motion model's: Singer's model (next"
+  echo "sections) moves those rows by 0.01 at most, and other seeds of the same"
+  echo "approach scatter by as much (below)."
+  echo
+  echo "## Other seeds"
+  echo
+  echo "The buffeted approach (the first buffeted table's motion) rendered with"
+  echo "seeds 5, 6 and 7 (the buffeting and the sensor noise drawn anew), noise"
+  echo "matched to the buffeting, the camera's noise model; four rows a seed, in"
+  echo "that order:"
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+for s in 5 6 7; do
+  seed=$s noises=matched approaches "buffeted-seed$s" buffeted_matched "camera" \
+    --buffeting "$(IFS=,; echo "${buffeting[*]}")"
+done
+{
+  echo
+  echo "Over the four seeds (4 above) the NIS per dof is 0.94-1.02 in clear water"
+  echo "at 30 fps and 0.96-0.98 at 60, 1.01-1.07 in coastal at 30 fps and"
+  echo "1.01-1.04 at 60; pooled, 0.975 clear at both rates and 1.03 / 1.02"
+  echo "coastal (bands of the pooled dof 1 +- 0.02 at 30 fps, 1 +- 0.015 at 60)."
+  echo "12 of the 16 runs are inside their own band (an honest filter: 15 of"
+  echo "16 on average), and the four outside are clear water below it and"
+  echo "coastal above it. What is left is the water's, a few hundredths on the"
+  echo "centres' stated sigmas (clear water's slightly over, coastal's slightly"
+  echo "under), not the rate's: 30 and 60 fps agree once the seeds are pooled."
+  echo
+  echo "## Strong oscillation: Singer's model"
+  echo
+  echo "The buffeted approach with \`--oscillation 5\` (sway 0.75 m, heave 0.4,"
+  echo "surge 0.2, yaw 12.5 deg, pitch 7.5, roll 5, periods of 5-20 s: a vehicle"
+  echo "in a swell), seed 4, posed with the buffeting's white noise under the"
+  echo "constant-velocity model (matched) and under Singer's model told of the"
+  echo "oscillation's accelerations (singer: \`${singer_matched[*]:4}\`,"
+  echo "track/tracker.h), the camera's noise model:"
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+noises="matched singer" approaches swell buffeted_matched "camera" \
+  --buffeting "$(IFS=,; echo "${buffeting[*]}")" --oscillation 5
+{
+  echo
+  echo "Under the constant-velocity model the oscillation's accelerations are"
+  echo "surprises its white noise does not state: NIS per dof 1.10 / 1.05 (30 /"
+  echo "60 fps) in clear water and 1.14 / 1.07 in coastal, all outside their"
+  echo "bands. Singer's model carries the accelerations as states that return"
+  echo "to zero over 1.5 s: 1.01 / 0.99 clear and 1.03 / 1.01 coastal, all"
+  echo "inside. In coastal water at 30 fps the constant-velocity track coasted"
+  echo "30 frames and was lost once, Singer's coasted 14 and kept on (34 frames"
+  echo "with 1-3 lights used against 6). Coastal water's position coverage (58-61"
+  echo "% within 1 sigma) is below 68 % under both models here; why is not"
+  echo "measured apart (the station swings 0.75 m off the line)."
 } >> "$out.tmp"
 mv "$out.tmp" "$out"
 echo "tracking-renders: wrote $out"

@@ -31,6 +31,15 @@ def approach_pixels(camera, layout, frames=90, seed=5, noise_px=0.5):
     return np.array(out)
 
 
+def write_pixels(path, layout, pixels):
+    """The frames' pixels as a `pose --pixels` file, frame k named f<k>."""
+    with open(path, "w") as f:
+        f.write("frame,id,u,v\n")
+        for k, frame in enumerate(pixels):
+            for light_id, (u, v) in zip(layout.ids, frame):
+                f.write(f"f{k:03d},{light_id},{u!r},{v!r}\n")
+
+
 @pytest.fixture(scope="module")
 def scene():
     return dockbench.Camera.load(CAMERA), dockbench.Layout.load(LAYOUT)
@@ -47,11 +56,7 @@ def test_estimate_poses_filter_is_what_the_command_line_prints(scene, tmp_path):
                                        pixel_sigma_px=0.5, accel_noise_m_s2=0.2,
                                        angular_accel_noise_deg_s2=5.0)
     csv = tmp_path / "pixels.csv"
-    with open(csv, "w") as f:
-        f.write("frame,id,u,v\n")
-        for k, frame in enumerate(pixels):
-            for light_id, (u, v) in zip(layout.ids, frame):
-                f.write(f"f{k:03d},{light_id},{u!r},{v!r}\n")
+    write_pixels(csv, layout, pixels)
     out = subprocess.run(
         [os.environ["DOCKBENCH_CLI"], "pose", "--camera", CAMERA, "--layout", LAYOUT,
          "--pixels", str(csv), "--filter", "--fps", str(FPS), "--pixel-sigma", "0.5",
@@ -150,3 +155,40 @@ def test_estimate_poses_takes_the_frames_times(scene):
     results = dockbench.estimate_poses(camera, layout, pixels, times_s=times, filter=True,
                                        pixel_sigma_px=0.5)
     assert [r.filter["time_s"] for r in results] == times
+
+
+def test_singers_model_from_python_is_the_command_lines(scene, tmp_path):
+    """motion_model="singer" with its parameters as keywords gives what
+    `pose --filter --motion-model singer` prints; its parameters without it
+    are refused."""
+    camera, layout = scene
+    pixels = approach_pixels(camera, layout, frames=30)
+    singer = {"motion_model": "singer", "manoeuvre_accel_m_s2": 0.2,
+              "manoeuvre_time_s": 2.0}
+    results = dockbench.estimate_poses(camera, layout, pixels, filter=True, fps=FPS,
+                                       pixel_sigma_px=0.5, **singer)
+    tracker = dockbench.Tracker(camera, layout, **singer)
+    for k, frame in enumerate(pixels):
+        step = tracker.step(k / FPS, frame, ids=layout.ids, sigma_px=0.5,
+                            start=results[0] if k == 0 else None)
+        assert step["status"] == results[k].filter["status"]
+        assert close(step["covariance"], results[k].filter["covariance"])
+    csv = tmp_path / "pixels.csv"
+    write_pixels(csv, layout, pixels)
+    out = subprocess.run(
+        [os.environ["DOCKBENCH_CLI"], "pose", "--camera", CAMERA, "--layout", LAYOUT,
+         "--pixels", str(csv), "--filter", "--fps", str(FPS), "--pixel-sigma", "0.5",
+         "--motion-model", "singer", "--manoeuvre-accel", "0.2", "--manoeuvre-time", "2",
+         "-o", "-"], check=True, capture_output=True, text=True).stdout.splitlines()
+    printed = json.loads(out[-1])["filter"]
+    assert close(printed["pose"]["t_cam_station_mm"], step["pose"]["t_cam_station_mm"])
+    assert close(printed["acceleration_cam_mm_s2"], step["acceleration_cam_mm_s2"])
+    assert "angular_acceleration_cam_deg_s2" in printed
+    plain = dockbench.estimate_poses(camera, layout, pixels, filter=True, fps=FPS,
+                                     pixel_sigma_px=0.5)
+    assert not close(plain[-1].filter["covariance"], step["covariance"])
+    assert "acceleration_cam_mm_s2" not in plain[-1].filter
+    with pytest.raises(ValueError, match="manoeuvre_time_s.*apply with motion_model"):
+        dockbench.Tracker(camera, layout, manoeuvre_time_s=2.0)
+    with pytest.raises(ValueError, match="motion_model"):
+        dockbench.Tracker(camera, layout, motion_model="jerk")

@@ -29,18 +29,37 @@ struct TruthFrame {
   }
 };
 
+// Singer's accelerations for RandomWalk (tracker.h's manoeuvre_* units).
+struct Manoeuvre {
+  double accel_m_s2 = 0.0, angular_deg_s2 = 0.0, time_s = 1.0;
+};
+
 // The model's own motion from a start's rates: body rates driven by white acceleration of
-// the given densities (tracker.h's units), integrated in 20 sub-steps a frame.
+// the given densities (tracker.h's units), integrated in 50 sub-steps a frame; with a
+// manoeuvre, Singer's accelerations too, each started from its stationary spread.
 inline std::vector<TruthFrame> RandomWalk(std::mt19937_64& rng, int frames, double fps,
                                           double accel_m_s2, double angular_deg_s2,
                                           const Eigen::Vector3d& start_mm,
                                           const Eigen::Vector3d& velocity_mm_s,
-                                          const Eigen::Vector3d& rate_rad_s) {
+                                          const Eigen::Vector3d& rate_rad_s,
+                                          const Manoeuvre& manoeuvre = {}) {
   std::normal_distribution<double> n01(0.0, 1.0);
+  const auto draw = [&](double sigma) {
+    // Braces: the draws in order.
+    return Eigen::Vector3d{sigma * n01(rng), sigma * n01(rng), sigma * n01(rng)};
+  };
   const int sub = 50;
   const double h = 1.0 / (fps * sub);
   const double sa = 1000.0 * accel_m_s2 / std::sqrt(h);
   const double sw = angular_deg_s2 * M_PI / 180.0 / std::sqrt(h);
+  // Singer: a' = -a / tau + white of density 2 sigma^2 / tau, exactly over h.
+  const double ma = 1000.0 * manoeuvre.accel_m_s2;
+  const double mw = manoeuvre.angular_deg_s2 * M_PI / 180.0;
+  const double decay = std::exp(-h / manoeuvre.time_s);
+  const double kick = std::sqrt(1.0 - decay * decay);
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), alpha = a;
+  if (ma > 0.0) a = draw(ma);
+  if (mw > 0.0) alpha = draw(mw);
   TruthFrame x;
   x.p_station_cam_mm = start_mm;
   Eigen::Vector3d v = velocity_mm_s, w = rate_rad_s;
@@ -49,12 +68,12 @@ inline std::vector<TruthFrame> RandomWalk(std::mt19937_64& rng, int frames, doub
     x.time_s = f / fps;
     out.push_back(x);
     for (int s = 0; s < sub; ++s) {
-      const Eigen::Vector3d a{sa * n01(rng), sa * n01(rng), sa * n01(rng)};
-      const Eigen::Vector3d alpha{sw * n01(rng), sw * n01(rng), sw * n01(rng)};
       x.p_station_cam_mm += x.R_station_cam * v * h;
       x.R_station_cam = x.R_station_cam * RotationFromAngleAxis(w * h);
-      v += a * h;
-      w += alpha * h;
+      v += (draw(sa) + a) * h;
+      w += (draw(sw) + alpha) * h;
+      if (ma > 0.0) a = decay * a + kick * draw(ma);
+      if (mw > 0.0) alpha = decay * alpha + kick * draw(mw);
     }
   }
   return out;

@@ -35,10 +35,20 @@ struct Consistency {
 // layout_error_mm > 0: each run's tracker is given the layout with every
 // light moved by that 1-sigma per axis (a drawing), and told so
 // (layout_sigma_mm); the pixels come from the true layout.
+// With a manoeuvre the truth has Singer's accelerations too, and the filter
+// runs `model` with the manoeuvre's parameters.
 Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
-                           const CameraModel& camera, double layout_error_mm = 0.0) {
+                           const CameraModel& camera, double layout_error_mm = 0.0,
+                           MotionModel model = MotionModel::kConstantVelocity,
+                           const track_sim::Manoeuvre& manoeuvre = {}) {
   TrackerOptions options;
   options.layout_sigma_mm = layout_error_mm;
+  options.motion_model = model;
+  if (manoeuvre.accel_m_s2 > 0.0) {
+    options.manoeuvre_accel_m_s2 = manoeuvre.accel_m_s2;
+    options.manoeuvre_angular_accel_deg_s2 = manoeuvre.angular_deg_s2;
+    options.manoeuvre_time_s = manoeuvre.time_s;
+  }
   options.accel_noise_m_s2 = 0.1;
   options.angular_accel_noise_deg_s2 = 2.0;
   // The start's rates drawn from the filter's start sigmas (its rates start
@@ -56,7 +66,7 @@ Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
     const Eigen::Vector3d w0{sw * n01(rng), sw * n01(rng), sw * n01(rng)};
     const auto truth = track_sim::RandomWalk(rng, frames, 30.0, options.accel_noise_m_s2,
                                              options.angular_accel_noise_deg_s2,
-                                             {120.0, -80.0, -6000.0}, v0, w0);
+                                             {120.0, -80.0, -6000.0}, v0, w0, manoeuvre);
     Layout drawing = PoolLayout();
     for (Landmark& l : drawing.landmarks)
       if (layout_error_mm > 0.0)  // the other tests' draws unchanged
@@ -92,17 +102,51 @@ Consistency RunModelMotion(int runs, int frames, double sigma_px, bool smooth,
   return c;
 }
 
+// Both models, each on its own motion (Singer's: its accelerations of the
+// defaults, 0.05 m/s^2 and 1 deg/s^2 over 1.5 s, on the white part).
 TEST(Tracker, NisAndErrorsAreWhatTheFilterStatesOnItsOwnMotionModel) {
-  const Consistency c = RunModelMotion(20, 150, 0.5, false, PoolCamera());
-  // The sum of NIS is chi-square with the summed dof: its 95 % band.
-  const double mean = c.nis_sum / c.dof_sum;
-  const double band = 1.96 * std::sqrt(2.0 / c.dof_sum);
+  const TrackerOptions defaults;
+  const track_sim::Manoeuvre singer{defaults.manoeuvre_accel_m_s2,
+                                    defaults.manoeuvre_angular_accel_deg_s2,
+                                    defaults.manoeuvre_time_s};
+  for (const MotionModel model : {MotionModel::kConstantVelocity, MotionModel::kSinger}) {
+    const Consistency c =
+        RunModelMotion(20, 150, 0.5, false, PoolCamera(), 0.0, model,
+                       model == MotionModel::kSinger ? singer : track_sim::Manoeuvre{});
+    // The sum of NIS is chi-square with the summed dof: its 95 % band.
+    const double mean = c.nis_sum / c.dof_sum;
+    const double band = 1.96 * std::sqrt(2.0 / c.dof_sum);
+    std::printf(
+        "%s: mean NIS / dof %.4f (95 %% band 1 +- %.4f over %.0f dof); %.1f %% of "
+        "errors within 1 sigma\n",
+        MotionModelName(model), mean, band, c.dof_sum, 100.0 * c.inside / c.components);
+    EXPECT_NEAR(mean, 1.0, band) << MotionModelName(model);
+    EXPECT_NEAR(static_cast<double>(c.inside) / c.components, 0.683, 0.05)
+        << MotionModelName(model);
+  }
+}
+
+// A vehicle that sways and turns over seconds (Singer's accelerations of
+// 0.3 m/s^2 and 6 deg/s^2 over 2 s, on the same white part): the
+// constant-velocity filter, told only of the white part, reads the
+// accelerations as surprises (NIS above its band), Singer's model told of
+// them is honest.
+TEST(Tracker, SingersModelStatesWhatAConstantVelocityModelCannot) {
+  const track_sim::Manoeuvre manoeuvre{0.3, 6.0, 2.0};
+  const Consistency cv = RunModelMotion(10, 150, 0.5, false, PoolCamera(), 0.0,
+                                        MotionModel::kConstantVelocity, manoeuvre);
+  const Consistency singer = RunModelMotion(10, 150, 0.5, false, PoolCamera(), 0.0,
+                                            MotionModel::kSinger, manoeuvre);
+  const double band = 1.96 * std::sqrt(2.0 / singer.dof_sum);
   std::printf(
-      "mean NIS / dof %.4f (95 %% band 1 +- %.4f over %.0f dof); %.1f %% of errors "
-      "within 1 sigma\n",
-      mean, band, c.dof_sum, 100.0 * c.inside / c.components);
-  EXPECT_NEAR(mean, 1.0, band);
-  EXPECT_NEAR(static_cast<double>(c.inside) / c.components, 0.683, 0.05);
+      "manoeuvring: NIS / dof constant velocity %.4f, Singer %.4f (band 1 +- %.4f); "
+      "within 1 sigma %.1f %%, %.1f %%; position RMS %.1f, %.1f mm\n",
+      cv.nis_sum / cv.dof_sum, singer.nis_sum / singer.dof_sum, band,
+      100.0 * cv.inside / cv.components, 100.0 * singer.inside / singer.components,
+      cv.position_rms_mm(), singer.position_rms_mm());
+  EXPECT_GT(cv.nis_sum / cv.dof_sum, 1.0 + 2.0 * band);
+  EXPECT_NEAR(singer.nis_sum / singer.dof_sum, 1.0, band);
+  EXPECT_NEAR(static_cast<double>(singer.inside) / singer.components, 0.683, 0.05);
 }
 
 // A layout known to centimetres (a drawing) moves each light's pixel by the

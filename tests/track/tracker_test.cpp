@@ -179,17 +179,19 @@ TEST(Tracker, OptionsOutOfRangeAreRefusedByName) {
 // The smoother over a history file gives what it gives over the records in
 // memory, through a loss and a restart (two tracks, each smoothed alone).
 // With the layout known to centimetres, the smoothed states' stated
-// covariance (the update's share of the layout's error, history.h) too.
-void SmoothOverAFileAndInMemory(double layout_sigma_mm) {
+// covariance (the update's share of the layout's error, history.h) too; and
+// with Singer's model's 18 states.
+void SmoothOverAFileAndInMemory(double layout_sigma_mm, MotionModel model) {
   const CameraModel camera = PoolCamera();
   const Layout layout = PoolLayout();
   auto rng = test_random::TestRng();
   const auto truth = track_sim::Approach(30.0, 6.0, 4.0, 0.5);
   TrackerOptions options;
   options.layout_sigma_mm = layout_sigma_mm;
+  options.motion_model = model;
   Tracker tracker = MakeTracker(options);
   std::string error;
-  auto file = TrackHistory::Open(&error);
+  auto file = TrackHistory::Open(StateSize(model), &error);
   ASSERT_TRUE(file) << error;
   tracker.KeepHistory(true);
   tracker.RecordTo(&*file);
@@ -211,6 +213,8 @@ void SmoothOverAFileAndInMemory(double layout_sigma_mm) {
         if (!s) return;
         ++states;
         EXPECT_EQ(s->p_station_cam_mm, in_memory[k]->p_station_cam_mm) << k;
+        EXPECT_EQ(s->a_cam_mm_s2, in_memory[k]->a_cam_mm_s2) << k;
+        EXPECT_EQ(s->size(), StateSize(model)) << k;
         EXPECT_EQ(s->covariance, in_memory[k]->covariance) << k;
         EXPECT_EQ(s->StatedCovariance(), in_memory[k]->StatedCovariance()) << k;
         // The layout's share is stated on top of the smoother's own.
@@ -229,10 +233,12 @@ void SmoothOverAFileAndInMemory(double layout_sigma_mm) {
 }
 
 TEST(Tracker, TheSmootherOverAFileIsTheSmootherInMemory) {
-  for (const double layout_sigma_mm : {0.0, 30.0}) {
-    SCOPED_TRACE(layout_sigma_mm);
-    SmoothOverAFileAndInMemory(layout_sigma_mm);
-  }
+  for (const MotionModel model : {MotionModel::kConstantVelocity, MotionModel::kSinger})
+    for (const double layout_sigma_mm : {0.0, 30.0}) {
+      SCOPED_TRACE(std::string(MotionModelName(model)) + " " +
+                   std::to_string(layout_sigma_mm));
+      SmoothOverAFileAndInMemory(layout_sigma_mm, model);
+    }
 }
 
 // An ambiguous first frame: the station's pose and the same station turned a

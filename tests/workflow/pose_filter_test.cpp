@@ -91,6 +91,49 @@ TEST(PoseFilter, OptionsAreRefusedByTheirFlagOrKeyword) {
   }
 }
 
+// Singer's model's options reach the tracker; its parameters with the
+// constant-velocity model would not act and are refused, as are values out
+// of range, by flag or keyword; without --filter, --motion-model is refused.
+TEST(PoseFilter, SingersOptionsReachTheTrackerOrAreRefused) {
+  std::string error;
+  PoseOptions o = FilterOptions();
+  o.motion_model = track::MotionModel::kSinger;
+  o.manoeuvre_accel_m_s2 = 0.2;
+  o.manoeuvre_angular_accel_deg_s2 = 4.0;
+  o.manoeuvre_time_s = 3.0;
+  o.given.insert({"--motion-model", "--manoeuvre-accel", "--manoeuvre-angular-accel",
+                  "--manoeuvre-time"});
+  auto t = TrackerOptionsOf(o, false, &error);
+  ASSERT_TRUE(t) << error;
+  EXPECT_EQ(t->motion_model, track::MotionModel::kSinger);
+  EXPECT_EQ(t->manoeuvre_accel_m_s2, 0.2);
+  EXPECT_EQ(t->manoeuvre_angular_accel_deg_s2, 4.0);
+  EXPECT_EQ(t->manoeuvre_time_s, 3.0);
+  PoseOptions cv = o;
+  cv.motion_model = track::MotionModel::kConstantVelocity;
+  EXPECT_FALSE(TrackerOptionsOf(cv, false, &error));
+  EXPECT_EQ(error,
+            "--manoeuvre-accel, --manoeuvre-angular-accel, --manoeuvre-time: apply with "
+            "--motion-model singer");
+  EXPECT_FALSE(TrackerOptionsOf(cv, true, &error));
+  EXPECT_EQ(error.rfind("manoeuvre_accel_m_s2", 0), 0u) << error;
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    PoseOptions b = o;
+    b.manoeuvre_time_s = bad;
+    EXPECT_FALSE(TrackerOptionsOf(b, false, &error));
+    EXPECT_EQ(error.rfind("--manoeuvre-time: must be", 0), 0u) << error;
+    b = o;
+    b.manoeuvre_accel_m_s2 = bad;
+    EXPECT_FALSE(TrackerOptionsOf(b, true, &error));
+    EXPECT_EQ(error.rfind("manoeuvre_accel_m_s2: must be", 0), 0u) << error;
+  }
+  PoseOptions unfiltered;
+  unfiltered.motion_model = track::MotionModel::kSinger;
+  unfiltered.given = {"--motion-model"};
+  EXPECT_FALSE(unfiltered.Validate(kCameraFrames, false, &error));
+  EXPECT_EQ(error, "--motion-model: apply with --filter");
+}
+
 // One floor for a centre's sigma: given, the blobs carry it and the filter
 // adds none of its own; not given, the filter keeps its 0.25 px.
 TEST(PoseFilter, TheCentroidSigmaFloorWhenGivenIsTheFiltersToo) {

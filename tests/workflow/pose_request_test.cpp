@@ -27,9 +27,9 @@ TEST(PoseOptionTable, EachOptionHasOneFlagOneKeywordAHelpAndSetsItsField) {
   for (const Entry& e : PoseOptionTable())
     EXPECT_NE(e.scope & (kLabelledPixels | kCameraFrames), 0u) << e.flag;
   // Every field of PoseOptions but `given` has its entry: 9 of labelled
-  // pixels, 16 of camera frames, the attitude prior and the filter's 5 of both. A new
+  // pixels, 16 of camera frames, the attitude prior and the filter's 9 of both. A new
   // field without an entry fails here (and has neither a flag nor a keyword).
-  EXPECT_EQ(PoseOptionTable().size(), 31u);
+  EXPECT_EQ(PoseOptionTable().size(), 35u);
 }
 
 TEST(PoseOptionTable, ABadValueIsRefusedByTheFlagOrTheKeyword) {

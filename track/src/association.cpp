@@ -18,10 +18,10 @@ struct Predicted {
 Predicted PredictLight(const CameraModel& camera, const TrackState& x,
                        const Eigen::Vector3d& point, const TrackerOptions& options) {
   Predicted p;
-  Matrix2x12d H;
+  PoseJacobian H;
   p.ok = PredictPixel(camera, x, point, &p.pixel_px, &H);
   if (!p.ok) return p;
-  p.covariance = H * x.covariance * H.transpose();
+  p.covariance = H * x.covariance.topLeftCorner<6, 6>() * H.transpose();
   const double depth_mm =
       (x.R_station_cam.transpose() * (point - x.p_station_cam_mm)).z();
   const double focal_px = 0.5 * (camera.fx_px + camera.fy_px);

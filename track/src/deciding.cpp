@@ -79,7 +79,7 @@ TrackStep Tracker::Decide(const TrackFrame& frame, double dt_s) {
     int in_view = 0;
     for (const Landmark& l : layout_.landmarks) {
       Eigen::Vector2d pixel;
-      internal::Matrix2x12d unused;
+      internal::PoseJacobian unused;
       in_view += internal::PredictPixel(camera_, prediction.state,
                                         l.position_in_station_mm, &pixel, &unused) &&
                  camera_.InImage(pixel);

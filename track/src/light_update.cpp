@@ -22,7 +22,8 @@ Eigen::Vector2d PitchRoll(const TrackState& x) {
 
 double Wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
-// The stacked residuals (measured - predicted) and Jacobian at x: every
+// The stacked residuals (measured - predicted) and their Jacobian in the
+// pose error ([0..5]; the rest of the state does not enter) at x: every
 // light's pixel, then with an attitude prior its pitch and roll (the
 // derivative by central differences in the rotation error); false when a
 // light cannot be projected.
@@ -33,13 +34,13 @@ bool Linearise(const CameraModel& camera, const TrackState& x,
   const int m = static_cast<int>(lights.size());
   const int rows = 2 * m + (attitude ? 2 : 0);
   residual->resize(rows);
-  H->setZero(rows, 12);
+  H->setZero(rows, 6);
+  PoseJacobian J;
   for (int i = 0; i < m; ++i) {
     Eigen::Vector2d px;
-    Matrix2x12d J;
     if (!PredictPixel(camera, x, lights[i].point_in_station_mm, &px, &J)) return false;
     residual->segment<2>(2 * i) = lights[i].pixel_px - px;
-    H->block<2, 12>(2 * i, 0) = J;
+    H->middleRows<2>(2 * i) = J;
   }
   if (attitude) {
     const double to_rad = M_PI / 180.0;
@@ -48,7 +49,7 @@ bool Linearise(const CameraModel& camera, const TrackState& x,
     (*residual)(2 * m + 1) = Wrap(attitude->roll_deg * to_rad - at.y());
     const double h = 1e-6;
     for (int k = 0; k < 3; ++k) {
-      Vector12d d = Vector12d::Zero();
+      StateVector d = StateVector::Zero(x.size());
       d(k) = h;
       const Eigen::Vector2d plus = PitchRoll(Retract(x, d)),
                             minus = PitchRoll(Retract(x, -d));
@@ -61,7 +62,7 @@ bool Linearise(const CameraModel& camera, const TrackState& x,
 
 // The pixels' change with the lights' offsets in units of sigma_mm (rows
 // as H's, 3 columns per light of the m / 3): a light's offset moves its
-// pixel as the camera's opposite move does.
+// pixel as the camera's opposite move does (H's pose columns).
 Eigen::MatrixXd OffsetSensitivity(const Eigen::MatrixXd& H,
                                   const std::vector<LightMeasurement>& lights, int m,
                                   double sigma_mm) {
@@ -77,13 +78,15 @@ Eigen::MatrixXd OffsetSensitivity(const Eigen::MatrixXd& H,
 // The lights' NIS against what the consider analysis states: the
 // innovation is H e + G u + noise, e the prior's error (noise part and
 // sensitivity S to the unit offsets u), so its covariance is
-// (H S + G)(H S + G)^T + H P_noise H^T + R_noise.
+// (H S + G)(H S + G)^T + H P_noise H^T + R_noise (H on the pose rows).
 double ConsideredNis(const TrackState& prior, const Eigen::MatrixXd& H,
                      const Eigen::MatrixXd& G, const Eigen::VectorXd& noise_var,
                      const Eigen::VectorXd& residual, int n_lights) {
-  const Eigen::MatrixXd A = (H * prior.layout_sensitivity + G).topRows(n_lights);
+  const Eigen::MatrixXd A =
+      (H * prior.layout_sensitivity.topRows<6>() + G).topRows(n_lights);
   const Eigen::MatrixXd Hl = H.topRows(n_lights);
-  Eigen::MatrixXd S = A * A.transpose() + Hl * prior.noise_covariance * Hl.transpose();
+  Eigen::MatrixXd S = A * A.transpose() +
+                      Hl * prior.noise_covariance.topLeftCorner<6, 6>() * Hl.transpose();
   S.diagonal() += noise_var.head(n_lights);
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
   if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
@@ -91,11 +94,15 @@ double ConsideredNis(const TrackState& prior, const Eigen::MatrixXd& H,
   return r.dot(llt.solve(r));
 }
 
-// Joseph's form of a covariance P through an update of gain K, I_KH = I -
-// K H, with measurement variances var: symmetric for any gain.
-Matrix12d JosephUpdate(const Matrix12d& I_KH, const Matrix12d& P,
-                       const Eigen::MatrixXd& K, const Eigen::VectorXd& var) {
-  const Matrix12d updated =
+// Joseph's form of a covariance P through an update of gain K and pose
+// Jacobian H (I - K H with H's zero columns beyond the pose), with
+// measurement variances var: symmetric and positive for any gain.
+StateMatrix JosephUpdate(const Eigen::MatrixXd& K, const Eigen::MatrixXd& H,
+                         const StateMatrix& P, const Eigen::VectorXd& var) {
+  const int n = static_cast<int>(P.rows());
+  StateMatrix I_KH = StateMatrix::Identity(n, n);
+  I_KH.leftCols<6>() -= K * H;
+  const StateMatrix updated =
       I_KH * P * I_KH.transpose() + K * var.asDiagonal() * K.transpose();
   return 0.5 * (updated + updated.transpose());
 }
@@ -104,16 +111,15 @@ Matrix12d JosephUpdate(const Matrix12d& I_KH, const Matrix12d& P,
 
 bool PredictPixel(const CameraModel& camera, const TrackState& x,
                   const Eigen::Vector3d& point, Eigen::Vector2d* pixel,
-                  Matrix2x12d* jacobian) {
+                  PoseJacobian* jacobian) {
   const Eigen::Matrix3d Rt = x.R_station_cam.transpose();
   const Eigen::Vector3d in_cam = Rt * (point - x.p_station_cam_mm);
   Eigen::Matrix<double, 2, 3> d_pixel;
   if (!ProjectWithJacobian(camera, in_cam, pixel, &d_pixel)) return false;
   // in_cam = Exp(-dtheta) R^T (point - p - dp): d/d dtheta = [in_cam]x,
   // d/d dp = -R^T; the rates do not enter.
-  jacobian->setZero();
-  jacobian->block<2, 3>(0, 0) = d_pixel * Skew(in_cam);
-  jacobian->block<2, 3>(0, 3) = -d_pixel * Rt;
+  jacobian->leftCols<3>() = d_pixel * Skew(in_cam);
+  jacobian->rightCols<3>() = -d_pixel * Rt;
   return pixel->allFinite() && jacobian->allFinite();
 }
 
@@ -136,16 +142,18 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   // The consider analysis (TrackState::layout_sensitivity), m unit offsets.
   const int m = static_cast<int>(prior.layout_sensitivity.cols());
   const bool consider = prior.ConsidersLayout();
-  const Matrix12d& P = prior.covariance;
+  const StateMatrix& P = prior.covariance;
   // The prior's sigmas scale the convergence test.
-  const Vector12d prior_sigma = P.diagonal().cwiseSqrt().cwiseMax(1e-12);
+  const StateVector prior_sigma = P.diagonal().cwiseSqrt().cwiseMax(1e-12);
   TrackState x = prior;
   Eigen::MatrixXd H, K;
   Eigen::VectorXd residual;
-  Vector12d delta = Vector12d::Zero();
+  StateVector delta = StateVector::Zero(prior.size());
   for (int it = 0; it < options.max_iterations; ++it) {
     if (!Linearise(camera, x, lights, attitude, &residual, &H)) return out;
-    Eigen::MatrixXd S = H * P * H.transpose();
+    // P H^T and H P H^T from P's pose columns: H is zero beyond them.
+    const Eigen::MatrixXd PHt = P.leftCols<6>() * H.transpose();
+    Eigen::MatrixXd S = H * PHt.topRows<6>();
     S.diagonal() += r_diag;
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return out;
@@ -165,8 +173,8 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
       if (std::isfinite(considered)) out.nis = considered;
       out.joint_nis = residual.dot(llt.solve(residual));
     }
-    K = P * H.transpose() * llt.solve(Eigen::MatrixXd::Identity(n, n));
-    const Vector12d next = K * (residual + H * delta);
+    K = PHt * llt.solve(Eigen::MatrixXd::Identity(n, n));
+    const StateVector next = K * (residual + H * delta.head<6>());
     if (!next.allFinite()) return out;
     const double step = ((next - delta).cwiseQuotient(prior_sigma)).cwiseAbs().maxCoeff();
     delta = next;
@@ -176,14 +184,14 @@ UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
   }
   if (out.iterations == 0) return out;
   // The covariance at the last linearisation (H and K of the last iterate).
-  const Matrix12d I_KH = Matrix12d::Identity() - K * H;
-  x.covariance = JosephUpdate(I_KH, P, K, r_diag);
+  x.covariance = JosephUpdate(K, H, P, r_diag);
   if (consider) {
     // The consider analysis through the same gain: the noise's covariance
     // with the pixels' own noise, the sensitivity (I - K H) S - K G.
-    x.noise_covariance = JosephUpdate(I_KH, prior.noise_covariance, K, noise_var);
-    x.layout_sensitivity = I_KH * prior.layout_sensitivity -
-                           K * OffsetSensitivity(H, lights, m, options.layout_sigma_mm);
+    x.noise_covariance = JosephUpdate(K, H, prior.noise_covariance, noise_var);
+    x.layout_sensitivity = prior.layout_sensitivity -
+                           K * (H * prior.layout_sensitivity.topRows<6>() +
+                                OffsetSensitivity(H, lights, m, options.layout_sigma_mm));
   }
   out.state = x;
   out.ok = x.covariance.allFinite() && x.noise_covariance.allFinite() &&

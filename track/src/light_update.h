@@ -9,14 +9,17 @@
 
 namespace dockbench::track::internal {
 
-using Matrix2x12d = Eigen::Matrix<double, 2, 12>;
+// d pixel / d the error state's pose part ([0..5]): a light's pixel does
+// not see the rates or accelerations, so the rest of its row is zero and the
+// update works on the covariance's pose columns only.
+using PoseJacobian = Eigen::Matrix<double, 2, 6>;
 
-// The pixel of a station point (mm) at state x and d pixel / d error state;
+// The pixel of a station point (mm) at state x and d pixel / d pose error;
 // false when the camera model cannot project it (behind the camera, no path
 // through the port).
 bool PredictPixel(const CameraModel& camera, const TrackState& x,
                   const Eigen::Vector3d& point_in_station_mm, Eigen::Vector2d* pixel,
-                  Matrix2x12d* jacobian);
+                  PoseJacobian* jacobian);
 
 struct LightMeasurement {
   Eigen::Vector3d point_in_station_mm = Eigen::Vector3d::Zero();

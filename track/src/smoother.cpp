@@ -23,11 +23,11 @@ void AddLayoutShare(const TrackState& updated, TrackState* s) {
 TrackState SmoothStep(const TrackRecord& r, const TrackRecord& later,
                       const TrackState& smoothed_later) {
   // G = P+_k F^T (P-_{k+1})^-1, by a solve with the symmetric P-.
-  const Eigen::LDLT<Matrix12d> ldlt(later.predicted.covariance);
-  const Matrix12d G = ldlt.solve(later.transition * r.updated.covariance).transpose();
+  const Eigen::LDLT<StateMatrix> ldlt(later.predicted.covariance);
+  const StateMatrix G = ldlt.solve(later.transition * r.updated.covariance).transpose();
   TrackState s = internal::Retract(
       r.updated, G * internal::Difference(smoothed_later, later.predicted));
-  const Matrix12d P =
+  const StateMatrix P =
       r.updated.covariance +
       G * (smoothed_later.covariance - later.predicted.covariance) * G.transpose();
   s.covariance = 0.5 * (P + P.transpose());
@@ -83,8 +83,8 @@ std::vector<std::optional<TrackState>> Smooth(const std::vector<TrackRecord>& re
 bool SmoothHistory(const TrackHistory& history, const SmoothedVisit& visit,
                    std::string* error) {
   // The smoothed states, written at their record's place as the backward
-  // pass makes them, then read in order: a flag and a state's 163 doubles.
-  auto states = TrackHistory::Open(error);
+  // pass makes them, then read in order: a flag and a state's doubles.
+  auto states = TrackHistory::Open(history.state_size(), error);
   if (!states) return false;
   const auto as_record = [](const std::optional<TrackState>& s) {
     TrackRecord r;

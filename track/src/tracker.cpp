@@ -62,17 +62,23 @@ StartResult StartAt(const CameraModel& camera, const Layout& layout,
   prior.p_station_cam_mm = -prior.R_station_cam * pose.translation;
   // A loose prior around the start pose: the start frame's lights decide.
   const double range_mm = pose.translation.norm();
-  Vector12d sigma;
-  sigma << Eigen::Vector3d::Constant(0.1),
+  const int n = StateSize(options.motion_model);
+  StateVector sigma(n);
+  sigma.head<12>() << Eigen::Vector3d::Constant(0.1),
       Eigen::Vector3d::Constant(100.0 + 0.1 * range_mm),
       Eigen::Vector3d::Constant(kDegToRad * options.start_rate_sigma_deg_s),
       Eigen::Vector3d::Constant(1000.0 * options.start_speed_sigma_m_s);
+  // Singer's accelerations start at their stationary spread.
+  if (n == 18)
+    sigma.tail<6>() << Eigen::Vector3d::Constant(kDegToRad *
+                                                 options.manoeuvre_angular_accel_deg_s2),
+        Eigen::Vector3d::Constant(1000.0 * options.manoeuvre_accel_m_s2);
   prior.covariance = sigma.array().square().matrix().asDiagonal();
   // The consider analysis (TrackState::layout_sensitivity): the loose prior
   // owes nothing to the lights' offsets yet.
   if (options.layout_sigma_mm > 0.0) {
     prior.noise_covariance = prior.covariance;
-    prior.layout_sensitivity.setZero(12, 3 * static_cast<int>(layout.landmarks.size()));
+    prior.layout_sensitivity.setZero(n, 3 * static_cast<int>(layout.landmarks.size()));
   }
   const double gate_sq = ChiSquareAt(2, options.gate_probability);
   r.association = Associate(camera, layout, prior, frame, by_ids, gate_sq, options);
@@ -105,6 +111,18 @@ std::ostream& operator<<(std::ostream& out, TrackStatus status) {
   return out << TrackStatusName(status);
 }
 
+const char* MotionModelName(MotionModel model) {
+  switch (model) {
+    case MotionModel::kConstantVelocity:
+      return "constant-velocity";
+    case MotionModel::kSinger:
+      return "singer";
+  }
+  return "unknown";
+}
+
+int StateSize(MotionModel model) { return model == MotionModel::kSinger ? 18 : 12; }
+
 bool TrackerOptions::Validate(std::string* error) const {
   auto fail = [&](const char* why) {
     *error = why;
@@ -117,6 +135,15 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("accel_noise_m_s2: must be > 0 and at most 1000 m/s^2");
   if (!in(angular_accel_noise_deg_s2, 0.0, 1e5))
     return fail("angular_accel_noise_deg_s2: must be > 0 and at most 1e5 deg/s^2");
+  if (motion_model != MotionModel::kConstantVelocity &&
+      motion_model != MotionModel::kSinger)
+    return fail("motion_model: not a model");
+  if (!in(manoeuvre_accel_m_s2, 0.0, 1000.0))
+    return fail("manoeuvre_accel_m_s2: must be > 0 and at most 1000 m/s^2");
+  if (!in(manoeuvre_angular_accel_deg_s2, 0.0, 1e5))
+    return fail("manoeuvre_angular_accel_deg_s2: must be > 0 and at most 1e5 deg/s^2");
+  if (!in(manoeuvre_time_s, 0.0, 3600.0))
+    return fail("manoeuvre_time_s: must be > 0 and at most 3600 s");
   if (!in(start_speed_sigma_m_s, 0.0, 1000.0))
     return fail("start_speed_sigma_m_s: must be > 0 and at most 1000 m/s");
   if (!in(start_rate_sigma_deg_s, 0.0, 1e5))
@@ -154,9 +181,9 @@ Rigid3d TrackState::CamFromStation() const {
   return out;
 }
 
-Matrix12d TrackState::StatedCovariance() const {
+StateMatrix TrackState::StatedCovariance() const {
   if (!ConsidersLayout()) return covariance;
-  const Matrix12d stated =
+  const StateMatrix stated =
       noise_covariance + layout_sensitivity * layout_sensitivity.transpose();
   return 0.5 * (stated + stated.transpose());
 }
@@ -255,6 +282,7 @@ void Tracker::RecordStart(const TrackState& predicted, const TrackState& updated
   record.starts_segment = true;
   record.predicted = predicted;
   record.updated = updated;
+  record.transition = StateMatrix::Identity(updated.size(), updated.size());
   Record(record);
 }
 
@@ -264,11 +292,11 @@ std::vector<PredictedLight> Tracker::PredictLights(double time_s) const {
   const TrackState x = internal::Predict(*state_, time_s - *last_time_s_, options_).state;
   for (const Landmark& l : layout_.landmarks) {
     PredictedLight p;
-    internal::Matrix2x12d H;
+    internal::PoseJacobian H;
     if (!internal::PredictPixel(camera_, x, l.position_in_station_mm, &p.pixel_px, &H))
       continue;
     p.light_id = l.id;
-    p.covariance = H * x.covariance * H.transpose();
+    p.covariance = H * x.covariance.topLeftCorner<6, 6>() * H.transpose();
     p.depth_mm =
         (x.R_station_cam.transpose() * (l.position_in_station_mm - x.p_station_cam_mm))
             .z();
@@ -354,17 +382,18 @@ TrackStep Tracker::Continue(const TrackFrame& frame, double dt) {
 void Tracker::Record(const TrackRecord& full) {
   if (!keep_history_ && !(history_file_ && history_ok_)) return;
   // The smoother reads the filter's covariances and, of the consider
-  // analysis, the update's share S S^T only (history.h): 144 doubles as a
-  // square root, not the noise's 144 and S's 36 a light for both states.
+  // analysis, the update's share S S^T only (history.h): a square root of
+  // the state's size, not the noise's covariance and S's 3 columns a light
+  // for both states.
   TrackRecord record = full;
   for (TrackState* x : {&record.predicted, &record.updated})
     x->noise_covariance.resize(0, 0);
-  record.predicted.layout_sensitivity.resize(12, 0);
+  record.predicted.layout_sensitivity.resize(record.predicted.size(), 0);
   if (record.updated.layout_sensitivity.cols() > 0) {
-    const Matrix12d share =
+    const StateMatrix share =
         record.updated.layout_sensitivity * record.updated.layout_sensitivity.transpose();
-    const Eigen::SelfAdjointEigenSolver<Matrix12d> eigen(0.5 *
-                                                         (share + share.transpose()));
+    const Eigen::SelfAdjointEigenSolver<StateMatrix> eigen(0.5 *
+                                                           (share + share.transpose()));
     record.updated.layout_sensitivity =
         eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   }

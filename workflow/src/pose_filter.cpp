@@ -50,9 +50,22 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
                                                       std::string* error) {
   const auto& table = PoseOptionTable();
   const auto flag = [&](const char* f) { return OptionName(table, f, by_keyword); };
+  // Singer's parameters with another model would not act.
+  const std::string singer_only = GivenOptionNames(
+      table, options.given, by_keyword, [](const OptionEntry<PoseOptions>& e) {
+        return e.flag.rfind("--manoeuvre-", 0) == 0;
+      });
+  if (options.motion_model != track::MotionModel::kSinger && !singer_only.empty()) {
+    *error = singer_only + ": apply with " + flag("--motion-model") + " singer";
+    return std::nullopt;
+  }
   track::TrackerOptions o;
   o.accel_noise_m_s2 = options.accel_noise_m_s2;
   o.angular_accel_noise_deg_s2 = options.angular_accel_noise_deg_s2;
+  o.motion_model = options.motion_model;
+  o.manoeuvre_accel_m_s2 = options.manoeuvre_accel_m_s2;
+  o.manoeuvre_angular_accel_deg_s2 = options.manoeuvre_angular_accel_deg_s2;
+  o.manoeuvre_time_s = options.manoeuvre_time_s;
   o.max_coast_s = options.max_coast_s;
   o.layout_sigma_mm = options.layout_sigma_mm;
   o.attitude_prior = options.attitude_prior;
@@ -66,11 +79,15 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
     const std::string field = why.substr(0, why.find(':'));
     const char* f = field == "accel_noise_m_s2"             ? "--accel-noise"
                     : field == "angular_accel_noise_deg_s2" ? "--angular-accel-noise"
-                    : field == "max_coast_s"                ? "--max-coast"
-                    : field == "layout_sigma_mm"            ? "--layout-sigma"
-                    : field == "attitude_prior"             ? "--attitude-prior"
-                    : field == "sigma_floor_px"             ? "--centroid-sigma-floor"
-                                                            : "--filter";
+                    : field == "manoeuvre_accel_m_s2"       ? "--manoeuvre-accel"
+                    : field == "manoeuvre_angular_accel_deg_s2"
+                        ? "--manoeuvre-angular-accel"
+                    : field == "manoeuvre_time_s" ? "--manoeuvre-time"
+                    : field == "max_coast_s"      ? "--max-coast"
+                    : field == "layout_sigma_mm"  ? "--layout-sigma"
+                    : field == "attitude_prior"   ? "--attitude-prior"
+                    : field == "sigma_floor_px"   ? "--centroid-sigma-floor"
+                                                  : "--filter";
     *error = flag(f) + why.substr(why.find(':'));
     return std::nullopt;
   }
@@ -212,7 +229,8 @@ std::optional<track::TrackStep> PoseFilter::Step(const io::FrameObservation& fra
 }
 
 bool PoseFilter::KeepHistory(std::string* error) {
-  auto history = track::TrackHistory::Open(error);
+  auto history =
+      track::TrackHistory::Open(track::StateSize(tracker_.options().motion_model), error);
   std::FILE* names = history ? std::tmpfile() : nullptr;
   if (!names) {
     if (history) *error = "no temporary file for the frames' names";
@@ -285,6 +303,11 @@ json FilterStateJson(const track::TrackState& x) {
   j["pose"] = io::PoseJson(x.CamFromStation());
   j["velocity_cam_mm_s"] = Vector3Json(x.v_cam_mm_s);
   j["rate_cam_deg_s"] = Vector3Json(kRadToDeg * x.w_cam_rad_s);
+  // Singer's model's accelerations (its state has them; the other's not).
+  if (x.size() == 18) {
+    j["acceleration_cam_mm_s2"] = Vector3Json(x.a_cam_mm_s2);
+    j["angular_acceleration_cam_deg_s2"] = Vector3Json(kRadToDeg * x.alpha_cam_rad_s2);
+  }
   const Matrix6d cov = x.CamFromStationCovariance();
   j["covariance"] = Matrix6Json(cov);
   // The sigmas of t_cam_station and of the rotation, as the per-frame

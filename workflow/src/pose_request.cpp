@@ -234,6 +234,27 @@ void AddFilterOptions(Table* t) {
   t->push_back(FieldOption("--angular-accel-noise", "angular_accel_noise_deg_s2",
                            "With --filter: the same for the turn rates (deg/s^2)",
                            &O::angular_accel_noise_deg_s2, kBoth));
+  t->push_back(ChoiceOption(
+      "--motion-model", "motion_model",
+      "With --filter: constant-velocity (the rates change by white acceleration only), "
+      "singer (the accelerations are states too, returning to zero over "
+      "--manoeuvre-time: for a vehicle swaying, heaving and turning over seconds; "
+      "docs/tracking.md)",
+      &O::motion_model,
+      {track::MotionModel::kConstantVelocity, track::MotionModel::kSinger},
+      track::MotionModelName, kBoth));
+  t->push_back(FieldOption("--manoeuvre-accel", "manoeuvre_accel_m_s2",
+                           "With --motion-model singer: the accelerations' RMS (m/s^2)",
+                           &O::manoeuvre_accel_m_s2, kBoth));
+  t->push_back(
+      FieldOption("--manoeuvre-angular-accel", "manoeuvre_angular_accel_deg_s2",
+                  "With --motion-model singer: the angular accelerations' RMS (deg/s^2)",
+                  &O::manoeuvre_angular_accel_deg_s2, kBoth));
+  t->push_back(FieldOption(
+      "--manoeuvre-time", "manoeuvre_time_s",
+      "With --motion-model singer: the accelerations' correlation time (s; about a "
+      "sixth of the oscillation's period)",
+      &O::manoeuvre_time_s, kBoth));
   t->push_back(
       FieldOption("--max-coast", "max_coast_s",
                   "With --filter: seconds without a light before the track is lost",
@@ -297,12 +318,14 @@ bool PoseOptions::Validate(PoseScope run, bool by_keyword, std::string* error) c
   }
   const std::string filter_only = given_of([&](const OptionEntry<PoseOptions>& e) {
     return e.flag == "--fps" || e.flag == "--accel-noise" ||
-           e.flag == "--angular-accel-noise" || e.flag == "--max-coast";
+           e.flag == "--angular-accel-noise" || e.flag == "--max-coast" ||
+           e.flag == "--motion-model" || e.flag.rfind("--manoeuvre-", 0) == 0;
   });
   if (!filter && !filter_only.empty()) {
     *error = filter_only + ": apply with " + flag("--filter");
     return false;
   }
+
   if (filter && run == kLabelledPixels && !(pixel_sigma_px > 0.0)) {
     *error = flag("--filter") + " on labelled pixels needs " + flag("--pixel-sigma") +
              " (the pixels' noise, px): the filter weighs each pixel by it";

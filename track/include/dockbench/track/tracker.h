@@ -1,6 +1,7 @@
 // A filter over the station's light observations through a docking
 // approach: an iterated error-state Kalman filter on SE(3) with a constant
-// velocity model, updated straight from the lights' pixels.
+// velocity model (or Singer's, whose accelerations are states too),
+// updated straight from the lights' pixels.
 //
 // Why this filter: the station is fixed and the camera moves, so the state
 // is the camera's pose in the station frame and its body rates (the
@@ -14,13 +15,15 @@
 // linear in the pose over the prior's spread, and one linearisation at the
 // prediction would put the update where the linear model, not the camera,
 // says. A fixed-lag Ceres smoother would also do; the filter's per-frame
-// cost (one 12x12 update) and its covariance are what a vehicle needs, and
-// the offline smoother (smoother.h) gives the recorded clip's best poses.
+// cost (one 12 x 12 update, 18 x 18 with Singer's model) and its covariance are what a
+// vehicle needs, and the offline smoother (smoother.h) gives the recorded clip's best
+// poses.
 //
 // Error state, 12: [0..2] rotation, a right increment of R_station_cam
 // (radians, camera axes); [3..5] the camera's position in the station (mm);
 // [6..8] angular rate (rad/s, camera axes); [9..11] velocity (mm/s, camera
-// axes).
+// axes). Singer's model adds 6: [12..14] angular acceleration (rad/s^2) and
+// [15..17] acceleration (mm/s^2), camera axes.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,8 +42,23 @@ namespace dockbench::track {
 
 class TrackHistory;  // history.h
 
-using Matrix12d = Eigen::Matrix<double, 12, 12>;
-using Vector12d = Eigen::Matrix<double, 12, 1>;
+// The error state's covariance and increments: 12 or 18 (StateSize).
+using StateMatrix = Eigen::MatrixXd;
+using StateVector = Eigen::VectorXd;
+
+enum class MotionModel {
+  // The rates stay as they are; the acceleration is white (accel_noise).
+  kConstantVelocity,
+  // The accelerations are states that return to zero over manoeuvre_time_s
+  // (a first-order Gauss-Markov process, Singer 1970), with white
+  // acceleration on top: a vehicle's sway, heave and turns in a current or
+  // under its controller change the rates smoothly over seconds, which a
+  // constant-velocity model, at the frame rate, mistakes for a shock.
+  kSinger,
+};
+const char* MotionModelName(MotionModel model);
+// The error state's size under a model: 12 or 18.
+int StateSize(MotionModel model);
 
 struct TrackerOptions {
   // The motion model's white acceleration, as the sigma one second of it
@@ -50,6 +68,14 @@ struct TrackerOptions {
   // pitch oscillate by some tens of deg/s.
   double accel_noise_m_s2 = 0.5;
   double angular_accel_noise_deg_s2 = 30.0;
+  // Singer's model: the accelerations' RMS (linear, angular) and their
+  // correlation time. Defaults for a vehicle oscillating with periods of
+  // 5-20 s about its line (a few centimetres, a few degrees): the white
+  // part above then covers what is left, buffeting and shocks.
+  MotionModel motion_model = MotionModel::kConstantVelocity;
+  double manoeuvre_accel_m_s2 = 0.05;
+  double manoeuvre_angular_accel_deg_s2 = 1.0;
+  double manoeuvre_time_s = 1.5;
   // The rates' sigma when a track starts (the pose's comes from the lights).
   double start_speed_sigma_m_s = 1.0;
   double start_rate_sigma_deg_s = 30.0;
@@ -143,29 +169,33 @@ struct TrackState {
       Eigen::Vector3d::Zero();                            // the camera in the station
   Eigen::Vector3d w_cam_rad_s = Eigen::Vector3d::Zero();  // camera axes
   Eigen::Vector3d v_cam_mm_s = Eigen::Vector3d::Zero();   // camera axes
-  // The filter's covariance of the error state above: what weighs and
-  // gates the lights.
-  Matrix12d covariance = Matrix12d::Zero();
+  // Singer's model's (zero under the constant-velocity model).
+  Eigen::Vector3d alpha_cam_rad_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_cam_mm_s2 = Eigen::Vector3d::Zero();
+  // The filter's covariance of the error state above (12 x 12 or 18 x 18:
+  // the state's size): what weighs and gates the lights.
+  StateMatrix covariance = StateMatrix::Zero(12, 12);
+  int size() const { return static_cast<int>(covariance.rows()); }
   // With TrackerOptions::layout_sigma_mm > 0 (empty otherwise), a consider
   // analysis of the layout's error: the error's covariance from the pixels'
   // noise and the motion alone, and its sensitivity to the lights' offsets
   // in units of layout_sigma_mm (3 columns per light, the layout's order:
   // d error / d (offset / sigma)). A record of the history (history.h)
-  // keeps of them only its update's share S S^T, as a 12-column square root
+  // keeps of them only its update's share S S^T, as a square root
   // in layout_sensitivity, which the smoother adds to its covariance.
   // The offsets are not estimated: the filter runs as it would without
   // them; estimating them, or weighing by their correlation (a
   // Schmidt-Kalman filter), was tried and made the covariance shrink below
   // the errors (docs/tracking.md, "The layout's error").
   Eigen::MatrixXd noise_covariance;
-  Eigen::Matrix<double, 12, Eigen::Dynamic> layout_sensitivity;
+  Eigen::MatrixXd layout_sensitivity;
   // Whether the state carries the consider analysis (both parts).
   bool ConsidersLayout() const {
-    return layout_sensitivity.cols() > 0 && noise_covariance.rows() == 12;
+    return layout_sensitivity.cols() > 0 && noise_covariance.rows() == size();
   }
   // What the tracker states of the error: noise_covariance plus the
   // offsets' share (S S^T) when there are offsets; else covariance.
-  Matrix12d StatedCovariance() const;
+  StateMatrix StatedCovariance() const;
 
   Rigid3d CamFromStation() const;
   // The pose's covariance (StatedCovariance's) in covariance.h's order and
@@ -215,7 +245,7 @@ struct TrackRecord {
   bool starts_segment = false;  // a start or restart: nothing before it counts
   bool skipped = false;         // kInvalidTime, kInitialising or kLost: no state
   TrackState predicted, updated;
-  Matrix12d transition = Matrix12d::Identity();  // from the previous record's update
+  StateMatrix transition;  // from the previous record's update (identity at a start)
 };
 
 class Tracker {

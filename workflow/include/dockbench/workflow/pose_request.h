@@ -14,6 +14,7 @@
 #include "dockbench/lights/frame.h"
 #include "dockbench/peer/opencv_pnp.h"
 #include "dockbench/pose/refine.h"
+#include "dockbench/track/tracker.h"
 #include "dockbench/workflow/option_table.h"
 
 namespace dockbench::workflow {
@@ -87,6 +88,10 @@ struct PoseOptions {
   double fps = 0.0;
   double accel_noise_m_s2 = 0.5;
   double angular_accel_noise_deg_s2 = 30.0;
+  track::MotionModel motion_model = track::MotionModel::kConstantVelocity;
+  double manoeuvre_accel_m_s2 = 0.05;  // track/tracker.h's defaults
+  double manoeuvre_angular_accel_deg_s2 = 1.0;
+  double manoeuvre_time_s = 1.5;
   double max_coast_s = 1.0;
 
   // The flags of the options the caller gave (ApplyOption), whatever their
