@@ -26,6 +26,10 @@ buffeted_matched=(--accel-noise 0.1 --angular-accel-noise 1)
 # per axis at most, periods of 5-20 s) on the buffeting's white part.
 singer_matched=("${buffeted_matched[@]}" --motion-model singer --manoeuvre-accel 0.25
   --manoeuvre-angular-accel 5)
+# The smooth approach under Singer's model: its default accelerations
+# (0.05 m/s^2, 1 deg/s^2 over 1.5 s) are this approach's oscillation, and a
+# small white part covers what a Gauss-Markov process does not of a sine.
+singer_smooth=(--motion-model singer --accel-noise 0.02 --angular-accel-noise 0.5)
 header="| fps | water | process noise | centre sigma floor | frames | both | position RMS per-frame / filter / smoother (mm) | ratio filter, smoother | angle RMS per-frame / filter / smoother (deg) | ratio filter, smoother | filter NIS / dof (dof) | filter position components within 1 sigma | frames with 1-3 lights used | coasting frames | filter statuses |"
 rule="|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 tmp=$(mktemp -d)
@@ -170,6 +174,39 @@ for water in clear coastal; do
       --angular-accel-noise "${noise#*,}" "${camera_noise[@]}"
   done
 done
+{
+  echo
+  echo "## Singer's model on the smooth approach"
+  echo
+  echo "The smooth approach's frames posed under Singer's model with its default"
+  echo "accelerations (0.05 m/s^2 and 1 deg/s^2 RMS over 1.5 s, about this"
+  echo "approach's oscillation) and a small white part (\`${singer_smooth[*]}\`),"
+  echo "the camera's noise model:"
+  echo
+  echo "$header"
+  echo "$rule"
+} >> "$out.tmp"
+for fps in "${rates[@]}"; do
+  for water in clear coastal; do
+    row "$tmp/smooth-$fps-$water" "$water" singer "$fps" camera "${singer_smooth[@]}" \
+      "${camera_noise[@]}"
+  done
+done
+{
+  echo
+  echo "Against the constant-velocity model with noise matched to the"
+  echo "oscillation (the first table's matched rows with the camera's noise"
+  echo "model), the filter's position error falls from 0.43 / 0.51 (30 / 60"
+  echo "fps) of the per-frame pose's to 0.33 / 0.39 in coastal water and from"
+  echo "0.25 / 0.28 to 0.17 / 0.19 in clear, its angle's from 0.33-0.41 to"
+  echo "0.26-0.36, and its NIS per dof rises from 0.71-0.80 to 0.80-0.91, 68-73 %"
+  echo "within 1 sigma:"
+  echo "a model that knows the vehicle's accelerations change smoothly needs"
+  echo "little white noise, and so keeps less of each frame's error. Tried on"
+  echo "the coastal renders before this table was written, with 0.05 / 1 white"
+  echo "noise 0.36 / 0.42, with 0.01 / 0.3 white noise and twice the"
+  echo "accelerations 0.34 / 0.38."
+} >> "$out.tmp"
 {
   echo
   echo "## Buffeted approaches"
