@@ -206,14 +206,20 @@ struct ApproachRun {
   double nis = 0.0, dof = 0.0;
 };
 
-// The approach from 15 m to 0.4 m; the per-frame pose where it has >= 4
-// lights; the filter started by the per-frame pose.
-void RunApproachOnce(const CameraModel& camera, bool ids_given, std::mt19937_64& rng,
-                     ApproachRun* out) {
-  const Layout layout = PoolLayout();
+// The constant-velocity model's noise for the approach: about its
+// oscillation's.
+TrackerOptions ApproachOptions() {
   TrackerOptions options;
   options.accel_noise_m_s2 = 0.03;
   options.angular_accel_noise_deg_s2 = 1.0;
+  return options;
+}
+
+// The approach from 15 m to 0.4 m; the per-frame pose where it has >= 4
+// lights; the filter started by the per-frame pose.
+void RunApproachOnce(const CameraModel& camera, bool ids_given, std::mt19937_64& rng,
+                     const TrackerOptions& options, ApproachRun* out) {
+  const Layout layout = PoolLayout();
   auto tracker = MakeTracker(options, camera);
   const auto truth = track_sim::Approach(30.0, 15.0, 0.4, 0.5);
   ApproachRun& run = *out;
@@ -288,10 +294,11 @@ void RunApproachOnce(const CameraModel& camera, bool ids_given, std::mt19937_64&
 }
 
 // Three approaches, each its own noise.
-ApproachRun RunApproach(const CameraModel& camera, bool ids_given) {
+ApproachRun RunApproach(const CameraModel& camera, bool ids_given,
+                        const TrackerOptions& options = ApproachOptions()) {
   auto rng = test_random::TestRng();
   ApproachRun run;
-  for (int i = 0; i < 3; ++i) RunApproachOnce(camera, ids_given, rng, &run);
+  for (int i = 0; i < 3; ++i) RunApproachOnce(camera, ids_given, rng, options, &run);
   return run;
 }
 
@@ -315,6 +322,21 @@ void ExpectApproachTargets(const ApproachRun& run) {
 
 TEST(Tracker, DockingApproachBeatsThePerFramePoseAndKeepsGoingWithFewLights) {
   ExpectApproachTargets(RunApproach(PoolCamera(), true));
+}
+
+// Singer's model with its default accelerations (about the approach's
+// oscillation) and a small white part meets the same targets, the lights
+// named by the prediction. (Not always nearer the truth here than the
+// constant-velocity model at 0.03 m/s^2: on one set of draws 0.318 of the
+// per-frame error against its 0.314. At 0.5 px the white part both need is
+// small; on the renders' finer centres, against the constant-velocity
+// model matched at 0.15 m/s^2, it is nearer: docs/tracking-renders.md.)
+TEST(Tracker, SingersModelOnTheDockingApproachMeetsTheTargets) {
+  TrackerOptions singer;
+  singer.motion_model = MotionModel::kSinger;
+  singer.accel_noise_m_s2 = 0.01;
+  singer.angular_accel_noise_deg_s2 = 0.3;
+  ExpectApproachTargets(RunApproach(PoolCamera(), false, singer));
 }
 
 TEST(Tracker, AssociationByPredictionNamesTheLightsWithoutIds) {
