@@ -117,11 +117,12 @@ TEST(PoseFilter, SingersOptionsReachTheTrackerOrAreRefused) {
             "--motion-model singer");
   EXPECT_FALSE(TrackerOptionsOf(cv, true, &error));
   EXPECT_EQ(error.rfind("manoeuvre_accel_m_s2", 0), 0u) << error;
-  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL, 1e-300}) {
     PoseOptions b = o;
     b.manoeuvre_time_s = bad;
     EXPECT_FALSE(TrackerOptionsOf(b, false, &error));
     EXPECT_EQ(error.rfind("--manoeuvre-time: must be", 0), 0u) << error;
+    if (bad == 1e-300) continue;  // a tiny acceleration is a valid one
     b = o;
     b.manoeuvre_accel_m_s2 = bad;
     EXPECT_FALSE(TrackerOptionsOf(b, true, &error));

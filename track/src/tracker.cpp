@@ -142,8 +142,10 @@ bool TrackerOptions::Validate(std::string* error) const {
     return fail("manoeuvre_accel_m_s2: must be > 0 and at most 1000 m/s^2");
   if (!in(manoeuvre_angular_accel_deg_s2, 0.0, 1e5))
     return fail("manoeuvre_angular_accel_deg_s2: must be > 0 and at most 1e5 deg/s^2");
-  if (!in(manoeuvre_time_s, 0.0, 3600.0))
-    return fail("manoeuvre_time_s: must be > 0 and at most 3600 s");
+  // Shorter than a millisecond the accelerations are white (the other
+  // model), and the step's integrals overflow.
+  if (!(manoeuvre_time_s >= 1e-3 && manoeuvre_time_s <= 3600.0))
+    return fail("manoeuvre_time_s: must be in [0.001, 3600] s");
   if (!in(start_speed_sigma_m_s, 0.0, 1000.0))
     return fail("start_speed_sigma_m_s: must be > 0 and at most 1000 m/s");
   if (!in(start_rate_sigma_deg_s, 0.0, 1e5))
