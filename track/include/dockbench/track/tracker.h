@@ -15,9 +15,9 @@
 // linear in the pose over the prior's spread, and one linearisation at the
 // prediction would put the update where the linear model, not the camera,
 // says. A fixed-lag Ceres smoother would also do; the filter's per-frame
-// cost (one 12 x 12 update, 18 x 18 with Singer's model) and its covariance are what a
-// vehicle needs, and the offline smoother (smoother.h) gives the recorded clip's best
-// poses.
+// cost (one 12 x 12 update, 18 x 18 with Singer's model) and its covariance
+// are what a vehicle needs, and the offline smoother (smoother.h) gives the
+// recorded clip's best poses.
 //
 // Error state, 12: [0..2] rotation, a right increment of R_station_cam
 // (radians, camera axes); [3..5] the camera's position in the station (mm);
@@ -69,9 +69,10 @@ struct TrackerOptions {
   double accel_noise_m_s2 = 0.5;
   double angular_accel_noise_deg_s2 = 30.0;
   // Singer's model: the accelerations' RMS (linear, angular) and their
-  // correlation time. Defaults for a vehicle oscillating with periods of
-  // 5-20 s about its line (a few centimetres, a few degrees): the white
-  // part above then covers what is left, buffeting and shocks.
+  // correlation time (at least a millisecond: shorter, the accelerations
+  // are white, the other model). Defaults for a vehicle oscillating with
+  // periods of 5-20 s about its line (a few centimetres, a few degrees): the
+  // white part above then covers what is left, buffeting and shocks.
   MotionModel motion_model = MotionModel::kConstantVelocity;
   double manoeuvre_accel_m_s2 = 0.05;
   double manoeuvre_angular_accel_deg_s2 = 1.0;
