@@ -147,9 +147,7 @@ void RunRender(const RenderArgs& a, CommandContext* context) {
     d.to_m = a.trajectory[1];
     d.speed_m_s = a.trajectory[2];
     d.fps = a.trajectory[3];
-    for (double* amplitude :
-         {&d.sway_mm, &d.heave_mm, &d.surge_mm, &d.yaw_deg, &d.pitch_deg, &d.roll_deg})
-      *amplitude *= a.oscillation;
+    d.ScaleOscillation(a.oscillation);
     if (!a.buffeting.empty()) {
       d.buffeting_accel_m_s2 = a.buffeting[0];
       d.buffeting_angular_deg_s2 = a.buffeting[1];

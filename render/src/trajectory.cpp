@@ -51,6 +51,12 @@ Offsets Buffeting(const DockingTrajectory& d, int frames) {
 
 }  // namespace
 
+void DockingTrajectory::ScaleOscillation(double scale) {
+  for (double* amplitude :
+       {&sway_mm, &heave_mm, &surge_mm, &yaw_deg, &pitch_deg, &roll_deg})
+    *amplitude *= scale;
+}
+
 bool DockingTrajectory::Validate(std::string* error) const {
   auto fail = [&](const char* why) {
     *error = why;

@@ -1,6 +1,7 @@
 // The rendered docking approach over time (render/trajectory.h): its
 // buffeting is the white acceleration it says, held near the line by its
-// spring, drawn from its seed, and refused when out of range.
+// spring, drawn from its seed, and refused when out of range; its
+// oscillation scales about the straight line.
 #include "dockbench/render/trajectory.h"
 
 #include <gtest/gtest.h>
@@ -117,6 +118,31 @@ TEST(Trajectory, BuffetingOutOfRangeIsRefusedWithItsField) {
               std::string::npos)
         << error;
   }
+}
+
+// The oscillation scaled: by 0 a straight line at a fixed attitude, by 2
+// twice its deviation from that line.
+TEST(Trajectory, TheOscillationScalesAboutTheStraightApproach) {
+  DockingTrajectory d;
+  d.from_m = 12.0;
+  d.to_m = 0.5;
+  auto scaled = [&](double scale) {
+    DockingTrajectory s = d;
+    s.ScaleOscillation(scale);
+    return DockingApproach(s);
+  };
+  const auto line = scaled(0.0), once = scaled(1.0), twice = scaled(2.0);
+  ASSERT_EQ(line.size(), once.size());
+  double deviation = 0.0;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const CameraInStation l = Camera(line[k]), o = Camera(once[k]), t = Camera(twice[k]);
+    EXPECT_NEAR(l.p_mm.x(), Camera(line[0]).p_mm.x(), 1e-9);
+    EXPECT_NEAR(l.p_mm.y(), Camera(line[0]).p_mm.y(), 1e-9);
+    EXPECT_NEAR((l.R_station_cam - Camera(line[0]).R_station_cam).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((t.p_mm - l.p_mm).norm(), 2.0 * (o.p_mm - l.p_mm).norm(), 1e-6) << k;
+    deviation = std::max(deviation, (o.p_mm - l.p_mm).norm());
+  }
+  EXPECT_GT(deviation, 100.0);  // the sway's 150 mm
 }
 
 }  // namespace

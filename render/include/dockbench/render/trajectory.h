@@ -33,6 +33,9 @@ struct DockingTrajectory {
   std::uint64_t seed = 1;
   // Positive, finite, from_m > to_m, at most 1e6 frames; *error names the field.
   bool Validate(std::string* error) const;
+  // The six oscillation amplitudes times scale (0: a straight approach; the
+  // buffeting is not the oscillation's and stays).
+  void ScaleOscillation(double scale);
 };
 
 struct TimedPose {
