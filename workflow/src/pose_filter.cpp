@@ -75,20 +75,14 @@ std::optional<track::TrackerOptions> TrackerOptionsOf(const PoseOptions& options
     o.sigma_floor_px = options.centroid_sigma_floor_px;
   std::string why;
   if (!o.Validate(&why)) {
-    // The tracker names its field; the user knows the flag.
-    const std::string field = why.substr(0, why.find(':'));
-    const char* f = field == "accel_noise_m_s2"             ? "--accel-noise"
-                    : field == "angular_accel_noise_deg_s2" ? "--angular-accel-noise"
-                    : field == "manoeuvre_accel_m_s2"       ? "--manoeuvre-accel"
-                    : field == "manoeuvre_angular_accel_deg_s2"
-                        ? "--manoeuvre-angular-accel"
-                    : field == "manoeuvre_time_s" ? "--manoeuvre-time"
-                    : field == "max_coast_s"      ? "--max-coast"
-                    : field == "layout_sigma_mm"  ? "--layout-sigma"
-                    : field == "attitude_prior"   ? "--attitude-prior"
-                    : field == "sigma_floor_px"   ? "--centroid-sigma-floor"
-                                                  : "--filter";
-    *error = flag(f) + why.substr(why.find(':'));
+    // The tracker names its field, which is the option's keyword (the
+    // floor's is the centroid's); the user knows the flag.
+    std::string field = why.substr(0, why.find(':'));
+    if (field == "sigma_floor_px") field = "centroid_sigma_floor_px";
+    std::string name = flag("--filter");
+    for (const auto& e : table)
+      if (e.keyword == field) name = by_keyword ? e.keyword : e.flag;
+    *error = name + why.substr(why.find(':'));
     return std::nullopt;
   }
   return o;
