@@ -10,20 +10,16 @@ namespace {
 
 struct Predicted {
   bool ok = false;
-  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  // H P H^T
+  PredictedLight light;    // pixel, H P H^T, depth
   double layout_px = 0.0;  // layout_sigma_mm's pixel equivalent at its depth
 };
 
 Predicted PredictLight(const CameraModel& camera, const TrackState& x,
                        const Eigen::Vector3d& point, const TrackerOptions& options) {
   Predicted p;
-  PoseJacobian H;
-  p.ok = PredictPixel(camera, x, point, &p.pixel_px, &H);
+  p.ok = PredictLightAt(camera, x, point, &p.light);
   if (!p.ok) return p;
-  p.covariance = H * x.covariance.topLeftCorner<6, 6>() * H.transpose();
-  const double depth_mm =
-      (x.R_station_cam.transpose() * (point - x.p_station_cam_mm)).z();
+  const double depth_mm = p.light.depth_mm;
   const double focal_px = 0.5 * (camera.fx_px + camera.fy_px);
   p.layout_px = depth_mm > 0.0 ? focal_px * options.layout_sigma_mm / depth_mm : 0.0;
   return p;
@@ -39,9 +35,9 @@ double EffectiveSigma(const Predicted& p, const TrackBlob& blob,
 
 double MahalanobisSq(const Predicted& p, const TrackBlob& blob,
                      const TrackerOptions& options) {
-  Eigen::Matrix2d S = p.covariance;
+  Eigen::Matrix2d S = p.light.covariance;
   S.diagonal().array() += std::pow(EffectiveSigma(p, blob, options), 2);
-  const Eigen::Vector2d r = blob.pixel_px - p.pixel_px;
+  const Eigen::Vector2d r = blob.pixel_px - p.light.pixel_px;
   const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
   const double d = r.dot(ldlt.solve(r));
   return std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
@@ -54,7 +50,7 @@ void Take(const Layout& layout, int light, int blob, const TrackFrame& frame,
   use.light_id = layout.landmarks[light].id;
   use.blob = blob;
   use.pixel_px = frame.blobs[blob].pixel_px;
-  use.predicted_px = p.pixel_px;
+  use.predicted_px = p.light.pixel_px;
   use.mahalanobis_sq = d2;
   use.used = used;
   out->lights.push_back(use);

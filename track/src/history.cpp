@@ -9,14 +9,12 @@ namespace {
 // (zero without them), the n x n covariance; a record is two flags, two
 // states, the update's consider share's square root (a flag, n x n;
 // Tracker::Record) and the transition (n x n). A matrix of another size (a
-// skipped record's) is written as zeros, an empty transition as identity.
+// skipped record's state, a start's unused transition) is written as zeros.
 std::size_t StateDoubles(int n) { return 1 + 9 + 5 * 3 + n * n; }
 
-double* PutMatrix(const Eigen::MatrixXd& m, int n, bool identity_if_empty, double* d) {
+double* PutMatrix(const Eigen::MatrixXd& m, int n, double* d) {
   const bool fits = m.rows() == n && m.cols() == n;
-  for (int i = 0; i < n * n; ++i)
-    *d++ = fits ? m(i / n, i % n)
-                : (identity_if_empty && m.size() == 0 && i / n == i % n ? 1.0 : 0.0);
+  for (int i = 0; i < n * n; ++i) *d++ = fits ? m(i / n, i % n) : 0.0;
   return d;
 }
 
@@ -32,7 +30,7 @@ double* PutState(const TrackState& x, int n, double* d) {
   for (const Eigen::Vector3d* v : {&x.p_station_cam_mm, &x.w_cam_rad_s, &x.v_cam_mm_s,
                                    &x.alpha_cam_rad_s2, &x.a_cam_mm_s2})
     for (int i = 0; i < 3; ++i) *d++ = (*v)(i);
-  return PutMatrix(x.covariance, n, false, d);
+  return PutMatrix(x.covariance, n, d);
 }
 
 const double* GetState(const double* d, int n, TrackState* x) {
@@ -75,8 +73,8 @@ bool TrackHistory::Add(const TrackRecord& r) {
   const auto& share = r.updated.layout_sensitivity;
   const bool has_share = share.rows() == n_ && share.cols() == n_;
   *d++ = has_share;
-  d = PutMatrix(share, n_, false, d);
-  PutMatrix(r.transition, n_, true, d);
+  d = PutMatrix(share, n_, d);
+  PutMatrix(r.transition, n_, d);
   if (std::fseek(file_.get(), 0, SEEK_END) != 0 ||
       std::fwrite(flat.data(), sizeof(double), flat.size(), file_.get()) != flat.size())
     return false;

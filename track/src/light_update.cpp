@@ -123,6 +123,15 @@ bool PredictPixel(const CameraModel& camera, const TrackState& x,
   return pixel->allFinite() && jacobian->allFinite();
 }
 
+bool PredictLightAt(const CameraModel& camera, const TrackState& x,
+                    const Eigen::Vector3d& point, PredictedLight* light) {
+  PoseJacobian H;
+  if (!PredictPixel(camera, x, point, &light->pixel_px, &H)) return false;
+  light->covariance = H * x.covariance.topLeftCorner<6, 6>() * H.transpose();
+  light->depth_mm = (x.R_station_cam.transpose() * (point - x.p_station_cam_mm)).z();
+  return true;
+}
+
 UpdateResult IteratedUpdate(const CameraModel& camera, const TrackState& prior,
                             const std::vector<LightMeasurement>& lights,
                             const TrackerOptions& options) {

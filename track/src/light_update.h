@@ -20,6 +20,11 @@ using PoseJacobian = Eigen::Matrix<double, 2, 6>;
 bool PredictPixel(const CameraModel& camera, const TrackState& x,
                   const Eigen::Vector3d& point_in_station_mm, Eigen::Vector2d* pixel,
                   PoseJacobian* jacobian);
+// The same point's pixel with its covariance from the state's (H P H^T)
+// and its depth in the camera (mm), into *light (its id left as it is);
+// false when it cannot be projected.
+bool PredictLightAt(const CameraModel& camera, const TrackState& x,
+                    const Eigen::Vector3d& point_in_station_mm, PredictedLight* light);
 
 struct LightMeasurement {
   Eigen::Vector3d point_in_station_mm = Eigen::Vector3d::Zero();

@@ -284,7 +284,6 @@ void Tracker::RecordStart(const TrackState& predicted, const TrackState& updated
   record.starts_segment = true;
   record.predicted = predicted;
   record.updated = updated;
-  record.transition = StateMatrix::Identity(updated.size(), updated.size());
   Record(record);
 }
 
@@ -294,15 +293,9 @@ std::vector<PredictedLight> Tracker::PredictLights(double time_s) const {
   const TrackState x = internal::Predict(*state_, time_s - *last_time_s_, options_).state;
   for (const Landmark& l : layout_.landmarks) {
     PredictedLight p;
-    internal::PoseJacobian H;
-    if (!internal::PredictPixel(camera_, x, l.position_in_station_mm, &p.pixel_px, &H))
-      continue;
     p.light_id = l.id;
-    p.covariance = H * x.covariance.topLeftCorner<6, 6>() * H.transpose();
-    p.depth_mm =
-        (x.R_station_cam.transpose() * (l.position_in_station_mm - x.p_station_cam_mm))
-            .z();
-    out.push_back(p);
+    if (internal::PredictLightAt(camera_, x, l.position_in_station_mm, &p))
+      out.push_back(p);
   }
   return out;
 }

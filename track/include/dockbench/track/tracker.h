@@ -246,7 +246,9 @@ struct TrackRecord {
   bool starts_segment = false;  // a start or restart: nothing before it counts
   bool skipped = false;         // kInvalidTime, kInitialising or kLost: no state
   TrackState predicted, updated;
-  StateMatrix transition;  // from the previous record's update (identity at a start)
+  // From the previous record's update; empty at a start or a skipped frame,
+  // where the smoother does not use it.
+  StateMatrix transition;
 };
 
 class Tracker {
