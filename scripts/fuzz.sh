@@ -17,10 +17,12 @@ cd "$(dirname "$0")/.."
 declare -A runs=([fuzz_layout]=15000 [fuzz_camera]=9000 [fuzz_observations]=50000
                  [fuzz_envelope]=9000 [fuzz_study]=4000 [fuzz_target]=36000 [fuzz_solvers]=1200
                  [fuzz_detection_cache]=21000 [fuzz_survey]=36000 [fuzz_matcher]=200
-                 [fuzz_image]=2500 [fuzz_detector]=3000 [fuzz_design_spec]=12000)
+                 [fuzz_image]=2500 [fuzz_detector]=3000 [fuzz_design_spec]=12000
+                 [fuzz_tracker]=40)
 # Longest first, so that the two lanes end together.
 targets=(fuzz_layout fuzz_camera fuzz_target fuzz_observations fuzz_detection_cache fuzz_survey
-         fuzz_matcher fuzz_envelope fuzz_study fuzz_design_spec fuzz_solvers fuzz_image fuzz_detector)
+         fuzz_matcher fuzz_tracker fuzz_envelope fuzz_study fuzz_design_spec fuzz_solvers fuzz_image
+         fuzz_detector)
 bash scripts/configure-san.sh
 cmake --build build-san -j2 --target "${targets[@]}" >> build-san.log 2>&1 || { tail -n 60 build-san.log; exit 1; }
 # Two targets at a time (each libFuzzer run is one process): the machine's
