@@ -6,6 +6,7 @@ add_library(dockbench_lights
   src/blob_photometry.cpp
   src/components.cpp
   src/core_centre.cpp
+  src/cut_disc.cpp
   src/conic.cpp
   src/detect.cpp
   src/frame.cpp

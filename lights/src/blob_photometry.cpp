@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core_centre.h"
+#include "cut_disc.h"
 #include "median.h"
 #include "windowed_centroid.h"
 
@@ -17,6 +18,11 @@ namespace {
 // lights beside a bar: the error's rms per axis over the stated sigma's
 // 0.98 with this term alone; docs/lights.md).
 constexpr double kPullSigma = 0.23;
+// A light cut by the edge with less than this share of its disc in view is
+// a cap: its circle's centre is then off by more than the fit states
+// (rendered lights crossing the edge: within the fit's sigma down to a
+// quarter of the disc, up to 3.6 of its sigmas off below it).
+constexpr double kMinCutDiscShare = 0.25;
 // A core that runs on into a structure as bright as itself (core_centre.h's
 // merged) is cut by it wherever it is measured: rendered LEDs on a white rim
 // err by an rms 1.26 px per axis. Its sigma gains this times the share of
@@ -26,11 +32,6 @@ constexpr double kPullSigma = 0.23;
 // 0.72-0.75 (1.18 where right: conservative there), drawn lights beside a
 // bar 0.48 per axis (docs/lights.md).
 constexpr double kMergedSigmaPx = 2.5;
-// A keyed LED's core stands this far (fraction of full scale) above its
-// surroundings in the weakest channel when it saturates into white, as every
-// light of the pool footage does (core 200-255 against a halo of 90-150); a
-// rendered LED of one pure colour has a flat weakest channel, no core shape.
-constexpr double kMinCoreContrast = 0.25;
 // How far a pure-colour light's excess centroid may move its keyed one
 // (RefineByExcess). The keyed centroid of a flat weakest channel is the
 // centroid of that channel's few brightest pixels (one, at worst): its
@@ -97,15 +98,6 @@ struct Outline {
     uu += static_cast<double>(c) * c;
     vv += static_cast<double>(r) * r;
   }
-};
-
-// The edges of the live region a blob touches, and the edge lines (half a
-// pixel outside the last live column, row) it would be mirrored across.
-struct CutEdges {
-  bool left = false, top = false, right = false, bottom = false;
-  double u = 0.0, v = 0.0;
-  bool across_u() const { return left || right; }
-  bool across_v() const { return top || bottom; }
 };
 
 // A light cut by an edge may show only a cap of its halo: elongated along
@@ -294,6 +286,36 @@ void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
   b->centroid_sigma_px = sigma;
 }
 
+// A thresholded light cut by the edge: across each cut edge the circle's
+// centre through the outline's uncut part, along it the centroid, which the
+// cut does not move. A cap (less than kMinCutDiscShare of its circle in
+// view, or no circle found) places its disc only to about its own length
+// along the edge as its share goes to nothing: the same chord belongs to a
+// small disc just beyond the edge or a large one far beyond it.
+void CentreCutDisc(const CutDiscFit& disc, const CutEdges& edges, const cv::Rect& box,
+                   const cv::Point& offset, Blob* b) {
+  const double along_px = edges.across_u() && edges.across_v()
+                              ? std::max(box.width, box.height)
+                          : edges.across_u() ? box.height
+                                             : box.width;
+  const double share =
+      disc.ok ? b->area_px / (M_PI * disc.radius_px * disc.radius_px) : 0.0;
+  if (share < kMinCutDiscShare)
+    b->centroid_sigma_px =
+        std::max(b->centroid_sigma_px, along_px * (1.0 - share / kMinCutDiscShare));
+  if (!disc.ok) return;
+  double across_sigma = 0.0;
+  if (edges.across_u()) {
+    b->centroid_px.x() = disc.centre_px.x() + offset.x;
+    across_sigma = disc.sigma_px.x();
+  }
+  if (edges.across_v()) {
+    b->centroid_px.y() = disc.centre_px.y() + offset.y;
+    across_sigma = std::max(across_sigma, disc.sigma_px.y());
+  }
+  b->centroid_sigma_px = std::max(b->centroid_sigma_px, across_sigma);
+}
+
 // The pixel loops read rows through pointers of the crop's depth: a
 // per-pixel Mat::at with a depth test cost a sixth of the detection.
 template <typename Pixel>
@@ -421,8 +443,16 @@ Photometry Measure(const BandCrop& crop, int k, const PhotometryContext& x, Blob
   out.shape_elongation = b->elongation;
   out.completed_area_px = b->area_px;
   if (b->border_cut) {
-    b->centroid_sigma_px =
-        std::max(b->centroid_sigma_px, 0.25 * std::sqrt(b->area_px / M_PI));
+    if (x.colour_keyed) {
+      // Keyed halos keep their centroid at a quarter of the radius: with the
+      // circle, 5 of the 12 labelled pool frames of
+      // PoolFootage.LabeledLightsAreFoundAndNamed lost a cut light
+      // (docs/lights.md, "A light cut by the edge").
+      b->centroid_sigma_px =
+          std::max(b->centroid_sigma_px, 0.25 * std::sqrt(b->area_px / M_PI));
+    } else {
+      CentreCutDisc(FitCutDisc(labels, k, box, edges), edges, box, crop.offset, b);
+    }
     // A cut disc passes the shape test, and the colour key's area test
     // counts it with its mirror image.
     if (IsCutDisc(outline, edges, x.max_elongation)) {

@@ -25,6 +25,12 @@ struct BandCrop {
 };
 
 // What the photometry needs of the frame and the options.
+// A keyed LED's core stands this far (fraction of full scale) above its
+// surroundings in the weakest channel when it saturates into white, as every
+// light of the pool footage does (core 200-255 against a halo of 90-150); a
+// rendered LED of one pure colour has a flat weakest channel, no core shape.
+constexpr double kMinCoreContrast = 0.25;
+
 struct PhotometryContext {
   bool colour = false, colour_keyed = false;
   double full_scale = 255.0;

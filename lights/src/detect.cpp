@@ -430,6 +430,28 @@ LightDetection DetectOnce(const cv::Mat& image, const DetectorOptions& o,
                           DetectorWorkspace* ws);
 }  // namespace
 
+namespace {
+
+// A pose needs this many lights.
+constexpr std::size_t kPoseLights = 4;
+// A threshold blob within this of a keyed light's centre is that light.
+constexpr double kSameLightPx = 2.0;
+
+// Whether the threshold's detection t finds every light the key's d found
+// (a blob within kSameLightPx of each) and more lights besides.
+bool ThresholdExplainsKey(const LightDetection& d, const LightDetection& t) {
+  if (t.status != DetectionStatus::kOk || t.blobs.size() <= d.blobs.size()) return false;
+  for (const Blob& keyed : d.blobs) {
+    const bool found = std::any_of(t.blobs.begin(), t.blobs.end(), [&](const Blob& b) {
+      return (b.centroid_px - keyed.centroid_px).norm() <= kSameLightPx;
+    });
+    if (!found) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
                             DetectorWorkspace* ws) {
   LightDetection d = DetectOnce(image, o, ws);
@@ -438,12 +460,26 @@ LightDetection DetectLights(const cv::Mat& image, const DetectorOptions& o,
   // test, were 0 usable blobs of 4 components and no pose).
   const bool none_usable = d.status == DetectionStatus::kNoLights ||
                            (d.status == DetectionStatus::kOk && d.blobs.empty());
-  if (d.colour_keyed && none_usable && o.colour_key.fall_back_to_threshold) {
-    DetectorOptions unkeyed = o;
-    unkeyed.colour_key.colour.clear();
-    d = DetectOnce(image, unkeyed, ws);
-  }
-  return d;
+  if (!d.colour_keyed || !o.colour_key.fall_back_to_threshold) return d;
+  DetectorOptions unkeyed = o;
+  unkeyed.colour_key.colour.clear();
+  if (none_usable) return DetectOnce(image, unkeyed, ws);
+  // Some keyed lights, fewer than a pose needs: a pure-colour light whose
+  // channel crosses the key's level as it nears is keyed in part (a render's
+  // LEDs at 2 m in coastal water: one 5 px fragment where the threshold
+  // found six discs of 186 px). The threshold's lights stand instead where
+  // they hold a blob on every keyed light's centre and more besides.
+  // Only pure-colour lights key in part: a white core (every light of the
+  // pool footage) is keyed whole with its halo.
+  const double full_scale = image.depth() == CV_8U ? 255.0 : 65535.0;
+  const bool pure_colour =
+      std::any_of(d.blobs.begin(), d.blobs.end(), [&](const Blob& b) {
+        return b.peak - d.background.median < internal::kMinCoreContrast * full_scale;
+      });
+  if (d.status != DetectionStatus::kOk || d.blobs.size() >= kPoseLights || !pure_colour)
+    return d;
+  LightDetection t = DetectOnce(image, unkeyed, ws);
+  return ThresholdExplainsKey(d, t) ? t : d;
 }
 
 namespace {

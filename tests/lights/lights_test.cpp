@@ -586,6 +586,81 @@ TEST(Detect, KMeansMergingInThePipelineExpectsTheLayoutsLights) {
   EXPECT_EQ(pipeline->Process(cut).detection.blobs.size(), 8u);
 }
 
+// A pure-blue light (a render's LED: no white core) of Gaussian width 6 px
+// added to the image; where it clips, a little spills into green and red
+// (the renderer's saturation spill), which the key's core weighs.
+void AddPureBlueLight(cv::Mat* image, const Eigen::Vector2d& c, double amplitude) {
+  for (int r = 0; r < image->rows; ++r)
+    for (int col = 0; col < image->cols; ++col) {
+      const double t =
+          std::exp(-(Eigen::Vector2d(col, r) - c).squaredNorm() / (2.0 * 36.0));
+      auto& p = image->at<cv::Vec3b>(r, col);
+      p[0] = cv::saturate_cast<std::uint8_t>(p[0] + amplitude * t);
+      if (amplitude > 200.0)
+        for (int ch = 1; ch < 3; ++ch)
+          p[ch] = cv::saturate_cast<std::uint8_t>(p[ch] + 60.0 * t * t * t);
+    }
+}
+
+// --colour-key auto on pure-blue lights as they near: the brightest crosses
+// the key's 90 % level in its middle first, so the key finds one light, or
+// a fragment of it, where the threshold finds all seven. The threshold's
+// lights stand (the tracking renders' coastal swell reached contact 400 mm
+// off on such fragments); the key named by the user keeps its one.
+TEST(Detect, AutoKeyGivesWayToTheThresholdThatFindsEveryKeyedLightAndMore) {
+  cv::Mat image(240, 400, CV_8UC3, cv::Scalar(80, 100, 105));
+  std::vector<Eigen::Vector2d> lights;
+  for (int i = 0; i < 7; ++i) {
+    lights.emplace_back(40.3 + 52.0 * i, 120.0 + 30.0 * std::sin(i));
+    AddPureBlueLight(&image, lights.back(), i == 3 ? 260.0 : 130.0);  // only 3 keys
+  }
+  DetectorOptions keyed;
+  keyed.colour_key.colour = "blue";
+  const LightDetection named = DetectLights(image, keyed);
+  ASSERT_EQ(named.status, DetectionStatus::kOk) << named.message;
+  EXPECT_TRUE(named.colour_keyed);
+  ASSERT_GE(named.blobs.size(), 1u)
+      << (named.rejected.empty() ? "" : named.rejected[0].reason);
+  EXPECT_LT(named.blobs.size(), 4u);
+  DetectorOptions automatic = keyed;
+  automatic.colour_key.fall_back_to_threshold = true;
+  const LightDetection d = DetectLights(image, automatic);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  EXPECT_FALSE(d.colour_keyed);
+  ASSERT_EQ(d.blobs.size(), lights.size());
+  for (const auto& c : lights) {
+    const Blob* b = test_fixtures::NearestBlob(d.blobs, c);
+    EXPECT_LT((b->centroid_px - c).norm(), 0.3) << c.transpose();
+  }
+}
+
+// Three pure-blue lights the key finds whole, fewer than a pose needs, one
+// beside a white bar that the threshold merges it into, and white squares
+// the threshold takes for more lights: the threshold does not find every
+// keyed light, so the key stands. (White-cored LEDs, the footage's, key
+// whole and are not detected twice.)
+TEST(Detect, AutoKeyStandsWhereTheThresholdMissesAKeyedLight) {
+  cv::Mat image(240, 400, CV_8UC3, cv::Scalar(80, 100, 105));
+  cv::rectangle(image, cv::Rect(150, 40, 12, 160), cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, cv::Rect(300, 30, 20, 20), cv::Scalar(250, 250, 250), cv::FILLED);
+  cv::rectangle(image, cv::Rect(330, 180, 18, 18), cv::Scalar(250, 250, 250), cv::FILLED);
+  const std::vector<Eigen::Vector2d> lights = {
+      {60.4, 100.2}, {164.1, 120.6}, {250.3, 80.8}};
+  for (const auto& c : lights) AddPureBlueLight(&image, c, 300.0);
+  DetectorOptions automatic;
+  automatic.colour_key.colour = "blue";
+  automatic.colour_key.fall_back_to_threshold = true;
+  const LightDetection d = DetectLights(image, automatic);
+  ASSERT_EQ(d.status, DetectionStatus::kOk) << d.message;
+  EXPECT_TRUE(d.colour_keyed);
+  ASSERT_EQ(d.blobs.size(), lights.size());
+  const LightDetection plain = DetectLights(image, DetectorOptions{});
+  EXPECT_GT(plain.blobs.size(), lights.size());  // the threshold's bar and squares
+  EXPECT_GT((test_fixtures::NearestBlob(plain.blobs, lights[1])->centroid_px - lights[1])
+                .norm(),
+            2.0);  // merged into the bar
+}
+
 TEST(Detect, AColourKeyFindsBlueLedsBesideASaturatedWhiteFunnel) {
   cv::Mat image(300, 420, CV_8UC3,
                 cv::Scalar(80, 100, 105));  // green pool water (B, G, R)
@@ -957,11 +1032,13 @@ TEST(Match, AStatedLayoutErrorAdmitsTheRightAssignment) {
 }
 
 // A light cut by the image's edge shows part of its disc: its centroid lies
-// inwards of the light's (here 3.8 px), and its sigma says so (a quarter of
-// its radius). The refinement weighs each light by its sigma, so the cut
-// light barely moves the pose: 0.50 deg of rotation error when it weighed as
-// much as the seven whole ones (checked), under 0.05 deg now.
-TEST(Match, ALightCutByTheEdgePullsThePoseOnlyByItsSigma) {
+// inwards of the light's (3.8 px here), so its centre is the circle through
+// the outline's uncut part (lights/src/cut_disc.h: 0.05 px off), and its
+// sigma is that fit's. The pose is as good as with the light whole: 0.50
+// deg of rotation error when the centroid weighed as much as the seven whole
+// lights, under 0.05 deg with it weighed at a quarter of its radius, and so
+// with the circle's centre at its own sigma.
+TEST(Match, ALightCutByTheEdgeIsCentredOnItsDisc) {
   const Layout layout = FixtureLayout("ring8_distinguished");
   const Rigid3d truth = MakeCamFromStation({5.0, -3.0, 10.0}, {1380.0, -100.0, 3000.0});
   const render::RenderedFrame f =
@@ -973,8 +1050,9 @@ TEST(Match, ALightCutByTheEdgePullsThePoseOnlyByItsSigma) {
   ASSERT_GE(cut, 0);
   const Blob& b = r.detection.blobs[cut];
   ASSERT_TRUE(b.border_cut);
-  EXPECT_GT((b.centroid_px - f.lights[0].pixel).norm(), 2.0);  // biased inwards
-  EXPECT_GT(b.centroid_sigma_px, 1.0);
+  EXPECT_LT((b.centroid_px - f.lights[0].pixel).norm(), 0.3);
+  EXPECT_LE((b.centroid_px - f.lights[0].pixel).cwiseAbs().maxCoeff(),
+            2.5 * b.centroid_sigma_px);
   const groundtest::FrameScore s = groundtest::ScoreFrame(f, truth, r);
   EXPECT_TRUE(s.correct);
   EXPECT_LT(s.rotation_error_deg, 0.05);

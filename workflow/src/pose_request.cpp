@@ -163,7 +163,9 @@ void AddCameraFrameOptions(Table* t) {
       "Find lights by colour instead of the adaptive threshold: saturated light channel "
       "well above the weakest other (for LEDs beside white structure); auto (the "
       "layout's light colour when every light has one, the threshold where it finds "
-      "none or when a threshold option is given), off (the threshold), layout (the "
+      "none, or fewer than 4 lights of one pure colour (no white core) of which the "
+      "threshold finds every one and more, or "
+      "when a threshold option is given), off (the threshold), layout (the "
       "layout's colour, an error without one), blue, green, red",
       &O::colour_key,
       {lights::ColourKeyChoice::kAuto, lights::ColourKeyChoice::kOff,

@@ -112,7 +112,11 @@ struct ColourKeyOptions {
   // The key chosen for the user (--colour-key auto): a frame where it finds
   // no usable light (none at all, or only components its tests refused) is
   // detected again by the adaptive threshold, as with the key off (a
-  // render's LEDs, a camera without the halo's colour).
+  // render's LEDs, a camera without the halo's colour); so is one where it
+  // finds fewer than a pose needs, of one pure colour (no white core), and
+  // the threshold's detection stands when it holds a blob on each keyed
+  // light's centre and more lights (a pure-colour light keyed only in its
+  // clipped middle as it nears).
   bool fall_back_to_threshold = false;
   bool enabled() const { return !colour.empty(); }
   bool Validate(std::string* error) const;
