@@ -289,9 +289,9 @@ void RefineByExcess(const BandCrop& crop, int k, const cv::Rect& box,
 // A thresholded light cut by the edge: across each cut edge the circle's
 // centre through the outline's uncut part, along it the centroid, which the
 // cut does not move. A cap (less than kMinCutDiscShare of its circle in
-// view, or no circle found) places its disc only to about its own length
-// along the edge as its share goes to nothing: the same chord belongs to a
-// small disc just beyond the edge or a large one far beyond it.
+// view, or no circle found) keeps its centroid, placed only to about its own
+// length along the edge as its share goes to nothing: the same chord
+// belongs to a small disc just beyond the edge or a large one far beyond.
 void CentreCutDisc(const CutDiscFit& disc, const CutEdges& edges, const cv::Rect& box,
                    const cv::Point& offset, Blob* b) {
   const double along_px = edges.across_u() && edges.across_v()
@@ -300,10 +300,24 @@ void CentreCutDisc(const CutDiscFit& disc, const CutEdges& edges, const cv::Rect
                                              : box.width;
   const double share =
       disc.ok ? b->area_px / (M_PI * disc.radius_px * disc.radius_px) : 0.0;
-  if (share < kMinCutDiscShare)
+  // The circle's centre stands only where the disc is in view enough to
+  // place it: beyond the edge by at most half the blob's own extent across
+  // it (a quarter of a disc in view puts it 0.4 radii beyond).
+  // How far the centre lies beyond an edge line (0 on its inner side).
+  auto beyond = [](bool low_edge, double edge, double c) {
+    return std::max(0.0, low_edge ? edge - c : c - edge);
+  };
+  const bool beyond_u = edges.across_u() &&
+                        beyond(edges.left, edges.u, disc.centre_px.x()) > 0.5 * box.width;
+  const bool beyond_v = edges.across_v() &&
+                        beyond(edges.top, edges.v, disc.centre_px.y()) > 0.5 * box.height;
+  if (share < kMinCutDiscShare || beyond_u || beyond_v) {
     b->centroid_sigma_px =
-        std::max(b->centroid_sigma_px, along_px * (1.0 - share / kMinCutDiscShare));
-  if (!disc.ok) return;
+        std::max(b->centroid_sigma_px,
+                 along_px * (1.0 - std::min(share, kMinCutDiscShare) / kMinCutDiscShare));
+    b->centroid_sigma_px = std::max(b->centroid_sigma_px, 0.25 * along_px);
+    return;
+  }
   double across_sigma = 0.0;
   if (edges.across_u()) {
     b->centroid_px.x() = disc.centre_px.x() + offset.x;

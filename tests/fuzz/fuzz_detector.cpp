@@ -3,8 +3,9 @@
 // radius, B, G, R), discs reaching past the edges included, so that cut
 // lights, merged ones and specks all occur. Flags: colour key, 16-bit depth,
 // gray image, a region of interest, merging. Whatever the image, the detector
-// returns a status; every blob it keeps lies inside the image with finite
-// figures, and every rejection says why; so does a second look
+// returns a status; every blob it keeps lies inside the image (a light cut
+// by the edge: its disc's centre, at most half the blob beyond the edge) with
+// finite figures, and every rejection says why; so does a second look
 // (second_look.h) at a prediction from the same bytes.
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -45,8 +46,12 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   FUZZ_CHECK(!d.colour_keyed || (flags & 1));
   for (const auto& b : d.blobs) {
     FUZZ_CHECK(b.centroid_px.allFinite());
-    FUZZ_CHECK(b.centroid_px.x() >= -0.5 && b.centroid_px.x() <= width - 0.5);
-    FUZZ_CHECK(b.centroid_px.y() >= -0.5 && b.centroid_px.y() <= height - 0.5);
+    // A light cut by the edge is centred on its disc, which may lie beyond
+    // the edge, by at most half the blob's extent across it.
+    const double mx = b.border_cut ? 0.5 * b.bbox.width : 0.0;
+    const double my = b.border_cut ? 0.5 * b.bbox.height : 0.0;
+    FUZZ_CHECK(b.centroid_px.x() >= -0.5 - mx && b.centroid_px.x() <= width - 0.5 + mx);
+    FUZZ_CHECK(b.centroid_px.y() >= -0.5 - my && b.centroid_px.y() <= height - 0.5 + my);
     FUZZ_CHECK(std::isfinite(b.centroid_sigma_px) && b.centroid_sigma_px > 0.0);
     FUZZ_CHECK(b.area_px >= 1);
     FUZZ_CHECK(std::isfinite(b.elongation) && b.elongation >= 1.0 - 1e-9);
